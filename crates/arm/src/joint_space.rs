@@ -1,0 +1,216 @@
+//! The joint space as a metric space.
+
+use rand::Rng;
+use std::f64::consts::{PI, TAU};
+
+/// Wraps an angle into `[−π, π)`.
+///
+/// ```
+/// use cspace_arm::wrap_angle;
+/// use std::f64::consts::PI;
+/// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+/// assert_eq!(wrap_angle(PI), -PI);
+/// ```
+#[inline]
+pub fn wrap_angle(x: f64) -> f64 {
+    let mut r = x - TAU * ((x + PI) / TAU).floor();
+    // Rounding can land exactly on the excluded end (or a hair past either end).
+    if r >= PI {
+        r -= TAU;
+    } else if r < -PI {
+        r += TAU;
+    }
+    r
+}
+
+/// Wraps an angle into `[0, 2π)`, the canonical range of an unlimited joint.
+#[inline]
+pub fn wrap_angle_positive(x: f64) -> f64 {
+    let mut r = x.rem_euclid(TAU);
+    if r >= TAU {
+        r -= TAU;
+    }
+    r
+}
+
+/// The shape of one joint's coordinate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// An unlimited revolute joint: the circle, angles taken modulo 2π.
+    Wrapping,
+    /// A joint with limits `[lo, hi]`: an interval, plain differences.
+    Limited {
+        /// Lowest angle.
+        lo: f64,
+        /// Highest angle.
+        hi: f64,
+    },
+}
+
+impl JointKind {
+    /// The signed step from `a` to `b`: the short way round for a wrapping joint.
+    #[inline]
+    pub fn difference(&self, a: f64, b: f64) -> f64 {
+        match self {
+            JointKind::Wrapping => wrap_angle(b - a),
+            JointKind::Limited { .. } => b - a,
+        }
+    }
+
+    /// The sampling range of this joint: `[0, 2π)` or `[lo, hi]`.
+    pub fn range(&self) -> (f64, f64) {
+        match *self {
+            JointKind::Wrapping => (0.0, TAU),
+            JointKind::Limited { lo, hi } => (lo, hi),
+        }
+    }
+}
+
+/// The joint space of an arm: a product of circles (unlimited joints) and intervals (limited
+/// ones), with the metric `√Σ Δθi²`, where `Δθi` is the short-way difference on a circle and the
+/// plain difference on an interval.
+///
+/// # Example
+/// ```
+/// use cspace_arm::{JointKind, JointSpace};
+/// use std::f64::consts::PI;
+///
+/// let torus = JointSpace::torus(2);
+/// let a = [0.1, 0.0];
+/// let b = [2.0 * PI - 0.1, 0.0];
+/// // The short way from a to b crosses 0.
+/// let mid = torus.interpolate(&a, &b, 0.5);
+/// assert!(mid[0].abs() < 1e-12);
+/// assert!((torus.distance(&a, &b) - 0.2).abs() < 1e-12);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpace {
+    joints: Vec<JointKind>,
+}
+
+impl JointSpace {
+    /// A joint space with the given joints.
+    pub fn new(joints: Vec<JointKind>) -> Self {
+        Self { joints }
+    }
+
+    /// The `n`-torus: `n` unlimited joints.
+    pub fn torus(n: usize) -> Self {
+        Self::new(vec![JointKind::Wrapping; n])
+    }
+
+    /// Number of joints.
+    pub fn dim(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints.
+    pub fn joints(&self) -> &[JointKind] {
+        &self.joints
+    }
+
+    /// Whether every joint wraps.
+    pub fn is_torus(&self) -> bool {
+        self.joints.iter().all(|j| *j == JointKind::Wrapping)
+    }
+
+    /// The per-joint step from `a` to `b` (the short way round where joints wrap), into `out`.
+    #[inline]
+    pub fn difference_into(&self, a: &[f64], b: &[f64], out: &mut [f64]) {
+        for (((o, j), &x), &y) in out.iter_mut().zip(&self.joints).zip(a).zip(b) {
+            *o = j.difference(x, y);
+        }
+    }
+
+    /// The per-joint step from `a` to `b`.
+    pub fn difference(&self, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        self.difference_into(a, b, &mut out);
+        out
+    }
+
+    /// Squared distance between `a` and `b`.
+    #[inline]
+    pub fn distance_squared(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.joints
+            .iter()
+            .zip(a)
+            .zip(b)
+            .map(|((j, &x), &y)| {
+                let d = j.difference(x, y);
+                d * d
+            })
+            .sum()
+    }
+
+    /// Distance between `a` and `b`: `√Σ Δθi²` with wrapped differences on the circles.
+    #[inline]
+    pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.distance_squared(a, b).sqrt()
+    }
+
+    /// The point a fraction `t ∈ [0, 1]` of the way from `a` to `b` along the shortest path,
+    /// into `out`. Wrapping joints come out canonical, in `[0, 2π)`.
+    #[inline]
+    pub fn interpolate_into(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+        for (((o, j), &x), &y) in out.iter_mut().zip(&self.joints).zip(a).zip(b) {
+            let v = x + t * j.difference(x, y);
+            *o = match j {
+                JointKind::Wrapping => wrap_angle_positive(v),
+                JointKind::Limited { .. } => v,
+            };
+        }
+    }
+
+    /// The point a fraction `t` of the way from `a` to `b` along the shortest path.
+    pub fn interpolate(&self, a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        self.interpolate_into(a, b, t, &mut out);
+        out
+    }
+
+    /// `q` with every wrapping angle in `[0, 2π)`; limited joints unchanged.
+    pub fn canonical(&self, q: &[f64]) -> Vec<f64> {
+        let mut out = q.to_vec();
+        self.canonicalize(&mut out);
+        out
+    }
+
+    /// Puts every wrapping angle of `q` into `[0, 2π)`, in place.
+    pub fn canonicalize(&self, q: &mut [f64]) {
+        for (x, j) in q.iter_mut().zip(&self.joints) {
+            if *j == JointKind::Wrapping {
+                *x = wrap_angle_positive(*x);
+            }
+        }
+    }
+
+    /// Whether `q` has the right length, finite entries, and every limited joint within its
+    /// limits.
+    pub fn contains(&self, q: &[f64]) -> bool {
+        q.len() == self.dim()
+            && q.iter().zip(&self.joints).all(|(&x, j)| {
+                x.is_finite()
+                    && match *j {
+                        JointKind::Wrapping => true,
+                        JointKind::Limited { lo, hi } => (lo..=hi).contains(&x),
+                    }
+            })
+    }
+
+    /// A uniformly random configuration, into `out`: `[0, 2π)` on each circle, `[lo, hi]` on
+    /// each interval.
+    pub fn sample_into<R: Rng + ?Sized>(&self, rng: &mut R, out: &mut [f64]) {
+        for (o, j) in out.iter_mut().zip(&self.joints) {
+            let (lo, hi) = j.range();
+            *o = lo + (hi - lo) * rng.random::<f64>();
+        }
+    }
+
+    /// A uniformly random configuration.
+    pub fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        self.sample_into(rng, &mut out);
+        out
+    }
+}

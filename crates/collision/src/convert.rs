@@ -1,0 +1,1 @@
+//! Conversions between nalgebra (our API) and glam (parry's). (Being implemented.)

@@ -1,0 +1,212 @@
+//! The exact back end: closed-form capsule-vs-disc tests, parry for polygons.
+
+use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
+use crate::parry::PolygonShape;
+use crate::{Circle, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
+use nalgebra::Point2;
+
+/// Whether the capsule of radius `radius` around segment `[start, end]` touches the closed disc
+/// `circle`: one closed-form distance, no square root.
+///
+/// # Example
+/// ```
+/// use cspace_collision::{Circle, link_hits};
+/// use nalgebra::Point2;
+/// let disc = Circle::new(Point2::new(1.0, 1.0), 1.0)?;
+/// // Tangent contact counts: the disc is closed.
+/// assert!(link_hits(Point2::new(0.0, 0.0), Point2::new(2.0, 0.0), 0.0, &disc));
+/// assert!(!link_hits(Point2::new(0.0, -0.1), Point2::new(2.0, -0.1), 0.0, &disc));
+/// assert!(link_hits(Point2::new(0.0, -0.1), Point2::new(2.0, -0.1), 0.1, &disc));
+/// # Ok::<(), cspace_collision::ShapeError>(())
+/// ```
+#[inline]
+pub fn link_hits(start: Point2<f64>, end: Point2<f64>, radius: f64, circle: &Circle) -> bool {
+    let reach = circle.radius + radius;
+    segment_point_distance_squared(start, end, circle.center) <= reach * reach
+}
+
+/// Distance between the capsule of radius `radius` around `[start, end]` and the disc `circle`;
+/// `0` when they touch or overlap.
+#[inline]
+pub fn link_distance(start: Point2<f64>, end: Point2<f64>, radius: f64, circle: &Circle) -> f64 {
+    (segment_point_distance_squared(start, end, circle.center).sqrt() - circle.radius - radius)
+        .max(0.0)
+}
+
+/// The exact back end: capsule-vs-disc in closed form, capsule-vs-polygon through parry's exact
+/// queries on the polygon's convex parts, self-collision by closed-form segment distance.
+///
+/// It agrees with [`crate::Parry`] on every configuration up to rounding (1e-9 m), and is the
+/// back end that reports the clearance used for certified motion.
+#[derive(Clone)]
+pub struct Exact {
+    world: World,
+    /// Parry shapes of the polygon obstacles (None for discs), built once.
+    polygons: Vec<Option<PolygonShape>>,
+}
+
+impl Exact {
+    /// The exact back end over `world`.
+    pub fn new(world: World) -> Self {
+        let polygons = world
+            .obstacles()
+            .iter()
+            .map(|o| match o {
+                Obstacle::Circle(_) => None,
+                Obstacle::Polygon(p) => Some(PolygonShape::new(p)),
+            })
+            .collect();
+        Self { world, polygons }
+    }
+
+    #[inline]
+    fn obstacle_distance(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> f64 {
+        let radius = self.world.arm().link_radius();
+        match &self.world.obstacles()[obstacle] {
+            Obstacle::Circle(c) => link_distance(start, end, radius, c),
+            Obstacle::Polygon(_) => match &self.polygons[obstacle] {
+                Some(shape) => shape.distance(start, end, radius),
+                None => f64::INFINITY,
+            },
+        }
+    }
+
+    /// The clearance of every link, into `out` (one entry per link): the distance from the link
+    /// to the nearest obstacle or, with self-collision on, the nearest non-adjacent link; `0` in
+    /// contact, `+∞` when there is nothing to touch. Certified motion takes its steps from these.
+    pub fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        let arm = self.world.arm();
+        let n = arm.dof().min(q.len()).min(out.len());
+        out[..n].fill(f64::INFINITY);
+        for link in arm.link_poses(q).take(n) {
+            let i = link.index;
+            for o in 0..self.world.obstacles().len() {
+                let d = self.obstacle_distance(link.start, link.end, o);
+                if d < out[i] {
+                    out[i] = d;
+                }
+            }
+        }
+        if self.world.self_collision() && n > 2 {
+            let r2 = 2.0 * arm.link_radius();
+            for a in arm.link_poses(q).take(n) {
+                for b in arm.link_poses(q).take(n).skip(a.index + 2) {
+                    let d =
+                        (segment_segment_distance(a.start, a.end, b.start, b.end) - r2).max(0.0);
+                    out[a.index] = out[a.index].min(d);
+                    out[b.index] = out[b.index].min(d);
+                }
+            }
+        }
+    }
+
+    /// The clearance of the whole arm at `q`: the smallest link clearance (see
+    /// [`link_clearances_into`](Self::link_clearances_into)).
+    pub fn clearance(&self, q: &[f64]) -> f64 {
+        let arm = self.world.arm();
+        let mut best = f64::INFINITY;
+        for link in arm.link_poses(q) {
+            for o in 0..self.world.obstacles().len() {
+                best = best.min(self.obstacle_distance(link.start, link.end, o));
+            }
+        }
+        if self.world.self_collision() {
+            let r2 = 2.0 * arm.link_radius();
+            for a in arm.link_poses(q) {
+                for b in arm.link_poses(q).skip(a.index + 2) {
+                    best = best.min(
+                        (segment_segment_distance(a.start, a.end, b.start, b.end) - r2).max(0.0),
+                    );
+                }
+            }
+        }
+        best
+    }
+
+    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
+        if !self.world.self_collision() {
+            return false;
+        }
+        let arm = self.world.arm();
+        let r2 = 2.0 * arm.link_radius();
+        for a in arm.link_poses(q) {
+            for b in arm.link_poses(q).skip(a.index + 2) {
+                if segment_segment_distance(a.start, a.end, b.start, b.end) <= r2
+                    && on_contact(a.index, b.index)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+impl CollisionChecker for Exact {
+    fn name(&self) -> &'static str {
+        "exact"
+    }
+
+    fn world(&self) -> &World {
+        &self.world
+    }
+
+    #[inline]
+    fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool {
+        let radius = self.world.arm().link_radius();
+        match &self.world.obstacles()[obstacle] {
+            Obstacle::Circle(c) => link_hits(start, end, radius, c),
+            Obstacle::Polygon(p) => {
+                // Cull by the bounding circle before asking parry.
+                let (center, r) = p.bounding_circle();
+                let bound = Circle { center, radius: r };
+                link_hits(start, end, radius, &bound)
+                    && self.polygons[obstacle]
+                        .as_ref()
+                        .is_some_and(|s| s.intersects(start, end, radius))
+            }
+        }
+    }
+
+    fn collides(&self, q: &[f64]) -> bool {
+        let obstacles = self.world.obstacles().len();
+        for link in self.world.arm().link_poses(q) {
+            for o in 0..obstacles {
+                if self.link_hits(link.start, link.end, o) {
+                    return true;
+                }
+            }
+        }
+        self.self_contacts(q, |_, _| true)
+    }
+
+    fn report(&self, q: &[f64]) -> CollisionReport {
+        let mut contacts = Vec::new();
+        for link in self.world.arm().link_poses(q) {
+            for o in 0..self.world.obstacles().len() {
+                if self.link_hits(link.start, link.end, o) {
+                    contacts.push(Contact {
+                        link: link.index,
+                        with: Hit::Obstacle(o),
+                    });
+                }
+            }
+        }
+        self.self_contacts(q, |a, b| {
+            contacts.push(Contact {
+                link: a,
+                with: Hit::Link(b),
+            });
+            contacts.push(Contact {
+                link: b,
+                with: Hit::Link(a),
+            });
+            false
+        });
+        contacts.sort();
+        CollisionReport {
+            contacts,
+            clearance: Some(self.clearance(q)),
+        }
+    }
+}
