@@ -1,0 +1,1 @@
+//! cspace-map: in progress.

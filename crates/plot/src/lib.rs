@@ -1,0 +1,1 @@
+//! cspace-plot: in progress.

@@ -1,0 +1,1 @@
+//! cspace-prm: in progress.

@@ -1,0 +1,1 @@
+//! cspace-scene: in progress.
