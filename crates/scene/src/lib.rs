@@ -1,1 +1,410 @@
-//! cspace-scene: in progress.
+//! `cspace-scene` owns the scene files: a planar arm, its obstacles, the plotting frame and an
+//! optional query, read from TOML (or JSON, by extension), validated, and written back.
+//!
+//! It builds on `cspace-arm` and `cspace-collision` and is used only above them (the CLI and the
+//! explorer); the map, planning and plotting crates never read files themselves.
+//!
+//! # The format
+//! All lengths in metres, angles in radians. Every table denies unknown fields.
+//! ```toml
+//! name = "seed"                 # optional, default: the file name without extension
+//! [arm]
+//! base = [0.5, 0.5]             # required
+//! links = [0.25, 0.25]          # required, at least one, each > 0
+//! link_radius = 0.0             # optional, default 0 (segments); > 0 makes capsules
+//! angles = "absolute"           # optional, "relative" (default) or "absolute"
+//! # limits = [[-3.0, 3.0], [-2.5, 2.5]]  # optional: one [lo, hi] per joint, all joints limited
+//! self_collision = false        # optional, default false
+//! [workspace]                   # optional, default min [0,0] max [1,1]; the plotting frame
+//! min = [0.0, 0.0]
+//! max = [1.0, 1.0]
+//! [[obstacles]]                 # any number, each exactly one of circle / polygon
+//! circle = { center = [0.1913, 0.6968], radius = 0.0940 }
+//! [[obstacles]]
+//! polygon = [[0.70, 0.05], [0.95, 0.05], [0.82, 0.25]]
+//! [query]                       # optional
+//! start = [1.5707963267948966, 1.5707963267948966]
+//! goal = [3.141592653589793, 3.141592653589793]
+//! # goal_point = [0.2, 0.3]     # or an end-effector goal instead of `goal`
+//! ```
+//!
+//! # The rules
+//! - Every number is finite (TOML's `nan` and `inf` are refused). Coordinates lie within
+//!   ±[`MAX_COORDINATE`] (10⁶ m); lengths and radii are at most that too.
+//! - Link lengths and circle radii are `> 0`; the link radius is `≥ 0`.
+//! - Points (`base`, `center`, polygon vertices, `workspace.min/max`, `goal_point`) are
+//!   exactly 2 numbers.
+//! - Polygons: at least 3 vertices, all distinct, a non-zero area, no two edges touching or
+//!   crossing except neighbours at their shared vertex (no bow-ties). Either orientation.
+//! - Limits: one `[lo, hi]` pair per joint (a partly limited arm is not expressible in files),
+//!   each obeying [`cspace_arm::JointLimit::validate`]: `lo < hi`, both within ±4π, and
+//!   `hi − lo ≤ 2π`.
+//! - Workspace: `min < max` in both x and y.
+//! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
+//!   end-effector point). Configurations have one finite angle per joint, inside the joint's
+//!   limits where it has some; a goal point must lie in the arm's reach annulus (joint limits
+//!   and obstacles ignored). Whether start and goal are collision-free is not a file rule (a
+//!   scene being edited may have them in collision): ask [`Scene::check_query_free`].
+//!
+//! # Example
+//! ```
+//! use cspace_scene::{Goal, Scene};
+//! let scene = Scene::from_toml_str(
+//!     "[arm]\nbase = [0.0, 0.0]\nlinks = [1.0, 0.5]\n\
+//!      [[obstacles]]\ncircle = { center = [1.0, 1.0], radius = 0.2 }\n\
+//!      [query]\nstart = [0.0, 0.0]\ngoal_point = [0.0, 1.2]\n",
+//!     "demo.toml",
+//! )?;
+//! assert_eq!(scene.name, "demo");
+//! assert_eq!(scene.arm.dof(), 2);
+//! assert!(matches!(scene.query.as_ref().map(|q| &q.goal), Some(Goal::Point(_))));
+//!
+//! let bad = Scene::from_toml_str("[arm]\nbase = [0, 0]\nlinks = [1.0, -2.0]\n", "bad.toml");
+//! let err = bad.unwrap_err();
+//! assert_eq!(err.field, "arm.links[1]");
+//! assert!(err.to_string().starts_with("bad.toml: arm.links[1]: link length -2 is not allowed"));
+//! # Ok::<(), cspace_scene::SceneError>(())
+//! ```
+
+mod error;
+mod raw;
+mod validate;
+mod write;
+
+pub use error::{ErrorKind, Location, SceneError};
+
+use cspace_arm::PlanarArm;
+use cspace_collision::{CollisionChecker, Exact, Obstacle, World};
+use nalgebra::Point2;
+use std::path::Path;
+
+/// The largest coordinate, length or radius a scene may hold, in metres. Anything larger is
+/// refused as a typo or a generator bug: geometry at 10⁶ m with millimetre features already
+/// loses most of an `f64`'s precision in squared distances.
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// The largest scene file [`Scene::load`] reads, in bytes (64 MiB; 10 000 obstacles take about
+/// 0.6 MB).
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// The plotting frame of a scene: the rectangle figures show. Not walls: the arm may leave it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Workspace {
+    /// Lower-left corner.
+    pub min: Point2<f64>,
+    /// Upper-right corner, above `min` in both coordinates.
+    pub max: Point2<f64>,
+}
+
+impl Default for Workspace {
+    /// The unit square.
+    fn default() -> Self {
+        Self {
+            min: Point2::new(0.0, 0.0),
+            max: Point2::new(1.0, 1.0),
+        }
+    }
+}
+
+/// Where a query wants the arm to end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Goal {
+    /// A configuration, one angle per joint in the arm's convention.
+    Config(Vec<f64>),
+    /// A point the end effector should reach, by any configuration.
+    Point(Point2<f64>),
+}
+
+/// A planning query: from a start configuration to a goal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Query {
+    /// The start configuration, one angle per joint.
+    pub start: Vec<f64>,
+    /// The goal.
+    pub goal: Goal,
+}
+
+/// A validated scene: an arm among obstacles, a plotting frame and an optional query.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The scene's name (the file name without extension when the file gives none).
+    pub name: String,
+    /// Where the scene came from (a path, or a name such as `seed.toml`), used in errors.
+    pub origin: String,
+    /// The arm.
+    pub arm: PlanarArm,
+    /// The obstacles, in file order (contacts refer to them by index).
+    pub obstacles: Vec<Obstacle>,
+    /// Whether non-adjacent links may collide with each other.
+    pub self_collision: bool,
+    /// The plotting frame.
+    pub workspace: Workspace,
+    /// The query, if the file has one.
+    pub query: Option<Query>,
+}
+
+impl Scene {
+    /// The text of `scenes/seed.toml`, embedded: the default scene of every command.
+    pub const SEED_TOML: &'static str = include_str!("../../../scenes/seed.toml");
+
+    /// The embedded default scene (the original study's scene, see [`Scene::SEED_TOML`]).
+    ///
+    /// # Example
+    /// ```
+    /// let seed = cspace_scene::Scene::seed();
+    /// assert_eq!(seed.name, "seed");
+    /// assert_eq!(seed.obstacles.len(), 3);
+    /// ```
+    pub fn seed() -> Scene {
+        // The embedded text is tested to validate; this cannot fail at run time.
+        #[allow(clippy::expect_used)]
+        Self::from_toml_str(Self::SEED_TOML, "seed.toml").expect("the embedded seed scene is valid")
+    }
+
+    /// Reads and validates a scene file: JSON when the extension is `.json` (any case), TOML
+    /// otherwise. Errors name the path.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let origin = path.display().to_string();
+        let io = |message: String| SceneError {
+            file: origin.clone(),
+            field: "(file)".to_owned(),
+            message,
+            location: None,
+            kind: ErrorKind::Io,
+        };
+        let meta =
+            std::fs::metadata(path).map_err(|e| io(format!("cannot read the scene file: {e}")))?;
+        if meta.is_dir() {
+            return Err(io("is a folder, not a scene file".to_owned()));
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(io(format!(
+                "the file has {} bytes, more than the {MAX_FILE_BYTES} a scene file may have",
+                meta.len()
+            )));
+        }
+        let bytes =
+            std::fs::read(path).map_err(|e| io(format!("cannot read the scene file: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(format!(
+                "the file is not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        let is_json = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_json {
+            Self::from_json_str(&text, &origin)
+        } else {
+            Self::from_toml_str(&text, &origin)
+        }
+    }
+
+    /// Parses and validates a TOML scene; `origin` (a file name) is used in errors and gives the
+    /// default name.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| syntax_error_toml(text, origin, "(document)", e))?;
+        let raw: raw::RawScene = serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = path_field(e.path());
+            syntax_error_toml(text, origin, &field, e.into_inner())
+        })?;
+        validate::validate(raw, &validate::Ctx { file: origin })
+    }
+
+    /// Parses and validates a JSON scene (same schema as TOML: an object with `name`, `arm`,
+    /// `workspace`, `obstacles`, `query`).
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        let json_err = |field: String, e: serde_json::Error| {
+            let location = (e.line() > 0).then_some(Location {
+                line: e.line(),
+                column: e.column(),
+            });
+            SceneError {
+                file: origin.to_owned(),
+                field,
+                message: json_message(&e, text),
+                location,
+                kind: ErrorKind::Syntax,
+            }
+        };
+        let mut de = serde_json::Deserializer::from_str(text);
+        let raw: raw::RawScene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let field = path_field(e.path());
+            json_err(field, e.into_inner())
+        })?;
+        de.end().map_err(|e| json_err("(document)".to_owned(), e))?;
+        validate::validate(raw, &validate::Ctx { file: origin })
+    }
+
+    /// The arm, obstacles and self-collision flag as a collision [`World`].
+    pub fn world(&self) -> World {
+        World::new(self.arm.clone(), self.obstacles.clone())
+            .with_self_collision(self.self_collision)
+    }
+
+    /// Checks that `q` is a configuration of this scene's arm: one finite angle per joint, inside
+    /// the joint's limits where it has some. `field` names where `q` came from (`query.start`,
+    /// `--theta`) in the error.
+    ///
+    /// # Example
+    /// ```
+    /// let seed = cspace_scene::Scene::seed();
+    /// assert!(seed.check_configuration("--theta", &[0.1, 0.2]).is_ok());
+    /// let err = seed.check_configuration("--theta", &[0.1]).unwrap_err();
+    /// assert_eq!(err.field, "--theta");
+    /// assert!(err.message.contains("2 joints"));
+    /// ```
+    pub fn check_configuration(&self, field: &str, q: &[f64]) -> Result<(), SceneError> {
+        validate::check_configuration(&self.arm, field, q, &validate::Ctx { file: &self.origin })
+    }
+
+    /// Checks that the query's start and (configuration) goal are collision-free under the
+    /// [`Exact`] back end. Passes when there is no query. A `goal_point` goal is only checked for
+    /// reach (at load time), since many configurations reach a point.
+    pub fn check_query_free(&self) -> Result<(), SceneError> {
+        let Some(query) = &self.query else {
+            return Ok(());
+        };
+        let exact = Exact::new(self.world());
+        let check = |field: &str, q: &[f64]| {
+            let report = exact.report(q);
+            if let Some(c) = report.contacts.first() {
+                let what = match c.with {
+                    cspace_collision::Hit::Obstacle(o) => format!("obstacles[{o}]"),
+                    cspace_collision::Hit::Link(l) => format!("link {l} (self-collision)"),
+                };
+                return Err(SceneError::invalid(
+                    &self.origin,
+                    field,
+                    format!(
+                        "{} is in collision (link {} touches {what}): a query's start and goal must be collision-free",
+                        validate::fmt_list(q),
+                        c.link
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        check("query.start", &query.start)?;
+        if let Goal::Config(goal) = &query.goal {
+            check("query.goal", goal)?;
+        }
+        Ok(())
+    }
+
+    /// The distances from the base the end effector can reach, `(inner, outer)` (joint limits
+    /// and obstacles ignored).
+    pub fn reach_annulus(&self) -> (f64, f64) {
+        validate::reach_annulus(&self.arm)
+    }
+
+    /// The scene as TOML text that [`Scene::from_toml_str`] reads back into an equal scene
+    /// (numbers are written with round-trip precision).
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_scene::Scene;
+    /// let seed = Scene::seed();
+    /// let again = Scene::from_toml_str(&seed.to_toml(), "seed.toml")?;
+    /// assert_eq!(again, seed);
+    /// # Ok::<(), cspace_scene::SceneError>(())
+    /// ```
+    pub fn to_toml(&self) -> String {
+        write::to_toml(self)
+    }
+
+    /// A stable hex SHA-256 of the scene's geometry: the arm (base, links, radius, convention,
+    /// limits), the obstacles in order, and the self-collision flag. The name, origin, workspace
+    /// and query do not enter it, so a roadmap built for one scene can be matched to it after a
+    /// rename. Exact bit patterns of the numbers are hashed (with −0 read as 0), so any change of
+    /// geometry changes it.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_scene::Scene;
+    /// let seed = Scene::seed();
+    /// let mut renamed = seed.clone();
+    /// renamed.name = "other".into();
+    /// assert_eq!(seed.fingerprint(), renamed.fingerprint());
+    /// assert_eq!(seed.fingerprint().len(), 64);
+    /// ```
+    pub fn fingerprint(&self) -> String {
+        write::fingerprint(self)
+    }
+}
+
+/// serde_path_to_error's path as a field path: `obstacles[2].circle.radius`, `(document)` for the
+/// root.
+fn path_field(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            Segment::Unknown => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push('?');
+            }
+        }
+    }
+    if out.is_empty() {
+        "(document)".to_owned()
+    } else {
+        out
+    }
+}
+
+fn syntax_error_toml(text: &str, origin: &str, field: &str, e: toml::de::Error) -> SceneError {
+    let location = e.span().map(|s| error::location_of(text, s.start));
+    let mut message = e.message().trim().to_owned();
+    if text.trim().is_empty() {
+        message =
+            "the file is empty: a scene needs at least an [arm] table with `base` and `links`"
+                .to_owned();
+    }
+    SceneError {
+        file: origin.to_owned(),
+        field: field.to_owned(),
+        message,
+        location,
+        kind: ErrorKind::Syntax,
+    }
+}
+
+fn json_message(e: &serde_json::Error, text: &str) -> String {
+    if text.trim().is_empty() {
+        return "the file is empty: a scene needs at least an \"arm\" object with \"base\" and \"links\"".to_owned();
+    }
+    // serde_json appends " at line L column C"; the location is kept separately.
+    let full = e.to_string();
+    match full.rfind(" at line ") {
+        Some(i) => full[..i].to_owned(),
+        None => full,
+    }
+}
+
+#[cfg(test)]
+mod unit_tests {
+    use super::*;
+
+    #[test]
+    fn location_counts_lines_and_chars() {
+        let text = "a = 1\nbé = x\n";
+        let at = text.find('x').expect("x");
+        assert_eq!(
+            error::location_of(text, at),
+            Location { line: 2, column: 6 }
+        );
+    }
+}

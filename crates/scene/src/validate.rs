@@ -1,0 +1,395 @@
+//! From the raw serde structs to a typed, validated [`Scene`].
+
+use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace};
+use crate::{Goal, MAX_COORDINATE, Query, Scene, SceneError, Workspace};
+use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
+use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};
+use nalgebra::Point2;
+
+/// Validation context: the file name, for every error.
+pub(crate) struct Ctx<'a> {
+    pub file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, field: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::invalid(self.file, field, message)
+    }
+
+    /// A length-like number: finite, `> 0` (or `≥ 0` when `zero_ok`), at most `MAX_COORDINATE`.
+    fn length(
+        &self,
+        field: &str,
+        value: f64,
+        what: &str,
+        zero_ok: bool,
+    ) -> Result<f64, SceneError> {
+        let ok_sign = if zero_ok { value >= 0.0 } else { value > 0.0 };
+        if !value.is_finite() || !ok_sign || value > MAX_COORDINATE {
+            let rule = if zero_ok { ">= 0" } else { "> 0" };
+            return Err(self.err(
+                field,
+                format!(
+                    "{what} {value} is not allowed: it must be a finite number {rule} and at most {MAX_COORDINATE:e} m"
+                ),
+            ));
+        }
+        Ok(value)
+    }
+
+    /// A coordinate: finite and within `±MAX_COORDINATE`.
+    fn coordinate(&self, field: &str, value: f64) -> Result<f64, SceneError> {
+        if !value.is_finite() || value.abs() > MAX_COORDINATE {
+            return Err(self.err(
+                field,
+                format!(
+                    "coordinate {value} is not allowed: coordinates must be finite numbers within ±{MAX_COORDINATE:e} m"
+                ),
+            ));
+        }
+        Ok(value)
+    }
+
+    /// A point given as `[x, y]`.
+    fn point(&self, field: &str, v: &[f64]) -> Result<Point2<f64>, SceneError> {
+        if v.len() != 2 {
+            return Err(self.err(
+                field,
+                format!(
+                    "{} is not a point: expected 2 numbers [x, y], got {}",
+                    fmt_list(v),
+                    v.len()
+                ),
+            ));
+        }
+        let x = self.coordinate(field, v[0])?;
+        let y = self.coordinate(field, v[1])?;
+        Ok(Point2::new(x, y))
+    }
+}
+
+/// `[a, b, c]` with round-trip precision.
+pub(crate) fn fmt_list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError> {
+    let Some(raw_arm) = raw.arm else {
+        return Err(ctx.err(
+            "arm",
+            "missing: a scene needs an [arm] table with at least `base = [x, y]` and `links = [...]`",
+        ));
+    };
+    let (arm, self_collision) = validate_arm(raw_arm, ctx)?;
+    let workspace = validate_workspace(raw.workspace, ctx)?;
+    let obstacles = raw
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| validate_obstacle(i, o, ctx))
+        .collect::<Result<Vec<_>, _>>()?;
+    let query = raw
+        .query
+        .map(|q| validate_query(q, &arm, ctx))
+        .transpose()?;
+    let name = match raw.name {
+        Some(name) => name,
+        None => default_name(ctx.file),
+    };
+    Ok(Scene {
+        name,
+        origin: ctx.file.to_owned(),
+        arm,
+        obstacles,
+        self_collision,
+        workspace,
+        query,
+    })
+}
+
+/// The file stem of `origin`, or `"scene"`.
+fn default_name(origin: &str) -> String {
+    std::path::Path::new(origin)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| !s.is_empty())
+        .unwrap_or("scene")
+        .to_owned()
+}
+
+fn validate_arm(raw: RawArm, ctx: &Ctx<'_>) -> Result<(PlanarArm, bool), SceneError> {
+    let base = match &raw.base {
+        Some(b) => ctx.point("arm.base", b)?,
+        None => {
+            return Err(ctx.err(
+                "arm.base",
+                "missing: give the base point as `base = [x, y]`",
+            ));
+        }
+    };
+    let links = match raw.links {
+        Some(l) if !l.is_empty() => l,
+        Some(_) => {
+            return Err(ctx.err(
+                "arm.links",
+                "an arm needs at least one link, got none: give `links = [length, ...]` in metres",
+            ));
+        }
+        None => {
+            return Err(ctx.err(
+                "arm.links",
+                "missing: give the link lengths as `links = [length, ...]` in metres",
+            ));
+        }
+    };
+    for (i, &l) in links.iter().enumerate() {
+        ctx.length(&format!("arm.links[{i}]"), l, "link length", false)?;
+    }
+    let n = links.len();
+    let radius = match raw.link_radius {
+        Some(r) => ctx.length("arm.link_radius", r, "link radius", true)?,
+        None => 0.0,
+    };
+    let convention = raw.angles.unwrap_or(AngleConvention::Relative);
+    let arm_err = |field: &str, e: ArmError| ctx.err(field, e.to_string());
+    let mut arm = PlanarArm::new(base, links)
+        .map_err(|e| arm_err("arm", e))?
+        .with_link_radius(radius)
+        .map_err(|e| arm_err("arm.link_radius", e))?
+        .with_convention(convention);
+    if let Some(limits) = raw.limits {
+        if limits.len() != n {
+            return Err(ctx.err(
+                "arm.limits",
+                format!(
+                    "{} limits given for an arm of {n} joints: give one [lo, hi] pair per joint (every joint is then limited)",
+                    limits.len()
+                ),
+            ));
+        }
+        let mut typed = Vec::with_capacity(n);
+        for (j, pair) in limits.iter().enumerate() {
+            let field = format!("arm.limits[{j}]");
+            if pair.len() != 2 {
+                return Err(ctx.err(
+                    &field,
+                    format!(
+                        "{} is not a limit: expected 2 numbers [lo, hi] in radians, got {}",
+                        fmt_list(pair),
+                        pair.len()
+                    ),
+                ));
+            }
+            let limit = JointLimit {
+                lo: pair[0],
+                hi: pair[1],
+            };
+            limit.validate().map_err(|rule| ctx.err(&field, rule))?;
+            typed.push(Some(limit));
+        }
+        arm = arm
+            .with_limits(typed)
+            .map_err(|e| arm_err("arm.limits", e))?;
+    }
+    Ok((arm, raw.self_collision.unwrap_or(false)))
+}
+
+fn validate_workspace(raw: Option<RawWorkspace>, ctx: &Ctx<'_>) -> Result<Workspace, SceneError> {
+    let default = Workspace::default();
+    let Some(raw) = raw else {
+        return Ok(default);
+    };
+    let min = match &raw.min {
+        Some(v) => ctx.point("workspace.min", v)?,
+        None => default.min,
+    };
+    let max = match &raw.max {
+        Some(v) => ctx.point("workspace.max", v)?,
+        None => default.max,
+    };
+    if min.x >= max.x || min.y >= max.y {
+        return Err(ctx.err(
+            "workspace.max",
+            format!(
+                "workspace max [{:?}, {:?}] must be above min [{:?}, {:?}] in both x and y",
+                max.x, max.y, min.x, min.y
+            ),
+        ));
+    }
+    Ok(Workspace { min, max })
+}
+
+fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obstacle, SceneError> {
+    let field = format!("obstacles[{i}]");
+    match (&raw.circle, &raw.polygon) {
+        (Some(_), Some(_)) => Err(ctx.err(
+            &field,
+            "gives both `circle` and `polygon`: each obstacle is exactly one of them",
+        )),
+        (None, None) => Err(ctx.err(
+            &field,
+            "is empty: give `circle = { center = [x, y], radius = r }` or `polygon = [[x, y], ...]`",
+        )),
+        (Some(c), None) => {
+            let center = match &c.center {
+                Some(v) => ctx.point(&format!("{field}.circle.center"), v)?,
+                None => {
+                    return Err(ctx.err(
+                        format!("{field}.circle.center"),
+                        "missing: give the centre as `center = [x, y]`",
+                    ));
+                }
+            };
+            let radius = match c.radius {
+                Some(r) => ctx.length(&format!("{field}.circle.radius"), r, "circle radius", false)?,
+                None => {
+                    return Err(ctx.err(
+                        format!("{field}.circle.radius"),
+                        "missing: give the radius as `radius = r` (metres, > 0)",
+                    ));
+                }
+            };
+            Circle::new(center, radius)
+                .map(Obstacle::Circle)
+                .map_err(|e| ctx.err(format!("{field}.circle"), e.to_string()))
+        }
+        (None, Some(vertices)) => {
+            let pfield = format!("{field}.polygon");
+            if vertices.len() < 3 {
+                return Err(ctx.err(
+                    &pfield,
+                    format!(
+                        "a polygon needs at least 3 vertices [[x, y], ...], got {}",
+                        vertices.len()
+                    ),
+                ));
+            }
+            let points = vertices
+                .iter()
+                .enumerate()
+                .map(|(k, v)| ctx.point(&format!("{pfield}[{k}]"), v))
+                .collect::<Result<Vec<_>, _>>()?;
+            for a in 0..points.len() {
+                for b in a + 1..points.len() {
+                    if points[a] == points[b] {
+                        return Err(ctx.err(
+                            &pfield,
+                            format!(
+                                "vertices {a} and {b} are the same point [{:?}, {:?}]: every vertex must be distinct",
+                                points[a].x, points[a].y
+                            ),
+                        ));
+                    }
+                }
+            }
+            Polygon::new(points)
+                .map(Obstacle::Polygon)
+                .map_err(|e| {
+                    let rule = match e {
+                        ShapeError::ZeroArea => {
+                            "the polygon has zero area (are its vertices collinear?): a polygon must enclose an area".to_owned()
+                        }
+                        ShapeError::SelfIntersecting { first, second } => format!(
+                            "edges {first} and {second} touch or cross (a self-intersecting polygon, like a bow-tie): a polygon must be simple"
+                        ),
+                        other => other.to_string(),
+                    };
+                    ctx.err(&pfield, rule)
+                })
+        }
+    }
+}
+
+/// Checks that `q` is a configuration of `arm`: one finite angle per joint, within the joint's
+/// limits where it has some.
+pub(crate) fn check_configuration(
+    arm: &PlanarArm,
+    field: &str,
+    q: &[f64],
+    ctx: &Ctx<'_>,
+) -> Result<(), SceneError> {
+    if q.len() != arm.dof() {
+        return Err(ctx.err(
+            field,
+            format!(
+                "{} has {} angles, the arm has {} joints: give one angle (radians) per joint",
+                fmt_list(q),
+                q.len(),
+                arm.dof()
+            ),
+        ));
+    }
+    for (j, (&a, limit)) in q.iter().zip(arm.limits()).enumerate() {
+        if !a.is_finite() {
+            return Err(ctx.err(
+                format!("{field}[{j}]"),
+                format!("angle {a} is not allowed: angles must be finite numbers (radians)"),
+            ));
+        }
+        if let Some(l) = limit
+            && (a < l.lo || a > l.hi)
+        {
+            return Err(ctx.err(
+                format!("{field}[{j}]"),
+                format!(
+                    "angle {a:?} is outside joint {j}'s limits [{:?}, {:?}]",
+                    l.lo, l.hi
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The end-effector distances from the base an arm can reach: `[inner, outer]`.
+pub(crate) fn reach_annulus(arm: &PlanarArm) -> (f64, f64) {
+    let total = arm.reach();
+    let longest = arm.links().iter().copied().fold(0.0, f64::max);
+    ((2.0 * longest - total).max(0.0), total)
+}
+
+fn validate_query(raw: RawQuery, arm: &PlanarArm, ctx: &Ctx<'_>) -> Result<Query, SceneError> {
+    let Some(start) = raw.start else {
+        return Err(ctx.err(
+            "query.start",
+            "missing: a query needs `start = [angles...]`, one angle (radians) per joint",
+        ));
+    };
+    check_configuration(arm, "query.start", &start, ctx)?;
+    let goal = match (raw.goal, raw.goal_point) {
+        (Some(_), Some(_)) => {
+            return Err(ctx.err(
+                "query",
+                "gives both `goal` and `goal_point`: give exactly one (a configuration or an end-effector point)",
+            ));
+        }
+        (None, None) => {
+            return Err(ctx.err(
+                "query.goal",
+                "missing: give `goal = [angles...]` or `goal_point = [x, y]`",
+            ));
+        }
+        (Some(goal), None) => {
+            check_configuration(arm, "query.goal", &goal, ctx)?;
+            Goal::Config(goal)
+        }
+        (None, Some(p)) => {
+            let p = ctx.point("query.goal_point", &p)?;
+            let d = (p - arm.base()).norm();
+            let (inner, outer) = reach_annulus(arm);
+            let tol = 1e-9 * outer.max(1.0);
+            if d > outer + tol || d < inner - tol {
+                return Err(ctx.err(
+                    "query.goal_point",
+                    format!(
+                        "point [{:?}, {:?}] is out of reach: it is {d:.6} m from the base, the end effector reaches from {inner:.6} m to {outer:.6} m",
+                        p.x, p.y
+                    ),
+                ));
+            }
+            Goal::Point(p)
+        }
+    };
+    Ok(Query { start, goal })
+}
