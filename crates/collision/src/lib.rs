@@ -2,8 +2,8 @@
 //! that decide whether a planar arm at a configuration touches them:
 //!
 //! - [`CircleTree`]: the hand-written hierarchical bounding-circle tree per link, conservative
-//!   (it never misses a real contact; it may report a near miss within `L / 2^depth` of a link
-//!   of length `L` as a hit);
+//!   (it never misses a real contact; it may report a near miss within `L / 2^(depth+1)` of a
+//!   link of length `L` as a hit, so certainly within `L / 2^depth`);
 //! - [`Exact`]: closed-form segment/capsule tests against discs, parry for polygons; exact;
 //! - [`Parry`]: every link a parry segment or capsule against parry balls and convex polygons;
 //!   the oracle the other two are tested against.
@@ -45,6 +45,10 @@ pub use polygon::Polygon;
 pub use shapes::{Circle, ShapeError};
 pub use tree::{CircleTree, TreeCircle};
 pub use world::{Obstacle, World};
+
+/// The parry build this crate uses (f64, 2D), for callers that want to compare against it
+/// directly (benches, tests).
+pub use parry2d_f64;
 
 use nalgebra::Point2;
 

@@ -1,34 +1,286 @@
-//! The parry back end. (Being implemented.)
+//! The parry back end, and polygons as parry convex shapes (shared by every back end).
 
-use crate::{CollisionChecker, CollisionReport, Polygon, World};
+use crate::convert::{identity, to_parry, translation};
+use crate::geometry::segment_point_distance_squared;
+use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, World};
+use glamx::DPose2;
 use nalgebra::Point2;
+use parry2d_f64::query;
+use parry2d_f64::shape::{Ball, Capsule, ConvexPolygon, Segment, Shape};
 
-/// A polygon as parry convex shapes, built once.
-#[derive(Clone)]
-pub(crate) struct PolygonShape {}
+/// A parry convex polygon from counter-clockwise vertices. Collinear vertices are kept (parry's
+/// `from_convex_polyline` would drop them and could drop a whole sliver triangle); the convex
+/// hull is the fallback, and it covers the same points.
+fn convex_part(vertices: &[Point2<f64>]) -> Option<ConvexPolygon> {
+    let points: Vec<_> = vertices.iter().map(|&p| to_parry(p)).collect();
+    ConvexPolygon::from_convex_polyline_unmodified(points.clone())
+        .or_else(|| ConvexPolygon::from_convex_hull(&points))
+}
 
-impl PolygonShape {
-    pub(crate) fn new(_p: &Polygon) -> Self {
-        todo!()
+/// A link as a parry shape: a segment, or a capsule when the link has a radius.
+enum LinkShape {
+    Segment(Segment),
+    Capsule(Capsule),
+}
+
+impl LinkShape {
+    #[inline]
+    fn new(start: Point2<f64>, end: Point2<f64>, radius: f64) -> Self {
+        if radius > 0.0 {
+            LinkShape::Capsule(Capsule::new(to_parry(start), to_parry(end), radius))
+        } else {
+            LinkShape::Segment(Segment::new(to_parry(start), to_parry(end)))
+        }
     }
-    pub(crate) fn distance(&self, _start: Point2<f64>, _end: Point2<f64>, _radius: f64) -> f64 {
-        todo!()
-    }
-    pub(crate) fn intersects(&self, _start: Point2<f64>, _end: Point2<f64>, _radius: f64) -> bool {
-        todo!()
+
+    #[inline]
+    fn shape(&self) -> &dyn Shape {
+        match self {
+            LinkShape::Segment(s) => s,
+            LinkShape::Capsule(c) => c,
+        }
     }
 }
 
-/// The parry back end.
+/// Whether two parry shapes (placed by their poses) touch. A pair parry does not support would
+/// be reported as touching (conservative); every pair this crate builds is supported.
+#[inline]
+fn touch(p1: &DPose2, s1: &dyn Shape, p2: &DPose2, s2: &dyn Shape) -> bool {
+    query::intersection_test(p1, s1, p2, s2).map_or(true, |r| r.intersecting)
+}
+
+/// The distance between two parry shapes, `0` when they touch (and for an unsupported pair,
+/// which this crate never builds).
+#[inline]
+fn separation(p1: &DPose2, s1: &dyn Shape, p2: &DPose2, s2: &dyn Shape) -> f64 {
+    query::distance(p1, s1, p2, s2).map_or(0.0, |d| d.distance.max(0.0))
+}
+
+/// A solid polygon as parry convex shapes (its convex parts), built once, each with a bounding
+/// circle for culling.
+#[derive(Clone)]
+pub(crate) struct PolygonShape {
+    parts: Vec<ConvexPolygon>,
+    bounds: Vec<(Point2<f64>, f64)>,
+}
+
+impl PolygonShape {
+    pub(crate) fn new(p: &Polygon) -> Self {
+        let mut parts = Vec::with_capacity(p.convex_parts().len());
+        let mut bounds = Vec::with_capacity(p.convex_parts().len());
+        for part in p.convex_parts() {
+            if let Some(shape) = convex_part(part) {
+                parts.push(shape);
+                bounds.push(part_bounds(part));
+            }
+        }
+        Self { parts, bounds }
+    }
+
+    /// The convex parts as parry shapes, in world coordinates.
+    pub(crate) fn parts(&self) -> &[ConvexPolygon] {
+        &self.parts
+    }
+
+    /// Bounding circles of the parts, in the order of [`parts`](Self::parts).
+    pub(crate) fn bounds(&self) -> &[(Point2<f64>, f64)] {
+        &self.bounds
+    }
+
+    /// Exact distance between the segment (`radius == 0`) or capsule `[start, end]` and the solid
+    /// polygon, through `parry2d_f64::query::distance`; `0` in contact. Parts whose bounding
+    /// circle is already farther than the best distance so far are skipped (that cannot change
+    /// the minimum).
+    pub(crate) fn distance(&self, start: Point2<f64>, end: Point2<f64>, radius: f64) -> f64 {
+        let link = LinkShape::new(start, end, radius);
+        let id = identity();
+        let mut best = f64::INFINITY;
+        for (part, &(c, r)) in self.parts.iter().zip(&self.bounds) {
+            let lower = segment_point_distance_squared(start, end, c).sqrt() - r - radius;
+            if lower >= best {
+                continue;
+            }
+            best = best.min(separation(&id, link.shape(), &id, part));
+            if best <= 0.0 {
+                return 0.0;
+            }
+        }
+        best
+    }
+
+    /// Whether the segment or capsule `[start, end]` touches the solid polygon (touching
+    /// counts), through `parry2d_f64::query::intersection_test` on the parts whose bounding
+    /// circle it reaches.
+    pub(crate) fn intersects(&self, start: Point2<f64>, end: Point2<f64>, radius: f64) -> bool {
+        let mut link = None;
+        let id = identity();
+        for (part, &(c, r)) in self.parts.iter().zip(&self.bounds) {
+            let reach = r + radius;
+            if segment_point_distance_squared(start, end, c) > reach * reach {
+                continue;
+            }
+            let link = link.get_or_insert_with(|| LinkShape::new(start, end, radius));
+            if touch(&id, link.shape(), &id, part) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+/// A circle around a convex part: the vertex average as centre (inside a convex part), the
+/// farthest vertex as radius, grown by a hair so rounding never culls a touching link.
+fn part_bounds(part: &[Point2<f64>]) -> (Point2<f64>, f64) {
+    let n = part.len() as f64;
+    let c = Point2::from(
+        part.iter()
+            .map(|p| p.coords)
+            .sum::<nalgebra::Vector2<f64>>()
+            / n,
+    );
+    let r = part.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
+    (c, r * (1.0 + 1e-12) + 1e-12)
+}
+
+/// An obstacle as parry shapes.
+#[derive(Clone)]
+enum ParryObstacle {
+    /// A ball and where it sits.
+    Ball(Ball, DPose2),
+    /// The convex parts of a polygon, in world coordinates.
+    Parts(Vec<ConvexPolygon>),
+}
+
+/// The parry back end: the oracle.
+///
+/// Every link is a parry [`Segment`] (a [`Capsule`] when the arm has a link radius), every disc a
+/// parry [`Ball`], every polygon its convex parts as parry [`ConvexPolygon`]s; contacts come from
+/// `parry2d_f64::query::intersection_test` and the clearance from `parry2d_f64::query::distance`,
+/// with no culling or closed-form shortcut of its own. Self-collision (when the world enables it)
+/// tests every pair of non-adjacent links (`|i − j| ≥ 2`) the same way.
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, CollisionChecker, Obstacle, Parry, World};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+/// let disc = Circle::new(Point2::new(0.5, 0.5), 0.25)?;
+/// let parry = Parry::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// assert!(!parry.collides(&[0.0])); // along +x, 0.25 m below the disc
+/// let report = parry.report(&[0.0]);
+/// assert!((report.clearance.unwrap() - 0.25).abs() < 1e-12);
+/// assert!(parry.collides(&[std::f64::consts::FRAC_PI_4])); // straight through its centre
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone)]
 pub struct Parry {
     world: World,
+    shapes: Vec<ParryObstacle>,
 }
 
 impl Parry {
-    /// Parry over `world`.
+    /// Parry over `world`: builds the parry shape of every obstacle once.
     pub fn new(world: World) -> Self {
-        Self { world }
+        let shapes = world
+            .obstacles()
+            .iter()
+            .map(|o| match o {
+                Obstacle::Circle(c) => {
+                    ParryObstacle::Ball(Ball::new(c.radius), translation(c.center))
+                }
+                Obstacle::Polygon(p) => ParryObstacle::Parts(
+                    p.convex_parts()
+                        .iter()
+                        .filter_map(|v| convex_part(v))
+                        .collect(),
+                ),
+            })
+            .collect();
+        Self { world, shapes }
+    }
+
+    #[inline]
+    fn link_shape(&self, start: Point2<f64>, end: Point2<f64>) -> LinkShape {
+        LinkShape::new(start, end, self.world.arm().link_radius())
+    }
+
+    fn shape_hits(&self, link: &LinkShape, obstacle: usize) -> bool {
+        let id = identity();
+        match &self.shapes[obstacle] {
+            ParryObstacle::Ball(ball, pose) => touch(&id, link.shape(), pose, ball),
+            ParryObstacle::Parts(parts) => parts.iter().any(|p| touch(&id, link.shape(), &id, p)),
+        }
+    }
+
+    fn shape_distance(&self, link: &LinkShape, obstacle: usize) -> f64 {
+        let id = identity();
+        match &self.shapes[obstacle] {
+            ParryObstacle::Ball(ball, pose) => separation(&id, link.shape(), pose, ball),
+            ParryObstacle::Parts(parts) => parts
+                .iter()
+                .map(|p| separation(&id, link.shape(), &id, p))
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    /// The distance from the link `[start, end]` (with the arm's link radius) to obstacle
+    /// `obstacle`, by `parry2d_f64::query::distance`; `0` in contact.
+    pub fn link_distance(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> f64 {
+        self.shape_distance(&self.link_shape(start, end), obstacle)
+    }
+
+    /// The distance between two links (each with the arm's link radius); `0` when they touch.
+    pub fn links_distance(
+        &self,
+        a: (Point2<f64>, Point2<f64>),
+        b: (Point2<f64>, Point2<f64>),
+    ) -> f64 {
+        let id = identity();
+        let (sa, sb) = (self.link_shape(a.0, a.1), self.link_shape(b.0, b.1));
+        separation(&id, sa.shape(), &id, sb.shape())
+    }
+
+    /// The clearance of the whole arm at `q`: the smallest distance from a link to an obstacle
+    /// or (self-collision on) to a non-adjacent link; `0` in contact, `+∞` with nothing to touch.
+    pub fn clearance(&self, q: &[f64]) -> f64 {
+        let mut best = f64::INFINITY;
+        let arm = self.world.arm();
+        for link in arm.link_poses(q) {
+            let shape = self.link_shape(link.start, link.end);
+            for o in 0..self.shapes.len() {
+                best = best.min(self.shape_distance(&shape, o));
+            }
+        }
+        if self.world.self_collision() {
+            for a in arm.link_poses(q) {
+                for b in arm.link_poses(q).skip(a.index + 2) {
+                    best = best.min(self.links_distance((a.start, a.end), (b.start, b.end)));
+                }
+            }
+        }
+        best
+    }
+
+    /// Calls `on_contact(i, j)` for every touching pair of non-adjacent links `i < j` until it
+    /// returns `true`; returns whether it did.
+    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
+        if !self.world.self_collision() {
+            return false;
+        }
+        let arm = self.world.arm();
+        let id = identity();
+        for a in arm.link_poses(q) {
+            let sa = self.link_shape(a.start, a.end);
+            for b in arm.link_poses(q).skip(a.index + 2) {
+                let sb = self.link_shape(b.start, b.end);
+                if touch(&id, sa.shape(), &id, sb.shape()) && on_contact(a.index, b.index) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 }
 
@@ -36,16 +288,53 @@ impl CollisionChecker for Parry {
     fn name(&self) -> &'static str {
         "parry"
     }
+
     fn world(&self) -> &World {
         &self.world
     }
-    fn link_hits(&self, _start: Point2<f64>, _end: Point2<f64>, _obstacle: usize) -> bool {
-        todo!()
+
+    fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool {
+        self.shape_hits(&self.link_shape(start, end), obstacle)
     }
-    fn collides(&self, _q: &[f64]) -> bool {
-        todo!()
+
+    fn collides(&self, q: &[f64]) -> bool {
+        for link in self.world.arm().link_poses(q) {
+            let shape = self.link_shape(link.start, link.end);
+            if (0..self.shapes.len()).any(|o| self.shape_hits(&shape, o)) {
+                return true;
+            }
+        }
+        self.self_contacts(q, |_, _| true)
     }
-    fn report(&self, _q: &[f64]) -> CollisionReport {
-        todo!()
+
+    fn report(&self, q: &[f64]) -> CollisionReport {
+        let mut contacts = Vec::new();
+        for link in self.world.arm().link_poses(q) {
+            let shape = self.link_shape(link.start, link.end);
+            for o in 0..self.shapes.len() {
+                if self.shape_hits(&shape, o) {
+                    contacts.push(Contact {
+                        link: link.index,
+                        with: Hit::Obstacle(o),
+                    });
+                }
+            }
+        }
+        self.self_contacts(q, |a, b| {
+            contacts.push(Contact {
+                link: a,
+                with: Hit::Link(b),
+            });
+            contacts.push(Contact {
+                link: b,
+                with: Hit::Link(a),
+            });
+            false
+        });
+        contacts.sort();
+        CollisionReport {
+            contacts,
+            clearance: Some(self.clearance(q)),
+        }
     }
 }
