@@ -1,7 +1,11 @@
-//! The hand-written hierarchical bounding-circle tree. (Being implemented.)
+//! The hand-written hierarchical bounding-circle tree.
 
-use crate::{CollisionChecker, CollisionReport, World};
-use nalgebra::Point2;
+use crate::convert::{identity, translation};
+use crate::parry::PolygonShape;
+use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
+use nalgebra::{Point2, Vector2};
+use parry2d_f64::query;
+use parry2d_f64::shape::Ball;
 
 /// One circle of a link's tree, for drawing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,42 +20,430 @@ pub struct TreeCircle {
     pub hit: bool,
 }
 
-/// The circle-tree back end.
+/// `HALF[k] = 2^-(k+1)`: the half-length of a level-`k` circle's sub-segment, per unit of link
+/// length.
+const HALF: [f64; CircleTree::MAX_DEPTH as usize + 2] = {
+    let mut t = [0.5; CircleTree::MAX_DEPTH as usize + 2];
+    let mut k = 1;
+    while k < t.len() {
+        t[k] = t[k - 1] * 0.5;
+        k += 1;
+    }
+    t
+};
+
+/// An obstacle as the tree tests it.
+#[derive(Clone)]
+enum TreeObstacle {
+    Disc {
+        center: Point2<f64>,
+        radius: f64,
+    },
+    Polygon {
+        center: Point2<f64>,
+        radius: f64,
+        shape: PolygonShape,
+    },
+}
+
+/// The circle-tree back end: a hierarchy of bounding circles over every link, written by hand.
+///
+/// For a link of length `L` from `a` to `b` (with the arm's link radius `r`), the level-`k`
+/// circles are the `2^k` circles whose diameters are the `2^k` equal sub-segments of `[a, b]`,
+/// each grown by `r`: radius `L / 2^(k+1) + r`. Level 0 (the root) has the whole link as its
+/// diameter; each circle's two children have its two halves as theirs; the leaves sit at level
+/// `depth` (depth 0: the root is the leaf). A link hits an obstacle iff some **leaf** circle
+/// touches it (closed sets: touching counts). The leaves are found by a depth-first descent
+/// that enters only circles that touch the obstacle (an explicit stack of at most `depth + 1`
+/// entries, on the call stack); circles are computed on the fly from the segment, so a query
+/// allocates nothing. Circle-vs-disc is one analytic test without a square root; circle-vs-polygon
+/// asks parry (a ball against the polygon's convex parts, culled by the polygon's and each
+/// part's bounding circle). Self-collision (when the world enables it) descends two trees
+/// together, splitting the larger circle of each touching pair, for every pair of non-adjacent
+/// links.
+///
+/// # Guarantee
+/// The tree never misses a real contact, and it reports a link-obstacle contact only when the
+/// link (capsule) is within [`margin`](Self::margin)`(L) = L / 2^(depth+1)` (plus
+/// [`SLACK`](Self::SLACK)) of the obstacle. *Proof.* Every point of the link lies within `r` of
+/// a point of some leaf's sub-segment, hence within `L/2^(depth+1) + r` of that leaf's centre,
+/// i.e. inside the leaf; so a contact point lies in a leaf that touches the obstacle, and all
+/// its ancestors contain that leaf and touch it too, so the descent reaches it. Conversely a
+/// touching leaf has its centre on the segment and the obstacle within `L/2^(depth+1) + r` of
+/// it, so the capsule's distance to the obstacle is at most `L/2^(depth+1)`. For self-collision
+/// the same argument bounds a reported pair of links `i, j` by `margin(L_i) + margin(L_j)`.
+///
+/// Every circle is grown by [`SLACK`](Self::SLACK) (`1e-12` m) on top of this, so that
+/// rounding in the last bits can never turn an exact tangent contact (which `Parry` and `Exact`
+/// report) into a miss.
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, CircleTree, CollisionChecker, Obstacle, World};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+/// // 0.02 m above the link lying along +x.
+/// let disc = Circle::new(Point2::new(0.3, 0.12), 0.1)?;
+/// let world = World::new(arm, vec![Obstacle::Circle(disc)]);
+/// let coarse = CircleTree::new(world.clone(), 2); // margin 1/8 m: a (false) hit
+/// let fine = CircleTree::new(world, CircleTree::DEFAULT_DEPTH); // margin 1/32 m: a hit still
+/// let finer = CircleTree::new(fine.world().clone(), 6); // margin 1/128 m: free
+/// assert!(coarse.collides(&[0.0]));
+/// assert!(fine.collides(&[0.0]));
+/// assert!(!finer.collides(&[0.0]));
+/// assert!(finer.margin(1.0) < 0.02);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone)]
 pub struct CircleTree {
     world: World,
     depth: u32,
+    obstacles: Vec<TreeObstacle>,
 }
 
 impl CircleTree {
     /// The default depth.
     pub const DEFAULT_DEPTH: u32 = 4;
 
-    /// A tree back end of the given depth over `world`.
+    /// The deepest tree: deeper requests are clamped to it (`2^30` leaves per link).
+    pub const MAX_DEPTH: u32 = 30;
+
+    /// How much every circle is grown beyond its geometric radius, in metres, so that rounding
+    /// never loses an exact tangent contact.
+    pub const SLACK: f64 = 1e-12;
+
+    /// A tree back end of the given depth over `world` (clamped to [`MAX_DEPTH`](Self::MAX_DEPTH)).
     pub fn new(world: World, depth: u32) -> Self {
-        Self { world, depth }
+        let obstacles = world
+            .obstacles()
+            .iter()
+            .map(|o| match o {
+                Obstacle::Circle(c) => TreeObstacle::Disc {
+                    center: c.center,
+                    radius: c.radius,
+                },
+                Obstacle::Polygon(p) => {
+                    let (center, radius) = p.bounding_circle();
+                    TreeObstacle::Polygon {
+                        center,
+                        radius,
+                        shape: PolygonShape::new(p),
+                    }
+                }
+            })
+            .collect();
+        Self {
+            world,
+            depth: depth.min(Self::MAX_DEPTH),
+            obstacles,
+        }
     }
 
-    /// The depth.
+    /// The depth: the level of the leaves.
     pub fn depth(&self) -> u32 {
         self.depth
     }
+
+    /// The over-approximation bound of this tree for a link of length `link_length`: a reported
+    /// contact is never farther than this from the link, `link_length / 2^(depth+1)` plus
+    /// [`SLACK`](Self::SLACK) (see the [type's guarantee](Self#guarantee)).
+    pub fn margin(&self, link_length: f64) -> f64 {
+        Self::margin_at(self.depth, link_length)
+    }
+
+    /// [`margin`](Self::margin) for a tree of depth `depth`.
+    pub fn margin_at(depth: u32, link_length: f64) -> f64 {
+        link_length * HALF[depth.min(Self::MAX_DEPTH) as usize] + Self::SLACK
+    }
+
+    /// Every circle of level `level` (clamped to the tree's depth) of the tree of the link from
+    /// `start` to `end`, left to right, with `hit` telling whether that circle itself touches
+    /// any obstacle. For drawing (the study's Figure 5); this one allocates.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, CircleTree, Obstacle, World};
+    /// use nalgebra::Point2;
+    /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+    /// let disc = Circle::new(Point2::new(0.9, 0.2), 0.1)?;
+    /// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4);
+    /// let level2 = tree.circles(Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), 2);
+    /// assert_eq!(level2.len(), 4);
+    /// assert!((level2[0].radius - 0.125).abs() < 1e-15);
+    /// assert_eq!(level2.iter().map(|c| c.hit).collect::<Vec<_>>(), [false, false, false, true]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn circles(&self, start: Point2<f64>, end: Point2<f64>, level: u32) -> Vec<TreeCircle> {
+        let level = level.min(self.depth);
+        let v = end - start;
+        let length = v.norm();
+        let r = self.world.arm().link_radius();
+        let half = HALF[level as usize];
+        (0..1u64 << level)
+            .map(|i| {
+                let center = start + v * ((2 * i + 1) as f64 * half);
+                let h = length * half;
+                let hit =
+                    (0..self.obstacles.len()).any(|o| self.circle_touches(center, h, h * h, r, o));
+                TreeCircle {
+                    center,
+                    radius: h + r,
+                    level,
+                    hit,
+                }
+            })
+            .collect()
+    }
+
+    /// Whether the circle of centre `c` and radius `h + r` (grown by the slack) touches
+    /// obstacle `o`; `h2 = h²`.
+    #[inline(always)]
+    fn circle_touches(&self, c: Point2<f64>, h: f64, h2: f64, r: f64, o: usize) -> bool {
+        match &self.obstacles[o] {
+            TreeObstacle::Disc { center, radius } => {
+                disc_touch(c, h2, r + radius + Self::SLACK, *center)
+            }
+            TreeObstacle::Polygon {
+                center,
+                radius,
+                shape,
+            } => polygon_touch(c, h, h2, r + Self::SLACK, *center, *radius, shape),
+        }
+    }
+
+    /// The descent for one link (start `a`, vector `v`, squared length `l2`) and one obstacle.
+    #[inline]
+    fn link_obstacle(&self, a: Point2<f64>, v: Vector2<f64>, l2: f64, o: usize) -> bool {
+        let r = self.world.arm().link_radius();
+        match &self.obstacles[o] {
+            TreeObstacle::Disc { center, radius } => {
+                let s = r + radius + Self::SLACK;
+                let center = *center;
+                descend(a, v, self.depth, |c, k| {
+                    disc_touch(c, l2 * HALF[k] * HALF[k], s, center)
+                })
+            }
+            TreeObstacle::Polygon {
+                center,
+                radius,
+                shape,
+            } => {
+                let length = l2.sqrt();
+                let s = r + Self::SLACK;
+                let (center, radius) = (*center, *radius);
+                descend(a, v, self.depth, |c, k| {
+                    let h = length * HALF[k];
+                    polygon_touch(c, h, h * h, s, center, radius, shape)
+                })
+            }
+        }
+    }
+
+    /// Whether links `[a0, a1]` and `[b0, b1]` touch according to their trees: a joint descent
+    /// that splits the larger circle of each touching pair until two leaves touch.
+    fn links_touch(
+        &self,
+        a0: Point2<f64>,
+        a1: Point2<f64>,
+        b0: Point2<f64>,
+        b1: Point2<f64>,
+    ) -> bool {
+        let (va, vb) = (a1 - a0, b1 - b0);
+        let (la, lb) = (va.norm(), vb.norm());
+        let s = 2.0 * self.world.arm().link_radius() + Self::SLACK;
+        let depth = self.depth;
+        // (level a, index a, level b, index b)
+        let mut stack = [(0u32, 0u32, 0u32, 0u32); 2 * CircleTree::MAX_DEPTH as usize + 2];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (ka, ia, kb, ib) = stack[top];
+            let (ha, hb) = (la * HALF[ka as usize], lb * HALF[kb as usize]);
+            let ca = a0 + va * ((2 * ia + 1) as f64 * HALF[ka as usize]);
+            let cb = b0 + vb * ((2 * ib + 1) as f64 * HALF[kb as usize]);
+            let reach = ha + hb + s;
+            if (ca - cb).norm_squared() > reach * reach {
+                continue;
+            }
+            let (leaf_a, leaf_b) = (ka == depth, kb == depth);
+            if leaf_a && leaf_b {
+                return true;
+            }
+            if !leaf_a && (leaf_b || ha >= hb) {
+                stack[top] = (ka + 1, 2 * ia + 1, kb, ib);
+                stack[top + 1] = (ka + 1, 2 * ia, kb, ib);
+            } else {
+                stack[top] = (ka, ia, kb + 1, 2 * ib + 1);
+                stack[top + 1] = (ka, ia, kb + 1, 2 * ib);
+            }
+            top += 2;
+        }
+        false
+    }
+
+    /// Calls `on_contact(i, j)` for every pair of non-adjacent links `i < j` whose trees touch,
+    /// until it returns `true`; returns whether it did.
+    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
+        if !self.world.self_collision() {
+            return false;
+        }
+        let arm = self.world.arm();
+        for a in arm.link_poses(q) {
+            for b in arm.link_poses(q).skip(a.index + 2) {
+                if self.links_touch(a.start, a.end, b.start, b.end) && on_contact(a.index, b.index)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Whether the circle of centre `c`, radius `h + s` touches the point `o` (that is: the circle
+/// of radius `h + r` touches the disc of radius `s − r` about `o`), without a square root:
+/// `|c − o| ≤ h + s  ⇔  t ≤ 0 or t² ≤ 4h²s²` with `t = |c − o|² − h² − s²` (all terms `≥ 0`).
+#[inline(always)]
+fn disc_touch(c: Point2<f64>, h2: f64, s: f64, o: Point2<f64>) -> bool {
+    let s2 = s * s;
+    let t = (c - o).norm_squared() - h2 - s2;
+    t <= 0.0 || t * t <= 4.0 * h2 * s2
+}
+
+/// Whether the circle of centre `c`, radius `h + s` touches the solid polygon whose bounding
+/// circle is (`center`, `radius`): culled by that circle and each part's, then parry's
+/// ball-vs-convex-polygon test on each remaining part.
+#[inline]
+fn polygon_touch(
+    c: Point2<f64>,
+    h: f64,
+    h2: f64,
+    s: f64,
+    center: Point2<f64>,
+    radius: f64,
+    shape: &PolygonShape,
+) -> bool {
+    if !disc_touch(c, h2, s + radius, center) {
+        return false;
+    }
+    let ball_radius = h + s;
+    let id = identity();
+    let mut pose = None;
+    for (part, &(pc, pr)) in shape.parts().iter().zip(shape.bounds()) {
+        let reach = ball_radius + pr;
+        if (c - pc).norm_squared() > reach * reach {
+            continue;
+        }
+        let pose = pose.get_or_insert_with(|| translation(c));
+        let ball = Ball::new(ball_radius);
+        if query::intersection_test(pose, &ball, &id, part).map_or(true, |r| r.intersecting) {
+            return true;
+        }
+    }
+    false
+}
+
+/// Depth-first descent over the tree of the link from `a` along `v`: `touches(centre, level)`
+/// says whether that circle touches the obstacle. Enters only touching circles; `true` as soon
+/// as a touching leaf (level `depth`) is found. The explicit stack holds at most `depth + 1`
+/// entries (one pending sibling per level).
+#[inline(always)]
+fn descend(
+    a: Point2<f64>,
+    v: Vector2<f64>,
+    depth: u32,
+    touches: impl Fn(Point2<f64>, usize) -> bool,
+) -> bool {
+    // The root first: most links miss most obstacles there.
+    if !touches(a + v * 0.5, 0) {
+        return false;
+    }
+    if depth == 0 {
+        return true;
+    }
+    // (level, index) of circles still to test.
+    let mut stack = [(0u32, 0u32); CircleTree::MAX_DEPTH as usize + 2];
+    stack[0] = (1, 1);
+    stack[1] = (1, 0);
+    let mut top = 2;
+    while top > 0 {
+        top -= 1;
+        let (k, i) = stack[top];
+        let c = a + v * ((2 * i + 1) as f64 * HALF[k as usize]);
+        if !touches(c, k as usize) {
+            continue;
+        }
+        if k == depth {
+            return true;
+        }
+        stack[top] = (k + 1, 2 * i + 1);
+        stack[top + 1] = (k + 1, 2 * i);
+        top += 2;
+    }
+    false
 }
 
 impl CollisionChecker for CircleTree {
     fn name(&self) -> &'static str {
         "tree"
     }
+
     fn world(&self) -> &World {
         &self.world
     }
-    fn link_hits(&self, _start: Point2<f64>, _end: Point2<f64>, _obstacle: usize) -> bool {
-        todo!()
+
+    #[inline]
+    fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool {
+        let v = end - start;
+        self.link_obstacle(start, v, v.norm_squared(), obstacle)
     }
-    fn collides(&self, _q: &[f64]) -> bool {
-        todo!()
+
+    fn collides(&self, q: &[f64]) -> bool {
+        let n = self.obstacles.len();
+        for link in self.world.arm().link_poses(q) {
+            let v = link.end - link.start;
+            let l2 = v.norm_squared();
+            for o in 0..n {
+                if self.link_obstacle(link.start, v, l2, o) {
+                    return true;
+                }
+            }
+        }
+        self.self_contacts(q, |_, _| true)
     }
-    fn report(&self, _q: &[f64]) -> CollisionReport {
-        todo!()
+
+    fn report(&self, q: &[f64]) -> CollisionReport {
+        let mut contacts = Vec::new();
+        for link in self.world.arm().link_poses(q) {
+            let v = link.end - link.start;
+            let l2 = v.norm_squared();
+            for o in 0..self.obstacles.len() {
+                if self.link_obstacle(link.start, v, l2, o) {
+                    contacts.push(Contact {
+                        link: link.index,
+                        with: Hit::Obstacle(o),
+                    });
+                }
+            }
+        }
+        self.self_contacts(q, |a, b| {
+            contacts.push(Contact {
+                link: a,
+                with: Hit::Link(b),
+            });
+            contacts.push(Contact {
+                link: b,
+                with: Hit::Link(a),
+            });
+            false
+        });
+        contacts.sort();
+        CollisionReport {
+            contacts,
+            clearance: None,
+        }
     }
 }
