@@ -1,1 +1,134 @@
-//! cspace-plot: in progress.
+//! `cspace-plot` owns the figures of the three spaces a planar arm lives in, drawn with plotters
+//! into PNG bytes (through an in-memory RGB buffer and `image`) or SVG strings:
+//!
+//! - [`WorkspaceFigure`]: obstacles, the arm at a configuration (colliding links red), joints and
+//!   end effector, optionally the collision-tree circles;
+//! - task-space and C-space figures of the maps, and [`ExploreFigure`]-style composites of the
+//!   three panels side by side;
+//! - path figures: the roadmap and path in the C-space (split at the 0/2π seam by
+//!   [`split_at_seam`]), arm ghosts along the path, and an animated GIF.
+//!
+//! Text is drawn with an embedded font (DejaVu Sans) through plotters' pure-Rust `ab_glyph`
+//! path: no system fonts, no C libraries. Colours come from the fixed [`palette`], and each
+//! figure can say where its plot lies on the canvas ([`PlotFrame::to_pixel`]), so tests can look
+//! for exact colours at the pixels the geometry predicts.
+//!
+//! Render functions return bytes or strings; [`write_atomic`] is the only place that writes
+//! files.
+//!
+//! # Example
+//! ```
+//! use cspace_arm::PlanarArm;
+//! use cspace_collision::{Circle, Obstacle, World};
+//! use cspace_plot::{WorkspaceFigure, WorkspaceRect, palette, render_rgb};
+//! use nalgebra::Point2;
+//!
+//! let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+//! let disc = Circle::new(Point2::new(0.2, 0.8), 0.1)?;
+//! let world = World::new(arm, vec![Obstacle::Circle(disc)]);
+//! let rect = WorkspaceRect::new(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0))?;
+//! let figure = WorkspaceFigure::new(&world, rect, &[0.0, 0.0])?;
+//! let image = render_rgb(&figure, 400, 400)?;
+//! // The disc's centre is drawn in the obstacle colour.
+//! let (x, y) = figure.frame(400, 400)?.to_pixel(Point2::new(0.2, 0.8));
+//! assert_eq!(image.get_pixel(x as u32, y as u32).0, palette::rgb(palette::OBSTACLE));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod draw;
+mod font;
+mod layout;
+pub mod palette;
+mod render;
+mod seam;
+mod workspace;
+
+pub use font::FONT_BYTES;
+pub use layout::{Panel, PlotFrame};
+pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
+pub use seam::{Axis, split_at_seam, split_polyline};
+pub use workspace::{CircleOverlay, WorkspaceFigure, WorkspaceRect};
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// What can go wrong drawing or writing a figure.
+#[derive(Debug, Error)]
+pub enum PlotError {
+    /// The embedded font could not be registered (it would be a broken build).
+    #[error("the embedded font could not be loaded")]
+    Font,
+    /// plotters failed while drawing.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// Encoding PNG or GIF bytes failed.
+    #[error("encoding the image failed: {0}")]
+    Encode(String),
+    /// A canvas size outside [`MIN_SIZE`]..=[`MAX_SIZE`].
+    #[error(
+        "a figure of {width}×{height} pixels is not allowed: each side must be {MIN_SIZE}–{MAX_SIZE}"
+    )]
+    BadSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// A workspace rectangle that is empty or not finite.
+    #[error("the workspace rectangle from {min:?} to {max:?} is empty or not finite")]
+    BadRect {
+        /// Lower-left corner.
+        min: (f64, f64),
+        /// Upper-right corner.
+        max: (f64, f64),
+    },
+    /// A configuration that does not fit the arm.
+    #[error(transparent)]
+    Arm(#[from] cspace_arm::ArmError),
+    /// Something else the caller supplied does not fit (a slice, a path, a map).
+    #[error("{0}")]
+    Invalid(String),
+    /// Writing a file failed.
+    #[error("could not write {path}: {source}")]
+    Io {
+        /// The file (or folder) being written.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file in the same folder, then renamed
+/// over `path`, so readers never see a half-written file. Creates the folder if missing.
+///
+/// # Example
+/// ```
+/// let dir = tempfile::tempdir()?;
+/// let path = dir.path().join("out/figure.svg");
+/// cspace_plot::write_atomic(&path, b"<svg/>")?;
+/// assert_eq!(std::fs::read(&path)?, b"<svg/>");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| PlotError::Io { path, source }
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let mut file = tempfile::NamedTempFile::new_in(&dir).map_err(io(&dir))?;
+    file.write_all(bytes).map_err(io(path))?;
+    file.as_file().sync_all().map_err(io(path))?;
+    file.persist(path).map_err(|e| PlotError::Io {
+        path: path.to_path_buf(),
+        source: e.error,
+    })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,377 @@
+//! Where things go on the canvas: panels, their plotting rectangles, and the data → pixel map.
+//!
+//! Every figure is laid out by hand with fixed pixel sizes (title strip, label areas, legend
+//! strip), and plotters' chart is then built with exactly those margins. So the map from data to
+//! pixels is known without rendering: [`PlotFrame::to_pixel`] reproduces plotters' own mapping
+//! (tested against it), which lets tests find the pixel where a piece of geometry must appear.
+
+use crate::font::FAMILY;
+use crate::{PlotError, palette};
+use nalgebra::Point2;
+use plotters::chart::ChartBuilder;
+use plotters::coord::Shift;
+use plotters::drawing::DrawingArea;
+use plotters::element::{Circle as Dot, Cross, PathElement, Rectangle, Text};
+use plotters::prelude::DrawingBackend;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle};
+
+/// Height of the title strip at the top of a panel, pixels.
+pub const TITLE_HEIGHT: i32 = 30;
+/// Space below the plot for tick labels and the x-axis description, pixels.
+pub const X_LABEL_AREA: i32 = 40;
+/// Space left of the plot for tick labels and the y-axis description, pixels.
+pub const Y_LABEL_AREA: i32 = 56;
+/// Outer margin on the right and bottom, pixels.
+pub const MARGIN: i32 = 10;
+/// Height of one row of the legend strip, pixels.
+pub const LEGEND_ROW: i32 = 18;
+
+pub(crate) const TITLE_SIZE: f64 = 16.0;
+pub(crate) const LABEL_SIZE: f64 = 14.0;
+pub(crate) const TICK_SIZE: f64 = 12.0;
+pub(crate) const LEGEND_SIZE: f64 = 12.0;
+
+/// A rectangle of the canvas, in pixels: `x, y` is its top-left corner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Panel {
+    /// Left edge.
+    pub x: i32,
+    /// Top edge.
+    pub y: i32,
+    /// Width.
+    pub width: i32,
+    /// Height.
+    pub height: i32,
+}
+
+impl Panel {
+    /// The whole canvas of the given size.
+    pub fn full(width: u32, height: u32) -> Self {
+        Self {
+            x: 0,
+            y: 0,
+            width: width as i32,
+            height: height as i32,
+        }
+    }
+
+    /// `count` panels of equal width side by side across the canvas.
+    pub fn columns(width: u32, height: u32, count: usize) -> Vec<Panel> {
+        let count = count.max(1) as i32;
+        let w = width as i32 / count;
+        (0..count)
+            .map(|i| Panel {
+                x: i * w,
+                y: 0,
+                width: if i == count - 1 {
+                    width as i32 - i * w
+                } else {
+                    w
+                },
+                height: height as i32,
+            })
+            .collect()
+    }
+}
+
+/// The plotting rectangle of one panel and the data ranges it shows: the map from data
+/// coordinates to canvas pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotFrame {
+    /// Data range shown horizontally, left to right.
+    pub x_range: (f64, f64),
+    /// Data range shown vertically, bottom to top.
+    pub y_range: (f64, f64),
+    /// First pixel column of the plotting rectangle.
+    pub left: i32,
+    /// One past the last pixel column.
+    pub right: i32,
+    /// First pixel row (top).
+    pub top: i32,
+    /// One past the last pixel row (bottom).
+    pub bottom: i32,
+}
+
+impl PlotFrame {
+    /// The canvas pixel `(column, row)` where data point `p` is drawn (plotters' own rounding).
+    pub fn to_pixel(&self, p: Point2<f64>) -> (i32, i32) {
+        (
+            map_axis(p.x, self.x_range, (self.left, self.right - 1)),
+            map_axis(p.y, self.y_range, (self.bottom - 1, self.top)),
+        )
+    }
+
+    /// The data point at the centre of canvas pixel `(column, row)`; the inverse of
+    /// [`to_pixel`](Self::to_pixel) up to rounding.
+    pub fn to_data(&self, column: i32, row: i32) -> Point2<f64> {
+        let fx = (column - self.left) as f64 / (self.right - 1 - self.left).max(1) as f64;
+        let fy = (self.bottom - 1 - row) as f64 / (self.bottom - 1 - self.top).max(1) as f64;
+        Point2::new(
+            self.x_range.0 + fx * (self.x_range.1 - self.x_range.0),
+            self.y_range.0 + fy * (self.y_range.1 - self.y_range.0),
+        )
+    }
+
+    /// Pixels per data unit horizontally.
+    pub fn x_scale(&self) -> f64 {
+        (self.right - 1 - self.left) as f64 / (self.x_range.1 - self.x_range.0)
+    }
+
+    /// Whether canvas pixel `(column, row)` lies inside the plotting rectangle.
+    pub fn contains_pixel(&self, column: i32, row: i32) -> bool {
+        column >= self.left && column < self.right && row >= self.top && row < self.bottom
+    }
+}
+
+/// plotters' numeric axis map (`Ranged::map` for `f64`).
+fn map_axis(v: f64, range: (f64, f64), limit: (i32, i32)) -> i32 {
+    if range.1 == range.0 {
+        return (limit.1 - limit.0) / 2;
+    }
+    let logic = (v - range.0) / (range.1 - range.0);
+    let actual = limit.1 - limit.0;
+    if actual == 0 {
+        return limit.1;
+    }
+    if logic.is_infinite() {
+        return if logic.is_sign_positive() {
+            limit.1
+        } else {
+            limit.0
+        };
+    }
+    if actual > 0 {
+        limit.0 + (actual as f64 * logic + 1e-3).floor() as i32
+    } else {
+        limit.0 + (actual as f64 * logic - 1e-3).ceil() as i32
+    }
+}
+
+/// Lays out one panel: a title strip on top, a legend strip of `legend_rows` rows at the
+/// bottom, label areas left and below, and the plotting rectangle in between; with
+/// `equal_aspect` the rectangle is shrunk (and centred) so one data unit has the same length on
+/// both axes.
+pub(crate) fn layout(
+    panel: Panel,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    equal_aspect: bool,
+    legend_rows: usize,
+) -> PlotFrame {
+    let legend = legend_height(legend_rows);
+    let mut left = panel.x + Y_LABEL_AREA;
+    let mut right = panel.x + panel.width - MARGIN;
+    let mut top = panel.y + TITLE_HEIGHT;
+    let mut bottom = panel.y + panel.height - MARGIN - legend - X_LABEL_AREA;
+    if right <= left + 2 {
+        right = left + 2;
+    }
+    if bottom <= top + 2 {
+        bottom = top + 2;
+    }
+    if equal_aspect {
+        let (aw, ah) = ((right - left) as f64, (bottom - top) as f64);
+        let (dx, dy) = (x_range.1 - x_range.0, y_range.1 - y_range.0);
+        if dx > 0.0 && dy > 0.0 {
+            let s = (aw / dx).min(ah / dy);
+            let w = ((dx * s).round() as i32).max(2);
+            let h = ((dy * s).round() as i32).max(2);
+            left += (right - left - w) / 2;
+            top += (bottom - top - h) / 2;
+            right = left + w;
+            bottom = top + h;
+        }
+    }
+    PlotFrame {
+        x_range,
+        y_range,
+        left,
+        right,
+        top,
+        bottom,
+    }
+}
+
+pub(crate) fn legend_height(rows: usize) -> i32 {
+    if rows == 0 {
+        0
+    } else {
+        rows as i32 * LEGEND_ROW + 4
+    }
+}
+
+/// A chart builder on `root` whose plotting area is exactly `frame`'s rectangle.
+pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    frame: &PlotFrame,
+) -> ChartBuilder<'a, 'b, DB> {
+    let (w, h) = root.dim_in_pixel();
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .margin_left((frame.left - Y_LABEL_AREA).max(0))
+        .margin_top(frame.top.max(0))
+        .margin_right((w as i32 - frame.right).max(0))
+        .margin_bottom((h as i32 - frame.bottom - X_LABEL_AREA).max(0))
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA);
+    builder
+}
+
+pub(crate) fn font(size: f64) -> TextStyle<'static> {
+    (FAMILY, size).into_font().color(&palette::TEXT)
+}
+
+pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+    PlotError::Draw(e.to_string())
+}
+
+/// Draws `title` centred in the panel's title strip, shrinking the font until it fits.
+pub(crate) fn draw_title<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panel: Panel,
+    title: &str,
+) -> Result<(), PlotError> {
+    let mut size = TITLE_SIZE;
+    let available = (panel.width - 8).max(10) as u32;
+    while size > 8.0 {
+        if text_width(title, size)? <= available as i32 {
+            break;
+        }
+        size -= 1.0;
+    }
+    let style = font(size).pos(Pos::new(HPos::Center, VPos::Center));
+    root.draw(&Text::new(
+        title.to_string(),
+        (panel.x + panel.width / 2, panel.y + TITLE_HEIGHT / 2),
+        style,
+    ))
+    .map_err(draw_err)
+}
+
+/// How a legend entry shows its colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Mark {
+    /// A filled square.
+    Fill(RGBColor),
+    /// A thick line.
+    Line(RGBColor),
+    /// A circle outline.
+    Ring(RGBColor),
+    /// A filled dot.
+    Dot(RGBColor),
+    /// An X.
+    #[allow(dead_code)]
+    Cross(RGBColor),
+}
+
+const SWATCH: i32 = 14;
+const ENTRY_GAP: i32 = 14;
+
+/// The width of `text` in pixels at `size`, from the embedded font's metrics.
+pub(crate) fn text_width(text: &str, size: f64) -> Result<i32, PlotError> {
+    crate::font::ensure_font()?;
+    let (w, _) = (FAMILY, size)
+        .into_font()
+        .box_size(text)
+        .map_err(draw_err)?;
+    Ok(w as i32)
+}
+
+fn entry_width(label: &str) -> Result<i32, PlotError> {
+    Ok(SWATCH + 4 + text_width(label, LEGEND_SIZE)? + ENTRY_GAP)
+}
+
+/// How many rows the legend needs in a panel of this width (estimated from the font).
+pub(crate) fn legend_rows(panel: Panel, entries: &[(String, Mark)]) -> Result<usize, PlotError> {
+    if entries.is_empty() {
+        return Ok(0);
+    }
+    let available = panel.width - 2 * MARGIN;
+    let mut rows = 1;
+    let mut x = 0;
+    for (label, _) in entries {
+        let w = entry_width(label)?;
+        if x > 0 && x + w > available {
+            rows += 1;
+            x = 0;
+        }
+        x += w;
+    }
+    Ok(rows)
+}
+
+/// Draws the legend strip at the bottom of the panel.
+pub(crate) fn draw_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panel: Panel,
+    entries: &[(String, Mark)],
+) -> Result<(), PlotError> {
+    let rows = legend_rows(panel, entries)?;
+    if rows == 0 {
+        return Ok(());
+    }
+    let available = panel.width - 2 * MARGIN;
+    let top = panel.y + panel.height - MARGIN - legend_height(rows) + 2;
+    let mut row = 0;
+    let mut x = 0;
+    for (label, mark) in entries {
+        let w = entry_width(label)?;
+        if x > 0 && x + w > available {
+            row += 1;
+            x = 0;
+        }
+        let sx = panel.x + MARGIN + x;
+        let cy = top + row * LEGEND_ROW + LEGEND_ROW / 2;
+        let h = SWATCH / 2;
+        match *mark {
+            Mark::Fill(c) => root.draw(&Rectangle::new(
+                [(sx, cy - h + 1), (sx + SWATCH, cy + h - 1)],
+                c.filled(),
+            )),
+            Mark::Line(c) => root.draw(&PathElement::new(
+                vec![(sx, cy), (sx + SWATCH, cy)],
+                ShapeStyle::from(&c).stroke_width(3),
+            )),
+            Mark::Ring(c) => root.draw(&Dot::new(
+                (sx + h, cy),
+                h - 1,
+                ShapeStyle::from(&c).stroke_width(2),
+            )),
+            Mark::Dot(c) => root.draw(&Dot::new((sx + h, cy), h - 2, c.filled())),
+            Mark::Cross(c) => root.draw(&Cross::new(
+                (sx + h, cy),
+                h - 2,
+                ShapeStyle::from(&c).stroke_width(2),
+            )),
+        }
+        .map_err(draw_err)?;
+        root.draw(&Text::new(
+            label.clone(),
+            (sx + SWATCH + 4, cy),
+            font(LEGEND_SIZE).pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(draw_err)?;
+        x += w;
+    }
+    Ok(())
+}
+
+/// Tick labels for an angle axis: multiples of π/2 for a full turn `[0, 2π]`.
+#[allow(dead_code)] // used by the map figures
+pub(crate) fn angle_label(v: f64) -> String {
+    let halves = v / std::f64::consts::FRAC_PI_2;
+    let k = halves.round();
+    if (halves - k).abs() > 1e-9 {
+        return format!("{v:.2}");
+    }
+    match k as i64 {
+        0 => "0".to_string(),
+        1 => "π/2".to_string(),
+        2 => "π".to_string(),
+        -1 => "−π/2".to_string(),
+        -2 => "−π".to_string(),
+        k if k % 2 == 0 => format!("{}π", k / 2).replace('-', "−"),
+        k => format!("{k}π/2").replace('-', "−"),
+    }
+}

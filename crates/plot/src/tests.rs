@@ -1,0 +1,272 @@
+//! Tests of the figures: decode what was drawn and look for the palette colours where the
+//! geometry says they must be.
+
+use crate::layout::{Panel, chart_builder, layout};
+use crate::*;
+use cspace_arm::PlanarArm;
+use cspace_collision::{Circle, Obstacle, Polygon, TreeCircle, World};
+use image::RgbImage;
+use nalgebra::Point2;
+use plotters::drawing::IntoDrawingArea;
+use plotters::prelude::BitMapBackend;
+use std::f64::consts::FRAC_PI_2;
+
+pub(crate) fn p(x: f64, y: f64) -> Point2<f64> {
+    Point2::new(x, y)
+}
+
+/// The original study's arm (two 0.25 m links from the centre of the unit square) with a disc
+/// above the base and a square in the lower-left corner.
+pub(crate) fn scene() -> World {
+    let arm = PlanarArm::new(p(0.5, 0.5), vec![0.25, 0.25]).expect("arm");
+    let disc = Circle::new(p(0.5, 0.9), 0.08).expect("disc");
+    let square =
+        Polygon::new(vec![p(0.1, 0.1), p(0.25, 0.1), p(0.25, 0.25), p(0.1, 0.25)]).expect("square");
+    World::new(arm, vec![Obstacle::Circle(disc), Obstacle::Polygon(square)])
+}
+
+pub(crate) fn rect() -> WorkspaceRect {
+    WorkspaceRect::new(p(-0.1, -0.1), p(1.1, 1.1)).expect("rect")
+}
+
+pub(crate) fn decode(png: &[u8]) -> RgbImage {
+    image::load_from_memory_with_format(png, image::ImageFormat::Png)
+        .expect("decodes as PNG")
+        .to_rgb8()
+}
+
+pub(crate) fn pixel(img: &RgbImage, (x, y): (i32, i32)) -> [u8; 3] {
+    img.get_pixel(x as u32, y as u32).0
+}
+
+/// Whether `color` occurs within `radius` pixels of `(x, y)`.
+pub(crate) fn near(img: &RgbImage, (x, y): (i32, i32), radius: i32, color: [u8; 3]) -> bool {
+    (-radius..=radius).any(|dx| {
+        (-radius..=radius).any(|dy| {
+            let (px, py) = (x + dx, y + dy);
+            px >= 0
+                && py >= 0
+                && (px as u32) < img.width()
+                && (py as u32) < img.height()
+                && img.get_pixel(px as u32, py as u32).0 == color
+        })
+    })
+}
+
+pub(crate) fn count(img: &RgbImage, color: [u8; 3]) -> usize {
+    img.pixels().filter(|px| px.0 == color).count()
+}
+
+#[test]
+fn frame_reproduces_plotters_coordinate_mapping() {
+    crate::font::ensure_font().expect("font");
+    let (w, h) = (420u32, 380u32);
+    for (equal, legend) in [(true, 2), (false, 0), (false, 1)] {
+        let frame = layout(Panel::full(w, h), (-0.3, 1.7), (2.0, 3.0), equal, legend);
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let chart = chart_builder(&root, &frame)
+            .build_cartesian_2d(-0.3..1.7, 2.0..3.0)
+            .expect("chart");
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        assert_eq!((xr.start, xr.end), (frame.left, frame.right));
+        assert_eq!((yr.start, yr.end), (frame.top, frame.bottom));
+        for i in 0..=40 {
+            for j in 0..=40 {
+                let q = p(-0.3 + 2.0 * i as f64 / 40.0, 2.0 + j as f64 / 40.0);
+                assert_eq!(chart.backend_coord(&(q.x, q.y)), frame.to_pixel(q));
+            }
+        }
+        if equal {
+            let sx = (frame.right - frame.left) as f64 / 2.0;
+            let sy = (frame.bottom - frame.top) as f64 / 1.0;
+            assert!(
+                (sx - sy).abs() <= 1.0,
+                "equal aspect: {sx} vs {sy} px per unit"
+            );
+        }
+    }
+}
+
+#[test]
+fn workspace_figure_draws_obstacles_links_and_markers_where_they_are() {
+    let world = scene();
+    // Arm straight up: link 2 runs through the disc, link 1 is free.
+    let q = [FRAC_PI_2, 0.0];
+    let figure = WorkspaceFigure::new(&world, rect(), &q).expect("figure");
+    assert_eq!(figure.colliding_links(), &[false, true]);
+    let (w, h) = (400, 400);
+    let img = decode(&render_png(&figure, w, h).expect("png"));
+    assert_eq!(img.dimensions(), (w, h));
+    let frame = figure.frame(w, h).expect("frame");
+
+    let obstacle = palette::rgb(palette::OBSTACLE);
+    assert_eq!(pixel(&img, frame.to_pixel(p(0.175, 0.175))), obstacle); // square
+    assert_eq!(pixel(&img, frame.to_pixel(p(0.555, 0.9))), obstacle); // disc, beside the arm
+    assert_ne!(pixel(&img, frame.to_pixel(p(0.3, 0.3))), obstacle); // between them
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.5, 0.62))),
+        palette::rgb(palette::LINKS[0])
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.5, 0.88))),
+        palette::rgb(palette::COLLIDING)
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.5, 0.75))),
+        palette::rgb(palette::JOINT)
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.5, 0.5))),
+        palette::rgb(palette::JOINT)
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.5, 1.0))),
+        palette::rgb(palette::END_EFFECTOR)
+    );
+    // Link 2 is not drawn in its own colour anywhere: it collides.
+    let plot_has = |c: [u8; 3]| {
+        (frame.left..frame.right)
+            .any(|x| (frame.top..frame.bottom).any(|y| pixel(&img, (x, y)) == c))
+    };
+    assert!(!plot_has(palette::rgb(palette::LINKS[1])));
+}
+
+#[test]
+fn a_free_arm_has_no_red_and_every_link_in_its_colour() {
+    let world = scene();
+    let q = [0.0, -FRAC_PI_2]; // right, then down: clear of both obstacles
+    let figure = WorkspaceFigure::new(&world, rect(), &q).expect("figure");
+    assert_eq!(figure.colliding_links(), &[false, false]);
+    let img = render_rgb(&figure, 400, 400).expect("render");
+    let frame = figure.frame(400, 400).expect("frame");
+    assert_eq!(count(&img, palette::rgb(palette::COLLIDING)), 0);
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.625, 0.5))),
+        palette::rgb(palette::LINKS[0])
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.75, 0.375))),
+        palette::rgb(palette::LINKS[1])
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.75, 0.25))),
+        palette::rgb(palette::END_EFFECTOR)
+    );
+}
+
+#[test]
+fn tree_circle_overlay_highlights_hit_circles() {
+    let world = scene();
+    let q = [FRAC_PI_2, 0.0];
+    // Two circles of link 2 at depth 1: the upper one touches the disc.
+    let circles = vec![
+        TreeCircle {
+            center: p(0.5, 0.8125),
+            radius: 0.0625,
+            level: 1,
+            hit: false,
+        },
+        TreeCircle {
+            center: p(0.5, 0.9375),
+            radius: 0.0625,
+            level: 1,
+            hit: true,
+        },
+    ];
+    let figure = WorkspaceFigure::new(&world, rect(), &q)
+        .expect("figure")
+        .with_circles(CircleOverlay { depth: 1, circles });
+    let img = render_rgb(&figure, 400, 400).expect("render");
+    let frame = figure.frame(400, 400).expect("frame");
+    let hit = palette::rgb(palette::TREE_HIT);
+    let faint = palette::rgb(palette::TREE_CIRCLE);
+    // The hit circle's rim, left of the arm (away from where the two circles overlap).
+    assert!(near(&img, frame.to_pixel(p(0.4375, 0.9375)), 2, hit));
+    assert!(near(&img, frame.to_pixel(p(0.4375, 0.8125)), 2, faint));
+    assert!(!near(&img, frame.to_pixel(p(0.4375, 0.8125)), 2, hit));
+}
+
+#[test]
+fn overlay_from_the_tree_marks_the_circles_that_touch() {
+    let world = scene();
+    let q = [FRAC_PI_2, 0.0];
+    let tree = cspace_collision::CircleTree::new(world.clone(), 4);
+    let overlay = CircleOverlay::from_tree(&tree, &q, 3);
+    assert_eq!(overlay.circles.len(), 16);
+    // Link 1 (the first 8) is clear of everything; link 2 runs into the disc at its far end.
+    assert!(overlay.circles[..8].iter().all(|c| !c.hit));
+    assert!(overlay.circles[15].hit && !overlay.circles[8].hit);
+    let figure = WorkspaceFigure::new(&world, rect(), &q)
+        .expect("figure")
+        .with_circles(overlay.clone());
+    let img = render_rgb(&figure, 400, 400).expect("render");
+    let frame = figure.frame(400, 400).expect("frame");
+    let joints = [p(0.5, 0.5), p(0.5, 0.75), p(0.5, 1.0)];
+    for c in &overlay.circles {
+        if joints.iter().any(|j| (j - c.center).norm() < 0.04) {
+            continue; // under a joint marker
+        }
+        // The rim, on the left of the arm.
+        let rim = frame.to_pixel(p(c.center.x - c.radius, c.center.y));
+        let want = if c.hit {
+            palette::TREE_HIT
+        } else {
+            palette::TREE_CIRCLE
+        };
+        assert!(near(&img, rim, 2, palette::rgb(want)), "{c:?}");
+    }
+}
+
+#[test]
+fn svg_output_is_a_document_with_the_palette_colours() {
+    let world = scene();
+    let figure = WorkspaceFigure::new(&world, rect(), &[FRAC_PI_2, 0.0]).expect("figure");
+    let svg = render_svg(&figure, 400, 400).expect("svg");
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    let hex = |c: plotters::style::RGBColor| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+    assert!(svg.contains(&hex(palette::OBSTACLE)));
+    assert!(svg.contains(&hex(palette::COLLIDING)));
+    assert!(svg.contains("Workspace at"));
+}
+
+#[test]
+fn figures_refuse_bad_sizes_and_configurations() {
+    let world = scene();
+    assert!(matches!(
+        WorkspaceFigure::new(&world, rect(), &[0.0]),
+        Err(PlotError::Arm(_))
+    ));
+    assert!(matches!(
+        WorkspaceFigure::new(&world, rect(), &[0.0, f64::NAN]),
+        Err(PlotError::Arm(_))
+    ));
+    let figure = WorkspaceFigure::new(&world, rect(), &[0.0, 0.0]).expect("figure");
+    assert!(matches!(
+        render_png(&figure, 10, 400),
+        Err(PlotError::BadSize { .. })
+    ));
+    assert!(WorkspaceRect::new(p(0.0, 0.0), p(0.0, 1.0)).is_err());
+    assert!(WorkspaceRect::new(p(0.0, 0.0), p(f64::INFINITY, 1.0)).is_err());
+}
+
+#[test]
+fn write_atomic_creates_the_folder_and_replaces_whole_files() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("a/b/figure.png");
+    write_atomic(&path, b"first").expect("write");
+    assert_eq!(std::fs::read(&path).expect("read"), b"first");
+    write_atomic(&path, b"second, longer").expect("overwrite");
+    assert_eq!(std::fs::read(&path).expect("read"), b"second, longer");
+    // Nothing but the file is left behind in the folder.
+    let entries: Vec<_> = std::fs::read_dir(path.parent().expect("parent"))
+        .expect("list")
+        .collect();
+    assert_eq!(entries.len(), 1);
+    // A path whose folder cannot be created is an I/O error naming it.
+    let blocked = path.join("under-a-file.png");
+    assert!(matches!(
+        write_atomic(&blocked, b"x"),
+        Err(PlotError::Io { .. })
+    ));
+}
