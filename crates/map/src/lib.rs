@@ -1,1 +1,56 @@
-//! cspace-map: in progress.
+//! `cspace-map` owns the maps of an arm's spaces and the grid planner on them:
+//!
+//! - [`CspaceMap`]: a bit-packed grid over the joint space (full grids for arms of up to 3
+//!   joints, 2-D slices through any two joints), built by [`build_map`] with any collision back
+//!   end, in parallel, per cell ([`Method::PerCell`]) or, for the last link, exactly by
+//!   closed-form row intervals ([`Method::RowInterval`], the default with an exact back end);
+//! - [`TaskMap`]: a raster of the workspace, each pixel free, blocked or unreachable, exact from
+//!   inverse kinematics for 2-link arms ([`task_map`]), sampled for longer ones, and the
+//!   original study's sweep picture ([`sweep_task_map`]);
+//! - PGM encoders of both ([`cspace_pgm`], [`taskspace_pgm`]);
+//! - [`grid_astar`]: A* on a 2-D map, 8-connected, wrapping on periodic axes, the reference for
+//!   path quality.
+//!
+//! It does not read scene files and writes no files: the encoders return bytes.
+//!
+//! # Example
+//! ```
+//! use cspace_arm::{AngleConvention, PlanarArm};
+//! use cspace_collision::{Circle, Exact, Obstacle, World};
+//! use cspace_map::{build_map, grid_astar, MapRequest, Progress};
+//! use nalgebra::Point2;
+//!
+//! let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
+//!     .with_convention(AngleConvention::Absolute);
+//! let disc = Circle::new(Point2::new(0.19, 0.70), 0.094)?;
+//! let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+//! let map = build_map(&exact, &MapRequest::new(128).progress(Progress::Hidden))?;
+//! let start = map.nearest_cell(&[1.5, 1.5])?;
+//! let goal = map.nearest_cell(&[4.5, 4.5])?;
+//! let path = grid_astar(&map, [start[0], start[1]], [goal[0], goal[1]])?.expect("a path");
+//! assert!(path.length > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod build;
+mod error;
+mod grid;
+pub mod interval;
+mod pgm;
+mod planner;
+mod progress;
+mod task;
+
+pub use build::{DEFAULT_MEMORY_BUDGET, MapRequest, Method, Slice, build_map};
+pub use error::{MapError, human_bytes};
+pub use grid::{Axis, CspaceMap};
+pub use pgm::{cspace_pgm, task_class_grey, taskspace_pgm};
+pub use planner::{GridPath, grid_astar, grid_heuristic, grid_step_cost};
+pub use progress::{AUTO_BAR_THRESHOLD_NS, Progress};
+pub use task::{
+    TaskClass, TaskMap, TaskRequest, classify_point, sweep_task_map, task_map,
+    task_map_from_configurations,
+};
+
+/// The progress-bar type [`Progress::Bar`] takes (indicatif's).
+pub use indicatif::ProgressBar;

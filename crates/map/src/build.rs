@@ -1,0 +1,662 @@
+//! The map builders: per-cell (any back end, plus a disc-only fast path) and row-interval.
+
+use crate::MapError;
+use crate::grid::{Axis, CspaceMap, set_range};
+use crate::interval::{Arc, disc_arc, polygon_arcs};
+use crate::progress::{Progress, Work};
+use cspace_arm::{AngleConvention, JointKind, PlanarArm, wrap_angle_positive};
+use cspace_collision::geometry::segment_segment_distance;
+use cspace_collision::{CollisionChecker, Obstacle, World};
+use nalgebra::{Point2, Vector2};
+use rayon::prelude::*;
+use std::f64::consts::TAU;
+
+/// How a map is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Closed-form intervals per row: for fixed outer joints the last link turns about a fixed
+    /// point, and the set of last-joint angles where it touches each obstacle is a union of arcs
+    /// computed exactly. Needs an exact back end (`exact` or `parry`), the last axis on the arm's
+    /// last joint, and no self-collision on arms of more than 2 links.
+    RowInterval,
+    /// One collision test per cell (the inner links placed once per row). Works with every back
+    /// end; with `exact` on a world of discs only it uses a branch-free closed-form fast path.
+    PerCell,
+}
+
+impl Method {
+    /// The method's name: `"row-interval"` or `"per-cell"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::RowInterval => "row-interval",
+            Method::PerCell => "per-cell",
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "row-interval" => Ok(Method::RowInterval),
+            "per-cell" => Ok(Method::PerCell),
+            other => Err(format!(
+                "unknown map method `{other}`: expected row-interval or per-cell"
+            )),
+        }
+    }
+}
+
+/// A 2-D slice through two joints, the others held at given values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slice {
+    /// The joints on axis 0 (rows) and axis 1 (columns).
+    pub joints: [usize; 2],
+    /// A full configuration: the values of the joints not on the axes (entries at the axis
+    /// joints are ignored).
+    pub at: Vec<f64>,
+}
+
+/// The default memory budget of a map: 1 GiB.
+pub const DEFAULT_MEMORY_BUDGET: u128 = 1 << 30;
+
+/// What map to build and how.
+#[derive(Clone, Debug)]
+pub struct MapRequest {
+    /// Samples per axis, `≥ 2`.
+    pub resolution: usize,
+    /// A 2-D slice, or `None` for the full grid (arms of at most 3 joints).
+    pub slice: Option<Slice>,
+    /// The method, or `None` to choose: row-interval where it applies with an exact back end,
+    /// per-cell otherwise.
+    pub method: Option<Method>,
+    /// Refuse grids needing more bytes than this ([`DEFAULT_MEMORY_BUDGET`] by default).
+    pub memory_budget: u128,
+    /// Progress reporting.
+    pub progress: Progress,
+}
+
+impl MapRequest {
+    /// A full-grid request at `resolution` samples per axis, automatic method, 1 GiB budget,
+    /// automatic progress bar.
+    pub fn new(resolution: usize) -> Self {
+        Self {
+            resolution,
+            slice: None,
+            method: None,
+            memory_budget: DEFAULT_MEMORY_BUDGET,
+            progress: Progress::Auto,
+        }
+    }
+
+    /// The same request for the slice through joints `first` (rows) and `second` (columns),
+    /// the other joints at their values in `at` (a full configuration).
+    pub fn slice(mut self, first: usize, second: usize, at: Vec<f64>) -> Self {
+        self.slice = Some(Slice {
+            joints: [first, second],
+            at,
+        });
+        self
+    }
+
+    /// The same request with a fixed method.
+    pub fn method(mut self, method: Method) -> Self {
+        self.method = Some(method);
+        self
+    }
+
+    /// The same request with another memory budget, in bytes.
+    pub fn memory_budget(mut self, bytes: u128) -> Self {
+        self.memory_budget = bytes;
+        self
+    }
+
+    /// The same request with another progress setting.
+    pub fn progress(mut self, progress: Progress) -> Self {
+        self.progress = progress;
+        self
+    }
+}
+
+/// Whether a checker is exact (its map is the true picture, which the row-interval method
+/// reproduces): the `exact` and `parry` back ends.
+fn is_exact(checker: &dyn CollisionChecker) -> bool {
+    matches!(checker.name(), "exact" | "parry")
+}
+
+/// Why the row-interval method cannot build this map, if it cannot.
+fn row_interval_obstacle(checker: &dyn CollisionChecker, axes: &[Axis]) -> Option<&'static str> {
+    let world = checker.world();
+    let dof = world.arm().dof();
+    if !is_exact(checker) {
+        return Some("it is exact, so it needs the exact or parry back end");
+    }
+    if axes.last().map(|a| a.joint) != Some(dof - 1) {
+        return Some("the last axis must be the arm's last joint");
+    }
+    if world.self_collision() && dof > 2 {
+        return Some("it does not handle self-collision");
+    }
+    None
+}
+
+/// Builds a C-space map with `checker` as `request` says.
+///
+/// The full grid covers every joint (arms of 1 to 3 joints); a slice covers two joints, the
+/// others held fixed. Rows fix every axis but the last: the links before the last axis's joint
+/// are placed and checked once per row (a colliding one fills the row), then only the rest of
+/// the arm per cell. Rows are filled in parallel.
+///
+/// # Errors
+/// [`MapError::ResolutionTooSmall`] below 2, [`MapError::TooManyJoints`] for a full grid of more
+/// than 3 joints, [`MapError::BadSlice`] / [`MapError::Arm`] for a bad slice,
+/// [`MapError::OverBudget`] when the grid would not fit in the budget,
+/// [`MapError::MethodUnavailable`] when the method asked for does not apply.
+///
+/// # Example
+/// ```
+/// use cspace_arm::{AngleConvention, PlanarArm};
+/// use cspace_collision::{Circle, Exact, Obstacle, World};
+/// use cspace_map::{build_map, MapRequest, Method, Progress};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
+///     .with_convention(AngleConvention::Absolute);
+/// let disc = Circle::new(Point2::new(0.85, 0.52), 0.1)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let map = build_map(&exact, &MapRequest::new(256).progress(Progress::Hidden))?;
+/// assert_eq!(map.method(), Method::RowInterval);
+/// assert!(map.collides2(0, 0)); // both links along +x run into the disc
+/// assert!(!map.collides2(64, 64)); // straight up is free
+/// assert!(map.free_fraction() > 0.5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn build_map(
+    checker: &dyn CollisionChecker,
+    request: &MapRequest,
+) -> Result<CspaceMap, MapError> {
+    let world = checker.world();
+    let arm = world.arm();
+    let dof = arm.dof();
+    let n = request.resolution;
+    if n < 2 {
+        return Err(MapError::ResolutionTooSmall { resolution: n });
+    }
+    let space = arm.joint_space();
+    let kinds = space.joints();
+    let (axes, fixed) = match &request.slice {
+        None => {
+            if dof > 3 {
+                return Err(MapError::TooManyJoints { dof });
+            }
+            let axes = (0..dof)
+                .map(|joint| Axis {
+                    joint,
+                    kind: kinds[joint],
+                })
+                .collect::<Vec<_>>();
+            (axes, vec![0.0; dof])
+        }
+        Some(slice) => {
+            let [first, second] = slice.joints;
+            let bad = |why| MapError::BadSlice {
+                first,
+                second,
+                dof,
+                why,
+            };
+            if first >= dof || second >= dof {
+                return Err(bad("a joint index is out of range"));
+            }
+            if first == second {
+                return Err(bad("the two joints must differ"));
+            }
+            let mut at = slice.at.clone();
+            for a in [first, second] {
+                if let Some(x) = at.get_mut(a) {
+                    *x = 0.0;
+                }
+            }
+            world.check_configuration(&at)?;
+            let axes = vec![
+                Axis {
+                    joint: first,
+                    kind: kinds[first],
+                },
+                Axis {
+                    joint: second,
+                    kind: kinds[second],
+                },
+            ];
+            (axes, at)
+        }
+    };
+    let needed = CspaceMap::bytes_needed(n, axes.len());
+    if needed > request.memory_budget {
+        return Err(MapError::OverBudget {
+            needed,
+            budget: request.memory_budget,
+        });
+    }
+    let method = match request.method {
+        Some(Method::RowInterval) => {
+            if let Some(why) = row_interval_obstacle(checker, &axes) {
+                return Err(MapError::MethodUnavailable {
+                    method: Method::RowInterval.name(),
+                    why,
+                });
+            }
+            Method::RowInterval
+        }
+        Some(Method::PerCell) => Method::PerCell,
+        None => {
+            if row_interval_obstacle(checker, &axes).is_none() {
+                Method::RowInterval
+            } else {
+                Method::PerCell
+            }
+        }
+    };
+    let mut map = CspaceMap::new_free(n, axes, fixed);
+    map.backend = checker.name();
+    map.method = method;
+    let disc_fast = method == Method::PerCell
+        && checker.name() == "exact"
+        && row_interval_obstacle(checker, &map.axes).is_none()
+        && world
+            .obstacles()
+            .iter()
+            .all(|o| matches!(o, Obstacle::Circle(_)));
+    let ns_per_cell = match (method, disc_fast) {
+        (Method::RowInterval, _) => 0.5,
+        (Method::PerCell, true) => 2.0,
+        (Method::PerCell, false) => 15.0 * (dof as f64) * (world.obstacles().len().max(1) as f64),
+    };
+    let rows = map.rows();
+    let work = Work::start(
+        &request.progress,
+        rows as u64,
+        map.len() as f64 * ns_per_cell,
+        "C-space map",
+    );
+    let mut bits = std::mem::take(&mut map.bits);
+    let ctx = RowContext::new(&map, world);
+    let row_words = map.row_words;
+    let bar = work.bar();
+    let min_len = (4096 / n).max(1);
+    match (method, disc_fast) {
+        (Method::RowInterval, _) => {
+            bits.par_chunks_mut(row_words)
+                .with_min_len(min_len)
+                .enumerate()
+                .for_each_init(
+                    || vec![0.0; dof],
+                    |q, (r, words)| {
+                        ctx.fill_row_intervals(checker, r, q, words);
+                        if let Some(b) = bar {
+                            b.inc(1);
+                        }
+                    },
+                );
+        }
+        (Method::PerCell, true) => {
+            bits.par_chunks_mut(row_words)
+                .with_min_len(min_len)
+                .enumerate()
+                .for_each_init(
+                    || (vec![0.0; dof], vec![0u8; n], Vec::new()),
+                    |(q, scratch, discs), (r, words)| {
+                        ctx.fill_row_discs(checker, r, q, scratch, discs, words);
+                        if let Some(b) = bar {
+                            b.inc(1);
+                        }
+                    },
+                );
+        }
+        (Method::PerCell, false) => {
+            bits.par_chunks_mut(row_words)
+                .with_min_len(min_len)
+                .enumerate()
+                .for_each_init(
+                    || (vec![0.0; dof], Vec::new()),
+                    |(q, segs), (r, words)| {
+                        ctx.fill_row_generic(checker, r, q, segs, words);
+                        if let Some(b) = bar {
+                            b.inc(1);
+                        }
+                    },
+                );
+        }
+    }
+    work.finish();
+    drop(ctx);
+    map.bits = bits;
+    Ok(map)
+}
+
+/// What every row needs: the axes, the last axis's trig table, the arm.
+struct RowContext<'a> {
+    n: usize,
+    axes: &'a [Axis],
+    fixed: &'a [f64],
+    arm: &'a PlanarArm,
+    world: &'a World,
+    last: Axis,
+    angles: Vec<f64>,
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+}
+
+/// The part of the arm that is the same along a row.
+struct Prefix {
+    blocked: bool,
+    point: Point2<f64>,
+    direction: f64,
+}
+
+impl<'a> RowContext<'a> {
+    fn new(map: &'a CspaceMap, world: &'a World) -> Self {
+        let n = map.resolution;
+        let last = *map.axes.last().unwrap_or(&Axis {
+            joint: 0,
+            kind: JointKind::Wrapping,
+        });
+        let angles: Vec<f64> = (0..n).map(|k| last.angle(k, n)).collect();
+        let (sin, cos) = angles.iter().map(|a| a.sin_cos()).unzip();
+        Self {
+            n,
+            axes: &map.axes,
+            fixed: &map.fixed,
+            arm: world.arm(),
+            world,
+            last,
+            angles,
+            cos,
+            sin,
+        }
+    }
+
+    /// Sets `q` to the row's configuration (the last axis's joint left at 0).
+    fn row_configuration(&self, r: usize, q: &mut [f64]) {
+        q.copy_from_slice(self.fixed);
+        let mut rest = r;
+        let lead = &self.axes[..self.axes.len() - 1];
+        for a in lead.iter().rev() {
+            q[a.joint] = a.angle(rest % self.n, self.n);
+            rest /= self.n;
+        }
+        q[self.last.joint] = 0.0;
+    }
+
+    /// Places and checks the links before the last axis's joint, pushing their segments.
+    fn prefix(
+        &self,
+        checker: &dyn CollisionChecker,
+        q: &[f64],
+        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
+    ) -> Prefix {
+        segs.clear();
+        let mut out = Prefix {
+            blocked: false,
+            point: self.arm.base(),
+            direction: 0.0,
+        };
+        for link in self.arm.link_poses(q).take(self.last.joint) {
+            segs.push((link.start, link.end));
+            out.point = link.end;
+            out.direction = link.direction;
+            if checker.link_collides(link.start, link.end) {
+                out.blocked = true;
+            }
+        }
+        if !out.blocked && self.world.self_collision() && self.last.joint > 2 {
+            let r2 = 2.0 * self.arm.link_radius();
+            for a in 0..segs.len() {
+                for b in a + 2..segs.len() {
+                    let (s, t) = (segs[a], segs[b]);
+                    if segment_segment_distance(s.0, s.1, t.0, t.1) <= r2 {
+                        out.blocked = true;
+                    }
+                }
+            }
+        }
+        if self.arm.convention() == AngleConvention::Absolute {
+            out.direction = 0.0;
+        }
+        out
+    }
+
+    /// Per-cell fill through the checker's trait methods (any back end, any obstacles).
+    fn fill_row_generic(
+        &self,
+        checker: &dyn CollisionChecker,
+        r: usize,
+        q: &mut [f64],
+        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
+        words: &mut [u64],
+    ) {
+        let n = self.n;
+        self.row_configuration(r, q);
+        let pre = self.prefix(checker, q, segs);
+        if pre.blocked {
+            set_range(words, 0, n - 1);
+            return;
+        }
+        let jl = self.last.joint;
+        let dof = self.arm.dof();
+        let links = self.arm.links();
+        let relative = self.arm.convention() == AngleConvention::Relative;
+        let self_coll = self.world.self_collision() && dof > 2;
+        let r2 = 2.0 * self.arm.link_radius();
+        let (so, co) = pre.direction.sin_cos();
+        for k in 0..n {
+            q[jl] = self.angles[k];
+            segs.truncate(jl);
+            let mut point = pre.point;
+            let mut dir = pre.direction;
+            let mut hit = false;
+            for m in jl..dof {
+                let (s, c) = if m == jl {
+                    dir = if relative { dir + q[m] } else { q[m] };
+                    let (st, ct) = (self.sin[k], self.cos[k]);
+                    if relative {
+                        (so * ct + co * st, co * ct - so * st)
+                    } else {
+                        (st, ct)
+                    }
+                } else {
+                    dir = if relative { dir + q[m] } else { q[m] };
+                    dir.sin_cos()
+                };
+                let end = point + Vector2::new(c, s) * links[m];
+                if checker.link_collides(point, end) {
+                    hit = true;
+                    break;
+                }
+                if self_coll && m >= 2 {
+                    for &(a, b) in &segs[..m - 1] {
+                        if segment_segment_distance(a, b, point, end) <= r2 {
+                            hit = true;
+                            break;
+                        }
+                    }
+                    if hit {
+                        break;
+                    }
+                }
+                segs.push((point, end));
+                point = end;
+            }
+            if hit {
+                words[k / 64] |= 1 << (k % 64);
+            }
+        }
+    }
+
+    /// Per-cell fill for the exact back end over discs only, the last axis on the last joint:
+    /// the last link turns about a fixed point, each disc it can reach is tested for every cell
+    /// by the closed-form segment–point distance in a branch-free loop over the trig table.
+    fn fill_row_discs(
+        &self,
+        checker: &dyn CollisionChecker,
+        r: usize,
+        q: &mut [f64],
+        scratch: &mut [u8],
+        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
+        words: &mut [u64],
+    ) {
+        let n = self.n;
+        self.row_configuration(r, q);
+        let pre = self.prefix(checker, q, segs);
+        if pre.blocked {
+            set_range(words, 0, n - 1);
+            return;
+        }
+        let len = self.arm.links()[self.last.joint];
+        let radius = self.arm.link_radius();
+        let (so, co) = pre.direction.sin_cos();
+        scratch.fill(0);
+        for o in self.world.obstacles() {
+            let Obstacle::Circle(c) = o else { continue };
+            let rho = c.radius + radius;
+            let w = c.center - pre.point;
+            let ww = w.norm_squared();
+            let reach = len + rho;
+            if ww > reach * reach {
+                continue; // out of reach from this elbow
+            }
+            if ww <= rho * rho {
+                set_range(words, 0, n - 1);
+                return;
+            }
+            // The centre in the frame of the row's direction offset.
+            let wx = w.x * co + w.y * so;
+            let wy = -w.x * so + w.y * co;
+            let rr = rho * rho;
+            for ((h, &ct), &st) in scratch.iter_mut().zip(&self.cos).zip(&self.sin) {
+                let p = wx * ct + wy * st;
+                let t = p.max(0.0).min(len);
+                let d2 = ww - t * (2.0 * p - t);
+                *h |= (d2 <= rr) as u8;
+            }
+        }
+        for (word, chunk) in words.iter_mut().zip(scratch.chunks(64)) {
+            let mut b = 0u64;
+            for (i, &h) in chunk.iter().enumerate() {
+                b |= (h as u64) << i;
+            }
+            *word = b;
+        }
+    }
+
+    /// Row-interval fill: the arcs of last-link directions touching each obstacle, mapped to
+    /// last-axis cells.
+    fn fill_row_intervals(
+        &self,
+        checker: &dyn CollisionChecker,
+        r: usize,
+        q: &mut [f64],
+        words: &mut [u64],
+    ) {
+        let n = self.n;
+        self.row_configuration(r, q);
+        // Prefix links, without a segment buffer (no self-collision here).
+        let mut point = self.arm.base();
+        let mut direction = 0.0;
+        for link in self.arm.link_poses(q).take(self.last.joint) {
+            if checker.link_collides(link.start, link.end) {
+                set_range(words, 0, n - 1);
+                return;
+            }
+            point = link.end;
+            direction = link.direction;
+        }
+        let offset = match self.arm.convention() {
+            AngleConvention::Relative => direction,
+            AngleConvention::Absolute => 0.0,
+        };
+        let len = self.arm.links()[self.last.joint];
+        let radius = self.arm.link_radius();
+        for o in self.world.obstacles() {
+            let full = match o {
+                Obstacle::Circle(c) => match disc_arc(point, len, c.center, c.radius + radius) {
+                    Some(Arc::Full) => true,
+                    Some(arc) => {
+                        self.mark_arc(arc, offset, words);
+                        false
+                    }
+                    None => false,
+                },
+                Obstacle::Polygon(p) => {
+                    let (center, br) = p.bounding_circle();
+                    let reach = len + br + radius;
+                    if (center - point).norm_squared() > reach * reach {
+                        false
+                    } else {
+                        polygon_arcs(point, len, radius, p, |arc| {
+                            self.mark_arc(arc, offset, words)
+                        })
+                    }
+                }
+            };
+            if full {
+                set_range(words, 0, n - 1);
+                return;
+            }
+        }
+    }
+
+    /// Sets the cells whose angle `θ` puts the last link's direction `θ + offset` in `arc`.
+    fn mark_arc(&self, arc: Arc, offset: f64, words: &mut [u64]) {
+        let n = self.n;
+        let Arc::Span(a, b) = arc else {
+            set_range(words, 0, n - 1);
+            return;
+        };
+        let width = b - a;
+        match self.last.kind {
+            JointKind::Wrapping => {
+                if width >= TAU {
+                    set_range(words, 0, n - 1);
+                    return;
+                }
+                let h = TAU / n as f64;
+                let start = wrap_angle_positive(a - offset);
+                let lo = (start / h).ceil();
+                let hi = ((start + width) / h).floor();
+                if lo > hi {
+                    return;
+                }
+                let (lo, hi) = (lo as usize, hi as usize);
+                if hi < n {
+                    set_range(words, lo, hi);
+                } else {
+                    set_range(words, lo.min(n), n - 1);
+                    set_range(words, lo.max(n) - n, (hi - n).min(n - 1));
+                }
+            }
+            JointKind::Limited { lo, hi } => {
+                let s = (hi - lo) / (n - 1) as f64;
+                let a0 = a - offset;
+                let b0 = b - offset;
+                let m_lo = ((lo - b0) / TAU).floor() as i64;
+                let m_hi = ((hi - a0) / TAU).ceil() as i64;
+                for m in m_lo..=m_hi {
+                    let sa = a0 + TAU * m as f64;
+                    let sb = b0 + TAU * m as f64;
+                    let klo = ((sa - lo) / s).ceil().max(0.0);
+                    let khi = ((sb - lo) / s).floor().min((n - 1) as f64);
+                    if klo <= khi {
+                        set_range(words, klo as usize, khi as usize);
+                    }
+                }
+            }
+        }
+    }
+}
