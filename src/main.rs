@@ -1,1 +1,47 @@
-fn main() {}
+//! `cspace`: explore and plan in the configuration space of planar robot arms.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use cli::error::{CliError, EXIT_BAD_INPUT};
+use std::process::ExitCode;
+
+/// Explore and plan in the configuration space of planar robot arms.
+#[derive(Parser, Debug)]
+#[command(name = "cspace", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Does a configuration collide? Per link, which obstacles it touches, by each back end.
+    Check(cli::check::CheckArgs),
+    /// The collision back ends side by side on random configurations: speed and agreement.
+    Compare(cli::compare::CompareArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Check(a) => cli::check::run(a),
+        Command::Compare(a) => cli::compare::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => report(e),
+    }
+}
+
+fn report(e: CliError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(e.exit_code())
+}

@@ -1,0 +1,74 @@
+//! Parsing of values users type: angles, lists.
+
+use std::f64::consts::PI;
+
+/// Parses one angle in radians: a number (`1.57`, `-0.3`, `1e-3`) or a multiple of π
+/// (`pi`, `-pi/2`, `3pi/4`, `0.5pi`, `π/3`).
+pub fn parse_angle(text: &str) -> Result<f64, String> {
+    let t = text.trim().to_lowercase().replace('π', "pi");
+    let value = if let Some(pos) = t.find("pi") {
+        let coef = t[..pos].trim().trim_end_matches('*');
+        let rest = t[pos + 2..].trim();
+        let c = match coef {
+            "" | "+" => 1.0,
+            "-" => -1.0,
+            c => c
+                .parse::<f64>()
+                .map_err(|_| format!("`{text}` is not an angle: bad factor `{c}` before pi"))?,
+        };
+        let d = if rest.is_empty() {
+            1.0
+        } else if let Some(den) = rest.strip_prefix('/') {
+            den.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{text}` is not an angle: bad divisor `{den}`"))?
+        } else {
+            return Err(format!(
+                "`{text}` is not an angle: unexpected `{rest}` after pi"
+            ));
+        };
+        c * PI / d
+    } else {
+        t.parse::<f64>().map_err(|_| {
+            format!("`{text}` is not an angle: write radians (1.57) or multiples of pi (pi/2)")
+        })?
+    };
+    if !value.is_finite() {
+        return Err(format!("`{text}` is not a finite angle"));
+    }
+    Ok(value)
+}
+
+/// A configuration typed on the command line: one angle per joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Angles(pub Vec<f64>);
+
+/// Parses a comma-separated list of angles, e.g. `1.57,0.3` or `pi/2,pi`.
+pub fn parse_angles(text: &str) -> Result<Angles, String> {
+    if text.trim().is_empty() {
+        return Err("expected a comma-separated list of angles, got nothing".into());
+    }
+    text.split(',')
+        .map(parse_angle)
+        .collect::<Result<_, _>>()
+        .map(Angles)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angles_parse() {
+        assert_eq!(parse_angle("1.5").expect("ok"), 1.5);
+        assert!((parse_angle("pi/2").expect("ok") - PI / 2.0).abs() < 1e-15);
+        assert!((parse_angle("-3pi/4").expect("ok") + 0.75 * PI).abs() < 1e-15);
+        assert!((parse_angle("π").expect("ok") - PI).abs() < 1e-15);
+        assert!((parse_angle("0.5*pi").expect("ok") - PI / 2.0).abs() < 1e-15);
+        assert!(parse_angle("abc").is_err());
+        assert!(parse_angle("nan").is_err());
+        assert!(parse_angle("pi/0").is_err());
+        assert_eq!(parse_angles("1,2").expect("ok").0, vec![1.0, 2.0]);
+        assert!(parse_angles("").is_err());
+    }
+}

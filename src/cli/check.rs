@@ -1,0 +1,154 @@
+//! `cspace check`: does a configuration collide, by each back end.
+
+use super::args::{Angles, parse_angles};
+use super::common::{configuration, fmt_angles, load_scene};
+use super::error::{CliResult, bad_input};
+use clap::Args;
+use cspace_collision::{
+    CircleTree, CollisionChecker, CollisionReport, Exact, Hit, Obstacle, Parry, World,
+};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+
+/// Arguments of `cspace check`.
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Scene file (TOML, or JSON by extension); the embedded seed scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// The configuration: one angle per joint in radians, comma-separated (`1.57,0.3`,
+    /// `pi/2,-pi/4`). Defaults to the scene's query start.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_angles)]
+    pub theta: Option<Angles>,
+    /// Which back end(s) to ask.
+    #[arg(long, default_value = "all", value_parser = ["tree", "exact", "parry", "all"])]
+    pub backend: String,
+    /// Depth of the circle tree (0 to 20).
+    #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
+    pub depth: u32,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Largest circle-tree depth accepted on the command line.
+pub const MAX_DEPTH: u32 = 20;
+
+/// Checks a user-given tree depth.
+pub fn check_depth(depth: u32) -> CliResult<u32> {
+    if depth > MAX_DEPTH {
+        return Err(bad_input(format!(
+            "--depth {depth} is too deep: allowed 0 to {MAX_DEPTH} (a leaf is then L/2^{MAX_DEPTH} long)"
+        )));
+    }
+    Ok(depth)
+}
+
+fn contacts_json(report: &CollisionReport) -> Value {
+    Value::Array(
+        report
+            .contacts
+            .iter()
+            .map(|c| match c.with {
+                Hit::Obstacle(o) => json!({"link": c.link, "obstacle": o}),
+                Hit::Link(l) => json!({"link": c.link, "other_link": l}),
+            })
+            .collect(),
+    )
+}
+
+fn describe(world: &World, report: &CollisionReport) -> String {
+    if report.contacts.is_empty() {
+        return "free".into();
+    }
+    let parts: Vec<String> = report
+        .contacts
+        .iter()
+        .map(|c| match c.with {
+            Hit::Obstacle(o) => {
+                let kind = match &world.obstacles()[o] {
+                    Obstacle::Circle(_) => "circle",
+                    Obstacle::Polygon(_) => "polygon",
+                };
+                format!("link {} touches obstacle {o} ({kind})", c.link)
+            }
+            Hit::Link(l) => format!("link {} touches link {l}", c.link),
+        })
+        .collect();
+    format!("collides: {}", parts.join(", "))
+}
+
+/// Runs `cspace check`.
+pub fn run(args: CheckArgs) -> CliResult {
+    let loaded = load_scene(args.scene.as_deref())?;
+    let q = configuration(
+        &loaded,
+        args.theta.as_ref().map(|a| a.0.as_slice()),
+        "--theta",
+    )?;
+    let depth = check_depth(args.depth)?;
+    let world = loaded.scene.world();
+    let exact = Exact::new(world.clone());
+    let exact_report = exact.report(&q);
+    let mut rows: Vec<(&str, String, CollisionReport)> = Vec::new();
+    let want = |name: &str| args.backend == "all" || args.backend == name;
+    if want("tree") {
+        let tree = CircleTree::new(world.clone(), depth);
+        rows.push(("tree", format!("tree (depth {depth})"), tree.report(&q)));
+    }
+    if want("exact") {
+        rows.push(("exact", "exact".into(), exact_report.clone()));
+    }
+    if want("parry") {
+        let parry = Parry::new(world.clone());
+        rows.push(("parry", "parry".into(), parry.report(&q)));
+    }
+    if args.json {
+        let mut backends = serde_json::Map::new();
+        for (key, _, report) in &rows {
+            let mut o = serde_json::Map::new();
+            o.insert("collides".into(), json!(report.collides()));
+            o.insert("contacts".into(), contacts_json(report));
+            if let Some(c) = report.clearance {
+                // JSON has no infinity: null means there is nothing to touch.
+                o.insert("clearance".into(), json!(c.is_finite().then_some(c)));
+            }
+            backends.insert((*key).into(), Value::Object(o));
+        }
+        let out = json!({
+            "theta": q,
+            "collides": exact_report.collides(),
+            "backends": backends,
+        });
+        println!("{out}");
+        return Ok(());
+    }
+    println!(
+        "scene `{}` ({}), {} angles, θ = {}",
+        loaded.scene.name,
+        loaded.label(),
+        match world.arm().convention() {
+            cspace_arm::AngleConvention::Relative => "relative",
+            cspace_arm::AngleConvention::Absolute => "absolute",
+        },
+        fmt_angles(&q)
+    );
+    for (_, label, report) in &rows {
+        let clearance = match report.clearance {
+            Some(c) if c.is_finite() => format!("; clearance {c:.6} m"),
+            Some(_) => "; clearance ∞ (nothing to touch)".into(),
+            None => String::new(),
+        };
+        println!("  {label:<16} {}{clearance}", describe(&world, report));
+    }
+    if !want("exact") {
+        println!(
+            "  exact verdict: {}",
+            if exact_report.collides() {
+                "collides"
+            } else {
+                "free"
+            }
+        );
+    }
+    Ok(())
+}

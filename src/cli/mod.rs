@@ -1,0 +1,7 @@
+//! The `cspace` command line: one module per subcommand.
+
+pub mod args;
+pub mod check;
+pub mod common;
+pub mod compare;
+pub mod error;

@@ -1,0 +1,157 @@
+//! The `check` and `compare` subcommands, run as a user would.
+
+use std::process::{Command, Output};
+
+fn cspace(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cspace"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+#[test]
+fn check_json_has_the_documented_shape() {
+    // Seed scene, absolute angles: (π/2, π/2) is straight up and free.
+    let out = cspace(&["check", "--theta", "pi/2,pi/2", "--json"]);
+    assert!(out.status.success());
+    let v = json(&out);
+    assert_eq!(v["collides"], false);
+    assert_eq!(v["theta"].as_array().map(Vec::len), Some(2));
+    for b in ["tree", "exact", "parry"] {
+        assert_eq!(v["backends"][b]["collides"], false, "{b}");
+        assert_eq!(
+            v["backends"][b]["contacts"].as_array().map(Vec::len),
+            Some(0)
+        );
+    }
+    let c = v["backends"]["exact"]["clearance"]
+        .as_f64()
+        .expect("clearance");
+    let p = v["backends"]["parry"]["clearance"]
+        .as_f64()
+        .expect("clearance");
+    assert!(c > 0.0 && (c - p).abs() < 1e-9);
+    assert!(v["backends"]["tree"].get("clearance").is_none());
+}
+
+#[test]
+fn check_names_the_link_and_obstacle() {
+    // Absolute angles, both links pointing at obstacle 2 (centre (0.8486, 0.5216), r 0.1002),
+    // about 0.06 rad above the x axis from the base: link 0 ends at x ≈ 0.75, short of the disc
+    // (which starts at x ≈ 0.748 on that line, touching only link 1's span), link 1 runs into it.
+    let out = cspace(&[
+        "check",
+        "--theta",
+        "0.06,0.06",
+        "--backend",
+        "exact",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v = json(&out);
+    assert_eq!(v["collides"], true);
+    let contacts = v["backends"]["exact"]["contacts"]
+        .as_array()
+        .expect("contacts");
+    assert!(
+        contacts
+            .iter()
+            .any(|c| c["link"] == 1 && c["obstacle"] == 2),
+        "{contacts:?}"
+    );
+    assert!(
+        v["backends"].get("tree").is_none(),
+        "only the asked back end"
+    );
+    assert_eq!(v["backends"]["exact"]["clearance"].as_f64(), Some(0.0));
+}
+
+#[test]
+fn bad_input_exits_2_with_a_clear_message() {
+    let out = cspace(&["check", "--theta", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--theta") && err.contains("2 joints"), "{err}");
+    assert!(!err.contains("panicked"));
+
+    let out = cspace(&["check", "--theta", "1,zz"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("zz"));
+
+    let out = cspace(&["check", "no-such-scene.toml", "--theta", "1,1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-scene.toml"));
+
+    let out = cspace(&["compare", "--samples", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = cspace(&["check", "--theta", "1,1", "--depth", "99"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn compare_reports_consistent_counts() {
+    let out = cspace(&["compare", "--samples", "3000", "--seed", "7", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    assert_eq!(v["samples"], 3000);
+    let tree = v["backends"]["tree"]["collisions"].as_u64().expect("n");
+    let exact = v["backends"]["exact"]["collisions"].as_u64().expect("n");
+    let parry = v["backends"]["parry"]["collisions"].as_u64().expect("n");
+    let fp = v["disagreements"]["tree_false_positive"]
+        .as_u64()
+        .expect("n");
+    assert_eq!(v["disagreements"]["tree_false_negative"], 0);
+    assert_eq!(v["disagreements"]["exact_vs_parry"], 0);
+    assert_eq!(exact, parry);
+    // The tree only ever adds false positives on top of the exact collisions.
+    assert_eq!(tree, exact + fp);
+    assert!(exact > 0 && exact < 3000);
+    for b in ["tree", "exact", "parry"] {
+        assert!(v["backends"][b]["ns_per_check"].as_f64().expect("ns") > 0.0);
+    }
+    // Same seed, same verdicts.
+    let again = json(&cspace(&[
+        "compare",
+        "--samples",
+        "3000",
+        "--seed",
+        "7",
+        "--json",
+    ]));
+    assert_eq!(
+        again["backends"]["tree"]["collisions"],
+        v["backends"]["tree"]["collisions"]
+    );
+}
+
+#[test]
+fn compare_runs_on_every_scene_file() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).expect("scenes/") {
+        let path = entry.expect("entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let p = path.to_string_lossy().to_string();
+        let out = cspace(&["compare", &p, "--samples", "500", "--json"]);
+        assert!(
+            out.status.success(),
+            "{p}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v = json(&out);
+        assert_eq!(v["disagreements"]["tree_false_negative"], 0, "{p}");
+        n += 1;
+    }
+    assert!(n >= 5, "expected the scene collection, found {n} files");
+}
