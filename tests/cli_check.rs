@@ -42,8 +42,9 @@ fn check_json_has_the_documented_shape() {
 #[test]
 fn check_names_the_link_and_obstacle() {
     // Absolute angles, both links pointing at obstacle 2 (centre (0.8486, 0.5216), r 0.1002),
-    // about 0.06 rad above the x axis from the base: link 0 ends at x ≈ 0.75, short of the disc
-    // (which starts at x ≈ 0.748 on that line, touching only link 1's span), link 1 runs into it.
+    // about 0.06 rad above the x axis from the base: along that ray the disc spans 0.249 m to
+    // 0.449 m from the base, so link 0's tip (at 0.25 m) just reaches it and link 1 runs
+    // through it.
     let out = cspace(&[
         "check",
         "--theta",

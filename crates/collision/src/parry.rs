@@ -17,28 +17,44 @@ fn convex_part(vertices: &[Point2<f64>]) -> Option<ConvexPolygon> {
         .or_else(|| ConvexPolygon::from_convex_hull(&points))
 }
 
-/// A link as a parry shape: a segment, or a capsule when the link has a radius.
-enum LinkShape {
-    Segment(Segment),
-    Capsule(Capsule),
+/// A link as parry shapes: its segment, and the capsule around it when the link has a radius.
+///
+/// Distances to polygons and to other links are measured from the segment and reduced by the
+/// radius (a capsule is its segment grown by a disc, so this is exact): parry's GJK on a rounded
+/// shape only converges to about 1e-9 m, while on the segment (a polytope) it is exact to
+/// rounding. Intersection tests and distances to balls use the capsule itself.
+struct LinkShape {
+    segment: Segment,
+    capsule: Option<Capsule>,
+    radius: f64,
 }
 
 impl LinkShape {
     #[inline]
     fn new(start: Point2<f64>, end: Point2<f64>, radius: f64) -> Self {
-        if radius > 0.0 {
-            LinkShape::Capsule(Capsule::new(to_parry(start), to_parry(end), radius))
-        } else {
-            LinkShape::Segment(Segment::new(to_parry(start), to_parry(end)))
+        let (a, b) = (to_parry(start), to_parry(end));
+        Self {
+            segment: Segment::new(a, b),
+            capsule: (radius > 0.0).then(|| Capsule::new(a, b, radius)),
+            radius,
         }
     }
 
+    /// The link's solid shape: the capsule, or the segment for a zero radius.
     #[inline]
     fn shape(&self) -> &dyn Shape {
-        match self {
-            LinkShape::Segment(s) => s,
-            LinkShape::Capsule(c) => c,
+        match &self.capsule {
+            Some(c) => c,
+            None => &self.segment,
         }
+    }
+
+    /// The distance from the link to a polytope (`shape` a convex polygon or a segment) placed
+    /// by `pose`, grown by `extra` (the other link's radius): the segment's exact distance
+    /// minus the radii.
+    #[inline]
+    fn polytope_distance(&self, pose: &DPose2, shape: &dyn Shape, extra: f64) -> f64 {
+        (separation(&identity(), &self.segment, pose, shape) - self.radius - extra).max(0.0)
     }
 }
 
@@ -88,9 +104,9 @@ impl PolygonShape {
     }
 
     /// Exact distance between the segment (`radius == 0`) or capsule `[start, end]` and the solid
-    /// polygon, through `parry2d_f64::query::distance`; `0` in contact. Parts whose bounding
-    /// circle is already farther than the best distance so far are skipped (that cannot change
-    /// the minimum).
+    /// polygon, through `parry2d_f64::query::distance` from the segment to each convex part,
+    /// minus the radius; `0` in contact. Parts whose bounding circle is already farther than the
+    /// best distance so far are skipped (that cannot change the minimum).
     pub(crate) fn distance(&self, start: Point2<f64>, end: Point2<f64>, radius: f64) -> f64 {
         let link = LinkShape::new(start, end, radius);
         let id = identity();
@@ -100,7 +116,7 @@ impl PolygonShape {
             if lower >= best {
                 continue;
             }
-            best = best.min(separation(&id, link.shape(), &id, part));
+            best = best.min(link.polytope_distance(&id, part, 0.0));
             if best <= 0.0 {
                 return 0.0;
             }
@@ -109,8 +125,9 @@ impl PolygonShape {
     }
 
     /// Whether the segment or capsule `[start, end]` touches the solid polygon (touching
-    /// counts), through `parry2d_f64::query::intersection_test` on the parts whose bounding
-    /// circle it reaches.
+    /// counts), on the parts whose bounding circle it reaches: a segment through
+    /// `parry2d_f64::query::intersection_test`, a capsule as "segment distance ≤ radius"
+    /// (exact, unlike GJK on the rounded capsule, which is fuzzy at the 1e-9 m level).
     pub(crate) fn intersects(&self, start: Point2<f64>, end: Point2<f64>, radius: f64) -> bool {
         let mut link = None;
         let id = identity();
@@ -120,7 +137,12 @@ impl PolygonShape {
                 continue;
             }
             let link = link.get_or_insert_with(|| LinkShape::new(start, end, radius));
-            if touch(&id, link.shape(), &id, part) {
+            let touching = if radius > 0.0 {
+                separation(&id, &link.segment, &id, part) <= radius
+            } else {
+                touch(&id, &link.segment, &id, part)
+            };
+            if touching {
                 return true;
             }
         }
@@ -156,7 +178,9 @@ enum ParryObstacle {
 /// Every link is a parry [`Segment`] (a [`Capsule`] when the arm has a link radius), every disc a
 /// parry [`Ball`], every polygon its convex parts as parry [`ConvexPolygon`]s; contacts come from
 /// `parry2d_f64::query::intersection_test` and the clearance from `parry2d_f64::query::distance`,
-/// with no culling or closed-form shortcut of its own. Self-collision (when the world enables it)
+/// with no culling or closed-form shortcut of its own. (Distances from a capsule to a polygon or
+/// another link are parry's distance from its segment minus the radius, which is the same
+/// number exactly; parry's GJK on the rounded capsule itself converges only to about 1e-9 m.) Self-collision (when the world enables it)
 /// tests every pair of non-adjacent links (`|i − j| ≥ 2`) the same way.
 ///
 /// # Example
@@ -220,7 +244,7 @@ impl Parry {
             ParryObstacle::Ball(ball, pose) => separation(&id, link.shape(), pose, ball),
             ParryObstacle::Parts(parts) => parts
                 .iter()
-                .map(|p| separation(&id, link.shape(), &id, p))
+                .map(|p| link.polytope_distance(&id, p, 0.0))
                 .fold(f64::INFINITY, f64::min),
         }
     }
@@ -237,9 +261,8 @@ impl Parry {
         a: (Point2<f64>, Point2<f64>),
         b: (Point2<f64>, Point2<f64>),
     ) -> f64 {
-        let id = identity();
         let (sa, sb) = (self.link_shape(a.0, a.1), self.link_shape(b.0, b.1));
-        separation(&id, sa.shape(), &id, sb.shape())
+        sa.polytope_distance(&identity(), &sb.segment, sb.radius)
     }
 
     /// The clearance of the whole arm at `q`: the smallest distance from a link to an obstacle
