@@ -1,1 +1,89 @@
-fn main() {}
+//! C-space and task-space map benches on the seed scene (issue 3's targets: 1024² under 0.5 ms
+//! row-interval and under 2 ms per-cell exact, 4096² row-interval under 3 ms, per-cell tree under
+//! 15 ms at 1024²).
+//!
+//! Run: `cargo bench --bench map -- --warm-up-time 1 --measurement-time 3`
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use cspace_arm::{AngleConvention, PlanarArm};
+use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
+use cspace_map::{MapRequest, Method, Progress, TaskRequest, build_map, task_map};
+use nalgebra::Point2;
+use std::hint::black_box;
+
+/// The seed scene, built in code: base (0.5, 0.5), links 0.25 and 0.25, absolute angles.
+fn seed_world() -> World {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+        .expect("arm")
+        .with_convention(AngleConvention::Absolute);
+    let discs = [
+        ((0.1913, 0.6968), 0.0940),
+        ((0.3439, 0.2629), 0.0619),
+        ((0.8486, 0.5216), 0.1002),
+    ];
+    let obstacles = discs
+        .iter()
+        .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+        .collect();
+    World::new(arm, obstacles)
+}
+
+fn bench_group(
+    c: &mut Criterion,
+    name: &str,
+    checker: &dyn CollisionChecker,
+    method: Method,
+    sizes: &[usize],
+) {
+    let mut group = c.benchmark_group(name);
+    for &n in sizes {
+        if n >= 4096 {
+            group.sample_size(10);
+        }
+        let req = MapRequest::new(n).method(method).progress(Progress::Hidden);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &req, |b, req| {
+            b.iter(|| black_box(build_map(checker, req).expect("map")))
+        });
+    }
+    group.finish();
+}
+
+fn maps(c: &mut Criterion) {
+    let world = seed_world();
+    let exact = Exact::new(world.clone());
+    let tree = CircleTree::new(world, CircleTree::DEFAULT_DEPTH);
+    bench_group(
+        c,
+        "cspace/row-interval",
+        &exact,
+        Method::RowInterval,
+        &[256, 1024, 4096],
+    );
+    bench_group(
+        c,
+        "cspace/per-cell-exact",
+        &exact,
+        Method::PerCell,
+        &[256, 1024, 4096],
+    );
+    bench_group(
+        c,
+        "cspace/per-cell-tree",
+        &tree,
+        Method::PerCell,
+        &[256, 1024, 4096],
+    );
+
+    let mut group = c.benchmark_group("taskspace/exact");
+    for w in [256, 512] {
+        let req = TaskRequest::new(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0), w)
+            .progress(Progress::Hidden);
+        group.bench_with_input(BenchmarkId::from_parameter(w), &req, |b, req| {
+            b.iter(|| black_box(task_map(&exact, req).expect("task map")))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, maps);
+criterion_main!(benches);

@@ -1,0 +1,48 @@
+//! Quick timing of the map builders on the seed scene (the criterion bench is `benches/map.rs`
+//! at the workspace root): `cargo run --release -p cspace-map --example timing`.
+
+use cspace_arm::{AngleConvention, PlanarArm};
+use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
+use cspace_map::{MapRequest, Method, Progress, build_map};
+use nalgebra::Point2;
+use std::time::Instant;
+
+fn main() {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+        .expect("arm")
+        .with_convention(AngleConvention::Absolute);
+    let obstacles = [
+        ((0.1913, 0.6968), 0.0940),
+        ((0.3439, 0.2629), 0.0619),
+        ((0.8486, 0.5216), 0.1002),
+    ]
+    .iter()
+    .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+    .collect();
+    let world = World::new(arm, obstacles);
+    let exact = Exact::new(world.clone());
+    let tree = CircleTree::new(world, CircleTree::DEFAULT_DEPTH);
+    let runs: [(&str, &dyn CollisionChecker, Method); 3] = [
+        ("row-interval", &exact, Method::RowInterval),
+        ("per-cell exact", &exact, Method::PerCell),
+        ("per-cell tree", &tree, Method::PerCell),
+    ];
+    for (name, checker, method) in runs {
+        for n in [256usize, 1024, 4096] {
+            let req = MapRequest::new(n).method(method).progress(Progress::Hidden);
+            let reps = (1 << 24) / (n * n) + 2;
+            let mut best = f64::INFINITY;
+            for _ in 0..reps {
+                let t = Instant::now();
+                let m = build_map(checker, &req).expect("map");
+                best = best.min(t.elapsed().as_secs_f64());
+                std::hint::black_box(m);
+            }
+            println!(
+                "{name:16} {n:5}²: {:9.3} ms ({:.2} ns/cell)",
+                best * 1e3,
+                best * 1e9 / (n * n) as f64
+            );
+        }
+    }
+}
