@@ -62,7 +62,7 @@
 //! let bad = Scene::from_toml_str("[arm]\nbase = [0, 0]\nlinks = [1.0, -2.0]\n", "bad.toml");
 //! let err = bad.unwrap_err();
 //! assert_eq!(err.field, "arm.links[1]");
-//! assert!(err.to_string().starts_with("bad.toml: arm.links[1]: link length -2 is not allowed"));
+//! assert!(err.to_string().starts_with("bad.toml: arm.links[1]: link length -2.0 is not allowed"));
 //! # Ok::<(), cspace_scene::SceneError>(())
 //! ```
 
@@ -205,8 +205,11 @@ impl Scene {
     /// Parses and validates a TOML scene; `origin` (a file name) is used in errors and gives the
     /// default name.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| syntax_error_toml(text, origin, "(document)", e))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            let mut err = syntax_error_toml(text, origin, "(document)", e);
+            err.message = format!("not valid TOML: {}", err.message);
+            err
+        })?;
         let raw: raw::RawScene = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_field(e.path());
             syntax_error_toml(text, origin, &field, e.into_inner())
@@ -218,7 +221,7 @@ impl Scene {
     /// `workspace`, `obstacles`, `query`).
     pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
         let json_err = |field: String, e: serde_json::Error| {
-            let location = (e.line() > 0).then_some(Location {
+            let location = (e.line() > 0 && !text.trim().is_empty()).then_some(Location {
                 line: e.line(),
                 column: e.column(),
             });
@@ -230,6 +233,19 @@ impl Scene {
                 kind: ErrorKind::Syntax,
             }
         };
+        if let Some(first) = text.trim_start().chars().next()
+            && first != '{'
+        {
+            return Err(SceneError {
+                file: origin.to_owned(),
+                field: "(document)".to_owned(),
+                message: format!(
+                    "a JSON scene is one object {{\"arm\": {{...}}, ...}}, the text starts with `{first}`"
+                ),
+                location: Some(Location { line: 1, column: 1 }),
+                kind: ErrorKind::Syntax,
+            });
+        }
         let mut de = serde_json::Deserializer::from_str(text);
         let raw: raw::RawScene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let field = path_field(e.path());
@@ -350,12 +366,8 @@ fn path_field(path: &serde_path_to_error::Path) -> String {
                 }
                 out.push_str(key);
             }
-            Segment::Unknown => {
-                if !out.is_empty() {
-                    out.push('.');
-                }
-                out.push('?');
-            }
+            // Where the parser did not know the field (a syntax error), say nothing.
+            Segment::Unknown => {}
         }
     }
     if out.is_empty() {
@@ -388,9 +400,14 @@ fn json_message(e: &serde_json::Error, text: &str) -> String {
     }
     // serde_json appends " at line L column C"; the location is kept separately.
     let full = e.to_string();
-    match full.rfind(" at line ") {
+    let message = match full.rfind(" at line ") {
         Some(i) => full[..i].to_owned(),
         None => full,
+    };
+    if e.is_syntax() || e.is_eof() {
+        format!("not valid JSON: {message}")
+    } else {
+        message
     }
 }
 

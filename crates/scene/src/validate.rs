@@ -30,7 +30,7 @@ impl Ctx<'_> {
             return Err(self.err(
                 field,
                 format!(
-                    "{what} {value} is not allowed: it must be a finite number {rule} and at most {MAX_COORDINATE:e} m"
+                    "{what} {value:?} is not allowed: it must be a finite number {rule} and at most {MAX_COORDINATE:e} m"
                 ),
             ));
         }
@@ -43,7 +43,7 @@ impl Ctx<'_> {
             return Err(self.err(
                 field,
                 format!(
-                    "coordinate {value} is not allowed: coordinates must be finite numbers within ±{MAX_COORDINATE:e} m"
+                    "coordinate {value:?} is not allowed: coordinates must be finite numbers within ±{MAX_COORDINATE:e} m"
                 ),
             ));
         }
@@ -324,7 +324,7 @@ pub(crate) fn check_configuration(
         if !a.is_finite() {
             return Err(ctx.err(
                 format!("{field}[{j}]"),
-                format!("angle {a} is not allowed: angles must be finite numbers (radians)"),
+                format!("angle {a:?} is not allowed: angles must be finite numbers (radians)"),
             ));
         }
         if let Some(l) = limit
