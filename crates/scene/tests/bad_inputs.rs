@@ -424,8 +424,8 @@ fn cases() -> Vec<(&'static str, String, &'static str, Vec<&'static str>)> {
         ),
         (
             "goal outside limits",
-            format!(
-                "[arm]\nbase = [0.5, 0.5]\nlinks = [0.25, 0.25]\nlimits = [[-1.0, 1.0], [-1.0, 1.0]]\n[query]\nstart = [0.0, 0.0]\ngoal = [0.5, 2.0]\n"
+            arm_with(
+                "limits = [[-1.0, 1.0], [-1.0, 1.0]]\n[query]\nstart = [0.0, 0.0]\ngoal = [0.5, 2.0]",
             ),
             "query.goal[1]",
             vec!["outside joint 1's limits", "[-1.0, 1.0]"],
