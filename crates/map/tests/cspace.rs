@@ -30,19 +30,36 @@ fn near_boundary(checker: &dyn CollisionChecker, map: &CspaceMap, idx: &[usize],
     })
 }
 
-/// Compares two maps cell for cell; mismatches are allowed only within 1e-9 rad of an
-/// interval end. Returns the number of mismatches.
+/// Compares two maps cell for cell (word by word, then the differing bits); mismatches are
+/// allowed only within 1e-9 rad of an interval end. Returns the number of mismatches.
 fn assert_agree(checker: &dyn CollisionChecker, a: &CspaceMap, b: &CspaceMap, what: &str) -> usize {
     assert_eq!(a.len(), b.len());
+    let n = a.resolution();
     let mut mismatches = 0;
-    for ((idx, x), (_, y)) in a.iter().zip(b.iter()) {
-        if x != y {
-            mismatches += 1;
-            assert!(
-                near_boundary(checker, a, &idx, 1e-9),
-                "{what}: cell {idx:?} differs ({x} vs {y}) away from any interval end, q = {:?}",
-                a.configuration(&idx)
-            );
+    for r in 0..a.rows() {
+        for (w, (&x, &y)) in a.row_bits(r).iter().zip(b.row_bits(r)).enumerate() {
+            let mut diff = x ^ y;
+            while diff != 0 {
+                let bit = diff.trailing_zeros() as usize;
+                diff &= diff - 1;
+                let j = w * 64 + bit;
+                assert!(j < n, "padding bit set");
+                let mut idx = vec![0; a.dims()];
+                let mut rest = r;
+                for k in (0..a.dims() - 1).rev() {
+                    idx[k] = rest % n;
+                    rest /= n;
+                }
+                idx[a.dims() - 1] = j;
+                mismatches += 1;
+                assert!(
+                    near_boundary(checker, a, &idx, 1e-9),
+                    "{what}: cell {idx:?} differs ({} vs {}) away from any interval end, q = {:?}",
+                    a.collides(&idx),
+                    b.collides(&idx),
+                    a.configuration(&idx)
+                );
+            }
         }
     }
     mismatches
@@ -51,7 +68,7 @@ fn assert_agree(checker: &dyn CollisionChecker, a: &CspaceMap, b: &CspaceMap, wh
 #[test]
 fn row_interval_equals_per_cell_on_the_seed_scene() {
     let exact = Exact::new(seed_world());
-    for n in [64, 256, 1000] {
+    for n in [64, 256, 1000, 4096] {
         let ri = build(&exact, n, None);
         assert_eq!(
             ri.method(),
@@ -74,7 +91,8 @@ fn row_interval_equals_per_cell_on_random_disc_scenes() {
         let n = rng.random_range(40..200);
         let ri = build(&exact, n, Some(Method::RowInterval));
         let pc = build(&exact, n, Some(Method::PerCell));
-        assert_agree(&exact, &ri, &pc, "random discs");
+        let m = assert_agree(&exact, &ri, &pc, "random discs");
+        assert!(m * 10_000 <= n * n, "{m} mismatches of {}", n * n);
     }
 }
 
@@ -87,8 +105,60 @@ fn row_interval_equals_per_cell_with_polygons_and_limits() {
         let n = rng.random_range(40..150);
         let ri = build(&exact, n, Some(Method::RowInterval));
         let pc = build(&exact, n, Some(Method::PerCell));
-        assert_agree(&exact, &ri, &pc, "polygons and limits");
+        let m = assert_agree(&exact, &ri, &pc, "polygons and limits");
+        assert!(m * 10_000 <= n * n, "{m} mismatches of {}", n * n);
     }
+}
+
+#[test]
+fn row_interval_handles_polygons_the_second_link_sweeps() {
+    // Polygons only, placed where link 2 reaches them but the base does not touch them, so
+    // most rows are partly blocked by polygon arcs (edges, and with a link radius the offset
+    // edges and vertex discs).
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut partial_rows = 0;
+    for round in 0..24 {
+        let conv = if round % 2 == 0 {
+            AngleConvention::Absolute
+        } else {
+            AngleConvention::Relative
+        };
+        let radius = if round % 3 == 0 {
+            0.0
+        } else {
+            rng.random_range(0.005..0.03)
+        };
+        let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.2, 0.25])
+            .expect("arm")
+            .with_convention(conv)
+            .with_link_radius(radius)
+            .expect("radius");
+        let obstacles = (0..rng.random_range(1..4))
+            .map(|_| {
+                let a = rng.random_range(0.0..TAU);
+                let d = rng.random_range(0.25..0.45);
+                let c = Point2::new(0.5 + d * a.cos(), 0.5 + d * a.sin());
+                let size = rng.random_range(0.03..0.1);
+                Obstacle::Polygon(common::random_polygon(&mut rng, c, size))
+            })
+            .collect();
+        let exact = Exact::new(World::new(arm, obstacles));
+        let n = 160;
+        let ri = build(&exact, n, Some(Method::RowInterval));
+        let pc = build(&exact, n, Some(Method::PerCell));
+        let m = assert_agree(&exact, &ri, &pc, "polygons");
+        assert!(m * 10_000 <= n * n, "{m} mismatches");
+        partial_rows += (0..n)
+            .filter(|&i| {
+                let c = (0..n).filter(|&j| ri.collides2(i, j)).count();
+                c > 0 && c < n
+            })
+            .count();
+    }
+    assert!(
+        partial_rows > 24 * 40,
+        "only {partial_rows} partly blocked rows"
+    );
 }
 
 #[test]
