@@ -1,0 +1,393 @@
+//! Motion validation: whether the straight joint-space motion between two configurations (the
+//! short way round on wrapping joints) is collision-free.
+//!
+//! Two modes, [`EdgeMode::Discrete`] and [`EdgeMode::Certified`].
+//!
+//! # Discrete
+//! Configurations along the edge are checked at a joint-space (L2) step of at most
+//! `resolution`: the ends first, then the interior points in bisection (van der Corput) order,
+//! stopping at the first collision. A thin obstacle between two checked points is missed.
+//!
+//! # Certified (conservative advancement)
+//! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
+//! difference. For each link `i` let `Bᵢ` bound how far any point of link `i` (its capsule
+//! included) moves per unit of `t` ([`PlanarArm::link_motion_bounds`] of `Δ`):
+//!
+//! - **relative angles**: turning joint `j` carries every later link along arcs of radius at most
+//!   `rⱼ`, the distance from joint `j` to the farthest point it carries on link `i`, so
+//!   `Bᵢ = Σ_{j≤i} (l_j + … + l_i + ρ)·|Δθⱼ|` with `ρ` the capsule radius;
+//! - **absolute angles**: `θⱼ` turns link `j` about its own start and only translates the links
+//!   beyond it, so `Bᵢ = Σ_{j<i} l_j·|Δθⱼ| + (l_i + ρ)·|Δθᵢ|`;
+//! - **capsules**: every point within `ρ` of the segment moves with it, which is the `+ ρ` above
+//!   (for segments `ρ = 0`).
+//!
+//! Chords are shorter than arcs, so over a sub-motion of length `s` (in `t`) no point of link `i`
+//! moves farther than `s·Bᵢ`. If link `i` has clearance `cᵢ` at `q(t)` (the distance to the
+//! nearest obstacle, from [`Exact::link_clearances_into`]), it cannot touch an obstacle while
+//! `s·Bᵢ < cᵢ`. With self-collision on, the distance between links `i` and `j` shrinks at most
+//! by `s·(Bᵢ + Bⱼ)`, so the step uses `Bᵢ + Mᵢ` with `Mᵢ` the largest bound of a link that can
+//! touch link `i`. A probe at `t` therefore certifies the interval
+//! `|t' − t| ≤ r(t) = min_i cᵢ / (Bᵢ + Mᵢ)` (shrunk by a factor `1 − 10⁻⁶`).
+//!
+//! The validator certifies `[0, r(0)]` and `[1 − r(1), 1]` from the ends, then probes the middle
+//! of every gap left, breadth first (collisions are found early), splitting it around the
+//! certified interval of the probe. A probe whose clearance falls under
+//! [`CERTIFIED_EPSILON`] refuses the edge as colliding, which makes the process terminate: every
+//! accepted probe certifies at least `ε / max_i(Bᵢ + Mᵢ)` either way, so gaps shorter than twice
+//! that always close. The number of probes per edge is bounded too
+//! ([`MotionValidator::with_probe_limit`]); an edge that exceeds it is refused.
+//!
+//! An edge accepted in certified mode is collision-free along its whole continuous motion under
+//! the exact geometry of the checker's world.
+
+use crate::PlanError;
+use cspace_arm::{JointSpace, PlanarArm};
+use cspace_collision::{CollisionChecker, Exact};
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+
+/// Certified mode refuses every configuration whose clearance is below this many metres.
+pub const CERTIFIED_EPSILON: f64 = 1e-9;
+
+/// Shrink factor applied to each certified interval, so its ends keep a positive clearance.
+const SHRINK: f64 = 1.0 - 1e-6;
+
+/// How edges (straight joint-space motions) are validated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "lowercase")]
+pub enum EdgeMode {
+    /// Check configurations along the edge at this joint-space (L2) step, in radians.
+    Discrete {
+        /// The step, `> 0`.
+        resolution: f64,
+    },
+    /// Conservative advancement with the exact back end: accepted edges are collision-free
+    /// along their whole motion. The default.
+    #[default]
+    Certified,
+}
+
+impl EdgeMode {
+    /// The default discrete step: 0.01 rad.
+    pub const DEFAULT_RESOLUTION: f64 = 0.01;
+
+    /// Discrete checking at the default step.
+    pub fn discrete() -> Self {
+        EdgeMode::Discrete {
+            resolution: Self::DEFAULT_RESOLUTION,
+        }
+    }
+
+    /// The mode's short name: `"discrete"` or `"certified"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EdgeMode::Discrete { .. } => "discrete",
+            EdgeMode::Certified => "certified",
+        }
+    }
+
+    /// Checks the parameters: a discrete resolution must be finite and `> 0`.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if let EdgeMode::Discrete { resolution } = *self
+            && (!resolution.is_finite() || resolution <= 0.0)
+        {
+            return Err(PlanError::BadParameter {
+                name: "resolution",
+                value: resolution.to_string(),
+                rule: "the discrete edge step must be a finite number > 0",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl std::str::FromStr for EdgeMode {
+    type Err = String;
+    /// `"discrete"` (at the default step) or `"certified"`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "discrete" => Ok(EdgeMode::discrete()),
+            "certified" => Ok(EdgeMode::Certified),
+            other => Err(format!(
+                "unknown edge mode `{other}`: expected discrete or certified"
+            )),
+        }
+    }
+}
+
+/// Validates configurations and edges against a collision checker in one [`EdgeMode`], and
+/// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
+/// or a clearance computation).
+///
+/// In certified mode it builds an [`Exact`] back end over the checker's world for clearances;
+/// a configuration is valid when the checker calls it free and its exact clearance is at least
+/// [`CERTIFIED_EPSILON`].
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, Exact, Obstacle, World};
+/// use cspace_prm::{EdgeMode, MotionValidator};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+/// let disc = Circle::new(Point2::new(0.0, 1.5), 0.1)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let mut v = MotionValidator::new(&exact, EdgeMode::Certified)?;
+/// // Turning from pointing right to pointing up is fine: the disc is beyond the link's reach.
+/// assert!(v.motion_valid(&[0.0], &[1.5]));
+/// assert!(v.checks() > 0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct MotionValidator<'a> {
+    checker: &'a dyn CollisionChecker,
+    exact: Option<Exact>,
+    checker_is_exact: bool,
+    arm: PlanarArm,
+    space: JointSpace,
+    mode: EdgeMode,
+    self_collision: bool,
+    checks: u64,
+    probe_limit: usize,
+    dim: usize,
+    // Scratch.
+    q: Vec<f64>,
+    delta: Vec<f64>,
+    bounds: Vec<f64>,
+    clear: Vec<f64>,
+    ca: Vec<f64>,
+    cb: Vec<f64>,
+    ints: VecDeque<(u32, u32)>,
+    gaps: VecDeque<(f64, f64)>,
+}
+
+impl<'a> MotionValidator<'a> {
+    /// The default bound on probes per certified edge.
+    pub const DEFAULT_PROBE_LIMIT: usize = 100_000;
+
+    /// A validator over `checker` in `mode`. Fails on a bad discrete resolution.
+    pub fn new(checker: &'a dyn CollisionChecker, mode: EdgeMode) -> Result<Self, PlanError> {
+        mode.validate()?;
+        let world = checker.world();
+        let arm = world.arm().clone();
+        let dim = arm.dof();
+        let exact = match mode {
+            EdgeMode::Certified => Some(Exact::new(world.clone())),
+            EdgeMode::Discrete { .. } => None,
+        };
+        Ok(Self {
+            checker,
+            exact,
+            checker_is_exact: checker.name() == "exact",
+            space: arm.joint_space(),
+            self_collision: world.self_collision(),
+            arm,
+            mode,
+            checks: 0,
+            probe_limit: Self::DEFAULT_PROBE_LIMIT,
+            dim,
+            q: vec![0.0; dim],
+            delta: vec![0.0; dim],
+            bounds: vec![0.0; dim],
+            clear: vec![0.0; dim],
+            ca: vec![0.0; dim],
+            cb: vec![0.0; dim],
+            ints: VecDeque::new(),
+            gaps: VecDeque::new(),
+        })
+    }
+
+    /// The same validator with at most `limit` probes per certified edge (at least 1).
+    pub fn with_probe_limit(mut self, limit: usize) -> Self {
+        self.probe_limit = limit.max(1);
+        self
+    }
+
+    /// The edge mode.
+    pub fn mode(&self) -> EdgeMode {
+        self.mode
+    }
+
+    /// The joint space of the checker's arm.
+    pub fn space(&self) -> &JointSpace {
+        &self.space
+    }
+
+    /// The collision checker.
+    pub fn checker(&self) -> &'a dyn CollisionChecker {
+        self.checker
+    }
+
+    /// Collision checks made so far.
+    pub fn checks(&self) -> u64 {
+        self.checks
+    }
+
+    /// Number of joints.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Whether `q` is valid in this mode (see the type's docs).
+    pub fn is_valid(&mut self, q: &[f64]) -> bool {
+        let mut c = std::mem::take(&mut self.clear);
+        let ok = self.valid_with_clearances(q, &mut c);
+        self.clear = c;
+        ok
+    }
+
+    /// Whether `q` is valid; in certified mode the per-link clearances go into `out` (length
+    /// `dim`), in discrete mode `out` is left alone.
+    pub fn valid_with_clearances(&mut self, q: &[f64], out: &mut [f64]) -> bool {
+        self.checks += 1;
+        if self.exact.is_none() || !self.checker_is_exact {
+            if self.checker.collides(q) {
+                return false;
+            }
+            if self.exact.is_none() {
+                return true;
+            }
+            self.checks += 1;
+        }
+        let Some(exact) = &self.exact else {
+            return true;
+        };
+        exact.link_clearances_into(q, out);
+        out.iter().all(|&c| c >= CERTIFIED_EPSILON)
+    }
+
+    /// Whether the motion from `a` to `b` (the short way round) is valid, ends included.
+    pub fn motion_valid(&mut self, a: &[f64], b: &[f64]) -> bool {
+        let mut ca = std::mem::take(&mut self.ca);
+        let mut cb = std::mem::take(&mut self.cb);
+        let ok = self.valid_with_clearances(a, &mut ca)
+            && self.valid_with_clearances(b, &mut cb)
+            && self.motion_valid_between(a, &ca, b, &cb);
+        self.ca = ca;
+        self.cb = cb;
+        ok
+    }
+
+    /// Whether the motion from `a` to `b` is valid, given that both ends are valid; in
+    /// certified mode `ca` and `cb` are their per-link clearances (ignored in discrete mode).
+    pub fn motion_valid_between(&mut self, a: &[f64], ca: &[f64], b: &[f64], cb: &[f64]) -> bool {
+        self.space.difference_into(a, b, &mut self.delta);
+        match self.mode {
+            EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
+            EdgeMode::Certified => self.certified(a, ca, cb),
+        }
+    }
+
+    fn discrete(&mut self, a: &[f64], resolution: f64) -> bool {
+        let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+        let n = (len / resolution).ceil();
+        if n < 2.0 {
+            return true;
+        }
+        let n = if n > u32::MAX as f64 {
+            u32::MAX
+        } else {
+            n as u32
+        };
+        self.ints.clear();
+        self.ints.push_back((0, n));
+        let inv = 1.0 / n as f64;
+        while let Some((lo, hi)) = self.ints.pop_front() {
+            if hi - lo < 2 {
+                continue;
+            }
+            let mid = lo + (hi - lo) / 2;
+            let t = mid as f64 * inv;
+            for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
+                *q = x + t * d;
+            }
+            self.checks += 1;
+            if self.checker.collides(&self.q) {
+                return false;
+            }
+            self.ints.push_back((lo, mid));
+            self.ints.push_back((mid, hi));
+        }
+        true
+    }
+
+    /// The certified half-width (in `t`) around a configuration with clearances `c`.
+    #[inline]
+    fn radius(&self, c: &[f64]) -> f64 {
+        let mut r = f64::INFINITY;
+        for (i, &ci) in c.iter().enumerate().take(self.dim) {
+            let mut b = self.bounds[i];
+            if self.self_collision {
+                let mut m: f64 = 0.0;
+                for j in 0..self.dim {
+                    if j + 1 < i || j > i + 1 {
+                        m = m.max(self.bounds[j]);
+                    }
+                }
+                b += m;
+            }
+            if b > 0.0 {
+                r = r.min(ci / b);
+            }
+        }
+        r * SHRINK
+    }
+
+    fn certified(&mut self, a: &[f64], ca: &[f64], cb: &[f64]) -> bool {
+        let Some(exact) = self.exact.take() else {
+            return false;
+        };
+        let ok = self.certified_with(&exact, a, ca, cb);
+        self.exact = Some(exact);
+        ok
+    }
+
+    fn certified_with(&mut self, exact: &Exact, a: &[f64], ca: &[f64], cb: &[f64]) -> bool {
+        if ca
+            .iter()
+            .chain(cb)
+            .any(|&c| c.is_nan() || c < CERTIFIED_EPSILON)
+        {
+            return false;
+        }
+        let mut bounds = std::mem::take(&mut self.bounds);
+        self.arm.link_motion_bounds(&self.delta, &mut bounds);
+        self.bounds = bounds;
+        let lo = self.radius(ca);
+        let hi = 1.0 - self.radius(cb);
+        if lo >= hi {
+            return true;
+        }
+        self.gaps.clear();
+        self.gaps.push_back((lo, hi));
+        let mut probes = 0usize;
+        let mut clear = std::mem::take(&mut self.clear);
+        let mut ok = true;
+        while let Some((lo, hi)) = self.gaps.pop_front() {
+            probes += 1;
+            if probes > self.probe_limit {
+                ok = false;
+                break;
+            }
+            let m = 0.5 * (lo + hi);
+            for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
+                *q = x + m * d;
+            }
+            self.checks += 1;
+            exact.link_clearances_into(&self.q, &mut clear);
+            if clear.iter().any(|&c| c.is_nan() || c < CERTIFIED_EPSILON) {
+                ok = false;
+                break;
+            }
+            let r = self.radius(&clear);
+            if m - r > lo {
+                self.gaps.push_back((lo, m - r));
+            }
+            if m + r < hi {
+                self.gaps.push_back((m + r, hi));
+            }
+        }
+        self.clear = clear;
+        ok
+    }
+}

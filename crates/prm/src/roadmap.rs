@@ -1,0 +1,481 @@
+//! Roadmaps: collision-free samples joined to their nearest neighbours by valid edges.
+
+use crate::{EdgeMode, KdTree, MotionValidator, PlanError, Stats};
+use cspace_arm::JointSpace;
+use cspace_collision::CollisionChecker;
+use petgraph::graph::{NodeIndex, UnGraph};
+use petgraph::unionfind::UnionFind;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Which roadmap planner.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Planner {
+    /// PRM: every node joined to its `k` nearest neighbours by checked edges.
+    #[default]
+    Prm,
+    /// PRM*: like PRM with `k = ⌈e·(1 + 1/d)·ln n⌉` for `n` nodes in `d` dimensions.
+    PrmStar,
+    /// Lazy PRM: the `k`-nearest graph with unchecked edges; a query checks the edges of the
+    /// path A* proposes, removes the invalid ones and searches again.
+    LazyPrm,
+}
+
+impl Planner {
+    /// Every planner.
+    pub const ALL: [Planner; 3] = [Planner::Prm, Planner::PrmStar, Planner::LazyPrm];
+
+    /// The planner's name: `"prm"`, `"prm-star"` or `"lazy-prm"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Planner::Prm => "prm",
+            Planner::PrmStar => "prm-star",
+            Planner::LazyPrm => "lazy-prm",
+        }
+    }
+}
+
+impl std::fmt::Display for Planner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Planner {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "prm" => Ok(Planner::Prm),
+            "prm-star" => Ok(Planner::PrmStar),
+            "lazy-prm" => Ok(Planner::LazyPrm),
+            other => Err(format!(
+                "unknown planner `{other}`: expected prm, prm-star or lazy-prm"
+            )),
+        }
+    }
+}
+
+/// Parameters of a roadmap.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PrmParams {
+    /// The planner.
+    pub planner: Planner,
+    /// Number of collision-free roadmap nodes (OMPL's milestones), not of draws. `≥ 1`.
+    pub samples: usize,
+    /// Neighbours per node for PRM and lazy PRM, and for connecting a query's start and goal.
+    /// `≥ 1`. PRM* computes its own for the roadmap.
+    pub k: usize,
+    /// Seed of the sampler: the same seed gives the same roadmap.
+    pub seed: u64,
+    /// How edges are validated.
+    pub edges: EdgeMode,
+    /// The most configurations sampling may draw; `None` means `max(100·samples, 10 000)`.
+    pub max_draws: Option<usize>,
+    /// The most search rounds (A* runs) of one lazy query.
+    pub max_lazy_rounds: usize,
+    /// The most probes one certified edge may take before it is refused.
+    pub probe_limit: usize,
+}
+
+impl Default for PrmParams {
+    fn default() -> Self {
+        Self {
+            planner: Planner::Prm,
+            samples: 1000,
+            k: 10,
+            seed: 0,
+            edges: EdgeMode::Certified,
+            max_draws: None,
+            max_lazy_rounds: 10_000,
+            probe_limit: MotionValidator::DEFAULT_PROBE_LIMIT,
+        }
+    }
+}
+
+impl PrmParams {
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |name, value: usize, rule| PlanError::BadParameter {
+            name,
+            value: value.to_string(),
+            rule,
+        };
+        if self.samples == 0 {
+            return Err(bad("samples", 0, "a roadmap needs at least one sample"));
+        }
+        if self.k == 0 {
+            return Err(bad("k", 0, "each node needs at least one neighbour"));
+        }
+        if self.max_draws == Some(0) {
+            return Err(bad("max_draws", 0, "the draw limit must be at least 1"));
+        }
+        if self.max_lazy_rounds == 0 {
+            return Err(bad(
+                "max_lazy_rounds",
+                0,
+                "a lazy query needs at least one round",
+            ));
+        }
+        if self.probe_limit == 0 {
+            return Err(bad(
+                "probe_limit",
+                0,
+                "a certified edge needs at least one probe",
+            ));
+        }
+        self.edges.validate()
+    }
+
+    /// The draw limit in force.
+    pub fn draw_limit(&self) -> usize {
+        self.max_draws
+            .unwrap_or_else(|| self.samples.saturating_mul(100).max(10_000))
+    }
+
+    /// The number of neighbours the roadmap joins each node to, for `n` nodes in `dim`
+    /// dimensions: `k`, or PRM*'s `⌈e·(1 + 1/d)·ln n⌉`.
+    pub fn roadmap_k(&self, n: usize, dim: usize) -> usize {
+        match self.planner {
+            Planner::PrmStar => {
+                let d = dim.max(1) as f64;
+                let n = n.max(2) as f64;
+                ((std::f64::consts::E * (1.0 + 1.0 / d) * n.ln()).ceil() as usize).max(1)
+            }
+            _ => self.k,
+        }
+    }
+}
+
+/// A roadmap node.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Node {
+    /// The configuration, in the arm's convention, wrapping angles in `[0, 2π)`.
+    pub q: Vec<f64>,
+}
+
+/// A roadmap edge.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Edge {
+    /// Its cost: the joint-space distance between its ends.
+    pub cost: f64,
+    /// Whether it has been validated (always, except lazy PRM edges not yet used).
+    pub checked: bool,
+}
+
+/// A probabilistic roadmap over one arm's joint space: an undirected petgraph graph of
+/// collision-free configurations and edges weighted by joint-space distance, with a
+/// wrap-aware kd-tree over its nodes.
+#[derive(Clone, Debug)]
+pub struct Roadmap {
+    pub(crate) graph: UnGraph<Node, Edge>,
+    pub(crate) params: PrmParams,
+    pub(crate) space: JointSpace,
+    pub(crate) fingerprint: String,
+    pub(crate) components: Vec<usize>,
+    pub(crate) component_count: usize,
+    pub(crate) index: KdTree,
+    /// Per-node per-link clearances (certified mode), NaN where not yet computed.
+    pub(crate) clearances: Vec<f64>,
+    pub(crate) draws: usize,
+    pub(crate) build_checks: u64,
+    pub(crate) build_ms: f64,
+}
+
+impl Roadmap {
+    /// The graph.
+    pub fn graph(&self) -> &UnGraph<Node, Edge> {
+        &self.graph
+    }
+
+    /// The parameters it was built with.
+    pub fn params(&self) -> &PrmParams {
+        &self.params
+    }
+
+    /// Its joint space.
+    pub fn space(&self) -> &JointSpace {
+        &self.space
+    }
+
+    /// The scene fingerprint the caller attached (empty unless set).
+    pub fn fingerprint(&self) -> &str {
+        &self.fingerprint
+    }
+
+    /// Attaches a scene fingerprint, saved with the roadmap and checked on loading.
+    pub fn set_fingerprint(&mut self, fingerprint: impl Into<String>) {
+        self.fingerprint = fingerprint.into();
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.graph.node_count()
+    }
+
+    /// Number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.graph.edge_count()
+    }
+
+    /// Number of connected components.
+    pub fn component_count(&self) -> usize {
+        self.component_count
+    }
+
+    /// The component label of every node, `0..component_count()`, labelled in node order.
+    pub fn components(&self) -> &[usize] {
+        &self.components
+    }
+
+    /// The configuration of node `i`.
+    pub fn config(&self, i: NodeIndex) -> &[f64] {
+        &self.graph[i].q
+    }
+
+    /// Configurations drawn while sampling.
+    pub fn draws(&self) -> usize {
+        self.draws
+    }
+
+    /// The neighbours per node used to build it.
+    pub fn k(&self) -> usize {
+        self.params.roadmap_k(self.node_count(), self.space.dim())
+    }
+
+    /// The `k` nodes nearest to `q` under the wrap-around metric, as `(distance, node)`.
+    pub fn nearest(&self, q: &[f64], k: usize) -> Vec<(f64, NodeIndex)> {
+        self.index
+            .nearest(q, k, None)
+            .into_iter()
+            .map(|(d, i)| (d, NodeIndex::new(i)))
+            .collect()
+    }
+
+    /// Build statistics: draws, nodes, edges, components, collision checks, build time.
+    pub fn stats(&self) -> Stats {
+        Stats {
+            samples: self.draws,
+            nodes: self.node_count(),
+            edges: self.edge_count(),
+            components: self.component_count,
+            collision_checks: self.build_checks,
+            build_ms: self.build_ms,
+            query_ms: 0.0,
+            smooth_ms: 0.0,
+        }
+    }
+
+    /// Recomputes the components from the current edges.
+    pub(crate) fn recompute_components(&mut self) {
+        let n = self.graph.node_count();
+        let mut uf = UnionFind::<usize>::new(n);
+        for e in self.graph.edge_indices() {
+            if let Some((a, b)) = self.graph.edge_endpoints(e) {
+                uf.union(a.index(), b.index());
+            }
+        }
+        let mut label = vec![usize::MAX; n];
+        let mut next = 0;
+        self.components = (0..n)
+            .map(|i| {
+                let r = uf.find_mut(i);
+                if label[r] == usize::MAX {
+                    label[r] = next;
+                    next += 1;
+                }
+                label[r]
+            })
+            .collect();
+        self.component_count = next;
+    }
+
+    /// The clearances of node `i`, computing them if needed (certified mode).
+    pub(crate) fn node_clearances(&mut self, i: usize, v: &mut MotionValidator<'_>) -> Vec<f64> {
+        let d = self.space.dim();
+        let slot = &mut self.clearances[i * d..(i + 1) * d];
+        if slot.iter().any(|c| c.is_nan()) {
+            let q = self.graph[NodeIndex::new(i)].q.clone();
+            if !v.valid_with_clearances(&q, slot) {
+                // A node that is not valid for this checker: no edge from it can be certified.
+                slot.fill(0.0);
+            }
+        }
+        slot.to_vec()
+    }
+
+    /// Assembles a roadmap from parts (used by building and loading).
+    pub(crate) fn assemble(
+        graph: UnGraph<Node, Edge>,
+        params: PrmParams,
+        space: JointSpace,
+        clearances: Option<Vec<f64>>,
+    ) -> Self {
+        let d = space.dim();
+        let mut flat = Vec::with_capacity(graph.node_count() * d);
+        for n in graph.node_weights() {
+            flat.extend_from_slice(&n.q);
+        }
+        let index = KdTree::from_flat(&space, flat);
+        let n = graph.node_count();
+        let mut r = Self {
+            graph,
+            params,
+            space,
+            fingerprint: String::new(),
+            components: Vec::new(),
+            component_count: 0,
+            index,
+            clearances: clearances.unwrap_or_else(|| vec![f64::NAN; n * d]),
+            draws: 0,
+            build_checks: 0,
+            build_ms: 0.0,
+        };
+        r.recompute_components();
+        r
+    }
+}
+
+/// Builds a roadmap over the free space of `checker`'s world.
+///
+/// Draws configurations uniformly (the torus for unlimited joints, the box for limited ones)
+/// from a `ChaCha8Rng` seeded with `params.seed` until `params.samples` of them are valid, then
+/// joins every node to its `k` nearest neighbours (exact, wrap-aware kd-tree) by edges
+/// validated in `params.edges` mode (lazy PRM: left unchecked). The same parameters give the
+/// same roadmap.
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, Exact, Obstacle, World};
+/// use cspace_prm::{PrmParams, build_roadmap};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+/// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let params = PrmParams { samples: 300, ..PrmParams::default() };
+/// let roadmap = build_roadmap(&exact, &params)?;
+/// assert_eq!(roadmap.node_count(), 300);
+/// assert!(roadmap.edge_count() > 300);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn build_roadmap(
+    checker: &dyn CollisionChecker,
+    params: &PrmParams,
+) -> Result<Roadmap, PlanError> {
+    params.validate()?;
+    let started = Instant::now();
+    let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
+    let space = v.space().clone();
+    let d = space.dim();
+    let certified = params.edges == EdgeMode::Certified;
+    let limit = params.draw_limit();
+
+    // Sampling.
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let mut flat = Vec::with_capacity(params.samples * d);
+    let mut clear = Vec::with_capacity(if certified { params.samples * d } else { 0 });
+    let mut q = vec![0.0; d];
+    let mut c = vec![f64::NAN; d];
+    let mut draws = 0;
+    let mut found = 0;
+    while found < params.samples {
+        if draws >= limit {
+            return Err(PlanError::DrawLimit {
+                draws,
+                found,
+                wanted: params.samples,
+            });
+        }
+        draws += 1;
+        space.sample_into(&mut rng, &mut q);
+        if v.valid_with_clearances(&q, &mut c) {
+            flat.extend_from_slice(&q);
+            if certified {
+                clear.extend_from_slice(&c);
+            }
+            found += 1;
+        }
+    }
+    let n = found;
+
+    // Neighbours.
+    let index = KdTree::from_flat(&space, flat.clone());
+    let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
+    let mut lists = vec![u32::MAX; n * k];
+    let mut buf = Vec::with_capacity(k);
+    for i in 0..n {
+        index.nearest_into(&flat[i * d..(i + 1) * d], k, Some(i), &mut buf);
+        for (slot, &(_, j)) in lists[i * k..(i + 1) * k].iter_mut().zip(&buf) {
+            *slot = j;
+        }
+    }
+
+    // Edges.
+    let mut graph = UnGraph::<Node, Edge>::with_capacity(n, n * k);
+    for i in 0..n {
+        graph.add_node(Node {
+            q: flat[i * d..(i + 1) * d].to_vec(),
+        });
+    }
+    let lazy = params.planner == Planner::LazyPrm;
+    let none: [f64; 0] = [];
+    for i in 0..n {
+        for &j in &lists[i * k..(i + 1) * k] {
+            if j == u32::MAX {
+                continue;
+            }
+            let j = j as usize;
+            // Each unordered pair once: from the lower index, or from the higher one when the
+            // lower does not list it.
+            if j < i && lists[j * k..(j + 1) * k].contains(&(i as u32)) {
+                continue;
+            }
+            let (a, b) = (&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d]);
+            let ok = lazy
+                || if certified {
+                    v.motion_valid_between(
+                        a,
+                        &clear[i * d..(i + 1) * d],
+                        b,
+                        &clear[j * d..(j + 1) * d],
+                    )
+                } else {
+                    v.motion_valid_between(a, &none, b, &none)
+                };
+            if ok {
+                graph.add_edge(
+                    NodeIndex::new(i),
+                    NodeIndex::new(j),
+                    Edge {
+                        cost: space.distance(a, b),
+                        checked: !lazy,
+                    },
+                );
+            }
+        }
+    }
+    let mut r = Roadmap {
+        graph,
+        params: params.clone(),
+        space,
+        fingerprint: String::new(),
+        components: Vec::new(),
+        component_count: 0,
+        index,
+        clearances: if certified {
+            clear
+        } else {
+            vec![f64::NAN; n * d]
+        },
+        draws,
+        build_checks: v.checks(),
+        build_ms: 0.0,
+    };
+    r.recompute_components();
+    r.build_ms = started.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
+}

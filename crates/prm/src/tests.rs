@@ -1,0 +1,843 @@
+//! Crate tests: worlds built in code, every path re-checked densely by an independent exact
+//! checker.
+
+use crate::*;
+use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
+use cspace_collision::{Circle, CollisionChecker, Exact, Hit, Obstacle, World};
+use nalgebra::Point2;
+use petgraph::graph::NodeIndex;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+const CLUTTER7: [(f64, f64, f64); 30] = [
+    (0.2837, 0.286, 0.041),
+    (0.47, 0.7808, 0.0549),
+    (0.5934, 0.1197, 0.0338),
+    (0.2094, 0.7826, 0.0246),
+    (0.0089, 0.0567, 0.0241),
+    (0.6944, 0.8753, 0.0284),
+    (0.9124, 0.036, 0.051),
+    (0.068, 0.0113, 0.0529),
+    (0.7984, 0.4163, 0.0336),
+    (0.2287, 0.015, 0.0276),
+    (0.209, 0.1148, 0.0587),
+    (0.0182, 0.0621, 0.0587),
+    (0.7629, 0.9356, 0.0304),
+    (0.5922, 0.0043, 0.0239),
+    (0.8432, 0.066, 0.0235),
+    (0.8837, 0.9051, 0.037),
+    (0.7893, 0.1971, 0.0415),
+    (0.8025, 0.4348, 0.0217),
+    (0.4604, 0.6727, 0.0527),
+    (0.2387, 0.701, 0.0409),
+    (0.6218, 0.8753, 0.044),
+    (0.4945, 0.3538, 0.0557),
+    (0.1852, 0.9732, 0.0292),
+    (0.0924, 0.2876, 0.0259),
+    (0.1958, 0.1, 0.0597),
+    (0.0714, 0.7019, 0.0477),
+    (0.4298, 0.9109, 0.0237),
+    (0.0022, 0.6155, 0.035),
+    (0.7903, 0.1241, 0.0505),
+    (0.6766, 0.235, 0.0235),
+];
+
+fn discs(list: &[(f64, f64, f64)]) -> Vec<Obstacle> {
+    list.iter()
+        .map(|&(x, y, r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+        .collect()
+}
+
+/// The original study's problem: absolute angles.
+fn seed_world(convention: AngleConvention, radius: f64) -> World {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+        .expect("arm")
+        .with_convention(convention)
+        .with_link_radius(radius)
+        .expect("radius");
+    World::new(
+        arm,
+        discs(&[
+            (0.1913, 0.6968, 0.0940),
+            (0.3439, 0.2629, 0.0619),
+            (0.8486, 0.5216, 0.1002),
+        ]),
+    )
+}
+
+fn clutter7_world() -> World {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.5 / 7.0; 7]).expect("arm");
+    World::new(arm, discs(&CLUTTER7))
+}
+
+const SEED_START: [f64; 2] = [FRAC_PI_2, FRAC_PI_2];
+const SEED_GOAL: [f64; 2] = [PI, PI];
+
+/// Re-checks a path at steps of at most 1e-4 rad along each segment (the short way round):
+/// returns (colliding waypoints, colliding segments).
+fn dense_collisions(world: &World, path: &Path) -> (usize, usize) {
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let bad_points = path.configs.iter().filter(|q| exact.collides(q)).count();
+    let mut bad_segments = 0;
+    let mut q = vec![0.0; space.dim()];
+    for w in path.configs.windows(2) {
+        let n = (space.distance(&w[0], &w[1]) / 1e-4).ceil().max(1.0) as usize;
+        for i in 0..=n {
+            space.interpolate_into(&w[0], &w[1], i as f64 / n as f64, &mut q);
+            if exact.collides(&q) {
+                bad_segments += 1;
+                break;
+            }
+        }
+    }
+    (bad_points, bad_segments)
+}
+
+fn check_path_shape(space: &JointSpace, path: &Path, start: &[f64], goal: &[f64]) {
+    assert!(path.configs.len() >= 2);
+    assert!(space.distance(&path.configs[0], start) < 1e-12);
+    assert!(space.distance(path.configs.last().expect("goal"), goal) < 1e-12);
+    assert!((path.length - path_length(space, &path.configs)).abs() < 1e-9);
+    assert!(path.length <= path.length_before_smoothing + 1e-12);
+    assert!(path.length + 1e-9 >= space.distance(start, goal));
+    for q in &path.configs {
+        assert!(space.contains(q));
+    }
+}
+
+fn random_free(exact: &Exact, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let space = exact.world().arm().joint_space();
+    loop {
+        let q = space.sample(rng);
+        if exact.clearance(&q) > 1e-3 {
+            return q;
+        }
+    }
+}
+
+/// Plans many seeded queries with every planner in both modes; returns, per mode, the number
+/// of paths and of paths with a colliding segment.
+fn sweep(
+    world: &World,
+    samples: usize,
+    roadmap_seeds: u64,
+    queries: usize,
+    resolution: f64,
+    fixed: Option<(&[f64], &[f64])>,
+) -> [(usize, usize); 2] {
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let mut out = [(0, 0); 2];
+    for (m, mode) in [EdgeMode::Discrete { resolution }, EdgeMode::Certified]
+        .into_iter()
+        .enumerate()
+    {
+        for planner in Planner::ALL {
+            for seed in 0..roadmap_seeds {
+                let params = PrmParams {
+                    planner,
+                    samples,
+                    seed,
+                    edges: mode,
+                    ..PrmParams::default()
+                };
+                let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
+                let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
+                for qi in 0..queries {
+                    let (s, g) = if let (0, Some((s, g))) = (qi, fixed) {
+                        (s.to_vec(), g.to_vec())
+                    } else {
+                        (random_free(&exact, &mut rng), random_free(&exact, &mut rng))
+                    };
+                    let answer = match query(&mut roadmap, &exact, &s, &g) {
+                        Ok(a) => a,
+                        Err(PlanError::NoPath { .. }) => continue,
+                        Err(e) => panic!("{e}"),
+                    };
+                    let smoothing = Smoothing {
+                        iterations: 50,
+                        seed: qi as u64,
+                    };
+                    let (smoothed, _) = smooth_answer(&exact, &roadmap, answer.clone(), &smoothing)
+                        .expect("smooth");
+                    for path in [&answer.path, &smoothed] {
+                        check_path_shape(&space, path, &s, &g);
+                        let (bad_points, bad_segments) = dense_collisions(world, path);
+                        assert_eq!(bad_points, 0, "{planner} {mode:?}: a waypoint collides");
+                        if mode == EdgeMode::Certified {
+                            assert_eq!(
+                                bad_segments, 0,
+                                "{planner} certified seed {seed} query {qi}: a segment collides"
+                            );
+                        }
+                    }
+                    out[m].0 += 1;
+                    out[m].1 += usize::from(dense_collisions(world, &smoothed).1 > 0);
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn seed_problem_every_planner_both_modes_dense_rechecked() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let [discrete, certified] = sweep(&world, 300, 4, 15, 0.0444, Some((&SEED_START, &SEED_GOAL)));
+    // 3 planners × 4 roadmaps × 15 queries per mode, minus those between components.
+    assert!(certified.0 >= 80, "{certified:?}");
+    assert!(discrete.0 >= 80, "{discrete:?}");
+    assert_eq!(certified.1, 0);
+    eprintln!(
+        "seed: discrete paths through obstacles {}/{}",
+        discrete.1, discrete.0
+    );
+}
+
+#[test]
+fn seed_problem_with_capsules_and_relative_angles() {
+    let world = seed_world(AngleConvention::Relative, 0.01);
+    let [_, certified] = sweep(
+        &world,
+        300,
+        2,
+        10,
+        0.01,
+        Some((&[FRAC_PI_2, 0.0], &[PI, 0.0])),
+    );
+    assert!(certified.0 >= 30, "{certified:?}");
+    assert_eq!(certified.1, 0);
+}
+
+#[test]
+fn clutter7_every_planner_both_modes_dense_rechecked() {
+    let world = clutter7_world();
+    let zero = [0.0; 7];
+    let goal = [PI, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let [discrete, certified] = sweep(&world, 400, 2, 4, 0.0831, Some((&zero, &goal)));
+    assert!(certified.0 >= 12, "{certified:?}");
+    assert!(discrete.0 >= 12, "{discrete:?}");
+    assert_eq!(certified.1, 0);
+}
+
+#[test]
+fn clutter7_reference_query_is_solved() {
+    let world = clutter7_world();
+    let exact = Exact::new(world.clone());
+    let mut start = vec![0.0; 7];
+    let mut goal = vec![0.0; 7];
+    goal[0] = PI;
+    let params = PrmParams {
+        samples: 2000,
+        seed: 1,
+        ..PrmParams::default()
+    };
+    let result = plan(&exact, &params, &start, &goal, &Smoothing::default()).expect("plan");
+    assert_eq!(dense_collisions(&world, &result.path), (0, 0));
+    start[0] = 0.0;
+    goal[0] = PI;
+    check_path_shape(&world.arm().joint_space(), &result.path, &start, &goal);
+}
+
+#[test]
+fn certified_edges_respect_self_collision() {
+    // A 5-link arm folding over itself, no obstacles: only self-collision constrains it.
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.3, 0.3, 0.3, 0.3, 0.3])
+        .expect("arm")
+        .with_link_radius(0.02)
+        .expect("radius");
+    let world = World::new(arm, vec![]).with_self_collision(true);
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut accepted = 0;
+    for _ in 0..300 {
+        let a = space.sample(&mut rng);
+        let mut b = a.clone();
+        for x in &mut b {
+            *x += 1.5 * (rng.random::<f64>() - 0.5);
+        }
+        if v.motion_valid(&a, &b) {
+            accepted += 1;
+            let path = Path::new(&space, vec![a, space.canonical(&b)]);
+            assert_eq!(dense_collisions(&world, &path), (0, 0));
+        }
+    }
+    assert!(accepted > 20, "{accepted}");
+}
+
+#[test]
+fn certified_refuses_what_discrete_misses() {
+    // A thin disc swept through between two discrete checks.
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
+    let world = World::new(arm, discs(&[(0.0, 1.0, 0.001)]));
+    let exact = Exact::new(world);
+    let (a, b) = ([FRAC_PI_2 - 0.05], [FRAC_PI_2 + 0.05]);
+    let mut discrete =
+        MotionValidator::new(&exact, EdgeMode::Discrete { resolution: 0.04 }).expect("validator");
+    assert!(
+        discrete.motion_valid(&a, &b),
+        "the coarse step jumps over it"
+    );
+    let mut certified = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    assert!(!certified.motion_valid(&a, &b));
+    assert!(certified.motion_valid(&[0.0], &[1.5]));
+    // Tangent at the end of the motion: refused, and it terminates.
+    let touch = FRAC_PI_2 - (0.001f64).asin();
+    assert!(!certified.motion_valid(&[0.0], &[touch]));
+}
+
+#[test]
+fn discrete_checks_ends_first_and_stops_at_first_collision() {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
+    let world = World::new(arm, discs(&[(0.0, 1.0, 0.01)]));
+    let exact = Exact::new(world);
+    let mut v = MotionValidator::new(&exact, EdgeMode::discrete()).expect("validator");
+    // The end collides: found by the first checks, not after the whole edge.
+    assert!(!v.motion_valid(&[0.0], &[FRAC_PI_2]));
+    assert!(v.checks() <= 2, "{}", v.checks());
+    let before = v.checks();
+    // The middle collides: bisection order finds it right after the ends.
+    assert!(!v.motion_valid(&[FRAC_PI_2 - 1.0], &[FRAC_PI_2 + 1.0]));
+    assert!(v.checks() - before <= 3, "{}", v.checks() - before);
+}
+
+#[test]
+fn paths_cross_the_seam_the_short_way() {
+    // Link 0 can't point left (a disc at (−0.35, 0) sits on it), so from θ0 = 0.5 to
+    // θ0 = 2π − 0.5 the only way crosses 0.
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.3]).expect("arm");
+    let world = World::new(arm, discs(&[(-0.35, 0.0, 0.05)]));
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let (s, g) = ([0.5, 0.0], [TAU - 0.5, 0.0]);
+    for planner in Planner::ALL {
+        for mode in [EdgeMode::Certified, EdgeMode::discrete()] {
+            let params = PrmParams {
+                planner,
+                samples: 300,
+                seed: 3,
+                edges: mode,
+                ..PrmParams::default()
+            };
+            let result = plan(&exact, &params, &s, &g, &Smoothing::default()).expect("plan");
+            let p = &result.path;
+            check_path_shape(&space, p, &s, &g);
+            if mode == EdgeMode::Certified {
+                assert_eq!(dense_collisions(&world, p), (0, 0));
+            }
+            // Crossing 0 the short way: some segment's canonical values jump across the seam
+            // while its short-way step stays small.
+            let crosses = p
+                .configs
+                .windows(2)
+                .any(|w| (w[1][0] - w[0][0]).abs() > PI && space.distance(&w[0], &w[1]) < PI);
+            assert!(crosses, "{planner}: {:?}", p.configs);
+            // Joint 0 never goes the long way: its total travel is about 1 rad, not 2π − 1.
+            let travel: f64 = p
+                .configs
+                .windows(2)
+                .map(|w| cspace_arm::wrap_angle(w[1][0] - w[0][0]).abs())
+                .sum();
+            assert!(travel < PI, "{planner}: travel {travel}");
+        }
+    }
+}
+
+#[test]
+fn astar_on_the_roadmap_equals_dijkstra() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    for planner in [Planner::Prm, Planner::PrmStar] {
+        let params = PrmParams {
+            planner,
+            samples: 400,
+            seed: 11,
+            ..PrmParams::default()
+        };
+        let roadmap = build_roadmap(&exact, &params).expect("roadmap");
+        let g = roadmap.graph();
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut compared = 0;
+        for t in 0..60 {
+            let a = NodeIndex::new(rng.random_range(0..roadmap.node_count()));
+            let mut b = NodeIndex::new(rng.random_range(0..roadmap.node_count()));
+            if t % 4 != 0 {
+                // Mostly pairs that are connected.
+                let same: Vec<usize> = (0..roadmap.node_count())
+                    .filter(|&i| roadmap.components()[i] == roadmap.components()[a.index()])
+                    .collect();
+                b = NodeIndex::new(same[rng.random_range(0..same.len())]);
+            }
+            let dist = petgraph::algo::dijkstra(g, a, Some(b), |e| e.weight().cost);
+            match (roadmap_path(&roadmap, a, b), dist.get(&b)) {
+                (Some((cost, nodes)), Some(&d)) => {
+                    assert!((cost - d).abs() < 1e-9, "{cost} vs {d}");
+                    assert_eq!(nodes.first(), Some(&a));
+                    assert_eq!(nodes.last(), Some(&b));
+                    compared += 1;
+                }
+                (None, None) => {
+                    assert_ne!(
+                        roadmap.components()[a.index()],
+                        roadmap.components()[b.index()]
+                    );
+                }
+                (x, y) => panic!("A* {x:?} vs Dijkstra {y:?}"),
+            }
+        }
+        assert!(compared > 30);
+    }
+}
+
+fn seed_plan_json(seed: u64, planner: Planner) -> (Vec<u8>, Vec<u8>) {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    let params = PrmParams {
+        planner,
+        samples: 400,
+        seed,
+        ..PrmParams::default()
+    };
+    let result = plan(
+        &exact,
+        &params,
+        &SEED_START,
+        &SEED_GOAL,
+        &Smoothing::default(),
+    )
+    .expect("plan");
+    let mut roadmap = Vec::new();
+    result.roadmap.save(&mut roadmap).expect("save");
+    let mut report = PathReport::new(
+        planner.name(),
+        AngleConvention::Absolute,
+        &result.path,
+        result.stats,
+    );
+    // Times differ run to run; everything else must not.
+    report.stats.build_ms = 0.0;
+    report.stats.query_ms = 0.0;
+    report.stats.smooth_ms = 0.0;
+    (serde_json::to_vec(&report).expect("json"), roadmap)
+}
+
+#[test]
+fn same_seed_gives_identical_output() {
+    for planner in Planner::ALL {
+        let a = seed_plan_json(5, planner);
+        let b = seed_plan_json(5, planner);
+        assert_eq!(a, b, "{planner}");
+        let c = seed_plan_json(6, planner);
+        assert_ne!(a.1, c.1, "another seed gives another roadmap");
+    }
+}
+
+#[test]
+fn save_load_query_round_trip() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    for planner in Planner::ALL {
+        for mode in [EdgeMode::Certified, EdgeMode::discrete()] {
+            let params = PrmParams {
+                planner,
+                samples: 300,
+                seed: 9,
+                edges: mode,
+                ..PrmParams::default()
+            };
+            let mut built = build_roadmap(&exact, &params).expect("roadmap");
+            built.set_fingerprint("seed-absolute");
+            let mut bytes = Vec::new();
+            built.save(&mut bytes).expect("save");
+            let mut loaded = Roadmap::load(bytes.as_slice(), "seed-absolute").expect("load");
+            assert_eq!(loaded.node_count(), built.node_count());
+            assert_eq!(loaded.edge_count(), built.edge_count());
+            assert_eq!(loaded.components(), built.components());
+            let a = query(&mut built, &exact, &SEED_START, &SEED_GOAL).expect("query built");
+            let b = query(&mut loaded, &exact, &SEED_START, &SEED_GOAL).expect("query loaded");
+            assert_eq!(a.path, b.path, "{planner} {mode:?}");
+        }
+    }
+}
+
+#[test]
+fn loading_checks_fingerprint_and_integrity() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    let mut roadmap = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 200,
+            ..PrmParams::default()
+        },
+    )
+    .expect("roadmap");
+    roadmap.set_fingerprint("scene-a");
+    let mut bytes = Vec::new();
+    roadmap.save(&mut bytes).expect("save");
+    let err = Roadmap::load(bytes.as_slice(), "scene-b").expect_err("other scene");
+    assert!(
+        matches!(err, PlanError::FingerprintMismatch { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("scene-a"));
+    // Truncated anywhere: refused, never a smaller roadmap.
+    for cut in [1, bytes.len() / 3, bytes.len() / 2, bytes.len() - 1] {
+        let err = Roadmap::load(&bytes[..cut], "scene-a").expect_err("truncated");
+        assert!(matches!(err, PlanError::CorruptRoadmap { .. }), "{err}");
+    }
+    // One digit changed inside the nodes.
+    let text = String::from_utf8(bytes.clone()).expect("utf8");
+    let at = text.find("\"nodes\":[[").expect("nodes") + 12;
+    let mut changed = text.clone().into_bytes();
+    let pos = (at..changed.len())
+        .find(|&i| changed[i].is_ascii_digit() && changed[i] != b'9')
+        .expect("digit");
+    changed[pos] += 1;
+    let err = Roadmap::load(changed.as_slice(), "scene-a").expect_err("changed");
+    assert!(matches!(err, PlanError::CorruptRoadmap { .. }), "{err}");
+    // An edge dropped from the list (still valid JSON).
+    let dropped = text
+        .replacen("\"edges\":[[", "\"edges\":[", 1)
+        .replacen("],[", "[", 0);
+    assert!(Roadmap::load(dropped.as_bytes(), "scene-a").is_err());
+    assert!(Roadmap::load(&b"not json"[..], "scene-a").is_err());
+}
+
+#[test]
+fn errors_users_meet() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    let ok = PrmParams {
+        samples: 100,
+        ..PrmParams::default()
+    };
+    // Start in collision: names the link and obstacle.
+    let inside = [PI - 0.55, PI - 0.3]; // pointing left-up into the first disc
+    assert!(exact.collides(&inside));
+    let err = plan(&exact, &ok, &inside, &SEED_GOAL, &Smoothing::default()).expect_err("start");
+    match &err {
+        PlanError::InCollision { end, contacts, .. } => {
+            assert_eq!(*end, End::Start);
+            assert!(contacts.iter().any(|c| c.with == Hit::Obstacle(0)));
+        }
+        e => panic!("{e}"),
+    }
+    assert!(err.to_string().contains("touches obstacle 0"), "{err}");
+    let err = plan(&exact, &ok, &SEED_START, &inside, &Smoothing::default()).expect_err("goal");
+    assert!(matches!(err, PlanError::InCollision { end: End::Goal, .. }));
+    // Wrong dimension and non-finite angles.
+    let err = plan(&exact, &ok, &[0.0], &SEED_GOAL, &Smoothing::default()).expect_err("dim");
+    assert!(matches!(
+        err,
+        PlanError::WrongDimension {
+            expected: 2,
+            got: 1,
+            ..
+        }
+    ));
+    let err = plan(
+        &exact,
+        &ok,
+        &[f64::NAN, 0.0],
+        &SEED_GOAL,
+        &Smoothing::default(),
+    )
+    .expect_err("nan");
+    assert!(matches!(err, PlanError::BadConfiguration { .. }));
+    // Bad parameters.
+    for bad in [
+        PrmParams {
+            samples: 0,
+            ..ok.clone()
+        },
+        PrmParams { k: 0, ..ok.clone() },
+        PrmParams {
+            edges: EdgeMode::Discrete { resolution: 0.0 },
+            ..ok.clone()
+        },
+        PrmParams {
+            edges: EdgeMode::Discrete { resolution: -1.0 },
+            ..ok.clone()
+        },
+        PrmParams {
+            edges: EdgeMode::Discrete {
+                resolution: f64::NAN,
+            },
+            ..ok.clone()
+        },
+        PrmParams {
+            edges: EdgeMode::Discrete {
+                resolution: f64::INFINITY,
+            },
+            ..ok.clone()
+        },
+        PrmParams {
+            max_draws: Some(0),
+            ..ok.clone()
+        },
+    ] {
+        let err = build_roadmap(&exact, &bad).expect_err("bad parameter");
+        assert!(matches!(err, PlanError::BadParameter { .. }), "{err}");
+    }
+    // The draw limit.
+    let err = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 100,
+            max_draws: Some(50),
+            ..ok.clone()
+        },
+    )
+    .expect_err("draws");
+    assert!(
+        matches!(
+            err,
+            PlanError::DrawLimit {
+                draws: 50,
+                wanted: 100,
+                ..
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn no_path_says_why() {
+    // A 1-link arm between two discs: two free arcs, start in one, goal in the other.
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
+    let world = World::new(arm, discs(&[(0.0, 0.8, 0.1), (0.0, -0.8, 0.1)]));
+    let exact = Exact::new(world);
+    for planner in Planner::ALL {
+        let params = PrmParams {
+            planner,
+            samples: 100,
+            ..PrmParams::default()
+        };
+        let err = plan(&exact, &params, &[0.0], &[PI], &Smoothing::default()).expect_err("no path");
+        match err {
+            PlanError::NoPath {
+                different_components,
+                nodes,
+                components,
+                ..
+            } => {
+                assert_eq!(nodes, 100);
+                if planner != Planner::LazyPrm {
+                    assert!(different_components, "{planner}");
+                    assert_eq!(components, 2);
+                }
+            }
+            e => panic!("{planner}: {e}"),
+        }
+        let msg = plan(&exact, &params, &[0.0], &[PI], &Smoothing::default())
+            .expect_err("no path")
+            .to_string();
+        assert!(
+            msg.contains("100 nodes") && msg.contains("more samples"),
+            "{msg}"
+        );
+    }
+}
+
+#[test]
+fn goal_as_end_effector_point() {
+    // 2-link: plans to whichever IK solution it reaches.
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world.clone());
+    let target = Point2::new(0.2, 0.45);
+    for planner in Planner::ALL {
+        let mut roadmap = build_roadmap(
+            &exact,
+            &PrmParams {
+                planner,
+                samples: 300,
+                ..PrmParams::default()
+            },
+        )
+        .expect("roadmap");
+        let answer = query_point(
+            &mut roadmap,
+            &exact,
+            &SEED_START,
+            target,
+            &GoalRegion::default(),
+        )
+        .expect("query");
+        let end = answer.path.configs.last().expect("goal");
+        let tip = world.arm().end_effector(end).expect("dims");
+        assert!((tip - target).norm() < 1e-9, "{tip}");
+        assert_eq!(dense_collisions(&world, &answer.path), (0, 0));
+    }
+    // Out of reach: a typed error.
+    let mut roadmap = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 50,
+            ..PrmParams::default()
+        },
+    )
+    .expect("roadmap");
+    let err = query_point(
+        &mut roadmap,
+        &exact,
+        &SEED_START,
+        Point2::new(2.0, 2.0),
+        &GoalRegion::default(),
+    )
+    .expect_err("unreachable");
+    assert!(matches!(err, PlanError::GoalUnreachable { .. }));
+
+    // 7-link: a goal region of numerical IK solutions.
+    let world = clutter7_world();
+    let exact = Exact::new(world.clone());
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    let target = Point2::new(0.8, 0.6);
+    let goals = goal_configurations(&mut v, target, &GoalRegion::default()).expect("goals");
+    assert!(goals.len() > 3);
+    for g in &goals {
+        assert!((world.arm().end_effector(g).expect("dims") - target).norm() <= 1e-6);
+        assert!(!exact.collides(g));
+    }
+    let mut roadmap = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 1500,
+            ..PrmParams::default()
+        },
+    )
+    .expect("roadmap");
+    let answer = query_point(
+        &mut roadmap,
+        &exact,
+        &[0.0; 7],
+        target,
+        &GoalRegion::default(),
+    )
+    .expect("query");
+    let end = answer.path.configs.last().expect("goal");
+    assert!((world.arm().end_effector(end).expect("dims") - target).norm() <= 1e-6);
+    assert_eq!(dense_collisions(&world, &answer.path), (0, 0));
+}
+
+#[test]
+fn smoothing_never_lengthens_and_reports_both_lengths() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world.clone());
+    let mut roadmap = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 500,
+            ..PrmParams::default()
+        },
+    )
+    .expect("roadmap");
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut shortened = 0;
+    let mut paths = 0;
+    for i in 0..60 {
+        let (s, g) = (random_free(&exact, &mut rng), random_free(&exact, &mut rng));
+        let Ok(answer) = query(&mut roadmap, &exact, &s, &g) else {
+            continue;
+        };
+        let before = answer.path.length;
+        // A direct start–goal edge can't get shorter.
+        paths += usize::from(answer.path.configs.len() > 2);
+        let (p, stats) = smooth_answer(
+            &exact,
+            &roadmap,
+            answer,
+            &Smoothing {
+                iterations: 100,
+                seed: i,
+            },
+        )
+        .expect("smooth");
+        assert!(p.length <= before + 1e-12);
+        assert_eq!(p.length_before_smoothing, before);
+        assert!(stats.smooth_ms >= 0.0);
+        shortened += usize::from(p.length < before - 1e-9);
+        assert_eq!(dense_collisions(&world, &p), (0, 0));
+    }
+    assert!(shortened * 4 >= paths * 3, "{shortened} of {paths}");
+    assert!(paths >= 3, "{paths}");
+}
+
+#[test]
+fn stats_have_exactly_the_path_json_fields() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    let result = plan(
+        &exact,
+        &PrmParams {
+            samples: 200,
+            ..PrmParams::default()
+        },
+        &SEED_START,
+        &SEED_GOAL,
+        &Smoothing::default(),
+    )
+    .expect("plan");
+    let v = serde_json::to_value(result.stats).expect("json");
+    let mut keys: Vec<&String> = v.as_object().expect("object").keys().collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "build_ms",
+            "collision_checks",
+            "components",
+            "edges",
+            "nodes",
+            "query_ms",
+            "samples",
+            "smooth_ms"
+        ]
+    );
+    assert_eq!(result.stats.nodes, 200);
+    assert!(result.stats.samples >= 200);
+    assert_eq!(result.stats.edges, result.roadmap.edge_count());
+    assert!(result.stats.collision_checks > result.stats.samples as u64);
+    let report = PathReport::new("prm", AngleConvention::Absolute, &result.path, result.stats);
+    let v = serde_json::to_value(&report).expect("json");
+    assert_eq!(v["angles"], "absolute");
+    assert_eq!(v["planner"], "prm");
+}
+
+#[test]
+fn prm_star_k_and_lazy_edges() {
+    let p = PrmParams {
+        planner: Planner::PrmStar,
+        ..PrmParams::default()
+    };
+    // ⌈e (1 + 1/2) ln 1000⌉ = ⌈28.17⌉
+    assert_eq!(p.roadmap_k(1000, 2), 29);
+    assert_eq!(p.roadmap_k(20000, 7), 31);
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    let lazy = build_roadmap(
+        &exact,
+        &PrmParams {
+            planner: Planner::LazyPrm,
+            samples: 300,
+            ..PrmParams::default()
+        },
+    )
+    .expect("lazy");
+    let eager = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 300,
+            ..PrmParams::default()
+        },
+    )
+    .expect("eager");
+    assert!(lazy.edge_count() > eager.edge_count());
+    assert!(lazy.graph().edge_weights().all(|e| !e.checked));
+    assert!(lazy.stats().collision_checks < eager.stats().collision_checks);
+}
