@@ -1,0 +1,198 @@
+//! The two raster maps the explorer shows (a 2-D C-space grid: the whole C-space of a 2-link arm
+//! or a slice through two joints; and the task-space map) and how they are requested from
+//! `cspace-map`, on the UI thread when they are cheap, on a worker thread otherwise.
+
+use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
+use cspace_map::{CspaceMap, MapError, MapRequest, Progress, ProgressBar, TaskMap, TaskRequest};
+use nalgebra::Point2;
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+
+/// Which collision back end paints the C-space.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MapBackend {
+    /// The exact back end (the default): the true C-space, by closed-form row intervals on
+    /// 2-link arms.
+    #[default]
+    Exact,
+    /// The circle tree at this depth: its conservative picture.
+    Tree(u32),
+}
+
+/// What a C-space grid is a picture of: everything that changes its cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CspaceKey {
+    /// The scene generation (bumped on every obstacle edit).
+    pub generation: u64,
+    /// Cells per axis.
+    pub resolution: usize,
+    /// The two joints on the axes: `joints[0]` horizontal (map rows), `joints[1]` vertical.
+    pub joints: [usize; 2],
+    /// The values the other joints are held at (a full configuration; the axis joints' entries
+    /// are stored as 0). Empty-effect for a 2-link arm.
+    pub fixed: Vec<f64>,
+    /// The back end.
+    pub backend: MapBackend,
+}
+
+impl CspaceKey {
+    /// Whether the whole C-space is on the two axes (a 2-link arm with joints 0 and 1 in order).
+    pub fn is_full(&self) -> bool {
+        self.fixed.len() == 2 && self.joints == [0, 1]
+    }
+
+    /// A rough cost of the computation in nanoseconds of one core, to decide whether it can run
+    /// inside a frame.
+    pub fn estimated_ns(&self, obstacles: usize) -> f64 {
+        let cells = (self.resolution * self.resolution) as f64;
+        let per_cell = match self.backend {
+            MapBackend::Exact if self.is_full() => 0.05 + 0.01 * obstacles as f64,
+            MapBackend::Exact => 3.0 + 3.0 * obstacles as f64 * self.fixed.len() as f64,
+            MapBackend::Tree(d) => 5.0 + 2.0 * obstacles as f64 * (d as f64 + 1.0),
+        };
+        cells * per_cell
+    }
+}
+
+/// A computed C-space grid with the key it answers.
+#[derive(Clone, Debug)]
+pub struct CspaceView {
+    /// What it shows.
+    pub key: CspaceKey,
+    /// The grid: row `i` is joint `key.joints[0]` at its `i`-th sample, column `j` joint
+    /// `key.joints[1]`.
+    pub map: CspaceMap,
+    /// Milliseconds the computation took.
+    pub millis: f64,
+}
+
+/// What a task-space map is a picture of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskKey {
+    /// The scene generation.
+    pub generation: u64,
+    /// Pixels per side.
+    pub resolution: usize,
+    /// Lower-left corner.
+    pub min: Point2<f64>,
+    /// Upper-right corner.
+    pub max: Point2<f64>,
+}
+
+/// A computed task-space map with its key.
+#[derive(Clone, Debug)]
+pub struct TaskView {
+    /// What it shows.
+    pub key: TaskKey,
+    /// The raster.
+    pub map: TaskMap,
+    /// Milliseconds the computation took.
+    pub millis: f64,
+}
+
+/// The checker a map back end stands for.
+pub fn map_checker(world: World, backend: MapBackend) -> Box<dyn CollisionChecker> {
+    match backend {
+        MapBackend::Exact => Box::new(Exact::new(world)),
+        MapBackend::Tree(depth) => Box::new(CircleTree::new(world, depth)),
+    }
+}
+
+/// Computes the C-space grid `key` of `world` with `cspace-map`'s fastest method for it
+/// (row intervals for the exact back end where they apply), advancing `bar`.
+///
+/// # Example
+/// ```
+/// use cspace_explorer::maps::{CspaceKey, MapBackend, compute_cspace};
+/// let world = cspace_scene::Scene::seed().world();
+/// let key = CspaceKey {
+///     generation: 0, resolution: 64, joints: [0, 1], fixed: vec![0.0, 0.0],
+///     backend: MapBackend::Exact,
+/// };
+/// let view = compute_cspace(&world, &key, &cspace_map::ProgressBar::hidden())?;
+/// assert!(view.map.free_fraction() > 0.3 && view.map.free_fraction() < 1.0);
+/// # Ok::<(), cspace_map::MapError>(())
+/// ```
+pub fn compute_cspace(
+    world: &World,
+    key: &CspaceKey,
+    bar: &ProgressBar,
+) -> Result<CspaceView, MapError> {
+    let started = std::time::Instant::now();
+    let checker = map_checker(world.clone(), key.backend);
+    let mut request = MapRequest::new(key.resolution).progress(Progress::Bar(bar.clone()));
+    if !key.is_full() {
+        request = request.slice(key.joints[0], key.joints[1], key.fixed.clone());
+    }
+    let map = cspace_map::build_map(checker.as_ref(), &request)?;
+    Ok(CspaceView {
+        key: key.clone(),
+        map,
+        millis: started.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// Computes the task-space map `key` of `world` (exact for 2-link arms, from `samples` seeded
+/// samples otherwise), advancing `bar`.
+pub fn compute_task(
+    world: &World,
+    key: &TaskKey,
+    samples: usize,
+    bar: &ProgressBar,
+) -> Result<TaskView, MapError> {
+    let started = std::time::Instant::now();
+    let checker = Exact::new(world.clone());
+    let request = TaskRequest::new(key.min, key.max, key.resolution)
+        .samples(samples)
+        .seed(0)
+        .progress(Progress::Bar(bar.clone()));
+    let map = cspace_map::task_map(&checker, &request)?;
+    Ok(TaskView {
+        key: key.clone(),
+        map,
+        millis: started.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// One computation running on a worker thread: its progress bar (hidden, read for the
+/// indicator) and the channel its result arrives on.
+#[derive(Debug)]
+pub struct Job<T> {
+    bar: ProgressBar,
+    rx: Receiver<T>,
+}
+
+impl<T: Send + 'static> Job<T> {
+    /// Runs `work` on a new thread, handing it a hidden progress bar to advance.
+    pub fn spawn(work: impl FnOnce(&ProgressBar) -> T + Send + 'static) -> Self {
+        let bar = ProgressBar::hidden();
+        let (tx, rx) = channel();
+        let b = bar.clone();
+        std::thread::spawn(move || {
+            // The receiver may be gone (the job was replaced); nothing to do then.
+            let _ = tx.send(work(&b));
+        });
+        Self { bar, rx }
+    }
+
+    /// The fraction done, in `[0, 1]` (0 until the work has said how long it is).
+    pub fn fraction(&self) -> f32 {
+        match self.bar.length() {
+            Some(len) if len > 0 => (self.bar.position() as f32 / len as f32).min(1.0),
+            _ => 0.0,
+        }
+    }
+
+    /// The result, if it has arrived. `Some(None)` means the worker died without one.
+    pub fn poll(&self) -> Option<Option<T>> {
+        match self.rx.try_recv() {
+            Ok(v) => Some(Some(v)),
+            Err(TryRecvError::Empty) => None,
+            Err(TryRecvError::Disconnected) => Some(None),
+        }
+    }
+
+    /// Waits for the result (tests and shutdown).
+    pub fn wait(self) -> Option<T> {
+        self.rx.recv().ok()
+    }
+}
