@@ -1,8 +1,12 @@
 //! Writes preview figures into the folder given as the first argument (default `out/preview`).
 
 use cspace_arm::PlanarArm;
-use cspace_collision::{Circle, Obstacle, Polygon, World};
-use cspace_plot::{WorkspaceFigure, WorkspaceRect, render_png, render_svg, write_atomic};
+use cspace_collision::{Circle, Exact, Obstacle, Polygon, World};
+use cspace_map::{MapRequest, Progress, TaskRequest, build_map, task_map};
+use cspace_plot::{
+    CspaceFigure, ExploreFigure, TaskspaceFigure, WorkspaceFigure, WorkspaceRect, render_png,
+    render_svg, write_atomic,
+};
 use nalgebra::Point2;
 use std::path::PathBuf;
 
@@ -33,6 +37,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     write_atomic(
         &dir.join("workspace.svg"),
         render_svg(&fig, 600, 600)?.as_bytes(),
+    )?;
+    let exact = Exact::new(world.clone());
+    let cmap = build_map(&exact, &MapRequest::new(256).progress(Progress::Hidden))?;
+    let q = [1.5, 0.1];
+    let cfig = CspaceFigure::new(&cmap)?.with_configuration(&q)?;
+    write_atomic(&dir.join("cspace.png"), &render_png(&cfig, 600, 600)?)?;
+    let tmap = task_map(
+        &exact,
+        &TaskRequest::new(rect.min, rect.max, 256).progress(Progress::Hidden),
+    )?;
+    let tfig = TaskspaceFigure::new(&tmap, &world)?.with_configuration(&q)?;
+    write_atomic(&dir.join("taskspace.png"), &render_png(&tfig, 600, 600)?)?;
+    let explore = ExploreFigure::new(fig, tfig, cfig);
+    write_atomic(&dir.join("explore.png"), &render_png(&explore, 1500, 520)?)?;
+    write_atomic(
+        &dir.join("explore.svg"),
+        render_svg(&explore, 1500, 520)?.as_bytes(),
     )?;
     Ok(())
 }

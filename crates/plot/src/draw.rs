@@ -32,7 +32,6 @@ pub(crate) fn disc_points(center: Point2<f64>, radius: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-#[allow(dead_code)]
 fn obstacle_outline(o: &Obstacle) -> Vec<(f64, f64)> {
     match o {
         Obstacle::Circle(c) => disc_points(c.center, c.radius),
@@ -66,7 +65,6 @@ pub(crate) fn fill_obstacles<DB: DrawingBackend>(
 }
 
 /// Outlines every obstacle in `color`.
-#[allow(dead_code)] // used by the map figures
 pub(crate) fn outline_obstacles<DB: DrawingBackend>(
     plot: &Plot<DB>,
     obstacles: &[Obstacle],
@@ -146,7 +144,6 @@ pub(crate) fn draw_arm<DB: DrawingBackend>(
 }
 
 /// An X of half-size `size` pixels at `p`.
-#[allow(dead_code)] // used by the map figures
 pub(crate) fn draw_x<DB: DrawingBackend>(
     plot: &Plot<DB>,
     p: Point2<f64>,

@@ -261,7 +261,6 @@ pub(crate) enum Mark {
     /// A filled dot.
     Dot(RGBColor),
     /// An X.
-    #[allow(dead_code)]
     Cross(RGBColor),
 }
 
@@ -325,10 +324,17 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         let cy = top + row * LEGEND_ROW + LEGEND_ROW / 2;
         let h = SWATCH / 2;
         match *mark {
-            Mark::Fill(c) => root.draw(&Rectangle::new(
-                [(sx, cy - h + 1), (sx + SWATCH, cy + h - 1)],
-                c.filled(),
-            )),
+            Mark::Fill(c) => root
+                .draw(&Rectangle::new(
+                    [(sx, cy - h + 1), (sx + SWATCH, cy + h - 1)],
+                    c.filled(),
+                ))
+                .and_then(|_| {
+                    root.draw(&Rectangle::new(
+                        [(sx, cy - h + 1), (sx + SWATCH, cy + h - 1)],
+                        ShapeStyle::from(&palette::TEXT).stroke_width(1),
+                    ))
+                }),
             Mark::Line(c) => root.draw(&PathElement::new(
                 vec![(sx, cy), (sx + SWATCH, cy)],
                 ShapeStyle::from(&c).stroke_width(3),
@@ -358,7 +364,6 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
 }
 
 /// Tick labels for an angle axis: multiples of π/2 for a full turn `[0, 2π]`.
-#[allow(dead_code)] // used by the map figures
 pub(crate) fn angle_label(v: f64) -> String {
     let halves = v / std::f64::consts::FRAC_PI_2;
     let k = halves.round();

@@ -35,18 +35,25 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod cspace;
 mod draw;
+mod explore;
 mod font;
 mod layout;
 pub mod palette;
+mod raster;
 mod render;
 mod seam;
+mod taskspace;
 mod workspace;
 
+pub use cspace::CspaceFigure;
+pub use explore::ExploreFigure;
 pub use font::FONT_BYTES;
 pub use layout::{Panel, PlotFrame};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
+pub use taskspace::{TaskspaceFigure, class_color};
 pub use workspace::{CircleOverlay, WorkspaceFigure, WorkspaceRect};
 
 use std::io::Write;
@@ -123,6 +130,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     let mut file = tempfile::NamedTempFile::new_in(&dir).map_err(io(&dir))?;
     file.write_all(bytes).map_err(io(path))?;
     file.as_file().sync_all().map_err(io(path))?;
+    // Temporary files are private (0600); a figure is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path)
+            .map(|m| m.permissions().mode() & 0o777)
+            .unwrap_or(0o644);
+        file.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(mode))
+            .map_err(io(path))?;
+    }
     file.persist(path).map_err(|e| PlotError::Io {
         path: path.to_path_buf(),
         source: e.error,
@@ -132,3 +150,5 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_maps;

@@ -258,6 +258,12 @@ fn write_atomic_creates_the_folder_and_replaces_whole_files() {
     assert_eq!(std::fs::read(&path).expect("read"), b"first");
     write_atomic(&path, b"second, longer").expect("overwrite");
     assert_eq!(std::fs::read(&path).expect("read"), b"second, longer");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(&path).expect("stat").permissions().mode();
+        assert_eq!(mode & 0o777, 0o644, "figures are readable by all");
+    }
     // Nothing but the file is left behind in the folder.
     let entries: Vec<_> = std::fs::read_dir(path.parent().expect("parent"))
         .expect("list")
