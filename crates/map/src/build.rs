@@ -130,6 +130,17 @@ fn is_exact(checker: &dyn CollisionChecker) -> bool {
     matches!(checker.name(), "exact" | "parry")
 }
 
+/// How far beyond a link (as a fraction of its length) a back end may report a contact, for
+/// known back ends: 0 for the exact ones, 1/2 for the circle tree (its contacts lie within
+/// `L / 2^(depth+1) ≤ L/2` of the link); `None` (no culling) for any other.
+fn cull_slack(checker: &dyn CollisionChecker) -> Option<f64> {
+    match checker.name() {
+        "exact" | "parry" => Some(0.0),
+        "tree" => Some(0.5),
+        _ => None,
+    }
+}
+
 /// Why the row-interval method cannot build this map, if it cannot.
 fn row_interval_obstacle(checker: &dyn CollisionChecker, axes: &[Axis]) -> Option<&'static str> {
     let world = checker.world();
@@ -324,9 +335,9 @@ pub fn build_map(
                 .with_min_len(min_len)
                 .enumerate()
                 .for_each_init(
-                    || (vec![0.0; dof], Vec::new()),
-                    |(q, segs), (r, words)| {
-                        ctx.fill_row_generic(checker, r, q, segs, words);
+                    || (vec![0.0; dof], Vec::new(), Vec::new()),
+                    |(q, segs, culled), (r, words)| {
+                        ctx.fill_row_generic(checker, r, q, (segs, culled), words);
                         if let Some(b) = bar {
                             b.inc(1);
                         }
@@ -352,6 +363,9 @@ struct RowContext<'a> {
     cos: Vec<f64>,
     sin: Vec<f64>,
 }
+
+/// Placed links as (start, end) pairs.
+type Segments = Vec<(Point2<f64>, Point2<f64>)>;
 
 /// The part of the arm that is the same along a row.
 struct Prefix {
@@ -395,12 +409,7 @@ impl<'a> RowContext<'a> {
     }
 
     /// Places and checks the links before the last axis's joint, pushing their segments.
-    fn prefix(
-        &self,
-        checker: &dyn CollisionChecker,
-        q: &[f64],
-        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
-    ) -> Prefix {
+    fn prefix(&self, checker: &dyn CollisionChecker, q: &[f64], segs: &mut Segments) -> Prefix {
         segs.clear();
         let mut out = Prefix {
             blocked: false,
@@ -438,7 +447,7 @@ impl<'a> RowContext<'a> {
         checker: &dyn CollisionChecker,
         r: usize,
         q: &mut [f64],
-        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
+        (segs, culled): (&mut Segments, &mut Vec<usize>),
         words: &mut [u64],
     ) {
         let n = self.n;
@@ -455,6 +464,23 @@ impl<'a> RowContext<'a> {
         let self_coll = self.world.self_collision() && dof > 2;
         let r2 = 2.0 * self.arm.link_radius();
         let (so, co) = pre.direction.sin_cos();
+        // Per-row culling: the links from joint `jl` on stay within `reach` of its position.
+        culled.clear();
+        match cull_slack(checker) {
+            Some(slack) => {
+                let rest = &links[jl..];
+                let longest = rest.iter().copied().fold(0.0, f64::max);
+                let reach = rest.iter().sum::<f64>() + self.arm.link_radius() + slack * longest;
+                for (o, obstacle) in self.world.obstacles().iter().enumerate() {
+                    let (c, r) = obstacle.bounding_circle();
+                    let d = reach + r + 1e-9;
+                    if (c - pre.point).norm_squared() <= d * d {
+                        culled.push(o);
+                    }
+                }
+            }
+            None => culled.extend(0..self.world.obstacles().len()),
+        }
         for k in 0..n {
             q[jl] = self.angles[k];
             segs.truncate(jl);
@@ -475,7 +501,7 @@ impl<'a> RowContext<'a> {
                     dir.sin_cos()
                 };
                 let end = point + Vector2::new(c, s) * links[m];
-                if checker.link_collides(point, end) {
+                if culled.iter().any(|&o| checker.link_hits(point, end, o)) {
                     hit = true;
                     break;
                 }
@@ -508,7 +534,7 @@ impl<'a> RowContext<'a> {
         r: usize,
         q: &mut [f64],
         scratch: &mut [u8],
-        segs: &mut Vec<(Point2<f64>, Point2<f64>)>,
+        segs: &mut Segments,
         words: &mut [u64],
     ) {
         let n = self.n;
