@@ -31,6 +31,9 @@ pub mod plan;
 pub mod state;
 pub mod ui;
 
+#[cfg(test)]
+mod tests;
+
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -64,14 +67,36 @@ pub fn check_display() -> Result<(), ExplorerError> {
         target_os = "netbsd",
         target_os = "dragonfly"
     )) {
-        let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());
-        if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
-            return Err(ExplorerError::NoDisplay {
-                reason: "neither DISPLAY nor WAYLAND_DISPLAY is set".into(),
-            });
-        }
+        return display_from(
+            std::env::var_os("DISPLAY").as_deref(),
+            std::env::var_os("WAYLAND_DISPLAY").as_deref(),
+        );
     }
     Ok(())
+}
+
+/// The display check on given values of `DISPLAY` and `WAYLAND_DISPLAY`: one of them must be set
+/// and non-empty.
+///
+/// # Example
+/// ```
+/// use cspace_explorer::{ExplorerError, display_from};
+/// use std::ffi::OsStr;
+/// assert!(display_from(Some(OsStr::new(":0")), None).is_ok());
+/// assert!(matches!(display_from(Some(OsStr::new("")), None), Err(ExplorerError::NoDisplay { .. })));
+/// ```
+pub fn display_from(
+    display: Option<&std::ffi::OsStr>,
+    wayland: Option<&std::ffi::OsStr>,
+) -> Result<(), ExplorerError> {
+    let set = |v: Option<&std::ffi::OsStr>| v.is_some_and(|v| !v.is_empty());
+    if set(display) || set(wayland) {
+        Ok(())
+    } else {
+        Err(ExplorerError::NoDisplay {
+            reason: "neither DISPLAY nor WAYLAND_DISPLAY is set".into(),
+        })
+    }
 }
 
 /// Opens the explorer window on `scene` (saved back to `path` when given) and returns when it

@@ -450,7 +450,8 @@ impl Explorer {
         self.checker = Exact::new(self.scene.world());
     }
 
-    fn add_obstacle(&mut self, o: Obstacle) {
+    /// Adds obstacle `o` (one undo step) and selects it.
+    pub fn add_obstacle(&mut self, o: Obstacle) {
         self.snapshot();
         self.scene.obstacles.push(o);
         self.selected = Some(self.scene.obstacles.len() - 1);

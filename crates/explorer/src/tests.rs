@@ -1,0 +1,423 @@
+//! Tests of the state layer, without a window.
+
+use crate::maps::MapBackend;
+use crate::state::{DragTarget, Drawing, Explorer, GoalSpec, Tool};
+use crate::{ExplorerError, display_from};
+use cspace_arm::{Elbow, PlanarArm};
+use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle};
+use cspace_scene::{Scene, Workspace};
+use nalgebra::{Point2, Vector2};
+use std::f64::consts::TAU;
+
+fn seed() -> Explorer {
+    Explorer::new(Scene::seed(), None)
+}
+
+fn empty_scene(links: Vec<f64>) -> Scene {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), links).expect("valid arm");
+    Scene {
+        name: "test".into(),
+        origin: "test".into(),
+        arm,
+        obstacles: Vec::new(),
+        self_collision: false,
+        workspace: Workspace::default(),
+        query: None,
+    }
+}
+
+/// The map's cells as a plain vector, to compare two maps.
+fn cells(app: &Explorer) -> Vec<bool> {
+    let view = app.cspace().expect("a map");
+    let n = view.map.resolution();
+    (0..n * n)
+        .map(|k| view.map.collides2(k / n, k % n))
+        .collect()
+}
+
+#[test]
+fn circle_from_two_clicks_with_live_radius() {
+    let mut app = seed();
+    let before = app.scene().obstacles.len();
+    app.set_tool(Tool::Circle);
+    app.click_workspace(Point2::new(0.7, 0.8));
+    assert_eq!(
+        app.drawing(),
+        &Drawing::Circle {
+            center: Point2::new(0.7, 0.8)
+        }
+    );
+    // The live radius follows the pointer.
+    app.move_pointer(Point2::new(0.75, 0.8));
+    assert_eq!(app.pointer(), Some(Point2::new(0.75, 0.8)));
+    assert_eq!(app.scene().obstacles.len(), before, "not added before the 2nd click");
+    app.click_workspace(Point2::new(0.7, 0.86));
+    assert_eq!(app.scene().obstacles.len(), before + 1);
+    assert_eq!(app.drawing(), &Drawing::None);
+    match app.scene().obstacles.last() {
+        Some(Obstacle::Circle(c)) => {
+            assert_eq!(c.center, Point2::new(0.7, 0.8));
+            assert!((c.radius - 0.06).abs() < 1e-12);
+        }
+        other => panic!("expected a circle, got {other:?}"),
+    }
+    assert_eq!(app.selected(), Some(before));
+}
+
+#[test]
+fn zero_radius_circle_is_refused_and_drawing_continues() {
+    let mut app = seed();
+    let before = app.scene().obstacles.len();
+    app.set_tool(Tool::Circle);
+    app.click_workspace(Point2::new(0.7, 0.8));
+    app.click_workspace(Point2::new(0.7, 0.8));
+    assert_eq!(app.scene().obstacles.len(), before);
+    assert!(matches!(app.drawing(), Drawing::Circle { .. }));
+    assert!(!app.status().is_empty());
+}
+
+#[test]
+fn polygon_closes_on_first_vertex_click() {
+    let mut app = seed();
+    let before = app.scene().obstacles.len();
+    app.set_tool(Tool::Polygon);
+    let square = [
+        Point2::new(0.6, 0.1),
+        Point2::new(0.8, 0.1),
+        Point2::new(0.8, 0.3),
+        Point2::new(0.6, 0.3),
+    ];
+    for p in square {
+        app.click_workspace(p);
+    }
+    assert_eq!(app.scene().obstacles.len(), before);
+    // Near (not exactly on) the first vertex closes it.
+    app.click_workspace(Point2::new(0.601, 0.101));
+    assert_eq!(app.scene().obstacles.len(), before + 1);
+    assert_eq!(app.drawing(), &Drawing::None);
+    match app.scene().obstacles.last() {
+        Some(Obstacle::Polygon(p)) => {
+            assert_eq!(p.vertices().len(), 4);
+            assert!(p.contains(Point2::new(0.7, 0.2)));
+        }
+        other => panic!("expected a polygon, got {other:?}"),
+    }
+}
+
+#[test]
+fn polygon_closes_on_enter_only_with_three_vertices() {
+    let mut app = seed();
+    let before = app.scene().obstacles.len();
+    app.set_tool(Tool::Polygon);
+    app.click_workspace(Point2::new(0.6, 0.1));
+    app.click_workspace(Point2::new(0.9, 0.1));
+    app.press_enter();
+    assert_eq!(app.scene().obstacles.len(), before, "two vertices are not a polygon");
+    assert!(matches!(app.drawing(), Drawing::Polygon { vertices } if vertices.len() == 2));
+    app.click_workspace(Point2::new(0.75, 0.3));
+    app.press_enter();
+    assert_eq!(app.scene().obstacles.len(), before + 1);
+    assert!(matches!(app.scene().obstacles.last(), Some(Obstacle::Polygon(p)) if p.vertices().len() == 3));
+}
+
+#[test]
+fn bow_tie_polygon_is_refused() {
+    let mut app = seed();
+    let before = app.scene().obstacles.len();
+    app.set_tool(Tool::Polygon);
+    for p in [(0.6, 0.1), (0.8, 0.3), (0.8, 0.1), (0.6, 0.3)] {
+        app.click_workspace(Point2::new(p.0, p.1));
+    }
+    app.press_enter();
+    assert_eq!(app.scene().obstacles.len(), before);
+    assert!(app.status().contains("refused"), "{}", app.status());
+}
+
+#[test]
+fn undo_and_redo_walk_the_history() {
+    let mut app = seed();
+    let original = app.scene().obstacles.clone();
+    assert!(!app.can_undo());
+    app.set_tool(Tool::Circle);
+    app.click_workspace(Point2::new(0.7, 0.8));
+    app.click_workspace(Point2::new(0.7, 0.85));
+    let with_circle = app.scene().obstacles.clone();
+    app.delete_obstacle(0);
+    assert_eq!(app.scene().obstacles.len(), original.len());
+    app.undo();
+    assert_eq!(app.scene().obstacles, with_circle);
+    app.undo();
+    assert_eq!(app.scene().obstacles, original);
+    assert!(!app.can_undo());
+    app.redo();
+    assert_eq!(app.scene().obstacles, with_circle);
+    // A new edit drops the redo branch.
+    app.resize_obstacle(0, 2.0);
+    assert!(!app.can_redo());
+    app.undo();
+    assert_eq!(app.scene().obstacles, with_circle);
+}
+
+#[test]
+fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
+    let mut app = seed();
+    app.refresh();
+    assert!(!app.cspace_is_stale());
+    let before = cells(&app);
+    let generation = app.generation();
+    // Press inside the upper-left disc and drag it right, in several moves.
+    let Some(Obstacle::Circle(c)) = app.scene().obstacles.first().cloned() else {
+        panic!("the seed scene starts with a disc");
+    };
+    assert_eq!(app.begin_drag(c.center), Some(DragTarget::Obstacle(0)));
+    for k in 1..=5 {
+        let p = c.center + Vector2::new(0.02 * k as f64, 0.0);
+        app.drag_to(p, Vector2::new(0.02, 0.0));
+    }
+    app.end_drag();
+    assert!(app.generation() > generation);
+    assert!(app.cspace_is_stale());
+    match &app.scene().obstacles[0] {
+        Obstacle::Circle(moved) => {
+            assert!((moved.center - (c.center + Vector2::new(0.1, 0.0))).norm() < 1e-12)
+        }
+        other => panic!("{other:?}"),
+    }
+    app.refresh();
+    assert!(!app.cspace_is_stale());
+    let after = cells(&app);
+    assert_ne!(before, after, "the map must change when an obstacle moves");
+    // The new map is the moved scene's: spot-check cells against the exact checker.
+    let exact = Exact::new(app.scene().world());
+    let view = app.cspace().expect("map");
+    for &(i, j) in &[(0, 0), (40, 200), (128, 128), (100, 30), (255, 7)] {
+        let q = view.map.configuration(&[i, j]);
+        assert_eq!(view.map.collides2(i, j), exact.collides(&q), "cell ({i}, {j})");
+    }
+    // The whole drag is one undo step.
+    app.undo();
+    assert_eq!(app.scene().obstacles, Scene::seed().obstacles);
+    app.refresh();
+    assert_eq!(cells(&app), before);
+}
+
+#[test]
+fn clicking_cspace_sets_the_configuration() {
+    let mut app = seed();
+    app.refresh();
+    let n = app.maps.resolution;
+    app.click_cspace(64, 192);
+    let q = app.configuration().to_vec();
+    assert!((q[0] - TAU * 64.0 / n as f64).abs() < 1e-12);
+    assert!((q[1] - TAU * 192.0 / n as f64).abs() < 1e-12);
+    // The collision state shown for the arm agrees with the clicked cell, for free and
+    // colliding cells alike.
+    let view = app.cspace().expect("map").clone();
+    let mut seen = [false; 2];
+    for (i, j) in [(0, 0), (64, 192), (64, 64), (128, 128), (20, 100), (230, 240)] {
+        app.click_cspace(i, j);
+        let c = view.map.collides2(i, j);
+        assert_eq!(app.collides(), c, "cell ({i}, {j})");
+        seen[c as usize] = true;
+    }
+    assert_eq!(seen, [true, true], "test both kinds of cell");
+}
+
+#[test]
+fn dragging_the_end_effector_runs_ik_with_the_chosen_elbow() {
+    let mut app = Explorer::new(empty_scene(vec![0.25, 0.25]), None);
+    let target = Point2::new(0.75, 0.65);
+    app.drag_end_effector(target, Elbow::Up);
+    let up = app.configuration().to_vec();
+    assert!((app.end_effector() - target).norm() < 1e-9);
+    app.drag_end_effector(target, Elbow::Down);
+    let down = app.configuration().to_vec();
+    assert!((app.end_effector() - target).norm() < 1e-9);
+    assert!((up[1] - down[1]).abs() > 0.1, "the two elbows differ: {up:?} {down:?}");
+    // Out of reach: the arm stretches towards it.
+    app.drag_end_effector(Point2::new(1.5, 0.5), Elbow::Up);
+    assert!((app.end_effector() - Point2::new(1.0, 0.5)).norm() < 1e-6);
+    // By the pointer: press on the end effector and drag.
+    let tip = app.end_effector();
+    assert_eq!(app.begin_drag(tip), Some(DragTarget::EndEffector));
+    app.drag_to(Point2::new(0.5, 0.9), Vector2::zeros());
+    app.end_drag();
+    assert!((app.end_effector() - Point2::new(0.5, 0.9)).norm() < 1e-9);
+}
+
+#[test]
+fn dragging_the_end_effector_of_a_three_link_arm_uses_damped_least_squares() {
+    let mut app = Explorer::new(empty_scene(vec![0.2, 0.15, 0.1]), None);
+    app.set_configuration(&[0.3, 0.4, 0.5]);
+    // Small steps, as a drag makes them.
+    let start = app.end_effector();
+    let goal = Point2::new(0.5, 0.85);
+    for k in 1..=20 {
+        let p = start + (goal - start) * (k as f64 / 20.0);
+        app.drag_end_effector(p, Elbow::Up);
+    }
+    assert!((app.end_effector() - goal).norm() < 1e-6);
+}
+
+#[test]
+fn joint_setters_wrap_and_ignore_bad_input() {
+    let mut app = seed();
+    app.set_joint(0, -0.5);
+    assert!((app.configuration()[0] - (TAU - 0.5)).abs() < 1e-12);
+    let q = app.configuration().to_vec();
+    app.set_joint(1, f64::NAN);
+    app.set_joint(7, 1.0);
+    app.set_configuration(&[1.0]);
+    assert_eq!(app.configuration(), q.as_slice());
+}
+
+#[test]
+fn colliding_links_are_reported() {
+    let mut app = seed();
+    // Both links along +x run into the right-hand disc at (0.85, 0.52): only link 1 reaches it.
+    app.set_configuration(&[0.0, 0.0]);
+    assert_eq!(app.link_collisions(), vec![false, true]);
+    app.set_configuration(&[1.5707963267948966, 1.5707963267948966]);
+    assert_eq!(app.link_collisions(), vec![false, false]);
+}
+
+#[test]
+fn tree_circles_follow_the_chosen_level() {
+    let mut app = seed();
+    assert!(app.tree_circles().is_empty());
+    app.maps.tree_depth = Some(2);
+    let circles = app.tree_circles();
+    assert_eq!(circles.len(), 2 * 4, "4 circles per link at level 2");
+    app.set_configuration(&[0.0, 0.0]);
+    assert!(app.tree_circles().iter().any(|c| c.hit));
+}
+
+#[test]
+fn big_maps_run_in_the_background_and_arrive() {
+    let mut app = Explorer::new(empty_scene(vec![0.2, 0.15, 0.1]), None);
+    app.add_obstacle(Obstacle::Circle(
+        Circle::new(Point2::new(0.5, 0.85), 0.05).expect("disc"),
+    ));
+    app.maps.resolution = 512;
+    app.maps.backend = MapBackend::Exact;
+    app.refresh();
+    // A 512² slice of a 3-link arm per cell is over the frame budget.
+    assert!(app.busy(), "expected a background job");
+    app.finish_jobs();
+    assert!(!app.busy());
+    assert!(!app.cspace_is_stale());
+    let view = app.cspace().expect("map");
+    assert_eq!(view.map.resolution(), 512);
+    assert!(view.map.is_slice());
+    assert!(view.map.free_fraction() < 1.0 && view.map.free_fraction() > 0.5);
+    // Moving the third joint changes the slice: stale again.
+    app.set_joint(2, 1.0);
+    assert!(app.cspace_is_stale());
+    let task = app.task().expect("task map");
+    assert!(task.map.sampled());
+}
+
+#[test]
+fn planning_finds_a_path_and_playback_follows_it() {
+    let mut app = seed();
+    app.plan_settings.samples = 300;
+    let start = app.start().expect("the seed scene has a query").to_vec();
+    let Some(GoalSpec::Config(goal)) = app.goal().cloned() else {
+        panic!("the seed scene has a configuration goal");
+    };
+    app.plan_now();
+    assert!(app.busy());
+    app.finish_jobs();
+    let plan = app.plan().expect("a plan").clone();
+    assert!(plan.path.len() >= 2, "{}", plan.message);
+    assert_eq!(plan.nodes.len(), 300);
+    assert!(!plan.edges.is_empty());
+    let space = app.scene().arm.joint_space();
+    assert!(space.distance(&plan.path[0], &start) < 1e-9);
+    assert!(space.distance(plan.path.last().expect("end"), &goal) < 1e-9);
+    // Playback: half way is between, the end is the goal, and every step is collision-free.
+    let exact = Exact::new(app.scene().world());
+    app.toggle_play();
+    assert!(app.playback().playing);
+    let mut steps = 0;
+    while app.playback().playing && steps < 1000 {
+        app.advance(0.05);
+        assert!(!exact.collides(app.configuration()));
+        steps += 1;
+    }
+    assert!(steps > 10);
+    assert!(space.distance(app.configuration(), &goal) < 1e-9);
+    app.set_time(0.0);
+    assert!(space.distance(app.configuration(), &start) < 1e-9);
+    // Editing the scene marks the plan stale.
+    app.resize_obstacle(0, 1.1);
+    assert!(app.plan_is_stale());
+}
+
+#[test]
+fn goal_point_plans_to_an_end_effector_position() {
+    let mut app = seed();
+    app.plan_settings.samples = 300;
+    app.set_configuration(&[1.5707963267948966, 1.5707963267948966]);
+    app.set_start_here();
+    let target = Point2::new(0.3, 0.5);
+    app.set_goal_point(target);
+    app.plan_now();
+    app.finish_jobs();
+    let plan = app.plan().expect("plan");
+    let last = plan.path.last().expect("a path");
+    let tip = app.scene().arm.end_effector(last).expect("fk");
+    assert!((tip - target).norm() < 1e-6, "{}", plan.message);
+}
+
+#[test]
+fn planning_without_a_goal_says_so() {
+    let mut app = Explorer::new(empty_scene(vec![0.25, 0.25]), None);
+    app.plan_now();
+    assert!(!app.busy());
+    assert!(app.status().contains("goal"));
+}
+
+#[test]
+fn save_and_open_round_trip() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("edited.toml");
+    let mut app = seed();
+    app.set_tool(Tool::Circle);
+    app.click_workspace(Point2::new(0.7, 0.8));
+    app.click_workspace(Point2::new(0.7, 0.85));
+    app.save(&path);
+    assert!(app.status().starts_with("saved"), "{}", app.status());
+    let saved = app.scene().obstacles.clone();
+    let mut other = seed();
+    other.open(&path);
+    assert_eq!(other.scene().obstacles, saved);
+    assert_eq!(other.file.as_deref(), Some(path.as_path()));
+    other.open(&dir.path().join("missing.toml"));
+    assert!(other.status().starts_with("could not open"));
+    assert_eq!(other.scene().obstacles, saved, "a failed open keeps the scene");
+}
+
+#[test]
+fn export_writes_three_pngs_of_the_right_size() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut app = seed();
+    app.refresh();
+    let files = crate::export::export_panes(&app, dir.path()).expect("export");
+    assert_eq!(files.len(), 3);
+    for f in files {
+        let img = image::open(&f).expect("decodes");
+        assert_eq!(img.width(), crate::export::EXPORT_SIZE);
+    }
+}
+
+#[test]
+fn no_display_is_a_typed_error() {
+    assert!(matches!(
+        display_from(None, None),
+        Err(ExplorerError::NoDisplay { .. })
+    ));
+    assert!(display_from(None, Some(std::ffi::OsStr::new("wayland-0"))).is_ok());
+    let msg = display_from(None, None).expect_err("no display").to_string();
+    assert!(msg.contains("display"), "{msg}");
+}
