@@ -210,7 +210,7 @@ impl Scene {
             err.message = format!("not valid TOML: {}", err.message);
             err
         })?;
-        let raw: raw::RawScene = serde_path_to_error::deserialize(de).map_err(|e| {
+        let raw::Table(raw) = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_field(e.path());
             syntax_error_toml(text, origin, &field, e.into_inner())
         })?;
@@ -247,7 +247,7 @@ impl Scene {
             });
         }
         let mut de = serde_json::Deserializer::from_str(text);
-        let raw: raw::RawScene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let raw::Table(raw) = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let field = path_field(e.path());
             json_err(field, e.into_inner())
         })?;

@@ -5,17 +5,41 @@
 
 use cspace_arm::AngleConvention;
 use serde::Deserialize;
+use serde::de::{Deserializer, MapAccess, Visitor, value::MapAccessDeserializer};
+use std::fmt;
+use std::marker::PhantomData;
+
+/// A table read only from a TOML table / JSON object. serde's derived structs also accept an
+/// array of the fields in order (`circle = [[0, 0], 1]`), an undocumented form this refuses.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Table<T>(pub T);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Table<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TableVisitor<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for TableVisitor<T> {
+            type Value = Table<T>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a table (TOML `{ key = value, ... }` or `[name]`, JSON object)")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+                T::deserialize(MapAccessDeserializer::new(map)).map(Table)
+            }
+        }
+        deserializer.deserialize_map(TableVisitor(PhantomData))
+    }
+}
 
 /// The whole file.
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawScene {
     pub name: Option<String>,
-    pub arm: Option<RawArm>,
-    pub workspace: Option<RawWorkspace>,
+    pub arm: Option<Table<RawArm>>,
+    pub workspace: Option<Table<RawWorkspace>>,
     #[serde(default)]
-    pub obstacles: Vec<RawObstacle>,
-    pub query: Option<RawQuery>,
+    pub obstacles: Vec<Table<RawObstacle>>,
+    pub query: Option<Table<RawQuery>>,
 }
 
 /// `[arm]`.
@@ -42,7 +66,7 @@ pub(crate) struct RawWorkspace {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
-    pub circle: Option<RawCircle>,
+    pub circle: Option<Table<RawCircle>>,
     pub polygon: Option<Vec<Vec<f64>>>,
 }
 

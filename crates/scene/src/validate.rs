@@ -1,6 +1,6 @@
 //! From the raw serde structs to a typed, validated [`Scene`].
 
-use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace};
+use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
 use crate::{Goal, MAX_COORDINATE, Query, Scene, SceneError, Workspace};
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
 use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};
@@ -75,23 +75,23 @@ pub(crate) fn fmt_list(v: &[f64]) -> String {
 }
 
 pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError> {
-    let Some(raw_arm) = raw.arm else {
+    let Some(Table(raw_arm)) = raw.arm else {
         return Err(ctx.err(
             "arm",
             "missing: a scene needs an [arm] table with at least `base = [x, y]` and `links = [...]`",
         ));
     };
     let (arm, self_collision) = validate_arm(raw_arm, ctx)?;
-    let workspace = validate_workspace(raw.workspace, ctx)?;
+    let workspace = validate_workspace(raw.workspace.map(|t| t.0), ctx)?;
     let obstacles = raw
         .obstacles
         .iter()
         .enumerate()
-        .map(|(i, o)| validate_obstacle(i, o, ctx))
+        .map(|(i, o)| validate_obstacle(i, &o.0, ctx))
         .collect::<Result<Vec<_>, _>>()?;
     let query = raw
         .query
-        .map(|q| validate_query(q, &arm, ctx))
+        .map(|q| validate_query(q.0, &arm, ctx))
         .transpose()?;
     let name = match raw.name {
         Some(name) => name,
@@ -231,7 +231,7 @@ fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obsta
             &field,
             "is empty: give `circle = { center = [x, y], radius = r }` or `polygon = [[x, y], ...]`",
         )),
-        (Some(c), None) => {
+        (Some(Table(c)), None) => {
             let center = match &c.center {
                 Some(v) => ctx.point(&format!("{field}.circle.center"), v)?,
                 None => {

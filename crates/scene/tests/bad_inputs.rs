@@ -73,6 +73,24 @@ fn cases() -> Vec<(&'static str, String, &'static str, Vec<&'static str>)> {
             vec!["invalid type", "string"],
         ),
         (
+            "circle as an array",
+            obstacle("circle = [[0.1, 0.1], 0.1]"),
+            "obstacles[0].circle",
+            vec!["invalid type", "expected a table"],
+        ),
+        (
+            "arm as an array",
+            "arm = [[0.5, 0.5], [0.25]]\n".into(),
+            "arm",
+            vec!["invalid type", "expected a table"],
+        ),
+        (
+            "obstacles as a table",
+            with_arm("[obstacles]\ncircle = { center = [0.1, 0.1], radius = 0.1 }\n"),
+            "obstacles",
+            vec!["invalid type", "expected a sequence"],
+        ),
+        (
             "bad angle convention",
             arm_with("angles = \"sideways\""),
             "arm.angles",
