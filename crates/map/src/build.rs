@@ -16,8 +16,12 @@ use std::f64::consts::TAU;
 pub enum Method {
     /// Closed-form intervals per row: for fixed outer joints the last link turns about a fixed
     /// point, and the set of last-joint angles where it touches each obstacle is a union of arcs
-    /// computed exactly. Needs an exact back end (`exact` or `parry`), the last axis on the arm's
-    /// last joint, and no self-collision on arms of more than 2 links.
+    /// computed exactly ([`crate::interval`]: one arc per disc; per polygon one arc per edge,
+    /// per edge shifted by the link radius and per vertex disc, so polygons need no per-cell
+    /// fallback). The inner links are checked once per row with the back end. Needs an exact
+    /// back end (`exact` or `parry`), the last axis on the arm's last joint, and no
+    /// self-collision on arms of more than 2 links. Agrees with [`Method::PerCell`] on the exact
+    /// back end except for cells within about 1e-9 rad of an arc end (rounding).
     RowInterval,
     /// One collision test per cell (the inner links placed once per row). Works with every back
     /// end; with `exact` on a world of discs only it uses a branch-free closed-form fast path.

@@ -480,3 +480,37 @@ fn row_bits_padding_stays_clear() {
     }
     let _ = FRAC_PI_2;
 }
+
+#[test]
+fn one_and_three_joint_full_grids_by_both_methods() {
+    // One joint: a 1-D map; the disc at distance 0.5 along +y blocks θ near π/2 only.
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
+    let disc = Circle::new(Point2::new(0.0, 0.5), 0.1).expect("disc");
+    let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    let half = (0.1f64 / 0.5).asin();
+    for m in [Method::RowInterval, Method::PerCell] {
+        let map = build(&exact, 360, Some(m));
+        assert_eq!(map.dims(), 1);
+        for (idx, c) in map.iter() {
+            let t = map.angle(0, idx[0]);
+            if (t - FRAC_PI_2).abs() < half - 1e-6 {
+                assert!(c, "{m} {t}");
+            } else if (t - FRAC_PI_2).abs() > half + 1e-6 {
+                assert!(!c, "{m} {t}");
+            }
+        }
+        assert!(matches!(
+            cspace_map::cspace_pgm(&map),
+            Err(MapError::NotTwoDimensional { dims: 1, .. })
+        ));
+    }
+    // Three joints, no self-collision: row-interval on the last joint agrees with per-cell.
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    for _ in 0..4 {
+        let exact = Exact::new(random_world(&mut rng, 3, true, true));
+        let ri = build(&exact, 40, None);
+        assert_eq!(ri.method(), Method::RowInterval);
+        let pc = build(&exact, 40, Some(Method::PerCell));
+        assert_agree(&exact, &ri, &pc, "3-D");
+    }
+}
