@@ -5,7 +5,9 @@
 //! explorer); the map, planning and plotting crates never read files themselves.
 //!
 //! # The format
-//! All lengths in metres, angles in radians. Every table denies unknown fields.
+//! All lengths in metres, angles in radians. Every table denies unknown fields, and tables must
+//! be tables (serde's positional array form, `circle = [[0, 0], 1]`, is refused). Integers are
+//! read as numbers (`base = [0, 1]` is fine).
 //! ```toml
 //! name = "seed"                 # optional, default: the file name without extension
 //! [arm]
@@ -318,7 +320,9 @@ impl Scene {
     }
 
     /// The scene as TOML text that [`Scene::from_toml_str`] reads back into an equal scene
-    /// (numbers are written with round-trip precision).
+    /// (numbers are written with round-trip precision). Comments of the original file are not
+    /// kept. Files cannot express an arm with only some joints limited; such an arm (built in
+    /// code) is written with its free joints limited to `[0, 2π]`.
     ///
     /// # Example
     /// ```
