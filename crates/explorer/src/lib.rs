@@ -118,7 +118,10 @@ pub fn run(scene: cspace_scene::Scene, path: Option<PathBuf>) -> Result<(), Expl
         eframe::run_native(
             &title,
             options,
-            Box::new(move |_cc| Ok(Box::new(ui::ExplorerApp::new(state)))),
+            Box::new(move |cc| {
+                ui::install_fonts(&cc.egui_ctx);
+                Ok(Box::new(ui::ExplorerApp::new(state)))
+            }),
         )
     }));
     match result {

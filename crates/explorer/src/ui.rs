@@ -106,6 +106,24 @@ fn fraction_cell(kind: JointKind, f: f64, n: usize) -> usize {
     }
 }
 
+/// Adds the DejaVu Sans font embedded in `cspace-plot` as a fallback after egui's own fonts, so
+/// every symbol the panes use (θ, π, ², arrows) has a glyph. Takes effect from the next frame.
+pub fn install_fonts(ctx: &egui::Context) {
+    let mut fonts = egui::FontDefinitions::default();
+    fonts.font_data.insert(
+        "dejavu".into(),
+        std::sync::Arc::new(egui::FontData::from_static(cspace_plot::FONT_BYTES)),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .entry(family)
+            .or_default()
+            .push("dejavu".into());
+    }
+    ctx.set_fonts(fonts);
+}
+
 /// The explorer window's contents: the state plus the textures and text fields of the UI.
 pub struct ExplorerApp {
     /// The state everything acts on.
@@ -114,6 +132,8 @@ pub struct ExplorerApp {
     task_texture: Option<(u64, TextureHandle)>,
     file_text: String,
     export_text: String,
+    workspace_view: Option<View>,
+    cspace_rect: Option<Rect>,
 }
 
 impl ExplorerApp {
@@ -130,7 +150,20 @@ impl ExplorerApp {
             task_texture: None,
             file_text,
             export_text: "explorer-export".into(),
+            workspace_view: None,
+            cspace_rect: None,
         }
+    }
+
+    /// Where the workspace pane was last drawn (screen and world rectangles), for scripted
+    /// input.
+    pub fn workspace_view(&self) -> Option<View> {
+        self.workspace_view
+    }
+
+    /// Where the C-space pane's plot was last drawn on screen.
+    pub fn cspace_rect(&self) -> Option<Rect> {
+        self.cspace_rect
     }
 
     /// One frame: refresh the state, lay out controls and panes, handle input, paint.
@@ -191,8 +224,9 @@ impl ExplorerApp {
 
     fn file_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.label("Scene file");
-            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(220.0));
+            let label = ui.label("Scene file");
+            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(220.0))
+                .labelled_by(label.id);
             if ui.button("Open").clicked() {
                 let path = PathBuf::from(self.file_text.trim());
                 self.state.open(&path);
@@ -204,8 +238,9 @@ impl ExplorerApp {
                 self.state.save(&path);
             }
             ui.separator();
-            ui.label("Export to");
-            ui.add(egui::TextEdit::singleline(&mut self.export_text).desired_width(160.0));
+            let label = ui.label("Export to");
+            ui.add(egui::TextEdit::singleline(&mut self.export_text).desired_width(160.0))
+                .labelled_by(label.id);
             if ui.button("Export PNG").clicked() {
                 let dir = PathBuf::from(self.export_text.trim());
                 match crate::export::export_panes(&self.state, &dir) {
@@ -314,7 +349,7 @@ impl ExplorerApp {
                 Some(Obstacle::Polygon(_)) => {
                     ui.horizontal(|ui| {
                         ui.label("size");
-                        if ui.button("−10%").clicked() {
+                        if ui.button("-10%").clicked() {
                             st.resize_obstacle(i, 1.0 / 1.1);
                         }
                         if ui.button("+10%").clicked() {
@@ -506,6 +541,7 @@ impl ExplorerApp {
             let ws = self.state.scene().workspace;
             let view = View::fit(response.rect, ws.min, ws.max);
             self.state.pick_radius = 8.0 / view.scale();
+            self.workspace_view = Some(view);
 
             // Input.
             if let Some(pos) = response.hover_pos() {
@@ -548,7 +584,7 @@ impl ExplorerApp {
         let [a, b] = self.state.maps.joints;
         ui.vertical(|ui| {
             ui.label(format!(
-                "C-space: θ{} → , θ{} ↑{}",
+                "C-space: θ{} across, θ{} up{}",
                 a + 1,
                 b + 1,
                 if self.state.cspace_is_stale() {
@@ -560,6 +596,7 @@ impl ExplorerApp {
             let (response, painter) =
                 ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
             let rect = response.rect.shrink(2.0);
+            self.cspace_rect = Some(rect);
             let space = self.state.scene().arm.joint_space();
             let (Some(&ka), Some(&kb)) = (space.joints().get(a), space.joints().get(b)) else {
                 return;

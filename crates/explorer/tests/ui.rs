@@ -1,0 +1,120 @@
+//! Drives the real explorer UI with simulated pointer events (egui_kittest, no window).
+
+use cspace_explorer::state::Explorer;
+use cspace_explorer::ui::ExplorerApp;
+use egui::{Event, Modifiers, PointerButton, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use nalgebra::Point2;
+
+fn harness() -> Harness<'static, ExplorerApp> {
+    let app = ExplorerApp::new(Explorer::new(cspace_scene::Scene::seed(), None));
+    Harness::builder()
+        .with_size([1500.0, 760.0])
+        .with_context_setup(cspace_explorer::ui::install_fonts)
+        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app)
+}
+
+fn press(h: &Harness<'_, ExplorerApp>, pos: Pos2, pressed: bool) {
+    h.event(Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    });
+}
+
+fn click(h: &mut Harness<'_, ExplorerApp>, pos: Pos2) {
+    h.hover_at(pos);
+    h.step();
+    press(h, pos, true);
+    h.step();
+    press(h, pos, false);
+    h.step();
+}
+
+fn cells(app: &ExplorerApp) -> Vec<bool> {
+    let view = app.state.cspace().expect("a C-space map");
+    let n = view.map.resolution();
+    (0..n * n).map(|k| view.map.collides2(k / n, k % n)).collect()
+}
+
+#[test]
+fn drawing_a_circle_with_the_mouse_changes_the_cspace() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = cells(h.state());
+    let obstacles = h.state().state.scene().obstacles.len();
+
+    h.get_by_label("Circle").click();
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("the workspace pane is laid out");
+    let center = view.to_screen(Point2::new(0.5, 0.8));
+    let rim = view.to_screen(Point2::new(0.5, 0.86));
+
+    click(&mut h, center);
+    // Moving shows the live radius: the state follows the pointer.
+    let mid = view.to_screen(Point2::new(0.5, 0.83));
+    h.hover_at(mid);
+    h.step();
+    let pointer = h.state().state.pointer().expect("pointer tracked");
+    assert!((pointer - Point2::new(0.5, 0.83)).norm() < 0.01);
+    click(&mut h, rim);
+    h.run_steps(2);
+
+    let app = h.state();
+    assert_eq!(app.state.scene().obstacles.len(), obstacles + 1);
+    match app.state.scene().obstacles.last() {
+        Some(cspace_collision::Obstacle::Circle(c)) => {
+            assert!((c.center - Point2::new(0.5, 0.8)).norm() < 0.01);
+            assert!((c.radius - 0.06).abs() < 0.01, "radius {}", c.radius);
+        }
+        other => panic!("expected a disc, got {other:?}"),
+    }
+    assert!(!app.state.cspace_is_stale());
+    let after = cells(app);
+    assert_ne!(before, after, "the C-space must change");
+    let added = before.iter().zip(&after).filter(|(b, a)| !**b && **a).count();
+    assert!(added > 100, "{added} cells became colliding");
+}
+
+#[test]
+fn dragging_an_obstacle_updates_the_cspace_every_frame_and_clicking_it_moves_the_arm() {
+    let mut h = harness();
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("laid out");
+    // The right-hand disc of the seed scene.
+    let from = view.to_screen(Point2::new(0.8486, 0.5216));
+    h.hover_at(from);
+    h.step();
+    press(&h, from, true);
+    h.step();
+    let mut versions = vec![h.state().state.cspace_version()];
+    for k in 1..=6 {
+        let p = from + egui::vec2(0.0, -8.0 * k as f32);
+        h.hover_at(p);
+        h.step();
+        versions.push(h.state().state.cspace_version());
+    }
+    press(&h, from + egui::vec2(0.0, -48.0), false);
+    h.step();
+    let moved = match &h.state().state.scene().obstacles[2] {
+        cspace_collision::Obstacle::Circle(c) => c.center,
+        other => panic!("{other:?}"),
+    };
+    // Screen y grows downwards: the disc moved up by 48 px.
+    let expected = 0.5216 + 48.0 / view.scale();
+    assert!((moved.y - expected).abs() < 0.01, "the disc moved up: {moved:?}, expected y {expected}");
+    assert!((moved.x - 0.8486).abs() < 1e-9);
+    // A new map in each frame of the drag (after egui recognises the drag).
+    let fresh = versions.windows(2).filter(|w| w[1] > w[0]).count();
+    assert!(fresh >= 4, "map versions during the drag: {versions:?}");
+
+    // Clicking the C-space pane sets the configuration.
+    let rect = h.state().cspace_rect().expect("laid out");
+    let target = rect.left_bottom() + egui::vec2(rect.width() * 0.25, -rect.height() * 0.75);
+    click(&mut h, target);
+    let q = h.state().state.configuration().to_vec();
+    assert!((q[0] - std::f64::consts::FRAC_PI_2).abs() < 0.05, "{q:?}");
+    assert!((q[1] - 1.5 * std::f64::consts::PI).abs() < 0.05, "{q:?}");
+}
