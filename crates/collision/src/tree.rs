@@ -1,11 +1,10 @@
 //! The hand-written hierarchical bounding-circle tree.
 
-use crate::convert::{identity, translation};
+use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
 use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
 use nalgebra::{Point2, Vector2};
-use parry2d_f64::query;
-use parry2d_f64::shape::Ball;
+use parry2d_f64::query::PointQuery;
 
 /// One circle of a link's tree, for drawing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,11 +53,14 @@ enum TreeObstacle {
 /// diameter; each circle's two children have its two halves as theirs; the leaves sit at level
 /// `depth` (depth 0: the root is the leaf). A link hits an obstacle iff some **leaf** circle
 /// touches it (closed sets: touching counts). The leaves are found by a depth-first descent
-/// that enters only circles that touch the obstacle (an explicit stack of at most `depth + 1`
-/// entries, on the call stack); circles are computed on the fly from the segment, so a query
-/// allocates nothing. Circle-vs-disc is one analytic test without a square root; circle-vs-polygon
-/// asks parry (a ball against the polygon's convex parts, culled by the polygon's and each
-/// part's bounding circle). Self-collision (when the world enables it) descends two trees
+/// that enters only circles that touch the obstacle (stackless: it walks the implicit binary
+/// tree by level and index); circles are computed on the fly from the segment, so a query
+/// allocates nothing. Against a disc the descent also stops early with a hit when a circle's
+/// centre (a point of the link) lies in the obstacle grown by the link radius: that point lies
+/// in some leaf, which then touches the obstacle, so the answer is the same as descending to
+/// it. Circle-vs-disc is one analytic test without a square root; circle-vs-polygon asks parry
+/// (a ball against the polygon's convex parts through parry's point projection, culled by the
+/// polygon's and each part's bounding circle). Self-collision (when the world enables it) descends two trees
 /// together, splitting the larger circle of each touching pair, for every pair of non-adjacent
 /// links.
 ///
@@ -210,20 +212,29 @@ impl CircleTree {
                 center,
                 radius,
                 shape,
-            } => polygon_touch(c, h, h2, r + Self::SLACK, *center, *radius, shape),
+            } => polygon_touch(c, h, h2, r + Self::SLACK, *center, *radius, shape) != Touch::Miss,
         }
     }
 
     /// The descent for one link (start `a`, vector `v`, squared length `l2`) and one obstacle.
-    #[inline]
+    #[inline(always)]
     fn link_obstacle(&self, a: Point2<f64>, v: Vector2<f64>, l2: f64, o: usize) -> bool {
         let r = self.world.arm().link_radius();
         match &self.obstacles[o] {
             TreeObstacle::Disc { center, radius } => {
                 let s = r + radius + Self::SLACK;
+                let s2 = s * s;
                 let center = *center;
                 descend(a, v, self.depth, |c, k| {
-                    disc_touch(c, l2 * HALF[k] * HALF[k], s, center)
+                    let h2 = l2 * (HALF[k] * HALF[k]);
+                    let d2 = (c - center).norm_squared();
+                    if d2 <= s2 {
+                        Touch::Certain
+                    } else if disc_touch_d2(d2, h2, s2) {
+                        Touch::Maybe
+                    } else {
+                        Touch::Miss
+                    }
                 })
             }
             TreeObstacle::Polygon {
@@ -308,14 +319,22 @@ impl CircleTree {
 /// `|c − o| ≤ h + s  ⇔  t ≤ 0 or t² ≤ 4h²s²` with `t = |c − o|² − h² − s²` (all terms `≥ 0`).
 #[inline(always)]
 fn disc_touch(c: Point2<f64>, h2: f64, s: f64, o: Point2<f64>) -> bool {
-    let s2 = s * s;
-    let t = (c - o).norm_squared() - h2 - s2;
+    disc_touch_d2((c - o).norm_squared(), h2, s * s)
+}
+
+/// [`disc_touch`] from `d2 = |c − o|²`, `h2 = h²` and `s2 = s²`.
+#[inline(always)]
+fn disc_touch_d2(d2: f64, h2: f64, s2: f64) -> bool {
+    let t = d2 - h2 - s2;
     t <= 0.0 || t * t <= 4.0 * h2 * s2
 }
 
-/// Whether the circle of centre `c`, radius `h + s` touches the solid polygon whose bounding
-/// circle is (`center`, `radius`): culled by that circle and each part's, then parry's
-/// ball-vs-convex-polygon test on each remaining part.
+/// How the circle of centre `c`, radius `h + s` meets the solid polygon whose bounding circle
+/// is (`center`, `radius`): culled by that circle and each part's, then, on each remaining
+/// convex part, parry's solid point projection of the centre, which is exactly parry's
+/// ball-vs-convex-polygon intersection test (`is_inside || |c − proj|² ≤ (h + s)²`), read once
+/// more to see whether the centre itself lies in the polygon grown by `s`
+/// ([`Touch::Certain`]).
 #[inline]
 fn polygon_touch(
     c: Point2<f64>,
@@ -325,65 +344,96 @@ fn polygon_touch(
     center: Point2<f64>,
     radius: f64,
     shape: &PolygonShape,
-) -> bool {
+) -> Touch {
     if !disc_touch(c, h2, s + radius, center) {
-        return false;
+        return Touch::Miss;
     }
     let ball_radius = h + s;
-    let id = identity();
-    let mut pose = None;
+    let mut found = Touch::Miss;
     for (part, &(pc, pr)) in shape.parts().iter().zip(shape.bounds()) {
         let reach = ball_radius + pr;
         if (c - pc).norm_squared() > reach * reach {
             continue;
         }
-        let pose = pose.get_or_insert_with(|| translation(c));
-        let ball = Ball::new(ball_radius);
-        if query::intersection_test(pose, &ball, &id, part).map_or(true, |r| r.intersecting) {
-            return true;
+        let proj = part.project_local_point(to_parry(c), true);
+        let d2 = (c - from_parry(proj.point)).norm_squared();
+        if proj.is_inside || d2 <= s * s {
+            return Touch::Certain;
+        }
+        if d2 <= ball_radius * ball_radius {
+            found = Touch::Maybe;
         }
     }
-    false
+    found
+}
+
+/// What a circle test found.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Touch {
+    /// The circle misses the obstacle: nothing below it can touch.
+    Miss,
+    /// The circle touches the obstacle: look at its children (or report, at a leaf).
+    Maybe,
+    /// Some leaf below this circle certainly touches (its centre, a point of the link, lies in
+    /// the obstacle grown by the link radius): report a hit without descending further.
+    Certain,
 }
 
 /// Depth-first descent over the tree of the link from `a` along `v`: `touches(centre, level)`
-/// says whether that circle touches the obstacle. Enters only touching circles; `true` as soon
-/// as a touching leaf (level `depth`) is found. The explicit stack holds at most `depth + 1`
-/// entries (one pending sibling per level).
+/// tests one circle. Enters only touching circles; `true` as soon as a touching leaf (level
+/// `depth`) is found or a circle is a [`Touch::Certain`] hit.
+///
+/// The traversal is stackless: after a miss (or after both children of a circle are done) it
+/// climbs while it is on a right child and then steps to the right sibling, so it visits exactly
+/// the circles a recursive descent would, in the same order, with no stack at all.
 #[inline(always)]
 fn descend(
     a: Point2<f64>,
     v: Vector2<f64>,
     depth: u32,
-    touches: impl Fn(Point2<f64>, usize) -> bool,
+    touches: impl Fn(Point2<f64>, usize) -> Touch,
 ) -> bool {
-    // The root first: most links miss most obstacles there.
-    if !touches(a + v * 0.5, 0) {
-        return false;
+    // The root first, inline: most links miss most obstacles there.
+    match touches(a + v * 0.5, 0) {
+        Touch::Miss => false,
+        Touch::Certain => true,
+        Touch::Maybe => depth == 0 || descend_below_root(a, v, depth, touches),
     }
-    if depth == 0 {
-        return true;
-    }
-    // (level, index) of circles still to test.
-    let mut stack = [(0u32, 0u32); CircleTree::MAX_DEPTH as usize + 2];
-    stack[0] = (1, 1);
-    stack[1] = (1, 0);
-    let mut top = 2;
-    while top > 0 {
-        top -= 1;
-        let (k, i) = stack[top];
+}
+
+/// The part of [`descend`] below a touching root, out of line so the root test stays small.
+#[inline(never)]
+fn descend_below_root(
+    a: Point2<f64>,
+    v: Vector2<f64>,
+    depth: u32,
+    touches: impl Fn(Point2<f64>, usize) -> Touch,
+) -> bool {
+    // (level k, index i): the i-th of the 2^k circles of level k.
+    let (mut k, mut i) = (1u32, 0u32);
+    loop {
         let c = a + v * ((2 * i + 1) as f64 * HALF[k as usize]);
-        if !touches(c, k as usize) {
-            continue;
+        match touches(c, k as usize) {
+            Touch::Certain => return true,
+            Touch::Maybe if k == depth => return true,
+            Touch::Maybe => {
+                // Down to the left child.
+                k += 1;
+                i *= 2;
+                continue;
+            }
+            Touch::Miss => {}
         }
-        if k == depth {
-            return true;
+        // Next: up while this is a right child, then over to the right sibling.
+        while i & 1 == 1 {
+            i >>= 1;
+            k -= 1;
         }
-        stack[top] = (k + 1, 2 * i + 1);
-        stack[top + 1] = (k + 1, 2 * i);
-        top += 2;
+        if k == 0 {
+            return false;
+        }
+        i += 1;
     }
-    false
 }
 
 impl CollisionChecker for CircleTree {
