@@ -34,7 +34,10 @@ pub fn export_panes(state: &Explorer, dir: &Path) -> Result<Vec<PathBuf>, Explor
         let tree = CircleTree::new(world.clone(), depth);
         figure = figure.with_circles(CircleOverlay::from_tree(&tree, q, depth));
     }
-    write("workspace.png", render_png(&figure, EXPORT_SIZE, EXPORT_SIZE)?)?;
+    write(
+        "workspace.png",
+        render_png(&figure, EXPORT_SIZE, EXPORT_SIZE)?,
+    )?;
 
     if let Some(view) = state.cspace() {
         let figure = CspaceFigure::new(&view.map)?.with_configuration(q)?;
@@ -42,7 +45,10 @@ pub fn export_panes(state: &Explorer, dir: &Path) -> Result<Vec<PathBuf>, Explor
     }
     if let Some(view) = state.task() {
         let figure = TaskspaceFigure::new(&view.map, &world)?.with_configuration(q)?;
-        write("taskspace.png", render_png(&figure, EXPORT_SIZE, EXPORT_SIZE)?)?;
+        write(
+            "taskspace.png",
+            render_png(&figure, EXPORT_SIZE, EXPORT_SIZE)?,
+        )?;
     }
     Ok(out)
 }

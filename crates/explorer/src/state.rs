@@ -368,19 +368,21 @@ impl Explorer {
         self.pointer = Some(p);
         match self.tool {
             Tool::Select => self.selected = self.obstacle_at(p),
-            Tool::Circle => match std::mem::take(&mut self.drawing) {
-                Drawing::Circle { center } => {
-                    let radius = (p - center).norm();
-                    match Circle::new(center, radius) {
-                        Ok(c) if radius > 1e-6 => self.add_obstacle(Obstacle::Circle(c)),
-                        _ => {
-                            self.status = "a disc needs a radius above zero: click farther from the centre".into();
-                            self.drawing = Drawing::Circle { center };
+            Tool::Circle => {
+                match std::mem::take(&mut self.drawing) {
+                    Drawing::Circle { center } => {
+                        let radius = (p - center).norm();
+                        match Circle::new(center, radius) {
+                            Ok(c) if radius > 1e-6 => self.add_obstacle(Obstacle::Circle(c)),
+                            _ => {
+                                self.status = "a disc needs a radius above zero: click farther from the centre".into();
+                                self.drawing = Drawing::Circle { center };
+                            }
                         }
                     }
+                    _ => self.drawing = Drawing::Circle { center: p },
                 }
-                _ => self.drawing = Drawing::Circle { center: p },
-            },
+            }
             Tool::Polygon => {
                 let mut vertices = match std::mem::take(&mut self.drawing) {
                     Drawing::Polygon { vertices } => vertices,
@@ -466,10 +468,8 @@ impl Explorer {
         };
         let moved = match o {
             Obstacle::Circle(c) => Circle::new(c.center + delta, c.radius).map(Obstacle::Circle),
-            Obstacle::Polygon(p) => {
-                Polygon::new(p.vertices().iter().map(|v| v + delta).collect())
-                    .map(Obstacle::Polygon)
-            }
+            Obstacle::Polygon(p) => Polygon::new(p.vertices().iter().map(|v| v + delta).collect())
+                .map(Obstacle::Polygon),
         };
         let Ok(moved) = moved else {
             return;
@@ -501,13 +501,8 @@ impl Explorer {
                     .fold(Vector2::zeros(), |s, v| s + v.coords)
                     / n;
                 let c = Point2::from(mean);
-                Polygon::new(
-                    p.vertices()
-                        .iter()
-                        .map(|v| c + (v - c) * factor)
-                        .collect(),
-                )
-                .map(Obstacle::Polygon)
+                Polygon::new(p.vertices().iter().map(|v| c + (v - c) * factor).collect())
+                    .map(Obstacle::Polygon)
             }
         };
         if let Ok(r) = resized {
@@ -565,7 +560,10 @@ impl Explorer {
     }
 
     fn after_history_step(&mut self) {
-        if self.selected.is_some_and(|i| i >= self.scene.obstacles.len()) {
+        if self
+            .selected
+            .is_some_and(|i| i >= self.scene.obstacles.len())
+        {
             self.selected = None;
         }
         self.drawing = Drawing::None;
@@ -694,7 +692,9 @@ impl Explorer {
 
     /// Whether the C-space grid shown is not the one the current settings ask for.
     pub fn cspace_is_stale(&self) -> bool {
-        self.cspace.as_ref().is_none_or(|v| v.key != self.cspace_key())
+        self.cspace
+            .as_ref()
+            .is_none_or(|v| v.key != self.cspace_key())
     }
 
     /// Whether the task map shown is not the one the current settings ask for.
@@ -918,7 +918,11 @@ impl Explorer {
 
     /// Puts the timeline at `t ∈ [0, 1]` and the arm where the path is then.
     pub fn set_time(&mut self, t: f64) {
-        self.playback.t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+        self.playback.t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         if let Some(q) = self.path_at(self.playback.t) {
             self.set_configuration(&q);
         }
@@ -947,7 +951,10 @@ impl Explorer {
         if path.len() == 1 {
             return Some(first.clone());
         }
-        let lengths: Vec<f64> = path.windows(2).map(|w| space.distance(&w[0], &w[1])).collect();
+        let lengths: Vec<f64> = path
+            .windows(2)
+            .map(|w| space.distance(&w[0], &w[1]))
+            .collect();
         let total: f64 = lengths.iter().sum();
         if total <= 0.0 {
             return Some(first.clone());

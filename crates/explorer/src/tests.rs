@@ -7,7 +7,7 @@ use cspace_arm::{Elbow, PlanarArm};
 use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle};
 use cspace_scene::{Scene, Workspace};
 use nalgebra::{Point2, Vector2};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 fn seed() -> Explorer {
     Explorer::new(Scene::seed(), None)
@@ -50,7 +50,11 @@ fn circle_from_two_clicks_with_live_radius() {
     // The live radius follows the pointer.
     app.move_pointer(Point2::new(0.75, 0.8));
     assert_eq!(app.pointer(), Some(Point2::new(0.75, 0.8)));
-    assert_eq!(app.scene().obstacles.len(), before, "not added before the 2nd click");
+    assert_eq!(
+        app.scene().obstacles.len(),
+        before,
+        "not added before the 2nd click"
+    );
     app.click_workspace(Point2::new(0.7, 0.86));
     assert_eq!(app.scene().obstacles.len(), before + 1);
     assert_eq!(app.drawing(), &Drawing::None);
@@ -112,12 +116,18 @@ fn polygon_closes_on_enter_only_with_three_vertices() {
     app.click_workspace(Point2::new(0.6, 0.1));
     app.click_workspace(Point2::new(0.9, 0.1));
     app.press_enter();
-    assert_eq!(app.scene().obstacles.len(), before, "two vertices are not a polygon");
+    assert_eq!(
+        app.scene().obstacles.len(),
+        before,
+        "two vertices are not a polygon"
+    );
     assert!(matches!(app.drawing(), Drawing::Polygon { vertices } if vertices.len() == 2));
     app.click_workspace(Point2::new(0.75, 0.3));
     app.press_enter();
     assert_eq!(app.scene().obstacles.len(), before + 1);
-    assert!(matches!(app.scene().obstacles.last(), Some(Obstacle::Polygon(p)) if p.vertices().len() == 3));
+    assert!(
+        matches!(app.scene().obstacles.last(), Some(Obstacle::Polygon(p)) if p.vertices().len() == 3)
+    );
 }
 
 #[test]
@@ -192,7 +202,11 @@ fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
     let view = app.cspace().expect("map");
     for &(i, j) in &[(0, 0), (40, 200), (128, 128), (100, 30), (255, 7)] {
         let q = view.map.configuration(&[i, j]);
-        assert_eq!(view.map.collides2(i, j), exact.collides(&q), "cell ({i}, {j})");
+        assert_eq!(
+            view.map.collides2(i, j),
+            exact.collides(&q),
+            "cell ({i}, {j})"
+        );
     }
     // The whole drag is one undo step.
     app.undo();
@@ -214,7 +228,14 @@ fn clicking_cspace_sets_the_configuration() {
     // colliding cells alike.
     let view = app.cspace().expect("map").clone();
     let mut seen = [false; 2];
-    for (i, j) in [(0, 0), (64, 192), (64, 64), (128, 128), (20, 100), (230, 240)] {
+    for (i, j) in [
+        (0, 0),
+        (64, 192),
+        (64, 64),
+        (128, 128),
+        (20, 100),
+        (230, 240),
+    ] {
         app.click_cspace(i, j);
         let c = view.map.collides2(i, j);
         assert_eq!(app.collides(), c, "cell ({i}, {j})");
@@ -233,7 +254,10 @@ fn dragging_the_end_effector_runs_ik_with_the_chosen_elbow() {
     app.drag_end_effector(target, Elbow::Down);
     let down = app.configuration().to_vec();
     assert!((app.end_effector() - target).norm() < 1e-9);
-    assert!((up[1] - down[1]).abs() > 0.1, "the two elbows differ: {up:?} {down:?}");
+    assert!(
+        (up[1] - down[1]).abs() > 0.1,
+        "the two elbows differ: {up:?} {down:?}"
+    );
     // Out of reach: the arm stretches towards it.
     app.drag_end_effector(Point2::new(1.5, 0.5), Elbow::Up);
     assert!((app.end_effector() - Point2::new(1.0, 0.5)).norm() < 1e-6);
@@ -277,7 +301,7 @@ fn colliding_links_are_reported() {
     // Both links along +x run into the right-hand disc at (0.85, 0.52): only link 1 reaches it.
     app.set_configuration(&[0.0, 0.0]);
     assert_eq!(app.link_collisions(), vec![false, true]);
-    app.set_configuration(&[1.5707963267948966, 1.5707963267948966]);
+    app.set_configuration(&[FRAC_PI_2, FRAC_PI_2]);
     assert_eq!(app.link_collisions(), vec![false, false]);
 }
 
@@ -358,7 +382,7 @@ fn planning_finds_a_path_and_playback_follows_it() {
 fn goal_point_plans_to_an_end_effector_position() {
     let mut app = seed();
     app.plan_settings.samples = 300;
-    app.set_configuration(&[1.5707963267948966, 1.5707963267948966]);
+    app.set_configuration(&[FRAC_PI_2, FRAC_PI_2]);
     app.set_start_here();
     let target = Point2::new(0.3, 0.5);
     app.set_goal_point(target);
@@ -395,7 +419,11 @@ fn save_and_open_round_trip() {
     assert_eq!(other.file.as_deref(), Some(path.as_path()));
     other.open(&dir.path().join("missing.toml"));
     assert!(other.status().starts_with("could not open"));
-    assert_eq!(other.scene().obstacles, saved, "a failed open keeps the scene");
+    assert_eq!(
+        other.scene().obstacles,
+        saved,
+        "a failed open keeps the scene"
+    );
 }
 
 #[test]
@@ -418,6 +446,8 @@ fn no_display_is_a_typed_error() {
         Err(ExplorerError::NoDisplay { .. })
     ));
     assert!(display_from(None, Some(std::ffi::OsStr::new("wayland-0"))).is_ok());
-    let msg = display_from(None, None).expect_err("no display").to_string();
+    let msg = display_from(None, None)
+        .expect_err("no display")
+        .to_string();
     assert!(msg.contains("display"), "{msg}");
 }

@@ -275,10 +275,7 @@ impl ExplorerApp {
             } else {
                 "Play"
             };
-            if ui
-                .add_enabled(has_path, egui::Button::new(label))
-                .clicked()
-            {
+            if ui.add_enabled(has_path, egui::Button::new(label)).clicked() {
                 self.state.toggle_play();
             }
             let mut t = self.state.playback().t;
@@ -321,10 +318,16 @@ impl ExplorerApp {
             }
         });
         ui.horizontal(|ui| {
-            if ui.add_enabled(st.can_undo(), egui::Button::new("Undo")).clicked() {
+            if ui
+                .add_enabled(st.can_undo(), egui::Button::new("Undo"))
+                .clicked()
+            {
                 st.undo();
             }
-            if ui.add_enabled(st.can_redo(), egui::Button::new("Redo")).clicked() {
+            if ui
+                .add_enabled(st.can_redo(), egui::Button::new("Redo"))
+                .clicked()
+            {
                 st.redo();
             }
             if ui
@@ -386,7 +389,10 @@ impl ExplorerApp {
         let mut depth = st.maps.tree_depth.unwrap_or(2);
         ui.horizontal(|ui| {
             ui.checkbox(&mut show_tree, "tree circles");
-            ui.add_enabled(show_tree, egui::Slider::new(&mut depth, 0..=8).text("level"));
+            ui.add_enabled(
+                show_tree,
+                egui::Slider::new(&mut depth, 0..=8).text("level"),
+            );
         });
         st.maps.tree_depth = show_tree.then_some(depth);
         ui.label(if st.collides() {
@@ -569,8 +575,10 @@ impl ExplorerApp {
             if response.dragged()
                 && let Some(pos) = response.interact_pointer_pos()
             {
-                self.state
-                    .drag_to(view.to_world(pos), view.delta_to_world(response.drag_delta()));
+                self.state.drag_to(
+                    view.to_world(pos),
+                    view.delta_to_world(response.drag_delta()),
+                );
             }
             if response.drag_stopped() {
                 self.state.end_drag();
@@ -640,7 +648,16 @@ impl ExplorerApp {
                     }
                 }
                 for w in plan.path.windows(2) {
-                    cspace_segment(&painter, &space, [a, b], &w[0], &w[1], &to_screen, PATH, 2.5);
+                    cspace_segment(
+                        &painter,
+                        &space,
+                        [a, b],
+                        &w[0],
+                        &w[1],
+                        &to_screen,
+                        PATH,
+                        2.5,
+                    );
                 }
             }
             if let Some(s) = self.state.start() {
@@ -713,9 +730,17 @@ impl ExplorerApp {
                 (TASK_BLOCKED, "blocked"),
                 (TASK_FREE, "free"),
             ] {
-                let r = Rect::from_min_size(Pos2::new(view.rect.left() + 4.0, y - 10.0), Vec2::splat(10.0));
+                let r = Rect::from_min_size(
+                    Pos2::new(view.rect.left() + 4.0, y - 10.0),
+                    Vec2::splat(10.0),
+                );
                 painter.rect_filled(r, 0.0, c);
-                painter.rect_stroke(r, 0.0, Stroke::new(0.5, Color32::BLACK), egui::StrokeKind::Inside);
+                painter.rect_stroke(
+                    r,
+                    0.0,
+                    Stroke::new(0.5, Color32::BLACK),
+                    egui::StrokeKind::Inside,
+                );
                 painter.text(
                     Pos2::new(r.right() + 4.0, r.center().y),
                     Align2::LEFT_CENTER,
@@ -730,7 +755,11 @@ impl ExplorerApp {
 
     fn update_cspace_texture(&mut self, ctx: &egui::Context) {
         let version = self.state.cspace_version();
-        if self.cspace_texture.as_ref().is_some_and(|(v, _)| *v == version) {
+        if self
+            .cspace_texture
+            .as_ref()
+            .is_some_and(|(v, _)| *v == version)
+        {
             return;
         }
         let Some(view) = self.state.cspace() else {
@@ -751,7 +780,11 @@ impl ExplorerApp {
 
     fn update_task_texture(&mut self, ctx: &egui::Context) {
         let version = self.state.task_version();
-        if self.task_texture.as_ref().is_some_and(|(v, _)| *v == version) {
+        if self
+            .task_texture
+            .as_ref()
+            .is_some_and(|(v, _)| *v == version)
+        {
             return;
         }
         let Some(view) = self.state.task() else {
@@ -954,7 +987,14 @@ fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
         painter.circle_stroke(
             view.to_screen(c.center),
             (c.radius * view.scale()) as f32,
-            Stroke::new(1.0, if c.hit { LINK_HIT } else { Color32::from_rgb(120, 160, 230) }),
+            Stroke::new(
+                1.0,
+                if c.hit {
+                    LINK_HIT
+                } else {
+                    Color32::from_rgb(120, 160, 230)
+                },
+            ),
         );
     }
     // The arm.

@@ -36,7 +36,9 @@ fn click(h: &mut Harness<'_, ExplorerApp>, pos: Pos2) {
 fn cells(app: &ExplorerApp) -> Vec<bool> {
     let view = app.state.cspace().expect("a C-space map");
     let n = view.map.resolution();
-    (0..n * n).map(|k| view.map.collides2(k / n, k % n)).collect()
+    (0..n * n)
+        .map(|k| view.map.collides2(k / n, k % n))
+        .collect()
 }
 
 #[test]
@@ -48,7 +50,10 @@ fn drawing_a_circle_with_the_mouse_changes_the_cspace() {
 
     h.get_by_label("Circle").click();
     h.run_steps(2);
-    let view = h.state().workspace_view().expect("the workspace pane is laid out");
+    let view = h
+        .state()
+        .workspace_view()
+        .expect("the workspace pane is laid out");
     let center = view.to_screen(Point2::new(0.5, 0.8));
     let rim = view.to_screen(Point2::new(0.5, 0.86));
 
@@ -74,7 +79,11 @@ fn drawing_a_circle_with_the_mouse_changes_the_cspace() {
     assert!(!app.state.cspace_is_stale());
     let after = cells(app);
     assert_ne!(before, after, "the C-space must change");
-    let added = before.iter().zip(&after).filter(|(b, a)| !**b && **a).count();
+    let added = before
+        .iter()
+        .zip(&after)
+        .filter(|(b, a)| !**b && **a)
+        .count();
     assert!(added > 100, "{added} cells became colliding");
 }
 
@@ -104,7 +113,10 @@ fn dragging_an_obstacle_updates_the_cspace_every_frame_and_clicking_it_moves_the
     };
     // Screen y grows downwards: the disc moved up by 48 px.
     let expected = 0.5216 + 48.0 / view.scale();
-    assert!((moved.y - expected).abs() < 0.01, "the disc moved up: {moved:?}, expected y {expected}");
+    assert!(
+        (moved.y - expected).abs() < 0.01,
+        "the disc moved up: {moved:?}, expected y {expected}"
+    );
     assert!((moved.x - 0.8486).abs() < 1e-9);
     // A new map in each frame of the drag (after egui recognises the drag).
     let fresh = versions.windows(2).filter(|w| w[1] > w[0]).count();
