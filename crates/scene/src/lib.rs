@@ -36,7 +36,8 @@
 //! - Link lengths and circle radii are `> 0`; the link radius is `≥ 0`.
 //! - Points (`base`, `center`, polygon vertices, `workspace.min/max`, `goal_point`) are
 //!   exactly 2 numbers.
-//! - Polygons: at least 3 vertices, all distinct, a non-zero area, no two edges touching or
+//! - Polygons: at least 3 and at most [`MAX_POLYGON_VERTICES`] vertices (and
+//!   [`MAX_TOTAL_POLYGON_VERTICES`] in the whole scene), all distinct, a non-zero area, no two edges touching or
 //!   crossing except neighbours at their shared vertex (no bow-ties). Either orientation.
 //! - Limits: one `[lo, hi]` pair per joint (a partly limited arm is not expressible in files),
 //!   each obeying [`cspace_arm::JointLimit::validate`]: `lo < hi`, both within ±4π, and
@@ -84,6 +85,15 @@ use std::path::Path;
 /// refused as a typo or a generator bug: geometry at 10⁶ m with millimetre features already
 /// loses most of an `f64`'s precision in squared distances.
 pub const MAX_COORDINATE: f64 = 1e6;
+
+/// The most vertices one polygon may have. Splitting a non-convex polygon into convex parts costs
+/// up to cubic time in its vertex count (a 512-vertex star takes ~30 ms, 2000 vertices ~2 s),
+/// so larger outlines are refused: split them into several polygons.
+pub const MAX_POLYGON_VERTICES: usize = 512;
+
+/// The most polygon vertices a scene may have in all, which bounds the load time of a generated
+/// scene (obstacle count itself is not limited: 10 000 discs load in well under a second).
+pub const MAX_TOTAL_POLYGON_VERTICES: usize = 100_000;
 
 /// The largest scene file [`Scene::load`] reads, in bytes (64 MiB; 10 000 obstacles take about
 /// 0.6 MB).

@@ -1,7 +1,10 @@
 //! From the raw serde structs to a typed, validated [`Scene`].
 
 use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
-use crate::{Goal, MAX_COORDINATE, Query, Scene, SceneError, Workspace};
+use crate::{
+    Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, Query, Scene,
+    SceneError, Workspace,
+};
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
 use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};
 use nalgebra::Point2;
@@ -83,6 +86,19 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     };
     let (arm, self_collision) = validate_arm(raw_arm, ctx)?;
     let workspace = validate_workspace(raw.workspace.map(|t| t.0), ctx)?;
+    let total: usize = raw
+        .obstacles
+        .iter()
+        .filter_map(|o| o.0.polygon.as_ref().map(Vec::len))
+        .sum();
+    if total > MAX_TOTAL_POLYGON_VERTICES {
+        return Err(ctx.err(
+            "obstacles",
+            format!(
+                "the polygons have {total} vertices in all, more than the {MAX_TOTAL_POLYGON_VERTICES} a scene may have"
+            ),
+        ));
+    }
     let obstacles = raw
         .obstacles
         .iter()
@@ -261,6 +277,15 @@ fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obsta
                     &pfield,
                     format!(
                         "a polygon needs at least 3 vertices [[x, y], ...], got {}",
+                        vertices.len()
+                    ),
+                ));
+            }
+            if vertices.len() > MAX_POLYGON_VERTICES {
+                return Err(ctx.err(
+                    &pfield,
+                    format!(
+                        "a polygon may have at most {MAX_POLYGON_VERTICES} vertices, got {}: split it into several polygons",
                         vertices.len()
                     ),
                 ));

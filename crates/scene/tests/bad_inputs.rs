@@ -480,6 +480,48 @@ fn every_bad_input_gives_its_error() {
     }
 }
 
+fn star(n: usize) -> String {
+    let pts: Vec<String> = (0..n)
+        .map(|k| {
+            let a = k as f64 / n as f64 * std::f64::consts::TAU;
+            let r = if k % 2 == 0 { 0.4 } else { 0.2 };
+            format!("[{:?}, {:?}]", 0.5 + r * a.cos(), 0.5 + r * a.sin())
+        })
+        .collect();
+    format!("[[obstacles]]\npolygon = [{}]\n", pts.join(", "))
+}
+
+#[test]
+fn polygon_size_is_bounded() {
+    let ok = Scene::from_toml_str(
+        &with_arm(&star(cspace_scene::MAX_POLYGON_VERTICES)),
+        "s.toml",
+    );
+    let ok = ok.expect("the largest allowed star polygon");
+    assert_eq!(ok.obstacles.len(), 1);
+    let err = Scene::from_toml_str(
+        &with_arm(&star(cspace_scene::MAX_POLYGON_VERTICES + 2)),
+        "s.toml",
+    )
+    .expect_err("too many vertices");
+    assert_error(
+        "big polygon",
+        &err,
+        "s.toml",
+        "obstacles[0].polygon",
+        &["at most 512 vertices", "514", "split"],
+    );
+    let many = star(200).repeat(cspace_scene::MAX_TOTAL_POLYGON_VERTICES / 200 + 1);
+    let err = Scene::from_toml_str(&with_arm(&many), "s.toml").expect_err("too many in all");
+    assert_error(
+        "many polygons",
+        &err,
+        "s.toml",
+        "obstacles",
+        &["in all", "100000"],
+    );
+}
+
 #[test]
 fn syntax_errors_carry_line_and_column() {
     let text = "[arm]\nbase = [0.5, 0.5]\nlinks = [0.25, 0.25]\ncolour = 3\n";
