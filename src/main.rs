@@ -20,6 +20,10 @@ enum Command {
     Check(cli::check::CheckArgs),
     /// The collision back ends side by side on random configurations: speed and agreement.
     Compare(cli::compare::CompareArgs),
+    /// The C-space and task-space maps: figures, PGM grids and a JSON summary.
+    Map(cli::map::MapArgs),
+    /// The arm at one configuration: the workspace figure and the three spaces side by side.
+    Show(cli::show::ShowArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +38,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Check(a) => cli::check::run(a),
         Command::Compare(a) => cli::compare::run(a),
+        Command::Map(a) => cli::map::run(a),
+        Command::Show(a) => cli::show::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

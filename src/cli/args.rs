@@ -72,3 +72,65 @@ mod tests {
         assert!(parse_angles("").is_err());
     }
 }
+
+/// Parses a byte size: `1073741824`, `512MiB`, `1GiB`, `64M` (powers of 1024).
+pub fn parse_bytes(text: &str) -> Result<u128, String> {
+    let t = text.trim();
+    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let n: f64 = num
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a size: write e.g. 1GiB, 512MiB or a byte count"))?;
+    let scale: f64 = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1.0,
+        "k" | "kb" | "kib" => 1024.0,
+        "m" | "mb" | "mib" => 1024.0 * 1024.0,
+        "g" | "gb" | "gib" => 1024.0 * 1024.0 * 1024.0,
+        "t" | "tb" | "tib" => 1024.0f64.powi(4),
+        other => {
+            return Err(format!(
+                "`{text}`: unknown unit `{other}` (use B, KiB, MiB, GiB)"
+            ));
+        }
+    };
+    let bytes = n * scale;
+    if !bytes.is_finite() || bytes < 1.0 {
+        return Err(format!("`{text}` must be a positive size"));
+    }
+    Ok(bytes as u128)
+}
+
+/// Parses two joint indices `i,j`.
+pub fn parse_pair(text: &str) -> Result<JointPair, String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != 2 {
+        return Err(format!("`{text}`: expected two joint indices like 0,1"));
+    }
+    let p = |s: &str| {
+        s.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`{s}` is not a joint index (0, 1, 2, …)"))
+    };
+    Ok(JointPair([p(parts[0])?, p(parts[1])?]))
+}
+
+/// Two joint indices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JointPair(pub [usize; 2]);
+
+#[cfg(test)]
+mod size_tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse() {
+        assert_eq!(parse_bytes("1GiB").expect("ok"), 1 << 30);
+        assert_eq!(parse_bytes("512 MiB").expect("ok"), 512 << 20);
+        assert_eq!(parse_bytes("100").expect("ok"), 100);
+        assert!(parse_bytes("0").is_err());
+        assert!(parse_bytes("1XB").is_err());
+        assert_eq!(parse_pair("0,2").expect("ok"), JointPair([0, 2]));
+        assert!(parse_pair("0").is_err());
+    }
+}

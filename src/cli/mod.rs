@@ -5,3 +5,7 @@ pub mod check;
 pub mod common;
 pub mod compare;
 pub mod error;
+pub mod map;
+pub mod maps;
+pub mod output;
+pub mod show;

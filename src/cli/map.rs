@@ -1,0 +1,190 @@
+//! `cspace map`: the C-space and task-space maps, as figures, PGM grids and a JSON summary.
+
+use super::args::{Angles, JointPair, parse_angles, parse_bytes, parse_pair};
+use super::check::check_depth;
+use super::common::{fmt_angles, load_scene};
+use super::error::{CliResult, OrBadInput};
+use super::maps::{build_maps, checker, slice_for};
+use super::output::OutDir;
+use clap::Args;
+use cspace_collision::{Backend, CircleTree};
+use cspace_map::{DEFAULT_MEMORY_BUDGET, cspace_pgm, sweep_task_map, taskspace_pgm};
+use cspace_plot::{CspaceFigure, TaskspaceFigure, render_png, render_svg};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `cspace map`.
+#[derive(Args, Debug)]
+pub struct MapArgs {
+    /// Scene file (TOML, or JSON by extension); the embedded seed scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// C-space samples per joint (N: the map is N×N).
+    #[arg(long, default_value_t = 512)]
+    pub resolution: usize,
+    /// Task-space pixels per side (W: the raster is W×W).
+    #[arg(long, default_value_t = 512)]
+    pub task_resolution: usize,
+    /// Collision back end for the maps: exact (default), tree (the circle tree's conservative
+    /// picture) or parry.
+    #[arg(long, default_value = "exact")]
+    pub backend: Backend,
+    /// Depth of the circle tree (with --backend tree).
+    #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
+    pub depth: u32,
+    /// For arms of more than 2 joints: the two joints on the axes (default 0,1).
+    #[arg(long, value_parser = parse_pair)]
+    pub slice: Option<JointPair>,
+    /// With --slice: the configuration the other joints are held at (default: the query start,
+    /// or zeros).
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_angles)]
+    pub at: Option<Angles>,
+    /// Refuse a grid that would need more memory than this (e.g. 512MiB, 2GiB).
+    #[arg(long, value_parser = parse_bytes, default_value_t = DEFAULT_MEMORY_BUDGET)]
+    pub memory_budget: u128,
+    /// Also write SVG versions of the figures.
+    #[arg(long)]
+    pub svg: bool,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Figure size in pixels.
+const FIGURE: (u32, u32) = (820, 760);
+
+/// Runs `cspace map`.
+pub fn run(args: MapArgs) -> CliResult {
+    let loaded = load_scene(args.scene.as_deref())?;
+    let scene = &loaded.scene;
+    let depth = check_depth(args.depth)?;
+    let world = scene.world();
+    let dof = scene.arm.dof();
+    let home = scene
+        .query
+        .as_ref()
+        .map(|q| q.start.clone())
+        .unwrap_or_else(|| vec![0.0; dof]);
+    let slice = slice_for(
+        scene,
+        args.slice.as_ref().map(|p| p.0.as_slice()),
+        args.at.as_ref().map(|a| a.0.as_slice()),
+        &home,
+    )?;
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+    let check = checker(world.clone(), args.backend, depth);
+    let maps = build_maps(
+        scene,
+        check.as_ref(),
+        args.resolution,
+        args.task_resolution,
+        slice.as_ref(),
+        args.memory_budget,
+    )?;
+    let cells = maps.cspace.len() as f64;
+
+    let cspace_fig = CspaceFigure::new(&maps.cspace)
+        .or_bad_input()?
+        .with_configuration(&home)
+        .or_bad_input()?;
+    let task_fig = TaskspaceFigure::new(&maps.task, &world)
+        .or_bad_input()?
+        .with_configuration(&home)
+        .or_bad_input()?;
+    let sweep = sweep_task_map(
+        &maps.cspace,
+        &scene.arm,
+        scene.workspace.min,
+        scene.workspace.max,
+        args.task_resolution,
+    )
+    .or_bad_input()?;
+    let sweep_fig = TaskspaceFigure::new(&sweep, &world)
+        .or_bad_input()?
+        .with_title("End-effector positions of free sweep configurations (the study's picture)");
+    let (w, h) = FIGURE;
+    let mut written = vec![
+        out.write(
+            "cspace.png",
+            &render_png(&cspace_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "taskspace.png",
+            &render_png(&task_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "taskspace-sweep.png",
+            &render_png(&sweep_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "cspace.pgm",
+            &cspace_pgm(&maps.cspace).map_err(anyhow::Error::from)?,
+        )?,
+        out.write("taskspace.pgm", &taskspace_pgm(&maps.task))?,
+    ];
+    if args.svg {
+        written.push(
+            out.write(
+                "cspace.svg",
+                render_svg(&cspace_fig, w, h)
+                    .map_err(anyhow::Error::from)?
+                    .as_bytes(),
+            )?,
+        );
+        written.push(
+            out.write(
+                "taskspace.svg",
+                render_svg(&task_fig, w, h)
+                    .map_err(anyhow::Error::from)?
+                    .as_bytes(),
+            )?,
+        );
+    }
+    let summary = json!({
+        "scene": scene.name,
+        "resolution": args.resolution,
+        "task_resolution": args.task_resolution,
+        "free_fraction": maps.cspace.free_fraction(),
+        "backend": maps.cspace.backend(),
+        "method": maps.cspace.method().name(),
+        "slice": slice.as_ref().map(|s| json!({"joints": s.joints, "at": s.at})),
+        "taskspace_sampled": maps.task.sampled(),
+        "cspace_ms": maps.cspace_ms,
+        "taskspace_ms": maps.task_ms,
+        "cells_per_second": cells / (maps.cspace_ms / 1e3).max(1e-9),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(anyhow::Error::from)?;
+    written.push(out.write("map.json", text.as_bytes())?);
+
+    println!(
+        "scene `{}` ({}): C-space {}×{} by {} ({}){} in {:.2} ms, {:.1}% free; task space {}×{} ({}) in {:.2} ms",
+        scene.name,
+        loaded.label(),
+        args.resolution,
+        args.resolution,
+        maps.cspace.backend(),
+        maps.cspace.method().name(),
+        slice
+            .as_ref()
+            .map(|s| format!(
+                ", slice through joints {} and {} at {}",
+                s.joints[0],
+                s.joints[1],
+                fmt_angles(&s.at)
+            ))
+            .unwrap_or_default(),
+        maps.cspace_ms,
+        100.0 * maps.cspace.free_fraction(),
+        args.task_resolution,
+        args.task_resolution,
+        if maps.task.sampled() {
+            "sampled"
+        } else {
+            "exact, from IK"
+        },
+        maps.task_ms,
+    );
+    for p in written {
+        println!("  wrote {}", p.display());
+    }
+    Ok(())
+}

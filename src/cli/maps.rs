@@ -1,0 +1,131 @@
+//! Building the C-space and task-space maps for the CLI.
+
+use super::error::{CliResult, OrBadInput, bad_input};
+use cspace_collision::{Backend, CircleTree, CollisionChecker, Exact, Parry, World};
+use cspace_map::{CspaceMap, MapRequest, TaskMap, TaskRequest, build_map, task_map};
+use cspace_scene::Scene;
+use std::time::Instant;
+
+/// A collision back end by name, with the tree at `depth`.
+pub fn checker(world: World, backend: Backend, depth: u32) -> Box<dyn CollisionChecker> {
+    match backend {
+        Backend::Tree => Box::new(CircleTree::new(world, depth)),
+        Backend::Exact => Box::new(Exact::new(world)),
+        Backend::Parry => Box::new(Parry::new(world)),
+    }
+}
+
+/// Which 2-D map to draw: both joints of a 2-link arm, or a slice.
+pub struct SliceChoice {
+    /// The two joints on the axes.
+    pub joints: [usize; 2],
+    /// The configuration the other joints are held at.
+    pub at: Vec<f64>,
+}
+
+/// The slice for an arm: none for a 2-link arm without `--slice`, else through `joints`
+/// (default 0,1) at `at` (default: the given configuration).
+pub fn slice_for(
+    scene: &Scene,
+    joints: Option<&[usize]>,
+    at: Option<&[f64]>,
+    default_at: &[f64],
+) -> CliResult<Option<SliceChoice>> {
+    let dof = scene.arm.dof();
+    if joints.is_none() && at.is_some() {
+        return Err(bad_input(
+            "--at needs --slice i,j (which two joints the map shows)",
+        ));
+    }
+    let joints = match joints {
+        None if dof == 2 => return Ok(None),
+        None if dof == 1 => {
+            return Err(bad_input(
+                "a 1-joint arm has a 1-D C-space: the 2-D map and figures need 2 or more joints",
+            ));
+        }
+        None => [0, 1],
+        Some([i, j]) => [*i, *j],
+        Some(other) => {
+            return Err(bad_input(format!(
+                "--slice takes two joint indices like 0,1, got {} value(s)",
+                other.len()
+            )));
+        }
+    };
+    for j in joints {
+        if j >= dof {
+            return Err(bad_input(format!(
+                "--slice: joint {j} does not exist: the arm has joints 0 to {}",
+                dof - 1
+            )));
+        }
+    }
+    if joints[0] == joints[1] {
+        return Err(bad_input("--slice: the two joints must differ"));
+    }
+    let at = at.unwrap_or(default_at).to_vec();
+    if at.len() != dof {
+        return Err(bad_input(format!(
+            "--at: got {} angle(s), the arm has {dof} joints (the sliced joints' entries are ignored)",
+            at.len()
+        )));
+    }
+    Ok(Some(SliceChoice { joints, at }))
+}
+
+/// Maps and how long they took.
+pub struct Maps {
+    /// The C-space map (2-D).
+    pub cspace: CspaceMap,
+    /// The task-space map.
+    pub task: TaskMap,
+    /// Milliseconds spent on the C-space map.
+    pub cspace_ms: f64,
+    /// Milliseconds spent on the task-space map.
+    pub task_ms: f64,
+}
+
+/// Largest C-space resolution the CLI accepts per axis.
+pub const MAX_RESOLUTION: usize = 1 << 16;
+
+/// Builds both maps.
+pub fn build_maps(
+    scene: &Scene,
+    checker: &dyn CollisionChecker,
+    resolution: usize,
+    task_resolution: usize,
+    slice: Option<&SliceChoice>,
+    memory_budget: u128,
+) -> CliResult<Maps> {
+    if !(2..=MAX_RESOLUTION).contains(&resolution) {
+        return Err(bad_input(format!(
+            "--resolution {resolution}: allowed 2 to {MAX_RESOLUTION} samples per joint"
+        )));
+    }
+    if !(1..=8192).contains(&task_resolution) {
+        return Err(bad_input(format!(
+            "--task-resolution {task_resolution}: allowed 1 to 8192 pixels per side"
+        )));
+    }
+    let mut request = MapRequest::new(resolution).memory_budget(memory_budget);
+    if let Some(s) = slice {
+        request = request.slice(s.joints[0], s.joints[1], s.at.clone());
+    }
+    let t = Instant::now();
+    let cspace = build_map(checker, &request).or_bad_input()?;
+    let cspace_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let task = task_map(
+        checker,
+        &TaskRequest::new(scene.workspace.min, scene.workspace.max, task_resolution),
+    )
+    .or_bad_input()?;
+    let task_ms = t.elapsed().as_secs_f64() * 1e3;
+    Ok(Maps {
+        cspace,
+        task,
+        cspace_ms,
+        task_ms,
+    })
+}

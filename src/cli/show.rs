@@ -1,0 +1,110 @@
+//! `cspace show`: the arm at one configuration, in the workspace and in all three spaces.
+
+use super::args::{Angles, JointPair, parse_angles, parse_pair};
+use super::check::check_depth;
+use super::common::{configuration, fmt_angles, load_scene};
+use super::error::{CliResult, OrBadInput};
+use super::maps::{build_maps, checker, slice_for};
+use super::output::OutDir;
+use clap::Args;
+use cspace_collision::{Backend, CircleTree};
+use cspace_map::DEFAULT_MEMORY_BUDGET;
+use cspace_plot::{
+    CircleOverlay, CspaceFigure, ExploreFigure, TaskspaceFigure, WorkspaceFigure, WorkspaceRect,
+    render_png,
+};
+use std::path::PathBuf;
+
+/// Arguments of `cspace show`.
+#[derive(Args, Debug)]
+pub struct ShowArgs {
+    /// Scene file (TOML, or JSON by extension); the embedded seed scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// The configuration, one angle per joint (`1.57,0.3`, `pi/2,pi`); default: the query start.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_angles)]
+    pub theta: Option<Angles>,
+    /// Overlay the collision-tree circles of every link at this depth (0 = root circles),
+    /// circles that touch an obstacle highlighted.
+    #[arg(long)]
+    pub circles: Option<u32>,
+    /// C-space samples per joint for the explore figure.
+    #[arg(long, default_value_t = 256)]
+    pub resolution: usize,
+    /// Task-space pixels per side for the explore figure.
+    #[arg(long, default_value_t = 256)]
+    pub task_resolution: usize,
+    /// For arms of more than 2 joints: the two joints of the C-space panel (default 0,1), the
+    /// others held at --theta.
+    #[arg(long, value_parser = parse_pair)]
+    pub slice: Option<JointPair>,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `cspace show`.
+pub fn run(args: ShowArgs) -> CliResult {
+    let loaded = load_scene(args.scene.as_deref())?;
+    let scene = &loaded.scene;
+    let q = configuration(
+        &loaded,
+        args.theta.as_ref().map(|a| a.0.as_slice()),
+        "--theta",
+    )?;
+    let world = scene.world();
+    let rect = WorkspaceRect::new(scene.workspace.min, scene.workspace.max).or_bad_input()?;
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+
+    let mut workspace = WorkspaceFigure::new(&world, rect, &q).or_bad_input()?;
+    if let Some(depth) = args.circles {
+        let depth = check_depth(depth)?;
+        let tree = CircleTree::new(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH));
+        workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, &q, depth));
+    }
+    let colliding: Vec<usize> = workspace
+        .colliding_links()
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c)
+        .map(|(i, _)| i)
+        .collect();
+    let ws_png = render_png(&workspace, 800, 800).map_err(anyhow::Error::from)?;
+
+    let slice = slice_for(scene, args.slice.as_ref().map(|p| p.0.as_slice()), None, &q)?;
+    let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let maps = build_maps(
+        scene,
+        check.as_ref(),
+        args.resolution,
+        args.task_resolution,
+        slice.as_ref(),
+        DEFAULT_MEMORY_BUDGET,
+    )?;
+    let explore = ExploreFigure::new(
+        workspace.clone(),
+        TaskspaceFigure::new(&maps.task, &world)
+            .or_bad_input()?
+            .with_configuration(&q)
+            .or_bad_input()?,
+        CspaceFigure::new(&maps.cspace)
+            .or_bad_input()?
+            .with_configuration(&q)
+            .or_bad_input()?,
+    );
+    let ex_png = render_png(&explore, 1800, 640).map_err(anyhow::Error::from)?;
+    let a = out.write("workspace.png", &ws_png)?;
+    let b = out.write("explore.png", &ex_png)?;
+    println!(
+        "scene `{}` ({}), θ = {}: {}",
+        scene.name,
+        loaded.label(),
+        fmt_angles(&q),
+        if colliding.is_empty() {
+            "free".to_string()
+        } else {
+            format!("links {colliding:?} collide (drawn red)")
+        }
+    );
+    println!("  wrote {}\n  wrote {}", a.display(), b.display());
+    Ok(())
+}
