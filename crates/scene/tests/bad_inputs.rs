@@ -643,3 +643,19 @@ fn load_reports_missing_files_and_json_errors() {
         assert_error(text, &err, "bad.json", field, &words);
     }
 }
+
+#[test]
+fn deep_nesting_is_refused_without_overflowing_the_stack() {
+    let depth = 100_000;
+    for text in [
+        format!("[arm]\nbase = {}\n", "[".repeat(depth)),
+        format!("[arm]\nbase = {}{}\n", "[".repeat(depth), "]".repeat(depth)),
+        format!("a = {}1{}\n", "{b = ".repeat(depth), "}".repeat(depth)),
+    ] {
+        let err = Scene::from_toml_str(&text, "deep.toml").expect_err("too deep");
+        assert_eq!(err.kind, ErrorKind::Syntax, "{err}");
+    }
+    let text = format!("{{\"arm\": {{\"base\": {}", "[".repeat(depth));
+    let err = Scene::from_json_str(&text, "deep.json").expect_err("too deep");
+    assert_eq!(err.field, "arm.base[0]");
+}
