@@ -485,6 +485,9 @@ impl<'a> RowContext<'a> {
             }
             None => culled.extend(0..self.world.obstacles().len()),
         }
+        if culled.is_empty() && !self_coll {
+            return; // nothing within reach of the rest of the arm: the row is free
+        }
         for k in 0..n {
             q[jl] = self.angles[k];
             segs.truncate(jl);
