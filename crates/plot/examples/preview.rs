@@ -4,11 +4,14 @@ use cspace_arm::PlanarArm;
 use cspace_collision::{Circle, Exact, Obstacle, Polygon, World};
 use cspace_map::{MapRequest, Progress, TaskRequest, build_map, task_map};
 use cspace_plot::{
-    CspaceFigure, ExploreFigure, TaskspaceFigure, WorkspaceFigure, WorkspaceRect, render_png,
-    render_svg, write_atomic,
+    CspaceFigure, CspacePathFigure, ExploreFigure, GifOptions, TaskspaceFigure, WorkspaceFigure,
+    WorkspacePathFigure, WorkspaceRect, animation_frame, path_gif, render_png, render_svg,
+    write_atomic,
 };
+use cspace_prm::{PrmParams, Smoothing, plan};
 use nalgebra::Point2;
 use std::path::PathBuf;
+use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = PathBuf::from(
@@ -55,5 +58,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &dir.join("explore.svg"),
         render_svg(&explore, 1500, 520)?.as_bytes(),
     )?;
+
+    let params = PrmParams {
+        samples: 400,
+        seed: 3,
+        ..PrmParams::default()
+    };
+    let start = [0.3, 0.2];
+    let goal = [3.0, 5.5];
+    let plan = plan(&exact, &params, &start, &goal, &Smoothing::default())?;
+    let t = Instant::now();
+    let cp = CspacePathFigure::new(&cmap, &plan.path)?.with_roadmap(&plan.roadmap)?;
+    write_atomic(&dir.join("cspace-path.png"), &render_png(&cp, 700, 700)?)?;
+    let wp = WorkspacePathFigure::new(&world, rect, &plan.path)?;
+    write_atomic(&dir.join("workspace-path.png"), &render_png(&wp, 700, 700)?)?;
+    println!("path figures: {:?}", t.elapsed());
+    let t = Instant::now();
+    let gif = path_gif(&world, rect, &cmap, &plan.path, &GifOptions::default())?;
+    write_atomic(&dir.join("path.gif"), &gif)?;
+    println!("gif: {:?}, {} bytes", t.elapsed(), gif.len());
+    let frame = animation_frame(&world, rect, &cmap, &plan.path, &plan.path.configs[1])?;
+    write_atomic(&dir.join("frame.png"), &render_png(&frame, 640, 320)?)?;
     Ok(())
 }

@@ -39,8 +39,10 @@ mod cspace;
 mod draw;
 mod explore;
 mod font;
+mod gif;
 mod layout;
 pub mod palette;
+mod path;
 mod raster;
 mod render;
 mod seam;
@@ -50,7 +52,9 @@ mod workspace;
 pub use cspace::CspaceFigure;
 pub use explore::ExploreFigure;
 pub use font::FONT_BYTES;
+pub use gif::{GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif};
 pub use layout::{Panel, PlotFrame};
+pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
 pub use taskspace::{TaskspaceFigure, class_color};
@@ -152,3 +156,5 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
 mod tests;
 #[cfg(test)]
 mod tests_maps;
+#[cfg(test)]
+mod tests_path;

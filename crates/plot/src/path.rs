@@ -1,0 +1,530 @@
+//! Path figures: the roadmap and path in the C-space, arm ghosts along the path in the
+//! workspace, and the frames of the animation.
+
+use crate::cspace::{angle_chart, check_2d, draw_cells, plot_axes};
+use crate::draw::{ArmStyle, Plot, draw_arm, draw_border, fill_obstacles, link_width, world_chart};
+use crate::layout::{
+    Mark, Panel, PlotFrame, draw_err, draw_legend, draw_title, layout, legend_rows,
+};
+use crate::seam::{split_at_seam, split_polyline};
+use crate::{Figure, PlotError, WorkspaceRect, palette};
+use cspace_arm::JointSpace;
+use cspace_collision::{CollisionChecker, Exact, World};
+use cspace_map::CspaceMap;
+use cspace_prm::{Path, Roadmap};
+use nalgebra::Point2;
+use plotters::coord::Shift;
+use plotters::drawing::DrawingArea;
+use plotters::element::{Circle as Dot, PathElement};
+use plotters::prelude::DrawingBackend;
+use plotters::style::{Color, RGBAColor, RGBColor, ShapeStyle};
+
+/// Configurations `count ≥ 2` equally spaced by joint-space arc length along the polyline of
+/// `configs` (consecutive ones joined the short way), the first and the last included. For
+/// ghosts and animation frames. An empty polyline gives nothing; a single configuration is
+/// repeated.
+///
+/// # Example
+/// ```
+/// use cspace_arm::JointSpace;
+/// use cspace_plot::sample_along;
+/// let space = JointSpace::torus(2);
+/// let samples = sample_along(&space, &[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 2.0]], 4);
+/// assert_eq!(samples.len(), 4);
+/// assert!((samples[1][0] - 1.0).abs() < 1e-12 && samples[1][1].abs() < 1e-12); // 1 rad along
+/// assert!((samples[3][1] - 2.0).abs() < 1e-12);
+/// ```
+pub fn sample_along(space: &JointSpace, configs: &[Vec<f64>], count: usize) -> Vec<Vec<f64>> {
+    let Some(first) = configs.first() else {
+        return Vec::new();
+    };
+    let count = count.max(2);
+    let lengths: Vec<f64> = configs
+        .windows(2)
+        .map(|w| space.distance(&w[0], &w[1]))
+        .collect();
+    let total: f64 = lengths.iter().sum();
+    if configs.len() == 1 || total <= 0.0 {
+        return vec![first.clone(); count];
+    }
+    let mut out = Vec::with_capacity(count);
+    let mut seg = 0;
+    let mut before = 0.0; // arc length at the start of segment `seg`
+    for k in 0..count {
+        let s = total * k as f64 / (count - 1) as f64;
+        while seg + 1 < lengths.len() && before + lengths[seg] < s {
+            before += lengths[seg];
+            seg += 1;
+        }
+        let t = if lengths[seg] > 0.0 {
+            ((s - before) / lengths[seg]).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        out.push(space.interpolate(&configs[seg], &configs[seg + 1], t));
+    }
+    if let (Some(last_out), Some(last)) = (out.last_mut(), configs.last()) {
+        *last_out = last.clone();
+    }
+    out
+}
+
+fn check_path(path: &Path, dof: usize) -> Result<(), PlotError> {
+    if path.configs.is_empty() {
+        return Err(PlotError::Invalid("the path has no waypoints".to_string()));
+    }
+    if let Some(bad) = path
+        .configs
+        .iter()
+        .find(|q| q.len() != dof || q.iter().any(|v| !v.is_finite()))
+    {
+        return Err(PlotError::Invalid(format!(
+            "every waypoint needs {dof} finite angles, got {bad:?}"
+        )));
+    }
+    Ok(())
+}
+
+/// The C-space with a path: the map's collision cells, a roadmap (optional) faint, the path
+/// bold, split where it wraps across 0/2π so no line crosses the whole plot, start and goal
+/// marked, and (optionally) a marker at one configuration (the animation's moving dot).
+#[derive(Clone, Debug)]
+pub struct CspacePathFigure<'a> {
+    map: &'a CspaceMap,
+    path: &'a Path,
+    roadmap: Option<&'a Roadmap>,
+    marker: Option<Vec<f64>>,
+    title: Option<String>,
+}
+
+impl<'a> CspacePathFigure<'a> {
+    /// The figure of `path` (full configurations) over the 2-D `map` (its two axis joints are
+    /// the plotted ones).
+    pub fn new(map: &'a CspaceMap, path: &'a Path) -> Result<Self, PlotError> {
+        check_2d(map)?;
+        check_path(path, map.fixed().len())?;
+        Ok(Self {
+            map,
+            path,
+            roadmap: None,
+            marker: None,
+            title: None,
+        })
+    }
+
+    /// The same figure with `roadmap`'s nodes and edges drawn faint under the path.
+    pub fn with_roadmap(mut self, roadmap: &'a Roadmap) -> Result<Self, PlotError> {
+        if roadmap.space().dim() != self.map.fixed().len() {
+            return Err(PlotError::Invalid(format!(
+                "a roadmap over {} joints cannot be drawn on a map of a {}-joint arm",
+                roadmap.space().dim(),
+                self.map.fixed().len()
+            )));
+        }
+        self.roadmap = Some(roadmap);
+        Ok(self)
+    }
+
+    /// The same figure with a black dot at configuration `q`.
+    pub fn with_marker(mut self, q: &[f64]) -> Result<Self, PlotError> {
+        crate::cspace::check_q(self.map, q)?;
+        self.marker = Some(q.to_vec());
+        Ok(self)
+    }
+
+    /// The same figure with another title.
+    pub fn with_title(mut self, title: impl Into<String>) -> Self {
+        self.title = Some(title.into());
+        self
+    }
+
+    /// The title the figure will carry.
+    pub fn title(&self) -> String {
+        if let Some(t) = &self.title {
+            return t.clone();
+        }
+        let over = match self.roadmap {
+            Some(r) => format!(
+                ", {} roadmap of {} nodes",
+                r.params().planner,
+                r.node_count()
+            ),
+            None => String::new(),
+        };
+        let base = crate::cspace::map_title(self.map, "C-space");
+        format!(
+            "{base}: path {:.2} rad (unsmoothed {:.2}){over}",
+            self.path.length, self.path.length_before_smoothing
+        )
+    }
+
+    fn legend(&self) -> Vec<(String, Mark)> {
+        let mut entries = vec![("collision".to_string(), Mark::Fill(palette::COLLISION))];
+        if self.roadmap.is_some() {
+            entries.push(("roadmap".to_string(), Mark::Line(palette::ROADMAP)));
+        }
+        entries.push(("path".to_string(), Mark::Line(palette::PATH)));
+        entries.push(("start".to_string(), Mark::Dot(palette::START)));
+        entries.push(("goal".to_string(), Mark::Dot(palette::GOAL)));
+        if self.marker.is_some() {
+            entries.push(("arm now".to_string(), Mark::Dot(palette::CONFIGURATION)));
+        }
+        entries
+    }
+
+    /// Where the plot lies on a `width × height` canvas.
+    pub fn frame(&self, width: u32, height: u32) -> Result<PlotFrame, PlotError> {
+        self.frame_in(Panel::full(width, height))
+    }
+
+    /// Where the plot lies within `panel`.
+    pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
+        let axes = plot_axes(self.map);
+        let rows = legend_rows(panel, &self.legend())?;
+        Ok(layout(panel, axes[0].range(), axes[1].range(), false, rows))
+    }
+
+    /// The path's pieces in the plot: its waypoints projected on the two axis joints, split at
+    /// the seam.
+    pub fn path_pieces(&self) -> Vec<Vec<Point2<f64>>> {
+        let pts: Vec<Point2<f64>> = self.path.configs.iter().map(|q| self.project(q)).collect();
+        split_polyline(&pts, plot_axes(self.map))
+    }
+
+    fn project(&self, q: &[f64]) -> Point2<f64> {
+        let (j0, j1) = (self.map.axes()[0].joint, self.map.axes()[1].joint);
+        Point2::new(q[j0], q[j1])
+    }
+}
+
+fn draw_marker<DB: DrawingBackend, X, Y>(
+    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
+    p: Point2<f64>,
+    radius: i32,
+    color: RGBColor,
+) -> Result<(), PlotError>
+where
+    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+{
+    plot.draw(&Dot::new((p.x, p.y), radius, color.filled()))
+        .map_err(draw_err)?;
+    plot.draw(&Dot::new(
+        (p.x, p.y),
+        radius,
+        ShapeStyle::from(&palette::TEXT).stroke_width(1),
+    ))
+    .map_err(draw_err)
+}
+
+impl Figure for CspacePathFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        let frame = self.frame_in(panel)?;
+        draw_title(root, panel, &self.title())?;
+        let axes = plot_axes(self.map);
+        let joints = [self.map.axes()[0].joint, self.map.axes()[1].joint];
+        let chart = angle_chart(root, &frame, axes, joints)?;
+        draw_cells(root, &frame, self.map)?;
+        let plot = chart.plotting_area();
+        if let Some(roadmap) = self.roadmap {
+            let graph = roadmap.graph();
+            let faint = ShapeStyle::from(&palette::ROADMAP.mix(0.35)).stroke_width(1);
+            for e in graph.raw_edges() {
+                let a = self.project(&graph[e.source()].q);
+                let b = self.project(&graph[e.target()].q);
+                for (p0, p1) in split_at_seam(a, b, axes) {
+                    plot.draw(&PathElement::new(vec![(p0.x, p0.y), (p1.x, p1.y)], faint))
+                        .map_err(draw_err)?;
+                }
+            }
+            let node = palette::ROADMAP.mix(0.7).filled();
+            for n in graph.node_weights() {
+                let p = self.project(&n.q);
+                let p = Point2::new(axes[0].place(p.x), axes[1].place(p.y));
+                plot.draw(&Dot::new((p.x, p.y), 1, node))
+                    .map_err(draw_err)?;
+            }
+        }
+        let bold = ShapeStyle::from(&palette::PATH).stroke_width(3);
+        for piece in self.path_pieces() {
+            let pts: Vec<(f64, f64)> = piece.iter().map(|p| (p.x, p.y)).collect();
+            plot.draw(&PathElement::new(pts, bold)).map_err(draw_err)?;
+        }
+        let place = |q: &[f64]| {
+            let p = self.project(q);
+            Point2::new(axes[0].place(p.x), axes[1].place(p.y))
+        };
+        if let (Some(s), Some(g)) = (self.path.configs.first(), self.path.configs.last()) {
+            draw_marker(plot, place(s), 6, palette::START)?;
+            draw_marker(plot, place(g), 6, palette::GOAL)?;
+        }
+        if let Some(q) = &self.marker {
+            let p = place(q);
+            plot.draw(&Dot::new((p.x, p.y), 5, palette::CONFIGURATION.filled()))
+                .map_err(draw_err)?;
+        }
+        draw_border(root, &frame)?;
+        draw_legend(root, panel, &self.legend())
+    }
+}
+
+/// The workspace with a path: obstacles, arm ghosts at configurations evenly spaced along the
+/// path (fading in from the start; the last, at the goal, opaque), and the end-effector trace.
+/// With [`at`](Self::at) it draws the animation's frame instead: the arm at one configuration
+/// and the trace up to it.
+#[derive(Clone, Debug)]
+pub struct WorkspacePathFigure<'a> {
+    world: &'a World,
+    rect: WorkspaceRect,
+    path: &'a Path,
+    space: JointSpace,
+    ghosts: usize,
+    trace: Vec<Point2<f64>>,
+    now: Option<(Vec<f64>, usize)>,
+    title: Option<String>,
+}
+
+impl<'a> WorkspacePathFigure<'a> {
+    /// Ghosts drawn by default.
+    pub const DEFAULT_GHOSTS: usize = 8;
+    /// Joint-space step (rad) of the dense end-effector trace.
+    pub const TRACE_STEP: f64 = 0.01;
+    /// The most trace points kept (the step grows on very long paths).
+    pub const MAX_TRACE: usize = 20_000;
+
+    /// The figure of `path` (waypoints in the arm's convention) in `world`, inside `rect`.
+    pub fn new(world: &'a World, rect: WorkspaceRect, path: &'a Path) -> Result<Self, PlotError> {
+        check_path(path, world.arm().dof())?;
+        let space = world.arm().joint_space();
+        let step = Self::TRACE_STEP.max(path.length / Self::MAX_TRACE as f64);
+        let trace = path
+            .densify(&space, step)
+            .iter()
+            .filter_map(|q| world.arm().end_effector(q).ok())
+            .collect();
+        Ok(Self {
+            world,
+            rect,
+            path,
+            space,
+            ghosts: Self::DEFAULT_GHOSTS,
+            trace,
+            now: None,
+            title: None,
+        })
+    }
+
+    /// The same figure with `count` ghosts (at least 2: start and goal).
+    pub fn with_ghosts(mut self, count: usize) -> Self {
+        self.ghosts = count.max(2);
+        self
+    }
+
+    /// The same figure as an animation frame: the arm at `q` only, and the trace drawn up to
+    /// the trace point nearest the end effector (searched from the start).
+    pub fn at(mut self, q: &[f64]) -> Result<Self, PlotError> {
+        self.world.check_configuration(q)?;
+        let ee = self.world.arm().end_effector(q)?;
+        let upto = self
+            .trace
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - ee).norm().total_cmp(&(b.1 - ee).norm()))
+            .map_or(0, |(i, _)| i);
+        self.now = Some((q.to_vec(), upto));
+        Ok(self)
+    }
+
+    /// The same figure with another title.
+    pub fn with_title(mut self, title: impl Into<String>) -> Self {
+        self.title = Some(title.into());
+        self
+    }
+
+    /// The configurations the ghosts are drawn at, start first, goal last.
+    pub fn ghost_configurations(&self) -> Vec<Vec<f64>> {
+        sample_along(&self.space, &self.path.configs, self.ghosts)
+    }
+
+    /// Whether some ghost collides (its links are then drawn red; a certified path never does).
+    pub fn ghosts_collide(&self) -> bool {
+        let exact = Exact::new(self.world.clone());
+        self.ghost_configurations()
+            .iter()
+            .any(|q| exact.collides(q))
+    }
+
+    /// The end-effector trace (dense points along the path).
+    pub fn trace(&self) -> &[Point2<f64>] {
+        &self.trace
+    }
+
+    /// The title the figure will carry.
+    pub fn title(&self) -> String {
+        if let Some(t) = &self.title {
+            return t.clone();
+        }
+        match &self.now {
+            Some((q, _)) => format!("Workspace at θ = {} rad", crate::workspace::format_q(q)),
+            None => format!(
+                "Workspace: path of {} waypoints, {:.2} rad, arm ghosts and end-effector trace",
+                self.path.configs.len(),
+                self.path.length
+            ),
+        }
+    }
+
+    fn legend(&self) -> Vec<(String, Mark)> {
+        let mut entries = vec![
+            ("obstacle".to_string(), Mark::Fill(palette::OBSTACLE)),
+            ("end-effector trace".to_string(), Mark::Line(palette::PATH)),
+        ];
+        if self.now.is_none() {
+            entries.push(("start".to_string(), Mark::Dot(palette::START)));
+            entries.push(("goal".to_string(), Mark::Dot(palette::GOAL)));
+            if self.ghosts_collide() {
+                entries.push(("colliding link".to_string(), Mark::Line(palette::COLLIDING)));
+            }
+        }
+        entries
+    }
+
+    /// Where the plot lies on a `width × height` canvas: the map from world coordinates to
+    /// pixels.
+    pub fn frame(&self, width: u32, height: u32) -> Result<PlotFrame, PlotError> {
+        self.frame_in(Panel::full(width, height))
+    }
+
+    /// Where the plot lies within `panel`.
+    pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
+        let rows = legend_rows(panel, &self.legend())?;
+        Ok(layout(
+            panel,
+            (self.rect.min.x, self.rect.max.x),
+            (self.rect.min.y, self.rect.max.y),
+            true,
+            rows,
+        ))
+    }
+
+    fn draw_arm_at<DB: DrawingBackend>(
+        &self,
+        plot: &Plot<DB>,
+        exact: &Exact,
+        q: &[f64],
+        alpha: f64,
+        width: u32,
+        markers: bool,
+    ) -> Result<(), PlotError> {
+        let report = exact.report(q);
+        let hit = |i: usize| report.contacts.iter().any(|c| c.link == i);
+        let link = |i: usize| -> RGBAColor {
+            let c = if hit(i) {
+                palette::COLLIDING
+            } else {
+                palette::link_color(i)
+            };
+            c.mix(alpha)
+        };
+        draw_arm(
+            plot,
+            self.world.arm(),
+            q,
+            &ArmStyle {
+                link: &link,
+                width,
+                markers,
+            },
+        )
+    }
+}
+
+impl Figure for WorkspacePathFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        let frame = self.frame_in(panel)?;
+        draw_title(root, panel, &self.title())?;
+        let chart = world_chart(root, &frame, &self.rect)?;
+        let plot = chart.plotting_area();
+        fill_obstacles(plot, self.world.obstacles(), palette::OBSTACLE)?;
+        let exact = Exact::new(self.world.clone());
+        let width = link_width(self.world.arm(), &frame);
+        let trace_style = ShapeStyle::from(&palette::PATH).stroke_width(2);
+        match &self.now {
+            Some((q, upto)) => {
+                let pts: Vec<(f64, f64)> = self.trace
+                    [..=*upto.min(&(self.trace.len().saturating_sub(1)))]
+                    .iter()
+                    .map(|p| (p.x, p.y))
+                    .collect();
+                plot.draw(&PathElement::new(pts, trace_style))
+                    .map_err(draw_err)?;
+                self.draw_arm_at(plot, &exact, q, 1.0, width, true)?;
+            }
+            None => {
+                let ghosts = self.ghost_configurations();
+                let n = ghosts.len();
+                for (k, q) in ghosts[..n - 1].iter().enumerate() {
+                    let alpha = 0.15 + 0.55 * k as f64 / (n - 1).max(1) as f64;
+                    self.draw_arm_at(plot, &exact, q, alpha, width, false)?;
+                }
+                let pts: Vec<(f64, f64)> = self.trace.iter().map(|p| (p.x, p.y)).collect();
+                plot.draw(&PathElement::new(pts, trace_style))
+                    .map_err(draw_err)?;
+                self.draw_arm_at(plot, &exact, &ghosts[n - 1], 1.0, width, false)?;
+                if let (Some(s), Some(g)) = (self.trace.first(), self.trace.last()) {
+                    draw_marker(plot, *s, 6, palette::START)?;
+                    draw_marker(plot, *g, 6, palette::GOAL)?;
+                }
+            }
+        }
+        draw_border(root, &frame)?;
+        draw_legend(root, panel, &self.legend())
+    }
+}
+
+/// One frame of the path animation: the workspace with the arm at a configuration on the left,
+/// the C-space with the path and a moving marker on the right.
+#[derive(Clone, Debug)]
+pub struct AnimationFrame<'a> {
+    /// The left panel.
+    pub workspace: WorkspacePathFigure<'a>,
+    /// The right panel.
+    pub cspace: CspacePathFigure<'a>,
+}
+
+impl AnimationFrame<'_> {
+    /// The plot frames of both panels on a `width × height` canvas.
+    pub fn frames(&self, width: u32, height: u32) -> Result<[PlotFrame; 2], PlotError> {
+        let panels = Panel::columns(width, height, 2);
+        Ok([
+            self.workspace.frame_in(panels[0])?,
+            self.cspace.frame_in(panels[1])?,
+        ])
+    }
+}
+
+impl Figure for AnimationFrame<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        let w = panel.width / 2;
+        let left = Panel { width: w, ..panel };
+        let right = Panel {
+            x: panel.x + w,
+            width: panel.width - w,
+            ..panel
+        };
+        self.workspace.draw(root, left)?;
+        self.cspace.draw(root, right)
+    }
+}

@@ -1,0 +1,246 @@
+//! Tests of the path figures and the animation.
+
+use crate::tests::{count, decode, near, p, pixel, rect, scene};
+use crate::*;
+use cspace_arm::JointSpace;
+use cspace_collision::{CollisionChecker, Exact, World};
+use cspace_map::{CspaceMap, MapRequest, Progress, build_map};
+use cspace_prm::{Path, PrmParams, Smoothing, plan};
+use image::AnimationDecoder;
+use nalgebra::Point2;
+use std::f64::consts::{PI, TAU};
+
+fn map(world: &World, n: usize) -> CspaceMap {
+    build_map(
+        &Exact::new(world.clone()),
+        &MapRequest::new(n).progress(Progress::Hidden),
+    )
+    .expect("map")
+}
+
+#[test]
+fn sample_along_spaces_samples_equally_and_goes_the_short_way() {
+    let space = JointSpace::torus(2);
+    let configs = vec![vec![5.8, 0.1], vec![0.5, 6.0], vec![1.0, 5.0]];
+    let samples = sample_along(&space, &configs, 37);
+    assert_eq!(samples.len(), 37);
+    assert_eq!(samples[0], configs[0]);
+    assert_eq!(samples[36], configs[2]);
+    let total = cspace_prm::path_length(&space, &configs);
+    // Equal arc length between samples: a chord is shorter only where it cuts the corner at a
+    // waypoint (two such here), never longer.
+    let step = total / 36.0;
+    let mut equal = 0;
+    for w in samples.windows(2) {
+        let d = space.distance(&w[0], &w[1]);
+        assert!(d <= step + 1e-9, "{d} vs {step}");
+        // No sample pair goes the long way round.
+        assert!(d < 1.0);
+        if (d - step).abs() < 1e-9 {
+            equal += 1;
+        }
+    }
+    assert!(equal >= 34, "{equal} of 36 steps equal");
+}
+
+#[test]
+fn the_path_is_split_at_the_seam_and_never_crosses_the_plot() {
+    let world = scene();
+    let cmap = map(&world, 32);
+    let space = world.arm().joint_space();
+    // From θ1 = 5.6 to 0.8: the short way crosses θ1 = 2π.
+    let path = Path::new(&space, vec![vec![5.6, 3.0], vec![0.8, 3.2]]);
+    let figure = CspacePathFigure::new(&cmap, &path).expect("figure");
+    let pieces = figure.path_pieces();
+    assert_eq!(pieces.len(), 2);
+    for piece in &pieces {
+        for w in piece.windows(2) {
+            assert!((w[1].x - w[0].x).abs() <= PI && (w[1].y - w[0].y).abs() <= PI);
+        }
+    }
+    let img = decode(&render_png(&figure, 400, 400).expect("png"));
+    assert_eq!(img.dimensions(), (400, 400));
+    let frame = figure.frame(400, 400).expect("frame");
+    let path_color = palette::rgb(palette::PATH);
+    // On the line near the right border, and again near the left one.
+    let t = |x: f64| (x - 5.6) / (0.8 + TAU - 5.6);
+    assert!(near(
+        &img,
+        frame.to_pixel(p(6.2, 3.0 + 0.2 * t(6.2))),
+        1,
+        path_color
+    ));
+    assert!(near(
+        &img,
+        frame.to_pixel(p(0.2, 3.0 + 0.2 * t(0.2 + TAU))),
+        1,
+        path_color
+    ));
+    // Nowhere in the middle of the plot: an unsplit line would run across it.
+    let (x0, _) = frame.to_pixel(p(1.5, 0.0));
+    let (x1, _) = frame.to_pixel(p(4.8, 0.0));
+    for x in x0..x1 {
+        for y in frame.top..frame.bottom {
+            assert_ne!(pixel(&img, (x, y)), path_color, "path pixel at ({x}, {y})");
+        }
+    }
+    // Start and goal are marked.
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(5.6, 3.0))),
+        palette::rgb(palette::START)
+    );
+    assert_eq!(
+        pixel(&img, frame.to_pixel(p(0.8, 3.2))),
+        palette::rgb(palette::GOAL)
+    );
+}
+
+fn planned(world: &World) -> cspace_prm::Plan {
+    let params = PrmParams {
+        samples: 150,
+        seed: 11,
+        ..PrmParams::default()
+    };
+    plan(
+        &Exact::new(world.clone()),
+        &params,
+        &[0.3, 0.2],
+        &[3.0, 5.5],
+        &Smoothing::default(),
+    )
+    .expect("a plan")
+}
+
+#[test]
+fn the_roadmap_is_drawn_faint_under_the_path() {
+    let world = scene();
+    let cmap = map(&world, 48);
+    let result = planned(&world);
+    let plain = CspacePathFigure::new(&cmap, &result.path).expect("figure");
+    let with = plain
+        .clone()
+        .with_roadmap(&result.roadmap)
+        .expect("roadmap");
+    assert!(with.title().contains("150 nodes"));
+    let img = render_rgb(&with, 400, 400).expect("render");
+    let frame = with.frame(400, 400).expect("frame");
+    let bare = render_rgb(&plain, 400, 400).expect("render");
+    let mut checked = 0;
+    let path_px: Vec<(i32, i32)> = result
+        .path
+        .configs
+        .iter()
+        .map(|q| frame.to_pixel(p(q[0], q[1])))
+        .collect();
+    for n in result.roadmap.graph().node_weights() {
+        let at = frame.to_pixel(p(n.q[0], n.q[1]));
+        let clear = frame.contains_pixel(at.0 - 2, at.1 - 2)
+            && frame.contains_pixel(at.0 + 2, at.1 + 2)
+            && path_px
+                .iter()
+                .all(|s| (s.0 - at.0).abs() > 8 || (s.1 - at.1).abs() > 8);
+        if !clear || bare.get_pixel(at.0 as u32, at.1 as u32).0 != palette::rgb(palette::BACKGROUND)
+        {
+            continue;
+        }
+        // Faint: not the background, not the full roadmap colour, bluish.
+        let c = pixel(&img, at);
+        assert_ne!(c, palette::rgb(palette::BACKGROUND), "node at {at:?}");
+        assert_ne!(c, palette::rgb(palette::ROADMAP));
+        assert!(c[2] > c[0], "{c:?}");
+        checked += 1;
+    }
+    assert!(checked > 20, "{checked} nodes checked");
+}
+
+#[test]
+fn workspace_path_shows_the_goal_arm_opaque_ghosts_faint_and_the_trace() {
+    let world = scene();
+    let result = planned(&world);
+    let exact = Exact::new(world.clone());
+    let figure = WorkspacePathFigure::new(&world, rect(), &result.path).expect("figure");
+    assert!(!figure.ghosts_collide());
+    let img = decode(&render_png(&figure, 400, 400).expect("png"));
+    let frame = figure.frame(400, 400).expect("frame");
+    let ghosts = figure.ghost_configurations();
+    assert_eq!(ghosts.len(), WorkspacePathFigure::DEFAULT_GHOSTS);
+    let goal = ghosts.last().expect("goal");
+    assert!(!exact.collides(goal));
+    let poses: Vec<_> = world.arm().link_poses(goal).collect();
+    for l in &poses {
+        let mid = Point2::from((l.start.coords + l.end.coords) / 2.0);
+        assert!(near(
+            &img,
+            frame.to_pixel(mid),
+            1,
+            palette::rgb(palette::link_color(l.index))
+        ));
+    }
+    // The first ghost is faint: neither background nor the opaque link colour.
+    let first: Vec<_> = world.arm().link_poses(&ghosts[0]).collect();
+    let mid = Point2::from(first[0].start.coords * 0.3 + first[0].end.coords * 0.7);
+    let c = pixel(&img, frame.to_pixel(mid));
+    assert_ne!(c, palette::rgb(palette::BACKGROUND));
+    assert_ne!(c, palette::rgb(palette::LINKS[0]));
+    // The trace runs through the end-effector positions along the path.
+    let px = 1.0 / frame.x_scale();
+    let mut checked = 0;
+    for (k, t) in figure.trace().iter().enumerate().step_by(7) {
+        let far_from_goal_arm = poses.iter().all(|l| {
+            cspace_collision::geometry::segment_point_distance(l.start, l.end, *t) > 6.0 * px
+        });
+        let far_from_ends = k > 0
+            && (t - figure.trace()[0]).norm() > 9.0 * px
+            && (t - figure.trace()[figure.trace().len() - 1]).norm() > 9.0 * px;
+        if far_from_goal_arm && far_from_ends {
+            assert!(
+                near(&img, frame.to_pixel(*t), 1, palette::rgb(palette::PATH)),
+                "{t}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 5);
+    assert_eq!(count(&img, palette::rgb(palette::COLLIDING)), 0);
+}
+
+#[test]
+fn the_gif_has_the_frames_asked_for_and_the_marker_moves_along_the_path() {
+    let world = scene();
+    let cmap = map(&world, 48);
+    let result = planned(&world);
+    let options = GifOptions {
+        width: 480,
+        height: 240,
+        frames: 6,
+        frame_ms: 40,
+    };
+    let bytes = path_gif(&world, rect(), &cmap, &result.path, &options).expect("gif");
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(&bytes)).expect("gif");
+    let frames = decoder.into_frames().collect_frames().expect("frames");
+    assert_eq!(frames.len(), 6);
+    let configs = animation_configurations(&world, &result.path, 6);
+    assert_eq!(configs.first(), result.path.configs.first());
+    assert_eq!(configs.last(), result.path.configs.last());
+    for (frame, q) in frames.iter().zip(&configs) {
+        let img = frame.buffer();
+        assert_eq!(img.dimensions(), (480, 240));
+        let (num, den) = frame.delay().numer_denom_ms();
+        assert_eq!(num / den, 40);
+        let rgb = image::DynamicImage::ImageRgba8(img.clone()).to_rgb8();
+        let figure = animation_frame(&world, rect(), &cmap, &result.path, q).expect("frame");
+        let [ws, cs] = figure.frames(480, 240).expect("frames");
+        let ee = world.arm().end_effector(q).expect("ee");
+        assert_eq!(
+            pixel(&rgb, ws.to_pixel(ee)),
+            palette::rgb(palette::END_EFFECTOR)
+        );
+        let dot = cs.to_pixel(p(q[0].rem_euclid(TAU), q[1].rem_euclid(TAU)));
+        assert_eq!(pixel(&rgb, dot), palette::rgb(palette::CONFIGURATION));
+    }
+    let bad = GifOptions {
+        frames: MAX_FRAMES + 1,
+        ..options
+    };
+    assert!(path_gif(&world, rect(), &cmap, &result.path, &bad).is_err());
+}
