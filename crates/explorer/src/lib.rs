@@ -103,15 +103,19 @@ pub fn display_from(
 /// is closed. Fails with [`ExplorerError::NoDisplay`] when there is no display, and with
 /// [`ExplorerError::Window`] when the window system refuses; never panics for either.
 pub fn run(scene: cspace_scene::Scene, path: Option<PathBuf>) -> Result<(), ExplorerError> {
+    run_state(state::Explorer::new(scene, path))
+}
+
+/// Like [`run`], on a state prepared by the caller (a scripted demo, a restored session).
+pub fn run_state(state: state::Explorer) -> Result<(), ExplorerError> {
     check_display()?;
-    let title = format!("cspace explorer: {}", scene.name);
+    let title = format!("cspace explorer: {}", state.scene().name);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1500.0, 720.0])
+            .with_inner_size([1500.0, 640.0])
             .with_title(title.clone()),
         ..eframe::NativeOptions::default()
     };
-    let state = state::Explorer::new(scene, path);
     // winit panics in some environments without a usable display server; turn that into an
     // error too.
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {

@@ -745,7 +745,7 @@ impl Explorer {
             let key = self.task_key();
             let pixels = (key.resolution * key.resolution) as f64;
             let estimate_ms = if self.scene.arm.dof() == 2 {
-                pixels * (40.0 + 20.0 * obstacles as f64) * 1e-6
+                pixels * (100.0 + 40.0 * obstacles as f64) * 1e-6
             } else {
                 f64::INFINITY
             };

@@ -3,7 +3,7 @@
 
 use crate::maps::MapBackend;
 use crate::state::{Drawing, Explorer, GoalSpec, Tool};
-use cspace_arm::{Elbow, JointKind, JointSpace, wrap_angle};
+use cspace_arm::{Elbow, JointKind, JointSpace};
 use cspace_collision::Obstacle;
 use cspace_map::TaskClass;
 use cspace_prm::Planner;
@@ -513,7 +513,6 @@ impl ExplorerApp {
                 st.clear_plan();
             }
         });
-        let space = st.scene().arm.joint_space();
         if let Some(s) = st.start() {
             ui.label(format!("start {}", fmt_q(s)));
         }
@@ -526,7 +525,6 @@ impl ExplorerApp {
             }
             None => {}
         }
-        let _ = space;
     }
 
     fn panes(&mut self, ui: &mut egui::Ui) {
@@ -1032,7 +1030,7 @@ fn percent(x: f64) -> String {
 }
 
 fn fmt_q(q: &[f64]) -> String {
-    let parts: Vec<String> = q.iter().map(|x| format!("{:.2}", wrap_angle(*x))).collect();
+    let parts: Vec<String> = q.iter().map(|x| format!("{x:.2}")).collect();
     format!("({})", parts.join(", "))
 }
 
