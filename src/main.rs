@@ -24,6 +24,8 @@ enum Command {
     Map(cli::map::MapArgs),
     /// The arm at one configuration: the workspace figure and the three spaces side by side.
     Show(cli::show::ShowArgs),
+    /// Plan a path from the scene's start to its goal (PRM, PRM*, lazy PRM or grid A*).
+    Plan(cli::plan::PlanArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => cli::compare::run(a),
         Command::Map(a) => cli::map::run(a),
         Command::Show(a) => cli::show::run(a),
+        Command::Plan(a) => cli::plan::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -8,4 +8,5 @@ pub mod error;
 pub mod map;
 pub mod maps;
 pub mod output;
+pub mod plan;
 pub mod show;

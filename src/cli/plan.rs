@@ -1,0 +1,458 @@
+//! `cspace plan`: a path from the scene's start to its goal, with its figures.
+
+use super::common::{LoadedScene, fmt_angles, load_scene};
+use super::error::{CliError, CliResult, OrBadInput, bad_input};
+use super::maps::{SliceChoice, slice_for};
+use super::output::OutDir;
+use clap::Args;
+use cspace_collision::{CollisionChecker, Exact};
+use cspace_map::{CspaceMap, MapRequest, Progress, build_map, grid_astar};
+use cspace_plot::{
+    CspacePathFigure, GifOptions, WorkspacePathFigure, WorkspaceRect, path_gif, render_png,
+};
+use cspace_prm::{
+    EdgeMode, GoalRegion, Path, PathReport, PlanError, Planner, PrmParams, Roadmap, Smoothing,
+    Stats, build_roadmap, query, query_point, smooth_answer,
+};
+use cspace_scene::Goal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Which planner, as typed on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlannerChoice {
+    /// PRM with k nearest neighbours.
+    Prm,
+    /// PRM* (k = ⌈e(1 + 1/d) ln n⌉).
+    PrmStar,
+    /// Lazy PRM: edges checked only when A* wants them.
+    LazyPrm,
+    /// A* on the C-space grid (2-joint arms): resolution-complete, the reference.
+    Grid,
+}
+
+/// How roadmap edges are validated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EdgeChoice {
+    /// Configurations along the edge at a fixed step (--resolution).
+    Discrete,
+    /// Conservative advancement: the whole continuous motion is collision-free.
+    Certified,
+}
+
+/// Planning options shared by `plan` and `demo`.
+#[derive(Args, Debug, Clone)]
+pub struct PlanOptions {
+    /// The planner.
+    #[arg(long, value_enum, default_value = "prm")]
+    pub planner: PlannerChoice,
+    /// Collision-free roadmap nodes (OMPL's milestones), not draws.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Neighbours per node (and for connecting start and goal).
+    #[arg(long, default_value_t = 10)]
+    pub k: usize,
+    /// Seed of the sampler and the smoother: the same seed gives the same path.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Edge validation.
+    #[arg(long, value_enum, default_value = "certified")]
+    pub edges: EdgeChoice,
+    /// Step of discrete edge checks, as joint-space (L2) distance in radians.
+    #[arg(long, default_value_t = EdgeMode::DEFAULT_RESOLUTION)]
+    pub resolution: f64,
+    /// The most configurations sampling may draw (default: max(100 × samples, 10 000)).
+    #[arg(long)]
+    pub max_draws: Option<usize>,
+    /// Random shortcut attempts when smoothing (0: only the greedy pass).
+    #[arg(long, default_value_t = 200)]
+    pub smoothing: usize,
+    /// C-space samples per joint of the grid planner and of the path figure.
+    #[arg(long, default_value_t = 512)]
+    pub grid_resolution: usize,
+}
+
+/// Arguments of `cspace plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Scene file with a [query] (TOML, or JSON by extension); the embedded seed scene when
+    /// omitted.
+    pub scene: Option<PathBuf>,
+    /// Planning options.
+    #[command(flatten)]
+    pub options: PlanOptions,
+    /// Answer the query on this saved roadmap instead of building one.
+    #[arg(long)]
+    pub roadmap: Option<PathBuf>,
+    /// Save the roadmap to this file for later queries.
+    #[arg(long)]
+    pub save_roadmap: Option<PathBuf>,
+    /// Frames of the animation `path.gif` (2 to 240).
+    #[arg(long, default_value_t = 100)]
+    pub frames: usize,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// A planning error as the CLI reports it: the user's (exit 2) or a failure (exit 1).
+pub fn plan_error(e: PlanError, context: &str) -> CliError {
+    let user = matches!(
+        e,
+        PlanError::InCollision { .. }
+            | PlanError::WrongDimension { .. }
+            | PlanError::BadConfiguration { .. }
+            | PlanError::BadParameter { .. }
+            | PlanError::GoalUnreachable { .. }
+            | PlanError::FingerprintMismatch { .. }
+            | PlanError::SpaceMismatch { .. }
+            | PlanError::CorruptRoadmap { .. }
+    );
+    let err = anyhow::anyhow!("{context}: {e}");
+    if user {
+        CliError::BadInput(err)
+    } else {
+        CliError::Failed(err)
+    }
+}
+
+/// What a planning run produced.
+pub struct Planned {
+    /// The planner's name.
+    pub planner: &'static str,
+    /// The path.
+    pub path: Path,
+    /// The roadmap, for roadmap planners.
+    pub roadmap: Option<Roadmap>,
+    /// The run's statistics.
+    pub stats: Stats,
+    /// The C-space map the grid planner used (grid planner only).
+    pub grid_map: Option<CspaceMap>,
+}
+
+/// The query of the scene: start and goal.
+pub fn scene_query(loaded: &LoadedScene) -> CliResult<(Vec<f64>, Goal)> {
+    let Some(query) = &loaded.scene.query else {
+        return Err(bad_input(format!(
+            "{}: no [query]: add `[query]` with `start = [...]` and `goal = [...]` (or `goal_point = [x, y]`)",
+            loaded.label()
+        )));
+    };
+    Ok((query.start.clone(), query.goal.clone()))
+}
+
+fn prm_params(options: &PlanOptions, planner: Planner) -> PrmParams {
+    PrmParams {
+        planner,
+        samples: options.samples,
+        k: options.k,
+        seed: options.seed,
+        edges: match options.edges {
+            EdgeChoice::Certified => EdgeMode::Certified,
+            EdgeChoice::Discrete => EdgeMode::Discrete {
+                resolution: options.resolution,
+            },
+        },
+        max_draws: options.max_draws,
+        ..PrmParams::default()
+    }
+}
+
+/// Plans on the grid: A* over the 2-D C-space map.
+fn plan_grid(
+    loaded: &LoadedScene,
+    exact: &Exact,
+    options: &PlanOptions,
+    start: &[f64],
+    goal: &Goal,
+) -> CliResult<Planned> {
+    let label = loaded.label();
+    let Goal::Config(goal) = goal else {
+        return Err(bad_input(format!(
+            "{label}: the grid planner needs a goal configuration (`goal`), not a `goal_point`"
+        )));
+    };
+    if loaded.scene.arm.dof() != 2 {
+        return Err(bad_input(format!(
+            "{label}: the grid planner plans on the 2-D C-space map of a 2-joint arm; this arm has {} joints: use --planner prm",
+            loaded.scene.arm.dof()
+        )));
+    }
+    for (what, q) in [("start", start), ("goal", goal.as_slice())] {
+        let report = exact.report(q);
+        if report.collides() {
+            return Err(plan_error(
+                PlanError::InCollision {
+                    end: if what == "start" {
+                        cspace_prm::End::Start
+                    } else {
+                        cspace_prm::End::Goal
+                    },
+                    config: q.to_vec(),
+                    contacts: report.contacts,
+                },
+                &label,
+            ));
+        }
+    }
+    let t = Instant::now();
+    let map = build_map(
+        exact,
+        &MapRequest::new(options.grid_resolution).progress(Progress::Auto),
+    )
+    .or_bad_input()?;
+    let build_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let s = map.nearest_cell(start).or_bad_input()?;
+    let g = map.nearest_cell(goal).or_bad_input()?;
+    let found = grid_astar(&map, [s[0], s[1]], [g[0], g[1]]).map_err(anyhow::Error::from)?;
+    let query_ms = t.elapsed().as_secs_f64() * 1e3;
+    let Some(grid_path) = found else {
+        return Err(CliError::Failed(anyhow::anyhow!(
+            "{label}: no path on the {n}×{n} grid: the start and goal cells are not connected by free cells \
+             (or one of them is a colliding cell at this resolution); try a finer --grid-resolution",
+            n = options.grid_resolution
+        )));
+    };
+    // The grid path runs between cell centres; keep the exact start and goal at its ends.
+    let mut configs = grid_path.configurations.clone();
+    configs.insert(0, start.to_vec());
+    configs.push(goal.clone());
+    let space = loaded.scene.arm.joint_space();
+    let path = Path::new(&space, configs);
+    let stats = Stats {
+        samples: map.len(),
+        nodes: map.len() - map.colliding_count(),
+        edges: 0,
+        components: 0,
+        collision_checks: map.len() as u64,
+        build_ms,
+        query_ms,
+        smooth_ms: 0.0,
+    };
+    Ok(Planned {
+        planner: "grid",
+        path,
+        roadmap: None,
+        stats,
+        grid_map: Some(map),
+    })
+}
+
+/// Plans the scene's query with the chosen planner, on a loaded roadmap when one is given.
+pub fn plan_scene(
+    loaded: &LoadedScene,
+    options: &PlanOptions,
+    roadmap_file: Option<&std::path::Path>,
+) -> CliResult<Planned> {
+    let label = loaded.label();
+    let (start, goal) = scene_query(loaded)?;
+    let exact = Exact::new(loaded.scene.world());
+    let planner = match options.planner {
+        PlannerChoice::Grid => {
+            if roadmap_file.is_some() {
+                return Err(bad_input(
+                    "--roadmap goes with a roadmap planner, not --planner grid",
+                ));
+            }
+            return plan_grid(loaded, &exact, options, &start, &goal);
+        }
+        PlannerChoice::Prm => Planner::Prm,
+        PlannerChoice::PrmStar => Planner::PrmStar,
+        PlannerChoice::LazyPrm => Planner::LazyPrm,
+    };
+    let params = prm_params(options, planner);
+    params.validate().map_err(|e| plan_error(e, "parameters"))?;
+    let checker: &dyn CollisionChecker = &exact;
+    let mut roadmap = match roadmap_file {
+        Some(file) => {
+            let f = std::fs::File::open(file).map_err(|e| {
+                bad_input(format!("--roadmap {}: cannot open: {e}", file.display()))
+            })?;
+            Roadmap::load(std::io::BufReader::new(f), &loaded.scene.fingerprint())
+                .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?
+        }
+        None => {
+            // Check the query before sampling, so that a bad query fails at once.
+            if let Goal::Config(g) = &goal {
+                for (end, q) in [(cspace_prm::End::Start, &start), (cspace_prm::End::Goal, g)] {
+                    let report = exact.report(q);
+                    if report.collides() {
+                        return Err(plan_error(
+                            PlanError::InCollision {
+                                end,
+                                config: q.clone(),
+                                contacts: report.contacts,
+                            },
+                            &label,
+                        ));
+                    }
+                }
+            }
+            let mut r = build_roadmap(checker, &params).map_err(|e| plan_error(e, &label))?;
+            r.set_fingerprint(loaded.scene.fingerprint());
+            r
+        }
+    };
+    let answer = match &goal {
+        Goal::Config(g) => query(&mut roadmap, checker, &start, g),
+        Goal::Point(p) => query_point(
+            &mut roadmap,
+            checker,
+            &start,
+            *p,
+            &GoalRegion {
+                seed: options.seed,
+                ..GoalRegion::default()
+            },
+        ),
+    }
+    .map_err(|e| plan_error(e, &label))?;
+    let (path, stats) = smooth_answer(
+        checker,
+        &roadmap,
+        answer,
+        &Smoothing {
+            iterations: options.smoothing,
+            seed: options.seed,
+        },
+    )
+    .map_err(|e| plan_error(e, &label))?;
+    Ok(Planned {
+        planner: planner.name(),
+        path,
+        roadmap: Some(roadmap),
+        stats,
+        grid_map: None,
+    })
+}
+
+/// The 2-D map a path is drawn on: the full map of a 2-joint arm, or the slice through joints
+/// 0 and 1 at the path's start.
+pub fn path_map(loaded: &LoadedScene, resolution: usize, start: &[f64]) -> CliResult<CspaceMap> {
+    let slice: Option<SliceChoice> = slice_for(&loaded.scene, None, None, start)?;
+    let mut request = MapRequest::new(resolution).progress(Progress::Auto);
+    if let Some(s) = slice {
+        request = request.slice(s.joints[0], s.joints[1], s.at);
+    }
+    build_map(&Exact::new(loaded.scene.world()), &request).or_bad_input()
+}
+
+/// Writes `path.json`, `cspace-path.png`, `workspace-path.png` and `path.gif`.
+pub fn write_path_outputs(
+    loaded: &LoadedScene,
+    planned: &Planned,
+    out: &OutDir,
+    grid_resolution: usize,
+    frames: usize,
+) -> CliResult<Vec<PathBuf>> {
+    let scene = &loaded.scene;
+    let report = PathReport::new(
+        planned.planner,
+        scene.arm.convention(),
+        &planned.path,
+        planned.stats,
+    );
+    let json = serde_json::to_string_pretty(&report).map_err(anyhow::Error::from)?;
+    let mut written = vec![out.write("path.json", json.as_bytes())?];
+    let world = scene.world();
+    let rect = WorkspaceRect::new(scene.workspace.min, scene.workspace.max).or_bad_input()?;
+    let start = planned.path.configs.first().cloned().unwrap_or_default();
+    let map = match &planned.grid_map {
+        Some(m) => m.clone(),
+        None => path_map(loaded, grid_resolution.min(1024), &start)?,
+    };
+    let mut cfig = CspacePathFigure::new(&map, &planned.path).map_err(anyhow::Error::from)?;
+    if let Some(r) = &planned.roadmap {
+        cfig = cfig.with_roadmap(r).map_err(anyhow::Error::from)?;
+    }
+    written.push(out.write(
+        "cspace-path.png",
+        &render_png(&cfig, 820, 760).map_err(anyhow::Error::from)?,
+    )?);
+    let wfig =
+        WorkspacePathFigure::new(&world, rect, &planned.path).map_err(anyhow::Error::from)?;
+    written.push(out.write(
+        "workspace-path.png",
+        &render_png(&wfig, 800, 800).map_err(anyhow::Error::from)?,
+    )?);
+    let options = GifOptions {
+        frames,
+        ..GifOptions::default()
+    };
+    let gif = path_gif(&world, rect, &map, &planned.path, &options).or_bad_input()?;
+    written.push(out.write("path.gif", &gif)?);
+    Ok(written)
+}
+
+/// Runs `cspace plan`.
+pub fn run(args: PlanArgs) -> CliResult {
+    let loaded = load_scene(args.scene.as_deref())?;
+    if !(2..=cspace_plot::MAX_FRAMES).contains(&args.frames) {
+        return Err(bad_input(format!(
+            "--frames {}: allowed 2 to {}",
+            args.frames,
+            cspace_plot::MAX_FRAMES
+        )));
+    }
+    let out = OutDir::new(
+        &args.out,
+        &[loaded.path.as_deref(), args.roadmap.as_deref()],
+    )?;
+    // Refuse to save a roadmap over an input before doing any work.
+    if let Some(save) = &args.save_roadmap {
+        let canon = |p: &std::path::Path| std::fs::canonicalize(p).ok();
+        let target = canon(save);
+        let clashes = target.is_some()
+            && [loaded.path.as_deref(), args.roadmap.as_deref()]
+                .iter()
+                .flatten()
+                .any(|p| canon(p) == target);
+        if clashes {
+            return Err(bad_input(format!(
+                "--save-roadmap {}: refusing to overwrite an input of this command",
+                save.display()
+            )));
+        }
+    }
+    let planned = plan_scene(&loaded, &args.options, args.roadmap.as_deref())?;
+    if let (Some(save), Some(roadmap)) = (&args.save_roadmap, &planned.roadmap) {
+        let mut bytes = Vec::new();
+        roadmap
+            .save(&mut bytes)
+            .map_err(|e| plan_error(e, "saving the roadmap"))?;
+        cspace_plot::write_atomic(save, &bytes).map_err(anyhow::Error::from)?;
+        println!("  saved the roadmap to {}", save.display());
+    } else if args.save_roadmap.is_some() {
+        return Err(bad_input(
+            "--save-roadmap needs a roadmap planner, not --planner grid",
+        ));
+    }
+    let written = write_path_outputs(
+        &loaded,
+        &planned,
+        &out,
+        args.options.grid_resolution,
+        args.frames,
+    )?;
+    let s = &planned.stats;
+    println!(
+        "scene `{}` ({}): {} path of {} waypoints from {} to {}, length {:.4} rad (before smoothing {:.4})",
+        loaded.scene.name,
+        loaded.label(),
+        planned.planner,
+        planned.path.configs.len(),
+        fmt_angles(planned.path.configs.first().map_or(&[][..], |v| v)),
+        fmt_angles(planned.path.configs.last().map_or(&[][..], |v| v)),
+        planned.path.length,
+        planned.path.length_before_smoothing,
+    );
+    println!(
+        "  {} nodes, {} edges, {} components, {} collision checks; build {:.1} ms, query {:.1} ms, smooth {:.1} ms",
+        s.nodes, s.edges, s.components, s.collision_checks, s.build_ms, s.query_ms, s.smooth_ms
+    );
+    for p in written {
+        println!("  wrote {}", p.display());
+    }
+    Ok(())
+}
