@@ -27,6 +27,31 @@ fn main() {
         ("per-cell exact", &exact, Method::PerCell),
         ("per-cell tree", &tree, Method::PerCell),
     ];
+    struct Never(World);
+    impl CollisionChecker for Never {
+        fn name(&self) -> &'static str {
+            "tree"
+        }
+        fn world(&self) -> &World {
+            &self.0
+        }
+        fn link_hits(&self, _: Point2<f64>, _: Point2<f64>, _: usize) -> bool {
+            false
+        }
+        fn collides(&self, _: &[f64]) -> bool {
+            false
+        }
+        fn report(&self, _: &[f64]) -> cspace_collision::CollisionReport {
+            Default::default()
+        }
+    }
+    let never = Never(exact.world().clone());
+    let runs: Vec<(&str, &dyn CollisionChecker, Method)> =
+        if std::env::args().any(|a| a == "--overhead") {
+            vec![("loop overhead", &never, Method::PerCell)]
+        } else {
+            runs.to_vec()
+        };
     for (name, checker, method) in runs {
         for n in [256usize, 1024, 4096] {
             let req = MapRequest::new(n).method(method).progress(Progress::Hidden);

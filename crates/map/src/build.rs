@@ -488,6 +488,23 @@ impl<'a> RowContext<'a> {
         if culled.is_empty() && !self_coll {
             return; // nothing within reach of the rest of the arm: the row is free
         }
+        if jl + 1 == dof && !self_coll {
+            // Only the last link turns along the row: a tight loop over the trig table.
+            let len = links[jl];
+            let p = pre.point;
+            for (k, (&ct, &st)) in self.cos.iter().zip(&self.sin).enumerate() {
+                let (c, s) = if relative {
+                    (co * ct - so * st, so * ct + co * st)
+                } else {
+                    (ct, st)
+                };
+                let end = Point2::new(p.x + c * len, p.y + s * len);
+                if culled.iter().any(|&o| checker.link_hits(p, end, o)) {
+                    words[k / 64] |= 1 << (k % 64);
+                }
+            }
+            return;
+        }
         for k in 0..n {
             q[jl] = self.angles[k];
             segs.truncate(jl);
