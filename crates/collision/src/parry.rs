@@ -4,7 +4,7 @@ use crate::convert::{identity, to_parry, translation};
 use crate::geometry::segment_point_distance_squared;
 use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, World};
 use glamx::DPose2;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, Capsule, ConvexPolygon, Segment, Shape};
 
@@ -78,19 +78,34 @@ fn separation(p1: &DPose2, s1: &dyn Shape, p2: &DPose2, s2: &dyn Shape) -> f64 {
 pub(crate) struct PolygonShape {
     parts: Vec<ConvexPolygon>,
     bounds: Vec<(Point2<f64>, f64)>,
+    edges: Vec<Vec<(Point2<f64>, Vector2<f64>)>>,
 }
 
 impl PolygonShape {
     pub(crate) fn new(p: &Polygon) -> Self {
         let mut parts = Vec::with_capacity(p.convex_parts().len());
         let mut bounds = Vec::with_capacity(p.convex_parts().len());
+        let mut edges = Vec::with_capacity(p.convex_parts().len());
         for part in p.convex_parts() {
             if let Some(shape) = convex_part(part) {
                 parts.push(shape);
                 bounds.push(part_bounds(part));
+                edges.push(part_edges(part));
             }
         }
-        Self { parts, bounds }
+        Self {
+            parts,
+            bounds,
+            edges,
+        }
+    }
+
+    /// The edge lines of each part, in the order of [`parts`](Self::parts): a vertex and the
+    /// outward unit normal of the edge leaving it. For a point outside a convex part, its
+    /// distance to the part is at least the largest signed distance to these lines, and a point
+    /// with every signed distance `≤ 0` is inside.
+    pub(crate) fn edges(&self) -> &[Vec<(Point2<f64>, Vector2<f64>)>] {
+        &self.edges
     }
 
     /// The convex parts as parry shapes, in world coordinates.
@@ -164,6 +179,18 @@ fn part_bounds(part: &[Point2<f64>]) -> (Point2<f64>, f64) {
     (c, r * (1.0 + 1e-12) + 1e-12)
 }
 
+/// Vertex and outward unit normal of every edge of a counter-clockwise convex part.
+fn part_edges(part: &[Point2<f64>]) -> Vec<(Point2<f64>, Vector2<f64>)> {
+    let n = part.len();
+    (0..n)
+        .filter_map(|i| {
+            let e = part[(i + 1) % n] - part[i];
+            let normal = Vector2::new(e.y, -e.x).try_normalize(0.0)?;
+            Some((part[i], normal))
+        })
+        .collect()
+}
+
 /// An obstacle as parry shapes.
 #[derive(Clone)]
 enum ParryObstacle {
@@ -187,7 +214,7 @@ enum ParryObstacle {
 /// ```
 /// use cspace_arm::PlanarArm;
 /// use cspace_collision::{Circle, CollisionChecker, Obstacle, Parry, World};
-/// use nalgebra::Point2;
+/// use nalgebra::{Point2, Vector2};
 ///
 /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
 /// let disc = Circle::new(Point2::new(0.5, 0.5), 0.25)?;

@@ -60,7 +60,7 @@ enum TreeObstacle {
 /// in some leaf, which then touches the obstacle, so the answer is the same as descending to
 /// it. Circle-vs-disc is one analytic test without a square root; circle-vs-polygon asks parry
 /// (a ball against the polygon's convex parts through parry's point projection, culled by the
-/// polygon's and each part's bounding circle). Self-collision (when the world enables it) descends two trees
+/// polygon's and each part's bounding circle and the part's edge lines). Self-collision (when the world enables it) descends two trees
 /// together, splitting the larger circle of each touching pair, for every pair of non-adjacent
 /// links.
 ///
@@ -330,11 +330,12 @@ fn disc_touch_d2(d2: f64, h2: f64, s2: f64) -> bool {
 }
 
 /// How the circle of centre `c`, radius `h + s` meets the solid polygon whose bounding circle
-/// is (`center`, `radius`): culled by that circle and each part's, then, on each remaining
-/// convex part, parry's solid point projection of the centre, which is exactly parry's
-/// ball-vs-convex-polygon intersection test (`is_inside || |c − proj|² ≤ (h + s)²`), read once
-/// more to see whether the centre itself lies in the polygon grown by `s`
-/// ([`Touch::Certain`]).
+/// is (`center`, `radius`). Culled by that circle and each part's bounding circle, then per
+/// convex part by its edge lines (a circle beyond one of them misses the part; a centre behind
+/// all of them is inside: [`Touch::Certain`]); what is left is decided by parry's solid point
+/// projection of the centre onto the part, which is exactly parry's ball-vs-convex-polygon
+/// intersection test (`is_inside || |c − proj|² ≤ (h + s)²`), read once more to see whether the
+/// centre lies in the polygon grown by `s` ([`Touch::Certain`]).
 #[inline]
 fn polygon_touch(
     c: Point2<f64>,
@@ -350,10 +351,23 @@ fn polygon_touch(
     }
     let ball_radius = h + s;
     let mut found = Touch::Miss;
-    for (part, &(pc, pr)) in shape.parts().iter().zip(shape.bounds()) {
+    'parts: for ((part, &(pc, pr)), edges) in
+        shape.parts().iter().zip(shape.bounds()).zip(shape.edges())
+    {
         let reach = ball_radius + pr;
         if (c - pc).norm_squared() > reach * reach {
             continue;
+        }
+        let mut deepest = f64::NEG_INFINITY;
+        for (v, n) in edges {
+            let sd = n.dot(&(c - v));
+            if sd > ball_radius {
+                continue 'parts;
+            }
+            deepest = deepest.max(sd);
+        }
+        if deepest <= 0.0 {
+            return Touch::Certain;
         }
         let proj = part.project_local_point(to_parry(c), true);
         let d2 = (c - from_parry(proj.point)).norm_squared();
