@@ -51,10 +51,23 @@ pub enum Drawing {
 /// What a press-and-drag in the workspace moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum DragTarget {
-    /// The obstacle of this index.
+    /// The obstacle of this index (moved).
     Obstacle(usize),
+    /// The rim of the selected disc of this index (resized).
+    Rim(usize),
+    /// Vertex `.1` of the selected polygon `.0` (moved).
+    Vertex(usize, usize),
     /// The arm's end effector (inverse kinematics).
     EndEffector,
+}
+
+/// A continuous edit: successive changes of the same kind to the same obstacle (the moves of one
+/// drag, the radius slider being dragged) form one undo step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Edit {
+    Move(usize),
+    Radius(usize),
+    Vertex(usize, usize),
 }
 
 /// Where the plan's goal comes from.
@@ -121,7 +134,7 @@ pub struct Explorer {
     undo: Vec<Vec<Obstacle>>,
     redo: Vec<Vec<Obstacle>>,
     drag: Option<DragTarget>,
-    drag_snapshot_taken: bool,
+    last_edit: Option<Edit>,
     q: Vec<f64>,
     /// The elbow the 2-link inverse kinematics prefers.
     pub elbow: Elbow,
@@ -179,7 +192,7 @@ impl Explorer {
             undo: Vec::new(),
             redo: Vec::new(),
             drag: None,
-            drag_snapshot_taken: false,
+            last_edit: None,
             q,
             elbow: Elbow::Up,
             pick_radius,
@@ -437,7 +450,16 @@ impl Explorer {
 
     // ----- editing obstacles -----
 
+    /// Takes an undo snapshot unless `edit` continues the last edit.
+    fn begin_edit(&mut self, edit: Edit) {
+        if self.last_edit != Some(edit) {
+            self.snapshot();
+        }
+        self.last_edit = Some(edit);
+    }
+
     fn snapshot(&mut self) {
+        self.last_edit = None;
         self.undo.push(self.scene.obstacles.clone());
         self.redo.clear();
         const MAX_UNDO: usize = 500;
@@ -474,10 +496,7 @@ impl Explorer {
         let Ok(moved) = moved else {
             return;
         };
-        if !(self.drag == Some(DragTarget::Obstacle(i)) && self.drag_snapshot_taken) {
-            self.snapshot();
-            self.drag_snapshot_taken = self.drag == Some(DragTarget::Obstacle(i));
-        }
+        self.begin_edit(Edit::Move(i));
         self.scene.obstacles[i] = moved;
         self.touch();
     }
@@ -512,15 +531,37 @@ impl Explorer {
         }
     }
 
-    /// Sets the radius of disc `i` (ignored for polygons and bad radii). One undo step.
+    /// Sets the radius of disc `i` (ignored for polygons and bad radii). Successive calls on the
+    /// same disc form one undo step.
     pub fn set_radius(&mut self, i: usize, radius: f64) {
         if let Some(Obstacle::Circle(c)) = self.scene.obstacles.get(i)
             && let Ok(new) = Circle::new(c.center, radius)
             && c.radius != radius
         {
-            self.snapshot();
+            self.begin_edit(Edit::Radius(i));
             self.scene.obstacles[i] = Obstacle::Circle(new);
             self.touch();
+        }
+    }
+
+    /// Moves vertex `k` of polygon `i` to `p` (ignored when the polygon would stop being simple).
+    /// Successive moves of the same vertex form one undo step.
+    pub fn move_vertex(&mut self, i: usize, k: usize, p: Point2<f64>) {
+        let Some(Obstacle::Polygon(poly)) = self.scene.obstacles.get(i) else {
+            return;
+        };
+        let mut vertices = poly.vertices().to_vec();
+        let Some(v) = vertices.get_mut(k) else {
+            return;
+        };
+        *v = p;
+        match Polygon::new(vertices) {
+            Ok(moved) => {
+                self.begin_edit(Edit::Vertex(i, k));
+                self.scene.obstacles[i] = Obstacle::Polygon(moved);
+                self.touch();
+            }
+            Err(e) => self.status = format!("vertex not moved: {e}"),
         }
     }
 
@@ -560,6 +601,7 @@ impl Explorer {
     }
 
     fn after_history_step(&mut self) {
+        self.last_edit = None;
         if self
             .selected
             .is_some_and(|i| i >= self.scene.obstacles.len())
@@ -573,15 +615,36 @@ impl Explorer {
     // ----- dragging -----
 
     /// A press at `p` in the workspace with the select tool: starts dragging the end effector
-    /// when `p` is near it, else the obstacle under `p` (which becomes selected).
+    /// when `p` is near it, else the rim of the selected disc (resizing it) or a vertex of the
+    /// selected polygon, else the obstacle under `p` (which becomes selected and moves).
     pub fn begin_drag(&mut self, p: Point2<f64>) -> Option<DragTarget> {
         self.end_drag();
         if self.tool != Tool::Select {
             return None;
         }
         self.pointer = Some(p);
+        let handle = self.selected.and_then(|i| {
+            match self.scene.obstacles.get(i)? {
+                Obstacle::Circle(c) => {
+                    ((p - c.center).norm() - c.radius).abs() <= self.pick_radius * 0.6
+                        && (p - c.center).norm() > self.pick_radius
+                }
+                Obstacle::Polygon(_) => false,
+            }
+            .then_some(DragTarget::Rim(i))
+            .or_else(|| match self.scene.obstacles.get(i)? {
+                Obstacle::Polygon(poly) => poly
+                    .vertices()
+                    .iter()
+                    .position(|v| (p - v).norm() <= self.pick_radius)
+                    .map(|k| DragTarget::Vertex(i, k)),
+                Obstacle::Circle(_) => None,
+            })
+        });
         self.drag = if (p - self.end_effector()).norm() <= self.pick_radius {
             Some(DragTarget::EndEffector)
+        } else if handle.is_some() {
+            handle
         } else if let Some(i) = self.obstacle_at(p) {
             self.selected = Some(i);
             Some(DragTarget::Obstacle(i))
@@ -597,6 +660,13 @@ impl Explorer {
         match self.drag {
             Some(DragTarget::Obstacle(i)) => self.drag_obstacle(i, delta),
             Some(DragTarget::EndEffector) => self.drag_end_effector(p, self.elbow),
+            Some(DragTarget::Rim(i)) => {
+                if let Some(Obstacle::Circle(c)) = self.scene.obstacles.get(i) {
+                    let r = (p - c.center).norm();
+                    self.set_radius(i, r);
+                }
+            }
+            Some(DragTarget::Vertex(i, k)) => self.move_vertex(i, k, p),
             None => {}
         }
     }
@@ -604,7 +674,7 @@ impl Explorer {
     /// The pointer was released.
     pub fn end_drag(&mut self) {
         self.drag = None;
-        self.drag_snapshot_taken = false;
+        self.last_edit = None;
     }
 
     // ----- moving the arm -----

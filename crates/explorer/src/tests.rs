@@ -451,3 +451,94 @@ fn no_display_is_a_typed_error() {
         .to_string();
     assert!(msg.contains("display"), "{msg}");
 }
+
+#[test]
+fn dragging_the_rim_of_a_selected_disc_resizes_it_in_one_undo_step() {
+    let mut app = seed();
+    app.pick_radius = 0.01;
+    let Some(Obstacle::Circle(c)) = app.scene().obstacles.get(2).cloned() else {
+        panic!("disc");
+    };
+    // Not selected yet: a press on the rim moves the disc.
+    let rim = c.center + Vector2::new(c.radius, 0.0);
+    assert_eq!(app.begin_drag(rim), Some(DragTarget::Obstacle(2)));
+    app.end_drag();
+    assert_eq!(app.selected(), Some(2));
+    // Selected: the rim resizes.
+    assert_eq!(app.begin_drag(rim), Some(DragTarget::Rim(2)));
+    for k in 1..=4 {
+        let p = rim + Vector2::new(0.01 * k as f64, 0.0);
+        app.drag_to(p, Vector2::new(0.01, 0.0));
+    }
+    app.end_drag();
+    match &app.scene().obstacles[2] {
+        Obstacle::Circle(r) => {
+            assert!((r.radius - (c.radius + 0.04)).abs() < 1e-12);
+            assert_eq!(r.center, c.center);
+        }
+        other => panic!("{other:?}"),
+    }
+    app.undo();
+    assert_eq!(app.scene().obstacles, Scene::seed().obstacles);
+}
+
+#[test]
+fn dragging_a_polygon_vertex_reshapes_it_and_refuses_a_bow_tie() {
+    let mut app = seed();
+    app.set_tool(Tool::Polygon);
+    let square = [(0.6, 0.1), (0.8, 0.1), (0.8, 0.3), (0.6, 0.3)];
+    for (x, y) in square {
+        app.click_workspace(Point2::new(x, y));
+    }
+    app.press_enter();
+    app.set_tool(Tool::Select);
+    let i = app.scene().obstacles.len() - 1;
+    assert_eq!(app.selected(), Some(i));
+    let corner = Point2::new(0.8, 0.3);
+    assert_eq!(app.begin_drag(corner), Some(DragTarget::Vertex(i, 2)));
+    app.drag_to(Point2::new(0.9, 0.4), Vector2::new(0.1, 0.1));
+    // Across the opposite edge would make a bow tie: refused, the shape stays.
+    app.drag_to(Point2::new(0.5, 0.2), Vector2::new(-0.4, -0.2));
+    app.end_drag();
+    let Some(Obstacle::Polygon(p)) = app.scene().obstacles.get(i) else {
+        panic!("polygon");
+    };
+    assert_eq!(p.vertices()[2], Point2::new(0.9, 0.4));
+    assert!(p.contains(Point2::new(0.85, 0.3)));
+    app.undo();
+    let Some(Obstacle::Polygon(p)) = app.scene().obstacles.get(i) else {
+        panic!("polygon");
+    };
+    assert_eq!(p.vertices()[2], corner);
+}
+
+#[test]
+fn radius_slider_edits_coalesce_into_one_undo_step() {
+    let mut app = seed();
+    for r in [0.11, 0.12, 0.13] {
+        app.set_radius(0, r);
+    }
+    app.undo();
+    assert_eq!(app.scene().obstacles, Scene::seed().obstacles);
+}
+
+#[test]
+fn cspace_texture_matches_the_map_cell_for_cell() {
+    let mut app = seed();
+    app.refresh();
+    let map = &app.cspace().expect("map").map;
+    let n = map.resolution();
+    let img = crate::ui::cspace_image(map);
+    assert_eq!(img.size, [n, n]);
+    let mut mismatches = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let px = img.pixels[(n - 1 - j) * n + i];
+            if (px != crate::ui::FREE_COLOR) != map.collides2(i, j) {
+                mismatches += 1;
+            }
+        }
+    }
+    assert_eq!(mismatches, 0);
+    assert!(map.colliding_count() > 0);
+}

@@ -19,7 +19,8 @@ const OBSTACLE: Color32 = Color32::from_rgb(110, 110, 120);
 const SELECTED: Color32 = Color32::from_rgb(255, 170, 0);
 const LINK: Color32 = Color32::from_rgb(30, 90, 200);
 const LINK_HIT: Color32 = Color32::from_rgb(220, 30, 30);
-const FREE: Color32 = Color32::from_rgb(250, 250, 250);
+/// The colour of free C-space cells.
+pub const FREE_COLOR: Color32 = Color32::from_rgb(250, 250, 250);
 const COLLIDE: Color32 = Color32::from_rgb(90, 90, 100);
 const TASK_FREE: Color32 = Color32::from_rgb(200, 235, 200);
 const TASK_BLOCKED: Color32 = Color32::from_rgb(240, 170, 110);
@@ -618,7 +619,7 @@ impl ExplorerApp {
             }
 
             self.update_cspace_texture(ui.ctx());
-            painter.rect_filled(rect, 0.0, FREE);
+            painter.rect_filled(rect, 0.0, FREE_COLOR);
             if let Some((_, tex)) = &self.cspace_texture {
                 painter.image(
                     tex.id(),
@@ -813,14 +814,20 @@ impl eframe::App for ExplorerApp {
 pub fn cspace_image(map: &cspace_map::CspaceMap) -> ColorImage {
     let n = map.resolution();
     let t = n.min(MAX_TEXTURE);
-    let mut pixels = vec![FREE; t * t];
+    let mut pixels = vec![FREE_COLOR; t * t];
     if map.dims() == 2 {
         for i in 0..n {
             let x = i * t / n;
-            for j in 0..n {
-                if map.collides2(i, j) {
-                    let y = t - 1 - j * t / n;
-                    pixels[y * t + x] = COLLIDE;
+            // Walk the set bits of the packed row only.
+            for (w, &word) in map.row_bits(i).iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    let j = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if j < n {
+                        let y = t - 1 - j * t / n;
+                        pixels[y * t + x] = COLLIDE;
+                    }
                 }
             }
         }
