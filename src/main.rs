@@ -26,6 +26,9 @@ enum Command {
     Show(cli::show::ShowArgs),
     /// Plan a path from the scene's start to its goal (PRM, PRM*, lazy PRM or grid A*).
     Plan(cli::plan::PlanArgs),
+    /// The main job on the seed scene: both maps, a certified PRM plan, the grid reference,
+    /// every figure, and a summary table.
+    Demo(cli::demo::DemoArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Command::Map(a) => cli::map::run(a),
         Command::Show(a) => cli::show::run(a),
         Command::Plan(a) => cli::plan::run(a),
+        Command::Demo(a) => cli::demo::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,9 +2,9 @@
 
 use super::args::{Angles, JointPair, parse_angles, parse_bytes, parse_pair};
 use super::check::check_depth;
-use super::common::{fmt_angles, load_scene};
+use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{build_maps, checker, slice_for};
+use super::maps::{Maps, SliceChoice, build_maps, checker, slice_for};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
@@ -80,81 +80,7 @@ pub fn run(args: MapArgs) -> CliResult {
         slice.as_ref(),
         args.memory_budget,
     )?;
-    let cells = maps.cspace.len() as f64;
-
-    let cspace_fig = CspaceFigure::new(&maps.cspace)
-        .or_bad_input()?
-        .with_configuration(&home)
-        .or_bad_input()?;
-    let task_fig = TaskspaceFigure::new(&maps.task, &world)
-        .or_bad_input()?
-        .with_configuration(&home)
-        .or_bad_input()?;
-    let sweep = sweep_task_map(
-        &maps.cspace,
-        &scene.arm,
-        scene.workspace.min,
-        scene.workspace.max,
-        args.task_resolution,
-    )
-    .or_bad_input()?;
-    let sweep_fig = TaskspaceFigure::new(&sweep, &world)
-        .or_bad_input()?
-        .with_title("End-effector positions of free sweep configurations (the study's picture)");
-    let (w, h) = FIGURE;
-    let mut written = vec![
-        out.write(
-            "cspace.png",
-            &render_png(&cspace_fig, w, h).map_err(anyhow::Error::from)?,
-        )?,
-        out.write(
-            "taskspace.png",
-            &render_png(&task_fig, w, h).map_err(anyhow::Error::from)?,
-        )?,
-        out.write(
-            "taskspace-sweep.png",
-            &render_png(&sweep_fig, w, h).map_err(anyhow::Error::from)?,
-        )?,
-        out.write(
-            "cspace.pgm",
-            &cspace_pgm(&maps.cspace).map_err(anyhow::Error::from)?,
-        )?,
-        out.write("taskspace.pgm", &taskspace_pgm(&maps.task))?,
-    ];
-    if args.svg {
-        written.push(
-            out.write(
-                "cspace.svg",
-                render_svg(&cspace_fig, w, h)
-                    .map_err(anyhow::Error::from)?
-                    .as_bytes(),
-            )?,
-        );
-        written.push(
-            out.write(
-                "taskspace.svg",
-                render_svg(&task_fig, w, h)
-                    .map_err(anyhow::Error::from)?
-                    .as_bytes(),
-            )?,
-        );
-    }
-    let summary = json!({
-        "scene": scene.name,
-        "resolution": args.resolution,
-        "task_resolution": args.task_resolution,
-        "free_fraction": maps.cspace.free_fraction(),
-        "backend": maps.cspace.backend(),
-        "method": maps.cspace.method().name(),
-        "slice": slice.as_ref().map(|s| json!({"joints": s.joints, "at": s.at})),
-        "taskspace_sampled": maps.task.sampled(),
-        "cspace_ms": maps.cspace_ms,
-        "taskspace_ms": maps.task_ms,
-        "cells_per_second": cells / (maps.cspace_ms / 1e3).max(1e-9),
-    });
-    let text = serde_json::to_string_pretty(&summary).map_err(anyhow::Error::from)?;
-    written.push(out.write("map.json", text.as_bytes())?);
-
+    let written = write_map_outputs(&loaded, &maps, slice.as_ref(), &home, &out, args.svg)?;
     println!(
         "scene `{}` ({}): C-space {}×{} by {} ({}){} in {:.2} ms, {:.1}% free; task space {}×{} ({}) in {:.2} ms",
         scene.name,
@@ -187,4 +113,95 @@ pub fn run(args: MapArgs) -> CliResult {
         println!("  wrote {}", p.display());
     }
     Ok(())
+}
+
+/// Writes the map outputs: `cspace.png`, `taskspace.png`, `taskspace-sweep.png`, `cspace.pgm`,
+/// `taskspace.pgm`, `map.json` (and SVGs when asked), the current configuration `home` marked.
+pub fn write_map_outputs(
+    loaded: &LoadedScene,
+    maps: &Maps,
+    slice: Option<&SliceChoice>,
+    home: &[f64],
+    out: &OutDir,
+    svg: bool,
+) -> CliResult<Vec<PathBuf>> {
+    let scene = &loaded.scene;
+    let world = scene.world();
+    let task_resolution = maps.task.width();
+    let cells = maps.cspace.len() as f64;
+
+    let cspace_fig = CspaceFigure::new(&maps.cspace)
+        .or_bad_input()?
+        .with_configuration(home)
+        .or_bad_input()?;
+    let task_fig = TaskspaceFigure::new(&maps.task, &world)
+        .or_bad_input()?
+        .with_configuration(home)
+        .or_bad_input()?;
+    let sweep = sweep_task_map(
+        &maps.cspace,
+        &scene.arm,
+        scene.workspace.min,
+        scene.workspace.max,
+        task_resolution,
+    )
+    .or_bad_input()?;
+    let sweep_fig = TaskspaceFigure::new(&sweep, &world)
+        .or_bad_input()?
+        .with_title("End-effector positions of free sweep configurations (the study's picture)");
+    let (w, h) = FIGURE;
+    let mut written = vec![
+        out.write(
+            "cspace.png",
+            &render_png(&cspace_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "taskspace.png",
+            &render_png(&task_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "taskspace-sweep.png",
+            &render_png(&sweep_fig, w, h).map_err(anyhow::Error::from)?,
+        )?,
+        out.write(
+            "cspace.pgm",
+            &cspace_pgm(&maps.cspace).map_err(anyhow::Error::from)?,
+        )?,
+        out.write("taskspace.pgm", &taskspace_pgm(&maps.task))?,
+    ];
+    if svg {
+        written.push(
+            out.write(
+                "cspace.svg",
+                render_svg(&cspace_fig, w, h)
+                    .map_err(anyhow::Error::from)?
+                    .as_bytes(),
+            )?,
+        );
+        written.push(
+            out.write(
+                "taskspace.svg",
+                render_svg(&task_fig, w, h)
+                    .map_err(anyhow::Error::from)?
+                    .as_bytes(),
+            )?,
+        );
+    }
+    let summary = json!({
+        "scene": scene.name,
+        "resolution": maps.cspace.resolution(),
+        "task_resolution": task_resolution,
+        "free_fraction": maps.cspace.free_fraction(),
+        "backend": maps.cspace.backend(),
+        "method": maps.cspace.method().name(),
+        "slice": slice.map(|s| json!({"joints": s.joints, "at": s.at})),
+        "taskspace_sampled": maps.task.sampled(),
+        "cspace_ms": maps.cspace_ms,
+        "taskspace_ms": maps.task_ms,
+        "cells_per_second": cells / (maps.cspace_ms / 1e3).max(1e-9),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(anyhow::Error::from)?;
+    written.push(out.write("map.json", text.as_bytes())?);
+
+    Ok(written)
 }

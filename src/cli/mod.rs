@@ -4,6 +4,7 @@ pub mod args;
 pub mod check;
 pub mod common;
 pub mod compare;
+pub mod demo;
 pub mod error;
 pub mod map;
 pub mod maps;

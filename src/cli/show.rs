@@ -2,9 +2,9 @@
 
 use super::args::{Angles, JointPair, parse_angles, parse_pair};
 use super::check::check_depth;
-use super::common::{configuration, fmt_angles, load_scene};
+use super::common::{LoadedScene, configuration, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{build_maps, checker, slice_for};
+use super::maps::{Maps, build_maps, checker, slice_for};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
@@ -52,23 +52,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         "--theta",
     )?;
     let world = scene.world();
-    let rect = WorkspaceRect::new(scene.workspace.min, scene.workspace.max).or_bad_input()?;
     let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
-
-    let mut workspace = WorkspaceFigure::new(&world, rect, &q).or_bad_input()?;
-    if let Some(depth) = args.circles {
-        let depth = check_depth(depth)?;
-        let tree = CircleTree::new(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH));
-        workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, &q, depth));
-    }
-    let colliding: Vec<usize> = workspace
-        .colliding_links()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| **c)
-        .map(|(i, _)| i)
-        .collect();
-    let ws_png = render_png(&workspace, 800, 800).map_err(anyhow::Error::from)?;
 
     let slice = slice_for(scene, args.slice.as_ref().map(|p| p.0.as_slice()), None, &q)?;
     let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
@@ -80,20 +64,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         slice.as_ref(),
         DEFAULT_MEMORY_BUDGET,
     )?;
-    let explore = ExploreFigure::new(
-        workspace.clone(),
-        TaskspaceFigure::new(&maps.task, &world)
-            .or_bad_input()?
-            .with_configuration(&q)
-            .or_bad_input()?,
-        CspaceFigure::new(&maps.cspace)
-            .or_bad_input()?
-            .with_configuration(&q)
-            .or_bad_input()?,
-    );
-    let ex_png = render_png(&explore, 1800, 640).map_err(anyhow::Error::from)?;
-    let a = out.write("workspace.png", &ws_png)?;
-    let b = out.write("explore.png", &ex_png)?;
+    let (written, colliding) = write_show_outputs(&loaded, &q, args.circles, &maps, &out)?;
     println!(
         "scene `{}` ({}), θ = {}: {}",
         scene.name,
@@ -105,6 +76,54 @@ pub fn run(args: ShowArgs) -> CliResult {
             format!("links {colliding:?} collide (drawn red)")
         }
     );
-    println!("  wrote {}\n  wrote {}", a.display(), b.display());
+    for p in written {
+        println!("  wrote {}", p.display());
+    }
     Ok(())
+}
+
+/// Writes `workspace.png` (the arm at `q`, tree circles at depth `circles` when given) and
+/// `explore.png` (workspace, task space and C-space side by side). Returns the files and the
+/// colliding links.
+pub fn write_show_outputs(
+    loaded: &LoadedScene,
+    q: &[f64],
+    circles: Option<u32>,
+    maps: &Maps,
+    out: &OutDir,
+) -> CliResult<(Vec<PathBuf>, Vec<usize>)> {
+    let world = loaded.scene.world();
+    let rect = WorkspaceRect::new(loaded.scene.workspace.min, loaded.scene.workspace.max)
+        .or_bad_input()?;
+    let mut workspace = WorkspaceFigure::new(&world, rect, q).or_bad_input()?;
+    if let Some(depth) = circles {
+        let depth = check_depth(depth)?;
+        let tree = CircleTree::new(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH));
+        workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, q, depth));
+    }
+    let colliding: Vec<usize> = workspace
+        .colliding_links()
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c)
+        .map(|(i, _)| i)
+        .collect();
+    let ws_png = render_png(&workspace, 800, 800).map_err(anyhow::Error::from)?;
+    let explore = ExploreFigure::new(
+        workspace.clone(),
+        TaskspaceFigure::new(&maps.task, &world)
+            .or_bad_input()?
+            .with_configuration(q)
+            .or_bad_input()?,
+        CspaceFigure::new(&maps.cspace)
+            .or_bad_input()?
+            .with_configuration(q)
+            .or_bad_input()?,
+    );
+    let ex_png = render_png(&explore, 1800, 640).map_err(anyhow::Error::from)?;
+    let written = vec![
+        out.write("workspace.png", &ws_png)?,
+        out.write("explore.png", &ex_png)?,
+    ];
+    Ok((written, colliding))
 }

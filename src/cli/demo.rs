@@ -1,0 +1,205 @@
+//! `cspace demo`: the main job on one scene: both maps, a certified PRM plan, the grid planner
+//! as the reference, every figure, and a summary table.
+
+use super::common::{fmt_angles, load_scene};
+use super::error::CliResult;
+use super::map::write_map_outputs;
+use super::maps::{build_maps, checker, slice_for};
+use super::output::OutDir;
+use super::plan::{
+    EdgeChoice, PlanOptions, PlannerChoice, plan_scene, scene_query, write_path_outputs,
+};
+use super::show::write_show_outputs;
+use clap::Args;
+use cspace_collision::{Backend, CircleTree};
+use cspace_map::DEFAULT_MEMORY_BUDGET;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `cspace demo`.
+#[derive(Args, Debug)]
+pub struct DemoArgs {
+    /// Scene file with a [query]; the embedded seed scene (the original study's) when omitted.
+    pub scene: Option<PathBuf>,
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Collision-free roadmap nodes of the PRM.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed of the PRM.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// C-space samples per joint (maps and grid planner).
+    #[arg(long, default_value_t = 512)]
+    pub resolution: usize,
+}
+
+/// Runs `cspace demo`.
+pub fn run(args: DemoArgs) -> CliResult {
+    let total = Instant::now();
+    let loaded = load_scene(args.scene.as_deref())?;
+    let scene = &loaded.scene;
+    let (start, _) = scene_query(&loaded)?;
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+    let world = scene.world();
+    let mut rows: Vec<(String, String, f64)> = Vec::new();
+
+    // Maps.
+    let slice = slice_for(scene, None, None, &start)?;
+    let exact = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let maps = build_maps(
+        scene,
+        exact.as_ref(),
+        args.resolution,
+        512,
+        slice.as_ref(),
+        DEFAULT_MEMORY_BUDGET,
+    )?;
+    rows.push((
+        "C-space map".into(),
+        format!(
+            "{n}×{n}, {} ({}), {:.1}% free",
+            maps.cspace.backend(),
+            maps.cspace.method().name(),
+            100.0 * maps.cspace.free_fraction(),
+            n = args.resolution
+        ),
+        maps.cspace_ms,
+    ));
+    rows.push((
+        "task-space map".into(),
+        format!(
+            "512×512, {}",
+            if maps.task.sampled() {
+                "sampled"
+            } else {
+                "exact from IK"
+            }
+        ),
+        maps.task_ms,
+    ));
+    let t = Instant::now();
+    let mut written = write_map_outputs(&loaded, &maps, slice.as_ref(), &start, &out, false)?;
+    let (w, _) = write_show_outputs(
+        &loaded,
+        &start,
+        Some(CircleTree::DEFAULT_DEPTH),
+        &maps,
+        &out,
+    )?;
+    written.extend(w);
+    rows.push((
+        "map figures".into(),
+        "PNG, PGM, JSON".into(),
+        t.elapsed().as_secs_f64() * 1e3,
+    ));
+
+    // The PRM plan, certified edges.
+    let options = PlanOptions {
+        planner: PlannerChoice::Prm,
+        samples: args.samples,
+        k: 10,
+        seed: args.seed,
+        edges: EdgeChoice::Certified,
+        resolution: cspace_prm::EdgeMode::DEFAULT_RESOLUTION,
+        max_draws: None,
+        smoothing: 200,
+        grid_resolution: args.resolution,
+    };
+    let planned = plan_scene(&loaded, &options, None)?;
+    let s = planned.stats;
+    rows.push((
+        "PRM roadmap".into(),
+        format!(
+            "{} nodes, {} edges, {} components, certified edges",
+            s.nodes, s.edges, s.components
+        ),
+        s.build_ms,
+    ));
+    rows.push((
+        "PRM query (A*)".into(),
+        format!(
+            "{} waypoints, {:.4} rad",
+            planned.path.configs.len(),
+            planned.path.length_before_smoothing
+        ),
+        s.query_ms,
+    ));
+    rows.push((
+        "smoothing".into(),
+        format!("{:.4} rad after shortcuts", planned.path.length),
+        s.smooth_ms,
+    ));
+
+    // The grid planner as the reference (2-joint arms).
+    let grid = if scene.arm.dof() == 2 {
+        let grid_options = PlanOptions {
+            planner: PlannerChoice::Grid,
+            ..options.clone()
+        };
+        let g = plan_scene(&loaded, &grid_options, None)?;
+        rows.push((
+            "grid A*".into(),
+            format!(
+                "{n}×{n} grid, {:.4} rad",
+                g.path.length,
+                n = args.resolution
+            ),
+            g.stats.build_ms + g.stats.query_ms,
+        ));
+        Some(g.path.length)
+    } else {
+        None
+    };
+
+    let t = Instant::now();
+    written.extend(write_path_outputs(
+        &loaded,
+        &planned,
+        &out,
+        args.resolution,
+        100,
+    )?);
+    rows.push((
+        "path figures".into(),
+        "C-space, workspace, GIF".into(),
+        t.elapsed().as_secs_f64() * 1e3,
+    ));
+
+    println!(
+        "cspace demo: scene `{}` ({}), {} joints, {} obstacles, from {} to the goal",
+        scene.name,
+        loaded.label(),
+        scene.arm.dof(),
+        scene.obstacles.len(),
+        fmt_angles(&start)
+    );
+    println!();
+    println!("  {:<16} {:<52} {:>10}", "stage", "result", "ms");
+    println!("  {:-<16} {:-<52} {:->10}", "", "", "");
+    for (stage, result, ms) in &rows {
+        println!("  {stage:<16} {result:<52} {ms:>10.2}");
+    }
+    println!();
+    match grid {
+        Some(g) => println!(
+            "  path length: PRM {:.4} rad (smoothed) vs grid A* {:.4} rad: ratio {:.3}",
+            planned.path.length,
+            g,
+            planned.path.length / g
+        ),
+        None => println!(
+            "  path length: PRM {:.4} rad (smoothed); no grid reference for a {}-joint arm",
+            planned.path.length,
+            scene.arm.dof()
+        ),
+    }
+    println!(
+        "  total {:.2} s; {} files in {}",
+        total.elapsed().as_secs_f64(),
+        written.len(),
+        args.out.display()
+    );
+    Ok(())
+}
