@@ -54,7 +54,7 @@ fn ui_frame(c: &mut Criterion) {
     c.bench_function("ui_frame_while_dragging_256", |b| {
         b.iter(|| {
             k += 1;
-            let dy = if k % 2 == 0 { 3.0 } else { -3.0 };
+            let dy = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
             h.hover_at(from + egui::vec2(0.0, dy));
             h.step();
             black_box(h.state().state.cspace_version())
