@@ -66,18 +66,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let start = [0.3, 0.2];
     let goal = [3.0, 5.5];
-    let plan = plan(&exact, &params, &start, &goal, &Smoothing::default())?;
+    let result = plan(&exact, &params, &start, &goal, &Smoothing::default())?;
     let t = Instant::now();
-    let cp = CspacePathFigure::new(&cmap, &plan.path)?.with_roadmap(&plan.roadmap)?;
+    let cp = CspacePathFigure::new(&cmap, &result.path)?.with_roadmap(&result.roadmap)?;
     write_atomic(&dir.join("cspace-path.png"), &render_png(&cp, 700, 700)?)?;
-    let wp = WorkspacePathFigure::new(&world, rect, &plan.path)?;
+    let wp = WorkspacePathFigure::new(&world, rect, &result.path)?;
     write_atomic(&dir.join("workspace-path.png"), &render_png(&wp, 700, 700)?)?;
     println!("path figures: {:?}", t.elapsed());
     let t = Instant::now();
-    let gif = path_gif(&world, rect, &cmap, &plan.path, &GifOptions::default())?;
+    let gif = path_gif(&world, rect, &cmap, &result.path, &GifOptions::default())?;
     write_atomic(&dir.join("path.gif"), &gif)?;
     println!("gif: {:?}, {} bytes", t.elapsed(), gif.len());
-    let frame = animation_frame(&world, rect, &cmap, &plan.path, &plan.path.configs[1])?;
+    let big = PrmParams {
+        samples: 5000,
+        seed: 3,
+        ..PrmParams::default()
+    };
+    let big = plan(&exact, &big, &start, &goal, &Smoothing::default())?;
+    let cmap1024 = build_map(&exact, &MapRequest::new(1024).progress(Progress::Hidden))?;
+    let t = Instant::now();
+    let cp = CspacePathFigure::new(&cmap1024, &big.path)?.with_roadmap(&big.roadmap)?;
+    let png = render_png(&cp, 800, 800)?;
+    println!(
+        "cspace-path 800² over 1024² map, {} nodes / {} edges: {:?}",
+        big.roadmap.node_count(),
+        big.roadmap.edge_count(),
+        t.elapsed()
+    );
+    write_atomic(&dir.join("cspace-path-big.png"), &png)?;
+    let t = Instant::now();
+    let svg = render_svg(&cp, 800, 800)?;
+    println!("same as SVG: {:?}, {} bytes", t.elapsed(), svg.len());
+    let t = Instant::now();
+    let c = CspaceFigure::new(&cmap1024)?.with_configuration(&q)?;
+    let _ = render_png(&c, 800, 800)?;
+    println!("cspace 800² over 1024² map: {:?}", t.elapsed());
+    let frame = animation_frame(&world, rect, &cmap, &result.path, &result.path.configs[1])?;
     write_atomic(&dir.join("frame.png"), &render_png(&frame, 640, 320)?)?;
     Ok(())
 }

@@ -24,6 +24,8 @@ pub const X_LABEL_AREA: i32 = 40;
 pub const Y_LABEL_AREA: i32 = 56;
 /// Outer margin on the right and bottom, pixels.
 pub const MARGIN: i32 = 10;
+/// Outer margin on the left (the rotated y-axis description sits against it), pixels.
+pub const LEFT_MARGIN: i32 = 8;
 /// Height of one row of the legend strip, pixels.
 pub const LEGEND_ROW: i32 = 18;
 
@@ -160,7 +162,7 @@ pub(crate) fn layout(
     legend_rows: usize,
 ) -> PlotFrame {
     let legend = legend_height(legend_rows);
-    let mut left = panel.x + Y_LABEL_AREA;
+    let mut left = panel.x + LEFT_MARGIN + Y_LABEL_AREA;
     let mut right = panel.x + panel.width - MARGIN;
     let mut top = panel.y + TITLE_HEIGHT;
     let mut bottom = panel.y + panel.height - MARGIN - legend - X_LABEL_AREA;

@@ -1,12 +1,20 @@
 //! `cspace-plot` owns the figures of the three spaces a planar arm lives in, drawn with plotters
 //! into PNG bytes (through an in-memory RGB buffer and `image`) or SVG strings:
 //!
-//! - [`WorkspaceFigure`]: obstacles, the arm at a configuration (colliding links red), joints and
-//!   end effector, optionally the collision-tree circles;
-//! - task-space and C-space figures of the maps, and [`ExploreFigure`]-style composites of the
-//!   three panels side by side;
-//! - path figures: the roadmap and path in the C-space (split at the 0/2π seam by
-//!   [`split_at_seam`]), arm ghosts along the path, and an animated GIF.
+//! - [`WorkspaceFigure`]: obstacles, the arm at a configuration (colliding links red, by the
+//!   exact back end), joints and end effector, optionally the collision-tree circles
+//!   ([`CircleOverlay`]);
+//! - [`TaskspaceFigure`]: a task-space map's free / blocked / unreachable pixels, obstacles
+//!   outlined, the end effector as an X;
+//! - [`CspaceFigure`]: a 2-D C-space map (full 2-link grid or slice), angle ticks in multiples
+//!   of π, the configuration as a black dot;
+//! - [`ExploreFigure`]: the three side by side for one configuration;
+//! - path figures: [`CspacePathFigure`] (roadmap faint, path bold, split at the 0/2π seam by
+//!   [`split_at_seam`]), [`WorkspacePathFigure`] (arm ghosts along the path, end-effector trace)
+//!   and the animated GIF of [`path_gif`] (frames are [`AnimationFrame`]s).
+//!
+//! Every figure implements [`Figure`] and is rendered by [`render_png`], [`render_svg`] or
+//! [`render_rgb`] at any size from [`MIN_SIZE`] to [`MAX_SIZE`] pixels a side.
 //!
 //! Text is drawn with an embedded font (DejaVu Sans) through plotters' pure-Rust `ab_glyph`
 //! path: no system fonts, no C libraries. Colours come from the fixed [`palette`], and each
