@@ -30,6 +30,26 @@ fn drag_refresh(c: &mut Criterion) {
     group.finish();
 }
 
+fn cspace_only(c: &mut Criterion) {
+    use cspace_explorer::maps::{CspaceKey, MapBackend, compute_cspace};
+    let world = cspace_scene::Scene::seed().world();
+    let mut group = c.benchmark_group("compute_cspace_exact");
+    for n in [256usize, 1024] {
+        let key = CspaceKey {
+            generation: 0,
+            resolution: n,
+            joints: [0, 1],
+            fixed: vec![0.0, 0.0],
+            backend: MapBackend::Exact,
+        };
+        let bar = cspace_map::ProgressBar::hidden();
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| black_box(compute_cspace(&world, &key, &bar)))
+        });
+    }
+    group.finish();
+}
+
 fn ui_frame(c: &mut Criterion) {
     let app = ExplorerApp::new(Explorer::new(cspace_scene::Scene::seed(), None));
     let mut h = Harness::builder()
@@ -62,5 +82,5 @@ fn ui_frame(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, drag_refresh, ui_frame);
+criterion_group!(benches, drag_refresh, cspace_only, ui_frame);
 criterion_main!(benches);
