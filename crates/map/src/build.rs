@@ -304,7 +304,9 @@ pub fn build_map(
     let ctx = RowContext::new(&map, world);
     let row_words = map.row_words;
     let bar = work.bar();
-    let min_len = (4096 / n).max(1);
+    // At least ~20 µs of work per parallel task: small maps are not worth splitting finely.
+    let row_ns = n as f64 * ns_per_cell;
+    let min_len = ((20_000.0 / row_ns).ceil() as usize).clamp(1, rows.max(1));
     match (method, disc_fast) {
         (Method::RowInterval, _) => {
             bits.par_chunks_mut(row_words)
