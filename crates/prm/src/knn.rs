@@ -10,25 +10,22 @@
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
 
-/// Points per leaf.
-const LEAF: usize = 8;
-
-#[derive(Clone, Debug)]
-enum KdNode {
-    Leaf {
-        start: u32,
-        end: u32,
-    },
-    Split {
-        axis: u32,
-        value: f64,
-        left: u32,
-        right: u32,
-    },
+#[derive(Clone, Copy, Debug)]
+struct KdNode {
+    /// Range of the node's points in tree order.
+    start: u32,
+    end: u32,
+    /// Children (`u32::MAX` for a leaf).
+    left: u32,
+    right: u32,
 }
 
 /// A static kd-tree over points of a joint space (wrapping angles canonical in `[0, 2π)`),
 /// answering exact k-nearest-neighbour queries under [`JointSpace::distance`].
+///
+/// Each node keeps the bounding box of its points; a search visits the child with the smaller
+/// wrapped lower bound first and skips every node whose bound exceeds the current `k`-th
+/// distance.
 ///
 /// # Example
 /// ```
@@ -39,7 +36,7 @@ enum KdNode {
 /// let space = JointSpace::torus(2);
 /// let points = vec![vec![0.1, 0.0], vec![3.0, 3.0], vec![TAU - 0.1, 0.0]];
 /// let tree = KdTree::new(&space, &points);
-/// // Across the seam, 0.1 and 2π − 0.1 are 0.2 apart.
+/// // Across the seam, 0.05 is 0.05 from 0.1 and 0.15 from 2π − 0.1.
 /// let near = tree.nearest(&[0.05, 0.0], 2, None);
 /// assert_eq!(near.iter().map(|n| n.1).collect::<Vec<_>>(), vec![0, 2]);
 /// ```
@@ -47,14 +44,20 @@ enum KdNode {
 pub struct KdTree {
     dim: usize,
     wrap: Vec<bool>,
+    torus: bool,
     /// Points in tree order, `dim` numbers each.
     points: Vec<f64>,
     /// The caller's index of each point in tree order.
     ids: Vec<u32>,
     nodes: Vec<KdNode>,
-    /// Bounding box of all points.
-    lo: Vec<f64>,
-    hi: Vec<f64>,
+    /// Per node: the lower corners then the upper corners of its box (`2·dim` numbers).
+    boxes: Vec<f64>,
+}
+
+/// Reusable buffers of a search.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    q: Vec<f64>,
 }
 
 struct Search<'a> {
@@ -63,9 +66,6 @@ struct Search<'a> {
     exclude: Option<u32>,
     /// Best so far, sorted by (distance², id).
     best: Vec<(f64, u32)>,
-    off: Vec<f64>,
-    cell_lo: Vec<f64>,
-    cell_hi: Vec<f64>,
 }
 
 impl Search<'_> {
@@ -101,7 +101,6 @@ impl KdTree {
         for p in points {
             let mut c = p.clone();
             c.resize(dim, 0.0);
-            space.canonicalize(&mut c);
             flat.extend_from_slice(&c);
         }
         Self::from_flat(space, flat)
@@ -121,30 +120,24 @@ impl KdTree {
             .collect();
         let mut order: Vec<u32> = (0..n as u32).collect();
         let mut nodes = Vec::new();
+        let mut boxes = Vec::new();
         if n > 0 {
-            build(&flat, dim, &mut order, 0, &mut nodes);
+            let leaf = 4 + 2 * dim;
+            build(&flat, dim, leaf, &mut order, 0, &mut nodes, &mut boxes);
         }
         let mut points = Vec::with_capacity(n * dim);
         for &i in &order {
             let i = i as usize;
             points.extend_from_slice(&flat[i * dim..(i + 1) * dim]);
         }
-        let mut lo = vec![f64::INFINITY; dim];
-        let mut hi = vec![f64::NEG_INFINITY; dim];
-        for p in points.chunks(dim) {
-            for a in 0..dim {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
         Self {
             dim,
+            torus: wrap.iter().all(|&w| w),
             wrap,
             points,
             ids: order,
             nodes,
-            lo,
-            hi,
+            boxes,
         }
     }
 
@@ -176,51 +169,94 @@ impl KdTree {
         exclude: Option<usize>,
         out: &mut Vec<(f64, u32)>,
     ) {
+        let mut scratch = Scratch::default();
+        self.nearest_with(q, k, exclude, out, &mut scratch);
+    }
+
+    /// Like [`nearest_into`](Self::nearest_into), reusing `scratch` between calls.
+    pub(crate) fn nearest_with(
+        &self,
+        q: &[f64],
+        k: usize,
+        exclude: Option<usize>,
+        out: &mut Vec<(f64, u32)>,
+        scratch: &mut Scratch,
+    ) {
         out.clear();
         if k == 0 || self.nodes.is_empty() || q.len() < self.dim {
             return;
         }
-        let mut qc: Vec<f64> = q[..self.dim].to_vec();
-        for (x, &w) in qc.iter_mut().zip(&self.wrap) {
+        scratch.q.clear();
+        scratch.q.extend_from_slice(&q[..self.dim]);
+        for (x, &w) in scratch.q.iter_mut().zip(&self.wrap) {
             if w {
                 *x = cspace_arm::wrap_angle_positive(*x);
             }
         }
         let mut s = Search {
-            q: &qc,
+            q: &scratch.q,
             k,
             exclude: exclude.map(|e| e as u32),
             best: std::mem::take(out),
-            off: vec![0.0; self.dim],
-            cell_lo: self.lo.clone(),
-            cell_hi: self.hi.clone(),
         };
-        let mut rd = 0.0;
-        for a in 0..self.dim {
-            let d = self.axis_distance(a, s.q[a], s.cell_lo[a], s.cell_hi[a]);
-            s.off[a] = d;
-            rd += d * d;
-        }
-        self.search(0, rd, &mut s);
+        self.search(0, &mut s);
         *out = s.best;
     }
 
+    /// Squared wrapped distance from `q` to node `node`'s box, stopping early above `limit`.
     #[inline]
-    fn axis_distance(&self, axis: usize, x: f64, lo: f64, hi: f64) -> f64 {
-        if x >= lo && x <= hi {
-            return 0.0;
+    fn box_distance2(&self, node: usize, q: &[f64], limit: f64) -> f64 {
+        let b = &self.boxes[node * 2 * self.dim..(node + 1) * 2 * self.dim];
+        let (lo, hi) = b.split_at(self.dim);
+        if self.torus {
+            // Branch-free: e is how far x lies outside [l, h] on the line; the other way round
+            // is 2π − (h − l) − e.
+            let mut s = 0.0;
+            for ((&x, &l), &h) in q.iter().zip(lo).zip(hi) {
+                let e = (l - x).max(0.0) + (x - h).max(0.0);
+                let d = e.min(TAU - (h - l) - e);
+                s += d * d;
+            }
+            return s;
         }
-        if self.wrap[axis] {
-            (lo - x).rem_euclid(TAU).min((x - hi).rem_euclid(TAU))
-        } else if x < lo {
-            lo - x
-        } else {
-            x - hi
+        let mut s = 0.0;
+        for a in 0..self.dim {
+            let x = q[a];
+            let (l, h) = (lo[a], hi[a]);
+            let d = if x >= l && x <= h {
+                continue;
+            } else if self.wrap[a] {
+                // Everything lies in [0, 2π): the two ways round without a modulo.
+                if x < l {
+                    (l - x).min(x + TAU - h)
+                } else {
+                    (x - h).min(l + TAU - x)
+                }
+            } else if x < l {
+                l - x
+            } else {
+                x - h
+            };
+            s += d * d;
+            if s > limit {
+                return s;
+            }
         }
+        s
     }
 
     #[inline]
     fn point_distance2(&self, p: &[f64], q: &[f64], limit: f64) -> f64 {
+        if self.torus {
+            // Branch-free on the torus: every axis wraps.
+            let mut s = 0.0;
+            for (x, y) in p.iter().zip(q) {
+                let d = (x - y).abs();
+                let d = d.min(TAU - d);
+                s += d * d;
+            }
+            return s;
+        }
         let mut s = 0.0;
         for a in 0..self.dim {
             let mut d = (p[a] - q[a]).abs();
@@ -235,59 +271,37 @@ impl KdTree {
         s
     }
 
-    fn search(&self, node: usize, rd: f64, s: &mut Search<'_>) {
-        match self.nodes[node] {
-            KdNode::Leaf { start, end } => {
-                for i in start as usize..end as usize {
-                    let id = self.ids[i];
-                    if Some(id) == s.exclude {
-                        continue;
-                    }
-                    let p = &self.points[i * self.dim..(i + 1) * self.dim];
-                    let worst = s.worst();
-                    let d2 = self.point_distance2(p, s.q, worst);
-                    if d2 <= worst {
-                        s.offer(d2, id);
-                    }
+    fn search(&self, node: usize, s: &mut Search<'_>) {
+        let n = self.nodes[node];
+        if n.left == u32::MAX {
+            for i in n.start as usize..n.end as usize {
+                let id = self.ids[i];
+                if Some(id) == s.exclude {
+                    continue;
+                }
+                let p = &self.points[i * self.dim..(i + 1) * self.dim];
+                let worst = s.worst();
+                let d2 = self.point_distance2(p, s.q, worst);
+                if d2 <= worst {
+                    s.offer(d2, id);
                 }
             }
-            KdNode::Split {
-                axis,
-                value,
-                left,
-                right,
-            } => {
-                let a = axis as usize;
-                let x = s.q[a];
-                let (lo, hi) = (s.cell_lo[a], s.cell_hi[a]);
-                let old = s.off[a];
-                let dl = self.axis_distance(a, x, lo, value);
-                let dr = self.axis_distance(a, x, value, hi);
-                let rl = rd - old * old + dl * dl;
-                let rr = rd - old * old + dr * dr;
-                let first_left = (rl, 0) <= (rr, 1);
-                for pass in 0..2 {
-                    let go_left = (pass == 0) == first_left;
-                    let (child, r, d) = if go_left {
-                        (left, rl, dl)
-                    } else {
-                        (right, rr, dr)
-                    };
-                    if r > s.worst() {
-                        continue;
-                    }
-                    s.off[a] = d;
-                    if go_left {
-                        s.cell_hi[a] = value;
-                    } else {
-                        s.cell_lo[a] = value;
-                    }
-                    self.search(child as usize, r, s);
-                    s.cell_lo[a] = lo;
-                    s.cell_hi[a] = hi;
-                    s.off[a] = old;
-                }
-            }
+            return;
+        }
+        let (l, r) = (n.left as usize, n.right as usize);
+        let worst = s.worst();
+        let dl = self.box_distance2(l, s.q, worst);
+        let dr = self.box_distance2(r, s.q, worst);
+        let (first, df, second, ds) = if dl <= dr {
+            (l, dl, r, dr)
+        } else {
+            (r, dr, l, dl)
+        };
+        if df <= s.worst() {
+            self.search(first, s);
+        }
+        if ds <= s.worst() {
+            self.search(second, s);
         }
     }
 }
@@ -296,53 +310,55 @@ impl KdTree {
 fn build(
     flat: &[f64],
     dim: usize,
+    leaf: usize,
     order: &mut [u32],
     offset: usize,
     nodes: &mut Vec<KdNode>,
+    boxes: &mut Vec<f64>,
 ) -> u32 {
-    let me = nodes.len() as u32;
+    let me = nodes.len();
     let n = order.len();
-    if n <= LEAF {
-        nodes.push(KdNode::Leaf {
-            start: offset as u32,
-            end: (offset + n) as u32,
-        });
-        return me;
+    let mut lo = vec![f64::INFINITY; dim];
+    let mut hi = vec![f64::NEG_INFINITY; dim];
+    for &i in order.iter() {
+        let p = &flat[i as usize * dim..(i as usize + 1) * dim];
+        for a in 0..dim {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    boxes.extend_from_slice(&lo);
+    boxes.extend_from_slice(&hi);
+    nodes.push(KdNode {
+        start: offset as u32,
+        end: (offset + n) as u32,
+        left: u32::MAX,
+        right: u32::MAX,
+    });
+    if n <= leaf {
+        return me as u32;
     }
     // Split the widest axis at the median.
-    let mut best_axis = 0;
-    let mut best_spread = f64::NEG_INFINITY;
-    for a in 0..dim {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for &i in order.iter() {
-            let v = flat[i as usize * dim + a];
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-        if hi - lo > best_spread {
-            best_spread = hi - lo;
-            best_axis = a;
-        }
-    }
+    let axis = (0..dim)
+        .max_by(|&a, &b| {
+            (hi[a] - lo[a])
+                .partial_cmp(&(hi[b] - lo[b]))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
     let mid = n / 2;
-    let key = |i: &u32| (flat[*i as usize * dim + best_axis], *i);
+    let key = |i: &u32| (flat[*i as usize * dim + axis], *i);
     order.select_nth_unstable_by(mid, |x, y| {
         key(x)
             .partial_cmp(&key(y))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let value = flat[order[mid] as usize * dim + best_axis];
-    nodes.push(KdNode::Leaf { start: 0, end: 0 }); // placeholder
     let (l, r) = order.split_at_mut(mid);
-    let left = build(flat, dim, l, offset, nodes);
-    let right = build(flat, dim, r, offset + mid, nodes);
-    nodes[me as usize] = KdNode::Split {
-        axis: best_axis as u32,
-        value,
-        left,
-        right,
-    };
-    me
+    let left = build(flat, dim, leaf, l, offset, nodes, boxes);
+    let right = build(flat, dim, leaf, r, offset + mid, nodes, boxes);
+    nodes[me].left = left;
+    nodes[me].right = right;
+    me as u32
 }
 
 #[cfg(test)]

@@ -42,7 +42,9 @@
 
 use crate::PlanError;
 use cspace_arm::{JointSpace, PlanarArm};
-use cspace_collision::{CollisionChecker, Exact};
+use cspace_collision::geometry::segment_point_distance_squared;
+use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World, link_distance};
+use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
@@ -141,6 +143,7 @@ impl std::str::FromStr for EdgeMode {
 /// ```
 pub struct MotionValidator<'a> {
     checker: &'a dyn CollisionChecker,
+    cull: Option<Culling>,
     exact: Option<Exact>,
     checker_is_exact: bool,
     arm: PlanarArm,
@@ -177,6 +180,7 @@ impl<'a> MotionValidator<'a> {
         };
         Ok(Self {
             checker,
+            cull: Culling::new(world, checker.name()),
             exact,
             checker_is_exact: checker.name() == "exact",
             space: arm.joint_space(),
@@ -241,7 +245,7 @@ impl<'a> MotionValidator<'a> {
     pub fn valid_with_clearances(&mut self, q: &[f64], out: &mut [f64]) -> bool {
         self.checks += 1;
         if self.exact.is_none() || !self.checker_is_exact {
-            if self.checker.collides(q) {
+            if self.collides(q) {
                 return false;
             }
             if self.exact.is_none() {
@@ -249,11 +253,27 @@ impl<'a> MotionValidator<'a> {
             }
             self.checks += 1;
         }
-        let Some(exact) = &self.exact else {
-            return true;
-        };
-        exact.link_clearances_into(q, out);
+        self.clearances_into(q, out);
         out.iter().all(|&c| c >= CERTIFIED_EPSILON)
+    }
+
+    /// The checker's answer at `q`, through the reach culling when it applies.
+    #[inline]
+    fn collides(&self, q: &[f64]) -> bool {
+        match &self.cull {
+            Some(c) => c.collides(self.checker, &self.arm, q),
+            None => self.checker.collides(q),
+        }
+    }
+
+    /// Per-link clearances (lower bounds where culled), certified mode.
+    #[inline]
+    fn clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        match (&self.cull, &self.exact) {
+            (Some(c), _) if c.circles_only => c.clearances_into(&self.arm, q, out),
+            (_, Some(exact)) => exact.link_clearances_into(q, out),
+            _ => out.fill(f64::INFINITY),
+        }
     }
 
     /// Whether the motion from `a` to `b` (the short way round) is valid, ends included.
@@ -302,7 +322,7 @@ impl<'a> MotionValidator<'a> {
                 *q = x + t * d;
             }
             self.checks += 1;
-            if self.checker.collides(&self.q) {
+            if self.collides(&self.q) {
                 return false;
             }
             self.ints.push_back((lo, mid));
@@ -334,15 +354,9 @@ impl<'a> MotionValidator<'a> {
     }
 
     fn certified(&mut self, a: &[f64], ca: &[f64], cb: &[f64]) -> bool {
-        let Some(exact) = self.exact.take() else {
+        if self.exact.is_none() {
             return false;
-        };
-        let ok = self.certified_with(&exact, a, ca, cb);
-        self.exact = Some(exact);
-        ok
-    }
-
-    fn certified_with(&mut self, exact: &Exact, a: &[f64], ca: &[f64], cb: &[f64]) -> bool {
+        }
         if ca
             .iter()
             .chain(cb)
@@ -374,7 +388,7 @@ impl<'a> MotionValidator<'a> {
                 *q = x + m * d;
             }
             self.checks += 1;
-            exact.link_clearances_into(&self.q, &mut clear);
+            self.clearances_into(&self.q, &mut clear);
             if clear.iter().any(|&c| c.is_nan() || c < CERTIFIED_EPSILON) {
                 ok = false;
                 break;
@@ -389,5 +403,101 @@ impl<'a> MotionValidator<'a> {
         }
         self.clear = clear;
         ok
+    }
+}
+
+/// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
+/// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
+/// configuration, only those whose bounding circle meets the circle around the link's midpoint.
+/// Used for back ends that answer exactly (`exact`, `parry`) and without self-collision; it
+/// changes no answer, it only skips pairs that cannot touch.
+struct Culling {
+    /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
+    near: Vec<Vec<(usize, Point2<f64>, f64)>>,
+    /// Every obstacle's disc, when every obstacle is a disc.
+    discs: Vec<Circle>,
+    circles_only: bool,
+}
+
+impl Culling {
+    fn new(world: &World, checker: &str) -> Option<Self> {
+        if world.self_collision() || !(checker == "exact" || checker == "parry") {
+            return None;
+        }
+        let arm = world.arm();
+        let r = arm.link_radius();
+        let mut reach = 0.0;
+        let mut near = Vec::new();
+        let discs: Vec<Circle> = world
+            .obstacles()
+            .iter()
+            .filter_map(|o| match o {
+                Obstacle::Circle(c) => Some(*c),
+                Obstacle::Polygon(_) => None,
+            })
+            .collect();
+        let circles_only = world
+            .obstacles()
+            .iter()
+            .all(|o| matches!(o, Obstacle::Circle(_)));
+        for &l in arm.links() {
+            reach += l;
+            let mut mine = Vec::new();
+            for (o, obstacle) in world.obstacles().iter().enumerate() {
+                let (c, br) = obstacle.bounding_circle();
+                if (c - arm.base()).norm() - br - reach - r <= 0.0 {
+                    mine.push((o, c, br));
+                }
+            }
+            near.push(mine);
+        }
+        Some(Self {
+            near,
+            discs,
+            circles_only,
+        })
+    }
+
+    #[inline]
+    fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
+        let r = arm.link_radius();
+        for link in arm.link_poses(q) {
+            let mid = nalgebra::center(&link.start, &link.end);
+            let half = 0.5 * arm.links()[link.index] + r;
+            for &(o, c, br) in &self.near[link.index] {
+                let reach = half + br;
+                if (mid - c).norm_squared() <= reach * reach
+                    && checker.link_hits(link.start, link.end, o)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// The exact per-link clearances (as [`Exact::link_clearances_into`] for discs), skipping
+    /// the square root of every disc that can't beat the nearest one found so far.
+    #[inline]
+    fn clearances_into(&self, arm: &PlanarArm, q: &[f64], out: &mut [f64]) {
+        let r = arm.link_radius();
+        for (link, o) in arm.link_poses(q).zip(out.iter_mut()) {
+            let mid = nalgebra::center(&link.start, &link.end);
+            let half = 0.5 * arm.links()[link.index] + r;
+            let mut best = f64::INFINITY;
+            for disc in &self.discs {
+                // The disc is at least |c − mid| − half − radius away from the capsule.
+                let reach = best + half + disc.radius;
+                if (disc.center - mid).norm_squared() > reach * reach {
+                    continue;
+                }
+                let d2 = segment_point_distance_squared(link.start, link.end, disc.center);
+                let within = best + r + disc.radius;
+                if d2 < within * within {
+                    best = link_distance(link.start, link.end, r, disc);
+                }
+            }
+            *o = best;
+        }
     }
 }

@@ -407,8 +407,15 @@ pub fn build_roadmap(
     let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
     let mut lists = vec![u32::MAX; n * k];
     let mut buf = Vec::with_capacity(k);
+    let mut scratch = crate::knn::Scratch::default();
     for i in 0..n {
-        index.nearest_into(&flat[i * d..(i + 1) * d], k, Some(i), &mut buf);
+        index.nearest_with(
+            &flat[i * d..(i + 1) * d],
+            k,
+            Some(i),
+            &mut buf,
+            &mut scratch,
+        );
         for (slot, &(_, j)) in lists[i * k..(i + 1) * k].iter_mut().zip(&buf) {
             *slot = j;
         }

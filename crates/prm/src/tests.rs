@@ -841,3 +841,31 @@ fn prm_star_k_and_lazy_edges() {
     assert!(lazy.graph().edge_weights().all(|e| !e.checked));
     assert!(lazy.stats().collision_checks < eager.stats().collision_checks);
 }
+
+#[test]
+fn culled_clearances_are_lower_bounds_and_culled_answers_equal_the_checker() {
+    for world in [
+        clutter7_world(),
+        seed_world(AngleConvention::Relative, 0.01),
+    ] {
+        let exact = Exact::new(world.clone());
+        let space = world.arm().joint_space();
+        let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let d = space.dim();
+        let (mut mine, mut theirs) = (vec![0.0; d], vec![0.0; d]);
+        let mut equal = 0;
+        for _ in 0..2000 {
+            let q = space.sample(&mut rng);
+            let valid = v.valid_with_clearances(&q, &mut mine);
+            exact.link_clearances_into(&q, &mut theirs);
+            assert_eq!(valid, theirs.iter().all(|&c| c >= CERTIFIED_EPSILON));
+            for (m, t) in mine.iter().zip(&theirs) {
+                assert!(*m <= *t + 1e-15, "{m} > {t}");
+                equal += usize::from((m - t).abs() < 1e-12);
+            }
+        }
+        // Mostly exact: the lower bound only stands in for obstacles out of a link's reach.
+        assert!(equal * 2 > 2000 * d, "{equal}");
+    }
+}
