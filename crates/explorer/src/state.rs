@@ -787,6 +787,11 @@ impl Explorer {
         out
     }
 
+    /// Whether a planning run is going on.
+    pub fn planning(&self) -> bool {
+        self.plan_job.is_some()
+    }
+
     /// Whether any background computation is running.
     pub fn busy(&self) -> bool {
         self.cspace_job.is_some() || self.task_job.is_some() || self.plan_job.is_some()
@@ -942,6 +947,9 @@ impl Explorer {
     /// Starts planning from the start to the goal on a worker thread with the current
     /// settings. Says in the status line what is missing when there is no start or goal.
     pub fn plan_now(&mut self) {
+        if self.planning() {
+            return;
+        }
         let (Some(start), Some(goal)) = (self.start.clone(), self.goal.clone()) else {
             self.status = "set a start and a goal first".into();
             return;

@@ -505,7 +505,7 @@ impl ExplorerApp {
         ui.label("Shift-click the workspace: goal point");
         ui.horizontal(|ui| {
             if ui
-                .add_enabled(!st.busy(), egui::Button::new("Plan"))
+                .add_enabled(!st.planning(), egui::Button::new("Plan"))
                 .clicked()
             {
                 st.plan_now();

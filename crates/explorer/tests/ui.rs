@@ -130,3 +130,72 @@ fn dragging_an_obstacle_updates_the_cspace_every_frame_and_clicking_it_moves_the
     assert!((q[0] - std::f64::consts::FRAC_PI_2).abs() < 0.05, "{q:?}");
     assert!((q[1] - 1.5 * std::f64::consts::PI).abs() < 0.05, "{q:?}");
 }
+
+fn scene_with(arm: cspace_arm::PlanarArm) -> cspace_scene::Scene {
+    let mut scene = cspace_scene::Scene::seed();
+    scene.name = "other".into();
+    scene.arm = arm;
+    scene.query = None;
+    scene
+}
+
+/// Runs a few frames of scripted input (a drag from the end effector, a click in the C-space
+/// pane, a circle drawn) on an arm other than the seed's, waiting for background work.
+fn exercise(scene: cspace_scene::Scene) -> Harness<'static, ExplorerApp> {
+    let app = ExplorerApp::new(Explorer::new(scene, None));
+    let mut h = Harness::builder()
+        .with_size([1500.0, 760.0])
+        .with_context_setup(cspace_explorer::ui::install_fonts)
+        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("laid out");
+    let tip = view.to_screen(h.state().state.end_effector());
+    h.hover_at(tip);
+    h.step();
+    press(&h, tip, true);
+    h.step();
+    for k in 1..=5 {
+        h.hover_at(tip + egui::vec2(-6.0 * k as f32, -4.0 * k as f32));
+        h.step();
+    }
+    press(&h, tip + egui::vec2(-30.0, -20.0), false);
+    h.step();
+    if let Some(rect) = h.state().cspace_rect() {
+        click(&mut h, rect.center());
+    }
+    h.get_by_label("Circle").click();
+    h.step();
+    click(&mut h, view.to_screen(Point2::new(0.2, 0.2)));
+    click(&mut h, view.to_screen(Point2::new(0.25, 0.2)));
+    h.state_mut().state.finish_jobs();
+    h.run_steps(2);
+    h
+}
+
+#[test]
+fn a_three_link_arm_with_limits_works_through_the_ui() {
+    use cspace_arm::{JointLimit, PlanarArm};
+    let limit = Some(JointLimit { lo: -2.0, hi: 2.0 });
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.2, 0.15, 0.1])
+        .and_then(|a| a.with_limits(vec![None, limit, limit]))
+        .expect("valid arm");
+    let h = exercise(scene_with(arm));
+    let app = h.state();
+    // The end-effector drag moved the arm by damped least squares.
+    assert!(app.state.configuration().iter().any(|&x| x != 0.0));
+    assert_eq!(app.state.scene().obstacles.len(), 4);
+    let view = app.state.cspace().expect("a slice");
+    assert!(view.map.is_slice());
+    assert!(!app.state.cspace_is_stale());
+    assert!(app.state.task().expect("task map").map.sampled());
+}
+
+#[test]
+fn a_one_link_arm_does_not_break_the_ui() {
+    let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.3]).expect("arm");
+    let h = exercise(scene_with(arm));
+    let app = h.state();
+    assert_eq!(app.state.scene().obstacles.len(), 4);
+    assert!(app.state.cspace().is_none(), "no 2-D C-space of one joint");
+    assert!(!app.state.status().is_empty());
+}
