@@ -6,8 +6,7 @@ use crate::{PlotError, WorkspaceRect, palette, render_rgb};
 use cspace_collision::World;
 use cspace_map::CspaceMap;
 use cspace_prm::Path;
-use image::codecs::gif::{GifEncoder, Repeat};
-use image::{Delay, Frame, RgbImage, RgbaImage};
+use image::RgbImage;
 
 /// The most frames an animation may have.
 pub const MAX_FRAMES: usize = 240;
@@ -64,6 +63,10 @@ pub fn animation_frame<'a>(
 /// The animated GIF of the arm moving along `path` in `world` (left) with a marker moving along
 /// the path in the C-space `map` (right), looping forever.
 ///
+/// Frames share one global palette (the [`palette`] colours exactly, everything else — text
+/// anti-aliasing — snapped to a 6×6×6 colour cube), and each frame after the first stores only
+/// the rectangle that changed, with unchanged pixels transparent, so the file stays small.
+///
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
@@ -96,24 +99,114 @@ pub fn path_gif(
             options.frames
         )));
     }
-    let delay = Delay::from_numer_denom_ms(options.frame_ms.max(10), 1);
+    // render_rgb checks the size; GIF sides are 16-bit.
+    let (w, h) = (options.width, options.height);
+    if w > u16::MAX as u32 || h > u16::MAX as u32 {
+        return Err(PlotError::BadSize {
+            width: w,
+            height: h,
+        });
+    }
+    let configs = animation_configurations(world, path, options.frames);
+    let frames = configs
+        .iter()
+        .map(|q| render_rgb(&animation_frame(world, rect, map, path, q)?, w, h));
+    encode_gif(frames, w as u16, h as u16, options.frame_ms)
+}
+
+/// Encodes RGB frames of one size as a looping GIF (see [`path_gif`] for the scheme).
+fn encode_gif(
+    frames: impl Iterator<Item = Result<RgbImage, PlotError>>,
+    width: u16,
+    height: u16,
+    frame_ms: u32,
+) -> Result<Vec<u8>, PlotError> {
+    let enc = |e: gif::EncodingError| PlotError::Encode(e.to_string());
+    let palette = GifPalette::new();
+    let delay = (frame_ms.max(10) / 10).min(u16::MAX as u32) as u16;
     let mut out = Vec::new();
     {
-        let mut encoder = GifEncoder::new_with_speed(&mut out, 10);
-        encoder
-            .set_repeat(Repeat::Infinite)
-            .map_err(|e| PlotError::Encode(e.to_string()))?;
-        for q in animation_configurations(world, path, options.frames) {
-            let figure = animation_frame(world, rect, map, path, &q)?;
-            let rgb = render_rgb(&figure, options.width, options.height)?;
-            let frame = Frame::from_parts(quantize(&rgb), 0, 0, delay);
-            encoder
-                .encode_frame(frame)
-                .map_err(|e| PlotError::Encode(e.to_string()))?;
+        let mut encoder =
+            gif::Encoder::new(&mut out, width, height, &palette.flat()).map_err(enc)?;
+        encoder.set_repeat(gif::Repeat::Infinite).map_err(enc)?;
+        let mut previous: Option<Vec<u8>> = None;
+        for rgb in frames {
+            let rgb = rgb?;
+            if rgb.dimensions() != (width as u32, height as u32) {
+                return Err(PlotError::Encode("frames of different sizes".to_string()));
+            }
+            let indices: Vec<u8> = rgb.pixels().map(|p| palette.index(p.0)).collect();
+            let frame = match &previous {
+                None => gif::Frame {
+                    width,
+                    height,
+                    buffer: std::borrow::Cow::Borrowed(&indices),
+                    delay,
+                    dispose: gif::DisposalMethod::Keep,
+                    ..gif::Frame::default()
+                },
+                Some(prev) => changed_rect(prev, &indices, width, height, delay),
+            };
+            encoder.write_frame(&frame).map_err(enc)?;
+            previous = Some(indices);
         }
     }
     Ok(out)
 }
+
+/// The frame that turns `prev` into `next`: the bounding rectangle of the changed pixels, the
+/// unchanged ones inside it transparent (a single transparent pixel when nothing changed).
+fn changed_rect(
+    prev: &[u8],
+    next: &[u8],
+    width: u16,
+    height: u16,
+    delay: u16,
+) -> gif::Frame<'static> {
+    let w = width as usize;
+    let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+    for (i, (a, b)) in prev.iter().zip(next).enumerate() {
+        if a != b {
+            let (x, y) = (i % w, i / w);
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    let mut frame = gif::Frame {
+        delay,
+        dispose: gif::DisposalMethod::Keep,
+        transparent: Some(TRANSPARENT),
+        ..gif::Frame::default()
+    };
+    if x0 == usize::MAX {
+        frame.width = 1;
+        frame.height = 1;
+        frame.buffer = std::borrow::Cow::Owned(vec![TRANSPARENT]);
+        return frame;
+    }
+    let mut buffer = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let i = y * w + x;
+            buffer.push(if prev[i] == next[i] {
+                TRANSPARENT
+            } else {
+                next[i]
+            });
+        }
+    }
+    frame.left = x0 as u16;
+    frame.top = y0 as u16;
+    frame.width = (x1 - x0 + 1) as u16;
+    frame.height = (y1 - y0 + 1).min(height as usize) as u16;
+    frame.buffer = std::borrow::Cow::Owned(buffer);
+    frame
+}
+
+/// The palette index meaning "unchanged since the previous frame".
+const TRANSPARENT: u8 = 255;
 
 /// The palette colours, kept exactly in the GIF.
 fn exact_colors() -> Vec<[u8; 3]> {
@@ -145,23 +238,66 @@ fn exact_colors() -> Vec<[u8; 3]> {
     colors
 }
 
-/// Snaps every pixel that is not a palette colour to a 6×6×6 colour cube, so a frame has at
-/// most 216 + palette colours (< 256) and the GIF encoder keeps them exactly instead of running
-/// a slow quantiser.
-fn quantize(rgb: &RgbImage) -> RgbaImage {
-    let exact = exact_colors();
-    let snap = |v: u8| ((v as u16 + 25) / 51 * 51) as u8;
-    let mut out = RgbaImage::new(rgb.width(), rgb.height());
-    for (src, dst) in rgb.pixels().zip(out.pixels_mut()) {
-        let c = src.0;
-        let c = if exact.binary_search(&c).is_ok() {
-            c
-        } else {
-            [snap(c[0]), snap(c[1]), snap(c[2])]
-        };
-        dst.0 = [c[0], c[1], c[2], 255];
+/// The global GIF palette: the figure palette exactly, then a 6×6×6 colour cube for the rest
+/// (anti-aliased text), then the transparent entry at index 255.
+struct GifPalette {
+    colors: Vec<[u8; 3]>,
+    /// Sorted exact colours with their indices.
+    exact: Vec<([u8; 3], u8)>,
+    /// Palette index of each cube colour.
+    cube: [u8; 216],
+}
+
+impl GifPalette {
+    fn new() -> Self {
+        let mut colors = exact_colors();
+        let exact: Vec<([u8; 3], u8)> = colors
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| (c, i as u8))
+            .collect();
+        let mut cube = [0u8; 216];
+        for (k, slot) in cube.iter_mut().enumerate() {
+            let c = [
+                (k / 36) as u8 * 51,
+                (k / 6 % 6) as u8 * 51,
+                (k % 6) as u8 * 51,
+            ];
+            *slot = match exact.binary_search_by(|e| e.0.cmp(&c)) {
+                Ok(i) => exact[i].1,
+                Err(_) => {
+                    colors.push(c);
+                    (colors.len() - 1) as u8
+                }
+            };
+        }
+        debug_assert!(colors.len() <= TRANSPARENT as usize);
+        colors.resize(256, [0, 0, 0]);
+        Self {
+            colors,
+            exact,
+            cube,
+        }
     }
-    out
+
+    fn index(&self, c: [u8; 3]) -> u8 {
+        match self.exact.binary_search_by(|e| e.0.cmp(&c)) {
+            Ok(i) => self.exact[i].1,
+            Err(_) => {
+                let s = |v: u8| (v as usize + 25) / 51;
+                self.cube[s(c[0]) * 36 + s(c[1]) * 6 + s(c[2])]
+            }
+        }
+    }
+
+    #[cfg(test)]
+    fn color(&self, index: u8) -> [u8; 3] {
+        self.colors[index as usize]
+    }
+
+    fn flat(&self) -> Vec<u8> {
+        self.colors.iter().flatten().copied().collect()
+    }
 }
 
 #[cfg(test)]
@@ -169,22 +305,66 @@ mod tests {
     use super::*;
 
     #[test]
-    fn quantised_frames_have_few_colours_and_keep_the_palette() {
-        let mut img = RgbImage::new(64, 64);
-        for (x, y, px) in img.enumerate_pixels_mut() {
-            px.0 = [(x * 4) as u8, (y * 4) as u8, ((x + y) * 2) as u8];
+    fn the_palette_keeps_figure_colours_and_snaps_the_rest_closely() {
+        let palette = GifPalette::new();
+        assert!(
+            exact_colors().len() + 216 <= 255,
+            "room for the transparent index"
+        );
+        for c in exact_colors() {
+            assert_eq!(palette.color(palette.index(c)), c);
         }
-        img.put_pixel(3, 3, image::Rgb(palette::rgb(palette::PATH)));
-        let q = quantize(&img);
-        let colors: std::collections::BTreeSet<[u8; 4]> = q.pixels().map(|p| p.0).collect();
-        assert!(colors.len() <= 256);
-        assert!(exact_colors().len() + 216 <= 256);
-        assert_eq!(&q.get_pixel(3, 3).0[..3], &palette::rgb(palette::PATH));
-        // Snapping moves a channel by at most half a cube step.
-        for (a, b) in img.pixels().zip(q.pixels()) {
-            for k in 0..3 {
-                assert!((a.0[k] as i32 - b.0[k] as i32).abs() <= 26);
+        for r in (0..=255).step_by(5) {
+            for g in (0..=255).step_by(15) {
+                for b in (0..=255).step_by(15) {
+                    let c = [r as u8, g as u8, b as u8];
+                    let i = palette.index(c);
+                    assert_ne!(i, TRANSPARENT);
+                    let got = palette.color(i);
+                    for k in 0..3 {
+                        assert!((got[k] as i32 - c[k] as i32).abs() <= 26, "{c:?} → {got:?}");
+                    }
+                }
             }
         }
+    }
+
+    #[test]
+    fn later_frames_store_only_what_changed() {
+        let (w, h) = (40u16, 30u16);
+        let mut a = RgbImage::from_pixel(w as u32, h as u32, image::Rgb([255, 255, 255]));
+        let mut b = a.clone();
+        for x in 10..14 {
+            for y in 5..8 {
+                b.put_pixel(x, y, image::Rgb(palette::rgb(palette::PATH)));
+            }
+        }
+        a.put_pixel(0, 0, image::Rgb([0, 0, 0]));
+        b.put_pixel(0, 0, image::Rgb([0, 0, 0]));
+        let c = b.clone(); // a frame with no change at all
+        let bytes = encode_gif([a, b, c].into_iter().map(Ok), w, h, 30).expect("gif");
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::Indexed);
+        let mut decoder = options
+            .read_info(std::io::Cursor::new(&bytes))
+            .expect("decode");
+        let mut dims = Vec::new();
+        while let Some(f) = decoder.read_next_frame().expect("frame") {
+            dims.push((f.left, f.top, f.width, f.height, f.delay));
+        }
+        assert_eq!(
+            dims,
+            vec![(0, 0, w, h, 3), (10, 5, 4, 3, 3), (0, 0, 1, 1, 3)]
+        );
+        // And the composited frames are right.
+        let frames =
+            image::codecs::gif::GifDecoder::new(std::io::Cursor::new(&bytes)).expect("gif");
+        use image::AnimationDecoder;
+        let frames = frames.into_frames().collect_frames().expect("frames");
+        assert_eq!(frames.len(), 3);
+        let last = frames[2].buffer();
+        assert_eq!(&last.get_pixel(11, 6).0[..3], &palette::rgb(palette::PATH));
+        assert_eq!(&last.get_pixel(0, 0).0[..3], &[0, 0, 0]);
+        assert_eq!(&last.get_pixel(30, 20).0[..3], &[255, 255, 255]);
     }
 }
