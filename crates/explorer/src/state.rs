@@ -157,6 +157,7 @@ pub struct Explorer {
     plan: Option<PlanOutcome>,
     plan_generation: u64,
     plan_job: Option<Job<PlanOutcome>>,
+    export_job: Option<Job<Result<Vec<PathBuf>, crate::ExplorerError>>>,
     playback: Playback,
     status: String,
 }
@@ -211,6 +212,7 @@ impl Explorer {
             plan: None,
             plan_generation: 0,
             plan_job: None,
+            export_job: None,
             playback: Playback::default(),
             status: String::new(),
         }
@@ -784,6 +786,9 @@ impl Explorer {
         if let Some(j) = &self.plan_job {
             out.push(("planning", j.fraction()));
         }
+        if let Some(j) = &self.export_job {
+            out.push(("export", j.fraction()));
+        }
         out
     }
 
@@ -794,7 +799,10 @@ impl Explorer {
 
     /// Whether any background computation is running.
     pub fn busy(&self) -> bool {
-        self.cspace_job.is_some() || self.task_job.is_some() || self.plan_job.is_some()
+        self.cspace_job.is_some()
+            || self.task_job.is_some()
+            || self.plan_job.is_some()
+            || self.export_job.is_some()
     }
 
     /// Brings the maps up to date, once a frame: collects finished background results, and
@@ -890,6 +898,12 @@ impl Explorer {
                 None => self.status = "the task-space worker stopped without a result".into(),
             }
         }
+        if let Some(job) = &self.export_job
+            && let Some(r) = job.poll()
+        {
+            self.export_job = None;
+            self.install_export(r);
+        }
         if let Some(job) = &self.plan_job
             && let Some(r) = job.poll()
         {
@@ -919,6 +933,10 @@ impl Explorer {
                 && let Some(outcome) = job.wait()
             {
                 self.install_plan(outcome);
+            }
+            if let Some(job) = self.export_job.take() {
+                let r = job.wait();
+                self.install_export(r);
             }
             self.refresh();
             if !self.busy() {
@@ -1082,6 +1100,38 @@ impl Explorer {
             });
         }
         scene.to_toml()
+    }
+
+    /// Exports the panes as PNG figures into `dir` on a worker thread (see
+    /// [`crate::export::PaneSnapshot::write_pngs`]); the status line reports the files.
+    pub fn export_now(&mut self, dir: &Path) {
+        if self.export_job.is_some() {
+            return;
+        }
+        let snapshot = crate::export::PaneSnapshot::of(self);
+        let dir = dir.to_path_buf();
+        self.status = format!("exporting to {}…", dir.display());
+        self.export_job = Some(Job::spawn(move |bar| {
+            bar.set_length(1);
+            let r = snapshot.write_pngs(&dir);
+            bar.inc(1);
+            r
+        }));
+    }
+
+    fn install_export(&mut self, r: Option<Result<Vec<PathBuf>, crate::ExplorerError>>) {
+        self.status = match r {
+            Some(Ok(files)) => format!(
+                "exported {}",
+                files
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Some(Err(e)) => format!("export failed: {e}"),
+            None => "the export stopped without a result".into(),
+        };
     }
 
     /// Saves the scene as TOML to `path` (atomically).

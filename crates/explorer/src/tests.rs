@@ -542,3 +542,17 @@ fn cspace_texture_matches_the_map_cell_for_cell() {
     assert_eq!(mismatches, 0);
     assert!(map.colliding_count() > 0);
 }
+
+#[test]
+fn export_on_a_worker_reports_the_files() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut app = seed();
+    app.refresh();
+    app.export_now(dir.path());
+    app.finish_jobs();
+    assert!(app.status().starts_with("exported"), "{}", app.status());
+    for name in ["workspace.png", "cspace.png", "taskspace.png"] {
+        let img = image::open(dir.path().join(name)).expect("decodes");
+        assert_eq!(img.height(), crate::export::EXPORT_SIZE);
+    }
+}

@@ -244,17 +244,7 @@ impl ExplorerApp {
                 .labelled_by(label.id);
             if ui.button("Export PNG").clicked() {
                 let dir = PathBuf::from(self.export_text.trim());
-                match crate::export::export_panes(&self.state, &dir) {
-                    Ok(files) => self.state.set_status(format!(
-                        "exported {}",
-                        files
-                            .iter()
-                            .map(|p| p.display().to_string())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )),
-                    Err(e) => self.state.set_status(format!("export failed: {e}")),
-                }
+                self.state.export_now(&dir);
             }
             ui.separator();
             for (what, f) in self.state.progress() {
