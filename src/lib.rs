@@ -8,7 +8,8 @@
 //! - [`scene`]: scene files (TOML/JSON) and their validation;
 //! - [`map`]: C-space and task-space maps, and the grid planner;
 //! - [`prm`]: probabilistic roadmaps, A* queries, certified edges, smoothing;
-//! - [`plot`]: figures (PNG, SVG, GIF).
+//! - [`plot`]: figures (PNG, SVG, GIF);
+//! - [`explorer`]: the interactive egui app.
 //!
 //! # Example
 //! ```
@@ -23,6 +24,7 @@
 
 pub use cspace_arm as arm;
 pub use cspace_collision as collision;
+pub use cspace_explorer as explorer;
 pub use cspace_map as map;
 pub use cspace_plot as plot;
 pub use cspace_prm as prm;

@@ -29,6 +29,8 @@ enum Command {
     /// The main job on the seed scene: both maps, a certified PRM plan, the grid reference,
     /// every figure, and a summary table.
     Demo(cli::demo::DemoArgs),
+    /// The interactive explorer: draw obstacles, move the arm, watch the C-space live, plan.
+    Explore(cli::explore::ExploreArgs),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Command::Show(a) => cli::show::run(a),
         Command::Plan(a) => cli::plan::run(a),
         Command::Demo(a) => cli::demo::run(a),
+        Command::Explore(a) => cli::explore::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -156,3 +156,19 @@ fn compare_runs_on_every_scene_file() {
     }
     assert!(n >= 5, "expected the scene collection, found {n} files");
 }
+
+#[test]
+fn explore_without_a_display_says_so() {
+    let out = Command::new(env!("CARGO_BIN_EXE_cspace"))
+        .arg("explore")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("display") && !err.contains("panicked"),
+        "{err}"
+    );
+}

@@ -6,6 +6,7 @@ pub mod common;
 pub mod compare;
 pub mod demo;
 pub mod error;
+pub mod explore;
 pub mod map;
 pub mod maps;
 pub mod output;
