@@ -1,0 +1,191 @@
+//! Planning across crates on the scene files of `scenes/`: every scene's query planned with
+//! every PRM variant in both edge modes, each path re-checked densely by the exact back end;
+//! roadmaps saved and loaded against scene fingerprints; PRM against the grid planner.
+
+use cspace_collision::{CollisionChecker, Exact, World};
+use cspace_map::{MapRequest, Progress, build_map, grid_astar};
+use cspace_prm::{
+    EdgeMode, GoalRegion, Path, PlanError, Planner, PrmParams, Roadmap, Smoothing, build_roadmap,
+    query, query_point, smooth_answer,
+};
+use cspace_scene::{Goal, Scene};
+use std::path::PathBuf;
+
+fn scene_files() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("scenes/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn load(name: &str) -> Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    Scene::load(&path).expect("scene loads")
+}
+
+/// Colliding configurations along the path at steps of at most 1e-4 rad (short way round).
+fn dense_collisions(world: &World, path: &Path) -> usize {
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let mut q = vec![0.0; space.dim()];
+    let mut bad = 0;
+    for w in path.configs.windows(2) {
+        let n = (space.distance(&w[0], &w[1]) / 1e-4).ceil().max(1.0) as usize;
+        for i in 0..=n {
+            space.interpolate_into(&w[0], &w[1], i as f64 / n as f64, &mut q);
+            bad += usize::from(exact.collides(&q));
+        }
+    }
+    bad
+}
+
+/// Plans the scene's query, growing the roadmap until it is solved (at most 8000 nodes).
+fn solve(
+    scene: &Scene,
+    checker: &dyn CollisionChecker,
+    planner: Planner,
+    edges: EdgeMode,
+) -> Result<Path, PlanError> {
+    let q = scene.query.as_ref().expect("a query");
+    let mut samples = 500;
+    loop {
+        let params = PrmParams {
+            planner,
+            samples,
+            seed: 1,
+            edges,
+            ..PrmParams::default()
+        };
+        let mut roadmap = build_roadmap(checker, &params)?;
+        let answer = match &q.goal {
+            Goal::Config(g) => query(&mut roadmap, checker, &q.start, g),
+            Goal::Point(p) => {
+                query_point(&mut roadmap, checker, &q.start, *p, &GoalRegion::default())
+            }
+        };
+        match answer {
+            Ok(a) => {
+                let (path, _) = smooth_answer(checker, &roadmap, a, &Smoothing::default())?;
+                return Ok(path);
+            }
+            Err(PlanError::NoPath { .. }) if samples < 8000 => samples *= 2,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+#[test]
+fn every_scene_query_every_planner_both_modes() {
+    let mut planned = 0;
+    for file in scene_files() {
+        let scene = Scene::load(&file).expect("scene loads");
+        if scene.query.is_none() {
+            continue;
+        }
+        let world = scene.world();
+        let exact = Exact::new(world.clone());
+        let space = world.arm().joint_space();
+        for planner in Planner::ALL {
+            for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
+                let path = solve(&scene, &exact, planner, edges)
+                    .unwrap_or_else(|e| panic!("{}: {planner} {edges:?}: {e}", file.display()));
+                for q in &path.configs {
+                    assert!(
+                        space.contains(q),
+                        "{}: {q:?} outside the joint space",
+                        file.display()
+                    );
+                    assert!(!exact.collides(q));
+                }
+                if edges == EdgeMode::Certified {
+                    assert_eq!(
+                        dense_collisions(&world, &path),
+                        0,
+                        "{}: {planner} certified path touches an obstacle",
+                        file.display()
+                    );
+                }
+                assert!(path.length <= path.length_before_smoothing + 1e-12);
+                planned += 1;
+            }
+        }
+    }
+    assert!(planned >= 6 * 6, "{planned} plans");
+}
+
+#[test]
+fn roadmap_files_follow_the_scene_fingerprint() {
+    let seed = load("seed.toml");
+    let other = load("seed-relative.toml");
+    let exact = Exact::new(seed.world());
+    let params = PrmParams {
+        samples: 400,
+        ..PrmParams::default()
+    };
+    let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
+    roadmap.set_fingerprint(seed.fingerprint());
+    let mut bytes = Vec::new();
+    roadmap.save(&mut bytes).expect("save");
+    let err = Roadmap::load(bytes.as_slice(), &other.fingerprint()).expect_err("another scene");
+    assert!(
+        matches!(err, PlanError::FingerprintMismatch { .. }),
+        "{err}"
+    );
+    let mut loaded = Roadmap::load(bytes.as_slice(), &seed.fingerprint()).expect("same scene");
+    let q = seed.query.as_ref().expect("query");
+    let Goal::Config(goal) = &q.goal else {
+        panic!("the seed scene has a configuration goal")
+    };
+    let a = query(&mut roadmap, &exact, &q.start, goal).expect("built");
+    let b = query(&mut loaded, &exact, &q.start, goal).expect("loaded");
+    assert_eq!(a.path, b.path);
+}
+
+#[test]
+fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
+    let scene = load("seed.toml");
+    let exact = Exact::new(scene.world());
+    let q = scene.query.as_ref().expect("query");
+    let Goal::Config(goal) = &q.goal else {
+        panic!("the seed scene has a configuration goal")
+    };
+    let mut request = MapRequest::new(512);
+    request.progress = Progress::Hidden;
+    let map = build_map(&exact, &request).expect("map");
+    let n = map.resolution();
+    let cell = |c: &[f64]| {
+        [
+            map.axes()[0].nearest(c[0], n),
+            map.axes()[1].nearest(c[1], n),
+        ]
+    };
+    let grid = grid_astar(&map, cell(&q.start), cell(goal))
+        .expect("2-D map")
+        .expect("the grid planner solves the seed query");
+    let params = PrmParams {
+        samples: 2000,
+        seed: 3,
+        ..PrmParams::default()
+    };
+    let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
+    let answer = query(&mut roadmap, &exact, &q.start, goal).expect("path");
+    let smoothing = Smoothing {
+        iterations: 500,
+        seed: 0,
+    };
+    let (path, _) = smooth_answer(&exact, &roadmap, answer, &smoothing).expect("smooth");
+    eprintln!("seed scene: PRM {:.4} rad, grid (512²) {:.4} rad", path.length, grid.length);
+    assert!(
+        path.length <= 1.05 * grid.length,
+        "PRM {} vs grid {}",
+        path.length,
+        grid.length
+    );
+    assert_eq!(dense_collisions(&scene.world(), &path), 0);
+}
