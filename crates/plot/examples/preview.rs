@@ -1,6 +1,7 @@
 //! Writes preview figures into the folder given as the first argument (default `out/preview`).
 
 use cspace_arm::PlanarArm;
+
 use cspace_collision::{Circle, Exact, Obstacle, Polygon, World};
 use cspace_map::{MapRequest, Progress, TaskRequest, build_map, task_map};
 use cspace_plot::{
@@ -101,6 +102,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let c = CspaceFigure::new(&cmap1024)?.with_configuration(&q)?;
     let _ = render_png(&c, 800, 800)?;
     println!("cspace 800² over 1024² map: {:?}", t.elapsed());
+    let arm7 = PlanarArm::new(p(0.5, 0.5), vec![0.07; 7])?.with_limits(vec![
+        Some(
+            cspace_arm::JointLimit { lo: -2.0, hi: 2.0 }
+        );
+        7
+    ])?;
+    let world7 = World::new(arm7, world.obstacles().to_vec());
+    let q7 = [0.3, 0.4, 0.5, 0.6, -0.4, 0.9, 1.0];
+    let f7 = WorkspaceFigure::new(&world7, rect, &q7)?;
+    write_atomic(&dir.join("workspace7.png"), &render_png(&f7, 500, 500)?)?;
+    let slice = build_map(
+        &Exact::new(world7.clone()),
+        &MapRequest::new(200)
+            .slice(1, 3, q7.to_vec())
+            .progress(Progress::Hidden),
+    )?;
+    let c7 = CspaceFigure::new(&slice)?.with_configuration(&q7)?;
+    write_atomic(&dir.join("cspace7.png"), &render_png(&c7, 500, 500)?)?;
     let frame = animation_frame(&world, rect, &cmap, &result.path, &result.path.configs[1])?;
     write_atomic(&dir.join("frame.png"), &render_png(&frame, 640, 320)?)?;
     Ok(())

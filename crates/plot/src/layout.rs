@@ -234,21 +234,67 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
     panel: Panel,
     title: &str,
 ) -> Result<(), PlotError> {
-    let mut size = TITLE_SIZE;
-    let available = (panel.width - 8).max(10) as u32;
-    while size > 8.0 {
-        if text_width(title, size)? <= available as i32 {
-            break;
+    let available = (panel.width - 8).max(10);
+    let cx = panel.x + panel.width / 2;
+    let one_line = fitting_size(title, available, TITLE_SIZE, 12.0)?;
+    let lines: Vec<(String, f64, i32)> = match (one_line, split_title(title)) {
+        (Some(_), _) | (None, None) => vec![(
+            title.to_string(),
+            one_line.unwrap_or(8.0),
+            panel.y + TITLE_HEIGHT / 2,
+        )],
+        (None, Some((first, second))) => {
+            let size = fitting_size(&first, available, 13.0, 8.0)?
+                .unwrap_or(8.0)
+                .min(fitting_size(&second, available, 13.0, 8.0)?.unwrap_or(8.0));
+            vec![
+                (first, size, panel.y + TITLE_HEIGHT / 4 + 1),
+                (second, size, panel.y + 3 * TITLE_HEIGHT / 4),
+            ]
+        }
+    };
+    for (text, size, y) in lines {
+        let style = font(size).pos(Pos::new(HPos::Center, VPos::Center));
+        root.draw(&Text::new(text, (cx, y), style))
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// The largest font size from `max` down to `min` (whole pixels) at which `text` fits in
+/// `available` pixels, or `None`.
+fn fitting_size(text: &str, available: i32, max: f64, min: f64) -> Result<Option<f64>, PlotError> {
+    let mut size = max;
+    while size >= min {
+        if text_width(text, size)? <= available {
+            return Ok(Some(size));
         }
         size -= 1.0;
     }
-    let style = font(size).pos(Pos::new(HPos::Center, VPos::Center));
-    root.draw(&Text::new(
-        title.to_string(),
-        (panel.x + panel.width / 2, panel.y + TITLE_HEIGHT / 2),
-        style,
-    ))
-    .map_err(draw_err)
+    Ok(None)
+}
+
+/// Splits a long title into two lines at the space nearest its middle (after a colon or
+/// before " at " when there is one near).
+pub(crate) fn split_title(title: &str) -> Option<(String, String)> {
+    let chars: Vec<char> = title.chars().collect();
+    let mid = chars.len() / 2;
+    // A space after a comma or colon, or before "at" or "(", is a good break.
+    let good = |i: usize| {
+        (i > 0 && matches!(chars[i - 1], ',' | ':'))
+            || chars.get(i + 1) == Some(&'(')
+            || chars[i + 1..].starts_with(&['a', 't', ' '])
+    };
+    let spaces = || chars.iter().enumerate().filter(|(_, c)| **c == ' ');
+    let best = spaces()
+        .filter(|(i, _)| good(*i))
+        .min_by_key(|(i, _)| i.abs_diff(mid))
+        .filter(|(i, _)| i.abs_diff(mid) <= chars.len() / 4)
+        .or_else(|| spaces().min_by_key(|(i, _)| i.abs_diff(mid)))?
+        .0;
+    let first: String = chars[..best].iter().collect();
+    let second: String = chars[best + 1..].iter().collect();
+    Some((first, second))
 }
 
 /// How a legend entry shows its colour.

@@ -17,13 +17,15 @@ pub const OBSTACLE_OUTLINE: RGBColor = RGBColor(30, 36, 48);
 /// Collision cells of the C-space.
 pub const COLLISION: RGBColor = OBSTACLE;
 /// Link colours, link `i` drawn in `LINKS[i % LINKS.len()]`. None of them is red.
-pub const LINKS: [RGBColor; 6] = [
+pub const LINKS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(23, 190, 207),
     RGBColor(188, 189, 34),
+    RGBColor(227, 119, 194),
+    RGBColor(0, 82, 110),
 ];
 /// A link that touches an obstacle (or another link).
 pub const COLLIDING: RGBColor = RGBColor(214, 39, 40);

@@ -276,3 +276,14 @@ fn write_atomic_creates_the_folder_and_replaces_whole_files() {
         Err(PlotError::Io { .. })
     ));
 }
+
+#[test]
+fn long_titles_break_at_a_comma_near_the_middle() {
+    let title = "C-space slice θ2–θ4 at θ1 = 0.30, θ3 = 0.50, θ5 = -0.40, θ6 = 0.90 (exact)";
+    let (a, b) = crate::layout::split_title(title).expect("a space");
+    assert_eq!(format!("{a} {b}"), title);
+    assert!(a.ends_with(','), "{a} | {b}");
+    let diff = a.chars().count().abs_diff(b.chars().count());
+    assert!(diff < title.chars().count() / 2);
+    assert_eq!(crate::layout::split_title("nospace"), None);
+}
