@@ -5,6 +5,7 @@
 use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
 use cspace_map::{CspaceMap, MapError, MapRequest, Progress, ProgressBar, TaskMap, TaskRequest};
 use nalgebra::Point2;
+use std::sync::OnceLock;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 /// Which collision back end paints the C-space.
@@ -153,6 +154,22 @@ pub fn compute_task(
     })
 }
 
+/// The rayon pool background jobs run their parallel loops on, separate from the global pool
+/// the frame's own computations use. `None` if it could not be built (jobs then use the global
+/// pool).
+fn background_pool() -> Option<&'static rayon::ThreadPool> {
+    static POOL: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
+    POOL.get_or_init(|| {
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("explorer-worker-{i}"))
+            .build()
+            .ok()
+    })
+    .as_ref()
+}
+
 /// One computation running on a worker thread: its progress bar (hidden, read for the
 /// indicator) and the channel its result arrives on.
 #[derive(Debug)]
@@ -168,8 +185,15 @@ impl<T: Send + 'static> Job<T> {
         let (tx, rx) = channel();
         let b = bar.clone();
         std::thread::spawn(move || {
+            let run = || work(&b);
+            // On the background pool, so that the maps computed inside a frame (on rayon's
+            // global pool) never queue behind a long background build.
+            let out = match background_pool() {
+                Some(pool) => pool.install(run),
+                None => run(),
+            };
             // The receiver may be gone (the job was replaced); nothing to do then.
-            let _ = tx.send(work(&b));
+            let _ = tx.send(out);
         });
         Self { bar, rx }
     }

@@ -580,10 +580,23 @@ impl ExplorerApp {
     fn cspace_pane(&mut self, ui: &mut egui::Ui, side: f32) {
         let [a, b] = self.state.maps.joints;
         ui.vertical(|ui| {
+            let fixed: Vec<String> = self
+                .state
+                .configuration()
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != a && *j != b)
+                .map(|(j, x)| format!("θ{} = {x:.2}", j + 1))
+                .collect();
             ui.label(format!(
-                "C-space: θ{} across, θ{} up{}",
+                "C-space: θ{} across, θ{} up{}{}",
                 a + 1,
                 b + 1,
+                if fixed.is_empty() {
+                    String::new()
+                } else {
+                    format!(", slice at {}", fixed.join(", "))
+                },
                 if self.state.cspace_is_stale() {
                     "  (updating…)"
                 } else {
