@@ -29,7 +29,7 @@ pub struct CspaceKey {
     /// The two joints on the axes: `joints[0]` horizontal (map rows), `joints[1]` vertical.
     pub joints: [usize; 2],
     /// The values the other joints are held at (a full configuration; the axis joints' entries
-    /// are stored as 0). Empty-effect for a 2-link arm.
+    /// are stored as 0, so a 2-link arm's key does not depend on the configuration).
     pub fixed: Vec<f64>,
     /// The back end.
     pub backend: MapBackend,

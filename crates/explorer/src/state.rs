@@ -808,7 +808,7 @@ impl Explorer {
     /// Brings the maps up to date, once a frame: collects finished background results, and
     /// recomputes stale maps (inside the frame when cheap, e.g. the 256² C-space of a 2-link
     /// arm by row intervals, otherwise on a worker thread, one job per map at a time; a stale
-    /// picture stays shown meanwhile). Also advances nothing else: see [`Self::advance`].
+    /// picture stays shown meanwhile). Playback is advanced separately, by [`Self::advance`].
     pub fn refresh(&mut self) {
         self.poll_jobs();
         let world = self.scene.world();

@@ -31,7 +31,7 @@ const DRAWING: Color32 = Color32::from_rgb(200, 0, 160);
 
 /// The largest texture side the C-space pane uploads; bigger grids are reduced (a texel
 /// collides when any of its cells does).
-const MAX_TEXTURE: usize = 1024;
+pub const MAX_TEXTURE: usize = 1024;
 
 /// A map between a world rectangle and a screen rectangle, y up in the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -540,7 +540,20 @@ impl ExplorerApp {
 
             // Input.
             if let Some(pos) = response.hover_pos() {
-                self.state.move_pointer(view.to_world(pos));
+                let p = view.to_world(pos);
+                self.state.move_pointer(p);
+                let cursor = match self.state.tool() {
+                    Tool::Circle | Tool::Polygon => egui::CursorIcon::Crosshair,
+                    Tool::Select if self.state.dragging().is_some() => egui::CursorIcon::Grabbing,
+                    Tool::Select
+                        if (p - self.state.end_effector()).norm() <= self.state.pick_radius
+                            || self.state.obstacle_at(p).is_some() =>
+                    {
+                        egui::CursorIcon::Grab
+                    }
+                    Tool::Select => egui::CursorIcon::Default,
+                };
+                ui.ctx().set_cursor_icon(cursor);
             }
             let modifiers = ui.input(|i| i.modifiers);
             if response.clicked()
