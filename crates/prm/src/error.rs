@@ -163,3 +163,15 @@ pub enum PlanError {
     #[error("roadmap I/O failed: {0}")]
     Io(#[from] std::io::Error),
 }
+
+impl PlanError {
+    /// The exit status a command line should end with: `1` when there is no path (the query
+    /// was fine, the roadmap too small or the goal unreachable in it), `2` for everything the
+    /// user must change first (start or goal in collision, bad input, bad files).
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            PlanError::NoPath { .. } => 1,
+            _ => 2,
+        }
+    }
+}

@@ -39,6 +39,16 @@
 //!
 //! An edge accepted in certified mode is collision-free along its whole continuous motion under
 //! the exact geometry of the checker's world.
+//!
+//! # Collision checks
+//! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]).
+//! For the exact back ends (`exact`, `parry`) without self-collision, the validator skips the
+//! link–obstacle pairs that cannot touch: obstacles beyond a link's reach from the base, and,
+//! at each configuration, obstacles whose bounding circle misses the circle around the link's
+//! midpoint. It asks the checker's own [`CollisionChecker::link_hits`] for the rest, so the
+//! answers are the checker's. Clearances of disc-only worlds are computed the same way
+//! ([`cspace_collision::link_distance`], skipping discs that can't be nearer than the nearest
+//! found so far); other worlds use [`Exact::link_clearances_into`].
 
 use crate::PlanError;
 use cspace_arm::{JointSpace, PlanarArm};
