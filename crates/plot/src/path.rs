@@ -100,6 +100,25 @@ pub struct CspacePathFigure<'a> {
 impl<'a> CspacePathFigure<'a> {
     /// The figure of `path` (full configurations) over the 2-D `map` (its two axis joints are
     /// the plotted ones).
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Exact, World};
+    /// use cspace_map::{MapRequest, Progress, build_map};
+    /// use cspace_plot::{CspacePathFigure, render_png};
+    /// use cspace_prm::Path;
+    /// use nalgebra::Point2;
+    ///
+    /// let world = World::new(PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?, vec![]);
+    /// let map = build_map(&Exact::new(world.clone()), &MapRequest::new(32).progress(Progress::Hidden))?;
+    /// // θ1 from 6.0 to 0.5 goes the short way, across 2π: two pieces, none across the plot.
+    /// let path = Path::new(&world.arm().joint_space(), vec![vec![6.0, 1.0], vec![0.5, 1.2]]);
+    /// let figure = CspacePathFigure::new(&map, &path)?;
+    /// assert_eq!(figure.path_pieces().len(), 2);
+    /// let png = render_png(&figure, 400, 400)?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(map: &'a CspaceMap, path: &'a Path) -> Result<Self, PlotError> {
         check_2d(map)?;
         check_path(path, map.fixed().len())?;
@@ -297,6 +316,25 @@ impl<'a> WorkspacePathFigure<'a> {
     pub const MAX_TRACE: usize = 20_000;
 
     /// The figure of `path` (waypoints in the arm's convention) in `world`, inside `rect`.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::World;
+    /// use cspace_plot::{WorkspacePathFigure, WorkspaceRect, render_png};
+    /// use cspace_prm::Path;
+    /// use nalgebra::Point2;
+    ///
+    /// let world = World::new(PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?, vec![]);
+    /// let path = Path::new(&world.arm().joint_space(), vec![vec![0.0, 0.0], vec![1.5, 0.5]]);
+    /// let rect = WorkspaceRect::new(Point2::new(-2.0, -2.0), Point2::new(2.0, 2.0))?;
+    /// let figure = WorkspacePathFigure::new(&world, rect, &path)?.with_ghosts(5);
+    /// assert_eq!(figure.ghost_configurations().len(), 5);
+    /// // The trace starts at the end effector of the first waypoint.
+    /// assert!((figure.trace()[0] - Point2::new(2.0, 0.0)).norm() < 1e-12);
+    /// let png = render_png(&figure, 400, 400)?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(world: &'a World, rect: WorkspaceRect, path: &'a Path) -> Result<Self, PlotError> {
         check_path(path, world.arm().dof())?;
         let space = world.arm().joint_space();

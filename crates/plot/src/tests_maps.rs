@@ -282,3 +282,22 @@ fn explore_figure_puts_the_three_panels_side_by_side() {
     );
     check_cells(&img, &fc, &cmap, Some(p(2.0, 1.0)));
 }
+
+#[test]
+fn cspace_svg_merges_cells_into_runs() {
+    let world = scene();
+    let map = cspace_map(&world, 64);
+    let figure = CspaceFigure::new(&map).expect("2-D");
+    let svg = render_svg(&figure, 400, 400).expect("svg");
+    let c = palette::COLLISION;
+    let fill = format!("fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
+    let rects = svg
+        .lines()
+        .filter(|l| l.contains("<rect") && l.contains(&fill))
+        .count();
+    let frame = figure.frame(400, 400).expect("frame");
+    let rows = (frame.bottom - frame.top) as usize;
+    // Several runs per pixel row at most (plus the legend swatch), not one per pixel.
+    assert!(rects > rows / 2, "{rects} collision rects for {rows} rows");
+    assert!(rects < 8 * rows, "{rects} collision rects for {rows} rows");
+}
