@@ -228,13 +228,9 @@ impl CircleTree {
                 descend(a, v, self.depth, |c, k| {
                     let h2 = l2 * (HALF[k] * HALF[k]);
                     let d2 = (c - center).norm_squared();
-                    if d2 <= s2 {
-                        Touch::Certain
-                    } else if disc_touch_d2(d2, h2, s2) {
-                        Touch::Maybe
-                    } else {
-                        Touch::Miss
-                    }
+                    // Branch-free: "certain" implies "touch", so their sum is the verdict.
+                    let verdict = usize::from(d2 <= s2) + usize::from(disc_touch_d2(d2, h2, s2));
+                    [Touch::Miss, Touch::Maybe, Touch::Certain][verdict]
                 })
             }
             TreeObstacle::Polygon {
@@ -326,7 +322,8 @@ fn disc_touch(c: Point2<f64>, h2: f64, s: f64, o: Point2<f64>) -> bool {
 #[inline(always)]
 fn disc_touch_d2(d2: f64, h2: f64, s2: f64) -> bool {
     let t = d2 - h2 - s2;
-    t <= 0.0 || t * t <= 4.0 * h2 * s2
+    // `|`, not `||`: both halves are cheap, and a branch here would be mispredicted.
+    (t <= 0.0) | (t * t <= 4.0 * h2 * s2)
 }
 
 /// How the circle of centre `c`, radius `h + s` meets the solid polygon whose bounding circle
@@ -408,11 +405,11 @@ fn descend(
     touches: impl Fn(Point2<f64>, usize) -> Touch,
 ) -> bool {
     // The root first, inline: most links miss most obstacles there.
-    match touches(a + v * 0.5, 0) {
-        Touch::Miss => false,
-        Touch::Certain => true,
-        Touch::Maybe => depth == 0 || descend_below_root(a, v, depth, touches),
+    let root = touches(a + v * 0.5, 0);
+    if root == Touch::Miss {
+        return false;
     }
+    root == Touch::Certain || depth == 0 || descend_below_root(a, v, depth, touches)
 }
 
 /// The part of [`descend`] below a touching root, out of line so the root test stays small.
