@@ -5,7 +5,7 @@
 //!
 //! - `build/<scene>/<mode>/<milestones>`: roadmap construction of 1000, 5000, 20000 nodes;
 //! - `query/<scene>/<mode>`: one query on a prebuilt 5000-node roadmap;
-//! - `first/<scene>/<mode>`: time to first solution: build roadmaps of 50, 100, 200, … nodes
+//! - `first/<scene>/<mode>`: time to first solution: build roadmaps of 10, 20, 40, … nodes
 //!   (seeded) until the query is solved, every attempt counted.
 //!
 //! Figures are recorded in BENCHMARKS.md ("Planning").
@@ -102,10 +102,10 @@ fn queries(c: &mut Criterion) {
     }
 }
 
-/// Grows the roadmap (50, 100, 200, … nodes, each attempt a fresh seeded build) until the query
+/// Grows the roadmap (10, 20, 40, … nodes, each attempt a fresh seeded build) until the query
 /// is solved; returns the nodes of the roadmap that solved it.
 fn first_solution(p: &Problem, edges: EdgeMode, seed: u64) -> usize {
-    let mut n = 50;
+    let mut n = 10;
     loop {
         let mut roadmap = build_roadmap(&p.exact, &params(n, edges, seed)).expect("roadmap");
         match query(&mut roadmap, &p.exact, &p.start, &p.goal) {
