@@ -55,7 +55,7 @@ fn main() {
     for (name, checker, method) in runs {
         for n in [256usize, 1024, 4096] {
             let req = MapRequest::new(n).method(method).progress(Progress::Hidden);
-            let reps = (1 << 24) / (n * n) + 2;
+            let reps = (1 << 26) / (n * n) + 3;
             let mut best = f64::INFINITY;
             for _ in 0..reps {
                 let t = Instant::now();

@@ -370,6 +370,33 @@ struct RowContext<'a> {
     sin: Vec<f64>,
 }
 
+/// The branch-free per-cell disc test of one row: for every sample `k` of the last axis, whether
+/// the segment of length `len` from the row's pivot in direction `offset + θk` comes within
+/// `rho` of the disc centre at `w` from the pivot (`(sin, cos)` of the offset given), OR-ed into
+/// `hits[k]`. The loop has no branches, so the compiler vectorises it.
+#[inline]
+fn disc_kernel(
+    w: Vector2<f64>,
+    rho: f64,
+    len: f64,
+    (so, co): (f64, f64),
+    cos: &[f64],
+    sin: &[f64],
+    hits: &mut [u8],
+) {
+    let ww = w.norm_squared();
+    // The centre in the frame of the row's direction offset.
+    let wx = w.x * co + w.y * so;
+    let wy = -w.x * so + w.y * co;
+    let rr = rho * rho;
+    for ((h, &ct), &st) in hits.iter_mut().zip(cos).zip(sin) {
+        let p = wx * ct + wy * st;
+        let t = p.max(0.0).min(len);
+        let d2 = ww - t * (2.0 * p - t);
+        *h |= (d2 <= rr) as u8;
+    }
+}
+
 /// Placed links as (start, end) pairs.
 type Segments = Vec<(Point2<f64>, Point2<f64>)>;
 
@@ -587,16 +614,7 @@ impl<'a> RowContext<'a> {
                 set_range(words, 0, n - 1);
                 return;
             }
-            // The centre in the frame of the row's direction offset.
-            let wx = w.x * co + w.y * so;
-            let wy = -w.x * so + w.y * co;
-            let rr = rho * rho;
-            for ((h, &ct), &st) in scratch.iter_mut().zip(&self.cos).zip(&self.sin) {
-                let p = wx * ct + wy * st;
-                let t = p.max(0.0).min(len);
-                let d2 = ww - t * (2.0 * p - t);
-                *h |= (d2 <= rr) as u8;
-            }
+            disc_kernel(w, rho, len, (so, co), &self.cos, &self.sin, scratch);
         }
         for (word, chunk) in words.iter_mut().zip(scratch.chunks(64)) {
             let mut b = 0u64;
