@@ -618,7 +618,12 @@ impl ExplorerApp {
             ));
             let (response, painter) =
                 ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
-            let rect = response.rect.shrink(2.0);
+            // Room for the tick labels on the left and below.
+            let outer = response.rect;
+            let rect = Rect::from_min_max(
+                Pos2::new(outer.left() + 22.0, outer.top() + 8.0),
+                Pos2::new(outer.right() - 10.0, outer.bottom() - 16.0),
+            );
             self.cspace_rect = Some(rect);
             let space = self.state.scene().arm.joint_space();
             let (Some(&ka), Some(&kb)) = (space.joints().get(a), space.joints().get(b)) else {
@@ -684,29 +689,32 @@ impl ExplorerApp {
             let q = self.state.configuration().to_vec();
             painter.circle_filled(to_screen(&q), 4.5, Color32::BLACK);
             let font = FontId::proportional(11.0);
-            painter.text(
-                rect.left_bottom() + Vec2::new(2.0, -2.0),
-                Align2::LEFT_BOTTOM,
-                "0",
-                font.clone(),
-                Color32::DARK_GRAY,
-            );
-            let (_, hi_a) = ka.range();
-            painter.text(
-                rect.right_bottom() + Vec2::new(-2.0, -2.0),
-                Align2::RIGHT_BOTTOM,
-                angle_label(hi_a),
-                font.clone(),
-                Color32::DARK_GRAY,
-            );
-            let (_, hi_b) = kb.range();
-            painter.text(
-                rect.left_top() + Vec2::new(2.0, 2.0),
-                Align2::LEFT_TOP,
-                angle_label(hi_b),
-                font,
-                Color32::DARK_GRAY,
-            );
+            let ink = ui.visuals().text_color();
+            for (kind, horizontal) in [(ka, true), (kb, false)] {
+                let (lo, hi) = kind.range();
+                for f in [0.0f32, 0.5, 1.0] {
+                    let value = lo + (hi - lo) * f as f64;
+                    if horizontal {
+                        let x = rect.left() + f * rect.width();
+                        painter.text(
+                            Pos2::new(x, rect.bottom() + 2.0),
+                            Align2::CENTER_TOP,
+                            angle_label(value),
+                            font.clone(),
+                            ink,
+                        );
+                    } else {
+                        let y = rect.bottom() - f * rect.height();
+                        painter.text(
+                            Pos2::new(rect.left() - 3.0, y),
+                            Align2::RIGHT_CENTER,
+                            angle_label(value),
+                            font.clone(),
+                            ink,
+                        );
+                    }
+                }
+            }
         });
     }
 
@@ -1058,8 +1066,14 @@ fn fmt_q(q: &[f64]) -> String {
 }
 
 fn angle_label(x: f64) -> String {
-    if (x - TAU).abs() < 1e-9 {
-        "2π".into()
+    let turns = x / std::f64::consts::PI;
+    if (turns - turns.round()).abs() < 1e-9 {
+        match turns.round() as i64 {
+            0 => "0".into(),
+            1 => "π".into(),
+            -1 => "-π".into(),
+            k => format!("{k}π"),
+        }
     } else {
         format!("{x:.2}")
     }
