@@ -96,6 +96,9 @@ impl Default for PrmParams {
 }
 
 impl PrmParams {
+    /// The most samples a roadmap may ask for (memory grows with `samples · k`).
+    pub const MAX_SAMPLES: usize = 10_000_000;
+
     /// Checks every parameter.
     pub fn validate(&self) -> Result<(), PlanError> {
         let bad = |name, value: usize, rule| PlanError::BadParameter {
@@ -105,6 +108,13 @@ impl PrmParams {
         };
         if self.samples == 0 {
             return Err(bad("samples", 0, "a roadmap needs at least one sample"));
+        }
+        if self.samples > Self::MAX_SAMPLES {
+            return Err(bad(
+                "samples",
+                self.samples,
+                "a roadmap may have at most 10 000 000 samples",
+            ));
         }
         if self.k == 0 {
             return Err(bad("k", 0, "each node needs at least one neighbour"));
@@ -233,6 +243,15 @@ impl Roadmap {
     /// The configuration of node `i`.
     pub fn config(&self, i: NodeIndex) -> &[f64] {
         &self.graph[i].q
+    }
+
+    /// Every edge as the configurations of its two ends (for drawing the roadmap; each edge is
+    /// the short-way motion between them).
+    pub fn segments(&self) -> impl Iterator<Item = (&[f64], &[f64])> + '_ {
+        self.graph.edge_indices().filter_map(|e| {
+            let (a, b) = self.graph.edge_endpoints(e)?;
+            Some((self.graph[a].q.as_slice(), self.graph[b].q.as_slice()))
+        })
     }
 
     /// Configurations drawn while sampling.

@@ -580,6 +580,10 @@ fn errors_users_meet() {
             max_draws: Some(0),
             ..ok.clone()
         },
+        PrmParams {
+            samples: usize::MAX,
+            ..ok.clone()
+        },
     ] {
         let err = build_roadmap(&exact, &bad).expect_err("bad parameter");
         assert!(matches!(err, PlanError::BadParameter { .. }), "{err}");
@@ -840,6 +844,11 @@ fn prm_star_k_and_lazy_edges() {
     assert!(lazy.edge_count() > eager.edge_count());
     assert!(lazy.graph().edge_weights().all(|e| !e.checked));
     assert!(lazy.stats().collision_checks < eager.stats().collision_checks);
+    assert_eq!(eager.segments().count(), eager.edge_count());
+    let space = eager.space().clone();
+    for ((a, b), e) in eager.segments().zip(eager.graph().edge_weights()) {
+        assert!((space.distance(a, b) - e.cost).abs() < 1e-12);
+    }
 }
 
 #[test]
