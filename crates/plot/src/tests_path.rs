@@ -244,3 +244,44 @@ fn the_gif_has_the_frames_asked_for_and_the_marker_moves_along_the_path() {
     };
     assert!(path_gif(&world, rect(), &cmap, &result.path, &bad).is_err());
 }
+
+#[test]
+fn tiny_and_odd_canvases_and_one_point_paths_still_render() {
+    let world = scene();
+    let cmap = map(&world, 16);
+    let space = world.arm().joint_space();
+    let one = Path::new(&space, vec![vec![2.0, 1.0]]);
+    let two = Path::new(&space, vec![vec![2.0, 1.0], vec![2.5, 0.5]]);
+    for path in [&one, &two] {
+        let cp = CspacePathFigure::new(&cmap, path).expect("figure");
+        let wp = WorkspacePathFigure::new(&world, rect(), path).expect("figure");
+        for (w, h) in [(MIN_SIZE, MIN_SIZE), (MIN_SIZE, 900), (900, MIN_SIZE)] {
+            render_rgb(&cp, w, h).expect("cspace path");
+            render_rgb(&wp, w, h).expect("workspace path");
+            let ws = WorkspaceFigure::new(&world, rect(), &path.configs[0]).expect("figure");
+            render_rgb(&ws, w, h).expect("workspace");
+        }
+        let options = GifOptions {
+            width: MIN_SIZE,
+            height: MIN_SIZE,
+            frames: 3,
+            frame_ms: 20,
+        };
+        let bytes = path_gif(&world, rect(), &cmap, path, &options).expect("gif");
+        let decoder =
+            image::codecs::gif::GifDecoder::new(std::io::Cursor::new(&bytes)).expect("gif");
+        assert_eq!(
+            decoder
+                .into_frames()
+                .collect_frames()
+                .expect("frames")
+                .len(),
+            3
+        );
+    }
+    let empty = Path::new(&space, vec![]);
+    assert!(CspacePathFigure::new(&cmap, &empty).is_err());
+    assert!(WorkspacePathFigure::new(&world, rect(), &empty).is_err());
+    let wrong = Path::new(&space, vec![vec![1.0]]);
+    assert!(CspacePathFigure::new(&cmap, &wrong).is_err());
+}
