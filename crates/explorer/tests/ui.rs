@@ -199,3 +199,60 @@ fn a_one_link_arm_does_not_break_the_ui() {
     assert!(app.state.cspace().is_none(), "no 2-D C-space of one joint");
     assert!(!app.state.status().is_empty());
 }
+
+#[test]
+fn keys_close_polygons_and_undo_and_shift_click_sets_a_goal_point() {
+    let mut h = harness();
+    h.run_steps(2);
+    let obstacles = h.state().state.scene().obstacles.len();
+    h.get_by_label("Polygon").click();
+    h.step();
+    let view = h.state().workspace_view().expect("laid out");
+    for (x, y) in [(0.6, 0.1), (0.85, 0.12), (0.75, 0.3)] {
+        click(&mut h, view.to_screen(Point2::new(x, y)));
+    }
+    h.key_press(egui::Key::Enter);
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
+    assert!(matches!(
+        h.state().state.scene().obstacles.last(),
+        Some(cspace_collision::Obstacle::Polygon(p)) if p.vertices().len() == 3
+    ));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles);
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
+
+    // Shift-click: a goal point, not an edit.
+    h.get_by_label("Select").click();
+    h.step();
+    let target = view.to_screen(Point2::new(0.3, 0.5));
+    h.hover_at(target);
+    h.step();
+    for pressed in [true, false] {
+        h.event_modifiers(
+            Event::PointerButton {
+                pos: target,
+                button: PointerButton::Primary,
+                pressed,
+                modifiers: Modifiers::SHIFT,
+            },
+            Modifiers::SHIFT,
+        );
+        h.step();
+    }
+    match h.state().state.goal() {
+        Some(cspace_explorer::state::GoalSpec::Point(p)) => {
+            assert!((p - Point2::new(0.3, 0.5)).norm() < 0.01, "{p:?}")
+        }
+        other => panic!("expected a goal point, got {other:?}"),
+    }
+    // Selecting the polygon and pressing Delete removes it.
+    click(&mut h, view.to_screen(Point2::new(0.73, 0.17)));
+    assert_eq!(h.state().state.selected(), Some(obstacles));
+    h.key_press(egui::Key::Delete);
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles);
+}
