@@ -55,14 +55,14 @@ enum TreeObstacle {
 /// touches it (closed sets: touching counts). The leaves are found by a depth-first descent
 /// that enters only circles that touch the obstacle (stackless: it walks the implicit binary
 /// tree by level and index); circles are computed on the fly from the segment, so a query
-/// allocates nothing. Against a disc the descent also stops early with a hit when a circle's
-/// centre (a point of the link) lies in the obstacle grown by the link radius: that point lies
-/// in some leaf, which then touches the obstacle, so the answer is the same as descending to
-/// it. Circle-vs-disc is one analytic test without a square root; circle-vs-polygon asks parry
-/// (a ball against the polygon's convex parts through parry's point projection, culled by the
-/// polygon's and each part's bounding circle and the part's edge lines). Self-collision (when the world enables it) descends two trees
-/// together, splitting the larger circle of each touching pair, for every pair of non-adjacent
-/// links.
+/// allocates nothing. The descent also stops early with a hit when a circle's centre (a point
+/// of the link) lies in the obstacle grown by the link radius: that point lies in some leaf,
+/// which then touches the obstacle, so the answer is the same as descending to it.
+/// Circle-vs-disc is one analytic test without a square root; circle-vs-polygon asks parry (a
+/// ball against the polygon's convex parts through parry's point projection, culled by the
+/// polygon's and each part's bounding circle and the part's edge lines). Self-collision (when
+/// the world enables it) descends two trees together, splitting the larger circle of each
+/// touching pair, for every pair of non-adjacent links.
 ///
 /// # Guarantee
 /// The tree never misses a real contact, and it reports a link-obstacle contact only when the
