@@ -556,3 +556,23 @@ fn export_on_a_worker_reports_the_files() {
         assert_eq!(img.height(), crate::export::EXPORT_SIZE);
     }
 }
+
+#[test]
+fn jobs_report_progress_while_running() {
+    use crate::maps::Job;
+    let (go_tx, go_rx) = std::sync::mpsc::channel::<()>();
+    let (half_tx, half_rx) = std::sync::mpsc::channel::<()>();
+    let job = Job::spawn(move |bar| {
+        bar.set_length(4);
+        bar.inc(2);
+        let _ = half_tx.send(());
+        let _ = go_rx.recv();
+        bar.inc(2);
+        42
+    });
+    half_rx.recv().expect("worker reached half way");
+    assert!((job.fraction() - 0.5).abs() < 1e-6);
+    assert!(job.poll().is_none(), "not finished yet");
+    go_tx.send(()).expect("worker waiting");
+    assert_eq!(job.wait(), Some(42));
+}
