@@ -103,8 +103,8 @@ pub(crate) fn angle_chart<'a, DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(format!("θ{} (rad)", joints[0] + 1))
-        .y_desc(format!("θ{} (rad)", joints[1] + 1))
+        .x_desc(format!("θ{} (rad)", joints[0]))
+        .y_desc(format!("θ{} (rad)", joints[1]))
         .axis_desc_style(font(LABEL_SIZE))
         .label_style(font(TICK_SIZE))
         .draw()
@@ -175,12 +175,12 @@ pub(crate) fn map_title(map: &CspaceMap, what: &str) -> String {
         .iter()
         .enumerate()
         .filter(|(j, _)| !axis_joints.contains(j))
-        .map(|(j, v)| format!("θ{} = {v:.2}", j + 1))
+        .map(|(j, v)| format!("θ{j} = {v:.2}"))
         .collect();
     format!(
         "{what} slice θ{}–θ{} at {} ({}, {n}×{n})",
-        axis_joints[0] + 1,
-        axis_joints[1] + 1,
+        axis_joints[0],
+        axis_joints[1],
         fixed.join(", "),
         map.backend()
     )

@@ -149,10 +149,7 @@ impl<'a> WorkspaceFigure<'a> {
         let n = self.world.arm().dof();
         let mut entries = vec![("obstacle".to_string(), Mark::Fill(palette::OBSTACLE))];
         for i in 0..n {
-            entries.push((
-                format!("link {}", i + 1),
-                Mark::Line(palette::link_color(i)),
-            ));
+            entries.push((format!("link {i}"), Mark::Line(palette::link_color(i))));
         }
         if self.colliding.iter().any(|&c| c) {
             entries.push(("colliding link".to_string(), Mark::Line(palette::COLLIDING)));
@@ -178,7 +175,7 @@ impl<'a> WorkspaceFigure<'a> {
             .iter()
             .enumerate()
             .filter(|(_, c)| **c)
-            .map(|(i, _)| (i + 1).to_string())
+            .map(|(i, _)| i.to_string())
             .collect();
         let state = if hits.is_empty() {
             "free".to_string()
