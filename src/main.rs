@@ -42,6 +42,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    cli::output::install_interrupt_handler();
     let result = match cli.command {
         Command::Check(a) => cli::check::run(a),
         Command::Compare(a) => cli::compare::run(a),

@@ -172,3 +172,53 @@ fn explore_without_a_display_says_so() {
         "{err}"
     );
 }
+
+#[test]
+fn ctrl_c_stops_cleanly_and_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().to_string_lossy().to_string();
+    // Long enough to be interrupted: a tree-built slice and a large sampled task map.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cspace"))
+        .args([
+            "map",
+            "scenes/three-link.toml",
+            "--resolution",
+            "2048",
+            "--backend",
+            "tree",
+            "--task-resolution",
+            "4096",
+            "--out",
+            &out,
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().expect("wait");
+    if status.success() {
+        return; // finished before the signal on a fast machine: nothing to check
+    }
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    for e in std::fs::read_dir(dir.path()).expect("dir").flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        assert!(!name.starts_with(".cspace-tmp-"), "left {name}");
+        if name.ends_with(".pgm") {
+            let bytes = std::fs::read(e.path()).expect("read");
+            let header = String::from_utf8_lossy(&bytes[..20.min(bytes.len())]).to_string();
+            let dims: Vec<usize> = header
+                .split_whitespace()
+                .skip(1)
+                .take(2)
+                .map(|v| v.parse().expect("size"))
+                .collect();
+            assert!(bytes.len() >= dims[0] * dims[1], "{name} is whole");
+        }
+    }
+}

@@ -3,6 +3,38 @@
 
 use super::error::{CliResult, OrBadInput, bad_input};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Every output folder of this run, for the Ctrl-C handler.
+static OUT_DIRS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Installs the Ctrl-C handler: it removes the temporary files this run may have left in its
+/// output folders (a rename never happened, so the old outputs are intact) and exits with 130.
+pub fn install_interrupt_handler() {
+    let _ = ctrlc::set_handler(|| {
+        let dirs = OUT_DIRS.lock().map(|d| d.clone()).unwrap_or_default();
+        for dir in dirs {
+            remove_temp_files(&dir);
+        }
+        eprintln!("interrupted: stopped; no partial output was left");
+        std::process::exit(130);
+    });
+}
+
+/// Removes the temporary files of atomic writes ([`cspace_plot::TEMP_PREFIX`]) from `dir`.
+pub fn remove_temp_files(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        if e.file_name()
+            .to_string_lossy()
+            .starts_with(cspace_plot::TEMP_PREFIX)
+        {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
 
 /// An output folder and the input files that must not be overwritten.
 pub struct OutDir {
@@ -26,6 +58,9 @@ impl OutDir {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))
             .or_bad_input()?;
+        if let Ok(mut dirs) = OUT_DIRS.lock() {
+            dirs.push(dir.to_path_buf());
+        }
         Ok(Self {
             dir: dir.to_path_buf(),
             inputs: inputs

@@ -118,6 +118,10 @@ pub enum PlotError {
     },
 }
 
+/// The name prefix of the temporary files [`write_atomic`] writes before renaming them, so that
+/// an interrupted program (Ctrl-C) can find and remove its leftovers.
+pub const TEMP_PREFIX: &str = ".cspace-tmp-";
+
 /// Writes `bytes` to `path` atomically: into a temporary file in the same folder, then renamed
 /// over `path`, so readers never see a half-written file. Creates the folder if missing.
 ///
@@ -139,7 +143,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         _ => PathBuf::from("."),
     };
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let mut file = tempfile::NamedTempFile::new_in(&dir).map_err(io(&dir))?;
+    let mut file = tempfile::Builder::new()
+        .prefix(TEMP_PREFIX)
+        .tempfile_in(&dir)
+        .map_err(io(&dir))?;
     file.write_all(bytes).map_err(io(path))?;
     file.as_file().sync_all().map_err(io(path))?;
     // Temporary files are private (0600); a figure is an ordinary file.
