@@ -134,6 +134,7 @@ pub struct Explorer {
     undo: Vec<Vec<Obstacle>>,
     redo: Vec<Vec<Obstacle>>,
     drag: Option<DragTarget>,
+    drag_last: Point2<f64>,
     last_edit: Option<Edit>,
     q: Vec<f64>,
     /// The elbow the 2-link inverse kinematics prefers.
@@ -193,6 +194,7 @@ impl Explorer {
             undo: Vec::new(),
             redo: Vec::new(),
             drag: None,
+            drag_last: Point2::origin(),
             last_edit: None,
             q,
             elbow: Elbow::Up,
@@ -625,6 +627,7 @@ impl Explorer {
             return None;
         }
         self.pointer = Some(p);
+        self.drag_last = p;
         let handle = self.selected.and_then(|i| {
             match self.scene.obstacles.get(i)? {
                 Obstacle::Circle(c) => {
@@ -656,9 +659,12 @@ impl Explorer {
         self.drag
     }
 
-    /// The pointer, pressed, moved to `p` (by `delta` since the last call).
-    pub fn drag_to(&mut self, p: Point2<f64>, delta: Vector2<f64>) {
+    /// The pointer, pressed, moved to `p`: what is dragged follows it exactly (an obstacle
+    /// moves by the pointer's displacement since the press or the last call).
+    pub fn drag_to(&mut self, p: Point2<f64>) {
         self.pointer = Some(p);
+        let delta = p - self.drag_last;
+        self.drag_last = p;
         match self.drag {
             Some(DragTarget::Obstacle(i)) => self.drag_obstacle(i, delta),
             Some(DragTarget::EndEffector) => self.drag_end_effector(p, self.elbow),

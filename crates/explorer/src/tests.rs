@@ -182,7 +182,7 @@ fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
     assert_eq!(app.begin_drag(c.center), Some(DragTarget::Obstacle(0)));
     for k in 1..=5 {
         let p = c.center + Vector2::new(0.02 * k as f64, 0.0);
-        app.drag_to(p, Vector2::new(0.02, 0.0));
+        app.drag_to(p);
     }
     app.end_drag();
     assert!(app.generation() > generation);
@@ -264,7 +264,7 @@ fn dragging_the_end_effector_runs_ik_with_the_chosen_elbow() {
     // By the pointer: press on the end effector and drag.
     let tip = app.end_effector();
     assert_eq!(app.begin_drag(tip), Some(DragTarget::EndEffector));
-    app.drag_to(Point2::new(0.5, 0.9), Vector2::zeros());
+    app.drag_to(Point2::new(0.5, 0.9));
     app.end_drag();
     assert!((app.end_effector() - Point2::new(0.5, 0.9)).norm() < 1e-9);
 }
@@ -468,7 +468,7 @@ fn dragging_the_rim_of_a_selected_disc_resizes_it_in_one_undo_step() {
     assert_eq!(app.begin_drag(rim), Some(DragTarget::Rim(2)));
     for k in 1..=4 {
         let p = rim + Vector2::new(0.01 * k as f64, 0.0);
-        app.drag_to(p, Vector2::new(0.01, 0.0));
+        app.drag_to(p);
     }
     app.end_drag();
     match &app.scene().obstacles[2] {
@@ -496,9 +496,9 @@ fn dragging_a_polygon_vertex_reshapes_it_and_refuses_a_bow_tie() {
     assert_eq!(app.selected(), Some(i));
     let corner = Point2::new(0.8, 0.3);
     assert_eq!(app.begin_drag(corner), Some(DragTarget::Vertex(i, 2)));
-    app.drag_to(Point2::new(0.9, 0.4), Vector2::new(0.1, 0.1));
+    app.drag_to(Point2::new(0.9, 0.4));
     // Across the opposite edge would make a bow tie: refused, the shape stays.
-    app.drag_to(Point2::new(0.5, 0.2), Vector2::new(-0.4, -0.2));
+    app.drag_to(Point2::new(0.5, 0.2));
     app.end_drag();
     let Some(Obstacle::Polygon(p)) = app.scene().obstacles.get(i) else {
         panic!("polygon");

@@ -571,18 +571,30 @@ impl ExplorerApp {
                     .input(|i| i.pointer.press_origin())
                     .or(response.interact_pointer_pos());
                 if let Some(pos) = origin {
-                    self.state.begin_drag(view.to_world(pos));
+                    let p = view.to_world(pos);
+                    match self.state.tool() {
+                        Tool::Select => {
+                            self.state.begin_drag(p);
+                        }
+                        // Press at the centre, drag, release at the rim: a disc too.
+                        Tool::Circle if self.state.drawing() == &Drawing::None => {
+                            self.state.click_workspace(p)
+                        }
+                        _ => {}
+                    }
                 }
             }
             if response.dragged()
                 && let Some(pos) = response.interact_pointer_pos()
             {
-                self.state.drag_to(
-                    view.to_world(pos),
-                    view.delta_to_world(response.drag_delta()),
-                );
+                self.state.drag_to(view.to_world(pos));
             }
             if response.drag_stopped() {
+                if self.state.tool() == Tool::Circle
+                    && let Some(pos) = response.interact_pointer_pos()
+                {
+                    self.state.click_workspace(view.to_world(pos));
+                }
                 self.state.end_drag();
             }
 

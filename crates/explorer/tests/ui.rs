@@ -114,8 +114,8 @@ fn dragging_an_obstacle_updates_the_cspace_every_frame_and_clicking_it_moves_the
     // Screen y grows downwards: the disc moved up by 48 px.
     let expected = 0.5216 + 48.0 / view.scale();
     assert!(
-        (moved.y - expected).abs() < 0.01,
-        "the disc moved up: {moved:?}, expected y {expected}"
+        (moved.y - expected).abs() < 1e-4,
+        "the disc follows the pointer: {moved:?}, expected y {expected}"
     );
     assert!((moved.x - 0.8486).abs() < 1e-9);
     // A new map in each frame of the drag (after egui recognises the drag).
@@ -255,4 +255,40 @@ fn keys_close_polygons_and_undo_and_shift_click_sets_a_goal_point() {
     h.key_press(egui::Key::Delete);
     h.step();
     assert_eq!(h.state().state.scene().obstacles.len(), obstacles);
+}
+
+#[test]
+fn pressing_at_a_centre_and_dragging_to_the_rim_also_draws_a_disc() {
+    let mut h = harness();
+    h.run_steps(2);
+    let obstacles = h.state().state.scene().obstacles.len();
+    h.get_by_label("Circle").click();
+    h.step();
+    let view = h.state().workspace_view().expect("laid out");
+    let center = view.to_screen(Point2::new(0.5, 0.2));
+    h.hover_at(center);
+    h.step();
+    press(&h, center, true);
+    h.step();
+    for k in 1..=5 {
+        h.hover_at(center + egui::vec2(6.0 * k as f32, 0.0));
+        h.step();
+    }
+    let rim = center + egui::vec2(30.0, 0.0);
+    press(&h, rim, false);
+    h.step();
+    h.step();
+    let app = h.state();
+    assert_eq!(app.state.scene().obstacles.len(), obstacles + 1);
+    match app.state.scene().obstacles.last() {
+        Some(cspace_collision::Obstacle::Circle(c)) => {
+            assert!((c.center - Point2::new(0.5, 0.2)).norm() < 1e-4);
+            assert!(
+                (c.radius - 30.0 / view.scale()).abs() < 1e-4,
+                "radius {}",
+                c.radius
+            );
+        }
+        other => panic!("expected a disc, got {other:?}"),
+    }
 }
