@@ -53,7 +53,7 @@
 use crate::PlanError;
 use cspace_arm::{JointSpace, PlanarArm};
 use cspace_collision::geometry::segment_point_distance_squared;
-use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World, link_distance};
+use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -424,8 +424,10 @@ impl<'a> MotionValidator<'a> {
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
     near: Vec<Vec<(usize, Point2<f64>, f64)>>,
-    /// Every obstacle's disc, when every obstacle is a disc.
-    discs: Vec<Circle>,
+    /// Per link: every disc with a lower bound of its distance from the link (the distance
+    /// from the base less the disc's radius, the link's reach and the capsule radius), sorted
+    /// by that bound.
+    by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
 }
 
@@ -438,7 +440,8 @@ impl Culling {
         let r = arm.link_radius();
         let mut reach = 0.0;
         let mut near = Vec::new();
-        let discs: Vec<Circle> = world
+        let mut by_gap = Vec::new();
+        let all_discs: Vec<Circle> = world
             .obstacles()
             .iter()
             .filter_map(|o| match o {
@@ -460,10 +463,16 @@ impl Culling {
                 }
             }
             near.push(mine);
+            let mut sorted: Vec<(f64, Circle)> = all_discs
+                .iter()
+                .map(|d| ((d.center - arm.base()).norm() - d.radius - reach - r, *d))
+                .collect();
+            sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+            by_gap.push(sorted);
         }
         Some(Self {
             near,
-            discs,
+            by_gap,
             circles_only,
         })
     }
@@ -486,8 +495,10 @@ impl Culling {
         false
     }
 
-    /// The exact per-link clearances (as [`Exact::link_clearances_into`] for discs), skipping
-    /// the square root of every disc that can't beat the nearest one found so far.
+    /// The exact per-link clearances (as [`Exact::link_clearances_into`] for discs). Each link
+    /// visits the discs by their distance from its reach (closest first) and stops once that
+    /// distance alone exceeds the nearest disc found; of the others it skips the square root
+    /// of every disc that can't beat the nearest one so far.
     #[inline]
     fn clearances_into(&self, arm: &PlanarArm, q: &[f64], out: &mut [f64]) {
         let r = arm.link_radius();
@@ -495,7 +506,10 @@ impl Culling {
             let mid = nalgebra::center(&link.start, &link.end);
             let half = 0.5 * arm.links()[link.index] + r;
             let mut best = f64::INFINITY;
-            for disc in &self.discs {
+            for &(gap, disc) in &self.by_gap[link.index] {
+                if gap >= best {
+                    break;
+                }
                 // The disc is at least |c − mid| − half − radius away from the capsule.
                 let reach = best + half + disc.radius;
                 if (disc.center - mid).norm_squared() > reach * reach {
@@ -504,7 +518,7 @@ impl Culling {
                 let d2 = segment_point_distance_squared(link.start, link.end, disc.center);
                 let within = best + r + disc.radius;
                 if d2 < within * within {
-                    best = link_distance(link.start, link.end, r, disc);
+                    best = (d2.sqrt() - r - disc.radius).max(0.0);
                 }
             }
             *o = best;
