@@ -363,7 +363,7 @@ impl ExplorerApp {
             let (lo, hi) = space.joints()[i].range();
             let mut x = st.configuration()[i];
             if ui
-                .add(egui::Slider::new(&mut x, lo..=hi).text(format!("θ{}", i + 1)))
+                .add(egui::Slider::new(&mut x, lo..=hi).text(format!("θ{i}")))
                 .changed()
             {
                 st.set_joint(i, x);
@@ -425,17 +425,17 @@ impl ExplorerApp {
             ui.horizontal(|ui| {
                 ui.label("slice joints");
                 egui::ComboBox::new("slice-a", "")
-                    .selected_text(format!("θ{}", a + 1))
+                    .selected_text(format!("θ{a}"))
                     .show_ui(ui, |ui| {
                         for j in 0..dof {
-                            ui.selectable_value(&mut a, j, format!("θ{}", j + 1));
+                            ui.selectable_value(&mut a, j, format!("θ{j}"));
                         }
                     });
                 egui::ComboBox::new("slice-b", "")
-                    .selected_text(format!("θ{}", b + 1))
+                    .selected_text(format!("θ{b}"))
                     .show_ui(ui, |ui| {
                         for j in 0..dof {
-                            ui.selectable_value(&mut b, j, format!("θ{}", j + 1));
+                            ui.selectable_value(&mut b, j, format!("θ{j}"));
                         }
                     });
             });
@@ -611,12 +611,12 @@ impl ExplorerApp {
                 .iter()
                 .enumerate()
                 .filter(|(j, _)| *j != a && *j != b)
-                .map(|(j, x)| format!("θ{} = {x:.2}", j + 1))
+                .map(|(j, x)| format!("θ{j} = {x:.2}"))
                 .collect();
             ui.label(format!(
                 "C-space: θ{} across, θ{} up{}{}",
-                a + 1,
-                b + 1,
+                a,
+                b,
                 if fixed.is_empty() {
                     String::new()
                 } else {
