@@ -225,9 +225,10 @@ pub fn task_map(
     let work = Work::start(
         &request.progress,
         width as u64,
-        (width * width) as f64 * 300.0,
+        (width * width) as f64 * 60.0,
         "task-space map",
     );
+    // Pixels are classified without trigonometry (see `classify_two_link`).
     let bar = work.bar();
     let proto = map.clone();
     map.classes
@@ -235,7 +236,7 @@ pub fn task_map(
         .enumerate()
         .for_each(|(row, out)| {
             for (col, cell) in out.iter_mut().enumerate() {
-                *cell = classify_point(checker, arm, proto.pixel_center(row, col));
+                *cell = classify_two_link(checker, arm, proto.pixel_center(row, col));
             }
             if let Some(b) = bar {
                 b.inc(1);
@@ -260,6 +261,44 @@ pub fn classify_point(
             }
         }
         _ => TaskClass::Unreachable,
+    }
+}
+
+/// [`classify_point`] for a 2-link arm without joint limits, without trigonometry: the two
+/// elbow positions are the intersections of the circles of radius `l1` about the base and `l2`
+/// about `p` (the same two configurations inverse kinematics returns), and each link is checked
+/// with [`CollisionChecker::link_collides`]. Reachability uses the same test (and tolerance) as
+/// [`PlanarArm::inverse_kinematics`]. Arms with limits, and points at the base itself, go
+/// through inverse kinematics.
+fn classify_two_link(checker: &dyn CollisionChecker, arm: &PlanarArm, p: Point2<f64>) -> TaskClass {
+    if arm.limits().iter().any(Option::is_some) {
+        return classify_point(checker, arm, p);
+    }
+    let (l1, l2) = (arm.links()[0], arm.links()[1]);
+    let base = arm.base();
+    let d = p - base;
+    let r2 = d.norm_squared();
+    let c = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    const EPS: f64 = 1e-12; // as in inverse_kinematics
+    if !r2.is_finite() || !(-1.0 - EPS..=1.0 + EPS).contains(&c) {
+        return TaskClass::Unreachable;
+    }
+    let r = r2.sqrt();
+    if r < 1e-9 {
+        return classify_point(checker, arm, p);
+    }
+    let a = (l1 * l1 - l2 * l2 + r2) / (2.0 * r);
+    let h = (l1 * l1 - a * a).max(0.0).sqrt();
+    let ex = d / r;
+    let perp = nalgebra::Vector2::new(-ex.y, ex.x) * h;
+    let mid = base + ex * a;
+    let free = |elbow: Point2<f64>| {
+        !checker.link_collides(base, elbow) && !checker.link_collides(elbow, p)
+    };
+    if free(mid + perp) || free(mid - perp) {
+        TaskClass::Free
+    } else {
+        TaskClass::Blocked
     }
 }
 

@@ -251,3 +251,35 @@ fn taskspace_pgm_has_the_stated_size_and_orientation() {
         }
     }
 }
+
+#[test]
+fn every_pixel_matches_inverse_kinematics() {
+    // The raster classifies pixels from the two elbow points without trigonometry; every pixel
+    // must agree with the inverse-kinematics classification.
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let (min, max) = unit();
+    for round in 0..4 {
+        let world = if round == 0 {
+            seed_world()
+        } else {
+            random_world(&mut rng, 2, true, false)
+        };
+        let exact = Exact::new(world.clone());
+        let w = 128;
+        let map = task_map(
+            &exact,
+            &TaskRequest::new(min, max, w).progress(Progress::Hidden),
+        )
+        .expect("map");
+        for r in 0..w {
+            for c in 0..w {
+                let p = map.pixel_center(r, c);
+                assert_eq!(
+                    map.class(r, c),
+                    classify_point(&exact, world.arm(), p),
+                    "({r}, {c})"
+                );
+            }
+        }
+    }
+}
