@@ -3,7 +3,7 @@
 
 use cspace_arm::{AngleConvention, PlanarArm};
 use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
-use cspace_map::{MapRequest, Method, Progress, build_map};
+use cspace_map::{MapRequest, Method, Progress, TaskRequest, build_map, task_map};
 use nalgebra::Point2;
 use std::time::Instant;
 
@@ -69,5 +69,21 @@ fn main() {
                 best * 1e9 / (n * n) as f64
             );
         }
+    }
+    for w in [256usize, 512] {
+        let req = TaskRequest::new(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0), w)
+            .progress(Progress::Hidden);
+        let mut best = f64::INFINITY;
+        for _ in 0..10 {
+            let t = Instant::now();
+            let m = task_map(&exact, &req).expect("task map");
+            best = best.min(t.elapsed().as_secs_f64());
+            std::hint::black_box(m);
+        }
+        println!(
+            "task map exact   {w:5}²: {:9.3} ms ({:.2} ns/pixel)",
+            best * 1e3,
+            best * 1e9 / (w * w) as f64
+        );
     }
 }
