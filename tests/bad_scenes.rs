@@ -568,3 +568,64 @@ fn truncated_or_damaged_roadmaps_are_refused() {
         String::from_utf8_lossy(&ok.stderr)
     );
 }
+
+/// The peak resident memory of `cspace args`, in bytes, sampled from /proc while it runs.
+#[cfg(target_os = "linux")]
+fn peak_rss(args: &[String]) -> (u64, Option<i32>) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cspace"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("the binary starts");
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0u64;
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&status_file) {
+            for line in text.lines() {
+                if let Some(v) = line.strip_prefix("VmHWM:") {
+                    let kb: u64 = v.trim().trim_end_matches("kB").trim().parse().unwrap_or(0);
+                    peak = peak.max(kb * 1024);
+                }
+            }
+        }
+        if let Some(status) = child.try_wait().expect("wait") {
+            return (peak, status.code());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+#[ignore = "bug: --memory-budget bounds only the bit grid: a 16384² map within a 64 MiB budget peaks at several times that (the PGM alone is 256 MiB)"]
+fn bug_memory_budget_bounds_the_whole_run() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("out");
+    let budget: u64 = 64 << 20;
+    let (peak, code) = peak_rss(&s(&[
+        "map",
+        SEED,
+        "--resolution",
+        "16384",
+        "--task-resolution",
+        "64",
+        "--memory-budget",
+        "64MiB",
+        "--out",
+        &out.to_string_lossy(),
+    ]));
+    // Refused (exit 2, nothing written), or done within the budget plus the program itself.
+    if code == Some(2) {
+        assert!(files_in(&out).is_empty());
+        return;
+    }
+    assert_eq!(code, Some(0));
+    assert!(
+        peak <= budget + (64 << 20),
+        "peak resident memory {} MiB with a budget of {} MiB",
+        peak >> 20,
+        budget >> 20
+    );
+}
