@@ -106,10 +106,12 @@ fn gif_frames(path: &Path) -> usize {
     use image::AnimationDecoder;
     let f = std::io::BufReader::new(std::fs::File::open(path).expect("gif"));
     let decoder = image::codecs::gif::GifDecoder::new(f).expect("a GIF");
-    decoder
-        .into_frames()
-        .map(|f| f.expect("a decodable frame"))
-        .count()
+    let mut n = 0;
+    for frame in decoder.into_frames() {
+        frame.expect("a decodable frame");
+        n += 1;
+    }
+    n
 }
 
 fn load(file: &Path) -> Scene {

@@ -250,14 +250,14 @@ enum Mutation {
 fn mutation() -> impl Strategy<Value = Mutation> {
     let at = any::<usize>();
     prop_oneof![
-        (at.clone(), 1..40usize).prop_map(|(at, len)| Mutation::Delete { at, len }),
-        (at.clone(), any::<usize>()).prop_map(|(at, token)| Mutation::Insert { at, token }),
-        (at.clone(), 1..12usize, any::<usize>()).prop_map(|(at, len, token)| Mutation::Replace {
+        (at, 1..40usize).prop_map(|(at, len)| Mutation::Delete { at, len }),
+        (at, any::<usize>()).prop_map(|(at, token)| Mutation::Insert { at, token }),
+        (at, 1..12usize, any::<usize>()).prop_map(|(at, len, token)| Mutation::Replace {
             at,
             len,
             token
         }),
-        (at.clone(), 1..200usize).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
+        (at, 1..200usize).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
         (at, any::<u8>()).prop_map(|(at, value)| Mutation::Byte { at, value }),
     ]
 }
@@ -517,7 +517,7 @@ fn toml_of(g: &Gen) -> String {
     // says to keep them raw (1 in 10: out-of-limit refusals).
     let fit = |q: &[f64]| -> Vec<f64> {
         match &g.limits {
-            Some(l) if g.seed % 10 != 0 => q
+            Some(l) if !g.seed.is_multiple_of(10) => q
                 .iter()
                 .zip(l.iter().cycle())
                 .map(|(&a, &(lo, hi))| lo + (a + 7.0) / 14.0 * (hi - lo))
@@ -642,7 +642,7 @@ fn pipeline(scene: &Scene, seed: u64) -> Result<(), TestCaseError> {
     };
     match result {
         Ok(path) => {
-            prop_assert!(path.configs.len() >= 1);
+            prop_assert!(!path.configs.is_empty());
             prop_assert!(space.distance(&path.configs[0], start) < 1e-9);
             if let Goal::Config(goal) = &query.goal {
                 prop_assert!(space.distance(path.configs.last().expect("end"), goal) < 1e-9);
