@@ -180,7 +180,10 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
         seed: 0,
     };
     let (path, _) = smooth_answer(&exact, &roadmap, answer, &smoothing).expect("smooth");
-    eprintln!("seed scene: PRM {:.4} rad, grid (512²) {:.4} rad", path.length, grid.length);
+    eprintln!(
+        "seed scene: PRM {:.4} rad, grid (512²) {:.4} rad",
+        path.length, grid.length
+    );
     assert!(
         path.length <= 1.05 * grid.length,
         "PRM {} vs grid {}",
