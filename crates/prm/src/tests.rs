@@ -878,3 +878,44 @@ fn culled_clearances_are_lower_bounds_and_culled_answers_equal_the_checker() {
         assert!(equal * 2 > 2000 * d, "{equal}");
     }
 }
+
+#[test]
+fn tiny_roadmaps_and_mismatched_arms() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world);
+    for samples in [1, 2, 5] {
+        let mut roadmap = build_roadmap(
+            &exact,
+            &PrmParams {
+                samples,
+                k: 10,
+                ..PrmParams::default()
+            },
+        )
+        .expect("roadmap");
+        assert_eq!(roadmap.node_count(), samples);
+        assert!(roadmap.edge_count() <= samples * (samples - 1) / 2);
+        match query(&mut roadmap, &exact, &SEED_START, &SEED_GOAL) {
+            Ok(a) => assert_eq!(dense_collisions(exact.world(), &a.path), (0, 0)),
+            Err(PlanError::NoPath { nodes, .. }) => assert_eq!(nodes, samples),
+            Err(e) => panic!("{e}"),
+        }
+        assert_eq!(
+            roadmap.node_count(),
+            samples,
+            "query nodes are removed again"
+        );
+    }
+    let mut roadmap = build_roadmap(
+        &exact,
+        &PrmParams {
+            samples: 50,
+            ..PrmParams::default()
+        },
+    )
+    .expect("roadmap");
+    let seven = Exact::new(clutter7_world());
+    let err = query(&mut roadmap, &seven, &[0.0; 7], &[1.0; 7]).expect_err("7 joints");
+    assert!(matches!(err, PlanError::SpaceMismatch { .. }), "{err}");
+    assert_eq!(err.exit_code(), 2);
+}
