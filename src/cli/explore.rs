@@ -15,5 +15,5 @@ pub struct ExploreArgs {
 /// Runs `cspace explore`: opens the window, or says clearly why it cannot.
 pub fn run(args: ExploreArgs) -> CliResult {
     let loaded = load_scene(args.scene.as_deref())?;
-    cspace_explorer::run(loaded.scene, loaded.path).map_err(|e| failed(e))
+    cspace_explorer::run(loaded.scene, loaded.path).map_err(failed)
 }
