@@ -629,3 +629,123 @@ fn bug_memory_budget_bounds_the_whole_run() {
         budget >> 20
     );
 }
+
+/// Runs `cspace args` under `sh` with the address space capped at `vmem_mib` MiB (so that a
+/// runaway allocation fails instead of swapping the machine) and kills it after `limit`.
+/// Returns the exit code (`None` when killed by a signal or by the time limit) and stderr.
+#[cfg(target_os = "linux")]
+fn run_capped(
+    args: &[&str],
+    limit: std::time::Duration,
+    vmem_mib: u64,
+) -> (Option<i32>, String, bool) {
+    use std::io::Read;
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {}; exec \"$0\" \"$@\"", vmem_mib * 1024))
+        .arg(env!("CARGO_BIN_EXE_cspace"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("sh runs");
+    let started = std::time::Instant::now();
+    let mut timed_out = false;
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if started.elapsed() > limit {
+            child.kill().expect("kill");
+            timed_out = true;
+            break child.wait().expect("reaped");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let mut stderr = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        let _ = e.read_to_string(&mut stderr);
+    }
+    (status.code(), stderr, timed_out)
+}
+
+/// A flag value far beyond any sensible bound must be refused up front (exit 2, the flag and
+/// its limit named), not crash, abort or run for ever.
+#[cfg(target_os = "linux")]
+fn refused_up_front(args: &[&str], words: &[&str]) {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("out");
+    let mut full: Vec<&str> = args.to_vec();
+    let o = out.to_string_lossy().into_owned();
+    full.extend_from_slice(&["--out", &o]);
+    let (code, stderr, timed_out) = run_capped(&full, std::time::Duration::from_secs(60), 4096);
+    assert!(
+        !timed_out,
+        "`cspace {}` still ran after 60 s",
+        full.join(" ")
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(code, Some(2), "exit {code:?}: {stderr}");
+    for w in words {
+        assert!(stderr.contains(w), "stderr lacks `{w}`: {stderr}");
+    }
+    assert!(files_in(&out).is_empty());
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+#[ignore = "bug: plan --k 18446744073709551615 panics (capacity overflow, exit 101): k has no upper bound"]
+fn bug_huge_k_is_refused() {
+    refused_up_front(
+        &[
+            "plan",
+            SEED,
+            "--k",
+            "18446744073709551615",
+            "--samples",
+            "50",
+            "--frames",
+            "2",
+        ],
+        &["k", "at most"],
+    );
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+#[ignore = "bug: plan --smoothing 18446744073709551615 runs for ever: the shortcut iterations have no upper bound"]
+fn bug_huge_smoothing_is_refused() {
+    refused_up_front(
+        &[
+            "plan",
+            SEED,
+            "--samples",
+            "50",
+            "--smoothing",
+            "18446744073709551615",
+            "--frames",
+            "2",
+        ],
+        &["--smoothing", "at most"],
+    );
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+#[ignore = "bug: plan --planner grid --grid-resolution 65536 aborts allocating 32 GiB for A*: the memory guard covers only the bit grid"]
+fn bug_huge_grid_planner_is_refused() {
+    refused_up_front(
+        &[
+            "plan",
+            SEED,
+            "--planner",
+            "grid",
+            "--grid-resolution",
+            "65536",
+            "--frames",
+            "2",
+        ],
+        &["--grid-resolution", "memory"],
+    );
+}
