@@ -749,3 +749,25 @@ fn bug_huge_grid_planner_is_refused() {
         &["--grid-resolution", "memory"],
     );
 }
+
+#[test]
+#[cfg(target_os = "linux")]
+#[ignore = "bug: Scene::load checks MAX_FILE_BYTES on the metadata only: `check /dev/zero` reads until memory runs out"]
+fn bug_endless_scene_file_is_cut_at_the_size_limit() {
+    // /dev/zero reports a length of 0 and never ends; the read itself must stop at the limit.
+    let (code, stderr, timed_out) = run_capped(
+        &["check", "/dev/zero"],
+        std::time::Duration::from_secs(60),
+        1024,
+    );
+    assert!(!timed_out, "still reading after 60 s");
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("/dev/zero") && stderr.contains("(file)"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(&cspace::scene::MAX_FILE_BYTES.to_string()),
+        "the refusal should name the size limit, not run out of memory: {stderr}"
+    );
+}
