@@ -156,6 +156,7 @@ struct FlagCase {
 
 const SEED: &str = "scenes/seed.toml";
 const THREE: &str = "scenes/three-link.toml";
+const LIMITS: &str = "scenes/limits.toml";
 const ONE: &str = "tests/bad-scenes/one-link-arm.toml";
 
 const fn flag(args: &'static [&'static str], words: &'static [&'static str]) -> FlagCase {
@@ -232,6 +233,16 @@ const FLAG_CASES: &[FlagCase] = &[
         bug: Some("show --circles 50 is refused as `--depth 50 is too deep`: it names a flag show does not have"),
     },
     flag(&["demo", SEED, "--resolution", "1", "--out", "{out}"], &["--resolution 1", "allowed 2"]),
+    FlagCase {
+        args: &["check", LIMITS, "--theta", "3,0"],
+        words: &["--theta", "3", "outside joint 0's limits"],
+        bug: Some("check --theta outside the joint limits is answered as if the arm could get there"),
+    },
+    FlagCase {
+        args: &["show", LIMITS, "--theta", "3,0", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
+        words: &["--theta", "3", "outside joint 0's limits"],
+        bug: Some("show --theta outside the joint limits draws the arm where it cannot go"),
+    },
     flag(&["map", ONE, "--resolution", "16", "--out", "{out}"], &["1-joint arm", "2 or more joints"]),
     flag(&["show", ONE, "--resolution", "16", "--out", "{out}"], &["1-joint arm", "2 or more joints"]),
     flag(&["demo", ONE, "--samples", "20", "--resolution", "16", "--out", "{out}"], &["1-joint arm", "2 or more joints"]),
@@ -447,6 +458,13 @@ fn bug_demo_start_in_collision_writes_nothing() {
 #[ignore = "bug: demo writes the map files before finding the goal in collision"]
 fn bug_demo_goal_in_collision_writes_nothing() {
     scene_bug("goal-in-collision.toml", |r| matches!(r, Demo));
+}
+
+#[test]
+#[ignore = "bug: check and show accept a --theta outside the joint limits"]
+fn bug_theta_outside_the_limits_is_refused() {
+    flag_bug(&["check", LIMITS, "--theta"]);
+    flag_bug(&["show", LIMITS, "--theta"]);
 }
 
 #[test]
