@@ -27,6 +27,8 @@ fn main() {
         ("per-cell exact", &exact, Method::PerCell),
         ("per-cell tree", &tree, Method::PerCell),
     ];
+    // `--overhead`: a checker that never reports a hit, named like the tree so the map takes the
+    // same path; it measures the per-cell loop and dynamic-call overhead alone.
     struct Never(World);
     impl CollisionChecker for Never {
         fn name(&self) -> &'static str {
