@@ -243,8 +243,8 @@ fn no_obstacles_all_free_and_base_covered_all_collide() {
 #[test]
 fn a_small_disc_blocks_the_rows_geometry_says() {
     // Disc of radius 0.02 at 0.15 from the base along +x: link 1 (length 0.25) touches it iff
-    // |θ1| ≤ asin(0.02 / 0.15). Link 2 from any elbow that misses cannot reach it... except
-    // near those rows, so check the rows hit by link 1 are full and the row θ1 = π/2 is empty.
+    // |θ1| ≤ asin(0.02 / 0.15), and then the whole row collides. Outside that band link 2 hits
+    // it only for some θ2, so those rows are never full; a few cells are checked by hand.
     let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
         .expect("arm")
         .with_convention(AngleConvention::Absolute);
