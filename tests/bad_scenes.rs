@@ -7,8 +7,8 @@
 //! bad command-line values on a valid scene, and the roadmap cases build their files in a
 //! temporary folder with `cspace plan --save-roadmap` first.
 //!
-//! Rows with `bug: Some(..)` are known bugs: the green suite skips them and each has its own
-//! `#[ignore = "bug: ..."]` test below that fails until the bug is fixed.
+//! Rows with `bug: Some(..)` were bugs when the corpus was written (the text says what went
+//! wrong); each has its own regression test below, named `bug_…`, which must stay green.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -437,62 +437,52 @@ fn flag_bug(first_args: &[&str]) {
 }
 
 #[test]
-#[ignore = "bug: plan's start-in-collision error does not name the field path query.start"]
 fn bug_plan_start_in_collision_names_query_start() {
     scene_bug("start-in-collision.toml", |r| matches!(r, Plan));
 }
 
 #[test]
-#[ignore = "bug: plan's goal-in-collision error does not name the field path query.goal"]
 fn bug_plan_goal_in_collision_names_query_goal() {
     scene_bug("goal-in-collision.toml", |r| matches!(r, Plan));
 }
 
 #[test]
-#[ignore = "bug: demo writes the map files before finding the start in collision"]
 fn bug_demo_start_in_collision_writes_nothing() {
     scene_bug("start-in-collision.toml", |r| matches!(r, Demo));
 }
 
 #[test]
-#[ignore = "bug: demo writes the map files before finding the goal in collision"]
 fn bug_demo_goal_in_collision_writes_nothing() {
     scene_bug("goal-in-collision.toml", |r| matches!(r, Demo));
 }
 
 #[test]
-#[ignore = "bug: check and show accept a --theta outside the joint limits"]
 fn bug_theta_outside_the_limits_is_refused() {
     flag_bug(&["check", LIMITS, "--theta"]);
     flag_bug(&["show", LIMITS, "--theta"]);
 }
 
 #[test]
-#[ignore = "bug: map and show refuse a 1-link arm without naming the scene file"]
 fn bug_one_link_figures_error_names_the_file() {
     scene_bug("one-link-arm.toml", |r| matches!(r, Figures));
 }
 
 #[test]
-#[ignore = "bug: plan on a 1-link arm writes path.json, then refuses the figures with exit 2"]
 fn bug_one_link_plan_writes_nothing_or_everything() {
     scene_bug("one-link-arm.toml", |r| matches!(r, Plan));
 }
 
 #[test]
-#[ignore = "bug: demo --samples 0 writes the map files before validating the planning parameters"]
 fn bug_demo_samples_zero_writes_nothing() {
     flag_bug(&["demo", SEED, "--samples", "0"]);
 }
 
 #[test]
-#[ignore = "bug: --grid-resolution 1 is refused without naming the flag"]
 fn bug_grid_resolution_error_names_the_flag() {
     flag_bug(&["plan", SEED, "--planner", "grid", "--grid-resolution"]);
 }
 
 #[test]
-#[ignore = "bug: show --circles 50 is refused as `--depth 50`"]
 fn bug_show_circles_error_names_the_flag() {
     flag_bug(&["show", SEED, "--circles"]);
 }
@@ -652,7 +642,6 @@ fn peak_rss(args: &[String]) -> (u64, Option<i32>) {
 
 #[test]
 #[cfg(target_os = "linux")]
-#[ignore = "bug: --memory-budget bounds only the bit grid: a 16384² map within a 64 MiB budget peaks at several times that (the PGM alone is 256 MiB)"]
 fn bug_memory_budget_bounds_the_whole_run() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("out");
@@ -748,7 +737,6 @@ fn refused_up_front(args: &[&str], words: &[&str]) {
 
 #[test]
 #[cfg(target_os = "linux")]
-#[ignore = "bug: plan --k 18446744073709551615 panics (capacity overflow, exit 101): k has no upper bound"]
 fn bug_huge_k_is_refused() {
     refused_up_front(
         &[
@@ -767,7 +755,6 @@ fn bug_huge_k_is_refused() {
 
 #[test]
 #[cfg(target_os = "linux")]
-#[ignore = "bug: plan --smoothing 18446744073709551615 runs for ever: the shortcut iterations have no upper bound"]
 fn bug_huge_smoothing_is_refused() {
     refused_up_front(
         &[
@@ -786,7 +773,6 @@ fn bug_huge_smoothing_is_refused() {
 
 #[test]
 #[cfg(target_os = "linux")]
-#[ignore = "bug: plan --planner grid --grid-resolution 65536 aborts allocating 32 GiB for A*: the memory guard covers only the bit grid"]
 fn bug_huge_grid_planner_is_refused() {
     refused_up_front(
         &[
@@ -805,7 +791,6 @@ fn bug_huge_grid_planner_is_refused() {
 
 #[test]
 #[cfg(target_os = "linux")]
-#[ignore = "bug: Scene::load checks MAX_FILE_BYTES on the metadata only: `check /dev/zero` reads until memory runs out"]
 fn bug_endless_scene_file_is_cut_at_the_size_limit() {
     // /dev/zero reports a length of 0 and never ends; the read itself must stop at the limit.
     let (code, stderr, timed_out) = run_capped(

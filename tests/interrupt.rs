@@ -350,7 +350,6 @@ fn a_command_never_writes_over_its_own_scene() {
 }
 
 #[test]
-#[ignore = "bug: a refused own-input output is found only when that file's turn comes: the outputs before it are already written"]
 fn a_refused_own_input_writes_nothing() {
     for (args, name) in OWN_OUTPUT_CASES {
         let tmp = tempfile::tempdir().expect("tmp");
@@ -460,7 +459,6 @@ fn plan_never_saves_a_roadmap_over_its_inputs() {
 }
 
 #[test]
-#[ignore = "bug: plan --save-roadmap OUT/path.json --out OUT saves the roadmap, then path.json replaces it: the roadmap is lost"]
 fn a_saved_roadmap_is_never_replaced_by_an_output() {
     let tmp = tempfile::tempdir().expect("tmp");
     let out = tmp.path().join("out");

@@ -34,10 +34,10 @@ pub struct CheckArgs {
 pub const MAX_DEPTH: u32 = 20;
 
 /// Checks a user-given tree depth.
-pub fn check_depth(depth: u32) -> CliResult<u32> {
+pub fn check_depth(depth: u32, flag: &str) -> CliResult<u32> {
     if depth > MAX_DEPTH {
         return Err(bad_input(format!(
-            "--depth {depth} is too deep: allowed 0 to {MAX_DEPTH} (a leaf is then L/2^{MAX_DEPTH} long)"
+            "{flag} {depth} is too deep: allowed 0 to {MAX_DEPTH} (a leaf is then L/2^{MAX_DEPTH} long)"
         )));
     }
     Ok(depth)
@@ -85,7 +85,7 @@ pub fn run(args: CheckArgs) -> CliResult {
         args.theta.as_ref().map(|a| a.0.as_slice()),
         "--theta",
     )?;
-    let depth = check_depth(args.depth)?;
+    let depth = check_depth(args.depth, "--depth")?;
     let world = loaded.scene.world();
     let exact = Exact::new(world.clone());
     let exact_report = exact.report(&q);

@@ -64,6 +64,7 @@ pub fn configuration(
             loaded.label()
         )));
     }
+    loaded.scene.check_configuration(flag, &q).or_bad_input()?;
     Ok(q)
 }
 

@@ -63,7 +63,7 @@ pub fn run(args: CompareArgs) -> CliResult {
             args.samples
         )));
     }
-    let depth = check_depth(args.depth)?;
+    let depth = check_depth(args.depth, "--depth")?;
     let loaded = load_scene(args.scene.as_deref())?;
     let world = loaded.scene.world();
     let arm = world.arm().clone();

@@ -3,13 +3,14 @@
 
 use super::common::{fmt_angles, load_scene};
 use super::error::CliResult;
-use super::map::write_map_outputs;
+use super::map::{MAP_OUTPUTS, write_map_outputs};
 use super::maps::{build_maps, checker, slice_for};
 use super::output::OutDir;
 use super::plan::{
-    EdgeChoice, PlanOptions, PlannerChoice, plan_scene, scene_query, write_path_outputs,
+    EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_scene, precheck, scene_query,
+    write_path_outputs,
 };
-use super::show::write_show_outputs;
+use super::show::{SHOW_OUTPUTS, write_show_outputs};
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
 use cspace_map::DEFAULT_MEMORY_BUDGET;
@@ -41,12 +42,37 @@ pub fn run(args: DemoArgs) -> CliResult {
     let loaded = load_scene(args.scene.as_deref())?;
     let scene = &loaded.scene;
     let (start, _) = scene_query(&loaded)?;
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+    if !(2..=super::plan::MAX_GRID_RESOLUTION).contains(&args.resolution) {
+        return Err(super::error::bad_input(format!(
+            "--resolution {}: allowed 2 to {} samples per joint",
+            args.resolution,
+            super::plan::MAX_GRID_RESOLUTION
+        )));
+    }
+    let options = PlanOptions {
+        planner: PlannerChoice::Prm,
+        samples: args.samples,
+        k: 10,
+        seed: args.seed,
+        edges: EdgeChoice::Certified,
+        resolution: cspace_prm::EdgeMode::DEFAULT_RESOLUTION,
+        max_draws: None,
+        smoothing: 200,
+        grid_resolution: args.resolution,
+    };
+    precheck(&loaded, &options)?;
+    let outputs: Vec<&str> = MAP_OUTPUTS
+        .iter()
+        .chain(&SHOW_OUTPUTS)
+        .chain(&PATH_OUTPUTS)
+        .copied()
+        .collect();
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &outputs)?;
     let world = scene.world();
     let mut rows: Vec<(String, String, f64)> = Vec::new();
 
     // Maps.
-    let slice = slice_for(scene, None, None, &start)?;
+    let slice = slice_for(&loaded, None, None, &start)?;
     let exact = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
     let maps = build_maps(
         scene,
@@ -96,17 +122,6 @@ pub fn run(args: DemoArgs) -> CliResult {
     ));
 
     // The PRM plan, certified edges.
-    let options = PlanOptions {
-        planner: PlannerChoice::Prm,
-        samples: args.samples,
-        k: 10,
-        seed: args.seed,
-        edges: EdgeChoice::Certified,
-        resolution: cspace_prm::EdgeMode::DEFAULT_RESOLUTION,
-        max_draws: None,
-        smoothing: 200,
-        grid_resolution: args.resolution,
-    };
     let planned = plan_scene(&loaded, &options, None)?;
     let s = planned.stats;
     rows.push((

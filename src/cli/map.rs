@@ -4,7 +4,7 @@ use super::args::{Angles, JointPair, parse_angles, parse_bytes, parse_pair};
 use super::check::check_depth;
 use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{Maps, SliceChoice, build_maps, checker, slice_for};
+use super::maps::{MAX_RESOLUTION, Maps, SliceChoice, build_maps, checker, slice_for};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
@@ -49,6 +49,18 @@ pub struct MapArgs {
     pub out: PathBuf,
 }
 
+/// The files `cspace map` writes (SVGs on request).
+pub const MAP_OUTPUTS: [&str; 8] = [
+    "cspace.png",
+    "taskspace.png",
+    "taskspace-sweep.png",
+    "cspace.pgm",
+    "taskspace.pgm",
+    "map.json",
+    "cspace.svg",
+    "taskspace.svg",
+];
+
 /// Figure size in pixels.
 const FIGURE: (u32, u32) = (820, 760);
 
@@ -56,7 +68,7 @@ const FIGURE: (u32, u32) = (820, 760);
 pub fn run(args: MapArgs) -> CliResult {
     let loaded = load_scene(args.scene.as_deref())?;
     let scene = &loaded.scene;
-    let depth = check_depth(args.depth)?;
+    let depth = check_depth(args.depth, "--depth")?;
     let world = scene.world();
     let dof = scene.arm.dof();
     let home = scene
@@ -65,12 +77,37 @@ pub fn run(args: MapArgs) -> CliResult {
         .map(|q| q.start.clone())
         .unwrap_or_else(|| vec![0.0; dof]);
     let slice = slice_for(
-        scene,
+        &loaded,
         args.slice.as_ref().map(|p| p.0.as_slice()),
         args.at.as_ref().map(|a| a.0.as_slice()),
         &home,
     )?;
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &MAP_OUTPUTS)?;
+    // The guard of the map crate counts the bit grid (and says so when the grid alone is too
+    // big); the PGM adds a byte per cell.
+    if !(2..=MAX_RESOLUTION).contains(&args.resolution) {
+        return Err(super::error::bad_input(format!(
+            "--resolution {}: allowed 2 to {MAX_RESOLUTION} samples per joint",
+            args.resolution
+        )));
+    }
+    let cells = (args.resolution as u128).saturating_mul(args.resolution as u128);
+    let bits = cspace_map::CspaceMap::bytes_needed(args.resolution, 2);
+    let needed = cells + bits;
+    if bits > args.memory_budget {
+        return Err(super::error::bad_input(cspace_map::MapError::OverBudget {
+            needed: bits,
+            budget: args.memory_budget,
+        }));
+    }
+    if needed > args.memory_budget {
+        return Err(super::error::bad_input(format!(
+            "--resolution {}: the map and its PGM would need {}, more than the memory budget of {}: lower --resolution or raise --memory-budget",
+            args.resolution,
+            cspace_map::human_bytes(needed),
+            cspace_map::human_bytes(args.memory_budget)
+        )));
+    }
     let check = checker(world.clone(), args.backend, depth);
     let maps = build_maps(
         scene,

@@ -1,5 +1,6 @@
 //! Building the C-space and task-space maps for the CLI.
 
+use super::common::LoadedScene;
 use super::error::{CliResult, OrBadInput, bad_input};
 use cspace_collision::{Backend, CircleTree, CollisionChecker, Exact, Parry, World};
 use cspace_map::{CspaceMap, MapRequest, TaskMap, TaskRequest, build_map, task_map};
@@ -26,12 +27,13 @@ pub struct SliceChoice {
 /// The slice for an arm: none for a 2-link arm without `--slice`, else through `joints`
 /// (default 0,1) at `at` (default: the given configuration).
 pub fn slice_for(
-    scene: &Scene,
+    loaded: &LoadedScene,
     joints: Option<&[usize]>,
     at: Option<&[f64]>,
     default_at: &[f64],
 ) -> CliResult<Option<SliceChoice>> {
-    let dof = scene.arm.dof();
+    let dof = loaded.scene.arm.dof();
+    let label = loaded.label();
     if joints.is_none() && at.is_some() {
         return Err(bad_input(
             "--at needs --slice i,j (which two joints the map shows)",
@@ -40,15 +42,15 @@ pub fn slice_for(
     let joints = match joints {
         None if dof == 2 => return Ok(None),
         None if dof == 1 => {
-            return Err(bad_input(
-                "a 1-joint arm has a 1-D C-space: the 2-D map and figures need 2 or more joints",
-            ));
+            return Err(bad_input(format!(
+                "{label}: a 1-joint arm has a 1-D C-space: the 2-D map and figures need 2 or more joints"
+            )));
         }
         None => [0, 1],
         Some([i, j]) => [*i, *j],
         Some(other) => {
             return Err(bad_input(format!(
-                "--slice takes two joint indices like 0,1, got {} value(s)",
+                "{label}: --slice takes two joint indices like 0,1, got {} value(s)",
                 other.len()
             )));
         }
@@ -56,18 +58,20 @@ pub fn slice_for(
     for j in joints {
         if j >= dof {
             return Err(bad_input(format!(
-                "--slice: joint {j} does not exist: the arm has joints 0 to {}",
+                "{label}: --slice: joint {j} does not exist: the arm has joints 0 to {}",
                 dof - 1
             )));
         }
     }
     if joints[0] == joints[1] {
-        return Err(bad_input("--slice: the two joints must differ"));
+        return Err(bad_input(format!(
+            "{label}: --slice: the two joints must differ"
+        )));
     }
     let at = at.unwrap_or(default_at).to_vec();
     if at.len() != dof {
         return Err(bad_input(format!(
-            "--at: got {} angle(s), the arm has {dof} joints (the sliced joints' entries are ignored)",
+            "{label}: --at: got {} angle(s), the arm has {dof} joints (the sliced joints' entries are ignored)",
             at.len()
         )));
     }

@@ -42,13 +42,45 @@ pub struct OutDir {
     inputs: Vec<PathBuf>,
 }
 
+/// The canonical form of `p`, also for a file that does not exist yet (its folder
+/// canonicalised, its name kept).
 fn canonical_or_same(p: &Path) -> PathBuf {
-    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+    if let Ok(c) = std::fs::canonicalize(p) {
+        return c;
+    }
+    match (p.parent(), p.file_name()) {
+        (Some(dir), Some(name)) => {
+            let dir = if dir.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                dir
+            };
+            std::fs::canonicalize(dir)
+                .map(|d| d.join(name))
+                .unwrap_or_else(|_| p.to_path_buf())
+        }
+        _ => p.to_path_buf(),
+    }
+}
+
+/// Whether `a` and `b` name the same file (existing or not).
+pub fn same_path(a: &Path, b: &Path) -> bool {
+    canonical_or_same(a) == canonical_or_same(b)
 }
 
 impl OutDir {
-    /// The folder `dir` (created if missing) guarding the given input files.
-    pub fn new(dir: &Path, inputs: &[Option<&Path>]) -> CliResult<Self> {
+    /// The folder `dir` (created if missing) guarding the given input files; refuses at once,
+    /// before any work, when one of the `outputs` this command will write is an input.
+    pub fn new(dir: &Path, inputs: &[Option<&Path>], outputs: &[&str]) -> CliResult<Self> {
+        for name in outputs {
+            let path = dir.join(name);
+            if inputs.iter().flatten().any(|i| same_path(i, &path)) {
+                return Err(bad_input(format!(
+                    "refusing to write {}: it is an input of this command (choose another --out)",
+                    path.display()
+                )));
+            }
+        }
         if dir.exists() && !dir.is_dir() {
             return Err(bad_input(format!(
                 "--out {}: exists and is not a folder",
@@ -63,19 +95,14 @@ impl OutDir {
         }
         Ok(Self {
             dir: dir.to_path_buf(),
-            inputs: inputs
-                .iter()
-                .flatten()
-                .map(|p| canonical_or_same(p))
-                .collect(),
+            inputs: inputs.iter().flatten().map(|p| p.to_path_buf()).collect(),
         })
     }
 
     /// The path of output `name`, refusing one that is an input of this run.
     pub fn path(&self, name: &str) -> CliResult<PathBuf> {
         let path = self.dir.join(name);
-        let canon = canonical_or_same(&path);
-        if self.inputs.contains(&canon) {
+        if self.inputs.iter().any(|i| same_path(i, &path)) {
             return Err(bad_input(format!(
                 "refusing to write {}: it is an input of this command",
                 path.display()

@@ -3,7 +3,7 @@
 use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliError, CliResult, OrBadInput, bad_input};
 use super::maps::{SliceChoice, slice_for};
-use super::output::OutDir;
+use super::output::{OutDir, same_path};
 use clap::Args;
 use cspace_collision::{CollisionChecker, Exact};
 use cspace_map::{CspaceMap, MapRequest, Progress, build_map, grid_astar};
@@ -141,6 +141,67 @@ pub fn scene_query(loaded: &LoadedScene) -> CliResult<(Vec<f64>, Goal)> {
     Ok((query.start.clone(), query.goal.clone()))
 }
 
+/// The files `cspace plan` writes.
+pub const PATH_OUTPUTS: [&str; 4] = [
+    "path.json",
+    "cspace-path.png",
+    "workspace-path.png",
+    "path.gif",
+];
+
+/// Largest `--grid-resolution`: the grid planner's A* keeps about 40 bytes per cell.
+pub const MAX_GRID_RESOLUTION: usize = 4096;
+
+/// Most `--smoothing` shortcut attempts.
+pub const MAX_SMOOTHING: usize = 1_000_000;
+
+/// Checks everything about a planning run that can be checked before any work or output: the
+/// parameters, the query (start and goal collision-free, named by their field paths), and that
+/// the path figures can be drawn for this arm.
+pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
+    let label = loaded.label();
+    if !(2..=MAX_GRID_RESOLUTION).contains(&options.grid_resolution) {
+        return Err(bad_input(format!(
+            "--grid-resolution {}: must be at least 2 and at most {MAX_GRID_RESOLUTION} \
+             (the grid planner needs about 40 bytes of memory per cell)",
+            options.grid_resolution
+        )));
+    }
+    if options.smoothing > MAX_SMOOTHING {
+        return Err(bad_input(format!(
+            "--smoothing {}: at most {MAX_SMOOTHING} shortcut attempts",
+            options.smoothing
+        )));
+    }
+    if options.planner != PlannerChoice::Grid {
+        prm_params(options, Planner::Prm)
+            .validate()
+            .map_err(|e| plan_error(e, "parameters"))?;
+    }
+    let (start, goal) = scene_query(loaded)?;
+    let exact = Exact::new(loaded.scene.world());
+    let mut ends = vec![(cspace_prm::End::Start, start.clone())];
+    if let Goal::Config(g) = &goal {
+        ends.push((cspace_prm::End::Goal, g.clone()));
+    }
+    for (end, q) in ends {
+        let report = exact.report(&q);
+        if report.collides() {
+            return Err(plan_error(
+                PlanError::InCollision {
+                    end,
+                    config: q,
+                    contacts: report.contacts,
+                },
+                &format!("{label}: query.{end}"),
+            ));
+        }
+    }
+    // The figures need a 2-D C-space (a slice for longer arms).
+    slice_for(loaded, None, None, &start)?;
+    Ok(())
+}
+
 fn prm_params(options: &PlanOptions, planner: Planner) -> PrmParams {
     PrmParams {
         planner,
@@ -177,23 +238,6 @@ fn plan_grid(
             "{label}: the grid planner plans on the 2-D C-space map of a 2-joint arm; this arm has {} joints: use --planner prm",
             loaded.scene.arm.dof()
         )));
-    }
-    for (what, q) in [("start", start), ("goal", goal.as_slice())] {
-        let report = exact.report(q);
-        if report.collides() {
-            return Err(plan_error(
-                PlanError::InCollision {
-                    end: if what == "start" {
-                        cspace_prm::End::Start
-                    } else {
-                        cspace_prm::End::Goal
-                    },
-                    config: q.to_vec(),
-                    contacts: report.contacts,
-                },
-                &label,
-            ));
-        }
     }
     let t = Instant::now();
     let map = build_map(
@@ -240,6 +284,7 @@ fn plan_grid(
 }
 
 /// Plans the scene's query with the chosen planner, on a loaded roadmap when one is given.
+/// Call [`precheck`] first: it checks the parameters and the query.
 pub fn plan_scene(
     loaded: &LoadedScene,
     options: &PlanOptions,
@@ -273,22 +318,6 @@ pub fn plan_scene(
                 .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?
         }
         None => {
-            // Check the query before sampling, so that a bad query fails at once.
-            if let Goal::Config(g) = &goal {
-                for (end, q) in [(cspace_prm::End::Start, &start), (cspace_prm::End::Goal, g)] {
-                    let report = exact.report(q);
-                    if report.collides() {
-                        return Err(plan_error(
-                            PlanError::InCollision {
-                                end,
-                                config: q.clone(),
-                                contacts: report.contacts,
-                            },
-                            &label,
-                        ));
-                    }
-                }
-            }
             let mut r = build_roadmap(checker, &params).map_err(|e| plan_error(e, &label))?;
             r.set_fingerprint(loaded.scene.fingerprint());
             r
@@ -330,7 +359,7 @@ pub fn plan_scene(
 /// The 2-D map a path is drawn on: the full map of a 2-joint arm, or the slice through joints
 /// 0 and 1 at the path's start.
 pub fn path_map(loaded: &LoadedScene, resolution: usize, start: &[f64]) -> CliResult<CspaceMap> {
-    let slice: Option<SliceChoice> = slice_for(&loaded.scene, None, None, start)?;
+    let slice: Option<SliceChoice> = slice_for(loaded, None, None, start)?;
     let mut request = MapRequest::new(resolution).progress(Progress::Auto);
     if let Some(s) = slice {
         request = request.slice(s.joints[0], s.joints[1], s.at);
@@ -395,26 +424,36 @@ pub fn run(args: PlanArgs) -> CliResult {
             cspace_plot::MAX_FRAMES
         )));
     }
-    let out = OutDir::new(
-        &args.out,
-        &[loaded.path.as_deref(), args.roadmap.as_deref()],
-    )?;
-    // Refuse to save a roadmap over an input before doing any work.
+    precheck(&loaded, &args.options)?;
+    if args.save_roadmap.is_some() && args.options.planner == PlannerChoice::Grid {
+        return Err(bad_input(
+            "--save-roadmap needs a roadmap planner, not --planner grid",
+        ));
+    }
+    // Refuse to save a roadmap over an input or over an output before doing any work.
     if let Some(save) = &args.save_roadmap {
-        let canon = |p: &std::path::Path| std::fs::canonicalize(p).ok();
-        let target = canon(save);
-        let clashes = target.is_some()
-            && [loaded.path.as_deref(), args.roadmap.as_deref()]
-                .iter()
-                .flatten()
-                .any(|p| canon(p) == target);
-        if clashes {
+        let inputs = [loaded.path.as_deref(), args.roadmap.as_deref()];
+        if inputs.iter().flatten().any(|p| same_path(p, save)) {
             return Err(bad_input(format!(
                 "--save-roadmap {}: refusing to overwrite an input of this command",
                 save.display()
             )));
         }
+        if PATH_OUTPUTS
+            .iter()
+            .any(|name| same_path(&args.out.join(name), save))
+        {
+            return Err(bad_input(format!(
+                "--save-roadmap {}: that is where an output of this command goes: choose another file",
+                save.display()
+            )));
+        }
     }
+    let out = OutDir::new(
+        &args.out,
+        &[loaded.path.as_deref(), args.roadmap.as_deref()],
+        &PATH_OUTPUTS,
+    )?;
     let planned = plan_scene(&loaded, &args.options, args.roadmap.as_deref())?;
     if let (Some(save), Some(roadmap)) = (&args.save_roadmap, &planned.roadmap) {
         let mut bytes = Vec::new();
@@ -423,10 +462,6 @@ pub fn run(args: PlanArgs) -> CliResult {
             .map_err(|e| plan_error(e, "saving the roadmap"))?;
         cspace_plot::write_atomic(save, &bytes).map_err(anyhow::Error::from)?;
         println!("  saved the roadmap to {}", save.display());
-    } else if args.save_roadmap.is_some() {
-        return Err(bad_input(
-            "--save-roadmap needs a roadmap planner, not --planner grid",
-        ));
     }
     let written = write_path_outputs(
         &loaded,

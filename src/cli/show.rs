@@ -15,6 +15,9 @@ use cspace_plot::{
 };
 use std::path::PathBuf;
 
+/// The files `cspace show` writes.
+pub const SHOW_OUTPUTS: [&str; 2] = ["workspace.png", "explore.png"];
+
 /// Arguments of `cspace show`.
 #[derive(Args, Debug)]
 pub struct ShowArgs {
@@ -52,9 +55,14 @@ pub fn run(args: ShowArgs) -> CliResult {
         "--theta",
     )?;
     let world = scene.world();
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()])?;
+    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &SHOW_OUTPUTS)?;
 
-    let slice = slice_for(scene, args.slice.as_ref().map(|p| p.0.as_slice()), None, &q)?;
+    let slice = slice_for(
+        &loaded,
+        args.slice.as_ref().map(|p| p.0.as_slice()),
+        None,
+        &q,
+    )?;
     let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
     let maps = build_maps(
         scene,
@@ -97,7 +105,7 @@ pub fn write_show_outputs(
         .or_bad_input()?;
     let mut workspace = WorkspaceFigure::new(&world, rect, q).or_bad_input()?;
     if let Some(depth) = circles {
-        let depth = check_depth(depth)?;
+        let depth = check_depth(depth, "--circles")?;
         let tree = CircleTree::new(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH));
         workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, q, depth));
     }

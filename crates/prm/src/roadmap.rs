@@ -99,6 +99,9 @@ impl PrmParams {
     /// The most samples a roadmap may ask for (memory grows with `samples · k`).
     pub const MAX_SAMPLES: usize = 10_000_000;
 
+    /// The most neighbours per node (memory and time grow with `samples · k`).
+    pub const MAX_K: usize = 10_000;
+
     /// Checks every parameter.
     pub fn validate(&self) -> Result<(), PlanError> {
         let bad = |name, value: usize, rule| PlanError::BadParameter {
@@ -118,6 +121,9 @@ impl PrmParams {
         }
         if self.k == 0 {
             return Err(bad("k", 0, "each node needs at least one neighbour"));
+        }
+        if self.k > Self::MAX_K {
+            return Err(bad("k", self.k, "a node may have at most 10 000 neighbours"));
         }
         if self.max_draws == Some(0) {
             return Err(bad("max_draws", 0, "the draw limit must be at least 1"));

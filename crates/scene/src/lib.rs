@@ -195,8 +195,20 @@ impl Scene {
                 meta.len()
             )));
         }
-        let bytes =
-            std::fs::read(path).map_err(|e| io(format!("cannot read the scene file: {e}")))?;
+        // Read at most one byte past the limit: the metadata length of a pipe or a device
+        // (`/dev/zero`) says nothing about how much it will deliver.
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| {
+                use std::io::Read;
+                f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)
+            })
+            .map_err(|e| io(format!("cannot read the scene file: {e}")))?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(io(format!(
+                "the file holds more than the {MAX_FILE_BYTES} bytes a scene file may have"
+            )));
+        }
         let text = String::from_utf8(bytes).map_err(|e| {
             io(format!(
                 "the file is not UTF-8 text (invalid byte at offset {})",
