@@ -193,14 +193,7 @@ impl CollisionChecker for Exact {
             }
         }
         self.self_contacts(q, |a, b| {
-            contacts.push(Contact {
-                link: a,
-                with: Hit::Link(b),
-            });
-            contacts.push(Contact {
-                link: b,
-                with: Hit::Link(a),
-            });
+            contacts.extend(Contact::self_pair(a, b));
             false
         });
         contacts.sort();

@@ -70,6 +70,22 @@ pub struct Contact {
     pub with: Hit,
 }
 
+impl Contact {
+    /// The two contacts of a self-collision between links `a` and `b`: each touches the other.
+    pub fn self_pair(a: usize, b: usize) -> [Contact; 2] {
+        [
+            Contact {
+                link: a,
+                with: Hit::Link(b),
+            },
+            Contact {
+                link: b,
+                with: Hit::Link(a),
+            },
+        ]
+    }
+}
+
 /// Everything a back end can say about one configuration.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CollisionReport {

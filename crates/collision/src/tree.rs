@@ -491,14 +491,7 @@ impl CollisionChecker for CircleTree {
             }
         }
         self.self_contacts(q, |a, b| {
-            contacts.push(Contact {
-                link: a,
-                with: Hit::Link(b),
-            });
-            contacts.push(Contact {
-                link: b,
-                with: Hit::Link(a),
-            });
+            contacts.extend(Contact::self_pair(a, b));
             false
         });
         contacts.sort();
