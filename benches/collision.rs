@@ -6,7 +6,6 @@
 //! Run: `cargo bench --bench collision -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use cspace_arm::{AngleConvention, PlanarArm};
 use cspace_collision::convert::{identity, to_parry, translation};
 use cspace_collision::parry2d_f64::query::intersection_test;
 use cspace_collision::parry2d_f64::shape::{Ball, ConvexPolygon, Segment};
@@ -21,62 +20,19 @@ use std::hint::black_box;
 /// How many configurations each bench cycles through.
 const SAMPLES: usize = 1024;
 
-fn disc(x: f64, y: f64, r: f64) -> Obstacle {
-    Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("valid disc"))
-}
-
-/// The original study's scene: base (0.5, 0.5), two 0.25 m links, absolute angles, 3 discs.
+/// The original study's scene (`scenes/seed.toml`, embedded): base (0.5, 0.5), two 0.25 m
+/// links, absolute angles, 3 discs.
 fn seed_world() -> World {
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
-        .expect("arm")
-        .with_convention(AngleConvention::Absolute);
-    World::new(
-        arm,
-        vec![
-            disc(0.1913, 0.6968, 0.0940),
-            disc(0.3439, 0.2629, 0.0619),
-            disc(0.8486, 0.5216, 0.1002),
-        ],
-    )
+    cspace_scene::Scene::seed().world()
 }
 
-/// `/work/shared/bench-scenes/clutter7.toml`: 7 links of 1/14 m from (0.5, 0.5), relative
-/// angles, 30 discs.
+/// `scenes/clutter7.toml` (the shared benchmark problem): 7 links of 1/14 m from (0.5, 0.5),
+/// relative angles, 30 discs.
 fn clutter7_world() -> World {
-    const DISCS: [(f64, f64, f64); 30] = [
-        (0.2837, 0.286, 0.041),
-        (0.47, 0.7808, 0.0549),
-        (0.5934, 0.1197, 0.0338),
-        (0.2094, 0.7826, 0.0246),
-        (0.0089, 0.0567, 0.0241),
-        (0.6944, 0.8753, 0.0284),
-        (0.9124, 0.036, 0.051),
-        (0.068, 0.0113, 0.0529),
-        (0.7984, 0.4163, 0.0336),
-        (0.2287, 0.015, 0.0276),
-        (0.209, 0.1148, 0.0587),
-        (0.0182, 0.0621, 0.0587),
-        (0.7629, 0.9356, 0.0304),
-        (0.5922, 0.0043, 0.0239),
-        (0.8432, 0.066, 0.0235),
-        (0.8837, 0.9051, 0.037),
-        (0.7893, 0.1971, 0.0415),
-        (0.8025, 0.4348, 0.0217),
-        (0.4604, 0.6727, 0.0527),
-        (0.2387, 0.701, 0.0409),
-        (0.6218, 0.8753, 0.044),
-        (0.4945, 0.3538, 0.0557),
-        (0.1852, 0.9732, 0.0292),
-        (0.0924, 0.2876, 0.0259),
-        (0.1958, 0.1, 0.0597),
-        (0.0714, 0.7019, 0.0477),
-        (0.4298, 0.9109, 0.0237),
-        (0.0022, 0.6155, 0.035),
-        (0.7903, 0.1241, 0.0505),
-        (0.6766, 0.235, 0.0235),
-    ];
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![1.0 / 14.0; 7]).expect("arm");
-    World::new(arm, DISCS.iter().map(|&(x, y, r)| disc(x, y, r)).collect())
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/clutter7.toml");
+    cspace_scene::Scene::load(std::path::Path::new(path))
+        .expect("scenes/clutter7.toml loads")
+        .world()
 }
 
 /// A regular hexagon of circumradius 0.1 about (0.5, 0.78), within reach of the seed arm.

@@ -5,27 +5,14 @@
 //! Run: `cargo bench --bench map -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
+use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
 use cspace_map::{MapRequest, Method, Progress, TaskRequest, build_map, task_map};
 use nalgebra::Point2;
 use std::hint::black_box;
 
-/// The seed scene, built in code: base (0.5, 0.5), links 0.25 and 0.25, absolute angles.
+/// The seed scene (`scenes/seed.toml`, embedded in the binary).
 fn seed_world() -> World {
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
-        .expect("arm")
-        .with_convention(AngleConvention::Absolute);
-    let discs = [
-        ((0.1913, 0.6968), 0.0940),
-        ((0.3439, 0.2629), 0.0619),
-        ((0.8486, 0.5216), 0.1002),
-    ];
-    let obstacles = discs
-        .iter()
-        .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
-        .collect();
-    World::new(arm, obstacles)
+    cspace_scene::Scene::seed().world()
 }
 
 fn bench_group(
