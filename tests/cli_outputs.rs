@@ -406,3 +406,30 @@ goal = [2.9, 0.0]
     );
     assert!(!dir.path().join("o/path.json").exists());
 }
+
+#[test]
+fn plan_gives_up_at_the_time_limit_and_writes_nothing() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path().join("o").to_string_lossy().to_string();
+    let started = std::time::Instant::now();
+    let out = cspace(&[
+        "plan",
+        "scenes/clutter7.toml",
+        "--samples",
+        "1000000",
+        "--time-limit",
+        "0.3",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("time limit") && err.contains("--time-limit"),
+        "{err}"
+    );
+    assert!(started.elapsed() < std::time::Duration::from_secs(30));
+    assert!(!dir.path().join("o/path.json").exists());
+    let bad = cspace(&["plan", "--time-limit", "-1", "--out", &d]);
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -5,6 +5,7 @@ use cspace_scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// A scene and where it came from.
+#[derive(Clone)]
 pub struct LoadedScene {
     /// The scene.
     pub scene: Scene,

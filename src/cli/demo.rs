@@ -7,7 +7,7 @@ use super::map::{MAP_OUTPUTS, write_map_outputs};
 use super::maps::{build_maps, checker, slice_for};
 use super::output::OutDir;
 use super::plan::{
-    EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_scene, precheck, scene_query,
+    EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_bounded, precheck, scene_query,
     write_path_outputs,
 };
 use super::show::{SHOW_OUTPUTS, write_show_outputs};
@@ -122,7 +122,7 @@ pub fn run(args: DemoArgs) -> CliResult {
     ));
 
     // The PRM plan, certified edges.
-    let planned = plan_scene(&loaded, &options, None)?;
+    let planned = plan_bounded(&loaded, &options, None, None)?;
     let s = planned.stats;
     rows.push((
         "PRM roadmap".into(),
@@ -153,7 +153,7 @@ pub fn run(args: DemoArgs) -> CliResult {
             planner: PlannerChoice::Grid,
             ..options.clone()
         };
-        let g = plan_scene(&loaded, &grid_options, None)?;
+        let g = plan_bounded(&loaded, &grid_options, None, None)?;
         rows.push((
             "grid A*".into(),
             format!(

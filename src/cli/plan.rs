@@ -87,6 +87,9 @@ pub struct PlanArgs {
     /// Save the roadmap to this file for later queries.
     #[arg(long)]
     pub save_roadmap: Option<PathBuf>,
+    /// Give up (exit 1, nothing written) when planning has not finished after this many seconds.
+    #[arg(long)]
+    pub time_limit: Option<f64>,
     /// Frames of the animation `path.gif` (2 to 240).
     #[arg(long, default_value_t = 100)]
     pub frames: usize,
@@ -356,6 +359,66 @@ pub fn plan_scene(
     })
 }
 
+/// [`plan_scene`] on a worker thread, with a spinner on a terminal while it runs, and a time
+/// limit: past `time_limit` seconds the run is abandoned with a failure (nothing has been
+/// written yet; the process exits, which ends the worker).
+pub fn plan_bounded(
+    loaded: &LoadedScene,
+    options: &PlanOptions,
+    roadmap_file: Option<&std::path::Path>,
+    time_limit: Option<f64>,
+) -> CliResult<Planned> {
+    let limit = match time_limit {
+        None => None,
+        Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => {
+            Some(std::time::Duration::from_secs_f64(s))
+        }
+        Some(s) => {
+            return Err(bad_input(format!(
+                "--time-limit {s}: a number of seconds above 0 (at most 1e7)"
+            )));
+        }
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (loaded2, options2) = (loaded.clone(), options.clone());
+    let file = roadmap_file.map(|p| p.to_path_buf());
+    std::thread::spawn(move || {
+        let _ = tx.send(plan_scene(&loaded2, &options2, file.as_deref()));
+    });
+    let spinner =
+        indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
+    spinner.set_message(format!("planning ({})", loaded.label()));
+    let started = Instant::now();
+    let result = loop {
+        match rx.recv_timeout(std::time::Duration::from_millis(100)) {
+            Ok(r) => break r,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if started.elapsed() > std::time::Duration::from_secs(1) {
+                    spinner.tick();
+                }
+                if let Some(l) = limit
+                    && started.elapsed() > l
+                {
+                    spinner.finish_and_clear();
+                    return Err(CliError::Failed(anyhow::anyhow!(
+                        "{}: planning did not finish within the time limit of {:.3} s: \
+                         raise --time-limit, or lower --samples",
+                        loaded.label(),
+                        l.as_secs_f64()
+                    )));
+                }
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                break Err(CliError::Failed(anyhow::anyhow!(
+                    "the planning thread stopped"
+                )));
+            }
+        }
+    };
+    spinner.finish_and_clear();
+    result
+}
+
 /// The 2-D map a path is drawn on: the full map of a 2-joint arm, or the slice through joints
 /// 0 and 1 at the path's start.
 pub fn path_map(loaded: &LoadedScene, resolution: usize, start: &[f64]) -> CliResult<CspaceMap> {
@@ -454,7 +517,12 @@ pub fn run(args: PlanArgs) -> CliResult {
         &[loaded.path.as_deref(), args.roadmap.as_deref()],
         &PATH_OUTPUTS,
     )?;
-    let planned = plan_scene(&loaded, &args.options, args.roadmap.as_deref())?;
+    let planned = plan_bounded(
+        &loaded,
+        &args.options,
+        args.roadmap.as_deref(),
+        args.time_limit,
+    )?;
     if let (Some(save), Some(roadmap)) = (&args.save_roadmap, &planned.roadmap) {
         let mut bytes = Vec::new();
         roadmap

@@ -123,7 +123,11 @@ impl PrmParams {
             return Err(bad("k", 0, "each node needs at least one neighbour"));
         }
         if self.k > Self::MAX_K {
-            return Err(bad("k", self.k, "a node may have at most 10 000 neighbours"));
+            return Err(bad(
+                "k",
+                self.k,
+                "a node may have at most 10 000 neighbours",
+            ));
         }
         if self.max_draws == Some(0) {
             return Err(bad("max_draws", 0, "the draw limit must be at least 1"));
