@@ -382,6 +382,20 @@ impl<'a> MotionValidator<'a> {
         if lo >= hi {
             return true;
         }
+        // Screen first: a few plain collision tests spread over the open stretch find most
+        // invalid edges for the price of a boolean test each, where conservative advancement
+        // would converge on the contact with ever shorter steps. Only a real collision is
+        // refused here; an edge that passes is still certified below.
+        for t in SCREEN {
+            let m = lo + t * (hi - lo);
+            for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
+                *q = x + m * d;
+            }
+            self.checks += 1;
+            if self.collides(&self.q) {
+                return false;
+            }
+        }
         self.gaps.clear();
         self.gaps.push_back((lo, hi));
         let mut probes = 0usize;
@@ -415,6 +429,10 @@ impl<'a> MotionValidator<'a> {
         ok
     }
 }
+
+/// Where certified checking first screens an edge's open stretch with plain collision tests
+/// (van der Corput order).
+const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
