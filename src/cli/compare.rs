@@ -31,6 +31,9 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
+/// Most memory the sampled configurations may take (1 GiB).
+pub const MAX_SAMPLE_BYTES: u128 = 1 << 30;
+
 /// Largest sample count accepted.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
@@ -68,6 +71,17 @@ pub fn run(args: CompareArgs) -> CliResult {
     let world = loaded.scene.world();
     let arm = world.arm().clone();
     let dof = arm.dof();
+    // The configurations are kept in memory (8 bytes an angle), with three verdicts each.
+    let bytes = (args.samples as u128) * (dof as u128 * 8 + 3);
+    if bytes > MAX_SAMPLE_BYTES {
+        return Err(bad_input(format!(
+            "--samples {}: {} configurations of {dof} joints would need {} MiB, more than the {} MiB allowed: take fewer samples",
+            args.samples,
+            args.samples,
+            bytes >> 20,
+            MAX_SAMPLE_BYTES >> 20
+        )));
+    }
     let space = arm.joint_space();
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let mut configs = vec![0.0; args.samples * dof];
@@ -94,7 +108,6 @@ pub fn run(args: CompareArgs) -> CliResult {
     let mut exact_vs_parry = 0usize;
     let mut worst_excess = 0.0f64;
     let mut first_bug: Option<String> = None;
-    let mut clearances = vec![0.0; dof];
     for (i, q) in configs.chunks_exact(dof).enumerate() {
         let (t, e, p) = (verdicts[0][i], verdicts[1][i], verdicts[2][i]);
         if e != p {
@@ -103,25 +116,35 @@ pub fn run(args: CompareArgs) -> CliResult {
         }
         if t && !e {
             false_positive += 1;
-            // Every link the tree calls colliding must be within its margin of what it touches.
-            exact.link_clearances_into(q, &mut clearances);
+            // Every contact the tree reports must be within its margin of what it touches.
+            let poses: Vec<_> = arm.link_poses(q).collect();
+            let mut beyond = false;
             for c in tree.report(q).contacts {
-                let margin = match c.with {
-                    Hit::Obstacle(_) => tree.margin(arm.links()[c.link]),
-                    Hit::Link(o) => tree.margin(arm.links()[c.link]) + tree.margin(arm.links()[o]),
+                let link = &poses[c.link];
+                let (margin, distance) = match c.with {
+                    Hit::Obstacle(o) => (
+                        tree.margin(arm.links()[c.link]),
+                        parry.link_distance(link.start, link.end, o),
+                    ),
+                    Hit::Link(o) => (
+                        tree.margin(arm.links()[c.link]) + tree.margin(arm.links()[o]),
+                        parry
+                            .links_distance((link.start, link.end), (poses[o].start, poses[o].end)),
+                    ),
                 };
-                let excess = clearances[c.link] - margin;
+                let excess = distance - margin;
                 if excess > 1e-12 {
-                    beyond_margin += 1;
+                    beyond = true;
                     worst_excess = worst_excess.max(excess);
                     first_bug.get_or_insert_with(|| {
                         format!(
-                            "tree reports link {} in contact at θ = {q:?}, but its clearance {} m exceeds the margin {margin} m",
-                            c.link, clearances[c.link]
+                            "tree reports link {} touching {:?} at θ = {q:?}, but they are {distance} m apart, more than the margin {margin} m",
+                            c.link, c.with
                         )
                     });
                 }
             }
+            beyond_margin += usize::from(beyond);
         }
         if !t && e {
             false_negative += 1;

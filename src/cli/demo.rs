@@ -147,23 +147,35 @@ pub fn run(args: DemoArgs) -> CliResult {
         s.smooth_ms,
     ));
 
-    // The grid planner as the reference (2-joint arms).
-    let grid = if scene.arm.dof() == 2 {
+    // The grid planner as the reference (2-joint arms, goal configurations); its failure is a
+    // line of the table, not the end of the demo.
+    let has_goal_config = matches!(
+        scene.query.as_ref().map(|q| &q.goal),
+        Some(cspace_scene::Goal::Config(_))
+    );
+    let grid = if scene.arm.dof() == 2 && has_goal_config {
         let grid_options = PlanOptions {
             planner: PlannerChoice::Grid,
             ..options.clone()
         };
-        let g = plan_bounded(&loaded, &grid_options, None, None)?;
-        rows.push((
-            "grid A*".into(),
-            format!(
-                "{n}×{n} grid, {:.4} rad",
-                g.path.length,
-                n = args.resolution
-            ),
-            g.stats.build_ms + g.stats.query_ms,
-        ));
-        Some(g.path.length)
+        match plan_bounded(&loaded, &grid_options, None, None) {
+            Ok(g) => {
+                rows.push((
+                    "grid A*".into(),
+                    format!(
+                        "{n}×{n} grid, {:.4} rad",
+                        g.path.length,
+                        n = args.resolution
+                    ),
+                    g.stats.build_ms + g.stats.query_ms,
+                ));
+                Some(g.path.length)
+            }
+            Err(e) => {
+                rows.push(("grid A*".into(), format!("no reference: {e}"), 0.0));
+                None
+            }
+        }
     } else {
         None
     };
@@ -176,6 +188,7 @@ pub fn run(args: DemoArgs) -> CliResult {
         args.resolution,
         100,
     )?);
+    out.flush()?;
     rows.push((
         "path figures".into(),
         "C-space, workspace, GIF".into(),
@@ -205,9 +218,9 @@ pub fn run(args: DemoArgs) -> CliResult {
             planned.path.length / g
         ),
         None => println!(
-            "  path length: PRM {:.4} rad (smoothed); no grid reference for a {}-joint arm",
+            "  path length: PRM {:.4} rad (smoothed); no grid reference (it needs a 2-joint arm \
+             and a goal configuration, and a grid path)",
             planned.path.length,
-            scene.arm.dof()
         ),
     }
     println!(

@@ -118,6 +118,7 @@ pub fn run(args: MapArgs) -> CliResult {
         args.memory_budget,
     )?;
     let written = write_map_outputs(&loaded, &maps, slice.as_ref(), &home, &out, args.svg)?;
+    out.flush()?;
     println!(
         "scene `{}` ({}): C-space {}×{} by {} ({}){} in {:.2} ms, {:.1}% free; task space {}×{} ({}) in {:.2} ms",
         scene.name,

@@ -75,6 +75,10 @@ pub fn slice_for(
             at.len()
         )));
     }
+    loaded
+        .scene
+        .check_configuration("--at", &at)
+        .or_bad_input()?;
     Ok(Some(SliceChoice { joints, at }))
 }
 

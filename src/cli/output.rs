@@ -1,7 +1,7 @@
 //! Writing outputs: every file goes to a temporary file in the output folder and is renamed
 //! into place, and no output may replace an input.
 
-use super::error::{CliResult, OrBadInput, bad_input};
+use super::error::{CliResult, bad_input};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -16,7 +16,9 @@ pub fn install_interrupt_handler() {
         for dir in dirs {
             remove_temp_files(&dir);
         }
-        eprintln!("interrupted: stopped; no partial output was left");
+        eprintln!(
+            "interrupted: stopped; every output is its old version or complete (temporary files removed)"
+        );
         std::process::exit(130);
     });
 }
@@ -36,10 +38,13 @@ pub fn remove_temp_files(dir: &Path) {
     }
 }
 
-/// An output folder and the input files that must not be overwritten.
+/// An output folder, the input files that must not be overwritten, and the outputs rendered so
+/// far. Outputs are staged in memory and written together by [`flush`](Self::flush) once every
+/// one of them has been computed, so that a command that fails writes nothing.
 pub struct OutDir {
     dir: PathBuf,
     inputs: Vec<PathBuf>,
+    staged: std::cell::RefCell<Vec<(PathBuf, Vec<u8>)>>,
 }
 
 /// The canonical form of `p`, also for a file that does not exist yet (its folder
@@ -69,7 +74,8 @@ pub fn same_path(a: &Path, b: &Path) -> bool {
 }
 
 impl OutDir {
-    /// The folder `dir` (created if missing) guarding the given input files; refuses at once,
+    /// The folder `dir` (created when the outputs are flushed) guarding the given input files;
+    /// refuses at once,
     /// before any work, when one of the `outputs` this command will write is an input.
     pub fn new(dir: &Path, inputs: &[Option<&Path>], outputs: &[&str]) -> CliResult<Self> {
         for name in outputs {
@@ -87,15 +93,10 @@ impl OutDir {
                 dir.display()
             )));
         }
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))
-            .or_bad_input()?;
-        if let Ok(mut dirs) = OUT_DIRS.lock() {
-            dirs.push(dir.to_path_buf());
-        }
         Ok(Self {
             dir: dir.to_path_buf(),
             inputs: inputs.iter().flatten().map(|p| p.to_path_buf()).collect(),
+            staged: std::cell::RefCell::new(Vec::new()),
         })
     }
 
@@ -111,10 +112,49 @@ impl OutDir {
         Ok(path)
     }
 
-    /// Writes output `name` atomically and returns its path.
+    /// Stages output `name` (written by [`flush`](Self::flush)) and returns its path.
     pub fn write(&self, name: &str, bytes: &[u8]) -> CliResult<PathBuf> {
         let path = self.path(name)?;
-        cspace_plot::write_atomic(&path, bytes).map_err(anyhow::Error::from)?;
+        self.stage_file(path.clone(), bytes.to_vec())?;
         Ok(path)
+    }
+
+    /// Stages a file outside the folder (a saved roadmap), refusing an input of this run.
+    pub fn stage_file(&self, path: PathBuf, bytes: Vec<u8>) -> CliResult<()> {
+        if self.inputs.iter().any(|i| same_path(i, &path)) {
+            return Err(bad_input(format!(
+                "refusing to write {}: it is an input of this command",
+                path.display()
+            )));
+        }
+        let mut staged = self.staged.borrow_mut();
+        if staged.iter().any(|(p, _)| same_path(p, &path)) {
+            return Err(bad_input(format!(
+                "{} would be written twice by this command: choose another file",
+                path.display()
+            )));
+        }
+        staged.push((path, bytes));
+        Ok(())
+    }
+
+    /// Writes every staged file atomically (temporary file, then rename), creating folders as
+    /// needed. Ctrl-C meanwhile removes the temporary files.
+    pub fn flush(&self) -> CliResult<()> {
+        let staged = std::mem::take(&mut *self.staged.borrow_mut());
+        if let Ok(mut dirs) = OUT_DIRS.lock() {
+            for (path, _) in &staged {
+                let dir = path
+                    .parent()
+                    .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+                if !dirs.contains(&dir) {
+                    dirs.push(dir);
+                }
+            }
+        }
+        for (path, bytes) in staged {
+            cspace_plot::write_atomic(&path, &bytes).map_err(anyhow::Error::from)?;
+        }
+        Ok(())
     }
 }

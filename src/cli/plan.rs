@@ -155,6 +155,9 @@ pub const PATH_OUTPUTS: [&str; 4] = [
 /// Largest `--grid-resolution`: the grid planner's A* keeps about 40 bytes per cell.
 pub const MAX_GRID_RESOLUTION: usize = 4096;
 
+/// Largest roadmap file `--roadmap` reads (1 GiB).
+pub const MAX_ROADMAP_BYTES: u64 = 1 << 30;
+
 /// Most `--smoothing` shortcut attempts.
 pub const MAX_SMOOTHING: usize = 1_000_000;
 
@@ -314,10 +317,26 @@ pub fn plan_scene(
     let checker: &dyn CollisionChecker = &exact;
     let mut roadmap = match roadmap_file {
         Some(file) => {
+            // Read at most one byte past the limit: a pipe or a device may never end.
+            let mut bytes = Vec::new();
             let f = std::fs::File::open(file).map_err(|e| {
                 bad_input(format!("--roadmap {}: cannot open: {e}", file.display()))
             })?;
-            Roadmap::load(std::io::BufReader::new(f), &loaded.scene.fingerprint())
+            {
+                use std::io::Read;
+                f.take(MAX_ROADMAP_BYTES + 1)
+                    .read_to_end(&mut bytes)
+                    .map_err(|e| {
+                        bad_input(format!("--roadmap {}: cannot read: {e}", file.display()))
+                    })?;
+            }
+            if bytes.len() as u64 > MAX_ROADMAP_BYTES {
+                return Err(bad_input(format!(
+                    "--roadmap {}: larger than the {MAX_ROADMAP_BYTES} bytes a roadmap file may have",
+                    file.display()
+                )));
+            }
+            Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
                 .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?
         }
         None => {
@@ -339,7 +358,14 @@ pub fn plan_scene(
             },
         ),
     }
-    .map_err(|e| plan_error(e, &label))?;
+    .map_err(|e| match e {
+        // For longer arms the goal region comes from a seeded numerical IK search: another seed
+        // may find one, so finding none is a failure, not bad input.
+        PlanError::GoalUnreachable { .. } if loaded.scene.arm.dof() != 2 => CliError::Failed(
+            anyhow::anyhow!("{label}: query.goal_point: {e} (try another --seed)"),
+        ),
+        e => plan_error(e, &label),
+    })?;
     let (path, stats) = smooth_answer(
         checker,
         &roadmap,
@@ -528,8 +554,7 @@ pub fn run(args: PlanArgs) -> CliResult {
         roadmap
             .save(&mut bytes)
             .map_err(|e| plan_error(e, "saving the roadmap"))?;
-        cspace_plot::write_atomic(save, &bytes).map_err(anyhow::Error::from)?;
-        println!("  saved the roadmap to {}", save.display());
+        out.stage_file(save.clone(), bytes)?;
     }
     let written = write_path_outputs(
         &loaded,
@@ -554,6 +579,14 @@ pub fn run(args: PlanArgs) -> CliResult {
         "  {} nodes, {} edges, {} components, {} collision checks; build {:.1} ms, query {:.1} ms, smooth {:.1} ms",
         s.nodes, s.edges, s.components, s.collision_checks, s.build_ms, s.query_ms, s.smooth_ms
     );
+    out.flush()?;
+    if let Some(save) = args
+        .save_roadmap
+        .as_ref()
+        .filter(|_| planned.roadmap.is_some())
+    {
+        println!("  saved the roadmap to {}", save.display());
+    }
     for p in written {
         println!("  wrote {}", p.display());
     }

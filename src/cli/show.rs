@@ -54,6 +54,9 @@ pub fn run(args: ShowArgs) -> CliResult {
         args.theta.as_ref().map(|a| a.0.as_slice()),
         "--theta",
     )?;
+    if let Some(depth) = args.circles {
+        check_depth(depth, "--circles")?;
+    }
     let world = scene.world();
     let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &SHOW_OUTPUTS)?;
 
@@ -73,6 +76,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         DEFAULT_MEMORY_BUDGET,
     )?;
     let (written, colliding) = write_show_outputs(&loaded, &q, args.circles, &maps, &out)?;
+    out.flush()?;
     println!(
         "scene `{}` ({}), θ = {}: {}",
         scene.name,
