@@ -442,18 +442,41 @@ fn demo_plans_to_a_goal_point_without_a_grid_reference() {
         "goal = [3.141592653589793, 3.141592653589793]",
         "goal_point = [0.25, 0.5]",
     );
-    assert!(text.contains("goal_point"), "the seed scene's goal line changed");
+    assert!(
+        text.contains("goal_point"),
+        "the seed scene's goal line changed"
+    );
     std::fs::write(&scene, text).expect("write");
     let s = scene.to_string_lossy().to_string();
     let d = dir.path().join("o").to_string_lossy().to_string();
-    let out = cspace(&["demo", &s, "--out", &d, "--resolution", "128", "--samples", "300"]);
+    let out = cspace(&[
+        "demo",
+        &s,
+        "--out",
+        &d,
+        "--resolution",
+        "128",
+        "--samples",
+        "300",
+    ]);
     ok(&out);
     assert!(String::from_utf8_lossy(&out.stdout).contains("no grid reference"));
     let p = json(&dir.path().join("o/path.json"));
-    let last = p["configs"].as_array().and_then(|c| c.last()).expect("a goal");
+    let last = p["configs"]
+        .as_array()
+        .and_then(|c| c.last())
+        .expect("a goal");
     // The goal configuration puts the end effector at the goal point.
     let arm = cspace_scene::Scene::load(&scene).expect("scene").arm;
-    let q: Vec<f64> = last.as_array().expect("q").iter().map(|v| v.as_f64().expect("f")).collect();
+    let q: Vec<f64> = last
+        .as_array()
+        .expect("q")
+        .iter()
+        .map(|v| v.as_f64().expect("f"))
+        .collect();
     let tip = arm.end_effector(&q).expect("dims");
-    assert!((tip - nalgebra::Point2::new(0.25, 0.5)).norm() < 1e-6, "{tip}");
+    assert!(
+        (tip - nalgebra::Point2::new(0.25, 0.5)).norm() < 1e-6,
+        "{tip}"
+    );
 }
