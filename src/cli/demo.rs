@@ -117,7 +117,7 @@ pub fn run(args: DemoArgs) -> CliResult {
     written.extend(w);
     rows.push((
         "map figures".into(),
-        "PNG, PGM, JSON".into(),
+        "PNG, PGM, JSON rendered in memory".into(),
         t.elapsed().as_secs_f64() * 1e3,
     ));
 
@@ -191,7 +191,7 @@ pub fn run(args: DemoArgs) -> CliResult {
     out.flush()?;
     rows.push((
         "path figures".into(),
-        "C-space, workspace, GIF".into(),
+        "C-space, workspace, GIF; then every file written".into(),
         t.elapsed().as_secs_f64() * 1e3,
     ));
 
