@@ -1,57 +1,28 @@
 //! How often planned paths pass through obstacles when re-checked at 1e-4 rad: discrete edges at
 //! OMPL's step against certified edges, on the seed-relative problem and the 7-link clutter
-//! problem (worlds built in code; reference queries; one seeded roadmap per run; paths smoothed).
+//! problem (loaded from `scenes/`; the scenes' queries; one seeded roadmap per run; paths smoothed).
 //!
-//! Run: `cargo run --release -p cspace-prm --example pass_through -- [runs_seed] [runs_clutter7]`
+//! Run: `cargo run --release --example pass_through -- [runs_seed] [runs_clutter7]`
 
-use cspace_arm::PlanarArm;
-use cspace_collision::geometry::segment_point_distance;
-use cspace_collision::{Circle, Obstacle, World};
-use cspace_collision::{CollisionChecker, Exact};
-use cspace_prm::{EdgeMode, Path, PlanError, PrmParams, Smoothing, plan};
-use nalgebra::Point2;
-use std::f64::consts::{FRAC_PI_2, PI};
+use cspace::collision::geometry::segment_point_distance;
+use cspace::collision::{CollisionChecker, Exact, Obstacle, World};
+use cspace::prm::{EdgeMode, Path, PlanError, PrmParams, Smoothing, plan};
+use cspace::scene::{Goal, Scene};
 
-const CLUTTER7: [(f64, f64, f64); 30] = [
-    (0.2837, 0.286, 0.041),
-    (0.47, 0.7808, 0.0549),
-    (0.5934, 0.1197, 0.0338),
-    (0.2094, 0.7826, 0.0246),
-    (0.0089, 0.0567, 0.0241),
-    (0.6944, 0.8753, 0.0284),
-    (0.9124, 0.036, 0.051),
-    (0.068, 0.0113, 0.0529),
-    (0.7984, 0.4163, 0.0336),
-    (0.2287, 0.015, 0.0276),
-    (0.209, 0.1148, 0.0587),
-    (0.0182, 0.0621, 0.0587),
-    (0.7629, 0.9356, 0.0304),
-    (0.5922, 0.0043, 0.0239),
-    (0.8432, 0.066, 0.0235),
-    (0.8837, 0.9051, 0.037),
-    (0.7893, 0.1971, 0.0415),
-    (0.8025, 0.4348, 0.0217),
-    (0.4604, 0.6727, 0.0527),
-    (0.2387, 0.701, 0.0409),
-    (0.6218, 0.8753, 0.044),
-    (0.4945, 0.3538, 0.0557),
-    (0.1852, 0.9732, 0.0292),
-    (0.0924, 0.2876, 0.0259),
-    (0.1958, 0.1, 0.0597),
-    (0.0714, 0.7019, 0.0477),
-    (0.4298, 0.9109, 0.0237),
-    (0.0022, 0.6155, 0.035),
-    (0.7903, 0.1241, 0.0505),
-    (0.6766, 0.235, 0.0235),
-];
+/// A planning problem: the world, the query's start and goal.
+type Problem = (World, Vec<f64>, Vec<f64>);
 
-fn world(links: Vec<f64>, discs: &[(f64, f64, f64)]) -> Result<World, Box<dyn std::error::Error>> {
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), links)?;
-    let obstacles = discs
-        .iter()
-        .map(|&(x, y, r)| Circle::new(Point2::new(x, y), r).map(Obstacle::Circle))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(World::new(arm, obstacles))
+/// A problem from its scene file in `scenes/`.
+fn problem(file: &str) -> Result<Problem, Box<dyn std::error::Error>> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(file);
+    let scene = Scene::load(&path)?;
+    let query = scene.query.clone().ok_or("the scene has no query")?;
+    let Goal::Config(goal) = query.goal else {
+        return Err("the scene's goal is a point, not a configuration".into());
+    };
+    Ok((scene.world(), query.start, goal))
 }
 
 /// The deepest penetration (m) of any link into any disc along the path at 1e-4 rad steps.
@@ -94,28 +65,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .skip(1)
         .filter_map(|a| a.parse().ok())
         .collect();
+    let (seed_world, seed_start, seed_goal) = problem("seed-relative.toml")?;
+    let (clutter_world, clutter_start, clutter_goal) = problem("clutter7.toml")?;
     let problems = [
         (
             "seed-relative",
-            world(
-                vec![0.25, 0.25],
-                &[
-                    (0.1913, 0.6968, 0.0940),
-                    (0.3439, 0.2629, 0.0619),
-                    (0.8486, 0.5216, 0.1002),
-                ],
-            )?,
-            vec![FRAC_PI_2, 0.0],
-            vec![PI, 0.0],
+            seed_world,
+            seed_start,
+            seed_goal,
             0.0444,
             1000,
             args.first().copied().unwrap_or(200),
         ),
         (
             "clutter7",
-            world(vec![0.5 / 7.0; 7], &CLUTTER7)?,
-            vec![0.0; 7],
-            vec![PI, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            clutter_world,
+            clutter_start,
+            clutter_goal,
             0.0831,
             2000,
             args.get(1).copied().unwrap_or(50),
