@@ -270,9 +270,7 @@ impl<'a> CspaceFigure<'a> {
 
     /// Where the plot lies within `panel`.
     pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
-        let axes = plot_axes(self.map);
-        let rows = legend_rows(panel, &self.legend())?;
-        Ok(layout(panel, axes[0].range(), axes[1].range(), false, rows))
+        map_frame(panel, self.map, &self.legend())
     }
 }
 
@@ -297,4 +295,15 @@ impl Figure for CspaceFigure<'_> {
         crate::draw::draw_border(root, &frame)?;
         draw_legend(root, panel, &self.legend())
     }
+}
+
+/// The frame of a figure over a 2-D map inside `panel`, below its title and above `legend`.
+pub(crate) fn map_frame(
+    panel: Panel,
+    map: &CspaceMap,
+    legend: &[(String, Mark)],
+) -> Result<PlotFrame, PlotError> {
+    let axes = plot_axes(map);
+    let rows = legend_rows(panel, legend)?;
+    Ok(layout(panel, axes[0].range(), axes[1].range(), false, rows))
 }

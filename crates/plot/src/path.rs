@@ -1,12 +1,12 @@
 //! Path figures: the roadmap and path in the C-space, arm ghosts along the path in the
 //! workspace, and the frames of the animation.
 
+use crate::cspace::map_frame;
 use crate::cspace::{angle_chart, check_2d, draw_cells, plot_axes};
 use crate::draw::{ArmStyle, Plot, draw_arm, draw_border, fill_obstacles, link_width, world_chart};
-use crate::layout::{
-    Mark, Panel, PlotFrame, draw_err, draw_legend, draw_title, layout, legend_rows,
-};
+use crate::layout::{Mark, Panel, PlotFrame, draw_err, draw_legend, draw_title};
 use crate::seam::{split_at_seam, split_polyline};
+use crate::workspace::world_frame;
 use crate::{Figure, PlotError, WorkspaceRect, palette};
 use cspace_arm::JointSpace;
 use cspace_collision::{CollisionChecker, Exact, World};
@@ -198,9 +198,7 @@ impl<'a> CspacePathFigure<'a> {
 
     /// Where the plot lies within `panel`.
     pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
-        let axes = plot_axes(self.map);
-        let rows = legend_rows(panel, &self.legend())?;
-        Ok(layout(panel, axes[0].range(), axes[1].range(), false, rows))
+        map_frame(panel, self.map, &self.legend())
     }
 
     /// The path's pieces in the plot: its waypoints projected on the two axis joints, split at
@@ -439,14 +437,7 @@ impl<'a> WorkspacePathFigure<'a> {
 
     /// Where the plot lies within `panel`.
     pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
-        let rows = legend_rows(panel, &self.legend())?;
-        Ok(layout(
-            panel,
-            (self.rect.min.x, self.rect.max.x),
-            (self.rect.min.y, self.rect.max.y),
-            true,
-            rows,
-        ))
+        world_frame(panel, &self.rect, &self.legend())
     }
 
     fn draw_arm_at<DB: DrawingBackend>(

@@ -1,8 +1,9 @@
 //! The task-space figure: which workspace points the end effector reaches free of collision.
 
 use crate::draw::{draw_border, draw_x, outline_obstacles, world_chart};
-use crate::layout::{Mark, Panel, PlotFrame, draw_legend, draw_title, layout, legend_rows};
+use crate::layout::{Mark, Panel, PlotFrame, draw_legend, draw_title};
 use crate::raster::fill_raster;
+use crate::workspace::world_frame;
 use crate::{Figure, PlotError, WorkspaceRect, palette};
 use cspace_collision::World;
 use cspace_map::{TaskClass, TaskMap};
@@ -124,14 +125,7 @@ impl<'a> TaskspaceFigure<'a> {
 
     /// Where the plot lies within `panel`.
     pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
-        let rows = legend_rows(panel, &self.legend())?;
-        Ok(layout(
-            panel,
-            (self.rect.min.x, self.rect.max.x),
-            (self.rect.min.y, self.rect.max.y),
-            true,
-            rows,
-        ))
+        world_frame(panel, &self.rect, &self.legend())
     }
 }
 

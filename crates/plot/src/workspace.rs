@@ -195,14 +195,7 @@ impl<'a> WorkspaceFigure<'a> {
 
     /// Where the plot lies within `panel`.
     pub fn frame_in(&self, panel: Panel) -> Result<PlotFrame, PlotError> {
-        let rows = legend_rows(panel, &self.legend())?;
-        Ok(layout(
-            panel,
-            (self.rect.min.x, self.rect.max.x),
-            (self.rect.min.y, self.rect.max.y),
-            true,
-            rows,
-        ))
+        world_frame(panel, &self.rect, &self.legend())
     }
 }
 
@@ -263,4 +256,21 @@ impl Figure for WorkspaceFigure<'_> {
         draw_border(root, &frame)?;
         draw_legend(root, panel, &self.legend())
     }
+}
+
+/// The frame of a figure over the workspace rectangle `rect` inside `panel` (equal aspect),
+/// below its title and above `legend`.
+pub(crate) fn world_frame(
+    panel: Panel,
+    rect: &WorkspaceRect,
+    legend: &[(String, Mark)],
+) -> Result<PlotFrame, PlotError> {
+    let rows = legend_rows(panel, legend)?;
+    Ok(layout(
+        panel,
+        (rect.min.x, rect.max.x),
+        (rect.min.y, rect.max.y),
+        true,
+        rows,
+    ))
 }
