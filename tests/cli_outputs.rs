@@ -45,6 +45,15 @@ fn read_pgm(path: &Path) -> (usize, usize, Vec<u8>) {
     (w, h, data)
 }
 
+/// The seed scene with line `from` replaced by `to`, written as `name` in `dir`.
+fn seed_variant(dir: &Path, name: &str, from: &str, to: &str) -> std::path::PathBuf {
+    let text = cspace_scene::Scene::SEED_TOML.replace(from, to);
+    assert!(text.contains(to), "the seed scene has no line `{from}`");
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
 fn png_size(path: &Path) -> (u32, u32) {
     let img = image::open(path).expect("a decodable PNG");
     (img.width(), img.height())
@@ -303,16 +312,12 @@ fn plan_roadmap_round_trip_and_wrong_scene() {
 fn plan_errors_users_meet() {
     let dir = tempfile::tempdir().expect("tmp");
     // A start in collision: exit 2, naming the link and the obstacle.
-    let scene = dir.path().join("bad-start.toml");
-    let text = cspace_scene::Scene::SEED_TOML.replace(
+    let scene = seed_variant(
+        dir.path(),
+        "bad-start.toml",
         "start = [1.5707963267948966, 1.5707963267948966]",
         "start = [0.06, 0.06]",
     );
-    assert!(
-        text.contains("start = [0.06, 0.06]"),
-        "the seed scene's start line changed"
-    );
-    std::fs::write(&scene, text).expect("write");
     let s = scene.to_string_lossy().to_string();
     let d = dir.path().join("o").to_string_lossy().to_string();
     let out = cspace(&["plan", &s, "--out", &d]);
@@ -437,16 +442,12 @@ fn plan_gives_up_at_the_time_limit_and_writes_nothing() {
 #[test]
 fn demo_plans_to_a_goal_point_without_a_grid_reference() {
     let dir = tempfile::tempdir().expect("tmp");
-    let scene = dir.path().join("point.toml");
-    let text = cspace_scene::Scene::SEED_TOML.replace(
+    let scene = seed_variant(
+        dir.path(),
+        "point.toml",
         "goal = [3.141592653589793, 3.141592653589793]",
         "goal_point = [0.25, 0.5]",
     );
-    assert!(
-        text.contains("goal_point"),
-        "the seed scene's goal line changed"
-    );
-    std::fs::write(&scene, text).expect("write");
     let s = scene.to_string_lossy().to_string();
     let d = dir.path().join("o").to_string_lossy().to_string();
     let out = cspace(&[
