@@ -309,6 +309,31 @@ fn plan_roadmap_round_trip_and_wrong_scene() {
 }
 
 #[test]
+fn plan_threads_give_the_same_roadmap_and_path() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mut saved = Vec::new();
+    let mut paths = Vec::new();
+    for threads in ["1", "2", "16"] {
+        let rm = dir.path().join(format!("t{threads}.roadmap.json"));
+        let rms = rm.to_string_lossy().to_string();
+        let p = plan_json(
+            &dir.path().join(format!("t{threads}")),
+            &["--seed", "4", "--threads", threads, "--save-roadmap", &rms],
+        );
+        saved.push(std::fs::read(&rm).expect("roadmap"));
+        paths.push(p["configs"].clone());
+    }
+    assert!(saved.windows(2).all(|w| w[0] == w[1]), "roadmap files differ");
+    assert!(paths.windows(2).all(|w| w[0] == w[1]), "paths differ");
+    let d = dir.path().join("bad").to_string_lossy().to_string();
+    for bad in ["0", "100000"] {
+        let out = cspace(&["plan", "--threads", bad, "--out", &d]);
+        assert_eq!(out.status.code(), Some(2), "--threads {bad}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--threads"));
+    }
+}
+
+#[test]
 fn plan_errors_users_meet() {
     let dir = tempfile::tempdir().expect("tmp");
     // A start in collision: exit 2, naming the link and the obstacle.

@@ -70,7 +70,14 @@ pub struct PlanOptions {
     /// C-space samples per joint of the grid planner and of the path figure.
     #[arg(long, default_value_t = 512)]
     pub grid_resolution: usize,
+    /// Threads for planning (roadmap construction runs on all of them); default: one per
+    /// core. The result is the same on any number of threads.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
+
+/// The most threads `--threads` may ask for.
+pub const MAX_THREADS: usize = 1024;
 
 /// Arguments of `cspace plan`.
 #[derive(Args, Debug)]
@@ -171,6 +178,13 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
             "--grid-resolution {}: must be at least 2 and at most {MAX_GRID_RESOLUTION} \
              (the grid planner needs about 40 bytes of memory per cell)",
             options.grid_resolution
+        )));
+    }
+    if let Some(t) = options.threads
+        && !(1..=MAX_THREADS).contains(&t)
+    {
+        return Err(bad_input(format!(
+            "--threads {t}: allowed 1 to {MAX_THREADS} (leave it out to use one per core)"
         )));
     }
     if options.smoothing > MAX_SMOOTHING {
@@ -408,8 +422,15 @@ pub fn plan_bounded(
     let (tx, rx) = std::sync::mpsc::channel();
     let (loaded2, options2) = (loaded.clone(), options.clone());
     let file = roadmap_file.map(|p| p.to_path_buf());
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = options.threads {
+        pool = pool.num_threads(t);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| CliError::Failed(anyhow::anyhow!("cannot start the planning threads: {e}")))?;
     std::thread::spawn(move || {
-        let _ = tx.send(plan_scene(&loaded2, &options2, file.as_deref()));
+        let _ = tx.send(pool.install(|| plan_scene(&loaded2, &options2, file.as_deref())));
     });
     let spinner =
         indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());

@@ -7,7 +7,9 @@ use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::unionfind::UnionFind;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Mutex;
 use std::time::Instant;
 
 /// Which roadmap planner.
@@ -372,8 +374,15 @@ impl Roadmap {
 /// Draws configurations uniformly (the torus for unlimited joints, the box for limited ones)
 /// from a `ChaCha8Rng` seeded with `params.seed` until `params.samples` of them are valid, then
 /// joins every node to its `k` nearest neighbours (exact, wrap-aware kd-tree) by edges
-/// validated in `params.edges` mode (lazy PRM: left unchecked). The same parameters give the
-/// same roadmap.
+/// validated in `params.edges` mode (lazy PRM: left unchecked).
+///
+/// The three phases (validating the draws, the neighbour searches, the edge checks) run on the
+/// current rayon thread pool (all cores by default; run it inside
+/// [`rayon::ThreadPool::install`] to choose). The result does not depend on the number of
+/// threads: the draws come from one random stream in order, every check is independent of the
+/// others, and the results are assembled in draw and node order, so the same parameters give
+/// the same roadmap, node for node and edge for edge (and the same statistics but the build
+/// time) on any thread count.
 ///
 /// # Example
 /// ```
@@ -389,6 +398,14 @@ impl Roadmap {
 /// let roadmap = build_roadmap(&exact, &params)?;
 /// assert_eq!(roadmap.node_count(), 300);
 /// assert!(roadmap.edge_count() > 300);
+///
+/// // One thread or four: the same roadmap.
+/// let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+/// let four = rayon::ThreadPoolBuilder::new().num_threads(4).build()?;
+/// let a = one.install(|| build_roadmap(&exact, &params))?;
+/// let b = four.install(|| build_roadmap(&exact, &params))?;
+/// assert_eq!(a.graph().edge_count(), b.graph().edge_count());
+/// assert!(a.segments().eq(b.segments()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn build_roadmap(
@@ -397,101 +414,43 @@ pub fn build_roadmap(
 ) -> Result<Roadmap, PlanError> {
     params.validate()?;
     let started = Instant::now();
-    let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
-    let space = v.space().clone();
+    let pool = Validators::new(checker, params)?;
+    let space = pool.space.clone();
     let d = space.dim();
     let certified = params.edges == EdgeMode::Certified;
-    let limit = params.draw_limit();
 
-    // Sampling.
-    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    let mut flat = Vec::with_capacity(params.samples * d);
-    let mut clear = Vec::with_capacity(if certified { params.samples * d } else { 0 });
-    let mut q = vec![0.0; d];
-    let mut c = vec![f64::NAN; d];
-    let mut draws = 0;
-    let mut found = 0;
-    while found < params.samples {
-        if draws >= limit {
-            return Err(PlanError::DrawLimit {
-                draws,
-                found,
-                wanted: params.samples,
-            });
-        }
-        draws += 1;
-        space.sample_into(&mut rng, &mut q);
-        if v.valid_with_clearances(&q, &mut c) {
-            flat.extend_from_slice(&q);
-            if certified {
-                clear.extend_from_slice(&c);
-            }
-            found += 1;
-        }
-    }
-    let n = found;
-
-    // Neighbours.
-    let index = KdTree::from_flat(&space, flat.clone());
+    let nodes = sample_nodes(&pool, &space, params)?;
+    let n = nodes.count;
+    let index = KdTree::from_flat(&space, nodes.flat.clone());
     let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
-    let mut lists = vec![u32::MAX; n * k];
-    let mut buf = Vec::with_capacity(k);
-    let mut scratch = crate::knn::Scratch::default();
-    for i in 0..n {
-        index.nearest_with(
-            &flat[i * d..(i + 1) * d],
-            k,
-            Some(i),
-            &mut buf,
-            &mut scratch,
-        );
-        for (slot, &(_, j)) in lists[i * k..(i + 1) * k].iter_mut().zip(&buf) {
-            *slot = j;
-        }
-    }
-
-    // Edges.
-    let mut graph = UnGraph::<Node, Edge>::with_capacity(n, n * k);
-    for i in 0..n {
-        graph.add_node(Node {
-            q: flat[i * d..(i + 1) * d].to_vec(),
-        });
-    }
+    let lists = neighbour_lists(&index, &nodes.flat, d, k);
     let lazy = params.planner == Planner::LazyPrm;
-    let none: [f64; 0] = [];
-    for i in 0..n {
-        for &j in &lists[i * k..(i + 1) * k] {
-            if j == u32::MAX {
-                continue;
-            }
-            let j = j as usize;
-            // Each unordered pair once: from the lower index, or from the higher one when the
-            // lower does not list it.
-            if j < i && lists[j * k..(j + 1) * k].contains(&(i as u32)) {
-                continue;
-            }
-            let (a, b) = (&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d]);
-            let ok = lazy
-                || if certified {
-                    v.motion_valid_between(
-                        a,
-                        &clear[i * d..(i + 1) * d],
-                        b,
-                        &clear[j * d..(j + 1) * d],
-                    )
-                } else {
-                    v.motion_valid_between(a, &none, b, &none)
-                };
-            if ok {
-                graph.add_edge(
-                    NodeIndex::new(i),
-                    NodeIndex::new(j),
-                    Edge {
-                        cost: space.distance(a, b),
-                        checked: !lazy,
-                    },
-                );
-            }
+    let pairs = candidate_pairs(&lists, n, k);
+    let (valid, edge_checks) = if lazy {
+        (vec![true; pairs.len()], 0)
+    } else {
+        check_edges(&pool, &nodes, d, certified, &pairs)
+    };
+
+    let mut graph = UnGraph::<Node, Edge>::with_capacity(n, pairs.len());
+    for q in nodes.flat.chunks_exact(d.max(1)).take(n) {
+        graph.add_node(Node { q: q.to_vec() });
+    }
+    for (&(i, j), ok) in pairs.iter().zip(valid) {
+        if ok {
+            let (i, j) = (i as usize, j as usize);
+            let cost = space.distance(
+                &nodes.flat[i * d..(i + 1) * d],
+                &nodes.flat[j * d..(j + 1) * d],
+            );
+            graph.add_edge(
+                NodeIndex::new(i),
+                NodeIndex::new(j),
+                Edge {
+                    cost,
+                    checked: !lazy,
+                },
+            );
         }
     }
     let mut r = Roadmap {
@@ -503,15 +462,255 @@ pub fn build_roadmap(
         component_count: 0,
         index,
         clearances: if certified {
-            clear
+            nodes.clear
         } else {
             vec![f64::NAN; n * d]
         },
-        draws,
-        build_checks: v.checks(),
+        draws: nodes.draws,
+        build_checks: nodes.checks + edge_checks,
         build_ms: 0.0,
     };
     r.recompute_components();
     r.build_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(r)
+}
+
+/// Motion validators shared by the worker threads of one build: a task takes one (or makes
+/// one when all are taken) and gives it back, so at most one per thread is ever made. A
+/// validator keeps no state between checks but its counter, so which one checks what does not
+/// change any answer.
+struct Validators<'a> {
+    checker: &'a dyn CollisionChecker,
+    params: &'a PrmParams,
+    space: cspace_arm::JointSpace,
+    idle: Mutex<Vec<MotionValidator<'a>>>,
+}
+
+impl<'a> Validators<'a> {
+    fn new(checker: &'a dyn CollisionChecker, params: &'a PrmParams) -> Result<Self, PlanError> {
+        let first = Self::make(checker, params)?;
+        Ok(Self {
+            checker,
+            params,
+            space: first.space().clone(),
+            idle: Mutex::new(vec![first]),
+        })
+    }
+
+    fn make(
+        checker: &'a dyn CollisionChecker,
+        params: &PrmParams,
+    ) -> Result<MotionValidator<'a>, PlanError> {
+        Ok(MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit))
+    }
+
+    /// Runs `f` with a validator; returns its result and the collision checks it made.
+    fn with<R>(&self, f: impl FnOnce(&mut MotionValidator<'a>) -> R) -> (R, u64) {
+        let taken = self.idle.lock().ok().and_then(|mut idle| idle.pop());
+        let mut v = match taken {
+            Some(v) => v,
+            // The parameters were validated when the first one was made: this cannot fail.
+            #[allow(clippy::expect_used)]
+            None => Self::make(self.checker, self.params).expect("validated parameters"),
+        };
+        let before = v.checks();
+        let r = f(&mut v);
+        let checks = v.checks() - before;
+        if let Ok(mut idle) = self.idle.lock() {
+            idle.push(v);
+        }
+        (r, checks)
+    }
+}
+
+/// The valid draws of a roadmap: configurations (flat, `d` numbers each), their per-link
+/// clearances (certified mode, else empty), how many draws it took and the checks spent.
+struct Samples {
+    flat: Vec<f64>,
+    clear: Vec<f64>,
+    count: usize,
+    draws: usize,
+    checks: u64,
+}
+
+/// Draws in one parallel batch at most (bounds the memory of a batch).
+const MAX_BATCH: usize = 1 << 16;
+
+/// Draws per parallel task: enough work to be worth a task, few enough to balance.
+const TASK_DRAWS: usize = 64;
+
+/// Samples `params.samples` valid configurations. The draws come from one seeded stream in
+/// order, in batches; each batch is validated in parallel and its results are taken in draw
+/// order up to the one that completes the roadmap, exactly as drawing and checking them one by
+/// one would (the draws after it are checked but do not count, in the draws or in the checks).
+fn sample_nodes(
+    pool: &Validators<'_>,
+    space: &cspace_arm::JointSpace,
+    params: &PrmParams,
+) -> Result<Samples, PlanError> {
+    let d = space.dim();
+    let certified = params.edges == EdgeMode::Certified;
+    let limit = params.draw_limit();
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let mut out = Samples {
+        flat: Vec::with_capacity(params.samples * d),
+        clear: Vec::with_capacity(if certified { params.samples * d } else { 0 }),
+        count: 0,
+        draws: 0,
+        checks: 0,
+    };
+    let mut batch: Vec<f64> = Vec::new();
+    let mut q = vec![0.0; d];
+    while out.count < params.samples {
+        if out.draws >= limit {
+            return Err(PlanError::DrawLimit {
+                draws: out.draws,
+                found: out.count,
+                wanted: params.samples,
+            });
+        }
+        // Enough draws for the nodes still missing at the free fraction seen so far, plus a
+        // margin; the size depends only on what came before, never on the thread count.
+        let wanted = params.samples - out.count;
+        let rate = if out.count == 0 {
+            1.0
+        } else {
+            out.count as f64 / out.draws as f64
+        };
+        let size = ((wanted as f64 / rate * 1.1) as usize + TASK_DRAWS)
+            .clamp(TASK_DRAWS, MAX_BATCH)
+            .min(limit - out.draws);
+        batch.clear();
+        for _ in 0..size {
+            space.sample_into(&mut rng, &mut q);
+            batch.extend_from_slice(&q);
+        }
+        let mut valid = vec![false; size];
+        let mut checks = vec![0u64; size];
+        let mut clear = vec![f64::NAN; size * d];
+        batch
+            .par_chunks(TASK_DRAWS * d)
+            .zip(valid.par_chunks_mut(TASK_DRAWS))
+            .zip(checks.par_chunks_mut(TASK_DRAWS))
+            .zip(clear.par_chunks_mut(TASK_DRAWS * d))
+            .for_each(|(((qs, ok), ch), cl)| {
+                pool.with(|v| {
+                    for (((q, ok), ch), c) in qs
+                        .chunks_exact(d)
+                        .zip(ok.iter_mut())
+                        .zip(ch.iter_mut())
+                        .zip(cl.chunks_exact_mut(d))
+                    {
+                        let before = v.checks();
+                        *ok = v.valid_with_clearances(q, c);
+                        *ch = v.checks() - before;
+                    }
+                });
+            });
+        for t in 0..size {
+            out.draws += 1;
+            out.checks += checks[t];
+            if valid[t] {
+                out.flat.extend_from_slice(&batch[t * d..(t + 1) * d]);
+                if certified {
+                    out.clear.extend_from_slice(&clear[t * d..(t + 1) * d]);
+                }
+                out.count += 1;
+                if out.count == params.samples {
+                    break;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Nodes per parallel neighbour-search task.
+const TASK_NODES: usize = 64;
+
+/// The `k` nearest other nodes of every node (`u32::MAX` where fewer exist), `k` per node, in
+/// node order; the searches run in parallel.
+fn neighbour_lists(index: &KdTree, flat: &[f64], d: usize, k: usize) -> Vec<u32> {
+    let n = flat.len() / d.max(1);
+    let mut lists = vec![u32::MAX; n * k];
+    if k == 0 {
+        return lists;
+    }
+    lists
+        .par_chunks_mut(TASK_NODES * k)
+        .enumerate()
+        .for_each_init(
+            || (Vec::with_capacity(k), crate::knn::Scratch::default()),
+            |(buf, scratch), (chunk, slots)| {
+                for (o, row) in slots.chunks_exact_mut(k).enumerate() {
+                    let i = chunk * TASK_NODES + o;
+                    index.nearest_with(&flat[i * d..(i + 1) * d], k, Some(i), buf, scratch);
+                    for (slot, &(_, j)) in row.iter_mut().zip(buf.iter()) {
+                        *slot = j;
+                    }
+                }
+            },
+        );
+    lists
+}
+
+/// Every unordered pair of neighbours once, `(i, j)` from node `i`'s list, in node order then
+/// list order: from the lower index, or from the higher one when the lower does not list it.
+fn candidate_pairs(lists: &[u32], n: usize, k: usize) -> Vec<(u32, u32)> {
+    let mut pairs = Vec::with_capacity(n * k);
+    for i in 0..n {
+        for &j in &lists[i * k..(i + 1) * k] {
+            if j == u32::MAX {
+                continue;
+            }
+            let ju = j as usize;
+            if ju < i && lists[ju * k..(ju + 1) * k].contains(&(i as u32)) {
+                continue;
+            }
+            pairs.push((i as u32, j));
+        }
+    }
+    pairs
+}
+
+/// Edges per parallel edge-check task.
+const TASK_EDGES: usize = 32;
+
+/// Validates every candidate edge in parallel: whether each is valid, in order, and the
+/// collision checks spent.
+fn check_edges(
+    pool: &Validators<'_>,
+    nodes: &Samples,
+    d: usize,
+    certified: bool,
+    pairs: &[(u32, u32)],
+) -> (Vec<bool>, u64) {
+    let none: [f64; 0] = [];
+    let flat = &nodes.flat;
+    let clear = &nodes.clear;
+    let mut valid = vec![false; pairs.len()];
+    let checks: u64 = pairs
+        .par_chunks(TASK_EDGES)
+        .zip(valid.par_chunks_mut(TASK_EDGES))
+        .map(|(ps, ok)| {
+            pool.with(|v| {
+                for (&(i, j), ok) in ps.iter().zip(ok.iter_mut()) {
+                    let (i, j) = (i as usize, j as usize);
+                    let (a, b) = (&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d]);
+                    *ok = if certified {
+                        v.motion_valid_between(
+                            a,
+                            &clear[i * d..(i + 1) * d],
+                            b,
+                            &clear[j * d..(j + 1) * d],
+                        )
+                    } else {
+                        v.motion_valid_between(a, &none, b, &none)
+                    };
+                }
+            })
+            .1
+        })
+        .sum();
+    (valid, checks)
 }

@@ -436,6 +436,70 @@ fn same_seed_gives_identical_output() {
     }
 }
 
+/// A plan on `world` in a rayon pool of `threads` threads: the saved roadmap bytes and the
+/// path report without its times.
+fn plan_bytes_on(
+    threads: usize,
+    world: &World,
+    params: &PrmParams,
+    start: &[f64],
+    goal: &[f64],
+) -> (Vec<u8>, Vec<u8>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    assert_eq!(pool.current_num_threads(), threads);
+    let exact = Exact::new(world.clone());
+    let result = pool
+        .install(|| plan(&exact, params, start, goal, &Smoothing::default()))
+        .expect("plan");
+    let mut roadmap = Vec::new();
+    result.roadmap.save(&mut roadmap).expect("save");
+    let mut report = PathReport::new(
+        params.planner.name(),
+        world.arm().convention(),
+        &result.path,
+        result.stats,
+    );
+    report.stats.build_ms = 0.0;
+    report.stats.query_ms = 0.0;
+    report.stats.smooth_ms = 0.0;
+    (roadmap, serde_json::to_vec(&report).expect("json"))
+}
+
+#[test]
+fn roadmaps_and_paths_do_not_depend_on_the_thread_count() {
+    let seed = seed_world(AngleConvention::Absolute, 0.0);
+    let clutter = clutter7_world();
+    let clutter_start = vec![0.0; 7];
+    let mut clutter_goal = vec![0.0; 7];
+    clutter_goal[0] = PI;
+    let cases: [(&World, &[f64], &[f64], usize); 2] = [
+        (&seed, &SEED_START, &SEED_GOAL, 700),
+        (&clutter, &clutter_start, &clutter_goal, 1500),
+    ];
+    for (world, start, goal, samples) in cases {
+        for planner in Planner::ALL {
+            for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
+                let params = PrmParams {
+                    planner,
+                    samples,
+                    seed: 1,
+                    edges,
+                    ..PrmParams::default()
+                };
+                let one = plan_bytes_on(1, world, &params, start, goal);
+                let many = plan_bytes_on(16, world, &params, start, goal);
+                let what = format!("{} links, {planner}, {}", world.arm().dof(), edges.name());
+                assert!(one.0 == many.0, "roadmap files differ: {what}");
+                assert!(one.1 == many.1, "paths differ: {what}");
+                assert!(one.0.len() > 10_000, "{what}: a real roadmap");
+            }
+        }
+    }
+}
+
 #[test]
 fn save_load_query_round_trip() {
     let world = seed_world(AngleConvention::Absolute, 0.0);
