@@ -323,7 +323,10 @@ fn plan_threads_give_the_same_roadmap_and_path() {
         saved.push(std::fs::read(&rm).expect("roadmap"));
         paths.push(p["configs"].clone());
     }
-    assert!(saved.windows(2).all(|w| w[0] == w[1]), "roadmap files differ");
+    assert!(
+        saved.windows(2).all(|w| w[0] == w[1]),
+        "roadmap files differ"
+    );
     assert!(paths.windows(2).all(|w| w[0] == w[1]), "paths differ");
     let d = dir.path().join("bad").to_string_lossy().to_string();
     for bad in ["0", "100000"] {
