@@ -24,7 +24,7 @@ enum Command {
     Map(cli::map::MapArgs),
     /// The arm at one configuration: the workspace figure and the three spaces side by side.
     Show(cli::show::ShowArgs),
-    /// Plan a path from the scene's start to its goal (PRM, PRM*, lazy PRM or grid A*).
+    /// Plan a path from the scene's start to its goal (PRM, PRM*, lazy PRM, RRT-Connect or grid A*).
     Plan(cli::plan::PlanArgs),
     /// The main job on the seed scene: both maps, a certified PRM plan, the grid reference,
     /// every figure, and a summary table.

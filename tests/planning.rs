@@ -192,3 +192,55 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
     );
     assert_eq!(dense_collisions(&scene.world(), &path), 0);
 }
+
+/// RRT-Connect in certified mode never leaves a path through an obstacle on the two benchmark
+/// problems: every segment of the tree path and of the smoothed path re-checked by the exact
+/// back end at 1e-4 rad, over many seeds; discrete mode at OMPL's step solves them too.
+#[test]
+fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
+    use cspace_prm::{RrtParams, max_extent, plan_rrt_connect};
+    for (file, seeds) in [("seed-relative.toml", 40), ("clutter7.toml", 12)] {
+        let scene = load(file);
+        let world = scene.world();
+        let exact = Exact::new(world.clone());
+        let q = scene.query.as_ref().expect("a query");
+        let Goal::Config(goal) = &q.goal else {
+            panic!("{file}: the benchmark problems have goal configurations");
+        };
+        let space = world.arm().joint_space();
+        let step = 0.01 * max_extent(&space);
+        for seed in 1..=seeds {
+            for edges in [EdgeMode::Certified, EdgeMode::Discrete { resolution: step }] {
+                let params = RrtParams {
+                    seed,
+                    edges,
+                    ..RrtParams::default()
+                };
+                let smoothing = Smoothing {
+                    iterations: 50,
+                    seed,
+                };
+                let plan = plan_rrt_connect(&exact, &params, &q.start, goal, &smoothing)
+                    .unwrap_or_else(|e| panic!("{file} seed {seed} {}: {e}", edges.name()));
+                let p = &plan.path;
+                assert!(space.distance(&p.configs[0], &q.start) < 1e-12);
+                assert!(space.distance(p.configs.last().expect("end"), goal) < 1e-12);
+                assert!(p.length <= p.length_before_smoothing + 1e-12);
+                assert_eq!(plan.stats.components, 1);
+                assert!(plan.stats.nodes >= 2 && plan.stats.collision_checks > 0);
+                if edges == EdgeMode::Certified {
+                    assert_eq!(
+                        dense_collisions(&world, p),
+                        0,
+                        "{file} seed {seed}: certified smoothed path collides"
+                    );
+                    // Every tree edge too (on the 2-joint problem: cheap enough there).
+                    for (a, b) in plan.trees.segments().filter(|_| space.dim() == 2) {
+                        let seg = Path::new(&space, vec![a.to_vec(), b.to_vec()]);
+                        assert_eq!(dense_collisions(&world, &seg), 0, "{file} seed {seed}");
+                    }
+                }
+            }
+        }
+    }
+}

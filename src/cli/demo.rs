@@ -59,6 +59,7 @@ pub fn run(args: DemoArgs) -> CliResult {
         max_draws: None,
         smoothing: 200,
         grid_resolution: args.resolution,
+        range: None,
     };
     precheck(&loaded, &options)?;
     let outputs: Vec<&str> = MAP_OUTPUTS

@@ -11,8 +11,9 @@ use cspace_plot::{
     CspacePathFigure, GifOptions, WorkspacePathFigure, WorkspaceRect, path_gif, render_png,
 };
 use cspace_prm::{
-    EdgeMode, GoalRegion, Path, PathReport, PlanError, Planner, PrmParams, Roadmap, Smoothing,
-    Stats, build_roadmap, query, query_point, smooth_answer,
+    EdgeMode, GoalRegion, Path, PathReport, PlanError, Planner, PrmParams, Roadmap, RrtParams,
+    Smoothing, Stats, build_roadmap, query, query_point, rrt_connect_point, rrt_connect_until,
+    smooth_answer, smooth_rrt,
 };
 use cspace_scene::Goal;
 use std::path::PathBuf;
@@ -27,6 +28,8 @@ pub enum PlannerChoice {
     PrmStar,
     /// Lazy PRM: edges checked only when A* wants them.
     LazyPrm,
+    /// RRT-Connect (OMPL's defaults): two trees from start and goal until they meet.
+    RrtConnect,
     /// A* on the C-space grid (2-joint arms): resolution-complete, the reference.
     Grid,
 }
@@ -70,6 +73,10 @@ pub struct PlanOptions {
     /// C-space samples per joint of the grid planner and of the path figure.
     #[arg(long, default_value_t = 512)]
     pub grid_resolution: usize,
+    /// RRT-Connect's longest extension in radians (default: OMPL's, 0.2 × the joint space's
+    /// maximum extent, π√d on the d-torus).
+    #[arg(long)]
+    pub range: Option<f64>,
 }
 
 /// Arguments of `cspace plan`.
@@ -179,7 +186,11 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
             options.smoothing
         )));
     }
-    if options.planner != PlannerChoice::Grid {
+    if options.planner == PlannerChoice::RrtConnect {
+        rrt_params(options)
+            .validate()
+            .map_err(|e| plan_error(e, "parameters"))?;
+    } else if options.planner != PlannerChoice::Grid {
         prm_params(options, Planner::Prm)
             .validate()
             .map_err(|e| plan_error(e, "parameters"))?;
@@ -208,21 +219,78 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
     Ok(())
 }
 
+fn edge_mode(options: &PlanOptions) -> EdgeMode {
+    match options.edges {
+        EdgeChoice::Certified => EdgeMode::Certified,
+        EdgeChoice::Discrete => EdgeMode::Discrete {
+            resolution: options.resolution,
+        },
+    }
+}
+
 fn prm_params(options: &PlanOptions, planner: Planner) -> PrmParams {
     PrmParams {
         planner,
         samples: options.samples,
         k: options.k,
         seed: options.seed,
-        edges: match options.edges {
-            EdgeChoice::Certified => EdgeMode::Certified,
-            EdgeChoice::Discrete => EdgeMode::Discrete {
-                resolution: options.resolution,
-            },
-        },
+        edges: edge_mode(options),
         max_draws: options.max_draws,
         ..PrmParams::default()
     }
+}
+
+fn rrt_params(options: &PlanOptions) -> RrtParams {
+    RrtParams {
+        range: options.range,
+        seed: options.seed,
+        edges: edge_mode(options),
+        ..RrtParams::default()
+    }
+}
+
+/// Plans with RRT-Connect, then smooths as the roadmap planners do.
+fn plan_rrt(loaded: &LoadedScene, exact: &Exact, options: &PlanOptions) -> CliResult<Planned> {
+    let label = loaded.label();
+    let (start, goal) = scene_query(loaded)?;
+    let params = rrt_params(options);
+    let run = match &goal {
+        Goal::Config(g) => rrt_connect_until(exact, &params, &start, &[g.clone()], &mut || false),
+        Goal::Point(p) => rrt_connect_point(
+            exact,
+            &params,
+            &start,
+            *p,
+            &GoalRegion {
+                seed: options.seed,
+                ..GoalRegion::default()
+            },
+            &mut || false,
+        ),
+    }
+    .map_err(|e| match e {
+        PlanError::GoalUnreachable { .. } if loaded.scene.arm.dof() != 2 => CliError::Failed(
+            anyhow::anyhow!("{label}: query.goal_point: {e} (try another --seed)"),
+        ),
+        e => plan_error(e, &label),
+    })?;
+    let plan = smooth_rrt(
+        exact,
+        &params,
+        run,
+        &Smoothing {
+            iterations: options.smoothing,
+            seed: options.seed,
+        },
+    )
+    .map_err(|e| plan_error(e, &label))?;
+    Ok(Planned {
+        planner: "rrt-connect",
+        path: plan.path,
+        roadmap: None,
+        stats: plan.stats,
+        grid_map: None,
+    })
 }
 
 /// Plans on the grid: A* over the 2-D C-space map.
@@ -307,6 +375,14 @@ pub fn plan_scene(
                 ));
             }
             return plan_grid(loaded, &exact, options, &start, &goal);
+        }
+        PlannerChoice::RrtConnect => {
+            if roadmap_file.is_some() {
+                return Err(bad_input(
+                    "--roadmap goes with a roadmap planner, not --planner rrt-connect",
+                ));
+            }
+            return plan_rrt(loaded, &exact, options);
         }
         PlannerChoice::Prm => Planner::Prm,
         PlannerChoice::PrmStar => Planner::PrmStar,
@@ -514,9 +590,14 @@ pub fn run(args: PlanArgs) -> CliResult {
         )));
     }
     precheck(&loaded, &args.options)?;
-    if args.save_roadmap.is_some() && args.options.planner == PlannerChoice::Grid {
+    if args.save_roadmap.is_some()
+        && matches!(
+            args.options.planner,
+            PlannerChoice::Grid | PlannerChoice::RrtConnect
+        )
+    {
         return Err(bad_input(
-            "--save-roadmap needs a roadmap planner, not --planner grid",
+            "--save-roadmap needs a roadmap planner (prm, prm-star, lazy-prm)",
         ));
     }
     // Refuse to save a roadmap over an input or over an output before doing any work.

@@ -127,6 +127,16 @@ pub enum PlanError {
         /// The limit.
         limit: usize,
     },
+    /// A planner stopped by its termination condition (a deadline, a cancel) before solving.
+    #[error(
+        "planning stopped by its termination condition after {iterations} iterations ({nodes} tree nodes) without a solution"
+    )]
+    Terminated {
+        /// Iterations run.
+        iterations: usize,
+        /// Nodes grown.
+        nodes: usize,
+    },
     /// A goal given as an end-effector point that no free configuration reaches.
     #[error("no collision-free configuration puts the end effector at ({x}, {y}): {reason}")]
     GoalUnreachable {
@@ -170,7 +180,7 @@ impl PlanError {
     /// user must change first (start or goal in collision, bad input, bad files).
     pub fn exit_code(&self) -> i32 {
         match self {
-            PlanError::NoPath { .. } => 1,
+            PlanError::NoPath { .. } | PlanError::Terminated { .. } => 1,
             _ => 2,
         }
     }

@@ -11,6 +11,7 @@
 //! - validity and motion checking: [`MotionValidator`] in an [`EdgeMode`] (see [`motion`] for
 //!   the certified bound for both angle conventions and capsules);
 //! - planners: [`build_roadmap`], [`query`], [`query_point`], and [`plan`] for both at once;
+//!   the single-query [`rrt_connect`] (OMPL's RRTConnect with its defaults);
 //! - path simplifier: [`shortcut`].
 //!
 //! # Example
@@ -44,6 +45,7 @@ pub mod motion;
 mod path;
 mod query;
 mod roadmap;
+mod rrt;
 mod smooth;
 mod stats;
 
@@ -54,6 +56,10 @@ pub use motion::{CERTIFIED_EPSILON, EdgeMode, MotionValidator};
 pub use path::{Path, path_length};
 pub use query::{Answer, GoalRegion, goal_configurations, query, query_point, roadmap_path};
 pub use roadmap::{Edge, Node, Planner, PrmParams, Roadmap, build_roadmap};
+pub use rrt::{
+    RANGE_FRACTION, RrtAnswer, RrtParams, RrtPlan, RrtTrees, SEGMENT_FRACTION, max_extent,
+    plan_rrt_connect, rrt_connect, rrt_connect_point, rrt_connect_until, smooth_rrt,
+};
 pub use smooth::{Smoothing, shortcut};
 pub use stats::Stats;
 
@@ -106,9 +112,21 @@ pub fn smooth_answer(
     answer: Answer,
     smoothing: &Smoothing,
 ) -> Result<(Path, Stats), PlanError> {
+    let params = roadmap.params();
+    smooth_path(checker, params.edges, params.probe_limit, answer, smoothing)
+}
+
+/// Smooths any planner's answer with [`shortcut`] in edge mode `edges` (at most `probe_limit`
+/// probes per certified edge), adding the checks and time to its stats.
+pub fn smooth_path(
+    checker: &dyn CollisionChecker,
+    edges: EdgeMode,
+    probe_limit: usize,
+    answer: Answer,
+    smoothing: &Smoothing,
+) -> Result<(Path, Stats), PlanError> {
     let started = Instant::now();
-    let mut v = MotionValidator::new(checker, roadmap.params().edges)?
-        .with_probe_limit(roadmap.params().probe_limit);
+    let mut v = MotionValidator::new(checker, edges)?.with_probe_limit(probe_limit);
     let path = shortcut(&answer.path, &mut v, smoothing);
     let mut stats = answer.stats;
     stats.collision_checks += v.checks();

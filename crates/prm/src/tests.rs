@@ -8,7 +8,7 @@ use nalgebra::Point2;
 use petgraph::graph::NodeIndex;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 const CLUTTER7: [(f64, f64, f64); 30] = [
     (0.2837, 0.286, 0.041),
@@ -918,4 +918,194 @@ fn tiny_roadmaps_and_mismatched_arms() {
     let err = query(&mut roadmap, &seven, &[0.0; 7], &[1.0; 7]).expect_err("7 joints");
     assert!(matches!(err, PlanError::SpaceMismatch { .. }), "{err}");
     assert_eq!(err.exit_code(), 2);
+}
+
+mod rrt {
+    use super::*;
+
+    fn seed_relative() -> World {
+        seed_world(AngleConvention::Relative, 0.0)
+    }
+
+    #[test]
+    fn range_is_a_fifth_of_the_extent_and_matches_omplsteps() {
+        // OMPL's discrete step on the benchmark problems is 1 % of the extent: 0.0444 and 0.0831.
+        let two = max_extent(&JointSpace::torus(2));
+        let seven = max_extent(&JointSpace::torus(7));
+        assert!((0.01 * two - 0.0444).abs() < 1e-4);
+        assert!((0.01 * seven - 0.0831).abs() < 1e-4);
+        let p = RrtParams::default();
+        assert!((p.range_in(&JointSpace::torus(2)) - 0.2 * two).abs() < 1e-15);
+        let limited = JointSpace::new(vec![cspace_arm::JointKind::Limited { lo: -1.0, hi: 2.0 }]);
+        assert!((max_extent(&limited) - 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn same_seed_same_path_other_seed_other_trees() {
+        let exact = Exact::new(seed_relative());
+        let (s, g) = ([FRAC_PI_2, 0.0], [PI, 0.0]);
+        let run = |seed| {
+            let p = RrtParams {
+                seed,
+                ..RrtParams::default()
+            };
+            rrt_connect(&exact, &p, &s, &g).expect("solved")
+        };
+        let (a, b, c) = (run(4), run(4), run(5));
+        assert_eq!(a.answer.path, b.answer.path);
+        assert_eq!(a.answer.stats.nodes, b.answer.stats.nodes);
+        assert_eq!(
+            a.answer.stats.collision_checks,
+            b.answer.stats.collision_checks
+        );
+        assert!(a.answer.path != c.answer.path || a.answer.stats.nodes != c.answer.stats.nodes);
+        // Stats describe the trees: edges = nodes − roots + the connection.
+        let st = a.answer.stats;
+        assert_eq!(st.nodes, a.trees.start_nodes() + a.trees.goal_nodes());
+        assert_eq!(st.edges, st.nodes - 2 + 1);
+        assert_eq!(a.trees.segments().count(), st.nodes - 2);
+        assert!(st.build_ms >= 0.0 && st.query_ms >= 0.0 && st.samples >= 1);
+    }
+
+    #[test]
+    fn edges_respect_the_range_and_paths_cross_the_seam_the_short_way() {
+        let exact = Exact::new(seed_relative());
+        let space = exact.world().arm().joint_space();
+        for seed in 0..20 {
+            let p = RrtParams {
+                seed,
+                range: Some(0.3),
+                ..RrtParams::default()
+            };
+            let run = rrt_connect(&exact, &p, &[FRAC_PI_2, 0.0], &[PI, 0.0]).expect("solved");
+            for (a, b) in run.trees.segments() {
+                assert!(space.distance(a, b) <= 0.3 + 1e-9);
+            }
+            for w in run.answer.path.configs.windows(2) {
+                assert!(space.distance(&w[0], &w[1]) <= 0.3 + 1e-9);
+            }
+        }
+        // Start and goal either side of θ = 0: the direct short way crosses the seam.
+        let free = Exact::new(World::new(seed_relative().arm().clone(), vec![]));
+        let plan = plan_rrt_connect(
+            &free,
+            &RrtParams::default(),
+            &[0.1, 0.0],
+            &[TAU - 0.1, 0.0],
+            &Smoothing::default(),
+        )
+        .expect("solved");
+        assert!(
+            (plan.path.length - 0.2).abs() < 1e-9,
+            "{}",
+            plan.path.length
+        );
+        assert!(plan.path.length_before_smoothing >= plan.path.length);
+    }
+
+    #[test]
+    fn intermediate_states_add_nodes_at_the_validity_step() {
+        let exact = Exact::new(seed_relative());
+        let space = exact.world().arm().joint_space();
+        let step = SEGMENT_FRACTION * max_extent(&space);
+        for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
+            let p = RrtParams {
+                seed: 2,
+                intermediate_states: true,
+                edges,
+                ..RrtParams::default()
+            };
+            let run = rrt_connect(&exact, &p, &[FRAC_PI_2, 0.0], &[PI, 0.0]).expect("solved");
+            for (a, b) in run.trees.segments() {
+                assert!(space.distance(a, b) <= step + 1e-9);
+            }
+            let (_, bad) = dense_collisions(exact.world(), &run.answer.path);
+            assert!(edges != EdgeMode::Certified || bad == 0);
+        }
+    }
+
+    #[test]
+    fn goal_regions_root_the_goal_tree_and_errors_are_typed() {
+        let exact = Exact::new(seed_relative());
+        let arm = exact.world().arm().clone();
+        let target = arm.end_effector(&[PI, 0.0]).expect("tip");
+        let run = rrt_connect_point(
+            &exact,
+            &RrtParams::default(),
+            &[FRAC_PI_2, 0.0],
+            target,
+            &GoalRegion::default(),
+            &mut || false,
+        )
+        .expect("solved");
+        let end = run.answer.path.configs.last().expect("end");
+        assert!((arm.end_effector(end).expect("tip") - target).norm() < 1e-6);
+        assert_eq!(
+            run.answer.stats.edges,
+            run.answer.stats.nodes - 1 - run.trees.goal_roots() + 1
+        );
+
+        // Start in collision, bad range, no iterations, and a stop condition.
+        let inside = [PI - 0.3, 0.0];
+        let hit = (0..628)
+            .map(|i| [i as f64 * 0.01, 0.0])
+            .find(|q| exact.collides(q))
+            .unwrap_or(inside);
+        assert!(matches!(
+            rrt_connect(&exact, &RrtParams::default(), &hit, &[PI, 0.0]),
+            Err(PlanError::InCollision { .. })
+        ));
+        let bad = RrtParams {
+            range: Some(-1.0),
+            ..RrtParams::default()
+        };
+        assert!(matches!(
+            rrt_connect(&exact, &bad, &[FRAC_PI_2, 0.0], &[PI, 0.0]),
+            Err(PlanError::BadParameter { name: "range", .. })
+        ));
+        let mut calls = 0;
+        let e = rrt_connect_until(
+            &exact,
+            &RrtParams::default(),
+            &[FRAC_PI_2, 0.0],
+            &[vec![PI, 0.0]],
+            &mut || {
+                calls += 1;
+                calls > 1
+            },
+        )
+        .expect_err("stopped after one iteration");
+        match e {
+            PlanError::Terminated { iterations, .. } => assert_eq!(iterations, 1),
+            // One iteration may already connect the trees on this easy problem.
+            other => panic!("{other}"),
+        }
+        assert_eq!(
+            PlanError::Terminated {
+                iterations: 1,
+                nodes: 2
+            }
+            .exit_code(),
+            1
+        );
+        // A goal no path reaches: the iteration limit.
+        // Four small discs at mid-length of link 1, a quarter turn apart, wall it into its
+        // quadrant: the goal in the opposite quadrant is out of reach.
+        let c = 0.125;
+        let walled = Exact::new(World::new(
+            arm.clone(),
+            discs(&[
+                (0.5 + c, 0.5, 0.01),
+                (0.5, 0.5 + c, 0.01),
+                (0.5 - c, 0.5, 0.01),
+                (0.5, 0.5 - c, 0.01),
+            ]),
+        ));
+        let few = RrtParams {
+            max_iterations: 50,
+            ..RrtParams::default()
+        };
+        let r = rrt_connect(&walled, &few, &[FRAC_PI_4, 0.0], &[FRAC_PI_4 + PI, 0.0]);
+        assert!(matches!(r, Err(PlanError::LimitExceeded { .. })), "{r:?}");
+    }
 }

@@ -1,0 +1,561 @@
+//! RRT-Connect: the bidirectional rapidly-exploring random tree of Kuffner and LaValle, as
+//! OMPL's `geometric::RRTConnect` runs it, over the arm's joint space.
+//!
+//! Two trees grow, one from the start and one from the goal(s). Each iteration draws a uniform
+//! random configuration, *extends* one tree towards it (from its nearest node, by at most
+//! `range`), and, when that added a node, *connects* the other tree to the new node: extends it
+//! towards that node again and again until it reaches it (the trees meet: solved) or is
+//! trapped. The trees swap roles every iteration.
+//!
+//! Defaults follow OMPL:
+//! - `range` is `0.2 ×` the joint space's maximum extent (OMPL's `SelfConfig` default, the
+//!   `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`), the extent being the diameter of the space
+//!   under its metric: `π√d` on the `d`-torus (see [`max_extent`]);
+//! - `intermediate_states` is off: an extension adds its end only; on, it adds the states along
+//!   it at OMPL's default validity step of `0.01 ×` the extent;
+//! - OMPL's RRTConnect has no goal bias parameter (the goal tree, rooted at the goal states, is
+//!   what biases it towards the goal), and so has none here;
+//! - several goal configurations (a goal region given as an end-effector point) root several
+//!   goal trees in one, as OMPL's `GoalSampleableRegion` does.
+//!
+//! Edges are validated by [`MotionValidator`] in the chosen [`EdgeMode`], so in certified mode
+//! every edge of both trees, and so every path, is collision-free along its whole motion. The
+//! straight motions are the short way round on wrapping joints ([`JointSpace::interpolate`]).
+//! Nearest neighbours are exact (a linear scan of the tree with early exit; the trees of a first
+//! solution stay small).
+//!
+//! The same seed gives the same trees and path.
+
+use crate::error::End;
+use crate::query::check_end;
+use crate::{Answer, EdgeMode, GoalRegion, MotionValidator, Path, PlanError, Smoothing, Stats};
+use cspace_arm::{JointKind, JointSpace};
+use cspace_collision::CollisionChecker;
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{PI, TAU};
+use std::time::Instant;
+
+/// OMPL's default range as a fraction of the space's maximum extent.
+pub const RANGE_FRACTION: f64 = 0.2;
+
+/// OMPL's default validity resolution as a fraction of the maximum extent (the spacing of
+/// intermediate states).
+pub const SEGMENT_FRACTION: f64 = 0.01;
+
+/// The diameter of a joint space under its metric `√Σ Δθi²`: `π` per wrapping joint (the
+/// farthest two angles on a circle are half a turn apart), `hi − lo` per limited one, combined
+/// as `√Σ eᵢ²`. OMPL's maximum extent of the same space.
+///
+/// # Example
+/// ```
+/// use cspace_arm::JointSpace;
+/// use cspace_prm::max_extent;
+/// use std::f64::consts::PI;
+/// assert!((max_extent(&JointSpace::torus(2)) - PI * 2f64.sqrt()).abs() < 1e-12);
+/// ```
+pub fn max_extent(space: &JointSpace) -> f64 {
+    space
+        .joints()
+        .iter()
+        .map(|j| match *j {
+            JointKind::Wrapping => PI * PI,
+            JointKind::Limited { lo, hi } => (hi - lo) * (hi - lo),
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Parameters of [`rrt_connect`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RrtParams {
+    /// The longest extension, in radians (joint-space distance); `None` for OMPL's default,
+    /// `0.2 ×` [`max_extent`].
+    pub range: Option<f64>,
+    /// Add the states along each extension (at `0.01 ×` the extent) as tree nodes, as OMPL's
+    /// `intermediate_states` does. Off by default, as in OMPL.
+    pub intermediate_states: bool,
+    /// Seed of the sampler: the same seed gives the same trees.
+    pub seed: u64,
+    /// How edges are validated.
+    pub edges: EdgeMode,
+    /// The most iterations (random samples) before giving up.
+    pub max_iterations: usize,
+    /// The most probes one certified edge may take before it is refused.
+    pub probe_limit: usize,
+}
+
+impl Default for RrtParams {
+    fn default() -> Self {
+        Self {
+            range: None,
+            intermediate_states: false,
+            seed: 0,
+            edges: EdgeMode::Certified,
+            max_iterations: 1_000_000,
+            probe_limit: MotionValidator::DEFAULT_PROBE_LIMIT,
+        }
+    }
+}
+
+impl RrtParams {
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if let Some(r) = self.range
+            && (!r.is_finite() || r <= 0.0)
+        {
+            return Err(PlanError::BadParameter {
+                name: "range",
+                value: r.to_string(),
+                rule: "the RRT-Connect range must be a finite number > 0",
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(PlanError::BadParameter {
+                name: "max_iterations",
+                value: "0".into(),
+                rule: "RRT-Connect needs at least one iteration",
+            });
+        }
+        if self.probe_limit == 0 {
+            return Err(PlanError::BadParameter {
+                name: "probe_limit",
+                value: "0".into(),
+                rule: "a certified edge needs at least one probe",
+            });
+        }
+        self.edges.validate()
+    }
+
+    /// The range in force for `space`.
+    pub fn range_in(&self, space: &JointSpace) -> f64 {
+        self.range
+            .unwrap_or_else(|| RANGE_FRACTION * max_extent(space))
+    }
+}
+
+/// One tree: flat configurations, parents (`u32::MAX` for a root), and in certified mode the
+/// per-link clearances of every node.
+#[derive(Clone, Debug, Default)]
+struct Tree {
+    q: Vec<f64>,
+    parent: Vec<u32>,
+    clear: Vec<f64>,
+}
+
+const ROOT: u32 = u32::MAX;
+
+impl Tree {
+    fn len(&self, d: usize) -> usize {
+        self.q.len() / d
+    }
+
+    fn node(&self, i: usize, d: usize) -> &[f64] {
+        &self.q[i * d..(i + 1) * d]
+    }
+
+    fn clearances(&self, i: usize, d: usize) -> &[f64] {
+        if self.clear.is_empty() {
+            &[]
+        } else {
+            &self.clear[i * d..(i + 1) * d]
+        }
+    }
+
+    fn push(&mut self, q: &[f64], parent: u32, clear: Option<&[f64]>) -> usize {
+        self.q.extend_from_slice(q);
+        self.parent.push(parent);
+        if let Some(c) = clear {
+            self.clear.extend_from_slice(c);
+        }
+        self.parent.len() - 1
+    }
+
+    /// The nearest node to `q` by exact linear scan (with early exit per node).
+    fn nearest(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        let d = wrap.len();
+        let mut best = f64::INFINITY;
+        let mut best_i = 0;
+        for (i, p) in self.q.chunks_exact(d).enumerate() {
+            let mut s = 0.0;
+            for ((&a, &b), &w) in p.iter().zip(q).zip(wrap) {
+                let mut x = (a - b).abs();
+                if w {
+                    x = x.min(TAU - x);
+                }
+                s += x * x;
+                if s >= best {
+                    break;
+                }
+            }
+            if s < best {
+                best = s;
+                best_i = i;
+            }
+        }
+        (best_i, best.sqrt())
+    }
+
+    /// The configurations from node `i` up to its root, node first.
+    fn chain(&self, mut i: usize, d: usize) -> Vec<Vec<f64>> {
+        let mut out = vec![self.node(i, d).to_vec()];
+        while self.parent[i] != ROOT {
+            i = self.parent[i] as usize;
+            out.push(self.node(i, d).to_vec());
+        }
+        out
+    }
+}
+
+/// The two trees of an RRT-Connect run, for drawing: every edge as its two configurations.
+#[derive(Clone, Debug, Default)]
+pub struct RrtTrees {
+    dim: usize,
+    trees: [Tree; 2],
+}
+
+impl RrtTrees {
+    /// Nodes of the start tree.
+    pub fn start_nodes(&self) -> usize {
+        self.trees[0].parent.len()
+    }
+
+    /// Nodes of the goal tree (every goal configuration is a root).
+    pub fn goal_nodes(&self) -> usize {
+        self.trees[1].parent.len()
+    }
+
+    /// Roots of the goal tree: the goal configurations.
+    pub fn goal_roots(&self) -> usize {
+        self.trees[1].parent.iter().filter(|p| **p == ROOT).count()
+    }
+
+    /// Every tree edge as the configurations of its two ends (child, parent), the start tree's
+    /// first; each is the short-way motion between them.
+    pub fn segments(&self) -> impl Iterator<Item = (&[f64], &[f64])> + '_ {
+        let d = self.dim;
+        self.trees.iter().flat_map(move |t| {
+            t.parent
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| **p != ROOT)
+                .map(move |(i, &p)| (t.node(i, d), t.node(p as usize, d)))
+        })
+    }
+}
+
+/// The result of [`rrt_connect`]: the (unsmoothed) path with the run's statistics, and the
+/// trees.
+#[derive(Clone, Debug)]
+pub struct RrtAnswer {
+    /// The path start to goal and the statistics: `samples` = iterations, `nodes` = nodes of
+    /// both trees, `edges` = tree edges plus the connection, `components` = 1, `build_ms` = the
+    /// time until the trees met, `query_ms` = path extraction.
+    pub answer: Answer,
+    /// The trees.
+    pub trees: RrtTrees,
+}
+
+/// A smoothed RRT-Connect plan: trees, path and statistics.
+#[derive(Clone, Debug)]
+pub struct RrtPlan {
+    /// The trees grown.
+    pub trees: RrtTrees,
+    /// The path after smoothing (`length_before_smoothing` is the trees' path).
+    pub path: Path,
+    /// Every phase's figures.
+    pub stats: Stats,
+}
+
+enum Grow {
+    Trapped,
+    Advanced(usize),
+    Reached(usize),
+}
+
+struct Run<'v, 'c> {
+    v: &'v mut MotionValidator<'c>,
+    space: JointSpace,
+    wrap: Vec<bool>,
+    d: usize,
+    range: f64,
+    step: Option<f64>,
+    certified: bool,
+    x: Vec<f64>,
+    cx: Vec<f64>,
+}
+
+impl Run<'_, '_> {
+    /// Extends `tree` towards `target` from its nearest node (or from `from`, known nearest).
+    fn extend(&mut self, tree: &mut Tree, target: &[f64], from: Option<usize>) -> Grow {
+        let d = self.d;
+        let (n, dist) = match from {
+            Some(i) => (i, self.space.distance(tree.node(i, d), target)),
+            None => tree.nearest(target, &self.wrap),
+        };
+        let reach = dist <= self.range;
+        if reach {
+            self.x.copy_from_slice(target);
+        } else {
+            self.space
+                .interpolate_into(tree.node(n, d), target, self.range / dist, &mut self.x);
+            if self.space.distance(tree.node(n, d), &self.x) == 0.0 {
+                return Grow::Trapped;
+            }
+        }
+        if !self.v.valid_with_clearances(&self.x, &mut self.cx) {
+            return Grow::Trapped;
+        }
+        let none: [f64; 0] = [];
+        let cx: &[f64] = if self.certified { &self.cx } else { &none };
+        if !self
+            .v
+            .motion_valid_between(tree.node(n, d), tree.clearances(n, d), &self.x, cx)
+        {
+            return Grow::Trapped;
+        }
+        let mut parent = n;
+        if let Some(step) = self.step {
+            let len = self.space.distance(tree.node(n, d), &self.x);
+            let count = (len / step).ceil() as usize;
+            let a = tree.node(n, d).to_vec();
+            for i in 1..count {
+                let mut qi = vec![0.0; d];
+                self.space
+                    .interpolate_into(&a, &self.x, i as f64 / count as f64, &mut qi);
+                let clear = if self.certified {
+                    let mut c = vec![0.0; d];
+                    // On a certified edge: valid; its clearances serve later edges from it.
+                    self.v.valid_with_clearances(&qi, &mut c);
+                    Some(c)
+                } else {
+                    None
+                };
+                parent = tree.push(&qi, parent as u32, clear.as_deref());
+            }
+        }
+        let clear = self.certified.then_some(self.cx.as_slice());
+        let i = tree.push(&self.x, parent as u32, clear);
+        if reach {
+            Grow::Reached(i)
+        } else {
+            Grow::Advanced(i)
+        }
+    }
+}
+
+/// Plans from `start` to `goal` with RRT-Connect (see the [module docs](self)), without
+/// smoothing, giving up after `params.max_iterations` iterations.
+///
+/// # Example
+/// ```
+/// use cspace_arm::{AngleConvention, PlanarArm};
+/// use cspace_collision::{Circle, Exact, Obstacle, World};
+/// use cspace_prm::{RrtParams, rrt_connect};
+/// use nalgebra::Point2;
+/// use std::f64::consts::PI;
+///
+/// // The benchmark problem seed-relative: from straight up to straight left.
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
+///     .with_convention(AngleConvention::Relative);
+/// let discs = [((0.1913, 0.6968), 0.094), ((0.3439, 0.2629), 0.0619), ((0.8486, 0.5216), 0.1002)];
+/// let obstacles = discs
+///     .iter()
+///     .map(|&((x, y), r)| Circle::new(Point2::new(x, y), r).map(Obstacle::Circle))
+///     .collect::<Result<Vec<_>, _>>()?;
+/// let exact = Exact::new(World::new(arm, obstacles));
+/// let params = RrtParams { seed: 3, ..RrtParams::default() };
+/// let run = rrt_connect(&exact, &params, &[PI / 2.0, 0.0], &[PI, 0.0])?;
+/// assert_eq!(run.answer.path.configs.first().map(|q| q[0]), Some(PI / 2.0));
+/// assert_eq!(run.answer.stats.components, 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn rrt_connect(
+    checker: &dyn CollisionChecker,
+    params: &RrtParams,
+    start: &[f64],
+    goal: &[f64],
+) -> Result<RrtAnswer, PlanError> {
+    rrt_connect_until(checker, params, start, &[goal.to_vec()], &mut || false)
+}
+
+/// [`rrt_connect`] to any of several goal configurations (each roots the goal tree), stopping
+/// with [`PlanError::Terminated`] as soon as `stop()` returns true (it is asked once per
+/// iteration: a deadline, a cancel flag).
+pub fn rrt_connect_until(
+    checker: &dyn CollisionChecker,
+    params: &RrtParams,
+    start: &[f64],
+    goals: &[Vec<f64>],
+    stop: &mut dyn FnMut() -> bool,
+) -> Result<RrtAnswer, PlanError> {
+    let started = Instant::now();
+    params.validate()?;
+    let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
+    let space = v.space().clone();
+    let d = space.dim();
+    let certified = params.edges == EdgeMode::Certified;
+    let mut cs = vec![f64::NAN; d];
+    let s = check_end(&mut v, End::Start, start, &mut cs)?;
+    if goals.is_empty() {
+        return Err(PlanError::BadParameter {
+            name: "goals",
+            value: "[]".into(),
+            rule: "RRT-Connect needs at least one goal configuration",
+        });
+    }
+    let mut trees = [Tree::default(), Tree::default()];
+    trees[0].push(&s, ROOT, certified.then_some(cs.as_slice()));
+    for g in goals {
+        let mut cg = vec![f64::NAN; d];
+        let g = check_end(&mut v, End::Goal, g, &mut cg)?;
+        trees[1].push(&g, ROOT, certified.then_some(cg.as_slice()));
+    }
+    let extent = max_extent(&space);
+    let mut run = Run {
+        wrap: space
+            .joints()
+            .iter()
+            .map(|j| *j == JointKind::Wrapping)
+            .collect(),
+        range: params.range_in(&space),
+        step: params
+            .intermediate_states
+            .then_some(SEGMENT_FRACTION * extent),
+        space: space.clone(),
+        v: &mut v,
+        d,
+        certified,
+        x: vec![0.0; d],
+        cx: vec![f64::NAN; d],
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let mut r = vec![0.0; d];
+    let mut target = vec![0.0; d];
+    let mut a = 0usize;
+    let mut met = None;
+    let mut iterations = 0;
+    while iterations < params.max_iterations {
+        if stop() {
+            let nodes = trees[0].len(d) + trees[1].len(d);
+            return Err(PlanError::Terminated { iterations, nodes });
+        }
+        iterations += 1;
+        space.sample_into(&mut rng, &mut r);
+        let (ta, tb) = if a == 0 {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut x[0], &mut y[0])
+        } else {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut y[0], &mut x[0])
+        };
+        let added = match run.extend(ta, &r, None) {
+            Grow::Trapped => None,
+            Grow::Advanced(i) | Grow::Reached(i) => Some(i),
+        };
+        if let Some(i) = added {
+            target.copy_from_slice(ta.node(i, d));
+            let mut from = None;
+            loop {
+                match run.extend(tb, &target, from) {
+                    Grow::Trapped => break,
+                    // The node just added lies on the way to the target, nearer to it than
+                    // any other node of its tree: the next extension starts from it.
+                    Grow::Advanced(j) => from = Some(j),
+                    Grow::Reached(j) => {
+                        met = Some(if a == 0 { (i, j) } else { (j, i) });
+                        break;
+                    }
+                }
+            }
+        }
+        if met.is_some() {
+            break;
+        }
+        a = 1 - a;
+    }
+    let build_ms = started.elapsed().as_secs_f64() * 1e3;
+    let nodes = trees[0].len(d) + trees[1].len(d);
+    let Some((si, gi)) = met else {
+        return Err(PlanError::LimitExceeded {
+            what: "RRT-Connect iterations (max_iterations)",
+            limit: params.max_iterations,
+        });
+    };
+    let extracted = Instant::now();
+    let mut configs = trees[0].chain(si, d);
+    configs.reverse();
+    // The goal tree's meeting node is the start tree's: leave out the duplicate.
+    let mut back = trees[1].chain(gi, d);
+    back.remove(0);
+    configs.extend(back);
+    let path = Path::new(&space, configs);
+    let stats = Stats {
+        samples: iterations,
+        nodes,
+        edges: nodes - 1 - goals.len() + 1,
+        components: 1,
+        collision_checks: v.checks(),
+        build_ms,
+        query_ms: extracted.elapsed().as_secs_f64() * 1e3,
+        smooth_ms: 0.0,
+    };
+    Ok(RrtAnswer {
+        answer: Answer { path, stats },
+        trees: RrtTrees { dim: d, trees },
+    })
+}
+
+/// RRT-Connect from `start` to any free configuration that puts the end effector at `target`
+/// (the goal configurations of [`crate::goal_configurations`] root the goal tree).
+pub fn rrt_connect_point(
+    checker: &dyn CollisionChecker,
+    params: &RrtParams,
+    start: &[f64],
+    target: Point2<f64>,
+    region: &GoalRegion,
+    stop: &mut dyn FnMut() -> bool,
+) -> Result<RrtAnswer, PlanError> {
+    params.validate()?;
+    let goals = {
+        let mut v = MotionValidator::new(checker, params.edges)?;
+        crate::goal_configurations(&mut v, target, region)?
+    };
+    rrt_connect_until(checker, params, start, &goals, stop)
+}
+
+/// RRT-Connect, then the same shortcut smoothing as the roadmap planners, in the same edge
+/// mode.
+pub fn plan_rrt_connect(
+    checker: &dyn CollisionChecker,
+    params: &RrtParams,
+    start: &[f64],
+    goal: &[f64],
+    smoothing: &Smoothing,
+) -> Result<RrtPlan, PlanError> {
+    let run = rrt_connect(checker, params, start, goal)?;
+    smooth_rrt(checker, params, run, smoothing)
+}
+
+/// Smooths an RRT-Connect answer in its edge mode, adding the checks and time to its stats.
+pub fn smooth_rrt(
+    checker: &dyn CollisionChecker,
+    params: &RrtParams,
+    run: RrtAnswer,
+    smoothing: &Smoothing,
+) -> Result<RrtPlan, PlanError> {
+    let (path, stats) = crate::smooth_path(
+        checker,
+        params.edges,
+        params.probe_limit,
+        run.answer,
+        smoothing,
+    )?;
+    Ok(RrtPlan {
+        trees: run.trees,
+        path,
+        stats,
+    })
+}
