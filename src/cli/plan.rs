@@ -255,7 +255,11 @@ fn plan_rrt(loaded: &LoadedScene, exact: &Exact, options: &PlanOptions) -> CliRe
     let (start, goal) = scene_query(loaded)?;
     let params = rrt_params(options);
     let run = match &goal {
-        Goal::Config(g) => rrt_connect_until(exact, &params, &start, &[g.clone()], &mut || false),
+        Goal::Config(g) => {
+            rrt_connect_until(exact, &params, &start, std::slice::from_ref(g), &mut || {
+                false
+            })
+        }
         Goal::Point(p) => rrt_connect_point(
             exact,
             &params,
