@@ -60,6 +60,7 @@ pub fn run(args: DemoArgs) -> CliResult {
         smoothing: 200,
         grid_resolution: args.resolution,
         threads: None,
+        range: None,
     };
     precheck(&loaded, &options)?;
     let outputs: Vec<&str> = MAP_OUTPUTS
