@@ -4,7 +4,7 @@
 use super::common::{fmt_angles, load_scene};
 use super::error::CliResult;
 use super::map::{MAP_OUTPUTS, write_map_outputs};
-use super::maps::{build_maps, checker, slice_for};
+use super::maps::{DEFAULT_VOLUME_RESOLUTION, build_maps, checker, slice_for};
 use super::output::OutDir;
 use super::plan::{
     EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_bounded, precheck, scene_query,
@@ -83,6 +83,7 @@ pub fn run(args: DemoArgs) -> CliResult {
         512,
         slice.as_ref(),
         DEFAULT_MEMORY_BUDGET,
+        Some(DEFAULT_VOLUME_RESOLUTION),
     )?;
     rows.push((
         "C-space map".into(),
@@ -107,6 +108,19 @@ pub fn run(args: DemoArgs) -> CliResult {
         ),
         maps.task_ms,
     ));
+    if let Some(v) = &maps.volume {
+        rows.push((
+            "C-space volume".into(),
+            format!(
+                "{n}×{n}×{n}, {} ({}), {:.1}% free",
+                v.backend(),
+                v.method().name(),
+                100.0 * v.free_fraction(),
+                n = v.resolution()
+            ),
+            maps.volume_ms,
+        ));
+    }
     let t = Instant::now();
     let mut written = write_map_outputs(&loaded, &maps, slice.as_ref(), &start, &out, false)?;
     let (w, _) = write_show_outputs(

@@ -4,11 +4,14 @@ use super::args::{Angles, JointPair, parse_angles, parse_bytes, parse_pair};
 use super::check::check_depth;
 use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{MAX_RESOLUTION, Maps, SliceChoice, build_maps, checker, slice_for};
+use super::maps::{
+    DEFAULT_VOLUME_RESOLUTION, MAX_RESOLUTION, MAX_VOLUME_RESOLUTION, Maps, SliceChoice,
+    build_maps, checker, slice_for, volume_bytes,
+};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
-use cspace_map::{DEFAULT_MEMORY_BUDGET, cspace_pgm, sweep_task_map, taskspace_pgm};
+use cspace_map::{DEFAULT_MEMORY_BUDGET, cspace_npy, cspace_pgm, sweep_task_map, taskspace_pgm};
 use cspace_plot::{CspaceFigure, TaskspaceFigure, render_png, render_svg};
 use serde_json::json;
 use std::path::PathBuf;
@@ -38,6 +41,10 @@ pub struct MapArgs {
     /// or zeros).
     #[arg(long, allow_hyphen_values = true, value_parser = parse_angles)]
     pub at: Option<Angles>,
+    /// For 3-joint arms: samples per joint of the full C-space volume written as `cspace.npy`
+    /// (N³ bytes: 16 MiB at 256).
+    #[arg(long, default_value_t = DEFAULT_VOLUME_RESOLUTION)]
+    pub volume_resolution: usize,
     /// Refuse a grid that would need more memory than this (e.g. 512MiB, 2GiB).
     #[arg(long, value_parser = parse_bytes, default_value_t = DEFAULT_MEMORY_BUDGET)]
     pub memory_budget: u128,
@@ -50,11 +57,12 @@ pub struct MapArgs {
 }
 
 /// The files `cspace map` writes (SVGs on request).
-pub const MAP_OUTPUTS: [&str; 8] = [
+pub const MAP_OUTPUTS: [&str; 9] = [
     "cspace.png",
     "taskspace.png",
     "taskspace-sweep.png",
     "cspace.pgm",
+    "cspace.npy",
     "taskspace.pgm",
     "map.json",
     "cspace.svg",
@@ -91,9 +99,10 @@ pub fn run(args: MapArgs) -> CliResult {
             args.resolution
         )));
     }
+    // The map, its PGM and its .npy take a byte per cell each beside the bits.
     let cells = (args.resolution as u128).saturating_mul(args.resolution as u128);
     let bits = cspace_map::CspaceMap::bytes_needed(args.resolution, 2);
-    let needed = cells + bits;
+    let needed = 2 * cells + bits;
     if bits > args.memory_budget {
         return Err(super::error::bad_input(cspace_map::MapError::OverBudget {
             needed: bits,
@@ -102,11 +111,27 @@ pub fn run(args: MapArgs) -> CliResult {
     }
     if needed > args.memory_budget {
         return Err(super::error::bad_input(format!(
-            "--resolution {}: the map and its PGM would need {}, more than the memory budget of {}: lower --resolution or raise --memory-budget",
+            "--resolution {}: the map and its PGM and .npy would need {}, more than the memory budget of {}: lower --resolution or raise --memory-budget",
             args.resolution,
             cspace_map::human_bytes(needed),
             cspace_map::human_bytes(args.memory_budget)
         )));
+    }
+    let volume = (dof == 3).then_some(args.volume_resolution);
+    if let Some(n) = volume {
+        if !(2..=MAX_VOLUME_RESOLUTION).contains(&n) {
+            return Err(super::error::bad_input(format!(
+                "--volume-resolution {n}: allowed 2 to {MAX_VOLUME_RESOLUTION} samples per joint"
+            )));
+        }
+        let needed = volume_bytes(n);
+        if needed > args.memory_budget {
+            return Err(super::error::bad_input(format!(
+                "--volume-resolution {n}: the {n}³ volume and its .npy would need {}, more than the memory budget of {}: lower --volume-resolution or raise --memory-budget",
+                cspace_map::human_bytes(needed),
+                cspace_map::human_bytes(args.memory_budget)
+            )));
+        }
     }
     let check = checker(world.clone(), args.backend, depth);
     let maps = build_maps(
@@ -116,6 +141,7 @@ pub fn run(args: MapArgs) -> CliResult {
         args.task_resolution,
         slice.as_ref(),
         args.memory_budget,
+        volume,
     )?;
     let written = write_map_outputs(&loaded, &maps, slice.as_ref(), &home, &out, args.svg)?;
     out.flush()?;
@@ -147,6 +173,16 @@ pub fn run(args: MapArgs) -> CliResult {
         },
         maps.task_ms,
     );
+    if let Some(v) = &maps.volume {
+        println!(
+            "  C-space volume {n}×{n}×{n} by {} ({}) in {:.2} ms, {:.1}% free",
+            v.backend(),
+            v.method().name(),
+            maps.volume_ms,
+            100.0 * v.free_fraction(),
+            n = v.resolution()
+        );
+    }
     for p in written {
         println!("  wrote {}", p.display());
     }
@@ -154,6 +190,7 @@ pub fn run(args: MapArgs) -> CliResult {
 }
 
 /// Writes the map outputs: `cspace.png`, `taskspace.png`, `taskspace-sweep.png`, `cspace.pgm`,
+/// `cspace.npy` (the 3-D volume when there is one, else the 2-D map of `cspace.pgm`),
 /// `taskspace.pgm`, `map.json` (and SVGs when asked), the current configuration `home` marked.
 pub fn write_map_outputs(
     loaded: &LoadedScene,
@@ -167,6 +204,7 @@ pub fn write_map_outputs(
     let world = scene.world();
     let task_resolution = maps.task.width();
     let cells = maps.cspace.len() as f64;
+    let npy_map = maps.volume.as_ref().unwrap_or(&maps.cspace);
 
     let cspace_fig = CspaceFigure::new(&maps.cspace)
         .or_bad_input()?
@@ -205,6 +243,7 @@ pub fn write_map_outputs(
             "cspace.pgm",
             &cspace_pgm(&maps.cspace).map_err(anyhow::Error::from)?,
         )?,
+        out.write("cspace.npy", &cspace_npy(npy_map))?,
         out.write("taskspace.pgm", &taskspace_pgm(&maps.task))?,
     ];
     if svg {
@@ -237,6 +276,16 @@ pub fn write_map_outputs(
         "cspace_ms": maps.cspace_ms,
         "taskspace_ms": maps.task_ms,
         "cells_per_second": cells / (maps.cspace_ms / 1e3).max(1e-9),
+        "npy": {
+            "shape": vec![npy_map.resolution(); npy_map.dims()],
+            "volume": maps.volume.is_some(),
+        },
+        "volume": maps.volume.as_ref().map(|v| json!({
+            "resolution": v.resolution(),
+            "free_fraction": v.free_fraction(),
+            "method": v.method().name(),
+            "ms": maps.volume_ms,
+        })),
     });
     let text = serde_json::to_string_pretty(&summary).map_err(anyhow::Error::from)?;
     written.push(out.write("map.json", text.as_bytes())?);

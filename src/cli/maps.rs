@@ -92,6 +92,21 @@ pub struct Maps {
     pub cspace_ms: f64,
     /// Milliseconds spent on the task-space map.
     pub task_ms: f64,
+    /// The full 3-D C-space volume of a 3-joint arm, when asked for.
+    pub volume: Option<CspaceMap>,
+    /// Milliseconds spent on the volume.
+    pub volume_ms: f64,
+}
+
+/// The default samples per joint of the full volume of a 3-joint arm (`--volume-resolution`).
+pub const DEFAULT_VOLUME_RESOLUTION: usize = 256;
+
+/// Largest volume resolution the CLI accepts per axis (2048³ bytes is 8 GiB).
+pub const MAX_VOLUME_RESOLUTION: usize = 2048;
+
+/// Bytes the volume of a 3-joint arm at `n` samples per joint takes with its `.npy` bytes.
+pub fn volume_bytes(n: usize) -> u128 {
+    CspaceMap::bytes_needed(n, 3).saturating_add(cspace_map::cspace_npy_len(n, 3))
 }
 
 /// Largest C-space resolution the CLI accepts per axis.
@@ -105,6 +120,7 @@ pub fn build_maps(
     task_resolution: usize,
     slice: Option<&SliceChoice>,
     memory_budget: u128,
+    volume_resolution: Option<usize>,
 ) -> CliResult<Maps> {
     if !(2..=MAX_RESOLUTION).contains(&resolution) {
         return Err(bad_input(format!(
@@ -130,10 +146,21 @@ pub fn build_maps(
     )
     .or_bad_input()?;
     let task_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (volume, volume_ms) = match volume_resolution {
+        Some(n) if scene.arm.dof() == 3 => {
+            let t = Instant::now();
+            let request = MapRequest::new(n).memory_budget(memory_budget);
+            let volume = build_map(checker, &request).or_bad_input()?;
+            (Some(volume), t.elapsed().as_secs_f64() * 1e3)
+        }
+        _ => (None, 0.0),
+    };
     Ok(Maps {
         cspace,
         task,
         cspace_ms,
         task_ms,
+        volume,
+        volume_ms,
     })
 }

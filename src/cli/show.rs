@@ -74,6 +74,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         args.task_resolution,
         slice.as_ref(),
         DEFAULT_MEMORY_BUDGET,
+        None,
     )?;
     let (written, colliding) = write_show_outputs(&loaded, &q, args.circles, &maps, &out)?;
     out.flush()?;

@@ -7,7 +7,8 @@
 //! - [`TaskMap`]: a raster of the workspace, each pixel free, blocked or unreachable, exact from
 //!   inverse kinematics for 2-link arms ([`task_map`]), sampled for longer ones, and the
 //!   original study's sweep picture ([`sweep_task_map`]);
-//! - PGM encoders of both ([`cspace_pgm`], [`taskspace_pgm`]);
+//! - PGM encoders of both ([`cspace_pgm`], [`taskspace_pgm`]) and a NumPy `.npy` encoder of
+//!   C-space maps and volumes ([`cspace_npy`]);
 //! - [`grid_astar`]: A* on a 2-D map, 8-connected, wrapping on periodic axes, the reference for
 //!   path quality.
 //!
@@ -36,6 +37,7 @@ mod build;
 mod error;
 mod grid;
 pub mod interval;
+mod npy;
 mod pgm;
 mod planner;
 mod progress;
@@ -44,6 +46,7 @@ mod task;
 pub use build::{DEFAULT_MEMORY_BUDGET, MapRequest, Method, Slice, build_map};
 pub use error::{MapError, human_bytes};
 pub use grid::{Axis, CspaceMap};
+pub use npy::{cspace_npy, cspace_npy_len, npy_u8_header};
 pub use pgm::{cspace_pgm, task_class_grey, taskspace_pgm};
 pub use planner::{GridPath, grid_astar, grid_heuristic, grid_step_cost};
 pub use progress::{AUTO_BAR_THRESHOLD_NS, Progress};
