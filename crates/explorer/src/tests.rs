@@ -20,6 +20,7 @@ fn empty_scene(links: Vec<f64>) -> Scene {
         origin: "test".into(),
         arm,
         obstacles: Vec::new(),
+        occupancy: Vec::new(),
         self_collision: false,
         workspace: Workspace::default(),
         query: None,

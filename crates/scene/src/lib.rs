@@ -20,10 +20,13 @@
 //! [workspace]                   # optional, default min [0,0] max [1,1]; the plotting frame
 //! min = [0.0, 0.0]
 //! max = [1.0, 1.0]
-//! [[obstacles]]                 # any number, each exactly one of circle / polygon
+//! [[obstacles]]                 # any number, each exactly one of circle / polygon / occupancy
 //! circle = { center = [0.1913, 0.6968], radius = 0.0940 }
 //! [[obstacles]]
 //! polygon = [[0.70, 0.05], [0.95, 0.05], [0.82, 0.25]]
+//! # [[obstacles]]
+//! # occupancy = "lab.yaml"      # a ROS map_server occupancy grid, relative to this file
+//! # unknown = "free"            # optional: unknown cells are "occupied" (default) or "free"
 //! [query]                       # optional
 //! start = [1.5707963267948966, 1.5707963267948966]
 //! goal = [3.141592653589793, 3.141592653589793]
@@ -43,6 +46,14 @@
 //!   each obeying [`cspace_arm::JointLimit::validate`]: `lo < hi`, both within ±4π, and
 //!   `hi − lo ≤ 2π`.
 //! - Workspace: `min < max` in both x and y.
+//! - Occupancy maps: the YAML file in ROS `map_server`'s format (`image`, `resolution`,
+//!   `origin = [x, y, yaw]`, `occupied_thresh`, `free_thresh`, `negate`; see [`load_map`] for
+//!   the rules), its path relative to the scene file and the image's relative to the YAML
+//!   file. The occupied cells (and the unknown ones unless `unknown = "free"`) become rectangle
+//!   polygons, runs of cells merged ([`OccupancyMap::rectangles`]): their union is exactly
+//!   those cells. They take the place of the entry in [`Scene::obstacles`] (so obstacle
+//!   indices count rectangles); [`Scene::occupancy`] says which. At most [`MAX_MAP_PIXELS`]
+//!   pixels and [`MAX_MAP_RECTANGLES`] rectangles per map.
 //! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
 //!   end-effector point). Configurations have one finite angle per joint, inside the joint's
 //!   limits where it has some; a goal point must lie in the arm's reach annulus (joint limits
@@ -70,11 +81,16 @@
 //! ```
 
 mod error;
+mod occupancy;
 mod raw;
 mod validate;
 mod write;
 
 pub use error::{ErrorKind, Location, SceneError};
+pub use occupancy::{
+    Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
+    OccupancyMap, load_map,
+};
 
 use cspace_arm::PlanarArm;
 use cspace_collision::{CollisionChecker, Exact, Obstacle, World};
@@ -145,14 +161,36 @@ pub struct Scene {
     pub origin: String,
     /// The arm.
     pub arm: PlanarArm,
-    /// The obstacles, in file order (contacts refer to them by index).
+    /// The obstacles, in file order (contacts refer to them by index); an occupancy map's
+    /// entry stands for its rectangles, in order.
     pub obstacles: Vec<Obstacle>,
+    /// The occupancy maps among the obstacles: which file, how read, which obstacles.
+    pub occupancy: Vec<OccupancyObstacles>,
     /// Whether non-adjacent links may collide with each other.
     pub self_collision: bool,
     /// The plotting frame.
     pub workspace: Workspace,
     /// The query, if the file has one.
     pub query: Option<Query>,
+}
+
+/// The obstacles an `occupancy = "map.yaml"` entry gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OccupancyObstacles {
+    /// The map's path as the scene file wrote it (relative to the scene file, or absolute);
+    /// [`Scene::to_toml`] writes it back.
+    pub reference: String,
+    /// Whether unknown cells were read as free (`unknown = "free"`).
+    pub unknown_free: bool,
+    /// The entries of [`Scene::obstacles`] made from the map.
+    pub obstacles: std::ops::Range<usize>,
+    /// The index of the `[[obstacles]]` entry in the file.
+    pub entry: usize,
+    /// The map as read.
+    pub map: OccupancyMap,
+    /// A digest of the obstacles as made: [`Scene::to_toml`] writes the reference only while
+    /// they are unchanged (an edited map is written out as its polygons).
+    pub(crate) digest: String,
 }
 
 impl Scene {

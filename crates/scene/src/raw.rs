@@ -62,12 +62,15 @@ pub(crate) struct RawWorkspace {
     pub max: Option<Vec<f64>>,
 }
 
-/// One `[[obstacles]]` entry: exactly one of `circle` and `polygon`.
+/// One `[[obstacles]]` entry: exactly one of `circle`, `polygon` and `occupancy` (with
+/// `unknown` beside an `occupancy` only).
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
     pub circle: Option<Table<RawCircle>>,
     pub polygon: Option<Vec<Vec<f64>>>,
+    pub occupancy: Option<String>,
+    pub unknown: Option<String>,
 }
 
 /// `circle = { center, radius }`.

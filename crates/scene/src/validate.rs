@@ -1,8 +1,9 @@
 //! From the raw serde structs to a typed, validated [`Scene`].
 
 use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
+use crate::occupancy::{self, OccupancyMap};
 use crate::{
-    Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, Query, Scene,
+    Goal, MAX_COORDINATE, OccupancyObstacles, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, Query, Scene,
     SceneError, Workspace,
 };
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
@@ -99,12 +100,29 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
             ),
         ));
     }
-    let obstacles = raw
-        .obstacles
-        .iter()
-        .enumerate()
-        .map(|(i, o)| validate_obstacle(i, &o.0, ctx))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+    let mut occupancy = Vec::new();
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        match &o.0.occupancy {
+            Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
+                let grid = validate_occupancy(i, reference, o.0.unknown.as_deref(), ctx)?;
+                let start = obstacles.len();
+                obstacles.extend(grid.1);
+                occupancy.push(OccupancyObstacles {
+                    reference: reference.clone(),
+                    unknown_free: grid.0.1,
+                    obstacles: start..obstacles.len(),
+                    entry: i,
+                    map: grid.0.0,
+                    digest: String::new(),
+                });
+            }
+            _ => obstacles.push(validate_obstacle(i, &o.0, ctx)?),
+        }
+    }
+    for o in &mut occupancy {
+        o.digest = crate::write::obstacles_digest(&obstacles[o.obstacles.clone()]);
+    }
     let query = raw
         .query
         .map(|q| validate_query(q.0, &arm, ctx))
@@ -118,10 +136,59 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
         origin: ctx.file.to_owned(),
         arm,
         obstacles,
+        occupancy,
         self_collision,
         workspace,
         query,
     })
+}
+
+/// An `occupancy = "map.yaml"` entry: the map read, whether unknown cells are free, and its
+/// rectangle obstacles.
+type Occupancy = ((OccupancyMap, bool), Vec<Obstacle>);
+
+fn validate_occupancy(
+    i: usize,
+    reference: &str,
+    unknown: Option<&str>,
+    ctx: &Ctx<'_>,
+) -> Result<Occupancy, SceneError> {
+    let field = format!("obstacles[{i}].occupancy");
+    let unknown_free = match unknown {
+        None | Some("occupied") => false,
+        Some("free") => true,
+        Some(other) => {
+            return Err(ctx.err(
+                format!("obstacles[{i}].unknown"),
+                format!(
+                    "`{other}` is not allowed: unknown cells are \"occupied\" (the default: planning stays safe) or \"free\""
+                ),
+            ));
+        }
+    };
+    if reference.trim().is_empty() {
+        return Err(ctx.err(
+            &field,
+            "is empty: give the map's YAML file (ROS map_server format), relative to this scene file",
+        ));
+    }
+    let yaml = occupancy::resolve(std::path::Path::new(ctx.file), reference);
+    if !yaml.is_file() {
+        return Err(ctx.err(
+            &field,
+            format!(
+                "the map file {} (`{reference}`, relative to this scene file) cannot be read: {}",
+                yaml.display(),
+                match std::fs::metadata(&yaml) {
+                    Ok(_) => "it is not a file".to_owned(),
+                    Err(e) => e.to_string(),
+                }
+            ),
+        ));
+    }
+    let map = occupancy::load_map(&yaml)?;
+    let obstacles = occupancy::obstacles(&map, unknown_free, ctx.file, &field)?;
+    Ok(((map, unknown_free), obstacles))
 }
 
 /// The file stem of `origin`, or `"scene"`.
@@ -238,6 +305,23 @@ fn validate_workspace(raw: Option<RawWorkspace>, ctx: &Ctx<'_>) -> Result<Worksp
 
 fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obstacle, SceneError> {
     let field = format!("obstacles[{i}]");
+    let given = [
+        raw.circle.is_some(),
+        raw.polygon.is_some(),
+        raw.occupancy.is_some(),
+    ];
+    if raw.occupancy.is_some() && given.iter().filter(|&&g| g).count() > 1 {
+        return Err(ctx.err(
+            &field,
+            "gives `occupancy` beside `circle` or `polygon`: each obstacle is exactly one of circle, polygon and occupancy",
+        ));
+    }
+    if raw.unknown.is_some() {
+        return Err(ctx.err(
+            format!("{field}.unknown"),
+            "goes with `occupancy = \"map.yaml\"` only: it says how an occupancy map's unknown cells count",
+        ));
+    }
     match (&raw.circle, &raw.polygon) {
         (Some(_), Some(_)) => Err(ctx.err(
             &field,
@@ -245,7 +329,7 @@ fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obsta
         )),
         (None, None) => Err(ctx.err(
             &field,
-            "is empty: give `circle = { center = [x, y], radius = r }` or `polygon = [[x, y], ...]`",
+            "is empty: give `circle = { center = [x, y], radius = r }`, `polygon = [[x, y], ...]` or `occupancy = \"map.yaml\"`",
         )),
         (Some(Table(c)), None) => {
             let center = match &c.center {

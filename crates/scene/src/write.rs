@@ -53,7 +53,31 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
     let _ = writeln!(s, "\n[workspace]");
     let _ = writeln!(s, "min = {}", point(&scene.workspace.min));
     let _ = writeln!(s, "max = {}", point(&scene.workspace.max));
-    for o in &scene.obstacles {
+    let mut skip_to = 0;
+    for (i, o) in scene.obstacles.iter().enumerate() {
+        if i < skip_to {
+            continue;
+        }
+        if let Some(grid) = scene.occupancy.iter().find(|g| {
+            g.obstacles.start == i
+                && !g.obstacles.is_empty()
+                && scene
+                    .obstacles
+                    .get(g.obstacles.clone())
+                    .is_some_and(|os| obstacles_digest(os) == g.digest)
+        }) {
+            let _ = writeln!(s, "\n[[obstacles]]");
+            let _ = writeln!(
+                s,
+                "occupancy = {}",
+                toml::Value::String(grid.reference.clone())
+            );
+            if grid.unknown_free {
+                let _ = writeln!(s, "unknown = \"free\"");
+            }
+            skip_to = grid.obstacles.end;
+            continue;
+        }
         let _ = writeln!(s, "\n[[obstacles]]");
         match o {
             Obstacle::Circle(c) => {
@@ -83,6 +107,42 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
         }
     }
     s
+}
+
+/// A hex SHA-256 of obstacles' exact geometry.
+pub(crate) fn obstacles_digest(obstacles: &[Obstacle]) -> String {
+    let mut h = Sha256::new();
+    for o in obstacles {
+        put_obstacle(&mut h, o);
+    }
+    hex(&h.finalize())
+}
+
+fn hex(digest: &[u8]) -> String {
+    let mut out = String::with_capacity(2 * digest.len());
+    for b in digest {
+        let _ = write!(out, "{b:02x}");
+    }
+    out
+}
+
+fn put_obstacle(h: &mut Sha256, o: &Obstacle) {
+    match o {
+        Obstacle::Circle(c) => {
+            h.update(b"C");
+            put(h, c.center.x);
+            put(h, c.center.y);
+            put(h, c.radius);
+        }
+        Obstacle::Polygon(p) => {
+            h.update(b"P");
+            h.update((p.vertices().len() as u64).to_le_bytes());
+            for v in p.vertices() {
+                put(h, v.x);
+                put(h, v.y);
+            }
+        }
+    }
 }
 
 /// Appends the exact bits of `x` (−0 read as +0) to the hash input.
@@ -119,27 +179,7 @@ pub(crate) fn fingerprint(scene: &Scene) -> String {
     h.update([u8::from(scene.self_collision)]);
     h.update((scene.obstacles.len() as u64).to_le_bytes());
     for o in &scene.obstacles {
-        match o {
-            Obstacle::Circle(c) => {
-                h.update(b"C");
-                put(&mut h, c.center.x);
-                put(&mut h, c.center.y);
-                put(&mut h, c.radius);
-            }
-            Obstacle::Polygon(p) => {
-                h.update(b"P");
-                h.update((p.vertices().len() as u64).to_le_bytes());
-                for v in p.vertices() {
-                    put(&mut h, v.x);
-                    put(&mut h, v.y);
-                }
-            }
-        }
+        put_obstacle(&mut h, o);
     }
-    let digest = h.finalize();
-    let mut out = String::with_capacity(64);
-    for b in digest {
-        let _ = write!(out, "{b:02x}");
-    }
-    out
+    hex(&h.finalize())
 }

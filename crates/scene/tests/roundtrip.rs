@@ -67,6 +67,7 @@ prop_compose! {
             origin: "gen.toml".into(),
             arm,
             obstacles,
+            occupancy: Vec::new(),
             self_collision,
             workspace: Workspace { min: Point2::new(-1.5, -0.25), max: Point2::new(1.0, 3.0) },
             query: Some(Query { start: angles[..n].to_vec(), goal }),
