@@ -175,7 +175,8 @@ impl OccupancyMap {
         let (x0, y0) = (r.col as f64 * s, r.row as f64 * s);
         let (x1, y1) = ((r.col + r.w) as f64 * s, (r.row + r.h) as f64 * s);
         let (sin, cos) = self.yaw.sin_cos();
-        let place = |x: f64, y: f64| self.origin + Vector2::new(cos * x - sin * y, sin * x + cos * y);
+        let place =
+            |x: f64, y: f64| self.origin + Vector2::new(cos * x - sin * y, sin * x + cos * y);
         [place(x0, y0), place(x1, y0), place(x1, y1), place(x0, y1)]
     }
 }
@@ -260,22 +261,29 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
         }
     })?;
     let missing = |field: &str, what: &str| err(field, format!("missing: give {what}"));
-    let image = raw
-        .image
-        .filter(|s| !s.trim().is_empty())
-        .ok_or_else(|| missing("image", "the image file (PGM or PNG), relative to this file"))?;
+    let image = raw.image.filter(|s| !s.trim().is_empty()).ok_or_else(|| {
+        missing(
+            "image",
+            "the image file (PGM or PNG), relative to this file",
+        )
+    })?;
     let resolution = raw
         .resolution
         .ok_or_else(|| missing("resolution", "the metres per pixel, `resolution: 0.05`"))?;
     if !resolution.is_finite() || resolution <= 0.0 || resolution > MAX_COORDINATE {
         return Err(err(
             "resolution",
-            format!("{resolution:?} is not allowed: metres per pixel, a finite number > 0 and at most {MAX_COORDINATE:e}"),
+            format!(
+                "{resolution:?} is not allowed: metres per pixel, a finite number > 0 and at most {MAX_COORDINATE:e}"
+            ),
         ));
     }
-    let origin = raw
-        .origin
-        .ok_or_else(|| missing("origin", "the lower-left corner's pose, `origin: [x, y, yaw]`"))?;
+    let origin = raw.origin.ok_or_else(|| {
+        missing(
+            "origin",
+            "the lower-left corner's pose, `origin: [x, y, yaw]`",
+        )
+    })?;
     if origin.len() != 3 {
         return Err(err(
             "origin",
@@ -299,10 +307,16 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
     let occupied_thresh = raw
         .occupied_thresh
         .ok_or_else(|| missing("occupied_thresh", "`occupied_thresh: 0.65` (in [0, 1])"))?;
-    let free_thresh = raw
-        .free_thresh
-        .ok_or_else(|| missing("free_thresh", "`free_thresh: 0.196` (in [0, occupied_thresh])"))?;
-    for (field, t) in [("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)] {
+    let free_thresh = raw.free_thresh.ok_or_else(|| {
+        missing(
+            "free_thresh",
+            "`free_thresh: 0.196` (in [0, occupied_thresh])",
+        )
+    })?;
+    for (field, t) in [
+        ("occupied_thresh", occupied_thresh),
+        ("free_thresh", free_thresh),
+    ] {
         if !(0.0..=1.0).contains(&t) {
             return Err(err(
                 field,
@@ -319,7 +333,12 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
         ));
     }
     let negate = match raw.negate {
-        None => return Err(missing("negate", "`negate: 0` (or 1 to swap black and white)")),
+        None => {
+            return Err(missing(
+                "negate",
+                "`negate: 0` (or 1 to swap black and white)",
+            ));
+        }
         Some(Negate::Bool(b)) => b,
         Some(Negate::Int(0)) => false,
         Some(Negate::Int(1)) => true,
@@ -354,7 +373,11 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
     for (img_row, line) in values.chunks_exact(width).enumerate() {
         let row = height - 1 - img_row;
         for (col, &x) in line.iter().enumerate() {
-            let p = if negate { x / 255.0 } else { (255.0 - x) / 255.0 };
+            let p = if negate {
+                x / 255.0
+            } else {
+                (255.0 - x) / 255.0
+            };
             cells[row * width + col] = if p > occupied_thresh {
                 Cell::Occupied
             } else if p < free_thresh {
@@ -377,14 +400,12 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
         height,
         cells,
     };
-    let far = [
-        CellRect {
-            col: 0,
-            row: 0,
-            w: width,
-            h: height,
-        },
-    ];
+    let far = [CellRect {
+        col: 0,
+        row: 0,
+        w: width,
+        h: height,
+    }];
     if map
         .corners(&far[0])
         .iter()

@@ -1,10 +1,10 @@
 //! From the raw serde structs to a typed, validated [`Scene`].
 
-use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
 use crate::occupancy::{self, OccupancyMap};
+use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
 use crate::{
-    Goal, MAX_COORDINATE, OccupancyObstacles, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, Query, Scene,
-    SceneError, Workspace,
+    Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, OccupancyObstacles,
+    Query, Scene, SceneError, Workspace,
 };
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
 use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};

@@ -39,7 +39,10 @@ fn assert_exact_cover(map: &OccupancyMap, unknown_free: bool) -> usize {
     let mut cover = vec![0u32; map.width * map.height];
     for r in &rects {
         assert!(r.w >= 1 && r.h >= 1);
-        assert!(r.col + r.w <= map.width && r.row + r.h <= map.height, "{r:?}");
+        assert!(
+            r.col + r.w <= map.width && r.row + r.h <= map.height,
+            "{r:?}"
+        );
         for row in r.row..r.row + r.h {
             for col in r.col..r.col + r.w {
                 cover[row * map.width + col] += 1;
@@ -85,17 +88,27 @@ fn example_map_reads_as_map_server_does_and_merges_exactly() {
     assert_eq!(grid.obstacles, 0..scene.obstacles.len());
     let occupied = map.cells.iter().filter(|&&c| c == Cell::Occupied).count();
     let unknown = map.cells.iter().filter(|&&c| c == Cell::Unknown).count();
-    assert!(occupied > 100 && unknown > 20, "{occupied} occupied, {unknown} unknown");
+    assert!(
+        occupied > 100 && unknown > 20,
+        "{occupied} occupied, {unknown} unknown"
+    );
     let rects = assert_exact_cover(map, false);
     assert_eq!(rects, scene.obstacles.len());
-    assert!(rects * 10 < occupied + unknown, "{rects} rectangles: merged");
+    assert!(
+        rects * 10 < occupied + unknown,
+        "{rects} rectangles: merged"
+    );
     assert_exact_cover(map, true);
     // Cell centres: in a rectangle exactly when the cell blocks (unknown counts as occupied).
     for row in 0..map.height {
         for col in 0..map.width {
             let c = Point2::new((col as f64 + 0.5) * 0.025, (row as f64 + 0.5) * 0.025);
             let blocks = map.cell(col, row) != Cell::Free;
-            assert_eq!(in_some_polygon(&scene.obstacles, c), blocks, "cell ({col}, {row})");
+            assert_eq!(
+                in_some_polygon(&scene.obstacles, c),
+                blocks,
+                "cell ({col}, {row})"
+            );
         }
     }
     // The image's top row is the map's top: the bottom wall is the image's last rows.
@@ -108,12 +121,20 @@ fn thresholds_negate_rows_origin_and_yaw() {
     let dir = tempfile::tempdir().expect("tmp");
     // 3 × 2 pixels, row 0 at the top: 0 (black), 205 (map_saver's unknown), 254 (free) /
     // 100, 160, 255. p = (255 − x)/255: 1.0, 0.196.., 0.0039 / 0.61, 0.37, 0.
-    write_pgm(&dir.path().join("m.pgm"), 3, 2, &[0, 205, 254, 100, 160, 255]);
+    write_pgm(
+        &dir.path().join("m.pgm"),
+        3,
+        2,
+        &[0, 205, 254, 100, 160, 255],
+    );
     let yaml = write_yaml(dir.path(), "m.yaml", "m.pgm", "");
     let map = load_map(&yaml).expect("map");
     use Cell::*;
     // Map rows from the bottom: the image's last row first.
-    assert_eq!(map.cells, vec![Unknown, Unknown, Free, Occupied, Unknown, Free]);
+    assert_eq!(
+        map.cells,
+        vec![Unknown, Unknown, Free, Occupied, Unknown, Free]
+    );
     // negate: p = x / 255.
     let yaml = dir.path().join("n.yaml");
     std::fs::write(
@@ -122,10 +143,18 @@ fn thresholds_negate_rows_origin_and_yaw() {
     )
     .expect("yaml");
     let map = load_map(&yaml).expect("negated map");
-    assert_eq!(map.cells, vec![Unknown, Unknown, Occupied, Free, Occupied, Occupied]);
+    assert_eq!(
+        map.cells,
+        vec![Unknown, Unknown, Occupied, Free, Occupied, Occupied]
+    );
     // Origin: the lower-left pixel's outer corner is at (1, −2); cell (col, row) spans
     // [1 + 0.5 col, 1 + 0.5 (col + 1)] × [−2 + 0.5 row, ...].
-    let r = cspace_scene::CellRect { col: 1, row: 1, w: 2, h: 1 };
+    let r = cspace_scene::CellRect {
+        col: 1,
+        row: 1,
+        w: 2,
+        h: 1,
+    };
     let c = map.corners(&r);
     assert_eq!(c[0], Point2::new(1.5, -1.5));
     assert_eq!(c[2], Point2::new(2.5, -1.0));
@@ -138,14 +167,26 @@ fn thresholds_negate_rows_origin_and_yaw() {
     .expect("yaml");
     let map = load_map(&yaml).expect("turned map");
     let c = map.corners(&r);
-    assert!((c[0] - Point2::new(1.0 - 0.5, -2.0 + 0.5)).norm() < 1e-12, "{:?}", c[0]);
-    assert!((c[2] - Point2::new(1.0 - 1.0, -2.0 + 1.5)).norm() < 1e-12, "{:?}", c[2]);
+    assert!(
+        (c[0] - Point2::new(1.0 - 0.5, -2.0 + 0.5)).norm() < 1e-12,
+        "{:?}",
+        c[0]
+    );
+    assert!(
+        (c[2] - Point2::new(1.0 - 1.0, -2.0 + 1.5)).norm() < 1e-12,
+        "{:?}",
+        c[2]
+    );
 
     // In a scene: the occupied cell of the turned map, centre (0.75, −1.25) turned...
     let scene_path = dir.path().join("s.toml");
     std::fs::write(&scene_path, scene_text("y.yaml", "unknown = \"free\"\n")).expect("scene");
     let scene = Scene::load(&scene_path).expect("scene");
-    assert_eq!(scene.obstacles.len(), 1, "one occupied cell, unknown ones free");
+    assert_eq!(
+        scene.obstacles.len(),
+        1,
+        "one occupied cell, unknown ones free"
+    );
     // Cell (0, 1) (image row 0, col 0, black) has local centre (0.25, 0.75): world
     // (1 − 0.75, −2 + 0.25).
     assert!(in_some_polygon(&scene.obstacles, Point2::new(0.25, -1.75)));
@@ -200,7 +241,8 @@ fn random_maps_merge_into_an_exact_cover_in_every_format() {
                     let v = pixels[y as usize * w + x as usize];
                     image::Rgb([v, v, v])
                 });
-                img.save(dir.path().join(format!("{case}.png"))).expect("png");
+                img.save(dir.path().join(format!("{case}.png")))
+                    .expect("png");
                 format!("{case}.png")
             }
         };
@@ -217,7 +259,11 @@ fn random_maps_merge_into_an_exact_cover_in_every_format() {
             } else {
                 Cell::Unknown
             };
-            assert_eq!(map.cell(x, h - 1 - y), want, "case {case} pixel ({x}, {y}) = {v}");
+            assert_eq!(
+                map.cell(x, h - 1 - y),
+                want,
+                "case {case} pixel ({x}, {y}) = {v}"
+            );
         }
         assert_exact_cover(&map, false);
         assert_exact_cover(&map, true);
@@ -246,7 +292,11 @@ fn a_large_map_becomes_few_rectangles() {
     let scene = Scene::load(&scene_path).expect("scene");
     let occupied = pixels.iter().filter(|&&v| v == 0).count();
     assert!(occupied > 15_000, "{occupied}");
-    assert!(scene.obstacles.len() < 100, "{} rectangles", scene.obstacles.len());
+    assert!(
+        scene.obstacles.len() < 100,
+        "{} rectangles",
+        scene.obstacles.len()
+    );
     assert_exact_cover(&scene.occupancy[0].map, false);
 }
 
@@ -261,8 +311,16 @@ fn written_back_the_scene_keeps_the_reference() {
     assert_eq!(again, scene);
     // unknown = "free" is written back too.
     let dir = tempfile::tempdir().expect("tmp");
-    std::fs::copy(Path::new(SCENES).join("lab.yaml"), dir.path().join("lab.yaml")).expect("cp");
-    std::fs::copy(Path::new(SCENES).join("lab.pgm"), dir.path().join("lab.pgm")).expect("cp");
+    std::fs::copy(
+        Path::new(SCENES).join("lab.yaml"),
+        dir.path().join("lab.yaml"),
+    )
+    .expect("cp");
+    std::fs::copy(
+        Path::new(SCENES).join("lab.pgm"),
+        dir.path().join("lab.pgm"),
+    )
+    .expect("cp");
     let sp = dir.path().join("s.toml");
     std::fs::write(&sp, scene_text("lab.yaml", "unknown = \"free\"\n")).expect("scene");
     let free = Scene::load(&sp).expect("scene");
@@ -290,13 +348,24 @@ fn bad_maps_name_the_file_the_field_and_the_rule() {
     // The YAML file is missing: the scene's field.
     let err = scene_at("a.toml", &scene_text("nope.yaml", "")).expect_err("missing");
     assert_eq!(err.field, "obstacles[0].occupancy");
-    assert!(err.file.ends_with("a.toml") && err.message.contains("nope.yaml"), "{err}");
+    assert!(
+        err.file.ends_with("a.toml") && err.message.contains("nope.yaml"),
+        "{err}"
+    );
     // A field of the YAML file: its file and field.
     let cases: [(&str, &str, &str); 9] = [
         ("resolution: 0.5\n", "resolution: -1\n", "resolution"),
         ("resolution: 0.5\n", "", "resolution"),
-        ("origin: [1.0, -2.0, 0.0]\n", "origin: [1.0, 2.0]\n", "origin"),
-        ("occupied_thresh: 0.65\n", "occupied_thresh: 1.5\n", "occupied_thresh"),
+        (
+            "origin: [1.0, -2.0, 0.0]\n",
+            "origin: [1.0, 2.0]\n",
+            "origin",
+        ),
+        (
+            "occupied_thresh: 0.65\n",
+            "occupied_thresh: 1.5\n",
+            "occupied_thresh",
+        ),
         ("free_thresh: 0.196\n", "free_thresh: 0.9\n", "free_thresh"),
         ("negate: 0\n", "negate: 2\n", "negate"),
         ("negate: 0\n", "negate: 0\nmode: scale\n", "mode"),
@@ -304,13 +373,19 @@ fn bad_maps_name_the_file_the_field_and_the_rule() {
         ("negate: 0\n", "negate: 0\nresolutoin: 3\n", "(document)"),
     ];
     for (i, (from, to, field)) in cases.iter().enumerate() {
-        let good = std::fs::read_to_string(write_yaml(dir.path(), "g.yaml", "m.pgm", ""))
-            .expect("yaml");
+        let good =
+            std::fs::read_to_string(write_yaml(dir.path(), "g.yaml", "m.pgm", "")).expect("yaml");
         assert!(good.contains(from));
-        std::fs::write(dir.path().join(format!("b{i}.yaml")), good.replace(from, to))
-            .expect("yaml");
-        let err = scene_at(&format!("b{i}.toml"), &scene_text(&format!("b{i}.yaml"), ""))
-            .expect_err("bad yaml");
+        std::fs::write(
+            dir.path().join(format!("b{i}.yaml")),
+            good.replace(from, to),
+        )
+        .expect("yaml");
+        let err = scene_at(
+            &format!("b{i}.toml"),
+            &scene_text(&format!("b{i}.yaml"), ""),
+        )
+        .expect_err("bad yaml");
         assert_eq!(&err.field, field, "{err}");
         assert!(err.file.ends_with(&format!("b{i}.yaml")), "{err}");
         assert!(err.to_string().starts_with(&err.file), "{err}");
@@ -323,7 +398,10 @@ fn bad_maps_name_the_file_the_field_and_the_rule() {
     std::fs::write(dir.path().join("junk.pgm"), b"not an image at all").expect("junk");
     write_yaml(dir.path(), "j.yaml", "junk.pgm", "");
     let err = scene_at("j.toml", &scene_text("j.yaml", "")).expect_err("junk image");
-    assert!(err.file.ends_with("junk.pgm") && err.message.contains("image"), "{err}");
+    assert!(
+        err.file.ends_with("junk.pgm") && err.message.contains("image"),
+        "{err}"
+    );
     // The scene entry: a bad `unknown`, `unknown` without a map, two kinds at once.
     write_yaml(dir.path(), "ok.yaml", "m.pgm", "");
     let err = scene_at("u.toml", &scene_text("ok.yaml", "unknown = \"maybe\"\n"))
