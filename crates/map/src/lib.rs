@@ -44,7 +44,7 @@ mod task;
 pub use build::{DEFAULT_MEMORY_BUDGET, MapRequest, Method, Slice, build_map};
 pub use error::{MapError, human_bytes};
 pub use grid::{Axis, CspaceMap};
-pub use pgm::{cspace_pgm, task_class_grey, taskspace_pgm};
+pub use pgm::{cspace_grey, cspace_pgm, task_class_grey, taskspace_grey, taskspace_pgm};
 pub use planner::{GridPath, grid_astar, grid_heuristic, grid_step_cost};
 pub use progress::{AUTO_BAR_THRESHOLD_NS, Progress};
 pub use task::{

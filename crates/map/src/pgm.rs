@@ -27,6 +27,18 @@ fn header(width: usize, height: usize) -> Vec<u8> {
 /// # Ok::<(), cspace_map::MapError>(())
 /// ```
 pub fn cspace_pgm(map: &CspaceMap) -> Result<Vec<u8>, MapError> {
+    let n = map.resolution();
+    let mut out = header(n, n);
+    out.extend(cspace_grey(map)?);
+    Ok(out)
+}
+
+/// The pixels of [`cspace_pgm`] without its header: `N × N` bytes, row-major, row `i` = axis-0
+/// index `i`; 255 free, 0 collision (what the Python module returns as an array).
+///
+/// # Errors
+/// [`MapError::NotTwoDimensional`] for a map that is not 2-D.
+pub fn cspace_grey(map: &CspaceMap) -> Result<Vec<u8>, MapError> {
     if map.dims() != 2 {
         return Err(MapError::NotTwoDimensional {
             what: "a PGM of the C-space",
@@ -34,8 +46,7 @@ pub fn cspace_pgm(map: &CspaceMap) -> Result<Vec<u8>, MapError> {
         });
     }
     let n = map.resolution();
-    let mut out = header(n, n);
-    out.reserve(n * n);
+    let mut out = Vec::with_capacity(n * n);
     for i in 0..n {
         let row = map.row_bits(i);
         out.extend((0..n).map(|j| {
@@ -63,6 +74,11 @@ pub fn task_class_grey(class: TaskClass) -> u8 {
 pub fn taskspace_pgm(map: &TaskMap) -> Vec<u8> {
     let w = map.width();
     let mut out = header(w, w);
-    out.extend(map.classes().iter().map(|&c| task_class_grey(c)));
+    out.extend(taskspace_grey(map));
     out
+}
+
+/// The pixels of [`taskspace_pgm`] without its header: `W × W` bytes, row 0 at the top.
+pub fn taskspace_grey(map: &TaskMap) -> Vec<u8> {
+    map.classes().iter().map(|&c| task_class_grey(c)).collect()
 }

@@ -1,0 +1,36 @@
+"""cspace: configuration spaces of planar robot arms, from Python.
+
+Load a scene, ask it for a collision checker, maps or a plan::
+
+    import cspace, numpy as np
+    scene = cspace.Scene.load("scenes/seed.toml")      # or cspace.Scene.seed()
+    chk = scene.checker("exact")                        # "tree", "exact" or "parry"
+    chk.collides(scene.start)                           # False
+    chk.collides_many(np.random.default_rng(1).uniform(0, 2 * np.pi, (10**6, 2)))
+    grid = scene.cspace_map(resolution=512)             # uint8 (512, 512), 255 free, 0 collision
+
+The work is done by the Rust crates of the cspace workspace (the same code as the `cspace`
+command line); this package converts arguments and results. Bad arguments raise ``ValueError``
+naming the argument; a bad scene raises :class:`SceneError`, a failed plan :class:`PlanError`
+(both ``ValueError`` subclasses). Benchmark campaigns on Dask: ``python -m cspace.campaign``.
+"""
+
+from ._cspace import (
+    BACKENDS,
+    DEFAULT_DEPTH,
+    Checker,
+    PlanError,
+    Scene,
+    SceneError,
+    __version__,
+)
+
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_DEPTH",
+    "Checker",
+    "PlanError",
+    "Scene",
+    "SceneError",
+    "__version__",
+]

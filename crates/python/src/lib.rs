@@ -1,0 +1,656 @@
+//! The `cspace` Python module (its native part, `cspace._cspace`): scenes, collision checks on
+//! NumPy arrays, C-space and task-space maps, and planning, as thin wrappers over the cspace
+//! crates.
+//!
+//! Everything here converts arguments, releases the GIL around the work and converts results;
+//! the work itself (validation, back ends, map building, planning and its defaults) is the
+//! crates'. Bad arguments raise `ValueError` naming the argument, a bad scene raises
+//! `cspace.SceneError`, a planning failure `cspace.PlanError` (both `ValueError` subclasses).
+
+use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit, Parry};
+use cspace_map::{MapRequest, Progress, TaskRequest};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+create_exception!(
+    cspace,
+    SceneError,
+    PyValueError,
+    "A scene file or text was refused. The message is the CLI's: `file: field: rule`\n\
+     (with a line and column for syntax errors)."
+);
+create_exception!(
+    cspace,
+    PlanError,
+    PyValueError,
+    "Planning failed: no path was found, the start or goal is in collision, or the goal\n\
+     point cannot be reached."
+);
+
+fn value_error(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}
+
+/// The back end called `name` over the scene's world, the tree at `depth`.
+fn build_checker(
+    scene: &cspace_scene::Scene,
+    backend: &str,
+    depth: Option<i64>,
+) -> PyResult<Box<dyn CollisionChecker>> {
+    let depth = match depth {
+        None => CircleTree::DEFAULT_DEPTH,
+        Some(d) => u32::try_from(d)
+            .map_err(|_| value_error(format!("depth: {d}: allowed 0 to {MAX_DEPTH}")))?,
+    };
+    let kind: Backend = backend
+        .parse()
+        .map_err(|e: String| value_error(format!("backend: {e}")))?;
+    if depth > MAX_DEPTH {
+        return Err(value_error(format!(
+            "depth: {depth} is too deep: allowed 0 to {MAX_DEPTH}"
+        )));
+    }
+    let world = scene.world();
+    Ok(match kind {
+        Backend::Tree => Box::new(CircleTree::new(world, depth)),
+        Backend::Exact => Box::new(Exact::new(world)),
+        Backend::Parry => Box::new(Parry::new(world)),
+    })
+}
+
+/// A count or size argument: a non-negative integer that fits `usize`.
+fn count_arg(value: i64, arg: &str) -> PyResult<usize> {
+    usize::try_from(value)
+        .map_err(|_| value_error(format!("{arg}: {value}: must be a non-negative integer")))
+}
+
+/// A seed argument: an integer from 0 to 2^64 - 1.
+fn seed_arg(value: i128, arg: &str) -> PyResult<u64> {
+    u64::try_from(value).map_err(|_| {
+        value_error(format!(
+            "{arg}: {value}: a seed is an integer from 0 to 2^64 - 1"
+        ))
+    })
+}
+
+/// Most angles `Scene.sample` draws at once (1 GiB of float64).
+const MAX_SAMPLE_ANGLES: usize = 1 << 27;
+
+/// Largest circle-tree depth accepted.
+const MAX_DEPTH: u32 = 20;
+
+/// Largest C-space map resolution accepted per axis.
+const MAX_RESOLUTION: usize = 1 << 15;
+
+/// Reads a 1-D configuration: a float64 NumPy array, or any sequence of numbers.
+fn read_configuration(q: &Bound<'_, PyAny>, arg: &str, dof: usize) -> PyResult<Vec<f64>> {
+    let v: Vec<f64> = if let Ok(a) = q.extract::<PyReadonlyArray1<'_, f64>>() {
+        a.as_array().to_vec()
+    } else if q.is_instance_of::<pyo3::types::PyString>() {
+        return Err(value_error(format!(
+            "{arg}: expected a 1-D sequence of {dof} angles (radians), got a string"
+        )));
+    } else {
+        q.extract::<Vec<f64>>().map_err(|_| {
+            value_error(format!(
+                "{arg}: expected a 1-D sequence of {dof} angles (radians), got {}",
+                describe_type(q)
+            ))
+        })?
+    };
+    Ok(v)
+}
+
+fn describe_type(obj: &Bound<'_, PyAny>) -> String {
+    let ty = obj
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "an object".into());
+    match obj.getattr("shape") {
+        Ok(shape) => format!("a {ty} of shape {shape}"),
+        Err(_) => format!("a {ty}"),
+    }
+}
+
+/// A scene: a planar arm among obstacles, a plotting frame and an optional query.
+///
+/// Load one with `Scene.load(path)` (TOML, or JSON by extension), `Scene.seed()` (the study's
+/// scene), `Scene.from_toml(text)` or `Scene.from_json(text)`. A refused scene raises
+/// `cspace.SceneError` with the CLI's `file: field: rule` message.
+///
+/// Then ask it for a collision checker (`scene.checker("exact")`), maps
+/// (`scene.cspace_map()`, `scene.task_map()`) or a plan (`scene.plan()`).
+#[pyclass(frozen, module = "cspace")]
+struct Scene {
+    scene: Arc<cspace_scene::Scene>,
+}
+
+fn scene_err(e: cspace_scene::SceneError) -> PyErr {
+    SceneError::new_err(e.to_string())
+}
+
+impl Scene {
+    fn wrap(scene: cspace_scene::Scene) -> Self {
+        Self {
+            scene: Arc::new(scene),
+        }
+    }
+
+    /// A configuration argument, checked as the CLI checks `--theta`: one finite angle per joint,
+    /// within the joint limits.
+    fn configuration(&self, q: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<f64>> {
+        let dof = self.scene.arm.dof();
+        let v = read_configuration(q, arg, dof)?;
+        self.check(&v, arg)?;
+        Ok(v)
+    }
+
+    fn check(&self, q: &[f64], arg: &str) -> PyResult<()> {
+        self.scene
+            .check_configuration(arg, q)
+            .map_err(|e| value_error(format!("{}: {}", e.field, e.message)))
+    }
+
+    /// Where the CLI holds the joints a 2-D map does not show: the query start, or zeros.
+    fn home(&self) -> Vec<f64> {
+        self.scene
+            .query
+            .as_ref()
+            .map(|q| q.start.clone())
+            .unwrap_or_else(|| vec![0.0; self.scene.arm.dof()])
+    }
+}
+
+#[pymethods]
+impl Scene {
+    /// Loads a scene file: TOML, or JSON when the name ends in `.json`.
+    ///
+    /// Raises `cspace.SceneError` (a `ValueError`) naming the file, the field and the rule.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        py.detach(|| cspace_scene::Scene::load(&path))
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// The study's scene (`scenes/seed.toml`, embedded): the default of every CLI command.
+    #[staticmethod]
+    fn seed() -> Self {
+        Self::wrap(cspace_scene::Scene::seed())
+    }
+
+    /// A scene from TOML text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
+        cspace_scene::Scene::from_toml_str(text, origin)
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// A scene from JSON text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_json(text: &str, origin: &str) -> PyResult<Self> {
+        cspace_scene::Scene::from_json_str(text, origin)
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// The scene's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.scene.name
+    }
+
+    /// Where the scene came from (a path, or a name such as `seed.toml`), as errors name it.
+    #[getter]
+    fn origin(&self) -> &str {
+        &self.scene.origin
+    }
+
+    /// The number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.scene.arm.dof()
+    }
+
+    /// The link lengths, metres, base first.
+    #[getter]
+    fn links<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.scene.arm.links().to_vec().into_pyarray(py)
+    }
+
+    /// The arm's base point `(x, y)`.
+    #[getter]
+    fn base(&self) -> (f64, f64) {
+        let b = self.scene.arm.base();
+        (b.x, b.y)
+    }
+
+    /// `"relative"` (each angle from the previous link) or `"absolute"` (each angle in the world
+    /// frame, as the study reads them).
+    #[getter]
+    fn convention(&self) -> &'static str {
+        match self.scene.arm.convention() {
+            cspace_arm::AngleConvention::Relative => "relative",
+            cspace_arm::AngleConvention::Absolute => "absolute",
+        }
+    }
+
+    /// Each joint's limits `(lo, hi)` in radians, or `None` for a joint that wraps round.
+    #[getter]
+    fn limits(&self) -> Vec<Option<(f64, f64)>> {
+        self.scene
+            .arm
+            .limits()
+            .iter()
+            .map(|l| l.map(|l| (l.lo, l.hi)))
+            .collect()
+    }
+
+    /// `n` configurations drawn uniformly from the joint space (each joint over its limits, or
+    /// a full turn), shape `(n, dof)`: the same draws as `cspace compare --samples n --seed
+    /// seed`.
+    #[pyo3(signature = (n, seed = 1))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        n: i64,
+        seed: i128,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = count_arg(n, "n")?;
+        let seed = seed_arg(seed, "seed")?;
+        let dof = self.scene.arm.dof();
+        if n.saturating_mul(dof) > MAX_SAMPLE_ANGLES {
+            return Err(value_error(format!(
+                "n: {n}: at most {} configurations of {dof} joints",
+                MAX_SAMPLE_ANGLES / dof.max(1)
+            )));
+        }
+        let space = self.scene.arm.joint_space();
+        let flat = py.detach(|| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut flat = vec![0.0; n * dof];
+            for q in flat.chunks_exact_mut(dof.max(1)) {
+                space.sample_into(&mut rng, q);
+            }
+            flat
+        });
+        flat.into_pyarray(py).reshape([n, dof])
+    }
+
+    /// The number of obstacles (contacts refer to them by index, 0-based, in file order).
+    #[getter]
+    fn obstacle_count(&self) -> usize {
+        self.scene.obstacles.len()
+    }
+
+    /// Whether non-adjacent links may collide with each other.
+    #[getter]
+    fn self_collision(&self) -> bool {
+        self.scene.self_collision
+    }
+
+    /// The plotting frame `((xmin, ymin), (xmax, ymax))`.
+    #[getter]
+    fn workspace(&self) -> ((f64, f64), (f64, f64)) {
+        let w = &self.scene.workspace;
+        ((w.min.x, w.min.y), (w.max.x, w.max.y))
+    }
+
+    /// The query start, shape `(dof,)`, or `None` when the scene has no query.
+    #[getter]
+    fn start<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.scene
+            .query
+            .as_ref()
+            .map(|q| q.start.clone().into_pyarray(py))
+    }
+
+    /// The query's goal configuration, shape `(dof,)`, or `None` (no query, or a goal point).
+    #[getter]
+    fn goal<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        match self.scene.query.as_ref().map(|q| &q.goal) {
+            Some(cspace_scene::Goal::Config(g)) => Some(g.clone().into_pyarray(py)),
+            _ => None,
+        }
+    }
+
+    /// The query's goal point `(x, y)` for the end effector, or `None` (no query, or a goal
+    /// configuration).
+    #[getter]
+    fn goal_point(&self) -> Option<(f64, f64)> {
+        match self.scene.query.as_ref().map(|q| &q.goal) {
+            Some(cspace_scene::Goal::Point(p)) => Some((p.x, p.y)),
+            _ => None,
+        }
+    }
+
+    /// A digest of everything that decides collisions (arm, obstacles, self-collision).
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.scene.fingerprint()
+    }
+
+    /// The scene as TOML text (loads back to the same scene).
+    fn to_toml(&self) -> String {
+        self.scene.to_toml()
+    }
+
+    /// The base and every joint position and the end effector at configuration `q`: shape
+    /// `(dof + 1, 2)`, for drawing the arm.
+    fn joint_positions<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.configuration(q, "q")?;
+        let points = self
+            .scene
+            .arm
+            .joint_positions(&q)
+            .map_err(|e| value_error(format!("q: {e}")))?;
+        let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
+        flat.into_pyarray(py).reshape([points.len(), 2])
+    }
+
+    /// A collision checker over this scene: `"tree"` (the bounding-circle tree, conservative,
+    /// at `depth` in the study's numbering: depth 1 is the root circle alone; `None` takes
+    /// `cspace.DEFAULT_DEPTH`), `"exact"` (closed form) or `"parry"` (the parry2d oracle).
+    #[pyo3(signature = (backend = "exact", depth = None))]
+    fn checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
+        let checker = build_checker(&self.scene, backend, depth)?;
+        let depth = (checker.name() == "tree")
+            .then(|| depth.map_or(CircleTree::DEFAULT_DEPTH, |d| d as u32));
+        Ok(Checker {
+            scene: Scene {
+                scene: self.scene.clone(),
+            },
+            checker,
+            depth,
+        })
+    }
+
+    /// The C-space map as a `uint8` array `(N, N)`, `N = resolution`: 255 free, 0 collision;
+    /// row `i` is the index of the first axis (θ1 for a 2-joint arm), column `j` the second,
+    /// exactly as `cspace map` writes `cspace.pgm`.
+    ///
+    /// Arms of more than two joints get a slice through `joints` (default `(0, 1)`) with the
+    /// other joints at `at` (default: the query start, or zeros), as the CLI's `--slice`/`--at`.
+    #[pyo3(signature = (resolution = 512, backend = "exact", depth = None, joints = None, at = None))]
+    fn cspace_map<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: i64,
+        backend: &str,
+        depth: Option<i64>,
+        joints: Option<(i64, i64)>,
+        at: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let resolution = count_arg(resolution, "resolution")?;
+        if !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(value_error(format!(
+                "resolution: {resolution}: allowed 2 to {MAX_RESOLUTION} samples per joint"
+            )));
+        }
+        let dof = self.scene.arm.dof();
+        let checker = build_checker(&self.scene, backend, depth)?;
+        let mut request = MapRequest::new(resolution).progress(Progress::Hidden);
+        if joints.is_some() || at.is_some() || dof != 2 {
+            if dof < 2 {
+                return Err(value_error(format!(
+                    "a {dof}-joint arm has no 2-D C-space map"
+                )));
+            }
+            let (a, b) = joints.unwrap_or((0, 1));
+            let (a, b) = (count_arg(a, "joints")?, count_arg(b, "joints")?);
+            let at = match at {
+                Some(at) => self.configuration(at, "at")?,
+                None => self.home(),
+            };
+            request = request.slice(a, b, at);
+        }
+        let map = py
+            .detach(|| cspace_map::build_map(checker.as_ref(), &request))
+            .map_err(|e| value_error(e.to_string()))?;
+        let grey = cspace_map::cspace_grey(&map).map_err(|e| value_error(e.to_string()))?;
+        grey.into_pyarray(py).reshape([resolution, resolution])
+    }
+
+    /// The task-space map as a `uint8` array `(W, W)`, `W = resolution`, over the scene's
+    /// workspace rectangle: 255 free (some collision-free configuration puts the end effector
+    /// there), 128 blocked (reachable, but only in collision), 0 unreachable; row 0 is the
+    /// largest y, column 0 the smallest x, as `taskspace.pgm`. Exact (inverse kinematics) for
+    /// 2-joint arms, sampled (`samples` seeded configurations, default 10^6, as the CLI) for
+    /// longer ones.
+    #[pyo3(signature = (resolution = 512, backend = "exact", depth = None, samples = None, seed = 0))]
+    fn task_map<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: i64,
+        backend: &str,
+        depth: Option<i64>,
+        samples: Option<i64>,
+        seed: i128,
+    ) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let resolution = count_arg(resolution, "resolution")?;
+        let samples = match samples {
+            None => TaskRequest::DEFAULT_SAMPLES,
+            Some(n) => count_arg(n, "samples")?,
+        };
+        let seed = seed_arg(seed, "seed")?;
+        let checker = build_checker(&self.scene, backend, depth)?;
+        let w = &self.scene.workspace;
+        let request = TaskRequest::new(w.min, w.max, resolution)
+            .samples(samples)
+            .seed(seed)
+            .progress(Progress::Hidden);
+        let map = py
+            .detach(|| cspace_map::task_map(checker.as_ref(), &request))
+            .map_err(|e| value_error(format!("resolution: {e}")))?;
+        let grey = cspace_map::taskspace_grey(&map);
+        grey.into_pyarray(py).reshape([resolution, resolution])
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scene(name={:?}, dof={}, obstacles={}, origin={:?})",
+            self.scene.name,
+            self.scene.arm.dof(),
+            self.scene.obstacles.len(),
+            self.scene.origin
+        )
+    }
+}
+
+/// A collision checker over a scene, from `Scene.checker(backend, depth)`.
+///
+/// `collides(q)` answers one configuration, `collides_many(Q)` an `(N, dof)` array of them in
+/// parallel without holding the GIL; `contacts(q)` lists what touches, `clearance(q)` gives the
+/// distance to the nearest obstacle (exact back ends). Configurations are checked as the CLI
+/// checks `--theta`: one finite angle per joint, within the joint limits.
+#[pyclass(frozen, module = "cspace")]
+struct Checker {
+    scene: Scene,
+    checker: Box<dyn CollisionChecker>,
+    depth: Option<u32>,
+}
+
+impl Checker {
+    fn report(&self, q: &Bound<'_, PyAny>) -> PyResult<CollisionReport> {
+        let q = self.scene.configuration(q, "q")?;
+        Ok(self.checker.report(&q))
+    }
+}
+
+#[pymethods]
+impl Checker {
+    /// The back end: `"tree"`, `"exact"` or `"parry"`.
+    #[getter]
+    fn backend(&self) -> &'static str {
+        self.checker.name()
+    }
+
+    /// The circle tree's depth (study numbering), or `None` for the other back ends.
+    #[getter]
+    fn depth(&self) -> Option<u32> {
+        self.depth
+    }
+
+    /// The number of joints a configuration has.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.scene.scene.arm.dof()
+    }
+
+    /// Whether the arm at configuration `q` (any 1-D sequence of `dof` angles, radians)
+    /// touches an obstacle (or itself, with self-collision on).
+    fn collides(&self, q: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let q = self.scene.configuration(q, "q")?;
+        Ok(self.checker.collides(&q))
+    }
+
+    /// The verdicts for every row of `Q`, an `(N, dof)` array of configurations: a `bool` array
+    /// `(N,)`. Other numeric dtypes and non-contiguous arrays are converted to contiguous
+    /// float64; the rows are checked in parallel with the GIL released.
+    #[allow(non_snake_case)]
+    fn collides_many<'py>(
+        &self,
+        py: Python<'py>,
+        Q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let dof = self.dof();
+        let np = py.import("numpy")?;
+        let arr = np.call_method1("asarray", (Q,)).map_err(|e| {
+            value_error(format!(
+                "Q: expected an (N, {dof}) array of angles, got {}: {e}",
+                describe_type(Q)
+            ))
+        })?;
+        let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
+        if !matches!(kind.as_str(), "f" | "i" | "u") {
+            return Err(value_error(format!(
+                "Q: expected an (N, {dof}) array of real numbers, got dtype {}",
+                arr.getattr("dtype")?
+            )));
+        }
+        let ndim: usize = arr.getattr("ndim")?.extract()?;
+        let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+        if ndim != 2 || shape[1] != dof {
+            return Err(value_error(format!(
+                "Q: expected shape (N, {dof}) (one row per configuration), got {:?}",
+                PyTuple::new(py, &shape)?.to_string()
+            )));
+        }
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("dtype", np.getattr("float64")?)?;
+        let arr = np.call_method("ascontiguousarray", (arr,), Some(&kwargs))?;
+        let arr: PyReadonlyArray2<'py, f64> = arr.extract()?;
+        let flat = arr.as_slice().map_err(|e| value_error(format!("Q: {e}")))?;
+        let scene = &self.scene.scene;
+        let checker = self.checker.as_ref();
+        let verdicts = py.detach(|| -> Result<Vec<bool>, usize> {
+            // Check every row first (as `--theta` is checked); report the first bad one.
+            if let Some(bad) = flat
+                .par_chunks_exact(dof.max(1))
+                .position_first(|q| scene.check_configuration("Q", q).is_err())
+            {
+                return Err(bad);
+            }
+            Ok(flat
+                .par_chunks_exact(dof.max(1))
+                .map(|q| checker.collides(q))
+                .collect())
+        });
+        match verdicts {
+            Ok(v) => Ok(v.into_pyarray(py)),
+            Err(row) => {
+                let q = &flat[row * dof..(row + 1) * dof];
+                Err(self
+                    .scene
+                    .check(q, &format!("Q[{row}]"))
+                    .err()
+                    .unwrap_or_else(|| value_error(format!("Q[{row}]: not a configuration"))))
+            }
+        }
+    }
+
+    /// Every obstacle contact at `q` as `(link, obstacle)` pairs, 0-based, sorted (links from
+    /// the base; obstacles in file order). Empty when `q` is free of obstacles.
+    fn contacts(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<(usize, usize)>> {
+        Ok(self
+            .report(q)?
+            .contacts
+            .iter()
+            .filter_map(|c| match c.with {
+                Hit::Obstacle(o) => Some((c.link, o)),
+                Hit::Link(_) => None,
+            })
+            .collect())
+    }
+
+    /// Every self-collision at `q` as `(link, other_link)` pairs with `link < other_link`.
+    fn self_contacts(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<(usize, usize)>> {
+        Ok(self
+            .report(q)?
+            .contacts
+            .iter()
+            .filter_map(|c| match c.with {
+                Hit::Link(l) if c.link < l => Some((c.link, l)),
+                _ => None,
+            })
+            .collect())
+    }
+
+    /// The smallest distance (metres) between the arm at `q` and anything it could touch, `0`
+    /// in contact; `None` when there is nothing to touch. Exact back ends only: the circle tree
+    /// computes no distances and raises `ValueError`.
+    fn clearance(&self, q: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
+        match self.report(q)?.clearance {
+            Some(c) if c.is_finite() => Ok(Some(c)),
+            Some(_) => Ok(None),
+            None => Err(value_error(format!(
+                "clearance: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            ))),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        match self.depth {
+            Some(d) => format!(
+                "Checker(backend=\"tree\", depth={d}, scene={:?})",
+                self.scene.scene.name
+            ),
+            None => format!(
+                "Checker(backend={:?}, scene={:?})",
+                self.checker.name(),
+                self.scene.scene.name
+            ),
+        }
+    }
+}
+
+/// The native part of the `cspace` package (import `cspace`, not this).
+#[pymodule]
+fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<Scene>()?;
+    m.add_class::<Checker>()?;
+    m.add("SceneError", py.get_type::<SceneError>())?;
+    m.add("PlanError", py.get_type::<PlanError>())?;
+    m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;
+    m.add("BACKENDS", Backend::ALL.map(|b| b.name()).to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
