@@ -9,6 +9,7 @@
 
 use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit, Parry};
 use cspace_map::{MapRequest, Progress, TaskRequest};
+use cspace_prm::{EdgeMode, GoalRegion, PathReport, Planner, PrmParams, Smoothing};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -462,6 +463,121 @@ impl Scene {
         grey.into_pyarray(py).reshape([resolution, resolution])
     }
 
+    /// Plans a path with a probabilistic roadmap over the exact back end, as `cspace plan`:
+    /// builds the roadmap, answers the query with A* and smooths the path. The same arguments
+    /// give the same path as `cspace plan --seed SEED ...` (its `path.json`).
+    ///
+    /// `planner` is `"prm"`, `"prm-star"` or `"lazy-prm"`; `edges` is `"certified"` (the whole
+    /// motion is collision-free) or `"discrete"` (checked every `resolution` radians). Arguments
+    /// left `None` take the library's defaults, the same as `cspace plan`'s (1000 samples,
+    /// k = 10, certified edges, 200 shortcut attempts). `start` and `goal` (a configuration) or
+    /// `goal_point` (an end-effector point `(x, y)`) replace the scene's query.
+    ///
+    /// Raises `cspace.PlanError` when there is no path (or the start or goal is in collision,
+    /// or the goal point cannot be reached), `ValueError` for a bad argument.
+    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = 1, edges = None, resolution = None, max_draws = None, smoothing = None, start = None, goal = None, goal_point = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        planner: &str,
+        samples: Option<i64>,
+        k: Option<i64>,
+        seed: i128,
+        edges: Option<&str>,
+        resolution: Option<f64>,
+        max_draws: Option<i64>,
+        smoothing: Option<i64>,
+        start: Option<&Bound<'_, PyAny>>,
+        goal: Option<&Bound<'_, PyAny>>,
+        goal_point: Option<(f64, f64)>,
+    ) -> PyResult<Plan> {
+        let defaults = PrmParams::default();
+        let planner = match planner {
+            "prm" => Planner::Prm,
+            "prm-star" => Planner::PrmStar,
+            "lazy-prm" => Planner::LazyPrm,
+            other => {
+                return Err(value_error(format!(
+                    "planner: unknown planner `{other}`: expected prm, prm-star or lazy-prm"
+                )));
+            }
+        };
+        let edges = match edges {
+            None | Some("certified") => EdgeMode::Certified,
+            Some("discrete") => EdgeMode::Discrete {
+                resolution: resolution.unwrap_or(EdgeMode::DEFAULT_RESOLUTION),
+            },
+            Some(other) => {
+                return Err(value_error(format!(
+                    "edges: unknown edge mode `{other}`: expected certified or discrete"
+                )));
+            }
+        };
+        let seed = seed_arg(seed, "seed")?;
+        let params = PrmParams {
+            planner,
+            samples: samples.map_or(Ok(defaults.samples), |n| count_arg(n, "samples"))?,
+            k: k.map_or(Ok(defaults.k), |n| count_arg(n, "k"))?,
+            seed,
+            edges,
+            max_draws: max_draws.map(|n| count_arg(n, "max_draws")).transpose()?,
+            ..defaults
+        };
+        let smoothing = Smoothing {
+            iterations: smoothing.map_or(Ok(Smoothing::default().iterations), |n| {
+                count_arg(n, "smoothing")
+            })?,
+            seed,
+        };
+        params.validate().map_err(|e| value_error(e.to_string()))?;
+        let query = self.scene.query.as_ref();
+        let start = match (start, query) {
+            (Some(q), _) => self.configuration(q, "start")?,
+            (None, Some(query)) => query.start.clone(),
+            (None, None) => {
+                return Err(value_error(format!(
+                    "start: the scene `{}` has no [query]: give start= and goal= (or goal_point=)",
+                    self.scene.name
+                )));
+            }
+        };
+        let goal = match (goal, goal_point, query) {
+            (Some(_), Some(_), _) => {
+                return Err(value_error("goal, goal_point: give one of them, not both"));
+            }
+            (Some(g), None, _) => cspace_scene::Goal::Config(self.configuration(g, "goal")?),
+            (None, Some((x, y)), _) => cspace_scene::Goal::Point(nalgebra::Point2::new(x, y)),
+            (None, None, Some(query)) => query.goal.clone(),
+            (None, None, None) => {
+                return Err(value_error(format!(
+                    "goal: the scene `{}` has no [query]: give goal= or goal_point=",
+                    self.scene.name
+                )));
+            }
+        };
+        let exact = Exact::new(self.scene.world());
+        let result = py.detach(|| match &goal {
+            cspace_scene::Goal::Config(g) => {
+                cspace_prm::plan(&exact, &params, &start, g, &smoothing).map(|p| (p.path, p.stats))
+            }
+            cspace_scene::Goal::Point(p) => {
+                let mut roadmap = cspace_prm::build_roadmap(&exact, &params)?;
+                let region = GoalRegion {
+                    seed,
+                    ..GoalRegion::default()
+                };
+                let answer = cspace_prm::query_point(&mut roadmap, &exact, &start, *p, &region)?;
+                cspace_prm::smooth_answer(&exact, &roadmap, answer, &smoothing)
+            }
+        });
+        let (path, stats) = result.map_err(plan_err)?;
+        Ok(Plan {
+            report: PathReport::new(planner.name(), self.scene.arm.convention(), &path, stats),
+            dof: self.scene.arm.dof(),
+        })
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Scene(name={:?}, dof={}, obstacles={}, origin={:?})",
@@ -641,12 +757,108 @@ impl Checker {
     }
 }
 
+fn plan_err(e: cspace_prm::PlanError) -> PyErr {
+    use cspace_prm::PlanError as E;
+    match e {
+        E::BadParameter { .. } | E::WrongDimension { .. } | E::BadConfiguration { .. } => {
+            value_error(e.to_string())
+        }
+        e => PlanError::new_err(e.to_string()),
+    }
+}
+
+/// A planned path, from `Scene.plan`: what `cspace plan` writes to `path.json`.
+#[pyclass(frozen, module = "cspace")]
+struct Plan {
+    report: PathReport,
+    dof: usize,
+}
+
+#[pymethods]
+impl Plan {
+    /// The planner: `"prm"`, `"prm-star"` or `"lazy-prm"`.
+    #[getter]
+    fn planner(&self) -> &str {
+        &self.report.planner
+    }
+
+    /// The angle convention of `configs`: `"relative"` or `"absolute"`.
+    #[getter]
+    fn angles(&self) -> &'static str {
+        match self.report.angles {
+            cspace_arm::AngleConvention::Relative => "relative",
+            cspace_arm::AngleConvention::Absolute => "absolute",
+        }
+    }
+
+    /// The waypoints, shape `(M, dof)`, from start to goal; consecutive ones are joined the
+    /// short way round each wrapping joint.
+    #[getter]
+    fn configs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let flat: Vec<f64> = self.report.configs.iter().flatten().copied().collect();
+        flat.into_pyarray(py)
+            .reshape([self.report.configs.len(), self.dof])
+    }
+
+    /// The path's length in joint space (radians, L2 per segment, the short way round).
+    #[getter]
+    fn length(&self) -> f64 {
+        self.report.length
+    }
+
+    /// The length of A*'s path before smoothing.
+    #[getter]
+    fn length_before_smoothing(&self) -> f64 {
+        self.report.length_before_smoothing
+    }
+
+    /// The run's statistics, as `path.json`'s `"stats"`: samples, nodes, edges, components,
+    /// collision_checks, build_ms, query_ms, smooth_ms.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &serde_json::to_string(&self.report.stats))
+    }
+
+    /// The whole report as a dict with the keys and values of `path.json`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &serde_json::to_string(&self.report))
+    }
+
+    /// The report as JSON text, as `cspace plan` writes `path.json`.
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string_pretty(&self.report).map_err(|e| value_error(e.to_string()))
+    }
+
+    /// The number of waypoints.
+    fn __len__(&self) -> usize {
+        self.report.configs.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Plan(planner={:?}, waypoints={}, length={:.4})",
+            self.report.planner,
+            self.report.configs.len(),
+            self.report.length
+        )
+    }
+}
+
+fn json_to_py<'py>(
+    py: Python<'py>,
+    text: &Result<String, serde_json::Error>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = text.as_ref().map_err(|e| value_error(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text.as_str(),))
+}
+
 /// The native part of the `cspace` package (import `cspace`, not this).
 #[pymodule]
 fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<Scene>()?;
     m.add_class::<Checker>()?;
+    m.add_class::<Plan>()?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlanError", py.get_type::<PlanError>())?;
     m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;
