@@ -1,5 +1,5 @@
-"""The seed scene's C-space as a NumPy array, drawn with matplotlib, with a planned path and a
-million random configurations checked in one call.
+"""The seed scene's C-space as a NumPy array, drawn with matplotlib, with a planned path (as
+`cspace plan` plans it) and a million random configurations checked in one call.
 
     python crates/python/examples/cspace_map.py [OUT.png]
 
@@ -25,9 +25,18 @@ free = ~chk.collides_many(Q)
 print(f"{scene.name}: {free.mean():.1%} of random configurations are free; "
       f"the map says {np.mean(grid == 255):.1%}")
 
+plan = scene.plan(samples=1000, seed=1)  # as `cspace plan --samples 1000 --seed 1`
+print(f"{plan.planner} path: {len(plan)} waypoints, length {plan.length:.3f} rad, "
+      f"{plan.stats['collision_checks']} collision checks")
+
 fig, ax = plt.subplots(figsize=(6, 6))
 # Rows are θ1 and columns θ2: put θ1 on the x axis as the study does.
 ax.imshow(grid.T, origin="lower", extent=(0, 2 * np.pi, 0, 2 * np.pi), cmap="gray", vmin=0, vmax=255)
+# Waypoints are joined the short way round: split the drawn line where it crosses the 0/2π seam.
+path = np.mod(plan.configs, 2 * np.pi)
+jumps = np.flatnonzero(np.abs(np.diff(path, axis=0)).max(axis=1) > np.pi) + 1
+for piece in np.split(path, jumps):
+    ax.plot(piece[:, 0], piece[:, 1], ".-", color="tab:blue", lw=2)
 ax.plot(*scene.start, "o", color="tab:green", label="start")
 ax.plot(*scene.goal, "*", color="tab:red", markersize=12, label="goal")
 ax.set_xlabel("θ1 (rad)")

@@ -47,7 +47,7 @@ COLUMNS = [
     "error",
 ]
 
-PLANNERS = ["prm", "prm-star", "lazy-prm", "grid"]
+PLANNERS = ["prm", "prm-star", "lazy-prm"]
 
 
 def parse_ints(text: str, what: str) -> List[int]:
@@ -224,7 +224,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--resolution", type=float, help="step of discrete edge checks (rad)")
     parser.add_argument("--max-draws", type=int, help="most configurations sampling may draw")
     parser.add_argument("--smoothing", type=int, help="random shortcut attempts")
-    parser.add_argument("--grid-resolution", type=int, help="cells per joint of the grid planner")
     args = parser.parse_args(argv)
 
     try:
@@ -243,7 +242,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 2
     options = {
         name: getattr(args, name)
-        for name in ["k", "edges", "resolution", "max_draws", "smoothing", "grid_resolution"]
+        for name in ["k", "edges", "resolution", "max_draws", "smoothing"]
         if getattr(args, name) is not None
     }
 

@@ -1,0 +1,78 @@
+"""The package's surface: stubs match the module, everything public has a docstring."""
+
+import ast
+import pydoc
+from pathlib import Path
+
+import numpy as np
+
+import cspace
+
+STUB = Path(cspace.__file__).with_name("__init__.pyi")
+
+
+def _stub_classes():
+    tree = ast.parse(STUB.read_text())
+    out = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            out[node.name] = {
+                n.name for n in node.body if isinstance(n, ast.FunctionDef)
+            }
+    return out
+
+
+def test_package_ships_stubs_and_py_typed():
+    assert STUB.exists()
+    assert STUB.with_name("py.typed").exists()
+
+
+def test_stubs_match_the_module():
+    classes = _stub_classes()
+    for name in ["Scene", "Checker", "Plan", "SceneError", "PlanError"]:
+        assert name in classes, name
+        runtime = getattr(cspace, name)
+        public = {m for m in dir(runtime) if not m.startswith("_")}
+        if issubclass(runtime, Exception):
+            continue
+        stubbed = {m for m in classes[name] if not m.startswith("_")}
+        assert stubbed == public, (name, stubbed ^ public)
+    assert set(cspace.__all__) >= {"Scene", "Checker", "Plan", "SceneError", "PlanError"}
+
+
+def test_everything_public_is_documented():
+    for cls in [cspace.Scene, cspace.Checker, cspace.Plan, cspace.SceneError, cspace.PlanError]:
+        assert cls.__doc__ and len(cls.__doc__) > 40, cls
+        assert cls.__module__ == "cspace"
+        for name in dir(cls):
+            if not name.startswith("_") and not issubclass(cls, Exception):
+                assert getattr(cls, name).__doc__, f"{cls.__name__}.{name}"
+    text = pydoc.render_doc(cspace.Scene, renderer=pydoc.plaintext)
+    for word in ["load", "checker", "cspace_map", "task_map", "plan", "SceneError"]:
+        assert word in text
+
+
+def test_properties_and_reprs():
+    s = cspace.Scene.seed()
+    assert (s.name, s.dof, s.convention, s.obstacle_count) == ("seed", 2, "absolute", 3)
+    np.testing.assert_array_equal(s.start, [np.pi / 2, np.pi / 2])
+    np.testing.assert_array_equal(s.goal, [np.pi, np.pi])
+    assert s.goal_point is None and s.limits == [None, None]
+    np.testing.assert_array_equal(s.links, [0.25, 0.25])
+    assert s.base == (0.5, 0.5) and s.workspace == ((0.0, 0.0), (1.0, 1.0))
+    pts = s.joint_positions(s.start)
+    assert pts.shape == (3, 2)
+    np.testing.assert_allclose(pts[-1], [0.5, 1.0], atol=1e-12)
+    assert cspace.Scene.from_toml(s.to_toml()).fingerprint == s.fingerprint
+    assert "seed" in repr(s)
+    chk = s.checker("tree")
+    assert chk.depth == cspace.DEFAULT_DEPTH and chk.backend == "tree" and chk.dof == 2
+    assert s.checker("exact").depth is None
+    assert "tree" in repr(chk)
+    Q = s.sample(4, seed=9)
+    assert Q.shape == (4, 2) and Q.dtype == np.float64
+    np.testing.assert_array_equal(Q, s.sample(4, seed=9))
+    assert not np.array_equal(Q, s.sample(4, seed=10))
+    p = s.plan(samples=200)
+    assert "prm" in repr(p) and p.to_dict()["length"] == p.length
+    assert '"configs"' in p.to_json()

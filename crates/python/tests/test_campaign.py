@@ -1,0 +1,138 @@
+"""`python -m cspace.campaign` on a LocalCluster of 2 workers: one row per run, the same rows as
+local `cspace plan` runs, failed runs as rows, Ctrl-C keeps the finished rows."""
+
+import csv
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+import cspace
+from cspace.campaign import COLUMNS, main, parse_ints, run_one
+
+from conftest import ROOT, run_cli
+
+SEED = ROOT / "scenes" / "seed.toml"
+WRAP = ROOT / "scenes" / "wrap.toml"
+BAD = ROOT / "tests" / "bad-scenes" / "start-in-collision.toml"
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        assert reader.fieldnames == COLUMNS
+        return list(reader)
+
+
+def campaign(*args, **kw):
+    return subprocess.run(
+        [sys.executable, "-m", "cspace.campaign", *map(str, args)],
+        cwd=ROOT, capture_output=True, text=True, timeout=300, **kw,
+    )
+
+
+def test_parse_ints():
+    assert parse_ints("1-3,7", "--seeds") == [1, 2, 3, 7]
+    assert parse_ints("5", "--seeds") == [5]
+    for bad in ["", "a", "3-1", "-2", "1-"]:
+        with pytest.raises(ValueError, match="--seeds"):
+            parse_ints(bad, "--seeds")
+
+
+def test_campaign_on_two_workers(cli, tmp_path):
+    out = tmp_path / "results.csv"
+    proc = campaign(SEED, WRAP, BAD, "--planners", "prm,lazy-prm", "--samples", "200,300",
+                    "--seeds", "1-3", "--workers", "2", "--out", out)
+    assert proc.returncode == 0, proc.stderr
+    rows = read_rows(out)
+    assert not (tmp_path / "results.csv.partial").exists()
+    assert len(rows) == 3 * 2 * 2 * 3
+    # Sorted by scene (in the order given), planner, samples, seed.
+    assert [r["scene"] for r in rows[:12]] == ["seed"] * 12
+    assert [(r["planner"], r["samples"], r["seed"]) for r in rows[:12]] == [
+        (p, n, s) for p in ["prm", "lazy-prm"] for n in ["200", "300"] for s in ["1", "2", "3"]
+    ]
+    workers = {r["worker"] for r in rows}
+    assert 1 <= len(workers) <= 2 and all(w.startswith("tcp://") for w in workers)
+    # The start of this scene collides: each of its runs is a row with the error.
+    failed = [r for r in rows if r["scene"] == "start-in-collision"]
+    assert len(failed) == 12
+    assert all(r["solved"] == "False" and "in collision" in r["error"] for r in failed)
+    # Every other run is the row of a local `cspace plan` with the same seed.
+    solved = [r for r in rows if r["solved"] == "True"]
+    assert len(solved) == 24
+    for r in solved[::5]:
+        scene = SEED if r["scene"] == "seed" else WRAP
+        plan_out = tmp_path / f"plan-{r['scene']}-{r['planner']}-{r['samples']}-{r['seed']}"
+        run_cli(cli, "plan", scene, "--planner", r["planner"], "--samples", r["samples"],
+                "--seed", r["seed"], "--frames", "2", "--grid-resolution", "64", "--out", plan_out)
+        want = json.loads((plan_out / "path.json").read_text())
+        assert float(r["length"]) == want["length"]
+        assert int(r["collision_checks"]) == want["stats"]["collision_checks"]
+        assert r["error"] == ""
+
+
+def test_campaign_on_a_given_scheduler(tmp_path):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+        out = tmp_path / "remote.csv"
+        proc = campaign(SEED, "--samples", "150", "--seeds", "1-4", "--k", "6",
+                        "--edges", "discrete", "--scheduler", cluster.scheduler_address,
+                        "--out", out)
+        assert proc.returncode == 0, proc.stderr
+        rows = read_rows(out)
+    assert len(rows) == 4
+    scene = cspace.Scene.load(SEED)
+    for r in rows:
+        plan = scene.plan(samples=150, seed=int(r["seed"]), k=6, edges="discrete")
+        assert float(r["length"]) == plan.length
+        assert int(r["collision_checks"]) == plan.stats["collision_checks"]
+
+
+def test_run_one_outside_dask_is_a_row():
+    row = run_one(SEED.read_text(), "toml", str(SEED), "prm", 100, 3, {"k": 0})
+    assert row["solved"] is False and "k" in row["error"] and row["worker"] == "local"
+    row = run_one(SEED.read_text(), "toml", str(SEED), "prm", 100, 3, {})
+    assert row["solved"] is True and row["length"] == cspace.Scene.seed().plan(
+        samples=100, seed=3).length
+
+
+def test_bad_campaign_arguments(tmp_path, capsys):
+    out = tmp_path / "x.csv"
+    assert main([str(SEED), "--planners", "rrt-star", "--out", str(out)]) == 2
+    assert "--planners" in capsys.readouterr().err
+    assert main([str(SEED), "--seeds", "x", "--out", str(out)]) == 2
+    assert main([str(ROOT / "tests" / "bad-scenes" / "empty.toml"), "--out", str(out)]) == 2
+    assert "empty.toml" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_ctrl_c_keeps_finished_rows(tmp_path):
+    out = tmp_path / "long.csv"
+    partial = tmp_path / "long.csv.partial"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cspace.campaign", str(SEED), "--samples", "3000",
+         "--seeds", "1-400", "--workers", "2", "--out", str(out)],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if partial.exists() and len(partial.read_text().splitlines()) >= 3:
+                break
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    rows = read_rows(out)
+    assert 2 <= len(rows) < 400
+    assert all(r["solved"] == "True" for r in rows)
