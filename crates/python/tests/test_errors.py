@@ -158,3 +158,52 @@ def test_collides_many_equals_a_loop(seed):
 def test_bad_arguments(seed, call, needle):
     with pytest.raises(ValueError, match=needle):
         call(seed)
+
+
+def test_collides_many_releases_the_gil(seed):
+    """Another Python thread keeps running while collides_many works: the longest it goes
+    without running during the call is a small part of the call (a call holding the GIL stops
+    it for the whole call, as the control shows)."""
+    import ctypes
+    import threading
+    import time
+
+    chk = seed.checker("parry")
+    Q = seed.sample(1_000_000, seed=2)
+
+    def longest_pause(f):
+        call = []
+
+        def work():
+            time.sleep(0.05)  # let the main thread start ticking first
+            call.append(time.perf_counter())
+            f()
+            call.append(time.perf_counter())
+
+        thread = threading.Thread(target=work)
+        thread.start()
+        last, pauses = time.perf_counter(), []
+        while thread.is_alive():
+            now = time.perf_counter()
+            if now - last > 1e-3:
+                pauses.append((last, now))
+            last = now
+        thread.join()
+        t0, t1 = call
+        overlap = [min(b, t1) - max(a, t0) for a, b in pauses]
+        return max(overlap, default=0.0), t1 - t0
+
+    # The OS may stop the main thread on a loaded machine: one of three tries must show it
+    # running; a call holding the GIL fails all three.
+    tries = []
+    for _ in range(3):
+        worst, span = longest_pause(lambda: chk.collides_many(Q))
+        assert span > 0.05, "the call should take long enough to tell"
+        tries.append((worst, span))
+        if worst < 0.5 * span:
+            break
+    else:
+        raise AssertionError(f"the main thread stopped during every call: {tries}")
+    # Control: a C call made with the GIL held (ctypes.PyDLL keeps it) stops the main thread.
+    worst, span = longest_pause(lambda: ctypes.PyDLL(None).usleep(200_000))
+    assert worst > 0.9 * span, (worst, span)
