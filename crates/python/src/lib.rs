@@ -93,7 +93,16 @@ const MAX_RESOLUTION: usize = 1 << 15;
 
 /// Reads a 1-D configuration: a float64 NumPy array, or any sequence of numbers.
 fn read_configuration(q: &Bound<'_, PyAny>, arg: &str, dof: usize) -> PyResult<Vec<f64>> {
-    let v: Vec<f64> = if let Ok(a) = q.extract::<PyReadonlyArray1<'_, f64>>() {
+    let v: Vec<f64> = if q.is_instance_of::<pyo3::types::PyList>()
+        || q.is_instance_of::<pyo3::types::PyTuple>()
+    {
+        q.extract::<Vec<f64>>().map_err(|_| {
+            value_error(format!(
+                "{arg}: expected a 1-D sequence of {dof} angles (radians), got {}",
+                describe_type(q)
+            ))
+        })?
+    } else if let Ok(a) = q.extract::<PyReadonlyArray1<'_, f64>>() {
         a.as_array().to_vec()
     } else if q.is_instance_of::<pyo3::types::PyString>() {
         return Err(value_error(format!(
@@ -571,7 +580,7 @@ impl Scene {
                 cspace_prm::smooth_answer(&exact, &roadmap, answer, &smoothing)
             }
         });
-        let (path, stats) = result.map_err(plan_err)?;
+        let (path, stats) = result.map_err(|e| plan_err(e, &self.scene.origin))?;
         Ok(Plan {
             report: PathReport::new(planner.name(), self.scene.arm.convention(), &path, stats),
             dof: self.scene.arm.dof(),
@@ -757,13 +766,15 @@ impl Checker {
     }
 }
 
-fn plan_err(e: cspace_prm::PlanError) -> PyErr {
+/// A planning error: `ValueError` for the caller's arguments, `cspace.PlanError` (prefixed with
+/// the scene's origin, as the CLI says it) for a query that cannot be answered.
+fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
     use cspace_prm::PlanError as E;
     match e {
         E::BadParameter { .. } | E::WrongDimension { .. } | E::BadConfiguration { .. } => {
             value_error(e.to_string())
         }
-        e => PlanError::new_err(e.to_string()),
+        e => PlanError::new_err(format!("{origin}: {e}")),
     }
 }
 
