@@ -76,3 +76,22 @@ def test_properties_and_reprs():
     p = s.plan(samples=200)
     assert "prm" in repr(p) and p.to_dict()["length"] == p.length
     assert '"configs"' in p.to_json()
+
+
+def test_json_scenes_load_like_toml(tmp_path):
+    tomllib = __import__("pytest").importorskip("tomllib")
+    import json
+
+    from conftest import ROOT
+
+    for name in ["seed.toml", "polygons.toml", "three-link.toml"]:
+        toml_path = ROOT / "scenes" / name
+        data = tomllib.loads(toml_path.read_text())
+        json_path = tmp_path / (toml_path.stem + ".json")
+        json_path.write_text(json.dumps(data))
+        a, b = cspace.Scene.load(toml_path), cspace.Scene.load(json_path)
+        assert a.fingerprint == b.fingerprint and a.name == b.name
+        np.testing.assert_array_equal(
+            a.cspace_map(resolution=32), b.cspace_map(resolution=32)
+        )
+        assert cspace.Scene.from_json(json_path.read_text()).fingerprint == a.fingerprint
