@@ -4,7 +4,7 @@
 use super::common::{fmt_angles, load_scene};
 use super::error::CliResult;
 use super::map::{MAP_OUTPUTS, write_map_outputs};
-use super::maps::{build_maps, checker, slice_for};
+use super::maps::{build_maps, slice_for};
 use super::output::OutDir;
 use super::plan::{
     EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_bounded, precheck, scene_query,
@@ -73,7 +73,7 @@ pub fn run(args: DemoArgs) -> CliResult {
 
     // Maps.
     let slice = slice_for(&loaded, None, None, &start)?;
-    let exact = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let exact = Backend::Exact.build(world.clone());
     let maps = build_maps(
         scene,
         exact.as_ref(),

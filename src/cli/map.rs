@@ -4,7 +4,7 @@ use super::args::{Angles, JointPair, parse_angles, parse_bytes, parse_pair};
 use super::check::check_depth;
 use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{MAX_RESOLUTION, Maps, SliceChoice, build_maps, checker, slice_for};
+use super::maps::{MAX_RESOLUTION, Maps, SliceChoice, build_maps, slice_for};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
@@ -108,7 +108,7 @@ pub fn run(args: MapArgs) -> CliResult {
             cspace_map::human_bytes(args.memory_budget)
         )));
     }
-    let check = checker(world.clone(), args.backend, depth);
+    let check = args.backend.with_tree_depth(depth).build(world.clone());
     let maps = build_maps(
         scene,
         check.as_ref(),

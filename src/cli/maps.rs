@@ -2,19 +2,10 @@
 
 use super::common::LoadedScene;
 use super::error::{CliResult, OrBadInput, bad_input};
-use cspace_collision::{Backend, CircleTree, CollisionChecker, Exact, Parry, World};
+use cspace_collision::CollisionChecker;
 use cspace_map::{CspaceMap, MapRequest, TaskMap, TaskRequest, build_map, task_map};
 use cspace_scene::Scene;
 use std::time::Instant;
-
-/// A collision back end by name, with the tree at `depth`.
-pub fn checker(world: World, backend: Backend, depth: u32) -> Box<dyn CollisionChecker> {
-    match backend {
-        Backend::Tree => Box::new(CircleTree::new(world, depth)),
-        Backend::Exact => Box::new(Exact::new(world)),
-        Backend::Parry => Box::new(Parry::new(world)),
-    }
-}
 
 /// Which 2-D map to draw: both joints of a 2-link arm, or a slice.
 pub struct SliceChoice {

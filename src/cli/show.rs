@@ -4,7 +4,7 @@ use super::args::{Angles, JointPair, parse_angles, parse_pair};
 use super::check::check_depth;
 use super::common::{LoadedScene, configuration, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
-use super::maps::{Maps, build_maps, checker, slice_for};
+use super::maps::{Maps, build_maps, slice_for};
 use super::output::OutDir;
 use clap::Args;
 use cspace_collision::{Backend, CircleTree};
@@ -66,7 +66,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         None,
         &q,
     )?;
-    let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let check = Backend::Exact.build(world.clone());
     let maps = build_maps(
         scene,
         check.as_ref(),

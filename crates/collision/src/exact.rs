@@ -2,7 +2,9 @@
 
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
-use crate::{Circle, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
+use crate::{
+    Circle, Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Verdicts, World,
+};
 use nalgebra::Point2;
 
 /// Whether the capsule of radius `radius` around segment `[start, end]` touches the closed disc
@@ -36,8 +38,9 @@ pub fn link_distance(start: Point2<f64>, end: Point2<f64>, radius: f64, circle: 
 /// The exact back end: capsule-vs-disc in closed form, capsule-vs-polygon through parry's exact
 /// queries on the polygon's convex parts, self-collision by closed-form segment distance.
 ///
-/// It agrees with [`crate::Parry`] on every configuration up to rounding (1e-9 m), and is the
-/// back end that reports the clearance used for certified motion.
+/// It agrees with [`crate::Parry`] on every configuration up to rounding (1e-9 m): its verdicts
+/// are [`Verdicts::Exact`], and it reports exact per-link clearances ([`Clearances::Exact`]), so
+/// it certifies motions.
 #[derive(Clone)]
 pub struct Exact {
     world: World,
@@ -71,37 +74,8 @@ impl Exact {
         }
     }
 
-    /// The clearance of every link, into `out` (one entry per link): the distance from the link
-    /// to the nearest obstacle or, with self-collision on, the nearest non-adjacent link; `0` in
-    /// contact, `+∞` when there is nothing to touch. Certified motion takes its steps from these.
-    pub fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
-        let arm = self.world.arm();
-        let n = arm.dof().min(q.len()).min(out.len());
-        out[..n].fill(f64::INFINITY);
-        for link in arm.link_poses(q).take(n) {
-            let i = link.index;
-            for o in 0..self.world.obstacles().len() {
-                let d = self.obstacle_distance(link.start, link.end, o);
-                if d < out[i] {
-                    out[i] = d;
-                }
-            }
-        }
-        if self.world.self_collision() && n > 2 {
-            let r2 = 2.0 * arm.link_radius();
-            for a in arm.link_poses(q).take(n) {
-                for b in arm.link_poses(q).take(n).skip(a.index + 2) {
-                    let d =
-                        (segment_segment_distance(a.start, a.end, b.start, b.end) - r2).max(0.0);
-                    out[a.index] = out[a.index].min(d);
-                    out[b.index] = out[b.index].min(d);
-                }
-            }
-        }
-    }
-
     /// The clearance of the whole arm at `q`: the smallest link clearance (see
-    /// [`link_clearances_into`](Self::link_clearances_into)).
+    /// [`CollisionChecker::link_clearances_into`]).
     pub fn clearance(&self, q: &[f64]) -> f64 {
         let arm = self.world.arm();
         let mut best = f64::INFINITY;
@@ -149,6 +123,47 @@ impl CollisionChecker for Exact {
 
     fn world(&self) -> &World {
         &self.world
+    }
+
+    fn verdicts(&self) -> Verdicts {
+        Verdicts::Exact
+    }
+
+    /// Closed-form segment distance against twice the link radius.
+    #[inline]
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+        segment_segment_distance(a.0, a.1, b.0, b.1) <= 2.0 * self.world.arm().link_radius()
+    }
+
+    fn clearances(&self) -> Clearances {
+        Clearances::Exact
+    }
+
+    /// The exact clearance of every link (see the trait method).
+    fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        let arm = self.world.arm();
+        let n = arm.dof().min(q.len()).min(out.len());
+        out[..n].fill(f64::INFINITY);
+        for link in arm.link_poses(q).take(n) {
+            let i = link.index;
+            for o in 0..self.world.obstacles().len() {
+                let d = self.obstacle_distance(link.start, link.end, o);
+                if d < out[i] {
+                    out[i] = d;
+                }
+            }
+        }
+        if self.world.self_collision() && n > 2 {
+            let r2 = 2.0 * arm.link_radius();
+            for a in arm.link_poses(q).take(n) {
+                for b in arm.link_poses(q).take(n).skip(a.index + 2) {
+                    let d =
+                        (segment_segment_distance(a.start, a.end, b.start, b.end) - r2).max(0.0);
+                    out[a.index] = out[a.index].min(d);
+                    out[b.index] = out[b.index].min(d);
+                }
+            }
+        }
     }
 
     #[inline]

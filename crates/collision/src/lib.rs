@@ -105,63 +105,276 @@ impl CollisionReport {
     }
 }
 
-/// A collision back end: decides whether the world's arm at a configuration touches an obstacle.
+/// How a checker's contact verdicts relate to the true geometry of its world (OMPL's
+/// `StateValidityChecker` says the same through its specs).
+///
+/// Callers use it to decide what they may skip or compute in closed form: map building takes
+/// the exact row-interval method only for [`Verdicts::Exact`], and culling by bounding circles
+/// grows its reach by the margin of a [`Verdicts::Conservative`] checker and is off for an
+/// [`Verdicts::Approximate`] one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Verdicts {
+    /// A contact is reported exactly when a link touches (up to rounding, about 1e-9 m).
+    Exact,
+    /// No real contact is ever missed, and a reported contact between a link and an obstacle
+    /// lies within the margin of that link (a self-collision pair within the sum of the two
+    /// links' margins).
+    Conservative(Margin),
+    /// No guarantee either way (a sampled lookup, a learned model): callers take the answers
+    /// as they are and skip nothing on geometric grounds.
+    Approximate,
+}
+
+/// How far from a link a [`Verdicts::Conservative`] checker may report a contact:
+/// `per_length · L + absolute` for a link of length `L`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Margin {
+    /// Metres of margin per metre of link length.
+    pub per_length: f64,
+    /// Metres of margin whatever the length.
+    pub absolute: f64,
+}
+
+impl Margin {
+    /// The margin of a link of length `length`.
+    pub fn for_link(&self, length: f64) -> f64 {
+        self.per_length * length + self.absolute
+    }
+}
+
+/// What the per-link clearances of [`CollisionChecker::link_clearances_into`] are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Clearances {
+    /// The checker computes none (the default): certified motion cannot use it.
+    None,
+    /// Lower bounds of the true distances: enough to certify motions.
+    LowerBound,
+    /// The true distances (up to rounding).
+    Exact,
+}
+
+impl Clearances {
+    /// Whether these clearances can certify motions: lower bounds or exact.
+    pub fn certify(self) -> bool {
+        self != Clearances::None
+    }
+}
+
+/// A collision back end: decides whether the world's arm at a configuration touches an obstacle,
+/// and says what it can do ([`verdicts`](Self::verdicts), [`clearances`](Self::clearances)) so
+/// that callers ask for capabilities, never for a name.
 ///
 /// Configurations are slices of joint angles in the arm's convention, one per joint. A slice of
 /// the wrong length is the caller's error: check it first with [`World::check_configuration`].
 /// Back ends then place only as many links as there are angles.
+///
+/// A back end must provide [`world`](Self::world), [`verdicts`](Self::verdicts) and the two
+/// primitives [`link_hits`](Self::link_hits) (link against obstacle) and
+/// [`links_touch`](Self::links_touch) (link against link, for self-collision); whole
+/// configurations ([`collides`](Self::collides), [`report`](Self::report)) follow from them by
+/// default. Maps, plans and figures built with a checker are that checker's answer: they call
+/// these methods, self-collision included.
+///
+/// # Example
+/// A checker written outside this crate: discs grown by a safety distance, conservative with
+/// that distance as its margin, with clearance lower bounds, so it can certify motions.
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{
+///     Circle, Clearances, CollisionChecker, Exact, Margin, Obstacle, Verdicts, World,
+/// };
+/// use nalgebra::Point2;
+///
+/// struct Padded { exact: Exact, pad: f64 }
+///
+/// impl CollisionChecker for Padded {
+///     fn name(&self) -> &'static str { "padded" }
+///     fn world(&self) -> &World { self.exact.world() }
+///     fn verdicts(&self) -> Verdicts {
+///         Verdicts::Conservative(Margin { per_length: 0.0, absolute: self.pad })
+///     }
+///     fn link_hits(&self, a: Point2<f64>, b: Point2<f64>, o: usize) -> bool {
+///         let Obstacle::Circle(c) = &self.world().obstacles()[o] else { return true };
+///         let r = self.world().arm().link_radius();
+///         cspace_collision::link_distance(a, b, r, c) <= self.pad
+///     }
+///     fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+///         self.exact.links_touch(a, b)
+///     }
+///     fn clearances(&self) -> Clearances { Clearances::LowerBound }
+///     fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+///         self.exact.link_clearances_into(q, out);
+///     }
+/// }
+///
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+/// let disc = Circle::new(Point2::new(0.5, 0.15), 0.1)?; // 0.05 m above the link at 0 rad
+/// let world = World::new(arm, vec![Obstacle::Circle(disc)]);
+/// let padded = Padded { exact: Exact::new(world.clone()), pad: 0.1 };
+/// assert!(padded.collides(&[0.0])); // within the padding
+/// assert!(!Exact::new(world).collides(&[0.0]));
+/// assert_eq!(padded.report(&[0.0]).contacts.len(), 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait CollisionChecker: Send + Sync {
-    /// A short name: `"tree"`, `"exact"` or `"parry"`.
+    /// A short name for display (`"tree"`, `"exact"`, `"parry"`, or a custom checker's):
+    /// callers never decide anything on it; they ask [`verdicts`](Self::verdicts) and
+    /// [`clearances`](Self::clearances).
     fn name(&self) -> &'static str;
 
     /// The arm and obstacles this back end checks.
     fn world(&self) -> &World;
+
+    /// How its verdicts relate to the true geometry.
+    fn verdicts(&self) -> Verdicts;
 
     /// Whether the link from `start` to `end` (with the arm's link radius) touches obstacle
     /// `obstacle`. The per link-obstacle primitive the others build on; the map sweep calls it
     /// directly to place an inner link once per row.
     fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool;
 
+    /// Whether two links of the arm, `a` and `b` as (start, end) with the arm's link radius,
+    /// touch each other: the self-collision pair test. Only asked for non-adjacent links, and
+    /// only when the world enables self-collision.
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool;
+
     /// Whether the link from `start` to `end` touches any obstacle.
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
         (0..self.world().obstacles().len()).any(|o| self.link_hits(start, end, o))
     }
 
-    /// Whether configuration `q` collides. Stops at the first contact.
-    fn collides(&self, q: &[f64]) -> bool;
+    /// Whether configuration `q` collides. Stops at the first contact. By default: every link
+    /// against every obstacle by [`link_hits`](Self::link_hits), then (self-collision on)
+    /// every non-adjacent pair by [`links_touch`](Self::links_touch).
+    fn collides(&self, q: &[f64]) -> bool {
+        let arm = self.world().arm();
+        if arm
+            .link_poses(q)
+            .any(|l| self.link_collides(l.start, l.end))
+        {
+            return true;
+        }
+        self.world().self_collision()
+            && arm.link_poses(q).any(|a| {
+                arm.link_poses(q)
+                    .skip(a.index + 2)
+                    .any(|b| self.links_touch((a.start, a.end), (b.start, b.end)))
+            })
+    }
 
-    /// Every contact at `q` and, for exact back ends, the clearance.
-    fn report(&self, q: &[f64]) -> CollisionReport;
+    /// Every contact at `q` and, for checkers with [`Clearances::Exact`], the clearance. By
+    /// default from [`link_hits`](Self::link_hits), [`links_touch`](Self::links_touch) and
+    /// [`link_clearances_into`](Self::link_clearances_into).
+    fn report(&self, q: &[f64]) -> CollisionReport {
+        let world = self.world();
+        let arm = world.arm();
+        let mut contacts = Vec::new();
+        for link in arm.link_poses(q) {
+            for o in 0..world.obstacles().len() {
+                if self.link_hits(link.start, link.end, o) {
+                    contacts.push(Contact {
+                        link: link.index,
+                        with: Hit::Obstacle(o),
+                    });
+                }
+            }
+        }
+        if world.self_collision() {
+            for a in arm.link_poses(q) {
+                for b in arm.link_poses(q).skip(a.index + 2) {
+                    if self.links_touch((a.start, a.end), (b.start, b.end)) {
+                        contacts.extend(Contact::self_pair(a.index, b.index));
+                    }
+                }
+            }
+        }
+        contacts.sort();
+        let clearance = (self.clearances() == Clearances::Exact).then(|| {
+            let mut c = vec![f64::INFINITY; arm.dof().min(q.len())];
+            self.link_clearances_into(q, &mut c);
+            c.into_iter().fold(f64::INFINITY, f64::min)
+        });
+        CollisionReport {
+            contacts,
+            clearance,
+        }
+    }
+
+    /// What [`link_clearances_into`](Self::link_clearances_into) computes. [`Clearances::None`]
+    /// by default.
+    fn clearances(&self) -> Clearances {
+        Clearances::None
+    }
+
+    /// The clearance of every link at `q`, into `out` (one entry per link, at most
+    /// `min(q.len(), out.len())` written): the distance (or a lower bound of it, see
+    /// [`clearances`](Self::clearances)) from the link to the nearest obstacle or, with
+    /// self-collision on, the nearest non-adjacent link; `0` in contact, `+∞` when there is
+    /// nothing to touch. Certified motion takes its steps from these. The default, for checkers
+    /// with [`Clearances::None`], writes `0` (a lower bound that certifies nothing).
+    fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        let n = q.len().min(out.len());
+        out[..n].fill(0.0);
+    }
 }
 
-/// The back ends by name, for command lines and files.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// The back ends by name, for command lines and files, and the one factory that builds them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Backend {
-    /// [`CircleTree`] with its default depth.
-    Tree,
-    /// [`Exact`].
+    /// [`CircleTree`] at this depth.
+    Tree {
+        /// The tree's depth.
+        depth: u32,
+    },
+    /// [`Exact`] (the default).
+    #[default]
     Exact,
     /// [`Parry`].
     Parry,
 }
 
 impl Backend {
-    /// Every back end, in the order they are reported.
-    pub const ALL: [Backend; 3] = [Backend::Tree, Backend::Exact, Backend::Parry];
+    /// Every back end, in the order they are reported (the tree at its default depth).
+    pub const ALL: [Backend; 3] = [Backend::TREE, Backend::Exact, Backend::Parry];
 
-    /// The back end's short name.
+    /// The circle tree at [`CircleTree::DEFAULT_DEPTH`].
+    pub const TREE: Backend = Backend::Tree {
+        depth: CircleTree::DEFAULT_DEPTH,
+    };
+
+    /// The back end's short name: `"tree"`, `"exact"` or `"parry"`.
     pub fn name(self) -> &'static str {
         match self {
-            Backend::Tree => "tree",
+            Backend::Tree { .. } => "tree",
             Backend::Exact => "exact",
             Backend::Parry => "parry",
         }
     }
 
-    /// Builds this back end over `world` (the tree at [`CircleTree::DEFAULT_DEPTH`]).
+    /// The same back end with the tree at `depth` (other back ends are unchanged).
+    pub fn with_tree_depth(self, depth: u32) -> Self {
+        match self {
+            Backend::Tree { .. } => Backend::Tree { depth },
+            other => other,
+        }
+    }
+
+    /// Builds this back end over `world`.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_collision::{Backend, CollisionChecker, Verdicts};
+    /// let world = cspace_collision::World::new(
+    ///     cspace_arm::PlanarArm::new(nalgebra::Point2::new(0.0, 0.0), vec![1.0])?,
+    ///     vec![],
+    /// );
+    /// let tree = "tree".parse::<Backend>()?.with_tree_depth(6).build(world);
+    /// assert!(matches!(tree.verdicts(), Verdicts::Conservative(_)));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn build(self, world: World) -> Box<dyn CollisionChecker> {
         match self {
-            Backend::Tree => Box::new(CircleTree::new(world, CircleTree::DEFAULT_DEPTH)),
+            Backend::Tree { depth } => Box::new(CircleTree::new(world, depth)),
             Backend::Exact => Box::new(Exact::new(world)),
             Backend::Parry => Box::new(Parry::new(world)),
         }
@@ -170,9 +383,10 @@ impl Backend {
 
 impl std::str::FromStr for Backend {
     type Err = String;
+    /// `"tree"` (at the default depth), `"exact"` or `"parry"`.
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
-            "tree" => Ok(Backend::Tree),
+            "tree" => Ok(Backend::TREE),
             "exact" => Ok(Backend::Exact),
             "parry" => Ok(Backend::Parry),
             other => Err(format!(

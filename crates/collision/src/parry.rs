@@ -2,7 +2,9 @@
 
 use crate::convert::{identity, to_parry, translation};
 use crate::geometry::segment_point_distance_squared;
-use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, World};
+use crate::{
+    Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, Verdicts, World,
+};
 use glamx::DPose2;
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query;
@@ -341,6 +343,43 @@ impl CollisionChecker for Parry {
 
     fn world(&self) -> &World {
         &self.world
+    }
+
+    fn verdicts(&self) -> Verdicts {
+        Verdicts::Exact
+    }
+
+    /// `parry2d_f64::query::intersection_test` between the two links' shapes.
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+        let id = identity();
+        let (sa, sb) = (self.link_shape(a.0, a.1), self.link_shape(b.0, b.1));
+        touch(&id, sa.shape(), &id, sb.shape())
+    }
+
+    fn clearances(&self) -> Clearances {
+        Clearances::Exact
+    }
+
+    /// Per-link distances by `parry2d_f64::query::distance` (see [`Parry::clearance`]).
+    fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        let arm = self.world.arm();
+        let n = arm.dof().min(q.len()).min(out.len());
+        out[..n].fill(f64::INFINITY);
+        for link in arm.link_poses(q).take(n) {
+            let shape = self.link_shape(link.start, link.end);
+            for o in 0..self.shapes.len() {
+                out[link.index] = out[link.index].min(self.shape_distance(&shape, o));
+            }
+        }
+        if self.world.self_collision() {
+            for a in arm.link_poses(q).take(n) {
+                for b in arm.link_poses(q).take(n).skip(a.index + 2) {
+                    let d = self.links_distance((a.start, a.end), (b.start, b.end));
+                    out[a.index] = out[a.index].min(d);
+                    out[b.index] = out[b.index].min(d);
+                }
+            }
+        }
     }
 
     fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool {

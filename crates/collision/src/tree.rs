@@ -2,7 +2,7 @@
 
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
-use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
+use crate::{CollisionChecker, CollisionReport, Contact, Hit, Margin, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query::PointQuery;
 
@@ -251,7 +251,7 @@ impl CircleTree {
 
     /// Whether links `[a0, a1]` and `[b0, b1]` touch according to their trees: a joint descent
     /// that splits the larger circle of each touching pair until two leaves touch.
-    fn links_touch(
+    fn trees_touch(
         &self,
         a0: Point2<f64>,
         a1: Point2<f64>,
@@ -300,7 +300,7 @@ impl CircleTree {
         let arm = self.world.arm();
         for a in arm.link_poses(q) {
             for b in arm.link_poses(q).skip(a.index + 2) {
-                if self.links_touch(a.start, a.end, b.start, b.end) && on_contact(a.index, b.index)
+                if self.trees_touch(a.start, a.end, b.start, b.end) && on_contact(a.index, b.index)
                 {
                     return true;
                 }
@@ -454,6 +454,19 @@ impl CollisionChecker for CircleTree {
 
     fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Conservative, with the [margin](Self::margin) of the type's guarantee.
+    fn verdicts(&self) -> Verdicts {
+        Verdicts::Conservative(Margin {
+            per_length: HALF[self.depth as usize],
+            absolute: Self::SLACK,
+        })
+    }
+
+    /// The joint descent of the two links' trees: `true` when two leaves touch.
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+        self.trees_touch(a.0, a.1, b.0, b.1)
     }
 
     #[inline]

@@ -266,7 +266,7 @@ fn seed_scene_start_and_goal() {
         // 0.7 mm short of it, inside the tree's margin (0.25/32 m), so the tree may add it.
         let contacts = b.report(&[0.0, 0.0]).contacts;
         assert!(contacts.contains(&hits(1, 2)), "{}", b.name());
-        let expected: &[Contact] = if b.name() == "tree" {
+        let expected: &[Contact] = if b.verdicts() != cspace_collision::Verdicts::Exact {
             &contacts
         } else {
             &[hits(1, 2)]

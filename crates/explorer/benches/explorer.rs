@@ -31,7 +31,8 @@ fn drag_refresh(c: &mut Criterion) {
 }
 
 fn cspace_only(c: &mut Criterion) {
-    use cspace_explorer::maps::{CspaceKey, MapBackend, compute_cspace};
+    use cspace_collision::Backend;
+    use cspace_explorer::maps::{CspaceKey, compute_cspace};
     let world = cspace_scene::Scene::seed().world();
     let mut group = c.benchmark_group("compute_cspace_exact");
     for n in [256usize, 1024] {
@@ -40,7 +41,7 @@ fn cspace_only(c: &mut Criterion) {
             resolution: n,
             joints: [0, 1],
             fixed: vec![0.0, 0.0],
-            backend: MapBackend::Exact,
+            backend: Backend::Exact,
         };
         let bar = cspace_map::ProgressBar::hidden();
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {

@@ -2,22 +2,11 @@
 //! or a slice through two joints; and the task-space map) and how they are requested from
 //! `cspace-map`, on the UI thread when they are cheap, on a worker thread otherwise.
 
-use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
+use cspace_collision::{Backend, Exact, World};
 use cspace_map::{CspaceMap, MapError, MapRequest, Progress, ProgressBar, TaskMap, TaskRequest};
 use nalgebra::Point2;
 use std::sync::OnceLock;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
-
-/// Which collision back end paints the C-space.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum MapBackend {
-    /// The exact back end (the default): the true C-space, by closed-form row intervals on
-    /// 2-link arms.
-    #[default]
-    Exact,
-    /// The circle tree at this depth: its conservative picture.
-    Tree(u32),
-}
 
 /// What a C-space grid is a picture of: everything that changes its cells.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,8 +20,9 @@ pub struct CspaceKey {
     /// The values the other joints are held at (a full configuration; the axis joints' entries
     /// are stored as 0, so a 2-link arm's key does not depend on the configuration).
     pub fixed: Vec<f64>,
-    /// The back end.
-    pub backend: MapBackend,
+    /// The back end: exact (the default, the true C-space, by closed-form row intervals on
+    /// 2-link arms), the circle tree at some depth (its conservative picture), or parry.
+    pub backend: Backend,
 }
 
 impl CspaceKey {
@@ -46,9 +36,11 @@ impl CspaceKey {
     pub fn estimated_ns(&self, obstacles: usize) -> f64 {
         let cells = (self.resolution * self.resolution) as f64;
         let per_cell = match self.backend {
-            MapBackend::Exact if self.is_full() => 0.05 + 0.01 * obstacles as f64,
-            MapBackend::Exact => 3.0 + 3.0 * obstacles as f64 * self.fixed.len() as f64,
-            MapBackend::Tree(d) => 5.0 + 2.0 * obstacles as f64 * (d as f64 + 1.0),
+            Backend::Exact if self.is_full() => 0.05 + 0.01 * obstacles as f64,
+            Backend::Exact => 3.0 + 3.0 * obstacles as f64 * self.fixed.len() as f64,
+            Backend::Parry if self.is_full() => 0.5 + 0.1 * obstacles as f64,
+            Backend::Parry => 30.0 + 30.0 * obstacles as f64 * self.fixed.len() as f64,
+            Backend::Tree { depth } => 5.0 + 2.0 * obstacles as f64 * (depth as f64 + 1.0),
         };
         cells * per_cell
     }
@@ -90,24 +82,17 @@ pub struct TaskView {
     pub millis: f64,
 }
 
-/// The checker a map back end stands for.
-pub fn map_checker(world: World, backend: MapBackend) -> Box<dyn CollisionChecker> {
-    match backend {
-        MapBackend::Exact => Box::new(Exact::new(world)),
-        MapBackend::Tree(depth) => Box::new(CircleTree::new(world, depth)),
-    }
-}
-
 /// Computes the C-space grid `key` of `world` with `cspace-map`'s fastest method for it
 /// (row intervals for the exact back end where they apply), advancing `bar`.
 ///
 /// # Example
 /// ```
-/// use cspace_explorer::maps::{CspaceKey, MapBackend, compute_cspace};
+/// use cspace_collision::Backend;
+/// use cspace_explorer::maps::{CspaceKey, compute_cspace};
 /// let world = cspace_scene::Scene::seed().world();
 /// let key = CspaceKey {
 ///     generation: 0, resolution: 64, joints: [0, 1], fixed: vec![0.0, 0.0],
-///     backend: MapBackend::Exact,
+///     backend: Backend::Exact,
 /// };
 /// let view = compute_cspace(&world, &key, &cspace_map::ProgressBar::hidden())?;
 /// assert!(view.map.free_fraction() > 0.3 && view.map.free_fraction() < 1.0);
@@ -119,7 +104,7 @@ pub fn compute_cspace(
     bar: &ProgressBar,
 ) -> Result<CspaceView, MapError> {
     let started = std::time::Instant::now();
-    let checker = map_checker(world.clone(), key.backend);
+    let checker = key.backend.build(world.clone());
     let mut request = MapRequest::new(key.resolution).progress(Progress::Bar(bar.clone()));
     if !key.is_full() {
         request = request.slice(key.joints[0], key.joints[1], key.fixed.clone());

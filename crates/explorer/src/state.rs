@@ -5,13 +5,11 @@
 //! window.
 
 use crate::ik::reach_towards;
-use crate::maps::{
-    CspaceKey, CspaceView, Job, MapBackend, TaskKey, TaskView, compute_cspace, compute_task,
-};
+use crate::maps::{CspaceKey, CspaceView, Job, TaskKey, TaskView, compute_cspace, compute_task};
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan};
 use cspace_arm::{Elbow, JointKind, wrap_angle_positive};
 use cspace_collision::{
-    Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle,
+    Backend, Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle,
 };
 use cspace_map::{MapError, ProgressBar};
 use cspace_scene::Scene;
@@ -91,7 +89,7 @@ pub struct MapSettings {
     /// The C-space axes: `joints[0]` horizontal, `joints[1]` vertical.
     pub joints: [usize; 2],
     /// The C-space back end.
-    pub backend: MapBackend,
+    pub backend: Backend,
     /// Draw the collision-tree circles of every link at this level, if any.
     pub tree_depth: Option<u32>,
     /// Computations estimated under this many milliseconds run inside the frame; longer ones on a
@@ -106,7 +104,7 @@ impl Default for MapSettings {
             task_resolution: 128,
             task_samples: 200_000,
             joints: [0, 1],
-            backend: MapBackend::Exact,
+            backend: Backend::Exact,
             tree_depth: None,
             live_budget_ms: 8.0,
         }

@@ -1,9 +1,9 @@
 //! Tests of the state layer, without a window.
 
-use crate::maps::MapBackend;
 use crate::state::{DragTarget, Drawing, Explorer, GoalSpec, Tool};
 use crate::{ExplorerError, display_from};
 use cspace_arm::{Elbow, PlanarArm};
+use cspace_collision::Backend;
 use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle};
 use cspace_scene::{Scene, Workspace};
 use nalgebra::{Point2, Vector2};
@@ -323,7 +323,7 @@ fn big_maps_run_in_the_background_and_arrive() {
         Circle::new(Point2::new(0.5, 0.85), 0.05).expect("disc"),
     ));
     app.maps.resolution = 512;
-    app.maps.backend = MapBackend::Exact;
+    app.maps.backend = Backend::Exact;
     app.refresh();
     // A 512² slice of a 3-link arm per cell is over the frame budget.
     assert!(app.busy(), "expected a background job");

@@ -1,10 +1,10 @@
 //! The egui layer: lays out the panes and controls, turns pointer and key input into calls on
 //! [`Explorer`], and paints what the state holds. No logic of its own beyond coordinates.
 
-use crate::maps::MapBackend;
 use crate::state::{Drawing, Explorer, GoalSpec, Tool};
 use cspace_arm::{Elbow, JointKind, JointSpace};
 use cspace_collision::Obstacle;
+use cspace_collision::{Backend, CircleTree};
 use cspace_map::TaskClass;
 use cspace_prm::Planner;
 use egui::{
@@ -401,10 +401,10 @@ impl ExplorerApp {
                     ui.selectable_value(&mut st.maps.resolution, n, format!("{n}²"));
                 }
             });
-        let mut backend_tree = matches!(st.maps.backend, MapBackend::Tree(_));
+        let mut backend_tree = matches!(st.maps.backend, Backend::Tree { .. });
         let mut tree_map_depth = match st.maps.backend {
-            MapBackend::Tree(d) => d,
-            MapBackend::Exact => 4,
+            Backend::Tree { depth } => depth,
+            _ => CircleTree::DEFAULT_DEPTH,
         };
         ui.horizontal(|ui| {
             ui.radio_value(&mut backend_tree, false, "exact");
@@ -416,9 +416,11 @@ impl ExplorerApp {
             .on_hover_text("tree depth");
         });
         st.maps.backend = if backend_tree {
-            MapBackend::Tree(tree_map_depth)
+            Backend::Tree {
+                depth: tree_map_depth,
+            }
         } else {
-            MapBackend::Exact
+            Backend::Exact
         };
         if dof > 2 {
             let [mut a, mut b] = st.maps.joints;

@@ -27,15 +27,28 @@ fn main() {
         ("per-cell exact", &exact, Method::PerCell),
         ("per-cell tree", &tree, Method::PerCell),
     ];
-    // `--overhead`: a checker that never reports a hit, named like the tree so the map takes the
-    // same path; it measures the per-cell loop and dynamic-call overhead alone.
+    // `--overhead`: a checker that never reports a hit, conservative like the tree so the map
+    // takes the same path; it measures the per-cell loop and dynamic-call overhead alone.
     struct Never(World);
     impl CollisionChecker for Never {
         fn name(&self) -> &'static str {
-            "tree"
+            "never"
         }
         fn world(&self) -> &World {
             &self.0
+        }
+        fn verdicts(&self) -> cspace_collision::Verdicts {
+            cspace_collision::Verdicts::Conservative(cspace_collision::Margin {
+                per_length: 1.0 / 32.0,
+                absolute: 0.0,
+            })
+        }
+        fn links_touch(
+            &self,
+            _: (Point2<f64>, Point2<f64>),
+            _: (Point2<f64>, Point2<f64>),
+        ) -> bool {
+            false
         }
         fn link_hits(&self, _: Point2<f64>, _: Point2<f64>, _: usize) -> bool {
             false

@@ -5,8 +5,7 @@ use crate::grid::{Axis, CspaceMap, set_range};
 use crate::interval::{Arc, disc_arc, polygon_arcs};
 use crate::progress::{Progress, Work};
 use cspace_arm::{AngleConvention, JointKind, PlanarArm, wrap_angle_positive};
-use cspace_collision::geometry::segment_segment_distance;
-use cspace_collision::{CollisionChecker, Obstacle, World};
+use cspace_collision::{CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
@@ -18,13 +17,14 @@ pub enum Method {
     /// point, and the set of last-joint angles where it touches each obstacle is a union of arcs
     /// computed exactly ([`crate::interval`]: one arc per disc; per polygon one arc per edge,
     /// per edge shifted by the link radius and per vertex disc, so polygons need no per-cell
-    /// fallback). The inner links are checked once per row with the back end. Needs an exact
-    /// back end (`exact` or `parry`), the last axis on the arm's last joint, and no
+    /// fallback). The inner links are checked once per row with the back end. Needs a checker
+    /// with [`Verdicts::Exact`] (`exact`, `parry`), the last axis on the arm's last joint, and no
     /// self-collision on arms of more than 2 links. Agrees with [`Method::PerCell`] on the exact
     /// back end except for cells within about 1e-9 rad of an arc end (rounding).
     RowInterval,
     /// One collision test per cell (the inner links placed once per row). Works with every back
-    /// end; with `exact` on a world of discs only it uses a branch-free closed-form fast path.
+    /// end; with exact verdicts on a world of discs only it uses a branch-free closed-form fast
+    /// path. Self-collision pairs are the checker's own [`CollisionChecker::links_touch`].
     PerCell,
 }
 
@@ -128,20 +128,19 @@ impl MapRequest {
     }
 }
 
-/// Whether a checker is exact (its map is the true picture, which the row-interval method
-/// reproduces): the `exact` and `parry` back ends.
+/// Whether a checker's verdicts are exact (its map is the true picture, which the row-interval
+/// method and the disc fast path compute in closed form).
 fn is_exact(checker: &dyn CollisionChecker) -> bool {
-    matches!(checker.name(), "exact" | "parry")
+    checker.verdicts() == Verdicts::Exact
 }
 
-/// How far beyond a link (as a fraction of its length) a back end may report a contact, for
-/// known back ends: 0 for the exact ones, 1/2 for the circle tree (its contacts lie within
-/// `L / 2^(depth+1) ≤ L/2` of the link); `None` (no culling) for any other.
-fn cull_slack(checker: &dyn CollisionChecker) -> Option<f64> {
-    match checker.name() {
-        "exact" | "parry" => Some(0.0),
-        "tree" => Some(0.5),
-        _ => None,
+/// How far beyond a link of length `length` the checker may report a contact: 0 for exact
+/// verdicts, the margin for conservative ones; `None` (no culling) for approximate ones.
+fn cull_slack(checker: &dyn CollisionChecker, length: f64) -> Option<f64> {
+    match checker.verdicts() {
+        Verdicts::Exact => Some(0.0),
+        Verdicts::Conservative(margin) => Some(margin.for_link(length)),
+        Verdicts::Approximate => None,
     }
 }
 
@@ -150,7 +149,7 @@ fn row_interval_obstacle(checker: &dyn CollisionChecker, axes: &[Axis]) -> Optio
     let world = checker.world();
     let dof = world.arm().dof();
     if !is_exact(checker) {
-        return Some("it is exact, so it needs the exact or parry back end");
+        return Some("it is exact, so it needs a checker with exact verdicts (exact or parry)");
     }
     if axes.last().map(|a| a.joint) != Some(dof - 1) {
         return Some("the last axis must be the arm's last joint");
@@ -282,7 +281,6 @@ pub fn build_map(
     map.backend = checker.name();
     map.method = method;
     let disc_fast = method == Method::PerCell
-        && checker.name() == "exact"
         && row_interval_obstacle(checker, &map.axes).is_none()
         && world
             .obstacles()
@@ -458,11 +456,9 @@ impl<'a> RowContext<'a> {
             }
         }
         if !out.blocked && self.world.self_collision() && self.last.joint > 2 {
-            let r2 = 2.0 * self.arm.link_radius();
             for a in 0..segs.len() {
                 for b in a + 2..segs.len() {
-                    let (s, t) = (segs[a], segs[b]);
-                    if segment_segment_distance(s.0, s.1, t.0, t.1) <= r2 {
+                    if checker.links_touch(segs[a], segs[b]) {
                         out.blocked = true;
                     }
                 }
@@ -495,15 +491,14 @@ impl<'a> RowContext<'a> {
         let links = self.arm.links();
         let relative = self.arm.convention() == AngleConvention::Relative;
         let self_coll = self.world.self_collision() && dof > 2;
-        let r2 = 2.0 * self.arm.link_radius();
         let (so, co) = pre.direction.sin_cos();
         // Per-row culling: the links from joint `jl` on stay within `reach` of its position.
         culled.clear();
-        match cull_slack(checker) {
+        let rest = &links[jl..];
+        let longest = rest.iter().copied().fold(0.0, f64::max);
+        match cull_slack(checker, longest) {
             Some(slack) => {
-                let rest = &links[jl..];
-                let longest = rest.iter().copied().fold(0.0, f64::max);
-                let reach = rest.iter().sum::<f64>() + self.arm.link_radius() + slack * longest;
+                let reach = rest.iter().sum::<f64>() + self.arm.link_radius() + slack;
                 for (o, obstacle) in self.world.obstacles().iter().enumerate() {
                     let (c, r) = obstacle.bounding_circle();
                     let d = reach + r + 1e-9;
@@ -559,8 +554,8 @@ impl<'a> RowContext<'a> {
                     break;
                 }
                 if self_coll && m >= 2 {
-                    for &(a, b) in &segs[..m - 1] {
-                        if segment_segment_distance(a, b, point, end) <= r2 {
+                    for &earlier in &segs[..m - 1] {
+                        if checker.links_touch(earlier, (point, end)) {
                             hit = true;
                             break;
                         }
@@ -578,7 +573,8 @@ impl<'a> RowContext<'a> {
         }
     }
 
-    /// Per-cell fill for the exact back end over discs only, the last axis on the last joint:
+    /// Per-cell fill for a checker with exact verdicts over discs only, the last axis on the
+    /// last joint:
     /// the last link turns about a fixed point, each disc it can reach is tested for every cell
     /// by the closed-form segment–point distance in a branch-free loop over the trig table.
     fn fill_row_discs(

@@ -4,7 +4,9 @@ mod common;
 
 use common::{random_world, seed_world};
 use cspace_arm::{AngleConvention, JointLimit, PlanarArm, wrap_angle};
-use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, World};
+use cspace_collision::{
+    Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Verdicts, World,
+};
 use cspace_map::{CspaceMap, MapError, MapRequest, Method, Progress, build_map};
 use nalgebra::Point2;
 use rand::{Rng, SeedableRng};
@@ -179,7 +181,7 @@ fn maps_agree_with_direct_checks_of_random_cells() {
                 let map = match build_map(checker, &req) {
                     Ok(m) => m,
                     Err(MapError::MethodUnavailable { .. }) => {
-                        assert_eq!(checker.name(), "tree");
+                        assert_ne!(checker.verdicts(), Verdicts::Exact, "{}", checker.name());
                         continue;
                     }
                     Err(e) => panic!("{e}"),
@@ -191,7 +193,8 @@ fn maps_agree_with_direct_checks_of_random_cells() {
                     let direct = checker.collides(&q);
                     if map.collides(&idx) != direct {
                         assert!(
-                            method == Method::RowInterval
+                            (method == Method::RowInterval
+                                || checker.verdicts() == Verdicts::Exact)
                                 && near_boundary(checker, &map, &idx, 1e-9),
                             "{} {method}: cell {idx:?} q {q:?}: map {} direct {direct}",
                             checker.name(),
@@ -513,4 +516,70 @@ fn one_and_three_joint_full_grids_by_both_methods() {
         let pc = build(&exact, 40, Some(Method::PerCell));
         assert_agree(&exact, &ri, &pc, "3-D");
     }
+}
+
+/// The leaves of `tree` for the link `(start, end)`: centre and radius (sub-segment half-length
+/// plus the link radius).
+fn leaves(tree: &CircleTree, start: Point2<f64>, end: Point2<f64>) -> Vec<(Point2<f64>, f64)> {
+    tree.circles(start, end, tree.depth())
+        .into_iter()
+        .map(|c| (c.center, c.radius))
+        .collect()
+}
+
+#[test]
+fn tree_self_collision_map_is_the_trees_leaves() {
+    // Three links with self-collision on: the map must be the tree's answer for the self pair
+    // (links 0 and 2) too, not an exact segment test. Brute force: some leaf of a link touches a
+    // disc, or some leaf of link 0 touches some leaf of link 2 (every circle grown by SLACK).
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.3, 0.45])
+        .expect("arm")
+        .with_link_radius(0.02)
+        .expect("radius");
+    let disc = Circle::new(Point2::new(0.55, 0.35), 0.08).expect("disc");
+    let world = World::new(arm, vec![Obstacle::Circle(disc)]).with_self_collision(true);
+    let tree = CircleTree::new(world.clone(), 2);
+    let exact = Exact::new(world.clone());
+    let n = 28;
+    let map = build_map(&tree, &MapRequest::new(n).progress(Progress::Hidden)).expect("tree map");
+    let exact_map =
+        build_map(&exact, &MapRequest::new(n).progress(Progress::Hidden)).expect("exact map");
+    let slack = CircleTree::SLACK;
+    let mut tree_only_self = 0;
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let idx = [i, j, k];
+                let q = map.configuration(&idx);
+                let links: Vec<_> = world
+                    .arm()
+                    .link_poses(&q)
+                    .map(|l| leaves(&tree, l.start, l.end))
+                    .collect();
+                let on_disc = links
+                    .iter()
+                    .flatten()
+                    .any(|&(c, r)| (c - disc.center).norm() <= r + disc.radius + slack);
+                let self_pair = links[0].iter().any(|&(a, ra)| {
+                    links[2]
+                        .iter()
+                        .any(|&(b, rb)| (a - b).norm() <= ra + rb + slack)
+                });
+                assert_eq!(
+                    map.collides(&idx),
+                    on_disc || self_pair,
+                    "cell {idx:?} q {q:?}: disc {on_disc}, self pair {self_pair}"
+                );
+                if self_pair && !on_disc && !exact_map.collides(&idx) {
+                    tree_only_self += 1;
+                }
+            }
+        }
+    }
+    // The tree's self-collision picture is coarser than the exact one: the test can tell them
+    // apart.
+    assert!(
+        tree_only_self > 0,
+        "no cell where only the tree's self pair collides"
+    );
 }

@@ -159,6 +159,14 @@ pub enum PlanError {
         /// What is wrong.
         reason: String,
     },
+    /// Certified edges asked of a checker that computes no clearances.
+    #[error(
+        "the `{checker}` collision checker cannot certify edges: it computes no clearance lower bounds; use discrete edges, or a checker with clearances (exact, parry)"
+    )]
+    CannotCertify {
+        /// The checker's name.
+        checker: String,
+    },
     /// Reading or writing failed.
     #[error("roadmap I/O failed: {0}")]
     Io(#[from] std::io::Error),

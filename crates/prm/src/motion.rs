@@ -23,7 +23,8 @@
 //!
 //! Chords are shorter than arcs, so over a sub-motion of length `s` (in `t`) no point of link `i`
 //! moves farther than `s·Bᵢ`. If link `i` has clearance `cᵢ` at `q(t)` (the distance to the
-//! nearest obstacle, from [`Exact::link_clearances_into`]), it cannot touch an obstacle while
+//! nearest obstacle, or a lower bound of it, from the checker's
+//! [`CollisionChecker::link_clearances_into`]), it cannot touch an obstacle while
 //! `s·Bᵢ < cᵢ`. With self-collision on, the distance between links `i` and `j` shrinks at most
 //! by `s·(Bᵢ + Bⱼ)`, so the step uses `Bᵢ + Mᵢ` with `Mᵢ` the largest bound of a link that can
 //! touch link `i`. A probe at `t` therefore certifies the interval
@@ -38,22 +39,26 @@
 //! ([`MotionValidator::with_probe_limit`]); an edge that exceeds it is refused.
 //!
 //! An edge accepted in certified mode is collision-free along its whole continuous motion under
-//! the exact geometry of the checker's world.
+//! the exact geometry of the checker's world, for any checker whose clearances are exact or
+//! lower bounds ([`Clearances::certify`]); a checker without clearances cannot certify, and
+//! [`MotionValidator::new`] says so ([`PlanError::CannotCertify`]).
 //!
 //! # Collision checks
 //! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]).
-//! For the exact back ends (`exact`, `parry`) without self-collision, the validator skips the
-//! link–obstacle pairs that cannot touch: obstacles beyond a link's reach from the base, and,
-//! at each configuration, obstacles whose bounding circle misses the circle around the link's
-//! midpoint. It asks the checker's own [`CollisionChecker::link_hits`] for the rest, so the
-//! answers are the checker's. Clearances of disc-only worlds are computed the same way
+//! For checkers with exact or conservative verdicts ([`Verdicts`]) without self-collision, the
+//! validator skips the link–obstacle pairs that cannot touch: obstacles beyond a link's reach
+//! from the base, and, at each configuration, obstacles whose bounding circle misses the circle
+//! around the link's midpoint (both grown by a conservative checker's margin). It asks the
+//! checker's own [`CollisionChecker::link_hits`] for the rest, so the answers are the checker's.
+//! For checkers with exact clearances, those of disc-only worlds are computed the same way
 //! ([`cspace_collision::link_distance`], skipping discs that can't be nearer than the nearest
-//! found so far); other worlds use [`Exact::link_clearances_into`].
+//! found so far); every other checker's come from its
+//! [`CollisionChecker::link_clearances_into`].
 
 use crate::PlanError;
 use cspace_arm::{JointSpace, PlanarArm};
 use cspace_collision::geometry::segment_point_distance_squared;
-use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
+use cspace_collision::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -73,8 +78,9 @@ pub enum EdgeMode {
         /// The step, `> 0`.
         resolution: f64,
     },
-    /// Conservative advancement with the exact back end: accepted edges are collision-free
-    /// along their whole motion. The default.
+    /// Conservative advancement on the checker's clearance lower bounds: accepted edges are
+    /// collision-free along their whole motion. The default; needs a checker with clearances
+    /// ([`Clearances::certify`]).
     #[default]
     Certified,
 }
@@ -131,9 +137,10 @@ impl std::str::FromStr for EdgeMode {
 /// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
 /// or a clearance computation).
 ///
-/// In certified mode it builds an [`Exact`] back end over the checker's world for clearances;
-/// a configuration is valid when the checker calls it free and its exact clearance is at least
-/// [`CERTIFIED_EPSILON`].
+/// In certified mode it takes the checker's own per-link clearances
+/// ([`CollisionChecker::link_clearances_into`]); a configuration is valid when the checker calls
+/// it free and every link's clearance is at least [`CERTIFIED_EPSILON`] (for checkers with exact
+/// verdicts the clearance alone decides: a positive one means free).
 ///
 /// # Example
 /// ```
@@ -154,8 +161,9 @@ impl std::str::FromStr for EdgeMode {
 pub struct MotionValidator<'a> {
     checker: &'a dyn CollisionChecker,
     cull: Option<Culling>,
-    exact: Option<Exact>,
-    checker_is_exact: bool,
+    certified: bool,
+    exact_verdicts: bool,
+    exact_clearances: bool,
     arm: PlanarArm,
     space: JointSpace,
     mode: EdgeMode,
@@ -178,21 +186,28 @@ impl<'a> MotionValidator<'a> {
     /// The default bound on probes per certified edge.
     pub const DEFAULT_PROBE_LIMIT: usize = 100_000;
 
-    /// A validator over `checker` in `mode`. Fails on a bad discrete resolution.
+    /// A validator over `checker` in `mode`.
+    ///
+    /// # Errors
+    /// [`PlanError::BadParameter`] on a bad discrete resolution, [`PlanError::CannotCertify`]
+    /// in certified mode when the checker computes no clearances.
     pub fn new(checker: &'a dyn CollisionChecker, mode: EdgeMode) -> Result<Self, PlanError> {
         mode.validate()?;
+        let certified = mode == EdgeMode::Certified;
+        if certified && !checker.clearances().certify() {
+            return Err(PlanError::CannotCertify {
+                checker: checker.name().to_string(),
+            });
+        }
         let world = checker.world();
         let arm = world.arm().clone();
         let dim = arm.dof();
-        let exact = match mode {
-            EdgeMode::Certified => Some(Exact::new(world.clone())),
-            EdgeMode::Discrete { .. } => None,
-        };
         Ok(Self {
             checker,
-            cull: Culling::new(world, checker.name()),
-            exact,
-            checker_is_exact: checker.name() == "exact",
+            cull: Culling::new(world, checker.verdicts()),
+            certified,
+            exact_verdicts: checker.verdicts() == Verdicts::Exact,
+            exact_clearances: checker.clearances() == Clearances::Exact,
             space: arm.joint_space(),
             self_collision: world.self_collision(),
             arm,
@@ -254,11 +269,11 @@ impl<'a> MotionValidator<'a> {
     /// `dim`), in discrete mode `out` is left alone.
     pub fn valid_with_clearances(&mut self, q: &[f64], out: &mut [f64]) -> bool {
         self.checks += 1;
-        if self.exact.is_none() || !self.checker_is_exact {
+        if !self.certified || !self.exact_verdicts {
             if self.collides(q) {
                 return false;
             }
-            if self.exact.is_none() {
+            if !self.certified {
                 return true;
             }
             self.checks += 1;
@@ -276,13 +291,15 @@ impl<'a> MotionValidator<'a> {
         }
     }
 
-    /// Per-link clearances (lower bounds where culled), certified mode.
+    /// Per-link clearances (the checker's, or for exact clearances on discs the same numbers
+    /// by the culled closed form), certified mode.
     #[inline]
     fn clearances_into(&self, q: &[f64], out: &mut [f64]) {
-        match (&self.cull, &self.exact) {
-            (Some(c), _) if c.circles_only => c.clearances_into(&self.arm, q, out),
-            (_, Some(exact)) => exact.link_clearances_into(q, out),
-            _ => out.fill(f64::INFINITY),
+        match &self.cull {
+            Some(c) if c.circles_only && self.exact_clearances => {
+                c.clearances_into(&self.arm, q, out)
+            }
+            _ => self.checker.link_clearances_into(q, out),
         }
     }
 
@@ -364,9 +381,6 @@ impl<'a> MotionValidator<'a> {
     }
 
     fn certified(&mut self, a: &[f64], ca: &[f64], cb: &[f64]) -> bool {
-        if self.exact.is_none() {
-            return false;
-        }
         if ca
             .iter()
             .chain(cb)
@@ -437,8 +451,8 @@ const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
 /// configuration, only those whose bounding circle meets the circle around the link's midpoint.
-/// Used for back ends that answer exactly (`exact`, `parry`) and without self-collision; it
-/// changes no answer, it only skips pairs that cannot touch.
+/// Used for checkers with exact or conservative verdicts (reach grown by the margin), without
+/// self-collision; it changes no answer, it only skips pairs that cannot touch.
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
     near: Vec<Vec<(usize, Point2<f64>, f64)>>,
@@ -447,14 +461,21 @@ struct Culling {
     /// by that bound.
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
+    /// Per link: how far from it the checker may report a contact (0 for exact verdicts).
+    slack: Vec<f64>,
 }
 
 impl Culling {
-    fn new(world: &World, checker: &str) -> Option<Self> {
-        if world.self_collision() || !(checker == "exact" || checker == "parry") {
+    fn new(world: &World, verdicts: Verdicts) -> Option<Self> {
+        let arm = world.arm();
+        let slack: Vec<f64> = match verdicts {
+            Verdicts::Exact => vec![0.0; arm.dof()],
+            Verdicts::Conservative(m) => arm.links().iter().map(|&l| m.for_link(l)).collect(),
+            Verdicts::Approximate => return None,
+        };
+        if world.self_collision() || slack.iter().any(|s| !s.is_finite()) {
             return None;
         }
-        let arm = world.arm();
         let r = arm.link_radius();
         let mut reach = 0.0;
         let mut near = Vec::new();
@@ -471,12 +492,12 @@ impl Culling {
             .obstacles()
             .iter()
             .all(|o| matches!(o, Obstacle::Circle(_)));
-        for &l in arm.links() {
+        for (i, &l) in arm.links().iter().enumerate() {
             reach += l;
             let mut mine = Vec::new();
             for (o, obstacle) in world.obstacles().iter().enumerate() {
                 let (c, br) = obstacle.bounding_circle();
-                if (c - arm.base()).norm() - br - reach - r <= 0.0 {
+                if (c - arm.base()).norm() - br - reach - r - slack[i] <= 0.0 {
                     mine.push((o, c, br));
                 }
             }
@@ -492,6 +513,7 @@ impl Culling {
             near,
             by_gap,
             circles_only,
+            slack,
         })
     }
 
@@ -500,7 +522,7 @@ impl Culling {
         let r = arm.link_radius();
         for link in arm.link_poses(q) {
             let mid = nalgebra::center(&link.start, &link.end);
-            let half = 0.5 * arm.links()[link.index] + r;
+            let half = 0.5 * arm.links()[link.index] + r + self.slack[link.index];
             for &(o, c, br) in &self.near[link.index] {
                 let reach = half + br;
                 if (mid - c).norm_squared() <= reach * reach
@@ -513,7 +535,7 @@ impl Culling {
         false
     }
 
-    /// The exact per-link clearances (as [`Exact::link_clearances_into`] for discs). Each link
+    /// The exact per-link clearances of a disc world (as `Exact`'s). Each link
     /// visits the discs by their distance from its reach (closest first) and stops once that
     /// distance alone exceeds the nearest disc found; of the others it skips the square root
     /// of every disc that can't beat the nearest one so far.

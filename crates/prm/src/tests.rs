@@ -919,3 +919,90 @@ fn tiny_roadmaps_and_mismatched_arms() {
     assert!(matches!(err, PlanError::SpaceMismatch { .. }), "{err}");
     assert_eq!(err.exit_code(), 2);
 }
+
+/// A checker that answers like `Exact` but reports only lower bounds of its clearances (half
+/// the true distance), and counts the clearance computations it makes.
+struct HalfClearance {
+    exact: Exact,
+    clearance_calls: std::sync::atomic::AtomicU64,
+}
+
+impl CollisionChecker for HalfClearance {
+    fn name(&self) -> &'static str {
+        "half-clearance"
+    }
+    fn world(&self) -> &World {
+        self.exact.world()
+    }
+    fn verdicts(&self) -> cspace_collision::Verdicts {
+        cspace_collision::Verdicts::Exact
+    }
+    fn link_hits(&self, a: Point2<f64>, b: Point2<f64>, o: usize) -> bool {
+        self.exact.link_hits(a, b, o)
+    }
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+        self.exact.links_touch(a, b)
+    }
+    fn clearances(&self) -> cspace_collision::Clearances {
+        cspace_collision::Clearances::LowerBound
+    }
+    fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        self.clearance_calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.exact.link_clearances_into(q, out);
+        out.iter_mut().for_each(|c| *c *= 0.5);
+    }
+}
+
+#[test]
+fn certified_edges_use_the_checkers_own_clearances() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let exact = Exact::new(world.clone());
+    let half = HalfClearance {
+        exact: exact.clone(),
+        clearance_calls: Default::default(),
+    };
+    let params = PrmParams {
+        samples: 200,
+        seed: 4,
+        ..PrmParams::default()
+    };
+    let r_exact = build_roadmap(&exact, &params).expect("exact roadmap");
+    let r_half = build_roadmap(&half, &params).expect("lower-bound roadmap");
+    // The checker's clearances were asked, and the smaller steps cost more probes.
+    assert!(
+        half.clearance_calls
+            .load(std::sync::atomic::Ordering::Relaxed)
+            > 0
+    );
+    assert!(r_half.stats().collision_checks > r_exact.stats().collision_checks);
+    for (a, b) in r_half.segments() {
+        let path = Path::new(r_half.space(), vec![a.to_vec(), b.to_vec()]);
+        assert_eq!(dense_collisions(&world, &path), (0, 0));
+    }
+}
+
+#[test]
+fn a_checker_without_clearances_cannot_certify() {
+    let world = seed_world(AngleConvention::Absolute, 0.0);
+    let tree = cspace_collision::CircleTree::new(world, 4);
+    let err = MotionValidator::new(&tree, EdgeMode::Certified)
+        .err()
+        .expect("the tree has no clearances");
+    assert!(matches!(err, PlanError::CannotCertify { .. }), "{err}");
+    assert!(err.to_string().contains("`tree`"), "{err}");
+    let err = build_roadmap(&tree, &PrmParams::default()).expect_err("certified by default");
+    assert!(matches!(err, PlanError::CannotCertify { .. }));
+    // Discrete edges work with it.
+    let params = PrmParams {
+        samples: 100,
+        edges: EdgeMode::discrete(),
+        ..PrmParams::default()
+    };
+    assert_eq!(
+        build_roadmap(&tree, &params)
+            .expect("discrete")
+            .node_count(),
+        100
+    );
+}
