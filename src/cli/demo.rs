@@ -59,6 +59,8 @@ pub fn run(args: DemoArgs) -> CliResult {
         max_draws: None,
         smoothing: 200,
         grid_resolution: args.resolution,
+        threads: None,
+        range: None,
     };
     precheck(&loaded, &options)?;
     let outputs: Vec<&str> = MAP_OUTPUTS
