@@ -7,7 +7,7 @@
 //! crates'. Bad arguments raise `ValueError` naming the argument, a bad scene raises
 //! `cspace.SceneError`, a planning failure `cspace.PlanError` (both `ValueError` subclasses).
 
-use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit, Parry};
+use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit};
 use cspace_map::{MapRequest, Progress, TaskRequest};
 use cspace_prm::{EdgeMode, GoalRegion, PathReport, Planner, PrmParams, Smoothing};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
@@ -40,12 +40,8 @@ fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
-/// The back end called `name` over the scene's world, the tree at `depth`.
-fn build_checker(
-    scene: &cspace_scene::Scene,
-    backend: &str,
-    depth: Option<i64>,
-) -> PyResult<Box<dyn CollisionChecker>> {
+/// The back end called `name`, the tree at `depth`.
+fn parse_backend(backend: &str, depth: Option<i64>) -> PyResult<Backend> {
     let depth = match depth {
         None => CircleTree::DEFAULT_DEPTH,
         Some(d) => u32::try_from(d)
@@ -59,12 +55,16 @@ fn build_checker(
             "depth: {depth} is too deep: allowed 0 to {MAX_DEPTH}"
         )));
     }
-    let world = scene.world();
-    Ok(match kind {
-        Backend::Tree => Box::new(CircleTree::new(world, depth)),
-        Backend::Exact => Box::new(Exact::new(world)),
-        Backend::Parry => Box::new(Parry::new(world)),
-    })
+    Ok(kind.with_tree_depth(depth))
+}
+
+/// The back end called `name` over the scene's world, the tree at `depth`.
+fn build_checker(
+    scene: &cspace_scene::Scene,
+    backend: &str,
+    depth: Option<i64>,
+) -> PyResult<Box<dyn CollisionChecker>> {
+    Ok(parse_backend(backend, depth)?.build(scene.world()))
 }
 
 /// A count or size argument: a non-negative integer that fits `usize`.
@@ -370,9 +370,12 @@ impl Scene {
     /// `cspace.DEFAULT_DEPTH`), `"exact"` (closed form) or `"parry"` (the parry2d oracle).
     #[pyo3(signature = (backend = "exact", depth = None))]
     fn checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
-        let checker = build_checker(&self.scene, backend, depth)?;
-        let depth = (checker.name() == "tree")
-            .then(|| depth.map_or(CircleTree::DEFAULT_DEPTH, |d| d as u32));
+        let kind = parse_backend(backend, depth)?;
+        let checker = kind.build(self.scene.world());
+        let depth = match kind {
+            Backend::Tree { depth } => Some(depth),
+            _ => None,
+        };
         Ok(Checker {
             scene: Scene {
                 scene: self.scene.clone(),
