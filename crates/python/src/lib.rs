@@ -7,7 +7,9 @@
 //! crates'. Bad arguments raise `ValueError` naming the argument, a bad scene raises
 //! `cspace.SceneError`, a planning failure `cspace.PlanError` (both `ValueError` subclasses).
 
-use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit};
+use cspace_collision::{
+    Backend, CircleTree, Clearances, CollisionChecker, CollisionReport, Exact, Hit, Verdicts,
+};
 use cspace_map::{MapRequest, Progress, TaskRequest};
 use cspace_prm::{EdgeMode, GoalRegion, PathReport, Planner, PrmParams, Smoothing};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
@@ -641,6 +643,29 @@ impl Checker {
         self.scene.scene.arm.dof()
     }
 
+    /// What the verdicts guarantee: `"exact"` (a contact is reported exactly when a link
+    /// touches), `"conservative"` (no contact is ever missed; a reported one lies within the
+    /// back end's margin, as the circle tree's) or `"approximate"`.
+    #[getter]
+    fn verdicts(&self) -> &'static str {
+        match self.checker.verdicts() {
+            Verdicts::Exact => "exact",
+            Verdicts::Conservative(_) => "conservative",
+            Verdicts::Approximate => "approximate",
+        }
+    }
+
+    /// What distances the back end computes: `"exact"`, `"lower-bound"` or `"none"` (then
+    /// `clearance` raises).
+    #[getter]
+    fn clearances(&self) -> &'static str {
+        match self.checker.clearances() {
+            Clearances::Exact => "exact",
+            Clearances::LowerBound => "lower-bound",
+            Clearances::None => "none",
+        }
+    }
+
     /// Whether the arm at configuration `q` (any 1-D sequence of `dof` angles, radians)
     /// touches an obstacle (or itself, with self-collision on).
     fn collides(&self, q: &Bound<'_, PyAny>) -> PyResult<bool> {
@@ -744,7 +769,14 @@ impl Checker {
     /// in contact; `None` when there is nothing to touch. Exact back ends only: the circle tree
     /// computes no distances and raises `ValueError`.
     fn clearance(&self, q: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
-        match self.report(q)?.clearance {
+        let report = self.report(q)?;
+        if self.checker.clearances() == Clearances::None {
+            return Err(value_error(format!(
+                "clearance: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            )));
+        }
+        match report.clearance {
             Some(c) if c.is_finite() => Ok(Some(c)),
             Some(_) => Ok(None),
             None => Err(value_error(format!(

@@ -68,6 +68,8 @@ def test_properties_and_reprs():
     chk = s.checker("tree")
     assert chk.depth == cspace.DEFAULT_DEPTH and chk.backend == "tree" and chk.dof == 2
     assert s.checker("exact").depth is None
+    assert [(s.checker(b).verdicts, s.checker(b).clearances) for b in cspace.BACKENDS] == [
+        ("conservative", "none"), ("exact", "exact"), ("exact", "exact")]
     assert "tree" in repr(chk)
     Q = s.sample(4, seed=9)
     assert Q.shape == (4, 2) and Q.dtype == np.float64
