@@ -43,6 +43,7 @@ fn main() -> ExitCode {
         }
     };
     cli::output::install_interrupt_handler();
+    cli::output::signal_point("start");
     let result = match cli.command {
         Command::Check(a) => cli::check::run(a),
         Command::Compare(a) => cli::compare::run(a),

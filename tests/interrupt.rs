@@ -1,13 +1,16 @@
-//! Nothing lost, nothing half-written: a `cspace map` run killed at different moments leaves
-//! every output either as it was or whole, and no command writes over its own inputs.
+//! Nothing lost, nothing half-written: a `cspace map` run interrupted at chosen points (by
+//! SIGKILL, SIGINT, SIGTERM or SIGHUP) leaves every output either as it was or whole, the
+//! handled signals leave no temporary file and the set either wholly old or wholly new, two
+//! runs into one folder leave one run's set, and no command writes over its own inputs.
 //!
-//! The long run is the seed scene's 8192² C-space by the circle tree (several seconds, most of
-//! it before the first file is written, then a 64 MiB `cspace.pgm`), into a folder that already
-//! holds an old `cspace.pgm` and `map.json`.
+//! The points are chosen, not timed: the binary's test hook (`CSPACE_TEST_SIGNAL_AT`, see
+//! `src/cli/output.rs`) makes the process signal itself there and wait for the handler, so each
+//! case has one outcome on any machine. (The timed kills this suite used before raced the
+//! writer on a fast machine.)
 
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Output, Stdio};
 
 const TARGETS: &[&str] = &[
     "cspace.png",
@@ -22,6 +25,9 @@ const TARGETS: &[&str] = &[
 const OLD_PGM: &[u8] = b"P5\n3 2\n255\n\x00\xff\x00\xff\x00\xff";
 const OLD_JSON: &str = "{\"resolution\": 3, \"old\": true}";
 
+/// The C-space resolution of the interrupted runs.
+const N: usize = 96;
+
 fn cspace(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cspace"))
         .args(args)
@@ -30,25 +36,23 @@ fn cspace(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-fn start_long_map(out: &Path) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_cspace"))
-        .args([
-            "map",
-            "scenes/seed.toml",
-            "--backend",
-            "tree",
-            "--resolution",
-            "8192",
-            "--task-resolution",
-            "128",
-            "--out",
-        ])
-        .arg(out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("the binary starts")
+fn map_command(out: &Path, resolution: usize) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cspace"));
+    c.args([
+        "map",
+        "scenes/seed.toml",
+        "--backend",
+        "tree",
+        "--resolution",
+        &resolution.to_string(),
+        "--task-resolution",
+        "64",
+        "--out",
+    ])
+    .arg(out)
+    .current_dir(env!("CARGO_MANIFEST_DIR"))
+    .env_remove("CSPACE_TEST_SIGNAL_AT");
+    c
 }
 
 fn names(dir: &Path) -> Vec<String> {
@@ -94,10 +98,19 @@ fn pgm_whole(bytes: &[u8]) -> Result<(usize, usize), String> {
     Ok((w, h))
 }
 
-/// Checks every file in `dir`: targets are old or whole; temporary files (allowed only when
-/// `temps_ok`) are never named like a target. Returns the problems.
-fn audit(dir: &Path, temps_ok: bool) -> Vec<String> {
+/// Which run each file of a folder comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Origin {
+    Old,
+    New,
+}
+
+/// Checks every file in `dir`: targets are old or whole (a new cspace.pgm and map.json of
+/// resolution `n`); temporary files (allowed only when `temps_ok`) are never named like a
+/// target. Returns the problems and the origin of each old-or-new target.
+fn audit(dir: &Path, n: usize, temps_ok: bool) -> (Vec<String>, Vec<(String, Origin)>) {
     let mut wrong = Vec::new();
+    let mut origins = Vec::new();
     for name in names(dir) {
         let path = dir.join(&name);
         let bytes = std::fs::read(&path).expect("read");
@@ -113,156 +126,220 @@ fn audit(dir: &Path, temps_ok: bool) -> Vec<String> {
             }
             continue;
         }
-        match name.as_str() {
+        let origin = match name.as_str() {
             "cspace.pgm" => match pgm_whole(&bytes) {
                 Ok((3, 2)) => {
                     if bytes != OLD_PGM {
                         wrong.push("the old cspace.pgm was changed in place".into());
                     }
+                    Origin::Old
                 }
-                Ok((8192, 8192)) => {}
-                Ok(other) => wrong.push(format!("cspace.pgm of size {other:?}")),
-                Err(e) => wrong.push(format!("partial cspace.pgm: {e}")),
+                Ok((w, h)) if w == n && h == n => Origin::New,
+                Ok(other) => {
+                    wrong.push(format!("cspace.pgm of size {other:?}"));
+                    continue;
+                }
+                Err(e) => {
+                    wrong.push(format!("partial cspace.pgm: {e}"));
+                    continue;
+                }
             },
             "taskspace.pgm" => match pgm_whole(&bytes) {
-                Ok((128, 128)) => {}
-                Ok(other) => wrong.push(format!("taskspace.pgm of size {other:?}")),
-                Err(e) => wrong.push(format!("partial taskspace.pgm: {e}")),
+                Ok((64, 64)) => Origin::New,
+                Ok(other) => {
+                    wrong.push(format!("taskspace.pgm of size {other:?}"));
+                    continue;
+                }
+                Err(e) => {
+                    wrong.push(format!("partial taskspace.pgm: {e}"));
+                    continue;
+                }
             },
             "map.json" => match serde_json::from_slice::<serde_json::Value>(&bytes) {
                 Ok(v) if v.get("old").is_some() => {
                     if bytes != OLD_JSON.as_bytes() {
                         wrong.push("the old map.json was changed in place".into());
                     }
+                    Origin::Old
                 }
-                Ok(v) if v["resolution"] == 8192 => {}
-                Ok(v) => wrong.push(format!("map.json of another run: {v}")),
-                Err(e) => wrong.push(format!("partial map.json: {e}")),
+                Ok(v) if v["resolution"] == n => Origin::New,
+                Ok(v) => {
+                    wrong.push(format!("map.json of another run: {v}"));
+                    continue;
+                }
+                Err(e) => {
+                    wrong.push(format!("partial map.json: {e}"));
+                    continue;
+                }
             },
-            n if n.ends_with(".png") => {
-                if let Err(e) = image::load_from_memory(&bytes) {
-                    wrong.push(format!("partial {n}: {e}"));
+            other if other.ends_with(".png") => match image::load_from_memory(&bytes) {
+                Ok(_) => Origin::New,
+                Err(e) => {
+                    wrong.push(format!("partial {other}: {e}"));
+                    continue;
                 }
+            },
+            other => {
+                wrong.push(format!("unexpected file {other}"));
+                continue;
             }
-            other => wrong.push(format!("unexpected file {other}")),
-        }
+        };
+        origins.push((name, origin));
     }
-    wrong
+    (wrong, origins)
 }
 
-/// When to interrupt the run.
-#[derive(Clone, Copy, Debug)]
-enum Moment {
-    /// A fixed time after the start (during the computation).
-    After(Duration),
-    /// As soon as any new entry (a temporary file) appears in the folder.
-    FirstNewEntry,
-    /// As soon as this output has been renamed into place (the next one is being written).
-    Landed(&'static str),
-}
-
-/// Starts the long run into a folder with old outputs, interrupts it at `moment` with
-/// `signal` (`None`: `Child::kill`, i.e. SIGKILL), and returns the folder.
-fn interrupted_run(moment: Moment, signal: Option<&str>) -> (tempfile::TempDir, PathBuf, bool) {
+/// A folder holding what a previous run left.
+fn folder_with_old_outputs() -> (tempfile::TempDir, PathBuf) {
     let tmp = tempfile::tempdir().expect("tmp");
     let dir = tmp.path().join("out");
     std::fs::create_dir(&dir).expect("mkdir");
     std::fs::write(dir.join("cspace.pgm"), OLD_PGM).expect("old pgm");
     std::fs::write(dir.join("map.json"), OLD_JSON).expect("old json");
-    let before = names(&dir);
-    let mut child = start_long_map(&dir);
-    let started = Instant::now();
-    let mut finished = false;
-    loop {
-        if let Some(_status) = child.try_wait().expect("wait") {
-            finished = true;
-            break;
-        }
-        let now = names(&dir);
-        let due = match moment {
-            Moment::After(d) => started.elapsed() >= d,
-            Moment::FirstNewEntry => now != before,
-            Moment::Landed(name) => std::fs::metadata(dir.join(name))
-                .is_ok_and(|m| m.len() > 0 && !before.contains(&name.to_string())),
-        };
-        if due {
-            break;
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(120),
-            "the run never reached {moment:?}"
-        );
-        std::thread::sleep(Duration::from_millis(1));
-    }
-    if !finished {
-        match signal {
-            None => child.kill().expect("kill"),
-            Some(sig) => {
-                let ok = Command::new("kill")
-                    .args([sig, &child.id().to_string()])
-                    .status()
-                    .expect("kill(1)");
-                assert!(ok.success());
-            }
-        }
-    }
-    let _ = child.wait().expect("reaped");
-    (tmp, dir, finished)
+    (tmp, dir)
 }
+
+/// Runs the map into a folder with old outputs, the process signalling itself `signal` at
+/// `point`; returns the folder and the output.
+fn interrupted_run(point: &str, signal: &str) -> (tempfile::TempDir, PathBuf, Output) {
+    let (tmp, dir) = folder_with_old_outputs();
+    let out = map_command(&dir, N)
+        .env("CSPACE_TEST_SIGNAL_AT", format!("{point}:{signal}"))
+        .output()
+        .expect("the binary runs");
+    (tmp, dir, out)
+}
+
+const OLD_SET: [&str; 2] = ["cspace.pgm", "map.json"];
 
 #[test]
 fn a_killed_map_run_leaves_old_or_whole_files() {
-    let moments = [
-        Moment::After(Duration::from_millis(400)),
-        Moment::FirstNewEntry,
-        Moment::Landed("taskspace-sweep.png"),
-    ];
-    let mut caught_mid_write = false;
-    for moment in moments {
-        let (_tmp, dir, finished) = interrupted_run(moment, None);
-        let problems = audit(&dir, true);
+    for point in [
+        "start",
+        "flush",
+        "created-1",
+        "created-4",
+        "renamed-2",
+        "renamed-5",
+    ] {
+        let (_tmp, dir, out) = interrupted_run(point, "KILL");
+        assert_eq!(out.status.code(), None, "killed at {point}: {out:?}");
+        let (problems, origins) = audit(&dir, N, true);
         assert!(
             problems.is_empty(),
-            "killed at {moment:?}: {problems:?} in {:?}",
+            "killed at {point}: {problems:?} in {:?}",
             names(&dir)
         );
-        if let Moment::After(_) = moment {
-            // Killed while computing: only the old files, untouched.
-            assert!(!finished);
-            assert_eq!(
-                names(&dir),
-                vec!["cspace.pgm".to_string(), "map.json".to_string()]
+        if point == "start" || point == "flush" {
+            assert_eq!(names(&dir), OLD_SET, "killed at {point}");
+        }
+        if point.starts_with("created") {
+            // Nothing renamed yet: every target is old.
+            assert!(
+                origins.iter().all(|(_, o)| *o == Origin::Old),
+                "{origins:?}"
+            );
+            assert!(
+                names(&dir).iter().any(|n| is_temp(n)),
+                "a kill mid-write leaves its temporary file"
             );
         }
-        caught_mid_write |= names(&dir).iter().any(|n| is_temp(n));
-    }
-    // Whether a kill lands in the middle of a write depends on the machine's speed; the audit
-    // above holds either way, so this is reported rather than required (a required race would
-    // make the suite flaky).
-    if !caught_mid_write {
-        eprintln!("note: no kill landed in the middle of a write this time");
     }
 }
 
+/// Ctrl-C, SIGTERM and SIGHUP at every kind of point: exit 130, no temporary file, and the set
+/// wholly old (before the renames) or wholly new (during them: they finish as a whole).
 #[test]
-fn ctrl_c_during_the_writes_leaves_no_partial_output() {
-    for moment in [Moment::FirstNewEntry, Moment::Landed("taskspace-sweep.png")] {
-        let (_tmp, dir, _) = interrupted_run(moment, Some("-INT"));
-        let problems = audit(&dir, false);
-        assert!(problems.is_empty(), "Ctrl-C at {moment:?}: {problems:?}");
+fn each_handled_signal_leaves_the_old_set_or_the_new_one() {
+    for signal in ["INT", "TERM", "HUP"] {
+        for point in [
+            "start",
+            "flush",
+            "created-1",
+            "created-3",
+            "created-6",
+            "renamed-1",
+            "renamed-4",
+        ] {
+            let (_tmp, dir, out) = interrupted_run(point, signal);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                out.status.code(),
+                Some(130),
+                "SIG{signal} at {point}: {stderr}"
+            );
+            assert!(stderr.contains("interrupted"), "{stderr}");
+            assert!(
+                out.stdout.is_empty(),
+                "no success printed: {}",
+                String::from_utf8_lossy(&out.stdout)
+            );
+            let (problems, origins) = audit(&dir, N, false);
+            assert!(problems.is_empty(), "SIG{signal} at {point}: {problems:?}");
+            if point.starts_with("renamed") {
+                assert_eq!(origins.len(), TARGETS.len(), "{origins:?}");
+                assert!(
+                    origins.iter().all(|(_, o)| *o == Origin::New),
+                    "SIG{signal} at {point}: {origins:?}"
+                );
+            } else {
+                assert_eq!(names(&dir), OLD_SET, "SIG{signal} at {point}");
+            }
+        }
     }
 }
 
+/// A signal at any moment of the computation, not at a hook: either it lands before the
+/// writes (exit 130, the old files) or the run had finished (exit 0, the new set); never a mix.
 #[test]
-fn ctrl_c_during_the_computation_leaves_the_old_files() {
-    let (_tmp, dir, finished) =
-        interrupted_run(Moment::After(Duration::from_millis(400)), Some("-INT"));
-    assert!(!finished);
-    assert_eq!(
-        names(&dir),
-        vec!["cspace.pgm".to_string(), "map.json".to_string()]
-    );
-    assert!(audit(&dir, false).is_empty());
+fn sigterm_during_the_computation_leaves_the_old_files() {
+    let (_tmp, dir) = folder_with_old_outputs();
+    let mut child = map_command(&dir, 2048)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let status = child.wait().expect("reaped");
+    let (problems, origins) = audit(&dir, 2048, false);
+    assert!(problems.is_empty(), "{problems:?}");
+    match status.code() {
+        Some(130) => assert_eq!(names(&dir), OLD_SET),
+        Some(0) => assert!(origins.iter().all(|(_, o)| *o == Origin::New)),
+        other => panic!("exit {other:?}"),
+    }
+}
+
+/// Two runs into one folder: the second starts while the first is between its renames (paused
+/// there by the hook) and waits for it; the folder ends with one run's set.
+#[test]
+fn two_runs_into_one_folder_leave_one_set() {
+    let (_tmp, dir) = folder_with_old_outputs();
+    let mut first = map_command(&dir, N)
+        .env("CSPACE_TEST_SIGNAL_AT", "renamed-3:PAUSE")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut lines = BufReader::new(first.stderr.take().expect("stderr")).lines();
+    loop {
+        let line = lines
+            .next()
+            .expect("the first run reaches its pause")
+            .expect("line");
+        if line.contains("test pause at renamed-3") {
+            break;
+        }
+    }
+    let second = map_command(&dir, 2 * N).output().expect("second run");
+    assert!(second.status.success(), "{second:?}");
+    assert!(first.wait().expect("first").success());
+    let (problems, origins) = audit(&dir, 2 * N, false);
+    assert!(problems.is_empty(), "a mix of the two runs: {problems:?}");
+    assert_eq!(origins.len(), TARGETS.len());
 }
 
 // ---- A command never writes over its own inputs. ----

@@ -3,7 +3,7 @@
 use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliError, CliResult, OrBadInput, bad_input};
 use super::maps::{SliceChoice, slice_for};
-use super::output::{OutDir, same_path};
+use super::output::{OutDir, check_target, same_path};
 use clap::Args;
 use cspace_collision::{CollisionChecker, Exact};
 use cspace_map::{CspaceMap, MapRequest, Progress, build_map, grid_astar};
@@ -521,6 +521,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     }
     // Refuse to save a roadmap over an input or over an output before doing any work.
     if let Some(save) = &args.save_roadmap {
+        check_target("--save-roadmap", save)?;
         let inputs = [loaded.path.as_deref(), args.roadmap.as_deref()];
         if inputs.iter().flatten().any(|p| same_path(p, save)) {
             return Err(bad_input(format!(
@@ -554,7 +555,7 @@ pub fn run(args: PlanArgs) -> CliResult {
         roadmap
             .save(&mut bytes)
             .map_err(|e| plan_error(e, "saving the roadmap"))?;
-        out.stage_file(save.clone(), bytes)?;
+        out.stage_file("--save-roadmap", save.clone(), bytes)?;
     }
     let written = write_path_outputs(
         &loaded,
@@ -563,6 +564,7 @@ pub fn run(args: PlanArgs) -> CliResult {
         args.options.grid_resolution,
         args.frames,
     )?;
+    out.flush()?;
     let s = &planned.stats;
     println!(
         "scene `{}` ({}): {} path of {} waypoints from {} to {}, length {:.4} rad (before smoothing {:.4})",
@@ -579,7 +581,6 @@ pub fn run(args: PlanArgs) -> CliResult {
         "  {} nodes, {} edges, {} components, {} collision checks; build {:.1} ms, query {:.1} ms, smooth {:.1} ms",
         s.nodes, s.edges, s.components, s.collision_checks, s.build_ms, s.query_ms, s.smooth_ms
     );
-    out.flush()?;
     if let Some(save) = args
         .save_roadmap
         .as_ref()

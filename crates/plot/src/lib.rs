@@ -54,6 +54,7 @@ mod path;
 mod raster;
 mod render;
 mod seam;
+mod target;
 mod taskspace;
 mod workspace;
 
@@ -65,6 +66,7 @@ pub use layout::{Panel, PlotFrame};
 pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
+pub use target::{output_folder, output_target};
 pub use taskspace::{TaskspaceFigure, class_color};
 pub use workspace::{CircleOverlay, WorkspaceFigure, WorkspaceRect};
 
@@ -108,6 +110,15 @@ pub enum PlotError {
     /// Something else the caller supplied does not fit (a slice, a path, a map).
     #[error("{0}")]
     Invalid(String),
+    /// An output path that must not be written (a folder, a FIFO, a device, a dangling link):
+    /// see [`output_target`].
+    #[error("{path}: {reason}")]
+    Target {
+        /// The path as given.
+        path: PathBuf,
+        /// Why it is refused.
+        reason: String,
+    },
     /// Writing a file failed.
     #[error("could not write {path}: {source}")]
     Io {
@@ -124,6 +135,8 @@ pub const TEMP_PREFIX: &str = ".cspace-tmp-";
 
 /// Writes `bytes` to `path` atomically: into a temporary file in the same folder, then renamed
 /// over `path`, so readers never see a half-written file. Creates the folder if missing.
+/// `path` must be a valid output ([`output_target`]): a symbolic link is written through,
+/// folders, FIFOs, sockets and devices are refused.
 ///
 /// # Example
 /// ```
@@ -138,6 +151,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }
     };
+    let path = &output_target(path)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),

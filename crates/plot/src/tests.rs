@@ -269,12 +269,19 @@ fn write_atomic_creates_the_folder_and_replaces_whole_files() {
         .expect("list")
         .collect();
     assert_eq!(entries.len(), 1);
-    // A path whose folder cannot be created is an I/O error naming it.
+    // A path under a file is refused, naming it.
     let blocked = path.join("under-a-file.png");
     assert!(matches!(
         write_atomic(&blocked, b"x"),
-        Err(PlotError::Io { .. })
+        Err(PlotError::Target { .. })
     ));
+    // So is a folder, and (on unix) a device: never replaced by a regular file.
+    let folder = path.parent().expect("parent");
+    assert!(matches!(
+        write_atomic(folder, b"x"),
+        Err(PlotError::Target { .. })
+    ));
+    assert!(folder.is_dir());
 }
 
 #[test]

@@ -1,0 +1,218 @@
+//! What an output path may be: a regular file (replaced whole), nothing yet, or a link to a
+//! regular file (written through, the link kept). Folders, FIFOs, sockets, devices and dangling
+//! links are refused with exit 2 naming the flag, before any work and before any file of the
+//! set is replaced; success is printed only once everything is written.
+
+#![cfg(unix)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn cspace(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cspace"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("CSPACE_TEST_SIGNAL_AT")
+        .output()
+        .expect("the binary runs")
+}
+
+fn s(p: &Path) -> String {
+    p.to_string_lossy().into_owned()
+}
+
+/// Exit 2, the words in stderr, the OS error at most once, nothing on stdout.
+fn refused(out: &Output, words: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for w in words {
+        assert!(stderr.contains(w), "stderr lacks `{w}`: {stderr}");
+    }
+    for os in ["os error", "Not a directory", "Is a directory"] {
+        assert!(stderr.matches(os).count() <= 1, "`{os}` twice: {stderr}");
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "success printed: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+fn map(out: &Path) -> Output {
+    cspace(&[
+        "map",
+        "--resolution",
+        "16",
+        "--task-resolution",
+        "16",
+        "--out",
+        &s(out),
+    ])
+}
+
+fn plan(out: &Path, save: Option<&Path>) -> Output {
+    let mut args = vec![
+        "plan".to_string(),
+        "--samples".into(),
+        "30".into(),
+        "--frames".into(),
+        "2".into(),
+        "--grid-resolution".into(),
+        "16".into(),
+        "--out".into(),
+        s(out),
+    ];
+    if let Some(p) = save {
+        args.push("--save-roadmap".into());
+        args.push(s(p));
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    cspace(&refs)
+}
+
+fn mkfifo(path: &Path) {
+    let ok = Command::new("mkfifo").arg(path).status().expect("mkfifo");
+    assert!(ok.success());
+}
+
+fn is_fifo(path: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_fifo())
+}
+
+/// Every file of `dir` with its bytes.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .expect("list")
+        .map(|e| {
+            let p = e.expect("entry").path();
+            let bytes = std::fs::read(&p).unwrap_or_default();
+            (p, bytes)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn special_files_are_never_replaced() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    // A FIFO as the saved roadmap: refused, still a FIFO, no output written.
+    let fifo = tmp.path().join("roadmap.fifo");
+    mkfifo(&fifo);
+    let out = tmp.path().join("out");
+    refused(&plan(&out, Some(&fifo)), &["--save-roadmap", "FIFO"]);
+    assert!(is_fifo(&fifo));
+    assert!(!out.exists(), "an output folder was made");
+    // A FIFO and a socket named like outputs in the folder.
+    std::fs::create_dir(&out).expect("mkdir");
+    let pgm = out.join("cspace.pgm");
+    mkfifo(&pgm);
+    refused(&map(&out), &["--out", "cspace.pgm", "FIFO"]);
+    assert!(is_fifo(&pgm));
+    std::fs::remove_file(&pgm).expect("rm");
+    let sock = out.join("map.json");
+    let _listener = std::os::unix::net::UnixListener::bind(&sock).expect("socket");
+    refused(&map(&out), &["map.json", "socket"]);
+    assert!(std::fs::symlink_metadata(&sock).is_ok_and(|m| {
+        use std::os::unix::fs::FileTypeExt;
+        m.file_type().is_socket()
+    }));
+}
+
+#[test]
+fn links_are_written_through_or_refused_never_replaced() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let elsewhere = tmp.path().join("elsewhere");
+    std::fs::create_dir(&elsewhere).expect("mkdir");
+    let real = elsewhere.join("real.json");
+    std::fs::write(&real, b"old").expect("write");
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).expect("mkdir");
+    std::os::unix::fs::symlink(&real, out.join("map.json")).expect("link");
+    let o = map(&out);
+    assert!(o.status.success(), "{o:?}");
+    assert!(
+        std::fs::symlink_metadata(out.join("map.json"))
+            .expect("stat")
+            .file_type()
+            .is_symlink(),
+        "the link itself was replaced"
+    );
+    let text = std::fs::read_to_string(&real).expect("read");
+    assert!(text.contains("\"resolution\": 16"), "{text}");
+    // A link to a FIFO and a dangling link are refused.
+    let fifo = elsewhere.join("p");
+    mkfifo(&fifo);
+    std::fs::remove_file(out.join("map.json")).expect("rm");
+    std::os::unix::fs::symlink(&fifo, out.join("map.json")).expect("link");
+    refused(&map(&out), &["map.json", "FIFO"]);
+    assert!(is_fifo(&fifo));
+    std::fs::remove_file(out.join("map.json")).expect("rm");
+    std::os::unix::fs::symlink(elsewhere.join("missing"), out.join("map.json")).expect("link");
+    refused(&map(&out), &["map.json", "dangling"]);
+    // A saved roadmap through a link.
+    let saved = elsewhere.join("saved.roadmap");
+    std::fs::write(&saved, b"old").expect("write");
+    let link = tmp.path().join("link.roadmap");
+    std::os::unix::fs::symlink(&saved, &link).expect("link");
+    let o = plan(&tmp.path().join("plan"), Some(&link));
+    assert!(o.status.success(), "{o:?}");
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .expect("stat")
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&saved)
+            .expect("read")
+            .contains("cspace-roadmap")
+    );
+}
+
+/// `mkdir -p X/map.json; cspace map --out X`: refused before any of the other outputs is
+/// replaced.
+#[test]
+fn a_folder_where_an_output_goes_leaves_the_old_set_whole() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("X");
+    std::fs::create_dir_all(out.join("map.json")).expect("mkdir");
+    for name in ["cspace.png", "cspace.pgm", "taskspace.pgm"] {
+        std::fs::write(out.join(name), b"old").expect("old");
+    }
+    let before = snapshot(&out);
+    refused(&map(&out), &["--out", "map.json", "folder"]);
+    assert_eq!(snapshot(&out), before);
+}
+
+/// `--save-roadmap .` and `--out file/sub`: bad input (exit 2) naming the flag, the OS error
+/// once, nothing written (not the roadmap either), no success printed.
+#[test]
+fn unwritable_outputs_are_bad_input_and_write_nothing() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("out");
+    refused(
+        &plan(&out, Some(Path::new("."))),
+        &["--save-roadmap", "folder"],
+    );
+    assert!(!out.exists());
+    let file = tmp.path().join("regular-file");
+    std::fs::write(&file, b"x").expect("write");
+    let save = tmp.path().join("saved.roadmap");
+    refused(
+        &plan(&file.join("sub"), Some(&save)),
+        &["--out", "regular-file", "not a folder"],
+    );
+    assert!(
+        !save.exists(),
+        "the roadmap was written although --out fails"
+    );
+    refused(&map(&file.join("sub")), &["--out", "not a folder"]);
+    refused(
+        &plan(&out, Some(&file.join("sub.roadmap"))),
+        &["--save-roadmap", "not a folder"],
+    );
+    assert!(!out.exists());
+}
