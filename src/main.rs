@@ -29,6 +29,8 @@ enum Command {
     /// The main job on the seed scene: both maps, a certified PRM plan, the grid reference,
     /// every figure, and a summary table.
     Demo(cli::demo::DemoArgs),
+    /// Benchmarks: collision back ends over tree depths, planners in OMPL's benchmark log format.
+    Bench(cli::bench::BenchArgs),
     /// The interactive explorer: draw obstacles, move the arm, watch the C-space live, plan.
     Explore(cli::explore::ExploreArgs),
 }
@@ -51,6 +53,7 @@ fn main() -> ExitCode {
         Command::Plan(a) => cli::plan::run(a),
         Command::Demo(a) => cli::demo::run(a),
         Command::Explore(a) => cli::explore::run(a),
+        Command::Bench(a) => cli::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! The `cspace` command line: one module per subcommand.
 
 pub mod args;
+pub mod bench;
 pub mod check;
 pub mod common;
 pub mod compare;

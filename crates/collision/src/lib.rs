@@ -30,6 +30,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod bench;
 pub mod convert;
 mod exact;
 pub mod geometry;
@@ -39,6 +40,9 @@ mod shapes;
 mod tree;
 mod world;
 
+pub use bench::{
+    BackendFigures, CollisionBench, CollisionBenchRequest, TreeFigures, bench_collision,
+};
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
 pub use polygon::Polygon;

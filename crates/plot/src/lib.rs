@@ -43,6 +43,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod bench;
 mod cspace;
 mod draw;
 mod explore;
@@ -57,6 +58,7 @@ mod seam;
 mod taskspace;
 mod workspace;
 
+pub use bench::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use cspace::CspaceFigure;
 pub use explore::ExploreFigure;
 pub use font::FONT_BYTES;

@@ -38,6 +38,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod bench;
 mod error;
 mod io;
 mod knn;
@@ -49,6 +50,10 @@ mod rrt;
 mod smooth;
 mod stats;
 
+pub use bench::{
+    BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
+    bench_plan, ompl_log,
+};
 pub use error::{End, PlanError};
 pub use io::{ROADMAP_FORMAT, ROADMAP_VERSION};
 pub use knn::KdTree;

@@ -256,6 +256,10 @@ pub struct RrtAnswer {
     pub answer: Answer,
     /// The trees.
     pub trees: RrtTrees,
+    /// Extensions tried (each a new state and the motion to it).
+    pub motions_checked: u64,
+    /// Extensions found valid (OMPL's valid segment fraction is their share).
+    pub motions_valid: u64,
 }
 
 /// A smoothed RRT-Connect plan: trees, path and statistics.
@@ -285,6 +289,8 @@ struct Run<'v, 'c> {
     certified: bool,
     x: Vec<f64>,
     cx: Vec<f64>,
+    checked: u64,
+    valid: u64,
 }
 
 impl Run<'_, '_> {
@@ -305,6 +311,7 @@ impl Run<'_, '_> {
                 return Grow::Trapped;
             }
         }
+        self.checked += 1;
         if !self.v.valid_with_clearances(&self.x, &mut self.cx) {
             return Grow::Trapped;
         }
@@ -316,6 +323,7 @@ impl Run<'_, '_> {
         {
             return Grow::Trapped;
         }
+        self.valid += 1;
         let mut parent = n;
         if let Some(step) = self.step {
             let len = self.space.distance(tree.node(n, d), &self.x);
@@ -430,6 +438,8 @@ pub fn rrt_connect_until(
         certified,
         x: vec![0.0; d],
         cx: vec![f64::NAN; d],
+        checked: 0,
+        valid: 0,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut r = vec![0.0; d];
@@ -477,6 +487,7 @@ pub fn rrt_connect_until(
         a = 1 - a;
     }
     let build_ms = started.elapsed().as_secs_f64() * 1e3;
+    let (motions_checked, motions_valid) = (run.checked, run.valid);
     let nodes = trees[0].len(d) + trees[1].len(d);
     let Some((si, gi)) = met else {
         return Err(PlanError::LimitExceeded {
@@ -505,6 +516,8 @@ pub fn rrt_connect_until(
     Ok(RrtAnswer {
         answer: Answer { path, stats },
         trees: RrtTrees { dim: d, trees },
+        motions_checked,
+        motions_valid,
     })
 }
 

@@ -1,0 +1,516 @@
+//! Benchmark figures: the collision back ends' speed against the tree's over-reporting, and the
+//! planners' box plots and success rates.
+
+use crate::font::FAMILY;
+use crate::layout::{Panel, draw_err};
+use crate::{Figure, PlotError, palette};
+use cspace_collision::CollisionBench;
+use cspace_prm::PlanBench;
+use plotters::chart::{ChartBuilder, SeriesLabelPosition};
+use plotters::coord::Shift;
+use plotters::drawing::DrawingArea;
+use plotters::element::{Circle, PathElement, Rectangle, Text, TriangleMarker};
+use plotters::prelude::{DrawingBackend, IntoLogRange};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle};
+
+fn scene_color(i: usize) -> RGBColor {
+    palette::link_color(i)
+}
+
+fn area<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    panel: Panel,
+) -> DrawingArea<DB, Shift> {
+    root.clone().shrink(
+        (panel.x.max(0) as u32, panel.y.max(0) as u32),
+        (panel.width.max(1) as u32, panel.height.max(1) as u32),
+    )
+}
+
+/// A logarithmic range around `values` (positive), padded by a fraction of a decade.
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for v in values.filter(|v| v.is_finite() && *v > 0.0) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.1, 10.0);
+    }
+    if hi <= lo * 1.5 {
+        return (lo / 2.0, hi * 2.0);
+    }
+    (lo / 1.4, hi * 1.4)
+}
+
+/// The figure that tells a user which tree depth to pick: nanoseconds per configuration check
+/// (log scale) against the tree's false-positive rate, one curve per scene through the depths
+/// (each point labelled with its depth), exact and parry as points at rate 0 (they are exact)
+/// in the scene's colour.
+#[derive(Clone, Debug)]
+pub struct CollisionTradeoffFigure<'a> {
+    scenes: &'a [(String, CollisionBench)],
+}
+
+impl<'a> CollisionTradeoffFigure<'a> {
+    /// The figure of the measured scenes, `(name, figures)`.
+    pub fn new(scenes: &'a [(String, CollisionBench)]) -> Result<Self, PlotError> {
+        if scenes.is_empty() {
+            return Err(PlotError::Draw("no scene measured".into()));
+        }
+        Ok(Self { scenes })
+    }
+}
+
+impl Figure for CollisionTradeoffFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        let area = area(root, panel);
+        let max_rate = self
+            .scenes
+            .iter()
+            .flat_map(|(_, b)| b.tree.iter().map(|t| 100.0 * t.false_positive_rate))
+            .fold(1.0f64, f64::max);
+        let (lo, hi) = log_range(self.scenes.iter().flat_map(|(_, b)| {
+            b.tree
+                .iter()
+                .map(|t| t.ns_per_check)
+                .chain([b.exact.ns_per_check, b.parry.ns_per_check])
+        }));
+        let x_range = (-0.04 * max_rate)..(max_rate * 1.12);
+        let mut chart = ChartBuilder::on(&area)
+            .caption(
+                "Collision back ends: speed against the tree's false positives",
+                (FAMILY, 18).into_font(),
+            )
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x_range, (lo..hi).log_scale())
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("tree false positives (% of the collision-free configurations)")
+            .y_desc("ns per configuration check (log)")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .label_style((FAMILY, 13))
+            .axis_desc_style((FAMILY, 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()
+            .map_err(draw_err)?;
+        let label = TextStyle::from((FAMILY, 12).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Bottom))
+            .color(&palette::TEXT);
+        for (i, (name, b)) in self.scenes.iter().enumerate() {
+            let c = scene_color(i);
+            let pts: Vec<(f64, f64)> = b
+                .tree
+                .iter()
+                .map(|t| (100.0 * t.false_positive_rate, t.ns_per_check))
+                .collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts.clone(),
+                    ShapeStyle::from(&c).stroke_width(2),
+                )))
+                .map_err(draw_err)?
+                .label(format!("{name}: circle tree, depths {}", depth_span(b)))
+                .legend(move |(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 18, y)],
+                        ShapeStyle::from(&c).stroke_width(2),
+                    )
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                .map_err(draw_err)?;
+            chart
+                .draw_series(b.tree.iter().zip(&pts).map(|(t, &p)| {
+                    plotters::element::EmptyElement::at(p)
+                        + Text::new(format!("{}", t.depth), (3, -4), label.clone())
+                }))
+                .map_err(draw_err)?;
+            // Exact: a square; parry: a triangle, both at rate 0.
+            let e = (0.0, b.exact.ns_per_check);
+            let p = (0.0, b.parry.ns_per_check);
+            chart
+                .draw_series(std::iter::once(
+                    plotters::element::EmptyElement::at(e)
+                        + Rectangle::new([(-6, -6), (6, 6)], c.filled())
+                        + Rectangle::new(
+                            [(-6, -6), (6, 6)],
+                            ShapeStyle::from(&palette::TEXT).stroke_width(1),
+                        ),
+                ))
+                .map_err(draw_err)?
+                .label(format!(
+                    "{name}: exact ({:.0} ns) ■, parry ({:.0} ns) ▲",
+                    b.exact.ns_per_check, b.parry.ns_per_check
+                ))
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x + 3, y - 5), (x + 13, y + 5)], c.filled())
+                });
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(p, 8, c.filled())))
+                .map_err(draw_err)?;
+            let side = label.clone().pos(Pos::new(HPos::Left, VPos::Center));
+            for (text, at) in [("exact", e), ("parry", p)] {
+                chart
+                    .draw_series(std::iter::once(
+                        plotters::element::EmptyElement::at(at)
+                            + Text::new(text.to_string(), (11, 0), side.clone()),
+                    ))
+                    .map_err(draw_err)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(palette::BACKGROUND.mix(0.9))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font((FAMILY, 12))
+            .draw()
+            .map_err(draw_err)?;
+        Ok(())
+    }
+}
+
+/// A tick label without trailing zeros: `0.01`, `0.5`, `3`, `1000`.
+fn tick(v: &f64) -> String {
+    let v = *v;
+    if v.abs() >= 100.0 || v == 0.0 {
+        return format!("{v:.0}");
+    }
+    let s = format!("{v:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+fn depth_span(b: &CollisionBench) -> String {
+    match (b.tree.first(), b.tree.last()) {
+        (Some(f), Some(l)) if f.depth != l.depth => format!("{}–{}", f.depth, l.depth),
+        (Some(f), _) => f.depth.to_string(),
+        _ => "–".into(),
+    }
+}
+
+/// What a planner box plot shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanMeasure {
+    /// Planning time to the first solution, seconds (log scale); every run, solved or not.
+    Time,
+    /// Smoothed solution length, radians; solved runs only.
+    Length,
+}
+
+/// Box plots of one measure per planner (quartile box, median line, whiskers to the furthest
+/// runs within 1.5 IQR, further runs as dots), one panel per scene.
+#[derive(Clone, Debug)]
+pub struct PlanBoxFigure<'a> {
+    scenes: &'a [(String, PlanBench)],
+    measure: PlanMeasure,
+}
+
+/// Success rates per planner as bars, one panel per scene.
+#[derive(Clone, Debug)]
+pub struct PlanSuccessFigure<'a> {
+    scenes: &'a [(String, PlanBench)],
+}
+
+impl<'a> PlanBoxFigure<'a> {
+    /// The box plots of `measure` over the experiments `(scene, bench)`.
+    pub fn new(scenes: &'a [(String, PlanBench)], measure: PlanMeasure) -> Result<Self, PlotError> {
+        if scenes.is_empty() {
+            return Err(PlotError::Draw("no experiment".into()));
+        }
+        Ok(Self { scenes, measure })
+    }
+}
+
+impl<'a> PlanSuccessFigure<'a> {
+    /// The success rates of the experiments `(scene, bench)`.
+    pub fn new(scenes: &'a [(String, PlanBench)]) -> Result<Self, PlotError> {
+        if scenes.is_empty() {
+            return Err(PlotError::Draw("no experiment".into()));
+        }
+        Ok(Self { scenes })
+    }
+}
+
+/// Quartiles by linear interpolation of the sorted values.
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let h = p * (sorted.len() - 1) as f64;
+    let (i, f) = (h.floor() as usize, h - h.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] + f * (sorted[i + 1] - sorted[i])
+    } else {
+        sorted[i]
+    }
+}
+
+fn planner_columns(panel: Panel, count: usize) -> Vec<Panel> {
+    let mut v = Panel::columns(panel.width.max(1) as u32, panel.height.max(1) as u32, count);
+    for p in &mut v {
+        p.x += panel.x;
+        p.y += panel.y;
+    }
+    v
+}
+
+fn names_below<DB: DrawingBackend, Y: plotters::coord::ranged1d::Ranged<ValueType = f64>>(
+    chart: &mut plotters::chart::ChartContext<
+        '_,
+        DB,
+        plotters::coord::cartesian::Cartesian2d<plotters::coord::types::RangedCoordf64, Y>,
+    >,
+    names: &[String],
+    y: f64,
+) -> Result<(), PlotError> {
+    let style = TextStyle::from((FAMILY, 13).into_font())
+        .pos(Pos::new(HPos::Center, VPos::Top))
+        .color(&palette::TEXT);
+    chart
+        .draw_series(names.iter().enumerate().map(|(i, n)| {
+            plotters::element::EmptyElement::at((i as f64 + 0.5, y))
+                + Text::new(n.clone(), (0, 7), style.clone())
+        }))
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+impl Figure for PlanBoxFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        for ((scene, bench), p) in self
+            .scenes
+            .iter()
+            .zip(planner_columns(panel, self.scenes.len()))
+        {
+            let area = area(root, p);
+            let data: Vec<Vec<f64>> = bench
+                .planners
+                .iter()
+                .map(|pl| {
+                    let mut v: Vec<f64> = pl
+                        .runs
+                        .iter()
+                        .filter_map(|r| match self.measure {
+                            PlanMeasure::Time => Some(r.time_s * 1e3),
+                            PlanMeasure::Length => r.simplified_solution_length,
+                        })
+                        .filter(|v| v.is_finite())
+                        .collect();
+                    v.sort_by(f64::total_cmp);
+                    v
+                })
+                .collect();
+            let names: Vec<String> = bench.planners.iter().map(|p| p.planner.clone()).collect();
+            let n = names.len().max(1) as f64;
+            let (title, desc) = match self.measure {
+                PlanMeasure::Time => (
+                    format!("{scene}: time to first solution ({} runs)", bench.runs),
+                    "planning time, ms (log)",
+                ),
+                PlanMeasure::Length => (
+                    format!("{scene}: smoothed path length (solved runs)"),
+                    "joint-space length, rad",
+                ),
+            };
+            let all = data.iter().flatten().copied();
+            match self.measure {
+                PlanMeasure::Time => {
+                    let (lo, hi) = log_range(all);
+                    let mut chart = ChartBuilder::on(&area)
+                        .caption(title, (FAMILY, 16).into_font())
+                        .margin(12)
+                        .x_label_area_size(34)
+                        .y_label_area_size(64)
+                        .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
+                        .map_err(draw_err)?;
+                    chart
+                        .configure_mesh()
+                        .disable_x_mesh()
+                        .x_labels(0)
+                        .y_desc(desc)
+                        .y_label_formatter(&tick)
+                        .label_style((FAMILY, 12))
+                        .axis_desc_style((FAMILY, 14))
+                        .light_line_style(RGBColor(235, 235, 235))
+                        .draw()
+                        .map_err(draw_err)?;
+                    draw_boxes(&mut chart, &data)?;
+                    names_below(&mut chart, &names, lo)?;
+                }
+                PlanMeasure::Length => {
+                    let (mut lo, mut hi) =
+                        all.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+                    if !lo.is_finite() {
+                        (lo, hi) = (0.0, 1.0);
+                    }
+                    let pad = ((hi - lo) * 0.1).max(0.05 * hi.max(1e-3));
+                    let (lo, hi) = ((lo - pad).max(0.0), hi + pad);
+                    let mut chart = ChartBuilder::on(&area)
+                        .caption(title, (FAMILY, 16).into_font())
+                        .margin(12)
+                        .x_label_area_size(34)
+                        .y_label_area_size(64)
+                        .build_cartesian_2d(0.0..n, lo..hi)
+                        .map_err(draw_err)?;
+                    chart
+                        .configure_mesh()
+                        .disable_x_mesh()
+                        .x_labels(0)
+                        .y_desc(desc)
+                        .y_label_formatter(&tick)
+                        .label_style((FAMILY, 12))
+                        .axis_desc_style((FAMILY, 14))
+                        .light_line_style(RGBColor(235, 235, 235))
+                        .draw()
+                        .map_err(draw_err)?;
+                    draw_boxes(&mut chart, &data)?;
+                    names_below(&mut chart, &names, lo)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn draw_boxes<DB: DrawingBackend, Y: plotters::coord::ranged1d::Ranged<ValueType = f64>>(
+    chart: &mut plotters::chart::ChartContext<
+        '_,
+        DB,
+        plotters::coord::cartesian::Cartesian2d<plotters::coord::types::RangedCoordf64, Y>,
+    >,
+    data: &[Vec<f64>],
+) -> Result<(), PlotError> {
+    let edge = ShapeStyle::from(&palette::TEXT).stroke_width(1);
+    for (i, v) in data.iter().enumerate() {
+        if v.is_empty() {
+            continue;
+        }
+        let c = scene_color(i);
+        let x = i as f64 + 0.5;
+        let (q1, q2, q3) = (quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75));
+        let iqr = q3 - q1;
+        let lo_w = v
+            .iter()
+            .copied()
+            .find(|&y| y >= q1 - 1.5 * iqr)
+            .unwrap_or(q1);
+        let hi_w = v
+            .iter()
+            .rev()
+            .copied()
+            .find(|&y| y <= q3 + 1.5 * iqr)
+            .unwrap_or(q3);
+        let w = 0.22;
+        chart
+            .draw_series([
+                PathElement::new(vec![(x, lo_w), (x, q1)], edge),
+                PathElement::new(vec![(x, q3), (x, hi_w)], edge),
+                PathElement::new(vec![(x - w / 2.0, lo_w), (x + w / 2.0, lo_w)], edge),
+                PathElement::new(vec![(x - w / 2.0, hi_w), (x + w / 2.0, hi_w)], edge),
+            ])
+            .map_err(draw_err)?;
+        chart
+            .draw_series([
+                Rectangle::new([(x - w, q1), (x + w, q3)], c.mix(0.35).filled()),
+                Rectangle::new([(x - w, q1), (x + w, q3)], edge),
+            ])
+            .map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x - w, q2), (x + w, q2)],
+                ShapeStyle::from(&c).stroke_width(3),
+            )))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(
+                v.iter()
+                    .filter(|&&y| y < lo_w || y > hi_w)
+                    .map(|&y| Circle::new((x, y), 3, ShapeStyle::from(&c).stroke_width(1))),
+            )
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+impl Figure for PlanSuccessFigure<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: Panel,
+    ) -> Result<(), PlotError> {
+        for ((scene, bench), p) in self
+            .scenes
+            .iter()
+            .zip(planner_columns(panel, self.scenes.len()))
+        {
+            let area = area(root, p);
+            let names: Vec<String> = bench.planners.iter().map(|p| p.planner.clone()).collect();
+            let n = names.len().max(1) as f64;
+            let mut chart = ChartBuilder::on(&area)
+                .caption(
+                    format!(
+                        "{scene}: solved within {} s ({} runs)",
+                        bench.time_limit_s, bench.runs
+                    ),
+                    (FAMILY, 16).into_font(),
+                )
+                .margin(12)
+                .x_label_area_size(34)
+                .y_label_area_size(56)
+                .build_cartesian_2d(0.0..n, 0.0..112.0)
+                .map_err(draw_err)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(0)
+                .y_desc("success rate, %")
+                .y_labels(6)
+                .y_label_formatter(&tick)
+                .label_style((FAMILY, 12))
+                .axis_desc_style((FAMILY, 14))
+                .light_line_style(palette::BACKGROUND)
+                .draw()
+                .map_err(draw_err)?;
+            let label = TextStyle::from((FAMILY, 13).into_font())
+                .pos(Pos::new(HPos::Center, VPos::Bottom))
+                .color(&palette::TEXT);
+            for (i, pl) in bench.planners.iter().enumerate() {
+                let rate = 100.0 * pl.success_rate();
+                let x = i as f64 + 0.5;
+                chart
+                    .draw_series([
+                        Rectangle::new([(x - 0.3, 0.0), (x + 0.3, rate)], scene_color(i).filled()),
+                        Rectangle::new(
+                            [(x - 0.3, 0.0), (x + 0.3, rate)],
+                            ShapeStyle::from(&palette::TEXT).stroke_width(1),
+                        ),
+                    ])
+                    .map_err(draw_err)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{rate:.0}%"),
+                        (x, rate + 1.5),
+                        label.clone(),
+                    )))
+                    .map_err(draw_err)?;
+            }
+            names_below(&mut chart, &names, 0.0)?;
+        }
+        Ok(())
+    }
+}
