@@ -18,10 +18,7 @@ fn scene_color(i: usize) -> RGBColor {
     palette::link_color(i)
 }
 
-fn area<'a, DB: DrawingBackend>(
-    root: &'a DrawingArea<DB, Shift>,
-    panel: Panel,
-) -> DrawingArea<DB, Shift> {
+fn area<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panel: Panel) -> DrawingArea<DB, Shift> {
     root.clone().shrink(
         (panel.x.max(0) as u32, panel.y.max(0) as u32),
         (panel.width.max(1) as u32, panel.height.max(1) as u32),

@@ -479,11 +479,7 @@ pub fn ompl_log(bench: &PlanBench, header: &LogHeader) -> String {
         s.push_str("<<<|\n");
         for line in text.lines() {
             // A line starting with the block's end would end it early.
-            let line = if line.starts_with("|>>>") {
-                &line[4..]
-            } else {
-                line
-            };
+            let line = line.strip_prefix("|>>>").unwrap_or(line);
             s.push_str(line);
             s.push('\n');
         }
