@@ -43,6 +43,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod bench;
 mod cspace;
 mod draw;
 mod explore;
@@ -58,6 +59,7 @@ mod target;
 mod taskspace;
 mod workspace;
 
+pub use bench::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use cspace::CspaceFigure;
 pub use explore::ExploreFigure;
 pub use font::FONT_BYTES;
