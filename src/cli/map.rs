@@ -6,7 +6,7 @@ use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
 use super::maps::{
     DEFAULT_VOLUME_RESOLUTION, MAX_RESOLUTION, MAX_VOLUME_RESOLUTION, Maps, SliceChoice,
-    build_maps, checker, slice_for, volume_bytes,
+    build_maps, slice_for, volume_bytes,
 };
 use super::output::OutDir;
 use clap::Args;
@@ -133,7 +133,7 @@ pub fn run(args: MapArgs) -> CliResult {
             )));
         }
     }
-    let check = checker(world.clone(), args.backend, depth);
+    let check = args.backend.with_tree_depth(depth).build(world.clone());
     let maps = build_maps(
         scene,
         check.as_ref(),
