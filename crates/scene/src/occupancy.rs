@@ -32,9 +32,10 @@ pub const MAX_MAP_IMAGE_BYTES: u64 = 64 * 1024 * 1024;
 /// The most pixels a map image may have (4096 × 4096).
 pub const MAX_MAP_PIXELS: u64 = 4096 * 4096;
 
-/// The most rectangles one map may give (after merging runs of occupied cells). A map whose
-/// occupied cells do not merge into this many rectangles (a fine checkerboard of noise) is
-/// refused rather than turned into an obstacle list every check would pay for.
+/// The most rectangles one map may give (after merging runs of occupied cells), and the most
+/// obstacles a scene with maps may have, each rectangle counted as one. A map whose occupied
+/// cells do not merge into this many rectangles (a fine checkerboard of noise) is refused
+/// rather than turned into an obstacle list every check would pay for.
 pub const MAX_MAP_RECTANGLES: usize = 100_000;
 
 /// What a cell of an occupancy map is.

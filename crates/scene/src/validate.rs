@@ -107,6 +107,16 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
                 let grid = validate_occupancy(i, reference, o.0.unknown.as_deref(), ctx)?;
                 let start = obstacles.len();
+                if start + grid.1.len() > crate::MAX_MAP_RECTANGLES {
+                    return Err(ctx.err(
+                        format!("obstacles[{i}].occupancy"),
+                        format!(
+                            "with this map the scene would have {} obstacles (each map rectangle counts as one), more than the {} allowed",
+                            start + grid.1.len() + raw.obstacles.len() - i - 1,
+                            crate::MAX_MAP_RECTANGLES
+                        ),
+                    ));
+                }
                 obstacles.extend(grid.1);
                 occupancy.push(OccupancyObstacles {
                     reference: reference.clone(),

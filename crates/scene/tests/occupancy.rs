@@ -420,6 +420,16 @@ fn bad_maps_name_the_file_the_field_and_the_rule() {
     )
     .expect_err("two kinds");
     assert_eq!(err.field, "obstacles[0]");
+    // A checkerboard does not merge: more rectangles than a map may give.
+    let (w, h) = (460, 460);
+    let board: Vec<u8> = (0..w * h)
+        .map(|i| if (i % w + i / w) % 2 == 0 { 0 } else { 254 })
+        .collect();
+    write_pgm(&dir.path().join("board.pgm"), w, h, &board);
+    write_yaml(dir.path(), "board.yaml", "board.pgm", "");
+    let err = scene_at("board.toml", &scene_text("board.yaml", "")).expect_err("too many");
+    assert_eq!(err.field, "obstacles[0].occupancy");
+    assert!(err.message.contains("105800 rectangles"), "{err}");
     // A good one loads: 2 occupied cells on a diagonal, 2 rectangles.
     let scene = scene_at("ok.toml", &scene_text("ok.yaml", "")).expect("good");
     assert_eq!(scene.obstacles.len(), 2);
