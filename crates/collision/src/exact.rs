@@ -74,18 +74,14 @@ impl Exact {
     /// The clearance of every link, into `out` (one entry per link): the distance from the link
     /// to the nearest obstacle or, with self-collision on, the nearest non-adjacent link; `0` in
     /// contact, `+∞` when there is nothing to touch. Certified motion takes its steps from these.
+    ///
+    /// Each link asks the [`BroadPhase`](crate::BroadPhase) for its nearest obstacle (nearest
+    /// box first, pruned by the best distance so far), so far obstacles are never measured.
     pub fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
         let arm = self.world.arm();
         let n = arm.dof().min(q.len()).min(out.len());
-        out[..n].fill(f64::INFINITY);
         for link in arm.link_poses(q).take(n) {
-            let i = link.index;
-            for o in 0..self.world.obstacles().len() {
-                let d = self.obstacle_distance(link.start, link.end, o);
-                if d < out[i] {
-                    out[i] = d;
-                }
-            }
+            out[link.index] = self.link_clearance(link.start, link.end);
         }
         if self.world.self_collision() && n > 2 {
             let r2 = 2.0 * arm.link_radius();
@@ -100,15 +96,25 @@ impl Exact {
         }
     }
 
+    /// The distance from the link `[start, end]` (with the arm's link radius) to the nearest
+    /// obstacle; `0` in contact, `+∞` with no obstacles.
+    #[inline]
+    pub fn link_clearance(&self, start: Point2<f64>, end: Point2<f64>) -> f64 {
+        let radius = self.world.arm().link_radius();
+        self.world
+            .broad_phase()
+            .nearest_to_segment(start, end, radius, |o, _| {
+                self.obstacle_distance(start, end, o)
+            })
+    }
+
     /// The clearance of the whole arm at `q`: the smallest link clearance (see
     /// [`link_clearances_into`](Self::link_clearances_into)).
     pub fn clearance(&self, q: &[f64]) -> f64 {
         let arm = self.world.arm();
         let mut best = f64::INFINITY;
         for link in arm.link_poses(q) {
-            for o in 0..self.world.obstacles().len() {
-                best = best.min(self.obstacle_distance(link.start, link.end, o));
-            }
+            best = best.min(self.link_clearance(link.start, link.end));
         }
         if self.world.self_collision() {
             let r2 = 2.0 * arm.link_radius();
@@ -121,6 +127,23 @@ impl Exact {
             }
         }
         best
+    }
+
+    /// Calls `on_hit(o)` for every obstacle `o` the link `[start, end]` touches, through the
+    /// broad phase, until it returns `true`; returns whether it did.
+    #[inline]
+    fn link_contacts(
+        &self,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        mut on_hit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let radius = self.world.arm().link_radius();
+        self.world
+            .broad_phase()
+            .for_each_near_segment(start, end, radius, |o| {
+                self.link_hits(start, end, o) && on_hit(o)
+            })
     }
 
     fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
@@ -168,13 +191,14 @@ impl CollisionChecker for Exact {
         }
     }
 
+    fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.link_contacts(start, end, |_| true)
+    }
+
     fn collides(&self, q: &[f64]) -> bool {
-        let obstacles = self.world.obstacles().len();
         for link in self.world.arm().link_poses(q) {
-            for o in 0..obstacles {
-                if self.link_hits(link.start, link.end, o) {
-                    return true;
-                }
+            if self.link_contacts(link.start, link.end, |_| true) {
+                return true;
             }
         }
         self.self_contacts(q, |_, _| true)
@@ -183,14 +207,13 @@ impl CollisionChecker for Exact {
     fn report(&self, q: &[f64]) -> CollisionReport {
         let mut contacts = Vec::new();
         for link in self.world.arm().link_poses(q) {
-            for o in 0..self.world.obstacles().len() {
-                if self.link_hits(link.start, link.end, o) {
-                    contacts.push(Contact {
-                        link: link.index,
-                        with: Hit::Obstacle(o),
-                    });
-                }
-            }
+            self.link_contacts(link.start, link.end, |o| {
+                contacts.push(Contact {
+                    link: link.index,
+                    with: Hit::Obstacle(o),
+                });
+                false
+            });
         }
         self.self_contacts(q, |a, b| {
             contacts.extend(Contact::self_pair(a, b));

@@ -30,6 +30,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod broad;
 pub mod convert;
 mod exact;
 pub mod geometry;
@@ -39,6 +40,7 @@ mod shapes;
 mod tree;
 mod world;
 
+pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
 pub use polygon::Polygon;

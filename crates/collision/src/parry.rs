@@ -205,7 +205,9 @@ enum ParryObstacle {
 /// Every link is a parry [`Segment`] (a [`Capsule`] when the arm has a link radius), every disc a
 /// parry [`Ball`], every polygon its convex parts as parry [`ConvexPolygon`]s; contacts come from
 /// `parry2d_f64::query::intersection_test` and the clearance from `parry2d_f64::query::distance`,
-/// with no culling or closed-form shortcut of its own. (Distances from a capsule to a polygon or
+/// with no closed-form shortcut of its own; which obstacles a link is tested against comes from
+/// the world's [`BroadPhase`](crate::BroadPhase) (parry's own bounding-volume hierarchy above a
+/// few obstacles), shared with the other back ends. (Distances from a capsule to a polygon or
 /// another link are parry's distance from its segment minus the radius, which is the same
 /// number exactly; parry's GJK on the rounded capsule itself converges only to about 1e-9 m.) Self-collision (when the world enables it)
 /// tests every pair of non-adjacent links (`|i − j| ≥ 2`) the same way.
@@ -294,14 +296,18 @@ impl Parry {
 
     /// The clearance of the whole arm at `q`: the smallest distance from a link to an obstacle
     /// or (self-collision on) to a non-adjacent link; `0` in contact, `+∞` with nothing to touch.
+    /// Each link asks the [`BroadPhase`](crate::BroadPhase) for its nearest obstacle (nearest
+    /// box first, pruned by the best distance so far).
     pub fn clearance(&self, q: &[f64]) -> f64 {
         let mut best = f64::INFINITY;
         let arm = self.world.arm();
+        let broad = self.world.broad_phase();
         for link in arm.link_poses(q) {
             let shape = self.link_shape(link.start, link.end);
-            for o in 0..self.shapes.len() {
-                best = best.min(self.shape_distance(&shape, o));
-            }
+            let d = broad.nearest_to_segment(link.start, link.end, shape.radius, |o, _| {
+                self.shape_distance(&shape, o)
+            });
+            best = best.min(d);
         }
         if self.world.self_collision() {
             for a in arm.link_poses(q) {
@@ -311,6 +317,23 @@ impl Parry {
             }
         }
         best
+    }
+
+    /// Calls `on_hit(o)` for every obstacle `o` the link touches, through the broad phase,
+    /// until it returns `true`; returns whether it did.
+    #[inline]
+    fn link_contacts(
+        &self,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        mut on_hit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let shape = self.link_shape(start, end);
+        self.world
+            .broad_phase()
+            .for_each_near_segment(start, end, shape.radius, |o| {
+                self.shape_hits(&shape, o) && on_hit(o)
+            })
     }
 
     /// Calls `on_contact(i, j)` for every touching pair of non-adjacent links `i < j` until it
@@ -347,10 +370,13 @@ impl CollisionChecker for Parry {
         self.shape_hits(&self.link_shape(start, end), obstacle)
     }
 
+    fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.link_contacts(start, end, |_| true)
+    }
+
     fn collides(&self, q: &[f64]) -> bool {
         for link in self.world.arm().link_poses(q) {
-            let shape = self.link_shape(link.start, link.end);
-            if (0..self.shapes.len()).any(|o| self.shape_hits(&shape, o)) {
+            if self.link_contacts(link.start, link.end, |_| true) {
                 return true;
             }
         }
@@ -360,15 +386,13 @@ impl CollisionChecker for Parry {
     fn report(&self, q: &[f64]) -> CollisionReport {
         let mut contacts = Vec::new();
         for link in self.world.arm().link_poses(q) {
-            let shape = self.link_shape(link.start, link.end);
-            for o in 0..self.shapes.len() {
-                if self.shape_hits(&shape, o) {
-                    contacts.push(Contact {
-                        link: link.index,
-                        with: Hit::Obstacle(o),
-                    });
-                }
-            }
+            self.link_contacts(link.start, link.end, |o| {
+                contacts.push(Contact {
+                    link: link.index,
+                    with: Hit::Obstacle(o),
+                });
+                false
+            });
         }
         self.self_contacts(q, |a, b| {
             contacts.extend(Contact::self_pair(a, b));

@@ -249,6 +249,27 @@ impl CircleTree {
         }
     }
 
+    /// Calls `on_hit(o)` for every obstacle `o` the tree of the link from `a` along `v`
+    /// (squared length `l2`) touches, until it returns `true`; returns whether it did. The
+    /// candidates come from the broad phase, queried with the link grown by the link radius and
+    /// the tree's margin: every leaf circle lies inside that shape, so no obstacle a leaf touches
+    /// is left out.
+    #[inline]
+    fn link_contacts(
+        &self,
+        a: Point2<f64>,
+        v: Vector2<f64>,
+        l2: f64,
+        mut on_hit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let grown = self.world.arm().link_radius() + self.margin(l2.sqrt());
+        self.world
+            .broad_phase()
+            .for_each_near_segment(a, a + v, grown, |o| {
+                self.link_obstacle(a, v, l2, o) && on_hit(o)
+            })
+    }
+
     /// Whether links `[a0, a1]` and `[b0, b1]` touch according to their trees: a joint descent
     /// that splits the larger circle of each touching pair until two leaves touch.
     fn links_touch(
@@ -462,15 +483,16 @@ impl CollisionChecker for CircleTree {
         self.link_obstacle(start, v, v.norm_squared(), obstacle)
     }
 
+    fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
+        let v = end - start;
+        self.link_contacts(start, v, v.norm_squared(), |_| true)
+    }
+
     fn collides(&self, q: &[f64]) -> bool {
-        let n = self.obstacles.len();
         for link in self.world.arm().link_poses(q) {
             let v = link.end - link.start;
-            let l2 = v.norm_squared();
-            for o in 0..n {
-                if self.link_obstacle(link.start, v, l2, o) {
-                    return true;
-                }
+            if self.link_contacts(link.start, v, v.norm_squared(), |_| true) {
+                return true;
             }
         }
         self.self_contacts(q, |_, _| true)
@@ -480,15 +502,13 @@ impl CollisionChecker for CircleTree {
         let mut contacts = Vec::new();
         for link in self.world.arm().link_poses(q) {
             let v = link.end - link.start;
-            let l2 = v.norm_squared();
-            for o in 0..self.obstacles.len() {
-                if self.link_obstacle(link.start, v, l2, o) {
-                    contacts.push(Contact {
-                        link: link.index,
-                        with: Hit::Obstacle(o),
-                    });
-                }
-            }
+            self.link_contacts(link.start, v, v.norm_squared(), |o| {
+                contacts.push(Contact {
+                    link: link.index,
+                    with: Hit::Obstacle(o),
+                });
+                false
+            });
         }
         self.self_contacts(q, |a, b| {
             contacts.extend(Contact::self_pair(a, b));

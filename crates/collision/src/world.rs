@@ -1,8 +1,9 @@
 //! The arm and its obstacles together.
 
-use crate::{Circle, Polygon};
+use crate::{BroadPhase, Circle, Polygon};
 use cspace_arm::{ArmError, PlanarArm};
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
+use std::sync::Arc;
 
 /// An obstacle: a closed disc or a solid simple polygon.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,23 +22,55 @@ impl Obstacle {
             Obstacle::Polygon(p) => p.bounding_circle(),
         }
     }
+
+    /// The obstacle's axis-aligned bounding box, as its (`min`, `max`) corners.
+    pub fn bounding_box(&self) -> (Point2<f64>, Point2<f64>) {
+        match self {
+            Obstacle::Circle(c) => {
+                let r = Vector2::new(c.radius, c.radius);
+                (c.center - r, c.center + r)
+            }
+            Obstacle::Polygon(p) => {
+                let v = p.vertices();
+                v.iter()
+                    .fold((v[0], v[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)))
+            }
+        }
+    }
 }
 
 /// An arm among obstacles: what every collision back end checks.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// It builds the [`BroadPhase`] over its obstacles once, and every back end over it (and every
+/// clone of it) shares that one.
+#[derive(Clone, Debug)]
 pub struct World {
     arm: PlanarArm,
     obstacles: Vec<Obstacle>,
     self_collision: bool,
+    broad: Arc<BroadPhase>,
+}
+
+impl PartialEq for World {
+    /// Worlds are equal when their arms, obstacles and self-collision settings are (the broad
+    /// phase follows from those).
+    fn eq(&self, other: &Self) -> bool {
+        self.arm == other.arm
+            && self.obstacles == other.obstacles
+            && self.self_collision == other.self_collision
+    }
 }
 
 impl World {
-    /// The arm among these obstacles, with self-collision off.
+    /// The arm among these obstacles, with self-collision off. Builds the broad phase
+    /// (`O(n log n)` in the number of obstacles).
     pub fn new(arm: PlanarArm, obstacles: Vec<Obstacle>) -> Self {
+        let broad = Arc::new(BroadPhase::new(arm.base(), &obstacles));
         Self {
             arm,
             obstacles,
             self_collision: false,
+            broad,
         }
     }
 
@@ -56,6 +89,11 @@ impl World {
     /// The obstacles.
     pub fn obstacles(&self) -> &[Obstacle] {
         &self.obstacles
+    }
+
+    /// The broad phase over the obstacles, shared by every back end.
+    pub fn broad_phase(&self) -> &BroadPhase {
+        &self.broad
     }
 
     /// Whether non-adjacent links may collide with each other.

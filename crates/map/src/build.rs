@@ -397,6 +397,27 @@ fn disc_kernel(
     }
 }
 
+/// Above this many candidates a row asks the checker's own link query (through the broad
+/// phase's hierarchy) per cell instead of testing every candidate.
+const CANDIDATES_MAX: usize = 32;
+
+/// Whether the link `[start, end]` touches one of `candidates` (a superset of the obstacles it
+/// can touch): each candidate by the per-pair primitive when there are few, else the checker's
+/// [`CollisionChecker::link_collides`], which finds the same answer through the broad phase.
+#[inline]
+fn link_hits_any(
+    checker: &dyn CollisionChecker,
+    candidates: &[usize],
+    start: Point2<f64>,
+    end: Point2<f64>,
+) -> bool {
+    if candidates.len() > CANDIDATES_MAX {
+        checker.link_collides(start, end)
+    } else {
+        candidates.iter().any(|&o| checker.link_hits(start, end, o))
+    }
+}
+
 /// Placed links as (start, end) pairs.
 type Segments = Vec<(Point2<f64>, Point2<f64>)>;
 
@@ -504,13 +525,10 @@ impl<'a> RowContext<'a> {
                 let rest = &links[jl..];
                 let longest = rest.iter().copied().fold(0.0, f64::max);
                 let reach = rest.iter().sum::<f64>() + self.arm.link_radius() + slack * longest;
-                for (o, obstacle) in self.world.obstacles().iter().enumerate() {
-                    let (c, r) = obstacle.bounding_circle();
-                    let d = reach + r + 1e-9;
-                    if (c - pre.point).norm_squared() <= d * d {
-                        culled.push(o);
-                    }
-                }
+                // Through the world's broad phase: every obstacle whose box comes within reach.
+                self.world
+                    .broad_phase()
+                    .near_disc(pre.point, reach + 1e-9, culled);
             }
             None => culled.extend(0..self.world.obstacles().len()),
         }
@@ -528,7 +546,7 @@ impl<'a> RowContext<'a> {
                     (ct, st)
                 };
                 let end = Point2::new(p.x + c * len, p.y + s * len);
-                if culled.iter().any(|&o| checker.link_hits(p, end, o)) {
+                if link_hits_any(checker, culled, p, end) {
                     words[k / 64] |= 1 << (k % 64);
                 }
             }
@@ -554,7 +572,7 @@ impl<'a> RowContext<'a> {
                     dir.sin_cos()
                 };
                 let end = point + Vector2::new(c, s) * links[m];
-                if culled.iter().any(|&o| checker.link_hits(point, end, o)) {
+                if link_hits_any(checker, culled, point, end) {
                     hit = true;
                     break;
                 }

@@ -1,0 +1,333 @@
+//! The broad phase: which obstacles a link can touch, without testing every obstacle.
+//!
+//! [`BroadPhase`] is built once per [`World`](crate::World) over the obstacles' bounding boxes and
+//! shared by every back end (the circle tree, the exact back end and parry): each asks it for
+//! the obstacles near a link's swept shape and runs its own narrow test on those alone.
+//!
+//! - Above [`BroadPhase::FLAT_MAX`] obstacles it is parry's bounding-volume hierarchy
+//!   ([`parry2d_f64::partitioning::Bvh`], binned SAH build). A link queries it by its own shape,
+//!   the segment grown by a radius (the capsule, or for the circle tree the capsule grown by the
+//!   tree's margin), against node boxes with the three separating axes of a segment and a box
+//!   (x, y and the segment's normal), not only by the link's bounding box: a long diagonal link's
+//!   box covers a large area that the link itself does not. A verdict stops at the first contact;
+//!   distances are searched nearest box first, pruning every box whose lower bound is no better
+//!   than the best distance so far.
+//! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
+//!   the tests it saves (a disc test is one closed-form distance, as cheap as a box test), so the
+//!   obstacles are kept in a flat list sorted by their distance from the arm's base, and a link
+//!   tests the prefix its far end can reach.
+//!
+//! Every test here is conservative: boxes and reaches are grown by a hair (`1e-9` m, scaled
+//! with the scene's size) so that rounding never drops an obstacle a narrow test would find.
+//! The answers of the back ends are therefore the same as testing every obstacle.
+//!
+//! # Example
+//! ```
+//! use cspace_collision::{BroadPhase, Circle, Obstacle};
+//! use nalgebra::Point2;
+//!
+//! let discs: Vec<Obstacle> = (0..100)
+//!     .map(|k| {
+//!         let c = Point2::new(0.01 * k as f64, 0.5);
+//!         Obstacle::Circle(Circle::new(c, 0.004).unwrap())
+//!     })
+//!     .collect();
+//! let broad = BroadPhase::new(Point2::origin(), &discs);
+//! assert!(broad.uses_hierarchy());
+//! // A vertical segment at x = 0.3 crosses disc 30's box only; grown by 0.01 m it reaches
+//! // the boxes of discs 29 and 31 too.
+//! let (a, b) = (Point2::new(0.3, 0.0), Point2::new(0.3, 1.0));
+//! for (radius, expected) in [(0.0, vec![30]), (0.01, vec![29, 30, 31])] {
+//!     let mut near = Vec::new();
+//!     broad.for_each_near_segment(a, b, radius, |o| {
+//!         near.push(o);
+//!         false
+//!     });
+//!     near.sort();
+//!     assert_eq!(near, expected);
+//! }
+//! // The nearest disc to a point-like segment at (0.5, 0.4): disc 50, 0.1 - 0.004 away.
+//! let p = Point2::new(0.5, 0.4);
+//! let d = broad.nearest_to_segment(p, p, 0.0, |o, _| {
+//!     let Obstacle::Circle(c) = &discs[o] else { unreachable!() };
+//!     (c.center - p).norm() - c.radius
+//! });
+//! assert!((d - 0.096).abs() < 1e-12);
+//! ```
+
+use crate::Obstacle;
+use crate::convert::{aabb, node_box};
+use nalgebra::{Point2, Vector2};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
+
+/// The broad phase over a world's obstacles; see the [module docs](self).
+#[derive(Clone)]
+pub struct BroadPhase {
+    /// The base the flat list is sorted from.
+    base: Point2<f64>,
+    /// Per obstacle: its box (`min`, `max`), grown by `eps`.
+    boxes: Vec<(Point2<f64>, Point2<f64>)>,
+    /// Flat mode: `(gap, obstacle)` sorted by gap, the distance from the base to the obstacle's
+    /// bounding circle less a hair (a lower bound of the distance from the base to the
+    /// obstacle).
+    by_gap: Vec<(f64, u32)>,
+    /// The hierarchy, above `FLAT_MAX` obstacles.
+    bvh: Option<Bvh>,
+    /// The hair every test is grown by.
+    eps: f64,
+}
+
+impl std::fmt::Debug for BroadPhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BroadPhase")
+            .field("obstacles", &self.boxes.len())
+            .field("hierarchy", &self.bvh.is_some())
+            .finish()
+    }
+}
+
+/// A segment from `a` to `b` as the box tests use it: midpoint, half vector, unit normal.
+#[derive(Clone, Copy)]
+struct Query {
+    mid: Point2<f64>,
+    half: Vector2<f64>,
+    /// The unit normal, or zero for a point-like segment (then only x and y separate).
+    normal: Vector2<f64>,
+}
+
+impl Query {
+    #[inline(always)]
+    fn new(a: Point2<f64>, b: Point2<f64>) -> Self {
+        let half = (b - a) * 0.5;
+        let len = half.norm();
+        let normal = if len > 0.0 {
+            Vector2::new(-half.y, half.x) / len
+        } else {
+            Vector2::zeros()
+        };
+        Self {
+            mid: nalgebra::center(&a, &b),
+            half,
+            normal,
+        }
+    }
+
+    /// A lower bound of the distance between the segment and the box `[lo, hi]`: the largest
+    /// gap between their projections on x, y and the segment's normal (negative when they
+    /// overlap on all three, which for a segment and a box means they meet).
+    #[inline(always)]
+    fn separation(&self, lo: Point2<f64>, hi: Point2<f64>) -> f64 {
+        let c = nalgebra::center(&lo, &hi);
+        let h = (hi - lo) * 0.5;
+        let d = self.mid - c;
+        let gx = d.x.abs() - h.x - self.half.x.abs();
+        let gy = d.y.abs() - h.y - self.half.y.abs();
+        let gn =
+            self.normal.dot(&d).abs() - (h.x * self.normal.x.abs() + h.y * self.normal.y.abs());
+        gx.max(gy).max(gn)
+    }
+}
+
+impl BroadPhase {
+    /// At most this many obstacles are kept as a flat list rather than a hierarchy.
+    pub const FLAT_MAX: usize = 16;
+
+    /// The broad phase over `obstacles` for an arm based at `base`.
+    pub fn new(base: Point2<f64>, obstacles: &[Obstacle]) -> Self {
+        let boxes_raw: Vec<(Point2<f64>, Point2<f64>)> =
+            obstacles.iter().map(Obstacle::bounding_box).collect();
+        let scale = boxes_raw
+            .iter()
+            .flat_map(|(lo, hi)| [lo.x, lo.y, hi.x, hi.y])
+            .chain([base.x, base.y])
+            .fold(1.0f64, |m, v| m.max(v.abs()));
+        let eps = 1e-9 * scale;
+        let grow = Vector2::new(eps, eps);
+        let boxes: Vec<_> = boxes_raw
+            .iter()
+            .map(|&(lo, hi)| (lo - grow, hi + grow))
+            .collect();
+        let mut by_gap: Vec<(f64, u32)> = obstacles
+            .iter()
+            .enumerate()
+            .map(|(o, obstacle)| {
+                let (c, r) = obstacle.bounding_circle();
+                ((c - base).norm() - r - eps, o as u32)
+            })
+            .collect();
+        by_gap.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let bvh = (obstacles.len() > Self::FLAT_MAX).then(|| {
+            let leaves: Vec<_> = boxes.iter().map(|&(lo, hi)| aabb(lo, hi)).collect();
+            Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves)
+        });
+        Self {
+            base,
+            boxes,
+            by_gap,
+            bvh,
+            eps,
+        }
+    }
+
+    /// How many obstacles.
+    pub fn len(&self) -> usize {
+        self.boxes.len()
+    }
+
+    /// Whether there are no obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.boxes.is_empty()
+    }
+
+    /// Whether the obstacles are in a hierarchy (more than [`FLAT_MAX`](Self::FLAT_MAX)) rather
+    /// than a flat list.
+    pub fn uses_hierarchy(&self) -> bool {
+        self.bvh.is_some()
+    }
+
+    /// Box of obstacle `o` (grown by the broad phase's hair).
+    pub fn bounding_box(&self, o: usize) -> (Point2<f64>, Point2<f64>) {
+        self.boxes[o]
+    }
+
+    /// Calls `visit(o)` for every obstacle `o` that the segment `[a, b]` grown by `radius` may
+    /// touch, until `visit` returns `true`; returns whether it did. Every obstacle that touches
+    /// the grown segment is visited (some that do not may be too), each at most once, in no
+    /// particular order.
+    #[inline]
+    pub fn for_each_near_segment(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        radius: f64,
+        mut visit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let reach = radius + self.eps;
+        match &self.bvh {
+            None => {
+                // A segment's farthest point from the base is one of its ends: an obstacle at
+                // `gap` from the base is out of reach when `gap − reach > |end − base|`
+                // (compared squared, without a square root).
+                let far2 = (a - self.base)
+                    .norm_squared()
+                    .max((b - self.base).norm_squared());
+                for &(gap, o) in &self.by_gap {
+                    let t = gap - reach;
+                    if t > 0.0 && t * t > far2 {
+                        break;
+                    }
+                    if visit(o as usize) {
+                        return true;
+                    }
+                }
+                false
+            }
+            Some(bvh) => {
+                let q = Query::new(a, b);
+                let mut stopped = false;
+                bvh.traverse(|node| {
+                    let (lo, hi) = node_box(node);
+                    if q.separation(lo, hi) > reach {
+                        return TraversalAction::Prune;
+                    }
+                    match node.leaf_data() {
+                        Some(o) if node.is_leaf() => {
+                            if visit(o as usize) {
+                                stopped = true;
+                                TraversalAction::EarlyExit
+                            } else {
+                                TraversalAction::Prune
+                            }
+                        }
+                        _ => TraversalAction::Continue,
+                    }
+                });
+                stopped
+            }
+        }
+    }
+
+    /// Every obstacle whose box comes within `radius` of `center`, into `out` (cleared first),
+    /// in increasing index order: the candidates of anything that stays within `radius` of
+    /// `center`, such as a last link turning about its joint.
+    pub fn near_disc(&self, center: Point2<f64>, radius: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let r = radius + self.eps;
+        let r2 = r * r;
+        let box_d2 = |lo: Point2<f64>, hi: Point2<f64>| {
+            let dx = (lo.x - center.x).max(center.x - hi.x).max(0.0);
+            let dy = (lo.y - center.y).max(center.y - hi.y).max(0.0);
+            dx * dx + dy * dy
+        };
+        match &self.bvh {
+            None => out.extend(
+                self.boxes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, (lo, hi))| box_d2(*lo, *hi) <= r2)
+                    .map(|(o, _)| o),
+            ),
+            Some(bvh) => {
+                bvh.traverse(|node| {
+                    let (lo, hi) = node_box(node);
+                    if box_d2(lo, hi) > r2 {
+                        return TraversalAction::Prune;
+                    }
+                    if let Some(o) = node.leaf_data().filter(|_| node.is_leaf()) {
+                        out.push(o as usize);
+                        return TraversalAction::Prune;
+                    }
+                    TraversalAction::Continue
+                });
+                out.sort_unstable();
+            }
+        }
+    }
+
+    /// The smallest `distance(o, best)` over every obstacle `o`, where `distance` is the distance
+    /// from the segment `[a, b]` grown by `radius` to obstacle `o` (`best` is the smallest found
+    /// so far; `distance` may return anything `≥ best` when it can tell the obstacle is no
+    /// nearer). Obstacles are visited nearest box first and a box is skipped when its lower
+    /// bound is no better than the best so far, so far obstacles are never measured. `+∞` with
+    /// no obstacles.
+    #[inline]
+    pub fn nearest_to_segment(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        radius: f64,
+        distance: impl Fn(usize, f64) -> f64,
+    ) -> f64 {
+        let slack = radius + self.eps;
+        match &self.bvh {
+            None => {
+                // `|p − base| ≤ far` for every point p of the segment, so an obstacle at `gap`
+                // from the base is at least `gap − far − radius` from the grown segment.
+                let far = (a - self.base)
+                    .norm_squared()
+                    .max((b - self.base).norm_squared())
+                    .sqrt()
+                    + slack;
+                let mut best = f64::INFINITY;
+                for &(gap, o) in &self.by_gap {
+                    if gap - far >= best {
+                        break;
+                    }
+                    best = best.min(distance(o as usize, best));
+                }
+                best
+            }
+            Some(bvh) => {
+                let q = Query::new(a, b);
+                let lower = |node: &parry2d_f64::partitioning::BvhNode, _best: f64| {
+                    let (lo, hi) = node_box(node);
+                    (q.separation(lo, hi) - slack).max(0.0)
+                };
+                bvh.find_best(f64::INFINITY, lower, |o, best| {
+                    Some(distance(o as usize, best))
+                })
+                .map_or(f64::INFINITY, |(_, d)| d)
+            }
+        }
+    }
+}
