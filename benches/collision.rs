@@ -88,6 +88,22 @@ fn per_configuration(c: &mut Criterion) {
     }
 }
 
+/// Forward kinematics alone (every link placed, the end points summed), the floor under every
+/// per-configuration check: on the seed scene, two `sin_cos` and a few multiply-adds.
+fn kinematics(c: &mut Criterion) {
+    let world = seed_world();
+    let qs = configurations(&world, 7);
+    let arm = world.arm();
+    let mut i = 0;
+    c.bench_function("config/seed/kinematics", |bench| {
+        bench.iter(|| {
+            i = (i + 1) % SAMPLES;
+            arm.link_poses(black_box(&qs[i]))
+                .fold(0.0, |acc, l| acc + l.end.x + l.end.y)
+        })
+    });
+}
+
 fn per_pair(c: &mut Criterion) {
     let world = seed_world();
     let qs = configurations(&world, 11);
@@ -261,5 +277,5 @@ fn per_pair(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, per_configuration, per_pair);
+criterion_group!(benches, per_configuration, kinematics, per_pair);
 criterion_main!(benches);

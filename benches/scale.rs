@@ -14,10 +14,8 @@
 //! (a filter such as `scale/exact` runs one back end).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, World};
-use nalgebra::Point2;
-use rand::{Rng, SeedableRng};
+use cspace_collision::{CircleTree, CollisionChecker, Exact, Parry, World};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 
@@ -27,26 +25,9 @@ const SAMPLES: usize = 1024;
 /// The obstacle counts of the curve.
 const COUNTS: [usize; 5] = [10, 100, 1_000, 10_000, 100_000];
 
-/// `n` discs of radius `0.5 / n` with centres uniform in the annulus `0.05 + r ≤ |c| ≤ 1` about
-/// the base (the origin): every disc is within reach of the arm, none touches the base.
-fn scene(n: usize, seed: u64) -> World {
-    let arm = PlanarArm::new(Point2::origin(), vec![0.5, 0.5])
-        .expect("arm")
-        .with_convention(AngleConvention::Absolute);
-    let radius = 0.5 / n as f64;
-    let inner: f64 = 0.05 + radius;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let obstacles = (0..n)
-        .map(|_| {
-            // Uniform in area: the square root of a uniform radius squared.
-            let rho = (inner * inner + (1.0 - inner * inner) * rng.random::<f64>()).sqrt();
-            let a = std::f64::consts::TAU * rng.random::<f64>();
-            let c = Point2::new(rho * a.cos(), rho * a.sin());
-            Obstacle::Circle(Circle::new(c, radius).expect("disc"))
-        })
-        .collect();
-    World::new(arm, obstacles)
-}
+#[path = "common/scale_scene.rs"]
+mod scale_scene;
+use scale_scene::scene;
 
 fn configurations(world: &World, seed: u64) -> Vec<Vec<f64>> {
     let space = world.arm().joint_space();
