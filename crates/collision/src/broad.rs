@@ -4,8 +4,9 @@
 //! shared by every back end (the circle tree, the exact back end and parry): each asks it for
 //! the obstacles near a link's swept shape and runs its own narrow test on those alone.
 //!
-//! - Above [`BroadPhase::FLAT_MAX`] obstacles it is parry's bounding-volume hierarchy
-//!   ([`parry2d_f64::partitioning::Bvh`], binned SAH build). A link queries it by its own shape,
+//! - Above [`BroadPhase::FLAT_MAX`] obstacles it is a bounding-volume hierarchy of this crate
+//!   (median splits, leaves of up to 4 obstacles; why not parry's `Bvh`: a check on these
+//!   queries is 1.4× faster with it, see `hierarchy.rs`). A link queries it by its own shape,
 //!   the segment grown by a radius (the capsule, or for the circle tree the capsule grown by the
 //!   tree's margin), against node boxes with the three separating axes of a segment and a box
 //!   (x, y and the segment's normal), not only by the link's bounding box: a long diagonal link's
@@ -56,9 +57,8 @@
 //! ```
 
 use crate::Obstacle;
-use crate::convert::{aabb, node_box};
+use crate::hierarchy::{CBox, Hierarchy, Segment};
 use nalgebra::{Point2, Vector2};
-use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 
 /// The broad phase over a world's obstacles; see the [module docs](self).
 #[derive(Clone)]
@@ -72,7 +72,7 @@ pub struct BroadPhase {
     /// obstacle).
     by_gap: Vec<(f64, u32)>,
     /// The hierarchy, above `FLAT_MAX` obstacles.
-    bvh: Option<Bvh>,
+    bvh: Option<Hierarchy>,
     /// The hair every test is grown by.
     eps: f64,
 }
@@ -83,48 +83,6 @@ impl std::fmt::Debug for BroadPhase {
             .field("obstacles", &self.boxes.len())
             .field("hierarchy", &self.bvh.is_some())
             .finish()
-    }
-}
-
-/// A segment from `a` to `b` as the box tests use it: midpoint, half vector, unit normal.
-#[derive(Clone, Copy)]
-struct Query {
-    mid: Point2<f64>,
-    half: Vector2<f64>,
-    /// The unit normal, or zero for a point-like segment (then only x and y separate).
-    normal: Vector2<f64>,
-}
-
-impl Query {
-    #[inline(always)]
-    fn new(a: Point2<f64>, b: Point2<f64>) -> Self {
-        let half = (b - a) * 0.5;
-        let len = half.norm();
-        let normal = if len > 0.0 {
-            Vector2::new(-half.y, half.x) / len
-        } else {
-            Vector2::zeros()
-        };
-        Self {
-            mid: nalgebra::center(&a, &b),
-            half,
-            normal,
-        }
-    }
-
-    /// A lower bound of the distance between the segment and the box `[lo, hi]`: the largest
-    /// gap between their projections on x, y and the segment's normal (negative when they
-    /// overlap on all three, which for a segment and a box means they meet).
-    #[inline(always)]
-    fn separation(&self, lo: Point2<f64>, hi: Point2<f64>) -> f64 {
-        let c = nalgebra::center(&lo, &hi);
-        let h = (hi - lo) * 0.5;
-        let d = self.mid - c;
-        let gx = d.x.abs() - h.x - self.half.x.abs();
-        let gy = d.y.abs() - h.y - self.half.y.abs();
-        let gn =
-            self.normal.dot(&d).abs() - (h.x * self.normal.x.abs() + h.y * self.normal.y.abs());
-        gx.max(gy).max(gn)
     }
 }
 
@@ -156,10 +114,15 @@ impl BroadPhase {
             })
             .collect();
         by_gap.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let bvh = (obstacles.len() > Self::FLAT_MAX).then(|| {
-            let leaves: Vec<_> = boxes.iter().map(|&(lo, hi)| aabb(lo, hi)).collect();
-            Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves)
-        });
+        let bvh = if obstacles.len() > Self::FLAT_MAX {
+            let cboxes: Vec<CBox> = boxes
+                .iter()
+                .map(|&(lo, hi)| CBox::from_corners(lo, hi))
+                .collect();
+            Hierarchy::new(&cboxes)
+        } else {
+            None
+        };
         Self {
             base,
             boxes,
@@ -222,28 +185,7 @@ impl BroadPhase {
                 }
                 false
             }
-            Some(bvh) => {
-                let q = Query::new(a, b);
-                let mut stopped = false;
-                bvh.traverse(|node| {
-                    let (lo, hi) = node_box(node);
-                    if q.separation(lo, hi) > reach {
-                        return TraversalAction::Prune;
-                    }
-                    match node.leaf_data() {
-                        Some(o) if node.is_leaf() => {
-                            if visit(o as usize) {
-                                stopped = true;
-                                TraversalAction::EarlyExit
-                            } else {
-                                TraversalAction::Prune
-                            }
-                        }
-                        _ => TraversalAction::Continue,
-                    }
-                });
-                stopped
-            }
+            Some(bvh) => bvh.near_segment(&Segment::new(a, b), reach, visit),
         }
     }
 
@@ -268,17 +210,7 @@ impl BroadPhase {
                     .map(|(o, _)| o),
             ),
             Some(bvh) => {
-                bvh.traverse(|node| {
-                    let (lo, hi) = node_box(node);
-                    if box_d2(lo, hi) > r2 {
-                        return TraversalAction::Prune;
-                    }
-                    if let Some(o) = node.leaf_data().filter(|_| node.is_leaf()) {
-                        out.push(o as usize);
-                        return TraversalAction::Prune;
-                    }
-                    TraversalAction::Continue
-                });
+                bvh.near_point(center, r2, out);
                 out.sort_unstable();
             }
         }
@@ -296,7 +228,7 @@ impl BroadPhase {
         a: Point2<f64>,
         b: Point2<f64>,
         radius: f64,
-        distance: impl Fn(usize, f64) -> f64,
+        mut distance: impl FnMut(usize, f64) -> f64,
     ) -> f64 {
         let slack = radius + self.eps;
         match &self.bvh {
@@ -317,17 +249,7 @@ impl BroadPhase {
                 }
                 best
             }
-            Some(bvh) => {
-                let q = Query::new(a, b);
-                let lower = |node: &parry2d_f64::partitioning::BvhNode, _best: f64| {
-                    let (lo, hi) = node_box(node);
-                    (q.separation(lo, hi) - slack).max(0.0)
-                };
-                bvh.find_best(f64::INFINITY, lower, |o, best| {
-                    Some(distance(o as usize, best))
-                })
-                .map_or(f64::INFINITY, |(_, d)| d)
-            }
+            Some(bvh) => bvh.nearest(&Segment::new(a, b), slack, distance),
         }
     }
 }

@@ -15,8 +15,6 @@
 
 use glamx::{DPose2, DVec2};
 use nalgebra::{Point2, Vector2};
-use parry2d_f64::bounding_volume::Aabb;
-use parry2d_f64::partitioning::BvhNode;
 
 /// A point as parry's vector type.
 #[inline]
@@ -52,18 +50,6 @@ pub fn translation(p: Point2<f64>) -> DPose2 {
 #[inline]
 pub fn identity() -> DPose2 {
     DPose2::IDENTITY
-}
-
-/// The parry box with corners `lo` and `hi`.
-#[inline]
-pub fn aabb(lo: Point2<f64>, hi: Point2<f64>) -> Aabb {
-    Aabb::new(to_parry(lo), to_parry(hi))
-}
-
-/// The corners (`min`, `max`) of a node of parry's bounding-volume hierarchy.
-#[inline(always)]
-pub fn node_box(node: &BvhNode) -> (Point2<f64>, Point2<f64>) {
-    (from_parry(node.mins()), from_parry(node.maxs()))
 }
 
 #[cfg(test)]

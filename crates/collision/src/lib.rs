@@ -34,6 +34,7 @@ mod broad;
 pub mod convert;
 mod exact;
 pub mod geometry;
+mod hierarchy;
 mod parry;
 mod polygon;
 mod shapes;
