@@ -336,7 +336,7 @@ mod tests {
                 }
             })
             .collect();
-        let h = Hierarchy::new(&boxes).unwrap();
+        let h = Hierarchy::new(&boxes).expect("boxes");
         let (mut inner, mut items, mut queries) = (0usize, 0usize, 0usize);
         for _ in 0..1000 {
             let (t1, t2) = (std::f64::consts::TAU * rnd(), std::f64::consts::TAU * rnd());
