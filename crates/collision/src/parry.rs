@@ -2,7 +2,9 @@
 
 use crate::convert::{identity, to_parry, translation};
 use crate::geometry::segment_point_distance_squared;
-use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, World};
+use crate::{
+    Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, Verdicts, World,
+};
 use glamx::DPose2;
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query;
@@ -206,8 +208,8 @@ enum ParryObstacle {
 /// parry [`Ball`], every polygon its convex parts as parry [`ConvexPolygon`]s; contacts come from
 /// `parry2d_f64::query::intersection_test` and the clearance from `parry2d_f64::query::distance`,
 /// with no closed-form shortcut of its own; which obstacles a link is tested against comes from
-/// the world's [`BroadPhase`](crate::BroadPhase) (parry's own bounding-volume hierarchy above a
-/// few obstacles), shared with the other back ends. (Distances from a capsule to a polygon or
+/// the world's [`BroadPhase`](crate::BroadPhase) (a bounding-volume hierarchy above a few
+/// obstacles), shared with the other back ends. (Distances from a capsule to a polygon or
 /// another link are parry's distance from its segment minus the radius, which is the same
 /// number exactly; parry's GJK on the rounded capsule itself converges only to about 1e-9 m.) Self-collision (when the world enables it)
 /// tests every pair of non-adjacent links (`|i − j| ≥ 2`) the same way.
@@ -364,6 +366,44 @@ impl CollisionChecker for Parry {
 
     fn world(&self) -> &World {
         &self.world
+    }
+
+    fn verdicts(&self) -> Verdicts {
+        Verdicts::Exact
+    }
+
+    /// `parry2d_f64::query::intersection_test` between the two links' shapes.
+    fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
+        let id = identity();
+        let (sa, sb) = (self.link_shape(a.0, a.1), self.link_shape(b.0, b.1));
+        touch(&id, sa.shape(), &id, sb.shape())
+    }
+
+    fn clearances(&self) -> Clearances {
+        Clearances::Exact
+    }
+
+    /// Per-link distances by `parry2d_f64::query::distance` (see [`Parry::clearance`]).
+    fn link_clearances_into(&self, q: &[f64], out: &mut [f64]) {
+        let arm = self.world.arm();
+        let n = arm.dof().min(q.len()).min(out.len());
+        let broad = self.world.broad_phase();
+        for link in arm.link_poses(q).take(n) {
+            let shape = self.link_shape(link.start, link.end);
+            out[link.index] =
+                broad.nearest_to_segment(link.start, link.end, shape.radius, |o, _| {
+                    self.shape_distance(&shape, o)
+                });
+        }
+        if self.world.self_collision() {
+            for a in arm.link_poses(q).take(n) {
+                for b in arm.link_poses(q).take(n).skip(a.index + 2) {
+                    let d = self.links_distance((a.start, a.end), (b.start, b.end));
+                    out[a.index] = out[a.index].min(d);
+                    out[b.index] = out[b.index].min(d);
+                }
+            }
+        }
     }
 
     fn link_hits(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> bool {

@@ -7,7 +7,9 @@
 //! crates'. Bad arguments raise `ValueError` naming the argument, a bad scene raises
 //! `cspace.SceneError`, a planning failure `cspace.PlanError` (both `ValueError` subclasses).
 
-use cspace_collision::{Backend, CircleTree, CollisionChecker, CollisionReport, Exact, Hit, Parry};
+use cspace_collision::{
+    Backend, CircleTree, Clearances, CollisionChecker, CollisionReport, Exact, Hit, Verdicts,
+};
 use cspace_map::{MapRequest, Progress, TaskRequest};
 use cspace_prm::{EdgeMode, GoalRegion, PathReport, Planner, PrmParams, Smoothing};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
@@ -40,12 +42,8 @@ fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
-/// The back end called `name` over the scene's world, the tree at `depth`.
-fn build_checker(
-    scene: &cspace_scene::Scene,
-    backend: &str,
-    depth: Option<i64>,
-) -> PyResult<Box<dyn CollisionChecker>> {
+/// The back end called `name`, the tree at `depth`.
+fn parse_backend(backend: &str, depth: Option<i64>) -> PyResult<Backend> {
     let depth = match depth {
         None => CircleTree::DEFAULT_DEPTH,
         Some(d) => u32::try_from(d)
@@ -59,12 +57,16 @@ fn build_checker(
             "depth: {depth} is too deep: allowed 0 to {MAX_DEPTH}"
         )));
     }
-    let world = scene.world();
-    Ok(match kind {
-        Backend::Tree => Box::new(CircleTree::new(world, depth)),
-        Backend::Exact => Box::new(Exact::new(world)),
-        Backend::Parry => Box::new(Parry::new(world)),
-    })
+    Ok(kind.with_tree_depth(depth))
+}
+
+/// The back end called `name` over the scene's world, the tree at `depth`.
+fn build_checker(
+    scene: &cspace_scene::Scene,
+    backend: &str,
+    depth: Option<i64>,
+) -> PyResult<Box<dyn CollisionChecker>> {
+    Ok(parse_backend(backend, depth)?.build(scene.world()))
 }
 
 /// A count or size argument: a non-negative integer that fits `usize`.
@@ -379,9 +381,12 @@ impl Scene {
     /// `cspace.DEFAULT_DEPTH`), `"exact"` (closed form) or `"parry"` (the parry2d oracle).
     #[pyo3(signature = (backend = "exact", depth = None))]
     fn checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
-        let checker = build_checker(&self.scene, backend, depth)?;
-        let depth = (checker.name() == "tree")
-            .then(|| depth.map_or(CircleTree::DEFAULT_DEPTH, |d| d as u32));
+        let kind = parse_backend(backend, depth)?;
+        let checker = kind.build(self.scene.world());
+        let depth = match kind {
+            Backend::Tree { depth } => Some(depth),
+            _ => None,
+        };
         Ok(Checker {
             scene: Scene {
                 scene: self.scene.clone(),
@@ -638,6 +643,29 @@ impl Checker {
         self.scene.scene.arm.dof()
     }
 
+    /// What the verdicts guarantee: `"exact"` (a contact is reported exactly when a link
+    /// touches), `"conservative"` (no contact is ever missed; a reported one lies within the
+    /// back end's margin, as the circle tree's) or `"approximate"`.
+    #[getter]
+    fn verdicts(&self) -> &'static str {
+        match self.checker.verdicts() {
+            Verdicts::Exact => "exact",
+            Verdicts::Conservative(_) => "conservative",
+            Verdicts::Approximate => "approximate",
+        }
+    }
+
+    /// What distances the back end computes: `"exact"`, `"lower-bound"` or `"none"` (then
+    /// `clearance` raises).
+    #[getter]
+    fn clearances(&self) -> &'static str {
+        match self.checker.clearances() {
+            Clearances::Exact => "exact",
+            Clearances::LowerBound => "lower-bound",
+            Clearances::None => "none",
+        }
+    }
+
     /// Whether the arm at configuration `q` (any 1-D sequence of `dof` angles, radians)
     /// touches an obstacle (or itself, with self-collision on).
     fn collides(&self, q: &Bound<'_, PyAny>) -> PyResult<bool> {
@@ -741,7 +769,14 @@ impl Checker {
     /// in contact; `None` when there is nothing to touch. Exact back ends only: the circle tree
     /// computes no distances and raises `ValueError`.
     fn clearance(&self, q: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
-        match self.report(q)?.clearance {
+        let report = self.report(q)?;
+        if self.checker.clearances() == Clearances::None {
+            return Err(value_error(format!(
+                "clearance: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            )));
+        }
+        match report.clearance {
             Some(c) if c.is_finite() => Ok(Some(c)),
             Some(_) => Ok(None),
             None => Err(value_error(format!(

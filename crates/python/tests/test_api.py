@@ -68,6 +68,8 @@ def test_properties_and_reprs():
     chk = s.checker("tree")
     assert chk.depth == cspace.DEFAULT_DEPTH and chk.backend == "tree" and chk.dof == 2
     assert s.checker("exact").depth is None
+    assert [(s.checker(b).verdicts, s.checker(b).clearances) for b in cspace.BACKENDS] == [
+        ("conservative", "none"), ("exact", "exact"), ("exact", "exact")]
     assert "tree" in repr(chk)
     Q = s.sample(4, seed=9)
     assert Q.shape == (4, 2) and Q.dtype == np.float64
@@ -76,3 +78,22 @@ def test_properties_and_reprs():
     p = s.plan(samples=200)
     assert "prm" in repr(p) and p.to_dict()["length"] == p.length
     assert '"configs"' in p.to_json()
+
+
+def test_json_scenes_load_like_toml(tmp_path):
+    tomllib = __import__("pytest").importorskip("tomllib")
+    import json
+
+    from conftest import ROOT
+
+    for name in ["seed.toml", "polygons.toml", "three-link.toml"]:
+        toml_path = ROOT / "scenes" / name
+        data = tomllib.loads(toml_path.read_text())
+        json_path = tmp_path / (toml_path.stem + ".json")
+        json_path.write_text(json.dumps(data))
+        a, b = cspace.Scene.load(toml_path), cspace.Scene.load(json_path)
+        assert a.fingerprint == b.fingerprint and a.name == b.name
+        np.testing.assert_array_equal(
+            a.cspace_map(resolution=32), b.cspace_map(resolution=32)
+        )
+        assert cspace.Scene.from_json(json_path.read_text()).fingerprint == a.fingerprint
