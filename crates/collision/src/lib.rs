@@ -31,9 +31,11 @@
 //! ```
 
 pub mod bench;
+mod broad;
 pub mod convert;
 mod exact;
 pub mod geometry;
+mod hierarchy;
 mod parry;
 mod polygon;
 mod shapes;
@@ -43,6 +45,7 @@ mod world;
 pub use bench::{
     BackendFigures, CollisionBench, CollisionBenchRequest, TreeFigures, bench_collision,
 };
+pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
 pub use polygon::Polygon;
