@@ -65,7 +65,7 @@ fn per_configuration(c: &mut Criterion) {
     for (scene, world) in [("seed", seed_world()), ("clutter7", clutter7_world())] {
         let qs = configurations(&world, 7);
         let backends: [Box<dyn CollisionChecker>; 3] = [
-            Box::new(CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH)),
+            Box::new(CircleTree::with_default_depth(world.clone())),
             Box::new(Exact::new(world.clone())),
             Box::new(Parry::new(world.clone())),
         ];
@@ -108,7 +108,7 @@ fn per_pair(c: &mut Criterion) {
     // A power of two, so that cycling through them costs a mask, not a division.
     let n = pairs.len().next_power_of_two() / 2;
     let pairs = &pairs[..n];
-    let tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world.clone());
     let exact = Exact::new(world.clone());
     let parry = Parry::new(world.clone());
     let hits = pairs
@@ -119,7 +119,7 @@ fn per_pair(c: &mut Criterion) {
         .iter()
         .filter(|&&(a, b, o)| tree.link_hits(a, b, o))
         .count();
-    let root = CircleTree::new(world.clone(), 0);
+    let root = CircleTree::new(world.clone(), 1).expect("depth 1");
     let root_hits = pairs
         .iter()
         .filter(|&&(a, b, o)| root.link_hits(a, b, o))
@@ -142,8 +142,8 @@ fn per_pair(c: &mut Criterion) {
             black_box(a).x + black_box(b).y + o as f64
         })
     });
-    let root_only = CircleTree::new(world.clone(), 0);
-    group.bench_function("tree-depth0", |bench| {
+    let root_only = CircleTree::new(world.clone(), 1).expect("depth 1");
+    group.bench_function("tree-depth1", |bench| {
         bench.iter(|| {
             i = (i + 1) & (n - 1);
             let (a, b, o) = pairs[i];
@@ -193,7 +193,7 @@ fn per_pair(c: &mut Criterion) {
     // Link vs a convex hexagon.
     let hex = hexagon();
     let hex_world = World::new(world.arm().clone(), vec![Obstacle::Polygon(hex.clone())]);
-    let tree = CircleTree::new(hex_world.clone(), CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(hex_world.clone());
     let exact = Exact::new(hex_world.clone());
     let parry = Parry::new(hex_world);
     let m = segs.len();

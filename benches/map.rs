@@ -38,7 +38,7 @@ fn bench_group(
 fn maps(c: &mut Criterion) {
     let world = seed_world();
     let exact = Exact::new(world.clone());
-    let tree = CircleTree::new(world, CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world);
     bench_group(
         c,
         "cspace/row-interval",

@@ -180,8 +180,12 @@ const FLAG_CASES: &[FlagCase] = &[
     flag(&["map", SEED, "--memory-budget", "0", "--out", "{out}"], &["0", "positive size"]),
     flag(&["map", SEED, "--task-resolution", "0", "--out", "{out}"], &["--task-resolution 0", "allowed 1 to 8192"]),
     flag(
-        &["map", SEED, "--backend", "tree", "--depth", "21", "--resolution", "16", "--out", "{out}"],
-        &["--depth 21", "allowed 0 to 20"],
+        &["map", SEED, "--backend", "tree", "--depth", "22", "--resolution", "16", "--out", "{out}"],
+        &["--depth 22", "allowed 1 to 21"],
+    ),
+    flag(
+        &["map", SEED, "--backend", "tree", "--depth", "0", "--resolution", "16", "--out", "{out}"],
+        &["--depth 0", "no depth 0", "allowed 1 to 21"],
     ),
     flag(&["map", SEED, "--backend", "quantum", "--out", "{out}"], &["--backend", "quantum"]),
     flag(&["map", THREE, "--slice", "0,3", "--resolution", "16", "--out", "{out}"], &["--slice", "joint 3 does not exist"]),
@@ -220,7 +224,13 @@ const FLAG_CASES: &[FlagCase] = &[
     flag(&["check", SEED, "--theta", "1,nan"], &["--theta", "not a finite angle"]),
     flag(&["check", SEED, "--theta", "1,abc"], &["--theta", "`abc` is not an angle"]),
     flag(&["check", SEED, "--theta", "1,pi/0"], &["--theta", "pi/0"]),
-    flag(&["check", SEED, "--theta", "1,1", "--depth", "99"], &["--depth 99", "allowed 0 to 20"]),
+    flag(&["check", SEED, "--theta", "1,1", "--depth", "99"], &["--depth 99", "allowed 1 to 21"]),
+    flag(&["check", SEED, "--theta", "1,1", "--depth", "0"], &["--depth 0", "root circle alone", "allowed 1 to 21"]),
+    flag(&["compare", SEED, "--samples", "10", "--depth", "0"], &["--depth 0", "allowed 1 to 21"]),
+    flag(
+        &["show", SEED, "--circles", "0", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
+        &["--circles 0", "allowed 1 to 21"],
+    ),
     flag(&["check", "tests/bad-scenes/no-such-file.toml"], &["no-such-file.toml", "(file)", "cannot read"]),
     flag(&["check", "tests/bad-scenes"], &["bad-scenes", "(file)", "folder"]),
     flag(&["compare", SEED, "--samples", "0"], &["--samples 0", "allowed 1 to 10000000"]),
@@ -229,7 +239,7 @@ const FLAG_CASES: &[FlagCase] = &[
     flag(&["show", SEED, "--resolution", "0", "--out", "{out}"], &["--resolution 0", "allowed 2"]),
     FlagCase {
         args: &["show", SEED, "--circles", "50", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
-        words: &["--circles 50", "allowed 0 to 20"],
+        words: &["--circles 50", "allowed 1 to 21"],
         bug: Some("show --circles 50 is refused as `--depth 50 is too deep`: it names a flag show does not have"),
     },
     flag(&["demo", SEED, "--resolution", "1", "--out", "{out}"], &["--resolution 1", "allowed 2"]),

@@ -92,6 +92,10 @@ fn bad_input_exits_2_with_a_clear_message() {
     assert_eq!(out.status.code(), Some(2));
     let out = cspace(&["check", "--theta", "1,1", "--depth", "99"]);
     assert_eq!(out.status.code(), Some(2));
+    // Depth counts levels from 1, as the study does: there is no depth 0.
+    let out = cspace(&["check", "--theta", "1,1", "--depth", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no depth 0"));
 }
 
 #[test]
@@ -104,6 +108,10 @@ fn compare_reports_consistent_counts() {
     );
     let v = json(&out);
     assert_eq!(v["samples"], 3000);
+    // The study's default tree: depth 4, 8 leaves per 0.25 m link, margin L/16.
+    assert_eq!(v["depth"], 4);
+    let margin = v["tree_margin_m"].as_f64().expect("margin");
+    assert!((margin - 0.015625).abs() < 1e-9, "{margin}");
     let tree = v["backends"]["tree"]["collisions"].as_u64().expect("n");
     let exact = v["backends"]["exact"]["collisions"].as_u64().expect("n");
     let parry = v["backends"]["parry"]["collisions"].as_u64().expect("n");

@@ -33,7 +33,7 @@ fn arm(base: (f64, f64), links: Vec<f64>) -> PlanarArm {
 /// The three back ends on one world (the tree at its default depth).
 fn backends(world: &World) -> [Box<dyn CollisionChecker>; 3] {
     [
-        Box::new(CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH)),
+        Box::new(CircleTree::with_default_depth(world.clone())),
         Box::new(Exact::new(world.clone())),
         Box::new(Parry::new(world.clone())),
     ]
@@ -79,7 +79,7 @@ fn tangent_contact_collides_in_every_backend() {
     let world = World::new(a, vec![disc(0.5, 0.25 + 1e-9, 0.25)]);
     assert!(!Exact::new(world.clone()).collides(&[0.0]));
     assert!(!Parry::new(world.clone()).collides(&[0.0]));
-    assert!(CircleTree::new(world, 4).collides(&[0.0]));
+    assert!(CircleTree::new(world, 5).expect("depth 5").collides(&[0.0]));
 }
 
 #[test]

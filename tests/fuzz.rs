@@ -556,7 +556,7 @@ fn on_boundary(exact: &Exact, q: &[f64]) -> bool {
 fn pipeline(scene: &Scene, seed: u64) -> Result<(), TestCaseError> {
     let world = scene.world();
     let exact = Exact::new(world.clone());
-    let tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world.clone());
     let parry = Parry::new(world.clone());
     let dof = scene.arm.dof();
     let space = scene.arm.joint_space();

@@ -22,7 +22,8 @@ pub struct CheckArgs {
     /// Which back end(s) to ask.
     #[arg(long, default_value = "all", value_parser = ["tree", "exact", "parry", "all"])]
     pub backend: String,
-    /// Depth of the circle tree (0 to 20).
+    /// Depth of the circle tree, numbered as the study numbers it: 1 is the root circle alone,
+    /// depth d has 2^(d-1) leaves per link (1 to 21; default 4, 8 leaves).
     #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
     pub depth: u32,
     /// Print one JSON object instead of text.
@@ -30,17 +31,28 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
-/// Largest circle-tree depth accepted on the command line.
-pub const MAX_DEPTH: u32 = 20;
+/// Largest circle-tree depth accepted on the command line (`2^20` leaves per link).
+pub const MAX_DEPTH: u32 = 21;
 
-/// Checks a user-given tree depth.
+/// Checks a user-given tree depth: 1 (the root circle alone) to [`MAX_DEPTH`].
 pub fn check_depth(depth: u32, flag: &str) -> CliResult<u32> {
+    if depth == 0 {
+        return Err(bad_input(format!(
+            "{flag} 0: there is no depth 0: depth counts the tree's levels from 1 (depth 1 is the root circle alone, depth d has 2^(d-1) leaves per link), allowed 1 to {MAX_DEPTH}"
+        )));
+    }
     if depth > MAX_DEPTH {
         return Err(bad_input(format!(
-            "{flag} {depth} is too deep: allowed 0 to {MAX_DEPTH} (a leaf is then L/2^{MAX_DEPTH} long)"
+            "{flag} {depth} is too deep: allowed 1 to {MAX_DEPTH} (a leaf is then L/2^{MAX_DEPTH} in radius)"
         )));
     }
     Ok(depth)
+}
+
+/// The circle tree at a depth [`check_depth`] accepted.
+pub fn tree(world: World, depth: u32, flag: &str) -> CliResult<CircleTree> {
+    let depth = check_depth(depth, flag)?;
+    CircleTree::new(world, depth).map_err(|e| bad_input(format!("{flag}: {e}")))
 }
 
 fn contacts_json(report: &CollisionReport) -> Value {
@@ -92,7 +104,7 @@ pub fn run(args: CheckArgs) -> CliResult {
     let mut rows: Vec<(&str, String, CollisionReport)> = Vec::new();
     let want = |name: &str| args.backend == "all" || args.backend == name;
     if want("tree") {
-        let tree = CircleTree::new(world.clone(), depth);
+        let tree = tree(world.clone(), depth, "--depth")?;
         rows.push(("tree", format!("tree (depth {depth})"), tree.report(&q)));
     }
     if want("exact") {

@@ -1,6 +1,6 @@
 //! `cspace compare`: the collision back ends side by side on the same random configurations.
 
-use super::check::check_depth;
+use super::check::{check_depth, tree};
 use super::common::load_scene;
 use super::error::{CliResult, bad_input, failed};
 use clap::Args;
@@ -23,7 +23,8 @@ pub struct CompareArgs {
     /// Seed of the random configurations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Depth of the circle tree (0 to 20).
+    /// Depth of the circle tree, numbered as the study numbers it: 1 is the root circle alone,
+    /// depth d has 2^(d-1) leaves per link (1 to 21; default 4, 8 leaves).
     #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
     pub depth: u32,
     /// Print one JSON object instead of a table.
@@ -89,7 +90,7 @@ pub fn run(args: CompareArgs) -> CliResult {
         space.sample_into(&mut rng, q);
     }
 
-    let tree = CircleTree::new(world.clone(), depth);
+    let tree = tree(world.clone(), depth, "--depth")?;
     let exact = Exact::new(world.clone());
     let parry = Parry::new(world.clone());
     let checkers: [&dyn CollisionChecker; 3] = [&tree, &exact, &parry];

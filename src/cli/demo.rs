@@ -73,7 +73,7 @@ pub fn run(args: DemoArgs) -> CliResult {
 
     // Maps.
     let slice = slice_for(&loaded, None, None, &start)?;
-    let exact = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let exact = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH)?;
     let maps = build_maps(
         scene,
         exact.as_ref(),

@@ -28,7 +28,8 @@ pub struct MapArgs {
     /// picture) or parry.
     #[arg(long, default_value = "exact")]
     pub backend: Backend,
-    /// Depth of the circle tree (with --backend tree).
+    /// Depth of the circle tree (with --backend tree), numbered as the study numbers it: 1 is the
+    /// root circle alone, depth d has 2^(d-1) leaves per link (1 to 21; default 4, 8 leaves).
     #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
     pub depth: u32,
     /// For arms of more than 2 joints: the two joints on the axes (default 0,1).
@@ -108,7 +109,7 @@ pub fn run(args: MapArgs) -> CliResult {
             cspace_map::human_bytes(args.memory_budget)
         )));
     }
-    let check = checker(world.clone(), args.backend, depth);
+    let check = checker(world.clone(), args.backend, depth)?;
     let maps = build_maps(
         scene,
         check.as_ref(),

@@ -1,19 +1,21 @@
 //! Building the C-space and task-space maps for the CLI.
 
 use super::common::LoadedScene;
+use super::check::tree;
 use super::error::{CliResult, OrBadInput, bad_input};
-use cspace_collision::{Backend, CircleTree, CollisionChecker, Exact, Parry, World};
+use cspace_collision::{Backend, CollisionChecker, Exact, Parry, World};
 use cspace_map::{CspaceMap, MapRequest, TaskMap, TaskRequest, build_map, task_map};
 use cspace_scene::Scene;
 use std::time::Instant;
 
-/// A collision back end by name, with the tree at `depth`.
-pub fn checker(world: World, backend: Backend, depth: u32) -> Box<dyn CollisionChecker> {
-    match backend {
-        Backend::Tree => Box::new(CircleTree::new(world, depth)),
+/// A collision back end by name, with the tree at `depth` (given by `--depth`; refused unless
+/// 1 to [`MAX_DEPTH`](super::check::MAX_DEPTH)).
+pub fn checker(world: World, backend: Backend, depth: u32) -> CliResult<Box<dyn CollisionChecker>> {
+    Ok(match backend {
+        Backend::Tree => Box::new(tree(world, depth, "--depth")?),
         Backend::Exact => Box::new(Exact::new(world)),
         Backend::Parry => Box::new(Parry::new(world)),
-    }
+    })
 }
 
 /// Which 2-D map to draw: both joints of a 2-link arm, or a slice.

@@ -1,7 +1,7 @@
 //! `cspace show`: the arm at one configuration, in the workspace and in all three spaces.
 
 use super::args::{Angles, JointPair, parse_angles, parse_pair};
-use super::check::check_depth;
+use super::check::{check_depth, tree};
 use super::common::{LoadedScene, configuration, fmt_angles, load_scene};
 use super::error::{CliResult, OrBadInput};
 use super::maps::{Maps, build_maps, checker, slice_for};
@@ -26,8 +26,8 @@ pub struct ShowArgs {
     /// The configuration, one angle per joint (`1.57,0.3`, `pi/2,pi`); default: the query start.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_angles)]
     pub theta: Option<Angles>,
-    /// Overlay the collision-tree circles of every link at this depth (0 = root circles),
-    /// circles that touch an obstacle highlighted.
+    /// Overlay the collision-tree circles of every link at this depth (1 = the root circles,
+    /// depth d: 2^(d-1) circles per link, up to 21), circles that touch an obstacle highlighted.
     #[arg(long)]
     pub circles: Option<u32>,
     /// C-space samples per joint for the explore figure.
@@ -66,7 +66,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         None,
         &q,
     )?;
-    let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH);
+    let check = checker(world.clone(), Backend::Exact, CircleTree::DEFAULT_DEPTH)?;
     let maps = build_maps(
         scene,
         check.as_ref(),
@@ -110,7 +110,7 @@ pub fn write_show_outputs(
     let mut workspace = WorkspaceFigure::new(&world, rect, q).or_bad_input()?;
     if let Some(depth) = circles {
         let depth = check_depth(depth, "--circles")?;
-        let tree = CircleTree::new(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH));
+        let tree = tree(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH), "--circles")?;
         workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, q, depth));
     }
     let colliding: Vec<usize> = workspace

@@ -2,8 +2,9 @@
 //! that decide whether a planar arm at a configuration touches them:
 //!
 //! - [`CircleTree`]: the hand-written hierarchical bounding-circle tree per link, conservative
-//!   (it never misses a real contact; it may report a near miss within `L / 2^(depth+1)` of a
-//!   link of length `L` as a hit, so certainly within `L / 2^depth`);
+//!   (it never misses a real contact; it may report a near miss within `L / 2^depth` of a link
+//!   of length `L` as a hit; depth is numbered as the study numbers it: depth 1 is the root
+//!   circle alone, depth `d` has `2^(d-1)` leaves, the default 4 has 8);
 //! - [`Exact`]: closed-form segment/capsule tests against discs, parry for polygons; exact;
 //! - [`Parry`]: every link a parry segment or capsule against parry balls and convex polygons;
 //!   the oracle the other two are tested against.
@@ -43,7 +44,7 @@ pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
 pub use polygon::Polygon;
 pub use shapes::{Circle, ShapeError};
-pub use tree::{CircleTree, TreeCircle};
+pub use tree::{CircleTree, DepthError, TreeCircle};
 pub use world::{Obstacle, World};
 
 /// The parry build this crate uses (f64, 2D), for callers that want to compare against it
@@ -161,7 +162,7 @@ impl Backend {
     /// Builds this back end over `world` (the tree at [`CircleTree::DEFAULT_DEPTH`]).
     pub fn build(self, world: World) -> Box<dyn CollisionChecker> {
         match self {
-            Backend::Tree => Box::new(CircleTree::new(world, CircleTree::DEFAULT_DEPTH)),
+            Backend::Tree => Box::new(CircleTree::with_default_depth(world)),
             Backend::Exact => Box::new(Exact::new(world)),
             Backend::Parry => Box::new(Parry::new(world)),
         }

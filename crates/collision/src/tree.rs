@@ -5,6 +5,7 @@ use crate::parry::PolygonShape;
 use crate::{CollisionChecker, CollisionReport, Contact, Hit, Obstacle, World};
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query::PointQuery;
+use thiserror::Error;
 
 /// One circle of a link's tree, for drawing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -13,16 +14,30 @@ pub struct TreeCircle {
     pub center: Point2<f64>,
     /// Radius (half the covered sub-segment plus the link radius).
     pub radius: f64,
-    /// Level in the tree: 0 is the root.
+    /// Level in the tree, numbered as the study numbers it: 1 is the root (the whole link as
+    /// its diameter), level `k` has `2^(k-1)` circles.
     pub level: u32,
     /// Whether this circle touches an obstacle.
     pub hit: bool,
 }
 
-/// `HALF[k] = 2^-(k+1)`: the half-length of a level-`k` circle's sub-segment, per unit of link
-/// length.
-const HALF: [f64; CircleTree::MAX_DEPTH as usize + 2] = {
-    let mut t = [0.5; CircleTree::MAX_DEPTH as usize + 2];
+/// A circle-tree depth outside `1..=`[`CircleTree::MAX_DEPTH`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+#[error(
+    "circle-tree depth {depth} is not allowed: the depth counts levels from 1 (depth 1 is the \
+     root circle alone, depth d has 2^(d-1) leaves per link), allowed 1 to {max}",
+    max = CircleTree::MAX_DEPTH
+)]
+pub struct DepthError {
+    /// The depth asked for.
+    pub depth: u32,
+}
+
+/// `HALF[k] = 2^-(k+1)`: the half-length of a circle's sub-segment at internal index `k` (level
+/// `k + 1`: index 0 is the root), per unit of link length. The descent works with these 0-based
+/// indices; the public API numbers levels from 1.
+const HALF: [f64; CircleTree::MAX_DEPTH as usize + 1] = {
+    let mut t = [0.5; CircleTree::MAX_DEPTH as usize + 1];
     let mut k = 1;
     while k < t.len() {
         t[k] = t[k - 1] * 0.5;
@@ -47,11 +62,12 @@ enum TreeObstacle {
 
 /// The circle-tree back end: a hierarchy of bounding circles over every link, written by hand.
 ///
-/// For a link of length `L` from `a` to `b` (with the arm's link radius `r`), the level-`k`
-/// circles are the `2^k` circles whose diameters are the `2^k` equal sub-segments of `[a, b]`,
-/// each grown by `r`: radius `L / 2^(k+1) + r`. Level 0 (the root) has the whole link as its
-/// diameter; each circle's two children have its two halves as theirs; the leaves sit at level
-/// `depth` (depth 0: the root is the leaf). A link hits an obstacle iff some **leaf** circle
+/// Levels and depth are numbered as the study numbers them, from 1. For a link of length `L`
+/// from `a` to `b` (with the arm's link radius `r`), the level-`k` circles are the `2^(k-1)`
+/// circles whose diameters are the `2^(k-1)` equal sub-segments of `[a, b]`, each grown by `r`:
+/// radius `L / 2^k + r`. Level 1 (the root) has the whole link as its diameter; each circle's two
+/// children have its two halves as theirs; the leaves sit at level `depth` (depth 1: the root is
+/// the leaf; the default, the study's depth 4, has 8 leaves of radius `L/16 + r`). A link hits an obstacle iff some **leaf** circle
 /// touches it (closed sets: touching counts). The leaves are found by a depth-first descent
 /// that enters only circles that touch the obstacle (stackless: it walks the implicit binary
 /// tree by level and index); circles are computed on the fly from the segment, so a query
@@ -66,13 +82,13 @@ enum TreeObstacle {
 ///
 /// # Guarantee
 /// The tree never misses a real contact, and it reports a link-obstacle contact only when the
-/// link (capsule) is within [`margin`](Self::margin)`(L) = L / 2^(depth+1)` (plus
+/// link (capsule) is within [`margin`](Self::margin)`(L) = L / 2^depth` (plus
 /// [`SLACK`](Self::SLACK)) of the obstacle. *Proof.* Every point of the link lies within `r` of
-/// a point of some leaf's sub-segment, hence within `L/2^(depth+1) + r` of that leaf's centre,
+/// a point of some leaf's sub-segment, hence within `L/2^depth + r` of that leaf's centre,
 /// i.e. inside the leaf; so a contact point lies in a leaf that touches the obstacle, and all
 /// its ancestors contain that leaf and touch it too, so the descent reaches it. Conversely a
-/// touching leaf has its centre on the segment and the obstacle within `L/2^(depth+1) + r` of
-/// it, so the capsule's distance to the obstacle is at most `L/2^(depth+1)`. For self-collision
+/// touching leaf has its centre on the segment and the obstacle within `L/2^depth + r` of
+/// it, so the capsule's distance to the obstacle is at most `L/2^depth`. For self-collision
 /// the same argument bounds a reported pair of links `i, j` by `margin(L_i) + margin(L_j)`.
 ///
 /// Every circle is grown by [`SLACK`](Self::SLACK) (`1e-12` m) on top of this, so that
@@ -89,35 +105,59 @@ enum TreeObstacle {
 /// // 0.02 m above the link lying along +x.
 /// let disc = Circle::new(Point2::new(0.3, 0.12), 0.1)?;
 /// let world = World::new(arm, vec![Obstacle::Circle(disc)]);
-/// let coarse = CircleTree::new(world.clone(), 2); // margin 1/8 m: a (false) hit
-/// let fine = CircleTree::new(world, CircleTree::DEFAULT_DEPTH); // margin 1/32 m: a hit still
-/// let finer = CircleTree::new(fine.world().clone(), 6); // margin 1/128 m: free
+/// let coarse = CircleTree::new(world.clone(), 3)?; // margin 1/8 m: a (false) hit
+/// let fine = CircleTree::new(world, CircleTree::DEFAULT_DEPTH)?; // margin 1/16 m: a hit still
+/// let finer = CircleTree::new(fine.world().clone(), 7)?; // margin 1/128 m: free
 /// assert!(coarse.collides(&[0.0]));
 /// assert!(fine.collides(&[0.0]));
 /// assert!(!finer.collides(&[0.0]));
 /// assert!(finer.margin(1.0) < 0.02);
+/// // Depth 0 does not exist: the root alone is depth 1.
+/// assert!(CircleTree::new(finer.world().clone(), 0).is_err());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone)]
 pub struct CircleTree {
     world: World,
+    /// The public depth (`>= 1`).
     depth: u32,
+    /// The leaves' internal (0-based) level index: `depth - 1`.
+    leaf: u32,
     obstacles: Vec<TreeObstacle>,
 }
 
 impl CircleTree {
-    /// The default depth.
+    /// The default depth, the study's: 4 levels, 8 leaves per link of radius `L/16 + r`, margin
+    /// `L/16`.
     pub const DEFAULT_DEPTH: u32 = 4;
 
-    /// The deepest tree: deeper requests are clamped to it (`2^30` leaves per link).
-    pub const MAX_DEPTH: u32 = 30;
+    /// The deepest tree (`2^30` leaves per link); deeper requests are refused.
+    pub const MAX_DEPTH: u32 = 31;
 
     /// How much every circle is grown beyond its geometric radius, in metres, so that rounding
     /// never loses an exact tangent contact.
     pub const SLACK: f64 = 1e-12;
 
-    /// A tree back end of the given depth over `world` (clamped to [`MAX_DEPTH`](Self::MAX_DEPTH)).
-    pub fn new(world: World, depth: u32) -> Self {
+    /// A tree back end of the given depth over `world`: `depth` levels, the root (level 1)
+    /// through the leaves (level `depth`, `2^(depth-1)` per link).
+    ///
+    /// # Errors
+    /// [`DepthError`] unless `1 <= depth <= `[`MAX_DEPTH`](Self::MAX_DEPTH).
+    pub fn new(world: World, depth: u32) -> Result<Self, DepthError> {
+        if depth == 0 || depth > Self::MAX_DEPTH {
+            return Err(DepthError { depth });
+        }
+        Ok(Self::build(world, depth))
+    }
+
+    /// A tree back end of the [default depth](Self::DEFAULT_DEPTH) over `world`.
+    pub fn with_default_depth(world: World) -> Self {
+        Self::build(world, Self::DEFAULT_DEPTH)
+    }
+
+    /// [`new`](Self::new) for a depth already known to be valid.
+    fn build(world: World, depth: u32) -> Self {
+        debug_assert!((1..=Self::MAX_DEPTH).contains(&depth));
         let obstacles = world
             .obstacles()
             .iter()
@@ -138,30 +178,27 @@ impl CircleTree {
             .collect();
         Self {
             world,
-            depth: depth.min(Self::MAX_DEPTH),
+            depth,
+            leaf: depth - 1,
             obstacles,
         }
     }
 
-    /// The depth: the level of the leaves.
+    /// The depth: the number of levels, and the level of the leaves (1 = the root alone).
     pub fn depth(&self) -> u32 {
         self.depth
     }
 
     /// The over-approximation bound of this tree for a link of length `link_length`: a reported
-    /// contact is never farther than this from the link, `link_length / 2^(depth+1)` plus
-    /// [`SLACK`](Self::SLACK) (see the [type's guarantee](Self#guarantee)).
+    /// contact is never farther than this from the link, `link_length / 2^depth` plus
+    /// [`SLACK`](Self::SLACK) (see the [type's guarantee](Self#guarantee)): the leaves' radius
+    /// without the link radius.
     pub fn margin(&self, link_length: f64) -> f64 {
-        Self::margin_at(self.depth, link_length)
+        link_length * HALF[self.leaf as usize] + Self::SLACK
     }
 
-    /// [`margin`](Self::margin) for a tree of depth `depth`.
-    pub fn margin_at(depth: u32, link_length: f64) -> f64 {
-        link_length * HALF[depth.min(Self::MAX_DEPTH) as usize] + Self::SLACK
-    }
-
-    /// Every circle of level `level` (clamped to the tree's depth) of the tree of the link from
-    /// `start` to `end`, left to right, with `hit` telling whether that circle itself touches
+    /// Every circle of level `level` (1 = the root, `2^(level-1)` circles; clamped into
+    /// `1..=depth`) of the tree of the link from `start` to `end`, left to right, with `hit` telling whether that circle itself touches
     /// any obstacle. For drawing (the study's Figure 5); this one allocates.
     ///
     /// # Example
@@ -171,20 +208,20 @@ impl CircleTree {
     /// use nalgebra::Point2;
     /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
     /// let disc = Circle::new(Point2::new(0.9, 0.2), 0.1)?;
-    /// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4);
-    /// let level2 = tree.circles(Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), 2);
-    /// assert_eq!(level2.len(), 4);
-    /// assert!((level2[0].radius - 0.125).abs() < 1e-15);
-    /// assert_eq!(level2.iter().map(|c| c.hit).collect::<Vec<_>>(), [false, false, false, true]);
+    /// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4)?;
+    /// let level3 = tree.circles(Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), 3);
+    /// assert_eq!(level3.len(), 4);
+    /// assert!((level3[0].radius - 0.125).abs() < 1e-15);
+    /// assert_eq!(level3.iter().map(|c| c.hit).collect::<Vec<_>>(), [false, false, false, true]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn circles(&self, start: Point2<f64>, end: Point2<f64>, level: u32) -> Vec<TreeCircle> {
-        let level = level.min(self.depth);
+        let level = level.clamp(1, self.depth);
         let v = end - start;
         let length = v.norm();
         let r = self.world.arm().link_radius();
-        let half = HALF[level as usize];
-        (0..1u64 << level)
+        let half = HALF[level as usize - 1];
+        (0..1u64 << (level - 1))
             .map(|i| {
                 let center = start + v * ((2 * i + 1) as f64 * half);
                 let h = length * half;
@@ -225,7 +262,7 @@ impl CircleTree {
                 let s = r + radius + Self::SLACK;
                 let s2 = s * s;
                 let center = *center;
-                descend(a, v, self.depth, |c, k| {
+                descend(a, v, self.leaf, |c, k| {
                     let h2 = l2 * (HALF[k] * HALF[k]);
                     let d2 = (c - center).norm_squared();
                     // Branch-free: "certain" implies "touch", so their sum is the verdict.
@@ -241,7 +278,7 @@ impl CircleTree {
                 let length = l2.sqrt();
                 let s = r + Self::SLACK;
                 let (center, radius) = (*center, *radius);
-                descend(a, v, self.depth, |c, k| {
+                descend(a, v, self.leaf, |c, k| {
                     let h = length * HALF[k];
                     polygon_touch(c, h, h * h, s, center, radius, shape)
                 })
@@ -261,8 +298,8 @@ impl CircleTree {
         let (va, vb) = (a1 - a0, b1 - b0);
         let (la, lb) = (va.norm(), vb.norm());
         let s = 2.0 * self.world.arm().link_radius() + Self::SLACK;
-        let depth = self.depth;
-        // (level a, index a, level b, index b)
+        let depth = self.leaf;
+        // (internal level a, index a, internal level b, index b)
         let mut stack = [(0u32, 0u32, 0u32, 0u32); 2 * CircleTree::MAX_DEPTH as usize + 2];
         let mut top = 1;
         while top > 0 {
@@ -390,9 +427,9 @@ enum Touch {
     Certain,
 }
 
-/// Depth-first descent over the tree of the link from `a` along `v`: `touches(centre, level)`
-/// tests one circle. Enters only touching circles; `true` as soon as a touching leaf (level
-/// `depth`) is found or a circle is a [`Touch::Certain`] hit.
+/// Depth-first descent over the tree of the link from `a` along `v`: `touches(centre, k)` tests
+/// one circle at internal level index `k` (0 = the root). Enters only touching circles; `true` as
+/// soon as a touching leaf (index `leaf`) is found or a circle is a [`Touch::Certain`] hit.
 ///
 /// The traversal is stackless: after a miss (or after both children of a circle are done) it
 /// climbs while it is on a right child and then steps to the right sibling, so it visits exactly
@@ -401,7 +438,7 @@ enum Touch {
 fn descend(
     a: Point2<f64>,
     v: Vector2<f64>,
-    depth: u32,
+    leaf: u32,
     touches: impl Fn(Point2<f64>, usize) -> Touch,
 ) -> bool {
     // The root first, inline: most links miss most obstacles there.
@@ -409,7 +446,7 @@ fn descend(
     if root == Touch::Miss {
         return false;
     }
-    root == Touch::Certain || depth == 0 || descend_below_root(a, v, depth, touches)
+    root == Touch::Certain || leaf == 0 || descend_below_root(a, v, leaf, touches)
 }
 
 /// The part of [`descend`] below a touching root, out of line so the root test stays small.
@@ -417,16 +454,16 @@ fn descend(
 fn descend_below_root(
     a: Point2<f64>,
     v: Vector2<f64>,
-    depth: u32,
+    leaf: u32,
     touches: impl Fn(Point2<f64>, usize) -> Touch,
 ) -> bool {
-    // (level k, index i): the i-th of the 2^k circles of level k.
+    // (index k, index i): the i-th of the 2^k circles at internal level index k (level k + 1).
     let (mut k, mut i) = (1u32, 0u32);
     loop {
         let c = a + v * ((2 * i + 1) as f64 * HALF[k as usize]);
         match touches(c, k as usize) {
             Touch::Certain => return true,
-            Touch::Maybe if k == depth => return true,
+            Touch::Maybe if k == leaf => return true,
             Touch::Maybe => {
                 // Down to the left child.
                 k += 1;

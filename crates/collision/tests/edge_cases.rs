@@ -61,12 +61,12 @@ fn tangent_contact_counts_and_a_hair_off_is_free_except_for_the_tree() {
     // The link along +x from 0 to 2, the unit disc about (1, 1) touches it at (1, 0).
     let world = one_link(2.0, 0.0, vec![disc(1.0, 1.0, 1.0)]);
     assert_all(&world, &[0.0], &[hits(0, 0)], 0.0);
-    // 1 µm above: free and 1 µm of clearance for the exact back ends; the tree (margin 2/32 m)
+    // 1 µm above: free and 1 µm of clearance for the exact back ends; the tree (margin 2/16 m)
     // reports the near miss, as documented.
     let world = one_link(2.0, 0.0, vec![disc(1.0, 1.0 + 1e-6, 1.0)]);
     let exact = Exact::new(world.clone());
     let parry = Parry::new(world.clone());
-    let tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world.clone());
     assert!(!exact.collides(&[0.0]) && !parry.collides(&[0.0]));
     assert!((exact.clearance(&[0.0]) - 1e-6).abs() < 1e-12);
     assert!((parry.clearance(&[0.0]) - 1e-6).abs() < 1e-12);
@@ -142,10 +142,10 @@ fn zero_clearance_polygon_vertex() {
     let exact = Exact::new(world.clone());
     assert!(!exact.collides(&[0.0]) && !Parry::new(world.clone()).collides(&[0.0]));
     assert!((exact.clearance(&[0.0]) - 1e-7).abs() < 1e-12);
-    assert!(CircleTree::new(world.clone(), 4).collides(&[0.0]));
-    // Far enough (beyond the tree's 1/32 m margin): free everywhere.
-    let world = one_link(1.0, 0.0, vec![tri(0.05)]);
-    assert_all(&world, &[0.0], &[], 0.05);
+    assert!(CircleTree::new(world.clone(), 5).expect("depth 5").collides(&[0.0]));
+    // Far enough (beyond the default tree's 1/16 m margin): free everywhere.
+    let world = one_link(1.0, 0.0, vec![tri(0.07)]);
+    assert_all(&world, &[0.0], &[], 0.07);
 }
 
 #[test]
@@ -211,13 +211,13 @@ fn capsule_links() {
     // A rounded end cap touching a disc beyond the link's end.
     let world = one_link(1.0, 0.1, vec![disc(1.3, 0.0, 0.2)]);
     assert_all(&world, &[0.0], &[hits(0, 0)], 0.0);
-    // A square 0.05 above the capsule: free everywhere (tree margin 1/32 < 0.05).
+    // A square 0.07 above the capsule: free everywhere (default tree margin 1/16 < 0.07).
     let world = one_link(
         1.0,
         0.1,
-        vec![polygon(&[(0.2, 0.15), (0.8, 0.15), (0.8, 0.5), (0.2, 0.5)])],
+        vec![polygon(&[(0.2, 0.17), (0.8, 0.17), (0.8, 0.5), (0.2, 0.5)])],
     );
-    assert_all(&world, &[0.0], &[], 0.05);
+    assert_all(&world, &[0.0], &[], 0.07);
     // Lowered to touch the capsule's side.
     let world = one_link(
         1.0,
@@ -278,17 +278,18 @@ fn seed_scene_start_and_goal() {
 #[test]
 fn tree_circles_nest_and_cover_the_link() {
     let world = one_link(1.0, 0.05, vec![disc(0.95, 0.2, 0.16)]);
-    let tree = CircleTree::new(world, 4);
+    let tree = CircleTree::new(world, 5).expect("depth 5");
     let (a, b) = (p(0.0, 0.0), p(1.0, 0.0));
-    let root = tree.circles(a, b, 0);
+    let root = tree.circles(a, b, 1);
     assert_eq!(root.len(), 1);
     assert!((root[0].center - p(0.5, 0.0)).norm() < 1e-15);
     assert!((root[0].radius - 0.55).abs() < 1e-15);
     assert!(root[0].hit);
-    for level in 1..=4 {
+    assert_eq!(root[0].level, 1);
+    for level in 2..=5 {
         let parents = tree.circles(a, b, level - 1);
         let children = tree.circles(a, b, level);
-        assert_eq!(children.len(), 1 << level);
+        assert_eq!(children.len(), 1 << (level - 1));
         for (i, c) in children.iter().enumerate() {
             assert_eq!(c.level, level);
             let parent = parents[i / 2];
@@ -303,10 +304,10 @@ fn tree_circles_nest_and_cover_the_link() {
     // Levels beyond the depth are clamped to the leaves.
     assert_eq!(tree.circles(a, b, 9).len(), 16);
     // Only the last leaves touch the disc near the link's end.
-    let leaves = tree.circles(a, b, 4);
+    let leaves = tree.circles(a, b, 5);
     assert!(!leaves[0].hit && leaves[15].hit);
-    // Depth 0: the root is the leaf.
-    let root_only = CircleTree::new(tree.world().clone(), 0);
+    // Depth 1: the root is the leaf.
+    let root_only = CircleTree::new(tree.world().clone(), 1).expect("depth 1");
     assert!(root_only.link_hits(a, b, 0));
     assert!((root_only.margin(1.0) - 0.5).abs() < 1e-9);
 }

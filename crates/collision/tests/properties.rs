@@ -71,7 +71,7 @@ fn case() -> impl Strategy<Value = Case> {
                 any::<bool>(),
                 any::<bool>(),
                 prop::collection::vec(prop_oneof![circle(), star()], 1..7),
-                0u32..=6,
+                1u32..=7,
                 prop::collection::vec(prop::collection::vec(-PI..PI, n), 6),
             )
         })
@@ -129,8 +129,8 @@ proptest! {
     #[test]
     fn tree_is_conservative_and_tight(case in case()) {
         let Case { world, depth, configurations } = case;
-        let tree = CircleTree::new(world.clone(), depth);
-        let default_tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+        let tree = CircleTree::new(world.clone(), depth).expect("depth in range");
+        let default_tree = CircleTree::with_default_depth(world.clone());
         let parry = Parry::new(world.clone());
         let arm = world.arm();
         for q in &configurations {
@@ -150,7 +150,7 @@ proptest! {
                 // Exactly the definition: the link hits iff some leaf circle touches (`circles`
                 // flags a leaf touching any obstacle).
                 let leaves = tree.circles(link.start, link.end, tree.depth());
-                prop_assert_eq!(leaves.len(), 1usize << tree.depth());
+                prop_assert_eq!(leaves.len(), 1usize << (tree.depth() - 1));
                 prop_assert_eq!(
                     leaves.iter().any(|c| c.hit),
                     tree.link_collides(link.start, link.end)
@@ -234,7 +234,7 @@ fn random_cases_cover_every_outcome() {
             configurations,
             ..
         } = case().new_tree(&mut runner).expect("a case").current();
-        let tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+        let tree = CircleTree::with_default_depth(world.clone());
         let parry = Parry::new(world.clone());
         for q in &configurations {
             for link in world.arm().link_poses(q) {

@@ -32,7 +32,7 @@ fn main() {
         }
         state.press_enter();
         state.set_tool(Tool::Select);
-        state.maps.tree_depth = Some(3);
+        state.maps.tree_depth = Some(4);
         state.plan_now();
         state.finish_jobs();
         state.set_time(0.5);

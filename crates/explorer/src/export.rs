@@ -2,7 +2,7 @@
 
 use crate::ExplorerError;
 use crate::state::Explorer;
-use cspace_collision::{CircleTree, World};
+use cspace_collision::World;
 use cspace_map::{CspaceMap, TaskMap};
 use cspace_plot::{
     CircleOverlay, CspaceFigure, TaskspaceFigure, WorkspaceFigure, WorkspaceRect, render_png,
@@ -64,7 +64,7 @@ impl PaneSnapshot {
         let rect = WorkspaceRect::new(self.min, self.max)?;
         let mut figure = WorkspaceFigure::new(&self.world, rect, q)?;
         if let Some(depth) = self.tree_depth {
-            let tree = CircleTree::new(self.world.clone(), depth);
+            let tree = crate::maps::tree_at(self.world.clone(), depth);
             figure = figure.with_circles(CircleOverlay::from_tree(&tree, q, depth));
         }
         write(

@@ -15,7 +15,8 @@ pub enum MapBackend {
     /// 2-link arms.
     #[default]
     Exact,
-    /// The circle tree at this depth: its conservative picture.
+    /// The circle tree at this depth (numbered as the study numbers it: 1 is the root circle
+    /// alone, depth d has 2^(d-1) leaves per link): its conservative picture.
     Tree(u32),
 }
 
@@ -48,7 +49,7 @@ impl CspaceKey {
         let per_cell = match self.backend {
             MapBackend::Exact if self.is_full() => 0.05 + 0.01 * obstacles as f64,
             MapBackend::Exact => 3.0 + 3.0 * obstacles as f64 * self.fixed.len() as f64,
-            MapBackend::Tree(d) => 5.0 + 2.0 * obstacles as f64 * (d as f64 + 1.0),
+            MapBackend::Tree(d) => 5.0 + 2.0 * obstacles as f64 * d as f64,
         };
         cells * per_cell
     }
@@ -94,7 +95,16 @@ pub struct TaskView {
 pub fn map_checker(world: World, backend: MapBackend) -> Box<dyn CollisionChecker> {
     match backend {
         MapBackend::Exact => Box::new(Exact::new(world)),
-        MapBackend::Tree(depth) => Box::new(CircleTree::new(world, depth)),
+        MapBackend::Tree(depth) => Box::new(tree_at(world, depth)),
+    }
+}
+
+/// The circle tree at `depth`, clamped into `1..=`[`CircleTree::MAX_DEPTH`] (the explorer's
+/// controls only offer depths inside it).
+pub fn tree_at(world: World, depth: u32) -> CircleTree {
+    match CircleTree::new(world.clone(), depth.clamp(1, CircleTree::MAX_DEPTH)) {
+        Ok(tree) => tree,
+        Err(_) => CircleTree::with_default_depth(world),
     }
 }
 

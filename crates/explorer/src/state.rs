@@ -11,7 +11,7 @@ use crate::maps::{
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan};
 use cspace_arm::{Elbow, JointKind, wrap_angle_positive};
 use cspace_collision::{
-    Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle,
+    Circle, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle,
 };
 use cspace_map::{MapError, ProgressBar};
 use cspace_scene::Scene;
@@ -92,7 +92,7 @@ pub struct MapSettings {
     pub joints: [usize; 2],
     /// The C-space back end.
     pub backend: MapBackend,
-    /// Draw the collision-tree circles of every link at this level, if any.
+    /// Draw the collision-tree circles of every link at this level (1 = the root), if any.
     pub tree_depth: Option<u32>,
     /// Computations estimated under this many milliseconds run inside the frame; longer ones on a
     /// worker thread.
@@ -348,7 +348,7 @@ impl Explorer {
         let Some(level) = self.maps.tree_depth else {
             return Vec::new();
         };
-        let tree = CircleTree::new(self.scene.world(), level);
+        let tree = crate::maps::tree_at(self.scene.world(), level);
         self.scene
             .arm
             .link_poses(&self.q)

@@ -309,9 +309,10 @@ fn colliding_links_are_reported() {
 fn tree_circles_follow_the_chosen_level() {
     let mut app = seed();
     assert!(app.tree_circles().is_empty());
-    app.maps.tree_depth = Some(2);
+    app.maps.tree_depth = Some(3);
     let circles = app.tree_circles();
-    assert_eq!(circles.len(), 2 * 4, "4 circles per link at level 2");
+    assert_eq!(circles.len(), 2 * 4, "4 circles per link at level 3");
+    assert!(circles.iter().all(|c| c.level == 3));
     app.set_configuration(&[0.0, 0.0]);
     assert!(app.tree_circles().iter().any(|c| c.hit));
 }

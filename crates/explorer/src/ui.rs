@@ -377,12 +377,12 @@ impl ExplorerApp {
             });
         }
         let mut show_tree = st.maps.tree_depth.is_some();
-        let mut depth = st.maps.tree_depth.unwrap_or(2);
+        let mut depth = st.maps.tree_depth.unwrap_or(3);
         ui.horizontal(|ui| {
             ui.checkbox(&mut show_tree, "tree circles");
             ui.add_enabled(
                 show_tree,
-                egui::Slider::new(&mut depth, 0..=8).text("level"),
+                egui::Slider::new(&mut depth, 1..=9).text("level"),
             );
         });
         st.maps.tree_depth = show_tree.then_some(depth);
@@ -404,14 +404,14 @@ impl ExplorerApp {
         let mut backend_tree = matches!(st.maps.backend, MapBackend::Tree(_));
         let mut tree_map_depth = match st.maps.backend {
             MapBackend::Tree(d) => d,
-            MapBackend::Exact => 4,
+            MapBackend::Exact => cspace_collision::CircleTree::DEFAULT_DEPTH,
         };
         ui.horizontal(|ui| {
             ui.radio_value(&mut backend_tree, false, "exact");
             ui.radio_value(&mut backend_tree, true, "tree");
             ui.add_enabled(
                 backend_tree,
-                egui::DragValue::new(&mut tree_map_depth).range(0..=12),
+                egui::DragValue::new(&mut tree_map_depth).range(1..=13),
             )
             .on_hover_text("tree depth");
         });

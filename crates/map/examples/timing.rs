@@ -21,7 +21,7 @@ fn main() {
     .collect();
     let world = World::new(arm, obstacles);
     let exact = Exact::new(world.clone());
-    let tree = CircleTree::new(world, CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world);
     let runs: [(&str, &dyn CollisionChecker, Method); 3] = [
         ("row-interval", &exact, Method::RowInterval),
         ("per-cell exact", &exact, Method::PerCell),

@@ -136,7 +136,7 @@ fn is_exact(checker: &dyn CollisionChecker) -> bool {
 
 /// How far beyond a link (as a fraction of its length) a back end may report a contact, for
 /// known back ends: 0 for the exact ones, 1/2 for the circle tree (its contacts lie within
-/// `L / 2^(depth+1) ≤ L/2` of the link); `None` (no culling) for any other.
+/// `L / 2^depth ≤ L/2` of the link); `None` (no culling) for any other.
 fn cull_slack(checker: &dyn CollisionChecker) -> Option<f64> {
     match checker.name() {
         "exact" | "parry" => Some(0.0),

@@ -168,7 +168,7 @@ fn maps_agree_with_direct_checks_of_random_cells() {
         let links = 2 + round % 2;
         let world = random_world(&mut rng, links, round % 3 == 0, round % 4 == 0);
         let exact = Exact::new(world.clone());
-        let tree = CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH);
+        let tree = CircleTree::with_default_depth(world.clone());
         let parry = Parry::new(world);
         let n = if links == 3 { 24 } else { 96 };
         let checkers: [&dyn CollisionChecker; 3] = [&exact, &tree, &parry];
@@ -208,7 +208,7 @@ fn maps_agree_with_direct_checks_of_random_cells() {
 fn tree_map_is_conservative() {
     let world = seed_world();
     let exact = Exact::new(world.clone());
-    let tree = CircleTree::new(world, CircleTree::DEFAULT_DEPTH);
+    let tree = CircleTree::with_default_depth(world);
     let e = build(&exact, 128, None);
     let t = build(&tree, 128, None);
     assert_eq!(t.method(), Method::PerCell);
@@ -443,7 +443,7 @@ fn requests_that_cannot_be_met_are_refused() {
     let req = MapRequest::new(8).slice(0, 1, vec![0.0, 0.0, f64::NAN, 0.0]);
     assert!(matches!(build_map(&four, &req), Err(MapError::Arm(_))));
     // The row-interval method is exact: not with the tree.
-    let tree = CircleTree::new(seed_world(), 4);
+    let tree = CircleTree::with_default_depth(seed_world());
     let err = build_map(&tree, &MapRequest::new(8).method(Method::RowInterval)).expect_err("tree");
     assert!(matches!(err, MapError::MethodUnavailable { .. }));
     // Nor on a slice whose last axis is not the last joint.

@@ -159,24 +159,24 @@ fn a_free_arm_has_no_red_and_every_link_in_its_colour() {
 fn tree_circle_overlay_highlights_hit_circles() {
     let world = scene();
     let q = [FRAC_PI_2, 0.0];
-    // Two circles of link 2 at depth 1: the upper one touches the disc.
+    // Two of the four circles of link 2 at level 3: the upper one touches the disc.
     let circles = vec![
         TreeCircle {
             center: p(0.5, 0.8125),
             radius: 0.0625,
-            level: 1,
+            level: 3,
             hit: false,
         },
         TreeCircle {
             center: p(0.5, 0.9375),
             radius: 0.0625,
-            level: 1,
+            level: 3,
             hit: true,
         },
     ];
     let figure = WorkspaceFigure::new(&world, rect(), &q)
         .expect("figure")
-        .with_circles(CircleOverlay { depth: 1, circles });
+        .with_circles(CircleOverlay { depth: 3, circles });
     let img = render_rgb(&figure, 400, 400).expect("render");
     let frame = figure.frame(400, 400).expect("frame");
     let hit = palette::rgb(palette::TREE_HIT);
@@ -191,8 +191,8 @@ fn tree_circle_overlay_highlights_hit_circles() {
 fn overlay_from_the_tree_marks_the_circles_that_touch() {
     let world = scene();
     let q = [FRAC_PI_2, 0.0];
-    let tree = cspace_collision::CircleTree::new(world.clone(), 4);
-    let overlay = CircleOverlay::from_tree(&tree, &q, 3);
+    let tree = cspace_collision::CircleTree::with_default_depth(world.clone());
+    let overlay = CircleOverlay::from_tree(&tree, &q, 4);
     assert_eq!(overlay.circles.len(), 16);
     // Link 1 (the first 8) is clear of everything; link 2 runs into the disc at its far end.
     assert!(overlay.circles[..8].iter().all(|c| !c.hit));

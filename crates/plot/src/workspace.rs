@@ -52,15 +52,15 @@ impl WorkspaceRect {
 /// The circle-tree circles to overlay on the arm: those of every link at one tree depth.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CircleOverlay {
-    /// The depth the circles were taken at (for the legend).
+    /// The tree level the circles were taken at (1 = the root circles), for the legend.
     pub depth: u32,
     /// The circles; those with `hit` are highlighted.
     pub circles: Vec<TreeCircle>,
 }
 
 impl CircleOverlay {
-    /// The circles of level `depth` of every link's tree with the arm of `tree`'s world at `q`
-    /// (the depth is clamped to the tree's own).
+    /// The circles of level `depth` (1 = the root, `2^(depth-1)` per link) of every link's tree
+    /// with the arm of `tree`'s world at `q` (clamped into `1..=tree.depth()`).
     ///
     /// # Example
     /// ```
@@ -70,14 +70,14 @@ impl CircleOverlay {
     /// use nalgebra::Point2;
     /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?;
     /// let disc = Circle::new(Point2::new(1.9, 0.2), 0.1)?;
-    /// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4);
-    /// let overlay = CircleOverlay::from_tree(&tree, &[0.0, 0.0], 2);
+    /// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4)?;
+    /// let overlay = CircleOverlay::from_tree(&tree, &[0.0, 0.0], 3);
     /// assert_eq!(overlay.circles.len(), 8); // 4 per link
     /// assert!(overlay.circles.iter().any(|c| c.hit));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn from_tree(tree: &CircleTree, q: &[f64], depth: u32) -> Self {
-        let depth = depth.min(tree.depth());
+        let depth = depth.clamp(1, tree.depth());
         let circles = tree
             .world()
             .arm()
