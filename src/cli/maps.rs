@@ -1,7 +1,7 @@
 //! Building the C-space and task-space maps for the CLI.
 
-use super::common::LoadedScene;
 use super::check::tree;
+use super::common::LoadedScene;
 use super::error::{CliResult, OrBadInput, bad_input};
 use cspace_collision::{Backend, CollisionChecker, Exact, Parry, World};
 use cspace_map::{CspaceMap, MapRequest, TaskMap, TaskRequest, build_map, task_map};

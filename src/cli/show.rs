@@ -110,7 +110,11 @@ pub fn write_show_outputs(
     let mut workspace = WorkspaceFigure::new(&world, rect, q).or_bad_input()?;
     if let Some(depth) = circles {
         let depth = check_depth(depth, "--circles")?;
-        let tree = tree(world.clone(), depth.max(CircleTree::DEFAULT_DEPTH), "--circles")?;
+        let tree = tree(
+            world.clone(),
+            depth.max(CircleTree::DEFAULT_DEPTH),
+            "--circles",
+        )?;
         workspace = workspace.with_circles(CircleOverlay::from_tree(&tree, q, depth));
     }
     let colliding: Vec<usize> = workspace

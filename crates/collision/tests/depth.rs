@@ -35,7 +35,10 @@ fn leaf_counts_and_radii_at_depths_one_to_five() {
             assert_eq!(c.level, depth);
             assert!((c.radius - (bare + r)).abs() < 1e-15, "depth {depth}");
             let x = (2 * i + 1) as f64 * bare;
-            assert!((c.center - p(x, 0.0)).norm() < 1e-15, "depth {depth} leaf {i}");
+            assert!(
+                (c.center - p(x, 0.0)).norm() < 1e-15,
+                "depth {depth} leaf {i}"
+            );
         }
         // The margin is the leaves' bare radius, L/2^d.
         assert!((tree.margin(length) - bare).abs() < 1e-11, "depth {depth}");
@@ -65,7 +68,10 @@ fn depth_zero_and_too_deep_are_refused() {
     );
     assert!(CircleTree::new(w.clone(), CircleTree::MAX_DEPTH).is_ok());
     let message = DepthError { depth: 0 }.to_string();
-    assert!(message.contains("depth 0") && message.contains("allowed 1 to"), "{message}");
+    assert!(
+        message.contains("depth 0") && message.contains("allowed 1 to"),
+        "{message}"
+    );
 }
 
 /// Whether the leaf circle of centre `c` and radius `leaf` touches the disc, with the touching

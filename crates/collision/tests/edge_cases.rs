@@ -142,7 +142,11 @@ fn zero_clearance_polygon_vertex() {
     let exact = Exact::new(world.clone());
     assert!(!exact.collides(&[0.0]) && !Parry::new(world.clone()).collides(&[0.0]));
     assert!((exact.clearance(&[0.0]) - 1e-7).abs() < 1e-12);
-    assert!(CircleTree::new(world.clone(), 5).expect("depth 5").collides(&[0.0]));
+    assert!(
+        CircleTree::new(world.clone(), 5)
+            .expect("depth 5")
+            .collides(&[0.0])
+    );
     // Far enough (beyond the default tree's 1/16 m margin): free everywhere.
     let world = one_link(1.0, 0.0, vec![tri(0.07)]);
     assert_all(&world, &[0.0], &[], 0.07);

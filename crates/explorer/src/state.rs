@@ -10,9 +10,7 @@ use crate::maps::{
 };
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan};
 use cspace_arm::{Elbow, JointKind, wrap_angle_positive};
-use cspace_collision::{
-    Circle, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle,
-};
+use cspace_collision::{Circle, CollisionChecker, Exact, Hit, Obstacle, Polygon, TreeCircle};
 use cspace_map::{MapError, ProgressBar};
 use cspace_scene::Scene;
 use nalgebra::{Point2, Vector2};
