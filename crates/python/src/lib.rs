@@ -49,19 +49,21 @@ fn build_checker(
     let depth = match depth {
         None => CircleTree::DEFAULT_DEPTH,
         Some(d) => u32::try_from(d)
-            .map_err(|_| value_error(format!("depth: {d}: allowed 0 to {MAX_DEPTH}")))?,
+            .map_err(|_| value_error(format!("depth: {d}: allowed 1 to {MAX_DEPTH}")))?,
     };
     let kind: Backend = backend
         .parse()
         .map_err(|e: String| value_error(format!("backend: {e}")))?;
-    if depth > MAX_DEPTH {
+    if depth == 0 || depth > MAX_DEPTH {
         return Err(value_error(format!(
-            "depth: {depth} is too deep: allowed 0 to {MAX_DEPTH}"
+            "depth: {depth}: allowed 1 to {MAX_DEPTH} (depth 1 is the root circle alone, depth d has 2^(d-1) leaves per link)"
         )));
     }
     let world = scene.world();
     Ok(match kind {
-        Backend::Tree => Box::new(CircleTree::new(world, depth)),
+        Backend::Tree => Box::new(
+            CircleTree::new(world, depth).map_err(|e| value_error(format!("depth: {e}")))?,
+        ),
         Backend::Exact => Box::new(Exact::new(world)),
         Backend::Parry => Box::new(Parry::new(world)),
     })
@@ -85,8 +87,8 @@ fn seed_arg(value: i128, arg: &str) -> PyResult<u64> {
 /// Most angles `Scene.sample` draws at once (1 GiB of float64).
 const MAX_SAMPLE_ANGLES: usize = 1 << 27;
 
-/// Largest circle-tree depth accepted.
-const MAX_DEPTH: u32 = 20;
+/// Largest circle-tree depth accepted (`2^20` leaves per link), as on the command line.
+const MAX_DEPTH: u32 = 21;
 
 /// Largest C-space map resolution accepted per axis.
 const MAX_RESOLUTION: usize = 1 << 15;

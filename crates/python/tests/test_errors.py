@@ -143,6 +143,7 @@ def test_collides_many_equals_a_loop(seed):
     [
         (lambda s: s.checker("bullet"), "backend.*bullet"),
         (lambda s: s.checker("tree", depth=-1), "depth"),
+        (lambda s: s.checker("tree", depth=0), "depth"),
         (lambda s: s.checker("tree", depth=99), "depth"),
         (lambda s: s.cspace_map(resolution=1), "resolution"),
         (lambda s: s.cspace_map(resolution=-5), "resolution"),
