@@ -46,7 +46,7 @@ fn per_configuration(c: &mut Criterion) {
             let qs = configurations(&world, 7);
             let checker: Box<dyn CollisionChecker> = match name {
                 "exact" => Box::new(Exact::new(world)),
-                "tree" => Box::new(CircleTree::new(world, CircleTree::DEFAULT_DEPTH)),
+                "tree" => Box::new(CircleTree::with_default_depth(world)),
                 _ => Box::new(Parry::new(world)),
             };
             let collisions = qs.iter().filter(|q| checker.collides(q)).count();

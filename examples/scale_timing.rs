@@ -30,7 +30,7 @@ fn main() {
         let qs: Vec<Vec<f64>> = (0..256).map(|_| space.sample(&mut rng)).collect();
         let checkers: Vec<Box<dyn CollisionChecker>> = vec![
             Box::new(Exact::new(world.clone())),
-            Box::new(CircleTree::new(world.clone(), CircleTree::DEFAULT_DEPTH)),
+            Box::new(CircleTree::with_default_depth(world.clone())),
             Box::new(Parry::new(world)),
         ];
         rows.push((n, qs, checkers, [f64::INFINITY; 3]));

@@ -76,7 +76,7 @@ fn case(n: usize) -> impl Strategy<Value = Case> {
                 any::<bool>(),
                 any::<bool>(),
                 any::<u64>(),
-                0u32..=6,
+                1u32..=7,
                 prop::collection::vec(prop::collection::vec(-PI..PI, links), 8),
             )
         })
@@ -134,7 +134,7 @@ fn check_case(case: &Case) -> Result<usize, TestCaseError> {
         configurations,
     } = case;
     prop_assert!(world.broad_phase().uses_hierarchy());
-    let tree = CircleTree::new(world.clone(), *depth);
+    let tree = CircleTree::new(world.clone(), *depth).expect("depth in range");
     let exact = Exact::new(world.clone());
     let parry = Parry::new(world.clone());
     let arm = world.arm();
