@@ -31,7 +31,8 @@ pub struct MapArgs {
     /// picture) or parry.
     #[arg(long, default_value = "exact")]
     pub backend: Backend,
-    /// Depth of the circle tree (with --backend tree).
+    /// Depth of the circle tree (with --backend tree), numbered as the study numbers it: 1 is the
+    /// root circle alone, depth d has 2^(d-1) leaves per link (1 to 21; default 4, 8 leaves).
     #[arg(long, default_value_t = CircleTree::DEFAULT_DEPTH)]
     pub depth: u32,
     /// For arms of more than 2 joints: the two joints on the axes (default 0,1).

@@ -26,7 +26,8 @@ use std::time::{Duration, Instant};
 /// What to measure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CollisionBenchRequest {
-    /// Tree depths, study numbering (depth 1 = the root circle alone, `2^(d-1)` leaves).
+    /// Tree depths, study numbering (depth 1 = the root circle alone, `2^(d-1)` leaves), each
+    /// clamped into `1..=`[`CircleTree::MAX_DEPTH`].
     pub depths: Vec<u32>,
     /// Random configurations (uniform over the joint space).
     pub samples: usize,
@@ -114,9 +115,12 @@ impl CollisionBench {
     }
 }
 
-/// A tree at `depth` in study numbering (1 = root alone).
+/// A tree at `depth` (1 = root alone), clamped into `1..=`[`CircleTree::MAX_DEPTH`].
 fn tree_at(world: World, depth: u32) -> CircleTree {
-    CircleTree::new(world, depth.saturating_sub(1))
+    match CircleTree::new(world.clone(), depth.clamp(1, CircleTree::MAX_DEPTH)) {
+        Ok(tree) => tree,
+        Err(_) => CircleTree::with_default_depth(world),
+    }
 }
 
 /// Configurations per timed chunk.

@@ -2,7 +2,7 @@
 //! or a slice through two joints; and the task-space map) and how they are requested from
 //! `cspace-map`, on the UI thread when they are cheap, on a worker thread otherwise.
 
-use cspace_collision::{Backend, Exact, World};
+use cspace_collision::{Backend, CircleTree, Exact, World};
 use cspace_map::{CspaceMap, MapError, MapRequest, Progress, ProgressBar, TaskMap, TaskRequest};
 use nalgebra::Point2;
 use std::sync::OnceLock;
@@ -40,7 +40,7 @@ impl CspaceKey {
             Backend::Exact => 3.0 + 3.0 * obstacles as f64 * self.fixed.len() as f64,
             Backend::Parry if self.is_full() => 0.5 + 0.1 * obstacles as f64,
             Backend::Parry => 30.0 + 30.0 * obstacles as f64 * self.fixed.len() as f64,
-            Backend::Tree { depth } => 5.0 + 2.0 * obstacles as f64 * (depth as f64 + 1.0),
+            Backend::Tree { depth } => 5.0 + 2.0 * obstacles as f64 * depth as f64,
         };
         cells * per_cell
     }
@@ -80,6 +80,15 @@ pub struct TaskView {
     pub map: TaskMap,
     /// Milliseconds the computation took.
     pub millis: f64,
+}
+
+/// The circle tree at `depth`, clamped into `1..=`[`CircleTree::MAX_DEPTH`] (the explorer's
+/// controls only offer depths inside it).
+pub fn tree_at(world: World, depth: u32) -> CircleTree {
+    match CircleTree::new(world.clone(), depth.clamp(1, CircleTree::MAX_DEPTH)) {
+        Ok(tree) => tree,
+        Err(_) => CircleTree::with_default_depth(world),
+    }
 }
 
 /// Computes the C-space grid `key` of `world` with `cspace-map`'s fastest method for it

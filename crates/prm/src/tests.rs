@@ -1049,7 +1049,7 @@ fn certified_edges_use_the_checkers_own_clearances() {
 #[test]
 fn a_checker_without_clearances_cannot_certify() {
     let world = seed_world(AngleConvention::Absolute, 0.0);
-    let tree = cspace_collision::CircleTree::new(world, 4);
+    let tree = cspace_collision::CircleTree::with_default_depth(world);
     let err = MotionValidator::new(&tree, EdgeMode::Certified)
         .err()
         .expect("the tree has no clearances");
