@@ -18,6 +18,7 @@ const TARGETS: &[&str] = &[
     "taskspace-sweep.png",
     "cspace.pgm",
     "taskspace.pgm",
+    "cspace.npy",
     "map.json",
 ];
 
@@ -105,6 +106,25 @@ enum Origin {
     New,
 }
 
+/// The shape of a whole uint8 `.npy` (format 1.0) as its header writes it, e.g. `(96, 96)`;
+/// `None` if the file is cut short or not such a file.
+fn npy_shape(bytes: &[u8]) -> Option<String> {
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return None;
+    }
+    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(bytes.get(10..10 + header_len)?).ok()?;
+    let shape = &header[header.find("'shape': ")? + 9..];
+    let shape = &shape[..shape.find(')')? + 1];
+    let cells: usize = shape
+        .trim_matches(|c| c == '(' || c == ')')
+        .split(',')
+        .filter(|d| !d.trim().is_empty())
+        .map(|d| d.trim().parse::<usize>().ok())
+        .product::<Option<usize>>()?;
+    (bytes.len() == 10 + header_len + cells).then(|| shape.to_string())
+}
+
 /// Checks every file in `dir`: targets are old or whole (a new cspace.pgm and map.json of
 /// resolution `n`); temporary files (allowed only when `temps_ok`) are never named like a
 /// target. Returns the problems and the origin of each old-or-new target.
@@ -152,6 +172,17 @@ fn audit(dir: &Path, n: usize, temps_ok: bool) -> (Vec<String>, Vec<(String, Ori
                 }
                 Err(e) => {
                     wrong.push(format!("partial taskspace.pgm: {e}"));
+                    continue;
+                }
+            },
+            "cspace.npy" => match npy_shape(&bytes) {
+                Some(shape) if shape == format!("({n}, {n})") => Origin::New,
+                Some(shape) => {
+                    wrong.push(format!("cspace.npy of shape {shape}"));
+                    continue;
+                }
+                None => {
+                    wrong.push("partial cspace.npy".into());
                     continue;
                 }
             },
