@@ -239,3 +239,23 @@ def test_rrt_grid_and_lost_tasks_are_rows(tmp_path, monkeypatch):
         assert r["solved"] == "True", r["error"]
         if r["seed"] == "1":
             assert float(r["length"]) == want[r["planner"]].length, r["planner"]
+
+
+def test_a_signal_whose_interrupt_was_swallowed_still_stops_the_campaign(tmp_path, monkeypatch):
+    """The handler's KeyboardInterrupt can land in a weakref callback or a destructor, where
+    Python swallows it; the recorded signal then stops the campaign after the next row, and the
+    finished rows are kept."""
+    from distributed import Client, LocalCluster
+
+    import cspace.campaign as campaign_module
+
+    monkeypatch.setattr(campaign_module, "_signals", [signal.SIGINT])
+    out = tmp_path / "stopped.csv"
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        with pytest.raises(KeyboardInterrupt):
+            campaign_module.run_campaign(
+                [SEED], ["prm"], [150], list(range(1, 41)), out, client, {"k": 6})
+    rows = read_rows(out)
+    assert 1 <= len(rows) < 40
+    assert all(r["solved"] == "True" for r in rows)

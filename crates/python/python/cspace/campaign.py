@@ -242,6 +242,11 @@ def run_campaign(
                 done += 1
                 if progress:
                     progress(done, len(jobs))
+                if _signals:
+                    # `main`'s handler raises KeyboardInterrupt where the signal lands; where
+                    # that is a weakref callback or a destructor, Python swallows it ("Exception
+                    # ignored in ..."), so the signal is also recorded and acted on here.
+                    raise KeyboardInterrupt(_signals[0])
     finally:
         try:
             if partial.exists():
@@ -328,11 +333,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     code = 0
     # Ctrl-C and SIGTERM (a batch system's timeout) stop the campaign and keep the finished rows,
     # also when the shell started it with SIGINT ignored (a background job).
+    _signals.clear()
     previous = {sig: signal.signal(sig, _interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         rows = run_campaign(
             args.scenes, planners, samples, seeds, args.out, client, options, progress
         )
+        if _signals:
+            # Interrupted after the last run, or the KeyboardInterrupt was swallowed: every row is
+            # written, but the exit status still says what happened.
+            raise KeyboardInterrupt(_signals[0])
         print(f"wrote {rows} rows to {args.out}", file=sys.stderr)
     except KeyboardInterrupt as e:
         sig = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
@@ -347,7 +357,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     return code
 
 
+# The signals `main`'s handler received (SIGINT, SIGTERM), first first.
+_signals: list = []
+
+
 def _interrupt(signum, frame):
+    _signals.append(signum)
     raise KeyboardInterrupt(signum)
 
 
