@@ -13,6 +13,10 @@
 //!   box covers a large area that the link itself does not. A verdict stops at the first contact;
 //!   distances are searched nearest box first, pruning every box whose lower bound is no better
 //!   than the best distance so far.
+//! - Above [`BroadPhase::GRID_MIN`] obstacles, verdict queries (which obstacles may touch a
+//!   link) go to a uniform grid of about one obstacle per cell instead (`grid.rs`): a link that
+//!   touches nothing costs the rows of cells along it rather than the hierarchy's nodes along
+//!   its strip and their ancestors. Distance queries stay with the hierarchy.
 //! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
 //!   the tests it saves (a disc test is one closed-form distance, as cheap as a box test), so the
 //!   obstacles are kept in a flat list sorted by their distance from the arm's base, and a link
@@ -57,6 +61,7 @@
 //! ```
 
 use crate::Obstacle;
+use crate::grid::Grid;
 use crate::hierarchy::{CBox, Hierarchy, Segment};
 use nalgebra::{Point2, Vector2};
 
@@ -73,6 +78,8 @@ pub struct BroadPhase {
     by_gap: Vec<(f64, u32)>,
     /// The hierarchy, above `FLAT_MAX` obstacles.
     bvh: Option<Hierarchy>,
+    /// The grid for verdict queries, above `GRID_MIN` obstacles.
+    grid: Option<Grid>,
     /// The hair every test is grown by.
     eps: f64,
 }
@@ -82,6 +89,7 @@ impl std::fmt::Debug for BroadPhase {
         f.debug_struct("BroadPhase")
             .field("obstacles", &self.boxes.len())
             .field("hierarchy", &self.bvh.is_some())
+            .field("grid", &self.grid.is_some())
             .finish()
     }
 }
@@ -89,6 +97,10 @@ impl std::fmt::Debug for BroadPhase {
 impl BroadPhase {
     /// At most this many obstacles are kept as a flat list rather than a hierarchy.
     pub const FLAT_MAX: usize = 16;
+
+    /// Above this many obstacles, verdict queries use a uniform grid rather than the hierarchy
+    /// (distance queries keep the hierarchy).
+    pub const GRID_MIN: usize = 64;
 
     /// The broad phase over `obstacles` for an arm based at `base`.
     pub fn new(base: Point2<f64>, obstacles: &[Obstacle]) -> Self {
@@ -114,12 +126,17 @@ impl BroadPhase {
             })
             .collect();
         by_gap.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let cboxes: Vec<CBox> = boxes
+            .iter()
+            .map(|&(lo, hi)| CBox::from_corners(lo, hi))
+            .collect();
         let bvh = if obstacles.len() > Self::FLAT_MAX {
-            let cboxes: Vec<CBox> = boxes
-                .iter()
-                .map(|&(lo, hi)| CBox::from_corners(lo, hi))
-                .collect();
             Hierarchy::new(&cboxes)
+        } else {
+            None
+        };
+        let grid = if obstacles.len() > Self::GRID_MIN {
+            Grid::new(&cboxes)
         } else {
             None
         };
@@ -128,6 +145,7 @@ impl BroadPhase {
             boxes,
             by_gap,
             bvh,
+            grid,
             eps,
         }
     }
@@ -166,6 +184,9 @@ impl BroadPhase {
         mut visit: impl FnMut(usize) -> bool,
     ) -> bool {
         let reach = radius + self.eps;
+        if let Some(grid) = &self.grid {
+            return grid.near_segment(a, b, reach, visit);
+        }
         match &self.bvh {
             None => {
                 // A segment's farthest point from the base is one of its ends: an obstacle at

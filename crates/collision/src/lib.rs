@@ -36,6 +36,7 @@ mod broad;
 pub mod convert;
 mod exact;
 pub mod geometry;
+mod grid;
 mod hierarchy;
 mod parry;
 mod polygon;
