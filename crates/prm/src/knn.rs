@@ -257,8 +257,8 @@ impl KdTree {
             // is 2π − (h − l) − e.
             let mut s = 0.0;
             for ((&x, &l), &h) in q.iter().zip(lo).zip(hi) {
-                let e = (l - x).max(0.0) + (x - h).max(0.0);
-                let d = e.min(TAU - (h - l) - e);
+                let e = max0(l - x) + max0(x - h);
+                let d = min_finite(e, TAU - (h - l) - e);
                 s += d * d;
             }
             return s;
@@ -304,7 +304,7 @@ impl KdTree {
             if w {
                 for (acc, &p) in block.iter_mut().zip(column) {
                     let d = (p - x).abs();
-                    let d = d.min(TAU - d);
+                    let d = min_finite(d, TAU - d);
                     *acc += d * d;
                 }
             } else {
@@ -347,6 +347,20 @@ impl KdTree {
             self.search(second, s);
         }
     }
+}
+
+/// The smaller of `a` and `b`, which are numbers here (canonical angles and their differences):
+/// a plain comparison, which compiles to one `minpd` where `f64::min`'s NaN rule adds three
+/// instructions to every point and axis of a leaf scan. Equal to `a.min(b)` for numbers.
+#[inline(always)]
+fn min_finite(a: f64, b: f64) -> f64 {
+    if b < a { b } else { a }
+}
+
+/// `a.max(0.0)` for a number `a`, by a plain comparison (see [`min_finite`]).
+#[inline(always)]
+fn max0(a: f64) -> f64 {
+    if a > 0.0 { a } else { 0.0 }
 }
 
 /// Wraps the angles of the wrapping axes into `[0, 2π)`, as [`JointSpace::canonicalize`]
