@@ -32,8 +32,10 @@
 use crate::hierarchy::{CBox, Hierarchy, Segment};
 use nalgebra::Point2;
 
-/// Obstacles per cell the grid aims at: fewer cells to step through along a link, more
-/// (cheap, four at a time) box tests per cell.
+/// Obstacles per cell the grid aims at: fewer rows and cells to step through along a link
+/// against more (cheap: one projection each) box tests per cell. 1, 2, 4 and 8 were tried on the
+/// scale bench's 10 000 discs; 2 and 4 cost the least (instructions and mispredicted branches,
+/// counted by `valgrind --tool=callgrind --branch-sim=yes`).
 const OBSTACLES_PER_CELL: f64 = 2.0;
 
 /// Most cells per obstacle (the grid's memory, with its cells per axis also bounded).
@@ -83,6 +85,11 @@ impl Grid {
         }
         let n = boxes.len() as f64;
         let (w, h) = (hi.x - lo.x, hi.y - lo.y);
+        if !(w.is_finite() && h.is_finite()) {
+            // Centres so far apart that their spread overflows: no grid (the broad phase keeps
+            // its hierarchy for every query).
+            return None;
+        }
         // About one obstacle per cell over the centres' bounds; a degenerate (flat) spread gets
         // cells along its long side. Bounded per axis, and the cell count by the obstacles.
         let side = w.max(h);
@@ -322,6 +329,16 @@ mod tests {
         // The extras (near the line beyond the segment's ends) are a small share.
         assert!(checked > 10_000, "{checked}");
         assert!(extra * 5 < checked, "{extra} extra against {checked}");
+    }
+
+    #[test]
+    fn centres_whose_spread_overflows_make_no_grid() {
+        let far = |x: f64| CBox {
+            c: Point2::new(x, 0.0),
+            h: nalgebra::Vector2::new(1.0, 1.0),
+        };
+        assert!(Grid::new(&[far(-1e308), far(1e308)]).is_none());
+        assert!(Grid::new(&[far(-1e300), far(1e300)]).is_some());
     }
 
     #[test]
