@@ -14,7 +14,7 @@
 //!   distances are searched nearest box first, pruning every box whose lower bound is no better
 //!   than the best distance so far.
 //! - Above [`BroadPhase::GRID_MIN`] obstacles, verdict queries (which obstacles may touch a
-//!   link) go to a uniform grid of about one obstacle per cell instead (`grid.rs`): a link that
+//!   link) go to a uniform grid of about two obstacles per cell instead (`grid.rs`): a link that
 //!   touches nothing costs the rows of cells along it rather than the hierarchy's nodes along
 //!   its strip and their ancestors. Distance queries stay with the hierarchy.
 //! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
