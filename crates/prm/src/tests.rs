@@ -517,19 +517,20 @@ fn seed_plan_json(seed: u64, planner: Planner) -> (Vec<u8>, Vec<u8>) {
         &Smoothing::default(),
     )
     .expect("plan");
+    let (roadmap, report) = timeless_bytes(&result, planner.name(), AngleConvention::Absolute);
+    (report, roadmap)
+}
+
+/// A plan's saved roadmap bytes and its path report (JSON) with the times zeroed: times differ
+/// run to run, everything else must not.
+fn timeless_bytes(result: &Plan, planner: &str, convention: AngleConvention) -> (Vec<u8>, Vec<u8>) {
     let mut roadmap = Vec::new();
     result.roadmap.save(&mut roadmap).expect("save");
-    let mut report = PathReport::new(
-        planner.name(),
-        AngleConvention::Absolute,
-        &result.path,
-        result.stats,
-    );
-    // Times differ run to run; everything else must not.
+    let mut report = PathReport::new(planner, convention, &result.path, result.stats);
     report.stats.build_ms = 0.0;
     report.stats.query_ms = 0.0;
     report.stats.smooth_ms = 0.0;
-    (serde_json::to_vec(&report).expect("json"), roadmap)
+    (roadmap, serde_json::to_vec(&report).expect("json"))
 }
 
 #[test]
@@ -561,18 +562,7 @@ fn plan_bytes_on(
     let result = pool
         .install(|| plan5(&exact, params, start, goal, &Smoothing::default()))
         .expect("plan");
-    let mut roadmap = Vec::new();
-    result.roadmap.save(&mut roadmap).expect("save");
-    let mut report = PathReport::new(
-        params.planner.name(),
-        world.arm().convention(),
-        &result.path,
-        result.stats,
-    );
-    report.stats.build_ms = 0.0;
-    report.stats.query_ms = 0.0;
-    report.stats.smooth_ms = 0.0;
-    (roadmap, serde_json::to_vec(&report).expect("json"))
+    timeless_bytes(&result, params.planner.name(), world.arm().convention())
 }
 
 #[test]
@@ -1586,18 +1576,7 @@ fn seed_plan_with(
     let result = pool
         .install(|| plan(&exact, &SEED_START, &goal, &planning))
         .expect("plan");
-    let mut roadmap = Vec::new();
-    result.roadmap.save(&mut roadmap).expect("save");
-    let mut report = PathReport::new(
-        params.planner.name(),
-        AngleConvention::Absolute,
-        &result.path,
-        result.stats,
-    );
-    report.stats.build_ms = 0.0;
-    report.stats.query_ms = 0.0;
-    report.stats.smooth_ms = 0.0;
-    (roadmap, serde_json::to_vec(&report).expect("json"))
+    timeless_bytes(&result, params.planner.name(), AngleConvention::Absolute)
 }
 
 #[test]
