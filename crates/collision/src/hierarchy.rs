@@ -87,18 +87,10 @@ impl Segment {
     /// their projections on x, y and the segment's normal (`≤ 0` exactly when they meet).
     #[inline(always)]
     pub(crate) fn separation(&self, b: &CBox) -> f64 {
-        self.separation_from(b.c.x, b.c.y, b.h.x, b.h.y)
-    }
-
-    /// [`separation`](Self::separation) from the box of centre `(cx, cy)` and half extents
-    /// `(hx, hy)`.
-    #[inline(always)]
-    pub(crate) fn separation_from(&self, cx: f64, cy: f64, hx: f64, hy: f64) -> f64 {
-        let (dx, dy) = (self.mid.x - cx, self.mid.y - cy);
-        let gx = dx.abs() - hx - self.abs_half.x;
-        let gy = dy.abs() - hy - self.abs_half.y;
-        let gn = (self.normal.x * dx + self.normal.y * dy).abs()
-            - (hx * self.abs_normal.x + hy * self.abs_normal.y);
+        let d = self.mid - b.c;
+        let gx = d.x.abs() - b.h.x - self.abs_half.x;
+        let gy = d.y.abs() - b.h.y - self.abs_half.y;
+        let gn = self.normal.dot(&d).abs() - b.h.dot(&self.abs_normal);
         gx.max(gy).max(gn)
     }
 
@@ -259,36 +251,19 @@ impl Binary {
 /// [`Segment::separation`]; an unused slot's is large), as one mask of those within `reach`.
 #[inline(always)]
 fn wide_mask(q: &Segment, w: &Wide, reach: f64) -> u32 {
-    q.mask4(&w.cx, &w.cy, &w.hx, &w.hy, reach)
-}
-
-impl Segment {
-    /// The four boxes of centres `(cx, cy)` and half extents `(hx, hy)` whose separation from the
-    /// segment (see [`Segment::separation`]) is at most `reach`, as a mask (bit `k` for box `k`),
-    /// tested side by side with no branch per box. A box with a negative half extent never
-    /// passes (unused slots).
-    #[inline(always)]
-    pub(crate) fn mask4(
-        &self,
-        cx: &[f64; 4],
-        cy: &[f64; 4],
-        hx: &[f64; 4],
-        hy: &[f64; 4],
-        reach: f64,
-    ) -> u32 {
-        let mut mask = 0u32;
-        for k in 0..4 {
-            let dx = self.mid.x - cx[k];
-            let dy = self.mid.y - cy[k];
-            let gx = dx.abs() - hx[k] - self.abs_half.x;
-            let gy = dy.abs() - hy[k] - self.abs_half.y;
-            let gn = (self.normal.x * dx + self.normal.y * dy).abs()
-                - (hx[k] * self.abs_normal.x + hy[k] * self.abs_normal.y);
-            let sep = gx.max(gy).max(gn);
-            mask |= u32::from((sep <= reach) & (hx[k] >= 0.0)) << k;
-        }
-        mask
+    let mut mask = 0u32;
+    for k in 0..WIDE {
+        let dx = q.mid.x - w.cx[k];
+        let dy = q.mid.y - w.cy[k];
+        let gx = dx.abs() - w.hx[k] - q.abs_half.x;
+        let gy = dy.abs() - w.hy[k] - q.abs_half.y;
+        let gn = (q.normal.x * dx + q.normal.y * dy).abs()
+            - (w.hx[k] * q.abs_normal.x + w.hy[k] * q.abs_normal.y);
+        // An unused slot (negative extent) never passes.
+        let sep = gx.max(gy).max(gn);
+        mask |= u32::from((sep <= reach) & (w.hx[k] >= 0.0)) << k;
     }
+    mask
 }
 
 impl Hierarchy {
