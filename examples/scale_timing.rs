@@ -1,7 +1,10 @@
 //! Quick timing of one configuration check on the scale bench's generated scenes (see
 //! `benches/scale.rs`), robust to a loaded machine: the best of many short rounds (256
 //! configurations each), the scenes interleaved round by round so that every count sees the
-//! same load. For tuning; the figures to quote come from the criterion bench.
+//! same load. Each round runs its 256 configurations twice and times the second pass: like the
+//! criterion bench, which measures one scene at a time, it times a check whose scene is in the
+//! caches, not one that the other scenes of the round (100 000 discs take some 20 MB) have just
+//! evicted. For tuning; the figures to quote come from the criterion bench.
 //!
 //! `cargo run --release --example scale_timing -- [ROUNDS] [COUNT...]`
 
@@ -38,6 +41,12 @@ fn main() {
     for _ in 0..rounds {
         for (_, qs, checkers, best) in rows.iter_mut() {
             for (b, c) in best.iter_mut().zip(checkers.iter()) {
+                // The warm-up pass.
+                let mut hits = 0usize;
+                for q in qs.iter() {
+                    hits += usize::from(c.collides(black_box(q)));
+                }
+                black_box(hits);
                 let t = Instant::now();
                 let mut hits = 0usize;
                 for q in qs.iter() {

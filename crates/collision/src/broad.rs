@@ -17,6 +17,13 @@
 //!   link) go to a uniform grid of about two obstacles per cell instead (`grid.rs`): a link that
 //!   touches nothing costs the rows of cells along it rather than the hierarchy's nodes along
 //!   its strip and their ancestors. Distance queries stay with the hierarchy.
+//! - The arm's first link turns about the base, so its candidates depend on its direction
+//!   alone: [`BroadPhase::pivot_table`] builds, for a link length and a reach, the interval of
+//!   directions in which the link can touch each obstacle, bucketed by direction
+//!   ([`PivotTable`], `pivot.rs`). A lookup costs one bucket whatever the obstacle count, where
+//!   the grid costs the rows along the link (√n of them). The exact and circle-tree back ends
+//!   keep one each for their first link; parry, the oracle the others are checked against,
+//!   stays on the grid.
 //! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
 //!   the tests it saves (a disc test is one closed-form distance, as cheap as a box test), so the
 //!   obstacles are kept in a flat list sorted by their distance from the arm's base, and a link
@@ -63,6 +70,7 @@
 use crate::Obstacle;
 use crate::grid::Grid;
 use crate::hierarchy::{CBox, Hierarchy, Segment};
+use crate::pivot::PivotTable;
 use nalgebra::{Point2, Vector2};
 
 /// The broad phase over a world's obstacles (how it works: the notes atop `broad.rs`).
@@ -80,6 +88,8 @@ pub struct BroadPhase {
     bvh: Option<Hierarchy>,
     /// The grid for verdict queries, above `GRID_MIN` obstacles.
     grid: Option<Grid>,
+    /// Per obstacle: its bounding circle (centre, radius), for [`pivot_table`](Self::pivot_table).
+    circles: Vec<(Point2<f64>, f64)>,
     /// The hair every test is grown by.
     eps: f64,
 }
@@ -117,13 +127,12 @@ impl BroadPhase {
             .iter()
             .map(|&(lo, hi)| (lo - grow, hi + grow))
             .collect();
-        let mut by_gap: Vec<(f64, u32)> = obstacles
+        let circles: Vec<(Point2<f64>, f64)> =
+            obstacles.iter().map(Obstacle::bounding_circle).collect();
+        let mut by_gap: Vec<(f64, u32)> = circles
             .iter()
             .enumerate()
-            .map(|(o, obstacle)| {
-                let (c, r) = obstacle.bounding_circle();
-                ((c - base).norm() - r - eps, o as u32)
-            })
+            .map(|(o, &(c, r))| ((c - base).norm() - r - eps, o as u32))
             .collect();
         by_gap.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let cboxes: Vec<CBox> = boxes
@@ -146,6 +155,7 @@ impl BroadPhase {
             by_gap,
             bvh,
             grid,
+            circles,
             eps,
         }
     }
@@ -208,6 +218,48 @@ impl BroadPhase {
             }
             Some(bvh) => bvh.near_segment(&Segment::new(a, b), reach, visit),
         }
+    }
+
+    /// The table of the obstacles a link of length at most `length` turning about the base can
+    /// touch, grown by `radius`, by the link's direction (see [`PivotTable`]): for the first link
+    /// of an arm based at the broad phase's base, whose candidates it finds in one lookup rather
+    /// than along the link's cells. `O(n log n)` to build, about two intervals per obstacle within
+    /// reach.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_collision::{BroadPhase, Circle, Obstacle};
+    /// use nalgebra::Point2;
+    ///
+    /// // Discs on a ring of radius 0.4 about the base, 5° apart.
+    /// let discs: Vec<Obstacle> = (0..72)
+    ///     .map(|k| {
+    ///         let a = (5.0 * k as f64).to_radians();
+    ///         let c = Point2::new(0.4 * a.cos(), 0.4 * a.sin());
+    ///         Obstacle::Circle(Circle::new(c, 0.01).unwrap())
+    ///     })
+    ///     .collect();
+    /// let broad = BroadPhase::new(Point2::origin(), &discs);
+    /// let table = broad.pivot_table(0.5, 0.0);
+    /// let near = |deg: f64| {
+    ///     let (s, c) = deg.to_radians().sin_cos();
+    ///     let mut found = Vec::new();
+    ///     table.for_each_near(Point2::new(0.5 * c, 0.5 * s), |o| {
+    ///         found.push(o);
+    ///         false
+    ///     });
+    ///     found
+    /// };
+    /// assert_eq!(near(10.0), vec![2]); // straight through disc 2
+    /// assert!(near(12.5).is_empty()); // between discs 2 and 3
+    /// // A link too short to reach the ring touches nothing.
+    /// assert!(broad.pivot_table(0.3, 0.0).for_each_near(Point2::new(0.3, 0.0), |_| true) == false);
+    /// ```
+    pub fn pivot_table(&self, length: f64, radius: f64) -> PivotTable {
+        // Grown by the hair like every other test, the length too (a link's computed end is
+        // `length` away only up to rounding).
+        let length = length * (1.0 + 1e-12) + self.eps;
+        PivotTable::new(self.base, &self.circles, length, radius + self.eps)
     }
 
     /// Every obstacle whose box comes within `radius` of `center`, into `out` (cleared first),

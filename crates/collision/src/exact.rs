@@ -1,5 +1,6 @@
 //! The exact back end: closed-form capsule-vs-disc tests, parry for polygons.
 
+use crate::PivotTable;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
 use crate::small;
@@ -56,6 +57,9 @@ pub struct Exact {
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
     /// takes them (see `small.rs`).
     small: Option<Small>,
+    /// Worlds with a broad phase: the obstacles link 0 can touch, by its direction (it turns
+    /// about the fixed base; see [`PivotTable`]).
+    pivot: Option<PivotTable>,
 }
 
 /// A small world of discs for [`Exact::collides`]: link 0's thresholds and every disc in pairs.
@@ -157,12 +161,18 @@ impl Exact {
         let small = flat_discs
             .as_ref()
             .map(|discs| Small::new(&world, discs, radius));
+        let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
+            world
+                .broad_phase()
+                .pivot_table(world.arm().links()[0], radius)
+        });
         Self {
             world,
             polygons,
             radius,
             flat_discs,
             small,
+            pivot,
         }
     }
 
@@ -402,6 +412,22 @@ impl CollisionChecker for Exact {
             // A few discs: test them all per link, no broad phase, no dispatch per obstacle.
             for link in self.world.arm().link_poses(q) {
                 if any_disc_hit(link.start, link.end, discs) {
+                    return true;
+                }
+            }
+            return self.self_contacts(q, |_, _| true);
+        }
+        if let Some(pivot) = &self.pivot
+            && q.len() <= crate::FAST_LINKS
+        {
+            // The arm placed in one go, link 0 by its direction, the others by the broad phase.
+            let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
+            let n = self.world.arm().joint_points_into(q, &mut p);
+            if n > 0 && pivot.for_each_near(p[1], |o| self.link_hits(p[0], p[1], o)) {
+                return true;
+            }
+            for k in 1..n {
+                if self.link_contacts(p[k], p[k + 1], |_| true) {
                     return true;
                 }
             }

@@ -21,6 +21,15 @@
 //! (compressed rows: `starts[c]..starts[c + 1]` are cell `c`'s), so a row's run of cells is one
 //! slice.
 //!
+//! The cells are kept twice, in rows along `x` and in rows along `y` (the same cells with the
+//! axes swapped), and a link walks the layout whose rows it crosses fewest: a link closer to
+//! level than to upright crosses `L·|sin φ| / cell` rows along `x`, a steeper one
+//! `L·|cos φ| / cell` rows along `y`, so the rows per link fall from `0.64·L / cell` on average
+//! over directions to `0.37·L / cell`, each a longer contiguous run. Every row costs its bounds,
+//! two dependent loads and a mispredicted loop exit, more than a box test: at 10 000 discs the
+//! second layout made the exact back end's check 10–15 % faster (`scale_timing 200 10 10000`,
+//! the two builds alternated, 22 Dec). The price is the grid's memory, twice.
+//!
 //! Query: the segment grown by `reach + pad` (in the L∞ sense: a square of that half side swept
 //! along it) covers, in each row of cells, one interval of `x`: the segment's `x` over the part
 //! of it whose `y` is within `reach + pad` of the row. Every cell of that interval is visited,
@@ -47,10 +56,23 @@ const MAX_CELLS_PER_AXIS: f64 = 4096.0;
 /// The grid; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct Grid {
+    /// The cells in rows along x, walked by links closer to level than to upright.
+    by_rows: Cells,
+    /// The same cells with x and y swapped (rows along y), walked by steeper links: either
+    /// link then crosses as few rows as it can, each one a contiguous run of its cells.
+    by_cols: Cells,
+    /// The obstacles too large for a cell, and their hierarchy (over `big` in this order).
+    big: Vec<u32>,
+    big_tree: Option<Hierarchy>,
+}
+
+/// One layout of the grid's cells: rows of `nx` cells along `x`, `ny` rows (for
+/// [`Grid::by_cols`], in coordinates with x and y swapped).
+#[derive(Clone, Debug)]
+struct Cells {
     /// Lower-left corner of cell (0, 0).
     origin: Point2<f64>,
-    /// Side of a cell, and its inverse.
-    cell: f64,
+    /// One over the side of a cell.
     inv_cell: f64,
     /// Cells per row and rows.
     nx: usize,
@@ -63,9 +85,6 @@ pub(crate) struct Grid {
     boxes: Vec<[f64; 4]>,
     /// Largest half extent (either axis) of a gridded box.
     pad: f64,
-    /// The obstacles too large for a cell, and their hierarchy (over `big` in this order).
-    big: Vec<u32>,
-    big_tree: Option<Hierarchy>,
 }
 
 impl Grid {
@@ -107,21 +126,84 @@ impl Grid {
         {
             cell *= 1.25;
         }
+        let big: Vec<u32> = (0..boxes.len() as u32)
+            .filter(|&o| {
+                let h = boxes[o as usize].h;
+                h.x.max(h.y) > cell
+            })
+            .collect();
+        let flip = |p: Point2<f64>| Point2::new(p.y, p.x);
+        let flipped: Vec<CBox> = boxes
+            .iter()
+            .map(|b| CBox {
+                c: flip(b.c),
+                h: nalgebra::Vector2::new(b.h.y, b.h.x),
+            })
+            .collect();
+        let big_boxes: Vec<CBox> = big.iter().map(|&o| boxes[o as usize]).collect();
+        Some(Self {
+            by_rows: Cells::new(boxes, lo, (w, h), cell),
+            by_cols: Cells::new(&flipped, flip(lo), (h, w), cell),
+            big_tree: Hierarchy::new(&big_boxes),
+            big,
+        })
+    }
+
+    /// Calls `visit(o)` for every obstacle whose box is within `reach` of the segment `[a, b]`
+    /// (by the separating-axis bound), until it returns `true`; returns whether it did. Each
+    /// obstacle is visited at most once; some whose boxes are a little farther (near the
+    /// segment's line, but up to a cell beyond its ends) may be visited too.
+    #[inline]
+    pub(crate) fn near_segment(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        reach: f64,
+        mut visit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        if let Some(tree) = &self.big_tree
+            && tree.near_segment(&Segment::new(a, b), reach, |k| visit(self.big[k] as usize))
+        {
+            return true;
+        }
+        if (b.y - a.y).abs() > (b.x - a.x).abs() {
+            let flip = |p: Point2<f64>| Point2::new(p.y, p.x);
+            self.by_cols.near_segment(flip(a), flip(b), reach, visit)
+        } else {
+            self.by_rows.near_segment(a, b, reach, visit)
+        }
+    }
+
+    /// Side of a cell.
+    #[cfg(test)]
+    fn cell(&self) -> f64 {
+        1.0 / self.by_rows.inv_cell
+    }
+
+    /// Largest half extent of a gridded box.
+    #[cfg(test)]
+    fn pad(&self) -> f64 {
+        self.by_rows.pad
+    }
+}
+
+impl Cells {
+    /// The cells of side `cell` from `origin` over a spread of centres `w × h`, holding every
+    /// box at most a cell across (half extents up to `cell`: the others are the grid's `big`).
+    fn new(boxes: &[CBox], origin: Point2<f64>, (w, h): (f64, f64), cell: f64) -> Self {
         let nx = (w / cell).floor() as usize + 1;
         let ny = (h / cell).floor() as usize + 1;
         let inv_cell = 1.0 / cell;
         let cell_of = |p: Point2<f64>| {
-            let i = (((p.x - lo.x) * inv_cell).floor().max(0.0) as usize).min(nx - 1);
-            let j = (((p.y - lo.y) * inv_cell).floor().max(0.0) as usize).min(ny - 1);
+            let i = (((p.x - origin.x) * inv_cell).floor().max(0.0) as usize).min(nx - 1);
+            let j = (((p.y - origin.y) * inv_cell).floor().max(0.0) as usize).min(ny - 1);
             j * nx + i
         };
         let mut counts = vec![0u32; nx * ny + 1];
-        let mut big = Vec::new();
         let mut pad = 0.0f64;
         let mut home = Vec::with_capacity(boxes.len());
-        for (o, b) in boxes.iter().enumerate() {
+        for b in boxes {
             if b.h.x.max(b.h.y) > cell {
-                big.push(o as u32);
                 home.push(usize::MAX);
             } else {
                 pad = pad.max(b.h.x).max(b.h.y);
@@ -148,10 +230,8 @@ impl Grid {
                 fill[c] += 1;
             }
         }
-        let big_boxes: Vec<CBox> = big.iter().map(|&o| boxes[o as usize]).collect();
-        Some(Self {
-            origin: lo,
-            cell,
+        Self {
+            origin,
             inv_cell,
             nx,
             ny,
@@ -159,9 +239,7 @@ impl Grid {
             items,
             boxes: item_boxes,
             pad,
-            big_tree: Hierarchy::new(&big_boxes),
-            big,
-        })
+        }
     }
 
     /// Calls `visit(o)` for every obstacle whose box is within `reach` of the segment `[a, b]`
@@ -177,65 +255,55 @@ impl Grid {
         mut visit: impl FnMut(usize) -> bool,
     ) -> bool {
         let q = Segment::new(a, b);
-        if let Some(tree) = &self.big_tree
-            && tree.near_segment(&q, reach, |k| visit(self.big[k] as usize))
-        {
-            return true;
-        }
         // Plain comparisons rather than `f64::min`/`max` (whose NaN rules cost four
-        // instructions each, in the hottest loop there is): a NaN here only widens what is
-        // visited, and the clamped casts below keep every index in the grid.
+        // instructions each, in the hottest loop there is): a NaN here only changes which cells
+        // are visited, and every index below is clamped into the grid before it is cast.
         let min = |u: f64, v: f64| if u < v { u } else { v };
         let max = |u: f64, v: f64| if u > v { u } else { v };
-        let grow = reach + self.pad;
-        let (ox, oy) = (self.origin.x, self.origin.y);
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        // Cell coordinates: `span` gives the cells from `lo` to `hi` (offsets from the grid's
-        // corner) clamped to the grid, or `None` when they miss it. A float-to-int cast
-        // saturates and gives 0 for NaN, so every index stays in the grid.
-        let span = |lo: f64, hi: f64, last: usize| {
-            let (lo, hi) = (lo * self.inv_cell, hi * self.inv_cell);
-            if hi < 0.0 || lo >= (last + 1) as f64 {
-                return None;
-            }
-            Some((
-                (max(lo, 0.0) as usize).min(last),
-                (max(hi, 0.0) as usize).min(last),
-            ))
-        };
-        let (last_col, last_row) = (self.nx - 1, self.ny - 1);
-        let Some((j0, j1)) = span(
-            min(a.y, b.y) - grow - oy,
-            max(a.y, b.y) + grow - oy,
-            last_row,
-        ) else {
+        // In cell units from the grid's corner, the end with the smaller `y` first.
+        let inv = self.inv_cell;
+        let g = (reach + self.pad) * inv;
+        let (mut p, mut r) = (
+            ((a.x - self.origin.x) * inv, (a.y - self.origin.y) * inv),
+            ((b.x - self.origin.x) * inv, (b.y - self.origin.y) * inv),
+        );
+        if r.1 < p.1 {
+            std::mem::swap(&mut p, &mut r);
+        }
+        let (last_col, last_row) = ((self.nx - 1) as f64, (self.ny - 1) as f64);
+        // A cell index from a coordinate, clamped into `0..=last` (NaN gives 0).
+        let cell = |v: f64, last: f64| min(max(v, 0.0), last) as usize;
+        let (y_lo, y_hi) = (p.1 - g, r.1 + g);
+        if y_hi < 0.0 || y_lo > last_row + 1.0 {
             return false;
+        }
+        // Row j's band is `[j − g, j + 1 + g]` in y; the segment's part within it spans `x`
+        // from `x(max(j − g, p.y))` to `x(min(j + 1 + g, r.y))`, `x` linear in `y`. A segment
+        // level in `y` spans its whole `x` in every row it reaches.
+        let level = r.1.partial_cmp(&p.1) != Some(std::cmp::Ordering::Greater);
+        let slope = if level {
+            0.0
+        } else {
+            (r.0 - p.0) / (r.1 - p.1)
         };
-        // Along the segment t = (y − a.y) / dy; a row of cells spans `cell + 2·grow` in y.
-        let flat = dy == 0.0;
-        let inv_dy = if flat { 0.0 } else { 1.0 / dy };
-        let (row_y0, band) = (oy - grow - a.y, self.cell + 2.0 * grow);
-        let (x_lo, x_hi) = (ox + grow, ox - grow);
-        for j in j0..=j1 {
-            // The part of the segment within `grow` of row j in y: t in [t0, t1].
-            let (t0, t1) = if flat {
-                (0.0, 1.0)
+        let (x_min, x_max) = (min(p.0, r.0), max(p.0, r.0));
+        let cols = last_col + 1.0;
+        for j in cell(y_lo, last_row)..=cell(y_hi, last_row) {
+            let (lo, hi) = if level {
+                (x_min - g, x_max + g)
             } else {
-                let y0 = row_y0 + j as f64 * self.cell;
-                let (u, v) = (y0 * inv_dy, (y0 + band) * inv_dy);
-                (max(min(u, v), 0.0), min(max(u, v), 1.0))
+                let jf = j as f64;
+                let xa = p.0 + (max(jf - g, p.1) - p.1) * slope;
+                let xb = p.0 + (min(jf + 1.0 + g, r.1) - p.1) * slope;
+                (min(xa, xb) - g, max(xa, xb) + g)
             };
-            if t0 > t1 {
+            if hi < 0.0 || lo >= cols {
                 continue;
             }
-            let (x0, x1) = (a.x + t0 * dx, a.x + t1 * dx);
-            let Some((i0, i1)) = span(min(x0, x1) - x_lo, max(x0, x1) - x_hi, last_col) else {
-                continue;
-            };
             let row = j * self.nx;
             let (k0, k1) = (
-                self.starts[row + i0] as usize,
-                self.starts[row + i1 + 1] as usize,
+                self.starts[row + cell(lo, last_col)] as usize,
+                self.starts[row + cell(hi, last_col) + 1] as usize,
             );
             // The rows and columns bound a box along x and y already; what is left is the
             // segment's normal (a long thin strip), one closed-form test per box.
@@ -315,7 +383,7 @@ mod tests {
                         .filter(|o| seen.binary_search(o).is_err())
                         .collect::<Vec<_>>()
                 );
-                let loose = brute(&boxes, a, b, reach + 2.0 * (grid.cell + grid.pad));
+                let loose = brute(&boxes, a, b, reach + 2.0 * (grid.cell() + grid.pad()));
                 assert!(seen.iter().all(|o| loose.binary_search(o).is_ok()));
                 let q = Segment::new(a, b);
                 for &o in &seen {

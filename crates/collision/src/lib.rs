@@ -39,6 +39,7 @@ pub mod geometry;
 mod grid;
 mod hierarchy;
 mod parry;
+mod pivot;
 mod polygon;
 pub mod progress;
 mod shapes;
@@ -52,6 +53,7 @@ pub use bench::{
 pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
+pub use pivot::PivotTable;
 pub use polygon::Polygon;
 pub use progress::{AUTO_BAR_THRESHOLD_NS, Observer, Progress, ProgressCounter};
 pub use shapes::{Circle, ShapeError};

@@ -1,5 +1,6 @@
 //! The hand-written hierarchical bounding-circle tree.
 
+use crate::PivotTable;
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
 use crate::small;
@@ -137,6 +138,9 @@ pub struct CircleTree {
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
     /// takes them (see `small.rs`): link 0's thresholds, every disc in pairs.
     small: Option<SmallDiscs>,
+    /// Worlds with a broad phase: the obstacles link 0's tree can touch, by the link's
+    /// direction (it turns about the fixed base; see [`PivotTable`]).
+    pivot: Option<PivotTable>,
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
@@ -224,6 +228,12 @@ impl CircleTree {
                 .collect();
             (small::pivot_pairs(&first), small::disc_pairs(discs))
         });
+        // Link 0's candidates: its capsule grown by the tree's margin, as `link_contacts` asks.
+        let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
+            let length = world.arm().links()[0];
+            let margin = length * HALF[(depth - 1) as usize] + Self::SLACK;
+            world.broad_phase().pivot_table(length, radius + margin)
+        });
         Self {
             world,
             depth,
@@ -232,6 +242,7 @@ impl CircleTree {
             radius,
             flat_discs,
             small,
+            pivot,
         }
     }
 
@@ -702,6 +713,27 @@ impl CollisionChecker for CircleTree {
             for link in self.world.arm().link_poses(q) {
                 let v = link.end - link.start;
                 if self.flat_link_hits(link.start, v, v.norm_squared(), discs) {
+                    return true;
+                }
+            }
+            return self.self_contacts(q, |_, _| true);
+        }
+        if let Some(pivot) = &self.pivot
+            && q.len() <= crate::FAST_LINKS
+        {
+            // The arm placed in one go, link 0 by its direction, the others by the broad phase.
+            let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
+            let n = self.world.arm().joint_points_into(q, &mut p);
+            if n > 0 {
+                let (a, v) = (p[0], p[1] - p[0]);
+                let l2 = v.norm_squared();
+                if pivot.for_each_near(p[1], |o| self.link_obstacle(a, v, l2, o)) {
+                    return true;
+                }
+            }
+            for k in 1..n {
+                let v = p[k + 1] - p[k];
+                if self.link_contacts(p[k], v, v.norm_squared(), |_| true) {
                     return true;
                 }
             }
