@@ -23,7 +23,7 @@ echo "== bench collision"
 out="$(mktemp -d)"; echo "collision figure: $out/collision.png"
 $C bench collision scenes/seed.toml scenes/clutter7.toml --samples 20000 --out "$out"
 cat "$out/collision.csv"
-echo "== scale_timing"
+echo "== scale_timing (the issue measures this goal with criterion: cargo bench --bench scale -- --warm-up-time 1 --measurement-time 2)"
 $E/scale_timing 200
 echo "== volume 256^3"
 $E/volume_timing 256 7

@@ -27,7 +27,7 @@
 //! `L·|cos φ| / cell` rows along `y`, so the rows per link fall from `0.64·L / cell` on average
 //! over directions to `0.37·L / cell`, each a longer contiguous run. Every row costs its bounds,
 //! two dependent loads and a mispredicted loop exit, more than a box test: at 10 000 discs the
-//! second layout made the exact back end's check 10–15 % faster (`scale_timing 200 10 10000`,
+//! second layout made the exact back end's check 8–16 % faster (`scale_timing 200 10 10000`,
 //! the two builds alternated, 22 Dec). The price is the grid's memory, twice.
 //!
 //! Query: the segment grown by `reach + pad` (in the L∞ sense: a square of that half side swept
