@@ -20,8 +20,8 @@
 //! - The arm's first link turns about the base, so its candidates depend on its direction
 //!   alone: [`BroadPhase::pivot_table`] builds, for a link length and a reach, the interval of
 //!   directions in which the link can touch each obstacle, bucketed by direction
-//!   ([`PivotTable`], `pivot.rs`). A lookup costs one bucket whatever the obstacle count, where
-//!   the grid costs the rows along the link (√n of them). The exact and circle-tree back ends
+//!   ([`PivotTable`], `pivot.rs`). A lookup reads one bucket (about one interval beside
+//!   the candidates it returns), where the grid costs the rows along the link (√n of them). The exact and circle-tree back ends
 //!   keep one each for their first link; parry, the oracle the others are checked against,
 //!   stays on the grid.
 //! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
@@ -223,8 +223,8 @@ impl BroadPhase {
     /// The table of the obstacles a link of length at most `length` turning about the base can
     /// touch, grown by `radius`, by the link's direction (see [`PivotTable`]): for the first link
     /// of an arm based at the broad phase's base, whose candidates it finds in one lookup rather
-    /// than along the link's cells. `O(n log n)` to build, about two intervals per obstacle within
-    /// reach.
+    /// than along the link's cells. `O(n)` to build, and it holds at most about four copies of
+    /// an interval per obstacle within reach.
     ///
     /// # Example
     /// ```
@@ -253,7 +253,7 @@ impl BroadPhase {
     /// assert_eq!(near(10.0), vec![2]); // straight through disc 2
     /// assert!(near(12.5).is_empty()); // between discs 2 and 3
     /// // A link too short to reach the ring touches nothing.
-    /// assert!(broad.pivot_table(0.3, 0.0).for_each_near(Point2::new(0.3, 0.0), |_| true) == false);
+    /// assert!(!broad.pivot_table(0.3, 0.0).for_each_near(Point2::new(0.3, 0.0), |_| true));
     /// ```
     pub fn pivot_table(&self, length: f64, radius: f64) -> PivotTable {
         // Grown by the hair like every other test, the length too (a link's computed end is

@@ -57,8 +57,9 @@ pub struct Exact {
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
     /// takes them (see `small.rs`).
     small: Option<Small>,
-    /// Worlds with a broad phase: the obstacles link 0 can touch, by its direction (it turns
-    /// about the fixed base; see [`PivotTable`]).
+    /// Worlds of more than [`BroadPhase::FLAT_MAX`](crate::BroadPhase::FLAT_MAX) obstacles
+    /// without the small worlds' flat list: the obstacles link 0 can touch, by its direction
+    /// (it turns about the fixed base; see [`PivotTable`]).
     pivot: Option<PivotTable>,
 }
 

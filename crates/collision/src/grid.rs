@@ -109,7 +109,7 @@ impl Grid {
             // its hierarchy for every query).
             return None;
         }
-        // About one obstacle per cell over the centres' bounds; a degenerate (flat) spread gets
+        // About `OBSTACLES_PER_CELL` obstacles per cell over the centres' bounds; a degenerate (flat) spread gets
         // cells along its long side. Bounded per axis, and the cell count by the obstacles.
         let side = w.max(h);
         let mut cell = if w * h > 0.0 {
@@ -262,7 +262,8 @@ impl Cells {
         let max = |u: f64, v: f64| if u > v { u } else { v };
         // In cell units from the grid's corner, the end with the smaller `y` first.
         let inv = self.inv_cell;
-        let g = (reach + self.pad) * inv;
+        // A negative or NaN reach counts as 0 (the row bounds below need `g ≥ 0`).
+        let g = (reach.max(0.0) + self.pad) * inv;
         let (mut p, mut r) = (
             ((a.x - self.origin.x) * inv, (a.y - self.origin.y) * inv),
             ((b.x - self.origin.x) * inv, (b.y - self.origin.y) * inv),
@@ -280,12 +281,10 @@ impl Cells {
         // Row j's band is `[j − g, j + 1 + g]` in y; the segment's part within it spans `x`
         // from `x(max(j − g, p.y))` to `x(min(j + 1 + g, r.y))`, `x` linear in `y`. A segment
         // level in `y` spans its whole `x` in every row it reaches.
-        let level = r.1.partial_cmp(&p.1) != Some(std::cmp::Ordering::Greater);
-        let slope = if level {
-            0.0
-        } else {
-            (r.0 - p.0) / (r.1 - p.1)
-        };
+        // A rise so small that the slope is not finite (zero, or a subnormal rise) counts as
+        // level: the whole `x` range in every row, a superset.
+        let slope = (r.0 - p.0) / (r.1 - p.1);
+        let level = !slope.is_finite();
         let (x_min, x_max) = (min(p.0, r.0), max(p.0, r.0));
         let cols = last_col + 1.0;
         for j in cell(y_lo, last_row)..=cell(y_hi, last_row) {
@@ -397,6 +396,40 @@ mod tests {
         // The extras (near the line beyond the segment's ends) are a small share.
         assert!(checked > 10_000, "{checked}");
         assert!(extra * 5 < checked, "{extra} extra against {checked}");
+    }
+
+    #[test]
+    fn a_subnormal_rise_still_finds_what_the_segment_crosses() {
+        // The lowest centre at y = 0, so that a segment along y ≈ 0 has a subnormal rise in
+        // cell units and an infinite slope (found in review: every row was skipped).
+        let mut boxes = vec![CBox {
+            c: Point2::new(1.5, 0.0),
+            h: nalgebra::Vector2::new(0.01, 0.01),
+        }];
+        boxes.extend((0..100).map(|k| CBox {
+            c: Point2::new(0.03 * k as f64, 0.5 + 0.01 * k as f64),
+            h: nalgebra::Vector2::new(0.001, 0.001),
+        }));
+        let grid = Grid::new(&boxes).expect("boxes");
+        for (a, b) in [
+            (Point2::new(1.0, 0.0), Point2::new(2.0, 1e-320)),
+            (Point2::new(2.0, 1e-320), Point2::new(1.0, 0.0)),
+            (Point2::new(1.0, -1e-310), Point2::new(2.0, 1e-310)),
+            (Point2::new(1.0, 0.0), Point2::new(2.0, 0.0)),
+        ] {
+            let mut seen = Vec::new();
+            grid.near_segment(a, b, 0.0, |o| {
+                seen.push(o);
+                false
+            });
+            assert_eq!(seen, vec![0], "{a} → {b}");
+        }
+        // A negative or NaN reach is a reach of 0, not a panic.
+        for reach in [-1.0, f64::NAN] {
+            grid.near_segment(Point2::new(1.0, 0.0), Point2::new(2.0, 0.3), reach, |_| {
+                false
+            });
+        }
     }
 
     #[test]

@@ -4,9 +4,10 @@
 //! about the fixed base. Whether it can touch an obstacle therefore depends on one number, its
 //! direction, and each obstacle within its reach is touched over one interval of directions.
 //! A [`PivotTable`] holds those intervals, bucketed by direction, so that ruling out every
-//! obstacle near the first link costs one bucket (about one interval at any obstacle count)
-//! instead of the cells along the link, whose number grows with the square root of the
-//! obstacle count.
+//! obstacle near the first link costs one bucket instead of the cells along the link, whose
+//! number grows with the square root of the obstacle count. A bucket holds about `1 + 4k/3`
+//! intervals, `k` the mean number of intervals that contain a direction: the candidates a
+//! lookup must return anyway (about 0.1 for the exact back end among 10 000 small discs).
 //!
 //! Directions are measured by the *diamond angle* of the link vector `(x, y)`: `y / (x + y)`
 //! in the first quadrant, continued to `[0, 4)` around the circle (see [`diamond`]). It grows
@@ -21,6 +22,12 @@
 //! the reach by the broad phase's hair, so the table never drops an obstacle that a narrow test
 //! would find; it may report an obstacle (a polygon's corner of its bounding circle) that the
 //! narrow test then rejects.
+//!
+//! Buckets: an interval is copied into every bucket it overlaps. With `s` intervals of total
+//! width `W` (diamond units) and `B` buckets that is about `s + W·B/4` copies, so `B` is the
+//! smaller of `s` and `12·s / W`: at most about four copies per interval however wide the
+//! intervals are (a back end with a wide reach, such as the circle tree's margin among many
+//! discs, gets fewer and fuller buckets, not a table quadratic in the obstacle count).
 
 use nalgebra::Point2;
 use std::f64::consts::PI;
@@ -28,18 +35,16 @@ use std::f64::consts::PI;
 /// Added to every interval's half-width, in radians: above the rounding of `acos` near ±1
 /// (about `√(2 · 2⁻⁵²)` ≈ 2e-8 at worst) and of the diamond angle (a few `1e-16`), and far below
 /// what changes the candidates (1e-7 m at a 1 m link).
-pub const ANGLE_HAIR: f64 = 1e-7;
+pub(crate) const ANGLE_HAIR: f64 = 1e-7;
 
-/// Intervals wider than this (in diamond units, out of 4) are kept in a list tested on every
-/// query rather than copied into every bucket they cover: obstacles that are large for their
-/// distance from the base (close to it, or big), few in any scene.
-const WIDE: f64 = 0.125;
+/// Most buckets.
+const MAX_BUCKETS: usize = 1 << 22;
 
 /// The diamond angle of the vector `(x, y)`: in `[0, 4]`, `0` along `+x`, `1` along `+y`, `2`
 /// along `−x`, `3` along `−y`, increasing with the angle (`4` only by rounding, just below a
 /// full turn). NaN for the zero vector.
 #[inline]
-pub fn diamond(x: f64, y: f64) -> f64 {
+pub(crate) fn diamond(x: f64, y: f64) -> f64 {
     if y >= 0.0 {
         if x >= 0.0 {
             y / (x + y)
@@ -70,10 +75,8 @@ pub struct PivotTable {
     /// Buckets per diamond unit (`buckets / 4`).
     per_unit: f64,
     /// Bucket `k` holds `intervals[starts[k]..starts[k + 1]]`.
-    starts: Vec<u32>,
+    starts: Vec<usize>,
     intervals: Vec<Interval>,
-    /// Intervals too wide to copy into buckets, tested on every query.
-    wide: Vec<Interval>,
     /// Every obstacle in the table, once each, for a link whose direction is undefined.
     all: Vec<u32>,
 }
@@ -81,18 +84,18 @@ pub struct PivotTable {
 impl PivotTable {
     /// The table for a link of length at most `length` turning about `pivot`, against the
     /// obstacles given by their bounding circles (`circles[o]` is obstacle `o`'s centre and
-    /// radius), each grown by `reach`.
+    /// radius), each grown by `reach` (a negative or NaN reach counts as 0).
     pub(crate) fn new(
         pivot: Point2<f64>,
         circles: &[(Point2<f64>, f64)],
         length: f64,
         reach: f64,
     ) -> Self {
-        let mut spans: Vec<(f64, f64, u32)> = Vec::new();
-        let mut wide = Vec::new();
+        let reach = reach.max(0.0);
+        let mut spans: Vec<Interval> = Vec::new();
         let mut all = Vec::new();
         for (o, &(c, r)) in circles.iter().enumerate() {
-            let o = o as u32;
+            let obstacle = o as u32;
             let rho = r + reach;
             let w = c - pivot;
             let d = w.norm();
@@ -100,7 +103,7 @@ impl PivotTable {
                 // Out of reach of every direction.
                 continue;
             }
-            all.push(o);
+            all.push(obstacle);
             // Half-width of the directions that come within `rho` of the centre.
             let half = if d <= rho {
                 PI
@@ -111,11 +114,12 @@ impl PivotTable {
                 cos.clamp(-1.0, 1.0).acos()
             } + ANGLE_HAIR;
             if half.is_nan() || half >= PI / 2.0 {
-                // Every direction (a NaN reach too: never drop what a narrow test might find).
-                wide.push(Interval {
+                // Half the circle or more (a NaN length or radius too: never drop what a
+                // narrow test might find): every direction.
+                spans.push(Interval {
                     lo: 0.0,
                     hi: 4.0,
-                    obstacle: o,
+                    obstacle,
                 });
                 continue;
             }
@@ -123,32 +127,33 @@ impl PivotTable {
             let (s0, c0) = (at - half).sin_cos();
             let (s1, c1) = (at + half).sin_cos();
             let (lo, hi) = (diamond(c0, s0), diamond(c1, s1));
-            let pieces: &[(f64, f64)] = if lo <= hi {
-                &[(lo, hi)]
+            if lo <= hi {
+                spans.push(Interval { lo, hi, obstacle });
             } else {
-                // Through the direction +x: the two ends of the diamond range.
-                &[(lo, 4.0), (0.0, hi)]
-            };
-            let width = if lo <= hi { hi - lo } else { 4.0 - lo + hi };
-            for &(lo, hi) in pieces {
-                if width > WIDE {
-                    wide.push(Interval {
-                        lo,
-                        hi,
-                        obstacle: o,
-                    });
-                } else {
-                    spans.push((lo, hi, o));
-                }
+                // Through the direction +x: the two ends of the diamond range (a direction lies
+                // in at most one of them, as `hi < lo`).
+                spans.push(Interval {
+                    lo,
+                    hi: 4.0,
+                    obstacle,
+                });
+                spans.push(Interval {
+                    lo: 0.0,
+                    hi,
+                    obstacle,
+                });
             }
         }
-        // About one interval per bucket.
-        let buckets = spans.len().clamp(16, 1 << 22);
+        let width: f64 = spans.iter().map(|i| i.hi - i.lo).sum();
+        let by_width = 12.0 * spans.len() as f64 / width.max(f64::MIN_POSITIVE);
+        let buckets = (spans.len() as f64)
+            .min(by_width)
+            .clamp(16.0, MAX_BUCKETS as f64) as usize;
         let per_unit = buckets as f64 / 4.0;
         let bucket = |v: f64| ((v * per_unit).max(0.0) as usize).min(buckets - 1);
-        let mut starts = vec![0u32; buckets + 1];
-        for &(lo, hi, _) in &spans {
-            for k in bucket(lo)..=bucket(hi) {
+        let mut starts = vec![0usize; buckets + 1];
+        for i in &spans {
+            for k in bucket(i.lo)..=bucket(i.hi) {
                 starts[k + 1] += 1;
             }
         }
@@ -156,17 +161,15 @@ impl PivotTable {
             starts[k] += starts[k - 1];
         }
         let mut fill = starts.clone();
-        let mut intervals = vec![
-            Interval {
-                lo: 0.0,
-                hi: 0.0,
-                obstacle: 0
-            };
-            starts[buckets] as usize
-        ];
-        for &(lo, hi, obstacle) in &spans {
-            for k in bucket(lo)..=bucket(hi) {
-                intervals[fill[k] as usize] = Interval { lo, hi, obstacle };
+        let empty = Interval {
+            lo: 0.0,
+            hi: 0.0,
+            obstacle: 0,
+        };
+        let mut intervals = vec![empty; starts[buckets]];
+        for i in &spans {
+            for k in bucket(i.lo)..=bucket(i.hi) {
+                intervals[fill[k]] = *i;
                 fill[k] += 1;
             }
         }
@@ -175,7 +178,6 @@ impl PivotTable {
             per_unit,
             starts,
             intervals,
-            wide,
             all,
         }
     }
@@ -192,13 +194,18 @@ impl PivotTable {
             return self.all.iter().any(|&o| visit(o as usize));
         }
         let k = ((p * self.per_unit) as usize).min(self.starts.len() - 2);
-        let (k0, k1) = (self.starts[k] as usize, self.starts[k + 1] as usize);
-        for i in self.intervals[k0..k1].iter().chain(&self.wide) {
+        for i in &self.intervals[self.starts[k]..self.starts[k + 1]] {
             if i.lo <= p && p <= i.hi && visit(i.obstacle as usize) {
                 return true;
             }
         }
         false
+    }
+
+    /// How many interval copies the buckets hold (for tests of the table's size).
+    #[cfg(test)]
+    fn copies(&self) -> usize {
+        self.intervals.len()
     }
 }
 
@@ -308,11 +315,44 @@ mod tests {
     }
 
     #[test]
+    fn a_wide_reach_among_many_obstacles_keeps_the_table_small_and_complete() {
+        // The circle tree's case: a reach (its margin) much wider than the gaps between discs,
+        // so that every direction meets dozens of intervals.
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let pivot = Point2::origin();
+        let circles: Vec<(Point2<f64>, f64)> = (0..20_000)
+            .map(|_| {
+                let c = Point2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                (c, 2.5e-5)
+            })
+            .collect();
+        let (length, reach) = (0.5, 0.03);
+        let table = PivotTable::new(pivot, &circles, length, reach);
+        assert!(
+            table.copies() <= 5 * table.all.len() + 16,
+            "{} copies of {} obstacles in reach",
+            table.copies(),
+            table.all.len()
+        );
+        let mut stabbed = 0;
+        for k in 0..500 {
+            let (s, c) = (TAU * k as f64 / 500.0 + 1e-3).sin_cos();
+            let end = pivot + nalgebra::Vector2::new(c, s) * length;
+            let seen = visited(&table, end);
+            for o in (0..circles.len()).filter(|&o| gap(pivot, end, circles[o]) <= reach) {
+                assert!(seen.binary_search(&o).is_ok(), "direction {k}: missed {o}");
+            }
+            stabbed += seen.len();
+        }
+        assert!(stabbed > 500 * 20, "{stabbed}");
+    }
+
+    #[test]
     fn obstacles_around_the_pivot_are_always_visited_and_far_ones_never() {
         let pivot = Point2::new(0.5, -0.25);
         let circles = [
             (pivot + nalgebra::Vector2::new(0.01, 0.0), 0.05), // holds the pivot
-            (pivot + nalgebra::Vector2::new(0.2, 0.0), 0.15),  // wide: about 97° across
+            (pivot + nalgebra::Vector2::new(0.2, 0.0), 0.15),  // about 97° across, through +x
             (pivot + nalgebra::Vector2::new(5.0, 0.0), 1.0),   // beyond reach
         ];
         let table = PivotTable::new(pivot, &circles, 1.0, 0.0);

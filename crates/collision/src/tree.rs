@@ -138,14 +138,21 @@ pub struct CircleTree {
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
     /// takes them (see `small.rs`): link 0's thresholds, every disc in pairs.
     small: Option<SmallDiscs>,
-    /// Worlds with a broad phase: the obstacles link 0's tree can touch, by the link's
-    /// direction (it turns about the fixed base; see [`PivotTable`]).
+    /// Worlds of more than [`BroadPhase::FLAT_MAX`](crate::BroadPhase::FLAT_MAX) obstacles
+    /// without the small worlds' flat list: the obstacles link 0's tree can touch, by the
+    /// link's direction (it turns about the fixed base; see [`PivotTable`]).
     pivot: Option<PivotTable>,
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
 /// in pairs (see `small.rs`).
 type SmallDiscs = (Box<[small::PivotPair]>, Box<[small::Pair]>);
+
+/// The margin of a tree whose leaves are at internal level `leaf`, on a link of length
+/// `link_length` (see [`CircleTree::margin`]).
+fn tree_margin(link_length: f64, leaf: u32) -> f64 {
+    link_length * HALF[leaf as usize] + CircleTree::SLACK
+}
 
 impl CircleTree {
     /// The default depth, the study's: 4 levels, 8 leaves per link of radius `L/16 + r`, margin
@@ -231,8 +238,9 @@ impl CircleTree {
         // Link 0's candidates: its capsule grown by the tree's margin, as `link_contacts` asks.
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
             let length = world.arm().links()[0];
-            let margin = length * HALF[(depth - 1) as usize] + Self::SLACK;
-            world.broad_phase().pivot_table(length, radius + margin)
+            world
+                .broad_phase()
+                .pivot_table(length, radius + tree_margin(length, depth - 1))
         });
         Self {
             world,
@@ -312,7 +320,7 @@ impl CircleTree {
     /// [`SLACK`](Self::SLACK) (see the [type's guarantee](Self#guarantee)): the leaves' radius
     /// without the link radius.
     pub fn margin(&self, link_length: f64) -> f64 {
-        link_length * HALF[self.leaf as usize] + Self::SLACK
+        tree_margin(link_length, self.leaf)
     }
 
     /// Every circle of level `level` (1 = the root, `2^(level-1)` circles; clamped into
