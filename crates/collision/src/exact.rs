@@ -418,21 +418,13 @@ impl CollisionChecker for Exact {
             }
             return self.self_contacts(q, |_, _| true);
         }
-        if let Some(pivot) = &self.pivot
-            && q.len() <= crate::FAST_LINKS
+        // Link 0 by its direction, the others by the broad phase.
+        if let Some(hit) = self
+            .pivot
+            .as_ref()
+            .and_then(|pivot| crate::pivot::links_collide(self, pivot, q))
         {
-            // The arm placed in one go, link 0 by its direction, the others by the broad phase.
-            let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
-            let n = self.world.arm().joint_points_into(q, &mut p);
-            if n > 0 && pivot.for_each_near(p[1], |o| self.link_hits(p[0], p[1], o)) {
-                return true;
-            }
-            for k in 1..n {
-                if self.link_contacts(p[k], p[k + 1], |_| true) {
-                    return true;
-                }
-            }
-            return self.self_contacts(q, |_, _| true);
+            return hit || self.self_contacts(q, |_, _| true);
         }
         for link in self.world.arm().link_poses(q) {
             if self.link_contacts(link.start, link.end, |_| true) {

@@ -726,26 +726,13 @@ impl CollisionChecker for CircleTree {
             }
             return self.self_contacts(q, |_, _| true);
         }
-        if let Some(pivot) = &self.pivot
-            && q.len() <= crate::FAST_LINKS
+        // Link 0 by its direction, the others by the broad phase.
+        if let Some(hit) = self
+            .pivot
+            .as_ref()
+            .and_then(|pivot| crate::pivot::links_collide(self, pivot, q))
         {
-            // The arm placed in one go, link 0 by its direction, the others by the broad phase.
-            let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
-            let n = self.world.arm().joint_points_into(q, &mut p);
-            if n > 0 {
-                let (a, v) = (p[0], p[1] - p[0]);
-                let l2 = v.norm_squared();
-                if pivot.for_each_near(p[1], |o| self.link_obstacle(a, v, l2, o)) {
-                    return true;
-                }
-            }
-            for k in 1..n {
-                let v = p[k + 1] - p[k];
-                if self.link_contacts(p[k], v, v.norm_squared(), |_| true) {
-                    return true;
-                }
-            }
-            return self.self_contacts(q, |_, _| true);
+            return hit || self.self_contacts(q, |_, _| true);
         }
         for link in self.world.arm().link_poses(q) {
             let v = link.end - link.start;
