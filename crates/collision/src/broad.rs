@@ -20,10 +20,10 @@
 //! - The arm's first link turns about the base, so its candidates depend on its direction
 //!   alone: [`BroadPhase::pivot_table`] builds, for a link length and a reach, the interval of
 //!   directions in which the link can touch each obstacle, bucketed by direction
-//!   ([`PivotTable`], `pivot.rs`). A lookup reads one bucket (about one interval beside
-//!   the candidates it returns), where the grid costs the rows along the link (√n of them). The exact and circle-tree back ends
-//!   keep one each for their first link; parry, the oracle the others are checked against,
-//!   stays on the grid.
+//!   ([`PivotTable`], `pivot.rs`). A lookup reads one bucket (about one interval beside the
+//!   candidates it returns), where the grid costs the rows along the link (√n of them). The
+//!   exact and circle-tree back ends keep one each for their first link; parry, the oracle the
+//!   others are checked against, stays on the grid.
 //! - At [`FLAT_MAX`](BroadPhase::FLAT_MAX) obstacles or fewer, walking a hierarchy costs more than
 //!   the tests it saves (a disc test is one closed-form distance, as cheap as a box test), so the
 //!   obstacles are kept in a flat list sorted by their distance from the arm's base, and a link

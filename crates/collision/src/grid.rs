@@ -53,6 +53,17 @@ const CELLS_PER_OBSTACLE: f64 = 2.0;
 /// Most cells along either axis.
 const MAX_CELLS_PER_AXIS: f64 = 4096.0;
 
+/// Whether a box is stored in the cells of side `cell` (at most a cell across), rather than
+/// with the grid's large obstacles.
+fn fits_a_cell(b: &CBox, cell: f64) -> bool {
+    b.h.x.max(b.h.y) <= cell
+}
+
+/// The point with its coordinates swapped: the frame of [`Grid::by_cols`].
+fn swap_xy(p: Point2<f64>) -> Point2<f64> {
+    Point2::new(p.y, p.x)
+}
+
 /// The grid; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct Grid {
@@ -109,8 +120,9 @@ impl Grid {
             // its hierarchy for every query).
             return None;
         }
-        // About `OBSTACLES_PER_CELL` obstacles per cell over the centres' bounds; a degenerate (flat) spread gets
-        // cells along its long side. Bounded per axis, and the cell count by the obstacles.
+        // About `OBSTACLES_PER_CELL` obstacles per cell over the centres' bounds; a degenerate
+        // (flat) spread gets cells along its long side. Bounded per axis, and the cell count
+        // by the obstacles.
         let side = w.max(h);
         let mut cell = if w * h > 0.0 {
             (w * h * OBSTACLES_PER_CELL / n).sqrt()
@@ -127,23 +139,19 @@ impl Grid {
             cell *= 1.25;
         }
         let big: Vec<u32> = (0..boxes.len() as u32)
-            .filter(|&o| {
-                let h = boxes[o as usize].h;
-                h.x.max(h.y) > cell
-            })
+            .filter(|&o| !fits_a_cell(&boxes[o as usize], cell))
             .collect();
-        let flip = |p: Point2<f64>| Point2::new(p.y, p.x);
         let flipped: Vec<CBox> = boxes
             .iter()
             .map(|b| CBox {
-                c: flip(b.c),
+                c: swap_xy(b.c),
                 h: nalgebra::Vector2::new(b.h.y, b.h.x),
             })
             .collect();
         let big_boxes: Vec<CBox> = big.iter().map(|&o| boxes[o as usize]).collect();
         Some(Self {
             by_rows: Cells::new(boxes, lo, (w, h), cell),
-            by_cols: Cells::new(&flipped, flip(lo), (h, w), cell),
+            by_cols: Cells::new(&flipped, swap_xy(lo), (h, w), cell),
             big_tree: Hierarchy::new(&big_boxes),
             big,
         })
@@ -167,8 +175,8 @@ impl Grid {
             return true;
         }
         if (b.y - a.y).abs() > (b.x - a.x).abs() {
-            let flip = |p: Point2<f64>| Point2::new(p.y, p.x);
-            self.by_cols.near_segment(flip(a), flip(b), reach, visit)
+            self.by_cols
+                .near_segment(swap_xy(a), swap_xy(b), reach, visit)
         } else {
             self.by_rows.near_segment(a, b, reach, visit)
         }
@@ -203,7 +211,7 @@ impl Cells {
         let mut pad = 0.0f64;
         let mut home = Vec::with_capacity(boxes.len());
         for b in boxes {
-            if b.h.x.max(b.h.y) > cell {
+            if !fits_a_cell(b, cell) {
                 home.push(usize::MAX);
             } else {
                 pad = pad.max(b.h.x).max(b.h.y);
@@ -242,10 +250,8 @@ impl Cells {
         }
     }
 
-    /// Calls `visit(o)` for every obstacle whose box is within `reach` of the segment `[a, b]`
-    /// (by the separating-axis bound), until it returns `true`; returns whether it did. Each
-    /// obstacle is visited at most once; some whose boxes are a little farther (near the
-    /// segment's line, but up to a cell beyond its ends) may be visited too.
+    /// [`Grid::near_segment`] over this layout's cells (the grid's large obstacles aside), with
+    /// `a` and `b` in its frame.
     #[inline]
     pub(crate) fn near_segment(
         &self,
@@ -279,10 +285,9 @@ impl Cells {
             return false;
         }
         // Row j's band is `[j − g, j + 1 + g]` in y; the segment's part within it spans `x`
-        // from `x(max(j − g, p.y))` to `x(min(j + 1 + g, r.y))`, `x` linear in `y`. A segment
-        // level in `y` spans its whole `x` in every row it reaches.
-        // A rise so small that the slope is not finite (zero, or a subnormal rise) counts as
-        // level: the whole `x` range in every row, a superset.
+        // from `x(max(j − g, p.y))` to `x(min(j + 1 + g, r.y))`, `x` linear in `y`. A level
+        // segment, or one whose rise is so small that the slope is not finite (a subnormal
+        // rise), gets its whole `x` range in every row it reaches: a superset.
         let slope = (r.0 - p.0) / (r.1 - p.1);
         let level = !slope.is_finite();
         let (x_min, x_max) = (min(p.0, r.0), max(p.0, r.0));
