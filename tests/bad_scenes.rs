@@ -221,6 +221,20 @@ const FLAG_CASES: &[FlagCase] = &[
         &["plan", SEED, "--edges", "discrete", "--resolution", "nan", "--out", "{out}"],
         &["resolution = NaN", "finite number > 0"],
     ),
+    flag(
+        &["plan", SEED, "--edges", "discrete", "--resolution", "100", "--out", "{out}"],
+        &["resolution = 100", "at most π/16"],
+    ),
+    flag(
+        &["plan", SEED, "--edges", "discrete", "--resolution", "1e300", "--out", "{out}"],
+        &["resolution = 1e300", "at most π/16"],
+    ),
+    // Certified edges do not read the step, but a bad one is still refused.
+    flag(&["plan", SEED, "--resolution", "0.5", "--out", "{out}"], &["resolution = 0.5", "at most π/16"]),
+    flag(
+        &["bench", "plan", SEED, "--runs", "1", "--edges", "discrete", "--resolution", "100", "--out", "{out}"],
+        &["--resolution", "at most π/16"],
+    ),
     flag(&["plan", THREE, "--planner", "grid", "--out", "{out}"], &["three-link.toml", "2-joint arm", "3 joints"]),
     FlagCase {
         args: &["plan", SEED, "--planner", "grid", "--grid-resolution", "1", "--out", "{out}"],
@@ -628,6 +642,80 @@ fn truncated_or_damaged_roadmaps_are_refused() {
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
+}
+
+/// A roadmap saved with coarse discrete edges and queried with certified ones (the default)
+/// answers with a path validated certified: free along its whole motion, which the straight
+/// path the coarse edges allow is not. The file's parameters that the flags contradict are
+/// refused, and the note says which mode validated the path.
+#[test]
+fn a_loaded_roadmap_answers_in_the_edge_mode_asked_for_now() {
+    use cspace_collision::{CollisionChecker, Exact};
+    let dir = tempfile::tempdir().expect("tmp");
+    let roadmap = dir.path().join("coarse.roadmap.json");
+    let out = dir.path().join("out");
+    let save = cspace(&s(&[
+        "plan",
+        SEED,
+        "--samples",
+        "60",
+        "--edges",
+        "discrete",
+        "--resolution",
+        "0.19",
+        "--frames",
+        "2",
+        "--grid-resolution",
+        "32",
+        "--save-roadmap",
+        &roadmap.to_string_lossy(),
+        "--out",
+        &out.to_string_lossy(),
+    ]));
+    assert!(
+        save.status.success(),
+        "{}",
+        String::from_utf8_lossy(&save.stderr)
+    );
+    let planned = cspace(&plan_on(SEED, &roadmap, &out));
+    let stderr = String::from_utf8_lossy(&planned.stderr);
+    assert!(planned.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("discrete (step 0.19 rad)") && stderr.contains("validated with certified"),
+        "{stderr}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("path.json")).expect("path.json"))
+            .expect("json");
+    assert_eq!(report["planner"], "prm", "the roadmap's planner");
+    let configs: Vec<Vec<f64>> =
+        serde_json::from_value(report["configs"].clone()).expect("configs");
+    let scene = cspace_scene::Scene::load(Path::new(SEED)).expect("seed");
+    let exact = Exact::new(scene.world());
+    for w in configs.windows(2) {
+        for i in 0..=2000 {
+            let t = f64::from(i) / 2000.0;
+            let q: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| a + t * (b - a))
+                .collect();
+            assert!(!exact.collides(&q), "the path collides at {q:?}");
+        }
+    }
+    // The roadmap's own planner and k, or nothing: a contradiction is bad input.
+    for (extra, words) in [
+        (
+            ["--planner", "lazy-prm"],
+            ["--planner lazy-prm", "built by prm"],
+        ),
+        (["--k", "4"], ["--k 4", "built with k = 10"]),
+    ] {
+        let mut args = plan_on(SEED, &roadmap, &out);
+        args.extend(extra.iter().map(|a| a.to_string()));
+        let p = problems(&args, &words, &out);
+        assert!(p.is_empty(), "{extra:?}: {}", p.join("\n"));
+    }
 }
 
 #[test]

@@ -247,3 +247,81 @@ fn devices_are_never_replaced() {
         "something was written beside the device"
     );
 }
+
+/// One folder reached by two spellings is one folder: locked once, never waited for by its own
+/// run (a second lock on it would wait forever). A run that hangs is killed and fails here.
+#[test]
+fn one_folder_by_two_spellings_is_locked_once() {
+    use common::cspace_within;
+    use std::time::Duration;
+    let limit = Duration::from_secs(120);
+    let tmp = tempfile::tempdir().expect("tmp");
+    // A link in the output folder to a file beside it (the link's folder and its target's are
+    // the same folder, spelt `d` and through the link).
+    let d = tmp.path().join("d");
+    std::fs::create_dir(&d).expect("mkdir");
+    std::fs::write(d.join("real.json"), b"old").expect("real");
+    std::os::unix::fs::symlink("real.json", d.join("map.json")).expect("link");
+    let out = cspace_within(
+        &[
+            "map",
+            "--resolution",
+            "16",
+            "--task-resolution",
+            "16",
+            "--out",
+            &s(&d),
+        ],
+        limit,
+    );
+    common::ok(&out);
+    let json = std::fs::read_to_string(d.join("real.json")).expect("written through");
+    assert!(json.contains("free_fraction"), "{json}");
+    // `--save-roadmap` into the output folder by a relative spelling of it.
+    let o = tmp.path().join("o");
+    let via_dot = tmp.path().join("o").join(".").join("r.json");
+    for save in [via_dot, o.join("sub").join("..").join("r2.json")] {
+        std::fs::create_dir_all(o.join("sub")).expect("mkdir");
+        let args = [
+            "plan",
+            "--samples",
+            "30",
+            "--frames",
+            "2",
+            "--grid-resolution",
+            "16",
+            "--out",
+            &s(&o),
+            "--save-roadmap",
+            &s(&save),
+        ];
+        let out = cspace_within(&args, limit);
+        common::ok(&out);
+        assert!(save.is_file(), "{}", save.display());
+    }
+    // The output folder by an absolute path and a relative one (from the package root, the
+    // binary's working directory) in one command: the roadmap beside the outputs.
+    let root = std::fs::canonicalize(env!("CARGO_MANIFEST_DIR")).expect("root");
+    let local = tempfile::Builder::new()
+        .prefix(".cspace-test-")
+        .tempdir_in(&root)
+        .expect("tmp in the package root");
+    let rel = local.path().strip_prefix(&root).expect("under the root");
+    let args = [
+        "plan",
+        "--samples",
+        "30",
+        "--frames",
+        "2",
+        "--grid-resolution",
+        "16",
+        "--out",
+        &s(rel),
+        "--save-roadmap",
+        &s(&local.path().join("r.json")),
+    ];
+    let out = cspace_within(&args, limit);
+    common::ok(&out);
+    assert!(local.path().join("path.json").is_file());
+    assert!(local.path().join("r.json").is_file());
+}

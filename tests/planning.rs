@@ -29,20 +29,65 @@ fn load(name: &str) -> Scene {
     Scene::load(&path).expect("scene loads")
 }
 
-/// Colliding configurations along the path at steps of at most 1e-4 rad (short way round).
+/// Colliding configurations along the path at steps of at most 1e-4 rad, consecutive
+/// configurations joined by the plain straight line `a + t·(b − a)`, as a controller or a plot
+/// interpolates `path.json`: for a continuous path that is the validated short-way motion.
 fn dense_collisions(world: &World, path: &Path) -> usize {
     let exact = Exact::new(world.clone());
-    let space = world.arm().joint_space();
-    let mut q = vec![0.0; space.dim()];
+    let mut q = vec![0.0; world.arm().dof()];
     let mut bad = 0;
     for w in path.configs.windows(2) {
-        let n = (space.distance(&w[0], &w[1]) / 1e-4).ceil().max(1.0) as usize;
+        let d = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        let n = (d / 1e-4).ceil().max(1.0) as usize;
         for i in 0..=n {
-            space.interpolate_into(&w[0], &w[1], i as f64 / n as f64, &mut q);
+            let t = i as f64 / n as f64;
+            for ((o, a), b) in q.iter_mut().zip(&w[0]).zip(&w[1]) {
+                *o = a + t * (b - a);
+            }
             bad += usize::from(exact.collides(&q));
         }
     }
     bad
+}
+
+/// A path is continuous (no step of more than π on a joint: the straight line between
+/// consecutive configurations is the short way), starts at the query's own start and ends at
+/// its own goal up to whole turns (exactly when it does not wind round).
+fn assert_continuous(label: &str, path: &Path, start: &[f64], goal: Option<&[f64]>) {
+    for w in path.configs.windows(2) {
+        for (a, b) in w[0].iter().zip(&w[1]) {
+            assert!(
+                (b - a).abs() <= std::f64::consts::PI + 1e-9,
+                "{label}: a step of {} rad from {:?} to {:?}",
+                b - a,
+                w[0],
+                w[1]
+            );
+        }
+    }
+    assert_eq!(
+        path.configs.first().map(Vec::as_slice),
+        Some(start),
+        "{label}"
+    );
+    if let Some(goal) = goal {
+        let end = path.configs.last().expect("an end");
+        for (e, g) in end.iter().zip(goal) {
+            let turns = (e - g) / std::f64::consts::TAU;
+            assert!(
+                (turns - turns.round()).abs() < 1e-9,
+                "{label}: ends at {end:?}, the goal is {goal:?}"
+            );
+            if turns.round() == 0.0 {
+                assert_eq!(e, g, "{label}: the goal's own value");
+            }
+        }
+    }
 }
 
 /// Plans the scene's query, growing the roadmap until it is solved (at most 8000 nodes).
@@ -95,6 +140,13 @@ fn every_scene_query_every_planner_both_modes() {
             for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
                 let path = solve(&scene, &exact, planner, edges)
                     .unwrap_or_else(|e| panic!("{}: {planner} {edges:?}: {e}", file.display()));
+                let label = format!("{}: {planner} {}", file.display(), edges.name());
+                let goal = match &scene.query.as_ref().expect("a query").goal {
+                    Goal::Config(g) => Some(g.as_slice()),
+                    Goal::Point { .. } => None,
+                };
+                let start = &scene.query.as_ref().expect("a query").start;
+                assert_continuous(&label, &path, start, goal);
                 for q in &path.configs {
                     assert!(
                         space.contains(q),
@@ -223,8 +275,7 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
                 let plan = plan_rrt_connect(&exact, &params, &q.start, goal, &smoothing)
                     .unwrap_or_else(|e| panic!("{file} seed {seed} {}: {e}", edges.name()));
                 let p = &plan.path;
-                assert!(space.distance(&p.configs[0], &q.start) < 1e-12);
-                assert!(space.distance(p.configs.last().expect("end"), goal) < 1e-12);
+                assert_continuous(&format!("{file} seed {seed}"), p, &q.start, Some(goal));
                 assert!(p.length <= p.length_before_smoothing + 1e-12);
                 assert_eq!(plan.stats.components, 1);
                 assert!(plan.stats.nodes >= 2 && plan.stats.collision_checks > 0);
@@ -243,4 +294,58 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
             }
         }
     }
+}
+
+/// On the wrap scene, whose only way crosses θ1 = 0, every planner's path is continuous (its
+/// straight-line interpolation is the validated motion, free of the obstacles). It starts at
+/// the start's own `[5.8, 0.4]` and ends at the goal `[0.5, -0.4]` as continuity writes it:
+/// θ2 at its own −0.4 (not a wrapped 5.88), θ1 at 0.5 + 2π, one turn on from 5.8 through 2π
+/// (the same angle; a path cannot both be continuous and jump back to 0.5).
+#[test]
+fn paths_across_the_seam_are_continuous_and_end_at_the_goal_as_given() {
+    use cspace_prm::{RrtParams, plan_rrt_connect};
+    let scene = load("wrap.toml");
+    let world = scene.world();
+    let exact = Exact::new(world.clone());
+    let q = scene.query.as_ref().expect("a query");
+    let Goal::Config(goal) = &q.goal else {
+        panic!("the wrap scene has a goal configuration");
+    };
+    assert!(goal.iter().any(|g| *g < 0.0), "the goal is written below 0");
+    for seed in 1..=5 {
+        for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
+            let params = RrtParams {
+                seed,
+                edges,
+                ..RrtParams::default()
+            };
+            let smoothing = Smoothing {
+                iterations: 50,
+                seed,
+            };
+            let plan = plan_rrt_connect(&exact, &params, &q.start, goal, &smoothing)
+                .unwrap_or_else(|e| panic!("rrt seed {seed}: {e}"));
+            let label = format!("rrt-connect seed {seed} {}", edges.name());
+            assert_continuous(&label, &plan.path, &q.start, Some(goal));
+            assert_wrap_end(&label, &plan.path, goal);
+            if edges == EdgeMode::Certified {
+                assert_eq!(dense_collisions(&world, &plan.path), 0, "{label}");
+            }
+        }
+    }
+    for planner in Planner::ALL {
+        let path = solve(&scene, &exact, planner, EdgeMode::Certified).expect("solved");
+        assert_continuous(&format!("{planner}"), &path, &q.start, Some(goal));
+        assert_wrap_end(&format!("{planner}"), &path, goal);
+        assert_eq!(dense_collisions(&world, &path), 0, "{planner}");
+    }
+}
+
+fn assert_wrap_end(label: &str, path: &Path, goal: &[f64]) {
+    let end = path.configs.last().expect("an end");
+    assert!(
+        (end[0] - (goal[0] + std::f64::consts::TAU)).abs() < 1e-12,
+        "{label}: {end:?}"
+    );
+    assert_eq!(end[1], goal[1], "{label}: {end:?}");
 }

@@ -50,11 +50,11 @@ pub fn run(args: DemoArgs) -> CliResult {
         )));
     }
     let options = PlanOptions {
-        planner: PlannerChoice::Prm,
+        planner: Some(PlannerChoice::Prm),
         samples: args.samples,
-        k: 10,
+        k: Some(10),
         seed: args.seed,
-        edges: EdgeChoice::Certified,
+        edges: Some(EdgeChoice::Certified),
         resolution: cspace_prm::EdgeMode::DEFAULT_RESOLUTION,
         max_draws: None,
         smoothing: 200,
@@ -172,7 +172,7 @@ pub fn run(args: DemoArgs) -> CliResult {
     );
     let grid = if scene.arm.dof() == 2 && has_goal_config {
         let grid_options = PlanOptions {
-            planner: PlannerChoice::Grid,
+            planner: Some(PlannerChoice::Grid),
             ..options.clone()
         };
         match plan_bounded(&loaded, &grid_options, None, None) {

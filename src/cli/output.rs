@@ -292,6 +292,27 @@ fn folder_of(path: &Path) -> PathBuf {
     }
 }
 
+/// What makes two folder paths one folder: its device and inode where the platform has them,
+/// else its canonical path.
+#[derive(Clone, PartialEq, Eq, Hash)]
+enum FolderId {
+    #[cfg(unix)]
+    Inode(u64, u64),
+    #[cfg_attr(unix, allow(dead_code))]
+    Path(PathBuf),
+}
+
+fn folder_id(dir: &Path) -> FolderId {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let Ok(m) = std::fs::metadata(dir) {
+            return FolderId::Inode(m.dev(), m.ino());
+        }
+    }
+    FolderId::Path(dir.to_path_buf())
+}
+
 /// Forgets the temporary files in `done` (removed or renamed).
 fn forget(done: &[PathBuf]) {
     temps().retain(|t| !done.contains(t));
@@ -305,17 +326,22 @@ fn write_set(staged: Vec<Staged>) -> CliResult<()> {
         targets.push(check_target(s.flag, &s.path)?);
     }
     // 2. The folders, created and locked in a fixed order (no two runs wait for each other
-    // in a cycle). The locks are released when `locks` is dropped.
-    let mut folders: Vec<(PathBuf, &'static str)> = targets
-        .iter()
-        .zip(&staged)
-        .map(|(t, s)| (folder_of(t), s.flag))
-        .collect();
-    folders.sort();
-    folders.dedup_by(|a, b| a.0 == b.0);
+    // in a cycle). One folder reached by two spellings (`d` and `/abs/d`, a link into `d`, a
+    // bind mount) is one folder, locked once: a second `flock` on another descriptor of the
+    // same folder would wait for the first forever.
+    let mut folders: Vec<(FolderId, PathBuf, &'static str)> = Vec::with_capacity(targets.len());
+    for (t, s) in targets.iter().zip(&staged) {
+        let dir = folder_of(t);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| io_error(s.flag, &dir, "create the folder", e))?;
+        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+        folders.push((folder_id(&dir), dir, s.flag));
+    }
+    folders.sort_by(|a, b| a.1.cmp(&b.1));
+    let mut seen = std::collections::HashSet::new();
+    folders.retain(|f| seen.insert(f.0.clone()));
     let mut locks = Vec::new();
-    for (dir, flag) in &folders {
-        std::fs::create_dir_all(dir).map_err(|e| io_error(flag, dir, "create the folder", e))?;
+    for (_, dir, _) in &folders {
         if let Ok(f) = std::fs::File::open(dir)
             && f.lock().is_ok()
         {

@@ -44,21 +44,23 @@ pub enum EdgeChoice {
 /// Planning options shared by `plan` and `demo`.
 #[derive(Args, Debug, Clone)]
 pub struct PlanOptions {
-    /// The planner.
-    #[arg(long, value_enum, default_value = "prm")]
-    pub planner: PlannerChoice,
+    /// The planner [default: prm; with --roadmap, the roadmap's].
+    #[arg(long, value_enum)]
+    pub planner: Option<PlannerChoice>,
     /// Collision-free roadmap nodes (OMPL's milestones), not draws.
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
-    /// Neighbours per node (and for connecting start and goal).
-    #[arg(long, default_value_t = 10)]
-    pub k: usize,
+    /// Neighbours per node (and for connecting start and goal) [default: 10; with --roadmap,
+    /// the roadmap's].
+    #[arg(long)]
+    pub k: Option<usize>,
     /// Seed of the sampler and the smoother: the same seed gives the same path.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Edge validation.
-    #[arg(long, value_enum, default_value = "certified")]
-    pub edges: EdgeChoice,
+    /// Edge validation [default: certified]. With --roadmap, the path is validated in this
+    /// mode whatever the roadmap was built with.
+    #[arg(long, value_enum)]
+    pub edges: Option<EdgeChoice>,
     /// Step of discrete edge checks, as joint-space (L2) distance in radians.
     #[arg(long, default_value_t = EdgeMode::DEFAULT_RESOLUTION)]
     pub resolution: f64,
@@ -79,6 +81,35 @@ pub struct PlanOptions {
     /// maximum extent, π√d on the d-torus).
     #[arg(long)]
     pub range: Option<f64>,
+}
+
+impl PlanOptions {
+    /// The planner asked for, or PRM.
+    pub fn planner(&self) -> PlannerChoice {
+        self.planner.unwrap_or(PlannerChoice::Prm)
+    }
+
+    /// The neighbours asked for, or 10.
+    pub fn k(&self) -> usize {
+        self.k.unwrap_or(10)
+    }
+
+    /// The edge validation asked for, or certified.
+    pub fn edges(&self) -> EdgeChoice {
+        self.edges.unwrap_or(EdgeChoice::Certified)
+    }
+}
+
+impl PlannerChoice {
+    /// The roadmap planner this choice names (`None` for RRT-Connect and the grid).
+    pub fn roadmap_planner(self) -> Option<Planner> {
+        match self {
+            PlannerChoice::Prm => Some(Planner::Prm),
+            PlannerChoice::PrmStar => Some(Planner::PrmStar),
+            PlannerChoice::LazyPrm => Some(Planner::LazyPrm),
+            PlannerChoice::RrtConnect | PlannerChoice::Grid => None,
+        }
+    }
 }
 
 /// The most threads `--threads` may ask for.
@@ -243,7 +274,7 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
 }
 
 fn edge_mode(options: &PlanOptions) -> EdgeMode {
-    match options.edges {
+    match options.edges() {
         EdgeChoice::Certified => EdgeMode::Certified,
         EdgeChoice::Discrete => EdgeMode::Discrete {
             resolution: options.resolution,
@@ -255,7 +286,7 @@ fn prm_params(options: &PlanOptions, planner: Planner) -> PrmParams {
     PrmParams {
         planner,
         samples: options.samples,
-        k: options.k,
+        k: options.k(),
         seed: options.seed,
         edges: edge_mode(options),
         max_draws: options.max_draws,
@@ -325,6 +356,60 @@ fn plan_grid(
     })
 }
 
+/// How an edge mode reads in a message: `certified` or `discrete (step 0.01 rad)`.
+fn describe_edges(edges: EdgeMode) -> String {
+    match edges {
+        EdgeMode::Certified => "certified".to_string(),
+        EdgeMode::Discrete { resolution } => format!("discrete (step {resolution} rad)"),
+    }
+}
+
+/// Squares a loaded roadmap with the flags: a `--planner` or `--k` other than the roadmap's is
+/// refused (the roadmap's own are used when they are left out), and the path is validated in
+/// the edge mode asked for now (`--edges`, certified by default), whatever the file says; when
+/// that differs from the mode the roadmap was built in, a note says so.
+fn reconcile_loaded(
+    roadmap: &mut Roadmap,
+    options: &PlanOptions,
+    file: &std::path::Path,
+) -> CliResult<()> {
+    let built = roadmap.params().clone();
+    let name = file.display();
+    if let Some(choice) = options.planner
+        && choice.roadmap_planner() != Some(built.planner)
+    {
+        let asked = choice
+            .roadmap_planner()
+            .map_or("another planner", Planner::name);
+        return Err(bad_input(format!(
+            "--planner {asked}: the roadmap {name} was built by {}: leave --planner out to \
+             query it, or build a new roadmap",
+            built.planner
+        )));
+    }
+    if let Some(k) = options.k
+        && k != built.k
+    {
+        return Err(bad_input(format!(
+            "--k {k}: the roadmap {name} was built with k = {}: leave --k out to query it, or \
+             build a new roadmap",
+            built.k
+        )));
+    }
+    let asked = edge_mode(options);
+    if asked != built.edges {
+        eprintln!(
+            "note: --roadmap {name} was built with {} edges; its path is validated with {} \
+             edges, as asked (--edges)",
+            describe_edges(built.edges),
+            describe_edges(asked)
+        );
+    }
+    roadmap
+        .set_query_edges(asked)
+        .map_err(|e| plan_error(e, "--resolution"))
+}
+
 /// Plans the scene's query with the chosen planner, on a loaded roadmap when one is given.
 /// Call [`precheck`] first: it checks the parameters and the query.
 pub fn plan_scene(
@@ -337,7 +422,7 @@ pub fn plan_scene(
     let (start, goal) = scene_query(loaded)?;
     let goal = goal.with_seed(options.seed);
     let exact = Exact::new(loaded.scene.world().within_reach());
-    let planner = match options.planner {
+    let planner = match options.planner() {
         PlannerChoice::Grid => {
             if roadmap_file.is_some() {
                 return Err(bad_input(
@@ -393,8 +478,10 @@ pub fn plan_scene(
                     file.display()
                 )));
             }
-            Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
-                .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?
+            let mut roadmap = Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
+                .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?;
+            reconcile_loaded(&mut roadmap, options, file)?;
+            roadmap
         }
         None => {
             let bars = crate::cli::progress::terminal();
@@ -425,7 +512,7 @@ pub fn plan_scene(
     )
     .map_err(|e| plan_error(e, &label))?;
     Ok(Planned {
-        planner: planner.name(),
+        planner: roadmap.params().planner.name(),
         path,
         roadmap: Some(roadmap),
         stats,
@@ -467,7 +554,7 @@ pub fn plan_bounded(
     let pool = pool
         .build()
         .map_err(|e| CliError::Failed(anyhow::anyhow!("cannot start the planning threads: {e}")))?;
-    let reports = match options.planner {
+    let reports = match options.planner() {
         PlannerChoice::RrtConnect => false,
         PlannerChoice::Grid => true,
         _ => roadmap_file.is_none(),
@@ -567,7 +654,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     precheck(&loaded, &args.options)?;
     if args.save_roadmap.is_some()
         && matches!(
-            args.options.planner,
+            args.options.planner(),
             PlannerChoice::Grid | PlannerChoice::RrtConnect
         )
     {

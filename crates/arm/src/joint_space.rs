@@ -186,6 +186,74 @@ impl JointSpace {
         out
     }
 
+    /// The point a fraction `t` of the way from `a` to `b` along the shortest path, not wrapped:
+    /// `a + t·Δ` with `Δ` the short-way [`difference`](Self::difference), so that the points
+    /// of a motion from `a` run on continuously from `a`'s own values (through 2π, or below 0,
+    /// where the motion crosses the seam) instead of jumping back into `[0, 2π)`.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use std::f64::consts::TAU;
+    /// let torus = JointSpace::torus(1);
+    /// let q = torus.interpolate_continuous(&[0.1], &[TAU - 0.1], 0.75);
+    /// assert!((q[0] + 0.05).abs() < 1e-12); // below 0, not near 2π
+    /// ```
+    pub fn interpolate_continuous(&self, a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        self.interpolate_continuous_into(a, b, t, &mut out);
+        out
+    }
+
+    /// [`interpolate_continuous`](Self::interpolate_continuous) into `out`.
+    #[inline]
+    pub fn interpolate_continuous_into(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+        for (((o, j), &x), &y) in out.iter_mut().zip(&self.joints).zip(a).zip(b) {
+            *o = x + t * j.difference(x, y);
+        }
+    }
+
+    /// `q` moved by whole turns on its wrapping joints to lie the short way from `prev`: each
+    /// wrapping angle becomes `q[i] + 2πk` with `k` the integer for which the step from
+    /// `prev[i]` is the short-way [`difference`](Self::difference) (in `[−π, π)`); limited
+    /// joints are unchanged. The same joint angles, written so that a straight line from
+    /// `prev` is the short-way motion: chained along a path, it *unwraps* the path.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use std::f64::consts::TAU;
+    /// let torus = JointSpace::torus(2);
+    /// let q = torus.unwrap_near(&[6.2, 1.0], &[0.1, 1.2]);
+    /// assert!((q[0] - (0.1 + TAU)).abs() < 1e-12); // on past 2π
+    /// assert_eq!(q[1], 1.2);
+    /// ```
+    pub fn unwrap_near(&self, prev: &[f64], q: &[f64]) -> Vec<f64> {
+        q.iter()
+            .zip(prev)
+            .zip(&self.joints)
+            .map(|((&x, &p), j)| match j {
+                JointKind::Wrapping => {
+                    let target = p + j.difference(p, x);
+                    let k = ((target - x) / TAU).round();
+                    x + TAU * k
+                }
+                JointKind::Limited { .. } => x,
+            })
+            .collect()
+    }
+
+    /// `configs` unwrapped in place ([`unwrap_near`](Self::unwrap_near) from each one to the
+    /// next): the first keeps its own values, each later one is the previous one plus the
+    /// short-way step, so that consecutive configurations never differ by more than π on a
+    /// joint and straight-line interpolation between them is the short-way motion.
+    pub fn unwrap_path(&self, configs: &mut [Vec<f64>]) {
+        for i in 1..configs.len() {
+            let (done, rest) = configs.split_at_mut(i);
+            rest[0] = self.unwrap_near(&done[i - 1], &rest[0]);
+        }
+    }
+
     /// `q` with every wrapping angle in `[0, 2π)`; limited joints unchanged.
     pub fn canonical(&self, q: &[f64]) -> Vec<f64> {
         let mut out = q.to_vec();

@@ -101,7 +101,16 @@ pub fn plan_grid(
     let mut configs = grid_path.configurations;
     configs.insert(0, start.to_vec());
     configs.push(goal.clone());
-    let path = Path::new(&checker.world().arm().joint_space(), configs);
+    // A start or goal at a cell centre would repeat it: no zero-length steps.
+    let space = checker.world().arm().joint_space();
+    if configs.len() > 2 && space.distance(&configs[0], &configs[1]) == 0.0 {
+        configs.remove(1);
+    }
+    let n = configs.len();
+    if n > 2 && space.distance(&configs[n - 2], &configs[n - 1]) == 0.0 {
+        configs.remove(n - 2);
+    }
+    let path = Path::new(&space, configs);
     let stats = Stats {
         samples: map.len(),
         nodes: map.len() - map.colliding_count(),

@@ -232,7 +232,7 @@ pub fn plan(
     })
 }
 
-/// Smooths an answer's path in the roadmap's edge mode, adding the checks and time to its stats.
+/// Smooths an answer's path in the roadmap's query edge mode ([`Roadmap::query_edges`]), adding the checks and time to its stats.
 pub fn smooth_answer(
     checker: &dyn CollisionChecker,
     roadmap: &Roadmap,
@@ -253,7 +253,7 @@ pub fn smooth_answer_until(
     let params = roadmap.params();
     smooth_path_until(
         checker,
-        params.edges,
+        roadmap.query_edges(),
         params.probe_limit,
         answer,
         smoothing,

@@ -84,6 +84,17 @@ pub fn longest_edge(space: &JointSpace) -> f64 {
         .sqrt()
 }
 
+/// `x` as a message shows it: plainly, or in scientific notation when plainly it would run to
+/// hundreds of digits (`1e300`).
+pub(crate) fn short_number(x: f64) -> String {
+    let plain = x.to_string();
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
+}
+
 /// Certified mode refuses every configuration whose clearance is below this many metres.
 pub const CERTIFIED_EPSILON: f64 = 1e-9;
 
@@ -125,16 +136,32 @@ impl EdgeMode {
         }
     }
 
-    /// Checks the parameters: a discrete resolution must be finite and `> 0`.
+    /// The largest discrete step: π/16 rad (1/32 of a turn). A discrete edge is checked only at
+    /// its steps, so a step of a sizeable part of the joint range checks little more than the
+    /// edge's ends (a step of 100 rad accepts a straight edge through any obstacle); OMPL's
+    /// default, 1 % of the space's extent, is 0.044 rad for two joints and 0.083 for seven.
+    pub const MAX_RESOLUTION: f64 = std::f64::consts::PI / 16.0;
+
+    /// Checks the parameters: a discrete resolution must be finite, `> 0` and at most
+    /// [`MAX_RESOLUTION`](Self::MAX_RESOLUTION).
     pub fn validate(&self) -> Result<(), PlanError> {
-        if let EdgeMode::Discrete { resolution } = *self
-            && (!resolution.is_finite() || resolution <= 0.0)
-        {
-            return Err(PlanError::BadParameter {
-                name: "resolution",
-                value: resolution.to_string(),
-                rule: "the discrete edge step must be a finite number > 0",
-            });
+        if let EdgeMode::Discrete { resolution } = *self {
+            if !resolution.is_finite() || resolution <= 0.0 {
+                return Err(PlanError::BadParameter {
+                    name: "resolution",
+                    value: short_number(resolution),
+                    rule: "the discrete edge step must be a finite number > 0",
+                });
+            }
+            if resolution > Self::MAX_RESOLUTION {
+                return Err(PlanError::BadParameter {
+                    name: "resolution",
+                    value: short_number(resolution),
+                    rule: "the discrete edge step may be at most π/16 ≈ 0.196 rad \
+                           (EdgeMode::MAX_RESOLUTION): a coarser step checks little more \
+                           than an edge's ends",
+                });
+            }
         }
         Ok(())
     }

@@ -3,8 +3,16 @@
 use cspace_arm::JointSpace;
 use serde::{Deserialize, Serialize};
 
-/// A path: waypoints in the arm's convention (wrapping angles in `[0, 2π)`), consecutive
-/// waypoints joined by the straight motion the short way round on every wrapping joint.
+/// A path: waypoints in the arm's convention, consecutive waypoints joined by the straight
+/// motion the short way round on every wrapping joint.
+///
+/// A path is continuous ([`JointSpace::unwrap_path`]): the first waypoint keeps its own values
+/// (a query's start as given), and each later one is the previous one plus the short-way step,
+/// so wrapping angles run on past 2π or below 0 where the path crosses the seam instead of
+/// jumping back into `[0, 2π)`. Straight-line interpolation of `configs`, as a controller or a
+/// plot does it, is then exactly the validated motion. The last waypoint is the goal's own
+/// values plus the whole turns the path makes on each wrapping joint (none unless the path
+/// winds round).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Path {
     /// The waypoints, start first, goal last.
@@ -16,8 +24,24 @@ pub struct Path {
 }
 
 impl Path {
-    /// A path through `configs`, its length measured in `space`.
-    pub fn new(space: &JointSpace, configs: Vec<Vec<f64>>) -> Self {
+    /// A path through `configs`, unwrapped from the first ([`JointSpace::unwrap_path`]: the
+    /// same configurations, by whole turns), its length measured in `space`.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use cspace_prm::Path;
+    /// use std::f64::consts::TAU;
+    /// let space = JointSpace::torus(1);
+    /// // Across the seam: the second waypoint is written as −0.1, 0.2 from the first.
+    /// let path = Path::new(&space, vec![vec![0.1], vec![TAU - 0.1]]);
+    /// assert!((path.configs[1][0] + 0.1).abs() < 1e-12);
+    /// assert!((path.length - 0.2).abs() < 1e-12);
+    /// ```
+    pub fn new(space: &JointSpace, mut configs: Vec<Vec<f64>>) -> Self {
+        if configs.iter().all(|q| q.len() == space.dim()) {
+            space.unwrap_path(&mut configs);
+        }
         let length = path_length(space, &configs);
         Self {
             configs,
@@ -57,7 +81,7 @@ impl Path {
                 1
             };
             for i in 1..n {
-                out.push(space.interpolate(&w[0], &w[1], i as f64 / n as f64));
+                out.push(space.interpolate_continuous(&w[0], &w[1], i as f64 / n as f64));
             }
             out.push(w[1].clone());
         }
@@ -165,7 +189,7 @@ impl ArcLength {
         } else {
             1.0
         };
-        space.interpolate(&configs[seg], &configs[seg + 1], t)
+        space.interpolate_continuous(&configs[seg], &configs[seg + 1], t)
     }
 }
 

@@ -164,9 +164,11 @@ fn check_space(roadmap: &Roadmap, checker: &dyn CollisionChecker) -> Result<(), 
 /// goal as its (admissible) heuristic. Lazy PRM validates the edges of each path A* proposes,
 /// removes the invalid ones from the roadmap and searches again.
 ///
-/// On a roadmap read from a file ([`Roadmap::load`]) every path is validated so, whatever its
-/// edges say: each node and each edge of the path in the roadmap's edge mode, an invalid one
-/// removed and the search repeated. A file's checksum detects accidents, not intent (it can be
+/// Edges are validated in the roadmap's query mode ([`Roadmap::query_edges`]: its build mode
+/// unless [`Roadmap::set_query_edges`] chose another). On a roadmap read from a file
+/// ([`Roadmap::load`]), or one queried in another mode than it was built in, every path is
+/// validated so, whatever its edges say: each node and each edge of the path in the query
+/// mode, an invalid one removed and the search repeated. A file's checksum detects accidents, not intent (it can be
 /// recomputed), so an edited roadmap never yields a colliding path; the cost is the path's
 /// edges only.
 ///
@@ -253,7 +255,7 @@ pub fn query_goal(
 ) -> Result<Answer, PlanError> {
     let started = Instant::now();
     check_space(roadmap, checker)?;
-    let mut v = MotionValidator::new(checker, roadmap.params.edges)?
+    let mut v = MotionValidator::new(checker, roadmap.query_edges)?
         .with_probe_limit(roadmap.params.probe_limit)
         .with_termination(termination.clone());
     let d = v.dim();
@@ -583,7 +585,7 @@ fn search_inner(
             return Err(no_path(roadmap, false));
         };
         let mut bad = None;
-        let untrusted = roadmap.untrusted;
+        let untrusted = roadmap.revalidates();
         if lazy || untrusted {
             for w in nodes.windows(2) {
                 let Some(e) = roadmap.graph.find_edge(w[0], w[1]) else {

@@ -209,6 +209,9 @@ pub struct Roadmap {
     /// Read from a file ([`Roadmap::load`]): its nodes and edges are re-validated along every
     /// path a query returns.
     pub(crate) untrusted: bool,
+    /// The edge mode queries validate in ([`Roadmap::set_query_edges`]); the build mode unless
+    /// set.
+    pub(crate) query_edges: EdgeMode,
 }
 
 impl Roadmap {
@@ -220,6 +223,52 @@ impl Roadmap {
     /// The parameters it was built with.
     pub fn params(&self) -> &PrmParams {
         &self.params
+    }
+
+    /// The edge mode queries and smoothing validate in: the build mode ([`PrmParams::edges`])
+    /// unless [`set_query_edges`](Self::set_query_edges) chose another.
+    pub fn query_edges(&self) -> EdgeMode {
+        self.query_edges
+    }
+
+    /// Validates every later query (its connections, and the path it returns, node by node and
+    /// edge by edge) and the smoothing of its path in edge mode `edges`, whatever the roadmap
+    /// was built with: a roadmap built (or saved) with discrete edges answers with certified
+    /// paths when asked for them. When `edges` differs from the build mode, every path is
+    /// re-validated as for a roadmap read from a file, an edge that fails is removed and the
+    /// search repeated; the cost is the path's edges only.
+    ///
+    /// # Errors
+    /// [`PlanError::BadParameter`] for a discrete step out of range ([`EdgeMode::validate`]).
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, Exact, Obstacle, World};
+    /// use cspace_prm::{EdgeMode, PrmParams, build_roadmap, query};
+    /// use nalgebra::Point2;
+    ///
+    /// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+    /// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
+    /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    /// let params = PrmParams { samples: 300, edges: EdgeMode::discrete(), ..PrmParams::default() };
+    /// let mut roadmap = build_roadmap(&exact, &params)?;
+    /// roadmap.set_query_edges(EdgeMode::Certified)?;
+    /// assert_eq!(roadmap.query_edges(), EdgeMode::Certified);
+    /// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &[4.0, 0.0])?;
+    /// assert!(answer.path.configs.len() >= 2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn set_query_edges(&mut self, edges: EdgeMode) -> Result<(), PlanError> {
+        edges.validate()?;
+        self.query_edges = edges;
+        Ok(())
+    }
+
+    /// Whether a query must re-validate the path it finds: the roadmap came from a file, or
+    /// queries validate in another mode than the edges were built in.
+    pub(crate) fn revalidates(&self) -> bool {
+        self.untrusted || self.query_edges != self.params.edges
     }
 
     /// Its joint space.
@@ -356,6 +405,7 @@ impl Roadmap {
         }
         let index = KdTree::from_flat(&space, flat);
         let n = graph.node_count();
+        let query_edges = params.edges;
         let mut r = Self {
             graph,
             params,
@@ -369,6 +419,7 @@ impl Roadmap {
             build_checks: 0,
             build_ms: 0.0,
             untrusted: false,
+            query_edges,
         };
         r.recompute_components();
         r
@@ -597,6 +648,7 @@ pub fn build_roadmap_with_progress(
         build_checks: nodes.checks + edge_checks,
         build_ms: 0.0,
         untrusted: false,
+        query_edges: params.edges,
     };
     r.recompute_components();
     r.build_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -513,6 +513,17 @@ pub fn rrt_connect_until(
     let mut back = trees[1].chain(gi, d);
     back.remove(0);
     configs.extend(back);
+    // The query's own start and goal at the ends, in place of their canonical forms (the same
+    // configurations, possibly written with other turns): the path then runs on from the
+    // start as given and, unwrapped, ends at the goal as given.
+    if let Some(first) = configs.first_mut() {
+        *first = start.to_vec();
+    }
+    if let Some(last) = configs.last_mut()
+        && let Some(own) = goals.iter().find(|g| space.canonical(g) == *last)
+    {
+        *last = own.clone();
+    }
     let path = Path::new(&space, configs);
     let stats = Stats {
         samples: iterations,

@@ -436,13 +436,15 @@ fn paths_cross_the_seam_the_short_way() {
             if mode == EdgeMode::Certified {
                 assert_eq!(dense_collisions(&world, p), (0, 0));
             }
-            // Crossing 0 the short way: some segment's canonical values jump across the seam
-            // while its short-way step stays small.
-            let crosses = p
-                .configs
-                .windows(2)
-                .any(|w| (w[1][0] - w[0][0]).abs() > PI && space.distance(&w[0], &w[1]) < PI);
-            assert!(crosses, "{planner}: {:?}", p.configs);
+            // Crossing 0 the short way, continuously: joint 0 runs on below 0 (no step of more
+            // than π on any joint) and ends at the goal's angle written as −0.5.
+            for w in p.configs.windows(2) {
+                for (a, b) in w[0].iter().zip(&w[1]) {
+                    assert!((b - a).abs() <= PI, "{planner}: a jump in {:?}", p.configs);
+                }
+            }
+            let end = p.configs.last().expect("an end");
+            assert!((end[0] - (g[0] - TAU)).abs() < 1e-12, "{planner}: {end:?}");
             // Joint 0 never goes the long way: its total travel is about 1 rad, not 2π − 1.
             let travel: f64 = p
                 .configs

@@ -174,3 +174,121 @@ fn the_checksum_is_checked_before_the_content_is_parsed() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A discrete step is at most `EdgeMode::MAX_RESOLUTION`: a coarser one (100 rad, 1e300)
+/// checks little more than an edge's ends and is refused by every planner's validation.
+#[test]
+fn a_discrete_step_coarser_than_the_bound_is_refused() {
+    let exact = Exact::new(World::new(arm(), vec![]));
+    for bad in [EdgeMode::MAX_RESOLUTION * 1.01, 1.0, 100.0, 1e300] {
+        let edges = EdgeMode::Discrete { resolution: bad };
+        let refused = |e: PlanError| {
+            matches!(
+                e,
+                PlanError::BadParameter {
+                    name: "resolution",
+                    ..
+                }
+            )
+        };
+        assert!(edges.validate().is_err_and(refused), "{bad}");
+        assert!(MotionValidator::new(&exact, edges).is_err(), "{bad}");
+        let prm = PrmParams {
+            edges,
+            ..PrmParams::default()
+        };
+        assert!(prm.validate().is_err_and(refused), "{bad}");
+        let rrt = RrtParams {
+            edges,
+            ..RrtParams::default()
+        };
+        assert!(rrt.validate().is_err_and(refused), "{bad}");
+        // The message stays short for a huge value.
+        let message = edges.validate().expect_err("refused").to_string();
+        assert!(message.len() < 300, "{message}");
+    }
+    let at_bound = EdgeMode::Discrete {
+        resolution: EdgeMode::MAX_RESOLUTION,
+    };
+    assert!(at_bound.validate().is_ok());
+}
+
+/// Tiny discs spread over the arm's reach: a roadmap of coarse discrete edges passes through
+/// them.
+fn dusty() -> World {
+    let mut obstacles = Vec::new();
+    for i in 0..12 {
+        for j in 0..12 {
+            let (x, y) = (0.05 + 0.075 * i as f64, 0.05 + 0.075 * j as f64);
+            let d = ((x - 0.5f64).powi(2) + (y - 0.5f64).powi(2)).sqrt();
+            if d > 0.2 && d < 0.48 {
+                obstacles.push(Obstacle::Circle(
+                    Circle::new(Point2::new(x, y), 0.003).expect("disc"),
+                ));
+            }
+        }
+    }
+    World::new(arm(), obstacles)
+}
+
+/// A roadmap built with coarse discrete edges and queried with certified ones validates its
+/// path certified: the coarse roadmap's own paths pass through obstacles, the certified
+/// query's never do, in memory and loaded from a file alike.
+#[test]
+fn a_roadmap_queried_in_another_edge_mode_validates_in_that_mode() {
+    let world = dusty();
+    let exact = Exact::new(world.clone());
+    let coarse = EdgeMode::Discrete {
+        resolution: EdgeMode::MAX_RESOLUTION,
+    };
+    let params = PrmParams {
+        samples: 300,
+        seed: 5,
+        edges: coarse,
+        ..PrmParams::default()
+    };
+    let mut built = build_roadmap(&exact, &params).expect("roadmap");
+    built.set_fingerprint("dusty");
+    let mut bytes = Vec::new();
+    built.save(&mut bytes).expect("save");
+    let mut certified = built.clone();
+    certified
+        .set_query_edges(EdgeMode::Certified)
+        .expect("mode");
+    assert_eq!(certified.query_edges(), EdgeMode::Certified);
+    assert_eq!(certified.params().edges, coarse, "the build mode is kept");
+    let mut loaded = Roadmap::load(bytes.as_slice(), "dusty").expect("load");
+    loaded.set_query_edges(EdgeMode::Certified).expect("mode");
+    let space = world.arm().joint_space();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+    let (mut coarse_collided, mut answered) = (0, 0);
+    for _ in 0..30 {
+        let (s, g) = loop {
+            let s = space.sample(&mut rng);
+            let g = space.sample(&mut rng);
+            if exact.clearance(&s) > 1e-3 && exact.clearance(&g) > 1e-3 {
+                break (s, g);
+            }
+        };
+        if let Ok(a) = query(&mut built, &exact, &s, &g) {
+            coarse_collided += usize::from(colliding_points(&world, &a.path) > 0);
+        }
+        for (name, roadmap) in [("in memory", &mut certified), ("loaded", &mut loaded)] {
+            match query(roadmap, &exact, &s, &g) {
+                Ok(a) => {
+                    answered += 1;
+                    let (path, _) =
+                        smooth_answer(&exact, roadmap, a, &Smoothing::default()).expect("smooth");
+                    assert_eq!(colliding_points(&world, &path), 0, "{name}: {s:?} → {g:?}");
+                }
+                Err(PlanError::NoPath { .. }) => {}
+                Err(e) => panic!("{name}: {e}"),
+            }
+        }
+    }
+    assert!(
+        coarse_collided > 0,
+        "the coarse roadmap's paths must collide for the test to bite"
+    );
+    assert!(answered > 0, "some certified queries are answered");
+}
