@@ -45,6 +45,7 @@ pub mod progress;
 mod shapes;
 mod small;
 mod tree;
+mod validity;
 mod world;
 
 pub use bench::{
@@ -58,6 +59,7 @@ pub use polygon::Polygon;
 pub use progress::{AUTO_BAR_THRESHOLD_NS, Observer, Progress, ProgressCounter};
 pub use shapes::{Circle, ShapeError};
 pub use tree::{CircleTree, DepthError, TreeCircle};
+pub use validity::Validity;
 pub use world::{Obstacle, World};
 
 /// Arms of at most this many links are placed on the stack in one go

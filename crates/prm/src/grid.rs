@@ -47,7 +47,10 @@ pub struct GridPlan {
 /// let goal = Goal::Config(vec![3.0, 0.0]);
 /// let plan = plan_grid(&exact, &request, &[0.0, 0.0], &goal, &Termination::never())?;
 /// assert_eq!(plan.path.configs.first().unwrap(), &vec![0.0, 0.0]);
-/// assert_eq!(plan.path.configs.last().unwrap(), &vec![3.0, 0.0]);
+/// // The disc above the base closes the way through π/2: the path turns the other way,
+/// // continuously through 0, and ends at 3 − 2π, the goal's angle one turn down.
+/// let end = plan.path.configs.last().unwrap();
+/// assert!((end[0] - (3.0 - std::f64::consts::TAU)).abs() < 1e-12 && end[1] == 0.0);
 /// assert_eq!(plan.stats.collision_checks, 64 * 64);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

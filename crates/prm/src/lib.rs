@@ -4,12 +4,16 @@
 //! advancement), A* queries to a configuration or an end-effector point, shortcut smoothing,
 //! roadmap files for multi-query reuse, and the statistics of every run.
 //!
-//! It plans over a collision checker ([`cspace_collision::CollisionChecker`]), not over a scene
-//! file. The pieces follow OMPL's decomposition without its weight:
+//! It plans over a [`PlanningSpace`], not over a scene file: an arm's joint space with a
+//! collision checker ([`cspace_collision::CollisionChecker`]; pass `&checker`) or with any
+//! [`cspace_collision::Validity`], a closure `Fn(&[f64]) -> bool` included
+//! (`examples/closure_checker.rs`). The pieces follow OMPL's decomposition without its weight:
 //!
 //! - state space: [`cspace_arm::JointSpace`] (torus or box, short-way metric);
-//! - validity and motion checking: [`MotionValidator`] in an [`EdgeMode`] (see [`motion`] for
-//!   the certified bound for both angle conventions and capsules);
+//! - validity: [`PlanningSpace`] (a checker, or a [`Validity`](cspace_collision::Validity) of
+//!   one method, two for certified edges);
+//! - motion checking: [`MotionValidator`] in an [`EdgeMode`] (see [`motion`] for the certified
+//!   bound for both angle conventions and capsules);
 //! - planners: [`build_roadmap`], [`query_goal`] (to a [`Goal`]: [`query`], [`query_point`]),
 //!   [`rrt_connect`], and [`plan`] with [`Planning`]'s defaults for a whole run;
 //! - termination: [`Termination`] (deadline, iteration cap, cancel flag), checked inside them;
@@ -53,6 +57,7 @@ mod roadmap;
 mod rrt;
 mod samples;
 mod smooth;
+mod space;
 mod stats;
 mod termination;
 
@@ -80,11 +85,12 @@ pub use rrt::{
 };
 pub use samples::{free_fraction, sample_verdicts};
 pub use smooth::{Smoothing, shortcut};
+pub use space::PlanningSpace;
 pub use stats::Stats;
 pub use termination::{Stop, Termination};
 
 use cspace_arm::AngleConvention;
-use cspace_collision::{CollisionChecker, Progress};
+use cspace_collision::Progress;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -199,12 +205,13 @@ impl Planning {
 /// assert!(reach.path.length > 0.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn plan(
-    checker: &dyn CollisionChecker,
+pub fn plan<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     goal: &Goal,
     planning: &Planning,
 ) -> Result<Plan, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let params = &planning.params;
     params.validate()?;
     {
@@ -233,23 +240,25 @@ pub fn plan(
 }
 
 /// Smooths an answer's path in the roadmap's query edge mode ([`Roadmap::query_edges`]), adding the checks and time to its stats.
-pub fn smooth_answer(
-    checker: &dyn CollisionChecker,
+pub fn smooth_answer<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     roadmap: &Roadmap,
     answer: Answer,
     smoothing: &Smoothing,
 ) -> Result<(Path, Stats), PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     smooth_answer_until(checker, roadmap, answer, smoothing, &Termination::never())
 }
 
 /// [`smooth_answer`] under a termination condition, checked before every shortcut's check.
-pub fn smooth_answer_until(
-    checker: &dyn CollisionChecker,
+pub fn smooth_answer_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     roadmap: &Roadmap,
     answer: Answer,
     smoothing: &Smoothing,
     termination: &Termination,
 ) -> Result<(Path, Stats), PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let params = roadmap.params();
     smooth_path_until(
         checker,
@@ -263,13 +272,14 @@ pub fn smooth_answer_until(
 
 /// Smooths any planner's answer with [`shortcut`] in edge mode `edges` (at most `probe_limit`
 /// probes per certified edge), adding the checks and time to its stats.
-pub fn smooth_path(
-    checker: &dyn CollisionChecker,
+pub fn smooth_path<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     edges: EdgeMode,
     probe_limit: usize,
     answer: Answer,
     smoothing: &Smoothing,
 ) -> Result<(Path, Stats), PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     smooth_path_until(
         checker,
         edges,
@@ -281,14 +291,15 @@ pub fn smooth_path(
 }
 
 /// [`smooth_path`] under a termination condition.
-pub fn smooth_path_until(
-    checker: &dyn CollisionChecker,
+pub fn smooth_path_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     edges: EdgeMode,
     probe_limit: usize,
     answer: Answer,
     smoothing: &Smoothing,
     termination: &Termination,
 ) -> Result<(Path, Stats), PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let started = Instant::now();
     let mut v = MotionValidator::new(checker, edges)?
         .with_probe_limit(probe_limit)

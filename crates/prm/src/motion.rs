@@ -57,6 +57,7 @@
 //! found so far); every other checker's come from its
 //! [`CollisionChecker::link_clearances_into`].
 
+use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
 use cspace_collision::geometry::segment_point_distance_squared;
@@ -207,7 +208,7 @@ impl std::str::FromStr for EdgeMode {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct MotionValidator<'a> {
-    checker: &'a dyn CollisionChecker,
+    source: Source<'a>,
     cull: Option<Culling>,
     certified: bool,
     exact_verdicts: bool,
@@ -216,6 +217,9 @@ pub struct MotionValidator<'a> {
     space: JointSpace,
     mode: EdgeMode,
     self_collision: bool,
+    /// Certified steps assume every other link moves too (a user's validity, whose clearance
+    /// bounds may count any link).
+    all_links_move: bool,
     checks: u64,
     probe_limit: usize,
     termination: Termination,
@@ -237,22 +241,45 @@ impl<'a> MotionValidator<'a> {
     /// The default bound on probes per certified edge.
     pub const DEFAULT_PROBE_LIMIT: usize = 100_000;
 
-    /// A validator over `checker` in `mode`.
+    /// A validator over a planning space (a collision checker, `&exact`, or an arm with a
+    /// [`Validity`](cspace_collision::Validity): [`PlanningSpace`]) in `mode`.
     ///
     /// # Errors
     /// [`PlanError::BadParameter`] on a bad discrete resolution (not finite and `> 0`, or so
     /// fine that the arm's longest edge would need more than [`MAX_DISCRETE_STEPS`] steps),
-    /// [`PlanError::CannotCertify`] in certified mode when the checker computes no clearances.
-    pub fn new(checker: &'a dyn CollisionChecker, mode: EdgeMode) -> Result<Self, PlanError> {
+    /// [`PlanError::CannotCertify`] in certified mode when the checker computes no clearances
+    /// (or the validity gives no clearance bounds).
+    pub fn new(space: impl Into<PlanningSpace<'a>>, mode: EdgeMode) -> Result<Self, PlanError> {
+        let planning = space.into();
         mode.validate()?;
         let certified = mode == EdgeMode::Certified;
-        if certified && !checker.clearances().certify() {
+        let arm = planning.arm.clone();
+        let dim = arm.dof();
+        let (cull, exact_verdicts, exact_clearances, self_collision, certifies) =
+            match planning.source {
+                Source::Checker(checker) => {
+                    let world = checker.world();
+                    (
+                        Culling::new(world, checker.verdicts()),
+                        checker.verdicts() == Verdicts::Exact,
+                        checker.clearances() == Clearances::Exact,
+                        world.self_collision(),
+                        checker.clearances().certify(),
+                    )
+                }
+                // A validity says whether it gives bounds by answering; it answers the same
+                // for every configuration, so any one will do.
+                Source::Validity(v) => {
+                    let mut probe = vec![0.0; dim];
+                    let gives = v.link_clearance_bounds(&vec![0.0; dim], &mut probe);
+                    (None, false, false, false, gives)
+                }
+            };
+        if certified && !certifies {
             return Err(PlanError::CannotCertify {
-                checker: checker.name().to_string(),
+                checker: planning.name(),
             });
         }
-        let world = checker.world();
-        let arm = world.arm().clone();
         if let EdgeMode::Discrete { resolution } = mode {
             let least = longest_edge(&arm.joint_space()) / MAX_DISCRETE_STEPS as f64;
             if resolution < least {
@@ -264,15 +291,15 @@ impl<'a> MotionValidator<'a> {
                 });
             }
         }
-        let dim = arm.dof();
         Ok(Self {
-            checker,
-            cull: Culling::new(world, checker.verdicts()),
+            source: planning.source,
+            cull,
             certified,
-            exact_verdicts: checker.verdicts() == Verdicts::Exact,
-            exact_clearances: checker.clearances() == Clearances::Exact,
+            exact_verdicts,
+            exact_clearances,
             space: arm.joint_space(),
-            self_collision: world.self_collision(),
+            self_collision,
+            all_links_move: matches!(planning.source, Source::Validity(_)),
             arm,
             mode,
             checks: 0,
@@ -337,9 +364,18 @@ impl<'a> MotionValidator<'a> {
         &self.space
     }
 
-    /// The collision checker.
-    pub fn checker(&self) -> &'a dyn CollisionChecker {
-        self.checker
+    /// The collision checker, when the validator was made over one (not over a
+    /// [`Validity`](cspace_collision::Validity)).
+    pub fn checker(&self) -> Option<&'a dyn CollisionChecker> {
+        match self.source {
+            Source::Checker(c) => Some(c),
+            Source::Validity(_) => None,
+        }
+    }
+
+    /// The arm whose motions it validates.
+    pub fn arm(&self) -> &PlanarArm {
+        &self.arm
     }
 
     /// Collision checks made so far.
@@ -380,12 +416,14 @@ impl<'a> MotionValidator<'a> {
         out.iter().all(|&c| c >= CERTIFIED_EPSILON)
     }
 
-    /// The checker's answer at `q`, through the reach culling when it applies.
+    /// The checker's answer at `q`, through the reach culling when it applies (or the
+    /// validity's, negated).
     #[inline]
     fn collides(&self, q: &[f64]) -> bool {
-        match &self.cull {
-            Some(c) => c.collides(self.checker, &self.arm, q),
-            None => self.checker.collides(q),
+        match (self.source, &self.cull) {
+            (Source::Checker(checker), Some(c)) => c.collides(checker, &self.arm, q),
+            (Source::Checker(checker), None) => checker.collides(q),
+            (Source::Validity(v), _) => !v.is_valid(q),
         }
     }
 
@@ -393,11 +431,16 @@ impl<'a> MotionValidator<'a> {
     /// by the culled closed form), certified mode.
     #[inline]
     fn clearances_into(&self, q: &[f64], out: &mut [f64]) {
-        match &self.cull {
-            Some(c) if c.circles_only && self.exact_clearances => {
+        match (self.source, &self.cull) {
+            (Source::Checker(_), Some(c)) if c.circles_only && self.exact_clearances => {
                 c.clearances_into(&self.arm, q, out)
             }
-            _ => self.checker.link_clearances_into(q, out),
+            (Source::Checker(checker), _) => checker.link_clearances_into(q, out),
+            (Source::Validity(v), _) => {
+                if !v.link_clearance_bounds(q, out) {
+                    out.fill(0.0);
+                }
+            }
         }
     }
 
@@ -454,15 +497,15 @@ impl<'a> MotionValidator<'a> {
             self.ints.push_back((mid, hi));
         }
         let inv = 1.0 / n as f64;
-        let ok = match &self.cull {
-            Some(cull) => {
+        let ok = match (&self.cull, self.source) {
+            (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
                     arm: &self.arm,
                     a,
                     delta: &self.delta,
                     inv,
                 };
-                match lanes.first_collision(cull, self.checker, &order) {
+                match lanes.first_collision(cull, checker, &order) {
                     Some(at) => {
                         self.checks += at as u64 + 1;
                         false
@@ -473,7 +516,7 @@ impl<'a> MotionValidator<'a> {
                     }
                 }
             }
-            None => {
+            _ => {
                 let mut ok = true;
                 for &mid in &order {
                     let t = mid as f64 * inv;
@@ -481,7 +524,7 @@ impl<'a> MotionValidator<'a> {
                         *q = x + t * d;
                     }
                     self.checks += 1;
-                    if self.checker.collides(&self.q) {
+                    if self.collides(&self.q) {
                         ok = false;
                         break;
                     }
@@ -499,7 +542,15 @@ impl<'a> MotionValidator<'a> {
         let mut r = f64::INFINITY;
         for (i, &ci) in c.iter().enumerate().take(self.dim) {
             let mut b = self.bounds[i];
-            if self.self_collision {
+            if self.all_links_move {
+                let mut m: f64 = 0.0;
+                for j in 0..self.dim {
+                    if j != i {
+                        m = m.max(self.bounds[j]);
+                    }
+                }
+                b += m;
+            } else if self.self_collision {
                 let mut m: f64 = 0.0;
                 for j in 0..self.dim {
                     if j + 1 < i || j > i + 1 {

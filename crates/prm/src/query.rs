@@ -1,11 +1,11 @@
 //! Queries: connect a start and goal(s) to the roadmap and search it with A*.
 
 use crate::error::End;
+use crate::space::PlanningSpace;
 use crate::{
     EdgeMode, MotionValidator, Node, Path, PlanError, Planner, Roadmap, Stats, Termination,
 };
 use cspace_arm::{DampedLeastSquares, PlanarArm};
-use cspace_collision::CollisionChecker;
 use nalgebra::Point2;
 use petgraph::algo::astar;
 use petgraph::graph::NodeIndex;
@@ -130,14 +130,17 @@ pub(crate) fn check_end(
         return Err(PlanError::InCollision {
             end,
             config: q.clone(),
-            contacts: v.checker().report(&q).contacts,
+            contacts: v
+                .checker()
+                .map(|c| c.report(&q).contacts)
+                .unwrap_or_default(),
         });
     }
     Ok(q)
 }
 
-fn check_space(roadmap: &Roadmap, checker: &dyn CollisionChecker) -> Result<(), PlanError> {
-    let arm_space = checker.world().arm().joint_space();
+fn check_space(roadmap: &Roadmap, checker: PlanningSpace<'_>) -> Result<(), PlanError> {
+    let arm_space = checker.arm().joint_space();
     if arm_space.dim() != roadmap.space.dim() {
         return Err(PlanError::SpaceMismatch {
             reason: format!(
@@ -190,12 +193,13 @@ fn check_space(roadmap: &Roadmap, checker: &dyn CollisionChecker) -> Result<(), 
 /// assert!(answer.path.length >= 2.5 - 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn query(
+pub fn query<'a>(
     roadmap: &mut Roadmap,
-    checker: &dyn CollisionChecker,
+    checker: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     goal: &[f64],
 ) -> Result<Answer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     query_goal(
         roadmap,
         checker,
@@ -226,13 +230,14 @@ pub fn query(
 /// assert!((arm.end_effector(end)? - target).norm() < 1e-6);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn query_point(
+pub fn query_point<'a>(
     roadmap: &mut Roadmap,
-    checker: &dyn CollisionChecker,
+    checker: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     target: Point2<f64>,
     region: &GoalRegion,
 ) -> Result<Answer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let goal = Goal::Point {
         target,
         region: *region,
@@ -246,13 +251,14 @@ pub fn query_point(
 ///
 /// # Errors
 /// As [`query`] and [`query_point`]; [`PlanError::Terminated`] when `termination` fires first.
-pub fn query_goal(
+pub fn query_goal<'a>(
     roadmap: &mut Roadmap,
-    checker: &dyn CollisionChecker,
+    checker: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     goal: &Goal,
     termination: &Termination,
 ) -> Result<Answer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let started = Instant::now();
     check_space(roadmap, checker)?;
     let mut v = MotionValidator::new(checker, roadmap.query_edges)?
@@ -355,7 +361,7 @@ pub fn goal_configurations(
             rule: "the goal tolerance must be a finite number > 0",
         });
     }
-    let arm = v.checker().world().arm().clone();
+    let arm = v.arm().clone();
     let space = v.space().clone();
     let unreachable = |reason: String| PlanError::GoalUnreachable {
         x: target.x,

@@ -1,9 +1,11 @@
 //! Roadmaps: collision-free samples joined to their nearest neighbours by valid edges.
 
-use crate::{EdgeMode, KdTree, MotionValidator, PlanError, Stats, Stop, Termination};
+use crate::{
+    EdgeMode, KdTree, MotionValidator, PlanError, PlanningSpace, Stats, Stop, Termination,
+};
 use cspace_arm::JointSpace;
 use cspace_collision::progress::Work;
-use cspace_collision::{CollisionChecker, Observer, Progress};
+use cspace_collision::{Observer, Progress};
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::unionfind::UnionFind;
 use rand::SeedableRng;
@@ -465,10 +467,11 @@ impl Roadmap {
 /// assert!(a.segments().eq(b.segments()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
 ) -> Result<Roadmap, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     build_roadmap_until(checker, params, &Termination::never())
 }
 
@@ -492,11 +495,12 @@ pub fn build_roadmap(
 /// assert!(matches!(err, PlanError::Terminated { stop: Stop::Iterations, .. }));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap_until(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
     termination: &Termination,
 ) -> Result<Roadmap, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     build_roadmap_with_progress(checker, params, termination, &Progress::Hidden)
 }
 
@@ -514,9 +518,9 @@ pub fn roadmap_units(params: &PrmParams, dim: usize) -> u64 {
 /// a collision check costs about 20 ns per link and obstacle, a milestone about ten checks and
 /// its neighbour search, a certified edge about eight checks, a discrete edge one per
 /// `resolution / 0.3` (measured on the study's problem and a 7-link arm among 30 discs).
-fn estimate_ns(checker: &dyn CollisionChecker, params: &PrmParams, dim: usize) -> f64 {
-    let world = checker.world();
-    let check = 20.0 * world.arm().dof() as f64 * world.obstacles().len().max(1) as f64;
+fn estimate_ns(space: PlanningSpace<'_>, params: &PrmParams, dim: usize) -> f64 {
+    let obstacles = space.checker().map_or(1, |c| c.world().obstacles().len());
+    let check = 20.0 * space.arm().dof() as f64 * obstacles.max(1) as f64;
     let per_edge = match params.edges {
         EdgeMode::Certified => 8.0,
         EdgeMode::Discrete { resolution } => (0.3 / resolution.max(1e-6)).min(1e4),
@@ -561,12 +565,13 @@ fn estimate_ns(checker: &dyn CollisionChecker, params: &PrmParams, dim: usize) -
 /// assert!(roadmap.segments().eq(build_roadmap(&exact, &params)?.segments()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap_with_progress(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap_with_progress<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
     termination: &Termination,
     progress: &Progress,
 ) -> Result<Roadmap, PlanError> {
+    let checker = checker.into();
     params.validate()?;
     let started = Instant::now();
     let pool = Validators::new(checker, params, termination)?;
@@ -660,7 +665,7 @@ pub fn build_roadmap_with_progress(
 /// validator keeps no state between checks but its counter, so which one checks what does not
 /// change any answer.
 struct Validators<'a> {
-    checker: &'a dyn CollisionChecker,
+    checker: PlanningSpace<'a>,
     params: &'a PrmParams,
     space: cspace_arm::JointSpace,
     termination: Termination,
@@ -670,7 +675,7 @@ struct Validators<'a> {
 
 impl<'a> Validators<'a> {
     fn new(
-        checker: &'a dyn CollisionChecker,
+        checker: PlanningSpace<'a>,
         params: &'a PrmParams,
         termination: &Termination,
     ) -> Result<Self, PlanError> {
@@ -686,7 +691,7 @@ impl<'a> Validators<'a> {
     }
 
     fn make(
-        checker: &'a dyn CollisionChecker,
+        checker: PlanningSpace<'a>,
         params: &PrmParams,
         termination: &Termination,
     ) -> Result<MotionValidator<'a>, PlanError> {

@@ -28,12 +28,12 @@
 
 use crate::error::End;
 use crate::query::check_end;
+use crate::space::PlanningSpace;
 use crate::{
     Answer, EdgeMode, Goal, GoalRegion, MotionValidator, Path, PlanError, Smoothing, Stats,
     Termination,
 };
 use cspace_arm::{JointKind, JointSpace};
-use cspace_collision::CollisionChecker;
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -383,12 +383,13 @@ impl Run<'_, '_> {
 /// assert_eq!(run.answer.stats.components, 1);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn rrt_connect(
-    checker: &dyn CollisionChecker,
+pub fn rrt_connect<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     start: &[f64],
     goal: &[f64],
 ) -> Result<RrtAnswer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     rrt_connect_until(
         checker,
         params,
@@ -401,13 +402,14 @@ pub fn rrt_connect(
 /// [`rrt_connect`] to any of several goal configurations (each roots the goal tree), stopping
 /// with [`PlanError::Terminated`] as soon as `termination` fires (it is checked once per
 /// iteration: a deadline, an iteration cap, a cancel flag).
-pub fn rrt_connect_until(
-    checker: &dyn CollisionChecker,
+pub fn rrt_connect_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     start: &[f64],
     goals: &[Vec<f64>],
     termination: &Termination,
 ) -> Result<RrtAnswer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let started = Instant::now();
     params.validate()?;
     let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
@@ -545,14 +547,15 @@ pub fn rrt_connect_until(
 
 /// RRT-Connect from `start` to any free configuration that puts the end effector at `target`
 /// (the goal configurations of [`crate::goal_configurations`] root the goal tree).
-pub fn rrt_connect_point(
-    checker: &dyn CollisionChecker,
+pub fn rrt_connect_point<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     start: &[f64],
     target: Point2<f64>,
     region: &GoalRegion,
     termination: &Termination,
 ) -> Result<RrtAnswer, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     params.validate()?;
     let goals = {
         let mut v = MotionValidator::new(checker, params.edges)?;
@@ -563,13 +566,14 @@ pub fn rrt_connect_point(
 
 /// RRT-Connect, then the same shortcut smoothing as the roadmap planners, in the same edge
 /// mode.
-pub fn plan_rrt_connect(
-    checker: &dyn CollisionChecker,
+pub fn plan_rrt_connect<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     start: &[f64],
     goal: &[f64],
     smoothing: &Smoothing,
 ) -> Result<RrtPlan, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     plan_rrt_connect_goal(
         checker,
         params,
@@ -612,14 +616,15 @@ pub fn plan_rrt_connect(
 /// assert!((end - Point2::new(-0.6, 0.2)).norm() < 1e-3);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn plan_rrt_connect_goal(
-    checker: &dyn CollisionChecker,
+pub fn plan_rrt_connect_goal<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     start: &[f64],
     goal: &Goal,
     smoothing: &Smoothing,
     termination: &Termination,
 ) -> Result<RrtPlan, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let run = match goal {
         Goal::Config(g) => {
             rrt_connect_until(checker, params, start, std::slice::from_ref(g), termination)?
@@ -632,23 +637,25 @@ pub fn plan_rrt_connect_goal(
 }
 
 /// Smooths an RRT-Connect answer in its edge mode, adding the checks and time to its stats.
-pub fn smooth_rrt(
-    checker: &dyn CollisionChecker,
+pub fn smooth_rrt<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     run: RrtAnswer,
     smoothing: &Smoothing,
 ) -> Result<RrtPlan, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     smooth_rrt_until(checker, params, run, smoothing, &Termination::never())
 }
 
 /// [`smooth_rrt`] under a termination condition.
-pub fn smooth_rrt_until(
-    checker: &dyn CollisionChecker,
+pub fn smooth_rrt_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &RrtParams,
     run: RrtAnswer,
     smoothing: &Smoothing,
     termination: &Termination,
 ) -> Result<RrtPlan, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     let (path, stats) = crate::smooth_path_until(
         checker,
         params.edges,
