@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every speed goal of the issues, measured in one sitting (BENCHMARKS.md "Current figures").
 # Needs: the release binaries (`cargo build --release --examples --bin cspace`,
-# `cargo build --release -p cspace-collide --example seed_checks`,
+# `cargo build --release -p cspace-bench --example seed_checks`,
 # `cargo build --release -p cspace-map --example timing`), OMPL 1.5 and g++ for the OMPL side
 # (Debian: `apt-get install libompl-dev g++`; skipped when absent), and for the Python row a
 # Python with the `cspace` module installed (`PYTHON=/path/to/venv/bin/python`; skipped when

@@ -1,20 +1,20 @@
 //! `cspace bench collision|plan`: the back ends and the planners measured the way benchmark
-//! users expect (the measuring lives in `cspace_collision::bench` and `cspace_prm::bench`, the
-//! figures in `cspace_plot`).
+//! users expect (the measuring and its figures live in `cspace_bench`).
 
 use super::common::{LoadedScene, load_scene};
 use super::error::{CliResult, bad_input, failed};
 use super::output::OutDir;
 use super::plan::{EdgeChoice, scene_query};
 use clap::{Args, Subcommand};
-use cspace_collision::{CircleTree, CollisionBench, CollisionBenchRequest, bench_collision};
-use cspace_plot::{
-    CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure, render_png,
+use cspace_bench::plan::{CSV_HEADER, csv_rows};
+use cspace_bench::{
+    BenchPlanner, CollisionBench, CollisionBenchRequest, CollisionTradeoffFigure, LogHeader,
+    PlanBench, PlanBenchRequest, PlanBoxFigure, PlanMeasure, PlanSuccessFigure, bench_collision,
+    bench_plan, ompl_log,
 };
-use cspace_prm::bench::{CSV_HEADER, csv_rows};
-use cspace_prm::{
-    BenchPlanner, EdgeMode, LogHeader, PlanBench, PlanBenchRequest, bench_plan, ompl_log,
-};
+use cspace_collision::CircleTree;
+use cspace_plot::render_png;
+use cspace_prm::EdgeMode;
 use cspace_scene::Goal;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -562,7 +562,7 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cspace_collision::{BackendFigures, TreeFigures};
+    use cspace_bench::{BackendFigures, TreeFigures};
 
     fn bench(
         false_negatives: usize,

@@ -31,7 +31,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod bench;
 mod broad;
 pub mod convert;
 mod exact;
@@ -48,9 +47,6 @@ mod tree;
 mod validity;
 mod world;
 
-pub use bench::{
-    BackendFigures, CollisionBench, CollisionBenchRequest, TreeFigures, bench_collision,
-};
 pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;

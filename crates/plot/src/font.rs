@@ -6,7 +6,7 @@ use plotters::style::{FontStyle, register_font};
 use std::sync::OnceLock;
 
 /// The font family name figures use.
-pub(crate) const FAMILY: &str = "sans-serif";
+pub const FAMILY: &str = "sans-serif";
 
 /// The bytes of DejaVu Sans.
 pub const FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");

@@ -52,7 +52,6 @@
 //! ```
 
 mod backend;
-mod bench;
 mod clip;
 mod cspace;
 mod draw;
@@ -70,10 +69,9 @@ mod target;
 mod taskspace;
 mod workspace;
 
-pub use bench::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use cspace::CspaceFigure;
 pub use explore::ExploreFigure;
-pub use font::FONT_BYTES;
+pub use font::{FAMILY as FONT_FAMILY, FONT_BYTES};
 pub use gif::{GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif};
 pub use layout::{Panel, PlotFrame};
 pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};

@@ -45,7 +45,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod bench;
 mod error;
 mod grid;
 mod io;
@@ -61,10 +60,6 @@ mod space;
 mod stats;
 mod termination;
 
-pub use bench::{
-    BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
-    bench_plan, ompl_log,
-};
 pub use error::{End, PlanError};
 pub use grid::{GridPlan, plan_grid};
 pub use io::{ROADMAP_FORMAT, ROADMAP_VERSION};

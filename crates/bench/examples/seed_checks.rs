@@ -1,9 +1,10 @@
 //! Per-configuration time of the three back ends on the seed scene (built in code: the same
 //! arm and discs as `scenes/seed.toml`), timed interleaved by [`bench_collision`], without the
-//! CLI: `cargo run --release -p cspace-collide --example seed_checks [SAMPLES]`.
+//! CLI: `cargo run --release -p cspace-bench --example seed_checks [SAMPLES]`.
 
 use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{Circle, CollisionBenchRequest, Obstacle, World, bench_collision};
+use cspace_bench::{CollisionBenchRequest, bench_collision};
+use cspace_collision::{Circle, Obstacle, World};
 use nalgebra::Point2;
 use std::time::Duration;
 

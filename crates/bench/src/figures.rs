@@ -1,11 +1,9 @@
 //! Benchmark figures: the collision back ends' speed against the tree's over-reporting, and the
 //! planners' box plots and success rates.
 
-use crate::font::FAMILY;
-use crate::layout::{Panel, draw_err};
-use crate::{Figure, PlotError, palette};
-use cspace_collision::CollisionBench;
-use cspace_prm::PlanBench;
+use crate::collision::CollisionBench;
+use crate::plan::PlanBench;
+use cspace_plot::{FONT_FAMILY as FAMILY, Figure, Panel, PlotError, palette};
 use plotters::chart::{ChartBuilder, SeriesLabelPosition};
 use plotters::coord::Shift;
 use plotters::drawing::DrawingArea;
@@ -510,4 +508,8 @@ impl Figure for PlanSuccessFigure<'_> {
         }
         Ok(())
     }
+}
+
+fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+    PlotError::Draw(e.to_string())
 }

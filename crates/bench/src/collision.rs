@@ -16,7 +16,7 @@
 //! ([`CircleTree::margin`], both margins for a pair of links) must be `≤ 0` (the tree's
 //! guarantee). A **false negative** (tree free, exact colliding) must never happen.
 
-use crate::{CircleTree, CollisionChecker, Exact, Hit, Parry, World};
+use cspace_collision::{CircleTree, CollisionChecker, Exact, Hit, Parry, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -173,7 +173,8 @@ fn time_interleaved(
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Circle, CollisionBenchRequest, Obstacle, World, bench_collision};
+/// use cspace_bench::{CollisionBenchRequest, bench_collision};
+/// use cspace_collision::{Circle, Obstacle, World};
 /// use nalgebra::Point2;
 /// use std::time::Duration;
 ///
@@ -303,8 +304,8 @@ pub fn bench_collision(world: &World, request: &CollisionBenchRequest) -> Collis
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Circle, Obstacle};
     use cspace_arm::PlanarArm;
+    use cspace_collision::{Circle, Obstacle};
     use nalgebra::Point2;
 
     /// A real bench on a two-link arm beside a disc: the tree over-reports (false positives),

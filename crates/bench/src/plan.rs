@@ -12,14 +12,14 @@
 //!   attempt counted in `time`) or the time limit has passed after an attempt (status
 //!   *Timeout*; an attempt under way is finished, not cut short, so `time` may exceed the limit).
 //!
-//! Every solved run is then smoothed ([`shortcut`](crate::shortcut), in the run's edge mode),
+//! Every solved run is then smoothed ([`shortcut`](cspace_prm::shortcut), in the run's edge mode),
 //! timed separately as OMPL times its path simplification.
 
-use crate::{
+use cspace_collision::CollisionChecker;
+use cspace_prm::{
     EdgeMode, PlanError, Planner, PrmParams, RrtParams, Smoothing, Termination, build_roadmap,
     query, rrt_connect_until, smooth_path,
 };
-use cspace_collision::CollisionChecker;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
@@ -267,8 +267,8 @@ fn failed(
 fn error_status(e: &PlanError) -> Status {
     match e {
         PlanError::InCollision { end, .. } | PlanError::BadConfiguration { end, .. } => match end {
-            crate::End::Start => Status::InvalidStart,
-            crate::End::Goal => Status::InvalidGoal,
+            cspace_prm::End::Start => Status::InvalidStart,
+            cspace_prm::End::Goal => Status::InvalidGoal,
         },
         PlanError::Terminated { .. } => Status::Timeout,
         _ => Status::Abort,
@@ -365,7 +365,7 @@ fn one_run(
     let (path, stats) = match smooth_path(
         checker,
         request.edges,
-        crate::MotionValidator::DEFAULT_PROBE_LIMIT,
+        cspace_prm::MotionValidator::DEFAULT_PROBE_LIMIT,
         answer.clone(),
         &smoothing,
     ) {
