@@ -1,0 +1,226 @@
+//! The `Checker` class: collision checks on NumPy arrays.
+
+use crate::args::{ROWS_PER_TASK, describe_type};
+use crate::scene::Scene;
+use crate::value_error;
+use cspace_collision::{Clearances, CollisionChecker, CollisionReport, Hit, Verdicts};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
+
+/// A collision checker over a scene, from `Scene.checker(backend, depth)`.
+///
+/// `collides(q)` answers one configuration, `collides_many(Q)` an `(N, dof)` array of them in
+/// parallel without holding the GIL; `contacts(q)` lists what touches, `clearance(q)` gives the
+/// distance to the nearest obstacle (exact back ends). Configurations are checked as the CLI
+/// checks `--theta`: one finite angle per joint, within the joint limits.
+#[pyclass(frozen, module = "cspace")]
+pub(crate) struct Checker {
+    pub(crate) scene: Scene,
+    pub(crate) checker: Box<dyn CollisionChecker>,
+    pub(crate) depth: Option<u32>,
+}
+
+impl Checker {
+    fn report(&self, q: &Bound<'_, PyAny>) -> PyResult<CollisionReport> {
+        let q = self.scene.configuration(q, "q")?;
+        Ok(self.checker.report(&q))
+    }
+}
+
+#[pymethods]
+impl Checker {
+    /// The back end: `"tree"`, `"exact"` or `"parry"`.
+    #[getter]
+    fn backend(&self) -> &'static str {
+        self.checker.name()
+    }
+
+    /// The circle tree's depth (study numbering), or `None` for the other back ends.
+    #[getter]
+    fn depth(&self) -> Option<u32> {
+        self.depth
+    }
+
+    /// The number of joints a configuration has.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.scene.scene.arm.dof()
+    }
+
+    /// What the verdicts guarantee: `"exact"` (a contact is reported exactly when a link
+    /// touches), `"conservative"` (no contact is ever missed; a reported one lies within the
+    /// back end's margin, as the circle tree's) or `"approximate"`.
+    #[getter]
+    fn verdicts(&self) -> &'static str {
+        match self.checker.verdicts() {
+            Verdicts::Exact => "exact",
+            Verdicts::Conservative(_) => "conservative",
+            Verdicts::Approximate => "approximate",
+        }
+    }
+
+    /// What distances the back end computes: `"exact"`, `"lower-bound"` or `"none"` (then
+    /// `clearance` raises).
+    #[getter]
+    fn clearances(&self) -> &'static str {
+        match self.checker.clearances() {
+            Clearances::Exact => "exact",
+            Clearances::LowerBound => "lower-bound",
+            Clearances::None => "none",
+        }
+    }
+
+    /// Whether the arm at configuration `q` (any 1-D sequence of `dof` angles, radians)
+    /// touches an obstacle (or itself, with self-collision on).
+    fn collides(&self, q: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let q = self.scene.configuration(q, "q")?;
+        Ok(self.checker.collides(&q))
+    }
+
+    /// The verdicts for every row of `Q`, an `(N, dof)` array of configurations: a `bool` array
+    /// `(N,)`. Other numeric dtypes and non-contiguous arrays are converted to contiguous
+    /// float64; the rows are checked in parallel with the GIL released.
+    #[allow(non_snake_case)]
+    fn collides_many<'py>(
+        &self,
+        py: Python<'py>,
+        Q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let dof = self.dof();
+        let np = py.import("numpy")?;
+        let arr = np.call_method1("asarray", (Q,)).map_err(|e| {
+            value_error(format!(
+                "Q: expected an (N, {dof}) array of angles, got {}: {e}",
+                describe_type(Q)
+            ))
+        })?;
+        let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
+        if !matches!(kind.as_str(), "f" | "i" | "u") {
+            return Err(value_error(format!(
+                "Q: expected an (N, {dof}) array of real numbers, got dtype {}",
+                arr.getattr("dtype")?
+            )));
+        }
+        let ndim: usize = arr.getattr("ndim")?.extract()?;
+        let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+        if ndim != 2 || shape[1] != dof {
+            return Err(value_error(format!(
+                "Q: expected shape (N, {dof}) (one row per configuration), got {:?}",
+                PyTuple::new(py, &shape)?.to_string()
+            )));
+        }
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("dtype", np.getattr("float64")?)?;
+        let arr = np.call_method("ascontiguousarray", (arr,), Some(&kwargs))?;
+        let arr: PyReadonlyArray2<'py, f64> = arr.extract()?;
+        let flat = arr.as_slice().map_err(|e| value_error(format!("Q: {e}")))?;
+        let scene = &self.scene.scene;
+        let checker = self.checker.as_ref();
+        let n = flat.len() / dof.max(1);
+        let verdicts = py.detach(|| -> Result<Vec<bool>, usize> {
+            // One pass: each row is checked as `--theta` is checked (finite, within limits)
+            // and then for collisions, in blocks of rows per task so that rayon's splitting
+            // costs nothing per row. A bad row marks its block; the first bad row is then
+            // found in order, so the error names the same row on any thread count.
+            let mut out = vec![false; n];
+            let any_bad = out
+                .par_chunks_mut(ROWS_PER_TASK)
+                .zip(flat.par_chunks(ROWS_PER_TASK * dof.max(1)))
+                .map(|(verdicts, rows)| {
+                    let mut bad = false;
+                    for (v, q) in verdicts.iter_mut().zip(rows.chunks_exact(dof.max(1))) {
+                        if scene.check_configuration("Q", q).is_err() {
+                            bad = true;
+                        } else {
+                            *v = checker.collides(q);
+                        }
+                    }
+                    bad
+                })
+                .reduce(|| false, |a, b| a | b);
+            if any_bad {
+                let row = flat
+                    .chunks_exact(dof.max(1))
+                    .position(|q| scene.check_configuration("Q", q).is_err())
+                    .unwrap_or(0);
+                return Err(row);
+            }
+            Ok(out)
+        });
+        match verdicts {
+            Ok(v) => Ok(v.into_pyarray(py)),
+            Err(row) => {
+                let q = &flat[row * dof..(row + 1) * dof];
+                Err(self
+                    .scene
+                    .check(q, &format!("Q[{row}]"))
+                    .err()
+                    .unwrap_or_else(|| value_error(format!("Q[{row}]: not a configuration"))))
+            }
+        }
+    }
+
+    /// Every obstacle contact at `q` as `(link, obstacle)` pairs, 0-based, sorted (links from
+    /// the base; obstacles in file order). Empty when `q` is free of obstacles.
+    fn contacts(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<(usize, usize)>> {
+        Ok(self
+            .report(q)?
+            .contacts
+            .iter()
+            .filter_map(|c| match c.with {
+                Hit::Obstacle(o) => Some((c.link, o)),
+                Hit::Link(_) => None,
+            })
+            .collect())
+    }
+
+    /// Every self-collision at `q` as `(link, other_link)` pairs with `link < other_link`.
+    fn self_contacts(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<(usize, usize)>> {
+        Ok(self
+            .report(q)?
+            .contacts
+            .iter()
+            .filter_map(|c| match c.with {
+                Hit::Link(l) if c.link < l => Some((c.link, l)),
+                _ => None,
+            })
+            .collect())
+    }
+
+    /// The smallest distance (metres) between the arm at `q` and anything it could touch, `0`
+    /// in contact; `None` when there is nothing to touch. Exact back ends only: the circle tree
+    /// computes no distances and raises `ValueError`.
+    fn clearance(&self, q: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
+        let report = self.report(q)?;
+        if self.checker.clearances() == Clearances::None {
+            return Err(value_error(format!(
+                "clearance: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            )));
+        }
+        match report.clearance {
+            Some(c) if c.is_finite() => Ok(Some(c)),
+            Some(_) => Ok(None),
+            None => Err(value_error(format!(
+                "clearance: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            ))),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        match self.depth {
+            Some(d) => format!(
+                "Checker(backend=\"tree\", depth={d}, scene={:?})",
+                self.scene.scene.name
+            ),
+            None => format!(
+                "Checker(backend={:?}, scene={:?})",
+                self.checker.name(),
+                self.scene.scene.name
+            ),
+        }
+    }
+}

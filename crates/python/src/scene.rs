@@ -1,0 +1,524 @@
+//! The `Scene` class: loading, properties, checkers, maps, and the entry to planning.
+
+use crate::args::{
+    MAX_RESOLUTION, MAX_SAMPLE_ANGLES, build_checker, count_arg, parse_backend, read_configuration,
+    seed_arg,
+};
+use crate::checker::Checker;
+use crate::plan::{Plan, PlanArgs};
+use crate::{SceneError, value_error};
+use cspace_collision::Backend;
+use cspace_map::{MapRequest, Progress, TaskRequest};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A scene: a planar arm among obstacles, a plotting frame and an optional query.
+///
+/// Load one with `Scene.load(path)` (TOML, or JSON by extension), `Scene.seed()` (the study's
+/// scene), `Scene.from_toml(text)` or `Scene.from_json(text)`. A refused scene raises
+/// `cspace.SceneError` with the CLI's `file: field: rule` message.
+///
+/// Then ask it for a collision checker (`scene.checker("exact")`), maps
+/// (`scene.cspace_map()`, `scene.task_map()`) or a plan (`scene.plan()`):
+///
+/// ```text
+/// >>> import cspace
+/// >>> scene = cspace.Scene.seed()
+/// >>> scene.name, scene.dof, scene.obstacle_count
+/// ('seed', 2, 3)
+/// >>> chk = scene.checker("exact")
+/// >>> chk.collides(scene.start), chk.contacts([0.0, 0.0])
+/// (False, [(1, 2)])
+/// >>> Q = scene.sample(1000, seed=1)          # (1000, 2) float64
+/// >>> int(chk.collides_many(Q).sum()) > 0     # in parallel, the GIL released
+/// True
+/// >>> scene.cspace_map(resolution=64).shape   # uint8: 255 free, 0 collision
+/// (64, 64)
+/// >>> plan = scene.plan(samples=300, seed=1)  # = `cspace plan --samples 300 --seed 1`
+/// >>> plan.planner, plan.configs.shape[1]
+/// ('prm', 2)
+///
+/// ```
+#[pyclass(frozen, module = "cspace")]
+pub(crate) struct Scene {
+    pub(crate) scene: Arc<cspace_scene::Scene>,
+}
+
+fn scene_err(e: cspace_scene::SceneError) -> PyErr {
+    SceneError::new_err(e.to_string())
+}
+
+impl Scene {
+    pub(crate) fn wrap(scene: cspace_scene::Scene) -> Self {
+        Self {
+            scene: Arc::new(scene),
+        }
+    }
+
+    /// A configuration argument, checked as the CLI checks `--theta`: one finite angle per joint,
+    /// within the joint limits.
+    pub(crate) fn configuration(&self, q: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<f64>> {
+        let dof = self.scene.arm.dof();
+        let v = read_configuration(q, arg, dof)?;
+        self.check(&v, arg)?;
+        Ok(v)
+    }
+
+    pub(crate) fn check(&self, q: &[f64], arg: &str) -> PyResult<()> {
+        self.scene
+            .check_configuration(arg, q)
+            .map_err(|e| value_error(format!("{}: {}", e.field, e.message)))
+    }
+
+    /// The start and goal of a plan: the arguments given, else the scene's query.
+    pub(crate) fn query(
+        &self,
+        start: Option<&Bound<'_, PyAny>>,
+        goal: Option<&Bound<'_, PyAny>>,
+        goal_point: Option<(f64, f64)>,
+    ) -> PyResult<(Vec<f64>, cspace_prm::Goal)> {
+        let query = self.scene.query.as_ref();
+        let start = match (start, query) {
+            (Some(q), _) => self.configuration(q, "start")?,
+            (None, Some(query)) => query.start.clone(),
+            (None, None) => {
+                return Err(value_error(format!(
+                    "start: the scene `{}` has no [query]: give start= and goal= (or goal_point=)",
+                    self.scene.name
+                )));
+            }
+        };
+        let goal = match (goal, goal_point, query) {
+            (Some(_), Some(_), _) => {
+                return Err(value_error("goal, goal_point: give one of them, not both"));
+            }
+            (Some(g), None, _) => cspace_prm::Goal::Config(self.configuration(g, "goal")?),
+            (None, Some((x, y)), _) => {
+                if !(x.is_finite() && y.is_finite()) {
+                    return Err(value_error(format!(
+                        "goal_point: ({x:?}, {y:?}): the coordinates must be finite numbers (metres)"
+                    )));
+                }
+                cspace_prm::Goal::point(nalgebra::Point2::new(x, y))
+            }
+            (None, None, Some(query)) => query.goal.clone(),
+            (None, None, None) => {
+                return Err(value_error(format!(
+                    "goal: the scene `{}` has no [query]: give goal= or goal_point=",
+                    self.scene.name
+                )));
+            }
+        };
+        Ok((start, goal))
+    }
+
+    /// Where the CLI holds the joints a 2-D map does not show: the query start, or zeros.
+    pub(crate) fn home(&self) -> Vec<f64> {
+        self.scene
+            .query
+            .as_ref()
+            .map(|q| q.start.clone())
+            .unwrap_or_else(|| vec![0.0; self.scene.arm.dof()])
+    }
+}
+
+#[pymethods]
+impl Scene {
+    /// Scenes come from files or text: `Scene.load(path)`, `Scene.seed()`,
+    /// `Scene.from_toml(text)` or `Scene.from_json(text)`.
+    #[new]
+    #[pyo3(signature = (*_args, **_kwargs))]
+    fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Err(pyo3::exceptions::PyTypeError::new_err(
+            "Scene() takes no arguments: load a scene with Scene.load(path), Scene.seed(), \
+             Scene.from_toml(text) or Scene.from_json(text)",
+        ))
+    }
+
+    /// Loads a scene file: TOML, or JSON when the name ends in `.json`.
+    ///
+    /// Raises `cspace.SceneError` (a `ValueError`) naming the file, the field and the rule.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        py.detach(|| cspace_scene::Scene::load(&path))
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// The study's scene (`scenes/seed.toml`, embedded): the default of every CLI command.
+    #[staticmethod]
+    fn seed() -> Self {
+        Self::wrap(cspace_scene::Scene::seed())
+    }
+
+    /// A scene from TOML text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
+        cspace_scene::Scene::from_toml_str(text, origin)
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// A scene from JSON text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_json(text: &str, origin: &str) -> PyResult<Self> {
+        cspace_scene::Scene::from_json_str(text, origin)
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// The scene's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.scene.name
+    }
+
+    /// Where the scene came from (a path, or a name such as `seed.toml`), as errors name it.
+    #[getter]
+    fn origin(&self) -> &str {
+        &self.scene.origin
+    }
+
+    /// The number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.scene.arm.dof()
+    }
+
+    /// The link lengths, metres, base first.
+    #[getter]
+    fn links<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.scene.arm.links().to_vec().into_pyarray(py)
+    }
+
+    /// The arm's base point `(x, y)`.
+    #[getter]
+    fn base(&self) -> (f64, f64) {
+        let b = self.scene.arm.base();
+        (b.x, b.y)
+    }
+
+    /// `"relative"` (each angle from the previous link) or `"absolute"` (each angle in the world
+    /// frame, as the study reads them).
+    #[getter]
+    fn convention(&self) -> &'static str {
+        match self.scene.arm.convention() {
+            cspace_arm::AngleConvention::Relative => "relative",
+            cspace_arm::AngleConvention::Absolute => "absolute",
+        }
+    }
+
+    /// Each joint's limits `(lo, hi)` in radians, or `None` for a joint that wraps round.
+    #[getter]
+    fn limits(&self) -> Vec<Option<(f64, f64)>> {
+        self.scene
+            .arm
+            .limits()
+            .iter()
+            .map(|l| l.map(|l| (l.lo, l.hi)))
+            .collect()
+    }
+
+    /// `n` configurations drawn uniformly from the joint space (each joint over its limits, or
+    /// a full turn), shape `(n, dof)`: the same draws as `cspace compare --samples n --seed
+    /// seed`.
+    #[pyo3(signature = (n, seed = 1))]
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        n: i64,
+        seed: i128,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = count_arg(n, "n")?;
+        let seed = seed_arg(seed, "seed")?;
+        let dof = self.scene.arm.dof();
+        if n.saturating_mul(dof) > MAX_SAMPLE_ANGLES {
+            return Err(value_error(format!(
+                "n: {n}: at most {} configurations of {dof} joints",
+                MAX_SAMPLE_ANGLES / dof.max(1)
+            )));
+        }
+        let space = self.scene.arm.joint_space();
+        let flat = py.detach(|| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut flat = vec![0.0; n * dof];
+            for q in flat.chunks_exact_mut(dof.max(1)) {
+                space.sample_into(&mut rng, q);
+            }
+            flat
+        });
+        flat.into_pyarray(py).reshape([n, dof])
+    }
+
+    /// The number of obstacles (contacts refer to them by index, 0-based, in file order).
+    #[getter]
+    fn obstacle_count(&self) -> usize {
+        self.scene.obstacles.len()
+    }
+
+    /// Whether non-adjacent links may collide with each other.
+    #[getter]
+    fn self_collision(&self) -> bool {
+        self.scene.self_collision
+    }
+
+    /// The plotting frame `((xmin, ymin), (xmax, ymax))`.
+    #[getter]
+    fn workspace(&self) -> ((f64, f64), (f64, f64)) {
+        let w = &self.scene.workspace;
+        ((w.min.x, w.min.y), (w.max.x, w.max.y))
+    }
+
+    /// The query start, shape `(dof,)`, or `None` when the scene has no query.
+    #[getter]
+    fn start<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.scene
+            .query
+            .as_ref()
+            .map(|q| q.start.clone().into_pyarray(py))
+    }
+
+    /// The query's goal configuration, shape `(dof,)`, or `None` (no query, or a goal point).
+    #[getter]
+    fn goal<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        match self.scene.query.as_ref().map(|q| &q.goal) {
+            Some(cspace_scene::Goal::Config(g)) => Some(g.clone().into_pyarray(py)),
+            _ => None,
+        }
+    }
+
+    /// The query's goal point `(x, y)` for the end effector, or `None` (no query, or a goal
+    /// configuration).
+    #[getter]
+    fn goal_point(&self) -> Option<(f64, f64)> {
+        match self.scene.query.as_ref().map(|q| &q.goal) {
+            Some(cspace_scene::Goal::Point { target: p, .. }) => Some((p.x, p.y)),
+            _ => None,
+        }
+    }
+
+    /// A digest of everything that decides collisions (arm, obstacles, self-collision).
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.scene.fingerprint()
+    }
+
+    /// The scene as TOML text (loads back to the same scene).
+    fn to_toml(&self) -> String {
+        self.scene.to_toml()
+    }
+
+    /// The base and every joint position and the end effector at configuration `q`: shape
+    /// `(dof + 1, 2)`, for drawing the arm.
+    fn joint_positions<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.configuration(q, "q")?;
+        let points = self
+            .scene
+            .arm
+            .joint_positions(&q)
+            .map_err(|e| value_error(format!("q: {e}")))?;
+        let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
+        flat.into_pyarray(py).reshape([points.len(), 2])
+    }
+
+    /// A collision checker over this scene: `"tree"` (the bounding-circle tree, conservative,
+    /// at `depth` in the study's numbering: depth 1 is the root circle alone; `None` takes
+    /// `cspace.DEFAULT_DEPTH`), `"exact"` (closed form) or `"parry"` (the parry2d oracle).
+    #[pyo3(signature = (backend = "exact", depth = None))]
+    fn checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
+        let kind = parse_backend(backend, depth)?;
+        let checker = kind.build(self.scene.world());
+        let depth = match kind {
+            Backend::Tree { depth } => Some(depth),
+            _ => None,
+        };
+        Ok(Checker {
+            scene: Scene {
+                scene: self.scene.clone(),
+            },
+            checker,
+            depth,
+        })
+    }
+
+    /// The C-space map as a `uint8` array `(N, N)`, `N = resolution`: 255 free, 0 collision;
+    /// row `i` is the index of the first axis (θ1 for a 2-joint arm), column `j` the second,
+    /// exactly as `cspace map` writes `cspace.pgm`.
+    ///
+    /// Arms of more than two joints get a slice through `joints` (default `(0, 1)`) with the
+    /// other joints at `at` (default: the query start, or zeros), as the CLI's `--slice`/`--at`.
+    ///
+    /// `resolution` is 2 to 65 536, as the CLI's; the map and the array it returns must fit
+    /// the default memory budget of 1 GiB together (about 30 000 at most).
+    #[pyo3(signature = (resolution = 512, backend = "exact", depth = None, joints = None, at = None))]
+    fn cspace_map<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: i64,
+        backend: &str,
+        depth: Option<i64>,
+        joints: Option<(i64, i64)>,
+        at: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let resolution = count_arg(resolution, "resolution")?;
+        if !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(value_error(format!(
+                "resolution: {resolution}: allowed 2 to {MAX_RESOLUTION} samples per joint"
+            )));
+        }
+        // The bit grid and the byte array returned, both held at the end.
+        let needed = cspace_map::CspaceMap::bytes_needed(resolution, 2)
+            .saturating_add((resolution as u128).saturating_mul(resolution as u128));
+        if needed > cspace_map::DEFAULT_MEMORY_BUDGET {
+            return Err(value_error(format!(
+                "resolution: {resolution}: the map and its array would need {}, more than the memory budget of {}",
+                cspace_map::human_bytes(needed),
+                cspace_map::human_bytes(cspace_map::DEFAULT_MEMORY_BUDGET)
+            )));
+        }
+        let dof = self.scene.arm.dof();
+        let checker = build_checker(&self.scene, backend, depth)?;
+        let mut request = MapRequest::new(resolution).progress(Progress::Hidden);
+        if joints.is_some() || at.is_some() || dof != 2 {
+            if dof < 2 {
+                return Err(value_error(format!(
+                    "a {dof}-joint arm has no 2-D C-space map"
+                )));
+            }
+            let (a, b) = joints.unwrap_or((0, 1));
+            let (a, b) = (count_arg(a, "joints")?, count_arg(b, "joints")?);
+            let at = match at {
+                Some(at) => self.configuration(at, "at")?,
+                None => self.home(),
+            };
+            request = request.slice(a, b, at);
+        }
+        let map = py
+            .detach(|| cspace_map::build_map(checker.as_ref(), &request))
+            .map_err(|e| value_error(e.to_string()))?;
+        let grey = cspace_map::cspace_grey(&map).map_err(|e| value_error(e.to_string()))?;
+        grey.into_pyarray(py).reshape([resolution, resolution])
+    }
+
+    /// The task-space map as a `uint8` array `(W, W)`, `W = resolution`, over the scene's
+    /// workspace rectangle: 255 free (some collision-free configuration puts the end effector
+    /// there), 128 blocked (reachable, but only in collision), 0 unreachable; row 0 is the
+    /// largest y, column 0 the smallest x, as `taskspace.pgm`. Exact (inverse kinematics) for
+    /// 2-joint arms, sampled (`samples` seeded configurations, default 10^6, as the CLI) for
+    /// longer ones.
+    #[pyo3(signature = (resolution = 512, backend = "exact", depth = None, samples = None, seed = 0))]
+    fn task_map<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: i64,
+        backend: &str,
+        depth: Option<i64>,
+        samples: Option<i64>,
+        seed: i128,
+    ) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let resolution = count_arg(resolution, "resolution")?;
+        let samples = match samples {
+            None => TaskRequest::DEFAULT_SAMPLES,
+            Some(n) => count_arg(n, "samples")?,
+        };
+        let seed = seed_arg(seed, "seed")?;
+        let checker = build_checker(&self.scene, backend, depth)?;
+        let w = &self.scene.workspace;
+        let request = TaskRequest::new(w.min, w.max, resolution)
+            .samples(samples)
+            .seed(seed)
+            .progress(Progress::Hidden);
+        let map = py
+            .detach(|| cspace_map::task_map(checker.as_ref(), &request))
+            .map_err(|e| value_error(format!("resolution: {e}")))?;
+        let grey = cspace_map::taskspace_grey(&map);
+        grey.into_pyarray(py).reshape([resolution, resolution])
+    }
+
+    /// Plans a path over the exact back end, as `cspace plan` does: the same arguments give
+    /// the same path as `cspace plan --seed SEED ...` (its `path.json`).
+    ///
+    /// `planner`:
+    ///
+    /// - `"prm"`, `"prm-star"`, `"lazy-prm"`: a probabilistic roadmap of `samples` nodes
+    ///   (`k` neighbours; PRM* chooses its own and ignores `k`, as the CLI), answered by A* and
+    ///   smoothed;
+    /// - `"rrt-connect"`: RRT-Connect (OMPL's defaults; `range` is its longest extension in
+    ///   radians), smoothed the same way;
+    /// - `"grid"`: A* on the `grid_resolution`² C-space map (2-joint arms and a goal
+    ///   configuration only): resolution-complete, the reference.
+    ///
+    /// `edges` is `"certified"` (the whole motion is collision-free) or `"discrete"` (checked
+    /// every `resolution` radians; ignored with certified edges, as by the CLI). `smoothing` is
+    /// the number of random shortcut attempts. Arguments left `None` take `cspace plan`'s
+    /// defaults (1000 samples, k = 10, certified edges, 200 shortcut attempts, a 512² grid);
+    /// an argument the chosen planner does not take raises `ValueError`. `start` and `goal` (a configuration) or `goal_point` (an
+    /// end-effector point `(x, y)`) replace the scene's query. `time_limit` (seconds) stops the
+    /// planner itself once it has run that long (checked inside roadmap construction, the
+    /// query, RRT-Connect's iterations and smoothing; the grid planner checks it after its map).
+    ///
+    /// Raises `cspace.PlanError` when there is no path, the start or goal is in collision, the
+    /// goal point cannot be reached or the time limit ran out; `ValueError` for a bad argument.
+    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = 1, edges = None, resolution = None, max_draws = None, smoothing = None, grid_resolution = None, range = None, time_limit = None, start = None, goal = None, goal_point = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        planner: &str,
+        samples: Option<i64>,
+        k: Option<i64>,
+        seed: i128,
+        edges: Option<&str>,
+        resolution: Option<f64>,
+        max_draws: Option<i64>,
+        smoothing: Option<i64>,
+        grid_resolution: Option<i64>,
+        range: Option<f64>,
+        time_limit: Option<f64>,
+        start: Option<&Bound<'_, PyAny>>,
+        goal: Option<&Bound<'_, PyAny>>,
+        goal_point: Option<(f64, f64)>,
+    ) -> PyResult<Plan> {
+        crate::plan::plan(
+            self,
+            py,
+            PlanArgs {
+                planner,
+                samples,
+                k,
+                seed,
+                edges,
+                resolution,
+                max_draws,
+                smoothing,
+                grid_resolution,
+                range,
+                time_limit,
+                start,
+                goal,
+                goal_point,
+            },
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scene(name={:?}, dof={}, obstacles={}, origin={:?})",
+            self.scene.name,
+            self.scene.arm.dof(),
+            self.scene.obstacles.len(),
+            self.scene.origin
+        )
+    }
+}
