@@ -5,6 +5,7 @@ use crate::scene::Scene;
 use crate::value_error;
 use cspace_collision::{Clearances, CollisionChecker, CollisionReport, Hit, Verdicts};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
+use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
@@ -119,7 +120,7 @@ impl Checker {
         let scene = &self.scene.scene;
         let checker = self.checker.as_ref();
         let n = flat.len() / dof.max(1);
-        let verdicts = py.detach(|| -> Result<Vec<bool>, usize> {
+        let verdicts = crate::parallel::detach(py, || -> Result<Vec<bool>, usize> {
             // One pass: each row is checked as `--theta` is checked (finite, within limits)
             // and then for collisions, in blocks of rows per task so that rayon's splitting
             // costs nothing per row. A bad row marks its block; the first bad row is then
@@ -148,7 +149,7 @@ impl Checker {
                 return Err(row);
             }
             Ok(out)
-        });
+        })?;
         match verdicts {
             Ok(v) => Ok(v.into_pyarray(py)),
             Err(row) => {
@@ -208,6 +209,36 @@ impl Checker {
                 self.checker.name()
             ))),
         }
+    }
+
+    /// Pickles as its scene, back end and depth (a checker holds nothing else).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let me = slf.get();
+        let restore = py.get_type::<Checker>().getattr("_restore")?;
+        let scene = Bound::new(
+            py,
+            Scene {
+                scene: me.scene.scene.clone(),
+            },
+        )?;
+        (restore, (scene, me.checker.name(), me.depth)).into_bound_py_any(py)
+    }
+
+    /// Rebuilds a pickled checker (see `__reduce__`).
+    #[staticmethod]
+    fn _restore(scene: &Scene, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
+        scene.make_checker(backend, depth)
+    }
+
+    /// Checkers are immutable: a copy is the checker itself.
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    /// Checkers are immutable: a deep copy is the checker itself.
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
     }
 
     fn __repr__(&self) -> String {

@@ -9,8 +9,12 @@
 
 mod args;
 mod checker;
+mod figures;
+mod parallel;
 mod plan;
 mod scene;
+mod validity;
+mod values;
 
 use cspace_collision::{Backend, CircleTree};
 use pyo3::create_exception;
@@ -47,6 +51,7 @@ fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlanError", py.get_type::<PlanError>())?;
     m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;
     m.add("BACKENDS", Backend::ALL.map(|b| b.name()).to_vec())?;
+    m.add("PALETTE", figures::palette_dict(py)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,63 +1,54 @@
 //! Planning: the planner choice and its arguments, `Scene.plan`'s body, and the `Plan` class.
 
-use crate::args::{count_arg, seed_arg};
+use crate::args::{int_arg, opt_count, opt_float, seed_arg};
+use crate::parallel::detach_interruptible;
 use crate::scene::Scene;
+use crate::validity::WithValidity;
 use crate::{PlanError, value_error};
-use cspace_collision::Exact;
+use cspace_collision::{CollisionChecker, Exact};
 use cspace_map::{MapRequest, Progress};
 use cspace_prm::{
     EdgeMode, PathReport, Planner, Planning, PrmParams, RrtParams, Smoothing, Termination,
 };
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
+use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 /// `Scene.plan`'s arguments, as Python gave them.
 pub(crate) struct PlanArgs<'a, 'py> {
     pub planner: &'a str,
-    pub samples: Option<i64>,
-    pub k: Option<i64>,
-    pub seed: i128,
+    pub samples: Option<&'a Bound<'py, PyAny>>,
+    pub k: Option<&'a Bound<'py, PyAny>>,
+    pub seed: Option<&'a Bound<'py, PyAny>>,
     pub edges: Option<&'a str>,
-    pub resolution: Option<f64>,
-    pub max_draws: Option<i64>,
-    pub smoothing: Option<i64>,
-    pub grid_resolution: Option<i64>,
-    pub range: Option<f64>,
-    pub time_limit: Option<f64>,
+    pub resolution: Option<&'a Bound<'py, PyAny>>,
+    pub max_draws: Option<&'a Bound<'py, PyAny>>,
+    pub smoothing: Option<&'a Bound<'py, PyAny>>,
+    pub grid_resolution: Option<&'a Bound<'py, PyAny>>,
+    pub range: Option<&'a Bound<'py, PyAny>>,
+    pub time_limit: Option<&'a Bound<'py, PyAny>>,
     pub start: Option<&'a Bound<'py, PyAny>>,
     pub goal: Option<&'a Bound<'py, PyAny>>,
-    pub goal_point: Option<(f64, f64)>,
+    pub goal_point: Option<&'a Bound<'py, PyAny>>,
+    pub validity: Option<&'a Bound<'py, PyAny>>,
+    pub vectorized: bool,
 }
 
 /// Plans as `cspace plan` does (see `Scene.plan`'s docs).
 pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyResult<Plan> {
-    let PlanArgs {
-        planner,
-        samples,
-        k,
-        seed,
-        edges,
-        resolution,
-        max_draws,
-        smoothing,
-        grid_resolution,
-        range,
-        time_limit,
-        start,
-        goal,
-        goal_point,
-    } = args;
-    let choice = PlannerChoice::parse(planner)?;
+    let choice = PlannerChoice::parse(args.planner)?;
     // Refuse what the chosen planner would silently ignore.
     let given = [
-        ("samples", samples.is_some()),
-        ("k", k.is_some()),
-        ("max_draws", max_draws.is_some()),
-        ("edges", edges.is_some()),
-        ("resolution", resolution.is_some()),
-        ("smoothing", smoothing.is_some()),
-        ("grid_resolution", grid_resolution.is_some()),
-        ("range", range.is_some()),
+        ("samples", args.samples.is_some()),
+        ("k", args.k.is_some()),
+        ("max_draws", args.max_draws.is_some()),
+        ("edges", args.edges.is_some()),
+        ("resolution", args.resolution.is_some()),
+        ("smoothing", args.smoothing.is_some()),
+        ("grid_resolution", args.grid_resolution.is_some()),
+        ("range", args.range.is_some()),
     ];
     for (name, is_given) in given {
         if is_given && !choice.takes(name) {
@@ -68,12 +59,29 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             )));
         }
     }
-    let seed = seed_arg(seed, "seed")?;
-    let edges = match edges {
-        None | Some("certified") => EdgeMode::Certified,
+    let seed = match args.seed {
+        None => 1,
+        Some(s) => seed_arg(int_arg(s, "seed")?, "seed")?,
+    };
+    let resolution = opt_float(args.resolution, "resolution")?;
+    let edges = match args.edges {
         Some("discrete") => EdgeMode::Discrete {
             resolution: resolution.unwrap_or(EdgeMode::DEFAULT_RESOLUTION),
         },
+        None | Some("certified") if args.validity.is_some() && choice != PlannerChoice::Grid => {
+            // (The grid planner refuses a validity test below, whatever the edges.)
+            return Err(value_error(
+                "validity: a validity test plans with edges=\"discrete\" only: certified edges \
+                 need clearance bounds, which a yes/no test cannot give",
+            ));
+        }
+        None | Some("certified") if resolution.is_some() => {
+            return Err(value_error(
+                "resolution: the step of discrete edges: give it with edges=\"discrete\" \
+                 (certified edges, the default, take their steps from the clearances)",
+            ));
+        }
+        None | Some("certified") => EdgeMode::Certified,
         Some(other) => {
             return Err(value_error(format!(
                 "edges: unknown edge mode `{other}`: expected certified or discrete"
@@ -81,9 +89,8 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         }
     };
     let smoothing = Smoothing {
-        iterations: smoothing.map_or(Ok(Smoothing::default().iterations), |n| {
-            count_arg(n, "smoothing")
-        })?,
+        iterations: opt_count(args.smoothing, "smoothing")?
+            .unwrap_or(Smoothing::default().iterations),
         seed,
     };
     if smoothing.iterations > MAX_SMOOTHING {
@@ -92,7 +99,9 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             smoothing.iterations
         )));
     }
-    let mut termination = Termination::never();
+    let cancel = Arc::new(AtomicBool::new(false));
+    let mut termination = Termination::never().with_cancel_flag(cancel.clone());
+    let time_limit = opt_float(args.time_limit, "time_limit")?;
     if let Some(s) = time_limit {
         if !(s.is_finite() && s > 0.0 && s <= MAX_TIME_LIMIT) {
             return Err(value_error(format!(
@@ -101,43 +110,74 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         }
         termination = termination.with_timeout(std::time::Duration::from_secs_f64(s));
     }
-    let (start, goal) = scene.query(start, goal, goal_point)?;
+    let (start, goal) = scene.query(args.start, args.goal, args.goal_point)?;
     let goal = goal.with_seed(seed);
     // As `cspace plan`: the obstacles out of reach are dropped (they would change the
     // certified steps, so the collision counts).
     let exact = Exact::new(scene.scene.world().within_reach());
+    let validity = match args.validity {
+        None => None,
+        Some(_) if choice == PlannerChoice::Grid => {
+            return Err(value_error(
+                "validity: the grid planner plans on the C-space map, which is built from \
+                 link-obstacle tests a configuration test cannot answer: use prm, lazy-prm or \
+                 rrt-connect with edges=\"discrete\"",
+            ));
+        }
+        Some(f) if !f.is_callable() => {
+            return Err(value_error(format!(
+                "validity: expected a callable q -> bool, got a {}",
+                f.get_type().name()?
+            )));
+        }
+        Some(f) => Some(WithValidity::new(
+            &exact,
+            f.clone().unbind(),
+            args.vectorized,
+            cancel.clone(),
+        )),
+    };
+    if args.vectorized && validity.is_none() {
+        return Err(value_error(
+            "vectorized: says how `validity` is called: give it with validity=",
+        ));
+    }
+    let checker: &dyn CollisionChecker = match &validity {
+        Some(v) => v,
+        None => &exact,
+    };
     let origin = &scene.scene.origin;
     let planned = match choice {
         PlannerChoice::Roadmap(planner) => {
             let defaults = PrmParams::default();
             let params = PrmParams {
                 planner,
-                samples: samples.map_or(Ok(defaults.samples), |n| count_arg(n, "samples"))?,
-                k: k.map_or(Ok(defaults.k), |n| count_arg(n, "k"))?,
+                samples: opt_count(args.samples, "samples")?.unwrap_or(defaults.samples),
+                k: opt_count(args.k, "k")?.unwrap_or(defaults.k),
                 seed,
                 edges,
-                max_draws: max_draws.map(|n| count_arg(n, "max_draws")).transpose()?,
+                max_draws: opt_count(args.max_draws, "max_draws")?,
                 ..defaults
             };
             params.validate().map_err(|e| value_error(e.to_string()))?;
             let planning = Planning::from(params)
                 .with_smoothing(smoothing)
                 .with_termination(termination.clone());
-            py.detach(|| {
-                cspace_prm::plan(&exact, &start, &goal, &planning).map(|p| (p.path, p.stats))
-            })
+            detach_interruptible(py, &cancel, || {
+                cspace_prm::plan(checker, &start, &goal, &planning).map(|p| (p.path, p.stats))
+            })?
         }
         PlannerChoice::RrtConnect => {
             let params = RrtParams {
-                range,
+                range: opt_float(args.range, "range")?,
                 seed,
                 edges,
                 ..RrtParams::default()
             };
             params.validate().map_err(|e| value_error(e.to_string()))?;
-            py.detach(|| {
+            detach_interruptible(py, &cancel, || {
                 cspace_prm::plan_rrt_connect_goal(
-                    &exact,
+                    checker,
                     &params,
                     &start,
                     &goal,
@@ -145,17 +185,15 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
                     &termination,
                 )
                 .map(|p| (p.path, p.stats))
-            })
+            })?
         }
         PlannerChoice::Grid => {
-            let n = match grid_resolution {
-                None => DEFAULT_GRID_RESOLUTION,
-                Some(n) => count_arg(n, "grid_resolution")?,
-            };
+            let n = opt_count(args.grid_resolution, "grid_resolution")?
+                .unwrap_or(DEFAULT_GRID_RESOLUTION);
             if !(2..=MAX_GRID_RESOLUTION).contains(&n) {
                 return Err(value_error(format!(
                     "grid_resolution: {n}: must be at least 2 and at most {MAX_GRID_RESOLUTION} \
-                         (the grid planner needs about 40 bytes of memory per cell)"
+                     (the grid planner needs about 40 bytes of memory per cell)"
                 )));
             }
             let cspace_prm::Goal::Config(_) = &goal else {
@@ -166,21 +204,24 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             if scene.scene.arm.dof() != 2 {
                 return Err(value_error(format!(
                     "planner: the grid planner plans on the 2-D C-space map of a 2-joint arm; \
-                         this arm has {} joints: use planner=\"prm\"",
+                     this arm has {} joints: use planner=\"prm\"",
                     scene.scene.arm.dof()
                 )));
             }
             let request = MapRequest::new(n).progress(Progress::Hidden);
-            py.detach(|| {
-                cspace_prm::plan_grid(&exact, &request, &start, &goal, &termination)
+            detach_interruptible(py, &cancel, || {
+                cspace_prm::plan_grid(checker, &request, &start, &goal, &termination)
                     .map(|p| (p.path, p.stats))
-            })
+            })?
         }
     };
+    if let Some(e) = validity.as_ref().and_then(WithValidity::take_error) {
+        return Err(e);
+    }
     let (path, stats) = planned.map_err(|e| match e {
         cspace_prm::PlanError::Terminated { .. } => PlanError::new_err(format!(
             "{origin}: planning did not finish within the time limit of {:?} s: raise \
-                 time_limit, or lower samples",
+             time_limit, or lower samples",
             time_limit.unwrap_or(f64::INFINITY)
         )),
         e => plan_err(e, origin),
@@ -188,6 +229,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
     Ok(Plan {
         report: PathReport::new(choice.name(), scene.scene.arm.convention(), &path, stats),
         dof: scene.scene.arm.dof(),
+        scene: Some(scene.scene.clone()),
     })
 }
 
@@ -229,6 +271,7 @@ impl PlannerChoice {
     /// The planner-specific arguments of `Scene.plan` this planner takes.
     fn arguments(self) -> &'static str {
         match self {
+            Self::Roadmap(Planner::PrmStar) => "samples, edges, resolution, max_draws, smoothing",
             Self::Roadmap(_) => "samples, k, edges, resolution, max_draws, smoothing",
             Self::RrtConnect => "range, edges, resolution, smoothing",
             Self::Grid => "grid_resolution",
@@ -270,6 +313,8 @@ fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
 pub(crate) struct Plan {
     report: PathReport,
     dof: usize,
+    /// The scene planned in (for figures), when known.
+    scene: Option<Arc<cspace_scene::Scene>>,
 }
 
 #[pymethods]
@@ -330,6 +375,67 @@ impl Plan {
     /// The number of waypoints.
     fn __len__(&self) -> usize {
         self.report.configs.len()
+    }
+
+    /// The scene this plan was made in (`None` for a plan read from JSON alone).
+    #[getter]
+    fn scene(&self) -> Option<Scene> {
+        self.scene.clone().map(|scene| Scene { scene })
+    }
+
+    /// A plan from `to_json()`'s text (`path.json`), in `scene` when given (then its
+    /// configurations must fit the scene's arm).
+    #[staticmethod]
+    #[pyo3(signature = (text, scene = None))]
+    fn from_json(text: &str, scene: Option<&Scene>) -> PyResult<Plan> {
+        let report: PathReport = serde_json::from_str(text)
+            .map_err(|e| value_error(format!("text: not a plan's JSON (path.json): {e}")))?;
+        let dof = report.configs.first().map_or(0, Vec::len);
+        if report.configs.iter().any(|q| q.len() != dof) {
+            return Err(value_error("text: the waypoints have different lengths"));
+        }
+        if let Some(s) = scene
+            && !report.configs.is_empty()
+            && s.scene.arm.dof() != dof
+        {
+            return Err(value_error(format!(
+                "scene: the plan's waypoints have {dof} angles, the scene's arm {} joints",
+                s.scene.arm.dof()
+            )));
+        }
+        Ok(Plan {
+            report,
+            dof,
+            scene: scene.map(|s| s.scene.clone()),
+        })
+    }
+
+    /// Pickles as its JSON and its scene.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let me = slf.get();
+        let restore = py.get_type::<Plan>().getattr("from_json")?;
+        let scene = me.scene.clone().map(|scene| Scene { scene });
+        (restore, (me.to_json()?, scene)).into_bound_py_any(py)
+    }
+
+    /// Plans are immutable: a copy is the plan itself.
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    /// Plans are immutable: a deep copy is the plan itself.
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
+    }
+
+    /// The picture a notebook shows: `cspace.plot`'s panes with the path (needs matplotlib
+    /// and the plan's scene; `None` otherwise).
+    fn _repr_png_<'py>(slf: &Bound<'py, Self>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        if slf.get().scene.is_none() {
+            return Ok(None);
+        }
+        crate::figures::repr_png(slf.as_any())
     }
 
     fn __repr__(&self) -> String {

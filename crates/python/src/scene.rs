@@ -1,17 +1,20 @@
 //! The `Scene` class: loading, properties, checkers, maps, and the entry to planning.
 
 use crate::args::{
-    MAX_RESOLUTION, MAX_SAMPLE_ANGLES, build_checker, count_arg, parse_backend, read_configuration,
-    seed_arg,
+    MAX_RESOLUTION, MAX_SAMPLE_ANGLES, build_checker, count_arg, floats_arg, parse_backend,
+    read_configuration, seed_arg,
 };
 use crate::checker::Checker;
 use crate::plan::{Plan, PlanArgs};
+use crate::values;
 use crate::{SceneError, value_error};
 use cspace_collision::Backend;
 use cspace_map::{MapRequest, Progress, TaskRequest};
+use cspace_scene::{ArmSpec, SceneSpec};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
@@ -80,8 +83,11 @@ impl Scene {
         &self,
         start: Option<&Bound<'_, PyAny>>,
         goal: Option<&Bound<'_, PyAny>>,
-        goal_point: Option<(f64, f64)>,
+        goal_point: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<(Vec<f64>, cspace_prm::Goal)> {
+        let goal_point = goal_point
+            .map(|p| crate::args::point_arg(p, "goal_point"))
+            .transpose()?;
         let query = self.scene.query.as_ref();
         let start = match (start, query) {
             (Some(q), _) => self.configuration(q, "start")?,
@@ -117,6 +123,23 @@ impl Scene {
         Ok((start, goal))
     }
 
+    /// The checker `backend` (`depth` for the tree only) over this scene.
+    pub(crate) fn make_checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
+        let kind = parse_backend(backend, depth)?;
+        let checker = kind.build(self.scene.world());
+        let depth = match kind {
+            Backend::Tree { depth } => Some(depth),
+            _ => None,
+        };
+        Ok(Checker {
+            scene: Scene {
+                scene: self.scene.clone(),
+            },
+            checker,
+            depth,
+        })
+    }
+
     /// Where the CLI holds the joints a 2-D map does not show: the query start, or zeros.
     pub(crate) fn home(&self) -> Vec<f64> {
         self.scene
@@ -129,15 +152,139 @@ impl Scene {
 
 #[pymethods]
 impl Scene {
-    /// Scenes come from files or text: `Scene.load(path)`, `Scene.seed()`,
-    /// `Scene.from_toml(text)` or `Scene.from_json(text)`.
+    /// A scene from Python values, validated as a scene file is (the same rules and messages,
+    /// naming the argument: `Scene(): links[1]: link length -0.2 is not allowed: ...`).
+    ///
+    /// `links` are the link lengths (metres), `base` the base point `(x, y)`; `circles` an
+    /// `(N, 3)` array of discs `[x, y, r]`, `polygons` a sequence of `(M, 2)` vertex arrays
+    /// (obstacle indices count the circles first, then the polygons); `convention` is
+    /// `"relative"` or `"absolute"`; `limits` one `(lo, hi)` per joint (all joints limited, or
+    /// `None`); `workspace` the plotting frame `((xmin, ymin), (xmax, ymax))` (default the unit
+    /// square, as in files); `start` with `goal` (a configuration) or `goal_point` (an
+    /// end-effector point) the query. Raises `cspace.SceneError`.
     #[new]
-    #[pyo3(signature = (*_args, **_kwargs))]
-    fn new(_args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        Err(pyo3::exceptions::PyTypeError::new_err(
-            "Scene() takes no arguments: load a scene with Scene.load(path), Scene.seed(), \
-             Scene.from_toml(text) or Scene.from_json(text)",
-        ))
+    #[pyo3(signature = (links, base, circles = None, polygons = None, link_radius = None, convention = "relative", limits = None, self_collision = false, workspace = None, start = None, goal = None, goal_point = None, name = "scene"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        links: &Bound<'_, PyAny>,
+        base: &Bound<'_, PyAny>,
+        circles: Option<&Bound<'_, PyAny>>,
+        polygons: Option<&Bound<'_, PyAny>>,
+        link_radius: Option<&Bound<'_, PyAny>>,
+        convention: &str,
+        limits: Option<&Bound<'_, PyAny>>,
+        self_collision: bool,
+        workspace: Option<&Bound<'_, PyAny>>,
+        start: Option<&Bound<'_, PyAny>>,
+        goal: Option<&Bound<'_, PyAny>>,
+        goal_point: Option<&Bound<'_, PyAny>>,
+        name: &str,
+    ) -> PyResult<Self> {
+        let (obstacles, n_circles) = values::obstacles_arg(circles, polygons)?;
+        let spec = SceneSpec {
+            name: Some(name.to_owned()),
+            arm: ArmSpec {
+                base: floats_arg(base, "base", None, "numbers (x, y)")?,
+                links: floats_arg(links, "links", None, "link lengths (metres)")?,
+                link_radius: link_radius.map_or(Ok(0.0), values::link_radius_arg)?,
+                angles: values::convention_arg(convention)?,
+                limits: values::limits_arg(limits)?,
+                self_collision,
+            },
+            workspace: values::workspace_arg(workspace)?,
+            obstacles,
+            query: values::query_arg(start, goal, goal_point, None)?,
+        };
+        cspace_scene::Scene::from_spec(&spec, values::CONSTRUCTED)
+            .map(Self::wrap)
+            .map_err(|e| values::argument_error(e, 0, n_circles))
+    }
+
+    /// A new scene with these obstacles added after the scene's own (`circles` an `(N, 3)`
+    /// array of `[x, y, r]`, then `polygons` a sequence of `(M, 2)` arrays); validated as the
+    /// constructor validates. The scene itself is unchanged.
+    #[pyo3(signature = (circles = None, polygons = None))]
+    fn with_obstacles(
+        &self,
+        circles: Option<&Bound<'_, PyAny>>,
+        polygons: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let (added, n_circles) = values::obstacles_arg(circles, polygons)?;
+        let mut spec = self.scene.to_spec();
+        let first = spec.obstacles.len();
+        spec.obstacles.extend(added);
+        cspace_scene::Scene::from_spec(&spec, &self.scene.origin)
+            .map(Self::wrap)
+            .map_err(|e| values::argument_error(e, first, n_circles))
+    }
+
+    /// A new scene without obstacles (the arm, frame and query kept).
+    fn without_obstacles(&self) -> Self {
+        let mut scene = (*self.scene).clone();
+        scene.obstacles.clear();
+        scene.occupancy.clear();
+        Self::wrap(scene)
+    }
+
+    /// A new scene with its query changed: `start` replaces the start, `goal` (a configuration)
+    /// or `goal_point` (an end-effector point) the goal; what is not given is kept. Validated
+    /// as the constructor validates.
+    #[pyo3(signature = (start = None, goal = None, goal_point = None))]
+    fn with_query(
+        &self,
+        start: Option<&Bound<'_, PyAny>>,
+        goal: Option<&Bound<'_, PyAny>>,
+        goal_point: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mut spec = self.scene.to_spec();
+        let query = values::query_arg(start, goal, goal_point, spec.query.as_ref())?;
+        spec.query = Some(query.unwrap_or_default());
+        cspace_scene::Scene::from_spec(&spec, &self.scene.origin)
+            .map(Self::wrap)
+            .map_err(|e| values::argument_error(e, usize::MAX, 0))
+    }
+
+    /// The obstacles as arrays: `{"circles": (N, 3) array of [x, y, r], "polygons": [(M, 2)
+    /// array, ...]}` (an occupancy map's rectangles among the polygons), so that
+    /// `Scene(links, base, **scene.obstacles())` rebuilds them. Contacts number obstacles in the
+    /// scene's order, which for a file mixing both kinds is not circles-then-polygons.
+    fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        values::obstacles_dict(py, &self.scene.obstacles)
+    }
+
+    /// Scenes are equal when they are the same scene as values (name, arm, frame, obstacles,
+    /// query); where they came from does not count.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Scene>()
+            .is_ok_and(|o| o.get().scene.to_spec() == self.scene.to_spec())
+    }
+
+    /// Pickles as its values (occupancy maps with their cells, so that a worker process that
+    /// cannot read the map files gets the same obstacles) and its origin.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let restore = py.get_type::<Scene>().getattr("_restore")?;
+        let state = values::spec_to_state(py, &self.scene.to_spec())?;
+        (restore, (state, self.scene.origin.clone())).into_bound_py_any(py)
+    }
+
+    /// Rebuilds a pickled scene (see `__reduce__`).
+    #[staticmethod]
+    fn _restore(state: &Bound<'_, PyAny>, origin: &str) -> PyResult<Self> {
+        let spec = values::state_to_spec(state)?;
+        cspace_scene::Scene::from_spec(&spec, origin)
+            .map(Self::wrap)
+            .map_err(scene_err)
+    }
+
+    /// Scenes are immutable: a copy is the scene itself.
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    /// Scenes are immutable: a deep copy is the scene itself.
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
     }
 
     /// Loads a scene file: TOML, or JSON when the name ends in `.json`.
@@ -337,19 +484,7 @@ impl Scene {
     /// `cspace.DEFAULT_DEPTH`), `"exact"` (closed form) or `"parry"` (the parry2d oracle).
     #[pyo3(signature = (backend = "exact", depth = None))]
     fn checker(&self, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
-        let kind = parse_backend(backend, depth)?;
-        let checker = kind.build(self.scene.world());
-        let depth = match kind {
-            Backend::Tree { depth } => Some(depth),
-            _ => None,
-        };
-        Ok(Checker {
-            scene: Scene {
-                scene: self.scene.clone(),
-            },
-            checker,
-            depth,
-        })
+        self.make_checker(backend, depth)
     }
 
     /// The C-space map as a `uint8` array `(N, N)`, `N = resolution`: 255 free, 0 collision;
@@ -368,7 +503,7 @@ impl Scene {
         resolution: i64,
         backend: &str,
         depth: Option<i64>,
-        joints: Option<(i64, i64)>,
+        joints: Option<&Bound<'py, PyAny>>,
         at: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<u8>>> {
         let resolution = count_arg(resolution, "resolution")?;
@@ -396,17 +531,16 @@ impl Scene {
                     "a {dof}-joint arm has no 2-D C-space map"
                 )));
             }
-            let (a, b) = joints.unwrap_or((0, 1));
-            let (a, b) = (count_arg(a, "joints")?, count_arg(b, "joints")?);
+            let (a, b) = crate::args::joints_arg(joints)?.unwrap_or((0, 1));
             let at = match at {
                 Some(at) => self.configuration(at, "at")?,
                 None => self.home(),
             };
             request = request.slice(a, b, at);
         }
-        let map = py
-            .detach(|| cspace_map::build_map(checker.as_ref(), &request))
-            .map_err(|e| value_error(e.to_string()))?;
+        let map =
+            crate::parallel::detach(py, || cspace_map::build_map(checker.as_ref(), &request))?
+                .map_err(|e| value_error(e.to_string()))?;
         let grey = cspace_map::cspace_grey(&map).map_err(|e| value_error(e.to_string()))?;
         grey.into_pyarray(py).reshape([resolution, resolution])
     }
@@ -439,8 +573,7 @@ impl Scene {
             .samples(samples)
             .seed(seed)
             .progress(Progress::Hidden);
-        let map = py
-            .detach(|| cspace_map::task_map(checker.as_ref(), &request))
+        let map = crate::parallel::detach(py, || cspace_map::task_map(checker.as_ref(), &request))?
             .map_err(|e| value_error(format!("resolution: {e}")))?;
         let grey = cspace_map::taskspace_grey(&map);
         grey.into_pyarray(py).reshape([resolution, resolution])
@@ -452,43 +585,53 @@ impl Scene {
     /// `planner`:
     ///
     /// - `"prm"`, `"prm-star"`, `"lazy-prm"`: a probabilistic roadmap of `samples` nodes
-    ///   (`k` neighbours; PRM* chooses its own and ignores `k`, as the CLI), answered by A* and
-    ///   smoothed;
+    ///   (`k` neighbours; PRM* chooses its own and takes no `k`), answered by A* and smoothed;
     /// - `"rrt-connect"`: RRT-Connect (OMPL's defaults; `range` is its longest extension in
     ///   radians), smoothed the same way;
     /// - `"grid"`: A* on the `grid_resolution`² C-space map (2-joint arms and a goal
     ///   configuration only): resolution-complete, the reference.
     ///
     /// `edges` is `"certified"` (the whole motion is collision-free) or `"discrete"` (checked
-    /// every `resolution` radians; ignored with certified edges, as by the CLI). `smoothing` is
+    /// every `resolution` radians; `resolution` is refused with certified edges). `smoothing` is
     /// the number of random shortcut attempts. Arguments left `None` take `cspace plan`'s
-    /// defaults (1000 samples, k = 10, certified edges, 200 shortcut attempts, a 512² grid);
-    /// an argument the chosen planner does not take raises `ValueError`. `start` and `goal` (a configuration) or `goal_point` (an
-    /// end-effector point `(x, y)`) replace the scene's query. `time_limit` (seconds) stops the
-    /// planner itself once it has run that long (checked inside roadmap construction, the
-    /// query, RRT-Connect's iterations and smoothing; the grid planner checks it after its map).
+    /// defaults (seed 1, 1000 samples, k = 10, certified edges, 200 shortcut attempts, a 512²
+    /// grid); an argument the chosen planner does not take raises `ValueError`. `start` and
+    /// `goal` (a configuration) or `goal_point` (an end-effector point `(x, y)`) replace the
+    /// scene's query. `time_limit` (seconds) stops the planner itself once it has run that long
+    /// (checked inside roadmap construction, the query, RRT-Connect's iterations and smoothing;
+    /// the grid planner checks it after its map). Ctrl-C (any signal whose Python handler
+    /// raises) stops a plan within about 50 ms and raises `KeyboardInterrupt`.
+    ///
+    /// `validity` is the user's own test, `validity(q) -> bool` for a configuration `q` (a
+    /// float64 array `(dof,)`), or with `vectorized=True` `validity(Q) -> bool array` for an
+    /// `(N, dof)` array: a configuration is free when the scene's exact checker and the test
+    /// both say so. Discrete edges only (`edges="discrete"`: certified edges need clearance
+    /// bounds a yes/no test cannot give). The GIL is taken only around each call; an exception
+    /// the test raises stops the plan and is raised as itself.
     ///
     /// Raises `cspace.PlanError` when there is no path, the start or goal is in collision, the
     /// goal point cannot be reached or the time limit ran out; `ValueError` for a bad argument.
-    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = 1, edges = None, resolution = None, max_draws = None, smoothing = None, grid_resolution = None, range = None, time_limit = None, start = None, goal = None, goal_point = None))]
+    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = None, edges = None, resolution = None, max_draws = None, smoothing = None, grid_resolution = None, range = None, time_limit = None, start = None, goal = None, goal_point = None, validity = None, vectorized = false))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
         py: Python<'_>,
         planner: &str,
-        samples: Option<i64>,
-        k: Option<i64>,
-        seed: i128,
+        samples: Option<&Bound<'_, PyAny>>,
+        k: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
         edges: Option<&str>,
-        resolution: Option<f64>,
-        max_draws: Option<i64>,
-        smoothing: Option<i64>,
-        grid_resolution: Option<i64>,
-        range: Option<f64>,
-        time_limit: Option<f64>,
+        resolution: Option<&Bound<'_, PyAny>>,
+        max_draws: Option<&Bound<'_, PyAny>>,
+        smoothing: Option<&Bound<'_, PyAny>>,
+        grid_resolution: Option<&Bound<'_, PyAny>>,
+        range: Option<&Bound<'_, PyAny>>,
+        time_limit: Option<&Bound<'_, PyAny>>,
         start: Option<&Bound<'_, PyAny>>,
         goal: Option<&Bound<'_, PyAny>>,
-        goal_point: Option<(f64, f64)>,
+        goal_point: Option<&Bound<'_, PyAny>>,
+        validity: Option<&Bound<'_, PyAny>>,
+        vectorized: bool,
     ) -> PyResult<Plan> {
         crate::plan::plan(
             self,
@@ -508,8 +651,74 @@ impl Scene {
                 start,
                 goal,
                 goal_point,
+                validity,
+                vectorized,
             },
         )
+    }
+
+    /// `imshow`'s `extent` `(left, right, bottom, top)` for `cspace_map(resolution)` of
+    /// `joints` (default `(0, 1)`) drawn as `grid.T` with `origin="lower"`: θa across, θb up,
+    /// each cell centred on its sample angle (a wrapping joint's samples are `2πk/N`, a limited
+    /// joint's run from `lo` to `hi`), so the extent is half a cell wider than the samples.
+    #[pyo3(signature = (resolution = None, joints = None))]
+    fn map_extent(
+        &self,
+        resolution: Option<&Bound<'_, PyAny>>,
+        joints: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(f64, f64, f64, f64)> {
+        let n = crate::args::opt_count(resolution, "resolution")?.unwrap_or(512);
+        if !(2..=MAX_RESOLUTION).contains(&n) {
+            return Err(value_error(format!(
+                "resolution: {n}: allowed 2 to {MAX_RESOLUTION} samples per joint"
+            )));
+        }
+        let joints = crate::args::joints_arg(joints)?;
+        let joints = crate::figures::plot_joints(&self.scene.arm, joints)?;
+        Ok(crate::figures::map_extent(&self.scene.arm, n, joints))
+    }
+
+    /// The waypoints `configs` (`(M, dof)`, consecutive ones joined the short way round) on
+    /// `joints` (default `(0, 1)`), cut where they cross the 0/2π seam of a wrapping joint as
+    /// the CLI's figures cut them: a list of `(K, 2)` arrays that stay inside `[0, 2π]`.
+    #[pyo3(signature = (configs, joints = None))]
+    fn split_path<'py>(
+        &self,
+        py: Python<'py>,
+        configs: &Bound<'py, PyAny>,
+        joints: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyList>> {
+        let dof = self.scene.arm.dof();
+        let (flat, n) = crate::args::rows_arg(configs, "configs", dof, "configurations")?;
+        let rows: Vec<Vec<f64>> = flat.chunks_exact(dof).map(<[f64]>::to_vec).collect();
+        debug_assert_eq!(rows.len(), n);
+        let joints = crate::args::joints_arg(joints)?;
+        let joints = crate::figures::plot_joints(&self.scene.arm, joints)?;
+        crate::figures::split_path(py, &self.scene.arm, &rows, joints)
+    }
+
+    /// The circle tree's circles at level `depth` (1 = the root circle of each link) with the
+    /// arm at `q`: an `(N, 3)` array of `[x, y, r]` and a bool array, whether each touches an
+    /// obstacle (the study's figure of the tree).
+    fn tree_circles<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        depth: &Bound<'py, PyAny>,
+    ) -> PyResult<crate::figures::Circles<'py>> {
+        let q = self.configuration(q, "q")?;
+        let d = crate::args::count_of(depth, "depth")?;
+        let Backend::Tree { depth } = parse_backend("tree", Some(d.min(u32::MAX as usize) as i64))?
+        else {
+            return Err(value_error("depth: not a circle-tree depth"));
+        };
+        crate::figures::tree_circles(py, &self.scene, &q, depth)
+    }
+
+    /// The picture a notebook shows: `cspace.plot`'s workspace and C-space panes (needs
+    /// matplotlib; `None` without it, and the notebook shows the repr).
+    fn _repr_png_<'py>(slf: &Bound<'py, Self>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        crate::figures::repr_png(slf.as_any())
     }
 
     fn __repr__(&self) -> String {

@@ -114,13 +114,14 @@ def test_class_docstring_examples_run():
         assert runner.failures == 0
 
 
-def test_scene_constructor_says_how_to_get_one():
+def test_scene_constructor_takes_an_arm():
     import pytest
 
-    with pytest.raises(TypeError, match=r"Scene\.load\(path\), Scene\.seed\(\)"):
+    with pytest.raises(TypeError, match="links"):
         cspace.Scene()
-    with pytest.raises(TypeError, match="Scene.load"):
-        cspace.Scene("scenes/seed.toml")
+    # A path is not an arm: Scene.load reads files.
+    with pytest.raises(ValueError, match="links"):
+        cspace.Scene("scenes/seed.toml", (0, 0))
 
 
 def test_properties_and_reprs():

@@ -224,8 +224,12 @@ def test_planners_and_edge_modes(cli, tmp_path, planner, edges):
                           "--samples", "400", "--seed", "2", "--k", "8", "--smoothing", "50",
                           "--resolution", "0.02")
     assert want is not None, proc.stderr
+    # Only the arguments that apply: PRM* chooses its own k, certified edges take no step.
+    extra = {} if planner == "prm-star" else dict(k=8)
+    if edges == "discrete":
+        extra["resolution"] = 0.02
     plan = cspace.Scene.load(path).plan(planner=planner, edges=edges, samples=400, seed=2,
-                                        k=8, smoothing=50, resolution=0.02)
+                                        smoothing=50, **extra)
     assert_same_plan(plan, want)
 
 

@@ -85,6 +85,7 @@
 mod error;
 mod occupancy;
 mod raw;
+mod spec;
 mod validate;
 mod write;
 
@@ -93,6 +94,7 @@ pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
     OccupancyMap, load_map,
 };
+pub use spec::{ArmSpec, ObstacleSpec, QuerySpec, SceneSpec};
 
 use cspace_arm::PlanarArm;
 use cspace_collision::{CollisionChecker, Exact, Obstacle, World};

@@ -102,6 +102,10 @@ pub(crate) struct RawObstacle {
     pub polygon: Option<Vec<Vec<f64>>>,
     pub occupancy: Option<String>,
     pub unknown: Option<String>,
+    /// The occupancy map already read (a scene given as values carries it): then
+    /// `occupancy` is not read from disk.
+    #[serde(skip)]
+    pub map: Option<crate::OccupancyMap>,
 }
 
 /// `circle = { center, radius }`.

@@ -105,7 +105,13 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     for (i, o) in raw.obstacles.iter().enumerate() {
         match &o.0.occupancy {
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
-                let grid = validate_occupancy(i, reference, o.0.unknown.as_deref(), ctx)?;
+                let grid = validate_occupancy(
+                    i,
+                    reference,
+                    o.0.unknown.as_deref(),
+                    o.0.map.as_ref(),
+                    ctx,
+                )?;
                 let start = obstacles.len();
                 if start + grid.1.len() > crate::MAX_MAP_RECTANGLES {
                     return Err(ctx.err(
@@ -161,6 +167,7 @@ fn validate_occupancy(
     i: usize,
     reference: &str,
     unknown: Option<&str>,
+    read: Option<&OccupancyMap>,
     ctx: &Ctx<'_>,
 ) -> Result<Occupancy, SceneError> {
     let field = format!("obstacles[{i}].occupancy");
@@ -181,6 +188,10 @@ fn validate_occupancy(
             &field,
             "is empty: give the map's YAML file (ROS map_server format), relative to this scene file",
         ));
+    }
+    if let Some(map) = read {
+        let obstacles = occupancy::obstacles(map, unknown_free, ctx.file, &field)?;
+        return Ok(((map.clone(), unknown_free), obstacles));
     }
     let yaml = occupancy::resolve(std::path::Path::new(ctx.file), reference);
     if !yaml.is_file() {

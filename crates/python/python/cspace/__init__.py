@@ -18,6 +18,7 @@ naming the argument; a bad scene raises :class:`SceneError`, a failed plan :clas
 from ._cspace import (
     BACKENDS,
     DEFAULT_DEPTH,
+    PALETTE,
     Checker,
     Plan,
     PlanError,
@@ -29,6 +30,7 @@ from ._cspace import (
 __all__ = [
     "BACKENDS",
     "DEFAULT_DEPTH",
+    "PALETTE",
     "Checker",
     "Plan",
     "PlanError",

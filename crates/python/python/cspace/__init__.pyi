@@ -1,7 +1,7 @@
 """Type stubs of the cspace package (the native module cspace._cspace, re-exported)."""
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -11,9 +11,19 @@ DEFAULT_DEPTH: int
 """The circle tree's default depth (study numbering: depth 1 is the root circle alone)."""
 BACKENDS: List[str]
 """The collision back ends: ``["tree", "exact", "parry"]``."""
+PALETTE: Dict[str, Any]
+"""The CLI figures' colours, ``{name: (r, g, b)}`` bytes; ``"links"`` is a list of them."""
+
+Backend = Literal["tree", "exact", "parry"]
+PlannerName = Literal["prm", "prm-star", "lazy-prm", "rrt-connect", "grid"]
+EdgeModeName = Literal["certified", "discrete"]
+Convention = Literal["relative", "absolute"]
 
 _Config = Union[Sequence[float], npt.NDArray[np.floating[Any]], npt.NDArray[np.integer[Any]]]
 _Configs = Union[Sequence[Sequence[float]], npt.NDArray[Any]]
+_Point = Union[Sequence[float], npt.NDArray[Any]]
+_Int = Union[int, np.integer[Any]]
+_Float = Union[float, int, np.floating[Any], np.integer[Any]]
 
 class SceneError(ValueError):
     """A scene file or text was refused; the message is the CLI's ``file: field: rule``."""
@@ -24,6 +34,44 @@ class PlanError(ValueError):
 
 class Scene:
     """A planar arm among obstacles, a plotting frame and an optional query."""
+
+    def __init__(
+        self,
+        links: Sequence[float],
+        base: _Point,
+        circles: Optional[_Configs] = None,
+        polygons: Optional[Sequence[_Configs]] = None,
+        link_radius: Optional[float] = None,
+        convention: Convention = "relative",
+        limits: Optional[Sequence[Optional[Tuple[float, float]]]] = None,
+        self_collision: bool = False,
+        workspace: Optional[Tuple[_Point, _Point]] = None,
+        start: Optional[_Config] = None,
+        goal: Optional[_Config] = None,
+        goal_point: Optional[_Point] = None,
+        name: str = "scene",
+    ) -> None: ...
+    def with_obstacles(
+        self, circles: Optional[_Configs] = None, polygons: Optional[Sequence[_Configs]] = None
+    ) -> Scene: ...
+    def without_obstacles(self) -> Scene: ...
+    def with_query(
+        self,
+        start: Optional[_Config] = None,
+        goal: Optional[_Config] = None,
+        goal_point: Optional[_Point] = None,
+    ) -> Scene: ...
+    def obstacles(self) -> Dict[str, Any]: ...
+    def map_extent(
+        self, resolution: Optional[_Int] = None, joints: Optional[Sequence[int]] = None
+    ) -> Tuple[float, float, float, float]: ...
+    def split_path(
+        self, configs: _Configs, joints: Optional[Sequence[int]] = None
+    ) -> List[npt.NDArray[np.float64]]: ...
+    def tree_circles(
+        self, q: _Config, depth: _Int
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+    def _repr_png_(self) -> Optional[bytes]: ...
 
     @staticmethod
     def load(path: Union[str, os.PathLike[str]]) -> Scene: ...
@@ -44,7 +92,7 @@ class Scene:
     @property
     def base(self) -> Tuple[float, float]: ...
     @property
-    def convention(self) -> str: ...
+    def convention(self) -> Convention: ...
     @property
     def limits(self) -> List[Optional[Tuple[float, float]]]: ...
     @property
@@ -64,36 +112,38 @@ class Scene:
     def to_toml(self) -> str: ...
     def sample(self, n: int, seed: int = 1) -> npt.NDArray[np.float64]: ...
     def joint_positions(self, q: _Config) -> npt.NDArray[np.float64]: ...
-    def checker(self, backend: str = "exact", depth: Optional[int] = None) -> Checker: ...
+    def checker(self, backend: Backend = "exact", depth: Optional[int] = None) -> Checker: ...
     def cspace_map(
         self,
         resolution: int = 512,
-        backend: str = "exact",
+        backend: Backend = "exact",
         depth: Optional[int] = None,
-        joints: Optional[Tuple[int, int]] = None,
+        joints: Optional[Sequence[int]] = None,
         at: Optional[_Config] = None,
     ) -> npt.NDArray[np.uint8]: ...
     def plan(
         self,
-        planner: str = "prm",
-        samples: Optional[int] = None,
-        k: Optional[int] = None,
-        seed: int = 1,
-        edges: Optional[str] = None,
-        resolution: Optional[float] = None,
-        max_draws: Optional[int] = None,
-        smoothing: Optional[int] = None,
-        grid_resolution: Optional[int] = None,
-        range: Optional[float] = None,
-        time_limit: Optional[float] = None,
+        planner: PlannerName = "prm",
+        samples: Optional[_Int] = None,
+        k: Optional[_Int] = None,
+        seed: Optional[_Int] = None,
+        edges: Optional[EdgeModeName] = None,
+        resolution: Optional[_Float] = None,
+        max_draws: Optional[_Int] = None,
+        smoothing: Optional[_Int] = None,
+        grid_resolution: Optional[_Int] = None,
+        range: Optional[_Float] = None,
+        time_limit: Optional[_Float] = None,
         start: Optional[_Config] = None,
         goal: Optional[_Config] = None,
-        goal_point: Optional[Tuple[float, float]] = None,
+        goal_point: Optional[_Point] = None,
+        validity: Optional[Callable[[npt.NDArray[np.float64]], Any]] = None,
+        vectorized: bool = False,
     ) -> Plan: ...
     def task_map(
         self,
         resolution: int = 512,
-        backend: str = "exact",
+        backend: Backend = "exact",
         depth: Optional[int] = None,
         samples: Optional[int] = None,
         seed: int = 0,
@@ -103,7 +153,7 @@ class Checker:
     """A collision checker over a scene, from ``Scene.checker``."""
 
     @property
-    def backend(self) -> str: ...
+    def backend(self) -> Backend: ...
     @property
     def depth(self) -> Optional[int]: ...
     @property
@@ -122,7 +172,12 @@ class Plan:
     """A planned path, from ``Scene.plan``: the content of ``cspace plan``'s ``path.json``."""
 
     @property
-    def planner(self) -> str: ...
+    def planner(self) -> PlannerName: ...
+    @property
+    def scene(self) -> Optional[Scene]: ...
+    @staticmethod
+    def from_json(text: str, scene: Optional[Scene] = None) -> Plan: ...
+    def _repr_png_(self) -> Optional[bytes]: ...
     @property
     def angles(self) -> str: ...
     @property
