@@ -148,7 +148,7 @@ def cspace(ax, grid_or_scene: Union[Scene, np.ndarray], path=None, roadmap=None,
         configs = _path_configs(path)
         for piece in scene.split_path(configs, joints=(a, b)):
             ax.plot(piece[:, 0], piece[:, 1], color=color("path"), linewidth=2, zorder=2)
-        ends = [scene.split_path(configs[k:k + 1], joints=(a, b))[0][0] for k in (0, -1)]
+        ends = [scene.split_path(configs[[k]], joints=(a, b))[0][0] for k in (0, -1)]
         ax.plot(*ends[0], "o", color=color("start"), markersize=7, zorder=3)
         ax.plot(*ends[1], "o", color=color("goal"), markersize=7, zorder=3)
     if q is not None:
