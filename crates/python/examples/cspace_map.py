@@ -30,12 +30,13 @@ print(f"{plan.planner} path: {len(plan)} waypoints, length {plan.length:.3f} rad
       f"{plan.stats['collision_checks']} collision checks")
 
 fig, ax = plt.subplots(figsize=(6, 6))
-# Rows are θ1 and columns θ2: put θ1 on the x axis as the study does.
-ax.imshow(grid.T, origin="lower", extent=(0, 2 * np.pi, 0, 2 * np.pi), cmap="gray", vmin=0, vmax=255)
-# Waypoints are joined the short way round: split the drawn line where it crosses the 0/2π seam.
-path = np.mod(plan.configs, 2 * np.pi)
-jumps = np.flatnonzero(np.abs(np.diff(path, axis=0)).max(axis=1) > np.pi) + 1
-for piece in np.split(path, jumps):
+# Rows are θ1 and columns θ2: put θ1 on the x axis as the study does. Each cell is centred on
+# its sample angle (map_extent is half a cell wider than the samples; limited joints span
+# their limits); vmin/vmax keep a fully free map white.
+ax.imshow(grid.T, origin="lower", extent=scene.map_extent(512), cmap="gray", vmin=0, vmax=255)
+# Waypoints are joined the short way round: split_path cuts the line at the 0/2π seam, as the
+# CLI's figures do.
+for piece in scene.split_path(plan.configs):
     ax.plot(piece[:, 0], piece[:, 1], ".-", color="tab:blue", lw=2)
 ax.plot(*scene.start, "o", color="tab:green", label="start")
 ax.plot(*scene.goal, "*", color="tab:red", markersize=12, label="goal")
