@@ -163,6 +163,75 @@ impl Checker {
         }
     }
 
+    /// The clearance of every row of `Q` (`(N, dof)`), as `clearance` gives it, in parallel
+    /// with the GIL released: a float64 array `(N,)`, `inf` where there is nothing to touch.
+    /// Exact back ends only.
+    #[allow(non_snake_case)]
+    fn clearance_many<'py>(
+        &self,
+        py: Python<'py>,
+        Q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if self.checker.clearances() != Clearances::Exact {
+            return Err(value_error(format!(
+                "clearance_many: the {} back end computes no distances: use \"exact\" or \"parry\"",
+                self.checker.name()
+            )));
+        }
+        let dof = self.dof();
+        let (flat, n) = crate::args::rows_arg(Q, "Q", dof, "angles")?;
+        for (i, q) in flat.chunks_exact(dof.max(1)).enumerate() {
+            self.scene.check(q, &format!("Q[{i}]"))?;
+        }
+        let checker = self.checker.as_ref();
+        let out = crate::parallel::detach(py, || {
+            flat.par_chunks(dof.max(1))
+                .map(|q| checker.report(q).clearance.unwrap_or(f64::INFINITY))
+                .collect::<Vec<f64>>()
+        })?;
+        debug_assert_eq!(out.len(), n);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// Whether the motion from `a` to `b` (the short way round each wrapping joint) is free, as
+    /// the planners check an edge: `edges="certified"` (the whole motion, from clearance
+    /// bounds; exact back ends) or `"discrete"` (configurations every `resolution` radians).
+    #[pyo3(signature = (a, b, edges = "certified", resolution = None))]
+    fn motion_valid(
+        &self,
+        py: Python<'_>,
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+        edges: &str,
+        resolution: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<bool> {
+        let a = self.scene.configuration(a, "a")?;
+        let b = self.scene.configuration(b, "b")?;
+        let resolution = crate::args::opt_float(resolution, "resolution")?;
+        let mode = match (edges, resolution) {
+            ("certified", None) => cspace_prm::EdgeMode::Certified,
+            ("certified", Some(_)) => {
+                return Err(value_error(
+                    "resolution: the step of discrete edges: give it with edges=\"discrete\"",
+                ));
+            }
+            ("discrete", r) => cspace_prm::EdgeMode::Discrete {
+                resolution: r.unwrap_or(cspace_prm::EdgeMode::DEFAULT_RESOLUTION),
+            },
+            (other, _) => {
+                return Err(value_error(format!(
+                    "edges: unknown edge mode `{other}`: expected certified or discrete"
+                )));
+            }
+        };
+        let checker = self.checker.as_ref();
+        let mut validator = cspace_prm::MotionValidator::new(checker, mode)
+            .map_err(|e| value_error(format!("edges: {e}")))?;
+        crate::parallel::detach(py, || {
+            validator.is_valid(&a) && validator.is_valid(&b) && validator.motion_valid(&a, &b)
+        })
+    }
+
     /// Every obstacle contact at `q` as `(link, obstacle)` pairs, 0-based, sorted (links from
     /// the base; obstacles in file order). Empty when `q` is free of obstacles.
     fn contacts(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<(usize, usize)>> {

@@ -463,20 +463,50 @@ impl Scene {
     }
 
     /// The base and every joint position and the end effector at configuration `q`: shape
-    /// `(dof + 1, 2)`, for drawing the arm.
+    /// `(dof + 1, 2)`, for drawing the arm. Given an `(N, dof)` array of configurations, all
+    /// of them at once: shape `(N, dof + 1, 2)`.
     fn joint_positions<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let q = self.configuration(q, "q")?;
-        let points = self
-            .scene
-            .arm
-            .joint_positions(&q)
-            .map_err(|e| value_error(format!("q: {e}")))?;
-        let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
-        flat.into_pyarray(py).reshape([points.len(), 2])
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let dof = self.scene.arm.dof();
+        let batch = q
+            .getattr("ndim")
+            .ok()
+            .and_then(|n| n.extract::<usize>().ok())
+            == Some(2)
+            || (q.is_instance_of::<pyo3::types::PyList>()
+                && q.get_item(0).is_ok_and(|r| {
+                    r.is_instance_of::<pyo3::types::PyList>() || r.getattr("ndim").is_ok()
+                }));
+        let rows: Vec<Vec<f64>> = if batch {
+            let (flat, _) = crate::args::rows_arg(q, "q", dof, "configurations")?;
+            flat.chunks_exact(dof.max(1)).map(<[f64]>::to_vec).collect()
+        } else {
+            vec![self.configuration(q, "q")?]
+        };
+        let mut flat = Vec::with_capacity(rows.len() * (dof + 1) * 2);
+        for (i, row) in rows.iter().enumerate() {
+            let arg = if batch {
+                format!("q[{i}]")
+            } else {
+                "q".to_owned()
+            };
+            self.check(row, &arg)?;
+            let points = self
+                .scene
+                .arm
+                .joint_positions(row)
+                .map_err(|e| value_error(format!("{arg}: {e}")))?;
+            flat.extend(points.iter().flat_map(|p| [p.x, p.y]));
+        }
+        let array = flat.into_pyarray(py);
+        if batch {
+            Ok(array.reshape([rows.len(), dof + 1, 2])?.into_any())
+        } else {
+            Ok(array.reshape([dof + 1, 2])?.into_any())
+        }
     }
 
     /// A collision checker over this scene: `"tree"` (the bounding-circle tree, conservative,

@@ -221,3 +221,34 @@ def test_the_grid_planner_refuses_a_validity_test(seed):
 def test_a_validity_test_that_refuses_the_start_is_a_plan_error(seed):
     with pytest.raises(cspace.PlanError, match="start"):
         seed.plan(edges="discrete", validity=lambda q: abs(q[0] - seed.start[0]) > 1e-6)
+
+
+def test_primitives_a_planner_author_expects(seed):
+    exact = seed.checker("exact")
+    start, goal = seed.start, seed.goal
+    near = start + np.array([0.05, -0.05])
+    for edges in ("certified", "discrete"):
+        assert exact.motion_valid(start, near, edges=edges)
+        # The straight motion from start to goal passes through a C-obstacle (the plans bend).
+        assert not exact.motion_valid(start, goal, edges=edges)
+    assert not exact.motion_valid([0.0, 0.0], near)  # an end in collision
+    with pytest.raises(ValueError, match="edges: .*cannot certify|edges: .*clearance"):
+        seed.checker("tree").motion_valid(start, near)
+    assert seed.checker("tree").motion_valid(start, near, edges="discrete", resolution=0.01)
+    with pytest.raises(ValueError, match="resolution: the step of discrete edges"):
+        exact.motion_valid(start, near, resolution=0.1)
+    with pytest.raises(ValueError, match=r"b\[1\]"):
+        exact.motion_valid(start, [0.0, math.nan])
+    Q = seed.sample(500, seed=6)
+    c = exact.clearance_many(Q)
+    assert c.shape == (500,) and c.dtype == np.float64
+    np.testing.assert_array_equal(c, [exact.clearance(q) for q in Q])
+    np.testing.assert_array_equal(c == 0, exact.collides_many(Q))
+    with pytest.raises(ValueError, match="clearance_many: the tree back end"):
+        seed.checker("tree").clearance_many(Q)
+    P = seed.joint_positions(Q)
+    assert P.shape == (500, 3, 2)
+    np.testing.assert_array_equal(P[7], seed.joint_positions(Q[7]))
+    np.testing.assert_array_equal(seed.joint_positions(Q[:3].tolist()), P[:3])
+    with pytest.raises(ValueError, match=r"q\[1\]\[0\]"):
+        seed.joint_positions(np.array([[0.0, 0.0], [math.inf, 0.0]]))
