@@ -98,8 +98,17 @@ def test_run_one_outside_dask_is_a_row():
     row = run_one(SEED.read_text(), "toml", str(SEED), "prm", 100, 3, {"k": 0})
     assert row["solved"] is False and "k" in row["error"] and row["worker"] == "local"
     row = run_one(SEED.read_text(), "toml", str(SEED), "prm", 100, 3, {})
-    assert row["solved"] is True and row["length"] == cspace.Scene.seed().plan(
-        samples=100, seed=3).length
+    plan = cspace.Scene.seed().plan(samples=100, seed=3)
+    assert row["solved"] is True and row["length"] == plan.length
+    assert (row["nodes"], row["edges"]) == (plan.stats["nodes"], plan.stats["edges"])
+    assert row["length_before_smoothing"] == plan.length_before_smoothing
+    assert row["total_ms"] >= row["build_ms"] + row["query_ms"] + row["smooth_ms"] - 1e-6
+    assert row["fingerprint"] == cspace.Scene.seed().fingerprint
+    assert row["version"] == cspace.__version__ and row["host"]
+    assert set(row) == set(COLUMNS)
+    # A run that runs out of time keeps the time it took.
+    row = run_one(SEED.read_text(), "toml", str(SEED), "prm", 3_000_000, 3, {"time_limit": 0.2})
+    assert row["solved"] is False and "time limit" in row["error"] and row["total_ms"] >= 150
 
 
 def test_bad_campaign_arguments(tmp_path, capsys):

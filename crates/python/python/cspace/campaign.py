@@ -14,7 +14,12 @@ gives the same row wherever it runs: the same seed plans the same path as a loca
 The CSV has one row per run, sorted by scene, planner, samples and seed::
 
     scene, planner, samples, seed, solved, length, build_ms, query_ms, collision_checks,
-    worker, error
+    worker, error, total_ms, smooth_ms, nodes, edges, length_before_smoothing, fingerprint,
+    version, host
+
+``total_ms`` is the wall time of the whole ``Scene.plan`` call (build, query and smoothing;
+a run that timed out or failed keeps its time); ``fingerprint`` is the scene's geometry
+digest, ``version`` the package's, ``host`` the machine that ran it.
 
 A failed run (no path, a start in collision, a bad parameter) is a row with ``solved`` false
 and its ``error``, not a lost campaign. Rows are written to ``OUT.partial`` as runs finish;
@@ -30,7 +35,9 @@ import csv
 import os
 import re
 import signal
+import socket
 import sys
+import time
 import uuid
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence
@@ -49,6 +56,15 @@ COLUMNS = [
     "collision_checks",
     "worker",
     "error",
+    # What a benchmarker compares runs by (appended: the columns above keep their places).
+    "total_ms",
+    "smooth_ms",
+    "nodes",
+    "edges",
+    "length_before_smoothing",
+    "fingerprint",
+    "version",
+    "host",
 ]
 
 PLANNERS = ["prm", "prm-star", "lazy-prm", "rrt-connect", "grid"]
@@ -111,15 +127,21 @@ def run_one(
         "collision_checks": "",
         "worker": _worker_name(),
         "error": "",
+        "version": cspace.__version__,
+        "host": socket.gethostname(),
     }
+    started = None
     try:
         load = cspace.Scene.from_json if scene_format == "json" else cspace.Scene.from_toml
         scene = load(scene_text, origin)
         row["scene"] = scene.name
+        row["fingerprint"] = scene.fingerprint
         kwargs = planner_options(planner, options)
         if samples is not None:
             kwargs["samples"] = samples
+        started = time.perf_counter()
         plan = scene.plan(planner=planner, seed=seed, **kwargs)
+        row["total_ms"] = 1e3 * (time.perf_counter() - started)
         stats = plan.stats
         row.update(
             solved=True,
@@ -127,8 +149,14 @@ def run_one(
             build_ms=stats["build_ms"],
             query_ms=stats["query_ms"],
             collision_checks=stats["collision_checks"],
+            smooth_ms=stats["smooth_ms"],
+            nodes=stats["nodes"],
+            edges=stats["edges"],
+            length_before_smoothing=plan.length_before_smoothing,
         )
     except Exception as e:  # a failed run is a row, whatever failed
+        if started is not None:  # a run that timed out (or failed) keeps its time
+            row["total_ms"] = 1e3 * (time.perf_counter() - started)
         row.setdefault("scene", Path(origin).stem)
         row["error"] = f"{type(e).__name__}: {e}"
     return row
