@@ -13,6 +13,17 @@ The work is done by the Rust crates of the cspace workspace (the same code as th
 command line); this package converts arguments and results. Bad arguments raise ``ValueError``
 naming the argument; a bad scene raises :class:`SceneError`, a failed plan :class:`PlanError`
 (both ``ValueError`` subclasses). Benchmark campaigns on Dask: ``python -m cspace.campaign``.
+
+Scenes can also be built from values, ``cspace.Scene(links=[0.25, 0.25], base=(0.5, 0.5),
+circles=np.array([[x, y, r], ...]))``, validated as files are; figures are in
+:mod:`cspace.plot` (matplotlib).
+
+Processes: scenes, checkers and plans pickle (to ``multiprocessing``, joblib, Dask). Parallel
+calls run on a thread pool of the module's own, rebuilt in a forked child, so a
+``fork``-based ``multiprocessing.Pool`` or ``os.fork()`` after a parallel call works; as with
+any threaded library, the ``"spawn"`` and ``"forkserver"`` start methods are the ones to
+prefer (``multiprocessing.get_context("spawn")``; the default from Python 3.14). Ctrl-C stops
+a running ``Scene.plan`` and raises ``KeyboardInterrupt``.
 """
 
 from ._cspace import (
