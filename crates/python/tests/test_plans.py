@@ -167,7 +167,9 @@ def test_grid_equals_path_json(cli, tmp_path, path):
         assert plan.stats["samples"] == 64 * 64
         scene = cspace.Scene.load(path)
         np.testing.assert_array_equal(plan.configs[0], scene.start)
-        np.testing.assert_array_equal(plan.configs[-1], scene.goal)
+        # Paths are continuous (unwrapped): the last waypoint is the goal up to whole turns.
+        turns = (plan.configs[-1] - scene.goal) / (2 * np.pi)
+        np.testing.assert_allclose(turns, np.round(turns), atol=1e-12)
 
 
 def test_grid_refusals(tmp_path):
