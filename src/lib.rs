@@ -9,6 +9,8 @@
 //! - [`map`]: C-space and task-space maps, and the grid planner;
 //! - [`prm`]: probabilistic roadmaps, A* queries, certified edges, smoothing;
 //! - [`plot`]: figures (PNG, SVG, GIF);
+//! - [`study`]: the original study reproduced (its figures, its sweep, its argument for PRM
+//!   measured, the report `cspace study` writes);
 //! - `explorer`: the interactive egui app (with the default feature `gui`).
 //!
 //! It re-exports [`nalgebra`], whose types every public geometry API takes. Depend on it with
@@ -33,4 +35,5 @@ pub use cspace_map as map;
 pub use cspace_plot as plot;
 pub use cspace_prm as prm;
 pub use cspace_scene as scene;
+pub use cspace_study as study;
 pub use nalgebra;

@@ -69,7 +69,7 @@ fn study_writes_every_figure_the_report_and_its_data() {
     for row in rows {
         let n = row["joints"].as_u64().expect("n") as u32;
         let r = row["resolution"].as_u64().expect("r");
-        assert_eq!(r, 32);
+        assert_eq!(r, 25, "the study's resolution");
         assert_eq!(
             row["cells"].as_f64().expect("cells"),
             (r as f64).powi(n as i32)
@@ -78,8 +78,24 @@ fn study_writes_every_figure_the_report_and_its_data() {
         if row["sweep_measured"].as_bool().expect("flag") {
             measured += 1;
         }
-        // The query is one the shortest chain's sweep joins, so PRM solves it for every chain.
-        assert_eq!(row["prm_solved"], true, "{row}");
+        // The query is one the shortest chain's sweep joins, so PRM solves it for every chain
+        // and every one of at least 5 seeds; the median lies within the spread.
+        let runs = row["prm_runs"].as_u64().expect("runs");
+        assert!(runs >= 5, "{row}");
+        assert_eq!(row["prm_solved"].as_u64(), Some(runs), "{row}");
+        let (lo, m, hi) = (
+            row["prm_ms_min"].as_f64().expect("min"),
+            row["prm_ms_median"].as_f64().expect("median"),
+            row["prm_ms_max"].as_f64().expect("max"),
+        );
+        assert!(0.0 < lo && lo <= m && m <= hi, "{row}");
+        // The accuracy of sampled maps as their samples grow.
+        let sampled = row["sampled"].as_array().expect("sampled maps");
+        assert!(sampled.len() >= 3, "{row}");
+        for s in sampled {
+            assert!(s["free_fraction_error"].as_f64().expect("error") < 0.2, "{s}");
+            assert!(s["nearest_correct"].as_f64().expect("correct") > 0.5, "{s}");
+        }
         if row["sweep_measured"] == true {
             assert_eq!(row["sweep_joins"], true, "{row}");
         }
@@ -87,7 +103,7 @@ fn study_writes_every_figure_the_report_and_its_data() {
         assert!(turn > 0.0 && turn < std::f64::consts::TAU, "{row}");
         assert_eq!(row["query_turn_rad"], rows[0]["query_turn_rad"]);
     }
-    // 32² and 32³ configurations always sweep within 2 s; 32⁷ never does.
+    // 25² and 25³ configurations always sweep within 15 s; 25⁷ never does.
     assert!(measured >= 2, "{rows:?}");
     assert_eq!(rows[5]["sweep_measured"], false);
     let md = std::fs::read_to_string(out_dir.join("study.md")).expect("report");

@@ -1,12 +1,11 @@
 //! `cspace study`: the original study reproduced, figure by figure, with its report
-//! (`cspace_plot::study::run_study` does the work).
+//! (`cspace_study::run_study` does the work; this writes its files and a summary).
 
-use super::error::{CliResult, bad_input, failed};
+use super::error::{CliResult, failed};
 use super::output::OutDir;
 use clap::Args;
-use cspace_plot::WorkspaceRect;
-use cspace_plot::study::{FIGURES, StudyError, StudyOptions, StudySetup, run_study, study_world};
 use cspace_scene::Scene;
+use cspace_study::{FIGURES, StudyOptions, StudySetup, run_study};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -35,23 +34,13 @@ pub fn outputs() -> Vec<&'static str> {
 pub fn run(args: StudyArgs) -> CliResult {
     let total = Instant::now();
     let out = OutDir::new(&args.out, &[], &outputs())?;
-    let seed = Scene::seed();
     let clutter = Scene::from_toml_str(CLUTTER_TOML, "scenes/clutter7.toml (embedded)")
         .map_err(|e| failed(format!("the embedded clutter scene is broken: {e}")))?;
-    let world = study_world(seed.world().obstacles().to_vec()).map_err(study_failed)?;
-    let rect = WorkspaceRect::new(seed.workspace.min, seed.workspace.max)
-        .map_err(|e| bad_input(format!("the seed scene's workspace: {e}")))?;
-    let setup = StudySetup {
-        world,
-        rect,
-        clutter: clutter.world().obstacles().to_vec(),
-        clutter_base: clutter.arm.base(),
-        chain_length: clutter.arm.links().iter().sum(),
-    };
+    let setup = StudySetup::from_scenes(&Scene::seed(), &clutter).map_err(failed)?;
     let result = run_study(&setup, &StudyOptions::default(), &mut |step| {
         eprintln!("{step}");
     })
-    .map_err(study_failed)?;
+    .map_err(failed)?;
     for (name, bytes) in &result.files {
         out.write(name, bytes)?;
     }
@@ -64,13 +53,12 @@ pub fn run(args: StudyArgs) -> CliResult {
         args.out.join("study.md").display()
     );
     for row in &result.data.cost_growth {
-        let prm = match (row.prm_ms, row.prm_solved) {
-            (Some(t), true) => format!("{t:.1} ms (solved, {} nodes)", row.prm_nodes),
-            (Some(t), false) => match row.sweep_joins {
-                Some(false) => format!("{t:.1} ms (not solved: the sweep separates the ends)"),
-                _ => format!("{t:.1} ms (not solved)"),
-            },
-            (None, _) => "not run (an end of the query collides)".to_string(),
+        let prm = match row.prm_ms_median {
+            Some(t) => format!(
+                "median {t:.1} ms over {} seeds ({} solved)",
+                row.prm_runs, row.prm_solved
+            ),
+            None => "not run (an end of the query collides)".to_string(),
         };
         println!(
             "  {} joints: sweep {:>14.1} ms ({}), PRM {prm}",
@@ -84,8 +72,4 @@ pub fn run(args: StudyArgs) -> CliResult {
         );
     }
     Ok(())
-}
-
-fn study_failed(e: StudyError) -> super::error::CliError {
-    failed(e)
 }

@@ -55,9 +55,7 @@ pub use grid::{Axis, CspaceMap};
 pub use npy::{cspace_npy, cspace_npy_len, npy_u8_header};
 pub use pgm::{cspace_grey, cspace_pgm, task_class_grey, taskspace_grey, taskspace_pgm};
 pub use planner::{GridPath, grid_astar, grid_heuristic, grid_step_cost};
-pub use sweep::{
-    FullSweep, MAX_STUDY_SWEEP, StudySweep, SweepSample, full_sweep, full_sweep_bytes, study_sweep,
-};
+pub use sweep::{FullSweep, full_sweep, full_sweep_bytes};
 pub use task::{
     TaskClass, TaskMap, TaskRequest, classify_point, sweep_task_map, task_map,
     task_map_from_configurations,

@@ -23,17 +23,26 @@ use std::f64::consts::FRAC_PI_2;
 /// An angle axis for plotters: maps like a plain `f64` range, ticks at multiples of π/2 over a
 /// full turn (labelled 0, π/2, π, 3π/2, 2π) or five values over joint limits.
 #[derive(Clone)]
-pub(crate) struct AngleRange {
+pub struct AngleRange {
     axis: PlotAxis,
     inner: RangedCoordf64,
 }
 
 impl AngleRange {
-    pub(crate) fn new(axis: PlotAxis) -> Self {
+    /// The axis over the range of `axis` (a full turn, or its limits).
+    pub fn new(axis: PlotAxis) -> Self {
+        Self::padded(axis, 0.0)
+    }
+
+    /// The same ticks over the range of `axis` grown by `pad` radians at both ends, so marks
+    /// at its ends (the study's crosses at 0 and 2π) are drawn whole instead of half hidden
+    /// under the frame.
+    pub fn padded(axis: PlotAxis, pad: f64) -> Self {
         let (lo, hi) = axis.range();
+        let pad = if pad.is_finite() { pad.max(0.0) } else { 0.0 };
         Self {
             axis,
-            inner: (lo..hi).into(),
+            inner: (lo - pad..hi + pad).into(),
         }
     }
 }
@@ -66,7 +75,7 @@ impl ValueFormatter<f64> for AngleRange {
 }
 
 /// A C-space chart: two angle axes.
-pub(crate) type AngleChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<AngleRange, AngleRange>>;
+pub type AngleChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<AngleRange, AngleRange>>;
 
 /// The horizontal and vertical axes of a 2-D map, as the plot shows them.
 pub(crate) fn plot_axes(map: &CspaceMap) -> [PlotAxis; 2] {

@@ -22,9 +22,9 @@ use plotters::prelude::DrawingBackend;
 use plotters::style::{Color, RGBAColor, RGBColor, ShapeStyle};
 
 /// A plotting area in data coordinates.
-pub(crate) type Plot<DB> = DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub type Plot<DB> = DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 /// A chart in data coordinates.
-pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The longest chord (pixels) of a curve tessellated for drawing: below what anti-aliasing of
 /// whole-pixel vertices can show.
@@ -136,6 +136,30 @@ pub(crate) fn thin(points: &[(f64, f64)], gap: f64) -> Vec<(f64, f64)> {
     out
 }
 
+/// The largest radius (pixels) drawn as one circle element rather than a clipped polygon.
+const MAX_ELEMENT_RADIUS_PX: f64 = 4096.0;
+
+/// The pixel radius to draw the circle of `center` and `radius` with as one circle element,
+/// when it lies wholly inside the view (nothing to clip); `None` otherwise.
+///
+/// A polygon's vertices land on whole pixels, so a small circle drawn as one (a tree leaf a few
+/// pixels across) shows its facets; a circle element is drawn analytically by the raster
+/// backend (and as `<circle>` in SVG), smooth at every size. The backends draw a circle element
+/// of radius `k` to `k + ½` pixels (plotters' bitmap circles reach the pixel centres within
+/// `k`), so `k` is the radius in pixels less a half, rounded: within half a pixel of the circle.
+fn whole_circle_px(view: &View, center: Point2<f64>, radius: f64) -> Option<u32> {
+    let r = &view.rect;
+    let inside = radius.is_finite()
+        && radius >= 0.0
+        && center.x - radius >= r.x0
+        && center.x + radius <= r.x1
+        && center.y - radius >= r.y0
+        && center.y + radius <= r.y1;
+    let px = radius / view.pixel;
+    (inside && px.is_finite() && px <= MAX_ELEMENT_RADIUS_PX)
+        .then(|| (px - 0.5).round().max(0.0) as u32)
+}
+
 /// Fills the disc of `center` and `radius`, clipped to the view.
 pub(crate) fn fill_disc<DB, X, Y>(
     plot: &DrawingArea<DB, Cartesian2d<X, Y>>,
@@ -149,6 +173,11 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
+    if let Some(px) = whole_circle_px(view, center, radius) {
+        plot.draw(&Dot::new((center.x, center.y), px, style))
+            .map_err(draw_err)?;
+        return Ok(());
+    }
     let pts = disc_polygon((center.x, center.y), radius, &view.rect, view.step());
     if pts.len() >= 3 {
         plot.draw(&Poly::new(pts, style)).map_err(draw_err)?;
@@ -169,6 +198,11 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
+    if let Some(px) = whole_circle_px(view, center, radius) {
+        plot.draw(&Dot::new((center.x, center.y), px, style))
+            .map_err(draw_err)?;
+        return Ok(());
+    }
     for piece in circle_outline((center.x, center.y), radius, &view.rect, view.step()) {
         if piece.len() >= 2 {
             plot.draw(&PathElement::new(piece, style))
@@ -180,7 +214,7 @@ where
 
 /// Fills every obstacle in `color` (polygons by their convex parts, so concave ones fill right),
 /// each clipped to the plot.
-pub(crate) fn fill_obstacles<DB: DrawingBackend>(
+pub fn fill_obstacles<DB: DrawingBackend>(
     plot: &Plot<DB>,
     obstacles: &[Obstacle],
     color: RGBColor,
@@ -233,7 +267,7 @@ const MAX_LINK_WIDTH: f64 = 2.0 * crate::MAX_SIZE as f64;
 
 /// Width in pixels of a link: its capsule diameter at this scale, at least 4 px (and at most
 /// twice the largest canvas, which it then covers).
-pub(crate) fn link_width(arm: &PlanarArm, frame: &PlotFrame) -> u32 {
+pub fn link_width(arm: &PlanarArm, frame: &PlotFrame) -> u32 {
     let w = (2.0 * arm.link_radius() * frame.x_scale()).round();
     if w.is_nan() {
         4
@@ -243,7 +277,7 @@ pub(crate) fn link_width(arm: &PlanarArm, frame: &PlotFrame) -> u32 {
 }
 
 /// How to draw one arm.
-pub(crate) struct ArmStyle<'c> {
+pub struct ArmStyle<'c> {
     /// Colour of link `i` (may be translucent).
     pub link: &'c dyn Fn(usize) -> RGBAColor,
     /// Link width (its capsule's diameter), pixels.
@@ -254,7 +288,7 @@ pub(crate) struct ArmStyle<'c> {
 
 /// Draws the arm at `q`: each link as its capsule (clipped to the plot), then (optionally) the
 /// base, the joints and the end effector where they lie inside the plot.
-pub(crate) fn draw_arm<DB: DrawingBackend>(
+pub fn draw_arm<DB: DrawingBackend>(
     plot: &Plot<DB>,
     arm: &PlanarArm,
     q: &[f64],
@@ -304,7 +338,7 @@ pub(crate) fn draw_arm<DB: DrawingBackend>(
 }
 
 /// An X of half-size `size` pixels at `p` (nothing when `p` lies outside the plot).
-pub(crate) fn draw_x<DB: DrawingBackend>(
+pub fn draw_x<DB: DrawingBackend>(
     plot: &Plot<DB>,
     p: Point2<f64>,
     size: i32,
@@ -322,7 +356,7 @@ pub(crate) fn draw_x<DB: DrawingBackend>(
 }
 
 /// The chart of a workspace rectangle (x, y in metres) with its mesh and axis labels drawn.
-pub(crate) fn world_chart<'a, DB: DrawingBackend>(
+pub fn world_chart<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
     frame: &PlotFrame,
     rect: &WorkspaceRect,
@@ -347,7 +381,7 @@ pub(crate) fn world_chart<'a, DB: DrawingBackend>(
 }
 
 /// A frame around the plotting rectangle, drawn last so it stays on top.
-pub(crate) fn draw_border<DB: DrawingBackend>(
+pub fn draw_border<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     frame: &PlotFrame,
 ) -> Result<(), PlotError> {

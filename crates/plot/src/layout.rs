@@ -30,9 +30,12 @@ pub const LEFT_MARGIN: i32 = 8;
 pub const LEGEND_ROW: i32 = 18;
 
 pub(crate) const TITLE_SIZE: f64 = 16.0;
-pub(crate) const LABEL_SIZE: f64 = 14.0;
-pub(crate) const TICK_SIZE: f64 = 12.0;
-pub(crate) const LEGEND_SIZE: f64 = 12.0;
+/// Font size of axis descriptions, pixels.
+pub const LABEL_SIZE: f64 = 14.0;
+/// Font size of tick labels, pixels.
+pub const TICK_SIZE: f64 = 12.0;
+/// Font size of legend entries, pixels.
+pub const LEGEND_SIZE: f64 = 12.0;
 
 /// A rectangle of the canvas, in pixels: `x, y` is its top-left corner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -167,7 +170,7 @@ fn map_axis(v: f64, range: (f64, f64), limit: (i32, i32)) -> i32 {
 /// bottom, label areas left and below, and the plotting rectangle in between; with
 /// `equal_aspect` the rectangle is shrunk (and centred) so one data unit has the same length on
 /// both axes.
-pub(crate) fn layout(
+pub fn layout(
     panel: Panel,
     x_range: (f64, f64),
     y_range: (f64, f64),
@@ -221,7 +224,7 @@ pub(crate) fn legend_height(rows: usize) -> i32 {
 }
 
 /// A chart builder on `root` whose plotting area is exactly `frame`'s rectangle.
-pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
+pub fn chart_builder<'a, 'b, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
     frame: &PlotFrame,
 ) -> ChartBuilder<'a, 'b, DB> {
@@ -237,16 +240,18 @@ pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
     builder
 }
 
-pub(crate) fn font(size: f64) -> TextStyle<'static> {
+/// The embedded font at `size` pixels, in the text colour.
+pub fn font(size: f64) -> TextStyle<'static> {
     (FAMILY, size).into_font().color(&palette::TEXT)
 }
 
-pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+/// A plotters drawing error as a [`PlotError::Draw`].
+pub fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Draw(e.to_string())
 }
 
 /// Draws `title` centred in the panel's title strip, shrinking the font until it fits.
-pub(crate) fn draw_title<DB: DrawingBackend>(
+pub fn draw_title<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     panel: Panel,
     title: &str,
@@ -316,7 +321,7 @@ pub(crate) fn split_title(title: &str) -> Option<(String, String)> {
 
 /// How a legend entry shows its colour.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Mark {
+pub enum Mark {
     /// A filled square.
     Fill(RGBColor),
     /// A thick line.
@@ -335,7 +340,7 @@ const SWATCH: i32 = 14;
 const ENTRY_GAP: i32 = 14;
 
 /// The width of `text` in pixels at `size`, from the embedded font's metrics.
-pub(crate) fn text_width(text: &str, size: f64) -> Result<i32, PlotError> {
+pub fn text_width(text: &str, size: f64) -> Result<i32, PlotError> {
     crate::font::ensure_font()?;
     let (w, _) = (FAMILY, size)
         .into_font()
@@ -349,7 +354,7 @@ fn entry_width(label: &str) -> Result<i32, PlotError> {
 }
 
 /// How many rows the legend needs in a panel of this width (estimated from the font).
-pub(crate) fn legend_rows(panel: Panel, entries: &[(String, Mark)]) -> Result<usize, PlotError> {
+pub fn legend_rows(panel: Panel, entries: &[(String, Mark)]) -> Result<usize, PlotError> {
     if entries.is_empty() {
         return Ok(0);
     }
@@ -368,7 +373,7 @@ pub(crate) fn legend_rows(panel: Panel, entries: &[(String, Mark)]) -> Result<us
 }
 
 /// Draws the legend strip at the bottom of the panel.
-pub(crate) fn draw_legend<DB: DrawingBackend>(
+pub fn draw_legend<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     panel: Panel,
     entries: &[(String, Mark)],

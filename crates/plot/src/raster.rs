@@ -11,7 +11,7 @@ use plotters::style::{Color, RGBColor};
 
 /// Fills the plotting rectangle pixel by pixel from `color_at(data point)` (`None` leaves the
 /// background), as runs of equal colour per pixel row so SVG output stays small.
-pub(crate) fn fill_raster<DB: DrawingBackend>(
+pub fn fill_raster<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     frame: &PlotFrame,
     color_at: impl Fn(Point2<f64>) -> Option<RGBColor>,

@@ -176,7 +176,7 @@ impl<'a> CollidingBy<'a> {
 
 /// One flag per link of `world`'s arm: whether `checker` finds that link in contact at `q`
 /// (with an obstacle or, self-collision on, another link).
-pub(crate) fn colliding_links(
+pub fn colliding_links(
     checker: &dyn CollisionChecker,
     world: &World,
     q: &[f64],
@@ -505,7 +505,7 @@ impl Figure for WorkspaceFigure<'_> {
 
 /// The frame of a figure over the workspace rectangle `rect` inside `panel` (equal aspect),
 /// below its title and above `legend`.
-pub(crate) fn world_frame(
+pub fn world_frame(
     panel: Panel,
     rect: &WorkspaceRect,
     legend: &[(String, Mark)],

@@ -4,11 +4,11 @@
 
 use cspace_collision::{Circle, CircleTree, CollisionChecker, Obstacle, World};
 use cspace_map::{MapRequest, Progress, build_map};
-use cspace_plot::study::{
-    CostRow, EXAMPLE, FIGURES, START, StudyArmFigure, StudyOptions, StudySetup, run_study,
-    study_world,
+use cspace_plot::{CspaceFigure, Panel, PlotFrame, WorkspaceRect, palette};
+use cspace_study::{
+    COLLIDING_EXAMPLE, CostRow, EXAMPLE, FIGURES, START, StudyArmFigure, StudyOptions, StudySetup,
+    cost_growth, run_study, study_world,
 };
-use cspace_plot::{CspaceFigure, PlotFrame, WorkspaceRect, palette};
 use image::RgbImage;
 use nalgebra::Point2;
 
@@ -50,6 +50,10 @@ fn quick() -> StudyOptions {
     StudyOptions {
         cost_resolution: 12,
         cost_joints: 2..=4,
+        measure_limit_ms: 2000.0,
+        prm_seeds: 3,
+        sample_counts: vec![50, 500],
+        heldout: 2_000,
         ..StudyOptions::default()
     }
 }
@@ -104,40 +108,58 @@ fn the_study_renders_every_figure_where_the_geometry_puts_it() {
         "no obstacles in Figure 2"
     );
 
-    // Figure 3: every default disc's centre is drawn in the obstacle colour.
+    // Figure 3, its last panel: every default disc's centre is drawn in the obstacle colour; in
+    // the first two the third disc is still being placed, so its centre is not filled.
     let fig3 = decode(file(&out.files, "fig3-obstacles.png"));
     let tree = CircleTree::with_default_depth(world.clone());
+    let panels = Panel::columns(1650, 640, 3);
     let frame = StudyArmFigure::new(world, rect(), &START, "")
         .expect("figure")
         .colliding_by(&tree)
-        .frame(640, 700)
+        .frame_in(panels[2])
         .expect("frame");
     for ((x, y), _) in DISCS {
         assert_eq!(at(&fig3, &frame, p(x, y)), obstacle);
     }
-
-    // Figure 8: the example pose, each link red exactly when the tree says it collides.
-    let fig8 = decode(file(&out.files, "fig8-workspace.png"));
-    let figure = StudyArmFigure::new(world, rect(), &EXAMPLE, "")
+    let placing = World::new(world.arm().clone(), discs()[..2].to_vec());
+    let frame = StudyArmFigure::new(&placing, rect(), &START, "")
         .expect("figure")
-        .colliding_by(&tree);
-    let frame = figure.frame(640, 700).expect("frame");
-    let contacts = tree.report(&EXAMPLE).contacts;
-    for link in world.arm().link_poses(&EXAMPLE) {
-        let mid = link.start + (link.end - link.start) * 0.5;
-        let red = contacts.iter().any(|c| c.link == link.index);
-        let expected = if red {
-            palette::COLLIDING
-        } else {
-            palette::link_color(link.index)
-        };
-        assert_eq!(
-            at(&fig8, &frame, mid),
-            palette::rgb(expected),
-            "link {}",
-            link.index + 1
-        );
+        .placing(p(DISCS[2].0.0, DISCS[2].0.1), None)
+        .frame_in(panels[0])
+        .expect("frame");
+    let ((x, y), r) = DISCS[2];
+    assert_eq!(at(&fig3, &frame, p(x, y - 0.6 * r)), palette::rgb(palette::BACKGROUND));
+    assert_eq!(at(&fig3, &frame, p(DISCS[0].0.0, DISCS[0].0.1)), obstacle);
+
+    // Figure 8: the example pose and the colliding one, each link red exactly when the tree
+    // says it collides; the colliding pose has a red link.
+    let fig8 = decode(file(&out.files, "fig8-workspace.png"));
+    let panels = Panel::columns(1280, 700, 2);
+    let mut red_links = 0;
+    for (q, panel) in [(EXAMPLE, panels[0]), (COLLIDING_EXAMPLE, panels[1])] {
+        let figure = StudyArmFigure::new(world, rect(), &q, "")
+            .expect("figure")
+            .colliding_by(&tree);
+        let frame = figure.frame_in(panel).expect("frame");
+        let contacts = tree.report(&q).contacts;
+        for link in world.arm().link_poses(&q) {
+            let mid = link.start + (link.end - link.start) * 0.5;
+            let red = contacts.iter().any(|c| c.link == link.index);
+            red_links += usize::from(red && q == COLLIDING_EXAMPLE);
+            let expected = if red {
+                palette::COLLIDING
+            } else {
+                palette::link_color(link.index)
+            };
+            assert_eq!(
+                at(&fig8, &frame, mid),
+                palette::rgb(expected),
+                "link {} at {q:?}",
+                link.index + 1
+            );
+        }
     }
+    assert!(red_links > 0, "the colliding pose of Figure 8 shows no collision");
 
     // The exact C-space: θ = (0.05, 0.05) stretches both links through the right-hand disc, a
     // collision; the start (π/2, π/2) is free.
@@ -177,6 +199,15 @@ fn the_study_renders_every_figure_where_the_geometry_puts_it() {
     ] {
         assert!(md.contains(bug), "the report does not name `{bug}`");
     }
+    // The study's own words where the report quotes them, and what it leaves out.
+    for text in [
+        "show some areas as both collision-free and collided",
+        "The study has no Figure 4",
+        "sampling configurations randomly and then marking their collision result",
+        "not a roadmap",
+    ] {
+        assert!(md.contains(text), "the report does not say `{text}`");
+    }
 }
 
 fn check_rows(rows: &[CostRow], r: usize) {
@@ -195,7 +226,39 @@ fn check_rows(rows: &[CostRow], r: usize) {
             assert_eq!(row.sweep_colliding, None);
             assert_eq!(row.sweep_joins, None);
         }
-        assert!(!row.prm_solved || row.prm_ms.is_some_and(|t| t > 0.0));
+        // PRM over every seed: median within min–max, each run's time at least the sum of
+        // its attempts, the last attempt the one that solved (or the largest roadmap).
+        assert_eq!(row.prm.len(), row.prm_runs);
+        assert_eq!(
+            row.prm_solved,
+            row.prm.iter().filter(|run| run.solved).count()
+        );
+        if row.prm_runs > 0 {
+            let (lo, m, hi) = (
+                row.prm_ms_min.expect("min"),
+                row.prm_ms_median.expect("median"),
+                row.prm_ms_max.expect("max"),
+            );
+            assert!(0.0 < lo && lo <= m && m <= hi, "{row:?}");
+        }
+        for run in &row.prm {
+            let sum: f64 = run.attempts.iter().map(|a| a.ms).sum();
+            assert!(run.ms >= sum, "{run:?}");
+            let last = run.attempts.last().expect("an attempt");
+            assert_eq!((last.solved, last.nodes), (run.solved, run.nodes));
+        }
+        // Sampled maps: one per size, scored on the held-out set.
+        assert!(row.heldout > 0 && (0.0..=1.0).contains(&row.heldout_free_fraction));
+        for s in &row.sampled {
+            assert!(s.ms > 0.0 && s.free_fraction_error <= 1.0);
+            assert!(
+                (s.free_fraction_error - (s.free_fraction - row.heldout_free_fraction).abs())
+                    .abs()
+                    < 1e-12
+            );
+            assert!((0.0..=1.0).contains(&s.nearest_correct));
+        }
+        assert_eq!(row.sweep_nearest_correct.is_some(), row.sweep_measured);
     }
 }
 
@@ -203,11 +266,18 @@ fn check_rows(rows: &[CostRow], r: usize) {
 fn the_cost_table_measures_what_it_can_and_extrapolates_the_rest() {
     let setup = setup();
     // Everything small enough is measured.
-    let rows = cspace_plot::study::cost_growth(&setup, &quick(), &mut |_| {}).expect("rows");
+    let rows = cost_growth(&setup, &quick(), &mut |_| {}).expect("rows");
     assert_eq!(rows.iter().map(|r| r.joints).collect::<Vec<_>>(), [2, 3, 4]);
     check_rows(&rows, 12);
     assert!(rows.iter().all(|r| r.sweep_measured));
-    assert!(rows.iter().all(|r| r.prm_solved), "{rows:?}");
+    assert!(rows.iter().all(|r| r.prm_solved == r.prm_runs && r.prm_runs == 3), "{rows:?}");
+    // More samples describe the C-space better: the largest map classifies the held-out set
+    // better than chance and than the smallest, on every chain.
+    for r in &rows {
+        let (small, large) = (&r.sampled[0], &r.sampled[1]);
+        assert!(large.nearest_correct > 0.5, "{r:?}");
+        assert!(large.nearest_correct >= small.nearest_correct - 0.02, "{r:?}");
+    }
     // PRM's certified path exists, and the sweep's free cells join the ends too.
     assert!(rows.iter().all(|r| r.sweep_joins == Some(true)), "{rows:?}");
     // With no time allowed only the first chain is measured; the others are the first's
@@ -216,7 +286,7 @@ fn the_cost_table_measures_what_it_can_and_extrapolates_the_rest() {
         measure_limit_ms: 0.0,
         ..quick()
     };
-    let rows = cspace_plot::study::cost_growth(&setup, &options, &mut |_| {}).expect("rows");
+    let rows = cost_growth(&setup, &options, &mut |_| {}).expect("rows");
     check_rows(&rows, 12);
     assert!(rows[0].sweep_measured && !rows[1].sweep_measured && !rows[2].sweep_measured);
     for row in &rows[1..] {
@@ -229,7 +299,7 @@ fn the_cost_table_measures_what_it_can_and_extrapolates_the_rest() {
         memory_budget: 100,
         ..quick()
     };
-    let rows = cspace_plot::study::cost_growth(&setup, &options, &mut |_| {}).expect("rows");
+    let rows = cost_growth(&setup, &options, &mut |_| {}).expect("rows");
     // 12² bits fit in 18 bytes, 12³ need 216: only the first is measured.
     assert!(rows[0].sweep_measured && !rows[1].sweep_measured);
 }
