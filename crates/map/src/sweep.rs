@@ -79,7 +79,8 @@ impl FullSweep {
     /// use cspace_arm::PlanarArm;
     /// use cspace_collision::{Circle, Exact, Obstacle, World};
     /// use cspace_map::full_sweep;
-    ///     /// // A wall of discs on the arm's right: straight right collides, up and down are joined.
+    /// use nalgebra::Point2;
+    /// // A wall of discs on the arm's right: straight right collides, up and down are joined.
     /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.3, 0.3])?;
     /// let disc = Circle::new(Point2::new(0.5, 0.0), 0.05)?;
     /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
@@ -142,7 +143,8 @@ pub fn full_sweep_bytes(resolution: usize, joints: usize) -> Option<u128> {
 /// use cspace_arm::PlanarArm;
 /// use cspace_collision::{Circle, Exact, Obstacle, World};
 /// use cspace_map::full_sweep;
-/// /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.3, 0.3, 0.3])?;
+/// use nalgebra::Point2;
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.3, 0.3, 0.3])?;
 /// let disc = Circle::new(Point2::new(0.5, 0.0), 0.1)?;
 /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
 /// let sweep = full_sweep(&exact, 16, 1 << 20)?;

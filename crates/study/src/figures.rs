@@ -1185,7 +1185,7 @@ impl<'a> CostFigure<'a> {
             .x_labels(0)
             .x_label_formatter(&|_| String::new())
             .y_labels(6)
-            .y_label_formatter(&|v| tick(*v, if error { 1 } else { 0 }))
+            .y_label_formatter(&|v| tick(*v, usize::from(error && y.1 < 5.0)))
             .bold_line_style(RGBColor(230, 230, 230))
             .light_line_style(RGBColor(245, 245, 245))
             .draw()

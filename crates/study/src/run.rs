@@ -366,7 +366,8 @@ pub fn run_study(
     let cost_fig = CostFigure::new(
         &cost,
         format!(
-            "{} discs of the cluttered scene, exact back end, sweep at {} per joint",
+            "Chains of n equal links among the {} discs of the cluttered scene \
+             (scenes/clutter7.toml), exact back end, sweep at {} per joint",
             setup.clutter.len(),
             options.cost_resolution
         ),
@@ -416,7 +417,7 @@ fn fig3(world: &World, rect: WorkspaceRect, tree: &CircleTree) -> Result<Vec<u8>
     let pointer = disc.center + disc.radius * nalgebra::Vector2::new(angle.cos(), angle.sin());
     let figure = Columns {
         figures: vec![
-            StudyArmFigure::new(&placing, rect, &START, "1. click the centre")?
+            StudyArmFigure::new(&placing, rect, &START, "Figure 3, adding obstacles: 1. click the centre")?
                 .placing(disc.center, None),
             StudyArmFigure::new(&placing, rect, &START, "2. move to set the radius, click")?
                 .placing(disc.center, Some(pointer)),
