@@ -93,7 +93,10 @@ fn study_writes_every_figure_the_report_and_its_data() {
         let sampled = row["sampled"].as_array().expect("sampled maps");
         assert!(sampled.len() >= 3, "{row}");
         for s in sampled {
-            assert!(s["free_fraction_error"].as_f64().expect("error") < 0.2, "{s}");
+            assert!(
+                s["free_fraction_error"].as_f64().expect("error") < 0.2,
+                "{s}"
+            );
             assert!(s["nearest_correct"].as_f64().expect("correct") > 0.5, "{s}");
         }
         if row["sweep_measured"] == true {

@@ -8,8 +8,7 @@
 
 pub use crate::cspace::{AngleChart, AngleRange};
 pub use crate::draw::{
-    ArmStyle, Chart, Plot, draw_arm, draw_border, draw_x, fill_obstacles, link_width,
-    world_chart,
+    ArmStyle, Chart, Plot, draw_arm, draw_border, draw_x, fill_obstacles, link_width, world_chart,
 };
 pub use crate::layout::{
     LABEL_SIZE, LEGEND_SIZE, Mark, TICK_SIZE, chart_builder, draw_err, draw_legend, draw_title,

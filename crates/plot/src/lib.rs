@@ -13,6 +13,10 @@
 //!   [`split_at_seam`]), [`WorkspacePathFigure`] (arm ghosts along the path, end-effector trace)
 //!   and the animated GIF of [`path_gif`] (frames are [`AnimationFrame`]s).
 //!
+//! Figures built in other crates (the study's, in `cspace-study`) are made of the same pieces,
+//! public in [`kit`]: the panel layout, the workspace and C-space charts, obstacles, the arm,
+//! smooth circles and markers.
+//!
 //! Every figure implements [`Figure`] and is rendered by [`render_png`], [`render_svg`] or
 //! [`render_rgb`] at any size from [`MIN_SIZE`] to [`MAX_SIZE`] pixels a side. Raster output is
 //! anti-aliased: plotters draws onto a tiny-skia pixmap, shapes get smooth edges, while map

@@ -176,11 +176,7 @@ impl<'a> CollidingBy<'a> {
 
 /// One flag per link of `world`'s arm: whether `checker` finds that link in contact at `q`
 /// (with an obstacle or, self-collision on, another link).
-pub fn colliding_links(
-    checker: &dyn CollisionChecker,
-    world: &World,
-    q: &[f64],
-) -> Vec<bool> {
+pub fn colliding_links(checker: &dyn CollisionChecker, world: &World, q: &[f64]) -> Vec<bool> {
     let mut colliding = vec![false; world.arm().dof()];
     for c in checker.report(q).contacts {
         if let Some(flag) = colliding.get_mut(c.link) {

@@ -56,7 +56,7 @@ pub struct PrmRun {
 pub struct SampledMap {
     /// Uniform random configurations drawn and checked.
     pub samples: usize,
-    /// Milliseconds drawing and checking them took (one thread).
+    /// Milliseconds drawing and checking them took (one thread, the fastest of 3 draws).
     pub ms: f64,
     /// The free fraction they estimate.
     pub free_fraction: f64,
@@ -121,6 +121,9 @@ pub struct CostRow {
     /// Randomly sampled maps of growing size.
     pub sampled: Vec<SampledMap>,
 }
+
+/// How often a sampled map is drawn for its time (the fastest counts).
+const SAMPLE_REPEATS: usize = 3;
 
 /// The seed of the held-out set is the study's seed plus this (the maps' samples use the
 /// study's seed itself, so the two sets are independent draws).
@@ -336,10 +339,7 @@ pub fn cost_growth(
         // The first chain is always measured, so the turn is chosen by now; straight left
         // (cell r/2) only if nothing was.
         let turn_rad = turn.unwrap_or(r / 2) as f64 * TAU / r as f64;
-        progress(&format!(
-            "  PRM on {n} joints, {} seeds",
-            options.prm_seeds
-        ));
+        progress(&format!("  PRM on {n} joints, {} seeds", options.prm_seeds));
         let start = vec![0.0; n];
         let mut goal = vec![0.0; n];
         goal[0] = turn_rad;
@@ -365,9 +365,16 @@ pub fn cost_growth(
             .sample_counts
             .iter()
             .map(|&count| {
-                let started = Instant::now();
-                let samples = sample_verdicts(&exact, count, options.seed);
-                let ms = started.elapsed().as_secs_f64() * 1e3;
+                // The best of a few draws (the same samples each time): a map of 10 000
+                // checks takes milliseconds, less than one time slice another process may
+                // take from it on a shared machine.
+                let mut samples = Vec::new();
+                let mut ms = f64::INFINITY;
+                for _ in 0..SAMPLE_REPEATS {
+                    let started = Instant::now();
+                    samples = sample_verdicts(&exact, count, options.seed);
+                    ms = ms.min(started.elapsed().as_secs_f64() * 1e3);
+                }
                 let estimate = free_fraction(&samples);
                 SampledMap {
                     samples: count,
@@ -443,8 +450,8 @@ mod tests {
         let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
         let disc = |y| Obstacle::Circle(Circle::new(Point2::new(0.0, y), 0.2).expect("disc"));
         let exact = Exact::new(World::new(arm, vec![disc(0.8), disc(-0.8)]));
-        let run = prm_until_solved(&exact, &[0.0], &[std::f64::consts::PI], 7, 10, 40)
-            .expect("PRM runs");
+        let run =
+            prm_until_solved(&exact, &[0.0], &[std::f64::consts::PI], 7, 10, 40).expect("PRM runs");
         assert!(!run.solved);
         let nodes: Vec<usize> = run.attempts.iter().map(|a| a.nodes).collect();
         assert_eq!(nodes, [10, 20, 40]);

@@ -775,7 +775,6 @@ impl Figure for SamplesFigure<'_> {
     }
 }
 
-
 /// One colour per chain length in the cost figure's accuracy panels (n = 2, 3, …; none red).
 const CHAIN_COLORS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -883,11 +882,7 @@ impl<'a> CostFigure<'a> {
         widths
             .iter()
             .map(|&width| {
-                let p = Panel {
-                    x,
-                    width,
-                    ..inner
-                };
+                let p = Panel { x, width, ..inner };
                 x += width;
                 p
             })
@@ -909,7 +904,10 @@ impl<'a> CostFigure<'a> {
                 format!("full sweep, {r} per joint, measured"),
                 Mark::Dot(palette::COLLIDING),
             ),
-            ("full sweep, extrapolated".to_string(), Mark::Ring(palette::COLLIDING)),
+            (
+                "full sweep, extrapolated".to_string(),
+                Mark::Ring(palette::COLLIDING),
+            ),
             (
                 format!(
                     "PRM solving the query: median of {} seeds, bar min–max",
@@ -986,11 +984,10 @@ impl<'a> CostFigure<'a> {
     /// The range of configurations checked shown, as log10.
     fn count_range(&self) -> (f64, f64) {
         let counts = self.rows.iter().flat_map(|r| {
-            r.sampled.iter().map(|s| s.samples as f64).chain(
-                r.sweep_nearest_correct
-                    .is_some()
-                    .then_some(r.cells as f64),
-            )
+            r.sampled
+                .iter()
+                .map(|s| s.samples as f64)
+                .chain(r.sweep_nearest_correct.is_some().then_some(r.cells as f64))
         });
         let (lo, hi) = counts.fold((f64::INFINITY, 0.0f64), |(lo, hi), c| {
             (lo.min(c), hi.max(c))
@@ -1012,7 +1009,11 @@ impl<'a> CostFigure<'a> {
         let hi_n = self.rows.iter().map(|r| r.joints).max().unwrap_or(7) as f64;
         let (y, ticks) = self.time_range();
         let frame = layout(panel, (lo_n - 0.5, hi_n + 0.5), y, false, rows);
-        draw_title(root, panel, "(a) time: the sweep against PRM and a sampled map")?;
+        draw_title(
+            root,
+            panel,
+            "(a) time: the sweep against PRM and a sampled map",
+        )?;
         let mut chart = chart_builder(root, &frame)
             .build_cartesian_2d(frame.x_range.0..frame.x_range.1, y.0..y.1)
             .map_err(draw_err)?;
@@ -1057,7 +1058,11 @@ impl<'a> CostFigure<'a> {
         let sampled: Vec<(f64, f64)> = self
             .rows
             .iter()
-            .filter_map(|r| r.sampled.last().map(|s| (r.joints as f64 - OFFSET, s.ms.log10())))
+            .filter_map(|r| {
+                r.sampled
+                    .last()
+                    .map(|s| (r.joints as f64 - OFFSET, s.ms.log10()))
+            })
             .collect();
         plot.draw(&PathElement::new(
             sampled.clone(),
@@ -1072,7 +1077,10 @@ impl<'a> CostFigure<'a> {
         let medians: Vec<(f64, f64)> = self
             .rows
             .iter()
-            .filter_map(|r| r.prm_ms_median.map(|t| (r.joints as f64 + OFFSET, t.log10())))
+            .filter_map(|r| {
+                r.prm_ms_median
+                    .map(|t| (r.joints as f64 + OFFSET, t.log10()))
+            })
             .collect();
         plot.draw(&PathElement::new(
             medians,
@@ -1083,8 +1091,11 @@ impl<'a> CostFigure<'a> {
             let x = r.joints as f64 + OFFSET;
             if let (Some(lo), Some(hi)) = (r.prm_ms_min, r.prm_ms_max) {
                 let bar = ShapeStyle::from(&PRM_COLOR).stroke_width(2);
-                plot.draw(&PathElement::new(vec![(x, lo.log10()), (x, hi.log10())], bar))
-                    .map_err(draw_err)?;
+                plot.draw(&PathElement::new(
+                    vec![(x, lo.log10()), (x, hi.log10())],
+                    bar,
+                ))
+                .map_err(draw_err)?;
                 for t in [lo, hi] {
                     let (cx, cy) = plot.map_coordinate(&(x, t.log10()));
                     root.draw(&PathElement::new(vec![(cx - 5, cy), (cx + 5, cy)], bar))
@@ -1192,9 +1203,8 @@ impl<'a> CostFigure<'a> {
             .map_err(draw_err)?;
         let first = x.0.ceil() as i32;
         let last = x.1.floor() as i32;
-        let ticks: Vec<(f64, String)> = (first..=last)
-            .map(|k| (k as f64, pow10_label(k)))
-            .collect();
+        let ticks: Vec<(f64, String)> =
+            (first..=last).map(|k| (k as f64, pow10_label(k))).collect();
         x_ticks(root, &frame, &ticks)?;
         let plot = chart.plotting_area();
         let first_n = self.first_joints();

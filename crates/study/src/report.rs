@@ -190,7 +190,11 @@ fn argument(
 ) {
     let turn = data.cost_growth.first().map_or(PI, |r| r.query_turn_rad);
     let r = options.cost_resolution;
-    let counts: Vec<String> = options.sample_counts.iter().map(|c| c.to_string()).collect();
+    let counts: Vec<String> = options
+        .sample_counts
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
     md.push_str(&format!(
         "## The argument for PRM, measured\n\n\
 The study's section \"An Alternative: Probablistic Roadmaps (PRM)\" argues that a sweep costs \
@@ -217,7 +221,7 @@ seeds ({seed}, {seed1}, …), the median drawn with a bar from the fastest to th
 The turn is the largest that the shortest chain's sweep joins to the start (straight left \
 first, {straight_left}), and the same query serves every chain: all have the same total length, \
 so the straight arm is the same segment in each. **Sampled maps** of {counts} uniform random \
-configurations, scored on a held-out set of {heldout} other random configurations: the error of \
+configurations (timed as the fastest of 3 draws), scored on a held-out set of {heldout} other random configurations: the error of \
 the free fraction each estimates (against the held-out set's, itself within about \
 ±{se:.1} percentage points), and the share of the held-out set whose nearest sample \
 (wrap-around joint distance) has its verdict. The measured sweeps are scored the same way \

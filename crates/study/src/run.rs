@@ -1,6 +1,7 @@
 //! [`run_study`]: every figure of the original study at the study's own settings, the corrected
 //! versions beside them, the measurements of its argument for PRM, a report and its data.
 
+use crate::StudyError;
 use crate::cost::{CostRow, cost_growth};
 use crate::figures::{
     Columns, CostFigure, LinkCirclesFigure, SamplesFigure, StudyArmFigure, SweepCspaceFigure,
@@ -8,7 +9,6 @@ use crate::figures::{
 };
 use crate::report::{Facts, report};
 use crate::sweep::{StudySweep, study_sweep};
-use crate::StudyError;
 use cspace_arm::{AngleConvention, PlanarArm};
 use cspace_collision::{CircleTree, Exact, Obstacle, World};
 use cspace_map::{
@@ -417,8 +417,13 @@ fn fig3(world: &World, rect: WorkspaceRect, tree: &CircleTree) -> Result<Vec<u8>
     let pointer = disc.center + disc.radius * nalgebra::Vector2::new(angle.cos(), angle.sin());
     let figure = Columns {
         figures: vec![
-            StudyArmFigure::new(&placing, rect, &START, "Figure 3, adding obstacles: 1. click the centre")?
-                .placing(disc.center, None),
+            StudyArmFigure::new(
+                &placing,
+                rect,
+                &START,
+                "Figure 3, adding obstacles: 1. click the centre",
+            )?
+            .placing(disc.center, None),
             StudyArmFigure::new(&placing, rect, &START, "2. move to set the radius, click")?
                 .placing(disc.center, Some(pointer)),
             StudyArmFigure::new(world, rect, &START, "3. the study's three default discs")?

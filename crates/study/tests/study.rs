@@ -128,7 +128,10 @@ fn the_study_renders_every_figure_where_the_geometry_puts_it() {
         .frame_in(panels[0])
         .expect("frame");
     let ((x, y), r) = DISCS[2];
-    assert_eq!(at(&fig3, &frame, p(x, y - 0.6 * r)), palette::rgb(palette::BACKGROUND));
+    assert_eq!(
+        at(&fig3, &frame, p(x, y - 0.6 * r)),
+        palette::rgb(palette::BACKGROUND)
+    );
     assert_eq!(at(&fig3, &frame, p(DISCS[0].0.0, DISCS[0].0.1)), obstacle);
 
     // Figure 8: the example pose and the colliding one, each link red exactly when the tree
@@ -159,7 +162,10 @@ fn the_study_renders_every_figure_where_the_geometry_puts_it() {
             );
         }
     }
-    assert!(red_links > 0, "the colliding pose of Figure 8 shows no collision");
+    assert!(
+        red_links > 0,
+        "the colliding pose of Figure 8 shows no collision"
+    );
 
     // The exact C-space: θ = (0.05, 0.05) stretches both links through the right-hand disc, a
     // collision; the start (π/2, π/2) is free.
@@ -252,8 +258,7 @@ fn check_rows(rows: &[CostRow], r: usize) {
         for s in &row.sampled {
             assert!(s.ms > 0.0 && s.free_fraction_error <= 1.0);
             assert!(
-                (s.free_fraction_error - (s.free_fraction - row.heldout_free_fraction).abs())
-                    .abs()
+                (s.free_fraction_error - (s.free_fraction - row.heldout_free_fraction).abs()).abs()
                     < 1e-12
             );
             assert!((0.0..=1.0).contains(&s.nearest_correct));
@@ -270,13 +275,20 @@ fn the_cost_table_measures_what_it_can_and_extrapolates_the_rest() {
     assert_eq!(rows.iter().map(|r| r.joints).collect::<Vec<_>>(), [2, 3, 4]);
     check_rows(&rows, 12);
     assert!(rows.iter().all(|r| r.sweep_measured));
-    assert!(rows.iter().all(|r| r.prm_solved == r.prm_runs && r.prm_runs == 3), "{rows:?}");
+    assert!(
+        rows.iter()
+            .all(|r| r.prm_solved == r.prm_runs && r.prm_runs == 3),
+        "{rows:?}"
+    );
     // More samples describe the C-space better: the largest map classifies the held-out set
     // better than chance and than the smallest, on every chain.
     for r in &rows {
         let (small, large) = (&r.sampled[0], &r.sampled[1]);
         assert!(large.nearest_correct > 0.5, "{r:?}");
-        assert!(large.nearest_correct >= small.nearest_correct - 0.02, "{r:?}");
+        assert!(
+            large.nearest_correct >= small.nearest_correct - 0.02,
+            "{r:?}"
+        );
     }
     // PRM's certified path exists, and the sweep's free cells join the ends too.
     assert!(rows.iter().all(|r| r.sweep_joins == Some(true)), "{rows:?}");
