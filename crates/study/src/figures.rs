@@ -282,7 +282,7 @@ impl<'a> StudyArmFigure<'a> {
     }
 
     /// The same figure with the links `checker` finds in contact drawn red (the study's
-    /// `draw_robot_arm` with obstacles), as [`WorkspaceFigure::colliding_by`](crate::WorkspaceFigure::colliding_by)
+    /// `draw_robot_arm` with obstacles), as [`WorkspaceFigure::colliding_by`](cspace_plot::WorkspaceFigure::colliding_by)
     /// does; `checker` should be over this figure's world.
     pub fn colliding_by(mut self, checker: &dyn CollisionChecker) -> Self {
         self.colliding = colliding_links(checker, self.world, &self.q);
@@ -460,7 +460,7 @@ impl Figure for StudyArmFigure<'_> {
 /// The study's task-space plot (Figures 6 and 9): a dot at the end effector of every free
 /// configuration of its sweep, the obstacles filled, optionally a red X at one configuration's
 /// end effector. As in the study, a point some colliding configuration also reaches shows as
-/// free: the three-class [`TaskspaceFigure`](crate::TaskspaceFigure) resolves that.
+/// free: the three-class [`TaskspaceFigure`](cspace_plot::TaskspaceFigure) resolves that.
 #[derive(Clone, Debug)]
 pub struct SweepTaskFigure<'a> {
     world: &'a World,
