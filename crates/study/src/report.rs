@@ -80,8 +80,9 @@ the bugs below); cspace descends from the root.\n\n\
 the mouse (`user_obstacle_draw` on a click, `mouse_move` while the pointer moves: a click \
 places the centre, a line follows the pointer, a second click sets the radius); without any, a \
 default set of three discs was meant to apply.\n\
-- **cspace:** the placing as the study's handlers do it (the centre, then the radius, for the \
-third default disc) and the three default discs (the seed scene). The explorer's *Circle* tool \
+- **cspace:** the placing as the study's handlers do it, for the third default disc: the \
+centre, then the line to the pointer that sets the radius (with the disc it would make \
+outlined, which the study does not draw), and the three default discs (the seed scene). The explorer's *Circle* tool \
 draws discs the same way, and its *Study obstacles* button loads the defaults.\n\
 - **Differs:** in the study the defaults never applied (the fallback bug below).\n\n\
 ### Figure 4\n\n\
