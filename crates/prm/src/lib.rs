@@ -14,7 +14,9 @@
 //!   [`rrt_connect`], and [`plan`] with [`Planning`]'s defaults for a whole run;
 //! - termination: [`Termination`] (deadline, iteration cap, cancel flag), checked inside them;
 //!   the single-query [`rrt_connect`] (OMPL's RRTConnect with its defaults);
-//! - path simplifier: [`shortcut`].
+//! - path simplifier: [`shortcut`];
+//! - time parameterization: [`time_parameterize`] (blended corners, time-optimal under joint
+//!   velocity and acceleration limits, still certified; see [`trajectory`]).
 //!
 //! # Example
 //! ```
@@ -55,6 +57,7 @@ mod samples;
 mod smooth;
 mod stats;
 mod termination;
+pub mod trajectory;
 
 pub use bench::{
     BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
@@ -82,6 +85,10 @@ pub use samples::{free_fraction, sample_verdicts};
 pub use smooth::{Smoothing, shortcut};
 pub use stats::Stats;
 pub use termination::{Stop, Termination};
+pub use trajectory::{
+    MAX_TRAJECTORY_SAMPLES, Trajectory, TrajectoryParams, TrajectorySample, time_parameterize,
+    time_parameterize_in,
+};
 
 use cspace_arm::AngleConvention;
 use cspace_collision::{CollisionChecker, Progress};
@@ -340,5 +347,7 @@ impl PathReport {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_trajectory;
 #[cfg(test)]
 mod tests_trust;

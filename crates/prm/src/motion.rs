@@ -550,6 +550,103 @@ impl<'a> MotionValidator<'a> {
         self.clear = clear;
         ok
     }
+
+    /// Whether the curve `at(λ)`, `λ ∈ [0, 1]`, is valid in this mode, ends included, given a
+    /// bound `speed[j] ≥ |dq_j/dλ|` on how fast each joint moves along it (for trajectory
+    /// blends, which leave the straight edges). `at` writes the configuration at `λ` into its
+    /// second argument.
+    ///
+    /// - **Certified**: the same conservative advancement as an edge's, with the link motion
+    ///   bounds of `speed` ([`PlanarArm::link_motion_bounds`] is linear in each joint's motion,
+    ///   so a sub-curve of length `s` in `λ` moves no point of link `i` farther than `s·Bᵢ`): an
+    ///   accepted curve is collision-free along its whole continuous motion.
+    /// - **Discrete**: configurations at `λ = k/n` with `n` the least count that keeps
+    ///   `max_λ |dq/dλ|/n` (the L2 norm of `speed`, over `n`) within the resolution: consecutive
+    ///   checked configurations are at most one step apart along the curve, as on an edge.
+    pub fn curve_valid(&mut self, at: &dyn Fn(f64, &mut [f64]), speed: &[f64]) -> bool {
+        if speed.len() != self.dim || speed.iter().any(|s| !s.is_finite() || *s < 0.0) {
+            return false;
+        }
+        let mut q = vec![0.0; self.dim];
+        let mut ca = std::mem::take(&mut self.ca);
+        let mut cb = std::mem::take(&mut self.cb);
+        at(0.0, &mut q);
+        let mut ok = self.valid_with_clearances(&q, &mut ca);
+        if ok {
+            at(1.0, &mut q);
+            ok = self.valid_with_clearances(&q, &mut cb);
+        }
+        if ok {
+            ok = match self.mode {
+                EdgeMode::Discrete { resolution } => {
+                    let len = speed.iter().map(|s| s * s).sum::<f64>().sqrt();
+                    let n = (len / resolution).ceil();
+                    if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
+                        false
+                    } else {
+                        let n = n.max(1.0) as u32;
+                        (1..n).all(|k| {
+                            at(k as f64 / n as f64, &mut q);
+                            self.is_valid(&q)
+                        })
+                    }
+                }
+                EdgeMode::Certified => self.certified_curve(at, speed, &ca, &cb, &mut q),
+            };
+        }
+        self.ca = ca;
+        self.cb = cb;
+        ok
+    }
+
+    /// Conservative advancement along `at` (see [`Self::curve_valid`]), ends already valid with
+    /// clearances `ca` and `cb`.
+    fn certified_curve(
+        &mut self,
+        at: &dyn Fn(f64, &mut [f64]),
+        speed: &[f64],
+        ca: &[f64],
+        cb: &[f64],
+        q: &mut [f64],
+    ) -> bool {
+        let mut bounds = std::mem::take(&mut self.bounds);
+        self.arm.link_motion_bounds(speed, &mut bounds);
+        self.bounds = bounds;
+        let lo = self.radius(ca);
+        let hi = 1.0 - self.radius(cb);
+        if lo >= hi {
+            return true;
+        }
+        self.gaps.clear();
+        self.gaps.push_back((lo, hi));
+        let mut probes = 0usize;
+        let mut clear = std::mem::take(&mut self.clear);
+        let mut ok = true;
+        while let Some((lo, hi)) = self.gaps.pop_front() {
+            probes += 1;
+            if probes > self.probe_limit || !self.go_on() {
+                ok = false;
+                break;
+            }
+            let m = 0.5 * (lo + hi);
+            at(m, q);
+            self.checks += 1;
+            self.clearances_into(q, &mut clear);
+            if clear.iter().any(|&c| c.is_nan() || c < CERTIFIED_EPSILON) {
+                ok = false;
+                break;
+            }
+            let r = self.radius(&clear);
+            if m - r > lo {
+                self.gaps.push_back((lo, m - r));
+            }
+            if m + r < hi {
+                self.gaps.push_back((m + r, hi));
+            }
+        }
+        self.clear = clear;
+        ok
+    }
 }
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
