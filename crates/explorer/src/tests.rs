@@ -26,6 +26,8 @@ fn empty_scene(links: Vec<f64>) -> Scene {
         self_collision: false,
         workspace: Workspace::default(),
         query: None,
+        max_velocity: None,
+        max_acceleration: None,
     }
 }
 

@@ -17,6 +17,8 @@
 //! angles = "absolute"           # optional, "relative" (default) or "absolute"
 //! # limits = [[-3.0, 3.0], [-2.5, 2.5]]  # optional: one [lo, hi] per joint, all joints limited
 //! self_collision = false        # optional, default false
+//! max_velocity = [1.0, 1.5]     # optional, rad/s per joint, default 1 (trajectories)
+//! max_acceleration = [2.0, 2.0] # optional, rad/s² per joint, default 2 (trajectories)
 //! [workspace]                   # optional, default min [0,0] max [1,1]; the plotting frame
 //! min = [0.0, 0.0]
 //! max = [1.0, 1.0]
@@ -45,6 +47,9 @@
 //! - Limits: one `[lo, hi]` pair per joint (a partly limited arm is not expressible in files),
 //!   each obeying [`cspace_arm::JointLimit::validate`]: `lo < hi`, both within ±4π, and
 //!   `hi − lo ≤ 2π`.
+//! - Trajectory limits (`max_velocity`, `max_acceleration`): one per joint, each finite and
+//!   from 10⁻⁶ to 10⁶ ([`cspace_prm::TrajectoryParams::MIN_LIMIT`], `MAX_LIMIT`); the defaults
+//!   are [`cspace_prm::TrajectoryParams::DEFAULT_MAX_VELOCITY`] and `DEFAULT_MAX_ACCELERATION`.
 //! - Workspace: `min < max` in both x and y, each side at least [`MIN_WORKSPACE_EXTENT`] and at
 //!   least 1/[`MAX_WORKSPACE_ASPECT`] of the other.
 //! - Arm: at most [`MAX_LINKS`] links.
@@ -190,6 +195,12 @@ pub struct Scene {
     pub workspace: Workspace,
     /// The query, if the file has one.
     pub query: Option<Query>,
+    /// `arm.max_velocity`: each joint's speed limit in rad/s, if the file gives them
+    /// ([`Scene::trajectory_params`] fills in the default).
+    pub max_velocity: Option<Vec<f64>>,
+    /// `arm.max_acceleration`: each joint's acceleration limit in rad/s², if the file gives
+    /// them.
+    pub max_acceleration: Option<Vec<f64>>,
 }
 
 /// The obstacles an `occupancy = "map.yaml"` entry gave.
@@ -342,6 +353,28 @@ impl Scene {
         })?;
         de.end().map_err(|e| json_err("(document)".to_owned(), e))?;
         validate::validate(raw, &validate::Ctx { file: origin })
+    }
+
+    /// The trajectory parameters of this scene's arm: its `max_velocity` and
+    /// `max_acceleration` (the defaults of [`cspace_prm::TrajectoryParams`] where the file
+    /// gives none) and the default blend.
+    ///
+    /// # Example
+    /// ```
+    /// let seed = cspace_scene::Scene::seed();
+    /// let params = seed.trajectory_params();
+    /// assert_eq!(params.max_velocity, vec![1.0, 1.0]);
+    /// assert_eq!(params.max_acceleration, vec![2.0, 2.0]);
+    /// ```
+    pub fn trajectory_params(&self) -> cspace_prm::TrajectoryParams {
+        let mut params = cspace_prm::TrajectoryParams::defaults(self.arm.dof());
+        if let Some(v) = &self.max_velocity {
+            params.max_velocity = v.clone();
+        }
+        if let Some(a) = &self.max_acceleration {
+            params.max_acceleration = a.clone();
+        }
+        params
     }
 
     /// The arm, obstacles and self-collision flag as a collision [`World`].

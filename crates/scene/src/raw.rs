@@ -83,6 +83,8 @@ pub(crate) struct RawArm {
     pub angles: Option<AngleConvention>,
     pub limits: Option<Vec<Vec<f64>>>,
     pub self_collision: Option<bool>,
+    pub max_velocity: Option<Vec<f64>>,
+    pub max_acceleration: Option<Vec<f64>>,
 }
 
 /// `[workspace]`.

@@ -79,13 +79,17 @@ pub(crate) fn fmt_list(v: &[f64]) -> String {
 }
 
 pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError> {
-    let Some(Table(raw_arm)) = raw.arm else {
+    let Some(Table(mut raw_arm)) = raw.arm else {
         return Err(ctx.err(
             "arm",
             "missing: a scene needs an [arm] table with at least `base = [x, y]` and `links = [...]`",
         ));
     };
+    let speed_limits = (raw_arm.max_velocity.take(), raw_arm.max_acceleration.take());
     let (arm, self_collision) = validate_arm(raw_arm, ctx)?;
+    let max_velocity = joint_rates(ctx, "arm.max_velocity", speed_limits.0, arm.dof(), "rad/s")?;
+    let max_acceleration =
+        joint_rates(ctx, "arm.max_acceleration", speed_limits.1, arm.dof(), "rad/s²")?;
     let workspace = validate_workspace(raw.workspace.map(|t| t.0), ctx)?;
     let total: usize = raw
         .obstacles
@@ -150,7 +154,45 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
         self_collision,
         workspace,
         query,
+        max_velocity,
+        max_acceleration,
     })
+}
+
+/// `arm.max_velocity` / `arm.max_acceleration`: one limit per joint, each finite and within
+/// [`cspace_prm::TrajectoryParams::MIN_LIMIT`] to `MAX_LIMIT`.
+fn joint_rates(
+    ctx: &Ctx<'_>,
+    field: &str,
+    values: Option<Vec<f64>>,
+    dof: usize,
+    unit: &str,
+) -> Result<Option<Vec<f64>>, SceneError> {
+    let Some(values) = values else {
+        return Ok(None);
+    };
+    if values.len() != dof {
+        return Err(ctx.err(
+            field,
+            format!(
+                "{} values given for an arm of {dof} joints: give one limit per joint, in {unit}",
+                values.len()
+            ),
+        ));
+    }
+    let (lo, hi) = (
+        cspace_prm::TrajectoryParams::MIN_LIMIT,
+        cspace_prm::TrajectoryParams::MAX_LIMIT,
+    );
+    for (j, &v) in values.iter().enumerate() {
+        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+            return Err(ctx.err(
+                format!("{field}[{j}]"),
+                format!("limit {v:?} is not allowed: it must be a finite number from {lo:e} to {hi:e} {unit}"),
+            ));
+        }
+    }
+    Ok(Some(values))
 }
 
 /// An `occupancy = "map.yaml"` entry: the map read, whether unknown cells are free, and its

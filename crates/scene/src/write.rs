@@ -50,6 +50,12 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
         let _ = writeln!(s, "limits = [{}]", pairs.join(", "));
     }
     let _ = writeln!(s, "self_collision = {}", scene.self_collision);
+    if let Some(v) = &scene.max_velocity {
+        let _ = writeln!(s, "max_velocity = {}", list(v.iter().copied()));
+    }
+    if let Some(a) = &scene.max_acceleration {
+        let _ = writeln!(s, "max_acceleration = {}", list(a.iter().copied()));
+    }
     let _ = writeln!(s, "\n[workspace]");
     let _ = writeln!(s, "min = {}", point(&scene.workspace.min));
     let _ = writeln!(s, "max = {}", point(&scene.workspace.max));

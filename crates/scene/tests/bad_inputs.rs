@@ -25,6 +25,30 @@ fn cases() -> Vec<(&'static str, String, &'static str, Vec<&'static str>)> {
     vec![
         ("empty file", String::new(), "arm", vec!["missing", "[arm]"]),
         (
+            "max velocity count",
+            arm_with("max_velocity = [1.0]"),
+            "arm.max_velocity",
+            vec!["1 values given", "2 joints", "rad/s"],
+        ),
+        (
+            "max velocity zero",
+            arm_with("max_velocity = [1.0, 0.0]"),
+            "arm.max_velocity[1]",
+            vec!["0.0", "finite number from 1e-6 to 1e6 rad/s"],
+        ),
+        (
+            "max acceleration nan",
+            arm_with("max_acceleration = [nan, 1.0]"),
+            "arm.max_acceleration[0]",
+            vec!["NaN", "rad/s²"],
+        ),
+        (
+            "max acceleration negative",
+            arm_with("max_acceleration = [2.0, -2.0]"),
+            "arm.max_acceleration[1]",
+            vec!["-2.0", "finite number"],
+        ),
+        (
             "only comments",
             "# nothing here\n".into(),
             "arm",

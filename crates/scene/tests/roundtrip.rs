@@ -48,6 +48,7 @@ prop_compose! {
         obstacles in prop::collection::vec(arb_obstacle(), 0..6),
         angles in prop::collection::vec(-3.0..3.0f64, 16),
         point_goal in any::<bool>(),
+        rates in prop::option::of(prop::collection::vec(1e-3..10.0f64, 8)),
     ) -> Scene {
         let n = links.len();
         let mut arm = PlanarArm::new(Point2::new(bx, by), links).expect("arm")
@@ -71,6 +72,8 @@ prop_compose! {
             self_collision,
             workspace: Workspace { min: Point2::new(-1.5, -0.25), max: Point2::new(1.0, 3.0) },
             query: Some(Query { start: angles[..n].to_vec(), goal }),
+            max_velocity: rates.as_ref().map(|r| r[..n].to_vec()),
+            max_acceleration: rates.as_ref().map(|r| r[8 - n..].to_vec()),
         }
     }
 }
