@@ -382,9 +382,13 @@ fn demo_writes_every_figure_and_summarises() {
         "cspace-path.png",
         "workspace-path.png",
         "path.gif",
+        "trajectory.csv",
+        "trajectory.json",
+        "trajectory.png",
     ] {
         assert!(dir.path().join(f).exists(), "{f}");
     }
+    assert!(text.contains("trajectory"), "{text}");
     let p = json(&dir.path().join("path.json"));
     assert_eq!(p["planner"], "prm");
 }
@@ -583,5 +587,118 @@ circle = { center = [0.875, 0.6], radius = 0.02 }
             palette::rgb(palette::LINKS[0]),
             "{backend}: link 1"
         );
+    }
+}
+
+/// The rows of a CSV file after its header, as numbers.
+fn csv_rows(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).expect("csv");
+    let mut lines = text.lines();
+    let header = lines.next().expect("a header").to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().expect("a number")).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn plan_trajectory_writes_csv_json_figure_and_a_real_time_gif() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path().join("t");
+    let path = plan_json(
+        &d,
+        &["--trajectory", "--dt", "0.05", "--max-acceleration", "3"],
+    );
+    let (header, rows) = csv_rows(&d.join("trajectory.csv"));
+    assert_eq!(header, "t,q0,q1,v0,v1,a0,a1");
+    let report = json(&d.join("trajectory.json"));
+    let duration = report["duration_s"].as_f64().expect("duration");
+    assert_eq!(report["dt"], 0.05);
+    assert_eq!(report["max_velocity"], serde_json::json!([1.0, 1.0]));
+    assert_eq!(report["max_acceleration"], serde_json::json!([3.0, 3.0]));
+    assert_eq!(report["blend"], 0.1);
+    assert_eq!(report["certified"], true);
+    assert_eq!(
+        report["samples"].as_array().expect("samples").len(),
+        rows.len()
+    );
+    let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+    assert_eq!(first[0], 0.0);
+    assert_eq!(last[0], duration);
+    assert!(
+        rows.windows(2)
+            .all(|w| w[1][0] > w[0][0] && w[1][0] - w[0][0] <= 0.05 + 1e-12)
+    );
+    let configs = path["configs"].as_array().expect("configs");
+    assert_eq!(serde_json::json!(first[1..3]), configs[0]);
+    assert_eq!(serde_json::json!(last[1..3]), configs[configs.len() - 1]);
+    assert!(first[3..5].iter().chain(&last[3..5]).all(|&v| v == 0.0));
+    for r in &rows {
+        assert!(r[3..5].iter().all(|v| v.abs() <= 1.0 + 1e-6), "{r:?}");
+        assert!(r[5..7].iter().all(|a| a.abs() <= 3.0 + 1e-6), "{r:?}");
+    }
+    assert_eq!(png_size(&d.join("trajectory.png")), (1000, 1000));
+    // The GIF plays in real time: its delays add up to the duration (then a second's hold).
+    use image::AnimationDecoder;
+    let f = std::io::BufReader::new(std::fs::File::open(d.join("path.gif")).expect("gif"));
+    let frames: Vec<image::Frame> = image::codecs::gif::GifDecoder::new(f)
+        .expect("a GIF")
+        .into_frames()
+        .collect::<Result<_, _>>()
+        .expect("frames");
+    assert_eq!(frames.len(), 4);
+    let ms: f64 = frames
+        .iter()
+        .map(|fr| {
+            let (n, d) = fr.delay().numer_denom_ms();
+            n as f64 / d as f64
+        })
+        .sum();
+    assert!(
+        (ms - 1000.0 - 1000.0 * duration).abs() <= 10.0,
+        "{ms} ms for {duration} s"
+    );
+}
+
+#[test]
+fn bad_trajectory_flags_are_bad_input_naming_the_flag() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path().join("bad");
+    let d = d.to_string_lossy().to_string();
+    for (flags, words) in [
+        (
+            vec!["--max-velocity", "0"],
+            vec!["--max-velocity", "joint 0"],
+        ),
+        (
+            vec!["--max-velocity", "1,2,3"],
+            vec!["--max-velocity", "3 values", "2 joints"],
+        ),
+        (
+            vec!["--max-acceleration", "nan"],
+            vec!["--max-acceleration", "NaN"],
+        ),
+        (
+            vec!["--max-acceleration", "fast"],
+            vec!["--max-acceleration", "not a number"],
+        ),
+        (vec!["--dt", "0"], vec!["--dt"]),
+        (vec!["--blend", "-1"], vec!["--blend"]),
+    ] {
+        // Checked with or without --trajectory: options are never silently ignored.
+        for with in [true, false] {
+            let mut args = vec!["plan", "--samples", "100", "--out", &d];
+            args.extend(&flags);
+            if with {
+                args.push("--trajectory");
+            }
+            let out = cspace(&args);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+            for w in &words {
+                assert!(stderr.contains(w), "{args:?}: {stderr} should say {w}");
+            }
+            assert!(!Path::new(&d).join("path.json").exists());
+        }
     }
 }

@@ -244,3 +244,60 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
         }
     }
 }
+
+/// On every scene (2 to 7 links, segments and capsules, limits, polygons), the trajectory of
+/// the certified PRM path, sampled at 1 kHz: within the limits (1e-6 relative), at rest at the
+/// query's own start and at the path's goal, and no sample in collision; `certified` true.
+#[test]
+fn certified_trajectories_keep_their_limits_and_never_collide_on_every_scene() {
+    let mut links_seen = std::collections::BTreeSet::new();
+    for file in scene_files() {
+        let scene = Scene::load(&file).expect("scene loads");
+        let Some(q) = scene.query.clone() else {
+            continue;
+        };
+        let exact = Exact::new(scene.world());
+        let path = solve(&scene, &exact, Planner::Prm, EdgeMode::Certified).expect("a path");
+        let dof = scene.arm.dof();
+        links_seen.insert(dof);
+        let params = cspace_prm::TrajectoryParams {
+            max_velocity: (0..dof).map(|j| 1.0 + 0.3 * j as f64).collect(),
+            max_acceleration: (0..dof).map(|j| 3.0 - 0.25 * j as f64).collect(),
+            blend: 0.15,
+        };
+        let mut v = cspace_prm::MotionValidator::new(&exact, EdgeMode::Certified).expect("v");
+        let tr = cspace_prm::time_parameterize(&path, &params, Some(&mut v)).expect("trajectory");
+        let name = file.display();
+        assert!(tr.certified(), "{name}");
+        let samples = tr.sample(1e-3).expect("samples");
+        for s in &samples {
+            for j in 0..dof {
+                assert!(
+                    s.v[j].abs() <= params.max_velocity[j] * (1.0 + 1e-6),
+                    "{name} {s:?}"
+                );
+                assert!(
+                    s.a[j].abs() <= params.max_acceleration[j] * (1.0 + 1e-6),
+                    "{name} {s:?}"
+                );
+            }
+            assert!(!exact.collides(&s.q), "{name}: t = {} collides", s.t);
+        }
+        let (first, last) = (&samples[0], &samples[samples.len() - 1]);
+        assert_eq!(first.q, q.start, "{name}");
+        // The path's goal (the same angles, or whole turns away on a wrapping joint when the
+        // path's waypoints are wrapped into [0, 2π): the motion is continuous).
+        let space = scene.arm.joint_space();
+        let goal = path.configs.last().expect("goal");
+        assert!(space.distance(&last.q, goal) < 1e-12, "{name}");
+        if let Goal::Config(g) = &q.goal {
+            assert!(space.distance(&last.q, g) < 1e-12, "{name}");
+        }
+        assert!(first.v.iter().chain(&last.v).all(|&v| v == 0.0), "{name}");
+        assert_eq!(last.t, tr.duration());
+    }
+    assert!(
+        links_seen.contains(&2) && links_seen.contains(&7),
+        "{links_seen:?}"
+    );
+}

@@ -63,10 +63,13 @@ pub fn run(args: DemoArgs) -> CliResult {
         range: None,
     };
     precheck(&loaded, &options)?;
+    let trajectory_options = super::trajectory::TrajectoryOptions::default();
+    let trajectory_params = super::trajectory::params(&loaded, &trajectory_options)?;
     let outputs: Vec<&str> = MAP_OUTPUTS
         .iter()
         .chain(&SHOW_OUTPUTS)
         .chain(&PATH_OUTPUTS)
+        .chain(&super::trajectory::TRAJECTORY_OUTPUTS)
         .copied()
         .collect();
     let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &outputs)?;
@@ -197,6 +200,25 @@ pub fn run(args: DemoArgs) -> CliResult {
         None
     };
 
+    // The time-optimal motion along the path, still certified.
+    let t = Instant::now();
+    let trajectory = super::trajectory::compute(&loaded, &planned, &options, &trajectory_params)?;
+    rows.push((
+        "trajectory".into(),
+        format!(
+            "{:.3} s, {} blends, {} stops, {}",
+            trajectory.duration(),
+            trajectory.blends(),
+            trajectory.stops(),
+            if trajectory.certified() {
+                "certified"
+            } else {
+                "not certified"
+            }
+        ),
+        t.elapsed().as_secs_f64() * 1e3,
+    ));
+
     let t = Instant::now();
     written.extend(write_path_outputs(
         &loaded,
@@ -204,6 +226,12 @@ pub fn run(args: DemoArgs) -> CliResult {
         &out,
         args.resolution,
         100,
+        Some(&trajectory),
+    )?);
+    written.extend(super::trajectory::write_outputs(
+        &trajectory,
+        trajectory_options.dt,
+        &out,
     )?);
     out.flush()?;
     rows.push((

@@ -16,3 +16,4 @@ pub mod plan;
 pub mod progress;
 pub mod show;
 pub mod study;
+pub mod trajectory;

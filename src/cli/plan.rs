@@ -9,10 +9,11 @@ use cspace_collision::{CollisionChecker, Exact};
 use cspace_map::{CspaceMap, MapRequest, build_map};
 use cspace_plot::{
     CspacePathFigure, GifOptions, WorkspacePathFigure, WorkspaceRect, path_gif, render_png,
+    timed_path_gif,
 };
 use cspace_prm::{
     EdgeMode, Goal, Path, PathReport, PlanError, Planner, PrmParams, Roadmap, RrtParams, Smoothing,
-    Stats, Termination, build_roadmap_with_progress, plan_rrt_connect_goal, query_goal,
+    Stats, Termination, Trajectory, build_roadmap_with_progress, plan_rrt_connect_goal, query_goal,
     smooth_answer_until,
 };
 use std::path::PathBuf;
@@ -102,6 +103,9 @@ pub struct PlanArgs {
     /// Give up (exit 1, nothing written) when planning has not finished after this many seconds.
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Trajectory options (`--trajectory` writes the timed motion).
+    #[command(flatten)]
+    pub trajectory: super::trajectory::TrajectoryOptions,
     /// Frames of the animation `path.gif` (2 to 240).
     #[arg(long, default_value_t = 100)]
     pub frames: usize,
@@ -242,7 +246,8 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
     Ok(())
 }
 
-fn edge_mode(options: &PlanOptions) -> EdgeMode {
+/// The edge mode the options ask for.
+pub fn edge_mode(options: &PlanOptions) -> EdgeMode {
     match options.edges {
         EdgeChoice::Certified => EdgeMode::Certified,
         EdgeChoice::Discrete => EdgeMode::Discrete {
@@ -507,13 +512,15 @@ pub fn path_map(loaded: &LoadedScene, resolution: usize, start: &[f64]) -> CliRe
     build_map(&Exact::new(loaded.scene.world().within_reach()), &request).or_bad_input()
 }
 
-/// Writes `path.json`, `cspace-path.png`, `workspace-path.png` and `path.gif`.
+/// Writes `path.json`, `cspace-path.png`, `workspace-path.png` and `path.gif` (in real time
+/// along `trajectory` when there is one).
 pub fn write_path_outputs(
     loaded: &LoadedScene,
     planned: &Planned,
     out: &OutDir,
     grid_resolution: usize,
     frames: usize,
+    trajectory: Option<&Trajectory>,
 ) -> CliResult<Vec<PathBuf>> {
     let scene = &loaded.scene;
     let report = PathReport::new(
@@ -549,7 +556,22 @@ pub fn write_path_outputs(
         frames,
         ..GifOptions::default()
     };
-    let gif = path_gif(&world, rect, &map, &planned.path, &options).or_bad_input()?;
+    let gif = match trajectory {
+        Some(tr) => {
+            let (configs, delays) = super::trajectory::gif_frames(tr, frames);
+            timed_path_gif(
+                &world,
+                rect,
+                &map,
+                &planned.path,
+                &configs,
+                &delays,
+                &options,
+            )
+            .or_bad_input()?
+        }
+        None => path_gif(&world, rect, &map, &planned.path, &options).or_bad_input()?,
+    };
     written.push(out.write("path.gif", &gif)?);
     Ok(written)
 }
@@ -565,6 +587,11 @@ pub fn run(args: PlanArgs) -> CliResult {
         )));
     }
     precheck(&loaded, &args.options)?;
+    let trajectory_params = super::trajectory::params(&loaded, &args.trajectory)?;
+    let mut outputs = PATH_OUTPUTS.to_vec();
+    if args.trajectory.trajectory {
+        outputs.extend(super::trajectory::TRAJECTORY_OUTPUTS);
+    }
     if args.save_roadmap.is_some()
         && matches!(
             args.options.planner,
@@ -585,7 +612,7 @@ pub fn run(args: PlanArgs) -> CliResult {
                 save.display()
             )));
         }
-        if PATH_OUTPUTS
+        if outputs
             .iter()
             .any(|name| same_path(&args.out.join(name), save))
         {
@@ -598,7 +625,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     let out = OutDir::new(
         &args.out,
         &[loaded.path.as_deref(), args.roadmap.as_deref()],
-        &PATH_OUTPUTS,
+        &outputs,
     )?;
     let planned = plan_bounded(
         &loaded,
@@ -613,13 +640,26 @@ pub fn run(args: PlanArgs) -> CliResult {
             .map_err(|e| plan_error(e, "saving the roadmap"))?;
         out.stage_file("--save-roadmap", save.clone(), bytes)?;
     }
-    let written = write_path_outputs(
+    let trajectory = args
+        .trajectory
+        .trajectory
+        .then(|| super::trajectory::compute(&loaded, &planned, &args.options, &trajectory_params))
+        .transpose()?;
+    let mut written = write_path_outputs(
         &loaded,
         &planned,
         &out,
         args.options.grid_resolution,
         args.frames,
+        trajectory.as_ref(),
     )?;
+    if let Some(tr) = &trajectory {
+        written.extend(super::trajectory::write_outputs(
+            tr,
+            args.trajectory.dt,
+            &out,
+        )?);
+    }
     out.flush()?;
     let s = &planned.stats;
     println!(
@@ -637,6 +677,19 @@ pub fn run(args: PlanArgs) -> CliResult {
         "  {} nodes, {} edges, {} components, {} collision checks; build {:.1} ms, query {:.1} ms, smooth {:.1} ms",
         s.nodes, s.edges, s.components, s.collision_checks, s.build_ms, s.query_ms, s.smooth_ms
     );
+    if let Some(tr) = &trajectory {
+        println!(
+            "  trajectory: {:.3} s, {} corners blended, {} stops, {}",
+            tr.duration(),
+            tr.blends(),
+            tr.stops(),
+            if tr.certified() {
+                "certified collision-free"
+            } else {
+                "not certified (discrete checks)"
+            }
+        );
+    }
     if let Some(save) = args
         .save_roadmap
         .as_ref()

@@ -108,30 +108,72 @@ pub fn path_gif(
         });
     }
     let configs = animation_configurations(world, path, options.frames);
-    let frames = configs
-        .iter()
-        .map(|q| render_rgb(&animation_frame(world, rect, map, path, q)?, w, h));
-    encode_gif(frames, w as u16, h as u16, options.frame_ms)
+    let delay = (options.frame_ms.max(10) / 10).min(u16::MAX as u32) as u16;
+    let frames = configs.iter().map(|q| {
+        Ok((
+            render_rgb(&animation_frame(world, rect, map, path, q)?, w, h)?,
+            delay,
+        ))
+    });
+    encode_gif(frames, w as u16, h as u16)
+}
+
+/// The animation of [`path_gif`] at chosen configurations, each frame shown for its own delay
+/// in hundredths of a second (GIF's unit): a trajectory played in real time. `options` gives
+/// the size only (`frames` and `frame_ms` are the lengths of `configs` and `delays`).
+///
+/// # Errors
+/// [`PlotError::Invalid`] unless `configs` and `delays` have the same length, from 2 to
+/// [`MAX_FRAMES`]; the errors of the frames.
+pub fn timed_path_gif(
+    world: &World,
+    rect: WorkspaceRect,
+    map: &CspaceMap,
+    path: &Path,
+    configs: &[Vec<f64>],
+    delays: &[u16],
+    options: &GifOptions,
+) -> Result<Vec<u8>, PlotError> {
+    if !(2..=MAX_FRAMES).contains(&configs.len()) || configs.len() != delays.len() {
+        return Err(PlotError::Invalid(format!(
+            "a timed animation needs 2 to {MAX_FRAMES} frames, each with a delay: got {} \
+             frames and {} delays",
+            configs.len(),
+            delays.len()
+        )));
+    }
+    let (w, h) = (options.width, options.height);
+    if w > u16::MAX as u32 || h > u16::MAX as u32 {
+        return Err(PlotError::BadSize {
+            width: w,
+            height: h,
+        });
+    }
+    let frames = configs.iter().zip(delays).map(|(q, &delay)| {
+        Ok((
+            render_rgb(&animation_frame(world, rect, map, path, q)?, w, h)?,
+            delay,
+        ))
+    });
+    encode_gif(frames, w as u16, h as u16)
 }
 
 /// Encodes RGB frames of one size as a looping GIF (see [`path_gif`] for the scheme).
 fn encode_gif(
-    frames: impl Iterator<Item = Result<RgbImage, PlotError>>,
+    frames: impl Iterator<Item = Result<(RgbImage, u16), PlotError>>,
     width: u16,
     height: u16,
-    frame_ms: u32,
 ) -> Result<Vec<u8>, PlotError> {
     let enc = |e: gif::EncodingError| PlotError::Encode(e.to_string());
     let palette = GifPalette::new();
-    let delay = (frame_ms.max(10) / 10).min(u16::MAX as u32) as u16;
     let mut out = Vec::new();
     {
         let mut encoder =
             gif::Encoder::new(&mut out, width, height, &palette.flat()).map_err(enc)?;
         encoder.set_repeat(gif::Repeat::Infinite).map_err(enc)?;
         let mut previous: Option<Vec<u8>> = None;
-        for rgb in frames {
-            let rgb = rgb?;
+        for frame in frames {
+            let (rgb, delay) = frame?;
             if rgb.dimensions() != (width as u32, height as u32) {
                 return Err(PlotError::Encode("frames of different sizes".to_string()));
             }
@@ -342,7 +384,7 @@ mod tests {
         a.put_pixel(0, 0, image::Rgb([0, 0, 0]));
         b.put_pixel(0, 0, image::Rgb([0, 0, 0]));
         let c = b.clone(); // a frame with no change at all
-        let bytes = encode_gif([a, b, c].into_iter().map(Ok), w, h, 30).expect("gif");
+        let bytes = encode_gif([(a, 3), (b, 3), (c, 7)].into_iter().map(Ok), w, h).expect("gif");
         let mut options = gif::DecodeOptions::new();
         options.set_color_output(gif::ColorOutput::Indexed);
         let mut decoder = options
@@ -354,7 +396,7 @@ mod tests {
         }
         assert_eq!(
             dims,
-            vec![(0, 0, w, h, 3), (10, 5, 4, 3, 3), (0, 0, 1, 1, 3)]
+            vec![(0, 0, w, h, 3), (10, 5, 4, 3, 3), (0, 0, 1, 1, 7)]
         );
         // And the composited frames are right.
         let frames =

@@ -11,7 +11,10 @@
 //! - [`ExploreFigure`]: the three side by side for one configuration;
 //! - path figures: [`CspacePathFigure`] (roadmap faint, path bold, split at the 0/2π seam by
 //!   [`split_at_seam`]), [`WorkspacePathFigure`] (arm ghosts along the path, end-effector trace)
-//!   and the animated GIF of [`path_gif`] (frames are [`AnimationFrame`]s).
+//!   and the animated GIF of [`path_gif`] (frames are [`AnimationFrame`]s; [`timed_path_gif`]
+//!   plays a trajectory in real time);
+//! - [`TrajectoryFigure`]: a trajectory's joint positions, velocities and accelerations against
+//!   time, the limits dashed.
 //!
 //! Every figure implements [`Figure`] and is rendered by [`render_png`], [`render_svg`] or
 //! [`render_rgb`] at any size from [`MIN_SIZE`] to [`MAX_SIZE`] pixels a side. Raster output is
@@ -68,19 +71,23 @@ mod seam;
 pub mod study;
 mod target;
 mod taskspace;
+mod trajectory;
 mod workspace;
 
 pub use bench::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use cspace::CspaceFigure;
 pub use explore::ExploreFigure;
 pub use font::FONT_BYTES;
-pub use gif::{GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif};
+pub use gif::{
+    GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif, timed_path_gif,
+};
 pub use layout::{Panel, PlotFrame};
 pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
 pub use target::{output_folder, output_target};
 pub use taskspace::{TaskspaceFigure, class_color};
+pub use trajectory::TrajectoryFigure;
 pub use workspace::{CircleOverlay, WorkspaceFigure, WorkspaceRect, obstacle_label_point};
 
 use std::io::Write;

@@ -86,8 +86,8 @@ pub use smooth::{Smoothing, shortcut};
 pub use stats::Stats;
 pub use termination::{Stop, Termination};
 pub use trajectory::{
-    MAX_TRAJECTORY_SAMPLES, Trajectory, TrajectoryParams, TrajectorySample, time_parameterize,
-    time_parameterize_in,
+    MAX_TRAJECTORY_SAMPLES, Trajectory, TrajectoryParams, TrajectoryReport, TrajectorySample,
+    time_parameterize, time_parameterize_in,
 };
 
 use cspace_arm::AngleConvention;

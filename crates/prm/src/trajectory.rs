@@ -399,9 +399,10 @@ impl Trajectory {
         let mut d2 = vec![0.0; n];
         seg.eval(s, &mut out.q, &mut d1, &mut d2);
         let x = sdot * sdot;
+        // `+ 0.0` turns a −0 into 0 (a joint at rest reads 0, not -0.0, in the CSV).
         for j in 0..n {
-            out.v[j] = d1[j] * sdot;
-            out.a[j] = d1[j] * stage.u + d2[j] * x;
+            out.v[j] = d1[j] * sdot + 0.0;
+            out.a[j] = d1[j] * stage.u + d2[j] * x + 0.0;
         }
         if t <= 0.0 {
             out.q.copy_from_slice(&self.start);
@@ -992,4 +993,115 @@ fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
     }
     trajectory.stages = stages;
     trajectory.duration = t;
+}
+
+/// The header of a trajectory's CSV for `dof` joints: `t,q0,…,q{n-1},v0,…,a0,…`.
+pub fn csv_header(dof: usize) -> String {
+    let mut cols = vec!["t".to_string()];
+    for prefix in ["q", "v", "a"] {
+        cols.extend((0..dof).map(|j| format!("{prefix}{j}")));
+    }
+    cols.join(",")
+}
+
+/// Samples as CSV text: [`csv_header`], then one row per sample, every number with round-trip
+/// precision (`numpy.loadtxt(f, delimiter=",", skiprows=1)` reads back the same floats).
+///
+/// # Example
+/// ```
+/// use cspace_arm::JointSpace;
+/// use cspace_prm::{Path, TrajectoryParams, time_parameterize_in, trajectory::trajectory_csv};
+/// let space = JointSpace::torus(1);
+/// let path = Path::new(&space, vec![vec![0.0], vec![1.0]]);
+/// let tr = time_parameterize_in(&space, &path, &TrajectoryParams::uniform(1, 1.0, 2.0))?;
+/// let csv = trajectory_csv(1, &tr.sample(0.5)?);
+/// let rows: Vec<&str> = csv.lines().collect();
+/// assert_eq!(rows[0], "t,q0,v0,a0");
+/// assert_eq!(rows.len(), 1 + 4); // 0, 0.5, 1.0, then the end at 1.5 s
+/// assert!(rows[4].starts_with("1.5") && rows[4].contains(",1.0,0.0,"));
+/// # Ok::<(), cspace_prm::PlanError>(())
+/// ```
+pub fn trajectory_csv(dof: usize, samples: &[TrajectorySample]) -> String {
+    use std::fmt::Write as _;
+    let mut out = csv_header(dof);
+    out.push('\n');
+    for s in samples {
+        let _ = write!(out, "{:?}", s.t);
+        for x in s.q.iter().chain(&s.v).chain(&s.a) {
+            let _ = write!(out, ",{x:?}");
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// One row of [`TrajectoryReport::samples`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SampleRow {
+    /// Time, s.
+    pub t: f64,
+    /// Positions, rad.
+    pub q: Vec<f64>,
+    /// Velocities, rad/s.
+    pub v: Vec<f64>,
+    /// Accelerations, rad/s².
+    pub a: Vec<f64>,
+}
+
+/// The content of `trajectory.json`: `{"duration_s", "dt", "max_velocity", "max_acceleration",
+/// "blend", "certified", "blends", "stops", "samples": [{"t", "q", "v", "a"}, …]}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryReport {
+    /// How long the motion takes, s.
+    pub duration_s: f64,
+    /// The sample step, s (the last sample is at `duration_s`).
+    pub dt: f64,
+    /// Joint speed limits, rad/s.
+    pub max_velocity: Vec<f64>,
+    /// Joint acceleration limits, rad/s².
+    pub max_acceleration: Vec<f64>,
+    /// The corners' deviation bound, rad.
+    pub blend: f64,
+    /// Whether the whole timed motion is certified collision-free.
+    pub certified: bool,
+    /// Corners blended.
+    pub blends: usize,
+    /// Corners where the motion stops.
+    pub stops: usize,
+    /// The samples (the rows of `trajectory.csv`).
+    pub samples: Vec<SampleRow>,
+}
+
+impl TrajectoryReport {
+    /// The report of `trajectory` sampled at `dt`.
+    ///
+    /// # Errors
+    /// As [`Trajectory::sample_times`].
+    pub fn new(trajectory: &Trajectory, dt: f64) -> Result<Self, PlanError> {
+        Ok(Self::of_samples(trajectory, dt, &trajectory.sample(dt)?))
+    }
+
+    /// The report of `trajectory` with its samples at `dt` already taken.
+    pub fn of_samples(trajectory: &Trajectory, dt: f64, samples: &[TrajectorySample]) -> Self {
+        let p = trajectory.params();
+        Self {
+            duration_s: trajectory.duration(),
+            dt,
+            max_velocity: p.max_velocity.clone(),
+            max_acceleration: p.max_acceleration.clone(),
+            blend: p.blend,
+            certified: trajectory.certified(),
+            blends: trajectory.blends(),
+            stops: trajectory.stops(),
+            samples: samples
+                .iter()
+                .map(|s| SampleRow {
+                    t: s.t,
+                    q: s.q.clone(),
+                    v: s.v.clone(),
+                    a: s.a.clone(),
+                })
+                .collect(),
+        }
+    }
 }

@@ -25,6 +25,8 @@ use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+mod trajectory;
+
 create_exception!(
     cspace,
     SceneError,
@@ -753,6 +755,14 @@ impl Scene {
         Ok(Plan {
             report: PathReport::new(choice.name(), self.scene.arm.convention(), &path, stats),
             dof: self.scene.arm.dof(),
+            scene: self.scene.clone(),
+            // The grid planner's path is not validated edge by edge: its blends are checked
+            // discretely, and not certified.
+            edges: if choice == PlannerChoice::Grid {
+                EdgeMode::discrete()
+            } else {
+                edges
+            },
         })
     }
 
@@ -1062,6 +1072,8 @@ fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
 struct Plan {
     report: PathReport,
     dof: usize,
+    scene: cspace_scene::Scene,
+    edges: EdgeMode,
 }
 
 #[pymethods]
@@ -1124,6 +1136,33 @@ impl Plan {
         self.report.configs.len()
     }
 
+    /// The time-optimal motion along this path (`cspace plan --trajectory`): corners blended
+    /// (at most `blend` rad from the corner; checked in the plan's edge mode), within
+    /// `max_velocity` (rad/s) and `max_acceleration` (rad/s²), each one number or one per joint
+    /// (default: the scene's, else 1 and 2), sampled every `dt` seconds. Raises `ValueError`
+    /// for a bad argument.
+    #[pyo3(signature = (max_velocity = None, max_acceleration = None, dt = 0.01, blend = cspace_prm::TrajectoryParams::DEFAULT_BLEND))]
+    fn trajectory(
+        &self,
+        py: Python<'_>,
+        max_velocity: Option<&Bound<'_, PyAny>>,
+        max_acceleration: Option<&Bound<'_, PyAny>>,
+        dt: f64,
+        blend: f64,
+    ) -> PyResult<trajectory::Trajectory> {
+        let (scene, edges) = (&self.scene, self.edges);
+        trajectory::of_plan(
+            py,
+            scene,
+            &self.report,
+            edges,
+            max_velocity,
+            max_acceleration,
+            dt,
+            blend,
+        )
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Plan(planner={:?}, waypoints={}, length={:.4})",
@@ -1149,6 +1188,7 @@ fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scene>()?;
     m.add_class::<Checker>()?;
     m.add_class::<Plan>()?;
+    m.add_class::<trajectory::Trajectory>()?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlanError", py.get_type::<PlanError>())?;
     m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;
