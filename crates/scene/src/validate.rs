@@ -88,8 +88,13 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     let speed_limits = (raw_arm.max_velocity.take(), raw_arm.max_acceleration.take());
     let (arm, self_collision) = validate_arm(raw_arm, ctx)?;
     let max_velocity = joint_rates(ctx, "arm.max_velocity", speed_limits.0, arm.dof(), "rad/s")?;
-    let max_acceleration =
-        joint_rates(ctx, "arm.max_acceleration", speed_limits.1, arm.dof(), "rad/s²")?;
+    let max_acceleration = joint_rates(
+        ctx,
+        "arm.max_acceleration",
+        speed_limits.1,
+        arm.dof(),
+        "rad/s²",
+    )?;
     let workspace = validate_workspace(raw.workspace.map(|t| t.0), ctx)?;
     let total: usize = raw
         .obstacles
