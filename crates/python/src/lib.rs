@@ -1072,7 +1072,7 @@ fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
 struct Plan {
     report: PathReport,
     dof: usize,
-    scene: cspace_scene::Scene,
+    scene: Arc<cspace_scene::Scene>,
     edges: EdgeMode,
 }
 
@@ -1141,7 +1141,7 @@ impl Plan {
     /// `max_velocity` (rad/s) and `max_acceleration` (rad/s²), each one number or one per joint
     /// (default: the scene's, else 1 and 2), sampled every `dt` seconds. Raises `ValueError`
     /// for a bad argument.
-    #[pyo3(signature = (max_velocity = None, max_acceleration = None, dt = 0.01, blend = cspace_prm::TrajectoryParams::DEFAULT_BLEND))]
+    #[pyo3(signature = (max_velocity = None, max_acceleration = None, dt = 0.01, blend = 0.1))]
     fn trajectory(
         &self,
         py: Python<'_>,

@@ -23,6 +23,7 @@ from ._cspace import (
     PlanError,
     Scene,
     SceneError,
+    Trajectory,
     __version__,
 )
 
@@ -34,5 +35,6 @@ __all__ = [
     "PlanError",
     "Scene",
     "SceneError",
+    "Trajectory",
     "__version__",
 ]
