@@ -15,7 +15,12 @@
 //! blended path is C¹ (its direction is continuous) and piecewise of constant curvature: lines
 //! and arcs. Angles are treated as plain vectors of ℝⁿ: the path is first unwrapped (each
 //! waypoint the previous one plus the short-way difference; a path that already is continuous
-//! is left exactly as it is).
+//! is left exactly as it is). The trajectory starts exactly at the path's first waypoint and
+//! ends exactly at its last one as unwrapped (for a path whose waypoints were wrapped into
+//! `[0, 2π)`, that is the goal's angles up to whole turns).
+//!
+//! With discrete edges the certificate is the discrete one: the blends' configurations one
+//! discrete step apart (`--resolution`) are collision-free, as the path's edges' are.
 //!
 //! A blend leaves the validated path, so every arc is checked with the validator's own edge
 //! mode ([`MotionValidator::curve_valid`]): with certified edges by the same conservative
