@@ -122,13 +122,13 @@ pub fn params(loaded: &LoadedScene, options: &TrajectoryOptions) -> CliResult<Tr
     Ok(params)
 }
 
-/// The edge mode the planned path was validated in: the roadmap's (a loaded roadmap keeps its
-/// own), the options' for RRT-Connect, and for the grid planner (whose path is cell centres
+/// The edge mode the planned path was validated in: the roadmap's query mode (the one asked
+/// for), the options' for RRT-Connect, and for the grid planner (whose path is cell centres
 /// joined by straight lines, not validated edges) the discrete default, checked but not
 /// certified.
 fn path_edges(planned: &Planned, options: &PlanOptions) -> EdgeMode {
-    match (&planned.roadmap, options.planner) {
-        (Some(r), _) => r.params().edges,
+    match (&planned.roadmap, options.planner()) {
+        (Some(r), _) => r.query_edges(),
         (None, PlannerChoice::Grid) => EdgeMode::discrete(),
         (None, _) => edge_mode(options),
     }

@@ -47,7 +47,10 @@ pub struct GridPlan {
 /// let goal = Goal::Config(vec![3.0, 0.0]);
 /// let plan = plan_grid(&exact, &request, &[0.0, 0.0], &goal, &Termination::never())?;
 /// assert_eq!(plan.path.configs.first().unwrap(), &vec![0.0, 0.0]);
-/// assert_eq!(plan.path.configs.last().unwrap(), &vec![3.0, 0.0]);
+/// // The disc above the base closes the way through π/2: the path turns the other way,
+/// // continuously through 0, and ends at 3 − 2π, the goal's angle one turn down.
+/// let end = plan.path.configs.last().unwrap();
+/// assert!((end[0] - (3.0 - std::f64::consts::TAU)).abs() < 1e-12 && end[1] == 0.0);
 /// assert_eq!(plan.stats.collision_checks, 64 * 64);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -101,7 +104,16 @@ pub fn plan_grid(
     let mut configs = grid_path.configurations;
     configs.insert(0, start.to_vec());
     configs.push(goal.clone());
-    let path = Path::new(&checker.world().arm().joint_space(), configs);
+    // A start or goal at a cell centre would repeat it: no zero-length steps.
+    let space = checker.world().arm().joint_space();
+    if configs.len() > 2 && space.distance(&configs[0], &configs[1]) == 0.0 {
+        configs.remove(1);
+    }
+    let n = configs.len();
+    if n > 2 && space.distance(&configs[n - 2], &configs[n - 1]) == 0.0 {
+        configs.remove(n - 2);
+    }
+    let path = Path::new(&space, configs);
     let stats = Stats {
         samples: map.len(),
         nodes: map.len() - map.colliding_count(),
