@@ -18,7 +18,9 @@
 //!   [`rrt_connect`], and [`plan`] with [`Planning`]'s defaults for a whole run;
 //! - termination: [`Termination`] (deadline, iteration cap, cancel flag), checked inside them;
 //!   the single-query [`rrt_connect`] (OMPL's RRTConnect with its defaults);
-//! - path simplifier: [`shortcut`].
+//! - path simplifier: [`shortcut`];
+//! - time parameterization: [`time_parameterize`] (blended corners, time-optimal under joint
+//!   velocity and acceleration limits, still certified; see [`trajectory`]).
 //!
 //! # Example
 //! ```
@@ -59,6 +61,7 @@ mod smooth;
 mod space;
 mod stats;
 mod termination;
+pub mod trajectory;
 
 pub use error::{End, PlanError};
 pub use grid::{GridPlan, plan_grid};
@@ -83,6 +86,10 @@ pub use smooth::{Smoothing, shortcut};
 pub use space::PlanningSpace;
 pub use stats::Stats;
 pub use termination::{Stop, Termination};
+pub use trajectory::{
+    MAX_TRAJECTORY_SAMPLES, Trajectory, TrajectoryParams, TrajectoryReport, TrajectorySample,
+    time_parameterize, time_parameterize_in,
+};
 
 use cspace_arm::AngleConvention;
 use cspace_collision::Progress;
@@ -346,5 +353,7 @@ impl PathReport {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_trajectory;
 #[cfg(test)]
 mod tests_trust;

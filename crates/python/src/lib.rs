@@ -13,6 +13,7 @@ mod figures;
 mod parallel;
 mod plan;
 mod scene;
+mod trajectory;
 mod validity;
 mod values;
 
@@ -47,6 +48,7 @@ fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<checker::Checker>()?;
     m.add_class::<plan::Plan>()?;
+    m.add_class::<trajectory::Trajectory>()?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlanError", py.get_type::<PlanError>())?;
     m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;

@@ -230,6 +230,13 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         report: PathReport::new(choice.name(), scene.scene.arm.convention(), &path, stats),
         dof: scene.scene.arm.dof(),
         scene: Some(scene.scene.clone()),
+        // The grid planner's path is not validated edge by edge: its blends are checked
+        // discretely, and not certified.
+        edges: if choice == PlannerChoice::Grid {
+            EdgeMode::discrete()
+        } else {
+            edges
+        },
     })
 }
 
@@ -313,8 +320,10 @@ fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
 pub(crate) struct Plan {
     report: PathReport,
     dof: usize,
-    /// The scene planned in (for figures), when known.
+    /// The scene planned in (for figures and trajectories), when known.
     scene: Option<Arc<cspace_scene::Scene>>,
+    /// The edge mode its path was validated in (a trajectory's blends are checked in it).
+    edges: EdgeMode,
 }
 
 #[pymethods]
@@ -377,6 +386,38 @@ impl Plan {
         self.report.configs.len()
     }
 
+    /// The time-optimal motion along this path (`cspace plan --trajectory`): corners blended
+    /// (at most `blend` rad from the corner; checked in the plan's edge mode), within
+    /// `max_velocity` (rad/s) and `max_acceleration` (rad/s²), each one number or one per joint
+    /// (default: the scene's, else 1 and 2), sampled every `dt` seconds. Raises `ValueError`
+    /// for a bad argument, or for a plan read from JSON without its scene.
+    #[pyo3(signature = (max_velocity = None, max_acceleration = None, dt = 0.01, blend = 0.1))]
+    fn trajectory(
+        &self,
+        py: Python<'_>,
+        max_velocity: Option<&Bound<'_, PyAny>>,
+        max_acceleration: Option<&Bound<'_, PyAny>>,
+        dt: f64,
+        blend: f64,
+    ) -> PyResult<crate::trajectory::Trajectory> {
+        let Some(scene) = &self.scene else {
+            return Err(value_error(
+                "trajectory: this plan was read from JSON without its scene: give \
+                 Plan.from_json(text, scene) the scene to check the motion in",
+            ));
+        };
+        crate::trajectory::of_plan(
+            py,
+            scene,
+            &self.report,
+            self.edges,
+            max_velocity,
+            max_acceleration,
+            dt,
+            blend,
+        )
+    }
+
     /// The scene this plan was made in (`None` for a plan read from JSON alone).
     #[getter]
     fn scene(&self) -> Option<Scene> {
@@ -407,6 +448,9 @@ impl Plan {
             report,
             dof,
             scene: scene.map(|s| s.scene.clone()),
+            // What validated the path is not in its JSON: a trajectory of it is checked
+            // discretely (and not certified).
+            edges: EdgeMode::discrete(),
         })
     }
 

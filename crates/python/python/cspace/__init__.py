@@ -35,6 +35,7 @@ from ._cspace import (
     PlanError,
     Scene,
     SceneError,
+    Trajectory,
     __version__,
 )
 
@@ -47,5 +48,6 @@ __all__ = [
     "PlanError",
     "Scene",
     "SceneError",
+    "Trajectory",
     "__version__",
 ]
