@@ -89,6 +89,7 @@ fn describe(world: &World, report: &CollisionReport) -> String {
                 let kind = match &world.obstacles()[o] {
                     Obstacle::Circle(_) => "circle",
                     Obstacle::Polygon(_) => "polygon",
+                    Obstacle::Points(_) => "points",
                 };
                 format!("link {} touches {} ({kind})", c.link + 1, touched(c.with))
             }

@@ -90,7 +90,7 @@ impl Small {
                     length,
                     scale,
                 )),
-                Obstacle::Polygon(_) => None,
+                Obstacle::Polygon(_) | Obstacle::Points(_) => None,
             })
             .collect();
         let pairs: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
@@ -136,7 +136,7 @@ impl Exact {
             .obstacles()
             .iter()
             .map(|o| match o {
-                Obstacle::Circle(_) => None,
+                Obstacle::Circle(_) | Obstacle::Points(_) => None,
                 Obstacle::Polygon(p) => Some(PolygonShape::new(p)),
             })
             .collect();
@@ -154,7 +154,7 @@ impl Exact {
                                 reach2: reach * reach,
                             })
                         }
-                        Obstacle::Polygon(_) => None,
+                        Obstacle::Polygon(_) | Obstacle::Points(_) => None,
                     })
                     .collect::<Option<Box<[FlatDisc]>>>()
             })
@@ -235,11 +235,20 @@ impl Exact {
         self.self_contacts(q, |_, _| true)
     }
 
+    /// The distance from the link to obstacle `obstacle`; for a point set, when it is below
+    /// `best` (else some value `≥ best`: the set's search stops early).
     #[inline]
-    fn obstacle_distance(&self, start: Point2<f64>, end: Point2<f64>, obstacle: usize) -> f64 {
+    fn obstacle_distance(
+        &self,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        obstacle: usize,
+        best: f64,
+    ) -> f64 {
         let radius = self.radius;
         match &self.world.obstacles()[obstacle] {
             Obstacle::Circle(c) => link_distance(start, end, radius, c),
+            Obstacle::Points(p) => p.segment_distance_below(start, end, radius, best),
             Obstacle::Polygon(_) => match &self.polygons[obstacle] {
                 Some(shape) => shape.distance(start, end, radius),
                 None => f64::INFINITY,
@@ -254,8 +263,8 @@ impl Exact {
         let radius = self.radius;
         self.world
             .broad_phase()
-            .nearest_to_segment(start, end, radius, |o, _| {
-                self.obstacle_distance(start, end, o)
+            .nearest_to_segment(start, end, radius, |o, best| {
+                self.obstacle_distance(start, end, o, best)
             })
     }
 
@@ -384,6 +393,7 @@ impl CollisionChecker for Exact {
         let radius = self.radius;
         match &self.world.obstacles()[obstacle] {
             Obstacle::Circle(c) => link_hits(start, end, radius, c),
+            Obstacle::Points(p) => p.segment_hits(start, end, radius),
             Obstacle::Polygon(p) => {
                 // Cull by the bounding circle before asking parry.
                 let (center, r) = p.bounding_circle();

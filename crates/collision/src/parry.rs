@@ -8,7 +8,7 @@ use crate::{
 use glamx::DPose2;
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query;
-use parry2d_f64::shape::{Ball, Capsule, ConvexPolygon, Segment, Shape};
+use parry2d_f64::shape::{Ball, Capsule, Compound, ConvexPolygon, Segment, Shape, SharedShape};
 
 /// A parry convex polygon from counter-clockwise vertices. Collinear vertices are kept (parry's
 /// `from_convex_polyline` would drop them and could drop a whole sliver triangle); the convex
@@ -200,6 +200,9 @@ enum ParryObstacle {
     Ball(Ball, DPose2),
     /// The convex parts of a polygon, in world coordinates.
     Parts(Vec<ConvexPolygon>),
+    /// A point set as a parry compound of balls (its own bounding-volume hierarchy); `None`
+    /// for an empty set.
+    Balls(Option<Compound>),
 }
 
 /// The parry back end: the oracle.
@@ -251,6 +254,15 @@ impl Parry {
                         .filter_map(|v| convex_part(v))
                         .collect(),
                 ),
+                Obstacle::Points(p) => ParryObstacle::Balls((!p.is_empty()).then(|| {
+                    let ball = SharedShape::ball(p.radius());
+                    Compound::new(
+                        p.points()
+                            .iter()
+                            .map(|&c| (translation(c), ball.clone()))
+                            .collect(),
+                    )
+                })),
             })
             .collect();
         Self { world, shapes }
@@ -266,6 +278,9 @@ impl Parry {
         match &self.shapes[obstacle] {
             ParryObstacle::Ball(ball, pose) => touch(&id, link.shape(), pose, ball),
             ParryObstacle::Parts(parts) => parts.iter().any(|p| touch(&id, link.shape(), &id, p)),
+            ParryObstacle::Balls(balls) => balls
+                .as_ref()
+                .is_some_and(|b| touch(&id, link.shape(), &id, b)),
         }
     }
 
@@ -277,6 +292,9 @@ impl Parry {
                 .iter()
                 .map(|p| link.polytope_distance(&id, p, 0.0))
                 .fold(f64::INFINITY, f64::min),
+            ParryObstacle::Balls(balls) => balls
+                .as_ref()
+                .map_or(f64::INFINITY, |b| separation(&id, link.shape(), &id, b)),
         }
     }
 

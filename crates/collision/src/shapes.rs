@@ -37,6 +37,20 @@ pub enum ShapeError {
         /// The offending radius.
         radius: f64,
     },
+    /// A point radius that is not a finite number of at least zero.
+    #[error("point radius {radius} is not allowed: it must be a finite number >= 0")]
+    BadPointRadius {
+        /// The offending radius.
+        radius: f64,
+    },
+    /// More points than a point set may hold.
+    #[error("{count} points is more than the {max} a point set may hold")]
+    TooManyPoints {
+        /// How many were given.
+        count: usize,
+        /// The most allowed.
+        max: usize,
+    },
     /// Fewer than 3 vertices.
     #[error("a polygon needs at least 3 vertices, got {count}")]
     TooFewVertices {

@@ -63,6 +63,8 @@ enum TreeObstacle {
         radius: f64,
         shape: PolygonShape,
     },
+    /// A point set: its own tree answers each circle test.
+    Points(crate::PointCloud),
 }
 
 /// The circle-tree back end: a hierarchy of bounding circles over every link, written by hand.
@@ -202,6 +204,7 @@ impl CircleTree {
                         shape: PolygonShape::new(p),
                     }
                 }
+                Obstacle::Points(p) => TreeObstacle::Points(p.clone()),
             })
             .collect::<Vec<_>>();
         let radius = world.arm().link_radius();
@@ -217,7 +220,7 @@ impl CircleTree {
                             let s = radius + rho + Self::SLACK;
                             Some((*center, s * s))
                         }
-                        TreeObstacle::Polygon { .. } => None,
+                        TreeObstacle::Polygon { .. } | TreeObstacle::Points(_) => None,
                     })
                     .collect::<Option<Box<[_]>>>()
             })
@@ -376,6 +379,7 @@ impl CircleTree {
                 radius,
                 shape,
             } => polygon_touch(c, h, h2, r + Self::SLACK, *center, *radius, shape) != Touch::Miss,
+            TreeObstacle::Points(p) => p.circle_touch(c, h2, r + Self::SLACK) != 0,
         }
     }
 
@@ -399,6 +403,13 @@ impl CircleTree {
                 descend(a, v, self.leaf, |c, k| {
                     let h = length * HALF[k];
                     polygon_touch(c, h, h * h, s, center, radius, shape)
+                })
+            }
+            TreeObstacle::Points(p) => {
+                let s = r + Self::SLACK;
+                descend(a, v, self.leaf, |c, k| {
+                    let h2 = l2 * (HALF[k] * HALF[k]);
+                    [Touch::Miss, Touch::Maybe, Touch::Certain][usize::from(p.circle_touch(c, h2, s))]
                 })
             }
         }

@@ -1,17 +1,21 @@
 //! The arm and its obstacles together.
 
-use crate::{BroadPhase, Circle, Polygon};
+use crate::{BroadPhase, Circle, PointCloud, Polygon};
 use cspace_arm::{ArmError, PlanarArm};
 use nalgebra::{Point2, Vector2};
 use std::sync::Arc;
 
-/// An obstacle: a closed disc or a solid simple polygon.
+/// An obstacle: a closed disc, a solid simple polygon, or a set of points (a laser scan, a
+/// point cloud) each a closed disc of one radius.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Obstacle {
     /// A closed disc.
     Circle(Circle),
     /// A solid simple polygon.
     Polygon(Polygon),
+    /// Points, each a closed disc of the cloud's radius (which may be 0): one obstacle
+    /// however many points (a contact names the cloud, not the point).
+    Points(PointCloud),
 }
 
 impl Obstacle {
@@ -20,6 +24,7 @@ impl Obstacle {
         match self {
             Obstacle::Circle(c) => (c.center, c.radius),
             Obstacle::Polygon(p) => p.bounding_circle(),
+            Obstacle::Points(p) => p.bounding_circle(),
         }
     }
 
@@ -35,6 +40,7 @@ impl Obstacle {
                 v.iter()
                     .fold((v[0], v[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)))
             }
+            Obstacle::Points(p) => p.bounding_box(),
         }
     }
 }
@@ -92,7 +98,8 @@ impl World {
     }
 
     /// The same world without the obstacles no configuration can touch: those whose bounding
-    /// circle lies beyond the arm's reach from its base (plus the link radius). Every
+    /// circle lies beyond the arm's reach from its base (plus the link radius), and of a point
+    /// set the points beyond that reach (an empty set is dropped). Every
     /// collides/free answer is unchanged; obstacle indices in contacts are not (they refer to
     /// the kept obstacles), so use it for maps and planning, not for reports.
     ///
@@ -118,7 +125,13 @@ impl World {
                 let (c, r) = o.bounding_circle();
                 (c - base).norm() - r <= reach
             })
-            .cloned()
+            .filter_map(|o| match o {
+                Obstacle::Points(p) => {
+                    let near = p.within(base, reach);
+                    (!near.is_empty()).then_some(Obstacle::Points(near))
+                }
+                other => Some(other.clone()),
+            })
             .collect();
         World::new(self.arm.clone(), obstacles).with_self_collision(self.self_collision)
     }

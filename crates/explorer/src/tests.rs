@@ -23,6 +23,7 @@ fn empty_scene(links: Vec<f64>) -> Scene {
         arm,
         obstacles: Vec::new(),
         occupancy: Vec::new(),
+        clouds: Vec::new(),
         self_collision: false,
         workspace: Workspace::default(),
         query: None,

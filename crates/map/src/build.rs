@@ -713,10 +713,40 @@ impl<'a> RowContext<'a> {
                         })
                     }
                 }
+                Obstacle::Points(_) => {
+                    // A point set is thousands of discs: rather than one arc each, the cells
+                    // not yet blocked ask the checker's exact link query (the set's tree).
+                    self.mark_cells(checker, point, len, offset, o, words);
+                    false
+                }
             };
             if full {
                 set_range(words, 0, n - 1);
                 return;
+            }
+        }
+    }
+
+    /// Sets the cells not yet set whose last link, turning about `pivot` with direction
+    /// `offset + θ`, touches obstacle `o` by the checker's own test.
+    fn mark_cells(
+        &self,
+        checker: &dyn CollisionChecker,
+        pivot: Point2<f64>,
+        len: f64,
+        offset: f64,
+        o: usize,
+        words: &mut [u64],
+    ) {
+        let (so, co) = cspace_arm::sin_cos(offset);
+        for (k, (&ct, &st)) in self.cos.iter().zip(&self.sin).enumerate() {
+            if words[k / 64] & (1 << (k % 64)) != 0 {
+                continue;
+            }
+            let (c, s) = (co * ct - so * st, so * ct + co * st);
+            let end = Point2::new(pivot.x + c * len, pivot.y + s * len);
+            if checker.link_hits(pivot, end, o) {
+                words[k / 64] |= 1 << (k % 64);
             }
         }
     }

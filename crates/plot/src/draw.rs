@@ -197,6 +197,47 @@ pub(crate) fn fill_obstacles<DB: DrawingBackend>(
                     fill_clipped(plot, &view, &pts, color.filled())?;
                 }
             }
+            Obstacle::Points(p) => fill_points(plot, &view, p, color.filled())?,
+        }
+    }
+    Ok(())
+}
+
+/// Draws a point set: each point its disc, or a dot of about 1.5 pixels where the disc is
+/// smaller than that (a radius-0 point is still seen). Points outside the view are skipped.
+fn fill_points<DB, X, Y>(
+    plot: &DrawingArea<DB, Cartesian2d<X, Y>>,
+    view: &View,
+    cloud: &cspace_collision::PointCloud,
+    style: ShapeStyle,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let r = cloud.radius();
+    let dot = 0.75 * view.pixel;
+    let grow = r.max(dot);
+    let rect = &view.rect;
+    for p in cloud.points() {
+        if p.x + grow < rect.x0.min(rect.x1)
+            || p.x - grow > rect.x0.max(rect.x1)
+            || p.y + grow < rect.y0.min(rect.y1)
+            || p.y - grow > rect.y0.max(rect.y1)
+        {
+            continue;
+        }
+        if r > 2.0 * dot {
+            fill_disc(plot, view, *p, r, style)?;
+        } else {
+            let sq = [
+                (p.x - dot, p.y - dot),
+                (p.x + dot, p.y - dot),
+                (p.x + dot, p.y + dot),
+                (p.x - dot, p.y + dot),
+            ];
+            fill_clipped(plot, view, &sq, style)?;
         }
     }
     Ok(())
@@ -223,6 +264,7 @@ pub(crate) fn outline_obstacles<DB: DrawingBackend>(
                 }
                 stroke_clipped(plot, &view, &pts, style)?;
             }
+            Obstacle::Points(p) => fill_points(plot, &view, p, color.filled())?,
         }
     }
     Ok(())

@@ -121,6 +121,14 @@ pub fn obstacle_label_point(o: &Obstacle) -> Point2<f64> {
                 .fold(nalgebra::Vector2::zeros(), |s, v| s + v.coords);
             Point2::from(s / n)
         }
+        Obstacle::Points(p) => {
+            let n = p.len().max(1) as f64;
+            let s = p
+                .points()
+                .iter()
+                .fold(nalgebra::Vector2::zeros(), |s, v| s + v.coords);
+            Point2::from(s / n)
+        }
     }
 }
 

@@ -668,7 +668,7 @@ impl Culling {
             .iter()
             .filter_map(|o| match o {
                 Obstacle::Circle(c) => Some(*c),
-                Obstacle::Polygon(_) => None,
+                Obstacle::Polygon(_) | Obstacle::Points(_) => None,
             })
             .collect();
         let circles_only = world

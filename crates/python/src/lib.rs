@@ -25,6 +25,8 @@ use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+mod points;
+
 create_exception!(
     cspace,
     SceneError,
@@ -294,6 +296,14 @@ impl Scene {
         cspace_scene::Scene::from_json_str(text, origin)
             .map(Self::wrap)
             .map_err(scene_err)
+    }
+
+    /// The same scene with one more obstacle: `points`, an `(N, 2)` array of x, y in metres
+    /// (float32 or float64), each point a closed disc of `radius` metres (0 allowed), as a
+    /// laser scan or a point cloud gives them. Returns a new scene; raises `ValueError` for a
+    /// wrong shape, a NaN or infinite coordinate (naming its row) or a bad radius.
+    fn with_points(&self, py: Python<'_>, points: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        points::with_points(py, &self.scene, points, radius).map(Self::wrap)
     }
 
     /// The scene's name.

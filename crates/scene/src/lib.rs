@@ -82,12 +82,17 @@
 //! # Ok::<(), cspace_scene::SceneError>(())
 //! ```
 
+mod cloud;
 mod error;
 mod occupancy;
 mod raw;
 mod validate;
 mod write;
 
+pub use cloud::{
+    LaserScan, MAX_POINTS, MAX_POINTS_FILE_BYTES, MAX_SCAN_YAML_BYTES, load_points, load_scan,
+    parse_csv, parse_npy, parse_scan,
+};
 pub use error::{ErrorKind, Location, SceneError};
 pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
@@ -184,12 +189,48 @@ pub struct Scene {
     pub obstacles: Vec<Obstacle>,
     /// The occupancy maps among the obstacles: which file, how read, which obstacles.
     pub occupancy: Vec<OccupancyObstacles>,
+    /// The point sets among the obstacles (scans, point files, inline points): where each
+    /// came from and which obstacle it is.
+    pub clouds: Vec<CloudObstacles>,
     /// Whether non-adjacent links may collide with each other.
     pub self_collision: bool,
     /// The plotting frame.
     pub workspace: Workspace,
     /// The query, if the file has one.
     pub query: Option<Query>,
+}
+
+/// The point-set obstacle a `scan = "scan.yaml"` or `points = ...` entry gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CloudObstacles {
+    /// Where the points came from; [`Scene::to_toml`] writes the reference back while the
+    /// obstacle still holds these points.
+    pub source: CloudSource,
+    /// The index of the obstacle in [`Scene::obstacles`].
+    pub obstacle: usize,
+    /// The index of the `[[obstacles]]` entry in the file.
+    pub entry: usize,
+    /// The points as read (shared with the obstacle).
+    pub cloud: cspace_collision::PointCloud,
+}
+
+/// Where a point set came from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CloudSource {
+    /// A laser scan file seen from a sensor pose.
+    Scan {
+        /// The file as the scene wrote it (relative to the scene file, or absolute).
+        reference: String,
+        /// The sensor's pose `[x, y, yaw]`.
+        pose: [f64; 3],
+    },
+    /// A point file (`.npy` or `.csv`).
+    File {
+        /// The file as the scene wrote it.
+        reference: String,
+    },
+    /// Points written in the scene file itself (`points = [[x, y], ...]`), or added in code.
+    Inline,
 }
 
 /// The obstacles an `occupancy = "map.yaml"` entry gave.

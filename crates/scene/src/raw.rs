@@ -93,8 +93,9 @@ pub(crate) struct RawWorkspace {
     pub max: Option<Vec<f64>>,
 }
 
-/// One `[[obstacles]]` entry: exactly one of `circle`, `polygon` and `occupancy` (with
-/// `unknown` beside an `occupancy` only).
+/// One `[[obstacles]]` entry: exactly one of `circle`, `polygon`, `occupancy`, `scan` and
+/// `points` (with `unknown` beside an `occupancy` only, `pose` beside a `scan` only, and
+/// `point_radius` beside `scan` or `points`).
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
@@ -102,6 +103,18 @@ pub(crate) struct RawObstacle {
     pub polygon: Option<Vec<Vec<f64>>>,
     pub occupancy: Option<String>,
     pub unknown: Option<String>,
+    pub scan: Option<String>,
+    pub pose: Option<Vec<f64>>,
+    pub points: Option<RawPoints>,
+    pub point_radius: Option<f64>,
+}
+
+/// `points = "cloud.npy"` (a file) or `points = [[x, y], ...]` (inline).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum RawPoints {
+    File(String),
+    Inline(Vec<Vec<f64>>),
 }
 
 /// `circle = { center, radius }`.

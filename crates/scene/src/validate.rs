@@ -1,13 +1,14 @@
 //! From the raw serde structs to a typed, validated [`Scene`].
 
 use crate::occupancy::{self, OccupancyMap};
-use crate::raw::{RawArm, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
+use crate::raw::{RawArm, RawObstacle, RawPoints, RawQuery, RawScene, RawWorkspace, Table};
 use crate::{
-    Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES, MAX_TOTAL_POLYGON_VERTICES, OccupancyObstacles,
+    CloudObstacles, CloudSource, Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES,
+    MAX_TOTAL_POLYGON_VERTICES, OccupancyObstacles,
     Query, Scene, SceneError, Workspace,
 };
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
-use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};
+use cspace_collision::{Circle, Obstacle, PointCloud, Polygon, ShapeError};
 use nalgebra::Point2;
 
 /// Validation context: the file name, for every error.
@@ -102,7 +103,20 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     }
     let mut obstacles = Vec::with_capacity(raw.obstacles.len());
     let mut occupancy = Vec::new();
+    let mut clouds = Vec::new();
+    let mut total_points = 0usize;
     for (i, o) in raw.obstacles.iter().enumerate() {
+        if o.0.scan.is_some() || o.0.points.is_some() {
+            let (cloud, source) = validate_cloud(i, &o.0, ctx, &mut total_points)?;
+            clouds.push(CloudObstacles {
+                source,
+                obstacle: obstacles.len(),
+                entry: i,
+                cloud: cloud.clone(),
+            });
+            obstacles.push(Obstacle::Points(cloud));
+            continue;
+        }
         match &o.0.occupancy {
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
                 let grid = validate_occupancy(i, reference, o.0.unknown.as_deref(), ctx)?;
@@ -147,6 +161,7 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
         arm,
         obstacles,
         occupancy,
+        clouds,
         self_collision,
         workspace,
         query,
@@ -199,6 +214,159 @@ fn validate_occupancy(
     let map = occupancy::load_map(&yaml)?;
     let obstacles = occupancy::obstacles(&map, unknown_free, ctx.file, &field)?;
     Ok(((map, unknown_free), obstacles))
+}
+
+/// A `scan = "scan.yaml"` or `points = ...` entry: its point set and where it came from.
+/// `total` counts the scene's points so far.
+fn validate_cloud(
+    i: usize,
+    raw: &RawObstacle,
+    ctx: &Ctx<'_>,
+    total: &mut usize,
+) -> Result<(PointCloud, CloudSource), SceneError> {
+    let field = format!("obstacles[{i}]");
+    let kind = if raw.scan.is_some() { "scan" } else { "points" };
+    if raw.circle.is_some() || raw.polygon.is_some() || raw.occupancy.is_some() {
+        return Err(ctx.err(
+            &field,
+            format!("gives `{kind}` beside `circle`, `polygon` or `occupancy`: each obstacle is exactly one of circle, polygon, occupancy, scan and points"),
+        ));
+    }
+    if raw.scan.is_some() && raw.points.is_some() {
+        return Err(ctx.err(
+            &field,
+            "gives both `scan` and `points`: each obstacle is exactly one of them",
+        ));
+    }
+    if raw.unknown.is_some() {
+        return Err(ctx.err(
+            format!("{field}.unknown"),
+            "goes with `occupancy = \"map.yaml\"` only: it says how an occupancy map's unknown cells count",
+        ));
+    }
+    if raw.scan.is_none() && raw.pose.is_some() {
+        return Err(ctx.err(
+            format!("{field}.pose"),
+            "goes with `scan = \"scan.yaml\"` only: it places the sensor; a point file's points are already in scene coordinates",
+        ));
+    }
+    let radius = match raw.point_radius {
+        Some(r) => ctx.length(&format!("{field}.point_radius"), r, "point radius", true)?,
+        None => {
+            return Err(ctx.err(
+                format!("{field}.point_radius"),
+                format!("missing: a `{kind}` entry needs `point_radius = r`, the radius in metres of the disc each point stands for (the sensor's noise or a safety distance; 0 allowed)"),
+            ));
+        }
+    };
+    let scene = std::path::Path::new(ctx.file);
+    let file_field = format!("{field}.{kind}");
+    let resolved = |reference: &str| {
+        if reference.trim().is_empty() {
+            return Err(ctx.err(
+                &file_field,
+                format!("is empty: give the {kind} file, relative to this scene file"),
+            ));
+        }
+        let path = occupancy::resolve(scene, reference);
+        if !path.is_file() {
+            return Err(ctx.err(
+                &file_field,
+                format!(
+                    "the file {} (`{reference}`, relative to this scene file) cannot be read: {}",
+                    path.display(),
+                    match std::fs::metadata(&path) {
+                        Ok(_) => "it is not a file".to_owned(),
+                        Err(e) => e.to_string(),
+                    }
+                ),
+            ));
+        }
+        Ok(path)
+    };
+    let (points, source) = match (&raw.scan, &raw.points) {
+        (Some(reference), _) => {
+            let pfield = format!("{field}.pose");
+            let pose = match &raw.pose {
+                Some(p) if p.len() == 3 => {
+                    ctx.coordinate(&pfield, p[0])?;
+                    ctx.coordinate(&pfield, p[1])?;
+                    if !p[2].is_finite() {
+                        return Err(ctx.err(&pfield, format!("yaw {:?} is not allowed: a finite angle in radians", p[2])));
+                    }
+                    [p[0], p[1], p[2]]
+                }
+                Some(p) => {
+                    return Err(ctx.err(
+                        &pfield,
+                        format!("{} is not a pose: expected 3 numbers [x, y, yaw] (metres, metres, radians), got {}", fmt_list(p), p.len()),
+                    ));
+                }
+                None => {
+                    return Err(ctx.err(
+                        &pfield,
+                        "missing: a scan needs the sensor's pose in the scene, `pose = [x, y, yaw]`",
+                    ));
+                }
+            };
+            let path = resolved(reference)?;
+            let scan = crate::cloud::load_scan(&path)?;
+            let points = scan.points(pose);
+            if let Some(p) = points
+                .iter()
+                .find(|p| p.x.abs() > MAX_COORDINATE || p.y.abs() > MAX_COORDINATE)
+            {
+                return Err(ctx.err(
+                    &file_field,
+                    format!("the scan {} seen from {} puts a point at [{:?}, {:?}], beyond ±{MAX_COORDINATE:e} m", path.display(), fmt_list(&pose), p.x, p.y),
+                ));
+            }
+            (
+                points,
+                CloudSource::Scan {
+                    reference: reference.clone(),
+                    pose,
+                },
+            )
+        }
+        (None, Some(RawPoints::File(reference))) => {
+            let path = resolved(reference)?;
+            (
+                crate::cloud::load_points(&path)?,
+                CloudSource::File {
+                    reference: reference.clone(),
+                },
+            )
+        }
+        (None, Some(RawPoints::Inline(list))) => {
+            if list.len() > crate::MAX_POINTS {
+                return Err(ctx.err(&file_field, format!("{} points is more than the {} a scene may hold", list.len(), crate::MAX_POINTS)));
+            }
+            let points = list
+                .iter()
+                .enumerate()
+                .map(|(k, v)| ctx.point(&format!("{file_field}[{k}]"), v))
+                .collect::<Result<Vec<_>, _>>()?;
+            (points, CloudSource::Inline)
+        }
+        (None, None) => {
+            return Err(ctx.err(&field, "gives neither `scan` nor `points`"));
+        }
+    };
+    *total += points.len();
+    if *total > crate::MAX_POINTS {
+        return Err(ctx.err(
+            &file_field,
+            format!(
+                "with these {} points the scene would hold {} points, more than the {} allowed (MAX_POINTS)",
+                points.len(),
+                *total,
+                crate::MAX_POINTS
+            ),
+        ));
+    }
+    let cloud = PointCloud::new(points, radius).map_err(|e| ctx.err(&file_field, e.to_string()))?;
+    Ok((cloud, source))
 }
 
 /// The file stem of `origin`, or `"scene"`.
@@ -355,6 +523,18 @@ fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obsta
             "goes with `occupancy = \"map.yaml\"` only: it says how an occupancy map's unknown cells count",
         ));
     }
+    if raw.pose.is_some() {
+        return Err(ctx.err(
+            format!("{field}.pose"),
+            "goes with `scan = \"scan.yaml\"` only: it places the sensor",
+        ));
+    }
+    if raw.point_radius.is_some() {
+        return Err(ctx.err(
+            format!("{field}.point_radius"),
+            "goes with `scan` or `points` only: it is the radius of each point's disc",
+        ));
+    }
     match (&raw.circle, &raw.polygon) {
         (Some(_), Some(_)) => Err(ctx.err(
             &field,
@@ -362,7 +542,7 @@ fn validate_obstacle(i: usize, raw: &RawObstacle, ctx: &Ctx<'_>) -> Result<Obsta
         )),
         (None, None) => Err(ctx.err(
             &field,
-            "is empty: give `circle = { center = [x, y], radius = r }`, `polygon = [[x, y], ...]` or `occupancy = \"map.yaml\"`",
+            "is empty: give `circle = { center = [x, y], radius = r }`, `polygon = [[x, y], ...]`, `occupancy = \"map.yaml\"`, `scan = \"scan.yaml\"` or `points = \"cloud.npy\"`",
         )),
         (Some(Table(c)), None) => {
             let center = match &c.center {

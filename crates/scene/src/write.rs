@@ -1,6 +1,6 @@
 //! Writing a scene back: TOML text and the geometry fingerprint.
 
-use crate::{Goal, Scene};
+use crate::{CloudSource, Goal, Scene};
 use cspace_arm::AngleConvention;
 use cspace_collision::Obstacle;
 use sha2::{Digest, Sha256};
@@ -92,6 +92,29 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
                 let vs: Vec<String> = p.vertices().iter().map(point).collect();
                 let _ = writeln!(s, "polygon = [{}]", vs.join(", "));
             }
+            Obstacle::Points(p) => {
+                // The file reference while the obstacle still holds the points read from it.
+                let source = scene
+                    .clouds
+                    .iter()
+                    .find(|c| c.cloud == *p)
+                    .map(|c| &c.source);
+                match source {
+                    Some(CloudSource::Scan { reference, pose }) => {
+                        let _ = writeln!(s, "scan = {}", toml::Value::String(reference.clone()));
+                        let _ = writeln!(s, "pose = {}", list(pose.iter().copied()));
+                    }
+                    Some(CloudSource::File { reference }) => {
+                        let _ =
+                            writeln!(s, "points = {}", toml::Value::String(reference.clone()));
+                    }
+                    Some(CloudSource::Inline) | None => {
+                        let vs: Vec<String> = p.points().iter().map(point).collect();
+                        let _ = writeln!(s, "points = [{}]", vs.join(", "));
+                    }
+                }
+                let _ = writeln!(s, "point_radius = {}", num(p.radius()));
+            }
         }
     }
     if let Some(q) = &scene.query {
@@ -138,6 +161,15 @@ fn put_obstacle(h: &mut Sha256, o: &Obstacle) {
             h.update(b"P");
             h.update((p.vertices().len() as u64).to_le_bytes());
             for v in p.vertices() {
+                put(h, v.x);
+                put(h, v.y);
+            }
+        }
+        Obstacle::Points(p) => {
+            h.update(b"S");
+            put(h, p.radius());
+            h.update((p.len() as u64).to_le_bytes());
+            for v in p.points() {
                 put(h, v.x);
                 put(h, v.y);
             }

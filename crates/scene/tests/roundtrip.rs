@@ -68,6 +68,7 @@ prop_compose! {
             arm,
             obstacles,
             occupancy: Vec::new(),
+            clouds: Vec::new(),
             self_collision,
             workspace: Workspace { min: Point2::new(-1.5, -0.25), max: Point2::new(1.0, 3.0) },
             query: Some(Query { start: angles[..n].to_vec(), goal }),

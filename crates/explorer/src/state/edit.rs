@@ -88,6 +88,8 @@ pub fn round_obstacle(o: Obstacle) -> Obstacle {
             Polygon::new(p.vertices().iter().map(|v| round_point(*v)).collect())
                 .map(Obstacle::Polygon)
         }
+        // A sensor's points stay as measured.
+        Obstacle::Points(_) => return o,
     };
     match rounded {
         Ok(r) if !matches!(&r, Obstacle::Circle(c) if c.radius <= 0.0) => r,
@@ -181,6 +183,8 @@ impl SceneEditor {
         self.scene.obstacles.iter().rposition(|o| match o {
             Obstacle::Circle(c) => (p - c.center).norm() <= c.radius + tol,
             Obstacle::Polygon(poly) => poly.contains(p),
+            // A scan is read from its file, not edited: clicks go through it.
+            Obstacle::Points(_) => false,
         })
     }
 
@@ -313,6 +317,7 @@ impl SceneEditor {
             Obstacle::Circle(c) => Circle::new(c.center + delta, c.radius).map(Obstacle::Circle),
             Obstacle::Polygon(p) => Polygon::new(p.vertices().iter().map(|v| v + delta).collect())
                 .map(Obstacle::Polygon),
+            Obstacle::Points(_) => return,
         };
         let Ok(moved) = moved else {
             return;
@@ -344,6 +349,7 @@ impl SceneEditor {
                 Polygon::new(p.vertices().iter().map(|v| c + (v - c) * factor).collect())
                     .map(Obstacle::Polygon)
             }
+            Obstacle::Points(_) => return,
         };
         if let Ok(r) = resized {
             self.snapshot();
@@ -443,7 +449,7 @@ impl SceneEditor {
                     ((p - c.center).norm() - c.radius).abs() <= self.pick_radius * 0.6
                         && (p - c.center).norm() > self.pick_radius
                 }
-                Obstacle::Polygon(_) => false,
+                Obstacle::Polygon(_) | Obstacle::Points(_) => false,
             }
             .then_some(DragTarget::Rim(i))
             .or_else(|| match self.scene.obstacles.get(i)? {
@@ -452,7 +458,7 @@ impl SceneEditor {
                     .iter()
                     .position(|v| (p - v).norm() <= self.pick_radius)
                     .map(|k| DragTarget::Vertex(i, k)),
-                Obstacle::Circle(_) => None,
+                Obstacle::Circle(_) | Obstacle::Points(_) => None,
             })
         });
         self.drag = if (p - end_effector).norm() <= self.pick_radius {

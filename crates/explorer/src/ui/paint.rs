@@ -184,6 +184,18 @@ pub fn paint_obstacle(
             }
             painter.add(Shape::line(pts, stroke));
         }
+        Obstacle::Points(p) => {
+            // Each point its disc, at least a dot: a scan is seen whatever its point radius.
+            let r = ((p.radius() * view.scale()) as f32).max(1.5);
+            let color = fill.unwrap_or(stroke.color);
+            let clip = painter.clip_rect().expand(r);
+            for &q in p.points() {
+                let c = view.to_screen(q);
+                if clip.contains(c) {
+                    painter.circle_filled(c, r, color);
+                }
+            }
+        }
     }
 }
 

@@ -91,6 +91,14 @@ fn tool_section(st: &mut Explorer, ui: &mut egui::Ui) {
                     st.set_radius(i, r);
                 }
             }
+            Some((i, Obstacle::Points(p))) => {
+                ui.label(format!(
+                    "point set {}: {} points of radius {:.4} m (read from its file; not editable)",
+                    i + 1,
+                    p.len(),
+                    p.radius()
+                ));
+            }
             Some((i, Obstacle::Polygon(_))) => {
                 ui.label(format!("polygon {}: size", i + 1));
                 if ui.button("-10%").clicked() {

@@ -33,6 +33,9 @@ class Scene:
     def from_toml(text: str, origin: str = "<string>") -> Scene: ...
     @staticmethod
     def from_json(text: str, origin: str = "<string>") -> Scene: ...
+    def with_points(self, points: npt.ArrayLike, radius: float) -> Scene:
+        """A new scene with one more obstacle: an (N, 2) array of points, each a disc of
+        ``radius`` metres (0 allowed), as a laser scan or a point cloud gives them."""
     @property
     def name(self) -> str: ...
     @property
