@@ -737,7 +737,11 @@ mod tests {
                 assert_eq!(tree.collides(&q), t.collides());
                 hits += usize::from(e.collides());
             }
-            assert!(hits > 300 && hits < 2700, "{hits} of 3000 collide");
+            // Radius-0 points on a segment arm are touched only by exact alignment (the disc
+            // at 0.2, 0.75 is): walls of them let most links through.
+            if radius + link_radius > 0.0 {
+                assert!(hits > 300 && hits < 2700, "{hits} of 3000 collide");
+            }
             // Out of reach points are dropped by `within_reach`, verdicts unchanged.
             let near = World::new(arm.clone(), world.obstacles().to_vec()).within_reach();
             let near = Exact::new(near);

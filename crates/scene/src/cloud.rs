@@ -210,9 +210,15 @@ pub fn parse_scan(text: &str, name: &str) -> Result<LaserScan, SceneError> {
         ),
         kind: ErrorKind::Syntax,
     };
+    // The two long arrays by hand when they are laid out as the echo prints them (a YAML
+    // parser spends ~2 µs on each item); anything else goes to the YAML parser whole.
+    let (text, fast_ranges) = match split_arrays(text) {
+        Some((rest, ranges)) => (std::borrow::Cow::Owned(rest), ranges),
+        None => (std::borrow::Cow::Borrowed(text), None),
+    };
     // The echo ends the message with `---`, which YAML reads as a second (empty) document.
     let mut raw = None;
-    for doc in serde_yaml_ng::Deserializer::from_str(text) {
+    for doc in serde_yaml_ng::Deserializer::from_str(&text) {
         let value: Option<RawScan> = Option::deserialize(doc).map_err(syntax)?;
         if let Some(v) = value {
             if raw.is_some() {
@@ -249,9 +255,11 @@ pub fn parse_scan(text: &str, name: &str) -> Result<LaserScan, SceneError> {
     let angle_increment = need("angle_increment", raw.angle_increment)?;
     let range_min = need("range_min", raw.range_min)?;
     let range_max = need("range_max", raw.range_max)?;
-    let ranges = raw
-        .ranges
-        .ok_or_else(|| err("ranges", "missing: a LaserScan has it".to_owned()))?;
+    let ranges: Vec<f64> = match (raw.ranges, fast_ranges) {
+        (Some(r), _) => r.into_iter().map(|r| r.0).collect(),
+        (None, Some(r)) => r,
+        (None, None) => return Err(err("ranges", "missing: a LaserScan has it".to_owned())),
+    };
     if angle_min.abs() > 8.0 * std::f64::consts::PI || angle_max.abs() > 8.0 * std::f64::consts::PI
     {
         return Err(err(
@@ -293,8 +301,78 @@ pub fn parse_scan(text: &str, name: &str) -> Result<LaserScan, SceneError> {
         angle_increment,
         range_min,
         range_max,
-        ranges: ranges.into_iter().map(|r| r.0).collect(),
+        ranges,
     })
+}
+
+/// One array item as the echo prints it: a number, `inf` / `.inf` / `-inf` / `nan` (any case);
+/// `None` for anything else (quoted, a comment, a tag), left to the YAML parser.
+fn fast_item(item: &str) -> Option<f64> {
+    let t = item.trim();
+    let (neg, body) = match t.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, t.strip_prefix('+').unwrap_or(t)),
+    };
+    if let Some(special) = body.strip_prefix('.') {
+        return match special.to_ascii_lowercase().as_str() {
+            "inf" => Some(if neg { f64::NEG_INFINITY } else { f64::INFINITY }),
+            "nan" => Some(f64::NAN),
+            // `.5` is a number too.
+            _ => t.parse().ok(),
+        };
+    }
+    if !body.starts_with(|c: char| c.is_ascii_digit() || c == 'i' || c == 'I' || c == 'n' || c == 'N') {
+        return None;
+    }
+    t.parse().ok()
+}
+
+/// The text without its top-level `ranges:` and `intensities:` arrays, and the ranges, when
+/// both arrays are laid out as `ros2 topic echo` (block: `- v` lines) or `rostopic echo`
+/// (flow on one line: `[a, b]`) prints them and every item is a plain number or inf / nan.
+/// `None` when anything differs: the YAML parser then reads the whole text.
+fn split_arrays(text: &str) -> Option<(String, Option<Vec<f64>>)> {
+    let mut rest = String::with_capacity(1024);
+    let mut ranges = None;
+    let mut lines = text.lines().peekable();
+    while let Some(line) = lines.next() {
+        let key = ["ranges", "intensities"]
+            .into_iter()
+            .find(|k| line.strip_prefix(k).is_some_and(|r| r.starts_with(':')));
+        let Some(key) = key else {
+            rest.push_str(line);
+            rest.push('\n');
+            continue;
+        };
+        let value = line[key.len() + 1..].trim();
+        let mut items = Vec::new();
+        if value.is_empty() {
+            while let Some(next) = lines.peek() {
+                let t = next.trim_start();
+                let Some(item) = t.strip_prefix("- ").or_else(|| (t == "-").then_some("")) else {
+                    break;
+                };
+                if key == "ranges" {
+                    items.push(fast_item(item)?);
+                }
+                lines.next();
+            }
+        } else {
+            let inner = value.strip_prefix('[')?.strip_suffix(']')?;
+            if key == "ranges" {
+                for item in inner.split(',').filter(|s| !s.trim().is_empty()) {
+                    items.push(fast_item(item)?);
+                }
+            }
+        }
+        if key == "ranges" {
+            if ranges.is_some() {
+                return None;
+            }
+            ranges = Some(items);
+        }
+    }
+    Some((rest, ranges))
 }
 
 /// Reads a point file: `.npy` or `.csv` by its extension (any case). Errors name the file and
@@ -435,7 +513,7 @@ pub fn parse_npy(bytes: &[u8], name: &str) -> Result<Vec<Point2<f64>>, SceneErro
         .map_err(|_| bad("the header is not text".to_owned()))?;
     let descr = dict_value(header, "descr")
         .ok_or_else(|| bad(format!("no 'descr' in the header `{}`", header.trim())))?;
-    let descr = descr.trim_matches(|c| c == '\'' || c == '"');
+    let descr = descr.trim().trim_matches(|c| c == '\'' || c == '"');
     let (size, little) = match descr {
         "<f8" | "=f8" => (8, true),
         ">f8" => (8, false),
@@ -668,8 +746,11 @@ mod tests {
         let e = parse_npy(&npy("<i8", false, 2, &c8), "a.npy").unwrap_err();
         assert!(e.message.contains("float32"), "{e}");
         let mut three = npy("<f8", false, 2, &[]);
-        let s = String::from_utf8_lossy(&three).replace("(2, 2)", "(2, 3)");
-        three = s.into_bytes();
+        let at = three
+            .windows(6)
+            .position(|w| w == b"(2, 2)")
+            .expect("the shape");
+        three[at + 4] = b'3';
         let e = parse_npy(&three, "a.npy").unwrap_err();
         assert!(e.message.contains("(N, 2)"), "{e}");
         assert!(parse_npy(b"not numpy", "a.npy").is_err());
