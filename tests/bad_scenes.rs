@@ -93,6 +93,14 @@ const SCENE_CASES: &[SceneCase] = &[
     case("polygon-two-vertices.toml", Every, &["obstacles[0].polygon", "at least 3 vertices", "got 2"]),
     case("polygon-repeated-vertices.toml", Every, &["obstacles[0].polygon", "vertices 0 and 2", "distinct"]),
     case("polygon-collinear.toml", Every, &["obstacles[0].polygon", "zero area", "collinear"]),
+    case("scan-truncated.toml", Every, &["truncated-scan.yaml", "ranges[128]", "truncated", "--full-length", "obstacles[0].scan"]),
+    case("scan-not-a-laserscan.toml", Every, &["odometry.yaml", "sensor_msgs/LaserScan", "unknown field `child_frame_id`"]),
+    case("scan-missing-pose.toml", Every, &["obstacles[0].pose", "missing", "[x, y, yaw]"]),
+    case("points-missing-radius.toml", Every, &["obstacles[0].point_radius", "missing", "0 allowed"]),
+    case("points-csv-nan.toml", Every, &["nan-row.csv", "line 3", "NaN", "finite", "obstacles[0].points"]),
+    case("points-npy-inf.toml", Every, &["inf-row.npy", "row 1", "inf", "finite"]),
+    case("points-npy-three-columns.toml", Every, &["three-columns.npy", "(2, 3)", "(N, 2)"]),
+    case("points-npy-too-many.toml", Every, &["too-many.npy", "2000000 points", "1000000"]),
     case("polygon-bowtie.toml", Every, &["obstacles[0].polygon", "self-intersecting", "simple"]),
     case("polygon-bowtie.json", Every, &["obstacles[0].polygon", "self-intersecting", "simple"]),
     case("coordinate-1e300.toml", Every, &["obstacles[0].circle.center", "1e300", "±1e6"]),
@@ -413,7 +421,8 @@ fn every_bad_flag_gives_its_error() {
 #[test]
 fn every_file_in_the_corpus_has_a_row_and_every_row_a_file() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad-scenes");
-    let mut on_disk = files_in(&dir);
+    // `data/` holds the scan and point files the scenes refer to: not cases themselves.
+    let mut on_disk: Vec<String> = files_in(&dir).into_iter().filter(|f| f != "data").collect();
     on_disk.sort();
     for f in &on_disk {
         assert!(

@@ -261,6 +261,11 @@ fn validate_cloud(
     };
     let scene = std::path::Path::new(ctx.file);
     let file_field = format!("{field}.{kind}");
+    // A data file's error names the file and its row; the scene entry that named it is added.
+    let named_by = |mut e: SceneError| {
+        e.message = format!("{} (read for {} {file_field})", e.message, ctx.file);
+        e
+    };
     let resolved = |reference: &str| {
         if reference.trim().is_empty() {
             return Err(ctx.err(
@@ -310,7 +315,7 @@ fn validate_cloud(
                 }
             };
             let path = resolved(reference)?;
-            let scan = crate::cloud::load_scan(&path)?;
+            let scan = crate::cloud::load_scan(&path).map_err(named_by)?;
             let points = scan.points(pose);
             if let Some(p) = points
                 .iter()
@@ -332,7 +337,7 @@ fn validate_cloud(
         (None, Some(RawPoints::File(reference))) => {
             let path = resolved(reference)?;
             (
-                crate::cloud::load_points(&path)?,
+                crate::cloud::load_points(&path).map_err(named_by)?,
                 CloudSource::File {
                     reference: reference.clone(),
                 },
