@@ -244,3 +244,73 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
         }
     }
 }
+
+#[path = "../benches/common/scan_room.rs"]
+mod scan_room;
+
+/// A generated room seen by a lidar (walls and a box from a pose, `inf` where no wall is within
+/// range): both echo styles give the same points, the scene plans a certified path that the
+/// dense re-check finds free, and the same points as `.npy` (float32 and float64) and CSV give
+/// the same verdicts.
+#[test]
+fn a_generated_scan_plans_certified_and_its_points_as_files_agree() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path();
+    let returns = 4000;
+    std::fs::write(d.join("ros2.yaml"), scan_room::scan_yaml(returns, false)).expect("write");
+    std::fs::write(d.join("ros1.yaml"), scan_room::scan_yaml(returns, true)).expect("write");
+    assert!(scan_room::ranges(returns).2.iter().any(|r| r.is_infinite()));
+    std::fs::write(d.join("room.toml"), scan_room::scene_toml("ros2.yaml", 0.01)).expect("write");
+    std::fs::write(d.join("room1.toml"), scan_room::scene_toml("ros1.yaml", 0.01)).expect("write");
+    let scene = Scene::load(&d.join("room.toml")).expect("the scan scene loads");
+    let ros1 = Scene::load(&d.join("room1.toml")).expect("the ROS 1 echo loads");
+    assert_eq!(scene.obstacles, ros1.obstacles, "both echo styles, the same points");
+    let cspace_collision::Obstacle::Points(cloud) = &scene.obstacles[0] else {
+        panic!("a scan is one point-set obstacle");
+    };
+    assert!(cloud.len() > 1000 && cloud.len() < returns, "{} points", cloud.len());
+
+    let world = scene.world();
+    let exact = Exact::new(world.clone());
+    let path = solve(&scene, &exact, Planner::Prm, EdgeMode::Certified).expect("a certified path");
+    assert_eq!(dense_collisions(&world, &path), 0);
+
+    // The same points as files.
+    let pts = cloud.points();
+    std::fs::write(d.join("room.npy"), scan_room::npy_bytes(pts)).expect("write");
+    let csv: String = pts.iter().map(|p| format!("{:?},{:?}\n", p.x, p.y)).collect();
+    std::fs::write(d.join("room.csv"), format!("x,y\n{csv}")).expect("write");
+    let as_file = |file: &str| {
+        let text = scan_room::scene_toml("x", 0.01).replace(
+            &format!(
+                "scan = \"x\"\npose = [{:?}, {:?}, {:?}]",
+                scan_room::SENSOR[0],
+                scan_room::SENSOR[1],
+                scan_room::SENSOR[2]
+            ),
+            &format!("points = \"{file}\""),
+        );
+        let path = d.join(format!("{file}.toml"));
+        std::fs::write(&path, text).expect("write");
+        Scene::load(&path).expect("the point file scene loads")
+    };
+    let npy = as_file("room.npy");
+    let csv = as_file("room.csv");
+    assert_eq!(npy.obstacles, scene.obstacles, ".npy float64 holds the same points");
+    assert_eq!(csv.obstacles, scene.obstacles, "CSV with round-trip digits, the same points");
+    let from_npy = Exact::new(npy.world());
+    let space = world.arm().joint_space();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+    let mut q = vec![0.0; 2];
+    let mut hits = 0;
+    for _ in 0..20_000 {
+        space.sample_into(&mut rng, &mut q);
+        let v = exact.collides(&q);
+        assert_eq!(v, from_npy.collides(&q), "{q:?}");
+        hits += usize::from(v);
+    }
+    assert!(hits > 1000, "{hits} of 20000 collide");
+    // Written back, the scene keeps its reference.
+    let text = scene.to_toml();
+    assert!(text.contains("scan = \"ros2.yaml\"") && text.contains("point_radius = 0.01"), "{text}");
+}

@@ -14,7 +14,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENES = sorted(p for p in (ROOT / "scenes").iterdir() if p.suffix in (".toml", ".json"))
-BAD_SCENES = sorted((ROOT / "tests" / "bad-scenes").iterdir())
+# `data/` holds the scan and point files some bad scenes refer to.
+BAD_SCENES = sorted(p for p in (ROOT / "tests" / "bad-scenes").iterdir() if p.is_file())
 
 
 def _cli_path() -> Path:

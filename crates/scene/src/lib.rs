@@ -20,13 +20,20 @@
 //! [workspace]                   # optional, default min [0,0] max [1,1]; the plotting frame
 //! min = [0.0, 0.0]
 //! max = [1.0, 1.0]
-//! [[obstacles]]                 # any number, each exactly one of circle / polygon / occupancy
+//! [[obstacles]]                 # any number, each one of circle / polygon / occupancy / scan / points
 //! circle = { center = [0.1913, 0.6968], radius = 0.0940 }
 //! [[obstacles]]
 //! polygon = [[0.70, 0.05], [0.95, 0.05], [0.82, 0.25]]
 //! # [[obstacles]]
 //! # occupancy = "lab.yaml"      # a ROS map_server occupancy grid, relative to this file
 //! # unknown = "free"            # optional: unknown cells are "occupied" (default) or "free"
+//! # [[obstacles]]
+//! # scan = "scan.yaml"          # a sensor_msgs/LaserScan as `ros2 topic echo --once` prints it
+//! # pose = [0.3, 0.2, 0.0]      # the sensor's pose: x, y, yaw
+//! # point_radius = 0.01         # every point a disc of this radius (required, >= 0)
+//! # [[obstacles]]
+//! # points = "cloud.npy"        # NumPy (N, 2) float32/float64, or "cloud.csv", or [[x, y], ...]
+//! # point_radius = 0.0
 //! [query]                       # optional
 //! start = [1.5707963267948966, 1.5707963267948966]
 //! goal = [3.141592653589793, 3.141592653589793]
@@ -56,6 +63,12 @@
 //!   those cells. They take the place of the entry in [`Scene::obstacles`] (so obstacle
 //!   indices count rectangles); [`Scene::occupancy`] says which. At most [`MAX_MAP_PIXELS`]
 //!   pixels and [`MAX_MAP_RECTANGLES`] rectangles per map.
+//! - Scans and point files (see [`load_scan`], [`load_points`]): the file relative to the scene
+//!   file; `point_radius` required (`≥ 0`), `pose = [x, y, yaw]` with a scan only; the points
+//!   finite within ±[`MAX_COORDINATE`], at most [`MAX_POINTS`] in the scene; files at most
+//!   [`MAX_SCAN_YAML_BYTES`] / [`MAX_POINTS_FILE_BYTES`], checked from the metadata. Each entry
+//!   is one obstacle, an [`Obstacle::Points`](cspace_collision::Obstacle::Points);
+//!   [`Scene::clouds`] says where it came from.
 //! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
 //!   end-effector point). Configurations have one finite angle per joint, inside the joint's
 //!   limits where it has some; a goal point must lie in the arm's reach annulus (joint limits
