@@ -114,7 +114,7 @@ fn per_pair(c: &mut Criterion) {
         .iter()
         .filter_map(|o| match o {
             Obstacle::Circle(c) => Some(*c),
-            Obstacle::Polygon(_) => None,
+            Obstacle::Polygon(_) | Obstacle::Points(_) => None,
         })
         .collect();
     let pairs: Vec<(Point2<f64>, Point2<f64>, usize)> = segs

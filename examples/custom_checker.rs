@@ -37,7 +37,7 @@ impl Inflated {
             .iter()
             .map(|o| match o {
                 Obstacle::Circle(c) => Some(*c),
-                Obstacle::Polygon(_) => None,
+                Obstacle::Polygon(_) | Obstacle::Points(_) => None,
             })
             .collect::<Option<Vec<_>>>()?;
         Some(Self {

@@ -169,6 +169,10 @@ fn scene_json(scene: &Scene) -> String {
                 let v: Vec<[f64; 2]> = p.vertices().iter().map(|v| [v.x, v.y]).collect();
                 json!({ "polygon": v })
             }
+            Obstacle::Points(s) => {
+                let v: Vec<[f64; 2]> = s.points().iter().map(|v| [v.x, v.y]).collect();
+                json!({ "points": v, "point_radius": s.radius() })
+            }
         })
         .collect();
     let mut arm_json = json!({

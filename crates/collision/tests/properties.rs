@@ -118,6 +118,11 @@ fn brute_obstacle_distance(a: Point2<f64>, b: Point2<f64>, r: f64, o: &Obstacle)
     match o {
         Obstacle::Circle(c) => (segment_point_distance(a, b, c.center) - c.radius - r).max(0.0),
         Obstacle::Polygon(p) => brute_polygon_distance(a, b, r, p),
+        Obstacle::Points(s) => s
+            .points()
+            .iter()
+            .map(|&c| (segment_point_distance(a, b, c) - s.radius() - r).max(0.0))
+            .fold(f64::INFINITY, f64::min),
     }
 }
 

@@ -140,6 +140,11 @@ fn cspace_slices_name_their_joints_and_full_3d_maps_are_refused() {
 fn boundary_distance(o: &Obstacle, q: Point2<f64>) -> f64 {
     match o {
         Obstacle::Circle(c) => ((q - c.center).norm() - c.radius).abs(),
+        Obstacle::Points(s) => s
+            .points()
+            .iter()
+            .map(|&c| ((q - c).norm() - s.radius()).abs())
+            .fold(f64::INFINITY, f64::min),
         Obstacle::Polygon(poly) => {
             let v = poly.vertices();
             (0..v.len())

@@ -8,15 +8,17 @@ from conftest import ROOT
 
 
 def test_with_points_adds_one_obstacle_and_leaves_the_scene_alone():
-    seed = cspace.Scene.seed()
+    empty = cspace.Scene.from_toml(
+        '[arm]\nbase = [0.5, 0.5]\nlinks = [0.25, 0.25]\nangles = "absolute"\n'
+    )
     wall = np.stack([np.full(200, 0.8), np.linspace(0.0, 1.0, 200)], axis=1)
-    scene = seed.with_points(wall, 0.01)
-    assert seed.checker("exact").collides([0.0, 0.0]) == scene.checker("exact").collides([0.0, 0.0])
+    scene = empty.with_points(wall, 0.01)
     # Straight along +x the arm reaches x = 1.0: through the wall at x = 0.8.
-    up = [np.pi / 2, np.pi / 2]
-    assert not seed.checker("exact").collides([0.0, np.pi / 2])
+    assert not empty.checker("exact").collides([0.0, 0.0])
     assert scene.checker("exact").collides([0.0, 0.0])
-    assert not scene.checker("exact").collides(up)
+    assert not scene.checker("exact").collides([np.pi / 2, np.pi / 2])
+    assert "obstacles=1" in repr(scene) and "obstacles=0" in repr(empty)
+    seed = empty
     # Every back end sees it, and float32 / Fortran-ordered input gives the same verdicts.
     q = scene.sample(2000, seed=3)
     want = scene.checker("exact").collides_many(q)
@@ -39,7 +41,7 @@ def test_with_points_refuses_bad_arrays():
 
 
 def test_the_scan_scene_maps_and_plans():
-    scene = cspace.Scene.load(ROOT / "scenes" / "scan.toml")
+    scene = cspace.Scene.load(ROOT / "scenes" / "scan-room.toml")
     grid = scene.cspace_map(resolution=128)
     assert 0.5 < (grid == 255).mean() < 0.95
     plan = scene.plan(samples=500, seed=1)

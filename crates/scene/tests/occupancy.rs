@@ -72,6 +72,7 @@ fn in_some_polygon(obstacles: &[Obstacle], p: Point2<f64>) -> bool {
     obstacles.iter().any(|o| match o {
         Obstacle::Polygon(poly) => poly.contains(p),
         Obstacle::Circle(c) => (p - c.center).norm() <= c.radius,
+        Obstacle::Points(_) => false,
     })
 }
 
