@@ -1066,3 +1066,39 @@ fn started_without_a_scene_file_the_bar_says_so_and_open_waits_for_a_real_file()
     assert_eq!(h.state().state.file.as_deref(), Some(seed.as_path()));
     assert!(h.query_by_label("Scene file").is_some());
 }
+
+/// A scene with a laser scan opens, and the workspace pane paints its points: hundreds of
+/// filled dots of the obstacle colour, where the scene without the scan paints none.
+#[test]
+fn a_scan_scene_opens_and_its_points_are_painted() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let scene = cspace_scene::Scene::load(&dir.join("scan-room.toml")).expect("the scan scene");
+    let points = match &scene.obstacles[0] {
+        cspace_collision::Obstacle::Points(p) => p.len(),
+        other => panic!("a point set, got {other:?}"),
+    };
+    let dots = |scene: cspace_scene::Scene| {
+        let app = ExplorerApp::new(Explorer::new(scene, None));
+        let mut h = Harness::builder()
+            .with_size([1500.0, 760.0])
+            .with_context_setup(cspace_explorer::ui::install_fonts)
+            .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+        h.run();
+        h.output()
+            .shapes
+            .iter()
+            .filter(|s| match &s.shape {
+                egui::Shape::Circle(c) => c.fill != egui::Color32::TRANSPARENT && c.radius < 8.0,
+                _ => false,
+            })
+            .count()
+    };
+    let mut empty = scene.clone();
+    empty.obstacles.clear();
+    empty.clouds.clear();
+    let (with, without) = (dots(scene), dots(empty));
+    assert!(
+        with >= without + points * 9 / 10,
+        "{with} dots with the scan's {points} points, {without} without"
+    );
+}
