@@ -62,7 +62,11 @@ fn room_with_in_reach(n: usize) -> (usize, Vec<Point2<f64>>, usize) {
     let (mut lo, mut hi) = (returns / 16, returns);
     while hi - lo > 8 {
         let mid = (lo + hi) / 2 / 8 * 8;
-        if count(&room(mid)) >= n { hi = mid } else { lo = mid }
+        if count(&room(mid)) >= n {
+            hi = mid
+        } else {
+            lo = mid
+        }
     }
     let pts = room(hi);
     let c = count(&pts);
@@ -72,7 +76,9 @@ fn room_with_in_reach(n: usize) -> (usize, Vec<Point2<f64>>, usize) {
 fn world(points: Vec<Point2<f64>>) -> World {
     World::new(
         arm(),
-        vec![Obstacle::Points(PointCloud::new(points, POINT_RADIUS).expect("cloud"))],
+        vec![Obstacle::Points(
+            PointCloud::new(points, POINT_RADIUS).expect("cloud"),
+        )],
     )
 }
 

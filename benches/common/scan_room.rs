@@ -52,7 +52,11 @@ fn cast(o: Point2<f64>, d: Vector2<f64>) -> f64 {
             best = best.min(t);
         }
     }
-    if best <= RANGE_MAX { best } else { f64::INFINITY }
+    if best <= RANGE_MAX {
+        best
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The scan's ranges: `returns` rays over a full turn, the first along the sensor's `-π`.
@@ -90,7 +94,13 @@ pub fn scan_yaml(returns: usize, ros1: bool) -> String {
     if ros1 {
         let items: Vec<String> = r
             .iter()
-            .map(|v| if v.is_finite() { format!("{v:?}") } else { "inf".to_owned() })
+            .map(|v| {
+                if v.is_finite() {
+                    format!("{v:?}")
+                } else {
+                    "inf".to_owned()
+                }
+            })
             .collect();
         let _ = writeln!(s, "ranges: [{}]", items.join(", "));
         s.push_str("intensities: []\n");

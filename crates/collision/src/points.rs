@@ -265,10 +265,7 @@ impl Tree {
                 continue;
             }
             let (l, r) = (i + 1, n.first as usize);
-            let (sl, sr) = (
-                q.separation(&self.nodes[l]),
-                q.separation(&self.nodes[r]),
-            );
+            let (sl, sr) = (q.separation(&self.nodes[l]), q.separation(&self.nodes[r]));
             // The nearer child on top, walked first: a link that touches finds it sooner.
             let (near, s_near, far, s_far) = if sl <= sr {
                 (l, sl, r, sr)
@@ -481,9 +478,7 @@ impl PointCloud {
         cutoff: f64,
     ) -> f64 {
         let grow = self.radius + link_radius;
-        let centre = self
-            .tree
-            .segment_distance(&Seg::new(a, b), cutoff + grow);
+        let centre = self.tree.segment_distance(&Seg::new(a, b), cutoff + grow);
         // The operations of `link_distance` (the disc's radius, then the link's).
         (centre - self.radius - link_radius).max(0.0)
     }
@@ -596,7 +591,10 @@ mod tests {
             let t = k as f64 / 3000.0;
             pts.push(Point2::new(t, 0.05));
             pts.push(Point2::new(0.95, t));
-            pts.push(Point2::new(0.6 + 0.1 * (t * 4.0).fract(), 0.3 + 0.1 * (t * 4.0).floor() / 4.0));
+            pts.push(Point2::new(
+                0.6 + 0.1 * (t * 4.0).fract(),
+                0.3 + 0.1 * (t * 4.0).floor() / 4.0,
+            ));
         }
         for _ in 0..200 {
             pts.push(Point2::new(rnd(), rnd()));
@@ -668,7 +666,10 @@ mod tests {
         }
         for &(c, r) in &discs {
             assert!(r <= 0.002 + cell * std::f64::consts::SQRT_2 + 1e-9);
-            assert!(pts.iter().any(|&p| (p - c).norm() <= cell * std::f64::consts::SQRT_2));
+            assert!(
+                pts.iter()
+                    .any(|&p| (p - c).norm() <= cell * std::f64::consts::SQRT_2)
+            );
         }
     }
 
@@ -677,9 +678,7 @@ mod tests {
     /// for bit; the circle tree never misses a contact and reports one only within its margin.
     #[test]
     fn back_ends_agree_on_point_sets() {
-        use crate::{
-            Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Parry, World,
-        };
+        use crate::{Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Parry, World};
         use cspace_arm::{AngleConvention, PlanarArm};
         let mut rnd = rng(11);
         let mut pts = Vec::new();
@@ -697,13 +696,19 @@ mod tests {
                 .expect("radius");
             let cloud = PointCloud::new(pts.clone(), radius).expect("finite");
             let disc = Circle::new(Point2::new(0.2, 0.75), 0.05).expect("disc");
-            let world = World::new(arm.clone(), vec![Obstacle::Circle(disc), Obstacle::Points(cloud)]);
+            let world = World::new(
+                arm.clone(),
+                vec![Obstacle::Circle(disc), Obstacle::Points(cloud)],
+            );
             let exact = Exact::new(world.clone());
             let parry = Parry::new(world.clone());
             let tree = CircleTree::new(world.clone(), 4).expect("depth");
             let as_discs = (radius > 0.0).then(|| {
                 let mut obs = vec![Obstacle::Circle(disc)];
-                obs.extend(pts.iter().map(|&c| Obstacle::Circle(Circle::new(c, radius).expect("disc"))));
+                obs.extend(
+                    pts.iter()
+                        .map(|&c| Obstacle::Circle(Circle::new(c, radius).expect("disc"))),
+                );
                 Exact::new(World::new(arm.clone(), obs))
             });
             let mut hits = 0;
@@ -727,11 +732,18 @@ mod tests {
                     if let Hit::Obstacle(o) = c.with {
                         let link = arm.link_poses(&q).nth(c.link).expect("link");
                         let d = match &world.obstacles()[o] {
-                            Obstacle::Points(p) => p.segment_distance(link.start, link.end, link_radius),
-                            Obstacle::Circle(c) => crate::link_distance(link.start, link.end, link_radius, c),
+                            Obstacle::Points(p) => {
+                                p.segment_distance(link.start, link.end, link_radius)
+                            }
+                            Obstacle::Circle(c) => {
+                                crate::link_distance(link.start, link.end, link_radius, c)
+                            }
                             Obstacle::Polygon(_) => 0.0,
                         };
-                        assert!(d <= tree.margin(0.25) + 1e-12, "tree contact {d} m away at {q:?}");
+                        assert!(
+                            d <= tree.margin(0.25) + 1e-12,
+                            "tree contact {d} m away at {q:?}"
+                        );
                     }
                 }
                 assert_eq!(tree.collides(&q), t.collides());

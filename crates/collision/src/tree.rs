@@ -409,7 +409,8 @@ impl CircleTree {
                 let s = r + Self::SLACK;
                 descend(a, v, self.leaf, |c, k| {
                     let h2 = l2 * (HALF[k] * HALF[k]);
-                    [Touch::Miss, Touch::Maybe, Touch::Certain][usize::from(p.circle_touch(c, h2, s))]
+                    [Touch::Miss, Touch::Maybe, Touch::Certain]
+                        [usize::from(p.circle_touch(c, h2, s))]
                 })
             }
         }

@@ -1,9 +1,11 @@
 //! Roadmaps: collision-free samples joined to their nearest neighbours by valid edges.
 
-use crate::{EdgeMode, KdTree, MotionValidator, PlanError, Stats, Stop, Termination};
+use crate::{
+    EdgeMode, KdTree, MotionValidator, PlanError, PlanningSpace, Stats, Stop, Termination,
+};
 use cspace_arm::JointSpace;
 use cspace_collision::progress::Work;
-use cspace_collision::{CollisionChecker, Observer, Progress};
+use cspace_collision::{Observer, Progress};
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::unionfind::UnionFind;
 use rand::SeedableRng;
@@ -209,6 +211,9 @@ pub struct Roadmap {
     /// Read from a file ([`Roadmap::load`]): its nodes and edges are re-validated along every
     /// path a query returns.
     pub(crate) untrusted: bool,
+    /// The edge mode queries validate in ([`Roadmap::set_query_edges`]); the build mode unless
+    /// set.
+    pub(crate) query_edges: EdgeMode,
 }
 
 impl Roadmap {
@@ -220,6 +225,52 @@ impl Roadmap {
     /// The parameters it was built with.
     pub fn params(&self) -> &PrmParams {
         &self.params
+    }
+
+    /// The edge mode queries and smoothing validate in: the build mode ([`PrmParams::edges`])
+    /// unless [`set_query_edges`](Self::set_query_edges) chose another.
+    pub fn query_edges(&self) -> EdgeMode {
+        self.query_edges
+    }
+
+    /// Validates every later query (its connections, and the path it returns, node by node and
+    /// edge by edge) and the smoothing of its path in edge mode `edges`, whatever the roadmap
+    /// was built with: a roadmap built (or saved) with discrete edges answers with certified
+    /// paths when asked for them. When `edges` differs from the build mode, every path is
+    /// re-validated as for a roadmap read from a file, an edge that fails is removed and the
+    /// search repeated; the cost is the path's edges only.
+    ///
+    /// # Errors
+    /// [`PlanError::BadParameter`] for a discrete step out of range ([`EdgeMode::validate`]).
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, Exact, Obstacle, World};
+    /// use cspace_prm::{EdgeMode, PrmParams, build_roadmap, query};
+    /// use nalgebra::Point2;
+    ///
+    /// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+    /// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
+    /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    /// let params = PrmParams { samples: 300, edges: EdgeMode::discrete(), ..PrmParams::default() };
+    /// let mut roadmap = build_roadmap(&exact, &params)?;
+    /// roadmap.set_query_edges(EdgeMode::Certified)?;
+    /// assert_eq!(roadmap.query_edges(), EdgeMode::Certified);
+    /// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &[4.0, 0.0])?;
+    /// assert!(answer.path.configs.len() >= 2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn set_query_edges(&mut self, edges: EdgeMode) -> Result<(), PlanError> {
+        edges.validate()?;
+        self.query_edges = edges;
+        Ok(())
+    }
+
+    /// Whether a query must re-validate the path it finds: the roadmap came from a file, or
+    /// queries validate in another mode than the edges were built in.
+    pub(crate) fn revalidates(&self) -> bool {
+        self.untrusted || self.query_edges != self.params.edges
     }
 
     /// Its joint space.
@@ -356,6 +407,7 @@ impl Roadmap {
         }
         let index = KdTree::from_flat(&space, flat);
         let n = graph.node_count();
+        let query_edges = params.edges;
         let mut r = Self {
             graph,
             params,
@@ -369,6 +421,7 @@ impl Roadmap {
             build_checks: 0,
             build_ms: 0.0,
             untrusted: false,
+            query_edges,
         };
         r.recompute_components();
         r
@@ -414,10 +467,11 @@ impl Roadmap {
 /// assert!(a.segments().eq(b.segments()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
 ) -> Result<Roadmap, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     build_roadmap_until(checker, params, &Termination::never())
 }
 
@@ -441,11 +495,12 @@ pub fn build_roadmap(
 /// assert!(matches!(err, PlanError::Terminated { stop: Stop::Iterations, .. }));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap_until(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap_until<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
     termination: &Termination,
 ) -> Result<Roadmap, PlanError> {
+    let checker: PlanningSpace<'a> = checker.into();
     build_roadmap_with_progress(checker, params, termination, &Progress::Hidden)
 }
 
@@ -463,9 +518,9 @@ pub fn roadmap_units(params: &PrmParams, dim: usize) -> u64 {
 /// a collision check costs about 20 ns per link and obstacle, a milestone about ten checks and
 /// its neighbour search, a certified edge about eight checks, a discrete edge one per
 /// `resolution / 0.3` (measured on the study's problem and a 7-link arm among 30 discs).
-fn estimate_ns(checker: &dyn CollisionChecker, params: &PrmParams, dim: usize) -> f64 {
-    let world = checker.world();
-    let check = 20.0 * world.arm().dof() as f64 * world.obstacles().len().max(1) as f64;
+fn estimate_ns(space: PlanningSpace<'_>, params: &PrmParams, dim: usize) -> f64 {
+    let obstacles = space.checker().map_or(1, |c| c.world().obstacles().len());
+    let check = 20.0 * space.arm().dof() as f64 * obstacles.max(1) as f64;
     let per_edge = match params.edges {
         EdgeMode::Certified => 8.0,
         EdgeMode::Discrete { resolution } => (0.3 / resolution.max(1e-6)).min(1e4),
@@ -510,12 +565,13 @@ fn estimate_ns(checker: &dyn CollisionChecker, params: &PrmParams, dim: usize) -
 /// assert!(roadmap.segments().eq(build_roadmap(&exact, &params)?.segments()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap_with_progress(
-    checker: &dyn CollisionChecker,
+pub fn build_roadmap_with_progress<'a>(
+    checker: impl Into<PlanningSpace<'a>>,
     params: &PrmParams,
     termination: &Termination,
     progress: &Progress,
 ) -> Result<Roadmap, PlanError> {
+    let checker = checker.into();
     params.validate()?;
     let started = Instant::now();
     let pool = Validators::new(checker, params, termination)?;
@@ -597,6 +653,7 @@ pub fn build_roadmap_with_progress(
         build_checks: nodes.checks + edge_checks,
         build_ms: 0.0,
         untrusted: false,
+        query_edges: params.edges,
     };
     r.recompute_components();
     r.build_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -608,7 +665,7 @@ pub fn build_roadmap_with_progress(
 /// validator keeps no state between checks but its counter, so which one checks what does not
 /// change any answer.
 struct Validators<'a> {
-    checker: &'a dyn CollisionChecker,
+    checker: PlanningSpace<'a>,
     params: &'a PrmParams,
     space: cspace_arm::JointSpace,
     termination: Termination,
@@ -618,7 +675,7 @@ struct Validators<'a> {
 
 impl<'a> Validators<'a> {
     fn new(
-        checker: &'a dyn CollisionChecker,
+        checker: PlanningSpace<'a>,
         params: &'a PrmParams,
         termination: &Termination,
     ) -> Result<Self, PlanError> {
@@ -634,7 +691,7 @@ impl<'a> Validators<'a> {
     }
 
     fn make(
-        checker: &'a dyn CollisionChecker,
+        checker: PlanningSpace<'a>,
         params: &PrmParams,
         termination: &Termination,
     ) -> Result<MotionValidator<'a>, PlanError> {

@@ -302,7 +302,12 @@ impl Scene {
     /// (float32 or float64), each point a closed disc of `radius` metres (0 allowed), as a
     /// laser scan or a point cloud gives them. Returns a new scene; raises `ValueError` for a
     /// wrong shape, a NaN or infinite coordinate (naming its row) or a bad radius.
-    fn with_points(&self, py: Python<'_>, points: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+    fn with_points(
+        &self,
+        py: Python<'_>,
+        points: &Bound<'_, PyAny>,
+        radius: f64,
+    ) -> PyResult<Self> {
         points::with_points(py, &self.scene, points, radius).map(Self::wrap)
     }
 

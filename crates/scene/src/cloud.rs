@@ -156,7 +156,8 @@ fn read_limited(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, SceneErr
         kind: ErrorKind::Io,
         ..SceneError::invalid(&name, "(file)", message)
     };
-    let meta = std::fs::metadata(path).map_err(|e| io(format!("the {what} cannot be read: {e}")))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| io(format!("the {what} cannot be read: {e}")))?;
     if meta.is_dir() {
         return Err(io(format!("the {what} is a folder, not a file")));
     }
@@ -238,7 +239,12 @@ pub fn parse_scan(text: &str, name: &str) -> Result<LaserScan, SceneError> {
             "is empty: expected one sensor_msgs/LaserScan as `ros2 topic echo --once` prints it",
         ));
     };
-    let _ = (raw.header, raw.time_increment, raw.scan_time, raw.intensities);
+    let _ = (
+        raw.header,
+        raw.time_increment,
+        raw.scan_time,
+        raw.intensities,
+    );
     let err = |field: &str, message: String| SceneError::invalid(name, field, message);
     let need = |field: &str, v: Option<f64>| {
         let v = v.ok_or_else(|| err(field, "missing: a LaserScan has it".to_owned()))?;
@@ -264,9 +270,7 @@ pub fn parse_scan(text: &str, name: &str) -> Result<LaserScan, SceneError> {
     {
         return Err(err(
             "angle_min",
-            format!(
-                "angles [{angle_min:?}, {angle_max:?}] are not allowed: within ±8π radians"
-            ),
+            format!("angles [{angle_min:?}, {angle_max:?}] are not allowed: within ±8π radians"),
         ));
     }
     if ranges.len() > 1 && angle_increment == 0.0 {
@@ -315,13 +319,19 @@ fn fast_item(item: &str) -> Option<f64> {
     };
     if let Some(special) = body.strip_prefix('.') {
         return match special.to_ascii_lowercase().as_str() {
-            "inf" => Some(if neg { f64::NEG_INFINITY } else { f64::INFINITY }),
+            "inf" => Some(if neg {
+                f64::NEG_INFINITY
+            } else {
+                f64::INFINITY
+            }),
             "nan" => Some(f64::NAN),
             // `.5` is a number too.
             _ => t.parse().ok(),
         };
     }
-    if !body.starts_with(|c: char| c.is_ascii_digit() || c == 'i' || c == 'I' || c == 'n' || c == 'N') {
+    if !body
+        .starts_with(|c: char| c.is_ascii_digit() || c == 'i' || c == 'I' || c == 'n' || c == 'N')
+    {
         return None;
     }
     t.parse().ok()
@@ -489,7 +499,7 @@ pub fn parse_npy(bytes: &[u8], name: &str) -> Result<Vec<Point2<f64>>, SceneErro
     let bad = |message: String| SceneError::invalid(name, "(header)", message);
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad(
-            "is not a NumPy .npy file (no \\x93NUMPY magic string)".to_owned(),
+            "is not a NumPy .npy file (no \\x93NUMPY magic string)".to_owned()
         ));
     }
     let major = bytes[6];
@@ -530,8 +540,8 @@ pub fn parse_npy(bytes: &[u8], name: &str) -> Result<Vec<Point2<f64>>, SceneErro
         Some("True") => true,
         _ => return Err(bad("no fortran_order True/False in the header".to_owned())),
     };
-    let shape = dict_value(header, "shape")
-        .ok_or_else(|| bad("no 'shape' in the header".to_owned()))?;
+    let shape =
+        dict_value(header, "shape").ok_or_else(|| bad("no 'shape' in the header".to_owned()))?;
     let dims: Vec<usize> = shape
         .trim()
         .trim_start_matches('(')
@@ -640,11 +650,14 @@ impl crate::Scene {
         points: Vec<Point2<f64>>,
         radius: f64,
     ) -> Result<crate::Scene, SceneError> {
-        let err = |field: String, message: String| SceneError::invalid(&self.origin, field, message);
+        let err =
+            |field: String, message: String| SceneError::invalid(&self.origin, field, message);
         if !radius.is_finite() || !(0.0..=MAX_COORDINATE).contains(&radius) {
             return Err(err(
                 "radius".to_owned(),
-                format!("point radius {radius:?} is not allowed: a finite number >= 0 and at most {MAX_COORDINATE:e} m"),
+                format!(
+                    "point radius {radius:?} is not allowed: a finite number >= 0 and at most {MAX_COORDINATE:e} m"
+                ),
             ));
         }
         for (i, p) in points.iter().enumerate() {
@@ -664,7 +677,9 @@ impl crate::Scene {
             .map_err(|e| err("points".to_owned(), e.to_string()))?;
         let mut scene = self.clone();
         let index = scene.obstacles.len();
-        scene.obstacles.push(cspace_collision::Obstacle::Points(cloud.clone()));
+        scene
+            .obstacles
+            .push(cspace_collision::Obstacle::Points(cloud.clone()));
         scene.clouds.push(crate::CloudObstacles {
             source: crate::CloudSource::Inline,
             obstacle: index,
@@ -725,9 +740,15 @@ mod tests {
             .iter()
             .map(|&(x, y)| Point2::new(f64::from(x as f32), f64::from(y as f32)))
             .collect();
-        assert_eq!(parse_npy(&npy("<f8", false, 3, &c8), "a.npy"), Ok(want.clone()));
+        assert_eq!(
+            parse_npy(&npy("<f8", false, 3, &c8), "a.npy"),
+            Ok(want.clone())
+        );
         assert_eq!(parse_npy(&npy("<f8", true, 3, &f8), "a.npy"), Ok(want));
-        assert_eq!(parse_npy(&npy("<f4", false, 3, &c4), "a.npy"), Ok(want4.clone()));
+        assert_eq!(
+            parse_npy(&npy("<f4", false, 3, &c4), "a.npy"),
+            Ok(want4.clone())
+        );
         assert_eq!(parse_npy(&npy(">f4", true, 3, &f4be), "a.npy"), Ok(want4));
     }
 

@@ -4,8 +4,7 @@ use crate::occupancy::{self, OccupancyMap};
 use crate::raw::{RawArm, RawObstacle, RawPoints, RawQuery, RawScene, RawWorkspace, Table};
 use crate::{
     CloudObstacles, CloudSource, Goal, MAX_COORDINATE, MAX_POLYGON_VERTICES,
-    MAX_TOTAL_POLYGON_VERTICES, OccupancyObstacles,
-    Query, Scene, SceneError, Workspace,
+    MAX_TOTAL_POLYGON_VERTICES, OccupancyObstacles, Query, Scene, SceneError, Workspace,
 };
 use cspace_arm::{AngleConvention, ArmError, JointLimit, PlanarArm};
 use cspace_collision::{Circle, Obstacle, PointCloud, Polygon, ShapeError};
@@ -297,7 +296,10 @@ fn validate_cloud(
                     ctx.coordinate(&pfield, p[0])?;
                     ctx.coordinate(&pfield, p[1])?;
                     if !p[2].is_finite() {
-                        return Err(ctx.err(&pfield, format!("yaw {:?} is not allowed: a finite angle in radians", p[2])));
+                        return Err(ctx.err(
+                            &pfield,
+                            format!("yaw {:?} is not allowed: a finite angle in radians", p[2]),
+                        ));
                     }
                     [p[0], p[1], p[2]]
                 }
@@ -345,7 +347,14 @@ fn validate_cloud(
         }
         (None, Some(RawPoints::Inline(list))) => {
             if list.len() > crate::MAX_POINTS {
-                return Err(ctx.err(&file_field, format!("{} points is more than the {} a scene may hold", list.len(), crate::MAX_POINTS)));
+                return Err(ctx.err(
+                    &file_field,
+                    format!(
+                        "{} points is more than the {} a scene may hold",
+                        list.len(),
+                        crate::MAX_POINTS
+                    ),
+                ));
             }
             let points = list
                 .iter()

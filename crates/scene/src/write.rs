@@ -105,8 +105,7 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
                         let _ = writeln!(s, "pose = {}", list(pose.iter().copied()));
                     }
                     Some(CloudSource::File { reference }) => {
-                        let _ =
-                            writeln!(s, "points = {}", toml::Value::String(reference.clone()));
+                        let _ = writeln!(s, "points = {}", toml::Value::String(reference.clone()));
                     }
                     Some(CloudSource::Inline) | None => {
                         let vs: Vec<String> = p.points().iter().map(point).collect();
