@@ -758,13 +758,13 @@ mod tests {
             .iter()
             .flat_map(|v| v.to_le_bytes())
             .collect();
-        let e = parse_npy(&npy("<f8", false, 2, &c8), "a.npy").unwrap_err();
+        let e = parse_npy(&npy("<f8", false, 2, &c8), "a.npy").expect_err("refused");
         assert_eq!(e.field, "row 1");
         assert!(e.message.contains("NaN"), "{e}");
         c8.truncate(24);
-        let e = parse_npy(&npy("<f8", false, 2, &c8), "a.npy").unwrap_err();
+        let e = parse_npy(&npy("<f8", false, 2, &c8), "a.npy").expect_err("refused");
         assert!(e.message.contains("needs 32"), "{e}");
-        let e = parse_npy(&npy("<i8", false, 2, &c8), "a.npy").unwrap_err();
+        let e = parse_npy(&npy("<i8", false, 2, &c8), "a.npy").expect_err("refused");
         assert!(e.message.contains("float32"), "{e}");
         let mut three = npy("<f8", false, 2, &[]);
         let at = three
@@ -772,7 +772,7 @@ mod tests {
             .position(|w| w == b"(2, 2)")
             .expect("the shape");
         three[at + 4] = b'3';
-        let e = parse_npy(&three, "a.npy").unwrap_err();
+        let e = parse_npy(&three, "a.npy").expect_err("refused");
         assert!(e.message.contains("(N, 2)"), "{e}");
         assert!(parse_npy(b"not numpy", "a.npy").is_err());
     }
@@ -783,12 +783,12 @@ mod tests {
             parse_csv("1,2\n\n3.5,-4\n", "p.csv"),
             Ok(vec![Point2::new(1.0, 2.0), Point2::new(3.5, -4.0)])
         );
-        let e = parse_csv("1,2\n3\n", "p.csv").unwrap_err();
+        let e = parse_csv("1,2\n3\n", "p.csv").expect_err("refused");
         assert_eq!(e.field, "line 2");
-        let e = parse_csv("1,inf\n", "p.csv").unwrap_err();
+        let e = parse_csv("1,inf\n", "p.csv").expect_err("refused");
         assert_eq!(e.field, "line 1");
         assert!(e.message.contains("finite"));
-        let e = parse_csv("1,abc\n", "p.csv").unwrap_err();
+        let e = parse_csv("1,abc\n", "p.csv").expect_err("refused");
         assert!(e.message.contains("`abc` is not a number"));
     }
 
@@ -812,17 +812,17 @@ mod tests {
     #[test]
     fn bad_scans() {
         let truncated = ROS2.replace("- 2.0\nintensities", "- '...'\nintensities");
-        let e = parse_scan(&truncated, "s.yaml").unwrap_err();
+        let e = parse_scan(&truncated, "s.yaml").expect_err("refused");
         assert!(e.message.contains("--full-length"), "{e}");
-        let e = parse_scan(&ROS2.replace("range_max: 10.0\n", ""), "s.yaml").unwrap_err();
+        let e = parse_scan(&ROS2.replace("range_max: 10.0\n", ""), "s.yaml").expect_err("refused");
         assert_eq!(e.field, "range_max");
-        let e = parse_scan(&ROS2.replace("angle_min", "angle_mni"), "s.yaml").unwrap_err();
+        let e = parse_scan(&ROS2.replace("angle_min", "angle_mni"), "s.yaml").expect_err("refused");
         assert!(e.message.contains("angle_mni"), "{e}");
-        let e = parse_scan(&format!("{ROS2}{ROS2}"), "s.yaml").unwrap_err();
+        let e = parse_scan(&format!("{ROS2}{ROS2}"), "s.yaml").expect_err("refused");
         assert!(e.message.contains("more than one message"), "{e}");
-        let e = parse_scan(&ROS1.replace("[1.0, inf", "[1.0, far"), "s.yaml").unwrap_err();
+        let e = parse_scan(&ROS1.replace("[1.0, inf", "[1.0, far"), "s.yaml").expect_err("refused");
         assert!(e.message.contains("`far` is not a range"), "{e}");
-        let e = parse_scan("", "s.yaml").unwrap_err();
+        let e = parse_scan("", "s.yaml").expect_err("refused");
         assert!(e.message.contains("empty"), "{e}");
     }
 }
