@@ -67,7 +67,7 @@
 //!   file; `point_radius` required (`≥ 0`), `pose = [x, y, yaw]` with a scan only; the points
 //!   finite within ±[`MAX_COORDINATE`], at most [`MAX_POINTS`] in the scene; files at most
 //!   [`MAX_SCAN_YAML_BYTES`] / [`MAX_POINTS_FILE_BYTES`], checked from the metadata. Each entry
-//!   is one obstacle, an [`Obstacle::Points`](cspace_collision::Obstacle::Points);
+//!   is one obstacle, an [`Obstacle::Points`];
 //!   [`Scene::clouds`] says where it came from.
 //! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
 //!   end-effector point). Configurations have one finite angle per joint, inside the joint's
