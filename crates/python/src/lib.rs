@@ -12,6 +12,7 @@ mod checker;
 mod figures;
 mod parallel;
 mod plan;
+mod points;
 mod scene;
 mod trajectory;
 mod validity;

@@ -22,13 +22,20 @@
 //! [workspace]                   # optional, default min [0,0] max [1,1]; the plotting frame
 //! min = [0.0, 0.0]
 //! max = [1.0, 1.0]
-//! [[obstacles]]                 # any number, each exactly one of circle / polygon / occupancy
+//! [[obstacles]]                 # any number, each one of circle / polygon / occupancy / scan / points
 //! circle = { center = [0.1913, 0.6968], radius = 0.0940 }
 //! [[obstacles]]
 //! polygon = [[0.70, 0.05], [0.95, 0.05], [0.82, 0.25]]
 //! # [[obstacles]]
 //! # occupancy = "lab.yaml"      # a ROS map_server occupancy grid, relative to this file
 //! # unknown = "free"            # optional: unknown cells are "occupied" (default) or "free"
+//! # [[obstacles]]
+//! # scan = "scan.yaml"          # a sensor_msgs/LaserScan as `ros2 topic echo --once` prints it
+//! # pose = [0.3, 0.2, 0.0]      # the sensor's pose: x, y, yaw
+//! # point_radius = 0.01         # every point a disc of this radius (required, >= 0)
+//! # [[obstacles]]
+//! # points = "cloud.npy"        # NumPy (N, 2) float32/float64, or "cloud.csv", or [[x, y], ...]
+//! # point_radius = 0.0
 //! [query]                       # optional
 //! start = [1.5707963267948966, 1.5707963267948966]
 //! goal = [3.141592653589793, 3.141592653589793]
@@ -61,6 +68,12 @@
 //!   those cells. They take the place of the entry in [`Scene::obstacles`] (so obstacle
 //!   indices count rectangles); [`Scene::occupancy`] says which. At most [`MAX_MAP_PIXELS`]
 //!   pixels and [`MAX_MAP_RECTANGLES`] rectangles per map.
+//! - Scans and point files (see [`load_scan`], [`load_points`]): the file relative to the scene
+//!   file; `point_radius` required (`≥ 0`), `pose = [x, y, yaw]` with a scan only; the points
+//!   finite within ±[`MAX_COORDINATE`], at most [`MAX_POINTS`] in the scene; files at most
+//!   [`MAX_SCAN_YAML_BYTES`] / [`MAX_POINTS_FILE_BYTES`], checked from the metadata. Each entry
+//!   is one obstacle, an [`Obstacle::Points`];
+//!   [`Scene::clouds`] says where it came from.
 //! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
 //!   end-effector point). Configurations have one finite angle per joint, inside the joint's
 //!   limits where it has some; a goal point must lie in the arm's reach annulus (joint limits
@@ -87,6 +100,7 @@
 //! # Ok::<(), cspace_scene::SceneError>(())
 //! ```
 
+mod cloud;
 mod error;
 mod occupancy;
 mod raw;
@@ -94,6 +108,10 @@ mod spec;
 mod validate;
 mod write;
 
+pub use cloud::{
+    LaserScan, MAX_POINTS, MAX_POINTS_FILE_BYTES, MAX_SCAN_YAML_BYTES, load_points, load_scan,
+    parse_csv, parse_npy, parse_scan,
+};
 pub use error::{ErrorKind, Location, SceneError};
 pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
@@ -191,6 +209,9 @@ pub struct Scene {
     pub obstacles: Vec<Obstacle>,
     /// The occupancy maps among the obstacles: which file, how read, which obstacles.
     pub occupancy: Vec<OccupancyObstacles>,
+    /// The point sets among the obstacles (scans, point files, inline points): where each
+    /// came from and which obstacle it is.
+    pub clouds: Vec<CloudObstacles>,
     /// Whether non-adjacent links may collide with each other.
     pub self_collision: bool,
     /// The plotting frame.
@@ -203,6 +224,39 @@ pub struct Scene {
     /// `arm.max_acceleration`: each joint's acceleration limit in rad/s², if the file gives
     /// them.
     pub max_acceleration: Option<Vec<f64>>,
+}
+
+/// The point-set obstacle a `scan = "scan.yaml"` or `points = ...` entry gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CloudObstacles {
+    /// Where the points came from; [`Scene::to_toml`] writes the reference back while the
+    /// obstacle still holds these points.
+    pub source: CloudSource,
+    /// The index of the obstacle in [`Scene::obstacles`].
+    pub obstacle: usize,
+    /// The index of the `[[obstacles]]` entry in the file.
+    pub entry: usize,
+    /// The points as read (shared with the obstacle).
+    pub cloud: cspace_collision::PointCloud,
+}
+
+/// Where a point set came from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CloudSource {
+    /// A laser scan file seen from a sensor pose.
+    Scan {
+        /// The file as the scene wrote it (relative to the scene file, or absolute).
+        reference: String,
+        /// The sensor's pose `[x, y, yaw]`.
+        pose: [f64; 3],
+    },
+    /// A point file (`.npy` or `.csv`).
+    File {
+        /// The file as the scene wrote it.
+        reference: String,
+    },
+    /// Points written in the scene file itself (`points = [[x, y], ...]`), or added in code.
+    Inline,
 }
 
 /// The obstacles an `occupancy = "map.yaml"` entry gave.
