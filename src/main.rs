@@ -1,6 +1,30 @@
 //! `cspace`: explore and plan in the configuration space of planar robot arms.
 
+/// `println!` for every module of the binary (declared before them, it shadows the standard
+/// one): a closed stdout (`cspace check | head -c1`) ends the run quietly with exit 0, as
+/// `ripgrep` does, where the standard macro panics (exit 101). Printing happens outside
+/// [`cli::output`]'s writing of files, so no temporary file is left by the early exit.
+macro_rules! println {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let mut out = ::std::io::stdout().lock();
+        if let Err(e) = ::std::writeln!(out, $($arg)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+
 mod cli;
+
+/// Ends the process after a failed write to stdout: quietly with exit 0 when the reader has
+/// gone (a broken pipe), with a message and exit 1 otherwise (a full disk under a redirect).
+fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("error: cannot write to stdout: {e}");
+    std::process::exit(i32::from(cli::error::EXIT_FAILURE));
+}
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use cli::error::{CliError, EXIT_BAD_INPUT};

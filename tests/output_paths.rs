@@ -325,3 +325,28 @@ fn one_folder_by_two_spellings_is_locked_once() {
     assert!(local.path().join("path.json").is_file());
     assert!(local.path().join("r.json").is_file());
 }
+
+/// A reader that stops early (`cspace check … | head -c1`) closes stdout under the writer:
+/// the run ends quietly with exit 0, as `ripgrep` does, never with a panic (exit 101).
+#[test]
+fn a_closed_stdout_ends_the_run_quietly() {
+    for args in [
+        &["check", "scenes/seed.toml"][..],
+        &["check", "scenes/seed.toml", "--json"][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cspace"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env_remove("CSPACE_TEST_SIGNAL_AT")
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the binary starts");
+        // Closed before the binary has written anything: every write it makes fails (EPIPE).
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("the run ends");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}
