@@ -107,10 +107,11 @@ const SCENE_CASES: &[SceneCase] = &[
     case("start-outside-limits.toml", Every, &["query.start[0]", "1.5", "outside joint 0's limits"]),
     case("goal-point-out-of-reach.toml", Every, &["query.goal_point", "out of reach", "0.500000 m"]),
     // Valid files whose query collides: only planning refuses them.
-    case("start-in-collision.toml", Plan, &["start", "in collision", "link 1", "obstacle 1"]),
-    case("goal-in-collision.toml", Plan, &["goal", "in collision", "link 1", "obstacle 0"]),
-    case("start-in-collision.toml", PlanGrid, &["start", "in collision", "link 1", "obstacle 1"]),
-    case("goal-in-collision.toml", PlanGrid, &["goal", "in collision", "link 1", "obstacle 0"]),
+    // Links and obstacles counted from 1, as `check` counts them.
+    case("start-in-collision.toml", Plan, &["start", "in collision", "link 2 touches obstacle 2"]),
+    case("goal-in-collision.toml", Plan, &["goal", "in collision", "link 2 touches obstacle 1"]),
+    case("start-in-collision.toml", PlanGrid, &["start", "in collision", "link 2 touches obstacle 2"]),
+    case("goal-in-collision.toml", PlanGrid, &["goal", "in collision", "link 2 touches obstacle 1"]),
     bug(
         "start-in-collision.toml",
         Plan,

@@ -7,7 +7,7 @@ pub enum ArmError {
     #[error("an arm needs at least one link, got none")]
     NoLinks,
     /// A link length that is not a finite number above zero.
-    #[error("link {index} has length {length}: a link length must be a finite number > 0")]
+    #[error("link {} has length {length}: a link length must be a finite number > 0", .index + 1)]
     BadLinkLength {
         /// Which link.
         index: usize,

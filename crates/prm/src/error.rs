@@ -21,7 +21,8 @@ impl std::fmt::Display for End {
     }
 }
 
-/// Why a configuration can't be used: the contacts, written out for people.
+/// Why a configuration can't be used: the contacts, written out for people (links and
+/// obstacles counted from 1, as every message of the project counts them).
 pub(crate) fn describe_contacts(contacts: &[Contact]) -> String {
     if contacts.is_empty() {
         return "it lies closer than the certified clearance margin to an obstacle".to_string();
@@ -34,8 +35,8 @@ pub(crate) fn describe_contacts(contacts: &[Contact]) -> String {
             Hit::Obstacle(_) => true,
         })
         .map(|c| match c.with {
-            Hit::Obstacle(o) => format!("link {} touches obstacle {}", c.link, o),
-            Hit::Link(other) => format!("link {} touches link {}", c.link, other),
+            Hit::Obstacle(o) => format!("link {} touches obstacle {}", c.link + 1, o + 1),
+            Hit::Link(other) => format!("link {} touches link {}", c.link + 1, other + 1),
         })
         .collect::<Vec<_>>()
         .join(", ")

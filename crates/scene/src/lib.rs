@@ -378,8 +378,11 @@ impl Scene {
             let report = exact.report(q);
             if let Some(c) = report.contacts.first() {
                 let what = match c.with {
-                    cspace_collision::Hit::Obstacle(o) => format!("obstacles[{o}]"),
-                    cspace_collision::Hit::Link(l) => format!("link {l} (self-collision)"),
+                    // Counted from 1 in words, from 0 in the field path.
+                    cspace_collision::Hit::Obstacle(o) => {
+                        format!("obstacle {} (obstacles[{o}])", o + 1)
+                    }
+                    cspace_collision::Hit::Link(l) => format!("link {} (self-collision)", l + 1),
                 };
                 return Err(SceneError::invalid(
                     &self.origin,
@@ -387,7 +390,7 @@ impl Scene {
                     format!(
                         "{} is in collision (link {} touches {what}): a query's start and goal must be collision-free",
                         validate::fmt_list(q),
-                        c.link
+                        c.link + 1
                     ),
                 ));
             }

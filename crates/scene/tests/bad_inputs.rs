@@ -570,7 +570,7 @@ fn start_or_goal_in_collision_is_reported_by_check_query_free() {
         "query.goal",
         &[
             "in collision",
-            "link 1 touches obstacles[1]",
+            "link 2 touches obstacle 2 (obstacles[1])",
             "collision-free",
         ],
     );
