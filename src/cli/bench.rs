@@ -331,8 +331,28 @@ fn utc_now() -> String {
     )
 }
 
-/// A scene name as a file name: letters, digits, `-`, `_` and `.` kept, the rest `_`.
+/// The longest file stem [`file_stem`] makes, in bytes: with `.log` far below the 255 bytes a
+/// file name may have on common file systems.
+const MAX_FILE_STEM: usize = 100;
+
+/// A scene name as a file name: letters, digits, `-`, `_` and `.` kept, the rest `_`; a name
+/// longer than [`MAX_FILE_STEM`] is cut and ends with a hash of the whole name instead, so that
+/// two long names sharing a beginning still name two files.
 fn file_stem(name: &str) -> String {
+    let s = plain_file_stem(name);
+    if s.len() <= MAX_FILE_STEM {
+        return s;
+    }
+    // FNV-1a: stable across platforms and Rust versions, unlike the standard hasher.
+    let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    let hash = format!("-{hash:016x}");
+    // Every character of `s` is ASCII, so any byte index is a character boundary.
+    format!("{}{hash}", &s[..MAX_FILE_STEM - hash.len()])
+}
+
+fn plain_file_stem(name: &str) -> String {
     let s: String = name
         .chars()
         .map(|c| {
@@ -563,6 +583,20 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
 mod tests {
     use super::*;
     use cspace_collision::{BackendFigures, TreeFigures};
+
+    #[test]
+    fn a_long_scene_name_makes_a_short_file_name() {
+        assert_eq!(file_stem("seed"), "seed");
+        assert_eq!(file_stem("a b/c"), "a_b_c");
+        let long = "é".repeat(300);
+        let stem = file_stem(&long);
+        assert_eq!(stem.len(), MAX_FILE_STEM, "{stem}");
+        assert!(stem.is_ascii());
+        // Two long names with one beginning: two files.
+        let other = format!("{}x", "é".repeat(299));
+        assert_ne!(file_stem(&other), stem);
+        assert_eq!(file_stem(&long), stem, "the same name, the same file");
+    }
 
     fn bench(
         false_negatives: usize,
