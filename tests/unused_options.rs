@@ -66,6 +66,22 @@ fn options_the_run_does_not_use_are_checked_too() {
         ],
         "resolution",
     );
+    // A 2-joint arm has no volume: --volume-resolution is checked all the same.
+    for bad in ["2049", "1"] {
+        refused(
+            &[
+                "map",
+                scene,
+                "--resolution",
+                "8",
+                "--volume-resolution",
+                bad,
+                "--out",
+                dir,
+            ],
+            "--volume-resolution",
+        );
+    }
     assert!(
         !out.path().join("run").exists(),
         "a refused run wrote its folder"

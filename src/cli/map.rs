@@ -118,13 +118,16 @@ pub fn run(args: MapArgs) -> CliResult {
             cspace_map::human_bytes(args.memory_budget)
         )));
     }
+    // Checked on any arm, also where no volume is made (not 3 joints): a bad value is refused
+    // whether or not this run reads it.
+    if !(2..=MAX_VOLUME_RESOLUTION).contains(&args.volume_resolution) {
+        return Err(super::error::bad_input(format!(
+            "--volume-resolution {}: allowed 2 to {MAX_VOLUME_RESOLUTION} samples per joint",
+            args.volume_resolution
+        )));
+    }
     let volume = (dof == 3).then_some(args.volume_resolution);
     if let Some(n) = volume {
-        if !(2..=MAX_VOLUME_RESOLUTION).contains(&n) {
-            return Err(super::error::bad_input(format!(
-                "--volume-resolution {n}: allowed 2 to {MAX_VOLUME_RESOLUTION} samples per joint"
-            )));
-        }
         let needed = volume_bytes(n);
         if needed > args.memory_budget {
             return Err(super::error::bad_input(format!(
