@@ -495,6 +495,49 @@ fn a_refused_own_input_writes_nothing() {
     }
 }
 
+/// An occupancy map's files are inputs too: `map` into the folder holding a map whose image
+/// is `cspace.pgm`, or whose YAML is `map.json`, is refused and leaves both files as they were.
+#[test]
+fn a_command_never_writes_over_its_occupancy_map() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let scene = std::fs::read_to_string(root.join("occupancy.toml")).expect("scene");
+    let yaml = std::fs::read_to_string(root.join("lab.yaml")).expect("yaml");
+    let pgm = std::fs::read(root.join("lab.pgm")).expect("pgm");
+    // (the YAML's name, the image's name, the output the run would write over)
+    for (yaml_name, image_name, hit) in [
+        ("lab.yaml", "cspace.pgm", "cspace.pgm"),
+        ("map.json", "lab.pgm", "map.json"),
+    ] {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let d = tmp.path();
+        let yaml_text = yaml.replace("lab.pgm", image_name);
+        std::fs::write(d.join(yaml_name), &yaml_text).expect("yaml");
+        std::fs::write(d.join(image_name), &pgm).expect("pgm");
+        let scene_path = d.join("scene.toml");
+        std::fs::write(&scene_path, scene.replace("lab.yaml", yaml_name)).expect("scene");
+        let output = cspace(&[
+            "map",
+            &scene_path.to_string_lossy(),
+            "--resolution",
+            "16",
+            "--task-resolution",
+            "16",
+            "--out",
+            &d.to_string_lossy(),
+        ]);
+        refused(&output, &[hit, "input"]);
+        assert_eq!(std::fs::read_to_string(d.join(yaml_name)).expect("yaml"), yaml_text);
+        assert_eq!(std::fs::read(d.join(image_name)).expect("image"), pgm);
+        let mut expected = vec![
+            image_name.to_string(),
+            yaml_name.to_string(),
+            "scene.toml".to_string(),
+        ];
+        expected.sort();
+        assert_eq!(names(d), expected, "{hit}: nothing written");
+    }
+}
+
 fn save_roadmap(dir: &Path) -> PathBuf {
     let r = dir.join("seed.roadmap");
     let out = dir.join("first");

@@ -151,7 +151,7 @@ fn load_all(paths: &[PathBuf]) -> CliResult<Vec<LoadedScene>> {
 }
 
 fn inputs(scenes: &[LoadedScene]) -> Vec<Option<&std::path::Path>> {
-    scenes.iter().map(|s| s.path.as_deref()).collect()
+    scenes.iter().flat_map(LoadedScene::files).collect()
 }
 
 /// Runs `cspace bench`.

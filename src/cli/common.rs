@@ -14,6 +14,17 @@ pub struct LoadedScene {
 }
 
 impl LoadedScene {
+    /// Every file the scene was read from: the scene file and each occupancy map's YAML and
+    /// image. No command writes over any of them.
+    pub fn files(&self) -> Vec<Option<&Path>> {
+        let mut files = vec![self.path.as_deref()];
+        for o in &self.scene.occupancy {
+            files.push(Some(o.map.yaml.as_path()));
+            files.push(Some(o.map.image.as_path()));
+        }
+        files
+    }
+
     /// A label for messages: the file name, or `embedded seed scene`.
     pub fn label(&self) -> String {
         match &self.path {

@@ -69,7 +69,7 @@ pub fn run(args: DemoArgs) -> CliResult {
         .chain(&PATH_OUTPUTS)
         .copied()
         .collect();
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &outputs)?;
+    let out = OutDir::new(&args.out, &loaded.files(), &outputs)?;
     let world = scene.world();
     let mut rows: Vec<(String, String, f64)> = Vec::new();
 

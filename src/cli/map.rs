@@ -91,7 +91,7 @@ pub fn run(args: MapArgs) -> CliResult {
         args.at.as_ref().map(|a| a.0.as_slice()),
         &home,
     )?;
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &MAP_OUTPUTS)?;
+    let out = OutDir::new(&args.out, &loaded.files(), &MAP_OUTPUTS)?;
     // The guard of the map crate counts the bit grid (and says so when the grid alone is too
     // big); the PGM adds a byte per cell.
     if !(2..=MAX_RESOLUTION).contains(&args.resolution) {

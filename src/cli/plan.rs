@@ -682,11 +682,9 @@ pub fn run(args: PlanArgs) -> CliResult {
             )));
         }
     }
-    let out = OutDir::new(
-        &args.out,
-        &[loaded.path.as_deref(), args.roadmap.as_deref()],
-        &PATH_OUTPUTS,
-    )?;
+    let mut inputs = loaded.files();
+    inputs.push(args.roadmap.as_deref());
+    let out = OutDir::new(&args.out, &inputs, &PATH_OUTPUTS)?;
     let planned = plan_bounded(
         &loaded,
         &args.options,

@@ -67,7 +67,7 @@ pub fn run(args: ShowArgs) -> CliResult {
     }
     let depth = check_depth(args.depth, "--depth")?;
     let world = scene.world();
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &SHOW_OUTPUTS)?;
+    let out = OutDir::new(&args.out, &loaded.files(), &SHOW_OUTPUTS)?;
 
     let slice = slice_for(
         &loaded,
