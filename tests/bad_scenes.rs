@@ -242,7 +242,7 @@ const FLAG_CASES: &[FlagCase] = &[
         words: &["--grid-resolution", "at least 2"],
         bug: Some("plan --planner grid --grid-resolution 1 says `resolution 1 is too small` without naming the flag --grid-resolution"),
     },
-    flag(&["plan", SEED, "--roadmap", "no-such-roadmap.json", "--out", "{out}"], &["--roadmap", "no-such-roadmap.json", "cannot open"]),
+    flag(&["plan", SEED, "--roadmap", "no-such-roadmap.json", "--out", "{out}"], &["--roadmap", "no-such-roadmap.json", "cannot be read"]),
     flag(&["check", SEED, "--theta", "1,2,3"], &["--theta", "3 angle(s)", "2 joints"]),
     flag(&["check", SEED, "--theta", "1,nan"], &["--theta", "not a finite angle"]),
     flag(&["check", SEED, "--theta", "1,abc"], &["--theta", "`abc` is not an angle"]),
@@ -254,7 +254,7 @@ const FLAG_CASES: &[FlagCase] = &[
         &["show", SEED, "--circles", "0", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
         &["--circles 0", "allowed 1 to 21"],
     ),
-    flag(&["check", "tests/bad-scenes/no-such-file.toml"], &["no-such-file.toml", "(file)", "cannot read"]),
+    flag(&["check", "tests/bad-scenes/no-such-file.toml"], &["no-such-file.toml", "(file)", "cannot be read"]),
     flag(&["check", "tests/bad-scenes"], &["bad-scenes", "(file)", "folder"]),
     flag(&["compare", SEED, "--samples", "0"], &["--samples 0", "allowed 1 to 10000000"]),
     flag(&["compare", SEED, "--samples", "10000001"], &["--samples 10000001", "allowed 1 to 10000000"]),
@@ -870,8 +870,9 @@ fn bug_huge_grid_planner_is_refused() {
 
 #[test]
 #[cfg(target_os = "linux")]
-fn bug_endless_scene_file_is_cut_at_the_size_limit() {
-    // /dev/zero reports a length of 0 and never ends; the read itself must stop at the limit.
+fn bug_endless_scene_file_is_refused_unread() {
+    // /dev/zero reports a length of 0 and never ends: a device is not a scene file, and is
+    // refused before a byte is read.
     let (code, stderr, timed_out) = run_capped(
         &["check", "/dev/zero"],
         std::time::Duration::from_secs(60),
@@ -884,7 +885,53 @@ fn bug_endless_scene_file_is_cut_at_the_size_limit() {
         "{stderr}"
     );
     assert!(
-        stderr.contains(&cspace::scene::MAX_TOML_BYTES.to_string()),
-        "the refusal should name the size limit, not run out of memory: {stderr}"
+        stderr.contains("device, not a regular file"),
+        "the refusal should say why: {stderr}"
     );
+}
+
+/// A FIFO (or a link to one) where an input file goes (the scene, `--roadmap`, an occupancy
+/// map's YAML or its image) is refused at once with exit 2 naming it, never opened for reading
+/// (which would wait for a writer forever).
+#[test]
+#[cfg(target_os = "linux")]
+fn bug_a_fifo_as_an_input_is_refused_without_blocking() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path();
+    let mkfifo = |p: &Path| {
+        let ok = Command::new("mkfifo").arg(p).status().expect("mkfifo runs");
+        assert!(ok.success());
+    };
+    let fifo = d.join("fifo");
+    mkfifo(&fifo);
+    std::os::unix::fs::symlink(&fifo, d.join("link-to-fifo.toml")).expect("link");
+    // A scene whose map's image is a FIFO, and one whose map's YAML is one.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let scene = std::fs::read_to_string(root.join("occupancy.toml")).expect("scene");
+    let yaml = std::fs::read_to_string(root.join("lab.yaml")).expect("yaml");
+    std::fs::write(d.join("image.yaml"), yaml.replace("lab.pgm", "fifo")).expect("yaml");
+    std::fs::write(d.join("image.toml"), scene.replace("lab.yaml", "image.yaml")).expect("toml");
+    std::fs::write(d.join("yaml.toml"), scene.replace("lab.yaml", "fifo")).expect("toml");
+    let out = d.join("out");
+    let p = |name: &str| d.join(name).to_string_lossy().into_owned();
+    let o = out.to_string_lossy().into_owned();
+    let cases: Vec<Vec<String>> = vec![
+        s(&["check", &p("fifo")]),
+        s(&["check", &p("link-to-fifo.toml")]),
+        s(&["map", &p("fifo"), "--out", &o]),
+        s(&["check", &p("image.toml")]),
+        s(&["check", &p("yaml.toml")]),
+        s(&["plan", SEED, "--roadmap", &p("fifo"), "--out", &o]),
+    ];
+    for args in cases {
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = common::cspace_within(&refs, std::time::Duration::from_secs(60));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("FIFO, not a regular file") && stderr.contains("fifo"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(files_in(&out).is_empty());
 }

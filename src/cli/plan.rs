@@ -448,36 +448,11 @@ pub fn plan_scene(
     let checker: &dyn CollisionChecker = &exact;
     let mut roadmap = match roadmap_file {
         Some(file) => {
-            // The size from the metadata first: a large (or sparse) file is refused unread.
-            if let Ok(meta) = std::fs::metadata(file)
-                && meta.is_file()
-                && meta.len() > MAX_ROADMAP_BYTES
-            {
-                return Err(bad_input(format!(
-                    "--roadmap {}: the file has {} bytes, more than the {MAX_ROADMAP_BYTES} a roadmap file may have",
-                    file.display(),
-                    meta.len()
-                )));
-            }
-            // Read at most one byte past the limit: a pipe or a device may never end.
-            let mut bytes = Vec::new();
-            let f = std::fs::File::open(file).map_err(|e| {
-                bad_input(format!("--roadmap {}: cannot open: {e}", file.display()))
+            // A regular file only, its size from the metadata first: a large (or sparse) file
+            // is refused unread, a FIFO or a device never opened for reading.
+            let bytes = cspace_scene::read_input_file(file, MAX_ROADMAP_BYTES).map_err(|e| {
+                bad_input(format!("--roadmap {}: the roadmap file {e}", file.display()))
             })?;
-            {
-                use std::io::Read;
-                f.take(MAX_ROADMAP_BYTES + 1)
-                    .read_to_end(&mut bytes)
-                    .map_err(|e| {
-                        bad_input(format!("--roadmap {}: cannot read: {e}", file.display()))
-                    })?;
-            }
-            if bytes.len() as u64 > MAX_ROADMAP_BYTES {
-                return Err(bad_input(format!(
-                    "--roadmap {}: larger than the {MAX_ROADMAP_BYTES} bytes a roadmap file may have",
-                    file.display()
-                )));
-            }
             let mut roadmap = Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
                 .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?;
             reconcile_loaded(&mut roadmap, options, file)?;

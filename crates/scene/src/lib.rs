@@ -83,12 +83,14 @@
 //! ```
 
 mod error;
+mod input;
 mod occupancy;
 mod raw;
 mod validate;
 mod write;
 
 pub use error::{ErrorKind, Location, SceneError};
+pub use input::{InputFileError, read_input_file};
 pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
     OccupancyMap, load_map,
@@ -250,32 +252,20 @@ impl Scene {
         } else {
             (MAX_TOML_BYTES, "a TOML")
         };
-        let meta =
-            std::fs::metadata(path).map_err(|e| io(format!("cannot read the scene file: {e}")))?;
-        if meta.is_dir() {
-            return Err(io("is a folder, not a scene file".to_owned()));
-        }
-        // The size from the metadata first: a large (or sparse) file is refused unread.
-        if meta.len() > limit {
-            return Err(io(format!(
-                "the file has {} bytes, more than the {limit} {format} scene file may have",
-                meta.len()
-            )));
-        }
-        // Read at most one byte past the limit: the metadata length of a pipe or a device
-        // (`/dev/zero`) says nothing about how much it will deliver.
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| {
-                use std::io::Read;
-                f.take(limit + 1).read_to_end(&mut bytes)
+        // A regular file only, its size from the metadata first: a large (or sparse) file is
+        // refused unread, and a FIFO or a device (`/dev/zero`) is never opened for reading.
+        let bytes = read_input_file(path, limit).map_err(|e| {
+            io(match e {
+                InputFileError::Folder => "is a folder, not a scene file".to_owned(),
+                InputFileError::TooLarge { len, limit } => format!(
+                    "the file has {len} bytes, more than the {limit} {format} scene file may have"
+                ),
+                InputFileError::Overlong { limit } => {
+                    format!("the file holds more than the {limit} bytes {format} scene file may have")
+                }
+                e => format!("the scene file {e}"),
             })
-            .map_err(|e| io(format!("cannot read the scene file: {e}")))?;
-        if bytes.len() as u64 > limit {
-            return Err(io(format!(
-                "the file holds more than the {limit} bytes {format} scene file may have"
-            )));
-        }
+        })?;
         let text = String::from_utf8(bytes).map_err(|e| {
             io(format!(
                 "the file is not UTF-8 text (invalid byte at offset {})",

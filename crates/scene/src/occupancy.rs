@@ -203,29 +203,10 @@ enum Negate {
     Int(i64),
 }
 
-/// Reads a file of at most `limit` bytes: a regular file's size is checked from its metadata
-/// before any byte is read (a large or sparse file is refused unread); otherwise one byte past
-/// the limit is read to tell a pipe's or a device's length.
+/// Reads a regular file of at most `limit` bytes ([`crate::read_input_file`]: the size from
+/// the metadata before any byte is read; a FIFO or a device is refused unopened).
 fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
-    use std::io::Read;
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot be read: {e}"))?;
-    if meta.is_dir() {
-        return Err("is a folder, not a file".to_owned());
-    }
-    if meta.is_file() && meta.len() > limit {
-        return Err(format!(
-            "has {} bytes, more than the {limit} bytes allowed",
-            meta.len()
-        ));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
-        .map_err(|e| format!("cannot be read: {e}"))?;
-    if bytes.len() as u64 > limit {
-        return Err(format!("has more than the {limit} bytes allowed"));
-    }
-    Ok(bytes)
+    crate::read_input_file(path, limit).map_err(|e| e.to_string())
 }
 
 /// `base`'s folder joined with `reference` (kept as is when absolute).

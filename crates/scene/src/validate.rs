@@ -190,7 +190,10 @@ fn validate_occupancy(
                 "the map file {} (`{reference}`, relative to this scene file) cannot be read: {}",
                 yaml.display(),
                 match std::fs::metadata(&yaml) {
-                    Ok(_) => "it is not a file".to_owned(),
+                    Ok(m) => match crate::input::check(&m, u64::MAX) {
+                        Err(e) => format!("it {e}"),
+                        Ok(()) => "it is not a file".to_owned(),
+                    },
                     Err(e) => e.to_string(),
                 }
             ),

@@ -474,12 +474,12 @@ fn oversized_map_files_are_refused_before_they_are_read() {
             && err.message.contains("m.yaml"),
         "{err}"
     );
-    // A device that never ends: read up to the limit, then refused.
+    // A device that never ends: refused unread (only regular files are read).
     #[cfg(unix)]
     {
         write_yaml(dir.path(), "z.yaml", "/dev/zero", "");
         let err = load_map(&dir.path().join("z.yaml")).expect_err("/dev/zero");
         assert!(err.file.ends_with("/dev/zero"), "{err}");
-        assert!(err.message.contains("has more than"), "{err}");
+        assert!(err.message.contains("device, not a regular file"), "{err}");
     }
 }
