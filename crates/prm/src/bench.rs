@@ -9,15 +9,15 @@
 //! - **prm, prm-star, lazy-prm**: OMPL's PRMs grow their roadmap until the query is solved or
 //!   time runs out. Here, fresh seeded roadmaps of [`PlanBenchRequest::initial_samples`],
 //!   twice as many, four times … nodes are built and queried until one answers (every failed
-//!   attempt counted in `time`) or the time limit has passed after an attempt (status
-//!   *Timeout*; an attempt under way is finished, not cut short, so `time` may exceed the limit).
+//!   attempt counted in `time`) or the time limit is reached (status *Timeout*): the deadline
+//!   stops construction and query inside an attempt, as `plan --time-limit` does.
 //!
 //! Every solved run is then smoothed ([`shortcut`](crate::shortcut), in the run's edge mode),
 //! timed separately as OMPL times its path simplification.
 
 use crate::{
-    EdgeMode, PlanError, Planner, PrmParams, RrtParams, Smoothing, Termination, build_roadmap,
-    query, rrt_connect_until, smooth_path,
+    EdgeMode, Goal, PlanError, Planner, PrmParams, RrtParams, Smoothing, Termination,
+    build_roadmap_until, query_goal, rrt_connect_until, smooth_path,
 };
 use cspace_collision::CollisionChecker;
 use serde::{Deserialize, Serialize};
@@ -317,6 +317,11 @@ fn one_run(
         BenchPlanner::Roadmap(p) => {
             let mut samples = request.initial_samples.max(1);
             let mut checks = 0;
+            // One deadline for every round: construction and query stop at it, inside a
+            // round, as `plan --time-limit` does (checked only between rounds, a round of
+            // millions of nodes would run on long past the limit).
+            let stop = Termination::never().with_deadline(started + limit);
+            let goal = Goal::Config(goal.to_vec());
             loop {
                 let params = PrmParams {
                     planner: p,
@@ -326,7 +331,7 @@ fn one_run(
                     edges: request.edges,
                     ..PrmParams::default()
                 };
-                let mut roadmap = match build_roadmap(checker, &params) {
+                let mut roadmap = match build_roadmap_until(checker, &params, &stop) {
                     Ok(r) => r,
                     Err(e) => {
                         let t = started.elapsed().as_secs_f64();
@@ -334,7 +339,7 @@ fn one_run(
                     }
                 };
                 let built = roadmap.stats().collision_checks;
-                match query(&mut roadmap, checker, start, goal) {
+                match query_goal(&mut roadmap, checker, start, &goal, &stop) {
                     Ok(mut a) => {
                         a.stats.collision_checks += checks;
                         break (a, None);

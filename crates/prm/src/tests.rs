@@ -1657,3 +1657,28 @@ fn a_terminated_build_finishes_its_progress_short_of_the_length() {
     let done: u64 = calls.iter().filter(|c| c.0 == "inc").map(|c| c.1).sum();
     assert!(done < roadmap_units(&params, 2), "{done}");
 }
+
+/// `bench plan`'s roadmap planners stop at the time limit inside an attempt: a first attempt
+/// of a million certified nodes (tens of seconds and gigabytes to build whole) ends at the
+/// deadline as a timeout. Not a timing test: the bound is 200 times the limit.
+#[test]
+fn bench_roadmap_runs_stop_at_the_time_limit_inside_an_attempt() {
+    let exact = Exact::new(seed_world(AngleConvention::Absolute, 0.0));
+    let request = PlanBenchRequest {
+        planners: vec![BenchPlanner::Roadmap(Planner::Prm)],
+        runs: 1,
+        time_limit: std::time::Duration::from_millis(50),
+        initial_samples: 1_000_000,
+        ..PlanBenchRequest::default()
+    };
+    let started = std::time::Instant::now();
+    let bench = bench_plan(&exact, &SEED_START, &SEED_GOAL, &request, &mut |_, _| {});
+    let run = &bench.planners[0].runs[0];
+    assert_eq!(run.status, Status::Timeout, "{run:?}");
+    assert!(!run.solved);
+    assert!(
+        started.elapsed() < std::time::Duration::from_secs(10),
+        "ran {:?} for a 50 ms limit",
+        started.elapsed()
+    );
+}
