@@ -187,6 +187,14 @@ const FLAG_CASES: &[FlagCase] = &[
         &["2.0 MiB", "memory budget of 1.0 MiB", "lower the resolution"],
     ),
     flag(&["map", SEED, "--memory-budget", "0", "--out", "{out}"], &["0", "positive size"]),
+    flag(&["map", SEED, "--memory-budget", "1", "--out", "{out}"], &["--memory-budget 1 B", "memory budget"]),
+    // `plan` and `bench plan` check a request alike: one bound, one message.
+    flag(&["plan", SEED, "--time-limit", "1e300", "--out", "{out}"], &["--time-limit 1e300:", "at most 1e7"]),
+    flag(&["bench", "plan", SEED, "--time-limit", "1e300", "--out", "{out}"], &["--time-limit 1e300:", "at most 1e7"]),
+    flag(
+        &["bench", "plan", SEED, "--edges", "discrete", "--resolution", "1e-9", "--runs", "1", "--out", "{out}"],
+        &["--resolution", "MAX_DISCRETE_STEPS"],
+    ),
     flag(&["map", SEED, "--task-resolution", "0", "--out", "{out}"], &["--task-resolution 0", "allowed 1 to 8192"]),
     flag(
         &["map", SEED, "--backend", "tree", "--depth", "22", "--resolution", "16", "--out", "{out}"],

@@ -73,7 +73,9 @@ mod tests {
     }
 }
 
-/// Parses a byte size: `1073741824`, `512MiB`, `1GiB`, `64M` (powers of 1024).
+/// Parses a byte size: `1073741824`, `512MiB`, `1GiB`, `64M`. `KiB`, `MiB`, `GiB`, `TiB` and
+/// the bare `K`, `M`, `G`, `T` are powers of 1024; `kB`, `MB`, `GB`, `TB` powers of 1000 (SI),
+/// as `dd` reads them.
 pub fn parse_bytes(text: &str) -> Result<u128, String> {
     let t = text.trim();
     // The unit starts at the first letter that is not an exponent (`1e9`, `2.5E+3`).
@@ -95,13 +97,17 @@ pub fn parse_bytes(text: &str) -> Result<u128, String> {
         .map_err(|_| format!("`{text}` is not a size: write e.g. 1GiB, 512MiB or a byte count"))?;
     let scale: f64 = match unit.trim().to_ascii_lowercase().as_str() {
         "" | "b" => 1.0,
-        "k" | "kb" | "kib" => 1024.0,
-        "m" | "mb" | "mib" => 1024.0 * 1024.0,
-        "g" | "gb" | "gib" => 1024.0 * 1024.0 * 1024.0,
-        "t" | "tb" | "tib" => 1024.0f64.powi(4),
+        "k" | "kib" => 1024.0,
+        "m" | "mib" => 1024.0f64.powi(2),
+        "g" | "gib" => 1024.0f64.powi(3),
+        "t" | "tib" => 1024.0f64.powi(4),
+        "kb" => 1e3,
+        "mb" => 1e6,
+        "gb" => 1e9,
+        "tb" => 1e12,
         other => {
             return Err(format!(
-                "`{text}`: unknown unit `{other}` (use B, KiB, MiB, GiB)"
+                "`{text}`: unknown unit `{other}` (use B, KiB, MiB, GiB, TiB (powers of 1024) or kB, MB, GB, TB (powers of 1000))"
             ));
         }
     };
@@ -142,6 +148,13 @@ mod size_tests {
         assert_eq!(parse_bytes("1e9").expect("ok"), 1_000_000_000);
         assert_eq!(parse_bytes("2.5e3KiB").expect("ok"), 2_560_000);
         assert_eq!(parse_bytes("1E+3").expect("ok"), 1000);
+        // SI units are powers of 1000, binary ones (and the bare letters) of 1024.
+        assert_eq!(parse_bytes("1KB").expect("ok"), 1000);
+        assert_eq!(parse_bytes("1kB").expect("ok"), 1000);
+        assert_eq!(parse_bytes("2MB").expect("ok"), 2_000_000);
+        assert_eq!(parse_bytes("1GB").expect("ok"), 1_000_000_000);
+        assert_eq!(parse_bytes("1KiB").expect("ok"), 1024);
+        assert_eq!(parse_bytes("64M").expect("ok"), 64 << 20);
         assert!(parse_bytes("0").is_err());
         assert!(parse_bytes("1XB").is_err());
         assert_eq!(parse_pair("0,2").expect("ok"), JointPair([0, 2]));

@@ -19,7 +19,6 @@ use cspace_scene::Goal;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use std::time::Duration;
 
 /// Arguments of `cspace bench`.
 #[derive(Args, Debug)]
@@ -394,12 +393,7 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
             args.runs
         )));
     }
-    if !(args.time_limit.is_finite() && args.time_limit > 0.0 && args.time_limit <= 1e6) {
-        return Err(bad_input(format!(
-            "--time-limit {}: a number of seconds above 0 (at most 1e6)",
-            args.time_limit
-        )));
-    }
+    let time_limit = super::request::time_limit(args.time_limit)?;
     let scenes = load_all(&args.scenes)?;
     let mut queries = Vec::new();
     for s in &scenes {
@@ -447,27 +441,31 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
     let mut results: Vec<(String, PlanBench)> = Vec::new();
     let mut written = Vec::new();
     let mut csv = format!("{CSV_HEADER}\n");
-    for (s, (start, goal)) in scenes.iter().zip(&queries) {
-        let space = s.scene.arm.joint_space();
-        let edges = match args.edges {
-            EdgeChoice::Certified => EdgeMode::Certified,
-            EdgeChoice::Discrete => EdgeMode::Discrete {
-                resolution: args
-                    .resolution
-                    .unwrap_or(0.01 * cspace_prm::max_extent(&space)),
-            },
-        };
-        edges
-            .validate()
-            .map_err(|e| bad_input(format!("--resolution: {e}")))?;
+    // Every scene's edge mode checked as `plan` checks it, before the first run.
+    let modes = scenes
+        .iter()
+        .map(|s| {
+            let space = s.scene.arm.joint_space();
+            let edges = match args.edges {
+                EdgeChoice::Certified => EdgeMode::Certified,
+                EdgeChoice::Discrete => EdgeMode::Discrete {
+                    resolution: args
+                        .resolution
+                        .unwrap_or(0.01 * cspace_prm::max_extent(&space)),
+                },
+            };
+            super::request::edges(&cspace_collision::Exact::new(s.scene.world()), edges)
+        })
+        .collect::<CliResult<Vec<EdgeMode>>>()?;
+    for ((s, (start, goal)), &edges) in scenes.iter().zip(&queries).zip(&modes) {
+        let exact = cspace_collision::Exact::new(s.scene.world());
         let request = PlanBenchRequest {
             planners: planners.clone(),
             runs: args.runs,
-            time_limit: Duration::from_secs_f64(args.time_limit),
+            time_limit,
             edges,
             ..PlanBenchRequest::default()
         };
-        let exact = cspace_collision::Exact::new(s.scene.world());
         let label = s.label();
         let bench = bench_plan(&exact, start, goal, &request, &mut |p, r| {
             if r == 1 {

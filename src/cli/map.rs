@@ -105,10 +105,14 @@ pub fn run(args: MapArgs) -> CliResult {
     let bits = cspace_map::CspaceMap::bytes_needed(args.resolution, 2);
     let needed = 2 * cells + bits;
     if bits > args.memory_budget {
-        return Err(super::error::bad_input(cspace_map::MapError::OverBudget {
-            needed: bits,
-            budget: args.memory_budget,
-        }));
+        return Err(super::error::bad_input(format!(
+            "--memory-budget {}: {}",
+            cspace_map::human_bytes(args.memory_budget),
+            cspace_map::MapError::OverBudget {
+                needed: bits,
+                budget: args.memory_budget,
+            }
+        )));
     }
     if needed > args.memory_budget {
         return Err(super::error::bad_input(format!(

@@ -14,5 +14,6 @@ pub mod maps;
 pub mod output;
 pub mod plan;
 pub mod progress;
+pub mod request;
 pub mod show;
 pub mod study;

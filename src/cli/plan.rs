@@ -507,17 +507,7 @@ pub fn plan_bounded(
     roadmap_file: Option<&std::path::Path>,
     time_limit: Option<f64>,
 ) -> CliResult<Planned> {
-    let limit = match time_limit {
-        None => None,
-        Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => {
-            Some(std::time::Duration::from_secs_f64(s))
-        }
-        Some(s) => {
-            return Err(bad_input(format!(
-                "--time-limit {s}: a number of seconds above 0 (at most 1e7)"
-            )));
-        }
-    };
+    let limit = time_limit.map(super::request::time_limit).transpose()?;
     let mut termination = Termination::never();
     if let Some(l) = limit {
         termination = termination.with_timeout(l);
