@@ -526,7 +526,10 @@ fn a_command_never_writes_over_its_occupancy_map() {
             &d.to_string_lossy(),
         ]);
         refused(&output, &[hit, "input"]);
-        assert_eq!(std::fs::read_to_string(d.join(yaml_name)).expect("yaml"), yaml_text);
+        assert_eq!(
+            std::fs::read_to_string(d.join(yaml_name)).expect("yaml"),
+            yaml_text
+        );
         assert_eq!(std::fs::read(d.join(image_name)).expect("image"), pgm);
         let mut expected = vec![
             image_name.to_string(),

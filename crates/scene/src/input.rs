@@ -16,7 +16,9 @@ pub enum InputFileError {
     Folder,
     /// The path names a FIFO, a socket or a device: such a file can block the reader forever
     /// (a FIFO without a writer) or never end (`/dev/zero`), so none is read.
-    #[error("is a {0}, not a regular file: give a regular file (a FIFO or a device may block or never end)")]
+    #[error(
+        "is a {0}, not a regular file: give a regular file (a FIFO or a device may block or never end)"
+    )]
     NotRegular(&'static str),
     /// The file is larger than the limit, from its metadata (it was not read).
     #[error("has {len} bytes, more than the {limit} bytes allowed")]

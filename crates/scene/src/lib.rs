@@ -93,7 +93,7 @@ pub use error::{ErrorKind, Location, SceneError};
 pub use input::{InputFileError, read_input_file};
 pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
-    OccupancyMap, load_map,
+    MAX_MAP_YAML_DEPTH, MAX_SCENE_MAP_PIXELS, OccupancyMap, load_map,
 };
 
 use cspace_arm::PlanarArm;
@@ -261,8 +261,11 @@ impl Scene {
                     "the file has {len} bytes, more than the {limit} {format} scene file may have"
                 ),
                 InputFileError::Overlong { limit } => {
-                    format!("the file holds more than the {limit} bytes {format} scene file may have")
+                    format!(
+                        "the file holds more than the {limit} bytes {format} scene file may have"
+                    )
                 }
+                InputFileError::Io(e) => format!("cannot read the scene file: {e}"),
                 e => format!("the scene file {e}"),
             })
         })?;
@@ -289,7 +292,8 @@ impl Scene {
         })?;
         let raw::Table(raw) = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_field(e.path());
-            syntax_error_toml(text, origin, &field, e.into_inner())
+            let long = long_keys(e.path());
+            shorten_keys(syntax_error_toml(text, origin, &field, e.into_inner()), &long)
         })?;
         validate::validate(raw, &validate::Ctx { file: origin })
     }
@@ -328,7 +332,8 @@ impl Scene {
         let mut de = serde_json::Deserializer::from_str(text);
         let raw::Table(raw) = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let field = path_field(e.path());
-            json_err(field, e.into_inner())
+            let long = long_keys(e.path());
+            shorten_keys(json_err(field, e.into_inner()), &long)
         })?;
         de.end().map_err(|e| json_err("(document)".to_owned(), e))?;
         validate::validate(raw, &validate::Ctx { file: origin })
@@ -436,8 +441,46 @@ impl Scene {
     }
 }
 
+/// The longest key a message shows whole, in characters; a longer one (an unknown key of a
+/// megabyte) is shown by its beginning.
+const MAX_KEY_SHOWN: usize = 40;
+
+/// A key as messages show it: whole up to [`MAX_KEY_SHOWN`] characters, else its beginning and
+/// its length.
+fn shown_key(key: &str) -> String {
+    let n = key.chars().count();
+    if n <= MAX_KEY_SHOWN {
+        return key.to_owned();
+    }
+    let head: String = key.chars().take(MAX_KEY_SHOWN / 2).collect();
+    format!("{head}… ({n} characters)")
+}
+
+/// The keys of `path` too long to show whole.
+fn long_keys(path: &serde_path_to_error::Path) -> Vec<String> {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|seg| match seg {
+            Segment::Map { key } | Segment::Enum { variant: key }
+                if key.chars().count() > MAX_KEY_SHOWN =>
+            {
+                Some(key.clone())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// `err` with each long key of its message shortened as its field path shows it.
+fn shorten_keys(mut err: SceneError, long: &[String]) -> SceneError {
+    for key in long {
+        err.message = err.message.replace(key.as_str(), &shown_key(key));
+    }
+    err
+}
+
 /// serde_path_to_error's path as a field path: `obstacles[2].circle.radius`, `(document)` for the
-/// root.
+/// root; a long key shortened ([`shown_key`]).
 fn path_field(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();
@@ -448,7 +491,7 @@ fn path_field(path: &serde_path_to_error::Path) -> String {
                 if !out.is_empty() {
                     out.push('.');
                 }
-                out.push_str(key);
+                out.push_str(&shown_key(key));
             }
             // Where the parser did not know the field (a syntax error), say nothing.
             Segment::Unknown => {}

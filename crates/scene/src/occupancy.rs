@@ -32,11 +32,58 @@ pub const MAX_MAP_IMAGE_BYTES: u64 = 64 * 1024 * 1024;
 /// The most pixels a map image may have (4096 × 4096).
 pub const MAX_MAP_PIXELS: u64 = 4096 * 4096;
 
+/// The most pixels all the maps of one scene may have together (four maps of
+/// [`MAX_MAP_PIXELS`]): a scene naming one map many times (`occupancy = "big.yaml"` 250 times)
+/// is refused when the total would pass it, before the next image is decoded.
+pub const MAX_SCENE_MAP_PIXELS: u64 = 4 * MAX_MAP_PIXELS;
+
 /// The most rectangles one map may give (after merging runs of occupied cells), and the most
 /// obstacles a scene with maps may have, each rectangle counted as one. A map whose occupied
 /// cells do not merge into this many rectangles (a fine checkerboard of noise) is refused
 /// rather than turned into an obstacle list every check would pay for.
 pub const MAX_MAP_RECTANGLES: usize = 100_000;
+
+/// The deepest nesting a map's YAML may have (flow collections `[[…]]`, `{…}` and compact
+/// block sequences `- - …`). A map is a flat document of depth 2 (`origin: [x, y, yaw]`); the
+/// YAML parser takes time quadratic in the depth, so a deeply nested file is refused before
+/// it is parsed.
+pub const MAX_MAP_YAML_DEPTH: usize = 32;
+
+/// The deepest nesting of `text` as [`MAX_MAP_YAML_DEPTH`] counts it: an upper bound of the
+/// YAML's nesting outside quoted scalars and comments (a bracket inside a plain scalar counts
+/// too, so a realistic file stays far below the limit either way).
+fn yaml_depth(text: &str) -> usize {
+    let mut deepest = 0;
+    for line in text.lines() {
+        let mut depth = 0usize;
+        // Compact block sequences: `- - - x` opens one level per `- `.
+        let mut rest = line.trim_start();
+        while let Some(r) = rest.strip_prefix("- ").or_else(|| rest.strip_prefix("-\t")) {
+            depth += 1;
+            rest = r.trim_start();
+        }
+        let mut flow = 0usize;
+        let mut quote = None;
+        let mut prev = ' ';
+        for c in rest.chars() {
+            match (quote, c) {
+                (Some(q), c) if c == q => quote = None,
+                (Some(_), _) => {}
+                (None, '\'' | '"') => quote = Some(c),
+                (None, '#') if prev.is_whitespace() => break,
+                (None, '[' | '{') => {
+                    flow += 1;
+                    deepest = deepest.max(depth + flow);
+                }
+                (None, ']' | '}') => flow = flow.saturating_sub(1),
+                _ => {}
+            }
+            prev = c;
+        }
+        deepest = deepest.max(depth);
+    }
+    deepest
+}
 
 /// What a cell of an occupancy map is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -201,6 +248,9 @@ struct RawMap {
 enum Negate {
     Bool(bool),
     Int(i64),
+    /// Anything else (`"0"`, `0.5`, a list): refused with a message saying what it is, not
+    /// the parser's "did not match any variant of untagged enum".
+    Other(serde_yaml_ng::Value),
 }
 
 /// Reads a regular file of at most `limit` bytes ([`crate::read_input_file`]: the size from
@@ -222,6 +272,12 @@ pub(crate) fn resolve(base: &Path, reference: &str) -> PathBuf {
 /// Reads the map named by a scene: `yaml` is the resolved YAML path. Errors name the YAML file
 /// (and field) or the image file.
 pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
+    load_map_within(yaml, MAX_MAP_PIXELS)
+}
+
+/// [`load_map`] with at most `pixels_left` pixels (what [`MAX_SCENE_MAP_PIXELS`] leaves after
+/// the scene's earlier maps), checked from the image's header before it is decoded.
+pub(crate) fn load_map_within(yaml: &Path, pixels_left: u64) -> Result<OccupancyMap, SceneError> {
     let yname = yaml.display().to_string();
     let err = |field: &str, message: String| SceneError::invalid(&yname, field, message);
     let io = |message: String| SceneError {
@@ -236,7 +292,22 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
             e.utf8_error().valid_up_to()
         ))
     })?;
-    let raw: RawMap = serde_yaml_ng::from_str(&text).map_err(|e| {
+    // A byte-order mark is not part of the document (the parser reads it as the start of a
+    // second one).
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let depth = yaml_depth(text);
+    if depth > MAX_MAP_YAML_DEPTH {
+        return Err(SceneError {
+            kind: crate::ErrorKind::Syntax,
+            ..err(
+                "(document)",
+                format!(
+                    "nested {depth} levels deep, more than the {MAX_MAP_YAML_DEPTH} allowed: a map is a flat list of fields (image, resolution, origin, ...)"
+                ),
+            )
+        });
+    }
+    let raw: RawMap = serde_yaml_ng::from_str(text).map_err(|e| {
         let location = e.location().map(|l| crate::Location {
             line: l.line(),
             column: l.column(),
@@ -339,6 +410,22 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
                 format!("{v} is not allowed: 0 or 1 (or false / true)"),
             ));
         }
+        Some(Negate::Other(v)) => {
+            let what = match v {
+                serde_yaml_ng::Value::String(s) if s.chars().count() <= 40 => {
+                    format!("the text \"{s}\"")
+                }
+                serde_yaml_ng::Value::String(_) => "a text".to_owned(),
+                serde_yaml_ng::Value::Number(n) => format!("{n}"),
+                serde_yaml_ng::Value::Sequence(_) => "a list".to_owned(),
+                serde_yaml_ng::Value::Mapping(_) => "a mapping".to_owned(),
+                _ => "this value".to_owned(),
+            };
+            return Err(err(
+                "negate",
+                format!("{what} is not allowed: 0 or 1 (or false / true), without quotes"),
+            ));
+        }
     };
     if let Some(mode) = raw.mode
         && mode != "trinary"
@@ -358,7 +445,8 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
     };
     let bytes = read_limited(&image_path, MAX_MAP_IMAGE_BYTES)
         .map_err(|m| ierr(format!("the map image (named by {yname}) {m}")))?;
-    let grey = decode(&bytes).map_err(|m| ierr(format!("the map image (named by {yname}) {m}")))?;
+    let grey = decode(&bytes, pixels_left)
+        .map_err(|m| ierr(format!("the map image (named by {yname}) {m}")))?;
     let (width, height, values) = grey;
     let mut cells = vec![Cell::Free; width * height];
     for (img_row, line) in values.chunks_exact(width).enumerate() {
@@ -414,7 +502,7 @@ pub fn load_map(yaml: &Path) -> Result<OccupancyMap, SceneError> {
 
 /// Decodes a PGM/PNG into `(width, height, values)`: one value per pixel in `[0, 255]`, the
 /// mean of its channels, rows from the top.
-fn decode(bytes: &[u8]) -> Result<(usize, usize, Vec<f64>), String> {
+fn decode(bytes: &[u8], pixels_left: u64) -> Result<(usize, usize, Vec<f64>), String> {
     use image::{DynamicImage, ImageReader, Limits};
     let reader = ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
@@ -431,6 +519,11 @@ fn decode(bytes: &[u8]) -> Result<(usize, usize, Vec<f64>), String> {
     if u64::from(w) * u64::from(h) > MAX_MAP_PIXELS {
         return Err(format!(
             "has {w} × {h} pixels, more than the {MAX_MAP_PIXELS} a map may have"
+        ));
+    }
+    if u64::from(w) * u64::from(h) > pixels_left {
+        return Err(format!(
+            "has {w} × {h} pixels, more than the {pixels_left} the scene's maps have left of the {MAX_SCENE_MAP_PIXELS} pixels all its maps may have together (a map named several times counts each time)"
         ));
     }
     let mut reader = ImageReader::new(std::io::Cursor::new(bytes))

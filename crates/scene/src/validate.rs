@@ -102,10 +102,13 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     }
     let mut obstacles = Vec::with_capacity(raw.obstacles.len());
     let mut occupancy = Vec::new();
+    let mut pixels_left = crate::MAX_SCENE_MAP_PIXELS;
     for (i, o) in raw.obstacles.iter().enumerate() {
         match &o.0.occupancy {
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
-                let grid = validate_occupancy(i, reference, o.0.unknown.as_deref(), ctx)?;
+                let grid =
+                    validate_occupancy(i, reference, o.0.unknown.as_deref(), pixels_left, ctx)?;
+                pixels_left -= (grid.0.0.width as u64 * grid.0.0.height as u64).min(pixels_left);
                 let start = obstacles.len();
                 if start + grid.1.len() > crate::MAX_MAP_RECTANGLES {
                     return Err(ctx.err(
@@ -161,6 +164,7 @@ fn validate_occupancy(
     i: usize,
     reference: &str,
     unknown: Option<&str>,
+    pixels_left: u64,
     ctx: &Ctx<'_>,
 ) -> Result<Occupancy, SceneError> {
     let field = format!("obstacles[{i}].occupancy");
@@ -199,7 +203,7 @@ fn validate_occupancy(
             ),
         ));
     }
-    let map = occupancy::load_map(&yaml)?;
+    let map = occupancy::load_map_within(&yaml, pixels_left)?;
     let obstacles = occupancy::obstacles(&map, unknown_free, ctx.file, &field)?;
     Ok(((map, unknown_free), obstacles))
 }

@@ -659,3 +659,31 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
     let err = Scene::from_json_str(&text, "deep.json").expect_err("too deep");
     assert_eq!(err.field, "arm.base[0]");
 }
+
+/// An unknown key of 100 000 characters is named by its beginning and its length, once in the
+/// field path and once in the message, never echoed whole (it was, twice).
+#[test]
+fn a_huge_unknown_key_is_not_echoed() {
+    let key = "k".repeat(100_000);
+    for (text, origin) in [
+        (
+            format!("[arm]\nbase = [0.0, 0.0]\nlinks = [1.0, 1.0]\n{key} = 1\n"),
+            "huge.toml",
+        ),
+        (
+            format!("{{\"arm\": {{\"base\": [0, 0], \"links\": [1, 1], \"{key}\": 1}}}}"),
+            "huge.json",
+        ),
+    ] {
+        let err = if origin.ends_with(".json") {
+            Scene::from_json_str(&text, origin)
+        } else {
+            Scene::from_toml_str(&text, origin)
+        }
+        .expect_err("unknown key");
+        let shown = err.to_string();
+        assert!(shown.len() < 1000, "{} bytes: {}", shown.len(), &shown[..200]);
+        assert!(shown.contains("100000 characters"), "{shown}");
+        assert!(shown.contains("unknown field"), "{shown}");
+    }
+}

@@ -483,3 +483,89 @@ fn oversized_map_files_are_refused_before_they_are_read() {
         assert!(err.message.contains("device, not a regular file"), "{err}");
     }
 }
+
+/// The YAML's messages and bounds: nesting deeper than `MAX_MAP_YAML_DEPTH` is refused before
+/// the (quadratic) parse, a byte-order mark is read as none, and `negate: "0"` says what it is.
+#[test]
+fn map_yaml_nesting_bom_and_quoted_negate() {
+    use cspace_scene::MAX_MAP_YAML_DEPTH;
+    let dir = tempfile::tempdir().expect("tmp");
+    write_pgm(&dir.path().join("m.pgm"), 2, 2, &[0, 254, 254, 0]);
+    let good = std::fs::read_to_string(write_yaml(dir.path(), "g.yaml", "m.pgm", "")).expect("y");
+    let load = |name: &str, text: String| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).expect("yaml");
+        load_map(&p)
+    };
+    // 100 000 levels: refused at once (a parse took seconds), naming the limit.
+    let deep = format!(
+        "image: {}m.pgm{}\n",
+        "[".repeat(100_000),
+        "]".repeat(100_000)
+    );
+    let started = std::time::Instant::now();
+    let err = load("deep.yaml", good.replace("image: m.pgm\n", &deep)).expect_err("deep");
+    assert!(started.elapsed() < std::time::Duration::from_secs(5));
+    assert_eq!(err.field, "(document)");
+    assert!(
+        err.message.contains(&MAX_MAP_YAML_DEPTH.to_string()),
+        "{err}"
+    );
+    let dashes = good.replace("negate: 0\n", &format!("negate:\n{}0\n", "- ".repeat(50)));
+    let err = load("dashes.yaml", dashes).expect_err("deep block sequence");
+    assert!(err.message.contains("nested"), "{err}");
+    // At the limit, the parser's own message (a list is not an image name).
+    let at = format!(
+        "image: {}m.pgm{}\n",
+        "[".repeat(MAX_MAP_YAML_DEPTH),
+        "]".repeat(MAX_MAP_YAML_DEPTH)
+    );
+    let err = load("at.yaml", good.replace("image: m.pgm\n", &at)).expect_err("a list");
+    assert!(!err.message.contains("nested"), "{err}");
+    // A byte-order mark: the map reads as without it.
+    let map = load("bom.yaml", format!("\u{feff}{good}")).expect("a BOM is not a document");
+    assert_eq!((map.width, map.height), (2, 2));
+    // A quoted negate: what it is and what to write, no "untagged enum".
+    let err = load("q.yaml", good.replace("negate: 0", "negate: \"0\"")).expect_err("quoted");
+    assert_eq!(err.field, "negate");
+    assert!(
+        err.message.contains("the text \"0\"") && err.message.contains("without quotes"),
+        "{err}"
+    );
+    assert!(!err.message.contains("untagged"), "{err}");
+}
+
+/// Many entries naming one map count against one total (`MAX_SCENE_MAP_PIXELS`), each time it
+/// is named: the entry that would pass it is refused, naming the total, before its image is
+/// decoded (250 entries naming a 4096² map took 44 s and 2.8 GB, then aborted).
+#[test]
+fn many_references_to_one_map_count_against_one_total() {
+    use cspace_scene::MAX_SCENE_MAP_PIXELS;
+    let dir = tempfile::tempdir().expect("tmp");
+    let side = 2048;
+    write_pgm(
+        &dir.path().join("big.pgm"),
+        side,
+        side,
+        &vec![254; side * side],
+    );
+    write_yaml(dir.path(), "big.yaml", "big.pgm", "");
+    let fits = (MAX_SCENE_MAP_PIXELS / (side * side) as u64) as usize;
+    let entries = |n: usize| {
+        let mut text = "[arm]\nbase = [0.0, 0.0]\nlinks = [1.0, 1.0]\n".to_string();
+        for _ in 0..n {
+            text.push_str("\n[[obstacles]]\noccupancy = \"big.yaml\"\n");
+        }
+        text
+    };
+    let p = dir.path().join("many.toml");
+    std::fs::write(&p, entries(fits)).expect("scene");
+    let scene = Scene::load(&p).expect("as many as the total holds");
+    assert_eq!(scene.occupancy.len(), fits);
+    std::fs::write(&p, entries(250)).expect("scene");
+    let err = Scene::load(&p).expect_err("one past the total");
+    assert!(
+        err.message.contains(&MAX_SCENE_MAP_PIXELS.to_string()),
+        "{err}"
+    );
+}
