@@ -792,3 +792,63 @@ impl Culling {
         }
     }
 }
+
+#[cfg(test)]
+mod radius_tests {
+    //! The certified step pinned to its documented formula (module docs):
+    //! `r = min_i cᵢ / (Bᵢ + Mᵢ)` shrunk by `1 − 10⁻⁶`, `Mᵢ` the largest bound of a link that
+    //! can touch link `i` (not `i` itself nor its neighbours) with self-collision on, 0 without.
+    use super::*;
+    use cspace_arm::PlanarArm;
+    use cspace_collision::{Exact, World};
+    use nalgebra::Point2;
+
+    /// The formula, written out independently of [`MotionValidator::radius`].
+    fn documented(bounds: &[f64], c: &[f64], self_collision: bool) -> f64 {
+        let n = bounds.len();
+        let mut r = f64::INFINITY;
+        for i in 0..n {
+            let others = (0..n).filter(|&j| j.abs_diff(i) >= 2);
+            let m = if self_collision {
+                others.map(|j| bounds[j]).fold(0.0, f64::max)
+            } else {
+                0.0
+            };
+            r = r.min(c[i] / (bounds[i] + m));
+        }
+        r * (1.0 - 1e-6)
+    }
+
+    #[test]
+    fn the_certified_step_is_the_documented_bound() {
+        let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.25; 4]).expect("arm");
+        for self_collision in [false, true] {
+            let world = World::new(arm.clone(), Vec::new()).with_self_collision(self_collision);
+            let exact = Exact::new(world);
+            let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+            // Bounds and clearances where every term matters: with self-collision the
+            // minimum is link 1's (its only non-neighbour, link 3, moves fastest) and link 3's.
+            for (bounds, c) in [
+                ([1.0, 2.0, 3.0, 4.0], [1.0, 1.0, 1.0, 1.0]),
+                ([4.0, 0.5, 0.25, 2.0], [0.3, 0.9, 0.2, 0.7]),
+                ([0.0, 0.0, 1.0, 0.0], [0.1, 0.1, 0.1, 0.1]),
+            ] {
+                v.bounds = bounds.to_vec();
+                let got = v.radius(&c);
+                let want = documented(&bounds, &c, self_collision);
+                assert!(
+                    (got - want).abs() <= 1e-15 * want.abs().max(1.0),
+                    "self-collision {self_collision}, bounds {bounds:?}, clearances {c:?}: \
+                     radius {got}, the formula {want}"
+                );
+                // Never beyond the unshrunk bound: the shrink makes the step smaller.
+                assert!(got < want / (1.0 - 1e-6) || got == 0.0);
+            }
+            // The first case by hand: 1/6 with self-collision (links 1 and 3), 1/4 without.
+            v.bounds = vec![1.0, 2.0, 3.0, 4.0];
+            let by_hand = if self_collision { 1.0 / 6.0 } else { 0.25 };
+            let got = v.radius(&[1.0; 4]);
+            assert!((got - by_hand * (1.0 - 1e-6)).abs() < 1e-15, "{got}");
+        }
+    }
+}
