@@ -186,6 +186,15 @@ impl Roadmap {
         let fingerprint = file.fingerprint;
         drop(text);
         c.params.validate()?;
+        // No roadmap is built with more nodes than a roadmap may ask for: a file with more
+        // (17.6 million) is refused before its graph and search structures are allocated.
+        // (A query's two ends may have joined the samples.)
+        if c.nodes.len() > PrmParams::MAX_SAMPLES + 2 {
+            return Err(corrupt(format!(
+                "{} nodes, more than a roadmap may have (PrmParams::MAX_SAMPLES samples and a query's two ends)",
+                c.nodes.len()
+            )));
+        }
         let space = JointSpace::new(
             c.joints
                 .iter()
