@@ -187,6 +187,11 @@ const FLAG_CASES: &[FlagCase] = &[
         &["2.0 MiB", "memory budget of 1.0 MiB", "lower the resolution"],
     ),
     flag(&["map", SEED, "--memory-budget", "0", "--out", "{out}"], &["0", "positive size"]),
+    // The circles drawn are bounded over all links: 3 × 2^20 is too many.
+    flag(
+        &["show", THREE, "--circles", "21", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
+        &["--circles 21", "3 links", "65536"],
+    ),
     flag(&["map", SEED, "--memory-budget", "1", "--out", "{out}"], &["--memory-budget 1 B", "memory budget"]),
     // `plan` and `bench plan` check a request alike: one bound, one message.
     flag(&["plan", SEED, "--time-limit", "1e300", "--out", "{out}"], &["--time-limit 1e300:", "at most 1e7"]),
@@ -262,7 +267,7 @@ const FLAG_CASES: &[FlagCase] = &[
         &["show", SEED, "--circles", "0", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
         &["--circles 0", "allowed 1 to 21"],
     ),
-    flag(&["check", "tests/bad-scenes/no-such-file.toml"], &["no-such-file.toml", "(file)", "cannot be read"]),
+    flag(&["check", "tests/bad-scenes/no-such-file.toml"], &["no-such-file.toml", "(file)", "cannot read"]),
     flag(&["check", "tests/bad-scenes"], &["bad-scenes", "(file)", "folder"]),
     flag(&["compare", SEED, "--samples", "0"], &["--samples 0", "allowed 1 to 10000000"]),
     flag(&["compare", SEED, "--samples", "10000001"], &["--samples 10000001", "allowed 1 to 10000000"]),
@@ -918,7 +923,11 @@ fn bug_a_fifo_as_an_input_is_refused_without_blocking() {
     let scene = std::fs::read_to_string(root.join("occupancy.toml")).expect("scene");
     let yaml = std::fs::read_to_string(root.join("lab.yaml")).expect("yaml");
     std::fs::write(d.join("image.yaml"), yaml.replace("lab.pgm", "fifo")).expect("yaml");
-    std::fs::write(d.join("image.toml"), scene.replace("lab.yaml", "image.yaml")).expect("toml");
+    std::fs::write(
+        d.join("image.toml"),
+        scene.replace("lab.yaml", "image.yaml"),
+    )
+    .expect("toml");
     std::fs::write(d.join("yaml.toml"), scene.replace("lab.yaml", "fifo")).expect("toml");
     let out = d.join("out");
     let p = |name: &str| d.join(name).to_string_lossy().into_owned();

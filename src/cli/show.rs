@@ -53,6 +53,24 @@ pub struct ShowArgs {
     pub out: PathBuf,
 }
 
+/// The most tree circles `show --circles` draws, over all links (a figure of 800 × 800 pixels
+/// shows no more; 64 links at depth 21 would be 67 million).
+pub const MAX_CIRCLES_DRAWN: u64 = 1 << 16;
+
+/// Checks `--circles depth` for an arm of `links` links: a depth [`check_depth`] accepts, and
+/// at most [`MAX_CIRCLES_DRAWN`] circles in all (`links × 2^(depth-1)`).
+fn check_circles(depth: u32, links: usize) -> CliResult<u32> {
+    let depth = check_depth(depth, "--circles")?;
+    let drawn = (links as u64).saturating_mul(1 << (depth - 1));
+    if drawn > MAX_CIRCLES_DRAWN {
+        return Err(super::error::bad_input(format!(
+            "--circles {depth}: {links} links × 2^{} circles = {drawn} circles to draw, more than the {MAX_CIRCLES_DRAWN} allowed: choose a lower depth",
+            depth - 1
+        )));
+    }
+    Ok(depth)
+}
+
 /// Runs `cspace show`.
 pub fn run(args: ShowArgs) -> CliResult {
     let loaded = load_scene(args.scene.as_deref())?;
@@ -63,7 +81,7 @@ pub fn run(args: ShowArgs) -> CliResult {
         "--theta",
     )?;
     if let Some(depth) = args.circles {
-        check_depth(depth, "--circles")?;
+        check_circles(depth, scene.arm.dof())?;
     }
     let depth = check_depth(args.depth, "--depth")?;
     let world = scene.world();
