@@ -350,3 +350,33 @@ fn a_closed_stdout_ends_the_run_quietly() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+/// A write that fails after the run created its `--out` folder (here the roadmap cannot be
+/// written into /proc) leaves no folder behind: the new folders it made are removed again.
+#[test]
+#[cfg(target_os = "linux")]
+fn a_failed_write_leaves_no_folder_it_created() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("new").join("run");
+    let o = cspace(&[
+        "plan",
+        "--samples",
+        "40",
+        "--frames",
+        "2",
+        "--grid-resolution",
+        "16",
+        "--save-roadmap",
+        "/proc/cspace-test.roadmap",
+        "--out",
+        &s(&out),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{stderr}");
+    assert!(stderr.contains("--save-roadmap"), "{stderr}");
+    assert!(
+        !tmp.path().join("new").exists(),
+        "the run left {}",
+        out.display()
+    );
+}

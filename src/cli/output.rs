@@ -318,7 +318,34 @@ fn forget(done: &[PathBuf]) {
     temps().retain(|t| !done.contains(t));
 }
 
+/// [`write_set_in`], and on a failure the folders it created removed again (those left empty:
+/// a failed run leaves no empty `--out` folder behind).
 fn write_set(staged: Vec<Staged>) -> CliResult<()> {
+    let mut created = Vec::new();
+    let result = write_set_in(staged, &mut created);
+    if result.is_err() {
+        // Deepest first; `remove_dir` removes only an empty folder.
+        for dir in created.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+    result
+}
+
+/// The folders of `dir` and its ancestors that do not exist yet, outermost first.
+fn missing_folders(dir: &Path) -> Vec<PathBuf> {
+    let mut missing: Vec<PathBuf> = dir
+        .ancestors()
+        .filter(|d| !d.as_os_str().is_empty())
+        .take_while(|d| std::fs::symlink_metadata(d).is_err())
+        .map(Path::to_path_buf)
+        .collect();
+    missing.reverse();
+    missing
+}
+
+/// Writes the set (see the module docs), recording in `created` each folder it creates.
+fn write_set_in(staged: Vec<Staged>, created: &mut Vec<PathBuf>) -> CliResult<()> {
     signal_point("flush");
     // 1. Every target checked before anything is written.
     let mut targets = Vec::with_capacity(staged.len());
@@ -332,8 +359,10 @@ fn write_set(staged: Vec<Staged>) -> CliResult<()> {
     let mut folders: Vec<(FolderId, PathBuf, &'static str)> = Vec::with_capacity(targets.len());
     for (t, s) in targets.iter().zip(&staged) {
         let dir = folder_of(t);
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| io_error(s.flag, &dir, "create the folder", e))?;
+        let missing = missing_folders(&dir);
+        let made = std::fs::create_dir_all(&dir);
+        created.extend(missing.into_iter().filter(|d| d.is_dir()));
+        made.map_err(|e| io_error(s.flag, &dir, "create the folder", e))?;
         let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
         folders.push((folder_id(&dir), dir, s.flag));
     }
