@@ -130,7 +130,10 @@ pub struct PlanArgs {
     /// Save the roadmap to this file for later queries.
     #[arg(long)]
     pub save_roadmap: Option<PathBuf>,
-    /// Give up (exit 1, nothing written) when planning has not finished after this many seconds.
+    /// Give up (exit 1, nothing written) when planning has not finished after this many seconds
+    /// (above 0, at most 1e7). It bounds planning: roadmap construction, the query and
+    /// smoothing (the grid planner checks it before and after building its map), not loading
+    /// the scene nor drawing and writing the figures afterwards.
     #[arg(long)]
     pub time_limit: Option<f64>,
     /// Frames of the animation `path.gif` (2 to 240).
@@ -451,7 +454,10 @@ pub fn plan_scene(
             // A regular file only, its size from the metadata first: a large (or sparse) file
             // is refused unread, a FIFO or a device never opened for reading.
             let bytes = cspace_scene::read_input_file(file, MAX_ROADMAP_BYTES).map_err(|e| {
-                bad_input(format!("--roadmap {}: the roadmap file {e}", file.display()))
+                bad_input(format!(
+                    "--roadmap {}: the roadmap file {e}",
+                    file.display()
+                ))
             })?;
             let mut roadmap = Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
                 .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?;
