@@ -720,10 +720,7 @@ fn errors_users_meet() {
         }
         e => panic!("{e}"),
     }
-    assert!(
-        err.to_string().contains("touches obstacle 1"),
-        "{err}"
-    );
+    assert!(err.to_string().contains("touches obstacle 1"), "{err}");
     let err = plan5(&exact, &ok, &SEED_START, &inside, &Smoothing::default()).expect_err("goal");
     assert!(matches!(err, PlanError::InCollision { end: End::Goal, .. }));
     // Wrong dimension and non-finite angles.

@@ -293,7 +293,10 @@ impl Scene {
         let raw::Table(raw) = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_field(e.path());
             let long = long_keys(e.path());
-            shorten_keys(syntax_error_toml(text, origin, &field, e.into_inner()), &long)
+            shorten_keys(
+                syntax_error_toml(text, origin, &field, e.into_inner()),
+                &long,
+            )
         })?;
         validate::validate(raw, &validate::Ctx { file: origin })
     }

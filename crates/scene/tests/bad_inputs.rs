@@ -682,7 +682,12 @@ fn a_huge_unknown_key_is_not_echoed() {
         }
         .expect_err("unknown key");
         let shown = err.to_string();
-        assert!(shown.len() < 1000, "{} bytes: {}", shown.len(), &shown[..200]);
+        assert!(
+            shown.len() < 1000,
+            "{} bytes: {}",
+            shown.len(),
+            &shown[..200]
+        );
         assert!(shown.contains("100000 characters"), "{shown}");
         assert!(shown.contains("unknown field"), "{shown}");
     }
