@@ -167,7 +167,9 @@ def test_grid_equals_path_json(cli, tmp_path, path):
         assert plan.stats["samples"] == 64 * 64
         scene = cspace.Scene.load(path)
         np.testing.assert_array_equal(plan.configs[0], scene.start)
-        np.testing.assert_array_equal(plan.configs[-1], scene.goal)
+        # Paths are continuous (unwrapped): the last waypoint is the goal up to whole turns.
+        turns = (plan.configs[-1] - scene.goal) / (2 * np.pi)
+        np.testing.assert_allclose(turns, np.round(turns), atol=1e-12)
 
 
 def test_grid_refusals(tmp_path):
@@ -224,8 +226,12 @@ def test_planners_and_edge_modes(cli, tmp_path, planner, edges):
                           "--samples", "400", "--seed", "2", "--k", "8", "--smoothing", "50",
                           "--resolution", "0.02")
     assert want is not None, proc.stderr
+    # Only the arguments that apply: PRM* chooses its own k, certified edges take no step.
+    extra = {} if planner == "prm-star" else dict(k=8)
+    if edges == "discrete":
+        extra["resolution"] = 0.02
     plan = cspace.Scene.load(path).plan(planner=planner, edges=edges, samples=400, seed=2,
-                                        k=8, smoothing=50, resolution=0.02)
+                                        smoothing=50, **extra)
     assert_same_plan(plan, want)
 
 

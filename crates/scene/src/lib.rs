@@ -86,6 +86,7 @@ mod error;
 mod input;
 mod occupancy;
 mod raw;
+mod spec;
 mod validate;
 mod write;
 
@@ -95,6 +96,7 @@ pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
     MAX_MAP_YAML_DEPTH, MAX_SCENE_MAP_PIXELS, OccupancyMap, load_map,
 };
+pub use spec::{ArmSpec, ObstacleSpec, QuerySpec, SceneSpec};
 
 use cspace_arm::PlanarArm;
 use cspace_collision::{CollisionChecker, Exact, Obstacle, World};

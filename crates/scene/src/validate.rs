@@ -106,8 +106,14 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     for (i, o) in raw.obstacles.iter().enumerate() {
         match &o.0.occupancy {
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
-                let grid =
-                    validate_occupancy(i, reference, o.0.unknown.as_deref(), pixels_left, ctx)?;
+                let grid = validate_occupancy(
+                    i,
+                    reference,
+                    o.0.unknown.as_deref(),
+                    o.0.map.as_ref(),
+                    pixels_left,
+                    ctx,
+                )?;
                 pixels_left -= (grid.0.0.width as u64 * grid.0.0.height as u64).min(pixels_left);
                 let start = obstacles.len();
                 if start + grid.1.len() > crate::MAX_MAP_RECTANGLES {
@@ -164,6 +170,7 @@ fn validate_occupancy(
     i: usize,
     reference: &str,
     unknown: Option<&str>,
+    read: Option<&OccupancyMap>,
     pixels_left: u64,
     ctx: &Ctx<'_>,
 ) -> Result<Occupancy, SceneError> {
@@ -185,6 +192,10 @@ fn validate_occupancy(
             &field,
             "is empty: give the map's YAML file (ROS map_server format), relative to this scene file",
         ));
+    }
+    if let Some(map) = read {
+        let obstacles = occupancy::obstacles(map, unknown_free, ctx.file, &field)?;
+        return Ok(((map.clone(), unknown_free), obstacles));
     }
     let yaml = occupancy::resolve(std::path::Path::new(ctx.file), reference);
     if !yaml.is_file() {

@@ -12,14 +12,14 @@
 //!   attempt counted in `time`) or the time limit is reached (status *Timeout*): the deadline
 //!   stops construction and query inside an attempt, as `plan --time-limit` does.
 //!
-//! Every solved run is then smoothed ([`shortcut`](crate::shortcut), in the run's edge mode),
+//! Every solved run is then smoothed ([`shortcut`](cspace_prm::shortcut), in the run's edge mode),
 //! timed separately as OMPL times its path simplification.
 
-use crate::{
+use cspace_collision::CollisionChecker;
+use cspace_prm::{
     EdgeMode, Goal, PlanError, Planner, PrmParams, RrtParams, Smoothing, Termination,
     build_roadmap_until, query_goal, rrt_connect_until, smooth_path,
 };
-use cspace_collision::CollisionChecker;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
@@ -267,8 +267,8 @@ fn failed(
 fn error_status(e: &PlanError) -> Status {
     match e {
         PlanError::InCollision { end, .. } | PlanError::BadConfiguration { end, .. } => match end {
-            crate::End::Start => Status::InvalidStart,
-            crate::End::Goal => Status::InvalidGoal,
+            cspace_prm::End::Start => Status::InvalidStart,
+            cspace_prm::End::Goal => Status::InvalidGoal,
         },
         PlanError::Terminated { .. } => Status::Timeout,
         _ => Status::Abort,
@@ -370,7 +370,7 @@ fn one_run(
     let (path, stats) = match smooth_path(
         checker,
         request.edges,
-        crate::MotionValidator::DEFAULT_PROBE_LIMIT,
+        cspace_prm::MotionValidator::DEFAULT_PROBE_LIMIT,
         answer.clone(),
         &smoothing,
     ) {
@@ -583,4 +583,47 @@ pub fn csv_rows(scene: &str, bench: &PlanBench) -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod deadline_tests {
+    use super::*;
+
+    /// `bench plan`'s roadmap planners stop at the time limit inside an attempt: a first attempt
+    /// of a million certified nodes (tens of seconds and gigabytes to build whole) ends at the
+    /// deadline as a timeout. Not a timing test: the bound is 200 times the limit.
+    #[test]
+    fn bench_roadmap_runs_stop_at_the_time_limit_inside_an_attempt() {
+        use cspace_arm::PlanarArm;
+        use cspace_collision::{Circle, Exact, Obstacle, World};
+        use nalgebra::Point2;
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25]).expect("arm");
+        let discs = [
+            (0.1913, 0.6968, 0.0940),
+            (0.3439, 0.2629, 0.0619),
+            (0.8486, 0.5216, 0.1002),
+        ]
+        .map(|(x, y, r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")));
+        let exact = Exact::new(World::new(arm, discs.to_vec()));
+        const SEED_START: [f64; 2] = [FRAC_PI_2, FRAC_PI_2];
+        const SEED_GOAL: [f64; 2] = [PI, PI];
+        let request = PlanBenchRequest {
+            planners: vec![BenchPlanner::Roadmap(cspace_prm::Planner::Prm)],
+            runs: 1,
+            time_limit: std::time::Duration::from_millis(50),
+            initial_samples: 1_000_000,
+            ..PlanBenchRequest::default()
+        };
+        let started = std::time::Instant::now();
+        let bench = bench_plan(&exact, &SEED_START, &SEED_GOAL, &request, &mut |_, _| {});
+        let run = &bench.planners[0].runs[0];
+        assert_eq!(run.status, Status::Timeout, "{run:?}");
+        assert!(!run.solved);
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(10),
+            "ran {:?} for a 50 ms limit",
+            started.elapsed()
+        );
+    }
 }
