@@ -115,10 +115,11 @@ const SCENE_CASES: &[SceneCase] = &[
     case("start-outside-limits.toml", Every, &["query.start[0]", "1.5", "outside joint 0's limits"]),
     case("goal-point-out-of-reach.toml", Every, &["query.goal_point", "out of reach", "0.500000 m"]),
     // Valid files whose query collides: only planning refuses them.
-    case("start-in-collision.toml", Plan, &["start", "in collision", "link 1", "obstacle 1"]),
-    case("goal-in-collision.toml", Plan, &["goal", "in collision", "link 1", "obstacle 0"]),
-    case("start-in-collision.toml", PlanGrid, &["start", "in collision", "link 1", "obstacle 1"]),
-    case("goal-in-collision.toml", PlanGrid, &["goal", "in collision", "link 1", "obstacle 0"]),
+    // Links and obstacles counted from 1, as `check` counts them.
+    case("start-in-collision.toml", Plan, &["start", "in collision", "link 2 touches obstacle 2"]),
+    case("goal-in-collision.toml", Plan, &["goal", "in collision", "link 2 touches obstacle 1"]),
+    case("start-in-collision.toml", PlanGrid, &["start", "in collision", "link 2 touches obstacle 2"]),
+    case("goal-in-collision.toml", PlanGrid, &["goal", "in collision", "link 2 touches obstacle 1"]),
     bug(
         "start-in-collision.toml",
         Plan,
@@ -194,6 +195,19 @@ const FLAG_CASES: &[FlagCase] = &[
         &["2.0 MiB", "memory budget of 1.0 MiB", "lower the resolution"],
     ),
     flag(&["map", SEED, "--memory-budget", "0", "--out", "{out}"], &["0", "positive size"]),
+    // The circles drawn are bounded over all links: 3 × 2^20 is too many.
+    flag(
+        &["show", THREE, "--circles", "21", "--resolution", "16", "--task-resolution", "16", "--out", "{out}"],
+        &["--circles 21", "3 links", "65536"],
+    ),
+    flag(&["map", SEED, "--memory-budget", "1", "--out", "{out}"], &["--memory-budget 1 B", "memory budget"]),
+    // `plan` and `bench plan` check a request alike: one bound, one message.
+    flag(&["plan", SEED, "--time-limit", "1e300", "--out", "{out}"], &["--time-limit 1e300:", "at most 1e7"]),
+    flag(&["bench", "plan", SEED, "--time-limit", "1e300", "--out", "{out}"], &["--time-limit 1e300:", "at most 1e7"]),
+    flag(
+        &["bench", "plan", SEED, "--edges", "discrete", "--resolution", "1e-9", "--runs", "1", "--out", "{out}"],
+        &["--resolution", "MAX_DISCRETE_STEPS"],
+    ),
     flag(&["map", SEED, "--task-resolution", "0", "--out", "{out}"], &["--task-resolution 0", "allowed 1 to 8192"]),
     flag(
         &["map", SEED, "--backend", "tree", "--depth", "22", "--resolution", "16", "--out", "{out}"],
@@ -249,7 +263,7 @@ const FLAG_CASES: &[FlagCase] = &[
         words: &["--grid-resolution", "at least 2"],
         bug: Some("plan --planner grid --grid-resolution 1 says `resolution 1 is too small` without naming the flag --grid-resolution"),
     },
-    flag(&["plan", SEED, "--roadmap", "no-such-roadmap.json", "--out", "{out}"], &["--roadmap", "no-such-roadmap.json", "cannot open"]),
+    flag(&["plan", SEED, "--roadmap", "no-such-roadmap.json", "--out", "{out}"], &["--roadmap", "no-such-roadmap.json", "cannot be read"]),
     flag(&["check", SEED, "--theta", "1,2,3"], &["--theta", "3 angle(s)", "2 joints"]),
     flag(&["check", SEED, "--theta", "1,nan"], &["--theta", "not a finite angle"]),
     flag(&["check", SEED, "--theta", "1,abc"], &["--theta", "`abc` is not an angle"]),
@@ -878,8 +892,9 @@ fn bug_huge_grid_planner_is_refused() {
 
 #[test]
 #[cfg(target_os = "linux")]
-fn bug_endless_scene_file_is_cut_at_the_size_limit() {
-    // /dev/zero reports a length of 0 and never ends; the read itself must stop at the limit.
+fn bug_endless_scene_file_is_refused_unread() {
+    // /dev/zero reports a length of 0 and never ends: a device is not a scene file, and is
+    // refused before a byte is read.
     let (code, stderr, timed_out) = run_capped(
         &["check", "/dev/zero"],
         std::time::Duration::from_secs(60),
@@ -892,7 +907,57 @@ fn bug_endless_scene_file_is_cut_at_the_size_limit() {
         "{stderr}"
     );
     assert!(
-        stderr.contains(&cspace::scene::MAX_TOML_BYTES.to_string()),
-        "the refusal should name the size limit, not run out of memory: {stderr}"
+        stderr.contains("device, not a regular file"),
+        "the refusal should say why: {stderr}"
     );
+}
+
+/// A FIFO (or a link to one) where an input file goes (the scene, `--roadmap`, an occupancy
+/// map's YAML or its image) is refused at once with exit 2 naming it, never opened for reading
+/// (which would wait for a writer forever).
+#[test]
+#[cfg(target_os = "linux")]
+fn bug_a_fifo_as_an_input_is_refused_without_blocking() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path();
+    let mkfifo = |p: &Path| {
+        let ok = Command::new("mkfifo").arg(p).status().expect("mkfifo runs");
+        assert!(ok.success());
+    };
+    let fifo = d.join("fifo");
+    mkfifo(&fifo);
+    std::os::unix::fs::symlink(&fifo, d.join("link-to-fifo.toml")).expect("link");
+    // A scene whose map's image is a FIFO, and one whose map's YAML is one.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let scene = std::fs::read_to_string(root.join("occupancy.toml")).expect("scene");
+    let yaml = std::fs::read_to_string(root.join("lab.yaml")).expect("yaml");
+    std::fs::write(d.join("image.yaml"), yaml.replace("lab.pgm", "fifo")).expect("yaml");
+    std::fs::write(
+        d.join("image.toml"),
+        scene.replace("lab.yaml", "image.yaml"),
+    )
+    .expect("toml");
+    std::fs::write(d.join("yaml.toml"), scene.replace("lab.yaml", "fifo")).expect("toml");
+    let out = d.join("out");
+    let p = |name: &str| d.join(name).to_string_lossy().into_owned();
+    let o = out.to_string_lossy().into_owned();
+    let cases: Vec<Vec<String>> = vec![
+        s(&["check", &p("fifo")]),
+        s(&["check", &p("link-to-fifo.toml")]),
+        s(&["map", &p("fifo"), "--out", &o]),
+        s(&["check", &p("image.toml")]),
+        s(&["check", &p("yaml.toml")]),
+        s(&["plan", SEED, "--roadmap", &p("fifo"), "--out", &o]),
+    ];
+    for args in cases {
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = common::cspace_within(&refs, std::time::Duration::from_secs(60));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("FIFO, not a regular file") && stderr.contains("fifo"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(files_in(&out).is_empty());
 }

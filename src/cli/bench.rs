@@ -19,7 +19,6 @@ use cspace_scene::Goal;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use std::time::Duration;
 
 /// Arguments of `cspace bench`.
 #[derive(Args, Debug)]
@@ -151,7 +150,7 @@ fn load_all(paths: &[PathBuf]) -> CliResult<Vec<LoadedScene>> {
 }
 
 fn inputs(scenes: &[LoadedScene]) -> Vec<Option<&std::path::Path>> {
-    scenes.iter().map(|s| s.path.as_deref()).collect()
+    scenes.iter().flat_map(LoadedScene::files).collect()
 }
 
 /// Runs `cspace bench`.
@@ -331,8 +330,28 @@ fn utc_now() -> String {
     )
 }
 
-/// A scene name as a file name: letters, digits, `-`, `_` and `.` kept, the rest `_`.
+/// The longest file stem [`file_stem`] makes, in bytes: with `.log` far below the 255 bytes a
+/// file name may have on common file systems.
+const MAX_FILE_STEM: usize = 100;
+
+/// A scene name as a file name: letters, digits, `-`, `_` and `.` kept, the rest `_`; a name
+/// longer than [`MAX_FILE_STEM`] is cut and ends with a hash of the whole name instead, so that
+/// two long names sharing a beginning still name two files.
 fn file_stem(name: &str) -> String {
+    let s = plain_file_stem(name);
+    if s.len() <= MAX_FILE_STEM {
+        return s;
+    }
+    // FNV-1a: stable across platforms and Rust versions, unlike the standard hasher.
+    let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    let hash = format!("-{hash:016x}");
+    // Every character of `s` is ASCII, so any byte index is a character boundary.
+    format!("{}{hash}", &s[..MAX_FILE_STEM - hash.len()])
+}
+
+fn plain_file_stem(name: &str) -> String {
     let s: String = name
         .chars()
         .map(|c| {
@@ -374,12 +393,7 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
             args.runs
         )));
     }
-    if !(args.time_limit.is_finite() && args.time_limit > 0.0 && args.time_limit <= 1e6) {
-        return Err(bad_input(format!(
-            "--time-limit {}: a number of seconds above 0 (at most 1e6)",
-            args.time_limit
-        )));
-    }
+    let time_limit = super::request::time_limit(args.time_limit)?;
     let scenes = load_all(&args.scenes)?;
     let mut queries = Vec::new();
     for s in &scenes {
@@ -427,27 +441,31 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
     let mut results: Vec<(String, PlanBench)> = Vec::new();
     let mut written = Vec::new();
     let mut csv = format!("{CSV_HEADER}\n");
-    for (s, (start, goal)) in scenes.iter().zip(&queries) {
-        let space = s.scene.arm.joint_space();
-        let edges = match args.edges {
-            EdgeChoice::Certified => EdgeMode::Certified,
-            EdgeChoice::Discrete => EdgeMode::Discrete {
-                resolution: args
-                    .resolution
-                    .unwrap_or(0.01 * cspace_prm::max_extent(&space)),
-            },
-        };
-        edges
-            .validate()
-            .map_err(|e| bad_input(format!("--resolution: {e}")))?;
+    // Every scene's edge mode checked as `plan` checks it, before the first run.
+    let modes = scenes
+        .iter()
+        .map(|s| {
+            let space = s.scene.arm.joint_space();
+            let edges = match args.edges {
+                EdgeChoice::Certified => EdgeMode::Certified,
+                EdgeChoice::Discrete => EdgeMode::Discrete {
+                    resolution: args
+                        .resolution
+                        .unwrap_or(0.01 * cspace_prm::max_extent(&space)),
+                },
+            };
+            super::request::edges(&cspace_collision::Exact::new(s.scene.world()), edges)
+        })
+        .collect::<CliResult<Vec<EdgeMode>>>()?;
+    for ((s, (start, goal)), &edges) in scenes.iter().zip(&queries).zip(&modes) {
+        let exact = cspace_collision::Exact::new(s.scene.world());
         let request = PlanBenchRequest {
             planners: planners.clone(),
             runs: args.runs,
-            time_limit: Duration::from_secs_f64(args.time_limit),
+            time_limit,
             edges,
             ..PlanBenchRequest::default()
         };
-        let exact = cspace_collision::Exact::new(s.scene.world());
         let label = s.label();
         let bench = bench_plan(&exact, start, goal, &request, &mut |p, r| {
             if r == 1 {
@@ -563,6 +581,20 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
 mod tests {
     use super::*;
     use cspace_bench::{BackendFigures, TreeFigures};
+
+    #[test]
+    fn a_long_scene_name_makes_a_short_file_name() {
+        assert_eq!(file_stem("seed"), "seed");
+        assert_eq!(file_stem("a b/c"), "a_b_c");
+        let long = "é".repeat(300);
+        let stem = file_stem(&long);
+        assert_eq!(stem.len(), MAX_FILE_STEM, "{stem}");
+        assert!(stem.is_ascii());
+        // Two long names with one beginning: two files.
+        let other = format!("{}x", "é".repeat(299));
+        assert_ne!(file_stem(&other), stem);
+        assert_eq!(file_stem(&long), stem, "the same name, the same file");
+    }
 
     fn bench(
         false_negatives: usize,

@@ -91,7 +91,7 @@ pub fn run(args: MapArgs) -> CliResult {
         args.at.as_ref().map(|a| a.0.as_slice()),
         &home,
     )?;
-    let out = OutDir::new(&args.out, &[loaded.path.as_deref()], &MAP_OUTPUTS)?;
+    let out = OutDir::new(&args.out, &loaded.files(), &MAP_OUTPUTS)?;
     // The guard of the map crate counts the bit grid (and says so when the grid alone is too
     // big); the PGM adds a byte per cell.
     if !(2..=MAX_RESOLUTION).contains(&args.resolution) {
@@ -105,10 +105,14 @@ pub fn run(args: MapArgs) -> CliResult {
     let bits = cspace_map::CspaceMap::bytes_needed(args.resolution, 2);
     let needed = 2 * cells + bits;
     if bits > args.memory_budget {
-        return Err(super::error::bad_input(cspace_map::MapError::OverBudget {
-            needed: bits,
-            budget: args.memory_budget,
-        }));
+        return Err(super::error::bad_input(format!(
+            "--memory-budget {}: {}",
+            cspace_map::human_bytes(args.memory_budget),
+            cspace_map::MapError::OverBudget {
+                needed: bits,
+                budget: args.memory_budget,
+            }
+        )));
     }
     if needed > args.memory_budget {
         return Err(super::error::bad_input(format!(
@@ -118,13 +122,16 @@ pub fn run(args: MapArgs) -> CliResult {
             cspace_map::human_bytes(args.memory_budget)
         )));
     }
+    // Checked on any arm, also where no volume is made (not 3 joints): a bad value is refused
+    // whether or not this run reads it.
+    if !(2..=MAX_VOLUME_RESOLUTION).contains(&args.volume_resolution) {
+        return Err(super::error::bad_input(format!(
+            "--volume-resolution {}: allowed 2 to {MAX_VOLUME_RESOLUTION} samples per joint",
+            args.volume_resolution
+        )));
+    }
     let volume = (dof == 3).then_some(args.volume_resolution);
     if let Some(n) = volume {
-        if !(2..=MAX_VOLUME_RESOLUTION).contains(&n) {
-            return Err(super::error::bad_input(format!(
-                "--volume-resolution {n}: allowed 2 to {MAX_VOLUME_RESOLUTION} samples per joint"
-            )));
-        }
         let needed = volume_bytes(n);
         if needed > args.memory_budget {
             return Err(super::error::bad_input(format!(

@@ -14,6 +14,7 @@ pub mod maps;
 pub mod output;
 pub mod plan;
 pub mod progress;
+pub mod request;
 pub mod show;
 pub mod study;
 pub mod trajectory;

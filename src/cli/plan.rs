@@ -131,7 +131,10 @@ pub struct PlanArgs {
     /// Save the roadmap to this file for later queries.
     #[arg(long)]
     pub save_roadmap: Option<PathBuf>,
-    /// Give up (exit 1, nothing written) when planning has not finished after this many seconds.
+    /// Give up (exit 1, nothing written) when planning has not finished after this many seconds
+    /// (above 0, at most 1e7). It bounds planning: roadmap construction, the query and
+    /// smoothing (the grid planner checks it before and after building its map), not loading
+    /// the scene nor drawing and writing the figures afterwards.
     #[arg(long)]
     pub time_limit: Option<f64>,
     /// Trajectory options (`--trajectory` writes the timed motion).
@@ -453,36 +456,14 @@ pub fn plan_scene(
     let checker: &dyn CollisionChecker = &exact;
     let mut roadmap = match roadmap_file {
         Some(file) => {
-            // The size from the metadata first: a large (or sparse) file is refused unread.
-            if let Ok(meta) = std::fs::metadata(file)
-                && meta.is_file()
-                && meta.len() > MAX_ROADMAP_BYTES
-            {
-                return Err(bad_input(format!(
-                    "--roadmap {}: the file has {} bytes, more than the {MAX_ROADMAP_BYTES} a roadmap file may have",
-                    file.display(),
-                    meta.len()
-                )));
-            }
-            // Read at most one byte past the limit: a pipe or a device may never end.
-            let mut bytes = Vec::new();
-            let f = std::fs::File::open(file).map_err(|e| {
-                bad_input(format!("--roadmap {}: cannot open: {e}", file.display()))
-            })?;
-            {
-                use std::io::Read;
-                f.take(MAX_ROADMAP_BYTES + 1)
-                    .read_to_end(&mut bytes)
-                    .map_err(|e| {
-                        bad_input(format!("--roadmap {}: cannot read: {e}", file.display()))
-                    })?;
-            }
-            if bytes.len() as u64 > MAX_ROADMAP_BYTES {
-                return Err(bad_input(format!(
-                    "--roadmap {}: larger than the {MAX_ROADMAP_BYTES} bytes a roadmap file may have",
+            // A regular file only, its size from the metadata first: a large (or sparse) file
+            // is refused unread, a FIFO or a device never opened for reading.
+            let bytes = cspace_scene::read_input_file(file, MAX_ROADMAP_BYTES).map_err(|e| {
+                bad_input(format!(
+                    "--roadmap {}: the roadmap file {e}",
                     file.display()
-                )));
-            }
+                ))
+            })?;
             let mut roadmap = Roadmap::load(bytes.as_slice(), &loaded.scene.fingerprint())
                 .map_err(|e| plan_error(e, &format!("--roadmap {}", file.display())))?;
             reconcile_loaded(&mut roadmap, options, file)?;
@@ -537,17 +518,7 @@ pub fn plan_bounded(
     roadmap_file: Option<&std::path::Path>,
     time_limit: Option<f64>,
 ) -> CliResult<Planned> {
-    let limit = match time_limit {
-        None => None,
-        Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => {
-            Some(std::time::Duration::from_secs_f64(s))
-        }
-        Some(s) => {
-            return Err(bad_input(format!(
-                "--time-limit {s}: a number of seconds above 0 (at most 1e7)"
-            )));
-        }
-    };
+    let limit = time_limit.map(super::request::time_limit).transpose()?;
     let mut termination = Termination::never();
     if let Some(l) = limit {
         termination = termination.with_timeout(l);
@@ -709,11 +680,9 @@ pub fn run(args: PlanArgs) -> CliResult {
             )));
         }
     }
-    let out = OutDir::new(
-        &args.out,
-        &[loaded.path.as_deref(), args.roadmap.as_deref()],
-        &outputs,
-    )?;
+    let mut inputs = loaded.files();
+    inputs.push(args.roadmap.as_deref());
+    let out = OutDir::new(&args.out, &inputs, &outputs)?;
     let planned = plan_bounded(
         &loaded,
         &args.options,

@@ -102,6 +102,7 @@
 
 mod cloud;
 mod error;
+mod input;
 mod occupancy;
 mod raw;
 mod spec;
@@ -113,9 +114,10 @@ pub use cloud::{
     parse_csv, parse_npy, parse_scan,
 };
 pub use error::{ErrorKind, Location, SceneError};
+pub use input::{InputFileError, read_input_file};
 pub use occupancy::{
     Cell, CellRect, MAX_MAP_IMAGE_BYTES, MAX_MAP_PIXELS, MAX_MAP_RECTANGLES, MAX_MAP_YAML_BYTES,
-    OccupancyMap, load_map,
+    MAX_MAP_YAML_DEPTH, MAX_SCENE_MAP_PIXELS, OccupancyMap, load_map,
 };
 pub use spec::{ArmSpec, ObstacleSpec, QuerySpec, SceneSpec};
 
@@ -317,32 +319,23 @@ impl Scene {
         } else {
             (MAX_TOML_BYTES, "a TOML")
         };
-        let meta =
-            std::fs::metadata(path).map_err(|e| io(format!("cannot read the scene file: {e}")))?;
-        if meta.is_dir() {
-            return Err(io("is a folder, not a scene file".to_owned()));
-        }
-        // The size from the metadata first: a large (or sparse) file is refused unread.
-        if meta.len() > limit {
-            return Err(io(format!(
-                "the file has {} bytes, more than the {limit} {format} scene file may have",
-                meta.len()
-            )));
-        }
-        // Read at most one byte past the limit: the metadata length of a pipe or a device
-        // (`/dev/zero`) says nothing about how much it will deliver.
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| {
-                use std::io::Read;
-                f.take(limit + 1).read_to_end(&mut bytes)
+        // A regular file only, its size from the metadata first: a large (or sparse) file is
+        // refused unread, and a FIFO or a device (`/dev/zero`) is never opened for reading.
+        let bytes = read_input_file(path, limit).map_err(|e| {
+            io(match e {
+                InputFileError::Folder => "is a folder, not a scene file".to_owned(),
+                InputFileError::TooLarge { len, limit } => format!(
+                    "the file has {len} bytes, more than the {limit} {format} scene file may have"
+                ),
+                InputFileError::Overlong { limit } => {
+                    format!(
+                        "the file holds more than the {limit} bytes {format} scene file may have"
+                    )
+                }
+                InputFileError::Io(e) => format!("cannot read the scene file: {e}"),
+                e => format!("the scene file {e}"),
             })
-            .map_err(|e| io(format!("cannot read the scene file: {e}")))?;
-        if bytes.len() as u64 > limit {
-            return Err(io(format!(
-                "the file holds more than the {limit} bytes {format} scene file may have"
-            )));
-        }
+        })?;
         let text = String::from_utf8(bytes).map_err(|e| {
             io(format!(
                 "the file is not UTF-8 text (invalid byte at offset {})",
@@ -366,7 +359,11 @@ impl Scene {
         })?;
         let raw::Table(raw) = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_field(e.path());
-            syntax_error_toml(text, origin, &field, e.into_inner())
+            let long = long_keys(e.path());
+            shorten_keys(
+                syntax_error_toml(text, origin, &field, e.into_inner()),
+                &long,
+            )
         })?;
         validate::validate(raw, &validate::Ctx { file: origin })
     }
@@ -405,7 +402,8 @@ impl Scene {
         let mut de = serde_json::Deserializer::from_str(text);
         let raw::Table(raw) = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let field = path_field(e.path());
-            json_err(field, e.into_inner())
+            let long = long_keys(e.path());
+            shorten_keys(json_err(field, e.into_inner()), &long)
         })?;
         de.end().map_err(|e| json_err("(document)".to_owned(), e))?;
         validate::validate(raw, &validate::Ctx { file: origin })
@@ -467,8 +465,11 @@ impl Scene {
             let report = exact.report(q);
             if let Some(c) = report.contacts.first() {
                 let what = match c.with {
-                    cspace_collision::Hit::Obstacle(o) => format!("obstacles[{o}]"),
-                    cspace_collision::Hit::Link(l) => format!("link {l} (self-collision)"),
+                    // Counted from 1 in words, from 0 in the field path.
+                    cspace_collision::Hit::Obstacle(o) => {
+                        format!("obstacle {} (obstacles[{o}])", o + 1)
+                    }
+                    cspace_collision::Hit::Link(l) => format!("link {} (self-collision)", l + 1),
                 };
                 return Err(SceneError::invalid(
                     &self.origin,
@@ -476,7 +477,7 @@ impl Scene {
                     format!(
                         "{} is in collision (link {} touches {what}): a query's start and goal must be collision-free",
                         validate::fmt_list(q),
-                        c.link
+                        c.link + 1
                     ),
                 ));
             }
@@ -532,8 +533,46 @@ impl Scene {
     }
 }
 
+/// The longest key a message shows whole, in characters; a longer one (an unknown key of a
+/// megabyte) is shown by its beginning.
+const MAX_KEY_SHOWN: usize = 40;
+
+/// A key as messages show it: whole up to [`MAX_KEY_SHOWN`] characters, else its beginning and
+/// its length.
+fn shown_key(key: &str) -> String {
+    let n = key.chars().count();
+    if n <= MAX_KEY_SHOWN {
+        return key.to_owned();
+    }
+    let head: String = key.chars().take(MAX_KEY_SHOWN / 2).collect();
+    format!("{head}… ({n} characters)")
+}
+
+/// The keys of `path` too long to show whole.
+fn long_keys(path: &serde_path_to_error::Path) -> Vec<String> {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|seg| match seg {
+            Segment::Map { key } | Segment::Enum { variant: key }
+                if key.chars().count() > MAX_KEY_SHOWN =>
+            {
+                Some(key.clone())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// `err` with each long key of its message shortened as its field path shows it.
+fn shorten_keys(mut err: SceneError, long: &[String]) -> SceneError {
+    for key in long {
+        err.message = err.message.replace(key.as_str(), &shown_key(key));
+    }
+    err
+}
+
 /// serde_path_to_error's path as a field path: `obstacles[2].circle.radius`, `(document)` for the
-/// root.
+/// root; a long key shortened ([`shown_key`]).
 fn path_field(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();
@@ -544,7 +583,7 @@ fn path_field(path: &serde_path_to_error::Path) -> String {
                 if !out.is_empty() {
                     out.push('.');
                 }
-                out.push_str(key);
+                out.push_str(&shown_key(key));
             }
             // Where the parser did not know the field (a syntax error), say nothing.
             Segment::Unknown => {}

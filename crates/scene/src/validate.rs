@@ -113,6 +113,7 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
     let mut occupancy = Vec::new();
     let mut clouds = Vec::new();
     let mut total_points = 0usize;
+    let mut pixels_left = crate::MAX_SCENE_MAP_PIXELS;
     for (i, o) in raw.obstacles.iter().enumerate() {
         if o.0.scan.is_some() || o.0.points.is_some() {
             let (cloud, source) = validate_cloud(i, &o.0, ctx, &mut total_points)?;
@@ -132,8 +133,10 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
                     reference,
                     o.0.unknown.as_deref(),
                     o.0.map.as_ref(),
+                    pixels_left,
                     ctx,
                 )?;
+                pixels_left -= (grid.0.0.width as u64 * grid.0.0.height as u64).min(pixels_left);
                 let start = obstacles.len();
                 if start + grid.1.len() > crate::MAX_MAP_RECTANGLES {
                     return Err(ctx.err(
@@ -229,6 +232,7 @@ fn validate_occupancy(
     reference: &str,
     unknown: Option<&str>,
     read: Option<&OccupancyMap>,
+    pixels_left: u64,
     ctx: &Ctx<'_>,
 ) -> Result<Occupancy, SceneError> {
     let field = format!("obstacles[{i}].occupancy");
@@ -262,13 +266,16 @@ fn validate_occupancy(
                 "the map file {} (`{reference}`, relative to this scene file) cannot be read: {}",
                 yaml.display(),
                 match std::fs::metadata(&yaml) {
-                    Ok(_) => "it is not a file".to_owned(),
+                    Ok(m) => match crate::input::check(&m, u64::MAX) {
+                        Err(e) => format!("it {e}"),
+                        Ok(()) => "it is not a file".to_owned(),
+                    },
                     Err(e) => e.to_string(),
                 }
             ),
         ));
     }
-    let map = occupancy::load_map(&yaml)?;
+    let map = occupancy::load_map_within(&yaml, pixels_left)?;
     let obstacles = occupancy::obstacles(&map, unknown_free, ctx.file, &field)?;
     Ok(((map, unknown_free), obstacles))
 }

@@ -594,7 +594,7 @@ fn start_or_goal_in_collision_is_reported_by_check_query_free() {
         "query.goal",
         &[
             "in collision",
-            "link 1 touches obstacles[1]",
+            "link 2 touches obstacle 2 (obstacles[1])",
             "collision-free",
         ],
     );
@@ -682,4 +682,37 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
     let text = format!("{{\"arm\": {{\"base\": {}", "[".repeat(depth));
     let err = Scene::from_json_str(&text, "deep.json").expect_err("too deep");
     assert_eq!(err.field, "arm.base[0]");
+}
+
+/// An unknown key of 100 000 characters is named by its beginning and its length, once in the
+/// field path and once in the message, never echoed whole (it was, twice).
+#[test]
+fn a_huge_unknown_key_is_not_echoed() {
+    let key = "k".repeat(100_000);
+    for (text, origin) in [
+        (
+            format!("[arm]\nbase = [0.0, 0.0]\nlinks = [1.0, 1.0]\n{key} = 1\n"),
+            "huge.toml",
+        ),
+        (
+            format!("{{\"arm\": {{\"base\": [0, 0], \"links\": [1, 1], \"{key}\": 1}}}}"),
+            "huge.json",
+        ),
+    ] {
+        let err = if origin.ends_with(".json") {
+            Scene::from_json_str(&text, origin)
+        } else {
+            Scene::from_toml_str(&text, origin)
+        }
+        .expect_err("unknown key");
+        let shown = err.to_string();
+        assert!(
+            shown.len() < 1000,
+            "{} bytes: {}",
+            shown.len(),
+            &shown[..200]
+        );
+        assert!(shown.contains("100000 characters"), "{shown}");
+        assert!(shown.contains("unknown field"), "{shown}");
+    }
 }
