@@ -190,6 +190,8 @@ impl Scene {
                 angles: values::convention_arg(convention)?,
                 limits: values::limits_arg(limits)?,
                 self_collision,
+                max_velocity: None,
+                max_acceleration: None,
             },
             workspace: values::workspace_arg(workspace)?,
             obstacles,

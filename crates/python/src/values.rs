@@ -183,13 +183,15 @@ fn argument_field(field: &str, first: usize, circles: usize) -> String {
     field.to_owned()
 }
 
-/// The scene's obstacles as arrays: `{"circles": (N, 3) [x, y, r], "polygons": [(M, 2), ...]}`.
+/// The scene's obstacles as arrays: `{"circles": (N, 3) [x, y, r], "polygons": [(M, 2), ...],
+/// "points": [((K, 2), radius), ...]}` (each point set with its point radius).
 pub(crate) fn obstacles_dict<'py>(
     py: Python<'py>,
     obstacles: &[Obstacle],
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut circles = Vec::new();
     let polygons = PyList::empty(py);
+    let points = PyList::empty(py);
     for o in obstacles {
         match o {
             Obstacle::Circle(c) => circles.extend([c.center.x, c.center.y, c.radius]),
@@ -198,12 +200,18 @@ pub(crate) fn obstacles_dict<'py>(
                 let n = flat.len() / 2;
                 polygons.append(flat.into_pyarray(py).reshape([n, 2])?)?;
             }
+            Obstacle::Points(p) => {
+                let flat: Vec<f64> = p.points().iter().flat_map(|v| [v.x, v.y]).collect();
+                let n = flat.len() / 2;
+                points.append((flat.into_pyarray(py).reshape([n, 2])?, p.radius()))?;
+            }
         }
     }
     let n = circles.len() / 3;
     let out = PyDict::new(py);
     out.set_item("circles", circles.into_pyarray(py).reshape([n, 3])?)?;
     out.set_item("polygons", polygons)?;
+    out.set_item("points", points)?;
     Ok(out)
 }
 
@@ -221,6 +229,9 @@ pub(crate) fn spec_to_state<'py>(py: Python<'py>, spec: &SceneSpec) -> PyResult<
                 ("circle", center.clone(), *radius).into_bound_py_any(py)?
             }
             ObstacleSpec::Polygon(v) => ("polygon", v.clone()).into_bound_py_any(py)?,
+            ObstacleSpec::Points { points, radius } => {
+                ("points", points.clone(), *radius).into_bound_py_any(py)?
+            }
             ObstacleSpec::Occupancy {
                 reference,
                 unknown_free,
@@ -261,6 +272,8 @@ pub(crate) fn spec_to_state<'py>(py: Python<'py>, spec: &SceneSpec) -> PyResult<
             angles,
             arm.limits.clone(),
             arm.self_collision,
+            arm.max_velocity.clone(),
+            arm.max_acceleration.clone(),
         ),
         spec.workspace.clone(),
         obstacles,
@@ -269,7 +282,16 @@ pub(crate) fn spec_to_state<'py>(py: Python<'py>, spec: &SceneSpec) -> PyResult<
         .into_bound_py_any(py)
 }
 
-type ArmState = (Vec<f64>, Vec<f64>, f64, String, Option<Vec<Vec<f64>>>, bool);
+type ArmState = (
+    Vec<f64>,
+    Vec<f64>,
+    f64,
+    String,
+    Option<Vec<Vec<f64>>>,
+    bool,
+    Option<Vec<f64>>,
+    Option<Vec<f64>>,
+);
 type QueryState = (Option<Vec<f64>>, Option<Vec<f64>>, Option<Vec<f64>>);
 type MapState<'py> = (
     String,
@@ -302,6 +324,10 @@ pub(crate) fn state_to_spec(state: &Bound<'_, PyAny>) -> PyResult<SceneSpec> {
             "polygon" => {
                 let (_, v): (String, Vec<Vec<f64>>) = o.extract()?;
                 ObstacleSpec::Polygon(v)
+            }
+            "points" => {
+                let (_, points, radius): (String, Vec<Vec<f64>>, f64) = o.extract()?;
+                ObstacleSpec::Points { points, radius }
             }
             "occupancy" => {
                 let (_, reference, unknown_free, meta): (String, String, bool, MapState<'_>) =
@@ -342,7 +368,8 @@ pub(crate) fn state_to_spec(state: &Bound<'_, PyAny>) -> PyResult<SceneSpec> {
             _ => return Err(bad("an obstacle kind")),
         });
     }
-    let (base, links, link_radius, angles, limits, self_collision) = arm;
+    let (base, links, link_radius, angles, limits, self_collision, max_velocity, max_acceleration) =
+        arm;
     Ok(SceneSpec {
         name,
         arm: cspace_scene::ArmSpec {
@@ -352,6 +379,8 @@ pub(crate) fn state_to_spec(state: &Bound<'_, PyAny>) -> PyResult<SceneSpec> {
             angles: convention_arg(&angles)?,
             limits,
             self_collision,
+            max_velocity,
+            max_acceleration,
         },
         workspace,
         obstacles: specs,

@@ -2,7 +2,9 @@
 //! file schema as plain data, validated by the same code and with the same messages as a file.
 
 use crate::occupancy::OccupancyMap;
-use crate::raw::{RawArm, RawCircle, RawObstacle, RawQuery, RawScene, RawWorkspace, Table};
+use crate::raw::{
+    RawArm, RawCircle, RawObstacle, RawPoints, RawQuery, RawScene, RawWorkspace, Table,
+};
 use crate::{Goal, Scene, SceneError, validate, write};
 use cspace_arm::AngleConvention;
 use cspace_collision::Obstacle;
@@ -40,6 +42,10 @@ pub struct ArmSpec {
     pub limits: Option<Vec<Vec<f64>>>,
     /// `self_collision`.
     pub self_collision: bool,
+    /// `max_velocity = [rad/s, ...]`, one per joint, or `None` (the defaults).
+    pub max_velocity: Option<Vec<f64>>,
+    /// `max_acceleration = [rad/s², ...]`, one per joint, or `None` (the defaults).
+    pub max_acceleration: Option<Vec<f64>>,
 }
 
 /// One `[[obstacles]]` entry as values.
@@ -63,6 +69,14 @@ pub enum ObstacleSpec {
         unknown_free: bool,
         /// The map as read.
         map: OccupancyMap,
+    },
+    /// `points = [[x, y], ...]` with `point_radius`: a point set (a scan's returns, a cloud),
+    /// each point a closed disc of `radius` metres.
+    Points {
+        /// The points, `[x, y]` each.
+        points: Vec<Vec<f64>>,
+        /// Metres, `≥ 0`.
+        radius: f64,
     },
 }
 
@@ -119,6 +133,8 @@ impl Scene {
                 angles: Some(arm.angles),
                 limits: arm.limits.clone(),
                 self_collision: Some(arm.self_collision),
+                max_velocity: arm.max_velocity.clone(),
+                max_acceleration: arm.max_acceleration.clone(),
             })),
             workspace: spec.workspace.as_ref().map(|(min, max)| {
                 Table(RawWorkspace {
@@ -187,6 +203,11 @@ impl Scene {
                 Obstacle::Polygon(p) => {
                     ObstacleSpec::Polygon(p.vertices().iter().map(|v| vec![v.x, v.y]).collect())
                 }
+                // A scan or a point file is given as its points (the data, not the file).
+                Obstacle::Points(p) => ObstacleSpec::Points {
+                    points: p.points().iter().map(|v| vec![v.x, v.y]).collect(),
+                    radius: p.radius(),
+                },
             });
         }
         let w = &self.workspace;
@@ -199,6 +220,8 @@ impl Scene {
                 angles: arm.convention(),
                 limits,
                 self_collision: self.self_collision,
+                max_velocity: self.max_velocity.clone(),
+                max_acceleration: self.max_acceleration.clone(),
             },
             workspace: Some((vec![w.min.x, w.min.y], vec![w.max.x, w.max.y])),
             obstacles,
@@ -238,6 +261,11 @@ fn raw_obstacle(o: &ObstacleSpec) -> RawObstacle {
             occupancy: Some(reference.clone()),
             unknown: unknown_free.then(|| "free".to_owned()),
             map: Some(map.clone()),
+            ..RawObstacle::default()
+        },
+        ObstacleSpec::Points { points, radius } => RawObstacle {
+            points: Some(RawPoints::Inline(points.clone())),
+            point_radius: Some(*radius),
             ..RawObstacle::default()
         },
     }
