@@ -322,7 +322,8 @@ fn plan_threads_give_the_same_roadmap_and_path() {
 #[test]
 fn plan_errors_users_meet() {
     let dir = tempfile::tempdir().expect("tmp");
-    // A start in collision: exit 2, naming the link and the obstacle.
+    // A start in collision: exit 2, naming the link and the obstacle (counted from 1: the
+    // third disc).
     let scene = seed_variant(
         dir.path(),
         "bad-start.toml",
@@ -335,7 +336,7 @@ fn plan_errors_users_meet() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("start") && err.contains("link 1") && err.contains("obstacle 2"),
+        err.contains("start") && err.contains("link 1") && err.contains("obstacle 3"),
         "{err}"
     );
 
