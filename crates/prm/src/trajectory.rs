@@ -443,8 +443,8 @@ impl Trajectory {
         }
         let mut times: Vec<f64> = (0..steps as usize)
             .map(|k| k as f64 * dt)
-            // A step that lands within a hair (a millionth of a step) of the end is the end.
-            .filter(|&t| t < self.duration - 1e-6 * dt)
+            // A step that lands within a hair of the end is the end.
+            .filter(|&t| t < self.duration - 1e-9 * dt)
             .collect();
         times.push(self.duration);
         Ok(times)
@@ -1022,8 +1022,11 @@ pub fn csv_header(dof: usize) -> String {
 /// let csv = trajectory_csv(1, &tr.sample(0.5)?);
 /// let rows: Vec<&str> = csv.lines().collect();
 /// assert_eq!(rows[0], "t,q0,v0,a0");
-/// assert_eq!(rows.len(), 1 + 4, "{csv}"); // 0, 0.5, 1.0, then the end at 1.5 s
-/// assert!(rows[4].starts_with("1.5") && rows[4].contains(",1.0,0.0,"));
+/// // 0, 0.5, 1.0, 1.5, then the end: 1.5 s and a nanosecond (the limits are kept with a
+/// // relative margin of 1e-9), so that no two rows are more than `dt` apart.
+/// assert_eq!(rows.len(), 1 + 5, "{csv}");
+/// let end = rows[5];
+/// assert!(end.starts_with("1.5") && end.contains(",1.0,0.0,"), "{end}");
 /// # Ok::<(), cspace_prm::PlanError>(())
 /// ```
 pub fn trajectory_csv(dof: usize, samples: &[TrajectorySample]) -> String {
