@@ -183,15 +183,15 @@ fn argument_field(field: &str, first: usize, circles: usize) -> String {
     field.to_owned()
 }
 
-/// The scene's obstacles as arrays: `{"circles": (N, 3) [x, y, r], "polygons": [(M, 2), ...],
-/// "points": [((K, 2), radius), ...]}` (each point set with its point radius).
+/// The scene's obstacles as arrays: `{"circles": (N, 3) [x, y, r], "polygons": [(M, 2), ...]}`,
+/// the constructor's arguments (point sets, which it does not take, are left out: add them
+/// with `with_points`).
 pub(crate) fn obstacles_dict<'py>(
     py: Python<'py>,
     obstacles: &[Obstacle],
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut circles = Vec::new();
     let polygons = PyList::empty(py);
-    let points = PyList::empty(py);
     for o in obstacles {
         match o {
             Obstacle::Circle(c) => circles.extend([c.center.x, c.center.y, c.radius]),
@@ -200,18 +200,13 @@ pub(crate) fn obstacles_dict<'py>(
                 let n = flat.len() / 2;
                 polygons.append(flat.into_pyarray(py).reshape([n, 2])?)?;
             }
-            Obstacle::Points(p) => {
-                let flat: Vec<f64> = p.points().iter().flat_map(|v| [v.x, v.y]).collect();
-                let n = flat.len() / 2;
-                points.append((flat.into_pyarray(py).reshape([n, 2])?, p.radius()))?;
-            }
+            Obstacle::Points(_) => {}
         }
     }
     let n = circles.len() / 3;
     let out = PyDict::new(py);
     out.set_item("circles", circles.into_pyarray(py).reshape([n, 3])?)?;
     out.set_item("polygons", polygons)?;
-    out.set_item("points", points)?;
     Ok(out)
 }
 
