@@ -935,8 +935,8 @@ fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
         }
     }
     let mut cons = Vec::new();
-    for i in (0..n).rev() {
-        let st = stages[i];
+    // Stage i's limits, and that the next stage's x stays within its reachable bound.
+    let stage_into = |st: Stage, hi_next: f64, cons: &mut Vec<Lin>| {
         let s0 = st.s - trajectory.seg_start[st.seg];
         stage_constraints(
             &trajectory.segments[st.seg],
@@ -944,13 +944,17 @@ fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
             s0 + st.len,
             &vmax,
             &amax,
-            &mut cons,
+            cons,
         );
         cons.push(Lin {
             p: 2.0 * st.len,
             q: 1.0,
-            a: hi[i + 1],
+            a: hi_next,
         });
+    };
+    for i in (0..n).rev() {
+        let st = stages[i];
+        stage_into(st, hi[i + 1], &mut cons);
         cons.push(Lin {
             p: -2.0 * st.len,
             q: -1.0,
@@ -963,20 +967,7 @@ fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
     let mut t = 0.0;
     for i in 0..n {
         let st = stages[i];
-        let s0 = st.s - trajectory.seg_start[st.seg];
-        stage_constraints(
-            &trajectory.segments[st.seg],
-            s0,
-            s0 + st.len,
-            &vmax,
-            &amax,
-            &mut cons,
-        );
-        cons.push(Lin {
-            p: 2.0 * st.len,
-            q: 1.0,
-            a: hi[i + 1],
-        });
+        stage_into(st, hi[i + 1], &mut cons);
         let (_, _, mut u, _) = u_bounds(&cons, x);
         if !u.is_finite() {
             u = 0.0;
