@@ -377,3 +377,56 @@ fn compare_shows_progress_on_a_terminal_only() {
     }
     assert!(text.contains("ns/check"), "{text}");
 }
+
+/// `cspace args` under a 3 GB address-space limit (`ulimit -v`, as a user or a batch system
+/// sets it), from the package root.
+#[cfg(target_os = "linux")]
+fn cspace_capped(args: &[&str]) -> Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 3000000 && exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_cspace"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("CSPACE_TEST_SIGNAL_AT")
+        .output()
+        .expect("sh runs")
+}
+
+/// Sizes within the option limits that cannot fit the address space are refused before
+/// anything is allocated (a failed allocation would abort the process: exit by SIGABRT, no
+/// message), and nothing is written.
+#[cfg(target_os = "linux")]
+#[test]
+fn sizes_that_cannot_fit_the_address_space_are_refused_up_front() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("out");
+    let o = s(&out);
+    let plan = cspace_capped(&["plan", "scenes/seed.toml", "--samples", "10000000", "--out", &o]);
+    refused(&plan, 2, &["--samples 10000000", "ulimit -v", "GiB"]);
+    let map = cspace_capped(&[
+        "map",
+        "scenes/three-link.toml",
+        "--volume-resolution",
+        "2048",
+        "--memory-budget",
+        "1e99",
+        "--out",
+        &o,
+    ]);
+    refused(&map, 2, &["--volume-resolution 2048", "ulimit -v"]);
+    assert!(!out.exists(), "a refused run writes nothing");
+    // What fits is not refused by the estimate.
+    ok(&cspace_capped(&[
+        "plan",
+        "scenes/seed.toml",
+        "--samples",
+        "200",
+        "--frames",
+        "2",
+        "--grid-resolution",
+        "16",
+        "--out",
+        &o,
+    ]));
+}

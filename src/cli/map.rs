@@ -122,6 +122,13 @@ pub fn run(args: MapArgs) -> CliResult {
             cspace_map::human_bytes(args.memory_budget)
         )));
     }
+    let room = super::memory::room();
+    super::memory::check_room(
+        room.as_ref(),
+        &format!("--resolution {}: the map and its PGM and .npy", args.resolution),
+        needed,
+        "lower --resolution",
+    )?;
     // Checked on any arm, also where no volume is made (not 3 joints): a bad value is refused
     // whether or not this run reads it.
     if !(2..=MAX_VOLUME_RESOLUTION).contains(&args.volume_resolution) {
@@ -140,6 +147,12 @@ pub fn run(args: MapArgs) -> CliResult {
                 cspace_map::human_bytes(args.memory_budget)
             )));
         }
+        super::memory::check_room(
+            room.as_ref(),
+            &format!("--volume-resolution {n}: the {n}³ volume and its .npy"),
+            needed.saturating_add(cspace_map::CspaceMap::bytes_needed(args.resolution, 2)),
+            "lower --volume-resolution",
+        )?;
     }
     let check = args.backend.with_tree_depth(depth).build(world.clone());
     let maps = build_maps(

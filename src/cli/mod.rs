@@ -11,6 +11,7 @@ pub mod error;
 pub mod explore;
 pub mod map;
 pub mod maps;
+pub mod memory;
 pub mod output;
 pub mod plan;
 pub mod progress;

@@ -470,6 +470,14 @@ pub fn plan_scene(
             roadmap
         }
         None => {
+            // Refused before a node is drawn: a roadmap that cannot fit would abort halfway.
+            let k = params.roadmap_k(params.samples, loaded.scene.arm.dof());
+            super::memory::check_room(
+                super::memory::room().as_ref(),
+                &format!("--samples {}: the roadmap", params.samples),
+                super::memory::roadmap_bytes(params.samples, k, loaded.scene.arm.dof()),
+                "lower --samples (or --k)",
+            )?;
             let bars = crate::cli::progress::terminal();
             let mut r = build_roadmap_with_progress(checker, &params, termination, &bars)
                 .map_err(|e| plan_error(e, &label))?;
