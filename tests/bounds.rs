@@ -402,7 +402,14 @@ fn sizes_that_cannot_fit_the_address_space_are_refused_up_front() {
     let tmp = tempfile::tempdir().expect("tmp");
     let out = tmp.path().join("out");
     let o = s(&out);
-    let plan = cspace_capped(&["plan", "scenes/seed.toml", "--samples", "10000000", "--out", &o]);
+    let plan = cspace_capped(&[
+        "plan",
+        "scenes/seed.toml",
+        "--samples",
+        "10000000",
+        "--out",
+        &o,
+    ]);
     refused(&plan, 2, &["--samples 10000000", "ulimit -v", "GiB"]);
     let map = cspace_capped(&[
         "map",

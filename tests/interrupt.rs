@@ -11,6 +11,8 @@
 mod common;
 use common::cspace;
 use std::io::{BufRead, BufReader};
+#[cfg(unix)]
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -311,6 +313,165 @@ fn each_handled_signal_leaves_the_old_set_or_the_new_one() {
                 assert_eq!(names(&dir), OLD_SET, "SIG{signal} at {point}");
             }
         }
+    }
+}
+
+/// The other terminating signals that can be caught (issue 28.13: each left its temporary
+/// files): the same outcome as Ctrl-C, at a point before the renames and one during them.
+#[test]
+fn the_other_catchable_signals_leave_the_old_set_or_the_new_one() {
+    for signal in ["QUIT", "USR1", "USR2", "ALRM", "XCPU", "VTALRM", "PROF"] {
+        for point in ["created-2", "renamed-3"] {
+            let (_tmp, dir, out) = interrupted_run(point, signal);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                out.status.code(),
+                Some(130),
+                "SIG{signal} at {point}: {stderr}"
+            );
+            assert!(stderr.contains("interrupted"), "{stderr}");
+            let (problems, origins) = audit(&dir, N, false);
+            assert!(problems.is_empty(), "SIG{signal} at {point}: {problems:?}");
+            if point.starts_with("renamed") {
+                assert!(
+                    origins.iter().all(|(_, o)| *o == Origin::New),
+                    "{origins:?}"
+                );
+            } else {
+                assert_eq!(names(&dir), OLD_SET, "SIG{signal} at {point}");
+            }
+        }
+    }
+}
+
+/// SIGXFSZ is not a stop: sent mid-write it changes nothing (the run writes its whole set);
+/// a real file-size limit (`ulimit -f`) makes a write fail, and the run fails (exit 1, the
+/// error said) with the old set whole and no temporary file.
+#[test]
+fn the_file_size_limit_fails_the_run_cleanly() {
+    let (_tmp, dir, out) = interrupted_run("created-2", "XFSZ");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (problems, origins) = audit(&dir, N, false);
+    assert!(problems.is_empty(), "{problems:?}");
+    assert_eq!(origins.len(), TARGETS.len());
+    let (_tmp, dir) = folder_with_old_outputs();
+    let probe = map_command(&dir, N);
+    // `ulimit -f` counts 512- or 1024-byte blocks by shell; 4 blocks are below the C-space
+    // PGM's 9 kB either way.
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 4 && exec \"$0\" \"$@\"")
+        .arg(probe.get_program())
+        .args(probe.get_args())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("CSPACE_TEST_SIGNAL_AT")
+        .output()
+        .expect("sh runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("File too large"), "{stderr}");
+    let (problems, _) = audit(&dir, N, false);
+    assert!(problems.is_empty(), "{problems:?}");
+    assert_eq!(names(&dir), OLD_SET);
+}
+
+/// What a killed run leaves, the next run into the folder removes: with the folder locked,
+/// temporary files whose process is gone. Those of a live process, and files merely named
+/// like temporary files, stay.
+#[test]
+fn a_later_run_removes_what_dead_runs_left_and_nothing_else() {
+    let (_tmp, dir, out) = interrupted_run("created-4", "KILL");
+    assert_eq!(out.status.code(), None);
+    let left: Vec<String> = names(&dir).into_iter().filter(|n| is_temp(n)).collect();
+    assert!(!left.is_empty(), "a kill mid-write leaves temporary files");
+    // A process that is gone (reaped), and one that is alive (this test).
+    let mut gone = Command::new("true").spawn().expect("true runs");
+    let gone_pid = gone.id();
+    gone.wait().expect("reaped");
+    let prefix = cspace::plot::TEMP_PREFIX;
+    let dead = format!("{prefix}p{gone_pid}-00c0ffee0001");
+    let dead_old = format!("{dead}.old");
+    let live = format!("{prefix}p{}-00c0ffee0002", std::process::id());
+    let foreign = format!("{prefix}Ab3xYz");
+    for n in [&dead, &dead_old, &live, &foreign] {
+        std::fs::write(dir.join(n), b"left").expect("write");
+    }
+    let again = map_command(&dir, N).output().expect("runs");
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let temps: Vec<String> = names(&dir).into_iter().filter(|n| is_temp(n)).collect();
+    let mut expected = vec![live.clone(), foreign.clone()];
+    expected.sort();
+    assert_eq!(temps, expected, "only the dead runs' files are removed");
+}
+
+/// Issue 28.11: a target changed into a FIFO, or into a link to a file elsewhere, while the
+/// run waited for the folder's lock, is refused after the lock is taken, not replaced or
+/// written through. The test holds the folder's lock itself, so the order is fixed: the run's
+/// first checks, then the swap, then the lock released.
+#[cfg(unix)]
+#[test]
+fn a_target_swapped_while_the_run_waits_for_the_lock_is_refused() {
+    for swap in ["fifo", "link"] {
+        let (tmp, dir) = folder_with_old_outputs();
+        let victim = tmp.path().join("victim.json");
+        std::fs::write(&victim, b"do not touch").expect("victim");
+        let lock = std::fs::File::open(&dir).expect("open the folder");
+        lock.lock().expect("lock it");
+        let mut child = map_command(&dir, N)
+            .env("CSPACE_TEST_SIGNAL_AT", "checked:PAUSE")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("starts");
+        let mut lines = BufReader::new(child.stderr.take().expect("stderr")).lines();
+        loop {
+            let line = lines
+                .next()
+                .expect("the run checks its targets")
+                .expect("line");
+            if line.contains("test pause at checked") {
+                break;
+            }
+        }
+        let target = dir.join("map.json");
+        std::fs::remove_file(&target).expect("rm");
+        if swap == "fifo" {
+            let made = Command::new("mkfifo")
+                .arg(&target)
+                .status()
+                .expect("mkfifo");
+            assert!(made.success());
+        } else {
+            std::os::unix::fs::symlink(&victim, &target).expect("link");
+        }
+        drop(lock);
+        let rest: Vec<String> = lines.map_while(Result::ok).collect();
+        let status = child.wait().expect("reaped");
+        assert_eq!(status.code(), Some(2), "{swap}: {rest:?}");
+        let said = rest.join("\n");
+        let kind = if swap == "fifo" {
+            "a FIFO"
+        } else {
+            "a symbolic link"
+        };
+        assert!(said.contains("map.json") && said.contains(kind), "{said}");
+        assert_eq!(std::fs::read(&victim).expect("victim"), b"do not touch");
+        let meta = std::fs::symlink_metadata(&target).expect("still there");
+        assert_eq!(meta.file_type().is_fifo(), swap == "fifo", "{swap} kept");
+        assert_eq!(meta.file_type().is_symlink(), swap == "link", "{swap} kept");
+        assert!(
+            !names(&dir).iter().any(|n| is_temp(n)),
+            "{swap}: {:?}",
+            names(&dir)
+        );
     }
 }
 

@@ -125,7 +125,10 @@ pub fn run(args: MapArgs) -> CliResult {
     let room = super::memory::room();
     super::memory::check_room(
         room.as_ref(),
-        &format!("--resolution {}: the map and its PGM and .npy", args.resolution),
+        &format!(
+            "--resolution {}: the map and its PGM and .npy",
+            args.resolution
+        ),
         needed,
         "lower --resolution",
     )?;

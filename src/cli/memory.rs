@@ -89,9 +89,8 @@ const NEIGHBOUR_BYTES: u128 = 32;
 /// `scenes/seed.toml`: 458 B per node for PRM with k = 10, 1.7 kB for PRM* at 150 000 nodes;
 /// this gives 608 B and 1.9 kB).
 pub fn roadmap_bytes(samples: usize, k: usize, dof: usize) -> u128 {
-    (samples as u128).saturating_mul(
-        NODE_BYTES + JOINT_BYTES * dof as u128 + NEIGHBOUR_BYTES * k as u128,
-    )
+    (samples as u128)
+        .saturating_mul(NODE_BYTES + JOINT_BYTES * dof as u128 + NEIGHBOUR_BYTES * k as u128)
 }
 
 #[cfg(test)]
@@ -113,8 +112,13 @@ mod tests {
         };
         let needed = roadmap_bytes(10_000_000, 10, 2);
         assert!(needed > room.bytes, "10 M nodes need more than 3 GiB");
-        let err = check_room(Some(&room), "--samples 10000000: the roadmap", needed, "lower it")
-            .expect_err("refused");
+        let err = check_room(
+            Some(&room),
+            "--samples 10000000: the roadmap",
+            needed,
+            "lower it",
+        )
+        .expect_err("refused");
         let msg = err.to_string();
         assert!(msg.contains("ulimit -v"), "{msg}");
         assert!(msg.contains("3.00 GiB"), "{msg}");
