@@ -78,21 +78,8 @@ impl Polygon {
                 });
             }
         }
-        for i in 0..n {
-            for j in i + 1..n {
-                // Adjacent edges share a vertex by construction.
-                if j == i + 1 || (i == 0 && j == n - 1) {
-                    continue;
-                }
-                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
-                let (c, d) = (vertices[j], vertices[(j + 1) % n]);
-                if segments_intersect(a, b, c, d) {
-                    return Err(ShapeError::SelfIntersecting {
-                        first: i,
-                        second: j,
-                    });
-                }
-            }
+        if let Some((first, second)) = first_crossing(&vertices) {
+            return Err(ShapeError::SelfIntersecting { first, second });
         }
         let area2 = signed_area2(&vertices);
         let scale = vertices
@@ -121,7 +108,13 @@ impl Polygon {
         if area2 < 0.0 {
             vertices.reverse();
         }
-        let parts = convex_decomposition(&vertices).ok_or(ShapeError::Untriangulable)?;
+        // A convex polygon is its own single part: parry's ear clipping and merge, quadratic
+        // or worse in the vertex count, are skipped (195 convex 512-gons took 17 s to load).
+        let parts = if is_convex_ccw(&vertices) {
+            vec![vertices.clone()]
+        } else {
+            convex_decomposition(&vertices).ok_or(ShapeError::Untriangulable)?
+        };
         let (center, radius) = bounding_circle(&vertices);
         Ok(Self {
             vertices,
@@ -158,6 +151,49 @@ impl Polygon {
             (0..n).all(|i| cross(part[i], part[(i + 1) % n], p) >= 0.0)
         })
     }
+}
+
+/// The first pair `(i, j)`, `i < j`, in lexicographic order, of non-adjacent edges that touch
+/// or cross (edge `i` runs from vertex `i` to the next), as the plain double loop finds it; by
+/// sort and sweep on the edges' x-extents, so only pairs whose boxes overlap are tested (near
+/// linear for the usual polygon rather than n²/2 tests). Coordinates are finite.
+fn first_crossing(v: &[Point2<f64>]) -> Option<(usize, usize)> {
+    let n = v.len();
+    let ends = |i: usize| (v[i], v[(i + 1) % n]);
+    let lo = |i: usize| v[i].x.min(v[(i + 1) % n].x);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| lo(a).total_cmp(&lo(b)));
+    let mut best: Option<(usize, usize)> = None;
+    for (k, &e) in order.iter().enumerate() {
+        let (a, b) = ends(e);
+        let (hi_x, lo_y, hi_y) = (a.x.max(b.x), a.y.min(b.y), a.y.max(b.y));
+        for &f in &order[k + 1..] {
+            if lo(f) > hi_x {
+                break;
+            }
+            let (i, j) = (e.min(f), e.max(f));
+            // Adjacent edges share a vertex by construction.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            let (c, d) = ends(f);
+            if c.y.max(d.y) < lo_y || c.y.min(d.y) > hi_y {
+                continue;
+            }
+            if best.is_none_or(|p| (i, j) < p) && segments_intersect(a, b, c, d) {
+                best = Some((i, j));
+            }
+        }
+    }
+    best
+}
+
+/// Whether the simple counter-clockwise polygon `v` is convex: no vertex turns right
+/// (collinear vertices allowed). For a simple polygon that is enough: left turns only and no
+/// crossing edges make the boundary wind once around a convex region.
+fn is_convex_ccw(v: &[Point2<f64>]) -> bool {
+    let n = v.len();
+    (0..n).all(|i| cross(v[(i + n - 1) % n], v[i], v[(i + 1) % n]) >= 0.0)
 }
 
 fn bounding_circle(v: &[Point2<f64>]) -> (Point2<f64>, f64) {
@@ -203,6 +239,54 @@ mod tests {
         let p = Polygon::new(pts(&[(0., 0.), (1., 0.), (1., 1.), (0., 1.)])).expect("square");
         assert!(p.is_convex());
         assert!((area_of_parts(&p) - 1.0).abs() < 1e-12);
+    }
+
+    /// A regular `n`-gon of radius `r` about `(cx, cy)`, every `dent`-th vertex (if any)
+    /// pulled half-way in, which makes it non-convex.
+    fn regular(n: usize, r: f64, dent: Option<usize>) -> Vec<Point2<f64>> {
+        (0..n)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / n as f64;
+                let r = match dent {
+                    Some(d) if i % d == 0 => r / 2.0,
+                    _ => r,
+                };
+                Point2::new(0.5 + r * t.cos(), 0.5 + r * t.sin())
+            })
+            .collect()
+    }
+
+    /// Issue 28.15: a convex polygon is its own single part, its vertices as given (the
+    /// decomposition is skipped), also at the largest vertex count and with collinear
+    /// vertices; one dent makes it non-convex and decomposed.
+    #[test]
+    fn a_convex_polygon_is_one_part_without_decomposition() {
+        let v = regular(512, 0.02, None);
+        let p = Polygon::new(v.clone()).expect("512-gon");
+        assert_eq!(p.convex_parts(), std::slice::from_ref(&v));
+        assert!(p.is_convex());
+        // Clockwise input: one part, counter-clockwise.
+        let mut cw = v.clone();
+        cw.reverse();
+        let p = Polygon::new(cw).expect("clockwise");
+        assert_eq!(p.convex_parts().len(), 1);
+        assert!(signed_area2(&p.convex_parts()[0]) > 0.0);
+        // Collinear vertices (edge midpoints) keep it one part.
+        let square = pts(&[(0., 0.), (0.5, 0.), (1., 0.), (1., 1.), (0.5, 1.), (0., 1.)]);
+        assert_eq!(
+            Polygon::new(square).expect("square").convex_parts().len(),
+            1
+        );
+        // One vertex pulled in: decomposed, and the parts still cover it exactly.
+        let dented = regular(512, 0.02, Some(512));
+        let p = Polygon::new(dented.clone()).expect("dented");
+        assert!(p.convex_parts().len() >= 2);
+        check_parts(&p).expect("parts");
+        assert!(
+            !p.contains(Point2::new(0.5 + 0.015, 0.5)),
+            "inside the dent"
+        );
+        assert!(p.contains(Point2::new(0.5 - 0.015, 0.5)));
     }
 
     #[test]
@@ -358,6 +442,40 @@ mod tests {
                     proptest::prop_assert_eq!(poly.contains(p), inside(poly.vertices(), p), "{:?}", p);
                 }
             }
+        }
+    }
+
+    /// The plain double loop the sweep replaced.
+    fn first_crossing_by_all_pairs(v: &[Point2<f64>]) -> Option<(usize, usize)> {
+        let n = v.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                if j == i + 1 || (i == 0 && j == n - 1) {
+                    continue;
+                }
+                if segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]) {
+                    return Some((i, j));
+                }
+            }
+        }
+        None
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(3000))]
+        /// The sweep finds the same first pair as all pairs, on random vertex lists (mostly
+        /// self-intersecting; on a coarse grid, touching vertices and overlapping collinear
+        /// edges are common).
+        #[test]
+        fn the_sweep_finds_the_first_crossing_of_all_pairs(
+            raw in proptest::collection::vec((0u8..6, 0u8..6, -1.0..1.0f64, -1.0..1.0f64), 3..24),
+            snap in proptest::bool::ANY,
+        ) {
+            let v: Vec<Point2<f64>> = raw
+                .iter()
+                .map(|&(a, b, x, y)| if snap { Point2::new(a as f64, b as f64) } else { Point2::new(x, y) })
+                .collect();
+            proptest::prop_assert_eq!(first_crossing(&v), first_crossing_by_all_pairs(&v), "{:?}", v);
         }
     }
 }
