@@ -825,3 +825,79 @@ fn a_saved_roadmap_is_never_replaced_by_an_output() {
 fn names_or_none(dir: &Path) -> Vec<String> {
     if dir.exists() { names(dir) } else { Vec::new() }
 }
+
+/// A scene's scan and point files are inputs too: `map` into the folder holding a point file
+/// named `cspace.npy` or a scan named `map.json` (folder spelled another way) is refused and
+/// leaves the file as it was.
+#[test]
+fn a_command_never_writes_over_its_scan_or_point_files() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let scan = std::fs::read_to_string(root.join("scan-room.yaml")).expect("scan");
+    // Two points in a (2, 2) float64 .npy, format 1.0.
+    let mut npy = b"\x93NUMPY\x01\x00".to_vec();
+    let mut header = "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2), }".to_string();
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    npy.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    npy.extend_from_slice(header.as_bytes());
+    for v in [0.9f64, 0.9, 0.95, 0.9] {
+        npy.extend_from_slice(&v.to_le_bytes());
+    }
+    // (the obstacle entry, the file's name, its bytes)
+    let cases: [(&str, &str, Vec<u8>); 2] = [
+        (
+            "scan = \"map.json\"\npose = [0.3, 0.22, 0.3]\npoint_radius = 0.01",
+            "map.json",
+            scan.into_bytes(),
+        ),
+        (
+            "points = \"cspace.npy\"\npoint_radius = 0.01",
+            "cspace.npy",
+            npy,
+        ),
+    ];
+    for (entry, name, bytes) in cases {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let d = tmp.path();
+        std::fs::write(d.join(name), &bytes).expect("input");
+        let scene = format!(
+            "name = \"points\"\n[arm]\nbase = [0.5, 0.5]\nlinks = [0.25, 0.25]\n\
+             [workspace]\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\n[[obstacles]]\n{entry}\n"
+        );
+        let scene_path = d.join("scene.toml");
+        std::fs::write(&scene_path, scene).expect("scene");
+        // First: the scene loads (the refusal below is about the output, not the input).
+        let elsewhere = d.join("elsewhere");
+        let loads = cspace(&[
+            "map",
+            &scene_path.to_string_lossy(),
+            "--resolution",
+            "16",
+            "--task-resolution",
+            "16",
+            "--out",
+            &elsewhere.to_string_lossy(),
+        ]);
+        assert!(
+            loads.status.success(),
+            "{}",
+            String::from_utf8_lossy(&loads.stderr)
+        );
+        // The folder spelled another way, so that only canonical paths can tell.
+        std::fs::create_dir(d.join("sub")).expect("mkdir");
+        let output = cspace(&[
+            "map",
+            &scene_path.to_string_lossy(),
+            "--resolution",
+            "16",
+            "--task-resolution",
+            "16",
+            "--out",
+            &d.join("sub").join("..").to_string_lossy(),
+        ]);
+        refused(&output, &[name, "input"]);
+        assert_eq!(std::fs::read(d.join(name)).expect("input"), bytes, "{name}");
+    }
+}

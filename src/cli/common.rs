@@ -11,17 +11,21 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// The file it came from; `None` for the embedded seed scene.
     pub path: Option<PathBuf>,
+    /// The scan and point files its `scan =` and `points = "file"` obstacles were read from,
+    /// resolved as the loader resolved them.
+    pub point_files: Vec<PathBuf>,
 }
 
 impl LoadedScene {
-    /// Every file the scene was read from: the scene file and each occupancy map's YAML and
-    /// image. No command writes over any of them.
+    /// Every file the scene was read from: the scene file, each occupancy map's YAML and
+    /// image, and each scan or point file. No command writes over any of them.
     pub fn files(&self) -> Vec<Option<&Path>> {
         let mut files = vec![self.path.as_deref()];
         for o in &self.scene.occupancy {
             files.push(Some(o.map.yaml.as_path()));
             files.push(Some(o.map.image.as_path()));
         }
+        files.extend(self.point_files.iter().map(|p| Some(p.as_path())));
         files
     }
 
@@ -34,17 +38,44 @@ impl LoadedScene {
     }
 }
 
+/// `scene`'s folder joined with `reference` (kept as is when absolute), as the scene loader
+/// resolves the files a scene names.
+fn resolve_reference(scene: &Path, reference: &str) -> PathBuf {
+    let r = Path::new(reference);
+    if r.is_absolute() {
+        r.to_path_buf()
+    } else {
+        scene.parent().unwrap_or(Path::new("")).join(r)
+    }
+}
+
 /// Loads the scene file, or the embedded seed scene when no path is given.
 pub fn load_scene(path: Option<&Path>) -> CliResult<LoadedScene> {
     match path {
         None => Ok(LoadedScene {
             scene: Scene::seed(),
             path: None,
+            point_files: Vec::new(),
         }),
-        Some(p) => Ok(LoadedScene {
-            scene: Scene::load(p).or_bad_input()?,
-            path: Some(p.to_path_buf()),
-        }),
+        Some(p) => {
+            let scene = Scene::load(p).or_bad_input()?;
+            let point_files = scene
+                .clouds
+                .iter()
+                .filter_map(|c| match &c.source {
+                    cspace_scene::CloudSource::Scan { reference, .. }
+                    | cspace_scene::CloudSource::File { reference } => {
+                        Some(resolve_reference(p, reference))
+                    }
+                    cspace_scene::CloudSource::Inline => None,
+                })
+                .collect();
+            Ok(LoadedScene {
+                scene,
+                path: Some(p.to_path_buf()),
+                point_files,
+            })
+        }
     }
 }
 
