@@ -292,3 +292,65 @@ fn a_roadmap_queried_in_another_edge_mode_validates_in_that_mode() {
     );
     assert!(answered > 0, "some certified queries are answered");
 }
+
+// ---- The certified step against an adversarial edge (issue 28.25). ----
+
+/// A validity whose only invalid configurations are a band of joint 2 angles
+/// `|θ₂ − CENTRE| ≤ HALF_WIDTH`, far narrower than the shrink of the certified step
+/// (`HALF_WIDTH / CENTRE ≪ 10⁻⁶`). Its clearance bounds are exact for the arm's motion
+/// bounds: link 2 (length 1) may swing `gap` radians, `gap` metres at its tip, before it
+/// reaches the band, and link 1 the same (the band is in link 2's angle, so link 1's
+/// clearance counts the other link's motion, as the contract says); a step of exactly that
+/// size ends on the band's edge. Any step larger than the documented one (no shrink, the
+/// other links' motion not added, or added with the wrong sign) jumps the whole band from an
+/// end of the edge, and the edge through it is accepted.
+struct Band;
+
+const CENTRE: f64 = 1.0;
+const HALF_WIDTH: f64 = 1e-8;
+
+impl Band {
+    fn gap(q: &[f64]) -> f64 {
+        ((q[1] - CENTRE).abs() - HALF_WIDTH).max(0.0)
+    }
+}
+
+impl cspace_collision::Validity for Band {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        Self::gap(q) > 0.0
+    }
+
+    fn link_clearance_bounds(&self, q: &[f64], out: &mut [f64]) -> bool {
+        // The tip of link 2 (length 1) is the point that moves most for a turn of joint 2.
+        out[0] = Self::gap(q);
+        out[1] = f64::INFINITY;
+        true
+    }
+}
+
+#[test]
+fn a_certified_edge_never_steps_over_a_band_narrower_than_its_shrink() {
+    use cspace_collision::Validity;
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0]).expect("arm");
+    let band = Band;
+    let space = PlanningSpace::new(&arm, &band);
+    let mut v = MotionValidator::new(space, EdgeMode::Certified).expect("certified");
+    // Straight through the band, joint 1 still: each end's own step, (1 − 10⁻⁸)·(1 − 10⁻⁶)
+    // rad of joint 2, stops 10⁻⁶ rad short of the band; an unshrunk step (or one that drops
+    // the moving link's bound from link 1's) would reach 10⁻⁶ rad past it.
+    let (a, b) = ([0.5, 0.0], [0.5, 2.0]);
+    assert!(band.is_valid(&a) && band.is_valid(&b));
+    assert!(
+        !v.motion_valid(&a, &b),
+        "a certified edge stepped over the band at θ₂ = {CENTRE}"
+    );
+    // The band off-centre, so that neither end's step nor the screening lands on it.
+    let (a, b) = ([0.5, 0.3], [0.5, 2.9]);
+    assert!(!v.motion_valid(&a, &b), "off-centre band stepped over");
+    // Motions that stay on one side of the band are accepted: the refusal is the band's.
+    assert!(v.motion_valid(&[0.5, 0.0], &[0.5, 1.0 - 1e-3]));
+    assert!(v.motion_valid(&[0.5, 1.0 + 1e-3], &[0.5, 2.0]));
+    // Joint 1 turning too: link 2 is carried, its bound grows, the step shrinks, still never
+    // across the band.
+    assert!(!v.motion_valid(&[0.0, 0.0], &[1.0, 2.0]));
+}
