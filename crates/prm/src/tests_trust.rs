@@ -354,3 +354,40 @@ fn a_certified_edge_never_steps_over_a_band_narrower_than_its_shrink() {
     // across the band.
     assert!(!v.motion_valid(&[0.0, 0.0], &[1.0, 2.0]));
 }
+
+/// A certified curve that is a straight edge (speed = the edge's joint differences) takes the
+/// same steps as the edge: wherever the edge is certified over many probes, so is the curve
+/// (the curve's probe loop, not only its ends, is exercised: mutation testing found it
+/// untested).
+#[test]
+fn a_straight_certified_curve_is_accepted_where_its_edge_is() {
+    let world = walled();
+    let exact = Exact::new(world.clone());
+    let space = world.arm().joint_space();
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("certified");
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(28);
+    let mut probed = 0;
+    for _ in 0..400 {
+        let a: Vec<f64> = (0..2)
+            .map(|_| rand::Rng::random_range(&mut rng, 0.0..TAU))
+            .collect();
+        let b: Vec<f64> = (0..2)
+            .map(|_| rand::Rng::random_range(&mut rng, 0.0..TAU))
+            .collect();
+        let before = v.checks();
+        if !v.motion_valid(&a, &b) || v.checks() - before < 8 {
+            continue;
+        }
+        let mut delta = vec![0.0; 2];
+        space.difference_into(&a, &b, &mut delta);
+        let speed: Vec<f64> = delta.iter().map(|d| d.abs()).collect();
+        let at = |t: f64, q: &mut [f64]| {
+            for ((q, x), d) in q.iter_mut().zip(&a).zip(&delta) {
+                *q = x + t * d;
+            }
+        };
+        assert!(v.curve_valid(&at, &speed), "{a:?} -> {b:?}");
+        probed += 1;
+    }
+    assert!(probed >= 5, "only {probed} certified edges needed probes");
+}
