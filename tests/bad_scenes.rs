@@ -10,10 +10,10 @@
 //! Rows with `bug: Some(..)` were bugs when the corpus was written (the text says what went
 //! wrong); each has its own regression test below, named `bug_…`, which must stay green.
 
-mod common;
-use common::cspace;
+use crate::common;
+use crate::common::cspace;
 #[cfg(target_os = "linux")]
-use common::peak_rss;
+use crate::common::peak_rss;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -1,10 +1,9 @@
 //! Inputs bigger than they should be, and values users type: each refused or accepted plainly,
 //! with bounded time and memory (issue 15's classes that are not scene-file rules).
 
-mod common;
 #[cfg(target_os = "linux")]
-use common::peak_rss;
-use common::{cspace, cspace_within};
+use crate::common::peak_rss;
+use crate::common::{cspace, cspace_within};
 use std::path::Path;
 use std::process::Output;
 use std::time::Duration;

@@ -1,8 +1,7 @@
 //! `plan --planner rrt-connect` and `bench collision|plan` run as a user would, on every scene
 //! of `scenes/`: the files they write, read back and checked against each other.
 
-mod common;
-use common::{cspace, ok};
+use crate::common::{cspace, ok};
 use std::path::{Path, PathBuf};
 
 fn json(path: &Path) -> serde_json::Value {

@@ -1,8 +1,7 @@
 //! The `check` and `compare` subcommands, run as a user would.
 
-mod common;
-use common::cspace;
-use std::process::{Command, Output};
+use crate::common::cspace;
+use std::process::Output;
 
 fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
@@ -249,10 +248,11 @@ fn explore_without_a_display_says_so() {
 /// says so. The signal comes at a chosen point (the binary's test hook, after the second
 /// temporary file is written), not after a chosen time, so the test has one outcome on any
 /// machine (`tests/interrupt.rs` does the same for every signal and point).
+#[cfg(feature = "test-hooks")]
 #[test]
 fn ctrl_c_stops_cleanly_and_leaves_no_temporary_file() {
     let dir = tempfile::tempdir().expect("tmp");
-    let out = Command::new(env!("CARGO_BIN_EXE_cspace"))
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cspace"))
         .args([
             "map",
             "scenes/three-link.toml",

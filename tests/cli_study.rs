@@ -1,8 +1,7 @@
 //! `cspace study` end to end, as a user runs it: every file of the issue, written whole, read
 //! back.
 
-mod common;
-use common::cspace;
+use crate::common::cspace;
 
 const FILES: [&str; 15] = [
     "fig1-circles.png",

@@ -4,8 +4,7 @@
 //!
 //! Small settings keep it to a few seconds in `--release`; `demo` runs on the seed scene only.
 
-mod common;
-use common::cspace;
+use crate::common::cspace;
 use cspace::collision::{CollisionChecker, Exact};
 use cspace::scene::{Goal, Scene};
 use serde_json::Value;

@@ -8,8 +8,7 @@
 //! case has one outcome on any machine. (The timed kills this suite used before raced the
 //! writer on a fast machine.)
 
-mod common;
-use common::cspace;
+use crate::common::cspace;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

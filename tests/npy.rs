@@ -3,8 +3,7 @@
 //! 3-joint arm, its values against per-configuration checks, the 2-D map equal to the PGM, and
 //! the memory guard.
 
-mod common;
-use common::{cspace, ok};
+use crate::common::{cspace, ok};
 use cspace::collision::{CollisionChecker, Exact};
 use cspace::scene::Scene;
 use rand::{Rng, SeedableRng};

@@ -5,8 +5,8 @@
 
 #![cfg(unix)]
 
-mod common;
-use common::cspace;
+use crate::common;
+use crate::common::cspace;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -1,9 +1,7 @@
 //! Options a run would ignore are still checked: a bad value is bad input (exit 2, the option
 //! named), never silently accepted because this planner or edge mode does not read it.
 
-mod common;
-
-use common::cspace;
+use crate::common::cspace;
 
 fn refused(args: &[&str], names: &str) {
     let out = cspace(args);

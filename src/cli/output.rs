@@ -18,7 +18,7 @@
 //! temporary files, and exit with 130. Only SIGKILL can leave temporary files, and each target
 //! is still either old or whole.
 //!
-//! For tests, `CSPACE_TEST_SIGNAL_AT=POINT:SIGNAL` makes the process send itself `SIGNAL`
+//! For tests, built with the `test-hooks` feature only, `CSPACE_TEST_SIGNAL_AT=POINT:SIGNAL` makes the process send itself `SIGNAL`
 //! (`INT`, `TERM`, `HUP` or `KILL`) at `POINT`: `start` (before any work), `flush` (before the
 //! first file), `computing` (between the C-space map and the task-space map of the commands
 //! that draw both), `created-N` (after the N-th temporary file is written) or `renamed-N`
@@ -76,7 +76,12 @@ fn park_if_stopped() {
     }
 }
 
+/// The test hook of the module docs; without the `test-hooks` feature, nothing.
+#[cfg(not(feature = "test-hooks"))]
+pub fn signal_point(_point: &str) {}
+
 /// The test hook of the module docs.
+#[cfg(feature = "test-hooks")]
 pub fn signal_point(point: &str) {
     let Ok(spec) = std::env::var("CSPACE_TEST_SIGNAL_AT") else {
         return;

@@ -1,8 +1,8 @@
 //! C-space maps: methods agree, known cases, errors.
 
-mod common;
+use crate::common;
 
-use common::{random_world, seed_world};
+use crate::common::{random_world, seed_world};
 use cspace_arm::{AngleConvention, JointLimit, PlanarArm, wrap_angle};
 use cspace_collision::{
     Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Verdicts, World,

@@ -1,6 +1,6 @@
 //! The grid planner: A* equals Dijkstra, admissible heuristic, the seam.
 
-mod common;
+use crate::common;
 
 use cspace_arm::JointKind;
 use cspace_collision::Exact;

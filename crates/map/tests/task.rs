@@ -1,8 +1,6 @@
 //! Task-space maps and the PGM encoders.
 
-mod common;
-
-use common::{random_world, seed_world};
+use crate::common::{random_world, seed_world};
 use cspace_arm::PlanarArm;
 use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
 use cspace_map::{
