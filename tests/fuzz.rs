@@ -26,8 +26,8 @@
 //! `CSPACE_FUZZ_SEED`):
 //!
 //! ```text
-//! CSPACE_FUZZ_CASES=100000 cargo test --release --test fuzz
-//! CSPACE_FUZZ_CASES=20000 CSPACE_FUZZ_SEED=7 cargo test --release --test fuzz pipeline
+//! CSPACE_FUZZ_CASES=100000 cargo test --release --test integration fuzz::
+//! CSPACE_FUZZ_CASES=20000 CSPACE_FUZZ_SEED=7 cargo test --release --test integration fuzz::pipeline
 //! ```
 //!
 //! A failure prints the shrunk input. Save it into `tests/fuzz-corpus/` (a `.toml` or `.json`
