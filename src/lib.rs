@@ -37,3 +37,8 @@ pub use cspace_prm as prm;
 pub use cspace_scene as scene;
 pub use cspace_study as study;
 pub use nalgebra;
+
+/// The README's Rust example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
