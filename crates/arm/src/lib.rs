@@ -514,3 +514,8 @@ impl ExactSizeIterator for LinkPoses<'_> {}
 
 #[cfg(test)]
 mod tests;
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

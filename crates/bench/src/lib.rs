@@ -43,3 +43,8 @@ pub use plan::{
     BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
     bench_plan, ompl_log,
 };
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -446,3 +446,8 @@ impl std::fmt::Display for Backend {
         f.write_str(self.name())
     }
 }
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -60,3 +60,8 @@ pub use task::{
     TaskClass, TaskMap, TaskRequest, classify_point, sweep_task_map, task_map,
     task_map_from_configurations,
 };
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

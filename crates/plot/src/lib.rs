@@ -211,3 +211,8 @@ mod tests_maps;
 mod tests_path;
 #[cfg(test)]
 mod tests_safety;
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -66,3 +66,8 @@ pub enum StudyError {
     #[error("{0}")]
     Setup(String),
 }
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
