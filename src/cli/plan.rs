@@ -133,7 +133,7 @@ pub struct PlanArgs {
     pub save_roadmap: Option<PathBuf>,
     /// Give up (exit 1, nothing written) when planning has not finished after this many seconds
     /// (above 0, at most 1e7). It bounds planning: roadmap construction, the query and
-    /// smoothing (the grid planner checks it before and after building its map), not loading
+    /// smoothing (the grid planner between the rows of its map and during its A*), not loading
     /// the scene nor drawing and writing the figures afterwards.
     #[arg(long)]
     pub time_limit: Option<f64>,
@@ -510,8 +510,8 @@ pub fn plan_scene(
 /// or of the grid planner's map, a spinner for the planners that report none: RRT-Connect and
 /// queries on a loaded roadmap), and a time limit: a deadline in
 /// the planner's [`Termination`], checked inside roadmap construction, the query and smoothing,
-/// so the planner itself stops (exit 1, nothing written). The grid planner checks it before and
-/// after its map.
+/// so the planner itself stops (exit 1, nothing written). The grid planner checks it between
+/// the rows of its map and during its A*.
 pub fn plan_bounded(
     loaded: &LoadedScene,
     options: &PlanOptions,

@@ -10,6 +10,8 @@ use nalgebra::{Point2, Vector2};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 /// How a map is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -75,6 +77,29 @@ pub const DEFAULT_MEMORY_BUDGET: u128 = 1 << 30;
 /// budget ([`MapRequest::memory_budget()`]) usually binds first.
 pub const MAX_MAP_RESOLUTION: usize = 1 << 16;
 
+/// A test, asked between rows of a map (and between steps of [`grid_astar_until`](crate::grid_astar_until)),
+/// that says the computation should stop: a deadline passed, a user cancelled.
+#[derive(Clone)]
+pub struct StopCheck(std::sync::Arc<dyn Fn() -> bool + Send + Sync>);
+
+impl StopCheck {
+    /// A stop test that fires when `test` returns `true`.
+    pub fn new(test: impl Fn() -> bool + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(test))
+    }
+
+    /// Whether the computation should stop now.
+    pub fn fired(&self) -> bool {
+        (self.0)()
+    }
+}
+
+impl std::fmt::Debug for StopCheck {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("StopCheck(..)")
+    }
+}
+
 /// What map to build and how.
 #[derive(Clone, Debug)]
 pub struct MapRequest {
@@ -89,6 +114,8 @@ pub struct MapRequest {
     pub memory_budget: u128,
     /// Progress reporting.
     pub progress: Progress,
+    /// Asked before every row: when it fires the build stops with [`MapError::Stopped`].
+    pub stop: Option<StopCheck>,
 }
 
 impl MapRequest {
@@ -101,7 +128,29 @@ impl MapRequest {
             method: None,
             memory_budget: DEFAULT_MEMORY_BUDGET,
             progress: Progress::Hidden,
+            stop: None,
         }
+    }
+
+    /// The same request, stopped with [`MapError::Stopped`] as soon as `test` returns `true`
+    /// (asked before every row, from the threads that fill them).
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_collision::{Circle, Exact, Obstacle, World};
+    /// use cspace_map::{MapError, MapRequest, build_map};
+    /// use nalgebra::Point2;
+    /// let arm = cspace_arm::PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?;
+    /// let disc = Circle::new(Point2::new(1.5, 0.0), 0.2)?;
+    /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    /// let stopped = build_map(&exact, &MapRequest::new(64).stop_when(|| true));
+    /// assert_eq!(stopped.err(), Some(MapError::Stopped));
+    /// assert!(build_map(&exact, &MapRequest::new(64).stop_when(|| false)).is_ok());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn stop_when(mut self, test: impl Fn() -> bool + Send + Sync + 'static) -> Self {
+        self.stop = Some(StopCheck::new(test));
+        self
     }
 
     /// The same request for the slice through joints `first` (rows) and `second` (columns),
@@ -191,7 +240,8 @@ fn row_interval_obstacle(checker: &dyn CollisionChecker, axes: &[Axis]) -> Optio
 /// [`MapError::ResolutionTooSmall`] below 2, [`MapError::TooManyJoints`] for a full grid of more
 /// than 3 joints, [`MapError::BadSlice`] / [`MapError::Arm`] for a bad slice,
 /// [`MapError::OverBudget`] when the grid would not fit in the budget,
-/// [`MapError::MethodUnavailable`] when the method asked for does not apply.
+/// [`MapError::MethodUnavailable`] when the method asked for does not apply,
+/// [`MapError::Stopped`] when the request's stop test fired.
 ///
 /// # Example
 /// ```
@@ -325,6 +375,18 @@ pub fn build_map(
     // At least ~20 µs of work per parallel task: small maps are not worth splitting finely.
     let row_ns = n as f64 * ns_per_cell;
     let min_len = ((20_000.0 / row_ns).ceil() as usize).clamp(1, rows.max(1));
+    // Once the stop test has fired, the remaining rows are skipped (and the map dropped).
+    let stopped = AtomicBool::new(false);
+    let halt = || {
+        if stopped.load(Ordering::Relaxed) {
+            return true;
+        }
+        let fired = request.stop.as_ref().is_some_and(StopCheck::fired);
+        if fired {
+            stopped.store(true, Ordering::Relaxed);
+        }
+        fired
+    };
     match (method, disc_fast) {
         (Method::RowInterval, _) => {
             bits.par_chunks_mut(row_words)
@@ -333,6 +395,9 @@ pub fn build_map(
                 .for_each_init(
                     || (vec![0.0; dof], Vec::new()),
                     |(q, near), (r, words)| {
+                        if halt() {
+                            return;
+                        }
                         ctx.fill_row_intervals(checker, r, q, near, words);
                         if let Some(b) = bar {
                             b.inc(1);
@@ -347,6 +412,9 @@ pub fn build_map(
                 .for_each_init(
                     || (vec![0.0; dof], vec![0u8; n], Vec::new(), Vec::new()),
                     |(q, scratch, discs, near), (r, words)| {
+                        if halt() {
+                            return;
+                        }
                         ctx.fill_row_discs(checker, r, q, scratch, (discs, near), words);
                         if let Some(b) = bar {
                             b.inc(1);
@@ -361,6 +429,9 @@ pub fn build_map(
                 .for_each_init(
                     || (vec![0.0; dof], Vec::new(), Vec::new()),
                     |(q, segs, culled), (r, words)| {
+                        if halt() {
+                            return;
+                        }
                         ctx.fill_row_generic(checker, r, q, (segs, culled), words);
                         if let Some(b) = bar {
                             b.inc(1);
@@ -371,6 +442,9 @@ pub fn build_map(
     }
     work.finish();
     drop(ctx);
+    if stopped.into_inner() {
+        return Err(MapError::Stopped);
+    }
     map.bits = bits;
     Ok(map)
 }

@@ -91,4 +91,8 @@ pub enum MapError {
         /// The grid's resolution.
         resolution: usize,
     },
+    /// The request's stop test ([`MapRequest::stop_when`](crate::MapRequest::stop_when)) fired
+    /// before the map was finished.
+    #[error("stopped before the map was finished")]
+    Stopped,
 }

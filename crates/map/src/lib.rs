@@ -45,7 +45,9 @@ mod planner;
 mod sweep;
 mod task;
 
-pub use build::{DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapRequest, Method, Slice, build_map};
+pub use build::{
+    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapRequest, Method, Slice, StopCheck, build_map,
+};
 pub use components::FreeComponents;
 /// Progress reporting, at home in `cspace-collision` (shared with `cspace-prm`'s planners),
 /// re-exported here for the map builders' callers.
@@ -54,7 +56,7 @@ pub use error::{MapError, human_bytes};
 pub use grid::{Axis, CspaceMap};
 pub use npy::{cspace_npy, cspace_npy_len, npy_u8_header};
 pub use pgm::{cspace_grey, cspace_pgm, task_class_grey, taskspace_grey, taskspace_pgm};
-pub use planner::{GridPath, grid_astar, grid_heuristic, grid_step_cost};
+pub use planner::{GridPath, grid_astar, grid_astar_until, grid_heuristic, grid_step_cost};
 pub use sweep::{FullSweep, full_sweep, full_sweep_bytes};
 pub use task::{
     TaskClass, TaskMap, TaskRequest, classify_point, sweep_task_map, task_map,

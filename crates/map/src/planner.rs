@@ -1,6 +1,6 @@
 //! A* on a 2-D C-space map.
 
-use crate::{CspaceMap, MapError};
+use crate::{CspaceMap, MapError, StopCheck};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -89,6 +89,34 @@ pub fn grid_astar(
     start: [usize; 2],
     goal: [usize; 2],
 ) -> Result<Option<GridPath>, MapError> {
+    grid_astar_until(map, start, goal, None)
+}
+
+/// Cells A* expands between two questions to its stop test (a few microseconds of work).
+const EXPANSIONS_PER_STOP_CHECK: usize = 1024;
+
+/// [`grid_astar`], asking `stop` at the first cell expanded and every thousand after: when it fires the search ends
+/// with [`MapError::Stopped`].
+///
+/// # Errors
+/// As [`grid_astar`], and [`MapError::Stopped`].
+///
+/// # Example
+/// ```
+/// use cspace_arm::JointKind;
+/// use cspace_map::{Axis, CspaceMap, MapError, StopCheck, grid_astar_until};
+/// let axes = vec![Axis { joint: 0, kind: JointKind::Wrapping }; 2];
+/// let map = CspaceMap::new_free(512, axes, vec![0.0, 0.0]);
+/// let stop = StopCheck::new(|| true);
+/// let err = grid_astar_until(&map, [0, 0], [256, 256], Some(&stop)).err();
+/// assert_eq!(err, Some(MapError::Stopped));
+/// ```
+pub fn grid_astar_until(
+    map: &CspaceMap,
+    start: [usize; 2],
+    goal: [usize; 2],
+    stop: Option<&StopCheck>,
+) -> Result<Option<GridPath>, MapError> {
     if map.dims() != 2 {
         return Err(MapError::NotTwoDimensional {
             what: "the grid planner",
@@ -116,23 +144,35 @@ pub fn grid_astar(
         }
     }
     let total = n * n;
-    let mut g = vec![f64::INFINITY; total];
-    let mut parent = vec![usize::MAX; total];
-    let mut closed = vec![false; total];
+    // Zero-filled tables, which the allocator maps lazily: A* touches the pages of the cells
+    // it reaches only (a 4096² grid's tables are 280 MB; filling them first took 0.7 s, before
+    // the first question to `stop`). `g` and `parent` hold values where `state` is not UNSEEN.
+    const UNSEEN: u8 = 0;
+    const OPEN: u8 = 1;
+    const CLOSED: u8 = 2;
+    let mut g = vec![0.0f64; total];
+    let mut parent = vec![0usize; total];
+    let mut state = vec![UNSEEN; total];
     let s = start[0] * n + start[1];
     let t = goal[0] * n + goal[1];
     g[s] = 0.0;
+    state[s] = OPEN;
     let mut heap = BinaryHeap::new();
     heap.push(Entry {
         f: grid_heuristic(map, start, goal),
         g: 0.0,
         cell: s,
     });
+    let mut expanded = 0usize;
     while let Some(Entry { g: gc, cell, .. }) = heap.pop() {
-        if closed[cell] {
+        if state[cell] == CLOSED {
             continue;
         }
-        closed[cell] = true;
+        state[cell] = CLOSED;
+        expanded += 1;
+        if (expanded - 1) % EXPANSIONS_PER_STOP_CHECK == 0 && stop.is_some_and(StopCheck::fired) {
+            return Err(MapError::Stopped);
+        }
         if cell == t {
             break;
         }
@@ -149,13 +189,14 @@ pub fn grid_astar(
                     continue;
                 };
                 let next = ni * n + nj;
-                if closed[next] || map.collides2(ni, nj) {
+                if state[next] == CLOSED || map.collides2(ni, nj) {
                     continue;
                 }
                 let ng = gc + costs[(di + 1) as usize][(dj + 1) as usize];
-                if ng < g[next] {
+                if state[next] == UNSEEN || ng < g[next] {
                     g[next] = ng;
                     parent[next] = cell;
+                    state[next] = OPEN;
                     heap.push(Entry {
                         f: ng + grid_heuristic(map, [ni, nj], goal),
                         g: ng,
@@ -165,7 +206,7 @@ pub fn grid_astar(
             }
         }
     }
-    if !g[t].is_finite() {
+    if state[t] == UNSEEN {
         return Ok(None);
     }
     let mut cells = vec![goal];

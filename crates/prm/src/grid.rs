@@ -4,7 +4,7 @@
 use crate::query::check_end;
 use crate::{EdgeMode, End, Goal, MotionValidator, Path, PlanError, Stats, Termination};
 use cspace_collision::CollisionChecker;
-use cspace_map::{CspaceMap, MapRequest, build_map, grid_astar};
+use cspace_map::{CspaceMap, MapError, MapRequest, StopCheck, build_map, grid_astar_until};
 use std::time::Instant;
 
 /// What [`plan_grid`] found: the path, its statistics and the map it searched.
@@ -23,7 +23,8 @@ pub struct GridPlan {
 /// of `checker`'s 2-joint arm (8-connected cells, across the seam of wrapping joints): if the
 /// free cells join the ends' cells, it finds the shortest such chain; if they do not, no path
 /// exists at that resolution. The path runs from the exact start through the cells' centres to
-/// the exact goal. `termination` is checked once the map is built (the map is one pass).
+/// the exact goal. `termination` is asked before every row of the map and every thousand cells
+/// A* expands (without counting iterations), so a time limit or a cancel stops either.
 ///
 /// # Errors
 /// [`PlanError::BadParameter`] for an end-effector goal or an arm without two joints;
@@ -84,16 +85,27 @@ pub fn plan_grid(
         check_end(&mut v, End::Goal, goal, &mut c)?;
     }
     let t = Instant::now();
-    let map = build_map(checker, request)?;
-    if let Err(stop) = termination.check() {
-        let during = "building the grid map";
-        return Err(PlanError::Terminated { stop, during });
-    }
+    let watch = termination.clone();
+    let stop = StopCheck::new(move || watch.fired().is_some());
+    let stopped = |during| PlanError::Terminated {
+        // The condition stays fired once it has (a deadline passed, a flag set).
+        stop: termination.fired().unwrap_or(crate::Stop::Cancelled),
+        during,
+    };
+    let mut request = request.clone();
+    request.stop = Some(stop.clone());
+    let map = match build_map(checker, &request) {
+        Err(MapError::Stopped) => return Err(stopped("building the grid map")),
+        other => other?,
+    };
     let build_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
     let s = map.nearest_cell(start)?;
     let g = map.nearest_cell(goal)?;
-    let found = grid_astar(&map, [s[0], s[1]], [g[0], g[1]])?;
+    let found = match grid_astar_until(&map, [s[0], s[1]], [g[0], g[1]], Some(&stop)) {
+        Err(MapError::Stopped) => return Err(stopped("searching the grid map")),
+        other => other?,
+    };
     let query_ms = t.elapsed().as_secs_f64() * 1e3;
     let Some(grid_path) = found else {
         return Err(PlanError::NoGridPath {

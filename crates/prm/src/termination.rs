@@ -105,6 +105,25 @@ impl Termination {
         self.iterations.load(Ordering::Relaxed)
     }
 
+    /// Whether the condition has fired (cancelled, past the deadline, or the iteration cap
+    /// reached), without counting an iteration: for work that is not iterations, such as the
+    /// rows of the grid planner's map.
+    pub fn fired(&self) -> Option<Stop> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Some(Stop::Cancelled);
+        }
+        if self
+            .max_iterations
+            .is_some_and(|m| self.iterations.load(Ordering::Relaxed) >= m)
+        {
+            return Some(Stop::Iterations);
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Some(Stop::Deadline);
+        }
+        None
+    }
+
     /// Counts one iteration and says whether the planner may go on.
     #[inline]
     pub fn check(&self) -> Result<(), Stop> {

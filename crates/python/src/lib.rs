@@ -13,6 +13,7 @@ mod figures;
 mod parallel;
 mod plan;
 mod points;
+mod roadmap;
 mod scene;
 mod trajectory;
 mod validity;
@@ -42,6 +43,22 @@ pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
+/// `Scene.plan`'s defaults, as `cspace plan`'s: what a parameter left out is (`resolution` is
+/// the step of discrete edges; RRT-Connect's `range`, left out, is 0.2 × the joint space's
+/// extent).
+fn plan_defaults(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
+    let prm = cspace_prm::PrmParams::default();
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("samples", prm.samples)?;
+    d.set_item("k", prm.k)?;
+    d.set_item("seed", 1)?;
+    d.set_item("edges", "certified")?;
+    d.set_item("resolution", cspace_prm::EdgeMode::DEFAULT_RESOLUTION)?;
+    d.set_item("smoothing", cspace_prm::Smoothing::default().iterations)?;
+    d.set_item("grid_resolution", plan::DEFAULT_GRID_RESOLUTION)?;
+    Ok(d)
+}
+
 /// The native part of the `cspace` package (import `cspace`, not this).
 #[pymodule]
 fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -49,12 +66,14 @@ fn _cspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<checker::Checker>()?;
     m.add_class::<plan::Plan>()?;
+    m.add_class::<roadmap::Roadmap>()?;
     m.add_class::<trajectory::Trajectory>()?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlanError", py.get_type::<PlanError>())?;
     m.add("DEFAULT_DEPTH", CircleTree::DEFAULT_DEPTH)?;
     m.add("BACKENDS", Backend::ALL.map(|b| b.name()).to_vec())?;
     m.add("PALETTE", figures::palette_dict(py)?)?;
+    m.add("PLAN_DEFAULTS", plan_defaults(py)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

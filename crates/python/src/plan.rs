@@ -1,7 +1,7 @@
 //! Planning: the planner choice and its arguments, `Scene.plan`'s body, and the `Plan` class.
 
 use crate::args::{int_arg, opt_count, opt_float, seed_arg};
-use crate::parallel::detach_interruptible;
+use crate::parallel::{detach_interruptible_on, threads_arg};
 use crate::scene::Scene;
 use crate::validity::WithValidity;
 use crate::{PlanError, value_error};
@@ -34,6 +34,7 @@ pub(crate) struct PlanArgs<'a, 'py> {
     pub goal_point: Option<&'a Bound<'py, PyAny>>,
     pub validity: Option<&'a Bound<'py, PyAny>>,
     pub vectorized: bool,
+    pub threads: Option<&'a Bound<'py, PyAny>>,
 }
 
 /// Plans as `cspace plan` does (see `Scene.plan`'s docs).
@@ -99,6 +100,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             smoothing.iterations
         )));
     }
+    let threads = threads_arg(args.threads)?;
     let cancel = Arc::new(AtomicBool::new(false));
     let mut termination = Termination::never().with_cancel_flag(cancel.clone());
     let time_limit = opt_float(args.time_limit, "time_limit")?;
@@ -163,7 +165,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             let planning = Planning::from(params)
                 .with_smoothing(smoothing)
                 .with_termination(termination.clone());
-            detach_interruptible(py, &cancel, || {
+            detach_interruptible_on(py, threads, &cancel, || {
                 cspace_prm::plan(checker, &start, &goal, &planning).map(|p| (p.path, p.stats))
             })?
         }
@@ -175,7 +177,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
                 ..RrtParams::default()
             };
             params.validate().map_err(|e| value_error(e.to_string()))?;
-            detach_interruptible(py, &cancel, || {
+            detach_interruptible_on(py, threads, &cancel, || {
                 cspace_prm::plan_rrt_connect_goal(
                     checker,
                     &params,
@@ -209,7 +211,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
                 )));
             }
             let request = MapRequest::new(n).progress(Progress::Hidden);
-            detach_interruptible(py, &cancel, || {
+            detach_interruptible_on(py, threads, &cancel, || {
                 cspace_prm::plan_grid(checker, &request, &start, &goal, &termination)
                     .map(|p| (p.path, p.stats))
             })?
@@ -291,7 +293,7 @@ impl PlannerChoice {
 }
 
 /// `cspace plan --grid-resolution`'s default.
-const DEFAULT_GRID_RESOLUTION: usize = 512;
+pub(crate) const DEFAULT_GRID_RESOLUTION: usize = 512;
 
 /// Largest grid: the grid planner's A* keeps about 40 bytes per cell (as the CLI).
 const MAX_GRID_RESOLUTION: usize = 4096;
@@ -324,6 +326,22 @@ pub(crate) struct Plan {
     scene: Option<Arc<cspace_scene::Scene>>,
     /// The edge mode its path was validated in (a trajectory's blends are checked in it).
     edges: EdgeMode,
+}
+
+impl Plan {
+    /// A plan of `report` made in `scene`, its path validated in edge mode `edges`.
+    pub(crate) fn new(
+        report: PathReport,
+        scene: Arc<cspace_scene::Scene>,
+        edges: EdgeMode,
+    ) -> Self {
+        Self {
+            report,
+            dof: scene.arm.dof(),
+            scene: Some(scene),
+            edges,
+        }
+    }
 }
 
 #[pymethods]

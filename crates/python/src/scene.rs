@@ -644,8 +644,10 @@ impl Scene {
     /// `goal` (a configuration) or `goal_point` (an end-effector point `(x, y)`) replace the
     /// scene's query. `time_limit` (seconds) stops the planner itself once it has run that long
     /// (checked inside roadmap construction, the query, RRT-Connect's iterations and smoothing;
-    /// the grid planner checks it after its map). Ctrl-C (any signal whose Python handler
-    /// raises) stops a plan within about 50 ms and raises `KeyboardInterrupt`.
+    /// the grid planner between the rows of its map and during its A*). Ctrl-C (any signal whose Python handler
+    /// raises) stops a plan within about 50 ms and raises `KeyboardInterrupt`. `threads` (an
+    /// integer) plans on that many threads of the calling thread's own (default: every core);
+    /// the plan is the same on any number.
     ///
     /// `validity` is the user's own test, `validity(q) -> bool` for a configuration `q` (a
     /// float64 array `(dof,)`), or with `vectorized=True` `validity(Q) -> bool array` for an
@@ -656,7 +658,7 @@ impl Scene {
     ///
     /// Raises `cspace.PlanError` when there is no path, the start or goal is in collision, the
     /// goal point cannot be reached or the time limit ran out; `ValueError` for a bad argument.
-    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = None, edges = None, resolution = None, max_draws = None, smoothing = None, grid_resolution = None, range = None, time_limit = None, start = None, goal = None, goal_point = None, validity = None, vectorized = false))]
+    #[pyo3(signature = (planner = "prm", samples = None, k = None, seed = None, edges = None, resolution = None, max_draws = None, smoothing = None, grid_resolution = None, range = None, time_limit = None, start = None, goal = None, goal_point = None, validity = None, vectorized = false, threads = None))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
@@ -677,6 +679,7 @@ impl Scene {
         goal_point: Option<&Bound<'_, PyAny>>,
         validity: Option<&Bound<'_, PyAny>>,
         vectorized: bool,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Plan> {
         crate::plan::plan(
             self,
@@ -698,6 +701,7 @@ impl Scene {
                 goal_point,
                 validity,
                 vectorized,
+                threads,
             },
         )
     }

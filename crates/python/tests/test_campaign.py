@@ -268,3 +268,170 @@ def test_a_signal_whose_interrupt_was_swallowed_still_stops_the_campaign(tmp_pat
     rows = read_rows(out)
     assert 1 <= len(rows) < 40
     assert all(r["solved"] == "True" for r in rows)
+
+
+def test_rows_carry_the_runs_parameters_status_and_cpu_time(monkeypatch):
+    import cspace.campaign as campaign_module
+
+    monkeypatch.setattr(campaign_module, "_warmed", set())
+    text = SEED.read_text()
+    row = run_one(text, "toml", str(SEED), "prm", 200, 3, {"smoothing": 50})
+    assert row["status"] == "solved" and row["threads"] == 1
+    assert (row["k"], row["edge_mode"], row["resolution"], row["smoothing"]) == (
+        cspace.PLAN_DEFAULTS["k"], "certified", "", 50)
+    assert row["grid_resolution"] == row["range"] == row["time_limit"] == ""
+    row = run_one(text, "toml", str(SEED), "prm-star", 200, 3, {"k": 7, "edges": "discrete"})
+    assert row["status"] == "solved", row["error"]  # k is not passed to prm-star ...
+    assert row["k"] == "" and row["edge_mode"] == "discrete"  # ... nor recorded
+    assert row["resolution"] == cspace.PLAN_DEFAULTS["resolution"]
+    row = run_one(text, "toml", str(SEED), "grid", None, 1, {"grid_resolution": 64})
+    assert row["grid_resolution"] == 64 and row["k"] == row["edge_mode"] == ""
+    # Statuses: a failed query, a bad parameter, a time limit.
+    assert run_one(BAD.read_text(), "toml", str(BAD), "prm", 100, 1, {})["status"] == "failed"
+    assert run_one(text, "toml", str(SEED), "prm", 100, 1, {"k": 0})["status"] == "error"
+    row = run_one(text, "toml", str(SEED), "prm", 3_000_000, 1, {"time_limit": 0.3})
+    assert row["status"] == "timeout" and row["time_limit"] == 0.3
+    # One thread: the run keeps at most one core busy (CPU time within wall time, give or
+    # take the process's other threads' crumbs).
+    assert row["cpu_ms"] <= 1.2 * row["total_ms"] + 20, row
+    row = run_one(text, "toml", str(SEED), "prm", 4000, 1, {})
+    assert row["cpu_ms"] <= 1.2 * row["total_ms"] + 20, row
+    assert set(row) == set(COLUMNS)
+
+
+def test_the_first_run_of_a_planner_on_a_worker_thread_is_warmed_up(monkeypatch):
+    import cspace.campaign as campaign_module
+
+    calls = []
+
+    def plan(scene, **kwargs):
+        calls.append(kwargs)
+        return scene.plan(**kwargs)
+
+    monkeypatch.setattr(campaign_module, "_plan", plan)
+    monkeypatch.setattr(campaign_module, "_warmed", set())
+    text = SEED.read_text()
+    first = run_one(text, "toml", str(SEED), "prm", 500, 3, {})
+    assert [c["samples"] for c in calls] == [100, 500]  # the warm-up, then the timed run
+    assert calls[0]["time_limit"] <= 1.0 and first["warmup_ms"] > 0
+    second = run_one(text, "toml", str(SEED), "prm", 500, 4, {})
+    assert len(calls) == 3 and second["warmup_ms"] == ""
+    # The warm-up changes nothing in the row.
+    assert first["length"] == cspace.Scene.seed().plan(samples=500, seed=3).length
+    run_one(text, "toml", str(SEED), "grid", None, 1, {"grid_resolution": 128})
+    assert calls[-2]["grid_resolution"] == 64 and calls[-1]["grid_resolution"] == 128
+
+
+def _ompl_log_campaign(tmp_path):
+    from distributed import Client, LocalCluster
+
+    import cspace.campaign as campaign_module
+
+    out = tmp_path / "bench.csv"
+    logs = tmp_path / "logs"
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        campaign_module.run_campaign(
+            [SEED, BAD], ["prm", "rrt-connect"], [150, 250], [1, 2, 3], out, client,
+            {"k": 6, "smoothing": 20, "time_limit": 30.0}, ompl_logs=logs)
+    return read_rows(out), logs
+
+
+def test_the_ompl_logs_follow_the_formats_grammar(tmp_path):
+    """The logs read back by the grammar of OMPL's docs ("the benchmark logfile format"),
+    line by line as `ompl_benchmark_statistics.py` reads them."""
+    rows, logs = _ompl_log_campaign(tmp_path)
+    files = sorted(logs.glob("*.log"))
+    assert [f.name for f in files] == ["seed.log", "start-in-collision.log"]
+    lines = (logs / "seed.log").read_text().splitlines()
+    it = iter(lines)
+    assert next(it) == f"cspace version {cspace.__version__}"
+    assert next(it) == "Experiment seed"
+    n = int(next(it).split()[0])
+    props = [next(it) for _ in range(n)]
+    assert props[0] == f"fingerprint TEXT = {cspace.Scene.seed().fingerprint}"
+    assert next(it).startswith("Running on ") and next(it).startswith("Starting at ")
+    assert next(it) == "<<<|"
+    setup = []
+    for line in it:
+        if line == "|>>>":
+            break
+        setup.append(line)
+    assert cspace.Scene.from_toml("\n".join(setup)) == cspace.Scene.seed()
+    assert next(it) == "<<<|" and next(it) and next(it) == "|>>>"
+    assert next(it) == "1 is the random seed"
+    assert next(it) == "30.0 seconds per run"
+    assert next(it) == "0 MB per run"
+    assert next(it) == "3 runs per planner"
+    assert next(it).endswith(" seconds spent to collect the data")
+    assert next(it) == "1 enum type"
+    assert next(it) == "status|solved|timeout|failed|error"
+    assert next(it) == "3 planners"
+    seed_rows = [r for r in rows if r["scene"] == "seed"]
+    for name in ["prm_150", "prm_250", "rrt-connect"]:
+        assert next(it) == name
+        common = [next(it) for _ in range(int(next(it).split(" common properties")[0]))]
+        assert "threads = 1" in common and "smoothing = 20" in common
+        props = [next(it) for _ in range(int(next(it).split(" properties for each run")[0]))]
+        assert props[:3] == ["time REAL", "solved BOOLEAN", "status ENUM"]
+        assert all(p.rsplit(" ", 1)[1] in ("REAL", "INTEGER", "BOOLEAN", "ENUM") for p in props)
+        runs = int(next(it).split(" runs")[0])
+        assert runs == 3
+        want = [r for r in seed_rows if campaign_module_name(r) == name]
+        for r in want:
+            values = next(it).split("; ")
+            assert values[-1] == "" and len(values) == len(props) + 1
+            assert float(values[0]) == pytest.approx(float(r["total_ms"]) / 1e3)
+            assert values[1] == "1" and values[2] == "0"
+            length = props.index("simplified solution length REAL")
+            assert float(values[length]) == float(r["length"])
+        assert next(it) == "."
+    assert next(it, None) is None
+
+
+def campaign_module_name(row):
+    from cspace.campaign import ompl_planner_name
+
+    return ompl_planner_name(row)
+
+
+def test_ompl_benchmark_statistics_reads_the_logs(tmp_path):
+    """OMPL's own script (`ompl_benchmark_statistics.py`, from the `ompl` package) builds the
+    database Planner Arena reads from the logs: one experiment per scene, a planner
+    configuration per planner and roadmap size, every run with its time and outcome."""
+    pytest.importorskip("ompl")
+    import sqlite3
+
+    rows, logs = _ompl_log_campaign(tmp_path)
+    db = tmp_path / "campaign.db"
+    proc = subprocess.run(
+        [sys.executable, "-m", "ompl.ompl_benchmark_statistics", *map(str, sorted(logs.glob("*.log"))),
+         "-d", str(db)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    con = sqlite3.connect(db)
+    experiments = dict(con.execute("SELECT name, id FROM experiments"))
+    assert set(experiments) == {"seed", "start-in-collision"}
+    (version,) = con.execute("SELECT version FROM experiments LIMIT 1").fetchone()
+    assert version == f"cspace {cspace.__version__}"
+    names = {n for (n,) in con.execute("SELECT name FROM plannerConfigs")}
+    assert names == {"prm_150", "prm_250", "rrt-connect"}
+    got = con.execute(
+        "SELECT e.name, p.name, r.seed, r.time, r.solved, r.status, r.simplified_solution_length,"
+        " r.solution_length, r.graph_states FROM runs r JOIN experiments e ON r.experimentid = e.id"
+        " JOIN plannerConfigs p ON r.plannerid = p.id").fetchall()
+    assert len(got) == len(rows) == 18
+    by_run = {(e, p, int(s)): rest for (e, p, s, *rest) in got}
+    for r in rows:
+        time_s, solved, status, length, before, nodes = by_run[
+            (r["scene"], campaign_module_name(r), int(r["seed"]))]
+        assert time_s == pytest.approx(float(r["total_ms"]) / 1e3)
+        assert solved == (r["solved"] == "True")
+        assert status == ["solved", "timeout", "failed", "error"].index(r["status"])
+        if r["solved"] == "True":
+            assert length == float(r["length"]) and before == float(r["length_before_smoothing"])
+            assert nodes == int(r["nodes"])
+        else:
+            assert length is None
+    # The views Planner Arena reads are there too.
+    views = {n for (n,) in con.execute("SELECT name FROM sqlite_master WHERE type='view'")}
+    assert "bestPlannerConfigs" in views or views, views

@@ -163,3 +163,35 @@ def test_animation_and_notebook_pictures():
         png = obj._repr_png_()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
     assert cspace.Plan.from_json(plan.to_json())._repr_png_() is None
+
+
+def test_a_roadmap_draws_its_edges_cut_at_the_seam():
+    """`roadmap=` takes a cspace.Roadmap (or its (nodes, edges) arrays): one line collection
+    of its edges in the palette's roadmap colour, an edge across the seam cut into two pieces
+    inside [0, 2π], and a dot per node."""
+    from matplotlib.collections import LineCollection
+
+    scene = cspace.Scene.seed().without_obstacles()
+    roadmap = cspace.Roadmap(scene, samples=60, k=4, seed=2)
+    fig, ax = canvas()
+    cspace.plot.cspace(ax, scene, roadmap=roadmap, resolution=32)
+    (lines,) = [c for c in ax.collections if isinstance(c, LineCollection)]
+    segments = lines.get_segments()
+    nodes, edges = roadmap.nodes, roadmap.edges
+    steps = np.abs(nodes[edges[:, 0]] - nodes[edges[:, 1]])
+    across = int(np.sum(np.any(steps > math.pi, axis=1)))
+    assert across > 0 and len(segments) >= len(edges) + across
+    for s in segments:
+        assert np.all((s >= -1e-9) & (s <= TAU + 1e-9))
+    assert close(np.asarray(lines.get_colors()[0][:3]) * 255, rgb("roadmap"), tol=1)
+    # The node dots: one per node, in the roadmap colour.
+    (dots,) = [l for l in ax.lines if l.get_marker() == "."]
+    assert len(dots.get_xdata()) == len(nodes)
+    # A node's pixel is the roadmap colour over white (its alpha is 1 for the dots).
+    x, y = nodes[0]
+    assert close(pixel(fig, ax, x, y), rgb("roadmap"), tol=40)
+    # The arrays draw the same.
+    fig2, ax2 = canvas()
+    cspace.plot.cspace(ax2, scene, roadmap=(nodes, edges), resolution=32)
+    (lines2,) = [c for c in ax2.collections if isinstance(c, LineCollection)]
+    assert len(lines2.get_segments()) == len(segments)

@@ -16,7 +16,9 @@ naming the argument; a bad scene raises :class:`SceneError`, a failed plan :clas
 
 Scenes can also be built from values, ``cspace.Scene(links=[0.25, 0.25], base=(0.5, 0.5),
 circles=np.array([[x, y, r], ...]))``, validated as files are; figures are in
-:mod:`cspace.plot` (matplotlib).
+:mod:`cspace.plot` (matplotlib). A roadmap built once answers many queries:
+``rm = cspace.Roadmap(scene, samples=1000, threads=2); rm.query(start=a, goal=b)``, its
+``rm.nodes`` and ``rm.edges`` arrays for plotting.
 
 Processes: scenes, checkers and plans pickle (to ``multiprocessing``, joblib, Dask). Parallel
 calls run on a thread pool of the module's own, rebuilt in a forked child, so a
@@ -30,9 +32,11 @@ from ._cspace import (
     BACKENDS,
     DEFAULT_DEPTH,
     PALETTE,
+    PLAN_DEFAULTS,
     Checker,
     Plan,
     PlanError,
+    Roadmap,
     Scene,
     SceneError,
     Trajectory,
@@ -43,9 +47,11 @@ __all__ = [
     "BACKENDS",
     "DEFAULT_DEPTH",
     "PALETTE",
+    "PLAN_DEFAULTS",
     "Checker",
     "Plan",
     "PlanError",
+    "Roadmap",
     "Scene",
     "SceneError",
     "Trajectory",

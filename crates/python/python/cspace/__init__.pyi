@@ -13,9 +13,13 @@ BACKENDS: List[str]
 """The collision back ends: ``["tree", "exact", "parry"]``."""
 PALETTE: Dict[str, Any]
 """The CLI figures' colours, ``{name: (r, g, b)}`` bytes; ``"links"`` is a list of them."""
+PLAN_DEFAULTS: Dict[str, Any]
+"""``Scene.plan``'s defaults (``cspace plan``'s): samples, k, seed, edges, resolution (of
+discrete edges), smoothing, grid_resolution."""
 
 Backend = Literal["tree", "exact", "parry"]
 PlannerName = Literal["prm", "prm-star", "lazy-prm", "rrt-connect", "grid"]
+RoadmapPlannerName = Literal["prm", "prm-star", "lazy-prm"]
 EdgeModeName = Literal["certified", "discrete"]
 Convention = Literal["relative", "absolute"]
 
@@ -142,6 +146,7 @@ class Scene:
         goal_point: Optional[_Point] = None,
         validity: Optional[Callable[[npt.NDArray[np.float64]], Any]] = None,
         vectorized: bool = False,
+        threads: Optional[_Int] = None,
     ) -> Plan: ...
     def task_map(
         self,
@@ -209,6 +214,61 @@ class Plan:
         dt: float = 0.01,
         blend: float = 0.1,
     ) -> Trajectory: ...
+
+class Roadmap:
+    """A roadmap built once and queried many times (``cspace plan --save-roadmap`` /
+    ``--roadmap``); ``nodes`` and ``edges`` are its graph for plotting."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        planner: RoadmapPlannerName = "prm",
+        samples: Optional[_Int] = None,
+        k: Optional[_Int] = None,
+        seed: Optional[_Int] = None,
+        edges: Optional[EdgeModeName] = None,
+        resolution: Optional[_Float] = None,
+        max_draws: Optional[_Int] = None,
+        time_limit: Optional[_Float] = None,
+        threads: Optional[_Int] = None,
+    ) -> None: ...
+    def query(
+        self,
+        start: Optional[_Config] = None,
+        goal: Optional[_Config] = None,
+        goal_point: Optional[_Point] = None,
+        smoothing: Optional[_Int] = None,
+        seed: Optional[_Int] = None,
+        time_limit: Optional[_Float] = None,
+    ) -> Plan: ...
+    @property
+    def nodes(self) -> npt.NDArray[np.float64]:
+        """``(N, dof)``: the nodes' configurations (wrapping angles in ``[0, 2π)``)."""
+    @property
+    def edges(self) -> npt.NDArray[np.int64]:
+        """``(E, 2)``: each edge's two node indices."""
+    @property
+    def components(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def node_count(self) -> int: ...
+    @property
+    def edge_count(self) -> int: ...
+    @property
+    def component_count(self) -> int: ...
+    @property
+    def stats(self) -> Dict[str, Any]: ...
+    @property
+    def planner(self) -> RoadmapPlannerName: ...
+    @property
+    def edge_mode(self) -> EdgeModeName: ...
+    @property
+    def threads(self) -> Optional[int]: ...
+    @property
+    def scene(self) -> Scene: ...
+    def to_json(self) -> str: ...
+    @staticmethod
+    def from_json(text: str, scene: Scene, threads: Optional[_Int] = None) -> Roadmap: ...
+    def __len__(self) -> int: ...
 
 class Trajectory:
     """The time-optimal motion along a plan's path, from ``Plan.trajectory``: the rows of

@@ -26,10 +26,11 @@ from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._cspace import PALETTE, Plan, Scene
+from ._cspace import PALETTE, Plan, Roadmap, Scene
 
 try:
     from matplotlib import patches
+    from matplotlib.collections import LineCollection
     from matplotlib.colors import ListedColormap
 except ImportError as e:  # pragma: no cover - the message is the point
     raise ImportError(
@@ -114,8 +115,8 @@ def cspace(ax, grid_or_scene: Union[Scene, np.ndarray], path=None, roadmap=None,
     the palette's ``collision`` grey on white. Give a scene (the map is computed at
     ``resolution``) or a map from ``Scene.cspace_map`` with ``scene=``. ``path`` (a ``Plan``
     or an ``(M, dof)`` array) is drawn cut at the 0/2π seam with start and goal markers;
-    ``roadmap`` is ``(nodes (N, dof), edges (E, 2) node indices)``; ``q`` marks a
-    configuration."""
+    ``roadmap`` (a ``cspace.Roadmap``, or ``(nodes (N, dof), edges (E, 2) node indices)``) is
+    drawn under it, its edges cut at the seam too; ``q`` marks a configuration."""
     if isinstance(grid_or_scene, Scene):
         scene = grid_or_scene
         grid = scene.cspace_map(resolution=resolution, joints=joints)
@@ -133,12 +134,14 @@ def cspace(ax, grid_or_scene: Union[Scene, np.ndarray], path=None, roadmap=None,
               vmin=0, vmax=255, interpolation="nearest", zorder=0)
     a, b = (0, 1) if joints is None else tuple(joints)
     if roadmap is not None:
-        nodes, edges = roadmap
+        nodes, edges = (roadmap.nodes, roadmap.edges) if isinstance(roadmap, Roadmap) else roadmap
         nodes = np.asarray(nodes, dtype=np.float64)
-        for i, j in np.asarray(edges, dtype=np.int64):
-            for piece in scene.split_path(nodes[[i, j]], joints=(a, b)):
-                ax.plot(piece[:, 0], piece[:, 1], color=color("roadmap"), linewidth=0.5,
-                        alpha=0.6, zorder=1)
+        # One collection for every edge: a plot call per edge takes seconds for a few
+        # thousand edges.
+        pieces = [piece for i, j in np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+                  for piece in scene.split_path(nodes[[i, j]], joints=(a, b))]
+        ax.add_collection(LineCollection(pieces, colors=[color("roadmap")], linewidths=0.5,
+                                         alpha=0.6, zorder=1))
         shown = nodes[:, [a, b]].copy()
         for k, joint in enumerate((a, b)):
             if scene.limits[joint] is None:
