@@ -170,7 +170,9 @@ pub fn grid_astar_until(
         }
         state[cell] = CLOSED;
         expanded += 1;
-        if (expanded - 1) % EXPANSIONS_PER_STOP_CHECK == 0 && stop.is_some_and(StopCheck::fired) {
+        if (expanded - 1).is_multiple_of(EXPANSIONS_PER_STOP_CHECK)
+            && stop.is_some_and(StopCheck::fired)
+        {
             return Err(MapError::Stopped);
         }
         if cell == t {

@@ -138,3 +138,52 @@ pub fn plan_grid(
     };
     Ok(GridPlan { path, stats, map })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Stop;
+    use cspace_collision::{Circle, Exact, Obstacle, World};
+    use nalgebra::Point2;
+    use std::time::Duration;
+
+    fn disc_world() -> Exact {
+        let arm =
+            cspace_arm::PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5]).expect("an arm");
+        let disc = Circle::new(Point2::new(0.0, 0.8), 0.1).expect("a disc");
+        Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]))
+    }
+
+    #[test]
+    fn a_cancelled_or_expired_run_stops_in_the_map_or_the_search() {
+        let exact = disc_world();
+        let goal = Goal::Config(vec![3.0, 0.0]);
+        let request = MapRequest::new(256);
+        let cancelled = Termination::never();
+        cancelled.cancel();
+        let err = plan_grid(&exact, &request, &[0.0, 0.0], &goal, &cancelled).expect_err("stop");
+        assert!(matches!(
+            err,
+            PlanError::Terminated {
+                stop: Stop::Cancelled,
+                during: "building the grid map"
+            }
+        ));
+        // A deadline that passes during the search: this map is built in about 0.5 ms, an A*
+        // over its 2048² cells takes 0.1 to 0.3 s.
+        let soon = Termination::never().with_timeout(Duration::from_millis(5));
+        let big = MapRequest::new(2048);
+        let err = plan_grid(&exact, &big, &[0.0, 0.0], &goal, &soon).expect_err("stop");
+        assert!(matches!(
+            err,
+            PlanError::Terminated {
+                stop: Stop::Deadline,
+                ..
+            }
+        ));
+        // Not counted as iterations: a cap the map's rows would exceed does not fire.
+        let capped = Termination::never().with_max_iterations(10);
+        assert!(plan_grid(&exact, &request, &[0.0, 0.0], &goal, &capped).is_ok());
+        assert_eq!(capped.iterations(), 0);
+    }
+}
