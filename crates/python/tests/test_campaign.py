@@ -83,10 +83,13 @@ def test_campaign_on_a_given_scheduler(tmp_path):
         out = tmp_path / "remote.csv"
         proc = campaign(SEED, "--samples", "150", "--seeds", "1-4", "--k", "6",
                         "--edges", "discrete", "--scheduler", cluster.scheduler_address,
-                        "--out", out)
+                        "--threads", "2", "--out", out, "--ompl-logs", tmp_path / "logs")
         assert proc.returncode == 0, proc.stderr
         rows = read_rows(out)
     assert len(rows) == 4
+    assert all(r["threads"] == "2" and r["edge_mode"] == "discrete" for r in rows)
+    log = (tmp_path / "logs" / "seed.log").read_text()
+    assert "\nprm_150\n" in log and "\n4 runs\n" in log
     scene = cspace.Scene.load(SEED)
     for r in rows:
         plan = scene.plan(samples=150, seed=int(r["seed"]), k=6, edges="discrete")
@@ -116,6 +119,8 @@ def test_bad_campaign_arguments(tmp_path, capsys):
     assert main([str(SEED), "--planners", "rrt-star", "--out", str(out)]) == 2
     assert "--planners" in capsys.readouterr().err
     assert main([str(SEED), "--seeds", "x", "--out", str(out)]) == 2
+    assert main([str(SEED), "--threads", "-1", "--out", str(out)]) == 2
+    assert "--threads" in capsys.readouterr().err
     assert main([str(ROOT / "tests" / "bad-scenes" / "empty.toml"), "--out", str(out)]) == 2
     assert "empty.toml" in capsys.readouterr().err
     assert not out.exists()

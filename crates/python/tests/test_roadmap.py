@@ -4,7 +4,9 @@ and copy; argument errors; the grid planner's time limit."""
 
 import copy
 import json
+import os
 import pickle
+import signal
 import time
 
 import numpy as np
@@ -194,3 +196,37 @@ def test_the_grid_planner_keeps_its_time_limit():
     plan = scene.plan(planner="grid", grid_resolution=1024)
     assert plan.stats["build_ms"] > 0 and len(plan) >= 2
     assert stopped < 5
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_fork_after_a_call_on_own_threads_finishes():
+    """The calling thread's own pool (threads=n) is rebuilt in a forked child as the shared one
+    is: the child's copy of it has no threads."""
+    scene = cspace.Scene.seed()
+    want = cspace.Roadmap(scene, samples=200, seed=2, threads=2).edges
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            got = cspace.Roadmap(scene, samples=200, seed=2, threads=2).edges
+            ok = np.array_equal(got, want) and len(scene.plan(samples=100, threads=1)) > 1
+            os.write(write, b"1" if ok else b"0")
+        finally:
+            os._exit(0)
+    os.close(write)
+    deadline = time.monotonic() + 120
+    while not os.waitpid(pid, os.WNOHANG)[0]:
+        if time.monotonic() > deadline:
+            os.kill(pid, signal.SIGKILL)
+            pytest.fail("the forked child hung")
+        time.sleep(0.05)
+    assert os.read(read, 1) == b"1"
+    os.close(read)
+
+
+def test_threads_of_scene_plan_name_themselves():
+    scene = cspace.Scene.seed()
+    for bad in [0, -1, 2.0, "2", 10**6]:
+        with pytest.raises(ValueError, match="threads"):
+            scene.plan(samples=50, threads=bad)
+    assert len(scene.plan(samples=100, threads=None)) >= 2
