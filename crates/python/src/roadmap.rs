@@ -395,6 +395,12 @@ impl Roadmap {
         self.__copy__(py)
     }
 
+    /// The picture a notebook shows: the scene's panes with the roadmap on the C-space (needs
+    /// matplotlib; `None` without it).
+    fn _repr_png_<'py>(slf: &Bound<'py, Self>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        crate::figures::repr_png(slf.as_any())
+    }
+
     /// The number of nodes.
     fn __len__(&self, py: Python<'_>) -> usize {
         self.node_count(py)

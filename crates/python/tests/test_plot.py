@@ -195,3 +195,7 @@ def test_a_roadmap_draws_its_edges_cut_at_the_seam():
     cspace.plot.cspace(ax2, scene, roadmap=(nodes, edges), resolution=32)
     (lines2,) = [c for c in ax2.collections if isinstance(c, LineCollection)]
     assert len(lines2.get_segments()) == len(segments)
+    # A notebook shows a roadmap as the scene's panes with the roadmap: its PNG differs from
+    # the scene's alone.
+    png = roadmap._repr_png_()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png != scene._repr_png_()

@@ -184,9 +184,11 @@ def taskspace(ax, scene: Scene, resolution: int = 256, **task_map_args):
     return ax
 
 
-def figure(scene: Scene, plan: Optional[Plan] = None, q=None, resolution: int = 128):
+def figure(scene: Scene, plan: Optional[Plan] = None, q=None, resolution: int = 128,
+           roadmap: Optional[Roadmap] = None):
     """A figure of two panes, the workspace (at ``q``, else the plan's start) and the C-space
-    (with the plan's path): what a notebook shows for a ``Scene`` or a ``Plan``."""
+    (with the plan's path and the roadmap): what a notebook shows for a ``Scene``, a ``Plan``
+    or a ``Roadmap``."""
     import matplotlib.figure
 
     fig = matplotlib.figure.Figure(figsize=(8, 4), dpi=72, layout="constrained")
@@ -195,15 +197,20 @@ def figure(scene: Scene, plan: Optional[Plan] = None, q=None, resolution: int = 
         q = plan.configs[0]
     workspace(left, scene, q=q, trace=plan)
     if scene.dof >= 2:
-        cspace(right, scene, path=plan, resolution=resolution)
+        cspace(right, scene, path=plan, roadmap=roadmap, resolution=resolution)
     else:
         right.set_axis_off()
     return fig
 
 
-def _repr_png(obj: Union[Scene, Plan]) -> bytes:
+def _repr_png(obj: Union[Scene, Plan, Roadmap]) -> bytes:
     """PNG bytes of :func:`figure` for a notebook's ``_repr_png_``."""
-    fig = figure(obj.scene, plan=obj) if isinstance(obj, Plan) else figure(obj)
+    if isinstance(obj, Plan):
+        fig = figure(obj.scene, plan=obj)
+    elif isinstance(obj, Roadmap):
+        fig = figure(obj.scene, roadmap=obj)
+    else:
+        fig = figure(obj)
     out = io.BytesIO()
     fig.savefig(out, format="png")
     return out.getvalue()
