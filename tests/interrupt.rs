@@ -835,7 +835,7 @@ fn a_command_never_writes_over_its_scan_or_point_files() {
     // Two points in a (2, 2) float64 .npy, format 1.0.
     let mut npy = b"\x93NUMPY\x01\x00".to_vec();
     let mut header = "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2), }".to_string();
-    while (10 + header.len() + 1) % 64 != 0 {
+    while !(10 + header.len() + 1).is_multiple_of(64) {
         header.push(' ');
     }
     header.push('\n');
