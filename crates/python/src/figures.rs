@@ -155,3 +155,12 @@ pub(crate) fn repr_png<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'p
         Err(e) => Err(e),
     }
 }
+
+/// `cspace._html.repr_html(obj)`: the notebook's HTML view (its picture needs matplotlib, its
+/// table does not).
+pub(crate) fn repr_html(obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    obj.py()
+        .import("cspace._html")?
+        .call_method1("repr_html", (obj,))?
+        .extract()
+}

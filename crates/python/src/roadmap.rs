@@ -401,6 +401,12 @@ impl Roadmap {
         crate::figures::repr_png(slf.as_any())
     }
 
+    /// What a notebook shows: the picture of `_repr_png_` (when matplotlib is installed) above
+    /// a table of what this is.
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<String> {
+        crate::figures::repr_html(slf.as_any())
+    }
+
     /// The number of nodes.
     fn __len__(&self, py: Python<'_>) -> usize {
         self.node_count(py)

@@ -770,6 +770,12 @@ impl Scene {
         crate::figures::repr_png(slf.as_any())
     }
 
+    /// What a notebook shows: the picture of `_repr_png_` (when matplotlib is installed) above
+    /// a table of what this is.
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<String> {
+        crate::figures::repr_html(slf.as_any())
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Scene(name={:?}, dof={}, obstacles={}, origin={:?})",

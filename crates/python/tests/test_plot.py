@@ -199,3 +199,27 @@ def test_a_roadmap_draws_its_edges_cut_at_the_seam():
     # the scene's alone.
     png = roadmap._repr_png_()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and png != scene._repr_png_()
+
+
+def test_a_notebook_shows_the_picture_above_a_table_of_facts():
+    """`_repr_html_` (which Jupyter prefers to the PNG) inlines `_repr_png_`'s picture and
+    tables what the object is; a plan without its scene still gets its table."""
+    import base64
+    import re
+
+    scene = cspace.Scene.seed()
+    plan = scene.plan(samples=200, seed=3)
+    roadmap = cspace.Roadmap(scene, samples=60, k=4, seed=2)
+    for obj, facts in (
+        (scene, ["seed", "2 links", "absolute", "3</td>"]),
+        (plan, ["prm", f"{len(plan)} waypoints", f"{plan.length:.4f} rad"]),
+        (roadmap, [f"{roadmap.node_count} nodes", f"{roadmap.edge_count} edges"]),
+    ):
+        page = obj._repr_html_()
+        data = re.search(r'src="data:image/png;base64,([^"]+)"', page)
+        assert data is not None, page[:200]
+        assert base64.b64decode(data.group(1)) == obj._repr_png_()
+        for fact in facts:
+            assert fact in page, (fact, page[-600:])
+    bare = cspace.Plan.from_json(plan.to_json())._repr_html_()
+    assert "<img" not in bare and f"{plan.length:.4f} rad" in bare
