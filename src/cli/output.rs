@@ -28,7 +28,8 @@
 //! next run into that folder removes them: with the folder locked, those whose process is
 //! gone.
 //!
-//! For tests, `CSPACE_TEST_SIGNAL_AT=POINT:SIGNAL` makes the process send itself `SIGNAL`
+//! For tests, in a build with the `test-hooks` feature only, `CSPACE_TEST_SIGNAL_AT=POINT:SIGNAL`
+//! makes the process send itself `SIGNAL`
 //! (a signal's name without `SIG`: `INT`, `TERM`, `HUP`, `KILL`, `QUIT`, `XFSZ`, …) at
 //! `POINT`: `start` (before any work), `flush` (before the first file), `checked` (the
 //! targets checked, the folders not yet locked), `computing` (between the C-space map and the
@@ -135,7 +136,12 @@ fn park_if_stopped() {
     }
 }
 
+/// The test hook of the module docs; without the `test-hooks` feature, nothing.
+#[cfg(not(feature = "test-hooks"))]
+pub fn signal_point(_point: &str) {}
+
 /// The test hook of the module docs.
+#[cfg(feature = "test-hooks")]
 pub fn signal_point(point: &str) {
     let Ok(spec) = std::env::var("CSPACE_TEST_SIGNAL_AT") else {
         return;

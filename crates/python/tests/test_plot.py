@@ -163,3 +163,63 @@ def test_animation_and_notebook_pictures():
         png = obj._repr_png_()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
     assert cspace.Plan.from_json(plan.to_json())._repr_png_() is None
+
+
+def test_a_roadmap_draws_its_edges_cut_at_the_seam():
+    """`roadmap=` takes a cspace.Roadmap (or its (nodes, edges) arrays): one line collection
+    of its edges in the palette's roadmap colour, an edge across the seam cut into two pieces
+    inside [0, 2π], and a dot per node."""
+    from matplotlib.collections import LineCollection
+
+    scene = cspace.Scene.seed().without_obstacles()
+    roadmap = cspace.Roadmap(scene, samples=60, k=4, seed=2)
+    fig, ax = canvas()
+    cspace.plot.cspace(ax, scene, roadmap=roadmap, resolution=32)
+    (lines,) = [c for c in ax.collections if isinstance(c, LineCollection)]
+    segments = lines.get_segments()
+    nodes, edges = roadmap.nodes, roadmap.edges
+    steps = np.abs(nodes[edges[:, 0]] - nodes[edges[:, 1]])
+    across = int(np.sum(np.any(steps > math.pi, axis=1)))
+    assert across > 0 and len(segments) >= len(edges) + across
+    for s in segments:
+        assert np.all((s >= -1e-9) & (s <= TAU + 1e-9))
+    assert close(np.asarray(lines.get_colors()[0][:3]) * 255, rgb("roadmap"), tol=1)
+    # The node dots: one per node, in the roadmap colour.
+    (dots,) = [l for l in ax.lines if l.get_marker() == "."]
+    assert len(dots.get_xdata()) == len(nodes)
+    # A node's pixel is the roadmap colour over white (its alpha is 1 for the dots).
+    x, y = nodes[0]
+    assert close(pixel(fig, ax, x, y), rgb("roadmap"), tol=40)
+    # The arrays draw the same.
+    fig2, ax2 = canvas()
+    cspace.plot.cspace(ax2, scene, roadmap=(nodes, edges), resolution=32)
+    (lines2,) = [c for c in ax2.collections if isinstance(c, LineCollection)]
+    assert len(lines2.get_segments()) == len(segments)
+    # A notebook shows a roadmap as the scene's panes with the roadmap: its PNG differs from
+    # the scene's alone.
+    png = roadmap._repr_png_()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png != scene._repr_png_()
+
+
+def test_a_notebook_shows_the_picture_above_a_table_of_facts():
+    """`_repr_html_` (which Jupyter prefers to the PNG) inlines `_repr_png_`'s picture and
+    tables what the object is; a plan without its scene still gets its table."""
+    import base64
+    import re
+
+    scene = cspace.Scene.seed()
+    plan = scene.plan(samples=200, seed=3)
+    roadmap = cspace.Roadmap(scene, samples=60, k=4, seed=2)
+    for obj, facts in (
+        (scene, ["seed", "2 links", "absolute", "3</td>"]),
+        (plan, ["prm", f"{len(plan)} waypoints", f"{plan.length:.4f} rad"]),
+        (roadmap, [f"{roadmap.node_count} nodes", f"{roadmap.edge_count} edges"]),
+    ):
+        page = obj._repr_html_()
+        data = re.search(r'src="data:image/png;base64,([^"]+)"', page)
+        assert data is not None, page[:200]
+        assert base64.b64decode(data.group(1)) == obj._repr_png_()
+        for fact in facts:
+            assert fact in page, (fact, page[-600:])
+    bare = cspace.Plan.from_json(plan.to_json())._repr_html_()
+    assert "<img" not in bare and f"{plan.length:.4f} rad" in bare
