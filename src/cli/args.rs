@@ -1,42 +1,10 @@
 //! Parsing of values users type: angles, lists.
 
-use std::f64::consts::PI;
-
 /// Parses one angle in radians: a number (`1.57`, `-0.3`, `1e-3`) or a multiple of π
-/// (`pi`, `-pi/2`, `3pi/4`, `0.5pi`, `π/3`).
+/// (`pi`, `-pi/2`, `3pi/4`, `0.5pi`, `π/3`); the syntax is `cspace_arm::parse_angle`'s, shared
+/// with the explorer's typed joint values.
 pub fn parse_angle(text: &str) -> Result<f64, String> {
-    let t = text.trim().to_lowercase().replace('π', "pi");
-    let value = if let Some(pos) = t.find("pi") {
-        let coef = t[..pos].trim().trim_end_matches('*');
-        let rest = t[pos + 2..].trim();
-        let c = match coef {
-            "" | "+" => 1.0,
-            "-" => -1.0,
-            c => c
-                .parse::<f64>()
-                .map_err(|_| format!("`{text}` is not an angle: bad factor `{c}` before pi"))?,
-        };
-        let d = if rest.is_empty() {
-            1.0
-        } else if let Some(den) = rest.strip_prefix('/') {
-            den.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("`{text}` is not an angle: bad divisor `{den}`"))?
-        } else {
-            return Err(format!(
-                "`{text}` is not an angle: unexpected `{rest}` after pi"
-            ));
-        };
-        c * PI / d
-    } else {
-        t.parse::<f64>().map_err(|_| {
-            format!("`{text}` is not an angle: write radians (1.57) or multiples of pi (pi/2)")
-        })?
-    };
-    if !value.is_finite() {
-        return Err(format!("`{text}` is not a finite angle"));
-    }
-    Ok(value)
+    cspace_arm::parse_angle(text).map_err(|e| e.to_string())
 }
 
 /// A configuration typed on the command line: one angle per joint.
@@ -57,6 +25,7 @@ pub fn parse_angles(text: &str) -> Result<Angles, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn angles_parse() {

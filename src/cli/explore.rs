@@ -22,6 +22,8 @@ pub fn run(args: ExploreArgs) -> CliResult {
     let mut scene = loaded.scene;
     if args.empty {
         scene.obstacles.clear();
+        // Not the scene it came from any more: its name (and the file Save proposes) says so.
+        scene.name = format!("{}-empty", scene.name);
     }
     cspace_explorer::run(scene, loaded.path).map_err(failed)
 }

@@ -24,11 +24,13 @@
 //! # Ok::<(), cspace_arm::ArmError>(())
 //! ```
 
+mod angle;
 mod error;
 mod ik;
 mod joint_space;
 mod trig;
 
+pub use angle::{AngleError, parse_angle};
 pub use error::ArmError;
 pub use ik::{DampedLeastSquares, Elbow, IkSolution};
 pub use joint_space::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};

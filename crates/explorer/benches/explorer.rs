@@ -83,5 +83,141 @@ fn ui_frame(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, drag_refresh, cspace_only, ui_frame);
+/// A roadmap of about a million edges over the 2-link torus: nodes on a jittered 317×317
+/// grid, each joined to 10 neighbours (what PRM* with ~100 000 samples gives, in size).
+fn big_outcome() -> cspace_explorer::plan::PlanOutcome {
+    use rand::{Rng, SeedableRng};
+    let side = 317usize;
+    let step = std::f64::consts::TAU / side as f64;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let nodes: Vec<Vec<f64>> = (0..side * side)
+        .map(|k| {
+            let (i, j) = (k / side, k % side);
+            vec![
+                (i as f64 + rng.random::<f64>()) * step,
+                (j as f64 + rng.random::<f64>()) * step,
+            ]
+        })
+        .collect();
+    let offsets = [
+        (1, 0),
+        (0, 1),
+        (1, 1),
+        (1, side - 1),
+        (2, 0),
+        (0, 2),
+        (2, 1),
+        (1, 2),
+        (2, side - 1),
+        (1, side - 2),
+    ];
+    let mut edges = Vec::with_capacity(nodes.len() * offsets.len());
+    for i in 0..side {
+        for j in 0..side {
+            for (di, dj) in offsets {
+                edges.push((i * side + j, ((i + di) % side) * side + (j + dj) % side));
+            }
+        }
+    }
+    let path = vec![
+        nodes[0].clone(),
+        nodes[side * 100 + 50].clone(),
+        nodes[side * 200 + 250].clone(),
+    ];
+    cspace_explorer::plan::PlanOutcome {
+        message: format!("{} nodes, {} edges", nodes.len(), edges.len()),
+        nodes,
+        edges,
+        path,
+        length: 1.0,
+        ..Default::default()
+    }
+}
+
+/// A frame with a million-edge roadmap shown: the roadmap is drawn once into a texture (the
+/// first frame, measured alone as `roadmap_raster_1m`), then every frame paints one textured
+/// rectangle (`ui_frame_with_1m_edge_roadmap`, the pointer moving over the panes).
+fn big_roadmap(c: &mut Criterion) {
+    let outcome = big_outcome();
+    assert!(outcome.edges.len() >= 1_000_000);
+    let space = cspace_arm::JointSpace::torus(2);
+    let fraction = |_: usize, x: f64| cspace_arm::wrap_angle_positive(x) / std::f64::consts::TAU;
+    let mut group = c.benchmark_group("big_roadmap");
+    group.sample_size(10);
+    group.bench_function("roadmap_raster_1m_512", |b| {
+        b.iter(|| {
+            black_box(cspace_explorer::ui::paint::roadmap_image(
+                &space,
+                [0, 1],
+                &outcome.nodes,
+                &outcome.edges,
+                512,
+                &fraction,
+            ))
+        })
+    });
+    let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
+    state.show_plan(outcome);
+    let mut h = Harness::builder()
+        .with_size([1500.0, 760.0])
+        .with_context_setup(cspace_explorer::ui::install_fonts)
+        .with_accessibility_check(false)
+        .build_ui_state(
+            |ui, app: &mut ExplorerApp| app.ui(ui),
+            ExplorerApp::new(state),
+        );
+    let first = std::time::Instant::now();
+    h.step();
+    eprintln!(
+        "first frame with the 1 M-edge roadmap (draws its texture): {:?}",
+        first.elapsed()
+    );
+    h.step();
+    let view = h.state().workspace_view().expect("laid out");
+    let at = view.to_screen(Point2::new(0.5, 0.5));
+    let mut k = 0u32;
+    group.bench_function("ui_frame_with_1m_edge_roadmap", |b| {
+        b.iter(|| {
+            k += 1;
+            let dx = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
+            h.hover_at(at + egui::vec2(dx, 0.0));
+            h.step();
+            black_box(h.state().state.cspace_version())
+        })
+    });
+    group.finish();
+}
+
+/// How long a cancelled plan's worker takes to stop: a 100 000-node certified PRM on the seed
+/// scene, cancelled 50 ms in; timed from Cancel to the worker handing back its outcome.
+fn cancel_latency(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cancel");
+    group.sample_size(10);
+    group.bench_function("cancel_to_worker_stopped_prm_100k", |b| {
+        b.iter_custom(|iters| {
+            let mut total = std::time::Duration::ZERO;
+            for _ in 0..iters {
+                let mut app = Explorer::new(cspace_scene::Scene::seed(), None);
+                app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+                app.plan_now();
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                let asked = std::time::Instant::now();
+                app.cancel_plan();
+                black_box(app.wait_cancelled_plan());
+                total += asked.elapsed();
+            }
+            total
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    drag_refresh,
+    cspace_only,
+    ui_frame,
+    big_roadmap,
+    cancel_latency
+);
 criterion_main!(benches);

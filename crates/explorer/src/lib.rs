@@ -98,6 +98,111 @@ pub fn display_from(
     }
 }
 
+/// How long the explorer waits for the X server to answer before it gives up with
+/// [`ExplorerError::NoDisplay`] (winit would wait forever on a server that accepts the
+/// connection and never answers).
+pub const X_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// Where an X display listens, read from `DISPLAY`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum XAddress {
+    /// A local socket (`:0` is `/tmp/.X11-unix/X0`).
+    Unix(PathBuf),
+    /// A TCP address (`host:0` is port 6000 of `host`).
+    Tcp(String, u16),
+}
+
+/// The address a `DISPLAY` value names (`:0`, `:1.0`, `unix:0`, `host:0`, `host:10.0`), or
+/// `None` for forms the explorer does not probe (then the window system decides alone).
+///
+/// # Example
+/// ```
+/// use cspace_explorer::{XAddress, x_address};
+/// assert_eq!(x_address(":1.0"), Some(XAddress::Unix("/tmp/.X11-unix/X1".into())));
+/// assert_eq!(x_address("box:10"), Some(XAddress::Tcp("box".into(), 6010)));
+/// assert_eq!(x_address("nonsense"), None);
+/// ```
+pub fn x_address(display: &str) -> Option<XAddress> {
+    let (host, rest) = display.rsplit_once(':')?;
+    let number: u16 = rest.split('.').next()?.parse().ok()?;
+    match host {
+        "" | "unix" => Some(XAddress::Unix(PathBuf::from(format!(
+            "/tmp/.X11-unix/X{number}"
+        )))),
+        // A socket path (macOS launchd) or a DECnet address: not probed.
+        h if h.starts_with('/') || h.ends_with(':') => None,
+        h => Some(XAddress::Tcp(h.to_string(), 6000u16.checked_add(number)?)),
+    }
+}
+
+/// Sends the X11 connection setup to `address` and waits up to `timeout` for the server's
+/// first byte. `Ok` when it answers (whatever it answers: refusing the client is an answer the
+/// window system then reports) and when nothing listens there (the window system reports that
+/// too); [`ExplorerError::NoDisplay`] when the server accepted the connection and stayed silent.
+pub fn x_server_answers(
+    address: &XAddress,
+    timeout: std::time::Duration,
+) -> Result<(), ExplorerError> {
+    use std::io::{Read, Write};
+    // Byte order 'l' (little-endian), protocol 11.0, no authorization: 12 bytes.
+    const SETUP: [u8; 12] = [b'l', 0, 11, 0, 0, 0, 0, 0, 0, 0, 0, 0];
+    fn probe(mut stream: impl Read + Write) -> std::io::Result<()> {
+        stream.write_all(&SETUP)?;
+        let mut first = [0u8; 1];
+        let _ = stream.read(&mut first)?;
+        Ok(())
+    }
+    let silent = |e: &std::io::Error| {
+        matches!(
+            e.kind(),
+            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+        )
+    };
+    let result = match address {
+        #[cfg(unix)]
+        XAddress::Unix(path) => match std::os::unix::net::UnixStream::connect(path) {
+            Ok(s) => s
+                .set_read_timeout(Some(timeout))
+                .and_then(|()| s.set_write_timeout(Some(timeout)))
+                .and_then(|()| probe(s)),
+            Err(_) => return Ok(()),
+        },
+        #[cfg(not(unix))]
+        XAddress::Unix(_) => return Ok(()),
+        XAddress::Tcp(host, port) => {
+            use std::net::ToSocketAddrs;
+            let Some(addr) = (host.as_str(), *port)
+                .to_socket_addrs()
+                .ok()
+                .and_then(|mut a| a.next())
+            else {
+                return Ok(());
+            };
+            match std::net::TcpStream::connect_timeout(&addr, timeout) {
+                Ok(s) => s
+                    .set_read_timeout(Some(timeout))
+                    .and_then(|()| s.set_write_timeout(Some(timeout)))
+                    .and_then(|()| probe(s)),
+                Err(e) if silent(&e) => Err(e),
+                Err(_) => return Ok(()),
+            }
+        }
+    };
+    match result {
+        Err(e) if silent(&e) => Err(ExplorerError::NoDisplay {
+            reason: format!(
+                "the X server at {} accepted the connection but did not answer within {:.1} s",
+                match address {
+                    XAddress::Unix(p) => p.display().to_string(),
+                    XAddress::Tcp(h, port) => format!("{h}:{port}"),
+                },
+                timeout.as_secs_f64()
+            ),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Opens the explorer window on `scene` (saved back to `path` when given) and returns when it
 /// is closed. Fails with [`ExplorerError::NoDisplay`] when there is no display, and with
 /// [`ExplorerError::Window`] when the window system refuses; never panics for either.
@@ -108,6 +213,14 @@ pub fn run(scene: cspace_scene::Scene, path: Option<PathBuf>) -> Result<(), Expl
 /// Like [`run`], on a state prepared by the caller (a scripted demo, a restored session).
 pub fn run_state(state: state::Explorer) -> Result<(), ExplorerError> {
     check_display()?;
+    // winit blocks for ever on an X server that accepts and never answers: ask it first.
+    if let Some(address) = std::env::var("DISPLAY")
+        .ok()
+        .filter(|d| !d.is_empty())
+        .and_then(|d| x_address(&d))
+    {
+        x_server_answers(&address, X_TIMEOUT)?;
+    }
     let title = format!("cspace explorer: {}", state.scene().name);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()

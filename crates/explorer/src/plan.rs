@@ -3,8 +3,8 @@
 
 use cspace_collision::{Exact, Progress, ProgressCounter, World};
 use cspace_prm::{
-    EdgeMode, Goal, PlanError, Planner, PrmParams, Smoothing, Termination,
-    build_roadmap_with_progress, query_goal, smooth_answer_until,
+    EdgeMode, Goal, MotionValidator, PlanError, Planner, PrmParams, Smoothing, Termination,
+    Trajectory, TrajectoryParams, build_roadmap_with_progress, query_goal, smooth_answer_until,
 };
 
 /// The planner and its parameters, as the side panel edits them.
@@ -76,8 +76,12 @@ pub struct PlanRequest {
     pub settings: PlanSettings,
     /// The scene generation planned on.
     pub generation: u64,
-    /// Stops the run when the explorer cancels it (a newer request, an edited scene).
+    /// Stops the run when the explorer cancels it (Cancel, a newer request, an edited scene,
+    /// Clear, the window closing).
     pub termination: Termination,
+    /// The joint limits the path is timed under (the scene's `max_velocity` and
+    /// `max_acceleration`, or the defaults).
+    pub trajectory: TrajectoryParams,
 }
 
 /// What a planning run produced, ready to draw.
@@ -100,6 +104,9 @@ pub struct PlanOutcome {
     pub message: String,
     /// The scene generation planned on.
     pub generation: u64,
+    /// The path timed under the request's limits (time-optimal along the smoothed path,
+    /// blends checked in the roadmap's edge mode), when timing it succeeded.
+    pub trajectory: Option<std::sync::Arc<Trajectory>>,
 }
 
 /// Builds the roadmap, answers the query (a configuration or an end-effector point) and
@@ -120,12 +127,16 @@ pub struct PlanOutcome {
 ///     settings: PlanSettings { samples: 200, ..PlanSettings::default() },
 ///     generation: 0,
 ///     termination: Termination::never(),
+///     trajectory: cspace_prm::TrajectoryParams::defaults(2),
 /// };
 /// let bar = cspace_collision::ProgressCounter::new();
 /// let outcome = run_plan(&request, &bar);
 /// assert_eq!(outcome.nodes.len(), 200);
 /// assert_eq!(bar.fraction(), Some(1.0));
 /// assert!(outcome.path.len() >= 2, "{}", outcome.message);
+/// // Timed under the default limits (1 rad/s, 2 rad/s²): at least the length at full speed.
+/// let trajectory = outcome.trajectory.expect("timed");
+/// assert!(trajectory.duration() >= outcome.length);
 /// ```
 pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
     let checker = Exact::new(request.world.clone());
@@ -175,8 +186,14 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
     } else {
         answer.path
     };
+    let timed = time_path(&checker, roadmap.query_edges(), &path, &request.trajectory);
+    let duration = match &timed {
+        Ok(t) => format!(", {:.2} s at the joint limits", t.duration()),
+        Err(e) => format!(" (not timed: {e})"),
+    };
+    outcome.trajectory = timed.ok().map(std::sync::Arc::new);
     outcome.message = format!(
-        "{}: path of {} waypoints, length {:.3} rad ({} nodes, {} edges)",
+        "{}: path of {} waypoints, length {:.3} rad{duration} ({} nodes, {} edges)",
         request.settings.planner,
         path.configs.len(),
         path.length,
@@ -187,6 +204,19 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
     outcome.path = path.configs;
     outcome.roadmap = Some(std::sync::Arc::new(roadmap));
     outcome
+}
+
+/// The time-optimal trajectory along `path` under `params` (see
+/// [`cspace_prm::time_parameterize`]), every corner blend checked in `edges`, the mode the path
+/// was validated in, so with certified edges the timed motion is certified too.
+fn time_path(
+    checker: &Exact,
+    edges: EdgeMode,
+    path: &cspace_prm::Path,
+    params: &TrajectoryParams,
+) -> Result<Trajectory, PlanError> {
+    let mut validator = MotionValidator::new(checker, edges)?;
+    cspace_prm::time_parameterize(path, params, Some(&mut validator))
 }
 
 /// A configuration with two decimals, as the explorer shows angles: `(1.57, 3.14)`.

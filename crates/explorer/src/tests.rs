@@ -1196,6 +1196,21 @@ fn the_timeline_is_in_seconds() {
     app.plan_now();
     app.finish_jobs();
     assert!(app.planning().path().is_some(), "{}", app.status());
+    // The trajectory's seconds.
+    let d = app.trajectory().expect("timed").duration();
+    app.set_time(0.5);
+    assert_eq!(app.playback_seconds(), (0.5 * d, d));
+    app.toggle_play();
+    app.advance(0.25 * d);
+    let (now, total) = app.playback_seconds();
+    assert!(
+        (now - 0.75 * d).abs() < 1e-9 && total == d,
+        "{now} of {total} s"
+    );
+    // A path without a trajectory plays over the chosen seconds.
+    let mut untimed = app.plan().cloned().expect("a plan");
+    untimed.trajectory = None;
+    app.show_plan(untimed);
     app.set_time(0.5);
     assert_eq!(app.playback_seconds(), (2.0, 4.0));
     app.plan_settings_mut().playback_seconds = 8.0;
@@ -1379,6 +1394,7 @@ fn seed_plan_request(
         },
         generation: 0,
         termination,
+        trajectory: scene.trajectory_params(),
     }
 }
 
@@ -1439,4 +1455,443 @@ fn the_plan_job_progress_follows_the_roadmap_and_stops_where_the_run_stopped() {
     }
     assert!(app.plan().is_some_and(|p| p.path.len() >= 2));
     assert!(fractions.windows(2).all(|w| w[0] <= w[1]), "{fractions:?}");
+}
+
+// ----- issue 25: cancel, big roadmaps, messages that follow their cause, typed angles, mouse
+// edge cases; the timed playback (issue 21); the silent X server (issue 28) -----
+
+#[test]
+fn cancel_reaches_the_worker_and_frees_the_plan_button_at_once() {
+    let mut app = seed();
+    // A run far too long to finish while the test looks: 100 000 certified nodes.
+    app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    app.plan_now();
+    assert!(app.is_planning());
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    let asked = std::time::Instant::now();
+    app.cancel_plan();
+    assert!(!app.is_planning(), "Plan is available again at once");
+    assert_eq!(app.status(), "planning cancelled");
+    assert!(app.planning_winding_down());
+    let outcome = app
+        .wait_cancelled_plan()
+        .expect("the worker handed back its outcome");
+    let took = asked.elapsed();
+    assert_eq!(outcome.message, "planning cancelled", "stopped by the flag");
+    assert!(outcome.path.is_empty() && outcome.nodes.len() < Explorer::MAX_SAMPLES);
+    // The cancelled result is never installed.
+    app.refresh();
+    assert!(app.plan().is_none());
+    eprintln!("the cancelled worker stopped {took:?} after Cancel");
+}
+
+#[test]
+fn clear_cancels_a_running_plan_and_frees_the_roadmap() {
+    let mut app = seed();
+    app.plan_settings_mut().samples = 300;
+    app.plan_now();
+    app.finish_jobs();
+    let roadmap = app
+        .plan()
+        .and_then(|p| p.roadmap.as_ref())
+        .map(std::sync::Arc::downgrade)
+        .expect("a roadmap");
+    assert!(roadmap.upgrade().is_some());
+    app.clear_plan();
+    assert!(app.plan().is_none());
+    assert!(roadmap.upgrade().is_none(), "Clear frees the roadmap");
+    // Clear while planning cancels the run.
+    app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    app.plan_now();
+    app.clear_plan();
+    assert!(!app.is_planning());
+    assert_eq!(app.status(), "planning cancelled");
+    let outcome = app.wait_cancelled_plan().expect("the worker stopped");
+    assert_eq!(outcome.message, "planning cancelled");
+    // An edit cancels too, and says why.
+    app.plan_now();
+    app.drag_obstacle(0, Vector2::new(0.01, 0.0));
+    assert!(!app.is_planning());
+    assert!(app.status().contains("cancelled"), "{}", app.status());
+}
+
+#[test]
+fn a_query_message_goes_when_its_cause_does() {
+    let mut app = two_bands();
+    app.set_configuration(&[0.0, 0.0]);
+    app.set_start_here();
+    assert!(app.status().contains("obstacle 1"), "{}", app.status());
+    // Fixing the start clears the message on the next frame.
+    app.set_configuration(&[FRAC_PI_2, 0.0]);
+    app.set_start_here();
+    app.refresh();
+    assert_eq!(app.status(), "", "the start is free now");
+
+    // A start made to collide by a new obstacle, then the obstacle undone.
+    app.add_obstacle(Obstacle::Circle(
+        Circle::new(Point2::new(0.5, 0.7), 0.05).expect("disc"),
+    ));
+    app.set_start_here();
+    assert!(app.status().contains("obstacle 3"), "{}", app.status());
+    app.undo();
+    app.refresh();
+    assert_eq!(
+        app.status(),
+        "",
+        "obstacle 3 is gone, and so is the message"
+    );
+
+    // Another cause takes the message's place when the first is fixed but a second remains.
+    app.set_configuration(&[0.0, 0.0]);
+    app.set_goal_here();
+    assert!(
+        app.status().starts_with("the goal is in collision"),
+        "{}",
+        app.status()
+    );
+}
+
+#[test]
+fn a_failed_plan_message_goes_when_the_scene_or_the_query_changes() {
+    let mut app = two_bands();
+    app.set_configuration(&[FRAC_PI_2, 0.0]);
+    app.set_start_here();
+    app.set_configuration(&[3.0 * FRAC_PI_2, 0.0]);
+    app.set_goal_here();
+    app.plan_settings_mut().samples = 100;
+    app.plan_now();
+    app.finish_jobs();
+    assert!(app.plan().is_some_and(|p| p.path.is_empty()));
+    assert!(app.status().starts_with("no plan"), "{}", app.status());
+    // The blocker deleted: the "no path" is about a scene that is gone.
+    app.delete_obstacle(0);
+    app.refresh();
+    assert_eq!(app.status(), "");
+    assert!(app.plan_is_stale());
+}
+
+#[test]
+fn messages_are_sentences_and_count_from_one() {
+    assert_eq!(
+        EndState::NoFreePose.sentence("goal point"),
+        "every pose reaching the goal point collides"
+    );
+    assert_eq!(
+        EndState::OutOfReach.sentence("goal"),
+        "the goal is out of reach"
+    );
+    let mut app = seed();
+    app.set_tool(Tool::Polygon);
+    // A bow tie: edge 1 (first to second vertex) crosses edge 3.
+    for (x, y) in [(0.1, 0.1), (0.3, 0.3), (0.3, 0.1), (0.1, 0.3)] {
+        app.click_workspace(Point2::new(x, y));
+    }
+    app.press_enter();
+    assert!(
+        app.status().contains("edges 1 and 3 cross"),
+        "{}",
+        app.status()
+    );
+    // The refusal goes with the drawing.
+    app.press_escape();
+    app.refresh();
+    assert_eq!(app.status(), "");
+}
+
+#[test]
+fn typed_angles_wrap_accept_pi_forms_and_say_when_refused() {
+    let mut app = seed();
+    for (text, want) in [
+        ("7", 7.0 - TAU),
+        ("10", 10.0 - TAU),
+        ("6.5", 6.5 - TAU),
+        ("-1", TAU - 1.0),
+        ("-7.5", 2.0 * TAU - 7.5),
+        ("pi/2", FRAC_PI_2),
+        ("-3pi/4", TAU - 0.75 * std::f64::consts::PI),
+        ("π", std::f64::consts::PI),
+    ] {
+        assert!(app.type_joint(0, text), "{text}");
+        assert!(
+            (app.configuration()[0] - want).abs() < 1e-12,
+            "{text}: {} not {want}",
+            app.configuration()[0]
+        );
+    }
+    let before = app.configuration().to_vec();
+    assert!(!app.type_joint(1, "abc"));
+    assert_eq!(
+        app.configuration(),
+        before.as_slice(),
+        "refused text moves nothing"
+    );
+    assert!(
+        app.status().contains("θ2") && app.status().contains("`abc` is not an angle"),
+        "{}",
+        app.status()
+    );
+    // A limited joint is clamped, and says so.
+    let mut scene = empty_scene(vec![0.2, 0.2]);
+    scene.arm = scene
+        .arm
+        .clone()
+        .with_limits(vec![
+            None,
+            Some(cspace_arm::JointLimit { lo: -1.0, hi: 1.0 }),
+        ])
+        .expect("limits");
+    let mut limited = Explorer::new(scene, None);
+    assert!(limited.type_joint(1, "pi"));
+    assert_eq!(limited.configuration()[1], 1.0);
+    assert!(
+        limited.status().contains("outside the joint's limits"),
+        "{}",
+        limited.status()
+    );
+    // Samples above the explorer's cap are capped, and said to be.
+    app.set_samples(250_000.0);
+    assert_eq!(app.plan_settings().samples, Explorer::MAX_SAMPLES);
+    assert!(app.status().contains("100000"), "{}", app.status());
+}
+
+#[test]
+fn a_dragged_disc_stays_in_the_workspace() {
+    let mut app = seed();
+    let c = match &app.scene().obstacles[2] {
+        Obstacle::Circle(c) => c.center,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(app.begin_drag(c), Some(DragTarget::Obstacle(2)));
+    app.drag_to(Point2::new(5.0, -3.0));
+    app.end_drag();
+    let ws = app.scene().workspace;
+    match &app.scene().obstacles[2] {
+        Obstacle::Circle(c) => {
+            assert!(
+                (ws.min.x..=ws.max.x).contains(&c.center.x)
+                    && (ws.min.y..=ws.max.y).contains(&c.center.y),
+                "{:?} left the workspace",
+                c.center
+            );
+            assert!((c.center.x - ws.max.x).abs() < 1e-3 && (c.center.y - ws.min.y).abs() < 1e-3);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn backspace_removes_the_last_vertex_and_a_click_off_the_pane_finishes_a_disc() {
+    let mut app = seed();
+    app.set_tool(Tool::Polygon);
+    app.click_workspace(Point2::new(0.1, 0.1));
+    app.click_workspace(Point2::new(0.2, 0.1));
+    let obstacles = app.scene().obstacles.len();
+    app.press_backspace();
+    assert_eq!(
+        app.drawing(),
+        &Drawing::Polygon {
+            vertices: vec![Point2::new(0.1, 0.1)]
+        }
+    );
+    app.press_backspace();
+    assert_eq!(app.drawing(), &Drawing::None);
+    assert_eq!(app.scene().obstacles.len(), obstacles, "nothing deleted");
+    // With nothing drawn, Backspace deletes the selection as before.
+    app.set_tool(Tool::Select);
+    app.click_workspace(Point2::new(0.8486, 0.5216));
+    assert!(app.selected().is_some());
+    app.press_backspace();
+    assert_eq!(app.scene().obstacles.len(), obstacles - 1);
+
+    app.set_tool(Tool::Circle);
+    app.click_workspace(Point2::new(0.9, 0.5));
+    // A click to the right of the pane: the rim goes onto the workspace's edge.
+    app.click_outside_workspace(Point2::new(1.4, 0.5));
+    assert_eq!(app.drawing(), &Drawing::None);
+    match app.scene().obstacles.last() {
+        Some(Obstacle::Circle(c)) => {
+            let edge = app.scene().workspace.max.x;
+            assert!((c.radius - (edge - 0.9)).abs() < 1e-3, "{}", c.radius);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
+    let mut app = seed();
+    app.plan_settings_mut().samples = 300;
+    app.plan_now();
+    app.finish_jobs();
+    let trajectory = app.trajectory().expect("the path is timed").clone();
+    assert!(
+        trajectory.certified(),
+        "certified edges give a certified trajectory"
+    );
+    let (now, total) = app.playback_seconds();
+    assert_eq!(now, 0.0);
+    assert_eq!(total, trajectory.duration());
+    assert!(
+        app.status()
+            .contains(&format!("{:.2} s", trajectory.duration())),
+        "{}",
+        app.status()
+    );
+    // The scene's limits set the time: halve them and the motion takes longer.
+    app.toggle_play();
+    let quarter = 0.25 * total;
+    app.advance(quarter);
+    let want: Vec<f64> = trajectory
+        .at(quarter)
+        .q
+        .iter()
+        .map(|&x| cspace_arm::wrap_angle_positive(x))
+        .collect();
+    for (a, b) in app.configuration().iter().zip(&want) {
+        assert!(
+            (a - b).abs() < 1e-9,
+            "{:?} vs {want:?}",
+            app.configuration()
+        );
+    }
+    // Time, not path length: the first quarter of the time covers less than a quarter of the
+    // path (the arm starts at rest and accelerates).
+    let space = app.scene().arm.joint_space();
+    let path = app.planning().path().expect("a path").to_vec();
+    let start = &path[0];
+    let by_length = cspace_prm::point_along(&space, &path, 0.25).expect("a point");
+    assert!(space.distance(start, app.configuration()) < space.distance(start, &by_length));
+    app.advance(total);
+    assert_eq!(app.playback().t, 1.0);
+    assert!(!app.playback().playing);
+
+    let mut slow = Scene::seed();
+    slow.max_velocity = Some(vec![0.5, 0.5]);
+    let mut slow = Explorer::new(slow, None);
+    slow.plan_settings_mut().samples = 300;
+    slow.plan_now();
+    slow.finish_jobs();
+    let slower = slow.playback_seconds().1;
+    assert!(
+        slower > total * 1.3,
+        "{slower} s at 0.5 rad/s vs {total} s at 1 rad/s"
+    );
+}
+
+#[test]
+fn a_hidden_roadmap_is_not_exported() {
+    let mut app = seed();
+    app.plan_settings_mut().samples = 200;
+    app.plan_now();
+    app.finish_jobs();
+    assert!(
+        app.snapshot()
+            .plan
+            .is_some_and(|p| p.roadmap.is_some() && !p.edges.is_empty())
+    );
+    app.show_roadmap = false;
+    let plan = app.snapshot().plan.expect("the path is still exported");
+    assert!(plan.roadmap.is_none() && plan.edges.is_empty() && !plan.path.is_empty());
+}
+
+#[test]
+fn started_without_a_file_the_source_does_not_claim_the_seed_scene() {
+    let mut scene = Scene::seed();
+    scene.name = "seed-empty".into();
+    scene.obstacles.clear();
+    let app = Explorer::new(scene, None);
+    let source = app.scene_source();
+    assert!(
+        source.contains("`seed-empty`") && !source.contains("embedded"),
+        "{source}"
+    );
+}
+
+#[test]
+fn the_roadmap_picture_composites_edges_and_breaks_at_the_seam() {
+    use crate::ui::paint::roadmap_image;
+    let space = cspace_arm::JointSpace::torus(2);
+    let fraction = |_: usize, x: f64| cspace_arm::wrap_angle_positive(x) / TAU;
+    let alpha = |img: &egui::ColorImage, x: usize, y: usize| img.pixels[y * img.size[0] + x].a();
+    let nodes = vec![
+        vec![1.0, 1.0],
+        vec![3.0, 1.0],
+        vec![0.2, 5.0],
+        vec![6.0, 5.0],
+    ];
+    // One horizontal edge at θ2 = 1: pixels along it are drawn, others not.
+    let one = roadmap_image(&space, [0, 1], &nodes, &[(0, 1)], 256, &fraction);
+    let row = ((1.0 - 1.0 / TAU) * 255.0).round() as usize;
+    let mid = ((2.0 / TAU) * 255.0).round() as usize;
+    assert!(alpha(&one, mid, row) > 0);
+    assert_eq!(alpha(&one, mid, row - 20), 0);
+    // The same edge twice is darker where it runs: composited, not overwritten.
+    let two = roadmap_image(&space, [0, 1], &nodes, &[(0, 1), (1, 0)], 256, &fraction);
+    assert!(alpha(&two, mid, row) > alpha(&one, mid, row));
+    // An edge from θ1 = 0.2 to 6.0 goes the short way, across the seam: nothing is drawn
+    // through the middle of the picture.
+    let seam = roadmap_image(&space, [0, 1], &nodes, &[(2, 3)], 256, &fraction);
+    let row = ((1.0 - 5.0 / TAU) * 255.0).round() as usize;
+    assert_eq!(alpha(&seam, 128, row), 0);
+    assert!(alpha(&seam, 4, row) > 0 && alpha(&seam, 247, row) > 0);
+}
+
+#[test]
+fn arrange_fills_tall_windows_without_an_empty_quadrant() {
+    use crate::ui::panes::{Arrangement, arrange};
+    // The default window: a row of three, with legends.
+    assert!(matches!(
+        arrange(egui::vec2(1180.0, 517.0)),
+        (Arrangement::Grid { columns: 3, .. }, true)
+    ));
+    // 1600×1000 and 1024×640 once the side panel and bars are taken: the workspace large,
+    // the other two stacked beside it.
+    for avail in [egui::vec2(1280.0, 877.0), egui::vec2(700.0, 520.0)] {
+        match arrange(avail) {
+            (Arrangement::Stacked { big, small }, true) => {
+                assert!(
+                    big > small && big + small <= avail.x,
+                    "{big} {small} in {avail:?}"
+                )
+            }
+            other => panic!("{avail:?}: {other:?}"),
+        }
+    }
+    // A 700×450 window: two rows of panes too small for legends.
+    let (small, legends) = arrange(egui::vec2(370.0, 328.0));
+    assert!(!legends && small.smallest() >= 120.0, "{small:?}");
+}
+
+#[test]
+fn a_silent_x_server_times_out_with_a_message() {
+    use crate::{XAddress, x_server_answers};
+    use std::io::{Read, Write};
+    use std::time::Duration;
+    let dir = tempfile::tempdir().expect("tempdir");
+    // Accepts and never answers.
+    let silent = dir.path().join("X98");
+    let listener = std::os::unix::net::UnixListener::bind(&silent).expect("bind");
+    let held = std::thread::spawn(move || listener.accept().map(|(s, _)| s));
+    let r = x_server_answers(&XAddress::Unix(silent), Duration::from_millis(200));
+    match r {
+        Err(ExplorerError::NoDisplay { reason }) => {
+            assert!(reason.contains("did not answer within 0.2 s"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+    drop(held.join());
+    // Answers: fine.
+    let talking = dir.path().join("X99");
+    let listener = std::os::unix::net::UnixListener::bind(&talking).expect("bind");
+    let server = std::thread::spawn(move || {
+        let (mut s, _) = listener.accept().expect("accept");
+        let mut setup = [0u8; 12];
+        s.read_exact(&mut setup).expect("setup");
+        s.write_all(&[0]).expect("answer");
+    });
+    assert!(x_server_answers(&XAddress::Unix(talking), Duration::from_secs(5)).is_ok());
+    server.join().expect("server");
+    // Nothing there: left to the window system, which says so itself.
+    let none = dir.path().join("X97");
+    assert!(x_server_answers(&XAddress::Unix(none), Duration::from_millis(200)).is_ok());
 }

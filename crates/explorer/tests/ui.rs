@@ -809,6 +809,8 @@ fn obstacles_are_numbered_on_screen_and_the_configuration_dot_is_ringed_in_white
 #[test]
 fn the_task_legend_says_what_free_means_and_which_elbow_is_free_here() {
     let mut h = harness();
+    // Bent (the seed's start has the arm straight, where both elbows are one pose).
+    h.state_mut().state.set_configuration(&[1.2, 2.4]);
     h.run_steps(3);
     let texts: Vec<String> = painted_texts(&h).into_iter().map(|(t, _)| t).collect();
     assert!(
@@ -959,6 +961,8 @@ fn the_export_button_writes_into_the_absolute_folder_it_shows() {
     let dir = tempfile::tempdir().expect("tempdir");
     h.state_mut()
         .set_export_text(dir.path().display().to_string());
+    // The field grows to show the whole path: the button is where the next frame puts it.
+    h.step();
     h.get_by_label("Export PNG").click();
     h.step();
     h.state_mut().state.finish_jobs();
@@ -1035,11 +1039,10 @@ fn started_without_a_scene_file_the_bar_says_so_and_open_waits_for_a_real_file()
         prefilled.display()
     );
     // The bar says the scene is from no file, and the status line where Save writes it.
-    assert!(h.query_by_label("Scene (no file yet)").is_some());
-    assert!(h.query_by_label("Scene file").is_none());
+    assert!(h.query_by_label("Scene").is_some());
     let status = h.state().state.status().to_string();
-    assert!(status.contains("not from a file"), "{status}");
-    assert!(status.contains("embedded seed scene"), "{status}");
+    assert!(status.contains("not from a file yet"), "{status}");
+    assert!(status.contains("`seed`"), "{status}");
     assert!(
         status.contains(&prefilled.display().to_string()),
         "{status}"
@@ -1064,7 +1067,7 @@ fn started_without_a_scene_file_the_bar_says_so_and_open_waits_for_a_real_file()
     h.run_steps(2);
     assert_eq!(h.state().state.scene().obstacles.len(), 3);
     assert_eq!(h.state().state.file.as_deref(), Some(seed.as_path()));
-    assert!(h.query_by_label("Scene file").is_some());
+    assert!(h.state().state.scene_source().starts_with("scene file"));
 }
 
 /// A scene with a laser scan opens, and the workspace pane paints its points: hundreds of
@@ -1101,4 +1104,270 @@ fn a_scan_scene_opens_and_its_points_are_painted() {
         with >= without + points * 9 / 10,
         "{with} dots with the scan's {points} points, {without} without"
     );
+}
+
+// ----- issue 25 -----
+
+#[test]
+fn plan_becomes_cancel_while_running_and_cancel_stops_it() {
+    let mut h = harness();
+    h.run_steps(2);
+    let plan = h.state().layout().plan_button.expect("the Plan button");
+    h.state_mut().state.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    click(&mut h, plan.center());
+    h.step();
+    assert!(h.state().state.is_planning());
+    let cancel = h.get_by_label("Cancel");
+    assert_eq!(cancel.rect(), plan, "Cancel sits where Plan was");
+    cancel.click();
+    h.step();
+    assert!(!h.state().state.is_planning());
+    assert_eq!(h.state().state.status(), "planning cancelled");
+    h.step();
+    assert!(h.query_by_label("Cancel").is_none(), "Plan is back");
+    let outcome = h
+        .state_mut()
+        .state
+        .wait_cancelled_plan()
+        .expect("the worker stopped");
+    assert_eq!(outcome.message, "planning cancelled");
+}
+
+#[test]
+fn closing_the_window_cancels_a_running_plan_at_once() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().state.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    h.state_mut().state.plan_now();
+    assert!(h.state().state.is_planning());
+    request_close(&mut h);
+    assert!(
+        !commands(&h).contains(&egui::ViewportCommand::CancelClose),
+        "nothing unsaved: the window closes"
+    );
+    assert!(!h.state().state.is_planning(), "and the planner is stopped");
+    let outcome = h
+        .state_mut()
+        .state
+        .wait_cancelled_plan()
+        .expect("the worker stopped");
+    assert_eq!(outcome.message, "planning cancelled");
+}
+
+#[test]
+fn a_disc_being_drawn_repaints_on_input_only() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Circle").click();
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("laid out");
+    click(&mut h, view.to_screen(Point2::new(0.5, 0.8)));
+    assert!(matches!(
+        h.state().state.drawing(),
+        cspace_explorer::state::Drawing::Circle { .. }
+    ));
+    // With no input the harness settles: no frame asks for the next one.
+    assert!(h.try_run().is_ok(), "the half-drawn disc keeps repainting");
+    // A pointer move still redraws the live radius.
+    h.hover_at(view.to_screen(Point2::new(0.5, 0.85)));
+    h.step();
+    let p = h.state().state.pointer().expect("pointer");
+    assert!((p - Point2::new(0.5, 0.85)).norm() < 0.01);
+}
+
+#[test]
+fn a_status_message_or_a_goal_point_does_not_move_the_panel_or_the_panes() {
+    let mut h = harness();
+    h.run_steps(2);
+    let layout = h.state().layout();
+    let plan = layout.plan_button.expect("Plan");
+    let workspace = layout.workspace.expect("workspace");
+    for message in [
+        "short".to_string(),
+        format!("a long message, {}the end", "word ".repeat(80)),
+    ] {
+        h.state_mut().state.set_status(message);
+        h.run_steps(2);
+        let layout = h.state().layout();
+        assert_eq!(layout.plan_button, Some(plan), "the Plan button moved");
+        assert_eq!(layout.workspace, Some(workspace), "the panes moved");
+    }
+    // A goal point's line is longer than a configuration's: still one line.
+    h.state_mut()
+        .state
+        .set_goal_point(Point2::new(0.123456, 0.654321));
+    h.run_steps(2);
+    assert_eq!(h.state().layout().plan_button, Some(plan));
+}
+
+#[test]
+fn a_typed_angle_wraps_and_takes_pi_forms() {
+    let mut h = harness();
+    h.run_steps(2);
+    // Drawing the joint rows does not move the arm (a stepped slider used to snap π/2 to
+    // 1.571 on the first frame).
+    let start = cspace_scene::Scene::seed().query.expect("a query").start;
+    assert_eq!(h.state().state.configuration(), start.as_slice());
+    let field = |h: &Harness<'_, ExplorerApp>| {
+        h.query_all_by_label("θ1")
+            .find(|n| n.value().is_some_and(|v| v.contains("rad")))
+            .map(|n| n.rect())
+            .expect("θ1's value")
+    };
+    for (text, want) in [
+        ("pi/2", std::f64::consts::FRAC_PI_2),
+        ("7", 7.0 - std::f64::consts::TAU),
+    ] {
+        let rect = field(&h);
+        click(&mut h, rect.center());
+        h.step();
+        // Editing: select everything typed before and replace it.
+        h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+        h.event(Event::Text(text.to_string()));
+        h.step();
+        h.key_press(egui::Key::Enter);
+        h.run_steps(2);
+        let q = h.state().state.configuration()[0];
+        assert!((q - want).abs() < 1e-9, "{text}: θ1 = {q}");
+    }
+    let rect = field(&h);
+    click(&mut h, rect.center());
+    h.step();
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::A);
+    h.event(Event::Text("abc".into()));
+    h.step();
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+    assert!(
+        h.state().state.status().contains("`abc` is not an angle"),
+        "{}",
+        h.state().state.status()
+    );
+}
+
+#[test]
+fn backspace_in_the_workspace_removes_the_last_vertex_and_a_same_frame_tap_counts() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Polygon").click();
+    h.step();
+    let view = h.state().workspace_view().expect("laid out");
+    for (x, y) in [(0.6, 0.1), (0.85, 0.12), (0.75, 0.3), (0.7, 0.35)] {
+        click(&mut h, view.to_screen(Point2::new(x, y)));
+    }
+    // Press and release inside one frame, as a very fast tap arrives.
+    h.key_press(egui::Key::Backspace);
+    h.step();
+    match h.state().state.drawing() {
+        cspace_explorer::state::Drawing::Polygon { vertices } => assert_eq!(vertices.len(), 3),
+        other => panic!("{other:?}"),
+    }
+    let obstacles = h.state().state.scene().obstacles.len();
+    h.key_press(egui::Key::Enter);
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
+}
+
+#[test]
+fn a_click_off_the_workspace_pane_finishes_a_disc() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Circle").click();
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("laid out");
+    let obstacles = h.state().state.scene().obstacles.len();
+    click(&mut h, view.to_screen(Point2::new(0.5, 0.8)));
+    // In the C-space pane, to the right of the workspace.
+    let cspace = h.state().layout().cspace.expect("C-space");
+    click(&mut h, cspace.center());
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
+    assert_eq!(
+        h.state().state.drawing(),
+        &cspace_explorer::state::Drawing::None
+    );
+}
+
+#[test]
+fn a_tall_window_has_no_empty_quadrant() {
+    for size in [[1600.0, 1000.0], [1024.0, 640.0]] {
+        let mut h = harness_sized(Explorer::new(cspace_scene::Scene::seed(), None), size);
+        h.run_steps(3);
+        let l = h.state().layout();
+        let (w, c, t) = (
+            l.workspace.expect("workspace"),
+            l.cspace.expect("C-space"),
+            l.task.expect("task"),
+        );
+        // The workspace large on the left, the other two stacked on its right.
+        assert!(
+            c.left() > w.right() && t.left() > w.right(),
+            "{w:?} {c:?} {t:?}"
+        );
+        assert!(t.top() > c.bottom(), "{c:?} {t:?}");
+        assert!(w.height() > 1.5 * c.height(), "{w:?} {c:?}");
+        let screen = l.screen.expect("screen");
+        for r in [w, c, t] {
+            assert!(screen.contains_rect(r), "{r:?} cut off in {size:?}");
+        }
+    }
+}
+
+#[test]
+fn the_title_marks_unsaved_changes() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert_eq!(h.state().window_title(), "cspace explorer: seed");
+    h.state_mut().state.delete_obstacle(0);
+    h.step();
+    let title = h.state().window_title();
+    assert_eq!(title, "cspace explorer: seed *");
+    assert!(
+        commands(&h).contains(&egui::ViewportCommand::Title(title)),
+        "{:?}",
+        commands(&h)
+    );
+}
+
+#[test]
+fn a_seven_link_slice_title_fits_and_a_big_roadmap_is_one_texture() {
+    let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.06; 7]).expect("arm");
+    let mut h = exercise(scene_with(arm));
+    fn walk(s: &egui::Shape, out: &mut Vec<(String, bool)>) {
+        match s {
+            egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            egui::Shape::Text(t) => out.push((t.galley.text().to_string(), t.galley.elided)),
+            _ => {}
+        }
+    }
+    let mut texts = Vec::new();
+    for c in &h.output().shapes {
+        walk(&c.shape, &mut texts);
+    }
+    let title = texts
+        .iter()
+        .find(|(t, _)| t.starts_with("C-space:"))
+        .expect("the C-space title");
+    assert!(
+        title
+            .0
+            .starts_with("C-space: θ1 across, θ2 up, slice: 5 joints held")
+            && !title.1,
+        "{title:?}"
+    );
+    assert!(!h.state().has_roadmap_texture());
+    // A roadmap is drawn into one texture, freed by Clear.
+    let st = &mut h.state_mut().state;
+    st.set_configuration(&[0.3; 7]);
+    st.set_start_here();
+    st.set_configuration(&[0.5; 7]);
+    st.set_goal_here();
+    h.state_mut().state.plan_settings_mut().samples = 100;
+    h.state_mut().state.plan_now();
+    h.state_mut().state.finish_jobs();
+    h.run_steps(2);
+    assert!(h.state().state.plan().is_some_and(|p| !p.edges.is_empty()));
+    assert!(h.state().has_roadmap_texture());
+    h.get_by_label("Clear").click();
+    h.run_steps(2);
+    assert!(!h.state().has_roadmap_texture(), "Clear frees the texture");
 }

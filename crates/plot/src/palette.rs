@@ -38,8 +38,9 @@ pub const END_EFFECTOR: RGBColor = RGBColor(230, 0, 126);
 pub const CONFIGURATION: RGBColor = RGBColor(0, 0, 0);
 /// Collision-tree circles that touch no obstacle.
 pub const TREE_CIRCLE: RGBColor = RGBColor(150, 150, 150);
-/// Collision-tree circles that touch an obstacle.
-pub const TREE_HIT: RGBColor = RGBColor(255, 127, 14);
+/// Collision-tree circles that touch an obstacle: red, as a colliding link is (orange is the
+/// explorer's selection outline).
+pub const TREE_HIT: RGBColor = RGBColor(214, 39, 40);
 /// The circle the arm can reach, about its base (drawn faint).
 pub const REACH: RGBColor = RGBColor(190, 190, 190);
 /// Task space: some collision-free configuration reaches the point.

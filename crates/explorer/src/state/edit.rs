@@ -3,7 +3,7 @@
 //! the explorer asks it for edits and reads its generation counter to know when the scene
 //! changed.
 
-use cspace_collision::{Circle, Obstacle, Polygon};
+use cspace_collision::{Circle, Obstacle, Polygon, ShapeError};
 use cspace_scene::Scene;
 use nalgebra::{Point2, Vector2};
 
@@ -94,6 +94,25 @@ pub fn round_obstacle(o: Obstacle) -> Obstacle {
     match rounded {
         Ok(r) if !matches!(&r, Obstacle::Circle(c) if c.radius <= 0.0) => r,
         _ => o,
+    }
+}
+
+/// What is wrong with a polygon, in the explorer's words: edges and vertices numbered from 1
+/// in the order they were clicked, as obstacles are.
+pub fn polygon_problem(e: &ShapeError) -> String {
+    match e {
+        ShapeError::SelfIntersecting { first, second } => format!(
+            "edges {} and {} cross (edge k joins vertex k to the next; numbered from 1): a polygon \
+             must be simple",
+            first + 1,
+            second + 1
+        ),
+        ShapeError::RepeatedVertex { first, second } => format!(
+            "vertices {} and {} are the same point (numbered from 1)",
+            first + 1,
+            second + 1
+        ),
+        other => other.to_string(),
     }
 }
 
@@ -255,11 +274,24 @@ impl SceneEditor {
                 Ok(poly) => self.add_obstacle(Obstacle::Polygon(poly)),
                 Err(e) => {
                     self.drawing = Drawing::Polygon { vertices };
-                    return Err(format!("polygon refused: {e}"));
+                    return Err(format!("polygon refused: {}", polygon_problem(&e)));
                 }
             }
         }
         Ok(())
+    }
+
+    /// Removes the last vertex of the polygon being drawn (the polygon goes with its last
+    /// vertex). Returns whether a polygon was being drawn.
+    pub fn remove_last_vertex(&mut self) -> bool {
+        let Drawing::Polygon { vertices } = &mut self.drawing else {
+            return false;
+        };
+        vertices.pop();
+        if vertices.is_empty() {
+            self.drawing = Drawing::None;
+        }
+        true
     }
 
     /// Drops the shape in progress, or when there is none the selection.
@@ -313,6 +345,19 @@ impl SceneEditor {
         let Some(o) = self.scene.obstacles.get(i) else {
             return;
         };
+        // An obstacle dragged off the pane would vanish yet stay in the scene: its centre
+        // stays inside the workspace.
+        let ws = self.scene.workspace;
+        let centre = cspace_plot::obstacle_label_point(o);
+        let target = centre + delta;
+        let clamped = Point2::new(
+            target.x.clamp(ws.min.x, ws.max.x),
+            target.y.clamp(ws.min.y, ws.max.y),
+        );
+        let delta = delta + (clamped - target);
+        if delta == Vector2::zeros() {
+            return;
+        }
         let moved = match o {
             Obstacle::Circle(c) => Circle::new(c.center + delta, c.radius).map(Obstacle::Circle),
             Obstacle::Polygon(p) => Polygon::new(p.vertices().iter().map(|v| v + delta).collect())
@@ -389,7 +434,7 @@ impl SceneEditor {
                 self.touch();
                 Ok(())
             }
-            Err(e) => Err(format!("vertex not moved: {e}")),
+            Err(e) => Err(format!("vertex not moved: {}", polygon_problem(&e))),
         }
     }
 

@@ -92,13 +92,12 @@ impl Explorer {
     }
 
     /// Where the scene shown comes from, for the top bar: its file, or (started without one,
-    /// as `cspace explore` without a scene starts on the embedded seed scene) that it has none
-    /// yet.
+    /// as `cspace explore` without a scene file) that it has none yet.
     pub fn scene_source(&self) -> String {
         match &self.file {
             Some(f) => format!("scene file {}", f.display()),
             None => format!(
-                "scene `{}` is not from a file (the embedded seed scene unless opened): Save writes it",
+                "scene `{}` is not from a file yet: Save writes it",
                 self.scene().name
             ),
         }

@@ -51,6 +51,15 @@ impl EndState {
         matches!(self, EndState::Free)
     }
 
+    /// A sentence about end `what` ("start", "goal", "goal point") in this state: "the goal
+    /// is in collision (hits obstacle 2)", "every pose reaching the goal point collides".
+    pub fn sentence(&self, what: &str) -> String {
+        match self {
+            EndState::NoFreePose => format!("every pose reaching the {what} collides"),
+            other => format!("the {what} is {}", other.describe()),
+        }
+    }
+
     /// A short phrase for the side panel: "free", "hits obstacle 2", … Obstacles are numbered
     /// from 1, as the workspace pane labels them.
     pub fn describe(&self) -> String {
@@ -128,6 +137,24 @@ pub struct Swept {
     pub trace: Vec<Point2<f64>>,
 }
 
+/// What a status message is about, so it goes when its cause does.
+#[derive(Clone, Debug, PartialEq)]
+enum Cause {
+    /// Nothing that changes by itself (what was saved, exported, …).
+    Plain,
+    /// What is wrong with the query: re-read every frame, cleared once nothing is.
+    Query,
+    /// A plan that failed on this scene generation with this start and goal: cleared when
+    /// either changes.
+    Plan {
+        generation: u64,
+        start: Option<Vec<f64>>,
+        goal: Option<Goal>,
+    },
+    /// A shape being drawn that was refused: cleared when the drawing is dropped or done.
+    Drawing,
+}
+
 /// The whole state of the explorer.
 pub struct Explorer {
     edit: SceneEditor,
@@ -149,6 +176,11 @@ pub struct Explorer {
     components: Option<(u64, FreeComponents)>,
     planning: Planning,
     status: String,
+    /// What the status message is about, and the message it was said with (a message set
+    /// directly, e.g. by the file actions, is not followed).
+    cause: (Cause, String),
+    /// Whether the C-space pane (and the export) draws the roadmap; the path is always drawn.
+    pub show_roadmap: bool,
 }
 
 impl Explorer {
@@ -181,6 +213,8 @@ impl Explorer {
             components: None,
             planning: Planning::new(start, goal),
             status: String::new(),
+            cause: (Cause::Plain, String::new()),
+            show_roadmap: true,
         };
         out.saved_toml = out.scene_toml();
         out
@@ -218,7 +252,9 @@ impl Explorer {
         let r = f(&mut self.edit);
         if self.edit.generation() != before {
             // A plan of the old scene is of no use: stop it rather than let it run on.
-            self.planning.cancel();
+            if self.planning.cancel() {
+                self.say("planning cancelled: the obstacles changed", Cause::Plain);
+            }
             let world = self.edit.scene().world();
             self.shown = Shown::new(&world, self.maps.backend);
             self.exact = Exact::new(world);
@@ -254,7 +290,47 @@ impl Explorer {
 
     fn report(&mut self, r: Result<(), String>) {
         if let Err(e) = r {
-            self.status = e;
+            self.say(e, Cause::Drawing);
+        }
+    }
+
+    /// Puts `message` on the status line, to be cleared when `cause` goes.
+    fn say(&mut self, message: impl Into<String>, cause: Cause) {
+        self.status = message.into();
+        self.cause = (cause, self.status.clone());
+    }
+
+    /// Clears the status message when what it described has changed: a query problem that is
+    /// fixed (or another now), a failed plan whose scene, start or goal changed, a refused
+    /// shape that was dropped.
+    fn follow_status(&mut self) {
+        if self.cause.1 != self.status {
+            // Replaced by a message that is not followed.
+            return;
+        }
+        match &self.cause.0 {
+            Cause::Plain => {}
+            Cause::Query => match self.query_problem() {
+                Some(p) => self.say(p, Cause::Query),
+                None => self.say("", Cause::Plain),
+            },
+            Cause::Plan {
+                generation,
+                start,
+                goal,
+            } => {
+                if *generation != self.generation()
+                    || start.as_deref() != self.start()
+                    || goal.as_ref() != self.goal()
+                {
+                    self.say("", Cause::Plain);
+                }
+            }
+            Cause::Drawing => {
+                if self.drawing() == &Drawing::None {
+                    self.say("", Cause::Plain);
+                }
+            }
         }
     }
 
@@ -302,7 +378,7 @@ impl Explorer {
     }
     /// Sets the status line.
     pub fn set_status(&mut self, message: impl Into<String>) {
-        self.status = message.into();
+        self.say(message, Cause::Plain);
     }
     /// The active drag, if any.
     pub fn dragging(&self) -> Option<DragTarget> {
@@ -334,13 +410,19 @@ impl Explorer {
     pub fn plan_is_stale(&self) -> bool {
         self.planning.is_stale(self.generation())
     }
+    /// The plan's timed trajectory, when its path was timed.
+    pub fn trajectory(&self) -> Option<&cspace_prm::Trajectory> {
+        self.plan().and_then(|p| p.trajectory.as_deref())
+    }
     /// The playback timeline.
     pub fn playback(&self) -> Playback {
         self.planning.playback()
     }
-    /// The playback position in seconds and the whole path's duration.
+    /// The playback position in seconds and the whole motion's duration: the trajectory's,
+    /// time-optimal under the scene's joint limits, when the path was timed (see
+    /// [`Planning::duration`]).
     pub fn playback_seconds(&self) -> (f64, f64) {
-        let total = self.planning.settings.playback_seconds.max(0.1);
+        let total = self.planning.duration();
         (self.playback().t * total, total)
     }
     /// The C-space grid last computed (possibly stale while a newer one is computed).
@@ -455,6 +537,25 @@ impl Explorer {
         self.edit.escape();
     }
 
+    /// Backspace: removes the last vertex of the polygon being drawn (dropping the polygon
+    /// with its last vertex), or, when nothing is being drawn, deletes the selection.
+    pub fn press_backspace(&mut self) {
+        if !self.edit.remove_last_vertex() {
+            self.delete_selected();
+        }
+    }
+
+    /// A click at `p` (world coordinates, anywhere in the panes) outside the workspace pane:
+    /// finishes a disc being drawn with its rim at `p` moved onto the workspace's edge (a
+    /// click that misses the pane is still meant as the rim); does nothing otherwise.
+    pub fn click_outside_workspace(&mut self, p: Point2<f64>) {
+        if let Drawing::Circle { .. } = self.drawing() {
+            let ws = self.scene().workspace;
+            let q = Point2::new(p.x.clamp(ws.min.x, ws.max.x), p.y.clamp(ws.min.y, ws.max.y));
+            self.click_workspace(q);
+        }
+    }
+
     // ----- editing obstacles -----
 
     /// Adds obstacle `o` (one undo step, coordinates rounded to 0.1 mm) and selects it.
@@ -467,7 +568,7 @@ impl Explorer {
     /// discs), as one undo step: what the study meant to happen when no obstacles were drawn.
     pub fn load_study_obstacles(&mut self) {
         self.edited(|e| e.replace_obstacles(Scene::seed().obstacles));
-        self.status = "loaded the study's default obstacles".to_string();
+        self.say("loaded the study's default obstacles", Cause::Plain);
     }
 
     /// Moves obstacle `i` by `delta`. Successive moves of one drag form one undo step.
@@ -532,7 +633,7 @@ impl Explorer {
         match self.edited(|e| e.drag_to(p)) {
             Ok(Some(target)) => self.drag_end_effector(target, self.elbow),
             Ok(None) => {}
-            Err(e) => self.status = e,
+            Err(e) => self.say(e, Cause::Plain),
         }
     }
 
@@ -563,6 +664,74 @@ impl Explorer {
         }
     }
 
+    /// Sets joint `i` from typed `text`: radians or a multiple of π as the command line
+    /// reads them (`1.2`, `pi/2`, `-3pi/4`, see [`cspace_arm::parse_angle`]). A wrapping joint
+    /// takes the angle modulo 2π (`7` is 0.717); a limited one is clamped to its limits, and
+    /// the status line says so. Text that is no angle is refused with a message, the joint
+    /// unmoved. Returns whether the joint was set.
+    pub fn type_joint(&mut self, i: usize, text: &str) -> bool {
+        let space = self.scene().arm.joint_space();
+        let Some(&kind) = space.joints().get(i) else {
+            return false;
+        };
+        let angle = match cspace_arm::parse_angle(text) {
+            Ok(a) => a,
+            Err(e) => {
+                self.say(format!("θ{}: {e}; not changed", i + 1), Cause::Plain);
+                return false;
+            }
+        };
+        self.set_joint(i, angle);
+        let set = self.q[i];
+        match kind {
+            JointKind::Limited { lo, hi } if angle != set => self.say(
+                format!(
+                    "θ{}: {angle:.3} rad is outside the joint's limits [{lo:.3}, {hi:.3}]: set to \
+                     {set:.3}",
+                    i + 1
+                ),
+                Cause::Plain,
+            ),
+            JointKind::Wrapping if (angle - set).abs() > 1e-12 => self.say(
+                format!("θ{}: {angle:.3} rad is {set:.3} rad (modulo 2π)", i + 1),
+                Cause::Plain,
+            ),
+            _ => {}
+        }
+        true
+    }
+
+    /// The most roadmap samples the explorer plans with: a bigger roadmap takes minutes and
+    /// gigabytes (the command line has no such limit).
+    pub const MAX_SAMPLES: usize = 100_000;
+    /// The fewest roadmap samples.
+    pub const MIN_SAMPLES: usize = 10;
+
+    /// Sets the roadmap's samples from a typed `value`, clamped to [`Self::MIN_SAMPLES`] ..
+    /// [`Self::MAX_SAMPLES`]; the status line says when it was (or when the value is no
+    /// count).
+    pub fn set_samples(&mut self, value: f64) {
+        if !value.is_finite() {
+            self.say(format!("samples: {value} is not a count"), Cause::Plain);
+            return;
+        }
+        let n = value
+            .round()
+            .clamp(Self::MIN_SAMPLES as f64, Self::MAX_SAMPLES as f64) as usize;
+        if n as f64 != value.round() {
+            self.say(
+                format!(
+                    "samples: {value} is outside the explorer's range {} to {}: set to {n} (the \
+                     command line plans with any number)",
+                    Self::MIN_SAMPLES,
+                    Self::MAX_SAMPLES
+                ),
+                Cause::Plain,
+            );
+        }
+        self.planning.settings.samples = n;
+    }
+
     /// Nudges joint `i` by `steps` steps of 0.01 rad (0.001 rad when `fine`): the arrow keys.
     pub fn nudge_joint(&mut self, i: usize, steps: f64, fine: bool) {
         let step = if fine { 0.001 } else { 0.01 };
@@ -582,6 +751,15 @@ impl Explorer {
         let poses = arm.inverse_kinematics(self.end_effector()).ok()?;
         let mut parts = Vec::new();
         let shown = self.shown();
+        if let [only] = poses.as_slice() {
+            // At full stretch the two elbows are one pose.
+            let free = if shown.checker().collides(&only.angles) {
+                "collides"
+            } else {
+                "free"
+            };
+            return Some(format!("here: one pose (arm straight), {free}"));
+        }
         for elbow in [Elbow::Up, Elbow::Down] {
             if let Some(p) = poses.iter().find(|p| p.elbow == elbow) {
                 let name = if elbow == Elbow::Up { "up" } else { "down" };
@@ -686,6 +864,17 @@ impl Explorer {
         self.planning.running()
     }
 
+    /// Whether a cancelled plan's worker is still winding down (its result will be dropped).
+    pub fn planning_winding_down(&self) -> bool {
+        self.planning.has_cancelled()
+    }
+
+    /// Waits for a cancelled plan's worker to stop and returns its (cancelled) outcome: for
+    /// tests that check the cancel reached the worker.
+    pub fn wait_cancelled_plan(&mut self) -> Option<PlanOutcome> {
+        self.planning.wait_cancelled()
+    }
+
     /// Whether any background computation is running.
     pub fn busy(&self) -> bool {
         self.jobs.busy() || self.planning.running()
@@ -714,9 +903,11 @@ impl Explorer {
             .jobs
             .refresh(&world, self.cspace_key(), task_key, task_ms, &self.maps);
         if let Some(m) = messages.into_iter().last() {
-            self.status = m;
+            self.say(m, Cause::Plain);
         }
         self.update_components();
+        self.planning.winding_down();
+        self.follow_status();
     }
 
     /// Blocks until every background computation has finished and the maps are current (for
@@ -727,7 +918,7 @@ impl Explorer {
                 self.install_plan(r);
             }
             if let Some(m) = self.jobs.wait().into_iter().last() {
-                self.status = m;
+                self.say(m, Cause::Plain);
             }
             self.refresh();
             if !self.busy() {
@@ -772,7 +963,7 @@ impl Explorer {
     /// Puts what is wrong with the query (if anything) on the status line.
     fn say_query(&mut self) {
         if let Some(problem) = self.query_problem() {
-            self.status = problem;
+            self.say(problem, Cause::Query);
         }
     }
 
@@ -862,10 +1053,14 @@ impl Explorer {
     pub fn query_problem(&self) -> Option<String> {
         let check = self.query_check();
         if let Some(s) = check.start.as_ref().filter(|s| !s.is_free()) {
-            return Some(format!("the start is {}: move it first", s.describe()));
+            return Some(format!("{}: move it first", s.sentence("start")));
         }
         if let Some(g) = check.goal.as_ref().filter(|g| !g.is_free()) {
-            return Some(format!("the goal is {}: move it first", g.describe()));
+            let what = match self.goal() {
+                Some(Goal::Point { .. }) => "goal point",
+                _ => "goal",
+            };
+            return Some(format!("{}: move it first", g.sentence(what)));
         }
         if check.connectivity == Connectivity::Separate {
             let n = self.cspace().map_or(0, |v| v.map.resolution());
@@ -884,31 +1079,58 @@ impl Explorer {
         if let Some(problem) = self.query_problem()
             && !problem.starts_with("start and goal lie")
         {
-            self.status = problem;
+            self.say(problem, Cause::Query);
             return;
         }
         let world = self.scene().world();
-        match self.planning.start_job(world, self.generation()) {
-            Ok(()) => self.status = format!("planning with {}…", self.planning.settings.planner),
-            Err(e) => self.status = e,
+        let limits = self.scene().trajectory_params();
+        match self.planning.start_job(world, self.generation(), limits) {
+            Ok(()) => self.say(
+                format!("planning with {}…", self.planning.settings.planner),
+                Cause::Plain,
+            ),
+            Err(e) => self.say(e, Cause::Plain),
         }
+    }
+
+    /// Cancels the running plan (the Cancel button): the planner stops at its next
+    /// termination check and its result is dropped; Plan can be pressed again at once.
+    pub fn cancel_plan(&mut self) {
+        if self.planning.cancel() {
+            self.say("planning cancelled", Cause::Plain);
+        }
+    }
+
+    /// Shows `outcome` as if a plan had just produced it (scripted use, benches).
+    pub fn show_plan(&mut self, outcome: PlanOutcome) {
+        self.install_plan(Ok(outcome));
     }
 
     fn install_plan(&mut self, r: Result<PlanOutcome, String>) {
         let outcome = match r {
             Ok(o) => o,
             Err(e) => {
-                self.status = e;
+                self.say(e, Cause::Plain);
                 return;
             }
         };
-        self.status = outcome.message.clone();
+        let cause = if outcome.path.is_empty() {
+            Cause::Plan {
+                generation: outcome.generation,
+                start: self.start().map(<[f64]>::to_vec),
+                goal: self.goal().cloned(),
+            }
+        } else {
+            Cause::Plain
+        };
+        self.say(outcome.message.clone(), cause);
         if outcome.no_path
             && outcome.generation == self.generation()
             && let Some(problem) = self.query_problem()
         {
             // The map already tells why: say that instead of the roadmap's advice.
-            self.status = format!("no plan: {problem}");
+            let cause = self.cause.0.clone();
+            self.say(format!("no plan: {problem}"), cause);
         }
         self.planning.install(outcome);
         if let Some(q) = self.planning.path().and_then(|p| p.first()).cloned() {
@@ -916,8 +1138,13 @@ impl Explorer {
         }
     }
 
-    /// Forgets the plan.
+    /// Forgets the plan and frees its roadmap; a running plan is cancelled.
     pub fn clear_plan(&mut self) {
+        if self.planning.running() {
+            self.say("planning cancelled", Cause::Plain);
+        } else if matches!(self.cause.0, Cause::Plan { .. }) && self.cause.1 == self.status {
+            self.say("", Cause::Plain);
+        }
         self.planning.clear();
     }
 
@@ -936,16 +1163,16 @@ impl Explorer {
         }
     }
 
-    /// Advances a running playback by `dt` seconds (the whole path takes
-    /// [`PlanSettings::playback_seconds`]).
+    /// Advances a running playback by `dt` seconds (the whole motion takes
+    /// [`Planning::duration`]).
     pub fn advance(&mut self, dt: f64) {
         if self.planning.advance(dt) {
             self.set_time(self.playback().t);
         }
     }
 
-    /// The configuration a fraction `t` of the way along the planned path (by joint-space
-    /// length), if there is a path.
+    /// The configuration a fraction `t` of the way through the planned motion (by time along
+    /// its trajectory, see [`Planning::path_at`]), if there is a path.
     pub fn path_at(&self, t: f64) -> Option<Vec<f64>> {
         self.planning.path_at(&self.scene().arm.joint_space(), t)
     }
@@ -998,7 +1225,15 @@ impl Explorer {
             tree_depth: self.maps.tree_depth,
             cspace: self.cspace().map(|v| v.map.clone()),
             task: self.task().map(|v| v.map.clone()),
-            plan: self.plan().cloned(),
+            // A hidden roadmap is not exported either (the path still is).
+            plan: self.plan().cloned().map(|mut p| {
+                if !self.show_roadmap {
+                    p.roadmap = None;
+                    p.nodes.clear();
+                    p.edges.clear();
+                }
+                p
+            }),
             start: self.start().map(<[f64]>::to_vec),
             goal: self.goal().cloned(),
         }

@@ -5,12 +5,13 @@ use crate::maps::Job;
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan};
 use cspace_arm::JointSpace;
 use cspace_collision::World;
-use cspace_prm::{Goal, Termination};
+use cspace_prm::{Goal, Termination, TrajectoryParams};
 
 /// The timeline of a planned motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Playback {
-    /// Position along the path, `0` at the start, `1` at the goal.
+    /// Position in the motion's time, `0` at the start, `1` at the goal (a fraction of
+    /// [`Planning::duration`]).
     pub t: f64,
     /// Whether it is running.
     pub playing: bool,
@@ -25,8 +26,13 @@ pub struct Planning {
     goal: Option<Goal>,
     outcome: Option<PlanOutcome>,
     job: Option<Job<PlanOutcome>>,
+    /// A cancelled job still running to its next termination check; its result is dropped.
+    cancelled: Option<Job<PlanOutcome>>,
     stop: Termination,
     playback: Playback,
+    /// Counts the outcomes installed or cleared, so a painter knows when its picture of the
+    /// roadmap is stale.
+    version: u64,
 }
 
 impl Planning {
@@ -38,8 +44,10 @@ impl Planning {
             goal,
             outcome: None,
             job: None,
+            cancelled: None,
             stop: Termination::never(),
             playback: Playback::default(),
+            version: 0,
         }
     }
 
@@ -83,18 +91,61 @@ impl Planning {
         self.playback
     }
 
-    /// Cancels the running job (it ends at its next check); its result is dropped.
-    pub fn cancel(&mut self) {
+    /// Counts the outcomes installed or cleared (see [`Self::outcome`]).
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// Cancels the running job through its [`Termination`] flag: it ends at its next check
+    /// (the roadmap checks before every configuration and inside every edge), and its result
+    /// is dropped. Returns whether a job was running. [`Self::running`] is `false` at once, so
+    /// a new plan can start while the old worker winds down.
+    pub fn cancel(&mut self) -> bool {
         self.stop.cancel();
+        match self.job.take() {
+            Some(job) => {
+                self.cancelled = Some(job);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether a cancelled job's worker has not reached its termination check yet.
+    pub fn winding_down(&mut self) -> bool {
+        if let Some(job) = &self.cancelled
+            && job.poll().is_some()
+        {
+            self.cancelled = None;
+        }
+        self.cancelled.is_some()
+    }
+
+    /// Whether a cancelled job is still being waited for (as last seen by
+    /// [`Self::winding_down`]).
+    pub fn has_cancelled(&self) -> bool {
+        self.cancelled.is_some()
+    }
+
+    /// Waits for a cancelled job's worker to stop and returns what it handed back (a
+    /// cancelled run's outcome), for tests that check the cancel reached the worker.
+    pub fn wait_cancelled(&mut self) -> Option<PlanOutcome> {
+        self.cancelled.take()?.wait()
     }
 
     /// Starts planning on `world` at scene generation `generation` on a worker thread,
-    /// cancelling a running job. `Err` says what is missing.
-    pub fn start_job(&mut self, world: World, generation: u64) -> Result<(), String> {
+    /// cancelling a running job; the path is then timed under `trajectory`'s limits. `Err`
+    /// says what is missing.
+    pub fn start_job(
+        &mut self,
+        world: World,
+        generation: u64,
+        trajectory: TrajectoryParams,
+    ) -> Result<(), String> {
         let (Some(start), Some(goal)) = (self.start.clone(), self.goal.clone()) else {
             return Err("set a start and a goal first".into());
         };
-        self.stop.cancel();
+        self.cancel();
         self.stop = Termination::never();
         let request = PlanRequest {
             world,
@@ -103,6 +154,7 @@ impl Planning {
             settings: self.settings.clone(),
             generation,
             termination: self.stop.clone(),
+            trajectory,
         };
         self.job = Some(Job::spawn(move |bar| run_plan(&request, bar)));
         Ok(())
@@ -128,12 +180,25 @@ impl Planning {
     pub fn install(&mut self, outcome: PlanOutcome) {
         self.outcome = Some(outcome);
         self.playback = Playback::default();
+        self.version += 1;
     }
 
-    /// Forgets the outcome.
+    /// Forgets the outcome (its roadmap is freed unless an export still holds it) and
+    /// cancels a running job.
     pub fn clear(&mut self) {
+        self.cancel();
         self.outcome = None;
         self.playback = Playback::default();
+        self.version += 1;
+    }
+
+    /// The seconds the whole motion takes: the trajectory's duration when the path was timed,
+    /// else [`PlanSettings::playback_seconds`].
+    pub fn duration(&self) -> f64 {
+        match self.outcome.as_ref().and_then(|o| o.trajectory.as_ref()) {
+            Some(t) => t.duration(),
+            None => self.settings.playback_seconds.max(0.1),
+        }
     }
 
     /// Whether the outcome was planned on a scene generation other than `generation`.
@@ -168,8 +233,12 @@ impl Planning {
         if !self.playback.playing {
             return false;
         }
-        let total = self.settings.playback_seconds.max(0.1);
-        let t = self.playback.t + dt / total;
+        let total = self.duration();
+        let t = if total > 0.0 {
+            self.playback.t + dt / total
+        } else {
+            1.0
+        };
         if t >= 1.0 {
             self.playback.playing = false;
         }
@@ -177,9 +246,22 @@ impl Planning {
         true
     }
 
-    /// The configuration a fraction `t` of the way along the path (by joint-space length in
-    /// `space`), if there is a path.
+    /// The configuration a fraction `t` of the way through the motion, if there is a path:
+    /// the timed trajectory at `t` of its duration when there is one (so the playback moves
+    /// as fast as the limits allow, slowing into corners), else a fraction `t` of the path's
+    /// joint-space length in `space`.
     pub fn path_at(&self, space: &JointSpace, t: f64) -> Option<Vec<f64>> {
-        cspace_prm::point_along(space, self.path()?, t)
+        let path = self.path()?;
+        match self.outcome.as_ref().and_then(|o| o.trajectory.as_ref()) {
+            Some(traj) => Some(traj.at(t.clamp(0.0, 1.0) * traj.duration()).q),
+            None => cspace_prm::point_along(space, path, t),
+        }
+    }
+}
+
+impl Drop for Planning {
+    /// A closing window stops its planner at once rather than leaving it to run on.
+    fn drop(&mut self) {
+        self.stop.cancel();
     }
 }

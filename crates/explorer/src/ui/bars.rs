@@ -7,6 +7,21 @@ use crate::state::{Explorer, Pending};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
+/// Lines the status line always takes.
+pub const STATUS_LINES: usize = 2;
+
+/// A text field's width for `text`: wide enough to show it whole, from `min` up to a third of
+/// the bar.
+fn field_width(ui: &egui::Ui, text: &str, min: f32) -> f32 {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let w = ui.ctx().fonts_mut(|f| {
+        f.layout_no_wrap(text.to_string(), font, egui::Color32::WHITE)
+            .size()
+            .x
+    });
+    (w + 12.0).clamp(min, (ui.ctx().content_rect().width() / 3.0).max(min))
+}
+
 /// The scene-file field's first text: the scene's file as an absolute path, or where Save
 /// would write a scene that came from no file.
 pub fn file_text(state: &Explorer) -> String {
@@ -39,15 +54,14 @@ impl ExplorerApp {
             // Where the scene comes from: a file, or none yet (the embedded seed scene of
             // `cspace explore` without a scene), in which case the field is where Save writes.
             let source = self.state.scene_source();
-            let label = if self.state.file.is_some() {
-                ui.label("Scene file")
-            } else {
-                ui.label("Scene (no file yet)")
-            }
-            .on_hover_text(source.clone());
-            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(220.0))
+            let label = ui.label("Scene").on_hover_text(source.clone());
+            let width = field_width(ui, &self.file_text, 220.0);
+            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(width))
                 .labelled_by(label.id)
-                .on_hover_text("absolute path, or relative to the folder the explorer runs in");
+                .on_hover_text(format!(
+                    "{source}\n{}\n(absolute, or relative to the folder the explorer runs in)",
+                    self.file_text
+                ));
             // Open only reads a file that exists; the reason shows on the disabled button.
             let missing = crate::state::files::missing_file(Path::new(self.file_text.trim()));
             let open = ui.add_enabled(missing.is_none(), egui::Button::new("Open"));
@@ -83,8 +97,10 @@ impl ExplorerApp {
             }
             ui.separator();
             let label = ui.label("Export to");
-            ui.add(egui::TextEdit::singleline(&mut self.export_text).desired_width(160.0))
-                .labelled_by(label.id);
+            let width = field_width(ui, &self.export_text, 160.0);
+            ui.add(egui::TextEdit::singleline(&mut self.export_text).desired_width(width))
+                .labelled_by(label.id)
+                .on_hover_text(self.export_text.clone());
             let export = ui.button("Export PNG");
             self.layout.export_button = Some(export.rect);
             if export.clicked() {
@@ -99,10 +115,29 @@ impl ExplorerApp {
                 );
             }
         });
+        // The status line always takes two lines, empty or not, so a message never moves the
+        // panes or the side panel's buttons; a longer one is cut with … and shown whole on
+        // hover.
         let status = self.state.status().to_string();
+        let row = ui.text_style_height(&egui::TextStyle::Body);
+        let height = STATUS_LINES as f32 * row + ui.spacing().item_spacing.y;
+        let width = ui.available_width();
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(width, height), egui::Sense::hover());
         if !status.is_empty() {
-            ui.add(egui::Label::new(status).wrap());
+            let mut job = egui::text::LayoutJob::simple(
+                status.clone(),
+                egui::TextStyle::Body.resolve(ui.style()),
+                ui.visuals().text_color(),
+                width,
+            );
+            job.wrap.max_rows = STATUS_LINES;
+            job.wrap.break_anywhere = false;
+            let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
+            child
+                .add(egui::Label::new(job))
+                .on_hover_text(status.as_str());
         }
+        self.layout.status = Some(rect);
     }
 
     fn save(&mut self, path: &std::path::Path) {
@@ -174,16 +209,44 @@ impl ExplorerApp {
                 )
                 .labelled_by(label.id)
                 .on_hover_text("playback position");
-            if slider.changed() {
+            if slider.changed() && total > 0.0 {
                 self.state.set_time(now / total);
             }
-            ui.add(
-                egui::DragValue::new(&mut self.state.plan_settings_mut().playback_seconds)
-                    .range(0.5..=60.0)
-                    .prefix("of ")
-                    .suffix(" s"),
-            )
-            .on_hover_text("playback duration");
+            match self.state.trajectory() {
+                Some(t) => {
+                    let p = t.params();
+                    let limits = if p.max_velocity.windows(2).all(|w| w[0] == w[1])
+                        && p.max_acceleration.windows(2).all(|w| w[0] == w[1])
+                    {
+                        format!(
+                            "{} rad/s, {} rad/s²",
+                            p.max_velocity.first().copied().unwrap_or_default(),
+                            p.max_acceleration.first().copied().unwrap_or_default()
+                        )
+                    } else {
+                        "the scene's per-joint limits".to_string()
+                    };
+                    ui.label(format!("of {total:.2} s")).on_hover_text(format!(
+                        "the motion's duration: time-optimal along the path at {limits} \
+                             (the scene's [arm] max_velocity and max_acceleration), starting and \
+                             ending at rest, corners blended{}",
+                        if t.certified() {
+                            "; certified collision-free"
+                        } else {
+                            ""
+                        }
+                    ));
+                }
+                None => {
+                    ui.add(
+                        egui::DragValue::new(&mut self.state.plan_settings_mut().playback_seconds)
+                            .range(0.5..=60.0)
+                            .prefix("of ")
+                            .suffix(" s"),
+                    )
+                    .on_hover_text("playback duration (the path has no timed trajectory)");
+                }
+            }
             if let Some(p) = self.state.plan().filter(|p| !p.path.is_empty()) {
                 ui.label(format!(
                     "path: {} waypoints, {:.3} rad",

@@ -15,7 +15,7 @@ pub mod paint;
 pub mod panes;
 pub mod side;
 
-use crate::state::{Drawing, Explorer, Pending};
+use crate::state::{Explorer, Pending};
 use cspace_arm::JointKind;
 use egui::{Key, Pos2, Rect, TextureHandle, Vec2};
 use nalgebra::{Point2, Vector2};
@@ -130,6 +130,8 @@ pub struct Layout {
     pub export_button: Option<Rect>,
     /// The Plan button, when the side panel shows it.
     pub plan_button: Option<Rect>,
+    /// The status line's fixed rectangle.
+    pub status: Option<Rect>,
     /// The screen.
     pub screen: Option<Rect>,
 }
@@ -140,6 +142,13 @@ pub struct ExplorerApp {
     pub state: Explorer,
     cspace_texture: Option<(u64, TextureHandle)>,
     task_texture: Option<(u64, TextureHandle)>,
+    /// The roadmap drawn once into a texture: the plan version, the axis joints and the
+    /// texture's side it was drawn for.
+    roadmap_texture: Option<((u64, [usize; 2], usize), TextureHandle)>,
+    /// The window title last sent (it marks unsaved changes).
+    title: String,
+    /// Whether the panes show their legend lines (not in windows too small for them).
+    legends: bool,
     file_text: String,
     export_text: String,
     show_side: bool,
@@ -170,6 +179,9 @@ impl ExplorerApp {
             state,
             cspace_texture: None,
             task_texture: None,
+            roadmap_texture: None,
+            title: String::new(),
+            legends: true,
             file_text,
             export_text,
             show_side: true,
@@ -204,6 +216,25 @@ impl ExplorerApp {
     /// Where the C-space pane's plot was last drawn on screen.
     pub fn cspace_rect(&self) -> Option<Rect> {
         self.cspace_rect
+    }
+
+    /// Whether the roadmap is held as a texture (it is freed when the plan is cleared or the
+    /// roadmap hidden).
+    pub fn has_roadmap_texture(&self) -> bool {
+        self.roadmap_texture.is_some()
+    }
+
+    /// The window title: the scene's name, with a `*` while it has unsaved changes.
+    pub fn window_title(&self) -> String {
+        format!(
+            "cspace explorer: {}{}",
+            self.state.scene().name,
+            if self.state.has_unsaved_changes() {
+                " *"
+            } else {
+                ""
+            }
+        )
     }
 
     /// Where everything was last laid out.
@@ -260,22 +291,36 @@ impl ExplorerApp {
         egui::CentralPanel::default().show(ui, |ui| self.panes(ui));
         self.unsaved_prompt(ui.ctx());
 
-        if self.state.busy()
-            || self.state.playback().playing
-            || self.state.dragging().is_some()
-            || self.state.drawing() != &Drawing::None
-            || self.dialog.is_some()
-        {
+        let title = self.window_title();
+        if title != self.title {
+            ui.ctx()
+                .send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+
+        // Repaint on input only (egui repaints on every pointer move and key), except for
+        // what moves by itself: the playback every frame; jobs and dialogs are polled a few
+        // times a second. A shape being drawn or a drag follows the pointer, so needs nothing.
+        if self.state.playback().playing {
             ui.ctx().request_repaint();
+        } else if self.state.busy() || self.state.planning_winding_down() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(50));
+        } else if self.dialog.is_some() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
         }
     }
 
     /// The window's close button: with unsaved changes, ask first.
     fn close_guard(&mut self, ctx: &egui::Context) {
-        if ctx.input(|i| i.viewport().close_requested())
-            && !self.closing
-            && !self.state.request(Pending::Quit)
-        {
+        if !ctx.input(|i| i.viewport().close_requested()) {
+            return;
+        }
+        if self.closing || self.state.request(Pending::Quit) {
+            // Closing: stop the planner now rather than let it hold the process.
+            self.state.cancel_plan();
+        } else {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
         }
     }
@@ -289,7 +334,7 @@ impl ExplorerApp {
             (
                 i.key_pressed(Key::Enter),
                 i.key_pressed(Key::Escape),
-                i.key_pressed(Key::Delete) || i.key_pressed(Key::Backspace),
+                i.key_pressed(Key::Delete),
                 cmd && !i.modifiers.shift && i.key_pressed(Key::Z),
                 cmd && (i.key_pressed(Key::Y) || (i.modifiers.shift && i.key_pressed(Key::Z))),
             )
@@ -302,6 +347,9 @@ impl ExplorerApp {
         }
         if delete {
             self.state.delete_selected();
+        }
+        if ui.input(|i| i.key_pressed(Key::Backspace)) {
+            self.state.press_backspace();
         }
         if undo {
             self.state.undo();

@@ -300,11 +300,12 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
             end_marker(painter, last, GOAL_C);
         }
     }
-    // Tree circles.
+    // Tree circles; deep levels' circles are smaller than a pixel, and are drawn a pixel and
+    // a half wide so they still show (as a chain along the link).
     for c in st.tree_circles() {
         painter.circle_stroke(
             view.to_screen(c.center),
-            (c.radius * view.scale()) as f32,
+            ((c.radius * view.scale()) as f32).max(1.5),
             Stroke::new(1.0, if c.hit { TREE_HIT_C } else { TREE_C }),
         );
     }
@@ -355,5 +356,128 @@ pub fn angle_label(x: f64) -> String {
         }
     } else {
         format!("{x:.2}")
+    }
+}
+
+/// The side of the roadmap picture for a pane `pixels` physical pixels wide: the next power of
+/// two from 256 up to 2048, so a resized window redraws the roadmap only when the pane crosses
+/// a power of two (the texture is drawn smoothly scaled in between).
+pub fn roadmap_side(pixels: f32) -> usize {
+    let wanted = pixels.max(1.0).ceil() as usize;
+    wanted.next_power_of_two().clamp(256, 2048)
+}
+
+/// The roadmap projected on joints `[a, b]` as a `side`×`side` image with transparent
+/// background, drawn once per plan and kept as a texture (a roadmap of a million edges
+/// cannot be tessellated every frame). Every edge is a one-pixel line split at the 0/2π seam
+/// like [`cspace_segment`], every node a dot; pixels covered by `c` edges get the faint roadmap
+/// colour composited `c` times (opacity `1 − (1 − α)^c`), so the picture is the one stroking
+/// each edge would give, whatever the drawing order. `fraction(axis, angle)` places an angle
+/// across its axis in `[0, 1]`. Edges are rasterized in parallel, each thread into its own
+/// counts.
+pub fn roadmap_image(
+    space: &JointSpace,
+    [a, b]: [usize; 2],
+    nodes: &[Vec<f64>],
+    edges: &[(usize, usize)],
+    side: usize,
+    fraction: &(dyn Fn(usize, f64) -> f64 + Sync),
+) -> ColorImage {
+    use rayon::prelude::*;
+    let n = side.max(2);
+    let scale = (n - 1) as f64;
+    let px = |q: &[f64]| -> (f64, f64) {
+        (fraction(0, q[a]) * scale, (1.0 - fraction(1, q[b])) * scale)
+    };
+    // Few chunks, a few per thread: each has its own `n²` counts.
+    let chunk = (edges.len() / (2 * rayon::current_num_threads()).max(1)).max(4096);
+    let counts = edges
+        .par_chunks(chunk)
+        .fold(
+            || vec![0u16; n * n],
+            |mut counts, chunk| {
+                for &(i, j) in chunk {
+                    let (Some(p), Some(q)) = (nodes.get(i), nodes.get(j)) else {
+                        continue;
+                    };
+                    let d = space.difference(p, q);
+                    let pieces = (d[a].abs().max(d[b].abs()) / 0.2).ceil().max(1.0) as usize;
+                    let mut prev = px(p);
+                    for k in 1..=pieces {
+                        let cur = px(&space.interpolate(p, q, k as f64 / pieces as f64));
+                        // A jump over half the picture is a seam crossing: not drawn.
+                        if (cur.0 - prev.0).abs() < 0.5 * scale
+                            && (cur.1 - prev.1).abs() < 0.5 * scale
+                        {
+                            raster_line(&mut counts, n, prev, cur);
+                        }
+                        prev = cur;
+                    }
+                }
+                counts
+            },
+        )
+        .reduce(
+            || vec![0u16; n * n],
+            |mut x, y| {
+                for (a, b) in x.iter_mut().zip(&y) {
+                    *a = a.saturating_add(*b);
+                }
+                x
+            },
+        );
+    let edge_alpha = ROADMAP_C.a() as f64 / 255.0;
+    let node_alpha = ROADMAP_NODE_C.a() as f64 / 255.0;
+    // Per pixel: how much of it the edges and the nodes cover, then one composite.
+    let mut coverage: Vec<f64> = counts
+        .iter()
+        .map(|&c| {
+            if c == 0 {
+                0.0
+            } else {
+                1.0 - (1.0 - edge_alpha).powi(c as i32)
+            }
+        })
+        .collect();
+    for q in nodes {
+        let (x, y) = px(q);
+        let (x, y) = (x.round() as i64, y.round() as i64);
+        for dy in -1..=1i64 {
+            for dx in -1..=1i64 {
+                let (u, v) = (x + dx, y + dy);
+                if u >= 0 && v >= 0 && (u as usize) < n && (v as usize) < n {
+                    let c = &mut coverage[v as usize * n + u as usize];
+                    *c = 1.0 - (1.0 - *c) * (1.0 - node_alpha);
+                }
+            }
+        }
+    }
+    let [r, g, bl, _] = ROADMAP_C.to_srgba_unmultiplied();
+    let pixels = coverage
+        .into_iter()
+        .map(|c| Color32::from_rgba_unmultiplied(r, g, bl, (c * 255.0).round() as u8))
+        .collect();
+    ColorImage::new([n, n], pixels)
+}
+
+/// Adds one to every pixel of the line from `p` to `q` (pixel coordinates, `n`×`n` counts),
+/// a digital differential analyser of one sample per pixel of the longer axis.
+fn raster_line(counts: &mut [u16], n: usize, p: (f64, f64), q: (f64, f64)) {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let steps = dx.abs().max(dy.abs()).ceil().max(1.0) as usize;
+    let mut last = usize::MAX;
+    for k in 0..=steps {
+        let t = k as f64 / steps as f64;
+        let x = (p.0 + t * dx).round();
+        let y = (p.1 + t * dy).round();
+        if x < 0.0 || y < 0.0 || x >= n as f64 || y >= n as f64 {
+            continue;
+        }
+        let idx = y as usize * n + x as usize;
+        // Consecutive samples on one pixel count once: an edge covers a pixel once.
+        if idx != last {
+            counts[idx] = counts[idx].saturating_add(1);
+            last = idx;
+        }
     }
 }

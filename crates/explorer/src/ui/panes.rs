@@ -2,9 +2,9 @@
 //! window is small, their pointer input, and their painting.
 
 use super::paint::{
-    CONFIGURATION_C, END_EFFECTOR_C, FREE_COLOR, GOAL_C, OUTLINE_C, PATH_C, ROADMAP_C,
-    ROADMAP_NODE_C, START_C, TASK_BLOCKED_C, TASK_FREE_C, TASK_UNREACHABLE_C, angle_label, cross,
-    cspace_segment, end_marker, paint_obstacle, paint_workspace,
+    CONFIGURATION_C, END_EFFECTOR_C, FREE_COLOR, GOAL_C, OUTLINE_C, PATH_C, START_C,
+    TASK_BLOCKED_C, TASK_FREE_C, TASK_UNREACHABLE_C, angle_label, cross, cspace_segment,
+    end_marker, paint_obstacle, paint_workspace, roadmap_image, roadmap_side,
 };
 use super::{ExplorerApp, View, axis_fraction, fraction_cell};
 use crate::state::{DragTarget, Drawing, Tool};
@@ -17,45 +17,163 @@ pub const MIN_PANE: f32 = 80.0;
 const TITLE: f32 = 20.0;
 /// Gap between panes.
 const GAP: f32 = 8.0;
+/// The height of the legend line under a pane.
+const LEGEND: f32 = 16.0;
+/// Panes smaller than this leave out their legend line (the room goes to the pane).
+const MIN_LEGEND_PANE: f32 = 200.0;
+/// The smallest side the stacked arrangement gives the C-space and task-space panes.
+const MIN_STACKED: f32 = 150.0;
 
-/// How to arrange three square panes in `avail`: `(columns, side)`, the column count (3, 2
-/// or 1, rows as needed) that gives the largest side.
-pub fn arrange(avail: Vec2) -> (usize, f32) {
-    let mut best = (3, 0.0f32);
-    for cols in [3usize, 2, 1] {
-        let rows = 3usize.div_ceil(cols) as f32;
-        let by_width = (avail.x - GAP * cols as f32) / cols as f32;
-        let by_height = (avail.y - rows * (TITLE + GAP)) / rows;
-        let side = by_width.min(by_height);
-        if side > best.1 + 0.5 {
-            best = (cols, side);
+/// How the three square panes are arranged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Arrangement {
+    /// Rows of this many columns (3: one row; 2: two rows, the second half empty, for small
+    /// windows only; 1: one column), each pane `side` wide.
+    Grid {
+        /// Panes per row.
+        columns: usize,
+        /// Each pane's side.
+        side: f32,
+    },
+    /// The workspace `big` on the left, the C-space and task space `small` stacked on its
+    /// right: a tall window's two rows without an empty quadrant.
+    Stacked {
+        /// The workspace pane's side.
+        big: f32,
+        /// The other two panes' side.
+        small: f32,
+    },
+}
+
+impl Arrangement {
+    /// The smallest pane's side.
+    pub fn smallest(&self) -> f32 {
+        match *self {
+            Arrangement::Grid { side, .. } => side,
+            Arrangement::Stacked { small, .. } => small,
         }
     }
-    (best.0, best.1.max(MIN_PANE))
+}
+
+/// How to arrange the three square panes in `avail`, and whether they keep their legend
+/// lines (not when that would leave a pane under 200 px). The candidates: a row of three, the
+/// workspace large beside the other two stacked (when they stay at least 3/4 of a row's size
+/// and 150 px), a column, and (scored down by the quadrant it leaves empty) a two-by-two grid;
+/// the one covering the most of `avail` wins.
+pub fn arrange(avail: Vec2) -> (Arrangement, bool) {
+    let with_legend = arrange_with(avail, TITLE + LEGEND);
+    if with_legend.smallest() >= MIN_LEGEND_PANE {
+        (with_legend, true)
+    } else {
+        (arrange_with(avail, TITLE), false)
+    }
+}
+
+fn arrange_with(avail: Vec2, title: f32) -> Arrangement {
+    let row = ((avail.x - 3.0 * GAP) / 3.0).min(avail.y - (title + GAP));
+    let column = (avail.x - GAP).min((avail.y - 3.0 * (title + GAP)) / 3.0);
+    let grid = ((avail.x - 2.0 * GAP) / 2.0).min((avail.y - 2.0 * (title + GAP)) / 2.0);
+    let small = (avail.y - 2.0 * (title + GAP)) / 2.0;
+    let big = (avail.y - (title + GAP)).min(avail.x - small - 2.0 * GAP);
+    let area = |s: f32| s.max(0.0).powi(2);
+    let candidates = [
+        (
+            3.0 * area(row),
+            Arrangement::Grid {
+                columns: 3,
+                side: row,
+            },
+        ),
+        (
+            if big >= small && small >= (0.75 * row).max(MIN_STACKED) {
+                area(big) + 2.0 * area(small)
+            } else {
+                0.0
+            },
+            Arrangement::Stacked { big, small },
+        ),
+        (
+            3.0 * area(column),
+            Arrangement::Grid {
+                columns: 1,
+                side: column,
+            },
+        ),
+        (
+            0.75 * 3.0 * area(grid),
+            Arrangement::Grid {
+                columns: 2,
+                side: grid,
+            },
+        ),
+    ];
+    let mut best = candidates[0];
+    for c in candidates.into_iter().skip(1) {
+        if c.0 > best.0 {
+            best = c;
+        }
+    }
+    match best.1 {
+        Arrangement::Grid { columns, side } => Arrangement::Grid {
+            columns,
+            side: side.max(MIN_PANE),
+        },
+        Arrangement::Stacked { big, small } => Arrangement::Stacked {
+            big: big.max(MIN_PANE),
+            small: small.max(MIN_PANE),
+        },
+    }
 }
 
 impl ExplorerApp {
     pub(super) fn panes(&mut self, ui: &mut egui::Ui) {
-        let (cols, side) = arrange(ui.available_size());
-        let mut order = [0usize, 1, 2].into_iter().peekable();
+        let area = ui.max_rect();
         ui.spacing_mut().item_spacing = Vec2::splat(GAP / 2.0);
-        while order.peek().is_some() {
-            ui.horizontal(|ui| {
-                for _ in 0..cols {
-                    match order.next() {
-                        Some(0) => self.workspace_pane(ui, side),
-                        Some(1) => self.cspace_pane(ui, side),
-                        Some(_) => self.task_pane(ui, side),
-                        None => {}
-                    }
+        let (arrangement, legends) = arrange(ui.available_size());
+        self.legends = legends;
+        match arrangement {
+            Arrangement::Grid { columns, side } => {
+                let mut order = [0usize, 1, 2].into_iter().peekable();
+                while order.peek().is_some() {
+                    ui.horizontal(|ui| {
+                        for _ in 0..columns {
+                            match order.next() {
+                                Some(0) => self.workspace_pane(ui, side),
+                                Some(1) => self.cspace_pane(ui, side),
+                                Some(_) => self.task_pane(ui, side),
+                                None => {}
+                            }
+                        }
+                    });
                 }
-            });
+            }
+            Arrangement::Stacked { big, small } => {
+                ui.horizontal_top(|ui| {
+                    self.workspace_pane(ui, big);
+                    ui.vertical(|ui| {
+                        self.cspace_pane(ui, small);
+                        self.task_pane(ui, small);
+                    });
+                });
+            }
+        }
+        // A click in the pane area but off the workspace pane still finishes a disc being
+        // drawn (its rim where the click was, moved onto the workspace's edge).
+        if let Some(view) = self.workspace_view
+            && let Some(ws) = self.layout.workspace
+            && ui.input(|i| i.pointer.primary_clicked())
+            && let Some(pos) = ui.input(|i| i.pointer.interact_pos())
+            && area.contains(pos)
+            && !ws.contains(pos)
+        {
+            self.state.click_outside_workspace(view.to_world(pos));
         }
     }
 
     fn workspace_pane(&mut self, ui: &mut egui::Ui, side: f32) {
         ui.vertical(|ui| {
-            ui.label("Workspace");
+            ui.set_max_width(side);
+            ui.add(egui::Label::new("Workspace").truncate());
             let (response, painter) =
                 ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
             self.layout.workspace = Some(response.rect);
@@ -138,12 +256,35 @@ impl ExplorerApp {
             }
 
             paint_workspace(&self.state, &painter, &view);
+            // Below the pane: where the pointer is, in metres, else the angle convention.
+            let line = match response.hover_pos() {
+                Some(pos) => {
+                    let p = view.to_world(pos);
+                    let what = match self.state.obstacle_at(p) {
+                        Some(i) => format!(", on obstacle {}", i + 1),
+                        None => String::new(),
+                    };
+                    format!("pointer x = {:.3}, y = {:.3} m{what}", p.x, p.y)
+                }
+                None => match self.state.scene().arm.convention() {
+                    cspace_arm::AngleConvention::Relative => {
+                        "angles relative: each θ from the link before".to_string()
+                    }
+                    cspace_arm::AngleConvention::Absolute => {
+                        "angles absolute: every θ from the x axis".to_string()
+                    }
+                },
+            };
+            if self.legends {
+                ui.add(egui::Label::new(egui::RichText::new(line).small()).truncate());
+            }
         });
     }
 
     fn cspace_pane(&mut self, ui: &mut egui::Ui, side: f32) {
         let [a, b] = self.state.maps.joints;
         ui.vertical(|ui| {
+            ui.set_max_width(side);
             let fixed: Vec<String> = self
                 .state
                 .configuration()
@@ -152,22 +293,34 @@ impl ExplorerApp {
                 .filter(|(j, _)| *j != a && *j != b)
                 .map(|(j, x)| format!("θ{} = {x:.2}", j + 1))
                 .collect();
+            // Short enough for any pane: the held joints' values are on hover (and in the
+            // side panel's sliders).
             let title = format!(
                 "C-space: θ{} across, θ{} up{}{}",
                 a + 1,
                 b + 1,
-                if fixed.is_empty() {
-                    String::new()
-                } else {
-                    format!(", slice at {}", fixed.join(", "))
+                match fixed.len() {
+                    0 => String::new(),
+                    1 => format!(", slice at {}", fixed[0]),
+                    n => format!(", slice: {n} joints held"),
                 },
                 if self.state.cspace_is_stale() {
-                    "  (updating…)"
+                    " (updating…)"
                 } else {
                     ""
                 }
             );
-            ui.add(egui::Label::new(title).truncate());
+            let hover = if fixed.is_empty() {
+                "the whole C-space torus: dark cells collide".to_string()
+            } else {
+                format!(
+                    "a slice of the C-space: the other joints held at {} (move them with the \
+                     sliders); dark cells collide",
+                    fixed.join(", ")
+                )
+            };
+            ui.add(egui::Label::new(title).truncate())
+                .on_hover_text(hover);
             let (response, painter) =
                 ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
             self.layout.cspace = Some(response.rect);
@@ -217,15 +370,19 @@ impl ExplorerApp {
             // As the exported figure draws them: the roadmap faint, the path bold, start and
             // goal as filled dots, the configuration black ringed in white (so it shows on
             // collision cells too).
+            // The roadmap comes from a texture drawn once per plan (and pane size class), so
+            // a roadmap of millions of edges costs one textured rectangle a frame.
+            let ppp = ui.ctx().pixels_per_point();
+            self.update_roadmap_texture(ui.ctx(), [ka, kb], roadmap_side(rect.width() * ppp));
+            if let Some((_, tex)) = &self.roadmap_texture {
+                painter.image(
+                    tex.id(),
+                    rect,
+                    Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                    Color32::WHITE,
+                );
+            }
             if let Some(plan) = self.state.plan() {
-                for &(i, j) in &plan.edges {
-                    if let (Some(p), Some(q)) = (plan.nodes.get(i), plan.nodes.get(j)) {
-                        cspace_segment(&painter, &space, [a, b], p, q, &to_screen, ROADMAP_C, 1.0);
-                    }
-                }
-                for n in &plan.nodes {
-                    painter.circle_filled(to_screen(n), 1.5, ROADMAP_NODE_C);
-                }
                 for w in plan.path.windows(2) {
                     cspace_segment(
                         &painter,
@@ -254,6 +411,28 @@ impl ExplorerApp {
             painter.circle_filled(to_screen(&q), 5.0, CONFIGURATION_C);
             let font = FontId::proportional(11.0);
             let ink = ui.visuals().text_color();
+            // Below the pane: the markers' legend, and the angles under the pointer.
+            let hover = response
+                .hover_pos()
+                .filter(|p| rect.contains(*p))
+                .map(|pos| {
+                    let fx = ((pos.x - rect.left()) / rect.width()) as f64;
+                    let fy = ((rect.bottom() - pos.y) / rect.height()) as f64;
+                    let angle = |kind: cspace_arm::JointKind, f: f64| {
+                        let (lo, hi) = kind.range();
+                        lo + (hi - lo) * f.clamp(0.0, 1.0)
+                    };
+                    format!(
+                        "θ{} = {:.3}, θ{} = {:.3}",
+                        a + 1,
+                        angle(ka, fx),
+                        b + 1,
+                        angle(kb, fy)
+                    )
+                });
+            if self.legends {
+                self.cspace_legend(ui, hover);
+            }
             for (kind, horizontal) in [(ka, true), (kb, false)] {
                 let (lo, hi) = kind.range();
                 for f in [0.0f32, 0.5, 1.0] {
@@ -284,16 +463,28 @@ impl ExplorerApp {
 
     fn task_pane(&mut self, ui: &mut egui::Ui, side: f32) {
         ui.vertical(|ui| {
+            ui.set_max_width(side);
             let sampled = self.state.task().is_some_and(|t| t.map.sampled());
-            ui.label(if sampled {
-                "Task space (sampled)"
+            let samples = self.state.maps.task_samples;
+            ui.add(
+                egui::Label::new(if sampled {
+                    "Task space, sampled (speckle = pixels few samples reached)".to_string()
+                } else {
+                    "Task space".to_string()
+                })
+                .truncate(),
+            )
+            .on_hover_text(if sampled {
+                format!(
+                    "drawn from {samples} random configurations: a pixel is free when a sampled \
+                     collision-free pose puts the end effector there; pixels no sample reached \
+                     look unreachable, so the picture is speckled where poses are rare"
+                )
             } else {
-                "Task space"
-            })
-            .on_hover_text(
                 "free: some collision-free pose puts the end effector there (not necessarily \
-                 the arm's pose now); blocked: every pose reaching it collides",
-            );
+                 the arm's pose now); blocked: every pose reaching it collides"
+                    .to_string()
+            });
             let (response, painter) = ui.allocate_painter(Vec2::splat(side), Sense::hover());
             self.layout.task = Some(response.rect);
             let ws = self.state.scene().workspace;
@@ -367,6 +558,91 @@ impl ExplorerApp {
                 y -= 14.0;
             }
             let _ = PATH_C;
+            if self.legends {
+                legend_line(
+                    ui,
+                    &[
+                        (Some(END_EFFECTOR_C), "✕", " end effector   "),
+                        (Some(GOAL_C), "✕", " goal point"),
+                    ],
+                );
+            }
         });
     }
+
+    /// The C-space pane's legend line: what the three markers and the lines are, then the
+    /// angles under the pointer when it is over the map.
+    fn cspace_legend(&self, ui: &mut egui::Ui, hover: Option<String>) {
+        let tail = match &hover {
+            Some(h) => format!("   {h}"),
+            None => "   red: path, grey: roadmap".to_string(),
+        };
+        legend_line(
+            ui,
+            &[
+                (Some(START_C), "●", " start  "),
+                (Some(GOAL_C), "●", " goal  "),
+                (Some(CONFIGURATION_C), "●", " arm now"),
+                (None, "", tail.as_str()),
+            ],
+        );
+    }
+
+    /// Draws the roadmap into its texture when the plan, the axes or the texture's size
+    /// changed, and drops the texture when there is no roadmap to show.
+    fn update_roadmap_texture(
+        &mut self,
+        ctx: &egui::Context,
+        kinds: [cspace_arm::JointKind; 2],
+        side: usize,
+    ) {
+        let joints = self.state.maps.joints;
+        let version = self.state.planning().version();
+        let plan = self
+            .state
+            .plan()
+            .filter(|p| self.state.show_roadmap && !p.nodes.is_empty());
+        let Some(plan) = plan else {
+            self.roadmap_texture = None;
+            return;
+        };
+        let key = (version, joints, side);
+        if self
+            .roadmap_texture
+            .as_ref()
+            .is_some_and(|(k, _)| *k == key)
+        {
+            return;
+        }
+        let space = self.state.scene().arm.joint_space();
+        let fraction = |axis: usize, x: f64| axis_fraction(kinds[axis], x);
+        let image = roadmap_image(&space, joints, &plan.nodes, &plan.edges, side, &fraction);
+        // Smooth scaling: the texture is a power of two, the pane in between.
+        let options = egui::TextureOptions::LINEAR;
+        match &mut self.roadmap_texture {
+            Some((k, tex)) => {
+                tex.set(image, options);
+                *k = key;
+            }
+            None => {
+                let tex = ctx.load_texture("roadmap", image, options);
+                self.roadmap_texture = Some((key, tex));
+            }
+        }
+    }
+}
+
+/// One line of small text under a pane, cut to its width: `(colour, mark, words)` runs, the
+/// mark in its colour.
+fn legend_line(ui: &mut egui::Ui, runs: &[(Option<Color32>, &str, &str)]) {
+    let font = egui::TextStyle::Small.resolve(ui.style());
+    let ink = ui.visuals().text_color();
+    let mut job = egui::text::LayoutJob::default();
+    for (color, mark, words) in runs {
+        if let Some(c) = color {
+            job.append(mark, 0.0, egui::TextFormat::simple(font.clone(), *c));
+        }
+        job.append(words, 0.0, egui::TextFormat::simple(font.clone(), ink));
+    }
+    ui.add(egui::Label::new(job).truncate());
 }

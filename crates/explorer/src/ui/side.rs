@@ -5,7 +5,7 @@
 use super::ExplorerApp;
 use super::paint::{COLLIDING_C, START_C, fmt_q, percent};
 use crate::state::{Connectivity, EndState, Explorer, Tool};
-use cspace_arm::Elbow;
+use cspace_arm::{AngleConvention, Elbow, JointKind};
 use cspace_collision::{Backend, CircleTree, Obstacle};
 use cspace_prm::{Goal, Planner};
 
@@ -24,6 +24,7 @@ impl ExplorerApp {
                 let plan = plan_section(st, ui);
                 self.layout.plan_button = Some(plan);
             });
+
         let st = &mut self.state;
         egui::CollapsingHeader::new("Maps")
             .default_open(false)
@@ -119,33 +120,56 @@ fn arm_section(st: &mut Explorer, ui: &mut egui::Ui) {
     let space = st.scene().arm.joint_space();
     let dof = st.scene().arm.dof();
     for i in 0..dof {
-        let (lo, hi) = space.joints()[i].range();
+        let kind = space.joints()[i];
+        let (lo, hi) = kind.range();
         let mut x = st.configuration()[i];
+        // What was typed into the value, read on Enter or when the field loses focus: the
+        // state parses it (π forms, wrapping, limits) and says when it refuses.
+        let typed: std::cell::RefCell<Option<String>> = std::cell::RefCell::new(None);
         ui.horizontal(|ui| {
             let label = ui.label(format!("θ{}", i + 1));
             // The slider for coarse moves; the drag value for fine ones (drag slowly, Shift
             // for finer, or type), arrow keys nudge the C-space axis joints.
             let s = ui
                 .add(
-                    egui::Slider::new(&mut x, lo..=hi)
-                        .show_value(false)
-                        .step_by(0.001),
+                    // No step: a stepped slider snaps the angle it shows (π/2 became 1.571 on
+                    // the first frame).
+                    egui::Slider::new(&mut x, lo..=hi).show_value(false),
                 )
                 .labelled_by(label.id);
-            let d = ui
-                .add(
-                    egui::DragValue::new(&mut x)
-                        .range(lo..=hi)
-                        .speed(0.002)
-                        .fixed_decimals(3)
-                        .suffix(" rad"),
-                )
-                .labelled_by(label.id);
-            if s.changed() || d.changed() {
+            let value = egui::DragValue::new(&mut x)
+                .speed(0.002)
+                .fixed_decimals(3)
+                .suffix(" rad")
+                .update_while_editing(false)
+                .custom_parser(|text| {
+                    *typed.borrow_mut() = Some(text.to_string());
+                    cspace_arm::parse_angle(text).ok()
+                });
+            // A wrapping joint's typed value wraps (modulo 2π), it is not clamped.
+            let value = match kind {
+                JointKind::Limited { .. } => value.range(lo..=hi),
+                JointKind::Wrapping => value,
+            };
+            let d = ui.add(value).labelled_by(label.id).on_hover_text(
+                "drag, or type radians or multiples of π (pi/2, -3pi/4); angles wrap modulo 2π",
+            );
+            if let Some(text) = typed.borrow_mut().take() {
+                st.type_joint(i, &text);
+            } else if s.changed() || d.changed() {
                 st.set_joint(i, x);
             }
         });
     }
+    // The angle convention: a student used to relative angles reads an absolute θ2 as a
+    // folded arm, so say which it is.
+    let convention = match st.scene().arm.convention() {
+        AngleConvention::Relative => {
+            "angles relative: θ1 from the x axis, each next θ from the link before"
+        }
+        AngleConvention::Absolute => "angles absolute: every θ from the x axis",
+    };
+    ui.add(egui::Label::new(egui::RichText::new(convention).weak()).wrap());
     ui.horizontal(|ui| {
         ui.add_enabled_ui(dof == 2, |ui| {
             ui.label("drag elbow");
@@ -156,7 +180,10 @@ fn arm_section(st: &mut Explorer, ui: &mut egui::Ui) {
     let mut show_tree = st.maps.tree_depth.is_some();
     let mut depth = st.maps.tree_depth.unwrap_or(3);
     ui.horizontal(|ui| {
-        ui.checkbox(&mut show_tree, "tree circles");
+        // A short slider keeps the side panel narrow (9 levels need no more).
+        ui.spacing_mut().slider_width = 70.0;
+        ui.checkbox(&mut show_tree, "tree circles")
+            .on_hover_text("level k has 2^(k-1) circles per link; circles that hit are red");
         ui.add_enabled(
             show_tree,
             egui::Slider::new(&mut depth, 1..=9).text("level"),
@@ -257,21 +284,29 @@ pub const BACKEND_NOTE: &str = "The maps, the arm's red links, the task space an
 /// The plan section; returns the Plan button's rectangle.
 fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
     let check = st.query_check();
+    // One line each, whatever the goal (a point's line is longer): cut with … and shown
+    // whole on hover, so the rows below never move.
     let end_line = |ui: &mut egui::Ui, what: &str, q: String, state: Option<&EndState>| {
-        ui.horizontal_wrapped(|ui| {
-            ui.label(format!("{what} {q}"));
-            match state {
-                Some(s) if s.is_free() => {
-                    ui.colored_label(START_C, s.describe());
-                }
-                Some(s) => {
-                    ui.colored_label(COLLIDING_C, s.describe());
-                }
-                None => {
-                    ui.weak("not set");
-                }
-            }
-        });
+        let (text, color) = match state {
+            Some(s) if s.is_free() => (s.describe(), Some(START_C)),
+            Some(s) => (s.describe(), Some(COLLIDING_C)),
+            None => ("not set".to_string(), None),
+        };
+        let mut job = egui::text::LayoutJob::default();
+        let font = egui::TextStyle::Body.resolve(ui.style());
+        let ink = ui.visuals().text_color();
+        job.append(
+            &format!("{what} {q} "),
+            0.0,
+            egui::TextFormat::simple(font.clone(), ink),
+        );
+        job.append(
+            &text,
+            0.0,
+            egui::TextFormat::simple(font, color.unwrap_or(ui.visuals().weak_text_color())),
+        );
+        let full = format!("{what} {q} {text}");
+        ui.add(egui::Label::new(job).truncate()).on_hover_text(full);
     };
     let start = st.start().map(fmt_q).unwrap_or_default();
     end_line(ui, "start", start, check.start.as_ref());
@@ -298,32 +333,61 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
         }
     }
     ui.horizontal(|ui| {
-        if ui.button("Start here").clicked() {
+        if ui
+            .button("Start here")
+            .on_hover_text("the arm's configuration now becomes the start")
+            .clicked()
+        {
             st.set_start_here();
         }
-        if ui.button("Goal here").clicked() {
+        if ui
+            .button("Goal here")
+            .on_hover_text(
+                "the arm's configuration now becomes the goal (Shift-click the workspace for a \
+                 goal point)",
+            )
+            .clicked()
+        {
             st.set_goal_here();
         }
-    })
-    .response
-    .on_hover_text("Shift-click the workspace: goal point");
+    });
     let plan = ui
         .horizontal(|ui| {
-            let plan = ui
-                .add_enabled(!st.is_planning(), egui::Button::new("Plan"))
-                .on_hover_text(BACKEND_NOTE);
-            if plan.clicked() {
-                st.plan_now();
-            }
-            if ui.button("Clear").clicked() {
+            // Plan becomes Cancel while a plan runs (same place, same size).
+            let plan = if st.is_planning() {
+                let b = ui
+                    .add(egui::Button::new("Cancel").min_size(egui::vec2(56.0, 0.0)))
+                    .on_hover_text("stop the planner now (its result is dropped)");
+                if b.clicked() {
+                    st.cancel_plan();
+                }
+                b
+            } else {
+                let b = ui
+                    .add(egui::Button::new("Plan").min_size(egui::vec2(56.0, 0.0)))
+                    .on_hover_text(BACKEND_NOTE);
+                if b.clicked() {
+                    st.plan_now();
+                }
+                b
+            };
+            if ui
+                .button("Clear")
+                .on_hover_text("forget the plan and free its roadmap (cancels a running plan)")
+                .clicked()
+            {
                 st.clear_plan();
             }
             plan.rect
         })
         .inner;
+    ui.checkbox(&mut st.show_roadmap, "show the roadmap")
+        .on_hover_text("draw the roadmap in the C-space pane and the export (the path always)");
     egui::CollapsingHeader::new("planner settings")
         .default_open(false)
         .show(ui, |ui| {
+            let mut samples = st.plan_settings().samples as f64;
+            let typed: std::cell::RefCell<Option<f64>> = std::cell::RefCell::new(None);
             let ps = st.plan_settings_mut();
             egui::ComboBox::new("planner", "planner")
                 .selected_text(ps.planner.name())
@@ -333,11 +397,24 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
                     }
                 });
             ui.horizontal(|ui| {
-                ui.add(
-                    egui::DragValue::new(&mut ps.samples)
-                        .range(10..=100_000)
-                        .prefix("samples "),
-                );
+                let r = ui
+                    .add(
+                        egui::DragValue::new(&mut samples)
+                            .range(Explorer::MIN_SAMPLES as f64..=Explorer::MAX_SAMPLES as f64)
+                            .fixed_decimals(0)
+                            .speed(1.0)
+                            .update_while_editing(false)
+                            .custom_parser(|text| {
+                                let v = text.trim().replace(['_', ' '], "").parse::<f64>().ok();
+                                *typed.borrow_mut() = v;
+                                v
+                            })
+                            .prefix("samples "),
+                    )
+                    .on_hover_text("roadmap nodes, 10 to 100 000 in the explorer");
+                if r.changed() && typed.borrow().is_none() {
+                    ps.samples = samples as usize;
+                }
                 ui.add(egui::DragValue::new(&mut ps.k).range(1..=100).prefix("k "));
                 ui.add(egui::DragValue::new(&mut ps.seed).prefix("seed "));
             });
@@ -352,6 +429,9 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
                 );
             });
             ui.checkbox(&mut ps.smooth, "shortcut the path");
+            if let Some(v) = typed.into_inner() {
+                st.set_samples(v);
+            }
         });
     plan
 }
