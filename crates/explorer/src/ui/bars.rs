@@ -19,7 +19,8 @@ fn field_width(ui: &egui::Ui, text: &str, min: f32) -> f32 {
             .size()
             .x
     });
-    (w + 12.0).clamp(min, (ui.ctx().content_rect().width() / 3.0).max(min))
+    // The field's own margins and cursor need room too.
+    (w + 24.0).clamp(min, (ui.ctx().content_rect().width() / 3.0).max(min))
 }
 
 /// The scene-file field's first text: the scene's file as an absolute path, or where Save

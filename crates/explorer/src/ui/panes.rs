@@ -276,7 +276,7 @@ impl ExplorerApp {
                 },
             };
             if self.legends {
-                ui.add(egui::Label::new(egui::RichText::new(line).small()).truncate());
+                ui.add(egui::Label::new(egui::RichText::new(line).size(11.5)).truncate());
             }
         });
     }
@@ -635,7 +635,8 @@ impl ExplorerApp {
 /// One line of small text under a pane, cut to its width: `(colour, mark, words)` runs, the
 /// mark in its colour.
 fn legend_line(ui: &mut egui::Ui, runs: &[(Option<Color32>, &str, &str)]) {
-    let font = egui::TextStyle::Small.resolve(ui.style());
+    // A little smaller than the body text, larger than egui's "small" (9 pt, hard to read).
+    let font = FontId::proportional(11.5);
     let ink = ui.visuals().text_color();
     let mut job = egui::text::LayoutJob::default();
     for (color, mark, words) in runs {
