@@ -136,6 +136,9 @@ pub struct Layout {
     pub screen: Option<Rect>,
 }
 
+/// What a roadmap texture was drawn for: the plan version, the axis joints and its side.
+type RoadmapKey = (u64, [usize; 2], usize);
+
 /// The explorer window's contents: the state plus the textures and text fields of the UI.
 pub struct ExplorerApp {
     /// The state everything acts on.
@@ -144,7 +147,7 @@ pub struct ExplorerApp {
     task_texture: Option<(u64, TextureHandle)>,
     /// The roadmap drawn once into a texture: the plan version, the axis joints and the
     /// texture's side it was drawn for.
-    roadmap_texture: Option<((u64, [usize; 2], usize), TextureHandle)>,
+    roadmap_texture: Option<(RoadmapKey, TextureHandle)>,
     /// The window title last sent (it marks unsaved changes).
     title: String,
     /// Whether the panes show their legend lines (not in windows too small for them).
