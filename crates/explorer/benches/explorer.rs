@@ -140,19 +140,16 @@ fn big_outcome() -> cspace_explorer::plan::PlanOutcome {
 fn big_roadmap(c: &mut Criterion) {
     let outcome = big_outcome();
     assert!(outcome.edges.len() >= 1_000_000);
-    let space = cspace_arm::JointSpace::torus(2);
-    let fraction = |_: usize, x: f64| cspace_arm::wrap_angle_positive(x) / std::f64::consts::TAU;
     let mut group = c.benchmark_group("big_roadmap");
     group.sample_size(10);
     group.bench_function("roadmap_raster_1m_512", |b| {
         b.iter(|| {
             black_box(cspace_explorer::ui::paint::roadmap_image(
-                &space,
+                [cspace_arm::JointKind::Wrapping; 2],
                 [0, 1],
                 &outcome.nodes,
                 &outcome.edges,
                 512,
-                &fraction,
             ))
         })
     });

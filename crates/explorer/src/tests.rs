@@ -1810,8 +1810,7 @@ fn started_without_a_file_the_source_does_not_claim_the_seed_scene() {
 #[test]
 fn the_roadmap_picture_composites_edges_and_breaks_at_the_seam() {
     use crate::ui::paint::roadmap_image;
-    let space = cspace_arm::JointSpace::torus(2);
-    let fraction = |_: usize, x: f64| cspace_arm::wrap_angle_positive(x) / TAU;
+    let kinds = [cspace_arm::JointKind::Wrapping; 2];
     let alpha = |img: &egui::ColorImage, x: usize, y: usize| img.pixels[y * img.size[0] + x].a();
     let nodes = vec![
         vec![1.0, 1.0],
@@ -1820,17 +1819,17 @@ fn the_roadmap_picture_composites_edges_and_breaks_at_the_seam() {
         vec![6.0, 5.0],
     ];
     // One horizontal edge at θ2 = 1: pixels along it are drawn, others not.
-    let one = roadmap_image(&space, [0, 1], &nodes, &[(0, 1)], 256, &fraction);
+    let one = roadmap_image(kinds, [0, 1], &nodes, &[(0, 1)], 256);
     let row = ((1.0 - 1.0 / TAU) * 255.0).round() as usize;
     let mid = ((2.0 / TAU) * 255.0).round() as usize;
     assert!(alpha(&one, mid, row) > 0);
     assert_eq!(alpha(&one, mid, row - 20), 0);
     // The same edge twice is darker where it runs: composited, not overwritten.
-    let two = roadmap_image(&space, [0, 1], &nodes, &[(0, 1), (1, 0)], 256, &fraction);
+    let two = roadmap_image(kinds, [0, 1], &nodes, &[(0, 1), (1, 0)], 256);
     assert!(alpha(&two, mid, row) > alpha(&one, mid, row));
     // An edge from θ1 = 0.2 to 6.0 goes the short way, across the seam: nothing is drawn
     // through the middle of the picture.
-    let seam = roadmap_image(&space, [0, 1], &nodes, &[(2, 3)], 256, &fraction);
+    let seam = roadmap_image(kinds, [0, 1], &nodes, &[(2, 3)], 256);
     let row = ((1.0 - 5.0 / TAU) * 255.0).round() as usize;
     assert_eq!(alpha(&seam, 128, row), 0);
     assert!(alpha(&seam, 4, row) > 0 && alpha(&seam, 247, row) > 0);

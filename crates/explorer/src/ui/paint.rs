@@ -367,28 +367,33 @@ pub fn roadmap_side(pixels: f32) -> usize {
     wanted.next_power_of_two().clamp(256, 2048)
 }
 
-/// The roadmap projected on joints `[a, b]` as a `side`×`side` image with transparent
-/// background, drawn once per plan and kept as a texture (a roadmap of a million edges
-/// cannot be tessellated every frame). Every edge is a one-pixel line split at the 0/2π seam
-/// like [`cspace_segment`], every node a dot; pixels covered by `c` edges get the faint roadmap
-/// colour composited `c` times (opacity `1 − (1 − α)^c`), so the picture is the one stroking
-/// each edge would give, whatever the drawing order. `fraction(axis, angle)` places an angle
-/// across its axis in `[0, 1]`. Edges are rasterized in parallel, each thread into its own
-/// counts.
+/// The roadmap projected on joints `[a, b]` (of kinds `kinds`) as a `side`×`side` image with
+/// transparent background, drawn once per plan and kept as a texture (a roadmap of a million
+/// edges cannot be tessellated every frame). Every edge is a one-pixel line the short way
+/// round a wrapping joint, split at the 0/2π seam like [`cspace_segment`], every node a dot;
+/// pixels covered by `c` edges get the faint roadmap colour composited `c` times (opacity
+/// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
+/// drawing order. Edges are rasterized in parallel, each thread into its own counts, without
+/// allocating per edge.
 pub fn roadmap_image(
-    space: &JointSpace,
+    kinds: [cspace_arm::JointKind; 2],
     [a, b]: [usize; 2],
     nodes: &[Vec<f64>],
     edges: &[(usize, usize)],
     side: usize,
-    fraction: &(dyn Fn(usize, f64) -> f64 + Sync),
 ) -> ColorImage {
     use rayon::prelude::*;
     let n = side.max(2);
     let scale = (n - 1) as f64;
-    let px = |q: &[f64]| -> (f64, f64) {
-        (fraction(0, q[a]) * scale, (1.0 - fraction(1, q[b])) * scale)
+    let wraps = kinds.map(|k| matches!(k, cspace_arm::JointKind::Wrapping));
+    // Fractions across the two axes, y up.
+    let frac = |q: &[f64]| -> Option<(f64, f64)> {
+        Some((
+            super::axis_fraction(kinds[0], *q.get(a)?),
+            super::axis_fraction(kinds[1], *q.get(b)?),
+        ))
     };
+    let px = |(x, y): (f64, f64)| (x * scale, (1.0 - y) * scale);
     // Few chunks, a few per thread: each has its own `n²` counts.
     let chunk = (edges.len() / (2 * rayon::current_num_threads()).max(1)).max(4096);
     let counts = edges
@@ -397,21 +402,32 @@ pub fn roadmap_image(
             || vec![0u16; n * n],
             |mut counts, chunk| {
                 for &(i, j) in chunk {
-                    let (Some(p), Some(q)) = (nodes.get(i), nodes.get(j)) else {
+                    let (Some(p), Some(q)) = (
+                        nodes.get(i).and_then(|p| frac(p)),
+                        nodes.get(j).and_then(|q| frac(q)),
+                    ) else {
                         continue;
                     };
-                    let d = space.difference(p, q);
-                    let pieces = (d[a].abs().max(d[b].abs()) / 0.2).ceil().max(1.0) as usize;
-                    let mut prev = px(p);
-                    for k in 1..=pieces {
-                        let cur = px(&space.interpolate(p, q, k as f64 / pieces as f64));
-                        // A jump over half the picture is a seam crossing: not drawn.
-                        if (cur.0 - prev.0).abs() < 0.5 * scale
-                            && (cur.1 - prev.1).abs() < 0.5 * scale
-                        {
-                            raster_line(&mut counts, n, prev, cur);
+                    // The short way on a wrapping axis: a difference over half a turn goes
+                    // the other way round, across the seam.
+                    let short = |d: f64, wraps: bool| {
+                        if wraps && d > 0.5 {
+                            d - 1.0
+                        } else if wraps && d < -0.5 {
+                            d + 1.0
+                        } else {
+                            d
                         }
-                        prev = cur;
+                    };
+                    let d = (short(q.0 - p.0, wraps[0]), short(q.1 - p.1, wraps[1]));
+                    let direct = (q.0 - p.0 - d.0).abs() < 1e-12 && (q.1 - p.1 - d.1).abs() < 1e-12;
+                    if direct {
+                        raster_line(&mut counts, n, px(p), px(q));
+                    } else {
+                        // Across the seam: from each end towards (and past) the edge of the
+                        // picture; the pixels outside it are dropped.
+                        raster_line(&mut counts, n, px(p), px((p.0 + d.0, p.1 + d.1)));
+                        raster_line(&mut counts, n, px(q), px((q.0 - d.0, q.1 - d.1)));
                     }
                 }
                 counts
@@ -440,7 +456,8 @@ pub fn roadmap_image(
         })
         .collect();
     for q in nodes {
-        let (x, y) = px(q);
+        let Some(f) = frac(q) else { continue };
+        let (x, y) = px(f);
         let (x, y) = (x.round() as i64, y.round() as i64);
         for dy in -1..=1i64 {
             for dx in -1..=1i64 {

@@ -614,9 +614,7 @@ impl ExplorerApp {
         {
             return;
         }
-        let space = self.state.scene().arm.joint_space();
-        let fraction = |axis: usize, x: f64| axis_fraction(kinds[axis], x);
-        let image = roadmap_image(&space, joints, &plan.nodes, &plan.edges, side, &fraction);
+        let image = roadmap_image(kinds, joints, &plan.nodes, &plan.edges, side);
         // Smooth scaling: the texture is a power of two, the pane in between.
         let options = egui::TextureOptions::LINEAR;
         match &mut self.roadmap_texture {
