@@ -155,6 +155,9 @@ fn big_roadmap(c: &mut Criterion) {
     });
     let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
     state.show_plan(outcome);
+    // The harness runs the first frame as it is built: the panes laid out and the roadmap's
+    // texture drawn once.
+    let first = std::time::Instant::now();
     let mut h = Harness::builder()
         .with_size([1500.0, 760.0])
         .with_context_setup(cspace_explorer::ui::install_fonts)
@@ -163,13 +166,13 @@ fn big_roadmap(c: &mut Criterion) {
             |ui, app: &mut ExplorerApp| app.ui(ui),
             ExplorerApp::new(state),
         );
-    let first = std::time::Instant::now();
+    h.step();
     h.step();
     eprintln!(
-        "first frame with the 1 M-edge roadmap (draws its texture): {:?}",
+        "the first three frames with the 1 M-edge roadmap (its texture drawn): {:?}",
         first.elapsed()
     );
-    h.step();
+    assert!(h.state().has_roadmap_texture(), "the roadmap is drawn");
     let view = h.state().workspace_view().expect("laid out");
     let at = view.to_screen(Point2::new(0.5, 0.5));
     let mut k = 0u32;
