@@ -3,6 +3,7 @@
 use crate::PivotTable;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
+use crate::batch;
 use crate::small;
 use crate::{
     Circle, Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Verdicts, World,
@@ -106,6 +107,13 @@ impl Small {
 struct FlatDisc {
     center: Point2<f64>,
     reach2: f64,
+}
+
+impl batch::ReachDisc for FlatDisc {
+    #[inline(always)]
+    fn reach(&self) -> (Point2<f64>, f64) {
+        (self.center, self.reach2)
+    }
 }
 
 /// Whether the link `[a, b]` is within reach of any of `discs`: the same closed form as
@@ -343,7 +351,104 @@ impl Exact {
     }
 }
 
+impl Exact {
+    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
+    /// small world of discs without self-collision: `small_collides` (or, past
+    /// [`FAST_LINKS`](crate::FAST_LINKS) links, the flat pass over every link) per lane.
+    #[inline(always)]
+    fn batch_group<L: batch::Lanes>(
+        &self,
+        group: &[f64],
+        dof: usize,
+        small: &Small,
+        discs: &[FlatDisc],
+    ) -> u32 {
+        let arm = self.world.arm();
+        let all = batch::all_lanes::<L>();
+        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        let base = arm.base();
+        let (bx, by) = (L::splat(base.x), L::splat(base.y));
+        let mut hit = if dof <= crate::FAST_LINKS {
+            // Link 0 by its pivot thresholds; the lanes in the band by the closed form.
+            let (hit, between) = batch::pivot_bits(xs[0] - bx, ys[0] - by, &small.first);
+            let mut hit = hit;
+            batch::for_each_bit(between & !hit, |lane| {
+                let end = batch::point(xs[0], ys[0], lane);
+                if any_disc_hit(base, end, discs) {
+                    hit |= 1 << lane;
+                }
+            });
+            hit
+        } else {
+            self.batch_link(bx, by, xs[0], ys[0], discs)
+        };
+        for k in 1..dof {
+            if hit == all {
+                break;
+            }
+            hit |= self.batch_link(xs[k - 1], ys[k - 1], xs[k], ys[k], discs);
+        }
+        hit
+    }
+
+    /// One link of every lane against every disc (`any_disc_hit` per lane).
+    #[inline(always)]
+    fn batch_link<L: batch::Lanes>(
+        &self,
+        ax: L,
+        ay: L,
+        bx: L,
+        by: L,
+        discs: &[FlatDisc],
+    ) -> u32 {
+        let (mut hit, degenerate) = batch::exact_link_bits(ax, ay, bx, by, discs);
+        batch::for_each_bit(degenerate, |lane| {
+            let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
+            if any_disc_hit(a, b, discs) {
+                hit |= 1 << lane;
+            }
+        });
+        hit
+    }
+
+    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`.
+    #[inline(always)]
+    fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
+        let dof = self.world.arm().dof();
+        match (&self.flat_discs, &self.small) {
+            (Some(discs), Some(small)) if self.batches() => {
+                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
+                    self.batch_group::<L>(group, dof, small, discs)
+                });
+            }
+            _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
+        }
+    }
+
+    /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
+    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES)): for measuring the
+    /// lane width (`cargo bench -p cspace-bench --bench batch`).
+    #[doc(hidden)]
+    pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
+        match lanes {
+            2 => self.collides_batch_with::<wide::f64x2>(configs, out),
+            8 => self.collides_batch_with::<wide::f64x8>(configs, out),
+            _ => self.collides_batch_with::<batch::Lane>(configs, out),
+        }
+    }
+}
+
 impl CollisionChecker for Exact {
+    fn batches(&self) -> bool {
+        self.flat_discs.is_some()
+            && !self.world.self_collision()
+            && self.world.arm().dof() <= batch::MAX_LINKS
+    }
+
+    fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
+        self.collides_batch_with::<batch::Lane>(configs, out);
+    }
+
     fn name(&self) -> &'static str {
         "exact"
     }

@@ -31,6 +31,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod batch;
 mod broad;
 pub mod convert;
 mod exact;
@@ -48,6 +49,7 @@ mod tree;
 mod validity;
 mod world;
 
+pub use batch::LANES;
 pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_hits};
 pub use parry::Parry;
@@ -325,6 +327,44 @@ pub trait CollisionChecker: Send + Sync {
         }
     }
 
+    /// The verdicts of many configurations at once: `out[i]` is [`collides`](Self::collides)
+    /// of configuration `i`, the `i`-th run of `dof` angles of `configs` (row-major, `dof` the
+    /// arm's joint count), for `i < min(out.len(), configs.len() / dof)`; entries of `out`
+    /// past that are left alone.
+    ///
+    /// Back ends with a vectorized path ([`batches`](Self::batches)) check [`LANES`]
+    /// configurations per SIMD lane group (forward kinematics and the link-obstacle tests of
+    /// all lanes together) with the same verdicts as `collides`, bit for bit. The default
+    /// calls `collides` once per configuration.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
+    /// use nalgebra::Point2;
+    /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 0.5])?;
+    /// let disc = Circle::new(Point2::new(0.0, 1.2), 0.1)?;
+    /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    /// let configs = [0.0, 0.0, 1.5707963267948966, 0.0, 3.0, 1.0];
+    /// let mut out = [false; 3];
+    /// exact.collides_batch(&configs, &mut out);
+    /// assert_eq!(out, [false, true, false]);
+    /// assert!(exact.batches());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
+        batch::scalar(configs, self.world().arm().dof(), out, |q| self.collides(q));
+    }
+
+    /// Whether [`collides_batch`](Self::collides_batch) has a vectorized path for this
+    /// world; `false` (the default) when it checks one configuration at a time. [`Exact`] and
+    /// [`CircleTree`] have one for worlds of at most 32 discs (no polygons, no point sets),
+    /// without self-collision, for arms of at most 16 links; every other world goes one at a
+    /// time.
+    fn batches(&self) -> bool {
+        false
+    }
+
     /// What [`link_clearances_into`](Self::link_clearances_into) computes. [`Clearances::None`]
     /// by default.
     fn clearances(&self) -> Clearances {
@@ -446,3 +486,6 @@ impl std::fmt::Display for Backend {
         f.write_str(self.name())
     }
 }
+
+#[cfg(test)]
+mod batch_tests;

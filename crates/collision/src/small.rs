@@ -35,7 +35,7 @@ type L2 = [f64; 2];
 const FAR: f64 = 1.0e300;
 
 /// `1.5 · 2^52`: adding and subtracting it rounds to the nearest integer.
-const ROUND: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUND: f64 = 6_755_399_441_055_744.0;
 
 /// Discs two at a time: centres and a squared reach each (what the reach is depends on the
 /// back end).
@@ -49,12 +49,12 @@ pub(crate) struct Pair {
 /// Discs two at a time as link 0 sees them: `w = centre − base` and the thresholds on `v · w`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PivotPair {
-    wx: L2,
-    wy: L2,
+    pub(crate) wx: L2,
+    pub(crate) wy: L2,
     /// `v · w ≥ hi`: a contact.
-    hi: L2,
+    pub(crate) hi: L2,
     /// `v · w < lo`: no contact (exact back end; the tree has `lo = hi`).
-    lo: L2,
+    pub(crate) lo: L2,
 }
 
 /// Packs `items` two at a time, padding an odd last pair with `pad`.

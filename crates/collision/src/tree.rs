@@ -3,6 +3,7 @@
 use crate::PivotTable;
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
+use crate::batch;
 use crate::small;
 use crate::{CollisionChecker, CollisionReport, Contact, Hit, Margin, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
@@ -298,6 +299,21 @@ impl CircleTree {
         if certain || (touched != 0 && self.leaf == 0) {
             return true;
         }
+        self.touched_discs_hit(a, v, l2, touched, discs)
+    }
+
+    /// The part of [`flat_link_hits`](Self::flat_link_hits) after the root pass: whether a
+    /// leaf touches one of the discs whose bit is set in `touched` (their roots touch, none
+    /// certainly).
+    #[inline(always)]
+    fn touched_discs_hit(
+        &self,
+        a: Point2<f64>,
+        v: Vector2<f64>,
+        l2: f64,
+        mut touched: u32,
+        discs: &[FlatDisc],
+    ) -> bool {
         while touched != 0 {
             let (center, s2) = discs[touched.trailing_zeros() as usize];
             let hit = if self.leaf <= SCAN_LEAF {
@@ -676,7 +692,141 @@ fn descend_below_root(
     }
 }
 
+impl CircleTree {
+    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
+    /// small world of discs without self-collision, for arms of 2 or 3 links: `small_collides`
+    /// per lane (link 0 by its pivot thresholds, the others by the leaf nearest each disc).
+    #[inline(always)]
+    fn batch_small<L: batch::Lanes>(
+        &self,
+        group: &[f64],
+        dof: usize,
+        first: &[small::PivotPair],
+        pairs: &[small::Pair],
+        discs: &[FlatDisc],
+    ) -> u32 {
+        let arm = self.world.arm();
+        let all = batch::all_lanes::<L>();
+        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        let base = arm.base();
+        let (bx, by) = (L::splat(base.x), L::splat(base.y));
+        let mut hit = batch::pivot_bits(xs[0] - bx, ys[0] - by, first).0;
+        for k in 1..dof {
+            if hit == all {
+                break;
+            }
+            let (ax, ay) = (xs[k - 1], ys[k - 1]);
+            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
+            let (h, degenerate) = batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
+            hit |= h;
+            batch::for_each_bit(degenerate, |lane| {
+                let (a, b) = (batch::point(ax, ay, lane), batch::point(xs[k], ys[k], lane));
+                if small::tree_link(a, b - a, self.leaf, pairs) {
+                    hit |= 1 << lane;
+                }
+            });
+        }
+        hit
+    }
+
+    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
+    /// small world of discs without self-collision, for other arms: `flat_link_hits` per lane
+    /// (the root pass of every link against every disc in lanes, then, for the lanes whose root
+    /// touches a disc without certainty, that disc's leaves by the scalar code).
+    #[inline(always)]
+    fn batch_flat<L: batch::Lanes>(&self, group: &[f64], dof: usize, discs: &[FlatDisc]) -> u32 {
+        let arm = self.world.arm();
+        let all = batch::all_lanes::<L>();
+        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        let base = arm.base();
+        let mut hit = 0u32;
+        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
+        let zero = L::splat(0.0);
+        for k in 0..dof {
+            if hit == all {
+                break;
+            }
+            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
+            let l2 = vx * vx + vy * vy;
+            let half = L::splat(0.5);
+            let (mx, my) = (ax + vx * half, ay + vy * half);
+            let h2 = l2 * L::splat(HALF[0] * HALF[0]);
+            let h2x4 = L::splat(4.0) * h2;
+            let mut certain = zero.lt(zero);
+            let mut touched = [0u32; 8];
+            let mut any_touched = 0u32;
+            for (i, &(center, s2)) in discs.iter().enumerate() {
+                let (dx, dy) = (mx - L::splat(center.x), my - L::splat(center.y));
+                let d2 = dx * dx + dy * dy;
+                let s2 = L::splat(s2);
+                certain = certain | d2.le(s2);
+                // `disc_touch_d2`: t = d² − h² − s², t ≤ 0 or t² ≤ 4h²s².
+                let t = d2 - h2 - s2;
+                let touch = (t.le(zero) | (t * t).le(h2x4 * s2)).bits();
+                any_touched |= touch;
+                batch::for_each_bit(touch, |lane| touched[lane] |= 1 << i);
+            }
+            let certain = certain.bits();
+            hit |= certain;
+            if self.leaf == 0 {
+                hit |= any_touched;
+            } else {
+                batch::for_each_bit(any_touched & !hit, |lane| {
+                    let a = batch::point(ax, ay, lane);
+                    let v = batch::point(xs[k], ys[k], lane) - a;
+                    if self.touched_discs_hit(a, v, l2.lane(lane), touched[lane], discs) {
+                        hit |= 1 << lane;
+                    }
+                });
+            }
+            (ax, ay) = (xs[k], ys[k]);
+        }
+        hit
+    }
+
+    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`.
+    #[inline(always)]
+    fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
+        let dof = self.world.arm().dof();
+        match (&self.flat_discs, &self.small) {
+            (Some(discs), Some((first, pairs))) if self.batches() && matches!(dof, 2 | 3) => {
+                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
+                    self.batch_small::<L>(group, dof, first, pairs, discs)
+                });
+            }
+            (Some(discs), _) if self.batches() => {
+                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
+                    self.batch_flat::<L>(group, dof, discs)
+                });
+            }
+            _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
+        }
+    }
+
+    /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
+    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES)), for measuring the
+    /// lane width.
+    #[doc(hidden)]
+    pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
+        match lanes {
+            2 => self.collides_batch_with::<wide::f64x2>(configs, out),
+            8 => self.collides_batch_with::<wide::f64x8>(configs, out),
+            _ => self.collides_batch_with::<batch::Lane>(configs, out),
+        }
+    }
+}
+
 impl CollisionChecker for CircleTree {
+    fn batches(&self) -> bool {
+        self.flat_discs.is_some()
+            && !self.world.self_collision()
+            && self.world.arm().dof() <= batch::MAX_LINKS
+    }
+
+    fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
+        self.collides_batch_with::<batch::Lane>(configs, out);
+    }
+
     fn name(&self) -> &'static str {
         "tree"
     }

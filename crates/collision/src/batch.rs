@@ -1,0 +1,379 @@
+//! Batched checks: several configurations per SIMD lane group (after VAMP, Thomason, Kingston and
+//! Kavraki, "Motions in Microseconds via Vectorized Sampling-Based Planning", ICRA 2024), behind
+//! [`CollisionChecker::collides_batch`](crate::CollisionChecker::collides_batch).
+//!
+//! A lane group holds [`LANES`] configurations, one per lane of a `wide` vector of `f64`: the
+//! forward kinematics places link `k` of every configuration at once (the sines and cosines of
+//! that link's direction in all lanes by [`cspace_arm::sin_cos_lanes`]), then every link is
+//! tested against every disc with one vector operation per step of the closed form, and the
+//! lanes' verdicts are or-ed into a bit mask; the group stops early once every lane collides.
+//!
+//! # Same verdicts as one at a time
+//! Each lane computes exactly the operations of the scalar path of its back end, in the same
+//! order (the small-world fast paths of `small.rs` and the tree's flat root pass): IEEE
+//! addition, multiplication and division are correctly rounded element by element, nothing
+//! is fused (no FMA), and the clamps are written as the comparisons of [`f64::clamp`]. The
+//! few lanes that take a branch of the scalar path (link 0 within the exact pivot test's
+//! band, a degenerate link of length zero, a tree root that touches a disc without
+//! certainty) are finished by the scalar code itself. So the verdicts are those of
+//! [`CollisionChecker::collides`](crate::CollisionChecker::collides) bit for bit (tested on
+//! random and near-contact configurations, `tests/batch.rs` of this crate's unit tests).
+//!
+//! # Lane and float width
+//! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
+//! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
+//! measurement (`cargo bench -p cspace-bench --bench batch`, `f64x2`, `f64x4`, `f64x8` on the
+//! seed and clutter7 scenes): see [`LANES`].
+
+use crate::small::{PivotPair, ROUND};
+use cspace_arm::{AngleConvention, PlanarArm};
+use nalgebra::Point2;
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
+use wide::{f64x2, f64x4, f64x8};
+
+/// The most links a lane group places (arms with more go one configuration at a time).
+pub(crate) const MAX_LINKS: usize = 16;
+
+/// Configurations per lane group: four, one `f64x4` (two SSE2 registers on the baseline
+/// x86-64 target, one AVX register where enabled). Measured on the seed and clutter7 scenes
+/// (see the module docs): four lanes beat two (more independent work per step hides the
+/// latency of the division and the sine kernel), eight did not beat four.
+pub const LANES: usize = 4;
+
+/// The vector type of a lane group of [`LANES`] configurations.
+pub(crate) type Lane = f64x4;
+
+/// What the batch kernels need of a vector of `f64`: element-wise IEEE arithmetic and
+/// comparisons giving all-ones / all-zeros lane masks.
+pub(crate) trait Lanes:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + BitOr<Output = Self>
+    + BitAnd<Output = Self>
+{
+    /// Lanes.
+    const N: usize;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// Lane `i` is `f(i)`.
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lane `i` of `self`.
+    fn lane(self, i: usize) -> f64;
+    /// Mask of `self ≤ o`.
+    fn le(self, o: Self) -> Self;
+    /// Mask of `self ≥ o`.
+    fn ge(self, o: Self) -> Self;
+    /// Mask of `self < o`.
+    fn lt(self, o: Self) -> Self;
+    /// Mask of `self > o`.
+    fn gt(self, o: Self) -> Self;
+    /// Mask of `self == o`.
+    fn eq(self, o: Self) -> Self;
+    /// `t` where `self` (a mask) is set, else `f`.
+    fn select(self, t: Self, f: Self) -> Self;
+    /// The mask's lanes as bits (lane `i` is bit `i`).
+    fn bits(self) -> u32;
+    /// Lane-wise [`f64::max`] (for non-NaN lanes).
+    fn max(self, o: Self) -> Self;
+    /// Lane-wise [`f64::min`] (for non-NaN lanes).
+    fn min(self, o: Self) -> Self;
+    /// [`cspace_arm::sin_cos`] of every lane, bit for bit.
+    fn sin_cos(self) -> (Self, Self);
+}
+
+macro_rules! lanes {
+    ($t:ty, $n:expr) => {
+        impl Lanes for $t {
+            const N: usize = $n;
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                <$t>::splat(x)
+            }
+            #[inline(always)]
+            fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+                <$t>::new(std::array::from_fn(f))
+            }
+            #[inline(always)]
+            fn lane(self, i: usize) -> f64 {
+                self.as_array()[i]
+            }
+            #[inline(always)]
+            fn le(self, o: Self) -> Self {
+                self.simd_le(o)
+            }
+            #[inline(always)]
+            fn ge(self, o: Self) -> Self {
+                self.simd_ge(o)
+            }
+            #[inline(always)]
+            fn lt(self, o: Self) -> Self {
+                self.simd_lt(o)
+            }
+            #[inline(always)]
+            fn gt(self, o: Self) -> Self {
+                self.simd_gt(o)
+            }
+            #[inline(always)]
+            fn eq(self, o: Self) -> Self {
+                self.simd_eq(o)
+            }
+            #[inline(always)]
+            fn select(self, t: Self, f: Self) -> Self {
+                <$t>::select::<$t>(self, t, f)
+            }
+            #[inline(always)]
+            fn bits(self) -> u32 {
+                self.to_bitmask()
+            }
+            #[inline(always)]
+            fn max(self, o: Self) -> Self {
+                <$t>::max(self, o)
+            }
+            #[inline(always)]
+            fn min(self, o: Self) -> Self {
+                <$t>::min(self, o)
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                let (s, c) = cspace_arm::sin_cos_lanes(self.to_array());
+                (<$t>::new(s), <$t>::new(c))
+            }
+        }
+    };
+}
+
+lanes!(f64x2, 2);
+lanes!(f64x4, 4);
+lanes!(f64x8, 8);
+
+/// A disc as the kernels test it: centre and squared reach (what the reach holds depends on the
+/// back end).
+pub(crate) trait ReachDisc {
+    /// Centre and squared reach.
+    fn reach(&self) -> (Point2<f64>, f64);
+}
+
+impl ReachDisc for (Point2<f64>, f64) {
+    #[inline(always)]
+    fn reach(&self) -> (Point2<f64>, f64) {
+        *self
+    }
+}
+
+/// The mask of all `N` lanes.
+#[inline(always)]
+pub(crate) fn all_lanes<L: Lanes>() -> u32 {
+    (1u32 << L::N) - 1
+}
+
+/// The joints of a lane group: `xs[k], ys[k]` the far end of link `k` of every configuration
+/// (the base is link 0's start). `group` holds `L::N` configurations of `dof` angles one after
+/// the other. The same operations as [`PlanarArm::joint_points_into`] and
+/// [`PlanarArm::link_poses`] per lane: directions accumulated from `0.0` (relative angles),
+/// the sine kernel, then `point + (cos, sin) · length`.
+#[inline(always)]
+pub(crate) fn place<L: Lanes>(
+    arm: &PlanarArm,
+    group: &[f64],
+    dof: usize,
+) -> ([L; MAX_LINKS], [L; MAX_LINKS]) {
+    let base = arm.base();
+    let mut xs = [L::splat(base.x); MAX_LINKS];
+    let mut ys = [L::splat(base.y); MAX_LINKS];
+    let relative = arm.convention() == AngleConvention::Relative;
+    let mut direction = L::splat(0.0);
+    let (mut px, mut py) = (L::splat(base.x), L::splat(base.y));
+    for (k, &length) in arm.links().iter().enumerate().take(dof.min(MAX_LINKS)) {
+        let q = L::from_fn(|lane| group[lane * dof + k]);
+        direction = if relative { direction + q } else { q };
+        let (s, c) = direction.sin_cos();
+        let l = L::splat(length);
+        px = px + c * l;
+        py = py + s * l;
+        xs[k] = px;
+        ys[k] = py;
+    }
+    (xs, ys)
+}
+
+/// Link 0 against the pivot thresholds of `small.rs` (`v` the link vector of every lane):
+/// `(contact, undecided)` lane masks as bits, as `small::pivot_test` per lane.
+#[inline(always)]
+pub(crate) fn pivot_bits<L: Lanes>(vx: L, vy: L, pivots: &[PivotPair]) -> (u32, u32) {
+    let (mut hit, mut between) = (0u32, 0u32);
+    for p in pivots {
+        for i in 0..2 {
+            let g = vx * L::splat(p.wx[i]) + vy * L::splat(p.wy[i]);
+            let h = g.ge(L::splat(p.hi[i])).bits();
+            let b = g.ge(L::splat(p.lo[i])).bits();
+            hit |= h;
+            between |= b & !h;
+        }
+    }
+    (hit, between)
+}
+
+/// Which lanes' segment `[a, b]` comes within reach of some disc (`discs` as centre and
+/// squared reach): the closed form of [`crate::link_hits`] (projection clamped to the segment,
+/// squared distance), the operations of `small::exact_link` per lane. Lanes whose segment has
+/// length zero are left out (their bit is clear) and reported in the second mask: the scalar
+/// path takes another branch for them.
+#[inline(always)]
+pub(crate) fn exact_link_bits<L: Lanes>(
+    ax: L,
+    ay: L,
+    bx: L,
+    by: L,
+    discs: &[impl ReachDisc],
+) -> (u32, u32) {
+    let (abx, aby) = (bx - ax, by - ay);
+    let len2 = abx * abx + aby * aby;
+    let zero = L::splat(0.0);
+    let one = L::splat(1.0);
+    let degenerate = len2.eq(zero);
+    // A length-zero lane divides by one instead (its verdict is the scalar path's).
+    let len2 = degenerate.select(one, len2);
+    let mut hit = zero.lt(zero);
+    for d in discs {
+        let (c, s2) = d.reach();
+        let (px, py) = (L::splat(c.x), L::splat(c.y));
+        let t = ((px - ax) * abx + (py - ay) * aby) / len2;
+        // `f64::clamp(0, 1)`: below 0 → 0, then above 1 → 1.
+        let t = t.lt(zero).select(zero, t);
+        let t = t.gt(one).select(one, t);
+        let cx = (ax + abx * t) - px;
+        let cy = (ay + aby * t) - py;
+        hit = hit | (cx * cx + cy * cy).le(L::splat(s2));
+    }
+    let degenerate = degenerate.bits();
+    (hit.bits() & !degenerate, degenerate)
+}
+
+/// Which lanes' tree on the segment from `a` along `v` has a leaf (internal level `leaf`)
+/// touching some disc: `small::tree_link` per lane (the leaf nearest the foot of each disc's
+/// centre). Length-zero lanes are left out and reported in the second mask.
+#[inline(always)]
+pub(crate) fn tree_link_bits<L: Lanes>(
+    ax: L,
+    ay: L,
+    vx: L,
+    vy: L,
+    leaf: u32,
+    discs: &[(Point2<f64>, f64)],
+) -> (u32, u32) {
+    let len2 = vx * vx + vy * vy;
+    let zero = L::splat(0.0);
+    let degenerate = len2.eq(zero);
+    let len2 = degenerate.select(L::splat(1.0), len2);
+    let n = (1u64 << leaf) as f64;
+    let half = 0.5 / n;
+    let h2 = len2 * L::splat(half * half);
+    let h2x4 = L::splat(4.0) * h2;
+    let per = L::splat(n) / len2;
+    let last = L::splat(n - 1.0);
+    let round = L::splat(ROUND);
+    let mut hit = zero.lt(zero);
+    for &(c, s2) in discs {
+        let (px, py) = (L::splat(c.x), L::splat(c.y));
+        let s2 = L::splat(s2);
+        let f = ((px - ax) * vx + (py - ay) * vy) * per - L::splat(0.5);
+        let k = ((f + round) - round).max(zero).min(last);
+        let tau = (L::splat(2.0) * k + L::splat(1.0)) * L::splat(half);
+        let cx = (ax + vx * tau) - px;
+        let cy = (ay + vy * tau) - py;
+        let t = (cx * cx + cy * cy) - h2 - s2;
+        hit = hit | t.le(zero) | (t * t).le(h2x4 * s2);
+    }
+    let degenerate = degenerate.bits();
+    (hit.bits() & !degenerate, degenerate)
+}
+
+/// Runs `group` (the verdict bits of `L::N` configurations) over every lane group of `configs`
+/// (`dof` angles per configuration), the verdicts into `out`: `min(out.len(),
+/// configs.len() / dof)` configurations. A last partial group is padded with copies of its last
+/// configuration (their verdicts are dropped). A group with a non-finite angle goes to
+/// `single`, one configuration at a time (the kernels' lane operations are written for finite
+/// numbers).
+#[inline(always)]
+pub(crate) fn run<L: Lanes>(
+    configs: &[f64],
+    dof: usize,
+    out: &mut [bool],
+    single: impl Fn(&[f64]) -> bool,
+    group: impl Fn(&[f64]) -> u32,
+) {
+    let group = |g: &[f64]| {
+        if g.iter().all(|x| x.is_finite()) {
+            group(g)
+        } else {
+            let mut bits = 0;
+            for (lane, q) in g.chunks_exact(dof).enumerate() {
+                bits |= u32::from(single(q)) << lane;
+            }
+            bits
+        }
+    };
+    if dof == 0 {
+        return;
+    }
+    let n = out.len().min(configs.len() / dof);
+    let width = L::N * dof;
+    let full = n / L::N;
+    for (g, verdicts) in out[..full * L::N].chunks_exact_mut(L::N).enumerate() {
+        let bits = group(&configs[g * width..(g + 1) * width]);
+        for (lane, v) in verdicts.iter_mut().enumerate() {
+            *v = bits >> lane & 1 == 1;
+        }
+    }
+    let left = n - full * L::N;
+    if left > 0 {
+        let mut padded = [0.0; 8 * MAX_LINKS];
+        let rest = &configs[full * width..n * dof];
+        let last = &rest[(left - 1) * dof..];
+        for lane in 0..L::N {
+            let from = if lane < left {
+                &rest[lane * dof..(lane + 1) * dof]
+            } else {
+                last
+            };
+            padded[lane * dof..(lane + 1) * dof].copy_from_slice(from);
+        }
+        let bits = group(&padded[..width]);
+        for (lane, v) in out[full * L::N..n].iter_mut().enumerate() {
+            *v = bits >> lane & 1 == 1;
+        }
+    }
+}
+
+/// The scalar fallback: `out[i] = single(configuration i)`.
+pub(crate) fn scalar(
+    configs: &[f64],
+    dof: usize,
+    out: &mut [bool],
+    single: impl Fn(&[f64]) -> bool,
+) {
+    if dof == 0 {
+        return;
+    }
+    for (v, q) in out.iter_mut().zip(configs.chunks_exact(dof)) {
+        *v = single(q);
+    }
+}
+
+/// The point of lane `lane` of `(xs, ys)`.
+#[inline(always)]
+pub(crate) fn point<L: Lanes>(x: L, y: L, lane: usize) -> Point2<f64> {
+    Point2::new(x.lane(lane), y.lane(lane))
+}
+
+/// Calls `f(lane)` for every set bit of `bits`.
+#[inline(always)]
+pub(crate) fn for_each_bit(mut bits: u32, mut f: impl FnMut(usize)) {
+    while bits != 0 {
+        f(bits.trailing_zeros() as usize);
+        bits &= bits - 1;
+    }
+}

@@ -1,0 +1,308 @@
+//! The batch entry point against one configuration at a time: `collides_batch` gives the
+//! verdicts of `collides` bit for bit, on random configurations and on configurations within
+//! a hair (far below 1e-9 m) of contact, for every back end with a batch path and every lane
+//! width, and the back ends without one (polygons, point sets, self-collision, parry) still
+//! answer through the scalar fallback.
+
+use crate::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Polygon, World};
+use cspace_arm::{AngleConvention, PlanarArm};
+use nalgebra::Point2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+/// A scene file of `scenes/` as a world (arm and discs only, as the benchmark scenes are).
+fn scene(text: &str) -> World {
+    let v: toml::Table = text.parse().expect("scene TOML");
+    let arm = &v["arm"];
+    let base = arm["base"].as_array().expect("base");
+    let base = Point2::new(
+        base[0].as_float().expect("x"),
+        base[1].as_float().expect("y"),
+    );
+    let links: Vec<f64> = arm["links"]
+        .as_array()
+        .expect("links")
+        .iter()
+        .map(|l| l.as_float().expect("length"))
+        .collect();
+    let mut a = PlanarArm::new(base, links).expect("arm");
+    if arm.get("angles").and_then(|s| s.as_str()) == Some("absolute") {
+        a = a.with_convention(AngleConvention::Absolute);
+    }
+    let obstacles = v["obstacles"]
+        .as_array()
+        .expect("obstacles")
+        .iter()
+        .map(|o| {
+            let c = &o["circle"];
+            let center = c["center"].as_array().expect("center");
+            Obstacle::Circle(
+                Circle::new(
+                    Point2::new(
+                        center[0].as_float().expect("x"),
+                        center[1].as_float().expect("y"),
+                    ),
+                    c["radius"].as_float().expect("radius"),
+                )
+                .expect("disc"),
+            )
+        })
+        .collect();
+    World::new(a, obstacles)
+}
+
+/// The benchmark scenes.
+fn scenes() -> Vec<(&'static str, World)> {
+    vec![
+        ("seed", scene(include_str!("../../../scenes/seed.toml"))),
+        (
+            "seed-relative",
+            scene(include_str!("../../../scenes/seed-relative.toml")),
+        ),
+        ("clutter7", scene(include_str!("../../../scenes/clutter7.toml"))),
+    ]
+}
+
+/// A random world of discs: 1 to 12 links (past `FAST_LINKS` too), 1 to 32 discs, either
+/// convention, segments or capsules.
+fn random_world(rng: &mut ChaCha8Rng) -> World {
+    let dof = rng.random_range(1..=12);
+    let base = Point2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+    let links: Vec<f64> = (0..dof).map(|_| rng.random_range(0.05..0.5)).collect();
+    let reach: f64 = links.iter().sum();
+    let mut arm = PlanarArm::new(base, links).expect("arm");
+    if rng.random_bool(0.5) {
+        arm = arm.with_convention(AngleConvention::Absolute);
+    }
+    if rng.random_bool(0.3) {
+        arm = arm
+            .with_link_radius(rng.random_range(0.0..0.05))
+            .expect("radius");
+    }
+    let discs = (0..rng.random_range(1..=32))
+        .map(|_| {
+            let r = rng.random_range(0.3..1.2) * reach;
+            let a = rng.random_range(0.0..2.0 * PI);
+            let center = base + nalgebra::Vector2::new(a.cos(), a.sin()) * r;
+            Obstacle::Circle(Circle::new(center, rng.random_range(0.01..0.2)).expect("disc"))
+        })
+        .collect();
+    World::new(arm, discs)
+}
+
+/// `count` configurations of `checker`'s arm, row-major: about half uniform in `[−2π, 2π]`,
+/// the rest on the checker's own contact boundary (a bisection between a free and a colliding
+/// configuration down to 1e-15 of the segment, both sides kept, some nudged by ±1e-13 rad), a
+/// few with huge or non-finite angles.
+fn configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let dof = checker.world().arm().dof();
+    let mut out = Vec::with_capacity(count * dof);
+    let random = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+        (0..dof).map(|_| rng.random_range(-2.0 * PI..2.0 * PI)).collect()
+    };
+    let mut n = 0;
+    while n < count {
+        let roll = rng.random_range(0..100);
+        if roll < 2 {
+            let mut q = random(rng);
+            let k = rng.random_range(0..dof);
+            q[k] = [1.0e7, -3.0e9, f64::NAN, f64::INFINITY][rng.random_range(0..4)];
+            out.extend(q);
+            n += 1;
+            continue;
+        }
+        let a = random(rng);
+        if roll < 50 {
+            out.extend(a);
+            n += 1;
+            continue;
+        }
+        let b = random(rng);
+        let at = |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
+        let (ha, hb) = (checker.collides(&a), checker.collides(&b));
+        if ha == hb {
+            out.extend(a);
+            n += 1;
+            continue;
+        }
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        while hi - lo > 1e-15 {
+            let m = 0.5 * (lo + hi);
+            if checker.collides(&at(m)) == ha {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        for t in [lo, hi] {
+            let mut q = at(t);
+            if rng.random_bool(0.3) {
+                let k = rng.random_range(0..dof);
+                q[k] += if rng.random_bool(0.5) { 1e-13 } else { -1e-13 };
+            }
+            out.extend(q);
+            n += 1;
+        }
+    }
+    out.truncate(count * dof);
+    out
+}
+
+/// Whether `collides_batch` (and every lane width) gives `collides` on `qs`; the number of
+/// configurations compared, or a message naming the first disagreement.
+fn agree(checker: &dyn CollisionChecker, lanes: &dyn Fn(&[f64], &mut [bool], usize), qs: &[f64]) {
+    let dof = checker.world().arm().dof();
+    let n = qs.len() / dof;
+    let scalar: Vec<bool> = qs.chunks_exact(dof).map(|q| checker.collides(q)).collect();
+    let mut batch = vec![false; n];
+    checker.collides_batch(qs, &mut batch);
+    for w in [2, 4, 8] {
+        let mut by_w = vec![false; n];
+        lanes(qs, &mut by_w, w);
+        if let Some(i) = (0..n).find(|&i| by_w[i] != scalar[i]) {
+            panic!(
+                "{}: {w} lanes say {} for {:?}, collides says {}",
+                checker.name(),
+                by_w[i],
+                &qs[i * dof..(i + 1) * dof],
+                scalar[i]
+            );
+        }
+    }
+    if let Some(i) = (0..n).find(|&i| batch[i] != scalar[i]) {
+        panic!(
+            "{}: collides_batch says {} for {:?}, collides says {}",
+            checker.name(),
+            batch[i],
+            &qs[i * dof..(i + 1) * dof],
+            scalar[i]
+        );
+    }
+}
+
+/// Every batch back end of `world`: exact and the tree at depths 1, 2, 4 (the default), 5 and
+/// 7 (past the scan of leaves: the descent).
+fn check_world(world: &World, count: usize, rng: &mut ChaCha8Rng) -> usize {
+    let exact = Exact::new(world.clone());
+    assert!(exact.batches());
+    let qs = configs(&exact, count, rng);
+    agree(&exact, &|q, o, w| exact.collides_batch_lanes(q, o, w), &qs);
+    let mut compared = qs.len() / world.arm().dof();
+    for depth in [1, 2, 4, 5, 7] {
+        let tree = CircleTree::new(world.clone(), depth).expect("depth");
+        assert!(tree.batches());
+        let qs = configs(&tree, count, rng);
+        agree(&tree, &|q, o, w| tree.collides_batch_lanes(q, o, w), &qs);
+        compared += qs.len() / world.arm().dof();
+    }
+    compared
+}
+
+#[test]
+fn batch_verdicts_are_the_scalar_ones_on_the_benchmark_scenes() {
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    for (_, world) in scenes() {
+        check_world(&world, 4_000, &mut rng);
+    }
+}
+
+#[test]
+fn batch_verdicts_are_the_scalar_ones_in_random_worlds() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..60 {
+        let world = random_world(&mut rng);
+        check_world(&world, 300, &mut rng);
+    }
+}
+
+/// Near-contact configurations really are near contact: the exact clearance of the free side
+/// of a bisected pair is below 1e-9 m.
+#[test]
+fn near_contact_configurations_are_within_a_nanometre() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let world = scenes().remove(2).1;
+    let exact = Exact::new(world);
+    let qs = configs(&exact, 2_000, &mut rng);
+    let near = qs
+        .chunks_exact(7)
+        .filter(|q| q.iter().all(|x| x.is_finite()) && !exact.collides(q))
+        .filter(|q| exact.clearance(q) < 1e-9)
+        .count();
+    assert!(near > 200, "{near} of 2000 within 1e-9 m of contact");
+}
+
+/// Worlds without a batch path answer through the scalar fallback, the same verdicts.
+#[test]
+fn worlds_without_a_batch_path_fall_back() {
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.2, 0.15]).expect("arm");
+    let square = Polygon::new(vec![
+        Point2::new(0.7, 0.7),
+        Point2::new(0.9, 0.7),
+        Point2::new(0.9, 0.9),
+        Point2::new(0.7, 0.9),
+    ])
+    .expect("square");
+    let disc = Obstacle::Circle(Circle::new(Point2::new(0.2, 0.5), 0.1).expect("disc"));
+    let polygons = World::new(arm.clone(), vec![Obstacle::Polygon(square), disc.clone()]);
+    let selfish = World::new(arm.clone(), vec![disc.clone()]).with_self_collision(true);
+    let many = World::new(
+        arm,
+        (0..40)
+            .map(|i| {
+                let a = i as f64 * 0.157;
+                Obstacle::Circle(
+                    Circle::new(Point2::new(0.5 + 0.5 * a.cos(), 0.5 + 0.5 * a.sin()), 0.02)
+                        .expect("disc"),
+                )
+            })
+            .collect(),
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for world in [polygons, selfish, many] {
+        let checkers: Vec<Box<dyn CollisionChecker>> = vec![
+            Box::new(Exact::new(world.clone())),
+            Box::new(CircleTree::with_default_depth(world.clone())),
+            Box::new(Parry::new(world.clone())),
+        ];
+        for c in &checkers {
+            assert!(!c.batches(), "{}", c.name());
+            let qs = configs(c.as_ref(), 500, &mut rng);
+            agree(c.as_ref(), &|q, o, _| c.collides_batch(q, o), &qs);
+        }
+    }
+}
+
+/// The entry point's contract at the edges: a partial last group, fewer verdicts than
+/// configurations, a ragged tail of angles.
+#[test]
+fn batch_sizes_and_leftovers() {
+    let world = scenes().remove(0).1;
+    let exact = Exact::new(world);
+    let qs: Vec<f64> = (0..11).flat_map(|i| [i as f64 * 0.6, 1.0 - i as f64]).collect();
+    let want: Vec<bool> = qs.chunks_exact(2).map(|q| exact.collides(q)).collect();
+    assert!(want.iter().any(|&h| h) && want.iter().any(|&h| !h));
+    for n in 0..=11 {
+        let mut out = vec![false; n];
+        exact.collides_batch(&qs, &mut out);
+        assert_eq!(out, want[..n]);
+    }
+    // 5.5 configurations: the half is ignored; the extra verdict slots are left alone.
+    let mut out = vec![true; 8];
+    exact.collides_batch(&qs[..11], &mut out);
+    assert_eq!(out[..5], want[..5]);
+    assert!(out[5..].iter().all(|&v| v));
+}
+
+/// 10⁶ configurations per benchmark scene (half of them on the contact boundary) on every
+/// batch back end: `cargo test --release -p cspace-collide batch_million -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore = "10^6 configurations per scene and back end: run by hand"]
+fn batch_million_per_scene() {
+    let mut rng = ChaCha8Rng::seed_from_u64(1_000_000);
+    for (name, world) in scenes() {
+        let n = check_world(&world, 1_000_000, &mut rng);
+        println!("{name}: {n} configurations agree (exact and the tree at depths 1, 2, 4, 5, 7)");
+    }
+}
