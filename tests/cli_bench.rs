@@ -377,6 +377,14 @@ fn bench_collision_on_every_scene_writes_consistent_json_csv_and_figure() {
             assert_eq!(row[6].parse::<u64>().ok(), t["false_positives"].as_u64());
             assert_eq!(row[7].parse::<f64>().ok(), Some(rate));
             assert_eq!(row[8], "0");
+            // Small worlds of discs have a batch path: its figure sits beside the single
+            // check's, in the JSON and in the CSV's last column (null and empty without one).
+            let batch = t["batch_ns_per_check"].as_f64();
+            assert!(batch.is_none_or(|b| b > 0.0), "{name}");
+            assert_eq!(row[11].parse::<f64>().ok(), batch, "{name}");
+            if name == "seed" || name == "clutter7" {
+                assert!(batch.is_some(), "{name}: no batch figure");
+            }
         }
         for backend in ["exact", "parry"] {
             let row = rows
@@ -393,6 +401,16 @@ fn bench_collision_on_every_scene_writes_consistent_json_csv_and_figure() {
             );
         }
         assert_eq!(s["exact"]["collisions"], s["parry"]["collisions"], "{name}");
+        if name == "seed" || name == "clutter7" {
+            assert!(s["exact"]["batch_ns_per_check"].as_f64().expect("exact batch") > 0.0);
+        }
+        // Parry has no batch path: null, and an empty CSV cell.
+        assert!(s["parry"]["batch_ns_per_check"].is_null(), "{name}");
+        let parry_row = rows
+            .iter()
+            .find(|r| r[0] == name && r[1] == "parry")
+            .expect("csv row");
+        assert_eq!(parry_row[11], "", "{name}");
     }
     let png = image::open(dir.path().join("collision.png")).expect("png");
     assert!(png.width() >= 600 && png.height() >= 400);

@@ -208,20 +208,24 @@ fn run_collision(args: CollisionArgs) -> CliResult {
         }).collect::<Vec<_>>()
     });
     let mut csv = String::from(
-        "scene,backend,depth,samples,ns_per_check,collisions,false_positives,false_positive_rate,false_negatives,margin_m,worst_excess_m\n",
+        "scene,backend,depth,samples,ns_per_check,collisions,false_positives,false_positive_rate,false_negatives,margin_m,worst_excess_m,batch_ns_per_check\n",
     );
     for (name, b) in &results {
         for (backend, f) in [("exact", b.exact), ("parry", b.parry)] {
             let _ = writeln!(
                 csv,
-                "{name},{backend},,{},{},{},0,0,0,,",
-                b.samples, f.ns_per_check, f.collisions
+                "{name},{backend},,{},{},{},0,0,0,,,{}",
+                b.samples,
+                f.ns_per_check,
+                f.collisions,
+                f.batch_ns_per_check
+                    .map_or_else(String::new, |x| x.to_string())
             );
         }
         for t in &b.tree {
             let _ = writeln!(
                 csv,
-                "{name},tree,{},{},{},{},{},{},{},{},{}",
+                "{name},tree,{},{},{},{},{},{},{},{},{},{}",
                 t.depth,
                 b.samples,
                 t.ns_per_check,
@@ -230,7 +234,9 @@ fn run_collision(args: CollisionArgs) -> CliResult {
                 t.false_positive_rate,
                 t.false_negatives,
                 t.margin_m,
-                t.worst_excess_m.map_or_else(String::new, |x| x.to_string())
+                t.worst_excess_m.map_or_else(String::new, |x| x.to_string()),
+                t.batch_ns_per_check
+                    .map_or_else(String::new, |x| x.to_string())
             );
         }
     }
@@ -244,14 +250,18 @@ fn run_collision(args: CollisionArgs) -> CliResult {
     ];
     for (name, b) in &results {
         println!(
-            "scene `{name}`: {} configurations; exact {:.1} ns, parry {:.1} ns per check",
-            b.samples, b.exact.ns_per_check, b.parry.ns_per_check
+            "scene `{name}`: {} configurations; exact {:.1} ns (batched {}), parry {:.1} ns per check",
+            b.samples,
+            b.exact.ns_per_check,
+            batched(b.exact.batch_ns_per_check),
+            b.parry.ns_per_check
         );
         for t in &b.tree {
             println!(
-                "  tree depth {}: {:.1} ns, {:.2} % false positives (margin {:.2e} m), {} false negatives",
+                "  tree depth {}: {:.1} ns (batched {}), {:.2} % false positives (margin {:.2e} m), {} false negatives",
                 t.depth,
                 t.ns_per_check,
+                batched(t.batch_ns_per_check),
                 100.0 * t.false_positive_rate,
                 t.margin_m,
                 t.false_negatives
@@ -263,6 +273,11 @@ fn run_collision(args: CollisionArgs) -> CliResult {
         println!("  wrote {}", p.display());
     }
     guarantees(&results)
+}
+
+/// A batch figure as the summary prints it: `12.3 ns`, or `none` without a batch path.
+fn batched(ns: Option<f64>) -> String {
+    ns.map_or_else(|| "none".to_string(), |x| format!("{x:.1} ns"))
 }
 
 /// A failure (exit 1) naming the first scene whose guarantees did not hold (a tree false
@@ -603,11 +618,13 @@ mod tests {
     ) -> CollisionBench {
         let exact = BackendFigures {
             ns_per_check: 500.0,
+            batch_ns_per_check: Some(200.0),
             collisions: 40,
         };
         let tree = |depth: u32, fp: usize| TreeFigures {
             depth,
             ns_per_check: 300.0,
+            batch_ns_per_check: None,
             collisions: 40 + fp,
             false_positives: fp,
             false_positive_rate: fp as f64 / 60.0,

@@ -7,7 +7,9 @@
 //! does hits all of them alike; each (back end, chunk) keeps its best time, and a back end's
 //! figure is the sum of its chunks' best times per configuration. Rounds repeat until at least
 //! [`CollisionBenchRequest::min_rounds`] have run and [`CollisionBenchRequest::min_time`] has
-//! passed.
+//! passed. Back ends with a vectorized batch path ([`CollisionChecker::batches`]: exact and the
+//! tree in small worlds of discs; parry has none) are timed a second way in the same rounds,
+//! each chunk through [`CollisionChecker::collides_batch`] (`batch_ns_per_check`).
 //!
 //! Agreement is counted once per configuration: a **false positive** is a configuration the
 //! tree calls colliding and exact calls free; its rate is over the configurations exact calls
@@ -56,6 +58,10 @@ impl Default for CollisionBenchRequest {
 pub struct BackendFigures {
     /// Time of one `collides(q)`, nanoseconds (see the module docs).
     pub ns_per_check: f64,
+    /// Time per configuration of `collides_batch` over each chunk, nanoseconds, timed in the
+    /// same rounds; `None` for a back end without a vectorized batch path on this world.
+    #[serde(default)]
+    pub batch_ns_per_check: Option<f64>,
     /// Configurations it calls colliding.
     pub collisions: usize,
 }
@@ -67,6 +73,10 @@ pub struct TreeFigures {
     pub depth: u32,
     /// Time of one `collides(q)`, nanoseconds (see the module docs).
     pub ns_per_check: f64,
+    /// Time per configuration of `collides_batch`, nanoseconds, timed in the same rounds;
+    /// `None` without a vectorized batch path on this world.
+    #[serde(default)]
+    pub batch_ns_per_check: Option<f64>,
     /// Configurations it calls colliding.
     pub collisions: usize,
     /// Configurations it calls colliding that exact calls free.
@@ -126,16 +136,18 @@ fn tree_at(world: World, depth: u32) -> CircleTree {
 /// Configurations per timed chunk.
 const CHUNK: usize = 256;
 
-/// ns per check of every checker, interleaved: every round times each chunk of configurations
-/// with each checker (the order rotated), each (checker, chunk) keeps its best time, and a
-/// checker's figure is the sum of its chunks' best times over the configurations. A
-/// preemption spoils one chunk of one round, not a whole pass.
+/// ns per check of every (checker, batched) entry, interleaved: every round times each chunk
+/// of configurations with each entry (the order rotated), one configuration at a time by
+/// `collides` or, batched, the whole chunk by `collides_batch`; each (entry, chunk) keeps its
+/// best time, and an entry's figure is the sum of its chunks' best times over the
+/// configurations. A preemption spoils one chunk of one round, not a whole pass.
 fn time_interleaved(
-    checkers: &[&dyn CollisionChecker],
+    checkers: &[(&dyn CollisionChecker, bool)],
     configs: &[f64],
     dof: usize,
     request: &CollisionBenchRequest,
 ) -> (Vec<f64>, usize) {
+    let mut verdicts = vec![false; CHUNK];
     let n = (configs.len() / dof).max(1);
     let chunks: Vec<&[f64]> = configs.chunks(CHUNK * dof).collect();
     let mut best = vec![vec![Duration::MAX; chunks.len()]; checkers.len()];
@@ -147,11 +159,17 @@ fn time_interleaved(
         for (j, chunk) in chunks.iter().enumerate() {
             for k in 0..checkers.len() {
                 let i = (k + rounds + j) % checkers.len();
-                let c = checkers[i];
+                let (c, batched) = checkers[i];
                 let t = Instant::now();
                 let mut hits = 0usize;
-                for q in chunk.chunks_exact(dof) {
-                    hits += usize::from(c.collides(black_box(q)));
+                if batched {
+                    let out = &mut verdicts[..chunk.len() / dof];
+                    c.collides_batch(black_box(chunk), out);
+                    hits = out.iter().filter(|&&h| h).count();
+                } else {
+                    for q in chunk.chunks_exact(dof) {
+                        hits += usize::from(c.collides(black_box(q)));
+                    }
                 }
                 black_box(hits);
                 best[i][j] = best[i][j].min(t.elapsed());
@@ -221,9 +239,23 @@ pub fn bench_collision(world: &World, request: &CollisionBenchRequest) -> Collis
     let free = e.iter().filter(|c| !**c).count();
     let max_link = arm.links().iter().copied().fold(0.0, f64::max);
 
-    let mut checkers: Vec<&dyn CollisionChecker> = vec![&exact, &parry];
-    checkers.extend(trees.iter().map(|t| t as &dyn CollisionChecker));
-    let (ns, rounds) = time_interleaved(&checkers, &configs, dof, request);
+    let mut singles: Vec<&dyn CollisionChecker> = vec![&exact, &parry];
+    singles.extend(trees.iter().map(|t| t as &dyn CollisionChecker));
+    // Every checker one at a time, then the batch path of those that have one.
+    let mut entries: Vec<(&dyn CollisionChecker, bool)> =
+        singles.iter().map(|&c| (c, false)).collect();
+    let batched: Vec<Option<usize>> = singles
+        .iter()
+        .map(|&c| {
+            c.batches().then(|| {
+                entries.push((c, true));
+                entries.len() - 1
+            })
+        })
+        .collect();
+    let (timed, rounds) = time_interleaved(&entries, &configs, dof, request);
+    let ns = &timed[..singles.len()];
+    let batch_ns: Vec<Option<f64>> = batched.iter().map(|b| b.map(|i| timed[i])).collect();
 
     let tree = trees
         .iter()
@@ -270,6 +302,7 @@ pub fn bench_collision(world: &World, request: &CollisionBenchRequest) -> Collis
             TreeFigures {
                 depth,
                 ns_per_check: ns[2 + k],
+                batch_ns_per_check: batch_ns[2 + k],
                 collisions,
                 false_positives,
                 false_positive_rate: if free == 0 {
@@ -290,10 +323,12 @@ pub fn bench_collision(world: &World, request: &CollisionBenchRequest) -> Collis
         rounds,
         exact: BackendFigures {
             ns_per_check: ns[0],
+            batch_ns_per_check: batch_ns[0],
             collisions: e.iter().filter(|c| **c).count(),
         },
         parry: BackendFigures {
             ns_per_check: ns[1],
+            batch_ns_per_check: batch_ns[1],
             collisions: p.iter().filter(|c| **c).count(),
         },
         tree,

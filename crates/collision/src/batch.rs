@@ -22,8 +22,7 @@
 //! # Lane and float width
 //! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
 //! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
-//! measurement (`cargo bench -p cspace-bench --bench batch`, `f64x2`, `f64x4`, `f64x8` on the
-//! seed and clutter7 scenes): see [`LANES`].
+//! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
 
 use crate::small::{PivotPair, ROUND};
 use cspace_arm::{AngleConvention, PlanarArm};
@@ -34,14 +33,17 @@ use wide::{f64x2, f64x4, f64x8};
 /// The most links a lane group places (arms with more go one configuration at a time).
 pub(crate) const MAX_LINKS: usize = 16;
 
-/// Configurations per lane group: four, one `f64x4` (two SSE2 registers on the baseline
-/// x86-64 target, one AVX register where enabled). Measured on the seed and clutter7 scenes
-/// (see the module docs): four lanes beat two (more independent work per step hides the
-/// latency of the division and the sine kernel), eight did not beat four.
-pub const LANES: usize = 4;
+/// Configurations per lane group: eight, one `f64x8` (four SSE2 registers on the baseline
+/// x86-64 target, two AVX ones where enabled). Measured (`cargo run --release -p cspace-bench
+/// --example batch_lanes`, a loaded 2-core machine, ns per configuration of exact, single /
+/// 2 / 4 / 8 lanes): seed 39.8 / 32.8 / 26.9 / 23.4, clutter7 363 / 134 / 123 / 116; the tree
+/// at depth 4: seed 46.5 / 33.1 / 27.8 / 24.2, clutter7 547 / 317 / 314 / 324. More lanes give
+/// more independent work per step (hiding the latency of the division and of the sine
+/// kernel); eight is best or level everywhere.
+pub const LANES: usize = 8;
 
 /// The vector type of a lane group of [`LANES`] configurations.
-pub(crate) type Lane = f64x4;
+pub(crate) type Lane = f64x8;
 
 /// What the batch kernels need of a vector of `f64`: element-wise IEEE arithmetic and
 /// comparisons giving all-ones / all-zeros lane masks.
@@ -149,18 +151,92 @@ lanes!(f64x2, 2);
 lanes!(f64x4, 4);
 lanes!(f64x8, 8);
 
-/// A disc as the kernels test it: centre and squared reach (what the reach holds depends on the
-/// back end).
-pub(crate) trait ReachDisc {
-    /// Centre and squared reach.
-    fn reach(&self) -> (Point2<f64>, f64);
+/// A disc as a link of a lane group tests it: centre, squared reach, and the squared radius of
+/// the circle about the link's midpoint beyond which the link cannot touch it (half the link's
+/// length plus the reach, plus a margin far above rounding).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LinkDisc {
+    pub(crate) center: Point2<f64>,
+    pub(crate) reach2: f64,
+    pub(crate) cull2: f64,
 }
 
-impl ReachDisc for (Point2<f64>, f64) {
-    #[inline(always)]
-    fn reach(&self) -> (Point2<f64>, f64) {
-        *self
+/// Per link, the discs it can reach from the base (the others lie beyond the sum of the lengths
+/// up to it, plus a margin), each with its midpoint cull: the tables of the batch kernels.
+/// `discs` are (centre, reach) with reach the distance at which the link touches (disc radius
+/// plus link radius, plus a tree's margin for the tree); `grow` is added to each link's reach
+/// (the tree's margin: its leaves bulge past the segment by that much).
+pub(crate) fn link_tables(
+    arm: &PlanarArm,
+    discs: &[(Point2<f64>, f64)],
+    grow: impl Fn(f64) -> f64,
+) -> Box<[Box<[LinkDisc]>]> {
+    let base = arm.base();
+    let scale = discs
+        .iter()
+        .flat_map(|(c, r)| [c.x.abs(), c.y.abs(), *r])
+        .chain([1.0, base.x.abs(), base.y.abs(), arm.reach()])
+        .fold(0.0, f64::max);
+    // Rounding moves the computed points by ~1e-16 of the scale; a nanometre of the scale is
+    // far beyond it, and far below any verdict that matters.
+    let eps = 1e-9 * scale;
+    let mut reach = 0.0;
+    arm.links()
+        .iter()
+        .map(|&length| {
+            reach += length;
+            let half = 0.5 * length + grow(length);
+            discs
+                .iter()
+                .filter(|(c, r)| (c - base).norm() - r <= reach + grow(length) + eps)
+                .map(|&(center, r)| {
+                    let cull = half + r + eps;
+                    LinkDisc {
+                        center,
+                        reach2: r * r,
+                        cull2: cull * cull,
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Which lanes' link `[a, b]` comes within reach of some disc of `discs` (its link table): the
+/// discs no lane's midpoint circle meets are skipped, the others tested by the closed form
+/// (the operations of `small::exact_link` per lane: projection clamped as [`f64::clamp`] clamps, squared distance). Length-zero lanes are reported in the second mask.
+#[inline(always)]
+pub(crate) fn exact_link_culled<L: Lanes>(
+    ax: L,
+    ay: L,
+    bx: L,
+    by: L,
+    discs: &[LinkDisc],
+) -> (u32, u32) {
+    let (abx, aby) = (bx - ax, by - ay);
+    let len2 = abx * abx + aby * aby;
+    let zero = L::splat(0.0);
+    let one = L::splat(1.0);
+    let half = L::splat(0.5);
+    let (mx, my) = (ax + abx * half, ay + aby * half);
+    let degenerate = len2.eq(zero);
+    let len2 = degenerate.select(one, len2);
+    let mut hit = zero.lt(zero);
+    for d in discs {
+        let (px, py) = (L::splat(d.center.x), L::splat(d.center.y));
+        let (dx, dy) = (mx - px, my - py);
+        if (dx * dx + dy * dy).le(L::splat(d.cull2)).bits() == 0 {
+            continue;
+        }
+        let t = ((px - ax) * abx + (py - ay) * aby) / len2;
+        let t = t.lt(zero).select(zero, t);
+        let t = t.gt(one).select(one, t);
+        let cx = (ax + abx * t) - px;
+        let cy = (ay + aby * t) - py;
+        hit = hit | (cx * cx + cy * cy).le(L::splat(d.reach2));
     }
+    let degenerate = degenerate.bits();
+    (hit.bits() & !degenerate, degenerate)
 }
 
 /// The mask of all `N` lanes.
@@ -170,19 +246,19 @@ pub(crate) fn all_lanes<L: Lanes>() -> u32 {
 }
 
 /// The joints of a lane group: `xs[k], ys[k]` the far end of link `k` of every configuration
-/// (the base is link 0's start). `group` holds `L::N` configurations of `dof` angles one after
-/// the other. The same operations as [`PlanarArm::joint_points_into`] and
-/// [`PlanarArm::link_poses`] per lane: directions accumulated from `0.0` (relative angles),
-/// the sine kernel, then `point + (cos, sin) · length`.
+/// (the base is link 0's start), for `k < dof` (the rest left alone). `group` holds `L::N`
+/// configurations of `dof` angles one after the other. The same operations as
+/// [`PlanarArm::joint_points_into`] and [`PlanarArm::link_poses`] per lane: directions
+/// accumulated from `0.0` (relative angles), the sine kernel, then `point + (cos, sin) · length`.
 #[inline(always)]
 pub(crate) fn place<L: Lanes>(
     arm: &PlanarArm,
     group: &[f64],
     dof: usize,
-) -> ([L; MAX_LINKS], [L; MAX_LINKS]) {
+    xs: &mut [L; MAX_LINKS],
+    ys: &mut [L; MAX_LINKS],
+) {
     let base = arm.base();
-    let mut xs = [L::splat(base.x); MAX_LINKS];
-    let mut ys = [L::splat(base.y); MAX_LINKS];
     let relative = arm.convention() == AngleConvention::Relative;
     let mut direction = L::splat(0.0);
     let (mut px, mut py) = (L::splat(base.x), L::splat(base.y));
@@ -196,7 +272,22 @@ pub(crate) fn place<L: Lanes>(
         xs[k] = px;
         ys[k] = py;
     }
-    (xs, ys)
+}
+
+/// Scratch for [`place`]: the joints of one lane group.
+pub(crate) struct Joints<L> {
+    pub(crate) xs: [L; MAX_LINKS],
+    pub(crate) ys: [L; MAX_LINKS],
+}
+
+impl<L: Lanes> Joints<L> {
+    /// Zeroed scratch.
+    pub(crate) fn new() -> Self {
+        Self {
+            xs: [L::splat(0.0); MAX_LINKS],
+            ys: [L::splat(0.0); MAX_LINKS],
+        }
+    }
 }
 
 /// Link 0 against the pivot thresholds of `small.rs` (`v` the link vector of every lane):
@@ -214,42 +305,6 @@ pub(crate) fn pivot_bits<L: Lanes>(vx: L, vy: L, pivots: &[PivotPair]) -> (u32, 
         }
     }
     (hit, between)
-}
-
-/// Which lanes' segment `[a, b]` comes within reach of some disc (`discs` as centre and
-/// squared reach): the closed form of [`crate::link_hits`] (projection clamped to the segment,
-/// squared distance), the operations of `small::exact_link` per lane. Lanes whose segment has
-/// length zero are left out (their bit is clear) and reported in the second mask: the scalar
-/// path takes another branch for them.
-#[inline(always)]
-pub(crate) fn exact_link_bits<L: Lanes>(
-    ax: L,
-    ay: L,
-    bx: L,
-    by: L,
-    discs: &[impl ReachDisc],
-) -> (u32, u32) {
-    let (abx, aby) = (bx - ax, by - ay);
-    let len2 = abx * abx + aby * aby;
-    let zero = L::splat(0.0);
-    let one = L::splat(1.0);
-    let degenerate = len2.eq(zero);
-    // A length-zero lane divides by one instead (its verdict is the scalar path's).
-    let len2 = degenerate.select(one, len2);
-    let mut hit = zero.lt(zero);
-    for d in discs {
-        let (c, s2) = d.reach();
-        let (px, py) = (L::splat(c.x), L::splat(c.y));
-        let t = ((px - ax) * abx + (py - ay) * aby) / len2;
-        // `f64::clamp(0, 1)`: below 0 → 0, then above 1 → 1.
-        let t = t.lt(zero).select(zero, t);
-        let t = t.gt(one).select(one, t);
-        let cx = (ax + abx * t) - px;
-        let cy = (ay + aby * t) - py;
-        hit = hit | (cx * cx + cy * cy).le(L::splat(s2));
-    }
-    let degenerate = degenerate.bits();
-    (hit.bits() & !degenerate, degenerate)
 }
 
 /// Which lanes' tree on the segment from `a` along `v` has a leaf (internal level `leaf`)
@@ -303,9 +358,9 @@ pub(crate) fn run<L: Lanes>(
     dof: usize,
     out: &mut [bool],
     single: impl Fn(&[f64]) -> bool,
-    group: impl Fn(&[f64]) -> u32,
+    mut group: impl FnMut(&[f64]) -> u32,
 ) {
-    let group = |g: &[f64]| {
+    let mut group = |g: &[f64]| {
         if g.iter().all(|x| x.is_finite()) {
             group(g)
         } else {

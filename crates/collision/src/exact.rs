@@ -62,6 +62,9 @@ pub struct Exact {
     /// without the small worlds' flat list: the obstacles link 0 can touch, by its direction
     /// (it turns about the fixed base; see [`PivotTable`]).
     pivot: Option<PivotTable>,
+    /// The batch kernels' per-link disc tables (see `batch.rs`), for worlds with a batch
+    /// path; empty otherwise.
+    link_discs: Box<[Box<[batch::LinkDisc]>]>,
 }
 
 /// A small world of discs for [`Exact::collides`]: link 0's thresholds and every disc in pairs.
@@ -107,13 +110,6 @@ impl Small {
 struct FlatDisc {
     center: Point2<f64>,
     reach2: f64,
-}
-
-impl batch::ReachDisc for FlatDisc {
-    #[inline(always)]
-    fn reach(&self) -> (Point2<f64>, f64) {
-        (self.center, self.reach2)
-    }
 }
 
 /// Whether the link `[a, b]` is within reach of any of `discs`: the same closed form as
@@ -170,6 +166,21 @@ impl Exact {
         let small = flat_discs
             .as_ref()
             .map(|discs| Small::new(&world, discs, radius));
+        let link_discs = match &flat_discs {
+            Some(discs) if world.arm().dof() <= batch::MAX_LINKS => {
+                let reaches: Vec<_> = world
+                    .obstacles()
+                    .iter()
+                    .filter_map(|o| match o {
+                        Obstacle::Circle(c) => Some((c.center, c.radius + radius)),
+                        Obstacle::Polygon(_) | Obstacle::Points(_) => None,
+                    })
+                    .collect();
+                debug_assert_eq!(reaches.len(), discs.len());
+                batch::link_tables(world.arm(), &reaches, |_| 0.0)
+            }
+            _ => Box::default(),
+        };
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
             world
                 .broad_phase()
@@ -180,6 +191,7 @@ impl Exact {
             polygons,
             radius,
             flat_discs,
+            link_discs,
             small,
             pivot,
         }
@@ -362,12 +374,15 @@ impl Exact {
         dof: usize,
         small: &Small,
         discs: &[FlatDisc],
+        joints: &mut batch::Joints<L>,
     ) -> u32 {
         let arm = self.world.arm();
         let all = batch::all_lanes::<L>();
-        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
+        let (xs, ys) = (&joints.xs, &joints.ys);
         let base = arm.base();
         let (bx, by) = (L::splat(base.x), L::splat(base.y));
+        let tables = &self.link_discs;
         let mut hit = if dof <= crate::FAST_LINKS {
             // Link 0 by its pivot thresholds; the lanes in the band by the closed form.
             let (hit, between) = batch::pivot_bits(xs[0] - bx, ys[0] - by, &small.first);
@@ -380,13 +395,13 @@ impl Exact {
             });
             hit
         } else {
-            self.batch_link(bx, by, xs[0], ys[0], discs)
+            self.batch_link(bx, by, xs[0], ys[0], &tables[0], discs)
         };
         for k in 1..dof {
             if hit == all {
                 break;
             }
-            hit |= self.batch_link(xs[k - 1], ys[k - 1], xs[k], ys[k], discs);
+            hit |= self.batch_link(xs[k - 1], ys[k - 1], xs[k], ys[k], &tables[k], discs);
         }
         hit
     }
@@ -399,9 +414,10 @@ impl Exact {
         ay: L,
         bx: L,
         by: L,
+        table: &[batch::LinkDisc],
         discs: &[FlatDisc],
     ) -> u32 {
-        let (mut hit, degenerate) = batch::exact_link_bits(ax, ay, bx, by, discs);
+        let (mut hit, degenerate) = batch::exact_link_culled(ax, ay, bx, by, table);
         batch::for_each_bit(degenerate, |lane| {
             let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
             if any_disc_hit(a, b, discs) {
@@ -417,8 +433,9 @@ impl Exact {
         let dof = self.world.arm().dof();
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some(small)) if self.batches() => {
+                let mut joints = batch::Joints::<L>::new();
                 batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_group::<L>(group, dof, small, discs)
+                    self.batch_group::<L>(group, dof, small, discs, &mut joints)
                 });
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
@@ -426,13 +443,13 @@ impl Exact {
     }
 
     /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
-    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES)): for measuring the
+    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES), eight): for measuring the
     /// lane width (`cargo bench -p cspace-bench --bench batch`).
     #[doc(hidden)]
     pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
         match lanes {
             2 => self.collides_batch_with::<wide::f64x2>(configs, out),
-            8 => self.collides_batch_with::<wide::f64x8>(configs, out),
+            4 => self.collides_batch_with::<wide::f64x4>(configs, out),
             _ => self.collides_batch_with::<batch::Lane>(configs, out),
         }
     }

@@ -704,10 +704,12 @@ impl CircleTree {
         first: &[small::PivotPair],
         pairs: &[small::Pair],
         discs: &[FlatDisc],
+        joints: &mut batch::Joints<L>,
     ) -> u32 {
         let arm = self.world.arm();
         let all = batch::all_lanes::<L>();
-        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
+        let (xs, ys) = (&joints.xs, &joints.ys);
         let base = arm.base();
         let (bx, by) = (L::splat(base.x), L::splat(base.y));
         let mut hit = batch::pivot_bits(xs[0] - bx, ys[0] - by, first).0;
@@ -734,10 +736,17 @@ impl CircleTree {
     /// (the root pass of every link against every disc in lanes, then, for the lanes whose root
     /// touches a disc without certainty, that disc's leaves by the scalar code).
     #[inline(always)]
-    fn batch_flat<L: batch::Lanes>(&self, group: &[f64], dof: usize, discs: &[FlatDisc]) -> u32 {
+    fn batch_flat<L: batch::Lanes>(
+        &self,
+        group: &[f64],
+        dof: usize,
+        discs: &[FlatDisc],
+        joints: &mut batch::Joints<L>,
+    ) -> u32 {
         let arm = self.world.arm();
         let all = batch::all_lanes::<L>();
-        let (xs, ys) = batch::place::<L>(arm, group, dof);
+        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
+        let (xs, ys) = (&joints.xs, &joints.ys);
         let base = arm.base();
         let mut hit = 0u32;
         let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
@@ -790,13 +799,15 @@ impl CircleTree {
         let dof = self.world.arm().dof();
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some((first, pairs))) if self.batches() && matches!(dof, 2 | 3) => {
+                let mut joints = batch::Joints::<L>::new();
                 batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_small::<L>(group, dof, first, pairs, discs)
+                    self.batch_small::<L>(group, dof, first, pairs, discs, &mut joints)
                 });
             }
             (Some(discs), _) if self.batches() => {
+                let mut joints = batch::Joints::<L>::new();
                 batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_flat::<L>(group, dof, discs)
+                    self.batch_flat::<L>(group, dof, discs, &mut joints)
                 });
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
@@ -804,13 +815,13 @@ impl CircleTree {
     }
 
     /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
-    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES)), for measuring the
+    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES), eight), for measuring the
     /// lane width.
     #[doc(hidden)]
     pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
         match lanes {
             2 => self.collides_batch_with::<wide::f64x2>(configs, out),
-            8 => self.collides_batch_with::<wide::f64x8>(configs, out),
+            4 => self.collides_batch_with::<wide::f64x4>(configs, out),
             _ => self.collides_batch_with::<batch::Lane>(configs, out),
         }
     }

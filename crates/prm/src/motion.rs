@@ -220,6 +220,9 @@ pub struct MotionValidator<'a> {
     /// Certified steps assume every other link moves too (a user's validity, whose clearance
     /// bounds may count any link).
     all_links_move: bool,
+    /// Whether discrete edges go as rakes through the checker's vectorized
+    /// [`CollisionChecker::collides_batch`] ([`CollisionChecker::batches`]).
+    rake: bool,
     checks: u64,
     probe_limit: usize,
     termination: Termination,
@@ -235,6 +238,11 @@ pub struct MotionValidator<'a> {
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
     gaps: VecDeque<(f64, f64)>,
+    /// A rake's configurations (row-major) and verdicts.
+    rake_q: Vec<f64>,
+    rake_out: Vec<bool>,
+    /// The order of a rake's rounds within its blocks, for the block size it was made for.
+    rake_order: (u32, Vec<u32>),
 }
 
 impl<'a> MotionValidator<'a> {
@@ -300,6 +308,7 @@ impl<'a> MotionValidator<'a> {
             space: arm.joint_space(),
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
+            rake: matches!(planning.source, Source::Checker(c) if c.batches()),
             arm,
             mode,
             checks: 0,
@@ -316,6 +325,9 @@ impl<'a> MotionValidator<'a> {
             ints: VecDeque::new(),
             order: Vec::new(),
             gaps: VecDeque::new(),
+            rake_q: Vec::with_capacity(RAKE * dim),
+            rake_out: Vec::with_capacity(RAKE),
+            rake_order: (0, Vec::new()),
         })
     }
 
@@ -481,6 +493,11 @@ impl<'a> MotionValidator<'a> {
             return false;
         }
         let n = n as u32;
+        if self.rake
+            && let Source::Checker(checker) = self.source
+        {
+            return self.rake(checker, a, n);
+        }
         // The interior points in bisection order: the middle, then the middles of the halves,
         // breadth first.
         let mut order = std::mem::take(&mut self.order);
@@ -536,6 +553,54 @@ impl<'a> MotionValidator<'a> {
         ok
     }
 
+    /// A discrete edge of `n` steps as a rake (VAMP's): its interior points `1..n` split into
+    /// [`RAKE`] blocks of (nearly) equal length, one lane per block; round after round every
+    /// lane takes the next point of its block (in bisection order within the block, so the
+    /// first rounds spread over it), and the points of a round are checked together by the
+    /// checker's [`CollisionChecker::collides_batch`]. The first round whose batch has a
+    /// collision ends the edge: a collision anywhere is found within a few rounds, and every
+    /// configuration of the rounds run counts as a check. The points and their verdicts are
+    /// those of one configuration at a time; only the order in which they are looked at
+    /// differs, so the edge's verdict is the same.
+    fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], n: u32) -> bool {
+        let inner = n - 1;
+        let lanes = (RAKE as u32).min(inner);
+        let block = inner.div_ceil(lanes);
+        if self.rake_order.0 != block {
+            self.rake_order = (block, bisection_order(block));
+        }
+        let inv = 1.0 / n as f64;
+        let dim = self.dim;
+        let mut qs = std::mem::take(&mut self.rake_q);
+        let mut out = std::mem::take(&mut self.rake_out);
+        let mut ok = true;
+        for &offset in &self.rake_order.1 {
+            qs.clear();
+            for lane in 0..lanes {
+                // Lane `lane` owns the points `start..end` (interior points count from 1).
+                let start = 1 + (lane as u64 * inner as u64 / lanes as u64) as u32;
+                let end = 1 + ((lane as u64 + 1) * inner as u64 / lanes as u64) as u32;
+                let k = start + offset;
+                if k < end {
+                    let t = k as f64 * inv;
+                    qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
+                }
+            }
+            let count = qs.len() / dim.max(1);
+            out.clear();
+            out.resize(count, false);
+            checker.collides_batch(&qs, &mut out);
+            self.checks += count as u64;
+            if out.iter().any(|&hit| hit) {
+                ok = false;
+                break;
+            }
+        }
+        self.rake_q = qs;
+        self.rake_out = out;
+        ok
+    }
+
     /// The certified half-width (in `t`) around a configuration with clearances `c`.
     #[inline]
     fn radius(&self, c: &[f64]) -> f64 {
@@ -586,14 +651,33 @@ impl<'a> MotionValidator<'a> {
         // invalid edges for the price of a boolean test each, where conservative advancement
         // would converge on the contact with ever shorter steps. Only a real collision is
         // refused here; an edge that passes is still certified below.
-        for t in SCREEN {
-            let m = lo + t * (hi - lo);
-            for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
-                *q = x + m * d;
+        if self.rake
+            && let Source::Checker(checker) = self.source
+        {
+            // The three screens in one batch (the same configurations and verdicts).
+            let mut qs = std::mem::take(&mut self.rake_q);
+            qs.clear();
+            for t in SCREEN {
+                let m = lo + t * (hi - lo);
+                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + m * d));
             }
-            self.checks += 1;
-            if self.collides(&self.q) {
+            let mut out = [false; SCREEN.len()];
+            checker.collides_batch(&qs, &mut out);
+            self.rake_q = qs;
+            self.checks += SCREEN.len() as u64;
+            if out.iter().any(|&hit| hit) {
                 return false;
+            }
+        } else {
+            for t in SCREEN {
+                let m = lo + t * (hi - lo);
+                for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
+                    *q = x + m * d;
+                }
+                self.checks += 1;
+                if self.collides(&self.q) {
+                    return false;
+                }
             }
         }
         self.gaps.clear();
@@ -725,6 +809,27 @@ impl<'a> MotionValidator<'a> {
         self.clear = clear;
         ok
     }
+}
+
+/// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
+/// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
+const RAKE: usize = cspace_collision::LANES;
+
+/// `0..len` in bisection order: the middle first, then the middles of the halves, breadth
+/// first (every number once).
+fn bisection_order(len: u32) -> Vec<u32> {
+    let mut order = Vec::with_capacity(len as usize);
+    let mut ints = VecDeque::from([(0u32, len)]);
+    while let Some((lo, hi)) = ints.pop_front() {
+        if lo >= hi {
+            continue;
+        }
+        let mid = lo + (hi - lo) / 2;
+        order.push(mid);
+        ints.push_back((lo, mid));
+        ints.push_back((mid + 1, hi));
+    }
+    order
 }
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.

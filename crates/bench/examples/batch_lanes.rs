@@ -1,0 +1,108 @@
+//! The lane width of the batch path measured: ns per configuration of exact and the tree
+//! (depth 4) on the seed and clutter7 scenes, one configuration at a time and in lane groups of
+//! 2, 4 and 8 (`f64x2`, `f64x4`, `f64x8`), timed interleaved (best of the rounds per chunk):
+//! `cargo run --release -p cspace-bench --example batch_lanes [SAMPLES] [ROUNDS]`.
+
+use cspace_arm::{AngleConvention, PlanarArm};
+use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// A scene file of `scenes/` (arm and discs) as a world.
+fn scene(text: &str) -> Result<World, Box<dyn std::error::Error>> {
+    let v: toml::Table = text.parse()?;
+    let f = |x: &toml::Value| x.as_float().ok_or("not a number");
+    let arm = &v["arm"];
+    let base = arm["base"].as_array().ok_or("base")?;
+    let links = arm["links"].as_array().ok_or("links")?;
+    let mut a = PlanarArm::new(
+        Point2::new(f(&base[0])?, f(&base[1])?),
+        links.iter().map(f).collect::<Result<_, _>>()?,
+    )?;
+    if arm.get("angles").and_then(|s| s.as_str()) == Some("absolute") {
+        a = a.with_convention(AngleConvention::Absolute);
+    }
+    let mut obstacles = Vec::new();
+    for o in v["obstacles"].as_array().ok_or("obstacles")? {
+        let c = &o["circle"];
+        let center = c["center"].as_array().ok_or("center")?;
+        obstacles.push(Obstacle::Circle(Circle::new(
+            Point2::new(f(&center[0])?, f(&center[1])?),
+            f(&c["radius"])?,
+        )?));
+    }
+    Ok(World::new(a, obstacles))
+}
+
+/// One way of checking a chunk: its verdicts into `out`.
+type Way<'a> = Box<dyn Fn(&[f64], &mut [bool]) + 'a>;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let samples: usize = args.next().map_or(Ok(20_000), |s| s.parse())?;
+    let rounds: usize = args.next().map_or(Ok(20), |s| s.parse())?;
+    for (name, text) in [
+        ("seed", include_str!("../../../scenes/seed.toml")),
+        ("clutter7", include_str!("../../../scenes/clutter7.toml")),
+    ] {
+        let world = scene(text)?;
+        let dof = world.arm().dof();
+        let space = world.arm().joint_space();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut configs = vec![0.0; samples * dof];
+        for q in configs.chunks_exact_mut(dof) {
+            space.sample_into(&mut rng, q);
+        }
+        let exact = Exact::new(world.clone());
+        let tree = CircleTree::with_default_depth(world);
+        let mut ways: Vec<(String, Way)> = Vec::new();
+        for (label, k) in [
+            ("exact single", &exact as &dyn CollisionChecker),
+            ("tree single", &tree),
+        ] {
+            ways.push((
+                label.into(),
+                Box::new(move |q: &[f64], o: &mut [bool]| {
+                    for (v, q) in o.iter_mut().zip(q.chunks_exact(dof)) {
+                        *v = k.collides(q);
+                    }
+                }),
+            ));
+        }
+        for lanes in [2, 4, 8] {
+            let (e, t) = (&exact, &tree);
+            ways.push((
+                format!("exact x{lanes}"),
+                Box::new(move |q, o| e.collides_batch_lanes(q, o, lanes)),
+            ));
+            ways.push((
+                format!("tree x{lanes}"),
+                Box::new(move |q, o| t.collides_batch_lanes(q, o, lanes)),
+            ));
+        }
+        let chunk = 256;
+        let chunks: Vec<&[f64]> = configs.chunks(chunk * dof).collect();
+        let mut best = vec![vec![Duration::MAX; chunks.len()]; ways.len()];
+        let mut out = vec![false; chunk];
+        for round in 0..rounds {
+            for (j, c) in chunks.iter().enumerate() {
+                for k in 0..ways.len() {
+                    let i = (k + round + j) % ways.len();
+                    let o = &mut out[..c.len() / dof];
+                    let t = Instant::now();
+                    (ways[i].1)(black_box(c), o);
+                    black_box(&o);
+                    best[i][j] = best[i][j].min(t.elapsed());
+                }
+            }
+        }
+        for (i, (label, _)) in ways.iter().enumerate() {
+            let ns = best[i].iter().map(|d| d.as_nanos() as f64).sum::<f64>() / samples as f64;
+            println!("{name} {label}: {ns:.1} ns per configuration");
+        }
+    }
+    Ok(())
+}
