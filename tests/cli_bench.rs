@@ -402,7 +402,12 @@ fn bench_collision_on_every_scene_writes_consistent_json_csv_and_figure() {
         }
         assert_eq!(s["exact"]["collisions"], s["parry"]["collisions"], "{name}");
         if name == "seed" || name == "clutter7" {
-            assert!(s["exact"]["batch_ns_per_check"].as_f64().expect("exact batch") > 0.0);
+            assert!(
+                s["exact"]["batch_ns_per_check"]
+                    .as_f64()
+                    .expect("exact batch")
+                    > 0.0
+            );
         }
         // Parry has no batch path: null, and an empty CSV cell.
         assert!(s["parry"]["batch_ns_per_check"].is_null(), "{name}");

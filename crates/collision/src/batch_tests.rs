@@ -60,7 +60,10 @@ fn scenes() -> Vec<(&'static str, World)> {
             "seed-relative",
             scene(include_str!("../../../scenes/seed-relative.toml")),
         ),
-        ("clutter7", scene(include_str!("../../../scenes/clutter7.toml"))),
+        (
+            "clutter7",
+            scene(include_str!("../../../scenes/clutter7.toml")),
+        ),
     ]
 }
 
@@ -99,7 +102,9 @@ fn configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -
     let dof = checker.world().arm().dof();
     let mut out = Vec::with_capacity(count * dof);
     let random = |rng: &mut ChaCha8Rng| -> Vec<f64> {
-        (0..dof).map(|_| rng.random_range(-2.0 * PI..2.0 * PI)).collect()
+        (0..dof)
+            .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
+            .collect()
     };
     let mut n = 0;
     while n < count {
@@ -149,9 +154,12 @@ fn configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -
     out
 }
 
-/// Whether `collides_batch` (and every lane width) gives `collides` on `qs`; the number of
-/// configurations compared, or a message naming the first disagreement.
-fn agree(checker: &dyn CollisionChecker, lanes: &dyn Fn(&[f64], &mut [bool], usize), qs: &[f64]) {
+/// A back end's batch path at a given lane width: configurations, verdicts, lanes.
+type ByLanes<'a> = &'a dyn Fn(&[f64], &mut [bool], usize);
+
+/// Asserts that `collides_batch` (and every lane width) gives `collides` on `qs`, naming the
+/// first disagreement.
+fn agree(checker: &dyn CollisionChecker, lanes: ByLanes, qs: &[f64]) {
     let dof = checker.world().arm().dof();
     let n = qs.len() / dof;
     let scalar: Vec<bool> = qs.chunks_exact(dof).map(|q| checker.collides(q)).collect();
@@ -279,7 +287,9 @@ fn worlds_without_a_batch_path_fall_back() {
 fn batch_sizes_and_leftovers() {
     let world = scenes().remove(0).1;
     let exact = Exact::new(world);
-    let qs: Vec<f64> = (0..11).flat_map(|i| [i as f64 * 0.6, 1.0 - i as f64]).collect();
+    let qs: Vec<f64> = (0..11)
+        .flat_map(|i| [i as f64 * 0.6, 1.0 - i as f64])
+        .collect();
     let want: Vec<bool> = qs.chunks_exact(2).map(|q| exact.collides(q)).collect();
     assert!(want.iter().any(|&h| h) && want.iter().any(|&h| !h));
     for n in 0..=11 {

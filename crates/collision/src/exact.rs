@@ -1,9 +1,9 @@
 //! The exact back end: closed-form capsule-vs-disc tests, parry for polygons.
 
 use crate::PivotTable;
+use crate::batch;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
-use crate::batch;
 use crate::small;
 use crate::{
     Circle, Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Verdicts, World,
@@ -434,9 +434,13 @@ impl Exact {
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some(small)) if self.batches() => {
                 let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_group::<L>(group, dof, small, discs, &mut joints)
-                });
+                batch::run::<L>(
+                    configs,
+                    dof,
+                    out,
+                    |q| self.collides(q),
+                    |group| self.batch_group::<L>(group, dof, small, discs, &mut joints),
+                );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
         }

@@ -1,9 +1,9 @@
 //! The hand-written hierarchical bounding-circle tree.
 
 use crate::PivotTable;
+use crate::batch;
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
-use crate::batch;
 use crate::small;
 use crate::{CollisionChecker, CollisionReport, Contact, Hit, Margin, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
@@ -800,15 +800,23 @@ impl CircleTree {
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some((first, pairs))) if self.batches() && matches!(dof, 2 | 3) => {
                 let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_small::<L>(group, dof, first, pairs, discs, &mut joints)
-                });
+                batch::run::<L>(
+                    configs,
+                    dof,
+                    out,
+                    |q| self.collides(q),
+                    |group| self.batch_small::<L>(group, dof, first, pairs, discs, &mut joints),
+                );
             }
             (Some(discs), _) if self.batches() => {
                 let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(configs, dof, out, |q| self.collides(q), |group| {
-                    self.batch_flat::<L>(group, dof, discs, &mut joints)
-                });
+                batch::run::<L>(
+                    configs,
+                    dof,
+                    out,
+                    |q| self.collides(q),
+                    |group| self.batch_flat::<L>(group, dof, discs, &mut joints),
+                );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
         }

@@ -10,6 +10,18 @@
 //! An edge has at most [`MAX_DISCRETE_STEPS`] steps: a resolution that would need more on the
 //! arm's longest possible edge is refused ([`MotionValidator::new`]).
 //!
+//! Over a checker with a vectorized batch path ([`CollisionChecker::batches`]: exact and the
+//! circle tree in worlds of at most 32 discs, no self-collision) the interior points are
+//! checked as a **rake** instead (VAMP's, Thomason et al., ICRA 2024): the edge is cut into
+//! [`cspace_collision::LANES`] blocks of nearly equal length, one lane per block, and round
+//! after round every lane takes the next point of its block (bisection order within the
+//! block), the round's points checked together by [`CollisionChecker::collides_batch`]; the
+//! first round with a collision ends the edge. The points checked and their verdicts are the
+//! same as in bisection order (`collides_batch` answers `collides` bit for bit), so every
+//! edge gets the same verdict and plans and roadmaps are the same for a seed; only the order
+//! in which the points are looked at differs, and with it the number of checks counted on a
+//! colliding edge (every configuration of the rounds run counts).
+//!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
 //! difference. For each link `i` let `Bᵢ` bound how far any point of link `i` (its capsule
@@ -46,7 +58,9 @@
 //! [`MotionValidator::new`] says so ([`PlanError::CannotCertify`]).
 //!
 //! # Collision checks
-//! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]).
+//! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]);
+//! a rake round and the certified screen (its three tests in one batch, over a checker with a
+//! batch path) count all their configurations.
 //! For checkers with exact or conservative verdicts ([`Verdicts`]) without self-collision, the
 //! validator skips the link–obstacle pairs that cannot touch: obstacles beyond a link's reach
 //! from the base, and, at each configuration, obstacles whose bounding circle misses the circle

@@ -82,7 +82,10 @@ impl Checker {
 
     /// The verdicts for every row of `Q`, an `(N, dof)` array of configurations: a `bool` array
     /// `(N,)`. Other numeric dtypes and non-contiguous arrays are converted to contiguous
-    /// float64; the rows are checked in parallel with the GIL released.
+    /// float64; the rows are checked in parallel with the GIL released, in blocks through the
+    /// back end's batch entry point (several rows per SIMD lane group for exact and the tree
+    /// in worlds of at most 32 discs; one row at a time otherwise), with the same verdicts as
+    /// `collides` row by row.
     #[allow(non_snake_case)]
     fn collides_many<'py>(
         &self,
@@ -130,13 +133,13 @@ impl Checker {
                 .par_chunks_mut(ROWS_PER_TASK)
                 .zip(flat.par_chunks(ROWS_PER_TASK * dof.max(1)))
                 .map(|(verdicts, rows)| {
-                    let mut bad = false;
-                    for (v, q) in verdicts.iter_mut().zip(rows.chunks_exact(dof.max(1))) {
-                        if scene.check_configuration("Q", q).is_err() {
-                            bad = true;
-                        } else {
-                            *v = checker.collides(q);
-                        }
+                    let bad = rows
+                        .chunks_exact(dof.max(1))
+                        .any(|q| scene.check_configuration("Q", q).is_err());
+                    // A good block goes through the batch entry point (vectorized where the
+                    // back end has a batch path, the same verdicts as one row at a time).
+                    if !bad {
+                        checker.collides_batch(rows, verdicts);
                     }
                     bad
                 })
