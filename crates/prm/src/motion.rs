@@ -12,15 +12,15 @@
 //!
 //! Over a checker with a vectorized batch path ([`CollisionChecker::batches`]: exact and the
 //! circle tree in worlds of at most 32 discs, no self-collision) the interior points are
-//! checked as a **rake** instead (VAMP's, Thomason et al., ICRA 2024): the edge is cut into
-//! [`cspace_collision::LANES`] blocks of nearly equal length, one lane per block, and round
-//! after round every lane takes the next point of its block (bisection order within the
-//! block), the round's points checked together by [`CollisionChecker::collides_batch`]; the
-//! first round with a collision ends the edge. The points checked and their verdicts are the
-//! same as in bisection order (`collides_batch` answers `collides` bit for bit), so every
-//! edge gets the same verdict and plans and roadmaps are the same for a seed; only the order
-//! in which the points are looked at differs, and with it the number of checks counted on a
-//! colliding edge (every configuration of the rounds run counts).
+//! checked as a **rake** instead (VAMP's, Thomason et al., ICRA 2024): the bisection order taken
+//! [`cspace_collision::LANES`] points at a time, each round's points checked together by
+//! [`CollisionChecker::collides_batch`]. Each round is spread evenly over the edge (the first:
+//! its middle, quarters and eighths; the next ones fill the gaps at half the spacing), all lanes
+//! advancing together, and the first round with a collision ends the edge. The points checked
+//! and their verdicts are the same as one at a time (`collides_batch` answers `collides` bit for
+//! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
+//! only the number of checks counted on a colliding edge differs (every configuration of the
+//! rounds run counts, up to `LANES − 1` past the first collision).
 //!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
@@ -255,8 +255,6 @@ pub struct MotionValidator<'a> {
     /// A rake's configurations (row-major) and verdicts.
     rake_q: Vec<f64>,
     rake_out: Vec<bool>,
-    /// The order of a rake's rounds within its blocks, for the block size it was made for.
-    rake_order: (u32, Vec<u32>),
 }
 
 impl<'a> MotionValidator<'a> {
@@ -341,7 +339,6 @@ impl<'a> MotionValidator<'a> {
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
             rake_out: Vec::with_capacity(RAKE),
-            rake_order: (0, Vec::new()),
         })
     }
 
@@ -507,11 +504,6 @@ impl<'a> MotionValidator<'a> {
             return false;
         }
         let n = n as u32;
-        if self.rake
-            && let Source::Checker(checker) = self.source
-        {
-            return self.rake(checker, a, n);
-        }
         // The interior points in bisection order: the middle, then the middles of the halves,
         // breadth first.
         let mut order = std::mem::take(&mut self.order);
@@ -528,6 +520,13 @@ impl<'a> MotionValidator<'a> {
             self.ints.push_back((mid, hi));
         }
         let inv = 1.0 / n as f64;
+        if self.rake
+            && let Source::Checker(checker) = self.source
+        {
+            let ok = self.rake(checker, a, inv, &order);
+            self.order = order;
+            return ok;
+        }
         let ok = match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
@@ -567,44 +566,28 @@ impl<'a> MotionValidator<'a> {
         ok
     }
 
-    /// A discrete edge of `n` steps as a rake (VAMP's): its interior points `1..n` split into
-    /// [`RAKE`] blocks of (nearly) equal length, one lane per block; round after round every
-    /// lane takes the next point of its block (in bisection order within the block, so the
-    /// first rounds spread over it), and the points of a round are checked together by the
-    /// checker's [`CollisionChecker::collides_batch`]. The first round whose batch has a
-    /// collision ends the edge: a collision anywhere is found within a few rounds, and every
-    /// configuration of the rounds run counts as a check. The points and their verdicts are
-    /// those of one configuration at a time; only the order in which they are looked at
-    /// differs, so the edge's verdict is the same.
-    fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], n: u32) -> bool {
-        let inner = n - 1;
-        let lanes = (RAKE as u32).min(inner);
-        let block = inner.div_ceil(lanes);
-        if self.rake_order.0 != block {
-            self.rake_order = (block, bisection_order(block));
-        }
-        let inv = 1.0 / n as f64;
-        let dim = self.dim;
+    /// A discrete edge as a rake (VAMP's): its interior points in bisection order, taken
+    /// [`RAKE`] at a time, each round's points checked together by the checker's
+    /// [`CollisionChecker::collides_batch`]. Bisection order makes every round a rake: the
+    /// first round's points are spread evenly over the edge (its middle, quarters and eighths),
+    /// the next ones fill the gaps at half the spacing, all lanes advancing together. The first
+    /// round whose batch has a collision ends the edge, and every configuration of the rounds
+    /// run counts as a check. The points and their verdicts are those of one configuration at
+    /// a time; only how many past the first collision are looked at differs.
+    fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
         let mut qs = std::mem::take(&mut self.rake_q);
         let mut out = std::mem::take(&mut self.rake_out);
         let mut ok = true;
-        for &offset in &self.rake_order.1 {
+        for round in order.chunks(RAKE) {
             qs.clear();
-            for lane in 0..lanes {
-                // Lane `lane` owns the points `start..end` (interior points count from 1).
-                let start = 1 + (lane as u64 * inner as u64 / lanes as u64) as u32;
-                let end = 1 + ((lane as u64 + 1) * inner as u64 / lanes as u64) as u32;
-                let k = start + offset;
-                if k < end {
-                    let t = k as f64 * inv;
-                    qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
-                }
+            for &k in round {
+                let t = k as f64 * inv;
+                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
             }
-            let count = qs.len() / dim.max(1);
             out.clear();
-            out.resize(count, false);
+            out.resize(round.len(), false);
             checker.collides_batch(&qs, &mut out);
-            self.checks += count as u64;
+            self.checks += round.len() as u64;
             if out.iter().any(|&hit| hit) {
                 ok = false;
                 break;
@@ -828,23 +811,6 @@ impl<'a> MotionValidator<'a> {
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
 const RAKE: usize = cspace_collision::LANES;
-
-/// `0..len` in bisection order: the middle first, then the middles of the halves, breadth
-/// first (every number once).
-fn bisection_order(len: u32) -> Vec<u32> {
-    let mut order = Vec::with_capacity(len as usize);
-    let mut ints = VecDeque::from([(0u32, len)]);
-    while let Some((lo, hi)) = ints.pop_front() {
-        if lo >= hi {
-            continue;
-        }
-        let mid = lo + (hi - lo) / 2;
-        order.push(mid);
-        ints.push_back((lo, mid));
-        ints.push_back((mid + 1, hi));
-    }
-    order
-}
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
 const LANES: usize = 4;

@@ -317,9 +317,15 @@ fn discrete_checks_ends_first_and_stops_at_first_collision() {
     assert!(!v.motion_valid(&[0.0], &[FRAC_PI_2]));
     assert!(v.checks() <= 2, "{}", v.checks());
     let before = v.checks();
-    // The middle collides: bisection order finds it right after the ends.
+    // The middle collides: the rake's first round (the middle of each of its blocks, one
+    // batch) finds it right after the ends.
     assert!(!v.motion_valid(&[FRAC_PI_2 - 1.0], &[FRAC_PI_2 + 1.0]));
-    assert!(v.checks() - before <= 3, "{}", v.checks() - before);
+    let first_round = 2 + cspace_collision::LANES as u64;
+    assert!(
+        v.checks() - before <= first_round,
+        "{}",
+        v.checks() - before
+    );
 }
 
 /// The discrete edge check one configuration at a time, as it was before points were placed
@@ -361,9 +367,9 @@ fn discrete_reference(
 
 #[test]
 fn batched_discrete_edges_match_one_configuration_at_a_time() {
-    // Points placed LANES at a time, links side by side: the same verdict and the same count
-    // of checks as one configuration at a time, for exact and conservative checkers, both
-    // angle conventions, segments and capsules, short and long edges.
+    // Rakes over the batch path: the same verdict as one configuration at a time in bisection
+    // order (and the same count of checks on a free edge), for exact and conservative
+    // checkers, both angle conventions, segments and capsules, short and long edges.
     let mut worlds = vec![
         seed_world(AngleConvention::Absolute, 0.0),
         seed_world(AngleConvention::Relative, 0.0),
@@ -398,8 +404,21 @@ fn batched_discrete_edges_match_one_configuration_at_a_time() {
                     };
                     let before = v.checks();
                     let ok = v.motion_valid_between(&a, &[], &b, &[]);
-                    let want = discrete_reference(checker.as_ref(), &a, &b, resolution);
-                    assert_eq!((ok, v.checks() - before), want, "{a:?} → {b:?}");
+                    let (want, checks) = discrete_reference(checker.as_ref(), &a, &b, resolution);
+                    // Rakes take the bisection order a round of LANES points at a time: the
+                    // same verdict; a free edge checks every interior point either way, a
+                    // colliding one finishes the round of its first collision.
+                    assert_eq!(ok, want, "{a:?} → {b:?}");
+                    let counted = v.checks() - before;
+                    if ok {
+                        assert_eq!(counted, checks, "{a:?} → {b:?}");
+                    } else {
+                        let lanes = cspace_collision::LANES as u64;
+                        assert!(
+                            counted >= checks && counted < checks + lanes,
+                            "{a:?} → {b:?}: {counted} checks, {checks} one at a time"
+                        );
+                    }
                     edges += 1;
                     refused += usize::from(!ok);
                 }
