@@ -489,3 +489,8 @@ impl std::fmt::Display for Backend {
 
 #[cfg(test)]
 mod batch_tests;
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
