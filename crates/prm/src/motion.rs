@@ -10,6 +10,18 @@
 //! An edge has at most [`MAX_DISCRETE_STEPS`] steps: a resolution that would need more on the
 //! arm's longest possible edge is refused ([`MotionValidator::new`]).
 //!
+//! Over a checker with a vectorized batch path ([`CollisionChecker::batches`]: exact and the
+//! circle tree in worlds of at most 32 discs, no self-collision) the interior points are
+//! checked as a **rake** instead (VAMP's, Thomason et al., ICRA 2024): the bisection order taken
+//! [`cspace_collision::LANES`] points at a time, each round's points checked together by
+//! [`CollisionChecker::collides_batch`]. Each round is spread evenly over the edge (the first:
+//! its middle, quarters and eighths; the next ones fill the gaps at half the spacing), all lanes
+//! advancing together, and the first round with a collision ends the edge. The points checked
+//! and their verdicts are the same as one at a time (`collides_batch` answers `collides` bit for
+//! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
+//! only the number of checks counted on a colliding edge differs (every configuration of the
+//! rounds run counts, up to `LANES − 1` past the first collision).
+//!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
 //! difference. For each link `i` let `Bᵢ` bound how far any point of link `i` (its capsule
@@ -46,7 +58,9 @@
 //! [`MotionValidator::new`] says so ([`PlanError::CannotCertify`]).
 //!
 //! # Collision checks
-//! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]).
+//! Every configuration evaluated counts as one collision check ([`MotionValidator::checks`]);
+//! a rake round and the certified screen (its three tests in one batch, over a checker with a
+//! batch path) count all their configurations.
 //! For checkers with exact or conservative verdicts ([`Verdicts`]) without self-collision, the
 //! validator skips the link–obstacle pairs that cannot touch: obstacles beyond a link's reach
 //! from the base, and, at each configuration, obstacles whose bounding circle misses the circle
@@ -220,6 +234,9 @@ pub struct MotionValidator<'a> {
     /// Certified steps assume every other link moves too (a user's validity, whose clearance
     /// bounds may count any link).
     all_links_move: bool,
+    /// Whether discrete edges go as rakes through the checker's vectorized
+    /// [`CollisionChecker::collides_batch`] ([`CollisionChecker::batches`]).
+    rake: bool,
     checks: u64,
     probe_limit: usize,
     termination: Termination,
@@ -235,6 +252,9 @@ pub struct MotionValidator<'a> {
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
     gaps: VecDeque<(f64, f64)>,
+    /// A rake's configurations (row-major) and verdicts.
+    rake_q: Vec<f64>,
+    rake_out: Vec<bool>,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -300,6 +320,7 @@ impl<'a> MotionValidator<'a> {
             space: arm.joint_space(),
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
+            rake: matches!(planning.source, Source::Checker(c) if c.batches()),
             arm,
             mode,
             checks: 0,
@@ -316,6 +337,8 @@ impl<'a> MotionValidator<'a> {
             ints: VecDeque::new(),
             order: Vec::new(),
             gaps: VecDeque::new(),
+            rake_q: Vec::with_capacity(RAKE * dim),
+            rake_out: Vec::with_capacity(RAKE),
         })
     }
 
@@ -497,6 +520,13 @@ impl<'a> MotionValidator<'a> {
             self.ints.push_back((mid, hi));
         }
         let inv = 1.0 / n as f64;
+        if self.rake
+            && let Source::Checker(checker) = self.source
+        {
+            let ok = self.rake(checker, a, inv, &order);
+            self.order = order;
+            return ok;
+        }
         let ok = match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
@@ -533,6 +563,38 @@ impl<'a> MotionValidator<'a> {
             }
         };
         self.order = order;
+        ok
+    }
+
+    /// A discrete edge as a rake (VAMP's): its interior points in bisection order, taken
+    /// [`RAKE`] at a time, each round's points checked together by the checker's
+    /// [`CollisionChecker::collides_batch`]. Bisection order makes every round a rake: the
+    /// first round's points are spread evenly over the edge (its middle, quarters and eighths),
+    /// the next ones fill the gaps at half the spacing, all lanes advancing together. The first
+    /// round whose batch has a collision ends the edge, and every configuration of the rounds
+    /// run counts as a check. The points and their verdicts are those of one configuration at
+    /// a time; only how many past the first collision are looked at differs.
+    fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
+        let mut qs = std::mem::take(&mut self.rake_q);
+        let mut out = std::mem::take(&mut self.rake_out);
+        let mut ok = true;
+        for round in order.chunks(RAKE) {
+            qs.clear();
+            for &k in round {
+                let t = k as f64 * inv;
+                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
+            }
+            out.clear();
+            out.resize(round.len(), false);
+            checker.collides_batch(&qs, &mut out);
+            self.checks += round.len() as u64;
+            if out.iter().any(|&hit| hit) {
+                ok = false;
+                break;
+            }
+        }
+        self.rake_q = qs;
+        self.rake_out = out;
         ok
     }
 
@@ -586,14 +648,33 @@ impl<'a> MotionValidator<'a> {
         // invalid edges for the price of a boolean test each, where conservative advancement
         // would converge on the contact with ever shorter steps. Only a real collision is
         // refused here; an edge that passes is still certified below.
-        for t in SCREEN {
-            let m = lo + t * (hi - lo);
-            for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
-                *q = x + m * d;
+        if self.rake
+            && let Source::Checker(checker) = self.source
+        {
+            // The three screens in one batch (the same configurations and verdicts).
+            let mut qs = std::mem::take(&mut self.rake_q);
+            qs.clear();
+            for t in SCREEN {
+                let m = lo + t * (hi - lo);
+                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + m * d));
             }
-            self.checks += 1;
-            if self.collides(&self.q) {
+            let mut out = [false; SCREEN.len()];
+            checker.collides_batch(&qs, &mut out);
+            self.rake_q = qs;
+            self.checks += SCREEN.len() as u64;
+            if out.iter().any(|&hit| hit) {
                 return false;
+            }
+        } else {
+            for t in SCREEN {
+                let m = lo + t * (hi - lo);
+                for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
+                    *q = x + m * d;
+                }
+                self.checks += 1;
+                if self.collides(&self.q) {
+                    return false;
+                }
             }
         }
         self.gaps.clear();
@@ -726,6 +807,10 @@ impl<'a> MotionValidator<'a> {
         ok
     }
 }
+
+/// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
+/// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
+const RAKE: usize = cspace_collision::LANES;
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
 const LANES: usize = 4;
