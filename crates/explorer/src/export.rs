@@ -264,6 +264,61 @@ impl PaneSnapshot {
         Ok(out)
     }
 
+    /// The files the Export button makes, in order: PNGs first, then SVGs.
+    pub const FILES: [&'static str; 6] = [
+        "workspace.png",
+        "cspace.png",
+        "taskspace.png",
+        "workspace.svg",
+        "cspace.svg",
+        "taskspace.svg",
+    ];
+
+    /// Whether the export has figure `name` (one of [`Self::FILES`]): the C-space and task-space
+    /// figures need their maps.
+    pub fn has_figure(&self, name: &str) -> bool {
+        match name.split('.').next() {
+            Some("workspace") => true,
+            Some("cspace") => self.cspace.is_some(),
+            Some("taskspace") => self.task.is_some(),
+            _ => false,
+        }
+    }
+
+    /// The bytes of figure `name` (one of [`Self::FILES`]), as [`Self::write_all`] writes it;
+    /// `None` for a name it does not make or a pane without its map. The browser's export
+    /// renders one per frame and downloads it.
+    pub fn figure_file(&self, name: &str) -> Result<Option<Vec<u8>>, ExplorerError> {
+        let (pane, png) = match name.split_once('.') {
+            Some((pane, "png")) => (pane, true),
+            Some((pane, "svg")) => (pane, false),
+            _ => return Ok(None),
+        };
+        let path = self.path();
+        let bytes = match pane {
+            "workspace" => {
+                let f = self.workspace_figure(path.as_ref())?;
+                if png {
+                    f.png(EXPORT_SIZE, EXPORT_SIZE)?
+                } else {
+                    f.svg(SVG_SIZE, SVG_SIZE)?.into_bytes()
+                }
+            }
+            "cspace" => match self.cspace_figure(path.as_ref())? {
+                Some(f) if png => f.png(EXPORT_SIZE, EXPORT_SIZE)?,
+                Some(f) => f.svg(SVG_SIZE, SVG_SIZE)?.into_bytes(),
+                None => return Ok(None),
+            },
+            "taskspace" => match self.task_figure()? {
+                Some(f) if png => render_png(&f, EXPORT_SIZE, EXPORT_SIZE)?,
+                Some(f) => render_svg(&f, SVG_SIZE, SVG_SIZE)?.into_bytes(),
+                None => return Ok(None),
+            },
+            _ => return Ok(None),
+        };
+        Ok(Some(bytes))
+    }
+
     fn write_as(
         &self,
         dir: &std::path::Path,

@@ -27,13 +27,15 @@
 pub mod export;
 pub mod maps;
 pub mod plan;
+pub mod sliced;
 pub mod state;
 pub mod ui;
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+pub mod web;
 
 #[cfg(test)]
 mod tests;
 
-use std::path::PathBuf;
 use thiserror::Error;
 
 /// Why the explorer could not start or finish an action.
@@ -51,6 +53,9 @@ pub enum ExplorerError {
     /// The window system or the GL context failed.
     #[error("the explorer window could not be opened: {0}")]
     Window(String),
+    /// The browser refused a download (web build).
+    #[error("the download failed: {0}")]
+    Download(String),
     /// Drawing or writing a figure failed.
     #[error(transparent)]
     Plot(#[from] cspace_plot::PlotError),
@@ -98,13 +103,18 @@ pub fn display_from(
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// Opens the explorer window on `scene` (saved back to `path` when given) and returns when it
-/// is closed. Fails with [`ExplorerError::NoDisplay`] when there is no display, and with
+/// is closed (desktop builds; the browser's entry point is `web::start`). Fails with [`ExplorerError::NoDisplay`] when there is no display, and with
 /// [`ExplorerError::Window`] when the window system refuses; never panics for either.
-pub fn run(scene: cspace_scene::Scene, path: Option<PathBuf>) -> Result<(), ExplorerError> {
+pub fn run(
+    scene: cspace_scene::Scene,
+    path: Option<std::path::PathBuf>,
+) -> Result<(), ExplorerError> {
     run_state(state::Explorer::new(scene, path))
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// Like [`run`], on a state prepared by the caller (a scripted demo, a restored session).
 pub fn run_state(state: state::Explorer) -> Result<(), ExplorerError> {
     check_display()?;
@@ -141,6 +151,7 @@ pub fn run_state(state: state::Explorer) -> Result<(), ExplorerError> {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// Maps eframe's error: a failure to reach the display server becomes
 /// [`ExplorerError::NoDisplay`], anything else [`ExplorerError::Window`].
 fn window_error(e: eframe::Error) -> ExplorerError {

@@ -7,8 +7,15 @@ use cspace_map::{
     CspaceMap, MapError, MapRequest, Progress, ProgressCounter, TaskMap, TaskRequest,
 };
 use nalgebra::Point2;
+use std::sync::Arc;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::OnceLock;
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
-use std::sync::{Arc, OnceLock};
+use web_time::Instant;
+
+#[cfg(target_arch = "wasm32")]
+pub use crate::sliced::SlicedJob as Job;
 
 /// What a C-space grid is a picture of: everything that changes its cells.
 #[derive(Clone, Debug, PartialEq)]
@@ -169,7 +176,7 @@ pub fn compute_cspace(
     key: &CspaceKey,
     bar: &ProgressCounter,
 ) -> Result<CspaceView, MapError> {
-    let started = std::time::Instant::now();
+    let started = Instant::now();
     let checker = build_checker(world, key.backend);
     let mut request = MapRequest::new(key.resolution).progress(Progress::to(bar.clone()));
     if !key.is_full() {
@@ -191,7 +198,7 @@ pub fn compute_task(
     samples: usize,
     bar: &ProgressCounter,
 ) -> Result<TaskView, MapError> {
-    let started = std::time::Instant::now();
+    let started = Instant::now();
     let checker = build_checker(world, key.backend);
     let request = TaskRequest::new(key.min, key.max, key.resolution)
         .samples(samples)
@@ -205,9 +212,23 @@ pub fn compute_task(
     })
 }
 
+/// The C-space job for `key`: on a worker thread, or in the browser computed a band of rows
+/// per frame ([`crate::sliced`]).
+pub fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView, MapError>> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        crate::sliced::cspace_job(world, key)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        Job::spawn(move |bar| compute_cspace(&world, &key, bar))
+    }
+}
+
 /// The rayon pool background jobs run their parallel loops on, separate from the global pool
 /// the frame's own computations use. `None` if it could not be built (jobs then use the global
 /// pool).
+#[cfg(not(target_arch = "wasm32"))]
 fn background_pool() -> Option<&'static rayon::ThreadPool> {
     static POOL: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
     POOL.get_or_init(|| {
@@ -222,13 +243,16 @@ fn background_pool() -> Option<&'static rayon::ThreadPool> {
 }
 
 /// One computation running on a worker thread: its progress bar (hidden, read for the
-/// indicator) and the channel its result arrives on.
+/// indicator) and the channel its result arrives on. (In the browser, where there are no
+/// threads, [`crate::sliced::Job`] takes its place.)
+#[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug)]
 pub struct Job<T> {
     bar: ProgressCounter,
     rx: Receiver<T>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl<T: Send + 'static> Job<T> {
     /// Runs `work` on a new thread, handing it a hidden progress bar to advance.
     pub fn spawn(work: impl FnOnce(&ProgressCounter) -> T + Send + 'static) -> Self {

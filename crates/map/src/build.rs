@@ -180,41 +180,15 @@ fn row_interval_obstacle(checker: &dyn CollisionChecker, axes: &[Axis]) -> Optio
     None
 }
 
-/// Builds a C-space map with `checker` as `request` says.
-///
-/// The full grid covers every joint (arms of 1 to 3 joints); a slice covers two joints, the
-/// others held fixed. Rows fix every axis but the last: the links before the last axis's joint
-/// are placed and checked once per row (a colliding one fills the row), then only the rest of
-/// the arm per cell. Rows are filled in parallel.
-///
-/// # Errors
-/// [`MapError::ResolutionTooSmall`] below 2, [`MapError::TooManyJoints`] for a full grid of more
-/// than 3 joints, [`MapError::BadSlice`] / [`MapError::Arm`] for a bad slice,
-/// [`MapError::OverBudget`] when the grid would not fit in the budget,
-/// [`MapError::MethodUnavailable`] when the method asked for does not apply.
-///
-/// # Example
-/// ```
-/// use cspace_arm::{AngleConvention, PlanarArm};
-/// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_map::{build_map, MapRequest, Method, Progress};
-/// use nalgebra::Point2;
-///
-/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
-///     .with_convention(AngleConvention::Absolute);
-/// let disc = Circle::new(Point2::new(0.85, 0.52), 0.1)?;
-/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let map = build_map(&exact, &MapRequest::new(256).progress(Progress::Hidden))?;
-/// assert_eq!(map.method(), Method::RowInterval);
-/// assert!(map.collides2(0, 0)); // both links along +x run into the disc
-/// assert!(!map.collides2(64, 64)); // straight up is free
-/// assert!(map.free_fraction() > 0.5);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn build_map(
-    checker: &dyn CollisionChecker,
-    request: &MapRequest,
-) -> Result<CspaceMap, MapError> {
+/// A validated request: the all-free map with its method chosen, and how its rows are filled.
+struct Prepared {
+    map: CspaceMap,
+    disc_fast: bool,
+    ns_per_cell: f64,
+}
+
+/// Checks `request` against `checker`'s world and allocates the map (see [`build_map`]).
+fn prepare(checker: &dyn CollisionChecker, request: &MapRequest) -> Result<Prepared, MapError> {
     let world = checker.world();
     let arm = world.arm();
     let dof = arm.dof();
@@ -311,6 +285,158 @@ pub fn build_map(
         (Method::PerCell, true) => 2.0,
         (Method::PerCell, false) => 15.0 * (dof as f64) * (world.obstacles().len().max(1) as f64),
     };
+    Ok(Prepared {
+        map,
+        disc_fast,
+        ns_per_cell,
+    })
+}
+
+/// A C-space map built a band of rows at a time, so a caller without threads (the explorer in a
+/// browser) can spread the work over frames. The cells are those [`build_map`] computes, by
+/// the same method; only the order of the work differs.
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, CircleTree, Obstacle, World};
+/// use cspace_map::{MapBuild, MapRequest, build_map};
+/// use nalgebra::Point2;
+/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?;
+/// let disc = Circle::new(Point2::new(1.5, 0.0), 0.2)?;
+/// let tree = CircleTree::new(World::new(arm, vec![Obstacle::Circle(disc)]), 4)?;
+/// let request = MapRequest::new(64);
+/// let mut build = MapBuild::new(&tree, &request)?;
+/// while !build.is_done() {
+///     build.fill_rows(&tree, 10);
+/// }
+/// assert_eq!(build.rows_done(), 64);
+/// assert_eq!(build.finish(), build_map(&tree, &request)?);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct MapBuild {
+    map: CspaceMap,
+    disc_fast: bool,
+    next_row: usize,
+}
+
+impl MapBuild {
+    /// Validates `request` for `checker` (the errors of [`build_map`]) and starts with no row
+    /// filled. The request's progress setting is not used: [`Self::rows_done`] tells.
+    pub fn new(checker: &dyn CollisionChecker, request: &MapRequest) -> Result<Self, MapError> {
+        let Prepared { map, disc_fast, .. } = prepare(checker, request)?;
+        Ok(Self {
+            map,
+            disc_fast,
+            next_row: 0,
+        })
+    }
+
+    /// Rows of the map (a row runs over the last axis).
+    pub fn rows(&self) -> usize {
+        self.map.rows()
+    }
+
+    /// Rows filled so far.
+    pub fn rows_done(&self) -> usize {
+        self.next_row
+    }
+
+    /// Whether every row is filled.
+    pub fn is_done(&self) -> bool {
+        self.next_row >= self.map.rows()
+    }
+
+    /// Fills the next `count` rows (fewer at the end) on the calling thread. `checker` must be
+    /// the one the build was started with.
+    pub fn fill_rows(&mut self, checker: &dyn CollisionChecker, count: usize) {
+        let world = checker.world();
+        let dof = world.arm().dof();
+        let n = self.map.resolution;
+        let row_words = self.map.row_words;
+        let end = (self.next_row + count).min(self.map.rows());
+        let mut bits = std::mem::take(&mut self.map.bits);
+        {
+            let ctx = RowContext::new(&self.map, world);
+            let mut q = vec![0.0; dof];
+            let (mut near, mut segs, mut culled, mut discs) =
+                (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let mut scratch = vec![0u8; n];
+            for r in self.next_row..end {
+                let words = &mut bits[r * row_words..(r + 1) * row_words];
+                match (self.map.method, self.disc_fast) {
+                    (Method::RowInterval, _) => {
+                        ctx.fill_row_intervals(checker, r, &mut q, &mut near, words)
+                    }
+                    (Method::PerCell, true) => ctx.fill_row_discs(
+                        checker,
+                        r,
+                        &mut q,
+                        &mut scratch,
+                        (&mut discs, &mut near),
+                        words,
+                    ),
+                    (Method::PerCell, false) => {
+                        ctx.fill_row_generic(checker, r, &mut q, (&mut segs, &mut culled), words)
+                    }
+                }
+            }
+        }
+        self.map.bits = bits;
+        self.next_row = end;
+    }
+
+    /// The map (complete once [`Self::is_done`]).
+    pub fn finish(self) -> CspaceMap {
+        self.map
+    }
+}
+
+/// Builds a C-space map with `checker` as `request` says.
+///
+/// The full grid covers every joint (arms of 1 to 3 joints); a slice covers two joints, the
+/// others held fixed. Rows fix every axis but the last: the links before the last axis's joint
+/// are placed and checked once per row (a colliding one fills the row), then only the rest of
+/// the arm per cell. Rows are filled in parallel.
+///
+/// # Errors
+/// [`MapError::ResolutionTooSmall`] below 2, [`MapError::TooManyJoints`] for a full grid of more
+/// than 3 joints, [`MapError::BadSlice`] / [`MapError::Arm`] for a bad slice,
+/// [`MapError::OverBudget`] when the grid would not fit in the budget,
+/// [`MapError::MethodUnavailable`] when the method asked for does not apply.
+///
+/// # Example
+/// ```
+/// use cspace_arm::{AngleConvention, PlanarArm};
+/// use cspace_collision::{Circle, Exact, Obstacle, World};
+/// use cspace_map::{build_map, MapRequest, Method, Progress};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
+///     .with_convention(AngleConvention::Absolute);
+/// let disc = Circle::new(Point2::new(0.85, 0.52), 0.1)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let map = build_map(&exact, &MapRequest::new(256).progress(Progress::Hidden))?;
+/// assert_eq!(map.method(), Method::RowInterval);
+/// assert!(map.collides2(0, 0)); // both links along +x run into the disc
+/// assert!(!map.collides2(64, 64)); // straight up is free
+/// assert!(map.free_fraction() > 0.5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn build_map(
+    checker: &dyn CollisionChecker,
+    request: &MapRequest,
+) -> Result<CspaceMap, MapError> {
+    let Prepared {
+        mut map,
+        disc_fast,
+        ns_per_cell,
+    } = prepare(checker, request)?;
+    let world = checker.world();
+    let dof = world.arm().dof();
+    let n = request.resolution;
+    let method = map.method;
     let rows = map.rows();
     let work = Work::start(
         &request.progress,

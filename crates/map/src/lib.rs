@@ -45,7 +45,9 @@ mod planner;
 mod sweep;
 mod task;
 
-pub use build::{DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapRequest, Method, Slice, build_map};
+pub use build::{
+    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapBuild, MapRequest, Method, Slice, build_map,
+};
 pub use components::FreeComponents;
 /// Progress reporting, at home in `cspace-collision` (shared with `cspace-prm`'s planners),
 /// re-exported here for the map builders' callers.

@@ -4,7 +4,7 @@
 use crate::MapError;
 use cspace_collision::CollisionChecker;
 use std::f64::consts::TAU;
-use std::time::Instant;
+use web_time::Instant;
 
 /// What a [`full_sweep`] found.
 #[derive(Clone, PartialEq)]

@@ -5,7 +5,7 @@ use crate::query::check_end;
 use crate::{EdgeMode, End, Goal, MotionValidator, Path, PlanError, Stats, Termination};
 use cspace_collision::CollisionChecker;
 use cspace_map::{CspaceMap, MapRequest, build_map, grid_astar};
-use std::time::Instant;
+use web_time::Instant;
 
 /// What [`plan_grid`] found: the path, its statistics and the map it searched.
 #[derive(Clone, Debug)]

@@ -94,7 +94,7 @@ pub use trajectory::{
 use cspace_arm::AngleConvention;
 use cspace_collision::Progress;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
+use web_time::Instant;
 
 /// A planning run: the roadmap (for later queries or saving), the smoothed path and the stats.
 #[derive(Clone, Debug)]

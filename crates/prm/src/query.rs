@@ -12,7 +12,7 @@ use petgraph::graph::NodeIndex;
 use petgraph::visit::EdgeRef;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::time::Instant;
+use web_time::Instant;
 
 /// The answer to a query: the path and the statistics of the run so far (the roadmap's build
 /// plus this query).

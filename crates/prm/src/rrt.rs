@@ -39,7 +39,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
-use std::time::Instant;
+use web_time::Instant;
 
 /// OMPL's default range as a fraction of the space's maximum extent.
 pub const RANGE_FRACTION: f64 = 0.2;

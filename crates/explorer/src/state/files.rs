@@ -17,7 +17,111 @@ pub enum Pending {
 /// `path` made absolute against the current directory (unchanged when it already is, or when
 /// the current directory cannot be read). Not canonicalised: the file need not exist yet.
 pub fn absolute(path: &Path) -> PathBuf {
-    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
+    #[cfg(target_arch = "wasm32")]
+    {
+        // A page has no current directory: its files (see [`store`]) live under `/`.
+        Path::new("/").join(path)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
+    }
+}
+
+/// The files of the browser build. A page cannot read or write the disk: a scene picked in
+/// the browser's file input is kept here under `/` and its name, opened from here, and a file
+/// written here (a saved scene) is handed to the hook [`store::on_write`] sets (the page's
+/// download).
+#[cfg(target_arch = "wasm32")]
+pub mod store {
+    use std::cell::RefCell;
+    use std::collections::BTreeMap;
+    use std::path::{Path, PathBuf};
+
+    type Hook = Box<dyn Fn(&Path, &[u8]) -> Result<(), String>>;
+
+    thread_local! {
+        static FILES: RefCell<BTreeMap<PathBuf, Vec<u8>>> = const { RefCell::new(BTreeMap::new()) };
+        static ON_WRITE: RefCell<Option<Hook>> = const { RefCell::new(None) };
+    }
+
+    /// Keeps `bytes` as the file `path` (made absolute), without calling the hook.
+    pub fn put(path: &Path, bytes: Vec<u8>) {
+        FILES.with(|f| f.borrow_mut().insert(super::absolute(path), bytes));
+    }
+
+    /// The file `path`, if kept.
+    pub fn get(path: &Path) -> Option<Vec<u8>> {
+        FILES.with(|f| f.borrow().get(&super::absolute(path)).cloned())
+    }
+
+    /// Whether `path` is kept.
+    pub fn is_file(path: &Path) -> bool {
+        FILES.with(|f| f.borrow().contains_key(&super::absolute(path)))
+    }
+
+    /// Keeps `bytes` as `path` and hands them to the hook (the download).
+    pub fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+        put(path, bytes.to_vec());
+        ON_WRITE.with(|h| match h.borrow().as_ref() {
+            Some(hook) => hook(path, bytes),
+            None => Ok(()),
+        })
+    }
+
+    /// Sets what happens to every file written.
+    pub fn on_write(hook: impl Fn(&Path, &[u8]) -> Result<(), String> + 'static) {
+        ON_WRITE.with(|h| *h.borrow_mut() = Some(Box::new(hook)));
+    }
+}
+
+/// Whether `path` names a scene file that can be read (in the browser: one kept in [`store`]).
+fn is_file(path: &Path) -> bool {
+    #[cfg(target_arch = "wasm32")]
+    {
+        store::is_file(path)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        path.is_file()
+    }
+}
+
+/// Reads the scene file `path` (TOML, or JSON by extension).
+fn load_scene(path: &Path) -> Result<Scene, String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let bytes =
+            store::get(path).ok_or_else(|| format!("there is no file {}", path.display()))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
+        let origin = path.display().to_string();
+        let json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let scene = if json {
+            Scene::from_json_str(&text, &origin)
+        } else {
+            Scene::from_toml_str(&text, &origin)
+        };
+        scene.map_err(|e| e.to_string())
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        Scene::load(path).map_err(|e| e.to_string())
+    }
+}
+
+/// Writes `bytes` to `path` atomically (in the browser: kept in [`store`] and downloaded).
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        store::write(path, bytes)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        cspace_plot::write_atomic(path, bytes).map_err(|e| e.to_string())
+    }
 }
 
 /// Why `path` cannot be opened when it names no file (`None` when it does): the absolute path
@@ -27,7 +131,7 @@ pub fn missing_file(path: &Path) -> Option<String> {
         return Some("could not open: type the path of a scene file (.toml or .json)".into());
     }
     let path = absolute(path);
-    if path.is_file() {
+    if is_file(&path) {
         return None;
     }
     Some(if path.is_dir() {
@@ -148,7 +252,7 @@ impl Explorer {
             return;
         }
         let path = absolute(path);
-        match Scene::load(&path) {
+        match load_scene(&path) {
             Ok(scene) => {
                 let maps = self.maps.clone();
                 let settings = self.plan_settings().clone();
@@ -172,7 +276,7 @@ impl Explorer {
     pub fn save(&mut self, path: &Path) -> bool {
         let path = absolute(path);
         let toml = self.scene_toml();
-        match cspace_plot::write_atomic(&path, toml.as_bytes()) {
+        match write_file(&path, toml.as_bytes()) {
             Ok(()) => {
                 self.status = format!("saved {}", path.display());
                 self.file = Some(path);

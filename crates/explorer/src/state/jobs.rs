@@ -128,10 +128,8 @@ impl Jobs {
                 let r = compute_cspace(world, &cspace, &ProgressCounter::new());
                 messages.extend(self.install_cspace(cspace, r));
             } else {
-                let w = world.clone();
-                let k = cspace.clone();
-                self.cspace_job =
-                    Some((cspace, Job::spawn(move |bar| compute_cspace(&w, &k, bar))));
+                let job = crate::maps::cspace_job(world.clone(), cspace.clone());
+                self.cspace_job = Some((cspace, job));
             }
         }
         if self.task_is_stale(&task) && self.task_job.is_none() {
@@ -245,15 +243,30 @@ impl Jobs {
         if self.export_job.is_some() {
             return false;
         }
-        let dir = dir.to_path_buf();
-        self.export_job = Some(Job::spawn(move |bar| {
-            bar.set_length(1);
-            let r = snapshot.write_all(&dir);
-            bar.inc(1);
-            r
-        }));
+        self.export_job = Some(export_job(snapshot, dir.to_path_buf()));
         true
     }
+}
+
+/// The export on a worker thread, writing the files into `dir`.
+#[cfg(not(target_arch = "wasm32"))]
+fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
+    Job::spawn(move |bar| {
+        bar.set_length(1);
+        let r = snapshot.write_all(&dir);
+        bar.inc(1);
+        r
+    })
+}
+
+/// The export in the browser: a figure per frame, each kept as `dir/NAME` in the page's files
+/// and downloaded.
+#[cfg(target_arch = "wasm32")]
+fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
+    let sink = move |name: &str, bytes: Vec<u8>| {
+        crate::state::files::store::write(&dir.join(name), &bytes).map_err(ExplorerError::Download)
+    };
+    crate::sliced::export_job(snapshot, sink)
 }
 
 fn export_message(r: Option<ExportResult>) -> String {

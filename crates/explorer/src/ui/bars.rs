@@ -314,6 +314,17 @@ pub trait Dialogs {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NativeDialogs;
 
+#[cfg(target_arch = "wasm32")]
+impl Dialogs for NativeDialogs {
+    /// There is no desktop dialog in a page (the web build gives its own, `web::WebDialogs`).
+    fn show(&self, _request: DialogRequest) -> Receiver<DialogAnswer> {
+        let (tx, rx) = channel();
+        let _ = tx.send(DialogAnswer::Unavailable);
+        rx
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 impl Dialogs for NativeDialogs {
     fn show(&self, request: DialogRequest) -> Receiver<DialogAnswer> {
         let (tx, rx) = channel();

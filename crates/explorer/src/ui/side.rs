@@ -38,7 +38,11 @@ fn tool_section(st: &mut Explorer, ui: &mut egui::Ui) {
             (Tool::Circle, "Circle"),
             (Tool::Polygon, "Polygon"),
         ] {
-            if ui.selectable_label(st.tool() == tool, name).clicked() {
+            let button = ui.selectable_label(st.tool() == tool, name);
+            // Where the button is, for scripted input (the browser test clicks it).
+            ui.ctx()
+                .data_mut(|d| d.insert_temp(egui::Id::unique(("tool-button", name)), button.rect));
+            if button.clicked() {
                 st.set_tool(tool);
             }
         }

@@ -1,0 +1,398 @@
+//! The job-slicing layer of the browser build. A web page has no threads (rayon runs on the
+//! calling thread there), so a background job cannot run beside the frame: instead each frame
+//! gives it one *slice* of [`SLICE_MS`] milliseconds, measured by a planning [`Termination`]
+//! with a deadline (the browser's clock through `web-time`), and the page goes on drawing
+//! between slices. The last picture stays on screen meanwhile, as on the desktop.
+//!
+//! [`SlicedJob`] has the API of the desktop's thread-backed [`crate::maps::Job`]
+//! (`spawn`, `fraction`, `poll`, `wait`), and takes its place under `target_arch = "wasm32"`;
+//! it builds on every target, so the slicing is tested natively. What is sliced:
+//! - the C-space grid, a band of rows per slice ([`cspace_map::MapBuild`], the same cells as
+//!   [`crate::maps::compute_cspace`]);
+//! - the export, one figure per slice (see [`export_job`]).
+//!
+//! A job given as one closure ([`SlicedJob::spawn`]: the task-space map, planning) runs whole
+//! in the first slice, in the frame after it was started (the progress bar shows first).
+
+use crate::ExplorerError;
+use crate::export::PaneSnapshot;
+use crate::maps::{CspaceKey, CspaceView, build_checker};
+use cspace_collision::{CollisionChecker, World};
+use cspace_map::{MapBuild, MapError, MapRequest, ProgressCounter};
+use cspace_prm::Termination;
+use std::cell::RefCell;
+use std::time::Duration;
+use web_time::Instant;
+
+/// Milliseconds of work one job does per frame in the browser.
+pub const SLICE_MS: f64 = 8.0;
+
+/// The condition that ends one slice: [`SLICE_MS`] from now.
+pub fn slice_deadline() -> Termination {
+    Termination::never().with_timeout(Duration::from_secs_f64(SLICE_MS * 1e-3))
+}
+
+/// Work done in slices.
+pub trait Slices<T> {
+    /// Does at least one unit of work, then more until `stop` fires; returns the result once
+    /// the work is finished (it is not called again then). Advances `bar`.
+    fn step(&mut self, bar: &ProgressCounter, stop: &Termination) -> Option<T>;
+}
+
+/// A closure: all of it in one slice.
+struct Whole<F>(Option<F>);
+
+impl<T, F: FnOnce(&ProgressCounter) -> T> Slices<T> for Whole<F> {
+    fn step(&mut self, bar: &ProgressCounter, _stop: &Termination) -> Option<T> {
+        self.0.take().map(|f| f(bar))
+    }
+}
+
+/// A job run a slice at a time by whoever polls it (once a frame).
+pub struct SlicedJob<T> {
+    bar: ProgressCounter,
+    work: RefCell<Option<Box<dyn Slices<T>>>>,
+}
+
+impl<T: 'static> std::fmt::Debug for SlicedJob<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SlicedJob")
+            .field("fraction", &self.fraction())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<T: 'static> SlicedJob<T> {
+    /// The job of `work` as one closure (one slice), handed a hidden progress bar.
+    pub fn spawn(work: impl FnOnce(&ProgressCounter) -> T + 'static) -> Self {
+        Self::sliced(Whole(Some(work)))
+    }
+
+    /// The job of `work`, a slice per poll.
+    pub fn sliced(work: impl Slices<T> + 'static) -> Self {
+        Self {
+            bar: ProgressCounter::new(),
+            work: RefCell::new(Some(Box::new(work))),
+        }
+    }
+
+    /// The fraction done, in `[0, 1]` (0 until the work has said how long it is).
+    pub fn fraction(&self) -> f32 {
+        match self.bar.length() {
+            Some(len) if len > 0 => (self.bar.position() as f32 / len as f32).min(1.0),
+            _ => 0.0,
+        }
+    }
+
+    /// Runs one slice ([`SLICE_MS`]); the result once the work has finished (`Some(None)`
+    /// when it was already collected).
+    pub fn poll(&self) -> Option<Option<T>> {
+        let mut work = self.work.borrow_mut();
+        let Some(w) = work.as_mut() else {
+            return Some(None);
+        };
+        let out = w.step(&self.bar, &slice_deadline())?;
+        *work = None;
+        Some(Some(out))
+    }
+
+    /// Runs the work to its end (tests and scripted use).
+    pub fn wait(self) -> Option<T> {
+        let mut work = self.work.into_inner()?;
+        let never = Termination::never();
+        loop {
+            if let Some(out) = work.step(&self.bar, &never) {
+                return Some(out);
+            }
+        }
+    }
+}
+
+/// The C-space grid `key` of `world`, a row of the map at a time between checks of the slice's
+/// deadline.
+struct CspaceSlices {
+    world: World,
+    key: CspaceKey,
+    started: Option<(Instant, Box<dyn CollisionChecker>, MapBuild)>,
+}
+
+impl Slices<Result<CspaceView, MapError>> for CspaceSlices {
+    fn step(
+        &mut self,
+        bar: &ProgressCounter,
+        stop: &Termination,
+    ) -> Option<Result<CspaceView, MapError>> {
+        if self.started.is_none() {
+            let started = Instant::now();
+            let checker = build_checker(&self.world, self.key.backend);
+            let mut request = MapRequest::new(self.key.resolution);
+            if !self.key.is_full() {
+                request = request.slice(
+                    self.key.joints[0],
+                    self.key.joints[1],
+                    self.key.fixed.clone(),
+                );
+            }
+            match MapBuild::new(checker.as_ref(), &request) {
+                Ok(build) => {
+                    bar.set_length(build.rows() as u64);
+                    self.started = Some((started, checker, build));
+                }
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        let (started, checker, build) = self.started.as_mut()?;
+        loop {
+            build.fill_rows(checker.as_ref(), 1);
+            bar.inc(1);
+            if build.is_done() {
+                let millis = started.elapsed().as_secs_f64() * 1e3;
+                let (_, _, build) = self.started.take()?;
+                return Some(Ok(CspaceView {
+                    key: self.key.clone(),
+                    map: build.finish(),
+                    millis,
+                }));
+            }
+            if stop.check().is_err() {
+                return None;
+            }
+        }
+    }
+}
+
+/// The C-space job of `key`, sliced by rows.
+///
+/// # Example
+/// ```
+/// use cspace_collision::Backend;
+/// use cspace_explorer::maps::{CspaceKey, compute_cspace};
+/// use cspace_explorer::sliced::cspace_job;
+/// let world = cspace_scene::Scene::seed().world();
+/// let key = CspaceKey {
+///     generation: 0, resolution: 128, joints: [0, 1], fixed: vec![0.0, 0.0],
+///     backend: Backend::Tree { depth: 4 },
+/// };
+/// let sliced = cspace_job(world.clone(), key.clone()).wait().expect("finished")?;
+/// let whole = compute_cspace(&world, &key, &cspace_map::ProgressCounter::new())?;
+/// assert_eq!(sliced.map, whole.map);
+/// # Ok::<(), cspace_map::MapError>(())
+/// ```
+pub fn cspace_job(world: World, key: CspaceKey) -> SlicedJob<Result<CspaceView, MapError>> {
+    SlicedJob::sliced(CspaceSlices {
+        world,
+        key,
+        started: None,
+    })
+}
+
+/// The export's files, one figure rendered per slice and handed to `sink` (the browser's
+/// download) by name.
+struct ExportSlices<S> {
+    snapshot: PaneSnapshot,
+    names: Vec<&'static str>,
+    done: Vec<std::path::PathBuf>,
+    sink: S,
+}
+
+impl<S> Slices<Result<Vec<std::path::PathBuf>, ExplorerError>> for ExportSlices<S>
+where
+    S: FnMut(&str, Vec<u8>) -> Result<(), ExplorerError>,
+{
+    fn step(
+        &mut self,
+        bar: &ProgressCounter,
+        _stop: &Termination,
+    ) -> Option<Result<Vec<std::path::PathBuf>, ExplorerError>> {
+        bar.set_length(self.names.len() as u64);
+        let Some(name) = self.names.get(self.done.len()).copied() else {
+            return Some(Ok(std::mem::take(&mut self.done)));
+        };
+        match self.snapshot.figure_file(name) {
+            Ok(Some(bytes)) => {
+                if let Err(e) = (self.sink)(name, bytes) {
+                    return Some(Err(e));
+                }
+            }
+            Ok(None) => {}
+            Err(e) => return Some(Err(e)),
+        }
+        self.done.push(name.into());
+        bar.inc(1);
+        (self.done.len() == self.names.len()).then(|| Ok(std::mem::take(&mut self.done)))
+    }
+}
+
+/// The export of `snapshot` as the files [`PaneSnapshot::FILES`] (panes without a map are
+/// skipped), one figure per slice, each handed to `sink` with its name. The result lists the
+/// names handed over.
+pub fn export_job<S>(
+    snapshot: PaneSnapshot,
+    sink: S,
+) -> SlicedJob<Result<Vec<std::path::PathBuf>, ExplorerError>>
+where
+    S: FnMut(&str, Vec<u8>) -> Result<(), ExplorerError> + 'static,
+{
+    // In a browser plotters draws text only into SVG documents (see cspace-plot's font), so
+    // the PNGs are left out there.
+    let names = PaneSnapshot::FILES
+        .iter()
+        .copied()
+        .filter(|n| snapshot.has_figure(n))
+        .filter(|n| cfg!(not(target_arch = "wasm32")) || n.ends_with(".svg"))
+        .collect();
+    SlicedJob::sliced(ExportSlices {
+        snapshot,
+        names,
+        done: Vec::new(),
+        sink,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::maps::compute_cspace;
+    use cspace_collision::Backend;
+
+    fn three_link() -> World {
+        let text = cspace_scene::Scene::seed().to_toml();
+        let mut scene = cspace_scene::Scene::from_toml_str(&text, "seed").expect("seed");
+        scene.arm =
+            cspace_arm::PlanarArm::new(scene.arm.base(), vec![0.2, 0.15, 0.1]).expect("arm");
+        scene.world()
+    }
+
+    /// A big slice of a 3-link arm takes more than one slice, and the sliced grid is the
+    /// grid `compute_cspace` builds at once.
+    #[test]
+    fn cspace_in_slices_is_the_whole_computation() {
+        let world = three_link();
+        let key = CspaceKey {
+            generation: 0,
+            resolution: 1024,
+            joints: [0, 1],
+            fixed: vec![0.0, 0.0, 0.7],
+            backend: Backend::Exact,
+        };
+        let job = cspace_job(world.clone(), key.clone());
+        let mut polls = 0;
+        let sliced = loop {
+            polls += 1;
+            if let Some(r) = job.poll() {
+                break r.expect("a result").expect("computed");
+            }
+            assert!(job.fraction() > 0.0 && job.fraction() < 1.0);
+        };
+        assert!(
+            polls > 1,
+            "a 1024² slice of a 3-link arm fits in one {SLICE_MS} ms slice?"
+        );
+        let whole = compute_cspace(&world, &key, &ProgressCounter::new()).expect("computed");
+        assert_eq!(sliced.map, whole.map);
+        assert_eq!(sliced.key, key);
+        assert_eq!(
+            job.poll().map(|r| r.is_none()),
+            Some(true),
+            "collected once"
+        );
+    }
+
+    /// Each method of the map builder gives the cells of one `build_map` call: row intervals
+    /// (the exact 2-link grid), the disc test (the tree's circles) and the generic one
+    /// (polygons).
+    #[test]
+    fn every_method_in_slices() {
+        let mut scene = cspace_scene::Scene::seed();
+        for backend in [Backend::Exact, Backend::Tree { depth: 3 }] {
+            let key = CspaceKey {
+                generation: 0,
+                resolution: 96,
+                joints: [0, 1],
+                fixed: vec![0.0, 0.0],
+                backend,
+            };
+            let world = scene.world();
+            let sliced = cspace_job(world.clone(), key.clone())
+                .wait()
+                .expect("result");
+            let whole = compute_cspace(&world, &key, &ProgressCounter::new());
+            assert_eq!(sliced.expect("map").map, whole.expect("map").map);
+        }
+        let square = cspace_collision::Polygon::new(vec![
+            nalgebra::Point2::new(0.6, 0.6),
+            nalgebra::Point2::new(0.7, 0.6),
+            nalgebra::Point2::new(0.7, 0.7),
+            nalgebra::Point2::new(0.6, 0.7),
+        ])
+        .expect("square");
+        scene
+            .obstacles
+            .push(cspace_collision::Obstacle::Polygon(square));
+        let key = CspaceKey {
+            generation: 0,
+            resolution: 96,
+            joints: [0, 1],
+            fixed: vec![0.0, 0.0],
+            backend: Backend::Tree { depth: 3 },
+        };
+        let world = scene.world();
+        let sliced = cspace_job(world.clone(), key.clone())
+            .wait()
+            .expect("result");
+        let whole = compute_cspace(&world, &key, &ProgressCounter::new());
+        assert_eq!(sliced.expect("map").map, whole.expect("map").map);
+    }
+
+    /// A refused request comes back as the job's result, in the first slice.
+    #[test]
+    fn refused_map_is_the_result() {
+        let key = CspaceKey {
+            generation: 0,
+            resolution: 1,
+            joints: [0, 1],
+            fixed: vec![0.0, 0.0],
+            backend: Backend::Exact,
+        };
+        let job = cspace_job(cspace_scene::Scene::seed().world(), key);
+        let r = job.poll().expect("done at once").expect("a result");
+        assert!(matches!(
+            r,
+            Err(MapError::ResolutionTooSmall { resolution: 1 })
+        ));
+    }
+
+    /// The export hands one figure per slice to its sink, the files `write_all` writes.
+    #[test]
+    fn export_in_slices() {
+        let mut app = crate::state::Explorer::new(cspace_scene::Scene::seed(), None);
+        app.refresh();
+        app.finish_jobs();
+        let snapshot = app.snapshot();
+        let got = std::rc::Rc::new(RefCell::new(Vec::new()));
+        let sink = {
+            let got = got.clone();
+            move |name: &str, bytes: Vec<u8>| {
+                got.borrow_mut().push((name.to_string(), bytes));
+                Ok(())
+            }
+        };
+        let job = export_job(snapshot.clone(), sink);
+        let mut polls = 0;
+        let names = loop {
+            polls += 1;
+            if let Some(r) = job.poll() {
+                break r.expect("a result").expect("exported");
+            }
+            assert_eq!(got.borrow().len(), polls, "one figure per slice");
+        };
+        assert_eq!(names.len(), 6);
+        assert_eq!(job.fraction(), 1.0);
+        let dir = tempfile::tempdir().expect("tempdir");
+        snapshot.write_all(dir.path()).expect("written");
+        for (name, bytes) in got.borrow().iter() {
+            let file = std::fs::read(dir.path().join(name)).expect("written file");
+            assert!(&file == bytes, "{name} differs from the written file");
+        }
+    }
+}

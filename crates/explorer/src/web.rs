@@ -1,0 +1,293 @@
+//! The explorer in a web browser (`--features web` on `wasm32-unknown-unknown`; `web/build.sh`
+//! builds the page): eframe's web runner on a canvas, the scene from the page's URL, the
+//! browser's file input for Browse… and downloads for Save and Export.
+//!
+//! What differs from the desktop is listed in the crate's README: no threads (background jobs
+//! run a slice per frame, [`crate::sliced`]), no file system (a file picked is kept in the
+//! page, [`crate::state::files::store`], and every file written is downloaded).
+
+use crate::state::Explorer;
+use crate::state::files::store;
+use crate::ui::ExplorerApp;
+use crate::ui::bars::{DialogAnswer, DialogRequest, Dialogs};
+use cspace_scene::Scene;
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, channel};
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+thread_local! {
+    /// What the last frame showed, for [`probe`].
+    static PROBE: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// The scene the page's URL asks for: `?scene=seed` (or none) is the embedded seed scene; any
+/// other value is the scene itself as TOML (URL-encoded). A scene that does not parse gives
+/// the seed scene and the reason, for the status line.
+pub fn scene_from_query(value: Option<&str>) -> (Scene, Option<String>) {
+    match value.map(str::trim) {
+        None | Some("") | Some("seed") => (Scene::seed(), None),
+        Some(text) => match Scene::from_toml_str(text, "the page's URL (?scene=)") {
+            Ok(scene) => (scene, None),
+            Err(e) => (
+                Scene::seed(),
+                Some(format!(
+                    "the scene in the URL was not used: {e}; showing the seed scene"
+                )),
+            ),
+        },
+    }
+}
+
+/// Starts the explorer on the canvas with id `canvas_id` (called by the page's script).
+#[wasm_bindgen]
+pub async fn start(canvas_id: String) -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let canvas = document
+        .get_element_by_id(&canvas_id)
+        .ok_or_else(|| format!("no element #{canvas_id}"))?
+        .dyn_into::<web_sys::HtmlCanvasElement>()?;
+    let search = window.location().search()?;
+    let params = web_sys::UrlSearchParams::new_with_str(&search)?;
+    let (scene, problem) = scene_from_query(params.get("scene").as_deref());
+    let name = format!("{}.toml", scene.name);
+    let mut state = Explorer::new(scene, None);
+    // The scene's file in the page, so Save and Open name it.
+    state.file = Some(crate::state::files::absolute(Path::new(&name)));
+    if let Some(problem) = problem {
+        state.set_status(problem);
+    }
+    store::on_write(download);
+    let app = WebApp {
+        app: ExplorerApp::new(state).with_dialogs(WebDialogs),
+        timing: Timing::default(),
+    };
+    eframe::WebRunner::new()
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(move |cc| {
+                crate::ui::install_fonts(&cc.egui_ctx);
+                Ok(Box::new(app))
+            }),
+        )
+        .await
+}
+
+/// What the last frame showed, as JSON, for the browser test: the panes' screen rectangles
+/// (CSS pixels: `[left, top, right, bottom]`), the tool buttons, the status line, whether a
+/// plan with a path is shown, the C-space version, the frames drawn, and the frames that
+/// showed a new C-space grid with their summed times (see `Timing`).
+#[wasm_bindgen]
+pub fn probe() -> String {
+    PROBE.with(|p| p.borrow().clone())
+}
+
+/// The app plus the probe.
+struct WebApp {
+    app: ExplorerApp,
+    timing: Timing,
+}
+
+/// Frame times of the frames that showed a new C-space grid (a live redraw while dragging).
+#[derive(Default)]
+struct Timing {
+    version: u64,
+    redraws: u64,
+    /// Milliseconds of `ExplorerApp::ui` (state refresh, layout, shapes) over those frames.
+    ui_ms: f64,
+    /// eframe's CPU time of the whole frame before (tessellation and WebGL calls included).
+    cpu_ms: f64,
+    last_was_redraw: bool,
+}
+
+impl eframe::App for WebApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        // eframe reports the previous frame's CPU time: book it to that frame.
+        if self.timing.last_was_redraw
+            && let Some(cpu) = frame.info().cpu_usage
+        {
+            self.timing.cpu_ms += f64::from(cpu) * 1e3;
+        }
+        let started = web_time::Instant::now();
+        self.app.ui(ui);
+        let ms = started.elapsed().as_secs_f64() * 1e3;
+        let version = self.app.state.cspace_version();
+        self.timing.last_was_redraw = version != self.timing.version;
+        if self.timing.last_was_redraw {
+            self.timing.version = version;
+            self.timing.redraws += 1;
+            self.timing.ui_ms += ms;
+        }
+        let ctx = ui.ctx().clone();
+        PROBE.with(|p| *p.borrow_mut() = probe_json(&self.app, &self.timing, &ctx));
+    }
+}
+
+fn rect_json(r: Option<egui::Rect>) -> String {
+    match r {
+        Some(r) => format!("[{},{},{},{}]", r.left(), r.top(), r.right(), r.bottom()),
+        None => "null".into(),
+    }
+}
+
+fn string_json(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String {
+    let layout = app.layout();
+    let tool = |name: &str| {
+        ctx.data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(("tool-button", name))))
+    };
+    let frames = ctx.cumulative_frame_nr();
+    let st = &app.state;
+    format!(
+        "{{\"workspace\":{},\"cspace\":{},\"cspace_plot\":{},\"task\":{},\"plan_button\":{},\
+         \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
+         \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
+         \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{}}}",
+        rect_json(layout.workspace),
+        rect_json(layout.cspace),
+        rect_json(app.cspace_rect()),
+        rect_json(layout.task),
+        rect_json(layout.plan_button),
+        rect_json(tool("Circle")),
+        rect_json(tool("Select")),
+        string_json(st.status()),
+        st.planning().path().is_some(),
+        st.cspace_version(),
+        st.busy(),
+        st.scene().obstacles.len(),
+        frames,
+        timing.redraws,
+        timing.ui_ms,
+        timing.cpu_ms,
+    )
+}
+
+/// Hands `bytes` to the browser as a download named after `path`'s file name.
+fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let js = |e: JsValue| format!("{e:?}");
+    let name = path
+        .file_name()
+        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let array = js_sys::Uint8Array::from(bytes);
+    let parts = js_sys::Array::of1(&array);
+    let options = web_sys::BlobPropertyBag::new();
+    let mime = match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => "image/png",
+        Some("svg") => "image/svg+xml",
+        _ => "text/plain",
+    };
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    let a = document
+        .create_element("a")
+        .map_err(js)?
+        .dyn_into::<web_sys::HtmlAnchorElement>()
+        .map_err(|_| "not an anchor".to_string())?;
+    a.set_href(&url);
+    a.set_download(&name);
+    a.click();
+    // The click has started the download; the blob's URL is no longer needed.
+    let _ = web_sys::Url::revoke_object_url(&url);
+    Ok(())
+}
+
+/// The page's file dialogs: Browse… is the browser's file input (the file is read into the
+/// page's files and opened from there); Save as… asks for a name (`window.prompt`) and the
+/// scene is downloaded under it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WebDialogs;
+
+impl Dialogs for WebDialogs {
+    fn show(&self, request: DialogRequest) -> Receiver<DialogAnswer> {
+        let (tx, rx) = channel();
+        let answer = if request.saving {
+            Some(save_name(&request))
+        } else {
+            pick_file(tx.clone())
+                .err()
+                .map(|_| DialogAnswer::Unavailable)
+        };
+        if let Some(answer) = answer {
+            let _ = tx.send(answer);
+        }
+        rx
+    }
+}
+
+fn save_name(request: &DialogRequest) -> DialogAnswer {
+    let proposed = request
+        .file_name
+        .clone()
+        .unwrap_or_else(|| "scene.toml".into());
+    let Some(window) = web_sys::window() else {
+        return DialogAnswer::Unavailable;
+    };
+    match window.prompt_with_message_and_default("Save the scene (downloaded) as", &proposed) {
+        Ok(Some(name)) if !name.trim().is_empty() => {
+            DialogAnswer::Picked(crate::state::files::absolute(Path::new(name.trim())))
+        }
+        Ok(_) => DialogAnswer::Cancelled,
+        Err(_) => DialogAnswer::Unavailable,
+    }
+}
+
+/// Opens the browser's file chooser; the answer comes on `tx` once a file is read (or the
+/// chooser is cancelled).
+fn pick_file(tx: std::sync::mpsc::Sender<DialogAnswer>) -> Result<(), JsValue> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let input = document
+        .create_element("input")?
+        .dyn_into::<web_sys::HtmlInputElement>()?;
+    input.set_type("file");
+    input.set_accept(".toml,.json");
+    let chosen = input.clone();
+    let cancelled = tx.clone();
+    let on_cancel = Closure::once_into_js(move || {
+        let _ = cancelled.send(DialogAnswer::Cancelled);
+    });
+    input.add_event_listener_with_callback("cancel", on_cancel.unchecked_ref())?;
+    let on_change = Closure::once_into_js(move || {
+        let Some(file) = chosen.files().and_then(|f| f.get(0)) else {
+            let _ = tx.send(DialogAnswer::Cancelled);
+            return;
+        };
+        let name = file.name();
+        wasm_bindgen_futures::spawn_local(async move {
+            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+            let answer = match text.ok().and_then(|t| t.as_string()) {
+                Some(text) => {
+                    let path: PathBuf = crate::state::files::absolute(Path::new(&name));
+                    store::put(&path, text.into_bytes());
+                    DialogAnswer::Picked(path)
+                }
+                None => DialogAnswer::Unavailable,
+            };
+            let _ = tx.send(answer);
+        });
+    });
+    input.add_event_listener_with_callback("change", on_change.unchecked_ref())?;
+    input.click();
+    Ok(())
+}

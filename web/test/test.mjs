@@ -1,0 +1,182 @@
+// The explorer's web page (web/dist, built by web/build.sh) in headless Chromium: it serves the
+// page on localhost, waits for the first frame and takes a screenshot, clicks a C-space cell
+// and checks the workspace pane's pixels changed, draws a circle and checks the C-space pane
+// changed, runs a plan and checks that a path appears, and fails on any console error.
+//
+//   cd web/test && npm ci && node --test test.mjs
+//
+// CHROMIUM (default /usr/bin/chromium) is the browser; screenshots go to SHOTS (default
+// web/test/out). Timings (first frame, frames while dragging) are printed, not asserted.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { createServer } from "node:http";
+import { readFile, mkdir, mkdtemp, rm, writeFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import { extname, join, normalize, dirname } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const dist = join(here, "..", "dist");
+const shots = process.env.SHOTS ?? join(here, "out");
+const types = {
+  ".html": "text/html; charset=utf-8",
+  ".js": "text/javascript; charset=utf-8",
+  ".wasm": "application/wasm",
+};
+
+/** A static server of web/dist on 127.0.0.1 (a free port). */
+async function serve() {
+  const server = createServer(async (req, res) => {
+    const url = new URL(req.url, "http://localhost");
+    const path = normalize(url.pathname === "/" ? "/index.html" : url.pathname);
+    try {
+      const body = await readFile(join(dist, path));
+      res.writeHead(200, { "content-type": types[extname(path)] ?? "application/octet-stream" });
+      res.end(body);
+    } catch {
+      res.writeHead(404);
+      res.end();
+    }
+  });
+  await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
+  return server;
+}
+
+const probe = (page) => page.evaluate(() => JSON.parse(window.cspaceProbe?.() || "null"));
+
+/** Waits until `pred(probe)` holds (polling the page), returning that probe. */
+async function until(page, pred, what, timeout = 20000) {
+  const end = Date.now() + timeout;
+  for (;;) {
+    const p = await probe(page).catch(() => null);
+    if (p && pred(p)) return p;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}; last probe: ${JSON.stringify(p)}`);
+    await page.waitForTimeout(50);
+  }
+}
+
+/** The screenshot of a probe rectangle [left, top, right, bottom]. */
+const shot = (page, r) =>
+  page.screenshot({ clip: { x: r[0], y: r[1], width: r[2] - r[0], height: r[3] - r[1] } });
+
+/** A point a fraction (fx, fy) across rectangle r. */
+const at = (r, fx, fy) => [r[0] + fx * (r[2] - r[0]), r[1] + fy * (r[3] - r[1])];
+
+/** Waits until two frames were drawn after the call (the input's effect is on screen). */
+async function settle(page) {
+  const f = (await probe(page)).frames;
+  await until(page, (p) => p.frames >= f + 2 && !p.busy, "the next frames");
+}
+
+test("the explorer runs in headless Chromium", async () => {
+  await mkdir(shots, { recursive: true });
+  const server = await serve();
+  const profile = await mkdtemp(join(tmpdir(), "cspace-chromium-"));
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    args: [
+      "--headless",
+      "--no-sandbox",
+      "--disable-gpu",
+      "--disable-quic",
+      "--no-first-run",
+      "--disable-background-networking",
+      "--disable-component-update",
+      "--disable-sync",
+      // WebGL without a GPU: Chromium's software renderer.
+      "--use-angle=swiftshader",
+      "--enable-unsafe-swiftshader",
+      `--user-data-dir=${profile}`,
+    ],
+    // --user-data-dir is given above; Playwright's own would be a second one.
+    ignoreDefaultArgs: ["--headless"],
+  });
+  const errors = [];
+  const timings = {};
+  try {
+    const page = await browser.newPage({ viewport: { width: 1500, height: 760 } });
+    page.on("console", (m) => {
+      if (m.type() === "error") errors.push(`console: ${m.text()}`);
+    });
+    page.on("pageerror", (e) => errors.push(`page error: ${e.message}`));
+    const port = server.address().port;
+    const started = Date.now();
+    await page.goto(`http://127.0.0.1:${port}/?scene=seed`);
+    // The first frame with the panes laid out and the C-space computed.
+    let p = await until(page, (p) => p.frames >= 1 && p.cspace_plot && p.cspace_version >= 1, "the first frame");
+    timings.first_frame_ms = Date.now() - started;
+    timings.first_frame_page_ms = await page.evaluate(() => performance.now());
+    await settle(page);
+    await writeFile(join(shots, "first.png"), await page.screenshot());
+    p = await probe(page);
+    assert.ok(p.workspace && p.task, `the three panes are laid out: ${JSON.stringify(p)}`);
+
+    // Click a C-space cell: the arm moves, so the workspace pane changes.
+    const workspaceBefore = await shot(page, p.workspace);
+    await page.mouse.click(...at(p.cspace_plot, 0.3, 0.7));
+    await settle(page);
+    const workspaceAfter = await shot(page, p.workspace);
+    assert.ok(!workspaceBefore.equals(workspaceAfter), "the workspace pane changed after a C-space click");
+    await writeFile(join(shots, "cspace-click.png"), await page.screenshot());
+
+    // Draw a circle with the Circle tool: the C-space pane changes.
+    p = await probe(page);
+    const obstacles = p.obstacles;
+    const cspaceBefore = await shot(page, p.cspace_plot);
+    await page.mouse.click(...at(p.circle_button, 0.5, 0.5));
+    await settle(page);
+    const centre = at(p.workspace, 0.62, 0.3);
+    await page.mouse.click(...centre);
+    await page.mouse.move(centre[0] + 12, centre[1], { steps: 4 });
+    await page.mouse.click(centre[0] + 12, centre[1]);
+    p = await until(page, (p) => p.obstacles === obstacles + 1 && !p.busy, "the new circle");
+    await settle(page);
+    const cspaceAfter = await shot(page, p.cspace_plot);
+    assert.ok(!cspaceBefore.equals(cspaceAfter), "the C-space pane changed after drawing a circle");
+    await writeFile(join(shots, "circle.png"), await page.screenshot());
+
+    // Drag the new circle with the Select tool: frames drawn and C-space versions while dragging.
+    await page.mouse.click(...at(p.select_button, 0.5, 0.5));
+    await settle(page);
+    const before = await probe(page);
+    const dragStart = Date.now();
+    await page.mouse.move(...centre);
+    await page.mouse.down();
+    for (let i = 1; i <= 40; i++) {
+      await page.mouse.move(centre[0] + (i % 2 ? 1 : -1) * (i / 4), centre[1] + i / 8);
+    }
+    await page.mouse.up();
+    const after = await probe(page);
+    const dragMs = Date.now() - dragStart;
+    const redraws = after.redraws - before.redraws;
+    timings.drag = {
+      moves: 40,
+      ms: dragMs,
+      frames: after.frames - before.frames,
+      cspace_redraws: redraws,
+      // Per frame that showed a new C-space grid: the app's own work, and eframe's CPU time of
+      // the whole frame (tessellation and WebGL calls included).
+      ui_ms_mean: (after.redraw_ui_ms - before.redraw_ui_ms) / redraws,
+      cpu_ms_mean: (after.redraw_cpu_ms - before.redraw_cpu_ms) / redraws,
+    };
+    assert.ok(after.cspace_version > before.cspace_version, "the C-space was redrawn while dragging");
+
+    // Plan from the scene's start to its goal: a path appears in the C-space pane.
+    p = await settle(page).then(() => probe(page));
+    const beforePlan = await shot(page, p.cspace_plot);
+    await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    p = await until(page, (p) => p.has_path && !p.busy, "a planned path", 60000);
+    await settle(page);
+    const afterPlan = await shot(page, p.cspace_plot);
+    assert.ok(!beforePlan.equals(afterPlan), "the C-space pane shows the path");
+    assert.match(p.status, /path of \d+ waypoints/);
+    await writeFile(join(shots, "plan.png"), await page.screenshot());
+  } finally {
+    await browser.close();
+    server.close();
+    await rm(profile, { recursive: true, force: true });
+    console.log(`timings: ${JSON.stringify(timings)}`);
+  }
+  assert.deepEqual(errors, [], "no console errors");
+});
