@@ -204,7 +204,9 @@ where
         bar: &ProgressCounter,
         _stop: &Termination,
     ) -> Option<Result<Vec<std::path::PathBuf>, ExplorerError>> {
-        bar.set_length(self.names.len() as u64);
+        if self.done.is_empty() {
+            bar.set_length(self.names.len() as u64);
+        }
         let Some(name) = self.names.get(self.done.len()).copied() else {
             return Some(Ok(std::mem::take(&mut self.done)));
         };
