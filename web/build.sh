@@ -7,7 +7,8 @@
 #
 #   web/build.sh                          # then: python3 -m http.server -d web/dist
 #
-# CSPACE_WEB_TOOLS: where wasm-bindgen-cli is installed (default target/web-tools);
+# CSPACE_WEB_TOOLS: where wasm-bindgen-cli is installed (default ~/.cache/cspace/web-tools,
+# outside the clone, so a fresh clone or a cleaned target reuses it);
 # CSPACE_WASM_TARGET_DIR: the cargo target dir of the wasm build (default target/wasm, apart
 # from the native builds, so neither invalidates the other).
 set -euo pipefail
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/.."
 root="$PWD"
 version="$(awk '$0 == "name = \"wasm-bindgen\"" { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)"
 test -n "$version" || { echo "web/build.sh: no wasm-bindgen in Cargo.lock" >&2; exit 1; }
-tools="${CSPACE_WEB_TOOLS:-$root/target/web-tools}"
+tools="${CSPACE_WEB_TOOLS:-${XDG_CACHE_HOME:-$HOME/.cache}/cspace/web-tools}"
 bindgen="$tools/bin/wasm-bindgen"
 if [ "$("$bindgen" --version 2>/dev/null || true)" != "wasm-bindgen $version" ]; then
     echo "== installing wasm-bindgen-cli $version into $tools"

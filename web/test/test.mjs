@@ -63,20 +63,25 @@ const shot = (page, r) =>
 /** A point a fraction (fx, fy) across rectangle r. */
 const at = (r, fx, fy) => [r[0] + fx * (r[2] - r[0]), r[1] + fy * (r[3] - r[1])];
 
-/** Waits until two frames were drawn after the call (the input's effect is on screen). */
-async function settle(page) {
-  const f = (await probe(page)).frames;
-  await until(page, (p) => p.frames >= f + 2 && !p.busy, "the next frames");
+/** Lets the page draw what the last input changed: egui draws only when something changed, so
+ * this waits for a new frame (or 1 s), a little more, then for the jobs to finish. */
+async function settle(page, since) {
+  const f = since ?? (await probe(page)).frames;
+  await until(page, (p) => p.frames > f, "a new frame", 1000).catch(() => {});
+  await page.waitForTimeout(250);
+  await until(page, (p) => !p.busy, "the jobs to finish");
 }
 
 test("the explorer runs in headless Chromium", async () => {
   await mkdir(shots, { recursive: true });
   const server = await serve();
   const profile = await mkdtemp(join(tmpdir(), "cspace-chromium-"));
-  const browser = await chromium.launch({
+  // A fresh profile (Playwright's persistent context is how it takes a --user-data-dir).
+  const browser = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    headless: true,
+    viewport: { width: 1500, height: 760 },
     args: [
-      "--headless",
       "--no-sandbox",
       "--disable-gpu",
       "--disable-quic",
@@ -87,15 +92,12 @@ test("the explorer runs in headless Chromium", async () => {
       // WebGL without a GPU: Chromium's software renderer.
       "--use-angle=swiftshader",
       "--enable-unsafe-swiftshader",
-      `--user-data-dir=${profile}`,
     ],
-    // --user-data-dir is given above; Playwright's own would be a second one.
-    ignoreDefaultArgs: ["--headless"],
   });
   const errors = [];
   const timings = {};
   try {
-    const page = await browser.newPage({ viewport: { width: 1500, height: 760 } });
+    const page = browser.pages()[0] ?? (await browser.newPage());
     page.on("console", (m) => {
       if (m.type() === "error") errors.push(`console: ${m.text()}`);
     });
