@@ -244,7 +244,7 @@ fn background_pool() -> Option<&'static rayon::ThreadPool> {
 
 /// One computation running on a worker thread: its progress bar (hidden, read for the
 /// indicator) and the channel its result arrives on. (In the browser, where there are no
-/// threads, [`crate::sliced::Job`] takes its place.)
+/// threads, [`crate::sliced::SlicedJob`] takes its place.)
 #[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug)]
 pub struct Job<T> {
