@@ -46,7 +46,8 @@ mod sweep;
 mod task;
 
 pub use build::{
-    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapRequest, Method, Slice, StopCheck, build_map,
+    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapBuild, MapRequest, Method, Slice, StopCheck,
+    build_map,
 };
 pub use components::FreeComponents;
 /// Progress reporting, at home in `cspace-collision` (shared with `cspace-prm`'s planners),
