@@ -637,11 +637,26 @@ impl<'a> MotionValidator<'a> {
     /// - **Certified**: the same conservative advancement as an edge's, with the link motion
     ///   bounds of `speed` ([`PlanarArm::link_motion_bounds`] is linear in each joint's motion,
     ///   so a sub-curve of length `s` in `λ` moves no point of link `i` farther than `s·Bᵢ`): an
-    ///   accepted curve is collision-free along its whole continuous motion.
+    ///   accepted curve is collision-free along its whole continuous motion. As for an edge, a
+    ///   few plain collision tests screen the curve first, so most colliding curves are refused
+    ///   without converging on the contact.
     /// - **Discrete**: configurations at `λ = k/n` with `n` the least count that keeps
     ///   `max_λ |dq/dλ|/n` (the L2 norm of `speed`, over `n`) within the resolution: consecutive
     ///   checked configurations are at most one step apart along the curve, as on an edge.
     pub fn curve_valid(&mut self, at: &dyn Fn(f64, &mut [f64]), speed: &[f64]) -> bool {
+        self.curve_valid_within(at, speed, self.probe_limit)
+    }
+
+    /// [`Self::curve_valid`] giving up (answering "invalid") in certified mode after `probes`
+    /// probes of the conservative advancement: a curve that grazes an obstacle over a long
+    /// stretch needs ever shorter steps, and a caller with a cheaper fallback (a smaller
+    /// blend) takes it rather than pay for the proof. The answer stays conservative.
+    pub(crate) fn curve_valid_within(
+        &mut self,
+        at: &dyn Fn(f64, &mut [f64]),
+        speed: &[f64],
+        probes: usize,
+    ) -> bool {
         if speed.len() != self.dim || speed.iter().any(|s| !s.is_finite() || *s < 0.0) {
             return false;
         }
@@ -669,7 +684,9 @@ impl<'a> MotionValidator<'a> {
                         })
                     }
                 }
-                EdgeMode::Certified => self.certified_curve(at, speed, &ca, &cb, &mut q),
+                EdgeMode::Certified => {
+                    self.certified_curve(at, speed, &ca, &cb, &mut q, probes.max(1))
+                }
             };
         }
         self.ca = ca;
@@ -686,6 +703,7 @@ impl<'a> MotionValidator<'a> {
         ca: &[f64],
         cb: &[f64],
         q: &mut [f64],
+        probe_limit: usize,
     ) -> bool {
         let mut bounds = std::mem::take(&mut self.bounds);
         self.arm.link_motion_bounds(speed, &mut bounds);
@@ -695,14 +713,23 @@ impl<'a> MotionValidator<'a> {
         if lo >= hi {
             return true;
         }
+        // Screen with plain collision tests first, as an edge is (see `certified`).
+        for t in SCREEN {
+            at(lo + t * (hi - lo), q);
+            self.checks += 1;
+            if self.collides(q) {
+                return false;
+            }
+        }
         self.gaps.clear();
         self.gaps.push_back((lo, hi));
         let mut probes = 0usize;
         let mut clear = std::mem::take(&mut self.clear);
         let mut ok = true;
+        let probe_limit = probe_limit.min(self.probe_limit);
         while let Some((lo, hi)) = self.gaps.pop_front() {
             probes += 1;
-            if probes > self.probe_limit || !self.go_on() {
+            if probes > probe_limit || !self.go_on() {
                 ok = false;
                 break;
             }

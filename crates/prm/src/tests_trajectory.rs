@@ -320,3 +320,91 @@ fn curve_valid_checks_arcs_in_both_modes() {
         assert!(!v.curve_valid(&at, &[f64::NAN]));
     }
 }
+
+/// The arc's per-joint speed bound: never below the sinusoid's largest magnitude over the
+/// arc's angles (dense sampling), never above its amplitude, and tight (within the sampling's
+/// error) for arcs short of a peak.
+#[test]
+fn the_arc_speed_bound_covers_the_arc_and_is_tight() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..2000 {
+        let (a, b) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let angle: f64 = rng.random_range(0.0..std::f64::consts::PI);
+        let bound = crate::trajectory::sinusoid_max(a, b, angle);
+        let n = 2000;
+        let dense = (0..=n)
+            .map(|k| {
+                let phi = angle * k as f64 / n as f64;
+                (-phi.sin() * a + phi.cos() * b).abs()
+            })
+            .fold(0.0, f64::max);
+        let amplitude = f64::hypot(a, b);
+        assert!(bound >= dense, "{a} {b} {angle}: {bound} < {dense}");
+        assert!(bound <= amplitude * (1.0 + 1e-9), "{a} {b} {angle}");
+        // Between samples the sinusoid can rise by at most amplitude·(1 − cos(step/2)).
+        let step = angle / n as f64;
+        assert!(
+            bound <= dense + amplitude * (1.0 - (0.5 * step).cos()) + 1e-12,
+            "{a} {b} {angle}: {bound} vs {dense}"
+        );
+    }
+}
+
+/// A shallow corner gets a short blend of large radius (far below the deviation bound), which
+/// costs no speed: the motion is the straight trapezoid of the blended path's length.
+#[test]
+fn a_shallow_corner_gets_a_small_blend_that_costs_no_time() {
+    let space = cspace_arm::JointSpace::torus(2);
+    let path = Path::new(
+        &space,
+        vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.02]],
+    );
+    let params = TrajectoryParams::uniform(2, 1.0, 2.0);
+    let tr = time_parameterize_in(&space, &path, &params).expect("trajectory");
+    assert_eq!(tr.blends(), 1);
+    // The deviation bound alone would reach half of each segment (0.5 rad; a deviation of
+    // 0.0025 rad); the speed-sized blend reaches about tan(α/2) ≈ 0.01 rad.
+    let closest = tr
+        .sample(1e-4)
+        .expect("samples")
+        .iter()
+        .map(|s| ((s.q[0] - 1.0).powi(2) + s.q[1].powi(2)).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    assert!(closest < 1e-4, "{closest}");
+    // Up to 1 rad/s in 0.5 s (0.25 rad), cruise, down in 0.5 s: length + 0.5 s (the second
+    // line allows a hair faster than 1 rad/s, so at most that).
+    let trapezoid = tr.length() + 0.5;
+    assert!(
+        tr.duration() <= trapezoid + 1e-6 && tr.duration() > trapezoid - 1e-3,
+        "{} vs {trapezoid}",
+        tr.duration()
+    );
+    let (v, a) = worst_ratio(&tr, 1e-3);
+    assert!(v <= 1.0 + 1e-6 && a <= 1.0 + 1e-6, "{v} {a}");
+}
+
+/// A curve grazing a disc at 1e-7 m is proven free by the full conservative advancement, but
+/// needs far more probes than a blend attempt may take: within the budget it is refused (a
+/// refusal, never a false "free"), and a colliding curve is refused by the screen.
+#[test]
+fn a_grazing_curve_is_refused_within_the_probe_budget() {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0]).expect("arm");
+    let graze = Circle::new(Point2::new(0.0, 1.1 + 1e-7), 0.1).expect("disc");
+    let exact = Exact::new(World::new(arm.clone(), vec![Obstacle::Circle(graze)]));
+    // A half turn of the one joint: the tip passes under the disc at the quarter turn.
+    let at = |l: f64, out: &mut [f64]| out[0] = l * std::f64::consts::PI;
+    let speed = [std::f64::consts::PI];
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    assert!(v.curve_valid(&at, &speed));
+    let full = v.checks();
+    assert!(full > 10 * crate::trajectory::BLEND_PROBES as u64, "{full}");
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    assert!(!v.curve_valid_within(&at, &speed, crate::trajectory::BLEND_PROBES));
+    assert!(v.checks() < 2 * crate::trajectory::BLEND_PROBES as u64);
+    // Touching (the disc 1e-7 m lower): refused by a screen test, in a handful of checks.
+    let touch = Circle::new(Point2::new(0.0, 1.1 - 1e-7), 0.1).expect("disc");
+    let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(touch)]));
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    assert!(!v.curve_valid(&at, &speed));
+    assert!(v.checks() <= 8, "{}", v.checks());
+}

@@ -11,8 +11,12 @@
 //! path following with bounded acceleration and velocity", RSS 2012; MoveIt's time-optimal
 //! trajectory generation) do, each corner is replaced by a circular arc tangent to both
 //! segments, of deviation at most [`TrajectoryParams::blend`] from the corner (the joint-space
-//! distance between the corner and the arc's midpoint), using at most half of each segment. The
-//! blended path is C¹ (its direction is continuous) and piecewise of constant curvature: lines
+//! distance between the corner and the arc's midpoint), using at most half of each segment, and
+//! no larger than speed needs: the smallest arc the path can take at the top speed of both
+//! adjoining lines with its centripetal acceleration within [`BLEND_ACCELERATION_SHARE`] of every
+//! joint's limit. A larger arc would not make the motion faster (a shallow corner needs only a
+//! short arc of large radius), only leave the validated path farther and cost more to certify.
+//! The blended path is C¹ (its direction is continuous) and piecewise of constant curvature: lines
 //! and arcs. Angles are treated as plain vectors of ℝⁿ: the path is first unwrapped (each
 //! waypoint the previous one plus the short-way difference; a path that already is continuous
 //! is left exactly as it is). The trajectory starts exactly at the path's first waypoint and
@@ -24,9 +28,13 @@
 //!
 //! A blend leaves the validated path, so every arc is checked with the validator's own edge
 //! mode ([`MotionValidator::curve_valid`]): with certified edges by the same conservative
-//! advancement as a certified edge (the arc's per-joint speed bound `r·α·√(xⱼ² + yⱼ²)` per unit
-//! of its parameter, fed to the link motion bounds), with discrete edges at the discrete step
-//! along the arc. A blend that fails is halved (the deviation with it), up to
+//! advancement as a certified edge (the arc's per-joint speed bound per unit of its parameter,
+//! `r·α·max |−sin φ·xⱼ + cos φ·yⱼ|` over the arc's angles `φ ∈ [0, α]`, fed to the link motion
+//! bounds), after a screen of a few plain collision tests, with discrete edges at the discrete
+//! step along the arc. A certified attempt that needs more than [`BLEND_PROBES`] probes counts
+//! as failed: an arc grazing an obstacle would need ever shorter steps, while a smaller one,
+//! closer to the certified edges, is proven in a few (the answer stays a proof or a refusal,
+//! never a guess). A blend that fails is halved (the deviation with it), up to
 //! [`BLEND_HALVINGS`] times; a corner with no room for any stays a stop (the trajectory comes to
 //! rest there, exactly on the validated path). The straight parts are pieces of the path's own
 //! edges. So with certified edges the whole timed motion is collision-free along its continuous
@@ -102,6 +110,15 @@ pub const MAX_ARC_STEP: f64 = 0.01;
 
 /// How many times a blend that fails its check is halved before its corner is left a stop.
 pub const BLEND_HALVINGS: usize = 10;
+
+/// The share of each joint's acceleration limit a blend's centripetal acceleration may take at
+/// the adjoining lines' top speed: blends are made no larger than that needs.
+pub const BLEND_ACCELERATION_SHARE: f64 = 0.5;
+
+/// The most conservative-advancement probes one certified blend attempt may take before it
+/// counts as failed (and the blend is halved): an arc grazing an obstacle would need ever
+/// shorter steps, while a smaller blend, closer to the certified edges, is proven in a few.
+pub const BLEND_PROBES: usize = 256;
 
 /// Stages along the lines of the whole path.
 const LINE_STAGES: f64 = 1000.0;
@@ -534,6 +551,58 @@ fn blend_arc(q: &[f64], y1: &[f64], y2: &[f64], alpha: f64, reach: f64) -> Segme
     }
 }
 
+/// An upper bound on `|−sin φ·a + cos φ·b|` over `φ ∈ [0, angle]` (`0 ≤ angle ≤ π`): the
+/// sinusoid's amplitude `√(a² + b²)` when one of its peaks lies in the interval, else the larger
+/// of its two end values (a sinusoid is monotone between its peaks), widened by a few ulps.
+pub(crate) fn sinusoid_max(a: f64, b: f64, angle: f64) -> f64 {
+    let amplitude = a.hypot(b);
+    // f(φ) = amplitude·cos(φ + θ) with θ = atan2(a, b): peaks of |f| at φ ≡ −θ (mod π).
+    let peak = (-a.atan2(b)).rem_euclid(PI);
+    let bound = if peak <= angle + 1e-9 || peak >= PI - 1e-9 {
+        amplitude
+    } else {
+        let (sin, cos) = angle.sin_cos();
+        b.abs().max((-sin * a + cos * b).abs())
+    };
+    (bound * (1.0 + 1e-12)).min(amplitude * (1.0 + 1e-12))
+}
+
+/// The largest path speed along a line of direction `dir` (unit) within the joints' speed
+/// limits `vmax`.
+fn line_speed(dir: &[f64], vmax: &[f64]) -> f64 {
+    dir.iter()
+        .zip(vmax)
+        .filter(|(d, _)| **d != 0.0)
+        .map(|(d, v)| v / d.abs())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The reach of the smallest blend at corner `q` (directions `y1` in, `y2` out, turning by
+/// `alpha`) that the path can take at the top speed of both adjoining lines with the arc's
+/// centripetal part using at most [`BLEND_ACCELERATION_SHARE`] of every joint's acceleration
+/// limit: a larger blend would not be faster, only farther from the validated path (and
+/// dearer to certify).
+fn speed_reach(q: &[f64], y1: &[f64], y2: &[f64], alpha: f64, params: &TrajectoryParams) -> f64 {
+    let top = line_speed(y1, &params.max_velocity).min(line_speed(y2, &params.max_velocity));
+    if !top.is_finite() {
+        return f64::INFINITY;
+    }
+    // The arc's radial direction does not depend on its size: take the unit-reach arc's.
+    let Segment::Arc { x, y, .. } = blend_arc(q, y1, y2, alpha, 1.0) else {
+        return f64::INFINITY;
+    };
+    // A joint's centripetal acceleration is ṡ²·|cos φ·xⱼ + sin φ·yⱼ|/r along the arc.
+    let radius = x
+        .iter()
+        .zip(&y)
+        .zip(&params.max_acceleration)
+        .map(|((&xj, &yj), &a)| {
+            top * top * sinusoid_max(-yj, xj, alpha) / (BLEND_ACCELERATION_SHARE * a)
+        })
+        .fold(0.0, f64::max);
+    radius * (0.5 * alpha).tan()
+}
+
 /// Whether the arc passes the validator.
 fn arc_valid(arc: &Segment, v: &mut MotionValidator<'_>) -> bool {
     let Segment::Arc {
@@ -555,9 +624,9 @@ fn arc_valid(arc: &Segment, v: &mut MotionValidator<'_>) -> bool {
     let speed: Vec<f64> = x
         .iter()
         .zip(y)
-        .map(|(a, b)| radius * angle * (a * a + b * b).sqrt())
+        .map(|(&a, &b)| radius * angle * sinusoid_max(a, b, *angle))
         .collect();
-    v.curve_valid(&at, &speed)
+    v.curve_valid_within(&at, &speed, BLEND_PROBES)
 }
 
 /// The time-optimal trajectory along `path` under `params`, blending its corners (see the
@@ -682,6 +751,7 @@ fn build(
         // Deviation δ ⇒ reach ℓ = δ·sin(α/2)/(1 − cos(α/2)), 1 − cos written as 2 sin²(α/4).
         let quarter = (0.25 * alpha).sin();
         let mut reach = (params.blend * (0.5 * alpha).sin() / (2.0 * quarter * quarter))
+            .min(speed_reach(&w[i], y1, y2, alpha, params))
             .min(0.5 * lengths[i - 1])
             .min(0.5 * lengths[i]);
         let mut found = None;
