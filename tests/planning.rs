@@ -503,3 +503,140 @@ fn certified_trajectories_keep_their_limits_and_never_collide_on_every_scene() {
         "{links_seen:?}"
     );
 }
+
+/// The trajectory bench's problem (`benches/trajectory.rs`: clutter7, PRM of 1000 nodes, seed 1,
+/// certified edges): every blend certified in few collision checks (before speed-sized blends
+/// and the probe budget one grazing blend alone took 19 235), none left a stop, and no slower
+/// than the same blends unchecked.
+#[test]
+fn the_clutter7_trajectory_is_certified_in_few_checks() {
+    let scene = load("clutter7.toml");
+    let q = scene.query.clone().expect("a query");
+    let exact = Exact::new(scene.world().within_reach());
+    let planning = cspace_prm::Planning::from(PrmParams {
+        samples: 1000,
+        k: 10,
+        seed: 1,
+        edges: EdgeMode::Certified,
+        ..PrmParams::default()
+    });
+    let planned =
+        cspace_prm::plan(&exact, &q.start, &q.goal.with_seed(1), &planning).expect("plan");
+    let params = cspace_prm::TrajectoryParams::defaults(scene.arm.dof());
+    let mut v = cspace_prm::MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+    let tr =
+        cspace_prm::time_parameterize(&planned.path, &params, Some(&mut v)).expect("trajectory");
+    let unchecked =
+        cspace_prm::time_parameterize_in(&scene.arm.joint_space(), &planned.path, &params)
+            .expect("trajectory");
+    assert!(tr.certified());
+    assert_eq!(tr.stops(), 0);
+    assert_eq!(tr.blends(), unchecked.blends());
+    assert!(v.checks() < 2000, "{} checks", v.checks());
+    assert!(
+        tr.duration() <= unchecked.duration() * (1.0 + 1e-3),
+        "{} vs {}",
+        tr.duration(),
+        unchecked.duration()
+    );
+    let samples = tr.sample(1e-3).expect("samples");
+    assert!(samples.iter().all(|s| !exact.collides(&s.q)));
+}
+
+/// With 100 000 points of the generated room within the seed arm's reach, the exact back end's
+/// verdicts equal the plain reference that tests every point of the set against each link, on
+/// 1000 random configurations (`examples/scan_timing.rs` runs the same on 10⁵).
+#[test]
+fn verdicts_with_100_000_points_in_reach_equal_the_all_points_reference() {
+    use cspace_collision::{Obstacle, PointCloud};
+    let arm = cspace_arm::PlanarArm::new(nalgebra::Point2::new(0.5, 0.5), vec![0.25, 0.25])
+        .expect("arm")
+        .with_convention(cspace_arm::AngleConvention::Absolute);
+    let points = scan_room::points(250_000);
+    let in_reach = points
+        .iter()
+        .filter(|p| (*p - arm.base()).norm() <= arm.reach() + 0.01)
+        .count();
+    assert!(in_reach >= 100_000, "{in_reach} points in reach");
+    let cloud = PointCloud::new(points, 0.01).expect("cloud");
+    let exact = Exact::new(World::new(
+        arm.clone(),
+        vec![Obstacle::Points(cloud.clone())],
+    ));
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+    let space = arm.joint_space();
+    let mut q = vec![0.0; 2];
+    let mut hits = 0;
+    for _ in 0..1000 {
+        space.sample_into(&mut rng, &mut q);
+        let plain = arm
+            .link_poses(&q)
+            .any(|l| cloud.segment_hits_brute(l.start, l.end, 0.0));
+        assert_eq!(exact.collides(&q), plain, "{q:?}");
+        hits += usize::from(plain);
+    }
+    assert!(hits > 100 && hits < 900, "{hits} of 1000 collide");
+}
+
+/// `thin = 0.02` on the scan scene: far fewer points, no contact lost (every configuration the
+/// scan's points block is blocked by the thinned ones, clearances never larger), a certified
+/// path still found and free of the original points, and the scene written back keeps its
+/// reference, its radius and its thinning.
+#[test]
+fn a_thinned_scan_keeps_every_contact() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let d = dir.path();
+    std::fs::write(d.join("scan.yaml"), scan_room::scan_yaml(20_000, false)).expect("write");
+    let plain = scan_room::scene_toml("scan.yaml", 0.01);
+    let thin = plain.replace("point_radius = 0.01", "point_radius = 0.01\nthin = 0.02");
+    std::fs::write(d.join("room.toml"), &plain).expect("write");
+    std::fs::write(d.join("thin.toml"), &thin).expect("write");
+    let scene = Scene::load(&d.join("room.toml")).expect("loads");
+    let thinned = Scene::load(&d.join("thin.toml")).expect("loads thinned");
+    let ([cspace_collision::Obstacle::Points(a)], [cspace_collision::Obstacle::Points(b)]) =
+        (scene.obstacles.as_slice(), thinned.obstacles.as_slice())
+    else {
+        panic!("one point set each");
+    };
+    assert!(b.len() * 10 < a.len(), "{} -> {} points", a.len(), b.len());
+    let (exact, coarse) = (Exact::new(scene.world()), Exact::new(thinned.world()));
+    let space = scene.arm.joint_space();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    let mut q = vec![0.0; 2];
+    let (mut hits, mut extra) = (0, 0);
+    for _ in 0..20_000 {
+        space.sample_into(&mut rng, &mut q);
+        let (orig, thin) = (exact.collides(&q), coarse.collides(&q));
+        assert!(!orig || thin, "a contact lost at {q:?}");
+        hits += usize::from(orig);
+        extra += usize::from(thin && !orig);
+        let (c, ct) = (exact.clearance(&q), coarse.clearance(&q));
+        assert!(ct <= c, "{q:?}: clearance {c:?} -> {ct:?}");
+    }
+    assert!(hits > 1000 && extra > 0, "{hits} {extra}");
+    let path = solve(&thinned, &coarse, Planner::Prm, EdgeMode::Certified).expect("a path");
+    assert_eq!(dense_collisions(&scene.world(), &path), 0);
+    let text = thinned.to_toml();
+    assert!(
+        text.contains("scan = \"scan.yaml\"")
+            && text.contains("point_radius = 0.01")
+            && text.contains("thin = 0.02"),
+        "{text}"
+    );
+    std::fs::write(d.join("again.toml"), text).expect("write");
+    let again = Scene::load(&d.join("again.toml")).expect("loads");
+    assert_eq!(again.obstacles, thinned.obstacles);
+    // Bad thinning cells name the field.
+    for bad in ["thin = 0.0", "thin = -0.1"] {
+        let text = plain.replace(
+            "point_radius = 0.01",
+            &format!("point_radius = 0.01\n{bad}"),
+        );
+        let e = Scene::from_toml_str(&text, &d.join("bad.toml").display().to_string())
+            .expect_err("refused");
+        assert!(e.to_string().contains("obstacles[0].thin"), "{e}");
+    }
+    let circle = "name = \"c\"\n[arm]\nbase = [0.5, 0.5]\nlinks = [0.25, 0.25]\n[[obstacles]]\ncircle = { center = [0.1, 0.1], radius = 0.05 }\nthin = 0.02\n";
+    let e = Scene::from_toml_str(circle, "c.toml").expect_err("refused");
+    assert!(e.to_string().contains("obstacles[0].thin"), "{e}");
+}

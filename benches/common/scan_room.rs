@@ -73,6 +73,21 @@ pub fn ranges(returns: usize) -> (f64, f64, Vec<f64>) {
     (angle_min, inc, r)
 }
 
+/// The world points of the valid returns of `returns` rays (what the scan's YAML gives, without
+/// writing and parsing it).
+pub fn points(returns: usize) -> Vec<Point2<f64>> {
+    let (angle_min, inc, r) = ranges(returns);
+    let o = Point2::new(SENSOR[0], SENSOR[1]);
+    r.iter()
+        .enumerate()
+        .filter(|(_, r)| r.is_finite())
+        .map(|(i, &r)| {
+            let a = SENSOR[2] + angle_min + i as f64 * inc;
+            o + Vector2::new(a.cos(), a.sin()) * r
+        })
+        .collect()
+}
+
 /// The scan as the echo prints it: ROS 2's block lists (`- 1.25`, `- .inf`) or ROS 1's flow
 /// lists (`[1.25, inf]`), with a header and intensities that are read and ignored.
 pub fn scan_yaml(returns: usize, ros1: bool) -> String {

@@ -41,11 +41,12 @@
 //! wall are thin, and a link that misses the wall rules it out a few levels down.
 //!
 //! # Filtering
-//! [`PointCloud::thinned`] merges points conservatively: the points of each cell of a grid of
-//! side `cell` become one disc centred at their mean whose radius covers every one of their
-//! discs. Everything the original set touches, the thinned discs touch too (no contact is
-//! lost); they may touch up to `cell·√2` farther out. The result is a list of discs (each with
-//! its own radius), for callers that trade exactness for fewer obstacles.
+//! [`PointCloud::thinned`] merges points conservatively into a smaller cloud: the points of each
+//! cell of a grid of side `cell` become one point at the centre of their box, every new point a
+//! disc whose radius covers every disc it replaces. Everything the original set touches, the
+//! thinned one touches too (no contact is lost, clearances only shrink, so certificates stay
+//! valid); it may touch up to `cell·√2` farther out. Scenes ask for it with `thin = cell` beside a
+//! `scan` or `points` entry.
 
 use crate::geometry::segment_point_distance_squared;
 use crate::shapes::ShapeError;
@@ -522,16 +523,38 @@ impl PointCloud {
             .any(|&p| segment_point_distance_squared(a, b, p) <= reach * reach)
     }
 
-    /// A conservative thinning: the points of each cell of a `cell`-metre grid (anchored at
-    /// the origin) become one disc centred at their mean, its radius the largest distance from
-    /// the mean to one of them plus this cloud's radius, so it covers every disc it replaces;
-    /// returned as `(centre, radius)` pairs sorted by cell. Every contact of this cloud is a
-    /// contact of the thinned discs; a thinned disc reaches at most `cell·√2` beyond the discs
-    /// it replaces (its points lie in one cell). `cell` must be finite and `> 0` (else the
-    /// points are returned one disc each).
-    pub fn thinned(&self, cell: f64) -> Vec<(Point2<f64>, f64)> {
+    /// A conservative thinning, as a new cloud: the points of each cell of a `cell`-metre grid
+    /// (anchored at the origin) become one point at the centre of their bounding box, and every
+    /// point of the new cloud is a disc of radius `R = radius + f`, `f` the farthest any original
+    /// point lies from its cell's new point (at most `cell·√2/2`, grown by a hair against
+    /// rounding). So:
+    ///
+    /// - **no contact is lost**: every disc of this cloud lies inside the disc of its cell's
+    ///   point, so whatever touches this cloud touches the thinned one (verdicts can only turn
+    ///   from free to colliding, clearances only shrink, and a motion certified against the
+    ///   thinned cloud is certified against this one);
+    /// - **the over-approximation is bounded**: every point of a thinned disc lies within
+    ///   `cell·√2` of some original disc.
+    ///
+    /// The new points are in cell order (by x index, then y); at most one per occupied cell.
+    ///
+    /// # Errors
+    /// [`ShapeError::BadThinCell`] unless `cell` is finite and `> 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_collision::PointCloud;
+    /// use nalgebra::Point2;
+    /// let wall: Vec<_> = (0..1000).map(|k| Point2::new(1.0, k as f64 / 1000.0)).collect();
+    /// let cloud = PointCloud::new(wall, 0.01)?;
+    /// let thin = cloud.thinned(0.05)?;
+    /// assert_eq!(thin.len(), 20);
+    /// assert!(thin.radius() > 0.01 && thin.radius() <= 0.01 + 0.05 * 0.5f64.sqrt() + 1e-9);
+    /// # Ok::<(), cspace_collision::ShapeError>(())
+    /// ```
+    pub fn thinned(&self, cell: f64) -> Result<PointCloud, ShapeError> {
         if !(cell.is_finite() && cell > 0.0) {
-            return self.points.iter().map(|&p| (p, self.radius)).collect();
+            return Err(ShapeError::BadThinCell { cell });
         }
         let mut keyed: Vec<((i64, i64), Point2<f64>)> = self
             .points
@@ -543,27 +566,28 @@ impl PointCloud {
                 )
             })
             .collect();
-        keyed.sort_by(|a, b| {
-            a.0.cmp(&b.0)
-                .then(a.1.x.total_cmp(&b.1.x))
-                .then(a.1.y.total_cmp(&b.1.y))
-        });
-        let mut out = Vec::new();
+        keyed.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut centres = Vec::new();
+        let mut far: f64 = 0.0;
         for group in keyed.chunk_by(|a, b| a.0 == b.0) {
-            let n = group.len() as f64;
-            let sum = group
-                .iter()
-                .fold(Vector2::zeros(), |s, (_, p)| s + p.coords);
-            let mean = Point2::from(sum / n);
-            let far = group
-                .iter()
-                .map(|(_, p)| (p - mean).norm())
-                .fold(0.0, f64::max);
-            // Grown by a hair: the mean and the norms are rounded.
-            let cover = far * (1.0 + 1e-12) + 1e-12 * mean.coords.abs().max().max(1.0);
-            out.push((mean, cover + self.radius));
+            let (mut lo, mut hi) = (group[0].1, group[0].1);
+            for (_, p) in group {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+            let c = nalgebra::center(&lo, &hi);
+            for (_, p) in group {
+                far = far.max((p - c).norm());
+            }
+            centres.push(c);
         }
-        out
+        // Grown by a hair: the centres and the norms are rounded.
+        let scale = centres
+            .iter()
+            .map(|c| c.coords.abs().max())
+            .fold(1.0, f64::max);
+        let radius = self.radius + far * (1.0 + 1e-12) + 1e-12 * scale;
+        PointCloud::new(centres, radius)
     }
 }
 
@@ -652,25 +676,50 @@ mod tests {
         assert!(PointCloud::new(vec![p], f64::INFINITY).is_err());
     }
 
-    /// Thinning never loses a contact, and stays within `cell·√2` of the original discs.
+    /// Thinning never loses a contact: on random links every contact of the original cloud is
+    /// one of the thinned cloud, its clearance never larger and at most `cell·√2` smaller; the
+    /// thinned discs cover the original ones; far fewer points.
     #[test]
-    fn thinning_is_conservative() {
+    fn thinning_never_loses_a_contact() {
         let mut rnd = rng(3);
-        let pts: Vec<_> = (0..5000).map(|_| Point2::new(rnd(), rnd() * 0.2)).collect();
+        let mut pts: Vec<_> = (0..5000).map(|_| Point2::new(rnd(), rnd() * 0.2)).collect();
+        // A wall of dense returns too, as a scan gives.
+        pts.extend((0..3000).map(|k| Point2::new(0.3 + 0.4 * k as f64 / 3000.0, 0.6)));
         let cloud = PointCloud::new(pts.clone(), 0.002).expect("finite");
         let cell = 0.02;
-        let discs = cloud.thinned(cell);
-        assert!(discs.len() < 600, "{} discs", discs.len());
+        let thin = cloud.thinned(cell).expect("a cell");
+        assert!(thin.len() < 700, "{} points", thin.len());
+        assert!(thin.radius() <= 0.002 + cell * std::f64::consts::FRAC_1_SQRT_2 + 1e-9);
         for &p in &pts {
-            assert!(discs.iter().any(|&(c, r)| (p - c).norm() + 0.002 <= r));
-        }
-        for &(c, r) in &discs {
-            assert!(r <= 0.002 + cell * std::f64::consts::SQRT_2 + 1e-9);
             assert!(
-                pts.iter()
-                    .any(|&p| (p - c).norm() <= cell * std::f64::consts::SQRT_2)
+                thin.points()
+                    .iter()
+                    .any(|&c| (p - c).norm() + 0.002 <= thin.radius())
             );
         }
+        let (mut contacts, mut extra) = (0, 0);
+        for _ in 0..20_000 {
+            let a = Point2::new(rnd(), rnd() * 0.8);
+            let ang = std::f64::consts::TAU * rnd();
+            let b = a + Vector2::new(ang.cos(), ang.sin()) * 0.3 * rnd();
+            let lr = 0.004 * rnd();
+            let (orig, thinned) = (cloud.segment_hits(a, b, lr), thin.segment_hits(a, b, lr));
+            assert!(!orig || thinned, "a contact lost: {a} {b} {lr}");
+            contacts += usize::from(orig);
+            extra += usize::from(thinned && !orig);
+            let (d, dt) = (
+                cloud.segment_distance(a, b, lr),
+                thin.segment_distance(a, b, lr),
+            );
+            assert!(dt <= d, "clearance grew: {d} -> {dt}");
+            assert!(
+                dt >= d - cell * std::f64::consts::SQRT_2 - 1e-9,
+                "{d} -> {dt}"
+            );
+        }
+        assert!(contacts > 1000, "{contacts}");
+        assert!(extra > 0, "the thinned discs are larger");
+        assert!(cloud.thinned(0.0).is_err() && cloud.thinned(f64::NAN).is_err());
     }
 
     /// A room of points with a 2-link capsule arm: exact and parry give the same verdicts and

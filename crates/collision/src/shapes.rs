@@ -43,6 +43,12 @@ pub enum ShapeError {
         /// The offending radius.
         radius: f64,
     },
+    /// A thinning cell that is not a finite number above zero.
+    #[error("thinning cell {cell} is not allowed: it must be a finite number of metres > 0")]
+    BadThinCell {
+        /// The offending cell side.
+        cell: f64,
+    },
     /// More points than a point set may hold.
     #[error("{count} points is more than the {max} a point set may hold")]
     TooManyPoints {

@@ -684,6 +684,8 @@ impl crate::Scene {
             source: crate::CloudSource::Inline,
             obstacle: index,
             entry: index,
+            point_radius: radius,
+            thin: None,
             cloud,
         });
         Ok(scene)

@@ -36,6 +36,7 @@
 //! # [[obstacles]]
 //! # points = "cloud.npy"        # NumPy (N, 2) float32/float64, or "cloud.csv", or [[x, y], ...]
 //! # point_radius = 0.0
+//! # thin = 0.02                 # optional, scan or points: merge the points of each 2 cm cell
 //! [query]                       # optional
 //! start = [1.5707963267948966, 1.5707963267948966]
 //! goal = [3.141592653589793, 3.141592653589793]
@@ -72,7 +73,12 @@
 //!   file; `point_radius` required (`≥ 0`), `pose = [x, y, yaw]` with a scan only; the points
 //!   finite within ±[`MAX_COORDINATE`], at most [`MAX_POINTS`] in the scene; files at most
 //!   [`MAX_SCAN_YAML_BYTES`] / [`MAX_POINTS_FILE_BYTES`], checked from the metadata. Each entry
-//!   is one obstacle, an [`Obstacle::Points`];
+//!   is one obstacle, an [`Obstacle::Points`]. `thin = cell` (optional, `> 0` metres) merges the
+//!   points of each `cell`-metre grid cell into one point whose disc covers every disc it
+//!   replaces ([`PointCloud::thinned`](cspace_collision::PointCloud::thinned)): answers stay
+//!   conservative (no contact is lost, clearances only shrink, so certified motions stay
+//!   certified), the discs reach at most `cell·√2` farther out, and a dense scan becomes at
+//!   most one point per cell;
 //!   [`Scene::clouds`] says where it came from.
 //! - Query: `start` required; exactly one of `goal` (a configuration) and `goal_point` (an
 //!   end-effector point). Configurations have one finite angle per joint, inside the joint's
@@ -238,8 +244,14 @@ pub struct CloudObstacles {
     pub obstacle: usize,
     /// The index of the `[[obstacles]]` entry in the file.
     pub entry: usize,
-    /// The points as read (shared with the obstacle).
+    /// The obstacle's points as made (shared with the obstacle): as read, or thinned when
+    /// [`Self::thin`] is set.
     pub cloud: cspace_collision::PointCloud,
+    /// The entry's `point_radius` (the thinned cloud's radius is larger).
+    pub point_radius: f64,
+    /// The entry's `thin = cell`, when the points were thinned
+    /// ([`PointCloud::thinned`](cspace_collision::PointCloud::thinned)).
+    pub thin: Option<f64>,
 }
 
 /// Where a point set came from.

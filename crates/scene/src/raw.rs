@@ -97,7 +97,7 @@ pub(crate) struct RawWorkspace {
 
 /// One `[[obstacles]]` entry: exactly one of `circle`, `polygon`, `occupancy`, `scan` and
 /// `points` (with `unknown` beside an `occupancy` only, `pose` beside a `scan` only, and
-/// `point_radius` beside `scan` or `points`).
+/// `point_radius` and `thin` beside `scan` or `points`).
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
@@ -113,6 +113,8 @@ pub(crate) struct RawObstacle {
     pub pose: Option<Vec<f64>>,
     pub points: Option<RawPoints>,
     pub point_radius: Option<f64>,
+    /// `thin = cell`: merge the points of each `cell`-metre grid cell (conservatively).
+    pub thin: Option<f64>,
 }
 
 /// `points = "cloud.npy"` (a file) or `points = [[x, y], ...]` (inline).

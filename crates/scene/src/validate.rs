@@ -121,10 +121,18 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
                 source,
                 obstacle: obstacles.len(),
                 entry: i,
+                point_radius: o.0.point_radius.unwrap_or(cloud.radius()),
+                thin: o.0.thin,
                 cloud: cloud.clone(),
             });
             obstacles.push(Obstacle::Points(cloud));
             continue;
+        }
+        if o.0.thin.is_some() {
+            return Err(ctx.err(
+                format!("obstacles[{i}].thin"),
+                "goes with `scan` or `points` only: it merges a point set's nearby points",
+            ));
         }
         match &o.0.occupancy {
             Some(reference) if o.0.circle.is_none() && o.0.polygon.is_none() => {
@@ -445,6 +453,16 @@ fn validate_cloud(
         ));
     }
     let cloud = PointCloud::new(points, radius).map_err(|e| ctx.err(&file_field, e.to_string()))?;
+    let cloud = match raw.thin {
+        Some(cell) => {
+            let tfield = format!("{field}.thin");
+            let cell = ctx.length(&tfield, cell, "thinning cell", false)?;
+            cloud
+                .thinned(cell)
+                .map_err(|e| ctx.err(&tfield, e.to_string()))?
+        }
+        None => cloud,
+    };
     Ok((cloud, source))
 }
 

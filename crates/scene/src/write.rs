@@ -99,13 +99,14 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
                 let _ = writeln!(s, "polygon = [{}]", vs.join(", "));
             }
             Obstacle::Points(p) => {
-                // The file reference while the obstacle still holds the points read from it.
-                let source = scene
+                // The file reference while the obstacle still holds the points made from it
+                // (thinned again on loading, from the entry's own radius).
+                let entry = scene
                     .clouds
                     .iter()
                     .find(|c| c.cloud == *p)
-                    .map(|c| &c.source);
-                match source {
+                    .filter(|c| !matches!(c.source, CloudSource::Inline));
+                match entry.map(|c| &c.source) {
                     Some(CloudSource::Scan { reference, pose }) => {
                         let _ = writeln!(s, "scan = {}", toml::Value::String(reference.clone()));
                         let _ = writeln!(s, "pose = {}", list(pose.iter().copied()));
@@ -118,7 +119,17 @@ pub(crate) fn to_toml(scene: &Scene) -> String {
                         let _ = writeln!(s, "points = [{}]", vs.join(", "));
                     }
                 }
-                let _ = writeln!(s, "point_radius = {}", num(p.radius()));
+                match entry {
+                    Some(c) => {
+                        let _ = writeln!(s, "point_radius = {}", num(c.point_radius));
+                        if let Some(cell) = c.thin {
+                            let _ = writeln!(s, "thin = {}", num(cell));
+                        }
+                    }
+                    None => {
+                        let _ = writeln!(s, "point_radius = {}", num(p.radius()));
+                    }
+                }
             }
         }
     }
