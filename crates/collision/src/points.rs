@@ -566,7 +566,7 @@ impl PointCloud {
                 )
             })
             .collect();
-        keyed.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        keyed.sort_unstable_by_key(|a| a.0);
         let mut centres = Vec::new();
         let mut far: f64 = 0.0;
         for group in keyed.chunk_by(|a, b| a.0 == b.0) {

@@ -1102,3 +1102,40 @@ fn a_scan_scene_opens_and_its_points_are_painted() {
         "{with} dots with the scan's {points} points, {without} without"
     );
 }
+
+/// `scenes/scan-room.toml` (a lidar scan as the obstacle) opened from its file: its points are
+/// one obstacle, every point inside the workspace pane is painted as a dot exactly where it
+/// lies, and the C-space map has both colliding and free cells (the points are obstacles).
+#[test]
+fn a_scan_scene_opens_and_its_points_are_drawn() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/scan-room.toml");
+    let scene = cspace_scene::Scene::load(&path).expect("the scan scene loads");
+    let cloud = match scene.obstacles.as_slice() {
+        [cspace_collision::Obstacle::Points(p)] => p.clone(),
+        other => panic!("one point set expected, got {} obstacles", other.len()),
+    };
+    assert!(cloud.len() > 300, "{} points", cloud.len());
+    let mut h = harness_sized(Explorer::new(scene, Some(path)), [1500.0, 760.0]);
+    h.run_steps(2);
+    h.state_mut().state.finish_jobs();
+    h.run_steps(2);
+    let view = h.state().workspace_view().expect("laid out");
+    let dots = painted_circles(&h);
+    let mut shown = 0;
+    for &p in cloud.points() {
+        let at = view.to_screen(p);
+        if !view.rect.contains(at) {
+            continue;
+        }
+        shown += 1;
+        assert!(
+            dots.iter()
+                .any(|c| (c.center - at).length() < 0.01 && c.radius >= 1.5),
+            "no dot painted at the point {p} ({at:?})"
+        );
+    }
+    assert!(shown > 300, "{shown} points in the pane");
+    // The C-space has colliding and free cells: the points are obstacles.
+    let cells = cells(h.state());
+    assert!(cells.iter().any(|&c| c) && cells.iter().any(|&c| !c));
+}
