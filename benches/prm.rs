@@ -14,8 +14,10 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use cspace_collision::Exact;
-use cspace_prm::{EdgeMode, PlanError, PrmParams, build_roadmap, query};
-use cspace_scene::{Goal, Scene};
+use cspace_prm::{
+    EdgeMode, Goal, PlanError, PlanRequest, PrmParams, Termination, build_roadmap, query,
+};
+use cspace_scene::Scene;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
@@ -61,7 +63,7 @@ fn modes(p: &Problem) -> [EdgeMode; 2] {
     ]
 }
 
-fn params(samples: usize, edges: EdgeMode, seed: u64) -> PrmParams {
+fn params(samples: usize, edges: EdgeMode, seed: u64) -> PlanRequest {
     PrmParams {
         samples,
         k: 10,
@@ -69,6 +71,13 @@ fn params(samples: usize, edges: EdgeMode, seed: u64) -> PrmParams {
         edges,
         ..PrmParams::default()
     }
+    .into()
+}
+
+/// The problem's query on `roadmap`.
+fn ask(roadmap: &mut cspace_prm::Roadmap, p: &Problem) -> Result<cspace_prm::Answer, PlanError> {
+    let goal = Goal::Config(p.goal.to_vec());
+    query(roadmap, &p.exact, &p.start, &goal, &Termination::never())
 }
 
 fn build(c: &mut Criterion) {
@@ -95,7 +104,7 @@ fn queries(c: &mut Criterion) {
         for edges in modes(&p) {
             let mut roadmap = build_roadmap(&p.exact, &params(5000, edges, 1)).expect("roadmap");
             group.bench_function(edges.name(), |b| {
-                b.iter(|| black_box(query(&mut roadmap, &p.exact, &p.start, &p.goal)))
+                b.iter(|| black_box(ask(&mut roadmap, &p)))
             });
         }
         group.finish();
@@ -108,7 +117,7 @@ fn first_solution(p: &Problem, edges: EdgeMode, seed: u64) -> usize {
     let mut n = 10;
     loop {
         let mut roadmap = build_roadmap(&p.exact, &params(n, edges, seed)).expect("roadmap");
-        match query(&mut roadmap, &p.exact, &p.start, &p.goal) {
+        match ask(&mut roadmap, p) {
             Ok(_) => return n,
             Err(PlanError::NoPath { .. }) if n < 1 << 20 => n *= 2,
             Err(e) => panic!("{e}"),

@@ -15,7 +15,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use cspace_collision::Exact;
 use cspace_prm::{
-    EdgeMode, MotionValidator, Planning, PrmParams, TrajectoryParams, plan, time_parameterize,
+    EdgeMode, MotionValidator, PlanRequest, PrmParams, TrajectoryParams, plan, time_parameterize,
     time_parameterize_in,
 };
 use cspace_scene::Scene;
@@ -34,7 +34,7 @@ fn trajectories(c: &mut Criterion) {
         let scene = Scene::load(&path).expect("bench scene loads");
         let q = scene.query.clone().expect("bench scenes have a query");
         let exact = Exact::new(scene.world().within_reach());
-        let planning = Planning::from(PrmParams {
+        let planning = PlanRequest::from(PrmParams {
             samples: 1000,
             k: 10,
             seed: 1,

@@ -42,7 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seed: rep as u64,
                 edges,
                 ..PrmParams::default()
-            },
+            }
+            .into(),
         )?;
         let s = r.stats();
         println!(

@@ -15,8 +15,7 @@
 use cspace::arm::{PlanarArm, wrap_angle_positive};
 use cspace::collision::{CollisionChecker, Exact, Validity};
 use cspace::prm::{
-    EdgeMode, Goal, Path, Planner, Planning, PlanningSpace, PrmParams, RrtParams, Smoothing, plan,
-    plan_rrt_connect,
+    Algorithm, EdgeMode, Goal, Path, PlanRequest, Planner, PlanningSpace, PrmParams, plan,
 };
 use cspace::scene::Scene;
 
@@ -114,7 +113,7 @@ pub fn run() -> Result<Summary, Box<dyn std::error::Error>> {
     let mut lengths = Vec::new();
     let mut paths = Vec::new();
     for planner in [Planner::Prm, Planner::LazyPrm] {
-        let planning = Planning::from(PrmParams {
+        let planning = PlanRequest::from(PrmParams {
             planner,
             samples: 600,
             seed: 1,
@@ -125,12 +124,10 @@ pub fn run() -> Result<Summary, Box<dyn std::error::Error>> {
         lengths.push((format!("{planner}, closure, discrete"), result.path.length));
         paths.push(result.path);
     }
-    let rrt = RrtParams {
-        seed: 1,
-        edges: EdgeMode::discrete(),
-        ..RrtParams::default()
-    };
-    let result = plan_rrt_connect(space, &rrt, &query.start, goal, &Smoothing::default())?;
+    let rrt = PlanRequest::new(Algorithm::RrtConnect { range: None })
+        .with_seed(1)
+        .with_edges(EdgeMode::discrete());
+    let result = plan(space, &query.start, &Goal::Config(goal.clone()), &rrt)?;
     lengths.push(("rrt-connect, closure, discrete".into(), result.path.length));
     paths.push(result.path);
 
@@ -138,7 +135,7 @@ pub fn run() -> Result<Summary, Box<dyn std::error::Error>> {
     let keep_out = KeepOut {
         exact: Exact::new(scene.world()),
     };
-    let planning = Planning::from(PrmParams {
+    let planning = PlanRequest::from(PrmParams {
         samples: 600,
         seed: 1,
         edges: EdgeMode::Certified,
@@ -195,7 +192,7 @@ mod tests {
     fn a_closure_cannot_certify() {
         let scene = Scene::seed();
         let closure = |q: &[f64]| !in_band(q[JOINT]);
-        let planning = Planning::from(PrmParams {
+        let planning = PlanRequest::from(PrmParams {
             samples: 50,
             edges: EdgeMode::Certified,
             ..PrmParams::default()

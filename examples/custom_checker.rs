@@ -15,7 +15,7 @@ use cspace::collision::{
     Circle, Clearances, CollisionChecker, Exact, Margin, Obstacle, Verdicts, World,
 };
 use cspace::map::{MapRequest, Progress, build_map};
-use cspace::prm::{EdgeMode, Goal, Planning, PrmParams, plan};
+use cspace::prm::{Algorithm, EdgeMode, Goal, PlanRequest, plan};
 use cspace::scene::Scene;
 use nalgebra::Point2;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -146,14 +146,13 @@ pub fn run() -> Result<Summary, Box<dyn std::error::Error>> {
 
     // A discrete plan and a certified plan, through the planning entry point.
     let goal = Goal::Config(goal.clone());
-    let planning = |edges| Planning {
-        params: PrmParams {
+    let planning = |edges| {
+        PlanRequest::new(Algorithm::Prm {
             samples: 400,
-            seed: 3,
-            edges,
-            ..PrmParams::default()
-        },
-        ..Planning::default()
+            k: 10,
+        })
+        .with_seed(3)
+        .with_edges(edges)
     };
     let discrete = plan(
         &checker,

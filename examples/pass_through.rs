@@ -6,7 +6,7 @@
 
 use cspace::collision::geometry::segment_point_distance;
 use cspace::collision::{CollisionChecker, Exact, Obstacle, World};
-use cspace::prm::{EdgeMode, Path, PlanError, Planning, PrmParams, Smoothing, plan};
+use cspace::prm::{EdgeMode, Path, PlanError, PlanRequest, PrmParams, plan};
 use cspace::scene::{Goal, Scene};
 
 /// A planning problem: the world, the query's start and goal.
@@ -100,15 +100,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     edges,
                     ..PrmParams::default()
                 };
-                let smoothing = Smoothing {
-                    iterations: 200,
-                    seed,
-                };
                 match plan(
                     &exact,
                     &start,
                     &Goal::Config(goal.to_vec()),
-                    &Planning::from(params.clone()).with_smoothing(smoothing),
+                    &PlanRequest::from(params.clone()).with_smoothing(Some(200)),
                 ) {
                     Ok(p) => {
                         solved += 1;

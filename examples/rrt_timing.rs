@@ -6,7 +6,7 @@
 //! Run: `cargo run --release --example rrt_timing -- [runs]`
 
 use cspace::collision::Exact;
-use cspace::prm::{EdgeMode, RrtParams, max_extent, rrt_connect};
+use cspace::prm::{Algorithm, EdgeMode, Goal, PlanRequest, max_extent, rrt_connect};
 use cspace::scene::Scene;
 
 fn quantile(sorted: &[f64], p: f64) -> f64 {
@@ -32,12 +32,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut ms = Vec::new();
             let mut nodes = Vec::new();
             for seed in 1..=runs {
-                let params = RrtParams {
-                    seed,
-                    edges,
-                    ..RrtParams::default()
-                };
-                let run = rrt_connect(&exact, &params, &query.start, &goal)?;
+                let request = PlanRequest::new(Algorithm::RrtConnect { range: None })
+                    .with_seed(seed)
+                    .with_edges(edges);
+                let run = rrt_connect(&exact, &query.start, &Goal::Config(goal.clone()), &request)?;
                 let s = run.answer.stats;
                 ms.push(s.build_ms + s.query_ms);
                 nodes.push(s.nodes as f64);

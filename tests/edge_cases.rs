@@ -7,7 +7,7 @@ use cspace::collision::{
     Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Parry, Polygon, World,
 };
 use cspace::map::{MapRequest, Progress, TaskRequest, build_map, grid_astar, task_map};
-use cspace::prm::{Goal, Planner, Planning, PrmParams, Smoothing, build_roadmap, plan, query};
+use cspace::prm::{Goal, PlanRequest, Planner, PrmParams, Termination, build_roadmap, plan, query};
 use cspace::scene::Scene;
 use nalgebra::Point2;
 use rand::{Rng, SeedableRng};
@@ -123,7 +123,7 @@ fn nanometre_links() {
         assert_eq!(map.colliding_count(), 0, "{}", b.name());
     }
     let exact = Exact::new(free.clone());
-    let planning = Planning::from(PrmParams {
+    let planning = PlanRequest::from(PrmParams {
         samples: 30,
         seed: 3,
         ..PrmParams::default()
@@ -231,7 +231,7 @@ fn fifty_links_slice_map_and_plan() {
         &exact,
         &start,
         &Goal::Config(goal.to_vec()),
-        &Planning::from(params.clone()).with_smoothing(Smoothing::default()),
+        &PlanRequest::from(params.clone()).with_smoothing(Some(200)),
     ) {
         Ok(r) => {
             let space = world.arm().joint_space();
@@ -408,7 +408,7 @@ fn huge_angles_give_the_wrapped_answer() {
         &exact,
         &start,
         &Goal::Config(goal.to_vec()),
-        &Planning::from(params.clone()).with_smoothing(Smoothing::default()),
+        &PlanRequest::from(params.clone()).with_smoothing(Some(200)),
     )
     .expect("a plan from a huge angle");
     let space = scene.arm.joint_space();
@@ -453,7 +453,7 @@ fn a_start_equal_to_the_goal_gives_a_trivial_path() {
             &exact,
             &q,
             &Goal::Config(q.to_vec()),
-            &Planning::from(params.clone()).with_smoothing(Smoothing::default()),
+            &PlanRequest::from(params.clone()).with_smoothing(Some(200)),
         )
         .expect("a trivial plan");
         assert!(
@@ -468,9 +468,11 @@ fn a_start_equal_to_the_goal_gives_a_trivial_path() {
         );
         assert!(r.path.configs.iter().all(|c| c.as_slice() == q));
         // The same configuration written another way round the torus.
-        let mut roadmap = build_roadmap(&exact, &params).expect("a roadmap");
+        let mut roadmap = build_roadmap(&exact, &params.clone().into()).expect("a roadmap");
         let other = [q[0] + 2.0 * PI, q[1] - 4.0 * PI];
-        let a = query(&mut roadmap, &exact, &q, &other).expect("a trivial query");
+        let other = Goal::Config(other.to_vec());
+        let a = query(&mut roadmap, &exact, &q, &other, &Termination::never())
+            .expect("a trivial query");
         assert!(a.path.length < 1e-9, "{planner:?}: {}", a.path.length);
     }
     // The grid planner: start cell = goal cell.

@@ -37,8 +37,8 @@
 use cspace::collision::{CircleTree, CollisionChecker, Exact, Parry};
 use cspace::map::{MapRequest, Method, Progress, TaskRequest, build_map, task_map};
 use cspace::prm::{
-    CERTIFIED_EPSILON, GoalRegion, PlanError, Planning, PrmParams, Smoothing, build_roadmap, plan,
-    query_point, smooth_answer,
+    CERTIFIED_EPSILON, GoalRegion, PlanError, PlanRequest, PrmParams, Termination, build_roadmap,
+    plan, smooth,
 };
 use cspace::scene::{Goal, Scene};
 use proptest::prelude::*;
@@ -872,31 +872,23 @@ fn pipeline(scene: &Scene, seed: u64) -> Result<(), TestCaseError> {
         seed,
         ..PrmParams::default()
     };
-    let smoothing = Smoothing {
-        iterations: 20,
-        seed,
-    };
+    let request = PlanRequest::from(params.clone()).with_smoothing(Some(20));
     let result = match &query.goal {
-        Goal::Config(goal) => plan(
-            &exact,
-            start,
-            &Goal::Config(goal.to_vec()),
-            &Planning::from(params.clone()).with_smoothing(smoothing),
-        )
-        .map(|p| p.path),
-        Goal::Point { target, .. } => build_roadmap(&exact, &params).and_then(|mut roadmap| {
-            let answer = query_point(
-                &mut roadmap,
-                &exact,
-                start,
-                *target,
-                &GoalRegion {
+        Goal::Config(goal) => {
+            plan(&exact, start, &Goal::Config(goal.to_vec()), &request).map(|p| p.path)
+        }
+        Goal::Point { target, .. } => build_roadmap(&exact, &request).and_then(|mut roadmap| {
+            let goal = Goal::Point {
+                target: *target,
+                region: GoalRegion {
                     seed,
                     attempts: 16,
                     ..GoalRegion::default()
                 },
-            )?;
-            smooth_answer(&exact, &roadmap, answer, &smoothing).map(|(p, _)| p)
+            };
+            let answer =
+                cspace::prm::query(&mut roadmap, &exact, start, &goal, &Termination::never())?;
+            smooth(&exact, answer, &request).map(|(p, _)| p)
         }),
     };
     match result {
@@ -991,7 +983,7 @@ fn pipeline_validates_often_enough_to_mean_something() {
                     &exact,
                     &q.start,
                     &Goal::Config(goal.to_vec()),
-                    &Planning::from(params.clone()).with_smoothing(Smoothing::default()),
+                    &PlanRequest::from(params.clone()).with_smoothing(Some(200)),
                 )
                 .is_ok()
                 {

@@ -4,7 +4,7 @@
 //! `examples/pass_through.rs` (one seeded roadmap of 1000 milestones per run, 200 shortcuts).
 
 use cspace::collision::{CollisionChecker, Exact};
-use cspace::prm::{EdgeMode, Path, Planning, PrmParams, Smoothing, plan};
+use cspace::prm::{EdgeMode, Path, PlanRequest, PrmParams, plan};
 use cspace::scene::{Goal, Scene};
 
 /// Whether any configuration along the path at steps of at most 1e-4 rad collides (touching
@@ -38,10 +38,7 @@ fn runs(edges: EdgeMode, runs: u64) -> (u64, u64) {
             edges,
             ..PrmParams::default()
         };
-        let planning = Planning::from(params).with_smoothing(Smoothing {
-            iterations: 200,
-            seed,
-        });
+        let planning = PlanRequest::from(params).with_smoothing(Some(200));
         if let Ok(p) = plan(&exact, &query.start, &Goal::Config(goal.clone()), &planning) {
             solved += 1;
             through += u64::from(touches(&exact, &p.path));

@@ -5,8 +5,8 @@
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{MapRequest, Progress, build_map, grid_astar};
 use cspace_prm::{
-    EdgeMode, GoalRegion, Path, PlanError, Planner, PrmParams, Roadmap, Smoothing, build_roadmap,
-    query, query_point, smooth_answer,
+    Algorithm, EdgeMode, Path, PlanError, PlanRequest, Planner, PrmParams, Roadmap, Termination,
+    build_roadmap, query, smooth,
 };
 use cspace_scene::{Goal, Scene};
 use std::path::PathBuf;
@@ -107,16 +107,18 @@ fn solve(
             edges,
             ..PrmParams::default()
         };
-        let mut roadmap = build_roadmap(checker, &params)?;
-        let answer = match &q.goal {
-            Goal::Config(g) => query(&mut roadmap, checker, &q.start, g),
-            Goal::Point { target: p, .. } => {
-                query_point(&mut roadmap, checker, &q.start, *p, &GoalRegion::default())
-            }
-        };
+        let request = PlanRequest::from(params);
+        let mut roadmap = build_roadmap(checker, &request)?;
+        let answer = query(
+            &mut roadmap,
+            checker,
+            &q.start,
+            &q.goal,
+            &Termination::never(),
+        );
         match answer {
             Ok(a) => {
-                let (path, _) = smooth_answer(checker, &roadmap, a, &Smoothing::default())?;
+                let (path, _) = smooth(checker, a, &request)?;
                 return Ok(path);
             }
             Err(PlanError::NoPath { .. }) if samples < 8000 => samples *= 2,
@@ -180,7 +182,7 @@ fn roadmap_files_follow_the_scene_fingerprint() {
         samples: 400,
         ..PrmParams::default()
     };
-    let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
+    let mut roadmap = build_roadmap(&exact, &params.into()).expect("roadmap");
     roadmap.set_fingerprint(seed.fingerprint());
     let mut bytes = Vec::new();
     roadmap.save(&mut bytes).expect("save");
@@ -194,8 +196,10 @@ fn roadmap_files_follow_the_scene_fingerprint() {
     let Goal::Config(goal) = &q.goal else {
         panic!("the seed scene has a configuration goal")
     };
-    let a = query(&mut roadmap, &exact, &q.start, goal).expect("built");
-    let b = query(&mut loaded, &exact, &q.start, goal).expect("loaded");
+    let never = Termination::never();
+    let goal = Goal::Config(goal.clone());
+    let a = query(&mut roadmap, &exact, &q.start, &goal, &never).expect("built");
+    let b = query(&mut loaded, &exact, &q.start, &goal, &never).expect("loaded");
     assert_eq!(a.path, b.path);
 }
 
@@ -225,13 +229,18 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
         seed: 3,
         ..PrmParams::default()
     };
-    let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
-    let answer = query(&mut roadmap, &exact, &q.start, goal).expect("path");
-    let smoothing = Smoothing {
-        iterations: 500,
-        seed: 0,
-    };
-    let (path, _) = smooth_answer(&exact, &roadmap, answer, &smoothing).expect("smooth");
+    let request = PlanRequest::from(params).with_smoothing(Some(500));
+    let mut roadmap = build_roadmap(&exact, &request).expect("roadmap");
+    let goal_config = Goal::Config(goal.clone());
+    let answer = query(
+        &mut roadmap,
+        &exact,
+        &q.start,
+        &goal_config,
+        &Termination::never(),
+    )
+    .expect("path");
+    let (path, _) = smooth(&exact, answer, &request).expect("smooth");
     eprintln!(
         "seed scene: PRM {:.4} rad, grid (512²) {:.4} rad",
         path.length, grid.length
@@ -250,7 +259,7 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
 /// back end at 1e-4 rad, over many seeds; discrete mode at OMPL's step solves them too.
 #[test]
 fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
-    use cspace_prm::{RrtParams, max_extent, plan_rrt_connect};
+    use cspace_prm::{max_extent, plan};
     for (file, seeds) in [("seed-relative.toml", 40), ("clutter7.toml", 12)] {
         let scene = load(file);
         let world = scene.world();
@@ -263,16 +272,11 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
         let step = 0.01 * max_extent(&space);
         for seed in 1..=seeds {
             for edges in [EdgeMode::Certified, EdgeMode::Discrete { resolution: step }] {
-                let params = RrtParams {
-                    seed,
-                    edges,
-                    ..RrtParams::default()
-                };
-                let smoothing = Smoothing {
-                    iterations: 50,
-                    seed,
-                };
-                let plan = plan_rrt_connect(&exact, &params, &q.start, goal, &smoothing)
+                let request = PlanRequest::new(Algorithm::RrtConnect { range: None })
+                    .with_seed(seed)
+                    .with_edges(edges)
+                    .with_smoothing(Some(50));
+                let plan = plan(&exact, &q.start, &q.goal, &request)
                     .unwrap_or_else(|e| panic!("{file} seed {seed} {}: {e}", edges.name()));
                 let p = &plan.path;
                 assert_continuous(&format!("{file} seed {seed}"), p, &q.start, Some(goal));
@@ -286,7 +290,13 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
                         "{file} seed {seed}: certified smoothed path collides"
                     );
                     // Every tree edge too (on the 2-joint problem: cheap enough there).
-                    for (a, b) in plan.trees.segments().filter(|_| space.dim() == 2) {
+                    assert!(plan.trees.is_some(), "RRT-Connect returns its trees");
+                    for (a, b) in plan
+                        .trees
+                        .iter()
+                        .flat_map(|t| t.segments())
+                        .filter(|_| space.dim() == 2)
+                    {
                         let seg = Path::new(&space, vec![a.to_vec(), b.to_vec()]);
                         assert_eq!(dense_collisions(&world, &seg), 0, "{file} seed {seed}");
                     }
@@ -400,7 +410,7 @@ fn a_generated_scan_plans_certified_and_its_points_as_files_agree() {
 /// (the same angle; a path cannot both be continuous and jump back to 0.5).
 #[test]
 fn paths_across_the_seam_are_continuous_and_end_at_the_goal_as_given() {
-    use cspace_prm::{RrtParams, plan_rrt_connect};
+    use cspace_prm::plan;
     let scene = load("wrap.toml");
     let world = scene.world();
     let exact = Exact::new(world.clone());
@@ -411,16 +421,11 @@ fn paths_across_the_seam_are_continuous_and_end_at_the_goal_as_given() {
     assert!(goal.iter().any(|g| *g < 0.0), "the goal is written below 0");
     for seed in 1..=5 {
         for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
-            let params = RrtParams {
-                seed,
-                edges,
-                ..RrtParams::default()
-            };
-            let smoothing = Smoothing {
-                iterations: 50,
-                seed,
-            };
-            let plan = plan_rrt_connect(&exact, &params, &q.start, goal, &smoothing)
+            let request = PlanRequest::new(Algorithm::RrtConnect { range: None })
+                .with_seed(seed)
+                .with_edges(edges)
+                .with_smoothing(Some(50));
+            let plan = plan(&exact, &q.start, &q.goal, &request)
                 .unwrap_or_else(|e| panic!("rrt seed {seed}: {e}"));
             let label = format!("rrt-connect seed {seed} {}", edges.name());
             assert_continuous(&label, &plan.path, &q.start, Some(goal));

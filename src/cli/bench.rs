@@ -8,9 +8,9 @@ use super::plan::{EdgeChoice, scene_query};
 use clap::{Args, Subcommand};
 use cspace_bench::plan::{CSV_HEADER, csv_rows};
 use cspace_bench::{
-    BenchPlanner, CollisionBench, CollisionBenchRequest, CollisionTradeoffFigure, LogHeader,
-    PlanBench, PlanBenchRequest, PlanBoxFigure, PlanMeasure, PlanSuccessFigure, bench_collision,
-    bench_plan, ompl_log,
+    CollisionBench, CollisionBenchRequest, CollisionTradeoffFigure, LogHeader, PlanBench,
+    PlanBenchRequest, PlanBoxFigure, PlanMeasure, PlanSuccessFigure, bench_collision, bench_plan,
+    ompl_log,
 };
 use cspace_collision::CircleTree;
 use cspace_plot::render_png;
@@ -370,22 +370,22 @@ fn plain_file_stem(name: &str) -> String {
 }
 
 fn run_plan(args: PlanBenchArgs) -> CliResult {
-    let planners: Vec<BenchPlanner> = args
+    let planners: Vec<cspace_prm::Algorithm> = args
         .planners
         .split(',')
-        .map(|p| p.trim().parse::<BenchPlanner>())
+        .map(|p| cspace_bench::parse_bench_planner(p.trim()))
         .collect::<Result<_, _>>()
         .map_err(|e| bad_input(format!("--planners {}: {e}", args.planners)))?;
     let mut seen = Vec::new();
     for p in &planners {
-        if seen.contains(p) {
+        if seen.contains(&p.name()) {
             return Err(bad_input(format!(
                 "--planners {}: `{}` is listed twice",
                 args.planners,
                 p.name()
             )));
         }
-        seen.push(*p);
+        seen.push(p.name());
     }
     if args.runs == 0 || args.runs > MAX_RUNS {
         return Err(bad_input(format!(

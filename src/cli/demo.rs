@@ -7,8 +7,7 @@ use super::map::{MAP_OUTPUTS, write_map_outputs};
 use super::maps::{DEFAULT_VOLUME_RESOLUTION, build_maps, slice_for};
 use super::output::OutDir;
 use super::plan::{
-    EdgeChoice, PATH_OUTPUTS, PlanOptions, PlannerChoice, plan_bounded, precheck, scene_query,
-    write_path_outputs,
+    EdgeChoice, PATH_OUTPUTS, PlanOptions, plan_bounded, precheck, scene_query, write_path_outputs,
 };
 use super::show::{SHOW_OUTPUTS, write_show_outputs};
 use clap::Args;
@@ -42,15 +41,18 @@ pub fn run(args: DemoArgs) -> CliResult {
     let loaded = load_scene(args.scene.as_deref())?;
     let scene = &loaded.scene;
     let (start, _) = scene_query(&loaded)?;
-    if !(2..=super::plan::MAX_GRID_RESOLUTION).contains(&args.resolution) {
+    if !(2..=cspace_prm::PlanRequest::MAX_GRID_RESOLUTION).contains(&args.resolution) {
         return Err(super::error::bad_input(format!(
             "--resolution {}: allowed 2 to {} samples per joint",
             args.resolution,
-            super::plan::MAX_GRID_RESOLUTION
+            cspace_prm::PlanRequest::MAX_GRID_RESOLUTION
         )));
     }
     let options = PlanOptions {
-        planner: Some(PlannerChoice::Prm),
+        planner: Some(cspace_prm::Algorithm::Prm {
+            samples: args.samples,
+            k: 10,
+        }),
         samples: args.samples,
         k: Some(10),
         seed: args.seed,
@@ -175,7 +177,9 @@ pub fn run(args: DemoArgs) -> CliResult {
     );
     let grid = if scene.arm.dof() == 2 && has_goal_config {
         let grid_options = PlanOptions {
-            planner: Some(PlannerChoice::Grid),
+            planner: Some(cspace_prm::Algorithm::Grid {
+                resolution: args.resolution,
+            }),
             ..options.clone()
         };
         match plan_bounded(&loaded, &grid_options, None, None) {

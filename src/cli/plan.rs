@@ -12,25 +12,14 @@ use cspace_plot::{
     timed_path_gif,
 };
 use cspace_prm::{
-    EdgeMode, Goal, Path, PathReport, PlanError, Planner, PrmParams, Roadmap, RrtParams, Smoothing,
-    Stats, Termination, Trajectory, build_roadmap_with_progress, plan_rrt_connect_goal, query_goal,
-    smooth_answer_until,
+    Algorithm, EdgeMode, Goal, Path, PathReport, PlanError, PlanRequest, Roadmap, Stats,
+    Termination, Trajectory, build_roadmap, query, smooth,
 };
 use std::path::PathBuf;
 
-/// Which planner, as typed on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum PlannerChoice {
-    /// PRM with k nearest neighbours.
-    Prm,
-    /// PRM* (k = ⌈e(1 + 1/d) ln n⌉).
-    PrmStar,
-    /// Lazy PRM: edges checked only when A* wants them.
-    LazyPrm,
-    /// RRT-Connect (OMPL's defaults): two trees from start and goal until they meet.
-    RrtConnect,
-    /// A* on the C-space grid (2-joint arms): resolution-complete, the reference.
-    Grid,
+/// `--planner`: a planner name, read by the planning library's own parser.
+fn parse_planner(name: &str) -> Result<Algorithm, String> {
+    name.parse()
 }
 
 /// How roadmap edges are validated.
@@ -45,9 +34,11 @@ pub enum EdgeChoice {
 /// Planning options shared by `plan` and `demo`.
 #[derive(Args, Debug, Clone)]
 pub struct PlanOptions {
-    /// The planner [default: prm; with --roadmap, the roadmap's].
-    #[arg(long, value_enum)]
-    pub planner: Option<PlannerChoice>,
+    /// The planner: prm, prm-star, lazy-prm, rrt-connect (OMPL's defaults: two trees from
+    /// start and goal until they meet) or grid (A* on the C-space grid of a 2-joint arm,
+    /// resolution-complete, the reference) [default: prm; with --roadmap, the roadmap's].
+    #[arg(long, value_parser = parse_planner)]
+    pub planner: Option<Algorithm>,
     /// Collision-free roadmap nodes (OMPL's milestones), not draws.
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
@@ -85,9 +76,43 @@ pub struct PlanOptions {
 }
 
 impl PlanOptions {
-    /// The planner asked for, or PRM.
-    pub fn planner(&self) -> PlannerChoice {
-        self.planner.unwrap_or(PlannerChoice::Prm)
+    /// The planner asked for (PRM when none is), with the options' parameters.
+    pub fn planner(&self) -> Algorithm {
+        self.algorithm(self.planner.as_ref().map_or("prm", Algorithm::name))
+    }
+
+    /// The planner called `name` (one of [`Algorithm::NAMES`]) with the options' parameters.
+    fn algorithm(&self, name: &str) -> Algorithm {
+        match name {
+            "prm-star" => Algorithm::PrmStar {
+                samples: self.samples,
+            },
+            "lazy-prm" => Algorithm::LazyPrm {
+                samples: self.samples,
+                k: self.k(),
+            },
+            "rrt-connect" => Algorithm::RrtConnect { range: self.range },
+            "grid" => Algorithm::Grid {
+                resolution: self.grid_resolution,
+            },
+            _ => Algorithm::Prm {
+                samples: self.samples,
+                k: self.k(),
+            },
+        }
+    }
+
+    /// The planning request these options make for `planner` (no time limit: see
+    /// [`plan_bounded`]).
+    pub fn request(&self, planner: Algorithm) -> PlanRequest {
+        PlanRequest {
+            planner,
+            seed: self.seed,
+            edges: edge_mode(self),
+            smoothing: Some(self.smoothing),
+            max_draws: self.max_draws,
+            ..PlanRequest::default()
+        }
     }
 
     /// The neighbours asked for, or 10.
@@ -101,15 +126,14 @@ impl PlanOptions {
     }
 }
 
-impl PlannerChoice {
-    /// The roadmap planner this choice names (`None` for RRT-Connect and the grid).
-    pub fn roadmap_planner(self) -> Option<Planner> {
-        match self {
-            PlannerChoice::Prm => Some(Planner::Prm),
-            PlannerChoice::PrmStar => Some(Planner::PrmStar),
-            PlannerChoice::LazyPrm => Some(Planner::LazyPrm),
-            PlannerChoice::RrtConnect | PlannerChoice::Grid => None,
+/// A request's bad field as the command line names it: `--grid-resolution 1: must be at least 2
+/// and at most 4096 (…)`; any other planning error as [`plan_error`] reports it.
+pub fn request_error(e: PlanError) -> CliError {
+    match e {
+        PlanError::BadParameter { name, value, rule } => {
+            bad_input(format!("--{} {value}: {rule}", name.replace('_', "-")))
         }
+        e => plan_error(e, "parameters"),
     }
 }
 
@@ -160,7 +184,6 @@ pub fn plan_error(e: PlanError, context: &str) -> CliError {
             | PlanError::FingerprintMismatch { .. }
             | PlanError::SpaceMismatch { .. }
             | PlanError::CorruptRoadmap { .. }
-            | PlanError::Map(_)
     );
     let err = anyhow::anyhow!("{context}: {e}");
     if user {
@@ -180,8 +203,6 @@ pub struct Planned {
     pub roadmap: Option<Roadmap>,
     /// The run's statistics.
     pub stats: Stats,
-    /// The C-space map the grid planner used (grid planner only).
-    pub grid_map: Option<CspaceMap>,
 }
 
 /// The query of the scene: start and goal.
@@ -203,28 +224,15 @@ pub const PATH_OUTPUTS: [&str; 4] = [
     "path.gif",
 ];
 
-/// Largest `--grid-resolution`: the grid planner's A* keeps about 40 bytes per cell.
-pub const MAX_GRID_RESOLUTION: usize = 4096;
-
 /// Largest roadmap file `--roadmap` reads (256 MiB: a million-node roadmap of a 2-joint arm
 /// with k = 10 takes about 150 MB). Loading takes at most about 15 times the file in memory.
 pub const MAX_ROADMAP_BYTES: u64 = 256 << 20;
-
-/// Most `--smoothing` shortcut attempts.
-pub const MAX_SMOOTHING: usize = 1_000_000;
 
 /// Checks everything about a planning run that can be checked before any work or output: the
 /// parameters, the query (start and goal collision-free, named by their field paths), and that
 /// the path figures can be drawn for this arm.
 pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
     let label = loaded.label();
-    if !(2..=MAX_GRID_RESOLUTION).contains(&options.grid_resolution) {
-        return Err(bad_input(format!(
-            "--grid-resolution {}: must be at least 2 and at most {MAX_GRID_RESOLUTION} \
-             (the grid planner needs about 40 bytes of memory per cell)",
-            options.grid_resolution
-        )));
-    }
     if let Some(t) = options.threads
         && !(1..=MAX_THREADS).contains(&t)
     {
@@ -232,30 +240,22 @@ pub fn precheck(loaded: &LoadedScene, options: &PlanOptions) -> CliResult<()> {
             "--threads {t}: allowed 1 to {MAX_THREADS} (leave it out to use one per core)"
         )));
     }
-    if options.smoothing > MAX_SMOOTHING {
-        return Err(bad_input(format!(
-            "--smoothing {}: at most {MAX_SMOOTHING} shortcut attempts",
-            options.smoothing
-        )));
-    }
     // Every option is checked whichever planner and edge mode will use it: a bad value is an
     // error even where it would be ignored (`--range -3` with PRM, `--resolution -3` with
-    // certified edges).
+    // certified edges, `--grid-resolution 1` with RRT-Connect): the request of every planner
+    // is validated, with discrete edges, then the one asked for.
     let discrete = EdgeMode::Discrete {
         resolution: options.resolution,
     };
-    PrmParams {
-        edges: discrete,
-        ..prm_params(options, Planner::Prm)
+    for name in Algorithm::NAMES {
+        let mut request = options.request(options.algorithm(name));
+        request.edges = discrete;
+        request.validate().map_err(request_error)?;
     }
-    .validate()
-    .map_err(|e| plan_error(e, "parameters"))?;
-    RrtParams {
-        edges: discrete,
-        ..rrt_params(options)
-    }
-    .validate()
-    .map_err(|e| plan_error(e, "parameters"))?;
+    options
+        .request(options.planner())
+        .validate()
+        .map_err(request_error)?;
     let (start, goal) = scene_query(loaded)?;
     let exact = Exact::new(loaded.scene.world());
     let mut ends = vec![(cspace_prm::End::Start, start.clone())];
@@ -290,78 +290,17 @@ pub fn edge_mode(options: &PlanOptions) -> EdgeMode {
     }
 }
 
-fn prm_params(options: &PlanOptions, planner: Planner) -> PrmParams {
-    PrmParams {
-        planner,
-        samples: options.samples,
-        k: options.k(),
-        seed: options.seed,
-        edges: edge_mode(options),
-        max_draws: options.max_draws,
-        ..PrmParams::default()
-    }
-}
-
-fn rrt_params(options: &PlanOptions) -> RrtParams {
-    RrtParams {
-        range: options.range,
-        seed: options.seed,
-        edges: edge_mode(options),
-        ..RrtParams::default()
-    }
-}
-
-/// Plans with RRT-Connect, then smooths as the roadmap planners do.
-fn plan_rrt(
-    loaded: &LoadedScene,
-    exact: &Exact,
-    options: &PlanOptions,
-    termination: &Termination,
-) -> CliResult<Planned> {
+/// The error of a planner that searched for a goal region: for longer arms it comes from a
+/// seeded numerical IK search, so another seed may find one and finding none is a failure,
+/// not bad input.
+fn query_error(loaded: &LoadedScene, e: PlanError) -> CliError {
     let label = loaded.label();
-    let (start, goal) = scene_query(loaded)?;
-    let params = rrt_params(options);
-    let smoothing = Smoothing {
-        iterations: options.smoothing,
-        seed: options.seed,
-    };
-    let goal = goal.with_seed(options.seed);
-    let plan = plan_rrt_connect_goal(exact, &params, &start, &goal, &smoothing, termination)
-        .map_err(|e| match e {
-            PlanError::GoalUnreachable { .. } if loaded.scene.arm.dof() != 2 => CliError::Failed(
-                anyhow::anyhow!("{label}: query.goal_point: {e} (try another --seed)"),
-            ),
-            e => plan_error(e, &label),
-        })?;
-    Ok(Planned {
-        planner: "rrt-connect",
-        path: plan.path,
-        roadmap: None,
-        stats: plan.stats,
-        grid_map: None,
-    })
-}
-
-/// Plans on the grid: A* over the 2-D C-space map.
-fn plan_grid(
-    loaded: &LoadedScene,
-    exact: &Exact,
-    options: &PlanOptions,
-    start: &[f64],
-    goal: &Goal,
-    termination: &Termination,
-) -> CliResult<Planned> {
-    let request =
-        MapRequest::new(options.grid_resolution).progress(crate::cli::progress::terminal());
-    let plan = cspace_prm::plan_grid(exact, &request, start, goal, termination)
-        .map_err(|e| plan_error(e, &loaded.label()))?;
-    Ok(Planned {
-        planner: "grid",
-        path: plan.path,
-        roadmap: None,
-        stats: plan.stats,
-        grid_map: Some(plan.map),
-    })
+    match e {
+        PlanError::GoalUnreachable { .. } if loaded.scene.arm.dof() != 2 => CliError::Failed(
+            anyhow::anyhow!("{label}: query.goal_point: {e} (try another --seed)"),
+        ),
+        e => plan_error(e, &label),
+    }
 }
 
 /// How an edge mode reads in a message: `certified` or `discrete (step 0.01 rad)`.
@@ -383,12 +322,10 @@ fn reconcile_loaded(
 ) -> CliResult<()> {
     let built = roadmap.params().clone();
     let name = file.display();
-    if let Some(choice) = options.planner
+    if let Some(choice) = &options.planner
         && choice.roadmap_planner() != Some(built.planner)
     {
-        let asked = choice
-            .roadmap_planner()
-            .map_or("another planner", Planner::name);
+        let asked = choice.name();
         return Err(bad_input(format!(
             "--planner {asked}: the roadmap {name} was built by {}: leave --planner out to \
              query it, or build a new roadmap",
@@ -430,30 +367,28 @@ pub fn plan_scene(
     let (start, goal) = scene_query(loaded)?;
     let goal = goal.with_seed(options.seed);
     let exact = Exact::new(loaded.scene.world().within_reach());
-    let planner = match options.planner() {
-        PlannerChoice::Grid => {
-            if roadmap_file.is_some() {
-                return Err(bad_input(
-                    "--roadmap goes with a roadmap planner, not --planner grid",
-                ));
-            }
-            return plan_grid(loaded, &exact, options, &start, &goal, termination);
-        }
-        PlannerChoice::RrtConnect => {
-            if roadmap_file.is_some() {
-                return Err(bad_input(
-                    "--roadmap goes with a roadmap planner, not --planner rrt-connect",
-                ));
-            }
-            return plan_rrt(loaded, &exact, options, termination);
-        }
-        PlannerChoice::Prm => Planner::Prm,
-        PlannerChoice::PrmStar => Planner::PrmStar,
-        PlannerChoice::LazyPrm => Planner::LazyPrm,
-    };
-    let params = prm_params(options, planner);
-    params.validate().map_err(|e| plan_error(e, "parameters"))?;
     let checker: &dyn CollisionChecker = &exact;
+    let request = options
+        .request(options.planner())
+        .with_termination(termination.clone())
+        .with_progress(crate::cli::progress::terminal());
+    request.validate().map_err(request_error)?;
+    if request.planner.roadmap_planner().is_none() {
+        if roadmap_file.is_some() {
+            return Err(bad_input(format!(
+                "--roadmap goes with a roadmap planner, not --planner {}",
+                request.planner
+            )));
+        }
+        let plan = cspace_prm::plan(checker, &start, &goal, &request)
+            .map_err(|e| query_error(loaded, e))?;
+        return Ok(Planned {
+            planner: request.planner.name(),
+            path: plan.path,
+            roadmap: None,
+            stats: plan.stats,
+        });
+    }
     let mut roadmap = match roadmap_file {
         Some(file) => {
             // A regular file only, its size from the metadata first: a large (or sparse) file
@@ -470,39 +405,20 @@ pub fn plan_scene(
             roadmap
         }
         None => {
-            let bars = crate::cli::progress::terminal();
-            let mut r = build_roadmap_with_progress(checker, &params, termination, &bars)
-                .map_err(|e| plan_error(e, &label))?;
+            let mut r = build_roadmap(checker, &request).map_err(|e| plan_error(e, &label))?;
             r.set_fingerprint(loaded.scene.fingerprint());
             r
         }
     };
-    let answer =
-        query_goal(&mut roadmap, checker, &start, &goal, termination).map_err(|e| match e {
-            // For longer arms the goal region comes from a seeded numerical IK search: another seed
-            // may find one, so finding none is a failure, not bad input.
-            PlanError::GoalUnreachable { .. } if loaded.scene.arm.dof() != 2 => CliError::Failed(
-                anyhow::anyhow!("{label}: query.goal_point: {e} (try another --seed)"),
-            ),
-            e => plan_error(e, &label),
-        })?;
-    let (path, stats) = smooth_answer_until(
-        checker,
-        &roadmap,
-        answer,
-        &Smoothing {
-            iterations: options.smoothing,
-            seed: options.seed,
-        },
-        termination,
-    )
-    .map_err(|e| plan_error(e, &label))?;
+    let answer = query(&mut roadmap, checker, &start, &goal, termination)
+        .map_err(|e| query_error(loaded, e))?;
+    // Smoothed in the edge mode asked for: the roadmap's query mode.
+    let (path, stats) = smooth(checker, answer, &request).map_err(|e| plan_error(e, &label))?;
     Ok(Planned {
         planner: roadmap.params().planner.name(),
         path,
         roadmap: Some(roadmap),
         stats,
-        grid_map: None,
     })
 }
 
@@ -518,6 +434,7 @@ pub fn plan_bounded(
     roadmap_file: Option<&std::path::Path>,
     time_limit: Option<f64>,
 ) -> CliResult<Planned> {
+    // The limit checked as the request checks it, then one deadline for every phase.
     let limit = time_limit.map(super::request::time_limit).transpose()?;
     let mut termination = Termination::never();
     if let Some(l) = limit {
@@ -531,8 +448,8 @@ pub fn plan_bounded(
         .build()
         .map_err(|e| CliError::Failed(anyhow::anyhow!("cannot start the planning threads: {e}")))?;
     let reports = match options.planner() {
-        PlannerChoice::RrtConnect => false,
-        PlannerChoice::Grid => true,
+        Algorithm::RrtConnect { .. } => false,
+        Algorithm::Grid { .. } => true,
         _ => roadmap_file.is_none(),
     };
     let spinner = (!reports).then(|| {
@@ -592,10 +509,14 @@ pub fn write_path_outputs(
     let world = scene.world();
     let rect = WorkspaceRect::new(scene.workspace.min, scene.workspace.max).or_bad_input()?;
     let start = planned.path.configs.first().cloned().unwrap_or_default();
-    let map = match &planned.grid_map {
-        Some(m) => m.clone(),
-        None => path_map(loaded, grid_resolution.min(1024), &start)?,
+    // The grid planner's path over the map at its own resolution; the others' over one of at
+    // most 1024².
+    let shown = if planned.planner == "grid" {
+        grid_resolution
+    } else {
+        grid_resolution.min(1024)
     };
+    let map = path_map(loaded, shown, &start)?;
     let mut cfig = CspacePathFigure::new(&map, &planned.path).map_err(anyhow::Error::from)?;
     if let Some(r) = &planned.roadmap {
         cfig = cfig.with_roadmap(r).map_err(anyhow::Error::from)?;
@@ -650,12 +571,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     if args.trajectory.trajectory {
         outputs.extend(super::trajectory::TRAJECTORY_OUTPUTS);
     }
-    if args.save_roadmap.is_some()
-        && matches!(
-            args.options.planner(),
-            PlannerChoice::Grid | PlannerChoice::RrtConnect
-        )
-    {
+    if args.save_roadmap.is_some() && args.options.planner().roadmap_planner().is_none() {
         return Err(bad_input(
             "--save-roadmap needs a roadmap planner (prm, prm-star, lazy-prm)",
         ));

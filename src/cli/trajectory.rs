@@ -5,7 +5,7 @@
 use super::common::LoadedScene;
 use super::error::{CliResult, bad_input};
 use super::output::OutDir;
-use super::plan::{PlanOptions, Planned, PlannerChoice, edge_mode, plan_error};
+use super::plan::{PlanOptions, Planned, edge_mode, plan_error};
 use clap::Args;
 use cspace_collision::Exact;
 use cspace_plot::{TrajectoryFigure, render_png};
@@ -129,7 +129,7 @@ pub fn params(loaded: &LoadedScene, options: &TrajectoryOptions) -> CliResult<Tr
 fn path_edges(planned: &Planned, options: &PlanOptions) -> EdgeMode {
     match (&planned.roadmap, options.planner()) {
         (Some(r), _) => r.query_edges(),
-        (None, PlannerChoice::Grid) => EdgeMode::discrete(),
+        (None, cspace_prm::Algorithm::Grid { .. }) => EdgeMode::discrete(),
         (None, _) => edge_mode(options),
     }
 }

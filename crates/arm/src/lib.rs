@@ -25,11 +25,13 @@
 //! ```
 
 mod error;
+mod goal;
 mod ik;
 mod joint_space;
 mod trig;
 
 pub use error::ArmError;
+pub use goal::{Goal, GoalRegion};
 pub use ik::{DampedLeastSquares, Elbow, IkSolution};
 pub use joint_space::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};
 pub use trig::{sin_cos, sin_cos_lanes};

@@ -40,6 +40,6 @@ pub use collision::{
 };
 pub use figures::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use plan::{
-    BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
-    bench_plan, ompl_log,
+    LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status, bench_plan,
+    bench_planners, ompl_log, parse_bench_planner,
 };

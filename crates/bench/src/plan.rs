@@ -4,7 +4,7 @@
 //! `ompl_benchmark_statistics.py` loads into a Planner Arena database.
 //!
 //! What a run is, per planner:
-//! - **rrt-connect**: [`rrt_connect_until`] with OMPL's defaults, stopped at the time limit;
+//! - **rrt-connect**: [`rrt_connect`] with OMPL's defaults, stopped at the time limit;
 //!   `time` is the time until the trees meet plus path extraction.
 //! - **prm, prm-star, lazy-prm**: OMPL's PRMs grow their roadmap until the query is solved or
 //!   time runs out. Here, fresh seeded roadmaps of [`PlanBenchRequest::initial_samples`],
@@ -12,56 +12,50 @@
 //!   attempt counted in `time`) or the time limit is reached (status *Timeout*): the deadline
 //!   stops construction and query inside an attempt, as `plan --time-limit` does.
 //!
-//! Every solved run is then smoothed ([`shortcut`](cspace_prm::shortcut), in the run's edge mode),
-//! timed separately as OMPL times its path simplification.
+//! Every solved run is then smoothed ([`smooth`], in the run's edge mode), timed separately as
+//! OMPL times its path simplification.
+//!
+//! Each run is a [`PlanRequest`]: the planner as `bench plan --planners` names it (parsed by
+//! [`Algorithm`]'s `FromStr`, with its own parameters: RRT-Connect's range, PRM's `k`), the
+//! run's seed, the edge mode, the smoothing and the deadline.
 
 use cspace_collision::CollisionChecker;
 use cspace_prm::{
-    EdgeMode, Goal, PlanError, Planner, PrmParams, RrtParams, Smoothing, Termination,
-    build_roadmap_until, query_goal, rrt_connect_until, smooth_path,
+    Algorithm, EdgeMode, Goal, PlanError, PlanRequest, Termination, build_roadmap, query,
+    rrt_connect, smooth,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
-/// A planner a benchmark runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BenchPlanner {
-    /// A roadmap planner (PRM, PRM*, lazy PRM), grown until solved.
-    Roadmap(Planner),
-    /// RRT-Connect.
-    RrtConnect,
+/// The planners a benchmark runs, in the order benchmarks list them, with their defaults:
+/// PRM, PRM*, lazy PRM and RRT-Connect (the grid planner is the reference, not benchmarked).
+pub fn bench_planners() -> Vec<Algorithm> {
+    ["prm", "prm-star", "lazy-prm", "rrt-connect"]
+        .iter()
+        .filter_map(|name| name.parse().ok())
+        .collect()
 }
 
-impl BenchPlanner {
-    /// Every planner, in the order benchmarks list them.
-    pub const ALL: [BenchPlanner; 4] = [
-        BenchPlanner::Roadmap(Planner::Prm),
-        BenchPlanner::Roadmap(Planner::PrmStar),
-        BenchPlanner::Roadmap(Planner::LazyPrm),
-        BenchPlanner::RrtConnect,
-    ];
-
-    /// The name: `prm`, `prm-star`, `lazy-prm` or `rrt-connect`.
-    pub fn name(self) -> &'static str {
-        match self {
-            BenchPlanner::Roadmap(p) => p.name(),
-            BenchPlanner::RrtConnect => "rrt-connect",
-        }
+/// A planner name of `--planners`: one the request parses that benchmarks run.
+///
+/// # Errors
+/// The parser's message for an unknown name; for the grid planner, that it is not benchmarked.
+pub fn parse_bench_planner(name: &str) -> Result<Algorithm, String> {
+    let planner: Algorithm = name.parse().map_err(|e: String| {
+        e.replace(
+            "expected prm, prm-star, lazy-prm, rrt-connect or grid",
+            "expected prm, prm-star, lazy-prm or rrt-connect",
+        )
+    })?;
+    if matches!(planner, Algorithm::Grid { .. }) {
+        return Err(
+            "the grid planner is the reference, not benchmarked: expected prm, prm-star, \
+             lazy-prm or rrt-connect"
+                .to_string(),
+        );
     }
-}
-
-impl std::str::FromStr for BenchPlanner {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        BenchPlanner::ALL
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| {
-                format!("unknown planner `{s}`: expected prm, prm-star, lazy-prm or rrt-connect")
-            })
-    }
+    Ok(planner)
 }
 
 /// OMPL's planner status values (`ompl::base::PlannerStatus`), in the order of its enum: the
@@ -110,8 +104,9 @@ impl Status {
 /// What to run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanBenchRequest {
-    /// The planners, in order.
-    pub planners: Vec<BenchPlanner>,
+    /// The planners, in order, with their own parameters (a roadmap planner's `samples` is not
+    /// used: its attempts grow from [`initial_samples`](Self::initial_samples)).
+    pub planners: Vec<Algorithm>,
     /// Runs per planner; run `r` uses seed `r` (1-based).
     pub runs: usize,
     /// Time limit of one run.
@@ -120,8 +115,6 @@ pub struct PlanBenchRequest {
     pub edges: EdgeMode,
     /// Nodes of a roadmap planner's first attempt (doubled on every further attempt).
     pub initial_samples: usize,
-    /// Neighbours per node of PRM and lazy PRM.
-    pub k: usize,
     /// Random shortcut attempts of the smoothing.
     pub smoothing: usize,
 }
@@ -129,12 +122,11 @@ pub struct PlanBenchRequest {
 impl Default for PlanBenchRequest {
     fn default() -> Self {
         Self {
-            planners: BenchPlanner::ALL.to_vec(),
+            planners: bench_planners(),
             runs: 10,
             time_limit: Duration::from_secs(5),
             edges: EdgeMode::Certified,
             initial_samples: 100,
-            k: 10,
             smoothing: 200,
         }
     }
@@ -211,27 +203,23 @@ pub struct PlanBench {
     pub total_time_s: f64,
 }
 
-fn settings(
-    planner: BenchPlanner,
-    request: &PlanBenchRequest,
-    range: f64,
-) -> Vec<(String, String)> {
+fn settings(planner: &Algorithm, request: &PlanBenchRequest, range: f64) -> Vec<(String, String)> {
     let mut s = vec![("edges".to_string(), request.edges.name().to_string())];
     if let EdgeMode::Discrete { resolution } = request.edges {
         s.push(("resolution".into(), resolution.to_string()));
     }
-    match planner {
-        BenchPlanner::RrtConnect => {
-            s.push(("range".into(), range.to_string()));
+    match *planner {
+        Algorithm::RrtConnect { range: asked } => {
+            s.push(("range".into(), asked.unwrap_or(range).to_string()));
             s.push(("intermediate_states".into(), "0".into()));
         }
-        BenchPlanner::Roadmap(p) => {
+        _ => {
             s.push((
                 "initial_samples".into(),
                 request.initial_samples.to_string(),
             ));
-            if p != Planner::PrmStar {
-                s.push(("k".into(), request.k.to_string()));
+            if let Algorithm::Prm { k, .. } | Algorithm::LazyPrm { k, .. } = *planner {
+                s.push(("k".into(), k.to_string()));
             }
         }
     }
@@ -277,61 +265,54 @@ fn error_status(e: &PlanError) -> Status {
 
 fn one_run(
     checker: &dyn CollisionChecker,
-    planner: BenchPlanner,
+    planner: &Algorithm,
     request: &PlanBenchRequest,
     start: &[f64],
     goal: &[f64],
     seed: u64,
 ) -> RunRecord {
-    let smoothing = Smoothing {
-        iterations: request.smoothing,
-        seed,
-    };
     let started = Instant::now();
     let limit = request.time_limit;
-    let (answer, extra) = match planner {
-        BenchPlanner::RrtConnect => {
-            let params = RrtParams {
-                seed,
-                edges: request.edges,
-                ..RrtParams::default()
-            };
-            let stop = Termination::never().with_deadline(started + limit);
-            match rrt_connect_until(checker, &params, start, &[goal.to_vec()], &stop) {
-                Ok(run) => {
-                    let fraction = if run.motions_checked == 0 {
-                        None
-                    } else {
-                        Some(run.motions_valid as f64 / run.motions_checked as f64)
-                    };
-                    (run.answer, fraction)
-                }
-                Err(e) => {
-                    // A failed run's trees are not returned: their size is not known here.
-                    let nodes = 0;
-                    let t = started.elapsed().as_secs_f64();
-                    return failed(seed, error_status(&e), t, nodes, nodes.saturating_sub(2), 0);
-                }
+    // One deadline for every round: construction and query stop at it, inside a round, as
+    // `plan --time-limit` does (checked only between rounds, a round of millions of nodes
+    // would run on long past the limit).
+    let stop = Termination::never().with_deadline(started + limit);
+    let run = PlanRequest::new(planner.clone())
+        .with_seed(seed)
+        .with_edges(request.edges)
+        .with_smoothing(Some(request.smoothing))
+        .with_termination(stop.clone());
+    let goal = Goal::Config(goal.to_vec());
+    let (answer, extra) = match planner.roadmap_planner() {
+        None => match rrt_connect(checker, start, &goal, &run) {
+            Ok(trees) => {
+                let fraction = if trees.motions_checked == 0 {
+                    None
+                } else {
+                    Some(trees.motions_valid as f64 / trees.motions_checked as f64)
+                };
+                (trees.answer, fraction)
             }
-        }
-        BenchPlanner::Roadmap(p) => {
+            Err(e) => {
+                // A failed run's trees are not returned: their size is not known here.
+                let nodes = 0;
+                let t = started.elapsed().as_secs_f64();
+                return failed(seed, error_status(&e), t, nodes, nodes.saturating_sub(2), 0);
+            }
+        },
+        Some(p) => {
             let mut samples = request.initial_samples.max(1);
             let mut checks = 0;
-            // One deadline for every round: construction and query stop at it, inside a
-            // round, as `plan --time-limit` does (checked only between rounds, a round of
-            // millions of nodes would run on long past the limit).
-            let stop = Termination::never().with_deadline(started + limit);
-            let goal = Goal::Config(goal.to_vec());
+            let k = match *planner {
+                Algorithm::Prm { k, .. } | Algorithm::LazyPrm { k, .. } => k,
+                _ => 10,
+            };
             loop {
-                let params = PrmParams {
-                    planner: p,
-                    samples,
-                    k: request.k,
-                    seed,
-                    edges: request.edges,
-                    ..PrmParams::default()
+                let round = PlanRequest {
+                    planner: Algorithm::roadmap(p, samples, k),
+                    ..run.clone()
                 };
-                let mut roadmap = match build_roadmap_until(checker, &params, &stop) {
+                let mut roadmap = match build_roadmap(checker, &round) {
                     Ok(r) => r,
                     Err(e) => {
                         let t = started.elapsed().as_secs_f64();
@@ -339,7 +320,7 @@ fn one_run(
                     }
                 };
                 let built = roadmap.stats().collision_checks;
-                match query_goal(&mut roadmap, checker, start, &goal, &stop) {
+                match query(&mut roadmap, checker, start, &goal, &stop) {
                     Ok(mut a) => {
                         a.stats.collision_checks += checks;
                         break (a, None);
@@ -351,7 +332,7 @@ fn one_run(
                             let (n, m) = (roadmap.node_count(), roadmap.edge_count());
                             return failed(seed, Status::Timeout, t, n, m, checks);
                         }
-                        samples = samples.saturating_mul(2).min(PrmParams::MAX_SAMPLES);
+                        samples = samples.saturating_mul(2).min(PlanRequest::MAX_SAMPLES);
                     }
                     Err(e) => {
                         let t = started.elapsed().as_secs_f64();
@@ -367,13 +348,9 @@ fn one_run(
     let graph_states = answer.stats.nodes;
     let graph_motions = answer.stats.edges;
     let smoothed = Instant::now();
-    let (path, stats) = match smooth_path(
-        checker,
-        request.edges,
-        cspace_prm::MotionValidator::DEFAULT_PROBE_LIMIT,
-        answer.clone(),
-        &smoothing,
-    ) {
+    // Smoothing is timed on its own, past the planning deadline (OMPL's simplification).
+    let unbounded = run.with_termination(Termination::never());
+    let (path, stats) = match smooth(checker, answer.clone(), &unbounded) {
         Ok(x) => x,
         Err(_) => (answer.path.clone(), answer.stats),
     };
@@ -404,13 +381,13 @@ pub fn bench_plan(
     on_run: &mut dyn FnMut(&str, usize),
 ) -> PlanBench {
     let started = Instant::now();
-    let range = RrtParams::default().range_in(&checker.world().arm().joint_space());
+    let range = cspace_prm::RrtParams::default().range_in(&checker.world().arm().joint_space());
     let planners = request
         .planners
         .iter()
-        .map(|&p| PlannerRuns {
+        .map(|p| PlannerRuns {
             planner: p.name().to_string(),
-            reports_valid_segment_fraction: matches!(p, BenchPlanner::RrtConnect),
+            reports_valid_segment_fraction: matches!(p, Algorithm::RrtConnect { .. }),
             settings: settings(p, request, range),
             runs: (1..=request.runs as u64)
                 .map(|seed| {
@@ -609,7 +586,10 @@ mod deadline_tests {
         const SEED_START: [f64; 2] = [FRAC_PI_2, FRAC_PI_2];
         const SEED_GOAL: [f64; 2] = [PI, PI];
         let request = PlanBenchRequest {
-            planners: vec![BenchPlanner::Roadmap(cspace_prm::Planner::Prm)],
+            planners: vec![Algorithm::Prm {
+                samples: 100,
+                k: 10,
+            }],
             runs: 1,
             time_limit: std::time::Duration::from_millis(50),
             initial_samples: 1_000_000,

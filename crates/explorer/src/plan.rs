@@ -1,21 +1,22 @@
-//! Planning from the explorer: a roadmap planner of `cspace-prm` run on a worker thread, and
-//! what it hands back for drawing (roadmap nodes and edges, the path).
+//! Planning from the explorer: any planner of `cspace-prm` (PRM, PRM*, lazy PRM, RRT-Connect,
+//! grid A*) run on a worker thread through one [`cspace_prm::PlanRequest`], and what it hands
+//! back for drawing (roadmap nodes and edges, or RRT-Connect's trees, and the path).
 
 use cspace_collision::{Exact, Progress, ProgressCounter, World};
-use cspace_prm::{
-    EdgeMode, Goal, PlanError, Planner, PrmParams, Smoothing, Termination,
-    build_roadmap_with_progress, query_goal, smooth_answer_until,
-};
+use cspace_prm::{Algorithm, EdgeMode, Goal, PlanError, Termination, build_roadmap, query};
 
 /// The planner and its parameters, as the side panel edits them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanSettings {
-    /// The roadmap planner.
-    pub planner: Planner,
-    /// Collision-free roadmap nodes.
+    /// The planner's name, one of [`Algorithm::NAMES`] (`prm`, `prm-star`, `lazy-prm`,
+    /// `rrt-connect`, `grid`).
+    pub planner: &'static str,
+    /// Collision-free roadmap nodes (the roadmap planners).
     pub samples: usize,
-    /// Neighbours per node.
+    /// Neighbours per node (PRM, lazy PRM).
     pub k: usize,
+    /// Samples per joint of the grid planner.
+    pub grid_resolution: usize,
     /// The sampler's seed.
     pub seed: u64,
     /// Certified edges (exact along the whole motion) rather than discrete checks.
@@ -31,9 +32,10 @@ pub struct PlanSettings {
 impl Default for PlanSettings {
     fn default() -> Self {
         Self {
-            planner: Planner::Prm,
+            planner: "prm",
             samples: 500,
             k: 10,
+            grid_resolution: 256,
             seed: 0,
             certified: true,
             resolution: EdgeMode::DEFAULT_RESOLUTION,
@@ -44,22 +46,38 @@ impl Default for PlanSettings {
 }
 
 impl PlanSettings {
-    /// The `cspace-prm` parameters these settings stand for.
-    pub fn params(&self) -> PrmParams {
-        PrmParams {
-            planner: self.planner,
-            samples: self.samples.max(1),
-            k: self.k.max(1),
-            seed: self.seed,
-            edges: if self.certified {
-                EdgeMode::Certified
-            } else {
-                EdgeMode::Discrete {
-                    resolution: self.resolution,
-                }
+    /// The planner these settings choose, with their parameters (PRM for a name the library
+    /// does not know).
+    pub fn algorithm(&self) -> Algorithm {
+        let (samples, k) = (self.samples.max(1), self.k.max(1));
+        match self.planner.parse().unwrap_or_default() {
+            Algorithm::Prm { .. } => Algorithm::Prm { samples, k },
+            Algorithm::PrmStar { .. } => Algorithm::PrmStar { samples },
+            Algorithm::LazyPrm { .. } => Algorithm::LazyPrm { samples, k },
+            Algorithm::RrtConnect { range } => Algorithm::RrtConnect { range },
+            Algorithm::Grid { .. } => Algorithm::Grid {
+                resolution: self.grid_resolution,
             },
-            ..PrmParams::default()
         }
+    }
+
+    /// The planning request these settings stand for (smoothing seeded by the seed, as on
+    /// the command line).
+    pub fn request(&self) -> cspace_prm::PlanRequest {
+        let edges = if self.certified {
+            EdgeMode::Certified
+        } else {
+            EdgeMode::Discrete {
+                resolution: self.resolution,
+            }
+        };
+        cspace_prm::PlanRequest::new(self.algorithm())
+            .with_seed(self.seed)
+            .with_edges(edges)
+            .with_smoothing(
+                self.smooth
+                    .then_some(cspace_prm::Smoothing::default().iterations),
+            )
     }
 }
 
@@ -102,12 +120,14 @@ pub struct PlanOutcome {
     pub generation: u64,
 }
 
-/// Builds the roadmap, answers the query (a configuration or an end-effector point) and
-/// smooths the path. Never panics: a failure comes back as the outcome's message.
+/// Plans with the settings' planner: a roadmap planner builds the roadmap, answers the query (a
+/// configuration or an end-effector point) and smooths the path; RRT-Connect grows its trees
+/// and smooths; the grid planner searches its grid. Never panics: a failure comes back as the
+/// outcome's message.
 ///
-/// The roadmap's construction reports to `bar` (its milestones and neighbour slots, see
-/// [`build_roadmap_with_progress`]), so the bar fills as the work is done; the query and
-/// smoothing after it are short.
+/// A roadmap's construction reports to `bar` (its milestones and neighbour slots, see
+/// [`cspace_prm::build_roadmap`]), so the bar fills as the work is done; the grid planner's
+/// grid reports its rows; RRT-Connect reports nothing (its first solution is quick).
 ///
 /// # Example
 /// ```
@@ -126,18 +146,64 @@ pub struct PlanOutcome {
 /// assert_eq!(outcome.nodes.len(), 200);
 /// assert_eq!(bar.fraction(), Some(1.0));
 /// assert!(outcome.path.len() >= 2, "{}", outcome.message);
+///
+/// // RRT-Connect through the same request: its trees come back as the drawing's edges.
+/// let rrt = PlanRequest {
+///     settings: PlanSettings { planner: "rrt-connect", ..PlanSettings::default() },
+///     ..request
+/// };
+/// let outcome = run_plan(&rrt, &bar);
+/// assert!(outcome.path.len() >= 2 && !outcome.edges.is_empty(), "{}", outcome.message);
 /// ```
 pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
     let checker = Exact::new(request.world.clone());
-    let params = request.settings.params();
+    let planning = request
+        .settings
+        .request()
+        .with_termination(request.termination.clone())
+        .with_progress(Progress::to(bar.clone()));
     let mut outcome = PlanOutcome {
         generation: request.generation,
         ..PlanOutcome::default()
     };
     let stop = &request.termination;
     let failed = |e: PlanError, what: &str| describe_error(&e, what);
-    let progress = Progress::to(bar.clone());
-    let mut roadmap = match build_roadmap_with_progress(&checker, &params, stop, &progress) {
+    let name = planning.planner.name();
+    if planning.planner.roadmap_planner().is_none() {
+        let plan = match cspace_prm::plan(&checker, &request.start, &request.goal, &planning) {
+            Ok(p) => p,
+            Err(e) => {
+                outcome.no_path =
+                    matches!(e, PlanError::NoPath { .. } | PlanError::NoGridPath { .. });
+                outcome.message = failed(e, "no plan");
+                return outcome;
+            }
+        };
+        if let Some(trees) = &plan.trees {
+            // Each tree edge as its own two nodes: the drawing joins them.
+            for (a, b) in trees.segments() {
+                let i = outcome.nodes.len();
+                outcome.nodes.push(a.to_vec());
+                outcome.nodes.push(b.to_vec());
+                outcome.edges.push((i, i + 1));
+            }
+        }
+        outcome.message = format!(
+            "{name}: path of {} waypoints, length {:.3} rad ({} {})",
+            plan.path.configs.len(),
+            plan.path.length,
+            plan.stats.nodes,
+            if plan.trees.is_some() {
+                "tree nodes"
+            } else {
+                "free cells"
+            },
+        );
+        outcome.length = plan.path.length;
+        outcome.path = plan.path.configs;
+        return outcome;
+    }
+    let mut roadmap = match build_roadmap(&checker, &planning) {
         Ok(r) => r,
         Err(e) => {
             outcome.message = failed(e, "planning failed");
@@ -151,7 +217,7 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
         .filter_map(|e| graph.edge_endpoints(e))
         .map(|(a, b)| (a.index(), b.index()))
         .collect();
-    let answer = query_goal(&mut roadmap, &checker, &request.start, &request.goal, stop);
+    let answer = query(&mut roadmap, &checker, &request.start, &request.goal, stop);
     let answer = match answer {
         Ok(a) => a,
         Err(e) => {
@@ -161,23 +227,12 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
             return outcome;
         }
     };
-    let path = if request.settings.smooth {
-        match smooth_answer_until(
-            &checker,
-            &roadmap,
-            answer.clone(),
-            &Smoothing::default(),
-            stop,
-        ) {
-            Ok((p, _)) => p,
-            Err(_) => answer.path,
-        }
-    } else {
-        answer.path
+    let path = match cspace_prm::smooth(&checker, answer.clone(), &planning) {
+        Ok((p, _)) => p,
+        Err(_) => answer.path,
     };
     outcome.message = format!(
-        "{}: path of {} waypoints, length {:.3} rad ({} nodes, {} edges)",
-        request.settings.planner,
+        "{name}: path of {} waypoints, length {:.3} rad ({} nodes, {} edges)",
         path.configs.len(),
         path.length,
         outcome.nodes.len(),

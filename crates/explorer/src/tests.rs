@@ -386,6 +386,51 @@ fn planning_finds_a_path_and_playback_follows_it() {
 }
 
 #[test]
+fn rrt_connect_and_the_grid_planner_plan_through_the_request() {
+    for planner in ["rrt-connect", "grid"] {
+        let mut app = seed();
+        app.plan_settings_mut().planner = planner;
+        app.plan_settings_mut().seed = 4;
+        let start = app.start().expect("the seed scene has a query").to_vec();
+        let Some(Goal::Config(goal)) = app.goal().cloned() else {
+            panic!("the seed scene has a configuration goal");
+        };
+        app.plan_now();
+        assert!(app.status().contains(planner), "{}", app.status());
+        app.finish_jobs();
+        let plan = app.plan().expect("a plan").clone();
+        assert!(plan.path.len() >= 2, "{planner}: {}", plan.message);
+        assert!(plan.message.starts_with(planner), "{}", plan.message);
+        let space = app.scene().arm.joint_space();
+        assert!(space.distance(&plan.path[0], &start) < 1e-9, "{planner}");
+        assert!(space.distance(plan.path.last().expect("end"), &goal) < 1e-9);
+        let exact = Exact::new(app.scene().world());
+        assert!(plan.path.iter().all(|q| !exact.collides(q)), "{planner}");
+        // The library's own answer to the same request: the explorer adds nothing to it.
+        let request = app.plan_settings().request();
+        let direct =
+            cspace_prm::plan(&exact, &start, &Goal::Config(goal.clone()), &request).expect("plan");
+        assert_eq!(plan.path, direct.path.configs, "{planner}");
+        // RRT-Connect's trees are drawn as edges; the grid planner has none.
+        assert_eq!(plan.edges.is_empty(), planner == "grid", "{planner}");
+        assert!(plan.roadmap.is_none());
+    }
+    // The grid planner needs a configuration goal: it says so.
+    let mut app = seed();
+    app.plan_settings_mut().planner = "grid";
+    app.set_goal_point(Point2::new(0.3, 0.5));
+    app.plan_now();
+    app.finish_jobs();
+    let plan = app.plan().expect("an outcome");
+    assert!(plan.path.is_empty());
+    assert!(
+        plan.message.contains("goal configuration"),
+        "{}",
+        plan.message
+    );
+}
+
+#[test]
 fn goal_point_plans_to_an_end_effector_position() {
     let mut app = seed();
     app.plan_settings_mut().samples = 300;
@@ -1408,10 +1453,10 @@ fn the_plan_job_progress_follows_the_roadmap_and_stops_where_the_run_stopped() {
     // A run stopped half way through its roadmap's checks: the bar stops part-way, neither
     // empty nor full (it counts work done, not phases).
     let request = seed_plan_request(600, Termination::never());
-    let params = request.settings.params();
     let counted = Termination::never().with_max_iterations(u64::MAX);
     let exact = Exact::new(request.world.clone());
-    cspace_prm::build_roadmap_until(&exact, &params, &counted).expect("roadmap");
+    let planning = request.settings.request().with_termination(counted.clone());
+    cspace_prm::build_roadmap(&exact, &planning).expect("roadmap");
     let half = counted.iterations() / 2;
     let capped = Termination::never().with_max_iterations(half);
     let (seen, end, outcome) = poll_plan_job(seed_plan_request(600, capped));

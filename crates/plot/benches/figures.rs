@@ -10,7 +10,7 @@ use cspace_plot::{
     CspaceFigure, CspacePathFigure, GifOptions, TaskspaceFigure, WorkspaceFigure,
     WorkspacePathFigure, WorkspaceRect, path_gif, render_png, render_svg,
 };
-use cspace_prm::{Goal, Planning, PrmParams, plan};
+use cspace_prm::{Goal, PlanRequest, PrmParams, plan};
 use nalgebra::Point2;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::hint::black_box;
@@ -53,7 +53,7 @@ fn figures(c: &mut Criterion) {
         &exact,
         &[FRAC_PI_2, FRAC_PI_2],
         &Goal::Config(vec![PI, PI]),
-        &Planning::from(params),
+        &PlanRequest::from(params),
     )
     .expect("plan");
 
@@ -82,7 +82,7 @@ fn figures(c: &mut Criterion) {
     });
     let cp = CspacePathFigure::new(&map, &planned.path)
         .expect("figure")
-        .with_roadmap(&planned.roadmap)
+        .with_roadmap(planned.roadmap.as_ref().expect("a roadmap"))
         .expect("roadmap");
     g.bench_function("cspace-path png 820×760 (5000-node roadmap)", |b| {
         b.iter(|| render_png(black_box(&cp), 820, 760).expect("png"))

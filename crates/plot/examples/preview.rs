@@ -9,7 +9,7 @@ use cspace_plot::{
     WorkspacePathFigure, WorkspaceRect, animation_frame, path_gif, render_png, render_svg,
     write_atomic,
 };
-use cspace_prm::{Goal, Planning, PrmParams, plan};
+use cspace_prm::{Goal, PlanRequest, PrmParams, plan};
 use nalgebra::Point2;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -71,10 +71,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &exact,
         &start,
         &Goal::Config(goal.to_vec()),
-        &Planning::from(params),
+        &PlanRequest::from(params),
     )?;
     let t = Instant::now();
-    let cp = CspacePathFigure::new(&cmap, &result.path)?.with_roadmap(&result.roadmap)?;
+    let cp = CspacePathFigure::new(&cmap, &result.path)?
+        .with_roadmap(result.roadmap.as_ref().ok_or("a roadmap")?)?;
     write_atomic(&dir.join("cspace-path.png"), &render_png(&cp, 700, 700)?)?;
     let wp = WorkspacePathFigure::new(&world, rect, &result.path)?;
     write_atomic(&dir.join("workspace-path.png"), &render_png(&wp, 700, 700)?)?;
@@ -92,16 +93,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &exact,
         &start,
         &Goal::Config(goal.to_vec()),
-        &Planning::from(big),
+        &PlanRequest::from(big),
     )?;
     let cmap1024 = build_map(&exact, &MapRequest::new(1024).progress(Progress::Hidden))?;
     let t = Instant::now();
-    let cp = CspacePathFigure::new(&cmap1024, &big.path)?.with_roadmap(&big.roadmap)?;
+    let cp = CspacePathFigure::new(&cmap1024, &big.path)?
+        .with_roadmap(big.roadmap.as_ref().ok_or("a roadmap")?)?;
     let png = render_png(&cp, 800, 800)?;
     println!(
         "cspace-path 800² over 1024² map, {} nodes / {} edges: {:?}",
-        big.roadmap.node_count(),
-        big.roadmap.edge_count(),
+        big.roadmap.as_ref().map_or(0, |r| r.node_count()),
+        big.roadmap.as_ref().map_or(0, |r| r.edge_count()),
         t.elapsed()
     );
     write_atomic(&dir.join("cspace-path-big.png"), &png)?;

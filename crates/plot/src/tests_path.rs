@@ -5,7 +5,7 @@ use crate::*;
 use cspace_arm::JointSpace;
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{CspaceMap, MapRequest, Progress, build_map};
-use cspace_prm::{Goal, Path, Planning, PrmParams, plan};
+use cspace_prm::{Goal, Path, PlanRequest, PrmParams, plan};
 use image::AnimationDecoder;
 use nalgebra::Point2;
 use std::f64::consts::{PI, TAU};
@@ -105,7 +105,7 @@ fn planned(world: &World) -> cspace_prm::Plan {
         &Exact::new(world.clone()),
         &[0.3, 0.2],
         &Goal::Config(vec![3.0, 5.5]),
-        &Planning::from(params),
+        &PlanRequest::from(params),
     )
     .expect("a plan")
 }
@@ -118,7 +118,7 @@ fn the_roadmap_is_drawn_faint_under_the_path() {
     let plain = CspacePathFigure::new(&cmap, &result.path).expect("figure");
     let with = plain
         .clone()
-        .with_roadmap(&result.roadmap)
+        .with_roadmap(result.roadmap.as_ref().expect("a roadmap"))
         .expect("roadmap");
     assert!(with.title().contains("150 nodes"));
     let img = render_rgb(&with, 400, 400).expect("render");
@@ -131,7 +131,13 @@ fn the_roadmap_is_drawn_faint_under_the_path() {
         .iter()
         .map(|q| frame.to_pixel(p(q[0], q[1])))
         .collect();
-    for n in result.roadmap.graph().node_weights() {
+    for n in result
+        .roadmap
+        .as_ref()
+        .expect("a roadmap")
+        .graph()
+        .node_weights()
+    {
         let at = frame.to_pixel(p(n.q[0], n.q[1]));
         let clear = frame.contains_pixel(at.0 - 2, at.1 - 2)
             && frame.contains_pixel(at.0 + 2, at.1 + 2)
@@ -367,7 +373,8 @@ fn the_cspace_figure_marks_start_goal_a_failed_roadmap_and_rings_the_configurati
         &PrmParams {
             samples: 60,
             ..PrmParams::default()
-        },
+        }
+        .into(),
     )
     .expect("roadmap");
     // The configuration on a collision cell.
@@ -423,7 +430,8 @@ fn the_cspace_figure_marks_start_goal_a_failed_roadmap_and_rings_the_configurati
         &PrmParams {
             samples: 10,
             ..PrmParams::default()
-        },
+        }
+        .into(),
     )
     .expect("roadmap");
     assert!(

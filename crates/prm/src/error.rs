@@ -87,9 +87,6 @@ pub enum PlanError {
         /// Samples per joint of the map searched.
         resolution: usize,
     },
-    /// The grid planner's C-space map could not be built (its size, its memory budget, …).
-    #[error(transparent)]
-    Map(#[from] cspace_map::MapError),
     /// A vector of the wrong length.
     #[error("{what} has {got} entries, the arm has {expected} joints")]
     WrongDimension {

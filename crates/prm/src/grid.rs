@@ -1,51 +1,116 @@
-//! The grid planner: A* over the 2-D C-space map of a 2-joint arm, the resolution-complete
-//! reference the sampling planners are measured against.
+//! The grid planner: A* over the 2-D C-space grid of a 2-joint arm, the resolution-complete
+//! reference the sampling planners are measured against. Its cells' verdicts come from the
+//! [`PlanningSpace`] (so it plans over a closure's validity as over a checker's); drawing a
+//! C-space map is `cspace-map`'s business, not the planner's.
 
 use crate::query::check_end;
-use crate::{EdgeMode, End, Goal, MotionValidator, Path, PlanError, Stats, Termination};
-use cspace_collision::CollisionChecker;
-use cspace_map::{CspaceMap, MapRequest, build_map, grid_astar};
+use crate::{
+    Algorithm, EdgeMode, End, Goal, MotionValidator, Path, Plan, PlanError, PlanRequest,
+    PlanningSpace, Stats,
+};
+use cspace_arm::JointKind;
+use cspace_collision::progress::Work;
+use rayon::prelude::*;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::f64::consts::TAU;
 use std::time::Instant;
 
-/// What [`plan_grid`] found: the path, its statistics and the map it searched.
-#[derive(Clone, Debug)]
-pub struct GridPlan {
-    /// The exact start, the cells' configurations, the exact goal.
-    pub path: Path,
-    /// `samples` = cells of the map, `nodes` = its free cells, `collision_checks` = one per
-    /// cell, `build_ms` = the map, `query_ms` = the A* search; no edges, no smoothing.
-    pub stats: Stats,
-    /// The C-space map A* searched (drawn under the path in `path.png`).
-    pub map: CspaceMap,
+/// One axis of the grid: an unlimited joint sampled at `2πk/N` (periodic), a limited one at
+/// `lo + (hi − lo)·k/(N − 1)`, ends included (the sampling of `cspace-map`'s maps).
+#[derive(Clone, Copy, Debug)]
+struct Axis {
+    kind: JointKind,
+    n: usize,
 }
 
-/// Plans from `start` to a configuration `goal` with A* on the `request.resolution`² C-space map
-/// of `checker`'s 2-joint arm (8-connected cells, across the seam of wrapping joints): if the
-/// free cells join the ends' cells, it finds the shortest such chain; if they do not, no path
-/// exists at that resolution. The path runs from the exact start through the cells' centres to
-/// the exact goal. `termination` is checked once the map is built (the map is one pass).
+impl Axis {
+    fn periodic(self) -> bool {
+        matches!(self.kind, JointKind::Wrapping)
+    }
+
+    fn spacing(self) -> f64 {
+        match self.kind {
+            JointKind::Wrapping => TAU / self.n as f64,
+            JointKind::Limited { lo, hi } => (hi - lo) / (self.n.max(2) - 1) as f64,
+        }
+    }
+
+    fn angle(self, k: usize) -> f64 {
+        match self.kind {
+            JointKind::Wrapping => TAU * k as f64 / self.n as f64,
+            JointKind::Limited { lo, hi } => lo + (hi - lo) * k as f64 / (self.n.max(2) - 1) as f64,
+        }
+    }
+
+    fn nearest(self, x: f64) -> usize {
+        let n = self.n;
+        match self.kind {
+            JointKind::Wrapping => {
+                let k = (cspace_arm::wrap_angle_positive(x) / self.spacing()).round();
+                if k.is_finite() { (k as usize) % n } else { 0 }
+            }
+            JointKind::Limited { lo, .. } => {
+                let k = ((x - lo) / self.spacing()).round();
+                if k.is_finite() {
+                    k.clamp(0.0, (n - 1) as f64) as usize
+                } else {
+                    0
+                }
+            }
+        }
+    }
+
+    fn delta(self, a: usize, b: usize) -> isize {
+        let d = b as isize - a as isize;
+        if self.periodic() {
+            let n = self.n as isize;
+            let d = d.rem_euclid(n);
+            if d > n / 2 { d - n } else { d }
+        } else {
+            d
+        }
+    }
+
+    fn step(self, i: usize, d: isize) -> Option<usize> {
+        let v = i as isize + d;
+        if self.periodic() {
+            Some(v.rem_euclid(self.n as isize) as usize)
+        } else if (0..self.n as isize).contains(&v) {
+            Some(v as usize)
+        } else {
+            None
+        }
+    }
+}
+
+/// Plans from `start` to a configuration `goal` with A* on the `resolution`² grid of the 2-joint
+/// arm's joint space (the request's planner must be [`Algorithm::Grid`]): every cell's centre
+/// is checked through `space` (in parallel, by rows), then A* searches the free cells,
+/// 8-connected, across the seam of wrapping joints, each step costing its Euclidean length. If
+/// the free cells join the ends' cells it finds the shortest such chain; if they do not, no
+/// path exists at that resolution. The path runs from the exact start through the cells'
+/// centres to the exact goal. The request's termination condition is checked before every row
+/// of the grid and once it is built; progress counts rows.
 ///
 /// # Errors
-/// [`PlanError::BadParameter`] for an end-effector goal or an arm without two joints;
-/// [`PlanError::WrongDimension`], [`PlanError::BadConfiguration`] or
-/// [`PlanError::InCollision`] for an unusable start or goal; [`PlanError::Map`] when the map
-/// cannot be built (e.g. over its memory budget); [`PlanError::NoGridPath`] when the cells are
-/// not joined; [`PlanError::Terminated`] when `termination` has fired.
+/// [`PlanError::BadParameter`] for a bad request, an end-effector goal or an arm without two
+/// joints; [`PlanError::WrongDimension`], [`PlanError::BadConfiguration`] or
+/// [`PlanError::InCollision`] for an unusable start or goal; [`PlanError::NoGridPath`] when
+/// the cells are not joined; [`PlanError::Terminated`] when the termination condition fires.
 ///
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
 /// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_map::{MapRequest, Progress};
-/// use cspace_prm::{Goal, Termination, plan_grid};
+/// use cspace_prm::{Algorithm, Goal, PlanRequest, plan_grid};
 /// use nalgebra::Point2;
 ///
 /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])?;
 /// let disc = Circle::new(Point2::new(0.0, 0.8), 0.1)?;
 /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let request = MapRequest::new(64).progress(Progress::Hidden);
-/// let goal = Goal::Config(vec![3.0, 0.0]);
-/// let plan = plan_grid(&exact, &request, &[0.0, 0.0], &goal, &Termination::never())?;
+/// let request = PlanRequest::new(Algorithm::Grid { resolution: 64 });
+/// let plan = plan_grid(&exact, &[0.0, 0.0], &Goal::Config(vec![3.0, 0.0]), &request)?;
 /// assert_eq!(plan.path.configs.first().unwrap(), &vec![0.0, 0.0]);
 /// // The disc above the base closes the way through π/2: the path turns the other way,
 /// // continuously through 0, and ends at 3 − 2π, the goal's angle one turn down.
@@ -54,13 +119,22 @@ pub struct GridPlan {
 /// assert_eq!(plan.stats.collision_checks, 64 * 64);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn plan_grid(
-    checker: &dyn CollisionChecker,
-    request: &MapRequest,
+pub fn plan_grid<'a>(
+    space: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     goal: &Goal,
-    termination: &Termination,
-) -> Result<GridPlan, PlanError> {
+    request: &PlanRequest,
+) -> Result<Plan, PlanError> {
+    let space: PlanningSpace<'a> = space.into();
+    request.validate()?;
+    let Algorithm::Grid { resolution: n } = request.planner else {
+        return Err(PlanError::BadParameter {
+            name: "planner",
+            value: request.planner.name().to_string(),
+            rule: "plan_grid runs the grid planner",
+        });
+    };
+    let termination = request.stop_condition();
     let Goal::Config(goal) = goal else {
         return Err(PlanError::BadParameter {
             name: "goal",
@@ -68,7 +142,7 @@ pub fn plan_grid(
             rule: "the grid planner needs a goal configuration",
         });
     };
-    let dof = checker.world().arm().dof();
+    let dof = space.arm().dof();
     if dof != 2 {
         return Err(PlanError::BadParameter {
             name: "planner",
@@ -78,51 +152,205 @@ pub fn plan_grid(
     }
     {
         // The ends' checks and messages are the roadmap planners' (discrete: the verdict alone).
-        let mut v = MotionValidator::new(checker, EdgeMode::Discrete { resolution: 0.01 })?;
+        let mut v = MotionValidator::new(space, EdgeMode::Discrete { resolution: 0.01 })?;
         let mut c = vec![f64::NAN; dof];
         check_end(&mut v, End::Start, start, &mut c)?;
         check_end(&mut v, End::Goal, goal, &mut c)?;
     }
+    let joints = space.arm().joint_space();
+    let axes = [
+        Axis {
+            kind: joints.joints()[0],
+            n,
+        },
+        Axis {
+            kind: joints.joints()[1],
+            n,
+        },
+    ];
     let t = Instant::now();
-    let map = build_map(checker, request)?;
+    let work = Work::start(
+        &request.progress,
+        n as u64,
+        (n * n) as f64 * 100.0,
+        "C-space grid",
+    );
+    let bar = work.bar();
+    let mut colliding = vec![false; n * n];
+    colliding
+        .par_chunks_mut(n)
+        .enumerate()
+        .for_each(|(i, row)| {
+            if termination.check().is_err() {
+                return;
+            }
+            let mut q = [axes[0].angle(i), 0.0];
+            for (j, cell) in row.iter_mut().enumerate() {
+                q[1] = axes[1].angle(j);
+                *cell = !space.is_valid(&q);
+            }
+            if let Some(b) = bar {
+                b.inc(1);
+            }
+        });
     if let Err(stop) = termination.check() {
         let during = "building the grid map";
         return Err(PlanError::Terminated { stop, during });
     }
+    drop(work);
     let build_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
-    let s = map.nearest_cell(start)?;
-    let g = map.nearest_cell(goal)?;
-    let found = grid_astar(&map, [s[0], s[1]], [g[0], g[1]])?;
+    let cell = |q: &[f64]| [axes[0].nearest(q[0]), axes[1].nearest(q[1])];
+    let found = astar(&colliding, axes, cell(start), cell(goal));
     let query_ms = t.elapsed().as_secs_f64() * 1e3;
-    let Some(grid_path) = found else {
-        return Err(PlanError::NoGridPath {
-            resolution: request.resolution,
-        });
+    let Some(cells) = found else {
+        return Err(PlanError::NoGridPath { resolution: n });
     };
     // The grid path runs between cell centres; keep the exact start and goal at its ends.
-    let mut configs = grid_path.configurations;
-    configs.insert(0, start.to_vec());
+    let mut configs: Vec<Vec<f64>> = Vec::with_capacity(cells.len() + 2);
+    configs.push(start.to_vec());
+    configs.extend(
+        cells
+            .iter()
+            .map(|c| vec![axes[0].angle(c[0]), axes[1].angle(c[1])]),
+    );
     configs.push(goal.clone());
     // A start or goal at a cell centre would repeat it: no zero-length steps.
-    let space = checker.world().arm().joint_space();
-    if configs.len() > 2 && space.distance(&configs[0], &configs[1]) == 0.0 {
+    if configs.len() > 2 && joints.distance(&configs[0], &configs[1]) == 0.0 {
         configs.remove(1);
     }
-    let n = configs.len();
-    if n > 2 && space.distance(&configs[n - 2], &configs[n - 1]) == 0.0 {
-        configs.remove(n - 2);
+    let len = configs.len();
+    if len > 2 && joints.distance(&configs[len - 2], &configs[len - 1]) == 0.0 {
+        configs.remove(len - 2);
     }
-    let path = Path::new(&space, configs);
+    let path = Path::new(&joints, configs);
+    let free = colliding.iter().filter(|c| !**c).count();
     let stats = Stats {
-        samples: map.len(),
-        nodes: map.len() - map.colliding_count(),
+        samples: n * n,
+        nodes: free,
         edges: 0,
         components: 0,
-        collision_checks: map.len() as u64,
+        collision_checks: (n * n) as u64,
         build_ms,
         query_ms,
         smooth_ms: 0.0,
     };
-    Ok(GridPlan { path, stats, map })
+    Ok(Plan {
+        path,
+        stats,
+        roadmap: None,
+        trees: None,
+    })
+}
+
+#[derive(PartialEq)]
+struct Entry {
+    f: f64,
+    g: f64,
+    cell: usize,
+}
+impl Eq for Entry {}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Min-heap on f, ties to the larger g (deeper first), then the cell for determinism.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.cell.cmp(&self.cell))
+    }
+}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The shortest 8-connected chain of free cells from `start` to `goal` (each step its
+/// Euclidean length, the heuristic the short-way Euclidean distance: admissible and
+/// consistent), start and goal included; `None` when either collides or they are not joined.
+fn astar(
+    colliding: &[bool],
+    axes: [Axis; 2],
+    start: [usize; 2],
+    goal: [usize; 2],
+) -> Option<Vec<[usize; 2]>> {
+    let n = axes[0].n;
+    let at = |c: [usize; 2]| c[0] * n + c[1];
+    if colliding[at(start)] || colliding[at(goal)] {
+        return None;
+    }
+    let (hi, hj) = (axes[0].spacing(), axes[1].spacing());
+    let heuristic = |a: [usize; 2]| {
+        let di = axes[0].delta(a[0], goal[0]) as f64 * hi;
+        let dj = axes[1].delta(a[1], goal[1]) as f64 * hj;
+        (di * di + dj * dj).sqrt()
+    };
+    let mut costs = [[0.0; 3]; 3];
+    for (a, row) in costs.iter_mut().enumerate() {
+        for (b, c) in row.iter_mut().enumerate() {
+            let (x, y) = ((a as f64 - 1.0) * hi, (b as f64 - 1.0) * hj);
+            *c = (x * x + y * y).sqrt();
+        }
+    }
+    let total = n * n;
+    let mut g = vec![f64::INFINITY; total];
+    let mut parent = vec![usize::MAX; total];
+    let mut closed = vec![false; total];
+    let (s, t) = (at(start), at(goal));
+    g[s] = 0.0;
+    let mut heap = BinaryHeap::new();
+    heap.push(Entry {
+        f: heuristic(start),
+        g: 0.0,
+        cell: s,
+    });
+    while let Some(Entry { g: gc, cell, .. }) = heap.pop() {
+        if closed[cell] {
+            continue;
+        }
+        closed[cell] = true;
+        if cell == t {
+            break;
+        }
+        let (i, j) = (cell / n, cell % n);
+        for di in -1isize..=1 {
+            let Some(ni) = axes[0].step(i, di) else {
+                continue;
+            };
+            for dj in -1isize..=1 {
+                if di == 0 && dj == 0 {
+                    continue;
+                }
+                let Some(nj) = axes[1].step(j, dj) else {
+                    continue;
+                };
+                let next = ni * n + nj;
+                if closed[next] || colliding[next] {
+                    continue;
+                }
+                let ng = gc + costs[(di + 1) as usize][(dj + 1) as usize];
+                if ng < g[next] {
+                    g[next] = ng;
+                    parent[next] = cell;
+                    heap.push(Entry {
+                        f: ng + heuristic([ni, nj]),
+                        g: ng,
+                        cell: next,
+                    });
+                }
+            }
+        }
+    }
+    if !g[t].is_finite() {
+        return None;
+    }
+    let mut cells = vec![goal];
+    let mut c = t;
+    while c != s {
+        c = parent[c];
+        cells.push([c / n, c % n]);
+    }
+    cells.reverse();
+    Some(cells)
 }

@@ -88,12 +88,13 @@ impl Roadmap {
     /// ```
     /// use cspace_arm::PlanarArm;
     /// use cspace_collision::{Exact, World};
-    /// use cspace_prm::{PlanError, PrmParams, Roadmap, build_roadmap};
+    /// use cspace_prm::{Algorithm, PlanError, PlanRequest, Roadmap, build_roadmap};
     /// use nalgebra::Point2;
     ///
     /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?;
     /// let exact = Exact::new(World::new(arm, vec![]));
-    /// let mut roadmap = build_roadmap(&exact, &PrmParams { samples: 50, ..PrmParams::default() })?;
+    /// let request = PlanRequest::new(Algorithm::Prm { samples: 50, k: 10 });
+    /// let mut roadmap = build_roadmap(&exact, &request)?;
     /// roadmap.set_fingerprint("empty-2-link");
     /// let mut bytes = Vec::new();
     /// roadmap.save(&mut bytes)?;

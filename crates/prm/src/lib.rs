@@ -14,11 +14,15 @@
 //!   one method, two for certified edges);
 //! - motion checking: [`MotionValidator`] in an [`EdgeMode`] (see [`motion`] for the certified
 //!   bound for both angle conventions and capsules);
-//! - planners: [`build_roadmap`], [`query_goal`] (to a [`Goal`]: [`query`], [`query_point`]),
-//!   [`rrt_connect`], and [`plan`] with [`Planning`]'s defaults for a whole run;
+//! - the request: [`PlanRequest`], one value for a whole run: the planner with its own
+//!   parameters ([`Algorithm`]: PRM, PRM*, lazy PRM, RRT-Connect, grid A*), the edge mode, the
+//!   smoothing, the time limit, the termination and the progress, validated once
+//!   ([`PlanRequest::validate`]) against every limit;
+//! - planners, one function each, all taking the request: [`build_roadmap`] then [`query`] (to
+//!   a [`Goal`]: a configuration or an end-effector point), [`rrt_connect`] (OMPL's
+//!   RRTConnect), [`plan_grid`], and [`plan`] for a whole run with any of them;
 //! - termination: [`Termination`] (deadline, iteration cap, cancel flag), checked inside them;
-//!   the single-query [`rrt_connect`] (OMPL's RRTConnect with its defaults);
-//! - path simplifier: [`shortcut`];
+//! - path simplifier: [`smooth`] (the request's), [`shortcut`] (the primitive);
 //! - time parameterization: [`time_parameterize`] (blended corners, time-optimal under joint
 //!   velocity and acceleration limits, still certified; see [`trajectory`]).
 //!
@@ -26,7 +30,7 @@
 //! ```
 //! use cspace_arm::{AngleConvention, PlanarArm};
 //! use cspace_collision::{Circle, Exact, Obstacle, World};
-//! use cspace_prm::{Goal, Planning, PrmParams, plan};
+//! use cspace_prm::{Algorithm, Goal, PlanRequest, plan};
 //! use nalgebra::Point2;
 //! use std::f64::consts::{FRAC_PI_2, PI};
 //!
@@ -39,9 +43,8 @@
 //!     .map(|&((x, y), r)| Circle::new(Point2::new(x, y), r).map(Obstacle::Circle))
 //!     .collect::<Result<Vec<_>, _>>()?;
 //! let exact = Exact::new(World::new(arm, obstacles));
-//! let params = PrmParams { samples: 500, seed: 7, ..PrmParams::default() };
-//! let planning = Planning { params, ..Planning::default() };
-//! let result = plan(&exact, &[FRAC_PI_2, FRAC_PI_2], &Goal::Config(vec![PI, PI]), &planning)?;
+//! let request = PlanRequest::new(Algorithm::Prm { samples: 500, k: 10 }).with_seed(7);
+//! let result = plan(&exact, &[FRAC_PI_2, FRAC_PI_2], &Goal::Config(vec![PI, PI]), &request)?;
 //! assert!(result.path.length <= result.path.length_before_smoothing);
 //! assert_eq!(result.stats.nodes, 500);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -54,6 +57,7 @@ mod knn;
 pub mod motion;
 mod path;
 mod query;
+mod request;
 mod roadmap;
 mod rrt;
 mod samples;
@@ -63,24 +67,17 @@ mod stats;
 mod termination;
 pub mod trajectory;
 
+pub use cspace_arm::{Goal, GoalRegion};
 pub use error::{End, PlanError};
-pub use grid::{GridPlan, plan_grid};
+pub use grid::plan_grid;
 pub use io::{ROADMAP_FORMAT, ROADMAP_VERSION};
 pub use knn::KdTree;
 pub use motion::{CERTIFIED_EPSILON, EdgeMode, MAX_DISCRETE_STEPS, MotionValidator, longest_edge};
 pub use path::{Path, path_length, point_along, sample_along};
-pub use query::{
-    Answer, Goal, GoalRegion, goal_configurations, query, query_goal, query_point, roadmap_path,
-};
-pub use roadmap::{
-    Edge, Node, Planner, PrmParams, Roadmap, build_roadmap, build_roadmap_until,
-    build_roadmap_with_progress, roadmap_units,
-};
-pub use rrt::{
-    RANGE_FRACTION, RrtAnswer, RrtParams, RrtPlan, RrtTrees, SEGMENT_FRACTION, max_extent,
-    plan_rrt_connect, plan_rrt_connect_goal, rrt_connect, rrt_connect_point, rrt_connect_until,
-    smooth_rrt, smooth_rrt_until,
-};
+pub use query::{Answer, query};
+pub use request::{Algorithm, PlanRequest};
+pub use roadmap::{Edge, Node, Planner, PrmParams, Roadmap, build_roadmap};
+pub use rrt::{RrtAnswer, RrtParams, RrtTrees, max_extent, rrt_connect};
 pub use samples::{free_fraction, sample_verdicts};
 pub use smooth::{Smoothing, shortcut};
 pub use space::PlanningSpace;
@@ -92,221 +89,161 @@ pub use trajectory::{
 };
 
 use cspace_arm::AngleConvention;
-use cspace_collision::Progress;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// A planning run: the roadmap (for later queries or saving), the smoothed path and the stats.
+/// A planning run's result: the (smoothed) path, the statistics, and what the planner searched
+/// (the roadmap, for later queries or saving, or RRT-Connect's trees; the grid planner's grid
+/// is not kept).
 #[derive(Clone, Debug)]
 pub struct Plan {
-    /// The roadmap built.
-    pub roadmap: Roadmap,
-    /// The path after smoothing (`length_before_smoothing` is A*'s).
+    /// The path after smoothing (`length_before_smoothing` is the planner's).
     pub path: Path,
     /// Every phase's figures.
     pub stats: Stats,
+    /// The roadmap built (PRM, PRM*, lazy PRM).
+    pub roadmap: Option<Roadmap>,
+    /// The trees grown (RRT-Connect).
+    pub trees: Option<RrtTrees>,
 }
 
-/// Everything about a planning run but the problem, with a default for each: the roadmap's
-/// parameters ([`PrmParams::default`]: PRM, 1000 nodes, 10 neighbours, certified edges), the
-/// smoothing ([`Smoothing::default`]), the termination condition (none) and the progress
-/// reports (hidden).
-///
-/// # Example
-/// ```
-/// use cspace_collision::{Circle, Exact, Obstacle, Progress, ProgressCounter, World};
-/// use cspace_prm::{Goal, Planning, PrmParams, plan};
-/// use nalgebra::Point2;
-///
-/// let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
-/// let disc = Circle::new(Point2::new(0.85, 0.52), 0.1)?;
-/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let counter = ProgressCounter::new();
-/// let planning = Planning::from(PrmParams { samples: 300, ..PrmParams::default() })
-///     .with_progress(Progress::to(counter.clone()));
-/// plan(&exact, &[1.5, 0.0], &Goal::Config(vec![4.5, 0.0]), &planning)?;
-/// // The roadmap's milestones and neighbour slots, all done.
-/// assert_eq!(counter.length(), Some(300 + 300 * 10));
-/// assert_eq!(counter.position(), 300 + 300 * 10);
-/// assert_eq!(counter.fraction(), Some(1.0));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-#[derive(Clone, Debug, Default)]
-pub struct Planning {
-    /// The roadmap planner and its parameters.
-    pub params: PrmParams,
-    /// How the path is smoothed.
-    pub smoothing: Smoothing,
-    /// When to give up: checked inside roadmap construction, the query and smoothing.
-    pub termination: Termination,
-    /// Where roadmap construction reports its progress (see [`build_roadmap_with_progress`]);
-    /// the query and smoothing, short next to it, report none. Hidden by default.
-    pub progress: Progress,
-}
-
-impl From<PrmParams> for Planning {
-    /// These roadmap parameters, the default smoothing, no termination condition.
-    fn from(params: PrmParams) -> Self {
-        Self {
-            params,
-            ..Self::default()
-        }
-    }
-}
-
-impl Planning {
-    /// The same run with another smoothing.
-    pub fn with_smoothing(mut self, smoothing: Smoothing) -> Self {
-        self.smoothing = smoothing;
-        self
-    }
-
-    /// The same run under another termination condition.
-    pub fn with_termination(mut self, termination: Termination) -> Self {
-        self.termination = termination;
-        self
-    }
-
-    /// The same run reporting its progress to `progress` (the result does not change).
-    pub fn with_progress(mut self, progress: Progress) -> Self {
-        self.progress = progress;
-        self
-    }
-}
-
-/// The planning entry point: builds a roadmap, answers one query to `goal` on it and smooths
-/// the path, all as `planning` says, checking start and goal first so that a bad query fails
-/// before any sampling.
+/// The planning entry point: plans from `start` to `goal` with the request's planner and
+/// smooths the path, all as `request` says. For the roadmap planners it checks start and goal
+/// first (so that a bad query fails before any sampling), builds a roadmap
+/// ([`build_roadmap`]), answers the query on it ([`query`]) and smooths; RRT-Connect grows its
+/// trees ([`rrt_connect`]) and smooths; the grid planner searches its grid ([`plan_grid`]). One
+/// deadline (the request's time limit, counted from this call) covers every phase.
 ///
 /// # Errors
-/// Any [`PlanError`]: a bad parameter or query, no path, [`PlanError::Terminated`] when the
+/// Any [`PlanError`]: a bad request or query, no path, [`PlanError::Terminated`] when the
 /// termination condition fires first, [`PlanError::CannotCertify`] for certified edges over a
-/// checker without clearances.
+/// validity test without clearances.
 ///
 /// # Example
 /// ```
 /// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_prm::{Goal, Planning, plan};
+/// use cspace_prm::{Algorithm, Goal, PlanRequest, plan};
 /// use nalgebra::Point2;
 ///
 /// let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
 /// let disc = Circle::new(Point2::new(0.85, 0.52), 0.1)?;
 /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
 ///
-/// let result = plan(&exact, &[1.5, 0.0], &Goal::Config(vec![4.5, 0.0]), &Planning::default())?;
+/// let result = plan(&exact, &[1.5, 0.0], &Goal::Config(vec![4.5, 0.0]), &PlanRequest::default())?;
 /// assert!(result.path.configs.len() >= 2);
+/// assert!(result.roadmap.is_some());
 ///
-/// // An end-effector goal, fewer samples, a deadline.
-/// let planning = Planning {
-///     params: cspace_prm::PrmParams { samples: 300, ..Default::default() },
-///     termination: cspace_prm::Termination::never()
-///         .with_timeout(std::time::Duration::from_secs(60)),
-///     ..Planning::default()
-/// };
-/// let reach = plan(&exact, &[1.5, 0.0], &Goal::point(Point2::new(0.2, 0.6)), &planning)?;
+/// // An end-effector goal, fewer samples, a time limit.
+/// let request = PlanRequest::new(Algorithm::Prm { samples: 300, k: 10 }).with_time_limit(60.0);
+/// let reach = plan(&exact, &[1.5, 0.0], &Goal::point(Point2::new(0.2, 0.6)), &request)?;
 /// assert!(reach.path.length > 0.0);
+///
+/// // Every planner through the same call.
+/// for name in cspace_prm::Algorithm::NAMES {
+///     let request = PlanRequest::new(name.parse()?).with_seed(1);
+///     let result = plan(&exact, &[1.5, 0.0], &Goal::Config(vec![4.5, 0.0]), &request)?;
+///     assert!(result.path.length <= result.path.length_before_smoothing + 1e-12, "{name}");
+/// }
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn plan<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
+    space: impl Into<PlanningSpace<'a>>,
     start: &[f64],
     goal: &Goal,
-    planning: &Planning,
+    request: &PlanRequest,
 ) -> Result<Plan, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    let params = &planning.params;
-    params.validate()?;
-    {
-        let mut v = MotionValidator::new(checker, params.edges)?;
-        let mut c = vec![0.0; v.dim()];
-        query::check_end(&mut v, End::Start, start, &mut c)?;
-        if let Goal::Config(goal) = goal {
-            query::check_end(&mut v, End::Goal, goal, &mut c)?;
+    let space: PlanningSpace<'a> = space.into();
+    request.validate()?;
+    let termination = request.stop_condition();
+    match request.planner {
+        Algorithm::Grid { .. } => plan_grid(space, start, goal, request),
+        Algorithm::RrtConnect { .. } => {
+            let params = request.rrt_connect_params()?;
+            let run = rrt::run(space, &params, start, goal, &termination)?;
+            let (path, stats) = smooth_in(space, params.edges, run.answer, request, &termination)?;
+            Ok(Plan {
+                path,
+                stats,
+                roadmap: None,
+                trees: Some(run.trees),
+            })
+        }
+        Algorithm::Prm { .. } | Algorithm::PrmStar { .. } | Algorithm::LazyPrm { .. } => {
+            let params = request.roadmap_params()?;
+            {
+                let mut v = MotionValidator::new(space, params.edges)?;
+                let mut c = vec![0.0; v.dim()];
+                query::check_end(&mut v, End::Start, start, &mut c)?;
+                if let Goal::Config(goal) = goal {
+                    query::check_end(&mut v, End::Goal, goal, &mut c)?;
+                }
+            }
+            let mut roadmap = roadmap::build(space, &params, &termination, &request.progress)?;
+            let answer = query(&mut roadmap, space, start, goal, &termination)?;
+            let edges = roadmap.query_edges();
+            let (path, stats) = smooth_in(space, edges, answer, request, &termination)?;
+            Ok(Plan {
+                path,
+                stats,
+                roadmap: Some(roadmap),
+                trees: None,
+            })
         }
     }
-    let mut roadmap =
-        build_roadmap_with_progress(checker, params, &planning.termination, &planning.progress)?;
-    let answer = query_goal(&mut roadmap, checker, start, goal, &planning.termination)?;
-    let (path, stats) = smooth_answer_until(
-        checker,
-        &roadmap,
-        answer,
-        &planning.smoothing,
-        &planning.termination,
-    )?;
-    Ok(Plan {
-        roadmap,
-        path,
-        stats,
-    })
 }
 
-/// Smooths an answer's path in the roadmap's query edge mode ([`Roadmap::query_edges`]), adding the checks and time to its stats.
-pub fn smooth_answer<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    roadmap: &Roadmap,
+/// Smooths any planner's answer as the request says: [`shortcut`] with the request's shortcut
+/// attempts (seeded by its seed), every shortcut re-validated in its edge mode, under its
+/// termination condition; the checks and time are added to the answer's stats. A request
+/// without smoothing gives the answer's path back.
+///
+/// # Errors
+/// [`PlanError::Terminated`] when the termination condition fires first; a bad request.
+///
+/// # Example
+/// ```
+/// use cspace_collision::{Exact, World};
+/// use cspace_prm::{Algorithm, Goal, PlanRequest, build_roadmap, query, smooth};
+/// use nalgebra::Point2;
+///
+/// let arm = cspace_arm::PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])?;
+/// let exact = Exact::new(World::new(arm, vec![]));
+/// // A small k and a far goal: the roadmap's path has corners.
+/// let request = PlanRequest::new(Algorithm::Prm { samples: 200, k: 3 });
+/// let mut roadmap = build_roadmap(&exact, &request)?;
+/// let goal = Goal::Config(vec![3.0, 3.0]);
+/// let answer = query(&mut roadmap, &exact, &[0.0, 0.0], &goal, &request.termination)?;
+/// let (path, stats) = smooth(&exact, answer.clone(), &request)?;
+/// // Nothing in the way: the straight motion.
+/// assert_eq!(path.configs.len(), 2);
+/// assert!(path.length <= answer.path.length);
+/// assert!(answer.path.configs.len() == 2 || stats.collision_checks > answer.stats.collision_checks);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn smooth<'a>(
+    space: impl Into<PlanningSpace<'a>>,
     answer: Answer,
-    smoothing: &Smoothing,
+    request: &PlanRequest,
 ) -> Result<(Path, Stats), PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    smooth_answer_until(checker, roadmap, answer, smoothing, &Termination::never())
+    request.validate()?;
+    let termination = request.stop_condition();
+    smooth_in(space.into(), request.edges, answer, request, &termination)
 }
 
-/// [`smooth_answer`] under a termination condition, checked before every shortcut's check.
-pub fn smooth_answer_until<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    roadmap: &Roadmap,
+/// Smooths `answer` in edge mode `edges` with the request's shortcuts under `termination`.
+fn smooth_in(
+    space: PlanningSpace<'_>,
+    edges: EdgeMode,
     answer: Answer,
-    smoothing: &Smoothing,
+    request: &PlanRequest,
     termination: &Termination,
 ) -> Result<(Path, Stats), PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    let params = roadmap.params();
-    smooth_path_until(
-        checker,
-        roadmap.query_edges(),
-        params.probe_limit,
-        answer,
-        smoothing,
-        termination,
-    )
-}
-
-/// Smooths any planner's answer with [`shortcut`] in edge mode `edges` (at most `probe_limit`
-/// probes per certified edge), adding the checks and time to its stats.
-pub fn smooth_path<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    edges: EdgeMode,
-    probe_limit: usize,
-    answer: Answer,
-    smoothing: &Smoothing,
-) -> Result<(Path, Stats), PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    smooth_path_until(
-        checker,
-        edges,
-        probe_limit,
-        answer,
-        smoothing,
-        &Termination::never(),
-    )
-}
-
-/// [`smooth_path`] under a termination condition.
-pub fn smooth_path_until<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    edges: EdgeMode,
-    probe_limit: usize,
-    answer: Answer,
-    smoothing: &Smoothing,
-    termination: &Termination,
-) -> Result<(Path, Stats), PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
+    let Some(smoothing) = request.shortcuts() else {
+        return Ok((answer.path, answer.stats));
+    };
     let started = Instant::now();
-    let mut v = MotionValidator::new(checker, edges)?
-        .with_probe_limit(probe_limit)
-        .with_termination(termination.clone());
-    let path = shortcut(&answer.path, &mut v, smoothing);
+    let mut v = MotionValidator::new(space, edges)?.with_termination(termination.clone());
+    let path = shortcut(&answer.path, &mut v, &smoothing);
     if let Some(stop) = v.stopped() {
         return Err(PlanError::Terminated {
             stop,
@@ -353,6 +290,8 @@ impl PathReport {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_compat;
 #[cfg(test)]
 mod tests_trajectory;
 #[cfg(test)]

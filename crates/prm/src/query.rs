@@ -5,7 +5,7 @@ use crate::space::PlanningSpace;
 use crate::{
     EdgeMode, MotionValidator, Node, Path, PlanError, Planner, Roadmap, Stats, Termination,
 };
-use cspace_arm::{DampedLeastSquares, PlanarArm};
+use cspace_arm::{DampedLeastSquares, Goal, GoalRegion, PlanarArm};
 use nalgebra::Point2;
 use petgraph::algo::astar;
 use petgraph::graph::NodeIndex;
@@ -22,68 +22,6 @@ pub struct Answer {
     pub path: Path,
     /// Statistics: the roadmap's build figures, this query's checks and time.
     pub stats: Stats,
-}
-
-/// How a goal given as an end-effector point becomes goal configurations.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GoalRegion {
-    /// Largest end-effector error accepted, in metres.
-    pub tolerance: f64,
-    /// Random starts of the numerical IK (arms other than 2-link).
-    pub attempts: usize,
-    /// Seed of the random starts.
-    pub seed: u64,
-    /// Iterations per IK start.
-    pub max_iterations: usize,
-}
-
-impl Default for GoalRegion {
-    fn default() -> Self {
-        Self {
-            tolerance: 1e-6,
-            attempts: 64,
-            seed: 0,
-            max_iterations: 200,
-        }
-    }
-}
-
-/// Where a query wants the arm to end: the one goal type of every planner, the command line
-/// and the explorer.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Goal {
-    /// A configuration, one angle per joint in the arm's convention.
-    Config(Vec<f64>),
-    /// Any configuration that puts the end effector within `region.tolerance` of `target`
-    /// (see [`goal_configurations`] for how they are found).
-    Point {
-        /// The point, in world coordinates.
-        target: Point2<f64>,
-        /// The tolerance and the inverse-kinematics search.
-        region: GoalRegion,
-    },
-}
-
-impl Goal {
-    /// The goal "end effector at `target`", with the default [`GoalRegion`].
-    pub fn point(target: Point2<f64>) -> Self {
-        Goal::Point {
-            target,
-            region: GoalRegion::default(),
-        }
-    }
-
-    /// The same goal with the inverse-kinematics search seeded by `seed` (a configuration goal
-    /// is unchanged).
-    pub fn with_seed(self, seed: u64) -> Self {
-        match self {
-            Goal::Point { target, region } => Goal::Point {
-                target,
-                region: GoalRegion { seed, ..region },
-            },
-            config => config,
-        }
-    }
 }
 
 /// Checks that `q` is a usable start or goal: right length, finite, within the limits, valid.
@@ -158,7 +96,8 @@ fn check_space(roadmap: &Roadmap, checker: PlanningSpace<'_>) -> Result<(), Plan
     Ok(())
 }
 
-/// Answers a query from `start` to `goal` on `roadmap`.
+/// Answers a query from `start` to `goal` on `roadmap`: to a configuration, or to any
+/// configuration that puts the end effector at a point.
 ///
 /// Start and goal are checked (dimension, limits, collision: the error names the link and
 /// obstacle), joined to their `k` nearest roadmap nodes (and to each other) by edges valid in
@@ -167,91 +106,53 @@ fn check_space(roadmap: &Roadmap, checker: PlanningSpace<'_>) -> Result<(), Plan
 /// goal as its (admissible) heuristic. Lazy PRM validates the edges of each path A* proposes,
 /// removes the invalid ones from the roadmap and searches again.
 ///
+/// An end-effector goal takes every free analytic IK solution for a 2-link arm, a goal region
+/// of numerical IK solutions (see [`goal_configurations`]) otherwise; A* stops at whichever
+/// goal it reaches first, with the distance to the nearest goal as its heuristic.
+///
 /// Edges are validated in the roadmap's query mode ([`Roadmap::query_edges`]: its build mode
 /// unless [`Roadmap::set_query_edges`] chose another). On a roadmap read from a file
 /// ([`Roadmap::load`]), or one queried in another mode than it was built in, every path is
 /// validated so, whatever its edges say: each node and each edge of the path in the query
 /// mode, an invalid one removed and the search repeated. A file's checksum detects accidents, not intent (it can be
 /// recomputed), so an edited roadmap never yields a colliding path; the cost is the path's
-/// edges only.
+/// edges only. `termination` is checked before every configuration and edge the query
+/// validates.
 ///
 /// The path starts at `start` and ends at `goal` as given (not wrapped into `[0, 2π)`).
+///
+/// # Errors
+/// [`PlanError::InCollision`], [`PlanError::WrongDimension`] or
+/// [`PlanError::BadConfiguration`] for an unusable end, [`PlanError::GoalUnreachable`] when no
+/// goal configuration is found, [`PlanError::NoPath`], [`PlanError::Terminated`] when
+/// `termination` fires first.
 ///
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
 /// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_prm::{PrmParams, build_roadmap, query};
+/// use cspace_prm::{Algorithm, Goal, PlanRequest, Termination, build_roadmap, query};
 /// use nalgebra::Point2;
 ///
 /// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
 /// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
-/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let mut roadmap = build_roadmap(&exact, &PrmParams { samples: 300, ..PrmParams::default() })?;
-/// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &[4.0, 0.0])?;
+/// let exact = Exact::new(World::new(arm.clone(), vec![Obstacle::Circle(disc)]));
+/// let request = PlanRequest::new(Algorithm::Prm { samples: 300, k: 10 });
+/// let mut roadmap = build_roadmap(&exact, &request)?;
+/// let never = Termination::never();
+/// let goal = Goal::Config(vec![4.0, 0.0]);
+/// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &goal, &never)?;
 /// assert_eq!(answer.path.configs.first().map(|q| q[0]), Some(1.5));
 /// assert!(answer.path.length >= 2.5 - 1e-9);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn query<'a>(
-    roadmap: &mut Roadmap,
-    checker: impl Into<PlanningSpace<'a>>,
-    start: &[f64],
-    goal: &[f64],
-) -> Result<Answer, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    query_goal(
-        roadmap,
-        checker,
-        start,
-        &Goal::Config(goal.to_vec()),
-        &Termination::never(),
-    )
-}
-
-/// Answers a query from `start` to any configuration that puts the end effector at `target`:
-/// every free analytic IK solution for a 2-link arm, a goal region of numerical IK solutions
-/// (see [`goal_configurations`]) otherwise. A* stops at whichever goal it reaches first, with
-/// the distance to the nearest goal as its heuristic.
 ///
-/// # Example
-/// ```
-/// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Exact, World};
-/// use cspace_prm::{GoalRegion, PrmParams, build_roadmap, query_point};
-/// use nalgebra::Point2;
-///
-/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])?;
-/// let exact = Exact::new(World::new(arm.clone(), vec![]));
-/// let mut roadmap = build_roadmap(&exact, &PrmParams { samples: 200, ..PrmParams::default() })?;
+/// // The same roadmap answers an end-effector goal.
 /// let target = Point2::new(0.3, 0.6);
-/// let answer = query_point(&mut roadmap, &exact, &[0.0, 0.0], target, &GoalRegion::default())?;
-/// let end = answer.path.configs.last().expect("a path");
+/// let reach = query(&mut roadmap, &exact, &[1.5, 0.0], &Goal::point(target), &never)?;
+/// let end = reach.path.configs.last().expect("a path");
 /// assert!((arm.end_effector(end)? - target).norm() < 1e-6);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn query_point<'a>(
-    roadmap: &mut Roadmap,
-    checker: impl Into<PlanningSpace<'a>>,
-    start: &[f64],
-    target: Point2<f64>,
-    region: &GoalRegion,
-) -> Result<Answer, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    let goal = Goal::Point {
-        target,
-        region: *region,
-    };
-    query_goal(roadmap, checker, start, &goal, &Termination::never())
-}
-
-/// Answers a query to either kind of [`Goal`] ([`query`] for a configuration, [`query_point`]
-/// for an end-effector point) under a termination condition, checked before every configuration
-/// and edge the query validates.
-///
-/// # Errors
-/// As [`query`] and [`query_point`]; [`PlanError::Terminated`] when `termination` fires first.
-pub fn query_goal<'a>(
+pub fn query<'a>(
     roadmap: &mut Roadmap,
     checker: impl Into<PlanningSpace<'a>>,
     start: &[f64],
@@ -342,7 +243,7 @@ fn finish(
 /// A 2-link arm takes its analytic IK solutions; other arms run damped-least-squares IK from
 /// `region.attempts` seeded random starts. Fails with [`PlanError::GoalUnreachable`] when none
 /// is found.
-pub fn goal_configurations(
+pub(crate) fn goal_configurations(
     v: &mut MotionValidator<'_>,
     target: Point2<f64>,
     region: &GoalRegion,
@@ -643,7 +544,8 @@ fn search_inner(
 
 /// The shortest path between two roadmap nodes by `petgraph::algo::astar` with the
 /// joint-space distance heuristic, as `(cost, nodes)`; `None` when they are not connected.
-pub fn roadmap_path(
+#[cfg(test)]
+pub(crate) fn roadmap_path(
     roadmap: &Roadmap,
     from: NodeIndex,
     to: NodeIndex,

@@ -1,7 +1,8 @@
 //! Roadmaps: collision-free samples joined to their nearest neighbours by valid edges.
 
 use crate::{
-    EdgeMode, KdTree, MotionValidator, PlanError, PlanningSpace, Stats, Stop, Termination,
+    EdgeMode, KdTree, MotionValidator, PlanError, PlanRequest, PlanningSpace, Stats, Stop,
+    Termination,
 };
 use cspace_arm::JointSpace;
 use cspace_collision::progress::Work;
@@ -247,17 +248,19 @@ impl Roadmap {
     /// ```
     /// use cspace_arm::PlanarArm;
     /// use cspace_collision::{Circle, Exact, Obstacle, World};
-    /// use cspace_prm::{EdgeMode, PrmParams, build_roadmap, query};
+    /// use cspace_prm::{Algorithm, EdgeMode, Goal, PlanRequest, Termination, build_roadmap, query};
     /// use nalgebra::Point2;
     ///
     /// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
     /// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
     /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-    /// let params = PrmParams { samples: 300, edges: EdgeMode::discrete(), ..PrmParams::default() };
-    /// let mut roadmap = build_roadmap(&exact, &params)?;
+    /// let request = PlanRequest::new(Algorithm::Prm { samples: 300, k: 10 })
+    ///     .with_edges(EdgeMode::discrete());
+    /// let mut roadmap = build_roadmap(&exact, &request)?;
     /// roadmap.set_query_edges(EdgeMode::Certified)?;
     /// assert_eq!(roadmap.query_edges(), EdgeMode::Certified);
-    /// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &[4.0, 0.0])?;
+    /// let goal = Goal::Config(vec![4.0, 0.0]);
+    /// let answer = query(&mut roadmap, &exact, &[1.5, 0.0], &goal, &Termination::never())?;
     /// assert!(answer.path.configs.len() >= 2);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -428,86 +431,90 @@ impl Roadmap {
     }
 }
 
-/// Builds a roadmap over the free space of `checker`'s world.
+/// Builds a roadmap for the request's roadmap planner (PRM, PRM* or lazy PRM) over the
+/// free space of `space`.
 ///
 /// Draws configurations uniformly (the torus for unlimited joints, the box for limited ones)
-/// from a `ChaCha8Rng` seeded with `params.seed` until `params.samples` of them are valid, then
+/// from a `ChaCha8Rng` seeded with the request's seed until `samples` of them are valid, then
 /// joins every node to its `k` nearest neighbours (exact, wrap-aware kd-tree) by edges
-/// validated in `params.edges` mode (lazy PRM: left unchecked).
+/// validated in the request's edge mode (lazy PRM: left unchecked). The request's termination
+/// condition (and time limit) is checked before every configuration and edge validated.
+///
+/// Progress goes to the request's [`progress`](PlanRequest::progress): one
+/// [`start`](cspace_collision::Observer::start) with one unit per milestone and one per
+/// neighbour slot (`samples · k`, the candidate edges before the pairs listed twice are
+/// merged), an [`inc`](cspace_collision::Observer::inc) per sampling batch by the milestones
+/// it found and per batch of edges checked by its share of the neighbour slots (lazy PRM checks
+/// none: its slots count as done once the neighbours are known), and a
+/// [`finish`](cspace_collision::Observer::finish) (also after an error). Reports come from
+/// rayon's worker threads; the roadmap is the same with progress on or off.
 ///
 /// The three phases (validating the draws, the neighbour searches, the edge checks) run on the
 /// current rayon thread pool (all cores by default; run it inside
 /// [`rayon::ThreadPool::install`] to choose). The result does not depend on the number of
 /// threads: the draws come from one random stream in order, every check is independent of the
-/// others, and the results are assembled in draw and node order, so the same parameters give
+/// others, and the results are assembled in draw and node order, so the same request gives
 /// the same roadmap, node for node and edge for edge (and the same statistics but the build
 /// time) on any thread count.
+///
+/// # Errors
+/// [`PlanError::BadParameter`] for a bad request or one for another planner,
+/// [`PlanError::DrawLimit`] when the free space is too small to find the nodes,
+/// [`PlanError::Terminated`] when the termination condition fires first.
 ///
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_prm::{PrmParams, build_roadmap};
+/// use cspace_collision::{Circle, Exact, Obstacle, Progress, ProgressCounter, World};
+/// use cspace_prm::{Algorithm, PlanError, PlanRequest, Stop, Termination, build_roadmap};
 /// use nalgebra::Point2;
 ///
 /// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
 /// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
 /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let params = PrmParams { samples: 300, ..PrmParams::default() };
-/// let roadmap = build_roadmap(&exact, &params)?;
+/// let request = PlanRequest::new(Algorithm::Prm { samples: 300, k: 10 });
+/// let roadmap = build_roadmap(&exact, &request)?;
 /// assert_eq!(roadmap.node_count(), 300);
 /// assert!(roadmap.edge_count() > 300);
 ///
 /// // One thread or four: the same roadmap.
 /// let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
 /// let four = rayon::ThreadPoolBuilder::new().num_threads(4).build()?;
-/// let a = one.install(|| build_roadmap(&exact, &params))?;
-/// let b = four.install(|| build_roadmap(&exact, &params))?;
-/// assert_eq!(a.graph().edge_count(), b.graph().edge_count());
+/// let a = one.install(|| build_roadmap(&exact, &request))?;
+/// let b = four.install(|| build_roadmap(&exact, &request))?;
 /// assert!(a.segments().eq(b.segments()));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn build_roadmap<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &PrmParams,
-) -> Result<Roadmap, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    build_roadmap_until(checker, params, &Termination::never())
-}
-
-/// [`build_roadmap`] under a termination condition, checked before every configuration and
-/// edge validated (and every sampling batch).
 ///
-/// # Errors
-/// As [`build_roadmap`], and [`PlanError::Terminated`] when `termination` fires first.
+/// // Progress: the milestones and the neighbour slots, all done; the same roadmap.
+/// let counter = ProgressCounter::new();
+/// let reported = request.clone().with_progress(Progress::to(counter.clone()));
+/// assert!(build_roadmap(&exact, &reported)?.segments().eq(roadmap.segments()));
+/// assert_eq!(counter.length(), Some(300 + 300 * 10));
+/// assert_eq!(counter.position(), 300 + 300 * 10);
 ///
-/// # Example
-/// ```
-/// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Exact, World};
-/// use cspace_prm::{PlanError, PrmParams, Stop, Termination, build_roadmap_until};
-/// use nalgebra::Point2;
-///
-/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0])?;
-/// let exact = Exact::new(World::new(arm, vec![]));
-/// let capped = Termination::never().with_max_iterations(500);
-/// let err = build_roadmap_until(&exact, &PrmParams::default(), &capped).expect_err("capped");
+/// // A termination condition stops it.
+/// let capped = request.with_termination(Termination::never().with_max_iterations(50));
+/// let err = build_roadmap(&exact, &capped).expect_err("capped");
 /// assert!(matches!(err, PlanError::Terminated { stop: Stop::Iterations, .. }));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn build_roadmap_until<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &PrmParams,
-    termination: &Termination,
+pub fn build_roadmap<'a>(
+    space: impl Into<PlanningSpace<'a>>,
+    request: &PlanRequest,
 ) -> Result<Roadmap, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    build_roadmap_with_progress(checker, params, termination, &Progress::Hidden)
+    request.validate()?;
+    let params = request.roadmap_params()?;
+    build(
+        space.into(),
+        &params,
+        &request.stop_condition(),
+        &request.progress,
+    )
 }
 
-/// Work units of a roadmap of `params` in `dim` dimensions, as
-/// [`build_roadmap_with_progress`] reports them: one per milestone and one per neighbour slot
-/// (`samples · k`, the candidate edges before the pairs listed twice are merged).
-pub fn roadmap_units(params: &PrmParams, dim: usize) -> u64 {
+/// Work units of a roadmap of `params` in `dim` dimensions, as [`build`] reports them: one
+/// per milestone and one per neighbour slot (`samples · k`, the candidate edges before the
+/// pairs listed twice are merged).
+pub(crate) fn roadmap_units(params: &PrmParams, dim: usize) -> u64 {
     let n = params.samples;
     let k = params.roadmap_k(n, dim).min(n.saturating_sub(1));
     (n as u64).saturating_add((n as u64).saturating_mul(k as u64))
@@ -532,46 +539,14 @@ fn estimate_ns(space: PlanningSpace<'_>, params: &PrmParams, dim: usize) -> f64 
     params.samples as f64 * (10.0 * check + 3000.0) + edges * per_edge * check
 }
 
-/// [`build_roadmap_until`] reporting its progress to `progress`: one
-/// [`start`](cspace_collision::Observer::start) with [`roadmap_units`] units (one per
-/// milestone, one per neighbour slot), an [`inc`](cspace_collision::Observer::inc) per
-/// sampling batch by the milestones it found and per batch of edges checked by its share of
-/// the neighbour slots (lazy PRM checks none: its slots count as done once the neighbours are
-/// known), and a [`finish`](cspace_collision::Observer::finish) (also after an error). The
-/// position rises monotonically and ends at the length when the build succeeds. Reports come
-/// from rayon's worker threads; the roadmap is the same with progress on or off.
-///
-/// # Errors
-/// As [`build_roadmap_until`].
-///
-/// # Example
-/// ```
-/// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Circle, Exact, Obstacle, Progress, ProgressCounter, World};
-/// use cspace_prm::{PrmParams, Termination, build_roadmap, build_roadmap_with_progress};
-/// use cspace_prm::roadmap_units;
-/// use nalgebra::Point2;
-///
-/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
-/// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
-/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let params = PrmParams { samples: 300, ..PrmParams::default() };
-/// let counter = ProgressCounter::new();
-/// let progress = Progress::to(counter.clone());
-/// let roadmap = build_roadmap_with_progress(&exact, &params, &Termination::never(), &progress)?;
-/// assert_eq!(counter.length(), Some(roadmap_units(&params, 2))); // 300 + 300 · 10
-/// assert_eq!(counter.position(), 300 + 300 * 10);
-/// // The same roadmap as without progress.
-/// assert!(roadmap.segments().eq(build_roadmap(&exact, &params)?.segments()));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn build_roadmap_with_progress<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
+/// Builds the roadmap of `params` under `termination`, reporting to `progress`: what
+/// [`build_roadmap`] runs (and the benchmark's rounds, and re-validation tests).
+pub(crate) fn build(
+    checker: PlanningSpace<'_>,
     params: &PrmParams,
     termination: &Termination,
     progress: &Progress,
 ) -> Result<Roadmap, PlanError> {
-    let checker = checker.into();
     params.validate()?;
     let started = Instant::now();
     let pool = Validators::new(checker, params, termination)?;

@@ -30,11 +30,9 @@ use crate::error::End;
 use crate::query::check_end;
 use crate::space::PlanningSpace;
 use crate::{
-    Answer, EdgeMode, Goal, GoalRegion, MotionValidator, Path, PlanError, Smoothing, Stats,
-    Termination,
+    Answer, EdgeMode, Goal, MotionValidator, Path, PlanError, PlanRequest, Stats, Termination,
 };
 use cspace_arm::{JointKind, JointSpace};
-use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -42,11 +40,11 @@ use std::f64::consts::{PI, TAU};
 use std::time::Instant;
 
 /// OMPL's default range as a fraction of the space's maximum extent.
-pub const RANGE_FRACTION: f64 = 0.2;
+pub(crate) const RANGE_FRACTION: f64 = 0.2;
 
 /// OMPL's default validity resolution as a fraction of the maximum extent (the spacing of
 /// intermediate states).
-pub const SEGMENT_FRACTION: f64 = 0.01;
+pub(crate) const SEGMENT_FRACTION: f64 = 0.01;
 
 /// The diameter of a joint space under its metric `√Σ Δθi²`: `π` per wrapping joint (the
 /// farthest two angles on a circle are half a turn apart), `hi − lo` per limited one, combined
@@ -71,7 +69,7 @@ pub fn max_extent(space: &JointSpace) -> f64 {
         .sqrt()
 }
 
-/// Parameters of [`rrt_connect`].
+/// Parameters of an RRT-Connect run ([`PlanRequest::rrt_connect_params`] gives a request's).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RrtParams {
     /// The longest extension, in radians (joint-space distance); `None` for OMPL's default,
@@ -265,17 +263,6 @@ pub struct RrtAnswer {
     pub motions_valid: u64,
 }
 
-/// A smoothed RRT-Connect plan: trees, path and statistics.
-#[derive(Clone, Debug)]
-pub struct RrtPlan {
-    /// The trees grown.
-    pub trees: RrtTrees,
-    /// The path after smoothing (`length_before_smoothing` is the trees' path).
-    pub path: Path,
-    /// Every phase's figures.
-    pub stats: Stats,
-}
-
 enum Grow {
     Trapped,
     Advanced(usize),
@@ -357,14 +344,23 @@ impl Run<'_, '_> {
     }
 }
 
-/// Plans from `start` to `goal` with RRT-Connect (Kuffner and LaValle, as OMPL runs it), without
-/// smoothing, giving up after `params.max_iterations` iterations.
+/// Plans from `start` to `goal` with RRT-Connect (Kuffner and LaValle, as OMPL runs it), as the
+/// request says (its planner must be [`Algorithm::RrtConnect`](crate::Algorithm)), without
+/// smoothing ([`plan`](crate::plan) smooths): a configuration goal roots the goal tree; an
+/// end-effector goal roots it at every goal configuration found for the point (see
+/// [`query`](crate::query) for how they are found). The request's termination condition (and
+/// time limit) is checked once per iteration; the run gives up after a million iterations.
+///
+/// # Errors
+/// [`PlanError::BadParameter`] for a bad request, an unusable start or goal as for
+/// [`query`](crate::query), [`PlanError::LimitExceeded`] when the trees never meet,
+/// [`PlanError::Terminated`] when the termination condition fires first.
 ///
 /// # Example
 /// ```
 /// use cspace_arm::{AngleConvention, PlanarArm};
 /// use cspace_collision::{Circle, Exact, Obstacle, World};
-/// use cspace_prm::{RrtParams, rrt_connect};
+/// use cspace_prm::{Goal, PlanRequest, rrt_connect};
 /// use nalgebra::Point2;
 /// use std::f64::consts::PI;
 ///
@@ -377,39 +373,60 @@ impl Run<'_, '_> {
 ///     .map(|&((x, y), r)| Circle::new(Point2::new(x, y), r).map(Obstacle::Circle))
 ///     .collect::<Result<Vec<_>, _>>()?;
 /// let exact = Exact::new(World::new(arm, obstacles));
-/// let params = RrtParams { seed: 3, ..RrtParams::default() };
-/// let run = rrt_connect(&exact, &params, &[PI / 2.0, 0.0], &[PI, 0.0])?;
+/// let request = PlanRequest::new("rrt-connect".parse()?).with_seed(3);
+/// let run = rrt_connect(&exact, &[PI / 2.0, 0.0], &Goal::Config(vec![PI, 0.0]), &request)?;
 /// assert_eq!(run.answer.path.configs.first().map(|q| q[0]), Some(PI / 2.0));
 /// assert_eq!(run.answer.stats.components, 1);
+/// assert!(run.motions_valid <= run.motions_checked);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn rrt_connect<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
+    space: impl Into<PlanningSpace<'a>>,
     start: &[f64],
-    goal: &[f64],
+    goal: &Goal,
+    request: &PlanRequest,
 ) -> Result<RrtAnswer, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    rrt_connect_until(
-        checker,
-        params,
+    request.validate()?;
+    let params = request.rrt_connect_params()?;
+    run(
+        space.into(),
+        &params,
         start,
-        &[goal.to_vec()],
-        &Termination::never(),
+        goal,
+        &request.stop_condition(),
     )
 }
 
-/// [`rrt_connect`] to any of several goal configurations (each roots the goal tree), stopping
-/// with [`PlanError::Terminated`] as soon as `termination` fires (it is checked once per
-/// iteration: a deadline, an iteration cap, a cancel flag).
-pub fn rrt_connect_until<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
+/// RRT-Connect of `params` to either kind of goal under `termination`.
+pub(crate) fn run(
+    space: PlanningSpace<'_>,
+    params: &RrtParams,
+    start: &[f64],
+    goal: &Goal,
+    termination: &Termination,
+) -> Result<RrtAnswer, PlanError> {
+    match goal {
+        Goal::Config(g) => grow(space, params, start, std::slice::from_ref(g), termination),
+        Goal::Point { target, region } => {
+            params.validate()?;
+            let goals = {
+                let mut v = MotionValidator::new(space, params.edges)?;
+                crate::query::goal_configurations(&mut v, *target, region)?
+            };
+            grow(space, params, start, &goals, termination)
+        }
+    }
+}
+
+/// RRT-Connect of `params` to any of several goal configurations (each roots the goal tree),
+/// stopping with [`PlanError::Terminated`] as soon as `termination` fires.
+pub(crate) fn grow(
+    checker: PlanningSpace<'_>,
     params: &RrtParams,
     start: &[f64],
     goals: &[Vec<f64>],
     termination: &Termination,
 ) -> Result<RrtAnswer, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
     let started = Instant::now();
     params.validate()?;
     let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
@@ -542,131 +559,5 @@ pub fn rrt_connect_until<'a>(
         trees: RrtTrees { dim: d, trees },
         motions_checked,
         motions_valid,
-    })
-}
-
-/// RRT-Connect from `start` to any free configuration that puts the end effector at `target`
-/// (the goal configurations of [`crate::goal_configurations`] root the goal tree).
-pub fn rrt_connect_point<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
-    start: &[f64],
-    target: Point2<f64>,
-    region: &GoalRegion,
-    termination: &Termination,
-) -> Result<RrtAnswer, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    params.validate()?;
-    let goals = {
-        let mut v = MotionValidator::new(checker, params.edges)?;
-        crate::goal_configurations(&mut v, target, region)?
-    };
-    rrt_connect_until(checker, params, start, &goals, termination)
-}
-
-/// RRT-Connect, then the same shortcut smoothing as the roadmap planners, in the same edge
-/// mode.
-pub fn plan_rrt_connect<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
-    start: &[f64],
-    goal: &[f64],
-    smoothing: &Smoothing,
-) -> Result<RrtPlan, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    plan_rrt_connect_goal(
-        checker,
-        params,
-        start,
-        &Goal::Config(goal.to_vec()),
-        smoothing,
-        &Termination::never(),
-    )
-}
-
-/// RRT-Connect to either kind of [`Goal`] (a configuration, or every goal configuration of an
-/// end-effector point rooting the goal tree), then the roadmap planners' shortcut smoothing in
-/// the same edge mode, all under `termination`: what `cspace plan --planner rrt-connect` and the
-/// Python `Scene.plan(planner="rrt-connect")` run.
-///
-/// # Errors
-/// As [`rrt_connect_until`] and [`rrt_connect_point`]; [`PlanError::Terminated`] when
-/// `termination` fires first, during the search or the smoothing.
-///
-/// # Example
-/// ```
-/// use cspace_arm::PlanarArm;
-/// use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
-/// use cspace_prm::{Goal, RrtParams, Smoothing, Termination, plan_rrt_connect_goal};
-/// use nalgebra::Point2;
-///
-/// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])?;
-/// let disc = Circle::new(Point2::new(0.0, 0.8), 0.1)?;
-/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
-/// let goal = Goal::point(Point2::new(-0.6, 0.2));
-/// let plan = plan_rrt_connect_goal(
-///     &exact,
-///     &RrtParams::default(),
-///     &[0.0, 0.0],
-///     &goal,
-///     &Smoothing::default(),
-///     &Termination::never(),
-/// )?;
-/// let end = exact.world().arm().end_effector(plan.path.configs.last().unwrap())?;
-/// assert!((end - Point2::new(-0.6, 0.2)).norm() < 1e-3);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn plan_rrt_connect_goal<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
-    start: &[f64],
-    goal: &Goal,
-    smoothing: &Smoothing,
-    termination: &Termination,
-) -> Result<RrtPlan, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    let run = match goal {
-        Goal::Config(g) => {
-            rrt_connect_until(checker, params, start, std::slice::from_ref(g), termination)?
-        }
-        Goal::Point { target, region } => {
-            rrt_connect_point(checker, params, start, *target, region, termination)?
-        }
-    };
-    smooth_rrt_until(checker, params, run, smoothing, termination)
-}
-
-/// Smooths an RRT-Connect answer in its edge mode, adding the checks and time to its stats.
-pub fn smooth_rrt<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
-    run: RrtAnswer,
-    smoothing: &Smoothing,
-) -> Result<RrtPlan, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    smooth_rrt_until(checker, params, run, smoothing, &Termination::never())
-}
-
-/// [`smooth_rrt`] under a termination condition.
-pub fn smooth_rrt_until<'a>(
-    checker: impl Into<PlanningSpace<'a>>,
-    params: &RrtParams,
-    run: RrtAnswer,
-    smoothing: &Smoothing,
-    termination: &Termination,
-) -> Result<RrtPlan, PlanError> {
-    let checker: PlanningSpace<'a> = checker.into();
-    let (path, stats) = crate::smooth_path_until(
-        checker,
-        params.edges,
-        params.probe_limit,
-        run.answer,
-        smoothing,
-        termination,
-    )?;
-    Ok(RrtPlan {
-        trees: run.trees,
-        path,
-        stats,
     })
 }

@@ -25,15 +25,15 @@ pub(crate) enum Source<'a> {
 /// # Example
 /// ```
 /// use cspace_arm::PlanarArm;
-/// use cspace_prm::{EdgeMode, PlanningSpace, RrtParams, Smoothing, plan_rrt_connect};
+/// use cspace_prm::{EdgeMode, Goal, PlanRequest, PlanningSpace, plan};
 /// use nalgebra::Point2;
 ///
 /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])?;
 /// // No obstacles, but the first joint must stay out of [2, 3] rad.
 /// let band = |q: &[f64]| !(2.0..=3.0).contains(&cspace_arm::wrap_angle_positive(q[0]));
 /// let space = PlanningSpace::new(&arm, &band);
-/// let params = RrtParams { edges: EdgeMode::discrete(), ..RrtParams::default() };
-/// let plan = plan_rrt_connect(space, &params, &[1.5, 0.0], &[3.5, 0.0], &Smoothing::default())?;
+/// let request = PlanRequest::new("rrt-connect".parse()?).with_edges(EdgeMode::discrete());
+/// let plan = plan(space, &[1.5, 0.0], &Goal::Config(vec![3.5, 0.0]), &request)?;
 /// // The short way (through the band) is closed: the path goes round the other way.
 /// assert!(plan.path.length > 2.0 * std::f64::consts::PI - 2.5);
 /// # Ok::<(), Box<dyn std::error::Error>>(())

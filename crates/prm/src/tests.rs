@@ -1,6 +1,14 @@
 //! Crate tests: worlds built in code, every path re-checked densely by an independent exact
 //! checker.
 
+use crate::query::{goal_configurations, roadmap_path};
+use crate::rrt::SEGMENT_FRACTION;
+#[allow(unused_imports)]
+use crate::tests_compat::{
+    build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,
+    query_goal, query_point, request_of, roadmap_units, rrt_connect, rrt_connect_point,
+    rrt_connect_until, smooth_answer,
+};
 use crate::*;
 
 /// The whole run to a configuration goal, the parameters and smoothing given.
@@ -11,12 +19,9 @@ fn plan5(
     goal: &[f64],
     smoothing: &Smoothing,
 ) -> Result<Plan, PlanError> {
-    let planning = Planning {
-        params: params.clone(),
-        smoothing: *smoothing,
-        ..Planning::default()
-    };
-    plan(checker, start, &Goal::Config(goal.to_vec()), &planning)
+    let mut request = request_of(params, smoothing.iterations);
+    request.seed = params.seed;
+    plan(checker, start, &Goal::Config(goal.to_vec()), &request)
 }
 
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
@@ -527,7 +532,12 @@ fn seed_plan_json(seed: u64, planner: Planner) -> (Vec<u8>, Vec<u8>) {
 /// run to run, everything else must not.
 fn timeless_bytes(result: &Plan, planner: &str, convention: AngleConvention) -> (Vec<u8>, Vec<u8>) {
     let mut roadmap = Vec::new();
-    result.roadmap.save(&mut roadmap).expect("save");
+    result
+        .roadmap
+        .as_ref()
+        .expect("a roadmap planner")
+        .save(&mut roadmap)
+        .expect("save");
     let mut report = PathReport::new(planner, convention, &result.path, result.stats);
     report.stats.build_ms = 0.0;
     report.stats.query_ms = 0.0;
@@ -999,7 +1009,10 @@ fn stats_have_exactly_the_path_json_fields() {
     );
     assert_eq!(result.stats.nodes, 200);
     assert!(result.stats.samples >= 200);
-    assert_eq!(result.stats.edges, result.roadmap.edge_count());
+    assert_eq!(
+        Some(result.stats.edges),
+        result.roadmap.as_ref().map(Roadmap::edge_count)
+    );
     assert!(result.stats.collision_checks > result.stats.samples as u64);
     let report = PathReport::new("prm", AngleConvention::Absolute, &result.path, result.stats);
     let v = serde_json::to_value(&report).expect("json");
@@ -1484,12 +1497,9 @@ fn termination_stops_roadmaps_queries_and_whole_runs() {
     );
     assert!(ok.is_ok());
     // The whole run.
-    let planning = Planning {
-        params,
-        termination: Termination::never().with_max_iterations(1000),
-        ..Planning::default()
-    };
-    let err = plan(&exact, &SEED_START, &goal, &planning).expect_err("whole run capped");
+    let request = request_of(&params, Smoothing::default().iterations)
+        .with_termination(Termination::never().with_max_iterations(1000));
+    let err = plan(&exact, &SEED_START, &goal, &request).expect_err("whole run capped");
     assert!(matches!(err, PlanError::Terminated { .. }), "{err}");
     assert_eq!(err.exit_code(), 1);
 }
@@ -1569,7 +1579,7 @@ fn seed_plan_with(
     threads: usize,
 ) -> (Vec<u8>, Vec<u8>) {
     let exact = Exact::new(seed_world(AngleConvention::Absolute, 0.0));
-    let planning = Planning::from(params.clone()).with_progress(progress);
+    let planning = request_of(params, Smoothing::default().iterations).with_progress(progress);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

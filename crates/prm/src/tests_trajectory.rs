@@ -1,6 +1,12 @@
 //! Trajectories: within the limits at every instant, at rest at both ends, time-optimal where
 //! the optimum is known in closed form, and certified blends that never collide.
 
+#[allow(unused_imports)]
+use crate::tests_compat::{
+    build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,
+    query_goal, query_point, request_of, roadmap_units, rrt_connect, rrt_connect_point,
+    rrt_connect_until, smooth_answer,
+};
 use crate::*;
 use cspace_arm::PlanarArm;
 use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};

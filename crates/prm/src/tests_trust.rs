@@ -1,6 +1,12 @@
 //! What a planner may trust: roadmap files (re-validated along every path), discrete edge
 //! steps (bounded), the caller's own start and goal (kept at the path's ends).
 
+#[allow(unused_imports)]
+use crate::tests_compat::{
+    build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,
+    query_goal, query_point, request_of, roadmap_units, rrt_connect, rrt_connect_point,
+    rrt_connect_until, smooth_answer,
+};
 use crate::*;
 use cspace_arm::PlanarArm;
 use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};

@@ -6,10 +6,7 @@ use crate::scene::Scene;
 use crate::validity::WithValidity;
 use crate::{PlanError, value_error};
 use cspace_collision::{CollisionChecker, Exact};
-use cspace_map::{MapRequest, Progress};
-use cspace_prm::{
-    EdgeMode, PathReport, Planner, Planning, PrmParams, RrtParams, Smoothing, Termination,
-};
+use cspace_prm::{Algorithm, EdgeMode, PathReport, PlanRequest, Termination};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
@@ -36,9 +33,13 @@ pub(crate) struct PlanArgs<'a, 'py> {
     pub vectorized: bool,
 }
 
-/// Plans as `cspace plan` does (see `Scene.plan`'s docs).
+/// Plans as `cspace plan` does (see `Scene.plan`'s docs): the arguments become one
+/// [`PlanRequest`], checked by the library's own [`PlanRequest::validate`].
 pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyResult<Plan> {
-    let choice = PlannerChoice::parse(args.planner)?;
+    let choice: Algorithm = args
+        .planner
+        .parse()
+        .map_err(|e: String| value_error(format!("planner: {e}")))?;
     // Refuse what the chosen planner would silently ignore.
     let given = [
         ("samples", args.samples.is_some()),
@@ -51,14 +52,15 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         ("range", args.range.is_some()),
     ];
     for (name, is_given) in given {
-        if is_given && !choice.takes(name) {
+        if is_given && !takes(&choice, name) {
             return Err(value_error(format!(
                 "{name}: the {} planner takes no `{name}` (it takes {})",
                 choice.name(),
-                choice.arguments()
+                arguments(&choice)
             )));
         }
     }
+    let grid = matches!(choice, Algorithm::Grid { .. });
     let seed = match args.seed {
         None => 1,
         Some(s) => seed_arg(int_arg(s, "seed")?, "seed")?,
@@ -68,7 +70,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         Some("discrete") => EdgeMode::Discrete {
             resolution: resolution.unwrap_or(EdgeMode::DEFAULT_RESOLUTION),
         },
-        None | Some("certified") if args.validity.is_some() && choice != PlannerChoice::Grid => {
+        None | Some("certified") if args.validity.is_some() && !grid => {
             // (The grid planner refuses a validity test below, whatever the edges.)
             return Err(value_error(
                 "validity: a validity test plans with edges=\"discrete\" only: certified edges \
@@ -88,28 +90,48 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             )));
         }
     };
-    let smoothing = Smoothing {
-        iterations: opt_count(args.smoothing, "smoothing")?
-            .unwrap_or(Smoothing::default().iterations),
-        seed,
+    let samples = opt_count(args.samples, "samples")?;
+    let k = opt_count(args.k, "k")?;
+    let planner = match choice {
+        Algorithm::Prm { samples: s0, k: k0 } => Algorithm::Prm {
+            samples: samples.unwrap_or(s0),
+            k: k.unwrap_or(k0),
+        },
+        Algorithm::PrmStar { samples: s0 } => Algorithm::PrmStar {
+            samples: samples.unwrap_or(s0),
+        },
+        Algorithm::LazyPrm { samples: s0, k: k0 } => Algorithm::LazyPrm {
+            samples: samples.unwrap_or(s0),
+            k: k.unwrap_or(k0),
+        },
+        Algorithm::RrtConnect { .. } => Algorithm::RrtConnect {
+            range: opt_float(args.range, "range")?,
+        },
+        Algorithm::Grid { resolution: n0 } => Algorithm::Grid {
+            resolution: opt_count(args.grid_resolution, "grid_resolution")?.unwrap_or(n0),
+        },
     };
-    if smoothing.iterations > MAX_SMOOTHING {
-        return Err(value_error(format!(
-            "smoothing: {}: at most {MAX_SMOOTHING} shortcut attempts",
-            smoothing.iterations
-        )));
-    }
     let cancel = Arc::new(AtomicBool::new(false));
-    let mut termination = Termination::never().with_cancel_flag(cancel.clone());
     let time_limit = opt_float(args.time_limit, "time_limit")?;
-    if let Some(s) = time_limit {
-        if !(s.is_finite() && s > 0.0 && s <= MAX_TIME_LIMIT) {
-            return Err(value_error(format!(
-                "time_limit: {s}: a number of seconds above 0 (at most {MAX_TIME_LIMIT:e})"
-            )));
-        }
-        termination = termination.with_timeout(std::time::Duration::from_secs_f64(s));
+    let request = PlanRequest {
+        planner,
+        seed,
+        edges,
+        smoothing: Some(
+            opt_count(args.smoothing, "smoothing")?
+                .unwrap_or(cspace_prm::Smoothing::default().iterations),
+        ),
+        max_draws: opt_count(args.max_draws, "max_draws")?,
+        time_limit,
+        ..PlanRequest::default()
     }
+    .with_termination(Termination::never().with_cancel_flag(cancel.clone()));
+    request.validate().map_err(|e| match e {
+        cspace_prm::PlanError::BadParameter { name, value, rule } => {
+            value_error(format!("{name}: {value}: {rule}"))
+        }
+        e => value_error(e.to_string()),
+    })?;
     let (start, goal) = scene.query(args.start, args.goal, args.goal_point)?;
     let goal = goal.with_seed(seed);
     // As `cspace plan`: the obstacles out of reach are dropped (they would change the
@@ -117,7 +139,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
     let exact = Exact::new(scene.scene.world().within_reach());
     let validity = match args.validity {
         None => None,
-        Some(_) if choice == PlannerChoice::Grid => {
+        Some(_) if grid => {
             return Err(value_error(
                 "validity: the grid planner plans on the C-space map, which is built from \
                  link-obstacle tests a configuration test cannot answer: use prm, lazy-prm or \
@@ -142,79 +164,28 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             "vectorized: says how `validity` is called: give it with validity=",
         ));
     }
+    if grid {
+        let cspace_prm::Goal::Config(_) = &goal else {
+            return Err(value_error(
+                "goal_point: the grid planner needs a goal configuration (`goal`), not a goal point",
+            ));
+        };
+        if scene.scene.arm.dof() != 2 {
+            return Err(value_error(format!(
+                "planner: the grid planner plans on the 2-D C-space map of a 2-joint arm; \
+                 this arm has {} joints: use planner=\"prm\"",
+                scene.scene.arm.dof()
+            )));
+        }
+    }
     let checker: &dyn CollisionChecker = match &validity {
         Some(v) => v,
         None => &exact,
     };
     let origin = &scene.scene.origin;
-    let planned = match choice {
-        PlannerChoice::Roadmap(planner) => {
-            let defaults = PrmParams::default();
-            let params = PrmParams {
-                planner,
-                samples: opt_count(args.samples, "samples")?.unwrap_or(defaults.samples),
-                k: opt_count(args.k, "k")?.unwrap_or(defaults.k),
-                seed,
-                edges,
-                max_draws: opt_count(args.max_draws, "max_draws")?,
-                ..defaults
-            };
-            params.validate().map_err(|e| value_error(e.to_string()))?;
-            let planning = Planning::from(params)
-                .with_smoothing(smoothing)
-                .with_termination(termination.clone());
-            detach_interruptible(py, &cancel, || {
-                cspace_prm::plan(checker, &start, &goal, &planning).map(|p| (p.path, p.stats))
-            })?
-        }
-        PlannerChoice::RrtConnect => {
-            let params = RrtParams {
-                range: opt_float(args.range, "range")?,
-                seed,
-                edges,
-                ..RrtParams::default()
-            };
-            params.validate().map_err(|e| value_error(e.to_string()))?;
-            detach_interruptible(py, &cancel, || {
-                cspace_prm::plan_rrt_connect_goal(
-                    checker,
-                    &params,
-                    &start,
-                    &goal,
-                    &smoothing,
-                    &termination,
-                )
-                .map(|p| (p.path, p.stats))
-            })?
-        }
-        PlannerChoice::Grid => {
-            let n = opt_count(args.grid_resolution, "grid_resolution")?
-                .unwrap_or(DEFAULT_GRID_RESOLUTION);
-            if !(2..=MAX_GRID_RESOLUTION).contains(&n) {
-                return Err(value_error(format!(
-                    "grid_resolution: {n}: must be at least 2 and at most {MAX_GRID_RESOLUTION} \
-                     (the grid planner needs about 40 bytes of memory per cell)"
-                )));
-            }
-            let cspace_prm::Goal::Config(_) = &goal else {
-                return Err(value_error(
-                    "goal_point: the grid planner needs a goal configuration (`goal`), not a goal point",
-                ));
-            };
-            if scene.scene.arm.dof() != 2 {
-                return Err(value_error(format!(
-                    "planner: the grid planner plans on the 2-D C-space map of a 2-joint arm; \
-                     this arm has {} joints: use planner=\"prm\"",
-                    scene.scene.arm.dof()
-                )));
-            }
-            let request = MapRequest::new(n).progress(Progress::Hidden);
-            detach_interruptible(py, &cancel, || {
-                cspace_prm::plan_grid(checker, &request, &start, &goal, &termination)
-                    .map(|p| (p.path, p.stats))
-            })?
-        }
-    };
+    let planned = detach_interruptible(py, &cancel, || {
+        cspace_prm::plan(checker, &start, &goal, &request).map(|p| (p.path, p.stats))
+    })?;
     if let Some(e) = validity.as_ref().and_then(WithValidity::take_error) {
         return Err(e);
     }
@@ -232,85 +203,34 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         scene: Some(scene.scene.clone()),
         // The grid planner's path is not validated edge by edge: its blends are checked
         // discretely, and not certified.
-        edges: if choice == PlannerChoice::Grid {
-            EdgeMode::discrete()
-        } else {
-            edges
-        },
+        edges: if grid { EdgeMode::discrete() } else { edges },
     })
 }
 
-/// The planners `Scene.plan` offers, as `cspace plan --planner` names them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum PlannerChoice {
-    Roadmap(Planner),
-    RrtConnect,
-    Grid,
-}
-
-impl PlannerChoice {
-    const NAMES: &'static str = "prm, prm-star, lazy-prm, rrt-connect or grid";
-
-    fn parse(name: &str) -> PyResult<Self> {
-        Ok(match name {
-            "prm" => Self::Roadmap(Planner::Prm),
-            "prm-star" => Self::Roadmap(Planner::PrmStar),
-            "lazy-prm" => Self::Roadmap(Planner::LazyPrm),
-            "rrt-connect" => Self::RrtConnect,
-            "grid" => Self::Grid,
-            other => {
-                return Err(value_error(format!(
-                    "planner: unknown planner `{other}`: expected {}",
-                    Self::NAMES
-                )));
-            }
-        })
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Self::Roadmap(p) => p.name(),
-            Self::RrtConnect => "rrt-connect",
-            Self::Grid => "grid",
+/// The planner-specific arguments of `Scene.plan` this planner takes.
+fn arguments(planner: &Algorithm) -> &'static str {
+    match planner {
+        Algorithm::PrmStar { .. } => "samples, edges, resolution, max_draws, smoothing",
+        Algorithm::Prm { .. } | Algorithm::LazyPrm { .. } => {
+            "samples, k, edges, resolution, max_draws, smoothing"
         }
-    }
-
-    /// The planner-specific arguments of `Scene.plan` this planner takes.
-    fn arguments(self) -> &'static str {
-        match self {
-            Self::Roadmap(Planner::PrmStar) => "samples, edges, resolution, max_draws, smoothing",
-            Self::Roadmap(_) => "samples, k, edges, resolution, max_draws, smoothing",
-            Self::RrtConnect => "range, edges, resolution, smoothing",
-            Self::Grid => "grid_resolution",
-        }
-    }
-
-    fn takes(self, argument: &str) -> bool {
-        self.arguments().split(", ").any(|a| a == argument)
+        Algorithm::RrtConnect { .. } => "range, edges, resolution, smoothing",
+        Algorithm::Grid { .. } => "grid_resolution",
     }
 }
 
-/// `cspace plan --grid-resolution`'s default.
-const DEFAULT_GRID_RESOLUTION: usize = 512;
-
-/// Largest grid: the grid planner's A* keeps about 40 bytes per cell (as the CLI).
-const MAX_GRID_RESOLUTION: usize = 4096;
-
-/// Most shortcut attempts (as the CLI's `--smoothing`).
-const MAX_SMOOTHING: usize = 1_000_000;
-
-/// Longest time limit, seconds (as the CLI's `--time-limit`).
-const MAX_TIME_LIMIT: f64 = 1e7;
+fn takes(planner: &Algorithm, argument: &str) -> bool {
+    arguments(planner).split(", ").any(|a| a == argument)
+}
 
 /// A planning error: `ValueError` for the caller's arguments, `cspace.PlanError` (prefixed with
 /// the scene's origin, as the CLI says it) for a query that cannot be answered.
 fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
     use cspace_prm::PlanError as E;
     match e {
-        E::BadParameter { .. }
-        | E::WrongDimension { .. }
-        | E::BadConfiguration { .. }
-        | E::Map(_) => value_error(e.to_string()),
+        E::BadParameter { .. } | E::WrongDimension { .. } | E::BadConfiguration { .. } => {
+            value_error(e.to_string())
+        }
         e => PlanError::new_err(format!("{origin}: {e}")),
     }
 }

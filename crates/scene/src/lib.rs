@@ -186,7 +186,7 @@ impl Default for Workspace {
 
 /// Where a query wants the arm to end: `cspace-prm`'s goal type (a file's `goal_point` has the
 /// default tolerance and inverse-kinematics search).
-pub use cspace_prm::Goal;
+pub use cspace_arm::Goal;
 
 /// A planning query: from a start configuration to a goal.
 #[derive(Clone, Debug, PartialEq)]

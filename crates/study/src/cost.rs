@@ -19,7 +19,7 @@ use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{FullSweep, full_sweep, full_sweep_bytes};
 use cspace_prm::{
-    Goal, KdTree, PlanError, Planning, PrmParams, Smoothing, free_fraction, plan, sample_verdicts,
+    Algorithm, Goal, KdTree, PlanError, PlanRequest, free_fraction, plan, sample_verdicts,
 };
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -162,17 +162,11 @@ pub fn prm_until_solved(
             "PRM's first roadmap must have 1 to max_nodes ({max_nodes}) nodes, got {first_nodes}"
         )));
     }
-    let planning = |samples| Planning {
-        params: PrmParams {
-            samples,
-            seed,
-            ..PrmParams::default()
-        },
-        smoothing: Smoothing {
-            iterations: 0,
-            ..Smoothing::default()
-        },
-        ..Planning::default()
+    // The greedy shortcut pass only.
+    let planning = |samples| {
+        PlanRequest::new(Algorithm::Prm { samples, k: 10 })
+            .with_seed(seed)
+            .with_smoothing(Some(0))
     };
     let goal = Goal::Config(goal.to_vec());
     let mut attempts = Vec::new();

@@ -7,7 +7,7 @@ use super::paint::{COLLIDING_C, START_C, fmt_q, percent};
 use crate::state::{Connectivity, EndState, Explorer, Tool};
 use cspace_arm::Elbow;
 use cspace_collision::{Backend, CircleTree, Obstacle};
-use cspace_prm::{Goal, Planner};
+use cspace_prm::{Algorithm, Goal};
 
 impl ExplorerApp {
     pub(super) fn controls(&mut self, ui: &mut egui::Ui) {
@@ -326,10 +326,10 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
         .show(ui, |ui| {
             let ps = st.plan_settings_mut();
             egui::ComboBox::new("planner", "planner")
-                .selected_text(ps.planner.name())
+                .selected_text(ps.planner)
                 .show_ui(ui, |ui| {
-                    for p in Planner::ALL {
-                        ui.selectable_value(&mut ps.planner, p, p.name());
+                    for p in Algorithm::NAMES {
+                        ui.selectable_value(&mut ps.planner, p, p);
                     }
                 });
             ui.horizontal(|ui| {
@@ -341,6 +341,11 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
                 ui.add(egui::DragValue::new(&mut ps.k).range(1..=100).prefix("k "));
                 ui.add(egui::DragValue::new(&mut ps.seed).prefix("seed "));
             });
+            ui.add(
+                egui::DragValue::new(&mut ps.grid_resolution)
+                    .range(16..=2048)
+                    .prefix("grid "),
+            );
             ui.horizontal(|ui| {
                 ui.checkbox(&mut ps.certified, "certified edges");
                 ui.add_enabled(
