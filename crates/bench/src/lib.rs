@@ -43,3 +43,8 @@ pub use plan::{
     LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status, bench_plan,
     bench_planners, ompl_log, parse_bench_planner,
 };
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -90,8 +90,9 @@ impl Axis {
 /// 8-connected, across the seam of wrapping joints, each step costing its Euclidean length. If
 /// the free cells join the ends' cells it finds the shortest such chain; if they do not, no
 /// path exists at that resolution. The path runs from the exact start through the cells'
-/// centres to the exact goal. The request's termination condition is checked before every row
-/// of the grid and once it is built; progress counts rows.
+/// centres to the exact goal. The request's termination condition is asked before every row of
+/// the grid and every thousand cells A* expands (without counting iterations: they are not the
+/// planners' iterations), so a time limit or a cancel stops either; progress counts rows.
 ///
 /// # Errors
 /// [`PlanError::BadParameter`] for a bad request, an end-effector goal or an arm without two
@@ -181,7 +182,7 @@ pub fn plan_grid<'a>(
         .par_chunks_mut(n)
         .enumerate()
         .for_each(|(i, row)| {
-            if termination.check().is_err() {
+            if termination.fired().is_some() {
                 return;
             }
             let mut q = [axes[0].angle(i), 0.0];
@@ -193,7 +194,7 @@ pub fn plan_grid<'a>(
                 b.inc(1);
             }
         });
-    if let Err(stop) = termination.check() {
+    if let Some(stop) = termination.fired() {
         let during = "building the grid map";
         return Err(PlanError::Terminated { stop, during });
     }
@@ -201,7 +202,11 @@ pub fn plan_grid<'a>(
     let build_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
     let cell = |q: &[f64]| [axes[0].nearest(q[0]), axes[1].nearest(q[1])];
-    let found = astar(&colliding, axes, cell(start), cell(goal));
+    let found = astar(&colliding, axes, cell(start), cell(goal), &termination);
+    if let Some(stop) = termination.fired() {
+        let during = "searching the grid map";
+        return Err(PlanError::Terminated { stop, during });
+    }
     let query_ms = t.elapsed().as_secs_f64() * 1e3;
     let Some(cells) = found else {
         return Err(PlanError::NoGridPath { resolution: n });
@@ -274,6 +279,7 @@ fn astar(
     axes: [Axis; 2],
     start: [usize; 2],
     goal: [usize; 2],
+    termination: &crate::Termination,
 ) -> Option<Vec<[usize; 2]>> {
     let n = axes[0].n;
     let at = |c: [usize; 2]| c[0] * n + c[1];
@@ -305,9 +311,14 @@ fn astar(
         g: 0.0,
         cell: s,
     });
+    let mut expanded = 0u32;
     while let Some(Entry { g: gc, cell, .. }) = heap.pop() {
         if closed[cell] {
             continue;
+        }
+        expanded += 1;
+        if expanded.is_multiple_of(1000) && termination.fired().is_some() {
+            return None;
         }
         closed[cell] = true;
         if cell == t {
@@ -353,4 +364,53 @@ fn astar(
     }
     cells.reverse();
     Some(cells)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Stop, Termination};
+    use cspace_collision::{Circle, Exact, Obstacle, World};
+    use nalgebra::Point2;
+    use std::time::Duration;
+
+    fn disc_world() -> Exact {
+        let arm =
+            cspace_arm::PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5]).expect("an arm");
+        let disc = Circle::new(Point2::new(0.0, 0.8), 0.1).expect("a disc");
+        Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]))
+    }
+
+    #[test]
+    fn a_cancelled_or_expired_run_stops_in_the_map_or_the_search() {
+        let exact = disc_world();
+        let goal = Goal::Config(vec![3.0, 0.0]);
+        let grid = |resolution, termination| {
+            PlanRequest::new(Algorithm::Grid { resolution }).with_termination(termination)
+        };
+        let cancelled = Termination::never();
+        cancelled.cancel();
+        let err = plan_grid(&exact, &[0.0, 0.0], &goal, &grid(256, cancelled)).expect_err("stop");
+        assert!(matches!(
+            err,
+            PlanError::Terminated {
+                stop: Stop::Cancelled,
+                during: "building the grid map"
+            }
+        ));
+        // A deadline that passes during the grid or its search.
+        let soon = Termination::never().with_timeout(Duration::from_millis(5));
+        let err = plan_grid(&exact, &[0.0, 0.0], &goal, &grid(2048, soon)).expect_err("stop");
+        assert!(matches!(
+            err,
+            PlanError::Terminated {
+                stop: Stop::Deadline,
+                ..
+            }
+        ));
+        // Not counted as iterations: a cap the grid's rows would exceed does not fire.
+        let capped = Termination::never().with_max_iterations(10);
+        assert!(plan_grid(&exact, &[0.0, 0.0], &goal, &grid(256, capped.clone())).is_ok());
+        assert_eq!(capped.iterations(), 0);
+    }
 }

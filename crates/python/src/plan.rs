@@ -1,7 +1,7 @@
 //! Planning: the planner choice and its arguments, `Scene.plan`'s body, and the `Plan` class.
 
 use crate::args::{int_arg, opt_count, opt_float, seed_arg};
-use crate::parallel::detach_interruptible;
+use crate::parallel::{detach_interruptible_on, threads_arg};
 use crate::scene::Scene;
 use crate::validity::WithValidity;
 use crate::{PlanError, value_error};
@@ -31,6 +31,7 @@ pub(crate) struct PlanArgs<'a, 'py> {
     pub goal_point: Option<&'a Bound<'py, PyAny>>,
     pub validity: Option<&'a Bound<'py, PyAny>>,
     pub vectorized: bool,
+    pub threads: Option<&'a Bound<'py, PyAny>>,
 }
 
 /// Plans as `cspace plan` does (see `Scene.plan`'s docs): the arguments become one
@@ -111,6 +112,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
             resolution: opt_count(args.grid_resolution, "grid_resolution")?.unwrap_or(n0),
         },
     };
+    let threads = threads_arg(args.threads)?;
     let cancel = Arc::new(AtomicBool::new(false));
     let time_limit = opt_float(args.time_limit, "time_limit")?;
     let request = PlanRequest {
@@ -183,7 +185,7 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
         None => &exact,
     };
     let origin = &scene.scene.origin;
-    let planned = detach_interruptible(py, &cancel, || {
+    let planned = detach_interruptible_on(py, threads, &cancel, || {
         cspace_prm::plan(checker, &start, &goal, &request).map(|p| (p.path, p.stats))
     })?;
     if let Some(e) = validity.as_ref().and_then(WithValidity::take_error) {
@@ -223,6 +225,9 @@ fn takes(planner: &Algorithm, argument: &str) -> bool {
     arguments(planner).split(", ").any(|a| a == argument)
 }
 
+/// `cspace plan --grid-resolution`'s default: the request's.
+pub(crate) const DEFAULT_GRID_RESOLUTION: usize = PlanRequest::DEFAULT_GRID_RESOLUTION;
+
 /// A planning error: `ValueError` for the caller's arguments, `cspace.PlanError` (prefixed with
 /// the scene's origin, as the CLI says it) for a query that cannot be answered.
 fn plan_err(e: cspace_prm::PlanError, origin: &str) -> PyErr {
@@ -244,6 +249,22 @@ pub(crate) struct Plan {
     scene: Option<Arc<cspace_scene::Scene>>,
     /// The edge mode its path was validated in (a trajectory's blends are checked in it).
     edges: EdgeMode,
+}
+
+impl Plan {
+    /// A plan of `report` made in `scene`, its path validated in edge mode `edges`.
+    pub(crate) fn new(
+        report: PathReport,
+        scene: Arc<cspace_scene::Scene>,
+        edges: EdgeMode,
+    ) -> Self {
+        Self {
+            report,
+            dof: scene.arm.dof(),
+            scene: Some(scene),
+            edges,
+        }
+    }
 }
 
 #[pymethods]
@@ -400,6 +421,12 @@ impl Plan {
             return Ok(None);
         }
         crate::figures::repr_png(slf.as_any())
+    }
+
+    /// What a notebook shows: the picture of `_repr_png_` (when matplotlib is installed) above
+    /// a table of what this is.
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<String> {
+        crate::figures::repr_html(slf.as_any())
     }
 
     fn __repr__(&self) -> String {
