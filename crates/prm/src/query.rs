@@ -107,7 +107,7 @@ fn check_space(roadmap: &Roadmap, checker: PlanningSpace<'_>) -> Result<(), Plan
 /// removes the invalid ones from the roadmap and searches again.
 ///
 /// An end-effector goal takes every free analytic IK solution for a 2-link arm, a goal region
-/// of numerical IK solutions (see [`goal_configurations`]) otherwise; A* stops at whichever
+/// of numerical IK solutions (damped least squares from seeded random starts) otherwise; A* stops at whichever
 /// goal it reaches first, with the distance to the nearest goal as its heuristic.
 ///
 /// Edges are validated in the roadmap's query mode ([`Roadmap::query_edges`]: its build mode
