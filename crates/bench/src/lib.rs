@@ -40,8 +40,8 @@ pub use collision::{
 };
 pub use figures::{CollisionTradeoffFigure, PlanBoxFigure, PlanMeasure, PlanSuccessFigure};
 pub use plan::{
-    BenchPlanner, LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status,
-    bench_plan, ompl_log,
+    LogHeader, PlanBench, PlanBenchRequest, PlannerRuns, RunRecord, Status, bench_plan,
+    bench_planners, ompl_log, parse_bench_planner,
 };
 
 /// The README's example, run as a doctest so that it stays true.

@@ -7,7 +7,7 @@ use crate::plan::Plan;
 use crate::scene::Scene;
 use crate::{PlanError, value_error};
 use cspace_collision::{CollisionChecker, Exact};
-use cspace_prm::{EdgeMode, PathReport, Planner, PrmParams, Smoothing, Termination};
+use cspace_prm::{EdgeMode, PathReport, PlanRequest, Planner, PrmParams, Smoothing, Termination};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
@@ -63,10 +63,9 @@ fn plan_err(e: cspace_prm::PlanError, origin: &str, time_limit: Option<f64>) -> 
             "{origin}: {e} (time limit {} s): raise time_limit, or lower samples",
             time_limit.unwrap_or(f64::INFINITY)
         )),
-        E::BadParameter { .. }
-        | E::WrongDimension { .. }
-        | E::BadConfiguration { .. }
-        | E::Map(_) => value_error(e.to_string()),
+        E::BadParameter { .. } | E::WrongDimension { .. } | E::BadConfiguration { .. } => {
+            value_error(e.to_string())
+        }
         e => PlanError::new_err(format!("{origin}: {e}")),
     }
 }
@@ -178,7 +177,8 @@ impl Roadmap {
         let exact = exact_of(&scene.scene);
         let checker: &dyn CollisionChecker = &exact;
         let mut roadmap = detach_interruptible_on(py, threads, &cancel, || {
-            cspace_prm::build_roadmap_until(checker, &params, &termination)
+            let request = PlanRequest::from(params.clone()).with_termination(termination.clone());
+            cspace_prm::build_roadmap(checker, &request)
         })?
         .map_err(|e| plan_err(e, &scene.scene.origin, time_limit))?;
         roadmap.set_fingerprint(scene.scene.fingerprint());
@@ -223,10 +223,11 @@ impl Roadmap {
                 .unwrap_or(Smoothing::default().iterations),
             seed,
         };
-        if smoothing.iterations > 1_000_000 {
+        if smoothing.iterations > PlanRequest::MAX_SMOOTHING {
             return Err(value_error(format!(
-                "smoothing: {}: at most 1000000 shortcut attempts",
-                smoothing.iterations
+                "smoothing: {}: at most {} shortcut attempts",
+                smoothing.iterations,
+                PlanRequest::MAX_SMOOTHING
             )));
         }
         let time_limit = opt_float(time_limit, "time_limit")?;
@@ -238,17 +239,15 @@ impl Roadmap {
                 let mut roadmap = self.lock();
                 let planner = roadmap.params().planner.name();
                 let edges = roadmap.query_edges();
+                // Smoothed in the roadmap's query mode, seeded by `seed`.
+                let request = PlanRequest::default()
+                    .with_edges(edges)
+                    .with_seed(smoothing.seed)
+                    .with_smoothing(Some(smoothing.iterations))
+                    .with_termination(termination.clone());
                 let answered =
-                    cspace_prm::query_goal(&mut roadmap, checker, &start, &goal, &termination)
-                        .and_then(|answer| {
-                            cspace_prm::smooth_answer_until(
-                                checker,
-                                &roadmap,
-                                answer,
-                                &smoothing,
-                                &termination,
-                            )
-                        });
+                    cspace_prm::query(&mut roadmap, checker, &start, &goal, &termination)
+                        .and_then(|answer| cspace_prm::smooth(checker, answer, &request));
                 (answered, planner, edges)
             })?;
         let (path, stats) = answered.map_err(|e| plan_err(e, &self.scene.origin, time_limit))?;
