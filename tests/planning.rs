@@ -518,7 +518,7 @@ fn the_clutter7_trajectory_is_certified_in_few_checks() {
     let scene = load("clutter7.toml");
     let q = scene.query.clone().expect("a query");
     let exact = Exact::new(scene.world().within_reach());
-    let planning = cspace_prm::Planning::from(PrmParams {
+    let planning = PlanRequest::from(PrmParams {
         samples: 1000,
         k: 10,
         seed: 1,

@@ -36,6 +36,7 @@ pub mod web;
 #[cfg(test)]
 mod tests;
 
+use std::path::PathBuf;
 use thiserror::Error;
 
 /// Why the explorer could not start or finish an action.
