@@ -226,33 +226,33 @@ const FLAG_CASES: &[FlagCase] = &[
         &["--at", "2 angle(s)", "3 joints"],
     ),
     flag(&["map", SEED, "--out", SEED], &["--out", "seed.toml", "not a folder"]),
-    flag(&["plan", SEED, "--samples", "0", "--out", "{out}"], &["samples = 0", "at least one sample"]),
-    flag(&["plan", SEED, "--k", "0", "--out", "{out}"], &["k = 0", "at least one neighbour"]),
-    flag(&["plan", SEED, "--max-draws", "0", "--out", "{out}"], &["max_draws = 0", "at least 1"]),
+    flag(&["plan", SEED, "--samples", "0", "--out", "{out}"], &["--samples 0:", "at least one sample"]),
+    flag(&["plan", SEED, "--k", "0", "--out", "{out}"], &["--k 0:", "at least one neighbour"]),
+    flag(&["plan", SEED, "--max-draws", "0", "--out", "{out}"], &["--max-draws 0:", "at least 1"]),
     flag(&["plan", SEED, "--frames", "1", "--out", "{out}"], &["--frames 1", "allowed 2 to 240"]),
     flag(&["plan", SEED, "--frames", "100000", "--out", "{out}"], &["--frames 100000", "allowed 2 to 240"]),
     flag(
         &["plan", SEED, "--edges", "discrete", "--resolution", "0", "--out", "{out}"],
-        &["resolution = 0", "finite number > 0"],
+        &["--resolution 0:", "finite number > 0"],
     ),
     flag(
         &["plan", SEED, "--edges", "discrete", "--resolution=-1", "--out", "{out}"],
-        &["resolution = -1", "finite number > 0"],
+        &["--resolution -1:", "finite number > 0"],
     ),
     flag(
         &["plan", SEED, "--edges", "discrete", "--resolution", "nan", "--out", "{out}"],
-        &["resolution = NaN", "finite number > 0"],
+        &["--resolution NaN:", "finite number > 0"],
     ),
     flag(
         &["plan", SEED, "--edges", "discrete", "--resolution", "100", "--out", "{out}"],
-        &["resolution = 100", "at most π/16"],
+        &["--resolution 100:", "at most π/16"],
     ),
     flag(
         &["plan", SEED, "--edges", "discrete", "--resolution", "1e300", "--out", "{out}"],
-        &["resolution = 1e300", "at most π/16"],
+        &["--resolution 1e300:", "at most π/16"],
     ),
     // Certified edges do not read the step, but a bad one is still refused.
-    flag(&["plan", SEED, "--resolution", "0.5", "--out", "{out}"], &["resolution = 0.5", "at most π/16"]),
+    flag(&["plan", SEED, "--resolution", "0.5", "--out", "{out}"], &["--resolution 0.5:", "at most π/16"]),
     flag(
         &["bench", "plan", SEED, "--runs", "1", "--edges", "discrete", "--resolution", "100", "--out", "{out}"],
         &["--resolution", "at most π/16"],
@@ -313,7 +313,7 @@ const FLAG_CASES: &[FlagCase] = &[
     flag(&["map", SEED, "--resolution", "-1", "--out", "{out}"], &["--resolution", "-1", "invalid value"]),
     FlagCase {
         args: &["demo", SEED, "--samples", "0", "--resolution", "16", "--out", "{out}"],
-        words: &["samples = 0", "at least one sample"],
+        words: &["--samples 0:", "at least one sample"],
         bug: Some("demo --samples 0 writes 8 map files into --out before it validates the planning parameters"),
     },
 ];

@@ -296,3 +296,8 @@ mod tests_compat;
 mod tests_trajectory;
 #[cfg(test)]
 mod tests_trust;
+
+/// The README's example, run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
