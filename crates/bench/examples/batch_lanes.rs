@@ -44,11 +44,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let samples: usize = args.next().map_or(Ok(20_000), |s| s.parse())?;
     let rounds: usize = args.next().map_or(Ok(20), |s| s.parse())?;
-    for (name, text) in [
-        ("seed", include_str!("../../../scenes/seed.toml")),
-        ("clutter7", include_str!("../../../scenes/clutter7.toml")),
-    ] {
-        let world = scene(text)?;
+    // The workspace's scenes (the example runs in the workspace).
+    for name in ["seed", "clutter7"] {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../../scenes/{name}.toml"));
+        let world = scene(&std::fs::read_to_string(&file)?)?;
         let dof = world.arm().dof();
         let space = world.arm().joint_space();
         let mut rng = ChaCha8Rng::seed_from_u64(1);

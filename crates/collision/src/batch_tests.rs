@@ -52,19 +52,19 @@ fn scene(text: &str) -> World {
     World::new(a, obstacles)
 }
 
-/// The benchmark scenes.
+/// The benchmark scenes, read from the workspace's `scenes/` (this unit test runs in the
+/// workspace; the published crate does not carry them).
 fn scenes() -> Vec<(&'static str, World)> {
-    vec![
-        ("seed", scene(include_str!("../../../scenes/seed.toml"))),
-        (
-            "seed-relative",
-            scene(include_str!("../../../scenes/seed-relative.toml")),
-        ),
-        (
-            "clutter7",
-            scene(include_str!("../../../scenes/clutter7.toml")),
-        ),
-    ]
+    ["seed", "seed-relative", "clutter7"]
+        .into_iter()
+        .map(|name| {
+            let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join(format!("../../scenes/{name}.toml"));
+            let text = std::fs::read_to_string(&file)
+                .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+            (name, scene(&text))
+        })
+        .collect()
 }
 
 /// A random world of discs: 1 to 12 links (past `FAST_LINKS` too), 1 to 32 discs, either
