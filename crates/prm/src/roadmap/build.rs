@@ -1,0 +1,218 @@
+//! The build: sampling, neighbour search and edge checks in sequence, assembled into a
+//! [`Roadmap`].
+
+use super::edges::check_edges;
+use super::neighbours::{candidate_pairs, neighbour_lists};
+use super::sampling::sample_nodes;
+use super::validators::Validators;
+use super::{Edge, Node, Planner, PrmParams, Roadmap};
+use crate::{EdgeMode, KdTree, PlanError, PlanRequest, PlanningSpace, Termination};
+use cspace_collision::Progress;
+use cspace_collision::progress::Work;
+use petgraph::graph::{NodeIndex, UnGraph};
+use rayon::prelude::*;
+use web_time::Instant;
+
+/// Builds a roadmap for the request's roadmap planner (PRM, PRM* or lazy PRM) over the
+/// free space of `space`.
+///
+/// Draws configurations uniformly (the torus for unlimited joints, the box for limited ones)
+/// from a `ChaCha8Rng` seeded with the request's seed until `samples` of them are valid, then
+/// joins every node to its `k` nearest neighbours (exact, wrap-aware kd-tree) by edges
+/// validated in the request's edge mode (lazy PRM: left unchecked). The request's termination
+/// condition (and time limit) is checked before every configuration and edge validated.
+///
+/// Progress goes to the request's [`progress`](PlanRequest::progress): one
+/// [`start`](cspace_collision::Observer::start) with one unit per milestone and one per
+/// neighbour slot (`samples · k`, the candidate edges before the pairs listed twice are
+/// merged), an [`inc`](cspace_collision::Observer::inc) per sampling batch by the milestones
+/// it found and per batch of edges checked by its share of the neighbour slots (lazy PRM checks
+/// none: its slots count as done once the neighbours are known), and a
+/// [`finish`](cspace_collision::Observer::finish) (also after an error). Reports come from
+/// rayon's worker threads; the roadmap is the same with progress on or off.
+///
+/// The three phases (validating the draws, the neighbour searches, the edge checks) run on the
+/// current rayon thread pool (all cores by default; run it inside
+/// [`rayon::ThreadPool::install`] to choose). The result does not depend on the number of
+/// threads: the draws come from one random stream in order, every check is independent of the
+/// others, and the results are assembled in draw and node order, so the same request gives
+/// the same roadmap, node for node and edge for edge (and the same statistics but the build
+/// time) on any thread count.
+///
+/// # Errors
+/// [`PlanError::BadParameter`] for a bad request or one for another planner,
+/// [`PlanError::DrawLimit`] when the free space is too small to find the nodes,
+/// [`PlanError::Terminated`] when the termination condition fires first.
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{Circle, Exact, Obstacle, Progress, ProgressCounter, World};
+/// use cspace_prm::{Algorithm, PlanError, PlanRequest, Stop, Termination, build_roadmap};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+/// let disc = Circle::new(Point2::new(0.8486, 0.5216), 0.1002)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let request = PlanRequest::new(Algorithm::Prm { samples: 300, k: 10 });
+/// let roadmap = build_roadmap(&exact, &request)?;
+/// assert_eq!(roadmap.node_count(), 300);
+/// assert!(roadmap.edge_count() > 300);
+///
+/// // One thread or four: the same roadmap.
+/// let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+/// let four = rayon::ThreadPoolBuilder::new().num_threads(4).build()?;
+/// let a = one.install(|| build_roadmap(&exact, &request))?;
+/// let b = four.install(|| build_roadmap(&exact, &request))?;
+/// assert!(a.segments().eq(b.segments()));
+///
+/// // Progress: the milestones and the neighbour slots, all done; the same roadmap.
+/// let counter = ProgressCounter::new();
+/// let reported = request.clone().with_progress(Progress::to(counter.clone()));
+/// assert!(build_roadmap(&exact, &reported)?.segments().eq(roadmap.segments()));
+/// assert_eq!(counter.length(), Some(300 + 300 * 10));
+/// assert_eq!(counter.position(), 300 + 300 * 10);
+///
+/// // A termination condition stops it.
+/// let capped = request.with_termination(Termination::never().with_max_iterations(50));
+/// let err = build_roadmap(&exact, &capped).expect_err("capped");
+/// assert!(matches!(err, PlanError::Terminated { stop: Stop::Iterations, .. }));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn build_roadmap<'a>(
+    space: impl Into<PlanningSpace<'a>>,
+    request: &PlanRequest,
+) -> Result<Roadmap, PlanError> {
+    request.validate()?;
+    let params = request.roadmap_params()?;
+    build(
+        space.into(),
+        &params,
+        &request.stop_condition(),
+        &request.progress,
+    )
+}
+
+/// Work units of a roadmap of `params` in `dim` dimensions, as [`build`] reports them: one
+/// per milestone and one per neighbour slot (`samples · k`, the candidate edges before the
+/// pairs listed twice are merged).
+pub(crate) fn roadmap_units(params: &PrmParams, dim: usize) -> u64 {
+    let n = params.samples;
+    let k = params.roadmap_k(n, dim).min(n.saturating_sub(1));
+    (n as u64).saturating_add((n as u64).saturating_mul(k as u64))
+}
+
+/// Single-core nanoseconds a roadmap of `params` on `checker` may take, roughly (for a caller
+/// deciding whether a bar is worth drawing, see [`cspace_collision::AUTO_BAR_THRESHOLD_NS`]):
+/// a collision check costs about 20 ns per link and obstacle, a milestone about ten checks and
+/// its neighbour search, a certified edge about eight checks, a discrete edge one per
+/// `resolution / 0.3` (measured on the study's problem and a 7-link arm among 30 discs).
+fn estimate_ns(space: PlanningSpace<'_>, params: &PrmParams, dim: usize) -> f64 {
+    let obstacles = space.checker().map_or(1, |c| c.world().obstacles().len());
+    let check = 20.0 * space.arm().dof() as f64 * obstacles.max(1) as f64;
+    let per_edge = match params.edges {
+        EdgeMode::Certified => 8.0,
+        EdgeMode::Discrete { resolution } => (0.3 / resolution.max(1e-6)).min(1e4),
+    };
+    let edges = match params.planner {
+        Planner::LazyPrm => 0.0,
+        _ => (roadmap_units(params, dim) - params.samples as u64) as f64 / 2.0,
+    };
+    params.samples as f64 * (10.0 * check + 3000.0) + edges * per_edge * check
+}
+
+/// Builds the roadmap of `params` under `termination`, reporting to `progress`: what
+/// [`build_roadmap`] runs (and the benchmark's rounds, and re-validation tests).
+pub(crate) fn build(
+    checker: PlanningSpace<'_>,
+    params: &PrmParams,
+    termination: &Termination,
+    progress: &Progress,
+) -> Result<Roadmap, PlanError> {
+    params.validate()?;
+    let started = Instant::now();
+    let pool = Validators::new(checker, params, termination)?;
+    let space = pool.space.clone();
+    let d = space.dim();
+    let certified = params.edges == EdgeMode::Certified;
+    let units = roadmap_units(params, d);
+    let slots = units - params.samples as u64;
+    let work = Work::start(progress, units, estimate_ns(checker, params, d), "roadmap");
+    let bar = work.bar();
+
+    let nodes = sample_nodes(&pool, &space, params, bar)?;
+    let n = nodes.count;
+    let index = KdTree::from_flat(&space, nodes.flat.clone());
+    let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
+    let lists = neighbour_lists(&index, &nodes.flat, d, k);
+    let lazy = params.planner == Planner::LazyPrm;
+    let pairs = candidate_pairs(&lists, n, k);
+    let (valid, edge_checks) = if lazy || pairs.is_empty() {
+        if let Some(b) = bar {
+            b.inc(slots);
+        }
+        (vec![true; pairs.len()], 0)
+    } else {
+        check_edges(&pool, &nodes, d, certified, &pairs, (bar, slots))
+    };
+    pool.stopped("checking edges")?;
+
+    // The costs and the nodes' vectors in parallel; the graph itself is filled in order.
+    let flat = &nodes.flat;
+    let costs: Vec<f64> = pairs
+        .par_iter()
+        .zip(valid.par_iter())
+        .map(|(&(i, j), &ok)| {
+            let (i, j) = (i as usize, j as usize);
+            if ok {
+                space.distance(&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d])
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let weights: Vec<Node> = flat
+        .par_chunks_exact(d.max(1))
+        .take(n)
+        .map(|q| Node { q: q.to_vec() })
+        .collect();
+    let edge_count = valid.iter().filter(|&&ok| ok).count();
+    let mut graph = UnGraph::<Node, Edge>::with_capacity(n, edge_count);
+    for w in weights {
+        graph.add_node(w);
+    }
+    for ((&(i, j), ok), cost) in pairs.iter().zip(valid).zip(costs) {
+        if ok {
+            graph.add_edge(
+                NodeIndex::new(i as usize),
+                NodeIndex::new(j as usize),
+                Edge {
+                    cost,
+                    checked: !lazy,
+                },
+            );
+        }
+    }
+    let mut r = Roadmap {
+        graph,
+        params: params.clone(),
+        space,
+        fingerprint: String::new(),
+        components: Vec::new(),
+        component_count: 0,
+        index,
+        clearances: if certified {
+            nodes.clear
+        } else {
+            vec![f64::NAN; n * d]
+        },
+        draws: nodes.draws,
+        build_checks: nodes.checks + edge_checks,
+        build_ms: 0.0,
+        untrusted: false,
+        query_edges: params.edges,
+    };
+    r.recompute_components();
+    r.build_ms = started.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
+}
