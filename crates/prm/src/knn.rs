@@ -136,7 +136,18 @@ impl KdTree {
     }
 
     /// A tree over points given as one flat slice, `space.dim()` numbers per point.
-    pub fn from_flat(space: &JointSpace, mut flat: Vec<f64>) -> Self {
+    pub fn from_flat(space: &JointSpace, flat: Vec<f64>) -> Self {
+        Self::from_flat_until(space, flat, &|| false)
+    }
+
+    /// [`from_flat`](Self::from_flat), giving up once `stop` says so (asked at every subtree
+    /// of more than [`POLL_BUILD`] points): the tree is then unfinished and only good for
+    /// discarding.
+    pub(crate) fn from_flat_until(
+        space: &JointSpace,
+        mut flat: Vec<f64>,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Self {
         let dim = space.dim().max(1);
         let mut wrap: Vec<bool> = space
             .joints()
@@ -151,7 +162,7 @@ impl KdTree {
         let mut order: Vec<u32> = (0..n as u32).collect();
         let mut tree = Subtree::default();
         if n > 0 {
-            build(&flat, dim, &mut order, 0, &mut tree);
+            build(&flat, dim, &mut order, 0, &mut tree, stop);
         }
         let mut columns = vec![0.0; n * dim];
         for (t, &i) in order.iter().enumerate() {
@@ -379,6 +390,9 @@ fn canonicalize(q: &mut [f64], wrap: &[bool]) {
 /// current rayon pool); the layout is the same either way.
 const PARALLEL_BUILD: usize = 4096;
 
+/// Subtrees with more points than this ask the build's `stop` first.
+const POLL_BUILD: usize = 1024;
+
 /// A subtree: its nodes in preorder (child indices relative to its first node) and their
 /// boxes.
 #[derive(Default)]
@@ -391,7 +405,14 @@ struct Subtree {
 /// order), appending it to `out` in preorder: the node, its left subtree, its right subtree.
 /// Large subtrees build their halves in parallel into their own buffers, appended in the
 /// same order, so the tree does not depend on the thread count.
-fn build(flat: &[f64], dim: usize, order: &mut [u32], offset: usize, out: &mut Subtree) {
+fn build(
+    flat: &[f64],
+    dim: usize,
+    order: &mut [u32],
+    offset: usize,
+    out: &mut Subtree,
+    stop: &(dyn Fn() -> bool + Sync),
+) {
     let me = out.nodes.len();
     let n = order.len();
     let mut lo = vec![f64::INFINITY; dim];
@@ -411,7 +432,7 @@ fn build(flat: &[f64], dim: usize, order: &mut [u32], offset: usize, out: &mut S
         left: u32::MAX,
         right: u32::MAX,
     });
-    if n <= LEAF {
+    if n <= LEAF || (n > POLL_BUILD && stop()) {
         return;
     }
     // Split the widest axis at the median.
@@ -433,8 +454,8 @@ fn build(flat: &[f64], dim: usize, order: &mut [u32], offset: usize, out: &mut S
     if n > PARALLEL_BUILD {
         let (mut left, mut right) = (Subtree::default(), Subtree::default());
         rayon::join(
-            || build(flat, dim, l, offset, &mut left),
-            || build(flat, dim, r, offset + mid, &mut right),
+            || build(flat, dim, l, offset, &mut left, stop),
+            || build(flat, dim, r, offset + mid, &mut right, stop),
         );
         let base = out.nodes.len() as u32;
         out.nodes[me].left = base;
@@ -444,9 +465,9 @@ fn build(flat: &[f64], dim: usize, order: &mut [u32], offset: usize, out: &mut S
         append(out, right, right_base);
     } else {
         out.nodes[me].left = out.nodes.len() as u32;
-        build(flat, dim, l, offset, out);
+        build(flat, dim, l, offset, out, stop);
         out.nodes[me].right = out.nodes.len() as u32;
-        build(flat, dim, r, offset + mid, out);
+        build(flat, dim, r, offset + mid, out, stop);
     }
 }
 

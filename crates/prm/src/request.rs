@@ -381,14 +381,13 @@ impl PlanRequest {
     /// The termination condition of one call: [`Self::termination`] with the time limit
     /// counted from now.
     pub fn stop_condition(&self) -> Termination {
-        // Always with a deadline (at most `MAX_TIME_LIMIT` away): a multi-threaded roadmap
-        // build under a cancel flag alone was seen to notice the cancel seconds late (Python's
-        // Ctrl-C test, 2 threads), while the same build with any deadline stops within
-        // milliseconds. The cause is not found yet; the deadline keeps the cancel prompt.
-        let limit = self
-            .time_limit_duration()
-            .unwrap_or(Duration::from_secs_f64(Self::MAX_TIME_LIMIT));
-        self.termination.clone().with_timeout(limit)
+        // No deadline without a time limit: a cancel flag alone stops every phase promptly
+        // (the roadmap build polls it between its collision checks too), and a deadline would
+        // cost a clock read per check.
+        match self.time_limit_duration() {
+            Some(limit) => self.termination.clone().with_timeout(limit),
+            None => self.termination.clone(),
+        }
     }
 
     fn prm_params(&self, samples: usize, k: usize, planner: Planner) -> PrmParams {

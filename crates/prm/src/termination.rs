@@ -125,6 +125,19 @@ impl Termination {
         None
     }
 
+    /// Whether the run was cancelled or its deadline passed, without looking at the iteration
+    /// cap: for phases that are not iterations (a roadmap's neighbour search), so that an
+    /// iteration cap stops a run exactly where it did before those phases polled.
+    pub(crate) fn interrupted(&self) -> Option<Stop> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Some(Stop::Cancelled);
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Some(Stop::Deadline);
+        }
+        None
+    }
+
     /// Counts one iteration and says whether the planner may go on.
     #[inline]
     pub fn check(&self) -> Result<(), Stop> {

@@ -142,11 +142,23 @@ pub(crate) fn build(
 
     let nodes = sample_nodes(&pool, &space, params, bar)?;
     let n = nodes.count;
-    let index = KdTree::from_flat(&space, nodes.flat.clone());
+    // The phases between sampling and the edge checks make no collision checks, so no
+    // validator would notice a cancel or a deadline there: they poll the termination
+    // themselves (a big roadmap's neighbour search takes seconds).
+    let interrupted = |during| match termination.interrupted() {
+        Some(stop) => Err(PlanError::Terminated { stop, during }),
+        None => Ok(()),
+    };
+    let index = KdTree::from_flat_until(&space, nodes.flat.clone(), &|| {
+        termination.interrupted().is_some()
+    });
+    interrupted("finding neighbours")?;
     let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
-    let lists = neighbour_lists(&index, &nodes.flat, d, k);
+    let lists = neighbour_lists(&index, &nodes.flat, d, k, termination);
+    interrupted("finding neighbours")?;
     let lazy = params.planner == Planner::LazyPrm;
-    let pairs = candidate_pairs(&lists, n, k);
+    let pairs = candidate_pairs(&lists, n, k, termination);
+    interrupted("finding neighbours")?;
     let (valid, edge_checks) = if lazy || pairs.is_empty() {
         if let Some(b) = bar {
             b.inc(slots);

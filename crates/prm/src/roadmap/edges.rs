@@ -31,6 +31,10 @@ pub(super) fn check_edges(
         .par_chunks(TASK_EDGES)
         .zip(valid.par_chunks_mut(TASK_EDGES))
         .map(|(ps, ok)| {
+            // Once stopped, the batches left are not looked at (their edges stay invalid).
+            if pool.stopped("").is_err() {
+                return 0;
+            }
             let checks = pool
                 .with(|v| {
                     for (&(i, j), ok) in ps.iter().zip(ok.iter_mut()) {

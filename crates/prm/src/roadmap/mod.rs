@@ -278,3 +278,6 @@ impl Roadmap {
         r
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,6 +1,6 @@
 //! The neighbour lists of every milestone and the candidate edges they give.
 
-use crate::KdTree;
+use crate::{KdTree, Termination};
 use rayon::prelude::*;
 
 /// Nodes per parallel neighbour-search task.
@@ -8,8 +8,16 @@ const TASK_NODES: usize = 64;
 
 /// The `k` nearest other nodes of every node (`u32::MAX` where fewer exist), `k` per node, in
 /// node order. The searches run in parallel, in the tree's order (neighbouring queries visit
-/// the same nodes), each into the fixed slot of its node.
-pub(super) fn neighbour_lists(index: &KdTree, flat: &[f64], d: usize, k: usize) -> Vec<u32> {
+/// the same nodes), each into the fixed slot of its node. Once `termination` is interrupted
+/// (cancelled, or past its deadline) the tasks left do nothing and the lists are unfinished:
+/// the caller asks the termination again and discards them.
+pub(super) fn neighbour_lists(
+    index: &KdTree,
+    flat: &[f64],
+    d: usize,
+    k: usize,
+    termination: &Termination,
+) -> Vec<u32> {
     let n = flat.len() / d.max(1);
     let mut lists = vec![u32::MAX; n * k];
     if k == 0 {
@@ -23,6 +31,9 @@ pub(super) fn neighbour_lists(index: &KdTree, flat: &[f64], d: usize, k: usize) 
         .for_each_init(
             || (Vec::with_capacity(k), crate::knn::Scratch::default()),
             |(buf, scratch), (slots, ids)| {
+                if termination.interrupted().is_some() {
+                    return;
+                }
                 for (row, &i) in slots.chunks_exact_mut(k).zip(ids) {
                     let i = i as usize;
                     index.nearest_with(&flat[i * d..(i + 1) * d], k, Some(i), buf, scratch);
@@ -41,11 +52,20 @@ pub(super) fn neighbour_lists(index: &KdTree, flat: &[f64], d: usize, k: usize) 
 
 /// Every unordered pair of neighbours once, `(i, j)` from node `i`'s list, in node order then
 /// list order: from the lower index, or from the higher one when the lower does not list it.
-/// Listed in parallel, chunk by chunk of nodes, and joined in node order.
-pub(super) fn candidate_pairs(lists: &[u32], n: usize, k: usize) -> Vec<(u32, u32)> {
+/// Listed in parallel, chunk by chunk of nodes, and joined in node order; as
+/// [`neighbour_lists`], unfinished once `termination` is interrupted.
+pub(super) fn candidate_pairs(
+    lists: &[u32],
+    n: usize,
+    k: usize,
+    termination: &Termination,
+) -> Vec<(u32, u32)> {
     let chunks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(TASK_NODES))
         .into_par_iter()
         .map(|c| {
+            if termination.interrupted().is_some() {
+                return Vec::new();
+            }
             let mut pairs = Vec::with_capacity(TASK_NODES * k);
             for i in c * TASK_NODES..((c + 1) * TASK_NODES).min(n) {
                 for &j in &lists[i * k..(i + 1) * k] {
