@@ -196,6 +196,10 @@ impl std::str::FromStr for EdgeMode {
     }
 }
 
+/// Step counts below this have their bisection order cached by a validator (at most
+/// `CACHED_ORDERS²/2` indices, 2 MB).
+const CACHED_ORDERS: usize = 1024;
+
 /// Validates configurations and edges against a collision checker in one [`EdgeMode`], and
 /// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
 /// or a clearance computation).
@@ -251,6 +255,10 @@ pub struct MotionValidator<'a> {
     cb: Vec<f64>,
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
+    /// The bisection orders of the step counts seen so far (index `n`, empty until needed),
+    /// for `n <` [`CACHED_ORDERS`]: an edge's order depends on its step count only, and
+    /// building it took longer than checking a short edge.
+    orders: Vec<Vec<u32>>,
     gaps: VecDeque<(f64, f64)>,
     /// A rake's configurations (row-major) and verdicts.
     rake_q: Vec<f64>,
@@ -336,6 +344,7 @@ impl<'a> MotionValidator<'a> {
             cb: vec![0.0; dim],
             ints: VecDeque::new(),
             order: Vec::new(),
+            orders: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
             rake_out: Vec::with_capacity(RAKE),
@@ -504,27 +513,13 @@ impl<'a> MotionValidator<'a> {
             return false;
         }
         let n = n as u32;
-        // The interior points in bisection order: the middle, then the middles of the halves,
-        // breadth first.
-        let mut order = std::mem::take(&mut self.order);
-        order.clear();
-        self.ints.clear();
-        self.ints.push_back((0, n));
-        while let Some((lo, hi)) = self.ints.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
-            order.push(mid);
-            self.ints.push_back((lo, mid));
-            self.ints.push_back((mid, hi));
-        }
+        let order = self.bisection_order(n);
         let inv = 1.0 / n as f64;
         if self.rake
             && let Source::Checker(checker) = self.source
         {
             let ok = self.rake(checker, a, inv, &order);
-            self.order = order;
+            self.keep_order(n, order);
             return ok;
         }
         let ok = match (&self.cull, self.source) {
@@ -562,8 +557,46 @@ impl<'a> MotionValidator<'a> {
                 ok
             }
         };
-        self.order = order;
+        self.keep_order(n, order);
         ok
+    }
+
+    /// The interior points of an edge of `n` steps in bisection order: the middle, then the
+    /// middles of the halves, breadth first (from the cache when it holds them; give them back
+    /// with [`keep_order`](Self::keep_order)).
+    fn bisection_order(&mut self, n: u32) -> Vec<u32> {
+        if let Some(cached) = self.orders.get_mut(n as usize)
+            && !cached.is_empty()
+        {
+            return std::mem::take(cached);
+        }
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        self.ints.clear();
+        self.ints.push_back((0, n));
+        while let Some((lo, hi)) = self.ints.pop_front() {
+            if hi - lo < 2 {
+                continue;
+            }
+            let mid = lo + (hi - lo) / 2;
+            order.push(mid);
+            self.ints.push_back((lo, mid));
+            self.ints.push_back((mid, hi));
+        }
+        order
+    }
+
+    /// Gives back the order [`bisection_order`](Self::bisection_order) made for `n` steps.
+    fn keep_order(&mut self, n: u32, order: Vec<u32>) {
+        let slot = n as usize;
+        if slot < CACHED_ORDERS {
+            if self.orders.len() <= slot {
+                self.orders.resize_with(slot + 1, Vec::new);
+            }
+            self.orders[slot] = order;
+        } else {
+            self.order = order;
+        }
     }
 
     /// A discrete edge as a rake (VAMP's): its interior points in bisection order, taken
