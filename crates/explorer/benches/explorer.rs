@@ -23,7 +23,7 @@ fn drag_refresh(c: &mut Criterion) {
                 sign = -sign;
                 app.drag_obstacle(0, Vector2::new(0.001 * sign, 0.0));
                 app.refresh();
-                black_box(app.cspace_version())
+                black_box(app.jobs().cspace_version())
             })
         });
     }
@@ -78,7 +78,7 @@ fn ui_frame(c: &mut Criterion) {
             let dy = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
             h.hover_at(from + egui::vec2(0.0, dy));
             h.step();
-            black_box(h.state().state.cspace_version())
+            black_box(h.state().state.jobs().cspace_version())
         })
     });
 }
@@ -182,7 +182,7 @@ fn big_roadmap(c: &mut Criterion) {
             let dx = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
             h.hover_at(at + egui::vec2(dx, 0.0));
             h.step();
-            black_box(h.state().state.cspace_version())
+            black_box(h.state().state.jobs().cspace_version())
         })
     });
     group.finish();
@@ -198,12 +198,12 @@ fn cancel_latency(c: &mut Criterion) {
             let mut total = std::time::Duration::ZERO;
             for _ in 0..iters {
                 let mut app = Explorer::new(cspace_scene::Scene::seed(), None);
-                app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+                app.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
                 app.plan_now();
                 std::thread::sleep(std::time::Duration::from_millis(50));
                 let asked = std::time::Instant::now();
                 app.cancel_plan();
-                black_box(app.wait_cancelled_plan());
+                black_box(app.planning_mut().wait_cancelled());
                 total += asked.elapsed();
             }
             total

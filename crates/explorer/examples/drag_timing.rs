@@ -35,7 +35,7 @@ fn main() {
                 let started = Instant::now();
                 app.ui(ui);
                 let ms = started.elapsed().as_secs_f64() * 1e3;
-                let v = app.state.cspace_version();
+                let v = app.state.jobs().cspace_version();
                 if v != t.version {
                     t.version = v;
                     t.redraws += 1;

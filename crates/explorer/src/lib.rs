@@ -14,13 +14,13 @@
 //!
 //! let mut app = Explorer::new(cspace_scene::Scene::seed(), None);
 //! app.refresh();
-//! let before = app.cspace().expect("computed in the frame").map.free_fraction();
+//! let before = app.jobs().cspace().expect("computed in the frame").map.free_fraction();
 //! // Draw a disc the way the original study did: click the centre, click the rim.
 //! app.set_tool(Tool::Circle);
 //! app.click_workspace(Point2::new(0.5, 0.8));
 //! app.click_workspace(Point2::new(0.5, 0.85));
 //! app.refresh();
-//! let after = app.cspace().expect("recomputed").map.free_fraction();
+//! let after = app.jobs().cspace().expect("recomputed").map.free_fraction();
 //! assert!(after < before);
 //! ```
 

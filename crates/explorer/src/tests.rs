@@ -34,7 +34,7 @@ fn empty_scene(links: Vec<f64>) -> Scene {
 
 /// The map's cells as a plain vector, to compare two maps.
 fn cells(app: &Explorer) -> Vec<bool> {
-    let view = app.cspace().expect("a map");
+    let view = app.jobs().cspace().expect("a map");
     let n = view.map.resolution();
     (0..n * n)
         .map(|k| view.map.collides2(k / n, k % n))
@@ -48,14 +48,14 @@ fn circle_from_two_clicks_with_live_radius() {
     app.set_tool(Tool::Circle);
     app.click_workspace(Point2::new(0.7, 0.8));
     assert_eq!(
-        app.drawing(),
+        app.editor().drawing(),
         &Drawing::Circle {
             center: Point2::new(0.7, 0.8)
         }
     );
     // The live radius follows the pointer.
     app.move_pointer(Point2::new(0.75, 0.8));
-    assert_eq!(app.pointer(), Some(Point2::new(0.75, 0.8)));
+    assert_eq!(app.editor().pointer(), Some(Point2::new(0.75, 0.8)));
     assert_eq!(
         app.scene().obstacles.len(),
         before,
@@ -63,7 +63,7 @@ fn circle_from_two_clicks_with_live_radius() {
     );
     app.click_workspace(Point2::new(0.7, 0.86));
     assert_eq!(app.scene().obstacles.len(), before + 1);
-    assert_eq!(app.drawing(), &Drawing::None);
+    assert_eq!(app.editor().drawing(), &Drawing::None);
     match app.scene().obstacles.last() {
         Some(Obstacle::Circle(c)) => {
             assert_eq!(c.center, Point2::new(0.7, 0.8));
@@ -71,7 +71,7 @@ fn circle_from_two_clicks_with_live_radius() {
         }
         other => panic!("expected a circle, got {other:?}"),
     }
-    assert_eq!(app.selected(), Some(before));
+    assert_eq!(app.editor().selected(), Some(before));
 }
 
 #[test]
@@ -82,7 +82,7 @@ fn zero_radius_circle_is_refused_and_drawing_continues() {
     app.click_workspace(Point2::new(0.7, 0.8));
     app.click_workspace(Point2::new(0.7, 0.8));
     assert_eq!(app.scene().obstacles.len(), before);
-    assert!(matches!(app.drawing(), Drawing::Circle { .. }));
+    assert!(matches!(app.editor().drawing(), Drawing::Circle { .. }));
     assert!(!app.status().is_empty());
 }
 
@@ -104,7 +104,7 @@ fn polygon_closes_on_first_vertex_click() {
     // Near (not exactly on) the first vertex closes it.
     app.click_workspace(Point2::new(0.601, 0.101));
     assert_eq!(app.scene().obstacles.len(), before + 1);
-    assert_eq!(app.drawing(), &Drawing::None);
+    assert_eq!(app.editor().drawing(), &Drawing::None);
     match app.scene().obstacles.last() {
         Some(Obstacle::Polygon(p)) => {
             assert_eq!(p.vertices().len(), 4);
@@ -127,7 +127,7 @@ fn polygon_closes_on_enter_only_with_three_vertices() {
         before,
         "two vertices are not a polygon"
     );
-    assert!(matches!(app.drawing(), Drawing::Polygon { vertices } if vertices.len() == 2));
+    assert!(matches!(app.editor().drawing(), Drawing::Polygon { vertices } if vertices.len() == 2));
     app.click_workspace(Point2::new(0.75, 0.3));
     app.press_enter();
     assert_eq!(app.scene().obstacles.len(), before + 1);
@@ -153,7 +153,7 @@ fn bow_tie_polygon_is_refused() {
 fn undo_and_redo_walk_the_history() {
     let mut app = seed();
     let original = app.scene().obstacles.clone();
-    assert!(!app.can_undo());
+    assert!(!app.editor().can_undo());
     app.set_tool(Tool::Circle);
     app.click_workspace(Point2::new(0.7, 0.8));
     app.click_workspace(Point2::new(0.7, 0.85));
@@ -164,12 +164,12 @@ fn undo_and_redo_walk_the_history() {
     assert_eq!(app.scene().obstacles, with_circle);
     app.undo();
     assert_eq!(app.scene().obstacles, original);
-    assert!(!app.can_undo());
+    assert!(!app.editor().can_undo());
     app.redo();
     assert_eq!(app.scene().obstacles, with_circle);
     // A new edit drops the redo branch.
     app.resize_obstacle(0, 2.0);
-    assert!(!app.can_redo());
+    assert!(!app.editor().can_redo());
     app.undo();
     assert_eq!(app.scene().obstacles, with_circle);
 }
@@ -180,7 +180,7 @@ fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
     app.refresh();
     assert!(!app.cspace_is_stale());
     let before = cells(&app);
-    let generation = app.generation();
+    let generation = app.editor().generation();
     // Press inside the upper-left disc and drag it right, in several moves.
     let Some(Obstacle::Circle(c)) = app.scene().obstacles.first().cloned() else {
         panic!("the seed scene starts with a disc");
@@ -191,7 +191,7 @@ fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
         app.drag_to(p);
     }
     app.end_drag();
-    assert!(app.generation() > generation);
+    assert!(app.editor().generation() > generation);
     assert!(app.cspace_is_stale());
     match &app.scene().obstacles[0] {
         Obstacle::Circle(moved) => {
@@ -205,7 +205,7 @@ fn dragging_an_obstacle_invalidates_and_recomputes_the_map() {
     assert_ne!(before, after, "the map must change when an obstacle moves");
     // The new map is the moved scene's: spot-check cells against the exact checker.
     let exact = Exact::new(app.scene().world());
-    let view = app.cspace().expect("map");
+    let view = app.jobs().cspace().expect("map");
     for &(i, j) in &[(0, 0), (40, 200), (128, 128), (100, 30), (255, 7)] {
         let q = view.map.configuration(&[i, j]);
         assert_eq!(
@@ -232,7 +232,7 @@ fn clicking_cspace_sets_the_configuration() {
     assert!((q[1] - TAU * 192.0 / n as f64).abs() < 1e-12);
     // The collision state shown for the arm agrees with the clicked cell, for free and
     // colliding cells alike.
-    let view = app.cspace().expect("map").clone();
+    let view = app.jobs().cspace().expect("map").clone();
     let mut seen = [false; 2];
     for (i, j) in [
         (0, 0),
@@ -337,29 +337,33 @@ fn big_maps_run_in_the_background_and_arrive() {
     app.finish_jobs();
     assert!(!app.busy());
     assert!(!app.cspace_is_stale());
-    let view = app.cspace().expect("map");
+    let view = app.jobs().cspace().expect("map");
     assert_eq!(view.map.resolution(), 512);
     assert!(view.map.is_slice());
     assert!(view.map.free_fraction() < 1.0 && view.map.free_fraction() > 0.5);
     // Moving the third joint changes the slice: stale again.
     app.set_joint(2, 1.0);
     assert!(app.cspace_is_stale());
-    let task = app.task().expect("task map");
+    let task = app.jobs().task().expect("task map");
     assert!(task.map.sampled());
 }
 
 #[test]
 fn planning_finds_a_path_and_playback_follows_it() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 300;
-    let start = app.start().expect("the seed scene has a query").to_vec();
-    let Some(Goal::Config(goal)) = app.goal().cloned() else {
+    app.planning_mut().settings.samples = 300;
+    let start = app
+        .planning()
+        .start()
+        .expect("the seed scene has a query")
+        .to_vec();
+    let Some(Goal::Config(goal)) = app.planning().goal().cloned() else {
         panic!("the seed scene has a configuration goal");
     };
     app.plan_now();
     assert!(app.busy());
     app.finish_jobs();
-    let plan = app.plan().expect("a plan").clone();
+    let plan = app.planning().outcome().expect("a plan").clone();
     assert!(plan.path.len() >= 2, "{}", plan.message);
     assert_eq!(plan.nodes.len(), 300);
     assert!(!plan.edges.is_empty());
@@ -368,10 +372,10 @@ fn planning_finds_a_path_and_playback_follows_it() {
     assert!(space.distance(plan.path.last().expect("end"), &goal) < 1e-9);
     // Playback: half way is between, the end is the goal, and every step is collision-free.
     let exact = Exact::new(app.scene().world());
-    app.toggle_play();
-    assert!(app.playback().playing);
+    app.planning_mut().toggle_play();
+    assert!(app.planning().playback().playing);
     let mut steps = 0;
-    while app.playback().playing && steps < 1000 {
+    while app.planning().playback().playing && steps < 1000 {
         app.advance(0.05);
         assert!(!exact.collides(app.configuration()));
         steps += 1;
@@ -389,16 +393,20 @@ fn planning_finds_a_path_and_playback_follows_it() {
 fn rrt_connect_and_the_grid_planner_plan_through_the_request() {
     for planner in ["rrt-connect", "grid"] {
         let mut app = seed();
-        app.plan_settings_mut().planner = planner;
-        app.plan_settings_mut().seed = 4;
-        let start = app.start().expect("the seed scene has a query").to_vec();
-        let Some(Goal::Config(goal)) = app.goal().cloned() else {
+        app.planning_mut().settings.planner = planner;
+        app.planning_mut().settings.seed = 4;
+        let start = app
+            .planning()
+            .start()
+            .expect("the seed scene has a query")
+            .to_vec();
+        let Some(Goal::Config(goal)) = app.planning().goal().cloned() else {
             panic!("the seed scene has a configuration goal");
         };
         app.plan_now();
         assert!(app.status().contains(planner), "{}", app.status());
         app.finish_jobs();
-        let plan = app.plan().expect("a plan").clone();
+        let plan = app.planning().outcome().expect("a plan").clone();
         assert!(plan.path.len() >= 2, "{planner}: {}", plan.message);
         assert!(plan.message.starts_with(planner), "{}", plan.message);
         let space = app.scene().arm.joint_space();
@@ -407,7 +415,7 @@ fn rrt_connect_and_the_grid_planner_plan_through_the_request() {
         let exact = Exact::new(app.scene().world());
         assert!(plan.path.iter().all(|q| !exact.collides(q)), "{planner}");
         // The library's own answer to the same request: the explorer adds nothing to it.
-        let request = app.plan_settings().request();
+        let request = app.planning().settings.request();
         let direct =
             cspace_prm::plan(&exact, &start, &Goal::Config(goal.clone()), &request).expect("plan");
         assert_eq!(plan.path, direct.path.configs, "{planner}");
@@ -417,11 +425,11 @@ fn rrt_connect_and_the_grid_planner_plan_through_the_request() {
     }
     // The grid planner needs a configuration goal: it says so.
     let mut app = seed();
-    app.plan_settings_mut().planner = "grid";
+    app.planning_mut().settings.planner = "grid";
     app.set_goal_point(Point2::new(0.3, 0.5));
     app.plan_now();
     app.finish_jobs();
-    let plan = app.plan().expect("an outcome");
+    let plan = app.planning().outcome().expect("an outcome");
     assert!(plan.path.is_empty());
     assert!(
         plan.message.contains("goal configuration"),
@@ -433,14 +441,14 @@ fn rrt_connect_and_the_grid_planner_plan_through_the_request() {
 #[test]
 fn goal_point_plans_to_an_end_effector_position() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 300;
+    app.planning_mut().settings.samples = 300;
     app.set_configuration(&[FRAC_PI_2, FRAC_PI_2]);
     app.set_start_here();
     let target = Point2::new(0.3, 0.5);
     app.set_goal_point(target);
     app.plan_now();
     app.finish_jobs();
-    let plan = app.plan().expect("plan");
+    let plan = app.planning().outcome().expect("plan");
     let last = plan.path.last().expect("a path");
     let tip = app.scene().arm.end_effector(last).expect("fk");
     assert!((tip - target).norm() < 1e-6, "{}", plan.message);
@@ -515,7 +523,7 @@ fn dragging_the_rim_of_a_selected_disc_resizes_it_in_one_undo_step() {
     let rim = c.center + Vector2::new(c.radius, 0.0);
     assert_eq!(app.begin_drag(rim), Some(DragTarget::Obstacle(2)));
     app.end_drag();
-    assert_eq!(app.selected(), Some(2));
+    assert_eq!(app.editor().selected(), Some(2));
     // Selected: the rim resizes.
     assert_eq!(app.begin_drag(rim), Some(DragTarget::Rim(2)));
     for k in 1..=4 {
@@ -545,7 +553,7 @@ fn dragging_a_polygon_vertex_reshapes_it_and_refuses_a_bow_tie() {
     app.press_enter();
     app.set_tool(Tool::Select);
     let i = app.scene().obstacles.len() - 1;
-    assert_eq!(app.selected(), Some(i));
+    assert_eq!(app.editor().selected(), Some(i));
     let corner = Point2::new(0.8, 0.3);
     assert_eq!(app.begin_drag(corner), Some(DragTarget::Vertex(i, 2)));
     app.drag_to(Point2::new(0.9, 0.4));
@@ -578,7 +586,7 @@ fn radius_slider_edits_coalesce_into_one_undo_step() {
 fn cspace_texture_matches_the_map_cell_for_cell() {
     let mut app = seed();
     app.refresh();
-    let map = &app.cspace().expect("map").map;
+    let map = &app.jobs().cspace().expect("map").map;
     let n = map.resolution();
     let img = crate::ui::cspace_image(map);
     assert_eq!(img.size, [n, n]);
@@ -628,7 +636,7 @@ fn the_svg_export_draws_what_the_png_does() {
     use cspace_plot::palette;
     let mut app = seed();
     app.refresh();
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.set_configuration(&[FRAC_PI_2, FRAC_PI_2]);
     app.set_start_here();
     app.set_goal_point(Point2::new(0.3, 0.5));
@@ -737,7 +745,10 @@ fn a_start_in_collision_is_flagged_as_soon_as_it_is_set_and_planning_refuses() {
     app.set_configuration(&[FRAC_PI_2, 0.0]);
     app.set_goal_here();
     app.plan_now();
-    assert!(!app.is_planning(), "no planning from a colliding start");
+    assert!(
+        !app.planning().running(),
+        "no planning from a colliding start"
+    );
     assert!(app.status().contains("start"), "{}", app.status());
     // Angles are rounded where they are shown.
     assert!(!app.status().contains("1.5707963"), "{}", app.status());
@@ -771,10 +782,10 @@ fn an_unreachable_goal_is_reported_from_the_map_before_and_after_planning() {
     );
     // Planning still runs (the map is a sampling), fails, and says why without advising more
     // samples.
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.plan_now();
     app.finish_jobs();
-    let plan = app.plan().expect("an outcome");
+    let plan = app.planning().outcome().expect("an outcome");
     assert!(plan.path.is_empty());
     assert!(
         app.status().contains("different free regions") && !app.status().contains("more samples"),
@@ -798,7 +809,7 @@ fn opening_with_unsaved_changes_asks_first() {
     assert!(!app.open(&other));
     assert_eq!(app.pending(), Some(&Pending::Open(other.clone())));
     assert_eq!(app.scene().obstacles.len(), 1, "nothing discarded yet");
-    assert!(app.can_undo());
+    assert!(app.editor().can_undo());
     app.cancel_pending();
     assert_eq!(app.pending(), None);
     assert_eq!(app.scene().obstacles.len(), 1);
@@ -810,7 +821,7 @@ fn opening_with_unsaved_changes_asks_first() {
     let saved = Scene::load(&mine).expect("saved before opening");
     assert_eq!(saved.obstacles.len(), 1);
     assert_eq!(app.scene().obstacles, Scene::seed().obstacles);
-    assert!(!app.has_unsaved_changes() && !app.can_undo());
+    assert!(!app.has_unsaved_changes() && !app.editor().can_undo());
     // Discard: the edits go.
     app.delete_obstacle(0);
     assert!(!app.open(&mine));
@@ -889,7 +900,7 @@ fn the_export_shows_the_plan_in_the_screen_colours() {
     let cspace_before = count_color(&before.path().join("cspace.png"), path_rgb);
     let workspace_before = count_color(&before.path().join("workspace.png"), path_rgb);
 
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.plan_now();
     app.finish_jobs();
     assert!(app.planning().path().is_some(), "{}", app.status());
@@ -938,7 +949,9 @@ fn exported_pngs_have_the_screens_colours() {
     let screen = |img: egui::ColorImage| -> std::collections::HashSet<[u8; 3]> {
         img.pixels.iter().map(|c| [c.r(), c.g(), c.b()]).collect()
     };
-    let cspace = screen(crate::ui::cspace_image(&app.cspace().expect("map").map));
+    let cspace = screen(crate::ui::cspace_image(
+        &app.jobs().cspace().expect("map").map,
+    ));
     assert!(cspace.len() >= 2, "free and colliding cells: {cspace:?}");
     let exported = colours("cspace.png");
     for c in &cspace {
@@ -947,7 +960,9 @@ fn exported_pngs_have_the_screens_colours() {
             "C-space colour {c:?} is not in cspace.png"
         );
     }
-    let task = screen(crate::ui::task_image(&app.task().expect("task map").map));
+    let task = screen(crate::ui::task_image(
+        &app.jobs().task().expect("task map").map,
+    ));
     assert!(task.len() >= 2, "{task:?}");
     let exported = colours("taskspace.png");
     for c in &task {
@@ -995,7 +1010,7 @@ fn a_dragged_obstacle_is_rounded_when_released() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(app.can_undo());
+    assert!(app.editor().can_undo());
 }
 
 /// Whether a pixel within `radius` of `(x, y)` shows `color` over white at least `frac` opaque
@@ -1031,7 +1046,7 @@ fn the_export_with_a_plan_has_the_goal_point_the_tree_circles_and_the_arm_where_
     use cspace_plot::palette::{self, rgb};
     let mut app = seed();
     app.refresh();
-    app.plan_settings_mut().samples = 300;
+    app.planning_mut().settings.samples = 300;
     app.set_configuration(&[FRAC_PI_2, FRAC_PI_2]);
     app.set_start_here();
     let goal = Point2::new(0.3, 0.5);
@@ -1156,10 +1171,10 @@ fn the_export_without_a_path_marks_start_goal_and_a_failed_roadmap_in_the_cspace
     let goal = vec![3.0 * FRAC_PI_2, 1.0];
     app.set_configuration(&goal);
     app.set_goal_here();
-    app.plan_settings_mut().samples = 100;
+    app.planning_mut().settings.samples = 100;
     app.plan_now();
     app.finish_jobs();
-    let plan = app.plan().expect("an outcome");
+    let plan = app.planning().outcome().expect("an outcome");
     assert!(plan.path.is_empty(), "the bands do not connect");
     app.set_configuration(&[2.0, 3.0]);
     let snapshot = app.snapshot();
@@ -1179,11 +1194,14 @@ fn the_export_without_a_path_marks_start_goal_and_a_failed_roadmap_in_the_cspace
         let (x, y) = frame.to_pixel(Point2::new(q[0], q[1]));
         img.get_pixel(x as u32, y as u32).0
     };
-    assert_eq!(at(app.start().expect("start")), rgb(palette::START));
+    assert_eq!(
+        at(app.planning().start().expect("start")),
+        rgb(palette::START)
+    );
     assert_eq!(at(&goal), rgb(palette::GOAL));
     assert_eq!(at(&[2.0, 3.0]), rgb(palette::CONFIGURATION));
     // The roadmap's nodes, faint, where they are.
-    let plan = app.plan().expect("an outcome");
+    let plan = app.planning().outcome().expect("an outcome");
     let shown = plan
         .nodes
         .iter()
@@ -1237,15 +1255,15 @@ fn the_task_legend_line_says_which_elbow_reaches_the_end_effector_without_collis
 #[test]
 fn the_timeline_is_in_seconds() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.plan_now();
     app.finish_jobs();
     assert!(app.planning().path().is_some(), "{}", app.status());
     // The trajectory's seconds.
-    let d = app.trajectory().expect("timed").duration();
+    let d = app.planning().trajectory().expect("timed").duration();
     app.set_time(0.5);
     assert_eq!(app.playback_seconds(), (0.5 * d, d));
-    app.toggle_play();
+    app.planning_mut().toggle_play();
     app.advance(0.25 * d);
     let (now, total) = app.playback_seconds();
     assert!(
@@ -1253,14 +1271,14 @@ fn the_timeline_is_in_seconds() {
         "{now} of {total} s"
     );
     // A path without a trajectory plays over the chosen seconds.
-    let mut untimed = app.plan().cloned().expect("a plan");
+    let mut untimed = app.planning().outcome().cloned().expect("a plan");
     untimed.trajectory = None;
     app.show_plan(untimed);
     app.set_time(0.5);
     assert_eq!(app.playback_seconds(), (2.0, 4.0));
-    app.plan_settings_mut().playback_seconds = 8.0;
+    app.planning_mut().settings.playback_seconds = 8.0;
     assert_eq!(app.playback_seconds(), (4.0, 8.0));
-    app.toggle_play();
+    app.planning_mut().toggle_play();
     app.advance(1.0);
     let (now, total) = app.playback_seconds();
     assert!(
@@ -1273,7 +1291,7 @@ fn the_timeline_is_in_seconds() {
 fn the_swept_path_is_the_exported_figures_ghosts_and_trace() {
     let mut app = seed();
     assert!(app.swept().is_none(), "no path, nothing swept");
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.plan_now();
     app.finish_jobs();
     let path = app.planning().path().expect("a path").to_vec();
@@ -1340,7 +1358,7 @@ fn the_arm_task_map_and_export_follow_the_chosen_back_end_and_planning_stays_exa
     app.finish_jobs();
     let tip = Point2::new(1.0, 0.5);
     let task_class = |app: &Explorer| {
-        let map = &app.task().expect("task map").map;
+        let map = &app.jobs().task().expect("task map").map;
         let (r, c) = map.pixel_of(Point2::new(0.99, 0.5)).expect("inside");
         map.class(r, c)
     };
@@ -1367,7 +1385,7 @@ fn the_arm_task_map_and_export_follow_the_chosen_back_end_and_planning_stays_exa
     assert!(!app.shown().is_exact());
     assert_eq!(app.link_collisions(), vec![false, true]);
     assert!(app.collides());
-    let map = &app.cspace().expect("map").map;
+    let map = &app.jobs().cspace().expect("map").map;
     assert!(map.collides(&map.nearest_cell(&[0.0, 0.0]).expect("cell")));
     assert_eq!(task_class(&app), cspace_map::TaskClass::Blocked);
     assert_eq!(exported(&app), vec![false, true]);
@@ -1405,7 +1423,7 @@ fn opening_a_missing_file_says_so_at_once_and_discards_nothing() {
     assert!(status.contains(&missing.display().to_string()), "{status}");
     assert!(status.contains("nothing was changed"), "{status}");
     assert_eq!(app.scene().obstacles.len(), 2);
-    assert!(app.can_undo() && app.has_unsaved_changes());
+    assert!(app.editor().can_undo() && app.has_unsaved_changes());
     // A folder and an empty field are refused as clearly.
     assert!(!app.open(dir.path()));
     assert!(app.status().contains("a folder"), "{}", app.status());
@@ -1485,7 +1503,7 @@ fn the_plan_job_progress_follows_the_roadmap_and_stops_where_the_run_stopped() {
 
     // Through the explorer's state: the planning entry of its progress, while it runs.
     let mut app = seed();
-    app.plan_settings_mut().samples = 600;
+    app.planning_mut().settings.samples = 600;
     app.plan_now();
     let mut fractions = Vec::new();
     while app.busy() {
@@ -1498,7 +1516,7 @@ fn the_plan_job_progress_follows_the_roadmap_and_stops_where_the_run_stopped() {
         std::thread::sleep(std::time::Duration::from_millis(1));
         app.refresh();
     }
-    assert!(app.plan().is_some_and(|p| p.path.len() >= 2));
+    assert!(app.planning().outcome().is_some_and(|p| p.path.len() >= 2));
     assert!(fractions.windows(2).all(|w| w[0] <= w[1]), "{fractions:?}");
 }
 
@@ -1509,54 +1527,59 @@ fn the_plan_job_progress_follows_the_roadmap_and_stops_where_the_run_stopped() {
 fn cancel_reaches_the_worker_and_frees_the_plan_button_at_once() {
     let mut app = seed();
     // A run far too long to finish while the test looks: 100 000 certified nodes.
-    app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    app.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
     app.plan_now();
-    assert!(app.is_planning());
+    assert!(app.planning().running());
     std::thread::sleep(std::time::Duration::from_millis(50));
     let asked = std::time::Instant::now();
     app.cancel_plan();
-    assert!(!app.is_planning(), "Plan is available again at once");
+    assert!(!app.planning().running(), "Plan is available again at once");
     assert_eq!(app.status(), "planning cancelled");
-    assert!(app.planning_winding_down());
+    assert!(app.planning().has_cancelled());
     let outcome = app
-        .wait_cancelled_plan()
+        .planning_mut()
+        .wait_cancelled()
         .expect("the worker handed back its outcome");
     let took = asked.elapsed();
     assert_eq!(outcome.message, "planning cancelled", "stopped by the flag");
     assert!(outcome.path.is_empty() && outcome.nodes.len() < Explorer::MAX_SAMPLES);
     // The cancelled result is never installed.
     app.refresh();
-    assert!(app.plan().is_none());
+    assert!(app.planning().outcome().is_none());
     eprintln!("the cancelled worker stopped {took:?} after Cancel");
 }
 
 #[test]
 fn clear_cancels_a_running_plan_and_frees_the_roadmap() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 300;
+    app.planning_mut().settings.samples = 300;
     app.plan_now();
     app.finish_jobs();
     let roadmap = app
-        .plan()
+        .planning()
+        .outcome()
         .and_then(|p| p.roadmap.as_ref())
         .map(std::sync::Arc::downgrade)
         .expect("a roadmap");
     assert!(roadmap.upgrade().is_some());
     app.clear_plan();
-    assert!(app.plan().is_none());
+    assert!(app.planning().outcome().is_none());
     assert!(roadmap.upgrade().is_none(), "Clear frees the roadmap");
     // Clear while planning cancels the run.
-    app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    app.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
     app.plan_now();
     app.clear_plan();
-    assert!(!app.is_planning());
+    assert!(!app.planning().running());
     assert_eq!(app.status(), "planning cancelled");
-    let outcome = app.wait_cancelled_plan().expect("the worker stopped");
+    let outcome = app
+        .planning_mut()
+        .wait_cancelled()
+        .expect("the worker stopped");
     assert_eq!(outcome.message, "planning cancelled");
     // An edit cancels too, and says why.
     app.plan_now();
     app.drag_obstacle(0, Vector2::new(0.01, 0.0));
-    assert!(!app.is_planning());
+    assert!(!app.planning().running());
     assert!(app.status().contains("cancelled"), "{}", app.status());
 }
 
@@ -1603,10 +1626,10 @@ fn a_failed_plan_message_goes_when_the_scene_or_the_query_changes() {
     app.set_start_here();
     app.set_configuration(&[3.0 * FRAC_PI_2, 0.0]);
     app.set_goal_here();
-    app.plan_settings_mut().samples = 100;
+    app.planning_mut().settings.samples = 100;
     app.plan_now();
     app.finish_jobs();
-    assert!(app.plan().is_some_and(|p| p.path.is_empty()));
+    assert!(app.planning().outcome().is_some_and(|p| p.path.is_empty()));
     assert!(app.status().starts_with("no plan"), "{}", app.status());
     // The blocker deleted: the "no path" is about a scene that is gone.
     app.delete_obstacle(0);
@@ -1695,7 +1718,7 @@ fn typed_angles_wrap_accept_pi_forms_and_say_when_refused() {
     );
     // Samples above the explorer's cap are capped, and said to be.
     app.set_samples(250_000.0);
-    assert_eq!(app.plan_settings().samples, Explorer::MAX_SAMPLES);
+    assert_eq!(app.planning().settings.samples, Explorer::MAX_SAMPLES);
     assert!(app.status().contains("100000"), "{}", app.status());
 }
 
@@ -1733,18 +1756,18 @@ fn backspace_removes_the_last_vertex_and_a_click_off_the_pane_finishes_a_disc() 
     let obstacles = app.scene().obstacles.len();
     app.press_backspace();
     assert_eq!(
-        app.drawing(),
+        app.editor().drawing(),
         &Drawing::Polygon {
             vertices: vec![Point2::new(0.1, 0.1)]
         }
     );
     app.press_backspace();
-    assert_eq!(app.drawing(), &Drawing::None);
+    assert_eq!(app.editor().drawing(), &Drawing::None);
     assert_eq!(app.scene().obstacles.len(), obstacles, "nothing deleted");
     // With nothing drawn, Backspace deletes the selection as before.
     app.set_tool(Tool::Select);
     app.click_workspace(Point2::new(0.8486, 0.5216));
-    assert!(app.selected().is_some());
+    assert!(app.editor().selected().is_some());
     app.press_backspace();
     assert_eq!(app.scene().obstacles.len(), obstacles - 1);
 
@@ -1752,7 +1775,7 @@ fn backspace_removes_the_last_vertex_and_a_click_off_the_pane_finishes_a_disc() 
     app.click_workspace(Point2::new(0.9, 0.5));
     // A click to the right of the pane: the rim goes onto the workspace's edge.
     app.click_outside_workspace(Point2::new(1.4, 0.5));
-    assert_eq!(app.drawing(), &Drawing::None);
+    assert_eq!(app.editor().drawing(), &Drawing::None);
     match app.scene().obstacles.last() {
         Some(Obstacle::Circle(c)) => {
             let edge = app.scene().workspace.max.x;
@@ -1765,10 +1788,14 @@ fn backspace_removes_the_last_vertex_and_a_click_off_the_pane_finishes_a_disc() 
 #[test]
 fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 300;
+    app.planning_mut().settings.samples = 300;
     app.plan_now();
     app.finish_jobs();
-    let trajectory = app.trajectory().expect("the path is timed").clone();
+    let trajectory = app
+        .planning()
+        .trajectory()
+        .expect("the path is timed")
+        .clone();
     assert!(
         trajectory.certified(),
         "certified edges give a certified trajectory"
@@ -1783,7 +1810,7 @@ fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
         app.status()
     );
     // The scene's limits set the time: halve them and the motion takes longer.
-    app.toggle_play();
+    app.planning_mut().toggle_play();
     let quarter = 0.25 * total;
     app.advance(quarter);
     let want: Vec<f64> = trajectory
@@ -1807,13 +1834,13 @@ fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
     let by_length = cspace_prm::point_along(&space, &path, 0.25).expect("a point");
     assert!(space.distance(start, app.configuration()) < space.distance(start, &by_length));
     app.advance(total);
-    assert_eq!(app.playback().t, 1.0);
-    assert!(!app.playback().playing);
+    assert_eq!(app.planning().playback().t, 1.0);
+    assert!(!app.planning().playback().playing);
 
     let mut slow = Scene::seed();
     slow.max_velocity = Some(vec![0.5, 0.5]);
     let mut slow = Explorer::new(slow, None);
-    slow.plan_settings_mut().samples = 300;
+    slow.planning_mut().settings.samples = 300;
     slow.plan_now();
     slow.finish_jobs();
     let slower = slow.playback_seconds().1;
@@ -1826,7 +1853,7 @@ fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
 #[test]
 fn a_hidden_roadmap_is_not_exported() {
     let mut app = seed();
-    app.plan_settings_mut().samples = 200;
+    app.planning_mut().settings.samples = 200;
     app.plan_now();
     app.finish_jobs();
     assert!(

@@ -114,7 +114,7 @@ impl eframe::App for WebApp {
         let started = web_time::Instant::now();
         self.app.ui(ui);
         let ms = started.elapsed().as_secs_f64() * 1e3;
-        let version = self.app.state.cspace_version();
+        let version = self.app.state.jobs().cspace_version();
         self.timing.last_was_redraw = version != self.timing.version;
         if self.timing.last_was_redraw {
             self.timing.version = version;
@@ -168,7 +168,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
         rect_json(tool("Select")),
         string_json(st.status()),
         st.planning().path().is_some(),
-        st.cspace_version(),
+        st.jobs().cspace_version(),
         st.busy(),
         st.scene().obstacles.len(),
         frames,

@@ -34,7 +34,7 @@ fn click(h: &mut Harness<'_, ExplorerApp>, pos: Pos2) {
 }
 
 fn cells(app: &ExplorerApp) -> Vec<bool> {
-    let view = app.state.cspace().expect("a C-space map");
+    let view = app.state.jobs().cspace().expect("a C-space map");
     let n = view.map.resolution();
     (0..n * n)
         .map(|k| view.map.collides2(k / n, k % n))
@@ -62,7 +62,7 @@ fn drawing_a_circle_with_the_mouse_changes_the_cspace() {
     let mid = view.to_screen(Point2::new(0.5, 0.83));
     h.hover_at(mid);
     h.step();
-    let pointer = h.state().state.pointer().expect("pointer tracked");
+    let pointer = h.state().state.editor().pointer().expect("pointer tracked");
     assert!((pointer - Point2::new(0.5, 0.83)).norm() < 0.01);
     click(&mut h, rim);
     h.run_steps(2);
@@ -98,12 +98,12 @@ fn dragging_an_obstacle_updates_the_cspace_every_frame_and_clicking_it_moves_the
     h.step();
     press(&h, from, true);
     h.step();
-    let mut versions = vec![h.state().state.cspace_version()];
+    let mut versions = vec![h.state().state.jobs().cspace_version()];
     for k in 1..=6 {
         let p = from + egui::vec2(0.0, -8.0 * k as f32);
         h.hover_at(p);
         h.step();
-        versions.push(h.state().state.cspace_version());
+        versions.push(h.state().state.jobs().cspace_version());
     }
     press(&h, from + egui::vec2(0.0, -48.0), false);
     h.step();
@@ -184,10 +184,10 @@ fn a_three_link_arm_with_limits_works_through_the_ui() {
     // The end-effector drag moved the arm by damped least squares.
     assert!(app.state.configuration().iter().any(|&x| x != 0.0));
     assert_eq!(app.state.scene().obstacles.len(), 4);
-    let view = app.state.cspace().expect("a slice");
+    let view = app.state.jobs().cspace().expect("a slice");
     assert!(view.map.is_slice());
     assert!(!app.state.cspace_is_stale());
-    assert!(app.state.task().expect("task map").map.sampled());
+    assert!(app.state.jobs().task().expect("task map").map.sampled());
 }
 
 #[test]
@@ -196,7 +196,10 @@ fn a_one_link_arm_does_not_break_the_ui() {
     let h = exercise(scene_with(arm));
     let app = h.state();
     assert_eq!(app.state.scene().obstacles.len(), 4);
-    assert!(app.state.cspace().is_none(), "no 2-D C-space of one joint");
+    assert!(
+        app.state.jobs().cspace().is_none(),
+        "no 2-D C-space of one joint"
+    );
     assert!(!app.state.status().is_empty());
 }
 
@@ -245,7 +248,7 @@ fn keys_close_polygons_and_undo_and_shift_click_sets_a_goal_point() {
         );
         h.step();
     }
-    match h.state().state.goal() {
+    match h.state().state.planning().goal() {
         Some(cspace_prm::Goal::Point { target: p, .. }) => {
             assert!((p - Point2::new(0.3, 0.5)).norm() < 0.01, "{p:?}")
         }
@@ -253,7 +256,7 @@ fn keys_close_polygons_and_undo_and_shift_click_sets_a_goal_point() {
     }
     // Selecting the polygon and pressing Delete removes it.
     click(&mut h, view.to_screen(Point2::new(0.73, 0.17)));
-    assert_eq!(h.state().state.selected(), Some(obstacles));
+    assert_eq!(h.state().state.editor().selected(), Some(obstacles));
     h.key_press(egui::Key::Delete);
     h.step();
     assert_eq!(h.state().state.scene().obstacles.len(), obstacles);
@@ -396,7 +399,11 @@ fn a_two_pixel_drag_of_the_end_effector_moves_the_arm() {
         (moved - 2.0).abs() < 0.5,
         "the tip follows a 2-px drag: moved {moved} px"
     );
-    assert_eq!(h.state().state.selected(), None, "not taken for a click");
+    assert_eq!(
+        h.state().state.editor().selected(),
+        None,
+        "not taken for a click"
+    );
 }
 
 #[test]
@@ -423,7 +430,7 @@ fn open_with_unsaved_changes_asks_and_cancel_keeps_the_edits() {
     h.run_steps(2);
     assert!(h.query_by_label("Unsaved changes").is_none());
     assert_eq!(h.state().state.scene().obstacles.len(), 2);
-    assert!(h.state().state.can_undo(), "the history survives");
+    assert!(h.state().state.editor().can_undo(), "the history survives");
     // Again, and discard: the file opens.
     h.get_by_label("Open").click();
     h.run_steps(2);
@@ -441,7 +448,7 @@ fn the_side_panel_shows_start_and_goal_and_flags_a_colliding_start() {
     assert!(h.query_by_label_contains("goal (").is_some());
     // Put the arm on an obstacle's C-space region and make it the start.
     let collide = {
-        let map = &h.state().state.cspace().expect("map").map;
+        let map = &h.state().state.jobs().cspace().expect("map").map;
         let n = map.resolution();
         let (i, j) = (0..n * n)
             .map(|k| (k / n, k % n))
@@ -496,11 +503,14 @@ fn selecting_an_obstacle_does_not_move_the_plan_button() {
     // Select the seed's second disc (its selection row shows a radius slider), then nothing.
     click(&mut h, view.to_screen(Point2::new(0.3439, 0.2629)));
     h.run_steps(2);
-    assert!(h.state().state.selected().is_some(), "a disc is selected");
+    assert!(
+        h.state().state.editor().selected().is_some(),
+        "a disc is selected"
+    );
     let selected = h.state().layout().plan_button.expect("shown");
     h.key_press(egui::Key::Escape);
     h.run_steps(2);
-    assert_eq!(h.state().state.selected(), None);
+    assert_eq!(h.state().state.editor().selected(), None);
     let after = h.state().layout().plan_button.expect("shown");
     assert_eq!(before, selected, "selecting moved the Plan button");
     assert_eq!(before, after);
@@ -934,7 +944,7 @@ fn a_failed_plan_shows_no_path_and_no_length() {
     state.set_start_here();
     state.set_configuration(&[3.0 * std::f64::consts::FRAC_PI_2, 1.0]);
     state.set_goal_here();
-    state.plan_settings_mut().samples = 100;
+    state.planning_mut().settings.samples = 100;
     state.plan_now();
     state.finish_jobs();
     let mut h = harness_sized(state, [1500.0, 760.0]);
@@ -1055,7 +1065,7 @@ fn started_without_a_scene_file_the_bar_says_so_and_open_waits_for_a_real_file()
     h.run_steps(2);
     assert!(h.query_by_label("Unsaved changes").is_none());
     assert_eq!(h.state().state.scene().obstacles.len(), 2);
-    assert!(h.state().state.can_undo());
+    assert!(h.state().state.editor().can_undo());
     // A path that names a file enables it; it opens (after the unsaved-changes question).
     let seed = std::path::absolute("../../scenes/seed.toml").expect("absolute");
     h.state_mut().set_file_text(seed.display().to_string());
@@ -1113,22 +1123,23 @@ fn plan_becomes_cancel_while_running_and_cancel_stops_it() {
     let mut h = harness();
     h.run_steps(2);
     let plan = h.state().layout().plan_button.expect("the Plan button");
-    h.state_mut().state.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    h.state_mut().state.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
     click(&mut h, plan.center());
     h.step();
-    assert!(h.state().state.is_planning());
+    assert!(h.state().state.planning().running());
     let cancel = h.get_by_label("Cancel");
     assert_eq!(cancel.rect(), plan, "Cancel sits where Plan was");
     cancel.click();
     h.step();
-    assert!(!h.state().state.is_planning());
+    assert!(!h.state().state.planning().running());
     assert_eq!(h.state().state.status(), "planning cancelled");
     h.step();
     assert!(h.query_by_label("Cancel").is_none(), "Plan is back");
     let outcome = h
         .state_mut()
         .state
-        .wait_cancelled_plan()
+        .planning_mut()
+        .wait_cancelled()
         .expect("the worker stopped");
     assert_eq!(outcome.message, "planning cancelled");
 }
@@ -1137,19 +1148,23 @@ fn plan_becomes_cancel_while_running_and_cancel_stops_it() {
 fn closing_the_window_cancels_a_running_plan_at_once() {
     let mut h = harness();
     h.run_steps(2);
-    h.state_mut().state.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+    h.state_mut().state.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
     h.state_mut().state.plan_now();
-    assert!(h.state().state.is_planning());
+    assert!(h.state().state.planning().running());
     request_close(&mut h);
     assert!(
         !commands(&h).contains(&egui::ViewportCommand::CancelClose),
         "nothing unsaved: the window closes"
     );
-    assert!(!h.state().state.is_planning(), "and the planner is stopped");
+    assert!(
+        !h.state().state.planning().running(),
+        "and the planner is stopped"
+    );
     let outcome = h
         .state_mut()
         .state
-        .wait_cancelled_plan()
+        .planning_mut()
+        .wait_cancelled()
         .expect("the worker stopped");
     assert_eq!(outcome.message, "planning cancelled");
 }
@@ -1163,7 +1178,7 @@ fn a_disc_being_drawn_repaints_on_input_only() {
     let view = h.state().workspace_view().expect("laid out");
     click(&mut h, view.to_screen(Point2::new(0.5, 0.8)));
     assert!(matches!(
-        h.state().state.drawing(),
+        h.state().state.editor().drawing(),
         cspace_explorer::state::Drawing::Circle { .. }
     ));
     // With no input the harness settles: no frame asks for the next one.
@@ -1171,7 +1186,7 @@ fn a_disc_being_drawn_repaints_on_input_only() {
     // A pointer move still redraws the live radius.
     h.hover_at(view.to_screen(Point2::new(0.5, 0.85)));
     h.step();
-    let p = h.state().state.pointer().expect("pointer");
+    let p = h.state().state.editor().pointer().expect("pointer");
     assert!((p - Point2::new(0.5, 0.85)).norm() < 0.01);
 }
 
@@ -1258,7 +1273,7 @@ fn backspace_in_the_workspace_removes_the_last_vertex_and_a_same_frame_tap_count
     // Press and release inside one frame, as a very fast tap arrives.
     h.key_press(egui::Key::Backspace);
     h.step();
-    match h.state().state.drawing() {
+    match h.state().state.editor().drawing() {
         cspace_explorer::state::Drawing::Polygon { vertices } => assert_eq!(vertices.len(), 3),
         other => panic!("{other:?}"),
     }
@@ -1282,7 +1297,7 @@ fn a_click_off_the_workspace_pane_finishes_a_disc() {
     click(&mut h, cspace.center());
     assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
     assert_eq!(
-        h.state().state.drawing(),
+        h.state().state.editor().drawing(),
         &cspace_explorer::state::Drawing::None
     );
 }
@@ -1361,11 +1376,17 @@ fn a_seven_link_slice_title_fits_and_a_big_roadmap_is_one_texture() {
     st.set_start_here();
     st.set_configuration(&[0.5; 7]);
     st.set_goal_here();
-    h.state_mut().state.plan_settings_mut().samples = 100;
+    h.state_mut().state.planning_mut().settings.samples = 100;
     h.state_mut().state.plan_now();
     h.state_mut().state.finish_jobs();
     h.run_steps(2);
-    assert!(h.state().state.plan().is_some_and(|p| !p.edges.is_empty()));
+    assert!(
+        h.state()
+            .state
+            .planning()
+            .outcome()
+            .is_some_and(|p| !p.edges.is_empty())
+    );
     assert!(h.state().has_roadmap_texture());
     h.get_by_label("Clear").click();
     h.run_steps(2);

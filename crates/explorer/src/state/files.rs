@@ -151,7 +151,7 @@ impl Explorer {
     /// The scene as TOML, with the plan's start and goal as its query when both are set.
     pub fn scene_toml(&self) -> String {
         let mut scene = self.scene().clone();
-        if let (Some(start), Some(goal)) = (self.start(), self.goal()) {
+        if let (Some(start), Some(goal)) = (self.planning.start(), self.planning.goal()) {
             scene.query = Some(cspace_scene::Query {
                 start: start.to_vec(),
                 goal: goal.clone(),
@@ -254,14 +254,14 @@ impl Explorer {
         match load_scene(&path) {
             Ok(scene) => {
                 let maps = self.maps.clone();
-                let settings = self.plan_settings().clone();
-                let generation = self.generation() + 1;
+                let settings = self.planning.settings.clone();
+                let generation = self.edit.generation() + 1;
                 *self = Self::new(scene, Some(path.clone()));
                 self.maps = MapSettings {
                     joints: self.maps.joints,
                     ..maps
                 };
-                *self.plan_settings_mut() = settings;
+                self.planning.settings = settings;
                 // A new scene: every cache keyed by the old generation is stale.
                 self.edit.set_generation(generation);
                 self.status = format!("opened {}", path.display());

@@ -78,6 +78,10 @@ impl Planning {
             .map(|o| o.path.as_slice())
             .filter(|p| !p.is_empty())
     }
+    /// The outcome's timed trajectory, when its path was timed.
+    pub fn trajectory(&self) -> Option<&cspace_prm::Trajectory> {
+        self.outcome.as_ref().and_then(|o| o.trajectory.as_deref())
+    }
     /// Whether a planning job runs.
     pub fn running(&self) -> bool {
         self.job.is_some()

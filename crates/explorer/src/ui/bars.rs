@@ -175,13 +175,13 @@ impl ExplorerApp {
 
     /// Opens `path` (asking first about unsaved changes unless `discard`).
     fn open(&mut self, path: &std::path::Path, discard: bool) {
-        let generation = self.state.generation();
+        let generation = self.state.editor().generation();
         if discard {
             self.state.open_discarding(path);
         } else {
             self.state.open(path);
         }
-        if self.state.generation() != generation {
+        if self.state.editor().generation() != generation {
             self.cspace_texture = None;
             self.task_texture = None;
             self.file_text = file_text(&self.state);
@@ -191,13 +191,13 @@ impl ExplorerApp {
     pub(super) fn timeline(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             let has_path = self.state.planning().path().is_some();
-            let label = if self.state.playback().playing {
+            let label = if self.state.planning().playback().playing {
                 "Pause"
             } else {
                 "Play"
             };
             if ui.add_enabled(has_path, egui::Button::new(label)).clicked() {
-                self.state.toggle_play();
+                self.state.planning_mut().toggle_play();
             }
             let (mut now, total) = self.state.playback_seconds();
             let label = ui.label("time");
@@ -213,7 +213,7 @@ impl ExplorerApp {
             if slider.changed() && total > 0.0 {
                 self.state.set_time(now / total);
             }
-            match self.state.trajectory() {
+            match self.state.planning().trajectory() {
                 Some(t) => {
                     let p = t.params();
                     let limits = if p.max_velocity.windows(2).all(|w| w[0] == w[1])
@@ -240,21 +240,28 @@ impl ExplorerApp {
                 }
                 None => {
                     ui.add(
-                        egui::DragValue::new(&mut self.state.plan_settings_mut().playback_seconds)
-                            .range(0.5..=60.0)
-                            .prefix("of ")
-                            .suffix(" s"),
+                        egui::DragValue::new(
+                            &mut self.state.planning_mut().settings.playback_seconds,
+                        )
+                        .range(0.5..=60.0)
+                        .prefix("of ")
+                        .suffix(" s"),
                     )
                     .on_hover_text("playback duration (the path has no timed trajectory)");
                 }
             }
-            if let Some(p) = self.state.plan().filter(|p| !p.path.is_empty()) {
+            if let Some(p) = self
+                .state
+                .planning()
+                .outcome()
+                .filter(|p| !p.path.is_empty())
+            {
                 ui.label(format!(
                     "path: {} waypoints, {:.3} rad",
                     p.path.len(),
                     p.length
                 ));
-            } else if self.state.plan().is_some() {
+            } else if self.state.planning().outcome().is_some() {
                 ui.label("no path");
             }
             if self.state.plan_is_stale() {

@@ -304,9 +304,9 @@ impl ExplorerApp {
         // Repaint on input only (egui repaints on every pointer move and key), except for
         // what moves by itself: the playback every frame; jobs and dialogs are polled a few
         // times a second. A shape being drawn or a drag follows the pointer, so needs nothing.
-        if self.state.playback().playing {
+        if self.state.planning().playback().playing {
             ui.ctx().request_repaint();
-        } else if self.state.busy() || self.state.planning_winding_down() {
+        } else if self.state.busy() || self.state.planning().has_cancelled() {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(50));
         } else if self.dialog.is_some() {
@@ -381,7 +381,7 @@ impl ExplorerApp {
     }
 
     fn update_cspace_texture(&mut self, ctx: &egui::Context) {
-        let version = self.state.cspace_version();
+        let version = self.state.jobs().cspace_version();
         if self
             .cspace_texture
             .as_ref()
@@ -389,7 +389,7 @@ impl ExplorerApp {
         {
             return;
         }
-        let Some(view) = self.state.cspace() else {
+        let Some(view) = self.state.jobs().cspace() else {
             return;
         };
         let image = cspace_image(&view.map);
@@ -397,7 +397,7 @@ impl ExplorerApp {
     }
 
     fn update_task_texture(&mut self, ctx: &egui::Context) {
-        let version = self.state.task_version();
+        let version = self.state.jobs().task_version();
         if self
             .task_texture
             .as_ref()
@@ -405,7 +405,7 @@ impl ExplorerApp {
         {
             return;
         }
-        let Some(view) = self.state.task() else {
+        let Some(view) = self.state.jobs().task() else {
             return;
         };
         let image = task_image(&view.map);

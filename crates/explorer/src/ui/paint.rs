@@ -230,7 +230,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
     );
     let font = FontId::proportional(12.0);
     for (i, o) in st.scene().obstacles.iter().enumerate() {
-        let selected = st.selected() == Some(i);
+        let selected = st.editor().selected() == Some(i);
         paint_obstacle(
             painter,
             view,
@@ -252,12 +252,12 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
         );
     }
     // Shape in progress, with the live radius line.
-    match st.drawing() {
+    match st.editor().drawing() {
         Drawing::None => {}
         Drawing::Circle { center } => {
             let c = view.to_screen(*center);
             painter.circle_filled(c, 3.0, DRAWING_C);
-            if let Some(p) = st.pointer() {
+            if let Some(p) = st.editor().pointer() {
                 let r = ((p - center).norm() * view.scale()) as f32;
                 painter.line_segment([c, view.to_screen(p)], Stroke::new(1.5, DRAWING_C));
                 painter.circle_stroke(c, r, Stroke::new(1.0, DRAWING_C));
@@ -268,7 +268,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
             if let Some(first) = pts.first() {
                 painter.circle_stroke(*first, 8.0, Stroke::new(1.0, DRAWING_C));
             }
-            if let Some(p) = st.pointer() {
+            if let Some(p) = st.editor().pointer() {
                 pts.push(view.to_screen(p));
             }
             painter.add(Shape::line(pts, Stroke::new(1.5, DRAWING_C)));
@@ -332,7 +332,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
         painter.circle_filled(t, 3.5, END_EFFECTOR_C);
         painter.circle_stroke(t, 7.0, Stroke::new(1.5, JOINT_C));
     }
-    if let Some(Goal::Point { target: g, .. }) = st.goal() {
+    if let Some(Goal::Point { target: g, .. }) = st.planning().goal() {
         cross(painter, view.to_screen(*g), 6.0, Stroke::new(2.5, GOAL_C));
     }
 }

@@ -186,12 +186,15 @@ impl ExplorerApp {
             if let Some(pos) = response.hover_pos() {
                 let p = view.to_world(pos);
                 self.state.move_pointer(p);
-                let cursor = match self.state.tool() {
+                let cursor = match self.state.editor().tool() {
                     Tool::Circle | Tool::Polygon => egui::CursorIcon::Crosshair,
-                    Tool::Select if self.state.dragging().is_some() => egui::CursorIcon::Grabbing,
+                    Tool::Select if self.state.editor().dragging().is_some() => {
+                        egui::CursorIcon::Grabbing
+                    }
                     Tool::Select
-                        if (p - self.state.end_effector()).norm() <= self.state.pick_radius()
-                            || self.state.obstacle_at(p).is_some() =>
+                        if (p - self.state.end_effector()).norm()
+                            <= self.state.editor().pick_radius
+                            || self.state.editor().obstacle_at(p).is_some() =>
                     {
                         egui::CursorIcon::Grab
                     }
@@ -209,7 +212,7 @@ impl ExplorerApp {
             // The select tool grabs on the press itself, so even a drag of a pixel or two
             // moves what was grabbed (egui would otherwise take it for a click).
             if pressed
-                && self.state.tool() == Tool::Select
+                && self.state.editor().tool() == Tool::Select
                 && !modifiers.shift
                 && let Some(pos) = ui.input(|i| i.pointer.press_origin())
                 && response.rect.contains(pos)
@@ -217,7 +220,7 @@ impl ExplorerApp {
                 self.pressed_on = self.state.begin_drag(view.to_world(pos));
             }
             if self.pressed_on.is_some()
-                && self.state.dragging().is_some()
+                && self.state.editor().dragging().is_some()
                 && response.is_pointer_button_down_on()
                 && let Some(pos) = ui.input(|i| i.pointer.interact_pos())
                 && ui.input(|i| i.pointer.delta() != Vec2::ZERO)
@@ -236,8 +239,8 @@ impl ExplorerApp {
             }
             // Press at a disc's centre, drag, release at the rim: a disc too.
             if response.drag_started()
-                && self.state.tool() == Tool::Circle
-                && self.state.drawing() == &Drawing::None
+                && self.state.editor().tool() == Tool::Circle
+                && self.state.editor().drawing() == &Drawing::None
                 && let Some(pos) = ui
                     .input(|i| i.pointer.press_origin())
                     .or(response.interact_pointer_pos())
@@ -245,7 +248,7 @@ impl ExplorerApp {
                 self.state.click_workspace(view.to_world(pos));
             }
             if response.drag_stopped()
-                && self.state.tool() == Tool::Circle
+                && self.state.editor().tool() == Tool::Circle
                 && let Some(pos) = response.interact_pointer_pos()
             {
                 self.state.click_workspace(view.to_world(pos));
@@ -260,7 +263,7 @@ impl ExplorerApp {
             let line = match response.hover_pos() {
                 Some(pos) => {
                     let p = view.to_world(pos);
-                    let what = match self.state.obstacle_at(p) {
+                    let what = match self.state.editor().obstacle_at(p) {
                         Some(i) => format!(", on obstacle {}", i + 1),
                         None => String::new(),
                     };
@@ -382,7 +385,7 @@ impl ExplorerApp {
                     Color32::WHITE,
                 );
             }
-            if let Some(plan) = self.state.plan() {
+            if let Some(plan) = self.state.planning().outcome() {
                 for w in plan.path.windows(2) {
                     cspace_segment(
                         &painter,
@@ -397,10 +400,10 @@ impl ExplorerApp {
                 }
             }
             let path_end = self.state.planning().path().and_then(|p| p.last()).cloned();
-            if let Some(s) = self.state.start() {
+            if let Some(s) = self.state.planning().start() {
                 end_marker(&painter, to_screen(s), START_C);
             }
-            match (self.state.goal(), path_end) {
+            match (self.state.planning().goal(), path_end) {
                 (Some(Goal::Config(g)), _) => end_marker(&painter, to_screen(g), GOAL_C),
                 // A goal point: the pose the path ends in.
                 (Some(Goal::Point { .. }), Some(g)) => end_marker(&painter, to_screen(&g), GOAL_C),
@@ -464,7 +467,7 @@ impl ExplorerApp {
     fn task_pane(&mut self, ui: &mut egui::Ui, side: f32) {
         ui.vertical(|ui| {
             ui.set_max_width(side);
-            let sampled = self.state.task().is_some_and(|t| t.map.sampled());
+            let sampled = self.state.jobs().task().is_some_and(|t| t.map.sampled());
             let samples = self.state.maps.task_samples;
             ui.add(
                 egui::Label::new(if sampled {
@@ -503,7 +506,7 @@ impl ExplorerApp {
             }
             let tip = view.to_screen(self.state.end_effector());
             cross(&painter, tip, 6.0, Stroke::new(2.5, END_EFFECTOR_C));
-            if let Some(Goal::Point { target, .. }) = self.state.goal() {
+            if let Some(Goal::Point { target, .. }) = self.state.planning().goal() {
                 cross(
                     &painter,
                     view.to_screen(*target),
@@ -600,7 +603,8 @@ impl ExplorerApp {
         let version = self.state.planning().version();
         let plan = self
             .state
-            .plan()
+            .planning()
+            .outcome()
             .filter(|p| self.state.show_roadmap && !p.nodes.is_empty());
         let Some(plan) = plan else {
             self.roadmap_texture = None;

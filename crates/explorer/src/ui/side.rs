@@ -39,7 +39,7 @@ fn tool_section(st: &mut Explorer, ui: &mut egui::Ui) {
             (Tool::Circle, "Circle"),
             (Tool::Polygon, "Polygon"),
         ] {
-            let button = ui.selectable_label(st.tool() == tool, name);
+            let button = ui.selectable_label(st.editor().tool() == tool, name);
             // Where the button is, for scripted input (the browser test clicks it).
             ui.ctx()
                 .data_mut(|d| d.insert_temp(egui::Id::unique(("tool-button", name)), button.rect));
@@ -50,19 +50,22 @@ fn tool_section(st: &mut Explorer, ui: &mut egui::Ui) {
     });
     ui.horizontal(|ui| {
         if ui
-            .add_enabled(st.can_undo(), egui::Button::new("Undo"))
+            .add_enabled(st.editor().can_undo(), egui::Button::new("Undo"))
             .clicked()
         {
             st.undo();
         }
         if ui
-            .add_enabled(st.can_redo(), egui::Button::new("Redo"))
+            .add_enabled(st.editor().can_redo(), egui::Button::new("Redo"))
             .clicked()
         {
             st.redo();
         }
         if ui
-            .add_enabled(st.selected().is_some(), egui::Button::new("Delete"))
+            .add_enabled(
+                st.editor().selected().is_some(),
+                egui::Button::new("Delete"),
+            )
             .clicked()
         {
             st.delete_selected();
@@ -78,6 +81,7 @@ fn tool_section(st: &mut Explorer, ui: &mut egui::Ui) {
     // The selection row: always one row, whatever is selected.
     ui.horizontal(|ui| {
         match st
+            .editor()
             .selected()
             .and_then(|i| Some((i, st.scene().obstacles.get(i)?.clone())))
         {
@@ -267,7 +271,7 @@ fn maps_section(st: &mut Explorer, ui: &mut egui::Ui) {
                 ui.selectable_value(&mut st.maps.task_resolution, n, format!("{n}²"));
             }
         });
-    let line = match st.cspace() {
+    let line = match st.jobs().cspace() {
         Some(v) => format!(
             "{} free, {} in {:.1} ms",
             percent(v.map.free_fraction()),
@@ -312,9 +316,9 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
         let full = format!("{what} {q} {text}");
         ui.add(egui::Label::new(job).truncate()).on_hover_text(full);
     };
-    let start = st.start().map(fmt_q).unwrap_or_default();
+    let start = st.planning().start().map(fmt_q).unwrap_or_default();
     end_line(ui, "start", start, check.start.as_ref());
-    let goal = match st.goal() {
+    let goal = match st.planning().goal() {
         Some(Goal::Config(g)) => fmt_q(g),
         Some(Goal::Point { target: p, .. }) => format!("point ({:.3}, {:.3})", p.x, p.y),
         None => String::new(),
@@ -358,7 +362,7 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
     let plan = ui
         .horizontal(|ui| {
             // Plan becomes Cancel while a plan runs (same place, same size).
-            let plan = if st.is_planning() {
+            let plan = if st.planning().running() {
                 let b = ui
                     .add(egui::Button::new("Cancel").min_size(egui::vec2(56.0, 0.0)))
                     .on_hover_text("stop the planner now (its result is dropped)");
@@ -390,9 +394,9 @@ fn plan_section(st: &mut Explorer, ui: &mut egui::Ui) -> egui::Rect {
     egui::CollapsingHeader::new("planner settings")
         .default_open(false)
         .show(ui, |ui| {
-            let mut samples = st.plan_settings().samples as f64;
+            let mut samples = st.planning().settings.samples as f64;
             let typed: std::cell::RefCell<Option<f64>> = std::cell::RefCell::new(None);
-            let ps = st.plan_settings_mut();
+            let ps = &mut st.planning_mut().settings;
             egui::ComboBox::new("planner", "planner")
                 .selected_text(ps.planner)
                 .show_ui(ui, |ui| {
