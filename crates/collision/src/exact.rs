@@ -5,9 +5,7 @@ use crate::batch;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
 use crate::small;
-use crate::{
-    Circle, Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Verdicts, World,
-};
+use crate::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::Point2;
 
 /// Whether the capsule of radius `radius` around segment `[start, end]` touches the closed disc
@@ -65,6 +63,9 @@ pub struct Exact {
     /// The batch kernels' per-link disc tables (see `batch.rs`), for worlds with a batch
     /// path; empty otherwise.
     link_discs: Box<[Box<[batch::LinkDisc]>]>,
+    /// Whether [`small`](Self::small) applies per link: a small world and an arm of at most
+    /// [`FAST_LINKS`](crate::FAST_LINKS) links.
+    small_arm: bool,
 }
 
 /// A small world of discs for [`Exact::collides`]: link 0's thresholds and every disc in pairs.
@@ -186,73 +187,17 @@ impl Exact {
                 .broad_phase()
                 .pivot_table(world.arm().links()[0], radius)
         });
+        let small_arm = small.is_some() && world.arm().dof() <= crate::FAST_LINKS;
         Self {
             world,
             polygons,
             radius,
             flat_discs,
             link_discs,
+            small_arm,
             small,
             pivot,
         }
-    }
-
-    /// [`small_collides`](Self::small_collides) for an arm of `N` links, unrolled.
-    #[inline(always)]
-    fn small_collides_n<const N: usize>(
-        &self,
-        q: &[f64; N],
-        small: &Small,
-        discs: &[FlatDisc],
-    ) -> Option<bool> {
-        let arm = self.world.arm();
-        let ends = arm.link_ends(q)?;
-        let base = arm.base();
-        let (hit, between) = small::pivot_test(ends[0] - base, &small.first);
-        if hit || (between && any_disc_hit(base, ends[0], discs)) {
-            return Some(true);
-        }
-        for k in 1..N {
-            if small::exact_link(ends[k - 1], ends[k], &small.pairs) {
-                return Some(true);
-            }
-        }
-        Some(self.self_contacts(&q[..], |_, _| true))
-    }
-
-    /// [`collides`](CollisionChecker::collides) in a small world of discs, for arms of at most
-    /// [`FAST_LINKS`](crate::FAST_LINKS) links (see `small.rs`).
-    #[inline]
-    fn small_collides(&self, q: &[f64], small: &Small, discs: &[FlatDisc]) -> bool {
-        let unrolled = match q.len() {
-            2 => q
-                .try_into()
-                .ok()
-                .and_then(|q: &[f64; 2]| self.small_collides_n(q, small, discs)),
-            3 => q
-                .try_into()
-                .ok()
-                .and_then(|q: &[f64; 3]| self.small_collides_n(q, small, discs)),
-            _ => None,
-        };
-        if let Some(hit) = unrolled {
-            return hit;
-        }
-        let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
-        let n = self.world.arm().joint_points_into(q, &mut p);
-        if n == 0 {
-            return false;
-        }
-        let (hit, between) = small::pivot_test(p[1] - p[0], &small.first);
-        if hit || (between && any_disc_hit(p[0], p[1], discs)) {
-            return true;
-        }
-        for k in 1..n {
-            if small::exact_link(p[k], p[k + 1], &small.pairs) {
-                return true;
-            }
-        }
-        self.self_contacts(q, |_, _| true)
     }
 
     /// The distance from the link to obstacle `obstacle`; for a point set, when it is below
@@ -307,59 +252,6 @@ impl Exact {
             }
         }
         best
-    }
-
-    /// Calls `on_hit(o)` for every obstacle `o` the link `[start, end]` touches, through the
-    /// broad phase, until it returns `true`; returns whether it did.
-    #[inline]
-    fn link_contacts(
-        &self,
-        start: Point2<f64>,
-        end: Point2<f64>,
-        mut on_hit: impl FnMut(usize) -> bool,
-    ) -> bool {
-        let radius = self.radius;
-        self.world
-            .broad_phase()
-            .for_each_near_segment(start, end, radius, |o| {
-                self.link_hits(start, end, o) && on_hit(o)
-            })
-    }
-
-    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
-        if !self.world.self_collision() {
-            return false;
-        }
-        let arm = self.world.arm();
-        let r2 = 2.0 * arm.link_radius();
-        // The poses once, and a box test before the exact distance: pairs whose boxes (grown
-        // by the two radii) are apart cannot touch.
-        let poses: Vec<_> = arm.link_poses(q).collect();
-        let boxes: Vec<[f64; 4]> = poses
-            .iter()
-            .map(|l| {
-                [
-                    l.start.x.min(l.end.x) - r2,
-                    l.start.y.min(l.end.y) - r2,
-                    l.start.x.max(l.end.x),
-                    l.start.y.max(l.end.y),
-                ]
-            })
-            .collect();
-        for (i, a) in poses.iter().enumerate() {
-            let ba = boxes[i];
-            for (b, bb) in poses.iter().zip(&boxes).skip(i + 2) {
-                if ba[0] > bb[2] || bb[0] > ba[2] || ba[1] > bb[3] || bb[1] > ba[3] {
-                    continue;
-                }
-                if segment_segment_distance(a.start, a.end, b.start, b.end) <= r2
-                    && on_contact(a.index, b.index)
-                {
-                    return true;
-                }
-            }
-        }
-        false
     }
 }
 
@@ -482,10 +374,24 @@ impl CollisionChecker for Exact {
         Verdicts::Exact
     }
 
-    /// Closed-form segment distance against twice the link radius.
+    /// Closed-form segment distance against twice the link radius, after a box test: links
+    /// whose boxes (grown by the two radii) are apart cannot touch.
     #[inline]
     fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool {
-        segment_segment_distance(a.0, a.1, b.0, b.1) <= 2.0 * self.world.arm().link_radius()
+        let r2 = 2.0 * self.radius;
+        let grown = |(s, e): (Point2<f64>, Point2<f64>)| {
+            [
+                s.x.min(e.x) - r2,
+                s.y.min(e.y) - r2,
+                s.x.max(e.x),
+                s.y.max(e.y),
+            ]
+        };
+        let (ba, bb) = (grown(a), grown(b));
+        if ba[0] > bb[2] || bb[0] > ba[2] || ba[1] > bb[3] || bb[1] > ba[3] {
+            return false;
+        }
+        segment_segment_distance(a.0, a.1, b.0, b.1) <= r2
     }
 
     fn clearances(&self) -> Clearances {
@@ -532,63 +438,48 @@ impl CollisionChecker for Exact {
         }
     }
 
+    /// Small worlds of discs: every disc at once, without a branch; else the broad phase.
+    #[inline]
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
         match &self.flat_discs {
             Some(discs) => any_disc_hit(start, end, discs),
-            None => self.link_contacts(start, end, |_| true),
+            None => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
         }
     }
 
-    fn collides(&self, q: &[f64]) -> bool {
-        if let Some(discs) = &self.flat_discs {
-            if let Some(small) = &self.small
-                && q.len() <= crate::FAST_LINKS
-            {
-                return self.small_collides(q, small, discs);
-            }
-            // A few discs: test them all per link, no broad phase, no dispatch per obstacle.
-            for link in self.world.arm().link_poses(q) {
-                if any_disc_hit(link.start, link.end, discs) {
-                    return true;
+    /// Without `each`, the fast paths: in a small world of discs, link 0 by its pivot
+    /// thresholds (the closed form only in their band) and the others two discs at a time
+    /// (`small.rs`; past [`FAST_LINKS`](crate::FAST_LINKS) links every disc per link); in a
+    /// larger world, link 0's candidates from its [`PivotTable`] and the others' from the broad
+    /// phase. With `each`, the broad phase's candidates, each by
+    /// [`link_hits`](CollisionChecker::link_hits).
+    #[inline(always)]
+    fn link_contacts(
+        &self,
+        link: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        each: Option<&mut dyn FnMut(usize)>,
+    ) -> bool {
+        if let Some(each) = each {
+            return crate::each_contact(self, start, end, each);
+        }
+        match (&self.flat_discs, &self.small) {
+            (Some(discs), Some(small)) if self.small_arm => {
+                if link == 0 {
+                    let (hit, between) = small::pivot_test(end - start, &small.first);
+                    hit || (between && any_disc_hit(start, end, discs))
+                } else {
+                    small::exact_link(start, end, &small.pairs)
                 }
             }
-            return self.self_contacts(q, |_, _| true);
-        }
-        // Link 0 by its direction, the others by the broad phase.
-        if let Some(hit) = self
-            .pivot
-            .as_ref()
-            .and_then(|pivot| crate::pivot::links_collide(self, pivot, q))
-        {
-            return hit || self.self_contacts(q, |_, _| true);
-        }
-        for link in self.world.arm().link_poses(q) {
-            if self.link_contacts(link.start, link.end, |_| true) {
-                return true;
-            }
-        }
-        self.self_contacts(q, |_, _| true)
-    }
-
-    fn report(&self, q: &[f64]) -> CollisionReport {
-        let mut contacts = Vec::new();
-        for link in self.world.arm().link_poses(q) {
-            self.link_contacts(link.start, link.end, |o| {
-                contacts.push(Contact {
-                    link: link.index,
-                    with: Hit::Obstacle(o),
-                });
-                false
-            });
-        }
-        self.self_contacts(q, |a, b| {
-            contacts.extend(Contact::self_pair(a, b));
-            false
-        });
-        contacts.sort();
-        CollisionReport {
-            contacts,
-            clearance: Some(self.clearance(q)),
+            (Some(discs), _) => any_disc_hit(start, end, discs),
+            (None, _) => match &self.pivot {
+                Some(pivot) if link == 0 => {
+                    pivot.for_each_near(end, |o| self.link_hits(start, end, o))
+                }
+                _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
+            },
         }
     }
 }

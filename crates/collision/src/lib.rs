@@ -40,6 +40,7 @@ mod grid;
 mod hierarchy;
 mod parry;
 mod pivot;
+mod placed;
 mod points;
 mod polygon;
 pub mod progress;
@@ -196,11 +197,20 @@ impl Clearances {
 /// Back ends then place only as many links as there are angles.
 ///
 /// A back end must provide [`world`](Self::world), [`verdicts`](Self::verdicts) and the two
-/// primitives [`link_hits`](Self::link_hits) (link against obstacle) and
-/// [`links_touch`](Self::links_touch) (link against link, for self-collision); whole
-/// configurations ([`collides`](Self::collides), [`report`](Self::report)) follow from them by
-/// default. Maps, plans and figures built with a checker are that checker's answer: they call
-/// these methods, self-collision included.
+/// narrow-phase primitives [`link_hits`](Self::link_hits) (link against obstacle) and
+/// [`links_touch`](Self::links_touch) (link against link, for self-collision). Whole
+/// configurations ([`collides`](Self::collides), [`report`](Self::report)) are given once, here:
+/// they place the arm and ask [`link_contacts`](Self::link_contacts) for each link (the one
+/// primitive through which the broad phase is reached: by default the world's [`BroadPhase`]
+/// within the reach the verdicts allow, then `link_hits` per candidate) and `links_touch` for
+/// each pair. A back end makes them fast by overriding `link_contacts` (and
+/// [`link_collides`](Self::link_collides), the same question for any segment), never by
+/// rewriting `collides` or `report`; [`Exact`], [`CircleTree`] and [`Parry`] do exactly that.
+/// Maps, plans and figures built with a checker are that checker's answer: they call these
+/// methods, self-collision included.
+///
+/// A planner that needs only "is this configuration valid" takes a [`Validity`] (one method;
+/// any closure is one) instead.
 ///
 /// # Example
 /// A checker written outside this crate: discs grown by a safety distance, conservative with
@@ -265,55 +275,108 @@ pub trait CollisionChecker: Send + Sync {
     /// only when the world enables self-collision.
     fn links_touch(&self, a: (Point2<f64>, Point2<f64>), b: (Point2<f64>, Point2<f64>)) -> bool;
 
-    /// Whether the link from `start` to `end` touches any obstacle.
+    /// Whether the link from `start` to `end` (any segment, with the arm's link radius)
+    /// touches any obstacle. By default the obstacles the [`BroadPhase`] finds near the segment,
+    /// grown by the link radius and the margin of the checker's [`verdicts`](Self::verdicts)
+    /// (a contact a checker may report lies within that reach), each tested by
+    /// [`link_hits`](Self::link_hits); every obstacle for [`Verdicts::Approximate`]. Back ends
+    /// override it with their fast paths (the same answers).
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
-        (0..self.world().obstacles().len()).any(|o| self.link_hits(start, end, o))
+        near_obstacles(self, start, end, |o| self.link_hits(start, end, o))
     }
 
-    /// Whether configuration `q` collides. Stops at the first contact. By default: every link
-    /// against every obstacle by [`link_hits`](Self::link_hits), then (self-collision on)
-    /// every non-adjacent pair by [`links_touch`](Self::links_touch).
-    fn collides(&self, q: &[f64]) -> bool {
-        let arm = self.world().arm();
-        if arm
-            .link_poses(q)
-            .any(|l| self.link_collides(l.start, l.end))
-        {
-            return true;
+    /// The one primitive that whole configurations ([`collides`](Self::collides),
+    /// [`report`](Self::report)) go through: whether link `link` of the arm, placed from
+    /// `start` to `end` at some configuration, touches an obstacle; with `each`, every
+    /// obstacle it touches is passed to `each` (in no particular order, each once), without
+    /// it the search stops at the first.
+    ///
+    /// `link` is the link's index, `0` next to the base: link 0 always starts at the arm's base
+    /// and turns about it, so a back end may answer it from a table built once for the first
+    /// link (the circle tree and [`Exact`] do, see [`PivotTable`]); every link may use
+    /// whatever the back end keeps per link. The answers must be those of
+    /// [`link_hits`](Self::link_hits) over every obstacle.
+    ///
+    /// By default: without `each`, [`link_collides`](Self::link_collides); with `each`, the
+    /// broad phase's candidates as `link_collides` takes them, each tested by `link_hits`.
+    /// Checkers override it to reach their own broad phase or fast paths; `collides` and
+    /// `report` are never overridden.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
+    /// use nalgebra::Point2;
+    /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0])?;
+    /// let discs = [(0.5, 0.05), (0.9, -0.05), (3.0, 0.0)].map(|(x, y)| {
+    ///     Obstacle::Circle(Circle::new(Point2::new(x, y), 0.1).unwrap())
+    /// });
+    /// let exact = Exact::new(World::new(arm, discs.to_vec()));
+    /// let (start, end) = (Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
+    /// assert!(exact.link_contacts(0, start, end, None));
+    /// let mut touched = Vec::new();
+    /// assert!(exact.link_contacts(0, start, end, Some(&mut |o| touched.push(o))));
+    /// touched.sort();
+    /// assert_eq!(touched, [0, 1]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn link_contacts(
+        &self,
+        link: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        each: Option<&mut dyn FnMut(usize)>,
+    ) -> bool {
+        let _ = link;
+        match each {
+            None => self.link_collides(start, end),
+            Some(each) => each_contact(self, start, end, each),
         }
-        self.world().self_collision()
-            && arm.link_poses(q).any(|a| {
-                arm.link_poses(q)
-                    .skip(a.index + 2)
-                    .any(|b| self.links_touch((a.start, a.end), (b.start, b.end)))
-            })
     }
 
-    /// Every contact at `q` and, for checkers with [`Clearances::Exact`], the clearance. By
-    /// default from [`link_hits`](Self::link_hits), [`links_touch`](Self::links_touch) and
-    /// [`link_clearances_into`](Self::link_clearances_into).
+    /// Whether configuration `q` collides. Stops at the first contact: every link by
+    /// [`link_contacts`](Self::link_contacts), from the base out, then (self-collision on)
+    /// every non-adjacent pair by [`links_touch`](Self::links_touch). Not overridden by any
+    /// back end: their speed lives in `link_contacts`.
+    #[inline]
+    fn collides(&self, q: &[f64]) -> bool {
+        let world = self.world();
+        let arm = world.arm();
+        placed::any_link(arm, q, |k, a, b| self.link_contacts(k, a, b, None))
+            || (world.self_collision()
+                && placed::any_pair(arm, q, |_, _, a, b| self.links_touch(a, b)))
+    }
+
+    /// Every contact at `q` and, for checkers with [`Clearances::Exact`], the clearance (the
+    /// smallest of [`link_clearances_into`](Self::link_clearances_into)). The contacts come
+    /// from [`link_contacts`](Self::link_contacts) per link and
+    /// [`links_touch`](Self::links_touch) per non-adjacent pair (self-collision on), sorted.
+    /// Not overridden by any back end.
     fn report(&self, q: &[f64]) -> CollisionReport {
         let world = self.world();
         let arm = world.arm();
         let mut contacts = Vec::new();
-        for link in arm.link_poses(q) {
-            for o in 0..world.obstacles().len() {
-                if self.link_hits(link.start, link.end, o) {
+        placed::any_link(arm, q, |k, a, b| {
+            self.link_contacts(
+                k,
+                a,
+                b,
+                Some(&mut |o| {
                     contacts.push(Contact {
-                        link: link.index,
+                        link: k,
                         with: Hit::Obstacle(o),
-                    });
-                }
-            }
-        }
+                    })
+                }),
+            );
+            false
+        });
         if world.self_collision() {
-            for a in arm.link_poses(q) {
-                for b in arm.link_poses(q).skip(a.index + 2) {
-                    if self.links_touch((a.start, a.end), (b.start, b.end)) {
-                        contacts.extend(Contact::self_pair(a.index, b.index));
-                    }
+            placed::any_pair(arm, q, |i, j, a, b| {
+                if self.links_touch(a, b) {
+                    contacts.extend(Contact::self_pair(i, j));
                 }
-            }
+                false
+            });
         }
         contacts.sort();
         let clearance = (self.clearances() == Clearances::Exact).then(|| {
@@ -381,6 +444,64 @@ pub trait CollisionChecker: Send + Sync {
         let n = q.len().min(out.len());
         out[..n].fill(0.0);
     }
+}
+
+/// How far from the segment `[start, end]` (a link of `checker`'s arm) a contact that
+/// `checker` reports can lie: the link radius plus the margin of its verdicts; `None` when its
+/// verdicts promise nothing ([`Verdicts::Approximate`]) or the margin is not finite.
+#[inline]
+fn contact_reach<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point2<f64>,
+    end: Point2<f64>,
+) -> Option<f64> {
+    let radius = checker.world().arm().link_radius();
+    let reach = match checker.verdicts() {
+        Verdicts::Exact => radius,
+        Verdicts::Conservative(m) => radius + m.for_link((end - start).norm()),
+        Verdicts::Approximate => return None,
+    };
+    reach.is_finite().then_some(reach)
+}
+
+/// Calls `visit(o)` for every obstacle `o` that `checker` could report the segment
+/// `[start, end]` touching (the broad phase's candidates within [`contact_reach`], every
+/// obstacle without one) until it returns `true`; returns whether it did.
+#[inline]
+pub(crate) fn near_obstacles<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point2<f64>,
+    end: Point2<f64>,
+    visit: impl FnMut(usize) -> bool,
+) -> bool {
+    let world = checker.world();
+    match contact_reach(checker, start, end) {
+        Some(reach) => world
+            .broad_phase()
+            .for_each_near_segment(start, end, reach, visit),
+        None => (0..world.obstacles().len()).any(visit),
+    }
+}
+
+/// [`CollisionChecker::link_contacts`] with `each`, by default: `each(o)` for every obstacle
+/// `o` that [`link_hits`](CollisionChecker::link_hits) says the segment touches, among
+/// [`near_obstacles`]; whether there was one.
+#[inline]
+pub(crate) fn each_contact<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point2<f64>,
+    end: Point2<f64>,
+    each: &mut dyn FnMut(usize),
+) -> bool {
+    let mut any = false;
+    near_obstacles(checker, start, end, |o| {
+        if checker.link_hits(start, end, o) {
+            each(o);
+            any = true;
+        }
+        false
+    });
+    any
 }
 
 /// The back ends by name, for command lines and files, and the one factory that builds them.

@@ -2,9 +2,7 @@
 
 use crate::convert::{identity, to_parry, translation};
 use crate::geometry::segment_point_distance_squared;
-use crate::{
-    Clearances, CollisionChecker, CollisionReport, Contact, Hit, Obstacle, Polygon, Verdicts, World,
-};
+use crate::{Clearances, CollisionChecker, Obstacle, Polygon, Verdicts, World};
 use glamx::DPose2;
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query;
@@ -338,43 +336,6 @@ impl Parry {
         }
         best
     }
-
-    /// Calls `on_hit(o)` for every obstacle `o` the link touches, through the broad phase,
-    /// until it returns `true`; returns whether it did.
-    #[inline]
-    fn link_contacts(
-        &self,
-        start: Point2<f64>,
-        end: Point2<f64>,
-        mut on_hit: impl FnMut(usize) -> bool,
-    ) -> bool {
-        let shape = self.link_shape(start, end);
-        self.world
-            .broad_phase()
-            .for_each_near_segment(start, end, shape.radius, |o| {
-                self.shape_hits(&shape, o) && on_hit(o)
-            })
-    }
-
-    /// Calls `on_contact(i, j)` for every touching pair of non-adjacent links `i < j` until it
-    /// returns `true`; returns whether it did.
-    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
-        if !self.world.self_collision() {
-            return false;
-        }
-        let arm = self.world.arm();
-        let id = identity();
-        for a in arm.link_poses(q) {
-            let sa = self.link_shape(a.start, a.end);
-            for b in arm.link_poses(q).skip(a.index + 2) {
-                let sb = self.link_shape(b.start, b.end);
-                if touch(&id, sa.shape(), &id, sb.shape()) && on_contact(a.index, b.index) {
-                    return true;
-                }
-            }
-        }
-        false
-    }
 }
 
 impl CollisionChecker for Parry {
@@ -428,38 +389,33 @@ impl CollisionChecker for Parry {
         self.shape_hits(&self.link_shape(start, end), obstacle)
     }
 
+    /// The broad phase's candidates, the link's shape built once.
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
-        self.link_contacts(start, end, |_| true)
+        let shape = self.link_shape(start, end);
+        crate::near_obstacles(self, start, end, |o| self.shape_hits(&shape, o))
     }
 
-    fn collides(&self, q: &[f64]) -> bool {
-        for link in self.world.arm().link_poses(q) {
-            if self.link_contacts(link.start, link.end, |_| true) {
-                return true;
+    /// [`link_collides`](CollisionChecker::link_collides), or with `each` every candidate the
+    /// link's shape (built once) touches.
+    fn link_contacts(
+        &self,
+        _link: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        each: Option<&mut dyn FnMut(usize)>,
+    ) -> bool {
+        let Some(each) = each else {
+            return self.link_collides(start, end);
+        };
+        let shape = self.link_shape(start, end);
+        let mut any = false;
+        crate::near_obstacles(self, start, end, |o| {
+            if self.shape_hits(&shape, o) {
+                each(o);
+                any = true;
             }
-        }
-        self.self_contacts(q, |_, _| true)
-    }
-
-    fn report(&self, q: &[f64]) -> CollisionReport {
-        let mut contacts = Vec::new();
-        for link in self.world.arm().link_poses(q) {
-            self.link_contacts(link.start, link.end, |o| {
-                contacts.push(Contact {
-                    link: link.index,
-                    with: Hit::Obstacle(o),
-                });
-                false
-            });
-        }
-        self.self_contacts(q, |a, b| {
-            contacts.extend(Contact::self_pair(a, b));
             false
         });
-        contacts.sort();
-        CollisionReport {
-            contacts,
-            clearance: Some(self.clearance(q)),
-        }
+        any
     }
 }

@@ -209,30 +209,6 @@ impl PivotTable {
     }
 }
 
-/// Whether some link of `checker`'s arm at `q` touches an obstacle, with link 0's candidates
-/// from `pivot` (built for that arm's first link and `checker`'s reach) and each tested by
-/// [`link_hits`](crate::CollisionChecker::link_hits), the other links by
-/// [`link_collides`](crate::CollisionChecker::link_collides) (the broad phase); the arm placed
-/// in one go ([`PlanarArm::joint_points_into`](cspace_arm::PlanarArm::joint_points_into), the
-/// same points as its link poses). `None` for an arm of more than
-/// [`FAST_LINKS`](crate::FAST_LINKS) links. Self-collision is the caller's.
-#[inline]
-pub(crate) fn links_collide<C: crate::CollisionChecker + ?Sized>(
-    checker: &C,
-    pivot: &PivotTable,
-    q: &[f64],
-) -> Option<bool> {
-    if q.len() > crate::FAST_LINKS {
-        return None;
-    }
-    let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
-    let n = checker.world().arm().joint_points_into(q, &mut p);
-    if n > 0 && pivot.for_each_near(p[1], |o| checker.link_hits(p[0], p[1], o)) {
-        return Some(true);
-    }
-    Some((1..n).any(|k| checker.link_collides(p[k], p[k + 1])))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,7 +5,7 @@ use crate::batch;
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
 use crate::small;
-use crate::{CollisionChecker, CollisionReport, Contact, Hit, Margin, Obstacle, Verdicts, World};
+use crate::{CollisionChecker, Margin, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query::PointQuery;
 use thiserror::Error;
@@ -145,6 +145,9 @@ pub struct CircleTree {
     /// without the small worlds' flat list: the obstacles link 0's tree can touch, by the
     /// link's direction (it turns about the fixed base; see [`PivotTable`]).
     pivot: Option<PivotTable>,
+    /// Whether [`small`](Self::small) applies per link: a small world and an arm of 2 or 3
+    /// links.
+    small_arm: bool,
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
@@ -246,6 +249,7 @@ impl CircleTree {
                 .broad_phase()
                 .pivot_table(length, radius + tree_margin(length, depth - 1))
         });
+        let small_arm = small.is_some() && matches!(world.arm().dof(), 2 | 3);
         Self {
             world,
             depth,
@@ -253,31 +257,10 @@ impl CircleTree {
             obstacles,
             radius,
             flat_discs,
+            small_arm,
             small,
             pivot,
         }
-    }
-
-    /// [`collides`](CollisionChecker::collides) in a small world of discs for an arm of `N`
-    /// links, unrolled (see `small.rs`); `None` when the arm has another number of links.
-    #[inline(always)]
-    fn small_collides<const N: usize>(
-        &self,
-        q: &[f64; N],
-        first: &[small::PivotPair],
-        pairs: &[small::Pair],
-    ) -> Option<bool> {
-        let arm = self.world.arm();
-        let ends = arm.link_ends(q)?;
-        if small::pivot_test(ends[0] - arm.base(), first).0 {
-            return Some(true);
-        }
-        for k in 1..N {
-            if small::tree_link(ends[k - 1], ends[k] - ends[k - 1], self.leaf, pairs) {
-                return Some(true);
-            }
-        }
-        Some(self.self_contacts(&q[..], |_, _| true))
     }
 
     /// Whether the link from `a` along `v` (squared length `l2`) hits one of the discs of a
@@ -432,27 +415,6 @@ impl CircleTree {
         }
     }
 
-    /// Calls `on_hit(o)` for every obstacle `o` the tree of the link from `a` along `v`
-    /// (squared length `l2`) touches, until it returns `true`; returns whether it did. The
-    /// candidates come from the broad phase, queried with the link grown by the link radius and
-    /// the tree's margin: every leaf circle lies inside that shape, so no obstacle a leaf touches
-    /// is left out.
-    #[inline]
-    fn link_contacts(
-        &self,
-        a: Point2<f64>,
-        v: Vector2<f64>,
-        l2: f64,
-        mut on_hit: impl FnMut(usize) -> bool,
-    ) -> bool {
-        let grown = self.radius + self.margin(l2.sqrt());
-        self.world
-            .broad_phase()
-            .for_each_near_segment(a, a + v, grown, |o| {
-                self.link_obstacle(a, v, l2, o) && on_hit(o)
-            })
-    }
-
     /// Whether links `[a0, a1]` and `[b0, b1]` touch according to their trees: a joint descent
     /// that splits the larger circle of each touching pair until two leaves touch.
     fn trees_touch(
@@ -491,24 +453,6 @@ impl CircleTree {
                 stack[top + 1] = (ka, ia, kb + 1, 2 * ib);
             }
             top += 2;
-        }
-        false
-    }
-
-    /// Calls `on_contact(i, j)` for every pair of non-adjacent links `i < j` whose trees touch,
-    /// until it returns `true`; returns whether it did.
-    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
-        if !self.world.self_collision() {
-            return false;
-        }
-        let arm = self.world.arm();
-        for a in arm.link_poses(q) {
-            for b in arm.link_poses(q).skip(a.index + 2) {
-                if self.trees_touch(a.start, a.end, b.start, b.end) && on_contact(a.index, b.index)
-                {
-                    return true;
-                }
-            }
         }
         false
     }
@@ -873,77 +817,61 @@ impl CollisionChecker for CircleTree {
         self.link_obstacle(start, v, v.norm_squared(), obstacle)
     }
 
+    /// Small worlds of discs: the root circle against every disc at once, then the descent
+    /// for the discs it touches; else the broad phase's candidates (the link grown by the link
+    /// radius and the tree's margin: every leaf lies inside).
+    #[inline]
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
         let v = end - start;
+        let l2 = v.norm_squared();
         match &self.flat_discs {
-            Some(discs) => self.flat_link_hits(start, v, v.norm_squared(), discs),
-            None => self.link_contacts(start, v, v.norm_squared(), |_| true),
+            Some(discs) => self.flat_link_hits(start, v, l2, discs),
+            None => {
+                crate::near_obstacles(self, start, end, |o| self.link_obstacle(start, v, l2, o))
+            }
         }
     }
 
-    fn collides(&self, q: &[f64]) -> bool {
-        if let Some((first, pairs)) = &self.small {
-            let fast = match q.len() {
-                2 => q
-                    .try_into()
-                    .ok()
-                    .and_then(|q: &[f64; 2]| self.small_collides(q, first, pairs)),
-                3 => q
-                    .try_into()
-                    .ok()
-                    .and_then(|q: &[f64; 3]| self.small_collides(q, first, pairs)),
-                _ => None,
-            };
-            if let Some(hit) = fast {
-                return hit;
-            }
-        }
-        if let Some(discs) = &self.flat_discs {
-            for link in self.world.arm().link_poses(q) {
-                let v = link.end - link.start;
-                if self.flat_link_hits(link.start, v, v.norm_squared(), discs) {
-                    return true;
+    /// Without `each`, the fast paths: in a small world of discs and an arm of 2 or 3 links,
+    /// link 0 by its pivot thresholds and the others by the leaf nearest each disc
+    /// (`small.rs`); in other small worlds [`link_collides`](CollisionChecker::link_collides);
+    /// in a larger world, link 0's candidates from its [`PivotTable`] and the others' from the
+    /// broad phase. With `each`, the broad phase's candidates, each by its descent.
+    #[inline(always)]
+    fn link_contacts(
+        &self,
+        link: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        each: Option<&mut dyn FnMut(usize)>,
+    ) -> bool {
+        if let Some(each) = each {
+            let v = end - start;
+            let l2 = v.norm_squared();
+            let mut any = false;
+            crate::near_obstacles(self, start, end, |o| {
+                if self.link_obstacle(start, v, l2, o) {
+                    each(o);
+                    any = true;
                 }
-            }
-            return self.self_contacts(q, |_, _| true);
-        }
-        // Link 0 by its direction, the others by the broad phase.
-        if let Some(hit) = self
-            .pivot
-            .as_ref()
-            .and_then(|pivot| crate::pivot::links_collide(self, pivot, q))
-        {
-            return hit || self.self_contacts(q, |_, _| true);
-        }
-        for link in self.world.arm().link_poses(q) {
-            let v = link.end - link.start;
-            if self.link_contacts(link.start, v, v.norm_squared(), |_| true) {
-                return true;
-            }
-        }
-        self.self_contacts(q, |_, _| true)
-    }
-
-    fn report(&self, q: &[f64]) -> CollisionReport {
-        let mut contacts = Vec::new();
-        for link in self.world.arm().link_poses(q) {
-            let v = link.end - link.start;
-            self.link_contacts(link.start, v, v.norm_squared(), |o| {
-                contacts.push(Contact {
-                    link: link.index,
-                    with: Hit::Obstacle(o),
-                });
                 false
             });
+            return any;
         }
-        self.self_contacts(q, |a, b| {
-            contacts.extend(Contact::self_pair(a, b));
-            false
-        });
-        contacts.sort();
-        CollisionReport {
-            contacts,
-            clearance: None,
+        match (&self.small, &self.pivot) {
+            (Some((first, pairs)), _) if self.small_arm => {
+                if link == 0 {
+                    small::pivot_test(end - start, first).0
+                } else {
+                    small::tree_link(start, end - start, self.leaf, pairs)
+                }
+            }
+            (_, Some(pivot)) if link == 0 => {
+                let v = end - start;
+                let l2 = v.norm_squared();
+                pivot.for_each_near(end, |o| self.link_obstacle(start, v, l2, o))
+            }
+            _ => self.link_collides(start, end),
         }
     }
 }
