@@ -67,15 +67,16 @@
 //! around the link's midpoint (both grown by a conservative checker's margin). It asks the
 //! checker's own [`CollisionChecker::link_hits`] for the rest, so the answers are the checker's.
 //! For checkers with exact clearances, those of disc-only worlds are computed the same way
-//! ([`cspace_collision::link_distance`], skipping discs that can't be nearer than the nearest
+//! ([`cspace_collision::link_distance_below`], skipping discs that can't be nearer than the nearest
 //! found so far); every other checker's come from its
 //! [`CollisionChecker::link_clearances_into`].
 
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
-use cspace_collision::geometry::segment_point_distance_squared;
-use cspace_collision::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
+use cspace_collision::{
+    Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World, link_distance_below,
+};
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -1024,8 +1025,10 @@ impl Culling {
 
     /// The exact per-link clearances of a disc world (as `Exact`'s). Each link
     /// visits the discs by their distance from its reach (closest first) and stops once that
-    /// distance alone exceeds the nearest disc found; of the others it skips the square root
-    /// of every disc that can't beat the nearest one so far.
+    /// distance alone exceeds the nearest disc found; of the others it skips every disc whose
+    /// bounding circle about the midpoint can't beat the nearest one so far, and measures the
+    /// rest by the collision crate's one closed form ([`link_distance_below`], which skips the
+    /// square root of a disc that can't be nearer), so the numbers are `Exact`'s.
     #[inline]
     fn clearances_into(&self, arm: &PlanarArm, q: &[f64], out: &mut [f64]) {
         let r = arm.link_radius();
@@ -1042,11 +1045,7 @@ impl Culling {
                 if (disc.center - mid).norm_squared() > reach * reach {
                     continue;
                 }
-                let d2 = segment_point_distance_squared(link.start, link.end, disc.center);
-                let within = best + r + disc.radius;
-                if d2 < within * within {
-                    best = (d2.sqrt() - r - disc.radius).max(0.0);
-                }
+                best = best.min(link_distance_below(link.start, link.end, r, &disc, best));
             }
             *o = best;
         }
