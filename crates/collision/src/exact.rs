@@ -36,6 +36,48 @@ pub fn link_distance(start: Point2<f64>, end: Point2<f64>, radius: f64, circle: 
         .max(0.0)
 }
 
+/// [`link_distance`] when it is below `best`, else some value `≥ best`: the distance from the
+/// capsule of radius `radius` around `[start, end]` to the disc `circle`, skipping the square
+/// root of a disc that cannot be nearer than `best` (the nearest found so far; `+∞` to always
+/// measure). The one closed form of the exact disc clearance: [`Exact`]'s clearances and any
+/// caller that scans discs for the nearest (certified motion's culled clearances in
+/// `cspace_prm`) take their numbers from here, so they agree to the last bit.
+///
+/// A disc is skipped only when its squared distance to the segment exceeds `(best + ρ + r)²`
+/// by a relative hair (`1e-12`, far above the rounding of the closed form), so a skipped disc's
+/// `link_distance` is never below `best`.
+///
+/// # Example
+/// ```
+/// use cspace_collision::{Circle, link_distance, link_distance_below};
+/// use nalgebra::Point2;
+/// let (a, b) = (Point2::new(0.0, 0.0), Point2::new(1.0, 0.0));
+/// let near = Circle::new(Point2::new(0.5, 0.3), 0.1)?;
+/// let far = Circle::new(Point2::new(0.5, 2.0), 0.1)?;
+/// // 0.3 − 0.1 − 0.05 = 0.15 from the capsule of radius 0.05.
+/// let d = link_distance_below(a, b, 0.05, &near, f64::INFINITY);
+/// assert_eq!(d, link_distance(a, b, 0.05, &near));
+/// assert!((d - 0.15).abs() < 1e-12);
+/// // A disc farther than the best so far is not measured; the answer is no better than it.
+/// assert!(link_distance_below(a, b, 0.05, &far, d) >= d);
+/// # Ok::<(), cspace_collision::ShapeError>(())
+/// ```
+#[inline]
+pub fn link_distance_below(
+    start: Point2<f64>,
+    end: Point2<f64>,
+    radius: f64,
+    circle: &Circle,
+    best: f64,
+) -> f64 {
+    let d2 = segment_point_distance_squared(start, end, circle.center);
+    let within = best + circle.radius + radius;
+    if d2 > within * within * (1.0 + 1e-12) {
+        return best;
+    }
+    (d2.sqrt() - circle.radius - radius).max(0.0)
+}
+
 /// The exact back end: capsule-vs-disc in closed form, capsule-vs-polygon through parry's exact
 /// queries on the polygon's convex parts, self-collision by closed-form segment distance.
 ///
@@ -212,7 +254,7 @@ impl Exact {
     ) -> f64 {
         let radius = self.radius;
         match &self.world.obstacles()[obstacle] {
-            Obstacle::Circle(c) => link_distance(start, end, radius, c),
+            Obstacle::Circle(c) => link_distance_below(start, end, radius, c, best),
             Obstacle::Points(p) => p.segment_distance_below(start, end, radius, best),
             Obstacle::Polygon(_) => match &self.polygons[obstacle] {
                 Some(shape) => shape.distance(start, end, radius),
@@ -256,48 +298,6 @@ impl Exact {
 }
 
 impl Exact {
-    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
-    /// small world of discs without self-collision: `small_collides` (or, past
-    /// [`FAST_LINKS`](crate::FAST_LINKS) links, the flat pass over every link) per lane.
-    #[inline(always)]
-    fn batch_group<L: batch::Lanes>(
-        &self,
-        group: &[f64],
-        dof: usize,
-        small: &Small,
-        discs: &[FlatDisc],
-        joints: &mut batch::Joints<L>,
-    ) -> u32 {
-        let arm = self.world.arm();
-        let all = batch::all_lanes::<L>();
-        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        let base = arm.base();
-        let (bx, by) = (L::splat(base.x), L::splat(base.y));
-        let tables = &self.link_discs;
-        let mut hit = if dof <= crate::FAST_LINKS {
-            // Link 0 by its pivot thresholds; the lanes in the band by the closed form.
-            let (hit, between) = batch::pivot_bits(xs[0] - bx, ys[0] - by, &small.first);
-            let mut hit = hit;
-            batch::for_each_bit(between & !hit, |lane| {
-                let end = batch::point(xs[0], ys[0], lane);
-                if any_disc_hit(base, end, discs) {
-                    hit |= 1 << lane;
-                }
-            });
-            hit
-        } else {
-            self.batch_link(bx, by, xs[0], ys[0], &tables[0], discs)
-        };
-        for k in 1..dof {
-            if hit == all {
-                break;
-            }
-            hit |= self.batch_link(xs[k - 1], ys[k - 1], xs[k], ys[k], &tables[k], discs);
-        }
-        hit
-    }
-
     /// One link of every lane against every disc (`any_disc_hit` per lane).
     #[inline(always)]
     fn batch_link<L: batch::Lanes>(
@@ -319,19 +319,36 @@ impl Exact {
         hit
     }
 
-    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`.
+    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`: in a small
+    /// world of discs without self-collision, per lane what [`collides`](CollisionChecker::collides)
+    /// does (link 0 by its pivot thresholds, the lanes in their band by the closed form; past
+    /// [`FAST_LINKS`](crate::FAST_LINKS) links, and for the other links, every disc per link
+    /// by `batch_link`).
     #[inline(always)]
     fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
-        let dof = self.world.arm().dof();
+        let arm = self.world.arm();
+        let dof = arm.dof();
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some(small)) if self.batches() => {
-                let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(
+                let tables = &self.link_discs;
+                let base = arm.base();
+                batch::run_links::<L>(
+                    arm,
                     configs,
-                    dof,
                     out,
                     |q| self.collides(q),
-                    |group| self.batch_group::<L>(group, dof, small, discs, &mut joints),
+                    |k, ax, ay, bx, by, _| {
+                        if k > 0 || dof > crate::FAST_LINKS {
+                            return self.batch_link(ax, ay, bx, by, &tables[k], discs);
+                        }
+                        let (mut hit, between) = batch::pivot_bits(bx - ax, by - ay, &small.first);
+                        batch::for_each_bit(between & !hit, |lane| {
+                            if any_disc_hit(base, batch::point(bx, by, lane), discs) {
+                                hit |= 1 << lane;
+                            }
+                        });
+                        hit
+                    },
                 );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),

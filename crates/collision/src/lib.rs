@@ -52,7 +52,7 @@ mod world;
 
 pub use batch::LANES;
 pub use broad::BroadPhase;
-pub use exact::{Exact, link_distance, link_hits};
+pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;
 pub use pivot::PivotTable;
 pub use points::PointCloud;

@@ -637,133 +637,91 @@ fn descend_below_root(
 }
 
 impl CircleTree {
-    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
-    /// small world of discs without self-collision, for arms of 2 or 3 links: `small_collides`
-    /// per lane (link 0 by its pivot thresholds, the others by the leaf nearest each disc).
-    #[inline(always)]
-    fn batch_small<L: batch::Lanes>(
-        &self,
-        group: &[f64],
-        dof: usize,
-        first: &[small::PivotPair],
-        pairs: &[small::Pair],
-        discs: &[FlatDisc],
-        joints: &mut batch::Joints<L>,
-    ) -> u32 {
-        let arm = self.world.arm();
-        let all = batch::all_lanes::<L>();
-        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        let base = arm.base();
-        let (bx, by) = (L::splat(base.x), L::splat(base.y));
-        let mut hit = batch::pivot_bits(xs[0] - bx, ys[0] - by, first).0;
-        for k in 1..dof {
-            if hit == all {
-                break;
-            }
-            let (ax, ay) = (xs[k - 1], ys[k - 1]);
-            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
-            let (h, degenerate) = batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
-            hit |= h;
-            batch::for_each_bit(degenerate, |lane| {
-                let (a, b) = (batch::point(ax, ay, lane), batch::point(xs[k], ys[k], lane));
-                if small::tree_link(a, b - a, self.leaf, pairs) {
-                    hit |= 1 << lane;
-                }
-            });
-        }
-        hit
-    }
-
-    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
-    /// small world of discs without self-collision, for other arms: `flat_link_hits` per lane
-    /// (the root pass of every link against every disc in lanes, then, for the lanes whose root
-    /// touches a disc without certainty, that disc's leaves by the scalar code).
-    #[inline(always)]
-    fn batch_flat<L: batch::Lanes>(
-        &self,
-        group: &[f64],
-        dof: usize,
-        discs: &[FlatDisc],
-        joints: &mut batch::Joints<L>,
-    ) -> u32 {
-        let arm = self.world.arm();
-        let all = batch::all_lanes::<L>();
-        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        let base = arm.base();
-        let mut hit = 0u32;
-        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
-        let zero = L::splat(0.0);
-        for k in 0..dof {
-            if hit == all {
-                break;
-            }
-            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
-            let l2 = vx * vx + vy * vy;
-            let half = L::splat(0.5);
-            let (mx, my) = (ax + vx * half, ay + vy * half);
-            let h2 = l2 * L::splat(HALF[0] * HALF[0]);
-            let h2x4 = L::splat(4.0) * h2;
-            let mut certain = zero.lt(zero);
-            let mut touched = [0u32; 8];
-            let mut any_touched = 0u32;
-            for (i, &(center, s2)) in discs.iter().enumerate() {
-                let (dx, dy) = (mx - L::splat(center.x), my - L::splat(center.y));
-                let d2 = dx * dx + dy * dy;
-                let s2 = L::splat(s2);
-                certain = certain | d2.le(s2);
-                // `disc_touch_d2`: t = d² − h² − s², t ≤ 0 or t² ≤ 4h²s².
-                let t = d2 - h2 - s2;
-                let touch = (t.le(zero) | (t * t).le(h2x4 * s2)).bits();
-                any_touched |= touch;
-                batch::for_each_bit(touch, |lane| touched[lane] |= 1 << i);
-            }
-            let certain = certain.bits();
-            hit |= certain;
-            if self.leaf == 0 {
-                hit |= any_touched;
-            } else {
-                batch::for_each_bit(any_touched & !hit, |lane| {
-                    let a = batch::point(ax, ay, lane);
-                    let v = batch::point(xs[k], ys[k], lane) - a;
-                    if self.touched_discs_hit(a, v, l2.lane(lane), touched[lane], discs) {
-                        hit |= 1 << lane;
-                    }
-                });
-            }
-            (ax, ay) = (xs[k], ys[k]);
-        }
-        hit
-    }
-
-    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`.
+    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`, in a small
+    /// world of discs without self-collision: per lane what [`collides`](CollisionChecker::collides)
+    /// does. Arms of 2 or 3 links: link 0 by its pivot thresholds, the others by the leaf
+    /// nearest each disc. Other arms: the root pass of every link against every disc in lanes,
+    /// then, for the lanes whose root touches a disc without certainty, that disc's leaves by
+    /// the scalar code (`flat_link_hits`).
     #[inline(always)]
     fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
-        let dof = self.world.arm().dof();
+        let arm = self.world.arm();
+        let dof = arm.dof();
+        let single = |q: &[f64]| self.collides(q);
         match (&self.flat_discs, &self.small) {
-            (Some(discs), Some((first, pairs))) if self.batches() && matches!(dof, 2 | 3) => {
-                let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(
-                    configs,
-                    dof,
-                    out,
-                    |q| self.collides(q),
-                    |group| self.batch_small::<L>(group, dof, first, pairs, discs, &mut joints),
-                );
+            (Some(discs), Some((first, pairs))) if self.batches() && self.small_arm => {
+                batch::run_links::<L>(arm, configs, out, single, |k, ax, ay, bx, by, _| {
+                    let (vx, vy) = (bx - ax, by - ay);
+                    if k == 0 {
+                        return batch::pivot_bits(vx, vy, first).0;
+                    }
+                    let (mut hit, degenerate) =
+                        batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
+                    batch::for_each_bit(degenerate, |lane| {
+                        let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
+                        if small::tree_link(a, b - a, self.leaf, pairs) {
+                            hit |= 1 << lane;
+                        }
+                    });
+                    hit
+                });
             }
             (Some(discs), _) if self.batches() => {
-                let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(
-                    configs,
-                    dof,
-                    out,
-                    |q| self.collides(q),
-                    |group| self.batch_flat::<L>(group, dof, discs, &mut joints),
-                );
+                batch::run_links::<L>(arm, configs, out, single, |_, ax, ay, bx, by, hit| {
+                    self.batch_flat_link(ax, ay, bx, by, hit, discs)
+                });
             }
-            _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
+            _ => batch::scalar(configs, dof, out, single),
         }
+    }
+
+    /// One link of every lane in a small world of discs, for arms other than 2 or 3 links:
+    /// `flat_link_hits` per lane (the root pass in lanes; the leaves of the touched discs by
+    /// the scalar code, for the lanes not in `hit` already).
+    #[inline(always)]
+    fn batch_flat_link<L: batch::Lanes>(
+        &self,
+        ax: L,
+        ay: L,
+        bx: L,
+        by: L,
+        hit: u32,
+        discs: &[FlatDisc],
+    ) -> u32 {
+        let zero = L::splat(0.0);
+        let (vx, vy) = (bx - ax, by - ay);
+        let l2 = vx * vx + vy * vy;
+        let half = L::splat(0.5);
+        let (mx, my) = (ax + vx * half, ay + vy * half);
+        let h2 = l2 * L::splat(HALF[0] * HALF[0]);
+        let h2x4 = L::splat(4.0) * h2;
+        let mut certain = zero.lt(zero);
+        let mut touched = [0u32; 8];
+        let mut any_touched = 0u32;
+        for (i, &(center, s2)) in discs.iter().enumerate() {
+            let (dx, dy) = (mx - L::splat(center.x), my - L::splat(center.y));
+            let d2 = dx * dx + dy * dy;
+            let s2 = L::splat(s2);
+            certain = certain | d2.le(s2);
+            // `disc_touch_d2`: t = d² − h² − s², t ≤ 0 or t² ≤ 4h²s².
+            let t = d2 - h2 - s2;
+            let touch = (t.le(zero) | (t * t).le(h2x4 * s2)).bits();
+            any_touched |= touch;
+            batch::for_each_bit(touch, |lane| touched[lane] |= 1 << i);
+        }
+        let mut mine = certain.bits();
+        if self.leaf == 0 {
+            return mine | any_touched;
+        }
+        let hit = hit | mine;
+        batch::for_each_bit(any_touched & !hit, |lane| {
+            let a = batch::point(ax, ay, lane);
+            let v = batch::point(bx, by, lane) - a;
+            if self.touched_discs_hit(a, v, l2.lane(lane), touched[lane], discs) {
+                mine |= 1 << lane;
+            }
+        });
+        mine
     }
 
     /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
