@@ -5,7 +5,7 @@ use crate::batch;
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
 use crate::small;
-use crate::{CollisionChecker, CollisionReport, Contact, Hit, Margin, Obstacle, Verdicts, World};
+use crate::{CollisionChecker, Margin, Obstacle, Verdicts, World};
 use nalgebra::{Point2, Vector2};
 use parry2d_f64::query::PointQuery;
 use thiserror::Error;
@@ -145,6 +145,9 @@ pub struct CircleTree {
     /// without the small worlds' flat list: the obstacles link 0's tree can touch, by the
     /// link's direction (it turns about the fixed base; see [`PivotTable`]).
     pivot: Option<PivotTable>,
+    /// Whether [`small`](Self::small) applies per link: a small world and an arm of 2 or 3
+    /// links.
+    small_arm: bool,
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
@@ -246,6 +249,7 @@ impl CircleTree {
                 .broad_phase()
                 .pivot_table(length, radius + tree_margin(length, depth - 1))
         });
+        let small_arm = small.is_some() && matches!(world.arm().dof(), 2 | 3);
         Self {
             world,
             depth,
@@ -253,31 +257,10 @@ impl CircleTree {
             obstacles,
             radius,
             flat_discs,
+            small_arm,
             small,
             pivot,
         }
-    }
-
-    /// [`collides`](CollisionChecker::collides) in a small world of discs for an arm of `N`
-    /// links, unrolled (see `small.rs`); `None` when the arm has another number of links.
-    #[inline(always)]
-    fn small_collides<const N: usize>(
-        &self,
-        q: &[f64; N],
-        first: &[small::PivotPair],
-        pairs: &[small::Pair],
-    ) -> Option<bool> {
-        let arm = self.world.arm();
-        let ends = arm.link_ends(q)?;
-        if small::pivot_test(ends[0] - arm.base(), first).0 {
-            return Some(true);
-        }
-        for k in 1..N {
-            if small::tree_link(ends[k - 1], ends[k] - ends[k - 1], self.leaf, pairs) {
-                return Some(true);
-            }
-        }
-        Some(self.self_contacts(&q[..], |_, _| true))
     }
 
     /// Whether the link from `a` along `v` (squared length `l2`) hits one of the discs of a
@@ -432,27 +415,6 @@ impl CircleTree {
         }
     }
 
-    /// Calls `on_hit(o)` for every obstacle `o` the tree of the link from `a` along `v`
-    /// (squared length `l2`) touches, until it returns `true`; returns whether it did. The
-    /// candidates come from the broad phase, queried with the link grown by the link radius and
-    /// the tree's margin: every leaf circle lies inside that shape, so no obstacle a leaf touches
-    /// is left out.
-    #[inline]
-    fn link_contacts(
-        &self,
-        a: Point2<f64>,
-        v: Vector2<f64>,
-        l2: f64,
-        mut on_hit: impl FnMut(usize) -> bool,
-    ) -> bool {
-        let grown = self.radius + self.margin(l2.sqrt());
-        self.world
-            .broad_phase()
-            .for_each_near_segment(a, a + v, grown, |o| {
-                self.link_obstacle(a, v, l2, o) && on_hit(o)
-            })
-    }
-
     /// Whether links `[a0, a1]` and `[b0, b1]` touch according to their trees: a joint descent
     /// that splits the larger circle of each touching pair until two leaves touch.
     fn trees_touch(
@@ -491,24 +453,6 @@ impl CircleTree {
                 stack[top + 1] = (ka, ia, kb + 1, 2 * ib);
             }
             top += 2;
-        }
-        false
-    }
-
-    /// Calls `on_contact(i, j)` for every pair of non-adjacent links `i < j` whose trees touch,
-    /// until it returns `true`; returns whether it did.
-    fn self_contacts(&self, q: &[f64], mut on_contact: impl FnMut(usize, usize) -> bool) -> bool {
-        if !self.world.self_collision() {
-            return false;
-        }
-        let arm = self.world.arm();
-        for a in arm.link_poses(q) {
-            for b in arm.link_poses(q).skip(a.index + 2) {
-                if self.trees_touch(a.start, a.end, b.start, b.end) && on_contact(a.index, b.index)
-                {
-                    return true;
-                }
-            }
         }
         false
     }
@@ -693,133 +637,91 @@ fn descend_below_root(
 }
 
 impl CircleTree {
-    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
-    /// small world of discs without self-collision, for arms of 2 or 3 links: `small_collides`
-    /// per lane (link 0 by its pivot thresholds, the others by the leaf nearest each disc).
-    #[inline(always)]
-    fn batch_small<L: batch::Lanes>(
-        &self,
-        group: &[f64],
-        dof: usize,
-        first: &[small::PivotPair],
-        pairs: &[small::Pair],
-        discs: &[FlatDisc],
-        joints: &mut batch::Joints<L>,
-    ) -> u32 {
-        let arm = self.world.arm();
-        let all = batch::all_lanes::<L>();
-        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        let base = arm.base();
-        let (bx, by) = (L::splat(base.x), L::splat(base.y));
-        let mut hit = batch::pivot_bits(xs[0] - bx, ys[0] - by, first).0;
-        for k in 1..dof {
-            if hit == all {
-                break;
-            }
-            let (ax, ay) = (xs[k - 1], ys[k - 1]);
-            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
-            let (h, degenerate) = batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
-            hit |= h;
-            batch::for_each_bit(degenerate, |lane| {
-                let (a, b) = (batch::point(ax, ay, lane), batch::point(xs[k], ys[k], lane));
-                if small::tree_link(a, b - a, self.leaf, pairs) {
-                    hit |= 1 << lane;
-                }
-            });
-        }
-        hit
-    }
-
-    /// The lane-group verdicts of [`collides_batch`](CollisionChecker::collides_batch) in a
-    /// small world of discs without self-collision, for other arms: `flat_link_hits` per lane
-    /// (the root pass of every link against every disc in lanes, then, for the lanes whose root
-    /// touches a disc without certainty, that disc's leaves by the scalar code).
-    #[inline(always)]
-    fn batch_flat<L: batch::Lanes>(
-        &self,
-        group: &[f64],
-        dof: usize,
-        discs: &[FlatDisc],
-        joints: &mut batch::Joints<L>,
-    ) -> u32 {
-        let arm = self.world.arm();
-        let all = batch::all_lanes::<L>();
-        batch::place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        let base = arm.base();
-        let mut hit = 0u32;
-        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
-        let zero = L::splat(0.0);
-        for k in 0..dof {
-            if hit == all {
-                break;
-            }
-            let (vx, vy) = (xs[k] - ax, ys[k] - ay);
-            let l2 = vx * vx + vy * vy;
-            let half = L::splat(0.5);
-            let (mx, my) = (ax + vx * half, ay + vy * half);
-            let h2 = l2 * L::splat(HALF[0] * HALF[0]);
-            let h2x4 = L::splat(4.0) * h2;
-            let mut certain = zero.lt(zero);
-            let mut touched = [0u32; 8];
-            let mut any_touched = 0u32;
-            for (i, &(center, s2)) in discs.iter().enumerate() {
-                let (dx, dy) = (mx - L::splat(center.x), my - L::splat(center.y));
-                let d2 = dx * dx + dy * dy;
-                let s2 = L::splat(s2);
-                certain = certain | d2.le(s2);
-                // `disc_touch_d2`: t = d² − h² − s², t ≤ 0 or t² ≤ 4h²s².
-                let t = d2 - h2 - s2;
-                let touch = (t.le(zero) | (t * t).le(h2x4 * s2)).bits();
-                any_touched |= touch;
-                batch::for_each_bit(touch, |lane| touched[lane] |= 1 << i);
-            }
-            let certain = certain.bits();
-            hit |= certain;
-            if self.leaf == 0 {
-                hit |= any_touched;
-            } else {
-                batch::for_each_bit(any_touched & !hit, |lane| {
-                    let a = batch::point(ax, ay, lane);
-                    let v = batch::point(xs[k], ys[k], lane) - a;
-                    if self.touched_discs_hit(a, v, l2.lane(lane), touched[lane], discs) {
-                        hit |= 1 << lane;
-                    }
-                });
-            }
-            (ax, ay) = (xs[k], ys[k]);
-        }
-        hit
-    }
-
-    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`.
+    /// [`collides_batch`](CollisionChecker::collides_batch) with lane groups of `L`, in a small
+    /// world of discs without self-collision: per lane what [`collides`](CollisionChecker::collides)
+    /// does. Arms of 2 or 3 links: link 0 by its pivot thresholds, the others by the leaf
+    /// nearest each disc. Other arms: the root pass of every link against every disc in lanes,
+    /// then, for the lanes whose root touches a disc without certainty, that disc's leaves by
+    /// the scalar code (`flat_link_hits`).
     #[inline(always)]
     fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
-        let dof = self.world.arm().dof();
+        let arm = self.world.arm();
+        let dof = arm.dof();
+        let single = |q: &[f64]| self.collides(q);
         match (&self.flat_discs, &self.small) {
-            (Some(discs), Some((first, pairs))) if self.batches() && matches!(dof, 2 | 3) => {
-                let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(
-                    configs,
-                    dof,
-                    out,
-                    |q| self.collides(q),
-                    |group| self.batch_small::<L>(group, dof, first, pairs, discs, &mut joints),
-                );
+            (Some(discs), Some((first, pairs))) if self.batches() && self.small_arm => {
+                batch::run_links::<L>(arm, configs, out, single, |k, ax, ay, bx, by, _| {
+                    let (vx, vy) = (bx - ax, by - ay);
+                    if k == 0 {
+                        return batch::pivot_bits(vx, vy, first).0;
+                    }
+                    let (mut hit, degenerate) =
+                        batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
+                    batch::for_each_bit(degenerate, |lane| {
+                        let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
+                        if small::tree_link(a, b - a, self.leaf, pairs) {
+                            hit |= 1 << lane;
+                        }
+                    });
+                    hit
+                });
             }
             (Some(discs), _) if self.batches() => {
-                let mut joints = batch::Joints::<L>::new();
-                batch::run::<L>(
-                    configs,
-                    dof,
-                    out,
-                    |q| self.collides(q),
-                    |group| self.batch_flat::<L>(group, dof, discs, &mut joints),
-                );
+                batch::run_links::<L>(arm, configs, out, single, |_, ax, ay, bx, by, hit| {
+                    self.batch_flat_link(ax, ay, bx, by, hit, discs)
+                });
             }
-            _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
+            _ => batch::scalar(configs, dof, out, single),
         }
+    }
+
+    /// One link of every lane in a small world of discs, for arms other than 2 or 3 links:
+    /// `flat_link_hits` per lane (the root pass in lanes; the leaves of the touched discs by
+    /// the scalar code, for the lanes not in `hit` already).
+    #[inline(always)]
+    fn batch_flat_link<L: batch::Lanes>(
+        &self,
+        ax: L,
+        ay: L,
+        bx: L,
+        by: L,
+        hit: u32,
+        discs: &[FlatDisc],
+    ) -> u32 {
+        let zero = L::splat(0.0);
+        let (vx, vy) = (bx - ax, by - ay);
+        let l2 = vx * vx + vy * vy;
+        let half = L::splat(0.5);
+        let (mx, my) = (ax + vx * half, ay + vy * half);
+        let h2 = l2 * L::splat(HALF[0] * HALF[0]);
+        let h2x4 = L::splat(4.0) * h2;
+        let mut certain = zero.lt(zero);
+        let mut touched = [0u32; 8];
+        let mut any_touched = 0u32;
+        for (i, &(center, s2)) in discs.iter().enumerate() {
+            let (dx, dy) = (mx - L::splat(center.x), my - L::splat(center.y));
+            let d2 = dx * dx + dy * dy;
+            let s2 = L::splat(s2);
+            certain = certain | d2.le(s2);
+            // `disc_touch_d2`: t = d² − h² − s², t ≤ 0 or t² ≤ 4h²s².
+            let t = d2 - h2 - s2;
+            let touch = (t.le(zero) | (t * t).le(h2x4 * s2)).bits();
+            any_touched |= touch;
+            batch::for_each_bit(touch, |lane| touched[lane] |= 1 << i);
+        }
+        let mut mine = certain.bits();
+        if self.leaf == 0 {
+            return mine | any_touched;
+        }
+        let hit = hit | mine;
+        batch::for_each_bit(any_touched & !hit, |lane| {
+            let a = batch::point(ax, ay, lane);
+            let v = batch::point(bx, by, lane) - a;
+            if self.touched_discs_hit(a, v, l2.lane(lane), touched[lane], discs) {
+                mine |= 1 << lane;
+            }
+        });
+        mine
     }
 
     /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
@@ -873,77 +775,61 @@ impl CollisionChecker for CircleTree {
         self.link_obstacle(start, v, v.norm_squared(), obstacle)
     }
 
+    /// Small worlds of discs: the root circle against every disc at once, then the descent
+    /// for the discs it touches; else the broad phase's candidates (the link grown by the link
+    /// radius and the tree's margin: every leaf lies inside).
+    #[inline]
     fn link_collides(&self, start: Point2<f64>, end: Point2<f64>) -> bool {
         let v = end - start;
+        let l2 = v.norm_squared();
         match &self.flat_discs {
-            Some(discs) => self.flat_link_hits(start, v, v.norm_squared(), discs),
-            None => self.link_contacts(start, v, v.norm_squared(), |_| true),
+            Some(discs) => self.flat_link_hits(start, v, l2, discs),
+            None => {
+                crate::near_obstacles(self, start, end, |o| self.link_obstacle(start, v, l2, o))
+            }
         }
     }
 
-    fn collides(&self, q: &[f64]) -> bool {
-        if let Some((first, pairs)) = &self.small {
-            let fast = match q.len() {
-                2 => q
-                    .try_into()
-                    .ok()
-                    .and_then(|q: &[f64; 2]| self.small_collides(q, first, pairs)),
-                3 => q
-                    .try_into()
-                    .ok()
-                    .and_then(|q: &[f64; 3]| self.small_collides(q, first, pairs)),
-                _ => None,
-            };
-            if let Some(hit) = fast {
-                return hit;
-            }
-        }
-        if let Some(discs) = &self.flat_discs {
-            for link in self.world.arm().link_poses(q) {
-                let v = link.end - link.start;
-                if self.flat_link_hits(link.start, v, v.norm_squared(), discs) {
-                    return true;
+    /// Without `each`, the fast paths: in a small world of discs and an arm of 2 or 3 links,
+    /// link 0 by its pivot thresholds and the others by the leaf nearest each disc
+    /// (`small.rs`); in other small worlds [`link_collides`](CollisionChecker::link_collides);
+    /// in a larger world, link 0's candidates from its [`PivotTable`] and the others' from the
+    /// broad phase. With `each`, the broad phase's candidates, each by its descent.
+    #[inline(always)]
+    fn link_contacts(
+        &self,
+        link: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+        each: Option<&mut dyn FnMut(usize)>,
+    ) -> bool {
+        if let Some(each) = each {
+            let v = end - start;
+            let l2 = v.norm_squared();
+            let mut any = false;
+            crate::near_obstacles(self, start, end, |o| {
+                if self.link_obstacle(start, v, l2, o) {
+                    each(o);
+                    any = true;
                 }
-            }
-            return self.self_contacts(q, |_, _| true);
-        }
-        // Link 0 by its direction, the others by the broad phase.
-        if let Some(hit) = self
-            .pivot
-            .as_ref()
-            .and_then(|pivot| crate::pivot::links_collide(self, pivot, q))
-        {
-            return hit || self.self_contacts(q, |_, _| true);
-        }
-        for link in self.world.arm().link_poses(q) {
-            let v = link.end - link.start;
-            if self.link_contacts(link.start, v, v.norm_squared(), |_| true) {
-                return true;
-            }
-        }
-        self.self_contacts(q, |_, _| true)
-    }
-
-    fn report(&self, q: &[f64]) -> CollisionReport {
-        let mut contacts = Vec::new();
-        for link in self.world.arm().link_poses(q) {
-            let v = link.end - link.start;
-            self.link_contacts(link.start, v, v.norm_squared(), |o| {
-                contacts.push(Contact {
-                    link: link.index,
-                    with: Hit::Obstacle(o),
-                });
                 false
             });
+            return any;
         }
-        self.self_contacts(q, |a, b| {
-            contacts.extend(Contact::self_pair(a, b));
-            false
-        });
-        contacts.sort();
-        CollisionReport {
-            contacts,
-            clearance: None,
+        match (&self.small, &self.pivot) {
+            (Some((first, pairs)), _) if self.small_arm => {
+                if link == 0 {
+                    small::pivot_test(end - start, first).0
+                } else {
+                    small::tree_link(start, end - start, self.leaf, pairs)
+                }
+            }
+            (_, Some(pivot)) if link == 0 => {
+                let v = end - start;
+                let l2 = v.norm_squared();
+                pivot.for_each_near(end, |o| self.link_obstacle(start, v, l2, o))
+            }
+            _ => self.link_collides(start, end),
         }
     }
 }
