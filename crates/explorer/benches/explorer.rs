@@ -134,8 +134,9 @@ fn big_outcome() -> cspace_explorer::plan::PlanOutcome {
     }
 }
 
-/// A frame with a million-edge roadmap shown: the roadmap is drawn once into a texture (the
-/// first frame, measured alone as `roadmap_raster_1m`), then every frame paints one textured
+/// A frame with a million-edge roadmap shown: the roadmap is drawn once into a texture off the
+/// frame (on a worker, measured alone as `roadmap_raster_1m_512`; the frames meanwhile, and the
+/// one uploading the picture, are timed and printed), then every frame paints one textured
 /// rectangle (`ui_frame_with_1m_edge_roadmap`, the pointer moving over the panes).
 fn big_roadmap(c: &mut Criterion) {
     let outcome = big_outcome();
@@ -156,7 +157,7 @@ fn big_roadmap(c: &mut Criterion) {
     let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
     state.show_plan(outcome);
     // The harness runs the first frame as it is built: the panes laid out and the roadmap's
-    // texture drawn once.
+    // raster job started (it runs on a worker; the frame does not wait for it).
     let first = std::time::Instant::now();
     let mut h = Harness::builder()
         .with_size([1500.0, 760.0])
@@ -166,10 +167,20 @@ fn big_roadmap(c: &mut Criterion) {
             |ui, app: &mut ExplorerApp| app.ui(ui),
             ExplorerApp::new(state),
         );
-    h.step();
-    h.step();
+    let first_frame = first.elapsed();
+    // Then frames until the picture is up, each timed: the one uploading it included.
+    let mut slowest = std::time::Duration::ZERO;
+    let mut frames = 0;
+    while !h.state().has_roadmap_texture() && frames < 10_000 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        let t = std::time::Instant::now();
+        h.step();
+        slowest = slowest.max(t.elapsed());
+        frames += 1;
+    }
     eprintln!(
-        "the first three frames with the 1 M-edge roadmap (its texture drawn): {:?}",
+        "1 M-edge roadmap: first frame {first_frame:?} (raster job started), then {frames} \
+         frames until its texture was up after {:?}, the slowest {slowest:?}",
         first.elapsed()
     );
     assert!(h.state().has_roadmap_texture(), "the roadmap is drawn");

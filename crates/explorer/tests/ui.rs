@@ -1260,6 +1260,24 @@ fn a_typed_angle_wraps_and_takes_pi_forms() {
     );
 }
 
+/// A key event as the window delivers it, with the modifiers held at that moment.
+fn key(key: egui::Key, pressed: bool, modifiers: Modifiers) -> Event {
+    Event::Key {
+        key,
+        pressed,
+        modifiers,
+        repeat: false,
+        physical_key: None,
+    }
+}
+
+/// Runs one frame with all of `events` in it, as a very fast typist's taps arrive (kittest's
+/// own `key_press` gives each event a frame of its own).
+fn one_frame(h: &mut Harness<'_, ExplorerApp>, events: Vec<Event>) {
+    h.input_mut().events.extend(events);
+    h.step();
+}
+
 #[test]
 fn backspace_in_the_workspace_removes_the_last_vertex_and_a_same_frame_tap_counts() {
     let mut h = harness();
@@ -1267,20 +1285,93 @@ fn backspace_in_the_workspace_removes_the_last_vertex_and_a_same_frame_tap_count
     h.get_by_label("Polygon").click();
     h.step();
     let view = h.state().workspace_view().expect("laid out");
-    for (x, y) in [(0.6, 0.1), (0.85, 0.12), (0.75, 0.3), (0.7, 0.35)] {
+    for (x, y) in [
+        (0.6, 0.1),
+        (0.85, 0.12),
+        (0.75, 0.3),
+        (0.7, 0.35),
+        (0.65, 0.33),
+    ] {
         click(&mut h, view.to_screen(Point2::new(x, y)));
     }
-    // Press and release inside one frame, as a very fast tap arrives.
-    h.key_press(egui::Key::Backspace);
-    h.step();
+    // Two taps, each pressed and released, inside one frame: both count.
+    let none = Modifiers::NONE;
+    one_frame(
+        &mut h,
+        vec![
+            key(egui::Key::Backspace, true, none),
+            key(egui::Key::Backspace, false, none),
+            key(egui::Key::Backspace, true, none),
+            key(egui::Key::Backspace, false, none),
+        ],
+    );
     match h.state().state.editor().drawing() {
         cspace_explorer::state::Drawing::Polygon { vertices } => assert_eq!(vertices.len(), 3),
         other => panic!("{other:?}"),
     }
     let obstacles = h.state().state.scene().obstacles.len();
-    h.key_press(egui::Key::Enter);
-    h.step();
+    one_frame(
+        &mut h,
+        vec![
+            key(egui::Key::Enter, true, none),
+            key(egui::Key::Enter, false, none),
+        ],
+    );
     assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 1);
+}
+
+/// Ctrl+Z tapped so fast that Ctrl is released within the same frame still undoes (the
+/// frame's end state has no Ctrl: each press is judged by its own modifiers), twice for two
+/// taps; Ctrl+Y likewise redoes. Shift+arrow pressed and released with Shift inside one frame
+/// nudges by the fine step.
+#[test]
+fn fast_shortcut_taps_within_one_frame_are_not_dropped() {
+    let mut h = harness();
+    h.run_steps(2);
+    let obstacles = h.state().state.scene().obstacles.len();
+    for k in 0..2 {
+        h.state_mut()
+            .state
+            .add_obstacle(cspace_collision::Obstacle::Circle(
+                cspace_collision::Circle {
+                    center: Point2::new(0.2 + 0.1 * k as f64, 0.85),
+                    radius: 0.03,
+                },
+            ));
+    }
+    h.step();
+    assert_eq!(h.state().state.scene().obstacles.len(), obstacles + 2);
+    let cmd = Modifiers::COMMAND;
+    let tap = |k: egui::Key, m: Modifiers| {
+        vec![
+            Event::ModifiersChanged(m),
+            key(k, true, m),
+            key(k, false, m),
+            Event::ModifiersChanged(Modifiers::NONE),
+        ]
+    };
+    let mut events = tap(egui::Key::Z, cmd);
+    events.extend(tap(egui::Key::Z, cmd));
+    one_frame(&mut h, events);
+    assert_eq!(
+        h.state().state.scene().obstacles.len(),
+        obstacles,
+        "both undone"
+    );
+    one_frame(&mut h, tap(egui::Key::Y, cmd));
+    assert_eq!(
+        h.state().state.scene().obstacles.len(),
+        obstacles + 1,
+        "one redone"
+    );
+
+    let before = h.state().state.configuration()[0];
+    one_frame(&mut h, tap(egui::Key::ArrowRight, Modifiers::SHIFT));
+    let after = h.state().state.configuration()[0];
+    assert!(
+        ((after - before) - 0.001).abs() < 1e-9,
+        "the fine step: {before} -> {after}"
+    );
 }
 
 #[test]
@@ -1387,7 +1478,7 @@ fn a_seven_link_slice_title_fits_and_a_big_roadmap_is_one_texture() {
             .outcome()
             .is_some_and(|p| !p.edges.is_empty())
     );
-    assert!(h.state().has_roadmap_texture());
+    wait_for_roadmap(&mut h);
     h.get_by_label("Clear").click();
     h.run_steps(2);
     assert!(!h.state().has_roadmap_texture(), "Clear frees the texture");
@@ -1428,4 +1519,95 @@ fn a_scan_scene_opens_and_its_points_are_drawn() {
     // The C-space has colliding and free cells: the points are obstacles.
     let cells = cells(h.state());
     assert!(cells.iter().any(|&c| c) && cells.iter().any(|&c| !c));
+}
+
+/// Steps frames until the roadmap's raster job has handed its picture to a frame (a few
+/// seconds at most: the job runs on a worker thread).
+fn wait_for_roadmap(h: &mut Harness<'_, ExplorerApp>) {
+    for _ in 0..2000 {
+        if h.state().has_roadmap_texture() && !h.state().roadmap_pending() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    panic!("the roadmap's picture never arrived");
+}
+
+/// A roadmap of `side`² nodes on a jittered grid of the 2-link torus, each joined to its 4
+/// next neighbours: big enough that rasterizing it takes a while.
+fn grid_roadmap(side: usize, seed: u64) -> cspace_explorer::plan::PlanOutcome {
+    let step = std::f64::consts::TAU / side as f64;
+    let jitter = |k: usize| ((k as u64 * 2654435761 + seed) % 1000) as f64 / 1000.0;
+    let nodes: Vec<Vec<f64>> = (0..side * side)
+        .map(|k| {
+            let (i, j) = (k / side, k % side);
+            vec![
+                (i as f64 + jitter(k)) * step,
+                (j as f64 + jitter(k + 7)) * step,
+            ]
+        })
+        .collect();
+    let mut edges = Vec::new();
+    for i in 0..side {
+        for j in 0..side {
+            for (di, dj) in [(1, 0), (0, 1), (1, 1), (1, side - 1)] {
+                edges.push((i * side + j, ((i + di) % side) * side + (j + dj) % side));
+            }
+        }
+    }
+    let path = vec![nodes[0].clone(), nodes[side * side / 2].clone()];
+    cspace_explorer::plan::PlanOutcome {
+        nodes,
+        edges,
+        path,
+        length: 1.0,
+        ..Default::default()
+    }
+}
+
+/// The frame that first shows a plan does not rasterize its roadmap (a million edges took
+/// 0.33 to 0.47 s inside that frame): it starts a raster job and returns without the picture,
+/// which a later frame uploads. A plan replaced while its picture is drawn gets its own
+/// picture, not the old one; Clear while a picture is drawn drops the job.
+#[test]
+fn the_roadmap_is_rasterized_off_the_frame() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().state.finish_jobs();
+    h.state_mut().state.show_plan(grid_roadmap(200, 1));
+    h.step();
+    assert!(
+        h.state().roadmap_pending(),
+        "the frame started the raster job"
+    );
+    assert!(
+        !h.state().has_roadmap_texture(),
+        "and returned without the picture"
+    );
+    wait_for_roadmap(&mut h);
+    let first = h.state().state.planning().version();
+
+    // Another plan: its own job, and the old picture is not shown meanwhile.
+    h.state_mut().state.show_plan(grid_roadmap(200, 2));
+    h.step();
+    assert!(h.state().roadmap_pending());
+    assert!(!h.state().has_roadmap_texture(), "no stale roadmap shown");
+    assert_ne!(h.state().state.planning().version(), first);
+    wait_for_roadmap(&mut h);
+
+    // Clear while a picture is being drawn: job and texture go.
+    h.state_mut().state.show_plan(grid_roadmap(200, 3));
+    h.step();
+    assert!(h.state().roadmap_pending());
+    h.state_mut().state.clear_plan();
+    h.step();
+    assert!(!h.state().roadmap_pending(), "Clear drops the raster job");
+    assert!(!h.state().has_roadmap_texture());
+    // Hiding the roadmap drops it too.
+    h.state_mut().state.show_plan(grid_roadmap(50, 4));
+    wait_for_roadmap(&mut h);
+    h.state_mut().state.show_roadmap = false;
+    h.step();
+    assert!(!h.state().has_roadmap_texture() && !h.state().roadmap_pending());
 }

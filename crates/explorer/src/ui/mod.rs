@@ -17,7 +17,7 @@ pub mod side;
 
 use crate::state::{Explorer, Pending};
 use cspace_arm::JointKind;
-use egui::{Key, Pos2, Rect, TextureHandle, Vec2};
+use egui::{Key, Modifiers, Pos2, Rect, TextureHandle, Vec2};
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::TAU;
 
@@ -148,6 +148,9 @@ pub struct ExplorerApp {
     /// The roadmap drawn once into a texture: the plan version, the axis joints and the
     /// texture's side it was drawn for.
     roadmap_texture: Option<(RoadmapKey, TextureHandle)>,
+    /// The roadmap being rasterized off the frame, for this key (see
+    /// `update_roadmap_texture`).
+    roadmap_job: Option<(RoadmapKey, crate::maps::Job<egui::ColorImage>)>,
     /// The window title last sent (it marks unsaved changes).
     title: String,
     /// Whether the panes show their legend lines (not in windows too small for them).
@@ -183,6 +186,7 @@ impl ExplorerApp {
             cspace_texture: None,
             task_texture: None,
             roadmap_texture: None,
+            roadmap_job: None,
             title: String::new(),
             legends: true,
             file_text,
@@ -225,6 +229,12 @@ impl ExplorerApp {
     /// roadmap hidden).
     pub fn has_roadmap_texture(&self) -> bool {
         self.roadmap_texture.is_some()
+    }
+
+    /// Whether the roadmap's picture is being rasterized off the frame (it is shown by the
+    /// first frame after it is done).
+    pub fn roadmap_pending(&self) -> bool {
+        self.roadmap_job.is_some()
     }
 
     /// The window title: the scene's name, with a `*` while it has unsaved changes.
@@ -306,7 +316,10 @@ impl ExplorerApp {
         // times a second. A shape being drawn or a drag follows the pointer, so needs nothing.
         if self.state.planning().playback().playing {
             ui.ctx().request_repaint();
-        } else if self.state.busy() || self.state.planning().has_cancelled() {
+        } else if self.state.busy()
+            || self.state.planning().has_cancelled()
+            || self.roadmap_job.is_some()
+        {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(50));
         } else if self.dialog.is_some() {
@@ -332,50 +345,57 @@ impl ExplorerApp {
         if ui.ctx().egui_wants_keyboard_input() {
             return;
         }
-        let (enter, escape, delete, undo, redo) = ui.input(|i| {
-            let cmd = i.modifiers.command;
+        // Each press is judged by the modifiers it came with, and every press counts: a very
+        // fast tap (Ctrl+Z pressed and released, Ctrl included, within one frame, or two taps
+        // of Backspace) arrives as several events in one frame, and the frame's end state of
+        // the modifiers or a "was it pressed" flag would drop it.
+        let (enter, escape, delete, backspace, undo, redo) = ui.input(|i| {
+            let any = |_: Modifiers| true;
             (
-                i.key_pressed(Key::Enter),
-                i.key_pressed(Key::Escape),
-                i.key_pressed(Key::Delete),
-                cmd && !i.modifiers.shift && i.key_pressed(Key::Z),
-                cmd && (i.key_pressed(Key::Y) || (i.modifiers.shift && i.key_pressed(Key::Z))),
+                presses(i, Key::Enter, any),
+                presses(i, Key::Escape, any),
+                presses(i, Key::Delete, any),
+                presses(i, Key::Backspace, any),
+                presses(i, Key::Z, |m| m.command && !m.shift),
+                presses(i, Key::Y, |m| m.command) + presses(i, Key::Z, |m| m.command && m.shift),
             )
         });
-        if enter {
+        if enter > 0 {
             self.state.press_enter();
         }
-        if escape {
+        if escape > 0 {
             self.state.press_escape();
         }
-        if delete {
+        for _ in 0..delete {
             self.state.delete_selected();
         }
-        if ui.input(|i| i.key_pressed(Key::Backspace)) {
+        for _ in 0..backspace {
             self.state.press_backspace();
         }
-        if undo {
+        for _ in 0..undo {
             self.state.undo();
         }
-        if redo {
+        for _ in 0..redo {
             self.state.redo();
         }
         // Arrow keys nudge the C-space axis joints: ←/→ the horizontal one, ↑/↓ the vertical
-        // one, by 0.01 rad, 0.001 rad with Shift.
-        let (steps, fine) = ui.input(|i| {
-            let count = |k: Key| i.num_presses(k) as f64;
-            (
+        // one, by 0.01 rad, 0.001 rad with Shift (each press by its own Shift).
+        let nudges = ui.input(|i| {
+            [false, true].map(|fine| {
+                let shift = |m: Modifiers| m.shift == fine;
+                let count = |k: Key| presses(i, k, shift) as f64;
                 [
                     count(Key::ArrowRight) - count(Key::ArrowLeft),
                     count(Key::ArrowUp) - count(Key::ArrowDown),
-                ],
-                i.modifiers.shift,
-            )
+                ]
+            })
         });
         let [a, b] = self.state.maps.joints;
-        for (joint, s) in [(a, steps[0]), (b, steps[1])] {
-            if s != 0.0 {
-                self.state.nudge_joint(joint, s, fine);
+        for (steps, fine) in nudges.into_iter().zip([false, true]) {
+            for (joint, s) in [(a, steps[0]), (b, steps[1])] {
+                if s != 0.0 {
+                    self.state.nudge_joint(joint, s, fine);
+                }
             }
         }
     }
@@ -411,6 +431,18 @@ impl ExplorerApp {
         let image = task_image(&view.map);
         upload(ctx, &mut self.task_texture, "taskspace", version, image);
     }
+}
+
+/// How many times `key` was pressed this frame (key repeats included) with modifiers `want`
+/// accepts, each press judged by the modifiers it came with.
+fn presses(i: &egui::InputState, key: Key, want: impl Fn(Modifiers) -> bool) -> usize {
+    i.events
+        .iter()
+        .filter(|e| {
+            matches!(e, egui::Event::Key { key: k, pressed: true, modifiers, .. }
+                if *k == key && want(*modifiers))
+        })
+        .count()
 }
 
 fn upload(

@@ -375,10 +375,10 @@ pub fn roadmap_side(pixels: f32) -> usize {
 /// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
 /// drawing order. Edges are rasterized in parallel, each thread into its own counts, without
 /// allocating per edge.
-pub fn roadmap_image(
+pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
     kinds: [cspace_arm::JointKind; 2],
     [a, b]: [usize; 2],
-    nodes: &[Vec<f64>],
+    nodes: &[N],
     edges: &[(usize, usize)],
     side: usize,
 ) -> ColorImage {
@@ -387,11 +387,16 @@ pub fn roadmap_image(
     let scale = (n - 1) as f64;
     let wraps = kinds.map(|k| matches!(k, cspace_arm::JointKind::Wrapping));
     // Fractions across the two axes, y up.
-    let frac = |q: &[f64]| -> Option<(f64, f64)> {
-        Some((
-            super::axis_fraction(kinds[0], *q.get(a)?),
-            super::axis_fraction(kinds[1], *q.get(b)?),
-        ))
+    let frac = |q: &N| -> Option<(f64, f64)> {
+        let q = q.as_ref();
+        let (x, y) = (*q.get(a)?, *q.get(b)?);
+        // A node without finite angles on these axes is not drawn (nor its edges).
+        (x.is_finite() && y.is_finite()).then(|| {
+            (
+                super::axis_fraction(kinds[0], x),
+                super::axis_fraction(kinds[1], y),
+            )
+        })
     };
     let px = |(x, y): (f64, f64)| (x * scale, (1.0 - y) * scale);
     // Few chunks, a few per thread: each has its own `n²` counts.
@@ -475,6 +480,22 @@ pub fn roadmap_image(
         .map(|c| Color32::from_rgba_unmultiplied(r, g, bl, (c * 255.0).round() as u8))
         .collect();
     ColorImage::new([n, n], pixels)
+}
+
+/// Roadmap nodes reduced to their angles on joints `[a, b]`, what [`roadmap_image`] with
+/// joints `[0, 1]` draws exactly as it draws the whole nodes on `[a, b]` (a node without those
+/// joints gets NaN angles, and is left out as it would be). The raster job takes this copy,
+/// a sixteenth of a million-edge roadmap's edge list.
+pub(crate) fn project_nodes(nodes: &[Vec<f64>], [a, b]: [usize; 2]) -> Vec<[f64; 2]> {
+    nodes
+        .iter()
+        .map(|q| {
+            [
+                q.get(a).copied().unwrap_or(f64::NAN),
+                q.get(b).copied().unwrap_or(f64::NAN),
+            ]
+        })
+        .collect()
 }
 
 /// Adds one to every pixel of the line from `p` to `q` (pixel coordinates, `n`×`n` counts),

@@ -591,8 +591,13 @@ impl ExplorerApp {
         );
     }
 
-    /// Draws the roadmap into its texture when the plan, the axes or the texture's size
-    /// changed, and drops the texture when there is no roadmap to show.
+    /// Keeps the roadmap texture in step with the plan, the axes and the texture's size. The
+    /// picture is rasterized off the frame (a million-edge roadmap takes a few hundred
+    /// milliseconds): a changed roadmap starts a raster job, and a later frame that finds it
+    /// done uploads the picture, so the roadmap appears a moment after the plan while every
+    /// frame stays short. Meanwhile a picture of the same plan and axes (only its size
+    /// changed) stays shown; one of another plan does not. No roadmap to show: texture and job
+    /// are dropped.
     fn update_roadmap_texture(
         &mut self,
         ctx: &egui::Context,
@@ -608,17 +613,55 @@ impl ExplorerApp {
             .filter(|p| self.state.show_roadmap && !p.nodes.is_empty());
         let Some(plan) = plan else {
             self.roadmap_texture = None;
+            self.roadmap_job = None;
             return;
         };
         let key = (version, joints, side);
+        let same_roadmap = |k: &super::RoadmapKey| k.0 == version && k.1 == joints;
+        if self
+            .roadmap_texture
+            .as_ref()
+            .is_some_and(|(k, _)| !same_roadmap(k))
+        {
+            self.roadmap_texture = None;
+        }
         if self
             .roadmap_texture
             .as_ref()
             .is_some_and(|(k, _)| *k == key)
         {
+            self.roadmap_job = None;
             return;
         }
-        let image = roadmap_image(kinds, joints, &plan.nodes, &plan.edges, side);
+        // A finished picture of this key goes up now; one of an older key is dropped.
+        if let Some((k, job)) = &self.roadmap_job
+            && let Some(image) = job.poll()
+        {
+            let k = *k;
+            self.roadmap_job = None;
+            if let (Some(image), true) = (image, k == key) {
+                self.install_roadmap(ctx, key, image);
+                return;
+            }
+        }
+        if self.roadmap_job.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        // The job gets its own copy of the roadmap projected on the two axes (a few
+        // milliseconds for a million edges): the plan may be cleared or replaced meanwhile.
+        let nodes = crate::ui::paint::project_nodes(&plan.nodes, joints);
+        let edges = plan.edges.clone();
+        let job =
+            crate::maps::Job::spawn(move |_| roadmap_image(kinds, [0, 1], &nodes, &edges, side));
+        self.roadmap_job = Some((key, job));
+    }
+
+    fn install_roadmap(
+        &mut self,
+        ctx: &egui::Context,
+        key: super::RoadmapKey,
+        image: egui::ColorImage,
+    ) {
         // Smooth scaling: the texture is a power of two, the pane in between.
         let options = egui::TextureOptions::LINEAR;
         match &mut self.roadmap_texture {
