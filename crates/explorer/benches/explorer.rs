@@ -126,8 +126,8 @@ fn big_outcome() -> cspace_explorer::plan::PlanOutcome {
     ];
     cspace_explorer::plan::PlanOutcome {
         message: format!("{} nodes, {} edges", nodes.len(), edges.len()),
-        nodes,
-        edges,
+        nodes: nodes.into(),
+        edges: edges.into(),
         path,
         length: 1.0,
         ..Default::default()
@@ -154,11 +154,7 @@ fn big_roadmap(c: &mut Criterion) {
             ))
         })
     });
-    let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
-    state.show_plan(outcome);
-    // The harness runs the first frame as it is built: the panes laid out and the roadmap's
-    // raster job started (it runs on a worker; the frame does not wait for it).
-    let first = std::time::Instant::now();
+    let state = Explorer::new(cspace_scene::Scene::seed(), None);
     let mut h = Harness::builder()
         .with_size([1500.0, 760.0])
         .with_context_setup(cspace_explorer::ui::install_fonts)
@@ -167,6 +163,13 @@ fn big_roadmap(c: &mut Criterion) {
             |ui, app: &mut ExplorerApp| app.ui(ui),
             ExplorerApp::new(state),
         );
+    h.state_mut().state.finish_jobs();
+    h.run_steps(3);
+    // The plan arrives: the next frame starts the roadmap's raster job (on a worker, sharing
+    // the plan's nodes and edges; the frame does not wait).
+    h.state_mut().state.show_plan(outcome);
+    let first = std::time::Instant::now();
+    h.step();
     let first_frame = first.elapsed();
     // Then frames until the picture is up, each timed: the one uploading it included.
     let mut slowest = std::time::Duration::ZERO;
@@ -179,8 +182,8 @@ fn big_roadmap(c: &mut Criterion) {
         frames += 1;
     }
     eprintln!(
-        "1 M-edge roadmap: first frame {first_frame:?} (raster job started), then {frames} \
-         frames until its texture was up after {:?}, the slowest {slowest:?}",
+        "1 M-edge roadmap: the plan's first frame {first_frame:?} (raster job started), then \
+         {frames} frames until its texture was up {:?} after the plan, the slowest {slowest:?}",
         first.elapsed()
     );
     assert!(h.state().has_roadmap_texture(), "the roadmap is drawn");

@@ -113,10 +113,11 @@ pub struct PlanOutcome {
     /// Whether the failure was a search that found no path (rather than a refused query or a
     /// cancelled run).
     pub no_path: bool,
-    /// Roadmap node configurations.
-    pub nodes: Vec<Vec<f64>>,
-    /// Roadmap edges, as node index pairs.
-    pub edges: Vec<(usize, usize)>,
+    /// Roadmap node configurations (shared: the roadmap's raster job reads them while the
+    /// frames go on).
+    pub nodes: std::sync::Arc<Vec<Vec<f64>>>,
+    /// Roadmap edges, as node index pairs (shared likewise).
+    pub edges: std::sync::Arc<Vec<(usize, usize)>>,
     /// The path, start first; empty when planning failed.
     pub path: Vec<Vec<f64>>,
     /// Joint-space length of the path.
@@ -196,12 +197,15 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
         };
         if let Some(trees) = &plan.trees {
             // Each tree edge as its own two nodes: the drawing joins them.
+            let (mut nodes, mut edges) = (Vec::new(), Vec::new());
             for (a, b) in trees.segments() {
-                let i = outcome.nodes.len();
-                outcome.nodes.push(a.to_vec());
-                outcome.nodes.push(b.to_vec());
-                outcome.edges.push((i, i + 1));
+                let i = nodes.len();
+                nodes.push(a.to_vec());
+                nodes.push(b.to_vec());
+                edges.push((i, i + 1));
             }
+            outcome.nodes = nodes.into();
+            outcome.edges = edges.into();
         }
         let timed = time_path(&checker, planning.edges, &plan.path, &request.trajectory);
         let duration = duration_note(&timed);
@@ -229,12 +233,14 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
         }
     };
     let graph = roadmap.graph();
-    outcome.nodes = graph.node_weights().map(|n| n.q.clone()).collect();
-    outcome.edges = graph
-        .edge_indices()
-        .filter_map(|e| graph.edge_endpoints(e))
-        .map(|(a, b)| (a.index(), b.index()))
-        .collect();
+    outcome.nodes = std::sync::Arc::new(graph.node_weights().map(|n| n.q.clone()).collect());
+    outcome.edges = std::sync::Arc::new(
+        graph
+            .edge_indices()
+            .filter_map(|e| graph.edge_endpoints(e))
+            .map(|(a, b)| (a.index(), b.index()))
+            .collect(),
+    );
     let answer = query(&mut roadmap, &checker, &request.start, &request.goal, stop);
     let answer = match answer {
         Ok(a) => a,

@@ -1966,32 +1966,3 @@ fn a_silent_x_server_times_out_with_a_message() {
     let none = dir.path().join("X97");
     assert!(x_server_answers(&XAddress::Unix(none), Duration::from_millis(200)).is_ok());
 }
-
-/// The raster job's copy of the nodes (their angles on the two axes only) draws the same
-/// picture as the whole nodes on those axes, a node short of the axes left out either way.
-#[test]
-fn projected_nodes_draw_the_same_roadmap() {
-    use crate::ui::paint::{project_nodes, roadmap_image};
-    use cspace_arm::JointKind;
-    let nodes: Vec<Vec<f64>> = (0..400)
-        .map(|k| {
-            let x = k as f64 * 0.37;
-            if k == 17 {
-                vec![0.1, 0.2]
-            } else {
-                vec![x.sin(), (x * 1.3) % TAU, 0.5, (x * 0.7) % TAU, x.cos()]
-            }
-        })
-        .collect();
-    let edges: Vec<(usize, usize)> = (0..399).map(|k| (k, (k * 7 + 3) % 400)).collect();
-    let kinds = [
-        JointKind::Wrapping,
-        JointKind::Limited { lo: -1.0, hi: 6.3 },
-    ];
-    let whole = roadmap_image(kinds, [1, 3], &nodes, &edges, 256);
-    let projected = project_nodes(&nodes, [1, 3]);
-    assert!(projected[17][1].is_nan());
-    let copy = roadmap_image(kinds, [0, 1], &projected, &edges, 256);
-    assert_eq!(whole.pixels, copy.pixels);
-    assert!(whole.pixels.iter().any(|p| p.a() > 0), "something drawn");
-}

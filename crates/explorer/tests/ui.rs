@@ -1558,8 +1558,8 @@ fn grid_roadmap(side: usize, seed: u64) -> cspace_explorer::plan::PlanOutcome {
     }
     let path = vec![nodes[0].clone(), nodes[side * side / 2].clone()];
     cspace_explorer::plan::PlanOutcome {
-        nodes,
-        edges,
+        nodes: nodes.into(),
+        edges: edges.into(),
         path,
         length: 1.0,
         ..Default::default()

@@ -226,8 +226,8 @@ impl Explorer {
             plan: self.planning.outcome().cloned().map(|mut p| {
                 if !self.show_roadmap {
                     p.roadmap = None;
-                    p.nodes.clear();
-                    p.edges.clear();
+                    p.nodes = Default::default();
+                    p.edges = Default::default();
                 }
                 p
             }),

@@ -482,22 +482,6 @@ pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
     ColorImage::new([n, n], pixels)
 }
 
-/// Roadmap nodes reduced to their angles on joints `[a, b]`, what [`roadmap_image`] with
-/// joints `[0, 1]` draws exactly as it draws the whole nodes on `[a, b]` (a node without those
-/// joints gets NaN angles, and is left out as it would be). The raster job takes this copy,
-/// a sixteenth of a million-edge roadmap's edge list.
-pub(crate) fn project_nodes(nodes: &[Vec<f64>], [a, b]: [usize; 2]) -> Vec<[f64; 2]> {
-    nodes
-        .iter()
-        .map(|q| {
-            [
-                q.get(a).copied().unwrap_or(f64::NAN),
-                q.get(b).copied().unwrap_or(f64::NAN),
-            ]
-        })
-        .collect()
-}
-
 /// Adds one to every pixel of the line from `p` to `q` (pixel coordinates, `n`×`n` counts),
 /// a digital differential analyser of one sample per pixel of the longer axis.
 fn raster_line(counts: &mut [u16], n: usize, p: (f64, f64), q: (f64, f64)) {

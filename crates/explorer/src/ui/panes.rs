@@ -647,12 +647,12 @@ impl ExplorerApp {
         if self.roadmap_job.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
         }
-        // The job gets its own copy of the roadmap projected on the two axes (a few
-        // milliseconds for a million edges): the plan may be cleared or replaced meanwhile.
-        let nodes = crate::ui::paint::project_nodes(&plan.nodes, joints);
-        let edges = plan.edges.clone();
+        // The job shares the plan's nodes and edges (no copy in the frame: copying a million
+        // edges into fresh memory took tens of milliseconds); the plan may be cleared or
+        // replaced meanwhile, the job keeps what it draws alive until it is done.
+        let (nodes, edges) = (plan.nodes.clone(), plan.edges.clone());
         let job =
-            crate::maps::Job::spawn(move |_| roadmap_image(kinds, [0, 1], &nodes, &edges, side));
+            crate::maps::Job::spawn(move |_| roadmap_image(kinds, joints, &nodes, &edges, side));
         self.roadmap_job = Some((key, job));
     }
 
