@@ -46,7 +46,7 @@ impl Explorer {
         arm.end_effector(&self.q).unwrap_or(arm.base())
     }
 
-    /// The collision-tree circles of every link at level [`MapSettings::tree_depth`], hit
+    /// The collision-tree circles of every link at level [`MapSettings::tree_depth`](super::MapSettings::tree_depth), hit
     /// circles marked; empty when the overlay is off.
     pub fn tree_circles(&self) -> Vec<TreeCircle> {
         let Some(level) = self.maps.tree_depth else {

@@ -67,7 +67,7 @@ impl Explorer {
 
     /// The playback position in seconds and the whole motion's duration: the trajectory's,
     /// time-optimal under the scene's joint limits, when the path was timed (see
-    /// [`Planning::duration`]).
+    /// [`Planning::duration`](super::Planning::duration)).
     pub fn playback_seconds(&self) -> (f64, f64) {
         let total = self.planning.duration();
         (self.planning.playback().t * total, total)
@@ -161,7 +161,7 @@ impl Explorer {
     }
 
     /// Advances a running playback by `dt` seconds (the whole motion takes
-    /// [`Planning::duration`]).
+    /// [`Planning::duration`](super::Planning::duration)).
     pub fn advance(&mut self, dt: f64) {
         if self.planning.advance(dt) {
             self.set_time(self.planning.playback().t);
@@ -169,7 +169,7 @@ impl Explorer {
     }
 
     /// The configuration a fraction `t` of the way through the planned motion (by time along
-    /// its trajectory, see [`Planning::path_at`]), if there is a path.
+    /// its trajectory, see [`Planning::path_at`](super::Planning::path_at)), if there is a path.
     pub fn path_at(&self, t: f64) -> Option<Vec<f64>> {
         self.planning.path_at(&self.scene().arm.joint_space(), t)
     }

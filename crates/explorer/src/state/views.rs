@@ -8,7 +8,7 @@ use cspace_collision::Backend;
 use cspace_map::FreeComponents;
 
 impl Explorer {
-    /// The checker of the back end the panes show (the C-space map's, [`MapSettings::backend`]):
+    /// The checker of the back end the panes show (the C-space map's, [`MapSettings::backend`](super::MapSettings::backend)):
     /// the task-space map, the arm's red links, the ghosts of a path, the elbows' freedom and
     /// the exported workspace figure all follow it, so with the tree selected the arm turns
     /// red exactly where the configuration sits on one of the tree's colliding cells.

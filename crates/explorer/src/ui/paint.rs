@@ -408,8 +408,8 @@ pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
             |mut counts, chunk| {
                 for &(i, j) in chunk {
                     let (Some(p), Some(q)) = (
-                        nodes.get(i).and_then(|p| frac(p)),
-                        nodes.get(j).and_then(|q| frac(q)),
+                        nodes.get(i).and_then(&frac),
+                        nodes.get(j).and_then(&frac),
                     ) else {
                         continue;
                     };
