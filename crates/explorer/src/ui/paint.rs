@@ -407,10 +407,9 @@ pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
             || vec![0u16; n * n],
             |mut counts, chunk| {
                 for &(i, j) in chunk {
-                    let (Some(p), Some(q)) = (
-                        nodes.get(i).and_then(&frac),
-                        nodes.get(j).and_then(&frac),
-                    ) else {
+                    let (Some(p), Some(q)) =
+                        (nodes.get(i).and_then(&frac), nodes.get(j).and_then(&frac))
+                    else {
                         continue;
                     };
                     // The short way on a wrapping axis: a difference over half a turn goes
