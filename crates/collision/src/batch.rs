@@ -405,33 +405,35 @@ pub(crate) fn run<L: Lanes>(
 
 /// A batch kernel's whole run, the part every kernel shares: [`run`] over `configs`, each
 /// lane group placed by [`place`] into one scratch [`Joints`], then its links walked from the
-/// base out. `link(k, ax, ay, bx, by, hit)` gets link `k` of every lane (start `(ax, ay)`, the
-/// base for link 0; end `(bx, by)`) and the lanes already hit, and returns the lanes whose link
-/// `k` touches an obstacle; the walk stops once every lane is hit. `single` answers a group
-/// with a non-finite angle, one configuration at a time.
+/// base out. `first(bx, by)` gets link 0 of every lane (it starts at the base; `(bx, by)` is
+/// its end), `link(k, ax, ay, bx, by, hit)` link `k ≥ 1` (start `(ax, ay)`, end `(bx, by)`,
+/// and the lanes already hit); each returns the lanes whose link touches an obstacle, and the
+/// walk stops once every lane is hit. `single` answers a group with a non-finite angle, one
+/// configuration at a time.
 #[inline(always)]
 pub(crate) fn run_links<L: Lanes>(
     arm: &PlanarArm,
     configs: &[f64],
     out: &mut [bool],
     single: impl Fn(&[f64]) -> bool,
+    mut first: impl FnMut(L, L) -> u32,
     mut link: impl FnMut(usize, L, L, L, L, u32) -> u32,
 ) {
-    let dof = arm.dof();
+    let dof = arm.dof().min(MAX_LINKS);
     let all = all_lanes::<L>();
-    let base = arm.base();
     let mut joints = Joints::<L>::new();
-    run::<L>(configs, dof, out, single, |group| {
+    run::<L>(configs, arm.dof(), out, single, |group| {
         place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
-        let mut hit = 0u32;
-        for k in 0..dof.min(MAX_LINKS) {
+        let (xs, ys) = (&joints.xs, &joints.ys);
+        if dof == 0 {
+            return 0;
+        }
+        let mut hit = first(xs[0], ys[0]);
+        for k in 1..dof {
             if hit == all {
                 break;
             }
-            let (bx, by) = (joints.xs[k], joints.ys[k]);
-            hit |= link(k, ax, ay, bx, by, hit);
-            (ax, ay) = (bx, by);
+            hit |= link(k, xs[k - 1], ys[k - 1], xs[k], ys[k], hit);
         }
         hit
     });

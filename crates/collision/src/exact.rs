@@ -332,23 +332,25 @@ impl Exact {
             (Some(discs), Some(small)) if self.batches() => {
                 let tables = &self.link_discs;
                 let base = arm.base();
+                let (bx, by) = (L::splat(base.x), L::splat(base.y));
                 batch::run_links::<L>(
                     arm,
                     configs,
                     out,
                     |q| self.collides(q),
-                    |k, ax, ay, bx, by, _| {
-                        if k > 0 || dof > crate::FAST_LINKS {
-                            return self.batch_link(ax, ay, bx, by, &tables[k], discs);
+                    |ex, ey| {
+                        if dof > crate::FAST_LINKS {
+                            return self.batch_link(bx, by, ex, ey, &tables[0], discs);
                         }
-                        let (mut hit, between) = batch::pivot_bits(bx - ax, by - ay, &small.first);
+                        let (mut hit, between) = batch::pivot_bits(ex - bx, ey - by, &small.first);
                         batch::for_each_bit(between & !hit, |lane| {
-                            if any_disc_hit(base, batch::point(bx, by, lane), discs) {
+                            if any_disc_hit(base, batch::point(ex, ey, lane), discs) {
                                 hit |= 1 << lane;
                             }
                         });
                         hit
                     },
+                    |k, ax, ay, ex, ey, _| self.batch_link(ax, ay, ex, ey, &tables[k], discs),
                 );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),

@@ -650,26 +650,39 @@ impl CircleTree {
         let single = |q: &[f64]| self.collides(q);
         match (&self.flat_discs, &self.small) {
             (Some(discs), Some((first, pairs))) if self.batches() && self.small_arm => {
-                batch::run_links::<L>(arm, configs, out, single, |k, ax, ay, bx, by, _| {
-                    let (vx, vy) = (bx - ax, by - ay);
-                    if k == 0 {
-                        return batch::pivot_bits(vx, vy, first).0;
-                    }
-                    let (mut hit, degenerate) =
-                        batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
-                    batch::for_each_bit(degenerate, |lane| {
-                        let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
-                        if small::tree_link(a, b - a, self.leaf, pairs) {
-                            hit |= 1 << lane;
-                        }
-                    });
-                    hit
-                });
+                let base = arm.base();
+                let (ox, oy) = (L::splat(base.x), L::splat(base.y));
+                batch::run_links::<L>(
+                    arm,
+                    configs,
+                    out,
+                    single,
+                    |bx, by| batch::pivot_bits(bx - ox, by - oy, first).0,
+                    |_, ax, ay, bx, by, _| {
+                        let (vx, vy) = (bx - ax, by - ay);
+                        let (mut hit, degenerate) =
+                            batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
+                        batch::for_each_bit(degenerate, |lane| {
+                            let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
+                            if small::tree_link(a, b - a, self.leaf, pairs) {
+                                hit |= 1 << lane;
+                            }
+                        });
+                        hit
+                    },
+                );
             }
             (Some(discs), _) if self.batches() => {
-                batch::run_links::<L>(arm, configs, out, single, |_, ax, ay, bx, by, hit| {
-                    self.batch_flat_link(ax, ay, bx, by, hit, discs)
-                });
+                let base = arm.base();
+                let (ox, oy) = (L::splat(base.x), L::splat(base.y));
+                batch::run_links::<L>(
+                    arm,
+                    configs,
+                    out,
+                    single,
+                    |bx, by| self.batch_flat_link(ox, oy, bx, by, 0, discs),
+                    |_, ax, ay, bx, by, hit| self.batch_flat_link(ax, ay, bx, by, hit, discs),
+                );
             }
             _ => batch::scalar(configs, dof, out, single),
         }
