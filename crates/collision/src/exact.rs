@@ -110,7 +110,8 @@ pub struct Exact {
     small_arm: bool,
 }
 
-/// A small world of discs for [`Exact::collides`]: link 0's thresholds and every disc in pairs.
+/// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
+/// every disc in pairs.
 #[derive(Clone)]
 struct Small {
     first: Box<[small::PivotPair]>,
@@ -148,7 +149,7 @@ impl Small {
     }
 }
 
-/// A disc of a small world as [`Exact::collides`] tests it: centre and `(ρ + r)²`.
+/// A disc of a small world as [`Exact`]'s per-link tests take it: centre and `(ρ + r)²`.
 #[derive(Clone, Copy)]
 struct FlatDisc {
     center: Point2<f64>,
@@ -483,22 +484,38 @@ impl CollisionChecker for Exact {
         if let Some(each) = each {
             return crate::each_contact(self, start, end, each);
         }
-        match (&self.flat_discs, &self.small) {
-            (Some(discs), Some(small)) if self.small_arm => {
-                if link == 0 {
-                    let (hit, between) = small::pivot_test(end - start, &small.first);
-                    hit || (between && any_disc_hit(start, end, discs))
-                } else {
-                    small::exact_link(start, end, &small.pairs)
-                }
+        if self.small_arm
+            && let Some(small) = &self.small
+        {
+            if link > 0 {
+                return small::exact_link(start, end, &small.pairs);
             }
-            (Some(discs), _) => any_disc_hit(start, end, discs),
-            (None, _) => match &self.pivot {
-                Some(pivot) if link == 0 => {
-                    pivot.for_each_near(end, |o| self.link_hits(start, end, o))
-                }
-                _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
-            },
+            let (hit, between) = small::pivot_test(end - start, &small.first);
+            return hit
+                || (between
+                    && self
+                        .flat_discs
+                        .as_ref()
+                        .is_some_and(|discs| any_disc_hit(start, end, discs)));
+        }
+        match &self.flat_discs {
+            Some(discs) => any_disc_hit(start, end, discs),
+            None => self.link_collides_broad(link, start, end),
+        }
+    }
+}
+
+impl Exact {
+    /// [`link_contacts`](CollisionChecker::link_contacts) without a sink in a world past the
+    /// small ones: link 0's candidates from its [`PivotTable`], the others' from the broad
+    /// phase. Kept out of line, so that the small worlds' tests inline alone into the link
+    /// walk of [`collides`](CollisionChecker::collides) (here a call costs nothing next to the
+    /// broad phase).
+    #[inline(never)]
+    fn link_collides_broad(&self, link: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        match &self.pivot {
+            Some(pivot) if link == 0 => pivot.for_each_near(end, |o| self.link_hits(start, end, o)),
+            _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
         }
     }
 }

@@ -342,7 +342,7 @@ pub trait CollisionChecker: Send + Sync {
     fn collides(&self, q: &[f64]) -> bool {
         let world = self.world();
         let arm = world.arm();
-        placed::any_link(arm, q, |k, a, b| self.link_contacts(k, a, b, None))
+        placed::any_link_collides(self, arm, q)
             || (world.self_collision()
                 && placed::any_pair(arm, q, |_, _, a, b| self.links_touch(a, b)))
     }

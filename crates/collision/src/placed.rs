@@ -4,6 +4,7 @@
 //! the cheapest form of forward kinematics for the arm's length. All forms give the points of
 //! [`PlanarArm::link_poses`] to the last bit, so which one runs changes no verdict.
 
+use crate::CollisionChecker;
 use cspace_arm::PlanarArm;
 use nalgebra::Point2;
 
@@ -54,12 +55,6 @@ pub(crate) fn any_link(
     q: &[f64],
     mut visit: impl FnMut(usize, Point2<f64>, Point2<f64>) -> bool,
 ) -> bool {
-    // Two links, the commonest arm, unrolled with a call site each.
-    if let Ok(q) = <&[f64; 2]>::try_from(q)
-        && let Some(e) = arm.link_ends(q)
-    {
-        return visit(0, arm.base(), e[0]) || visit(1, e[0], e[1]);
-    }
     with_joints(arm, q, |p| {
         for k in 0..p.len() - 1 {
             if visit(k, p[k], p[k + 1]) {
@@ -68,6 +63,62 @@ pub(crate) fn any_link(
         }
         false
     })
+}
+
+/// Whether some link of `checker`'s arm at `q` touches an obstacle, by
+/// [`link_contacts`](CollisionChecker::link_contacts) without a sink: [`any_link`], with arms of
+/// 2 and 3 links unrolled into direct calls and link 0 taken apart on longer ones (the back
+/// end's per-link test is a handful of operations in small worlds, and a call or a branch
+/// around it would cost as much).
+#[inline(always)]
+pub(crate) fn any_link_collides<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    arm: &PlanarArm,
+    q: &[f64],
+) -> bool {
+    let base = arm.base();
+    if let Ok(q2) = <&[f64; 2]>::try_from(q)
+        && let Some(e) = arm.link_ends(q2)
+    {
+        return checker.link_contacts(0, base, e[0], None)
+            || checker.link_contacts(1, e[0], e[1], None);
+    }
+    if let Ok(q3) = <&[f64; 3]>::try_from(q)
+        && let Some(e) = arm.link_ends(q3)
+    {
+        return checker.link_contacts(0, base, e[0], None)
+            || checker.link_contacts(1, e[0], e[1], None)
+            || checker.link_contacts(2, e[1], e[2], None);
+    }
+    let links = q.len().min(arm.dof());
+    if links <= crate::FAST_LINKS {
+        let mut p = [Point2::origin(); crate::FAST_LINKS + 1];
+        let n = arm.joint_points_into(q, &mut p);
+        return walk(checker, &p[..n + 1]);
+    }
+    if links <= STACK_LINKS {
+        let mut p = [Point2::origin(); STACK_LINKS + 1];
+        let n = arm.joint_points_into(q, &mut p);
+        return walk(checker, &p[..n + 1]);
+    }
+    arm.link_poses(q)
+        .any(|l| checker.link_contacts(l.index, l.start, l.end, None))
+}
+
+/// Whether some link of the placed joints `p` touches an obstacle, link 0 apart (back ends
+/// answer it from their own table).
+#[inline(always)]
+fn walk<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point2<f64>]) -> bool {
+    let n = p.len() - 1;
+    if n == 0 || checker.link_contacts(0, p[0], p[1], None) {
+        return n > 0;
+    }
+    for k in 1..n {
+        if checker.link_contacts(k, p[k], p[k + 1], None) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Calls `visit(i, j, link_i, link_j)` for every pair of non-adjacent links `i < j` of `arm`
