@@ -469,7 +469,7 @@ impl CollisionChecker for Exact {
 
     /// Without `each`, the fast paths: in a small world of discs, link 0 by its pivot
     /// thresholds (the closed form only in their band) and the others two discs at a time
-    /// (`small.rs`; past [`FAST_LINKS`](crate::FAST_LINKS) links every disc per link); in a
+    /// (`small.rs`; past eight links every disc per link); in a
     /// larger world, link 0's candidates from its [`PivotTable`] and the others' from the broad
     /// phase. With `each`, the broad phase's candidates, each by
     /// [`link_hits`](CollisionChecker::link_hits).
