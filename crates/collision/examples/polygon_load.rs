@@ -1,7 +1,11 @@
-//! How long polygons take to build (their checks and convex decomposition), for issue 28.15:
-//! 195 convex 512-vertex polygons (the scene's total vertex limit, 100 000, in the largest
-//! polygons allowed) took 17 s before convex polygons skipped the decomposition. Also the
-//! same count of non-convex ones (every 8th vertex pulled in), which are decomposed.
+//! How long polygons take to build (their checks and convex decomposition), for issue 28.15.
+//!
+//! First 195 convex and 195 non-convex (every 8th vertex pulled in) 512-vertex polygons: the
+//! scene's total vertex limit, 100 000, in the largest polygons allowed. Convex ones skip the
+//! decomposition (with parry's ear clipping and merge they took 17 s); non-convex ones took
+//! 4.0 s with it (20.6 ms each), about 35 ms with spade's triangulation and the linear merge.
+//! Then the time per non-convex polygon (dented, and a comb) at 64, 512 and 4096 vertices,
+//! which shows the scaling.
 //!
 //! `cargo run --release -p cspace-collide --example polygon_load`
 
@@ -23,6 +27,34 @@ fn polygon(n: usize, cx: f64, cy: f64, r: f64, dent: Option<usize>) -> Vec<Point
         .collect()
 }
 
+/// A comb with 4 `teeth` + 4 vertices: teeth one unit wide, slots one unit wide between them.
+fn comb(teeth: usize) -> Vec<Point2<f64>> {
+    let w = 2.0 * teeth as f64;
+    let mut v = vec![(0.0, 0.0), (w / 3.0, 0.0), (2.0 * w / 3.0, 0.0), (w, 0.0)];
+    for k in (0..teeth).rev() {
+        let x = 2.0 * k as f64;
+        v.extend([(x + 2.0, 1.0), (x + 1.0, 1.0), (x + 1.0, 5.0), (x, 5.0)]);
+    }
+    v.into_iter().map(|(x, y)| Point2::new(x, y)).collect()
+}
+
+/// Seconds per `Polygon::new` of `v`, the best of `repeats` rounds, and the part count.
+fn time_one(
+    v: &[Point2<f64>],
+    repeats: usize,
+) -> Result<(f64, usize), cspace_collision::ShapeError> {
+    let mut best = f64::INFINITY;
+    let mut parts = 0;
+    for _ in 0..repeats {
+        let input = v.to_vec();
+        let t = Instant::now();
+        let p = Polygon::new(input)?;
+        best = best.min(t.elapsed().as_secs_f64());
+        parts = p.convex_parts().len();
+    }
+    Ok((best, parts))
+}
+
 fn main() -> Result<(), cspace_collision::ShapeError> {
     const COUNT: usize = 195;
     const VERTICES: usize = 512;
@@ -42,6 +74,16 @@ fn main() -> Result<(), cspace_collision::ShapeError> {
         println!(
             "{COUNT} {label} {VERTICES}-vertex polygons: {s:.3} s ({:.2} ms each), {parts} convex parts",
             1e3 * s / COUNT as f64
+        );
+    }
+    println!("per non-convex polygon (best of 3):");
+    for n in [64, 512, 4096] {
+        let (dented, dented_parts) = time_one(&polygon(n, 0.0, 0.0, 1.0, Some(8)), 3)?;
+        let (combed, comb_parts) = time_one(&comb((n - 4) / 4), 3)?;
+        println!(
+            "  n = {n:4}: dented {:8.3} ms ({dented_parts} parts), comb {:8.3} ms ({comb_parts} parts)",
+            1e3 * dented,
+            1e3 * combed
         );
     }
     Ok(())

@@ -11,8 +11,9 @@ use parry2d_f64::transformation::hertel_mehlhorn;
 ///
 /// The vertices are kept counter-clockwise (a clockwise input is reversed). Because parry's
 /// polylines are only boundaries, the solid is split once, at construction, into convex parts
-/// with parry's own tools (its ear-clipping triangulation, `TriMesh::from_polygon`, then its
-/// Hertel–Mehlhorn merge, `hertel_mehlhorn`); the union of the parts is exactly the polygon.
+/// (a convex polygon is its own part): spade's constrained Delaunay triangulation, then a
+/// linear Hertel–Mehlhorn merge, O(n log n) in all; the union of the parts is exactly the
+/// polygon.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polygon {
     vertices: Vec<Point2<f64>>,
@@ -43,7 +44,7 @@ impl Polygon {
     ///
     /// Fails when there are fewer than 3 vertices, a coordinate is not finite, two consecutive
     /// vertices coincide, the area is zero, or two non-adjacent edges touch or cross (and, in
-    /// principle, when parry's triangulation finds no ear: [`ShapeError::Untriangulable`]).
+    /// principle, when no triangulation is found: [`ShapeError::Untriangulable`]).
     ///
     /// # Example
     /// ```
@@ -108,8 +109,8 @@ impl Polygon {
         if area2 < 0.0 {
             vertices.reverse();
         }
-        // A convex polygon is its own single part: parry's ear clipping and merge, quadratic
-        // or worse in the vertex count, are skipped (195 convex 512-gons took 17 s to load).
+        // A convex polygon is its own single part: the decomposition is skipped (with parry's
+        // quadratic one, 195 convex 512-gons took 17 s to load).
         let parts = if is_convex_ccw(&vertices) {
             vec![vertices.clone()]
         } else {
@@ -208,11 +209,24 @@ fn bounding_circle(v: &[Point2<f64>]) -> (Point2<f64>, f64) {
 }
 
 /// Convex parts whose union is the simple counter-clockwise polygon `v`, each
-/// counter-clockwise: parry's ear clipping (`TriMesh::from_polygon`), then its Hertel–Mehlhorn
-/// merge (`hertel_mehlhorn`). The test `parry_decomposes_random_polygons` checks them on
-/// random simple polygons (collinear vertices included): convex, the areas adding up, and
-/// containment equal to a crossing-number test. `None` when parry finds no ear.
+/// counter-clockwise, in O(n log n): spade's constrained Delaunay triangulation of the
+/// polygon ([`triangulate`]), then the Hertel–Mehlhorn merge over its adjacency
+/// ([`merge_convex`], linear). Hertel–Mehlhorn gives at most four times the fewest convex
+/// parts. Should spade refuse the polygon (a coordinate outside its range, below about 1.8e-43
+/// in magnitude and not zero), parry's ear clipping and merge, quadratic, decompose it instead.
+/// The test `decomposes_random_polygons` checks the parts on random simple polygons (collinear
+/// vertices included): convex, the areas adding up, and containment equal to a crossing-number
+/// test. `None` when no triangulation is found.
 fn convex_decomposition(v: &[Point2<f64>]) -> Option<Vec<Vec<Point2<f64>>>> {
+    match triangulate(v) {
+        Some(triangles) => Some(merge_convex(v, &triangles)),
+        None => parry_decomposition(v),
+    }
+}
+
+/// The decomposition by parry's ear clipping (`TriMesh::from_polygon`) and Hertel–Mehlhorn
+/// merge (`hertel_mehlhorn`): both quadratic in the vertex count (about 20 ms for a 512-gon).
+fn parry_decomposition(v: &[Point2<f64>]) -> Option<Vec<Vec<Point2<f64>>>> {
     let mesh = TriMesh::from_polygon(v.iter().map(|p| to_parry(*p)).collect())?;
     Some(
         hertel_mehlhorn(mesh.vertices(), mesh.indices())
@@ -220,6 +234,151 @@ fn convex_decomposition(v: &[Point2<f64>]) -> Option<Vec<Vec<Point2<f64>>>> {
             .map(|part| part.into_iter().map(from_parry).collect())
             .collect(),
     )
+}
+
+/// Marks a half-edge without a twin (a boundary edge) in [`merge_convex`].
+const NO_TWIN: usize = usize::MAX;
+
+/// The triangles (vertex indices, counter-clockwise) that tile the simple counter-clockwise
+/// polygon `v`, and for each triangle's edge `k` (from corner `k` to corner `k + 1`) the
+/// half-edge `3 t + k` of the neighbouring triangle `t` across it, or [`NO_TWIN`] on the
+/// boundary. From spade's constrained Delaunay triangulation with the polygon's edges as
+/// constraints (O(n log n), exact predicates): its faces inside the polygon are those
+/// reached from a boundary edge's left side without crossing a constraint. `None` when spade
+/// refuses the input or disagrees with the simplicity check (it drops a duplicate vertex or
+/// finds crossing constraints).
+fn triangulate(v: &[Point2<f64>]) -> Option<(Vec<[usize; 3]>, Vec<usize>)> {
+    use spade::{ConstrainedDelaunayTriangulation, Triangulation};
+    let n = v.len();
+    let points = v.iter().map(|p| spade::Point2::new(p.x, p.y)).collect();
+    let edges = (0..n).map(|i| [i, (i + 1) % n]).collect();
+    let mut conflict = false;
+    let cdt: ConstrainedDelaunayTriangulation<spade::Point2<f64>> =
+        ConstrainedDelaunayTriangulation::try_bulk_load_cdt(points, edges, |_| conflict = true)
+            .ok()?;
+    // Vertex order is kept, so spade's vertex index is the polygon's, unless one was dropped.
+    if conflict || cdt.num_vertices() != n || cdt.num_constraints() != n {
+        return None;
+    }
+    // Flood fill over the faces (index 0 is spade's outer face): a face left of a boundary
+    // edge taken counter-clockwise is inside; so is any face reached from one across an edge
+    // that is not a constraint.
+    let mut inside = vec![false; cdt.num_all_faces()];
+    let mut stack = Vec::new();
+    for face in cdt.inner_faces() {
+        let seeded = face.adjacent_edges().iter().any(|e| {
+            e.as_undirected().data().is_constraint_edge()
+                && e.to().fix().index() == (e.from().fix().index() + 1) % n
+        });
+        if seeded && !inside[face.fix().index()] {
+            inside[face.fix().index()] = true;
+            stack.push(face);
+        }
+    }
+    while let Some(face) = stack.pop() {
+        for e in face.adjacent_edges() {
+            if e.as_undirected().data().is_constraint_edge() {
+                continue;
+            }
+            if let Some(other) = e.rev().face().as_inner()
+                && !inside[other.fix().index()]
+            {
+                inside[other.fix().index()] = true;
+                stack.push(other);
+            }
+        }
+    }
+    // Number the inside faces 0.. and give each edge its twin.
+    let mut number = vec![usize::MAX; inside.len()];
+    let mut triangles = Vec::with_capacity(n.saturating_sub(2));
+    for face in cdt.inner_faces() {
+        if inside[face.fix().index()] {
+            number[face.fix().index()] = triangles.len();
+            triangles.push(face.vertices().map(|p| p.fix().index()));
+        }
+    }
+    let mut twins = vec![NO_TWIN; 3 * triangles.len()];
+    for face in cdt.inner_faces().filter(|f| inside[f.fix().index()]) {
+        let t = number[face.fix().index()];
+        // `adjacent_edges` starts at the edge leaving `vertices()[0]`, counter-clockwise.
+        for (k, e) in face.adjacent_edges().iter().enumerate() {
+            if e.as_undirected().data().is_constraint_edge() {
+                continue;
+            }
+            let Some(other) = e.rev().face().as_inner() else {
+                continue;
+            };
+            let u = number[other.fix().index()];
+            if u == usize::MAX {
+                continue;
+            }
+            let back = e.rev().from().fix().index();
+            let j = triangles[u].iter().position(|&c| c == back)?;
+            twins[3 * t + k] = 3 * u + j;
+        }
+    }
+    Some((triangles, twins))
+}
+
+/// Hertel–Mehlhorn: merge the triangles of a simple counter-clockwise polygon `v` (from
+/// [`triangulate`]) into convex parts by removing every diagonal whose removal leaves both of
+/// its ends convex (a straight angle counts as convex, by exact orientation). Linear: each
+/// merged part's boundary is a doubly linked list of half-edges, so a removal and its two
+/// convexity tests are O(1).
+fn merge_convex(
+    v: &[Point2<f64>],
+    (triangles, twins): &(Vec<[usize; 3]>, Vec<usize>),
+) -> Vec<Vec<Point2<f64>>> {
+    let m = 3 * triangles.len();
+    let from = |h: usize| triangles[h / 3][h % 3];
+    let to = |h: usize| triangles[h / 3][(h % 3 + 1) % 3];
+    let mut next: Vec<usize> = (0..m).map(|h| h - h % 3 + (h % 3 + 1) % 3).collect();
+    let mut prev: Vec<usize> = (0..m).map(|h| h - h % 3 + (h % 3 + 2) % 3).collect();
+    let mut removed = vec![false; m];
+    // Exact: the sign of the turn p -> q -> r is never rounded the wrong way, so every part
+    // is exactly convex.
+    let left_or_straight = |p: usize, q: usize, r: usize| {
+        let c = |i: usize| robust::Coord {
+            x: v[i].x,
+            y: v[i].y,
+        };
+        robust::orient2d(c(p), c(q), c(r)) >= 0.0
+    };
+    for h in 0..m {
+        let t = twins[h];
+        if t == NO_TWIN || t < h {
+            continue;
+        }
+        // h runs u -> v in part A, t runs v -> u in part B. Without the diagonal, A's boundary
+        // enters u along prev[h] and leaves it along next[t]; it enters v along prev[t] and
+        // leaves along next[h].
+        let (a, b, c, d) = (prev[h], next[h], prev[t], next[t]);
+        let (u, w) = (from(h), to(h));
+        if left_or_straight(from(a), u, to(d)) && left_or_straight(from(c), w, to(b)) {
+            next[a] = d;
+            prev[d] = a;
+            next[c] = b;
+            prev[b] = c;
+            removed[h] = true;
+            removed[t] = true;
+        }
+    }
+    let mut seen = removed;
+    let mut parts = Vec::new();
+    for h in 0..m {
+        if seen[h] {
+            continue;
+        }
+        let mut part = Vec::new();
+        let mut g = h;
+        while !seen[g] {
+            seen[g] = true;
+            part.push(v[from(g)]);
+            g = next[g];
+        }
+        parts.push(part);
+    }
+    parts
 }
 
 #[cfg(test)]
@@ -370,6 +529,20 @@ mod tests {
 
     fn check_parts(poly: &Polygon) -> Result<(), String> {
         let v = poly.vertices();
+        // Hertel–Mehlhorn's bound: a kept diagonal is needed by a reflex end, and a reflex
+        // vertex needs at most two, so at most 2 r + 1 parts for r reflex vertices.
+        let n = v.len();
+        // Exactly reflex: a rounded midpoint a hair inside counts, as it does for the merge.
+        let c = |p: Point2<f64>| robust::Coord { x: p.x, y: p.y };
+        let reflex = (0..n)
+            .filter(|&i| robust::orient2d(c(v[(i + n - 1) % n]), c(v[i]), c(v[(i + 1) % n])) < 0.0)
+            .count();
+        if poly.convex_parts().len() > 2 * reflex + 1 {
+            return Err(format!(
+                "{} parts for {reflex} reflex vertices: diagonals left unmerged",
+                poly.convex_parts().len()
+            ));
+        }
         let area = signed_area2(v) / 2.0;
         let sum = area_of_parts(poly);
         if (sum - area).abs() > 1e-9 * area.abs().max(1.0) {
@@ -419,7 +592,7 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
         #[test]
-        fn parry_decomposes_random_polygons(
+        fn decomposes_random_polygons(
             angles in proptest::collection::vec(0.0..std::f64::consts::TAU, 3..14),
             radii in proptest::collection::vec(0.2..3.0f64, 14),
             grid in proptest::sample::select(vec![0.0, 0.25, 0.5]),
@@ -429,6 +602,9 @@ mod tests {
             let v = star(&angles, &radii, grid, &mids);
             // Snapping may make it non-simple or flat: those are refused, not decomposed.
             let Ok(poly) = Polygon::new(v) else { return Ok(()) };
+            // spade triangulates every polygon the checks accept (parry's fallback is for
+            // coordinates out of spade's range only).
+            proptest::prop_assert!(poly.is_convex() || triangulate(poly.vertices()).is_some());
             if let Err(e) = check_parts(&poly) {
                 return Err(proptest::test_runner::TestCaseError::fail(format!("{e}: {:?}", poly.vertices())));
             }
@@ -443,6 +619,87 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A comb of `teeth` teeth (4 `teeth` + 4 vertices, two of them collinear on its base):
+    /// teeth `[2k, 2k + 1]` up to `y = 5`, slots `[2k + 1, 2k + 2]` down to `y = 1`.
+    fn comb(teeth: usize) -> Vec<Point2<f64>> {
+        let w = 2.0 * teeth as f64;
+        let mut v = vec![(0.0, 0.0), (w / 3.0, 0.0), (2.0 * w / 3.0, 0.0), (w, 0.0)];
+        for k in (0..teeth).rev() {
+            let x = 2.0 * k as f64;
+            v.extend([(x + 2.0, 1.0), (x + 1.0, 1.0), (x + 1.0, 5.0), (x, 5.0)]);
+        }
+        pts(&v)
+    }
+
+    /// Every probe of a grid over the bounding box (off the boundary) is in the parts exactly
+    /// when the crossing-number test puts it in the polygon: the parts cover the polygon and
+    /// nothing else.
+    fn parts_cover(poly: &Polygon, steps: usize) {
+        let v = poly.vertices();
+        let (mut lo, mut hi) = (v[0], v[0]);
+        for p in v {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        // Irrational-ish offsets keep the probes off the comb's integer edges.
+        for i in 0..steps {
+            for j in 0..steps {
+                let p = Point2::new(
+                    lo.x + (hi.x - lo.x) * (i as f64 + 0.5 + 0.1234) / steps as f64,
+                    lo.y + (hi.y - lo.y) * (j as f64 + 0.5 - 0.2718) / steps as f64,
+                );
+                let near = (0..v.len()).any(|k| {
+                    crate::geometry::segment_point_distance(v[k], v[(k + 1) % v.len()], p) < 1e-9
+                });
+                if !near {
+                    assert_eq!(poly.contains(p), inside(v, p), "probe {p:?}");
+                }
+            }
+        }
+    }
+
+    /// Issue 28.15: large non-convex polygons decompose (with the quadratic decomposition a
+    /// 4096-gon took seconds): a 4096-vertex comb and a 4096-vertex star, their parts
+    /// convex, their areas adding up, and containment matching the crossing-number test.
+    #[test]
+    fn large_non_convex_polygons_decompose() {
+        let v = comb(1023);
+        assert_eq!(v.len(), 4096);
+        let p = Polygon::new(v).expect("comb");
+        check_parts(&p).expect("comb's parts");
+        // A tooth and its slot alternate: at least one part per tooth.
+        assert!(p.convex_parts().len() >= 1023, "{}", p.convex_parts().len());
+        assert!(p.convex_parts().len() <= 2 * 2 * 1023 + 1);
+        parts_cover(&p, 80);
+        assert!(p.contains(Point2::new(0.5, 3.0)), "in the first tooth");
+        assert!(!p.contains(Point2::new(1.5, 3.0)), "in the first slot");
+
+        let star = regular(4096, 1.0, Some(2));
+        let p = Polygon::new(star).expect("star");
+        check_parts(&p).expect("star's parts");
+        assert!(
+            p.convex_parts().len() >= 2048 / 2,
+            "{}",
+            p.convex_parts().len()
+        );
+        parts_cover(&p, 60);
+    }
+
+    /// A coordinate spade cannot take (non-zero, below 2^-142 in magnitude) falls back to
+    /// parry's decomposition, which covers the polygon as well.
+    #[test]
+    fn spade_refusals_fall_back_to_parry() {
+        let notch = pts(&[(0., 0.), (4., 0.), (4., 3.), (2., 1.), (0., 3.)]);
+        assert!(triangulate(&notch).is_some());
+        let mut tiny = notch;
+        tiny[0] = Point2::new(1e-300, 0.0);
+        assert!(triangulate(&tiny).is_none(), "spade refuses 1e-300");
+        let p = Polygon::new(tiny.clone()).expect("decomposed by parry");
+        assert_eq!(Some(p.convex_parts().to_vec()), parry_decomposition(&tiny));
+        check_parts(&p).expect("parts");
+        parts_cover(&p, 40);
     }
 
     /// The plain double loop the sweep replaced.
