@@ -315,3 +315,42 @@ fn tree_circles_nest_and_cover_the_link() {
     assert!(root_only.link_hits(a, b, 0));
     assert!((root_only.margin(1.0) - 0.5).abs() < 1e-9);
 }
+
+/// Mutation testing (docs/mutants.md): the exact back end's box pre-filter of self-collision
+/// pairs must not drop a pair whose boxes, grown by the two radii, just touch. Links 0 and 2
+/// lie on the x axis (directions 0 and π: their x coordinates are exact), link 2 ends
+/// 2 r left of link 0's start, so the capsules are tangent: a contact, the boxes' x-extents
+/// exactly meeting (`>` → `==` in the box test would skip the pair).
+#[test]
+fn tangent_self_contact_at_the_box_edge_counts() {
+    let arm = PlanarArm::new(p(0.0, 0.0), vec![1.0, 1.25, 1.0])
+        .expect("arm")
+        .with_link_radius(0.125)
+        .expect("radius")
+        .with_convention(AngleConvention::Absolute);
+    let world = World::new(arm, vec![]).with_self_collision(true);
+    let exact = Exact::new(world.clone());
+    let q = [0.0, PI, PI];
+    assert!(exact.collides(&q), "tangent capsules touch");
+    assert_eq!(
+        exact.report(&q).contacts,
+        [
+            Contact {
+                link: 0,
+                with: Hit::Link(2)
+            },
+            Contact {
+                link: 2,
+                with: Hit::Link(0)
+            }
+        ]
+    );
+    // A hair further apart (link 1 longer by 1e-9): free.
+    let arm = PlanarArm::new(p(0.0, 0.0), vec![1.0, 1.25 + 1e-9, 1.0])
+        .expect("arm")
+        .with_link_radius(0.125)
+        .expect("radius")
+        .with_convention(AngleConvention::Absolute);
+    let apart = Exact::new(World::new(arm, vec![]).with_self_collision(true));
+    assert!(!apart.collides(&q));
+}
