@@ -110,7 +110,8 @@ pub struct Exact {
     small_arm: bool,
 }
 
-/// A small world of discs for [`Exact::collides`]: link 0's thresholds and every disc in pairs.
+/// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
+/// every disc in pairs.
 #[derive(Clone)]
 struct Small {
     first: Box<[small::PivotPair]>,
@@ -148,7 +149,7 @@ impl Small {
     }
 }
 
-/// A disc of a small world as [`Exact::collides`] tests it: centre and `(ρ + r)²`.
+/// A disc of a small world as [`Exact`]'s per-link tests take it: centre and `(ρ + r)²`.
 #[derive(Clone, Copy)]
 struct FlatDisc {
     center: Point2<f64>,
@@ -332,23 +333,25 @@ impl Exact {
             (Some(discs), Some(small)) if self.batches() => {
                 let tables = &self.link_discs;
                 let base = arm.base();
+                let (bx, by) = (L::splat(base.x), L::splat(base.y));
                 batch::run_links::<L>(
                     arm,
                     configs,
                     out,
                     |q| self.collides(q),
-                    |k, ax, ay, bx, by, _| {
-                        if k > 0 || dof > crate::FAST_LINKS {
-                            return self.batch_link(ax, ay, bx, by, &tables[k], discs);
+                    |ex, ey| {
+                        if dof > crate::FAST_LINKS {
+                            return self.batch_link(bx, by, ex, ey, &tables[0], discs);
                         }
-                        let (mut hit, between) = batch::pivot_bits(bx - ax, by - ay, &small.first);
+                        let (mut hit, between) = batch::pivot_bits(ex - bx, ey - by, &small.first);
                         batch::for_each_bit(between & !hit, |lane| {
-                            if any_disc_hit(base, batch::point(bx, by, lane), discs) {
+                            if any_disc_hit(base, batch::point(ex, ey, lane), discs) {
                                 hit |= 1 << lane;
                             }
                         });
                         hit
                     },
+                    |k, ax, ay, ex, ey, _| self.batch_link(ax, ay, ex, ey, &tables[k], discs),
                 );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),
@@ -466,7 +469,7 @@ impl CollisionChecker for Exact {
 
     /// Without `each`, the fast paths: in a small world of discs, link 0 by its pivot
     /// thresholds (the closed form only in their band) and the others two discs at a time
-    /// (`small.rs`; past [`FAST_LINKS`](crate::FAST_LINKS) links every disc per link); in a
+    /// (`small.rs`; past eight links every disc per link); in a
     /// larger world, link 0's candidates from its [`PivotTable`] and the others' from the broad
     /// phase. With `each`, the broad phase's candidates, each by
     /// [`link_hits`](CollisionChecker::link_hits).
@@ -481,22 +484,38 @@ impl CollisionChecker for Exact {
         if let Some(each) = each {
             return crate::each_contact(self, start, end, each);
         }
-        match (&self.flat_discs, &self.small) {
-            (Some(discs), Some(small)) if self.small_arm => {
-                if link == 0 {
-                    let (hit, between) = small::pivot_test(end - start, &small.first);
-                    hit || (between && any_disc_hit(start, end, discs))
-                } else {
-                    small::exact_link(start, end, &small.pairs)
-                }
+        if self.small_arm
+            && let Some(small) = &self.small
+        {
+            if link > 0 {
+                return small::exact_link(start, end, &small.pairs);
             }
-            (Some(discs), _) => any_disc_hit(start, end, discs),
-            (None, _) => match &self.pivot {
-                Some(pivot) if link == 0 => {
-                    pivot.for_each_near(end, |o| self.link_hits(start, end, o))
-                }
-                _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
-            },
+            let (hit, between) = small::pivot_test(end - start, &small.first);
+            return hit
+                || (between
+                    && self
+                        .flat_discs
+                        .as_ref()
+                        .is_some_and(|discs| any_disc_hit(start, end, discs)));
+        }
+        match &self.flat_discs {
+            Some(discs) => any_disc_hit(start, end, discs),
+            None => self.link_collides_broad(link, start, end),
+        }
+    }
+}
+
+impl Exact {
+    /// [`link_contacts`](CollisionChecker::link_contacts) without a sink in a world past the
+    /// small ones: link 0's candidates from its [`PivotTable`], the others' from the broad
+    /// phase. Kept out of line, so that the small worlds' tests inline alone into the link
+    /// walk of [`collides`](CollisionChecker::collides) (here a call costs nothing next to the
+    /// broad phase).
+    #[inline(never)]
+    fn link_collides_broad(&self, link: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        match &self.pivot {
+            Some(pivot) if link == 0 => pivot.for_each_near(end, |o| self.link_hits(start, end, o)),
+            _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
         }
     }
 }

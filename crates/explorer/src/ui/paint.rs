@@ -375,10 +375,10 @@ pub fn roadmap_side(pixels: f32) -> usize {
 /// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
 /// drawing order. Edges are rasterized in parallel, each thread into its own counts, without
 /// allocating per edge.
-pub fn roadmap_image(
+pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
     kinds: [cspace_arm::JointKind; 2],
     [a, b]: [usize; 2],
-    nodes: &[Vec<f64>],
+    nodes: &[N],
     edges: &[(usize, usize)],
     side: usize,
 ) -> ColorImage {
@@ -387,11 +387,16 @@ pub fn roadmap_image(
     let scale = (n - 1) as f64;
     let wraps = kinds.map(|k| matches!(k, cspace_arm::JointKind::Wrapping));
     // Fractions across the two axes, y up.
-    let frac = |q: &[f64]| -> Option<(f64, f64)> {
-        Some((
-            super::axis_fraction(kinds[0], *q.get(a)?),
-            super::axis_fraction(kinds[1], *q.get(b)?),
-        ))
+    let frac = |q: &N| -> Option<(f64, f64)> {
+        let q = q.as_ref();
+        let (x, y) = (*q.get(a)?, *q.get(b)?);
+        // A node without finite angles on these axes is not drawn (nor its edges).
+        (x.is_finite() && y.is_finite()).then(|| {
+            (
+                super::axis_fraction(kinds[0], x),
+                super::axis_fraction(kinds[1], y),
+            )
+        })
     };
     let px = |(x, y): (f64, f64)| (x * scale, (1.0 - y) * scale);
     // Few chunks, a few per thread: each has its own `n²` counts.
@@ -402,10 +407,9 @@ pub fn roadmap_image(
             || vec![0u16; n * n],
             |mut counts, chunk| {
                 for &(i, j) in chunk {
-                    let (Some(p), Some(q)) = (
-                        nodes.get(i).and_then(|p| frac(p)),
-                        nodes.get(j).and_then(|q| frac(q)),
-                    ) else {
+                    let (Some(p), Some(q)) =
+                        (nodes.get(i).and_then(&frac), nodes.get(j).and_then(&frac))
+                    else {
                         continue;
                     };
                     // The short way on a wrapping axis: a difference over half a turn goes
