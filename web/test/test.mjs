@@ -1,7 +1,9 @@
 // The explorer's web page (web/dist, built by web/build.sh) in headless Chromium: it serves the
 // page on localhost, waits for the first frame and takes a screenshot, clicks a C-space cell
 // and checks the workspace pane's pixels changed, draws a circle and checks the C-space pane
-// changed, runs a plan and checks that a path appears, and fails on any console error.
+// changed, runs a plan and checks that a path appears, exports the figures (downloads: the
+// PNGs decode and are not blank), runs a long plan in the planning worker while the page keeps
+// drawing and cancels it, and fails on any console error.
 //
 //   cd web/test && npm ci && node --test test.mjs
 //
@@ -64,10 +66,11 @@ const shot = (page, r) =>
 const at = (r, fx, fy) => [r[0] + fx * (r[2] - r[0]), r[1] + fy * (r[3] - r[1])];
 
 /** Lets the page draw what the last input changed: egui draws only when something changed, so
- * this waits for a new frame (or 1 s), a little more, then for the jobs to finish. */
+ * this waits for a new frame (or 5 s: SwiftShader's frames are slow on a loaded machine), a
+ * little more, then for the jobs to finish. */
 async function settle(page, since) {
   const f = since ?? (await probe(page)).frames;
-  await until(page, (p) => p.frames > f, "a new frame", 1000).catch(() => {});
+  await until(page, (p) => p.frames > f, "a new frame", 5000).catch(() => {});
   await page.waitForTimeout(250);
   await until(page, (p) => !p.busy, "the jobs to finish");
 }
@@ -108,7 +111,13 @@ test("the explorer runs in headless Chromium", async () => {
     // The first frame with the panes laid out and the C-space computed.
     let p = await until(page, (p) => p.frames >= 1 && p.cspace_plot && p.cspace_version >= 1, "the first frame");
     timings.first_frame_ms = Date.now() - started;
-    timings.first_frame_page_ms = await page.evaluate(() => performance.now());
+    // Where the time went, on the page's clock (ms from its start): the script running, the
+    // wasm module fetched, compiled and instantiated, eframe started, the first frame with a
+    // C-space drawn.
+    timings.first_frame_page = {
+      ...(await page.evaluate(() => window.cspaceTimings)),
+      first_frame: p.first_frame_at,
+    };
     await settle(page);
     await writeFile(join(shots, "first.png"), await page.screenshot());
     p = await probe(page);
@@ -174,6 +183,82 @@ test("the explorer runs in headless Chromium", async () => {
     assert.ok(!beforePlan.equals(afterPlan), "the C-space pane shows the path");
     assert.match(p.status, /path of \d+ waypoints/);
     await writeFile(join(shots, "plan.png"), await page.screenshot());
+
+    // Export: the six figures are downloaded; the PNGs decode (in the page) and are not blank.
+    const downloads = [];
+    page.on("download", (d) => downloads.push(d));
+    await page.mouse.click(...at(p.export_button, 0.5, 0.5));
+    p = await until(page, (p) => /exported/.test(p.status) && !p.busy, "the export", 60000);
+    const waitUntil = Date.now() + 10000;
+    while (downloads.length < 6 && Date.now() < waitUntil) await page.waitForTimeout(100);
+    const names = downloads.map((d) => d.suggestedFilename()).sort();
+    assert.deepEqual(
+      names,
+      ["cspace.png", "cspace.svg", "taskspace.png", "taskspace.svg", "workspace.png", "workspace.svg"],
+    );
+    for (const d of downloads.filter((d) => d.suggestedFilename().endsWith(".png"))) {
+      const file = join(shots, `export-${d.suggestedFilename()}`);
+      await d.saveAs(file);
+      const bytes = await readFile(file);
+      const look = await page.evaluate(async (b64) => {
+        const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+        const image = await createImageBitmap(new Blob([raw], { type: "image/png" }));
+        const canvas = new OffscreenCanvas(image.width, image.height);
+        const g = canvas.getContext("2d");
+        g.drawImage(image, 0, 0);
+        const px = g.getImageData(0, 0, image.width, image.height).data;
+        const colours = new Set();
+        let dark = 0;
+        for (let i = 0; i < px.length; i += 4) {
+          colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]);
+          if (px[i] + px[i + 1] + px[i + 2] < 200) dark++;
+        }
+        return { width: image.width, height: image.height, colours: colours.size, dark };
+      }, bytes.toString("base64"));
+      assert.equal(look.width, 1600, `${d.suggestedFilename()}: ${JSON.stringify(look)}`);
+      assert.ok(look.colours > 20 && look.dark > 1000, `${d.suggestedFilename()} is blank: ${JSON.stringify(look)}`);
+      timings[`export_${d.suggestedFilename()}`] = look;
+    }
+
+    // A long plan (100 000 samples) runs in the planning worker: the page goes on drawing
+    // (frames counted while it runs, each probe answered at once), and Cancel stops it.
+    await page.evaluate(() => window.cspaceSetSamples(100000));
+    await settle(page);
+    await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    p = await until(page, (p) => p.planning, "the long plan to start");
+    const framesAtStart = p.frames;
+    let slowest = 0;
+    let probes = 0;
+    const watchEnd = Date.now() + 3000;
+    while (Date.now() < watchEnd) {
+      const t = Date.now();
+      p = await probe(page);
+      probes++;
+      slowest = Math.max(slowest, Date.now() - t);
+      await page.waitForTimeout(100);
+    }
+    assert.ok(p.planning, `the long plan still runs after 3 s: ${p.status}`);
+    timings.long_plan = { frames: p.frames - framesAtStart, probes, slowest_probe_ms: slowest };
+    // A plan on the page's own thread would freeze it: no frame at all until the plan ends,
+    // and one probe answered only then. The page repaints every 50 ms while a job runs; on a
+    // loaded 2-core machine SwiftShader's frames take far longer (0.5 s and more), so frames
+    // and answers while the plan runs are the claim, not a frame rate.
+    assert.ok(
+      p.frames - framesAtStart >= 2 && probes >= 3,
+      `frames while planning: ${JSON.stringify(timings.long_plan)}`,
+    );
+    await writeFile(join(shots, "long-plan.png"), await page.screenshot());
+    const cancelAt = Date.now();
+    await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    p = await until(page, (p) => !p.planning && !p.busy, "the cancelled plan to stop", 5000);
+    timings.long_plan.cancel_ms = Date.now() - cancelAt;
+    assert.match(p.status, /cancel/i);
+    // And the next plan (a fresh worker) runs to its path.
+    await page.evaluate(() => window.cspaceSetSamples(500));
+    await settle(page);
+    await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    p = await until(page, (p) => p.has_path && !p.busy && !p.planning, "a plan after the cancel", 60000);
+    assert.match(p.status, /path of \d+ waypoints/);
   } finally {
     await browser.close();
     server.close();

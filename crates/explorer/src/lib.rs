@@ -32,6 +32,7 @@ pub mod state;
 pub mod ui;
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
 pub mod web;
+pub mod web_plan;
 
 #[cfg(test)]
 mod tests;

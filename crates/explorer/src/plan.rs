@@ -130,6 +130,23 @@ pub struct PlanOutcome {
     pub trajectory: Option<std::sync::Arc<Trajectory>>,
 }
 
+/// A planning run in the background: on a worker thread (the desktop), in a web worker (the
+/// browser, [`crate::web_plan`]).
+#[cfg(not(all(target_arch = "wasm32", feature = "web")))]
+pub type PlanJob = crate::maps::Job<PlanOutcome>;
+/// A planning run in the background: on a worker thread (the desktop), in a web worker (the
+/// browser, [`crate::web_plan`]).
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+pub type PlanJob = crate::web_plan::WorkerJob;
+
+/// Starts `request` in the background (see [`PlanJob`]).
+pub fn plan_job(request: PlanRequest) -> PlanJob {
+    #[cfg(all(target_arch = "wasm32", feature = "web"))]
+    return crate::web_plan::WorkerJob::spawn(request);
+    #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
+    crate::maps::Job::spawn(move |bar| run_plan(&request, bar))
+}
+
 /// Plans with the settings' planner: a roadmap planner builds the roadmap, answers the query (a
 /// configuration or an end-effector point) and smooths the path; RRT-Connect grows its trees
 /// and smooths; the grid planner searches its grid. Never panics: a failure comes back as the
@@ -171,12 +188,18 @@ pub struct PlanOutcome {
 /// assert!(outcome.trajectory.is_some(), "{}", outcome.message);
 /// ```
 pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
+    run_plan_with(request, Progress::to(bar.clone()))
+}
+
+/// [`run_plan`] reporting to any `progress` (the browser's planning worker posts it to the
+/// page).
+pub fn run_plan_with(request: &PlanRequest, progress: Progress) -> PlanOutcome {
     let checker = Exact::new(request.world.clone());
     let planning = request
         .settings
         .request()
         .with_termination(request.termination.clone())
-        .with_progress(Progress::to(bar.clone()));
+        .with_progress(progress);
     let mut outcome = PlanOutcome {
         generation: request.generation,
         ..PlanOutcome::default()
@@ -268,7 +291,7 @@ pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
 /// The time-optimal trajectory along `path` under `params` (see
 /// [`cspace_prm::time_parameterize`]), every corner blend checked in `edges`, the mode the path
 /// was validated in, so with certified edges the timed motion is certified too.
-fn time_path(
+pub(crate) fn time_path(
     checker: &Exact,
     edges: EdgeMode,
     path: &cspace_prm::Path,

@@ -235,13 +235,10 @@ pub fn export_job<S>(
 where
     S: FnMut(&str, Vec<u8>) -> Result<(), ExplorerError> + 'static,
 {
-    // In a browser plotters draws text only into SVG documents (see cspace-plot's font), so
-    // the PNGs are left out there.
     let names = PaneSnapshot::FILES
         .iter()
         .copied()
         .filter(|n| snapshot.has_figure(n))
-        .filter(|n| cfg!(not(target_arch = "wasm32")) || n.ends_with(".svg"))
         .collect();
     SlicedJob::sliced(ExportSlices {
         snapshot,

@@ -20,6 +20,24 @@ use wasm_bindgen::prelude::*;
 thread_local! {
     /// What the last frame showed, for [`probe`].
     static PROBE: RefCell<String> = const { RefCell::new(String::new()) };
+    /// A roadmap sample count set from the page's script ([`set_samples`]), applied next frame.
+    static SAMPLES: std::cell::Cell<Option<f64>> = const { std::cell::Cell::new(None) };
+}
+
+/// Sets the planner's roadmap samples as the side panel's field does (clamped to the
+/// explorer's range, the status line saying so), from the page's script: the browser test
+/// makes a plan long enough to watch the page draw while it runs.
+#[wasm_bindgen]
+pub fn set_samples(samples: f64) {
+    SAMPLES.with(|s| s.set(Some(samples)));
+    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
+        ctx.request_repaint();
+    }
+}
+
+thread_local! {
+    /// The app's egui context, so a call from the page's script can ask for a frame.
+    static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
 
 /// The scene the page's URL asks for: `?scene=seed` (or none) is the embedded seed scene; any
@@ -70,6 +88,7 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
             eframe::WebOptions::default(),
             Box::new(move |cc| {
                 crate::ui::install_fonts(&cc.egui_ctx);
+                CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                 Ok(Box::new(app))
             }),
         )
@@ -101,6 +120,8 @@ struct Timing {
     /// eframe's CPU time of the whole frame before (tessellation and WebGL calls included).
     cpu_ms: f64,
     last_was_redraw: bool,
+    /// When the first frame showing a C-space ended (ms of the page's clock, from its start).
+    first_frame_at: Option<f64>,
 }
 
 impl eframe::App for WebApp {
@@ -111,6 +132,9 @@ impl eframe::App for WebApp {
         {
             self.timing.cpu_ms += f64::from(cpu) * 1e3;
         }
+        if let Some(n) = SAMPLES.with(|s| s.take()) {
+            self.app.state.set_samples(n);
+        }
         let started = web_time::Instant::now();
         self.app.ui(ui);
         let ms = started.elapsed().as_secs_f64() * 1e3;
@@ -120,6 +144,11 @@ impl eframe::App for WebApp {
             self.timing.version = version;
             self.timing.redraws += 1;
             self.timing.ui_ms += ms;
+        }
+        if self.timing.first_frame_at.is_none() && version > 0 {
+            self.timing.first_frame_at = web_sys::window()
+                .and_then(|w| w.performance())
+                .map(|p| p.now());
         }
         let ctx = ui.ctx().clone();
         PROBE.with(|p| *p.borrow_mut() = probe_json(&self.app, &self.timing, &ctx));
@@ -158,7 +187,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
         "{{\"workspace\":{},\"cspace\":{},\"cspace_plot\":{},\"task\":{},\"plan_button\":{},\
          \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
          \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
-         \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{}}}",
+         \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{}}}",
         rect_json(layout.workspace),
         rect_json(layout.cspace),
         rect_json(app.cspace_rect()),
@@ -175,6 +204,11 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
         timing.redraws,
         timing.ui_ms,
         timing.cpu_ms,
+        timing
+            .first_frame_at
+            .map_or("null".into(), |t| t.to_string()),
+        st.planning().running(),
+        rect_json(layout.export_button),
     )
 }
 

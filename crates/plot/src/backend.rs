@@ -14,9 +14,11 @@
 //! Every shape is clipped to the canvas (grown by its stroke) before it is rasterised, so no
 //! coordinate handed to tiny-skia is far outside the picture.
 
+use crate::PlotError;
 use crate::clip::{ClipRect, circle_outline, clip_polygon, clip_polyline, disc_polygon};
+use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
-    BackendColor, BackendCoord, BackendStyle, DrawingBackend, DrawingErrorKind,
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
 };
 use tiny_skia::{
     Color, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Stroke,
@@ -44,6 +46,9 @@ impl std::error::Error for AaError {}
 pub(crate) struct AaBackend<'a> {
     pixmap: &'a mut Pixmap,
     batch: Option<Batch>,
+    /// Text drawn by [`crate::font::draw_text`] rather than plotters' font layer: in a browser,
+    /// where plotters draws no bitmap text (natively the two give the same pixels, tested).
+    own_text: bool,
 }
 
 /// Shapes waiting to be rasterised together.
@@ -83,7 +88,16 @@ impl<'a> AaBackend<'a> {
         Self {
             pixmap,
             batch: None,
+            own_text: cfg!(target_arch = "wasm32"),
         }
+    }
+
+    /// The backend drawing its text through [`crate::font::draw_text`] (or plotters' font
+    /// layer), whatever the target: for the test that the two agree.
+    #[cfg(test)]
+    pub(crate) fn with_own_text(mut self, own: bool) -> Self {
+        self.own_text = own;
+        self
     }
 
     /// Rasterises the gathered shapes.
@@ -508,6 +522,81 @@ impl DrawingBackend for AaBackend<'_> {
         self.fill(&points, style.color());
         Ok(())
     }
+
+    /// plotters' own text drawing (anchor, rotation, clipping to the canvas), with the glyphs
+    /// from [`crate::font`] when `own_text` is set.
+    fn draw_text<TStyle: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &TStyle,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<AaError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let font_error = |e: PlotError| DrawingErrorKind::FontError(Box::new(e));
+        let ((min_x, min_y), (max_x, max_y)) = if self.own_text {
+            crate::font::layout_box(style.size(), text).map_err(font_error)?
+        } else {
+            style
+                .layout_box(text)
+                .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?
+        };
+        let (width, height) = (max_x - min_x, max_y - min_y);
+        let dx = match style.anchor().h_pos {
+            HPos::Left => 0,
+            HPos::Right => -width,
+            HPos::Center => -width / 2,
+        };
+        let dy = match style.anchor().v_pos {
+            VPos::Top => 0,
+            VPos::Center => -height / 2,
+            VPos::Bottom => -height,
+        };
+        let trans = style.transform();
+        let (w, h) = self.get_size();
+        let own = self.own_text;
+        self.flush();
+        let mut put = |x: i32, y: i32, c: BackendColor| {
+            let (x, y) = trans.transform(x + dx - min_x, y + dy - min_y);
+            let (x, y) = (pos.0 + x, pos.1 + y);
+            if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
+                self.blend(x, y, c);
+            }
+        };
+        if own {
+            crate::font::draw_text(style.size(), text, |x, y, a| {
+                put(x, y, color.mix(f64::from(a)))
+            })
+            .map_err(font_error)
+        } else {
+            match style.draw(text, (0, 0), |x, y, c| {
+                put(x, y, c);
+                Ok::<(), AaError>(())
+            }) {
+                Ok(drawn) => drawn.map_err(DrawingErrorKind::DrawingError),
+                Err(e) => Err(DrawingErrorKind::FontError(Box::new(e))),
+            }
+        }
+    }
+
+    /// The text's size from the layout [`Self::draw_text`] uses.
+    fn estimate_text_size<TStyle: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &TStyle,
+    ) -> Result<(u32, u32), DrawingErrorKind<AaError>> {
+        let ((x0, y0), (x1, y1)) = if self.own_text {
+            crate::font::layout_box(style.size(), text)
+                .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?
+        } else {
+            style
+                .layout_box(text)
+                .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?
+        };
+        Ok(((x1 - x0) as u32, (y1 - y0) as u32))
+    }
 }
 
 /// The RGB bytes of an opaque pixmap.
@@ -714,5 +803,50 @@ mod tests {
         );
         assert_eq!(at(&p, 20, 34), at(&p, 10, 34));
         assert_ne!(at(&p, 10, 34), [255, 255, 255]);
+    }
+
+    /// The text the backend draws itself (in a browser, where plotters draws no bitmap text)
+    /// is plotters' own text natively, pixel for pixel: a C-space figure (title, tick labels,
+    /// the rotated axis names, the legend) drawn both ways is the same picture, and a line of
+    /// text on its own covers pixels.
+    #[test]
+    fn own_text_is_plotters_text() {
+        use crate::render::Figure as _;
+        use cspace_collision::{Circle as Disc, Exact, Obstacle, World};
+        crate::font::ensure_font().expect("font registered");
+        let arm = cspace_arm::PlanarArm::new(nalgebra::Point2::new(0.5, 0.5), vec![0.25, 0.25])
+            .expect("arm");
+        let disc = Disc::new(nalgebra::Point2::new(0.85, 0.5), 0.1).expect("disc");
+        let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+        let request = cspace_map::MapRequest::new(64).progress(cspace_map::Progress::Hidden);
+        let map = cspace_map::build_map(&exact, &request).expect("map");
+        let figure = crate::CspaceFigure::new(&map)
+            .and_then(|f| f.with_configuration(&[2.0, 1.0]))
+            .expect("figure");
+        let draw = |own: bool| {
+            let mut pixmap = Pixmap::new(400, 400).expect("pixmap");
+            {
+                let root = AaBackend::new(&mut pixmap)
+                    .with_own_text(own)
+                    .into_drawing_area();
+                root.fill(&crate::palette::BACKGROUND).expect("fill");
+                figure
+                    .draw(&root, crate::layout::Panel::full(400, 400))
+                    .expect("drawn");
+                root.present().expect("presented");
+            }
+            pixmap
+        };
+        let (ours, theirs) = (draw(true), draw(false));
+        assert!(ours.data() == theirs.data(), "the figures' text differs");
+        let text = canvas(|root| {
+            root.draw_text("θ1 = 2.0", &crate::layout::font(14.0), (2, 10))
+                .expect("text");
+        });
+        let inked = (0..text.height())
+            .flat_map(|y| (0..text.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| at(&text, x, y) != [255, 255, 255])
+            .count();
+        assert!(inked > 40, "{inked} pixels of text");
     }
 }

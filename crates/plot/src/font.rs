@@ -34,3 +34,66 @@ pub(crate) fn ensure_font() -> Result<(), PlotError> {
     });
     if ok { Ok(()) } else { Err(PlotError::Font) }
 }
+
+/// A text's layout box as plotters lays text out: from the origin, the advance width (with
+/// kerning) across and `size / 1.24` down (plotters' `ab_glyph` text path, reproduced).
+pub(crate) type LayoutBox = ((i32, i32), (i32, i32));
+
+/// The embedded font parsed for drawing text directly with `ab_glyph` (see [`draw_text`]).
+fn face() -> Result<&'static ab_glyph::FontRef<'static>, PlotError> {
+    static FACE: std::sync::OnceLock<Option<ab_glyph::FontRef<'static>>> =
+        std::sync::OnceLock::new();
+    FACE.get_or_init(|| ab_glyph::FontRef::try_from_slice(FONT_BYTES).ok())
+        .as_ref()
+        .ok_or(PlotError::Font)
+}
+
+/// The layout box of `text` at `size` pixels in the embedded font, the box plotters' own text
+/// path (the `ab_glyph` feature, native builds only) gives: so a figure is laid out alike
+/// natively and in a browser.
+pub(crate) fn layout_box(size: f64, text: &str) -> Result<LayoutBox, PlotError> {
+    use ab_glyph::{Font, ScaleFont};
+    let font = face()?.as_scaled(size as f32);
+    let mut width = 0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = font.glyph_id(c);
+        width += font.h_advance(id);
+        if let Some(p) = prev {
+            width += font.kern(p, id);
+        }
+        prev = Some(id);
+    }
+    Ok(((0, 0), (width as i32, (size / 1.24) as i32)))
+}
+
+/// Draws `text` at `size` pixels in the embedded font, handing each covered pixel (relative to
+/// the text's origin) and its coverage in `(0, 1]` to `pixel`, glyph by glyph exactly as
+/// plotters' `ab_glyph` text path places them. plotters draws no text into a bitmap in a
+/// browser (its wasm32 font layer only measures text through the page), so the anti-aliased
+/// backend draws through this there.
+pub(crate) fn draw_text(
+    size: f64,
+    text: &str,
+    mut pixel: impl FnMut(i32, i32, f32),
+) -> Result<(), PlotError> {
+    use ab_glyph::{Font, ScaleFont};
+    let font = face()?.as_scaled(size as f32);
+    let mut x_shift = 0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = font.glyph_id(c);
+        if let Some(p) = prev {
+            x_shift += font.kern(p, id);
+        }
+        prev = Some(id);
+        if let Some(outline) = font.outline_glyph(font.scaled_glyph(c)) {
+            let bounds = outline.px_bounds();
+            let dy = ((size as f32) / 2.0 + bounds.min.y) as i32;
+            let dx = x_shift as i32;
+            outline.draw(|x, y, coverage| pixel(x as i32 + dx, y as i32 + dy, coverage));
+        }
+        x_shift += font.h_advance(id);
+    }
+    Ok(())
+}

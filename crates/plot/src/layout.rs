@@ -341,12 +341,11 @@ const ENTRY_GAP: i32 = 14;
 
 /// The width of `text` in pixels at `size`, from the embedded font's metrics.
 pub fn text_width(text: &str, size: f64) -> Result<i32, PlotError> {
-    crate::font::ensure_font()?;
-    let (w, _) = (FAMILY, size)
-        .into_font()
-        .box_size(text)
-        .map_err(draw_err)?;
-    Ok(w as i32)
+    // The layout plotters' own text path gives (natively), computed from the font directly so
+    // that a browser, whose plotters would measure the page's fonts instead, lays figures out
+    // alike.
+    let ((x0, _), (x1, _)) = crate::font::layout_box(size, text)?;
+    Ok(x1 - x0)
 }
 
 fn entry_width(label: &str) -> Result<i32, PlotError> {

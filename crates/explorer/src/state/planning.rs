@@ -1,8 +1,7 @@
 //! Planning and playback: the start and goal, the planner's settings, the planning job (one at
 //! a time, a newer request cancelling the older), its outcome and the timeline playing it back.
 
-use crate::maps::Job;
-use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan};
+use crate::plan::{PlanJob, PlanOutcome, PlanRequest, PlanSettings};
 use cspace_arm::JointSpace;
 use cspace_collision::World;
 use cspace_prm::{Goal, Termination, TrajectoryParams};
@@ -25,9 +24,9 @@ pub struct Planning {
     start: Option<Vec<f64>>,
     goal: Option<Goal>,
     outcome: Option<PlanOutcome>,
-    job: Option<Job<PlanOutcome>>,
+    job: Option<PlanJob>,
     /// A cancelled job still running to its next termination check; its result is dropped.
-    cancelled: Option<Job<PlanOutcome>>,
+    cancelled: Option<PlanJob>,
     stop: Termination,
     playback: Playback,
     /// Counts the outcomes installed or cleared, so a painter knows when its picture of the
@@ -156,7 +155,7 @@ impl Planning {
             termination: self.stop.clone(),
             trajectory,
         };
-        self.job = Some(Job::spawn(move |bar| run_plan(&request, bar)));
+        self.job = Some(crate::plan::plan_job(request));
         Ok(())
     }
 
