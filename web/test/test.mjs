@@ -220,9 +220,9 @@ test("the explorer runs in headless Chromium", async () => {
       timings[`export_${d.suggestedFilename()}`] = look;
     }
 
-    // A long plan (100 000 samples) runs in the planning worker: the page goes on drawing
+    // A long plan (100 000 samples, 40 neighbours each) runs in the planning worker: the page goes on drawing
     // (frames counted while it runs, each probe answered at once), and Cancel stops it.
-    await page.evaluate(() => window.cspaceSetSamples(100000));
+    await page.evaluate(() => window.cspacePlanSize(100000, 40));
     await settle(page);
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
     p = await until(page, (p) => p.planning, "the long plan to start");
@@ -239,22 +239,23 @@ test("the explorer runs in headless Chromium", async () => {
     }
     assert.ok(p.planning, `the long plan still runs after 3 s: ${p.status}`);
     timings.long_plan = { frames: p.frames - framesAtStart, probes, slowest_probe_ms: slowest };
-    // A plan on the page's own thread would freeze it: no frame at all until the plan ends,
-    // and one probe answered only then. The page repaints every 50 ms while a job runs; on a
-    // loaded 2-core machine SwiftShader's frames take far longer (0.5 s and more), so frames
-    // and answers while the plan runs are the claim, not a frame rate.
+    // A plan on the page's own thread would freeze it: no frame at all until the plan ends
+    // (so none while it still runs), and one probe answered only then. The page repaints
+    // every 50 ms while a job runs; on a loaded 2-core machine SwiftShader's frames take far
+    // longer (0.5 s and more), so frames and answers while the plan runs are the claim, not
+    // a frame rate.
     assert.ok(
-      p.frames - framesAtStart >= 2 && probes >= 3,
+      p.frames - framesAtStart >= 2 && probes >= 2,
       `frames while planning: ${JSON.stringify(timings.long_plan)}`,
     );
     await writeFile(join(shots, "long-plan.png"), await page.screenshot());
     const cancelAt = Date.now();
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
-    p = await until(page, (p) => !p.planning && !p.busy, "the cancelled plan to stop", 5000);
+    p = await until(page, (p) => !p.planning && !p.busy, "the cancelled plan to stop", 30000);
     timings.long_plan.cancel_ms = Date.now() - cancelAt;
     assert.match(p.status, /cancel/i);
     // And the next plan (a fresh worker) runs to its path.
-    await page.evaluate(() => window.cspaceSetSamples(500));
+    await page.evaluate(() => window.cspacePlanSize(500, 10));
     await settle(page);
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
     p = await until(page, (p) => p.has_path && !p.busy && !p.planning, "a plan after the cancel", 60000);

@@ -20,16 +20,17 @@ use wasm_bindgen::prelude::*;
 thread_local! {
     /// What the last frame showed, for [`probe`].
     static PROBE: RefCell<String> = const { RefCell::new(String::new()) };
-    /// A roadmap sample count set from the page's script ([`set_samples`]), applied next frame.
-    static SAMPLES: std::cell::Cell<Option<f64>> = const { std::cell::Cell::new(None) };
+    /// Roadmap samples and neighbours set from the page's script ([`set_plan_size`]),
+    /// applied next frame.
+    static PLAN_SIZE: std::cell::Cell<Option<(f64, usize)>> = const { std::cell::Cell::new(None) };
 }
 
-/// Sets the planner's roadmap samples as the side panel's field does (clamped to the
-/// explorer's range, the status line saying so), from the page's script: the browser test
-/// makes a plan long enough to watch the page draw while it runs.
+/// Sets the planner's roadmap samples (as the side panel's field does: clamped to the
+/// explorer's range, the status line saying so) and neighbours per node, from the page's
+/// script: the browser test makes a plan long enough to watch the page draw while it runs.
 #[wasm_bindgen]
-pub fn set_samples(samples: f64) {
-    SAMPLES.with(|s| s.set(Some(samples)));
+pub fn set_plan_size(samples: f64, k: usize) {
+    PLAN_SIZE.with(|s| s.set(Some((samples, k.max(1)))));
     if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
         ctx.request_repaint();
     }
@@ -132,8 +133,9 @@ impl eframe::App for WebApp {
         {
             self.timing.cpu_ms += f64::from(cpu) * 1e3;
         }
-        if let Some(n) = SAMPLES.with(|s| s.take()) {
+        if let Some((n, k)) = PLAN_SIZE.with(|s| s.take()) {
             self.app.state.set_samples(n);
+            self.app.state.plan_settings_mut().k = k;
         }
         let started = web_time::Instant::now();
         self.app.ui(ui);

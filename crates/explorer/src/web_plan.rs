@@ -16,7 +16,7 @@
 //! one started for the next plan.
 //!
 //! The wire format builds and is tested on every target: a request that goes through it plans
-//! exactly what [`run_plan`] plans directly.
+//! exactly what [`crate::plan::run_plan`] plans directly.
 
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan_with, time_path};
 use cspace_arm::{Goal, GoalRegion};
