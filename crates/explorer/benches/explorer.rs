@@ -23,7 +23,7 @@ fn drag_refresh(c: &mut Criterion) {
                 sign = -sign;
                 app.drag_obstacle(0, Vector2::new(0.001 * sign, 0.0));
                 app.refresh();
-                black_box(app.cspace_version())
+                black_box(app.jobs().cspace_version())
             })
         });
     }
@@ -78,7 +78,7 @@ fn ui_frame(c: &mut Criterion) {
             let dy = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
             h.hover_at(from + egui::vec2(0.0, dy));
             h.step();
-            black_box(h.state().state.cspace_version())
+            black_box(h.state().state.jobs().cspace_version())
         })
     });
 }
@@ -126,16 +126,17 @@ fn big_outcome() -> cspace_explorer::plan::PlanOutcome {
     ];
     cspace_explorer::plan::PlanOutcome {
         message: format!("{} nodes, {} edges", nodes.len(), edges.len()),
-        nodes,
-        edges,
+        nodes: nodes.into(),
+        edges: edges.into(),
         path,
         length: 1.0,
         ..Default::default()
     }
 }
 
-/// A frame with a million-edge roadmap shown: the roadmap is drawn once into a texture (the
-/// first frame, measured alone as `roadmap_raster_1m`), then every frame paints one textured
+/// A frame with a million-edge roadmap shown: the roadmap is drawn once into a texture off the
+/// frame (on a worker, measured alone as `roadmap_raster_1m_512`; the frames meanwhile, and the
+/// one uploading the picture, are timed and printed), then every frame paints one textured
 /// rectangle (`ui_frame_with_1m_edge_roadmap`, the pointer moving over the panes).
 fn big_roadmap(c: &mut Criterion) {
     let outcome = big_outcome();
@@ -153,11 +154,7 @@ fn big_roadmap(c: &mut Criterion) {
             ))
         })
     });
-    let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
-    state.show_plan(outcome);
-    // The harness runs the first frame as it is built: the panes laid out and the roadmap's
-    // texture drawn once.
-    let first = std::time::Instant::now();
+    let state = Explorer::new(cspace_scene::Scene::seed(), None);
     let mut h = Harness::builder()
         .with_size([1500.0, 760.0])
         .with_context_setup(cspace_explorer::ui::install_fonts)
@@ -166,10 +163,27 @@ fn big_roadmap(c: &mut Criterion) {
             |ui, app: &mut ExplorerApp| app.ui(ui),
             ExplorerApp::new(state),
         );
+    h.state_mut().state.finish_jobs();
+    h.run_steps(3);
+    // The plan arrives: the next frame starts the roadmap's raster job (on a worker, sharing
+    // the plan's nodes and edges; the frame does not wait).
+    h.state_mut().state.show_plan(outcome);
+    let first = std::time::Instant::now();
     h.step();
-    h.step();
+    let first_frame = first.elapsed();
+    // Then frames until the picture is up, each timed: the one uploading it included.
+    let mut slowest = std::time::Duration::ZERO;
+    let mut frames = 0;
+    while !h.state().has_roadmap_texture() && frames < 10_000 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        let t = std::time::Instant::now();
+        h.step();
+        slowest = slowest.max(t.elapsed());
+        frames += 1;
+    }
     eprintln!(
-        "the first three frames with the 1 M-edge roadmap (its texture drawn): {:?}",
+        "1 M-edge roadmap: the plan's first frame {first_frame:?} (raster job started), then \
+         {frames} frames until its texture was up {:?} after the plan, the slowest {slowest:?}",
         first.elapsed()
     );
     assert!(h.state().has_roadmap_texture(), "the roadmap is drawn");
@@ -182,7 +196,7 @@ fn big_roadmap(c: &mut Criterion) {
             let dx = if k.is_multiple_of(2) { 3.0 } else { -3.0 };
             h.hover_at(at + egui::vec2(dx, 0.0));
             h.step();
-            black_box(h.state().state.cspace_version())
+            black_box(h.state().state.jobs().cspace_version())
         })
     });
     group.finish();
@@ -198,12 +212,12 @@ fn cancel_latency(c: &mut Criterion) {
             let mut total = std::time::Duration::ZERO;
             for _ in 0..iters {
                 let mut app = Explorer::new(cspace_scene::Scene::seed(), None);
-                app.plan_settings_mut().samples = Explorer::MAX_SAMPLES;
+                app.planning_mut().settings.samples = Explorer::MAX_SAMPLES;
                 app.plan_now();
                 std::thread::sleep(std::time::Duration::from_millis(50));
                 let asked = std::time::Instant::now();
                 app.cancel_plan();
-                black_box(app.wait_cancelled_plan());
+                black_box(app.planning_mut().wait_cancelled());
                 total += asked.elapsed();
             }
             total

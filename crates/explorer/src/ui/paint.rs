@@ -230,7 +230,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
     );
     let font = FontId::proportional(12.0);
     for (i, o) in st.scene().obstacles.iter().enumerate() {
-        let selected = st.selected() == Some(i);
+        let selected = st.editor().selected() == Some(i);
         paint_obstacle(
             painter,
             view,
@@ -252,12 +252,12 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
         );
     }
     // Shape in progress, with the live radius line.
-    match st.drawing() {
+    match st.editor().drawing() {
         Drawing::None => {}
         Drawing::Circle { center } => {
             let c = view.to_screen(*center);
             painter.circle_filled(c, 3.0, DRAWING_C);
-            if let Some(p) = st.pointer() {
+            if let Some(p) = st.editor().pointer() {
                 let r = ((p - center).norm() * view.scale()) as f32;
                 painter.line_segment([c, view.to_screen(p)], Stroke::new(1.5, DRAWING_C));
                 painter.circle_stroke(c, r, Stroke::new(1.0, DRAWING_C));
@@ -268,7 +268,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
             if let Some(first) = pts.first() {
                 painter.circle_stroke(*first, 8.0, Stroke::new(1.0, DRAWING_C));
             }
-            if let Some(p) = st.pointer() {
+            if let Some(p) = st.editor().pointer() {
                 pts.push(view.to_screen(p));
             }
             painter.add(Shape::line(pts, Stroke::new(1.5, DRAWING_C)));
@@ -332,7 +332,7 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
         painter.circle_filled(t, 3.5, END_EFFECTOR_C);
         painter.circle_stroke(t, 7.0, Stroke::new(1.5, JOINT_C));
     }
-    if let Some(Goal::Point { target: g, .. }) = st.goal() {
+    if let Some(Goal::Point { target: g, .. }) = st.planning().goal() {
         cross(painter, view.to_screen(*g), 6.0, Stroke::new(2.5, GOAL_C));
     }
 }
@@ -375,10 +375,10 @@ pub fn roadmap_side(pixels: f32) -> usize {
 /// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
 /// drawing order. Edges are rasterized in parallel, each thread into its own counts, without
 /// allocating per edge.
-pub fn roadmap_image(
+pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
     kinds: [cspace_arm::JointKind; 2],
     [a, b]: [usize; 2],
-    nodes: &[Vec<f64>],
+    nodes: &[N],
     edges: &[(usize, usize)],
     side: usize,
 ) -> ColorImage {
@@ -387,11 +387,16 @@ pub fn roadmap_image(
     let scale = (n - 1) as f64;
     let wraps = kinds.map(|k| matches!(k, cspace_arm::JointKind::Wrapping));
     // Fractions across the two axes, y up.
-    let frac = |q: &[f64]| -> Option<(f64, f64)> {
-        Some((
-            super::axis_fraction(kinds[0], *q.get(a)?),
-            super::axis_fraction(kinds[1], *q.get(b)?),
-        ))
+    let frac = |q: &N| -> Option<(f64, f64)> {
+        let q = q.as_ref();
+        let (x, y) = (*q.get(a)?, *q.get(b)?);
+        // A node without finite angles on these axes is not drawn (nor its edges).
+        (x.is_finite() && y.is_finite()).then(|| {
+            (
+                super::axis_fraction(kinds[0], x),
+                super::axis_fraction(kinds[1], y),
+            )
+        })
     };
     let px = |(x, y): (f64, f64)| (x * scale, (1.0 - y) * scale);
     // Few chunks, a few per thread: each has its own `n²` counts.
@@ -402,10 +407,9 @@ pub fn roadmap_image(
             || vec![0u16; n * n],
             |mut counts, chunk| {
                 for &(i, j) in chunk {
-                    let (Some(p), Some(q)) = (
-                        nodes.get(i).and_then(|p| frac(p)),
-                        nodes.get(j).and_then(|q| frac(q)),
-                    ) else {
+                    let (Some(p), Some(q)) =
+                        (nodes.get(i).and_then(&frac), nodes.get(j).and_then(&frac))
+                    else {
                         continue;
                     };
                     // The short way on a wrapping axis: a difference over half a turn goes
