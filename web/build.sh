@@ -11,9 +11,10 @@
 # outside the clone, so a fresh clone or a cleaned target reuses it);
 # CARGO_TARGET_DIR: the cargo target dir (default target/, shared with the native builds: the
 # wasm build's files sit under wasm32-unknown-unknown/ and its host tools beside them);
-# CSPACE_WEB_PROFILE: the cargo profile of the wasm build (default `web`, the workspace's
-# release profile with fat LTO and one codegen unit: a smaller module that compiles faster in
-# the page; `release` builds faster).
+# CSPACE_WEB_PROFILE: the cargo profile of the wasm build (default `release`, what the browser
+# test and BENCHMARKS.md measured; `web` is the release profile with fat LTO and one codegen
+# unit, for a smaller module, not yet measured: its cold build did not finish on the loaded
+# machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
@@ -42,7 +43,7 @@ if [ "$("$bindgen" --version 2>/dev/null || true)" != "wasm-bindgen $version" ];
     rm -rf "$tools/build"
 fi
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
-profile="${CSPACE_WEB_PROFILE:-web}"
+profile="${CSPACE_WEB_PROFILE:-release}"
 echo "== cargo build (wasm32-unknown-unknown, profile $profile, --features web)"
 # `cargo rustc --crate-type cdylib`: the explorer stays an rlib for every native build.
 cargo rustc --profile "$profile" --locked -p cspace-explorer --lib --target wasm32-unknown-unknown \
