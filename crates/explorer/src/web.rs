@@ -135,7 +135,7 @@ impl eframe::App for WebApp {
         }
         if let Some((n, k)) = PLAN_SIZE.with(|s| s.take()) {
             self.app.state.set_samples(n);
-            self.app.state.plan_settings_mut().k = k;
+            self.app.state.planning_mut().settings.k = k;
         }
         let started = web_time::Instant::now();
         self.app.ui(ui);

@@ -197,8 +197,8 @@ impl WireOutcome {
         };
         Ok(Self {
             no_path: outcome.no_path,
-            nodes: outcome.nodes.clone(),
-            edges: outcome.edges.clone(),
+            nodes: outcome.nodes.to_vec(),
+            edges: outcome.edges.to_vec(),
             path: outcome.path.clone(),
             length: outcome.length,
             message: outcome.message.clone(),
@@ -242,8 +242,8 @@ impl WireOutcome {
         Ok(PlanOutcome {
             roadmap,
             no_path: self.no_path,
-            nodes: self.nodes,
-            edges: self.edges,
+            nodes: Arc::new(self.nodes),
+            edges: Arc::new(self.edges),
             path: self.path,
             length: self.length,
             message: self.message,
