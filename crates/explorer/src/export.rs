@@ -6,8 +6,8 @@ use crate::plan::PlanOutcome;
 use cspace_collision::World;
 use cspace_map::{CspaceMap, TaskMap};
 use cspace_plot::{
-    CircleOverlay, CspaceFigure, CspacePathFigure, PlotError, PlotFrame, TaskspaceFigure,
-    WorkspaceFigure, WorkspacePathFigure, WorkspaceRect, render_png, render_svg, write_atomic,
+    CircleOverlay, CspaceFigure, CspacePathFigure, PlotError, TaskspaceFigure, WorkspaceFigure,
+    WorkspacePathFigure, WorkspaceRect, render_png, render_svg, write_atomic,
 };
 use cspace_prm::Goal;
 use cspace_prm::Path;
@@ -15,18 +15,18 @@ use nalgebra::Point2;
 use std::path::PathBuf;
 
 /// Side of the exported figures, in pixels: print resolution (about 13.5 cm at 300 dpi).
-pub const EXPORT_SIZE: u32 = 1600;
+pub(crate) const EXPORT_SIZE: u32 = 1600;
 
 /// Side of the exported SVG figures, in (CSS) pixels: vector figures for print, whose text
 /// keeps its proportion to the figure (a title about 2 % of the width) at any printed size.
-pub const SVG_SIZE: u32 = 800;
+pub(crate) const SVG_SIZE: u32 = 800;
 
 /// Ghosts of the arm drawn along a planned path, on the screen and in the export.
-pub const GHOSTS: usize = 16;
+pub(crate) const GHOSTS: usize = 16;
 
 /// A snapshot of what the panes show, owned, so the figures can be drawn on a worker thread.
 #[derive(Clone, Debug)]
-pub struct PaneSnapshot {
+pub(crate) struct PaneSnapshot {
     /// The arm and obstacles.
     pub world: World,
     /// The workspace rectangle's lower-left corner.
@@ -54,7 +54,7 @@ pub struct PaneSnapshot {
 /// The exported workspace figure: the arm alone, or the planned path swept with the arm at
 /// the playback position.
 #[derive(Clone, Debug)]
-pub enum WorkspaceExport<'a> {
+pub(crate) enum WorkspaceExport<'a> {
     /// No path: the arm at the configuration.
     Arm(WorkspaceFigure<'a>),
     /// A path: its ghosts and end-effector trace, the arm where the playback has it.
@@ -64,7 +64,12 @@ pub enum WorkspaceExport<'a> {
 impl WorkspaceExport<'_> {
     /// Where the plot lies on a `width × height` canvas: the map from world coordinates to
     /// pixels.
-    pub fn frame(&self, width: u32, height: u32) -> Result<PlotFrame, PlotError> {
+    #[cfg(test)]
+    pub(crate) fn frame(
+        &self,
+        width: u32,
+        height: u32,
+    ) -> Result<cspace_plot::PlotFrame, PlotError> {
         match self {
             Self::Arm(f) => f.frame(width, height),
             Self::Path(f) => f.frame(width, height),
@@ -72,7 +77,7 @@ impl WorkspaceExport<'_> {
     }
 
     /// The figure as PNG bytes on a `width × height` canvas.
-    pub fn png(&self, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
+    pub(crate) fn png(&self, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         match self {
             Self::Arm(f) => render_png(f, width, height),
             Self::Path(f) => render_png(f, width, height),
@@ -80,7 +85,7 @@ impl WorkspaceExport<'_> {
     }
 
     /// The figure as an SVG document on a `width × height` canvas.
-    pub fn svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
+    pub(crate) fn svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
         match self {
             Self::Arm(f) => render_svg(f, width, height),
             Self::Path(f) => render_svg(f, width, height),
@@ -91,7 +96,7 @@ impl WorkspaceExport<'_> {
 /// The exported C-space figure: the map with the query and (a failed plan's) roadmap, or the
 /// planned path over its roadmap.
 #[derive(Clone, Debug)]
-pub enum CspaceExport<'a> {
+pub(crate) enum CspaceExport<'a> {
     /// No path.
     Map(CspaceFigure<'a>),
     /// A planned path.
@@ -101,7 +106,12 @@ pub enum CspaceExport<'a> {
 impl CspaceExport<'_> {
     /// Where the plot lies on a `width × height` canvas: the map from the two axis joints'
     /// angles to pixels.
-    pub fn frame(&self, width: u32, height: u32) -> Result<PlotFrame, PlotError> {
+    #[cfg(test)]
+    pub(crate) fn frame(
+        &self,
+        width: u32,
+        height: u32,
+    ) -> Result<cspace_plot::PlotFrame, PlotError> {
         match self {
             Self::Map(f) => f.frame(width, height),
             Self::Path(f) => f.frame(width, height),
@@ -109,7 +119,7 @@ impl CspaceExport<'_> {
     }
 
     /// The figure as PNG bytes on a `width × height` canvas.
-    pub fn png(&self, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
+    pub(crate) fn png(&self, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         match self {
             Self::Map(f) => render_png(f, width, height),
             Self::Path(f) => render_png(f, width, height),
@@ -117,7 +127,7 @@ impl CspaceExport<'_> {
     }
 
     /// The figure as an SVG document on a `width × height` canvas.
-    pub fn svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
+    pub(crate) fn svg(&self, width: u32, height: u32) -> Result<String, PlotError> {
         match self {
             Self::Map(f) => render_svg(f, width, height),
             Self::Path(f) => render_svg(f, width, height),
@@ -127,7 +137,7 @@ impl CspaceExport<'_> {
 
 impl PaneSnapshot {
     /// The planned path, when the plan found one.
-    pub fn path(&self) -> Option<Path> {
+    pub(crate) fn path(&self) -> Option<Path> {
         let space = self.world.arm().joint_space();
         self.plan
             .as_ref()
@@ -155,7 +165,7 @@ impl PaneSnapshot {
     /// numbers, the arm's reach, the tree circles when shown, the goal point when the goal is
     /// one, and with a path its [`GHOSTS`] ghosts, the end-effector trace, its start and goal
     /// and the arm at the configuration over them.
-    pub fn workspace_figure<'a>(
+    pub(crate) fn workspace_figure<'a>(
         &'a self,
         path: Option<&'a Path>,
     ) -> Result<WorkspaceExport<'a>, ExplorerError> {
@@ -196,7 +206,7 @@ impl PaneSnapshot {
     /// The C-space pane as a figure (`None` before the map is computed), `path` being
     /// [`Self::path`]: the map, the configuration, and the planned path over its roadmap, or
     /// without a path the query's start and goal configuration and a failed plan's roadmap.
-    pub fn cspace_figure<'a>(
+    pub(crate) fn cspace_figure<'a>(
         &'a self,
         path: Option<&'a Path>,
     ) -> Result<Option<CspaceExport<'a>>, ExplorerError> {
@@ -231,7 +241,7 @@ impl PaneSnapshot {
 
     /// The task-space pane as a figure (`None` before the map is computed): the map, the
     /// obstacles, the end effector and the goal point when the goal is one.
-    pub fn task_figure(&self) -> Result<Option<TaskspaceFigure<'_>>, ExplorerError> {
+    pub(crate) fn task_figure(&self) -> Result<Option<TaskspaceFigure<'_>>, ExplorerError> {
         let Some(map) = &self.task else {
             return Ok(None);
         };
@@ -247,25 +257,31 @@ impl PaneSnapshot {
     /// into `dir` (created if missing), each atomically, at [`EXPORT_SIZE`] pixels a side (see
     /// [`Self::workspace_figure`], [`Self::cspace_figure`] and [`Self::task_figure`] for what
     /// each shows). Returns the files written; panes whose map is not computed are skipped.
-    pub fn write_pngs(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
+    // The browser downloads figure by figure (`Self::figure_file`) instead of writing files.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    pub(crate) fn write_pngs(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
         self.write_as(dir, Format::Png)
     }
 
     /// The same figures as [`Self::write_pngs`], as SVG documents of [`SVG_SIZE`] pixels a
     /// side (`workspace.svg`, `cspace.svg`, `taskspace.svg`): for print.
-    pub fn write_svgs(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    pub(crate) fn write_svgs(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
         self.write_as(dir, Format::Svg)
     }
 
     /// Both: the PNGs, then the SVGs (the Export button's files).
-    pub fn write_all(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    pub(crate) fn write_all(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, ExplorerError> {
         let mut out = self.write_pngs(dir)?;
         out.extend(self.write_svgs(dir)?);
         Ok(out)
     }
 
     /// The files the Export button makes, in order: PNGs first, then SVGs.
-    pub const FILES: [&'static str; 6] = [
+    // Used by the browser build's sliced export (`crate::sliced::export_job`).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) const FILES: [&'static str; 6] = [
         "workspace.png",
         "cspace.png",
         "taskspace.png",
@@ -276,7 +292,8 @@ impl PaneSnapshot {
 
     /// Whether the export has figure `name` (one of [`Self::FILES`]): the C-space and task-space
     /// figures need their maps.
-    pub fn has_figure(&self, name: &str) -> bool {
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn has_figure(&self, name: &str) -> bool {
         match name.split('.').next() {
             Some("workspace") => true,
             Some("cspace") => self.cspace.is_some(),
@@ -288,7 +305,8 @@ impl PaneSnapshot {
     /// The bytes of figure `name` (one of [`Self::FILES`]), as [`Self::write_all`] writes it;
     /// `None` for a name it does not make or a pane without its map. The browser's export
     /// renders one per frame and downloads it.
-    pub fn figure_file(&self, name: &str) -> Result<Option<Vec<u8>>, ExplorerError> {
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn figure_file(&self, name: &str) -> Result<Option<Vec<u8>>, ExplorerError> {
         let (pane, png) = match name.split_once('.') {
             Some((pane, "png")) => (pane, true),
             Some((pane, "svg")) => (pane, false),
@@ -319,6 +337,7 @@ impl PaneSnapshot {
         Ok(Some(bytes))
     }
 
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     fn write_as(
         &self,
         dir: &std::path::Path,
@@ -366,6 +385,7 @@ impl PaneSnapshot {
 
 /// What the figures are written as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 enum Format {
     Png,
     Svg,

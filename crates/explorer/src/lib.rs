@@ -24,15 +24,19 @@
 //! assert!(after < before);
 //! ```
 
-pub mod export;
+pub(crate) mod export;
 pub mod maps;
 pub mod plan;
-pub mod sliced;
+// Only the browser build slices jobs; natively its unit tests use it.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+pub(crate) mod sliced;
 pub mod state;
 pub mod ui;
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
 pub mod web;
-pub mod web_plan;
+// Only the browser build plans in a worker; natively its unit tests use it.
+#[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+pub(crate) mod web_plan;
 
 #[cfg(test)]
 mod tests;
@@ -65,7 +69,8 @@ pub enum ExplorerError {
 
 /// Checks that a display is there before eframe tries (and would panic or fail obscurely):
 /// on Linux and the BSDs `DISPLAY` or `WAYLAND_DISPLAY` must be set and non-empty.
-pub fn check_display() -> Result<(), ExplorerError> {
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+pub(crate) fn check_display() -> Result<(), ExplorerError> {
     if cfg!(any(
         target_os = "linux",
         target_os = "freebsd",
@@ -108,7 +113,8 @@ pub fn display_from(
 /// How long the explorer waits for the X server to answer before it gives up with
 /// [`ExplorerError::NoDisplay`] (winit would wait forever on a server that accepts the
 /// connection and never answers).
-pub const X_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+pub(crate) const X_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
 
 /// Where an X display listens, read from `DISPLAY`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -146,7 +152,8 @@ pub fn x_address(display: &str) -> Option<XAddress> {
 /// first byte. `Ok` when it answers (whatever it answers: refusing the client is an answer the
 /// window system then reports) and when nothing listens there (the window system reports that
 /// too); [`ExplorerError::NoDisplay`] when the server accepted the connection and stayed silent.
-pub fn x_server_answers(
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+pub(crate) fn x_server_answers(
     address: &XAddress,
     timeout: std::time::Duration,
 ) -> Result<(), ExplorerError> {

@@ -15,7 +15,7 @@ use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use web_time::Instant;
 
 #[cfg(target_arch = "wasm32")]
-pub use crate::sliced::SlicedJob as Job;
+pub(crate) use crate::sliced::SlicedJob as Job;
 
 /// What a C-space grid is a picture of: everything that changes its cells.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,13 +36,13 @@ pub struct CspaceKey {
 
 impl CspaceKey {
     /// Whether the whole C-space is on the two axes (a 2-link arm with joints 0 and 1 in order).
-    pub fn is_full(&self) -> bool {
+    pub(crate) fn is_full(&self) -> bool {
         self.fixed.len() == 2 && self.joints == [0, 1]
     }
 
     /// A rough cost of the computation in nanoseconds of one core, to decide whether it can run
     /// inside a frame.
-    pub fn estimated_ns(&self, obstacles: usize) -> f64 {
+    pub(crate) fn estimated_ns(&self, obstacles: usize) -> f64 {
         let cells = (self.resolution * self.resolution) as f64;
         let per_cell = match self.backend {
             Backend::Exact if self.is_full() => 0.05 + 0.01 * obstacles as f64,
@@ -96,7 +96,7 @@ pub struct TaskView {
 
 /// The circle tree at `depth`, clamped into `1..=`[`CircleTree::MAX_DEPTH`] (the explorer's
 /// controls only offer depths inside it).
-pub fn tree_at(world: World, depth: u32) -> CircleTree {
+pub(crate) fn tree_at(world: World, depth: u32) -> CircleTree {
     match CircleTree::new(world.clone(), depth.clamp(1, CircleTree::MAX_DEPTH)) {
         Ok(tree) => tree,
         Err(_) => CircleTree::with_default_depth(world),
@@ -106,7 +106,7 @@ pub fn tree_at(world: World, depth: u32) -> CircleTree {
 /// The checker of back end `backend` over `world`, a tree's depth clamped into
 /// `1..=`[`CircleTree::MAX_DEPTH`] as in [`tree_at`] (never panics): the one factory the explorer's
 /// maps, arm colouring and exported figures use, so all of them show one back end's answer.
-pub fn build_checker(world: &World, backend: Backend) -> Box<dyn CollisionChecker> {
+pub(crate) fn build_checker(world: &World, backend: Backend) -> Box<dyn CollisionChecker> {
     match backend {
         Backend::Tree { depth } => Box::new(tree_at(world.clone(), depth)),
         other => other.build(world.clone()),
@@ -116,14 +116,14 @@ pub fn build_checker(world: &World, backend: Backend) -> Box<dyn CollisionChecke
 /// The checker of the back end the explorer's panes show, shared (cheap to clone into a
 /// snapshot for the export), with the back end it was built for.
 #[derive(Clone)]
-pub struct Shown {
+pub(crate) struct Shown {
     backend: Backend,
     checker: Arc<dyn CollisionChecker>,
 }
 
 impl Shown {
     /// The checker of `backend` over `world` (see [`build_checker`]).
-    pub fn new(world: &World, backend: Backend) -> Self {
+    pub(crate) fn new(world: &World, backend: Backend) -> Self {
         Self {
             backend,
             checker: Arc::from(build_checker(world, backend)),
@@ -131,18 +131,18 @@ impl Shown {
     }
 
     /// The back end it was built for.
-    pub fn backend(&self) -> Backend {
+    pub(crate) fn backend(&self) -> Backend {
         self.backend
     }
 
     /// The checker.
-    pub fn checker(&self) -> &dyn CollisionChecker {
+    pub(crate) fn checker(&self) -> &dyn CollisionChecker {
         self.checker.as_ref()
     }
 
     /// Whether its verdicts are not the true geometry's (a tree's margin): the panes then say
     /// which back end coloured the arm.
-    pub fn is_exact(&self) -> bool {
+    pub(crate) fn is_exact(&self) -> bool {
         self.checker.verdicts() == cspace_collision::Verdicts::Exact
     }
 }
@@ -192,7 +192,7 @@ pub fn compute_cspace(
 
 /// Computes the task-space map `key` of `world` by the key's back end (by inverse kinematics
 /// for 2-link arms, from `samples` seeded samples otherwise), advancing `bar`.
-pub fn compute_task(
+pub(crate) fn compute_task(
     world: &World,
     key: &TaskKey,
     samples: usize,
@@ -214,7 +214,7 @@ pub fn compute_task(
 
 /// The C-space job for `key`: on a worker thread, or in the browser computed a band of rows
 /// per frame ([`crate::sliced`]).
-pub fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView, MapError>> {
+pub(crate) fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView, MapError>> {
     #[cfg(target_arch = "wasm32")]
     {
         crate::sliced::cspace_job(world, key)
@@ -247,7 +247,7 @@ fn background_pool() -> Option<&'static rayon::ThreadPool> {
 /// threads, [`crate::sliced::SlicedJob`] takes its place.)
 #[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug)]
-pub struct Job<T> {
+pub(crate) struct Job<T> {
     bar: ProgressCounter,
     rx: Receiver<T>,
 }
@@ -255,7 +255,7 @@ pub struct Job<T> {
 #[cfg(not(target_arch = "wasm32"))]
 impl<T: Send + 'static> Job<T> {
     /// Runs `work` on a new thread, handing it a hidden progress bar to advance.
-    pub fn spawn(work: impl FnOnce(&ProgressCounter) -> T + Send + 'static) -> Self {
+    pub(crate) fn spawn(work: impl FnOnce(&ProgressCounter) -> T + Send + 'static) -> Self {
         let bar = ProgressCounter::new();
         let (tx, rx) = channel();
         let b = bar.clone();
@@ -274,7 +274,7 @@ impl<T: Send + 'static> Job<T> {
     }
 
     /// The fraction done, in `[0, 1]` (0 until the work has said how long it is).
-    pub fn fraction(&self) -> f32 {
+    pub(crate) fn fraction(&self) -> f32 {
         match self.bar.length() {
             Some(len) if len > 0 => (self.bar.position() as f32 / len as f32).min(1.0),
             _ => 0.0,
@@ -282,7 +282,7 @@ impl<T: Send + 'static> Job<T> {
     }
 
     /// The result, if it has arrived. `Some(None)` means the worker died without one.
-    pub fn poll(&self) -> Option<Option<T>> {
+    pub(crate) fn poll(&self) -> Option<Option<T>> {
         match self.rx.try_recv() {
             Ok(v) => Some(Some(v)),
             Err(TryRecvError::Empty) => None,
@@ -291,7 +291,7 @@ impl<T: Send + 'static> Job<T> {
     }
 
     /// Waits for the result (tests and shutdown).
-    pub fn wait(self) -> Option<T> {
+    pub(crate) fn wait(self) -> Option<T> {
         self.rx.recv().ok()
     }
 }

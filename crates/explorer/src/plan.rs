@@ -51,7 +51,7 @@ impl Default for PlanSettings {
 impl PlanSettings {
     /// The planner these settings choose, with their parameters (PRM for a name the library
     /// does not know).
-    pub fn algorithm(&self) -> Algorithm {
+    pub(crate) fn algorithm(&self) -> Algorithm {
         let (samples, k) = (self.samples.max(1), self.k.max(1));
         match self.planner.parse().unwrap_or_default() {
             Algorithm::Prm { .. } => Algorithm::Prm { samples, k },
@@ -66,7 +66,7 @@ impl PlanSettings {
 
     /// The planning request these settings stand for (smoothing seeded by the seed, as on
     /// the command line).
-    pub fn request(&self) -> cspace_prm::PlanRequest {
+    pub(crate) fn request(&self) -> cspace_prm::PlanRequest {
         let edges = if self.certified {
             EdgeMode::Certified
         } else {
@@ -86,7 +86,7 @@ impl PlanSettings {
 
 /// Everything a planning run needs, owned, so it can move to a worker thread.
 #[derive(Clone, Debug)]
-pub struct PlanRequest {
+pub(crate) struct PlanRequest {
     /// The arm and obstacles.
     pub world: World,
     /// The start configuration.
@@ -134,14 +134,14 @@ pub struct PlanOutcome {
 /// A planning run in the background: on a worker thread (the desktop), in a web worker (the
 /// browser, [`crate::web_plan`]).
 #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
-pub type PlanJob = crate::maps::Job<PlanOutcome>;
+pub(crate) type PlanJob = crate::maps::Job<PlanOutcome>;
 /// A planning run in the background: on a worker thread (the desktop), in a web worker (the
 /// browser, [`crate::web_plan`]).
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub type PlanJob = crate::web_plan::WorkerJob;
+pub(crate) type PlanJob = crate::web_plan::WorkerJob;
 
 /// Starts `request` in the background (see [`PlanJob`]).
-pub fn plan_job(request: PlanRequest) -> PlanJob {
+pub(crate) fn plan_job(request: PlanRequest) -> PlanJob {
     #[cfg(all(target_arch = "wasm32", feature = "web"))]
     return crate::web_plan::WorkerJob::spawn(request);
     #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
@@ -156,45 +156,15 @@ pub fn plan_job(request: PlanRequest) -> PlanJob {
 /// A roadmap's construction reports to `bar` (its milestones and neighbour slots, see
 /// [`cspace_prm::build_roadmap`]), so the bar fills as the work is done; the grid planner's
 /// grid reports its rows; RRT-Connect reports nothing (its first solution is quick).
-///
-/// # Example
-/// ```
-/// use cspace_explorer::plan::{PlanRequest, PlanSettings, run_plan};
-/// use cspace_prm::{Goal, Termination};
-/// let request = PlanRequest {
-///     world: cspace_scene::Scene::seed().world(),
-///     start: vec![1.5707963267948966, 1.5707963267948966],
-///     goal: Goal::Config(vec![3.141592653589793, 3.141592653589793]),
-///     settings: PlanSettings { samples: 200, ..PlanSettings::default() },
-///     generation: 0,
-///     termination: Termination::never(),
-///     trajectory: cspace_prm::TrajectoryParams::defaults(2),
-/// };
-/// let bar = cspace_collision::ProgressCounter::new();
-/// let outcome = run_plan(&request, &bar);
-/// assert_eq!(outcome.nodes.len(), 200);
-/// assert_eq!(bar.fraction(), Some(1.0));
-/// assert!(outcome.path.len() >= 2, "{}", outcome.message);
-/// // Timed under the default limits (1 rad/s, 2 rad/s²): at least the length at full speed.
-/// let trajectory = outcome.trajectory.expect("timed");
-/// assert!(trajectory.duration() >= outcome.length);
-///
-/// // RRT-Connect through the same request: its trees come back as the drawing's edges.
-/// let rrt = PlanRequest {
-///     settings: PlanSettings { planner: "rrt-connect", ..PlanSettings::default() },
-///     ..request
-/// };
-/// let outcome = run_plan(&rrt, &bar);
-/// assert!(outcome.path.len() >= 2 && !outcome.edges.is_empty(), "{}", outcome.message);
-/// assert!(outcome.trajectory.is_some(), "{}", outcome.message);
-/// ```
-pub fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
+// The browser plans in a worker through `run_plan_with` (see `crate::web_plan`).
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+pub(crate) fn run_plan(request: &PlanRequest, bar: &ProgressCounter) -> PlanOutcome {
     run_plan_with(request, Progress::to(bar.clone()))
 }
 
 /// [`run_plan`] reporting to any `progress` (the browser's planning worker posts it to the
 /// page).
-pub fn run_plan_with(request: &PlanRequest, progress: Progress) -> PlanOutcome {
+pub(crate) fn run_plan_with(request: &PlanRequest, progress: Progress) -> PlanOutcome {
     let checker = Exact::new(request.world.clone());
     let planning = request
         .settings
@@ -316,14 +286,14 @@ fn duration_note(timed: &Result<Trajectory, PlanError>) -> String {
 }
 
 /// A configuration with two decimals, as the explorer shows angles: `(1.57, 3.14)`.
-pub fn fmt_q(q: &[f64]) -> String {
+pub(crate) fn fmt_q(q: &[f64]) -> String {
     let parts: Vec<String> = q.iter().map(|x| format!("{x:.2}")).collect();
     format!("({})", parts.join(", "))
 }
 
 /// A planning error as the explorer says it: angles rounded, obstacles numbered from 1 as the
 /// workspace pane labels them, `what` before it.
-pub fn describe_error(e: &PlanError, what: &str) -> String {
+pub(crate) fn describe_error(e: &PlanError, what: &str) -> String {
     match e {
         PlanError::Terminated { .. } => "planning cancelled".to_string(),
         PlanError::InCollision {
@@ -353,5 +323,54 @@ pub fn describe_error(e: &PlanError, what: &str) -> String {
             )
         }
         e => format!("{what}: {e}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{PlanRequest, PlanSettings, run_plan};
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// A PRM run through the request fills the bar and returns a timed path; RRT-Connect
+    /// through the same request returns its trees as the drawing's edges.
+    #[test]
+    fn run_plan_plans_with_prm_and_rrt_connect() {
+        use cspace_prm::{Goal, Termination};
+        let request = PlanRequest {
+            world: cspace_scene::Scene::seed().world(),
+            start: vec![FRAC_PI_2, FRAC_PI_2],
+            goal: Goal::Config(vec![PI, PI]),
+            settings: PlanSettings {
+                samples: 200,
+                ..PlanSettings::default()
+            },
+            generation: 0,
+            termination: Termination::never(),
+            trajectory: cspace_prm::TrajectoryParams::defaults(2),
+        };
+        let bar = cspace_collision::ProgressCounter::new();
+        let outcome = run_plan(&request, &bar);
+        assert_eq!(outcome.nodes.len(), 200);
+        assert_eq!(bar.fraction(), Some(1.0));
+        assert!(outcome.path.len() >= 2, "{}", outcome.message);
+        // Timed under the default limits (1 rad/s, 2 rad/s²): at least the length at full speed.
+        let trajectory = outcome.trajectory.expect("timed");
+        assert!(trajectory.duration() >= outcome.length);
+
+        // RRT-Connect through the same request: its trees come back as the drawing's edges.
+        let rrt = PlanRequest {
+            settings: PlanSettings {
+                planner: "rrt-connect",
+                ..PlanSettings::default()
+            },
+            ..request
+        };
+        let outcome = run_plan(&rrt, &bar);
+        assert!(
+            outcome.path.len() >= 2 && !outcome.edges.is_empty(),
+            "{}",
+            outcome.message
+        );
+        assert!(outcome.trajectory.is_some(), "{}", outcome.message);
     }
 }

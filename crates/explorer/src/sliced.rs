@@ -25,15 +25,15 @@ use std::time::Duration;
 use web_time::Instant;
 
 /// Milliseconds of work one job does per frame in the browser.
-pub const SLICE_MS: f64 = 8.0;
+pub(crate) const SLICE_MS: f64 = 8.0;
 
 /// The condition that ends one slice: [`SLICE_MS`] from now.
-pub fn slice_deadline() -> Termination {
+pub(crate) fn slice_deadline() -> Termination {
     Termination::never().with_timeout(Duration::from_secs_f64(SLICE_MS * 1e-3))
 }
 
 /// Work done in slices.
-pub trait Slices<T> {
+pub(crate) trait Slices<T> {
     /// Does at least one unit of work, then more until `stop` fires; returns the result once
     /// the work is finished (it is not called again then). Advances `bar`.
     fn step(&mut self, bar: &ProgressCounter, stop: &Termination) -> Option<T>;
@@ -49,7 +49,7 @@ impl<T, F: FnOnce(&ProgressCounter) -> T> Slices<T> for Whole<F> {
 }
 
 /// A job run a slice at a time by whoever polls it (once a frame).
-pub struct SlicedJob<T> {
+pub(crate) struct SlicedJob<T> {
     bar: ProgressCounter,
     work: RefCell<Option<Box<dyn Slices<T>>>>,
 }
@@ -64,12 +64,12 @@ impl<T: 'static> std::fmt::Debug for SlicedJob<T> {
 
 impl<T: 'static> SlicedJob<T> {
     /// The job of `work` as one closure (one slice), handed a hidden progress bar.
-    pub fn spawn(work: impl FnOnce(&ProgressCounter) -> T + 'static) -> Self {
+    pub(crate) fn spawn(work: impl FnOnce(&ProgressCounter) -> T + 'static) -> Self {
         Self::sliced(Whole(Some(work)))
     }
 
     /// The job of `work`, a slice per poll.
-    pub fn sliced(work: impl Slices<T> + 'static) -> Self {
+    pub(crate) fn sliced(work: impl Slices<T> + 'static) -> Self {
         Self {
             bar: ProgressCounter::new(),
             work: RefCell::new(Some(Box::new(work))),
@@ -77,7 +77,7 @@ impl<T: 'static> SlicedJob<T> {
     }
 
     /// The fraction done, in `[0, 1]` (0 until the work has said how long it is).
-    pub fn fraction(&self) -> f32 {
+    pub(crate) fn fraction(&self) -> f32 {
         match self.bar.length() {
             Some(len) if len > 0 => (self.bar.position() as f32 / len as f32).min(1.0),
             _ => 0.0,
@@ -86,7 +86,7 @@ impl<T: 'static> SlicedJob<T> {
 
     /// Runs one slice ([`SLICE_MS`]); the result once the work has finished (`Some(None)`
     /// when it was already collected).
-    pub fn poll(&self) -> Option<Option<T>> {
+    pub(crate) fn poll(&self) -> Option<Option<T>> {
         let mut work = self.work.borrow_mut();
         let Some(w) = work.as_mut() else {
             return Some(None);
@@ -97,7 +97,7 @@ impl<T: 'static> SlicedJob<T> {
     }
 
     /// Runs the work to its end (tests and scripted use).
-    pub fn wait(self) -> Option<T> {
+    pub(crate) fn wait(self) -> Option<T> {
         let mut work = self.work.into_inner()?;
         let never = Termination::never();
         loop {
@@ -162,23 +162,7 @@ impl Slices<Result<CspaceView, MapError>> for CspaceSlices {
 }
 
 /// The C-space job of `key`, sliced by rows.
-///
-/// # Example
-/// ```
-/// use cspace_collision::Backend;
-/// use cspace_explorer::maps::{CspaceKey, compute_cspace};
-/// use cspace_explorer::sliced::cspace_job;
-/// let world = cspace_scene::Scene::seed().world();
-/// let key = CspaceKey {
-///     generation: 0, resolution: 128, joints: [0, 1], fixed: vec![0.0, 0.0],
-///     backend: Backend::Tree { depth: 4 },
-/// };
-/// let sliced = cspace_job(world.clone(), key.clone()).wait().expect("finished")?;
-/// let whole = compute_cspace(&world, &key, &cspace_map::ProgressCounter::new())?;
-/// assert_eq!(sliced.map, whole.map);
-/// # Ok::<(), cspace_map::MapError>(())
-/// ```
-pub fn cspace_job(world: World, key: CspaceKey) -> SlicedJob<Result<CspaceView, MapError>> {
+pub(crate) fn cspace_job(world: World, key: CspaceKey) -> SlicedJob<Result<CspaceView, MapError>> {
     SlicedJob::sliced(CspaceSlices {
         world,
         key,
@@ -228,7 +212,7 @@ where
 /// The export of `snapshot` as the files [`PaneSnapshot::FILES`] (panes without a map are
 /// skipped), one figure per slice, each handed to `sink` with its name. The result lists the
 /// names handed over.
-pub fn export_job<S>(
+pub(crate) fn export_job<S>(
     snapshot: PaneSnapshot,
     sink: S,
 ) -> SlicedJob<Result<Vec<std::path::PathBuf>, ExplorerError>>
@@ -260,6 +244,26 @@ mod tests {
         scene.arm =
             cspace_arm::PlanarArm::new(scene.arm.base(), vec![0.2, 0.15, 0.1]).expect("arm");
         scene.world()
+    }
+
+    /// Waiting on a sliced job of the circle tree gives the grid `compute_cspace` builds at
+    /// once.
+    #[test]
+    fn waited_tree_job_is_the_whole_computation() {
+        let world = cspace_scene::Scene::seed().world();
+        let key = CspaceKey {
+            generation: 0,
+            resolution: 128,
+            joints: [0, 1],
+            fixed: vec![0.0, 0.0],
+            backend: Backend::Tree { depth: 4 },
+        };
+        let sliced = cspace_job(world.clone(), key.clone())
+            .wait()
+            .expect("finished")
+            .expect("computed");
+        let whole = compute_cspace(&world, &key, &ProgressCounter::new()).expect("computed");
+        assert_eq!(sliced.map, whole.map);
     }
 
     /// A big slice of a 3-link arm takes more than one slice, and the sliced grid is the

@@ -594,7 +594,7 @@ fn cspace_texture_matches_the_map_cell_for_cell() {
     for i in 0..n {
         for j in 0..n {
             let px = img.pixels[(n - 1 - j) * n + i];
-            if (px != crate::ui::FREE_COLOR) != map.collides2(i, j) {
+            if (px != crate::ui::paint::FREE_COLOR) != map.collides2(i, j) {
                 mismatches += 1;
             }
         }

@@ -56,7 +56,7 @@ struct WireSettings {
 
 /// A planning request as it crosses to the worker (JSON).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct WireRequest {
+pub(crate) struct WireRequest {
     /// The world as a scene file (TOML): the arm, the obstacles inline, self-collision.
     scene: String,
     start: Vec<f64>,
@@ -69,7 +69,7 @@ pub struct WireRequest {
 impl WireRequest {
     /// The wire form of `request` (its termination flag stays behind: a cancel terminates the
     /// worker).
-    pub fn of(request: &PlanRequest) -> Self {
+    pub(crate) fn of(request: &PlanRequest) -> Self {
         let world = &request.world;
         let mut scene = cspace_scene::Scene::seed();
         scene.name = "plan".into();
@@ -115,7 +115,7 @@ impl WireRequest {
 
     /// The request again, with a termination of its own (never cancelled: the planner's own
     /// limits still apply). `Err` says what of it does not read.
-    pub fn into_request(self) -> Result<PlanRequest, String> {
+    pub(crate) fn into_request(self) -> Result<PlanRequest, String> {
         let scene = cspace_scene::Scene::from_toml_str(&self.scene, "the planning request")
             .map_err(|e| e.to_string())?;
         let goal = match self.goal {
@@ -168,7 +168,7 @@ impl WireRequest {
 
 /// A planning outcome as it comes back from the worker (JSON).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct WireOutcome {
+pub(crate) struct WireOutcome {
     no_path: bool,
     nodes: Vec<Vec<f64>>,
     edges: Vec<(usize, usize)>,
@@ -185,7 +185,7 @@ pub struct WireOutcome {
 
 impl WireOutcome {
     /// The wire form of `outcome`.
-    pub fn of(outcome: &PlanOutcome) -> Result<Self, String> {
+    pub(crate) fn of(outcome: &PlanOutcome) -> Result<Self, String> {
         let (roadmap, fingerprint) = match &outcome.roadmap {
             Some(r) => {
                 let mut bytes = Vec::new();
@@ -211,7 +211,7 @@ impl WireOutcome {
 
     /// The outcome again, its path timed on `world` under `request`'s limits in the mode the
     /// worker timed it (the roadmap's query edges, or the settings' edges).
-    pub fn into_outcome(
+    pub(crate) fn into_outcome(
         self,
         world: &World,
         settings: &PlanSettings,
@@ -254,7 +254,7 @@ impl WireOutcome {
 }
 
 /// What the worker does with one request (JSON in, JSON out), reporting to `progress`.
-pub fn plan_json(request: &str, progress: Progress) -> Result<String, String> {
+pub(crate) fn plan_json(request: &str, progress: Progress) -> Result<String, String> {
     let wire: WireRequest = serde_json::from_str(request).map_err(|e| e.to_string())?;
     let request = wire.into_request()?;
     let outcome = run_plan_with(&request, progress);
@@ -262,7 +262,7 @@ pub fn plan_json(request: &str, progress: Progress) -> Result<String, String> {
 }
 
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub use browser::{WorkerJob, plan_in_worker};
+pub(crate) use browser::WorkerJob;
 
 /// The worker on both sides: the page's [`WorkerJob`] and the worker's [`plan_in_worker`].
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
@@ -373,7 +373,7 @@ mod browser {
     }
 
     /// A planning run in the worker, with the API of the desktop's [`crate::maps::Job`].
-    pub struct WorkerJob {
+    pub(crate) struct WorkerJob {
         shared: Rc<RefCell<Shared>>,
         stop: Termination,
         world: World,
@@ -393,7 +393,7 @@ mod browser {
     impl WorkerJob {
         /// Sends `request` to the worker (starting one if needed). A worker that cannot be
         /// started gives a job whose outcome says why.
-        pub fn spawn(request: PlanRequest) -> Self {
+        pub(crate) fn spawn(request: PlanRequest) -> Self {
             let shared = Rc::new(RefCell::new(Shared::default()));
             let id = NEXT_ID.with(|n| {
                 n.set(n.get().wrapping_add(1));
@@ -427,13 +427,13 @@ mod browser {
         }
 
         /// The fraction done, as the worker last reported it.
-        pub fn fraction(&self) -> f32 {
+        pub(crate) fn fraction(&self) -> f32 {
             self.shared.borrow().fraction
         }
 
         /// The outcome once the worker sent it (`Some(None)` when collected already or
         /// cancelled: a cancelled job's worker is terminated here).
-        pub fn poll(&self) -> Option<Option<PlanOutcome>> {
+        pub(crate) fn poll(&self) -> Option<Option<PlanOutcome>> {
             if self.collected.get() {
                 return Some(None);
             }
@@ -463,7 +463,7 @@ mod browser {
         }
 
         /// A page cannot wait for its worker: `None` (the explorer polls once a frame).
-        pub fn wait(self) -> Option<PlanOutcome> {
+        pub(crate) fn wait(self) -> Option<PlanOutcome> {
             None
         }
     }

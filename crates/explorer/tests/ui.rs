@@ -785,7 +785,7 @@ fn obstacles_are_numbered_on_screen_and_the_configuration_dot_is_ringed_in_white
     let view = h.state().workspace_view().expect("laid out");
     let texts = painted_texts(&h);
     for (i, o) in h.state().state.scene().obstacles.iter().enumerate() {
-        let at = view.to_screen(cspace_explorer::ui::paint::obstacle_label_point(o));
+        let at = view.to_screen(cspace_plot::obstacle_label_point(o));
         assert!(
             texts
                 .iter()

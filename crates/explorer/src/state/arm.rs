@@ -11,7 +11,7 @@ use nalgebra::Point2;
 impl Explorer {
     /// Whether each link of the arm at the current configuration touches something, by the
     /// back end the panes show ([`shown`](Self::shown)).
-    pub fn link_collisions(&self) -> Vec<bool> {
+    pub(crate) fn link_collisions(&self) -> Vec<bool> {
         let mut out = vec![false; self.scene().arm.dof()];
         for c in self.shown().checker().report(&self.q).contacts {
             if let Some(x) = out.get_mut(c.link) {
@@ -28,12 +28,12 @@ impl Explorer {
 
     /// Whether the current configuration collides, by the back end the panes show
     /// ([`shown`](Self::shown)).
-    pub fn collides(&self) -> bool {
+    pub(crate) fn collides(&self) -> bool {
         self.shown().checker().collides(&self.q)
     }
 
     /// The joints and end effector of the arm at the current configuration, base first.
-    pub fn joint_positions(&self) -> Vec<Point2<f64>> {
+    pub(crate) fn joint_positions(&self) -> Vec<Point2<f64>> {
         self.scene()
             .arm
             .joint_positions(&self.q)
@@ -48,7 +48,7 @@ impl Explorer {
 
     /// The collision-tree circles of every link at level [`MapSettings::tree_depth`](super::MapSettings::tree_depth), hit
     /// circles marked; empty when the overlay is off.
-    pub fn tree_circles(&self) -> Vec<TreeCircle> {
+    pub(crate) fn tree_circles(&self) -> Vec<TreeCircle> {
         let Some(level) = self.maps.tree_depth else {
             return Vec::new();
         };
@@ -61,7 +61,7 @@ impl Explorer {
     }
 
     /// Sets joint `i` to `angle` (wrapped into `[0, 2π)` or clamped to the joint's limits).
-    pub fn set_joint(&mut self, i: usize, angle: f64) {
+    pub(crate) fn set_joint(&mut self, i: usize, angle: f64) {
         let space = self.scene().arm.joint_space();
         if let (Some(kind), true) = (space.joints().get(i), angle.is_finite()) {
             self.q[i] = match *kind {
@@ -85,7 +85,7 @@ impl Explorer {
     /// takes the angle modulo 2π (`7` is 0.717); a limited one is clamped to its limits, and
     /// the status line says so. Text that is no angle is refused with a message, the joint
     /// unmoved. Returns whether the joint was set.
-    pub fn type_joint(&mut self, i: usize, text: &str) -> bool {
+    pub(crate) fn type_joint(&mut self, i: usize, text: &str) -> bool {
         let space = self.scene().arm.joint_space();
         let Some(&kind) = space.joints().get(i) else {
             return false;
@@ -118,7 +118,7 @@ impl Explorer {
     }
 
     /// Nudges joint `i` by `steps` steps of 0.01 rad (0.001 rad when `fine`): the arrow keys.
-    pub fn nudge_joint(&mut self, i: usize, steps: f64, fine: bool) {
+    pub(crate) fn nudge_joint(&mut self, i: usize, steps: f64, fine: bool) {
         let step = if fine { 0.001 } else { 0.01 };
         if let Some(&x) = self.q.get(i) {
             self.set_joint(i, x + steps * step);
@@ -126,7 +126,7 @@ impl Explorer {
     }
 
     /// Which elbow poses of a 2-link arm reach the end effector's point without collision (by
-    /// the back end the task map is drawn with, [`shown`](Self::shown)), as a line for the
+    /// the back end the task map is drawn with, `shown`), as a line for the
     /// task-space legend (`None` for longer arms).
     pub fn elbows_here(&self) -> Option<String> {
         let arm = &self.scene().arm;
@@ -161,7 +161,7 @@ impl Explorer {
 
     /// Moves the end effector towards `p`: the 2-link analytic solution with `elbow`, damped
     /// least squares from the current configuration for longer arms.
-    pub fn drag_end_effector(&mut self, p: Point2<f64>, elbow: Elbow) {
+    pub(crate) fn drag_end_effector(&mut self, p: Point2<f64>, elbow: Elbow) {
         let q = self
             .scene()
             .arm
@@ -171,7 +171,7 @@ impl Explorer {
 
     /// Clicking cell `(i, j)` of the C-space pane (`i` along the horizontal joint, `j` along
     /// the vertical one) sets those two joints to the cell's angles.
-    pub fn click_cspace(&mut self, i: usize, j: usize) {
+    pub(crate) fn click_cspace(&mut self, i: usize, j: usize) {
         let n = self.maps.resolution.max(2);
         let space = self.scene().arm.joint_space();
         let [a, b] = self.maps.joints;
@@ -187,7 +187,7 @@ impl Explorer {
     }
 
     /// Chooses the two joints on the C-space axes (ignored when not two different joints).
-    pub fn set_cspace_joints(&mut self, a: usize, b: usize) {
+    pub(crate) fn set_cspace_joints(&mut self, a: usize, b: usize) {
         let n = self.scene().arm.dof();
         if a < n && b < n && a != b {
             self.maps.joints = [a, b];

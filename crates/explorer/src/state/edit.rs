@@ -39,7 +39,7 @@ pub enum Drawing {
 
 /// What a press-and-drag in the workspace moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum DragTarget {
+pub(crate) enum DragTarget {
     /// The obstacle of this index (moved).
     Obstacle(usize),
     /// The rim of the selected disc of this index (resized).
@@ -64,10 +64,10 @@ const MAX_UNDO: usize = 500;
 
 /// New obstacles' coordinates are rounded to this (0.1 mm in metres), so saved scenes read
 /// `0.5123`, not sixteen digits.
-pub const COORDINATE_STEP: f64 = 1e-4;
+pub(crate) const COORDINATE_STEP: f64 = 1e-4;
 
 /// Rounds `x` to [`COORDINATE_STEP`].
-pub fn round_coordinate(x: f64) -> f64 {
+pub(crate) fn round_coordinate(x: f64) -> f64 {
     let r = (x / COORDINATE_STEP).round() * COORDINATE_STEP;
     // Strip the binary noise of the multiplication (0.1234000000001).
     format!("{r:.4}").parse().unwrap_or(r)
@@ -79,7 +79,7 @@ fn round_point(p: Point2<f64>) -> Point2<f64> {
 
 /// Rounds the coordinates of `o` to [`COORDINATE_STEP`]; `o` itself when rounding would make it
 /// invalid (a disc of radius below the step, a polygon whose vertices merge).
-pub fn round_obstacle(o: Obstacle) -> Obstacle {
+pub(crate) fn round_obstacle(o: Obstacle) -> Obstacle {
     let rounded = match &o {
         Obstacle::Circle(c) => {
             Circle::new(round_point(c.center), round_coordinate(c.radius)).map(Obstacle::Circle)
@@ -99,7 +99,7 @@ pub fn round_obstacle(o: Obstacle) -> Obstacle {
 
 /// What is wrong with a polygon, in the explorer's words: edges and vertices numbered from 1
 /// in the order they were clicked, as obstacles are.
-pub fn polygon_problem(e: &ShapeError) -> String {
+pub(crate) fn polygon_problem(e: &ShapeError) -> String {
     match e {
         ShapeError::SelfIntersecting { first, second } => format!(
             "edges {} and {} cross (edge k joins vertex k to the next; numbered from 1): a polygon \
@@ -136,7 +136,7 @@ pub struct SceneEditor {
 
 impl SceneEditor {
     /// Editing `scene`, nothing selected, an empty history.
-    pub fn new(scene: Scene) -> Self {
+    pub(crate) fn new(scene: Scene) -> Self {
         let d = scene.workspace.max - scene.workspace.min;
         let pick_radius = 0.015 * d.x.max(d.y);
         Self {
@@ -156,11 +156,11 @@ impl SceneEditor {
     }
 
     /// The scene as edited.
-    pub fn scene(&self) -> &Scene {
+    pub(crate) fn scene(&self) -> &Scene {
         &self.scene
     }
     /// The active tool.
-    pub fn tool(&self) -> Tool {
+    pub(crate) fn tool(&self) -> Tool {
         self.tool
     }
     /// The shape being drawn.
@@ -176,11 +176,11 @@ impl SceneEditor {
         self.selected
     }
     /// Bumped on every obstacle edit, so caches know they are stale.
-    pub fn generation(&self) -> u64 {
+    pub(crate) fn generation(&self) -> u64 {
         self.generation
     }
     /// Starts the generation at `g` (a freshly opened scene differs from the one before).
-    pub fn set_generation(&mut self, g: u64) {
+    pub(crate) fn set_generation(&mut self, g: u64) {
         self.generation = g;
     }
     /// Whether there is something to undo.
@@ -188,16 +188,16 @@ impl SceneEditor {
         !self.undo.is_empty()
     }
     /// Whether there is something to redo.
-    pub fn can_redo(&self) -> bool {
+    pub(crate) fn can_redo(&self) -> bool {
         !self.redo.is_empty()
     }
     /// The active drag, if any.
-    pub fn dragging(&self) -> Option<DragTarget> {
+    pub(crate) fn dragging(&self) -> Option<DragTarget> {
         self.drag
     }
 
     /// The obstacle under `p`, the topmost (last drawn) first.
-    pub fn obstacle_at(&self, p: Point2<f64>) -> Option<usize> {
+    pub(crate) fn obstacle_at(&self, p: Point2<f64>) -> Option<usize> {
         let tol = self.pick_radius * 0.5;
         self.scene.obstacles.iter().rposition(|o| match o {
             Obstacle::Circle(c) => (p - c.center).norm() <= c.radius + tol,
@@ -208,20 +208,20 @@ impl SceneEditor {
     }
 
     /// Switches tool, dropping any shape in progress.
-    pub fn set_tool(&mut self, tool: Tool) {
+    pub(crate) fn set_tool(&mut self, tool: Tool) {
         self.tool = tool;
         self.drawing = Drawing::None;
     }
 
     /// The pointer moved to `p` in the workspace (the live radius line follows it).
-    pub fn move_pointer(&mut self, p: Point2<f64>) {
+    pub(crate) fn move_pointer(&mut self, p: Point2<f64>) {
         self.pointer = Some(p);
     }
 
     /// A click at `p` by the active tool: place a disc's centre or finish it, add a polygon
     /// vertex or close the polygon on its first vertex, or select the obstacle under `p`.
     /// `Err` carries a sentence for the status line.
-    pub fn click(&mut self, p: Point2<f64>) -> Result<(), String> {
+    pub(crate) fn click(&mut self, p: Point2<f64>) -> Result<(), String> {
         self.pointer = Some(p);
         match self.tool {
             Tool::Select => self.selected = self.obstacle_at(p),
@@ -263,7 +263,7 @@ impl SceneEditor {
     }
 
     /// Closes the polygon being drawn (it needs at least 3 vertices and no crossing edges).
-    pub fn close_polygon(&mut self) -> Result<(), String> {
+    pub(crate) fn close_polygon(&mut self) -> Result<(), String> {
         if let Drawing::Polygon { vertices } = std::mem::take(&mut self.drawing) {
             if vertices.len() < 3 {
                 let n = vertices.len();
@@ -283,7 +283,7 @@ impl SceneEditor {
 
     /// Removes the last vertex of the polygon being drawn (the polygon goes with its last
     /// vertex). Returns whether a polygon was being drawn.
-    pub fn remove_last_vertex(&mut self) -> bool {
+    pub(crate) fn remove_last_vertex(&mut self) -> bool {
         let Drawing::Polygon { vertices } = &mut self.drawing else {
             return false;
         };
@@ -295,7 +295,7 @@ impl SceneEditor {
     }
 
     /// Drops the shape in progress, or when there is none the selection.
-    pub fn escape(&mut self) {
+    pub(crate) fn escape(&mut self) {
         if self.drawing == Drawing::None {
             self.selected = None;
         }
@@ -325,7 +325,7 @@ impl SceneEditor {
 
     /// Adds obstacle `o` (one undo step, coordinates rounded to [`COORDINATE_STEP`]) and
     /// selects it.
-    pub fn add_obstacle(&mut self, o: Obstacle) {
+    pub(crate) fn add_obstacle(&mut self, o: Obstacle) {
         self.snapshot();
         self.scene.obstacles.push(round_obstacle(o));
         self.selected = Some(self.scene.obstacles.len() - 1);
@@ -333,7 +333,7 @@ impl SceneEditor {
     }
 
     /// Replaces every obstacle by `obstacles`, as one undo step.
-    pub fn replace_obstacles(&mut self, obstacles: Vec<Obstacle>) {
+    pub(crate) fn replace_obstacles(&mut self, obstacles: Vec<Obstacle>) {
         self.snapshot();
         self.scene.obstacles = obstacles;
         self.selected = None;
@@ -341,7 +341,7 @@ impl SceneEditor {
     }
 
     /// Moves obstacle `i` by `delta`. Successive moves of one drag form one undo step.
-    pub fn move_obstacle(&mut self, i: usize, delta: Vector2<f64>) {
+    pub(crate) fn move_obstacle(&mut self, i: usize, delta: Vector2<f64>) {
         let Some(o) = self.scene.obstacles.get(i) else {
             return;
         };
@@ -374,7 +374,7 @@ impl SceneEditor {
 
     /// Scales obstacle `i` by `factor` about its centre (a disc's radius, a polygon's vertices
     /// about their mean). One undo step.
-    pub fn resize_obstacle(&mut self, i: usize, factor: f64) {
+    pub(crate) fn resize_obstacle(&mut self, i: usize, factor: f64) {
         let Some(o) = self.scene.obstacles.get(i) else {
             return;
         };
@@ -405,7 +405,7 @@ impl SceneEditor {
 
     /// Sets the radius of disc `i` (ignored for polygons and bad radii). Successive calls on the
     /// same disc form one undo step.
-    pub fn set_radius(&mut self, i: usize, radius: f64) {
+    pub(crate) fn set_radius(&mut self, i: usize, radius: f64) {
         if let Some(Obstacle::Circle(c)) = self.scene.obstacles.get(i)
             && let Ok(new) = Circle::new(c.center, round_coordinate(radius))
             && c.radius != new.radius
@@ -418,7 +418,7 @@ impl SceneEditor {
 
     /// Moves vertex `k` of polygon `i` to `p` (refused when the polygon would stop being
     /// simple). Successive moves of the same vertex form one undo step.
-    pub fn move_vertex(&mut self, i: usize, k: usize, p: Point2<f64>) -> Result<(), String> {
+    pub(crate) fn move_vertex(&mut self, i: usize, k: usize, p: Point2<f64>) -> Result<(), String> {
         let Some(Obstacle::Polygon(poly)) = self.scene.obstacles.get(i) else {
             return Ok(());
         };
@@ -439,7 +439,7 @@ impl SceneEditor {
     }
 
     /// Deletes obstacle `i`.
-    pub fn delete_obstacle(&mut self, i: usize) {
+    pub(crate) fn delete_obstacle(&mut self, i: usize) {
         if i < self.scene.obstacles.len() {
             self.snapshot();
             self.scene.obstacles.remove(i);
@@ -449,7 +449,7 @@ impl SceneEditor {
     }
 
     /// Undoes the last obstacle edit.
-    pub fn undo(&mut self) {
+    pub(crate) fn undo(&mut self) {
         if let Some(prev) = self.undo.pop() {
             let now = std::mem::replace(&mut self.scene.obstacles, prev);
             self.redo.push(now);
@@ -458,7 +458,7 @@ impl SceneEditor {
     }
 
     /// Redoes the last undone edit.
-    pub fn redo(&mut self) {
+    pub(crate) fn redo(&mut self) {
         if let Some(next) = self.redo.pop() {
             let now = std::mem::replace(&mut self.scene.obstacles, next);
             self.undo.push(now);
@@ -481,7 +481,11 @@ impl SceneEditor {
     /// A press at `p` with the select tool: picks the end effector when `p` is within the pick
     /// radius of `end_effector`, else the rim of the selected disc (resizing it) or a vertex of
     /// the selected polygon, else the obstacle under `p` (which becomes selected and moves).
-    pub fn begin_drag(&mut self, p: Point2<f64>, end_effector: Point2<f64>) -> Option<DragTarget> {
+    pub(crate) fn begin_drag(
+        &mut self,
+        p: Point2<f64>,
+        end_effector: Point2<f64>,
+    ) -> Option<DragTarget> {
         self.end_drag();
         if self.tool != Tool::Select {
             return None;
@@ -521,7 +525,7 @@ impl SceneEditor {
 
     /// The pointer, pressed, moved to `p`: the obstacle or handle dragged follows it exactly.
     /// Returns `p` when the end effector is dragged (the caller moves the arm).
-    pub fn drag_to(&mut self, p: Point2<f64>) -> Result<Option<Point2<f64>>, String> {
+    pub(crate) fn drag_to(&mut self, p: Point2<f64>) -> Result<Option<Point2<f64>>, String> {
         self.pointer = Some(p);
         let delta = p - self.drag_last;
         self.drag_last = p;
@@ -542,7 +546,7 @@ impl SceneEditor {
 
     /// The pointer was released: what was dragged has its coordinates rounded to
     /// [`COORDINATE_STEP`] (the drag itself follows the pointer exactly).
-    pub fn end_drag(&mut self) {
+    pub(crate) fn end_drag(&mut self) {
         let dragged = match self.drag.take() {
             Some(DragTarget::Obstacle(i) | DragTarget::Rim(i) | DragTarget::Vertex(i, _)) => {
                 Some(i)

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// An action waiting for the user's answer because it would discard unsaved changes.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Pending {
+pub(crate) enum Pending {
     /// Open the scene file at this path.
     Open(PathBuf),
     /// Close the window.
@@ -16,7 +16,7 @@ pub enum Pending {
 
 /// `path` made absolute against the current directory (unchanged when it already is, or when
 /// the current directory cannot be read). Not canonicalised: the file need not exist yet.
-pub fn absolute(path: &Path) -> PathBuf {
+pub(crate) fn absolute(path: &Path) -> PathBuf {
     #[cfg(target_arch = "wasm32")]
     {
         // A page has no current directory: its files (see [`store`]) live under `/`.
@@ -33,7 +33,7 @@ pub fn absolute(path: &Path) -> PathBuf {
 /// written here (a saved scene) is handed to the hook [`store::on_write`] sets (the page's
 /// download).
 #[cfg(target_arch = "wasm32")]
-pub mod store {
+pub(crate) mod store {
     use std::cell::RefCell;
     use std::collections::BTreeMap;
     use std::path::{Path, PathBuf};
@@ -46,22 +46,22 @@ pub mod store {
     }
 
     /// Keeps `bytes` as the file `path` (made absolute), without calling the hook.
-    pub fn put(path: &Path, bytes: Vec<u8>) {
+    pub(crate) fn put(path: &Path, bytes: Vec<u8>) {
         FILES.with(|f| f.borrow_mut().insert(super::absolute(path), bytes));
     }
 
     /// The file `path`, if kept.
-    pub fn get(path: &Path) -> Option<Vec<u8>> {
+    pub(crate) fn get(path: &Path) -> Option<Vec<u8>> {
         FILES.with(|f| f.borrow().get(&super::absolute(path)).cloned())
     }
 
     /// Whether `path` is kept.
-    pub fn is_file(path: &Path) -> bool {
+    pub(crate) fn is_file(path: &Path) -> bool {
         FILES.with(|f| f.borrow().contains_key(&super::absolute(path)))
     }
 
     /// Keeps `bytes` as `path` and hands them to the hook (the download).
-    pub fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    pub(crate) fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
         put(path, bytes.to_vec());
         ON_WRITE.with(|h| match h.borrow().as_ref() {
             Some(hook) => hook(path, bytes),
@@ -70,7 +70,7 @@ pub mod store {
     }
 
     /// Sets what happens to every file written.
-    pub fn on_write(hook: impl Fn(&Path, &[u8]) -> Result<(), String> + 'static) {
+    pub(crate) fn on_write(hook: impl Fn(&Path, &[u8]) -> Result<(), String> + 'static) {
         ON_WRITE.with(|h| *h.borrow_mut() = Some(Box::new(hook)));
     }
 }
@@ -126,7 +126,7 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
 
 /// Why `path` cannot be opened when it names no file (`None` when it does): the absolute path
 /// and what to do instead. Nothing is changed by a refused Open.
-pub fn missing_file(path: &Path) -> Option<String> {
+pub(crate) fn missing_file(path: &Path) -> Option<String> {
     if path.to_string_lossy().trim().is_empty() {
         return Some("could not open: type the path of a scene file (.toml or .json)".into());
     }
@@ -149,7 +149,7 @@ pub fn missing_file(path: &Path) -> Option<String> {
 
 impl Explorer {
     /// The scene as TOML, with the plan's start and goal as its query when both are set.
-    pub fn scene_toml(&self) -> String {
+    pub(crate) fn scene_toml(&self) -> String {
         let mut scene = self.scene().clone();
         if let (Some(start), Some(goal)) = (self.planning.start(), self.planning.goal()) {
             scene.query = Some(cspace_scene::Query {
@@ -166,14 +166,14 @@ impl Explorer {
     }
 
     /// The action waiting for the unsaved-changes answer, if any.
-    pub fn pending(&self) -> Option<&Pending> {
+    pub(crate) fn pending(&self) -> Option<&Pending> {
         self.pending.as_ref()
     }
 
     /// Asks to do `action`: done at once when nothing would be lost (returns `true`), otherwise
     /// kept pending until [`Self::discard_and_continue`], [`Self::save_and_continue`] or
     /// [`Self::cancel_pending`] (returns `false`).
-    pub fn request(&mut self, action: Pending) -> bool {
+    pub(crate) fn request(&mut self, action: Pending) -> bool {
         if self.has_unsaved_changes() {
             self.status = "unsaved changes: save them, discard them, or cancel".into();
             self.pending = Some(action);
@@ -187,7 +187,7 @@ impl Explorer {
     /// Opens the scene file at `path`, asking first (see [`Self::request`]) when that would
     /// discard unsaved changes. A path that names no file is refused at once with a message
     /// (nothing asked, nothing discarded): returns `false`.
-    pub fn open(&mut self, path: &Path) -> bool {
+    pub(crate) fn open(&mut self, path: &Path) -> bool {
         if let Some(message) = missing_file(path) {
             self.status = message;
             return false;
@@ -209,7 +209,7 @@ impl Explorer {
 
     /// Drops the unsaved changes and does the pending action. Returns it (a [`Pending::Quit`]
     /// is for the window to carry out).
-    pub fn discard_and_continue(&mut self) -> Option<Pending> {
+    pub(crate) fn discard_and_continue(&mut self) -> Option<Pending> {
         let action = self.pending.take()?;
         self.perform(action.clone());
         Some(action)
@@ -217,7 +217,7 @@ impl Explorer {
 
     /// Saves to the scene's file, then does the pending action; keeps it pending when there
     /// is no file or saving failed.
-    pub fn save_and_continue(&mut self) -> Option<Pending> {
+    pub(crate) fn save_and_continue(&mut self) -> Option<Pending> {
         let file = self.file.clone();
         match file {
             Some(f) if self.save(&f) => self.discard_and_continue(),
@@ -230,7 +230,7 @@ impl Explorer {
     }
 
     /// Forgets the pending action; nothing changes.
-    pub fn cancel_pending(&mut self) {
+    pub(crate) fn cancel_pending(&mut self) {
         if self.pending.take().is_some() {
             self.status = "cancelled".into();
         }
@@ -245,7 +245,7 @@ impl Explorer {
 
     /// Opens the scene file at `path` (TOML, or JSON by extension), replacing the scene and
     /// its history without asking.
-    pub fn open_discarding(&mut self, path: &Path) {
+    pub(crate) fn open_discarding(&mut self, path: &Path) {
         if let Some(message) = missing_file(path) {
             self.status = message;
             return;
@@ -291,7 +291,7 @@ impl Explorer {
 
     /// Exports the panes as PNG figures into `dir` (made absolute) on a worker thread (see
     /// [`crate::export::PaneSnapshot::write_pngs`]); the status line reports the files.
-    pub fn export_now(&mut self, dir: &Path) {
+    pub(crate) fn export_now(&mut self, dir: &Path) {
         let dir = absolute(dir);
         let snapshot = self.snapshot();
         if self.jobs.export(snapshot, &dir) {

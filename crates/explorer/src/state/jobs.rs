@@ -70,12 +70,12 @@ impl Jobs {
         self.task.as_ref()
     }
     /// Counts the task-space maps installed.
-    pub fn task_version(&self) -> u64 {
+    pub(crate) fn task_version(&self) -> u64 {
         self.task_version
     }
 
     /// Progress of the running jobs: `(what, fraction)` each.
-    pub fn progress(&self) -> Vec<(&'static str, f32)> {
+    pub(crate) fn progress(&self) -> Vec<(&'static str, f32)> {
         let mut out = Vec::new();
         if let Some((_, j)) = &self.cspace_job {
             out.push(("C-space", j.fraction()));
@@ -90,22 +90,17 @@ impl Jobs {
     }
 
     /// Whether any job runs.
-    pub fn busy(&self) -> bool {
+    pub(crate) fn busy(&self) -> bool {
         self.cspace_job.is_some() || self.task_job.is_some() || self.export_job.is_some()
     }
 
-    /// Whether an export runs.
-    pub fn exporting(&self) -> bool {
-        self.export_job.is_some()
-    }
-
     /// Whether the C-space grid shown is not `key`'s.
-    pub fn cspace_is_stale(&self, key: &CspaceKey) -> bool {
+    pub(crate) fn cspace_is_stale(&self, key: &CspaceKey) -> bool {
         self.cspace.as_ref().is_none_or(|v| &v.key != key)
     }
 
     /// Whether the task map shown is not `key`'s.
-    pub fn task_is_stale(&self, key: &TaskKey) -> bool {
+    pub(crate) fn task_is_stale(&self, key: &TaskKey) -> bool {
         self.task.as_ref().is_none_or(|v| &v.key != key)
     }
 
@@ -113,7 +108,7 @@ impl Jobs {
     /// are stale (inside the call when estimated under `settings.live_budget_ms`, else on a
     /// worker, one job per map at a time). `task_estimate_ms` is the task map's estimated cost.
     /// Returns messages for the status line (refusals, export results).
-    pub fn refresh(
+    pub(crate) fn refresh(
         &mut self,
         world: &World,
         cspace: CspaceKey,
@@ -219,7 +214,7 @@ impl Jobs {
     }
 
     /// Waits for every running job and installs its result, returning messages.
-    pub fn wait(&mut self) -> Vec<String> {
+    pub(crate) fn wait(&mut self) -> Vec<String> {
         let mut messages = Vec::new();
         if let Some((key, job)) = self.cspace_job.take()
             && let Some(r) = job.wait()
@@ -239,7 +234,7 @@ impl Jobs {
 
     /// Starts writing `snapshot` as PNGs and SVGs into `dir` on a worker (ignored while one
     /// runs).
-    pub fn export(&mut self, snapshot: PaneSnapshot, dir: &Path) -> bool {
+    pub(crate) fn export(&mut self, snapshot: PaneSnapshot, dir: &Path) -> bool {
         if self.export_job.is_some() {
             return false;
         }

@@ -1,9 +1,9 @@
 //! The explorer's state, separate from drawing. Its parts, each owning one concern:
-//! - [`edit`]: the scene, the tool and the shape being drawn, the selection, dragging, undo and
+//! - `edit`: the scene, the tool and the shape being drawn, the selection, dragging, undo and
 //!   redo ([`SceneEditor`], read through [`Explorer::editor`]);
-//! - [`jobs`]: the C-space and task-space maps and the background jobs computing them and the
+//! - `jobs`: the C-space and task-space maps and the background jobs computing them and the
 //!   export ([`Jobs`], read through [`Explorer::jobs`]);
-//! - [`planning`]: start, goal, the planning job, its outcome and the playback ([`Planning`],
+//! - `planning`: start, goal, the planning job, its outcome and the playback ([`Planning`],
 //!   through [`Explorer::planning`] and [`Explorer::planning_mut`]).
 //!
 //! [`Explorer`] holds one of each plus the arm's configuration and the status line, and keeps
@@ -11,27 +11,27 @@
 //! plan stale and cancels a running plan). Those actions live beside the concern they serve:
 //! `editing` (edits through the editor), `arm` (the configuration), `query` (start and goal
 //! and what is wrong with them), `plans` (planning and playback), `views` (what the panes
-//! show, the per-frame refresh), `status` (the status line and when it clears), [`files`]
+//! show, the per-frame refresh), `status` (the status line and when it clears), `files`
 //! (open, save, export). The egui layer reads the parts directly and calls these actions, so
 //! everything here is tested without a window.
 
 mod arm;
-pub mod edit;
+pub(crate) mod edit;
 mod editing;
-pub mod files;
-pub mod jobs;
-pub mod planning;
+pub(crate) mod files;
+pub(crate) mod jobs;
+pub(crate) mod planning;
 mod plans;
 mod query;
 mod status;
 mod views;
 
-pub use edit::{DragTarget, Drawing, SceneEditor, Tool};
-pub use files::Pending;
+pub(crate) use edit::DragTarget;
+pub use edit::{Drawing, SceneEditor, Tool};
+pub(crate) use files::Pending;
 pub use jobs::{Jobs, MapSettings};
-pub use planning::{Planning, Playback};
-pub use plans::{Ghost, Swept};
-pub use query::{Connectivity, EndState, QueryCheck};
+pub use planning::Planning;
+pub(crate) use query::{Connectivity, EndState};
 
 use crate::maps::Shown;
 use cspace_arm::Elbow;

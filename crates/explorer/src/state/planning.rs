@@ -8,7 +8,7 @@ use cspace_prm::{Goal, Termination, TrajectoryParams};
 
 /// The timeline of a planned motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Playback {
+pub(crate) struct Playback {
     /// Position in the motion's time, `0` at the start, `1` at the goal (a fraction of
     /// [`Planning::duration`]).
     pub t: f64,
@@ -36,7 +36,7 @@ pub struct Planning {
 
 impl Planning {
     /// A query from `start` to `goal` (either may be missing), nothing planned.
-    pub fn new(start: Option<Vec<f64>>, goal: Option<Goal>) -> Self {
+    pub(crate) fn new(start: Option<Vec<f64>>, goal: Option<Goal>) -> Self {
         Self {
             settings: PlanSettings::default(),
             start,
@@ -51,7 +51,7 @@ impl Planning {
     }
 
     /// The start configuration.
-    pub fn start(&self) -> Option<&[f64]> {
+    pub(crate) fn start(&self) -> Option<&[f64]> {
         self.start.as_deref()
     }
     /// The goal.
@@ -59,11 +59,11 @@ impl Planning {
         self.goal.as_ref()
     }
     /// Sets the start.
-    pub fn set_start(&mut self, q: Vec<f64>) {
+    pub(crate) fn set_start(&mut self, q: Vec<f64>) {
         self.start = Some(q);
     }
     /// Sets the goal.
-    pub fn set_goal(&mut self, goal: Goal) {
+    pub(crate) fn set_goal(&mut self, goal: Goal) {
         self.goal = Some(goal);
     }
     /// The last outcome (roadmap and path).
@@ -71,14 +71,14 @@ impl Planning {
         self.outcome.as_ref()
     }
     /// The outcome's path, when it has one.
-    pub fn path(&self) -> Option<&[Vec<f64>]> {
+    pub(crate) fn path(&self) -> Option<&[Vec<f64>]> {
         self.outcome
             .as_ref()
             .map(|o| o.path.as_slice())
             .filter(|p| !p.is_empty())
     }
     /// The outcome's timed trajectory, when its path was timed.
-    pub fn trajectory(&self) -> Option<&cspace_prm::Trajectory> {
+    pub(crate) fn trajectory(&self) -> Option<&cspace_prm::Trajectory> {
         self.outcome.as_ref().and_then(|o| o.trajectory.as_deref())
     }
     /// Whether a planning job runs.
@@ -86,11 +86,11 @@ impl Planning {
         self.job.is_some()
     }
     /// The running job's progress.
-    pub fn progress(&self) -> Option<f32> {
+    pub(crate) fn progress(&self) -> Option<f32> {
         self.job.as_ref().map(|j| j.fraction())
     }
     /// The playback timeline.
-    pub fn playback(&self) -> Playback {
+    pub(crate) fn playback(&self) -> Playback {
         self.playback
     }
 
@@ -103,7 +103,7 @@ impl Planning {
     /// (the roadmap checks before every configuration and inside every edge), and its result
     /// is dropped. Returns whether a job was running. [`Self::running`] is `false` at once, so
     /// a new plan can start while the old worker winds down.
-    pub fn cancel(&mut self) -> bool {
+    pub(crate) fn cancel(&mut self) -> bool {
         self.stop.cancel();
         match self.job.take() {
             Some(job) => {
@@ -115,7 +115,7 @@ impl Planning {
     }
 
     /// Whether a cancelled job's worker has not reached its termination check yet.
-    pub fn winding_down(&mut self) -> bool {
+    pub(crate) fn winding_down(&mut self) -> bool {
         if let Some(job) = &self.cancelled
             && job.poll().is_some()
         {
@@ -126,7 +126,7 @@ impl Planning {
 
     /// Whether a cancelled job is still being waited for (as last seen by
     /// [`Self::winding_down`]).
-    pub fn has_cancelled(&self) -> bool {
+    pub(crate) fn has_cancelled(&self) -> bool {
         self.cancelled.is_some()
     }
 
@@ -139,7 +139,7 @@ impl Planning {
     /// Starts planning on `world` at scene generation `generation` on a worker thread,
     /// cancelling a running job; the path is then timed under `trajectory`'s limits. `Err`
     /// says what is missing.
-    pub fn start_job(
+    pub(crate) fn start_job(
         &mut self,
         world: World,
         generation: u64,
@@ -164,14 +164,14 @@ impl Planning {
     }
 
     /// The finished job's outcome, if it finished (`Some(Err)` when the worker died).
-    pub fn poll(&mut self) -> Option<Result<PlanOutcome, String>> {
+    pub(crate) fn poll(&mut self) -> Option<Result<PlanOutcome, String>> {
         let r = self.job.as_ref()?.poll()?;
         self.job = None;
         Some(r.ok_or_else(|| "the planner stopped without a result".to_string()))
     }
 
     /// Waits for the running job, if any.
-    pub fn wait(&mut self) -> Option<Result<PlanOutcome, String>> {
+    pub(crate) fn wait(&mut self) -> Option<Result<PlanOutcome, String>> {
         let job = self.job.take()?;
         Some(
             job.wait()
@@ -180,7 +180,7 @@ impl Planning {
     }
 
     /// Installs `outcome` and rewinds the timeline.
-    pub fn install(&mut self, outcome: PlanOutcome) {
+    pub(crate) fn install(&mut self, outcome: PlanOutcome) {
         self.outcome = Some(outcome);
         self.playback = Playback::default();
         self.version += 1;
@@ -188,7 +188,7 @@ impl Planning {
 
     /// Forgets the outcome (its roadmap is freed unless an export still holds it) and
     /// cancels a running job.
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.cancel();
         self.outcome = None;
         self.playback = Playback::default();
@@ -197,7 +197,7 @@ impl Planning {
 
     /// The seconds the whole motion takes: the trajectory's duration when the path was timed,
     /// else [`PlanSettings::playback_seconds`].
-    pub fn duration(&self) -> f64 {
+    pub(crate) fn duration(&self) -> f64 {
         match self.outcome.as_ref().and_then(|o| o.trajectory.as_ref()) {
             Some(t) => t.duration(),
             None => self.settings.playback_seconds.max(0.1),
@@ -205,14 +205,14 @@ impl Planning {
     }
 
     /// Whether the outcome was planned on a scene generation other than `generation`.
-    pub fn is_stale(&self, generation: u64) -> bool {
+    pub(crate) fn is_stale(&self, generation: u64) -> bool {
         self.outcome
             .as_ref()
             .is_some_and(|o| o.generation != generation)
     }
 
     /// Starts or pauses the playback (from the start again when it had reached the end).
-    pub fn toggle_play(&mut self) {
+    pub(crate) fn toggle_play(&mut self) {
         if self.path().is_none() {
             return;
         }
@@ -223,7 +223,7 @@ impl Planning {
     }
 
     /// Puts the timeline at `t ∈ [0, 1]` (non-finite: 0).
-    pub fn set_time(&mut self, t: f64) {
+    pub(crate) fn set_time(&mut self, t: f64) {
         self.playback.t = if t.is_finite() {
             t.clamp(0.0, 1.0)
         } else {
@@ -232,7 +232,7 @@ impl Planning {
     }
 
     /// Advances a running playback by `dt` seconds; `true` when the timeline moved.
-    pub fn advance(&mut self, dt: f64) -> bool {
+    pub(crate) fn advance(&mut self, dt: f64) -> bool {
         if !self.playback.playing {
             return false;
         }
@@ -253,7 +253,7 @@ impl Planning {
     /// the timed trajectory at `t` of its duration when there is one (so the playback moves
     /// as fast as the limits allow, slowing into corners), else a fraction `t` of the path's
     /// joint-space length in `space`.
-    pub fn path_at(&self, space: &JointSpace, t: f64) -> Option<Vec<f64>> {
+    pub(crate) fn path_at(&self, space: &JointSpace, t: f64) -> Option<Vec<f64>> {
         let path = self.path()?;
         match self.outcome.as_ref().and_then(|o| o.trajectory.as_ref()) {
             Some(traj) => Some(traj.at(t.clamp(0.0, 1.0) * traj.duration()).q),

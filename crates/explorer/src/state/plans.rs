@@ -9,7 +9,7 @@ use nalgebra::Point2;
 
 /// The arm at one configuration along a planned path, for drawing.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Ghost {
+pub(crate) struct Ghost {
     /// The configuration.
     pub q: Vec<f64>,
     /// The base, the joints and the end effector there.
@@ -20,7 +20,7 @@ pub struct Ghost {
 
 /// A planned path as the workspace pane (and its exported figure) sweeps it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Swept {
+pub(crate) struct Swept {
     /// [`crate::export::GHOSTS`] arms evenly spaced along the path, start first, goal last.
     pub ghosts: Vec<Ghost>,
     /// The end effector along the path, densely (the figures' trace).
@@ -33,9 +33,9 @@ impl Explorer {
     pub const MAX_SAMPLES: usize = 100_000;
 
     /// The fewest roadmap samples.
-    pub const MIN_SAMPLES: usize = 10;
+    pub(crate) const MIN_SAMPLES: usize = 10;
 
-    /// Sets the roadmap's samples from a typed `value`, clamped to [`Self::MIN_SAMPLES`] ..
+    /// Sets the roadmap's samples from a typed `value`, clamped to `Self::MIN_SAMPLES` ..
     /// [`Self::MAX_SAMPLES`]; the status line says when it was (or when the value is no
     /// count).
     pub fn set_samples(&mut self, value: f64) {
@@ -61,14 +61,14 @@ impl Explorer {
     }
 
     /// Whether obstacles changed since the plan was made.
-    pub fn plan_is_stale(&self) -> bool {
+    pub(crate) fn plan_is_stale(&self) -> bool {
         self.planning.is_stale(self.edit.generation())
     }
 
     /// The playback position in seconds and the whole motion's duration: the trajectory's,
     /// time-optimal under the scene's joint limits, when the path was timed (see
     /// [`Planning::duration`](super::Planning::duration)).
-    pub fn playback_seconds(&self) -> (f64, f64) {
+    pub(crate) fn playback_seconds(&self) -> (f64, f64) {
         let total = self.planning.duration();
         (self.planning.playback().t * total, total)
     }
@@ -162,7 +162,7 @@ impl Explorer {
 
     /// Advances a running playback by `dt` seconds (the whole motion takes
     /// [`Planning::duration`](super::Planning::duration)).
-    pub fn advance(&mut self, dt: f64) {
+    pub(crate) fn advance(&mut self, dt: f64) {
         if self.planning.advance(dt) {
             self.set_time(self.planning.playback().t);
         }
@@ -170,14 +170,14 @@ impl Explorer {
 
     /// The configuration a fraction `t` of the way through the planned motion (by time along
     /// its trajectory, see [`Planning::path_at`](super::Planning::path_at)), if there is a path.
-    pub fn path_at(&self, t: f64) -> Option<Vec<f64>> {
+    pub(crate) fn path_at(&self, t: f64) -> Option<Vec<f64>> {
         self.planning.path_at(&self.scene().arm.joint_space(), t)
     }
 
     /// The planned path swept in the workspace: the arm at [`crate::export::GHOSTS`]
     /// configurations evenly spaced along it and the end effector's trace (the same as the
     /// exported figure's, [`cspace_plot::WorkspacePathFigure`]). `None` without a path.
-    pub fn swept(&self) -> Option<Swept> {
+    pub(crate) fn swept(&self) -> Option<Swept> {
         let configs = self.planning.path()?;
         let arm = &self.scene().arm;
         let space = arm.joint_space();
@@ -211,7 +211,7 @@ impl Explorer {
     }
 
     /// What the panes show now, owned, for the export.
-    pub fn snapshot(&self) -> PaneSnapshot {
+    pub(crate) fn snapshot(&self) -> PaneSnapshot {
         let scene = self.scene();
         PaneSnapshot {
             world: scene.world(),

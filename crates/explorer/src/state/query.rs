@@ -10,7 +10,7 @@ use nalgebra::Point2;
 
 /// Whether one end of the query (start or goal) can be planned from.
 #[derive(Clone, Debug, PartialEq)]
-pub enum EndState {
+pub(crate) enum EndState {
     /// Collision-free.
     Free,
     /// In collision with these (obstacle indices from 0, other links).
@@ -23,13 +23,13 @@ pub enum EndState {
 
 impl EndState {
     /// Whether planning can use it.
-    pub fn is_free(&self) -> bool {
+    pub(crate) fn is_free(&self) -> bool {
         matches!(self, EndState::Free)
     }
 
     /// A sentence about end `what` ("start", "goal", "goal point") in this state: "the goal
     /// is in collision (hits obstacle 2)", "every pose reaching the goal point collides".
-    pub fn sentence(&self, what: &str) -> String {
+    pub(crate) fn sentence(&self, what: &str) -> String {
         match self {
             EndState::NoFreePose => format!("every pose reaching the {what} collides"),
             other => format!("the {what} is {}", other.describe()),
@@ -38,7 +38,7 @@ impl EndState {
 
     /// A short phrase for the side panel: "free", "hits obstacle 2", … Obstacles are numbered
     /// from 1, as the workspace pane labels them.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         match self {
             EndState::Free => "free".into(),
             EndState::Colliding(hits) => {
@@ -73,7 +73,7 @@ impl EndState {
 
 /// What the C-space map says about whether start and goal can be joined.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Connectivity {
+pub(crate) enum Connectivity {
     /// The map cannot tell (no map yet, a slice of a longer arm, an end on a colliding cell).
     Unknown,
     /// Start and goal lie in one free region of the map.
@@ -84,7 +84,7 @@ pub enum Connectivity {
 
 /// The query as the side panel shows it before and after planning.
 #[derive(Clone, Debug, PartialEq)]
-pub struct QueryCheck {
+pub(crate) struct QueryCheck {
     /// The start, if set.
     pub start: Option<EndState>,
     /// The goal, if set.
@@ -143,7 +143,7 @@ impl Explorer {
 
     /// Start and goal, each free or in collision, and whether the C-space map joins them
     /// (computed on the torus of a 2-link arm's whole C-space; unknown on slices).
-    pub fn query_check(&self) -> QueryCheck {
+    pub(crate) fn query_check(&self) -> QueryCheck {
         let start = self.planning.start().map(|s| self.end_state(s));
         let mut goal_configs: Vec<Vec<f64>> = Vec::new();
         let goal = self.planning.goal().map(|g| match g {
@@ -202,7 +202,7 @@ impl Explorer {
 
     /// Why planning cannot succeed, as a sentence, when the state already tells: an end in
     /// collision or out of reach, or start and goal in different free regions of the map.
-    pub fn query_problem(&self) -> Option<String> {
+    pub(crate) fn query_problem(&self) -> Option<String> {
         let check = self.query_check();
         if let Some(s) = check.start.as_ref().filter(|s| !s.is_free()) {
             return Some(format!("{}: move it first", s.sentence("start")));

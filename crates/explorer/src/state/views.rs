@@ -17,7 +17,7 @@ impl Explorer {
     /// exact back end because that is what the planner will use. Certified edges (the default)
     /// need clearances the tree does not have, and a plan is meant to be judged against the
     /// true geometry; the tree's margin is shown, not planned with.
-    pub fn shown(&self) -> std::borrow::Cow<'_, Shown> {
+    pub(crate) fn shown(&self) -> std::borrow::Cow<'_, Shown> {
         if self.shown.backend() == self.maps.backend {
             std::borrow::Cow::Borrowed(&self.shown)
         } else {
@@ -27,7 +27,7 @@ impl Explorer {
     }
 
     /// Chooses the back end of the maps and of everything [`shown`](Self::shown) colours.
-    pub fn set_backend(&mut self, backend: Backend) {
+    pub(crate) fn set_backend(&mut self, backend: Backend) {
         if backend != self.maps.backend {
             self.maps.backend = backend;
             self.shown = Shown::new(&self.scene().world(), backend);
@@ -35,7 +35,7 @@ impl Explorer {
     }
 
     /// The key of the C-space grid for the current settings.
-    pub fn cspace_key(&self) -> CspaceKey {
+    pub(crate) fn cspace_key(&self) -> CspaceKey {
         let mut fixed = self.q.clone();
         for &j in &self.maps.joints {
             if let Some(x) = fixed.get_mut(j) {
@@ -52,7 +52,7 @@ impl Explorer {
     }
 
     /// The key of the task-space map for the current settings.
-    pub fn task_key(&self) -> TaskKey {
+    pub(crate) fn task_key(&self) -> TaskKey {
         let ws = self.scene().workspace;
         TaskKey {
             generation: self.edit.generation(),
@@ -68,13 +68,8 @@ impl Explorer {
         self.jobs.cspace_is_stale(&self.cspace_key())
     }
 
-    /// Whether the task map shown is not the one the current settings ask for.
-    pub fn task_is_stale(&self) -> bool {
-        self.jobs.task_is_stale(&self.task_key())
-    }
-
     /// Progress of the background computations: `(what, fraction)` for each one running.
-    pub fn progress(&self) -> Vec<(&'static str, f32)> {
+    pub(crate) fn progress(&self) -> Vec<(&'static str, f32)> {
         let mut out = self.jobs.progress();
         if let Some(f) = self.planning.progress() {
             out.push(("planning", f));
@@ -83,14 +78,14 @@ impl Explorer {
     }
 
     /// Whether any background computation is running.
-    pub fn busy(&self) -> bool {
+    pub(crate) fn busy(&self) -> bool {
         self.jobs.busy() || self.planning.running()
     }
 
     /// Brings the maps up to date, once a frame: collects finished background results, and
     /// recomputes stale maps (inside the frame when cheap, e.g. the 256² C-space of a 2-link
     /// arm by row intervals, otherwise on a worker thread, one job per map at a time; a stale
-    /// picture stays shown meanwhile). Playback is advanced separately, by [`Self::advance`].
+    /// picture stays shown meanwhile). Playback is advanced separately, by `Self::advance`.
     pub fn refresh(&mut self) {
         if self.shown.backend() != self.maps.backend {
             self.shown = Shown::new(&self.scene().world(), self.maps.backend);

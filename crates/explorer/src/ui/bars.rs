@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 /// Lines the status line always takes.
-pub const STATUS_LINES: usize = 2;
+pub(crate) const STATUS_LINES: usize = 2;
 
 /// A text field's width for `text`: wide enough to show it whole, from `min` up to a third of
 /// the bar.
@@ -25,7 +25,7 @@ fn field_width(ui: &egui::Ui, text: &str, min: f32) -> f32 {
 
 /// The scene-file field's first text: the scene's file as an absolute path, or where Save
 /// would write a scene that came from no file.
-pub fn file_text(state: &Explorer) -> String {
+pub(crate) fn file_text(state: &Explorer) -> String {
     match &state.file {
         Some(p) => p.display().to_string(),
         None => {
@@ -383,7 +383,7 @@ pub trait Dialogs {
 /// The desktop's file dialog through rfd's XDG-portal back end (falling back to zenity), on
 /// its own thread.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct NativeDialogs;
+pub(crate) struct NativeDialogs;
 
 #[cfg(target_arch = "wasm32")]
 impl Dialogs for NativeDialogs {
@@ -436,7 +436,7 @@ pub fn native_answer(picked: Option<PathBuf>, after: std::time::Duration) -> Dia
 }
 
 /// A file dialog that is open: where its answer will come, and what it was for.
-pub struct FileDialog {
+pub(crate) struct FileDialog {
     rx: Receiver<DialogAnswer>,
     /// Whether it picks a file to save to (else one to open).
     pub saving: bool,
@@ -444,7 +444,7 @@ pub struct FileDialog {
 
 impl FileDialog {
     /// Opens a dialog for `request` with `dialogs`.
-    pub fn show(dialogs: &dyn Dialogs, request: DialogRequest) -> Self {
+    pub(crate) fn show(dialogs: &dyn Dialogs, request: DialogRequest) -> Self {
         let saving = request.saving;
         Self {
             rx: dialogs.show(request),

@@ -3,25 +3,25 @@
 //! By pane:
 //! - [`bars`]: the top bar (files, export, progress, the status line) and the bottom timeline,
 //!   and the unsaved-changes prompt;
-//! - [`side`]: the side panel, one collapsible section per concern (tool and selection, arm,
+//! - `side`: the side panel, one collapsible section per concern (tool and selection, arm,
 //!   maps, plan);
-//! - [`panes`]: the workspace, C-space and task-space panes, their input and their layout
+//! - `panes`: the workspace, C-space and task-space panes, their input and their layout
 //!   (reflowed into rows on small windows);
 //! - [`paint`]: drawing the scene and the maps in the palette of `cspace-plot`, so exported
 //!   figures have the screen's colours.
 
 pub mod bars;
 pub mod paint;
-pub mod panes;
-pub mod side;
+pub(crate) mod panes;
+pub(crate) mod side;
 
 use crate::state::{Explorer, Pending};
 use cspace_arm::JointKind;
 use egui::{Key, Modifiers, Pos2, Rect, TextureHandle, Vec2};
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 use std::f64::consts::TAU;
 
-pub use paint::{FREE_COLOR, MAX_TEXTURE, cspace_image, task_image};
+pub(crate) use paint::{cspace_image, task_image};
 
 /// A map between a world rectangle and a screen rectangle, y up in the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,7 +36,7 @@ pub struct View {
 
 impl View {
     /// The largest rectangle of the world's aspect ratio centred in `outer`.
-    pub fn fit(outer: Rect, min: Point2<f64>, max: Point2<f64>) -> Self {
+    pub(crate) fn fit(outer: Rect, min: Point2<f64>, max: Point2<f64>) -> Self {
         let w = (max.x - min.x).max(1e-12);
         let h = (max.y - min.y).max(1e-12);
         let scale = (outer.width() as f64 / w).min(outer.height() as f64 / h);
@@ -64,19 +64,13 @@ impl View {
     }
 
     /// Screen to world.
-    pub fn to_world(&self, p: Pos2) -> Point2<f64> {
+    pub(crate) fn to_world(self, p: Pos2) -> Point2<f64> {
         let fx = ((p.x - self.rect.left()) / self.rect.width()) as f64;
         let fy = ((self.rect.bottom() - p.y) / self.rect.height()) as f64;
         Point2::new(
             self.min.x + fx * (self.max.x - self.min.x),
             self.min.y + fy * (self.max.y - self.min.y),
         )
-    }
-
-    /// A screen displacement as a world displacement.
-    pub fn delta_to_world(&self, d: Vec2) -> Vector2<f64> {
-        let s = self.scale();
-        Vector2::new(d.x as f64 / s, -d.y as f64 / s)
     }
 }
 

@@ -17,72 +17,72 @@ macro_rules! c32 {
 }
 
 /// Obstacles in the workspace.
-pub const OBSTACLE_C: Color32 = c32!(palette::OBSTACLE);
+pub(crate) const OBSTACLE_C: Color32 = c32!(palette::OBSTACLE);
 /// Obstacle outlines.
-pub const OUTLINE_C: Color32 = c32!(palette::OBSTACLE_OUTLINE);
+pub(crate) const OUTLINE_C: Color32 = c32!(palette::OBSTACLE_OUTLINE);
 /// The selected obstacle's outline.
-pub const SELECTED_C: Color32 = c32!(palette::SELECTED);
+pub(crate) const SELECTED_C: Color32 = c32!(palette::SELECTED);
 /// A link touching something; also warnings.
-pub const COLLIDING_C: Color32 = c32!(palette::COLLIDING);
+pub(crate) const COLLIDING_C: Color32 = c32!(palette::COLLIDING);
 /// The colour of free C-space cells.
-pub const FREE_COLOR: Color32 = c32!(palette::BACKGROUND);
+pub(crate) const FREE_COLOR: Color32 = c32!(palette::BACKGROUND);
 /// Colliding C-space cells.
-pub const COLLIDE_C: Color32 = c32!(palette::COLLISION);
+pub(crate) const COLLIDE_C: Color32 = c32!(palette::COLLISION);
 /// Task space, free.
-pub const TASK_FREE_C: Color32 = c32!(palette::FREE);
+pub(crate) const TASK_FREE_C: Color32 = c32!(palette::FREE);
 /// Task space, blocked.
-pub const TASK_BLOCKED_C: Color32 = c32!(palette::BLOCKED);
+pub(crate) const TASK_BLOCKED_C: Color32 = c32!(palette::BLOCKED);
 /// Task space, out of reach.
-pub const TASK_UNREACHABLE_C: Color32 = c32!(palette::UNREACHABLE);
+pub(crate) const TASK_UNREACHABLE_C: Color32 = c32!(palette::UNREACHABLE);
 /// Roadmap edges (faint: 35 % opaque, as in the figures).
-pub const ROADMAP_C: Color32 = Color32::from_rgba_unmultiplied_const(
+pub(crate) const ROADMAP_C: Color32 = Color32::from_rgba_unmultiplied_const(
     palette::ROADMAP.0,
     palette::ROADMAP.1,
     palette::ROADMAP.2,
     89,
 );
 /// Roadmap nodes (70 % opaque, as in the figures).
-pub const ROADMAP_NODE_C: Color32 = Color32::from_rgba_unmultiplied_const(
+pub(crate) const ROADMAP_NODE_C: Color32 = Color32::from_rgba_unmultiplied_const(
     palette::ROADMAP.0,
     palette::ROADMAP.1,
     palette::ROADMAP.2,
     179,
 );
 /// The arm's reach.
-pub const REACH_C: Color32 = c32!(palette::REACH);
+pub(crate) const REACH_C: Color32 = c32!(palette::REACH);
 /// The configuration in the C-space.
 pub const CONFIGURATION_C: Color32 = c32!(palette::CONFIGURATION);
 /// Marker outlines.
-pub const TEXT_C: Color32 = c32!(palette::TEXT);
+pub(crate) const TEXT_C: Color32 = c32!(palette::TEXT);
 /// The planned path.
-pub const PATH_C: Color32 = c32!(palette::PATH);
+pub(crate) const PATH_C: Color32 = c32!(palette::PATH);
 /// The start marker.
-pub const START_C: Color32 = c32!(palette::START);
+pub(crate) const START_C: Color32 = c32!(palette::START);
 /// The goal marker.
-pub const GOAL_C: Color32 = c32!(palette::GOAL);
+pub(crate) const GOAL_C: Color32 = c32!(palette::GOAL);
 /// The end effector marker.
-pub const END_EFFECTOR_C: Color32 = c32!(palette::END_EFFECTOR);
+pub(crate) const END_EFFECTOR_C: Color32 = c32!(palette::END_EFFECTOR);
 /// Joints.
-pub const JOINT_C: Color32 = c32!(palette::JOINT);
+pub(crate) const JOINT_C: Color32 = c32!(palette::JOINT);
 /// Tree circles touching nothing.
-pub const TREE_C: Color32 = c32!(palette::TREE_CIRCLE);
+pub(crate) const TREE_C: Color32 = c32!(palette::TREE_CIRCLE);
 /// Tree circles touching an obstacle.
-pub const TREE_HIT_C: Color32 = c32!(palette::TREE_HIT);
+pub(crate) const TREE_HIT_C: Color32 = c32!(palette::TREE_HIT);
 /// A shape being drawn.
-pub const DRAWING_C: Color32 = c32!(palette::DRAWING);
+pub(crate) const DRAWING_C: Color32 = c32!(palette::DRAWING);
 
 /// Link `i`'s colour.
-pub fn link_color(i: usize) -> Color32 {
+pub(crate) fn link_color(i: usize) -> Color32 {
     c32!(palette::link_color(i))
 }
 
 /// The largest texture side the C-space pane uploads; bigger grids are reduced (a texel
 /// collides when any of its cells does).
-pub const MAX_TEXTURE: usize = 1024;
+pub(crate) const MAX_TEXTURE: usize = 1024;
 
 /// The C-space grid as an image: x along axis 0, y up along axis 1, reduced to at most
 /// [`MAX_TEXTURE`] texels a side.
-pub fn cspace_image(map: &cspace_map::CspaceMap) -> ColorImage {
+pub(crate) fn cspace_image(map: &cspace_map::CspaceMap) -> ColorImage {
     let n = map.resolution();
     let t = n.min(MAX_TEXTURE);
     let mut pixels = vec![FREE_COLOR; t * t];
@@ -107,7 +107,7 @@ pub fn cspace_image(map: &cspace_map::CspaceMap) -> ColorImage {
 }
 
 /// The task-space map as an image (row 0 at the top, as the map stores it).
-pub fn task_image(map: &cspace_map::TaskMap) -> ColorImage {
+pub(crate) fn task_image(map: &cspace_map::TaskMap) -> ColorImage {
     let w = map.width();
     let pixels = map
         .classes()
@@ -124,7 +124,7 @@ pub fn task_image(map: &cspace_map::TaskMap) -> ColorImage {
 /// Draws the motion from `p` to `q` (the short way round on wrapping joints) projected on
 /// joints `[a, b]`, split where it crosses the 0/2π seam.
 #[allow(clippy::too_many_arguments)]
-pub fn cspace_segment(
+pub(crate) fn cspace_segment(
     painter: &egui::Painter,
     space: &JointSpace,
     [a, b]: [usize; 2],
@@ -152,10 +152,10 @@ pub fn cspace_segment(
     }
 }
 
-pub use cspace_plot::obstacle_label_point;
+pub(crate) use cspace_plot::obstacle_label_point;
 
 /// Paints obstacle `o`, filled with `fill` if given.
-pub fn paint_obstacle(
+pub(crate) fn paint_obstacle(
     painter: &egui::Painter,
     view: &View,
     o: &Obstacle,
@@ -200,20 +200,20 @@ pub fn paint_obstacle(
 }
 
 /// A start or goal marker as the figures draw it: a filled dot with a dark outline.
-pub fn end_marker(painter: &egui::Painter, c: Pos2, color: Color32) {
+pub(crate) fn end_marker(painter: &egui::Painter, c: Pos2, color: Color32) {
     painter.circle_filled(c, 6.0, color);
     painter.circle_stroke(c, 6.0, Stroke::new(1.0, TEXT_C));
 }
 
 /// A cross marker.
-pub fn cross(painter: &egui::Painter, c: Pos2, s: f32, stroke: Stroke) {
+pub(crate) fn cross(painter: &egui::Painter, c: Pos2, s: f32, stroke: Stroke) {
     painter.line_segment([c + Vec2::new(-s, -s), c + Vec2::new(s, s)], stroke);
     painter.line_segment([c + Vec2::new(-s, s), c + Vec2::new(s, -s)], stroke);
 }
 
 /// Paints the workspace: frame, obstacles with their numbers, shape in progress, swept path,
 /// arm, tree circles, goal point.
-pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
+pub(crate) fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
     painter.rect_filled(view.rect, 0.0, Color32::WHITE);
     painter.rect_stroke(
         view.rect,
@@ -338,14 +338,14 @@ pub fn paint_workspace(st: &Explorer, painter: &egui::Painter, view: &View) {
 }
 
 /// `x` as a percentage with one decimal.
-pub fn percent(x: f64) -> String {
+pub(crate) fn percent(x: f64) -> String {
     format!("{:.1}%", 100.0 * x)
 }
 
-pub use crate::plan::fmt_q;
+pub(crate) use crate::plan::fmt_q;
 
 /// An axis tick: multiples of π by name, other angles with two decimals.
-pub fn angle_label(x: f64) -> String {
+pub(crate) fn angle_label(x: f64) -> String {
     let turns = x / std::f64::consts::PI;
     if (turns - turns.round()).abs() < 1e-9 {
         match turns.round() as i64 {
@@ -362,7 +362,7 @@ pub fn angle_label(x: f64) -> String {
 /// The side of the roadmap picture for a pane `pixels` physical pixels wide: the next power of
 /// two from 256 up to 2048, so a resized window redraws the roadmap only when the pane crosses
 /// a power of two (the texture is drawn smoothly scaled in between).
-pub fn roadmap_side(pixels: f32) -> usize {
+pub(crate) fn roadmap_side(pixels: f32) -> usize {
     let wanted = pixels.max(1.0).ceil() as usize;
     wanted.next_power_of_two().clamp(256, 2048)
 }
@@ -370,7 +370,7 @@ pub fn roadmap_side(pixels: f32) -> usize {
 /// The roadmap projected on joints `[a, b]` (of kinds `kinds`) as a `side`×`side` image with
 /// transparent background, drawn once per plan and kept as a texture (a roadmap of a million
 /// edges cannot be tessellated every frame). Every edge is a one-pixel line the short way
-/// round a wrapping joint, split at the 0/2π seam like [`cspace_segment`], every node a dot;
+/// round a wrapping joint, split at the 0/2π seam like `cspace_segment`, every node a dot;
 /// pixels covered by `c` edges get the faint roadmap colour composited `c` times (opacity
 /// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
 /// drawing order. Edges are rasterized in parallel, each thread into its own counts, without

@@ -12,7 +12,7 @@ use cspace_prm::Goal;
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
 
 /// The smallest side a pane is given.
-pub const MIN_PANE: f32 = 80.0;
+pub(crate) const MIN_PANE: f32 = 80.0;
 /// The height of a pane's title line.
 const TITLE: f32 = 20.0;
 /// Gap between panes.
@@ -26,7 +26,7 @@ const MIN_STACKED: f32 = 150.0;
 
 /// How the three square panes are arranged.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Arrangement {
+pub(crate) enum Arrangement {
     /// Rows of this many columns (3: one row; 2: two rows, the second half empty, for small
     /// windows only; 1: one column), each pane `side` wide.
     Grid {
@@ -47,7 +47,7 @@ pub enum Arrangement {
 
 impl Arrangement {
     /// The smallest pane's side.
-    pub fn smallest(&self) -> f32 {
+    pub(crate) fn smallest(&self) -> f32 {
         match *self {
             Arrangement::Grid { side, .. } => side,
             Arrangement::Stacked { small, .. } => small,
@@ -60,7 +60,7 @@ impl Arrangement {
 /// workspace large beside the other two stacked (when they stay at least 3/4 of a row's size
 /// and 150 px), a column, and (scored down by the quadrant it leaves empty) a two-by-two grid;
 /// the one covering the most of `avail` wins.
-pub fn arrange(avail: Vec2) -> (Arrangement, bool) {
+pub(crate) fn arrange(avail: Vec2) -> (Arrangement, bool) {
     let with_legend = arrange_with(avail, TITLE + LEGEND);
     if with_legend.smallest() >= MIN_LEGEND_PANE {
         (with_legend, true)

@@ -285,7 +285,7 @@ fn maps_section(st: &mut Explorer, ui: &mut egui::Ui) {
 
 /// What the maps' back end decides and what it does not, under its choice (and on the Plan
 /// button): see [`Explorer::shown`] for why planning stays exact.
-pub const BACKEND_NOTE: &str = "The maps, the arm's red links, the task space and exports follow \
+pub(crate) const BACKEND_NOTE: &str = "The maps, the arm's red links, the task space and exports follow \
     this back end. Planning, and the start and goal flags, always check exactly: certified edges \
     need exact clearances, and a plan is judged by the true geometry.";
 
