@@ -6,7 +6,7 @@
 //! Run: `cargo run --release --example rrt_timing -- [runs]`
 
 use cspace::collision::Exact;
-use cspace::prm::{Algorithm, EdgeMode, Goal, PlanRequest, max_extent, rrt_connect};
+use cspace::prm::{Algorithm, EdgeMode, Goal, PlanRequest, rrt_connect};
 use cspace::scene::Scene;
 
 fn quantile(sorted: &[f64], p: f64) -> f64 {
@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             return Err("the benchmark problems have goal configurations".into());
         };
         let exact = Exact::new(scene.world());
-        let step = 0.01 * max_extent(&scene.arm.joint_space());
+        let step = 0.01 * scene.arm.joint_space().max_extent();
         for edges in [EdgeMode::Discrete { resolution: step }, EdgeMode::Certified] {
             let mut ms = Vec::new();
             let mut nodes = Vec::new();

@@ -6,8 +6,10 @@ use cspace::arm::{AngleConvention, PlanarArm, wrap_angle};
 use cspace::collision::{
     Circle, CircleTree, CollisionChecker, Exact, Hit, Obstacle, Parry, Polygon, World,
 };
-use cspace::map::{MapRequest, Progress, TaskRequest, build_map, grid_astar, task_map};
-use cspace::prm::{Goal, PlanRequest, Planner, PrmParams, Termination, build_roadmap, plan, query};
+use cspace::map::{MapRequest, Progress, TaskRequest, build_map, task_map};
+use cspace::prm::{
+    Algorithm, Goal, PlanRequest, Planner, PrmParams, Termination, build_roadmap, plan, query,
+};
 use cspace::scene::Scene;
 use nalgebra::Point2;
 use rand::{Rng, SeedableRng};
@@ -475,14 +477,15 @@ fn a_start_equal_to_the_goal_gives_a_trivial_path() {
             .expect("a trivial query");
         assert!(a.path.length < 1e-9, "{planner:?}: {}", a.path.length);
     }
-    // The grid planner: start cell = goal cell.
-    let map = build_map(&exact, &hidden(64)).expect("a map");
-    let c = map.nearest_cell(&q).expect("a cell");
-    let path = grid_astar(&map, [c[0], c[1]], [c[0], c[1]])
-        .expect("ok")
-        .expect("a path");
+    // The grid planner: start cell = goal cell (q is the centre of its cell at 64²), so the
+    // path stays in that one cell.
+    let grid = PlanRequest::new(Algorithm::Grid { resolution: 64 });
+    let path = plan(&exact, &q, &Goal::Config(q.to_vec()), &grid)
+        .expect("a trivial grid plan")
+        .path;
     assert_eq!(path.length, 0.0);
-    assert_eq!(path.cells.len(), 1);
+    assert!(path.configs.len() <= 2);
+    assert!(path.configs.iter().all(|c| c.as_slice() == q));
 }
 
 #[test]

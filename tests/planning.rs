@@ -1,9 +1,10 @@
 //! Planning across crates on the scene files of `scenes/`: every scene's query planned with
 //! every PRM variant in both edge modes, each path re-checked densely by the exact back end;
-//! roadmaps saved and loaded against scene fingerprints; PRM against the grid planner.
+//! roadmaps saved and loaded against scene fingerprints; PRM against the grid planner; the grid
+//! planner against `cspace-map`'s maps and free regions of the same grid.
 
 use cspace_collision::{CollisionChecker, Exact, World};
-use cspace_map::{MapRequest, Progress, build_map, grid_astar};
+use cspace_map::{Axis, CspaceMap, FreeComponents, MapRequest, Progress, build_map};
 use cspace_prm::{
     Algorithm, EdgeMode, Path, PlanError, PlanRequest, Planner, PrmParams, Roadmap, Termination,
     build_roadmap, query, smooth,
@@ -211,19 +212,14 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
     let Goal::Config(goal) = &q.goal else {
         panic!("the seed scene has a configuration goal")
     };
-    let mut request = MapRequest::new(512);
-    request.progress = Progress::Hidden;
-    let map = build_map(&exact, &request).expect("map");
-    let n = map.resolution();
-    let cell = |c: &[f64]| {
-        [
-            map.axes()[0].nearest(c[0], n),
-            map.axes()[1].nearest(c[1], n),
-        ]
-    };
-    let grid = grid_astar(&map, cell(&q.start), cell(goal))
-        .expect("2-D map")
-        .expect("the grid planner solves the seed query");
+    let grid = cspace_prm::plan_grid(
+        &exact,
+        &q.start,
+        &q.goal,
+        &PlanRequest::new(Algorithm::Grid { resolution: 512 }),
+    )
+    .expect("the grid planner solves the seed query")
+    .path;
     let params = PrmParams {
         samples: 2000,
         seed: 3,
@@ -254,12 +250,95 @@ fn smoothed_prm_is_within_5_percent_of_the_grid_planner_on_the_seed_scene() {
     assert_eq!(dense_collisions(&scene.world(), &path), 0);
 }
 
+/// The grid planner's grid is `cspace-map`'s: on the seed scene at 256² its path runs through
+/// cells the map finds free, every waypoint free under the exact checker, and no shorter than
+/// the straight motion.
+#[test]
+fn the_grid_planner_plans_through_free_cells_of_the_map_on_the_seed_scene() {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let world = load("seed.toml").world();
+    let exact = Exact::new(world.clone());
+    let map = build_map(&exact, &MapRequest::new(256).progress(Progress::Hidden)).expect("map");
+    let (start, goal) = ([FRAC_PI_2; 2], [PI; 2]);
+    let request = PlanRequest::new(Algorithm::Grid { resolution: 256 });
+    let plan = cspace_prm::plan_grid(&exact, &start, &Goal::Config(goal.to_vec()), &request)
+        .expect("the seed scene's start and goal connect");
+    for q in &plan.path.configs {
+        assert!(!exact.collides(q), "{q:?}");
+        let cell = map.nearest_cell(q).expect("a cell");
+        assert!(!map.collides(&cell), "{q:?} in a colliding cell {cell:?}");
+    }
+    let space = world.arm().joint_space();
+    assert!(plan.path.length >= space.distance(&start, &goal));
+}
+
+/// Two cells of a random map lie in one of `cspace-map`'s free regions exactly when the grid
+/// planner, on the same grid, finds a path between them.
+#[test]
+fn free_components_agree_with_the_grid_planner_on_random_maps() {
+    use cspace_arm::{JointKind, JointLimit, PlanarArm};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for trial in 0..20 {
+        let kinds = if trial % 2 == 0 {
+            [JointKind::Wrapping, JointKind::Wrapping]
+        } else {
+            [JointKind::Wrapping, JointKind::Limited { lo: 0.0, hi: 2.0 }]
+        };
+        let n = 12;
+        let axes = vec![
+            Axis {
+                joint: 0,
+                kind: kinds[0],
+            },
+            Axis {
+                joint: 1,
+                kind: kinds[1],
+            },
+        ];
+        let mut m = CspaceMap::new_free(n, axes, vec![0.0, 0.0]);
+        for i in 0..n {
+            for j in 0..n {
+                if rng.random_bool(0.45) {
+                    m.set(&[i, j], true);
+                }
+            }
+        }
+        let limits = kinds
+            .iter()
+            .map(|k| match *k {
+                JointKind::Wrapping => None,
+                JointKind::Limited { lo, hi } => Some(JointLimit { lo, hi }),
+            })
+            .collect();
+        let arm = PlanarArm::new(nalgebra::Point2::new(0.0, 0.0), vec![0.5, 0.5])
+            .and_then(|a| a.with_limits(limits))
+            .expect("an arm");
+        // The map's verdict at the cell of `q`: the grid planner checks the cells' centres.
+        let verdict = |q: &[f64]| m.nearest_cell(q).is_ok_and(|c| !m.collides(&c));
+        let space = cspace_prm::PlanningSpace::new(&arm, &verdict);
+        let request = PlanRequest::new(Algorithm::Grid { resolution: n });
+        let c = FreeComponents::of(&m).expect("2-D");
+        for _ in 0..30 {
+            let a = [rng.random_range(0..n), rng.random_range(0..n)];
+            let b = [rng.random_range(0..n), rng.random_range(0..n)];
+            let goal = Goal::Config(m.configuration(&b));
+            let path = match cspace_prm::plan_grid(space, &m.configuration(&a), &goal, &request) {
+                Ok(_) => true,
+                Err(PlanError::NoGridPath { .. } | PlanError::InCollision { .. }) => false,
+                Err(e) => panic!("trial {trial}: {a:?} -> {b:?}: {e}"),
+            };
+            assert_eq!(c.connected(a, b), path, "trial {trial}: {a:?} -> {b:?}");
+        }
+    }
+}
+
 /// RRT-Connect in certified mode never leaves a path through an obstacle on the two benchmark
 /// problems: every segment of the tree path and of the smoothed path re-checked by the exact
 /// back end at 1e-4 rad, over many seeds; discrete mode at OMPL's step solves them too.
 #[test]
 fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
-    use cspace_prm::{max_extent, plan};
+    use cspace_prm::plan;
     for (file, seeds) in [("seed-relative.toml", 40), ("clutter7.toml", 12)] {
         let scene = load(file);
         let world = scene.world();
@@ -269,7 +348,7 @@ fn rrt_connect_certified_paths_never_collide_on_the_benchmark_problems() {
             panic!("{file}: the benchmark problems have goal configurations");
         };
         let space = world.arm().joint_space();
-        let step = 0.01 * max_extent(&space);
+        let step = 0.01 * space.max_extent();
         for seed in 1..=seeds {
             for edges in [EdgeMode::Certified, EdgeMode::Discrete { resolution: step }] {
                 let request = PlanRequest::new(Algorithm::RrtConnect { range: None })
@@ -468,8 +547,10 @@ fn certified_trajectories_keep_their_limits_and_never_collide_on_every_scene() {
         let dof = scene.arm.dof();
         links_seen.insert(dof);
         let params = cspace_prm::TrajectoryParams {
-            max_velocity: (0..dof).map(|j| 1.0 + 0.3 * j as f64).collect(),
-            max_acceleration: (0..dof).map(|j| 3.0 - 0.25 * j as f64).collect(),
+            limits: cspace_arm::JointRateLimits {
+                max_velocity: (0..dof).map(|j| 1.0 + 0.3 * j as f64).collect(),
+                max_acceleration: (0..dof).map(|j| 3.0 - 0.25 * j as f64).collect(),
+            },
             blend: 0.15,
         };
         let mut v = cspace_prm::MotionValidator::new(&exact, EdgeMode::Certified).expect("v");
@@ -480,11 +561,11 @@ fn certified_trajectories_keep_their_limits_and_never_collide_on_every_scene() {
         for s in &samples {
             for j in 0..dof {
                 assert!(
-                    s.v[j].abs() <= params.max_velocity[j] * (1.0 + 1e-6),
+                    s.v[j].abs() <= params.limits.max_velocity[j] * (1.0 + 1e-6),
                     "{name} {s:?}"
                 );
                 assert!(
-                    s.a[j].abs() <= params.max_acceleration[j] * (1.0 + 1e-6),
+                    s.a[j].abs() <= params.limits.max_acceleration[j] * (1.0 + 1e-6),
                     "{name} {s:?}"
                 );
             }

@@ -464,9 +464,7 @@ fn run_plan(args: PlanBenchArgs) -> CliResult {
             let edges = match args.edges {
                 EdgeChoice::Certified => EdgeMode::Certified,
                 EdgeChoice::Discrete => EdgeMode::Discrete {
-                    resolution: args
-                        .resolution
-                        .unwrap_or(0.01 * cspace_prm::max_extent(&space)),
+                    resolution: args.resolution.unwrap_or(0.01 * space.max_extent()),
                 },
             };
             super::request::edges(&cspace_collision::Exact::new(s.scene.world()), edges)

@@ -90,7 +90,7 @@ fn rates(flag: &str, text: &str, dof: usize, unit: &str) -> CliResult<Vec<f64>> 
 /// ignored). Bad values are bad input naming the flag or the scene field.
 pub fn params(loaded: &LoadedScene, options: &TrajectoryOptions) -> CliResult<TrajectoryParams> {
     let dof = loaded.scene.arm.dof();
-    let mut params = loaded.scene.trajectory_params();
+    let mut params = TrajectoryParams::new(loaded.scene.rate_limits());
     params.blend = options.blend;
     let flag_of = |name: &str| match name {
         "max_velocity" => "--max-velocity",
@@ -98,10 +98,10 @@ pub fn params(loaded: &LoadedScene, options: &TrajectoryOptions) -> CliResult<Tr
         _ => "--blend",
     };
     if let Some(text) = &options.max_velocity {
-        params.max_velocity = rates("--max-velocity", text, dof, "rad/s")?;
+        params.limits.max_velocity = rates("--max-velocity", text, dof, "rad/s")?;
     }
     if let Some(text) = &options.max_acceleration {
-        params.max_acceleration = rates("--max-acceleration", text, dof, "rad/s²")?;
+        params.limits.max_acceleration = rates("--max-acceleration", text, dof, "rad/s²")?;
     }
     if let Err(e) = params.validate(dof) {
         let name = match &e {

@@ -131,6 +131,31 @@ impl JointSpace {
         self.joints.iter().all(|j| *j == JointKind::Wrapping)
     }
 
+    /// The diameter of the space under its metric `√Σ Δθi²`: `π` per wrapping joint (the
+    /// farthest two angles on a circle are half a turn apart), `hi − lo` per limited one,
+    /// combined as `√Σ eᵢ²`. It is the longest straight (short-way) motion of the space, and
+    /// OMPL's maximum extent of it: RRT-Connect's default range and validity resolution are
+    /// fractions of it, and discrete edge checks bound their steps by it.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::{JointKind, JointSpace};
+    /// use std::f64::consts::PI;
+    /// assert!((JointSpace::torus(2).max_extent() - PI * 2f64.sqrt()).abs() < 1e-12);
+    /// let limited = JointSpace::new(vec![JointKind::Limited { lo: -1.0, hi: 2.0 }]);
+    /// assert_eq!(limited.max_extent(), 3.0);
+    /// ```
+    pub fn max_extent(&self) -> f64 {
+        self.joints
+            .iter()
+            .map(|j| match *j {
+                JointKind::Wrapping => PI * PI,
+                JointKind::Limited { lo, hi } => (hi - lo) * (hi - lo),
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
     /// The per-joint step from `a` to `b` (the short way round where joints wrap), into `out`.
     #[inline]
     pub fn difference_into(&self, a: &[f64], b: &[f64], out: &mut [f64]) {

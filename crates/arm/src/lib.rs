@@ -1,6 +1,8 @@
 //! `cspace-arm` owns the planar arm: its geometry (a base point, `n` revolute joints, links as
 //! segments or capsules), forward and inverse kinematics, and the joint space it moves in, as a
-//! metric space (a torus for unlimited joints, an interval for limited ones).
+//! metric space (a torus for unlimited joints, an interval for limited ones), with what describes
+//! its motion: query goals ([`Goal`]) and joint velocity and acceleration limits
+//! ([`JointRateLimits`]).
 //!
 //! It knows nothing of obstacles; collision checking lives in `cspace-collision`, which builds on
 //! this crate.
@@ -29,6 +31,7 @@ mod error;
 mod goal;
 mod ik;
 mod joint_space;
+mod rates;
 mod trig;
 
 pub use angle::{AngleError, parse_angle};
@@ -36,6 +39,7 @@ pub use error::ArmError;
 pub use goal::{Goal, GoalRegion};
 pub use ik::{DampedLeastSquares, Elbow, IkSolution};
 pub use joint_space::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};
+pub use rates::JointRateLimits;
 pub use trig::{sin_cos, sin_cos_lanes};
 
 use nalgebra::{Point2, Vector2};

@@ -203,14 +203,21 @@ pub struct PlanBench {
     pub total_time_s: f64,
 }
 
-fn settings(planner: &Algorithm, request: &PlanBenchRequest, range: f64) -> Vec<(String, String)> {
+/// The settings a benchmark log records for `planner`; `rrt_range` is RRT-Connect's range in
+/// force ([`Algorithm::rrt_range_in`]).
+fn settings(
+    planner: &Algorithm,
+    request: &PlanBenchRequest,
+    rrt_range: Option<f64>,
+) -> Vec<(String, String)> {
     let mut s = vec![("edges".to_string(), request.edges.name().to_string())];
     if let EdgeMode::Discrete { resolution } = request.edges {
         s.push(("resolution".into(), resolution.to_string()));
     }
     match *planner {
-        Algorithm::RrtConnect { range: asked } => {
-            s.push(("range".into(), asked.unwrap_or(range).to_string()));
+        Algorithm::RrtConnect { .. } => {
+            let range = rrt_range.unwrap_or_default();
+            s.push(("range".into(), range.to_string()));
             s.push(("intermediate_states".into(), "0".into()));
         }
         _ => {
@@ -381,14 +388,14 @@ pub fn bench_plan(
     on_run: &mut dyn FnMut(&str, usize),
 ) -> PlanBench {
     let started = Instant::now();
-    let range = cspace_prm::RrtParams::default().range_in(&checker.world().arm().joint_space());
+    let space = checker.world().arm().joint_space();
     let planners = request
         .planners
         .iter()
         .map(|p| PlannerRuns {
             planner: p.name().to_string(),
             reports_valid_segment_fraction: matches!(p, Algorithm::RrtConnect { .. }),
-            settings: settings(p, request, range),
+            settings: settings(p, request, p.rrt_range_in(&space)),
             runs: (1..=request.runs as u64)
                 .map(|seed| {
                     on_run(p.name(), seed as usize);

@@ -1439,7 +1439,7 @@ fn seed_plan_request(
         },
         generation: 0,
         termination,
-        trajectory: scene.trajectory_params(),
+        trajectory: cspace_prm::TrajectoryParams::new(scene.rate_limits()),
     }
 }
 
@@ -1804,7 +1804,9 @@ fn the_playback_follows_the_trajectory_time_and_shows_its_duration() {
     let space = app.scene().arm.joint_space();
     let path = app.planning().path().expect("a path").to_vec();
     let start = &path[0];
-    let by_length = cspace_prm::point_along(&space, &path, 0.25).expect("a point");
+    let by_length = cspace_prm::Path::new(&space, path.clone())
+        .at(&space, 0.25)
+        .expect("a point");
     assert!(space.distance(start, app.configuration()) < space.distance(start, &by_length));
     app.advance(total);
     assert_eq!(app.playback().t, 1.0);

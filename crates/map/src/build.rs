@@ -77,8 +77,8 @@ pub const DEFAULT_MEMORY_BUDGET: u128 = 1 << 30;
 /// budget ([`MapRequest::memory_budget()`]) usually binds first.
 pub const MAX_MAP_RESOLUTION: usize = 1 << 16;
 
-/// A test, asked between rows of a map (and between steps of [`grid_astar_until`](crate::grid_astar_until)),
-/// that says the computation should stop: a deadline passed, a user cancelled.
+/// A test, asked between rows of a map, that says the computation should stop: a deadline
+/// passed, a user cancelled.
 #[derive(Clone)]
 pub struct StopCheck(std::sync::Arc<dyn Fn() -> bool + Send + Sync>);
 

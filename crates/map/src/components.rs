@@ -2,11 +2,12 @@
 
 use crate::{CspaceMap, MapError};
 
-/// The connected components of the free cells of a 2-D map, with the neighbourhood of
-/// [`grid_astar`](crate::grid_astar): 8-connected, wrapping across the seam of periodic axes (so
-/// the map of two revolute joints is a torus). Two free cells share a label exactly when
-/// [`grid_astar`](crate::grid_astar) finds a path between them; cells in different components
-/// cannot be joined at this resolution, by any planner that moves through free cells.
+/// The connected components of the free cells of a 2-D map, with the neighbourhood of the grid
+/// planner (`cspace-prm`'s `plan_grid`, A* on the same grid): 8-connected, wrapping across the
+/// seam of periodic axes (so the map of two revolute joints is a torus). Two free cells share a
+/// label exactly when the grid planner finds a path between them; cells in different
+/// components cannot be joined at this resolution, by any planner that moves through free
+/// cells.
 ///
 /// # Example
 /// ```
@@ -136,9 +137,8 @@ fn step(i: usize, d: isize, n: usize, periodic: bool) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Axis, grid_astar};
+    use crate::Axis;
     use cspace_arm::JointKind;
-    use rand::{Rng, SeedableRng};
 
     fn map(n: usize, kinds: [JointKind; 2]) -> CspaceMap {
         let axes = vec![
@@ -192,34 +192,6 @@ mod tests {
         m.set(&[2, 2], false);
         m.set(&[2, 3], false);
         assert_eq!(FreeComponents::of(&m).expect("2-D").count(), 1);
-    }
-
-    #[test]
-    fn components_agree_with_grid_astar_on_random_maps() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for trial in 0..20 {
-            let kinds = if trial % 2 == 0 {
-                [JointKind::Wrapping, JointKind::Wrapping]
-            } else {
-                [JointKind::Wrapping, JointKind::Limited { lo: 0.0, hi: 2.0 }]
-            };
-            let n = 12;
-            let mut m = map(n, kinds);
-            for i in 0..n {
-                for j in 0..n {
-                    if rng.random_bool(0.45) {
-                        m.set(&[i, j], true);
-                    }
-                }
-            }
-            let c = FreeComponents::of(&m).expect("2-D");
-            for _ in 0..30 {
-                let a = [rng.random_range(0..n), rng.random_range(0..n)];
-                let b = [rng.random_range(0..n), rng.random_range(0..n)];
-                let path = grid_astar(&m, a, b).expect("in range").is_some();
-                assert_eq!(c.connected(a, b), path, "trial {trial}: {a:?} -> {b:?}");
-            }
-        }
     }
 
     #[test]

@@ -83,14 +83,6 @@ pub enum MapError {
         /// The map's dimensions.
         dims: usize,
     },
-    /// A cell index outside the grid.
-    #[error("cell {index:?} is outside the {resolution}-per-axis grid")]
-    CellOutOfRange {
-        /// The index.
-        index: Vec<usize>,
-        /// The grid's resolution.
-        resolution: usize,
-    },
     /// The request's stop test ([`MapRequest::stop_when`](crate::MapRequest::stop_when)) fired
     /// before the map was finished.
     #[error("stopped before the map was finished")]

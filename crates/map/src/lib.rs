@@ -1,4 +1,4 @@
-//! `cspace-map` owns the maps of an arm's spaces and the grid planner on them:
+//! `cspace-map` owns the maps of an arm's spaces:
 //!
 //! - [`CspaceMap`]: a bit-packed grid over the joint space (full grids for arms of up to 3
 //!   joints, 2-D slices through any two joints), built by [`build_map`] with any collision back
@@ -9,17 +9,18 @@
 //!   original study's sweep picture ([`sweep_task_map`]);
 //! - PGM encoders of both ([`cspace_pgm`], [`taskspace_pgm`]) and a NumPy `.npy` encoder of
 //!   C-space maps and volumes ([`cspace_npy`]);
-//! - [`grid_astar`]: A* on a 2-D map, 8-connected, wrapping on periodic axes, the reference for
-//!   path quality, and [`FreeComponents`], the connected regions of its free cells (whether
-//!   any path can exist at that resolution).
+//! - [`FreeComponents`]: the connected regions of a 2-D map's free cells, 8-connected and
+//!   wrapping on periodic axes (whether any path through free cells can exist at that
+//!   resolution).
 //!
-//! It does not read scene files and writes no files: the encoders return bytes.
+//! It does not read scene files and writes no files: the encoders return bytes. It does not
+//! plan either: the grid planner, A* on the same grid, is `cspace-prm`'s `plan_grid`.
 //!
 //! # Example
 //! ```
 //! use cspace_arm::{AngleConvention, PlanarArm};
 //! use cspace_collision::{Circle, Exact, Obstacle, World};
-//! use cspace_map::{build_map, grid_astar, MapRequest, Progress};
+//! use cspace_map::{FreeComponents, MapRequest, Progress, build_map};
 //! use nalgebra::Point2;
 //!
 //! let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
@@ -29,8 +30,9 @@
 //! let map = build_map(&exact, &MapRequest::new(128).progress(Progress::Hidden))?;
 //! let start = map.nearest_cell(&[1.5, 1.5])?;
 //! let goal = map.nearest_cell(&[4.5, 4.5])?;
-//! let path = grid_astar(&map, [start[0], start[1]], [goal[0], goal[1]])?.expect("a path");
-//! assert!(path.length > 0.0);
+//! // One free region joins them: a path through free cells exists at this resolution.
+//! let regions = FreeComponents::of(&map)?;
+//! assert!(regions.connected([start[0], start[1]], [goal[0], goal[1]]));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -41,7 +43,6 @@ mod grid;
 pub mod interval;
 mod npy;
 mod pgm;
-mod planner;
 mod sweep;
 mod task;
 
@@ -57,7 +58,6 @@ pub use error::{MapError, human_bytes};
 pub use grid::{Axis, CspaceMap};
 pub use npy::{cspace_npy, cspace_npy_len, npy_u8_header};
 pub use pgm::{cspace_grey, cspace_pgm, task_class_grey, taskspace_grey, taskspace_pgm};
-pub use planner::{GridPath, grid_astar, grid_astar_until, grid_heuristic, grid_step_cost};
 pub use sweep::{FullSweep, full_sweep, full_sweep_bytes};
 pub use task::{
     TaskClass, TaskMap, TaskRequest, classify_point, sweep_task_map, task_map,

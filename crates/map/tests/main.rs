@@ -3,6 +3,5 @@
 
 mod common;
 mod cspace;
-mod planner;
 mod sweep;
 mod task;

@@ -1,7 +1,7 @@
 //! The path animation as GIF bytes: frames rendered in memory, quantised to a fixed palette,
 //! encoded with `image`'s GIF encoder.
 
-use crate::path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};
+use crate::path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure};
 use crate::{PlotError, WorkspaceRect, palette, render_rgb};
 use cspace_collision::World;
 use cspace_map::CspaceMap;
@@ -38,7 +38,7 @@ impl Default for GifOptions {
 
 /// The configurations the frames of an animation of `path` show.
 pub fn animation_configurations(world: &World, path: &Path, frames: usize) -> Vec<Vec<f64>> {
-    sample_along(&world.arm().joint_space(), &path.configs, frames)
+    path.sample(&world.arm().joint_space(), frames)
 }
 
 /// The figure of frame `q` of the animation (workspace left, C-space with the marker right).

@@ -84,7 +84,7 @@ pub use gif::{
     GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif, timed_path_gif,
 };
 pub use layout::{Panel, PlotFrame};
-pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure, sample_along};
+pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
 pub use target::{output_folder, output_target};

@@ -24,8 +24,6 @@ use plotters::element::Circle as Dot;
 use plotters::prelude::DrawingBackend;
 use plotters::style::{Color, RGBAColor, RGBColor, ShapeStyle};
 
-pub use cspace_prm::sample_along;
-
 fn check_path(path: &Path, dof: usize) -> Result<(), PlotError> {
     if path.configs.is_empty() {
         return Err(PlotError::Invalid("the path has no waypoints".to_string()));
@@ -495,7 +493,7 @@ impl<'a> WorkspacePathFigure<'a> {
 
     /// The configurations the ghosts are drawn at, start first, goal last.
     pub fn ghost_configurations(&self) -> Vec<Vec<f64>> {
-        sample_along(&self.space, &self.path.configs, self.ghosts)
+        self.path.sample(&self.space, self.ghosts)
     }
 
     /// Whether some ghost collides (its links are then drawn red; a certified path never does),

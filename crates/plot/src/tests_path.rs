@@ -2,7 +2,6 @@
 
 use crate::tests::{count, decode, near, p, pixel, rect, scene};
 use crate::*;
-use cspace_arm::JointSpace;
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{CspaceMap, MapRequest, Progress, build_map};
 use cspace_prm::{Goal, Path, PlanRequest, PrmParams, plan};
@@ -16,31 +15,6 @@ fn map(world: &World, n: usize) -> CspaceMap {
         &MapRequest::new(n).progress(Progress::Hidden),
     )
     .expect("map")
-}
-
-#[test]
-fn sample_along_spaces_samples_equally_and_goes_the_short_way() {
-    let space = JointSpace::torus(2);
-    let configs = vec![vec![5.8, 0.1], vec![0.5, 6.0], vec![1.0, 5.0]];
-    let samples = sample_along(&space, &configs, 37);
-    assert_eq!(samples.len(), 37);
-    assert_eq!(samples[0], configs[0]);
-    assert_eq!(samples[36], configs[2]);
-    let total = cspace_prm::path_length(&space, &configs);
-    // Equal arc length between samples: a chord is shorter only where it cuts the corner at a
-    // waypoint (two such here), never longer.
-    let step = total / 36.0;
-    let mut equal = 0;
-    for w in samples.windows(2) {
-        let d = space.distance(&w[0], &w[1]);
-        assert!(d <= step + 1e-9, "{d} vs {step}");
-        // No sample pair goes the long way round.
-        assert!(d < 1.0);
-        if (d - step).abs() < 1e-9 {
-            equal += 1;
-        }
-    }
-    assert!(equal >= 34, "{equal} of 36 steps equal");
 }
 
 #[test]

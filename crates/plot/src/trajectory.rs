@@ -98,8 +98,8 @@ impl TrajectoryFigure<'_> {
         };
         let limits: Option<&[f64]> = match what {
             Quantity::Position => None,
-            Quantity::Velocity => Some(&params.max_velocity),
-            Quantity::Acceleration => Some(&params.max_acceleration),
+            Quantity::Velocity => Some(&params.limits.max_velocity),
+            Quantity::Acceleration => Some(&params.limits.max_acceleration),
         };
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in &self.samples {

@@ -271,6 +271,22 @@ impl PartialOrd for Entry {
     }
 }
 
+/// The cost of a step of `(di, dj)` cells (each in `−1..=1`) on axes of `spacing`: its
+/// Euclidean length in radians.
+fn step_cost(spacing: [f64; 2], di: isize, dj: isize) -> f64 {
+    let (x, y) = (di as f64 * spacing[0], dj as f64 * spacing[1]);
+    (x * x + y * y).sqrt()
+}
+
+/// The A* heuristic: the Euclidean distance between cells `a` and `b` (axes of `spacing`), the
+/// short way round on periodic axes. Every step costs its own Euclidean length, so no chain is
+/// shorter: it is admissible and consistent.
+fn heuristic(axes: [Axis; 2], spacing: [f64; 2], a: [usize; 2], b: [usize; 2]) -> f64 {
+    let di = axes[0].delta(a[0], b[0]) as f64 * spacing[0];
+    let dj = axes[1].delta(a[1], b[1]) as f64 * spacing[1];
+    (di * di + dj * dj).sqrt()
+}
+
 /// The shortest 8-connected chain of free cells from `start` to `goal` (each step its
 /// Euclidean length, the heuristic the short-way Euclidean distance: admissible and
 /// consistent), start and goal included; `None` when either collides or they are not joined.
@@ -286,17 +302,12 @@ fn astar(
     if colliding[at(start)] || colliding[at(goal)] {
         return None;
     }
-    let (hi, hj) = (axes[0].spacing(), axes[1].spacing());
-    let heuristic = |a: [usize; 2]| {
-        let di = axes[0].delta(a[0], goal[0]) as f64 * hi;
-        let dj = axes[1].delta(a[1], goal[1]) as f64 * hj;
-        (di * di + dj * dj).sqrt()
-    };
+    let spacing = [axes[0].spacing(), axes[1].spacing()];
+    let heuristic = |a: [usize; 2]| heuristic(axes, spacing, a, goal);
     let mut costs = [[0.0; 3]; 3];
     for (a, row) in costs.iter_mut().enumerate() {
         for (b, c) in row.iter_mut().enumerate() {
-            let (x, y) = ((a as f64 - 1.0) * hi, (b as f64 - 1.0) * hj);
-            *c = (x * x + y * y).sqrt();
+            *c = step_cost(spacing, a as isize - 1, b as isize - 1);
         }
     }
     let total = n * n;
@@ -370,9 +381,233 @@ fn astar(
 mod tests {
     use super::*;
     use crate::{Stop, Termination};
+    use cspace_arm::{JointLimit, PlanarArm};
     use cspace_collision::{Circle, Exact, Obstacle, World};
     use nalgebra::Point2;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::cmp::Reverse;
     use std::time::Duration;
+
+    /// A 2-link arm whose joints are `kinds`.
+    fn arm_of(kinds: [JointKind; 2]) -> PlanarArm {
+        let limits = kinds
+            .iter()
+            .map(|k| match *k {
+                JointKind::Wrapping => None,
+                JointKind::Limited { lo, hi } => Some(JointLimit { lo, hi }),
+            })
+            .collect();
+        PlanarArm::new(Point2::new(0.0, 0.0), vec![0.5, 0.5])
+            .and_then(|a| a.with_limits(limits))
+            .expect("an arm")
+    }
+
+    /// A grid of `n²` cells over joints `kinds`, `colliding` row by row (θ1's cell `i`, θ2's
+    /// `j` at `i·n + j`), planned on by [`plan_grid`] through a validity test that reads it.
+    struct CellGrid {
+        arm: PlanarArm,
+        axes: [Axis; 2],
+        colliding: Vec<bool>,
+    }
+
+    impl CellGrid {
+        fn new(kinds: [JointKind; 2], n: usize, colliding: Vec<bool>) -> Self {
+            assert_eq!(colliding.len(), n * n);
+            let axes = [Axis { kind: kinds[0], n }, Axis { kind: kinds[1], n }];
+            Self {
+                arm: arm_of(kinds),
+                axes,
+                colliding,
+            }
+        }
+
+        fn n(&self) -> usize {
+            self.axes[0].n
+        }
+
+        fn centre(&self, c: [usize; 2]) -> Vec<f64> {
+            vec![self.axes[0].angle(c[0]), self.axes[1].angle(c[1])]
+        }
+
+        fn cell(&self, q: &[f64]) -> [usize; 2] {
+            [self.axes[0].nearest(q[0]), self.axes[1].nearest(q[1])]
+        }
+
+        fn collides(&self, c: [usize; 2]) -> bool {
+            self.colliding[c[0] * self.n() + c[1]]
+        }
+
+        /// `plan_grid` from the centre of cell `a` to the centre of cell `b`: the cells of the
+        /// path (consecutive repeats dropped) and its length.
+        fn plan(&self, a: [usize; 2], b: [usize; 2]) -> Result<(Vec<[usize; 2]>, f64), PlanError> {
+            let verdict = |q: &[f64]| !self.collides(self.cell(q));
+            let space = PlanningSpace::new(&self.arm, &verdict);
+            let request = PlanRequest::new(Algorithm::Grid {
+                resolution: self.n(),
+            });
+            let goal = Goal::Config(self.centre(b));
+            let plan = plan_grid(space, &self.centre(a), &goal, &request)?;
+            let mut cells: Vec<[usize; 2]> =
+                plan.path.configs.iter().map(|q| self.cell(q)).collect();
+            cells.dedup();
+            Ok((cells, plan.path.length))
+        }
+
+        /// The 8-connected free neighbours of cell `(i, j)` with each step's cost.
+        fn neighbours(&self, i: usize, j: usize) -> Vec<(usize, usize, f64)> {
+            let spacing = [self.axes[0].spacing(), self.axes[1].spacing()];
+            let mut out = Vec::new();
+            for di in -1isize..=1 {
+                for dj in -1isize..=1 {
+                    if di == 0 && dj == 0 {
+                        continue;
+                    }
+                    if let (Some(a), Some(b)) = (self.axes[0].step(i, di), self.axes[1].step(j, dj))
+                        && !self.collides([a, b])
+                    {
+                        out.push((a, b, step_cost(spacing, di, dj)));
+                    }
+                }
+            }
+            out
+        }
+
+        /// Plain Dijkstra from `source` over the free cells: distances to every cell.
+        fn dijkstra(&self, source: [usize; 2]) -> Vec<f64> {
+            let n = self.n();
+            let mut dist = vec![f64::INFINITY; n * n];
+            let mut heap = std::collections::BinaryHeap::new();
+            dist[source[0] * n + source[1]] = 0.0;
+            // Distances as ordered bits (non-negative f64s order like their bit patterns).
+            heap.push(Reverse((0u64, source[0] * n + source[1])));
+            while let Some(Reverse((d, c))) = heap.pop() {
+                let d = f64::from_bits(d);
+                if d > dist[c] {
+                    continue;
+                }
+                for (a, b, w) in self.neighbours(c / n, c % n) {
+                    let nd = d + w;
+                    if nd < dist[a * n + b] {
+                        dist[a * n + b] = nd;
+                        heap.push(Reverse((nd.to_bits(), a * n + b)));
+                    }
+                }
+            }
+            dist
+        }
+    }
+
+    fn random_grid(rng: &mut ChaCha8Rng, n: usize, limited: bool, density: f64) -> CellGrid {
+        let kind1 = if limited {
+            JointKind::Limited { lo: -1.0, hi: 2.5 }
+        } else {
+            JointKind::Wrapping
+        };
+        let colliding = (0..n * n).map(|_| rng.random_bool(density)).collect();
+        CellGrid::new([JointKind::Wrapping, kind1], n, colliding)
+    }
+
+    #[test]
+    fn grid_lengths_equal_dijkstra_and_the_heuristic_is_admissible() {
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        for round in 0..30 {
+            let n = rng.random_range(5..40);
+            let grid = random_grid(&mut rng, n, round % 3 == 0, 0.3);
+            let free: Vec<[usize; 2]> = (0..n * n)
+                .map(|c| [c / n, c % n])
+                .filter(|&c| !grid.collides(c))
+                .collect();
+            if free.len() < 2 {
+                continue;
+            }
+            let goal = free[rng.random_range(0..free.len())];
+            let dist = grid.dijkstra(goal);
+            // Admissible: never above the true distance to the goal, from any cell.
+            let spacing = [grid.axes[0].spacing(), grid.axes[1].spacing()];
+            for &c in &free {
+                let d = dist[c[0] * n + c[1]];
+                assert!(
+                    heuristic(grid.axes, spacing, c, goal) <= d + 1e-12,
+                    "h > d at {c:?}"
+                );
+            }
+            for _ in 0..10 {
+                let start = free[rng.random_range(0..free.len())];
+                let d = dist[start[0] * n + start[1]];
+                match grid.plan(start, goal) {
+                    Err(PlanError::NoGridPath { resolution }) => {
+                        assert_eq!(resolution, n);
+                        assert!(
+                            d.is_infinite(),
+                            "the grid planner found nothing, Dijkstra {d}"
+                        );
+                    }
+                    Err(e) => panic!("round {round}: {e}"),
+                    Ok((cells, length)) => {
+                        assert!((length - d).abs() < 1e-9, "A* {length} vs Dijkstra {d}");
+                        assert_eq!(cells[0], start);
+                        assert_eq!(*cells.last().expect("cells"), goal);
+                        // The path is 8-connected through free cells and its length adds up.
+                        let mut sum = 0.0;
+                        for w in cells.windows(2) {
+                            assert!(!grid.collides(w[1]));
+                            let di = grid.axes[0].delta(w[0][0], w[1][0]);
+                            let dj = grid.axes[1].delta(w[0][1], w[1][1]);
+                            assert!(di.abs() <= 1 && dj.abs() <= 1 && (di, dj) != (0, 0));
+                            sum += step_cost(spacing, di, dj);
+                        }
+                        assert!((sum - length).abs() < 1e-9);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_only_way_crosses_the_seam() {
+        // A wall of colliding cells at θ1 index 10 on a 40-cell periodic axis: from row 5 to
+        // row 15 the planner must go down through 0 and wrap round to 39.
+        let n = 40;
+        let wall = |kinds| {
+            let colliding = (0..n * n).map(|c| c / n == 10).collect();
+            CellGrid::new(kinds, n, colliding)
+        };
+        let torus = wall([JointKind::Wrapping; 2]);
+        let (cells, length) = torus.plan([5, 7], [15, 7]).expect("a path");
+        assert!(cells.iter().any(|c| c[0] == 0) && cells.iter().any(|c| c[0] == n - 1));
+        let h = TAU / n as f64;
+        assert!((length - 30.0 * h).abs() < 1e-9, "{length}");
+        // On a limited axis the same wall cannot be passed.
+        let limited = wall([JointKind::Limited { lo: 0.0, hi: 3.0 }, JointKind::Wrapping]);
+        assert!(matches!(
+            limited.plan([5, 7], [15, 7]),
+            Err(PlanError::NoGridPath { resolution: 40 })
+        ));
+        // A colliding end: no path, the end named.
+        assert!(matches!(
+            limited.plan([10, 0], [15, 7]),
+            Err(PlanError::InCollision {
+                end: End::Start,
+                ..
+            })
+        ));
+        // A cell past the limited axis's last one is outside the joint's limits.
+        assert!(matches!(
+            limited.plan([40, 0], [15, 7]),
+            Err(PlanError::BadConfiguration {
+                end: End::Start,
+                ..
+            })
+        ));
+        // On an 8² torus with a wall at θ2 index 4, from column 3 to column 5 the way round
+        // the seam (3 → 0 → 7 → 5) is the only one.
+        let colliding = (0..64).map(|c| c % 8 == 4).collect();
+        let small = CellGrid::new([JointKind::Wrapping; 2], 8, colliding);
+        let (cells, _) = small.plan([0, 3], [0, 5]).expect("a path round the seam");
+        assert_eq!(cells.len(), 7);
+        assert!(cells.contains(&[0, 0]) && cells.contains(&[0, 7]));
+    }
 
     fn disc_world() -> Exact {
         let arm =

@@ -20,9 +20,9 @@ use sha2::{Digest, Sha256};
 use std::io::{Read, Write};
 
 /// The format name written in every roadmap file.
-pub const ROADMAP_FORMAT: &str = "cspace-roadmap";
+pub(crate) const ROADMAP_FORMAT: &str = "cspace-roadmap";
 /// The format version this crate writes and reads.
-pub const ROADMAP_VERSION: u32 = 1;
+pub(crate) const ROADMAP_VERSION: u32 = 1;
 
 #[derive(Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
@@ -82,7 +82,8 @@ fn checksum(fingerprint: &str, content: &Content) -> Result<String, PlanError> {
 
 impl Roadmap {
     /// Writes the roadmap (nodes, edges, parameters, components, fingerprint, a format version
-    /// and a checksum) as JSON to `writer`.
+    /// and a checksum) as JSON to `writer`: `{"format": "cspace-roadmap", "version": 1,
+    /// "fingerprint", "checksum", "content"}`.
     ///
     /// # Example
     /// ```

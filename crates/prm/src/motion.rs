@@ -81,23 +81,10 @@ use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
-/// probes): `--resolution` must be at least the arm's longest possible edge (π per wrapping
-/// joint, the span per limited one, in L2) divided by this.
+/// probes): `--resolution` must be at least the arm's longest possible edge
+/// ([`JointSpace::max_extent`]: π per wrapping joint, the span per limited one, in L2) divided
+/// by this.
 pub const MAX_DISCRETE_STEPS: usize = 100_000;
-
-/// The longest straight motion of `space` (L2, the short way round on wrapping joints).
-pub fn longest_edge(space: &JointSpace) -> f64 {
-    space
-        .joints()
-        .iter()
-        .map(|j| match *j {
-            cspace_arm::JointKind::Wrapping => std::f64::consts::PI,
-            cspace_arm::JointKind::Limited { lo, hi } => hi - lo,
-        })
-        .map(|d| d * d)
-        .sum::<f64>()
-        .sqrt()
-}
 
 /// `x` as a message shows it: plainly, or in scientific notation when plainly it would run to
 /// hundreds of digits (`1e300`).
@@ -301,7 +288,7 @@ impl<'a> MotionValidator<'a> {
             });
         }
         if let EdgeMode::Discrete { resolution } = mode {
-            let least = longest_edge(&arm.joint_space()) / MAX_DISCRETE_STEPS as f64;
+            let least = arm.joint_space().max_extent() / MAX_DISCRETE_STEPS as f64;
             if resolution < least {
                 return Err(PlanError::BadParameter {
                     name: "resolution",

@@ -88,32 +88,46 @@ impl Path {
         out
     }
 
-    /// [`point_along`] this path: the configuration a fraction `t` of the way along it.
+    /// The configuration a fraction `t ∈ [0, 1]` of the way along the path by joint-space arc
+    /// length (consecutive waypoints joined the short way round), `t` clamped into `[0, 1]`:
+    /// the first waypoint at 0, the last at 1. `None` for a path without waypoints; a path of
+    /// length 0 gives its first waypoint.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use cspace_prm::Path;
+    /// let space = JointSpace::torus(2);
+    /// let path = Path::new(&space, vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 3.0]]);
+    /// let q = path.at(&space, 0.5).unwrap(); // 2 rad of the 4
+    /// assert!((q[0] - 1.0).abs() < 1e-12 && (q[1] - 1.0).abs() < 1e-12);
+    /// ```
     pub fn at(&self, space: &JointSpace, t: f64) -> Option<Vec<f64>> {
         point_along(space, &self.configs, t)
     }
 
-    /// [`sample_along`] this path: `count` configurations equally spaced along it.
+    /// `count ≥ 2` configurations equally spaced along the path by joint-space arc length, the
+    /// first and the last waypoint included: for ghosts and animation frames. A path without
+    /// waypoints gives nothing; a single waypoint (or a path of length 0) is repeated.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use cspace_prm::Path;
+    /// let space = JointSpace::torus(2);
+    /// let path = Path::new(&space, vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 2.0]]);
+    /// let samples = path.sample(&space, 4);
+    /// assert_eq!(samples.len(), 4);
+    /// assert!((samples[1][0] - 1.0).abs() < 1e-12 && samples[1][1].abs() < 1e-12); // 1 rad along
+    /// assert!((samples[3][1] - 2.0).abs() < 1e-12);
+    /// ```
     pub fn sample(&self, space: &JointSpace, count: usize) -> Vec<Vec<f64>> {
         sample_along(space, &self.configs, count)
     }
 }
 
-/// The configuration a fraction `t ∈ [0, 1]` of the way along the polyline of `configs` by
-/// joint-space arc length (consecutive configurations joined the short way round), `t`
-/// clamped into `[0, 1]`: the first configuration at 0, the last at 1. `None` for an empty
-/// polyline; a polyline of length 0 gives its first configuration.
-///
-/// # Example
-/// ```
-/// use cspace_arm::JointSpace;
-/// use cspace_prm::point_along;
-/// let space = JointSpace::torus(2);
-/// let configs = [vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 3.0]];
-/// let q = point_along(&space, &configs, 0.5).unwrap(); // 2 rad of the 4
-/// assert!((q[0] - 1.0).abs() < 1e-12 && (q[1] - 1.0).abs() < 1e-12);
-/// ```
-pub fn point_along(space: &JointSpace, configs: &[Vec<f64>], t: f64) -> Option<Vec<f64>> {
+/// [`Path::at`] of the polyline `configs`.
+pub(crate) fn point_along(space: &JointSpace, configs: &[Vec<f64>], t: f64) -> Option<Vec<f64>> {
     let first = configs.first()?;
     let along = ArcLength::new(space, configs);
     if along.total <= 0.0 || !t.is_finite() {
@@ -122,22 +136,12 @@ pub fn point_along(space: &JointSpace, configs: &[Vec<f64>], t: f64) -> Option<V
     Some(along.at(space, configs, t.clamp(0.0, 1.0) * along.total))
 }
 
-/// Configurations `count ≥ 2` equally spaced by joint-space arc length along the polyline of
-/// `configs` (consecutive ones joined the short way), the first and the last included: for
-/// ghosts and animation frames. An empty polyline gives nothing; a single configuration (or a
-/// polyline of length 0) is repeated.
-///
-/// # Example
-/// ```
-/// use cspace_arm::JointSpace;
-/// use cspace_prm::sample_along;
-/// let space = JointSpace::torus(2);
-/// let samples = sample_along(&space, &[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 2.0]], 4);
-/// assert_eq!(samples.len(), 4);
-/// assert!((samples[1][0] - 1.0).abs() < 1e-12 && samples[1][1].abs() < 1e-12); // 1 rad along
-/// assert!((samples[3][1] - 2.0).abs() < 1e-12);
-/// ```
-pub fn sample_along(space: &JointSpace, configs: &[Vec<f64>], count: usize) -> Vec<Vec<f64>> {
+/// [`Path::sample`] of the polyline `configs`.
+pub(crate) fn sample_along(
+    space: &JointSpace,
+    configs: &[Vec<f64>],
+    count: usize,
+) -> Vec<Vec<f64>> {
     let Some(first) = configs.first() else {
         return Vec::new();
     };
@@ -194,7 +198,7 @@ impl ArcLength {
 }
 
 /// The joint-space length of a polyline of configurations.
-pub fn path_length(space: &JointSpace, configs: &[Vec<f64>]) -> f64 {
+pub(crate) fn path_length(space: &JointSpace, configs: &[Vec<f64>]) -> f64 {
     configs
         .windows(2)
         .map(|w| space.distance(&w[0], &w[1]))

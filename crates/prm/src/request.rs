@@ -8,7 +8,9 @@
 //! `PathSimplifier::shortcutPath`) are separate fields of one value, as OMPL's `SimpleSetup`
 //! holds them together.
 
-use crate::{EdgeMode, PlanError, Planner, PrmParams, RrtParams, Termination};
+use crate::rrt::RrtParams;
+use crate::{EdgeMode, PlanError, Planner, PrmParams, Termination};
+use cspace_arm::JointSpace;
 use cspace_collision::Progress;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -63,7 +65,7 @@ pub enum Algorithm {
     /// RRT-Connect as OMPL runs it (see [`rrt_connect`](crate::rrt_connect)).
     RrtConnect {
         /// The longest extension in radians, a finite number above 0; `None` for OMPL's
-        /// default, `0.2 ×` the joint space's maximum extent ([`max_extent`](crate::max_extent)).
+        /// default, `0.2 ×` the joint space's maximum extent ([`JointSpace::max_extent`]).
         #[serde(default)]
         range: Option<f64>,
     },
@@ -120,6 +122,33 @@ impl Algorithm {
             Algorithm::PrmStar { .. } => Some(Planner::PrmStar),
             Algorithm::LazyPrm { .. } => Some(Planner::LazyPrm),
             Algorithm::RrtConnect { .. } | Algorithm::Grid { .. } => None,
+        }
+    }
+
+    /// RRT-Connect's range in force in `space`: the one asked for, else OMPL's default, `0.2 ×`
+    /// the space's maximum extent ([`JointSpace::max_extent`]); `None` for other planners.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::JointSpace;
+    /// use cspace_prm::Algorithm;
+    /// use std::f64::consts::PI;
+    /// let torus = JointSpace::torus(2);
+    /// let default = Algorithm::RrtConnect { range: None }.rrt_range_in(&torus);
+    /// assert!(default.is_some_and(|r| (r - 0.2 * PI * 2f64.sqrt()).abs() < 1e-12));
+    /// assert_eq!(Algorithm::RrtConnect { range: Some(0.5) }.rrt_range_in(&torus), Some(0.5));
+    /// assert_eq!(Algorithm::Prm { samples: 10, k: 3 }.rrt_range_in(&torus), None);
+    /// ```
+    pub fn rrt_range_in(&self, space: &JointSpace) -> Option<f64> {
+        match *self {
+            Algorithm::RrtConnect { range } => Some(
+                RrtParams {
+                    range,
+                    ..RrtParams::default()
+                }
+                .range_in(space),
+            ),
+            _ => None,
         }
     }
 
@@ -435,7 +464,7 @@ impl PlanRequest {
     ///
     /// # Errors
     /// [`PlanError::BadParameter`] naming `planner` for any other planner.
-    pub fn rrt_connect_params(&self) -> Result<RrtParams, PlanError> {
+    pub(crate) fn rrt_connect_params(&self) -> Result<RrtParams, PlanError> {
         match self.planner {
             Algorithm::RrtConnect { range } => Ok(self.rrt_params(range)),
             _ => Err(PlanError::BadParameter {

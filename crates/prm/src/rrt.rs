@@ -10,7 +10,7 @@
 //! Defaults follow OMPL:
 //! - `range` is `0.2 ×` the joint space's maximum extent (OMPL's `SelfConfig` default, the
 //!   `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`), the extent being the diameter of the space
-//!   under its metric: `π√d` on the `d`-torus (see [`max_extent`]);
+//!   under its metric: `π√d` on the `d`-torus (see [`JointSpace::max_extent`]);
 //! - `intermediate_states` is off: an extension adds its end only; on, it adds the states along
 //!   it at OMPL's default validity step of `0.01 ×` the extent;
 //! - OMPL's RRTConnect has no goal bias parameter (the goal tree, rooted at the goal states, is
@@ -36,7 +36,7 @@ use cspace_arm::{JointKind, JointSpace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use web_time::Instant;
 
 /// OMPL's default range as a fraction of the space's maximum extent.
@@ -46,32 +46,14 @@ pub(crate) const RANGE_FRACTION: f64 = 0.2;
 /// intermediate states).
 pub(crate) const SEGMENT_FRACTION: f64 = 0.01;
 
-/// The diameter of a joint space under its metric `√Σ Δθi²`: `π` per wrapping joint (the
-/// farthest two angles on a circle are half a turn apart), `hi − lo` per limited one, combined
-/// as `√Σ eᵢ²`. OMPL's maximum extent of the same space.
-///
-/// # Example
-/// ```
-/// use cspace_arm::JointSpace;
-/// use cspace_prm::max_extent;
-/// use std::f64::consts::PI;
-/// assert!((max_extent(&JointSpace::torus(2)) - PI * 2f64.sqrt()).abs() < 1e-12);
-/// ```
-pub fn max_extent(space: &JointSpace) -> f64 {
-    space
-        .joints()
-        .iter()
-        .map(|j| match *j {
-            JointKind::Wrapping => PI * PI,
-            JointKind::Limited { lo, hi } => (hi - lo) * (hi - lo),
-        })
-        .sum::<f64>()
-        .sqrt()
+/// OMPL's maximum extent of `space` ([`JointSpace::max_extent`]).
+pub(crate) fn max_extent(space: &JointSpace) -> f64 {
+    space.max_extent()
 }
 
 /// Parameters of an RRT-Connect run ([`PlanRequest::rrt_connect_params`] gives a request's).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RrtParams {
+pub(crate) struct RrtParams {
     /// The longest extension, in radians (joint-space distance); `None` for OMPL's default,
     /// `0.2 ×` [`max_extent`].
     pub range: Option<f64>,

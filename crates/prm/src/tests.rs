@@ -1,8 +1,9 @@
 //! Crate tests: worlds built in code, every path re-checked densely by an independent exact
 //! checker.
 
+use crate::path::{path_length, point_along, sample_along};
 use crate::query::{goal_configurations, roadmap_path};
-use crate::rrt::SEGMENT_FRACTION;
+use crate::rrt::{RrtParams, SEGMENT_FRACTION};
 #[allow(unused_imports)]
 use crate::tests_compat::{
     build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,
@@ -1243,14 +1244,14 @@ mod rrt {
     #[test]
     fn range_is_a_fifth_of_the_extent_and_matches_omplsteps() {
         // OMPL's discrete step on the benchmark problems is 1 % of the extent: 0.0444 and 0.0831.
-        let two = max_extent(&JointSpace::torus(2));
-        let seven = max_extent(&JointSpace::torus(7));
+        let two = JointSpace::torus(2).max_extent();
+        let seven = JointSpace::torus(7).max_extent();
         assert!((0.01 * two - 0.0444).abs() < 1e-4);
         assert!((0.01 * seven - 0.0831).abs() < 1e-4);
         let p = RrtParams::default();
         assert!((p.range_in(&JointSpace::torus(2)) - 0.2 * two).abs() < 1e-15);
         let limited = JointSpace::new(vec![cspace_arm::JointKind::Limited { lo: -1.0, hi: 2.0 }]);
-        assert!((max_extent(&limited) - 3.0).abs() < 1e-15);
+        assert!((limited.max_extent() - 3.0).abs() < 1e-15);
     }
 
     #[test]
@@ -1320,7 +1321,7 @@ mod rrt {
     fn intermediate_states_add_nodes_at_the_validity_step() {
         let exact = Exact::new(seed_relative());
         let space = exact.world().arm().joint_space();
-        let step = SEGMENT_FRACTION * max_extent(&space);
+        let step = SEGMENT_FRACTION * space.max_extent();
         for edges in [EdgeMode::Certified, EdgeMode::discrete()] {
             let p = RrtParams {
                 seed: 2,
@@ -1421,6 +1422,36 @@ mod rrt {
     }
 }
 
+/// A progress observer that sets a cancel flag at the first units reported done.
+struct CancelOnFirstReport {
+    flag: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    units: std::sync::atomic::AtomicU64,
+    done: std::sync::atomic::AtomicU64,
+}
+
+impl CancelOnFirstReport {
+    fn units(&self) -> u64 {
+        self.units.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    fn done(&self) -> u64 {
+        self.done.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl cspace_collision::Observer for CancelOnFirstReport {
+    fn start(&self, _: &str, units: u64, _: f64) {
+        self.units
+            .store(units, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    fn inc(&self, units: u64) {
+        self.done
+            .fetch_add(units, std::sync::atomic::Ordering::Relaxed);
+        self.flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
 #[test]
 fn termination_stops_roadmaps_queries_and_whole_runs() {
     let world = seed_world(AngleConvention::Absolute, 0.0);
@@ -1468,19 +1499,22 @@ fn termination_stops_roadmaps_queries_and_whole_runs() {
         ),
         "{err}"
     );
-    // A cancel flag another thread sets stops a large build long before it would end.
+    // A cancel flag set while the build runs (by its first progress report, as a user's
+    // Ctrl-C would: no clock involved) stops it before its work is done. Were the flag ignored,
+    // the build would complete and return a roadmap.
     let big = PrmParams {
-        samples: 200_000,
+        samples: 20_000,
         ..params.clone()
     };
     let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let cancel = Termination::never().with_cancel_flag(flag.clone());
-    let setter = std::thread::spawn(move || {
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    let reports = std::sync::Arc::new(CancelOnFirstReport {
+        flag,
+        units: std::sync::atomic::AtomicU64::new(0),
+        done: std::sync::atomic::AtomicU64::new(0),
     });
-    let err = build_roadmap_until(&exact, &big, &cancel).expect_err("cancelled");
-    setter.join().expect("setter");
+    let progress = cspace_collision::Progress::To(reports.clone());
+    let err = build_roadmap_with_progress(&exact, &big, &cancel, &progress).expect_err("cancelled");
     assert!(
         matches!(
             err,
@@ -1491,6 +1525,8 @@ fn termination_stops_roadmaps_queries_and_whole_runs() {
         ),
         "{err}"
     );
+    let (done, units) = (reports.done(), reports.units());
+    assert!(done > 0 && done < units, "{done} of {units} units done");
     // Queries: a terminated query is not reported as a collision or as no path.
     let mut roadmap = build_roadmap(&exact, &params).expect("roadmap");
     let stopped = Termination::never();
@@ -1521,6 +1557,31 @@ fn termination_stops_roadmaps_queries_and_whole_runs() {
     let err = plan(&exact, &SEED_START, &goal, &request).expect_err("whole run capped");
     assert!(matches!(err, PlanError::Terminated { .. }), "{err}");
     assert_eq!(err.exit_code(), 1);
+}
+
+#[test]
+fn sample_along_spaces_samples_equally_and_goes_the_short_way() {
+    let space = JointSpace::torus(2);
+    let configs = vec![vec![5.8, 0.1], vec![0.5, 6.0], vec![1.0, 5.0]];
+    let samples = sample_along(&space, &configs, 37);
+    assert_eq!(samples.len(), 37);
+    assert_eq!(samples[0], configs[0]);
+    assert_eq!(samples[36], configs[2]);
+    let total = path_length(&space, &configs);
+    // Equal arc length between samples: a chord is shorter only where it cuts the corner at a
+    // waypoint (two such here), never longer.
+    let step = total / 36.0;
+    let mut equal = 0;
+    for w in samples.windows(2) {
+        let d = space.distance(&w[0], &w[1]);
+        assert!(d <= step + 1e-9, "{d} vs {step}");
+        // No sample pair goes the long way round.
+        assert!(d < 1.0);
+        if (d - step).abs() < 1e-9 {
+            equal += 1;
+        }
+    }
+    assert!(equal >= 34, "{equal} of 36 steps equal");
 }
 
 #[test]

@@ -21,8 +21,8 @@ fn worst_ratio(tr: &Trajectory, dt: f64) -> (f64, f64) {
     let mut worst = (0.0f64, 0.0f64);
     for s in tr.sample(dt).expect("samples") {
         for j in 0..tr.dof() {
-            worst.0 = worst.0.max(s.v[j].abs() / p.max_velocity[j]);
-            worst.1 = worst.1.max(s.a[j].abs() / p.max_acceleration[j]);
+            worst.0 = worst.0.max(s.v[j].abs() / p.limits.max_velocity[j]);
+            worst.1 = worst.1.max(s.a[j].abs() / p.limits.max_acceleration[j]);
         }
     }
     worst
@@ -105,8 +105,10 @@ fn random_paths_stay_within_limits_and_end_at_rest() {
             .map(|_| 0.5 + 3.0 * rng.random::<f64>())
             .collect();
         let params = TrajectoryParams {
-            max_velocity: vmax,
-            max_acceleration: amax,
+            limits: cspace_arm::JointRateLimits {
+                max_velocity: vmax,
+                max_acceleration: amax,
+            },
             blend: 0.2,
         };
         let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
@@ -229,7 +231,7 @@ fn bad_limits_name_their_field() {
     let space = cspace_arm::JointSpace::torus(2);
     let path = Path::new(&space, vec![vec![0.0, 0.0], vec![1.0, 0.0]]);
     let mut p = TrajectoryParams::defaults(2);
-    p.max_velocity = vec![1.0];
+    p.limits.max_velocity = vec![1.0];
     assert!(matches!(
         time_parameterize_in(&space, &path, &p),
         Err(PlanError::WrongDimension {
@@ -240,7 +242,7 @@ fn bad_limits_name_their_field() {
     ));
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e7] {
         let mut p = TrajectoryParams::defaults(2);
-        p.max_acceleration[1] = bad;
+        p.limits.max_acceleration[1] = bad;
         let e = time_parameterize_in(&space, &path, &p).expect_err("refused");
         assert!(
             matches!(&e, PlanError::BadParameter { name: "max_acceleration", value, .. } if value.contains("joint 1")),

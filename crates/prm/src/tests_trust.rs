@@ -1,6 +1,7 @@
 //! What a planner may trust: roadmap files (re-validated along every path), discrete edge
 //! steps (bounded), the caller's own start and goal (kept at the path's ends).
 
+use crate::rrt::RrtParams;
 #[allow(unused_imports)]
 use crate::tests_compat::{
     build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,
@@ -131,7 +132,7 @@ fn a_path_keeps_the_callers_start_and_goal() {
 #[test]
 fn discrete_steps_per_edge_are_bounded() {
     let exact = Exact::new(World::new(arm(), vec![]));
-    let longest = longest_edge(&arm().joint_space());
+    let longest = arm().joint_space().max_extent();
     assert!((longest - PI * 2f64.sqrt()).abs() < 1e-12);
     let least = longest / MAX_DISCRETE_STEPS as f64;
     for bad in [1e-9, least * 0.99] {

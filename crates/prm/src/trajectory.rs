@@ -13,9 +13,9 @@
 //! segments, of deviation at most [`TrajectoryParams::blend`] from the corner (the joint-space
 //! distance between the corner and the arc's midpoint), using at most half of each segment, and
 //! no larger than speed needs: the smallest arc the path can take at the top speed of both
-//! adjoining lines with its centripetal acceleration within [`BLEND_ACCELERATION_SHARE`] of every
-//! joint's limit. A larger arc would not make the motion faster (a shallow corner needs only a
-//! short arc of large radius), only leave the validated path farther and cost more to certify.
+//! adjoining lines with its centripetal acceleration within half of every joint's limit. A
+//! larger arc would not make the motion faster (a shallow corner needs only a short arc of large
+//! radius), only leave the validated path farther and cost more to certify.
 //! The blended path is C¹ (its direction is continuous) and piecewise of constant curvature: lines
 //! and arcs. Angles are treated as plain vectors of ℝⁿ: the path is first unwrapped (each
 //! waypoint the previous one plus the short-way difference; a path that already is continuous
@@ -31,11 +31,11 @@
 //! advancement as a certified edge (the arc's per-joint speed bound per unit of its parameter,
 //! `r·α·max |−sin φ·xⱼ + cos φ·yⱼ|` over the arc's angles `φ ∈ [0, α]`, fed to the link motion
 //! bounds), after a screen of a few plain collision tests, with discrete edges at the discrete
-//! step along the arc. A certified attempt that needs more than [`BLEND_PROBES`] probes counts
+//! step along the arc. A certified attempt that needs more than 256 probes counts
 //! as failed: an arc grazing an obstacle would need ever shorter steps, while a smaller one,
 //! closer to the certified edges, is proven in a few (the answer stays a proof or a refusal,
 //! never a guess). A blend that fails is halved (the deviation with it), up to
-//! [`BLEND_HALVINGS`] times; a corner with no room for any stays a stop (the trajectory comes to
+//! 10 times; a corner with no room for any stays a stop (the trajectory comes to
 //! rest there, exactly on the validated path). The straight parts are pieces of the path's own
 //! edges. So with certified edges the whole timed motion is collision-free along its continuous
 //! motion, and [`Trajectory::certified`] says so; with discrete edges it is as well checked as
@@ -68,7 +68,7 @@
 //! programs have two unknowns and are solved exactly in `O(m)` by walking down the active
 //! constraints. So every joint stays within its limits at *every* instant, not only at the grid
 //! points, at the price of a slightly conservative speed on arcs (stages span at most
-//! [`MAX_ARC_STEP`] rad of arc). Lines get `1000` stages over the whole path (at least two per
+//! 0.01 rad of arc). Lines get `1000` stages over the whole path (at least two per
 //! segment); the limits are used shrunk by one part in 10⁹ against rounding.
 //!
 //! The trajectory is then exact, not resampled: each stage is a constant `s̈`, so `s(t)` is a
@@ -98,7 +98,7 @@
 //! ```
 
 use crate::{MotionValidator, Path, PlanError};
-use cspace_arm::{JointKind, JointSpace};
+use cspace_arm::{JointKind, JointRateLimits, JointSpace};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 
@@ -106,19 +106,19 @@ use std::f64::consts::{PI, TAU};
 pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
 
 /// The widest arc angle of one stage of the parameterization, radians.
-pub const MAX_ARC_STEP: f64 = 0.01;
+const MAX_ARC_STEP: f64 = 0.01;
 
 /// How many times a blend that fails its check is halved before its corner is left a stop.
-pub const BLEND_HALVINGS: usize = 10;
+const BLEND_HALVINGS: usize = 10;
 
 /// The share of each joint's acceleration limit a blend's centripetal acceleration may take at
 /// the adjoining lines' top speed: blends are made no larger than that needs.
-pub const BLEND_ACCELERATION_SHARE: f64 = 0.5;
+const BLEND_ACCELERATION_SHARE: f64 = 0.5;
 
 /// The most conservative-advancement probes one certified blend attempt may take before it
 /// counts as failed (and the blend is halved): an arc grazing an obstacle would need ever
 /// shorter steps, while a smaller blend, closer to the certified edges, is proven in a few.
-pub const BLEND_PROBES: usize = 256;
+pub(crate) const BLEND_PROBES: usize = 256;
 
 /// Stages along the lines of the whole path.
 const LINE_STAGES: f64 = 1000.0;
@@ -135,48 +135,51 @@ const STRAIGHT: f64 = 1e-9;
 /// Turning angles above this (a reversal) cannot be blended: the corner stays a stop.
 const REVERSAL: f64 = PI - 1e-6;
 
-/// What a trajectory may do: per-joint limits and the corners' deviation bound.
+/// What a trajectory may do: the arm's per-joint velocity and acceleration limits
+/// ([`JointRateLimits`], `cspace-arm`'s: they describe the arm) and the corners' deviation
+/// bound. Serialized flat: `{"max_velocity", "max_acceleration", "blend"}`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrajectoryParams {
-    /// Largest speed of each joint, rad/s.
-    pub max_velocity: Vec<f64>,
-    /// Largest acceleration of each joint, rad/s².
-    pub max_acceleration: Vec<f64>,
+    /// Largest speed and acceleration of each joint.
+    #[serde(flatten)]
+    pub limits: JointRateLimits,
     /// Largest deviation of a corner's blend from the corner, radians of joint-space (L2)
     /// distance; 0 stops at every corner.
     pub blend: f64,
 }
 
+impl From<JointRateLimits> for TrajectoryParams {
+    fn from(limits: JointRateLimits) -> Self {
+        Self::new(limits)
+    }
+}
+
 impl TrajectoryParams {
-    /// The default joint speed limit: 1 rad/s.
-    pub const DEFAULT_MAX_VELOCITY: f64 = 1.0;
-    /// The default joint acceleration limit: 2 rad/s².
-    pub const DEFAULT_MAX_ACCELERATION: f64 = 2.0;
     /// The default blend deviation: 0.1 rad (MoveIt's default path tolerance).
     pub const DEFAULT_BLEND: f64 = 0.1;
-    /// The smallest limit allowed (rad/s, rad/s²).
-    pub const MIN_LIMIT: f64 = 1e-6;
-    /// The largest limit allowed (rad/s, rad/s²).
-    pub const MAX_LIMIT: f64 = 1e6;
     /// The largest blend deviation allowed, radians.
     pub const MAX_BLEND: f64 = 1e3;
 
-    /// The same limits for all `dof` joints, the default blend.
-    pub fn uniform(dof: usize, max_velocity: f64, max_acceleration: f64) -> Self {
+    /// `limits` with the default blend.
+    pub fn new(limits: JointRateLimits) -> Self {
         Self {
-            max_velocity: vec![max_velocity; dof],
-            max_acceleration: vec![max_acceleration; dof],
+            limits,
             blend: Self::DEFAULT_BLEND,
         }
     }
 
-    /// The default limits and blend for `dof` joints.
-    pub fn defaults(dof: usize) -> Self {
-        Self::uniform(
+    /// The same limits for all `dof` joints ([`JointRateLimits::uniform`]), the default blend.
+    pub fn uniform(dof: usize, max_velocity: f64, max_acceleration: f64) -> Self {
+        Self::new(JointRateLimits::uniform(
             dof,
-            Self::DEFAULT_MAX_VELOCITY,
-            Self::DEFAULT_MAX_ACCELERATION,
-        )
+            max_velocity,
+            max_acceleration,
+        ))
+    }
+
+    /// The default limits ([`JointRateLimits::defaults`]) and blend for `dof` joints.
+    pub fn defaults(dof: usize) -> Self {
+        Self::new(JointRateLimits::defaults(dof))
     }
 
     /// The same parameters with another blend deviation.
@@ -185,9 +188,9 @@ impl TrajectoryParams {
         self
     }
 
-    /// Checks the parameters for an arm of `dof` joints: one limit per joint, each finite and
-    /// within [`Self::MIN_LIMIT`] to [`Self::MAX_LIMIT`]; a blend finite, `≥ 0` and at most
-    /// [`Self::MAX_BLEND`].
+    /// Checks the parameters for an arm of `dof` joints: one limit per joint, each one
+    /// [`JointRateLimits::allows`] (finite, from [`JointRateLimits::MIN_LIMIT`] to
+    /// [`JointRateLimits::MAX_LIMIT`]); a blend finite, `≥ 0` and at most [`Self::MAX_BLEND`].
     ///
     /// # Errors
     /// [`PlanError::WrongDimension`] for a wrong count (`what` names the field),
@@ -195,8 +198,8 @@ impl TrajectoryParams {
     /// joint).
     pub fn validate(&self, dof: usize) -> Result<(), PlanError> {
         for (name, values) in [
-            ("max_velocity", &self.max_velocity),
-            ("max_acceleration", &self.max_acceleration),
+            ("max_velocity", &self.limits.max_velocity),
+            ("max_acceleration", &self.limits.max_acceleration),
         ] {
             if values.len() != dof {
                 return Err(PlanError::WrongDimension {
@@ -208,7 +211,7 @@ impl TrajectoryParams {
             if let Some((j, v)) = values
                 .iter()
                 .enumerate()
-                .find(|(_, v)| !(v.is_finite() && (Self::MIN_LIMIT..=Self::MAX_LIMIT).contains(*v)))
+                .find(|(_, v)| !JointRateLimits::allows(**v))
             {
                 return Err(PlanError::BadParameter {
                     name,
@@ -229,8 +232,9 @@ impl TrajectoryParams {
     }
 }
 
-/// The state of a trajectory at one instant.
-#[derive(Clone, Debug, PartialEq)]
+/// The state of a trajectory at one instant (a row of `trajectory.csv`, an entry of
+/// [`TrajectoryReport::samples`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrajectorySample {
     /// Time, seconds from the start.
     pub t: f64,
@@ -583,7 +587,8 @@ fn line_speed(dir: &[f64], vmax: &[f64]) -> f64 {
 /// limit: a larger blend would not be faster, only farther from the validated path (and
 /// dearer to certify).
 fn speed_reach(q: &[f64], y1: &[f64], y2: &[f64], alpha: f64, params: &TrajectoryParams) -> f64 {
-    let top = line_speed(y1, &params.max_velocity).min(line_speed(y2, &params.max_velocity));
+    let top = line_speed(y1, &params.limits.max_velocity)
+        .min(line_speed(y2, &params.limits.max_velocity));
     if !top.is_finite() {
         return f64::INFINITY;
     }
@@ -595,7 +600,7 @@ fn speed_reach(q: &[f64], y1: &[f64], y2: &[f64], alpha: f64, params: &Trajector
     let radius = x
         .iter()
         .zip(&y)
-        .zip(&params.max_acceleration)
+        .zip(&params.limits.max_acceleration)
         .map(|((&xj, &yj), &a)| {
             top * top * sinusoid_max(-yj, xj, alpha) / (BLEND_ACCELERATION_SHARE * a)
         })
@@ -666,7 +671,7 @@ fn build(
     params: &TrajectoryParams,
     mut validator: Option<&mut MotionValidator<'_>>,
 ) -> Result<Trajectory, PlanError> {
-    let dof = space.map_or(params.max_velocity.len(), JointSpace::dim);
+    let dof = space.map_or(params.limits.max_velocity.len(), JointSpace::dim);
     params.validate(dof)?;
     let Some(first) = path.configs.first() else {
         return Err(PlanError::BadParameter {
@@ -968,8 +973,18 @@ fn max_x(cons: &[Lin]) -> f64 {
 /// segments (stops at the arc lengths `stop_at`), filling its stages and duration.
 fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
     let params = &trajectory.params;
-    let vmax: Vec<f64> = params.max_velocity.iter().map(|v| v * SAFETY).collect();
-    let amax: Vec<f64> = params.max_acceleration.iter().map(|a| a * SAFETY).collect();
+    let vmax: Vec<f64> = params
+        .limits
+        .max_velocity
+        .iter()
+        .map(|v| v * SAFETY)
+        .collect();
+    let amax: Vec<f64> = params
+        .limits
+        .max_acceleration
+        .iter()
+        .map(|a| a * SAFETY)
+        .collect();
     let total = trajectory.length();
     let step = total / LINE_STAGES;
     let mut stages: Vec<Stage> = Vec::new();
@@ -1062,7 +1077,7 @@ fn parameterize(trajectory: &mut Trajectory, stop_at: &[f64]) {
 }
 
 /// The header of a trajectory's CSV for `dof` joints: `t,q0,…,q{n-1},v0,…,a0,…`.
-pub fn csv_header(dof: usize) -> String {
+fn csv_header(dof: usize) -> String {
     let mut cols = vec!["t".to_string()];
     for prefix in ["q", "v", "a"] {
         cols.extend((0..dof).map(|j| format!("{prefix}{j}")));
@@ -1070,7 +1085,7 @@ pub fn csv_header(dof: usize) -> String {
     cols.join(",")
 }
 
-/// Samples as CSV text: [`csv_header`], then one row per sample, every number with round-trip
+/// Samples as CSV text: a header `t,q0,…,q{n-1},v0,…,a0,…`, then one row per sample, every number with round-trip
 /// precision (`numpy.loadtxt(f, delimiter=",", skiprows=1)` reads back the same floats).
 ///
 /// # Example
@@ -1104,19 +1119,6 @@ pub fn trajectory_csv(dof: usize, samples: &[TrajectorySample]) -> String {
     out
 }
 
-/// One row of [`TrajectoryReport::samples`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SampleRow {
-    /// Time, s.
-    pub t: f64,
-    /// Positions, rad.
-    pub q: Vec<f64>,
-    /// Velocities, rad/s.
-    pub v: Vec<f64>,
-    /// Accelerations, rad/s².
-    pub a: Vec<f64>,
-}
-
 /// The content of `trajectory.json`: `{"duration_s", "dt", "max_velocity", "max_acceleration",
 /// "blend", "certified", "blends", "stops", "samples": [{"t", "q", "v", "a"}, …]}`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -1138,7 +1140,7 @@ pub struct TrajectoryReport {
     /// Corners where the motion stops.
     pub stops: usize,
     /// The samples (the rows of `trajectory.csv`).
-    pub samples: Vec<SampleRow>,
+    pub samples: Vec<TrajectorySample>,
 }
 
 impl TrajectoryReport {
@@ -1156,21 +1158,13 @@ impl TrajectoryReport {
         Self {
             duration_s: trajectory.duration(),
             dt,
-            max_velocity: p.max_velocity.clone(),
-            max_acceleration: p.max_acceleration.clone(),
+            max_velocity: p.limits.max_velocity.clone(),
+            max_acceleration: p.limits.max_acceleration.clone(),
             blend: p.blend,
             certified: trajectory.certified(),
             blends: trajectory.blends(),
             stops: trajectory.stops(),
-            samples: samples
-                .iter()
-                .map(|s| SampleRow {
-                    t: s.t,
-                    q: s.q.clone(),
-                    v: s.v.clone(),
-                    a: s.a.clone(),
-                })
-                .collect(),
+            samples: samples.to_vec(),
         }
     }
 }

@@ -63,12 +63,12 @@ pub(crate) fn of_plan(
     blend: f64,
 ) -> PyResult<Trajectory> {
     let dof = scene.arm.dof();
-    let mut params = scene.trajectory_params();
+    let mut params = TrajectoryParams::new(scene.rate_limits());
     if let Some(v) = limits(max_velocity, "max_velocity", dof)? {
-        params.max_velocity = v;
+        params.limits.max_velocity = v;
     }
     if let Some(a) = limits(max_acceleration, "max_acceleration", dof)? {
-        params.max_acceleration = a;
+        params.limits.max_acceleration = a;
     }
     params.blend = blend;
     params
@@ -176,13 +176,13 @@ impl Trajectory {
     /// The joint speed limits used, rad/s.
     #[getter]
     fn max_velocity(&self) -> Vec<f64> {
-        self.params.max_velocity.clone()
+        self.params.limits.max_velocity.clone()
     }
 
     /// The joint acceleration limits used, rad/s².
     #[getter]
     fn max_acceleration(&self) -> Vec<f64> {
-        self.params.max_acceleration.clone()
+        self.params.limits.max_acceleration.clone()
     }
 
     /// The corners' deviation bound, radians.

@@ -56,8 +56,8 @@
 //!   each obeying [`cspace_arm::JointLimit::validate`]: `lo < hi`, both within ±4π, and
 //!   `hi − lo ≤ 2π`.
 //! - Trajectory limits (`max_velocity`, `max_acceleration`): one per joint, each finite and
-//!   from 10⁻⁶ to 10⁶ ([`cspace_prm::TrajectoryParams::MIN_LIMIT`], `MAX_LIMIT`); the defaults
-//!   are [`cspace_prm::TrajectoryParams::DEFAULT_MAX_VELOCITY`] and `DEFAULT_MAX_ACCELERATION`.
+//!   from 10⁻⁶ to 10⁶ ([`cspace_arm::JointRateLimits::MIN_LIMIT`], `MAX_LIMIT`); the defaults
+//!   are [`cspace_arm::JointRateLimits::DEFAULT_MAX_VELOCITY`] and `DEFAULT_MAX_ACCELERATION`.
 //! - Workspace: `min < max` in both x and y, each side at least [`MIN_WORKSPACE_EXTENT`] and at
 //!   least 1/[`MAX_WORKSPACE_ASPECT`] of the other.
 //! - Arm: at most [`MAX_LINKS`] links.
@@ -127,7 +127,7 @@ pub use occupancy::{
 };
 pub use spec::{ArmSpec, ObstacleSpec, QuerySpec, SceneSpec};
 
-use cspace_arm::PlanarArm;
+use cspace_arm::{JointRateLimits, PlanarArm};
 use cspace_collision::{CollisionChecker, Exact, Obstacle, World};
 use nalgebra::Point2;
 use std::path::Path;
@@ -190,8 +190,8 @@ impl Default for Workspace {
     }
 }
 
-/// Where a query wants the arm to end: `cspace-prm`'s goal type (a file's `goal_point` has the
-/// default tolerance and inverse-kinematics search).
+/// Where a query wants the arm to end: `cspace-arm`'s goal type, the one the planners take (a
+/// file's `goal_point` has the default tolerance and inverse-kinematics search).
 pub use cspace_arm::Goal;
 
 /// A planning query: from a start configuration to a goal.
@@ -227,7 +227,7 @@ pub struct Scene {
     /// The query, if the file has one.
     pub query: Option<Query>,
     /// `arm.max_velocity`: each joint's speed limit in rad/s, if the file gives them
-    /// ([`Scene::trajectory_params`] fills in the default).
+    /// ([`Scene::rate_limits`] fills in the default).
     pub max_velocity: Option<Vec<f64>>,
     /// `arm.max_acceleration`: each joint's acceleration limit in rad/s², if the file gives
     /// them.
@@ -421,26 +421,26 @@ impl Scene {
         validate::validate(raw, &validate::Ctx { file: origin })
     }
 
-    /// The trajectory parameters of this scene's arm: its `max_velocity` and
-    /// `max_acceleration` (the defaults of [`cspace_prm::TrajectoryParams`] where the file
-    /// gives none) and the default blend.
+    /// The joint rate limits of this scene's arm: its `max_velocity` and `max_acceleration`
+    /// (the defaults of [`JointRateLimits`] where the file gives none), what a trajectory of
+    /// it is timed under (`cspace_prm::TrajectoryParams::new` adds the default blend).
     ///
     /// # Example
     /// ```
     /// let seed = cspace_scene::Scene::seed();
-    /// let params = seed.trajectory_params();
-    /// assert_eq!(params.max_velocity, vec![1.0, 1.0]);
-    /// assert_eq!(params.max_acceleration, vec![2.0, 2.0]);
+    /// let limits = seed.rate_limits();
+    /// assert_eq!(limits.max_velocity, vec![1.0, 1.0]);
+    /// assert_eq!(limits.max_acceleration, vec![2.0, 2.0]);
     /// ```
-    pub fn trajectory_params(&self) -> cspace_prm::TrajectoryParams {
-        let mut params = cspace_prm::TrajectoryParams::defaults(self.arm.dof());
+    pub fn rate_limits(&self) -> JointRateLimits {
+        let mut limits = JointRateLimits::defaults(self.arm.dof());
         if let Some(v) = &self.max_velocity {
-            params.max_velocity = v.clone();
+            limits.max_velocity = v.clone();
         }
         if let Some(a) = &self.max_acceleration {
-            params.max_acceleration = a.clone();
+            limits.max_acceleration = a.clone();
         }
-        params
+        limits
     }
 
     /// The arm, obstacles and self-collision flag as a collision [`World`].

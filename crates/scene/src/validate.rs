@@ -196,7 +196,7 @@ pub(crate) fn validate(raw: RawScene, ctx: &Ctx<'_>) -> Result<Scene, SceneError
 }
 
 /// `arm.max_velocity` / `arm.max_acceleration`: one limit per joint, each finite and within
-/// [`cspace_prm::TrajectoryParams::MIN_LIMIT`] to `MAX_LIMIT`.
+/// [`cspace_arm::JointRateLimits::MIN_LIMIT`] to `MAX_LIMIT` ([`cspace_arm::JointRateLimits::allows`]).
 fn joint_rates(
     ctx: &Ctx<'_>,
     field: &str,
@@ -217,11 +217,11 @@ fn joint_rates(
         ));
     }
     let (lo, hi) = (
-        cspace_prm::TrajectoryParams::MIN_LIMIT,
-        cspace_prm::TrajectoryParams::MAX_LIMIT,
+        cspace_arm::JointRateLimits::MIN_LIMIT,
+        cspace_arm::JointRateLimits::MAX_LIMIT,
     );
     for (j, &v) in values.iter().enumerate() {
-        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+        if !cspace_arm::JointRateLimits::allows(v) {
             return Err(ctx.err(
                 format!("{field}[{j}]"),
                 format!("limit {v:?} is not allowed: it must be a finite number from {lo:e} to {hi:e} {unit}"),

@@ -15,12 +15,11 @@
 
 use crate::StudyError;
 use crate::run::{StudyOptions, StudySetup};
+use crate::samples::{free_fraction, sample_verdicts};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{FullSweep, full_sweep, full_sweep_bytes};
-use cspace_prm::{
-    Algorithm, Goal, KdTree, PlanError, PlanRequest, free_fraction, plan, sample_verdicts,
-};
+use cspace_prm::{Algorithm, Goal, KdTree, PlanError, PlanRequest, plan};
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::time::Instant;

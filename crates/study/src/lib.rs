@@ -30,6 +30,7 @@ mod cost;
 pub mod figures;
 mod report;
 mod run;
+mod samples;
 mod sweep;
 
 pub use cost::{

@@ -8,6 +8,7 @@ use crate::figures::{
     SweepTaskFigure,
 };
 use crate::report::{Facts, report};
+use crate::samples::{free_fraction, sample_verdicts};
 use crate::sweep::{StudySweep, study_sweep};
 use cspace_arm::{AngleConvention, PlanarArm};
 use cspace_collision::{CircleTree, Exact, Obstacle, World};
@@ -16,7 +17,6 @@ use cspace_map::{
     task_map,
 };
 use cspace_plot::{CspaceFigure, Figure, TaskspaceFigure, WorkspaceRect, render_png};
-use cspace_prm::{free_fraction, sample_verdicts};
 use cspace_scene::Scene;
 use nalgebra::Point2;
 use serde::Serialize;

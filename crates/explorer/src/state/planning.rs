@@ -254,7 +254,8 @@ impl Planning {
         let path = self.path()?;
         match self.outcome.as_ref().and_then(|o| o.trajectory.as_ref()) {
             Some(traj) => Some(traj.at(t.clamp(0.0, 1.0) * traj.duration()).q),
-            None => cspace_prm::point_along(space, path, t),
+            // The path is the planner's, already continuous: `Path::new` keeps it as it is.
+            None => cspace_prm::Path::new(space, path.to_vec()).at(space, t),
         }
     }
 }

@@ -215,7 +215,7 @@ impl ExplorerApp {
             }
             match self.state.trajectory() {
                 Some(t) => {
-                    let p = t.params();
+                    let p = &t.params().limits;
                     let limits = if p.max_velocity.windows(2).all(|w| w[0] == w[1])
                         && p.max_acceleration.windows(2).all(|w| w[0] == w[1])
                     {
