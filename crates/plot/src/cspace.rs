@@ -1,12 +1,14 @@
 //! The C-space figure: collision cells of a 2-D map, θ of the first axis horizontal, of the
-//! second vertical, the current configuration as a black dot.
+//! second vertical, the current configuration as a black dot; and the marks drawn on it, which
+//! the path figures draw too (start and goal markers, a roadmap).
 
+use crate::draw::{View, stroke_clipped};
 use crate::layout::{
     LABEL_SIZE, Mark, Panel, PlotFrame, TICK_SIZE, angle_label, chart_builder, draw_err,
     draw_legend, draw_title, font, layout, legend_rows,
 };
 use crate::raster::fill_raster;
-use crate::seam::Axis as PlotAxis;
+use crate::seam::{Axis as PlotAxis, split_at_seam};
 use crate::{Figure, PlotError, palette};
 use cspace_map::CspaceMap;
 use cspace_prm::Roadmap;
@@ -17,7 +19,9 @@ use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::drawing::DrawingArea;
+use plotters::element::Circle as Dot;
 use plotters::prelude::DrawingBackend;
+use plotters::style::{Color, RGBColor, ShapeStyle};
 use std::f64::consts::FRAC_PI_2;
 
 /// An angle axis for plotters: maps like a plain `f64` range, ticks at multiples of π/2 over a
@@ -286,7 +290,7 @@ impl<'a> CspaceFigure<'a> {
     /// The same figure with `roadmap`'s nodes and edges drawn faint (a roadmap that found no
     /// path; with a path, see [`crate::CspacePathFigure`]).
     pub fn with_roadmap(mut self, roadmap: &'a Roadmap) -> Result<Self, PlotError> {
-        crate::path::check_roadmap(self.map, roadmap)?;
+        check_roadmap(self.map, roadmap)?;
         self.roadmap = Some(roadmap);
         Ok(self)
     }
@@ -352,16 +356,16 @@ impl Figure for CspaceFigure<'_> {
         draw_cells(root, &frame, self.map)?;
         let plot = chart.plotting_area();
         if let (Some(roadmap), Some(view)) = (self.roadmap, crate::draw::View::of(plot)) {
-            crate::path::draw_roadmap(plot, &view, &frame, self.map, roadmap)?;
+            draw_roadmap(plot, &view, &frame, self.map, roadmap)?;
         }
         if let Some(s) = &self.start {
-            crate::path::draw_marker(plot, plot_point(self.map, s), 6, palette::START)?;
+            draw_marker(plot, plot_point(self.map, s), 6, palette::START)?;
         }
         if let Some(g) = &self.goal {
-            crate::path::draw_marker(plot, plot_point(self.map, g), 6, palette::GOAL)?;
+            draw_marker(plot, plot_point(self.map, g), 6, palette::GOAL)?;
         }
         if let Some(q) = &self.q {
-            crate::path::draw_configuration(plot, plot_point(self.map, q))?;
+            draw_configuration(plot, plot_point(self.map, q))?;
         }
         crate::draw::draw_border(root, &frame)?;
         draw_legend(root, panel, &self.legend())
@@ -377,4 +381,129 @@ pub(crate) fn map_frame(
     let axes = plot_axes(map);
     let rows = legend_rows(panel, legend)?;
     Ok(layout(panel, axes[0].range(), axes[1].range(), false, rows))
+}
+
+/// A start or goal marker: a dot of `color` ringed in the text colour (nothing when `p` lies
+/// outside the plot).
+pub(crate) fn draw_marker<DB: DrawingBackend, X, Y>(
+    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
+    p: Point2<f64>,
+    radius: i32,
+    color: RGBColor,
+) -> Result<(), PlotError>
+where
+    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+{
+    if View::of(plot).is_none_or(|v| !v.contains(p)) {
+        return Ok(());
+    }
+    plot.draw(&Dot::new((p.x, p.y), radius, color.filled()))
+        .map_err(draw_err)?;
+    plot.draw(&Dot::new(
+        (p.x, p.y),
+        radius,
+        ShapeStyle::from(&palette::TEXT).stroke_width(1),
+    ))
+    .map_err(draw_err)
+}
+
+/// The configuration's dot: black, ringed in white so it shows on collision cells too
+/// (nothing when `p` lies outside the plot).
+pub(crate) fn draw_configuration<DB: DrawingBackend, X, Y>(
+    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
+    p: Point2<f64>,
+) -> Result<(), PlotError>
+where
+    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+{
+    if View::of(plot).is_none_or(|v| !v.contains(p)) {
+        return Ok(());
+    }
+    plot.draw(&Dot::new(
+        (p.x, p.y),
+        6,
+        ShapeStyle::from(&palette::BACKGROUND).stroke_width(2),
+    ))
+    .map_err(draw_err)?;
+    plot.draw(&Dot::new((p.x, p.y), 5, palette::CONFIGURATION.filled()))
+        .map_err(draw_err)
+}
+
+/// Draws `roadmap`'s edges faint (split at the seams, stopping short of the nodes) and its
+/// nodes as small dots, projected on the two axis joints of the 2-D `map`.
+pub(crate) fn draw_roadmap<DB: DrawingBackend, X, Y>(
+    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
+    view: &View,
+    frame: &PlotFrame,
+    map: &CspaceMap,
+    roadmap: &Roadmap,
+) -> Result<(), PlotError>
+where
+    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+{
+    let axes = plot_axes(map);
+    let (j0, j1) = (map.axes()[0].joint, map.axes()[1].joint);
+    let project = |q: &[f64]| Point2::new(q[j0], q[j1]);
+    let graph = roadmap.graph();
+    let faint = ShapeStyle::from(&palette::ROADMAP.mix(0.35)).stroke_width(1);
+    // Pixels per unit on each axis (the C-space plot is not equal-aspect).
+    let scale = (
+        frame.x_scale(),
+        (frame.bottom as f64 - 1.0 - frame.top as f64) / (view.rect.y1 - view.rect.y0),
+    );
+    for e in graph.raw_edges() {
+        let a = project(&graph[e.source()].q);
+        let b = project(&graph[e.target()].q);
+        let pieces = split_at_seam(a, b, axes);
+        let last = pieces.len().saturating_sub(1);
+        for (k, (mut p0, mut p1)) in pieces.into_iter().enumerate() {
+            // Edges stop at their nodes' dots instead of piling translucent paint on them: a
+            // node of many edges stays a faint dot, not a dark blob.
+            if k == 0 {
+                p0 = toward(p0, p1, EDGE_GAP_PX, scale);
+            }
+            if k == last {
+                p1 = toward(p1, p0, EDGE_GAP_PX, scale);
+            }
+            stroke_clipped(plot, view, &[(p0.x, p0.y), (p1.x, p1.y)], faint)?;
+        }
+    }
+    let node = palette::ROADMAP.mix(0.7).filled();
+    for n in graph.node_weights() {
+        let p = project(&n.q);
+        let p = Point2::new(axes[0].place(p.x), axes[1].place(p.y));
+        if view.contains(p) {
+            plot.draw(&Dot::new((p.x, p.y), 1, node))
+                .map_err(draw_err)?;
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `roadmap` is over as many joints as `map`'s arm has.
+pub(crate) fn check_roadmap(map: &CspaceMap, roadmap: &Roadmap) -> Result<(), PlotError> {
+    if roadmap.space().dim() != map.fixed().len() {
+        return Err(PlotError::Invalid(format!(
+            "a roadmap over {} joints cannot be drawn on a map of a {}-joint arm",
+            roadmap.space().dim(),
+            map.fixed().len()
+        )));
+    }
+    Ok(())
+}
+
+/// How far (pixels) roadmap edges stop short of their nodes: the radius of a node's dot.
+const EDGE_GAP_PX: f64 = 1.5;
+
+/// The point `px` pixels from `p` toward `q` (`q` itself when they are closer), with `scale`
+/// pixels per unit on each axis.
+fn toward(p: Point2<f64>, q: Point2<f64>, px: f64, scale: (f64, f64)) -> Point2<f64> {
+    let d = ((q.x - p.x) * scale.0).hypot((q.y - p.y) * scale.1);
+    if d.is_nan() || d <= px {
+        return q;
+    }
+    p + (q - p) * (px / d)
 }

@@ -16,6 +16,40 @@ use plotters::prelude::DrawingBackend;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle};
 
+/// The rectangle of the plane a figure shows, in metres: `min` is the lower-left corner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorkspaceRect {
+    /// Lower-left corner.
+    pub min: Point2<f64>,
+    /// Upper-right corner.
+    pub max: Point2<f64>,
+}
+
+impl WorkspaceRect {
+    /// The rectangle from `min` to `max`; fails unless both are finite and `min < max` on both
+    /// axes.
+    pub fn new(min: Point2<f64>, max: Point2<f64>) -> Result<Self, PlotError> {
+        let finite = min.iter().chain(max.iter()).all(|v| v.is_finite());
+        if !finite || min.x >= max.x || min.y >= max.y {
+            return Err(PlotError::BadRect {
+                min: (min.x, min.y),
+                max: (max.x, max.y),
+            });
+        }
+        Ok(Self { min, max })
+    }
+
+    /// Width, metres.
+    pub fn width(&self) -> f64 {
+        self.max.x - self.min.x
+    }
+
+    /// Height, metres.
+    pub fn height(&self) -> f64 {
+        self.max.y - self.min.y
+    }
+}
+
 /// Height of the title strip at the top of a panel, pixels.
 pub const TITLE_HEIGHT: i32 = 30;
 /// Space below the plot for tick labels and the x-axis description, pixels.

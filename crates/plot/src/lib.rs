@@ -83,14 +83,14 @@ pub use font::{FAMILY as FONT_FAMILY, FONT_BYTES};
 pub use gif::{
     GifOptions, MAX_FRAMES, animation_configurations, animation_frame, path_gif, timed_path_gif,
 };
-pub use layout::{Panel, PlotFrame};
+pub use layout::{Panel, PlotFrame, WorkspaceRect};
 pub use path::{AnimationFrame, CspacePathFigure, WorkspacePathFigure};
 pub use render::{Figure, MAX_SIZE, MIN_SIZE, encode_png, render_png, render_rgb, render_svg};
 pub use seam::{Axis, split_at_seam, split_polyline};
 pub use target::{output_folder, output_target};
 pub use taskspace::{TaskspaceFigure, class_color};
 pub use trajectory::TrajectoryFigure;
-pub use workspace::{CircleOverlay, WorkspaceFigure, WorkspaceRect, obstacle_label_point};
+pub use workspace::{CircleOverlay, WorkspaceFigure, obstacle_label_point};
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -1,14 +1,16 @@
 //! Path figures: the roadmap and path in the C-space, arm ghosts along the path in the
 //! workspace, and the frames of the animation.
 
-use crate::cspace::map_frame;
-use crate::cspace::{angle_chart, check_2d, draw_cells, plot_axes};
+use crate::cspace::{
+    angle_chart, check_2d, check_roadmap, draw_cells, draw_configuration, draw_marker,
+    draw_roadmap, map_frame, plot_axes,
+};
 use crate::draw::{
     ArmStyle, Plot, View, draw_arm, draw_border, fill_obstacles, link_width, stroke_clipped,
     world_chart,
 };
-use crate::layout::{Mark, Panel, PlotFrame, draw_err, draw_legend, draw_title};
-use crate::seam::{split_at_seam, split_polyline};
+use crate::layout::{Mark, Panel, PlotFrame, draw_legend, draw_title};
+use crate::seam::split_polyline;
 use crate::workspace::{
     CircleOverlay, CollidingBy, WorkspaceExtras, check_point, colliding_links, world_frame,
 };
@@ -20,9 +22,8 @@ use cspace_prm::{Path, Roadmap};
 use nalgebra::Point2;
 use plotters::coord::Shift;
 use plotters::drawing::DrawingArea;
-use plotters::element::Circle as Dot;
 use plotters::prelude::DrawingBackend;
-use plotters::style::{Color, RGBAColor, RGBColor, ShapeStyle};
+use plotters::style::{Color, RGBAColor, ShapeStyle};
 
 fn check_path(path: &Path, dof: usize) -> Result<(), PlotError> {
     if path.configs.is_empty() {
@@ -161,129 +162,6 @@ impl<'a> CspacePathFigure<'a> {
         let (j0, j1) = (self.map.axes()[0].joint, self.map.axes()[1].joint);
         Point2::new(q[j0], q[j1])
     }
-}
-
-pub(crate) fn draw_marker<DB: DrawingBackend, X, Y>(
-    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
-    p: Point2<f64>,
-    radius: i32,
-    color: RGBColor,
-) -> Result<(), PlotError>
-where
-    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-{
-    if View::of(plot).is_none_or(|v| !v.contains(p)) {
-        return Ok(());
-    }
-    plot.draw(&Dot::new((p.x, p.y), radius, color.filled()))
-        .map_err(draw_err)?;
-    plot.draw(&Dot::new(
-        (p.x, p.y),
-        radius,
-        ShapeStyle::from(&palette::TEXT).stroke_width(1),
-    ))
-    .map_err(draw_err)
-}
-
-/// The configuration's dot: black, ringed in white so it shows on collision cells too
-/// (nothing when `p` lies outside the plot).
-pub(crate) fn draw_configuration<DB: DrawingBackend, X, Y>(
-    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
-    p: Point2<f64>,
-) -> Result<(), PlotError>
-where
-    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-{
-    if View::of(plot).is_none_or(|v| !v.contains(p)) {
-        return Ok(());
-    }
-    plot.draw(&Dot::new(
-        (p.x, p.y),
-        6,
-        ShapeStyle::from(&palette::BACKGROUND).stroke_width(2),
-    ))
-    .map_err(draw_err)?;
-    plot.draw(&Dot::new((p.x, p.y), 5, palette::CONFIGURATION.filled()))
-        .map_err(draw_err)
-}
-
-/// Draws `roadmap`'s edges faint (split at the seams, stopping short of the nodes) and its
-/// nodes as small dots, projected on the two axis joints of the 2-D `map`.
-pub(crate) fn draw_roadmap<DB: DrawingBackend, X, Y>(
-    plot: &DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<X, Y>>,
-    view: &View,
-    frame: &PlotFrame,
-    map: &CspaceMap,
-    roadmap: &Roadmap,
-) -> Result<(), PlotError>
-where
-    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-{
-    let axes = plot_axes(map);
-    let (j0, j1) = (map.axes()[0].joint, map.axes()[1].joint);
-    let project = |q: &[f64]| Point2::new(q[j0], q[j1]);
-    let graph = roadmap.graph();
-    let faint = ShapeStyle::from(&palette::ROADMAP.mix(0.35)).stroke_width(1);
-    // Pixels per unit on each axis (the C-space plot is not equal-aspect).
-    let scale = (
-        frame.x_scale(),
-        (frame.bottom as f64 - 1.0 - frame.top as f64) / (view.rect.y1 - view.rect.y0),
-    );
-    for e in graph.raw_edges() {
-        let a = project(&graph[e.source()].q);
-        let b = project(&graph[e.target()].q);
-        let pieces = split_at_seam(a, b, axes);
-        let last = pieces.len().saturating_sub(1);
-        for (k, (mut p0, mut p1)) in pieces.into_iter().enumerate() {
-            // Edges stop at their nodes' dots instead of piling translucent paint on them: a
-            // node of many edges stays a faint dot, not a dark blob.
-            if k == 0 {
-                p0 = toward(p0, p1, EDGE_GAP_PX, scale);
-            }
-            if k == last {
-                p1 = toward(p1, p0, EDGE_GAP_PX, scale);
-            }
-            stroke_clipped(plot, view, &[(p0.x, p0.y), (p1.x, p1.y)], faint)?;
-        }
-    }
-    let node = palette::ROADMAP.mix(0.7).filled();
-    for n in graph.node_weights() {
-        let p = project(&n.q);
-        let p = Point2::new(axes[0].place(p.x), axes[1].place(p.y));
-        if view.contains(p) {
-            plot.draw(&Dot::new((p.x, p.y), 1, node))
-                .map_err(draw_err)?;
-        }
-    }
-    Ok(())
-}
-
-/// Checks that `roadmap` is over as many joints as `map`'s arm has.
-pub(crate) fn check_roadmap(map: &CspaceMap, roadmap: &Roadmap) -> Result<(), PlotError> {
-    if roadmap.space().dim() != map.fixed().len() {
-        return Err(PlotError::Invalid(format!(
-            "a roadmap over {} joints cannot be drawn on a map of a {}-joint arm",
-            roadmap.space().dim(),
-            map.fixed().len()
-        )));
-    }
-    Ok(())
-}
-
-/// How far (pixels) roadmap edges stop short of their nodes: the radius of a node's dot.
-const EDGE_GAP_PX: f64 = 1.5;
-
-/// The point `px` pixels from `p` toward `q` (`q` itself when they are closer), with `scale`
-/// pixels per unit on each axis.
-fn toward(p: Point2<f64>, q: Point2<f64>, px: f64, scale: (f64, f64)) -> Point2<f64> {
-    let d = ((q.x - p.x) * scale.0).hypot((q.y - p.y) * scale.1);
-    if d.is_nan() || d <= px {
-        return q;
-    }
-    p + (q - p) * (px / d)
 }
 
 impl Figure for CspacePathFigure<'_> {

@@ -10,7 +10,7 @@ use crate::layout::{
     LABEL_SIZE, Mark, Panel, PlotFrame, draw_err, draw_legend, draw_title, font, layout,
     legend_rows,
 };
-use crate::{Figure, PlotError, palette};
+use crate::{Figure, PlotError, WorkspaceRect, palette};
 use cspace_collision::{CircleTree, CollisionChecker, Exact, Obstacle, TreeCircle, World};
 use nalgebra::Point2;
 use plotters::coord::Shift;
@@ -19,40 +19,6 @@ use plotters::element::Text;
 use plotters::prelude::DrawingBackend;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBAColor, ShapeStyle};
-
-/// The rectangle of the plane a figure shows, in metres: `min` is the lower-left corner.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WorkspaceRect {
-    /// Lower-left corner.
-    pub min: Point2<f64>,
-    /// Upper-right corner.
-    pub max: Point2<f64>,
-}
-
-impl WorkspaceRect {
-    /// The rectangle from `min` to `max`; fails unless both are finite and `min < max` on both
-    /// axes.
-    pub fn new(min: Point2<f64>, max: Point2<f64>) -> Result<Self, PlotError> {
-        let finite = min.iter().chain(max.iter()).all(|v| v.is_finite());
-        if !finite || min.x >= max.x || min.y >= max.y {
-            return Err(PlotError::BadRect {
-                min: (min.x, min.y),
-                max: (max.x, max.y),
-            });
-        }
-        Ok(Self { min, max })
-    }
-
-    /// Width, metres.
-    pub fn width(&self) -> f64 {
-        self.max.x - self.min.x
-    }
-
-    /// Height, metres.
-    pub fn height(&self) -> f64 {
-        self.max.y - self.min.y
-    }
-}
 
 /// The circle-tree circles to overlay on the arm: those of every link at one tree depth.
 #[derive(Clone, Debug, PartialEq)]
