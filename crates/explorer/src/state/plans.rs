@@ -84,7 +84,7 @@ impl Explorer {
             return;
         }
         let world = self.scene().world();
-        let limits = self.scene().trajectory_params();
+        let limits = cspace_prm::TrajectoryParams::new(self.scene().rate_limits());
         match self
             .planning
             .start_job(world, self.edit.generation(), limits)
@@ -182,7 +182,8 @@ impl Explorer {
         let arm = &self.scene().arm;
         let space = arm.joint_space();
         let shown = self.shown();
-        let ghosts = cspace_plot::sample_along(&space, configs, crate::export::GHOSTS)
+        let ghosts = cspace_prm::Path::new(&space, configs.to_vec())
+            .sample(&space, crate::export::GHOSTS)
             .into_iter()
             .filter_map(|q| {
                 let joints = arm.joint_positions(&q).ok()?;
