@@ -14,8 +14,8 @@
 //!   was measured).
 
 use crate::StudyError;
-use crate::run::{StudyOptions, StudySetup};
 use crate::samples::{free_fraction, sample_verdicts};
+use crate::setup::{StudyOptions, StudySetup};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
 use cspace_collision::{CollisionChecker, Exact, World};
 use cspace_map::{FullSweep, full_sweep, full_sweep_bytes};

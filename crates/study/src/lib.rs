@@ -31,6 +31,7 @@ pub mod figures;
 mod report;
 mod run;
 mod samples;
+mod setup;
 mod sweep;
 
 pub use cost::{
@@ -40,9 +41,11 @@ pub use figures::{
     Columns, CostFigure, LinkCirclesFigure, SamplesFigure, StudyArmFigure, SweepCspaceFigure,
     SweepTaskFigure,
 };
-pub use run::{
-    COLLIDING_EXAMPLE, EXACT_RESOLUTION, EXAMPLE, FIGURES, PRM_SAMPLES, RESOLUTIONS, START,
-    StudyData, StudyOptions, StudyOutput, StudySetup, run_study, study_world,
+pub use report::StudyData;
+pub use run::{FIGURES, StudyOutput, run_study};
+pub use setup::{
+    COLLIDING_EXAMPLE, EXACT_RESOLUTION, EXAMPLE, PRM_SAMPLES, RESOLUTIONS, START, StudyOptions,
+    StudySetup, study_world,
 };
 pub use sweep::{MAX_STUDY_SWEEP, StudySweep, SweepSample, study_sweep};
 

@@ -1,10 +1,27 @@
 //! `study.md`: the report of one run, figure by figure, with the study's bugs and its argument
 //! for PRM measured.
 
+use crate::cost::CostRow;
 use crate::figures::format_ms as ms;
-use crate::run::{StudyData, StudyOptions, StudySetup, pct};
+use crate::setup::{StudyOptions, StudySetup, pct};
 use crate::sweep::StudySweep;
+use serde::Serialize;
 use std::f64::consts::PI;
+
+/// The data of `study.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StudyData {
+    /// Every file written beside `study.md` and `study.json`.
+    pub figures: Vec<String>,
+    /// Milliseconds of the study's sweeps at resolutions 25 and 100 (tree at depth 4, `(r+1)²`
+    /// configurations) and of the exact 512² C-space map.
+    pub sweep_ms: std::collections::BTreeMap<String, f64>,
+    /// The cost growth.
+    pub cost_growth: Vec<CostRow>,
+    /// Free fractions: of the study's sweeps (`sweep_25`, `sweep_100`), of the tree's 512² map
+    /// (`tree_512`), of the exact 512² map (`exact_512`), and PRM's estimates (`prm_100`, …).
+    pub free_fraction: std::collections::BTreeMap<String, f64>,
+}
 
 /// What the report quotes besides the data.
 pub(crate) struct Facts<'a> {
