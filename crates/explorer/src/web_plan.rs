@@ -552,7 +552,7 @@ mod tests {
             },
             generation: 7,
             termination: Termination::never(),
-            trajectory: scene.trajectory_params(),
+            trajectory: cspace_prm::TrajectoryParams::new(scene.rate_limits()),
         }
     }
 
