@@ -229,7 +229,9 @@ test("the explorer runs in headless Chromium", async () => {
     const framesAtStart = p.frames;
     let slowest = 0;
     let probes = 0;
-    const watchEnd = Date.now() + 3000;
+    // Watched for 1.5 s, then cancelled: the plan takes over 3 s in the worker on a quiet
+    // 2-core machine, so Cancel reaches it while it runs.
+    const watchEnd = Date.now() + 1500;
     while (Date.now() < watchEnd) {
       const t = Date.now();
       p = await probe(page);
@@ -237,7 +239,7 @@ test("the explorer runs in headless Chromium", async () => {
       slowest = Math.max(slowest, Date.now() - t);
       await page.waitForTimeout(100);
     }
-    assert.ok(p.planning, `the long plan still runs after 3 s: ${p.status}`);
+    assert.ok(p.planning, `the long plan still runs after 1.5 s: ${p.status}`);
     timings.long_plan = { frames: p.frames - framesAtStart, probes, slowest_probe_ms: slowest };
     // A plan on the page's own thread would freeze it: no frame at all until the plan ends
     // (so none while it still runs), and one probe answered only then. The page repaints
