@@ -7,6 +7,8 @@
 //! interval. The squared sum of these is a lower bound of the distance from `x` to every point in
 //! the cell, so the search stays exact while skipping the cells that cannot hold a neighbour.
 
+mod all;
+
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
 
@@ -190,12 +192,6 @@ impl KdTree {
     /// Whether the tree holds no point.
     pub fn is_empty(&self) -> bool {
         self.ids.is_empty()
-    }
-
-    /// The caller's indices of the points in tree order (nearby points are close in it, so
-    /// queries made in this order find the same nodes in cache).
-    pub(crate) fn tree_order(&self) -> &[u32] {
-        &self.ids
     }
 
     /// The `k` points nearest to `q` (leaving out the point of index `exclude`), as

@@ -154,7 +154,7 @@ pub(crate) fn build(
     });
     interrupted("finding neighbours")?;
     let k = params.roadmap_k(n, d).min(n.saturating_sub(1));
-    let lists = neighbour_lists(&index, &nodes.flat, d, k, termination);
+    let lists = neighbour_lists(&index, k, termination);
     interrupted("finding neighbours")?;
     let lazy = params.planner == Planner::LazyPrm;
     let pairs = candidate_pairs(&lists, n, k, termination);

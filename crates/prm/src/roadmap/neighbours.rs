@@ -7,47 +7,12 @@ use rayon::prelude::*;
 const TASK_NODES: usize = 64;
 
 /// The `k` nearest other nodes of every node (`u32::MAX` where fewer exist), `k` per node, in
-/// node order. The searches run in parallel, in the tree's order (neighbouring queries visit
-/// the same nodes), each into the fixed slot of its node. Once `termination` is interrupted
+/// node order: one all-nearest-neighbours search over the tree ([`KdTree::all_nearest`], the
+/// lists of one exact search per node, bit for bit). Once `termination` is interrupted
 /// (cancelled, or past its deadline) the tasks left do nothing and the lists are unfinished:
 /// the caller asks the termination again and discards them.
-pub(super) fn neighbour_lists(
-    index: &KdTree,
-    flat: &[f64],
-    d: usize,
-    k: usize,
-    termination: &Termination,
-) -> Vec<u32> {
-    let n = flat.len() / d.max(1);
-    let mut lists = vec![u32::MAX; n * k];
-    if k == 0 {
-        return lists;
-    }
-    let order = index.tree_order();
-    let mut by_tree = vec![u32::MAX; n * k];
-    by_tree
-        .par_chunks_mut(TASK_NODES * k)
-        .zip(order.par_chunks(TASK_NODES))
-        .for_each_init(
-            || (Vec::with_capacity(k), crate::knn::Scratch::default()),
-            |(buf, scratch), (slots, ids)| {
-                if termination.interrupted().is_some() {
-                    return;
-                }
-                for (row, &i) in slots.chunks_exact_mut(k).zip(ids) {
-                    let i = i as usize;
-                    index.nearest_with(&flat[i * d..(i + 1) * d], k, Some(i), buf, scratch);
-                    for (slot, &(_, j)) in row.iter_mut().zip(buf.iter()) {
-                        *slot = j;
-                    }
-                }
-            },
-        );
-    for (row, &i) in by_tree.chunks_exact(k).zip(order) {
-        let i = i as usize;
-        lists[i * k..(i + 1) * k].copy_from_slice(row);
-    }
-    lists
+pub(super) fn neighbour_lists(index: &KdTree, k: usize, termination: &Termination) -> Vec<u32> {
+    index.all_nearest(k, &|| termination.interrupted().is_some())
 }
 
 /// Every unordered pair of neighbours once, `(i, j)` from node `i`'s list, in node order then
