@@ -4,12 +4,12 @@
 //!
 //! A roadmap needs every node's neighbours, and in many dimensions a kd-tree prunes little (in
 //! 7-D with 5000 points the 10-nearest radius is about a third of the torus's side, so a query
-//! visits nearly every leaf, and pays for descending and bounding every node on the way). Here
-//! eight queries consecutive in tree order (close together) go together: in few dimensions
-//! they descend the tree as one, the nearer child first, skipping every node whose box lies
-//! farther from the eight's box than their largest `k`-th distance; in many they take the
-//! leaves in tree order from their own outwards with the same skip, and no descent. A leaf is
-//! measured four points against the eight queries per step, in `f32x4` lanes (four points
+//! visits nearly every leaf, and pays for descending and bounding every node on the way). From
+//! [`BLOCKED_DIM`] dimensions on, eight queries consecutive in tree order (close together) go
+//! together instead: they take the tree's leaves in tree order from their own outwards,
+//! skipping a leaf whose box lies farther from the eight's box than their largest `k`-th
+//! distance (no descent, one bound per leaf). A leaf is
+//! //! measured four points against the eight queries per step, in `f32x4` lanes (four points
 //! loaded once per axis for all eight). On a wrapping axis the step measures the chord of the
 //! two angles (`(cos p − cos x)² + (sin p − sin x)²`, the squared distance in the plane,
 //! never more than the squared angle between them): summed over the axes it is a lower bound
@@ -19,6 +19,8 @@
 //! as [`KdTree::nearest`] measures them, and offered. The margin bounds the single-precision
 //! error (see [`prefilter_margin`]), so no point the exact search would take is filtered out:
 //! the lists are those of one [`KdTree::nearest`] per point, bit for bit, ties by index.
+//!
+//! Below [`BLOCKED_DIM`] the tree prunes well and each point has its own search.
 //!
 //! This is the shape of the "blocked all-kNN" and dual-tree searches (the query side grouped
 //! as the reference side is, one bound per pair of groups), and of VAMP's vectorized checks:
@@ -37,10 +39,15 @@ const LANES: usize = 4;
 /// Groups per parallel task.
 const TASK_GROUPS: usize = 8;
 
-/// From this many dimensions on, groups take the leaves in order instead of descending the
-/// tree: its boxes prune too little to pay for bounding every node (measured on uniform
-/// points, 5000 and 20 000 of them, in 2 to 7 dimensions).
-const FLAT_DIM: usize = 5;
+/// From this many dimensions on the blocked search runs; below, one tree search per point,
+/// which prunes well there (CPU time on uniform points, one thread, loaded machine: in 5-D
+/// per point 43 ms against blocked 49 ms for 5000 points, 210 against 298 ms for 20 000; in
+/// 6-D 78 against 60 ms for 5000; in 7-D 140 against 75 ms for 5000, 1010 against 790 ms for
+/// 20 000).
+const BLOCKED_DIM: usize = 6;
+
+/// Points per parallel task of the search one point at a time.
+const TASK_POINTS: usize = 64;
 
 /// A bound, above the largest possible error, of the single-precision prefilter's sum against
 /// the double-precision value it stands for, over `dim` axes whose coordinates lie within
@@ -82,15 +89,16 @@ impl KdTree {
             return lists;
         }
         let dim = self.dim;
+        if dim < BLOCKED_DIM {
+            return self.each_nearest(k, stop);
+        }
         let mut leaves = Vec::new();
-        let mut leaf_of = vec![u32::MAX; self.nodes.len()];
         let mut leaf_at = vec![0u32; n];
         let mut chunks = 0;
         for (node, kd) in self.nodes.iter().enumerate() {
             if kd.left == u32::MAX {
                 let (start, end) = (kd.start as usize, kd.end as usize);
                 let chunk_end = chunks + (end - start).div_ceil(LANES);
-                leaf_of[node] = leaves.len() as u32;
                 leaf_at[start..end].fill(leaves.len() as u32);
                 leaves.push(Leaf {
                     start,
@@ -132,7 +140,6 @@ impl KdTree {
             tree: self,
             k,
             leaves: &leaves,
-            leaf_of: &leaf_of,
             leaf_at: &leaf_at,
             columns: &columns,
             slot_pos: &slot_pos,
@@ -161,6 +168,47 @@ impl KdTree {
                 let i = self.ids[pos] as usize;
                 lists[i * k..(i + 1) * k].copy_from_slice(ids);
             }
+        }
+        lists
+    }
+
+    /// [`all_nearest`](Self::all_nearest) by one [`nearest`](Self::nearest) search per point,
+    /// in parallel, in tree order (neighbouring queries visit the same nodes).
+    fn each_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+        use rayon::prelude::*;
+        let (n, dim) = (self.ids.len(), self.dim);
+        let mut by_tree = vec![u32::MAX; n * k];
+        by_tree
+            .par_chunks_mut(TASK_POINTS * k)
+            .enumerate()
+            .for_each_init(
+                || {
+                    (
+                        Vec::with_capacity(k),
+                        super::Scratch::default(),
+                        vec![0.0; dim],
+                    )
+                },
+                |(buf, scratch, q), (task, rows)| {
+                    if stop() {
+                        return;
+                    }
+                    for (row, pos) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
+                        for (a, x) in q.iter_mut().enumerate() {
+                            *x = self.columns[a * n + pos];
+                        }
+                        let id = self.ids[pos] as usize;
+                        self.nearest_with(q, k, Some(id), buf, scratch);
+                        for (slot, &(_, j)) in row.iter_mut().zip(buf.iter()) {
+                            *slot = j;
+                        }
+                    }
+                },
+            );
+        let mut lists = vec![u32::MAX; n * k];
+        for (row, &i) in by_tree.chunks_exact(k).zip(&self.ids) {
+            let i = i as usize;
+            lists[i * k..(i + 1) * k].copy_from_slice(row);
         }
         lists
     }
@@ -238,8 +286,6 @@ struct Scan<'a> {
     tree: &'a KdTree,
     k: usize,
     leaves: &'a [Leaf],
-    /// The leaf (index into `leaves`) of every leaf node.
-    leaf_of: &'a [u32],
     /// The leaf of every tree position.
     leaf_at: &'a [u32],
     /// Lane group `c`, axis `a`, column `j` of the two: `columns[(c·dim + a)·2 + j]` (a
@@ -319,18 +365,14 @@ impl Scan<'_> {
             largest: f64::INFINITY,
         };
         self.refresh(&searches, &mut bounds);
-        if dim >= FLAT_DIM {
-            // Own leaf first, then the ones after it in tree order, round to the ones before.
-            let own = self.leaf_at[start] as usize;
-            let count = self.leaves.len();
-            for l in (own..count).chain(0..own) {
-                let leaf = &self.leaves[l];
-                if tree.box_distance2_to(&lo, &hi, leaf.node) <= bounds.largest + self.margin {
-                    self.scan(leaf, qb, &mut searches, &mut bounds);
-                }
+        // Own leaf first, then the ones after it in tree order, round to the ones before.
+        let own = self.leaf_at[start] as usize;
+        let count = self.leaves.len();
+        for l in (own..count).chain(0..own) {
+            let leaf = &self.leaves[l];
+            if tree.box_distance2_to(&lo, &hi, leaf.node) <= bounds.largest + self.margin {
+                self.scan(leaf, qb, &mut searches, &mut bounds);
             }
-        } else {
-            self.visit(0, (&lo, &hi), qb, &mut searches, &mut bounds);
         }
         for (g, s) in searches.into_iter().enumerate() {
             out.extend(s.best.iter().map(|&key| key as u32));
@@ -353,38 +395,6 @@ impl Scan<'_> {
             *t = f32x4::splat(low);
         }
         bounds.largest = largest;
-    }
-
-    /// Descends the subtree at `node` for the group (box `lo`, `hi`), the nearer child first,
-    /// skipping every node whose box lies farther than the group's largest `k`-th distance.
-    fn visit(
-        &self,
-        node: usize,
-        (lo, hi): (&[f64], &[f64]),
-        qb: &[f32x4],
-        searches: &mut [Search<'_>],
-        bounds: &mut Bounds,
-    ) {
-        let kd = self.tree.nodes[node];
-        if kd.left == u32::MAX {
-            let leaf = &self.leaves[self.leaf_of[node] as usize];
-            self.scan(leaf, qb, searches, bounds);
-            return;
-        }
-        let (l, r) = (kd.left as usize, kd.right as usize);
-        let dl = self.tree.box_distance2_to(lo, hi, l);
-        let dr = self.tree.box_distance2_to(lo, hi, r);
-        let (first, df, second, ds) = if dl <= dr {
-            (l, dl, r, dr)
-        } else {
-            (r, dr, l, dl)
-        };
-        if df <= bounds.largest + self.margin {
-            self.visit(first, (lo, hi), qb, searches, bounds);
-        }
-        if ds <= bounds.largest + self.margin {
-            self.visit(second, (lo, hi), qb, searches, bounds);
-        }
     }
 
     /// Measures the points of `leaf` against the group's queries, four at a time, and offers
@@ -454,7 +464,13 @@ mod tests {
 
     #[test]
     fn matches_one_search_per_point_on_tori() {
-        for (d, n, k, seed) in [(2, 3000, 10, 1), (3, 700, 7, 2), (7, 2500, 10, 3), (7, 40, 31, 4)] {
+        for (d, n, k, seed) in [
+            (2, 3000, 10, 1),
+            (6, 700, 7, 2),
+            (7, 2500, 10, 3),
+            (7, 40, 31, 4),
+            (9, 900, 10, 10),
+        ] {
             let space = JointSpace::torus(d);
             check(&space, &random(&space, n, seed), k);
         }
@@ -462,7 +478,7 @@ mod tests {
 
     #[test]
     fn matches_with_limited_joints_and_wide_ranges() {
-        let space = JointSpace::new(vec![
+        let mut joints = vec![
             JointKind::Wrapping,
             JointKind::Limited {
                 lo: -300.0,
@@ -470,18 +486,30 @@ mod tests {
             },
             JointKind::Wrapping,
             JointKind::Limited { lo: -1.0, hi: 1.0 },
+        ];
+        check(
+            &JointSpace::new(joints.clone()),
+            &random(&JointSpace::new(joints.clone()), 1500, 5),
+            9,
+        );
+        joints.extend([
+            JointKind::Wrapping,
+            JointKind::Limited { lo: 0.0, hi: 0.5 },
+            JointKind::Wrapping,
         ]);
+        let space = JointSpace::new(joints);
+        assert!(space.dim() >= BLOCKED_DIM);
         check(&space, &random(&space, 1500, 5), 9);
     }
 
     #[test]
     fn ties_near_ties_and_fewer_points_than_k() {
         // Many points at the same place, and points a rounding error apart, across the seam.
-        let space = JointSpace::torus(3);
+        let space = JointSpace::torus(7);
         let mut rng = ChaCha8Rng::seed_from_u64(6);
-        let mut pts = vec![vec![1.0, 2.0, 3.0]; 30];
+        let mut pts = vec![vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.0]; 30];
         for _ in 0..300 {
-            let base = [TAU - 1e-9, 0.5, 6.0];
+            let base = [TAU - 1e-9, 0.5, 6.0, 1e-9, 3.0, 3.0, TAU - 1e-12];
             pts.push(
                 base.iter()
                     .map(|&x| x + rng.random_range(-1e-7..1e-7))
@@ -496,12 +524,19 @@ mod tests {
 
     #[test]
     fn stops_when_asked() {
-        let space = JointSpace::torus(2);
-        let tree = KdTree::new(&space, &random(&space, 500, 8));
-        let lists = tree.all_nearest(5, &|| true);
-        assert!(lists.iter().all(|&j| j == u32::MAX));
-        assert!(KdTree::new(&space, &[]).all_nearest(5, &|| false).is_empty());
-        assert!(tree.all_nearest(0, &|| false).is_empty());
+        for d in [2, 7] {
+            let space = JointSpace::torus(d);
+            let tree = KdTree::new(&space, &random(&space, 500, 8));
+            let lists = tree.all_nearest(5, &|| true);
+            assert_eq!(lists.len(), 500 * 5);
+            assert!(lists.iter().all(|&j| j == u32::MAX));
+            assert!(
+                KdTree::new(&space, &[])
+                    .all_nearest(5, &|| false)
+                    .is_empty()
+            );
+            assert!(tree.all_nearest(0, &|| false).is_empty());
+        }
     }
 
     #[test]
@@ -529,8 +564,14 @@ mod tests {
                     let d = d.min(TAU - d);
                     d2 += d * d;
                 }
-                assert!((f64::from(s32) - chord).abs() <= margin / 2.0, "{dim}: {s32} {chord}");
-                assert!(chord <= d2 - 2.0 * dim as f64 + 1e-12, "{dim}: {chord} {d2}");
+                assert!(
+                    (f64::from(s32) - chord).abs() <= margin / 2.0,
+                    "{dim}: {s32} {chord}"
+                );
+                assert!(
+                    chord <= d2 - 2.0 * dim as f64 + 1e-12,
+                    "{dim}: {chord} {d2}"
+                );
             }
         }
     }
@@ -564,6 +605,10 @@ mod timing {
         } else {
             tree.all_nearest(10, &|| false);
         }
-        println!("d={d} n={n} {}: {:.1} ms", w[2], t.elapsed().as_secs_f64() * 1e3);
+        println!(
+            "d={d} n={n} {}: {:.1} ms",
+            w[2],
+            t.elapsed().as_secs_f64() * 1e3
+        );
     }
 }
