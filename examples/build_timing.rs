@@ -1,10 +1,13 @@
 //! Times roadmap builds on the seed-relative and 7-link clutter problems (loaded from `scenes/seed-relative.toml` and `scenes/clutter7.toml`),
 //! for quick comparisons outside criterion.
 //!
-//! Run: `cargo run --release --example build_timing -- [seed|clutter7] [N] [discrete|certified] [reps]`
+//! Run: `cargo run --release --example build_timing -- [seed|clutter7] [N] [discrete|certified|lazy] [reps]`
+//!
+//! `lazy` builds lazy PRM's roadmap (discrete edges, none checked): the sampling and the
+//! neighbour search alone, without the edge checks.
 
 use cspace::collision::{Exact, World};
-use cspace::prm::{EdgeMode, PrmParams, build_roadmap};
+use cspace::prm::{EdgeMode, Planner, PrmParams, build_roadmap};
 use cspace::scene::Scene;
 use std::time::Instant;
 
@@ -27,9 +30,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = args.get(1).map_or("seed", |s| s.as_str());
     let n: usize = args.get(2).map_or(Ok(5000), |s| s.parse())?;
     let (w, step) = world(name)?;
-    let edges = match args.get(3).map(|s| s.as_str()) {
-        Some("certified") => EdgeMode::Certified,
+    let mode = args.get(3).map_or("discrete", |s| s.as_str());
+    let edges = match mode {
+        "certified" => EdgeMode::Certified,
         _ => EdgeMode::Discrete { resolution: step },
+    };
+    let planner = if mode == "lazy" {
+        Planner::LazyPrm
+    } else {
+        Planner::Prm
     };
     let reps: usize = args.get(4).map_or(Ok(5), |s| s.parse())?;
     let exact = Exact::new(w);
@@ -38,6 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let r = build_roadmap(
             &exact,
             &PrmParams {
+                planner,
                 samples: n,
                 seed: rep as u64,
                 edges,
@@ -48,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = r.stats();
         println!(
             "{name} {} n={n}: {:.1} ms, draws {}, edges {}, components {}, checks {}",
-            edges.name(),
+            if mode == "lazy" { "lazy" } else { edges.name() },
             t.elapsed().as_secs_f64() * 1e3,
             s.samples,
             s.edges,
