@@ -398,3 +398,129 @@ fn a_straight_certified_curve_is_accepted_where_its_edge_is() {
     }
     assert!(probed >= 5, "only {probed} certified edges needed probes");
 }
+
+// ---- The points a validator tests are the edge's own (mutation testing, issue 28.25). ----
+
+/// Invalid only for joint 1 in `[1.0, 1.05]`, without clearances: a discrete edge over it is
+/// checked by the validator's plain loop (no checker, so neither a rake nor culling).
+struct Joint1Band;
+
+impl cspace_collision::Validity for Joint1Band {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        !(1.0..=1.05).contains(&q[0])
+    }
+}
+
+/// Mutation testing found the plain loop's interpolation untested: with `x * t * d` for
+/// `x + t * d` every point lay between 0 and the start, and edges through the band passed.
+#[test]
+fn a_discrete_edge_over_a_validity_tests_the_points_of_the_edge() {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0]).expect("arm");
+    let band = Joint1Band;
+    let mode = EdgeMode::Discrete { resolution: 0.01 };
+    let mut v = MotionValidator::new(PlanningSpace::new(&arm, &band), mode).expect("discrete");
+    assert!(
+        !v.motion_valid(&[0.5, 0.3], &[1.5, 0.3]),
+        "forward through the band"
+    );
+    assert!(
+        !v.motion_valid(&[1.5, 0.3], &[0.5, 0.3]),
+        "backward through the band"
+    );
+    assert!(
+        v.motion_valid(&[0.5, 0.3], &[0.95, 0.3]),
+        "short of the band"
+    );
+    assert!(v.motion_valid(&[1.1, 0.3], &[2.0, 0.3]), "beyond the band");
+}
+
+/// Invalid for joint 2 in `[0.4, 0.6]` or `[1.9, 2.1]`, with exact clearance bounds (the
+/// pattern of [`Band`]): a certified edge from θ₂ = 0.8 to 1.7 lies between the bands.
+struct TwoBands;
+
+impl TwoBands {
+    fn gap(q: &[f64]) -> f64 {
+        let below = (q[1] - 0.6).max(0.4 - q[1]);
+        let above = (q[1] - 2.1).max(1.9 - q[1]);
+        below.min(above).max(0.0)
+    }
+}
+
+impl cspace_collision::Validity for TwoBands {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        Self::gap(q) > 0.0
+    }
+
+    fn link_clearance_bounds(&self, q: &[f64], out: &mut [f64]) -> bool {
+        out[0] = Self::gap(q);
+        out[1] = f64::INFINITY;
+        true
+    }
+}
+
+/// The screening pass of a certified edge tests points of the edge's open stretch, and only a
+/// collision there refuses it. Mutation testing found that testing points off the edge (before
+/// its start, `x − m·d`, or past its end, `lo + t + (hi − lo)`) refused free edges unnoticed.
+/// The ends' steps leave the stretch `[0.22, 0.78]` of this edge open; its screens at 0.25 and
+/// 0.5 of it, mirrored before the start or shifted past the end, land in a band.
+#[test]
+fn the_certified_screen_tests_points_of_the_edge_only() {
+    use cspace_collision::Validity;
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0]).expect("arm");
+    let bands = TwoBands;
+    let mut v = MotionValidator::new(PlanningSpace::new(&arm, &bands), EdgeMode::Certified)
+        .expect("certified");
+    let (a, b) = ([0.5, 0.8], [0.5, 1.7]);
+    // The bite: the points the wrong screens would test are in a band.
+    assert!(!bands.is_valid(&[0.5, 0.8 - 0.9 * (0.22 + 0.25 * 0.56)]));
+    assert!(!bands.is_valid(&[0.5, 0.8 + 0.9 * (0.78 + 0.5)]));
+    assert!(
+        v.motion_valid(&a, &b),
+        "a free certified edge between two bands"
+    );
+    assert!(v.motion_valid(&b, &a), "the same edge backwards");
+    // Through a band it is still refused.
+    assert!(!v.motion_valid(&[0.5, 0.8], &[0.5, 2.3]));
+}
+
+/// The same over a checker with a batch path, whose screens run as one batch: a 2-link arm
+/// sweeping the upper half-plane (θ₁ from 0.5 to 2.5) above a large disc. The batch screen at
+/// 0.75 of the open stretch `[0.25, 0.75]`, mirrored before the start, would test θ₁ = −0.75,
+/// inside the disc.
+#[test]
+fn the_batched_certified_screen_tests_points_of_the_edge_only() {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0]).expect("arm");
+    let world = World::new(
+        arm,
+        vec![Obstacle::Circle(
+            Circle::new(Point2::new(0.0, -2.1), 1.6).expect("disc"),
+        )],
+    );
+    let exact = Exact::new(world);
+    assert!(exact.batches(), "the test needs the batch path");
+    assert!(
+        exact.collides(&[-0.75, 0.0]),
+        "the mirrored screen point collides"
+    );
+    let mut v = MotionValidator::new(&exact, EdgeMode::Certified).expect("certified");
+    assert!(
+        v.motion_valid(&[0.5, 0.0], &[2.5, 0.0]),
+        "a free certified sweep"
+    );
+    assert!(
+        v.motion_valid(&[2.5, 0.0], &[0.5, 0.0]),
+        "the same sweep backwards"
+    );
+}
+
+/// Numbers in messages: plain up to 24 characters, scientific beyond.
+#[test]
+fn messages_show_numbers_plainly_up_to_24_characters() {
+    use crate::motion::short_number;
+    assert_eq!(short_number(0.5), "0.5");
+    assert_eq!(short_number(1e23), "100000000000000000000000");
+    assert_eq!(short_number(1e24), "1e24");
+    assert_eq!(short_number(1e300), "1e300");
+    assert_eq!(EdgeMode::discrete().name(), "discrete");
+    assert_eq!(EdgeMode::Certified.name(), "certified");
+}
