@@ -524,3 +524,30 @@ fn messages_show_numbers_plainly_up_to_24_characters() {
     assert_eq!(EdgeMode::discrete().name(), "discrete");
     assert_eq!(EdgeMode::Certified.name(), "certified");
 }
+
+/// A discrete curve is checked at steps of at most the resolution along its whole length:
+/// mutation testing found that a step count of `len % resolution` (one step, ends only) passed
+/// every test.
+#[test]
+fn a_discrete_curve_is_checked_between_its_ends() {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 1.0]).expect("arm");
+    let band = Joint1Band;
+    let mode = EdgeMode::Discrete { resolution: 0.01 };
+    let mut v = MotionValidator::new(PlanningSpace::new(&arm, &band), mode).expect("discrete");
+    let through = |t: f64, q: &mut [f64]| {
+        q[0] = 0.5 + t;
+        q[1] = 0.3;
+    };
+    assert!(
+        !v.curve_valid(&through, &[1.0, 0.0]),
+        "a curve through the band"
+    );
+    let short = |t: f64, q: &mut [f64]| {
+        q[0] = 0.5 + 0.45 * t;
+        q[1] = 0.3;
+    };
+    assert!(
+        v.curve_valid(&short, &[0.45, 0.0]),
+        "a curve short of the band"
+    );
+}
