@@ -24,7 +24,7 @@
 //! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
 //! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
 
-use crate::small::{PivotPair, ROUND};
+use crate::small::{GROUP, PivotGroup, ROUND};
 use cspace_arm::{AngleConvention, PlanarArm};
 use nalgebra::Point2;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
@@ -293,10 +293,10 @@ impl<L: Lanes> Joints<L> {
 /// Link 0 against the pivot thresholds of `small.rs` (`v` the link vector of every lane):
 /// `(contact, undecided)` lane masks as bits, as `small::pivot_test` per lane.
 #[inline(always)]
-pub(crate) fn pivot_bits<L: Lanes>(vx: L, vy: L, pivots: &[PivotPair]) -> (u32, u32) {
+pub(crate) fn pivot_bits<L: Lanes>(vx: L, vy: L, pivots: &[PivotGroup]) -> (u32, u32) {
     let (mut hit, mut between) = (0u32, 0u32);
     for p in pivots {
-        for i in 0..2 {
+        for i in 0..GROUP {
             let g = vx * L::splat(p.wx[i]) + vy * L::splat(p.wy[i]);
             let h = g.ge(L::splat(p.hi[i])).bits();
             let b = g.ge(L::splat(p.lo[i])).bits();

@@ -111,11 +111,11 @@ pub struct Exact {
 }
 
 /// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
-/// every disc in pairs.
+/// every disc in groups (`small::GROUP` at a time).
 #[derive(Clone)]
 struct Small {
-    first: Box<[small::PivotPair]>,
-    pairs: Box<[small::Pair]>,
+    first: Box<[small::PivotGroup]>,
+    groups: Box<[small::Group]>,
 }
 
 impl Small {
@@ -143,8 +143,8 @@ impl Small {
             .collect();
         let pairs: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
         Self {
-            first: small::pivot_pairs(&first),
-            pairs: small::disc_pairs(&pairs),
+            first: small::pivot_groups(&first),
+            groups: small::disc_groups(&pairs),
         }
     }
 }
@@ -488,7 +488,7 @@ impl CollisionChecker for Exact {
             && let Some(small) = &self.small
         {
             if link > 0 {
-                return small::exact_link(start, end, &small.pairs);
+                return small::exact_link(start, end, &small.groups);
             }
             let (hit, between) = small::pivot_test(end - start, &small.first);
             return hit

@@ -10,8 +10,8 @@
 //!   to the centre and `v` the link vector, the link touches the disc iff `v · w ≥ κ` for a
 //!   threshold `κ` computed once per disc (see [`exact_threshold`], [`tree_threshold`]). One
 //!   dot product per disc instead of a segment-point distance.
-//! - The other links test the discs two at a time (`[f64; 2]` lanes the compiler packs into one
-//!   vector register), without a branch.
+//! - The other links test the discs [`GROUP`] at a time (`[f64; GROUP]` lanes the compiler packs
+//!   into vector registers), without a branch.
 //!
 //! Exact verdicts stay those of [`link_hits`](crate::link_hits) to the last bit: link 0's test
 //! is made with two thresholds a hair (`μ` of distance, `1e-8` of the scene's size) either side
@@ -27,61 +27,102 @@
 use nalgebra::{Point2, Vector2};
 use std::array::from_fn;
 
-/// Two lanes of `f64`.
-type L2 = [f64; 2];
+/// How many discs a step of the small-world tests takes at once: four, so that a world of up to
+/// four discs (the seed scene has three) is one step with no loop around it, and each
+/// operation of the step is two SSE2 (one AVX) vector instructions with no shuffles. Measured
+/// against two at a time: fewer instructions per check on the seed scene and on clutter7 (see
+/// the commit that chose it).
+pub(crate) const GROUP: usize = 4;
 
-/// Where the padding lane of an odd last pair puts its disc: so far away that every distance
+/// [`GROUP`] lanes of `f64`.
+type Lanes = [f64; GROUP];
+
+/// Runs `body` with `p` bound to every group of `groups`; a table of one group (a world of at
+/// most [`GROUP`] discs, such as the seed scene) without the loop around it (its set-up and
+/// exit test cost as much as the group's test). A macro, so that both copies of the body are
+/// inlined (a closure called twice was not).
+macro_rules! each {
+    ($groups:expr, |$p:ident| $body:block) => {
+        if let [$p] = $groups {
+            $body
+        } else {
+            for $p in $groups {
+                $body
+            }
+        }
+    };
+}
+
+/// The lanes `f(0), …, f(GROUP − 1)`, in a loop the compiler unrolls into vector operations
+/// (`std::array::from_fn` was left out of line in the larger callers, a call per step).
+#[inline(always)]
+fn lanes<T: Copy + Default>(f: impl Fn(usize) -> T) -> [T; GROUP] {
+    let mut out = [T::default(); GROUP];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
+/// Whether any lane of `h` is set (an or over the lanes, no branch).
+#[inline(always)]
+fn any(h: [bool; GROUP]) -> bool {
+    h.iter().fold(false, |a, &b| a | b)
+}
+
+/// Where the padding lanes of a last partial group put their disc: so far away that every distance
 /// to it is `+∞` (and no test on it is a contact), without a NaN.
 const FAR: f64 = 1.0e300;
 
 /// `1.5 · 2^52`: adding and subtracting it rounds to the nearest integer.
 pub(crate) const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// Discs two at a time: centres and a squared reach each (what the reach is depends on the
-/// back end).
+/// Discs [`GROUP`] at a time: centres and a squared reach each (what the reach is depends on
+/// the back end).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Pair {
-    x: L2,
-    y: L2,
-    s2: L2,
+pub(crate) struct Group {
+    x: Lanes,
+    y: Lanes,
+    s2: Lanes,
 }
 
-/// Discs two at a time as link 0 sees them: `w = centre − base` and the thresholds on `v · w`.
+/// Discs [`GROUP`] at a time as link 0 sees them: `w = centre − base` and the thresholds on
+/// `v · w`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct PivotPair {
-    pub(crate) wx: L2,
-    pub(crate) wy: L2,
+pub(crate) struct PivotGroup {
+    pub(crate) wx: Lanes,
+    pub(crate) wy: Lanes,
     /// `v · w ≥ hi`: a contact.
-    pub(crate) hi: L2,
+    pub(crate) hi: Lanes,
     /// `v · w < lo`: no contact (exact back end; the tree has `lo = hi`).
-    pub(crate) lo: L2,
+    pub(crate) lo: Lanes,
 }
 
-/// Packs `items` two at a time, padding an odd last pair with `pad`.
-fn pairs<T: Copy, P>(items: &[T], pad: T, pack: impl Fn(T, T) -> P) -> Box<[P]> {
+/// Packs `items` [`GROUP`] at a time, padding a last partial group with `pad`.
+fn groups<T: Copy, P>(items: &[T], pad: T, pack: impl Fn([T; GROUP]) -> P) -> Box<[P]> {
     items
-        .chunks(2)
-        .map(|c| pack(c[0], c.get(1).copied().unwrap_or(pad)))
+        .chunks(GROUP)
+        .map(|c| pack(from_fn(|i| c.get(i).copied().unwrap_or(pad))))
         .collect()
 }
 
-/// The discs of a small world as centre and squared reach, in pairs.
-pub(crate) fn disc_pairs(discs: &[(Point2<f64>, f64)]) -> Box<[Pair]> {
-    pairs(discs, (Point2::new(FAR, FAR), 0.0), |a, b| Pair {
-        x: [a.0.x, b.0.x],
-        y: [a.0.y, b.0.y],
-        s2: [a.1, b.1],
+/// The discs of a small world as centre and squared reach, in groups.
+pub(crate) fn disc_groups(discs: &[(Point2<f64>, f64)]) -> Box<[Group]> {
+    groups(discs, (Point2::new(FAR, FAR), 0.0), |g| Group {
+        x: g.map(|d| d.0.x),
+        y: g.map(|d| d.0.y),
+        s2: g.map(|d| d.1),
     })
 }
 
-/// `(w, hi, lo)` per disc, in pairs; the padding never touches.
-pub(crate) fn pivot_pairs(items: &[(Vector2<f64>, f64, f64)]) -> Box<[PivotPair]> {
+/// `(w, hi, lo)` per disc, in groups; the padding never touches.
+pub(crate) fn pivot_groups(items: &[(Vector2<f64>, f64, f64)]) -> Box<[PivotGroup]> {
     let pad = (Vector2::new(FAR, FAR), f64::INFINITY, f64::INFINITY);
-    pairs(items, pad, |a, b| PivotPair {
-        wx: [a.0.x, b.0.x],
-        wy: [a.0.y, b.0.y],
-        hi: [a.1, b.1],
-        lo: [a.2, b.2],
+    groups(items, pad, |g| PivotGroup {
+        wx: g.map(|d| d.0.x),
+        wy: g.map(|d| d.0.y),
+        hi: g.map(|d| d.1),
+        lo: g.map(|d| d.2),
     })
 }
 
@@ -154,45 +195,45 @@ pub(crate) fn tree_threshold(d: f64, s: f64, length: f64, leaf: u32) -> f64 {
 
 /// Link 0 against every disc, from its vector `v`: `(contact, undecided)`.
 #[inline(always)]
-pub(crate) fn pivot_test(v: Vector2<f64>, pivots: &[PivotPair]) -> (bool, bool) {
+pub(crate) fn pivot_test(v: Vector2<f64>, pivots: &[PivotGroup]) -> (bool, bool) {
     let mut hit = false;
     let mut between = false;
-    for p in pivots {
-        let g: L2 = from_fn(|i| v.x * p.wx[i] + v.y * p.wy[i]);
-        let h: [bool; 2] = from_fn(|i| g[i] >= p.hi[i]);
-        let b: [bool; 2] = from_fn(|i| g[i] >= p.lo[i]);
-        hit |= h[0] | h[1];
-        between |= (b[0] & !h[0]) | (b[1] & !h[1]);
-    }
+    each!(pivots, |p| {
+        let g: Lanes = lanes(|i| v.x * p.wx[i] + v.y * p.wy[i]);
+        let h: [bool; GROUP] = lanes(|i| g[i] >= p.hi[i]);
+        let b: [bool; GROUP] = lanes(|i| g[i] >= p.lo[i] && g[i] < p.hi[i]);
+        hit |= any(h);
+        between |= any(b);
+    });
     (hit, between)
 }
 
 /// Whether the segment `[a, b]` comes within the reach of some disc: the closed form of
 /// [`link_hits`](crate::link_hits) (projection clamped to the segment, squared distance),
-/// the same operations in the same order, two discs at a time.
+/// the same operations in the same order, [`GROUP`] discs at a time.
 #[inline(always)]
-pub(crate) fn exact_link(a: Point2<f64>, b: Point2<f64>, discs: &[Pair]) -> bool {
+pub(crate) fn exact_link(a: Point2<f64>, b: Point2<f64>, discs: &[Group]) -> bool {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let mut hit = false;
     if len2 == 0.0 {
-        for p in discs {
-            let h: [bool; 2] = from_fn(|i| {
+        each!(discs, |p| {
+            let h: [bool; GROUP] = lanes(|i| {
                 let (dx, dy) = (a.x - p.x[i], a.y - p.y[i]);
                 dx * dx + dy * dy <= p.s2[i]
             });
-            hit |= h[0] | h[1];
-        }
+            hit |= any(h);
+        });
         return hit;
     }
-    for p in discs {
-        let t: L2 =
-            from_fn(|i| (((p.x[i] - a.x) * ab.x + (p.y[i] - a.y) * ab.y) / len2).clamp(0.0, 1.0));
-        let cx: L2 = from_fn(|i| (a.x + ab.x * t[i]) - p.x[i]);
-        let cy: L2 = from_fn(|i| (a.y + ab.y * t[i]) - p.y[i]);
-        let h: [bool; 2] = from_fn(|i| cx[i] * cx[i] + cy[i] * cy[i] <= p.s2[i]);
-        hit |= h[0] | h[1];
-    }
+    each!(discs, |p| {
+        let t: Lanes =
+            lanes(|i| (((p.x[i] - a.x) * ab.x + (p.y[i] - a.y) * ab.y) / len2).clamp(0.0, 1.0));
+        let cx: Lanes = lanes(|i| (a.x + ab.x * t[i]) - p.x[i]);
+        let cy: Lanes = lanes(|i| (a.y + ab.y * t[i]) - p.y[i]);
+        let h: [bool; GROUP] = lanes(|i| cx[i] * cx[i] + cy[i] * cy[i] <= p.s2[i]);
+        hit |= any(h);
+    });
     hit
 }
 
@@ -202,7 +243,7 @@ pub(crate) fn exact_link(a: Point2<f64>, b: Point2<f64>, discs: &[Pair]) -> bool
 /// same radius, so the nearest centre to the disc decides, the one of the sub-segment that
 /// holds the foot of the disc's centre.
 #[inline(always)]
-pub(crate) fn tree_link(a: Point2<f64>, v: Vector2<f64>, leaf: u32, discs: &[Pair]) -> bool {
+pub(crate) fn tree_link(a: Point2<f64>, v: Vector2<f64>, leaf: u32, discs: &[Group]) -> bool {
     let len2 = v.norm_squared();
     let n = (1u64 << leaf) as f64;
     let half = 0.5 / n;
@@ -211,18 +252,18 @@ pub(crate) fn tree_link(a: Point2<f64>, v: Vector2<f64>, leaf: u32, discs: &[Pai
     let per = n / len2;
     let last = n - 1.0;
     let mut hit = false;
-    for p in discs {
-        let f: L2 = from_fn(|i| ((p.x[i] - a.x) * v.x + (p.y[i] - a.y) * v.y) * per - 0.5);
+    each!(discs, |p| {
+        let f: Lanes = lanes(|i| ((p.x[i] - a.x) * v.x + (p.y[i] - a.y) * v.y) * per - 0.5);
         // The leaf index: round(f), clamped to the leaves (floor of the foot's position).
-        let k: L2 = from_fn(|i| (((f[i] + ROUND) - ROUND).max(0.0)).min(last));
-        let tau: L2 = from_fn(|i| (2.0 * k[i] + 1.0) * half);
-        let cx: L2 = from_fn(|i| (a.x + v.x * tau[i]) - p.x[i]);
-        let cy: L2 = from_fn(|i| (a.y + v.y * tau[i]) - p.y[i]);
-        let h: [bool; 2] = from_fn(|i| {
+        let k: Lanes = lanes(|i| (((f[i] + ROUND) - ROUND).max(0.0)).min(last));
+        let tau: Lanes = lanes(|i| (2.0 * k[i] + 1.0) * half);
+        let cx: Lanes = lanes(|i| (a.x + v.x * tau[i]) - p.x[i]);
+        let cy: Lanes = lanes(|i| (a.y + v.y * tau[i]) - p.y[i]);
+        let h: [bool; GROUP] = lanes(|i| {
             let t = (cx[i] * cx[i] + cy[i] * cy[i]) - h2 - p.s2[i];
             (t <= 0.0) | (t * t <= h2x4 * p.s2[i])
         });
-        hit |= h[0] | h[1];
-    }
+        hit |= any(h);
+    });
     hit
 }

@@ -139,7 +139,7 @@ pub struct CircleTree {
     /// pass over all of them per link; `None` otherwise.
     flat_discs: Option<Box<[FlatDisc]>>,
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
-    /// takes them (see `small.rs`): link 0's thresholds, every disc in pairs.
+    /// takes them (see `small.rs`): link 0's thresholds, every disc in groups (`small::GROUP` at a time).
     small: Option<SmallDiscs>,
     /// Worlds of more than [`BroadPhase::FLAT_MAX`](crate::BroadPhase::FLAT_MAX) obstacles
     /// without the small worlds' flat list: the obstacles link 0's tree can touch, by the
@@ -151,8 +151,8 @@ pub struct CircleTree {
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
-/// in pairs (see `small.rs`).
-type SmallDiscs = (Box<[small::PivotPair]>, Box<[small::Pair]>);
+/// in groups (see `small.rs`).
+type SmallDiscs = (Box<[small::PivotGroup]>, Box<[small::Group]>);
 
 /// The margin of a tree whose leaves are at internal level `leaf`, on a link of length
 /// `link_length` (see [`CircleTree::margin`]).
@@ -240,7 +240,7 @@ impl CircleTree {
                     (w, k, k)
                 })
                 .collect();
-            (small::pivot_pairs(&first), small::disc_pairs(discs))
+            (small::pivot_groups(&first), small::disc_groups(discs))
         });
         // Link 0's candidates: its capsule grown by the tree's margin, as `link_contacts` asks.
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
