@@ -201,7 +201,7 @@ pub(crate) fn pivot_test(v: Vector2<f64>, pivots: &[PivotGroup]) -> (bool, bool)
     each!(pivots, |p| {
         let g: Lanes = lanes(|i| v.x * p.wx[i] + v.y * p.wy[i]);
         let h: [bool; GROUP] = lanes(|i| g[i] >= p.hi[i]);
-        let b: [bool; GROUP] = lanes(|i| g[i] >= p.lo[i] && g[i] < p.hi[i]);
+        let b: [bool; GROUP] = lanes(|i| (g[i] >= p.lo[i]) & !h[i]);
         hit |= any(h);
         between |= any(b);
     });
