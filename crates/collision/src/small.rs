@@ -237,20 +237,49 @@ pub(crate) fn exact_link(a: Point2<f64>, b: Point2<f64>, discs: &[Group]) -> boo
     hit
 }
 
+/// The numbers of a tree's leaf level `leaf` that [`tree_link`] needs, computed once per tree
+/// (they were a shift, an integer conversion and a division per link): `n = 2^leaf` leaves,
+/// `half = 1 / (2n)`, `half2 = half²`, `last = n − 1`. All exact (powers of two and small
+/// integers), so the same numbers as computing them per call.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Leaves {
+    n: f64,
+    half: f64,
+    half2: f64,
+    last: f64,
+}
+
+impl Leaves {
+    /// The numbers of leaf level `leaf` (at most 62).
+    pub(crate) fn new(leaf: u32) -> Self {
+        let n = (1u64 << leaf) as f64;
+        let half = 0.5 / n;
+        Self {
+            n,
+            half,
+            half2: half * half,
+            last: n - 1.0,
+        }
+    }
+}
+
 /// Whether some leaf circle of the tree on the segment from `a` along `v` touches some disc
 /// (`s2` its squared reach: disc radius, link radius and slack). Leaf `i` of `n = 2^leaf` is
 /// centred at `a + v (2i + 1) / (2n)` with radius `|v| / (2n)` (plus the reach); all have the
 /// same radius, so the nearest centre to the disc decides, the one of the sub-segment that
 /// holds the foot of the disc's centre.
 #[inline(always)]
-pub(crate) fn tree_link(a: Point2<f64>, v: Vector2<f64>, leaf: u32, discs: &[Group]) -> bool {
+pub(crate) fn tree_link(a: Point2<f64>, v: Vector2<f64>, leaves: &Leaves, discs: &[Group]) -> bool {
     let len2 = v.norm_squared();
-    let n = (1u64 << leaf) as f64;
-    let half = 0.5 / n;
-    let h2 = len2 * (half * half);
+    let Leaves {
+        n,
+        half,
+        half2,
+        last,
+    } = *leaves;
+    let h2 = len2 * half2;
     let h2x4 = 4.0 * h2;
     let per = n / len2;
-    let last = n - 1.0;
     let mut hit = false;
     each!(discs, |p| {
         let f: Lanes = lanes(|i| ((p.x[i] - a.x) * v.x + (p.y[i] - a.y) * v.y) * per - 0.5);

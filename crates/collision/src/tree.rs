@@ -131,6 +131,8 @@ pub struct CircleTree {
     depth: u32,
     /// The leaves' internal (0-based) level index: `depth - 1`.
     leaf: u32,
+    /// The numbers of that level the small worlds' leaf test takes, computed once.
+    leaves: small::Leaves,
     obstacles: Vec<TreeObstacle>,
     /// The arm's link radius, read once.
     radius: f64,
@@ -254,6 +256,7 @@ impl CircleTree {
             world,
             depth,
             leaf: depth - 1,
+            leaves: small::Leaves::new(depth - 1),
             obstacles,
             radius,
             flat_discs,
@@ -664,7 +667,7 @@ impl CircleTree {
                             batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
                         batch::for_each_bit(degenerate, |lane| {
                             let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
-                            if small::tree_link(a, b - a, self.leaf, pairs) {
+                            if small::tree_link(a, b - a, &self.leaves, pairs) {
                                 hit |= 1 << lane;
                             }
                         });
@@ -834,7 +837,7 @@ impl CollisionChecker for CircleTree {
                 if link == 0 {
                     small::pivot_test(end - start, first).0
                 } else {
-                    small::tree_link(start, end - start, self.leaf, pairs)
+                    small::tree_link(start, end - start, &self.leaves, pairs)
                 }
             }
             (_, Some(pivot)) if link == 0 => {
