@@ -141,10 +141,10 @@ impl Small {
                 Obstacle::Polygon(_) | Obstacle::Points(_) => None,
             })
             .collect();
-        let pairs: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
+        let reaches: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
         Self {
             first: small::pivot_groups(&first),
-            groups: small::disc_groups(&pairs),
+            groups: small::disc_groups(&reaches),
         }
     }
 }

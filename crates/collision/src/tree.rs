@@ -652,7 +652,7 @@ impl CircleTree {
         let dof = arm.dof();
         let single = |q: &[f64]| self.collides(q);
         match (&self.flat_discs, &self.small) {
-            (Some(discs), Some((first, pairs))) if self.batches() && self.small_arm => {
+            (Some(discs), Some((first, groups))) if self.batches() && self.small_arm => {
                 let base = arm.base();
                 let (ox, oy) = (L::splat(base.x), L::splat(base.y));
                 batch::run_links::<L>(
@@ -667,7 +667,7 @@ impl CircleTree {
                             batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
                         batch::for_each_bit(degenerate, |lane| {
                             let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
-                            if small::tree_link(a, b - a, &self.leaves, pairs) {
+                            if small::tree_link(a, b - a, &self.leaves, groups) {
                                 hit |= 1 << lane;
                             }
                         });
@@ -833,11 +833,11 @@ impl CollisionChecker for CircleTree {
             return any;
         }
         match (&self.small, &self.pivot) {
-            (Some((first, pairs)), _) if self.small_arm => {
+            (Some((first, groups)), _) if self.small_arm => {
                 if link == 0 {
                     small::pivot_test(end - start, first).0
                 } else {
-                    small::tree_link(start, end - start, &self.leaves, pairs)
+                    small::tree_link(start, end - start, &self.leaves, groups)
                 }
             }
             (_, Some(pivot)) if link == 0 => {
