@@ -3,7 +3,17 @@
 //! seeded runs, for both edge modes, with OMPL's defaults (range 0.2 × the space's extent,
 //! discrete step 0.01 × the extent).
 //!
-//! Run: `cargo run --release --example rrt_timing -- [runs]`
+//! Run: `cargo run --release --example rrt_timing -- [runs] [--scene NAME] [--edges MODE]
+//! [--hash]`
+//!
+//! - `--scene seed-relative|clutter7` and `--edges discrete|certified` run one problem or one
+//!   edge mode only (for a profiler or an instruction count);
+//! - `--hash` prints, instead of times, a hash of every seed's path (the bits of each waypoint)
+//!   with the summed iterations, tree nodes and collision checks: two builds plan the same
+//!   paths for seeds `1..=runs` when their hashes agree.
+//! - `--warm` runs each problem once before the timed runs, so that the first timed run does
+//!   not pay for cold caches and first page faults (OMPL's figures come from one run per
+//!   process, see `benches/ompl/run.py`).
 
 use cspace::collision::Exact;
 use cspace::prm::{Algorithm, EdgeMode, Goal, PlanRequest, rrt_connect};
@@ -14,36 +24,96 @@ fn quantile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
+/// FNV-1a over 64-bit words.
+struct Fnv(u64);
+
+impl Fnv {
+    fn word(&mut self, w: u64) {
+        for b in w.to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let runs: u64 = args.get(1).map_or(Ok(200), |s| s.parse())?;
-    for file in ["seed-relative.toml", "clutter7.toml"] {
+    let mut runs: u64 = 200;
+    let mut only_scene: Option<String> = None;
+    let mut only_edges: Option<String> = None;
+    let mut hash = false;
+    let mut warm = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--scene" => only_scene = Some(args.next().ok_or("--scene needs a name")?),
+            "--edges" => only_edges = Some(args.next().ok_or("--edges needs a mode")?),
+            "--hash" => hash = true,
+            "--warm" => warm = true,
+            n => runs = n.parse().map_err(|e| format!("runs `{n}`: {e}"))?,
+        }
+    }
+    for name in ["seed-relative", "clutter7"] {
+        if only_scene.as_deref().is_some_and(|s| s != name) {
+            continue;
+        }
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("scenes")
-            .join(file);
+            .join(format!("{name}.toml"));
         let scene = Scene::load(&path)?;
         let query = scene.query.clone().ok_or("no query")?;
         let cspace::scene::Goal::Config(goal) = query.goal else {
             return Err("the benchmark problems have goal configurations".into());
         };
+        let goal = Goal::Config(goal);
         let exact = Exact::new(scene.world());
         let step = 0.01 * scene.arm.joint_space().max_extent();
         for edges in [EdgeMode::Discrete { resolution: step }, EdgeMode::Certified] {
+            if only_edges.as_deref().is_some_and(|e| e != edges.name()) {
+                continue;
+            }
+            let request = |seed| {
+                PlanRequest::new(Algorithm::RrtConnect { range: None })
+                    .with_seed(seed)
+                    .with_edges(edges)
+            };
+            if warm {
+                rrt_connect(&exact, &query.start, &goal, &request(0))?;
+            }
             let mut ms = Vec::new();
             let mut nodes = Vec::new();
+            let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+            let (mut iterations, mut node_sum, mut checks) = (0, 0, 0);
             for seed in 1..=runs {
-                let request = PlanRequest::new(Algorithm::RrtConnect { range: None })
-                    .with_seed(seed)
-                    .with_edges(edges);
-                let run = rrt_connect(&exact, &query.start, &Goal::Config(goal.clone()), &request)?;
-                let s = run.answer.stats;
+                let run = rrt_connect(&exact, &query.start, &goal, &request(seed))?;
+                let s = &run.answer.stats;
                 ms.push(s.build_ms + s.query_ms);
                 nodes.push(s.nodes as f64);
+                if hash {
+                    for q in &run.answer.path.configs {
+                        for x in q {
+                            h.word(x.to_bits());
+                        }
+                    }
+                    h.word(u64::MAX);
+                    iterations += s.samples;
+                    node_sum += s.nodes;
+                    checks += s.collision_checks;
+                }
+            }
+            if hash {
+                println!(
+                    "{} {}: paths hash {:016x} over seeds 1..={runs}; {iterations} iterations, \
+                     {node_sum} tree nodes, {checks} collision checks in all",
+                    scene.name,
+                    edges.name(),
+                    h.0,
+                );
+                continue;
             }
             ms.sort_by(f64::total_cmp);
             nodes.sort_by(f64::total_cmp);
             println!(
-                "{} {}: first solution median {:.3} ms (quartiles {:.3}–{:.3}, range {:.3}–{:.3}) over {runs} seeds; median {} tree nodes",
+                "{} {}: first solution median {:.4} ms (quartiles {:.4}–{:.4}, range {:.3}–{:.3}) over {runs} seeds; median {} tree nodes",
                 scene.name,
                 edges.name(),
                 quantile(&ms, 0.5),
