@@ -3,14 +3,16 @@
 //! seeded runs, for both edge modes, with OMPL's defaults (range 0.2 × the space's extent,
 //! discrete step 0.01 × the extent).
 //!
-//! Run: `cargo run --release --example rrt_timing -- [runs] [--scene NAME] [--edges MODE]
-//! [--hash]`
+//! Run: `cargo run --release --example rrt_timing -- [runs] [--first SEED] [--scene NAME]
+//! [--edges MODE] [--hash] [--warm]`
 //!
 //! - `--scene seed-relative|clutter7` and `--edges discrete|certified` run one problem or one
 //!   edge mode only (for a profiler or an instruction count);
+//! - `--first SEED` runs seeds `SEED..SEED + runs` (default 1): `rrt_timing 1 --first S` in a
+//!   process of its own per seed is a cold run, as OMPL's are;
 //! - `--hash` prints, instead of times, a hash of every seed's path (the bits of each waypoint)
 //!   with the summed iterations, tree nodes and collision checks: two builds plan the same
-//!   paths for seeds `1..=runs` when their hashes agree.
+//!   paths for the same seeds when their hashes agree.
 //! - `--warm` runs each problem once before the timed runs, so that the first timed run does
 //!   not pay for cold caches and first page faults (OMPL's figures come from one run per
 //!   process, see `benches/ompl/run.py`).
@@ -38,6 +40,7 @@ impl Fnv {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut runs: u64 = 200;
+    let mut first: u64 = 1;
     let mut only_scene: Option<String> = None;
     let mut only_edges: Option<String> = None;
     let mut hash = false;
@@ -47,6 +50,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         match a.as_str() {
             "--scene" => only_scene = Some(args.next().ok_or("--scene needs a name")?),
             "--edges" => only_edges = Some(args.next().ok_or("--edges needs a mode")?),
+            "--first" => {
+                let n = args.next().ok_or("--first needs a seed")?;
+                first = n.parse().map_err(|e| format!("--first `{n}`: {e}"))?;
+            }
             "--hash" => hash = true,
             "--warm" => warm = true,
             n => runs = n.parse().map_err(|e| format!("runs `{n}`: {e}"))?,
@@ -83,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut nodes = Vec::new();
             let mut h = Fnv(0xcbf2_9ce4_8422_2325);
             let (mut iterations, mut node_sum, mut checks) = (0, 0, 0);
-            for seed in 1..=runs {
+            for seed in first..first + runs {
                 let run = rrt_connect(&exact, &query.start, &goal, &request(seed))?;
                 let s = &run.answer.stats;
                 ms.push(s.build_ms + s.query_ms);
@@ -102,11 +109,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             if hash {
                 println!(
-                    "{} {}: paths hash {:016x} over seeds 1..={runs}; {iterations} iterations, \
+                    "{} {}: paths hash {:016x} over seeds {first}..{}; {iterations} iterations, \
                      {node_sum} tree nodes, {checks} collision checks in all",
                     scene.name,
                     edges.name(),
                     h.0,
+                    first + runs,
                 );
                 continue;
             }

@@ -71,6 +71,7 @@
 //! found so far); every other checker's come from its
 //! [`CollisionChecker::link_clearances_into`].
 
+use crate::angles::Joints;
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
@@ -221,6 +222,8 @@ pub struct MotionValidator<'a> {
     exact_clearances: bool,
     arm: PlanarArm,
     space: JointSpace,
+    /// The same joints for the inner loops (the same arithmetic without library calls).
+    joints: Joints,
     mode: EdgeMode,
     self_collision: bool,
     /// Certified steps assume every other link moves too (a user's validity, whose clearance
@@ -248,9 +251,8 @@ pub struct MotionValidator<'a> {
     /// building it took longer than checking a short edge.
     orders: Vec<Vec<u32>>,
     gaps: VecDeque<(f64, f64)>,
-    /// A rake's configurations (row-major) and verdicts.
+    /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
-    rake_out: Vec<bool>,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -276,7 +278,7 @@ impl<'a> MotionValidator<'a> {
                 Source::Checker(checker) => {
                     let world = checker.world();
                     (
-                        Culling::new(world, checker.verdicts()),
+                        Culling::new(world, checker.verdicts(), certified),
                         checker.verdicts() == Verdicts::Exact,
                         checker.clearances() == Clearances::Exact,
                         world.self_collision(),
@@ -314,6 +316,7 @@ impl<'a> MotionValidator<'a> {
             exact_verdicts,
             exact_clearances,
             space: arm.joint_space(),
+            joints: Joints::new(&arm.joint_space()),
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
@@ -335,7 +338,6 @@ impl<'a> MotionValidator<'a> {
             orders: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
-            rake_out: Vec::with_capacity(RAKE),
         })
     }
 
@@ -482,7 +484,7 @@ impl<'a> MotionValidator<'a> {
         if !self.go_on() {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.joints.difference_into(a, b, &mut self.delta);
         match self.mode {
             EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
             EdgeMode::Certified => self.certified(a, ca, cb),
@@ -491,7 +493,7 @@ impl<'a> MotionValidator<'a> {
 
     fn discrete(&mut self, a: &[f64], resolution: f64) -> bool {
         let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = (len / resolution).ceil();
+        let n = crate::angles::ceil(len / resolution);
         if n < 2.0 {
             return true;
         }
@@ -596,26 +598,30 @@ impl<'a> MotionValidator<'a> {
     /// run counts as a check. The points and their verdicts are those of one configuration at
     /// a time; only how many past the first collision are looked at differs.
     fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
+        let d = self.dim;
         let mut qs = std::mem::take(&mut self.rake_q);
-        let mut out = std::mem::take(&mut self.rake_out);
+        // Written in place round after round (the certified screen may have shortened it).
+        if qs.len() < RAKE * d {
+            qs.resize(RAKE * d, 0.0);
+        }
+        let mut out = [false; RAKE];
         let mut ok = true;
         for round in order.chunks(RAKE) {
-            qs.clear();
-            for &k in round {
+            for (&k, q) in round.iter().zip(qs.chunks_exact_mut(d)) {
                 let t = k as f64 * inv;
-                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
+                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(&self.delta) {
+                    *q = x + t * dx;
+                }
             }
-            out.clear();
-            out.resize(round.len(), false);
-            checker.collides_batch(&qs, &mut out);
-            self.checks += round.len() as u64;
-            if out.iter().any(|&hit| hit) {
+            let used = round.len();
+            checker.collides_batch(&qs[..used * d], &mut out[..used]);
+            self.checks += used as u64;
+            if out[..used].iter().any(|&hit| hit) {
                 ok = false;
                 break;
             }
         }
         self.rake_q = qs;
-        self.rake_out = out;
         ok
     }
 
@@ -949,7 +955,7 @@ struct Culling {
     near: Vec<Vec<(usize, Point2<f64>, f64)>>,
     /// Per link: every disc with a lower bound of its distance from the link (the distance
     /// from the base less the disc's radius, the link's reach and the capsule radius), sorted
-    /// by that bound.
+    /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
     /// Per link: how far from it the checker may report a contact (0 for exact verdicts).
@@ -957,7 +963,10 @@ struct Culling {
 }
 
 impl Culling {
-    fn new(world: &World, verdicts: Verdicts) -> Option<Self> {
+    /// The tables of `world` for a checker with `verdicts`; the discs by gap (`by_gap`) only
+    /// with `clearances` (certified mode, the only one that measures clearances: sorting them
+    /// per link was a sizeable part of a short discrete run).
+    fn new(world: &World, verdicts: Verdicts, clearances: bool) -> Option<Self> {
         let arm = world.arm();
         let slack: Vec<f64> = match verdicts {
             Verdicts::Exact => vec![0.0; arm.dof()],
@@ -993,6 +1002,10 @@ impl Culling {
                 }
             }
             near.push(mine);
+            if !clearances {
+                by_gap.push(Vec::new());
+                continue;
+            }
             let mut sorted: Vec<(f64, Circle)> = all_discs
                 .iter()
                 .map(|d| ((d.center - arm.base()).norm() - d.radius - reach - r, *d))

@@ -26,6 +26,7 @@
 //!
 //! The same seed gives the same trees and path.
 
+use crate::angles::Joints;
 use crate::error::End;
 use crate::query::check_end;
 use crate::space::PlanningSpace;
@@ -38,6 +39,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use web_time::Instant;
+use wide::f64x4;
 
 /// OMPL's default range as a fraction of the space's maximum extent.
 pub(crate) const RANGE_FRACTION: f64 = 0.2;
@@ -119,18 +121,39 @@ impl RrtParams {
     }
 }
 
+/// Nodes a tree makes room for up front: a first solution's trees rarely grow past it (the
+/// benchmark problems' medians are 19 and 39 nodes for both trees), so most runs never grow them.
+const TREE_CAPACITY: usize = 128;
+
+/// Nodes the nearest-neighbour scan takes side by side.
+const SCAN: usize = 4;
+
 /// One tree: flat configurations, parents (`u32::MAX` for a root), and in certified mode the
-/// per-link clearances of every node.
+/// per-link clearances of every node; and for the nearest-neighbour scan the same
+/// configurations by joint (column `k` holds joint `k` of every node, padded with `+∞` to a
+/// multiple of [`SCAN`] nodes).
 #[derive(Clone, Debug, Default)]
 struct Tree {
     q: Vec<f64>,
     parent: Vec<u32>,
     clear: Vec<f64>,
+    columns: Vec<Vec<f64>>,
 }
 
 const ROOT: u32 = u32::MAX;
 
 impl Tree {
+    /// An empty tree of `d`-joint configurations, with room for [`TREE_CAPACITY`] nodes (and
+    /// their clearances when `certified`).
+    fn new(d: usize, certified: bool) -> Self {
+        Self {
+            q: Vec::with_capacity(TREE_CAPACITY * d),
+            parent: Vec::with_capacity(TREE_CAPACITY),
+            clear: Vec::with_capacity(if certified { TREE_CAPACITY * d } else { 0 }),
+            columns: (0..d).map(|_| Vec::with_capacity(TREE_CAPACITY)).collect(),
+        }
+    }
+
     fn len(&self, d: usize) -> usize {
         self.q.len() / d
     }
@@ -148,45 +171,58 @@ impl Tree {
     }
 
     fn push(&mut self, q: &[f64], parent: u32, clear: Option<&[f64]>) -> usize {
+        let i = self.parent.len();
         self.q.extend_from_slice(q);
         self.parent.push(parent);
         if let Some(c) = clear {
             self.clear.extend_from_slice(c);
         }
-        self.parent.len() - 1
+        for (column, &x) in self.columns.iter_mut().zip(q) {
+            if i % SCAN == 0 {
+                column.extend_from_slice(&[f64::INFINITY; SCAN]);
+            }
+            column[i] = x;
+        }
+        i
     }
 
-    /// The nearest node to `q` by exact linear scan (with early exit per node).
+    /// The nearest node to `q` (the first of equals) and its distance, by an exact scan of
+    /// every node, [`SCAN`] at a time. Per joint the distance term is `min(|a − b|, 2π −
+    /// |a − b|)` on a wrapping joint, `|a − b|` on a limited one; the squares are summed joint
+    /// by joint, the same operations for every node (padding nodes at `+∞` never win).
     fn nearest(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
-        let d = wrap.len();
         let mut best = f64::INFINITY;
         let mut best_i = 0;
-        for (i, p) in self.q.chunks_exact(d).enumerate() {
-            let mut s = 0.0;
-            for ((&a, &b), &w) in p.iter().zip(q).zip(wrap) {
-                let mut x = (a - b).abs();
+        let tau = f64x4::splat(TAU);
+        let groups = self.columns.first().map_or(0, |c| c.len() / SCAN);
+        for g in 0..groups {
+            let mut s = f64x4::ZERO;
+            for ((column, &b), &w) in self.columns.iter().zip(q).zip(wrap) {
+                let lanes: [f64; SCAN] = column[g * SCAN..(g + 1) * SCAN]
+                    .try_into()
+                    .unwrap_or([f64::INFINITY; SCAN]);
+                let mut x = (f64x4::new(lanes) - f64x4::splat(b)).abs();
                 if w {
-                    x = x.min(TAU - x);
+                    x = x.min(tau - x);
                 }
                 s += x * x;
-                if s >= best {
-                    break;
-                }
             }
-            if s < best {
-                best = s;
-                best_i = i;
+            for (lane, &si) in s.to_array().iter().enumerate() {
+                if si < best {
+                    best = si;
+                    best_i = g * SCAN + lane;
+                }
             }
         }
         (best_i, best.sqrt())
     }
 
-    /// The configurations from node `i` up to its root, node first.
-    fn chain(&self, mut i: usize, d: usize) -> Vec<Vec<f64>> {
-        let mut out = vec![self.node(i, d).to_vec()];
+    /// The nodes from node `i` up to its root, node first.
+    fn chain(&self, mut i: usize) -> Vec<usize> {
+        let mut out = vec![i];
         while self.parent[i] != ROOT {
             i = self.parent[i] as usize;
-            out.push(self.node(i, d).to_vec());
+            out.push(i);
         }
         out
     }
@@ -253,7 +289,7 @@ enum Grow {
 
 struct Run<'v, 'c> {
     v: &'v mut MotionValidator<'c>,
-    space: JointSpace,
+    joints: Joints,
     wrap: Vec<bool>,
     d: usize,
     range: f64,
@@ -261,6 +297,10 @@ struct Run<'v, 'c> {
     certified: bool,
     x: Vec<f64>,
     cx: Vec<f64>,
+    /// Scratch of the intermediate states: an extension's start, a state and its clearances.
+    from: Vec<f64>,
+    qi: Vec<f64>,
+    ci: Vec<f64>,
     checked: u64,
     valid: u64,
 }
@@ -270,16 +310,16 @@ impl Run<'_, '_> {
     fn extend(&mut self, tree: &mut Tree, target: &[f64], from: Option<usize>) -> Grow {
         let d = self.d;
         let (n, dist) = match from {
-            Some(i) => (i, self.space.distance(tree.node(i, d), target)),
+            Some(i) => (i, self.joints.distance(tree.node(i, d), target)),
             None => tree.nearest(target, &self.wrap),
         };
         let reach = dist <= self.range;
         if reach {
             self.x.copy_from_slice(target);
         } else {
-            self.space
+            self.joints
                 .interpolate_into(tree.node(n, d), target, self.range / dist, &mut self.x);
-            if self.space.distance(tree.node(n, d), &self.x) == 0.0 {
+            if self.joints.distance(tree.node(n, d), &self.x) == 0.0 {
                 return Grow::Trapped;
             }
         }
@@ -298,22 +338,24 @@ impl Run<'_, '_> {
         self.valid += 1;
         let mut parent = n;
         if let Some(step) = self.step {
-            let len = self.space.distance(tree.node(n, d), &self.x);
+            let len = self.joints.distance(tree.node(n, d), &self.x);
             let count = (len / step).ceil() as usize;
-            let a = tree.node(n, d).to_vec();
+            self.from.copy_from_slice(tree.node(n, d));
             for i in 1..count {
-                let mut qi = vec![0.0; d];
-                self.space
-                    .interpolate_into(&a, &self.x, i as f64 / count as f64, &mut qi);
+                self.joints.interpolate_into(
+                    &self.from,
+                    &self.x,
+                    i as f64 / count as f64,
+                    &mut self.qi,
+                );
                 let clear = if self.certified {
-                    let mut c = vec![0.0; d];
                     // On a certified edge: valid; its clearances serve later edges from it.
-                    self.v.valid_with_clearances(&qi, &mut c);
-                    Some(c)
+                    self.v.valid_with_clearances(&self.qi, &mut self.ci);
+                    Some(self.ci.as_slice())
                 } else {
                     None
                 };
-                parent = tree.push(&qi, parent as u32, clear.as_deref());
+                parent = tree.push(&self.qi, parent as u32, clear);
             }
         }
         let clear = self.certified.then_some(self.cx.as_slice());
@@ -424,7 +466,7 @@ pub(crate) fn grow(
             rule: "RRT-Connect needs at least one goal configuration",
         });
     }
-    let mut trees = [Tree::default(), Tree::default()];
+    let mut trees = [Tree::new(d, certified), Tree::new(d, certified)];
     trees[0].push(&s, ROOT, certified.then_some(cs.as_slice()));
     for g in goals {
         let mut cg = vec![f64::NAN; d];
@@ -442,12 +484,15 @@ pub(crate) fn grow(
         step: params
             .intermediate_states
             .then_some(SEGMENT_FRACTION * extent),
-        space: space.clone(),
+        joints: Joints::new(&space),
         v: &mut v,
         d,
         certified,
         x: vec![0.0; d],
         cx: vec![f64::NAN; d],
+        from: vec![0.0; d],
+        qi: vec![0.0; d],
+        ci: vec![f64::NAN; d],
         checked: 0,
         valid: 0,
     };
@@ -508,12 +553,13 @@ pub(crate) fn grow(
         });
     };
     let extracted = Instant::now();
-    let mut configs = trees[0].chain(si, d);
-    configs.reverse();
+    let mut there = trees[0].chain(si);
+    there.reverse();
     // The goal tree's meeting node is the start tree's: leave out the duplicate.
-    let mut back = trees[1].chain(gi, d);
-    back.remove(0);
-    configs.extend(back);
+    let back = trees[1].chain(gi);
+    let mut configs = Vec::with_capacity(there.len() + back.len() - 1);
+    configs.extend(there.iter().map(|&i| trees[0].node(i, d).to_vec()));
+    configs.extend(back[1..].iter().map(|&i| trees[1].node(i, d).to_vec()));
     // The query's own start and goal at the ends, in place of their canonical forms (the same
     // configurations, possibly written with other turns): the path then runs on from the
     // start as given and, unwrapped, ends at the goal as given.
