@@ -56,7 +56,22 @@ pub(crate) fn ceil(x: f64) -> f64 {
 /// [`cspace_arm::wrap_angle`], to the same bits.
 #[inline(always)]
 pub(crate) fn wrap_angle(x: f64) -> f64 {
-    let mut r = x - TAU * floor((x + PI) / TAU);
+    // The library computes `x − 2π·⌊(x + π)/2π⌋`. For `s = x + π` in [−2π, 4π) the floor is
+    // −1, 0 or 1 by comparing `s` itself with 0 and 2π, without the division: the rounded
+    // quotient is below 1 for every double `s` below 2π (the largest, 2π − 2⁻⁵⁰, divides to
+    // 1 − 2⁻⁵²·⁶, which rounds below 1), below 2 for every `s` below 4π, and negative for
+    // negative `s`; the product and difference are then the library's operations.
+    let s = x + PI;
+    let k = if (0.0..TAU).contains(&s) {
+        0.0
+    } else if (-TAU..0.0).contains(&s) {
+        -1.0
+    } else if (TAU..2.0 * TAU).contains(&s) {
+        1.0
+    } else {
+        floor(s / TAU)
+    };
+    let mut r = x - TAU * k;
     if r >= PI {
         r -= TAU;
     } else if r < -PI {

@@ -81,6 +81,7 @@ use cspace_collision::{
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
+use std::sync::OnceLock;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
@@ -185,9 +186,32 @@ impl std::str::FromStr for EdgeMode {
     }
 }
 
-/// Step counts below this have their bisection order cached by a validator (at most
-/// `CACHED_ORDERS²/2` indices, 2 MB).
+/// Step counts below this have their bisection order cached (at most `CACHED_ORDERS²/2`
+/// indices, 2 MB).
 const CACHED_ORDERS: usize = 1024;
+
+/// The bisection orders of the step counts below [`CACHED_ORDERS`] (index `n`), each built
+/// on first use and shared by every validator of the process: an edge's order depends on its
+/// step count only, building it took longer than checking a short edge, and a planner's run
+/// (an RRT-Connect query of tens of microseconds) makes a validator of its own.
+static ORDERS: [OnceLock<Box<[u32]>>; CACHED_ORDERS] = [const { OnceLock::new() }; CACHED_ORDERS];
+
+/// The interior points of an edge of `n` steps in bisection order, into `order`: the middle,
+/// then the middles of the halves, breadth first (`ints` is scratch).
+fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>) {
+    order.clear();
+    ints.clear();
+    ints.push_back((0, n));
+    while let Some((lo, hi)) = ints.pop_front() {
+        if hi - lo < 2 {
+            continue;
+        }
+        let mid = lo + (hi - lo) / 2;
+        order.push(mid);
+        ints.push_back((lo, mid));
+        ints.push_back((mid, hi));
+    }
+}
 
 /// Validates configurations and edges against a collision checker in one [`EdgeMode`], and
 /// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
@@ -246,10 +270,6 @@ pub struct MotionValidator<'a> {
     cb: Vec<f64>,
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
-    /// The bisection orders of the step counts seen so far (index `n`, empty until needed),
-    /// for `n <` [`CACHED_ORDERS`]: an edge's order depends on its step count only, and
-    /// building it took longer than checking a short edge.
-    orders: Vec<Vec<u32>>,
     gaps: VecDeque<(f64, f64)>,
     /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
@@ -335,7 +355,6 @@ impl<'a> MotionValidator<'a> {
             cb: vec![0.0; dim],
             ints: VecDeque::new(),
             order: Vec::new(),
-            orders: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
         })
@@ -503,16 +522,32 @@ impl<'a> MotionValidator<'a> {
             return false;
         }
         let n = n as u32;
-        let order = self.bisection_order(n);
-        let inv = 1.0 / n as f64;
+        let mut own = std::mem::take(&mut self.order);
+        let order: &[u32] = match ORDERS.get(n as usize) {
+            Some(cached) => cached.get_or_init(|| {
+                let mut order = Vec::new();
+                bisection_order(n, &mut VecDeque::new(), &mut order);
+                order.into_boxed_slice()
+            }),
+            None => {
+                bisection_order(n, &mut self.ints, &mut own);
+                &own
+            }
+        };
+        let ok = self.discrete_points(a, 1.0 / n as f64, order);
+        self.order = own;
+        ok
+    }
+
+    /// [`Self::discrete`] on the interior points `order` of an edge at `t = k · inv` (`k` of
+    /// `order`).
+    fn discrete_points(&mut self, a: &[f64], inv: f64, order: &[u32]) -> bool {
         if self.rake
             && let Source::Checker(checker) = self.source
         {
-            let ok = self.rake(checker, a, inv, &order);
-            self.keep_order(n, order);
-            return ok;
+            return self.rake(checker, a, inv, order);
         }
-        let ok = match (&self.cull, self.source) {
+        match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
                     arm: &self.arm,
@@ -520,7 +555,7 @@ impl<'a> MotionValidator<'a> {
                     delta: &self.delta,
                     inv,
                 };
-                match lanes.first_collision(cull, checker, &order) {
+                match lanes.first_collision(cull, checker, order) {
                     Some(at) => {
                         self.checks += at as u64 + 1;
                         false
@@ -533,7 +568,7 @@ impl<'a> MotionValidator<'a> {
             }
             _ => {
                 let mut ok = true;
-                for &mid in &order {
+                for &mid in order {
                     let t = mid as f64 * inv;
                     for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
                         *q = x + t * d;
@@ -546,46 +581,6 @@ impl<'a> MotionValidator<'a> {
                 }
                 ok
             }
-        };
-        self.keep_order(n, order);
-        ok
-    }
-
-    /// The interior points of an edge of `n` steps in bisection order: the middle, then the
-    /// middles of the halves, breadth first (from the cache when it holds them; give them back
-    /// with [`keep_order`](Self::keep_order)).
-    fn bisection_order(&mut self, n: u32) -> Vec<u32> {
-        if let Some(cached) = self.orders.get_mut(n as usize)
-            && !cached.is_empty()
-        {
-            return std::mem::take(cached);
-        }
-        let mut order = std::mem::take(&mut self.order);
-        order.clear();
-        self.ints.clear();
-        self.ints.push_back((0, n));
-        while let Some((lo, hi)) = self.ints.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
-            order.push(mid);
-            self.ints.push_back((lo, mid));
-            self.ints.push_back((mid, hi));
-        }
-        order
-    }
-
-    /// Gives back the order [`bisection_order`](Self::bisection_order) made for `n` steps.
-    fn keep_order(&mut self, n: u32, order: Vec<u32>) {
-        let slot = n as usize;
-        if slot < CACHED_ORDERS {
-            if self.orders.len() <= slot {
-                self.orders.resize_with(slot + 1, Vec::new);
-            }
-            self.orders[slot] = order;
-        } else {
-            self.order = order;
         }
     }
 

@@ -130,14 +130,15 @@ const SCAN: usize = 4;
 
 /// One tree: flat configurations, parents (`u32::MAX` for a root), and in certified mode the
 /// per-link clearances of every node; and for the nearest-neighbour scan the same
-/// configurations by joint (column `k` holds joint `k` of every node, padded with `+∞` to a
-/// multiple of [`SCAN`] nodes).
+/// configurations in groups of [`SCAN`] nodes, joint by joint (group `g` holds joint 0 of its
+/// nodes, then joint 1, …; the last group padded with `+∞`).
 #[derive(Clone, Debug, Default)]
 struct Tree {
+    d: usize,
     q: Vec<f64>,
     parent: Vec<u32>,
     clear: Vec<f64>,
-    columns: Vec<Vec<f64>>,
+    groups: Vec<f64>,
 }
 
 const ROOT: u32 = u32::MAX;
@@ -147,10 +148,11 @@ impl Tree {
     /// their clearances when `certified`).
     fn new(d: usize, certified: bool) -> Self {
         Self {
+            d,
             q: Vec::with_capacity(TREE_CAPACITY * d),
             parent: Vec::with_capacity(TREE_CAPACITY),
             clear: Vec::with_capacity(if certified { TREE_CAPACITY * d } else { 0 }),
-            columns: (0..d).map(|_| Vec::with_capacity(TREE_CAPACITY)).collect(),
+            groups: Vec::with_capacity(TREE_CAPACITY * d),
         }
     }
 
@@ -177,11 +179,12 @@ impl Tree {
         if let Some(c) = clear {
             self.clear.extend_from_slice(c);
         }
-        for (column, &x) in self.columns.iter_mut().zip(q) {
-            if i % SCAN == 0 {
-                column.extend_from_slice(&[f64::INFINITY; SCAN]);
-            }
-            column[i] = x;
+        let (g, lane) = (i / SCAN, i % SCAN);
+        if lane == 0 {
+            self.groups.resize((g + 1) * SCAN * self.d, f64::INFINITY);
+        }
+        for (k, &x) in q.iter().enumerate() {
+            self.groups[(g * self.d + k) * SCAN + lane] = x;
         }
         i
     }
@@ -194,16 +197,19 @@ impl Tree {
         let mut best = f64::INFINITY;
         let mut best_i = 0;
         let tau = f64x4::splat(TAU);
-        let groups = self.columns.first().map_or(0, |c| c.len() / SCAN);
-        for g in 0..groups {
+        let width = SCAN * self.d;
+        if width == 0 {
+            return (0, 0.0);
+        }
+        for (g, group) in self.groups.chunks_exact(width).enumerate() {
             let mut s = f64x4::ZERO;
-            for ((column, &b), &w) in self.columns.iter().zip(q).zip(wrap) {
-                let lanes: [f64; SCAN] = column[g * SCAN..(g + 1) * SCAN]
-                    .try_into()
-                    .unwrap_or([f64::INFINITY; SCAN]);
+            for ((joint, &b), &w) in group.chunks_exact(SCAN).zip(q).zip(wrap) {
+                let lanes = [joint[0], joint[1], joint[2], joint[3]];
                 let mut x = (f64x4::new(lanes) - f64x4::splat(b)).abs();
                 if w {
-                    x = x.min(tau - x);
+                    // `f64::min` of two numbers (no NaN here: the configurations are finite
+                    // and the padding is +∞, whose 2π − ∞ is −∞).
+                    x = x.fast_min(tau - x);
                 }
                 s += x * x;
             }
