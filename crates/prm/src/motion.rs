@@ -601,10 +601,12 @@ impl<'a> MotionValidator<'a> {
         }
         let mut out = [false; RAKE];
         let mut ok = true;
+        // Both of length `d`, so that the loop below needs no length checks.
+        let (a, delta) = (&a[..d], &self.delta[..d]);
         for round in order.chunks(RAKE) {
             for (&k, q) in round.iter().zip(qs.chunks_exact_mut(d)) {
                 let t = k as f64 * inv;
-                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(&self.delta) {
+                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
                     *q = x + t * dx;
                 }
             }
