@@ -595,3 +595,125 @@ pub(crate) fn grow(
         motions_valid,
     })
 }
+
+#[cfg(test)]
+mod scan_tests {
+    //! The tree's nearest-neighbour scan against the plain scan it replaced, and the paths of
+    //! the benchmark problem pinned to the ones planned before the scan, the angle arithmetic
+    //! and the rakes were rewritten for speed.
+    use super::*;
+    use cspace_collision::{Circle, Exact, Obstacle, World};
+    use nalgebra::Point2;
+    use rand::Rng;
+
+    /// The first nearest node by the plain scan: every node, joint by joint.
+    fn plain_nearest(nodes: &[Vec<f64>], q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        let mut best = f64::INFINITY;
+        let mut best_i = 0;
+        for (i, p) in nodes.iter().enumerate() {
+            let mut s = 0.0;
+            for ((&a, &b), &w) in p.iter().zip(q).zip(wrap) {
+                let mut x = (a - b).abs();
+                if w {
+                    x = x.min(TAU - x);
+                }
+                s += x * x;
+            }
+            if s < best {
+                best = s;
+                best_i = i;
+            }
+        }
+        (best_i, best.sqrt())
+    }
+
+    #[test]
+    fn the_nearest_scan_finds_the_plain_scan_s_node_and_distance() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for (d, wrap) in [
+            (2, vec![true, true]),
+            (7, vec![true; 7]),
+            (3, vec![true, false, true]),
+        ] {
+            for size in [1, 2, 3, 4, 5, 8, 9, 31, 130] {
+                let mut tree = Tree::new(d, false);
+                let mut nodes: Vec<Vec<f64>> = Vec::new();
+                for i in 0..size {
+                    // Repeats, so that ties occur: the first of equals must win.
+                    let q: Vec<f64> = if i % 5 == 4 {
+                        nodes[i / 2 % nodes.len()].clone()
+                    } else {
+                        (0..d).map(|_| rng.random_range(0.0..TAU)).collect()
+                    };
+                    tree.push(&q, ROOT, None);
+                    nodes.push(q);
+                }
+                for probe in 0..50 {
+                    let q: Vec<f64> = if probe % 10 == 0 {
+                        nodes[probe % nodes.len()].clone()
+                    } else {
+                        (0..d).map(|_| rng.random_range(0.0..TAU)).collect()
+                    };
+                    let (i, dist) = tree.nearest(&q, &wrap);
+                    let (j, want) = plain_nearest(&nodes, &q, &wrap);
+                    assert_eq!(i, j, "d {d}, {size} nodes");
+                    assert_eq!(dist.to_bits(), want.to_bits(), "d {d}, {size} nodes");
+                }
+            }
+        }
+    }
+
+    /// FNV-1a of every waypoint's bits.
+    fn path_hash(runs: impl Iterator<Item = Vec<Vec<f64>>>) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for path in runs {
+            for w in path.iter().flatten().map(|x| x.to_bits()).chain([u64::MAX]) {
+                for b in w.to_le_bytes() {
+                    h ^= u64::from(b);
+                    h = h.wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        h
+    }
+
+    #[test]
+    fn the_benchmark_problem_s_paths_are_those_planned_before_the_speed_work() {
+        // seed-relative (scenes/seed-relative.toml), at OMPL's discrete step and certified.
+        let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+            .expect("arm")
+            .with_convention(cspace_arm::AngleConvention::Relative);
+        let discs = [
+            ((0.1913, 0.6968), 0.094),
+            ((0.3439, 0.2629), 0.0619),
+            ((0.8486, 0.5216), 0.1002),
+        ];
+        let obstacles = discs
+            .iter()
+            .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+            .collect();
+        let exact = Exact::new(World::new(arm.clone(), obstacles));
+        let step = 0.01 * arm.joint_space().max_extent();
+        let goal = Goal::Config(vec![std::f64::consts::PI, 0.0]);
+        let start = [std::f64::consts::FRAC_PI_2, 0.0];
+        // The hashes of main's planner at 98a7a96 (before the trees' scan, the angle
+        // arithmetic and the rakes were rewritten), seeds 1..=40, by `rrt_timing 40 --hash
+        // --scene seed-relative` (the same hash); on these seeds both modes plan the same paths.
+        for (edges, want) in [
+            (EdgeMode::Discrete { resolution: step }, 0x9074_ac5c_2639_1856),
+            (EdgeMode::Certified, 0x9074_ac5c_2639_1856),
+        ] {
+            let got = path_hash((1..=40).map(|seed| {
+                let request = PlanRequest::new(crate::Algorithm::RrtConnect { range: None })
+                    .with_seed(seed)
+                    .with_edges(edges);
+                rrt_connect(&exact, &start, &goal, &request)
+                    .expect("solved")
+                    .answer
+                    .path
+                    .configs
+            }));
+            assert_eq!(got, want, "{} edges: path hash {got:#018x}", edges.name());
+        }
+    }
+}
