@@ -43,6 +43,9 @@ $E/rrt_timing 200
 echo "== OMPL RRTConnect first solution"
 ompl rrtc-first scenes/seed-relative.toml --seeds 21
 ompl rrtc-first scenes/clutter7.toml --seeds 21
+echo "== OMPL RRTConnect first solution, warm (as rrt_timing times cspace: runs in one process)"
+ompl rrtc-warm scenes/seed-relative.toml 200 --seeds 3
+ompl rrtc-warm scenes/clutter7.toml 200 --seeds 3
 echo "== OMPL PRM first solution"
 ompl prm-first scenes/seed-relative.toml --seeds 11
 ompl prm-first scenes/clutter7.toml --seeds 11

@@ -21,6 +21,9 @@
 //                   its default k = 10)
 //   prm-first SEED  PRM::solve from an empty roadmap to the first solution of the query
 //   rrtc-first SEED RRTConnect::solve to the first solution of the query
+//   rrtc-warm N SEED  the same, N times in one process after one untimed solve: the median
+//                   of warm runs (cspace's rrt_timing times its runs in one process, warm;
+//                   a process's first solve also pays for cold caches and first page faults)
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -29,6 +32,9 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/RandomNumbers.h>
 #include <ompl/util/Console.h>
+#include <ompl/base/PlannerData.h>
+
+#include <algorithm>
 
 #include <chrono>
 #include <cmath>
@@ -146,7 +152,7 @@ static double ms_since(Clock::time_point t) {
 
 int main(int argc, char **argv) {
     if (argc < 4) {
-        std::cerr << "usage: ompl_reference PROBLEM build N SEED | prm-first SEED | rrtc-first SEED\n";
+        std::cerr << "usage: ompl_reference PROBLEM build N SEED | prm-first SEED | rrtc-first SEED | rrtc-warm N SEED\n";
         return 2;
     }
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -183,6 +189,34 @@ int main(int argc, char **argv) {
             const double ms = ms_since(t);
             std::printf("%s seed=%u: %.3f ms, solved %d, resolution %.4f rad\n", mode.c_str(), seed, ms,
                         status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0, resolution);
+        } else if (mode == "rrtc-warm") {
+            if (argc < 5) throw std::runtime_error("rrtc-warm needs N and SEED");
+            const unsigned n = std::stoul(argv[3]);
+            const unsigned seed = std::stoul(argv[4]);
+            if (n == 0) throw std::runtime_error("rrtc-warm needs N > 0");
+            ompl::RNG::setSeed(seed + 1);
+            std::vector<double> times, nodes;
+            unsigned solved = 0;
+            // Run 0 warms the process up and is not timed; each run has a planner of its own,
+            // set up before its timer starts, as in rrtc-first.
+            for (unsigned i = 0; i <= n; ++i) {
+                auto planner = std::make_shared<og::RRTConnect>(si);
+                planner->setProblemDefinition(make_pdef(si, p));
+                planner->setup();
+                const auto t = Clock::now();
+                const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(30.0));
+                const double ms = ms_since(t);
+                if (i == 0) continue;
+                ob::PlannerData data(si);
+                planner->getPlannerData(data);
+                times.push_back(ms);
+                nodes.push_back(data.numVertices());
+                solved += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
+            }
+            std::sort(times.begin(), times.end());
+            std::sort(nodes.begin(), nodes.end());
+            std::printf("rrtc-warm seed=%u: %.4f ms median of %u warm runs, solved %u, median %g tree nodes, resolution %.4f rad\n",
+                        seed, times[n / 2], n, solved, nodes[n / 2], resolution);
         } else {
             throw std::runtime_error("unknown mode " + mode);
         }

@@ -9,9 +9,12 @@ problem text of `ompl_reference.cpp`, builds that file with g++ against OMPL's C
     python3 benches/ompl/run.py build scenes/seed-relative.toml 5000 --seeds 5
     python3 benches/ompl/run.py prm-first scenes/clutter7.toml --seeds 20
     python3 benches/ompl/run.py rrtc-first scenes/seed-relative.toml --seeds 20
+    python3 benches/ompl/run.py rrtc-warm scenes/seed-relative.toml 200 --seeds 3
 
 Each seed runs in a process of its own (OMPL's seed can be set once per process); the last
-lines are the median and the minimum of the timed runs.
+lines are the median and the minimum of the timed runs. `rrtc-first` times each process's
+one (cold) solve; `rrtc-warm N` times N solves in one process after an untimed one and reports
+their median per process, as cspace's `rrt_timing` times its runs (warm, in one process).
 
 Run cspace's side in the same sitting (`target/release/examples/build_timing seed 5000 discrete 5`,
 `cspace bench plan ...`) so that both see the same machine.
