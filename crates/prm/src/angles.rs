@@ -210,7 +210,10 @@ mod tests {
         for x in xs {
             assert!(same(floor(x), x.floor()), "floor({x:e})");
             assert!(same(ceil(x), x.ceil()), "ceil({x:e})");
-            assert!(same(wrap_angle(x), cspace_arm::wrap_angle(x)), "wrap_angle({x:e})");
+            assert!(
+                same(wrap_angle(x), cspace_arm::wrap_angle(x)),
+                "wrap_angle({x:e})"
+            );
             assert!(
                 same(wrap_angle_positive(x), cspace_arm::wrap_angle_positive(x)),
                 "wrap_angle_positive({x:e})"
@@ -248,10 +251,16 @@ mod tests {
                 let t = if i % 5 == 0 { 1.0 } else { rng.random::<f64>() };
                 space.difference_into(&a, &b, &mut want);
                 joints.difference_into(&a, &b, &mut got);
-                assert!(want.iter().zip(&got).all(|(x, y)| same(*x, *y)), "{a:?} {b:?}");
+                assert!(
+                    want.iter().zip(&got).all(|(x, y)| same(*x, *y)),
+                    "{a:?} {b:?}"
+                );
                 space.interpolate_into(&a, &b, t, &mut want);
                 joints.interpolate_into(&a, &b, t, &mut got);
-                assert!(want.iter().zip(&got).all(|(x, y)| same(*x, *y)), "{a:?} {b:?} {t}");
+                assert!(
+                    want.iter().zip(&got).all(|(x, y)| same(*x, *y)),
+                    "{a:?} {b:?} {t}"
+                );
                 assert!(same(space.distance(&a, &b), joints.distance(&a, &b)));
             }
         }

@@ -700,7 +700,10 @@ mod scan_tests {
         // arithmetic and the rakes were rewritten), seeds 1..=40, by `rrt_timing 40 --hash
         // --scene seed-relative` (the same hash); on these seeds both modes plan the same paths.
         for (edges, want) in [
-            (EdgeMode::Discrete { resolution: step }, 0x9074_ac5c_2639_1856),
+            (
+                EdgeMode::Discrete { resolution: step },
+                0x9074_ac5c_2639_1856,
+            ),
             (EdgeMode::Certified, 0x9074_ac5c_2639_1856),
         ] {
             let got = path_hash((1..=40).map(|seed| {
