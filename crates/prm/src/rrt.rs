@@ -21,8 +21,13 @@
 //! Edges are validated by [`MotionValidator`] in the chosen [`EdgeMode`], so in certified mode
 //! every edge of both trees, and so every path, is collision-free along its whole motion. The
 //! straight motions are the short way round on wrapping joints ([`JointSpace::interpolate`]).
-//! Nearest neighbours are exact (a linear scan of the tree with early exit; the trees of a first
-//! solution stay small).
+//! Nearest neighbours are exact: a scan of every node, four at a time over the nodes stored
+//! joint by joint (the trees of a first solution stay small: the benchmark problems' medians
+//! are 19 and 39 nodes, where a scan beats any search structure). The inner loops do their
+//! joint-space arithmetic without library calls (`floor`, `fmod`), to the same bits as
+//! [`JointSpace`]'s, and the trees make room for 128 nodes up front: a run plans the same
+//! paths as with the plain arithmetic, in about a third less of the planner's own time
+//! (`examples/rrt_timing.rs`).
 //!
 //! The same seed gives the same trees and path.
 
