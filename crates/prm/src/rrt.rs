@@ -21,11 +21,17 @@
 //! Edges are validated by [`MotionValidator`] in the chosen [`EdgeMode`], so in certified mode
 //! every edge of both trees, and so every path, is collision-free along its whole motion. The
 //! straight motions are the short way round on wrapping joints ([`JointSpace::interpolate`]).
-//! Nearest neighbours are exact (a linear scan of the tree with early exit; the trees of a first
-//! solution stay small).
+//! Nearest neighbours are exact: a scan of every node, four at a time over the nodes stored
+//! joint by joint (the trees of a first solution stay small: the benchmark problems' medians
+//! are 19 and 39 nodes, where a scan beats any search structure). The inner loops do their
+//! joint-space arithmetic without library calls (`floor`, `fmod`), to the same bits as
+//! [`JointSpace`]'s, and the trees make room for 128 nodes up front: a run plans the same
+//! paths as with the plain arithmetic, in about a third less of the planner's own time
+//! (`examples/rrt_timing.rs`).
 //!
 //! The same seed gives the same trees and path.
 
+use crate::angles::Joints;
 use crate::error::End;
 use crate::query::check_end;
 use crate::space::PlanningSpace;
@@ -38,6 +44,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use web_time::Instant;
+use wide::f64x4;
 
 /// OMPL's default range as a fraction of the space's maximum extent.
 pub(crate) const RANGE_FRACTION: f64 = 0.2;
@@ -119,18 +126,41 @@ impl RrtParams {
     }
 }
 
+/// Nodes a tree makes room for up front: a first solution's trees rarely grow past it (the
+/// benchmark problems' medians are 19 and 39 nodes for both trees), so most runs never grow them.
+const TREE_CAPACITY: usize = 128;
+
+/// Nodes the nearest-neighbour scan takes side by side.
+const SCAN: usize = 4;
+
 /// One tree: flat configurations, parents (`u32::MAX` for a root), and in certified mode the
-/// per-link clearances of every node.
+/// per-link clearances of every node; and for the nearest-neighbour scan the same
+/// configurations in groups of [`SCAN`] nodes, joint by joint (group `g` holds joint 0 of its
+/// nodes, then joint 1, …; the last group padded with `+∞`).
 #[derive(Clone, Debug, Default)]
 struct Tree {
+    d: usize,
     q: Vec<f64>,
     parent: Vec<u32>,
     clear: Vec<f64>,
+    groups: Vec<f64>,
 }
 
 const ROOT: u32 = u32::MAX;
 
 impl Tree {
+    /// An empty tree of `d`-joint configurations, with room for [`TREE_CAPACITY`] nodes (and
+    /// their clearances when `certified`).
+    fn new(d: usize, certified: bool) -> Self {
+        Self {
+            d,
+            q: Vec::with_capacity(TREE_CAPACITY * d),
+            parent: Vec::with_capacity(TREE_CAPACITY),
+            clear: Vec::with_capacity(if certified { TREE_CAPACITY * d } else { 0 }),
+            groups: Vec::with_capacity(TREE_CAPACITY * d),
+        }
+    }
+
     fn len(&self, d: usize) -> usize {
         self.q.len() / d
     }
@@ -148,45 +178,62 @@ impl Tree {
     }
 
     fn push(&mut self, q: &[f64], parent: u32, clear: Option<&[f64]>) -> usize {
+        let i = self.parent.len();
         self.q.extend_from_slice(q);
         self.parent.push(parent);
         if let Some(c) = clear {
             self.clear.extend_from_slice(c);
         }
-        self.parent.len() - 1
+        let (g, lane) = (i / SCAN, i % SCAN);
+        if lane == 0 {
+            self.groups.resize((g + 1) * SCAN * self.d, f64::INFINITY);
+        }
+        for (k, &x) in q.iter().enumerate() {
+            self.groups[(g * self.d + k) * SCAN + lane] = x;
+        }
+        i
     }
 
-    /// The nearest node to `q` by exact linear scan (with early exit per node).
+    /// The nearest node to `q` (the first of equals) and its distance, by an exact scan of
+    /// every node, [`SCAN`] at a time. Per joint the distance term is `min(|a − b|, 2π −
+    /// |a − b|)` on a wrapping joint, `|a − b|` on a limited one; the squares are summed joint
+    /// by joint, the same operations for every node (padding nodes at `+∞` never win).
     fn nearest(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
-        let d = wrap.len();
         let mut best = f64::INFINITY;
         let mut best_i = 0;
-        for (i, p) in self.q.chunks_exact(d).enumerate() {
-            let mut s = 0.0;
-            for ((&a, &b), &w) in p.iter().zip(q).zip(wrap) {
-                let mut x = (a - b).abs();
+        let tau = f64x4::splat(TAU);
+        let width = SCAN * self.d;
+        if width == 0 {
+            return (0, 0.0);
+        }
+        for (g, group) in self.groups.chunks_exact(width).enumerate() {
+            let mut s = f64x4::ZERO;
+            for ((joint, &b), &w) in group.chunks_exact(SCAN).zip(q).zip(wrap) {
+                let lanes = [joint[0], joint[1], joint[2], joint[3]];
+                let mut x = (f64x4::new(lanes) - f64x4::splat(b)).abs();
                 if w {
-                    x = x.min(TAU - x);
+                    // `f64::min` of two numbers (no NaN here: the configurations are finite
+                    // and the padding is +∞, whose 2π − ∞ is −∞).
+                    x = x.fast_min(tau - x);
                 }
                 s += x * x;
-                if s >= best {
-                    break;
-                }
             }
-            if s < best {
-                best = s;
-                best_i = i;
+            for (lane, &si) in s.to_array().iter().enumerate() {
+                if si < best {
+                    best = si;
+                    best_i = g * SCAN + lane;
+                }
             }
         }
         (best_i, best.sqrt())
     }
 
-    /// The configurations from node `i` up to its root, node first.
-    fn chain(&self, mut i: usize, d: usize) -> Vec<Vec<f64>> {
-        let mut out = vec![self.node(i, d).to_vec()];
+    /// The nodes from node `i` up to its root, node first.
+    fn chain(&self, mut i: usize) -> Vec<usize> {
+        let mut out = vec![i];
         while self.parent[i] != ROOT {
             i = self.parent[i] as usize;
-            out.push(self.node(i, d).to_vec());
+            out.push(i);
         }
         out
     }
@@ -253,7 +300,7 @@ enum Grow {
 
 struct Run<'v, 'c> {
     v: &'v mut MotionValidator<'c>,
-    space: JointSpace,
+    joints: Joints,
     wrap: Vec<bool>,
     d: usize,
     range: f64,
@@ -261,6 +308,10 @@ struct Run<'v, 'c> {
     certified: bool,
     x: Vec<f64>,
     cx: Vec<f64>,
+    /// Scratch of the intermediate states: an extension's start, a state and its clearances.
+    from: Vec<f64>,
+    qi: Vec<f64>,
+    ci: Vec<f64>,
     checked: u64,
     valid: u64,
 }
@@ -270,16 +321,16 @@ impl Run<'_, '_> {
     fn extend(&mut self, tree: &mut Tree, target: &[f64], from: Option<usize>) -> Grow {
         let d = self.d;
         let (n, dist) = match from {
-            Some(i) => (i, self.space.distance(tree.node(i, d), target)),
+            Some(i) => (i, self.joints.distance(tree.node(i, d), target)),
             None => tree.nearest(target, &self.wrap),
         };
         let reach = dist <= self.range;
         if reach {
             self.x.copy_from_slice(target);
         } else {
-            self.space
+            self.joints
                 .interpolate_into(tree.node(n, d), target, self.range / dist, &mut self.x);
-            if self.space.distance(tree.node(n, d), &self.x) == 0.0 {
+            if self.joints.distance(tree.node(n, d), &self.x) == 0.0 {
                 return Grow::Trapped;
             }
         }
@@ -298,22 +349,24 @@ impl Run<'_, '_> {
         self.valid += 1;
         let mut parent = n;
         if let Some(step) = self.step {
-            let len = self.space.distance(tree.node(n, d), &self.x);
+            let len = self.joints.distance(tree.node(n, d), &self.x);
             let count = (len / step).ceil() as usize;
-            let a = tree.node(n, d).to_vec();
+            self.from.copy_from_slice(tree.node(n, d));
             for i in 1..count {
-                let mut qi = vec![0.0; d];
-                self.space
-                    .interpolate_into(&a, &self.x, i as f64 / count as f64, &mut qi);
+                self.joints.interpolate_into(
+                    &self.from,
+                    &self.x,
+                    i as f64 / count as f64,
+                    &mut self.qi,
+                );
                 let clear = if self.certified {
-                    let mut c = vec![0.0; d];
                     // On a certified edge: valid; its clearances serve later edges from it.
-                    self.v.valid_with_clearances(&qi, &mut c);
-                    Some(c)
+                    self.v.valid_with_clearances(&self.qi, &mut self.ci);
+                    Some(self.ci.as_slice())
                 } else {
                     None
                 };
-                parent = tree.push(&qi, parent as u32, clear.as_deref());
+                parent = tree.push(&self.qi, parent as u32, clear);
             }
         }
         let clear = self.certified.then_some(self.cx.as_slice());
@@ -424,7 +477,7 @@ pub(crate) fn grow(
             rule: "RRT-Connect needs at least one goal configuration",
         });
     }
-    let mut trees = [Tree::default(), Tree::default()];
+    let mut trees = [Tree::new(d, certified), Tree::new(d, certified)];
     trees[0].push(&s, ROOT, certified.then_some(cs.as_slice()));
     for g in goals {
         let mut cg = vec![f64::NAN; d];
@@ -442,12 +495,15 @@ pub(crate) fn grow(
         step: params
             .intermediate_states
             .then_some(SEGMENT_FRACTION * extent),
-        space: space.clone(),
+        joints: Joints::new(&space),
         v: &mut v,
         d,
         certified,
         x: vec![0.0; d],
         cx: vec![f64::NAN; d],
+        from: vec![0.0; d],
+        qi: vec![0.0; d],
+        ci: vec![f64::NAN; d],
         checked: 0,
         valid: 0,
     };
@@ -508,12 +564,13 @@ pub(crate) fn grow(
         });
     };
     let extracted = Instant::now();
-    let mut configs = trees[0].chain(si, d);
-    configs.reverse();
+    let mut there = trees[0].chain(si);
+    there.reverse();
     // The goal tree's meeting node is the start tree's: leave out the duplicate.
-    let mut back = trees[1].chain(gi, d);
-    back.remove(0);
-    configs.extend(back);
+    let back = trees[1].chain(gi);
+    let mut configs = Vec::with_capacity(there.len() + back.len() - 1);
+    configs.extend(there.iter().map(|&i| trees[0].node(i, d).to_vec()));
+    configs.extend(back[1..].iter().map(|&i| trees[1].node(i, d).to_vec()));
     // The query's own start and goal at the ends, in place of their canonical forms (the same
     // configurations, possibly written with other turns): the path then runs on from the
     // start as given and, unwrapped, ends at the goal as given.
@@ -542,4 +599,129 @@ pub(crate) fn grow(
         motions_checked,
         motions_valid,
     })
+}
+
+#[cfg(test)]
+mod scan_tests {
+    //! The tree's nearest-neighbour scan against the plain scan it replaced, and the paths of
+    //! the benchmark problem pinned to the ones planned before the scan, the angle arithmetic
+    //! and the rakes were rewritten for speed.
+    use super::*;
+    use cspace_collision::{Circle, Exact, Obstacle, World};
+    use nalgebra::Point2;
+    use rand::Rng;
+
+    /// The first nearest node by the plain scan: every node, joint by joint.
+    fn plain_nearest(nodes: &[Vec<f64>], q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        let mut best = f64::INFINITY;
+        let mut best_i = 0;
+        for (i, p) in nodes.iter().enumerate() {
+            let mut s = 0.0;
+            for ((&a, &b), &w) in p.iter().zip(q).zip(wrap) {
+                let mut x = (a - b).abs();
+                if w {
+                    x = x.min(TAU - x);
+                }
+                s += x * x;
+            }
+            if s < best {
+                best = s;
+                best_i = i;
+            }
+        }
+        (best_i, best.sqrt())
+    }
+
+    #[test]
+    fn the_nearest_scan_finds_the_plain_scan_s_node_and_distance() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for (d, wrap) in [
+            (2, vec![true, true]),
+            (7, vec![true; 7]),
+            (3, vec![true, false, true]),
+        ] {
+            for size in [1, 2, 3, 4, 5, 8, 9, 31, 130] {
+                let mut tree = Tree::new(d, false);
+                let mut nodes: Vec<Vec<f64>> = Vec::new();
+                for i in 0..size {
+                    // Repeats, so that ties occur: the first of equals must win.
+                    let q: Vec<f64> = if i % 5 == 4 {
+                        nodes[i / 2 % nodes.len()].clone()
+                    } else {
+                        (0..d).map(|_| rng.random_range(0.0..TAU)).collect()
+                    };
+                    tree.push(&q, ROOT, None);
+                    nodes.push(q);
+                }
+                for probe in 0..50 {
+                    let q: Vec<f64> = if probe % 10 == 0 {
+                        nodes[probe % nodes.len()].clone()
+                    } else {
+                        (0..d).map(|_| rng.random_range(0.0..TAU)).collect()
+                    };
+                    let (i, dist) = tree.nearest(&q, &wrap);
+                    let (j, want) = plain_nearest(&nodes, &q, &wrap);
+                    assert_eq!(i, j, "d {d}, {size} nodes");
+                    assert_eq!(dist.to_bits(), want.to_bits(), "d {d}, {size} nodes");
+                }
+            }
+        }
+    }
+
+    /// FNV-1a of every waypoint's bits.
+    fn path_hash(runs: impl Iterator<Item = Vec<Vec<f64>>>) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for path in runs {
+            for w in path.iter().flatten().map(|x| x.to_bits()).chain([u64::MAX]) {
+                for b in w.to_le_bytes() {
+                    h ^= u64::from(b);
+                    h = h.wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        h
+    }
+
+    #[test]
+    fn the_benchmark_problem_s_paths_are_those_planned_before_the_speed_work() {
+        // seed-relative (scenes/seed-relative.toml), at OMPL's discrete step and certified.
+        let arm = cspace_arm::PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+            .expect("arm")
+            .with_convention(cspace_arm::AngleConvention::Relative);
+        let discs = [
+            ((0.1913, 0.6968), 0.094),
+            ((0.3439, 0.2629), 0.0619),
+            ((0.8486, 0.5216), 0.1002),
+        ];
+        let obstacles = discs
+            .iter()
+            .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+            .collect();
+        let exact = Exact::new(World::new(arm.clone(), obstacles));
+        let step = 0.01 * arm.joint_space().max_extent();
+        let goal = Goal::Config(vec![std::f64::consts::PI, 0.0]);
+        let start = [std::f64::consts::FRAC_PI_2, 0.0];
+        // The hashes of main's planner at 98a7a96 (before the trees' scan, the angle
+        // arithmetic and the rakes were rewritten), seeds 1..=40, by `rrt_timing 40 --hash
+        // --scene seed-relative` (the same hash); on these seeds both modes plan the same paths.
+        for (edges, want) in [
+            (
+                EdgeMode::Discrete { resolution: step },
+                0x9074_ac5c_2639_1856,
+            ),
+            (EdgeMode::Certified, 0x9074_ac5c_2639_1856),
+        ] {
+            let got = path_hash((1..=40).map(|seed| {
+                let request = PlanRequest::new(crate::Algorithm::RrtConnect { range: None })
+                    .with_seed(seed)
+                    .with_edges(edges);
+                rrt_connect(&exact, &start, &goal, &request)
+                    .expect("solved")
+                    .answer
+                    .path
+                    .configs
+            }));
+            assert_eq!(got, want, "{} edges: path hash {got:#018x}", edges.name());
+        }
+    }
 }
