@@ -13,7 +13,23 @@ use std::f64::consts::{PI, TAU};
 /// ```
 #[inline]
 pub fn wrap_angle(x: f64) -> f64 {
-    let mut r = x - TAU * ((x + PI) / TAU).floor();
+    // `x − 2π·⌊(x + π)/2π⌋`. For `s = x + π` in [−2π, 4π) the floor is −1, 0 or 1, found by
+    // comparing `s` itself with 0 and 2π, without the division or a library `floor` (both
+    // calls on the baseline x86-64 target, in the planners' innermost loops): the rounded
+    // quotient is below 1 for every double `s` below 2π (the largest, 2π − 2⁻⁵⁰, divides to
+    // 1 − 2⁻⁵²·⁶, which rounds below 1), below 2 for every `s` below 4π, and negative for
+    // negative `s`, so the result is the formula's to the last bit (tested).
+    let s = x + PI;
+    let k = if (0.0..TAU).contains(&s) {
+        0.0
+    } else if (-TAU..0.0).contains(&s) {
+        -1.0
+    } else if (TAU..2.0 * TAU).contains(&s) {
+        1.0
+    } else {
+        floor(s / TAU)
+    };
+    let mut r = x - TAU * k;
     // Rounding can land exactly on the excluded end (or a hair past either end).
     if r >= PI {
         r -= TAU;
@@ -23,10 +39,39 @@ pub fn wrap_angle(x: f64) -> f64 {
     r
 }
 
+/// `x.floor()`, truncating where that is exact (below 2⁵² every integer is exact and `as i64`
+/// truncates towards zero; an integer, −0.0 included, is its own floor).
+#[inline(always)]
+fn floor(x: f64) -> f64 {
+    if x.abs() < 4.0e15 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else if t == x {
+            x
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
 /// Wraps an angle into `[0, 2π)`, the canonical range of an unlimited joint.
 #[inline]
 pub fn wrap_angle_positive(x: f64) -> f64 {
-    let mut r = x.rem_euclid(TAU);
+    // `x.rem_euclid(2π)`, whose remainder is exact: on [0, 2π) it is `x`, on [2π, 4π) it is
+    // `x − 2π` (exact by Sterbenz), on (−2π, 0) it is `x + 2π`. Those shortcuts skip the
+    // library's `fmod` for the angles planners meet; everything else takes it.
+    let mut r = if (0.0..TAU).contains(&x) {
+        x
+    } else if (TAU..2.0 * TAU).contains(&x) {
+        x - TAU
+    } else if x > -TAU && x < 0.0 {
+        x + TAU
+    } else {
+        x.rem_euclid(TAU)
+    };
     if r >= TAU {
         r -= TAU;
     }
@@ -103,12 +148,15 @@ impl JointKind {
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointSpace {
     joints: Vec<JointKind>,
+    /// Every joint wraps: the inner loops skip the per-joint match.
+    torus: bool,
 }
 
 impl JointSpace {
     /// A joint space with the given joints.
     pub fn new(joints: Vec<JointKind>) -> Self {
-        Self { joints }
+        let torus = joints.iter().all(|j| *j == JointKind::Wrapping);
+        Self { joints, torus }
     }
 
     /// The `n`-torus: `n` unlimited joints.
@@ -128,7 +176,7 @@ impl JointSpace {
 
     /// Whether every joint wraps.
     pub fn is_torus(&self) -> bool {
-        self.joints.iter().all(|j| *j == JointKind::Wrapping)
+        self.torus
     }
 
     /// The diameter of the space under its metric `√Σ Δθi²`: `π` per wrapping joint (the
@@ -159,8 +207,14 @@ impl JointSpace {
     /// The per-joint step from `a` to `b` (the short way round where joints wrap), into `out`.
     #[inline]
     pub fn difference_into(&self, a: &[f64], b: &[f64], out: &mut [f64]) {
-        for (((o, j), &x), &y) in out.iter_mut().zip(&self.joints).zip(a).zip(b) {
-            *o = j.difference(x, y);
+        if self.torus {
+            for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
+                *o = wrap_angle(y - x);
+            }
+        } else {
+            for (((o, j), &x), &y) in out.iter_mut().zip(&self.joints).zip(a).zip(b) {
+                *o = j.difference(x, y);
+            }
         }
     }
 
@@ -174,6 +228,16 @@ impl JointSpace {
     /// Squared distance between `a` and `b`.
     #[inline]
     pub fn distance_squared(&self, a: &[f64], b: &[f64]) -> f64 {
+        if self.torus {
+            return a
+                .iter()
+                .zip(b)
+                .map(|(&x, &y)| {
+                    let d = wrap_angle(y - x);
+                    d * d
+                })
+                .sum();
+        }
         self.joints
             .iter()
             .zip(a)
@@ -322,5 +386,88 @@ impl JointSpace {
         let mut out = vec![0.0; self.dim()];
         self.sample_into(rng, &mut out);
         out
+    }
+}
+
+#[cfg(test)]
+mod wrap_tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// The library formulas the shortcuts must reproduce.
+    fn wrap_angle_by_formula(x: f64) -> f64 {
+        let mut r = x - TAU * ((x + PI) / TAU).floor();
+        if r >= PI {
+            r -= TAU;
+        } else if r < -PI {
+            r += TAU;
+        }
+        r
+    }
+
+    fn wrap_angle_positive_by_formula(x: f64) -> f64 {
+        let mut r = x.rem_euclid(TAU);
+        if r >= TAU {
+            r -= TAU;
+        }
+        r
+    }
+
+    /// Angles where the shortcuts change branch or round: multiples of π and their neighbours
+    /// one ulp either side, zeros, large and non-finite values.
+    fn awkward() -> Vec<f64> {
+        let mut v = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1e300,
+            -1e300,
+            4.0e15,
+            -4.0e15,
+            4.5e15,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            1e-300,
+            -1e-300,
+        ];
+        for k in -6..=6 {
+            let c = f64::from(k) * PI;
+            for x in [c, c.next_up(), c.next_down(), c.next_up().next_up()] {
+                v.push(x);
+            }
+        }
+        for x in [0.5f64, 1.0, 1.5, -0.5, -1.0, -1.5, 2.0, -2.0] {
+            v.extend([x, x.next_up(), x.next_down()]);
+        }
+        v
+    }
+
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    }
+
+    #[test]
+    fn the_wraps_and_floor_are_the_library_formulas_to_the_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut xs = awkward();
+        for _ in 0..200_000 {
+            xs.push(rng.random_range(-4.0 * TAU..4.0 * TAU));
+            xs.push(rng.random_range(-1.0..1.0));
+            xs.push(rng.random_range(-1e6..1e6));
+        }
+        for x in xs {
+            assert!(same(floor(x), x.floor()), "floor({x:e})");
+            assert!(
+                same(wrap_angle(x), wrap_angle_by_formula(x)),
+                "wrap_angle({x:e})"
+            );
+            assert!(
+                same(wrap_angle_positive(x), wrap_angle_positive_by_formula(x)),
+                "wrap_angle_positive({x:e})"
+            );
+        }
     }
 }

@@ -71,7 +71,6 @@
 //! found so far); every other checker's come from its
 //! [`CollisionChecker::link_clearances_into`].
 
-use crate::angles::Joints;
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
@@ -246,8 +245,6 @@ pub struct MotionValidator<'a> {
     exact_clearances: bool,
     arm: PlanarArm,
     space: JointSpace,
-    /// The same joints for the inner loops (the same arithmetic without library calls).
-    joints: Joints,
     mode: EdgeMode,
     self_collision: bool,
     /// Certified steps assume every other link moves too (a user's validity, whose clearance
@@ -336,7 +333,6 @@ impl<'a> MotionValidator<'a> {
             exact_verdicts,
             exact_clearances,
             space: arm.joint_space(),
-            joints: Joints::new(&arm.joint_space()),
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
@@ -503,7 +499,7 @@ impl<'a> MotionValidator<'a> {
         if !self.go_on() {
             return false;
         }
-        self.joints.difference_into(a, b, &mut self.delta);
+        self.space.difference_into(a, b, &mut self.delta);
         match self.mode {
             EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
             EdgeMode::Certified => self.certified(a, ca, cb),

@@ -31,7 +31,6 @@
 //!
 //! The same seed gives the same trees and path.
 
-use crate::angles::Joints;
 use crate::error::End;
 use crate::query::check_end;
 use crate::space::PlanningSpace;
@@ -300,7 +299,7 @@ enum Grow {
 
 struct Run<'v, 'c> {
     v: &'v mut MotionValidator<'c>,
-    joints: Joints,
+    joints: JointSpace,
     wrap: Vec<bool>,
     d: usize,
     range: f64,
@@ -495,7 +494,7 @@ pub(crate) fn grow(
         step: params
             .intermediate_states
             .then_some(SEGMENT_FRACTION * extent),
-        joints: Joints::new(&space),
+        joints: space.clone(),
         v: &mut v,
         d,
         certified,
