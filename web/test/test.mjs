@@ -3,7 +3,8 @@
 // and checks the workspace pane's pixels changed, draws a circle and checks the C-space pane
 // changed, runs a plan and checks that a path appears, exports the figures (downloads: the
 // PNGs decode and are not blank), runs a long plan in the planning worker while the page keeps
-// drawing and cancels it, and fails on any console error.
+// drawing and cancels it, runs a big PRM* plan to its end while frames keep coming as its
+// reply is taken in and its roadmap drawn, and fails on any console error.
 //
 //   cd web/test && npm ci && node --test test.mjs
 //
@@ -262,6 +263,62 @@ test("the explorer runs in headless Chromium", async () => {
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
     p = await until(page, (p) => p.has_path && !p.busy && !p.planning, "a plan after the cancel", 60000);
     assert.match(p.status, /path of \d+ waypoints/);
+
+    // A big PRM* plan (100 000 samples, about two million edges) runs to its end: while its
+    // reply is taken in (typed arrays, a slice a frame) and its roadmap drawn (a slice a
+    // frame), frames keep coming. Counted with requestAnimationFrame, which fires only when
+    // the page's thread is free; the longest gap between callbacks is the longest frame
+    // (printed, not asserted).
+    await page.evaluate(() => {
+      window.cspacePlanner("prm-star");
+      window.cspacePlanSize(100000, 10);
+    });
+    await settle(page);
+    await page.evaluate(() => {
+      window.rafTimes = [];
+      const tick = (t) => {
+        window.rafTimes.push(t);
+        requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    });
+    const planAt = await page.evaluate(() => performance.now());
+    await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    p = await until(
+      page,
+      (p) => p.has_path && !p.planning && !p.busy && !p.roadmap_pending && p.has_roadmap,
+      "the big PRM* plan and its roadmap",
+      240000,
+    );
+    await page.waitForTimeout(500);
+    const arrival = await page.evaluate(
+      ({ planAt, arrival, raster }) => {
+        const times = window.rafTimes.filter((t) => t >= planAt);
+        const gaps = (from, to) => {
+          const r = times.filter((t) => t >= from && t <= to);
+          let longest = 0;
+          for (let i = 1; i < r.length; i++) longest = Math.max(longest, r[i] - r[i - 1]);
+          return { frames: r.length, longest_ms: longest };
+        };
+        return {
+          reply: { ms: arrival[1] - arrival[0], slices: arrival[2], ...gaps(arrival[0], arrival[1]) },
+          raster: { ms: raster[1] - raster[0], slices: raster[2], ...gaps(raster[0], raster[1]) },
+          whole_plan: gaps(planAt, Math.max(arrival[1], raster[1])),
+        };
+      },
+      { planAt, arrival: p.arrival, raster: p.raster },
+    );
+    timings.big_prm_star = { status: p.status, ...arrival };
+    assert.match(p.status, /prm-star: path of \d+ waypoints/);
+    const bigEdges = Number(/(\d+) edges/.exec(p.status)?.[1]);
+    assert.ok(bigEdges > 500000, `a big roadmap: ${p.status}`);
+    // Both took more than one slice, and frames came while they ran: at least one callback
+    // per two slices (a frozen page would give none until the end).
+    for (const [what, run] of Object.entries({ reply: arrival.reply, raster: arrival.raster })) {
+      assert.ok(run.slices >= 2 && run.frames >= Math.floor(run.slices / 2),
+        `frames while the ${what} was taken in: ${JSON.stringify(run)}`);
+    }
+    await writeFile(join(shots, "big-prm-star.png"), await page.screenshot());
   } finally {
     await browser.close();
     server.close();

@@ -293,6 +293,23 @@ impl PaneSnapshot {
     /// Whether the export has figure `name` (one of [`Self::FILES`]): the C-space and task-space
     /// figures need their maps.
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    /// Reads the plan's roadmap from the file the browser's planning worker sent
+    /// ([`crate::plan::RoadmapFile`]) when it has not been read yet, so the C-space figure
+    /// shows it; nothing to do on the desktop, where the roadmap is at hand.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn read_roadmap(&mut self) -> Result<(), ExplorerError> {
+        if let Some(plan) = &mut self.plan
+            && plan.roadmap.is_none()
+            && let Some(file) = plan.roadmap_file.take()
+        {
+            let roadmap = file
+                .load()
+                .map_err(|e| ExplorerError::Roadmap(e.to_string()))?;
+            plan.roadmap = Some(std::sync::Arc::new(roadmap));
+        }
+        Ok(())
+    }
+
     pub(crate) fn has_figure(&self, name: &str) -> bool {
         match name.split('.').next() {
             Some("workspace") => true,

@@ -24,6 +24,7 @@
 //! assert!(after < before);
 //! ```
 
+pub(crate) mod background;
 pub(crate) mod export;
 pub mod maps;
 pub mod plan;
@@ -62,6 +63,9 @@ pub enum ExplorerError {
     /// The browser refused a download (web build).
     #[error("the download failed: {0}")]
     Download(String),
+    /// The plan's roadmap, as the browser's planning worker sent it, could not be read back.
+    #[error("the plan's roadmap could not be read: {0}")]
+    Roadmap(String),
     /// Drawing or writing a figure failed.
     #[error(transparent)]
     Plot(#[from] cspace_plot::PlotError),

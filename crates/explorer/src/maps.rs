@@ -1,6 +1,7 @@
 //! The two raster maps the explorer shows (a 2-D C-space grid: the whole C-space of a 2-link arm
 //! or a slice through two joints; and the task-space map) and how they are requested from
-//! `cspace-map`, on the UI thread when they are cheap, on a worker thread otherwise.
+//! `cspace-map` (on the UI thread when they are cheap, as a background job otherwise: see
+//! [`crate::background`]).
 
 use cspace_collision::{Backend, CircleTree, CollisionChecker, World};
 use cspace_map::{
@@ -8,14 +9,7 @@ use cspace_map::{
 };
 use nalgebra::Point2;
 use std::sync::Arc;
-#[cfg(not(target_arch = "wasm32"))]
-use std::sync::OnceLock;
-#[cfg(not(target_arch = "wasm32"))]
-use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use web_time::Instant;
-
-#[cfg(target_arch = "wasm32")]
-pub(crate) use crate::sliced::SlicedJob as Job;
 
 /// What a C-space grid is a picture of: everything that changes its cells.
 #[derive(Clone, Debug, PartialEq)]
@@ -210,88 +204,4 @@ pub(crate) fn compute_task(
         map,
         millis: started.elapsed().as_secs_f64() * 1e3,
     })
-}
-
-/// The C-space job for `key`: on a worker thread, or in the browser computed a band of rows
-/// per frame ([`crate::sliced`]).
-pub(crate) fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView, MapError>> {
-    #[cfg(target_arch = "wasm32")]
-    {
-        crate::sliced::cspace_job(world, key)
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        Job::spawn(move |bar| compute_cspace(&world, &key, bar))
-    }
-}
-
-/// The rayon pool background jobs run their parallel loops on, separate from the global pool
-/// the frame's own computations use. `None` if it could not be built (jobs then use the global
-/// pool).
-#[cfg(not(target_arch = "wasm32"))]
-fn background_pool() -> Option<&'static rayon::ThreadPool> {
-    static POOL: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
-    POOL.get_or_init(|| {
-        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("explorer-worker-{i}"))
-            .build()
-            .ok()
-    })
-    .as_ref()
-}
-
-/// One computation running on a worker thread: its progress bar (hidden, read for the
-/// indicator) and the channel its result arrives on. (In the browser, where there are no
-/// threads, [`crate::sliced::SlicedJob`] takes its place.)
-#[cfg(not(target_arch = "wasm32"))]
-#[derive(Debug)]
-pub(crate) struct Job<T> {
-    bar: ProgressCounter,
-    rx: Receiver<T>,
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-impl<T: Send + 'static> Job<T> {
-    /// Runs `work` on a new thread, handing it a hidden progress bar to advance.
-    pub(crate) fn spawn(work: impl FnOnce(&ProgressCounter) -> T + Send + 'static) -> Self {
-        let bar = ProgressCounter::new();
-        let (tx, rx) = channel();
-        let b = bar.clone();
-        std::thread::spawn(move || {
-            let run = || work(&b);
-            // On the background pool, so that the maps computed inside a frame (on rayon's
-            // global pool) never queue behind a long background build.
-            let out = match background_pool() {
-                Some(pool) => pool.install(run),
-                None => run(),
-            };
-            // The receiver may be gone (the job was replaced); nothing to do then.
-            let _ = tx.send(out);
-        });
-        Self { bar, rx }
-    }
-
-    /// The fraction done, in `[0, 1]` (0 until the work has said how long it is).
-    pub(crate) fn fraction(&self) -> f32 {
-        match self.bar.length() {
-            Some(len) if len > 0 => (self.bar.position() as f32 / len as f32).min(1.0),
-            _ => 0.0,
-        }
-    }
-
-    /// The result, if it has arrived. `Some(None)` means the worker died without one.
-    pub(crate) fn poll(&self) -> Option<Option<T>> {
-        match self.rx.try_recv() {
-            Ok(v) => Some(Some(v)),
-            Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(None),
-        }
-    }
-
-    /// Waits for the result (tests and shutdown).
-    pub(crate) fn wait(self) -> Option<T> {
-        self.rx.recv().ok()
-    }
 }

@@ -1,19 +1,23 @@
 //! Planning from the explorer: any planner of `cspace-prm` (PRM, PRM*, lazy PRM, RRT-Connect,
-//! grid A*) run on a worker thread through one [`cspace_prm::PlanRequest`], and what it hands
-//! back for drawing (roadmap nodes and edges, or RRT-Connect's trees, and the path).
+//! grid A*) run through one [`cspace_prm::PlanRequest`] (in the background: see
+//! [`crate::background::plan_job`]), and what it hands back for drawing (roadmap nodes and edges, or RRT-Connect's trees, and the path).
 
 use cspace_collision::{Exact, Progress, ProgressCounter, World};
 use cspace_prm::{
     Algorithm, EdgeMode, Goal, MotionValidator, PlanError, Termination, Trajectory,
     TrajectoryParams, build_roadmap, query,
 };
+use serde::{Deserialize, Serialize};
 
-/// The planner and its parameters, as the side panel edits them.
-#[derive(Clone, Debug, PartialEq)]
+/// The planner and its parameters, as the side panel edits them. In JSON (the browser's
+/// planning requests) an object of these fields, the planner by its name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlanSettings {
     /// The planner's name, one of [`Algorithm::NAMES`] (`prm`, `prm-star`, `lazy-prm`,
     /// `rrt-connect`, `grid`).
-    pub planner: &'static str,
+    #[serde(deserialize_with = "planner_name")]
+    pub planner: PlannerName,
     /// Collision-free roadmap nodes (the roadmap planners).
     pub samples: usize,
     /// Neighbours per node (PRM, lazy PRM).
@@ -30,6 +34,27 @@ pub struct PlanSettings {
     pub smooth: bool,
     /// Seconds the playback of the whole path takes.
     pub playback_seconds: f64,
+}
+
+/// The planner's name as [`PlanSettings`] keeps it. (Named, so that serde's derive does not
+/// take the `&str` for one to borrow from the input, which a `'static` name cannot: the name is
+/// read by [`planner_name`].)
+type PlannerName = &'static str;
+
+/// A planner's name read as one of [`Algorithm::NAMES`] (the settings keep the library's own
+/// `&'static str`); another name is an error naming it and the names allowed.
+fn planner_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<&'static str, D::Error> {
+    let name = String::deserialize(d)?;
+    Algorithm::NAMES
+        .iter()
+        .copied()
+        .find(|n| *n == name)
+        .ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "unknown planner `{name}` (one of {})",
+                Algorithm::NAMES.join(", ")
+            ))
+        })
 }
 
 impl Default for PlanSettings {
@@ -105,11 +130,44 @@ pub(crate) struct PlanRequest {
     pub trajectory: TrajectoryParams,
 }
 
+/// A roadmap in `cspace_prm`'s file format ([`cspace_prm::Roadmap::save`]) with the
+/// fingerprint it was saved under: how the browser's planning worker hands its roadmap to the
+/// page. The page draws the plan from the outcome's nodes and edges, and reads this file only
+/// when a figure needs the roadmap itself (the export): reading a million-edge roadmap takes
+/// seconds, which the page would otherwise spend in one frame as the plan arrives.
+#[derive(Clone, Debug)]
+pub struct RoadmapFile {
+    /// The file's bytes.
+    pub bytes: std::sync::Arc<Vec<u8>>,
+    /// The fingerprint it was saved under.
+    pub fingerprint: String,
+}
+
+impl RoadmapFile {
+    /// The roadmap `roadmap` saved with its own fingerprint.
+    pub fn of(roadmap: &cspace_prm::Roadmap) -> Result<Self, PlanError> {
+        let mut bytes = Vec::new();
+        roadmap.save(&mut bytes)?;
+        Ok(Self {
+            bytes: std::sync::Arc::new(bytes),
+            fingerprint: roadmap.fingerprint().to_string(),
+        })
+    }
+
+    /// The roadmap read back (refused when damaged, see [`cspace_prm::Roadmap::load`]).
+    pub fn load(&self) -> Result<cspace_prm::Roadmap, PlanError> {
+        cspace_prm::Roadmap::load(self.bytes.as_slice(), &self.fingerprint)
+    }
+}
+
 /// What a planning run produced, ready to draw.
 #[derive(Clone, Debug, Default)]
 pub struct PlanOutcome {
     /// The roadmap itself, for figures drawn from it (the export).
     pub roadmap: Option<std::sync::Arc<cspace_prm::Roadmap>>,
+    /// The roadmap as the browser's planning worker sent it, unread (see [`RoadmapFile`]);
+    /// `None` when [`Self::roadmap`] is at hand (the desktop) or there is none.
+    pub roadmap_file: Option<RoadmapFile>,
     /// Whether the failure was a search that found no path (rather than a refused query or a
     /// cancelled run).
     pub no_path: bool,
@@ -129,23 +187,6 @@ pub struct PlanOutcome {
     /// The path timed under the request's limits (time-optimal along the smoothed path,
     /// blends checked in the roadmap's edge mode), when timing it succeeded.
     pub trajectory: Option<std::sync::Arc<Trajectory>>,
-}
-
-/// A planning run in the background: on a worker thread (the desktop), in a web worker (the
-/// browser, [`crate::web_plan`]).
-#[cfg(not(all(target_arch = "wasm32", feature = "web")))]
-pub(crate) type PlanJob = crate::maps::Job<PlanOutcome>;
-/// A planning run in the background: on a worker thread (the desktop), in a web worker (the
-/// browser, [`crate::web_plan`]).
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub(crate) type PlanJob = crate::web_plan::WorkerJob;
-
-/// Starts `request` in the background (see [`PlanJob`]).
-pub(crate) fn plan_job(request: PlanRequest) -> PlanJob {
-    #[cfg(all(target_arch = "wasm32", feature = "web"))]
-    return crate::web_plan::WorkerJob::spawn(request);
-    #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
-    crate::maps::Job::spawn(move |bar| run_plan(&request, bar))
 }
 
 /// Plans with the settings' planner: a roadmap planner builds the roadmap, answers the query (a

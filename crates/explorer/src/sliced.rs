@@ -4,12 +4,14 @@
 //! with a deadline (the browser's clock through `web-time`), and the page goes on drawing
 //! between slices. The last picture stays on screen meanwhile, as on the desktop.
 //!
-//! [`SlicedJob`] has the API of the desktop's thread-backed [`crate::maps::Job`]
+//! [`SlicedJob`] has the API of the desktop's thread-backed [`crate::background::Job`]
 //! (`spawn`, `fraction`, `poll`, `wait`), and takes its place under `target_arch = "wasm32"`;
 //! it builds on every target, so the slicing is tested natively. What is sliced:
 //! - the C-space grid, a band of rows per slice ([`cspace_map::MapBuild`], the same cells as
 //!   [`crate::maps::compute_cspace`]);
-//! - the export, one figure per slice (see [`export_job`]).
+//! - the export, one figure per slice (see [`export_job`]);
+//! - the roadmap's picture, a batch of edges, pixels or nodes at a time (see [`roadmap_job`],
+//!   the picture of [`crate::ui::paint::roadmap_image`]).
 //!
 //! A job given as one closure ([`SlicedJob::spawn`]: the task-space map, planning) runs whole
 //! in the first slice, in the frame after it was started (the progress bar shows first).
@@ -21,6 +23,7 @@ use cspace_collision::{CollisionChecker, World};
 use cspace_map::{MapBuild, MapError, MapRequest, ProgressCounter};
 use cspace_prm::Termination;
 use std::cell::RefCell;
+use std::sync::Arc;
 use std::time::Duration;
 use web_time::Instant;
 
@@ -170,6 +173,152 @@ pub(crate) fn cspace_job(world: World, key: CspaceKey) -> SlicedJob<Result<Cspac
     })
 }
 
+/// Edges counted per unit of the roadmap raster's work (between checks of the slice's
+/// deadline).
+pub(crate) const RASTER_EDGES: usize = 2048;
+/// Pixels (coverage or colour) per unit of the roadmap raster's work.
+pub(crate) const RASTER_PIXELS: usize = 32 * 1024;
+/// Node dots per unit of the roadmap raster's work.
+pub(crate) const RASTER_NODES: usize = 4096;
+
+/// Where the roadmap raster is: the steps of [`crate::ui::paint::roadmap_image`], each done a
+/// bounded batch at a time.
+enum RasterPhase {
+    /// Edges counted per pixel, up to `next`.
+    Edges { counts: Vec<u16>, next: usize },
+    /// The edges' opacity per pixel, the first `coverage.len()` done.
+    Coverage {
+        counts: Vec<u16>,
+        coverage: Vec<f64>,
+    },
+    /// The node dots composited, up to `next`.
+    Nodes { coverage: Vec<f64>, next: usize },
+    /// The pixels' colours, the first `pixels.len()` done.
+    Colour {
+        coverage: Vec<f64>,
+        pixels: Vec<egui::Color32>,
+    },
+    /// Handed over.
+    Done,
+}
+
+/// The roadmap's picture, drawn in bounded units of work: [`RASTER_EDGES`] edges,
+/// [`RASTER_PIXELS`] pixels or [`RASTER_NODES`] nodes between checks of the slice's deadline.
+/// The bar counts edges, pixels twice (coverage, colour) and nodes.
+struct RoadmapSlices {
+    axes: crate::ui::paint::RoadmapAxes,
+    nodes: Arc<Vec<Vec<f64>>>,
+    edges: Arc<Vec<(usize, usize)>>,
+    phase: RasterPhase,
+}
+
+impl RoadmapSlices {
+    /// One unit of work; the picture once it is done.
+    fn unit(&mut self, bar: &ProgressCounter) -> Option<egui::ColorImage> {
+        use crate::ui::paint::{coverage_colours, edge_coverage};
+        let pixels = self.axes.pixels();
+        let (phase, done) = match std::mem::replace(&mut self.phase, RasterPhase::Done) {
+            RasterPhase::Edges { mut counts, next } => {
+                let end = (next + RASTER_EDGES).min(self.edges.len());
+                let batch = self.edges.get(next..end).unwrap_or_default();
+                self.axes.count_edges(&mut counts, &self.nodes, batch);
+                bar.inc((end - next) as u64);
+                if end < self.edges.len() {
+                    (RasterPhase::Edges { counts, next: end }, None)
+                } else {
+                    let coverage = Vec::with_capacity(pixels);
+                    (RasterPhase::Coverage { counts, coverage }, None)
+                }
+            }
+            RasterPhase::Coverage {
+                counts,
+                mut coverage,
+            } => {
+                let from = coverage.len();
+                let end = (from + RASTER_PIXELS).min(pixels);
+                edge_coverage(counts.get(from..end).unwrap_or_default(), &mut coverage);
+                bar.inc((end - from) as u64);
+                if end < pixels {
+                    (RasterPhase::Coverage { counts, coverage }, None)
+                } else {
+                    (RasterPhase::Nodes { coverage, next: 0 }, None)
+                }
+            }
+            RasterPhase::Nodes { mut coverage, next } => {
+                let end = (next + RASTER_NODES).min(self.nodes.len());
+                let batch = self.nodes.get(next..end).unwrap_or_default();
+                self.axes.add_nodes(&mut coverage, batch);
+                bar.inc((end - next) as u64);
+                if end < self.nodes.len() {
+                    (
+                        RasterPhase::Nodes {
+                            coverage,
+                            next: end,
+                        },
+                        None,
+                    )
+                } else {
+                    let pixels = Vec::with_capacity(pixels);
+                    (RasterPhase::Colour { coverage, pixels }, None)
+                }
+            }
+            RasterPhase::Colour {
+                coverage,
+                mut pixels,
+            } => {
+                let from = pixels.len();
+                let end = (from + RASTER_PIXELS).min(coverage.len());
+                coverage_colours(coverage.get(from..end).unwrap_or_default(), &mut pixels);
+                bar.inc((end - from) as u64);
+                if end < coverage.len() {
+                    (RasterPhase::Colour { coverage, pixels }, None)
+                } else {
+                    (RasterPhase::Done, Some(self.axes.image(pixels)))
+                }
+            }
+            RasterPhase::Done => (RasterPhase::Done, None),
+        };
+        self.phase = phase;
+        done
+    }
+}
+
+impl Slices<egui::ColorImage> for RoadmapSlices {
+    fn step(&mut self, bar: &ProgressCounter, stop: &Termination) -> Option<egui::ColorImage> {
+        if bar.length().is_none() {
+            let units = self.edges.len() + 2 * self.axes.pixels() + self.nodes.len();
+            bar.set_length(units as u64);
+        }
+        loop {
+            if let Some(image) = self.unit(bar) {
+                return Some(image);
+            }
+            if matches!(self.phase, RasterPhase::Done) || stop.check().is_err() {
+                return None;
+            }
+        }
+    }
+}
+
+/// The roadmap's picture ([`crate::ui::paint::roadmap_image`] of these arguments, the same to
+/// the last bit), drawn a bounded batch at a time until each slice's deadline.
+pub(crate) fn roadmap_job(
+    kinds: [cspace_arm::JointKind; 2],
+    joints: [usize; 2],
+    nodes: Arc<Vec<Vec<f64>>>,
+    edges: Arc<Vec<(usize, usize)>>,
+    side: usize,
+) -> SlicedJob<egui::ColorImage> {
+    let axes = crate::ui::paint::RoadmapAxes::new(kinds, joints, side);
+    let counts = vec![0u16; axes.pixels()];
+    SlicedJob::sliced(RoadmapSlices {
+        axes,
+        nodes,
+        edges,
+        phase: RasterPhase::Edges { counts, next: 0 },
+    })
+}
+
 /// The export's files, one figure rendered per slice and handed to `sink` (the browser's
 /// download) by name.
 struct ExportSlices<S> {
@@ -188,8 +337,14 @@ where
         bar: &ProgressCounter,
         _stop: &Termination,
     ) -> Option<Result<Vec<std::path::PathBuf>, ExplorerError>> {
-        if self.done.is_empty() {
+        if bar.length().is_none() {
+            // A slice of its own: the roadmap the planning worker sent, read for the C-space
+            // figure.
             bar.set_length(self.names.len() as u64);
+            if let Err(e) = self.snapshot.read_roadmap() {
+                return Some(Err(e));
+            }
+            return None;
         }
         let Some(name) = self.names.get(self.done.len()).copied() else {
             return Some(Ok(std::mem::take(&mut self.done)));
@@ -365,7 +520,78 @@ mod tests {
         ));
     }
 
-    /// The export hands one figure per slice to its sink, the files `write_all` writes.
+    /// A roadmap of `n` pseudo-random nodes on the torus (one of them not finite) and
+    /// `3n` edges, some long enough to cross the seam.
+    fn random_roadmap(n: usize) -> (Arc<Vec<Vec<f64>>>, Arc<Vec<(usize, usize)>>) {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let tau = std::f64::consts::TAU;
+        let mut nodes: Vec<Vec<f64>> = (0..n)
+            .map(|_| {
+                let a = (next() % 1_000_000) as f64 / 1e6 * tau;
+                let b = (next() % 1_000_000) as f64 / 1e6 * tau;
+                vec![a, b]
+            })
+            .collect();
+        nodes[5] = vec![f64::NAN, 1.0];
+        let edges = (0..3 * n)
+            .map(|_| ((next() % n as u64) as usize, (next() % n as u64) as usize))
+            .collect();
+        (Arc::new(nodes), Arc::new(edges))
+    }
+
+    /// The roadmap raster in slices: each slice does a bounded batch of work (one unit when
+    /// its condition fires at the first check), a big roadmap takes many slices, and the
+    /// picture is `roadmap_image`'s to the last bit, on wrapping and on limited axes.
+    #[test]
+    fn roadmap_raster_in_slices_is_the_whole_picture() {
+        use cspace_arm::JointKind;
+        let (nodes, edges) = random_roadmap(6000);
+        let limited = JointKind::Limited { lo: 0.5, hi: 5.0 };
+        for kinds in [[JointKind::Wrapping; 2], [JointKind::Wrapping, limited]] {
+            let side = 512;
+            let whole = crate::ui::paint::roadmap_image(kinds, [0, 1], &nodes, &edges, side);
+            let job = roadmap_job(kinds, [0, 1], nodes.clone(), edges.clone(), side);
+            let mut work = job.work.into_inner().expect("work");
+            let (mut slices, mut last) = (0, 0);
+            let unit = RASTER_EDGES.max(RASTER_PIXELS).max(RASTER_NODES) as u64;
+            let image = loop {
+                slices += 1;
+                let out = work.step(&job.bar, &Termination::never().with_max_iterations(0));
+                let done = job.bar.position() - last;
+                last = job.bar.position();
+                assert!(done <= unit, "slice {slices} did {done} units of work");
+                if let Some(image) = out {
+                    break image;
+                }
+            };
+            let units = edges.len() + 2 * side * side + nodes.len();
+            assert_eq!(job.bar.length(), Some(units as u64));
+            assert_eq!(last, units as u64, "all the work done");
+            assert!(slices >= edges.len() / RASTER_EDGES + 2 * side * side / RASTER_PIXELS);
+            assert_eq!(image.size, whole.size);
+            assert!(image.pixels == whole.pixels, "the sliced picture differs");
+            assert!(whole.pixels.iter().any(|p| p.a() > 0), "a blank picture");
+        }
+        // Polled as the page polls it (an 8 ms deadline a slice): the same picture.
+        let kinds = [JointKind::Wrapping; 2];
+        let whole = crate::ui::paint::roadmap_image(kinds, [0, 1], &nodes, &edges, 256);
+        let job = roadmap_job(kinds, [0, 1], nodes, edges, 256);
+        let polled = loop {
+            if let Some(r) = job.poll() {
+                break r.expect("the picture");
+            }
+        };
+        assert!(polled.pixels == whole.pixels);
+    }
+
+    /// The export hands one figure per slice to its sink (after a first slice reading the
+    /// plan's roadmap), the files `write_all` writes.
     #[test]
     fn export_in_slices() {
         let mut app = crate::state::Explorer::new(cspace_scene::Scene::seed(), None);
@@ -387,7 +613,8 @@ mod tests {
             if let Some(r) = job.poll() {
                 break r.expect("a result").expect("exported");
             }
-            assert_eq!(got.borrow().len(), polls, "one figure per slice");
+            // The first slice reads the roadmap (none here), then a figure per slice.
+            assert_eq!(got.borrow().len(), polls - 1, "one figure per slice");
         };
         assert_eq!(names.len(), 6);
         assert_eq!(job.fraction(), 1.0);

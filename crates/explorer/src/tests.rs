@@ -675,7 +675,7 @@ fn the_svg_export_draws_what_the_png_does() {
 
 #[test]
 fn jobs_report_progress_while_running() {
-    use crate::maps::Job;
+    use crate::background::Job;
     let (go_tx, go_rx) = std::sync::mpsc::channel::<()>();
     let (half_tx, half_rx) = std::sync::mpsc::channel::<()>();
     let job = Job::spawn(move |bar| {
@@ -1463,7 +1463,7 @@ fn seed_plan_request(
 
 /// Runs a plan job to its end, polling its fraction: the fractions seen and the outcome.
 fn poll_plan_job(request: crate::plan::PlanRequest) -> (Vec<f32>, f32, crate::plan::PlanOutcome) {
-    let job = crate::maps::Job::spawn(move |bar| crate::plan::run_plan(&request, bar));
+    let job = crate::background::Job::spawn(move |bar| crate::plan::run_plan(&request, bar));
     let mut seen = Vec::new();
     loop {
         seen.push(job.fraction());

@@ -37,6 +37,21 @@ pub fn set_plan_size(samples: f64, k: usize) {
 }
 
 thread_local! {
+    /// The planner chosen from the page's script ([`set_planner`]), applied next frame.
+    static PLANNER: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Chooses the planner by its name (one of `cspace_prm::Algorithm::NAMES`; another name is
+/// ignored), from the page's script: the browser test plans with PRM*.
+#[wasm_bindgen]
+pub fn set_planner(name: String) {
+    PLANNER.with(|p| *p.borrow_mut() = Some(name));
+    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
+        ctx.request_repaint();
+    }
+}
+
+thread_local! {
     /// The app's egui context, so a call from the page's script can ask for a frame.
     static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
@@ -98,8 +113,9 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
 
 /// What the last frame showed, as JSON, for the browser test: the panes' screen rectangles
 /// (CSS pixels: `[left, top, right, bottom]`), the tool buttons, the status line, whether a
-/// plan with a path is shown, the C-space version, the frames drawn, and the frames that
-/// showed a new C-space grid with their summed times (see `Timing`).
+/// plan with a path is shown, the C-space version, the frames drawn, the frames that showed a
+/// new C-space grid with their summed times (see `Timing`), and how the last plan's reply was
+/// taken in and its roadmap drawn (`[start ms, end ms, slices]` each).
 #[wasm_bindgen]
 pub fn probe() -> String {
     PROBE.with(|p| p.borrow().clone())
@@ -123,6 +139,27 @@ struct Timing {
     last_was_redraw: bool,
     /// When the first frame showing a C-space ended (ms of the page's clock, from its start).
     first_frame_at: Option<f64>,
+    /// The last roadmap raster: the frame it was started in, the frame that showed it (ms of
+    /// the page's clock) and the frames it took.
+    raster: Option<(f64, Option<f64>, u32)>,
+}
+
+/// The page's clock (ms from its start).
+fn page_now() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
+}
+
+/// `[start, end, count]` of a timed run as JSON (`null` for what is missing).
+fn span_json(span: Option<(f64, Option<f64>, u32)>) -> String {
+    match span {
+        Some((start, end, n)) => format!(
+            "[{start},{},{n}]",
+            end.map_or("null".into(), |e| e.to_string())
+        ),
+        None => "null".into(),
+    }
 }
 
 impl eframe::App for WebApp {
@@ -136,6 +173,14 @@ impl eframe::App for WebApp {
         if let Some((n, k)) = PLAN_SIZE.with(|s| s.take()) {
             self.app.state.set_samples(n);
             self.app.state.planning_mut().settings.k = k;
+        }
+        if let Some(name) = PLANNER.with(|p| p.borrow_mut().take())
+            && let Some(planner) = cspace_prm::Algorithm::NAMES
+                .iter()
+                .copied()
+                .find(|n| *n == name)
+        {
+            self.app.state.planning_mut().settings.planner = planner;
         }
         let started = web_time::Instant::now();
         self.app.ui(ui);
@@ -151,6 +196,23 @@ impl eframe::App for WebApp {
             self.timing.first_frame_at = web_sys::window()
                 .and_then(|w| w.performance())
                 .map(|p| p.now());
+        }
+        // The roadmap's raster job: when the last one started and ended, in how many frames.
+        let pending = self.app.roadmap_pending();
+        let running = matches!(self.timing.raster, Some((_, None, _)));
+        match (running, pending) {
+            (true, true) => {
+                if let Some((_, _, frames)) = &mut self.timing.raster {
+                    *frames += 1;
+                }
+            }
+            (true, false) => {
+                if let Some((_, end, _)) = &mut self.timing.raster {
+                    *end = Some(page_now());
+                }
+            }
+            (false, true) => self.timing.raster = Some((page_now(), None, 1)),
+            (false, false) => {}
         }
         let ctx = ui.ctx().clone();
         PROBE.with(|p| *p.borrow_mut() = probe_json(&self.app, &self.timing, &ctx));
@@ -189,7 +251,8 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
         "{{\"workspace\":{},\"cspace\":{},\"cspace_plot\":{},\"task\":{},\"plan_button\":{},\
          \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
          \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
-         \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{}}}",
+         \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{},\
+         \"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{}}}",
         rect_json(layout.workspace),
         rect_json(layout.cspace),
         rect_json(app.cspace_rect()),
@@ -211,6 +274,10 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
             .map_or("null".into(), |t| t.to_string()),
         st.planning().running(),
         rect_json(layout.export_button),
+        app.roadmap_pending(),
+        app.has_roadmap_texture(),
+        span_json(crate::web_plan::last_arrival()),
+        span_json(timing.raster),
     )
 }
 

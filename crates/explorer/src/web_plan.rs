@@ -6,10 +6,15 @@
 //! (`web/worker.js`), and the page goes on drawing meanwhile. The request crosses as JSON
 //! ([`WireRequest`]: the world as a scene's TOML, the query, the planner settings, the
 //! trajectory limits); the worker runs [`run_plan_with`] under the request's own termination
-//! condition (the planner's limits) and sends the outcome back as JSON ([`WireOutcome`]: the
-//! drawing's nodes and edges, the path, the message and the roadmap in `cspace_prm`'s own file
-//! format). The timed trajectory is recomputed on the page from the path (the same
-//! deterministic computation the worker did; a `Trajectory` has no serialised form).
+//! condition (the planner's limits) and sends the outcome back ([`WorkerReply`]): a small
+//! JSON header (the path, the message) and the bulk as typed arrays whose buffers are
+//! transferred, not copied (the drawing's node coordinates and edge indices, the roadmap in
+//! `cspace_prm`'s own file format). The page takes those in bounded slices between frames
+//! ([`Intake`]), so a two-million-edge outcome never holds up a frame (decoding it as JSON on
+//! the page once held Cancel up for 4.4 s); the roadmap file is read only when the export
+//! needs the roadmap itself ([`crate::plan::RoadmapFile`]). The timed trajectory is
+//! recomputed on the page from the path (the same deterministic computation the worker did; a
+//! `Trajectory` has no serialised form).
 //!
 //! Cancel cannot reach a busy worker by a message (and a shared flag would need a
 //! cross-origin-isolated page), so a cancelled job's worker is terminated at once and a fresh
@@ -18,10 +23,11 @@
 //! The wire format builds and is tested on every target: a request that goes through it plans
 //! exactly what [`crate::plan::run_plan`] plans directly.
 
-use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, run_plan_with, time_path};
+use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, RoadmapFile, run_plan_with, time_path};
+use crate::sliced::Slices;
 use cspace_arm::{Goal, GoalRegion};
-use cspace_collision::{Exact, Progress, World};
-use cspace_prm::{Algorithm, EdgeMode, Roadmap, Termination, TrajectoryParams};
+use cspace_collision::{Exact, Progress, ProgressCounter, World};
+use cspace_prm::{EdgeMode, Termination, TrajectoryParams};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -40,20 +46,6 @@ enum WireGoal {
     },
 }
 
-/// The planner settings as they cross to the worker.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-struct WireSettings {
-    planner: String,
-    samples: usize,
-    k: usize,
-    grid_resolution: usize,
-    seed: u64,
-    certified: bool,
-    resolution: f64,
-    smooth: bool,
-    playback_seconds: f64,
-}
-
 /// A planning request as it crosses to the worker (JSON).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(crate) struct WireRequest {
@@ -61,7 +53,7 @@ pub(crate) struct WireRequest {
     scene: String,
     start: Vec<f64>,
     goal: WireGoal,
-    settings: WireSettings,
+    settings: PlanSettings,
     generation: u64,
     trajectory: TrajectoryParams,
 }
@@ -92,22 +84,11 @@ impl WireRequest {
                 max_iterations: region.max_iterations,
             },
         };
-        let s = &request.settings;
         Self {
             scene: scene.to_toml(),
             start: request.start.clone(),
             goal,
-            settings: WireSettings {
-                planner: s.planner.into(),
-                samples: s.samples,
-                k: s.k,
-                grid_resolution: s.grid_resolution,
-                seed: s.seed,
-                certified: s.certified,
-                resolution: s.resolution,
-                smooth: s.smooth,
-                playback_seconds: s.playback_seconds,
-            },
+            settings: request.settings.clone(),
             generation: request.generation,
             trajectory: request.trajectory.clone(),
         }
@@ -137,28 +118,11 @@ impl WireRequest {
                 },
             },
         };
-        let s = self.settings;
-        // The planner's name as the settings keep it (a `&'static str` of the library's names).
-        let planner = Algorithm::NAMES
-            .iter()
-            .copied()
-            .find(|n| *n == s.planner)
-            .ok_or_else(|| format!("unknown planner `{}`", s.planner))?;
         Ok(PlanRequest {
             world: scene.world(),
             start: self.start,
             goal,
-            settings: PlanSettings {
-                planner,
-                samples: s.samples,
-                k: s.k,
-                grid_resolution: s.grid_resolution,
-                seed: s.seed,
-                certified: s.certified,
-                resolution: s.resolution,
-                smooth: s.smooth,
-                playback_seconds: s.playback_seconds,
-            },
+            settings: self.settings,
             generation: self.generation,
             termination: Termination::never(),
             trajectory: self.trajectory,
@@ -166,122 +130,365 @@ impl WireRequest {
     }
 }
 
-/// A planning outcome as it comes back from the worker (JSON).
+/// The small part of a planning outcome as it comes back from the worker (JSON): everything
+/// but the drawing's nodes and edges and the roadmap file, which cross as typed arrays
+/// ([`WorkerReply`]).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub(crate) struct WireOutcome {
+#[serde(deny_unknown_fields)]
+pub(crate) struct WireHeader {
     no_path: bool,
-    nodes: Vec<Vec<f64>>,
-    edges: Vec<(usize, usize)>,
+    /// Coordinates per node of the flat node array.
+    dim: usize,
     path: Vec<Vec<f64>>,
     length: f64,
     message: String,
     generation: u64,
-    /// The roadmap in `cspace_prm`'s file format ([`Roadmap::save`]).
-    roadmap: Option<String>,
-    fingerprint: String,
-    /// Whether the worker timed the path (it is timed again on the page).
+    /// Whether the worker timed the path (it is timed again on the page)...
     timed: bool,
+    /// ...in this edge mode (the roadmap's query edges; the settings' edges without one).
+    edges: Option<EdgeMode>,
+    /// The fingerprint the roadmap file was saved under.
+    fingerprint: String,
 }
 
-impl WireOutcome {
-    /// The wire form of `outcome`.
-    pub(crate) fn of(outcome: &PlanOutcome) -> Result<Self, String> {
-        let (roadmap, fingerprint) = match &outcome.roadmap {
-            Some(r) => {
-                let mut bytes = Vec::new();
-                r.save(&mut bytes).map_err(|e| e.to_string())?;
-                let text = String::from_utf8(bytes).map_err(|e| e.to_string())?;
-                (Some(text), r.fingerprint().to_string())
+/// What the worker hands back for one request: the outcome's header as JSON, and its bulk as
+/// flat arrays, which the worker posts as typed arrays whose buffers are transferred, not
+/// copied: the drawing's node coordinates (`dim` per node), its edges as node index pairs,
+/// and the roadmap in `cspace_prm`'s file format ([`cspace_prm::Roadmap::save`]). The page takes them in
+/// bounded slices ([`Intake`]).
+#[derive(Clone, Debug)]
+pub(crate) struct WorkerReply {
+    pub(crate) header: String,
+    pub(crate) nodes: Vec<f64>,
+    pub(crate) edges: Vec<u32>,
+    pub(crate) roadmap: Option<Vec<u8>>,
+}
+
+impl WorkerReply {
+    /// The wire form of `outcome`, planned in `edges` mode when it has no roadmap.
+    pub(crate) fn of(outcome: &PlanOutcome, edges: EdgeMode) -> Result<Self, String> {
+        let dim = outcome.nodes.first().map_or(0, Vec::len);
+        let mut nodes = Vec::with_capacity(outcome.nodes.len() * dim);
+        for q in outcome.nodes.iter() {
+            if q.len() != dim {
+                return Err(format!("a roadmap node of {} joints, not {dim}", q.len()));
             }
-            None => (None, String::new()),
+            nodes.extend_from_slice(q);
+        }
+        let index = |i: usize| u32::try_from(i).map_err(|_| format!("node index {i} over 2³²"));
+        let mut flat = Vec::with_capacity(outcome.edges.len() * 2);
+        for &(a, b) in outcome.edges.iter() {
+            flat.push(index(a)?);
+            flat.push(index(b)?);
+        }
+        let file = match &outcome.roadmap {
+            Some(r) => Some(RoadmapFile::of(r).map_err(|e| e.to_string())?),
+            None => None,
         };
-        Ok(Self {
+        let header = WireHeader {
             no_path: outcome.no_path,
-            nodes: outcome.nodes.to_vec(),
-            edges: outcome.edges.to_vec(),
+            dim,
             path: outcome.path.clone(),
             length: outcome.length,
             message: outcome.message.clone(),
             generation: outcome.generation,
-            roadmap,
-            fingerprint,
             timed: outcome.trajectory.is_some(),
+            edges: Some(outcome.roadmap.as_ref().map_or(edges, |r| r.query_edges())),
+            fingerprint: file
+                .as_ref()
+                .map_or_else(String::new, |f| f.fingerprint.clone()),
+        };
+        Ok(Self {
+            header: serde_json::to_string(&header).map_err(|e| e.to_string())?,
+            nodes,
+            edges: flat,
+            roadmap: file.map(|f| Arc::try_unwrap(f.bytes).unwrap_or_else(|b| (*b).clone())),
         })
     }
 
-    /// The outcome again, its path timed on `world` under `request`'s limits in the mode the
-    /// worker timed it (the roadmap's query edges, or the settings' edges).
-    pub(crate) fn into_outcome(
+    /// The page's intake of this reply (the tests' stand-in for the typed arrays).
+    #[cfg_attr(all(target_arch = "wasm32", feature = "web"), allow(dead_code))]
+    pub(crate) fn intake(
         self,
         world: &World,
         settings: &PlanSettings,
         limits: &TrajectoryParams,
-    ) -> Result<PlanOutcome, String> {
-        let roadmap = match &self.roadmap {
-            Some(text) => Some(Arc::new(
-                Roadmap::load(text.as_bytes(), &self.fingerprint).map_err(|e| e.to_string())?,
-            )),
-            None => None,
-        };
-        let trajectory = if self.timed && !self.path.is_empty() {
-            let edges: EdgeMode = match &roadmap {
-                Some(r) => r.query_edges(),
-                None => settings.request().edges,
-            };
-            let path = cspace_prm::Path {
-                configs: self.path.clone(),
-                length: self.length,
-                length_before_smoothing: self.length,
-            };
-            time_path(&Exact::new(world.clone()), edges, &path, limits)
-                .ok()
-                .map(Arc::new)
-        } else {
-            None
-        };
-        Ok(PlanOutcome {
-            roadmap,
-            no_path: self.no_path,
-            nodes: Arc::new(self.nodes),
-            edges: Arc::new(self.edges),
-            path: self.path,
-            length: self.length,
-            message: self.message,
-            generation: self.generation,
-            trajectory,
-        })
+    ) -> Result<Intake<Vec<f64>, Vec<u32>, Vec<u8>>, String> {
+        Intake::new(
+            &self.header,
+            self.nodes,
+            self.edges,
+            self.roadmap,
+            world,
+            settings,
+            limits,
+        )
     }
 }
 
-/// What the worker does with one request (JSON in, JSON out), reporting to `progress`.
-pub(crate) fn plan_json(request: &str, progress: Progress) -> Result<String, String> {
+/// A flat array an outcome is read from a piece at a time: a `Vec` (the tests), or in the
+/// browser a typed array transferred from the worker.
+pub(crate) trait Flat<T> {
+    /// Its length.
+    fn len(&self) -> usize;
+    /// Copies `out.len()` elements from `from` on into `out` (within the length).
+    fn copy_into(&self, from: usize, out: &mut [T]);
+}
+
+impl<T: Copy> Flat<T> for Vec<T> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn copy_into(&self, from: usize, out: &mut [T]) {
+        out.copy_from_slice(&self[from..from + out.len()]);
+    }
+}
+
+/// Node coordinates taken per unit of the intake's work.
+pub(crate) const INTAKE_COORDS: usize = 64 * 1024;
+/// Edge indices (two per edge) taken per unit.
+pub(crate) const INTAKE_INDICES: usize = 128 * 1024;
+/// Roadmap file bytes taken per unit.
+pub(crate) const INTAKE_BYTES: usize = 1024 * 1024;
+
+/// The page taking a worker's reply in: node coordinates, edge indices and the roadmap file
+/// copied out of their arrays a bounded batch at a time (the units above, between checks of
+/// the slice's deadline: [`crate::sliced::Slices`]), then the path timed; the result is the
+/// outcome the worker planned. The bar counts coordinates, indices and bytes.
+pub(crate) struct Intake<F, I, B> {
+    header: WireHeader,
+    node_src: F,
+    edge_src: I,
+    roadmap_src: Option<B>,
+    coords: Vec<f64>,
+    edges: Vec<(usize, usize)>,
+    /// The edge index copied last, awaiting its partner.
+    half: Option<usize>,
+    roadmap: Vec<u8>,
+    world: World,
+    edge_mode: EdgeMode,
+    limits: TrajectoryParams,
+}
+
+impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
+    /// The intake of the reply `header` with its arrays, the path to be timed on `world` under
+    /// `limits` (in the header's edge mode, or `settings`'). `Err` says what of it does not
+    /// read.
+    pub(crate) fn new(
+        header: &str,
+        nodes: F,
+        edges: I,
+        roadmap: Option<B>,
+        world: &World,
+        settings: &PlanSettings,
+        limits: &TrajectoryParams,
+    ) -> Result<Self, String> {
+        let header: WireHeader = serde_json::from_str(header).map_err(|e| e.to_string())?;
+        let count = match (nodes.len(), header.dim) {
+            (0, _) => 0,
+            (_, 0) => return Err("node coordinates without a dimension".into()),
+            (n, d) if n % d != 0 => {
+                return Err(format!("{n} node coordinates are no whole nodes of {d}"));
+            }
+            (n, d) => n / d,
+        };
+        if edges.len() % 2 != 0 {
+            return Err(format!("{} edge indices are no whole edges", edges.len()));
+        }
+        let edge_mode = header.edges.unwrap_or(settings.request().edges);
+        let bytes = roadmap.as_ref().map_or(0, Flat::len);
+        Ok(Self {
+            coords: Vec::with_capacity(count * header.dim),
+            edges: Vec::with_capacity(edges.len() / 2),
+            roadmap: Vec::with_capacity(bytes),
+            header,
+            node_src: nodes,
+            edge_src: edges,
+            roadmap_src: roadmap,
+            half: None,
+            world: world.clone(),
+            edge_mode,
+            limits: limits.clone(),
+        })
+    }
+
+    /// All of the intake's work, in units.
+    fn units(&self) -> u64 {
+        let bytes = self.roadmap_src.as_ref().map_or(0, Flat::len);
+        (self.node_src.len() + self.edge_src.len() + bytes) as u64
+    }
+
+    /// One unit of work; the outcome once all is taken in.
+    fn unit(&mut self, bar: &ProgressCounter) -> Option<Result<PlanOutcome, String>> {
+        let from = self.coords.len();
+        if from < self.node_src.len() {
+            let end = (from + INTAKE_COORDS).min(self.node_src.len());
+            self.coords.resize(end, 0.0);
+            self.node_src.copy_into(from, &mut self.coords[from..end]);
+            bar.inc((end - from) as u64);
+            return None;
+        }
+        let from = self.edges.len() * 2 + usize::from(self.half.is_some());
+        if from < self.edge_src.len() {
+            let end = (from + INTAKE_INDICES).min(self.edge_src.len());
+            let mut batch = vec![0u32; end - from];
+            self.edge_src.copy_into(from, &mut batch);
+            for i in batch {
+                match self.half.take() {
+                    Some(a) => self.edges.push((a, i as usize)),
+                    None => self.half = Some(i as usize),
+                }
+            }
+            bar.inc((end - from) as u64);
+            return None;
+        }
+        if let Some(src) = &self.roadmap_src {
+            let from = self.roadmap.len();
+            if from < src.len() {
+                let end = (from + INTAKE_BYTES).min(src.len());
+                self.roadmap.resize(end, 0);
+                src.copy_into(from, &mut self.roadmap[from..end]);
+                bar.inc((end - from) as u64);
+                return None;
+            }
+        }
+        Some(Ok(self.outcome()))
+    }
+
+    /// The outcome of what was taken in, its path timed.
+    fn outcome(&mut self) -> PlanOutcome {
+        let h = &self.header;
+        let nodes: Vec<Vec<f64>> = match h.dim {
+            0 => Vec::new(),
+            d => self.coords.chunks_exact(d).map(<[f64]>::to_vec).collect(),
+        };
+        let trajectory = if h.timed && !h.path.is_empty() {
+            let path = cspace_prm::Path {
+                configs: h.path.clone(),
+                length: h.length,
+                length_before_smoothing: h.length,
+            };
+            time_path(
+                &Exact::new(self.world.clone()),
+                self.edge_mode,
+                &path,
+                &self.limits,
+            )
+            .ok()
+            .map(Arc::new)
+        } else {
+            None
+        };
+        let roadmap_file = self.roadmap_src.is_some().then(|| RoadmapFile {
+            bytes: Arc::new(std::mem::take(&mut self.roadmap)),
+            fingerprint: h.fingerprint.clone(),
+        });
+        PlanOutcome {
+            roadmap: None,
+            roadmap_file,
+            no_path: h.no_path,
+            nodes: Arc::new(nodes),
+            edges: Arc::new(std::mem::take(&mut self.edges)),
+            path: h.path.clone(),
+            length: h.length,
+            message: h.message.clone(),
+            generation: h.generation,
+            trajectory,
+        }
+    }
+}
+
+impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Slices<Result<PlanOutcome, String>>
+    for Intake<F, I, B>
+{
+    fn step(
+        &mut self,
+        bar: &ProgressCounter,
+        stop: &Termination,
+    ) -> Option<Result<PlanOutcome, String>> {
+        if bar.length().is_none() {
+            bar.set_length(self.units());
+        }
+        loop {
+            if let Some(out) = self.unit(bar) {
+                return Some(out);
+            }
+            if stop.check().is_err() {
+                return None;
+            }
+        }
+    }
+}
+
+/// What the worker does with one request (JSON in), reporting to `progress`.
+pub(crate) fn plan_reply(request: &str, progress: Progress) -> Result<WorkerReply, String> {
     let wire: WireRequest = serde_json::from_str(request).map_err(|e| e.to_string())?;
     let request = wire.into_request()?;
     let outcome = run_plan_with(&request, progress);
-    serde_json::to_string(&WireOutcome::of(&outcome)?).map_err(|e| e.to_string())
+    WorkerReply::of(&outcome, request.settings.request().edges)
 }
 
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub(crate) use browser::WorkerJob;
+pub(crate) use browser::{WorkerJob, last_arrival};
 
 /// The worker on both sides: the page's [`WorkerJob`] and the worker's [`plan_in_worker`].
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
 mod browser {
-    use super::{WireOutcome, WireRequest, plan_json};
+    use super::{Flat, Intake, WireRequest, WorkerReply, plan_reply};
     use crate::plan::{PlanOutcome, PlanRequest, PlanSettings};
+    use crate::sliced::{Slices, slice_deadline};
     use cspace_collision::{Observer, Progress, ProgressCounter, World};
     use cspace_prm::{Termination, TrajectoryParams};
+    use js_sys::{Float64Array, Uint8Array, Uint32Array};
     use std::cell::{Cell, RefCell};
     use std::rc::Rc;
     use wasm_bindgen::JsCast;
     use wasm_bindgen::prelude::*;
 
+    impl Flat<f64> for Float64Array {
+        fn len(&self) -> usize {
+            self.length() as usize
+        }
+        fn copy_into(&self, from: usize, out: &mut [f64]) {
+            self.subarray(from as u32, (from + out.len()) as u32)
+                .copy_to(out);
+        }
+    }
+
+    impl Flat<u32> for Uint32Array {
+        fn len(&self) -> usize {
+            self.length() as usize
+        }
+        fn copy_into(&self, from: usize, out: &mut [u32]) {
+            self.subarray(from as u32, (from + out.len()) as u32)
+                .copy_to(out);
+        }
+    }
+
+    impl Flat<u8> for Uint8Array {
+        fn len(&self) -> usize {
+            self.length() as usize
+        }
+        fn copy_into(&self, from: usize, out: &mut [u8]) {
+            self.subarray(from as u32, (from + out.len()) as u32)
+                .copy_to(out);
+        }
+    }
+
+    /// A reply as it arrived from the worker: the header's JSON and the typed arrays.
+    struct Arrived {
+        header: String,
+        nodes: Float64Array,
+        edges: Uint32Array,
+        roadmap: Option<Uint8Array>,
+    }
+
     /// What the worker sent about the running job.
     #[derive(Default)]
     struct Shared {
         fraction: f32,
-        /// The outcome's JSON, or why there is none.
-        result: Option<Result<String, String>>,
+        /// The reply, or why there is none.
+        result: Option<Result<Arrived, String>>,
     }
 
     thread_local! {
@@ -292,6 +499,21 @@ mod browser {
         static NEXT_ID: Cell<u32> = const { Cell::new(0) };
         /// In the worker: where progress is posted during a run.
         static POST: RefCell<Option<js_sys::Function>> = const { RefCell::new(None) };
+        /// The last reply's arrival on the page, for the browser test: when it came and when
+        /// it was taken in (ms of the page's clock), and the slices that took.
+        static ARRIVAL: Cell<Option<(f64, Option<f64>, u32)>> = const { Cell::new(None) };
+    }
+
+    fn now() -> f64 {
+        web_sys::window()
+            .and_then(|w| w.performance())
+            .map_or(0.0, |p| p.now())
+    }
+
+    /// The last reply's arrival: when it came, when it was taken in (ms of the page's clock),
+    /// and in how many slices.
+    pub(crate) fn last_arrival() -> Option<(f64, Option<f64>, u32)> {
+        ARRIVAL.with(Cell::get)
     }
 
     /// A field of a JS object.
@@ -309,7 +531,25 @@ mod browser {
         })
     }
 
-    /// The worker's messages: `{id, done, total}` progress, `{id, outcome}` or `{id, error}`.
+    /// The reply's fields in `data`, if it is one.
+    fn arrived(data: &JsValue) -> Option<Result<Arrived, String>> {
+        let header = field(data, "header").as_string()?;
+        let nodes = field(data, "nodes").dyn_into::<Float64Array>();
+        let edges = field(data, "edges").dyn_into::<Uint32Array>();
+        let roadmap = field(data, "roadmap").dyn_into::<Uint8Array>().ok();
+        Some(match (nodes, edges) {
+            (Ok(nodes), Ok(edges)) => Ok(Arrived {
+                header,
+                nodes,
+                edges,
+                roadmap,
+            }),
+            _ => Err("the planning worker's reply lacks its nodes or edges".into()),
+        })
+    }
+
+    /// The worker's messages: `{id, done, total}` progress, `{id, header, nodes, edges,
+    /// roadmap}` (the reply) or `{id, error}`.
     fn on_message(event: web_sys::MessageEvent) {
         let data = event.data();
         let Some(id) = field(&data, "id").as_f64() else {
@@ -319,8 +559,9 @@ mod browser {
             return;
         };
         let mut s = shared.borrow_mut();
-        if let Some(outcome) = field(&data, "outcome").as_string() {
-            s.result = Some(Ok(outcome));
+        if let Some(reply) = arrived(&data) {
+            ARRIVAL.with(|a| a.set(Some((now(), None, 0))));
+            s.result = Some(reply);
         } else if let Some(error) = field(&data, "error").as_string() {
             s.result = Some(Err(error));
         } else if let (Some(done), Some(total)) = (
@@ -372,13 +613,18 @@ mod browser {
         Ok(w)
     }
 
-    /// A planning run in the worker, with the API of the desktop's [`crate::maps::Job`].
+    /// The page's intake of a reply, a slice per frame.
+    type PageIntake = Intake<Float64Array, Uint32Array, Uint8Array>;
+
+    /// A planning run in the worker, with the API of the desktop's [`crate::background::Job`].
     pub(crate) struct WorkerJob {
         shared: Rc<RefCell<Shared>>,
         stop: Termination,
         world: World,
         settings: PlanSettings,
         limits: TrajectoryParams,
+        /// The reply being taken in, once it arrived, with its bar.
+        intake: RefCell<Option<(PageIntake, ProgressCounter)>>,
         collected: Cell<bool>,
     }
 
@@ -422,6 +668,7 @@ mod browser {
                 world: request.world,
                 settings: request.settings,
                 limits: request.trajectory,
+                intake: RefCell::new(None),
                 collected: Cell::new(false),
             }
         }
@@ -431,14 +678,16 @@ mod browser {
             self.shared.borrow().fraction
         }
 
-        /// The outcome once the worker sent it (`Some(None)` when collected already or
-        /// cancelled: a cancelled job's worker is terminated here).
+        /// The outcome once the worker sent it and the page took it in, a slice a poll
+        /// (`Some(None)` when collected already or cancelled: a cancelled job's worker is
+        /// terminated here, and a reply being taken in is dropped).
         pub(crate) fn poll(&self) -> Option<Option<PlanOutcome>> {
             if self.collected.get() {
                 return Some(None);
             }
             if self.stop.is_cancelled() {
                 self.collected.set(true);
+                self.intake.borrow_mut().take();
                 if CURRENT.with(|c| {
                     c.borrow()
                         .as_ref()
@@ -449,17 +698,45 @@ mod browser {
                 }
                 return Some(None);
             }
-            let result = self.shared.borrow_mut().result.take()?;
-            self.collected.set(true);
-            let outcome = result.and_then(|json| {
-                serde_json::from_str::<WireOutcome>(&json)
-                    .map_err(|e| e.to_string())
-                    .and_then(|w| w.into_outcome(&self.world, &self.settings, &self.limits))
+            let mut intake = self.intake.borrow_mut();
+            if intake.is_none() {
+                let reply = self.shared.borrow_mut().result.take()?;
+                match reply.and_then(|a| {
+                    Intake::new(
+                        &a.header,
+                        a.nodes,
+                        a.edges,
+                        a.roadmap,
+                        &self.world,
+                        &self.settings,
+                        &self.limits,
+                    )
+                }) {
+                    Ok(i) => *intake = Some((i, ProgressCounter::new())),
+                    Err(e) => return Some(Some(self.failed(e))),
+                }
+                // The first slice in the next frame: this one may have spent its time.
+                return None;
+            }
+            let (work, bar) = intake.as_mut()?;
+            let out = work.step(bar, &slice_deadline());
+            ARRIVAL.with(|a| {
+                if let Some((at, _, slices)) = a.get() {
+                    a.set(Some((at, out.is_some().then(now), slices + 1)));
+                }
             });
-            Some(Some(outcome.unwrap_or_else(|e| PlanOutcome {
+            let out = out?;
+            *intake = None;
+            self.collected.set(true);
+            Some(Some(out.unwrap_or_else(|e| self.failed(e))))
+        }
+
+        fn failed(&self, e: String) -> PlanOutcome {
+            self.collected.set(true);
+            PlanOutcome {
                 message: format!("planning failed: {e}"),
                 ..PlanOutcome::default()
-            })))
+            }
         }
 
         /// A page cannot wait for its worker: `None` (the explorer polls once a frame).
@@ -508,18 +785,43 @@ mod browser {
         }
     }
 
-    /// In the worker (`web/worker.js`): plans the JSON `request` and returns the outcome's
-    /// JSON, calling `progress(done, total)` as the planner reports its work.
+    /// The reply as a JS object `{header, nodes, edges, roadmap}`: the header's JSON and
+    /// typed arrays of the worker's own (copied out of its wasm memory once), whose buffers
+    /// `web/worker.js` transfers to the page.
+    fn reply_object(reply: &WorkerReply) -> Result<JsValue, JsValue> {
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"header".into(), &reply.header.as_str().into())?;
+        js_sys::Reflect::set(
+            &out,
+            &"nodes".into(),
+            &Float64Array::from(reply.nodes.as_slice()),
+        )?;
+        js_sys::Reflect::set(
+            &out,
+            &"edges".into(),
+            &Uint32Array::from(reply.edges.as_slice()),
+        )?;
+        let roadmap = match &reply.roadmap {
+            Some(bytes) => Uint8Array::from(bytes.as_slice()).into(),
+            None => JsValue::NULL,
+        };
+        js_sys::Reflect::set(&out, &"roadmap".into(), &roadmap)?;
+        Ok(out.into())
+    }
+
+    /// In the worker (`web/worker.js`): plans the JSON `request` and returns the reply
+    /// `{header, nodes, edges, roadmap}` (see [`WorkerReply`]), calling `progress(done,
+    /// total)` as the planner reports its work.
     #[wasm_bindgen]
-    pub fn plan_in_worker(request: &str, progress: js_sys::Function) -> Result<String, JsValue> {
+    pub fn plan_in_worker(request: &str, progress: js_sys::Function) -> Result<JsValue, JsValue> {
         POST.with(|p| *p.borrow_mut() = Some(progress));
         let observer = Posting {
             bar: ProgressCounter::new(),
             last: std::sync::Mutex::new(0.0),
         };
-        let out = plan_json(request, Progress::to(observer));
+        let out = plan_reply(request, Progress::to(observer));
         POST.with(|p| *p.borrow_mut() = None);
-        out.map_err(|e| JsValue::from_str(&e))
+        reply_object(&out.map_err(|e| JsValue::from_str(&e))?)
     }
 }
 
@@ -556,10 +858,31 @@ mod tests {
         }
     }
 
+    /// Takes `intake` in a unit at a time (each slice's condition fires at its first check):
+    /// every slice bounded, the outcome at the end, with the slices it took.
+    fn take_in<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>>(
+        mut intake: Intake<F, I, B>,
+    ) -> (PlanOutcome, usize) {
+        let bar = ProgressCounter::new();
+        let unit = INTAKE_COORDS.max(INTAKE_INDICES).max(INTAKE_BYTES) as u64;
+        let (mut slices, mut last) = (0, 0);
+        loop {
+            slices += 1;
+            let out = intake.step(&bar, &Termination::never().with_max_iterations(0));
+            let done = bar.position() - last;
+            last = bar.position();
+            assert!(done <= unit, "slice {slices} took {done} units in");
+            if let Some(out) = out {
+                assert_eq!(Some(last), bar.length(), "all taken in");
+                return (out.expect("taken in"), slices);
+            }
+        }
+    }
+
     /// A request through the wire and its outcome back plan what `run_plan` plans directly:
     /// the same world (its geometry's fingerprint), the same roadmap, path, message and timed
     /// trajectory, for a roadmap planner with a configuration goal and RRT-Connect with a
-    /// point goal.
+    /// point goal. The outcome is taken in slices, each bounded.
     #[test]
     fn the_worker_plans_what_the_page_would() {
         for (planner, goal) in [
@@ -585,32 +908,42 @@ mod tests {
             assert_eq!(back.goal, direct_request.goal);
             assert_eq!(back.settings, direct_request.settings);
             let bar = ProgressCounter::new();
-            let json = plan_json(&text, Progress::to(bar.clone())).expect("planned");
+            let reply = plan_reply(&text, Progress::to(bar.clone())).expect("planned");
             if planner == "prm" {
                 assert_eq!(bar.fraction(), Some(1.0), "progress reported");
             }
-            let wire: WireOutcome = serde_json::from_str(&json).expect("outcome in");
-            let got = wire
-                .into_outcome(
+            let intake = reply
+                .intake(
                     &direct_request.world,
                     &direct_request.settings,
                     &direct_request.trajectory,
                 )
-                .expect("outcome read");
+                .expect("reply read");
+            let (got, _) = take_in(intake);
             assert_eq!(got.path, direct.path, "{planner}");
             assert_eq!(got.nodes, direct.nodes);
             assert_eq!(got.edges, direct.edges);
             assert_eq!(got.message, direct.message);
+            assert_eq!(got.no_path, direct.no_path);
             assert_eq!(got.generation, 7);
+            assert!(
+                got.roadmap.is_none(),
+                "the roadmap is read only for the export"
+            );
+            let roadmap = got.roadmap_file.as_ref().map(|f| f.load().expect("read"));
             assert_eq!(
-                got.roadmap
-                    .as_ref()
-                    .map(|r| (r.node_count(), r.edge_count())),
+                roadmap.as_ref().map(|r| (r.node_count(), r.edge_count())),
                 direct
                     .roadmap
                     .as_ref()
                     .map(|r| (r.node_count(), r.edge_count()))
             );
+            if let (Some(a), Some(b)) = (&roadmap, &direct.roadmap) {
+                let nodes =
+                    |r: &cspace_prm::Roadmap| r.graph().node_weights().cloned().collect::<Vec<_>>();
+                assert_eq!(nodes(a), nodes(b));
+                assert_eq!(a.query_edges(), b.query_edges());
+            }
             let (a, b) = (
                 got.trajectory.expect("timed on the page"),
                 direct.trajectory.expect("timed"),
@@ -623,14 +956,119 @@ mod tests {
         }
     }
 
+    /// A big outcome (a 3-link roadmap of 20 000 nodes and ~200 000 edges, as the worker
+    /// would send it) is taken in over many bounded slices, and what comes out is what went
+    /// in; so is the export's roadmap, read from the file.
+    #[test]
+    fn a_big_outcome_is_taken_in_slices() {
+        let n = 20_000;
+        let nodes: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                vec![
+                    i as f64 * 1e-4,
+                    (i % 97) as f64 * 0.06,
+                    (i % 13) as f64 * 0.4,
+                ]
+            })
+            .collect();
+        let edges: Vec<(usize, usize)> =
+            (0..10 * n).map(|k| (k % n, (k * 7919 + 13) % n)).collect();
+        let outcome = PlanOutcome {
+            nodes: Arc::new(nodes),
+            edges: Arc::new(edges),
+            path: vec![vec![0.0, 0.0, 0.0], vec![0.1, 0.2, 0.3]],
+            length: 0.37,
+            message: "big".into(),
+            generation: 3,
+            ..PlanOutcome::default()
+        };
+        let reply = WorkerReply::of(&outcome, EdgeMode::Certified).expect("reply");
+        assert_eq!(reply.nodes.len(), 3 * n);
+        assert_eq!(reply.edges.len(), 20 * n);
+        let world = cspace_scene::Scene::seed().world();
+        let settings = PlanSettings::default();
+        let limits = TrajectoryParams::defaults(3);
+        let intake = reply
+            .clone()
+            .intake(&world, &settings, &limits)
+            .expect("read");
+        let (got, slices) = take_in(intake);
+        assert!(
+            slices >= 3 * n / INTAKE_COORDS + 20 * n / INTAKE_INDICES,
+            "{slices} slices"
+        );
+        assert_eq!(got.nodes, outcome.nodes);
+        assert_eq!(got.edges, outcome.edges);
+        assert_eq!(got.path, outcome.path);
+        assert_eq!(
+            (got.message.as_str(), got.generation, got.length),
+            ("big", 3, 0.37)
+        );
+        assert!(got.roadmap_file.is_none() && got.trajectory.is_none());
+        // Arrays that are no whole nodes or edges are refused, not read wrong.
+        let mut odd = reply.clone();
+        odd.edges.pop();
+        let e = odd
+            .intake(&world, &settings, &limits)
+            .err()
+            .expect("refused");
+        assert!(e.contains("no whole edges"), "{e}");
+        let mut odd = reply;
+        odd.nodes.pop();
+        let e = odd
+            .intake(&world, &settings, &limits)
+            .err()
+            .expect("refused");
+        assert!(e.contains("no whole nodes"), "{e}");
+    }
+
+    /// The planner settings cross as an object of their fields, the planner by name; a name
+    /// the library does not know is refused naming it and the names allowed, and so is a
+    /// field the settings do not have.
+    #[test]
+    fn plan_settings_on_the_wire() {
+        let settings = PlanSettings {
+            planner: "lazy-prm",
+            samples: 1234,
+            k: 7,
+            grid_resolution: 99,
+            seed: 42,
+            certified: false,
+            resolution: 0.02,
+            smooth: false,
+            playback_seconds: 2.5,
+        };
+        let text = serde_json::to_string(&settings).expect("out");
+        assert_eq!(
+            text,
+            r#"{"planner":"lazy-prm","samples":1234,"k":7,"grid_resolution":99,"seed":42,"certified":false,"resolution":0.02,"smooth":false,"playback_seconds":2.5}"#
+        );
+        let back: PlanSettings = serde_json::from_str(&text).expect("in");
+        assert_eq!(back, settings);
+        for name in cspace_prm::Algorithm::NAMES {
+            let text = text.replace("lazy-prm", name);
+            let back: PlanSettings = serde_json::from_str(&text).expect("a library name");
+            assert_eq!(back.planner, name);
+        }
+        let e = serde_json::from_str::<PlanSettings>(&text.replace("lazy-prm", "teleport"))
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("teleport") && e.contains("rrt-connect"), "{e}");
+        let e = serde_json::from_str::<PlanSettings>(&text.replace("\"k\"", "\"kk\""))
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("kk"), "{e}");
+    }
+
     /// A request the worker cannot read is an error naming what, not a panic.
     #[test]
     fn a_bad_request_is_an_error() {
-        assert!(plan_json("{", Progress::Hidden).is_err());
-        let mut wire = WireRequest::of(&request("prm", Goal::Config(vec![3.0, 3.0])));
-        wire.settings.planner = "teleport".into();
-        let text = serde_json::to_string(&wire).expect("out");
-        let e = plan_json(&text, Progress::Hidden).expect_err("refused");
+        assert!(plan_reply("{", Progress::Hidden).is_err());
+        let wire = WireRequest::of(&request("prm", Goal::Config(vec![3.0, 3.0])));
+        let text = serde_json::to_string(&wire)
+            .expect("out")
+            .replace("\"planner\":\"prm\"", "\"planner\":\"teleport\"");
+        let e = plan_reply(&text, Progress::Hidden).expect_err("refused");
         assert!(e.contains("teleport"), "{e}");
     }
 }

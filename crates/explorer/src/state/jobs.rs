@@ -2,8 +2,9 @@
 //! worker thread otherwise, the last picture kept meanwhile) and the PNG export.
 
 use crate::ExplorerError;
+use crate::background::Job;
 use crate::export::PaneSnapshot;
-use crate::maps::{CspaceKey, CspaceView, Job, TaskKey, TaskView, compute_cspace, compute_task};
+use crate::maps::{CspaceKey, CspaceView, TaskKey, TaskView, compute_cspace, compute_task};
 use cspace_collision::{Backend, World};
 use cspace_map::{MapError, ProgressCounter};
 use std::path::{Path, PathBuf};
@@ -123,7 +124,7 @@ impl Jobs {
                 let r = compute_cspace(world, &cspace, &ProgressCounter::new());
                 messages.extend(self.install_cspace(cspace, r));
             } else {
-                let job = crate::maps::cspace_job(world.clone(), cspace.clone());
+                let job = crate::background::cspace_job(world.clone(), cspace.clone());
                 self.cspace_job = Some((cspace, job));
             }
         }

@@ -1,7 +1,8 @@
 //! Planning and playback: the start and goal, the planner's settings, the planning job (one at
 //! a time, a newer request cancelling the older), its outcome and the timeline playing it back.
 
-use crate::plan::{PlanJob, PlanOutcome, PlanRequest, PlanSettings};
+use crate::background::PlanJob;
+use crate::plan::{PlanOutcome, PlanRequest, PlanSettings};
 use cspace_arm::JointSpace;
 use cspace_collision::World;
 use cspace_prm::{Goal, Termination, TrajectoryParams};
@@ -159,7 +160,7 @@ impl Planning {
             termination: self.stop.clone(),
             trajectory,
         };
-        self.job = Some(crate::plan::plan_job(request));
+        self.job = Some(crate::background::plan_job(request));
         Ok(())
     }
 

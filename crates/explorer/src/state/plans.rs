@@ -227,6 +227,7 @@ impl Explorer {
             plan: self.planning.outcome().cloned().map(|mut p| {
                 if !self.show_roadmap {
                     p.roadmap = None;
+                    p.roadmap_file = None;
                     p.nodes = Default::default();
                     p.edges = Default::default();
                 }

@@ -144,7 +144,7 @@ pub struct ExplorerApp {
     roadmap_texture: Option<(RoadmapKey, TextureHandle)>,
     /// The roadmap being rasterized off the frame, for this key (see
     /// `update_roadmap_texture`).
-    roadmap_job: Option<(RoadmapKey, crate::maps::Job<egui::ColorImage>)>,
+    roadmap_job: Option<(RoadmapKey, crate::background::Job<egui::ColorImage>)>,
     /// The window title last sent (it marks unsaved changes).
     title: String,
     /// Whether the panes show their legend lines (not in windows too small for them).
@@ -308,7 +308,11 @@ impl ExplorerApp {
         // Repaint on input only (egui repaints on every pointer move and key), except for
         // what moves by itself: the playback every frame; jobs and dialogs are polled a few
         // times a second. A shape being drawn or a drag follows the pointer, so needs nothing.
-        if self.state.planning().playback().playing {
+        // In the browser the roadmap's picture is drawn a slice per frame: the next frame at
+        // once, so it is done in as few frames as it takes.
+        if self.state.planning().playback().playing
+            || (cfg!(target_arch = "wasm32") && self.roadmap_job.is_some())
+        {
             ui.ctx().request_repaint();
         } else if self.state.busy()
             || self.state.planning().has_cancelled()

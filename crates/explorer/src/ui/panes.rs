@@ -4,7 +4,7 @@
 use super::paint::{
     CONFIGURATION_C, END_EFFECTOR_C, FREE_COLOR, GOAL_C, OUTLINE_C, PATH_C, START_C,
     TASK_BLOCKED_C, TASK_FREE_C, TASK_UNREACHABLE_C, angle_label, cross, cspace_segment,
-    end_marker, paint_obstacle, paint_workspace, roadmap_image, roadmap_side,
+    end_marker, paint_obstacle, paint_workspace, roadmap_side,
 };
 use super::{ExplorerApp, View, axis_fraction, fraction_cell};
 use crate::state::{DragTarget, Drawing, Tool};
@@ -651,8 +651,7 @@ impl ExplorerApp {
         // edges into fresh memory took tens of milliseconds); the plan may be cleared or
         // replaced meanwhile, the job keeps what it draws alive until it is done.
         let (nodes, edges) = (plan.nodes.clone(), plan.edges.clone());
-        let job =
-            crate::maps::Job::spawn(move |_| roadmap_image(kinds, joints, &nodes, &edges, side));
+        let job = crate::background::roadmap_job(kinds, joints, nodes, edges, side);
         self.roadmap_job = Some((key, job));
     }
 
