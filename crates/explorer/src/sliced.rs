@@ -1,6 +1,7 @@
 //! The job-slicing layer of the browser build. A web page has no threads (rayon runs on the
 //! calling thread there), so a background job cannot run beside the frame: instead each frame
-//! gives it one *slice* of [`SLICE_MS`] milliseconds, measured by a planning [`Termination`]
+//! gives it one *slice* of [`SLICE_MS`] milliseconds (more where the page's frames are slow
+//! anyway: [`slice_ms`]), measured by a planning [`Termination`]
 //! with a deadline (the browser's clock through `web-time`), and the page goes on drawing
 //! between slices. The last picture stays on screen meanwhile, as on the desktop.
 //!
@@ -27,12 +28,36 @@ use std::sync::Arc;
 use std::time::Duration;
 use web_time::Instant;
 
-/// Milliseconds of work one job does per frame in the browser.
+/// Milliseconds of work one job does per frame in the browser, at least.
 pub(crate) const SLICE_MS: f64 = 8.0;
+/// Milliseconds of work one job does per frame in the browser, at most.
+pub(crate) const MAX_SLICE_MS: f64 = 40.0;
 
-/// The condition that ends one slice: [`SLICE_MS`] from now.
+thread_local! {
+    /// The page's last frame interval in milliseconds (see [`note_frame_interval`]).
+    static FRAME_INTERVAL_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+/// Tells the slicing layer how long the page's last frame interval was: where frames are
+/// slow anyway (a software WebGL renderer on a loaded machine draws a frame in half a
+/// second), a slice of [`SLICE_MS`] would stretch a job over hundreds of frames, so a slice
+/// may take up to a quarter of the interval (at most [`MAX_SLICE_MS`]): frames stay within
+/// a quarter of their own pace (or 8 ms).
+#[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+pub(crate) fn note_frame_interval(ms: f64) {
+    FRAME_INTERVAL_MS.with(|f| f.set(ms));
+}
+
+/// Milliseconds one slice may take: [`SLICE_MS`], or a quarter of the page's last frame
+/// interval when that is more, at most [`MAX_SLICE_MS`].
+pub(crate) fn slice_ms() -> f64 {
+    let interval = FRAME_INTERVAL_MS.with(std::cell::Cell::get);
+    (interval / 4.0).clamp(SLICE_MS, MAX_SLICE_MS)
+}
+
+/// The condition that ends one slice: [`slice_ms`] from now.
 pub(crate) fn slice_deadline() -> Termination {
-    Termination::never().with_timeout(Duration::from_secs_f64(SLICE_MS * 1e-3))
+    Termination::never().with_timeout(Duration::from_secs_f64(slice_ms() * 1e-3))
 }
 
 /// Work done in slices.
@@ -401,6 +426,16 @@ mod tests {
         scene.world()
     }
 
+    /// A slice takes 8 ms, or a quarter of a slow page's frame interval, at most 40 ms.
+    #[test]
+    fn slices_follow_the_pace_of_the_frames() {
+        for (interval, slice) in [(0.0, 8.0), (16.7, 8.0), (100.0, 25.0), (600.0, 40.0)] {
+            note_frame_interval(interval);
+            assert_eq!(slice_ms(), slice, "frames {interval} ms apart");
+        }
+        note_frame_interval(0.0);
+    }
+
     /// Waiting on a sliced job of the circle tree gives the grid `compute_cspace` builds at
     /// once.
     #[test]
@@ -522,7 +557,10 @@ mod tests {
 
     /// A roadmap of `n` pseudo-random nodes on the torus (one of them not finite) and
     /// `3n` edges, some long enough to cross the seam.
-    fn random_roadmap(n: usize) -> (Arc<Vec<Vec<f64>>>, Arc<Vec<(usize, usize)>>) {
+    type Nodes = Arc<Vec<Vec<f64>>>;
+    type Edges = Arc<Vec<(usize, usize)>>;
+
+    fn random_roadmap(n: usize) -> (Nodes, Edges) {
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = move || {
             x ^= x << 13;

@@ -142,6 +142,8 @@ struct Timing {
     /// The last roadmap raster: the frame it was started in, the frame that showed it (ms of
     /// the page's clock) and the frames it took.
     raster: Option<(f64, Option<f64>, u32)>,
+    /// When the last frame started (ms of the page's clock).
+    last_frame_at: Option<f64>,
 }
 
 /// The page's clock (ms from its start).
@@ -182,6 +184,11 @@ impl eframe::App for WebApp {
         {
             self.app.state.planning_mut().settings.planner = planner;
         }
+        let now = page_now();
+        if let Some(last) = self.timing.last_frame_at {
+            crate::sliced::note_frame_interval(now - last);
+        }
+        self.timing.last_frame_at = Some(now);
         let started = web_time::Instant::now();
         self.app.ui(ui);
         let ms = started.elapsed().as_secs_f64() * 1e3;

@@ -213,7 +213,7 @@ impl WorkerReply {
         world: &World,
         settings: &PlanSettings,
         limits: &TrajectoryParams,
-    ) -> Result<Intake<Vec<f64>, Vec<u32>, Vec<u8>>, String> {
+    ) -> Result<VecIntake, String> {
         Intake::new(
             &self.header,
             self.nodes,
@@ -225,6 +225,10 @@ impl WorkerReply {
         )
     }
 }
+
+/// The intake of a reply held in `Vec`s (the tests' stand-in for the typed arrays).
+#[cfg_attr(all(target_arch = "wasm32", feature = "web"), allow(dead_code))]
+pub(crate) type VecIntake = Intake<Vec<f64>, Vec<u32>, Vec<u8>>;
 
 /// A flat array an outcome is read from a piece at a time: a `Vec` (the tests), or in the
 /// browser a typed array transferred from the worker.
