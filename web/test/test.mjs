@@ -264,14 +264,15 @@ test("the explorer runs in headless Chromium", async () => {
     p = await until(page, (p) => p.has_path && !p.busy && !p.planning, "a plan after the cancel", 60000);
     assert.match(p.status, /path of \d+ waypoints/);
 
-    // A big PRM* plan (100 000 samples, about two million edges) runs to its end: while its
+    // A big PRM* plan (30 000 samples, about 650 000 edges; the 100 000-sample measurement is
+    // web/test/arrival.mjs) runs to its end: while its
     // reply is taken in (typed arrays, a slice a frame) and its roadmap drawn (a slice a
     // frame), frames keep coming. Counted with requestAnimationFrame, which fires only when
     // the page's thread is free; the longest gap between callbacks is the longest frame
     // (printed, not asserted).
     await page.evaluate(() => {
       window.cspacePlanner("prm-star");
-      window.cspacePlanSize(100000, 10);
+      window.cspacePlanSize(30000, 10);
     });
     await settle(page);
     await page.evaluate(() => {
@@ -311,7 +312,7 @@ test("the explorer runs in headless Chromium", async () => {
     timings.big_prm_star = { status: p.status, ...arrival };
     assert.match(p.status, /prm-star: path of \d+ waypoints/);
     const bigEdges = Number(/(\d+) edges/.exec(p.status)?.[1]);
-    assert.ok(bigEdges > 500000, `a big roadmap: ${p.status}`);
+    assert.ok(bigEdges > 400000, `a big roadmap: ${p.status}`);
     // Both took more than one slice, and frames came while they ran: at least one callback
     // per two slices (a frozen page would give none until the end).
     for (const [what, run] of Object.entries({ reply: arrival.reply, raster: arrival.raster })) {

@@ -1,7 +1,7 @@
 //! The two raster maps the explorer shows (a 2-D C-space grid: the whole C-space of a 2-link arm
 //! or a slice through two joints; and the task-space map) and how they are requested from
 //! `cspace-map` (on the UI thread when they are cheap, as a background job otherwise: see
-//! [`crate::background`]).
+//! `background`).
 
 use cspace_collision::{Backend, CircleTree, CollisionChecker, World};
 use cspace_map::{

@@ -1,6 +1,6 @@
 //! Planning from the explorer: any planner of `cspace-prm` (PRM, PRM*, lazy PRM, RRT-Connect,
 //! grid A*) run through one [`cspace_prm::PlanRequest`] (in the background: see
-//! [`crate::background::plan_job`]), and what it hands back for drawing (roadmap nodes and edges, or RRT-Connect's trees, and the path).
+//! `background::plan_job`), and what it hands back for drawing (roadmap nodes and edges, or RRT-Connect's trees, and the path).
 
 use cspace_collision::{Exact, Progress, ProgressCounter, World};
 use cspace_prm::{

@@ -375,7 +375,7 @@ pub(crate) fn roadmap_side(pixels: f32) -> usize {
 /// `1 − (1 − α)^c`), so the picture is the one stroking each edge would give, whatever the
 /// drawing order. Edges are rasterized in parallel, each thread into its own counts, without
 /// allocating per edge. (The browser draws the same picture in bounded batches,
-/// `crate::sliced::roadmap_job`, from the same steps of [`RoadmapAxes`].)
+/// `crate::sliced::roadmap_job`, from the same steps of `RoadmapAxes`.)
 pub fn roadmap_image<N: AsRef<[f64]> + Sync>(
     kinds: [cspace_arm::JointKind; 2],
     joints: [usize; 2],
