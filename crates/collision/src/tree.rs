@@ -131,6 +131,8 @@ pub struct CircleTree {
     depth: u32,
     /// The leaves' internal (0-based) level index: `depth - 1`.
     leaf: u32,
+    /// The numbers of that level the small worlds' leaf test takes, computed once.
+    leaves: small::Leaves,
     obstacles: Vec<TreeObstacle>,
     /// The arm's link radius, read once.
     radius: f64,
@@ -139,7 +141,7 @@ pub struct CircleTree {
     /// pass over all of them per link; `None` otherwise.
     flat_discs: Option<Box<[FlatDisc]>>,
     /// The same small worlds as the fast path of [`collides`](CollisionChecker::collides)
-    /// takes them (see `small.rs`): link 0's thresholds, every disc in pairs.
+    /// takes them (see `small.rs`): link 0's thresholds, every disc in groups (`small::GROUP` at a time).
     small: Option<SmallDiscs>,
     /// Worlds of more than [`BroadPhase::FLAT_MAX`](crate::BroadPhase::FLAT_MAX) obstacles
     /// without the small worlds' flat list: the obstacles link 0's tree can touch, by the
@@ -151,8 +153,8 @@ pub struct CircleTree {
 }
 
 /// A small world of discs as the tree's fast path takes it: link 0's thresholds, and every disc
-/// in pairs (see `small.rs`).
-type SmallDiscs = (Box<[small::PivotPair]>, Box<[small::Pair]>);
+/// in groups (see `small.rs`).
+type SmallDiscs = (Box<[small::PivotGroup]>, Box<[small::Group]>);
 
 /// The margin of a tree whose leaves are at internal level `leaf`, on a link of length
 /// `link_length` (see [`CircleTree::margin`]).
@@ -240,7 +242,7 @@ impl CircleTree {
                     (w, k, k)
                 })
                 .collect();
-            (small::pivot_pairs(&first), small::disc_pairs(discs))
+            (small::pivot_groups(&first), small::disc_groups(discs))
         });
         // Link 0's candidates: its capsule grown by the tree's margin, as `link_contacts` asks.
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
@@ -254,6 +256,7 @@ impl CircleTree {
             world,
             depth,
             leaf: depth - 1,
+            leaves: small::Leaves::new(depth - 1),
             obstacles,
             radius,
             flat_discs,
@@ -649,7 +652,7 @@ impl CircleTree {
         let dof = arm.dof();
         let single = |q: &[f64]| self.collides(q);
         match (&self.flat_discs, &self.small) {
-            (Some(discs), Some((first, pairs))) if self.batches() && self.small_arm => {
+            (Some(discs), Some((first, groups))) if self.batches() && self.small_arm => {
                 let base = arm.base();
                 let (ox, oy) = (L::splat(base.x), L::splat(base.y));
                 batch::run_links::<L>(
@@ -664,7 +667,7 @@ impl CircleTree {
                             batch::tree_link_bits(ax, ay, vx, vy, self.leaf, discs);
                         batch::for_each_bit(degenerate, |lane| {
                             let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
-                            if small::tree_link(a, b - a, self.leaf, pairs) {
+                            if small::tree_link(a, b - a, &self.leaves, groups) {
                                 hit |= 1 << lane;
                             }
                         });
@@ -830,11 +833,11 @@ impl CollisionChecker for CircleTree {
             return any;
         }
         match (&self.small, &self.pivot) {
-            (Some((first, pairs)), _) if self.small_arm => {
+            (Some((first, groups)), _) if self.small_arm => {
                 if link == 0 {
                     small::pivot_test(end - start, first).0
                 } else {
-                    small::tree_link(start, end - start, self.leaf, pairs)
+                    small::tree_link(start, end - start, &self.leaves, groups)
                 }
             }
             (_, Some(pivot)) if link == 0 => {
