@@ -1,9 +1,9 @@
 //! The `Checker` class: collision checks on NumPy arrays.
 
-use crate::args::{ROWS_PER_TASK, describe_type};
+use crate::args::{ROWS_PER_TASK, describe_type, parse_backend};
 use crate::scene::Scene;
 use crate::value_error;
-use cspace_collision::{Clearances, CollisionChecker, CollisionReport, Hit, Verdicts};
+use cspace_collision::{Backend, Clearances, CollisionChecker, CollisionReport, Hit, Verdicts};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
@@ -24,6 +24,23 @@ pub(crate) struct Checker {
 }
 
 impl Checker {
+    /// The checker `backend` (`depth` for the tree only) over `scene`.
+    pub(crate) fn new(scene: &Scene, backend: &str, depth: Option<i64>) -> PyResult<Self> {
+        let kind = parse_backend(backend, depth)?;
+        let checker = kind.build(scene.scene.world());
+        let depth = match kind {
+            Backend::Tree { depth } => Some(depth),
+            _ => None,
+        };
+        Ok(Self {
+            scene: Scene {
+                scene: scene.scene.clone(),
+            },
+            checker,
+            depth,
+        })
+    }
+
     fn report(&self, q: &Bound<'_, PyAny>) -> PyResult<CollisionReport> {
         let q = self.scene.configuration(q, "q")?;
         Ok(self.checker.report(&q))
@@ -300,7 +317,7 @@ impl Checker {
     /// Rebuilds a pickled checker (see `__reduce__`).
     #[staticmethod]
     fn _restore(scene: &Scene, backend: &str, depth: Option<i64>) -> PyResult<Checker> {
-        scene.make_checker(backend, depth)
+        Checker::new(scene, backend, depth)
     }
 
     /// Checkers are immutable: a copy is the checker itself.

@@ -15,6 +15,7 @@ mod plan;
 mod points;
 mod roadmap;
 mod scene;
+mod scene_methods;
 mod trajectory;
 mod validity;
 mod values;
