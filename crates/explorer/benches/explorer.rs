@@ -3,10 +3,10 @@
 //! upload, tessellation; no GPU) during a drag at the default 256².
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use cspace_explorer::headless;
 use cspace_explorer::state::Explorer;
 use cspace_explorer::ui::ExplorerApp;
 use egui::{Event, Modifiers, PointerButton};
-use egui_kittest::Harness;
 use nalgebra::{Point2, Vector2};
 use std::hint::black_box;
 
@@ -52,12 +52,10 @@ fn cspace_only(c: &mut Criterion) {
 }
 
 fn ui_frame(c: &mut Criterion) {
-    let app = ExplorerApp::new(Explorer::new(cspace_scene::Scene::seed(), None));
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .with_accessibility_check(false)
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+    let mut h = headless::harness(ExplorerApp::new(Explorer::new(
+        cspace_scene::Scene::seed(),
+        None,
+    )));
     h.step();
     h.step();
     let view = h.state().workspace_view().expect("laid out");
@@ -154,15 +152,10 @@ fn big_roadmap(c: &mut Criterion) {
             ))
         })
     });
-    let state = Explorer::new(cspace_scene::Scene::seed(), None);
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut ExplorerApp| app.ui(ui),
-            ExplorerApp::new(state),
-        );
+    let mut h = headless::harness(ExplorerApp::new(Explorer::new(
+        cspace_scene::Scene::seed(),
+        None,
+    )));
     h.state_mut().state.finish_jobs();
     h.run_steps(3);
     // The plan arrives: the next frame starts the roadmap's raster job (on a worker, sharing

@@ -6,10 +6,10 @@
 //!
 //! `cargo run --release -p cspace-explorer --example drag_timing [FRAMES]`
 
+use cspace_explorer::headless;
 use cspace_explorer::state::Explorer;
 use cspace_explorer::ui::ExplorerApp;
 use egui::{Event, Modifiers, PointerButton};
-use egui_kittest::Harness;
 use nalgebra::Point2;
 use std::time::Instant;
 
@@ -26,24 +26,20 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(200);
     let app = ExplorerApp::new(Explorer::new(cspace_scene::Scene::seed(), None));
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, (app, t): &mut (ExplorerApp, Timed)| {
-                let started = Instant::now();
-                app.ui(ui);
-                let ms = started.elapsed().as_secs_f64() * 1e3;
-                let v = app.state.jobs().cspace_version();
-                if v != t.version {
-                    t.version = v;
-                    t.redraws += 1;
-                    t.ui_ms += ms;
-                }
-            },
-            (app, Timed::default()),
-        );
+    let mut h = headless::builder().build_ui_state(
+        |ui, (app, t): &mut (ExplorerApp, Timed)| {
+            let started = Instant::now();
+            app.ui(ui);
+            let ms = started.elapsed().as_secs_f64() * 1e3;
+            let v = app.state.jobs().cspace_version();
+            if v != t.version {
+                t.version = v;
+                t.redraws += 1;
+                t.ui_ms += ms;
+            }
+        },
+        (app, Timed::default()),
+    );
     h.step();
     h.step();
     let Some(view) = h.state().0.workspace_view() else {

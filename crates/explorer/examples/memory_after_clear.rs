@@ -9,9 +9,9 @@
 //! many roadmap nodes and edges the state still holds after Clear (none: what stays resident is
 //! the allocator's, not the explorer's).
 
+use cspace_explorer::headless;
 use cspace_explorer::state::Explorer;
 use cspace_explorer::ui::ExplorerApp;
-use egui_kittest::Harness;
 
 /// `(VmRSS, VmHWM)` in MiB, when the system tells.
 fn rss() -> Option<(f64, f64)> {
@@ -44,14 +44,7 @@ fn main() {
     let mut state = Explorer::new(cspace_scene::Scene::seed(), None);
     state.planning_mut().settings.planner = "prm-star";
     state.set_samples(samples as f64);
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut ExplorerApp| app.ui(ui),
-            ExplorerApp::new(state),
-        );
+    let mut h = headless::harness(ExplorerApp::new(state));
     h.state_mut().state.finish_jobs();
     h.step();
     report("window up, maps computed");

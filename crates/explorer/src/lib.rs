@@ -25,6 +25,8 @@
 //! ```
 
 pub(crate) mod export;
+#[cfg(feature = "test-support")]
+pub mod headless;
 pub mod maps;
 pub mod plan;
 // Only the browser build slices jobs; natively its unit tests use it.

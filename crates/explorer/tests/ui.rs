@@ -1,5 +1,6 @@
 //! Drives the real explorer UI with simulated pointer events (egui_kittest, no window).
 
+use cspace_explorer::headless;
 use cspace_explorer::state::Explorer;
 use cspace_explorer::ui::ExplorerApp;
 use egui::{Event, Modifiers, PointerButton, Pos2};
@@ -9,10 +10,7 @@ use nalgebra::Point2;
 
 fn harness() -> Harness<'static, ExplorerApp> {
     let app = ExplorerApp::new(Explorer::new(cspace_scene::Scene::seed(), None));
-    Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app)
+    headless::harness(app)
 }
 
 fn press(h: &Harness<'_, ExplorerApp>, pos: Pos2, pressed: bool) {
@@ -143,10 +141,7 @@ fn scene_with(arm: cspace_arm::PlanarArm) -> cspace_scene::Scene {
 /// pane, a circle drawn) on an arm other than the seed's, waiting for background work.
 fn exercise(scene: cspace_scene::Scene) -> Harness<'static, ExplorerApp> {
     let app = ExplorerApp::new(Explorer::new(scene, None));
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+    let mut h = headless::harness(app);
     h.run_steps(2);
     let view = h.state().workspace_view().expect("laid out");
     let tip = view.to_screen(h.state().state.end_effector());
@@ -303,10 +298,7 @@ fn the_study_obstacles_button_loads_the_three_discs() {
     let mut scene = cspace_scene::Scene::seed();
     scene.obstacles.clear();
     let app = ExplorerApp::new(Explorer::new(scene, None));
-    let mut h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+    let mut h = headless::harness(app);
     h.run_steps(2);
     assert!(h.state().state.scene().obstacles.is_empty());
     h.get_by_label("Study obstacles").click();
@@ -318,13 +310,10 @@ fn the_study_obstacles_button_loads_the_three_discs() {
 }
 
 fn harness_sized(state: Explorer, size: [f32; 2]) -> Harness<'static, ExplorerApp> {
-    Harness::builder()
-        .with_size(size)
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .build_ui_state(
-            |ui, app: &mut ExplorerApp| app.ui(ui),
-            ExplorerApp::new(state),
-        )
+    headless::builder().with_size(size).build_ui_state(
+        |ui, app: &mut ExplorerApp| app.ui(ui),
+        ExplorerApp::new(state),
+    )
 }
 
 #[test]
@@ -631,10 +620,7 @@ fn with_dialog(
         answer,
         requests: requests.clone(),
     });
-    let h = Harness::builder()
-        .with_size([1500.0, 760.0])
-        .with_context_setup(cspace_explorer::ui::install_fonts)
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+    let h = headless::harness(app);
     (h, requests)
 }
 
@@ -1092,10 +1078,7 @@ fn a_scan_scene_opens_and_its_points_are_painted() {
     };
     let dots = |scene: cspace_scene::Scene| {
         let app = ExplorerApp::new(Explorer::new(scene, None));
-        let mut h = Harness::builder()
-            .with_size([1500.0, 760.0])
-            .with_context_setup(cspace_explorer::ui::install_fonts)
-            .build_ui_state(|ui, app: &mut ExplorerApp| app.ui(ui), app);
+        let mut h = headless::harness(app);
         h.run();
         h.output()
             .shapes
