@@ -1,7 +1,7 @@
 //! The map builders: per-cell (any back end, plus a disc-only fast path) and row-interval.
 
 use crate::MapError;
-use crate::grid::{Axis, CspaceMap, set_range};
+use crate::grid::{Axis, CspaceMap, Method, set_range};
 use crate::interval::{Arc, disc_arc, polygon_arcs};
 use cspace_arm::{AngleConvention, JointKind, PlanarArm, wrap_angle_positive};
 use cspace_collision::progress::{Progress, Work};
@@ -11,53 +11,6 @@ use rayon::prelude::*;
 use std::f64::consts::TAU;
 
 use std::sync::atomic::{AtomicBool, Ordering};
-
-/// How a map is computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// Closed-form intervals per row: for fixed outer joints the last link turns about a fixed
-    /// point, and the set of last-joint angles where it touches each obstacle is a union of arcs
-    /// computed exactly ([`crate::interval`]: one arc per disc; per polygon one arc per edge,
-    /// per edge shifted by the link radius and per vertex disc, so polygons need no per-cell
-    /// fallback). The inner links are checked once per row with the back end. Needs a checker
-    /// with [`Verdicts::Exact`] (`exact`, `parry`), the last axis on the arm's last joint, and no
-    /// self-collision on arms of more than 2 links. Agrees with [`Method::PerCell`] on the exact
-    /// back end except for cells within about 1e-9 rad of an arc end (rounding).
-    RowInterval,
-    /// One collision test per cell (the inner links placed once per row). Works with every back
-    /// end; with exact verdicts on a world of discs only it uses a branch-free closed-form fast
-    /// path. Self-collision pairs are the checker's own [`CollisionChecker::links_touch`].
-    PerCell,
-}
-
-impl Method {
-    /// The method's name: `"row-interval"` or `"per-cell"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::RowInterval => "row-interval",
-            Method::PerCell => "per-cell",
-        }
-    }
-}
-
-impl std::fmt::Display for Method {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "row-interval" => Ok(Method::RowInterval),
-            "per-cell" => Ok(Method::PerCell),
-            other => Err(format!(
-                "unknown map method `{other}`: expected row-interval or per-cell"
-            )),
-        }
-    }
-}
 
 /// A 2-D slice through two joints, the others held at given values.
 #[derive(Clone, Debug, PartialEq)]

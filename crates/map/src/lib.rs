@@ -47,15 +47,14 @@ mod sweep;
 mod task;
 
 pub use build::{
-    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapBuild, MapRequest, Method, Slice, StopCheck,
-    build_map,
+    DEFAULT_MEMORY_BUDGET, MAX_MAP_RESOLUTION, MapBuild, MapRequest, Slice, StopCheck, build_map,
 };
 pub use components::FreeComponents;
 /// Progress reporting, at home in `cspace-collision` (shared with `cspace-prm`'s planners),
 /// re-exported here for the map builders' callers.
 pub use cspace_collision::progress::{AUTO_BAR_THRESHOLD_NS, Observer, Progress, ProgressCounter};
 pub use error::{MapError, human_bytes};
-pub use grid::{Axis, CspaceMap};
+pub use grid::{Axis, CspaceMap, Method};
 pub use npy::{cspace_npy, cspace_npy_len, npy_u8_header};
 pub use pgm::{cspace_grey, cspace_pgm, task_class_grey, taskspace_grey, taskspace_pgm};
 pub use sweep::{FullSweep, full_sweep, full_sweep_bytes};
