@@ -31,8 +31,9 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
-/// Largest circle-tree depth accepted on the command line (`2^20` leaves per link).
-pub const MAX_DEPTH: u32 = 21;
+/// Largest circle-tree depth accepted on the command line (`2^20` leaves per link): the
+/// library's [`CircleTree::MAX_USER_DEPTH`], as Python's.
+pub const MAX_DEPTH: u32 = CircleTree::MAX_USER_DEPTH;
 
 /// Checks a user-given tree depth: 1 (the root circle alone) to [`MAX_DEPTH`].
 pub fn check_depth(depth: u32, flag: &str) -> CliResult<u32> {

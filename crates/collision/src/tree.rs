@@ -168,6 +168,11 @@ impl CircleTree {
     /// The deepest tree (`2^30` leaves per link); deeper requests are refused.
     pub const MAX_DEPTH: u32 = 31;
 
+    /// The deepest tree the front ends take from a user (the command line's `--depth` and
+    /// `--circles`, Python's `depth=`): `2^20` leaves per link, each `L/2^21` in radius, far finer
+    /// than a scene's units. Benchmarks sweep on to [`MAX_DEPTH`](Self::MAX_DEPTH).
+    pub const MAX_USER_DEPTH: u32 = 21;
+
     /// How much every circle is grown beyond its geometric radius, in metres, so that rounding
     /// never loses an exact tangent contact.
     pub const SLACK: f64 = 1e-12;

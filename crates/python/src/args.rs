@@ -57,8 +57,9 @@ pub(crate) fn seed_arg(value: i128, arg: &str) -> PyResult<u64> {
 /// Most angles `Scene.sample` draws at once (1 GiB of float64).
 pub(crate) const MAX_SAMPLE_ANGLES: usize = 1 << 27;
 
-/// Largest circle-tree depth accepted (`2^20` leaves per link), as on the command line.
-pub(crate) const MAX_DEPTH: u32 = 21;
+/// Largest circle-tree depth accepted (`2^20` leaves per link): the library's, as on the
+/// command line.
+pub(crate) const MAX_DEPTH: u32 = CircleTree::MAX_USER_DEPTH;
 
 /// Rows `collides_many` gives one rayon task: large enough that splitting costs nothing per
 /// row, small enough (10^6 rows make 245 tasks) to balance two or more threads.
