@@ -152,6 +152,47 @@ impl Algorithm {
         }
     }
 
+    /// This planner with the parameters a front end gives, each where the planner takes it:
+    /// `samples` (the roadmap planners), `k` (PRM and lazy PRM; PRM* computes its own),
+    /// `range` (RRT-Connect) and `grid_resolution` (the grid planner). `None`, or a parameter
+    /// this planner does not take, keeps the value it has. The command line and Python read
+    /// `--planner NAME` / `planner=` with [`FromStr`](std::str::FromStr), then this.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_prm::Algorithm;
+    /// let lazy = "lazy-prm".parse::<Algorithm>()?.with_parameters(Some(300), None, Some(0.5), None);
+    /// assert_eq!(lazy, Algorithm::LazyPrm { samples: 300, k: 10 });
+    /// let rrt = "rrt-connect".parse::<Algorithm>()?.with_parameters(Some(300), None, Some(0.5), None);
+    /// assert_eq!(rrt, Algorithm::RrtConnect { range: Some(0.5) });
+    /// # Ok::<(), String>(())
+    /// ```
+    pub fn with_parameters(
+        self,
+        samples: Option<usize>,
+        k: Option<usize>,
+        range: Option<f64>,
+        grid_resolution: Option<usize>,
+    ) -> Self {
+        match self {
+            Algorithm::Prm { samples: s, k: k0 } => Algorithm::Prm {
+                samples: samples.unwrap_or(s),
+                k: k.unwrap_or(k0),
+            },
+            Algorithm::PrmStar { samples: s } => Algorithm::PrmStar {
+                samples: samples.unwrap_or(s),
+            },
+            Algorithm::LazyPrm { samples: s, k: k0 } => Algorithm::LazyPrm {
+                samples: samples.unwrap_or(s),
+                k: k.unwrap_or(k0),
+            },
+            Algorithm::RrtConnect { range: r } => Algorithm::RrtConnect { range: range.or(r) },
+            Algorithm::Grid { resolution } => Algorithm::Grid {
+                resolution: grid_resolution.unwrap_or(resolution),
+            },
+        }
+    }
+
     /// The roadmap planner `planner` with `samples` nodes and `k` neighbours (PRM* computes its
     /// own `k`).
     pub fn roadmap(planner: Planner, samples: usize, k: usize) -> Self {

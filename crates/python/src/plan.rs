@@ -93,25 +93,12 @@ pub(crate) fn plan(scene: &Scene, py: Python<'_>, args: PlanArgs<'_, '_>) -> PyR
     };
     let samples = opt_count(args.samples, "samples")?;
     let k = opt_count(args.k, "k")?;
-    let planner = match choice {
-        Algorithm::Prm { samples: s0, k: k0 } => Algorithm::Prm {
-            samples: samples.unwrap_or(s0),
-            k: k.unwrap_or(k0),
-        },
-        Algorithm::PrmStar { samples: s0 } => Algorithm::PrmStar {
-            samples: samples.unwrap_or(s0),
-        },
-        Algorithm::LazyPrm { samples: s0, k: k0 } => Algorithm::LazyPrm {
-            samples: samples.unwrap_or(s0),
-            k: k.unwrap_or(k0),
-        },
-        Algorithm::RrtConnect { .. } => Algorithm::RrtConnect {
-            range: opt_float(args.range, "range")?,
-        },
-        Algorithm::Grid { resolution: n0 } => Algorithm::Grid {
-            resolution: opt_count(args.grid_resolution, "grid_resolution")?.unwrap_or(n0),
-        },
-    };
+    let planner = choice.clone().with_parameters(
+        samples,
+        k,
+        opt_float(args.range, "range")?,
+        opt_count(args.grid_resolution, "grid_resolution")?,
+    );
     let threads = threads_arg(args.threads)?;
     let cancel = Arc::new(AtomicBool::new(false));
     let time_limit = opt_float(args.time_limit, "time_limit")?;
