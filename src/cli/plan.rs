@@ -4,6 +4,7 @@ use super::common::{LoadedScene, fmt_angles, load_scene};
 use super::error::{CliError, CliResult, OrBadInput, bad_input};
 use super::maps::{SliceChoice, slice_for};
 use super::output::{OutDir, check_target, same_path};
+use super::request::{plan_error, request_error};
 use clap::Args;
 use cspace_collision::{CollisionChecker, Exact};
 use cspace_map::{CspaceMap, MapRequest, build_map};
@@ -12,8 +13,8 @@ use cspace_plot::{
     timed_path_gif,
 };
 use cspace_prm::{
-    Algorithm, EdgeMode, Goal, Path, PathReport, PlanError, PlanRequest, Roadmap, Stats,
-    Termination, Trajectory, build_roadmap, query, smooth,
+    Algorithm, EdgeMode, Goal, Path, PathReport, PlanError, PlanRequest, PrmParams, Roadmap,
+    Smoothing, Stats, Termination, Trajectory, build_roadmap, query, smooth,
 };
 use std::path::PathBuf;
 
@@ -40,7 +41,7 @@ pub struct PlanOptions {
     #[arg(long, value_parser = parse_planner)]
     pub planner: Option<Algorithm>,
     /// Collision-free roadmap nodes (OMPL's milestones), not draws.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = PrmParams::default().samples)]
     pub samples: usize,
     /// Neighbours per node (and for connecting start and goal) [default: 10; with --roadmap,
     /// the roadmap's].
@@ -60,10 +61,10 @@ pub struct PlanOptions {
     #[arg(long)]
     pub max_draws: Option<usize>,
     /// Random shortcut attempts when smoothing (0: only the greedy pass).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = Smoothing::default().iterations)]
     pub smoothing: usize,
     /// C-space samples per joint of the grid planner and of the path figure.
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = PlanRequest::DEFAULT_GRID_RESOLUTION)]
     pub grid_resolution: usize,
     /// Threads for planning (roadmap construction runs on all of them); default: one per
     /// core. The result is the same on any number of threads.
@@ -76,30 +77,27 @@ pub struct PlanOptions {
 }
 
 impl PlanOptions {
-    /// The planner asked for (PRM when none is), with the options' parameters.
+    /// The planner asked for (the library's default, PRM, when none is), with the options'
+    /// parameters.
     pub fn planner(&self) -> Algorithm {
-        self.algorithm(self.planner.as_ref().map_or("prm", Algorithm::name))
+        self.with_parameters(self.planner.clone().unwrap_or_default())
     }
 
-    /// The planner called `name` (one of [`Algorithm::NAMES`]) with the options' parameters.
+    /// The planner called `name` (one of [`Algorithm::NAMES`], read by the library's parser)
+    /// with the options' parameters.
     fn algorithm(&self, name: &str) -> Algorithm {
-        match name {
-            "prm-star" => Algorithm::PrmStar {
-                samples: self.samples,
-            },
-            "lazy-prm" => Algorithm::LazyPrm {
-                samples: self.samples,
-                k: self.k(),
-            },
-            "rrt-connect" => Algorithm::RrtConnect { range: self.range },
-            "grid" => Algorithm::Grid {
-                resolution: self.grid_resolution,
-            },
-            _ => Algorithm::Prm {
-                samples: self.samples,
-                k: self.k(),
-            },
-        }
+        self.with_parameters(name.parse().unwrap_or_default())
+    }
+
+    /// `planner` with the parameters of these options that it takes (the command line has one
+    /// `--samples`, `--k`, `--range` and `--grid-resolution` for every planner).
+    fn with_parameters(&self, planner: Algorithm) -> Algorithm {
+        planner.with_parameters(
+            Some(self.samples),
+            self.k,
+            self.range,
+            Some(self.grid_resolution),
+        )
     }
 
     /// The planning request these options make for `planner` (no time limit: see
@@ -115,25 +113,9 @@ impl PlanOptions {
         }
     }
 
-    /// The neighbours asked for, or 10.
-    pub fn k(&self) -> usize {
-        self.k.unwrap_or(10)
-    }
-
     /// The edge validation asked for, or certified.
     pub fn edges(&self) -> EdgeChoice {
         self.edges.unwrap_or(EdgeChoice::Certified)
-    }
-}
-
-/// A request's bad field as the command line names it: `--grid-resolution 1: must be at least 2
-/// and at most 4096 (…)`; any other planning error as [`plan_error`] reports it.
-pub fn request_error(e: PlanError) -> CliError {
-    match e {
-        PlanError::BadParameter { name, value, rule } => {
-            bad_input(format!("--{} {value}: {rule}", name.replace('_', "-")))
-        }
-        e => plan_error(e, "parameters"),
     }
 }
 
@@ -170,27 +152,6 @@ pub struct PlanArgs {
     /// Output folder (created if missing).
     #[arg(long)]
     pub out: PathBuf,
-}
-
-/// A planning error as the CLI reports it: the user's (exit 2) or a failure (exit 1).
-pub fn plan_error(e: PlanError, context: &str) -> CliError {
-    let user = matches!(
-        e,
-        PlanError::InCollision { .. }
-            | PlanError::WrongDimension { .. }
-            | PlanError::BadConfiguration { .. }
-            | PlanError::BadParameter { .. }
-            | PlanError::GoalUnreachable { .. }
-            | PlanError::FingerprintMismatch { .. }
-            | PlanError::SpaceMismatch { .. }
-            | PlanError::CorruptRoadmap { .. }
-    );
-    let err = anyhow::anyhow!("{context}: {e}");
-    if user {
-        CliError::BadInput(err)
-    } else {
-        CliError::Failed(err)
-    }
 }
 
 /// What a planning run produced.

@@ -5,7 +5,8 @@
 use super::common::LoadedScene;
 use super::error::{CliResult, bad_input};
 use super::output::OutDir;
-use super::plan::{PlanOptions, Planned, edge_mode, plan_error};
+use super::plan::{PlanOptions, Planned, edge_mode};
+use super::request::plan_error;
 use clap::Args;
 use cspace_collision::Exact;
 use cspace_plot::{TrajectoryFigure, render_png};
