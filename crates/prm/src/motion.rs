@@ -71,6 +71,7 @@
 //! found so far); every other checker's come from its
 //! [`CollisionChecker::link_clearances_into`].
 
+use crate::angles::Joints;
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
 use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
@@ -80,6 +81,7 @@ use cspace_collision::{
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
+use std::sync::OnceLock;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
@@ -184,9 +186,32 @@ impl std::str::FromStr for EdgeMode {
     }
 }
 
-/// Step counts below this have their bisection order cached by a validator (at most
-/// `CACHED_ORDERS²/2` indices, 2 MB).
+/// Step counts below this have their bisection order cached (at most `CACHED_ORDERS²/2`
+/// indices, 2 MB).
 const CACHED_ORDERS: usize = 1024;
+
+/// The bisection orders of the step counts below [`CACHED_ORDERS`] (index `n`), each built
+/// on first use and shared by every validator of the process: an edge's order depends on its
+/// step count only, building it took longer than checking a short edge, and a planner's run
+/// (an RRT-Connect query of tens of microseconds) makes a validator of its own.
+static ORDERS: [OnceLock<Box<[u32]>>; CACHED_ORDERS] = [const { OnceLock::new() }; CACHED_ORDERS];
+
+/// The interior points of an edge of `n` steps in bisection order, into `order`: the middle,
+/// then the middles of the halves, breadth first (`ints` is scratch).
+fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>) {
+    order.clear();
+    ints.clear();
+    ints.push_back((0, n));
+    while let Some((lo, hi)) = ints.pop_front() {
+        if hi - lo < 2 {
+            continue;
+        }
+        let mid = lo + (hi - lo) / 2;
+        order.push(mid);
+        ints.push_back((lo, mid));
+        ints.push_back((mid, hi));
+    }
+}
 
 /// Validates configurations and edges against a collision checker in one [`EdgeMode`], and
 /// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
@@ -221,6 +246,8 @@ pub struct MotionValidator<'a> {
     exact_clearances: bool,
     arm: PlanarArm,
     space: JointSpace,
+    /// The same joints for the inner loops (the same arithmetic without library calls).
+    joints: Joints,
     mode: EdgeMode,
     self_collision: bool,
     /// Certified steps assume every other link moves too (a user's validity, whose clearance
@@ -243,14 +270,9 @@ pub struct MotionValidator<'a> {
     cb: Vec<f64>,
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
-    /// The bisection orders of the step counts seen so far (index `n`, empty until needed),
-    /// for `n <` [`CACHED_ORDERS`]: an edge's order depends on its step count only, and
-    /// building it took longer than checking a short edge.
-    orders: Vec<Vec<u32>>,
     gaps: VecDeque<(f64, f64)>,
-    /// A rake's configurations (row-major) and verdicts.
+    /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
-    rake_out: Vec<bool>,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -276,7 +298,7 @@ impl<'a> MotionValidator<'a> {
                 Source::Checker(checker) => {
                     let world = checker.world();
                     (
-                        Culling::new(world, checker.verdicts()),
+                        Culling::new(world, checker.verdicts(), certified),
                         checker.verdicts() == Verdicts::Exact,
                         checker.clearances() == Clearances::Exact,
                         world.self_collision(),
@@ -314,6 +336,7 @@ impl<'a> MotionValidator<'a> {
             exact_verdicts,
             exact_clearances,
             space: arm.joint_space(),
+            joints: Joints::new(&arm.joint_space()),
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
@@ -332,10 +355,8 @@ impl<'a> MotionValidator<'a> {
             cb: vec![0.0; dim],
             ints: VecDeque::new(),
             order: Vec::new(),
-            orders: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
-            rake_out: Vec::with_capacity(RAKE),
         })
     }
 
@@ -482,7 +503,7 @@ impl<'a> MotionValidator<'a> {
         if !self.go_on() {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.joints.difference_into(a, b, &mut self.delta);
         match self.mode {
             EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
             EdgeMode::Certified => self.certified(a, ca, cb),
@@ -491,7 +512,7 @@ impl<'a> MotionValidator<'a> {
 
     fn discrete(&mut self, a: &[f64], resolution: f64) -> bool {
         let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = (len / resolution).ceil();
+        let n = crate::angles::ceil(len / resolution);
         if n < 2.0 {
             return true;
         }
@@ -501,16 +522,32 @@ impl<'a> MotionValidator<'a> {
             return false;
         }
         let n = n as u32;
-        let order = self.bisection_order(n);
-        let inv = 1.0 / n as f64;
+        let mut own = std::mem::take(&mut self.order);
+        let order: &[u32] = match ORDERS.get(n as usize) {
+            Some(cached) => cached.get_or_init(|| {
+                let mut order = Vec::new();
+                bisection_order(n, &mut VecDeque::new(), &mut order);
+                order.into_boxed_slice()
+            }),
+            None => {
+                bisection_order(n, &mut self.ints, &mut own);
+                &own
+            }
+        };
+        let ok = self.discrete_points(a, 1.0 / n as f64, order);
+        self.order = own;
+        ok
+    }
+
+    /// [`Self::discrete`] on the interior points `order` of an edge at `t = k · inv` (`k` of
+    /// `order`).
+    fn discrete_points(&mut self, a: &[f64], inv: f64, order: &[u32]) -> bool {
         if self.rake
             && let Source::Checker(checker) = self.source
         {
-            let ok = self.rake(checker, a, inv, &order);
-            self.keep_order(n, order);
-            return ok;
+            return self.rake(checker, a, inv, order);
         }
-        let ok = match (&self.cull, self.source) {
+        match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
                     arm: &self.arm,
@@ -518,7 +555,7 @@ impl<'a> MotionValidator<'a> {
                     delta: &self.delta,
                     inv,
                 };
-                match lanes.first_collision(cull, checker, &order) {
+                match lanes.first_collision(cull, checker, order) {
                     Some(at) => {
                         self.checks += at as u64 + 1;
                         false
@@ -531,7 +568,7 @@ impl<'a> MotionValidator<'a> {
             }
             _ => {
                 let mut ok = true;
-                for &mid in &order {
+                for &mid in order {
                     let t = mid as f64 * inv;
                     for ((q, &x), &d) in self.q.iter_mut().zip(a).zip(&self.delta) {
                         *q = x + t * d;
@@ -544,46 +581,6 @@ impl<'a> MotionValidator<'a> {
                 }
                 ok
             }
-        };
-        self.keep_order(n, order);
-        ok
-    }
-
-    /// The interior points of an edge of `n` steps in bisection order: the middle, then the
-    /// middles of the halves, breadth first (from the cache when it holds them; give them back
-    /// with [`keep_order`](Self::keep_order)).
-    fn bisection_order(&mut self, n: u32) -> Vec<u32> {
-        if let Some(cached) = self.orders.get_mut(n as usize)
-            && !cached.is_empty()
-        {
-            return std::mem::take(cached);
-        }
-        let mut order = std::mem::take(&mut self.order);
-        order.clear();
-        self.ints.clear();
-        self.ints.push_back((0, n));
-        while let Some((lo, hi)) = self.ints.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
-            order.push(mid);
-            self.ints.push_back((lo, mid));
-            self.ints.push_back((mid, hi));
-        }
-        order
-    }
-
-    /// Gives back the order [`bisection_order`](Self::bisection_order) made for `n` steps.
-    fn keep_order(&mut self, n: u32, order: Vec<u32>) {
-        let slot = n as usize;
-        if slot < CACHED_ORDERS {
-            if self.orders.len() <= slot {
-                self.orders.resize_with(slot + 1, Vec::new);
-            }
-            self.orders[slot] = order;
-        } else {
-            self.order = order;
         }
     }
 
@@ -596,26 +593,32 @@ impl<'a> MotionValidator<'a> {
     /// run counts as a check. The points and their verdicts are those of one configuration at
     /// a time; only how many past the first collision are looked at differs.
     fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
+        let d = self.dim;
         let mut qs = std::mem::take(&mut self.rake_q);
-        let mut out = std::mem::take(&mut self.rake_out);
+        // Written in place round after round (the certified screen may have shortened it).
+        if qs.len() < RAKE * d {
+            qs.resize(RAKE * d, 0.0);
+        }
+        let mut out = [false; RAKE];
         let mut ok = true;
+        // Both of length `d`, so that the loop below needs no length checks.
+        let (a, delta) = (&a[..d], &self.delta[..d]);
         for round in order.chunks(RAKE) {
-            qs.clear();
-            for &k in round {
+            for (&k, q) in round.iter().zip(qs.chunks_exact_mut(d)) {
                 let t = k as f64 * inv;
-                qs.extend(a.iter().zip(&self.delta).map(|(&x, &d)| x + t * d));
+                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+                    *q = x + t * dx;
+                }
             }
-            out.clear();
-            out.resize(round.len(), false);
-            checker.collides_batch(&qs, &mut out);
-            self.checks += round.len() as u64;
-            if out.iter().any(|&hit| hit) {
+            let used = round.len();
+            checker.collides_batch(&qs[..used * d], &mut out[..used]);
+            self.checks += used as u64;
+            if out[..used].iter().any(|&hit| hit) {
                 ok = false;
                 break;
             }
         }
         self.rake_q = qs;
-        self.rake_out = out;
         ok
     }
 
@@ -949,7 +952,7 @@ struct Culling {
     near: Vec<Vec<(usize, Point2<f64>, f64)>>,
     /// Per link: every disc with a lower bound of its distance from the link (the distance
     /// from the base less the disc's radius, the link's reach and the capsule radius), sorted
-    /// by that bound.
+    /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
     /// Per link: how far from it the checker may report a contact (0 for exact verdicts).
@@ -957,7 +960,10 @@ struct Culling {
 }
 
 impl Culling {
-    fn new(world: &World, verdicts: Verdicts) -> Option<Self> {
+    /// The tables of `world` for a checker with `verdicts`; the discs by gap (`by_gap`) only
+    /// with `clearances` (certified mode, the only one that measures clearances: sorting them
+    /// per link was a sizeable part of a short discrete run).
+    fn new(world: &World, verdicts: Verdicts, clearances: bool) -> Option<Self> {
         let arm = world.arm();
         let slack: Vec<f64> = match verdicts {
             Verdicts::Exact => vec![0.0; arm.dof()],
@@ -993,6 +999,10 @@ impl Culling {
                 }
             }
             near.push(mine);
+            if !clearances {
+                by_gap.push(Vec::new());
+                continue;
+            }
             let mut sorted: Vec<(f64, Circle)> = all_discs
                 .iter()
                 .map(|d| ((d.center - arm.base()).norm() - d.radius - reach - r, *d))
