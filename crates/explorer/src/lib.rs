@@ -26,6 +26,8 @@
 
 pub(crate) mod background;
 pub(crate) mod export;
+#[cfg(feature = "test-support")]
+pub mod headless;
 pub mod maps;
 pub mod plan;
 // Only the browser build slices jobs; natively its unit tests use it.
