@@ -37,7 +37,7 @@ pub(crate) fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView,
     }
 }
 
-/// The job drawing the roadmap's picture ([`crate::ui::paint::roadmap_image`] of these
+/// The job drawing the roadmap's picture ([`crate::raster::roadmap_image`] of these
 /// arguments): on a worker thread, or in the browser a bounded batch of edges, pixels or nodes
 /// at a time until the frame's slice is spent ([`crate::sliced::roadmap_job`]), the same
 /// picture either way.
@@ -54,7 +54,7 @@ pub(crate) fn roadmap_job(
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
-        Job::spawn(move |_| crate::ui::paint::roadmap_image(kinds, joints, &nodes, &edges, side))
+        Job::spawn(move |_| crate::raster::roadmap_image(kinds, joints, &nodes, &edges, side))
     }
 }
 

@@ -30,6 +30,7 @@ pub(crate) mod export;
 pub mod headless;
 pub mod maps;
 pub mod plan;
+pub(crate) mod raster;
 // Only the browser build slices jobs; natively its unit tests use it.
 #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 pub(crate) mod sliced;

@@ -12,7 +12,7 @@
 //!   [`crate::maps::compute_cspace`]);
 //! - the export, one figure per slice (see [`export_job`]);
 //! - the roadmap's picture, a batch of edges, pixels or nodes at a time (see [`roadmap_job`],
-//!   the picture of [`crate::ui::paint::roadmap_image`]).
+//!   the picture of [`crate::raster::roadmap_image`]).
 //!
 //! A job given as one closure ([`SlicedJob::spawn`]: the task-space map, planning) runs whole
 //! in the first slice, in the frame after it was started (the progress bar shows first).
@@ -206,7 +206,7 @@ pub(crate) const RASTER_PIXELS: usize = 32 * 1024;
 /// Node dots per unit of the roadmap raster's work.
 pub(crate) const RASTER_NODES: usize = 4096;
 
-/// Where the roadmap raster is: the steps of [`crate::ui::paint::roadmap_image`], each done a
+/// Where the roadmap raster is: the steps of [`crate::raster::roadmap_image`], each done a
 /// bounded batch at a time.
 enum RasterPhase {
     /// Edges counted per pixel, up to `next`.
@@ -231,7 +231,7 @@ enum RasterPhase {
 /// [`RASTER_PIXELS`] pixels or [`RASTER_NODES`] nodes between checks of the slice's deadline.
 /// The bar counts edges, pixels twice (coverage, colour) and nodes.
 struct RoadmapSlices {
-    axes: crate::ui::paint::RoadmapAxes,
+    axes: crate::raster::RoadmapAxes,
     nodes: Arc<Vec<Vec<f64>>>,
     edges: Arc<Vec<(usize, usize)>>,
     phase: RasterPhase,
@@ -240,7 +240,7 @@ struct RoadmapSlices {
 impl RoadmapSlices {
     /// One unit of work; the picture once it is done.
     fn unit(&mut self, bar: &ProgressCounter) -> Option<egui::ColorImage> {
-        use crate::ui::paint::{coverage_colours, edge_coverage};
+        use crate::raster::{coverage_colours, edge_coverage};
         let pixels = self.axes.pixels();
         let (phase, done) = match std::mem::replace(&mut self.phase, RasterPhase::Done) {
             RasterPhase::Edges { mut counts, next } => {
@@ -325,7 +325,7 @@ impl Slices<egui::ColorImage> for RoadmapSlices {
     }
 }
 
-/// The roadmap's picture ([`crate::ui::paint::roadmap_image`] of these arguments, the same to
+/// The roadmap's picture ([`crate::raster::roadmap_image`] of these arguments, the same to
 /// the last bit), drawn a bounded batch at a time until each slice's deadline.
 pub(crate) fn roadmap_job(
     kinds: [cspace_arm::JointKind; 2],
@@ -334,7 +334,7 @@ pub(crate) fn roadmap_job(
     edges: Arc<Vec<(usize, usize)>>,
     side: usize,
 ) -> SlicedJob<egui::ColorImage> {
-    let axes = crate::ui::paint::RoadmapAxes::new(kinds, joints, side);
+    let axes = crate::raster::RoadmapAxes::new(kinds, joints, side);
     let counts = vec![0u16; axes.pixels()];
     SlicedJob::sliced(RoadmapSlices {
         axes,
@@ -593,7 +593,7 @@ mod tests {
         let limited = JointKind::Limited { lo: 0.5, hi: 5.0 };
         for kinds in [[JointKind::Wrapping; 2], [JointKind::Wrapping, limited]] {
             let side = 512;
-            let whole = crate::ui::paint::roadmap_image(kinds, [0, 1], &nodes, &edges, side);
+            let whole = crate::raster::roadmap_image(kinds, [0, 1], &nodes, &edges, side);
             let job = roadmap_job(kinds, [0, 1], nodes.clone(), edges.clone(), side);
             let mut work = job.work.into_inner().expect("work");
             let (mut slices, mut last) = (0, 0);
@@ -618,7 +618,7 @@ mod tests {
         }
         // Polled as the page polls it (an 8 ms deadline a slice): the same picture.
         let kinds = [JointKind::Wrapping; 2];
-        let whole = crate::ui::paint::roadmap_image(kinds, [0, 1], &nodes, &edges, 256);
+        let whole = crate::raster::roadmap_image(kinds, [0, 1], &nodes, &edges, 256);
         let job = roadmap_job(kinds, [0, 1], nodes, edges, 256);
         let polled = loop {
             if let Some(r) = job.poll() {

@@ -1883,7 +1883,7 @@ fn started_without_a_file_the_source_does_not_claim_the_seed_scene() {
 
 #[test]
 fn the_roadmap_picture_composites_edges_and_breaks_at_the_seam() {
-    use crate::ui::paint::roadmap_image;
+    use crate::raster::roadmap_image;
     let kinds = [cspace_arm::JointKind::Wrapping; 2];
     let alpha = |img: &egui::ColorImage, x: usize, y: usize| img.pixels[y * img.size[0] + x].a();
     let nodes = vec![

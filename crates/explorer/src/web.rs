@@ -4,10 +4,10 @@
 //!
 //! What differs from the desktop is listed in the crate's README: no threads (background jobs
 //! run a slice per frame, [`crate::sliced`]), no file system (a file picked is kept in the
-//! page, [`crate::state::files::store`], and every file written is downloaded).
+//! page, [`crate::state::store::page`], and every file written is downloaded).
 
 use crate::state::Explorer;
-use crate::state::files::store;
+use crate::state::store::page;
 use crate::ui::ExplorerApp;
 use crate::ui::bars::{DialogAnswer, DialogRequest, Dialogs};
 use cspace_scene::Scene;
@@ -93,7 +93,7 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
     if let Some(problem) = problem {
         state.set_status(problem);
     }
-    store::on_write(download);
+    page::on_write(download);
     let app = WebApp {
         app: ExplorerApp::new(state).with_dialogs(WebDialogs),
         timing: Timing::default(),
@@ -389,7 +389,7 @@ fn pick_file(tx: std::sync::mpsc::Sender<DialogAnswer>) -> Result<(), JsValue> {
             let answer = match text.ok().and_then(|t| t.as_string()) {
                 Some(text) => {
                     let path: PathBuf = crate::state::files::absolute(Path::new(&name));
-                    store::put(&path, text.into_bytes());
+                    page::put(&path, text.into_bytes());
                     DialogAnswer::Picked(path)
                 }
                 None => DialogAnswer::Unavailable,

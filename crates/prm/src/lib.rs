@@ -56,6 +56,7 @@ mod grid;
 mod io;
 mod knn;
 pub mod motion;
+mod params;
 mod path;
 mod query;
 mod request;

@@ -8,7 +8,7 @@
 //! `PathSimplifier::shortcutPath`) are separate fields of one value, as OMPL's `SimpleSetup`
 //! holds them together.
 
-use crate::rrt::RrtParams;
+use crate::params::RrtParams;
 use crate::{EdgeMode, PlanError, Planner, PrmParams, Termination};
 use cspace_arm::JointSpace;
 use cspace_collision::Progress;

@@ -32,6 +32,7 @@
 //! The same seed gives the same trees and path.
 
 use crate::error::End;
+use crate::params::RrtParams;
 use crate::query::check_end;
 use crate::space::PlanningSpace;
 use crate::{
@@ -40,90 +41,13 @@ use crate::{
 use cspace_arm::{JointKind, JointSpace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use web_time::Instant;
 use wide::f64x4;
 
-/// OMPL's default range as a fraction of the space's maximum extent.
-pub(crate) const RANGE_FRACTION: f64 = 0.2;
-
 /// OMPL's default validity resolution as a fraction of the maximum extent (the spacing of
 /// intermediate states).
 pub(crate) const SEGMENT_FRACTION: f64 = 0.01;
-
-/// OMPL's maximum extent of `space` ([`JointSpace::max_extent`]).
-pub(crate) fn max_extent(space: &JointSpace) -> f64 {
-    space.max_extent()
-}
-
-/// Parameters of an RRT-Connect run ([`PlanRequest::rrt_connect_params`] gives a request's).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub(crate) struct RrtParams {
-    /// The longest extension, in radians (joint-space distance); `None` for OMPL's default,
-    /// `0.2 ×` [`max_extent`].
-    pub range: Option<f64>,
-    /// Add the states along each extension (at `0.01 ×` the extent) as tree nodes, as OMPL's
-    /// `intermediate_states` does. Off by default, as in OMPL.
-    pub intermediate_states: bool,
-    /// Seed of the sampler: the same seed gives the same trees.
-    pub seed: u64,
-    /// How edges are validated.
-    pub edges: EdgeMode,
-    /// The most iterations (random samples) before giving up.
-    pub max_iterations: usize,
-    /// The most probes one certified edge may take before it is refused.
-    pub probe_limit: usize,
-}
-
-impl Default for RrtParams {
-    fn default() -> Self {
-        Self {
-            range: None,
-            intermediate_states: false,
-            seed: 0,
-            edges: EdgeMode::Certified,
-            max_iterations: 1_000_000,
-            probe_limit: MotionValidator::DEFAULT_PROBE_LIMIT,
-        }
-    }
-}
-
-impl RrtParams {
-    /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), PlanError> {
-        if let Some(r) = self.range
-            && (!r.is_finite() || r <= 0.0)
-        {
-            return Err(PlanError::BadParameter {
-                name: "range",
-                value: r.to_string(),
-                rule: "the RRT-Connect range must be a finite number > 0",
-            });
-        }
-        if self.max_iterations == 0 {
-            return Err(PlanError::BadParameter {
-                name: "max_iterations",
-                value: "0".into(),
-                rule: "RRT-Connect needs at least one iteration",
-            });
-        }
-        if self.probe_limit == 0 {
-            return Err(PlanError::BadParameter {
-                name: "probe_limit",
-                value: "0".into(),
-                rule: "a certified edge needs at least one probe",
-            });
-        }
-        self.edges.validate()
-    }
-
-    /// The range in force for `space`.
-    pub fn range_in(&self, space: &JointSpace) -> f64 {
-        self.range
-            .unwrap_or_else(|| RANGE_FRACTION * max_extent(space))
-    }
-}
 
 /// Nodes a tree makes room for up front: a first solution's trees rarely grow past it (the
 /// benchmark problems' medians are 19 and 39 nodes for both trees), so most runs never grow them.
@@ -483,7 +407,7 @@ pub(crate) fn grow(
         let g = check_end(&mut v, End::Goal, g, &mut cg)?;
         trees[1].push(&g, ROOT, certified.then_some(cg.as_slice()));
     }
-    let extent = max_extent(&space);
+    let extent = space.max_extent();
     let mut run = Run {
         wrap: space
             .joints()

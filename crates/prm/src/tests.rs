@@ -1,9 +1,10 @@
 //! Crate tests: worlds built in code, every path re-checked densely by an independent exact
 //! checker.
 
+use crate::params::RrtParams;
 use crate::path::{path_length, point_along, sample_along};
 use crate::query::{goal_configurations, roadmap_path};
-use crate::rrt::{RrtParams, SEGMENT_FRACTION};
+use crate::rrt::SEGMENT_FRACTION;
 #[allow(unused_imports)]
 use crate::tests_compat::{
     build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,

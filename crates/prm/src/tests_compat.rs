@@ -3,7 +3,7 @@
 //! tests read as before the request type (`build_roadmap(&checker, &params)`,
 //! `query(&mut roadmap, &checker, &start, &goal)`).
 
-use crate::rrt::RrtParams;
+use crate::params::RrtParams;
 use crate::*;
 use nalgebra::Point2;
 

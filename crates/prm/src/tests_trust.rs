@@ -1,7 +1,7 @@
 //! What a planner may trust: roadmap files (re-validated along every path), discrete edge
 //! steps (bounded), the caller's own start and goal (kept at the path's ends).
 
-use crate::rrt::RrtParams;
+use crate::params::RrtParams;
 #[allow(unused_imports)]
 use crate::tests_compat::{
     build_roadmap, build_roadmap_until, build_roadmap_with_progress, plan_rrt_connect, query,

@@ -260,7 +260,7 @@ fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
 #[cfg(target_arch = "wasm32")]
 fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
     let sink = move |name: &str, bytes: Vec<u8>| {
-        crate::state::files::store::write(&dir.join(name), &bytes).map_err(ExplorerError::Download)
+        crate::state::store::page::write(&dir.join(name), &bytes).map_err(ExplorerError::Download)
     };
     crate::sliced::export_job(snapshot, sink)
 }

@@ -24,6 +24,7 @@ pub(crate) mod planning;
 mod plans;
 mod query;
 mod status;
+pub(crate) mod store;
 mod views;
 
 pub(crate) use edit::DragTarget;

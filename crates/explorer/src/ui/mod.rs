@@ -19,7 +19,6 @@ use crate::state::{Explorer, Pending};
 use cspace_arm::JointKind;
 use egui::{Key, Modifiers, Pos2, Rect, TextureHandle, Vec2};
 use nalgebra::Point2;
-use std::f64::consts::TAU;
 
 pub(crate) use paint::{cspace_image, task_image};
 
@@ -74,13 +73,7 @@ impl View {
     }
 }
 
-/// Where angle `x` of a joint of kind `kind` lies across its axis, in `[0, 1]`.
-fn axis_fraction(kind: JointKind, x: f64) -> f64 {
-    match kind {
-        JointKind::Wrapping => cspace_arm::wrap_angle_positive(x) / TAU,
-        JointKind::Limited { lo, hi } => ((x - lo) / (hi - lo)).clamp(0.0, 1.0),
-    }
-}
+use crate::raster::axis_fraction;
 
 /// The cell an axis fraction falls in, at `n` cells.
 fn fraction_cell(kind: JointKind, f: f64, n: usize) -> usize {

@@ -8,15 +8,14 @@
 mod build;
 mod edges;
 mod neighbours;
-mod params;
 mod sampling;
 mod validators;
 
+pub use crate::params::{Planner, PrmParams};
 pub(crate) use build::build;
 pub use build::build_roadmap;
 #[cfg(test)]
 pub(crate) use build::roadmap_units;
-pub use params::{Planner, PrmParams};
 
 use crate::{EdgeMode, KdTree, MotionValidator, PlanError, Stats};
 use cspace_arm::JointSpace;

@@ -1,6 +1,9 @@
-//! The roadmap planners and their parameters.
+//! The planners' parameters: the roadmap planners' ([`PrmParams`]) and RRT-Connect's, which a
+//! [`PlanRequest`](crate::PlanRequest) gives the planners (below both, so neither imports the
+//! other).
 
 use crate::{EdgeMode, MotionValidator, PlanError};
+use cspace_arm::JointSpace;
 use serde::{Deserialize, Serialize};
 
 /// Which roadmap planner.
@@ -159,5 +162,76 @@ impl PrmParams {
             }
             _ => self.k,
         }
+    }
+}
+
+/// OMPL's default RRT-Connect range as a fraction of the space's maximum extent.
+pub(crate) const RANGE_FRACTION: f64 = 0.2;
+
+/// Parameters of an RRT-Connect run (`PlanRequest::rrt_connect_params` gives a request's).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct RrtParams {
+    /// The longest extension, in radians (joint-space distance); `None` for OMPL's default,
+    /// `0.2 ×` [`JointSpace::max_extent`].
+    pub range: Option<f64>,
+    /// Add the states along each extension (at `0.01 ×` the extent) as tree nodes, as OMPL's
+    /// `intermediate_states` does. Off by default, as in OMPL.
+    pub intermediate_states: bool,
+    /// Seed of the sampler: the same seed gives the same trees.
+    pub seed: u64,
+    /// How edges are validated.
+    pub edges: EdgeMode,
+    /// The most iterations (random samples) before giving up.
+    pub max_iterations: usize,
+    /// The most probes one certified edge may take before it is refused.
+    pub probe_limit: usize,
+}
+
+impl Default for RrtParams {
+    fn default() -> Self {
+        Self {
+            range: None,
+            intermediate_states: false,
+            seed: 0,
+            edges: EdgeMode::Certified,
+            max_iterations: 1_000_000,
+            probe_limit: MotionValidator::DEFAULT_PROBE_LIMIT,
+        }
+    }
+}
+
+impl RrtParams {
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if let Some(r) = self.range
+            && (!r.is_finite() || r <= 0.0)
+        {
+            return Err(PlanError::BadParameter {
+                name: "range",
+                value: r.to_string(),
+                rule: "the RRT-Connect range must be a finite number > 0",
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(PlanError::BadParameter {
+                name: "max_iterations",
+                value: "0".into(),
+                rule: "RRT-Connect needs at least one iteration",
+            });
+        }
+        if self.probe_limit == 0 {
+            return Err(PlanError::BadParameter {
+                name: "probe_limit",
+                value: "0".into(),
+                rule: "a certified edge needs at least one probe",
+            });
+        }
+        self.edges.validate()
+    }
+
+    /// The range in force for `space`.
+    pub fn range_in(&self, space: &JointSpace) -> f64 {
+        self.range
+            .unwrap_or_else(|| RANGE_FRACTION * space.max_extent())
     }
 }
