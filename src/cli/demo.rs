@@ -206,7 +206,12 @@ pub fn run(args: DemoArgs) -> CliResult {
 
     // The time-optimal motion along the path, still certified.
     let t = Instant::now();
-    let trajectory = super::trajectory::compute(&loaded, &planned, &options, &trajectory_params)?;
+    let trajectory = super::trajectory::compute(
+        &loaded,
+        &planned.path,
+        super::plan::path_edges(&planned, &options),
+        &trajectory_params,
+    )?;
     rows.push((
         "trajectory".into(),
         format!(

@@ -585,7 +585,14 @@ pub fn run(args: PlanArgs) -> CliResult {
     let trajectory = args
         .trajectory
         .trajectory
-        .then(|| super::trajectory::compute(&loaded, &planned, &args.options, &trajectory_params))
+        .then(|| {
+            super::trajectory::compute(
+                &loaded,
+                &planned.path,
+                path_edges(&planned, &args.options),
+                &trajectory_params,
+            )
+        })
         .transpose()?;
     let mut written = write_path_outputs(
         &loaded,
@@ -643,4 +650,16 @@ pub fn run(args: PlanArgs) -> CliResult {
         println!("  wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The edge mode the planned path was validated in: the roadmap's query mode (the one asked
+/// for), the options' for RRT-Connect, and for the grid planner (whose path is cell centres
+/// joined by straight lines, not validated edges) the discrete default, checked but not
+/// certified.
+pub fn path_edges(planned: &Planned, options: &PlanOptions) -> EdgeMode {
+    match (&planned.roadmap, options.planner()) {
+        (Some(r), _) => r.query_edges(),
+        (None, cspace_prm::Algorithm::Grid { .. }) => EdgeMode::discrete(),
+        (None, _) => edge_mode(options),
+    }
 }

@@ -5,7 +5,6 @@
 use super::common::LoadedScene;
 use super::error::{CliResult, bad_input};
 use super::output::OutDir;
-use super::plan::{PlanOptions, Planned, edge_mode};
 use super::request::plan_error;
 use clap::Args;
 use cspace_collision::Exact;
@@ -123,29 +122,17 @@ pub fn params(loaded: &LoadedScene, options: &TrajectoryOptions) -> CliResult<Tr
     Ok(params)
 }
 
-/// The edge mode the planned path was validated in: the roadmap's query mode (the one asked
-/// for), the options' for RRT-Connect, and for the grid planner (whose path is cell centres
-/// joined by straight lines, not validated edges) the discrete default, checked but not
-/// certified.
-fn path_edges(planned: &Planned, options: &PlanOptions) -> EdgeMode {
-    match (&planned.roadmap, options.planner()) {
-        (Some(r), _) => r.query_edges(),
-        (None, cspace_prm::Algorithm::Grid { .. }) => EdgeMode::discrete(),
-        (None, _) => edge_mode(options),
-    }
-}
-
-/// The trajectory along the planned path, every blend checked in the path's edge mode.
+/// The trajectory along a planned path, every blend checked in `edges`, the mode the path was
+/// validated in ([`super::plan::path_edges`]).
 pub fn compute(
     loaded: &LoadedScene,
-    planned: &Planned,
-    options: &PlanOptions,
+    path: &cspace_prm::Path,
+    edges: EdgeMode,
     params: &TrajectoryParams,
 ) -> CliResult<Trajectory> {
     let exact = Exact::new(loaded.scene.world().within_reach());
-    let mut v = MotionValidator::new(&exact, path_edges(planned, options))
-        .map_err(|e| plan_error(e, "trajectory"))?;
-    time_parameterize(&planned.path, params, Some(&mut v))
+    let mut v = MotionValidator::new(&exact, edges).map_err(|e| plan_error(e, "trajectory"))?;
+    time_parameterize(path, params, Some(&mut v))
         .map_err(|e| plan_error(e, &format!("{}: trajectory", loaded.label())))
 }
 
