@@ -551,3 +551,86 @@ fn a_discrete_curve_is_checked_between_its_ends() {
         "a curve short of the band"
     );
 }
+
+/// A world of more discs than the rake takes (so discrete edges run through the culled lanes,
+/// `EdgeLanes`), for an arm of three capsules in `convention`.
+fn many_discs(convention: cspace_arm::AngleConvention) -> World {
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.4, 0.3, 0.3])
+        .expect("arm")
+        .with_link_radius(0.01)
+        .expect("radius")
+        .with_convention(convention);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(40);
+    let obstacles = (0..40)
+        .map(|_| {
+            let rho = rand::Rng::random_range(&mut rng, 0.3..1.0);
+            let phi = rand::Rng::random_range(&mut rng, 0.0..TAU);
+            let r = rand::Rng::random_range(&mut rng, 0.01..0.04);
+            let c = Point2::new(rho * phi.cos(), rho * phi.sin());
+            Obstacle::Circle(Circle::new(c, r).expect("disc"))
+        })
+        .collect();
+    World::new(arm, obstacles)
+}
+
+/// Discrete edges over culled lanes give the verdict of checking each of their points with the
+/// checker itself, and single configurations the checker's own: mutation testing found the
+/// lanes' interpolation, their forward kinematics and the culling radius untested by the
+/// crate's own tests.
+#[test]
+fn culled_discrete_edges_answer_as_the_checker_point_by_point() {
+    use cspace_arm::AngleConvention;
+    for convention in [AngleConvention::Relative, AngleConvention::Absolute] {
+        let world = many_discs(convention);
+        let exact = Exact::new(world.clone());
+        assert!(
+            !exact.batches(),
+            "the test needs the culled lanes, not the rake"
+        );
+        let space = world.arm().joint_space();
+        let resolution = 0.02;
+        let mode = EdgeMode::Discrete { resolution };
+        let mut v = MotionValidator::new(&exact, mode).expect("discrete");
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(41);
+        let (mut refused, mut accepted, mut single) = (0, 0, 0);
+        let mut delta = vec![0.0; 3];
+        for _ in 0..600 {
+            let a: Vec<f64> = (0..3)
+                .map(|_| rand::Rng::random_range(&mut rng, 0.0..TAU))
+                .collect();
+            // Short edges, so that both verdicts are common.
+            let b: Vec<f64> = a
+                .iter()
+                .map(|x| x + rand::Rng::random_range(&mut rng, -0.6..0.6))
+                .collect();
+            assert_eq!(v.is_valid(&a), !exact.collides(&a), "{a:?}");
+            single += 1;
+            if exact.collides(&a) || exact.collides(&b) {
+                continue;
+            }
+            space.difference_into(&a, &b, &mut delta);
+            let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+            let n = (len / resolution).ceil().max(1.0) as u32;
+            let inv = 1.0 / n as f64;
+            let free = (1..n).all(|k| {
+                let t = k as f64 * inv;
+                let q: Vec<f64> = a.iter().zip(&delta).map(|(x, d)| x + t * d).collect();
+                !exact.collides(&q)
+            });
+            assert_eq!(
+                v.motion_valid(&a, &b),
+                free,
+                "{convention:?} {a:?} -> {b:?}"
+            );
+            if free {
+                accepted += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            accepted > 15 && refused > 15 && single == 600,
+            "{convention:?}: {accepted} accepted, {refused} refused"
+        );
+    }
+}
