@@ -553,21 +553,26 @@ fn a_discrete_curve_is_checked_between_its_ends() {
 }
 
 /// A world of more discs than the rake takes (so discrete edges run through the culled lanes,
-/// `EdgeLanes`), for an arm of three capsules in `convention`.
-fn many_discs(convention: cspace_arm::AngleConvention) -> World {
-    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![0.4, 0.3, 0.3])
-        .expect("arm")
-        .with_link_radius(0.01)
-        .expect("radius")
-        .with_convention(convention);
+/// `EdgeLanes`), for an arm of three capsules in `convention`, every length times `scale`
+/// (links shorter and longer than 1 m: a culling radius that confuses `l/2` with `1/(2l)` is
+/// wrong only for one of them).
+fn many_discs(convention: cspace_arm::AngleConvention, scale: f64) -> World {
+    let arm = PlanarArm::new(
+        Point2::new(0.0, 0.0),
+        vec![0.4 * scale, 0.3 * scale, 0.3 * scale],
+    )
+    .expect("arm")
+    .with_link_radius(0.01 * scale)
+    .expect("radius")
+    .with_convention(convention);
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(40);
     let obstacles = (0..40)
         .map(|_| {
             let rho = rand::Rng::random_range(&mut rng, 0.3..1.0);
             let phi = rand::Rng::random_range(&mut rng, 0.0..TAU);
             let r = rand::Rng::random_range(&mut rng, 0.01..0.04);
-            let c = Point2::new(rho * phi.cos(), rho * phi.sin());
-            Obstacle::Circle(Circle::new(c, r).expect("disc"))
+            let c = Point2::new(scale * rho * phi.cos(), scale * rho * phi.sin());
+            Obstacle::Circle(Circle::new(c, scale * r).expect("disc"))
         })
         .collect();
     World::new(arm, obstacles)
@@ -580,8 +585,13 @@ fn many_discs(convention: cspace_arm::AngleConvention) -> World {
 #[test]
 fn culled_discrete_edges_answer_as_the_checker_point_by_point() {
     use cspace_arm::AngleConvention;
-    for convention in [AngleConvention::Relative, AngleConvention::Absolute] {
-        let world = many_discs(convention);
+    let worlds = [
+        (AngleConvention::Relative, 1.0),
+        (AngleConvention::Absolute, 1.0),
+        (AngleConvention::Relative, 5.0),
+    ];
+    for (convention, scale) in worlds {
+        let world = many_discs(convention, scale);
         let exact = Exact::new(world.clone());
         assert!(
             !exact.batches(),
