@@ -71,6 +71,10 @@ def test_a_bare_fork_after_parallel_calls_finishes(seed):
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to oneself")
 def test_sigint_stops_a_long_plan_within_a_second(seed):
+    # Python's own Ctrl-C handler, whatever this process inherited: a shell that starts a job in
+    # the background (`./.ci/run &`) starts it with SIGINT ignored, and Python then installs no
+    # handler, so the signal would never reach the plan.
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     started = time.monotonic()
     timer.start()
@@ -79,6 +83,7 @@ def test_sigint_stops_a_long_plan_within_a_second(seed):
             seed.plan(samples=3_000_000)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, inherited)
     assert time.monotonic() - started < 0.5 + 1.0
     # The module still works afterwards.
     assert len(seed.plan(samples=200)) > 1
