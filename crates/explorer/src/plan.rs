@@ -78,15 +78,10 @@ impl PlanSettings {
     /// does not know).
     pub(crate) fn algorithm(&self) -> Algorithm {
         let (samples, k) = (self.samples.max(1), self.k.max(1));
-        match self.planner.parse().unwrap_or_default() {
-            Algorithm::Prm { .. } => Algorithm::Prm { samples, k },
-            Algorithm::PrmStar { .. } => Algorithm::PrmStar { samples },
-            Algorithm::LazyPrm { .. } => Algorithm::LazyPrm { samples, k },
-            Algorithm::RrtConnect { range } => Algorithm::RrtConnect { range },
-            Algorithm::Grid { .. } => Algorithm::Grid {
-                resolution: self.grid_resolution,
-            },
-        }
+        self.planner
+            .parse::<Algorithm>()
+            .unwrap_or_default()
+            .with_parameters(Some(samples), Some(k), None, Some(self.grid_resolution))
     }
 
     /// The planning request these settings stand for (smoothing seeded by the seed, as on
