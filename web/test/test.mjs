@@ -313,10 +313,12 @@ test("the explorer runs in headless Chromium", async () => {
     assert.match(p.status, /prm-star: path of \d+ waypoints/);
     const bigEdges = Number(/(\d+) edges/.exec(p.status)?.[1]);
     assert.ok(bigEdges > 400000, `a big roadmap: ${p.status}`);
-    // Both took more than one slice, and frames came while they ran: at least one callback
-    // per two slices (a frozen page would give none until the end).
+    // Frames came while both ran: at least one callback per two slices (a frozen page would
+    // give none until the end). The raster of 700 k edges takes several slices on any machine;
+    // the reply may be taken in within one slice on a quiet one.
+    assert.ok(arrival.raster.slices >= 2, `the raster ran in slices: ${JSON.stringify(arrival.raster)}`);
     for (const [what, run] of Object.entries({ reply: arrival.reply, raster: arrival.raster })) {
-      assert.ok(run.slices >= 2 && run.frames >= Math.floor(run.slices / 2),
+      assert.ok(run.slices >= 1 && run.frames >= Math.floor(run.slices / 2),
         `frames while the ${what} was taken in: ${JSON.stringify(run)}`);
     }
     await writeFile(join(shots, "big-prm-star.png"), await page.screenshot());
