@@ -354,3 +354,30 @@ fn tangent_self_contact_at_the_box_edge_counts() {
     let apart = Exact::new(World::new(arm, vec![]).with_self_collision(true));
     assert!(!apart.collides(&q));
 }
+
+/// Two links whose bounding boxes overlap but whose segments are 0.42 m apart (link 0 along the
+/// diagonal, link 2 parallel to it below, folded back by link 1): far beyond the tree's
+/// margins, so the tree must not report them touching. Mutation testing found the reach of the
+/// joint descent (`2ρ + slack`) unpinned: grown by 2 m it passed every test, because the
+/// random cases' boxes rarely overlap at such a distance.
+#[test]
+fn links_with_overlapping_boxes_far_apart_do_not_touch() {
+    let s = 2f64.sqrt();
+    let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![s, 0.6, 0.4 * s])
+        .expect("arm")
+        .with_convention(AngleConvention::Absolute);
+    let world = World::new(arm, vec![]).with_self_collision(true);
+    let q = [PI / 4.0, -FRAC_PI_2, -3.0 * PI / 4.0];
+    let exact = Exact::new(world.clone());
+    assert!(!exact.collides(&q), "the links are 0.42 m apart");
+    // From the default depth on, the margins are below the gap.
+    for depth in 4..=8 {
+        let tree = CircleTree::new(world.clone(), depth).expect("depth");
+        let m = tree.margin(s) + tree.margin(0.4 * s);
+        assert!(m < 0.42, "depth {depth}: margins {m} must be below the gap");
+        assert!(
+            !tree.collides(&q),
+            "depth {depth}: a self-contact 0.42 m apart"
+        );
+    }
+}
