@@ -38,7 +38,7 @@ use crate::space::PlanningSpace;
 use crate::{
     Answer, EdgeMode, Goal, MotionValidator, Path, PlanError, PlanRequest, Stats, Termination,
 };
-use cspace_arm::{JointKind, JointSpace};
+use cspace_arm::JointKind;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::TAU;
@@ -223,7 +223,6 @@ enum Grow {
 
 struct Run<'v, 'c> {
     v: &'v mut MotionValidator<'c>,
-    joints: JointSpace,
     wrap: Vec<bool>,
     d: usize,
     range: f64,
@@ -244,16 +243,20 @@ impl Run<'_, '_> {
     fn extend(&mut self, tree: &mut Tree, target: &[f64], from: Option<usize>) -> Grow {
         let d = self.d;
         let (n, dist) = match from {
-            Some(i) => (i, self.joints.distance(tree.node(i, d), target)),
+            Some(i) => (i, self.v.space().distance(tree.node(i, d), target)),
             None => tree.nearest(target, &self.wrap),
         };
         let reach = dist <= self.range;
         if reach {
             self.x.copy_from_slice(target);
         } else {
-            self.joints
-                .interpolate_into(tree.node(n, d), target, self.range / dist, &mut self.x);
-            if self.joints.distance(tree.node(n, d), &self.x) == 0.0 {
+            self.v.space().interpolate_into(
+                tree.node(n, d),
+                target,
+                self.range / dist,
+                &mut self.x,
+            );
+            if self.v.space().distance(tree.node(n, d), &self.x) == 0.0 {
                 return Grow::Trapped;
             }
         }
@@ -272,11 +275,11 @@ impl Run<'_, '_> {
         self.valid += 1;
         let mut parent = n;
         if let Some(step) = self.step {
-            let len = self.joints.distance(tree.node(n, d), &self.x);
+            let len = self.v.space().distance(tree.node(n, d), &self.x);
             let count = (len / step).ceil() as usize;
             self.from.copy_from_slice(tree.node(n, d));
             for i in 1..count {
-                self.joints.interpolate_into(
+                self.v.space().interpolate_into(
                     &self.from,
                     &self.x,
                     i as f64 / count as f64,
@@ -418,7 +421,6 @@ pub(crate) fn grow(
         step: params
             .intermediate_states
             .then_some(SEGMENT_FRACTION * extent),
-        joints: space.clone(),
         v: &mut v,
         d,
         certified,
