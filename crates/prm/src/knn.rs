@@ -8,6 +8,7 @@
 //! the cell, so the search stays exact while skipping the cells that cannot hold a neighbour.
 
 mod all;
+mod grid;
 
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;

@@ -20,7 +20,8 @@
 //! error (see [`prefilter_margin`]), so no point the exact search would take is filtered out:
 //! the lists are those of one [`KdTree::nearest`] per point, bit for bit, ties by index.
 //!
-//! Below [`BLOCKED_DIM`] the tree prunes well and each point has its own search.
+//! Below [`BLOCKED_DIM`] the tree prunes well and each point has its own search; up to
+//! [`GRID_DIM`](super::grid::GRID_DIM) a grid of cells does better still (`grid.rs`).
 //!
 //! This is the shape of the "blocked all-kNN" and dual-tree searches (the query side grouped
 //! as the reference side is, one bound per pair of groups), and of VAMP's vectorized checks:
@@ -89,6 +90,9 @@ impl KdTree {
             return lists;
         }
         let dim = self.dim;
+        if dim <= super::grid::GRID_DIM {
+            return self.grid_nearest(k, stop);
+        }
         if dim < BLOCKED_DIM {
             return self.each_nearest(k, stop);
         }
