@@ -9,6 +9,7 @@
 
 mod all;
 mod grid;
+mod tiles;
 
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;

@@ -508,11 +508,19 @@ mod tests {
     }
 
     #[test]
-    fn a_large_roadmap_on_the_2_torus() {
+    fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
         let tree = KdTree::new(&space, &pts);
-        let grid = tree.grid_nearest(10, &|| false);
+        let on = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool")
+                .install(|| tree.grid_nearest(10, &|| false))
+        };
+        let grid = on(1);
+        assert_eq!(grid, on(3));
         for i in (0..pts.len()).step_by(37) {
             let want: Vec<u32> = tree
                 .nearest(&pts[i], 10, Some(i))
