@@ -307,12 +307,12 @@ impl Grid<'_> {
             let mut row = 0;
             let mut lead = 0.0;
             let mut on_ring = false;
-            for a in 0..l {
+            for (a, &oa) in o.iter().enumerate().take(l) {
                 let g = self.cells[a] as isize;
-                row = row * self.cells[a] + (near.home[a] as isize + o[a]).rem_euclid(g) as usize;
-                let d = self.off(near, a, o[a]);
+                row = row * self.cells[a] + (near.home[a] as isize + oa).rem_euclid(g) as usize;
+                let d = self.off(near, a, oa);
                 lead += d * d;
-                on_ring |= o[a].abs() == ri;
+                on_ring |= oa.abs() == ri;
             }
             if lead <= s.worst {
                 if on_ring {
