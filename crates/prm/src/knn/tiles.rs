@@ -22,8 +22,10 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 use wide::f32x4;
 
-/// Groups on either side of a group in tree order that its first pass measures it against.
-const SEED_GROUPS: usize = 4;
+/// Groups on either side of a group in tree order that its first pass measures it against
+/// (callgrind, 7-D torus, 5000 points, k 10: 0 → 563 M instructions, 1 → 452 M, 2 → 440 M,
+/// 4 → 456 M, 12 → 467 M: too few leave the thresholds loose, too many are measured one way).
+const SEED_GROUPS: usize = 2;
 
 /// One group's searches and their prefilter thresholds.
 struct Group<'a> {
