@@ -18,9 +18,9 @@ use web_time::Instant;
 ///
 /// Draws configurations uniformly (the torus for unlimited joints, the box for limited ones)
 /// from a `ChaCha8Rng` seeded with the request's seed until `samples` of them are valid, then
-/// joins every node to its `k` nearest neighbours (exact, wrap-aware: a kd-tree search per node
-/// below 6 joints, a blocked all-nearest-neighbours search with a SIMD prefilter from 6 on,
-/// the same lists either way) by edges
+/// joins every node to its `k` nearest neighbours (exact, wrap-aware: a grid of cells up to 3
+/// joints, a kd-tree search per node for 4 and 5, a blocked all-nearest-neighbours search by
+/// symmetric tiles with a SIMD prefilter from 6 on, the same lists every way) by edges
 /// validated in the request's edge mode (lazy PRM: left unchecked). The request's termination
 /// condition (and time limit) is checked before every configuration and edge validated.
 ///
