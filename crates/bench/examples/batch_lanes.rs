@@ -1,10 +1,11 @@
 //! The lane width of the batch path measured: ns per configuration of exact and the tree
-//! (depth 4) on the seed and clutter7 scenes, one configuration at a time and in lane groups of
-//! 2, 4 and 8 (`f64x2`, `f64x4`, `f64x8`), timed interleaved (best of the rounds per chunk):
+//! (depth 4) on the seed and clutter7 scenes, one configuration at a time and by every compiled
+//! batch kernel (`wide`'s `f64x2`, `f64x4`, `f64x8`; plain lanes of 4 and 8 compiled for the
+//! build's target and for AVX2), timed interleaved (best of the rounds per chunk):
 //! `cargo run --release -p cspace-bench --example batch_lanes [SAMPLES] [ROUNDS]`.
 
 use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
+use cspace_collision::{BatchKernel, Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -72,15 +73,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }),
             ));
         }
-        for lanes in [2, 4, 8] {
+        for kernel in [
+            BatchKernel::Wide(2),
+            BatchKernel::Wide(4),
+            BatchKernel::Wide(8),
+            BatchKernel::Flat(4),
+            BatchKernel::Flat(8),
+            BatchKernel::Avx2(4),
+            BatchKernel::Avx2(8),
+        ] {
             let (e, t) = (&exact, &tree);
             ways.push((
-                format!("exact x{lanes}"),
-                Box::new(move |q, o| e.collides_batch_lanes(q, o, lanes)),
+                format!("exact {kernel:?}"),
+                Box::new(move |q, o| e.collides_batch_kernel(q, o, kernel)),
             ));
             ways.push((
-                format!("tree x{lanes}"),
-                Box::new(move |q, o| t.collides_batch_lanes(q, o, lanes)),
+                format!("tree {kernel:?}"),
+                Box::new(move |q, o| t.collides_batch_kernel(q, o, kernel)),
             ));
         }
         let chunk = 256;
@@ -104,5 +113,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("{name} {label}: {ns:.1} ns per configuration");
         }
     }
+    println!(
+        "AVX2 kernel on this processor: {}",
+        cspace_collision::avx2_batches()
+    );
     Ok(())
 }

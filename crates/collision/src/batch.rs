@@ -19,10 +19,12 @@
 //! [`CollisionChecker::collides`](crate::CollisionChecker::collides) bit for bit (tested on
 //! random and near-contact configurations, `tests/batch.rs` of this crate's unit tests).
 //!
-//! # Lane and float width
+//! # Lane and float width, and the AVX2 copy
 //! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
 //! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
 //! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
+//! The kernels are generic in their lane type; `collides_batch` runs the copy compiled for
+//! AVX2 where the processor has it, chosen at run time (`dispatch.rs`).
 
 use crate::small::{GROUP, PivotGroup, ROUND};
 use cspace_arm::{AngleConvention, PlanarArm};
@@ -360,44 +362,42 @@ pub(crate) fn run<L: Lanes>(
     single: impl Fn(&[f64]) -> bool,
     mut group: impl FnMut(&[f64]) -> u32,
 ) {
-    let mut group = |g: &[f64]| {
-        if g.iter().all(|x| x.is_finite()) {
-            group(g)
-        } else {
-            let mut bits = 0;
-            for (lane, q) in g.chunks_exact(dof).enumerate() {
-                bits |= u32::from(single(q)) << lane;
-            }
-            bits
-        }
-    };
     if dof == 0 {
         return;
     }
     let n = out.len().min(configs.len() / dof);
     let width = L::N * dof;
-    let full = n / L::N;
-    for (g, verdicts) in out[..full * L::N].chunks_exact_mut(L::N).enumerate() {
-        let bits = group(&configs[g * width..(g + 1) * width]);
+    let mut padded = [0.0; 8 * MAX_LINKS];
+    // One loop, `group` called at one place: so that the compiler inlines the kernel into
+    // its caller (and into the AVX2 copy of `dispatch.rs`; a closure called from two places
+    // was left out of line, compiled without AVX2).
+    for (g, verdicts) in out[..n].chunks_mut(L::N).enumerate() {
+        let rest = &configs[g * width..(g * width + width).min(n * dof)];
+        let count = verdicts.len();
+        let lanes = if count == L::N {
+            rest
+        } else {
+            let last = &rest[(count - 1) * dof..];
+            for lane in 0..L::N {
+                let from = if lane < count {
+                    &rest[lane * dof..(lane + 1) * dof]
+                } else {
+                    last
+                };
+                padded[lane * dof..(lane + 1) * dof].copy_from_slice(from);
+            }
+            &padded[..width]
+        };
+        let bits = if lanes.iter().all(|x| x.is_finite()) {
+            group(lanes)
+        } else {
+            let mut bits = 0;
+            for (lane, q) in lanes.chunks_exact(dof).enumerate() {
+                bits |= u32::from(single(q)) << lane;
+            }
+            bits
+        };
         for (lane, v) in verdicts.iter_mut().enumerate() {
-            *v = bits >> lane & 1 == 1;
-        }
-    }
-    let left = n - full * L::N;
-    if left > 0 {
-        let mut padded = [0.0; 8 * MAX_LINKS];
-        let rest = &configs[full * width..n * dof];
-        let last = &rest[(left - 1) * dof..];
-        for lane in 0..L::N {
-            let from = if lane < left {
-                &rest[lane * dof..(lane + 1) * dof]
-            } else {
-                last
-            };
-            padded[lane * dof..(lane + 1) * dof].copy_from_slice(from);
-        }
-        let bits = group(&padded[..width]);
-        for (lane, v) in out[full * L::N..n].iter_mut().enumerate() {
             *v = bits >> lane & 1 == 1;
         }
     }

@@ -4,7 +4,7 @@
 //! width, and the back ends without one (polygons, point sets, self-collision, parry) still
 //! answer through the scalar fallback.
 
-use crate::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Polygon, World};
+use crate::{BatchKernel, Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Polygon, World};
 use cspace_arm::{AngleConvention, PlanarArm};
 use nalgebra::Point2;
 use rand::{Rng, SeedableRng};
@@ -154,23 +154,37 @@ fn configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -
     out
 }
 
-/// A back end's batch path at a given lane width: configurations, verdicts, lanes.
-type ByLanes<'a> = &'a dyn Fn(&[f64], &mut [bool], usize);
+/// A back end's batch path by a given compiled kernel: configurations, verdicts, kernel.
+type ByLanes<'a> = &'a dyn Fn(&[f64], &mut [bool], BatchKernel);
 
-/// Asserts that `collides_batch` (and every lane width) gives `collides` on `qs`, naming the
-/// first disagreement.
+/// Every compiled kernel: `wide` lanes of 2, 4, 8, plain lanes of 4 and 8 compiled for the
+/// build's target and for AVX2 (the AVX2 copy runs where the processor has it, as
+/// `collides_batch` does; elsewhere it is the portable copy), and the dispatched one.
+const KERNELS: [BatchKernel; 8] = [
+    BatchKernel::Wide(2),
+    BatchKernel::Wide(4),
+    BatchKernel::Wide(8),
+    BatchKernel::Flat(4),
+    BatchKernel::Flat(8),
+    BatchKernel::Avx2(4),
+    BatchKernel::Avx2(8),
+    BatchKernel::Best,
+];
+
+/// Asserts that `collides_batch` (and every compiled kernel) gives `collides` on `qs`, naming
+/// the first disagreement.
 fn agree(checker: &dyn CollisionChecker, lanes: ByLanes, qs: &[f64]) {
     let dof = checker.world().arm().dof();
     let n = qs.len() / dof;
     let scalar: Vec<bool> = qs.chunks_exact(dof).map(|q| checker.collides(q)).collect();
     let mut batch = vec![false; n];
     checker.collides_batch(qs, &mut batch);
-    for w in [2, 4, 8] {
+    for w in KERNELS {
         let mut by_w = vec![false; n];
         lanes(qs, &mut by_w, w);
         if let Some(i) = (0..n).find(|&i| by_w[i] != scalar[i]) {
             panic!(
-                "{}: {w} lanes say {} for {:?}, collides says {}",
+                "{}: kernel {w:?} says {} for {:?}, collides says {}",
                 checker.name(),
                 by_w[i],
                 &qs[i * dof..(i + 1) * dof],
@@ -195,13 +209,13 @@ fn check_world(world: &World, count: usize, rng: &mut ChaCha8Rng) -> usize {
     let exact = Exact::new(world.clone());
     assert!(exact.batches());
     let qs = configs(&exact, count, rng);
-    agree(&exact, &|q, o, w| exact.collides_batch_lanes(q, o, w), &qs);
+    agree(&exact, &|q, o, w| exact.collides_batch_kernel(q, o, w), &qs);
     let mut compared = qs.len() / world.arm().dof();
     for depth in [1, 2, 4, 5, 7] {
         let tree = CircleTree::new(world.clone(), depth).expect("depth");
         assert!(tree.batches());
         let qs = configs(&tree, count, rng);
-        agree(&tree, &|q, o, w| tree.collides_batch_lanes(q, o, w), &qs);
+        agree(&tree, &|q, o, w| tree.collides_batch_kernel(q, o, w), &qs);
         compared += qs.len() / world.arm().dof();
     }
     compared
@@ -315,4 +329,36 @@ fn batch_million_per_scene() {
         let n = check_world(&world, 1_000_000, &mut rng);
         println!("{name}: {n} configurations agree (exact and the tree at depths 1, 2, 4, 5, 7)");
     }
+}
+
+/// The AVX2 kernel is chosen exactly where the processor has x86-64-v3's AVX2 and FMA (std's
+/// own detection agrees with pulp's), and the dispatched kernel gives the same verdicts as the
+/// portable one on a mixed batch whatever was chosen.
+#[test]
+fn the_avx2_kernel_is_chosen_by_the_processor() {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2_batches() {
+        assert!(std::arch::is_x86_feature_detected!("avx2"));
+        assert!(std::arch::is_x86_feature_detected!("fma"));
+    } else {
+        assert!(
+            !(std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("bmi2")
+                && std::arch::is_x86_feature_detected!("lzcnt")
+                && std::arch::is_x86_feature_detected!("movbe"))
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    assert!(!crate::avx2_batches());
+    let world = scenes().remove(2).1;
+    let exact = Exact::new(world);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let qs = configs(&exact, 1_000, &mut rng);
+    let n = qs.len() / 7;
+    let (mut best, mut portable) = (vec![false; n], vec![true; n]);
+    exact.collides_batch_kernel(&qs, &mut best, BatchKernel::Best);
+    exact.collides_batch_kernel(&qs, &mut portable, BatchKernel::Wide(8));
+    assert_eq!(best, portable);
+    assert!(best.iter().any(|&h| h) && best.iter().any(|&h| !h));
 }

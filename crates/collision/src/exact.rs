@@ -2,6 +2,7 @@
 
 use crate::PivotTable;
 use crate::batch;
+use crate::dispatch::{self, BatchKernel};
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
 use crate::small;
@@ -358,16 +359,19 @@ impl Exact {
         }
     }
 
-    /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
-    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES), eight): for measuring the
-    /// lane width (`cargo bench -p cspace-bench --bench batch`).
+    /// [`collides_batch`](CollisionChecker::collides_batch) by the compiled kernel `which`
+    /// (a lane type, portable or for AVX2): for testing and measuring each
+    /// (`cargo run --release -p cspace-bench --example batch_lanes`).
     #[doc(hidden)]
-    pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
-        match lanes {
-            2 => self.collides_batch_with::<wide::f64x2>(configs, out),
-            4 => self.collides_batch_with::<wide::f64x4>(configs, out),
-            _ => self.collides_batch_with::<batch::Lane>(configs, out),
-        }
+    pub fn collides_batch_kernel(&self, configs: &[f64], out: &mut [bool], which: BatchKernel) {
+        dispatch::run(self, configs, out, which);
+    }
+}
+
+impl dispatch::Kernel for Exact {
+    #[inline(always)]
+    fn batch<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
+        self.collides_batch_with::<L>(configs, out);
     }
 }
 
@@ -379,7 +383,7 @@ impl CollisionChecker for Exact {
     }
 
     fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
-        self.collides_batch_with::<batch::Lane>(configs, out);
+        dispatch::run(self, configs, out, BatchKernel::Best);
     }
 
     fn name(&self) -> &'static str {

@@ -33,6 +33,7 @@
 
 mod batch;
 mod broad;
+mod dispatch;
 pub mod convert;
 mod exact;
 pub mod geometry;
@@ -51,6 +52,7 @@ mod validity;
 mod world;
 
 pub use batch::LANES;
+pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
 pub use broad::BroadPhase;
 pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;

@@ -2,6 +2,7 @@
 
 use crate::PivotTable;
 use crate::batch;
+use crate::dispatch::{self, BatchKernel};
 use crate::convert::{from_parry, to_parry};
 use crate::parry::PolygonShape;
 use crate::small;
@@ -745,16 +746,19 @@ impl CircleTree {
         mine
     }
 
-    /// [`collides_batch`](CollisionChecker::collides_batch) with `lanes` configurations per
-    /// lane group (2, 4 or 8; any other number is [`LANES`](crate::LANES), eight), for measuring the
-    /// lane width.
+    /// [`collides_batch`](CollisionChecker::collides_batch) by the compiled kernel `which`
+    /// (a lane type, portable or for AVX2): for testing and measuring each
+    /// (`cargo run --release -p cspace-bench --example batch_lanes`).
     #[doc(hidden)]
-    pub fn collides_batch_lanes(&self, configs: &[f64], out: &mut [bool], lanes: usize) {
-        match lanes {
-            2 => self.collides_batch_with::<wide::f64x2>(configs, out),
-            4 => self.collides_batch_with::<wide::f64x4>(configs, out),
-            _ => self.collides_batch_with::<batch::Lane>(configs, out),
-        }
+    pub fn collides_batch_kernel(&self, configs: &[f64], out: &mut [bool], which: BatchKernel) {
+        dispatch::run(self, configs, out, which);
+    }
+}
+
+impl dispatch::Kernel for CircleTree {
+    #[inline(always)]
+    fn batch<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
+        self.collides_batch_with::<L>(configs, out);
     }
 }
 
@@ -766,7 +770,7 @@ impl CollisionChecker for CircleTree {
     }
 
     fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
-        self.collides_batch_with::<batch::Lane>(configs, out);
+        dispatch::run(self, configs, out, BatchKernel::Best);
     }
 
     fn name(&self) -> &'static str {
