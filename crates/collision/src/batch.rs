@@ -36,7 +36,8 @@ use wide::{f64x2, f64x4, f64x8};
 pub(crate) const MAX_LINKS: usize = 16;
 
 /// Configurations per lane group: eight, one `f64x8` (four SSE2 registers on the baseline
-/// x86-64 target, two AVX ones where enabled). Measured (`cargo run --release -p cspace-bench
+/// x86-64 target) in the portable kernel, and as many in the AVX2 copy that runs where the
+/// processor has it ([`AVX2_LANES`](crate::AVX2_LANES), two 256-bit registers). Measured (`cargo run --release -p cspace-bench
 /// --example batch_lanes`, a loaded 2-core machine, ns per configuration of exact, single /
 /// 2 / 4 / 8 lanes): seed 39.8 / 32.8 / 26.9 / 23.4, clutter7 363 / 134 / 123 / 116; the tree
 /// at depth 4: seed 46.5 / 33.1 / 27.8 / 24.2, clutter7 547 / 317 / 314 / 324. More lanes give

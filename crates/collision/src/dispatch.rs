@@ -187,13 +187,19 @@ pub enum BatchKernel {
     /// where the processor has it; elsewhere the same as [`BatchKernel::Flat`].
     Avx2(usize),
     /// What `collides_batch` runs: the AVX2 kernel of [`AVX2_LANES`] lanes where the processor
-    /// has AVX2, else the portable kernel of [`LANES`](crate::LANES).
+    /// has AVX2, else the portable kernel of [`LANES`](crate::LANES) (in a build for AVX2,
+    /// the portable kernel, which is then compiled for AVX2 itself).
     Best,
 }
 
-/// Lanes per group of the AVX2 kernel: eight, two 256-bit registers per vector (measured
-/// against four: see BENCHMARKS.md, sitting S, and `cargo run --release -p cspace-bench
-/// --example batch_lanes`).
+/// Lanes per group of the AVX2 kernel: eight, two 256-bit registers per vector. Measured
+/// (`cargo run --release -p cspace-bench --example batch_lanes 20000 10`, interleaved, a
+/// 2-core machine at load 13, ns per configuration; AVX2 4 / AVX2 8 lanes / portable
+/// `f64x8` / one at a time): exact seed 24.6 / 17.9 / 26.7 / 39.7, clutter7 101.7 / 94.7 /
+/// 131.7 / 414.8; the tree at depth 4 seed 23.6 / 17.9 / 27.0 / 47.1, clutter7 253.8 /
+/// 258.6 / 352.3 / 522.0. Eight is best or level everywhere, as in the portable kernel. The
+/// portable kernel keeps `wide`'s `f64x8` ([`Flat`] compiled for SSE2 was slower: 29.2 and
+/// 159.1 ns for exact).
 pub const AVX2_LANES: usize = 8;
 
 /// Whether this processor runs the AVX2 batch kernel (x86-64-v3: AVX2, FMA, BMI1/2, …);
@@ -245,10 +251,23 @@ fn on_avx2<K: Kernel, const N: usize, P: Lanes>(kernel: &K, configs: &[f64], out
     kernel.batch::<P>(configs, out);
 }
 
+/// What `collides_batch` runs. In a build for AVX2 already (`-C target-cpu=x86-64-v3` or
+/// `native`), `wide`'s `f64x8` is two AVX registers and the whole kernel is compiled for them:
+/// that kernel, with no detection (it measured faster than the dispatched [`Flat`] copy:
+/// 15.6–15.9 against 16.8–18.2 ns per seed configuration, 80–81 against 100–111 ns on
+/// clutter7, interleaved at load 8–9).
+#[inline(always)]
+fn best<K: Kernel>(kernel: &K, configs: &[f64], out: &mut [bool]) {
+    #[cfg(target_feature = "avx2")]
+    kernel.batch::<batch::Lane>(configs, out);
+    #[cfg(not(target_feature = "avx2"))]
+    on_avx2::<K, AVX2_LANES, batch::Lane>(kernel, configs, out);
+}
+
 /// `kernel`'s batch by the compiled kernel `which`.
 pub(crate) fn run<K: Kernel>(kernel: &K, configs: &[f64], out: &mut [bool], which: BatchKernel) {
     match which {
-        BatchKernel::Best => on_avx2::<K, AVX2_LANES, batch::Lane>(kernel, configs, out),
+        BatchKernel::Best => best(kernel, configs, out),
         BatchKernel::Avx2(4) => on_avx2::<K, 4, Flat<4>>(kernel, configs, out),
         BatchKernel::Avx2(_) => on_avx2::<K, 8, Flat<8>>(kernel, configs, out),
         BatchKernel::Flat(4) => kernel.batch::<Flat<4>>(configs, out),
