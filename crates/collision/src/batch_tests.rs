@@ -4,7 +4,9 @@
 //! width, and the back ends without one (polygons, point sets, self-collision, parry) still
 //! answer through the scalar fallback.
 
-use crate::{BatchKernel, Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Polygon, World};
+use crate::{
+    BatchKernel, Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, Polygon, World,
+};
 use cspace_arm::{AngleConvention, PlanarArm};
 use nalgebra::Point2;
 use rand::{Rng, SeedableRng};

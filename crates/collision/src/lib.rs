@@ -33,8 +33,8 @@
 
 mod batch;
 mod broad;
-mod dispatch;
 pub mod convert;
+mod dispatch;
 mod exact;
 pub mod geometry;
 mod grid;
@@ -52,8 +52,8 @@ mod validity;
 mod world;
 
 pub use batch::LANES;
-pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
 pub use broad::BroadPhase;
+pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
 pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;
 pub use pivot::PivotTable;

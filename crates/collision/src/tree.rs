@@ -2,8 +2,8 @@
 
 use crate::PivotTable;
 use crate::batch;
-use crate::dispatch::{self, BatchKernel};
 use crate::convert::{from_parry, to_parry};
+use crate::dispatch::{self, BatchKernel};
 use crate::parry::PolygonShape;
 use crate::small;
 use crate::{CollisionChecker, Margin, Obstacle, Verdicts, World};
