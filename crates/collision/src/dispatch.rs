@@ -48,8 +48,8 @@ impl<const N: usize, const A: bool> Flat<N, A> {
     #[inline(always)]
     fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let mut r = [0.0; N];
-        for i in 0..N {
-            r[i] = f(self.0[i], o.0[i]);
+        for (i, r) in r.iter_mut().enumerate() {
+            *r = f(self.0[i], o.0[i]);
         }
         Flat(r)
     }
@@ -134,9 +134,9 @@ impl<const N: usize, const A: bool> Lanes for Flat<N, A> {
     #[inline(always)]
     fn select(self, t: Self, f: Self) -> Self {
         let mut r = [0.0; N];
-        for i in 0..N {
+        for (i, r) in r.iter_mut().enumerate() {
             let m = self.0[i].to_bits();
-            r[i] = f64::from_bits((m & t.0[i].to_bits()) | (!m & f.0[i].to_bits()));
+            *r = f64::from_bits((m & t.0[i].to_bits()) | (!m & f.0[i].to_bits()));
         }
         Flat(r)
     }
@@ -198,7 +198,7 @@ pub enum BatchKernel {
 /// `f64x8` / one at a time): exact seed 24.6 / 17.9 / 26.7 / 39.7, clutter7 101.7 / 94.7 /
 /// 131.7 / 414.8; the tree at depth 4 seed 23.6 / 17.9 / 27.0 / 47.1, clutter7 253.8 /
 /// 258.6 / 352.3 / 522.0. Eight is best or level everywhere, as in the portable kernel. The
-/// portable kernel keeps `wide`'s `f64x8` ([`Flat`] compiled for SSE2 was slower: 29.2 and
+/// portable kernel keeps `wide`'s `f64x8` (the plain lanes compiled for SSE2 were slower: 29.2 and
 /// 159.1 ns for exact).
 pub const AVX2_LANES: usize = 8;
 
