@@ -4,7 +4,7 @@
 //! discrete step 0.01 × the extent).
 //!
 //! Run: `cargo run --release --example rrt_timing -- [runs] [--first SEED] [--scene NAME]
-//! [--edges MODE] [--hash] [--warm]`
+//! [--edges MODE] [--hash] [--counts] [--warm]`
 //!
 //! - `--scene seed-relative|clutter7` and `--edges discrete|certified` run one problem or one
 //!   edge mode only (for a profiler or an instruction count);
@@ -13,6 +13,9 @@
 //! - `--hash` prints, instead of times, a hash of every seed's path (the bits of each waypoint)
 //!   with the summed iterations, tree nodes and collision checks: two builds plan the same
 //!   paths for the same seeds when their hashes agree.
+//! - `--counts` prints, instead of times, the work per solve: medians (and means) of the
+//!   configurations checked, the batches handed to the checker's vectorized path (rake rounds),
+//!   the extensions (edges) tried and found valid, and the iterations.
 //! - `--warm` runs each problem once before the timed runs, so that the first timed run does
 //!   not pay for cold caches and first page faults (OMPL's figures come from one run per
 //!   process, see `benches/ompl/run.py`).
@@ -45,6 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut only_edges: Option<String> = None;
     let mut hash = false;
     let mut warm = false;
+    let mut counts = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -56,6 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "--hash" => hash = true,
             "--warm" => warm = true,
+            "--counts" => counts = true,
             n => runs = n.parse().map_err(|e| format!("runs `{n}`: {e}"))?,
         }
     }
@@ -90,11 +95,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut nodes = Vec::new();
             let mut h = Fnv(0xcbf2_9ce4_8422_2325);
             let (mut iterations, mut node_sum, mut checks) = (0, 0, 0);
+            // Per solve: checks, batches, edges tried, edges valid, iterations.
+            let mut work: [Vec<f64>; 5] = Default::default();
             for seed in first..first + runs {
                 let run = rrt_connect(&exact, &query.start, &goal, &request(seed))?;
                 let s = &run.answer.stats;
                 ms.push(s.build_ms + s.query_ms);
                 nodes.push(s.nodes as f64);
+                for (w, x) in work.iter_mut().zip([
+                    s.collision_checks,
+                    run.batches,
+                    run.motions_checked,
+                    run.motions_valid,
+                    s.samples as u64,
+                ]) {
+                    w.push(x as f64);
+                }
                 if hash {
                     for q in &run.answer.path.configs {
                         for x in q {
@@ -116,6 +132,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     h.0,
                     first + runs,
                 );
+                continue;
+            }
+            if counts {
+                let mut line = format!("{} {} per solve, median (mean):", scene.name, edges.name());
+                for (w, name) in work.iter_mut().zip([
+                    "configurations checked",
+                    "batches",
+                    "edges tried",
+                    "edges valid",
+                    "iterations",
+                ]) {
+                    let mean = w.iter().sum::<f64>() / w.len() as f64;
+                    w.sort_by(f64::total_cmp);
+                    line += &format!(" {name} {} ({mean:.1});", quantile(w, 0.5));
+                }
+                println!("{line} over {runs} seeds");
                 continue;
             }
             ms.sort_by(f64::total_cmp);

@@ -212,6 +212,16 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
     }
 }
 
+/// How a discrete edge is checked, by its step count.
+enum Steps {
+    /// Its ends only (under two steps).
+    EndsOnly,
+    /// Refused: a step count past [`MAX_DISCRETE_STEPS`] (or none).
+    Refused,
+    /// Its ends and the interior points of this many steps.
+    Interior(u32),
+}
+
 /// Validates configurations and edges against a collision checker in one [`EdgeMode`], and
 /// counts the collision checks it makes (one per configuration evaluated, whether a yes/no test
 /// or a clearance computation).
@@ -253,7 +263,15 @@ pub struct MotionValidator<'a> {
     /// Whether discrete edges go as rakes through the checker's vectorized
     /// [`CollisionChecker::collides_batch`] ([`CollisionChecker::batches`]).
     rake: bool,
+    /// Whether single checks go to the checker's own test rather than through the culling: a
+    /// checker with exact verdicts (the culled tests are then the same answers) and a batch
+    /// path (a small world of discs) whose every link can reach at most four discs, which its
+    /// own test takes in one branch-free step (the culling's per-disc
+    /// tests cost more than they save there: 15 % less of an RRT-Connect solve's instructions
+    /// on seed-relative; on clutter7, where links reach up to 30 discs, the culling wins).
+    own_test: bool,
     checks: u64,
+    batches: u64,
     probe_limit: usize,
     termination: Termination,
     stopped: Option<Stop>,
@@ -328,7 +346,6 @@ impl<'a> MotionValidator<'a> {
         }
         Ok(Self {
             source: planning.source,
-            cull,
             certified,
             exact_verdicts,
             exact_clearances,
@@ -336,9 +353,16 @@ impl<'a> MotionValidator<'a> {
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
+            own_test: matches!(planning.source,
+                Source::Checker(c) if c.batches() && c.verdicts() == Verdicts::Exact)
+                && cull
+                    .as_ref()
+                    .is_some_and(|c| c.near.iter().all(|n| n.len() <= OWN_TEST_DISCS)),
+            cull,
             arm,
             mode,
             checks: 0,
+            batches: 0,
             probe_limit: Self::DEFAULT_PROBE_LIMIT,
             termination: Termination::never(),
             stopped: None,
@@ -420,6 +444,14 @@ impl<'a> MotionValidator<'a> {
         self.checks
     }
 
+    /// Batches of configurations handed to the checker's
+    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes and the
+    /// certified screens (each batch counts all its configurations in
+    /// [`checks`](Self::checks)).
+    pub fn batches(&self) -> u64 {
+        self.batches
+    }
+
     /// Number of joints.
     pub fn dim(&self) -> usize {
         self.dim
@@ -458,6 +490,7 @@ impl<'a> MotionValidator<'a> {
     #[inline]
     fn collides(&self, q: &[f64]) -> bool {
         match (self.source, &self.cull) {
+            (Source::Checker(checker), _) if self.own_test => checker.collides(q),
             (Source::Checker(checker), Some(c)) => c.collides(checker, &self.arm, q),
             (Source::Checker(checker), None) => checker.collides(q),
             (Source::Validity(v), _) => !v.is_valid(q),
@@ -506,18 +539,70 @@ impl<'a> MotionValidator<'a> {
         }
     }
 
-    fn discrete(&mut self, a: &[f64], resolution: f64) -> bool {
+    /// Whether `b` is valid and so is the motion to it from `a` (a valid configuration; in
+    /// certified mode `ca` its per-link clearances): the answer of
+    /// [`valid_with_clearances`](Self::valid_with_clearances) of `b` (its clearances into `cb`
+    /// in certified mode), then [`motion_valid_between`](Self::motion_valid_between), as a
+    /// planner extending a tree to a new configuration asks it; the same configurations
+    /// checked, in the same order, with the same verdicts. One iteration of the termination
+    /// condition.
+    ///
+    /// The end is checked on its own before the edge's rake, not in the rake's first round
+    /// (as VAMP's rake does, Thomason et al., ICRA 2024): in RRT-Connect's extensions the end
+    /// is where most refused edges collide (about half of all extensions on clutter7), and a
+    /// single check costs about what one lane group of [`cspace_collision::LANES`] does
+    /// per configuration, not per group. Measured (`examples/rrt_timing.rs`, 400 seeds):
+    /// with the end in the rake, the checks per solve grew from 999 to 1421 (clutter7) and
+    /// from 426 to 547 (seed-relative), the median time to a first solution by 28 % and 8 %.
+    pub fn end_and_motion_valid(
+        &mut self,
+        a: &[f64],
+        ca: &[f64],
+        b: &[f64],
+        cb: &mut [f64],
+    ) -> bool {
+        let (EdgeMode::Discrete { resolution }, Source::Checker(checker), true) =
+            (self.mode, self.source, self.rake)
+        else {
+            return self.valid_with_clearances(b, cb) && self.motion_valid_between(a, ca, b, cb);
+        };
+        if !self.go_on() {
+            return false;
+        }
+        self.checks += 1;
+        if self.collides(b) {
+            return false;
+        }
+        self.space.difference_into(a, b, &mut self.delta);
+        match self.steps(resolution) {
+            Steps::Refused => false,
+            Steps::EndsOnly => true,
+            Steps::Interior(n) => {
+                self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
+            }
+        }
+    }
+
+    /// The step count of the edge whose difference is in `delta`, at `resolution`.
+    #[inline]
+    fn steps(&self, resolution: f64) -> Steps {
         let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
         let n = crate::angles::ceil(len / resolution);
         if n < 2.0 {
-            return true;
+            return Steps::EndsOnly;
         }
         // Never more than the bound (an edge longer than the space's longest, from a caller's
         // own configurations, is refused rather than checked coarser).
         if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
-            return false;
+            return Steps::Refused;
         }
-        let n = n as u32;
+        Steps::Interior(n as u32)
+    }
+
+    /// `f(self, order)` with the interior points of an edge of `n` steps in bisection order
+    /// (the shared cache's below [`CACHED_ORDERS`], else built into the validator's scratch).
+    #[inline]
+    fn with_order(&mut self, n: u32, f: impl FnOnce(&mut Self, &[u32]) -> bool) -> bool {
         let mut own = std::mem::take(&mut self.order);
         let order: &[u32] = match ORDERS.get(n as usize) {
             Some(cached) => cached.get_or_init(|| {
@@ -530,9 +615,19 @@ impl<'a> MotionValidator<'a> {
                 &own
             }
         };
-        let ok = self.discrete_points(a, 1.0 / n as f64, order);
+        let ok = f(self, order);
         self.order = own;
         ok
+    }
+
+    fn discrete(&mut self, a: &[f64], resolution: f64) -> bool {
+        match self.steps(resolution) {
+            Steps::Refused => false,
+            Steps::EndsOnly => true,
+            Steps::Interior(n) => {
+                self.with_order(n, |v, order| v.discrete_points(a, 1.0 / n as f64, order))
+            }
+        }
     }
 
     /// [`Self::discrete`] on the interior points `order` of an edge at `t = k · inv` (`k` of
@@ -588,6 +683,10 @@ impl<'a> MotionValidator<'a> {
     /// round whose batch has a collision ends the edge, and every configuration of the rounds
     /// run counts as a check. The points and their verdicts are those of one configuration at
     /// a time; only how many past the first collision are looked at differs.
+    ///
+    /// A last partial round is filled up with copies of its last point (their verdicts
+    /// dropped): the batch then runs whole lane groups only, as it would with its own padding,
+    /// without setting up a padded copy of the round.
     fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
         let d = self.dim;
         let mut qs = std::mem::take(&mut self.rake_q);
@@ -595,21 +694,23 @@ impl<'a> MotionValidator<'a> {
         if qs.len() < RAKE * d {
             qs.resize(RAKE * d, 0.0);
         }
+        let whole = &mut qs[..RAKE * d];
         let mut out = [false; RAKE];
         let mut ok = true;
         // Both of length `d`, so that the loop below needs no length checks.
         let (a, delta) = (&a[..d], &self.delta[..d]);
         for round in order.chunks(RAKE) {
-            for (&k, q) in round.iter().zip(qs.chunks_exact_mut(d)) {
-                let t = k as f64 * inv;
+            let last = round.len() - 1;
+            let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
+            for (q, &t) in whole.chunks_exact_mut(d).zip(&t) {
                 for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
                     *q = x + t * dx;
                 }
             }
-            let used = round.len();
-            checker.collides_batch(&qs[..used * d], &mut out[..used]);
-            self.checks += used as u64;
-            if out[..used].iter().any(|&hit| hit) {
+            checker.collides_batch(whole, &mut out);
+            self.checks += round.len() as u64;
+            self.batches += 1;
+            if out[..round.len()].iter().any(|&hit| hit) {
                 ok = false;
                 break;
             }
@@ -682,6 +783,7 @@ impl<'a> MotionValidator<'a> {
             checker.collides_batch(&qs, &mut out);
             self.rake_q = qs;
             self.checks += SCREEN.len() as u64;
+            self.batches += 1;
             if out.iter().any(|&hit| hit) {
                 return false;
             }
@@ -854,6 +956,10 @@ impl<'a> MotionValidator<'a> {
         ok
     }
 }
+
+/// The most discs every link may reach for single checks to go to a batching checker's own
+/// test (its small-world step takes four discs at once).
+const OWN_TEST_DISCS: usize = 4;
 
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
@@ -1135,5 +1241,100 @@ mod radius_tests {
             let got = v.radius(&[1.0; 4]);
             assert!((got - by_hand * (1.0 - 1e-6)).abs() < 1e-15, "{got}");
         }
+    }
+}
+
+#[cfg(test)]
+mod own_test_tests {
+    //! Single checks of a validator over an exact checker whose links each reach at most four
+    //! discs go to the checker's own test instead of the culling (`own_test`): the two must
+    //! agree, near contact included, on the worlds where that happens. (A conservative
+    //! checker keeps the culling: the tree's own test of link 0 by a lowered threshold and its
+    //! per-pair tests disagree within its margin of contact.)
+    use super::*;
+    use cspace_arm::AngleConvention;
+    use cspace_collision::{CircleTree, Exact};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn seed_world(convention: AngleConvention, radius: f64) -> World {
+        let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
+            .expect("arm")
+            .with_convention(convention)
+            .with_link_radius(radius)
+            .expect("radius");
+        let discs = [
+            ((0.1913, 0.6968), 0.094),
+            ((0.3439, 0.2629), 0.0619),
+            ((0.8486, 0.5216), 0.1002),
+        ];
+        let obstacles = discs
+            .iter()
+            .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
+            .collect();
+        World::new(arm, obstacles)
+    }
+
+    #[test]
+    fn the_checker_s_own_test_agrees_with_the_culling_near_contact_too() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut near = 0;
+        for world in [
+            seed_world(AngleConvention::Absolute, 0.0),
+            seed_world(AngleConvention::Relative, 0.0),
+            seed_world(AngleConvention::Relative, 0.02),
+        ] {
+            let tree = CircleTree::new(world.clone(), 4).expect("depth 4");
+            let v = MotionValidator::new(&tree, EdgeMode::discrete()).expect("validator");
+            assert!(!v.own_test, "conservative verdicts keep the culling");
+            let checkers: Vec<Box<dyn CollisionChecker>> =
+                vec![Box::new(Exact::new(world.clone()))];
+            let space = world.arm().joint_space();
+            for checker in &checkers {
+                let v = MotionValidator::new(checker.as_ref(), EdgeMode::discrete())
+                    .expect("validator");
+                assert!(
+                    v.own_test,
+                    "{}: the seed world's links reach few discs",
+                    checker.name()
+                );
+                let cull = v.cull.as_ref().expect("culling");
+                let culled = |q: &[f64]| cull.collides(checker.as_ref(), &v.arm, q);
+                for _ in 0..3000 {
+                    let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
+                    assert_eq!(v.collides(&a), culled(&a), "{a:?}");
+                    // Bisect towards the contact between a free and a colliding
+                    // configuration: both ends of the last bracket lie within ~1e-15 rad of it.
+                    if culled(&a) == culled(&b) {
+                        continue;
+                    }
+                    for _ in 0..60 {
+                        let m: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
+                        if culled(&m) == culled(&a) {
+                            a = m;
+                        } else {
+                            b = m;
+                        }
+                    }
+                    for q in [&a, &b] {
+                        assert_eq!(v.collides(q), culled(q), "{} at {q:?}", checker.name());
+                    }
+                    near += 1;
+                }
+            }
+        }
+        assert!(near > 500, "{near}");
+        // clutter7's links reach up to 30 discs: the culling stays.
+        let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.5 / 7.0; 7]).expect("arm");
+        let obstacles = (0..30)
+            .map(|i| {
+                let a = i as f64 * 0.2;
+                let c = Point2::new(0.5 + 0.3 * a.cos(), 0.5 + 0.3 * a.sin());
+                Obstacle::Circle(Circle::new(c, 0.03).expect("disc"))
+            })
+            .collect();
+        let exact = Exact::new(World::new(arm, obstacles));
+        let v = MotionValidator::new(&exact, EdgeMode::discrete()).expect("validator");
+        assert!(!v.own_test);
     }
 }

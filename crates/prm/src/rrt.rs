@@ -213,6 +213,9 @@ pub struct RrtAnswer {
     pub motions_checked: u64,
     /// Extensions found valid (OMPL's valid segment fraction is their share).
     pub motions_valid: u64,
+    /// Batches of configurations the edge checks handed to the checker's vectorized path
+    /// ([`MotionValidator::batches`]: the rounds of the discrete rakes, the certified screens).
+    pub batches: u64,
 }
 
 enum Grow {
@@ -240,7 +243,16 @@ struct Run<'v, 'c> {
 
 impl Run<'_, '_> {
     /// Extends `tree` towards `target` from its nearest node (or from `from`, known nearest).
-    fn extend(&mut self, tree: &mut Tree, target: &[f64], from: Option<usize>) -> Grow {
+    /// `known` holds the target's clearances when the target is known valid (a node of the
+    /// other tree, as a connection's target is; empty ones in discrete mode): reaching it then
+    /// checks the motion only (the end's verdict and clearances would be the same again).
+    fn extend(
+        &mut self,
+        tree: &mut Tree,
+        target: &[f64],
+        from: Option<usize>,
+        known: Option<&[f64]>,
+    ) -> Grow {
         let d = self.d;
         let (n, dist) = match from {
             Some(i) => (i, self.v.space().distance(tree.node(i, d), target)),
@@ -261,15 +273,24 @@ impl Run<'_, '_> {
             }
         }
         self.checked += 1;
-        if !self.v.valid_with_clearances(&self.x, &mut self.cx) {
-            return Grow::Trapped;
-        }
         let none: [f64; 0] = [];
-        let cx: &[f64] = if self.certified { &self.cx } else { &none };
-        if !self
-            .v
-            .motion_valid_between(tree.node(n, d), tree.clearances(n, d), &self.x, cx)
-        {
+        let valid = match known {
+            Some(clear) if reach => {
+                if self.certified {
+                    self.cx.copy_from_slice(clear);
+                }
+                let cx: &[f64] = if self.certified { &self.cx } else { &none };
+                self.v
+                    .motion_valid_between(tree.node(n, d), tree.clearances(n, d), &self.x, cx)
+            }
+            _ => self.v.end_and_motion_valid(
+                tree.node(n, d),
+                tree.clearances(n, d),
+                &self.x,
+                &mut self.cx,
+            ),
+        };
+        if !valid {
             return Grow::Trapped;
         }
         self.valid += 1;
@@ -435,6 +456,7 @@ pub(crate) fn grow(
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut r = vec![0.0; d];
     let mut target = vec![0.0; d];
+    let mut target_clear = Vec::with_capacity(d);
     let mut a = 0usize;
     let mut met = None;
     let mut iterations = 0;
@@ -454,15 +476,17 @@ pub(crate) fn grow(
             let (x, y) = trees.split_at_mut(1);
             (&mut y[0], &mut x[0])
         };
-        let added = match run.extend(ta, &r, None) {
+        let added = match run.extend(ta, &r, None, None) {
             Grow::Trapped => None,
             Grow::Advanced(i) | Grow::Reached(i) => Some(i),
         };
         if let Some(i) = added {
             target.copy_from_slice(ta.node(i, d));
+            target_clear.clear();
+            target_clear.extend_from_slice(ta.clearances(i, d));
             let mut from = None;
             loop {
-                match run.extend(tb, &target, from) {
+                match run.extend(tb, &target, from, Some(&target_clear)) {
                     Grow::Trapped => break,
                     // The node just added lies on the way to the target, nearer to it than
                     // any other node of its tree: the next extension starts from it.
@@ -523,6 +547,7 @@ pub(crate) fn grow(
         trees: RrtTrees { dim: d, trees },
         motions_checked,
         motions_valid,
+        batches: v.batches(),
     })
 }
 

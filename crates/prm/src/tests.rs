@@ -1748,3 +1748,95 @@ fn a_terminated_build_finishes_its_progress_short_of_the_length() {
     let done: u64 = calls.iter().filter(|c| c.0 == "inc").map(|c| c.1).sum();
     assert!(done < roadmap_units(&params, 2), "{done}");
 }
+
+#[test]
+fn an_end_and_its_motion_get_the_answer_of_the_two_checks() {
+    // `end_and_motion_valid` (RRT-Connect's extension check) against `valid_with_clearances`
+    // of the end then `motion_valid_between` on a validator of its own: the same answer, the
+    // same configurations counted, the same clearances in certified mode; over batching
+    // checkers (exact and the tree in small worlds, where the end goes through the checker's
+    // own test on the seed worlds) and a non-batching one (exact past the small worlds).
+    let mut worlds = vec![
+        seed_world(AngleConvention::Absolute, 0.0),
+        seed_world(AngleConvention::Relative, 0.02),
+        clutter7_world(),
+    ];
+    let big = clutter7_world();
+    let mut many = big.obstacles().to_vec();
+    // Past 32 discs: no batch path.
+    many.extend(discs(&[(2.0, 2.0, 0.01); 40]));
+    worlds.push(World::new(big.arm().clone(), many));
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut edges, mut refused, mut batched) = (0, 0, 0);
+    for world in &worlds {
+        let checkers: Vec<Box<dyn CollisionChecker>> = vec![
+            Box::new(Exact::new(world.clone())),
+            Box::new(cspace_collision::CircleTree::new(world.clone(), 4).expect("depth 4")),
+        ];
+        let space = world.arm().joint_space();
+        let d = space.dim();
+        for checker in &checkers {
+            let modes = [
+                EdgeMode::Discrete { resolution: 0.0444 },
+                EdgeMode::Certified,
+            ];
+            for mode in modes {
+                let (Ok(mut v), Ok(mut w)) = (
+                    MotionValidator::new(checker.as_ref(), mode),
+                    MotionValidator::new(checker.as_ref(), mode),
+                ) else {
+                    continue;
+                };
+                for _ in 0..300 {
+                    let a = space.sample(&mut rng);
+                    let mut ca = vec![f64::NAN; d];
+                    if !w.valid_with_clearances(&a, &mut ca) {
+                        continue;
+                    }
+                    let b: Vec<f64> = if rng.random::<bool>() {
+                        space.sample(&mut rng)
+                    } else {
+                        a.iter().map(|x| x + rng.random_range(-0.5..0.5)).collect()
+                    };
+                    let (mut cb, mut cw) = (vec![f64::NAN; d], vec![f64::NAN; d]);
+                    let (before_v, before_w) = (v.checks(), w.checks());
+                    let batches = v.batches();
+                    let ok = v.end_and_motion_valid(&a, &ca, &b, &mut cb);
+                    let want = w.valid_with_clearances(&b, &mut cw)
+                        && w.motion_valid_between(&a, &ca, &b, &cw);
+                    assert_eq!(
+                        ok,
+                        want,
+                        "{} {}: {a:?} → {b:?}",
+                        checker.name(),
+                        mode.name()
+                    );
+                    assert_eq!(v.checks() - before_v, w.checks() - before_w);
+                    if ok && mode == EdgeMode::Certified {
+                        let bits = |c: &[f64]| c.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(&cb), bits(&cw));
+                    }
+                    if let (true, EdgeMode::Discrete { resolution }) = (ok, mode) {
+                        // A free edge of n steps: its n − 1 interior points in whole rounds.
+                        let len = space.distance(&a, &b);
+                        let n = (len / resolution).ceil() as u64;
+                        let rounds = if checker.batches() && n >= 2 {
+                            (n - 1).div_ceil(cspace_collision::LANES as u64)
+                        } else {
+                            0
+                        };
+                        assert_eq!(v.batches() - batches, rounds, "{a:?} → {b:?}");
+                        batched += rounds;
+                    }
+                    edges += 1;
+                    refused += usize::from(!ok);
+                }
+            }
+        }
+    }
+    assert!(batched > 100, "{batched}");
+    assert!(
+        refused > edges / 10 && refused < edges * 9 / 10,
+        "{refused} of {edges}"
+    );
+}
