@@ -961,6 +961,9 @@ impl<'a> MotionValidator<'a> {
 /// test (its small-world step takes four discs at once).
 const OWN_TEST_DISCS: usize = 4;
 
+/// Arms of fewer links than this have their joints placed in one go for a culled check.
+const PLACED: usize = 17;
+
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
 const RAKE: usize = cspace_collision::LANES;
@@ -1123,6 +1126,20 @@ impl Culling {
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
         let r = arm.link_radius();
+        if arm.dof() < PLACED {
+            // The joints in one go (the sines and cosines of two links side by side), the same
+            // points as `link_poses` to the last bit: on clutter7 the iterator's one link at a
+            // time was half the cost of a culled check.
+            let mut joints = [Point2::origin(); PLACED];
+            let n = arm.joint_points_into(q, &mut joints);
+            for (i, pair) in joints[..=n].windows(2).enumerate() {
+                let half = 0.5 * arm.links()[i] + r + self.slack[i];
+                if self.link_collides(checker, i, half, pair[0], pair[1]) {
+                    return true;
+                }
+            }
+            return false;
+        }
         for link in arm.link_poses(q) {
             let half = 0.5 * arm.links()[link.index] + r + self.slack[link.index];
             if self.link_collides(checker, link.index, half, link.start, link.end) {
