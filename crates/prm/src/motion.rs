@@ -21,6 +21,9 @@
 //! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
 //! only the number of checks counted on a colliding edge differs (every configuration of the
 //! rounds run counts, up to `LANES − 1` past the first collision).
+//! A planner extending a tree asks for the new end and the edge to it in one call
+//! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
+//! refused extensions collide), then the edge's rake.
 //!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
@@ -66,6 +69,9 @@
 //! from the base, and, at each configuration, obstacles whose bounding circle misses the circle
 //! around the link's midpoint (both grown by a conservative checker's margin). It asks the
 //! checker's own [`CollisionChecker::link_hits`] for the rest, so the answers are the checker's.
+//! An exact checker with a batch path whose every link reaches at most four discs (the seed
+//! worlds) answers single checks itself instead: its small-world test takes four discs in one
+//! branch-free step, which the culling cannot beat (the same verdicts, tested near contact).
 //! For checkers with exact clearances, those of disc-only worlds are computed the same way
 //! ([`cspace_collision::link_distance_below`], skipping discs that can't be nearer than the nearest
 //! found so far); every other checker's come from its

@@ -29,6 +29,10 @@
 //! paths as with the plain arithmetic, in about a third less of the planner's own time
 //! (`examples/rrt_timing.rs`).
 //!
+//! An extension checks its new end and the edge to it in one validator call
+//! ([`MotionValidator::end_and_motion_valid`]); a connection's step that reaches its target (a
+//! node of the other tree, valid, its clearances stored) checks the edge only.
+//!
 //! The same seed gives the same trees and path.
 
 use crate::error::End;
