@@ -1,12 +1,17 @@
-// The explorer's planning worker: a second instance of the page's wasm module (the page hands
-// over its compiled WebAssembly.Module first), planning one request at a time so the page
-// keeps drawing. Messages in: {module} once, then {id, request} (JSON); out: {id, done, total}
-// progress, then the reply {id, header, nodes, edges, roadmap} (a JSON header, a Float64Array
-// of node coordinates, a Uint32Array of edge indices, the roadmap file as a Uint8Array or
-// null: their buffers are transferred, not copied, and the page takes them in slices) or
-// {id, error}. A cancelled plan's worker is terminated by the page (see
-// crates/explorer/src/web_plan.rs).
-import init, { plan_in_worker } from "./cspace_explorer.js";
+// The explorer's workers: a second instance of the page's wasm module (the page hands over its
+// compiled WebAssembly.Module first), one request at a time so the page keeps drawing. The page
+// runs two of them: the planning worker and the raster worker.
+//
+// Messages in: {module} once, then either
+// - {id, request} (JSON): a plan. Out: {id, done, total} progress, then the reply
+//   {id, header, nodes, edges, roadmap} (a JSON header, a Float64Array of node coordinates, a
+//   Uint32Array of edge indices, the roadmap file as a Uint8Array or null) or {id, error};
+// - {id, raster, nodes, edges} (a JSON picture spec, the drawing's arrays): the roadmap's
+//   picture. Out: {id, pixels} (premultiplied RGBA bytes) or {id, error}.
+// The buffers sent back are transferred, not copied. A cancelled plan's worker, or a raster
+// worker whose picture is no longer wanted, is terminated by the page (see
+// crates/explorer/src/web_plan.rs and web_raster.rs).
+import init, { plan_in_worker, raster_in_worker } from "./cspace_explorer.js";
 
 let ready = null;
 self.onmessage = async (event) => {
@@ -15,10 +20,15 @@ self.onmessage = async (event) => {
     ready = init({ module_or_path: message.module });
     return;
   }
-  const { id, request } = message;
+  const { id } = message;
   try {
     await ready;
-    const reply = plan_in_worker(request, (done, total) => self.postMessage({ id, done, total }));
+    if (message.raster) {
+      const pixels = raster_in_worker(message.raster, message.nodes, message.edges);
+      self.postMessage({ id, pixels }, [pixels.buffer]);
+      return;
+    }
+    const reply = plan_in_worker(message.request, (done, total) => self.postMessage({ id, done, total }));
     const buffers = [reply.nodes.buffer, reply.edges.buffer];
     if (reply.roadmap) buffers.push(reply.roadmap.buffer);
     self.postMessage({ id, ...reply }, buffers);

@@ -264,18 +264,24 @@ test("the explorer runs in headless Chromium", async () => {
     p = await until(page, (p) => p.has_path && !p.busy && !p.planning, "a plan after the cancel", 60000);
     assert.match(p.status, /path of \d+ waypoints/);
 
-    // A big PRM* plan (30 000 samples, about 650 000 edges; the 100 000-sample measurement is
-    // web/test/arrival.mjs) runs to its end: while its
-    // reply is taken in (typed arrays, a slice a frame) and its roadmap drawn (a slice a
-    // frame), frames keep coming. Counted with requestAnimationFrame, which fires only when
-    // the page's thread is free; the longest gap between callbacks is the longest frame
-    // (printed, not asserted).
+    // A big PRM* plan (30 000 samples, about 700 000 edges; the 100 000-sample measurement is
+    // web/test/arrival.mjs) runs to its end: its reply is taken in (the drawing's typed arrays
+    // kept as they came, the roadmap file copied a slice a frame) and its roadmap's picture
+    // drawn in the raster worker, the page only uploading the pixels; frames keep coming
+    // meanwhile. Counted with requestAnimationFrame, which fires only when the page's thread
+    // is free; the longest gap between callbacks is the longest frame (printed, not
+    // asserted: it depends on the machine's load).
     await page.evaluate(() => {
       window.cspacePlanner("prm-star");
       window.cspacePlanSize(30000, 10);
     });
     await settle(page);
     await page.evaluate(() => {
+      // Tasks of the page's thread over 50 ms (Chromium's long tasks): what held frames up.
+      window.longTasks = [];
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) window.longTasks.push([e.startTime, e.duration]);
+      }).observe({ type: "longtask" });
       window.rafTimes = [];
       const tick = (t) => {
         window.rafTimes.push(t);
@@ -299,7 +305,9 @@ test("the explorer runs in headless Chromium", async () => {
           const r = times.filter((t) => t >= from && t <= to);
           let longest = 0;
           for (let i = 1; i < r.length; i++) longest = Math.max(longest, r[i] - r[i - 1]);
-          return { frames: r.length, longest_ms: longest };
+          const tasks = window.longTasks.filter(([t, d]) => t + d >= from && t <= to);
+          const longest_task_ms = Math.max(0, ...tasks.map(([, d]) => d));
+          return { frames: r.length, longest_ms: longest, long_tasks: tasks.length, longest_task_ms };
         };
         return {
           reply: { ms: arrival[1] - arrival[0], slices: arrival[2], ...gaps(arrival[0], arrival[1]) },
@@ -309,19 +317,31 @@ test("the explorer runs in headless Chromium", async () => {
       },
       { planAt, arrival: p.arrival, raster: p.raster },
     );
-    timings.big_prm_star = { status: p.status, ...arrival };
+    timings.big_prm_star = { status: p.status, ...arrival, raster_max_ui_ms: p.raster_max_ui_ms };
+    // The app's own work (ExplorerApp::ui) and eframe's CPU time per frame over the last
+    // frames: what of a long task was the page's work (the rest is the software renderer and
+    // the machine's load).
+    const recent = p.recent.filter(([t]) => t >= planAt);
+    timings.big_prm_star.page_work = {
+      frames: recent.length,
+      max_ui_ms: Math.max(0, ...recent.map((f) => f[1])),
+      max_cpu_ms: Math.max(0, ...recent.map((f) => f[2])),
+    };
+    await writeFile(join(shots, "big-prm-star.png"), await page.screenshot());
     assert.match(p.status, /prm-star: path of \d+ waypoints/);
     const bigEdges = Number(/(\d+) edges/.exec(p.status)?.[1]);
     assert.ok(bigEdges > 400000, `a big roadmap: ${p.status}`);
-    // Frames came while both ran: at least one callback per two slices (a frozen page would
-    // give none until the end). The raster of 700 k edges takes several slices on any machine;
-    // the reply may be taken in within one slice on a quiet one.
-    assert.ok(arrival.raster.slices >= 2, `the raster ran in slices: ${JSON.stringify(arrival.raster)}`);
-    for (const [what, run] of Object.entries({ reply: arrival.reply, raster: arrival.raster })) {
-      assert.ok(run.slices >= 1 && run.frames >= Math.floor(run.slices / 2),
-        `frames while the ${what} was taken in: ${JSON.stringify(run)}`);
-    }
-    await writeFile(join(shots, "big-prm-star.png"), await page.screenshot());
+    // The raster worker drew the picture: no frame of the page drew any of it (so none was
+    // held up by it, whatever the machine's load); frames came while the plan ran and
+    // arrived (a page busy planning or drawing would give none until the end); the reply is
+    // taken in a slice a frame (within one on a quiet machine): at least one callback per two
+    // slices. How many frames fall within the worker's raster itself depends on the load
+    // (on a loaded 2-core machine SwiftShader's frames come a second apart), so it is printed.
+    assert.equal(p.raster_page_frames, 0, `the page drew the raster itself: ${JSON.stringify(arrival.raster)}`);
+    assert.ok(arrival.raster.slices >= 1 && arrival.raster.frames >= 1, `the raster: ${JSON.stringify(arrival.raster)}`);
+    assert.ok(arrival.whole_plan.frames >= 2, `frames while the plan ran and arrived: ${JSON.stringify(arrival.whole_plan)}`);
+    assert.ok(arrival.reply.slices >= 1 && arrival.reply.frames >= Math.floor(arrival.reply.slices / 2),
+      `frames while the reply was taken in: ${JSON.stringify(arrival.reply)}`);
   } finally {
     await browser.close();
     server.close();

@@ -15,7 +15,6 @@ use cspace_collision::World;
 use cspace_map::MapError;
 #[cfg(not(target_arch = "wasm32"))]
 use cspace_map::ProgressCounter;
-use std::sync::Arc;
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::OnceLock;
 #[cfg(not(target_arch = "wasm32"))]
@@ -37,24 +36,67 @@ pub(crate) fn cspace_job(world: World, key: CspaceKey) -> Job<Result<CspaceView,
     }
 }
 
-/// The job drawing the roadmap's picture ([`crate::raster::roadmap_image`] of these
-/// arguments): on a worker thread, or in the browser a bounded batch of edges, pixels or nodes
-/// at a time until the frame's slice is spent ([`crate::sliced::roadmap_job`]), the same
-/// picture either way.
+/// The job drawing the roadmap's picture ([`crate::raster::roadmap_image`] of `plan`'s
+/// roadmap): on a worker thread, or in the browser in the raster worker from the drawing the
+/// planning worker sent ([`crate::web_raster`]; a plan without one, a bounded batch of edges,
+/// pixels or nodes at a time until the frame's slice is spent, [`crate::sliced::roadmap_job`]),
+/// the same picture every way.
 pub(crate) fn roadmap_job(
     kinds: [cspace_arm::JointKind; 2],
     joints: [usize; 2],
-    nodes: Arc<Vec<Vec<f64>>>,
-    edges: Arc<Vec<(usize, usize)>>,
+    plan: &crate::plan::PlanOutcome,
     side: usize,
-) -> Job<egui::ColorImage> {
-    #[cfg(target_arch = "wasm32")]
+) -> RoadmapJob {
+    let (nodes, edges) = (plan.nodes.clone(), plan.edges.clone());
+    #[cfg(all(target_arch = "wasm32", feature = "web"))]
+    if let Some(drawing) = &plan.drawing {
+        let spec = crate::web_raster::RasterSpec::new(kinds, joints, side, drawing.dim);
+        return RoadmapJob::Worker(crate::web_raster::RasterJob::spawn(spec, drawing));
+    }
+    #[cfg(all(target_arch = "wasm32", feature = "web"))]
+    {
+        RoadmapJob::Sliced(crate::sliced::roadmap_job(
+            kinds, joints, nodes, edges, side,
+        ))
+    }
+    #[cfg(all(target_arch = "wasm32", not(feature = "web")))]
     {
         crate::sliced::roadmap_job(kinds, joints, nodes, edges, side)
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
         Job::spawn(move |_| crate::raster::roadmap_image(kinds, joints, &nodes, &edges, side))
+    }
+}
+
+/// The roadmap's raster job ([`roadmap_job`]).
+#[cfg(not(all(target_arch = "wasm32", feature = "web")))]
+pub(crate) type RoadmapJob = Job<egui::ColorImage>;
+
+/// The roadmap's raster job in the browser ([`roadmap_job`]): in the raster worker, or in
+/// slices on the page for a plan without a drawing.
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+#[derive(Debug)]
+pub(crate) enum RoadmapJob {
+    /// In the raster worker.
+    Worker(crate::web_raster::RasterJob),
+    /// In slices on the page.
+    Sliced(Job<egui::ColorImage>),
+}
+
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+impl RoadmapJob {
+    /// The picture once drawn (`Some(None)` once collected, or when it could not be drawn).
+    pub(crate) fn poll(&self) -> Option<Option<egui::ColorImage>> {
+        match self {
+            Self::Worker(job) => job.poll(),
+            Self::Sliced(job) => job.poll(),
+        }
+    }
+
+    /// Whether the page draws it (in slices) rather than the raster worker.
+    pub(crate) fn on_the_page(&self) -> bool {
+        matches!(self, Self::Sliced(_))
     }
 }
 

@@ -41,6 +41,9 @@ pub mod web;
 // Only the browser build plans in a worker; natively its unit tests use it.
 #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
 pub(crate) mod web_plan;
+// Only the browser build draws the roadmap in a worker; natively its unit tests use it.
+#[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+pub(crate) mod web_raster;
 
 #[cfg(test)]
 mod tests;

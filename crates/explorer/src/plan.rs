@@ -171,6 +171,10 @@ pub struct PlanOutcome {
     pub nodes: std::sync::Arc<Vec<Vec<f64>>>,
     /// Roadmap edges, as node index pairs (shared likewise).
     pub edges: std::sync::Arc<Vec<(usize, usize)>>,
+    /// In the browser, the roadmap's nodes and edges as the planning worker sent them, in
+    /// place of [`Self::nodes`] and [`Self::edges`] (left empty there): the raster worker
+    /// draws from them, the page never walks them (see `crate::web_raster`).
+    pub drawing: Option<crate::web_raster::Drawing>,
     /// The path, start first; empty when planning failed.
     pub path: Vec<Vec<f64>>,
     /// Joint-space length of the path.
@@ -182,6 +186,13 @@ pub struct PlanOutcome {
     /// The path timed under the request's limits (time-optimal along the smoothed path,
     /// blends checked in the roadmap's edge mode), when timing it succeeded.
     pub trajectory: Option<std::sync::Arc<Trajectory>>,
+}
+
+impl PlanOutcome {
+    /// Whether it has a roadmap (or tree) to draw: nodes at hand, or a drawing of them.
+    pub fn has_roadmap_nodes(&self) -> bool {
+        !self.nodes.is_empty() || self.drawing.as_ref().is_some_and(|d| d.node_count() > 0)
+    }
 }
 
 /// Plans with the settings' planner: a roadmap planner builds the roadmap, answers the query (a

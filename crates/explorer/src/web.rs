@@ -56,6 +56,13 @@ thread_local! {
     static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
 
+/// Asks for a frame (a worker's reply came in).
+pub(crate) fn request_repaint() {
+    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
+        ctx.request_repaint();
+    }
+}
+
 /// The scene the page's URL asks for: `?scene=seed` (or none) is the embedded seed scene; any
 /// other value is the scene itself as TOML (URL-encoded). A scene that does not parse gives
 /// the seed scene and the reason, for the status line.
@@ -115,7 +122,10 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
 /// (CSS pixels: `[left, top, right, bottom]`), the tool buttons, the status line, whether a
 /// plan with a path is shown, the C-space version, the frames drawn, the frames that showed a
 /// new C-space grid with their summed times (see `Timing`), and how the last plan's reply was
-/// taken in and its roadmap drawn (`[start ms, end ms, slices]` each).
+/// taken in and its roadmap drawn (`[start ms, end ms, slices]` each; a raster's "slices" are
+/// the frames it was pending), and in how many of those frames the page drew a slice of the
+/// raster itself (none when the raster worker drew it) and the longest of those frames' own work
+/// (`ExplorerApp::ui`, ms; the frame that uploads the picture included).
 #[wasm_bindgen]
 pub fn probe() -> String {
     PROBE.with(|p| p.borrow().clone())
@@ -142,6 +152,16 @@ struct Timing {
     /// The last roadmap raster: the frame it was started in, the frame that showed it (ms of
     /// the page's clock) and the frames it took.
     raster: Option<(f64, Option<f64>, u32)>,
+    /// Frames of the last roadmap raster in which the page drew a slice of it itself (none
+    /// when the raster worker drew it).
+    raster_page_frames: u32,
+    /// The longest `ExplorerApp::ui` of the frames while the last roadmap raster was pending
+    /// or was installed (ms: the page's own work in those frames).
+    raster_max_ui_ms: f64,
+    /// The last frames: when each started (ms of the page's clock), its `ExplorerApp::ui`
+    /// time and eframe's CPU time of the whole frame (ms), for the browser test to see where a
+    /// long frame's time went.
+    recent: std::collections::VecDeque<[f64; 3]>,
     /// When the last frame started (ms of the page's clock).
     last_frame_at: Option<f64>,
 }
@@ -212,15 +232,31 @@ impl eframe::App for WebApp {
                 if let Some((_, _, frames)) = &mut self.timing.raster {
                     *frames += 1;
                 }
+                self.timing.raster_max_ui_ms = self.timing.raster_max_ui_ms.max(ms);
             }
             (true, false) => {
                 if let Some((_, end, _)) = &mut self.timing.raster {
                     *end = Some(page_now());
                 }
+                self.timing.raster_max_ui_ms = self.timing.raster_max_ui_ms.max(ms);
             }
-            (false, true) => self.timing.raster = Some((page_now(), None, 1)),
+            (false, true) => {
+                self.timing.raster = Some((page_now(), None, 1));
+                self.timing.raster_page_frames = 0;
+                self.timing.raster_max_ui_ms = ms;
+            }
             (false, false) => {}
         }
+        if self.app.roadmap_on_the_page() {
+            self.timing.raster_page_frames += 1;
+        }
+        if self.timing.recent.len() == 40 {
+            self.timing.recent.pop_front();
+        }
+        if let Some(last) = self.timing.recent.back_mut() {
+            last[2] = frame.info().cpu_usage.map_or(-1.0, |c| f64::from(c) * 1e3);
+        }
+        self.timing.recent.push_back([now, ms, -1.0]);
         let ctx = ui.ctx().clone();
         PROBE.with(|p| *p.borrow_mut() = probe_json(&self.app, &self.timing, &ctx));
     }
@@ -259,7 +295,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
          \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
          \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
          \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{},\
-         \"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{}}}",
+         \"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{},\"raster_page_frames\":{},\"raster_max_ui_ms\":{},\"recent\":{:?}}}",
         rect_json(layout.workspace),
         rect_json(layout.cspace),
         rect_json(app.cspace_rect()),
@@ -285,6 +321,13 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
         app.has_roadmap_texture(),
         span_json(crate::web_plan::last_arrival()),
         span_json(timing.raster),
+        timing.raster_page_frames,
+        timing.raster_max_ui_ms,
+        timing
+            .recent
+            .iter()
+            .map(|f| f.map(|x| (x * 10.0).round() / 10.0))
+            .collect::<Vec<_>>(),
     )
 }
 

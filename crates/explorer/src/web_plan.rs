@@ -9,9 +9,11 @@
 //! condition (the planner's limits) and sends the outcome back ([`WorkerReply`]): a small
 //! JSON header (the path, the message) and the bulk as typed arrays whose buffers are
 //! transferred, not copied (the drawing's node coordinates and edge indices, the roadmap in
-//! `cspace_prm`'s own file format). The page takes those in bounded slices between frames
-//! ([`Intake`]), so a two-million-edge outcome never holds up a frame (decoding it as JSON on
-//! the page once held Cancel up for 4.4 s); the roadmap file is read only when the export
+//! `cspace_prm`'s own file format). The page keeps the drawing's arrays as they came (the
+//! raster worker draws the roadmap's picture from them, [`crate::web_raster`]) and copies the
+//! roadmap file in bounded slices between frames ([`Intake`]), so a two-million-edge outcome
+//! never holds up a frame (decoding it as JSON on the page once held Cancel up for 4.4 s; taking
+//! the edges in and drawing them on the page, frames of 117–150 ms); the file is read only when the export
 //! needs the roadmap itself ([`crate::plan::RoadmapFile`]). The timed trajectory is
 //! recomputed on the page from the path (the same deterministic computation the worker did; a
 //! `Trajectory` has no serialised form).
@@ -154,8 +156,8 @@ pub(crate) struct WireHeader {
 /// What the worker hands back for one request: the outcome's header as JSON, and its bulk as
 /// flat arrays, which the worker posts as typed arrays whose buffers are transferred, not
 /// copied: the drawing's node coordinates (`dim` per node), its edges as node index pairs,
-/// and the roadmap in `cspace_prm`'s file format ([`cspace_prm::Roadmap::save`]). The page takes them in
-/// bounded slices ([`Intake`]).
+/// and the roadmap in `cspace_prm`'s file format ([`cspace_prm::Roadmap::save`]). The page takes
+/// them in ([`Intake`]).
 #[derive(Clone, Debug)]
 pub(crate) struct WorkerReply {
     pub(crate) header: String,
@@ -207,7 +209,7 @@ impl WorkerReply {
     }
 
     /// The page's intake of this reply (the tests' stand-in for the typed arrays).
-    #[cfg_attr(all(target_arch = "wasm32", feature = "web"), allow(dead_code))]
+    #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
     pub(crate) fn intake(
         self,
         world: &World,
@@ -227,7 +229,7 @@ impl WorkerReply {
 }
 
 /// The intake of a reply held in `Vec`s (the tests' stand-in for the typed arrays).
-#[cfg_attr(all(target_arch = "wasm32", feature = "web"), allow(dead_code))]
+#[cfg(not(all(target_arch = "wasm32", feature = "web")))]
 pub(crate) type VecIntake = Intake<Vec<f64>, Vec<u32>, Vec<u8>>;
 
 /// A flat array an outcome is read from a piece at a time: a `Vec` (the tests), or in the
@@ -248,33 +250,41 @@ impl<T: Copy> Flat<T> for Vec<T> {
     }
 }
 
-/// Node coordinates taken per unit of the intake's work.
-pub(crate) const INTAKE_COORDS: usize = 64 * 1024;
-/// Edge indices (two per edge) taken per unit.
-pub(crate) const INTAKE_INDICES: usize = 128 * 1024;
-/// Roadmap file bytes taken per unit.
+impl<T: Copy> Flat<T> for Arc<Vec<T>> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn copy_into(&self, from: usize, out: &mut [T]) {
+        out.copy_from_slice(&self[from..from + out.len()]);
+    }
+}
+
+/// Roadmap file bytes taken per unit of the intake's work.
 pub(crate) const INTAKE_BYTES: usize = 1024 * 1024;
 
-/// The page taking a worker's reply in: node coordinates, edge indices and the roadmap file
-/// copied out of their arrays a bounded batch at a time (the units above, between checks of
-/// the slice's deadline: [`crate::sliced::Slices`]), then the path timed; the result is the
-/// outcome the worker planned. The bar counts coordinates, indices and bytes.
+/// The page taking a worker's reply in: the drawing's node coordinates and edge indices are
+/// kept as they came ([`crate::web_raster::Drawing`]: the raster worker draws from them, the
+/// page never walks them), the roadmap file is copied out of its array a bounded batch at a
+/// time ([`INTAKE_BYTES`], between checks of the slice's deadline:
+/// [`crate::sliced::Slices`]), then the path is timed; the result is the outcome the worker
+/// planned. The bar counts bytes (and one unit for the rest).
 pub(crate) struct Intake<F, I, B> {
     header: WireHeader,
-    node_src: F,
-    edge_src: I,
+    /// The drawing's arrays, until the outcome takes them.
+    drawing: Option<(F, I)>,
     roadmap_src: Option<B>,
-    coords: Vec<f64>,
-    edges: Vec<(usize, usize)>,
-    /// The edge index copied last, awaiting its partner.
-    half: Option<usize>,
     roadmap: Vec<u8>,
     world: World,
     edge_mode: EdgeMode,
     limits: TrajectoryParams,
 }
 
-impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
+impl<F, I, B> Intake<F, I, B>
+where
+    F: Flat<f64> + Into<crate::web_raster::NodeArray>,
+    I: Flat<u32> + Into<crate::web_raster::EdgeArray>,
+    B: Flat<u8>,
+{
     /// The intake of the reply `header` with its arrays, the path to be timed on `world` under
     /// `limits` (in the header's edge mode, or `settings`'). `Err` says what of it does not
     /// read.
@@ -288,28 +298,24 @@ impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
         limits: &TrajectoryParams,
     ) -> Result<Self, String> {
         let header: WireHeader = serde_json::from_str(header).map_err(|e| e.to_string())?;
-        let count = match (nodes.len(), header.dim) {
-            (0, _) => 0,
+        match (nodes.len(), header.dim) {
+            (0, _) => {}
             (_, 0) => return Err("node coordinates without a dimension".into()),
             (n, d) if n % d != 0 => {
                 return Err(format!("{n} node coordinates are no whole nodes of {d}"));
             }
-            (n, d) => n / d,
-        };
+            _ => {}
+        }
         if edges.len() % 2 != 0 {
             return Err(format!("{} edge indices are no whole edges", edges.len()));
         }
         let edge_mode = header.edges.unwrap_or(settings.request().edges);
         let bytes = roadmap.as_ref().map_or(0, Flat::len);
         Ok(Self {
-            coords: Vec::with_capacity(count * header.dim),
-            edges: Vec::with_capacity(edges.len() / 2),
             roadmap: Vec::with_capacity(bytes),
             header,
-            node_src: nodes,
-            edge_src: edges,
+            drawing: Some((nodes, edges)),
             roadmap_src: roadmap,
-            half: None,
             world: world.clone(),
             edge_mode,
             limits: limits.clone(),
@@ -319,33 +325,11 @@ impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
     /// All of the intake's work, in units.
     fn units(&self) -> u64 {
         let bytes = self.roadmap_src.as_ref().map_or(0, Flat::len);
-        (self.node_src.len() + self.edge_src.len() + bytes) as u64
+        bytes as u64 + 1
     }
 
     /// One unit of work; the outcome once all is taken in.
     fn unit(&mut self, bar: &ProgressCounter) -> Option<Result<PlanOutcome, String>> {
-        let from = self.coords.len();
-        if from < self.node_src.len() {
-            let end = (from + INTAKE_COORDS).min(self.node_src.len());
-            self.coords.resize(end, 0.0);
-            self.node_src.copy_into(from, &mut self.coords[from..end]);
-            bar.inc((end - from) as u64);
-            return None;
-        }
-        let from = self.edges.len() * 2 + usize::from(self.half.is_some());
-        if from < self.edge_src.len() {
-            let end = (from + INTAKE_INDICES).min(self.edge_src.len());
-            let mut batch = vec![0u32; end - from];
-            self.edge_src.copy_into(from, &mut batch);
-            for i in batch {
-                match self.half.take() {
-                    Some(a) => self.edges.push((a, i as usize)),
-                    None => self.half = Some(i as usize),
-                }
-            }
-            bar.inc((end - from) as u64);
-            return None;
-        }
         if let Some(src) = &self.roadmap_src {
             let from = self.roadmap.len();
             if from < src.len() {
@@ -356,16 +340,13 @@ impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
                 return None;
             }
         }
+        bar.inc(1);
         Some(Ok(self.outcome()))
     }
 
     /// The outcome of what was taken in, its path timed.
     fn outcome(&mut self) -> PlanOutcome {
         let h = &self.header;
-        let nodes: Vec<Vec<f64>> = match h.dim {
-            0 => Vec::new(),
-            d => self.coords.chunks_exact(d).map(<[f64]>::to_vec).collect(),
-        };
         let trajectory = if h.timed && !h.path.is_empty() {
             let path = cspace_prm::Path {
                 configs: h.path.clone(),
@@ -387,23 +368,34 @@ impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Intake<F, I, B> {
             bytes: Arc::new(std::mem::take(&mut self.roadmap)),
             fingerprint: h.fingerprint.clone(),
         });
+        let drawing = self
+            .drawing
+            .take()
+            .map(|(nodes, edges)| crate::web_raster::Drawing {
+                dim: h.dim,
+                nodes: nodes.into(),
+                edges: edges.into(),
+            });
         PlanOutcome {
             roadmap: None,
             roadmap_file,
             no_path: h.no_path,
-            nodes: Arc::new(nodes),
-            edges: Arc::new(std::mem::take(&mut self.edges)),
+            drawing,
             path: h.path.clone(),
             length: h.length,
             message: h.message.clone(),
             generation: h.generation,
             trajectory,
+            ..PlanOutcome::default()
         }
     }
 }
 
-impl<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>> Slices<Result<PlanOutcome, String>>
-    for Intake<F, I, B>
+impl<F, I, B> Slices<Result<PlanOutcome, String>> for Intake<F, I, B>
+where
+    F: Flat<f64> + Into<crate::web_raster::NodeArray>,
+    I: Flat<u32> + Into<crate::web_raster::EdgeArray>,
+    B: Flat<u8>,
 {
     fn step(
         &mut self,
@@ -864,11 +856,9 @@ mod tests {
 
     /// Takes `intake` in a unit at a time (each slice's condition fires at its first check):
     /// every slice bounded, the outcome at the end, with the slices it took.
-    fn take_in<F: Flat<f64>, I: Flat<u32>, B: Flat<u8>>(
-        mut intake: Intake<F, I, B>,
-    ) -> (PlanOutcome, usize) {
+    fn take_in(mut intake: VecIntake) -> (PlanOutcome, usize) {
         let bar = ProgressCounter::new();
-        let unit = INTAKE_COORDS.max(INTAKE_INDICES).max(INTAKE_BYTES) as u64;
+        let unit = INTAKE_BYTES as u64;
         let (mut slices, mut last) = (0, 0);
         loop {
             slices += 1;
@@ -925,8 +915,23 @@ mod tests {
                 .expect("reply read");
             let (got, _) = take_in(intake);
             assert_eq!(got.path, direct.path, "{planner}");
-            assert_eq!(got.nodes, direct.nodes);
-            assert_eq!(got.edges, direct.edges);
+            // The drawing as it came (the page does not walk it): the planner's nodes and
+            // edges, flat.
+            assert!(got.nodes.is_empty() && got.edges.is_empty());
+            let drawing = got.drawing.as_ref().expect("a drawing");
+            let dim = direct.nodes.first().map_or(0, Vec::len);
+            assert_eq!(drawing.dim, dim);
+            assert_eq!(drawing.node_count(), direct.nodes.len());
+            assert_eq!(drawing.edge_count(), direct.edges.len());
+            let flat: Vec<f64> = direct.nodes.iter().flatten().copied().collect();
+            assert_eq!(*drawing.nodes, flat);
+            let flat: Vec<u32> = direct
+                .edges
+                .iter()
+                .flat_map(|&(a, b)| [a as u32, b as u32])
+                .collect();
+            assert_eq!(*drawing.edges, flat);
+            assert!(got.has_roadmap_nodes());
             assert_eq!(got.message, direct.message);
             assert_eq!(got.no_path, direct.no_path);
             assert_eq!(got.generation, 7);
@@ -961,8 +966,9 @@ mod tests {
     }
 
     /// A big outcome (a 3-link roadmap of 20 000 nodes and ~200 000 edges, as the worker
-    /// would send it) is taken in over many bounded slices, and what comes out is what went
-    /// in; so is the export's roadmap, read from the file.
+    /// would send it, with a roadmap file of 5.5 MB) is taken in over bounded slices: its
+    /// drawing kept as it came (no slice walks the edges), the file copied a bounded batch a
+    /// slice; what comes out is what went in.
     #[test]
     fn a_big_outcome_is_taken_in_slices() {
         let n = 20_000;
@@ -986,9 +992,11 @@ mod tests {
             generation: 3,
             ..PlanOutcome::default()
         };
-        let reply = WorkerReply::of(&outcome, EdgeMode::Certified).expect("reply");
+        let mut reply = WorkerReply::of(&outcome, EdgeMode::Certified).expect("reply");
         assert_eq!(reply.nodes.len(), 3 * n);
         assert_eq!(reply.edges.len(), 20 * n);
+        let file: Vec<u8> = (0..5_500_000u32).map(|i| (i % 251) as u8).collect();
+        reply.roadmap = Some(file.clone());
         let world = cspace_scene::Scene::seed().world();
         let settings = PlanSettings::default();
         let limits = TrajectoryParams::defaults(3);
@@ -997,18 +1005,21 @@ mod tests {
             .intake(&world, &settings, &limits)
             .expect("read");
         let (got, slices) = take_in(intake);
-        assert!(
-            slices >= 3 * n / INTAKE_COORDS + 20 * n / INTAKE_INDICES,
-            "{slices} slices"
+        assert!(slices > file.len() / INTAKE_BYTES, "{slices} slices");
+        let drawing = got.drawing.as_ref().expect("the drawing");
+        assert_eq!((drawing.node_count(), drawing.edge_count()), (n, 10 * n));
+        assert_eq!(*drawing.nodes, reply.nodes);
+        assert_eq!(*drawing.edges, reply.edges);
+        assert_eq!(
+            got.roadmap_file.as_ref().map(|f| f.bytes.as_slice()),
+            Some(file.as_slice())
         );
-        assert_eq!(got.nodes, outcome.nodes);
-        assert_eq!(got.edges, outcome.edges);
         assert_eq!(got.path, outcome.path);
         assert_eq!(
             (got.message.as_str(), got.generation, got.length),
             ("big", 3, 0.37)
         );
-        assert!(got.roadmap_file.is_none() && got.trajectory.is_none());
+        assert!(got.trajectory.is_none());
         // Arrays that are no whole nodes or edges are refused, not read wrong.
         let mut odd = reply.clone();
         odd.edges.pop();

@@ -137,7 +137,7 @@ pub struct ExplorerApp {
     roadmap_texture: Option<(RoadmapKey, TextureHandle)>,
     /// The roadmap being rasterized off the frame, for this key (see
     /// `update_roadmap_texture`).
-    roadmap_job: Option<(RoadmapKey, crate::background::Job<egui::ColorImage>)>,
+    roadmap_job: Option<(RoadmapKey, crate::background::RoadmapJob)>,
     /// The window title last sent (it marks unsaved changes).
     title: String,
     /// Whether the panes show their legend lines (not in windows too small for them).
@@ -224,6 +224,25 @@ impl ExplorerApp {
         self.roadmap_job.is_some()
     }
 
+    /// Whether the roadmap's picture is being drawn on the page's own thread, a slice a frame
+    /// (in the browser, for a plan without a drawing from the planning worker).
+    pub fn roadmap_on_the_page(&self) -> bool {
+        #[cfg(all(target_arch = "wasm32", feature = "web"))]
+        {
+            self.roadmap_job
+                .as_ref()
+                .is_some_and(|(_, j)| j.on_the_page())
+        }
+        #[cfg(all(target_arch = "wasm32", not(feature = "web")))]
+        {
+            self.roadmap_job.is_some()
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            false
+        }
+    }
+
     /// The window title: the scene's name, with a `*` while it has unsaved changes.
     pub fn window_title(&self) -> String {
         format!(
@@ -301,11 +320,10 @@ impl ExplorerApp {
         // Repaint on input only (egui repaints on every pointer move and key), except for
         // what moves by itself: the playback every frame; jobs and dialogs are polled a few
         // times a second. A shape being drawn or a drag follows the pointer, so needs nothing.
-        // In the browser the roadmap's picture is drawn a slice per frame: the next frame at
-        // once, so it is done in as few frames as it takes.
-        if self.state.planning().playback().playing
-            || (cfg!(target_arch = "wasm32") && self.roadmap_job.is_some())
-        {
+        // In the browser a roadmap's picture drawn on the page (a plan without a drawing) is
+        // drawn a slice per frame: the next frame at once, so it is done in as few frames as
+        // it takes (the raster worker's picture asks for its frame when it comes).
+        if self.state.planning().playback().playing || self.roadmap_on_the_page() {
             ui.ctx().request_repaint();
         } else if self.state.busy()
             || self.state.planning().has_cancelled()

@@ -610,7 +610,7 @@ impl ExplorerApp {
             .state
             .planning()
             .outcome()
-            .filter(|p| self.state.show_roadmap && !p.nodes.is_empty());
+            .filter(|p| self.state.show_roadmap && p.has_roadmap_nodes());
         let Some(plan) = plan else {
             self.roadmap_texture = None;
             self.roadmap_job = None;
@@ -650,8 +650,7 @@ impl ExplorerApp {
         // The job shares the plan's nodes and edges (no copy in the frame: copying a million
         // edges into fresh memory took tens of milliseconds); the plan may be cleared or
         // replaced meanwhile, the job keeps what it draws alive until it is done.
-        let (nodes, edges) = (plan.nodes.clone(), plan.edges.clone());
-        let job = crate::background::roadmap_job(kinds, joints, nodes, edges, side);
+        let job = crate::background::roadmap_job(kinds, joints, plan, side);
         self.roadmap_job = Some((key, job));
     }
 
