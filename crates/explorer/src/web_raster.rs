@@ -74,14 +74,14 @@ pub(crate) fn raster_flat(
     if spec.dim == 0 && !nodes.is_empty() {
         return Err("node coordinates without a dimension".into());
     }
-    if spec.dim > 0 && nodes.len() % spec.dim != 0 {
+    if spec.dim > 0 && !nodes.len().is_multiple_of(spec.dim) {
         return Err(format!(
             "{} node coordinates are no whole nodes of {}",
             nodes.len(),
             spec.dim
         ));
     }
-    if edges.len() % 2 != 0 {
+    if !edges.len().is_multiple_of(2) {
         return Err(format!("{} edge indices are no whole edges", edges.len()));
     }
     if spec.side > 4096 {

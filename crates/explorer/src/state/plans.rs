@@ -230,6 +230,7 @@ impl Explorer {
                     p.roadmap_file = None;
                     p.nodes = Default::default();
                     p.edges = Default::default();
+                    p.drawing = None;
                 }
                 p
             }),
