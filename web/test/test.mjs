@@ -4,7 +4,8 @@
 // changed, runs a plan and checks that a path appears, exports the figures (downloads: the
 // PNGs decode and are not blank), runs a long plan in the planning worker while the page keeps
 // drawing and cancels it, runs a big PRM* plan to its end while frames keep coming as its
-// reply is taken in and its roadmap drawn, and fails on any console error.
+// reply is taken in and its roadmap drawn in the raster worker (none of it on the page), and
+// fails on any console error.
 //
 //   cd web/test && npm ci && node --test test.mjs
 //
