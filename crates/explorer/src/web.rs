@@ -3,8 +3,9 @@
 //! browser's file input for Browse… and downloads for Save and Export.
 //!
 //! What differs from the desktop is listed in the crate's README: no threads (background jobs
-//! run a slice per frame, [`crate::sliced`]), no file system (a file picked is kept in the
-//! page, [`crate::state::store::page`], and every file written is downloaded).
+//! run a slice per frame, `crate::sliced`; planning and the roadmap's picture run in web
+//! workers, `crate::web_plan` and `crate::web_raster`), no file system (a file picked is kept in the
+//! page, `crate::state::store::page`, and every file written is downloaded).
 
 use crate::state::Explorer;
 use crate::state::store::page;
