@@ -708,9 +708,10 @@ impl<'a> MotionValidator<'a> {
         for round in order.chunks(RAKE) {
             let last = round.len() - 1;
             let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
-            for (q, &t) in whole.chunks_exact_mut(d).zip(&t) {
-                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
-                    *q = x + t * dx;
+            // Joint by joint, the lanes in an inner loop of fixed length.
+            for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
+                for (lane, &t) in t.iter().enumerate() {
+                    whole[lane * d + j] = x + t * dx;
                 }
             }
             checker.collides_batch(whole, &mut out);
