@@ -1,0 +1,72 @@
+//! One back end's single checks on the seed scene, with nothing else in the loop: a driver for
+//! instruction counts (`valgrind --tool=callgrind`), where the interleaved timing of
+//! `seed_checks` would count every back end at once.
+//! `cargo run --release -p cspace-bench --example single_checks -- exact|tree|parry [SAMPLES] [ROUNDS]`
+//! prints the time per check (each chunk of 256 configurations its best over the rounds) and
+//! the hits, so that the loop is not optimized away.
+
+use cspace_arm::{AngleConvention, PlanarArm};
+use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, World};
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let backend = args.next().unwrap_or_else(|| "exact".into());
+    let samples: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(4096);
+    let rounds: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1);
+    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
+        .with_convention(AngleConvention::Absolute);
+    let discs = [
+        ((0.1913, 0.6968), 0.0940),
+        ((0.3439, 0.2629), 0.0619),
+        ((0.8486, 0.5216), 0.1002),
+    ];
+    let mut obstacles = Vec::new();
+    for ((x, y), r) in discs {
+        obstacles.push(Obstacle::Circle(Circle::new(Point2::new(x, y), r)?));
+    }
+    let world = World::new(arm, obstacles);
+    let space = world.arm().joint_space();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut configs = vec![0.0; samples * 2];
+    for q in configs.chunks_exact_mut(2) {
+        space.sample_into(&mut rng, q);
+    }
+    let checker: Box<dyn CollisionChecker> = match backend.as_str() {
+        "exact" => Box::new(Exact::new(world)),
+        "parry" => Box::new(Parry::new(world)),
+        "tree" => Box::new(CircleTree::new(world, 4)?),
+        other => return Err(format!("unknown back end {other}: exact, tree or parry").into()),
+    };
+    // Each chunk of 256 configurations keeps its best time over the rounds (as
+    // `bench_collision` times): a preemption spoils one chunk of one round.
+    let chunks: Vec<&[f64]> = configs.chunks(512).collect();
+    let mut best = vec![u128::MAX; chunks.len()];
+    let mut hits = 0usize;
+    for _ in 0..rounds {
+        for (b, chunk) in best.iter_mut().zip(&chunks) {
+            let t = Instant::now();
+            hits += checks(&*checker, chunk);
+            *b = (*b).min(t.elapsed().as_nanos());
+        }
+    }
+    let ns = best.iter().sum::<u128>() as f64 / samples as f64;
+    println!(
+        "{backend}: {ns:.2} ns per check ({hits} hits over {samples} configurations x {rounds})"
+    );
+    Ok(())
+}
+
+/// The timed loop of `cspace compare`, out of line so that callgrind names it.
+#[inline(never)]
+fn checks(checker: &dyn CollisionChecker, configs: &[f64]) -> usize {
+    let mut hits = 0usize;
+    for q in configs.chunks_exact(2) {
+        hits += usize::from(checker.collides(black_box(q)));
+    }
+    hits
+}
