@@ -111,11 +111,120 @@ pub struct Exact {
 }
 
 /// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
-/// every disc in groups (`small::GROUP` at a time).
+/// every disc in groups (`small::GROUP` at a time), for the other links both as the closed
+/// form takes them and as the division-free band test does ([`band_link`]).
 #[derive(Clone)]
 struct Small {
     first: Box<[small::PivotGroup]>,
     groups: Box<[small::Group]>,
+    bands: Box<[BandGroup]>,
+}
+
+/// Discs [`small::GROUP`] at a time as [`band_link`] takes them: centres, and the squared
+/// reach `(ρ + r)²` lowered (`lo`) and raised (`hi`) by the band `ε` (see [`band_link`]).
+/// Padding lanes have both thresholds `−∞`: never a contact, never undecided.
+#[derive(Clone, Copy, Debug)]
+struct BandGroup {
+    x: [f64; small::GROUP],
+    y: [f64; small::GROUP],
+    lo: [f64; small::GROUP],
+    hi: [f64; small::GROUP],
+}
+
+/// The half-width `ε` of [`band_link`]'s band in squared distance, for a scene whose
+/// coordinates, lengths and reaches are at most `scale` (and at least 1): `1e-12 · scale²`.
+/// The closed form of [`link_hits`] and the band test each compute the squared distance of a
+/// disc's centre to the segment within about `50 u · scale²` (`u = 2^-53`, a few operations
+/// on coordinates up to `scale` and the link vector up to `2 · scale`), some `6e-15 · scale²`:
+/// the band is a hundred times wider than both errors together, and about `5e-12 · scale` of
+/// distance wide for a disc's reach of `0.1 · scale`, so random configurations practically
+/// never fall in it.
+fn band(scale: f64) -> f64 {
+    1e-12 * scale * scale
+}
+
+impl BandGroup {
+    /// The discs (centre, squared reach) in groups, with the band `eps`.
+    fn groups(discs: &[FlatDisc], eps: f64) -> Box<[BandGroup]> {
+        const G: usize = small::GROUP;
+        discs
+            .chunks(G)
+            .map(|c| {
+                let lane =
+                    |i: usize, f: &dyn Fn(&FlatDisc) -> f64, pad: f64| c.get(i).map_or(pad, f);
+                let inf = f64::NEG_INFINITY;
+                BandGroup {
+                    x: std::array::from_fn(|i| lane(i, &|d| d.center.x, 0.0)),
+                    y: std::array::from_fn(|i| lane(i, &|d| d.center.y, 0.0)),
+                    lo: std::array::from_fn(|i| lane(i, &|d| d.reach2 - eps, inf)),
+                    hi: std::array::from_fn(|i| lane(i, &|d| d.reach2 + eps, inf)),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The link from `a` to `b` against every disc of `groups` without a division:
+/// `(contact, undecided)`. With `v = b − a`, `w = p − a` for a disc's centre `p`,
+/// `g = v · w` and `c = v × w`, the squared distance from `p` to the segment times `|v|²` is
+/// `c² + e²`, where `e = max(−g, g − |v|², 0)` is how far the foot of `p` falls outside the
+/// segment, in units of `|v|` (Lagrange's identity `|v|² |w|² = g² + c²`, and the same at `b`).
+/// A contact is certain when that is at most `(s² − ε) |v|²`, none when it exceeds
+/// `(s² + ε) |v|²`; in between (within the band of [`band`], which covers the rounding of
+/// this test and of the closed form) the caller decides by the closed form itself, so the
+/// verdict is that of [`link_hits`] to the last bit. Against the closed form it saves the
+/// division and the clamp (they were a third of the time of the link's test, on its
+/// critical path). A link of length zero is undecided.
+#[inline(always)]
+fn band_link(a: Point2<f64>, b: Point2<f64>, groups: &[BandGroup]) -> (bool, bool) {
+    const G: usize = small::GROUP;
+    /// Lane `i` of `[T; G]` is `f(i)`: one operation over all lanes at a time, which the
+    /// compiler turns into vector instructions.
+    #[inline(always)]
+    fn lanes<T: Copy + Default>(f: impl Fn(usize) -> T) -> [T; G] {
+        let mut out = [T::default(); G];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = f(i);
+        }
+        out
+    }
+    let v = b - a;
+    let len2 = v.norm_squared();
+    if len2 == 0.0 {
+        return (false, true);
+    }
+    let mut hit = false;
+    let mut between = false;
+    // One group (a world of at most `GROUP` discs, the seed scene's) without the loop.
+    macro_rules! test {
+        ($p:expr) => {{
+            let p: &BandGroup = $p;
+            let wx: [f64; G] = lanes(|i| p.x[i] - a.x);
+            let wy: [f64; G] = lanes(|i| p.y[i] - a.y);
+            let g: [f64; G] = lanes(|i| wx[i] * v.x + wy[i] * v.y);
+            let c: [f64; G] = lanes(|i| wx[i] * v.y - wy[i] * v.x);
+            // max(−g, g − |v|², 0), as comparisons (plain `maxpd`, no NaN fix-up: a NaN
+            // lane fails every test below either way).
+            let e: [f64; G] = lanes(|i| {
+                let (before, past) = (-g[i], g[i] - len2);
+                let e = if before > past { before } else { past };
+                if e > 0.0 { e } else { 0.0 }
+            });
+            let d: [f64; G] = lanes(|i| c[i] * c[i] + e[i] * e[i]);
+            let h: [bool; G] = lanes(|i| d[i] <= p.lo[i] * len2);
+            let u: [bool; G] = lanes(|i| (d[i] <= p.hi[i] * len2) & !h[i]);
+            hit |= h.iter().fold(false, |x, &y| x | y);
+            between |= u.iter().fold(false, |x, &y| x | y);
+        }};
+    }
+    if let [p] = groups {
+        test!(p);
+    } else {
+        for p in groups {
+            test!(p);
+        }
+    }
+    (hit, between)
 }
 
 impl Small {
@@ -142,9 +251,11 @@ impl Small {
             })
             .collect();
         let reaches: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
+        let scale = discs.iter().map(|d| d.reach2.sqrt()).fold(scale, f64::max);
         Self {
             first: small::pivot_groups(&first),
             groups: small::disc_groups(&reaches),
+            bands: BandGroup::groups(discs, band(scale)),
         }
     }
 }
@@ -386,6 +497,12 @@ impl CollisionChecker for Exact {
         "exact"
     }
 
+    /// In small worlds of discs (arms of at most [`FAST_LINKS`](crate::FAST_LINKS) links):
+    /// each link is a few vector operations there, cheaper than a branch on its verdict.
+    fn tests_every_link(&self) -> bool {
+        self.small_arm
+    }
+
     fn world(&self) -> &World {
         &self.world
     }
@@ -488,11 +605,12 @@ impl CollisionChecker for Exact {
             && let Some(small) = &self.small
         {
             if link > 0 {
-                return small::exact_link(start, end, &small.groups);
+                let (hit, between) = band_link(start, end, &small.bands);
+                return hit | (between && small::exact_link(start, end, &small.groups));
             }
             let (hit, between) = small::pivot_test(end - start, &small.first);
             return hit
-                || (between
+                | (between
                     && self
                         .flat_discs
                         .as_ref()
@@ -517,5 +635,92 @@ impl Exact {
             Some(pivot) if link == 0 => pivot.for_each_near(end, |o| self.link_hits(start, end, o)),
             _ => crate::near_obstacles(self, start, end, |o| self.link_hits(start, end, o)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The band test against the closed form of `link_hits` on segments whose distance to a
+    /// disc's centre is within a hair of its reach (both sides, down to 1e-15 m) and on random
+    /// ones: a certain contact is always a closed-form contact, a certain miss always a
+    /// closed-form miss, and only distances within the band are left undecided.
+    #[test]
+    fn band_link_decides_as_the_closed_form_does() {
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        let mut undecided = 0;
+        let n = 200_000;
+        for k in 0..n {
+            let scale: f64 = [1.0, 10.0, 0.5][k % 3];
+            let point = |rng: &mut ChaCha8Rng| {
+                Point2::new(
+                    rng.random_range(-scale..scale),
+                    rng.random_range(-scale..scale),
+                )
+            };
+            let a = point(&mut rng);
+            let b = if k % 50 == 0 {
+                a + Vector2::new(1e-9, -2e-9) * scale
+            } else {
+                point(&mut rng)
+            };
+            let center = point(&mut rng);
+            let d = segment_point_distance_squared(a, b, center).sqrt();
+            let offset = [0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 0.1, -0.1][k % 9];
+            let reach = (d + offset * scale).max(0.0);
+            let disc = FlatDisc {
+                center,
+                reach2: reach * reach,
+            };
+            let eps = band(scale.max(1.0).max(reach));
+            let groups = BandGroup::groups(&[disc], eps);
+            let (hit, between) = band_link(a, b, &groups);
+            let closed = any_disc_hit(a, b, &[disc]);
+            assert!(!(hit && between));
+            if hit {
+                assert!(
+                    closed,
+                    "band says contact, closed form none: {a} {b} {center} {reach}"
+                );
+            } else if !between {
+                assert!(
+                    !closed,
+                    "band says none, closed form contact: {a} {b} {center} {reach}"
+                );
+            } else {
+                undecided += 1;
+                // Only within the band (its half-width `ε` in squared distance, plus rounding).
+                assert!(
+                    (reach * reach - d * d).abs() <= 1.01 * eps,
+                    "{offset} {eps}"
+                );
+            }
+        }
+        assert!(undecided < n / 2, "{undecided}");
+    }
+
+    /// The band's padding lanes and a world of more discs than a group.
+    #[test]
+    fn band_link_pads_and_loops() {
+        let discs: Vec<FlatDisc> = (0..6)
+            .map(|i| FlatDisc {
+                center: Point2::new(i as f64, 1.0),
+                reach2: 0.25,
+            })
+            .collect();
+        let groups = BandGroup::groups(&discs, band(6.0));
+        assert_eq!(groups.len(), 2);
+        let (a, b) = (Point2::new(4.5, 0.0), Point2::new(5.5, 0.0));
+        assert_eq!(band_link(a, b, &groups), (false, false));
+        let (a, b) = (Point2::new(4.5, 0.6), Point2::new(5.5, 0.6));
+        assert_eq!(band_link(a, b, &groups), (true, false));
+        // Far beyond the padding's centre (0, 0): still no contact from padding lanes.
+        let (a, b) = (Point2::new(-0.1, -0.1), Point2::new(0.1, 0.1));
+        assert_eq!(band_link(a, b, &groups[1..]), (false, false));
+        assert_eq!(band_link(a, a, &groups), (false, true));
     }
 }

@@ -67,9 +67,11 @@ pub(crate) fn any_link(
 
 /// Whether some link of `checker`'s arm at `q` touches an obstacle, by
 /// [`link_contacts`](CollisionChecker::link_contacts) without a sink: [`any_link`], with arms of
-/// 2 and 3 links unrolled into direct calls and link 0 taken apart on longer ones (the back
-/// end's per-link test is a handful of operations in small worlds, and a call or a branch
-/// around it would cost as much).
+/// 2 and 3 links unrolled into direct calls (every link tested and the verdicts or-ed, without
+/// a branch on them, when the checker
+/// [`tests_every_link`](CollisionChecker::tests_every_link)) and link 0 taken apart on longer
+/// ones (the back end's per-link test is a handful of operations in small worlds, and a call
+/// or a branch around it would cost as much).
 #[inline(always)]
 pub(crate) fn any_link_collides<C: CollisionChecker + ?Sized>(
     checker: &C,
@@ -80,13 +82,22 @@ pub(crate) fn any_link_collides<C: CollisionChecker + ?Sized>(
     if let Ok(q2) = <&[f64; 2]>::try_from(q)
         && let Some(e) = arm.link_ends(q2)
     {
-        return checker.link_contacts(0, base, e[0], None)
-            || checker.link_contacts(1, e[0], e[1], None);
+        let first = checker.link_contacts(0, base, e[0], None);
+        if checker.tests_every_link() {
+            return first | checker.link_contacts(1, e[0], e[1], None);
+        }
+        return first || checker.link_contacts(1, e[0], e[1], None);
     }
     if let Ok(q3) = <&[f64; 3]>::try_from(q)
         && let Some(e) = arm.link_ends(q3)
     {
-        return checker.link_contacts(0, base, e[0], None)
+        let first = checker.link_contacts(0, base, e[0], None);
+        if checker.tests_every_link() {
+            return first
+                | checker.link_contacts(1, e[0], e[1], None)
+                | checker.link_contacts(2, e[1], e[2], None);
+        }
+        return first
             || checker.link_contacts(1, e[0], e[1], None)
             || checker.link_contacts(2, e[1], e[2], None);
     }

@@ -759,6 +759,12 @@ impl CircleTree {
 }
 
 impl CollisionChecker for CircleTree {
+    /// In small worlds of discs with an arm of 2 or 3 links: each link is a few vector
+    /// operations there, cheaper than a branch on its verdict.
+    fn tests_every_link(&self) -> bool {
+        self.small_arm
+    }
+
     fn batches(&self) -> bool {
         self.flat_discs.is_some()
             && !self.world.self_collision()
