@@ -2,6 +2,7 @@
 //! instruction counts (`valgrind --tool=callgrind`), where the interleaved timing of
 //! `seed_checks` would count every back end at once.
 //! `cargo run --release -p cspace-bench --example single_checks -- exact|tree|parry [SAMPLES] [ROUNDS]`
+//! (`SINGLE_CHECKS_CHAINED=1`: each check waits for the previous one, see `checks`)
 //! prints the time per check (each chunk of 256 configurations its best over the rounds) and
 //! the hits, so that the loop is not optimized away.
 
@@ -61,10 +62,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// The timed loop of `cspace compare`, out of line so that callgrind names it.
+/// The timed loop of `cspace compare`, out of line so that callgrind names it. With
+/// `SINGLE_CHECKS_CHAINED` set, each configuration's address depends on the previous verdict
+/// (through a zero the compiler cannot see), so that no two checks overlap: the latency of
+/// one check, against the throughput of independent ones.
 #[inline(never)]
 fn checks(checker: &dyn CollisionChecker, configs: &[f64]) -> usize {
     let mut hits = 0usize;
+    if std::env::var_os("SINGLE_CHECKS_CHAINED").is_some() {
+        let zero = black_box(0usize);
+        let mut last = 0usize;
+        for i in 0..configs.len() / 2 {
+            let k = 2 * i + (last & zero);
+            last = usize::from(checker.collides(&configs[k..k + 2]));
+            hits += last;
+        }
+        return hits;
+    }
     for q in configs.chunks_exact(2) {
         hits += usize::from(checker.collides(black_box(q)));
     }

@@ -7,6 +7,7 @@ use crate::parry::PolygonShape;
 use crate::small;
 use crate::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::Point2;
+use wide::f64x2;
 
 /// Whether the capsule of radius `radius` around segment `[start, end]` touches the closed disc
 /// `circle`: one closed-form distance, no square root.
@@ -120,15 +121,22 @@ struct Small {
     bands: Box<[BandGroup]>,
 }
 
-/// Discs [`small::GROUP`] at a time as [`band_link`] takes them: centres, and the squared
-/// reach `(ρ + r)²` lowered (`lo`) and raised (`hi`) by the band `ε` (see [`band_link`]).
-/// Padding lanes have both thresholds `−∞`: never a contact, never undecided.
+/// Discs [`small::GROUP`] at a time as [`band_link`] takes them, in two halves of two lanes
+/// (`f64x2`, one SSE2 register each).
 #[derive(Clone, Copy, Debug)]
 struct BandGroup {
-    x: [f64; small::GROUP],
-    y: [f64; small::GROUP],
-    lo: [f64; small::GROUP],
-    hi: [f64; small::GROUP],
+    halves: [BandPair; 2],
+}
+
+/// Two discs of a [`BandGroup`]: centres, and the squared reach `(ρ + r)²` lowered (`lo`) and
+/// raised (`hi`) by the band `ε` (see [`band_link`]). Padding lanes have both thresholds
+/// `−∞`: never a contact, never undecided.
+#[derive(Clone, Copy, Debug)]
+struct BandPair {
+    x: f64x2,
+    y: f64x2,
+    lo: f64x2,
+    hi: f64x2,
 }
 
 /// The half-width `ε` of [`band_link`]'s band in squared distance, for a scene whose
@@ -146,18 +154,23 @@ fn band(scale: f64) -> f64 {
 impl BandGroup {
     /// The discs (centre, squared reach) in groups, with the band `eps`.
     fn groups(discs: &[FlatDisc], eps: f64) -> Box<[BandGroup]> {
-        const G: usize = small::GROUP;
         discs
-            .chunks(G)
+            .chunks(small::GROUP)
             .map(|c| {
-                let lane =
-                    |i: usize, f: &dyn Fn(&FlatDisc) -> f64, pad: f64| c.get(i).map_or(pad, f);
-                let inf = f64::NEG_INFINITY;
+                let pair = |h: usize| {
+                    let lanes = |f: &dyn Fn(&FlatDisc) -> f64, pad: f64| {
+                        f64x2::new([0, 1].map(|i| c.get(2 * h + i).map_or(pad, f)))
+                    };
+                    let inf = f64::NEG_INFINITY;
+                    BandPair {
+                        x: lanes(&|d| d.center.x, 0.0),
+                        y: lanes(&|d| d.center.y, 0.0),
+                        lo: lanes(&|d| d.reach2 - eps, inf),
+                        hi: lanes(&|d| d.reach2 + eps, inf),
+                    }
+                };
                 BandGroup {
-                    x: std::array::from_fn(|i| lane(i, &|d| d.center.x, 0.0)),
-                    y: std::array::from_fn(|i| lane(i, &|d| d.center.y, 0.0)),
-                    lo: std::array::from_fn(|i| lane(i, &|d| d.reach2 - eps, inf)),
-                    hi: std::array::from_fn(|i| lane(i, &|d| d.reach2 + eps, inf)),
+                    halves: [pair(0), pair(1)],
                 }
             })
             .collect()
@@ -177,54 +190,49 @@ impl BandGroup {
 /// critical path). A link of length zero is undecided.
 #[inline(always)]
 fn band_link(a: Point2<f64>, b: Point2<f64>, groups: &[BandGroup]) -> (bool, bool) {
-    const G: usize = small::GROUP;
-    /// Lane `i` of `[T; G]` is `f(i)`: one operation over all lanes at a time, which the
-    /// compiler turns into vector instructions.
-    #[inline(always)]
-    fn lanes<T: Copy + Default>(f: impl Fn(usize) -> T) -> [T; G] {
-        let mut out = [T::default(); G];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = f(i);
-        }
-        out
-    }
     let v = b - a;
     let len2 = v.norm_squared();
     if len2 == 0.0 {
         return (false, true);
     }
-    let mut hit = false;
-    let mut between = false;
-    // One group (a world of at most `GROUP` discs, the seed scene's) without the loop.
-    macro_rules! test {
+    let splat = f64x2::splat;
+    let (ax, ay, vx, vy, l2) = (splat(a.x), splat(a.y), splat(v.x), splat(v.y), splat(len2));
+    let zero = f64x2::ZERO;
+    let mut hit = zero;
+    let mut between = zero;
+    // Explicit two-lane vectors (left to the compiler, the lanes were paired across registers
+    // and shuffled); `fast_max(x, y)` is `maxpd`, `x > y ? x : y`, as the comparisons of
+    // `f64::max` (a NaN lane fails every test below either way).
+    #[inline(always)]
+    fn test(p: &BandPair, a: (f64x2, f64x2), v: (f64x2, f64x2), l2: f64x2) -> (f64x2, f64x2) {
+        let (wx, wy) = (p.x - a.0, p.y - a.1);
+        let g = wx * v.0 + wy * v.1;
+        let c = wx * v.1 - wy * v.0;
+        let e = (-g).fast_max(g - l2).fast_max(f64x2::ZERO);
+        let d = c * c + e * e;
+        let h = d.simd_le(p.lo * l2);
+        (h, d.simd_le(p.hi * l2) & !h)
+    }
+    let (a, v) = ((ax, ay), (vx, vy));
+    // A macro, so that both copies inline (closures were left out of line).
+    macro_rules! group {
         ($p:expr) => {{
             let p: &BandGroup = $p;
-            let wx: [f64; G] = lanes(|i| p.x[i] - a.x);
-            let wy: [f64; G] = lanes(|i| p.y[i] - a.y);
-            let g: [f64; G] = lanes(|i| wx[i] * v.x + wy[i] * v.y);
-            let c: [f64; G] = lanes(|i| wx[i] * v.y - wy[i] * v.x);
-            // max(−g, g − |v|², 0), as comparisons (plain `maxpd`, no NaN fix-up: a NaN
-            // lane fails every test below either way).
-            let e: [f64; G] = lanes(|i| {
-                let (before, past) = (-g[i], g[i] - len2);
-                let e = if before > past { before } else { past };
-                if e > 0.0 { e } else { 0.0 }
-            });
-            let d: [f64; G] = lanes(|i| c[i] * c[i] + e[i] * e[i]);
-            let h: [bool; G] = lanes(|i| d[i] <= p.lo[i] * len2);
-            let u: [bool; G] = lanes(|i| (d[i] <= p.hi[i] * len2) & !h[i]);
-            hit |= h.iter().fold(false, |x, &y| x | y);
-            between |= u.iter().fold(false, |x, &y| x | y);
+            let (h0, b0) = test(&p.halves[0], a, v, l2);
+            let (h1, b1) = test(&p.halves[1], a, v, l2);
+            hit |= h0 | h1;
+            between |= b0 | b1;
         }};
     }
+    // One group (a world of at most `GROUP` discs, the seed scene's) without the loop.
     if let [p] = groups {
-        test!(p);
+        group!(p);
     } else {
         for p in groups {
-            test!(p);
+            group!(p);
         }
     }
-    (hit, between)
+    (hit.any(), between.any())
 }
 
 impl Small {
