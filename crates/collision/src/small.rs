@@ -193,26 +193,19 @@ pub(crate) fn tree_threshold(d: f64, s: f64, length: f64, leaf: u32) -> f64 {
     k - 1e-14 * (k.abs() + d + length + big_s + (d * d + big_s * big_s) / half)
 }
 
-/// Link 0 against every disc, from its vector `v`: `(contact, undecided)`. In explicit
-/// two-lane vectors with the lanes' masks or-ed together before one test each: left to the
-/// compiler, the four lanes' verdicts became a branch per lane through the stack (45
-/// instructions a group against 20).
+/// Link 0 against every disc, from its vector `v`: `(contact, undecided)`.
 #[inline(always)]
 pub(crate) fn pivot_test(v: Vector2<f64>, pivots: &[PivotGroup]) -> (bool, bool) {
-    use wide::f64x2;
-    let (vx, vy) = (f64x2::splat(v.x), f64x2::splat(v.y));
-    let mut hit = f64x2::ZERO;
-    let mut between = f64x2::ZERO;
+    let mut hit = false;
+    let mut between = false;
     each!(pivots, |p| {
-        for half in [0, 2] {
-            let pair = |a: &Lanes| f64x2::new([a[half], a[half + 1]]);
-            let g = vx * pair(&p.wx) + vy * pair(&p.wy);
-            let h = g.simd_ge(pair(&p.hi));
-            hit |= h;
-            between |= g.simd_ge(pair(&p.lo)) & !h;
-        }
+        let g: Lanes = lanes(|i| v.x * p.wx[i] + v.y * p.wy[i]);
+        let h: [bool; GROUP] = lanes(|i| g[i] >= p.hi[i]);
+        let b: [bool; GROUP] = lanes(|i| (g[i] >= p.lo[i]) & !h[i]);
+        hit |= any(h);
+        between |= any(b);
     });
-    (hit.any(), between.any())
+    (hit, between)
 }
 
 /// Whether the segment `[a, b]` comes within the reach of some disc: the closed form of
