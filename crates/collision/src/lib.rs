@@ -343,9 +343,10 @@ pub trait CollisionChecker: Send + Sync {
     /// next configurations). The verdicts are the same either way. `false` by default: stop
     /// at the first contact.
     ///
-    /// Measured on the seed scene (`single_checks`, callgrind's branch simulation): 0.30
-    /// mispredicted branches per exact check with the early exit, 0.01 without; 34.3 → 28.6
-    /// ns per exact check, 40.6 → 34.8 ns per tree check.
+    /// Measured on the seed scene (`cargo run --release -p cspace-bench --example
+    /// single_checks`, and callgrind's branch simulation over it): with the early exit 0.29
+    /// (exact) and 0.36 (tree) mispredicted branches per check, without it 0.02; 34.3 → 28.6
+    /// ns per exact check, 40.6 → 34.5 ns per tree check (a loaded machine, 2026-12-23).
     fn tests_every_link(&self) -> bool {
         false
     }
