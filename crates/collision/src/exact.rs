@@ -505,7 +505,7 @@ impl CollisionChecker for Exact {
         "exact"
     }
 
-    /// In small worlds of discs (arms of at most [`FAST_LINKS`](crate::FAST_LINKS) links):
+    /// In small worlds of discs (arms of at most eight links):
     /// each link is a few vector operations there, cheaper than a branch on its verdict.
     fn tests_every_link(&self) -> bool {
         self.small_arm
