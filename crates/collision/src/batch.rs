@@ -19,10 +19,12 @@
 //! [`CollisionChecker::collides`](crate::CollisionChecker::collides) bit for bit (tested on
 //! random and near-contact configurations, `tests/batch.rs` of this crate's unit tests).
 //!
-//! # Lane and float width
+//! # Lane and float width, and the AVX2 copy
 //! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
 //! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
 //! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
+//! The kernels are generic in their lane type; `collides_batch` runs the copy compiled for
+//! AVX2 where the processor has it, chosen at run time (`dispatch.rs`).
 
 use crate::small::{GROUP, PivotGroup, ROUND};
 use cspace_arm::{AngleConvention, PlanarArm};
@@ -34,7 +36,8 @@ use wide::{f64x2, f64x4, f64x8};
 pub(crate) const MAX_LINKS: usize = 16;
 
 /// Configurations per lane group: eight, one `f64x8` (four SSE2 registers on the baseline
-/// x86-64 target, two AVX ones where enabled). Measured (`cargo run --release -p cspace-bench
+/// x86-64 target) in the portable kernel, and as many in the AVX2 copy that runs where the
+/// processor has it ([`AVX2_LANES`](crate::AVX2_LANES), two 256-bit registers). Measured (`cargo run --release -p cspace-bench
 /// --example batch_lanes`, a loaded 2-core machine, ns per configuration of exact, single /
 /// 2 / 4 / 8 lanes): seed 39.8 / 32.8 / 26.9 / 23.4, clutter7 363 / 134 / 123 / 116; the tree
 /// at depth 4: seed 46.5 / 33.1 / 27.8 / 24.2, clutter7 547 / 317 / 314 / 324. More lanes give
@@ -360,44 +363,42 @@ pub(crate) fn run<L: Lanes>(
     single: impl Fn(&[f64]) -> bool,
     mut group: impl FnMut(&[f64]) -> u32,
 ) {
-    let mut group = |g: &[f64]| {
-        if g.iter().all(|x| x.is_finite()) {
-            group(g)
-        } else {
-            let mut bits = 0;
-            for (lane, q) in g.chunks_exact(dof).enumerate() {
-                bits |= u32::from(single(q)) << lane;
-            }
-            bits
-        }
-    };
     if dof == 0 {
         return;
     }
     let n = out.len().min(configs.len() / dof);
     let width = L::N * dof;
-    let full = n / L::N;
-    for (g, verdicts) in out[..full * L::N].chunks_exact_mut(L::N).enumerate() {
-        let bits = group(&configs[g * width..(g + 1) * width]);
+    let mut padded = [0.0; 8 * MAX_LINKS];
+    // One loop, `group` called at one place: so that the compiler inlines the kernel into
+    // its caller (and into the AVX2 copy of `dispatch.rs`; a closure called from two places
+    // was left out of line, compiled without AVX2).
+    for (g, verdicts) in out[..n].chunks_mut(L::N).enumerate() {
+        let rest = &configs[g * width..(g * width + width).min(n * dof)];
+        let count = verdicts.len();
+        let lanes = if count == L::N {
+            rest
+        } else {
+            let last = &rest[(count - 1) * dof..];
+            for lane in 0..L::N {
+                let from = if lane < count {
+                    &rest[lane * dof..(lane + 1) * dof]
+                } else {
+                    last
+                };
+                padded[lane * dof..(lane + 1) * dof].copy_from_slice(from);
+            }
+            &padded[..width]
+        };
+        let bits = if lanes.iter().all(|x| x.is_finite()) {
+            group(lanes)
+        } else {
+            let mut bits = 0;
+            for (lane, q) in lanes.chunks_exact(dof).enumerate() {
+                bits |= u32::from(single(q)) << lane;
+            }
+            bits
+        };
         for (lane, v) in verdicts.iter_mut().enumerate() {
-            *v = bits >> lane & 1 == 1;
-        }
-    }
-    let left = n - full * L::N;
-    if left > 0 {
-        let mut padded = [0.0; 8 * MAX_LINKS];
-        let rest = &configs[full * width..n * dof];
-        let last = &rest[(left - 1) * dof..];
-        for lane in 0..L::N {
-            let from = if lane < left {
-                &rest[lane * dof..(lane + 1) * dof]
-            } else {
-                last
-            };
-            padded[lane * dof..(lane + 1) * dof].copy_from_slice(from);
-        }
-        let bits = group(&padded[..width]);
-        for (lane, v) in out[full * L::N..n].iter_mut().enumerate() {
             *v = bits >> lane & 1 == 1;
         }
     }
