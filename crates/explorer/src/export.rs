@@ -43,6 +43,11 @@ pub(crate) struct PaneSnapshot {
     pub cspace: Option<CspaceMap>,
     /// The task-space map shown, if computed.
     pub task: Option<TaskMap>,
+    /// What the C-space grid shown is a grid of (the browser's export worker computes it
+    /// again from it).
+    pub cspace_key: Option<crate::maps::CspaceKey>,
+    /// What the task-space map shown is a map of, with its sample count (likewise).
+    pub task_key: Option<(crate::maps::TaskKey, usize)>,
     /// The plan shown (roadmap and path), if any.
     pub plan: Option<PlanOutcome>,
     /// The query's start, if set.

@@ -44,6 +44,9 @@ pub(crate) mod web_plan;
 // Only the browser build draws the roadmap in a worker; natively its unit tests use it.
 #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
 pub(crate) mod web_raster;
+// Only the browser build exports in a worker; natively its unit tests use it.
+#[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+pub(crate) mod web_export;
 
 #[cfg(test)]
 mod tests;
@@ -69,6 +72,9 @@ pub enum ExplorerError {
     /// The browser refused a download (web build).
     #[error("the download failed: {0}")]
     Download(String),
+    /// The browser's export worker failed (web build).
+    #[error("the export worker failed: {0}")]
+    Export(String),
     /// The plan's roadmap, as the browser's planning worker sent it, could not be read back.
     #[error("the plan's roadmap could not be read: {0}")]
     Roadmap(String),

@@ -34,9 +34,9 @@ use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// A goal as it crosses to the worker.
+/// A goal as it crosses to a worker.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-enum WireGoal {
+pub(crate) enum WireGoal {
     Config(Vec<f64>),
     Point {
         x: f64,
@@ -64,32 +64,10 @@ impl WireRequest {
     /// The wire form of `request` (its termination flag stays behind: a cancel terminates the
     /// worker).
     pub(crate) fn of(request: &PlanRequest) -> Self {
-        let world = &request.world;
-        let mut scene = cspace_scene::Scene::seed();
-        scene.name = "plan".into();
-        scene.origin = "the page's planning request".into();
-        scene.arm = world.arm().clone();
-        scene.obstacles = world.obstacles().to_vec();
-        // Every obstacle inline: the worker has no files.
-        scene.occupancy.clear();
-        scene.clouds.clear();
-        scene.self_collision = world.self_collision();
-        scene.query = None;
-        let goal = match &request.goal {
-            Goal::Config(q) => WireGoal::Config(q.clone()),
-            Goal::Point { target, region } => WireGoal::Point {
-                x: target.x,
-                y: target.y,
-                tolerance: region.tolerance,
-                attempts: region.attempts,
-                seed: region.seed,
-                max_iterations: region.max_iterations,
-            },
-        };
         Self {
-            scene: scene.to_toml(),
+            scene: world_toml(&request.world, "the page's planning request"),
             start: request.start.clone(),
-            goal,
+            goal: WireGoal::of(&request.goal),
             settings: request.settings.clone(),
             generation: request.generation,
             trajectory: request.trajectory.clone(),
@@ -101,7 +79,52 @@ impl WireRequest {
     pub(crate) fn into_request(self) -> Result<PlanRequest, String> {
         let scene = cspace_scene::Scene::from_toml_str(&self.scene, "the planning request")
             .map_err(|e| e.to_string())?;
-        let goal = match self.goal {
+        Ok(PlanRequest {
+            world: scene.world(),
+            start: self.start,
+            goal: self.goal.into_goal(),
+            settings: self.settings,
+            generation: self.generation,
+            termination: Termination::never(),
+            trajectory: self.trajectory,
+        })
+    }
+}
+
+/// `world` as a scene file (TOML) for a worker: the arm, every obstacle inline (the worker
+/// has no files), self-collision; `origin` says where it comes from.
+pub(crate) fn world_toml(world: &World, origin: &str) -> String {
+    let mut scene = cspace_scene::Scene::seed();
+    scene.name = "plan".into();
+    scene.origin = origin.into();
+    scene.arm = world.arm().clone();
+    scene.obstacles = world.obstacles().to_vec();
+    scene.occupancy.clear();
+    scene.clouds.clear();
+    scene.self_collision = world.self_collision();
+    scene.query = None;
+    scene.to_toml()
+}
+
+impl WireGoal {
+    /// The wire form of `goal`.
+    pub(crate) fn of(goal: &Goal) -> Self {
+        match goal {
+            Goal::Config(q) => WireGoal::Config(q.clone()),
+            Goal::Point { target, region } => WireGoal::Point {
+                x: target.x,
+                y: target.y,
+                tolerance: region.tolerance,
+                attempts: region.attempts,
+                seed: region.seed,
+                max_iterations: region.max_iterations,
+            },
+        }
+    }
+
+    /// The goal again.
+    pub(crate) fn into_goal(self) -> Goal {
+        match self {
             WireGoal::Config(q) => Goal::Config(q),
             WireGoal::Point {
                 x,
@@ -119,16 +142,7 @@ impl WireRequest {
                     max_iterations,
                 },
             },
-        };
-        Ok(PlanRequest {
-            world: scene.world(),
-            start: self.start,
-            goal,
-            settings: self.settings,
-            generation: self.generation,
-            termination: Termination::never(),
-            trajectory: self.trajectory,
-        })
+        }
     }
 }
 

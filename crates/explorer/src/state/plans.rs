@@ -223,6 +223,11 @@ impl Explorer {
             tree_depth: self.maps.tree_depth,
             cspace: self.jobs.cspace().map(|v| v.map.clone()),
             task: self.jobs.task().map(|v| v.map.clone()),
+            cspace_key: self.jobs.cspace().map(|v| v.key.clone()),
+            task_key: self
+                .jobs
+                .task()
+                .map(|v| (v.key.clone(), self.maps.task_samples)),
             // A hidden roadmap is not exported either (the path still is).
             plan: self.planning.outcome().cloned().map(|mut p| {
                 if !self.show_roadmap {
