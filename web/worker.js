@@ -1,17 +1,20 @@
 // The explorer's workers: a second instance of the page's wasm module (the page hands over its
 // compiled WebAssembly.Module first), one request at a time so the page keeps drawing. The page
-// runs two of them: the planning worker and the raster worker.
+// runs three of them: the planning worker, the raster worker and the export worker.
 //
 // Messages in: {module} once, then either
 // - {id, request} (JSON): a plan. Out: {id, done, total} progress, then the reply
 //   {id, header, nodes, edges, roadmap} (a JSON header, a Float64Array of node coordinates, a
 //   Uint32Array of edge indices, the roadmap file as a Uint8Array or null) or {id, error};
 // - {id, raster, nodes, edges} (a JSON picture spec, the drawing's arrays): the roadmap's
-//   picture. Out: {id, pixels} (premultiplied RGBA bytes) or {id, error}.
+//   picture. Out: {id, pixels} (premultiplied RGBA bytes) or {id, error};
+// - {id, export, roadmap} (a JSON export request, the plan's roadmap file as a Uint8Array or
+//   null): the Export button's files. Out: {id, done, total} progress, then {id, names, files}
+//   (the file names, a Uint8Array each) or {id, error}.
 // The buffers sent back are transferred, not copied. A cancelled plan's worker, or a raster
-// worker whose picture is no longer wanted, is terminated by the page (see
-// crates/explorer/src/web_plan.rs and web_raster.rs).
-import init, { plan_in_worker, raster_in_worker } from "./cspace_explorer.js";
+// worker whose picture is no longer wanted, or a cancelled export's, is terminated by the page
+// (see crates/explorer/src/web_plan.rs, web_raster.rs and web_export.rs).
+import init, { export_in_worker, plan_in_worker, raster_in_worker } from "./cspace_explorer.js";
 
 let ready = null;
 self.onmessage = async (event) => {
@@ -23,6 +26,11 @@ self.onmessage = async (event) => {
   const { id } = message;
   try {
     await ready;
+    if (message.export) {
+      const reply = export_in_worker(message.export, message.roadmap, (done, total) => self.postMessage({ id, done, total }));
+      self.postMessage({ id, ...reply }, reply.files.map((f) => f.buffer));
+      return;
+    }
     if (message.raster) {
       const pixels = raster_in_worker(message.raster, message.nodes, message.edges);
       self.postMessage({ id, pixels }, [pixels.buffer]);

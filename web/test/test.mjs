@@ -4,8 +4,9 @@
 // changed, runs a plan and checks that a path appears, exports the figures (downloads: the
 // PNGs decode and are not blank), runs a long plan in the planning worker while the page keeps
 // drawing and cancels it, runs a big PRM* plan to its end while frames keep coming as its
-// reply is taken in and its roadmap drawn in the raster worker (none of it on the page), and
-// fails on any console error.
+// reply is taken in and its roadmap drawn in the raster worker (none of it on the page),
+// exports it in the export worker (Cancel, then to the end: frames keep coming, the six files
+// arrive), and fails on any console error.
 //
 //   cd web/test && npm ci && node --test test.mjs
 //
@@ -343,6 +344,52 @@ test("the explorer runs in headless Chromium", async () => {
     assert.ok(arrival.whole_plan.frames >= 2, `frames while the plan ran and arrived: ${JSON.stringify(arrival.whole_plan)}`);
     assert.ok(arrival.reply.slices >= 1 && arrival.reply.frames >= Math.floor(arrival.reply.slices / 2),
       `frames while the reply was taken in: ${JSON.stringify(arrival.reply)}`);
+
+    // The export of the big plan (its roadmap file read and 700 000 edges drawn into the
+    // C-space PNG and SVG) runs in the export worker: Cancel stops it (no file downloaded),
+    // and run again its six files are downloaded while frames keep coming (the longest gap
+    // between animation frames, long tasks and the page's own work per frame are printed).
+    const bigDownloads = [];
+    page.on("download", (d) => bigDownloads.push(d));
+    await page.mouse.click(...at(p.export_button, 0.5, 0.5));
+    p = await until(page, (p) => p.exporting, "the big export to start");
+    await page.mouse.click(...at(p.export_button, 0.5, 0.5));
+    p = await until(page, (p) => !p.exporting, "the cancelled export to stop", 10000);
+    assert.match(p.status, /export cancelled/);
+    const exportAt = await page.evaluate(() => performance.now());
+    const exportClock = Date.now();
+    await page.mouse.click(...at(p.export_button, 0.5, 0.5));
+    p = await until(page, (p) => /exported/.test(p.status) && !p.exporting, "the big export", 240000);
+    const exportEnd = await page.evaluate(() => performance.now());
+    const bigWait = Date.now() + 10000;
+    while (bigDownloads.length < 6 && Date.now() < bigWait) await page.waitForTimeout(100);
+    assert.deepEqual(
+      bigDownloads.map((d) => d.suggestedFilename()).sort(),
+      ["cspace.png", "cspace.svg", "taskspace.png", "taskspace.svg", "workspace.png", "workspace.svg"],
+      "the big export's files (and none of the cancelled one's)",
+    );
+    const bigPng = join(shots, "big-export-cspace.png");
+    await bigDownloads.find((d) => d.suggestedFilename() === "cspace.png").saveAs(bigPng);
+    timings.big_export = await page.evaluate(
+      ({ from, to }) => {
+        const r = window.rafTimes.filter((t) => t >= from && t <= to);
+        let longest = 0;
+        for (let i = 1; i < r.length; i++) longest = Math.max(longest, r[i] - r[i - 1]);
+        const tasks = window.longTasks.filter(([t, d]) => t + d >= from && t <= to);
+        return {
+          ms: to - from,
+          frames: r.length,
+          longest_frame_gap_ms: longest,
+          long_tasks: tasks.length,
+          longest_task_ms: Math.max(0, ...tasks.map(([, d]) => d)),
+        };
+      },
+      { from: exportAt, to: exportEnd },
+    );
+    const exportRecent = p.recent.filter(([t]) => t >= exportAt);
+    timings.big_export.max_ui_ms = Math.max(0, ...exportRecent.map((f) => f[1]));
+    timings.big_export.wall_ms = Date.now() - exportClock;
+    assert.ok(timings.big_export.frames >= 2, `frames while the big export ran: ${JSON.stringify(timings.big_export)}`);
   } finally {
     await browser.close();
     server.close();

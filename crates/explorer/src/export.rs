@@ -284,7 +284,7 @@ impl PaneSnapshot {
     }
 
     /// The files the Export button makes, in order: PNGs first, then SVGs.
-    // Used by the browser build's sliced export (`crate::sliced::export_job`).
+    // Used by the browser's export worker (`crate::web_export`).
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub(crate) const FILES: [&'static str; 6] = [
         "workspace.png",
@@ -295,9 +295,6 @@ impl PaneSnapshot {
         "taskspace.svg",
     ];
 
-    /// Whether the export has figure `name` (one of [`Self::FILES`]): the C-space and task-space
-    /// figures need their maps.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     /// Reads the plan's roadmap from the file the browser's planning worker sent
     /// ([`crate::plan::RoadmapFile`]) when it has not been read yet, so the C-space figure
     /// shows it; nothing to do on the desktop, where the roadmap is at hand.
@@ -315,6 +312,10 @@ impl PaneSnapshot {
         Ok(())
     }
 
+    /// Whether the export has figure `name` (one of [`Self::FILES`]): the C-space and task-space
+    /// figures need their maps.
+    // Used by the sliced export of a wasm build without the page's workers.
+    #[cfg_attr(any(not(target_arch = "wasm32"), feature = "web"), allow(dead_code))]
     pub(crate) fn has_figure(&self, name: &str) -> bool {
         match name.split('.').next() {
             Some("workspace") => true,
@@ -326,7 +327,7 @@ impl PaneSnapshot {
 
     /// The bytes of figure `name` (one of [`Self::FILES`]), as [`Self::write_all`] writes it;
     /// `None` for a name it does not make or a pane without its map. The browser's export
-    /// renders one per frame and downloads it.
+    /// worker renders each and sends it to the page (`crate::web_export`).
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub(crate) fn figure_file(&self, name: &str) -> Result<Option<Vec<u8>>, ExplorerError> {
         let (pane, png) = match name.split_once('.') {

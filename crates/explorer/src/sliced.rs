@@ -344,8 +344,10 @@ pub(crate) fn roadmap_job(
     })
 }
 
-/// The export's files, one figure rendered per slice and handed to `sink` (the browser's
-/// download) by name.
+/// The export's files, one figure rendered per slice and handed to `sink` by name (a wasm
+/// build without the page's workers; the page exports in its export worker,
+/// `crate::web_export`).
+#[cfg_attr(feature = "web", allow(dead_code))]
 struct ExportSlices<S> {
     snapshot: PaneSnapshot,
     names: Vec<&'static str>,
@@ -392,6 +394,7 @@ where
 /// The export of `snapshot` as the files [`PaneSnapshot::FILES`] (panes without a map are
 /// skipped), one figure per slice, each handed to `sink` with its name. The result lists the
 /// names handed over.
+#[cfg_attr(feature = "web", allow(dead_code))]
 pub(crate) fn export_job<S>(
     snapshot: PaneSnapshot,
     sink: S,

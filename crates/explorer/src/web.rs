@@ -296,7 +296,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
          \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
          \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
          \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{},\
-         \"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{},\"raster_page_frames\":{},\"raster_max_ui_ms\":{},\"recent\":{:?}}}",
+         \"exporting\":{},\"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{},\"raster_page_frames\":{},\"raster_max_ui_ms\":{},\"recent\":{:?}}}",
         rect_json(layout.workspace),
         rect_json(layout.cspace),
         rect_json(app.cspace_rect()),
@@ -318,6 +318,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
             .map_or("null".into(), |t| t.to_string()),
         st.planning().running(),
         rect_json(layout.export_button),
+        st.exporting(),
         app.roadmap_pending(),
         app.has_roadmap_texture(),
         span_json(crate::web_plan::last_arrival()),
@@ -334,14 +335,19 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
 
 /// Hands `bytes` to the browser as a download named after `path`'s file name.
 fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    download_array(path, &js_sys::Uint8Array::from(bytes))
+}
+
+/// Hands the bytes of `array` (outside the module's memory: a worker's file, never copied in)
+/// to the browser as a download named after `path`'s file name.
+pub(crate) fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<(), String> {
     let js = |e: JsValue| format!("{e:?}");
     let name = path
         .file_name()
         .map_or("download".into(), |n| n.to_string_lossy().into_owned());
     let window = web_sys::window().ok_or("no window")?;
     let document = window.document().ok_or("no document")?;
-    let array = js_sys::Uint8Array::from(bytes);
-    let parts = js_sys::Array::of1(&array);
+    let parts = js_sys::Array::of1(array);
     let options = web_sys::BlobPropertyBag::new();
     let mime = match path.extension().and_then(|e| e.to_str()) {
         Some("png") => "image/png",

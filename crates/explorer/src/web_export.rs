@@ -568,11 +568,7 @@ mod browser {
             if matches!(&*self.stage.borrow(), Stage::Done) {
                 return;
             }
-            let current = CURRENT.with(|c| {
-                c.borrow()
-                    .as_ref()
-                    .is_some_and(|(i, _)| *i == self.id)
-            });
+            let current = CURRENT.with(|c| c.borrow().as_ref().is_some_and(|(i, _)| *i == self.id));
             if current {
                 CURRENT.with(|c| *c.borrow_mut() = None);
                 stop_worker();
@@ -591,7 +587,11 @@ mod browser {
         progress: js_sys::Function,
     ) -> Result<JsValue, JsValue> {
         let mut post = |done: u64, total: u64| {
-            let _ = progress.call2(&JsValue::NULL, &(done as f64).into(), &(total as f64).into());
+            let _ = progress.call2(
+                &JsValue::NULL,
+                &(done as f64).into(),
+                &(total as f64).into(),
+            );
         };
         let files = export_files(request, roadmap, &mut post).map_err(|e| JsValue::from_str(&e))?;
         let names = Array::new();
@@ -662,8 +662,8 @@ mod tests {
         let text = serde_json::to_string(&wire).expect("out");
         let mut steps = Vec::new();
         let mut progress = |done, total| steps.push((done, total));
-        let got = export_files(&text, file.map(|f| (*f.bytes).clone()), &mut progress)
-            .expect("exported");
+        let got =
+            export_files(&text, file.map(|f| (*f.bytes).clone()), &mut progress).expect("exported");
         let total = 3 + PaneSnapshot::FILES.len() as u64;
         assert_eq!(steps, (1..=total).map(|d| (d, total)).collect::<Vec<_>>());
         assert_eq!(got.len(), files);

@@ -232,6 +232,21 @@ impl Explorer {
         }
     }
 
+    /// Whether an export runs.
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    pub(crate) fn exporting(&self) -> bool {
+        self.jobs.exporting()
+    }
+
+    /// Cancels the running export (the browser's Cancel: its worker is terminated, nothing
+    /// more is downloaded).
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    pub(crate) fn cancel_export(&mut self) {
+        if self.jobs.cancel_export() {
+            self.status = "export cancelled".into();
+        }
+    }
+
     /// Exports the panes as PNG figures into `dir` (made absolute) on a worker thread (see
     /// [`crate::export::PaneSnapshot::write_pngs`]); the status line reports the files.
     pub(crate) fn export_now(&mut self, dir: &Path) {

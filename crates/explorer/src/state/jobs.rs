@@ -54,8 +54,15 @@ pub struct Jobs {
     task: Option<TaskView>,
     task_version: u64,
     task_job: Option<(TaskKey, Job<Result<TaskView, MapError>>)>,
-    export_job: Option<Job<ExportResult>>,
+    export_job: Option<ExportJob>,
 }
+
+/// The export running in the background: on a worker thread (the desktop), in the export
+/// worker (the browser, [`crate::web_export`]).
+#[cfg(not(all(target_arch = "wasm32", feature = "web")))]
+type ExportJob = Job<ExportResult>;
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+type ExportJob = crate::web_export::ExportJob;
 
 impl Jobs {
     /// The C-space grid last computed (possibly stale while a newer one is computed).
@@ -233,6 +240,20 @@ impl Jobs {
         messages
     }
 
+    /// Whether an export runs.
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    pub(crate) fn exporting(&self) -> bool {
+        self.export_job.is_some()
+    }
+
+    /// Drops the running export: in the browser its worker is terminated and nothing is
+    /// downloaded (the desktop offers no Cancel: its thread would still write the files).
+    /// Whether one ran.
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    pub(crate) fn cancel_export(&mut self) -> bool {
+        self.export_job.take().is_some()
+    }
+
     /// Starts writing `snapshot` as PNGs and SVGs into `dir` on a worker (ignored while one
     /// runs).
     pub(crate) fn export(&mut self, snapshot: PaneSnapshot, dir: &Path) -> bool {
@@ -255,9 +276,15 @@ fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
     })
 }
 
-/// The export in the browser: a figure per frame, each kept as `dir/NAME` in the page's files
-/// and downloaded.
-#[cfg(target_arch = "wasm32")]
+/// The export in the browser: in the export worker, each file downloaded as it comes.
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> ExportJob {
+    crate::web_export::ExportJob::spawn(&snapshot, dir)
+}
+
+/// The export in a wasm build without the page (no workers): a figure per frame, each kept as
+/// `dir/NAME` in the page's files.
+#[cfg(all(target_arch = "wasm32", not(feature = "web")))]
 fn export_job(snapshot: PaneSnapshot, dir: PathBuf) -> Job<ExportResult> {
     let sink = move |name: &str, bytes: Vec<u8>| {
         crate::state::store::page::write(&dir.join(name), &bytes).map_err(ExplorerError::Download)

@@ -102,9 +102,18 @@ impl ExplorerApp {
             ui.add(egui::TextEdit::singleline(&mut self.export_text).desired_width(width))
                 .labelled_by(label.id)
                 .on_hover_text(self.export_text.clone());
-            let export = ui.button("Export PNG");
+            // In the browser the export runs in a worker, which Cancel terminates.
+            let cancel =
+                cfg!(all(target_arch = "wasm32", feature = "web")) && self.state.exporting();
+            let export = ui.button(if cancel {
+                "Cancel export"
+            } else {
+                "Export PNG"
+            });
             self.layout.export_button = Some(export.rect);
-            if export.clicked() {
+            if export.clicked() && cancel {
+                self.state.cancel_export();
+            } else if export.clicked() {
                 let dir = PathBuf::from(self.export_text.trim());
                 self.state.export_now(&dir);
             }
