@@ -10,7 +10,7 @@
 //   picture. Out: {id, pixels} (premultiplied RGBA bytes) or {id, error};
 // - {id, export, roadmap} (a JSON export request, the plan's roadmap file as a Uint8Array or
 //   null): the Export button's files. Out: {id, done, total} progress, then {id, names, files}
-//   (the file names, a Uint8Array each) or {id, error}.
+//   (the file names, a Blob each: a handle, its bytes not copied to the page) or {id, error}.
 // The buffers sent back are transferred, not copied. A cancelled plan's worker, or a raster
 // worker whose picture is no longer wanted, or a cancelled export's, is terminated by the page
 // (see crates/explorer/src/web_plan.rs, web_raster.rs and web_export.rs).
@@ -28,7 +28,10 @@ self.onmessage = async (event) => {
     await ready;
     if (message.export) {
       const reply = export_in_worker(message.export, message.roadmap, (done, total) => self.postMessage({ id, done, total }));
-      self.postMessage({ id, ...reply }, reply.files.map((f) => f.buffer));
+      // Blobs made here (the copy is the worker's) cross as handles: the page copies nothing.
+      const type = (name) => ({ png: "image/png", svg: "image/svg+xml" })[name.split(".").pop()] ?? "text/plain";
+      const files = reply.files.map((f, i) => new Blob([f], { type: type(reply.names[i]) }));
+      self.postMessage({ id, names: reply.names, files });
       return;
     }
     if (message.raster) {

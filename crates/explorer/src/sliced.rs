@@ -10,7 +10,8 @@
 //! it builds on every target, so the slicing is tested natively. What is sliced:
 //! - the C-space grid, a band of rows per slice ([`cspace_map::MapBuild`], the same cells as
 //!   [`crate::maps::compute_cspace`]);
-//! - the export, one figure per slice (see [`export_job`]);
+//! - the export, one figure per slice (see [`export_job`]; a wasm build without the page's
+//!   workers: the page exports in its export worker, `crate::web_export`);
 //! - the roadmap's picture, a batch of edges, pixels or nodes at a time (see [`roadmap_job`],
 //!   the picture of [`crate::raster::roadmap_image`]).
 //!

@@ -3,9 +3,10 @@
 //! browser's file input for Browse… and downloads for Save and Export.
 //!
 //! What differs from the desktop is listed in the crate's README: no threads (background jobs
-//! run a slice per frame, `crate::sliced`; planning and the roadmap's picture run in web
-//! workers, `crate::web_plan` and `crate::web_raster`), no file system (a file picked is kept in the
-//! page, `crate::state::store::page`, and every file written is downloaded).
+//! run a slice per frame, `crate::sliced`; planning, the roadmap's picture and the export run
+//! in web workers, `crate::web_plan`, `crate::web_raster` and `crate::web_export`), no file
+//! system (a file picked is kept in the page, `crate::state::store::page`, and every file
+//! written is downloaded).
 
 use crate::state::Explorer;
 use crate::state::store::page;
@@ -338,15 +339,9 @@ fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
     download_array(path, &js_sys::Uint8Array::from(bytes))
 }
 
-/// Hands the bytes of `array` (outside the module's memory: a worker's file, never copied in)
-/// to the browser as a download named after `path`'s file name.
-pub(crate) fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<(), String> {
+/// Hands the bytes of `array` to the browser as a download named after `path`'s file name.
+fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<(), String> {
     let js = |e: JsValue| format!("{e:?}");
-    let name = path
-        .file_name()
-        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
-    let window = web_sys::window().ok_or("no window")?;
-    let document = window.document().ok_or("no document")?;
     let parts = js_sys::Array::of1(array);
     let options = web_sys::BlobPropertyBag::new();
     let mime = match path.extension().and_then(|e| e.to_str()) {
@@ -357,7 +352,19 @@ pub(crate) fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<
     options.set_type(mime);
     let blob =
         web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    download_blob(path, &blob)
+}
+
+/// Hands `blob` (a worker's file: its bytes never enter the page's memory) to the browser as a
+/// download named after `path`'s file name.
+pub(crate) fn download_blob(path: &Path, blob: &web_sys::Blob) -> Result<(), String> {
+    let js = |e: JsValue| format!("{e:?}");
+    let name = path
+        .file_name()
+        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let url = web_sys::Url::create_object_url_with_blob(blob).map_err(js)?;
     let a = document
         .create_element("a")
         .map_err(js)?

@@ -9,9 +9,9 @@
 //! keys of the maps shown, the query, the path) with the plan's roadmap file beside it, and the
 //! worker computes the maps again from their keys (the same deterministic computations),
 //! reads the roadmap and renders the files with the desktop's own [`PaneSnapshot::figure_file`]
-//! ([`export_files`]): the files are the desktop's to the byte. They come back as typed arrays
-//! whose buffers are transferred, not copied, and the page downloads each from its array
-//! without copying it into its memory. Cancel terminates the worker.
+//! ([`export_files`]): the files are the desktop's to the byte. The worker wraps each in a Blob,
+//! which crosses to the page as a handle (its bytes are copied neither into the page's memory
+//! nor within the page's thread), and the page downloads it. Cancel terminates the worker.
 //!
 //! The wire parts build and are tested on every target.
 
@@ -304,8 +304,8 @@ mod browser {
     #[derive(Default)]
     struct Shared {
         fraction: f32,
-        /// The files (names and arrays), or why there are none.
-        result: Option<Result<Vec<(String, Uint8Array)>, String>>,
+        /// The files (names and blobs made by the worker), or why there are none.
+        result: Option<Result<Vec<(String, web_sys::Blob)>, String>>,
     }
 
     thread_local! {
@@ -340,10 +340,10 @@ mod browser {
         let names = field(&data, "names").dyn_into::<Array>();
         let files = field(&data, "files").dyn_into::<Array>();
         if let (Ok(names), Ok(files)) = (names, files) {
-            let got: Option<Vec<(String, Uint8Array)>> = names
+            let got: Option<Vec<(String, web_sys::Blob)>> = names
                 .iter()
                 .zip(files.iter())
-                .map(|(n, f)| Some((n.as_string()?, f.dyn_into::<Uint8Array>().ok()?)))
+                .map(|(n, f)| Some((n.as_string()?, f.dyn_into::<web_sys::Blob>().ok()?)))
                 .collect();
             s.result = Some(got.ok_or_else(|| "the export worker sent no files".to_string()));
         } else if let Some(error) = field(&data, "error").as_string() {
@@ -548,7 +548,7 @@ mod browser {
                 let mut out = Vec::new();
                 for (name, bytes) in files {
                     let path = self.dir.join(&name);
-                    crate::web::download_array(&path, &bytes).map_err(ExplorerError::Download)?;
+                    crate::web::download_blob(&path, &bytes).map_err(ExplorerError::Download)?;
                     out.push(path);
                 }
                 Ok(out)
@@ -578,7 +578,7 @@ mod browser {
 
     /// In the export worker (`web/worker.js`): the files of the export `request` (JSON, see
     /// [`WireExport`]) with the plan's roadmap file `roadmap` (or null), as `{names, files}`
-    /// (names and `Uint8Array`s of the worker's own, whose buffers the worker transfers),
+    /// (names and `Uint8Array`s of the worker's own, which the worker wraps in Blobs),
     /// calling `progress(done, total)` after each step.
     #[wasm_bindgen]
     pub fn export_in_worker(
