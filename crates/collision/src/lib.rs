@@ -34,6 +34,7 @@
 mod batch;
 mod broad;
 pub mod convert;
+mod dispatch;
 mod exact;
 pub mod geometry;
 mod grid;
@@ -52,6 +53,7 @@ mod world;
 
 pub use batch::LANES;
 pub use broad::BroadPhase;
+pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
 pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;
 pub use pivot::PivotTable;
