@@ -10,7 +10,8 @@
 //! it builds on every target, so the slicing is tested natively. What is sliced:
 //! - the C-space grid, a band of rows per slice ([`cspace_map::MapBuild`], the same cells as
 //!   [`crate::maps::compute_cspace`]);
-//! - the export, one figure per slice (see [`export_job`]);
+//! - the export, one figure per slice (see [`export_job`]; a wasm build without the page's
+//!   workers: the page exports in its export worker, `crate::web_export`);
 //! - the roadmap's picture, a batch of edges, pixels or nodes at a time (see [`roadmap_job`],
 //!   the picture of [`crate::raster::roadmap_image`]).
 //!
@@ -344,8 +345,10 @@ pub(crate) fn roadmap_job(
     })
 }
 
-/// The export's files, one figure rendered per slice and handed to `sink` (the browser's
-/// download) by name.
+/// The export's files, one figure rendered per slice and handed to `sink` by name (a wasm
+/// build without the page's workers; the page exports in its export worker,
+/// `crate::web_export`).
+#[cfg_attr(feature = "web", allow(dead_code))]
 struct ExportSlices<S> {
     snapshot: PaneSnapshot,
     names: Vec<&'static str>,
@@ -392,6 +395,7 @@ where
 /// The export of `snapshot` as the files [`PaneSnapshot::FILES`] (panes without a map are
 /// skipped), one figure per slice, each handed to `sink` with its name. The result lists the
 /// names handed over.
+#[cfg_attr(feature = "web", allow(dead_code))]
 pub(crate) fn export_job<S>(
     snapshot: PaneSnapshot,
     sink: S,

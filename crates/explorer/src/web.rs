@@ -3,9 +3,10 @@
 //! browser's file input for Browse… and downloads for Save and Export.
 //!
 //! What differs from the desktop is listed in the crate's README: no threads (background jobs
-//! run a slice per frame, `crate::sliced`; planning and the roadmap's picture run in web
-//! workers, `crate::web_plan` and `crate::web_raster`), no file system (a file picked is kept in the
-//! page, `crate::state::store::page`, and every file written is downloaded).
+//! run a slice per frame, `crate::sliced`; planning, the roadmap's picture and the export run
+//! in web workers, `crate::web_plan`, `crate::web_raster` and `crate::web_export`), no file
+//! system (a file picked is kept in the page, `crate::state::store::page`, and every file
+//! written is downloaded).
 
 use crate::state::Explorer;
 use crate::state::store::page;
@@ -296,7 +297,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
          \"circle_button\":{},\"select_button\":{},\"status\":{},\"has_path\":{},\
          \"cspace_version\":{},\"busy\":{},\"obstacles\":{},\"frames\":{},\
          \"redraws\":{},\"redraw_ui_ms\":{},\"redraw_cpu_ms\":{},\"first_frame_at\":{},\"planning\":{},\"export_button\":{},\
-         \"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{},\"raster_page_frames\":{},\"raster_max_ui_ms\":{},\"recent\":{:?}}}",
+         \"exporting\":{},\"roadmap_pending\":{},\"has_roadmap\":{},\"arrival\":{},\"raster\":{},\"raster_page_frames\":{},\"raster_max_ui_ms\":{},\"recent\":{:?}}}",
         rect_json(layout.workspace),
         rect_json(layout.cspace),
         rect_json(app.cspace_rect()),
@@ -318,6 +319,7 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
             .map_or("null".into(), |t| t.to_string()),
         st.planning().running(),
         rect_json(layout.export_button),
+        st.exporting(),
         app.roadmap_pending(),
         app.has_roadmap_texture(),
         span_json(crate::web_plan::last_arrival()),
@@ -334,14 +336,13 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
 
 /// Hands `bytes` to the browser as a download named after `path`'s file name.
 fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    download_array(path, &js_sys::Uint8Array::from(bytes))
+}
+
+/// Hands the bytes of `array` to the browser as a download named after `path`'s file name.
+fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<(), String> {
     let js = |e: JsValue| format!("{e:?}");
-    let name = path
-        .file_name()
-        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
-    let window = web_sys::window().ok_or("no window")?;
-    let document = window.document().ok_or("no document")?;
-    let array = js_sys::Uint8Array::from(bytes);
-    let parts = js_sys::Array::of1(&array);
+    let parts = js_sys::Array::of1(array);
     let options = web_sys::BlobPropertyBag::new();
     let mime = match path.extension().and_then(|e| e.to_str()) {
         Some("png") => "image/png",
@@ -351,7 +352,19 @@ fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
     options.set_type(mime);
     let blob =
         web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    download_blob(path, &blob)
+}
+
+/// Hands `blob` (a worker's file: its bytes never enter the page's memory) to the browser as a
+/// download named after `path`'s file name.
+pub(crate) fn download_blob(path: &Path, blob: &web_sys::Blob) -> Result<(), String> {
+    let js = |e: JsValue| format!("{e:?}");
+    let name = path
+        .file_name()
+        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let url = web_sys::Url::create_object_url_with_blob(blob).map_err(js)?;
     let a = document
         .create_element("a")
         .map_err(js)?
