@@ -32,6 +32,8 @@ pub mod maps;
 pub mod plan;
 pub(crate) mod raster;
 // Only the browser build slices jobs; natively its unit tests use it.
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+mod browser;
 #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 pub(crate) mod sliced;
 pub mod state;

@@ -33,9 +33,7 @@ thread_local! {
 #[wasm_bindgen]
 pub fn set_plan_size(samples: f64, k: usize) {
     PLAN_SIZE.with(|s| s.set(Some((samples, k.max(1)))));
-    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
-        ctx.request_repaint();
-    }
+    crate::browser::request_repaint();
 }
 
 thread_local! {
@@ -48,21 +46,7 @@ thread_local! {
 #[wasm_bindgen]
 pub fn set_planner(name: String) {
     PLANNER.with(|p| *p.borrow_mut() = Some(name));
-    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
-        ctx.request_repaint();
-    }
-}
-
-thread_local! {
-    /// The app's egui context, so a call from the page's script can ask for a frame.
-    static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
-}
-
-/// Asks for a frame (a worker's reply came in).
-pub(crate) fn request_repaint() {
-    if let Some(ctx) = CONTEXT.with(|c| c.borrow().clone()) {
-        ctx.request_repaint();
-    }
+    crate::browser::request_repaint();
 }
 
 /// The scene the page's URL asks for: `?scene=seed` (or none) is the embedded seed scene; any
@@ -102,7 +86,7 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
     if let Some(problem) = problem {
         state.set_status(problem);
     }
-    page::on_write(download);
+    page::on_write(crate::browser::download);
     let app = WebApp {
         app: ExplorerApp::new(state).with_dialogs(WebDialogs),
         timing: Timing::default(),
@@ -113,7 +97,7 @@ pub async fn start(canvas_id: String) -> Result<(), JsValue> {
             eframe::WebOptions::default(),
             Box::new(move |cc| {
                 crate::ui::install_fonts(&cc.egui_ctx);
-                CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
+                crate::browser::set_context(&cc.egui_ctx);
                 Ok(Box::new(app))
             }),
         )
@@ -332,50 +316,6 @@ fn probe_json(app: &ExplorerApp, timing: &Timing, ctx: &egui::Context) -> String
             .map(|f| f.map(|x| (x * 10.0).round() / 10.0))
             .collect::<Vec<_>>(),
     )
-}
-
-/// Hands `bytes` to the browser as a download named after `path`'s file name.
-fn download(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    download_array(path, &js_sys::Uint8Array::from(bytes))
-}
-
-/// Hands the bytes of `array` to the browser as a download named after `path`'s file name.
-fn download_array(path: &Path, array: &js_sys::Uint8Array) -> Result<(), String> {
-    let js = |e: JsValue| format!("{e:?}");
-    let parts = js_sys::Array::of1(array);
-    let options = web_sys::BlobPropertyBag::new();
-    let mime = match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => "image/png",
-        Some("svg") => "image/svg+xml",
-        _ => "text/plain",
-    };
-    options.set_type(mime);
-    let blob =
-        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
-    download_blob(path, &blob)
-}
-
-/// Hands `blob` (a worker's file: its bytes never enter the page's memory) to the browser as a
-/// download named after `path`'s file name.
-pub(crate) fn download_blob(path: &Path, blob: &web_sys::Blob) -> Result<(), String> {
-    let js = |e: JsValue| format!("{e:?}");
-    let name = path
-        .file_name()
-        .map_or("download".into(), |n| n.to_string_lossy().into_owned());
-    let window = web_sys::window().ok_or("no window")?;
-    let document = window.document().ok_or("no document")?;
-    let url = web_sys::Url::create_object_url_with_blob(blob).map_err(js)?;
-    let a = document
-        .create_element("a")
-        .map_err(js)?
-        .dyn_into::<web_sys::HtmlAnchorElement>()
-        .map_err(|_| "not an anchor".to_string())?;
-    a.set_href(&url);
-    a.set_download(&name);
-    a.click();
-    // The click has started the download; the blob's URL is no longer needed.
-    let _ = web_sys::Url::revoke_object_url(&url);
-    Ok(())
 }
 
 /// The page's file dialogs: Browse… is the browser's file input (the file is read into the

@@ -356,7 +356,7 @@ mod browser {
             s.fraction = (done / total).clamp(0.0, 1.0) as f32;
         }
         drop(s);
-        crate::web::request_repaint();
+        crate::browser::request_repaint();
     }
 
     /// An export worker that died: the export fails with its message.
@@ -548,7 +548,8 @@ mod browser {
                 let mut out = Vec::new();
                 for (name, bytes) in files {
                     let path = self.dir.join(&name);
-                    crate::web::download_blob(&path, &bytes).map_err(ExplorerError::Download)?;
+                    crate::browser::download_blob(&path, &bytes)
+                        .map_err(ExplorerError::Download)?;
                     out.push(path);
                 }
                 Ok(out)

@@ -27,6 +27,7 @@
 
 use crate::plan::{PlanOutcome, PlanRequest, PlanSettings, RoadmapFile, run_plan_with, time_path};
 use crate::sliced::Slices;
+use crate::web_raster::Flat;
 use cspace_arm::{Goal, GoalRegion};
 use cspace_collision::{Exact, Progress, ProgressCounter, World};
 use cspace_prm::{EdgeMode, Termination, TrajectoryParams};
@@ -245,33 +246,6 @@ impl WorkerReply {
 /// The intake of a reply held in `Vec`s (the tests' stand-in for the typed arrays).
 #[cfg(not(all(target_arch = "wasm32", feature = "web")))]
 pub(crate) type VecIntake = Intake<Vec<f64>, Vec<u32>, Vec<u8>>;
-
-/// A flat array an outcome is read from a piece at a time: a `Vec` (the tests), or in the
-/// browser a typed array transferred from the worker.
-pub(crate) trait Flat<T> {
-    /// Its length.
-    fn len(&self) -> usize;
-    /// Copies `out.len()` elements from `from` on into `out` (within the length).
-    fn copy_into(&self, from: usize, out: &mut [T]);
-}
-
-impl<T: Copy> Flat<T> for Vec<T> {
-    fn len(&self) -> usize {
-        self.as_slice().len()
-    }
-    fn copy_into(&self, from: usize, out: &mut [T]) {
-        out.copy_from_slice(&self[from..from + out.len()]);
-    }
-}
-
-impl<T: Copy> Flat<T> for Arc<Vec<T>> {
-    fn len(&self) -> usize {
-        self.as_slice().len()
-    }
-    fn copy_into(&self, from: usize, out: &mut [T]) {
-        out.copy_from_slice(&self[from..from + out.len()]);
-    }
-}
 
 /// Roadmap file bytes taken per unit of the intake's work.
 pub(crate) const INTAKE_BYTES: usize = 1024 * 1024;

@@ -19,6 +19,34 @@
 use crate::raster::roadmap_image;
 use cspace_arm::JointKind;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// A flat array an outcome is read from a piece at a time: a `Vec` (the tests), or in the
+/// browser a typed array transferred from the worker.
+pub(crate) trait Flat<T> {
+    /// Its length.
+    fn len(&self) -> usize;
+    /// Copies `out.len()` elements from `from` on into `out` (within the length).
+    fn copy_into(&self, from: usize, out: &mut [T]);
+}
+
+impl<T: Copy> Flat<T> for Vec<T> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn copy_into(&self, from: usize, out: &mut [T]) {
+        out.copy_from_slice(&self[from..from + out.len()]);
+    }
+}
+
+impl<T: Copy> Flat<T> for Arc<Vec<T>> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn copy_into(&self, from: usize, out: &mut [T]) {
+        out.copy_from_slice(&self[from..from + out.len()]);
+    }
+}
 
 /// What picture to draw, as it crosses to the raster worker (JSON): the axis joints, their
 /// kinds (`None` wraps, `Some([lo, hi])` is limited), the picture's side and the coordinates
@@ -148,13 +176,13 @@ impl Drawing {
     pub fn node_count(&self) -> usize {
         match self.dim {
             0 => 0,
-            d => crate::web_plan::Flat::len(&self.nodes) / d,
+            d => Flat::len(&self.nodes) / d,
         }
     }
 
     /// Its edge count.
     pub fn edge_count(&self) -> usize {
-        crate::web_plan::Flat::len(&self.edges) / 2
+        Flat::len(&self.edges) / 2
     }
 }
 
@@ -211,7 +239,7 @@ mod browser {
                 .unwrap_or_else(|| "the raster worker sent no pixels".into())),
         };
         *reply.borrow_mut() = Some(got);
-        crate::web::request_repaint();
+        crate::browser::request_repaint();
     }
 
     /// A raster worker that died: the current picture fails with its message.
