@@ -5,7 +5,8 @@
 //! as PNG.
 //!
 //! The state ([`state::Explorer`]) is plain data with methods, separate from drawing
-//! ([`ui::ExplorerApp`]), so it is tested without a window; [`run`] opens the window.
+//! ([`ui::ExplorerApp`]), so it is tested without a window; `run` opens the window (desktop
+//! builds; in the browser `web::start` runs the app on a canvas).
 //!
 //! # Example
 //! ```
