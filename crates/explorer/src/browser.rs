@@ -5,6 +5,7 @@
 
 use std::cell::RefCell;
 use std::path::Path;
+use std::thread::LocalKey;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
@@ -67,4 +68,42 @@ pub(crate) fn download_blob(path: &Path, blob: &web_sys::Blob) -> Result<(), Str
     // The click has started the download; the blob's URL is no longer needed.
     let _ = web_sys::Url::revoke_object_url(&url);
     Ok(())
+}
+
+/// Where a page module keeps its worker: none until the first job, dropped on Cancel or failure.
+pub(crate) type WorkerSlot = LocalKey<RefCell<Option<web_sys::Worker>>>;
+
+/// The worker kept in `slot`, started when there is none: a module worker of this page's
+/// script (`web/worker.js`, handed the page's compiled module so it instantiates the same
+/// wasm), its replies going to `on_message` and its failure to `on_error`.
+pub(crate) fn worker_in(
+    slot: &'static WorkerSlot,
+    on_message: fn(web_sys::MessageEvent),
+    on_error: fn(web_sys::ErrorEvent),
+) -> Result<web_sys::Worker, JsValue> {
+    if let Some(w) = slot.with(|w| w.borrow().clone()) {
+        return Ok(w);
+    }
+    let options = web_sys::WorkerOptions::new();
+    options.set_type(web_sys::WorkerType::Module);
+    let w = web_sys::Worker::new_with_options("./worker.js", &options)?;
+    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(on_message);
+    w.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    on_message.forget();
+    let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(on_error);
+    w.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    on_error.forget();
+    let init = js_sys::Object::new();
+    js_sys::Reflect::set(&init, &"module".into(), &wasm_bindgen::module())?;
+    w.post_message(&init)?;
+    slot.with(|s| *s.borrow_mut() = Some(w.clone()));
+    Ok(w)
+}
+
+/// Terminates the worker kept in `slot`, if any (a Cancel, a picture no longer wanted, a
+/// worker that failed); the next job starts a fresh one.
+pub(crate) fn stop_worker_in(slot: &'static WorkerSlot) {
+    if let Some(w) = slot.with(|w| w.borrow_mut().take()) {
+        w.terminate();
+    }
 }

@@ -255,29 +255,12 @@ mod browser {
     }
 
     fn stop_worker() {
-        if let Some(w) = WORKER.with(|w| w.borrow_mut().take()) {
-            w.terminate();
-        }
+        crate::browser::stop_worker_in(&WORKER);
     }
 
+    /// The worker, started when there is none ([`crate::browser::worker_in`]).
     fn worker() -> Result<web_sys::Worker, JsValue> {
-        if let Some(w) = WORKER.with(|w| w.borrow().clone()) {
-            return Ok(w);
-        }
-        let options = web_sys::WorkerOptions::new();
-        options.set_type(web_sys::WorkerType::Module);
-        let w = web_sys::Worker::new_with_options("./worker.js", &options)?;
-        let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(on_message);
-        w.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
-        on_message.forget();
-        let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(on_error);
-        w.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-        on_error.forget();
-        let init = js_sys::Object::new();
-        js_sys::Reflect::set(&init, &"module".into(), &wasm_bindgen::module())?;
-        w.post_message(&init)?;
-        WORKER.with(|slot| *slot.borrow_mut() = Some(w.clone()));
-        Ok(w)
+        crate::browser::worker_in(&WORKER, on_message, on_error)
     }
 
     /// A roadmap picture drawn in the raster worker, with the `poll` of the desktop's
