@@ -223,18 +223,19 @@ test("the explorer runs in headless Chromium", async () => {
       timings[`export_${d.suggestedFilename()}`] = look;
     }
 
-    // A long plan (100 000 samples, 40 neighbours each) runs in the planning worker: the page goes on drawing
+    // A long plan (100 000 samples, 60 neighbours each) runs in the planning worker: the page goes on drawing
     // (frames counted while it runs, each probe answered at once), and Cancel stops it.
-    await page.evaluate(() => window.cspacePlanSize(100000, 40));
+    await page.evaluate(() => window.cspacePlanSize(100000, 60));
     await settle(page);
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
     p = await until(page, (p) => p.planning, "the long plan to start");
     const framesAtStart = p.frames;
     let slowest = 0;
     let probes = 0;
-    // Watched for 1.5 s, then cancelled: the plan takes over 3 s in the worker on a quiet
-    // 2-core machine, so Cancel reaches it while it runs.
-    const watchEnd = Date.now() + 1500;
+    // Watched for 1 s, then cancelled at once (the screenshot comes after): a 40-neighbour plan
+    // of this size ran to its end in about 2 s on a quiet 2-core machine, before a Cancel sent
+    // after 1.5 s and a screenshot reached it; with 60 neighbours it runs longer still.
+    const watchEnd = Date.now() + 1000;
     while (Date.now() < watchEnd) {
       const t = Date.now();
       p = await probe(page);
@@ -242,7 +243,7 @@ test("the explorer runs in headless Chromium", async () => {
       slowest = Math.max(slowest, Date.now() - t);
       await page.waitForTimeout(100);
     }
-    assert.ok(p.planning, `the long plan still runs after 1.5 s: ${p.status}`);
+    assert.ok(p.planning, `the long plan still runs after 1 s: ${p.status}`);
     timings.long_plan = { frames: p.frames - framesAtStart, probes, slowest_probe_ms: slowest };
     // A plan on the page's own thread would freeze it: no frame at all until the plan ends
     // (so none while it still runs), and one probe answered only then. The page repaints
@@ -253,9 +254,9 @@ test("the explorer runs in headless Chromium", async () => {
       p.frames - framesAtStart >= 2 && probes >= 2,
       `frames while planning: ${JSON.stringify(timings.long_plan)}`,
     );
-    await writeFile(join(shots, "long-plan.png"), await page.screenshot());
     const cancelAt = Date.now();
     await page.mouse.click(...at(p.plan_button, 0.5, 0.5));
+    await writeFile(join(shots, "long-plan.png"), await page.screenshot());
     p = await until(page, (p) => !p.planning && !p.busy, "the cancelled plan to stop", 30000);
     timings.long_plan.cancel_ms = Date.now() - cancelAt;
     assert.match(p.status, /cancel/i);
