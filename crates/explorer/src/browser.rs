@@ -107,3 +107,24 @@ pub(crate) fn stop_worker_in(slot: &'static WorkerSlot) {
         w.terminate();
     }
 }
+
+/// A field of a JS object (`undefined` when it has none).
+pub(crate) fn field(v: &JsValue, name: &str) -> JsValue {
+    js_sys::Reflect::get(v, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED)
+}
+
+/// What a page module keeps of its job in progress: `(id, state)`; a worker's message
+/// carries the id of the job it is about.
+pub(crate) type JobSlot<T> = LocalKey<RefCell<Option<(u32, T)>>>;
+
+/// The state of the job a worker's message `data` is about (its `id` field), if that is the
+/// job in progress; `None` for a message without an id or about a job since cancelled.
+pub(crate) fn current_job<T: Clone>(slot: &'static JobSlot<T>, data: &JsValue) -> Option<T> {
+    let id = field(data, "id").as_f64()? as u32;
+    slot.with(|c| {
+        c.borrow()
+            .as_ref()
+            .filter(|(i, _)| *i == id)
+            .map(|(_, s)| s.clone())
+    })
+}

@@ -287,6 +287,7 @@ pub(crate) use browser::ExportJob;
 mod browser {
     use super::{WireExport, export_files};
     use crate::ExplorerError;
+    use crate::browser::field;
     use crate::export::PaneSnapshot;
     use crate::plan::RoadmapFile;
     use js_sys::{Array, Uint8Array};
@@ -316,24 +317,11 @@ mod browser {
         static NEXT_ID: Cell<u32> = const { Cell::new(0) };
     }
 
-    fn field(v: &JsValue, name: &str) -> JsValue {
-        js_sys::Reflect::get(v, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED)
-    }
-
     /// The export worker's messages: `{id, done, total}`, `{id, names, files}` or
     /// `{id, error}`.
     fn on_message(event: web_sys::MessageEvent) {
         let data = event.data();
-        let Some(id) = field(&data, "id").as_f64() else {
-            return;
-        };
-        let shared = CURRENT.with(|c| {
-            c.borrow()
-                .as_ref()
-                .filter(|(i, _)| *i == id as u32)
-                .map(|(_, s)| s.clone())
-        });
-        let Some(shared) = shared else {
+        let Some(shared) = crate::browser::current_job(&CURRENT, &data) else {
             return;
         };
         let mut s = shared.borrow_mut();

@@ -419,6 +419,7 @@ pub(crate) use browser::{WorkerJob, last_arrival};
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
 mod browser {
     use super::{Flat, Intake, WireRequest, WorkerReply, plan_reply};
+    use crate::browser::field;
     use crate::plan::{PlanOutcome, PlanRequest, PlanSettings};
     use crate::sliced::{Slices, slice_deadline};
     use cspace_collision::{Observer, Progress, ProgressCounter, World};
@@ -500,21 +501,6 @@ mod browser {
         ARRIVAL.with(Cell::get)
     }
 
-    /// A field of a JS object.
-    fn field(v: &JsValue, name: &str) -> JsValue {
-        js_sys::Reflect::get(v, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED)
-    }
-
-    /// The shared state of the job `id`, if it is the current one.
-    fn current(id: u32) -> Option<Rc<RefCell<Shared>>> {
-        CURRENT.with(|c| {
-            c.borrow()
-                .as_ref()
-                .filter(|(i, _)| *i == id)
-                .map(|(_, s)| s.clone())
-        })
-    }
-
     /// The reply's fields in `data`, if it is one.
     fn arrived(data: &JsValue) -> Option<Result<Arrived, String>> {
         let header = field(data, "header").as_string()?;
@@ -536,10 +522,7 @@ mod browser {
     /// roadmap}` (the reply) or `{id, error}`.
     fn on_message(event: web_sys::MessageEvent) {
         let data = event.data();
-        let Some(id) = field(&data, "id").as_f64() else {
-            return;
-        };
-        let Some(shared) = current(id as u32) else {
+        let Some(shared) = crate::browser::current_job(&CURRENT, &data) else {
             return;
         };
         let mut s = shared.borrow_mut();

@@ -194,6 +194,7 @@ pub(crate) use browser::RasterJob;
 #[cfg(all(target_arch = "wasm32", feature = "web"))]
 mod browser {
     use super::{Drawing, RasterSpec, image_of_pixels, raster_flat};
+    use crate::browser::field;
     use js_sys::Uint8Array;
     use std::cell::{Cell, RefCell};
     use std::rc::Rc;
@@ -213,23 +214,10 @@ mod browser {
         static NEXT_ID: Cell<u32> = const { Cell::new(0) };
     }
 
-    fn field(v: &JsValue, name: &str) -> JsValue {
-        js_sys::Reflect::get(v, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED)
-    }
-
     /// The raster worker's messages: `{id, pixels}` or `{id, error}`.
     fn on_message(event: web_sys::MessageEvent) {
         let data = event.data();
-        let Some(id) = field(&data, "id").as_f64() else {
-            return;
-        };
-        let reply = CURRENT.with(|c| {
-            c.borrow()
-                .as_ref()
-                .filter(|(i, _)| *i == id as u32)
-                .map(|(_, r)| r.clone())
-        });
-        let Some(reply) = reply else {
+        let Some(reply) = crate::browser::current_job(&CURRENT, &data) else {
             return;
         };
         let got = match field(&data, "pixels").dyn_into::<Uint8Array>() {
