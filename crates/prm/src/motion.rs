@@ -85,6 +85,7 @@ use cspace_collision::{
 };
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
+use smallvec::{SmallVec, smallvec};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
 
@@ -255,11 +256,15 @@ enum Steps {
 /// ```
 pub struct MotionValidator<'a> {
     source: Source<'a>,
+    /// The reach culling, when single checks go through it or certified edges measure
+    /// clearances with it (a discrete validator whose checker answers single checks itself,
+    /// `own_test`, never asks it, and so builds none: per solve its tables were a tenth of a
+    /// short RRT-Connect run's own work).
     cull: Option<Culling>,
     certified: bool,
     exact_verdicts: bool,
     exact_clearances: bool,
-    arm: PlanarArm,
+    arm: &'a PlanarArm,
     space: JointSpace,
     mode: EdgeMode,
     self_collision: bool,
@@ -279,16 +284,18 @@ pub struct MotionValidator<'a> {
     checks: u64,
     batches: u64,
     probe_limit: usize,
-    termination: Termination,
+    /// `None` for none (the default: a planner's own validator checks no condition of its own,
+    /// and an unset one costs no allocation of its shared counters).
+    termination: Option<Termination>,
     stopped: Option<Stop>,
     dim: usize,
-    // Scratch.
-    q: Vec<f64>,
-    delta: Vec<f64>,
-    bounds: Vec<f64>,
-    clear: Vec<f64>,
-    ca: Vec<f64>,
-    cb: Vec<f64>,
+    // Scratch, inline for arms of up to `INLINE_JOINTS` joints (no allocation per validator).
+    q: Scratch,
+    delta: Scratch,
+    bounds: Scratch,
+    clear: Scratch,
+    ca: Scratch,
+    cb: Scratch,
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
     gaps: VecDeque<(f64, f64)>,
@@ -312,14 +319,25 @@ impl<'a> MotionValidator<'a> {
         let planning = space.into();
         mode.validate()?;
         let certified = mode == EdgeMode::Certified;
-        let arm = planning.arm.clone();
+        let arm = planning.arm;
         let dim = arm.dof();
+        // Single checks go to the checker's own test when it has exact verdicts and a batch
+        // path, and the culling would leave every link at most `OWN_TEST_DISCS` discs.
+        let own_test = matches!(planning.source,
+            Source::Checker(c) if c.batches() && c.verdicts() == Verdicts::Exact
+                && Culling::applies(c.world(), Verdicts::Exact)
+                && Culling::reaches_at_most(c.world(), OWN_TEST_DISCS));
         let (cull, exact_verdicts, exact_clearances, self_collision, certifies) =
             match planning.source {
                 Source::Checker(checker) => {
                     let world = checker.world();
                     (
-                        Culling::new(world, checker.verdicts(), certified),
+                        // Discrete edges with the checker's own test never consult it.
+                        if own_test && !certified {
+                            None
+                        } else {
+                            Culling::new(world, checker.verdicts(), certified)
+                        },
                         checker.verdicts() == Verdicts::Exact,
                         checker.clearances() == Clearances::Exact,
                         world.self_collision(),
@@ -359,26 +377,22 @@ impl<'a> MotionValidator<'a> {
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
-            own_test: matches!(planning.source,
-                Source::Checker(c) if c.batches() && c.verdicts() == Verdicts::Exact)
-                && cull
-                    .as_ref()
-                    .is_some_and(|c| c.near.iter().all(|n| n.len() <= OWN_TEST_DISCS)),
+            own_test,
             cull,
             arm,
             mode,
             checks: 0,
             batches: 0,
             probe_limit: Self::DEFAULT_PROBE_LIMIT,
-            termination: Termination::never(),
+            termination: None,
             stopped: None,
             dim,
-            q: vec![0.0; dim],
-            delta: vec![0.0; dim],
-            bounds: vec![0.0; dim],
-            clear: vec![0.0; dim],
-            ca: vec![0.0; dim],
-            cb: vec![0.0; dim],
+            q: smallvec![0.0; dim],
+            delta: smallvec![0.0; dim],
+            bounds: smallvec![0.0; dim],
+            clear: smallvec![0.0; dim],
+            ca: smallvec![0.0; dim],
+            cb: smallvec![0.0; dim],
             ints: VecDeque::new(),
             order: Vec::new(),
             gaps: VecDeque::new(),
@@ -389,7 +403,7 @@ impl<'a> MotionValidator<'a> {
     /// The same validator checking `termination` before every configuration and motion it
     /// validates (each one iteration).
     pub fn with_termination(mut self, termination: Termination) -> Self {
-        self.termination = termination;
+        self.termination = Some(termination);
         self
     }
 
@@ -406,7 +420,10 @@ impl<'a> MotionValidator<'a> {
         if self.stopped.is_some() {
             return false;
         }
-        match self.termination.check() {
+        let Some(termination) = &self.termination else {
+            return true;
+        };
+        match termination.check() {
             Ok(()) => true,
             Err(stop) => {
                 self.stopped = Some(stop);
@@ -442,7 +459,7 @@ impl<'a> MotionValidator<'a> {
 
     /// The arm whose motions it validates.
     pub fn arm(&self) -> &PlanarArm {
-        &self.arm
+        self.arm
     }
 
     /// Collision checks made so far.
@@ -497,7 +514,7 @@ impl<'a> MotionValidator<'a> {
     fn collides(&self, q: &[f64]) -> bool {
         match (self.source, &self.cull) {
             (Source::Checker(checker), _) if self.own_test => checker.collides(q),
-            (Source::Checker(checker), Some(c)) => c.collides(checker, &self.arm, q),
+            (Source::Checker(checker), Some(c)) => c.collides(checker, self.arm, q),
             (Source::Checker(checker), None) => checker.collides(q),
             (Source::Validity(v), _) => !v.is_valid(q),
         }
@@ -509,7 +526,7 @@ impl<'a> MotionValidator<'a> {
     fn clearances_into(&self, q: &[f64], out: &mut [f64]) {
         match (self.source, &self.cull) {
             (Source::Checker(_), Some(c)) if c.circles_only && self.exact_clearances => {
-                c.clearances_into(&self.arm, q, out)
+                c.clearances_into(self.arm, q, out)
             }
             (Source::Checker(checker), _) => checker.link_clearances_into(q, out),
             (Source::Validity(v), _) => {
@@ -647,7 +664,7 @@ impl<'a> MotionValidator<'a> {
         match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
-                    arm: &self.arm,
+                    arm: self.arm,
                     a,
                     delta: &self.delta,
                     inv,
@@ -968,6 +985,12 @@ impl<'a> MotionValidator<'a> {
 /// test (its small-world step takes four discs at once).
 const OWN_TEST_DISCS: usize = 4;
 
+/// Joints of an arm whose validator scratch lives inline (no allocation per validator).
+const INLINE_JOINTS: usize = 8;
+
+/// A validator's per-joint scratch.
+type Scratch = SmallVec<[f64; INLINE_JOINTS]>;
+
 /// Arms of fewer links than this have their joints placed in one go for a culled check.
 const PLACED: usize = 17;
 
@@ -1077,14 +1100,14 @@ impl Culling {
     /// per link was a sizeable part of a short discrete run).
     fn new(world: &World, verdicts: Verdicts, clearances: bool) -> Option<Self> {
         let arm = world.arm();
+        if !Self::applies(world, verdicts) {
+            return None;
+        }
         let slack: Vec<f64> = match verdicts {
             Verdicts::Exact => vec![0.0; arm.dof()],
             Verdicts::Conservative(m) => arm.links().iter().map(|&l| m.for_link(l)).collect(),
             Verdicts::Approximate => return None,
         };
-        if world.self_collision() || slack.iter().any(|s| !s.is_finite()) {
-            return None;
-        }
         let r = arm.link_radius();
         let mut reach = 0.0;
         let mut near = Vec::new();
@@ -1106,7 +1129,7 @@ impl Culling {
             let mut mine = Vec::new();
             for (o, obstacle) in world.obstacles().iter().enumerate() {
                 let (c, br) = obstacle.bounding_circle();
-                if (c - arm.base()).norm() - br - reach - r - slack[i] <= 0.0 {
+                if Self::within_reach(arm, c, br, reach, r, slack[i]) {
                     mine.push((o, c, br));
                 }
             }
@@ -1127,6 +1150,52 @@ impl Culling {
             by_gap,
             circles_only,
             slack,
+        })
+    }
+
+    /// Whether a checker with `verdicts` on `world` has a culling ([`Self::new`] gives one).
+    fn applies(world: &World, verdicts: Verdicts) -> bool {
+        let arm = world.arm();
+        match verdicts {
+            Verdicts::Exact => !world.self_collision(),
+            Verdicts::Conservative(m) => {
+                !world.self_collision() && arm.links().iter().all(|&l| m.for_link(l).is_finite())
+            }
+            Verdicts::Approximate => false,
+        }
+    }
+
+    /// Whether an obstacle bounded by the circle (`c`, `br`) comes within a link's `reach`
+    /// from the base (capsule radius `r`, the checker's `slack`).
+    #[inline]
+    fn within_reach(
+        arm: &PlanarArm,
+        c: Point2<f64>,
+        br: f64,
+        reach: f64,
+        r: f64,
+        slack: f64,
+    ) -> bool {
+        (c - arm.base()).norm() - br - reach - r - slack <= 0.0
+    }
+
+    /// Whether every link of an exact checker's culling on `world` would reach at most `most`
+    /// obstacles (its `near` lists no longer), without building the tables.
+    fn reaches_at_most(world: &World, most: usize) -> bool {
+        let arm = world.arm();
+        let r = arm.link_radius();
+        let mut reach = 0.0;
+        arm.links().iter().all(|&l| {
+            reach += l;
+            world
+                .obstacles()
+                .iter()
+                .filter(|o| {
+                    let (c, br) = o.bounding_circle();
+                    Self::within_reach(arm, c, br, reach, r, 0.0)
+                })
+                .count()
+                <= most
         })
     }
 
@@ -1248,7 +1317,7 @@ mod radius_tests {
                 ([4.0, 0.5, 0.25, 2.0], [0.3, 0.9, 0.2, 0.7]),
                 ([0.0, 0.0, 1.0, 0.0], [0.1, 0.1, 0.1, 0.1]),
             ] {
-                v.bounds = bounds.to_vec();
+                v.bounds = SmallVec::from_slice(&bounds);
                 let got = v.radius(&c);
                 let want = documented(&bounds, &c, self_collision);
                 assert!(
@@ -1260,7 +1329,7 @@ mod radius_tests {
                 assert!(got < want / (1.0 - 1e-6) || got == 0.0);
             }
             // The first case by hand: 1/6 with self-collision (links 1 and 3), 1/4 without.
-            v.bounds = vec![1.0, 2.0, 3.0, 4.0];
+            v.bounds = smallvec![1.0, 2.0, 3.0, 4.0];
             let by_hand = if self_collision { 1.0 / 6.0 } else { 0.25 };
             let got = v.radius(&[1.0; 4]);
             assert!((got - by_hand * (1.0 - 1e-6)).abs() < 1e-15, "{got}");
@@ -1278,7 +1347,7 @@ mod own_test_tests {
     use super::*;
     use cspace_arm::AngleConvention;
     use cspace_collision::{CircleTree, Exact};
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn seed_world(convention: AngleConvention, radius: f64) -> World {
@@ -1297,6 +1366,41 @@ mod own_test_tests {
             .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
             .collect();
         World::new(arm, obstacles)
+    }
+
+    #[test]
+    fn the_reach_count_is_the_culling_s_and_only_certified_or_culled_validators_build_one() {
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        for case in 0..200 {
+            let links: Vec<f64> = (0..1 + case % 4)
+                .map(|_| rng.random_range(0.05..0.3))
+                .collect();
+            let arm = PlanarArm::new(Point2::new(0.5, 0.5), links)
+                .expect("arm")
+                .with_link_radius(if case % 2 == 0 { 0.0 } else { 0.01 })
+                .expect("radius");
+            let obstacles = (0..case % 9)
+                .map(|_| {
+                    let c = Point2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+                    Obstacle::Circle(Circle::new(c, rng.random_range(0.01..0.1)).expect("disc"))
+                })
+                .collect();
+            let world = World::new(arm, obstacles);
+            let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            for most in 0..5 {
+                assert_eq!(
+                    Culling::reaches_at_most(&world, most),
+                    cull.near.iter().all(|n| n.len() <= most),
+                    "case {case}, at most {most}"
+                );
+            }
+            let exact = Exact::new(world.clone());
+            let discrete = MotionValidator::new(&exact, EdgeMode::discrete()).expect("validator");
+            assert_eq!(discrete.cull.is_none(), discrete.own_test, "case {case}");
+            let certified = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+            assert!(certified.cull.is_some(), "case {case}");
+            assert_eq!(certified.own_test, discrete.own_test, "case {case}");
+        }
     }
 
     #[test]
@@ -1322,8 +1426,13 @@ mod own_test_tests {
                     "{}: the seed world's links reach few discs",
                     checker.name()
                 );
-                let cull = v.cull.as_ref().expect("culling");
-                let culled = |q: &[f64]| cull.collides(checker.as_ref(), &v.arm, q);
+                assert!(
+                    v.cull.is_none(),
+                    "discrete edges with the own test build no culling"
+                );
+                let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+                assert!(cull.near.iter().all(|n| n.len() <= OWN_TEST_DISCS));
+                let culled = |q: &[f64]| cull.collides(checker.as_ref(), v.arm, q);
                 for _ in 0..3000 {
                     let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
                     assert_eq!(v.collides(&a), culled(&a), "{a:?}");

@@ -32,7 +32,8 @@ pub(crate) fn check_end(
     q: &[f64],
     clearances: &mut [f64],
 ) -> Result<Vec<f64>, PlanError> {
-    let space = v.space().clone();
+    // Borrowed, not cloned (one allocation less per end of a short RRT-Connect solve).
+    let space = v.space();
     if q.len() != space.dim() {
         return Err(PlanError::WrongDimension {
             what: match end {

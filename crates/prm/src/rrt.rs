@@ -25,9 +25,15 @@
 //! joint by joint (the trees of a first solution stay small: the benchmark problems' medians
 //! are 19 and 39 nodes, where a scan beats any search structure). The inner loops do their
 //! joint-space arithmetic without library calls (`floor`, `fmod`), to the same bits as
-//! [`JointSpace`]'s, and the trees make room for 128 nodes up front: a run plans the same
+//! [`JointSpace`]'s, and the trees make room for 64 nodes up front: a run plans the same
 //! paths as with the plain arithmetic, in about a third less of the planner's own time
 //! (`examples/rrt_timing.rs`).
+//!
+//! A solve allocates little besides its trees and its path: the per-joint scratch lives inline
+//! (arms of up to eight joints), the validator borrows the arm and builds no culling tables it
+//! will not consult, and the path is assembled and unwrapped in place (the same bits as
+//! [`Path::new`]). Before, a seed-relative solve made about 70 allocations, a tenth of its
+//! instructions (callgrind).
 //!
 //! An extension checks its new end and the edge to it in one validator call
 //! ([`MotionValidator::end_and_motion_valid`]); a connection's step that reaches its target (a
@@ -42,9 +48,10 @@ use crate::space::PlanningSpace;
 use crate::{
     Answer, EdgeMode, Goal, MotionValidator, Path, PlanError, PlanRequest, Stats, Termination,
 };
-use cspace_arm::JointKind;
-use rand::SeedableRng;
+use cspace_arm::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use smallvec::{SmallVec, smallvec};
 use std::f64::consts::TAU;
 use web_time::Instant;
 use wide::f64x4;
@@ -55,7 +62,16 @@ pub(crate) const SEGMENT_FRACTION: f64 = 0.01;
 
 /// Nodes a tree makes room for up front: a first solution's trees rarely grow past it (the
 /// benchmark problems' medians are 19 and 39 nodes for both trees), so most runs never grow them.
-const TREE_CAPACITY: usize = 128;
+/// For a two-joint arm each of its arrays is then at most 1 KiB, which the allocator hands out
+/// from its per-thread cache (at 128 nodes they took its slower general path: a sixth of a
+/// short run's allocation work).
+const TREE_CAPACITY: usize = 64;
+
+/// Joints of an arm whose per-solve scratch lives inline (no allocation).
+const INLINE_JOINTS: usize = 8;
+
+/// Per-solve scratch of one configuration (or its clearances).
+type Scratch = SmallVec<[f64; INLINE_JOINTS]>;
 
 /// Nodes the nearest-neighbour scan takes side by side.
 const SCAN: usize = 4;
@@ -125,22 +141,26 @@ impl Tree {
     /// every node, [`SCAN`] at a time. Per joint the distance term is `min(|a − b|, 2π −
     /// |a − b|)` on a wrapping joint, `|a − b|` on a limited one; the squares are summed joint
     /// by joint, the same operations for every node (padding nodes at `+∞` never win).
+    ///
+    /// Each lane keeps its own best (the first of its nodes with the least distance, by a
+    /// strict `<` and a blend, without a branch per node: which node wins is data, and
+    /// mispredicted branches were a sizeable part of a short scan), and the lanes' bests are
+    /// compared at the end, the least distance winning and the lowest node among equals: the
+    /// first of equals over the whole scan.
     fn nearest(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
-        let mut best = f64::INFINITY;
-        let mut best_i = 0;
         let tau = f64x4::splat(TAU);
         let width = SCAN * self.d;
         if width == 0 {
             return (0, 0.0);
         }
+        let mut best = f64::INFINITY;
+        let mut best_i = 0;
         for (g, group) in self.groups.chunks_exact(width).enumerate() {
             let mut s = f64x4::ZERO;
             for ((joint, &b), &w) in group.chunks_exact(SCAN).zip(q).zip(wrap) {
                 let lanes = [joint[0], joint[1], joint[2], joint[3]];
                 let mut x = (f64x4::new(lanes) - f64x4::splat(b)).abs();
                 if w {
-                    // `f64::min` of two numbers (no NaN here: the configurations are finite
-                    // and the padding is +∞, whose 2π − ∞ is −∞).
                     x = x.fast_min(tau - x);
                 }
                 s += x * x;
@@ -156,13 +176,59 @@ impl Tree {
     }
 
     /// The nodes from node `i` up to its root, node first.
-    fn chain(&self, mut i: usize) -> Vec<usize> {
-        let mut out = vec![i];
-        while self.parent[i] != ROOT {
-            i = self.parent[i] as usize;
-            out.push(i);
+    fn chain(&self, mut i: usize) -> impl Iterator<Item = usize> + '_ {
+        let mut done = false;
+        std::iter::from_fn(move || {
+            if done {
+                return None;
+            }
+            let at = i;
+            match self.parent[i] {
+                ROOT => done = true,
+                p => i = p as usize,
+            }
+            Some(at)
+        })
+    }
+}
+
+/// The distance between `a` and `b` in `space`: [`JointSpace::distance`] to the bit, inline
+/// (the short-way difference per joint, squares summed in joint order).
+#[inline(always)]
+fn distance(wrap: &[bool], a: &[f64], b: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for ((&x, &y), &w) in a.iter().zip(b).zip(wrap) {
+        let d = if w { wrap_angle(y - x) } else { y - x };
+        s += d * d;
+    }
+    s.sqrt()
+}
+
+/// The point a fraction `t` of the way from `a` to `b` into `out`:
+/// [`JointSpace::interpolate_into`] to the bit, inline.
+#[inline(always)]
+fn interpolate_into(wrap: &[bool], a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+    for (((o, &x), &y), &w) in out.iter_mut().zip(a).zip(b).zip(wrap) {
+        *o = if w {
+            wrap_angle_positive(x + t * wrap_angle(y - x))
+        } else {
+            x + t * (y - x)
+        };
+    }
+}
+
+/// `configs` unwrapped in place, each from the one before: [`JointSpace::unwrap_path`] to the
+/// bit, without a new vector per configuration.
+fn unwrap_path(wrap: &[bool], configs: &mut [Vec<f64>]) {
+    for i in 1..configs.len() {
+        let (done, rest) = configs.split_at_mut(i);
+        for ((x, &p), &w) in rest[0].iter_mut().zip(&done[i - 1]).zip(wrap) {
+            if w {
+                let target = p + wrap_angle(*x - p);
+                let k = ((target - *x) / TAU).round();
+                *x += TAU * k;
+            }
         }
-        out
     }
 }
 
@@ -230,17 +296,18 @@ enum Grow {
 
 struct Run<'v, 'c> {
     v: &'v mut MotionValidator<'c>,
-    wrap: Vec<bool>,
+    /// Per joint: whether it wraps.
+    wrap: SmallVec<[bool; INLINE_JOINTS]>,
     d: usize,
     range: f64,
     step: Option<f64>,
     certified: bool,
-    x: Vec<f64>,
-    cx: Vec<f64>,
+    x: Scratch,
+    cx: Scratch,
     /// Scratch of the intermediate states: an extension's start, a state and its clearances.
-    from: Vec<f64>,
-    qi: Vec<f64>,
-    ci: Vec<f64>,
+    from: Scratch,
+    qi: Scratch,
+    ci: Scratch,
     checked: u64,
     valid: u64,
 }
@@ -258,21 +325,23 @@ impl Run<'_, '_> {
         known: Option<&[f64]>,
     ) -> Grow {
         let d = self.d;
+        let wrap = &self.wrap[..d];
         let (n, dist) = match from {
-            Some(i) => (i, self.v.space().distance(tree.node(i, d), target)),
-            None => tree.nearest(target, &self.wrap),
+            Some(i) => (i, distance(wrap, tree.node(i, d), target)),
+            None => tree.nearest(target, wrap),
         };
         let reach = dist <= self.range;
         if reach {
             self.x.copy_from_slice(target);
         } else {
-            self.v.space().interpolate_into(
+            interpolate_into(
+                wrap,
                 tree.node(n, d),
                 target,
                 self.range / dist,
                 &mut self.x,
             );
-            if self.v.space().distance(tree.node(n, d), &self.x) == 0.0 {
+            if distance(wrap, tree.node(n, d), &self.x) == 0.0 {
                 return Grow::Trapped;
             }
         }
@@ -300,11 +369,12 @@ impl Run<'_, '_> {
         self.valid += 1;
         let mut parent = n;
         if let Some(step) = self.step {
-            let len = self.v.space().distance(tree.node(n, d), &self.x);
+            let len = distance(&self.wrap, tree.node(n, d), &self.x);
             let count = (len / step).ceil() as usize;
             self.from.copy_from_slice(tree.node(n, d));
             for i in 1..count {
-                self.v.space().interpolate_into(
+                interpolate_into(
+                    &self.wrap,
                     &self.from,
                     &self.x,
                     i as f64 / count as f64,
@@ -327,6 +397,63 @@ impl Run<'_, '_> {
         } else {
             Grow::Advanced(i)
         }
+    }
+}
+
+/// The path from the start tree's root through its node `si`, the meeting, and the goal tree's
+/// node `gi` to its root: as `Path::new` makes it of the nodes' configurations, the first
+/// replaced by the query's `start` and the last by the goal of `goals` it is the canonical
+/// form of (both as given, `d` joints each), unwrapped from the first, its length measured;
+/// the same bits, without a vector per node for the chains and the unwrapping.
+fn path_of(
+    trees: &[Tree; 2],
+    (si, gi): (usize, usize),
+    start: &[f64],
+    goals: &[Vec<f64>],
+    space: &JointSpace,
+    wrap: &[bool],
+) -> Path {
+    let d = space.dim();
+    // The start tree's chain root first, then the goal tree's from the meeting node on (whose
+    // first node is the start tree's meeting node: left out).
+    let there = trees[0].chain(si).count();
+    let back = trees[1].chain(gi).count();
+    let mut configs: Vec<Vec<f64>> = Vec::with_capacity(there + back - 1);
+    configs.resize_with(there, Vec::new);
+    for (slot, i) in configs.iter_mut().rev().zip(trees[0].chain(si)) {
+        *slot = trees[0].node(i, d).to_vec();
+    }
+    configs.extend(
+        trees[1]
+            .chain(gi)
+            .skip(1)
+            .map(|i| trees[1].node(i, d).to_vec()),
+    );
+    // The query's own start and goal at the ends, in place of their canonical forms (the same
+    // configurations, possibly written with other turns): the path then runs on from the
+    // start as given and, unwrapped, ends at the goal as given. (Both have `d` joints:
+    // `check_end` saw to it.)
+    if let Some(first) = configs.first_mut() {
+        first.copy_from_slice(start);
+    }
+    if let Some(last) = configs.last_mut()
+        && let Some(own) = goals.iter().find(|g| {
+            // `space.canonical(g) == last`, without the copy.
+            g.iter()
+                .zip(last.iter())
+                .zip(wrap)
+                .all(|((&x, &y), &w)| (if w { wrap_angle_positive(x) } else { x }) == y)
+        })
+    {
+        last.copy_from_slice(own);
+    }
+    // `Path::new`: unwrapped from the first, its length measured; the same bits.
+    unwrap_path(wrap, &mut configs);
+    let length = crate::path::path_length(space, &configs);
+    Path {
+        configs,
+        length,
+        length_before_smoothing: length,
     }
 }
 
@@ -416,10 +543,9 @@ pub(crate) fn grow(
     let started = Instant::now();
     params.validate()?;
     let mut v = MotionValidator::new(checker, params.edges)?.with_probe_limit(params.probe_limit);
-    let space = v.space().clone();
-    let d = space.dim();
+    let d = v.space().dim();
     let certified = params.edges == EdgeMode::Certified;
-    let mut cs = vec![f64::NAN; d];
+    let mut cs: Scratch = smallvec![f64::NAN; d];
     let s = check_end(&mut v, End::Start, start, &mut cs)?;
     if goals.is_empty() {
         return Err(PlanError::BadParameter {
@@ -430,37 +556,41 @@ pub(crate) fn grow(
     }
     let mut trees = [Tree::new(d, certified), Tree::new(d, certified)];
     trees[0].push(&s, ROOT, certified.then_some(cs.as_slice()));
+    let mut cg: Scratch = smallvec![f64::NAN; d];
     for g in goals {
-        let mut cg = vec![f64::NAN; d];
         let g = check_end(&mut v, End::Goal, g, &mut cg)?;
         trees[1].push(&g, ROOT, certified.then_some(cg.as_slice()));
     }
+    let space = v.space();
     let extent = space.max_extent();
+    // Each joint's sampling range ([`JointSpace::sample_into`]'s draws, inline).
+    let ranges: SmallVec<[(f64, f64); INLINE_JOINTS]> =
+        space.joints().iter().map(JointKind::range).collect();
     let mut run = Run {
         wrap: space
             .joints()
             .iter()
             .map(|j| *j == JointKind::Wrapping)
             .collect(),
-        range: params.range_in(&space),
+        range: params.range_in(space),
         step: params
             .intermediate_states
             .then_some(SEGMENT_FRACTION * extent),
         v: &mut v,
         d,
         certified,
-        x: vec![0.0; d],
-        cx: vec![f64::NAN; d],
-        from: vec![0.0; d],
-        qi: vec![0.0; d],
-        ci: vec![f64::NAN; d],
+        x: smallvec![0.0; d],
+        cx: smallvec![f64::NAN; d],
+        from: smallvec![0.0; d],
+        qi: smallvec![0.0; d],
+        ci: smallvec![f64::NAN; d],
         checked: 0,
         valid: 0,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    let mut r = vec![0.0; d];
-    let mut target = vec![0.0; d];
-    let mut target_clear = Vec::with_capacity(d);
+    let mut r: Scratch = smallvec![0.0; d];
+    let mut target: Scratch = smallvec![0.0; d];
+    let mut target_clear: Scratch = SmallVec::new();
     let mut a = 0usize;
     let mut met = None;
     let mut iterations = 0;
@@ -472,7 +602,10 @@ pub(crate) fn grow(
             });
         }
         iterations += 1;
-        space.sample_into(&mut rng, &mut r);
+        // `JointSpace::sample_into`: the same draws, in joint order.
+        for (o, &(lo, hi)) in r.iter_mut().zip(&ranges) {
+            *o = lo + (hi - lo) * rng.random::<f64>();
+        }
         let (ta, tb) = if a == 0 {
             let (x, y) = trees.split_at_mut(1);
             (&mut x[0], &mut y[0])
@@ -507,8 +640,10 @@ pub(crate) fn grow(
         }
         a = 1 - a;
     }
-    let build_ms = started.elapsed().as_secs_f64() * 1e3;
+    let extracted = Instant::now();
+    let build_ms = extracted.duration_since(started).as_secs_f64() * 1e3;
     let (motions_checked, motions_valid) = (run.checked, run.valid);
+    let wrap = run.wrap;
     let nodes = trees[0].len(d) + trees[1].len(d);
     let Some((si, gi)) = met else {
         return Err(PlanError::LimitExceeded {
@@ -516,26 +651,7 @@ pub(crate) fn grow(
             limit: params.max_iterations,
         });
     };
-    let extracted = Instant::now();
-    let mut there = trees[0].chain(si);
-    there.reverse();
-    // The goal tree's meeting node is the start tree's: leave out the duplicate.
-    let back = trees[1].chain(gi);
-    let mut configs = Vec::with_capacity(there.len() + back.len() - 1);
-    configs.extend(there.iter().map(|&i| trees[0].node(i, d).to_vec()));
-    configs.extend(back[1..].iter().map(|&i| trees[1].node(i, d).to_vec()));
-    // The query's own start and goal at the ends, in place of their canonical forms (the same
-    // configurations, possibly written with other turns): the path then runs on from the
-    // start as given and, unwrapped, ends at the goal as given.
-    if let Some(first) = configs.first_mut() {
-        *first = start.to_vec();
-    }
-    if let Some(last) = configs.last_mut()
-        && let Some(own) = goals.iter().find(|g| space.canonical(g) == *last)
-    {
-        *last = own.clone();
-    }
-    let path = Path::new(&space, configs);
+    let path = path_of(&trees, (si, gi), start, goals, v.space(), &wrap);
     let stats = Stats {
         samples: iterations,
         nodes,
@@ -584,6 +700,149 @@ mod scan_tests {
             }
         }
         (best_i, best.sqrt())
+    }
+
+    /// Random configurations on a space of wrapping and limited joints, with seams, repeats and
+    /// whole turns among them.
+    fn awkward_pairs(rng: &mut ChaCha8Rng, n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
+        (0..n)
+            .map(|i| {
+                let a: Vec<f64> = (0..3).map(|_| rng.random_range(-7.0..13.0)).collect();
+                let b: Vec<f64> = match i % 4 {
+                    0 => a.clone(),
+                    1 => a.iter().map(|x| x + TAU).collect(),
+                    2 => a
+                        .iter()
+                        .map(|x| x + rng.random_range(-1e-9..1e-9))
+                        .collect(),
+                    _ => (0..3).map(|_| rng.random_range(-7.0..13.0)).collect(),
+                };
+                (a, b)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_inline_joint_arithmetic_is_the_joint_space_s_to_the_bit() {
+        let space = JointSpace::new(vec![
+            JointKind::Wrapping,
+            JointKind::Limited { lo: -7.0, hi: 13.0 },
+            JointKind::Wrapping,
+        ]);
+        let wrap = [true, false, true];
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (a, b) in awkward_pairs(&mut rng, 20_000) {
+            assert_eq!(
+                distance(&wrap, &a, &b).to_bits(),
+                space.distance(&a, &b).to_bits(),
+                "{a:?} {b:?}"
+            );
+            let t = rng.random_range(0.0..1.0);
+            let (mut got, mut want) = (vec![0.0; 3], vec![0.0; 3]);
+            interpolate_into(&wrap, &a, &b, t, &mut got);
+            space.interpolate_into(&a, &b, t, &mut want);
+            assert_eq!(bits(&got), bits(&want), "{a:?} {b:?} at {t}");
+        }
+        for len in [0, 1, 2, 7] {
+            let mut path: Vec<Vec<f64>> = (0..len)
+                .map(|_| (0..3).map(|_| rng.random_range(-7.0..13.0)).collect())
+                .collect();
+            let mut want = path.clone();
+            space.unwrap_path(&mut want);
+            unwrap_path(&wrap, &mut path);
+            let (got, want): (Vec<_>, Vec<_>) = (
+                path.iter().map(|q| bits(q)).collect(),
+                want.iter().map(|q| bits(q)).collect(),
+            );
+            assert_eq!(got, want, "{len} waypoints");
+        }
+    }
+
+    #[test]
+    fn a_chain_runs_from_its_node_to_the_root() {
+        let mut tree = Tree::new(1, false);
+        let root = tree.push(&[0.0], ROOT, None);
+        let a = tree.push(&[1.0], root as u32, None);
+        let b = tree.push(&[2.0], a as u32, None);
+        let other = tree.push(&[3.0], root as u32, None);
+        assert_eq!(tree.chain(b).collect::<Vec<_>>(), [b, a, root]);
+        assert_eq!(tree.chain(other).collect::<Vec<_>>(), [other, root]);
+        assert_eq!(tree.chain(root).collect::<Vec<_>>(), [root]);
+    }
+
+    #[test]
+    fn the_path_is_the_one_path_new_makes_of_the_tree_chains() {
+        // Random trees on wrapping and limited joints, the query's start and goals written
+        // with other turns: the in-place assembly gives what the chains' copies through
+        // `Path::new` gave, bit for bit.
+        let space = JointSpace::new(vec![
+            JointKind::Wrapping,
+            JointKind::Limited { lo: -2.5, hi: 2.5 },
+            JointKind::Wrapping,
+        ]);
+        let wrap = [true, false, true];
+        let mut rng = ChaCha8Rng::seed_from_u64(33);
+        let bits = |p: &Path| {
+            let mut b: Vec<u64> = p.configs.iter().flatten().map(|x| x.to_bits()).collect();
+            b.extend([p.length.to_bits(), p.length_before_smoothing.to_bits()]);
+            b
+        };
+        for case in 0..300 {
+            let start = space.sample(&mut rng);
+            let goals: Vec<Vec<f64>> = (0..1 + case % 3).map(|_| space.sample(&mut rng)).collect();
+            let mut trees = [Tree::new(3, false), Tree::new(3, false)];
+            trees[0].push(&start, ROOT, None);
+            for g in &goals {
+                trees[1].push(g, ROOT, None);
+            }
+            for t in &mut trees {
+                for _ in 0..rng.random_range(0..40) {
+                    let parent = rng.random_range(0..t.parent.len()) as u32;
+                    let q = space.sample(&mut rng);
+                    t.push(&q, parent, None);
+                }
+            }
+            let si = rng.random_range(0..trees[0].parent.len());
+            let gi = rng.random_range(0..trees[1].parent.len());
+            // The query's own ends, whole turns away on the wrapping joints.
+            let turns = |q: &[f64], k: f64| -> Vec<f64> {
+                q.iter()
+                    .zip(&wrap)
+                    .map(|(&x, &w)| if w { x + k * TAU } else { x })
+                    .collect()
+            };
+            let own_start = turns(&start, -1.0);
+            let own_goals: Vec<Vec<f64>> = goals.iter().map(|g| turns(g, 2.0)).collect();
+            let got = path_of(&trees, (si, gi), &own_start, &own_goals, &space, &wrap);
+            // What the run did before: the chains as vectors, the nodes copied, Path::new.
+            let chain = |t: &Tree, mut i: usize| {
+                let mut out = vec![i];
+                while t.parent[i] != ROOT {
+                    i = t.parent[i] as usize;
+                    out.push(i);
+                }
+                out
+            };
+            let mut there = chain(&trees[0], si);
+            there.reverse();
+            let back = chain(&trees[1], gi);
+            let mut configs: Vec<Vec<f64>> = there
+                .iter()
+                .map(|&i| trees[0].node(i, 3).to_vec())
+                .collect();
+            configs.extend(back[1..].iter().map(|&i| trees[1].node(i, 3).to_vec()));
+            configs[0] = own_start.clone();
+            let last = configs.len() - 1;
+            if let Some(own) = own_goals
+                .iter()
+                .find(|g| space.canonical(g) == configs[last])
+            {
+                configs[last] = own.clone();
+            }
+            let want = Path::new(&space, configs);
+            assert_eq!(bits(&got), bits(&want), "case {case}");
+        }
     }
 
     #[test]
