@@ -718,27 +718,41 @@ impl<'a> MotionValidator<'a> {
             qs.resize(RAKE * d, 0.0);
         }
         let whole = &mut qs[..RAKE * d];
-        let mut out = [false; RAKE];
-        let mut ok = true;
-        // Both of length `d`, so that the loop below needs no length checks.
+        // Both of length `d`, so that the loops need no length checks.
         let (a, delta) = (&a[..d], &self.delta[..d]);
-        for round in order.chunks(RAKE) {
-            let last = round.len() - 1;
-            let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
-            // Joint by joint, the lanes in an inner loop of fixed length.
-            for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
-                for (lane, &t) in t.iter().enumerate() {
-                    whole[lane * d + j] = x + t * dx;
-                }
-            }
-            checker.collides_batch(whole, &mut out);
-            self.checks += round.len() as u64;
-            self.batches += 1;
-            if out[..round.len()].iter().any(|&hit| hit) {
-                ok = false;
-                break;
-            }
-        }
+        // The rounds compiled once per joint count up to eight (`write_round`), the count
+        // chosen once per edge.
+        let (ok, batches, checks) = match d {
+            1 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<1>(w, a, delta, t)
+            }),
+            2 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<2>(w, a, delta, t)
+            }),
+            3 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<3>(w, a, delta, t)
+            }),
+            4 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<4>(w, a, delta, t)
+            }),
+            5 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<5>(w, a, delta, t)
+            }),
+            6 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<6>(w, a, delta, t)
+            }),
+            7 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<7>(w, a, delta, t)
+            }),
+            8 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<8>(w, a, delta, t)
+            }),
+            _ => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round_any(w, a, delta, t)
+            }),
+        };
+        self.checks += checks;
+        self.batches += batches;
         self.rake_q = qs;
         ok
     }
@@ -997,6 +1011,66 @@ const PLACED: usize = 17;
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
 const RAKE: usize = cspace_collision::LANES;
+
+/// The rounds of a rake (see [`MotionValidator`]'s `rake`) over `order`'s points at `t = k ·
+/// inv`, each round's configurations written into `whole` by `write` and checked as one
+/// batch, until a round has a collision: whether none had, the batches run and the
+/// configurations they counted (a last partial round's padding, copies of its last point, not
+/// counted).
+#[inline(always)]
+fn rake_rounds(
+    checker: &dyn CollisionChecker,
+    whole: &mut [f64],
+    order: &[u32],
+    inv: f64,
+    write: impl Fn(&mut [f64], &[f64; RAKE]),
+) -> (bool, u64, u64) {
+    let mut out = [false; RAKE];
+    let (mut batches, mut checks) = (0, 0);
+    for round in order.chunks(RAKE) {
+        let last = round.len() - 1;
+        let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
+        write(whole, &t);
+        checker.collides_batch(whole, &mut out);
+        checks += round.len() as u64;
+        batches += 1;
+        if out[..round.len()].iter().any(|&hit| hit) {
+            return (false, batches, checks);
+        }
+    }
+    (true, batches, checks)
+}
+
+/// [`write_round`] for any joint count: joint by joint, the lanes in an inner loop of fixed
+/// length.
+#[inline(always)]
+fn write_round_any(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
+    let d = a.len();
+    for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
+        for (lane, &t) in t.iter().enumerate() {
+            whole[lane * d + j] = x + t * dx;
+        }
+    }
+}
+
+/// A rake round's configurations `a + t·Δ` of `D` joints, lane by lane, into `whole` (its
+/// [`RAKE`] rows; `a`, `delta` of `D` joints): the same operations as the loops over a run-time
+/// joint count, the count known to the compiler, which then writes each row in a few unrolled
+/// steps (at two joints the loops took about 150 instructions a round, with their overlap
+/// checks, of the 390 a round cost outside the batch kernel).
+#[inline(always)]
+fn write_round<const D: usize>(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
+    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
+        return;
+    };
+    for (row, &t) in whole.chunks_exact_mut(D).zip(t) {
+        if let Ok(row) = <&mut [f64; D]>::try_from(row) {
+            for j in 0..D {
+                row[j] = a[j] + t * delta[j];
+            }
+        }
+    }
+}
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
 const LANES: usize = 4;
@@ -1366,6 +1440,38 @@ mod own_test_tests {
             .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
             .collect();
         World::new(arm, obstacles)
+    }
+
+    #[test]
+    fn a_round_written_for_its_joint_count_is_the_generic_round_to_the_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(43);
+        for d in 1..=9 {
+            for _ in 0..200 {
+                let a: Vec<f64> = (0..d).map(|_| rng.random_range(-7.0..7.0)).collect();
+                let delta: Vec<f64> = (0..d).map(|_| rng.random_range(-3.2..3.2)).collect();
+                let t: [f64; RAKE] = std::array::from_fn(|_| rng.random_range(0.0..1.0));
+                let (mut got, mut want) = (vec![f64::NAN; RAKE * d], vec![0.0; RAKE * d]);
+                write_round_any(&mut want, &a, &delta, &t);
+                match d {
+                    1 => write_round::<1>(&mut got, &a, &delta, &t),
+                    2 => write_round::<2>(&mut got, &a, &delta, &t),
+                    3 => write_round::<3>(&mut got, &a, &delta, &t),
+                    4 => write_round::<4>(&mut got, &a, &delta, &t),
+                    5 => write_round::<5>(&mut got, &a, &delta, &t),
+                    6 => write_round::<6>(&mut got, &a, &delta, &t),
+                    7 => write_round::<7>(&mut got, &a, &delta, &t),
+                    8 => write_round::<8>(&mut got, &a, &delta, &t),
+                    _ => write_round_any(&mut got, &a, &delta, &t),
+                }
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{d} joints");
+                for (lane, &t) in t.iter().enumerate() {
+                    for j in 0..d {
+                        assert_eq!(got[lane * d + j].to_bits(), (a[j] + t * delta[j]).to_bits());
+                    }
+                }
+            }
+        }
     }
 
     #[test]
