@@ -555,7 +555,7 @@ impl<'a> MotionValidator<'a> {
         if !self.go_on() {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.difference_into(a, b);
         match self.mode {
             EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
             EdgeMode::Certified => self.certified(a, ca, cb),
@@ -596,13 +596,22 @@ impl<'a> MotionValidator<'a> {
         if self.collides(b) {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.difference_into(a, b);
         match self.steps(resolution) {
             Steps::Refused => false,
             Steps::EndsOnly => true,
             Steps::Interior(n) => {
                 self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
             }
+        }
+    }
+
+    /// The short-way difference from `a` to `b` into `delta`: [`JointSpace::difference_into`]
+    /// (the same operations joint by joint), inline in the edge checks.
+    #[inline(always)]
+    fn difference_into(&mut self, a: &[f64], b: &[f64]) {
+        for (((o, j), &x), &y) in self.delta.iter_mut().zip(self.space.joints()).zip(a).zip(b) {
+            *o = j.difference(x, y);
         }
     }
 
@@ -1184,26 +1193,33 @@ impl Culling {
         };
         let r = arm.link_radius();
         let mut reach = 0.0;
-        let mut near = Vec::new();
-        let mut by_gap = Vec::new();
-        let all_discs: Vec<Circle> = world
-            .obstacles()
-            .iter()
-            .filter_map(|o| match o {
-                Obstacle::Circle(c) => Some(*c),
-                Obstacle::Polygon(_) | Obstacle::Points(_) => None,
-            })
-            .collect();
+        let mut near = Vec::with_capacity(arm.dof());
+        let mut by_gap = Vec::with_capacity(arm.dof());
+        // Only certified validators measure clearances, by gap.
+        let all_discs: Vec<Circle> = if clearances {
+            world
+                .obstacles()
+                .iter()
+                .filter_map(|o| match o {
+                    Obstacle::Circle(c) => Some(*c),
+                    Obstacle::Polygon(_) | Obstacle::Points(_) => None,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let circles_only = world
             .obstacles()
             .iter()
             .all(|o| matches!(o, Obstacle::Circle(_)));
+        // Every obstacle's bounding circle and its centre's distance from the base, once (not
+        // once per link: on clutter7's 30 discs and 7 links most of the tables' cost).
+        let bounds = Self::bounds(world);
         for (i, &l) in arm.links().iter().enumerate() {
             reach += l;
             let mut mine = Vec::new();
-            for (o, obstacle) in world.obstacles().iter().enumerate() {
-                let (c, br) = obstacle.bounding_circle();
-                if Self::within_reach(arm, c, br, reach, r, slack[i]) {
+            for (o, &(c, br, from_base)) in bounds.iter().enumerate() {
+                if Self::within_reach(from_base, br, reach, r, slack[i]) {
                     mine.push((o, c, br));
                 }
             }
@@ -1239,18 +1255,25 @@ impl Culling {
         }
     }
 
-    /// Whether an obstacle bounded by the circle (`c`, `br`) comes within a link's `reach`
-    /// from the base (capsule radius `r`, the checker's `slack`).
+    /// Per obstacle of `world`: its bounding circle (centre, radius) and the centre's distance
+    /// from the arm's base.
+    fn bounds(world: &World) -> Vec<(Point2<f64>, f64, f64)> {
+        let base = world.arm().base();
+        world
+            .obstacles()
+            .iter()
+            .map(|o| {
+                let (c, br) = o.bounding_circle();
+                (c, br, (c - base).norm())
+            })
+            .collect()
+    }
+
+    /// Whether an obstacle whose bounding circle (radius `br`) has its centre `from_base` from
+    /// the base comes within a link's `reach` (capsule radius `r`, the checker's `slack`).
     #[inline]
-    fn within_reach(
-        arm: &PlanarArm,
-        c: Point2<f64>,
-        br: f64,
-        reach: f64,
-        r: f64,
-        slack: f64,
-    ) -> bool {
-        (c - arm.base()).norm() - br - reach - r - slack <= 0.0
+    fn within_reach(from_base: f64, br: f64, reach: f64, r: f64, slack: f64) -> bool {
+        from_base - br - reach - r - slack <= 0.0
     }
 
     /// Whether every link of an exact checker's culling on `world` would reach at most `most`
@@ -1258,16 +1281,13 @@ impl Culling {
     fn reaches_at_most(world: &World, most: usize) -> bool {
         let arm = world.arm();
         let r = arm.link_radius();
+        let bounds = Self::bounds(world);
         let mut reach = 0.0;
         arm.links().iter().all(|&l| {
             reach += l;
-            world
-                .obstacles()
+            bounds
                 .iter()
-                .filter(|o| {
-                    let (c, br) = o.bounding_circle();
-                    Self::within_reach(arm, c, br, reach, r, 0.0)
-                })
+                .filter(|&&(_, br, from_base)| Self::within_reach(from_base, br, reach, r, 0.0))
                 .count()
                 <= most
         })
