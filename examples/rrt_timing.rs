@@ -3,6 +3,12 @@
 //! seeded runs, for both edge modes, with OMPL's defaults (range 0.2 × the space's extent,
 //! discrete step 0.01 × the extent).
 //!
+//! The time of a run is its `build_ms + query_ms`: from the start of RRT-Connect's growing
+//! (the validator's set-up and the check of both ends included) to the finished path (the trees'
+//! chains copied out and unwrapped, unsmoothed: RRT-Connect alone does not smooth), as OMPL's
+//! figure is `RRTConnect::solve` to its first solution; only the request's own validation before
+//! it is left out (as OMPL's planner and space are set up before its timer starts).
+//!
 //! Run: `cargo run --release --example rrt_timing -- [runs] [--first SEED] [--scene NAME]
 //! [--edges MODE] [--hash] [--counts] [--warm]`
 //!
