@@ -639,7 +639,8 @@ pub(crate) fn grow(
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut r: Scratch = smallvec![0.0; d];
     let mut target: Scratch = smallvec![0.0; d];
-    let mut target_clear: Scratch = SmallVec::new();
+    // The target's clearances (certified mode; none in discrete mode).
+    let mut target_clear: Scratch = smallvec![f64::NAN; if certified { d } else { 0 }];
     let mut a = 0usize;
     let mut met = None;
     let mut iterations = 0;
@@ -668,8 +669,9 @@ pub(crate) fn grow(
         };
         if let Some(i) = added {
             target.copy_from_slice(ta.node(i, d));
-            target_clear.clear();
-            target_clear.extend_from_slice(ta.clearances(i, d));
+            if certified {
+                target_clear.copy_from_slice(ta.clearances(i, d));
+            }
             let mut from = None;
             loop {
                 match run.extend(tb, &target, from, Some(&target_clear)) {
