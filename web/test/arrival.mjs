@@ -8,37 +8,9 @@
 // DIST: the web/dist to serve (default ../dist); PLANNER: the planner (needs the page's
 // cspacePlanner hook; default the page's, PRM); K: neighbours for PRM (default 40); PW: where
 // playwright-core is installed (default here).
-import { createServer } from "node:http";
-import { readFile, mkdtemp, rm } from "node:fs/promises";
-import { tmpdir } from "node:os";
-import { extname, join, normalize } from "node:path";
-import { createRequire } from "node:module";
-const here = new URL(".", import.meta.url).pathname;
-const require = createRequire((process.env.PW ?? here) + "/");
-const { chromium } = require("playwright-core");
-const dist = process.env.DIST ?? join(here, "..", "dist");
-const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm" };
-const server = createServer(async (req, res) => {
-  const url = new URL(req.url, "http://localhost");
-  const path = normalize(url.pathname === "/" ? "/index.html" : url.pathname);
-  try { const body = await readFile(join(dist, path)); res.writeHead(200, { "content-type": types[extname(path)] ?? "application/octet-stream" }); res.end(body); }
-  catch { res.writeHead(404); res.end(); }
-});
-await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
-const profile = await mkdtemp(join(tmpdir(), "cspace-m-"));
-const browser = await chromium.launchPersistentContext(profile, {
-  executablePath: "/usr/bin/chromium", headless: true, viewport: { width: 1500, height: 760 },
-  args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-});
-const page = browser.pages()[0] ?? (await browser.newPage());
-page.on("console", (m) => { if (m.type() === "error") console.log("console error:", m.text()); });
-const probe = () => page.evaluate(() => JSON.parse(window.cspaceProbe?.() || "null"));
-async function until(pred, what, timeout = 120000) {
-  const end = Date.now() + timeout;
-  for (;;) { const p = await probe().catch(() => null); if (p && pred(p)) return p; if (Date.now() > end) throw new Error(what + JSON.stringify(p)); await page.waitForTimeout(50); }
-}
-await page.goto(`http://127.0.0.1:${server.address().port}/?scene=seed`);
-let p = await until((p) => p.frames >= 1 && p.cspace_plot && p.cspace_version >= 1 && !p.busy, "first frame");
+import { openSeedPage } from "./measure_page.mjs";
+const { page, probe, until, first, close } = await openSeedPage();
+let p = first;
 await page.waitForTimeout(1000);
 if (process.env.PLANNER) await page.evaluate((n) => window.cspacePlanner(n), process.env.PLANNER);
 await page.evaluate((k) => window.cspacePlanSize(100000, k), Number(process.env.K ?? 40));
@@ -65,4 +37,4 @@ const out = await page.evaluate(({ t0, arrival, raster }) => {
   };
 }, { t0, arrival: p.arrival ?? null, raster: p.raster ?? null });
 console.log(JSON.stringify({ ...out, status: p.status }));
-await browser.close(); server.close(); await rm(profile, { recursive: true, force: true });
+await close();
