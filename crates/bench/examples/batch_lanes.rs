@@ -4,39 +4,14 @@
 //! build's target and for AVX2), timed interleaved (best of the rounds per chunk):
 //! `cargo run --release -p cspace-bench --example batch_lanes [SAMPLES] [ROUNDS]`.
 
-use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{BatchKernel, Circle, CircleTree, CollisionChecker, Exact, Obstacle, World};
-use nalgebra::Point2;
+use cspace_collision::{BatchKernel, CircleTree, CollisionChecker, Exact};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-/// A scene file of `scenes/` (arm and discs) as a world.
-fn scene(text: &str) -> Result<World, Box<dyn std::error::Error>> {
-    let v: toml::Table = text.parse()?;
-    let f = |x: &toml::Value| x.as_float().ok_or("not a number");
-    let arm = &v["arm"];
-    let base = arm["base"].as_array().ok_or("base")?;
-    let links = arm["links"].as_array().ok_or("links")?;
-    let mut a = PlanarArm::new(
-        Point2::new(f(&base[0])?, f(&base[1])?),
-        links.iter().map(f).collect::<Result<_, _>>()?,
-    )?;
-    if arm.get("angles").and_then(|s| s.as_str()) == Some("absolute") {
-        a = a.with_convention(AngleConvention::Absolute);
-    }
-    let mut obstacles = Vec::new();
-    for o in v["obstacles"].as_array().ok_or("obstacles")? {
-        let c = &o["circle"];
-        let center = c["center"].as_array().ok_or("center")?;
-        obstacles.push(Obstacle::Circle(Circle::new(
-            Point2::new(f(&center[0])?, f(&center[1])?),
-            f(&c["radius"])?,
-        )?));
-    }
-    Ok(World::new(a, obstacles))
-}
+#[path = "../../collision/examples/common/disc_scene.rs"]
+mod disc_scene;
 
 /// One way of checking a chunk: its verdicts into `out`.
 type Way<'a> = Box<dyn Fn(&[f64], &mut [bool]) + 'a>;
@@ -47,9 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rounds: usize = args.next().map_or(Ok(20), |s| s.parse())?;
     // The workspace's scenes (the example runs in the workspace).
     for name in ["seed", "clutter7"] {
-        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("../../scenes/{name}.toml"));
-        let world = scene(&std::fs::read_to_string(&file)?)?;
+        let world = disc_scene::scene(name)?;
         let dof = world.arm().dof();
         let space = world.arm().joint_space();
         let mut rng = ChaCha8Rng::seed_from_u64(1);

@@ -6,31 +6,21 @@
 //! prints the time per check (each chunk of 256 configurations its best over the rounds) and
 //! the hits, so that the loop is not optimized away.
 
-use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{Circle, CircleTree, CollisionChecker, Exact, Obstacle, Parry, World};
-use nalgebra::Point2;
+use cspace_collision::{CircleTree, CollisionChecker, Exact, Parry};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use std::time::Instant;
+
+#[path = "../../collision/examples/common/disc_scene.rs"]
+mod disc_scene;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let backend = args.next().unwrap_or_else(|| "exact".into());
     let samples: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(4096);
     let rounds: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1);
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?
-        .with_convention(AngleConvention::Absolute);
-    let discs = [
-        ((0.1913, 0.6968), 0.0940),
-        ((0.3439, 0.2629), 0.0619),
-        ((0.8486, 0.5216), 0.1002),
-    ];
-    let mut obstacles = Vec::new();
-    for ((x, y), r) in discs {
-        obstacles.push(Obstacle::Circle(Circle::new(Point2::new(x, y), r)?));
-    }
-    let world = World::new(arm, obstacles);
+    let world = disc_scene::scene("seed")?;
     let space = world.arm().joint_space();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut configs = vec![0.0; samples * 2];

@@ -18,40 +18,16 @@ use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 use std::hash::{DefaultHasher, Hash, Hasher};
 
+#[path = "common/disc_scene.rs"]
+mod disc_scene;
+use disc_scene::scene;
+
 type Error = Box<dyn std::error::Error>;
 
 fn discs(list: &[((f64, f64), f64)]) -> Result<Vec<Obstacle>, Error> {
     list.iter()
         .map(|&((x, y), r)| Ok(Obstacle::Circle(Circle::new(Point2::new(x, y), r)?)))
         .collect()
-}
-
-/// A scene file's arm and discs (`scenes/seed.toml`, `scenes/clutter7.toml`: discs only).
-fn scene(name: &str) -> Result<World, Error> {
-    let file =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"));
-    let v: toml::Table = std::fs::read_to_string(&file)?.parse()?;
-    let float = |x: &toml::Value| x.as_float().ok_or("not a number");
-    let arm = &v["arm"];
-    let base = arm["base"].as_array().ok_or("base")?;
-    let links = arm["links"].as_array().ok_or("links")?;
-    let mut a = PlanarArm::new(
-        Point2::new(float(&base[0])?, float(&base[1])?),
-        links.iter().map(float).collect::<Result<_, _>>()?,
-    )?;
-    if arm.get("angles").and_then(|s| s.as_str()) == Some("absolute") {
-        a = a.with_convention(AngleConvention::Absolute);
-    }
-    let mut obstacles = Vec::new();
-    for o in v["obstacles"].as_array().ok_or("obstacles")? {
-        let c = &o["circle"];
-        let center = c["center"].as_array().ok_or("center")?;
-        obstacles.push(Obstacle::Circle(Circle::new(
-            Point2::new(float(&center[0])?, float(&center[1])?),
-            float(&c["radius"])?,
-        )?));
-    }
-    Ok(World::new(a, obstacles))
 }
 
 fn worlds() -> Result<Vec<(&'static str, World)>, Error> {
