@@ -1,5 +1,6 @@
 //! The joint space as a metric space.
 
+use crate::floor;
 use rand::Rng;
 use std::f64::consts::{PI, TAU};
 
@@ -37,24 +38,6 @@ pub fn wrap_angle(x: f64) -> f64 {
         r += TAU;
     }
     r
-}
-
-/// `x.floor()`, truncating where that is exact (below 2⁵² every integer is exact and `as i64`
-/// truncates towards zero; an integer, −0.0 included, is its own floor).
-#[inline(always)]
-fn floor(x: f64) -> f64 {
-    if x.abs() < 4.0e15 {
-        let t = x as i64 as f64;
-        if t > x {
-            t - 1.0
-        } else if t == x {
-            x
-        } else {
-            t
-        }
-    } else {
-        x.floor()
-    }
 }
 
 /// Wraps an angle into `[0, 2π)`, the canonical range of an unlimited joint.
@@ -450,16 +433,23 @@ mod wrap_tests {
     }
 
     #[test]
-    fn the_wraps_and_floor_are_the_library_formulas_to_the_bit() {
+    fn the_wraps_floor_and_ceil_are_the_library_formulas_to_the_bit() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut xs = awkward();
+        // Integers and their neighbours, where floor and ceil change branch.
+        for k in -6..=6 {
+            let c = f64::from(k);
+            xs.extend([c, c.next_up(), c.next_down()]);
+        }
         for _ in 0..200_000 {
             xs.push(rng.random_range(-4.0 * TAU..4.0 * TAU));
             xs.push(rng.random_range(-1.0..1.0));
             xs.push(rng.random_range(-1e6..1e6));
+            xs.push(rng.random_range(-100.0..100.0));
         }
         for x in xs {
-            assert!(same(floor(x), x.floor()), "floor({x:e})");
+            assert!(same(crate::floor(x), x.floor()), "floor({x:e})");
+            assert!(same(crate::ceil(x), x.ceil()), "ceil({x:e})");
             assert!(
                 same(wrap_angle(x), wrap_angle_by_formula(x)),
                 "wrap_angle({x:e})"

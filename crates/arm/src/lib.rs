@@ -32,6 +32,7 @@ mod goal;
 mod ik;
 mod joint_space;
 mod rates;
+mod round;
 mod trig;
 
 pub use angle::{AngleError, parse_angle};
@@ -40,6 +41,7 @@ pub use goal::{Goal, GoalRegion};
 pub use ik::{DampedLeastSquares, Elbow, IkSolution};
 pub use joint_space::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};
 pub use rates::JointRateLimits;
+pub use round::{ceil, floor};
 pub use trig::{sin_cos, sin_cos_lanes};
 
 use nalgebra::{Point2, Vector2};

@@ -593,7 +593,7 @@ impl<'a> MotionValidator<'a> {
     #[inline]
     fn steps(&self, resolution: f64) -> Steps {
         let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = crate::angles::ceil(len / resolution);
+        let n = cspace_arm::ceil(len / resolution);
         if n < 2.0 {
             return Steps::EndsOnly;
         }
