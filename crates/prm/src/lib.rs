@@ -291,6 +291,8 @@ mod tests;
 #[cfg(test)]
 mod tests_compat;
 #[cfg(test)]
+mod tests_rake;
+#[cfg(test)]
 mod tests_trajectory;
 #[cfg(test)]
 mod tests_trust;
