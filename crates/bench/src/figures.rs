@@ -7,7 +7,7 @@ use cspace_plot::{FONT_FAMILY as FAMILY, Figure, Panel, PlotError, palette};
 use plotters::chart::{ChartBuilder, SeriesLabelPosition};
 use plotters::coord::Shift;
 use plotters::drawing::DrawingArea;
-use plotters::element::{Circle, PathElement, Rectangle, Text, TriangleMarker};
+use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle, Text, TriangleMarker};
 use plotters::prelude::{DrawingBackend, IntoLogRange};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle};
@@ -42,7 +42,10 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// The figure that tells a user which tree depth to pick: nanoseconds per configuration check
 /// (log scale) against the tree's false-positive rate, one curve per scene through the depths
 /// (each point labelled with its depth), exact and parry as points at rate 0 (they are exact)
-/// in the scene's colour.
+/// in the scene's colour. Where a back end has a batch path (`batch_ns_per_check`), its batched
+/// time per configuration is drawn too, hollow: the tree's as a dashed curve through hollow
+/// circles, exact's as a hollow square, so that the figure shows where batching a back end
+/// changes which is fastest.
 #[derive(Clone, Debug)]
 pub struct CollisionTradeoffFigure<'a> {
     scenes: &'a [(String, CollisionBench)],
@@ -73,9 +76,18 @@ impl Figure for CollisionTradeoffFigure<'_> {
         let (lo, hi) = log_range(self.scenes.iter().flat_map(|(_, b)| {
             b.tree
                 .iter()
-                .map(|t| t.ns_per_check)
-                .chain([b.exact.ns_per_check, b.parry.ns_per_check])
+                .flat_map(|t| [Some(t.ns_per_check), t.batch_ns_per_check])
+                .chain([
+                    Some(b.exact.ns_per_check),
+                    b.exact.batch_ns_per_check,
+                    Some(b.parry.ns_per_check),
+                    b.parry.batch_ns_per_check,
+                ])
+                .flatten()
         }));
+        // From a power of ten: plotters labels a log axis from the first one in its range, so
+        // times below it (the seed scene's batched checks) would have no label.
+        let lo = 10f64.powf(lo.log10().floor());
         let x_range = (-0.04 * max_rate)..(max_rate * 1.12);
         let mut chart = ChartBuilder::on(&area)
             .caption(
@@ -93,6 +105,10 @@ impl Figure for CollisionTradeoffFigure<'_> {
             .y_desc("ns per configuration check (log)")
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
+            // Enough labels that the decades' 2, 3, 5 get one (plotters thins them out).
+            .y_labels(30)
+            // The labels' own lines suffice; lighter ones between them crowd each decade's top.
+            .y_max_light_lines(0)
             .label_style((FAMILY, 13))
             .axis_desc_style((FAMILY, 14))
             .light_line_style(RGBColor(235, 235, 235))
@@ -102,6 +118,10 @@ impl Figure for CollisionTradeoffFigure<'_> {
         let label = TextStyle::from((FAMILY, 12).into_font())
             .pos(Pos::new(HPos::Left, VPos::Bottom))
             .color(&palette::TEXT);
+        // The batched times first, so that the single checks' markers and labels stay on top.
+        for (i, (name, b)) in self.scenes.iter().enumerate() {
+            draw_batched(&mut chart, name, b, scene_color(i))?;
+        }
         for (i, (name, b)) in self.scenes.iter().enumerate() {
             let c = scene_color(i);
             let pts: Vec<(f64, f64)> = b
@@ -174,6 +194,69 @@ impl Figure for CollisionTradeoffFigure<'_> {
             .map_err(draw_err)?;
         Ok(())
     }
+}
+
+/// The chart of [`CollisionTradeoffFigure`]: rate linear, time logarithmic.
+type TradeoffChart<'a, DB> = plotters::chart::ChartContext<
+    'a,
+    DB,
+    plotters::coord::cartesian::Cartesian2d<
+        plotters::coord::types::RangedCoordf64,
+        plotters::coord::combinators::LogCoord<f64>,
+    >,
+>;
+
+/// The batched times of a scene (hollow, in its colour `c`): the tree's dashed curve through
+/// hollow circles (each depth that has a batch figure), exact's hollow square at rate 0; parry
+/// has no batch path. Nothing where no back end has one.
+fn draw_batched<DB: DrawingBackend>(
+    chart: &mut TradeoffChart<'_, DB>,
+    name: &str,
+    b: &CollisionBench,
+    c: RGBColor,
+) -> Result<(), PlotError> {
+    let hollow = ShapeStyle::from(&c).stroke_width(2);
+    let pts: Vec<(f64, f64)> = b
+        .tree
+        .iter()
+        .filter_map(|t| Some((100.0 * t.false_positive_rate, t.batch_ns_per_check?)))
+        .collect();
+    if pts.is_empty() && b.exact.batch_ns_per_check.is_none() {
+        return Ok(());
+    }
+    chart
+        .draw_series(std::iter::once(DashedPathElement::new(
+            pts.clone(),
+            6,
+            4,
+            hollow,
+        )))
+        .map_err(draw_err)?
+        .label(match b.exact.batch_ns_per_check {
+            Some(e) => format!("{name}: batched, tree (dashed) and exact ({e:.0} ns) □"),
+            None => format!("{name}: batched, tree (dashed)"),
+        })
+        .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 18, y)], 5, 3, hollow));
+    chart
+        .draw_series(
+            pts.iter()
+                .map(|&p| Circle::new(p, 4, palette::BACKGROUND.filled())),
+        )
+        .map_err(draw_err)?;
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, hollow)))
+        .map_err(draw_err)?;
+    // Unlabelled (the legend names it): at rate 0 it sits by the tree's batched curve.
+    if let Some(e) = b.exact.batch_ns_per_check {
+        chart
+            .draw_series(std::iter::once(
+                plotters::element::EmptyElement::at((0.0, e))
+                    + Rectangle::new([(-6, -6), (6, 6)], palette::BACKGROUND.filled())
+                    + Rectangle::new([(-6, -6), (6, 6)], hollow),
+            ))
+            .map_err(draw_err)?;
+    }
+    Ok(())
 }
 
 /// A tick label without trailing zeros: `0.01`, `0.5`, `3`, `1000`.
@@ -512,4 +595,78 @@ impl Figure for PlanSuccessFigure<'_> {
 
 fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Draw(e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::{BackendFigures, TreeFigures};
+
+    /// A scene's figures as `bench_collision` gives them, `batched` or without batch path.
+    fn bench(batched: bool) -> CollisionBench {
+        let backend = |ns: f64, batch: f64| BackendFigures {
+            ns_per_check: ns,
+            batch_ns_per_check: batched.then_some(batch),
+            collisions: 10,
+        };
+        let tree = (1..=4)
+            .map(|depth| TreeFigures {
+                depth,
+                ns_per_check: 45.0,
+                batch_ns_per_check: batched.then_some(21.0),
+                collisions: 10 + 8 / depth as usize,
+                false_positives: 8 / depth as usize,
+                false_positive_rate: 0.4 / f64::from(depth),
+                false_negatives: 0,
+                margin_m: 0.25 / f64::from(1u32 << depth),
+                worst_excess_m: None,
+                beyond_margin: 0,
+            })
+            .collect();
+        CollisionBench {
+            samples: 100,
+            seed: 1,
+            rounds: 3,
+            exact: backend(38.0, 23.0),
+            parry: BackendFigures {
+                batch_ns_per_check: None,
+                ..backend(280.0, 0.0)
+            },
+            tree,
+            exact_vs_parry: 0,
+        }
+    }
+
+    /// The rows of a 960 × 680 figure of `scenes` with a pixel in the first scene's colour.
+    fn coloured_rows(scenes: &[(String, CollisionBench)]) -> Vec<u32> {
+        let figure = CollisionTradeoffFigure::new(scenes).expect("figure");
+        let image = cspace_plot::render_rgb(&figure, 960, 680).expect("render");
+        let c = scene_color(0);
+        (0..image.height())
+            .filter(|&y| {
+                (0..image.width()).any(|x| {
+                    let p = image.get_pixel(x, y).0;
+                    p == [c.0, c.1, c.2]
+                })
+            })
+            .collect()
+    }
+
+    /// The batched times are drawn: the hollow curve and square lie below the single checks'
+    /// markers, where nothing is drawn without them.
+    #[test]
+    fn the_figure_draws_the_batched_times_below_the_single_ones() {
+        let with = coloured_rows(&[("seed".into(), bench(true))]);
+        let without = coloured_rows(&[("seed".into(), bench(false))]);
+        let lowest = |rows: &[u32]| rows.iter().copied().max().unwrap_or(0);
+        // Legend rows aside, the scene's colour reaches lower rows (faster times) with the
+        // batched figures.
+        assert!(
+            lowest(&with) > lowest(&without) + 20,
+            "batched rows down to {}, single down to {}",
+            lowest(&with),
+            lowest(&without)
+        );
+        assert!(with.len() > without.len());
+    }
 }
