@@ -74,7 +74,7 @@ fn discs(list: &[(f64, f64, f64)]) -> Vec<Obstacle> {
 }
 
 /// The original study's problem: absolute angles.
-fn seed_world(convention: AngleConvention, radius: f64) -> World {
+pub(crate) fn seed_world(convention: AngleConvention, radius: f64) -> World {
     let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
         .expect("arm")
         .with_convention(convention)
@@ -100,7 +100,7 @@ const SEED_GOAL: [f64; 2] = [PI, PI];
 
 /// Re-checks a path at steps of at most 1e-4 rad along each segment (the short way round):
 /// returns (colliding waypoints, colliding segments).
-fn dense_collisions(world: &World, path: &Path) -> (usize, usize) {
+pub(crate) fn dense_collisions(world: &World, path: &Path) -> (usize, usize) {
     let exact = Exact::new(world.clone());
     let space = world.arm().joint_space();
     let bad_points = path.configs.iter().filter(|q| exact.collides(q)).count();

@@ -5,11 +5,10 @@
 //! of before the rake). So discrete paths pass through obstacles exactly as often as before at
 //! the same step, and certified paths, whose screens are batched too, still never do.
 
+use crate::tests::{dense_collisions, seed_world};
 use crate::*;
-use cspace_arm::{AngleConvention, PlanarArm};
-use cspace_collision::{
-    Circle, Clearances, CollisionChecker, CollisionReport, Exact, Obstacle, Verdicts, World,
-};
+use cspace_arm::AngleConvention;
+use cspace_collision::{Clearances, CollisionChecker, CollisionReport, Exact, Verdicts, World};
 use nalgebra::Point2;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -80,23 +79,6 @@ impl CollisionChecker for Rakes {
     }
 }
 
-/// The seed problem's world in `convention` (three discs: a batch path).
-fn seed(convention: AngleConvention) -> World {
-    let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
-        .expect("arm")
-        .with_convention(convention);
-    let discs = [
-        ((0.1913, 0.6968), 0.0940),
-        ((0.3439, 0.2629), 0.0619),
-        ((0.8486, 0.5216), 0.1002),
-    ];
-    let obstacles = discs
-        .iter()
-        .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
-        .collect();
-    World::new(arm, obstacles)
-}
-
 /// The seed query (the arm straight up, then straight left) in `convention`.
 fn seed_query(convention: AngleConvention) -> ([f64; 2], Goal) {
     match convention {
@@ -114,16 +96,8 @@ fn bits(path: &Path) -> Vec<Vec<u64>> {
 }
 
 /// Whether a configuration along the path at steps of at most 1e-4 rad collides.
-fn passes_through(exact: &Exact, path: &Path) -> bool {
-    let s = exact.world().arm().joint_space();
-    let mut q = vec![0.0; s.dim()];
-    path.configs.windows(2).any(|seg| {
-        let n = (s.distance(&seg[0], &seg[1]) / 1e-4).ceil().max(1.0) as usize;
-        (0..=n).any(|i| {
-            s.interpolate_into(&seg[0], &seg[1], i as f64 / n as f64, &mut q);
-            exact.collides(&q)
-        })
-    })
+fn passes_through(world: &World, path: &Path) -> bool {
+    dense_collisions(world, path).1 > 0
 }
 
 /// OMPL's step on the seed problem (`tests/pass_through.rs`).
@@ -133,7 +107,7 @@ const STEP: EdgeMode = EdgeMode::Discrete { resolution: 0.0444 };
 fn every_planner_s_discrete_edges_go_through_the_rake_and_plan_as_before() {
     for convention in [AngleConvention::Absolute, AngleConvention::Relative] {
         let (start, goal) = seed_query(convention);
-        let world = seed(convention);
+        let world = seed_world(convention, 0.0);
         let (rake, plain) = (Rakes::new(&world, true), Rakes::new(&world, false));
         assert!(rake.batches() && !plain.batches());
         let same_graph = |a: &Roadmap, b: &Roadmap| {
@@ -231,7 +205,7 @@ fn every_planner_s_discrete_edges_go_through_the_rake_and_plan_as_before() {
 /// sees the case); certified paths (their screens batched) never do.
 #[test]
 fn discrete_paths_pass_through_as_often_as_before_certified_never() {
-    let world = seed(AngleConvention::Relative);
+    let world = seed_world(AngleConvention::Relative, 0.0);
     let (rake, plain) = (Rakes::new(&world, true), Rakes::new(&world, false));
     let (start, goal) = seed_query(AngleConvention::Relative);
     let (mut through, mut through_before, mut solved) = (0, 0, 0);
@@ -252,16 +226,13 @@ fn discrete_paths_pass_through_as_often_as_before_certified_never() {
         };
         solved += 1;
         assert_eq!(bits(&a.path), bits(&b.path), "seed {seed}");
-        through += usize::from(passes_through(&rake.exact, &a.path));
-        through_before += usize::from(passes_through(&plain.exact, &b.path));
+        through += usize::from(passes_through(&world, &a.path));
+        through_before += usize::from(passes_through(&world, &b.path));
 
         let certified = request.with_edges(EdgeMode::Certified);
         let before = rake.calls();
         if let Ok(c) = plan(&rake, &start, &goal, &certified) {
-            assert!(
-                !passes_through(&rake.exact, &c.path),
-                "certified, seed {seed}"
-            );
+            assert!(!passes_through(&world, &c.path), "certified, seed {seed}");
         }
         assert!(
             rake.calls() > before,
