@@ -9,6 +9,8 @@
 
 mod all;
 mod grid;
+#[cfg(test)]
+mod test_support;
 mod tiles;
 
 use cspace_arm::{JointKind, JointSpace};

@@ -1,6 +1,6 @@
 //! All points' `k` nearest neighbours at once: a blocked search, eight queries at a time
-//! against four points per SIMD step, with a single-precision prefilter and the exact
-//! double-precision distance of the points it lets through.
+//! against eight points, with a single-precision prefilter and the exact double-precision
+//! distance of the points it lets through.
 //!
 //! A roadmap needs every node's neighbours, and in many dimensions a kd-tree prunes little (in
 //! 7-D with 5000 points the 10-nearest radius is about a third of the torus's side, so a query
@@ -8,17 +8,14 @@
 //! [`BLOCKED_DIM`] dimensions on, the points go in groups of eight consecutive in tree order
 //! (close together), and every pair of groups is measured once as an 8 × 8 tile serving both
 //! ways (`tiles.rs`), skipped when the two groups' boxes lie farther apart than both groups'
-//! largest `k`-th distances. A tile is measured four points against eight queries per step,
-//! in `f32x4` lanes (four points
-//! loaded once per axis for all eight). On a wrapping axis the step measures the chord of the
-//! two angles (`(cos p − cos x)² + (sin p − sin x)²`, the squared distance in the plane,
-//! never more than the squared angle between them): summed over the axes it is a lower bound
-//! of the squared distance on the torus and costs a dot product (two multiplies and two adds
-//! per axis, the cosines and sines computed once per point). Only the points within a query's
-//! `k`-th distance plus a rounding margin of that bound are measured again, in `f64` exactly
-//! as [`KdTree::nearest`] measures them, and offered. The margin bounds the single-precision
-//! error (see [`prefilter_margin`]), so no point the exact search would take is filtered out:
-//! the lists are those of one [`KdTree::nearest`] per point, bit for bit, ties by index.
+//! largest `k`-th distances. A tile's 64 squared distances are computed in single-precision
+//! SIMD lanes (eight points loaded once per axis for all eight queries) by the operations of
+//! the exact distance (`|p − x|`, on a wrapping axis the shorter of it and `2π` less it,
+//! squared and added); only the points within a query's `k`-th distance plus a rounding
+//! margin are measured again, in `f64` exactly as [`KdTree::nearest`] measures them, and
+//! offered. The margin bounds the single-precision error (see [`prefilter_margin`]), so no
+//! point the exact search would take is filtered out: the lists are those of one
+//! [`KdTree::nearest`] per point, bit for bit, ties by index.
 //!
 //! Below [`BLOCKED_DIM`] the tree prunes well and each point has its own search; up to
 //! [`GRID_DIM`](super::grid::GRID_DIM) a grid of cells does better still (`grid.rs`).
@@ -27,15 +24,12 @@
 //! as the reference side is, one bound per pair of groups), and of VAMP's vectorized checks:
 //! several configurations per SIMD lane group, advancing together.
 
+use super::tiles::TileKernel;
 use super::{KdTree, min_finite};
 use std::f64::consts::TAU;
-use wide::f32x4;
 
-/// Queries measured together (their accumulators stay in registers).
+/// Queries measured together, and points per group (a tile's 8 × 8 sums stay in registers).
 pub(super) const GROUP: usize = 8;
-
-/// Points per SIMD lane group.
-pub(super) const LANES: usize = 4;
 
 /// From this many dimensions on the blocked search runs; below, one tree search per point,
 /// which prunes well there (CPU time on uniform points, one thread, loaded machine: in 5-D
@@ -48,13 +42,15 @@ const BLOCKED_DIM: usize = 6;
 const TASK_POINTS: usize = 64;
 
 /// A bound, above the largest possible error, of the single-precision prefilter's sum against
-/// the double-precision value it stands for, over `dim` axes whose coordinates lie within
-/// `[−m, m]` (`m ≥ 2π`). With `u = 2⁻²⁴`: on a limited axis each coordinate is off by `m·u`
-/// once rounded, their difference by `4m·u`, its square (at most `(2m)²`) by
-/// `2·2m·4m·u + 4m²·u = 20m²·u`; on a wrapping axis each cosine and sine by `2u` (rounded from
-/// the double-precision one), the two products of the dot product by `6u` each, their sum
-/// doubled by `26u`, less than `20m²·u`. The sum of `dim` terms, each at most `4m²` in size,
-/// adds at most `dim·4m²·u` per addition: `dim·m²·u·(20 + 4·dim)` in all. Doubled for safety.
+/// the double-precision distance² it stands for, over `dim` axes whose coordinates lie within
+/// `[−m, m]` (`m ≥ 2π`). With `u = 2⁻²⁴`: each coordinate is off by `m·u` once rounded, their
+/// difference `|p − x|` (at most `2m`) by `4m·u`; on a wrapping axis `2π − |p − x|` by
+/// `6m·u` more or less (2π rounded, and the subtraction), and so the shorter of the two, at
+/// most `2π ≤ m`; the square of a value within `2m` that is off by `4m·u` is off by
+/// `2·2m·4m·u + 4m²·u = 20m²·u` (on a wrapping axis `2·m·6m·u + m²·u = 13m²·u`). The sum of
+/// `dim` terms, each at most `4m²` in size, adds at most `dim·4m²·u` per addition:
+/// `dim·m²·u·(20 + 4·dim)` in all. Doubled for safety (and for the double-precision
+/// distance's own rounding, some 10⁻⁹ of this).
 pub(super) fn prefilter_margin(dim: usize, m: f64) -> f64 {
     let u = f64::from(f32::EPSILON) / 2.0;
     let dim = dim as f64;
@@ -80,7 +76,7 @@ impl KdTree {
         if dim < BLOCKED_DIM {
             return self.each_nearest(k, stop);
         }
-        self.tile_nearest(k, stop)
+        self.tile_nearest(k, stop, TileKernel::Best)
     }
 
     /// [`all_nearest`](Self::all_nearest) by one [`nearest`](Self::nearest) search per point,
@@ -140,63 +136,24 @@ impl KdTree {
     }
 }
 
-/// The prefilter sums of one lane group of points (`points`: its axes' two numbers, in
-/// order) against a group's queries (`qb`). `TORUS`: every axis wraps (no test per axis).
-#[inline(always)]
-pub(super) fn step<const TORUS: bool>(
-    points: &[f32x4],
-    qb: &[f32x4],
-    wrap: &[bool],
-) -> [f32x4; GROUP] {
-    let mut acc = [f32x4::splat(0.0); GROUP];
-    for ((p, q), &w) in points
-        .chunks_exact(2)
-        .zip(qb.chunks_exact(2 * GROUP))
-        .zip(wrap)
-    {
-        let (first, qa) = (p[0], &q[..GROUP]);
-        if TORUS || w {
-            // The chord less 2: cos p·(−2 cos x) + sin p·(−2 sin x).
-            let (second, qs) = (p[1], &q[GROUP..]);
-            for ((acc, &qc), &qs) in acc.iter_mut().zip(qa).zip(qs) {
-                *acc += first * qc + second * qs;
-            }
-        } else {
-            for (acc, &x) in acc.iter_mut().zip(qa) {
-                let d = first - x;
-                *acc += d * d;
-            }
-        }
-    }
-    acc
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::test_support::{check_lists, check_on_one_thread_and_three, random};
     use super::*;
     use cspace_arm::{JointKind, JointSpace};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// `all_nearest` against one `nearest` per point.
+    /// `all_nearest` against one `nearest` per point and brute force; from [`BLOCKED_DIM`]
+    /// on, the portable tiles against the dispatched ones too.
     fn check(space: &JointSpace, pts: &[Vec<f64>], k: usize) {
         let tree = KdTree::new(space, pts);
         let all = tree.all_nearest(k, &|| false);
-        assert_eq!(all.len(), pts.len() * k);
-        for (i, p) in pts.iter().enumerate() {
-            let mut want: Vec<u32> = tree
-                .nearest(p, k, Some(i))
-                .iter()
-                .map(|&(_, j)| j as u32)
-                .collect();
-            want.resize(k, u32::MAX);
-            assert_eq!(&all[i * k..(i + 1) * k], &want[..], "point {i}");
+        check_lists(space, &tree, pts, k, &all, 1);
+        if space.dim() >= BLOCKED_DIM {
+            let portable = tree.tile_nearest(k, &|| false, TileKernel::Portable);
+            assert_eq!(portable, all, "portable tiles");
         }
-    }
-
-    fn random(space: &JointSpace, n: usize, seed: u64) -> Vec<Vec<f64>> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        (0..n).map(|_| space.sample(&mut rng)).collect()
     }
 
     #[test]
@@ -262,27 +219,17 @@ mod tests {
     #[test]
     fn the_same_lists_on_one_thread_and_three() {
         // The tiles' searches are offered points from several tasks at once: the lists must
-        // not depend on which comes first. 12 000 points: many tasks, every tile size.
+        // not depend on which comes first, nor on the compiled copy. 12 000 points: many
+        // tasks, every tile size.
         let space = JointSpace::torus(7);
         let pts = random(&space, 12_000, 12);
-        let tree = KdTree::new(&space, &pts);
-        let on = |threads| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("pool")
-                .install(|| tree.all_nearest(10, &|| false))
-        };
-        let one = on(1);
-        assert_eq!(one, on(3));
-        for i in (0..pts.len()).step_by(101) {
-            let want: Vec<u32> = tree
-                .nearest(&pts[i], 10, Some(i))
-                .iter()
-                .map(|&(_, j)| j as u32)
-                .collect();
-            assert_eq!(&one[i * 10..(i + 1) * 10], &want[..], "point {i}");
-        }
+        let best = check_on_one_thread_and_three(&space, &pts, 10, 101, |tree| {
+            tree.all_nearest(10, &|| false)
+        });
+        let portable = check_on_one_thread_and_three(&space, &pts, 10, 1009, |tree| {
+            tree.tile_nearest(10, &|| false, TileKernel::Portable)
+        });
+        assert_eq!(best, portable);
         for n in 1..=17 {
             check(&space, &pts[..n], 4);
         }
@@ -304,43 +251,6 @@ mod tests {
             assert!(tree.all_nearest(0, &|| false).is_empty());
         }
     }
-
-    #[test]
-    fn the_prefilter_is_a_lower_bound_within_the_margin() {
-        // Pairs at every distance, across the seam and near antipodes (where the chord is
-        // loosest), in several dimensions: the single-precision sum the scan computes stays
-        // within half the margin of the double-precision chord sum, which never exceeds the
-        // squared torus distance (both less 2 per axis).
-        let mut rng = ChaCha8Rng::seed_from_u64(9);
-        for dim in [1, 2, 7, 12] {
-            let margin = prefilter_margin(dim, TAU);
-            for trial in 0..20_000 {
-                let p: Vec<f64> = (0..dim).map(|_| rng.random_range(0.0..TAU)).collect();
-                let spread = [1e-6, 0.1, 1.0, std::f64::consts::PI][trial % 4];
-                let x: Vec<f64> = p
-                    .iter()
-                    .map(|&v| (v + rng.random_range(-spread..spread)).rem_euclid(TAU))
-                    .collect();
-                let (mut s32, mut chord, mut d2) = (0.0f32, 0.0f64, 0.0f64);
-                for a in 0..dim {
-                    let (qc, qs) = (-2.0 * x[a].cos() as f32, -2.0 * x[a].sin() as f32);
-                    s32 += p[a].cos() as f32 * qc + p[a].sin() as f32 * qs;
-                    chord -= 2.0 * (p[a] - x[a]).cos();
-                    let d = (p[a] - x[a]).abs();
-                    let d = d.min(TAU - d);
-                    d2 += d * d;
-                }
-                assert!(
-                    (f64::from(s32) - chord).abs() <= margin / 2.0,
-                    "{dim}: {s32} {chord}"
-                );
-                assert!(
-                    chord <= d2 - 2.0 * dim as f64 + 1e-12,
-                    "{dim}: {chord} {d2}"
-                );
-            }
-        }
-    }
 }
 
 #[cfg(test)]
@@ -350,7 +260,8 @@ mod timing {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    /// `KNN_TIMING="d n all|one"`: one variant, for `perf stat`.
+    /// `KNN_TIMING="d n all|portable|one|none"`: one variant, for `perf stat` or callgrind
+    /// (`portable`: the tiles' portable copy where `all` runs the AVX2 one).
     #[test]
     #[ignore = "timing, run by hand"]
     fn time_all_nearest() {
@@ -363,6 +274,8 @@ mod timing {
         let tree = KdTree::new(&space, &pts);
         let t = std::time::Instant::now();
         if w[2] == "none" {
+        } else if w[2] == "portable" {
+            tree.tile_nearest(10, &|| false, TileKernel::Portable);
         } else if w[2] == "one" {
             let mut out = Vec::new();
             for (i, p) in pts.iter().enumerate() {

@@ -388,42 +388,20 @@ struct Near {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_support::{check_lists, check_on_one_thread_and_three, random};
     use super::*;
     use cspace_arm::{JointKind, JointSpace};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// The grid's lists against one `nearest` per point and against brute force.
+    /// The grid's lists: those of `all_nearest`, of one `nearest` per point and of brute
+    /// force.
     fn check(space: &JointSpace, pts: &[Vec<f64>], k: usize) {
         let tree = KdTree::new(space, pts);
         assert!(tree.dim <= GRID_DIM);
         let grid = tree.grid_nearest(k, &|| false);
         assert_eq!(grid, tree.all_nearest(k, &|| false));
-        assert_eq!(grid.len(), pts.len() * k);
-        for (i, p) in pts.iter().enumerate() {
-            let mut want: Vec<u32> = tree
-                .nearest(p, k, Some(i))
-                .iter()
-                .map(|&(_, j)| j as u32)
-                .collect();
-            want.resize(k, u32::MAX);
-            assert_eq!(&grid[i * k..(i + 1) * k], &want[..], "point {i}");
-            // Brute force: the k smallest (distance², index) keys.
-            let mut all: Vec<(f64, u32)> = pts
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .map(|(j, o)| (space.distance_squared(p, o), j as u32))
-                .collect();
-            all.sort_by(|a, b| a.partial_cmp(b).expect("numbers"));
-            let ids: Vec<u32> = all.iter().take(k).map(|&(_, j)| j).collect();
-            assert_eq!(&grid[i * k..i * k + ids.len()], &ids[..], "point {i}");
-        }
-    }
-
-    fn random(space: &JointSpace, n: usize, seed: u64) -> Vec<Vec<f64>> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        (0..n).map(|_| space.sample(&mut rng)).collect()
+        check_lists(space, &tree, pts, k, &grid, 1);
     }
 
     #[test]
@@ -511,23 +489,8 @@ mod tests {
     fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
-        let tree = KdTree::new(&space, &pts);
-        let on = |threads| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("pool")
-                .install(|| tree.grid_nearest(10, &|| false))
-        };
-        let grid = on(1);
-        assert_eq!(grid, on(3));
-        for i in (0..pts.len()).step_by(37) {
-            let want: Vec<u32> = tree
-                .nearest(&pts[i], 10, Some(i))
-                .iter()
-                .map(|&(_, j)| j as u32)
-                .collect();
-            assert_eq!(&grid[i * 10..(i + 1) * 10], &want[..], "point {i}");
-        }
+        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| {
+            tree.grid_nearest(10, &|| false)
+        });
     }
 }

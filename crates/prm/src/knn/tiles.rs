@@ -1,84 +1,102 @@
 //! The blocked all-nearest search by symmetric tiles: every pair of groups of eight points
 //! (consecutive in tree order) is measured once, and serves both ways.
 //!
-//! The distance is symmetric, and so is the prefilter's single-precision sum (`cos p·(−2 cos x)`
-//! is `−2·(cos p·cos x)` exactly, a power of two being exact): the 8 × 8 sums of groups `a` and
-//! `b` give `a`'s queries their candidates among `b`'s points and `b`'s queries theirs among
+//! The distance is symmetric, and so is the prefilter's single-precision sum (`|p − x|` is
+//! `|x − p|` exactly, and the rest is computed from it): the 8 × 8 sums of groups `a` and `b`
+//! give `a`'s queries their candidates among `b`'s points and `b`'s queries theirs among
 //! `a`'s, each filtered by its own query's threshold. So only the tiles `b ≥ a` are measured,
 //! half of the pairs the one-sided scan measures.
 //!
 //! A group's searches can then be offered points by any task (its own row of tiles, and the
 //! rows of the groups before it), so each sits behind a lock, and a task reads the group's
-//! largest `k`-th distance for pruning without one. Neither changes the lists: a search keeps
-//! the `k` smallest keys `(distance², index)` of the points offered to it, whatever their
-//! order, and every point within its final `k`-th distance is offered, since a threshold only
-//! shrinks (a stale one is larger, and lets more through). The lists are those of one
-//! [`KdTree::nearest`] per point, bit for bit, on any thread count.
+//! thresholds and largest `k`-th distance for pruning without one (they are written under the
+//! lock). Neither changes the lists: a search keeps the `k` smallest keys `(distance², index)`
+//! of the points offered to it, whatever their order, and every point within its final `k`-th
+//! distance is offered, since a threshold only shrinks (a stale one is larger, and lets more
+//! through). The lists are those of one [`KdTree::nearest`] per point, bit for bit, on any
+//! thread count.
+//!
+//! # Two compiled copies
+//! A tile's 64 sums are plain arrays of `f32` ([`Lanes`]) that the compiler vectorizes for
+//! whatever the enclosing function is compiled for: SSE2 in the portable copy (each eight-lane
+//! step two 128-bit instructions, the tile measured four points at a time so that its eight
+//! accumulators stay in registers), and AVX2 in the copy run through `pulp`'s x86-64-v3 token
+//! where the processor has it (detected once per search; each step one 256-bit instruction,
+//! the eight points at once), as the collision crate's batch kernels are dispatched
+//! (`cspace_collision`'s `dispatch` module). Both run the same IEEE operations per lane in
+//! the same order (Rust contracts no `a * b + c` into a fused multiply-add), so their sums,
+//! and so the points they let through, are the same bit for bit; and either way only the
+//! candidates' exact double-precision distances decide the lists.
 
-use super::all::{GROUP, LANES, prefilter_margin, step};
+use super::all::{GROUP, prefilter_margin};
 use super::{KdTree, Search, min_finite};
 use std::f64::consts::TAU;
+use std::ops::Range;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
-use wide::f32x4;
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 /// Groups on either side of a group in tree order that its first pass measures it against
-/// (callgrind, 7-D torus, 5000 points, k 10: 0 → 563 M instructions, 1 → 452 M, 2 → 440 M,
-/// 4 → 456 M, 12 → 467 M: too few leave the thresholds loose, too many are measured one way).
+/// (callgrind, 7-D torus, 5000 points, k 10, with the chord prefilter: 0 → 563 M
+/// instructions, 1 → 452 M, 2 → 440 M, 4 → 456 M, 12 → 467 M: too few leave the thresholds
+/// loose, too many are measured one way).
 const SEED_GROUPS: usize = 2;
 
-/// One group's searches and their prefilter thresholds.
+/// 2π in single precision (rounded to nearest: within `2π·2⁻²⁴` of 2π).
+const TAU32: f32 = TAU as f32;
+
+/// A group's eight lanes of `f32` as plain numbers, aligned for one 256-bit load.
+#[derive(Clone, Copy, Debug)]
+#[repr(align(32))]
+pub(super) struct Lanes(pub(super) [f32; GROUP]);
+
+/// Which compiled copy of the tiles runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum TileKernel {
+    /// Compiled for the build's target (SSE2 on baseline x86-64): for the tests, and for
+    /// measuring against the AVX2 copy (`time_all_nearest`).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Portable,
+    /// Compiled for x86-64-v3 (AVX2) where the processor has it, else the portable copy.
+    Best,
+}
+
+/// One group's searches.
 struct Group<'a> {
     searches: Vec<Search<'a>>,
-    /// Each query's `k`-th distance² plus the margin, less `2` per wrapping axis, in single
-    /// precision rounded up (NaN past the last point).
-    thresholds: [f32; GROUP],
 }
 
 impl KdTree {
-    /// [`all_nearest`](Self::all_nearest) by symmetric tiles (see the module's docs).
-    pub(super) fn tile_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    /// [`all_nearest`](Self::all_nearest) by symmetric tiles (see the module's docs), by the
+    /// compiled copy `kernel`.
+    pub(super) fn tile_nearest(
+        &self,
+        k: usize,
+        stop: &(dyn Fn() -> bool + Sync),
+        kernel: TileKernel,
+    ) -> Vec<u32> {
         use rayon::prelude::*;
         let (n, dim) = (self.ids.len(), self.dim);
         let groups = n.div_ceil(GROUP);
-        // The points in single precision by lane groups of four in tree order (two numbers
-        // per axis: a wrapping axis's cosine and sine, a limited axis's coordinate and an
-        // unused one; NaN past the last point), and each group's queries in every lane
-        // (`−2 cos x`, `−2 sin x`; `x` and an unused one).
-        let chunks = groups * (GROUP / LANES);
-        let mut columns = vec![[f32::NAN; LANES]; 2 * dim * chunks];
-        let mut queries = vec![f32x4::splat(f32::NAN); 2 * dim * GROUP * groups];
+        // The points in single precision, a group's eight per axis (NaN past the last point),
+        // and each group's queries, every query's coordinate in all eight lanes.
+        let mut points = vec![Lanes([f32::NAN; GROUP]); dim * groups];
+        let mut queries = vec![Lanes([f32::NAN; GROUP]); dim * GROUP * groups];
         let mut m: f64 = TAU;
         let mut boxes = vec![f64::NAN; 2 * dim * groups];
         for pos in 0..n {
-            let (c, lane) = (pos / LANES, pos % LANES);
             let (g, i) = (pos / GROUP, pos % GROUP);
             for a in 0..dim {
                 let x = self.columns[a * n + pos];
                 m = m.max(x.abs());
-                let (first, second) = if self.wrap[a] {
-                    (x.cos() as f32, x.sin() as f32)
-                } else {
-                    (x as f32, 0.0)
-                };
-                columns[(c * dim + a) * 2][lane] = first;
-                columns[(c * dim + a) * 2 + 1][lane] = second;
-                let (qf, qs) = if self.wrap[a] {
-                    (-2.0 * first, -2.0 * second)
-                } else {
-                    (first, 0.0)
-                };
-                let qb = &mut queries[g * 2 * dim * GROUP..(g + 1) * 2 * dim * GROUP];
-                qb[(2 * a) * GROUP + i] = f32x4::splat(qf);
-                qb[(2 * a + 1) * GROUP + i] = f32x4::splat(qs);
+                let x32 = x as f32;
+                points[g * dim + a].0[i] = x32;
+                queries[(g * dim + a) * GROUP + i] = Lanes([x32; GROUP]);
                 let b = &mut boxes[g * 2 * dim..(g + 1) * 2 * dim];
                 b[a] = if i == 0 { x } else { b[a].min(x) };
                 b[dim + a] = if i == 0 { x } else { b[dim + a].max(x) };
             }
         }
-        let columns: Vec<f32x4> = columns.into_iter().map(f32x4::from).collect();
         let margin = prefilter_margin(dim, m);
-        let offset = 2.0 * self.wrap.iter().filter(|&&w| w).count() as f64;
         // The queries in double precision, canonical, in tree order.
         let q: Vec<f64> = (0..n)
             .flat_map(|pos| (0..dim).map(move |a| self.columns[a * n + pos]))
@@ -95,12 +113,20 @@ impl KdTree {
                         block: Vec::new(),
                     })
                     .collect();
-                let mut group = Group {
-                    searches,
-                    thresholds: [f32::NAN; GROUP],
-                };
-                refresh(&mut group, margin, offset);
-                Mutex::new(group)
+                Mutex::new(Group { searches })
+            })
+            .collect();
+        // +∞ for every query (`k`-th distance unknown), NaN past the last point.
+        let thresholds: Vec<[AtomicU32; GROUP]> = (0..groups)
+            .map(|g| {
+                std::array::from_fn(|i| {
+                    let t = if g * GROUP + i < n {
+                        f32::INFINITY
+                    } else {
+                        f32::NAN
+                    };
+                    AtomicU32::new(t.to_bits())
+                })
             })
             .collect();
         let largest: Vec<AtomicU64> = (0..groups)
@@ -108,14 +134,21 @@ impl KdTree {
             .collect();
         let tiles = Tiles {
             tree: self,
-            columns: &columns,
+            points: &points,
             queries: &queries,
             boxes: &boxes,
             states: &states,
+            thresholds: &thresholds,
             largest: &largest,
             margin,
-            offset,
+            #[cfg(target_arch = "x86_64")]
+            v3: match kernel {
+                TileKernel::Best => pulp::x86::V3::try_new(),
+                TileKernel::Portable => None,
+            },
         };
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = kernel;
         // First each group against the groups nearest it in tree order (near in space), one
         // way: its thresholds start near their final values. Then every pair farther apart
         // once, both ways. Each (query, point) pair is measured once.
@@ -123,17 +156,14 @@ impl KdTree {
             if stop() {
                 return;
             }
-            for b in a.saturating_sub(SEED_GROUPS)..(a + SEED_GROUPS + 1).min(groups) {
-                tiles.tile(a, b, false);
-            }
+            let near = a.saturating_sub(SEED_GROUPS)..(a + SEED_GROUPS + 1).min(groups);
+            tiles.row(a, near, false);
         });
         (0..groups).into_par_iter().for_each(|a| {
             if stop() {
                 return;
             }
-            for b in a + SEED_GROUPS + 1..groups {
-                tiles.tile(a, b, true);
-            }
+            tiles.row(a, a + SEED_GROUPS + 1..groups, true);
         });
         let mut lists = vec![u32::MAX; n * k];
         for (g, state) in states.into_iter().enumerate() {
@@ -149,200 +179,518 @@ impl KdTree {
     }
 }
 
-/// Sets a group's thresholds from its searches; returns its largest `k`-th distance².
-fn refresh(group: &mut Group<'_>, margin: f64, offset: f64) -> f64 {
-    let mut largest: f64 = 0.0;
-    for (t, s) in group.thresholds.iter_mut().zip(&group.searches) {
-        largest = largest.max(s.worst);
-        let want = s.worst + margin - offset;
-        let mut low = want as f32;
-        if f64::from(low) < want {
-            low = low.next_up();
-        }
-        *t = low;
-    }
-    largest
-}
-
 /// What every tile shares.
 struct Tiles<'a, 'q> {
     tree: &'a KdTree,
-    columns: &'a [f32x4],
-    queries: &'a [f32x4],
+    /// Group `g`'s points on axis `a`: `points[g * dim + a]`.
+    points: &'a [Lanes],
+    /// Query `i` of group `g` on axis `a`, in every lane: `queries[(g * dim + a) * 8 + i]`.
+    queries: &'a [Lanes],
     /// Each group's box: lower corner then upper corner.
     boxes: &'a [f64],
     states: &'a [Mutex<Group<'q>>],
+    /// Each query's `k`-th distance² plus the margin in single precision rounded up (bits of
+    /// an `f32`; NaN past the last point), never below the true one; written under its
+    /// group's lock.
+    thresholds: &'a [[AtomicU32; GROUP]],
     /// Each group's largest `k`-th distance² (bits of an `f64`), never below the true one.
     largest: &'a [AtomicU64],
     margin: f64,
-    offset: f64,
+    /// The x86-64-v3 token where this processor has AVX2 and the AVX2 copy was asked for.
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
+}
+
+/// One row of tiles run inside a function compiled for x86-64-v3 (`call` and the whole
+/// `#[inline(always)]` tile are inlined into it).
+#[cfg(target_arch = "x86_64")]
+struct RowOnV3<'t, 'a, 'q> {
+    tiles: &'t Tiles<'a, 'q>,
+    a: usize,
+    bs: Range<usize>,
+    back: bool,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for RowOnV3<'_, '_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn call(self) {
+        self.tiles.row_in::<true>(self.a, self.bs, self.back);
+    }
 }
 
 impl Tiles<'_, '_> {
-    /// Measures groups `a` and `b` against each other and offers `a`'s queries the points of
-    /// `b` the prefilter lets through, and (`back`) `b`'s queries those of `a`.
-    fn tile(&self, a: usize, b: usize, back: bool) {
-        let tree = self.tree;
-        let dim = tree.dim;
-        let bound = self.box_gap2(a, b);
-        let largest = |g: usize| f64::from_bits(self.largest[g].load(Ordering::Relaxed));
-        let (need_a, need_b) = (
-            bound <= largest(a) + self.margin,
-            back && bound <= largest(b) + self.margin,
-        );
-        if !need_a && !need_b {
+    /// Tiles `(a, b)` for every `b` of `bs` (see [`row_in`](Self::row_in)), by the chosen copy.
+    fn row(&self, a: usize, bs: Range<usize>, back: bool) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.v3 {
+            v3.vectorize(RowOnV3 {
+                tiles: self,
+                a,
+                bs,
+                back,
+            });
             return;
         }
-        let qa = &self.queries[a * 2 * dim * GROUP..(a + 1) * 2 * dim * GROUP];
-        let per = GROUP / LANES;
-        let mut acc = [[f32x4::splat(0.0); GROUP]; GROUP / LANES];
-        for (h, acc) in acc.iter_mut().enumerate() {
-            let c = b * per + h;
-            let points = &self.columns[c * dim * 2..(c + 1) * dim * 2];
-            *acc = if tree.torus {
-                step::<true>(points, qa, &tree.wrap)
-            } else {
-                step::<false>(points, qa, &tree.wrap)
-            };
-        }
-        if need_a {
-            self.offer_forward(a, b, &acc);
-        }
-        if need_b {
-            self.offer_back(a, b, &acc);
-        }
+        self.row_in::<false>(a, bs, back);
     }
 
-    /// Group `a`'s queries, group `b`'s points.
-    fn offer_forward(&self, a: usize, b: usize, acc: &[[f32x4; GROUP]; GROUP / LANES]) {
-        let tree = self.tree;
-        let n = tree.ids.len();
-        let Ok(mut group) = self.states[a].lock() else {
-            return;
-        };
-        let mut offered = false;
-        for (h, acc) in acc.iter().enumerate() {
-            let group = &mut *group;
-            let t: [f32x4; GROUP] = std::array::from_fn(|i| f32x4::splat(group.thresholds[i]));
-            // Most chunks let nothing through: one test for all eight queries.
-            let any = acc
-                .iter()
-                .zip(&t)
-                .fold(f32x4::splat(0.0).simd_lt(f32x4::splat(0.0)), |m, (a, t)| {
-                    m | a.simd_le(*t)
-                });
-            if any.to_bitmask() == 0 {
+    /// [`row`](Self::row) in the copy `AVX2` (its tiles inlined into it): measures groups
+    /// `a` and `b` against each other for every `b` of `bs`, and offers `a`'s queries the
+    /// points of `b` the prefilter lets through, and (`back`) `b`'s queries those of `a`.
+    /// Group `a`'s thresholds and largest `k`-th distance are read once, and taken anew from
+    /// each offer this row makes to it: offers from other tasks meanwhile only shrink them,
+    /// so the row's copy is never below the true ones.
+    #[inline(always)]
+    fn row_in<const AVX2: bool>(&self, a: usize, bs: Range<usize>, back: bool) {
+        let dim = self.tree.dim;
+        let qa = &self.queries[a * dim * GROUP..(a + 1) * dim * GROUP];
+        let mut ta = self.thresholds_of(a);
+        let mut largest_a = self.largest_of(a);
+        for b in bs {
+            let bound = if self.tree.torus {
+                self.box_gap2::<true>(a, b)
+            } else {
+                self.box_gap2::<false>(a, b)
+            };
+            let need_a = bound <= largest_a + self.margin;
+            let need_b = back && bound <= self.largest_of(b) + self.margin;
+            if !need_a && !need_b {
                 continue;
             }
-            for (i, s) in group.searches.iter_mut().enumerate() {
-                let mut mask = acc[i].simd_le(t[i]).to_bitmask();
-                while mask != 0 {
-                    let lane = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let pos = b * GROUP + h * LANES + lane;
-                    if pos >= n {
-                        continue;
-                    }
-                    let d2 = tree.point_distance2(s.q, pos);
-                    if d2 <= s.worst {
-                        let id = tree.ids[pos];
-                        if Some(id) != s.exclude {
-                            s.offer(d2, id);
-                            offered = true;
-                        }
-                    }
-                }
+            let pb = &self.points[b * dim..(b + 1) * dim];
+            let tb = if need_b {
+                self.thresholds_of(b)
+            } else {
+                Lanes([f32::NAN; GROUP])
+            };
+            // Bit j of forward[i]: query i of a against point j of b, by query i's
+            // threshold; bit j of back[i]: query j of b against point i of a, by query j's.
+            let (forward, back_masks) = self.masks::<AVX2>(pb, qa, &ta, &tb);
+            if need_a
+                && forward.iter().any(|&m| m != 0)
+                && let Some((t, l)) = self.offer(a, b, &forward, false)
+            {
+                (ta, largest_a) = (t, l);
             }
-            if offered {
-                let l = refresh(group, self.margin, self.offset);
-                self.largest[a].store(l.to_bits(), Ordering::Relaxed);
-                offered = false;
+            if need_b && back_masks.iter().any(|&m| m != 0) {
+                self.offer(b, a, &back_masks, true);
             }
         }
     }
 
-    /// Group `b`'s queries, group `a`'s points: the tile's sums read by lane (`b`'s query)
-    /// against each of `a`'s points.
-    fn offer_back(&self, a: usize, b: usize, acc: &[[f32x4; GROUP]; GROUP / LANES]) {
+    /// Group `g`'s largest `k`-th distance².
+    #[inline(always)]
+    fn largest_of(&self, g: usize) -> f64 {
+        f64::from_bits(self.largest[g].load(Ordering::Relaxed))
+    }
+
+    /// A tile's prefilter masks (see [`masks_portable`] and [`masks_avx2`]) by the copy
+    /// `AVX2`.
+    #[inline(always)]
+    fn masks<const AVX2: bool>(
+        &self,
+        pb: &[Lanes],
+        qa: &[Lanes],
+        ta: &Lanes,
+        tb: &Lanes,
+    ) -> ([u32; GROUP], [u32; GROUP]) {
+        let wrap = &self.tree.wrap;
+        #[cfg(target_arch = "x86_64")]
+        if AVX2 && let Some(v3) = self.v3 {
+            return if self.tree.torus {
+                masks_avx2::<true>(v3, pb, qa, wrap, ta, tb)
+            } else {
+                masks_avx2::<false>(v3, pb, qa, wrap, ta, tb)
+            };
+        }
+        if self.tree.torus {
+            masks_portable::<true>(pb, qa, wrap, ta, tb)
+        } else {
+            masks_portable::<false>(pb, qa, wrap, ta, tb)
+        }
+    }
+
+    /// Group `g`'s thresholds.
+    #[inline(always)]
+    fn thresholds_of(&self, g: usize) -> Lanes {
+        Lanes(std::array::from_fn(|i| {
+            f32::from_bits(self.thresholds[g][i].load(Ordering::Relaxed))
+        }))
+    }
+
+    /// Offers group `g`'s queries the points of group `o` the prefilter let through:
+    /// `masks[i]` has bit `j` set for the pair (point `i`, query `j`) when `by_lane`, for
+    /// (query `i`, point `j`) otherwise. Then refreshes `g`'s thresholds and largest `k`-th
+    /// distance², and returns them, if any point was taken.
+    #[inline(always)]
+    fn offer(
+        &self,
+        g: usize,
+        o: usize,
+        masks: &[u32; GROUP],
+        by_lane: bool,
+    ) -> Option<(Lanes, f64)> {
         let tree = self.tree;
         let n = tree.ids.len();
-        let Ok(mut group) = self.states[b].lock() else {
-            return;
+        let Ok(mut group) = self.states[g].lock() else {
+            return None;
         };
         let group = &mut *group;
         let mut offered = false;
-        for (h, acc) in acc.iter().enumerate() {
-            let t = f32x4::from(
-                <[f32; LANES]>::try_from(&group.thresholds[h * LANES..(h + 1) * LANES])
-                    .unwrap_or([f32::NAN; LANES]),
-            );
-            let any = acc
-                .iter()
-                .fold(f32x4::splat(0.0).simd_lt(f32x4::splat(0.0)), |m, a| {
-                    m | a.simd_le(t)
-                });
-            if any.to_bitmask() == 0 {
-                continue;
-            }
-            for (i, acc) in acc.iter().enumerate() {
-                let pos = a * GROUP + i;
+        for (i, &mask) in masks.iter().enumerate() {
+            let mut mask = mask;
+            while mask != 0 {
+                let j = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let (query, point) = if by_lane { (j, i) } else { (i, j) };
+                let pos = o * GROUP + point;
+                let Some(s) = group.searches.get_mut(query) else {
+                    continue;
+                };
                 if pos >= n {
-                    break;
+                    continue;
                 }
-                let mut mask = acc.simd_le(t).to_bitmask();
-                while mask != 0 {
-                    let lane = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let s = &mut group.searches[h * LANES + lane];
-                    let d2 = tree.point_distance2(s.q, pos);
-                    if d2 <= s.worst {
-                        let id = tree.ids[pos];
-                        if Some(id) != s.exclude {
-                            s.offer(d2, id);
-                            offered = true;
-                        }
+                let d2 = tree.point_distance2(s.q, pos);
+                if d2 <= s.worst {
+                    let id = tree.ids[pos];
+                    if Some(id) != s.exclude {
+                        s.offer(d2, id);
+                        offered = true;
                     }
                 }
             }
-            if offered {
-                let l = refresh(group, self.margin, self.offset);
-                self.largest[b].store(l.to_bits(), Ordering::Relaxed);
-                offered = false;
-            }
         }
+        if !offered {
+            return None;
+        }
+        let mut largest: f64 = 0.0;
+        let mut lanes = Lanes([f32::NAN; GROUP]);
+        for ((t, s), lane) in self.thresholds[g]
+            .iter()
+            .zip(&group.searches)
+            .zip(&mut lanes.0)
+        {
+            largest = largest.max(s.worst);
+            *lane = threshold(s.worst, self.margin);
+            t.store(lane.to_bits(), Ordering::Relaxed);
+        }
+        self.largest[g].store(largest.to_bits(), Ordering::Relaxed);
+        Some((lanes, largest))
     }
 
     /// Squared wrapped lower bound of the distance between a point of group `a`'s box and
-    /// one of group `b`'s.
-    fn box_gap2(&self, a: usize, b: usize) -> f64 {
+    /// one of group `b`'s. `TORUS`: every axis wraps.
+    #[inline(always)]
+    fn box_gap2<const TORUS: bool>(&self, a: usize, b: usize) -> f64 {
         let d = self.tree.dim;
         let (ba, bb) = (
             &self.boxes[a * 2 * d..(a + 1) * 2 * d],
             &self.boxes[b * 2 * d..(b + 1) * 2 * d],
         );
+        let (lo_a, hi_a) = ba.split_at(d);
+        let (lo_b, hi_b) = bb.split_at(d);
         let mut s = 0.0;
-        for axis in 0..d {
-            let (la, ha, lb, hb) = (ba[axis], ba[d + axis], bb[axis], bb[d + axis]);
-            // Plain comparisons (the boxes hold numbers): the intervals' gap, and on a
-            // wrapping axis the other way round, the rest of the circle.
+        for ((((&la, &ha), &lb), &hb), &w) in lo_a
+            .iter()
+            .zip(hi_a)
+            .zip(lo_b)
+            .zip(hi_b)
+            .zip(&self.tree.wrap)
+        {
+            // Plain comparisons (the boxes hold numbers), no branch: the intervals' gap, on a
+            // wrapping axis at most the other way round (the rest of the circle), and 0 where
+            // they overlap.
             let gap = max(lb - ha, la - hb);
-            if gap <= 0.0 {
-                continue;
-            }
-            let gap = if self.tree.wrap[axis] {
-                let round = TAU - (max(ha, hb) - min_finite(la, lb));
-                max(min_finite(gap, round), 0.0)
+            let gap = if TORUS || w {
+                min_finite(gap, TAU - (max(ha, hb) - min_finite(la, lb)))
             } else {
                 gap
             };
+            let gap = max(gap, 0.0);
             s += gap * gap;
         }
         s
     }
 }
 
+/// A query's prefilter threshold: its `k`-th distance² `worst` plus the margin, in single
+/// precision rounded up (`+∞` while `worst` is).
+pub(super) fn threshold(worst: f64, margin: f64) -> f32 {
+    let want = worst + margin;
+    let mut low = want as f32;
+    if f64::from(low) < want {
+        low = low.next_up();
+    }
+    low
+}
+
+/// The prefilter's squared distance from query `i` of a group (`queries`, see
+/// [`Tiles::queries`]) to point `j` of a group (`points`, one [`Lanes`] per axis), one lane
+/// at a time: the reference of [`masks_portable`] and [`masks_avx2`], which compute it lane
+/// by lane with the same operations in the same order. Per axis, in single precision, those
+/// of [`KdTree::point_distance2`]: `|p − x|`, on a wrapping axis the shorter of it and `2π`
+/// less it, squared and added.
+#[cfg(test)]
+pub(super) fn sum_one(
+    points: &[Lanes],
+    queries: &[Lanes],
+    wrap: &[bool],
+    i: usize,
+    j: usize,
+) -> f32 {
+    let mut acc = 0.0f32;
+    for ((p, q), &w) in points.iter().zip(queries.chunks_exact(GROUP)).zip(wrap) {
+        let d = (p.0[j] - q[i].0[j]).abs();
+        let d = if w { min_f32(TAU32 - d, d) } else { d };
+        acc += d * d;
+    }
+    acc
+}
+
+/// A tile's prefilter masks from its sums (see `sum_one`, the tests' reference): bit `j` of `forward[i]` is set
+/// where query `i`'s sum to point `j` is at most `ta`'s lane `i`, bit `j` of `back[i]` where
+/// point `i`'s sum to query `j` is at most `tb`'s lane `j` (the sums are symmetric: query `i`
+/// and point `i` are one point of the other group). Portable: `wide`'s `f32x4`, four points
+/// at a time (eight accumulators in 128-bit registers). `TORUS`: every axis wraps.
+#[inline(always)]
+pub(super) fn masks_portable<const TORUS: bool>(
+    points: &[Lanes],
+    queries: &[Lanes],
+    wrap: &[bool],
+    ta: &Lanes,
+    tb: &Lanes,
+) -> ([u32; GROUP], [u32; GROUP]) {
+    use wide::f32x4;
+    let half = |l: &Lanes, h: usize| {
+        f32x4::from([l.0[4 * h], l.0[4 * h + 1], l.0[4 * h + 2], l.0[4 * h + 3]])
+    };
+    let tau = f32x4::splat(TAU32);
+    let (mut forward, mut back) = ([0; GROUP], [0; GROUP]);
+    for h in 0..2 {
+        let mut acc = [f32x4::splat(0.0); GROUP];
+        for ((p, q), &w) in points.iter().zip(queries.chunks_exact(GROUP)).zip(wrap) {
+            let p = half(p, h);
+            for (acc, q) in acc.iter_mut().zip(q) {
+                let d = (p - half(q, h)).abs();
+                let d = if TORUS || w { (tau - d).fast_min(d) } else { d };
+                *acc += d * d;
+            }
+        }
+        let tbh = half(tb, h);
+        for (i, acc) in acc.iter().enumerate() {
+            forward[i] |= acc.simd_le(f32x4::splat(ta.0[i])).to_bitmask() << (4 * h);
+            back[i] |= acc.simd_le(tbh).to_bitmask() << (4 * h);
+        }
+    }
+    (forward, back)
+}
+
+/// [`masks_portable`] in 256-bit AVX registers, all eight points at once (`pulp`'s safe
+/// intrinsics behind the x86-64-v3 token, inlined into the function `V3::vectorize` compiles
+/// for AVX2).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(super) fn masks_avx2<const TORUS: bool>(
+    v3: pulp::x86::V3,
+    points: &[Lanes],
+    queries: &[Lanes],
+    wrap: &[bool],
+    ta: &Lanes,
+    tb: &Lanes,
+) -> ([u32; GROUP], [u32; GROUP]) {
+    use std::arch::x86_64::{__m256, _CMP_LE_OQ};
+    let avx = v3.avx;
+    let load = |l: &Lanes| -> __m256 { pulp::bytemuck::cast(l.0) };
+    let (sign, tau) = (avx._mm256_set1_ps(-0.0), avx._mm256_set1_ps(TAU32));
+    let mut acc = [avx._mm256_setzero_ps(); GROUP];
+    for ((p, q), &w) in points.iter().zip(queries.chunks_exact(GROUP)).zip(wrap) {
+        let p = load(p);
+        for (acc, q) in acc.iter_mut().zip(q) {
+            let d = avx._mm256_andnot_ps(sign, avx._mm256_sub_ps(p, load(q)));
+            let d = if TORUS || w {
+                avx._mm256_min_ps(avx._mm256_sub_ps(tau, d), d)
+            } else {
+                d
+            };
+            *acc = avx._mm256_add_ps(*acc, avx._mm256_mul_ps(d, d));
+        }
+    }
+    let tb = load(tb);
+    let mask = |x: __m256| avx._mm256_movemask_ps(x) as u32;
+    let forward = std::array::from_fn(|i| {
+        mask(avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], avx._mm256_set1_ps(ta.0[i])))
+    });
+    let back = std::array::from_fn(|i| mask(avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], tb)));
+    (forward, back)
+}
+
+/// The smaller of two `f32`s by a plain comparison (see [`min_finite`]): `minps`, NaN in `a`
+/// kept.
+#[cfg(test)]
+#[inline(always)]
+fn min_f32(a: f32, b: f32) -> f32 {
+    if b < a { b } else { a }
+}
+
 /// The larger of two numbers by a plain comparison (see [`min_finite`]).
 #[inline(always)]
 fn max(a: f64, b: f64) -> f64 {
     if b > a { b } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cspace_arm::{JointKind, JointSpace};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Two groups of eight points of `space` in the tiles' layout: `a`'s as queries, `b`'s
+    /// as points; and the points themselves, canonical.
+    #[allow(clippy::type_complexity)]
+    fn tile_of(
+        space: &JointSpace,
+        a: &[Vec<f64>],
+        b: &[Vec<f64>],
+    ) -> (Vec<Lanes>, Vec<Lanes>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let dim = space.dim();
+        let canon = |p: &Vec<f64>| {
+            let mut p = p.clone();
+            space.canonicalize(&mut p);
+            p
+        };
+        let (a, b): (Vec<_>, Vec<_>) =
+            (a.iter().map(canon).collect(), b.iter().map(canon).collect());
+        let mut points = vec![Lanes([0.0; GROUP]); dim];
+        let mut queries = vec![Lanes([0.0; GROUP]); dim * GROUP];
+        for i in 0..GROUP {
+            for axis in 0..dim {
+                points[axis].0[i] = b[i][axis] as f32;
+                queries[axis * GROUP + i] = Lanes([a[i][axis] as f32; GROUP]);
+            }
+        }
+        (points, queries, a, b)
+    }
+
+    /// Points at every distance from one another, across the seam and near antipodes, on
+    /// limited axes over wide ranges too.
+    fn pairs(
+        space: &JointSpace,
+        rng: &mut ChaCha8Rng,
+        trial: usize,
+    ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let spread = [1e-6, 0.1, 1.0, std::f64::consts::PI][trial % 4];
+        let a: Vec<Vec<f64>> = (0..GROUP).map(|_| space.sample(rng)).collect();
+        let b = a
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|&v| v + rng.random_range(-spread..spread))
+                    .collect()
+            })
+            .collect();
+        (a, b)
+    }
+
+    fn spaces() -> Vec<JointSpace> {
+        let mut spaces: Vec<JointSpace> = [1, 2, 7, 12].map(JointSpace::torus).into();
+        spaces.push(JointSpace::new(vec![
+            JointKind::Wrapping,
+            JointKind::Limited {
+                lo: -300.0,
+                hi: 250.0,
+            },
+            JointKind::Limited { lo: -1.0, hi: 1.0 },
+            JointKind::Wrapping,
+            JointKind::Wrapping,
+            JointKind::Limited { lo: 0.0, hi: 0.5 },
+        ]));
+        spaces
+    }
+
+    #[test]
+    fn the_prefilter_is_within_half_the_margin_of_the_distance() {
+        // The single-precision sum stays within half the margin of the double-precision
+        // distance² the exact search compares, so no point within a threshold is lost.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for space in spaces() {
+            let m = if space.dim() == 6 { 310.0 } else { TAU };
+            let margin = prefilter_margin(space.dim(), m);
+            let wrap: Vec<bool> = space
+                .joints()
+                .iter()
+                .map(|j| *j == JointKind::Wrapping)
+                .collect();
+            for trial in 0..3000 {
+                let (a, b) = pairs(&space, &mut rng, trial);
+                let (points, queries, a, b) = tile_of(&space, &a, &b);
+                for (i, a) in a.iter().enumerate() {
+                    for (j, b) in b.iter().enumerate() {
+                        let s = f64::from(sum_one(&points, &queries, &wrap, i, j));
+                        let d2 = space.distance_squared(a, b);
+                        assert!((s - d2).abs() <= margin / 2.0, "{space:?}: {s} {d2}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn both_copies_give_the_reference_masks_bit_for_bit() {
+        // Thresholds at the sums themselves, one float either side, and NaN: every
+        // comparison's edge, in the portable copy and (on this processor, where it has
+        // AVX2) the AVX2 copy.
+        let mut rng = ChaCha8Rng::seed_from_u64(10);
+        for space in spaces() {
+            let wrap: Vec<bool> = space
+                .joints()
+                .iter()
+                .map(|j| *j == JointKind::Wrapping)
+                .collect();
+            let torus = wrap.iter().all(|&w| w);
+            for trial in 0..500 {
+                let (a, b) = pairs(&space, &mut rng, trial);
+                let (points, queries, _, _) = tile_of(&space, &a, &b);
+                let sum = |i, j| sum_one(&points, &queries, &wrap, i, j);
+                let nudge = |x: f32, r: u32| match r {
+                    0 => x,
+                    1 => x.next_up(),
+                    2 => x.next_down(),
+                    _ => f32::NAN,
+                };
+                let ta = Lanes(std::array::from_fn(|i| {
+                    nudge(sum(i, rng.random_range(0..GROUP)), rng.random_range(0..4))
+                }));
+                let tb = Lanes(std::array::from_fn(|j| {
+                    nudge(sum(rng.random_range(0..GROUP), j), rng.random_range(0..4))
+                }));
+                let forward: [u32; GROUP] = std::array::from_fn(|i| {
+                    (0..GROUP).fold(0, |m, j| m | u32::from(sum(i, j) <= ta.0[i]) << j)
+                });
+                let back: [u32; GROUP] = std::array::from_fn(|i| {
+                    (0..GROUP).fold(0, |m, j| m | u32::from(sum(i, j) <= tb.0[j]) << j)
+                });
+                let want = (forward, back);
+                let portable = if torus {
+                    masks_portable::<true>(&points, &queries, &wrap, &ta, &tb)
+                } else {
+                    masks_portable::<false>(&points, &queries, &wrap, &ta, &tb)
+                };
+                assert_eq!(portable, want, "portable, {space:?}");
+                #[cfg(target_arch = "x86_64")]
+                if let Some(v3) = pulp::x86::V3::try_new() {
+                    let avx2 = v3.vectorize(|| {
+                        if torus {
+                            masks_avx2::<true>(v3, &points, &queries, &wrap, &ta, &tb)
+                        } else {
+                            masks_avx2::<false>(v3, &points, &queries, &wrap, &ta, &tb)
+                        }
+                    });
+                    assert_eq!(avx2, want, "AVX2, {space:?}");
+                }
+            }
+        }
+    }
 }

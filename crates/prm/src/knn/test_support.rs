@@ -1,0 +1,95 @@
+//! What the all-nearest tests of `all.rs`, `grid.rs` and `tiles.rs` share: random points, a
+//! rayon pool of a given size, and the check of a search's lists against one
+//! [`KdTree::nearest`] per point and against brute force.
+
+use super::KdTree;
+use cspace_arm::JointSpace;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// `n` points of `space` drawn from the seed `seed`.
+pub(super) fn random(space: &JointSpace, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n).map(|_| space.sample(&mut rng)).collect()
+}
+
+/// `f` run on a rayon pool of `threads` threads.
+pub(super) fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool")
+        .install(f)
+}
+
+/// Point `i`'s `k` nearest others by one [`KdTree::nearest`] search, padded with `u32::MAX`.
+pub(super) fn nearest_list(tree: &KdTree, pts: &[Vec<f64>], i: usize, k: usize) -> Vec<u32> {
+    let mut want: Vec<u32> = tree
+        .nearest(&pts[i], k, Some(i))
+        .iter()
+        .map(|&(_, j)| j as u32)
+        .collect();
+    want.resize(k, u32::MAX);
+    want
+}
+
+/// Point `i`'s `k` nearest others by brute force: the `k` smallest keys (distance², index).
+pub(super) fn brute_list(space: &JointSpace, pts: &[Vec<f64>], i: usize, k: usize) -> Vec<u32> {
+    let mut all: Vec<(f64, u32)> = pts
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != i)
+        .map(|(j, o)| (space.distance_squared(&pts[i], o), j as u32))
+        .collect();
+    let order = |a: &(f64, u32), b: &(f64, u32)| a.partial_cmp(b).expect("numbers");
+    if all.len() > k {
+        all.select_nth_unstable_by(k, order);
+        all.truncate(k);
+    }
+    all.sort_by(order);
+    let mut ids: Vec<u32> = all.iter().take(k).map(|&(_, j)| j).collect();
+    ids.resize(k, u32::MAX);
+    ids
+}
+
+/// Checks `lists` (`k` per point, as [`KdTree::all_nearest`] gives them) for every
+/// `every`-th point: the same as one `nearest` search per point, and as brute force.
+pub(super) fn check_lists(
+    space: &JointSpace,
+    tree: &KdTree,
+    pts: &[Vec<f64>],
+    k: usize,
+    lists: &[u32],
+    every: usize,
+) {
+    assert_eq!(lists.len(), pts.len() * k);
+    for i in (0..pts.len()).step_by(every.max(1)) {
+        let got = &lists[i * k..(i + 1) * k];
+        assert_eq!(
+            got,
+            &nearest_list(tree, pts, i, k)[..],
+            "point {i} (nearest)"
+        );
+        assert_eq!(
+            got,
+            &brute_list(space, pts, i, k)[..],
+            "point {i} (brute force)"
+        );
+    }
+}
+
+/// `search`'s lists over `pts` on one thread and on three: the same, and right (see
+/// [`check_lists`]) for every `every`-th point. Returns them.
+pub(super) fn check_on_one_thread_and_three(
+    space: &JointSpace,
+    pts: &[Vec<f64>],
+    k: usize,
+    every: usize,
+    search: impl Fn(&KdTree) -> Vec<u32> + Sync,
+) -> Vec<u32> {
+    let tree = KdTree::new(space, pts);
+    let one = on_threads(1, || search(&tree));
+    assert_eq!(one, on_threads(3, || search(&tree)), "1 thread against 3");
+    check_lists(space, &tree, pts, k, &one, every);
+    one
+}
