@@ -82,7 +82,10 @@ impl KdTree {
         let mut points = vec![Lanes([f32::NAN; GROUP]); dim * groups];
         let mut queries = vec![Lanes([f32::NAN; GROUP]); dim * GROUP * groups];
         let mut m: f64 = TAU;
-        let mut boxes = vec![f64::NAN; 2 * dim * groups];
+        // Each group's box, lower corner then upper corner, each padded to BOX_LANES axes
+        // (with 0: no gap).
+        let padded = dim.next_multiple_of(BOX_LANES);
+        let mut boxes = vec![0.0; 2 * padded * groups];
         for pos in 0..n {
             let (g, i) = (pos / GROUP, pos % GROUP);
             for a in 0..dim {
@@ -91,9 +94,9 @@ impl KdTree {
                 let x32 = x as f32;
                 points[g * dim + a].0[i] = x32;
                 queries[(g * dim + a) * GROUP + i] = Lanes([x32; GROUP]);
-                let b = &mut boxes[g * 2 * dim..(g + 1) * 2 * dim];
+                let b = &mut boxes[g * 2 * padded..(g + 1) * 2 * padded];
                 b[a] = if i == 0 { x } else { b[a].min(x) };
-                b[dim + a] = if i == 0 { x } else { b[dim + a].max(x) };
+                b[padded + a] = if i == 0 { x } else { b[padded + a].max(x) };
             }
         }
         let margin = prefilter_margin(dim, m);
@@ -137,6 +140,18 @@ impl KdTree {
             points: &points,
             queries: &queries,
             boxes: &boxes,
+            padded,
+            // The rest of the circle is 2π less the span on a wrapping axis, unbounded on a
+            // limited one (+∞ less a number).
+            circle: &(0..padded)
+                .map(|a| {
+                    if self.wrap.get(a).is_none_or(|&w| w) {
+                        TAU
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .collect::<Vec<f64>>(),
             states: &states,
             thresholds: &thresholds,
             largest: &largest,
@@ -188,6 +203,10 @@ struct Tiles<'a, 'q> {
     queries: &'a [Lanes],
     /// Each group's box: lower corner then upper corner.
     boxes: &'a [f64],
+    /// Axes per corner in `boxes`: the dimension rounded up to [`BOX_LANES`].
+    padded: usize,
+    /// Per axis of `boxes`: 2π on a wrapping one, `+∞` on a limited one.
+    circle: &'a [f64],
     states: &'a [Mutex<Group<'q>>],
     /// Each query's `k`-th distance² plus the margin in single precision rounded up (bits of
     /// an `f32`; NaN past the last point), never below the true one; written under its
@@ -249,11 +268,7 @@ impl Tiles<'_, '_> {
         let mut ta = self.thresholds_of(a);
         let mut largest_a = self.largest_of(a);
         for b in bs {
-            let bound = if self.tree.torus {
-                self.box_gap2::<true>(a, b)
-            } else {
-                self.box_gap2::<false>(a, b)
-            };
+            let bound = self.box_gap2(a, b);
             let need_a = bound <= largest_a + self.margin;
             let need_b = back && bound <= self.largest_of(b) + self.margin;
             if !need_a && !need_b {
@@ -381,39 +396,37 @@ impl Tiles<'_, '_> {
     }
 
     /// Squared wrapped lower bound of the distance between a point of group `a`'s box and
-    /// one of group `b`'s. `TORUS`: every axis wraps.
+    /// one of group `b`'s, [`BOX_LANES`] axes at a time (plain lanes the compiler
+    /// vectorizes; no branch).
     #[inline(always)]
-    fn box_gap2<const TORUS: bool>(&self, a: usize, b: usize) -> f64 {
-        let d = self.tree.dim;
-        let (ba, bb) = (
-            &self.boxes[a * 2 * d..(a + 1) * 2 * d],
-            &self.boxes[b * 2 * d..(b + 1) * 2 * d],
-        );
-        let (lo_a, hi_a) = ba.split_at(d);
-        let (lo_b, hi_b) = bb.split_at(d);
-        let mut s = 0.0;
-        for ((((&la, &ha), &lb), &hb), &w) in lo_a
-            .iter()
-            .zip(hi_a)
-            .zip(lo_b)
-            .zip(hi_b)
-            .zip(&self.tree.wrap)
+    fn box_gap2(&self, a: usize, b: usize) -> f64 {
+        let p = self.padded;
+        let (lo_a, hi_a) = self.boxes[a * 2 * p..(a + 1) * 2 * p].split_at(p);
+        let (lo_b, hi_b) = self.boxes[b * 2 * p..(b + 1) * 2 * p].split_at(p);
+        let mut acc = [0.0; BOX_LANES];
+        for ((((la, ha), lb), hb), circle) in lo_a
+            .chunks_exact(BOX_LANES)
+            .zip(hi_a.chunks_exact(BOX_LANES))
+            .zip(lo_b.chunks_exact(BOX_LANES))
+            .zip(hi_b.chunks_exact(BOX_LANES))
+            .zip(self.circle.chunks_exact(BOX_LANES))
         {
-            // Plain comparisons (the boxes hold numbers), no branch: the intervals' gap, on a
-            // wrapping axis at most the other way round (the rest of the circle), and 0 where
-            // they overlap.
-            let gap = max(lb - ha, la - hb);
-            let gap = if TORUS || w {
-                min_finite(gap, TAU - (max(ha, hb) - min_finite(la, lb)))
-            } else {
-                gap
-            };
-            let gap = max(gap, 0.0);
-            s += gap * gap;
+            for l in 0..BOX_LANES {
+                // Plain comparisons (the boxes hold numbers): the intervals' gap, at most
+                // the other way round (the rest of the circle, +∞ on a limited axis), and 0
+                // where they overlap.
+                let gap = max(lb[l] - ha[l], la[l] - hb[l]);
+                let round = circle[l] - (max(ha[l], hb[l]) - min_finite(la[l], lb[l]));
+                let gap = max(min_finite(gap, round), 0.0);
+                acc[l] += gap * gap;
+            }
         }
-        s
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 }
+
+/// Axes of the group boxes' bound measured together.
+const BOX_LANES: usize = 4;
 
 /// A query's prefilter threshold: its `k`-th distance² `worst` plus the margin, in single
 /// precision rounded up (`+∞` while `worst` is).
@@ -518,12 +531,21 @@ pub(super) fn masks_avx2<const TORUS: bool>(
         }
     }
     let tb = load(tb);
-    let mask = |x: __m256| avx._mm256_movemask_ps(x) as u32;
-    let forward = std::array::from_fn(|i| {
-        mask(avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], avx._mm256_set1_ps(ta.0[i])))
+    let forward: [__m256; GROUP] = std::array::from_fn(|i| {
+        avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], avx._mm256_set1_ps(ta.0[i]))
     });
-    let back = std::array::from_fn(|i| mask(avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], tb)));
-    (forward, back)
+    let back: [__m256; GROUP] =
+        std::array::from_fn(|i| avx._mm256_cmp_ps::<_CMP_LE_OQ>(acc[i], tb));
+    // Most tiles let nothing through: one test for all sixteen masks first.
+    let any = forward
+        .iter()
+        .chain(&back)
+        .fold(avx._mm256_setzero_ps(), |m, &x| avx._mm256_or_ps(m, x));
+    if avx._mm256_movemask_ps(any) == 0 {
+        return ([0; GROUP], [0; GROUP]);
+    }
+    let mask = |x: &__m256| avx._mm256_movemask_ps(*x) as u32;
+    (forward.each_ref().map(mask), back.each_ref().map(mask))
 }
 
 /// The smaller of two `f32`s by a plain comparison (see [`min_finite`]): `minps`, NaN in `a`
