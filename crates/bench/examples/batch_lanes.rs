@@ -10,9 +10,6 @@ use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-#[path = "../../collision/examples/common/disc_scene.rs"]
-mod disc_scene;
-
 /// One way of checking a chunk: its verdicts into `out`.
 type Way<'a> = Box<dyn Fn(&[f64], &mut [bool]) + 'a>;
 
@@ -22,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rounds: usize = args.next().map_or(Ok(20), |s| s.parse())?;
     // The workspace's scenes (the example runs in the workspace).
     for name in ["seed", "clutter7"] {
-        let world = disc_scene::scene(name)?;
+        let world = scene_world(name)?;
         let dof = world.arm().dof();
         let space = world.arm().joint_space();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -91,4 +88,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cspace_collision::avx2_batches()
     );
     Ok(())
+}
+
+/// `scenes/{name}.toml` of the workspace, read by the scene crate, as a world.
+fn scene_world(name: &str) -> Result<cspace_collision::World, Box<dyn std::error::Error>> {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"));
+    Ok(cspace_scene::Scene::load(&file)?.world())
 }

@@ -1,19 +1,16 @@
 //! Per-configuration time of the three back ends on the seed scene (`scenes/seed.toml`, read by
-//! `disc_scene`), timed interleaved by [`bench_collision`], without the
+//! the scene crate), timed interleaved by [`bench_collision`], without the
 //! CLI: `cargo run --release -p cspace-bench --example seed_checks [SAMPLES]`.
 
 use cspace_bench::{CollisionBenchRequest, bench_collision};
 use std::time::Duration;
-
-#[path = "../../collision/examples/common/disc_scene.rs"]
-mod disc_scene;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let samples = match std::env::args().nth(1) {
         Some(s) => s.parse()?,
         None => 20_000,
     };
-    let world = disc_scene::scene("seed")?;
+    let world = scene_world("seed")?;
     let request = CollisionBenchRequest {
         depths: vec![1, 4],
         samples,
@@ -45,4 +42,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("guarantees broken".into());
     }
     Ok(())
+}
+
+/// `scenes/{name}.toml` of the workspace, read by the scene crate, as a world.
+fn scene_world(name: &str) -> Result<cspace_collision::World, Box<dyn std::error::Error>> {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"));
+    Ok(cspace_scene::Scene::load(&file)?.world())
 }

@@ -12,15 +12,12 @@ use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use std::time::Instant;
 
-#[path = "../../collision/examples/common/disc_scene.rs"]
-mod disc_scene;
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let backend = args.next().unwrap_or_else(|| "exact".into());
     let samples: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(4096);
     let rounds: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1);
-    let world = disc_scene::scene("seed")?;
+    let world = scene_world("seed")?;
     let space = world.arm().joint_space();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut configs = vec![0.0; samples * 2];
@@ -73,4 +70,11 @@ fn checks(checker: &dyn CollisionChecker, configs: &[f64]) -> usize {
         hits += usize::from(checker.collides(black_box(q)));
     }
     hits
+}
+
+/// `scenes/{name}.toml` of the workspace, read by the scene crate, as a world.
+fn scene_world(name: &str) -> Result<cspace_collision::World, Box<dyn std::error::Error>> {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"));
+    Ok(cspace_scene::Scene::load(&file)?.world())
 }

@@ -1,8 +1,7 @@
 //! A scene of the workspace's `scenes/` with an arm and discs only (`seed`, `seed-relative`,
-//! `clutter7`) as a [`World`], for the examples that measure or digest the back ends on them
-//! without the scene crate (which depends on this one): `verdict_digest` here, and
-//! `cspace-bench`'s `batch_lanes`, `seed_checks` and `single_checks`, which include this file
-//! with `#[path]`. The examples run in the workspace, where `scenes/` is.
+//! `clutter7`) as a [`World`], for `verdict_digest`, which digests the back ends on them without
+//! the scene crate (a crate above this one). The examples run in the workspace, where `scenes/`
+//! is.
 
 use cspace_arm::{AngleConvention, PlanarArm};
 use cspace_collision::{Circle, Obstacle, World};
