@@ -85,6 +85,12 @@ pub(crate) trait Lanes:
     fn max(self, o: Self) -> Self;
     /// Lane-wise [`f64::min`] (for non-NaN lanes).
     fn min(self, o: Self) -> Self;
+    /// The least lane (of non-NaN lanes).
+    fn min_lane(self) -> f64;
+    /// The greatest lane (of non-NaN lanes).
+    fn max_lane(self) -> f64;
+    /// Whether any lane of `self` (a mask) is set.
+    fn any(self) -> bool;
     /// [`cspace_arm::sin_cos`] of every lane, bit for bit.
     fn sin_cos(self) -> (Self, Self);
 }
@@ -142,6 +148,18 @@ macro_rules! lanes {
                 <$t>::min(self, o)
             }
             #[inline(always)]
+            fn any(self) -> bool {
+                <$t>::any(self)
+            }
+            #[inline(always)]
+            fn min_lane(self) -> f64 {
+                halving(self.to_array(), |a, b| if b < a { b } else { a })
+            }
+            #[inline(always)]
+            fn max_lane(self) -> f64 {
+                halving(self.to_array(), |a, b| if b > a { b } else { a })
+            }
+            #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 let (s, c) = cspace_arm::sin_cos_lanes(self.to_array());
                 (<$t>::new(s), <$t>::new(c))
@@ -150,97 +168,25 @@ macro_rules! lanes {
     };
 }
 
+/// `v`'s lanes folded by `f` (an associative, commutative choice of one of its arguments: a
+/// min or max) in halves: lanes `i` and `i + N/2` first, so that each step is one vector
+/// operation on half as many lanes (a sequential fold would be `N − 1` dependent scalar steps).
+/// `N` a power of two.
+#[inline(always)]
+pub(crate) fn halving<const N: usize>(mut v: [f64; N], f: impl Fn(f64, f64) -> f64) -> f64 {
+    let mut n = N;
+    while n > 1 {
+        n /= 2;
+        for i in 0..n {
+            v[i] = f(v[i], v[i + n]);
+        }
+    }
+    v[0]
+}
+
 lanes!(f64x2, 2);
 lanes!(f64x4, 4);
 lanes!(f64x8, 8);
-
-/// A disc as a link of a lane group tests it: centre, squared reach, and the squared radius of
-/// the circle about the link's midpoint beyond which the link cannot touch it (half the link's
-/// length plus the reach, plus a margin far above rounding).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct LinkDisc {
-    pub(crate) center: Point2<f64>,
-    pub(crate) reach2: f64,
-    pub(crate) cull2: f64,
-}
-
-/// Per link, the discs it can reach from the base (the others lie beyond the sum of the lengths
-/// up to it, plus a margin), each with its midpoint cull: the tables of the batch kernels.
-/// `discs` are (centre, reach) with reach the distance at which the link touches (disc radius
-/// plus link radius, plus a tree's margin for the tree); `grow` is added to each link's reach
-/// (the tree's margin: its leaves bulge past the segment by that much).
-pub(crate) fn link_tables(
-    arm: &PlanarArm,
-    discs: &[(Point2<f64>, f64)],
-    grow: impl Fn(f64) -> f64,
-) -> Box<[Box<[LinkDisc]>]> {
-    let base = arm.base();
-    let scale = discs
-        .iter()
-        .flat_map(|(c, r)| [c.x.abs(), c.y.abs(), *r])
-        .chain([1.0, base.x.abs(), base.y.abs(), arm.reach()])
-        .fold(0.0, f64::max);
-    // Rounding moves the computed points by ~1e-16 of the scale; a nanometre of the scale is
-    // far beyond it, and far below any verdict that matters.
-    let eps = 1e-9 * scale;
-    let mut reach = 0.0;
-    arm.links()
-        .iter()
-        .map(|&length| {
-            reach += length;
-            let half = 0.5 * length + grow(length);
-            discs
-                .iter()
-                .filter(|(c, r)| (c - base).norm() - r <= reach + grow(length) + eps)
-                .map(|&(center, r)| {
-                    let cull = half + r + eps;
-                    LinkDisc {
-                        center,
-                        reach2: r * r,
-                        cull2: cull * cull,
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Which lanes' link `[a, b]` comes within reach of some disc of `discs` (its link table): the
-/// discs no lane's midpoint circle meets are skipped, the others tested by the closed form
-/// (the operations of `small::exact_link` per lane: projection clamped as [`f64::clamp`] clamps, squared distance). Length-zero lanes are reported in the second mask.
-#[inline(always)]
-pub(crate) fn exact_link_culled<L: Lanes>(
-    ax: L,
-    ay: L,
-    bx: L,
-    by: L,
-    discs: &[LinkDisc],
-) -> (u32, u32) {
-    let (abx, aby) = (bx - ax, by - ay);
-    let len2 = abx * abx + aby * aby;
-    let zero = L::splat(0.0);
-    let one = L::splat(1.0);
-    let half = L::splat(0.5);
-    let (mx, my) = (ax + abx * half, ay + aby * half);
-    let degenerate = len2.eq(zero);
-    let len2 = degenerate.select(one, len2);
-    let mut hit = zero.lt(zero);
-    for d in discs {
-        let (px, py) = (L::splat(d.center.x), L::splat(d.center.y));
-        let (dx, dy) = (mx - px, my - py);
-        if (dx * dx + dy * dy).le(L::splat(d.cull2)).bits() == 0 {
-            continue;
-        }
-        let t = ((px - ax) * abx + (py - ay) * aby) / len2;
-        let t = t.lt(zero).select(zero, t);
-        let t = t.gt(one).select(one, t);
-        let cx = (ax + abx * t) - px;
-        let cy = (ay + aby * t) - py;
-        hit = hit | (cx * cx + cy * cy).le(L::splat(d.reach2));
-    }
-    let degenerate = degenerate.bits();
-    (hit.bits() & !degenerate, degenerate)
-}
 
 /// The mask of all `N` lanes.
 #[inline(always)]
@@ -389,7 +335,9 @@ pub(crate) fn run<L: Lanes>(
             }
             &padded[..width]
         };
-        let bits = if lanes.iter().all(|x| x.is_finite()) {
+        // An and over every angle, without an exit per angle (that loop was a compare and a
+        // branch per angle, 8 % of a clutter7 batch's instructions).
+        let bits = if lanes.iter().fold(true, |ok, x| ok & x.is_finite()) {
             group(lanes)
         } else {
             let mut bits = 0;

@@ -240,6 +240,91 @@ fn batch_verdicts_are_the_scalar_ones_in_random_worlds() {
     }
 }
 
+/// `count` configurations in lane groups of [`crate::LANES`] that each lie along one edge, as
+/// a rake's rounds do (the case the batch kernels' box culling is tight for: the lanes of a
+/// group are close, and a disc sits at the edge of their box): edges of every length from
+/// 1e-12 rad to 4 rad (half of them 0.05 to 4 rad), the lanes at bisection points (½, ¼, ¾, ⅛, …) or, for about half the
+/// edges, packed around the edge's contact boundary (found by bisection down to 1e-15 of the
+/// edge, the lanes 1e-15 to 1e-9 of the edge apart on both sides of it).
+fn edge_configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let dof = checker.world().arm().dof();
+    let lanes = crate::LANES;
+    let mut out = Vec::with_capacity(count * dof);
+    while out.len() < count * dof {
+        let a: Vec<f64> = (0..dof)
+            .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
+            .collect();
+        let span = if rng.random_bool(0.5) {
+            rng.random_range(0.05..4.0)
+        } else {
+            10f64.powf(rng.random_range(-12.0..0.6))
+        };
+        let b: Vec<f64> = a
+            .iter()
+            .map(|x| x + span * rng.random_range(-1.0..1.0))
+            .collect();
+        let at = |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
+        let (ha, hb) = (checker.collides(&a), checker.collides(&b));
+        if ha != hb && rng.random_bool(0.8) {
+            let (mut lo, mut hi) = (0.0f64, 1.0f64);
+            while hi - lo > 1e-15 {
+                let m = 0.5 * (lo + hi);
+                if checker.collides(&at(m)) == ha {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            let gap = 10f64.powf(rng.random_range(-15.0..-9.0));
+            for lane in 0..lanes {
+                let k = lane as f64 - (lanes / 2) as f64;
+                out.extend(at(lo + k * gap));
+            }
+            continue;
+        }
+        let mut t = vec![0.5];
+        let mut step = 0.25;
+        while t.len() < lanes {
+            let mut k = step;
+            while k < 1.0 && t.len() < lanes {
+                t.push(k);
+                k += 2.0 * step;
+            }
+            step /= 2.0;
+        }
+        for t in t {
+            out.extend(at(t));
+        }
+    }
+    out.truncate(count * dof);
+    out
+}
+
+/// Rake-like batches (see [`edge_configs`]) agree with `collides` on every kernel, exact and
+/// the tree, on the benchmark scenes and in random worlds.
+#[test]
+fn batch_verdicts_are_the_scalar_ones_along_edges() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut worlds: Vec<(World, usize)> = scenes().into_iter().map(|(_, w)| (w, 4_000)).collect();
+    worlds.extend((0..40).map(|_| (random_world(&mut rng), 400)));
+    let mut near = 0;
+    for (world, count) in &worlds {
+        let count = *count;
+        let exact = Exact::new(world.clone());
+        let qs = edge_configs(&exact, count, &mut rng);
+        near += qs
+            .chunks_exact(world.arm().dof())
+            .filter(|q| !exact.collides(q) && exact.clearance(q) < 1e-9)
+            .count();
+        agree(&exact, &|q, o, w| exact.collides_batch_kernel(q, o, w), &qs);
+        let tree = CircleTree::with_default_depth(world.clone());
+        let qs = edge_configs(&tree, count / 2, &mut rng);
+        agree(&tree, &|q, o, w| tree.collides_batch_kernel(q, o, w), &qs);
+    }
+    // The near-contact lanes are there: free configurations within a nanometre of contact.
+    assert!(near > 500, "{near}");
+}
+
 /// Near-contact configurations really are near contact: the exact clearance of the free side
 /// of a bisected pair is below 1e-9 m.
 #[test]

@@ -159,6 +159,28 @@ impl<const N: usize, const A: bool> Lanes for Flat<N, A> {
     fn min(self, o: Self) -> Self {
         self.zip(o, |a, b| if a < b { a } else { b })
     }
+    // An or of the lanes' bits, in halves (one vector `or` per step, then one test).
+    #[inline(always)]
+    fn any(self) -> bool {
+        let bits = self.0.map(f64::to_bits);
+        let mut v = bits;
+        let mut n = N;
+        while n > 1 {
+            n /= 2;
+            for i in 0..n {
+                v[i] |= v[i + n];
+            }
+        }
+        v[0] != 0
+    }
+    #[inline(always)]
+    fn min_lane(self) -> f64 {
+        batch::halving(self.0, |a, b| if b < a { b } else { a })
+    }
+    #[inline(always)]
+    fn max_lane(self) -> f64 {
+        batch::halving(self.0, |a, b| if b > a { b } else { a })
+    }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = cspace_arm::sin_cos_lanes(self.0);

@@ -2,12 +2,14 @@
 
 use crate::PivotTable;
 use crate::batch;
+use crate::cull;
 use crate::dispatch::{self, BatchKernel};
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
 use crate::small;
 use crate::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::Point2;
+use std::cell::Cell;
 use wide::f64x2;
 
 /// Whether the capsule of radius `radius` around segment `[start, end]` touches the closed disc
@@ -106,7 +108,7 @@ pub struct Exact {
     pivot: Option<PivotTable>,
     /// The batch kernels' per-link disc tables (see `batch.rs`), for worlds with a batch
     /// path; empty otherwise.
-    link_discs: Box<[Box<[batch::LinkDisc]>]>,
+    link_discs: Box<[cull::LinkTable]>,
     /// Whether [`small`](Self::small) applies per link: a small world and an arm of at most
     /// [`FAST_LINKS`](crate::FAST_LINKS) links.
     small_arm: bool,
@@ -246,18 +248,21 @@ impl Small {
             .flat_map(|d| [d.center.x.abs(), d.center.y.abs()])
             .chain([1.0, base.x.abs(), base.y.abs(), arm.reach()])
             .fold(0.0, f64::max);
+        // Link 0 only among the discs within its reach of the base (with a nanometre of the
+        // scale to spare): the others are no contact in any direction (their thresholds are
+        // `+∞`, or finite only within the band, where the closed form says no contact either),
+        // and on clutter7 link 0 reaches none of the 30 (eight groups of dot products a check
+        // saved).
+        let eps = 1e-9 * scale;
         let first: Vec<_> = world
             .obstacles()
             .iter()
             .filter_map(|o| match o {
-                Obstacle::Circle(c) => Some(small::exact_pivot(
-                    c.center - base,
-                    c.radius + radius,
-                    length,
-                    scale,
-                )),
+                Obstacle::Circle(c) => Some((c.center - base, c.radius + radius)),
                 Obstacle::Polygon(_) | Obstacle::Points(_) => None,
             })
+            .filter(|(w, reach)| w.norm() - reach <= length + eps)
+            .map(|(w, reach)| small::exact_pivot(w, reach, length, scale))
             .collect();
         let reaches: Vec<_> = discs.iter().map(|d| (d.center, d.reach2)).collect();
         let scale = discs.iter().map(|d| d.reach2.sqrt()).fold(scale, f64::max);
@@ -341,7 +346,7 @@ impl Exact {
                     })
                     .collect();
                 debug_assert_eq!(reaches.len(), discs.len());
-                batch::link_tables(world.arm(), &reaches, |_| 0.0)
+                cull::link_tables(world.arm(), &reaches)
             }
             _ => Box::default(),
         };
@@ -419,18 +424,21 @@ impl Exact {
 }
 
 impl Exact {
-    /// One link of every lane against every disc (`any_disc_hit` per lane).
+    /// One link of every lane (lying in the box `within`) against every disc it can reach
+    /// (`any_disc_hit` per lane; the discs beyond reach of the box skipped, see `cull.rs`).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn batch_link<L: batch::Lanes>(
         &self,
         ax: L,
         ay: L,
         bx: L,
         by: L,
-        table: &[batch::LinkDisc],
+        within: cull::Bounds,
+        table: &cull::LinkTable,
         discs: &[FlatDisc],
     ) -> u32 {
-        let (mut hit, degenerate) = batch::exact_link_culled(ax, ay, bx, by, table);
+        let (mut hit, degenerate) = cull::exact_link_boxed(ax, ay, bx, by, within, table);
         batch::for_each_bit(degenerate, |lane| {
             let (a, b) = (batch::point(ax, ay, lane), batch::point(bx, by, lane));
             if any_disc_hit(a, b, discs) {
@@ -444,7 +452,8 @@ impl Exact {
     /// world of discs without self-collision, per lane what [`collides`](CollisionChecker::collides)
     /// does (link 0 by its pivot thresholds, the lanes in their band by the closed form; past
     /// [`FAST_LINKS`](crate::FAST_LINKS) links, and for the other links, every disc per link
-    /// by `batch_link`).
+    /// by `batch_link`, culled by the box of the link in all lanes: the hull of its joints'
+    /// boxes, each joint's box computed once).
     #[inline(always)]
     fn collides_batch_with<L: batch::Lanes>(&self, configs: &[f64], out: &mut [bool]) {
         let arm = self.world.arm();
@@ -454,14 +463,20 @@ impl Exact {
                 let tables = &self.link_discs;
                 let base = arm.base();
                 let (bx, by) = (L::splat(base.x), L::splat(base.y));
+                let at_base = cull::Bounds::point(base);
+                // The box of the last joint placed (the start of the next link).
+                let joint = Cell::new(at_base);
                 batch::run_links::<L>(
                     arm,
                     configs,
                     out,
                     |q| self.collides(q),
                     |ex, ey| {
+                        let end = cull::Bounds::of_lanes(ex, ey);
+                        joint.set(end);
                         if dof > crate::FAST_LINKS {
-                            return self.batch_link(bx, by, ex, ey, &tables[0], discs);
+                            let within = at_base.hull(end);
+                            return self.batch_link(bx, by, ex, ey, within, &tables[0], discs);
                         }
                         let (mut hit, between) = batch::pivot_bits(ex - bx, ey - by, &small.first);
                         batch::for_each_bit(between & !hit, |lane| {
@@ -471,7 +486,11 @@ impl Exact {
                         });
                         hit
                     },
-                    |k, ax, ay, ex, ey, _| self.batch_link(ax, ay, ex, ey, &tables[k], discs),
+                    |k, ax, ay, ex, ey, _| {
+                        let end = cull::Bounds::of_lanes(ex, ey);
+                        let within = joint.replace(end).hull(end);
+                        self.batch_link(ax, ay, ex, ey, within, &tables[k], discs)
+                    },
                 );
             }
             _ => batch::scalar(configs, dof, out, |q| self.collides(q)),

@@ -34,6 +34,7 @@
 mod batch;
 mod broad;
 pub mod convert;
+mod cull;
 mod dispatch;
 mod exact;
 pub mod geometry;
