@@ -87,6 +87,7 @@ use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
+use wide::f64x4;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
@@ -1003,7 +1004,6 @@ impl EdgeLanes<'_> {
     ) -> Option<usize> {
         let links = self.arm.links();
         let relative = self.arm.convention() == AngleConvention::Relative;
-        let r = self.arm.link_radius();
         for (c, chunk) in order.chunks(LANES).enumerate() {
             let used = chunk.len();
             let mut t = [0.0; LANES];
@@ -1028,14 +1028,13 @@ impl EdgeLanes<'_> {
                 for lane in 0..LANES {
                     (sin[lane], cos[lane]) = cspace_arm::sin_cos(direction[lane]);
                 }
-                let half = 0.5 * length + r + cull.slack[i];
                 for lane in 0..used {
                     let start = Point2::new(px[lane], py[lane]);
                     let end = start + Vector2::new(cos[lane], sin[lane]) * length;
                     px[lane] = end.x;
                     py[lane] = end.y;
                     if !hit[lane] {
-                        hit[lane] = cull.link_collides(checker, i, half, start, end);
+                        hit[lane] = cull.link_collides(checker, i, start, end);
                     }
                 }
                 if hit[0] {
@@ -1054,6 +1053,16 @@ impl EdgeLanes<'_> {
 /// (van der Corput order).
 const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 
+/// Four obstacles of a link's [`Culling::near`] as [`Culling::link_collides`] tests them:
+/// bounding centres, the squared radius about the link's midpoint within which each may touch
+/// the link, and their indices. Padding lanes have a squared radius of `−∞`: never asked.
+struct NearGroup {
+    x: f64x4,
+    y: f64x4,
+    reach2: f64x4,
+    obstacle: [usize; 4],
+}
+
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
 /// configuration, only those whose bounding circle meets the circle around the link's midpoint.
@@ -1062,13 +1071,13 @@ const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
     near: Vec<Vec<(usize, Point2<f64>, f64)>>,
+    /// The same obstacles per link, four at a time, as [`Culling::link_collides`] tests them.
+    groups: Vec<Vec<NearGroup>>,
     /// Per link: every disc with a lower bound of its distance from the link (the distance
     /// from the base less the disc's radius, the link's reach and the capsule radius), sorted
     /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
-    /// Per link: how far from it the checker may report a contact (0 for exact verdicts).
-    slack: Vec<f64>,
 }
 
 impl Culling {
@@ -1122,17 +1131,44 @@ impl Culling {
             sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
             by_gap.push(sorted);
         }
+        let groups = near
+            .iter()
+            .enumerate()
+            .map(|(i, mine)| {
+                // The reach of `link_collides` as it was computed per call: the same
+                // operations, so the same numbers.
+                let half = 0.5 * arm.links()[i] + r + slack[i];
+                mine.chunks(4)
+                    .map(|chunk| {
+                        let lane = |f: &dyn Fn(&(usize, Point2<f64>, f64)) -> f64, pad: f64| {
+                            f64x4::new(std::array::from_fn(|k| chunk.get(k).map_or(pad, f)))
+                        };
+                        NearGroup {
+                            x: lane(&|n| n.1.x, 0.0),
+                            y: lane(&|n| n.1.y, 0.0),
+                            reach2: lane(
+                                &|n| {
+                                    let reach = half + n.2;
+                                    reach * reach
+                                },
+                                f64::NEG_INFINITY,
+                            ),
+                            obstacle: std::array::from_fn(|k| chunk.get(k).map_or(0, |n| n.0)),
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         Some(Self {
             near,
+            groups,
             by_gap,
             circles_only,
-            slack,
         })
     }
 
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
-        let r = arm.link_radius();
         if arm.dof() < PLACED {
             // The joints in one go (the sines and cosines of two links side by side), the same
             // points as `link_poses` to the last bit: on clutter7 the iterator's one link at a
@@ -1140,16 +1176,14 @@ impl Culling {
             let mut joints = [Point2::origin(); PLACED];
             let n = arm.joint_points_into(q, &mut joints);
             for (i, pair) in joints[..=n].windows(2).enumerate() {
-                let half = 0.5 * arm.links()[i] + r + self.slack[i];
-                if self.link_collides(checker, i, half, pair[0], pair[1]) {
+                if self.link_collides(checker, i, pair[0], pair[1]) {
                     return true;
                 }
             }
             return false;
         }
         for link in arm.link_poses(q) {
-            let half = 0.5 * arm.links()[link.index] + r + self.slack[link.index];
-            if self.link_collides(checker, link.index, half, link.start, link.end) {
+            if self.link_collides(checker, link.index, link.start, link.end) {
                 return true;
             }
         }
@@ -1158,22 +1192,31 @@ impl Culling {
 
     /// Whether link `index`, placed from `start` to `end`, touches an obstacle it can reach:
     /// the checker's [`CollisionChecker::link_hits`] on the obstacles whose bounding circle
-    /// meets the circle of radius `half` (half the link's length, its radius and the slack)
-    /// around the link's midpoint.
+    /// meets the circle of radius `0.5 · L + r + slack` (half the link's length, its radius and
+    /// the slack) around the link's midpoint, in the order of [`Culling::near`]. The circle
+    /// test four obstacles at a time without a branch (`f64x4`, the same operations per
+    /// obstacle as one at a time: the same obstacles are asked): on clutter7, where a link
+    /// reaches up to 22 discs, it was 12 instructions and a branch per obstacle, a third of a
+    /// single check.
     #[inline]
     fn link_collides(
         &self,
         checker: &dyn CollisionChecker,
         index: usize,
-        half: f64,
         start: Point2<f64>,
         end: Point2<f64>,
     ) -> bool {
         let mid = nalgebra::center(&start, &end);
-        for &(o, c, br) in &self.near[index] {
-            let reach = half + br;
-            if (mid - c).norm_squared() <= reach * reach && checker.link_hits(start, end, o) {
-                return true;
+        let (mx, my) = (f64x4::splat(mid.x), f64x4::splat(mid.y));
+        for g in &self.groups[index] {
+            let (dx, dy) = (mx - g.x, my - g.y);
+            let mut near = (dx * dx + dy * dy).simd_le(g.reach2).to_bitmask();
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                if checker.link_hits(start, end, g.obstacle[k]) {
+                    return true;
+                }
             }
         }
         false
