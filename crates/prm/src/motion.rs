@@ -1053,6 +1053,9 @@ impl EdgeLanes<'_> {
 /// (van der Corput order).
 const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 
+/// An obstacle a link can reach: its index, bounding centre and bounding radius.
+type Near = (usize, Point2<f64>, f64);
+
 /// Four obstacles of a link's [`Culling::near`] as [`Culling::link_collides`] tests them:
 /// bounding centres, the squared radius about the link's midpoint within which each may touch
 /// the link, and their indices. Padding lanes have a squared radius of `−∞`: never asked.
@@ -1070,7 +1073,7 @@ struct NearGroup {
 /// self-collision; it changes no answer, it only skips pairs that cannot touch.
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
-    near: Vec<Vec<(usize, Point2<f64>, f64)>>,
+    near: Vec<Vec<Near>>,
     /// The same obstacles per link, four at a time, as [`Culling::link_collides`] tests them.
     groups: Vec<Vec<NearGroup>>,
     /// Per link: every disc with a lower bound of its distance from the link (the distance
@@ -1140,7 +1143,7 @@ impl Culling {
                 let half = 0.5 * arm.links()[i] + r + slack[i];
                 mine.chunks(4)
                     .map(|chunk| {
-                        let lane = |f: &dyn Fn(&(usize, Point2<f64>, f64)) -> f64, pad: f64| {
+                        let lane = |f: &dyn Fn(&Near) -> f64, pad: f64| {
                             f64x4::new(std::array::from_fn(|k| chunk.get(k).map_or(pad, f)))
                         };
                         NearGroup {
