@@ -50,7 +50,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod angles;
 mod error;
 mod grid;
 mod io;
@@ -291,6 +290,8 @@ impl PathReport {
 mod tests;
 #[cfg(test)]
 mod tests_compat;
+#[cfg(test)]
+mod tests_rake;
 #[cfg(test)]
 mod tests_trajectory;
 #[cfg(test)]
