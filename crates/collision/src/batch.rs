@@ -248,51 +248,6 @@ pub(crate) fn all_lanes<L: Lanes>() -> u32 {
     (1u32 << L::N) - 1
 }
 
-/// The joints of a lane group: `xs[k], ys[k]` the far end of link `k` of every configuration
-/// (the base is link 0's start), for `k < dof` (the rest left alone). `group` holds `L::N`
-/// configurations of `dof` angles one after the other. The same operations as
-/// [`PlanarArm::joint_points_into`] and [`PlanarArm::link_poses`] per lane: directions
-/// accumulated from `0.0` (relative angles), the sine kernel, then `point + (cos, sin) · length`.
-#[inline(always)]
-pub(crate) fn place<L: Lanes>(
-    arm: &PlanarArm,
-    group: &[f64],
-    dof: usize,
-    xs: &mut [L; MAX_LINKS],
-    ys: &mut [L; MAX_LINKS],
-) {
-    let base = arm.base();
-    let relative = arm.convention() == AngleConvention::Relative;
-    let mut direction = L::splat(0.0);
-    let (mut px, mut py) = (L::splat(base.x), L::splat(base.y));
-    for (k, &length) in arm.links().iter().enumerate().take(dof.min(MAX_LINKS)) {
-        let q = L::from_fn(|lane| group[lane * dof + k]);
-        direction = if relative { direction + q } else { q };
-        let (s, c) = direction.sin_cos();
-        let l = L::splat(length);
-        px = px + c * l;
-        py = py + s * l;
-        xs[k] = px;
-        ys[k] = py;
-    }
-}
-
-/// Scratch for [`place`]: the joints of one lane group.
-pub(crate) struct Joints<L> {
-    pub(crate) xs: [L; MAX_LINKS],
-    pub(crate) ys: [L; MAX_LINKS],
-}
-
-impl<L: Lanes> Joints<L> {
-    /// Zeroed scratch.
-    pub(crate) fn new() -> Self {
-        Self {
-            xs: [L::splat(0.0); MAX_LINKS],
-            ys: [L::splat(0.0); MAX_LINKS],
-        }
-    }
-}
-
 /// Link 0 against the pivot thresholds of `small.rs` (`v` the link vector of every lane):
 /// `(contact, undecided)` lane masks as bits, as `small::pivot_test` per lane.
 #[inline(always)]
@@ -368,7 +323,9 @@ pub(crate) fn run<L: Lanes>(
     }
     let n = out.len().min(configs.len() / dof);
     let width = L::N * dof;
-    let mut padded = [0.0; 8 * MAX_LINKS];
+    // Set up only for a partial group (zeroing it for every call cost about a tenth of a
+    // short rake's batch).
+    let mut padded: Option<[f64; 8 * MAX_LINKS]> = None;
     // One loop, `group` called at one place: so that the compiler inlines the kernel into
     // its caller (and into the AVX2 copy of `dispatch.rs`; a closure called from two places
     // was left out of line, compiled without AVX2).
@@ -379,6 +336,7 @@ pub(crate) fn run<L: Lanes>(
             rest
         } else {
             let last = &rest[(count - 1) * dof..];
+            let padded = padded.get_or_insert([0.0; 8 * MAX_LINKS]);
             for lane in 0..L::N {
                 let from = if lane < count {
                     &rest[lane * dof..(lane + 1) * dof]
@@ -404,13 +362,19 @@ pub(crate) fn run<L: Lanes>(
     }
 }
 
-/// A batch kernel's whole run, the part every kernel shares: [`run`] over `configs`, each
-/// lane group placed by [`place`] into one scratch [`Joints`], then its links walked from the
-/// base out. `first(bx, by)` gets link 0 of every lane (it starts at the base; `(bx, by)` is
-/// its end), `link(k, ax, ay, bx, by, hit)` link `k ≥ 1` (start `(ax, ay)`, end `(bx, by)`,
-/// and the lanes already hit); each returns the lanes whose link touches an obstacle, and the
-/// walk stops once every lane is hit. `single` answers a group with a non-finite angle, one
-/// configuration at a time.
+/// A batch kernel's whole run, the part every kernel shares: [`run`] over `configs`, the links
+/// of each lane group placed and walked from the base out. `first(bx, by)` gets link 0 of every
+/// lane (it starts at the base; `(bx, by)` is its end), `link(k, ax, ay, bx, by, hit)` link
+/// `k ≥ 1` (start `(ax, ay)`, end `(bx, by)`, and the lanes already hit); each returns the lanes
+/// whose link touches an obstacle, and the walk stops once every lane is hit. `single` answers
+/// a group with a non-finite angle, one configuration at a time.
+///
+/// Each joint is placed just before its link is tested, by the operations of
+/// [`PlanarArm::joint_points_into`] and [`PlanarArm::link_poses`] per lane (directions
+/// accumulated from `0.0` for relative angles, the sine kernel, then `point + (cos, sin) ·
+/// length`), so the points are theirs to the last bit. Placing them one link ahead needs no
+/// scratch of every joint (zeroing one cost about a tenth of a short rake's batch) and skips
+/// the sines of the links past the one where every lane is hit.
 #[inline(always)]
 pub(crate) fn run_links<L: Lanes>(
     arm: &PlanarArm,
@@ -420,24 +384,53 @@ pub(crate) fn run_links<L: Lanes>(
     mut first: impl FnMut(L, L) -> u32,
     mut link: impl FnMut(usize, L, L, L, L, u32) -> u32,
 ) {
-    let dof = arm.dof().min(MAX_LINKS);
+    let dof = arm.dof();
+    let links = dof.min(MAX_LINKS);
     let all = all_lanes::<L>();
-    let mut joints = Joints::<L>::new();
-    run::<L>(configs, arm.dof(), out, single, |group| {
-        place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        if dof == 0 {
+    let base = arm.base();
+    run::<L>(configs, dof, out, single, |group| {
+        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
+        let mut direction = L::splat(0.0);
+        if links == 0 {
             return 0;
         }
-        let mut hit = first(xs[0], ys[0]);
-        for k in 1..dof {
+        let (bx, by) = joint(arm, group, 0, &mut direction, ax, ay);
+        let mut hit = first(bx, by);
+        (ax, ay) = (bx, by);
+        for k in 1..links {
             if hit == all {
                 break;
             }
-            hit |= link(k, xs[k - 1], ys[k - 1], xs[k], ys[k], hit);
+            let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
+            hit |= link(k, ax, ay, bx, by, hit);
+            (ax, ay) = (bx, by);
         }
         hit
     });
+}
+
+/// The far end of link `k` of every lane of `group` (configurations of `arm.dof()` angles),
+/// from its start `(ax, ay)`; `direction` is link `k − 1`'s direction in, link `k`'s out (for
+/// relative angles the running sum from `0.0`).
+#[inline(always)]
+fn joint<L: Lanes>(
+    arm: &PlanarArm,
+    group: &[f64],
+    k: usize,
+    direction: &mut L,
+    ax: L,
+    ay: L,
+) -> (L, L) {
+    let dof = arm.dof();
+    let q = L::from_fn(|lane| group[lane * dof + k]);
+    *direction = if arm.convention() == AngleConvention::Relative {
+        *direction + q
+    } else {
+        q
+    };
+    let (s, c) = direction.sin_cos();
+    let l = L::splat(arm.links()[k]);
+    (ax + c * l, ay + s * l)
 }
 
 /// The scalar fallback: `out[i] = single(configuration i)`.

@@ -88,6 +88,8 @@ use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
 
+mod packed;
+
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
 /// ([`JointSpace::max_extent`]: π per wrapping joint, the span per limited one, in L2) divided
@@ -218,6 +220,22 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
     }
 }
 
+/// The step count of the edge whose difference is `delta`, at `resolution`.
+#[inline]
+fn steps(delta: &[f64], resolution: f64) -> Steps {
+    let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+    let n = crate::angles::ceil(len / resolution);
+    if n < 2.0 {
+        return Steps::EndsOnly;
+    }
+    // Never more than the bound (an edge longer than the space's longest, from a caller's
+    // own configurations, is refused rather than checked coarser).
+    if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
+        return Steps::Refused;
+    }
+    Steps::Interior(n as u32)
+}
+
 /// How a discrete edge is checked, by its step count.
 enum Steps {
     /// Its ends only (under two steps).
@@ -294,6 +312,8 @@ pub struct MotionValidator<'a> {
     gaps: VecDeque<(f64, f64)>,
     /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
+    /// The scratch of packed edge checks (`packed.rs`).
+    packing: packed::Packing,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -383,6 +403,7 @@ impl<'a> MotionValidator<'a> {
             order: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
+            packing: packed::Packing::default(),
         })
     }
 
@@ -592,17 +613,7 @@ impl<'a> MotionValidator<'a> {
     /// The step count of the edge whose difference is in `delta`, at `resolution`.
     #[inline]
     fn steps(&self, resolution: f64) -> Steps {
-        let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = crate::angles::ceil(len / resolution);
-        if n < 2.0 {
-            return Steps::EndsOnly;
-        }
-        // Never more than the bound (an edge longer than the space's longest, from a caller's
-        // own configurations, is refused rather than checked coarser).
-        if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
-            return Steps::Refused;
-        }
-        Steps::Interior(n as u32)
+        steps(&self.delta, resolution)
     }
 
     /// `f(self, order)` with the interior points of an edge of `n` steps in bisection order

@@ -74,7 +74,7 @@ fn discs(list: &[(f64, f64, f64)]) -> Vec<Obstacle> {
 }
 
 /// The original study's problem: absolute angles.
-fn seed_world(convention: AngleConvention, radius: f64) -> World {
+pub(crate) fn seed_world(convention: AngleConvention, radius: f64) -> World {
     let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])
         .expect("arm")
         .with_convention(convention)
@@ -90,7 +90,7 @@ fn seed_world(convention: AngleConvention, radius: f64) -> World {
     )
 }
 
-fn clutter7_world() -> World {
+pub(crate) fn clutter7_world() -> World {
     let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.5 / 7.0; 7]).expect("arm");
     World::new(arm, discs(&CLUTTER7))
 }

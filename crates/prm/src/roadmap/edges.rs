@@ -10,7 +10,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 const TASK_EDGES: usize = 32;
 
 /// Validates every candidate edge in parallel: whether each is valid, in order, and the
-/// collision checks spent. Each batch checked advances `bar` by its share of `slots` units
+/// collision checks spent. Discrete edges go a task at a time through
+/// `MotionValidator::motions_valid_packed` (the task's rakes packed
+/// into shared lane groups), certified ones one at a time. Each batch checked advances `bar` by its share of `slots` units
 /// (the shares of all batches add up to `slots` exactly, in whatever order they finish).
 pub(super) fn check_edges(
     pool: &Validators<'_>,
@@ -23,7 +25,6 @@ pub(super) fn check_edges(
     let done = AtomicU64::new(0);
     let total = pairs.len().max(1) as u128;
     let share = |pairs_done: u64| (slots as u128 * pairs_done as u128 / total) as u64;
-    let none: [f64; 0] = [];
     let flat = &nodes.flat;
     let clear = &nodes.clear;
     let mut valid = vec![false; pairs.len()];
@@ -37,19 +38,28 @@ pub(super) fn check_edges(
             }
             let checks = pool
                 .with(|v| {
-                    for (&(i, j), ok) in ps.iter().zip(ok.iter_mut()) {
+                    let ends = |&(i, j): &(u32, u32)| {
                         let (i, j) = (i as usize, j as usize);
-                        let (a, b) = (&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d]);
-                        *ok = if certified {
-                            v.motion_valid_between(
+                        (i, j, &flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d])
+                    };
+                    if certified {
+                        for (pair, ok) in ps.iter().zip(ok.iter_mut()) {
+                            let (i, j, a, b) = ends(pair);
+                            *ok = v.motion_valid_between(
                                 a,
                                 &clear[i * d..(i + 1) * d],
                                 b,
                                 &clear[j * d..(j + 1) * d],
-                            )
-                        } else {
-                            v.motion_valid_between(a, &none, b, &none)
-                        };
+                            );
+                        }
+                    } else {
+                        // The task's edges together, their rakes packed into shared lane
+                        // groups: the same verdicts and checks as one edge at a time.
+                        let pairs = ps.iter().map(|pair| {
+                            let (_, _, a, b) = ends(pair);
+                            (a, b)
+                        });
+                        v.motions_valid_packed(pairs, ok);
                     }
                 })
                 .1;

@@ -1,0 +1,418 @@
+//! Several discrete edges' rakes packed into shared lane groups.
+//!
+//! One edge's rake ([`MotionValidator::rake`]) hands each round of its interior points to
+//! [`CollisionChecker::collides_batch`] on its own. A roadmap's edges are short (on the seed
+//! problem at OMPL's step, 1.6 interior points per edge on average), so most rounds fill one
+//! or two of a lane group's [`cspace_collision::LANES`] lanes, and the call's set-up is paid
+//! per edge. Here a list of edges is checked together, round by round: the first rounds of
+//! every edge side by side in one batch (edge `i`'s points in some lanes, edge `j`'s in the
+//! next), then the next rounds of the edges still free, and so on.
+//!
+//! Every edge checks exactly the points of its own rake, round for round (the same
+//! configurations, computed by the same operations, so the same verdicts: `collides_batch`
+//! answers `collides` bit for bit whatever lane a configuration lands in), and stops after its
+//! first round with a collision, as the rake does. So each edge's verdict and the collision
+//! checks counted for it are those of [`MotionValidator::motion_valid_between`]; only the
+//! number of batches differs (one per round of the list, not per round of each edge).
+
+use super::{CACHED_ORDERS, MotionValidator, ORDERS, RAKE, Steps, bisection_order, steps};
+use crate::EdgeMode;
+use crate::space::Source;
+use std::collections::VecDeque;
+
+/// An edge whose rake is under way.
+#[derive(Clone, Copy)]
+struct Pending {
+    /// Its position in the caller's list.
+    edge: usize,
+    /// Where its start and difference (`2 · dim` numbers) are in [`Packing::ends`], if it has
+    /// rounds after the first.
+    ends: usize,
+    /// Its interior points in bisection order (the shared cache's).
+    order: &'static [u32],
+    /// `1 / steps`.
+    inv: f64,
+    /// Where its points of the round run start in the round's batch (partial rounds counted
+    /// from the end of the whole ones).
+    start: u32,
+}
+
+impl Pending {
+    /// Its points of the round from `from` (a multiple of [`RAKE`]) on.
+    #[inline]
+    fn round(&self, from: usize) -> &'static [u32] {
+        let order = self.order;
+        &order[from.min(order.len())..(from + RAKE).min(order.len())]
+    }
+
+    /// Whether its round from `from` on is a whole one.
+    #[inline]
+    fn whole(&self, from: usize) -> bool {
+        self.order.len() >= from + RAKE
+    }
+}
+
+/// The scratch of a packed check, kept by the validator between calls.
+#[derive(Default)]
+pub(super) struct Packing {
+    /// The edges under way.
+    pending: Vec<Pending>,
+    /// The start and difference of each edge with rounds after the first, one after the other.
+    ends: Vec<f64>,
+    /// One round's configurations (row-major): the whole rounds', then (from `tail`) the
+    /// partial ones'.
+    qs: Vec<f64>,
+    tail: Vec<f64>,
+    /// Their verdicts.
+    hits: Vec<bool>,
+}
+
+/// Appends the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) to `qs`: the
+/// rake's operations, so the rake's configurations to the last bit.
+#[inline]
+fn push_points(qs: &mut Vec<f64>, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
+    for &mid in points {
+        let t = mid as f64 * inv;
+        qs.extend(a.iter().zip(delta).map(|(&x, &dx)| x + t * dx));
+    }
+}
+
+impl MotionValidator<'_> {
+    /// Whether [`Self::motions_valid_packed`] packs edges: discrete mode over a checker with a
+    /// batch path (otherwise it checks them one at a time).
+    pub(crate) fn packs(&self) -> bool {
+        self.rake
+            && matches!(self.mode, EdgeMode::Discrete { .. })
+            && matches!(self.source, Source::Checker(_))
+    }
+
+    /// `ok[e]` = whether edge `e` of `edges` (`(a, b)`, both ends valid) is valid in
+    /// discrete mode: for every edge the answer of
+    /// [`motion_valid_between`](Self::motion_valid_between), the same points checked and the
+    /// same checks counted, its rounds packed with the other edges' into shared lane groups
+    /// (see the module's docs). Over a validator that does not [`pack`](Self::packs), the edges
+    /// go one at a time through `motion_valid_between`.
+    ///
+    /// The termination condition is checked once per edge (one iteration each, as
+    /// `motion_valid_between` counts it), all of them before the first batch: the edges
+    /// from the one it stops at on are invalid. A deadline is therefore noticed after at most
+    /// one list's batches (a roadmap's task of 32 edges).
+    pub(crate) fn motions_valid_packed<'q>(
+        &mut self,
+        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
+        ok: &mut [bool],
+    ) {
+        let (EdgeMode::Discrete { resolution }, true, Source::Checker(checker)) =
+            (self.mode, self.packs(), self.source)
+        else {
+            for ((a, b), ok) in edges.into_iter().zip(ok.iter_mut()) {
+                *ok = self.motion_valid_between(a, &[], b, &[]);
+            }
+            return;
+        };
+        let d = self.dim;
+        let mut p = std::mem::take(&mut self.packing);
+        p.pending.clear();
+        p.ends.clear();
+        p.qs.clear();
+        p.tail.clear();
+        // The edges' first rounds go straight into the batch, whole ones first: each is then a
+        // lane group of its own (a kernel that culls by a group's extent keeps the edge's
+        // tight one), the partial ones packed after them.
+        for (e, ((a, b), ok)) in edges.into_iter().zip(ok.iter_mut()).enumerate() {
+            if !self.go_on() {
+                *ok = false;
+                continue;
+            }
+            let a = &a[..d];
+            self.space.difference_into(a, b, &mut self.delta);
+            *ok = match steps(&self.delta, resolution) {
+                Steps::Refused => false,
+                Steps::EndsOnly => true,
+                Steps::Interior(n) if (n as usize) < CACHED_ORDERS => {
+                    let order = cached_order(n);
+                    let inv = 1.0 / n as f64;
+                    let first = &order[..order.len().min(RAKE)];
+                    let batch = if order.len() >= RAKE {
+                        &mut p.qs
+                    } else {
+                        &mut p.tail
+                    };
+                    let start = (batch.len() / d) as u32;
+                    push_points(batch, a, &self.delta, first, inv);
+                    let ends = p.ends.len();
+                    if order.len() > RAKE {
+                        p.ends.extend_from_slice(a);
+                        p.ends.extend_from_slice(&self.delta);
+                    }
+                    p.pending.push(Pending {
+                        edge: e,
+                        ends,
+                        order,
+                        inv,
+                        start,
+                    });
+                    // Until a round of its collides.
+                    true
+                }
+                // Longer edges (a thousand steps and more) are rare: their own rake.
+                Steps::Interior(n) => {
+                    self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
+                }
+            };
+        }
+        let mut from = 0;
+        while !p.pending.is_empty() {
+            if from > 0 {
+                for edge in &mut p.pending {
+                    let (a, delta) = p.ends[edge.ends..edge.ends + 2 * d].split_at(d);
+                    let batch = if edge.whole(from) {
+                        &mut p.qs
+                    } else {
+                        &mut p.tail
+                    };
+                    edge.start = (batch.len() / d) as u32;
+                    push_points(batch, a, delta, edge.round(from), edge.inv);
+                }
+            }
+            let whole = (p.qs.len() / d) as u32;
+            p.qs.extend_from_slice(&p.tail);
+            let count = p.qs.len() / d;
+            if p.hits.len() < count {
+                p.hits.resize(count, false);
+            }
+            checker.collides_batch(&p.qs, &mut p.hits[..count]);
+            self.checks += count as u64;
+            self.batches += 1;
+            // The edges hit in this round are invalid; the free ones with points left go on.
+            let mut kept = 0;
+            for slot in 0..p.pending.len() {
+                let edge = p.pending[slot];
+                let points = edge.round(from).len();
+                let start = if edge.whole(from) {
+                    edge.start
+                } else {
+                    whole + edge.start
+                } as usize;
+                if p.hits[start..start + points].iter().any(|&h| h) {
+                    ok[edge.edge] = false;
+                } else if edge.order.len() > from + RAKE {
+                    p.pending[kept] = edge;
+                    kept += 1;
+                }
+            }
+            p.pending.truncate(kept);
+            p.qs.clear();
+            p.tail.clear();
+            from += RAKE;
+        }
+        self.packing = p;
+    }
+}
+
+/// The bisection order of an edge of `n < CACHED_ORDERS` steps, from the shared cache.
+fn cached_order(n: u32) -> &'static [u32] {
+    match ORDERS.get(n as usize) {
+        Some(cached) => cached.get_or_init(|| {
+            let mut order = Vec::new();
+            bisection_order(n, &mut VecDeque::new(), &mut order);
+            order.into_boxed_slice()
+        }),
+        None => &[],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Packed checks against one edge at a time: the same verdict for every edge, the same
+    //! checks counted, on random, short and near-contact edges of the seed and clutter7 worlds.
+    use super::*;
+    use crate::Termination;
+    use crate::tests::{clutter7_world, seed_world};
+    use cspace_arm::AngleConvention;
+    use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The free end of a bracket between free `a` and colliding `b` bisected 60 times: within
+    /// about 1e-15 rad of contact.
+    fn near_contact(c: &dyn CollisionChecker, mut a: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
+        for _ in 0..60 {
+            let m: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
+            if c.collides(&m) {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        a
+    }
+
+    /// `count` edges between free configurations of `c`'s world: a quarter between random
+    /// ones, a quarter short (within ±`short` per joint), a quarter from a configuration
+    /// within ~1e-15 rad of contact, and a quarter whose middle is such a configuration (the
+    /// interior point at `t = 1/2` of an even step count is within rounding of it).
+    fn edges(
+        c: &dyn CollisionChecker,
+        rng: &mut ChaCha8Rng,
+        count: usize,
+        short: f64,
+    ) -> Vec<(Vec<f64>, Vec<f64>)> {
+        let space = c.world().arm().joint_space();
+        let free = |rng: &mut ChaCha8Rng| loop {
+            let q = space.sample(rng);
+            if !c.collides(&q) {
+                return q;
+            }
+        };
+        let hit = |rng: &mut ChaCha8Rng| loop {
+            let q = space.sample(rng);
+            if c.collides(&q) {
+                return q;
+            }
+        };
+        let near = |q: &[f64], rng: &mut ChaCha8Rng| -> Vec<f64> {
+            q.iter()
+                .map(|x| x + rng.random_range(-short..short))
+                .collect()
+        };
+        let mut out = Vec::new();
+        while out.len() < count {
+            let (a, b) = match out.len() % 4 {
+                0 => (free(rng), free(rng)),
+                1 => {
+                    let a = free(rng);
+                    let b = near(&a, rng);
+                    (a, b)
+                }
+                2 => {
+                    let a = near_contact(c, free(rng), hit(rng));
+                    let b = near(&a, rng);
+                    (a, b)
+                }
+                _ => {
+                    let m = near_contact(c, free(rng), hit(rng));
+                    let u: Vec<f64> = near(&vec![0.0; m.len()], rng);
+                    let a: Vec<f64> = m.iter().zip(&u).map(|(x, d)| x - d).collect();
+                    let b: Vec<f64> = m.iter().zip(&u).map(|(x, d)| x + d).collect();
+                    (a, b)
+                }
+            };
+            if !c.collides(&a) && !c.collides(&b) {
+                out.push((a, b));
+            }
+        }
+        out
+    }
+
+    /// Packed checks of `edges` in lists of random lengths against `motion_valid_between` of
+    /// a second validator, edge by edge: (valid, invalid, multi-round) edges seen.
+    fn agree(
+        c: &dyn CollisionChecker,
+        resolution: f64,
+        edges: &[(Vec<f64>, Vec<f64>)],
+        rng: &mut ChaCha8Rng,
+    ) -> (usize, usize, usize) {
+        let mode = EdgeMode::Discrete { resolution };
+        let mut packed = MotionValidator::new(c, mode).expect("validator");
+        let mut one = MotionValidator::new(c, mode).expect("validator");
+        assert!(packed.packs(), "{}", c.name());
+        let (mut valid, mut invalid, mut long) = (0, 0, 0);
+        let mut rest = edges;
+        while !rest.is_empty() {
+            let take = rng.random_range(1..=70).min(rest.len());
+            let (list, tail) = rest.split_at(take);
+            rest = tail;
+            let mut ok = vec![false; list.len()];
+            let before = packed.checks();
+            packed.motions_valid_packed(list.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+            let one_before = one.checks();
+            for ((a, b), &got) in list.iter().zip(&ok) {
+                let want = one.motion_valid_between(a, &[], b, &[]);
+                assert_eq!(got, want, "{} at {resolution}: {a:?} → {b:?}", c.name());
+                valid += usize::from(want);
+                invalid += usize::from(!want);
+                let n = (c.world().arm().joint_space().distance(a, b) / resolution).ceil();
+                long += usize::from(n > (RAKE + 1) as f64);
+            }
+            assert_eq!(packed.checks() - before, one.checks() - one_before);
+        }
+        assert!(
+            packed.batches() < one.batches(),
+            "{} at {resolution}",
+            c.name()
+        );
+        (valid, invalid, long)
+    }
+
+    #[test]
+    fn packed_checks_give_every_edge_its_own_verdict_and_checks() {
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        let worlds: [(World, f64, f64); 4] = [
+            (seed_world(AngleConvention::Absolute, 0.0), 0.0444, 0.15),
+            (seed_world(AngleConvention::Relative, 0.02), 0.0444, 0.15),
+            // Long edges of up to 2000 steps (past the cached orders, their own rake).
+            (seed_world(AngleConvention::Absolute, 0.0), 0.002, 0.15),
+            (clutter7_world(), 0.0831, 0.12),
+        ];
+        for (world, resolution, short) in worlds {
+            let exact = Exact::new(world.clone());
+            let tree = CircleTree::new(world, 4).expect("depth 4");
+            for c in [&exact as &dyn CollisionChecker, &tree] {
+                let edges = edges(c, &mut rng, 800, short);
+                let (valid, invalid, long) = agree(c, resolution, &edges, &mut rng);
+                assert!(
+                    valid > 100 && invalid > 100 && long > 50,
+                    "{} at {resolution}: {valid} valid, {invalid} invalid, {long} of many rounds",
+                    c.name()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_validator_that_cannot_pack_checks_one_edge_at_a_time() {
+        // Self-collision: no batch path.
+        let world = seed_world(AngleConvention::Relative, 0.0).with_self_collision(true);
+        let exact = Exact::new(world);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let edges = edges(&exact, &mut rng, 200, 0.3);
+        let mode = EdgeMode::Discrete { resolution: 0.0444 };
+        let mut v = MotionValidator::new(&exact, mode).expect("validator");
+        let mut w = MotionValidator::new(&exact, mode).expect("validator");
+        assert!(!v.packs());
+        let mut ok = vec![false; edges.len()];
+        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+        let want: Vec<bool> = edges
+            .iter()
+            .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
+            .collect();
+        assert_eq!(ok, want);
+        assert!(want.iter().any(|&x| x) && want.iter().any(|&x| !x));
+        assert_eq!(v.checks(), w.checks());
+    }
+
+    #[test]
+    fn the_termination_stops_a_packed_list_at_the_same_edge() {
+        let exact = Exact::new(clutter7_world());
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let edges = edges(&exact, &mut rng, 32, 0.3);
+        let mode = EdgeMode::Discrete { resolution: 0.0831 };
+        let capped = || {
+            MotionValidator::new(&exact, mode)
+                .expect("validator")
+                .with_termination(Termination::never().with_max_iterations(10))
+        };
+        let (mut v, mut w) = (capped(), capped());
+        let mut ok = vec![true; edges.len()];
+        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+        let want: Vec<bool> = edges
+            .iter()
+            .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
+            .collect();
+        assert_eq!(ok, want);
+        assert!(ok[10..].iter().all(|&x| !x), "{ok:?}");
+        assert_eq!(v.stopped(), Some(crate::Stop::Iterations));
+        assert_eq!(v.checks(), w.checks());
+    }
+}
