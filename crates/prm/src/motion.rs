@@ -21,6 +21,12 @@
 //! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
 //! only the number of checks counted on a colliding edge differs (every configuration of the
 //! rounds run counts, up to `LANES − 1` past the first collision).
+//! A roadmap build checks each task's edges together (`packed.rs`,
+//! `MotionValidator::motions_valid_packed`): the first rounds of all of them side by side in one
+//! batch, then the next rounds of the edges still free, and so on, so that edges of one or two
+//! interior points (most of a roadmap's) share lane groups instead of each filling one with
+//! copies. Every edge checks its own rake's points round for round: the same verdicts and the
+//! same checks counted, in fewer batches.
 //! A planner extending a tree asks for the new end and the edge to it in one call
 //! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
 //! refused extensions collide), then the edge's rake.
@@ -472,8 +478,9 @@ impl<'a> MotionValidator<'a> {
     }
 
     /// Batches of configurations handed to the checker's
-    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes and the
-    /// certified screens (each batch counts all its configurations in
+    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes, the
+    /// certified screens, and the rounds of a roadmap's packed edge lists (one batch per round
+    /// of a list, whatever the number of its edges; each batch counts all its configurations in
     /// [`checks`](Self::checks)).
     pub fn batches(&self) -> u64 {
         self.batches

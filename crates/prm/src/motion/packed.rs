@@ -59,21 +59,53 @@ pub(super) struct Packing {
     pending: Vec<Pending>,
     /// The start and difference of each edge with rounds after the first, one after the other.
     ends: Vec<f64>,
-    /// One round's configurations (row-major): the whole rounds', then (from `tail`) the
-    /// partial ones'.
+    /// One round's configurations (row-major): the whole rounds', then (copied from `tail`)
+    /// the partial ones'. Both only grow: a round's rows are written over the last round's.
     qs: Vec<f64>,
     tail: Vec<f64>,
     /// Their verdicts.
     hits: Vec<bool>,
 }
 
-/// Appends the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) to `qs`: the
-/// rake's operations, so the rake's configurations to the last bit.
-#[inline]
-fn push_points(qs: &mut Vec<f64>, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
-    for &mid in points {
+/// Writes the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) into `qs` from
+/// row `at` on (rows of `a.len()` numbers; `qs` grows when it must, and is never cleared, so
+/// that writing a round costs no zeroing): the rake's operations, so the rake's
+/// configurations to the last bit.
+#[inline(never)]
+fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
+    let d = a.len();
+    let (from, to) = (at as usize * d, (at as usize + points.len()) * d);
+    if qs.len() < to {
+        qs.resize(to.max(2 * qs.len()), 0.0);
+    }
+    let rows = &mut qs[from..to];
+    // The joints unrolled for the usual arms.
+    match d {
+        2 => put_rows::<2>(rows, a, delta, points, inv),
+        3 => put_rows::<3>(rows, a, delta, points, inv),
+        7 => put_rows::<7>(rows, a, delta, points, inv),
+        _ => {
+            for (q, &mid) in rows.chunks_exact_mut(d).zip(points) {
+                let t = mid as f64 * inv;
+                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+                    *q = x + t * dx;
+                }
+            }
+        }
+    }
+}
+
+/// [`put_points`]'s rows of `D` joints.
+#[inline(always)]
+fn put_rows<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
+    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
+        return;
+    };
+    for (q, &mid) in rows.chunks_exact_mut(D).zip(points) {
         let t = mid as f64 * inv;
-        qs.extend(a.iter().zip(delta).map(|(&x, &dx)| x + t * dx));
+        for j in 0..D {
+            q[j] = a[j] + t * delta[j];
+        }
     }
 }
 
@@ -114,8 +146,8 @@ impl MotionValidator<'_> {
         let mut p = std::mem::take(&mut self.packing);
         p.pending.clear();
         p.ends.clear();
-        p.qs.clear();
-        p.tail.clear();
+        // Configurations in the batch's whole rounds and in its partial ones.
+        let mut counts = [0u32; 2];
         // The edges' first rounds go straight into the batch, whole ones first: each is then a
         // lane group of its own (a kernel that culls by a group's extent keeps the edge's
         // tight one), the partial ones packed after them.
@@ -133,13 +165,14 @@ impl MotionValidator<'_> {
                     let order = cached_order(n);
                     let inv = 1.0 / n as f64;
                     let first = &order[..order.len().min(RAKE)];
-                    let batch = if order.len() >= RAKE {
-                        &mut p.qs
+                    let (batch, rows) = if order.len() >= RAKE {
+                        (&mut p.qs, &mut counts[0])
                     } else {
-                        &mut p.tail
+                        (&mut p.tail, &mut counts[1])
                     };
-                    let start = (batch.len() / d) as u32;
-                    push_points(batch, a, &self.delta, first, inv);
+                    let start = *rows;
+                    *rows += first.len() as u32;
+                    put_points(batch, start, a, &self.delta, first, inv);
                     let ends = p.ends.len();
                     if order.len() > RAKE {
                         p.ends.extend_from_slice(a);
@@ -166,22 +199,28 @@ impl MotionValidator<'_> {
             if from > 0 {
                 for edge in &mut p.pending {
                     let (a, delta) = p.ends[edge.ends..edge.ends + 2 * d].split_at(d);
-                    let batch = if edge.whole(from) {
-                        &mut p.qs
+                    let (batch, rows) = if edge.whole(from) {
+                        (&mut p.qs, &mut counts[0])
                     } else {
-                        &mut p.tail
+                        (&mut p.tail, &mut counts[1])
                     };
-                    edge.start = (batch.len() / d) as u32;
-                    push_points(batch, a, delta, edge.round(from), edge.inv);
+                    let points = edge.round(from);
+                    edge.start = *rows;
+                    *rows += points.len() as u32;
+                    put_points(batch, edge.start, a, delta, points, edge.inv);
                 }
             }
-            let whole = (p.qs.len() / d) as u32;
-            p.qs.extend_from_slice(&p.tail);
-            let count = p.qs.len() / d;
+            let whole = counts[0];
+            let count = (counts[0] + counts[1]) as usize;
+            let (w, n) = (whole as usize * d, count * d);
+            if p.qs.len() < n {
+                p.qs.resize(n, 0.0);
+            }
+            p.qs[w..n].copy_from_slice(&p.tail[..n - w]);
             if p.hits.len() < count {
                 p.hits.resize(count, false);
             }
-            checker.collides_batch(&p.qs, &mut p.hits[..count]);
+            checker.collides_batch(&p.qs[..n], &mut p.hits[..count]);
             self.checks += count as u64;
             self.batches += 1;
             // The edges hit in this round are invalid; the free ones with points left go on.
@@ -202,8 +241,7 @@ impl MotionValidator<'_> {
                 }
             }
             p.pending.truncate(kept);
-            p.qs.clear();
-            p.tail.clear();
+            counts = [0, 0];
             from += RAKE;
         }
         self.packing = p;

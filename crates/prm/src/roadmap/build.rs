@@ -22,7 +22,10 @@ use web_time::Instant;
 /// joints, a kd-tree search per node for 4 and 5, a blocked all-nearest-neighbours search by
 /// symmetric tiles with a SIMD prefilter from 6 on, the same lists every way) by edges
 /// validated in the request's edge mode (lazy PRM: left unchecked). The request's termination
-/// condition (and time limit) is checked before every configuration and edge validated.
+/// condition (and time limit) is checked before every configuration and edge validated
+/// (discrete edges are checked a task of 32 at a time, their rakes packed into shared lane
+/// groups: the condition is checked for each of the task's edges before the task's first
+/// batch, so a deadline is noticed within one task's checks).
 ///
 /// Progress goes to the request's [`progress`](PlanRequest::progress): one
 /// [`start`](cspace_collision::Observer::start) with one unit per milestone and one per
