@@ -230,7 +230,7 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
 #[inline]
 fn steps(delta: &[f64], resolution: f64) -> Steps {
     let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-    let n = crate::angles::ceil(len / resolution);
+    let n = cspace_arm::ceil(len / resolution);
     if n < 2.0 {
         return Steps::EndsOnly;
     }
