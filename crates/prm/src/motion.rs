@@ -21,6 +21,12 @@
 //! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
 //! only the number of checks counted on a colliding edge differs (every configuration of the
 //! rounds run counts, up to `LANES − 1` past the first collision).
+//! A roadmap build checks each task's edges together (`packed.rs`,
+//! `MotionValidator::motions_valid_packed`): the first rounds of all of them side by side in one
+//! batch, then the next rounds of the edges still free, and so on, so that edges of one or two
+//! interior points (most of a roadmap's) share lane groups instead of each filling one with
+//! copies. Every edge checks its own rake's points round for round: the same verdicts and the
+//! same checks counted, in fewer batches.
 //! A planner extending a tree asks for the new end and the edge to it in one call
 //! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
 //! refused extensions collide), then the edge's rake.
@@ -88,6 +94,8 @@ use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
 use wide::f64x4;
+
+mod packed;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
@@ -219,6 +227,22 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
     }
 }
 
+/// The step count of the edge whose difference is `delta`, at `resolution`.
+#[inline]
+fn steps(delta: &[f64], resolution: f64) -> Steps {
+    let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+    let n = cspace_arm::ceil(len / resolution);
+    if n < 2.0 {
+        return Steps::EndsOnly;
+    }
+    // Never more than the bound (an edge longer than the space's longest, from a caller's
+    // own configurations, is refused rather than checked coarser).
+    if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
+        return Steps::Refused;
+    }
+    Steps::Interior(n as u32)
+}
+
 /// How a discrete edge is checked, by its step count.
 enum Steps {
     /// Its ends only (under two steps).
@@ -295,6 +319,8 @@ pub struct MotionValidator<'a> {
     gaps: VecDeque<(f64, f64)>,
     /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
+    /// The scratch of packed edge checks (`packed.rs`).
+    packing: packed::Packing,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -384,6 +410,7 @@ impl<'a> MotionValidator<'a> {
             order: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
+            packing: packed::Packing::default(),
         })
     }
 
@@ -452,8 +479,9 @@ impl<'a> MotionValidator<'a> {
     }
 
     /// Batches of configurations handed to the checker's
-    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes and the
-    /// certified screens (each batch counts all its configurations in
+    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes, the
+    /// certified screens, and the rounds of a roadmap's packed edge lists (one batch per round
+    /// of a list, whatever the number of its edges; each batch counts all its configurations in
     /// [`checks`](Self::checks)).
     pub fn batches(&self) -> u64 {
         self.batches
@@ -593,17 +621,7 @@ impl<'a> MotionValidator<'a> {
     /// The step count of the edge whose difference is in `delta`, at `resolution`.
     #[inline]
     fn steps(&self, resolution: f64) -> Steps {
-        let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = cspace_arm::ceil(len / resolution);
-        if n < 2.0 {
-            return Steps::EndsOnly;
-        }
-        // Never more than the bound (an edge longer than the space's longest, from a caller's
-        // own configurations, is refused rather than checked coarser).
-        if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
-            return Steps::Refused;
-        }
-        Steps::Interior(n as u32)
+        steps(&self.delta, resolution)
     }
 
     /// `f(self, order)` with the interior points of an edge of `n` steps in bisection order
