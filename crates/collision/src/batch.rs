@@ -85,6 +85,12 @@ pub(crate) trait Lanes:
     fn max(self, o: Self) -> Self;
     /// Lane-wise [`f64::min`] (for non-NaN lanes).
     fn min(self, o: Self) -> Self;
+    /// The least lane (of non-NaN lanes).
+    fn min_lane(self) -> f64;
+    /// The greatest lane (of non-NaN lanes).
+    fn max_lane(self) -> f64;
+    /// Whether any lane of `self` (a mask) is set.
+    fn any(self) -> bool;
     /// [`cspace_arm::sin_cos`] of every lane, bit for bit.
     fn sin_cos(self) -> (Self, Self);
 }
@@ -142,6 +148,18 @@ macro_rules! lanes {
                 <$t>::min(self, o)
             }
             #[inline(always)]
+            fn any(self) -> bool {
+                <$t>::any(self)
+            }
+            #[inline(always)]
+            fn min_lane(self) -> f64 {
+                halving(self.to_array(), |a, b| if b < a { b } else { a })
+            }
+            #[inline(always)]
+            fn max_lane(self) -> f64 {
+                halving(self.to_array(), |a, b| if b > a { b } else { a })
+            }
+            #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 let (s, c) = cspace_arm::sin_cos_lanes(self.to_array());
                 (<$t>::new(s), <$t>::new(c))
@@ -150,147 +168,30 @@ macro_rules! lanes {
     };
 }
 
+/// `v`'s lanes folded by `f` (an associative, commutative choice of one of its arguments: a
+/// min or max) in halves: lanes `i` and `i + N/2` first, so that each step is one vector
+/// operation on half as many lanes (a sequential fold would be `N − 1` dependent scalar steps).
+/// `N` a power of two.
+#[inline(always)]
+pub(crate) fn halving<const N: usize>(mut v: [f64; N], f: impl Fn(f64, f64) -> f64) -> f64 {
+    let mut n = N;
+    while n > 1 {
+        n /= 2;
+        for i in 0..n {
+            v[i] = f(v[i], v[i + n]);
+        }
+    }
+    v[0]
+}
+
 lanes!(f64x2, 2);
 lanes!(f64x4, 4);
 lanes!(f64x8, 8);
-
-/// A disc as a link of a lane group tests it: centre, squared reach, and the squared radius of
-/// the circle about the link's midpoint beyond which the link cannot touch it (half the link's
-/// length plus the reach, plus a margin far above rounding).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct LinkDisc {
-    pub(crate) center: Point2<f64>,
-    pub(crate) reach2: f64,
-    pub(crate) cull2: f64,
-}
-
-/// Per link, the discs it can reach from the base (the others lie beyond the sum of the lengths
-/// up to it, plus a margin), each with its midpoint cull: the tables of the batch kernels.
-/// `discs` are (centre, reach) with reach the distance at which the link touches (disc radius
-/// plus link radius, plus a tree's margin for the tree); `grow` is added to each link's reach
-/// (the tree's margin: its leaves bulge past the segment by that much).
-pub(crate) fn link_tables(
-    arm: &PlanarArm,
-    discs: &[(Point2<f64>, f64)],
-    grow: impl Fn(f64) -> f64,
-) -> Box<[Box<[LinkDisc]>]> {
-    let base = arm.base();
-    let scale = discs
-        .iter()
-        .flat_map(|(c, r)| [c.x.abs(), c.y.abs(), *r])
-        .chain([1.0, base.x.abs(), base.y.abs(), arm.reach()])
-        .fold(0.0, f64::max);
-    // Rounding moves the computed points by ~1e-16 of the scale; a nanometre of the scale is
-    // far beyond it, and far below any verdict that matters.
-    let eps = 1e-9 * scale;
-    let mut reach = 0.0;
-    arm.links()
-        .iter()
-        .map(|&length| {
-            reach += length;
-            let half = 0.5 * length + grow(length);
-            discs
-                .iter()
-                .filter(|(c, r)| (c - base).norm() - r <= reach + grow(length) + eps)
-                .map(|&(center, r)| {
-                    let cull = half + r + eps;
-                    LinkDisc {
-                        center,
-                        reach2: r * r,
-                        cull2: cull * cull,
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Which lanes' link `[a, b]` comes within reach of some disc of `discs` (its link table): the
-/// discs no lane's midpoint circle meets are skipped, the others tested by the closed form
-/// (the operations of `small::exact_link` per lane: projection clamped as [`f64::clamp`] clamps, squared distance). Length-zero lanes are reported in the second mask.
-#[inline(always)]
-pub(crate) fn exact_link_culled<L: Lanes>(
-    ax: L,
-    ay: L,
-    bx: L,
-    by: L,
-    discs: &[LinkDisc],
-) -> (u32, u32) {
-    let (abx, aby) = (bx - ax, by - ay);
-    let len2 = abx * abx + aby * aby;
-    let zero = L::splat(0.0);
-    let one = L::splat(1.0);
-    let half = L::splat(0.5);
-    let (mx, my) = (ax + abx * half, ay + aby * half);
-    let degenerate = len2.eq(zero);
-    let len2 = degenerate.select(one, len2);
-    let mut hit = zero.lt(zero);
-    for d in discs {
-        let (px, py) = (L::splat(d.center.x), L::splat(d.center.y));
-        let (dx, dy) = (mx - px, my - py);
-        if (dx * dx + dy * dy).le(L::splat(d.cull2)).bits() == 0 {
-            continue;
-        }
-        let t = ((px - ax) * abx + (py - ay) * aby) / len2;
-        let t = t.lt(zero).select(zero, t);
-        let t = t.gt(one).select(one, t);
-        let cx = (ax + abx * t) - px;
-        let cy = (ay + aby * t) - py;
-        hit = hit | (cx * cx + cy * cy).le(L::splat(d.reach2));
-    }
-    let degenerate = degenerate.bits();
-    (hit.bits() & !degenerate, degenerate)
-}
 
 /// The mask of all `N` lanes.
 #[inline(always)]
 pub(crate) fn all_lanes<L: Lanes>() -> u32 {
     (1u32 << L::N) - 1
-}
-
-/// The joints of a lane group: `xs[k], ys[k]` the far end of link `k` of every configuration
-/// (the base is link 0's start), for `k < dof` (the rest left alone). `group` holds `L::N`
-/// configurations of `dof` angles one after the other. The same operations as
-/// [`PlanarArm::joint_points_into`] and [`PlanarArm::link_poses`] per lane: directions
-/// accumulated from `0.0` (relative angles), the sine kernel, then `point + (cos, sin) · length`.
-#[inline(always)]
-pub(crate) fn place<L: Lanes>(
-    arm: &PlanarArm,
-    group: &[f64],
-    dof: usize,
-    xs: &mut [L; MAX_LINKS],
-    ys: &mut [L; MAX_LINKS],
-) {
-    let base = arm.base();
-    let relative = arm.convention() == AngleConvention::Relative;
-    let mut direction = L::splat(0.0);
-    let (mut px, mut py) = (L::splat(base.x), L::splat(base.y));
-    for (k, &length) in arm.links().iter().enumerate().take(dof.min(MAX_LINKS)) {
-        let q = L::from_fn(|lane| group[lane * dof + k]);
-        direction = if relative { direction + q } else { q };
-        let (s, c) = direction.sin_cos();
-        let l = L::splat(length);
-        px = px + c * l;
-        py = py + s * l;
-        xs[k] = px;
-        ys[k] = py;
-    }
-}
-
-/// Scratch for [`place`]: the joints of one lane group.
-pub(crate) struct Joints<L> {
-    pub(crate) xs: [L; MAX_LINKS],
-    pub(crate) ys: [L; MAX_LINKS],
-}
-
-impl<L: Lanes> Joints<L> {
-    /// Zeroed scratch.
-    pub(crate) fn new() -> Self {
-        Self {
-            xs: [L::splat(0.0); MAX_LINKS],
-            ys: [L::splat(0.0); MAX_LINKS],
-        }
-    }
 }
 
 /// Link 0 against the pivot thresholds of `small.rs` (`v` the link vector of every lane):
@@ -368,7 +269,9 @@ pub(crate) fn run<L: Lanes>(
     }
     let n = out.len().min(configs.len() / dof);
     let width = L::N * dof;
-    let mut padded = [0.0; 8 * MAX_LINKS];
+    // Set up only for a partial group (zeroing it for every call cost about a tenth of a
+    // short rake's batch).
+    let mut padded: Option<[f64; 8 * MAX_LINKS]> = None;
     // One loop, `group` called at one place: so that the compiler inlines the kernel into
     // its caller (and into the AVX2 copy of `dispatch.rs`; a closure called from two places
     // was left out of line, compiled without AVX2).
@@ -379,6 +282,7 @@ pub(crate) fn run<L: Lanes>(
             rest
         } else {
             let last = &rest[(count - 1) * dof..];
+            let padded = padded.get_or_insert([0.0; 8 * MAX_LINKS]);
             for lane in 0..L::N {
                 let from = if lane < count {
                     &rest[lane * dof..(lane + 1) * dof]
@@ -389,7 +293,9 @@ pub(crate) fn run<L: Lanes>(
             }
             &padded[..width]
         };
-        let bits = if lanes.iter().all(|x| x.is_finite()) {
+        // An and over every angle, without an exit per angle (that loop was a compare and a
+        // branch per angle, 8 % of a clutter7 batch's instructions).
+        let bits = if lanes.iter().fold(true, |ok, x| ok & x.is_finite()) {
             group(lanes)
         } else {
             let mut bits = 0;
@@ -404,13 +310,19 @@ pub(crate) fn run<L: Lanes>(
     }
 }
 
-/// A batch kernel's whole run, the part every kernel shares: [`run`] over `configs`, each
-/// lane group placed by [`place`] into one scratch [`Joints`], then its links walked from the
-/// base out. `first(bx, by)` gets link 0 of every lane (it starts at the base; `(bx, by)` is
-/// its end), `link(k, ax, ay, bx, by, hit)` link `k ≥ 1` (start `(ax, ay)`, end `(bx, by)`,
-/// and the lanes already hit); each returns the lanes whose link touches an obstacle, and the
-/// walk stops once every lane is hit. `single` answers a group with a non-finite angle, one
-/// configuration at a time.
+/// A batch kernel's whole run, the part every kernel shares: [`run`] over `configs`, the links
+/// of each lane group placed and walked from the base out. `first(bx, by)` gets link 0 of every
+/// lane (it starts at the base; `(bx, by)` is its end), `link(k, ax, ay, bx, by, hit)` link
+/// `k ≥ 1` (start `(ax, ay)`, end `(bx, by)`, and the lanes already hit); each returns the lanes
+/// whose link touches an obstacle, and the walk stops once every lane is hit. `single` answers
+/// a group with a non-finite angle, one configuration at a time.
+///
+/// Each joint is placed just before its link is tested, by the operations of
+/// [`PlanarArm::joint_points_into`] and [`PlanarArm::link_poses`] per lane (directions
+/// accumulated from `0.0` for relative angles, the sine kernel, then `point + (cos, sin) ·
+/// length`), so the points are theirs to the last bit. Placing them one link ahead needs no
+/// scratch of every joint (zeroing one cost about a tenth of a short rake's batch) and skips
+/// the sines of the links past the one where every lane is hit.
 #[inline(always)]
 pub(crate) fn run_links<L: Lanes>(
     arm: &PlanarArm,
@@ -420,24 +332,53 @@ pub(crate) fn run_links<L: Lanes>(
     mut first: impl FnMut(L, L) -> u32,
     mut link: impl FnMut(usize, L, L, L, L, u32) -> u32,
 ) {
-    let dof = arm.dof().min(MAX_LINKS);
+    let dof = arm.dof();
+    let links = dof.min(MAX_LINKS);
     let all = all_lanes::<L>();
-    let mut joints = Joints::<L>::new();
-    run::<L>(configs, arm.dof(), out, single, |group| {
-        place::<L>(arm, group, dof, &mut joints.xs, &mut joints.ys);
-        let (xs, ys) = (&joints.xs, &joints.ys);
-        if dof == 0 {
+    let base = arm.base();
+    run::<L>(configs, dof, out, single, |group| {
+        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
+        let mut direction = L::splat(0.0);
+        if links == 0 {
             return 0;
         }
-        let mut hit = first(xs[0], ys[0]);
-        for k in 1..dof {
+        let (bx, by) = joint(arm, group, 0, &mut direction, ax, ay);
+        let mut hit = first(bx, by);
+        (ax, ay) = (bx, by);
+        for k in 1..links {
             if hit == all {
                 break;
             }
-            hit |= link(k, xs[k - 1], ys[k - 1], xs[k], ys[k], hit);
+            let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
+            hit |= link(k, ax, ay, bx, by, hit);
+            (ax, ay) = (bx, by);
         }
         hit
     });
+}
+
+/// The far end of link `k` of every lane of `group` (configurations of `arm.dof()` angles),
+/// from its start `(ax, ay)`; `direction` is link `k − 1`'s direction in, link `k`'s out (for
+/// relative angles the running sum from `0.0`).
+#[inline(always)]
+fn joint<L: Lanes>(
+    arm: &PlanarArm,
+    group: &[f64],
+    k: usize,
+    direction: &mut L,
+    ax: L,
+    ay: L,
+) -> (L, L) {
+    let dof = arm.dof();
+    let q = L::from_fn(|lane| group[lane * dof + k]);
+    *direction = if arm.convention() == AngleConvention::Relative {
+        *direction + q
+    } else {
+        q
+    };
+    let (s, c) = direction.sin_cos();
+    let l = L::splat(arm.links()[k]);
+    (ax + c * l, ay + s * l)
 }
 
 /// The scalar fallback: `out[i] = single(configuration i)`.

@@ -21,6 +21,12 @@
 //! bit), so every edge gets the same verdict and plans and roadmaps are the same for a seed;
 //! only the number of checks counted on a colliding edge differs (every configuration of the
 //! rounds run counts, up to `LANES − 1` past the first collision).
+//! A roadmap build checks each task's edges together (`packed.rs`,
+//! `MotionValidator::motions_valid_packed`): the first rounds of all of them side by side in one
+//! batch, then the next rounds of the edges still free, and so on, so that edges of one or two
+//! interior points (most of a roadmap's) share lane groups instead of each filling one with
+//! copies. Every edge checks its own rake's points round for round: the same verdicts and the
+//! same checks counted, in fewer batches.
 //! A planner extending a tree asks for the new end and the edge to it in one call
 //! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
 //! refused extensions collide), then the edge's rake.
@@ -88,6 +94,9 @@ use serde::{Deserialize, Serialize};
 use smallvec::{SmallVec, smallvec};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
+use wide::f64x4;
+
+mod packed;
 
 /// The most configurations a discrete edge check evaluates (as certified edges bound their
 /// probes): `--resolution` must be at least the arm's longest possible edge
@@ -219,6 +228,22 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
     }
 }
 
+/// The step count of the edge whose difference is `delta`, at `resolution`.
+#[inline]
+fn steps(delta: &[f64], resolution: f64) -> Steps {
+    let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+    let n = cspace_arm::ceil(len / resolution);
+    if n < 2.0 {
+        return Steps::EndsOnly;
+    }
+    // Never more than the bound (an edge longer than the space's longest, from a caller's
+    // own configurations, is refused rather than checked coarser).
+    if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
+        return Steps::Refused;
+    }
+    Steps::Interior(n as u32)
+}
+
 /// How a discrete edge is checked, by its step count.
 enum Steps {
     /// Its ends only (under two steps).
@@ -301,6 +326,8 @@ pub struct MotionValidator<'a> {
     gaps: VecDeque<(f64, f64)>,
     /// A rake's configurations (row-major).
     rake_q: Vec<f64>,
+    /// The scratch of packed edge checks (`packed.rs`).
+    packing: packed::Packing,
 }
 
 impl<'a> MotionValidator<'a> {
@@ -397,6 +424,7 @@ impl<'a> MotionValidator<'a> {
             order: Vec::new(),
             gaps: VecDeque::new(),
             rake_q: Vec::with_capacity(RAKE * dim),
+            packing: packed::Packing::default(),
         })
     }
 
@@ -468,8 +496,9 @@ impl<'a> MotionValidator<'a> {
     }
 
     /// Batches of configurations handed to the checker's
-    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes and the
-    /// certified screens (each batch counts all its configurations in
+    /// [`CollisionChecker::collides_batch`] so far: the rounds of the discrete rakes, the
+    /// certified screens, and the rounds of a roadmap's packed edge lists (one batch per round
+    /// of a list, whatever the number of its edges; each batch counts all its configurations in
     /// [`checks`](Self::checks)).
     pub fn batches(&self) -> u64 {
         self.batches
@@ -618,17 +647,7 @@ impl<'a> MotionValidator<'a> {
     /// The step count of the edge whose difference is in `delta`, at `resolution`.
     #[inline]
     fn steps(&self, resolution: f64) -> Steps {
-        let len = self.delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-        let n = cspace_arm::ceil(len / resolution);
-        if n < 2.0 {
-            return Steps::EndsOnly;
-        }
-        // Never more than the bound (an edge longer than the space's longest, from a caller's
-        // own configurations, is refused rather than checked coarser).
-        if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
-            return Steps::Refused;
-        }
-        Steps::Interior(n as u32)
+        steps(&self.delta, resolution)
     }
 
     /// `f(self, order)` with the interior points of an edge of `n` steps in bisection order
@@ -1109,7 +1128,6 @@ impl EdgeLanes<'_> {
     ) -> Option<usize> {
         let links = self.arm.links();
         let relative = self.arm.convention() == AngleConvention::Relative;
-        let r = self.arm.link_radius();
         for (c, chunk) in order.chunks(LANES).enumerate() {
             let used = chunk.len();
             let mut t = [0.0; LANES];
@@ -1134,14 +1152,13 @@ impl EdgeLanes<'_> {
                 for lane in 0..LANES {
                     (sin[lane], cos[lane]) = cspace_arm::sin_cos(direction[lane]);
                 }
-                let half = 0.5 * length + r + cull.slack[i];
                 for lane in 0..used {
                     let start = Point2::new(px[lane], py[lane]);
                     let end = start + Vector2::new(cos[lane], sin[lane]) * length;
                     px[lane] = end.x;
                     py[lane] = end.y;
                     if !hit[lane] {
-                        hit[lane] = cull.link_collides(checker, i, half, start, end);
+                        hit[lane] = cull.link_collides(checker, i, start, end);
                     }
                 }
                 if hit[0] {
@@ -1160,6 +1177,19 @@ impl EdgeLanes<'_> {
 /// (van der Corput order).
 const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 
+/// An obstacle a link can reach: its index, bounding centre and bounding radius.
+type Near = (usize, Point2<f64>, f64);
+
+/// Four obstacles of a link's [`Culling::near`] as [`Culling::link_collides`] tests them:
+/// bounding centres, the squared radius about the link's midpoint within which each may touch
+/// the link, and their indices. Padding lanes have a squared radius of `−∞`: never asked.
+struct NearGroup {
+    x: f64x4,
+    y: f64x4,
+    reach2: f64x4,
+    obstacle: [usize; 4],
+}
+
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
 /// configuration, only those whose bounding circle meets the circle around the link's midpoint.
@@ -1167,14 +1197,14 @@ const SCREEN: [f64; 3] = [0.5, 0.25, 0.75];
 /// self-collision; it changes no answer, it only skips pairs that cannot touch.
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
-    near: Vec<Vec<(usize, Point2<f64>, f64)>>,
+    near: Vec<Vec<Near>>,
+    /// The same obstacles per link, four at a time, as [`Culling::link_collides`] tests them.
+    groups: Vec<Vec<NearGroup>>,
     /// Per link: every disc with a lower bound of its distance from the link (the distance
     /// from the base less the disc's radius, the link's reach and the capsule radius), sorted
     /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
-    /// Per link: how far from it the checker may report a contact (0 for exact verdicts).
-    slack: Vec<f64>,
 }
 
 impl Culling {
@@ -1235,11 +1265,39 @@ impl Culling {
             sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
             by_gap.push(sorted);
         }
+        let groups = near
+            .iter()
+            .enumerate()
+            .map(|(i, mine)| {
+                // The reach of `link_collides` as it was computed per call: the same
+                // operations, so the same numbers.
+                let half = 0.5 * arm.links()[i] + r + slack[i];
+                mine.chunks(4)
+                    .map(|chunk| {
+                        let lane = |f: &dyn Fn(&Near) -> f64, pad: f64| {
+                            f64x4::new(std::array::from_fn(|k| chunk.get(k).map_or(pad, f)))
+                        };
+                        NearGroup {
+                            x: lane(&|n| n.1.x, 0.0),
+                            y: lane(&|n| n.1.y, 0.0),
+                            reach2: lane(
+                                &|n| {
+                                    let reach = half + n.2;
+                                    reach * reach
+                                },
+                                f64::NEG_INFINITY,
+                            ),
+                            obstacle: std::array::from_fn(|k| chunk.get(k).map_or(0, |n| n.0)),
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         Some(Self {
             near,
+            groups,
             by_gap,
             circles_only,
-            slack,
         })
     }
 
@@ -1295,7 +1353,6 @@ impl Culling {
 
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
-        let r = arm.link_radius();
         if arm.dof() < PLACED {
             // The joints in one go (the sines and cosines of two links side by side), the same
             // points as `link_poses` to the last bit: on clutter7 the iterator's one link at a
@@ -1303,16 +1360,14 @@ impl Culling {
             let mut joints = [Point2::origin(); PLACED];
             let n = arm.joint_points_into(q, &mut joints);
             for (i, pair) in joints[..=n].windows(2).enumerate() {
-                let half = 0.5 * arm.links()[i] + r + self.slack[i];
-                if self.link_collides(checker, i, half, pair[0], pair[1]) {
+                if self.link_collides(checker, i, pair[0], pair[1]) {
                     return true;
                 }
             }
             return false;
         }
         for link in arm.link_poses(q) {
-            let half = 0.5 * arm.links()[link.index] + r + self.slack[link.index];
-            if self.link_collides(checker, link.index, half, link.start, link.end) {
+            if self.link_collides(checker, link.index, link.start, link.end) {
                 return true;
             }
         }
@@ -1321,22 +1376,31 @@ impl Culling {
 
     /// Whether link `index`, placed from `start` to `end`, touches an obstacle it can reach:
     /// the checker's [`CollisionChecker::link_hits`] on the obstacles whose bounding circle
-    /// meets the circle of radius `half` (half the link's length, its radius and the slack)
-    /// around the link's midpoint.
+    /// meets the circle of radius `0.5 · L + r + slack` (half the link's length, its radius and
+    /// the slack) around the link's midpoint, in the order of [`Culling::near`]. The circle
+    /// test four obstacles at a time without a branch (`f64x4`, the same operations per
+    /// obstacle as one at a time: the same obstacles are asked): on clutter7, where a link
+    /// reaches up to 22 discs, it was 12 instructions and a branch per obstacle, a third of a
+    /// single check.
     #[inline]
     fn link_collides(
         &self,
         checker: &dyn CollisionChecker,
         index: usize,
-        half: f64,
         start: Point2<f64>,
         end: Point2<f64>,
     ) -> bool {
         let mid = nalgebra::center(&start, &end);
-        for &(o, c, br) in &self.near[index] {
-            let reach = half + br;
-            if (mid - c).norm_squared() <= reach * reach && checker.link_hits(start, end, o) {
-                return true;
+        let (mx, my) = (f64x4::splat(mid.x), f64x4::splat(mid.y));
+        for g in &self.groups[index] {
+            let (dx, dy) = (mx - g.x, my - g.y);
+            let mut near = (dx * dx + dy * dy).simd_le(g.reach2).to_bitmask();
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                if checker.link_hits(start, end, g.obstacle[k]) {
+                    return true;
+                }
             }
         }
         false

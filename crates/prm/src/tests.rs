@@ -90,7 +90,7 @@ pub(crate) fn seed_world(convention: AngleConvention, radius: f64) -> World {
     )
 }
 
-fn clutter7_world() -> World {
+pub(crate) fn clutter7_world() -> World {
     let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.5 / 7.0; 7]).expect("arm");
     World::new(arm, discs(&CLUTTER7))
 }
