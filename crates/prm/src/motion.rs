@@ -1197,6 +1197,9 @@ struct NearGroup {
 /// self-collision; it changes no answer, it only skips pairs that cannot touch.
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
+    /// (The checks go by `groups`; the validator decides on its own test without building
+    /// these, `Culling::reaches_at_most`, and the tests hold that decision to these lists.)
+    #[cfg_attr(not(test), allow(dead_code))]
     near: Vec<Vec<Near>>,
     /// The same obstacles per link, four at a time, as [`Culling::link_collides`] tests them.
     groups: Vec<Vec<NearGroup>>,
