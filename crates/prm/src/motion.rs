@@ -91,6 +91,7 @@ use cspace_collision::{
 };
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
+use smallvec::{SmallVec, smallvec};
 use std::collections::VecDeque;
 use std::sync::OnceLock;
 use wide::f64x4;
@@ -280,11 +281,15 @@ enum Steps {
 /// ```
 pub struct MotionValidator<'a> {
     source: Source<'a>,
+    /// The reach culling, when single checks go through it or certified edges measure
+    /// clearances with it (a discrete validator whose checker answers single checks itself,
+    /// `own_test`, never asks it, and so builds none: per solve its tables were a tenth of a
+    /// short RRT-Connect run's own work).
     cull: Option<Culling>,
     certified: bool,
     exact_verdicts: bool,
     exact_clearances: bool,
-    arm: PlanarArm,
+    arm: &'a PlanarArm,
     space: JointSpace,
     mode: EdgeMode,
     self_collision: bool,
@@ -304,16 +309,18 @@ pub struct MotionValidator<'a> {
     checks: u64,
     batches: u64,
     probe_limit: usize,
-    termination: Termination,
+    /// `None` for none (the default: a planner's own validator checks no condition of its own,
+    /// and an unset one costs no allocation of its shared counters).
+    termination: Option<Termination>,
     stopped: Option<Stop>,
     dim: usize,
-    // Scratch.
-    q: Vec<f64>,
-    delta: Vec<f64>,
-    bounds: Vec<f64>,
-    clear: Vec<f64>,
-    ca: Vec<f64>,
-    cb: Vec<f64>,
+    // Scratch, inline for arms of up to `INLINE_JOINTS` joints (no allocation per validator).
+    q: Scratch,
+    delta: Scratch,
+    bounds: Scratch,
+    clear: Scratch,
+    ca: Scratch,
+    cb: Scratch,
     ints: VecDeque<(u32, u32)>,
     order: Vec<u32>,
     gaps: VecDeque<(f64, f64)>,
@@ -339,14 +346,25 @@ impl<'a> MotionValidator<'a> {
         let planning = space.into();
         mode.validate()?;
         let certified = mode == EdgeMode::Certified;
-        let arm = planning.arm.clone();
+        let arm = planning.arm;
         let dim = arm.dof();
+        // Single checks go to the checker's own test when it has exact verdicts and a batch
+        // path, and the culling would leave every link at most `OWN_TEST_DISCS` discs.
+        let own_test = matches!(planning.source,
+            Source::Checker(c) if c.batches() && c.verdicts() == Verdicts::Exact
+                && Culling::applies(c.world(), Verdicts::Exact)
+                && Culling::reaches_at_most(c.world(), OWN_TEST_DISCS));
         let (cull, exact_verdicts, exact_clearances, self_collision, certifies) =
             match planning.source {
                 Source::Checker(checker) => {
                     let world = checker.world();
                     (
-                        Culling::new(world, checker.verdicts(), certified),
+                        // Discrete edges with the checker's own test never consult it.
+                        if own_test && !certified {
+                            None
+                        } else {
+                            Culling::new(world, checker.verdicts(), certified)
+                        },
                         checker.verdicts() == Verdicts::Exact,
                         checker.clearances() == Clearances::Exact,
                         world.self_collision(),
@@ -386,26 +404,22 @@ impl<'a> MotionValidator<'a> {
             self_collision,
             all_links_move: matches!(planning.source, Source::Validity(_)),
             rake: matches!(planning.source, Source::Checker(c) if c.batches()),
-            own_test: matches!(planning.source,
-                Source::Checker(c) if c.batches() && c.verdicts() == Verdicts::Exact)
-                && cull
-                    .as_ref()
-                    .is_some_and(|c| c.near.iter().all(|n| n.len() <= OWN_TEST_DISCS)),
+            own_test,
             cull,
             arm,
             mode,
             checks: 0,
             batches: 0,
             probe_limit: Self::DEFAULT_PROBE_LIMIT,
-            termination: Termination::never(),
+            termination: None,
             stopped: None,
             dim,
-            q: vec![0.0; dim],
-            delta: vec![0.0; dim],
-            bounds: vec![0.0; dim],
-            clear: vec![0.0; dim],
-            ca: vec![0.0; dim],
-            cb: vec![0.0; dim],
+            q: smallvec![0.0; dim],
+            delta: smallvec![0.0; dim],
+            bounds: smallvec![0.0; dim],
+            clear: smallvec![0.0; dim],
+            ca: smallvec![0.0; dim],
+            cb: smallvec![0.0; dim],
             ints: VecDeque::new(),
             order: Vec::new(),
             gaps: VecDeque::new(),
@@ -417,7 +431,7 @@ impl<'a> MotionValidator<'a> {
     /// The same validator checking `termination` before every configuration and motion it
     /// validates (each one iteration).
     pub fn with_termination(mut self, termination: Termination) -> Self {
-        self.termination = termination;
+        self.termination = Some(termination);
         self
     }
 
@@ -434,7 +448,10 @@ impl<'a> MotionValidator<'a> {
         if self.stopped.is_some() {
             return false;
         }
-        match self.termination.check() {
+        let Some(termination) = &self.termination else {
+            return true;
+        };
+        match termination.check() {
             Ok(()) => true,
             Err(stop) => {
                 self.stopped = Some(stop);
@@ -470,7 +487,7 @@ impl<'a> MotionValidator<'a> {
 
     /// The arm whose motions it validates.
     pub fn arm(&self) -> &PlanarArm {
-        &self.arm
+        self.arm
     }
 
     /// Collision checks made so far.
@@ -526,7 +543,7 @@ impl<'a> MotionValidator<'a> {
     fn collides(&self, q: &[f64]) -> bool {
         match (self.source, &self.cull) {
             (Source::Checker(checker), _) if self.own_test => checker.collides(q),
-            (Source::Checker(checker), Some(c)) => c.collides(checker, &self.arm, q),
+            (Source::Checker(checker), Some(c)) => c.collides(checker, self.arm, q),
             (Source::Checker(checker), None) => checker.collides(q),
             (Source::Validity(v), _) => !v.is_valid(q),
         }
@@ -538,7 +555,7 @@ impl<'a> MotionValidator<'a> {
     fn clearances_into(&self, q: &[f64], out: &mut [f64]) {
         match (self.source, &self.cull) {
             (Source::Checker(_), Some(c)) if c.circles_only && self.exact_clearances => {
-                c.clearances_into(&self.arm, q, out)
+                c.clearances_into(self.arm, q, out)
             }
             (Source::Checker(checker), _) => checker.link_clearances_into(q, out),
             (Source::Validity(v), _) => {
@@ -567,7 +584,7 @@ impl<'a> MotionValidator<'a> {
         if !self.go_on() {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.difference_into(a, b);
         match self.mode {
             EdgeMode::Discrete { resolution } => self.discrete(a, resolution),
             EdgeMode::Certified => self.certified(a, ca, cb),
@@ -608,13 +625,22 @@ impl<'a> MotionValidator<'a> {
         if self.collides(b) {
             return false;
         }
-        self.space.difference_into(a, b, &mut self.delta);
+        self.difference_into(a, b);
         match self.steps(resolution) {
             Steps::Refused => false,
             Steps::EndsOnly => true,
             Steps::Interior(n) => {
                 self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
             }
+        }
+    }
+
+    /// The short-way difference from `a` to `b` into `delta`: [`JointSpace::difference_into`]
+    /// (the same operations joint by joint), inline in the edge checks.
+    #[inline(always)]
+    fn difference_into(&mut self, a: &[f64], b: &[f64]) {
+        for (((o, j), &x), &y) in self.delta.iter_mut().zip(self.space.joints()).zip(a).zip(b) {
+            *o = j.difference(x, y);
         }
     }
 
@@ -666,7 +692,7 @@ impl<'a> MotionValidator<'a> {
         match (&self.cull, self.source) {
             (Some(cull), Source::Checker(checker)) => {
                 let lanes = EdgeLanes {
-                    arm: &self.arm,
+                    arm: self.arm,
                     a,
                     delta: &self.delta,
                     inv,
@@ -720,27 +746,41 @@ impl<'a> MotionValidator<'a> {
             qs.resize(RAKE * d, 0.0);
         }
         let whole = &mut qs[..RAKE * d];
-        let mut out = [false; RAKE];
-        let mut ok = true;
-        // Both of length `d`, so that the loop below needs no length checks.
+        // Both of length `d`, so that the loops need no length checks.
         let (a, delta) = (&a[..d], &self.delta[..d]);
-        for round in order.chunks(RAKE) {
-            let last = round.len() - 1;
-            let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
-            // Joint by joint, the lanes in an inner loop of fixed length.
-            for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
-                for (lane, &t) in t.iter().enumerate() {
-                    whole[lane * d + j] = x + t * dx;
-                }
-            }
-            checker.collides_batch(whole, &mut out);
-            self.checks += round.len() as u64;
-            self.batches += 1;
-            if out[..round.len()].iter().any(|&hit| hit) {
-                ok = false;
-                break;
-            }
-        }
+        // The rounds compiled once per joint count up to eight (`write_round`), the count
+        // chosen once per edge.
+        let (ok, batches, checks) = match d {
+            1 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<1>(w, a, delta, t)
+            }),
+            2 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<2>(w, a, delta, t)
+            }),
+            3 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<3>(w, a, delta, t)
+            }),
+            4 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<4>(w, a, delta, t)
+            }),
+            5 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<5>(w, a, delta, t)
+            }),
+            6 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<6>(w, a, delta, t)
+            }),
+            7 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<7>(w, a, delta, t)
+            }),
+            8 => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round::<8>(w, a, delta, t)
+            }),
+            _ => rake_rounds(checker, whole, order, inv, |w, t| {
+                write_round_any(w, a, delta, t)
+            }),
+        };
+        self.checks += checks;
+        self.batches += batches;
         self.rake_q = qs;
         ok
     }
@@ -987,12 +1027,78 @@ impl<'a> MotionValidator<'a> {
 /// test (its small-world step takes four discs at once).
 const OWN_TEST_DISCS: usize = 4;
 
+/// Joints of an arm whose validator scratch lives inline (no allocation per validator).
+const INLINE_JOINTS: usize = 8;
+
+/// A validator's per-joint scratch.
+type Scratch = SmallVec<[f64; INLINE_JOINTS]>;
+
 /// Arms of fewer links than this have their joints placed in one go for a culled check.
 const PLACED: usize = 17;
 
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
 const RAKE: usize = cspace_collision::LANES;
+
+/// The rounds of a rake (see [`MotionValidator`]'s `rake`) over `order`'s points at `t = k ·
+/// inv`, each round's configurations written into `whole` by `write` and checked as one
+/// batch, until a round has a collision: whether none had, the batches run and the
+/// configurations they counted (a last partial round's padding, copies of its last point, not
+/// counted).
+#[inline(always)]
+fn rake_rounds(
+    checker: &dyn CollisionChecker,
+    whole: &mut [f64],
+    order: &[u32],
+    inv: f64,
+    write: impl Fn(&mut [f64], &[f64; RAKE]),
+) -> (bool, u64, u64) {
+    let mut out = [false; RAKE];
+    let (mut batches, mut checks) = (0, 0);
+    for round in order.chunks(RAKE) {
+        let last = round.len() - 1;
+        let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
+        write(whole, &t);
+        checker.collides_batch(whole, &mut out);
+        checks += round.len() as u64;
+        batches += 1;
+        if out[..round.len()].iter().any(|&hit| hit) {
+            return (false, batches, checks);
+        }
+    }
+    (true, batches, checks)
+}
+
+/// [`write_round`] for any joint count: joint by joint, the lanes in an inner loop of fixed
+/// length.
+#[inline(always)]
+fn write_round_any(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
+    let d = a.len();
+    for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
+        for (lane, &t) in t.iter().enumerate() {
+            whole[lane * d + j] = x + t * dx;
+        }
+    }
+}
+
+/// A rake round's configurations `a + t·Δ` of `D` joints, lane by lane, into `whole` (its
+/// [`RAKE`] rows; `a`, `delta` of `D` joints): the same operations as the loops over a run-time
+/// joint count, the count known to the compiler, which then writes each row in a few unrolled
+/// steps (at two joints the loops took about 150 instructions a round, with their overlap
+/// checks, of the 390 a round cost outside the batch kernel).
+#[inline(always)]
+fn write_round<const D: usize>(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
+    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
+        return;
+    };
+    for (row, &t) in whole.chunks_exact_mut(D).zip(t) {
+        if let Ok(row) = <&mut [f64; D]>::try_from(row) {
+            for j in 0..D {
+                row[j] = a[j] + t * delta[j];
+            }
+        }
+    }
+}
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
 const LANES: usize = 4;
@@ -1091,6 +1197,9 @@ struct NearGroup {
 /// self-collision; it changes no answer, it only skips pairs that cannot touch.
 struct Culling {
     /// Per link: (obstacle, bounding centre, bounding radius) of the obstacles it can reach.
+    /// (The checks go by `groups`; the validator decides on its own test without building
+    /// these, `Culling::reaches_at_most`, and the tests hold that decision to these lists.)
+    #[cfg_attr(not(test), allow(dead_code))]
     near: Vec<Vec<Near>>,
     /// The same obstacles per link, four at a time, as [`Culling::link_collides`] tests them.
     groups: Vec<Vec<NearGroup>>,
@@ -1107,36 +1216,43 @@ impl Culling {
     /// per link was a sizeable part of a short discrete run).
     fn new(world: &World, verdicts: Verdicts, clearances: bool) -> Option<Self> {
         let arm = world.arm();
+        if !Self::applies(world, verdicts) {
+            return None;
+        }
         let slack: Vec<f64> = match verdicts {
             Verdicts::Exact => vec![0.0; arm.dof()],
             Verdicts::Conservative(m) => arm.links().iter().map(|&l| m.for_link(l)).collect(),
             Verdicts::Approximate => return None,
         };
-        if world.self_collision() || slack.iter().any(|s| !s.is_finite()) {
-            return None;
-        }
         let r = arm.link_radius();
         let mut reach = 0.0;
-        let mut near = Vec::new();
-        let mut by_gap = Vec::new();
-        let all_discs: Vec<Circle> = world
-            .obstacles()
-            .iter()
-            .filter_map(|o| match o {
-                Obstacle::Circle(c) => Some(*c),
-                Obstacle::Polygon(_) | Obstacle::Points(_) => None,
-            })
-            .collect();
+        let mut near = Vec::with_capacity(arm.dof());
+        let mut by_gap = Vec::with_capacity(arm.dof());
+        // Only certified validators measure clearances, by gap.
+        let all_discs: Vec<Circle> = if clearances {
+            world
+                .obstacles()
+                .iter()
+                .filter_map(|o| match o {
+                    Obstacle::Circle(c) => Some(*c),
+                    Obstacle::Polygon(_) | Obstacle::Points(_) => None,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let circles_only = world
             .obstacles()
             .iter()
             .all(|o| matches!(o, Obstacle::Circle(_)));
+        // Every obstacle's bounding circle and its centre's distance from the base, once (not
+        // once per link: on clutter7's 30 discs and 7 links most of the tables' cost).
+        let bounds = Self::bounds(world);
         for (i, &l) in arm.links().iter().enumerate() {
             reach += l;
             let mut mine = Vec::new();
-            for (o, obstacle) in world.obstacles().iter().enumerate() {
-                let (c, br) = obstacle.bounding_circle();
-                if (c - arm.base()).norm() - br - reach - r - slack[i] <= 0.0 {
+            for (o, &(c, br, from_base)) in bounds.iter().enumerate() {
+                if Self::within_reach(from_base, br, reach, r, slack[i]) {
                     mine.push((o, c, br));
                 }
             }
@@ -1185,6 +1301,56 @@ impl Culling {
             groups,
             by_gap,
             circles_only,
+        })
+    }
+
+    /// Whether a checker with `verdicts` on `world` has a culling ([`Self::new`] gives one).
+    fn applies(world: &World, verdicts: Verdicts) -> bool {
+        let arm = world.arm();
+        match verdicts {
+            Verdicts::Exact => !world.self_collision(),
+            Verdicts::Conservative(m) => {
+                !world.self_collision() && arm.links().iter().all(|&l| m.for_link(l).is_finite())
+            }
+            Verdicts::Approximate => false,
+        }
+    }
+
+    /// Per obstacle of `world`: its bounding circle (centre, radius) and the centre's distance
+    /// from the arm's base.
+    fn bounds(world: &World) -> Vec<(Point2<f64>, f64, f64)> {
+        let base = world.arm().base();
+        world
+            .obstacles()
+            .iter()
+            .map(|o| {
+                let (c, br) = o.bounding_circle();
+                (c, br, (c - base).norm())
+            })
+            .collect()
+    }
+
+    /// Whether an obstacle whose bounding circle (radius `br`) has its centre `from_base` from
+    /// the base comes within a link's `reach` (capsule radius `r`, the checker's `slack`).
+    #[inline]
+    fn within_reach(from_base: f64, br: f64, reach: f64, r: f64, slack: f64) -> bool {
+        from_base - br - reach - r - slack <= 0.0
+    }
+
+    /// Whether every link of an exact checker's culling on `world` would reach at most `most`
+    /// obstacles (its `near` lists no longer), without building the tables.
+    fn reaches_at_most(world: &World, most: usize) -> bool {
+        let arm = world.arm();
+        let r = arm.link_radius();
+        let bounds = Self::bounds(world);
+        let mut reach = 0.0;
+        arm.links().iter().all(|&l| {
+            reach += l;
+            bounds
+                .iter()
+                .filter(|&&(_, br, from_base)| Self::within_reach(from_base, br, reach, r, 0.0))
+                .count()
+                <= most
         })
     }
 
@@ -1312,7 +1478,7 @@ mod radius_tests {
                 ([4.0, 0.5, 0.25, 2.0], [0.3, 0.9, 0.2, 0.7]),
                 ([0.0, 0.0, 1.0, 0.0], [0.1, 0.1, 0.1, 0.1]),
             ] {
-                v.bounds = bounds.to_vec();
+                v.bounds = SmallVec::from_slice(&bounds);
                 let got = v.radius(&c);
                 let want = documented(&bounds, &c, self_collision);
                 assert!(
@@ -1324,7 +1490,7 @@ mod radius_tests {
                 assert!(got < want / (1.0 - 1e-6) || got == 0.0);
             }
             // The first case by hand: 1/6 with self-collision (links 1 and 3), 1/4 without.
-            v.bounds = vec![1.0, 2.0, 3.0, 4.0];
+            v.bounds = smallvec![1.0, 2.0, 3.0, 4.0];
             let by_hand = if self_collision { 1.0 / 6.0 } else { 0.25 };
             let got = v.radius(&[1.0; 4]);
             assert!((got - by_hand * (1.0 - 1e-6)).abs() < 1e-15, "{got}");
@@ -1342,7 +1508,7 @@ mod own_test_tests {
     use super::*;
     use cspace_arm::AngleConvention;
     use cspace_collision::{CircleTree, Exact};
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn seed_world(convention: AngleConvention, radius: f64) -> World {
@@ -1361,6 +1527,73 @@ mod own_test_tests {
             .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
             .collect();
         World::new(arm, obstacles)
+    }
+
+    #[test]
+    fn a_round_written_for_its_joint_count_is_the_generic_round_to_the_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(43);
+        for d in 1..=9 {
+            for _ in 0..200 {
+                let a: Vec<f64> = (0..d).map(|_| rng.random_range(-7.0..7.0)).collect();
+                let delta: Vec<f64> = (0..d).map(|_| rng.random_range(-3.2..3.2)).collect();
+                let t: [f64; RAKE] = std::array::from_fn(|_| rng.random_range(0.0..1.0));
+                let (mut got, mut want) = (vec![f64::NAN; RAKE * d], vec![0.0; RAKE * d]);
+                write_round_any(&mut want, &a, &delta, &t);
+                match d {
+                    1 => write_round::<1>(&mut got, &a, &delta, &t),
+                    2 => write_round::<2>(&mut got, &a, &delta, &t),
+                    3 => write_round::<3>(&mut got, &a, &delta, &t),
+                    4 => write_round::<4>(&mut got, &a, &delta, &t),
+                    5 => write_round::<5>(&mut got, &a, &delta, &t),
+                    6 => write_round::<6>(&mut got, &a, &delta, &t),
+                    7 => write_round::<7>(&mut got, &a, &delta, &t),
+                    8 => write_round::<8>(&mut got, &a, &delta, &t),
+                    _ => write_round_any(&mut got, &a, &delta, &t),
+                }
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{d} joints");
+                for (lane, &t) in t.iter().enumerate() {
+                    for j in 0..d {
+                        assert_eq!(got[lane * d + j].to_bits(), (a[j] + t * delta[j]).to_bits());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_reach_count_is_the_culling_s_and_only_certified_or_culled_validators_build_one() {
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        for case in 0..200 {
+            let links: Vec<f64> = (0..1 + case % 4)
+                .map(|_| rng.random_range(0.05..0.3))
+                .collect();
+            let arm = PlanarArm::new(Point2::new(0.5, 0.5), links)
+                .expect("arm")
+                .with_link_radius(if case % 2 == 0 { 0.0 } else { 0.01 })
+                .expect("radius");
+            let obstacles = (0..case % 9)
+                .map(|_| {
+                    let c = Point2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+                    Obstacle::Circle(Circle::new(c, rng.random_range(0.01..0.1)).expect("disc"))
+                })
+                .collect();
+            let world = World::new(arm, obstacles);
+            let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            for most in 0..5 {
+                assert_eq!(
+                    Culling::reaches_at_most(&world, most),
+                    cull.near.iter().all(|n| n.len() <= most),
+                    "case {case}, at most {most}"
+                );
+            }
+            let exact = Exact::new(world.clone());
+            let discrete = MotionValidator::new(&exact, EdgeMode::discrete()).expect("validator");
+            assert_eq!(discrete.cull.is_none(), discrete.own_test, "case {case}");
+            let certified = MotionValidator::new(&exact, EdgeMode::Certified).expect("validator");
+            assert!(certified.cull.is_some(), "case {case}");
+            assert_eq!(certified.own_test, discrete.own_test, "case {case}");
+        }
     }
 
     #[test]
@@ -1386,8 +1619,13 @@ mod own_test_tests {
                     "{}: the seed world's links reach few discs",
                     checker.name()
                 );
-                let cull = v.cull.as_ref().expect("culling");
-                let culled = |q: &[f64]| cull.collides(checker.as_ref(), &v.arm, q);
+                assert!(
+                    v.cull.is_none(),
+                    "discrete edges with the own test build no culling"
+                );
+                let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+                assert!(cull.near.iter().all(|n| n.len() <= OWN_TEST_DISCS));
+                let culled = |q: &[f64]| cull.collides(checker.as_ref(), v.arm, q);
                 for _ in 0..3000 {
                     let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
                     assert_eq!(v.collides(&a), culled(&a), "{a:?}");
