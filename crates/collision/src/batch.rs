@@ -339,18 +339,21 @@ pub(crate) fn run_links<L: Lanes>(
     run::<L>(configs, dof, out, single, |group| {
         let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
         let mut direction = L::splat(0.0);
-        if links == 0 {
-            return 0;
-        }
-        let (bx, by) = joint(arm, group, 0, &mut direction, ax, ay);
-        let mut hit = first(bx, by);
-        (ax, ay) = (bx, by);
-        for k in 1..links {
+        let mut hit = 0;
+        // One place for the joint (its sine and cosine inlined once): with a second one, for
+        // link 0 before the loop, this closure grew past what the compiler inlines into the
+        // AVX2 copy and ran out of line without AVX2 (a quarter more of a seed-relative
+        // RRT-Connect solve's kernel instructions).
+        for k in 0..links {
             if hit == all {
                 break;
             }
             let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
-            hit |= link(k, ax, ay, bx, by, hit);
+            hit |= if k == 0 {
+                first(bx, by)
+            } else {
+                link(k, ax, ay, bx, by, hit)
+            };
             (ax, ay) = (bx, by);
         }
         hit
