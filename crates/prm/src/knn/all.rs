@@ -13,7 +13,7 @@
 //! the exact distance (`|p − x|`, on a wrapping axis the shorter of it and `2π` less it,
 //! squared and added); only the points within a query's `k`-th distance plus a rounding
 //! margin are measured again, in `f64` exactly as [`KdTree::nearest`] measures them, and
-//! offered. The margin bounds the single-precision error (see [`prefilter_margin`]), so no
+//! offered. The margin bounds the single-precision error (see [`prefilter_margin`](super::tiles::prefilter_margin)), so no
 //! point the exact search would take is filtered out: the lists are those of one
 //! [`KdTree::nearest`] per point, bit for bit, ties by index.
 //!
@@ -28,9 +28,6 @@ use super::tiles::TileKernel;
 use super::{KdTree, min_finite};
 use std::f64::consts::TAU;
 
-/// Queries measured together, and points per group (a tile's 8 × 8 sums stay in registers).
-pub(super) const GROUP: usize = 8;
-
 /// From this many dimensions on the blocked search runs; below, one tree search per point,
 /// which prunes well there (CPU time on uniform points, one thread, loaded machine: in 5-D
 /// per point 43 ms against blocked 49 ms for 5000 points, 210 against 298 ms for 20 000; in
@@ -40,22 +37,6 @@ const BLOCKED_DIM: usize = 6;
 
 /// Points per parallel task of the search one point at a time.
 const TASK_POINTS: usize = 64;
-
-/// A bound, above the largest possible error, of the single-precision prefilter's sum against
-/// the double-precision distance² it stands for, over `dim` axes whose coordinates lie within
-/// `[−m, m]` (`m ≥ 2π`). With `u = 2⁻²⁴`: each coordinate is off by `m·u` once rounded, their
-/// difference `|p − x|` (at most `2m`) by `4m·u`; on a wrapping axis `2π − |p − x|` by
-/// `6m·u` more or less (2π rounded, and the subtraction), and so the shorter of the two, at
-/// most `2π ≤ m`; the square of a value within `2m` that is off by `4m·u` is off by
-/// `2·2m·4m·u + 4m²·u = 20m²·u` (on a wrapping axis `2·m·6m·u + m²·u = 13m²·u`). The sum of
-/// `dim` terms, each at most `4m²` in size, adds at most `dim·4m²·u` per addition:
-/// `dim·m²·u·(20 + 4·dim)` in all. Doubled for safety (and for the double-precision
-/// distance's own rounding, some 10⁻⁹ of this).
-pub(super) fn prefilter_margin(dim: usize, m: f64) -> f64 {
-    let u = f64::from(f32::EPSILON) / 2.0;
-    let dim = dim as f64;
-    2.0 * dim * m * m * u * (20.0 + 4.0 * dim)
-}
 
 impl KdTree {
     /// The `k` nearest other points of every point of the tree (the caller's indices,

@@ -28,12 +28,30 @@
 //! and so the points they let through, are the same bit for bit; and either way only the
 //! candidates' exact double-precision distances decide the lists.
 
-use super::all::{GROUP, prefilter_margin};
 use super::{KdTree, Search, min_finite};
 use std::f64::consts::TAU;
 use std::ops::Range;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+
+/// Queries measured together, and points per group (a tile's 8 × 8 sums stay in registers).
+pub(super) const GROUP: usize = 8;
+
+/// A bound, above the largest possible error, of the single-precision prefilter's sum against
+/// the double-precision distance² it stands for, over `dim` axes whose coordinates lie within
+/// `[−m, m]` (`m ≥ 2π`). With `u = 2⁻²⁴`: each coordinate is off by `m·u` once rounded, their
+/// difference `|p − x|` (at most `2m`) by `4m·u`; on a wrapping axis `2π − |p − x|` by
+/// `6m·u` more or less (2π rounded, and the subtraction), and so the shorter of the two, at
+/// most `2π ≤ m`; the square of a value within `2m` that is off by `4m·u` is off by
+/// `2·2m·4m·u + 4m²·u = 20m²·u` (on a wrapping axis `2·m·6m·u + m²·u = 13m²·u`). The sum of
+/// `dim` terms, each at most `4m²` in size, adds at most `dim·4m²·u` per addition:
+/// `dim·m²·u·(20 + 4·dim)` in all. Doubled for safety (and for the double-precision
+/// distance's own rounding, some 10⁻⁹ of this).
+pub(super) fn prefilter_margin(dim: usize, m: f64) -> f64 {
+    let u = f64::from(f32::EPSILON) / 2.0;
+    let dim = dim as f64;
+    2.0 * dim * m * m * u * (20.0 + 4.0 * dim)
+}
 
 /// Groups on either side of a group in tree order that its first pass measures it against
 /// (callgrind, 7-D torus, 5000 points, k 10, with the chord prefilter: 0 → 563 M
