@@ -4,9 +4,10 @@
 //! [`collides_batch`](cspace_collision::CollisionChecker::collides_batch) on its own. A
 //! roadmap's edges are short (on the seed problem at OMPL's step, 1.6 interior points per edge
 //! on average), so most rounds fill one or two of a lane group's [`cspace_collision::LANES`]
-//! lanes, and the call's set-up is paid per edge. Here a list of edges is checked together, round by round: the first rounds of
-//! every edge side by side in one batch (edge `i`'s points in some lanes, edge `j`'s in the
-//! next), then the next rounds of the edges still free, and so on.
+//! lanes, and the call's set-up is paid per edge. Here a list of edges is checked together,
+//! round by round: the first rounds of every edge side by side in one batch (edge `i`'s points
+//! in some lanes, edge `j`'s in the next), then the next rounds of the edges still free, and so
+//! on.
 //!
 //! Every edge checks exactly the points of its own rake, round for round (the same
 //! configurations, computed by the same operations, so the same verdicts: `collides_batch`
