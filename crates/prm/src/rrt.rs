@@ -185,12 +185,7 @@ impl Tree {
                 }
                 s += x * x;
             }
-            for (lane, &si) in s.to_array().iter().enumerate() {
-                if si < best {
-                    best = si;
-                    best_i = g * SCAN + lane;
-                }
-            }
+            Self::closest_lane(s, g, &mut best, &mut best_i);
         }
         (best_i, best.sqrt())
     }
@@ -214,14 +209,22 @@ impl Tree {
                 }
                 s += x * x;
             }
-            for (lane, &si) in s.to_array().iter().enumerate() {
-                if si < best {
-                    best = si;
-                    best_i = g * SCAN + lane;
-                }
-            }
+            Self::closest_lane(s, g, &mut best, &mut best_i);
         }
         (best_i, best.sqrt())
+    }
+
+    /// Takes each lane of group `g`'s squared distances `s` that is strictly nearer than
+    /// `best` as the nearest so far (`best`, at node `best_i`), lanes in order: of equal
+    /// distances the first wins.
+    #[inline(always)]
+    fn closest_lane(s: f64x4, g: usize, best: &mut f64, best_i: &mut usize) {
+        for (lane, &si) in s.to_array().iter().enumerate() {
+            if si < *best {
+                *best = si;
+                *best_i = g * SCAN + lane;
+            }
+        }
     }
 
     /// The nodes from node `i` up to its root, node first.
