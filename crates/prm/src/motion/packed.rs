@@ -409,6 +409,22 @@ mod tests {
         }
     }
 
+    /// The verdicts of `edges` packed by `v` (every one written: they start out `true`), and
+    /// one at a time by `w`.
+    fn packed_and_one_by_one(
+        v: &mut MotionValidator<'_>,
+        w: &mut MotionValidator<'_>,
+        edges: &[(Vec<f64>, Vec<f64>)],
+    ) -> (Vec<bool>, Vec<bool>) {
+        let mut ok = vec![true; edges.len()];
+        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+        let want = edges
+            .iter()
+            .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
+            .collect();
+        (ok, want)
+    }
+
     #[test]
     fn a_validator_that_cannot_pack_checks_one_edge_at_a_time() {
         // Self-collision: no batch path.
@@ -420,12 +436,7 @@ mod tests {
         let mut v = MotionValidator::new(&exact, mode).expect("validator");
         let mut w = MotionValidator::new(&exact, mode).expect("validator");
         assert!(!v.packs());
-        let mut ok = vec![false; edges.len()];
-        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
-        let want: Vec<bool> = edges
-            .iter()
-            .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
-            .collect();
+        let (ok, want) = packed_and_one_by_one(&mut v, &mut w, &edges);
         assert_eq!(ok, want);
         assert!(want.iter().any(|&x| x) && want.iter().any(|&x| !x));
         assert_eq!(v.checks(), w.checks());
@@ -443,12 +454,7 @@ mod tests {
                 .with_termination(Termination::never().with_max_iterations(10))
         };
         let (mut v, mut w) = (capped(), capped());
-        let mut ok = vec![true; edges.len()];
-        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
-        let want: Vec<bool> = edges
-            .iter()
-            .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
-            .collect();
+        let (ok, want) = packed_and_one_by_one(&mut v, &mut w, &edges);
         assert_eq!(ok, want);
         assert!(ok[10..].iter().all(|&x| !x), "{ok:?}");
         assert_eq!(v.stopped(), Some(crate::Stop::Iterations));
