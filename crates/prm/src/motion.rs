@@ -750,35 +750,19 @@ impl<'a> MotionValidator<'a> {
         let (a, delta) = (&a[..d], &self.delta[..d]);
         // The rounds compiled once per joint count up to eight (`write_round`), the count
         // chosen once per edge.
-        let (ok, batches, checks) = match d {
-            1 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<1>(w, a, delta, t)
-            }),
-            2 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<2>(w, a, delta, t)
-            }),
-            3 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<3>(w, a, delta, t)
-            }),
-            4 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<4>(w, a, delta, t)
-            }),
-            5 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<5>(w, a, delta, t)
-            }),
-            6 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<6>(w, a, delta, t)
-            }),
-            7 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<7>(w, a, delta, t)
-            }),
-            8 => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round::<8>(w, a, delta, t)
-            }),
-            _ => rake_rounds(checker, whole, order, inv, |w, t| {
-                write_round_any(w, a, delta, t)
-            }),
-        };
+        macro_rules! rounds_by_joints {
+            ($($n:literal)*) => {
+                match d {
+                    $($n => rake_rounds(checker, whole, order, inv, |w, t| {
+                        write_round::<$n>(w, a, delta, t)
+                    }),)*
+                    _ => rake_rounds(checker, whole, order, inv, |w, t| {
+                        write_round_any(w, a, delta, t)
+                    }),
+                }
+            };
+        }
+        let (ok, batches, checks) = rounds_by_joints!(1 2 3 4 5 6 7 8);
         self.checks += checks;
         self.batches += batches;
         self.rake_q = qs;
