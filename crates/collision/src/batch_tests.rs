@@ -133,15 +133,7 @@ fn configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -
             n += 1;
             continue;
         }
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        while hi - lo > 1e-15 {
-            let m = 0.5 * (lo + hi);
-            if checker.collides(&at(m)) == ha {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
+        let (lo, hi) = contact_bisection(checker, &at, ha);
         for t in [lo, hi] {
             let mut q = at(t);
             if rng.random_bool(0.3) {
@@ -240,12 +232,32 @@ fn batch_verdicts_are_the_scalar_ones_in_random_worlds() {
     }
 }
 
+/// The contact boundary along `at(t)`, `t` in `[0, 1]`, from an end whose verdict is `ha` (the
+/// other end's differs), by bisection down to 1e-15: `(lo, hi)`, `at(lo)` with verdict `ha`
+/// and `at(hi)` with the other one.
+fn contact_bisection(
+    checker: &dyn CollisionChecker,
+    at: &dyn Fn(f64) -> Vec<f64>,
+    ha: bool,
+) -> (f64, f64) {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    while hi - lo > 1e-15 {
+        let m = 0.5 * (lo + hi);
+        if checker.collides(&at(m)) == ha {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    (lo, hi)
+}
+
 /// `count` configurations in lane groups of [`crate::LANES`] that each lie along one edge, as
 /// a rake's rounds do (the case the batch kernels' box culling is tight for: the lanes of a
 /// group are close, and a disc sits at the edge of their box): edges of every length from
-/// 1e-12 rad to 4 rad (half of them 0.05 to 4 rad), the lanes at bisection points (½, ¼, ¾, ⅛, …) or, for about half the
-/// edges, packed around the edge's contact boundary (found by bisection down to 1e-15 of the
-/// edge, the lanes 1e-15 to 1e-9 of the edge apart on both sides of it).
+/// 1e-12 rad to 4 rad (half of them 0.05 to 4 rad), the lanes at bisection points (½, ¼, ¾,
+/// ⅛, …) or, for about half the edges, packed around the edge's contact boundary (found by
+/// [`contact_bisection`], the lanes 1e-15 to 1e-9 of the edge apart on both sides of it).
 fn edge_configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let dof = checker.world().arm().dof();
     let lanes = crate::LANES;
@@ -266,15 +278,7 @@ fn edge_configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8R
         let at = |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
         let (ha, hb) = (checker.collides(&a), checker.collides(&b));
         if ha != hb && rng.random_bool(0.8) {
-            let (mut lo, mut hi) = (0.0f64, 1.0f64);
-            while hi - lo > 1e-15 {
-                let m = 0.5 * (lo + hi);
-                if checker.collides(&at(m)) == ha {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
+            let (lo, _) = contact_bisection(checker, &at, ha);
             let gap = 10f64.powf(rng.random_range(-15.0..-9.0));
             for lane in 0..lanes {
                 let k = lane as f64 - (lanes / 2) as f64;
