@@ -15,6 +15,7 @@ mod tiles;
 
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
 
 #[derive(Clone, Copy, Debug)]
 struct KdNode {
@@ -53,8 +54,24 @@ const LEAF: usize = 32;
 /// let near = tree.nearest(&[0.05, 0.0], 2, None);
 /// assert_eq!(near.iter().map(|n| n.1).collect::<Vec<_>>(), vec![0, 2]);
 /// ```
+///
+/// In up to three dimensions the tree is built only when a single query first needs it: the
+/// all-nearest search of a roadmap build ([`all_nearest`](Self::all_nearest)) runs on a grid
+/// of cells over the points (`knn/grid.rs`) and needs no tree, so a roadmap's build does not
+/// pay for one that its queries may never use (and pays for it once, at its first
+/// [`nearest`](Self::nearest), if they do).
 #[derive(Clone, Debug)]
 pub struct KdTree {
+    dim: usize,
+    wrap: Vec<bool>,
+    /// The points, canonical, in the caller's order: `dim` numbers each.
+    flat: Vec<f64>,
+    tree: OnceLock<Tree>,
+}
+
+/// The kd-tree itself: the points in tree order and the nodes' boxes.
+#[derive(Clone, Debug)]
+struct Tree {
     dim: usize,
     wrap: Vec<bool>,
     torus: bool,
@@ -143,17 +160,29 @@ impl KdTree {
 
     /// A tree over points given as one flat slice, `space.dim()` numbers per point.
     pub fn from_flat(space: &JointSpace, flat: Vec<f64>) -> Self {
-        Self::from_flat_until(space, flat, &|| false)
+        let index = Self::points(space, flat);
+        index.tree_now(&|| false, true);
+        index
     }
 
     /// [`from_flat`](Self::from_flat), giving up once `stop` says so (asked at every subtree
     /// of more than [`POLL_BUILD`] points): the tree is then unfinished and only good for
-    /// discarding.
+    /// discarding. In up to [`GRID_DIM`](grid::GRID_DIM) dimensions the tree is left for
+    /// the first single query to build (see the type's docs).
     pub(crate) fn from_flat_until(
         space: &JointSpace,
-        mut flat: Vec<f64>,
+        flat: Vec<f64>,
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Self {
+        let index = Self::points(space, flat);
+        if index.dim > grid::GRID_DIM {
+            index.tree_now(stop, true);
+        }
+        index
+    }
+
+    /// The index over `flat`'s points, canonical, with no tree yet.
+    fn points(space: &JointSpace, mut flat: Vec<f64>) -> Self {
         let dim = space.dim().max(1);
         let mut wrap: Vec<bool> = space
             .joints()
@@ -161,14 +190,74 @@ impl KdTree {
             .map(|j| *j == JointKind::Wrapping)
             .collect();
         wrap.resize(dim, false);
+        flat.truncate(flat.len() / dim * dim);
         for chunk in flat.chunks_mut(dim) {
             canonicalize(chunk, &wrap);
         }
+        Self {
+            dim,
+            wrap,
+            flat,
+            tree: OnceLock::new(),
+        }
+    }
+
+    /// Builds the tree now (its halves in parallel where `parallel`), unless it is built.
+    fn tree_now(&self, stop: &(dyn Fn() -> bool + Sync), parallel: bool) -> &Tree {
+        self.tree
+            .get_or_init(|| Tree::build(self.dim, &self.wrap, &self.flat, stop, parallel))
+    }
+
+    /// The tree, built on first use. Built on the calling thread alone: a parallel build
+    /// could, while waiting for its halves, take up another task of the same pool that asks
+    /// for this tree, and wait for itself.
+    fn tree(&self) -> &Tree {
+        self.tree_now(&|| false, false)
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.flat.len() / self.dim
+    }
+
+    /// Whether the tree holds no point.
+    pub fn is_empty(&self) -> bool {
+        self.flat.is_empty()
+    }
+
+    /// The `k` points nearest to `q` (leaving out the point of index `exclude`), as
+    /// `(distance, index)` sorted by distance, ties by index.
+    pub fn nearest(&self, q: &[f64], k: usize, exclude: Option<usize>) -> Vec<(f64, usize)> {
+        self.tree().nearest(q, k, exclude)
+    }
+
+    /// Like [`nearest`](Self::nearest), into `out` as `(distance², index)`.
+    pub fn nearest_into(
+        &self,
+        q: &[f64],
+        k: usize,
+        exclude: Option<usize>,
+        out: &mut Vec<(f64, u32)>,
+    ) {
+        self.tree().nearest_into(q, k, exclude, out);
+    }
+}
+
+impl Tree {
+    /// The tree over `flat`'s points (canonical, `dim` numbers each), giving up once `stop`
+    /// says so; large subtrees are built in parallel where `parallel`.
+    fn build(
+        dim: usize,
+        wrap: &[bool],
+        flat: &[f64],
+        stop: &(dyn Fn() -> bool + Sync),
+        parallel: bool,
+    ) -> Self {
         let n = flat.len() / dim;
         let mut order: Vec<u32> = (0..n as u32).collect();
         let mut tree = Subtree::default();
         if n > 0 {
-            build(&flat, dim, &mut order, 0, &mut tree, stop);
+            build(flat, dim, &mut order, 0, &mut tree, stop, parallel);
         }
         let mut columns = vec![0.0; n * dim];
         for (t, &i) in order.iter().enumerate() {
@@ -180,7 +269,7 @@ impl KdTree {
         Self {
             dim,
             torus: wrap.iter().all(|&w| w),
-            wrap,
+            wrap: wrap.to_vec(),
             columns,
             ids: order,
             nodes: tree.nodes,
@@ -188,19 +277,8 @@ impl KdTree {
         }
     }
 
-    /// Number of points.
-    pub fn len(&self) -> usize {
-        self.ids.len()
-    }
-
-    /// Whether the tree holds no point.
-    pub fn is_empty(&self) -> bool {
-        self.ids.is_empty()
-    }
-
-    /// The `k` points nearest to `q` (leaving out the point of index `exclude`), as
-    /// `(distance, index)` sorted by distance, ties by index.
-    pub fn nearest(&self, q: &[f64], k: usize, exclude: Option<usize>) -> Vec<(f64, usize)> {
+    /// See [`KdTree::nearest`].
+    fn nearest(&self, q: &[f64], k: usize, exclude: Option<usize>) -> Vec<(f64, usize)> {
         let mut out = Vec::with_capacity(k);
         self.nearest_into(q, k, exclude, &mut out);
         out.into_iter()
@@ -208,14 +286,8 @@ impl KdTree {
             .collect()
     }
 
-    /// Like [`nearest`](Self::nearest), into `out` as `(distance², index)`.
-    pub fn nearest_into(
-        &self,
-        q: &[f64],
-        k: usize,
-        exclude: Option<usize>,
-        out: &mut Vec<(f64, u32)>,
-    ) {
+    /// See [`KdTree::nearest_into`].
+    fn nearest_into(&self, q: &[f64], k: usize, exclude: Option<usize>, out: &mut Vec<(f64, u32)>) {
         let mut scratch = Scratch::default();
         self.nearest_with(q, k, exclude, out, &mut scratch);
     }
@@ -412,6 +484,7 @@ fn build(
     offset: usize,
     out: &mut Subtree,
     stop: &(dyn Fn() -> bool + Sync),
+    parallel: bool,
 ) {
     let me = out.nodes.len();
     let n = order.len();
@@ -451,11 +524,11 @@ fn build(
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let (l, r) = order.split_at_mut(mid);
-    if n > PARALLEL_BUILD {
+    if parallel && n > PARALLEL_BUILD {
         let (mut left, mut right) = (Subtree::default(), Subtree::default());
         rayon::join(
-            || build(flat, dim, l, offset, &mut left, stop),
-            || build(flat, dim, r, offset + mid, &mut right, stop),
+            || build(flat, dim, l, offset, &mut left, stop, true),
+            || build(flat, dim, r, offset + mid, &mut right, stop, true),
         );
         let base = out.nodes.len() as u32;
         out.nodes[me].left = base;
@@ -465,9 +538,9 @@ fn build(
         append(out, right, right_base);
     } else {
         out.nodes[me].left = out.nodes.len() as u32;
-        build(flat, dim, l, offset, out, stop);
+        build(flat, dim, l, offset, out, stop, parallel);
         out.nodes[me].right = out.nodes.len() as u32;
-        build(flat, dim, r, offset + mid, out, stop);
+        build(flat, dim, r, offset + mid, out, stop, parallel);
     }
 }
 
@@ -575,7 +648,7 @@ mod tests {
         };
         let (one, four) = (on(1), on(4));
         assert_eq!(format!("{one:?}"), format!("{four:?}"));
-        assert!(one.nodes.len() > 100);
+        assert!(one.tree().nodes.len() > 100);
         for q in pts.iter().step_by(97) {
             assert_eq!(one.nearest(q, 10, None), four.nearest(q, 10, None));
         }

@@ -25,7 +25,7 @@
 //! several configurations per SIMD lane group, advancing together.
 
 use super::tiles::TileKernel;
-use super::{KdTree, min_finite};
+use super::{KdTree, Tree, min_finite};
 use std::f64::consts::TAU;
 
 /// From this many dimensions on the blocked search runs; below, one tree search per point,
@@ -46,7 +46,7 @@ impl KdTree {
     /// depend on the thread count. Once `stop` says so the tasks left do nothing and the
     /// lists are unfinished (the caller asks again and discards them).
     pub(crate) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
-        let n = self.ids.len();
+        let n = self.len();
         if k == 0 || n == 0 {
             return vec![u32::MAX; n * k];
         }
@@ -54,13 +54,16 @@ impl KdTree {
         if dim <= super::grid::GRID_DIM {
             return self.grid_nearest(k, stop);
         }
+        let tree = self.tree_now(stop, true);
         if dim < BLOCKED_DIM {
-            return self.each_nearest(k, stop);
+            return tree.each_nearest(k, stop);
         }
-        self.tile_nearest(k, stop, TileKernel::Best)
+        tree.tile_nearest(k, stop, TileKernel::Best)
     }
+}
 
-    /// [`all_nearest`](Self::all_nearest) by one [`nearest`](Self::nearest) search per point,
+impl Tree {
+    /// [`KdTree::all_nearest`] by one [`KdTree::nearest`] search per point,
     /// in parallel, in tree order (neighbouring queries visit the same nodes).
     fn each_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
         use rayon::prelude::*;
@@ -102,7 +105,7 @@ impl KdTree {
     }
 
     /// The squared distance from `q` (canonical) to the point at tree position `pos`: the
-    /// same operations in the same order as a leaf scan of [`nearest`](Self::nearest).
+    /// same operations in the same order as a leaf scan of [`KdTree::nearest`].
     #[inline]
     pub(super) fn point_distance2(&self, q: &[f64], pos: usize) -> f64 {
         let n = self.ids.len();
@@ -132,7 +135,7 @@ mod tests {
         let all = tree.all_nearest(k, &|| false);
         check_lists(space, &tree, pts, k, &all, 1);
         if space.dim() >= BLOCKED_DIM {
-            let portable = tree.tile_nearest(k, &|| false, TileKernel::Portable);
+            let portable = tree.tree().tile_nearest(k, &|| false, TileKernel::Portable);
             assert_eq!(portable, all, "portable tiles");
         }
     }
@@ -208,7 +211,8 @@ mod tests {
             tree.all_nearest(10, &|| false)
         });
         let portable = check_on_one_thread_and_three(&space, &pts, 10, 1009, |tree| {
-            tree.tile_nearest(10, &|| false, TileKernel::Portable)
+            tree.tree()
+                .tile_nearest(10, &|| false, TileKernel::Portable)
         });
         assert_eq!(best, portable);
         for n in 1..=17 {
@@ -256,7 +260,8 @@ mod timing {
         let t = std::time::Instant::now();
         if w[2] == "none" {
         } else if w[2] == "portable" {
-            tree.tile_nearest(10, &|| false, TileKernel::Portable);
+            tree.tree()
+                .tile_nearest(10, &|| false, TileKernel::Portable);
         } else if w[2] == "one" {
             let mut out = Vec::new();
             for (i, p) in pts.iter().enumerate() {

@@ -1,21 +1,32 @@
 //! All points' `k` nearest neighbours in few dimensions by a uniform grid of cells (a cell
-//! list): every query scans its own cell, then the rings of cells around it, until the ring's
-//! lower bound exceeds its `k`-th distance.
+//! list): every query scans the block of cells around its own, then the cells its `k`-th
+//! distance still reaches.
 //!
 //! In two or three dimensions a cell holds a couple of points and a query's `k` nearest lie
-//! within two or three rings, so a query measures a few dozen points and bounds a few rings,
-//! where a kd-tree search descends and bounds a dozen nodes and scans whole leaves. A wrapping
-//! axis's cells wrap round (the ring at offset `r` is `r` cells away the short way round); a
-//! limited axis's cells span the points' range and stop at its ends.
+//! within a cell or two of its own, so a query measures a few dozen points, where a kd-tree
+//! search descends and bounds a dozen nodes and scans whole leaves. A wrapping axis's cells
+//! wrap round (offset `o` is `|o|` cells away the short way round); a limited axis's cells
+//! span the points' range and stop at its ends.
 //!
-//! The lists are those of one [`KdTree::nearest`] per point, bit for bit: every point is
-//! measured with the same operations in the same order as a leaf scan
-//! ([`KdTree::point_distance2`]), offered to the same [`Search`] (ordered by distance, ties by
-//! index), and a ring is skipped only when its bound, less a margin far above any rounding of
-//! the cell arithmetic, lies above the `k`-th distance: no point the exact search would take
-//! is left out, and the `k` best keys of a set do not depend on the order they are offered in.
+//! The points are sorted by cell, the last axis varying fastest, so a row of cells along the
+//! last axis is one contiguous range of sorted positions (two where it wraps round): a query
+//! measures whole rows at once, with no per-cell step. Its search runs in two phases:
+//! 1. the block of cells at most one off on every axis, grown ring by ring while fewer than
+//!    `k` points are known, so that a `k`-th distance is known;
+//! 2. the rest of the box of cells whose lower bound lies within that distance, row by row
+//!    (nearest rows first), each row's cells trimmed at both ends to those its bound, with the
+//!    row's lead on the other axes, keeps within the current `k`-th distance.
+//!
+//! The lists are those of one [`KdTree::nearest`](super::KdTree::nearest) per point, bit for
+//! bit: every point is measured with the same operations in the same order as a leaf scan
+//! (`|p − x|`, the short way round on a wrapping axis, squared and summed axis by axis from
+//! the first), kept as the `k` smallest keys `(distance², index)` (ties by index), and a cell
+//! is skipped only when its bound, less a margin far above any rounding of the cell
+//! arithmetic, lies above the `k`-th distance so far (which only shrinks): no point the exact
+//! search would take is left out, and the `k` best keys of a set do not depend on the order
+//! they are offered in.
 
-use super::{KdTree, Search};
+use super::{key, min_finite};
 use std::f64::consts::TAU;
 
 /// Up to this many dimensions the grid search runs (above, cells multiply and rings thicken).
@@ -27,104 +38,159 @@ const PER_CELL: f64 = 2.0;
 /// Queries per parallel task (consecutive in cell order: they visit the same cells).
 const TASK_POINTS: usize = 128;
 
-/// The grid: the points sorted by cell, by axis, and each cell's range in that order.
-struct Grid<'a> {
-    tree: &'a KdTree,
+impl super::KdTree {
+    /// [`all_nearest`](Self::all_nearest) by the grid search (see the module's docs), for
+    /// `1..=`[`GRID_DIM`] dimensions: the `k` nearest others of every point (`u32::MAX`
+    /// where fewer than `k` exist), `k` per point in the caller's order. Runs on the current
+    /// rayon pool; the lists do not depend on the thread count. Once `stop` says so the tasks
+    /// left do nothing.
+    pub(super) fn grid_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+        debug_assert!((1..=GRID_DIM).contains(&self.dim));
+        let (wrap, flat) = (&self.wrap, &self.flat);
+        match self.dim {
+            1 => Grid::<1>::new(wrap, flat).all_nearest(k, stop),
+            2 => Grid::<2>::new(wrap, flat).all_nearest(k, stop),
+            _ => Grid::<3>::new(wrap, flat).all_nearest(k, stop),
+        }
+    }
+}
+
+/// The grid in `D` dimensions: the points sorted by cell and each cell's range in that order.
+struct Grid<const D: usize> {
+    wrap: [bool; D],
+    /// Per axis what a difference `d` is taken from for the other way round: `2π` on a
+    /// wrapping axis, `+∞` on a limited one (where `min(d, ∞ − d)` is `d`), so that every axis
+    /// is measured by the same branch-free operations.
+    alt: [f64; D],
     /// Cells per axis (the last axis varies fastest in a cell's index).
-    cells: Vec<usize>,
+    cells: [usize; D],
     /// Lower end and width of the cells of each axis.
-    origin: Vec<f64>,
-    width: Vec<f64>,
-    /// Axis `a` of the point at sorted position `s`: `columns[a * n + s]`.
-    columns: Vec<f64>,
+    origin: [f64; D],
+    width: [f64; D],
+    /// The points sorted by cell (stably: within a cell in the order given).
+    points: Vec<[f64; D]>,
     /// The caller's index of each sorted position.
     ids: Vec<u32>,
     /// Cell `c`'s points are the sorted positions `starts[c]..starts[c + 1]`.
     starts: Vec<u32>,
-    /// Slack taken off every ring's bound: far above the rounding of the cell arithmetic.
+    /// Slack taken off every cell's bound: far above the rounding of the cell arithmetic.
     slack: f64,
 }
 
-impl Grid<'_> {
-    /// The cell of coordinate `x` on axis `a`.
+/// The cell of coordinate `x` on an axis of `cells` cells of width `width` from `origin`.
+#[inline]
+fn cell_index(x: f64, origin: f64, width: f64, cells: usize) -> usize {
+    let c = ((x - origin) / width).max(0.0) as usize;
+    c.min(cells - 1)
+}
+
+/// The `i`-th offset from 0 outward: 0, 1, −1, 2, −2, …
+#[inline]
+fn zigzag(i: usize) -> isize {
+    let m = i.div_ceil(2) as isize;
+    if i % 2 == 1 { m } else { -m }
+}
+
+/// The cells a box of offsets spans on each axis, `lo[a]..=hi[a]` (`lo ≤ 0 ≤ hi`).
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct Span<const D: usize> {
+    lo: [isize; D],
+    hi: [isize; D],
+}
+
+impl<const D: usize> Span<D> {
+    /// Whether offset `o` lies in the span on axis `a`.
     #[inline]
-    fn cell_of(&self, a: usize, x: f64) -> usize {
-        let c = ((x - self.origin[a]) / self.width[a]).max(0.0) as usize;
-        c.min(self.cells[a] - 1)
+    fn holds(&self, a: usize, o: isize) -> bool {
+        o >= self.lo[a] && o <= self.hi[a]
+    }
+}
+
+/// Where a query lies in the grid: its cell, how far from the cell's lower and upper sides on
+/// each axis, and how many cells offsets may go below and above it on each (every cell of an
+/// axis once; on a wrapping axis as near the short way round as it can be).
+struct Near<const D: usize> {
+    home: [usize; D],
+    to_lo: [f64; D],
+    to_hi: [f64; D],
+    below: [usize; D],
+    above: [usize; D],
+}
+
+/// The `k` best keys `(distance², index)` of one search so far, sorted.
+struct Best {
+    /// `keys[..len]` are the best so far; `keys.len()` is `k` (≥ 1).
+    keys: Vec<u128>,
+    len: usize,
+    /// The `k`-th distance² so far (`+∞` while fewer than `k` are known).
+    worst: f64,
+}
+
+impl Best {
+    fn new(k: usize) -> Self {
+        Self {
+            keys: vec![0; k.max(1)],
+            len: 0,
+            worst: f64::INFINITY,
+        }
     }
 
-    /// The offsets a ring may take on axis `a` from cell `c`: `[-below, above]`, each cell of
-    /// the axis once (a wrapping axis: as near the short way round as it can be).
-    #[inline]
-    fn reach(&self, a: usize, c: usize) -> (usize, usize) {
-        let g = self.cells[a];
-        if self.tree.wrap[a] {
-            let below = (g - 1) / 2;
-            (below, g - 1 - below)
+    fn clear(&mut self) {
+        self.len = 0;
+        self.worst = f64::INFINITY;
+    }
+
+    fn full(&self) -> bool {
+        self.len == self.keys.len()
+    }
+
+    /// Takes the point at squared distance `d2` (≤ `worst`) with index `id` if its key is
+    /// among the `k` best so far: inserted from the end, where a point measured late (most
+    /// are) lands, when it is taken at all.
+    #[inline(always)]
+    fn offer(&mut self, d2: f64, id: u32) {
+        let key = key(d2, id);
+        let k = self.keys.len();
+        let end = if self.len == k {
+            if key >= self.keys[k - 1] {
+                return;
+            }
+            k
         } else {
-            (c, g - 1 - c)
+            self.len += 1;
+            self.len
+        };
+        // The slot freed at the end, then the larger keys shifted up one by one.
+        let keys = &mut self.keys[..end];
+        let mut pos = end - 1;
+        while pos > 0 && keys[pos - 1] > key {
+            keys[pos] = keys[pos - 1];
+            pos -= 1;
+        }
+        keys[pos] = key;
+        if self.len == k {
+            self.worst = f64::from_bits((self.keys[k - 1] >> 32) as u64);
         }
     }
 }
 
-impl KdTree {
-    /// [`all_nearest`](Self::all_nearest) by the grid search (see the module's docs), for at
-    /// most [`GRID_DIM`] dimensions.
-    pub(super) fn grid_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
-        use rayon::prelude::*;
-        let (n, dim) = (self.ids.len(), self.dim);
-        let grid = self.grid();
-        let mut by_grid = vec![u32::MAX; n * k];
-        by_grid
-            .par_chunks_mut(TASK_POINTS * k)
-            .enumerate()
-            .for_each_init(
-                || (vec![0.0; dim], Vec::with_capacity(k + 1)),
-                |(q, best), (task, rows)| {
-                    if stop() {
-                        return;
-                    }
-                    for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
-                        for (a, x) in q.iter_mut().enumerate() {
-                            *x = grid.columns[a * n + s];
-                        }
-                        let mut search = Search {
-                            q,
-                            k,
-                            exclude: Some(grid.ids[s]),
-                            best: std::mem::take(best),
-                            worst: f64::INFINITY,
-                            block: Vec::new(),
-                        };
-                        search.best.clear();
-                        grid.search(&mut search);
-                        for (slot, &key) in row.iter_mut().zip(&search.best) {
-                            *slot = key as u32;
-                        }
-                        *best = search.best;
-                    }
-                },
-            );
-        let mut lists = vec![u32::MAX; n * k];
-        for (row, &i) in by_grid.chunks_exact(k).zip(&grid.ids) {
-            let i = i as usize;
-            lists[i * k..(i + 1) * k].copy_from_slice(row);
-        }
-        lists
-    }
-
-    /// The grid over the tree's points: about [`PER_CELL`] points per cell, cells about as
-    /// wide on every axis.
-    fn grid(&self) -> Grid<'_> {
-        let (n, dim) = (self.ids.len(), self.dim);
-        let mut origin = vec![0.0; dim];
-        let mut extent = vec![TAU; dim];
+impl<const D: usize> Grid<D> {
+    /// The grid over the points `flat` (`D` numbers each, canonical): about [`PER_CELL`]
+    /// points per cell, cells about as wide on every axis.
+    fn new(wrap: &[bool], flat: &[f64]) -> Self {
+        let points: &[[f64; D]] = flat.as_chunks::<D>().0;
+        let n = points.len();
+        let wrap: [bool; D] = std::array::from_fn(|a| wrap[a]);
+        let mut origin = [0.0; D];
+        let mut extent = [TAU; D];
         let mut largest: f64 = TAU;
-        for a in 0..dim {
-            let column = &self.columns[a * n..(a + 1) * n];
-            if !self.wrap[a] {
-                let lo = column.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        for a in 0..D {
+            if !wrap[a] {
+                let lo = points.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min);
+                let hi = points
+                    .iter()
+                    .map(|p| p[a])
+                    .fold(f64::NEG_INFINITY, f64::max);
                 origin[a] = lo;
                 extent[a] = hi - lo;
                 largest = largest.max(lo.abs()).max(hi.abs());
@@ -139,38 +205,29 @@ impl KdTree {
             (volume * PER_CELL / n as f64).powf(1.0 / spread.len() as f64)
         };
         // At most about 4n cells in all, however lopsided the extents.
-        let cap = (4.0 * n as f64).powf(1.0 / dim as f64).max(1.0);
-        let cells: Vec<usize> = extent
+        let cap = (4.0 * n as f64).powf(1.0 / D as f64).max(1.0);
+        let cells: [usize; D] = std::array::from_fn(|a| {
+            let e = extent[a];
+            if e > 0.0 && side > 0.0 {
+                ((e / side).floor().min(cap) as usize).max(1)
+            } else {
+                1
+            }
+        });
+        let width: [f64; D] = std::array::from_fn(|a| {
+            if extent[a] > 0.0 {
+                extent[a] / cells[a] as f64
+            } else {
+                1.0
+            }
+        });
+        // Counting sort by cell, stable in the given order.
+        let total: usize = cells.iter().product();
+        let cell: Vec<u32> = points
             .iter()
-            .map(|&e| {
-                if e > 0.0 && side > 0.0 {
-                    ((e / side).floor().min(cap) as usize).max(1)
-                } else {
-                    1
-                }
-            })
-            .collect();
-        let width: Vec<f64> = extent
-            .iter()
-            .zip(&cells)
-            .map(|(&e, &g)| if e > 0.0 { e / g as f64 } else { 1.0 })
-            .collect();
-        let mut grid = Grid {
-            tree: self,
-            cells,
-            origin,
-            width,
-            columns: Vec::new(),
-            ids: Vec::new(),
-            starts: Vec::new(),
-            slack: 1e-9 * (1.0 + largest),
-        };
-        // Counting sort by cell, stable in tree order.
-        let total: usize = grid.cells.iter().product();
-        let cell: Vec<u32> = (0..n)
-            .map(|pos| {
-                (0..dim).fold(0, |c, a| {
-                    c * grid.cells[a] + grid.cell_of(a, self.columns[a * n + pos])
+            .map(|p| {
+                (0..D).fold(0, |c, a| {
+                    c * cells[a] + cell_index(p[a], origin[a], width[a], cells[a])
                 }) as u32
             })
             .collect();
@@ -183,109 +240,138 @@ impl KdTree {
         }
         let mut next = starts.clone();
         let mut order = vec![0usize; n];
-        for (pos, &c) in cell.iter().enumerate() {
-            order[next[c as usize] as usize] = pos;
+        for (i, &c) in cell.iter().enumerate() {
+            order[next[c as usize] as usize] = i;
             next[c as usize] += 1;
         }
-        grid.columns = (0..dim)
-            .flat_map(|a| order.iter().map(move |&pos| self.columns[a * n + pos]))
-            .collect();
-        grid.ids = order.iter().map(|&pos| self.ids[pos]).collect();
-        grid.starts = starts;
-        grid
-    }
-}
-
-impl Grid<'_> {
-    /// Offers the points at sorted positions `[from, to)` to the search.
-    #[inline]
-    fn scan(&self, from: usize, to: usize, s: &mut Search<'_>) {
-        match self.cells.len() {
-            1 => self.scan_in::<1>(from, to, s),
-            2 => self.scan_in::<2>(from, to, s),
-            _ => self.scan_in::<GRID_DIM>(from, to, s),
+        Self {
+            wrap,
+            alt: wrap.map(|w| if w { TAU } else { f64::INFINITY }),
+            cells,
+            origin,
+            width,
+            points: order.iter().map(|&i| points[i]).collect(),
+            ids: order.iter().map(|&i| i as u32).collect(),
+            starts,
+            slack: 1e-9 * (1.0 + largest),
         }
     }
 
-    /// [`scan`](Self::scan) in `D` dimensions (known at compile time: the axes unrolled).
-    #[inline(always)]
-    fn scan_in<const D: usize>(&self, from: usize, to: usize, s: &mut Search<'_>) {
+    /// Every point's list (see [`KdTree::grid_nearest`](super::KdTree::grid_nearest)), in
+    /// parallel tasks of consecutive sorted positions.
+    fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+        use rayon::prelude::*;
         let n = self.ids.len();
-        let ids = &self.ids[from..to];
-        let q: [f64; D] = std::array::from_fn(|a| s.q[a]);
-        let wrap: [bool; D] = std::array::from_fn(|a| self.tree.wrap[a]);
-        let columns: [&[f64]; D] =
-            std::array::from_fn(|a| &self.columns[a * n + from..a * n + from + ids.len()]);
-        for (i, &id) in ids.iter().enumerate() {
-            // The operations of KdTree::point_distance2, in its order.
-            let mut d2 = 0.0;
-            for a in 0..D {
-                let d = (columns[a][i] - q[a]).abs();
-                let d = if wrap[a] {
-                    super::min_finite(d, TAU - d)
-                } else {
-                    d
-                };
-                d2 += d * d;
-            }
-            if d2 <= s.worst && Some(id) != s.exclude {
-                s.offer(d2, id);
-            }
+        let mut by_grid = vec![u32::MAX; n * k];
+        if k == 0 {
+            return by_grid;
+        }
+        by_grid
+            .par_chunks_mut(TASK_POINTS * k)
+            .enumerate()
+            .for_each_init(
+                || Best::new(k),
+                |best, (task, rows)| {
+                    if stop() {
+                        return;
+                    }
+                    for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
+                        best.clear();
+                        self.search(&self.points[s], s, best);
+                        for (slot, &key) in row.iter_mut().zip(&best.keys[..best.len]) {
+                            *slot = key as u32;
+                        }
+                    }
+                },
+            );
+        let mut lists = vec![u32::MAX; n * k];
+        for (row, &i) in by_grid.chunks_exact(k).zip(&self.ids) {
+            let i = i as usize;
+            lists[i * k..(i + 1) * k].copy_from_slice(row);
+        }
+        lists
+    }
+
+    /// Where `q` (canonical) lies in the grid.
+    fn near(&self, q: &[f64; D]) -> Near<D> {
+        let mut near = Near {
+            home: [0; D],
+            to_lo: [0.0; D],
+            to_hi: [0.0; D],
+            below: [0; D],
+            above: [0; D],
+        };
+        for a in 0..D {
+            let (g, w) = (self.cells[a], self.width[a]);
+            let c = cell_index(q[a], self.origin[a], w, g);
+            near.home[a] = c;
+            let lo = self.origin[a] + c as f64 * w;
+            near.to_lo[a] = (q[a] - lo).max(0.0);
+            near.to_hi[a] = (lo + w - q[a]).max(0.0);
+            (near.below[a], near.above[a]) = if self.wrap[a] {
+                let below = (g - 1) / 2;
+                (below, g - 1 - below)
+            } else {
+                (c, g - 1 - c)
+            };
+        }
+        near
+    }
+
+    /// The offsets at most `r` off on every axis (within reach).
+    #[inline]
+    fn block(near: &Near<D>, r: usize) -> Span<D> {
+        Span {
+            lo: std::array::from_fn(|a| -(near.below[a].min(r) as isize)),
+            hi: std::array::from_fn(|a| near.above[a].min(r) as isize),
         }
     }
 
-    /// The search of one query (canonical, `s.q`): its cell, then ring after ring while a
-    /// ring may hold a point within the `k`-th distance.
-    fn search(&self, s: &mut Search<'_>) {
-        let dim = self.cells.len();
-        let mut near = Near {
-            home: [0; GRID_DIM],
-            to_lo: [0.0; GRID_DIM],
-            to_hi: [0.0; GRID_DIM],
-            below: [0; GRID_DIM],
-            above: [0; GRID_DIM],
-        };
-        for a in 0..dim {
-            let c = self.cell_of(a, s.q[a]);
-            near.home[a] = c;
-            let lo = self.origin[a] + c as f64 * self.width[a];
-            near.to_lo[a] = (s.q[a] - lo).max(0.0);
-            near.to_hi[a] = (lo + self.width[a] - s.q[a]).max(0.0);
-            (near.below[a], near.above[a]) = self.reach(a, near.home[a]);
-        }
-        let last = (0..dim)
+    /// The search of the query `q` (canonical), leaving out sorted position `me` (none past
+    /// the end): the block around its cell, grown until `k` points are known, then the cells
+    /// the `k`-th distance reaches beyond it.
+    fn search(&self, q: &[f64; D], me: usize, best: &mut Best) {
+        let near = self.near(q);
+        let last = (0..D)
             .map(|a| near.below[a].max(near.above[a]))
             .max()
             .unwrap_or(0);
-        for r in 0..=last {
-            if r > 0 {
-                // A point of ring r lies r cells off on some axis that reaches that far.
-                let bound = (0..dim)
-                    .filter(|&a| near.below[a].max(near.above[a]) >= r)
-                    .map(|a| {
-                        let o = r as isize;
-                        self.off(&near, a, o).min(self.off(&near, a, -o))
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if bound * bound > s.worst {
-                    return;
-                }
+        let mut r = 1;
+        let mut inner = Self::block(&near, r);
+        self.scan_box(&near, &inner, None, q, me, best);
+        while !best.full() {
+            if r >= last {
+                // Every cell is scanned.
+                return;
             }
-            self.ring(r, &near, s);
+            r += 1;
+            let outer = Self::block(&near, r);
+            self.scan_box(&near, &outer, Some(&inner), q, me, best);
+            inner = outer;
+        }
+        // The box of offsets whose bound lies within the k-th distance, on each axis alone.
+        let worst = best.worst;
+        let mut outer = inner;
+        for a in 0..D {
+            outer.hi[a] = outer.hi[a].max(self.extent(&near, a, true, worst) as isize);
+            outer.lo[a] = outer.lo[a].min(-(self.extent(&near, a, false, worst) as isize));
+        }
+        if outer != inner {
+            self.scan_box(&near, &outer, Some(&inner), q, me, best);
         }
     }
 
     /// A lower bound, less the slack, of how far along axis `a` a point of the cell `o`
     /// cells off the query's lies from it.
-    #[inline]
-    fn off(&self, near: &Near, a: usize, o: isize) -> f64 {
+    #[inline(always)]
+    fn off(&self, near: &Near<D>, a: usize, o: isize) -> f64 {
         if o == 0 {
             return 0.0;
         }
         let m = o.unsigned_abs();
         let side = if o > 0 { near.to_hi[a] } else { near.to_lo[a] };
         // Half way round a wrapping axis the other way is as short.
-        let side = if self.tree.wrap[a] && 2 * m >= self.cells[a] {
+        let side = if self.wrap[a] && 2 * m >= self.cells[a] {
             near.to_lo[a].min(near.to_hi[a])
         } else {
             side
@@ -293,103 +379,189 @@ impl Grid<'_> {
         ((m - 1) as f64 * self.width[a] + side - self.slack).max(0.0)
     }
 
-    /// Scans the cells of ring `r`: offsets within `[-below, above]` on every axis, `r` on at
-    /// least one; by rows along the last axis (contiguous in cell order), each skipped when
-    /// its cells' lower bound lies above the `k`-th distance.
-    fn ring(&self, r: usize, near: &Near, s: &mut Search<'_>) {
-        let dim = self.cells.len();
-        let l = dim - 1;
-        let ri = r as isize;
-        let lo: [isize; GRID_DIM] = std::array::from_fn(|a| -(near.below[a].min(r) as isize));
-        let hi: [isize; GRID_DIM] = std::array::from_fn(|a| near.above[a].min(r) as isize);
-        let mut o = lo;
-        loop {
-            let mut row = 0;
-            let mut lead = 0.0;
-            let mut on_ring = false;
-            for (a, &oa) in o.iter().enumerate().take(l) {
-                let g = self.cells[a] as isize;
-                row = row * self.cells[a] + (near.home[a] as isize + oa).rem_euclid(g) as usize;
-                let d = self.off(near, a, oa);
-                lead += d * d;
-                on_ring |= oa.abs() == ri;
+    /// The farthest offset above (`up`) or below the query's cell on axis `a` whose cells'
+    /// bound ([`off`](Self::off)) may lie within `sqrt(r2)`, at most the axis's reach: by
+    /// formula, with a further slack for its own rounding, so never less than the last offset
+    /// whose bound does (and at most one more).
+    #[inline(always)]
+    fn extent(&self, near: &Near<D>, a: usize, up: bool, r2: f64) -> usize {
+        let reach = if up { near.above[a] } else { near.below[a] };
+        if r2 == f64::INFINITY {
+            return reach;
+        }
+        let r = r2.sqrt() + 2.0 * self.slack;
+        // Offset m ≥ 1 is within r when (m − 1)·width + side ≤ r.
+        let fit = |side: f64| {
+            if r < side {
+                0
+            } else {
+                ((r - side) / self.width[a]) as usize + 1
             }
-            if lead <= s.worst {
-                if on_ring {
-                    self.segment(row, lo[l], hi[l], near, s);
-                } else {
-                    // Inside the ring on every other axis: only the last axis's two ends.
-                    for end in [-ri, ri] {
-                        if end >= lo[l] && end <= hi[l] && (end != 0 || ri == 0) {
-                            let d = self.off(near, l, end);
-                            if lead + d * d <= s.worst {
-                                self.segment(row, end, end, near, s);
+        };
+        let mut m = fit(if up { near.to_hi[a] } else { near.to_lo[a] });
+        if self.wrap[a] {
+            // From half way round on, the bound takes the nearer side (see `off`).
+            let other = fit(near.to_lo[a].min(near.to_hi[a]));
+            if 2 * other >= self.cells[a] {
+                m = m.max(other);
+            }
+        }
+        m.min(reach)
+    }
+
+    /// Scans the cells at offsets in `outer` and not in `inner`, row by row along the last
+    /// axis (the rows nearest first), skipping rows whose bound lies above the `k`-th
+    /// distance and trimming each row's ends to the cells within it.
+    fn scan_box(
+        &self,
+        near: &Near<D>,
+        outer: &Span<D>,
+        inner: Option<&Span<D>>,
+        q: &[f64; D],
+        me: usize,
+        best: &mut Best,
+    ) {
+        let l = D - 1;
+        // How many zigzag steps (0, 1, −1, 2, …) cover the outer span of each axis but the last.
+        let steps: [usize; D] =
+            std::array::from_fn(|a| 2 * outer.hi[a].max(-outer.lo[a]) as usize + 1);
+        let mut z = [0usize; D];
+        loop {
+            let o: [isize; D] = std::array::from_fn(|a| zigzag(z[a]));
+            if (0..l).all(|a| outer.holds(a, o[a])) {
+                let mut row = 0;
+                let mut lead = 0.0;
+                let mut inside = inner.is_some();
+                for a in 0..l {
+                    let g = self.cells[a];
+                    row = row * g + (near.home[a] as isize + o[a]).rem_euclid(g as isize) as usize;
+                    let d = self.off(near, a, o[a]);
+                    lead += d * d;
+                    inside &= inner.is_some_and(|i| i.holds(a, o[a]));
+                }
+                if lead <= best.worst {
+                    let rest = best.worst - lead;
+                    let to = outer.hi[l].min(self.extent(near, l, true, rest) as isize);
+                    let from = outer.lo[l].max(-(self.extent(near, l, false, rest) as isize));
+                    match inner {
+                        Some(i) if inside => {
+                            if from < i.lo[l] {
+                                self.segment(row, from, i.lo[l] - 1, near, q, me, best);
+                            }
+                            if to > i.hi[l] {
+                                self.segment(row, i.hi[l] + 1, to, near, q, me, best);
                             }
                         }
-                        if ri == 0 {
-                            break;
-                        }
+                        _ => self.segment(row, from, to, near, q, me, best),
                     }
                 }
             }
-            // The next offsets of the axes before the last.
+            // The next offsets of the axes before the last (the last of them fastest).
             let mut a = l;
             loop {
                 if a == 0 {
                     return;
                 }
                 a -= 1;
-                if o[a] < hi[a] {
-                    o[a] += 1;
+                z[a] += 1;
+                if z[a] < steps[a] {
                     break;
                 }
-                o[a] = lo[a];
+                z[a] = 0;
             }
         }
     }
 
     /// Scans the cells of row `row` at offsets `[from, to]` along the last axis: one range of
     /// sorted positions, or two where it wraps round.
-    #[inline]
-    fn segment(&self, row: usize, from: isize, to: isize, near: &Near, s: &mut Search<'_>) {
-        let l = self.cells.len() - 1;
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn segment(
+        &self,
+        row: usize,
+        from: isize,
+        to: isize,
+        near: &Near<D>,
+        q: &[f64; D],
+        me: usize,
+        best: &mut Best,
+    ) {
+        let l = D - 1;
         let g = self.cells[l] as isize;
-        let base = row * self.cells[l];
         let (first, last) = (near.home[l] as isize + from, near.home[l] as isize + to);
-        let span = |a: isize, b: isize, s: &mut Search<'_>| {
-            let (a, b) = (base + a as usize, base + b as usize);
-            self.scan(self.starts[a] as usize, self.starts[b + 1] as usize, s);
-        };
-        if last < 0 {
-            span(first + g, last + g, s);
+        let (a, b, wrapped) = if last < 0 {
+            (first + g, last + g, None)
         } else if first >= g {
-            span(first - g, last - g, s);
+            (first - g, last - g, None)
         } else if first < 0 {
-            span(first + g, g - 1, s);
-            span(0, last, s);
+            (0, last, Some((first + g, g - 1)))
         } else if last >= g {
-            span(first, g - 1, s);
-            span(0, last - g, s);
+            (first, g - 1, Some((0, last - g)))
         } else {
-            span(first, last, s);
+            (first, last, None)
+        };
+        let base = row * self.cells[l];
+        let range = |a: isize, b: isize| {
+            (
+                self.starts[base + a as usize] as usize,
+                self.starts[base + b as usize + 1] as usize,
+            )
+        };
+        let (s, e) = range(a, b);
+        self.scan(s, e, q, me, best);
+        if let Some((a, b)) = wrapped {
+            let (s, e) = range(a, b);
+            self.scan(s, e, q, me, best);
         }
     }
-}
 
-/// Where a query lies in the grid: its cell, how far from the cell's lower and upper sides on
-/// each axis, and how many cells rings may go below and above it on each.
-struct Near {
-    home: [usize; GRID_DIM],
-    to_lo: [f64; GRID_DIM],
-    to_hi: [f64; GRID_DIM],
-    below: [usize; GRID_DIM],
-    above: [usize; GRID_DIM],
+    /// Offers the points at sorted positions `[from, to)` but `me` to the search. Each is
+    /// measured by the operations of a kd-tree leaf scan, in its order: `|p − x|`, the
+    /// shorter of it and `2π` less it on a wrapping axis (`∞` less it on a limited one is
+    /// never shorter), squared, and summed from the first axis (`0 + t` is `t`).
+    #[inline(always)]
+    fn scan(&self, from: usize, to: usize, q: &[f64; D], me: usize, best: &mut Best) {
+        if D == 2 {
+            // Both axes of a point in the two lanes of one vector: the same IEEE operations
+            // lane by lane (`fast_min` is the plain comparison of `min_finite`; no NaN here).
+            use wide::f64x2;
+            let (qv, alt) = (
+                f64x2::from([q[0], q[D - 1]]),
+                f64x2::from([self.alt[0], self.alt[D - 1]]),
+            );
+            for (pos, p) in (from..to).zip(&self.points[from..to]) {
+                let d = (f64x2::from([p[0], p[D - 1]]) - qv).abs();
+                let d = (alt - d).fast_min(d);
+                let [t0, t1] = (d * d).to_array();
+                let d2 = t0 + t1;
+                if d2 <= best.worst && pos != me {
+                    best.offer(d2, self.ids[pos]);
+                }
+            }
+            return;
+        }
+        for (pos, p) in (from..to).zip(&self.points[from..to]) {
+            let term = |a: usize| {
+                let d = (p[a] - q[a]).abs();
+                let d = min_finite(d, self.alt[a] - d);
+                d * d
+            };
+            let mut d2 = term(0);
+            for a in 1..D {
+                d2 += term(a);
+            }
+            if d2 <= best.worst && pos != me {
+                best.offer(d2, self.ids[pos]);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::{check_lists, check_on_one_thread_and_three, random};
     use super::*;
+    use crate::KdTree;
     use cspace_arm::{JointKind, JointSpace};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;

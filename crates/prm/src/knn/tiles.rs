@@ -13,7 +13,7 @@
 //! lock). Neither changes the lists: a search keeps the `k` smallest keys `(distance², index)`
 //! of the points offered to it, whatever their order, and every point within its final `k`-th
 //! distance is offered, since a threshold only shrinks (a stale one is larger, and lets more
-//! through). The lists are those of one [`KdTree::nearest`] per point, bit for bit, on any
+//! through). The lists are those of one [`KdTree::nearest`](super::KdTree::nearest) per point, bit for bit, on any
 //! thread count.
 //!
 //! # Two compiled copies
@@ -28,7 +28,7 @@
 //! and so the points they let through, are the same bit for bit; and either way only the
 //! candidates' exact double-precision distances decide the lists.
 
-use super::{KdTree, Search, min_finite};
+use super::{Search, Tree, min_finite};
 use std::f64::consts::TAU;
 use std::ops::Range;
 use std::sync::Mutex;
@@ -83,8 +83,9 @@ struct Group<'a> {
     searches: Vec<Search<'a>>,
 }
 
-impl KdTree {
-    /// [`all_nearest`](Self::all_nearest) by symmetric tiles (see the module's docs), by the
+impl Tree {
+    /// [`KdTree::all_nearest`](super::KdTree::all_nearest) by symmetric tiles (see the
+    /// module's docs), by the
     /// compiled copy `kernel`.
     pub(super) fn tile_nearest(
         &self,
@@ -214,7 +215,7 @@ impl KdTree {
 
 /// What every tile shares.
 struct Tiles<'a, 'q> {
-    tree: &'a KdTree,
+    tree: &'a Tree,
     /// Group `g`'s points on axis `a`: `points[g * dim + a]`.
     points: &'a [Lanes],
     /// Query `i` of group `g` on axis `a`, in every lane: `queries[(g * dim + a) * 8 + i]`.
@@ -461,7 +462,7 @@ pub(super) fn threshold(worst: f64, margin: f64) -> f32 {
 /// [`Tiles::queries`]) to point `j` of a group (`points`, one [`Lanes`] per axis), one lane
 /// at a time: the reference of [`masks_portable`] and [`masks_avx2`], which compute it lane
 /// by lane with the same operations in the same order. Per axis, in single precision, those
-/// of [`KdTree::point_distance2`]: `|p − x|`, on a wrapping axis the shorter of it and `2π`
+/// of [`Tree::point_distance2`]: `|p − x|`, on a wrapping axis the shorter of it and `2π`
 /// less it, squared and added.
 #[cfg(test)]
 pub(super) fn sum_one(
