@@ -656,6 +656,55 @@ mod tests {
     }
 
     #[test]
+    fn the_build_leaves_the_tree_to_the_first_query_in_few_dimensions() {
+        use rayon::prelude::*;
+        let space = JointSpace::torus(2);
+        let mut rng = ChaCha8Rng::seed_from_u64(10);
+        // Enough points for a parallel build, had the tree been built eagerly.
+        let pts: Vec<Vec<f64>> = (0..2 * PARALLEL_BUILD)
+            .map(|_| space.sample(&mut rng))
+            .collect();
+        let flat: Vec<f64> = pts.iter().flatten().copied().collect();
+        let lazy = KdTree::from_flat_until(&space, flat.clone(), &|| false);
+        assert!(lazy.tree.get().is_none());
+        assert_eq!(lazy.len(), pts.len());
+        // The lists of the build need no tree.
+        let lists = lazy.all_nearest(6, &|| false);
+        assert!(lazy.tree.get().is_none());
+        let eager = KdTree::from_flat(&space, flat);
+        assert!(eager.tree.get().is_some());
+        assert_eq!(lists, eager.all_nearest(6, &|| false));
+        // Many queries at once on a pool ask for the tree together: one builds it, on its own
+        // thread, and every answer is the eager tree's.
+        let queries: Vec<&Vec<f64>> = pts.iter().step_by(37).collect();
+        let answers: Vec<Vec<(f64, usize)>> = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .expect("pool")
+            .install(|| {
+                queries
+                    .par_iter()
+                    .map(|q| lazy.nearest(q, 8, None))
+                    .collect()
+            });
+        assert!(lazy.tree.get().is_some());
+        for (q, got) in queries.iter().zip(&answers) {
+            assert_eq!(got, &eager.nearest(q, 8, None));
+        }
+        assert_eq!(format!("{lazy:?}"), format!("{eager:?}"));
+        // Above three dimensions the tree is the build's (the tiles and the per-point
+        // searches run on it).
+        let seven = JointSpace::torus(7);
+        let flat7: Vec<f64> = (0..700).map(|i| f64::from(i) * 0.37 % TAU).collect();
+        assert!(
+            KdTree::from_flat_until(&seven, flat7, &|| false)
+                .tree
+                .get()
+                .is_some()
+        );
+    }
+
+    #[test]
     fn small_and_degenerate_inputs() {
         let space = JointSpace::torus(2);
         let empty = KdTree::new(&space, &[]);

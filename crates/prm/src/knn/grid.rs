@@ -658,6 +658,46 @@ mod tests {
     }
 
     #[test]
+    fn dense_clusters_in_sparse_space_in_1_2_and_3_dimensions() {
+        // A dense cluster makes the cells small, so queries far from it find fewer than k
+        // points in their first block and grow it ring by ring; queries at the cluster's
+        // edge reach past their block in the second phase. Wrapping and limited axes, the
+        // cluster across the seam of the wrapping ones.
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for joints in [
+            vec![JointKind::Wrapping],
+            vec![JointKind::Wrapping, JointKind::Wrapping],
+            vec![
+                JointKind::Limited { lo: -3.0, hi: 3.0 },
+                JointKind::Wrapping,
+            ],
+            vec![
+                JointKind::Wrapping,
+                JointKind::Limited { lo: 0.0, hi: 2.0 },
+                JointKind::Wrapping,
+            ],
+        ] {
+            let space = JointSpace::new(joints.clone());
+            let mut pts = random(&space, 60, 14);
+            for _ in 0..1500 {
+                pts.push(
+                    joints
+                        .iter()
+                        .map(|j| match j {
+                            JointKind::Wrapping => {
+                                (rng.random_range(-0.05..0.05f64)).rem_euclid(TAU)
+                            }
+                            JointKind::Limited { lo, .. } => lo + rng.random_range(0.0..0.1),
+                        })
+                        .collect(),
+                );
+            }
+            check(&space, &pts, 10);
+            check(&space, &pts, 1);
+        }
+    }
+
+    #[test]
     fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
