@@ -293,6 +293,8 @@ impl<const D: usize> Grid<D> {
     }
 
     /// Where `q` (canonical) lies in the grid.
+    // Several per-axis arrays are read at the same axis: one index says so best.
+    #[allow(clippy::needless_range_loop)]
     fn near(&self, q: &[f64; D]) -> Near<D> {
         let mut near = Near {
             home: [0; D],
@@ -412,6 +414,8 @@ impl<const D: usize> Grid<D> {
     /// Scans the cells at offsets in `outer` and not in `inner`, row by row along the last
     /// axis (the rows nearest first), skipping rows whose bound lies above the `k`-th
     /// distance and trimming each row's ends to the cells within it.
+    // Several per-axis arrays are read at the same axis: one index says so best.
+    #[allow(clippy::needless_range_loop)]
     fn scan_box(
         &self,
         near: &Near<D>,
