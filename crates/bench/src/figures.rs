@@ -6,6 +6,7 @@ use crate::plan::PlanBench;
 use cspace_plot::{FONT_FAMILY as FAMILY, Figure, Panel, PlotError, palette};
 use plotters::chart::{ChartBuilder, SeriesLabelPosition};
 use plotters::coord::Shift;
+use plotters::coord::combinators::BindKeyPoints;
 use plotters::drawing::DrawingArea;
 use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle, Text, TriangleMarker};
 use plotters::prelude::{DrawingBackend, IntoLogRange};
@@ -85,10 +86,11 @@ impl Figure for CollisionTradeoffFigure<'_> {
                 ])
                 .flatten()
         }));
-        // From a power of ten: plotters labels a log axis from the first one in its range, so
-        // times below it (the seed scene's batched checks) would have no label.
+        // From a power of ten, so that times below the range's first one (the seed scene's
+        // batched checks) have a label.
         let lo = 10f64.powf(lo.log10().floor());
-        let x_range = (-0.04 * max_rate)..(max_rate * 1.12);
+        // Room left of rate 0 for the names of the markers there.
+        let x_range = (-0.1 * max_rate)..(max_rate * 1.12);
         let mut chart = ChartBuilder::on(&area)
             .caption(
                 "Collision back ends: speed against the tree's false positives",
@@ -97,7 +99,10 @@ impl Figure for CollisionTradeoffFigure<'_> {
             .margin(12)
             .x_label_area_size(44)
             .y_label_area_size(64)
-            .build_cartesian_2d(x_range, (lo..hi).log_scale())
+            .build_cartesian_2d(
+                x_range,
+                (lo..hi).log_scale().with_key_points(decade_ticks(lo, hi)),
+            )
             .map_err(draw_err)?;
         chart
             .configure_mesh()
@@ -105,10 +110,6 @@ impl Figure for CollisionTradeoffFigure<'_> {
             .y_desc("ns per configuration check (log)")
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
-            // Enough labels that the decades' 2, 3, 5 get one (plotters thins them out).
-            .y_labels(30)
-            // The labels' own lines suffice; lighter ones between them crowd each decade's top.
-            .y_max_light_lines(0)
             .label_style((FAMILY, 13))
             .axis_desc_style((FAMILY, 14))
             .light_line_style(RGBColor(235, 235, 235))
@@ -174,12 +175,14 @@ impl Figure for CollisionTradeoffFigure<'_> {
             chart
                 .draw_series(std::iter::once(TriangleMarker::new(p, 8, c.filled())))
                 .map_err(draw_err)?;
-            let side = label.clone().pos(Pos::new(HPos::Left, VPos::Center));
+            // Left of the markers, where nothing else is drawn (the tree's depth labels crowd
+            // their right).
+            let side = label.clone().pos(Pos::new(HPos::Right, VPos::Center));
             for (text, at) in [("exact", e), ("parry", p)] {
                 chart
                     .draw_series(std::iter::once(
                         plotters::element::EmptyElement::at(at)
-                            + Text::new(text.to_string(), (11, 0), side.clone()),
+                            + Text::new(text.to_string(), (-11, 0), side.clone()),
                     ))
                     .map_err(draw_err)?;
             }
@@ -202,9 +205,25 @@ type TradeoffChart<'a, DB> = plotters::chart::ChartContext<
     DB,
     plotters::coord::cartesian::Cartesian2d<
         plotters::coord::types::RangedCoordf64,
-        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::combinators::WithKeyPoints<plotters::coord::combinators::LogCoord<f64>>,
     >,
 >;
+
+/// The ticks of a log axis over `lo..=hi`: `m · 10^e` for `m` in 1–9, each once. (plotters'
+/// own log key points can give one value twice, as `99.99…` and `100`, which drew the decade's
+/// label twice over.)
+fn decade_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi >= lo && hi.is_finite()) {
+        return Vec::new();
+    }
+    let first = lo.log10().floor() as i32;
+    let last = hi.log10().ceil() as i32;
+    (first..=last)
+        .flat_map(|e| (1..=9).map(move |m| f64::from(m) * 10f64.powi(e)))
+        // A relative tolerance, so that `lo` itself (a power of ten computed by `powf`) counts.
+        .filter(|&v| v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12))
+        .collect()
+}
 
 /// The batched times of a scene (hollow, in its colour `c`): the tree's dashed curve through
 /// hollow circles (each depth that has a batch figure), exact's hollow square at rate 0; parry
@@ -650,6 +669,22 @@ mod tests {
                 })
             })
             .collect()
+    }
+
+    /// Each decade's values once, from the range's first power of ten to its end.
+    #[test]
+    fn decade_ticks_name_each_value_once() {
+        let t = decade_ticks(10.0, 700.0);
+        assert_eq!(t.len(), 9 + 7);
+        assert_eq!(t[0], 10.0);
+        assert_eq!(t[9], 100.0);
+        assert_eq!(*t.last().expect("ticks"), 700.0);
+        let labels: Vec<String> = t.iter().map(tick).collect();
+        let mut unique = labels.clone();
+        unique.dedup();
+        assert_eq!(labels, unique);
+        assert!(decade_ticks(0.0, 10.0).is_empty());
+        assert!(decade_ticks(f64::NAN, 10.0).is_empty());
     }
 
     /// The batched times are drawn: the hollow curve and square lie below the single checks'
