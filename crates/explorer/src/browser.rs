@@ -108,6 +108,26 @@ pub(crate) fn stop_worker_in(slot: &'static WorkerSlot) {
     }
 }
 
+/// A worker that died (a trap, a script that did not load): the job in progress in `jobs`, if
+/// any, gets `"the {what} worker failed: …"` through `fail`, and the worker in `worker` is
+/// terminated, so that the next job starts a fresh one.
+pub(crate) fn worker_failed<T>(
+    event: &web_sys::ErrorEvent,
+    what: &str,
+    jobs: &'static JobSlot<T>,
+    worker: &'static WorkerSlot,
+    fail: impl FnOnce(&T, String),
+) {
+    event.prevent_default();
+    let message = format!("the {what} worker failed: {}", event.message());
+    jobs.with(|c| {
+        if let Some((_, job)) = c.borrow().as_ref() {
+            fail(job, message);
+        }
+    });
+    stop_worker_in(worker);
+}
+
 /// A field of a JS object (`undefined` when it has none).
 pub(crate) fn field(v: &JsValue, name: &str) -> JsValue {
     js_sys::Reflect::get(v, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED)

@@ -349,14 +349,9 @@ mod browser {
 
     /// An export worker that died: the export fails with its message.
     fn on_error(event: web_sys::ErrorEvent) {
-        event.prevent_default();
-        let message = format!("the export worker failed: {}", event.message());
-        CURRENT.with(|c| {
-            if let Some((_, shared)) = c.borrow().as_ref() {
-                shared.borrow_mut().result = Some(Err(message));
-            }
+        crate::browser::worker_failed(&event, "export", &CURRENT, &WORKER, |shared, message| {
+            shared.borrow_mut().result = Some(Err(message));
         });
-        stop_worker();
     }
 
     fn stop_worker() {

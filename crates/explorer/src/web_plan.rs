@@ -543,14 +543,9 @@ mod browser {
     /// A worker that died (a trap in the planner, a script that did not load): the current
     /// job fails with its message, and the next plan starts a fresh worker.
     fn on_error(event: web_sys::ErrorEvent) {
-        event.prevent_default();
-        let message = format!("the planning worker failed: {}", event.message());
-        CURRENT.with(|c| {
-            if let Some((_, shared)) = c.borrow().as_ref() {
-                shared.borrow_mut().result = Some(Err(message));
-            }
+        crate::browser::worker_failed(&event, "planning", &CURRENT, &WORKER, |shared, message| {
+            shared.borrow_mut().result = Some(Err(message));
         });
-        stop_worker();
     }
 
     fn stop_worker() {

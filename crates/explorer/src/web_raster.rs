@@ -232,14 +232,9 @@ mod browser {
 
     /// A raster worker that died: the current picture fails with its message.
     fn on_error(event: web_sys::ErrorEvent) {
-        event.prevent_default();
-        let message = format!("the raster worker failed: {}", event.message());
-        CURRENT.with(|c| {
-            if let Some((_, reply)) = c.borrow().as_ref() {
-                *reply.borrow_mut() = Some(Err(message));
-            }
+        crate::browser::worker_failed(&event, "raster", &CURRENT, &WORKER, |reply, message| {
+            *reply.borrow_mut() = Some(Err(message));
         });
-        stop_worker();
     }
 
     fn stop_worker() {
