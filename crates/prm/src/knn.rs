@@ -56,7 +56,7 @@ const LEAF: usize = 32;
 /// ```
 ///
 /// In up to three dimensions the tree is built only when a single query first needs it: the
-/// all-nearest search of a roadmap build ([`all_nearest`](Self::all_nearest)) runs on a grid
+/// all-nearest search of a roadmap build runs on a grid
 /// of cells over the points (`knn/grid.rs`) and needs no tree, so a roadmap's build does not
 /// pay for one that its queries may never use (and pays for it once, at its first
 /// [`nearest`](Self::nearest), if they do).
