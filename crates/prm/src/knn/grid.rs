@@ -26,7 +26,7 @@
 //! search would take is left out, and the `k` best keys of a set do not depend on the order
 //! they are offered in.
 
-use super::{key, min_finite};
+use super::min_finite;
 use std::f64::consts::TAU;
 
 /// Up to this many dimensions the grid search runs (above, cells multiply and rings thicken).
@@ -117,10 +117,13 @@ struct Near<const D: usize> {
     above: [usize; D],
 }
 
-/// The `k` best keys `(distance², index)` of one search so far, sorted.
+/// The `k` best keys `(distance², index)` of one search so far, sorted (by distance, ties by
+/// index), as two columns: the shifts of an insertion compare one `f64` and move an `f64`
+/// and a `u32`, where a packed 128-bit key would compare and move two 64-bit halves.
 struct Best {
-    /// `keys[..len]` are the best so far; `keys.len()` is `k` (≥ 1).
-    keys: Vec<u128>,
+    /// `d2[..len]` and `ids[..len]` are the best so far; both are `k` (≥ 1) long.
+    d2: Vec<f64>,
+    ids: Vec<u32>,
     len: usize,
     /// The `k`-th distance² so far (`+∞` while fewer than `k` are known).
     worst: f64,
@@ -129,7 +132,8 @@ struct Best {
 impl Best {
     fn new(k: usize) -> Self {
         Self {
-            keys: vec![0; k.max(1)],
+            d2: vec![0.0; k.max(1)],
+            ids: vec![0; k.max(1)],
             len: 0,
             worst: f64::INFINITY,
         }
@@ -141,18 +145,19 @@ impl Best {
     }
 
     fn full(&self) -> bool {
-        self.len == self.keys.len()
+        self.len == self.d2.len()
     }
 
-    /// Takes the point at squared distance `d2` (≤ `worst`) with index `id` if its key is
+    /// Takes the point at squared distance `d2` (a number ≥ 0) with index `id` if its key is
     /// among the `k` best so far: inserted from the end, where a point measured late (most
-    /// are) lands, when it is taken at all.
+    /// are) lands, when it is taken at all. Squared distances are never −0, so `<` on them
+    /// orders as the bits of `knn::key` do.
     #[inline(always)]
     fn offer(&mut self, d2: f64, id: u32) {
-        let key = key(d2, id);
-        let k = self.keys.len();
+        let k = self.d2.len();
         let end = if self.len == k {
-            if key >= self.keys[k - 1] {
+            let last = self.d2[k - 1];
+            if d2 > last || (d2 == last && id >= self.ids[k - 1]) {
                 return;
             }
             k
@@ -161,15 +166,17 @@ impl Best {
             self.len
         };
         // The slot freed at the end, then the larger keys shifted up one by one.
-        let keys = &mut self.keys[..end];
+        let (ds, is) = (&mut self.d2[..end], &mut self.ids[..end]);
         let mut pos = end - 1;
-        while pos > 0 && keys[pos - 1] > key {
-            keys[pos] = keys[pos - 1];
+        while pos > 0 && (ds[pos - 1] > d2 || (ds[pos - 1] == d2 && is[pos - 1] > id)) {
+            ds[pos] = ds[pos - 1];
+            is[pos] = is[pos - 1];
             pos -= 1;
         }
-        keys[pos] = key;
+        ds[pos] = d2;
+        is[pos] = id;
         if self.len == k {
-            self.worst = f64::from_bits((self.keys[k - 1] >> 32) as u64);
+            self.worst = self.d2[k - 1];
         }
     }
 }
@@ -278,9 +285,7 @@ impl<const D: usize> Grid<D> {
                     for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
                         best.clear();
                         self.search(&self.points[s], s, best);
-                        for (slot, &key) in row.iter_mut().zip(&best.keys[..best.len]) {
-                            *slot = key as u32;
-                        }
+                        row[..best.len].copy_from_slice(&best.ids[..best.len]);
                     }
                 },
             );
