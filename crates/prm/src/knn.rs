@@ -56,10 +56,10 @@ const LEAF: usize = 32;
 /// ```
 ///
 /// In up to three dimensions the tree is built only when a single query first needs it: the
-/// all-nearest search of a roadmap build runs on a grid
-/// of cells over the points (`knn/grid.rs`) and needs no tree, so a roadmap's build does not
-/// pay for one that its queries may never use (and pays for it once, at its first
-/// [`nearest`](Self::nearest), if they do).
+/// all-nearest search of a roadmap build runs on a grid of cells over the points
+/// (`knn/grid.rs`) and needs no tree, so a roadmap's build does not pay for one that its
+/// queries may never use (and pays for it once, at its first [`nearest`](Self::nearest), if
+/// they do).
 #[derive(Clone, Debug)]
 pub struct KdTree {
     dim: usize,
