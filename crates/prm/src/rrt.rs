@@ -87,6 +87,10 @@ struct Tree {
     parent: Vec<u32>,
     clear: Vec<f64>,
     groups: Vec<f64>,
+    /// The x86-64-v3 token where this processor has AVX2: the nearest scan then runs in its
+    /// copy compiled for it ([`Tree::nearest_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 const ROOT: u32 = u32::MAX;
@@ -101,7 +105,19 @@ impl Tree {
             parent: Vec::with_capacity(TREE_CAPACITY),
             clear: Vec::with_capacity(if certified { TREE_CAPACITY * d } else { 0 }),
             groups: Vec::with_capacity(TREE_CAPACITY * d),
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         }
+    }
+
+    /// The same tree scanning by the portable copy only (the tests compare the two).
+    #[cfg(test)]
+    fn portable(mut self) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self.v3 = None;
+        }
+        self
     }
 
     fn len(&self, d: usize) -> usize {
@@ -145,6 +161,21 @@ impl Tree {
     /// Arms of up to eight joints take a copy of the scan compiled for their joint count
     /// ([`Self::nearest_of`]), the same operations in the same order.
     fn nearest(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.v3 {
+            return v3.vectorize(NearestOnV3 {
+                tree: self,
+                q,
+                wrap,
+                v3,
+            });
+        }
+        self.nearest_portable(q, wrap)
+    }
+
+    /// [`Self::nearest`] by the portable scan (`wide`'s lanes, two SSE2 steps per four nodes
+    /// on the baseline x86-64 target).
+    fn nearest_portable(&self, q: &[f64], wrap: &[bool]) -> (usize, f64) {
         match self.d {
             1 => self.nearest_of::<1>(q, wrap),
             2 => self.nearest_of::<2>(q, wrap),
@@ -214,6 +245,85 @@ impl Tree {
         (best_i, best.sqrt())
     }
 
+    /// [`Self::nearest`] in the AVX2 copy (inside [`pulp::x86::V3::vectorize`]), for every
+    /// joint count: per group of [`SCAN`] nodes one 256-bit step per operation of the portable
+    /// scan (the same operations per node in the same order, so the same squared distances to
+    /// the bit), and the nearest so far kept per lane without a branch (each lane's first
+    /// strictly smaller distance and its group), the lanes reduced at the end to the smallest
+    /// distance and, of equals, the smallest node index: the first of equals, as the scan in
+    /// node order takes it.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn nearest_avx2(&self, v3: pulp::x86::V3, q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        macro_rules! by_joints {
+            ($($n:literal)*) => {
+                match self.d {
+                    $($n => if let (Ok(q), Ok(wrap)) =
+                        (<&[f64; $n]>::try_from(q), <&[bool; $n]>::try_from(wrap))
+                    {
+                        return self.nearest_avx2_of::<$n>(v3, q, wrap);
+                    },)*
+                    _ => {}
+                }
+            };
+        }
+        by_joints!(1 2 3 4 5 6 7 8);
+        self.nearest_avx2_any(v3, q, wrap)
+    }
+
+    /// [`Self::nearest_avx2`] for `D` joints (the joint loop unrolled, the query splatted
+    /// once).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn nearest_avx2_of<const D: usize>(
+        &self,
+        v3: pulp::x86::V3,
+        q: &[f64; D],
+        wrap: &[bool; D],
+    ) -> (usize, f64) {
+        use std::arch::x86_64::__m256d;
+        let avx = v3.avx;
+        let sign = avx._mm256_set1_pd(-0.0);
+        let qs: [__m256d; D] = std::array::from_fn(|j| avx._mm256_set1_pd(q[j]));
+        let circle: [__m256d; D] = std::array::from_fn(|j| Lanes4::circle(v3, wrap[j]));
+        let mut near = Lanes4::new(v3);
+        for group in self.groups.chunks_exact(SCAN * D) {
+            let mut s = avx._mm256_setzero_pd();
+            for j in 0..D {
+                let x = Lanes4::load(&group[j * SCAN..(j + 1) * SCAN]);
+                let x = avx._mm256_andnot_pd(sign, avx._mm256_sub_pd(x, qs[j]));
+                let x = avx._mm256_min_pd(x, avx._mm256_sub_pd(circle[j], x));
+                s = avx._mm256_add_pd(s, avx._mm256_mul_pd(x, x));
+            }
+            near.offer(s);
+        }
+        near.nearest()
+    }
+
+    /// [`Self::nearest_avx2`] for any joint count.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn nearest_avx2_any(&self, v3: pulp::x86::V3, q: &[f64], wrap: &[bool]) -> (usize, f64) {
+        let avx = v3.avx;
+        let width = SCAN * self.d;
+        if width == 0 {
+            return (0, 0.0);
+        }
+        let sign = avx._mm256_set1_pd(-0.0);
+        let mut near = Lanes4::new(v3);
+        for group in self.groups.chunks_exact(width) {
+            let mut s = avx._mm256_setzero_pd();
+            for ((joint, &b), &w) in group.chunks_exact(SCAN).zip(q).zip(wrap) {
+                let x = Lanes4::load(joint);
+                let x = avx._mm256_andnot_pd(sign, avx._mm256_sub_pd(x, avx._mm256_set1_pd(b)));
+                let x = avx._mm256_min_pd(x, avx._mm256_sub_pd(Lanes4::circle(v3, w), x));
+                s = avx._mm256_add_pd(s, avx._mm256_mul_pd(x, x));
+            }
+            near.offer(s);
+        }
+        near.nearest()
+    }
+
     /// Takes each lane of group `g`'s squared distances `s` that is strictly nearer than
     /// `best` as the nearest so far (`best`, at node `best_i`), lanes in order: of equal
     /// distances the first wins.
@@ -244,6 +354,97 @@ impl Tree {
     }
 }
 
+/// [`Tree::nearest_avx2`] run inside a function compiled for x86-64-v3 (the scan inlined into
+/// it).
+#[cfg(target_arch = "x86_64")]
+struct NearestOnV3<'t> {
+    tree: &'t Tree,
+    q: &'t [f64],
+    wrap: &'t [bool],
+    v3: pulp::x86::V3,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for NearestOnV3<'_> {
+    type Output = (usize, f64);
+    #[inline(always)]
+    fn call(self) -> (usize, f64) {
+        self.tree.nearest_avx2(self.v3, self.q, self.wrap)
+    }
+}
+
+/// The nearest node so far of an AVX2 scan, per lane: each lane's smallest squared distance
+/// (its first, taken only when strictly smaller) and the group it was in.
+#[cfg(target_arch = "x86_64")]
+struct Lanes4 {
+    v3: pulp::x86::V3,
+    best: std::arch::x86_64::__m256d,
+    /// The node of each lane's best, as a float (exact: far below 2⁵³ nodes).
+    node: std::arch::x86_64::__m256d,
+    /// The nodes of the next offer.
+    next: std::arch::x86_64::__m256d,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Lanes4 {
+    #[inline(always)]
+    fn new(v3: pulp::x86::V3) -> Self {
+        let avx = v3.avx;
+        Self {
+            v3,
+            best: avx._mm256_set1_pd(f64::INFINITY),
+            node: avx._mm256_setzero_pd(),
+            next: avx._mm256_set_pd(3.0, 2.0, 1.0, 0.0),
+        }
+    }
+
+    /// The rest of the circle is `2π − x` on a wrapping joint; on a limited one `+∞ − x`
+    /// (`+∞`, or NaN for a padding node's `+∞`), whose minimum with `x` leaves the term as it
+    /// was (`x`; a padding node's sum, `+∞` or NaN, never wins either way), without a branch
+    /// per joint.
+    #[inline(always)]
+    fn circle(v3: pulp::x86::V3, wraps: bool) -> std::arch::x86_64::__m256d {
+        v3.avx
+            ._mm256_set1_pd(if wraps { TAU } else { f64::INFINITY })
+    }
+
+    /// Four lanes of a tree's groups (`lanes` has [`SCAN`] of them).
+    #[inline(always)]
+    fn load(lanes: &[f64]) -> std::arch::x86_64::__m256d {
+        let four: [f64; SCAN] = std::array::from_fn(|k| lanes[k]);
+        pulp::bytemuck::cast(four)
+    }
+
+    /// The next group's squared distances.
+    #[inline(always)]
+    fn offer(&mut self, s: std::arch::x86_64::__m256d) {
+        use std::arch::x86_64::_CMP_LT_OQ;
+        let avx = self.v3.avx;
+        // Ordered: a NaN distance never wins, as `s < best` in the scan in node order.
+        let better = avx._mm256_cmp_pd::<_CMP_LT_OQ>(s, self.best);
+        self.best = avx._mm256_blendv_pd(self.best, s, better);
+        self.node = avx._mm256_blendv_pd(self.node, self.next, better);
+        self.next = avx._mm256_add_pd(self.next, avx._mm256_set1_pd(SCAN as f64));
+    }
+
+    /// The nearest node and its distance: the smallest of the lanes' bests and, of equals,
+    /// the smallest node index (node 0 at `+∞` when no distance was below it, as the scan in
+    /// node order leaves it).
+    #[inline(always)]
+    fn nearest(&self) -> (usize, f64) {
+        let best: [f64; SCAN] = pulp::bytemuck::cast(self.best);
+        let node: [f64; SCAN] = pulp::bytemuck::cast(self.node);
+        // A lane never taken holds node 0 at `+∞`: it wins only when no lane was taken.
+        let (mut b, mut at) = (f64::INFINITY, 0.0);
+        for (&s, &i) in best.iter().zip(&node) {
+            if s < b || (s == b && i < at) {
+                (b, at) = (s, i);
+            }
+        }
+        (at as usize, b.sqrt())
+    }
+}
+
 /// The distance between `a` and `b` in `space`: [`JointSpace::distance`] to the bit, inline
 /// (the short-way difference per joint, squares summed in joint order).
 #[inline(always)]
@@ -267,6 +468,21 @@ fn interpolate_into(wrap: &[bool], a: &[f64], b: &[f64], t: f64, out: &mut [f64]
             x + t * (y - x)
         };
     }
+}
+
+/// Whether `distance(wrap, a, b) == 0.0`, joint by joint, stopping at the first joint whose
+/// term is not zero (most often the first): a sum of squares is zero exactly when every
+/// square is (each is `≥ 0`, and a positive one keeps the rounded sum positive), and a NaN
+/// term makes both answers `false`.
+#[inline(always)]
+fn coincide(wrap: &[bool], a: &[f64], b: &[f64]) -> bool {
+    for ((&x, &y), &w) in a.iter().zip(b).zip(wrap) {
+        let d = if w { wrap_angle(y - x) } else { y - x };
+        if d * d != 0.0 {
+            return false;
+        }
+    }
+    true
 }
 
 /// `configs` unwrapped in place, each from the one before: [`JointSpace::unwrap_path`] to the
@@ -393,7 +609,7 @@ impl Run<'_, '_> {
                 self.range / dist,
                 &mut self.x,
             );
-            if distance(wrap, tree.node(n, d), &self.x) == 0.0 {
+            if coincide(wrap, tree.node(n, d), &self.x) {
                 return Grow::Trapped;
             }
         }
@@ -939,6 +1155,120 @@ mod scan_tests {
                 }
             }
         }
+    }
+
+    /// Angles near the seam (0 and 2π, either side by an ulp or a hair), repeats of a few
+    /// values, and plain draws: ties and wrapped distances across the seam.
+    fn seam_angle(rng: &mut ChaCha8Rng) -> f64 {
+        match rng.random_range(0..6) {
+            0 => 0.0,
+            1 => TAU - rng.random_range(0.0..1e-9),
+            2 => rng.random_range(0.0..1e-9),
+            3 => [0.5, 1.0, std::f64::consts::PI, 4.0][rng.random_range(0..4)],
+            4 => f64::from_bits(TAU.to_bits() - 1),
+            _ => rng.random_range(0.0..TAU),
+        }
+    }
+
+    #[test]
+    fn both_copies_of_the_nearest_scan_find_the_plain_scan_s_node_at_every_joint_count() {
+        let mut rng = ChaCha8Rng::seed_from_u64(44);
+        for d in (1..=9).chain([12]) {
+            for case in 0..12 {
+                // Every joint wrapping, none, or a random mix.
+                let wrap: Vec<bool> = (0..d)
+                    .map(|j| match case % 3 {
+                        0 => true,
+                        1 => j % 2 == 1,
+                        _ => rng.random_bool(0.5),
+                    })
+                    .collect();
+                let size = [1, 3, 4, 5, 7, 8, 9, 16, 17, 33, 64, 100][case];
+                let (mut fast, mut portable) =
+                    (Tree::new(d, false), Tree::new(d, false).portable());
+                let mut nodes: Vec<Vec<f64>> = Vec::new();
+                for i in 0..size {
+                    // Exact repeats, so that ties occur at every lane and group.
+                    let q: Vec<f64> = if i > 0 && rng.random_bool(0.3) {
+                        nodes[rng.random_range(0..nodes.len())].clone()
+                    } else {
+                        (0..d).map(|_| seam_angle(&mut rng)).collect()
+                    };
+                    fast.push(&q, ROOT, None);
+                    portable.push(&q, ROOT, None);
+                    nodes.push(q);
+                }
+                for probe in 0..60 {
+                    let q: Vec<f64> = if probe % 6 == 0 {
+                        nodes[rng.random_range(0..nodes.len())].clone()
+                    } else {
+                        (0..d).map(|_| seam_angle(&mut rng)).collect()
+                    };
+                    let want = plain_nearest(&nodes, &q, &wrap);
+                    for (name, tree) in [("fast", &fast), ("portable", &portable)] {
+                        let (i, dist) = tree.nearest(&q, &wrap);
+                        assert_eq!(
+                            (i, dist.to_bits()),
+                            (want.0, want.1.to_bits()),
+                            "{name} copy, d {d}, {size} nodes, query {q:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_coincidence_test_is_the_distance_s_zero_test() {
+        use std::f64::consts::PI;
+        let mut rng = ChaCha8Rng::seed_from_u64(45);
+        let awkward = [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            TAU,
+            -TAU,
+            3.0 * PI,
+            1e-170,
+            -1e-160,
+            f64::from_bits(TAU.to_bits() - 1),
+            f64::from_bits(TAU.to_bits() + 1),
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        let angle = |rng: &mut ChaCha8Rng| match rng.random_range(0..3) {
+            0 => awkward[rng.random_range(0..awkward.len())],
+            1 => rng.random_range(-20.0..20.0),
+            _ => seam_angle(rng),
+        };
+        let mut zeros = 0;
+        for d in 1..=9 {
+            for _ in 0..4000 {
+                let wrap: Vec<bool> = (0..d).map(|_| rng.random_bool(0.7)).collect();
+                let a: Vec<f64> = (0..d).map(|_| angle(&mut rng)).collect();
+                let b: Vec<f64> = match rng.random_range(0..4) {
+                    // The same point, the same up to whole turns, or a tiny step away.
+                    0 => a.clone(),
+                    1 => a
+                        .iter()
+                        .zip(&wrap)
+                        .map(|(&x, &w)| if w { x + TAU } else { x })
+                        .collect(),
+                    2 => a
+                        .iter()
+                        .map(|x| x + [1e-170, 1e-9, 0.0][rng.random_range(0..3)])
+                        .collect(),
+                    _ => (0..d).map(|_| angle(&mut rng)).collect(),
+                };
+                let want = distance(&wrap, &a, &b) == 0.0;
+                zeros += usize::from(want);
+                assert_eq!(coincide(&wrap, &a, &b), want, "{a:?} {b:?}, wrap {wrap:?}");
+            }
+        }
+        // Both answers occur often.
+        assert!(zeros > 3000, "{zeros} coinciding pairs");
     }
 
     /// FNV-1a of every waypoint's bits.
