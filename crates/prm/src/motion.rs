@@ -1341,22 +1341,59 @@ impl Culling {
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
         if arm.dof() < PLACED {
-            // The joints in one go (the sines and cosines of two links side by side), the same
-            // points as `link_poses` to the last bit: on clutter7 the iterator's one link at a
-            // time was half the cost of a culled check.
-            let mut joints = [Point2::origin(); PLACED];
-            let n = arm.joint_points_into(q, &mut joints);
-            for (i, pair) in joints[..=n].windows(2).enumerate() {
-                if self.link_collides(checker, i, pair[0], pair[1]) {
-                    return true;
-                }
-            }
-            return false;
+            return self.collides_by_pairs(checker, arm, q);
         }
         for link in arm.link_poses(q) {
             if self.link_collides(checker, link.index, link.start, link.end) {
                 return true;
             }
+        }
+        false
+    }
+
+    /// [`Self::collides`] placing the links two at a time, as
+    /// [`PlanarArm::joint_points_into`] does (the sines and cosines of two links side by
+    /// side; the same operations, so the same points to the last bit: on clutter7 the
+    /// iterator's one link at a time was half the cost of a culled check), and testing each
+    /// pair before placing the next: a configuration that collides stops placing links at its
+    /// first colliding pair (on clutter7 a colliding end check tests about four of the seven
+    /// links), the same links tested in the same order, so the same verdicts.
+    #[inline]
+    fn collides_by_pairs(
+        &self,
+        checker: &dyn CollisionChecker,
+        arm: &PlanarArm,
+        q: &[f64],
+    ) -> bool {
+        let links = arm.links();
+        let relative = arm.convention() == AngleConvention::Relative;
+        let n = links.len().min(q.len());
+        let mut point = arm.base();
+        let mut direction = 0.0;
+        let mut k = 0;
+        while k < n {
+            let pair = k + 1 < n;
+            let d0 = if relative { direction + q[k] } else { q[k] };
+            let d1 = match (pair, relative) {
+                (false, _) => d0,
+                (true, true) => d0 + q[k + 1],
+                (true, false) => q[k + 1],
+            };
+            let (s, c) = cspace_arm::sin_cos_lanes([d0, d1]);
+            let start = point;
+            point += Vector2::new(c[0], s[0]) * links[k];
+            if self.link_collides(checker, k, start, point) {
+                return true;
+            }
+            if pair {
+                let start = point;
+                point += Vector2::new(c[1], s[1]) * links[k + 1];
+                if self.link_collides(checker, k + 1, start, point) {
+                    return true;
+                }
+            }
+            direction = d1;
+            k += 2;
         }
         false
     }
@@ -1578,6 +1615,66 @@ mod own_test_tests {
             assert!(certified.cull.is_some(), "case {case}");
             assert_eq!(certified.own_test, discrete.own_test, "case {case}");
         }
+    }
+
+    #[test]
+    fn the_culled_check_placing_links_in_pairs_is_the_checker_s_verdict_near_contact_too() {
+        // Arms of one to eight links (odd and even counts: the last pair's spare lane), both
+        // conventions, capsules and segments, among many discs (links reach many of them):
+        // the culled check, which stops placing links at the first colliding pair, answers as
+        // the exact checker does, on random configurations and on pairs bisected to within
+        // ~1e-15 rad of contact.
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let (mut near, mut hits) = (0, 0);
+        for case in 0..32 {
+            let links: Vec<f64> = (0..1 + case % 8)
+                .map(|_| rng.random_range(0.03..0.15))
+                .collect();
+            let convention = if case % 3 == 0 {
+                AngleConvention::Absolute
+            } else {
+                AngleConvention::Relative
+            };
+            let arm = PlanarArm::new(Point2::new(0.5, 0.5), links)
+                .expect("arm")
+                .with_convention(convention)
+                .with_link_radius(if case % 2 == 0 { 0.0 } else { 0.01 })
+                .expect("radius");
+            let obstacles = (0..30)
+                .map(|_| {
+                    let c = Point2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+                    Obstacle::Circle(Circle::new(c, rng.random_range(0.01..0.06)).expect("disc"))
+                })
+                .collect();
+            let world = World::new(arm, obstacles);
+            let exact = Exact::new(world.clone());
+            let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            let culled = |q: &[f64]| cull.collides(&exact, world.arm(), q);
+            let space = world.arm().joint_space();
+            for _ in 0..400 {
+                let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
+                assert_eq!(culled(&a), exact.collides(&a), "case {case}, {a:?}");
+                hits += usize::from(exact.collides(&a));
+                if exact.collides(&a) == exact.collides(&b) {
+                    continue;
+                }
+                for _ in 0..60 {
+                    let m: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
+                    if exact.collides(&m) == exact.collides(&a) {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                near += 1;
+                assert_eq!(culled(&a), exact.collides(&a), "case {case}, {a:?}");
+                assert_eq!(culled(&b), exact.collides(&b), "case {case}, {b:?}");
+            }
+        }
+        assert!(
+            near > 1000 && hits > 1000,
+            "{near} brackets, {hits} collisions"
+        );
     }
 
     #[test]
