@@ -1174,6 +1174,72 @@ struct NearGroup {
     obstacle: [usize; 4],
 }
 
+/// A culled single check ([`Culling::collides`]) run inside a function compiled for
+/// x86-64-v3 (the check and its circle tests inlined into it).
+#[cfg(target_arch = "x86_64")]
+struct CulledOnV3<'c, 'a> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+    arm: &'a PlanarArm,
+    q: &'c [f64],
+    v3: pulp::x86::V3,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for CulledOnV3<'_, '_> {
+    type Output = bool;
+    #[inline(always)]
+    fn call(self) -> bool {
+        let Self {
+            cull,
+            checker,
+            arm,
+            q,
+            v3,
+        } = self;
+        Culling::collides_by_pairs(arm, q, &Avx2Links { cull, checker, v3 })
+    }
+}
+
+/// The AVX2 copy of the culled link test ([`Culling::link_collides_avx2`]).
+#[cfg(target_arch = "x86_64")]
+struct Avx2Links<'c> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+    v3: pulp::x86::V3,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl LinkTest for Avx2Links<'_> {
+    #[inline(always)]
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.cull
+            .link_collides_avx2(self.v3, self.checker, index, start, end)
+    }
+}
+
+/// Whether a link placed from `start` to `end` touches an obstacle it can reach: a culled
+/// check's test of one link (a trait, not a closure, so that the AVX2 copy's test is inlined
+/// into the function compiled for it: a closure is compiled on its own, without the
+/// processor features).
+trait LinkTest {
+    /// Whether link `index`, placed from `start` to `end`, touches an obstacle.
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool;
+}
+
+/// The portable culled link test ([`Culling::link_collides`]).
+struct PortableLinks<'c> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+}
+
+impl LinkTest for PortableLinks<'_> {
+    #[inline(always)]
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.cull.link_collides(self.checker, index, start, end)
+    }
+}
+
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
 /// configuration, only those whose bounding circle meets the circle around the link's midpoint.
@@ -1192,6 +1258,10 @@ struct Culling {
     /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
+    /// The x86-64-v3 token where this processor has AVX2: single checks then run in their
+    /// copy compiled for it ([`Culling::link_collides_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 impl Culling {
@@ -1285,6 +1355,8 @@ impl Culling {
             groups,
             by_gap,
             circles_only,
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         })
     }
 
@@ -1341,7 +1413,24 @@ impl Culling {
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
         if arm.dof() < PLACED {
-            return self.collides_by_pairs(checker, arm, q);
+            #[cfg(target_arch = "x86_64")]
+            if let Some(v3) = self.v3 {
+                return v3.vectorize(CulledOnV3 {
+                    cull: self,
+                    checker,
+                    arm,
+                    q,
+                    v3,
+                });
+            }
+            return Self::collides_by_pairs(
+                arm,
+                q,
+                &PortableLinks {
+                    cull: self,
+                    checker,
+                },
+            );
         }
         for link in arm.link_poses(q) {
             if self.link_collides(checker, link.index, link.start, link.end) {
@@ -1358,13 +1447,9 @@ impl Culling {
     /// pair before placing the next: a configuration that collides stops placing links at its
     /// first colliding pair (on clutter7 a colliding end check tests about four of the seven
     /// links), the same links tested in the same order, so the same verdicts.
-    #[inline]
-    fn collides_by_pairs(
-        &self,
-        checker: &dyn CollisionChecker,
-        arm: &PlanarArm,
-        q: &[f64],
-    ) -> bool {
+    /// Each link is tested by `link`: [`Self::link_collides`], or its AVX2 copy.
+    #[inline(always)]
+    fn collides_by_pairs(arm: &PlanarArm, q: &[f64], link: &impl LinkTest) -> bool {
         let links = arm.links();
         let relative = arm.convention() == AngleConvention::Relative;
         let n = links.len().min(q.len());
@@ -1382,13 +1467,13 @@ impl Culling {
             let (s, c) = cspace_arm::sin_cos_lanes([d0, d1]);
             let start = point;
             point += Vector2::new(c[0], s[0]) * links[k];
-            if self.link_collides(checker, k, start, point) {
+            if link.hits(k, start, point) {
                 return true;
             }
             if pair {
                 let start = point;
                 point += Vector2::new(c[1], s[1]) * links[k + 1];
-                if self.link_collides(checker, k + 1, start, point) {
+                if link.hits(k + 1, start, point) {
                     return true;
                 }
             }
@@ -1419,6 +1504,44 @@ impl Culling {
         for g in &self.groups[index] {
             let (dx, dy) = (mx - g.x, my - g.y);
             let mut near = (dx * dx + dy * dy).simd_le(g.reach2).to_bitmask();
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                if checker.link_hits(start, end, g.obstacle[k]) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// [`Self::link_collides`] in the AVX2 copy (inside [`pulp::x86::V3::vectorize`]): each
+    /// group's four circle tests in one 256-bit step per operation, the same operations per
+    /// obstacle (`dx² + dy² ≤ reach²`, ordered), so the same obstacles are asked, in the same
+    /// order.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn link_collides_avx2(
+        &self,
+        v3: pulp::x86::V3,
+        checker: &dyn CollisionChecker,
+        index: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+    ) -> bool {
+        use std::arch::x86_64::{__m256d, _CMP_LE_OQ};
+        let avx = v3.avx;
+        let mid = nalgebra::center(&start, &end);
+        let (mx, my) = (avx._mm256_set1_pd(mid.x), avx._mm256_set1_pd(mid.y));
+        let load = |v: f64x4| -> __m256d { pulp::bytemuck::cast(v.to_array()) };
+        for g in &self.groups[index] {
+            let (dx, dy) = (
+                avx._mm256_sub_pd(mx, load(g.x)),
+                avx._mm256_sub_pd(my, load(g.y)),
+            );
+            let d2 = avx._mm256_add_pd(avx._mm256_mul_pd(dx, dx), avx._mm256_mul_pd(dy, dy));
+            let mut near =
+                avx._mm256_movemask_pd(avx._mm256_cmp_pd::<_CMP_LE_OQ>(d2, load(g.reach2)));
             while near != 0 {
                 let k = near.trailing_zeros() as usize;
                 near &= near - 1;
@@ -1649,7 +1772,18 @@ mod own_test_tests {
             let world = World::new(arm, obstacles);
             let exact = Exact::new(world.clone());
             let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
-            let culled = |q: &[f64]| cull.collides(&exact, world.arm(), q);
+            // The portable copy too (the AVX2 one runs where the processor has it).
+            #[allow(unused_mut)]
+            let mut portable = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            #[cfg(target_arch = "x86_64")]
+            {
+                portable.v3 = None;
+            }
+            let culled = |q: &[f64]| {
+                let verdict = cull.collides(&exact, world.arm(), q);
+                assert_eq!(portable.collides(&exact, world.arm(), q), verdict, "{q:?}");
+                verdict
+            };
             let space = world.arm().joint_space();
             for _ in 0..400 {
                 let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
