@@ -1040,13 +1040,23 @@ fn rake_rounds(
     let mut out = [false; RAKE];
     let (mut batches, mut checks) = (0, 0);
     for round in order.chunks(RAKE) {
-        let last = round.len() - 1;
-        let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
+        let t: [f64; RAKE] = match <&[u32; RAKE]>::try_from(round) {
+            // A whole round (most are): its points without the clamping to the last. Step
+            // indices are at most `MAX_DISCRETE_STEPS`, so through `i32` they convert to the
+            // same doubles, in a conversion that takes two lanes per instruction.
+            Ok(whole) => std::array::from_fn(|lane| f64::from(whole[lane] as i32) * inv),
+            Err(_) => {
+                let last = round.len() - 1;
+                std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv)
+            }
+        };
         write(whole, &t);
         checker.collides_batch(whole, &mut out);
         checks += round.len() as u64;
         batches += 1;
-        if out[..round.len()].iter().any(|&hit| hit) {
+        // Every lane's verdict at once (a partial round's padding lanes copy its last point,
+        // so their verdicts are its own: they change nothing).
+        if out.iter().fold(false, |any, &hit| any | hit) {
             return (false, batches, checks);
         }
     }
