@@ -85,7 +85,7 @@
 
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
-use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
+use cspace_arm::{AngleConvention, JointKind, JointSpace, PlanarArm};
 use cspace_collision::{
     Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World, link_distance_below,
 };
@@ -640,7 +640,11 @@ impl<'a> MotionValidator<'a> {
     #[inline(always)]
     fn difference_into(&mut self, a: &[f64], b: &[f64]) {
         for (((o, j), &x), &y) in self.delta.iter_mut().zip(self.space.joints()).zip(a).zip(b) {
-            *o = j.difference(x, y);
+            // `j.difference(x, y)`, the wrap without its mispredicted branches.
+            *o = match j {
+                JointKind::Wrapping => crate::space::wrap_angle_unbranched(y - x),
+                JointKind::Limited { .. } => y - x,
+            };
         }
     }
 

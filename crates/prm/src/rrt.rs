@@ -44,7 +44,7 @@
 use crate::error::End;
 use crate::params::RrtParams;
 use crate::query::check_end;
-use crate::space::PlanningSpace;
+use crate::space::{PlanningSpace, wrap_angle_positive_unbranched, wrap_angle_unbranched};
 use crate::{
     Answer, EdgeMode, Goal, MotionValidator, Path, PlanError, PlanRequest, Stats, Termination,
 };
@@ -451,7 +451,11 @@ impl Lanes4 {
 fn distance(wrap: &[bool], a: &[f64], b: &[f64]) -> f64 {
     let mut s = 0.0;
     for ((&x, &y), &w) in a.iter().zip(b).zip(wrap) {
-        let d = if w { wrap_angle(y - x) } else { y - x };
+        let d = if w {
+            wrap_angle_unbranched(y - x)
+        } else {
+            y - x
+        };
         s += d * d;
     }
     s.sqrt()
@@ -463,7 +467,7 @@ fn distance(wrap: &[bool], a: &[f64], b: &[f64]) -> f64 {
 fn interpolate_into(wrap: &[bool], a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
     for (((o, &x), &y), &w) in out.iter_mut().zip(a).zip(b).zip(wrap) {
         *o = if w {
-            wrap_angle_positive(x + t * wrap_angle(y - x))
+            wrap_angle_positive_unbranched(x + t * wrap_angle_unbranched(y - x))
         } else {
             x + t * (y - x)
         };
@@ -477,7 +481,11 @@ fn interpolate_into(wrap: &[bool], a: &[f64], b: &[f64], t: f64, out: &mut [f64]
 #[inline(always)]
 fn coincide(wrap: &[bool], a: &[f64], b: &[f64]) -> bool {
     for ((&x, &y), &w) in a.iter().zip(b).zip(wrap) {
-        let d = if w { wrap_angle(y - x) } else { y - x };
+        let d = if w {
+            wrap_angle_unbranched(y - x)
+        } else {
+            y - x
+        };
         if d * d != 0.0 {
             return false;
         }

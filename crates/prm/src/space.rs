@@ -112,3 +112,96 @@ impl std::fmt::Debug for PlanningSpace<'_> {
             .finish()
     }
 }
+
+/// [`cspace_arm::wrap_angle`] to the bit, its turn count chosen without a branch where the
+/// shortcut applies (`x + π` in `[−2π, 4π)`: always, for differences of canonical angles):
+/// the turn is `1` at or past `2π`, `−1` below `0`, else `0`, as the shortcut's cascade of
+/// ranges picks it, and `x − 2π·k` is the same operation; the rest takes the library
+/// function. The cascade's branches depend on where the random angles of a planner's
+/// extensions fall, and so mispredict often; a comparison turned into a number does not.
+#[inline(always)]
+pub(crate) fn wrap_angle_unbranched(x: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let s = x + PI;
+    if !(s >= -TAU && s < 2.0 * TAU) {
+        return cspace_arm::wrap_angle(x);
+    }
+    let k = f64::from(u8::from(s >= TAU)) - f64::from(u8::from(s < 0.0));
+    let mut r = x - TAU * k;
+    // Rounding can land exactly on the excluded end (or a hair past either end): rare, and
+    // so well predicted.
+    if r >= PI {
+        r -= TAU;
+    } else if r < -PI {
+        r += TAU;
+    }
+    r
+}
+
+/// [`cspace_arm::wrap_angle_positive`] to the bit, without a branch on where `x` lies in
+/// `(−2π, 4π)` (the shortcut's ranges): `x − 2π·k` with `k` `1` at or past `2π`, `−1` below
+/// `0`, else `0` (`x − (−2π)` is `x + 2π` exactly, and `x − 0` is `x`, a negative zero
+/// included); the rest takes the library function.
+#[inline(always)]
+pub(crate) fn wrap_angle_positive_unbranched(x: f64) -> f64 {
+    use std::f64::consts::TAU;
+    if !(x > -TAU && x < 2.0 * TAU) {
+        return cspace_arm::wrap_angle_positive(x);
+    }
+    let k = f64::from(u8::from(x >= TAU)) - f64::from(u8::from(x < 0.0));
+    let mut r = x - TAU * k;
+    if r >= TAU {
+        r -= TAU;
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::{PI, TAU};
+
+    #[test]
+    fn the_unbranched_wraps_are_the_arm_crate_s_to_the_bit() {
+        // Every multiple of π from −6π to 6π and its neighbours a few ulps either side, zeros,
+        // huge and non-finite values, and random angles over several turns.
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for k in -12..=12 {
+            let m = f64::from(k) * PI;
+            let mut up = m;
+            let mut down = m;
+            xs.push(m);
+            for _ in 0..4 {
+                up = up.next_up();
+                down = down.next_down();
+                xs.extend([up, down]);
+            }
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        xs.extend((0..200_000).map(|_| rng.random_range(-4.0 * TAU..4.0 * TAU)));
+        for x in xs {
+            assert_eq!(
+                wrap_angle_unbranched(x).to_bits(),
+                cspace_arm::wrap_angle(x).to_bits(),
+                "wrap_angle({x:e})"
+            );
+            assert_eq!(
+                wrap_angle_positive_unbranched(x).to_bits(),
+                cspace_arm::wrap_angle_positive(x).to_bits(),
+                "wrap_angle_positive({x:e})"
+            );
+        }
+    }
+}
