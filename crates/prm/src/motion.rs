@@ -29,7 +29,11 @@
 //! same checks counted, in fewer batches.
 //! A planner extending a tree asks for the new end and the edge to it in one call
 //! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
-//! refused extensions collide), then the edge's rake.
+//! refused extensions collide), then the edge's rake. A single check through the culling
+//! places the links two at a time and tests each pair before placing the next (a colliding
+//! configuration stops at its first colliding pair), its circle tests four obstacles per
+//! 256-bit AVX2 step where the processor has them: the same links and obstacles asked in the
+//! same order, so the same verdicts.
 //!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way

@@ -23,11 +23,15 @@
 //! straight motions are the short way round on wrapping joints ([`JointSpace::interpolate`]).
 //! Nearest neighbours are exact: a scan of every node, four at a time over the nodes stored
 //! joint by joint (the trees of a first solution stay small: the benchmark problems' medians
-//! are 19 and 39 nodes, where a scan beats any search structure). The inner loops do their
-//! joint-space arithmetic without library calls (`floor`, `fmod`), to the same bits as
-//! [`JointSpace`]'s, and the trees make room for 64 nodes up front: a run plans the same
-//! paths as with the plain arithmetic, in about a third less of the planner's own time
-//! (`examples/rrt_timing.rs`).
+//! are 19 and 39 nodes, where a scan beats any search structure), in 256-bit AVX2 steps where
+//! the processor has them (through `pulp`'s x86-64-v3 token, the nearest so far kept per lane
+//! without a branch; the same squared distances and the same node, the first of equals, as the
+//! portable scan). The inner loops do their joint-space arithmetic without library calls
+//! (`floor`, `fmod`) and without branching on where an angle lies (the turn count a
+//! comparison turned into a number: those branches followed the random angles and
+//! mispredicted), to the same bits as [`JointSpace`]'s, and the trees make room for 64 nodes
+//! up front: a run plans the same paths as with the plain arithmetic, in about a third less
+//! of the planner's own time (`examples/rrt_timing.rs`).
 //!
 //! A solve allocates little besides its trees and its path: the per-joint scratch lives inline
 //! (arms of up to eight joints), the validator borrows the arm and builds no culling tables it

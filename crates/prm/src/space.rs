@@ -123,7 +123,7 @@ impl std::fmt::Debug for PlanningSpace<'_> {
 pub(crate) fn wrap_angle_unbranched(x: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let s = x + PI;
-    if !(s >= -TAU && s < 2.0 * TAU) {
+    if !(-TAU..2.0 * TAU).contains(&s) {
         return cspace_arm::wrap_angle(x);
     }
     let k = f64::from(u8::from(s >= TAU)) - f64::from(u8::from(s < 0.0));
