@@ -19,6 +19,7 @@
 use super::{CACHED_ORDERS, MotionValidator, ORDERS, RAKE, Steps, bisection_order, steps};
 use crate::EdgeMode;
 use crate::space::Source;
+use cspace_arm::{JointSpace, wrap_angle};
 use std::collections::VecDeque;
 
 /// An edge whose rake is under way.
@@ -71,41 +72,20 @@ pub(super) struct Packing {
 /// Writes the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) into `qs` from
 /// row `at` on (rows of `a.len()` numbers; `qs` grows when it must, and is never cleared, so
 /// that writing a round costs no zeroing): the rake's operations, so the rake's
-/// configurations to the last bit.
-#[inline(never)]
+/// configurations to the last bit. Inlined into [`MotionValidator::packed_rounds`], whose
+/// copies per joint count know `a.len()`, so that each row is a few unrolled steps.
+#[inline(always)]
 fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
     let d = a.len();
     let (from, to) = (at as usize * d, (at as usize + points.len()) * d);
     if qs.len() < to {
         qs.resize(to.max(2 * qs.len()), 0.0);
     }
-    let rows = &mut qs[from..to];
-    // The joints unrolled for the usual arms.
-    match d {
-        2 => put_rows::<2>(rows, a, delta, points, inv),
-        3 => put_rows::<3>(rows, a, delta, points, inv),
-        7 => put_rows::<7>(rows, a, delta, points, inv),
-        _ => {
-            for (q, &mid) in rows.chunks_exact_mut(d).zip(points) {
-                let t = mid as f64 * inv;
-                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
-                    *q = x + t * dx;
-                }
-            }
-        }
-    }
-}
-
-/// [`put_points`]'s rows of `D` joints.
-#[inline(always)]
-fn put_rows<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
-    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
-        return;
-    };
-    for (q, &mid) in rows.chunks_exact_mut(D).zip(points) {
+    let delta = &delta[..d];
+    for (q, &mid) in qs[from..to].chunks_exact_mut(d).zip(points) {
         let t = mid as f64 * inv;
-        for j in 0..D {
-            q[j] = a[j] + t * delta[j];
+        for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+            *q = x + t * dx;
         }
     }
 }
@@ -130,23 +110,62 @@ impl MotionValidator<'_> {
     /// `motion_valid_between` counts it), all of them before the first batch: the edges
     /// from the one it stops at on are invalid. A deadline is therefore noticed after at most
     /// one list's batches (a roadmap's task of 32 edges).
+    ///
+    /// The length of every edge found valid goes into `lengths[e]` (when `lengths` is that
+    /// long; pass `&mut []` for none): its joint-space distance
+    /// [`JointSpace::distance`](cspace_arm::JointSpace::distance) to the last bit (the norm
+    /// of the short-way difference its step count comes from), a roadmap's edge cost without a
+    /// second pass over the ends. The lengths of invalid edges are unspecified.
     pub(crate) fn motions_valid_packed<'q>(
         &mut self,
         edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
         ok: &mut [bool],
+        lengths: &mut [f64],
     ) {
         let (EdgeMode::Discrete { resolution }, true, Source::Checker(checker)) =
             (self.mode, self.packs(), self.source)
         else {
-            for ((a, b), ok) in edges.into_iter().zip(ok.iter_mut()) {
+            for (e, ((a, b), ok)) in edges.into_iter().zip(ok.iter_mut()).enumerate() {
                 *ok = self.motion_valid_between(a, &[], b, &[]);
+                if *ok && let Some(l) = lengths.get_mut(e) {
+                    *l = self.space.distance(a, b);
+                }
             }
             return;
         };
-        let d = self.dim;
+        // The rounds compiled once per joint count up to eight, so that the joints' loops
+        // (differences, step counts, rows) unroll; the count chosen once per list.
+        macro_rules! by_joints {
+            ($($n:literal)*) => {
+                match self.dim {
+                    $($n => self.packed_rounds(checker, resolution, $n, edges, ok, lengths),)*
+                    d => self.packed_rounds(checker, resolution, d, edges, ok, lengths),
+                }
+            };
+        }
+        by_joints!(1 2 3 4 5 6 7 8);
+    }
+
+    /// The packed rounds of [`Self::motions_valid_packed`] for arms of `d`
+    /// joints (inlined with `d` a constant by its callers).
+    #[inline(always)]
+    fn packed_rounds<'q>(
+        &mut self,
+        checker: &dyn cspace_collision::CollisionChecker,
+        resolution: f64,
+        d: usize,
+        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
+        ok: &mut [bool],
+        lengths: &mut [f64],
+    ) {
         let mut p = std::mem::take(&mut self.packing);
         p.pending.clear();
         p.ends.clear();
+        // The edge's difference, in a slice of `d` numbers known outside the loop (the
+        // validator's own is put back at the end; an edge with its own rake gets it there).
+        let mut scratch = std::mem::take(&mut self.delta);
+        let delta = &mut scratch[..d];
+        let torus = self.space.is_torus();
         // Configurations in the batch's whole rounds and in its partial ones.
         let mut counts = [0u32; 2];
         // The edges' first rounds go straight into the batch, whole ones first: each is then a
@@ -157,9 +176,9 @@ impl MotionValidator<'_> {
                 *ok = false;
                 continue;
             }
-            let a = &a[..d];
-            self.space.difference_into(a, b, &mut self.delta);
-            *ok = match steps(&self.delta, resolution) {
+            let (a, b) = (&a[..d], &b[..d]);
+            difference(&self.space, torus, a, b, delta);
+            *ok = match steps(delta, resolution) {
                 Steps::Refused => false,
                 Steps::EndsOnly => true,
                 Steps::Interior(n) if (n as usize) < CACHED_ORDERS => {
@@ -173,11 +192,11 @@ impl MotionValidator<'_> {
                     };
                     let start = *rows;
                     *rows += first.len() as u32;
-                    put_points(batch, start, a, &self.delta, first, inv);
+                    put_points(batch, start, a, delta, first, inv);
                     let ends = p.ends.len();
                     if order.len() > RAKE {
                         p.ends.extend_from_slice(a);
-                        p.ends.extend_from_slice(&self.delta);
+                        p.ends.extend_from_slice(delta);
                     }
                     p.pending.push(Pending {
                         edge: e,
@@ -191,10 +210,19 @@ impl MotionValidator<'_> {
                 }
                 // Longer edges (a thousand steps and more) are rare: their own rake.
                 Steps::Interior(n) => {
+                    let mut own = std::mem::take(&mut self.delta);
+                    own.clear();
+                    own.extend_from_slice(delta);
+                    self.delta = own;
                     self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
                 }
             };
+            // The norm `steps` took (the same sum, so the same number: the compiler shares it).
+            if let Some(l) = lengths.get_mut(e) {
+                *l = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
+            }
         }
+        self.delta = scratch;
         let mut from = 0;
         while !p.pending.is_empty() {
             if from > 0 {
@@ -249,7 +277,23 @@ impl MotionValidator<'_> {
     }
 }
 
+/// The short-way difference from `a` to `b` into `out`: [`JointSpace::difference_into`]'s
+/// operations (`torus` = [`JointSpace::is_torus`]), inlined into the packed rounds.
+#[inline(always)]
+fn difference(space: &JointSpace, torus: bool, a: &[f64], b: &[f64], out: &mut [f64]) {
+    if torus {
+        for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
+            *o = wrap_angle(y - x);
+        }
+    } else {
+        for (((o, j), &x), &y) in out.iter_mut().zip(space.joints()).zip(a).zip(b) {
+            *o = j.difference(x, y);
+        }
+    }
+}
+
 /// The bisection order of an edge of `n < CACHED_ORDERS` steps, from the shared cache.
+#[inline(always)]
 fn cached_order(n: u32) -> &'static [u32] {
     match ORDERS.get(n as usize) {
         Some(cached) => cached.get_or_init(|| {
@@ -363,12 +407,19 @@ mod tests {
             let (list, tail) = rest.split_at(take);
             rest = tail;
             let mut ok = vec![false; list.len()];
+            let mut lengths = vec![f64::NAN; list.len()];
             let before = packed.checks();
-            packed.motions_valid_packed(list.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+            let pairs = list.iter().map(|(a, b)| (&a[..], &b[..]));
+            packed.motions_valid_packed(pairs, &mut ok, &mut lengths);
             let one_before = one.checks();
-            for ((a, b), &got) in list.iter().zip(&ok) {
+            let space = c.world().arm().joint_space();
+            for (((a, b), &got), &length) in list.iter().zip(&ok).zip(&lengths) {
                 let want = one.motion_valid_between(a, &[], b, &[]);
                 assert_eq!(got, want, "{} at {resolution}: {a:?} → {b:?}", c.name());
+                // A valid edge's length: its distance, to the last bit.
+                if want {
+                    assert_eq!(length.to_bits(), space.distance(a, b).to_bits());
+                }
                 valid += usize::from(want);
                 invalid += usize::from(!want);
                 let n = (c.world().arm().joint_space().distance(a, b) / resolution).ceil();
@@ -417,11 +468,22 @@ mod tests {
         edges: &[(Vec<f64>, Vec<f64>)],
     ) -> (Vec<bool>, Vec<bool>) {
         let mut ok = vec![true; edges.len()];
-        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
-        let want = edges
+        let mut lengths = vec![f64::NAN; edges.len()];
+        v.motions_valid_packed(
+            edges.iter().map(|(a, b)| (&a[..], &b[..])),
+            &mut ok,
+            &mut lengths,
+        );
+        let want: Vec<bool> = edges
             .iter()
             .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
             .collect();
+        // Every edge found valid has its length, the distance to the last bit.
+        for (((a, b), &valid), length) in edges.iter().zip(&ok).zip(lengths) {
+            if valid {
+                assert_eq!(length.to_bits(), v.space().distance(a, b).to_bits());
+            }
+        }
         (ok, want)
     }
 

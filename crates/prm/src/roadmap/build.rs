@@ -1,17 +1,21 @@
 //! The build: sampling, neighbour search and edge checks in sequence, assembled into a
 //! [`Roadmap`].
 
-use super::edges::check_edges;
+use super::assembly::Assembly;
+use super::edges::{EdgeProgress, TASK_EDGES, check_edges};
 use super::neighbours::{candidate_pairs, neighbour_lists};
 use super::sampling::sample_nodes;
 use super::validators::Validators;
-use super::{Edge, Node, Planner, PrmParams, Roadmap};
+use super::{Planner, PrmParams, Roadmap};
 use crate::{EdgeMode, KdTree, PlanError, PlanRequest, PlanningSpace, Termination};
 use cspace_collision::Progress;
 use cspace_collision::progress::Work;
-use petgraph::graph::{NodeIndex, UnGraph};
 use rayon::prelude::*;
 use web_time::Instant;
+
+/// Candidate edges per piece of the edge checks: the graph is filled one piece behind them (a
+/// whole number of tasks; a build of 5000 nodes at `k = 10` has 14 or so).
+const PIECE_EDGES: usize = 64 * TASK_EDGES;
 
 /// Builds a roadmap for the request's roadmap planner (PRM, PRM* or lazy PRM) over the
 /// free space of `space`.
@@ -164,59 +168,72 @@ pub(crate) fn build(
     let lazy = params.planner == Planner::LazyPrm;
     let pairs = candidate_pairs(&lists, n, k, termination);
     interrupted("finding neighbours")?;
-    let (valid, edge_checks) = if lazy || pairs.is_empty() {
+    let mut valid = vec![lazy; pairs.len()];
+    let mut costs = vec![f64::NAN; pairs.len()];
+    let flat = &nodes.flat;
+    let (assembly, edge_checks) = if lazy || pairs.is_empty() {
         if let Some(b) = bar {
             b.inc(slots);
         }
-        (vec![true; pairs.len()], 0)
+        pairs
+            .par_iter()
+            .zip(costs.par_iter_mut())
+            .for_each(|(&(i, j), cost)| {
+                let (i, j) = (i as usize, j as usize);
+                *cost = space.distance(&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d]);
+            });
+        let mut assembly = Assembly::new(flat, d, n, pairs.len(), !lazy);
+        assembly.add(&pairs, &valid, &costs);
+        (assembly, 0)
     } else {
-        check_edges(&pool, &nodes, d, certified, &pairs, (bar, slots))
-    };
-    pool.stopped("checking edges")?;
-
-    // The costs and the nodes' vectors in parallel; the graph itself is filled in order.
-    let flat = &nodes.flat;
-    let costs: Vec<f64> = pairs
-        .par_iter()
-        .zip(valid.par_iter())
-        .map(|(&(i, j), &ok)| {
-            let (i, j) = (i as usize, j as usize);
-            if ok {
-                space.distance(&flat[i * d..(i + 1) * d], &flat[j * d..(j + 1) * d])
-            } else {
-                f64::NAN
-            }
-        })
-        .collect();
-    let weights: Vec<Node> = flat
-        .par_chunks_exact(d.max(1))
-        .take(n)
-        .map(|q| Node { q: q.to_vec() })
-        .collect();
-    let edge_count = valid.iter().filter(|&&ok| ok).count();
-    let mut graph = UnGraph::<Node, Edge>::with_capacity(n, edge_count);
-    for w in weights {
-        graph.add_node(w);
-    }
-    for ((&(i, j), ok), cost) in pairs.iter().zip(valid).zip(costs) {
-        if ok {
-            graph.add_edge(
-                NodeIndex::new(i as usize),
-                NodeIndex::new(j as usize),
-                Edge {
-                    cost,
-                    checked: !lazy,
+        // The graph is filled in candidate order, one piece behind the checks: while the
+        // threads check a piece's edges, one of them adds the last piece's valid edges (and
+        // first the nodes), so that the serial work overlaps the parallel work.
+        let progress = EdgeProgress::new(bar, slots, pairs.len());
+        let mut assembly = None;
+        let mut checks = 0;
+        let mut last: Option<(&[(u32, u32)], &[bool], &[f64])> = None;
+        for ((ps, ok), cost) in pairs
+            .chunks(PIECE_EDGES)
+            .zip(valid.chunks_mut(PIECE_EDGES))
+            .zip(costs.chunks_mut(PIECE_EDGES))
+        {
+            let (piece, ()) = rayon::join(
+                || {
+                    check_edges(
+                        &pool,
+                        &nodes,
+                        d,
+                        certified,
+                        ps,
+                        (&mut *ok, &mut *cost),
+                        &progress,
+                    )
+                },
+                || match (&mut assembly, last) {
+                    (None, _) => assembly = Some(Assembly::new(flat, d, n, pairs.len(), true)),
+                    (Some(a), Some((p, v, c))) => a.add(p, v, c),
+                    (Some(_), None) => {}
                 },
             );
+            checks += piece;
+            last = Some((ps, ok, cost));
         }
-    }
+        let mut assembly = assembly.unwrap_or_else(|| Assembly::new(flat, d, n, 0, true));
+        if let Some((p, v, c)) = last {
+            assembly.add(p, v, c);
+        }
+        (assembly, checks)
+    };
+    pool.stopped("checking edges")?;
+    let (graph, components, component_count) = assembly.finish();
     let mut r = Roadmap {
         graph,
         params: params.clone(),
         space,
         fingerprint: String::new(),
-        components: Vec::new(),
-        component_count: 0,
+        components,
+        component_count,
         index,
         clearances: if certified {
             nodes.clear
@@ -229,7 +246,6 @@ pub(crate) fn build(
         untrusted: false,
         query_edges: params.edges,
     };
-    r.recompute_components();
     r.build_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(r)
 }

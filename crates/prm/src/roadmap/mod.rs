@@ -5,6 +5,7 @@
 //! (`sampling`), the neighbour lists and candidate edges (`neighbours`) and the edge checks
 //! (`edges`); the roadmap itself and its accessors live here.
 
+mod assembly;
 mod build;
 mod edges;
 mod neighbours;
@@ -214,19 +215,7 @@ impl Roadmap {
                 uf.union(a.index(), b.index());
             }
         }
-        let mut label = vec![usize::MAX; n];
-        let mut next = 0;
-        self.components = (0..n)
-            .map(|i| {
-                let r = uf.find_mut(i);
-                if label[r] == usize::MAX {
-                    label[r] = next;
-                    next += 1;
-                }
-                label[r]
-            })
-            .collect();
-        self.component_count = next;
+        (self.components, self.component_count) = assembly::component_labels(&mut uf);
     }
 
     /// The clearances of node `i`, computing them if needed (certified mode).
