@@ -165,9 +165,14 @@ fn every_planner_s_discrete_edges_go_through_the_rake_and_plan_as_before() {
         })
         .with_seed(3)
         .with_edges(STEP);
-        let before = rake.calls();
         let mut with_rake = build_roadmap(&rake, &lazy).expect("build");
-        assert_eq!(rake.calls(), before, "lazy PRM's build checks no edge");
+        // Its only checks are the milestones' (one per draw, batched too): no edge's.
+        let stats = with_rake.stats();
+        assert_eq!(
+            stats.collision_checks, stats.samples as u64,
+            "lazy PRM's build checks no edge"
+        );
+        let before = rake.calls();
         let mut without = build_roadmap(&plain, &lazy).expect("build");
         let a = query(&mut with_rake, &rake, &start, &goal, &never).expect("lazy query");
         assert!(

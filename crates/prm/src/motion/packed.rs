@@ -81,11 +81,36 @@ fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u3
     if qs.len() < to {
         qs.resize(to.max(2 * qs.len()), 0.0);
     }
-    let delta = &delta[..d];
-    for (q, &mid) in qs[from..to].chunks_exact_mut(d).zip(points) {
+    let rows = &mut qs[from..to];
+    macro_rules! by_joints {
+        ($($n:literal)*) => {
+            match d {
+                $($n => put_rows::<$n>(rows, a, delta, points, inv),)*
+                _ => {
+                    for (q, &mid) in rows.chunks_exact_mut(d).zip(points) {
+                        let t = mid as f64 * inv;
+                        for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+                            *q = x + t * dx;
+                        }
+                    }
+                }
+            }
+        };
+    }
+    by_joints!(1 2 3 4 5 6 7 8);
+}
+
+/// [`put_points`]'s rows of `D` joints: the start and difference copied out first (no row can
+/// overlap them, so they stay in registers), each row `D` unrolled steps.
+#[inline(always)]
+fn put_rows<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
+    let (Ok(&a), Ok(&delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
+        return;
+    };
+    for (q, &mid) in rows.chunks_exact_mut(D).zip(points) {
         let t = mid as f64 * inv;
-        for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
-            *q = x + t * dx;
+        for j in 0..D {
+            q[j] = a[j] + t * delta[j];
         }
     }
 }
@@ -97,6 +122,71 @@ impl MotionValidator<'_> {
         self.rake
             && matches!(self.mode, EdgeMode::Discrete { .. })
             && matches!(self.source, Source::Checker(_))
+    }
+
+    /// `ok[i]` = whether configuration `i` of `qs` (rows of [`dim`](Self::dim) numbers) is
+    /// valid, `checks[i]` the collision checks spent on it: in order, the answers and counts
+    /// of [`valid_with_clearances`](Self::valid_with_clearances) (the certified clearances of
+    /// row `i` into `clear`'s row `i`). A validator that [`packs`](Self::packs) checks the
+    /// rows in one [`collides_batch`](cspace_collision::CollisionChecker::collides_batch)
+    /// (which answers `collides` bit for bit), the termination condition checked for each
+    /// before the batch: the rows from the one it stops at on are invalid, with no checks.
+    pub(crate) fn valid_many(
+        &mut self,
+        qs: &[f64],
+        ok: &mut [bool],
+        checks: &mut [u64],
+        clear: &mut [f64],
+    ) {
+        let d = self.dim.max(1);
+        let Source::Checker(checker) = self.source else {
+            return self.valid_one_by_one(qs, ok, checks, clear);
+        };
+        if !self.packs() {
+            return self.valid_one_by_one(qs, ok, checks, clear);
+        }
+        let mut went_on = 0;
+        for (ok, checks) in ok.iter_mut().zip(checks.iter_mut()) {
+            let on = self.go_on();
+            *ok = on;
+            *checks = u64::from(on);
+            went_on += usize::from(on);
+        }
+        if went_on == 0 {
+            return;
+        }
+        let mut hits = std::mem::take(&mut self.packing.hits);
+        if hits.len() < went_on {
+            hits.resize(went_on, false);
+        }
+        checker.collides_batch(&qs[..went_on * d], &mut hits[..went_on]);
+        self.checks += went_on as u64;
+        self.batches += 1;
+        for (ok, &hit) in ok.iter_mut().zip(&hits[..went_on]) {
+            *ok = !hit;
+        }
+        self.packing.hits = hits;
+    }
+
+    /// [`Self::valid_many`] one row at a time.
+    fn valid_one_by_one(
+        &mut self,
+        qs: &[f64],
+        ok: &mut [bool],
+        checks: &mut [u64],
+        clear: &mut [f64],
+    ) {
+        let d = self.dim.max(1);
+        for (((q, ok), ch), c) in qs
+            .chunks_exact(d)
+            .zip(ok.iter_mut())
+            .zip(checks.iter_mut())
+            .zip(clear.chunks_exact_mut(d))
+        {
+            let before = self.checks;
+            *ok = self.valid_with_clearances(q, c);
+            *ch = self.checks - before;
+        }
     }
 
     /// `ok[e]` = whether edge `e` of `edges` (`(a, b)`, both ends valid) is valid in
@@ -485,6 +575,75 @@ mod tests {
             }
         }
         (ok, want)
+    }
+
+    /// `valid_many` of random configurations (near-contact ones among them) against
+    /// `valid_with_clearances` one at a time: the same verdicts and checks, batched when the
+    /// validator packs, one by one when not, and stopped at the same row.
+    #[test]
+    fn many_configurations_get_the_verdicts_and_checks_of_one_at_a_time() {
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        let mode = EdgeMode::Discrete { resolution: 0.05 };
+        let selfish = seed_world(AngleConvention::Relative, 0.0).with_self_collision(true);
+        for (world, packs) in [
+            (seed_world(AngleConvention::Relative, 0.0), true),
+            (clutter7_world(), true),
+            (selfish, false),
+        ] {
+            let exact = Exact::new(world.clone());
+            let tree = CircleTree::new(world, 4).expect("depth 4");
+            for c in [&exact as &dyn CollisionChecker, &tree] {
+                let space = c.world().arm().joint_space();
+                let d = space.dim();
+                let mut qs = Vec::new();
+                for i in 0..200 {
+                    let q = space.sample(&mut rng);
+                    if i % 4 == 0 {
+                        let hit = loop {
+                            let h = space.sample(&mut rng);
+                            if c.collides(&h) {
+                                break h;
+                            }
+                        };
+                        if !c.collides(&q) {
+                            qs.extend(near_contact(c, q, hit));
+                            continue;
+                        }
+                    }
+                    qs.extend(q);
+                }
+                let n = qs.len() / d;
+                for limit in [None, Some(57)] {
+                    let make = || {
+                        let v = MotionValidator::new(c, mode).expect("validator");
+                        match limit {
+                            Some(m) => {
+                                v.with_termination(Termination::never().with_max_iterations(m))
+                            }
+                            None => v,
+                        }
+                    };
+                    let (mut v, mut w) = (make(), make());
+                    assert_eq!(v.packs(), packs, "{}", c.name());
+                    let (mut ok, mut checks) = (vec![true; n], vec![9; n]);
+                    let mut clear = vec![f64::NAN; n * d];
+                    v.valid_many(&qs, &mut ok, &mut checks, &mut clear);
+                    let mut scratch = vec![f64::NAN; d];
+                    for (i, q) in qs.chunks_exact(d).enumerate() {
+                        let before = w.checks();
+                        let want = w.valid_with_clearances(q, &mut scratch);
+                        assert_eq!(ok[i], want, "{} row {i}", c.name());
+                        assert_eq!(checks[i], w.checks() - before, "{} row {i}", c.name());
+                    }
+                    assert_eq!(v.checks(), w.checks());
+                    assert_eq!(v.stopped(), w.stopped());
+                    assert!(ok.iter().any(|&x| x) && ok.iter().any(|&x| !x));
+                    if packs {
+                        assert_eq!(v.batches(), 1, "{}", c.name());
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -46,7 +46,9 @@ pub(super) fn sample_nodes(
         checks: 0,
     };
     let mut batch: Vec<f64> = Vec::new();
-    let mut q = vec![0.0; d];
+    // Numbers of the stream per draw: one `u64` (two words) per joint (`random::<f64>`;
+    // tested).
+    let words = 2 * d as u128;
     while out.count < params.samples {
         pool.stopped("sampling")?;
         if out.draws >= limit {
@@ -67,33 +69,29 @@ pub(super) fn sample_nodes(
         let size = ((wanted as f64 / rate * 1.1) as usize + TASK_DRAWS)
             .clamp(TASK_DRAWS, MAX_BATCH)
             .min(limit - out.draws);
-        batch.clear();
-        for _ in 0..size {
-            space.sample_into(&mut rng, &mut q);
-            batch.extend_from_slice(&q);
-        }
+        // Each task draws its own configurations from the stream at their place in it (the
+        // draws of one batch are `size` consecutive runs of `words` numbers), so that drawing
+        // is parallel too, then checks them.
+        let base = rng.get_word_pos();
+        batch.resize(size * d, 0.0);
         let mut valid = vec![false; size];
         let mut checks = vec![0u64; size];
         let mut clear = vec![f64::NAN; size * d];
         batch
-            .par_chunks(TASK_DRAWS * d)
+            .par_chunks_mut(TASK_DRAWS * d)
             .zip(valid.par_chunks_mut(TASK_DRAWS))
             .zip(checks.par_chunks_mut(TASK_DRAWS))
             .zip(clear.par_chunks_mut(TASK_DRAWS * d))
-            .for_each(|(((qs, ok), ch), cl)| {
-                pool.with(|v| {
-                    for (((q, ok), ch), c) in qs
-                        .chunks_exact(d)
-                        .zip(ok.iter_mut())
-                        .zip(ch.iter_mut())
-                        .zip(cl.chunks_exact_mut(d))
-                    {
-                        let before = v.checks();
-                        *ok = v.valid_with_clearances(q, c);
-                        *ch = v.checks() - before;
-                    }
-                });
+            .enumerate()
+            .for_each(|(t, (((qs, ok), ch), cl))| {
+                let mut draws = rng.clone();
+                draws.set_word_pos(base + (t * TASK_DRAWS) as u128 * words);
+                for q in qs.chunks_exact_mut(d) {
+                    space.sample_into(&mut draws, q);
+                }
+                pool.with(|v| v.valid_many(qs, ok, ch, cl));
             });
+        rng.set_word_pos(base + size as u128 * words);
         let found = out.count;
         for t in 0..size {
             out.draws += 1;
@@ -115,4 +113,37 @@ pub(super) fn sample_nodes(
     }
     pool.stopped("sampling")?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use cspace_arm::{JointKind, JointSpace};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// The tasks' draws from the stream at their word position are the draws one after the
+    /// other: `2 · dim` words each, on circles and intervals, from any position (odd ones and
+    /// those across the generator's buffer included).
+    #[test]
+    fn draws_from_their_place_in_the_stream_are_the_draws_in_order() {
+        for d in 1..=7 {
+            for space in [
+                JointSpace::torus(d),
+                JointSpace::new(vec![JointKind::Limited { lo: -1.0, hi: 2.5 }; d]),
+            ] {
+                let mut rng = ChaCha8Rng::seed_from_u64(7 + d as u64);
+                let words = 2 * d as u128;
+                let in_order: Vec<Vec<f64>> = (0..300).map(|_| space.sample(&mut rng)).collect();
+                assert_eq!(rng.get_word_pos(), 300 * words, "{d} joints");
+                let fresh = ChaCha8Rng::seed_from_u64(7 + d as u64);
+                for at in [0usize, 1, 5, 31, 32, 33, 64, 127, 200, 299] {
+                    let mut draws = fresh.clone();
+                    draws.set_word_pos(at as u128 * words);
+                    for want in &in_order[at..(at + 5).min(300)] {
+                        assert_eq!(&space.sample(&mut draws), want, "{d} joints, draw {at}");
+                    }
+                }
+            }
+        }
+    }
 }
