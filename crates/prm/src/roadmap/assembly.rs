@@ -6,6 +6,9 @@ use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::unionfind::UnionFind;
 use rayon::prelude::*;
 
+/// A piece of the candidate edges checked: the pairs, their verdicts and their costs.
+pub(super) type Piece<'p> = (&'p [(u32, u32)], &'p [bool], &'p [f64]);
+
 /// The graph being filled and the union-find of its components.
 pub(super) struct Assembly {
     pub(super) graph: UnGraph<Node, Edge>,

@@ -1,7 +1,7 @@
 //! The build: sampling, neighbour search and edge checks in sequence, assembled into a
 //! [`Roadmap`].
 
-use super::assembly::Assembly;
+use super::assembly::{Assembly, Piece};
 use super::edges::{EdgeProgress, TASK_EDGES, check_edges};
 use super::neighbours::{candidate_pairs, neighbour_lists};
 use super::sampling::sample_nodes;
@@ -192,7 +192,7 @@ pub(crate) fn build(
         let progress = EdgeProgress::new(bar, slots, pairs.len());
         let mut assembly = None;
         let mut checks = 0;
-        let mut last: Option<(&[(u32, u32)], &[bool], &[f64])> = None;
+        let mut last: Option<Piece<'_>> = None;
         for ((ps, ok), cost) in pairs
             .chunks(PIECE_EDGES)
             .zip(valid.chunks_mut(PIECE_EDGES))
