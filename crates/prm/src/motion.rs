@@ -29,7 +29,11 @@
 //! same checks counted, in fewer batches.
 //! A planner extending a tree asks for the new end and the edge to it in one call
 //! ([`MotionValidator::end_and_motion_valid`]): the end is checked on its own first (where most
-//! refused extensions collide), then the edge's rake.
+//! refused extensions collide), then the edge's rake. A single check through the culling
+//! places the links two at a time and tests each pair before placing the next (a colliding
+//! configuration stops at its first colliding pair), its circle tests four obstacles per
+//! 256-bit AVX2 step where the processor has them: the same links and obstacles asked in the
+//! same order, so the same verdicts.
 //!
 //! # Certified (conservative advancement)
 //! An edge from `a` to `b` is the motion `q(t) = a + t·Δ`, `t ∈ [0, 1]`, `Δ` the short-way
@@ -85,7 +89,7 @@
 
 use crate::space::{PlanningSpace, Source};
 use crate::{PlanError, Stop, Termination};
-use cspace_arm::{AngleConvention, JointSpace, PlanarArm};
+use cspace_arm::{AngleConvention, JointKind, JointSpace, PlanarArm};
 use cspace_collision::{
     Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World, link_distance_below,
 };
@@ -640,7 +644,11 @@ impl<'a> MotionValidator<'a> {
     #[inline(always)]
     fn difference_into(&mut self, a: &[f64], b: &[f64]) {
         for (((o, j), &x), &y) in self.delta.iter_mut().zip(self.space.joints()).zip(a).zip(b) {
-            *o = j.difference(x, y);
+            // `j.difference(x, y)`, the wrap without its mispredicted branches.
+            *o = match j {
+                JointKind::Wrapping => crate::space::wrap_angle_unbranched(y - x),
+                JointKind::Limited { .. } => y - x,
+            };
         }
     }
 
@@ -1040,13 +1048,23 @@ fn rake_rounds(
     let mut out = [false; RAKE];
     let (mut batches, mut checks) = (0, 0);
     for round in order.chunks(RAKE) {
-        let last = round.len() - 1;
-        let t: [f64; RAKE] = std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv);
+        let t: [f64; RAKE] = match <&[u32; RAKE]>::try_from(round) {
+            // A whole round (most are): its points without the clamping to the last. Step
+            // indices are at most `MAX_DISCRETE_STEPS`, so through `i32` they convert to the
+            // same doubles, in a conversion that takes two lanes per instruction.
+            Ok(whole) => std::array::from_fn(|lane| f64::from(whole[lane] as i32) * inv),
+            Err(_) => {
+                let last = round.len() - 1;
+                std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv)
+            }
+        };
         write(whole, &t);
         checker.collides_batch(whole, &mut out);
         checks += round.len() as u64;
         batches += 1;
-        if out[..round.len()].iter().any(|&hit| hit) {
+        // Every lane's verdict at once (a partial round's padding lanes copy its last point,
+        // so their verdicts are its own: they change nothing).
+        if out.iter().fold(false, |any, &hit| any | hit) {
             return (false, batches, checks);
         }
     }
@@ -1174,6 +1192,72 @@ struct NearGroup {
     obstacle: [usize; 4],
 }
 
+/// A culled single check ([`Culling::collides`]) run inside a function compiled for
+/// x86-64-v3 (the check and its circle tests inlined into it).
+#[cfg(target_arch = "x86_64")]
+struct CulledOnV3<'c, 'a> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+    arm: &'a PlanarArm,
+    q: &'c [f64],
+    v3: pulp::x86::V3,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for CulledOnV3<'_, '_> {
+    type Output = bool;
+    #[inline(always)]
+    fn call(self) -> bool {
+        let Self {
+            cull,
+            checker,
+            arm,
+            q,
+            v3,
+        } = self;
+        Culling::collides_by_pairs(arm, q, &Avx2Links { cull, checker, v3 })
+    }
+}
+
+/// The AVX2 copy of the culled link test ([`Culling::link_collides_avx2`]).
+#[cfg(target_arch = "x86_64")]
+struct Avx2Links<'c> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+    v3: pulp::x86::V3,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl LinkTest for Avx2Links<'_> {
+    #[inline(always)]
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.cull
+            .link_collides_avx2(self.v3, self.checker, index, start, end)
+    }
+}
+
+/// Whether a link placed from `start` to `end` touches an obstacle it can reach: a culled
+/// check's test of one link (a trait, not a closure, so that the AVX2 copy's test is inlined
+/// into the function compiled for it: a closure is compiled on its own, without the
+/// processor features).
+trait LinkTest {
+    /// Whether link `index`, placed from `start` to `end`, touches an obstacle.
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool;
+}
+
+/// The portable culled link test ([`Culling::link_collides`]).
+struct PortableLinks<'c> {
+    cull: &'c Culling,
+    checker: &'c dyn CollisionChecker,
+}
+
+impl LinkTest for PortableLinks<'_> {
+    #[inline(always)]
+    fn hits(&self, index: usize, start: Point2<f64>, end: Point2<f64>) -> bool {
+        self.cull.link_collides(self.checker, index, start, end)
+    }
+}
+
 /// Reach culling: a link can only touch the obstacles whose bounding circle comes within its
 /// reach from the base (the sum of the lengths up to it, plus the capsule radius), and, at a
 /// configuration, only those whose bounding circle meets the circle around the link's midpoint.
@@ -1192,6 +1276,10 @@ struct Culling {
     /// by that bound (empty in discrete mode, which measures no clearance).
     by_gap: Vec<Vec<(f64, Circle)>>,
     circles_only: bool,
+    /// The x86-64-v3 token where this processor has AVX2: single checks then run in their
+    /// copy compiled for it ([`Culling::link_collides_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 impl Culling {
@@ -1285,6 +1373,8 @@ impl Culling {
             groups,
             by_gap,
             circles_only,
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         })
     }
 
@@ -1341,22 +1431,72 @@ impl Culling {
     #[inline]
     fn collides(&self, checker: &dyn CollisionChecker, arm: &PlanarArm, q: &[f64]) -> bool {
         if arm.dof() < PLACED {
-            // The joints in one go (the sines and cosines of two links side by side), the same
-            // points as `link_poses` to the last bit: on clutter7 the iterator's one link at a
-            // time was half the cost of a culled check.
-            let mut joints = [Point2::origin(); PLACED];
-            let n = arm.joint_points_into(q, &mut joints);
-            for (i, pair) in joints[..=n].windows(2).enumerate() {
-                if self.link_collides(checker, i, pair[0], pair[1]) {
-                    return true;
-                }
+            #[cfg(target_arch = "x86_64")]
+            if let Some(v3) = self.v3 {
+                return v3.vectorize(CulledOnV3 {
+                    cull: self,
+                    checker,
+                    arm,
+                    q,
+                    v3,
+                });
             }
-            return false;
+            return Self::collides_by_pairs(
+                arm,
+                q,
+                &PortableLinks {
+                    cull: self,
+                    checker,
+                },
+            );
         }
         for link in arm.link_poses(q) {
             if self.link_collides(checker, link.index, link.start, link.end) {
                 return true;
             }
+        }
+        false
+    }
+
+    /// [`Self::collides`] placing the links two at a time, as
+    /// [`PlanarArm::joint_points_into`] does (the sines and cosines of two links side by
+    /// side; the same operations, so the same points to the last bit: on clutter7 the
+    /// iterator's one link at a time was half the cost of a culled check), and testing each
+    /// pair before placing the next: a configuration that collides stops placing links at its
+    /// first colliding pair (on clutter7 a colliding end check tests about four of the seven
+    /// links), the same links tested in the same order, so the same verdicts.
+    /// Each link is tested by `link`: [`Self::link_collides`], or its AVX2 copy.
+    #[inline(always)]
+    fn collides_by_pairs(arm: &PlanarArm, q: &[f64], link: &impl LinkTest) -> bool {
+        let links = arm.links();
+        let relative = arm.convention() == AngleConvention::Relative;
+        let n = links.len().min(q.len());
+        let mut point = arm.base();
+        let mut direction = 0.0;
+        let mut k = 0;
+        while k < n {
+            let pair = k + 1 < n;
+            let d0 = if relative { direction + q[k] } else { q[k] };
+            let d1 = match (pair, relative) {
+                (false, _) => d0,
+                (true, true) => d0 + q[k + 1],
+                (true, false) => q[k + 1],
+            };
+            let (s, c) = cspace_arm::sin_cos_lanes([d0, d1]);
+            let start = point;
+            point += Vector2::new(c[0], s[0]) * links[k];
+            if link.hits(k, start, point) {
+                return true;
+            }
+            if pair {
+                let start = point;
+                point += Vector2::new(c[1], s[1]) * links[k + 1];
+                if link.hits(k + 1, start, point) {
+                    return true;
+                }
+            }
+            direction = d1;
+            k += 2;
         }
         false
     }
@@ -1382,6 +1522,44 @@ impl Culling {
         for g in &self.groups[index] {
             let (dx, dy) = (mx - g.x, my - g.y);
             let mut near = (dx * dx + dy * dy).simd_le(g.reach2).to_bitmask();
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                if checker.link_hits(start, end, g.obstacle[k]) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// [`Self::link_collides`] in the AVX2 copy (inside [`pulp::x86::V3::vectorize`]): each
+    /// group's four circle tests in one 256-bit step per operation, the same operations per
+    /// obstacle (`dx² + dy² ≤ reach²`, ordered), so the same obstacles are asked, in the same
+    /// order.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn link_collides_avx2(
+        &self,
+        v3: pulp::x86::V3,
+        checker: &dyn CollisionChecker,
+        index: usize,
+        start: Point2<f64>,
+        end: Point2<f64>,
+    ) -> bool {
+        use std::arch::x86_64::{__m256d, _CMP_LE_OQ};
+        let avx = v3.avx;
+        let mid = nalgebra::center(&start, &end);
+        let (mx, my) = (avx._mm256_set1_pd(mid.x), avx._mm256_set1_pd(mid.y));
+        let load = |v: f64x4| -> __m256d { pulp::bytemuck::cast(v.to_array()) };
+        for g in &self.groups[index] {
+            let (dx, dy) = (
+                avx._mm256_sub_pd(mx, load(g.x)),
+                avx._mm256_sub_pd(my, load(g.y)),
+            );
+            let d2 = avx._mm256_add_pd(avx._mm256_mul_pd(dx, dx), avx._mm256_mul_pd(dy, dy));
+            let mut near =
+                avx._mm256_movemask_pd(avx._mm256_cmp_pd::<_CMP_LE_OQ>(d2, load(g.reach2)));
             while near != 0 {
                 let k = near.trailing_zeros() as usize;
                 near &= near - 1;
@@ -1578,6 +1756,77 @@ mod own_test_tests {
             assert!(certified.cull.is_some(), "case {case}");
             assert_eq!(certified.own_test, discrete.own_test, "case {case}");
         }
+    }
+
+    #[test]
+    fn the_culled_check_placing_links_in_pairs_is_the_checker_s_verdict_near_contact_too() {
+        // Arms of one to eight links (odd and even counts: the last pair's spare lane), both
+        // conventions, capsules and segments, among many discs (links reach many of them):
+        // the culled check, which stops placing links at the first colliding pair, answers as
+        // the exact checker does, on random configurations and on pairs bisected to within
+        // ~1e-15 rad of contact.
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let (mut near, mut hits) = (0, 0);
+        for case in 0..32 {
+            let links: Vec<f64> = (0..1 + case % 8)
+                .map(|_| rng.random_range(0.03..0.15))
+                .collect();
+            let convention = if case % 3 == 0 {
+                AngleConvention::Absolute
+            } else {
+                AngleConvention::Relative
+            };
+            let arm = PlanarArm::new(Point2::new(0.5, 0.5), links)
+                .expect("arm")
+                .with_convention(convention)
+                .with_link_radius(if case % 2 == 0 { 0.0 } else { 0.01 })
+                .expect("radius");
+            let obstacles = (0..30)
+                .map(|_| {
+                    let c = Point2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+                    Obstacle::Circle(Circle::new(c, rng.random_range(0.01..0.06)).expect("disc"))
+                })
+                .collect();
+            let world = World::new(arm, obstacles);
+            let exact = Exact::new(world.clone());
+            let cull = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            // The portable copy too (the AVX2 one runs where the processor has it).
+            #[allow(unused_mut)]
+            let mut portable = Culling::new(&world, Verdicts::Exact, false).expect("culling");
+            #[cfg(target_arch = "x86_64")]
+            {
+                portable.v3 = None;
+            }
+            let culled = |q: &[f64]| {
+                let verdict = cull.collides(&exact, world.arm(), q);
+                assert_eq!(portable.collides(&exact, world.arm(), q), verdict, "{q:?}");
+                verdict
+            };
+            let space = world.arm().joint_space();
+            for _ in 0..400 {
+                let (mut a, mut b) = (space.sample(&mut rng), space.sample(&mut rng));
+                assert_eq!(culled(&a), exact.collides(&a), "case {case}, {a:?}");
+                hits += usize::from(exact.collides(&a));
+                if exact.collides(&a) == exact.collides(&b) {
+                    continue;
+                }
+                for _ in 0..60 {
+                    let m: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
+                    if exact.collides(&m) == exact.collides(&a) {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                near += 1;
+                assert_eq!(culled(&a), exact.collides(&a), "case {case}, {a:?}");
+                assert_eq!(culled(&b), exact.collides(&b), "case {case}, {b:?}");
+            }
+        }
+        assert!(
+            near > 1000 && hits > 1000,
+            "{near} brackets, {hits} collisions"
+        );
     }
 
     #[test]

@@ -19,6 +19,7 @@
 use super::{CACHED_ORDERS, MotionValidator, ORDERS, RAKE, Steps, bisection_order, steps};
 use crate::EdgeMode;
 use crate::space::Source;
+use cspace_arm::{JointSpace, wrap_angle};
 use std::collections::VecDeque;
 
 /// An edge whose rake is under way.
@@ -71,8 +72,9 @@ pub(super) struct Packing {
 /// Writes the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) into `qs` from
 /// row `at` on (rows of `a.len()` numbers; `qs` grows when it must, and is never cleared, so
 /// that writing a round costs no zeroing): the rake's operations, so the rake's
-/// configurations to the last bit.
-#[inline(never)]
+/// configurations to the last bit. Inlined into [`MotionValidator::packed_rounds`], whose
+/// copies per joint count know `a.len()`, so that each row is a few unrolled steps.
+#[inline(always)]
 fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
     let d = a.len();
     let (from, to) = (at as usize * d, (at as usize + points.len()) * d);
@@ -80,26 +82,29 @@ fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u3
         qs.resize(to.max(2 * qs.len()), 0.0);
     }
     let rows = &mut qs[from..to];
-    // The joints unrolled for the usual arms.
-    match d {
-        2 => put_rows::<2>(rows, a, delta, points, inv),
-        3 => put_rows::<3>(rows, a, delta, points, inv),
-        7 => put_rows::<7>(rows, a, delta, points, inv),
-        _ => {
-            for (q, &mid) in rows.chunks_exact_mut(d).zip(points) {
-                let t = mid as f64 * inv;
-                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
-                    *q = x + t * dx;
+    macro_rules! by_joints {
+        ($($n:literal)*) => {
+            match d {
+                $($n => put_rows::<$n>(rows, a, delta, points, inv),)*
+                _ => {
+                    for (q, &mid) in rows.chunks_exact_mut(d).zip(points) {
+                        let t = mid as f64 * inv;
+                        for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+                            *q = x + t * dx;
+                        }
+                    }
                 }
             }
-        }
+        };
     }
+    by_joints!(1 2 3 4 5 6 7 8);
 }
 
-/// [`put_points`]'s rows of `D` joints.
+/// [`put_points`]'s rows of `D` joints: the start and difference copied out first (no row can
+/// overlap them, so they stay in registers), each row `D` unrolled steps.
 #[inline(always)]
 fn put_rows<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
-    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
+    let (Ok(&a), Ok(&delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
         return;
     };
     for (q, &mid) in rows.chunks_exact_mut(D).zip(points) {
@@ -119,6 +124,71 @@ impl MotionValidator<'_> {
             && matches!(self.source, Source::Checker(_))
     }
 
+    /// `ok[i]` = whether configuration `i` of `qs` (rows of [`dim`](Self::dim) numbers) is
+    /// valid, `checks[i]` the collision checks spent on it: in order, the answers and counts
+    /// of [`valid_with_clearances`](Self::valid_with_clearances) (the certified clearances of
+    /// row `i` into `clear`'s row `i`). A validator that [`packs`](Self::packs) checks the
+    /// rows in one [`collides_batch`](cspace_collision::CollisionChecker::collides_batch)
+    /// (which answers `collides` bit for bit), the termination condition checked for each
+    /// before the batch: the rows from the one it stops at on are invalid, with no checks.
+    pub(crate) fn valid_many(
+        &mut self,
+        qs: &[f64],
+        ok: &mut [bool],
+        checks: &mut [u64],
+        clear: &mut [f64],
+    ) {
+        let d = self.dim.max(1);
+        let Source::Checker(checker) = self.source else {
+            return self.valid_one_by_one(qs, ok, checks, clear);
+        };
+        if !self.packs() {
+            return self.valid_one_by_one(qs, ok, checks, clear);
+        }
+        let mut went_on = 0;
+        for (ok, checks) in ok.iter_mut().zip(checks.iter_mut()) {
+            let on = self.go_on();
+            *ok = on;
+            *checks = u64::from(on);
+            went_on += usize::from(on);
+        }
+        if went_on == 0 {
+            return;
+        }
+        let mut hits = std::mem::take(&mut self.packing.hits);
+        if hits.len() < went_on {
+            hits.resize(went_on, false);
+        }
+        checker.collides_batch(&qs[..went_on * d], &mut hits[..went_on]);
+        self.checks += went_on as u64;
+        self.batches += 1;
+        for (ok, &hit) in ok.iter_mut().zip(&hits[..went_on]) {
+            *ok = !hit;
+        }
+        self.packing.hits = hits;
+    }
+
+    /// [`Self::valid_many`] one row at a time.
+    fn valid_one_by_one(
+        &mut self,
+        qs: &[f64],
+        ok: &mut [bool],
+        checks: &mut [u64],
+        clear: &mut [f64],
+    ) {
+        let d = self.dim.max(1);
+        for (((q, ok), ch), c) in qs
+            .chunks_exact(d)
+            .zip(ok.iter_mut())
+            .zip(checks.iter_mut())
+            .zip(clear.chunks_exact_mut(d))
+        {
+            let before = self.checks;
+            *ok = self.valid_with_clearances(q, c);
+            *ch = self.checks - before;
+        }
+    }
+
     /// `ok[e]` = whether edge `e` of `edges` (`(a, b)`, both ends valid) is valid in
     /// discrete mode: for every edge the answer of
     /// [`motion_valid_between`](Self::motion_valid_between), the same points checked and the
@@ -130,23 +200,62 @@ impl MotionValidator<'_> {
     /// `motion_valid_between` counts it), all of them before the first batch: the edges
     /// from the one it stops at on are invalid. A deadline is therefore noticed after at most
     /// one list's batches (a roadmap's task of 32 edges).
+    ///
+    /// The length of every edge found valid goes into `lengths[e]` (when `lengths` is that
+    /// long; pass `&mut []` for none): its joint-space distance
+    /// [`JointSpace::distance`](cspace_arm::JointSpace::distance) to the last bit (the norm
+    /// of the short-way difference its step count comes from), a roadmap's edge cost without a
+    /// second pass over the ends. The lengths of invalid edges are unspecified.
     pub(crate) fn motions_valid_packed<'q>(
         &mut self,
         edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
         ok: &mut [bool],
+        lengths: &mut [f64],
     ) {
         let (EdgeMode::Discrete { resolution }, true, Source::Checker(checker)) =
             (self.mode, self.packs(), self.source)
         else {
-            for ((a, b), ok) in edges.into_iter().zip(ok.iter_mut()) {
+            for (e, ((a, b), ok)) in edges.into_iter().zip(ok.iter_mut()).enumerate() {
                 *ok = self.motion_valid_between(a, &[], b, &[]);
+                if *ok && let Some(l) = lengths.get_mut(e) {
+                    *l = self.space.distance(a, b);
+                }
             }
             return;
         };
-        let d = self.dim;
+        // The rounds compiled once per joint count up to eight, so that the joints' loops
+        // (differences, step counts, rows) unroll; the count chosen once per list.
+        macro_rules! by_joints {
+            ($($n:literal)*) => {
+                match self.dim {
+                    $($n => self.packed_rounds(checker, resolution, $n, edges, ok, lengths),)*
+                    d => self.packed_rounds(checker, resolution, d, edges, ok, lengths),
+                }
+            };
+        }
+        by_joints!(1 2 3 4 5 6 7 8);
+    }
+
+    /// The packed rounds of [`Self::motions_valid_packed`] for arms of `d`
+    /// joints (inlined with `d` a constant by its callers).
+    #[inline(always)]
+    fn packed_rounds<'q>(
+        &mut self,
+        checker: &dyn cspace_collision::CollisionChecker,
+        resolution: f64,
+        d: usize,
+        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
+        ok: &mut [bool],
+        lengths: &mut [f64],
+    ) {
         let mut p = std::mem::take(&mut self.packing);
         p.pending.clear();
         p.ends.clear();
+        // The edge's difference, in a slice of `d` numbers known outside the loop (the
+        // validator's own is put back at the end; an edge with its own rake gets it there).
+        let mut scratch = std::mem::take(&mut self.delta);
+        let delta = &mut scratch[..d];
+        let torus = self.space.is_torus();
         // Configurations in the batch's whole rounds and in its partial ones.
         let mut counts = [0u32; 2];
         // The edges' first rounds go straight into the batch, whole ones first: each is then a
@@ -157,9 +266,9 @@ impl MotionValidator<'_> {
                 *ok = false;
                 continue;
             }
-            let a = &a[..d];
-            self.space.difference_into(a, b, &mut self.delta);
-            *ok = match steps(&self.delta, resolution) {
+            let (a, b) = (&a[..d], &b[..d]);
+            difference(&self.space, torus, a, b, delta);
+            *ok = match steps(delta, resolution) {
                 Steps::Refused => false,
                 Steps::EndsOnly => true,
                 Steps::Interior(n) if (n as usize) < CACHED_ORDERS => {
@@ -173,11 +282,11 @@ impl MotionValidator<'_> {
                     };
                     let start = *rows;
                     *rows += first.len() as u32;
-                    put_points(batch, start, a, &self.delta, first, inv);
+                    put_points(batch, start, a, delta, first, inv);
                     let ends = p.ends.len();
                     if order.len() > RAKE {
                         p.ends.extend_from_slice(a);
-                        p.ends.extend_from_slice(&self.delta);
+                        p.ends.extend_from_slice(delta);
                     }
                     p.pending.push(Pending {
                         edge: e,
@@ -191,10 +300,19 @@ impl MotionValidator<'_> {
                 }
                 // Longer edges (a thousand steps and more) are rare: their own rake.
                 Steps::Interior(n) => {
+                    let mut own = std::mem::take(&mut self.delta);
+                    own.clear();
+                    own.extend_from_slice(delta);
+                    self.delta = own;
                     self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
                 }
             };
+            // The norm `steps` took (the same sum, so the same number: the compiler shares it).
+            if let Some(l) = lengths.get_mut(e) {
+                *l = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
+            }
         }
+        self.delta = scratch;
         let mut from = 0;
         while !p.pending.is_empty() {
             if from > 0 {
@@ -249,7 +367,23 @@ impl MotionValidator<'_> {
     }
 }
 
+/// The short-way difference from `a` to `b` into `out`: [`JointSpace::difference_into`]'s
+/// operations (`torus` = [`JointSpace::is_torus`]), inlined into the packed rounds.
+#[inline(always)]
+fn difference(space: &JointSpace, torus: bool, a: &[f64], b: &[f64], out: &mut [f64]) {
+    if torus {
+        for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
+            *o = wrap_angle(y - x);
+        }
+    } else {
+        for (((o, j), &x), &y) in out.iter_mut().zip(space.joints()).zip(a).zip(b) {
+            *o = j.difference(x, y);
+        }
+    }
+}
+
 /// The bisection order of an edge of `n < CACHED_ORDERS` steps, from the shared cache.
+#[inline(always)]
 fn cached_order(n: u32) -> &'static [u32] {
     match ORDERS.get(n as usize) {
         Some(cached) => cached.get_or_init(|| {
@@ -363,12 +497,19 @@ mod tests {
             let (list, tail) = rest.split_at(take);
             rest = tail;
             let mut ok = vec![false; list.len()];
+            let mut lengths = vec![f64::NAN; list.len()];
             let before = packed.checks();
-            packed.motions_valid_packed(list.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
+            let pairs = list.iter().map(|(a, b)| (&a[..], &b[..]));
+            packed.motions_valid_packed(pairs, &mut ok, &mut lengths);
             let one_before = one.checks();
-            for ((a, b), &got) in list.iter().zip(&ok) {
+            let space = c.world().arm().joint_space();
+            for (((a, b), &got), &length) in list.iter().zip(&ok).zip(&lengths) {
                 let want = one.motion_valid_between(a, &[], b, &[]);
                 assert_eq!(got, want, "{} at {resolution}: {a:?} → {b:?}", c.name());
+                // A valid edge's length: its distance, to the last bit.
+                if want {
+                    assert_eq!(length.to_bits(), space.distance(a, b).to_bits());
+                }
                 valid += usize::from(want);
                 invalid += usize::from(!want);
                 let n = (c.world().arm().joint_space().distance(a, b) / resolution).ceil();
@@ -417,12 +558,92 @@ mod tests {
         edges: &[(Vec<f64>, Vec<f64>)],
     ) -> (Vec<bool>, Vec<bool>) {
         let mut ok = vec![true; edges.len()];
-        v.motions_valid_packed(edges.iter().map(|(a, b)| (&a[..], &b[..])), &mut ok);
-        let want = edges
+        let mut lengths = vec![f64::NAN; edges.len()];
+        v.motions_valid_packed(
+            edges.iter().map(|(a, b)| (&a[..], &b[..])),
+            &mut ok,
+            &mut lengths,
+        );
+        let want: Vec<bool> = edges
             .iter()
             .map(|(a, b)| w.motion_valid_between(a, &[], b, &[]))
             .collect();
+        // Every edge found valid has its length, the distance to the last bit.
+        for (((a, b), &valid), length) in edges.iter().zip(&ok).zip(lengths) {
+            if valid {
+                assert_eq!(length.to_bits(), v.space().distance(a, b).to_bits());
+            }
+        }
         (ok, want)
+    }
+
+    /// `valid_many` of random configurations (near-contact ones among them) against
+    /// `valid_with_clearances` one at a time: the same verdicts and checks, batched when the
+    /// validator packs, one by one when not, and stopped at the same row.
+    #[test]
+    fn many_configurations_get_the_verdicts_and_checks_of_one_at_a_time() {
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        let mode = EdgeMode::Discrete { resolution: 0.05 };
+        let selfish = seed_world(AngleConvention::Relative, 0.0).with_self_collision(true);
+        for (world, packs) in [
+            (seed_world(AngleConvention::Relative, 0.0), true),
+            (clutter7_world(), true),
+            (selfish, false),
+        ] {
+            let exact = Exact::new(world.clone());
+            let tree = CircleTree::new(world, 4).expect("depth 4");
+            for c in [&exact as &dyn CollisionChecker, &tree] {
+                let space = c.world().arm().joint_space();
+                let d = space.dim();
+                let mut qs = Vec::new();
+                for i in 0..200 {
+                    let q = space.sample(&mut rng);
+                    if i % 4 == 0 {
+                        let hit = loop {
+                            let h = space.sample(&mut rng);
+                            if c.collides(&h) {
+                                break h;
+                            }
+                        };
+                        if !c.collides(&q) {
+                            qs.extend(near_contact(c, q, hit));
+                            continue;
+                        }
+                    }
+                    qs.extend(q);
+                }
+                let n = qs.len() / d;
+                for limit in [None, Some(57)] {
+                    let make = || {
+                        let v = MotionValidator::new(c, mode).expect("validator");
+                        match limit {
+                            Some(m) => {
+                                v.with_termination(Termination::never().with_max_iterations(m))
+                            }
+                            None => v,
+                        }
+                    };
+                    let (mut v, mut w) = (make(), make());
+                    assert_eq!(v.packs(), packs, "{}", c.name());
+                    let (mut ok, mut checks) = (vec![true; n], vec![9; n]);
+                    let mut clear = vec![f64::NAN; n * d];
+                    v.valid_many(&qs, &mut ok, &mut checks, &mut clear);
+                    let mut scratch = vec![f64::NAN; d];
+                    for (i, q) in qs.chunks_exact(d).enumerate() {
+                        let before = w.checks();
+                        let want = w.valid_with_clearances(q, &mut scratch);
+                        assert_eq!(ok[i], want, "{} row {i}", c.name());
+                        assert_eq!(checks[i], w.checks() - before, "{} row {i}", c.name());
+                    }
+                    assert_eq!(v.checks(), w.checks());
+                    assert_eq!(v.stopped(), w.stopped());
+                    assert!(ok.iter().any(|&x| x) && ok.iter().any(|&x| !x));
+                    if packs {
+                        assert_eq!(v.batches(), 1, "{}", c.name());
+                    }
+                }
+            }
+        }
     }
 
     #[test]
