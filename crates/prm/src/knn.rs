@@ -15,7 +15,6 @@ mod tiles;
 
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
-use std::sync::OnceLock;
 
 #[derive(Clone, Copy, Debug)]
 struct KdNode {
@@ -33,13 +32,22 @@ struct KdNode {
 /// measured, each for less.
 const LEAF: usize = 32;
 
-/// A static kd-tree over points of a joint space (wrapping angles canonical in `[0, 2π)`),
-/// answering exact k-nearest-neighbour queries under [`JointSpace::distance`].
+/// An index over points of a joint space (wrapping angles canonical in `[0, 2π)`), answering
+/// exact k-nearest-neighbour queries under [`JointSpace::distance`]: in one to three
+/// dimensions a uniform grid of cells, above a static kd-tree.
 ///
-/// Each node keeps the bounding box of its points; a search visits the child with the smaller
-/// wrapped lower bound first and skips every node whose bound exceeds the current `k`-th
-/// distance. The points are stored by axis (one column per joint, in tree order), so a leaf's
-/// distances are computed together.
+/// Above three dimensions it is a kd-tree: each node keeps the bounding box of its points; a
+/// search visits the child with the smaller wrapped lower bound first and skips every node
+/// whose bound exceeds the current `k`-th distance. The points are stored by axis (one column
+/// per joint, in tree order), so a leaf's distances are computed together.
+///
+/// In one to three dimensions no tree is built: the points are sorted into a grid of cells of
+/// a couple of points each (`knn/grid.rs`), and a query scans the cells around its own, then
+/// those its `k`-th distance still reaches. Its answers are the kd-tree's bit for bit (the
+/// same distances, computed by the same operations, ties by index), for less work: the
+/// grid is cheaper to build than the tree and a query measures fewer points.
+///
+/// Either way the index is complete once built: queries only read it, from any thread.
 ///
 /// # Example
 /// ```
@@ -54,19 +62,20 @@ const LEAF: usize = 32;
 /// let near = tree.nearest(&[0.05, 0.0], 2, None);
 /// assert_eq!(near.iter().map(|n| n.1).collect::<Vec<_>>(), vec![0, 2]);
 /// ```
-///
-/// In up to three dimensions the tree is built only when a single query first needs it: the
-/// all-nearest search of a roadmap build runs on a grid of cells over the points
-/// (`knn/grid.rs`) and needs no tree, so a roadmap's build does not pay for one that its
-/// queries may never use (and pays for it once, at its first [`nearest`](Self::nearest), if
-/// they do).
 #[derive(Clone, Debug)]
 pub struct KdTree {
+    /// Numbers per point (at least 1).
     dim: usize,
-    wrap: Vec<bool>,
-    /// The points, canonical, in the caller's order: `dim` numbers each.
-    flat: Vec<f64>,
-    tree: OnceLock<Tree>,
+    index: Index,
+}
+
+/// What a [`KdTree`] holds.
+#[derive(Clone, Debug)]
+enum Index {
+    /// In one to three dimensions: the grid of cells (`knn/grid.rs`).
+    Grid(grid::Cells),
+    /// Above: the kd-tree.
+    Tree(Tree),
 }
 
 /// The kd-tree itself: the points in tree order and the nodes' boxes.
@@ -145,8 +154,8 @@ impl Search<'_> {
 }
 
 impl KdTree {
-    /// A tree over `points` (one per entry, each with `space.dim()` angles). Wrapping angles
-    /// are taken modulo 2π, so any representative works.
+    /// An index over `points` (one per entry, each with `space.dim()` angles). Wrapping
+    /// angles are taken modulo 2π, so any representative works.
     pub fn new(space: &JointSpace, points: &[Vec<f64>]) -> Self {
         let dim = space.dim();
         let mut flat = Vec::with_capacity(points.len() * dim);
@@ -158,31 +167,20 @@ impl KdTree {
         Self::from_flat(space, flat)
     }
 
-    /// A tree over points given as one flat slice, `space.dim()` numbers per point.
+    /// An index over points given as one flat slice, `space.dim()` numbers per point.
     pub fn from_flat(space: &JointSpace, flat: Vec<f64>) -> Self {
-        let index = Self::points(space, flat);
-        index.tree_now(&|| false, true);
-        index
+        Self::from_flat_until(space, flat, &|| false)
     }
 
-    /// [`from_flat`](Self::from_flat), giving up once `stop` says so (asked at every subtree
-    /// of more than [`POLL_BUILD`] points): the tree is then unfinished and only good for
-    /// discarding. In up to [`GRID_DIM`](grid::GRID_DIM) dimensions the tree is left for
-    /// the first single query to build (see the type's docs).
+    /// [`from_flat`](Self::from_flat), giving up once `stop` says so (above
+    /// [`GRID_DIM`](grid::GRID_DIM) dimensions, asked at every subtree of more than
+    /// [`POLL_BUILD`] points): the tree is then unfinished and only good for discarding.
+    /// The grid of fewer dimensions is cheap and built whole.
     pub(crate) fn from_flat_until(
         space: &JointSpace,
-        flat: Vec<f64>,
+        mut flat: Vec<f64>,
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Self {
-        let index = Self::points(space, flat);
-        if index.dim > grid::GRID_DIM {
-            index.tree_now(stop, true);
-        }
-        index
-    }
-
-    /// The index over `flat`'s points, canonical, with no tree yet.
-    fn points(space: &JointSpace, mut flat: Vec<f64>) -> Self {
         let dim = space.dim().max(1);
         let mut wrap: Vec<bool> = space
             .joints()
@@ -194,41 +192,35 @@ impl KdTree {
         for chunk in flat.chunks_mut(dim) {
             canonicalize(chunk, &wrap);
         }
-        Self {
-            dim,
-            wrap,
-            flat,
-            tree: OnceLock::new(),
-        }
-    }
-
-    /// Builds the tree now (its halves in parallel where `parallel`), unless it is built.
-    fn tree_now(&self, stop: &(dyn Fn() -> bool + Sync), parallel: bool) -> &Tree {
-        self.tree
-            .get_or_init(|| Tree::build(self.dim, &self.wrap, &self.flat, stop, parallel))
-    }
-
-    /// The tree, built on first use. Built on the calling thread alone: a parallel build
-    /// could, while waiting for its halves, take up another task of the same pool that asks
-    /// for this tree, and wait for itself.
-    fn tree(&self) -> &Tree {
-        self.tree_now(&|| false, false)
+        let index = match grid::Cells::new(&wrap, &flat) {
+            Some(cells) => Index::Grid(cells),
+            None => Index::Tree(Tree::build(dim, &wrap, &flat, stop, true)),
+        };
+        Self { dim, index }
     }
 
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.flat.len() / self.dim
+        match &self.index {
+            Index::Grid(cells) => cells.len(),
+            Index::Tree(tree) => tree.ids.len(),
+        }
     }
 
-    /// Whether the tree holds no point.
+    /// Whether the index holds no point.
     pub fn is_empty(&self) -> bool {
-        self.flat.is_empty()
+        self.len() == 0
     }
 
     /// The `k` points nearest to `q` (leaving out the point of index `exclude`), as
-    /// `(distance, index)` sorted by distance, ties by index.
+    /// `(distance, index)` sorted by distance, ties by index. Fewer when there are fewer
+    /// points; none when `q` has fewer than the space's dimensions.
     pub fn nearest(&self, q: &[f64], k: usize, exclude: Option<usize>) -> Vec<(f64, usize)> {
-        self.tree().nearest(q, k, exclude)
+        let mut out = Vec::new();
+        self.nearest_into(q, k, exclude, &mut out);
+        out.into_iter()
+            .map(|(d2, i)| (d2.sqrt(), i as usize))
+            .collect()
     }
 
     /// Like [`nearest`](Self::nearest), into `out` as `(distance², index)`.
@@ -239,7 +231,14 @@ impl KdTree {
         exclude: Option<usize>,
         out: &mut Vec<(f64, u32)>,
     ) {
-        self.tree().nearest_into(q, k, exclude, out);
+        out.clear();
+        if q.len() < self.dim {
+            return;
+        }
+        match &self.index {
+            Index::Grid(cells) => cells.nearest_into(q, k, exclude, out),
+            Index::Tree(tree) => tree.nearest_into(q, k, exclude, out),
+        }
     }
 }
 
@@ -277,9 +276,37 @@ impl Tree {
         }
     }
 
+    /// The tree over `points` in any number of dimensions (where a [`KdTree`] of one to three
+    /// would hold a grid), for tests to compare against.
+    #[cfg(test)]
+    fn over(space: &JointSpace, points: &[Vec<f64>]) -> Self {
+        let dim = space.dim().max(1);
+        let wrap: Vec<bool> = (0..dim)
+            .map(|a| space.joints().get(a) == Some(&JointKind::Wrapping))
+            .collect();
+        let mut flat = Vec::with_capacity(points.len() * dim);
+        for p in points {
+            let mut c = p.clone();
+            c.resize(dim, 0.0);
+            canonicalize(&mut c, &wrap);
+            flat.extend_from_slice(&c);
+        }
+        Self::build(dim, &wrap, &flat, &|| false, false)
+    }
+
+    /// The tree of an index above three dimensions, for tests.
+    #[cfg(test)]
+    fn of(index: &KdTree) -> &Self {
+        match &index.index {
+            Index::Tree(tree) => tree,
+            Index::Grid(_) => panic!("a grid in {} dimensions", index.dim),
+        }
+    }
+
     /// See [`KdTree::nearest`].
+    #[cfg(test)]
     fn nearest(&self, q: &[f64], k: usize, exclude: Option<usize>) -> Vec<(f64, usize)> {
-        let mut out = Vec::with_capacity(k);
+        let mut out = Vec::new();
         self.nearest_into(q, k, exclude, &mut out);
         out.into_iter()
             .map(|(d2, i)| (d2.sqrt(), i as usize))
@@ -634,7 +661,7 @@ mod tests {
     #[test]
     fn parallel_build_gives_the_same_tree_and_answers() {
         // Large enough that the top subtrees are built in parallel.
-        let space = JointSpace::torus(3);
+        let space = JointSpace::torus(4);
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         let pts: Vec<Vec<f64>> = (0..3 * PARALLEL_BUILD)
             .map(|_| space.sample(&mut rng))
@@ -648,7 +675,11 @@ mod tests {
         };
         let (one, four) = (on(1), on(4));
         assert_eq!(format!("{one:?}"), format!("{four:?}"));
-        assert!(one.tree().nodes.len() > 100);
+        assert!(Tree::of(&one).nodes.len() > 100);
+        assert_eq!(
+            format!("{:?}", Tree::of(&one)),
+            format!("{:?}", Tree::over(&space, &pts))
+        );
         for q in pts.iter().step_by(97) {
             assert_eq!(one.nearest(q, 10, None), four.nearest(q, 10, None));
         }
@@ -656,26 +687,20 @@ mod tests {
     }
 
     #[test]
-    fn the_build_leaves_the_tree_to_the_first_query_in_few_dimensions() {
+    fn the_build_leaves_everything_a_query_needs() {
         use rayon::prelude::*;
+        // In up to three dimensions the index is a grid and holds no tree; above, a tree.
         let space = JointSpace::torus(2);
         let mut rng = ChaCha8Rng::seed_from_u64(10);
-        // Enough points for a parallel build, had the tree been built eagerly.
         let pts: Vec<Vec<f64>> = (0..2 * PARALLEL_BUILD)
             .map(|_| space.sample(&mut rng))
             .collect();
         let flat: Vec<f64> = pts.iter().flatten().copied().collect();
-        let lazy = KdTree::from_flat_until(&space, flat.clone(), &|| false);
-        assert!(lazy.tree.get().is_none());
-        assert_eq!(lazy.len(), pts.len());
-        // The lists of the build need no tree.
-        let lists = lazy.all_nearest(6, &|| false);
-        assert!(lazy.tree.get().is_none());
-        let eager = KdTree::from_flat(&space, flat);
-        assert!(eager.tree.get().is_some());
-        assert_eq!(lists, eager.all_nearest(6, &|| false));
-        // Many queries at once on a pool ask for the tree together: one builds it, on its own
-        // thread, and every answer is the eager tree's.
+        let index = KdTree::from_flat_until(&space, flat, &|| false);
+        assert!(matches!(index.index, Index::Grid(_)));
+        assert_eq!(index.len(), pts.len());
+        // Many queries at once on a pool: every answer is the kd-tree's.
+        let kd = Tree::over(&space, &pts);
         let queries: Vec<&Vec<f64>> = pts.iter().step_by(37).collect();
         let answers: Vec<Vec<(f64, usize)>> = rayon::ThreadPoolBuilder::new()
             .num_threads(3)
@@ -684,24 +709,22 @@ mod tests {
             .install(|| {
                 queries
                     .par_iter()
-                    .map(|q| lazy.nearest(q, 8, None))
+                    .map(|q| index.nearest(q, 8, None))
                     .collect()
             });
-        assert!(lazy.tree.get().is_some());
         for (q, got) in queries.iter().zip(&answers) {
-            assert_eq!(got, &eager.nearest(q, 8, None));
+            assert_eq!(got, &kd.nearest(q, 8, None));
         }
-        assert_eq!(format!("{lazy:?}"), format!("{eager:?}"));
-        // Above three dimensions the tree is the build's (the tiles and the per-point
-        // searches run on it).
+        for d in 1..=3 {
+            let space = JointSpace::torus(d);
+            let index = KdTree::new(&space, &[vec![0.5; d]]);
+            assert!(matches!(index.index, Index::Grid(_)));
+        }
         let seven = JointSpace::torus(7);
         let flat7: Vec<f64> = (0..700).map(|i| f64::from(i) * 0.37 % TAU).collect();
-        assert!(
-            KdTree::from_flat_until(&seven, flat7, &|| false)
-                .tree
-                .get()
-                .is_some()
-        );
+        let index = KdTree::from_flat_until(&seven, flat7, &|| false);
+        assert!(matches!(index.index, Index::Tree(_)));
+        assert_eq!(index.len(), 100);
     }
 
     #[test]

@@ -25,7 +25,7 @@
 //! several configurations per SIMD lane group, advancing together.
 
 use super::tiles::TileKernel;
-use super::{KdTree, Tree, min_finite};
+use super::{Index, KdTree, Tree, min_finite};
 use std::f64::consts::TAU;
 
 /// From this many dimensions on the blocked search runs; below, one tree search per point,
@@ -50,15 +50,11 @@ impl KdTree {
         if k == 0 || n == 0 {
             return vec![u32::MAX; n * k];
         }
-        let dim = self.dim;
-        if dim <= super::grid::GRID_DIM {
-            return self.grid_nearest(k, stop);
+        match &self.index {
+            Index::Grid(cells) => cells.all_nearest(k, stop),
+            Index::Tree(tree) if tree.dim < BLOCKED_DIM => tree.each_nearest(k, stop),
+            Index::Tree(tree) => tree.tile_nearest(k, stop, TileKernel::Best),
         }
-        let tree = self.tree_now(stop, true);
-        if dim < BLOCKED_DIM {
-            return tree.each_nearest(k, stop);
-        }
-        tree.tile_nearest(k, stop, TileKernel::Best)
     }
 }
 
@@ -135,7 +131,7 @@ mod tests {
         let all = tree.all_nearest(k, &|| false);
         check_lists(space, &tree, pts, k, &all, 1);
         if space.dim() >= BLOCKED_DIM {
-            let portable = tree.tree().tile_nearest(k, &|| false, TileKernel::Portable);
+            let portable = Tree::of(&tree).tile_nearest(k, &|| false, TileKernel::Portable);
             assert_eq!(portable, all, "portable tiles");
         }
     }
@@ -211,8 +207,7 @@ mod tests {
             tree.all_nearest(10, &|| false)
         });
         let portable = check_on_one_thread_and_three(&space, &pts, 10, 1009, |tree| {
-            tree.tree()
-                .tile_nearest(10, &|| false, TileKernel::Portable)
+            Tree::of(tree).tile_nearest(10, &|| false, TileKernel::Portable)
         });
         assert_eq!(best, portable);
         for n in 1..=17 {
@@ -260,8 +255,7 @@ mod timing {
         let t = std::time::Instant::now();
         if w[2] == "none" {
         } else if w[2] == "portable" {
-            tree.tree()
-                .tile_nearest(10, &|| false, TileKernel::Portable);
+            Tree::of(&tree).tile_nearest(10, &|| false, TileKernel::Portable);
         } else if w[2] == "one" {
             let mut out = Vec::new();
             for (i, p) in pts.iter().enumerate() {

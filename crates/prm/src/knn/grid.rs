@@ -38,25 +38,69 @@ const PER_CELL: f64 = 2.0;
 /// Queries per parallel task (consecutive in cell order: they visit the same cells).
 const TASK_POINTS: usize = 128;
 
-impl super::KdTree {
-    /// [`all_nearest`](Self::all_nearest) by the grid search (see the module's docs), for
-    /// `1..=`[`GRID_DIM`] dimensions: the `k` nearest others of every point (`u32::MAX`
-    /// where fewer than `k` exist), `k` per point in the caller's order. Runs on the current
-    /// rayon pool; the lists do not depend on the thread count. Once `stop` says so the tasks
-    /// left do nothing.
-    pub(super) fn grid_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
-        debug_assert!((1..=GRID_DIM).contains(&self.dim));
-        let (wrap, flat) = (&self.wrap, &self.flat);
-        match self.dim {
-            1 => Grid::<1>::new(wrap, flat).all_nearest(k, stop),
-            2 => Grid::<2>::new(wrap, flat).all_nearest(k, stop),
-            _ => Grid::<3>::new(wrap, flat).all_nearest(k, stop),
+/// The grid of a [`KdTree`](super::KdTree) in one to [`GRID_DIM`] dimensions.
+#[derive(Clone, Debug)]
+pub(super) enum Cells {
+    One(Grid<1>),
+    Two(Grid<2>),
+    Three(Grid<3>),
+}
+
+/// `$body` with `$g` the grid of `$cells`, whatever its dimension.
+macro_rules! on_grid {
+    ($cells:expr, $g:ident => $body:expr) => {
+        match $cells {
+            Cells::One($g) => $body,
+            Cells::Two($g) => $body,
+            Cells::Three($g) => $body,
         }
+    };
+}
+
+impl Cells {
+    /// The grid over the points `flat` (canonical, `wrap.len()` numbers each), if they have
+    /// `1..=`[`GRID_DIM`] dimensions.
+    pub(super) fn new(wrap: &[bool], flat: &[f64]) -> Option<Self> {
+        if !(1..=GRID_DIM).contains(&wrap.len()) {
+            return None;
+        }
+        Some(match wrap.len() {
+            1 => Self::One(Grid::new(wrap, flat)),
+            2 => Self::Two(Grid::new(wrap, flat)),
+            _ => Self::Three(Grid::new(wrap, flat)),
+        })
+    }
+
+    /// Number of points.
+    pub(super) fn len(&self) -> usize {
+        on_grid!(self, g => g.ids.len())
+    }
+
+    /// [`KdTree::all_nearest`](super::KdTree::all_nearest) by the grid search (see the
+    /// module's docs): the `k` nearest others of every point (`u32::MAX` where fewer than `k`
+    /// exist), `k` per point in the caller's order. Runs on the current rayon pool; the
+    /// lists do not depend on the thread count. Once `stop` says so the tasks left do
+    /// nothing.
+    pub(super) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+        on_grid!(self, g => g.all_nearest(k, stop))
+    }
+
+    /// [`KdTree::nearest_into`](super::KdTree::nearest_into) by the grid search, into an
+    /// empty `out`; `q` has at least the grid's dimensions, in any representative.
+    pub(super) fn nearest_into(
+        &self,
+        q: &[f64],
+        k: usize,
+        exclude: Option<usize>,
+        out: &mut Vec<(f64, u32)>,
+    ) {
+        on_grid!(self, g => g.nearest_into(q, k, exclude, out));
     }
 }
 
 /// The grid in `D` dimensions: the points sorted by cell and each cell's range in that order.
-struct Grid<const D: usize> {
+#[derive(Clone, Debug)]
+pub(super) struct Grid<const D: usize> {
     wrap: [bool; D],
     /// Per axis what a difference `d` is taken from for the other way round: `2π` on a
     /// wrapping axis, `+∞` on a limited one (where `min(d, ∞ − d)` is `d`), so that every axis
@@ -71,9 +115,12 @@ struct Grid<const D: usize> {
     points: Vec<[f64; D]>,
     /// The caller's index of each sorted position.
     ids: Vec<u32>,
+    /// The sorted position of each caller's index (the inverse of `ids`).
+    slots: Vec<u32>,
     /// Cell `c`'s points are the sorted positions `starts[c]..starts[c + 1]`.
     starts: Vec<u32>,
-    /// Slack taken off every cell's bound: far above the rounding of the cell arithmetic.
+    /// Slack taken off every cell's bound: far above the rounding of the cell arithmetic
+    /// for a query among the points (a query farther out takes a larger one).
     slack: f64,
 }
 
@@ -115,6 +162,8 @@ struct Near<const D: usize> {
     to_hi: [f64; D],
     below: [usize; D],
     above: [usize; D],
+    /// The slack of the query's bounds (see [`Grid::slack`]).
+    slack: f64,
 }
 
 /// The `k` best keys `(distance², index)` of one search so far, sorted (by distance, ties by
@@ -247,9 +296,12 @@ impl<const D: usize> Grid<D> {
         }
         let mut next = starts.clone();
         let mut order = vec![0usize; n];
+        let mut slots = vec![0u32; n];
         for (i, &c) in cell.iter().enumerate() {
-            order[next[c as usize] as usize] = i;
-            next[c as usize] += 1;
+            let slot = &mut next[c as usize];
+            order[*slot as usize] = i;
+            slots[i] = *slot;
+            *slot += 1;
         }
         Self {
             wrap,
@@ -259,6 +311,7 @@ impl<const D: usize> Grid<D> {
             width,
             points: order.iter().map(|&i| points[i]).collect(),
             ids: order.iter().map(|&i| i as u32).collect(),
+            slots,
             starts,
             slack: 1e-9 * (1.0 + largest),
         }
@@ -284,7 +337,7 @@ impl<const D: usize> Grid<D> {
                     }
                     for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
                         best.clear();
-                        self.search(&self.points[s], s, best);
+                        self.search(&self.points[s], s, self.slack, best);
                         row[..best.len].copy_from_slice(&best.ids[..best.len]);
                     }
                 },
@@ -297,16 +350,47 @@ impl<const D: usize> Grid<D> {
         lists
     }
 
-    /// Where `q` (canonical) lies in the grid.
+    /// One query's `k` nearest points but the one of index `exclude`, into `out` (empty) as
+    /// `(distance², index)`: the search of [`all_nearest`](Self::all_nearest) from any
+    /// query (wrapping angles in any representative, limited ones anywhere, inside the
+    /// points' range or not).
+    fn nearest_into(&self, q: &[f64], k: usize, exclude: Option<usize>, out: &mut Vec<(f64, u32)>) {
+        let n = self.ids.len();
+        let me = exclude
+            .and_then(|e| self.slots.get(e))
+            .map_or(usize::MAX, |&s| s as usize);
+        // No more than there are to find: the lists are the same, the buffers no larger.
+        let k = k.min(n - usize::from(me != usize::MAX));
+        if k == 0 {
+            return;
+        }
+        let mut q: [f64; D] = std::array::from_fn(|a| q[a]);
+        super::canonicalize(&mut q, &self.wrap);
+        // The cell arithmetic of a query far outside the points' range on a limited axis
+        // rounds in proportion to its coordinates: so does its slack.
+        let far = q.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+        let slack = self.slack.max(1e-9 * (1.0 + far));
+        let mut best = Best::new(k);
+        self.search(&q, me, slack, &mut best);
+        out.extend(
+            best.d2[..best.len]
+                .iter()
+                .copied()
+                .zip(best.ids[..best.len].iter().copied()),
+        );
+    }
+
+    /// Where `q` (canonical) lies in the grid, its bounds to be taken `slack` less.
     // Several per-axis arrays are read at the same axis: one index says so best.
     #[allow(clippy::needless_range_loop)]
-    fn near(&self, q: &[f64; D]) -> Near<D> {
+    fn near(&self, q: &[f64; D], slack: f64) -> Near<D> {
         let mut near = Near {
             home: [0; D],
             to_lo: [0.0; D],
             to_hi: [0.0; D],
             below: [0; D],
             above: [0; D],
+            slack,
         };
         for a in 0..D {
             let (g, w) = (self.cells[a], self.width[a]);
@@ -335,10 +419,10 @@ impl<const D: usize> Grid<D> {
     }
 
     /// The search of the query `q` (canonical), leaving out sorted position `me` (none past
-    /// the end): the block around its cell, grown until `k` points are known, then the cells
-    /// the `k`-th distance reaches beyond it.
-    fn search(&self, q: &[f64; D], me: usize, best: &mut Best) {
-        let near = self.near(q);
+    /// the end), its cells' bounds taken `slack` less: the block around its cell, grown
+    /// until `k` points are known, then the cells the `k`-th distance reaches beyond it.
+    fn search(&self, q: &[f64; D], me: usize, slack: f64, best: &mut Best) {
+        let near = self.near(q, slack);
         let last = (0..D)
             .map(|a| near.below[a].max(near.above[a]))
             .max()
@@ -383,7 +467,7 @@ impl<const D: usize> Grid<D> {
         } else {
             side
         };
-        ((m - 1) as f64 * self.width[a] + side - self.slack).max(0.0)
+        ((m - 1) as f64 * self.width[a] + side - near.slack).max(0.0)
     }
 
     /// The farthest offset above (`up`) or below the query's cell on axis `a` whose cells'
@@ -396,7 +480,7 @@ impl<const D: usize> Grid<D> {
         if r2 == f64::INFINITY {
             return reach;
         }
-        let r = r2.sqrt() + 2.0 * self.slack;
+        let r = r2.sqrt() + 2.0 * near.slack;
         // Offset m ≥ 1 is within r when (m − 1)·width + side ≤ r.
         let fit = |side: f64| {
             if r < side {
@@ -569,6 +653,7 @@ impl<const D: usize> Grid<D> {
 #[cfg(test)]
 mod tests {
     use super::super::test_support::{check_lists, check_on_one_thread_and_three, random};
+    use super::super::{Index, Tree};
     use super::*;
     use crate::KdTree;
     use cspace_arm::{JointKind, JointSpace};
@@ -579,8 +664,10 @@ mod tests {
     /// force.
     fn check(space: &JointSpace, pts: &[Vec<f64>], k: usize) {
         let tree = KdTree::new(space, pts);
-        assert!(tree.dim <= GRID_DIM);
-        let grid = tree.grid_nearest(k, &|| false);
+        let Index::Grid(cells) = &tree.index else {
+            panic!("no grid in {} dimensions", space.dim());
+        };
+        let grid = cells.all_nearest(k, &|| false);
         assert_eq!(grid, tree.all_nearest(k, &|| false));
         check_lists(space, &tree, pts, k, &grid, 1);
     }
@@ -710,8 +797,152 @@ mod tests {
     fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
-        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| {
-            tree.grid_nearest(10, &|| false)
-        });
+        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| tree.all_nearest(10, &|| false));
+    }
+
+    /// Brute force: the `k` smallest keys `(distance², index)` but `exclude`'s, from the
+    /// canonical forms (a point at 2π is one at 0: the same distances, ties by index).
+    fn brute(
+        space: &JointSpace,
+        pts: &[Vec<f64>],
+        q: &[f64],
+        k: usize,
+        exclude: Option<usize>,
+    ) -> Vec<(f64, usize)> {
+        let canonical = |p: &[f64]| {
+            let mut p = p.to_vec();
+            space.canonicalize(&mut p);
+            p
+        };
+        let q = canonical(q);
+        let mut all: Vec<(f64, usize)> = pts
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| Some(i) != exclude)
+            .map(|(i, p)| (space.distance_squared(&canonical(p), &q), i))
+            .collect();
+        all.sort_by(|a, b| a.partial_cmp(b).expect("numbers"));
+        all.truncate(k);
+        all
+    }
+
+    /// One query on the grid: the kd-tree's answer bit for bit, and brute force's indices
+    /// (distances within rounding).
+    fn check_query(
+        space: &JointSpace,
+        index: &KdTree,
+        kd: &Tree,
+        pts: &[Vec<f64>],
+        q: &[f64],
+        k: usize,
+        exclude: Option<usize>,
+    ) {
+        let got = index.nearest(q, k, exclude);
+        let want = kd.nearest(q, k, exclude);
+        let bits =
+            |v: &[(f64, usize)]| v.iter().map(|&(d, i)| (d.to_bits(), i)).collect::<Vec<_>>();
+        assert_eq!(bits(&got), bits(&want), "q {q:?} k {k} exclude {exclude:?}");
+        let mut into = vec![(1.0, 1)];
+        index.nearest_into(q, k, exclude, &mut into);
+        assert_eq!(
+            into.iter()
+                .map(|&(d2, i)| (d2.sqrt().to_bits(), i as usize))
+                .collect::<Vec<_>>(),
+            bits(&want)
+        );
+        let brute = brute(space, pts, q, k, exclude);
+        assert_eq!(got.len(), brute.len());
+        for (g, b) in got.iter().zip(&brute) {
+            assert_eq!(g.1, b.1, "q {q:?} k {k}: {got:?} vs {brute:?}");
+            assert!((g.0 * g.0 - b.0).abs() <= 1e-12 * (1.0 + b.0));
+        }
+    }
+
+    #[test]
+    fn single_queries_are_the_kd_trees_and_brute_forces() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let limited = |lo, hi| JointKind::Limited { lo, hi };
+        for joints in [
+            vec![JointKind::Wrapping],
+            vec![limited(-1.0, 2.0)],
+            vec![JointKind::Wrapping, JointKind::Wrapping],
+            vec![limited(-3.0, 3.0), JointKind::Wrapping],
+            vec![limited(0.0, 1.0), limited(-50.0, 50.0)],
+            vec![JointKind::Wrapping, limited(0.0, 2.0), JointKind::Wrapping],
+            vec![JointKind::Wrapping; 3],
+            vec![limited(-1.0, 1.0), limited(0.0, 0.5), limited(2.0, 3.0)],
+        ] {
+            let space = JointSpace::new(joints.clone());
+            let d = space.dim();
+            // Random points, repeated points (ties), points on the seam of the wrapping axes
+            // and a rounding error either side of it.
+            let mut pts = random(&space, 700, 22 + d as u64);
+            let dup = pts[3].clone();
+            pts.extend(std::iter::repeat_n(dup, 12));
+            for x in [0.0, 1e-12, TAU - 1e-12, TAU - 4e-16] {
+                let mut p = space.sample(&mut rng);
+                for (c, j) in p.iter_mut().zip(&joints) {
+                    if *j == JointKind::Wrapping {
+                        *c = x;
+                    }
+                }
+                pts.push(p);
+            }
+            let index = KdTree::new(&space, &pts);
+            assert!(matches!(index.index, Index::Grid(_)));
+            let kd = Tree::over(&space, &pts);
+            let n = pts.len();
+            let mut queries: Vec<Vec<f64>> = Vec::new();
+            for i in 0..40 {
+                let mut q = space.sample(&mut rng);
+                for (c, j) in q.iter_mut().zip(&joints) {
+                    match (j, i % 5) {
+                        // Non-canonical angles, and the seam from either side.
+                        (JointKind::Wrapping, 1) => *c += 3.0 * TAU,
+                        (JointKind::Wrapping, 2) => *c -= 5.0 * TAU,
+                        (JointKind::Wrapping, 3) => *c = -1e-13,
+                        (JointKind::Wrapping, 4) => *c = TAU,
+                        // Outside the points' range, near and far.
+                        (JointKind::Limited { lo, .. }, 1) => *c = lo - 0.3,
+                        (JointKind::Limited { hi, .. }, 2) => *c = hi + 7.0,
+                        (JointKind::Limited { lo, .. }, 3) => *c = lo - 1e6,
+                        _ => {}
+                    }
+                }
+                queries.push(q);
+            }
+            queries.push(pts[3].clone());
+            queries.push(pts[n - 1].clone());
+            for (qi, q) in queries.iter().enumerate() {
+                for k in [1, 4, 10, n - 1, n, n + 5] {
+                    for exclude in [None, Some(qi % n), Some(3), Some(n), Some(usize::MAX)] {
+                        check_query(&space, &index, &kd, &pts, q, k, exclude);
+                    }
+                }
+            }
+            // Every point's own query, itself left out.
+            for (i, p) in pts.iter().enumerate().step_by(7) {
+                check_query(&space, &index, &kd, &pts, p, 9, Some(i));
+            }
+            // A query short of the space's dimensions has no answer; k = 0 neither.
+            assert!(index.nearest(&vec![0.5; d - 1], 3, None).is_empty());
+            assert!(index.nearest(&pts[0], 0, None).is_empty());
+            // Few points: one, two alike, and none.
+            for m in [1, 2] {
+                let few = vec![pts[0].clone(); m];
+                let (index, kd) = (KdTree::new(&space, &few), Tree::over(&space, &few));
+                for q in queries.iter().take(10) {
+                    for exclude in [None, Some(0), Some(1)] {
+                        check_query(&space, &index, &kd, &few, q, 3, exclude);
+                    }
+                }
+            }
+            let empty = KdTree::new(&space, &[]);
+            assert!(empty.is_empty());
+            assert!(empty.nearest(&queries[0], 5, None).is_empty());
+            let mut out = vec![(0.0, 0)];
+            empty.nearest_into(&queries[0], 5, Some(0), &mut out);
+            assert!(out.is_empty());
+        }
     }
 }

@@ -1,8 +1,9 @@
 //! What the all-nearest tests of `all.rs`, `grid.rs` and `tiles.rs` share: random points, a
 //! rayon pool of a given size, and the check of a search's lists against one
-//! [`KdTree::nearest`] per point and against brute force.
+//! [`KdTree::nearest`] per point, one search of a kd-tree per point (built even where the
+//! index holds a grid) and brute force.
 
-use super::KdTree;
+use super::{KdTree, Tree};
 use cspace_arm::JointSpace;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -22,10 +23,14 @@ pub(super) fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) 
         .install(f)
 }
 
-/// Point `i`'s `k` nearest others by one [`KdTree::nearest`] search, padded with `u32::MAX`.
-pub(super) fn nearest_list(tree: &KdTree, pts: &[Vec<f64>], i: usize, k: usize) -> Vec<u32> {
-    let mut want: Vec<u32> = tree
-        .nearest(&pts[i], k, Some(i))
+/// Point `i`'s `k` nearest others by one search of `search`, padded with `u32::MAX`.
+pub(super) fn nearest_list(
+    search: impl Fn(&[f64], usize, Option<usize>) -> Vec<(f64, usize)>,
+    pts: &[Vec<f64>],
+    i: usize,
+    k: usize,
+) -> Vec<u32> {
+    let mut want: Vec<u32> = search(&pts[i], k, Some(i))
         .iter()
         .map(|&(_, j)| j as u32)
         .collect();
@@ -53,7 +58,8 @@ pub(super) fn brute_list(space: &JointSpace, pts: &[Vec<f64>], i: usize, k: usiz
 }
 
 /// Checks `lists` (`k` per point, as [`KdTree::all_nearest`] gives them) for every
-/// `every`-th point: the same as one `nearest` search per point, and as brute force.
+/// `every`-th point: the same as one [`KdTree::nearest`] per point, as one search of a
+/// kd-tree over the points per point, and as brute force.
 pub(super) fn check_lists(
     space: &JointSpace,
     tree: &KdTree,
@@ -63,12 +69,18 @@ pub(super) fn check_lists(
     every: usize,
 ) {
     assert_eq!(lists.len(), pts.len() * k);
+    let kd = Tree::over(space, pts);
     for i in (0..pts.len()).step_by(every.max(1)) {
         let got = &lists[i * k..(i + 1) * k];
         assert_eq!(
             got,
-            &nearest_list(tree, pts, i, k)[..],
+            &nearest_list(|q, k, e| tree.nearest(q, k, e), pts, i, k)[..],
             "point {i} (nearest)"
+        );
+        assert_eq!(
+            got,
+            &nearest_list(|q, k, e| kd.nearest(q, k, e), pts, i, k)[..],
+            "point {i} (kd-tree)"
         );
         assert_eq!(
             got,
