@@ -421,6 +421,8 @@ impl<const D: usize> Grid<D> {
     /// The search of the query `q` (canonical), leaving out sorted position `me` (none past
     /// the end), its cells' bounds taken `slack` less: the block around its cell, grown
     /// until `k` points are known, then the cells the `k`-th distance reaches beyond it.
+    // Inlined into both callers: the all-points search pays no call per point.
+    #[inline(always)]
     fn search(&self, q: &[f64; D], me: usize, slack: f64, best: &mut Best) {
         let near = self.near(q, slack);
         let last = (0..D)
