@@ -1,5 +1,6 @@
-//! Exact k-nearest neighbours under the wrap-around metric of a joint space: a static kd-tree
-//! whose search prunes cells with wrapped per-axis distances.
+//! Exact k-nearest neighbours under the wrap-around metric of a joint space: in one to three
+//! dimensions a uniform grid of cells (`knn/grid.rs`), above a static kd-tree whose search
+//! prunes cells with wrapped per-axis distances.
 //!
 //! On a wrapping axis the distance from a query angle `x` to a cell's arc `[lo, hi]` is `0` when
 //! `x` lies in it and otherwise the shorter of the two ways round to its ends,

@@ -632,7 +632,8 @@ fn roadmaps_and_paths_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn large_roadmaps_do_not_depend_on_the_thread_count() {
-    // Past the sizes where the kd-tree's halves are built in parallel, on both problems.
+    // Past the sizes where the kd-tree's halves are built in parallel (clutter7) and the
+    // grid's searches run in many tasks (seed).
     let seed = seed_world(AngleConvention::Relative, 0.0);
     let clutter = clutter7_world();
     let mut clutter_goal = vec![0.0; 7];

@@ -1,12 +1,15 @@
-//! All points' `k` nearest neighbours in few dimensions by a uniform grid of cells (a cell
-//! list): every query scans the block of cells around its own, then the cells its `k`-th
-//! distance still reaches.
+//! `k` nearest neighbours in few dimensions by a uniform grid of cells (a cell list), for all
+//! points at once (a roadmap's build) and for single queries (a start or goal): every query
+//! scans the block of cells around its own, then the cells its `k`-th distance still reaches.
+//! The grid is the whole index of a [`KdTree`](super::KdTree) in one to [`GRID_DIM`]
+//! dimensions, built with it; no kd-tree is built there.
 //!
 //! In two or three dimensions a cell holds a couple of points and a query's `k` nearest lie
 //! within a cell or two of its own, so a query measures a few dozen points, where a kd-tree
 //! search descends and bounds a dozen nodes and scans whole leaves. A wrapping axis's cells
 //! wrap round (offset `o` is `|o|` cells away the short way round); a limited axis's cells
-//! span the points' range and stop at its ends.
+//! span the points' range and stop at its ends (a query beyond them is taken as in the end
+//! cell, and how far it lies past it counts in the bounds of the other cells).
 //!
 //! The points are sorted by cell, the last axis varying fastest, so a row of cells along the
 //! last axis is one contiguous range of sorted positions (two where it wraps round): a query

@@ -42,7 +42,7 @@ pub struct Edge {
 
 /// A probabilistic roadmap over one arm's joint space: an undirected petgraph graph of
 /// collision-free configurations and edges weighted by joint-space distance, with a
-/// wrap-aware kd-tree over its nodes.
+/// wrap-aware nearest-neighbour index over its nodes ([`KdTree`]).
 #[derive(Clone, Debug)]
 pub struct Roadmap {
     pub(crate) graph: UnGraph<Node, Edge>,

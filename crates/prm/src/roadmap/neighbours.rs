@@ -7,7 +7,7 @@ use rayon::prelude::*;
 const TASK_NODES: usize = 64;
 
 /// The `k` nearest other nodes of every node (`u32::MAX` where fewer exist), `k` per node, in
-/// node order: one all-nearest-neighbours search over the tree ([`KdTree::all_nearest`], the
+/// node order: one all-nearest-neighbours search over the index ([`KdTree::all_nearest`], the
 /// lists of one exact search per node, bit for bit). Once `termination` is interrupted
 /// (cancelled, or past its deadline) the tasks left do nothing and the lists are unfinished:
 /// the caller asks the termination again and discards them.
