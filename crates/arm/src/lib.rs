@@ -42,7 +42,10 @@ pub use ik::{DampedLeastSquares, Elbow, IkSolution};
 pub use joint_space::{JointKind, JointSpace, wrap_angle, wrap_angle_positive};
 pub use rates::JointRateLimits;
 pub use round::{ceil, floor};
-pub use trig::{sin_cos, sin_cos_lanes};
+pub use trig::{
+    SIN_COS_F32_ERROR, SIN_COS_F32_MAX, sin_cos, sin_cos_f32_coefficients, sin_cos_f32_lanes,
+    sin_cos_lanes,
+};
 
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};

@@ -163,6 +163,120 @@ fn kernel_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (sin, cos)
 }
 
+/// The largest `|x|` [`sin_cos_f32_lanes`] takes: `2^20` (about `10^6`), where its reduction's
+/// error is still below `10^-9` rad.
+pub const SIN_COS_F32_MAX: f64 = 1_048_576.0;
+
+/// A bound on `|sin_cos_f32_lanes(x) − (sin x, cos x)|` (each of the two, absolute, against the
+/// true values) for `|x| < SIN_COS_F32_MAX`: four units in the last place of `1` in `f32`
+/// (`4 · 2^-24`). The error is the rounding of the reduced angle to `f32` (at most
+/// `2^-24 · π/4`), the reduction's own (`|x| · 2^-53` plus `j · 2^-54` for the rounding of
+/// `j · π/2`, below `3e-10` for `|x| < 2^20`, and the `6e-17 j` of `π/2` rounded), the
+/// polynomials' approximation error (below `2^-24 / 4` on `[−π/4, π/4]`) and their evaluation
+/// in `f32` (below `1.5 · 2^-24`): under `2.7 · 2^-24` together, measured under `1.6 · 2^-24`
+/// (tested below).
+pub const SIN_COS_F32_ERROR: f64 = 4.0 / 16_777_216.0;
+
+/// The minimax polynomials of sine and cosine on `[−π/4, π/4]` in `f32` that
+/// [`sin_cos_f32_lanes`] evaluates (the classic single-precision ones, as in Cephes' `sinf` and
+/// `cosf`): `sin r ≈ r + r z (S1 + z (S2 + z S3))`, `cos r ≈ 1 − z / 2 + z² (C1 + z (C2 + z C3))`,
+/// `z = r²`; for other copies of the kernel (explicit SIMD) to use the same numbers.
+pub mod sin_cos_f32_coefficients {
+    /// Sine, `z` term.
+    pub const S1: f32 = -1.666_665_461_1e-1;
+    /// Sine, `z²` term.
+    pub const S2: f32 = 8.332_160_873_6e-3;
+    /// Sine, `z³` term.
+    pub const S3: f32 = -1.951_529_589_1e-4;
+    /// Cosine, `z²` term.
+    pub const C1: f32 = 4.166_664_568_298_827e-2;
+    /// Cosine, `z³` term.
+    pub const C2: f32 = -1.388_731_625_493_765e-3;
+    /// Cosine, `z⁴` term.
+    pub const C3: f32 = 2.443_315_711_809_948e-5;
+}
+use sin_cos_f32_coefficients::{
+    C1 as F_C1, C2 as F_C2, C3 as F_C3, S1 as F_S1, S2 as F_S2, S3 as F_S3,
+};
+
+/// `(sin x, cos x)` of `N` angles in `f32`, within [`SIN_COS_F32_ERROR`] of the true values
+/// for `|x| < SIN_COS_F32_MAX` (larger angles and NaN give numbers without that bound: the
+/// caller checks the range). The range reduction is in `f64` (`x − j · π/2`, `j` the nearest
+/// integer to `x · 2/π`: two operations more than in `f32`, and no error growing with `|x|`),
+/// then the short `f32` polynomials and the quadrant applied with bit operations, every step
+/// one operation across all lanes (one 256-bit instruction for eight lanes on AVX2). For
+/// conservative prefilters that bound their error (the exact collision back end's batches):
+/// about a sixth of the instructions of [`sin_cos_lanes`].
+///
+/// # Example
+/// ```
+/// let x = [0.5, -2.0, 7.0, 100.0];
+/// let (s, c) = cspace_arm::sin_cos_f32_lanes(x);
+/// for i in 0..4 {
+///     assert!((f64::from(s[i]) - x[i].sin()).abs() <= cspace_arm::SIN_COS_F32_ERROR);
+///     assert!((f64::from(c[i]) - x[i].cos()).abs() <= cspace_arm::SIN_COS_F32_ERROR);
+/// }
+/// ```
+#[inline(always)]
+pub fn sin_cos_f32_lanes<const N: usize>(x: [f64; N]) -> ([f32; N], [f32; N]) {
+    // Every step one operation over all lanes, each a loop of its own: the compiler turns each
+    // into one vector instruction. (Written as whole expressions per lane, the compiler paired
+    // the sine's and the cosine's terms of one lane in a register instead, a lane at a time.)
+    let shifted = each(x, |x| x * INV_PIO2 + ROUND);
+    let j = each(shifted, |s| s - ROUND);
+    let r64 = each2(x, j, |x, j| x - j * std::f64::consts::FRAC_PI_2);
+    let r = each(r64, |r| r as f32);
+    let quadrant = each(shifted, |s| s.to_bits() as u32);
+    let z = each2(r, r, |a, b| a * b);
+    let ps = each(z, |z| F_S2 + z * F_S3);
+    let ps = each2(z, ps, |z, p| F_S1 + z * p);
+    let rz = each2(r, z, |r, z| r * z);
+    let s = each2(rz, ps, |rz, p| rz * p);
+    let s = each2(r, s, |r, s| r + s);
+    let pc = each(z, |z| F_C2 + z * F_C3);
+    let pc = each2(z, pc, |z, p| F_C1 + z * p);
+    let zz = each2(z, z, |a, b| a * b);
+    let c = each2(zz, pc, |zz, p| zz * p);
+    let h = each(z, |z| 1.0 - 0.5 * z);
+    let c = each2(h, c, |h, c| h + c);
+    // Quadrant j mod 4: 0 (s, c), 1 (c, −s), 2 (−s, −c), 3 (−c, s).
+    let swap = each(quadrant, |q| 0u32.wrapping_sub(q & 1));
+    let (sb, cb) = (each(s, f32::to_bits), each(c, f32::to_bits));
+    let keep_s = each2(sb, swap, |s, w| s & !w);
+    let keep_c = each2(cb, swap, |c, w| c & !w);
+    let sin = each2(keep_s, each2(cb, swap, |c, w| c & w), |a, b| a | b);
+    let cos = each2(keep_c, each2(sb, swap, |s, w| s & w), |a, b| a | b);
+    let sin = each2(sin, quadrant, |b, q| f32::from_bits(b ^ ((q & 2) << 30)));
+    let cos = each2(cos, quadrant, |b, q| {
+        f32::from_bits(b ^ ((q.wrapping_add(1) & 2) << 30))
+    });
+    (sin, cos)
+}
+
+/// `f` of every lane, in a loop of its own.
+#[inline(always)]
+fn each<T: Copy, U: Copy + Default, const N: usize>(a: [T; N], f: impl Fn(T) -> U) -> [U; N] {
+    let mut out = [U::default(); N];
+    for i in 0..N {
+        out[i] = f(a[i]);
+    }
+    out
+}
+
+/// `f` of every pair of lanes, in a loop of its own.
+#[inline(always)]
+fn each2<T: Copy, V: Copy, U: Copy + Default, const N: usize>(
+    a: [T; N],
+    b: [V; N],
+    f: impl Fn(T, V) -> U,
+) -> [U; N] {
+    let mut out = [U::default(); N];
+    for i in 0..N {
+        out[i] = f(a[i], b[i]);
+    }
+    out
+}
+
 /// The branch-free body of [`sin_cos`], for `|x| < 10^6`.
 #[inline(always)]
 fn kernel(x: f64) -> (f64, f64) {
@@ -196,6 +310,40 @@ fn kernel(x: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The `f32` kernel stays within its stated bound (with room: measured below half of
+    /// it) over the whole range, quadrant boundaries and the largest angles included; a
+    /// bound stated too tight (or a wrong coefficient, quadrant or sign) fails.
+    #[test]
+    fn sin_cos_f32_is_within_its_bound() {
+        let mut worst: f64 = 0.0;
+        let mut angles: Vec<f64> = (0..400_000)
+            .map(|k| {
+                let u = (k as f64 * 0.618_033_988_749_894_9).fract() - 0.5;
+                match k % 8 {
+                    0 => u * 2.0 * (SIN_COS_F32_MAX - 1.0),
+                    1 => u * 2000.0,
+                    _ => u * 16.0 * std::f64::consts::PI,
+                }
+            })
+            .collect();
+        for j in -40..=40 {
+            let b = f64::from(j) * std::f64::consts::FRAC_PI_4;
+            angles.extend([b, b + 1e-9, b - 1e-9, b + 1e-4, b - 1e-4]);
+        }
+        for x in angles.chunks_exact(8) {
+            let x: [f64; 8] = std::array::from_fn(|i| x[i]);
+            let (s, c) = sin_cos_f32_lanes(x);
+            for i in 0..8 {
+                let (s0, c0) = x[i].sin_cos();
+                worst = worst
+                    .max((f64::from(s[i]) - s0).abs())
+                    .max((f64::from(c[i]) - c0).abs());
+            }
+        }
+        assert!(worst < SIN_COS_F32_ERROR / 2.0, "worst {:e}", worst);
+        assert!(worst > 0.0);
+    }
 
     #[test]
     fn sin_cos_matches_the_c_library() {

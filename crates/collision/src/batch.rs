@@ -61,6 +61,9 @@ pub(crate) trait Lanes:
 {
     /// Lanes.
     const N: usize;
+    /// Whether this is the lane type of the AVX2 copy (`dispatch.rs`): the `f32` prefilter
+    /// then runs its explicit AVX2 operations (`filter.rs`).
+    const AVX2: bool = false;
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// Lane `i` is `f(i)`.
@@ -250,19 +253,39 @@ pub(crate) fn tree_link_bits<L: Lanes>(
     (hit.bits() & !degenerate, degenerate)
 }
 
+/// The verdict bits of a lane group of configurations, what [`run`] runs per group: a trait
+/// with an `#[inline(always)]` method where a kernel needs to be sure it is inlined (a closure
+/// may be left out of line, and then compiled without AVX2 in the AVX2 copy).
+pub(crate) trait Group {
+    /// The verdicts of the lane group `lanes` (a configuration per lane), lane `i` bit `i`.
+    fn call(&mut self, lanes: &[f64]) -> u32;
+}
+
+/// A closure as a [`Group`].
+pub(crate) struct Closure<F>(pub(crate) F);
+
+impl<F: FnMut(&[f64]) -> u32> Group for Closure<F> {
+    #[inline(always)]
+    fn call(&mut self, lanes: &[f64]) -> u32 {
+        (self.0)(lanes)
+    }
+}
+
 /// Runs `group` (the verdict bits of `L::N` configurations) over every lane group of `configs`
 /// (`dof` angles per configuration), the verdicts into `out`: `min(out.len(),
 /// configs.len() / dof)` configurations. A last partial group is padded with copies of its last
-/// configuration (their verdicts are dropped). A group with a non-finite angle goes to
-/// `single`, one configuration at a time (the kernels' lane operations are written for finite
-/// numbers).
+/// configuration (their verdicts are dropped). A group with an angle of magnitude `limit` or
+/// more, or a non-finite one, goes to `single`, one configuration at a time (the kernels' lane
+/// operations are written for finite numbers; the `f32` prefilter's for angles below its
+/// [`ANGLE_MAX`](crate::filter::ANGLE_MAX)). `limit = ∞` sends the non-finite groups only.
 #[inline(always)]
 pub(crate) fn run<L: Lanes>(
     configs: &[f64],
     dof: usize,
     out: &mut [bool],
+    limit: f64,
     single: impl Fn(&[f64]) -> bool,
-    mut group: impl FnMut(&[f64]) -> u32,
+    mut group: impl Group,
 ) {
     if dof == 0 {
         return;
@@ -294,9 +317,10 @@ pub(crate) fn run<L: Lanes>(
             &padded[..width]
         };
         // An and over every angle, without an exit per angle (that loop was a compare and a
-        // branch per angle, 8 % of a clutter7 batch's instructions).
-        let bits = if lanes.iter().fold(true, |ok, x| ok & x.is_finite()) {
-            group(lanes)
+        // branch per angle, 8 % of a clutter7 batch's instructions). `|x| < limit` is false
+        // for NaN.
+        let bits = if lanes.iter().fold(true, |ok, x| ok & (x.abs() < limit)) {
+            group.call(lanes)
         } else {
             let mut bits = 0;
             for (lane, q) in lanes.chunks_exact(dof).enumerate() {
@@ -336,7 +360,7 @@ pub(crate) fn run_links<L: Lanes>(
     let links = dof.min(MAX_LINKS);
     let all = all_lanes::<L>();
     let base = arm.base();
-    run::<L>(configs, dof, out, single, |group| {
+    run::<L>(configs, dof, out, f64::INFINITY, single, Closure(|group: &[f64]| {
         let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
         let mut direction = L::splat(0.0);
         let mut hit = 0;
@@ -357,7 +381,7 @@ pub(crate) fn run_links<L: Lanes>(
             (ax, ay) = (bx, by);
         }
         hit
-    });
+    }));
 }
 
 /// The far end of link `k` of every lane of `group` (configurations of `arm.dof()` angles),

@@ -99,6 +99,7 @@ impl<const N: usize, const A: bool> BitAnd for Flat<N, A> {
 
 impl<const N: usize, const A: bool> Lanes for Flat<N, A> {
     const N: usize = N;
+    const AVX2: bool = A;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Flat([x; N])

@@ -4,6 +4,7 @@ use crate::PivotTable;
 use crate::batch;
 use crate::cull;
 use crate::dispatch::{self, BatchKernel};
+use crate::filter;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
 use crate::small;
@@ -112,6 +113,9 @@ pub struct Exact {
     /// Whether [`small`](Self::small) applies per link: a small world and an arm of at most
     /// [`FAST_LINKS`](crate::FAST_LINKS) links.
     small_arm: bool,
+    /// The `f32` prefilter of the batch kernels (`filter.rs`), for worlds with a batch path
+    /// where it applies; `None` otherwise (the `f64` kernel decides every lane).
+    filter: Option<filter::Filter>,
 }
 
 /// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
@@ -335,7 +339,7 @@ impl Exact {
         let small = flat_discs
             .as_ref()
             .map(|discs| Small::new(&world, discs, radius));
-        let link_discs = match &flat_discs {
+        let (link_discs, filter) = match &flat_discs {
             Some(discs) if world.arm().dof() <= batch::MAX_LINKS => {
                 let reaches: Vec<_> = world
                     .obstacles()
@@ -346,9 +350,12 @@ impl Exact {
                     })
                     .collect();
                 debug_assert_eq!(reaches.len(), discs.len());
-                cull::link_tables(world.arm(), &reaches)
+                (
+                    cull::link_tables(world.arm(), &reaches),
+                    filter::Filter::new(world.arm(), &reaches),
+                )
             }
-            _ => Box::default(),
+            _ => (Box::default(), None),
         };
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
             world
@@ -365,7 +372,23 @@ impl Exact {
             small_arm,
             small,
             pivot,
+            filter,
         }
+    }
+
+    /// The same checker without the `f32` prefilter of its batches: every lane by the `f64`
+    /// kernel (for testing and measuring the two against each other).
+    #[doc(hidden)]
+    #[must_use]
+    pub fn without_f32_filter(mut self) -> Self {
+        self.filter = None;
+        self
+    }
+
+    /// The `f32` prefilter's bound `B` (metres; see `filter.rs`), where its batches use one.
+    #[doc(hidden)]
+    pub fn f32_filter_bound(&self) -> Option<f64> {
+        self.filter.as_ref().map(filter::Filter::bound)
     }
 
     /// The distance from the link to obstacle `obstacle`; for a point set, when it is below
@@ -459,6 +482,22 @@ impl Exact {
         let arm = self.world.arm();
         let dof = arm.dof();
         match (&self.flat_discs, &self.small) {
+            _ if L::N == 8
+                && self.batches()
+                && let Some(filter) = &self.filter =>
+            {
+                let single = |q: &[f64]| self.collides(q);
+                // The explicit AVX2 operations in the AVX2 copy (and in a build for AVX2),
+                // the arrays elsewhere.
+                #[cfg(target_arch = "x86_64")]
+                if (L::AVX2 || cfg!(target_feature = "avx2"))
+                    && let Some(v3) = pulp::x86::V3::try_new()
+                {
+                    filter.batch::<L, _>(filter::Avx(v3), dof, configs, out, single);
+                    return;
+                }
+                filter.batch::<L, _>(filter::Plain, dof, configs, out, single);
+            }
             (Some(discs), Some(small)) if self.batches() => {
                 let tables = &self.link_discs;
                 let base = arm.base();

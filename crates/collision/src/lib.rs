@@ -37,6 +37,7 @@ pub mod convert;
 mod cull;
 mod dispatch;
 mod exact;
+mod filter;
 pub mod geometry;
 mod grid;
 mod hierarchy;
@@ -55,6 +56,8 @@ mod world;
 pub use batch::LANES;
 pub use broad::BroadPhase;
 pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
+#[doc(hidden)]
+pub use filter::{count_f32_filter, f32_filter_counts};
 pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;
 pub use pivot::PivotTable;
