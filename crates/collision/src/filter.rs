@@ -125,9 +125,15 @@ pub(crate) trait Ops: Copy {
     /// `a ≤ b` as lane bits.
     fn le_bits(self, a: Self::V, b: Self::V) -> u32;
     /// `max(lo − a, a − hi, 0)`: how far outside `[lo, hi]`.
-    fn outside(self, a: Self::V, lo: f32, hi: f32) -> Self::V;
-    /// The least and the greatest lane.
-    fn range(self, a: Self::V) -> (f32, f32);
+    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V;
+    /// The least lane in every lane.
+    fn min_all(self, a: Self::V) -> Self::V;
+    /// The greatest lane in every lane.
+    fn max_all(self, a: Self::V) -> Self::V;
+    /// Lane-wise `a < b ? a : b`.
+    fn min(self, a: Self::V, b: Self::V) -> Self::V;
+    /// Lane-wise `a > b ? a : b`.
+    fn max(self, a: Self::V, b: Self::V) -> Self::V;
     /// The lanes of `v`.
     fn load(self, v: &[f32; 8]) -> Self::V;
     /// Lane 0 (for the tests).
@@ -237,14 +243,26 @@ impl Ops for Plain {
         bits(a, b, |a, b| a <= b)
     }
     #[inline(always)]
-    fn outside(self, a: Self::V, lo: f32, hi: f32) -> Self::V {
-        each(each2(each(a, |a| lo - a), each(a, |a| a - hi), max), |d| {
+    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V {
+        each(each2(each2(lo, a, |l, a| l - a), each2(a, hi, |a, h| a - h), max), |d| {
             max(d, 0.0)
         })
     }
     #[inline(always)]
-    fn range(self, a: Self::V) -> (f32, f32) {
-        (halving(a, |a, b| min(b, a)), halving(a, |a, b| max(b, a)))
+    fn min_all(self, a: Self::V) -> Self::V {
+        [halving(a, |a, b| min(b, a)); 8]
+    }
+    #[inline(always)]
+    fn max_all(self, a: Self::V) -> Self::V {
+        [halving(a, |a, b| max(b, a)); 8]
+    }
+    #[inline(always)]
+    fn min(self, a: Self::V, b: Self::V) -> Self::V {
+        each2(a, b, min)
+    }
+    #[inline(always)]
+    fn max(self, a: Self::V, b: Self::V) -> Self::V {
+        each2(a, b, max)
     }
     #[inline(always)]
     fn load(self, v: &[f32; 8]) -> Self::V {
@@ -333,29 +351,35 @@ mod avx {
             avx._mm256_movemask_ps(avx._mm256_cmp_ps::<LE>(a, b)) as u32
         }
         #[inline(always)]
-        fn outside(self, a: __m256, lo: f32, hi: f32) -> __m256 {
+        fn outside(self, a: __m256, lo: __m256, hi: __m256) -> __m256 {
             let avx = self.0.avx;
-            let below = avx._mm256_sub_ps(self.splat(lo), a);
-            let above = avx._mm256_sub_ps(a, self.splat(hi));
+            let below = avx._mm256_sub_ps(lo, a);
+            let above = avx._mm256_sub_ps(a, hi);
             avx._mm256_max_ps(avx._mm256_max_ps(below, above), self.splat(0.0))
         }
+        // In halves, every lane ending with the result: the two 128-bit halves, then pairs
+        // of lanes, then neighbours (a broadcast result, as the box test takes it).
         #[inline(always)]
-        fn range(self, a: __m256) -> (f32, f32) {
-            let (avx, sse) = (self.0.avx, self.0.sse);
-            let (lo, hi) = (
-                avx._mm256_extractf128_ps::<0>(a),
-                avx._mm256_extractf128_ps::<1>(a),
-            );
-            let (mn, mx) = (sse._mm_min_ps(lo, hi), sse._mm_max_ps(lo, hi));
-            let (mn, mx) = (
-                sse._mm_min_ps(mn, sse._mm_movehl_ps(mn, mn)),
-                sse._mm_max_ps(mx, sse._mm_movehl_ps(mx, mx)),
-            );
-            let (mn, mx) = (
-                sse._mm_min_ss(mn, sse._mm_shuffle_ps::<1>(mn, mn)),
-                sse._mm_max_ss(mx, sse._mm_shuffle_ps::<1>(mx, mx)),
-            );
-            (sse._mm_cvtss_f32(mn), sse._mm_cvtss_f32(mx))
+        fn min_all(self, a: __m256) -> __m256 {
+            let avx = self.0.avx;
+            let m = avx._mm256_min_ps(a, avx._mm256_permute2f128_ps::<1>(a, a));
+            let m = avx._mm256_min_ps(m, avx._mm256_permute_ps::<0x4e>(m));
+            avx._mm256_min_ps(m, avx._mm256_permute_ps::<0xb1>(m))
+        }
+        #[inline(always)]
+        fn max_all(self, a: __m256) -> __m256 {
+            let avx = self.0.avx;
+            let m = avx._mm256_max_ps(a, avx._mm256_permute2f128_ps::<1>(a, a));
+            let m = avx._mm256_max_ps(m, avx._mm256_permute_ps::<0x4e>(m));
+            avx._mm256_max_ps(m, avx._mm256_permute_ps::<0xb1>(m))
+        }
+        #[inline(always)]
+        fn min(self, a: __m256, b: __m256) -> __m256 {
+            self.0.avx._mm256_min_ps(a, b)
+        }
+        #[inline(always)]
+        fn max(self, a: __m256, b: __m256) -> __m256 {
+            self.0.avx._mm256_max_ps(a, b)
         }
         #[inline(always)]
         fn load(self, v: &[f32; 8]) -> __m256 {
@@ -417,16 +441,17 @@ mod avx {
 
     impl Avx {
         /// The reduction of `sin_cos_f32_lanes` in `f64` on four lanes: `j` the nearest
-        /// integer to `x · 2/π` (by adding and subtracting 1.5 · 2^52), `r = x − j · π/2`
+        /// integer to `x · 2/π`, `r = x − j · π/2`
         /// rounded to `f32`, and `j` as integers.
         #[inline(always)]
         fn reduce(self, x: __m256d) -> (__m128, __m128i) {
             let avx = self.0.avx;
-            let shifted = avx._mm256_add_pd(
-                avx._mm256_mul_pd(x, avx._mm256_set1_pd(std::f64::consts::FRAC_2_PI)),
-                avx._mm256_set1_pd(ROUND),
-            );
-            let j = avx._mm256_sub_pd(shifted, avx._mm256_set1_pd(ROUND));
+            // `roundpd` to nearest, ties to even: the same integer as adding and subtracting
+            // 1.5 · 2^52.
+            let j = avx._mm256_round_pd::<NEAREST>(avx._mm256_mul_pd(
+                x,
+                avx._mm256_set1_pd(std::f64::consts::FRAC_2_PI),
+            ));
             let r = avx._mm256_sub_pd(
                 x,
                 avx._mm256_mul_pd(j, avx._mm256_set1_pd(std::f64::consts::FRAC_PI_2)),
@@ -436,7 +461,8 @@ mod avx {
     }
 
     use cspace_arm::sin_cos_f32_coefficients as coefficients;
-    const ROUND: f64 = 6_755_399_441_055_744.0;
+    /// `_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC`.
+    const NEAREST: i32 = 0x08;
     const F_S1: f32 = coefficients::S1;
     const F_S2: f32 = coefficients::S2;
     const F_S3: f32 = coefficients::S3;
@@ -631,13 +657,18 @@ impl Filter {
         let all = 0xff;
         let mut direction = ops.zero_d();
         let (mut ax, mut ay) = (ops.splat(self.base.0), ops.splat(self.base.1));
-        let mut joint = Box32::point(self.base);
+        let mut joint = Box32::point(ops, self.base);
         let (mut hit, mut unsure) = (0u32, 0u32);
-        for (k, table) in self.tables.iter().enumerate() {
+        // Each lane's angles as a slice of length `dof`, and as many tables: the indexing
+        // below then needs no bounds checks (they were a quarter of a link's instructions).
+        let rows: [&[f64]; 8] = std::array::from_fn(|lane| &group[lane * dof..][..dof]);
+        let tables = &self.tables[..dof];
+        for k in 0..dof {
+            let table = &tables[k];
             if hit == all && record.is_none() {
                 break;
             }
-            let q = ops.angles(|lane| group[lane * dof + k]);
+            let q = ops.angles(|lane| rows[lane][k]);
             direction = if self.relative {
                 ops.add_d(direction, q)
             } else {
@@ -647,7 +678,7 @@ impl Filter {
             let l = ops.splat(self.lengths[k]);
             let (bx, by) = (ops.add(ax, ops.mul(c, l)), ops.add(ay, ops.mul(s, l)));
             let end = Box32::of_lanes(ops, bx, by);
-            let within = joint.hull(end);
+            let within = joint.hull(ops, end);
             joint = end;
             let link = Link { ax, ay, bx, by };
             let (h, u) = table.test(ops, link, within, record.as_deref_mut().map(|r| (k, r)));
@@ -718,33 +749,34 @@ struct Link<V> {
     by: V,
 }
 
-/// The box of a joint in every lane, or of a link (the hull of its joints' boxes), in `f32`.
+/// The box of a joint in every lane, or of a link (the hull of its joints' boxes), in `f32`:
+/// its bounds, each in every lane (as the box test takes them).
 #[derive(Clone, Copy, Debug)]
-struct Box32 {
-    lo: (f32, f32),
-    hi: (f32, f32),
+struct Box32<V> {
+    lo: (V, V),
+    hi: (V, V),
 }
 
-impl Box32 {
-    fn point(p: (f32, f32)) -> Self {
+impl<V: Copy> Box32<V> {
+    #[inline(always)]
+    fn point<O: Ops<V = V>>(ops: O, p: (f32, f32)) -> Self {
+        let p = (ops.splat(p.0), ops.splat(p.1));
         Self { lo: p, hi: p }
     }
 
     #[inline(always)]
-    fn of_lanes<O: Ops>(ops: O, x: O::V, y: O::V) -> Self {
-        let (x0, x1) = ops.range(x);
-        let (y0, y1) = ops.range(y);
+    fn of_lanes<O: Ops<V = V>>(ops: O, x: V, y: V) -> Self {
         Self {
-            lo: (x0, y0),
-            hi: (x1, y1),
+            lo: (ops.min_all(x), ops.min_all(y)),
+            hi: (ops.max_all(x), ops.max_all(y)),
         }
     }
 
     #[inline(always)]
-    fn hull(self, o: Self) -> Self {
+    fn hull<O: Ops<V = V>>(self, ops: O, o: Self) -> Self {
         Self {
-            lo: (self.lo.0.min(o.lo.0), self.lo.1.min(o.lo.1)),
-            hi: (self.hi.0.max(o.hi.0), self.hi.1.max(o.hi.1)),
+            lo: (ops.min(self.lo.0, o.lo.0), ops.min(self.lo.1, o.lo.1)),
+            hi: (ops.max(self.hi.0, o.hi.0), ops.max(self.hi.1, o.hi.1)),
         }
     }
 }
@@ -757,7 +789,7 @@ impl Table32 {
         &self,
         ops: O,
         link: Link<O::V>,
-        within: Box32,
+        within: Box32<O::V>,
         mut record: Option<(usize, &mut Vec<(usize, usize, f32)>)>,
     ) -> (u32, u32) {
         let mut kept = 0u32;
