@@ -20,8 +20,17 @@
 //! random and near-contact configurations, `tests/batch.rs` of this crate's unit tests).
 //!
 //! # Lane and float width, and the AVX2 copy
-//! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
-//! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
+//! The kernels here are `f64`: the scalar path is `f64`, and `f32` (about 6e-8 m of
+//! resolution at 1 m) alone could not reproduce verdicts that are exact to about 1e-9 m. The
+//! exact back end's batches nonetheless run mostly in `f32`, as a conservative prefilter with
+//! an `f64` finish (`filter.rs`): each lane group is placed and tested in `f32` (eight lanes
+//! in one AVX2 register, a short `f32` sine), and with a rigorous per-world bound `B` on the
+//! difference between the `f32` and the `f64` distance of every (link, disc) pair, a lane more
+//! than `B` from contact with every disc is decided there (free, or colliding if some disc
+//! is more than `B` inside), and only the lanes within `B` of contact (about 2e-5 of the lanes
+//! in RRT-Connect on clutter7) go to [`collides`](crate::CollisionChecker::collides) itself:
+//! the verdicts stay bit for bit. This module's `f64` kernels remain the tree's and the exact
+//! back end's where the filter is off. The lane count was chosen by
 //! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
 //! The kernels are generic in their lane type; `collides_batch` runs the copy compiled for
 //! AVX2 where the processor has it, chosen at run time (`dispatch.rs`).
@@ -360,28 +369,35 @@ pub(crate) fn run_links<L: Lanes>(
     let links = dof.min(MAX_LINKS);
     let all = all_lanes::<L>();
     let base = arm.base();
-    run::<L>(configs, dof, out, f64::INFINITY, single, Closure(|group: &[f64]| {
-        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
-        let mut direction = L::splat(0.0);
-        let mut hit = 0;
-        // One place for the joint (its sine and cosine inlined once): with a second one, for
-        // link 0 before the loop, this closure grew past what the compiler inlines into the
-        // AVX2 copy and ran out of line without AVX2 (a quarter more of a seed-relative
-        // RRT-Connect solve's kernel instructions).
-        for k in 0..links {
-            if hit == all {
-                break;
+    run::<L>(
+        configs,
+        dof,
+        out,
+        f64::INFINITY,
+        single,
+        Closure(|group: &[f64]| {
+            let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
+            let mut direction = L::splat(0.0);
+            let mut hit = 0;
+            // One place for the joint (its sine and cosine inlined once): with a second one, for
+            // link 0 before the loop, this closure grew past what the compiler inlines into the
+            // AVX2 copy and ran out of line without AVX2 (a quarter more of a seed-relative
+            // RRT-Connect solve's kernel instructions).
+            for k in 0..links {
+                if hit == all {
+                    break;
+                }
+                let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
+                hit |= if k == 0 {
+                    first(bx, by)
+                } else {
+                    link(k, ax, ay, bx, by, hit)
+                };
+                (ax, ay) = (bx, by);
             }
-            let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
-            hit |= if k == 0 {
-                first(bx, by)
-            } else {
-                link(k, ax, ay, bx, by, hit)
-            };
-            (ax, ay) = (bx, by);
-        }
-        hit
-    }));
+            hit
+        }),
+    );
 }
 
 /// The far end of link `k` of every lane of `group` (configurations of `arm.dof()` angles),

@@ -453,3 +453,232 @@ fn the_avx2_kernel_is_chosen_by_the_processor() {
     assert_eq!(best, portable);
     assert!(best.iter().any(|&h| h) && best.iter().any(|&h| !h));
 }
+
+/// The `f32` prefilter's operations to test: the arrays, and the explicit AVX2 ones where the
+/// processor has them.
+fn filter_ops() -> (crate::filter::Plain, Option<crate::filter::Avx>) {
+    #[cfg(target_arch = "x86_64")]
+    let avx = pulp::x86::V3::try_new().map(crate::filter::Avx);
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx = None;
+    (crate::filter::Plain, avx)
+}
+
+/// `world` moved by `shift` (base and discs): the same problem at large coordinates.
+fn shifted(world: &World, shift: f64) -> World {
+    let arm = world.arm();
+    let mut moved = PlanarArm::new(
+        arm.base() + nalgebra::Vector2::new(shift, shift),
+        arm.links().to_vec(),
+    )
+    .expect("arm")
+    .with_convention(arm.convention());
+    if arm.link_radius() > 0.0 {
+        moved = moved.with_link_radius(arm.link_radius()).expect("radius");
+    }
+    let discs = world
+        .obstacles()
+        .iter()
+        .map(|o| match o {
+            Obstacle::Circle(c) => Obstacle::Circle(
+                Circle::new(c.center + nalgebra::Vector2::new(shift, shift), c.radius)
+                    .expect("disc"),
+            ),
+            other => other.clone(),
+        })
+        .collect();
+    World::new(moved, discs)
+}
+
+/// The worlds the filter's bound is tested on: the benchmark scenes, the seed scene moved to
+/// coordinates near 1000, and a few random worlds.
+fn filter_worlds() -> Vec<(String, World)> {
+    let mut worlds: Vec<(String, World)> = scenes()
+        .into_iter()
+        .map(|(n, w)| (n.to_string(), w))
+        .collect();
+    worlds.push(("seed at 1000".into(), shifted(&worlds[0].1, 1000.0)));
+    worlds.push(("clutter7 at -700".into(), shifted(&worlds[2].1, -700.0)));
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    worlds.extend((0..6).map(|i| (format!("random {i}"), random_world(&mut rng))));
+    worlds
+}
+
+/// The signed `f64` distances `d − ρ` of every (link, disc) pair of `q`: `(link, disc, d − ρ)`.
+fn pair_distances(world: &World, q: &[f64]) -> Vec<(usize, usize, f64)> {
+    let arm = world.arm();
+    let mut out = Vec::new();
+    for link in arm.link_poses(q) {
+        for (i, o) in world.obstacles().iter().enumerate() {
+            if let Obstacle::Circle(c) = o {
+                let d2 =
+                    crate::geometry::segment_point_distance_squared(link.start, link.end, c.center);
+                out.push((link.index, i, d2.sqrt() - c.radius - arm.link_radius()));
+            }
+        }
+    }
+    out
+}
+
+/// The bound is conservative with room: over random and near-contact configurations (the
+/// angles the filter takes), the largest difference between the `f32` distance of a (link,
+/// disc) pair and the `f64` one stays below `B / 4` (so a bound four times too tight fails),
+/// with both kernels' operations, and at large coordinates too.
+#[test]
+fn the_f32_filter_bound_holds_with_room() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    let (plain, avx) = filter_ops();
+    for (name, world) in filter_worlds() {
+        let exact = Exact::new(world.clone());
+        let filter = exact.filter().expect("the filter applies");
+        let bound = filter.bound();
+        let dof = world.arm().dof();
+        let arm = world.arm();
+        let reaches: Vec<f64> = world
+            .obstacles()
+            .iter()
+            .map(|o| match o {
+                Obstacle::Circle(c) => c.radius + arm.link_radius(),
+                _ => f64::NAN,
+            })
+            .collect();
+        let qs = configs(&exact, 3_000, &mut rng);
+        let (mut worst, mut pairs) = (0.0f64, 0usize);
+        for q in qs.chunks_exact(dof) {
+            if !q.iter().all(|x| x.abs() < crate::filter::ANGLE_MAX) {
+                continue;
+            }
+            let group: Vec<f64> = (0..8).flat_map(|_| q.iter().copied()).collect();
+            let exact_pairs = pair_distances(&world, q);
+            let mut check = |found: Vec<(usize, usize, f32)>| {
+                assert!(!found.is_empty() || world.obstacles().is_empty());
+                for (link, disc, d2) in found {
+                    let (_, _, want) = exact_pairs
+                        .iter()
+                        .find(|p| p.0 == link && p.1 == disc)
+                        .copied()
+                        .expect("pair");
+                    let got = f64::from(d2).sqrt() - reaches[disc];
+                    worst = worst.max((got - want).abs());
+                    pairs += 1;
+                }
+            };
+            check(filter.pairs(plain, dof, &group));
+            if let Some(avx) = avx {
+                check(filter.pairs(avx, dof, &group));
+            }
+        }
+        assert!(pairs > 1000, "{name}: {pairs} pairs");
+        assert!(
+            worst < bound / 4.0,
+            "{name}: worst |f32 − f64| {worst:e} m against B = {bound:e} m"
+        );
+        // And the bound is not absurdly loose either (it is 2x the derived one).
+        assert!(worst > bound / 1e4, "{name}: worst {worst:e}, B {bound:e}");
+    }
+}
+
+/// The smallest signed `f64` distance of `world`'s pairs at `q`.
+fn signed_clearance(world: &World, q: &[f64]) -> f64 {
+    pair_distances(world, q)
+        .iter()
+        .map(|p| p.2)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Along a segment from a configuration `a` whose [`signed_clearance`] exceeds `target` to a
+/// colliding one `b`, the point where it is `target` (bisection).
+fn at_clearance(world: &World, a: &[f64], b: &[f64], target: f64) -> Vec<f64> {
+    let at = |t: f64| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect() };
+    let s = |q: &[f64]| signed_clearance(world, q);
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..80 {
+        let m = 0.5 * (lo + hi);
+        if s(&at(m)) > target {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    at(lo)
+}
+
+/// Lanes placed within the band `(−B, B)` of contact (at `±B/2`) are left to the `f64` path;
+/// lanes beyond it (at `±3B/2`) are decided, and as `collides` decides them; both kernels'
+/// operations, on the benchmark scenes and at large coordinates.
+#[test]
+fn the_f32_filter_leaves_the_band_to_f64() {
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let (plain, avx) = filter_ops();
+    let (mut inside, mut outside) = (0, 0);
+    for (name, world) in filter_worlds() {
+        let exact = Exact::new(world.clone());
+        let filter = exact.filter().expect("the filter applies");
+        let bound = filter.bound();
+        let dof = world.arm().dof();
+        let (mut placed, mut tries) = (0, 0);
+        // Pairs of a configuration at least 2B free and one at least 2B deep (not every world
+        // has many: the tries are bounded).
+        while placed < 30 && tries < 20_000 {
+            tries += 1;
+            let a: Vec<f64> = (0..dof).map(|_| rng.random_range(-PI..PI)).collect();
+            let b: Vec<f64> = (0..dof).map(|_| rng.random_range(-PI..PI)).collect();
+            if signed_clearance(&world, &a) < 2.0 * bound
+                || signed_clearance(&world, &b) > -2.0 * bound
+            {
+                continue;
+            }
+            placed += 1;
+            for (k, undecided) in [(0.5, true), (-0.5, true), (1.5, false), (-1.5, false)] {
+                let q = at_clearance(&world, &a, &b, k * bound);
+                let placed_at = signed_clearance(&world, &q);
+                assert!(
+                    (placed_at - k * bound).abs() < bound / 100.0,
+                    "{name}: {placed_at:e}"
+                );
+                let group: Vec<f64> = (0..8).flat_map(|_| q.iter().copied()).collect();
+                let mut decide = |bits: (u32, u32)| {
+                    let (hit, unsure) = (bits.0 & 1 == 1, bits.1 & 1 == 1);
+                    if undecided {
+                        assert!(unsure, "{name}: {q:?} at {k} B decided");
+                        inside += 1;
+                    } else if k > 0.0 {
+                        // Free of every pair by more than B: decided free.
+                        assert!(!unsure && !hit, "{name}: {q:?} at {k} B not decided free");
+                        assert!(!exact.collides(&q));
+                        outside += 1;
+                    } else {
+                        // Some pair is deeper than B: a certain contact, as collides says.
+                        assert!(hit && !unsure, "{name}: {q:?} at {k} B not a certain hit");
+                        assert!(exact.collides(&q));
+                        outside += 1;
+                    }
+                };
+                decide(filter.decide(plain, dof, &group));
+                if let Some(avx) = avx {
+                    decide(filter.decide(avx, dof, &group));
+                }
+            }
+        }
+    }
+    assert!(inside > 500 && outside > 500, "{inside} {outside}");
+}
+
+/// The filtered batch and the `f64` kernel (the filter off) give the same verdicts as
+/// `collides` on every kernel, so the tests above that run `collides_batch_kernel` test both.
+#[test]
+fn batch_verdicts_with_and_without_the_f32_filter() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for (_, world) in filter_worlds() {
+        let exact = Exact::new(world.clone());
+        assert!(exact.f32_filter_bound().is_some());
+        let off = Exact::new(world.clone()).without_f32_filter();
+        assert!(off.f32_filter_bound().is_none());
+        let qs = configs(&exact, 1_500, &mut rng);
+        agree(&exact, &|q, o, w| exact.collides_batch_kernel(q, o, w), &qs);
+        agree(&off, &|q, o, w| off.collides_batch_kernel(q, o, w), &qs);
+        let qs = edge_configs(&exact, 1_500, &mut rng);
+        agree(&exact, &|q, o, w| exact.collides_batch_kernel(q, o, w), &qs);
+        agree(&off, &|q, o, w| off.collides_batch_kernel(q, o, w), &qs);
+    }
+}

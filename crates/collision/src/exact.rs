@@ -385,6 +385,12 @@ impl Exact {
         self
     }
 
+    /// The `f32` prefilter, for the tests of its bound.
+    #[cfg(test)]
+    pub(crate) fn filter(&self) -> Option<&filter::Filter> {
+        self.filter.as_ref()
+    }
+
     /// The `f32` prefilter's bound `B` (metres; see `filter.rs`), where its batches use one.
     #[doc(hidden)]
     pub fn f32_filter_bound(&self) -> Option<f64> {

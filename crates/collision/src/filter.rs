@@ -244,9 +244,10 @@ impl Ops for Plain {
     }
     #[inline(always)]
     fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V {
-        each(each2(each2(lo, a, |l, a| l - a), each2(a, hi, |a, h| a - h), max), |d| {
-            max(d, 0.0)
-        })
+        each(
+            each2(each2(lo, a, |l, a| l - a), each2(a, hi, |a, h| a - h), max),
+            |d| max(d, 0.0),
+        )
     }
     #[inline(always)]
     fn min_all(self, a: Self::V) -> Self::V {
@@ -412,9 +413,15 @@ mod avx {
             let r = avx._mm256_set_m128(r1, r0);
             let quadrant = avx._mm256_set_m128i(j1, j0);
             let z = self.mul(r, r);
-            let ps = self.add(self.splat(F_S1), self.mul(z, self.add(self.splat(F_S2), self.mul(z, self.splat(F_S3)))));
+            let ps = self.add(
+                self.splat(F_S1),
+                self.mul(z, self.add(self.splat(F_S2), self.mul(z, self.splat(F_S3)))),
+            );
             let s = self.add(r, self.mul(self.mul(r, z), ps));
-            let pc = self.add(self.splat(F_C1), self.mul(z, self.add(self.splat(F_C2), self.mul(z, self.splat(F_C3)))));
+            let pc = self.add(
+                self.splat(F_C1),
+                self.mul(z, self.add(self.splat(F_C2), self.mul(z, self.splat(F_C3)))),
+            );
             let c = self.add(
                 self.sub(self.splat(1.0), self.mul(self.splat(0.5), z)),
                 self.mul(self.mul(z, z), pc),
@@ -448,10 +455,9 @@ mod avx {
             let avx = self.0.avx;
             // `roundpd` to nearest, ties to even: the same integer as adding and subtracting
             // 1.5 · 2^52.
-            let j = avx._mm256_round_pd::<NEAREST>(avx._mm256_mul_pd(
-                x,
-                avx._mm256_set1_pd(std::f64::consts::FRAC_2_PI),
-            ));
+            let j = avx._mm256_round_pd::<NEAREST>(
+                avx._mm256_mul_pd(x, avx._mm256_set1_pd(std::f64::consts::FRAC_2_PI)),
+            );
             let r = avx._mm256_sub_pd(
                 x,
                 avx._mm256_mul_pd(j, avx._mm256_set1_pd(std::f64::consts::FRAC_PI_2)),

@@ -56,9 +56,9 @@ mod world;
 pub use batch::LANES;
 pub use broad::BroadPhase;
 pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
+pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 #[doc(hidden)]
 pub use filter::{count_f32_filter, f32_filter_counts};
-pub use exact::{Exact, link_distance, link_distance_below, link_hits};
 pub use parry::Parry;
 pub use pivot::PivotTable;
 pub use points::PointCloud;
