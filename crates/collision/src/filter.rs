@@ -531,6 +531,13 @@ pub(crate) struct Filter {
     tables: Box<[Table32]>,
 }
 
+/// A disc as the filter's tables are built from it: centre, reach (disc radius plus link
+/// radius).
+type DiscReach = (Point2<f64>, f64);
+
+/// What the tests of the bound record: `(link, disc, d̃²)` per pair.
+type Pairs = Vec<(usize, usize, f32)>;
+
 /// `u = 2^-24`.
 const U: f64 = 1.0 / 16_777_216.0;
 
@@ -579,7 +586,7 @@ impl Filter {
                 let groups = kept
                     .chunks(BOX_GROUP)
                     .map(|chunk| {
-                        let lane = |f: &dyn Fn(&(Point2<f64>, f64)) -> f32, pad: f32| {
+                        let lane = |f: &dyn Fn(&DiscReach) -> f32, pad: f32| {
                             std::array::from_fn(|i| chunk.get(i).map_or(pad, |d| f(d.1)))
                         };
                         BoxGroup32 {
@@ -658,7 +665,7 @@ impl Filter {
         ops: O,
         dof: usize,
         group: &[f64],
-        mut record: Option<&mut Vec<(usize, usize, f32)>>,
+        mut record: Option<&mut Pairs>,
     ) -> (u32, u32) {
         let all = 0xff;
         let mut direction = ops.zero_d();
@@ -796,7 +803,7 @@ impl Table32 {
         ops: O,
         link: Link<O::V>,
         within: Box32<O::V>,
-        mut record: Option<(usize, &mut Vec<(usize, usize, f32)>)>,
+        mut record: Option<(usize, &mut Pairs)>,
     ) -> (u32, u32) {
         let mut kept = 0u32;
         if record.is_some() {
