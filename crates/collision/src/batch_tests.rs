@@ -569,6 +569,10 @@ fn the_f32_filter_bound_holds_with_room() {
             }
         }
         assert!(pairs > 1000, "{name}: {pairs} pairs");
+        println!(
+            "{name}: worst |f32 − f64| {worst:.2e} m = B / {:.0} over {pairs} pairs",
+            bound / worst
+        );
         assert!(
             worst < bound / 4.0,
             "{name}: worst |f32 − f64| {worst:e} m against B = {bound:e} m"
