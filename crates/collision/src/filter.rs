@@ -16,8 +16,9 @@
 //! - **undecided** in between (the thresholds rounded outwards to `f32`).
 //!
 //! A lane touched by some link is a collision; a lane every disc of every link is certainly
-//! free of is free; the others (within `B` of contact somewhere and touched nowhere: rare, see
-//! the measured shares in `batch_tests.rs`) get [`collides`](crate::CollisionChecker::collides)
+//! free of is free; the others (within `B` of contact somewhere and touched nowhere: rare,
+//! 1 lane in about 55 000 of RRT-Connect's on clutter7, 8 in about 95 000 on seed-relative,
+//! none of the seed PRM build's, callgrind) get [`collides`](crate::CollisionChecker::collides)
 //! itself. So the verdicts are those of the scalar path bit for bit: the scalar path decides
 //! each link as the `f64` closed form does (its link 0 pivot thresholds and its band tests
 //! defer to the closed form within `1e-8` of the scene's scale of contact, far inside `B`),
@@ -47,11 +48,12 @@
 //!   within `2u` relative (`u` of distance), the thresholds `(ρ ± B)²` too: `4 u M`.
 //!
 //! Together `√2 (n + 7) u M + 38 u M + 1e-15 M`; `B` is twice that (a safety factor of 2),
-//! `B = 2 (√2 (n + 7) + 40) u M`: 7.3e-6 M for seven links, 2.2e-5 m on clutter7 (`M` = 1.5).
+//! `B = 2 (√2 (n + 7) + 40) u M`: 7.1e-6 M for seven links, 7.1e-6 m on clutter7 (`M` = 1).
 //! The box test that culls discs uses reach `ρ + 2B` (its own rounding, `~3 u M`, well inside
 //! the extra `B`), so a culled disc is certainly free too. Measured (`batch_tests.rs`): the
 //! largest `|d̃ − d|` over random and near-contact configurations of the benchmark scenes and
-//! of a scene at coordinates near 1000 stays below `B / 4`.
+//! of scenes at coordinates near 1000 and −700 stays below `B / 4` (measured `B / 75` to
+//! `B / 26`).
 //!
 //! # When the filter is off
 //! Arms with a link shorter than `10^-4 M` (the `f32` squared length would lose its meaning;
