@@ -20,8 +20,17 @@
 //! random and near-contact configurations, `tests/batch.rs` of this crate's unit tests).
 //!
 //! # Lane and float width, and the AVX2 copy
-//! `f64` only: the scalar path is `f64`, and `f32` (about 6e-8 m of resolution at 1 m) could
-//! not reproduce verdicts that are exact to about 1e-9 m. The lane count was chosen by
+//! The kernels here are `f64`: the scalar path is `f64`, and `f32` (about 6e-8 m of
+//! resolution at 1 m) alone could not reproduce verdicts that are exact to about 1e-9 m. The
+//! exact back end's batches nonetheless run mostly in `f32`, as a conservative prefilter with
+//! an `f64` finish (`filter.rs`): each lane group is placed and tested in `f32` (eight lanes
+//! in one AVX2 register, a short `f32` sine), and with a rigorous per-world bound `B` on the
+//! difference between the `f32` and the `f64` distance of every (link, disc) pair, a lane more
+//! than `B` from contact with every disc is decided there (free, or colliding if some disc
+//! is more than `B` inside), and only the lanes within `B` of contact (about 2e-5 of the lanes
+//! in RRT-Connect on clutter7) go to [`collides`](crate::CollisionChecker::collides) itself:
+//! the verdicts stay bit for bit. This module's `f64` kernels remain the tree's and the exact
+//! back end's where the filter is off. The lane count was chosen by
 //! measurement (`f64x2`, `f64x4`, `f64x8` on the seed and clutter7 scenes): see [`LANES`].
 //! The kernels are generic in their lane type; `collides_batch` runs the copy compiled for
 //! AVX2 where the processor has it, chosen at run time (`dispatch.rs`).
@@ -61,6 +70,9 @@ pub(crate) trait Lanes:
 {
     /// Lanes.
     const N: usize;
+    /// Whether this is the lane type of the AVX2 copy (`dispatch.rs`): the `f32` prefilter
+    /// then runs its explicit AVX2 operations (`filter.rs`).
+    const AVX2: bool = false;
     /// Every lane `x`.
     fn splat(x: f64) -> Self;
     /// Lane `i` is `f(i)`.
@@ -250,19 +262,39 @@ pub(crate) fn tree_link_bits<L: Lanes>(
     (hit.bits() & !degenerate, degenerate)
 }
 
+/// The verdict bits of a lane group of configurations, what [`run`] runs per group: a trait
+/// with an `#[inline(always)]` method where a kernel needs to be sure it is inlined (a closure
+/// may be left out of line, and then compiled without AVX2 in the AVX2 copy).
+pub(crate) trait Group {
+    /// The verdicts of the lane group `lanes` (a configuration per lane), lane `i` bit `i`.
+    fn call(&mut self, lanes: &[f64]) -> u32;
+}
+
+/// A closure as a [`Group`].
+pub(crate) struct Closure<F>(pub(crate) F);
+
+impl<F: FnMut(&[f64]) -> u32> Group for Closure<F> {
+    #[inline(always)]
+    fn call(&mut self, lanes: &[f64]) -> u32 {
+        (self.0)(lanes)
+    }
+}
+
 /// Runs `group` (the verdict bits of `L::N` configurations) over every lane group of `configs`
 /// (`dof` angles per configuration), the verdicts into `out`: `min(out.len(),
 /// configs.len() / dof)` configurations. A last partial group is padded with copies of its last
-/// configuration (their verdicts are dropped). A group with a non-finite angle goes to
-/// `single`, one configuration at a time (the kernels' lane operations are written for finite
-/// numbers).
+/// configuration (their verdicts are dropped). A group with an angle of magnitude `limit` or
+/// more, or a non-finite one, goes to `single`, one configuration at a time (the kernels' lane
+/// operations are written for finite numbers; the `f32` prefilter's for angles below its
+/// [`ANGLE_MAX`](crate::filter::ANGLE_MAX)). `limit = ∞` sends the non-finite groups only.
 #[inline(always)]
 pub(crate) fn run<L: Lanes>(
     configs: &[f64],
     dof: usize,
     out: &mut [bool],
+    limit: f64,
     single: impl Fn(&[f64]) -> bool,
-    mut group: impl FnMut(&[f64]) -> u32,
+    mut group: impl Group,
 ) {
     if dof == 0 {
         return;
@@ -294,9 +326,10 @@ pub(crate) fn run<L: Lanes>(
             &padded[..width]
         };
         // An and over every angle, without an exit per angle (that loop was a compare and a
-        // branch per angle, 8 % of a clutter7 batch's instructions).
-        let bits = if lanes.iter().fold(true, |ok, x| ok & x.is_finite()) {
-            group(lanes)
+        // branch per angle, 8 % of a clutter7 batch's instructions). `|x| < limit` is false
+        // for NaN.
+        let bits = if lanes.iter().fold(true, |ok, x| ok & (x.abs() < limit)) {
+            group.call(lanes)
         } else {
             let mut bits = 0;
             for (lane, q) in lanes.chunks_exact(dof).enumerate() {
@@ -336,28 +369,35 @@ pub(crate) fn run_links<L: Lanes>(
     let links = dof.min(MAX_LINKS);
     let all = all_lanes::<L>();
     let base = arm.base();
-    run::<L>(configs, dof, out, single, |group| {
-        let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
-        let mut direction = L::splat(0.0);
-        let mut hit = 0;
-        // One place for the joint (its sine and cosine inlined once): with a second one, for
-        // link 0 before the loop, this closure grew past what the compiler inlines into the
-        // AVX2 copy and ran out of line without AVX2 (a quarter more of a seed-relative
-        // RRT-Connect solve's kernel instructions).
-        for k in 0..links {
-            if hit == all {
-                break;
+    run::<L>(
+        configs,
+        dof,
+        out,
+        f64::INFINITY,
+        single,
+        Closure(|group: &[f64]| {
+            let (mut ax, mut ay) = (L::splat(base.x), L::splat(base.y));
+            let mut direction = L::splat(0.0);
+            let mut hit = 0;
+            // One place for the joint (its sine and cosine inlined once): with a second one, for
+            // link 0 before the loop, this closure grew past what the compiler inlines into the
+            // AVX2 copy and ran out of line without AVX2 (a quarter more of a seed-relative
+            // RRT-Connect solve's kernel instructions).
+            for k in 0..links {
+                if hit == all {
+                    break;
+                }
+                let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
+                hit |= if k == 0 {
+                    first(bx, by)
+                } else {
+                    link(k, ax, ay, bx, by, hit)
+                };
+                (ax, ay) = (bx, by);
             }
-            let (bx, by) = joint(arm, group, k, &mut direction, ax, ay);
-            hit |= if k == 0 {
-                first(bx, by)
-            } else {
-                link(k, ax, ay, bx, by, hit)
-            };
-            (ax, ay) = (bx, by);
-        }
-        hit
-    });
+            hit
+        }),
+    );
 }
 
 /// The far end of link `k` of every lane of `group` (configurations of `arm.dof()` angles),
