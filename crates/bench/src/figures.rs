@@ -86,9 +86,6 @@ impl Figure for CollisionTradeoffFigure<'_> {
                 ])
                 .flatten()
         }));
-        // From a power of ten, so that times below the range's first one (the seed scene's
-        // batched checks) have a label.
-        let lo = 10f64.powf(lo.log10().floor());
         // Room left of rate 0 for the names of the markers there.
         let x_range = (-0.1 * max_rate)..(max_rate * 1.12);
         let mut chart = ChartBuilder::on(&area)
@@ -691,8 +688,16 @@ mod tests {
     /// markers, where nothing is drawn without them.
     #[test]
     fn the_figure_draws_the_batched_times_below_the_single_ones() {
-        let with = coloured_rows(&[("seed".into(), bench(true))]);
-        let without = coloured_rows(&[("seed".into(), bench(false))]);
+        // A second scene, faster and slower than the first, fixes the time axis's range, so
+        // that the two figures' rows compare.
+        let mut pin = bench(false);
+        pin.exact.ns_per_check = 5.0;
+        pin.parry.ns_per_check = 500.0;
+        for t in &mut pin.tree {
+            t.ns_per_check = 6.0;
+        }
+        let with = coloured_rows(&[("seed".into(), bench(true)), ("pin".into(), pin.clone())]);
+        let without = coloured_rows(&[("seed".into(), bench(false)), ("pin".into(), pin)]);
         let lowest = |rows: &[u32]| rows.iter().copied().max().unwrap_or(0);
         // Legend rows aside, the scene's colour reaches lower rows (faster times) with the
         // batched figures.
