@@ -21,7 +21,9 @@
 //!   paths for the same seeds when their hashes agree.
 //! - `--counts` prints, instead of times, the work per solve: medians (and means) of the
 //!   configurations checked, the batches handed to the checker's vectorized path (rake rounds),
-//!   the extensions (edges) tried and found valid, and the iterations.
+//!   the extensions (edges) tried and found valid, and the iterations; and of all the
+//!   batched configurations, how many the exact back end's `f32` prefilter left to its `f64`
+//!   check (`cspace_collision::f32_filter_counts`).
 //! - `--warm` runs each problem once before the timed runs, so that the first timed run does
 //!   not pay for cold caches and first page faults (OMPL's figures come from one run per
 //!   process, see `benches/ompl/run.py`).
@@ -103,6 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let (mut iterations, mut node_sum, mut checks) = (0, 0, 0);
             // Per solve: checks, batches, edges tried, edges valid, iterations.
             let mut work: [Vec<f64>; 5] = Default::default();
+            cspace::collision::count_f32_filter(counts);
             for seed in first..first + runs {
                 let run = rrt_connect(&exact, &query.start, &goal, &request(seed))?;
                 let s = &run.answer.stats;
@@ -153,7 +156,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     w.sort_by(f64::total_cmp);
                     line += &format!(" {name} {} ({mean:.1});", quantile(w, 0.5));
                 }
-                println!("{line} over {runs} seeds");
+                let (lanes, left) = cspace::collision::f32_filter_counts();
+                cspace::collision::count_f32_filter(false);
+                println!(
+                    "{line} over {runs} seeds; exact's f32 prefilter left {left} of {lanes} \
+                     batched configurations to the f64 check"
+                );
                 continue;
             }
             ms.sort_by(f64::total_cmp);

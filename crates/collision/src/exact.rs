@@ -377,8 +377,8 @@ impl Exact {
     }
 
     /// The same checker without the `f32` prefilter of its batches: every lane by the `f64`
-    /// kernel (for testing and measuring the two against each other).
-    #[doc(hidden)]
+    /// kernel (for testing and measuring the two against each other). The verdicts are the
+    /// same either way.
     #[must_use]
     pub fn without_f32_filter(mut self) -> Self {
         self.filter = None;
@@ -391,8 +391,11 @@ impl Exact {
         self.filter.as_ref()
     }
 
-    /// The `f32` prefilter's bound `B` (metres; see `filter.rs`), where its batches use one.
-    #[doc(hidden)]
+    /// The `f32` prefilter's bound `B` (metres), where this checker's batches use one: a
+    /// batched configuration farther than `B` from contact with every disc is decided in
+    /// `f32`, any other by the `f64` check. `None` where the batches run the `f64` kernel alone
+    /// (no batch path, links too short or a scene too large for the filter, or
+    /// [`without_f32_filter`](Self::without_f32_filter)).
     pub fn f32_filter_bound(&self) -> Option<f64> {
         self.filter.as_ref().map(filter::Filter::bound)
     }

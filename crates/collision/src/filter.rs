@@ -80,7 +80,30 @@ static COUNTS: [AtomicU64; 2] = [AtomicU64::new(0), AtomicU64::new(0)];
 /// Starts (and zeroes) or stops counting the lanes of the exact back end's `f32`-filtered
 /// batches, in every thread: for measuring the share that falls to the scalar path
 /// ([`f32_filter_counts`]). Off by default (counting is two atomic additions per batch).
-#[doc(hidden)]
+///
+/// # Example
+/// ```
+/// use cspace_arm::PlanarArm;
+/// use cspace_collision::{count_f32_filter, f32_filter_counts};
+/// use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
+/// use nalgebra::Point2;
+///
+/// let arm = PlanarArm::new(Point2::new(0.5, 0.5), vec![0.25, 0.25])?;
+/// let disc = Circle::new(Point2::new(0.5, 0.9), 0.05)?;
+/// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+/// let configs: Vec<f64> = (0..32).flat_map(|i| [0.2 * i as f64, -0.1 * i as f64]).collect();
+/// let mut out = vec![false; 32];
+/// count_f32_filter(true);
+/// exact.collides_batch(&configs, &mut out);
+/// count_f32_filter(false);
+/// let (lanes, left) = f32_filter_counts();
+/// // The filter saw all 32 (this world has one); few, if any, are near enough to contact
+/// // to be left to the f64 check.
+/// assert!(exact.f32_filter_bound().is_some());
+/// assert_eq!(lanes, 32);
+/// assert!(left <= 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn count_f32_filter(on: bool) {
     if on {
         COUNTS[0].store(0, Ordering::Relaxed);
@@ -89,8 +112,9 @@ pub fn count_f32_filter(on: bool) {
     COUNTING.store(on, Ordering::Relaxed);
 }
 
-/// `(lanes, lanes left to the scalar path)` counted since [`count_f32_filter`]`(true)`.
-#[doc(hidden)]
+/// `(lanes, lanes left to the scalar path)` counted since [`count_f32_filter`]`(true)`: the
+/// configurations the exact back end's `f32`-filtered batches saw, and those of them whose
+/// verdict the filter left to the `f64` check (near contact). Counts from every thread.
 pub fn f32_filter_counts() -> (u64, u64) {
     (
         COUNTS[0].load(Ordering::Relaxed),

@@ -57,7 +57,6 @@ pub use batch::LANES;
 pub use broad::BroadPhase;
 pub use dispatch::{AVX2_LANES, BatchKernel, avx2_batches};
 pub use exact::{Exact, link_distance, link_distance_below, link_hits};
-#[doc(hidden)]
 pub use filter::{count_f32_filter, f32_filter_counts};
 pub use parry::Parry;
 pub use pivot::PivotTable;
