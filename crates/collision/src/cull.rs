@@ -180,6 +180,30 @@ impl LinkTable {
     }
 }
 
+/// Per link, the indices (in order) of the discs that can touch it: those whose nearest point
+/// lies within the link's reach from the base (the lengths of the links up to it), with `eps`
+/// to spare. The others are no contact for that link in any configuration.
+pub(crate) fn within_reach(
+    arm: &cspace_arm::PlanarArm,
+    discs: &[(Point2<f64>, f64)],
+    eps: f64,
+) -> Vec<Vec<usize>> {
+    let base = arm.base();
+    let mut reach = 0.0;
+    arm.links()
+        .iter()
+        .map(|&length| {
+            reach += length;
+            (0..discs.len())
+                .filter(|&i| {
+                    let (c, r) = discs[i];
+                    (c - base).norm() - r <= reach + eps
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Per link, the discs it can reach from the base (the others lie beyond the sum of the lengths
 /// up to it, plus a margin), each with its cull distance: the tables of the batch kernels.
 /// `discs` are (centre, reach) with reach the distance at which the link touches (disc radius
@@ -197,15 +221,13 @@ pub(crate) fn link_tables(
     // Rounding moves the computed points by ~1e-16 of the scale; a nanometre of the scale is
     // far beyond it, and far below any verdict that matters.
     let eps = 1e-9 * scale;
-    let mut reach = 0.0;
-    arm.links()
-        .iter()
-        .map(|&length| {
-            reach += length;
-            let kept: Vec<(LinkDisc, f64)> = discs
-                .iter()
-                .filter(|(c, r)| (c - base).norm() - r <= reach + eps)
-                .map(|&(center, r)| {
+    within_reach(arm, discs, eps)
+        .into_iter()
+        .map(|kept| {
+            let kept: Vec<(LinkDisc, f64)> = kept
+                .into_iter()
+                .map(|i| discs[i])
+                .map(|(center, r)| {
                     let disc = LinkDisc {
                         center,
                         reach2: r * r,

@@ -61,6 +61,7 @@
 //! or not finite keep the `f64` kernel of `batch.rs` for every lane.
 
 use crate::batch::{self, Lanes, MAX_LINKS};
+use crate::cull;
 use cspace_arm::{AngleConvention, PlanarArm};
 use nalgebra::Point2;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -598,17 +599,11 @@ impl Filter {
         // As `cull::link_tables`: the discs beyond a link's reach from the base (with a
         // nanometre of the scale to spare) are no contact for it in `f64` either.
         let eps = 1e-9 * m.max(1.0);
-        let mut reach = 0.0;
-        let tables = arm
-            .links()
-            .iter()
-            .map(|&length| {
-                reach += length;
-                let kept: Vec<(usize, &(Point2<f64>, f64))> = discs
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, (c, r))| (c - base).norm() - r <= reach + eps)
-                    .collect();
+        let tables = cull::within_reach(arm, discs, eps)
+            .into_iter()
+            .map(|kept| {
+                let kept: Vec<(usize, &(Point2<f64>, f64))> =
+                    kept.into_iter().map(|i| (i, &discs[i])).collect();
                 let groups = kept
                     .chunks(BOX_GROUP)
                     .map(|chunk| {
