@@ -127,7 +127,7 @@ impl MotionValidator<'_> {
     /// `ok[i]` = whether configuration `i` of `qs` (rows of [`dim`](Self::dim) numbers) is
     /// valid, `checks[i]` the collision checks spent on it: in order, the answers and counts
     /// of [`valid_with_clearances`](Self::valid_with_clearances) (the certified clearances of
-    /// row `i` into `clear`'s row `i`). A validator that [`packs`](Self::packs) checks the
+    /// row `i` into `clear`'s row `i`; pass an empty `clear` for none). A validator that [`packs`](Self::packs) checks the
     /// rows in one [`collides_batch`](cspace_collision::CollisionChecker::collides_batch)
     /// (which answers `collides` bit for bit), the termination condition checked for each
     /// before the batch: the rows from the one it stops at on are invalid, with no checks.
@@ -177,12 +177,21 @@ impl MotionValidator<'_> {
         clear: &mut [f64],
     ) {
         let d = self.dim.max(1);
-        for (((q, ok), ch), c) in qs
+        // A caller that wants no clearances passes none: they go to scratch.
+        let mut scratch = Vec::new();
+        if clear.len() < qs.len() {
+            scratch.resize(d, f64::NAN);
+        }
+        for (r, ((q, ok), ch)) in qs
             .chunks_exact(d)
             .zip(ok.iter_mut())
             .zip(checks.iter_mut())
-            .zip(clear.chunks_exact_mut(d))
+            .enumerate()
         {
+            let c = match clear.get_mut(r * d..(r + 1) * d) {
+                Some(c) => c,
+                None => &mut scratch[..],
+            };
             let before = self.checks;
             *ok = self.valid_with_clearances(q, c);
             *ch = self.checks - before;

@@ -235,11 +235,7 @@ pub(crate) fn build(
         components,
         component_count,
         index,
-        clearances: if certified {
-            nodes.clear
-        } else {
-            vec![f64::NAN; n * d]
-        },
+        clearances: if certified { nodes.clear } else { Vec::new() },
         draws: nodes.draws,
         build_checks: nodes.checks + edge_checks,
         build_ms: 0.0,

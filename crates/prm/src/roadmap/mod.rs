@@ -52,7 +52,9 @@ pub struct Roadmap {
     pub(crate) components: Vec<usize>,
     pub(crate) component_count: usize,
     pub(crate) index: KdTree,
-    /// Per-node per-link clearances (certified mode), NaN where not yet computed.
+    /// Per-node per-link clearances (certified mode), NaN where not yet computed; empty (none
+    /// computed) until a certified query first asks for one, so that a discrete build neither
+    /// fills nor pages in `n · dim` numbers it may never use.
     pub(crate) clearances: Vec<f64>,
     pub(crate) draws: usize,
     pub(crate) build_checks: u64,
@@ -221,6 +223,10 @@ impl Roadmap {
     /// The clearances of node `i`, computing them if needed (certified mode).
     pub(crate) fn node_clearances(&mut self, i: usize, v: &mut MotionValidator<'_>) -> Vec<f64> {
         let d = self.space.dim();
+        let all = self.graph.node_count() * d;
+        if self.clearances.len() < all {
+            self.clearances.resize(all, f64::NAN);
+        }
         let slot = &mut self.clearances[i * d..(i + 1) * d];
         if slot.iter().any(|c| c.is_nan()) {
             let q = self.graph[NodeIndex::new(i)].q.clone();
@@ -239,13 +245,11 @@ impl Roadmap {
         space: JointSpace,
         clearances: Option<Vec<f64>>,
     ) -> Self {
-        let d = space.dim();
-        let mut flat = Vec::with_capacity(graph.node_count() * d);
+        let mut flat = Vec::with_capacity(graph.node_count() * space.dim());
         for n in graph.node_weights() {
             flat.extend_from_slice(&n.q);
         }
         let index = KdTree::from_flat(&space, flat);
-        let n = graph.node_count();
         let query_edges = params.edges;
         let mut r = Self {
             graph,
@@ -255,7 +259,7 @@ impl Roadmap {
             components: Vec::new(),
             component_count: 0,
             index,
-            clearances: clearances.unwrap_or_else(|| vec![f64::NAN; n * d]),
+            clearances: clearances.unwrap_or_default(),
             draws: 0,
             build_checks: 0,
             build_ms: 0.0,

@@ -76,12 +76,23 @@ pub(super) fn sample_nodes(
         batch.resize(size * d, 0.0);
         let mut valid = vec![false; size];
         let mut checks = vec![0u64; size];
-        let mut clear = vec![f64::NAN; size * d];
+        // The clearances only in certified mode (else every task gets an empty slice, and
+        // the batch neither fills nor pages in `size · d` numbers nobody reads).
+        let mut clear = if certified {
+            vec![f64::NAN; size * d]
+        } else {
+            Vec::new()
+        };
+        let mut clear_tasks: Vec<&mut [f64]> = if certified {
+            clear.chunks_mut(TASK_DRAWS * d).collect()
+        } else {
+            (0..size.div_ceil(TASK_DRAWS)).map(|_| &mut [][..]).collect()
+        };
         batch
             .par_chunks_mut(TASK_DRAWS * d)
             .zip(valid.par_chunks_mut(TASK_DRAWS))
             .zip(checks.par_chunks_mut(TASK_DRAWS))
-            .zip(clear.par_chunks_mut(TASK_DRAWS * d))
+            .zip(clear_tasks.par_iter_mut())
             .enumerate()
             .for_each(|(t, (((qs, ok), ch), cl))| {
                 let mut draws = rng.clone();

@@ -13,7 +13,10 @@ pub(super) struct Validators<'a> {
     params: &'a PrmParams,
     pub(super) space: cspace_arm::JointSpace,
     termination: Termination,
-    idle: Mutex<Vec<MotionValidator<'a>>>,
+    /// Boxed: a validator holds its scratch inline (several hundred bytes), and a task takes
+    /// and returns one per batch of checks, so moving a pointer rather than the validator
+    /// saves two copies of it per task.
+    idle: Mutex<Vec<Box<MotionValidator<'a>>>>,
     stop: Mutex<Option<Stop>>,
 }
 
@@ -29,7 +32,7 @@ impl<'a> Validators<'a> {
             params,
             space: first.space().clone(),
             termination: termination.clone(),
-            idle: Mutex::new(vec![first]),
+            idle: Mutex::new(vec![Box::new(first)]),
             stop: Mutex::new(None),
         })
     }
@@ -60,8 +63,10 @@ impl<'a> Validators<'a> {
             Some(v) => v,
             // The parameters were validated when the first one was made: this cannot fail.
             #[allow(clippy::expect_used)]
-            None => Self::make(self.checker, self.params, &self.termination)
-                .expect("validated parameters"),
+            None => Box::new(
+                Self::make(self.checker, self.params, &self.termination)
+                    .expect("validated parameters"),
+            ),
         };
         let before = v.checks();
         let r = f(&mut v);
