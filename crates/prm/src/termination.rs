@@ -138,6 +138,27 @@ impl Termination {
         None
     }
 
+    /// How many of the next `m` iterations may go on, and why the one after them may not (if
+    /// one of them may not): what `m` calls of [`check`](Self::check) until the first failure
+    /// answer, and count. Without an iteration cap or a deadline only the cancel flag is
+    /// read, once for all of them (a cancel from another thread is noticed at the next call,
+    /// not part-way through).
+    #[inline]
+    pub(crate) fn check_many(&self, m: usize) -> (usize, Option<Stop>) {
+        if self.max_iterations.is_none() && self.deadline.is_none() {
+            return match self.cancel.load(Ordering::Relaxed) {
+                true => (0, Some(Stop::Cancelled)),
+                false => (m, None),
+            };
+        }
+        for i in 0..m {
+            if let Err(stop) = self.check() {
+                return (i, Some(stop));
+            }
+        }
+        (m, None)
+    }
+
     /// Counts one iteration and says whether the planner may go on.
     #[inline]
     pub fn check(&self) -> Result<(), Stop> {

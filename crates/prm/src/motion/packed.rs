@@ -16,25 +16,26 @@
 //! checks counted for it are those of [`MotionValidator::motion_valid_between`]; only the
 //! number of batches differs (one per round of the list, not per round of each edge).
 
-use super::{CACHED_ORDERS, MotionValidator, ORDERS, RAKE, Steps, bisection_order, steps};
+use super::{
+    CACHED_ORDERS, MAX_DISCRETE_STEPS, MotionValidator, ORDERS, RAKE, Steps, bisection_order,
+};
 use crate::EdgeMode;
 use crate::space::Source;
-use cspace_arm::{JointSpace, wrap_angle};
+use cspace_arm::JointSpace;
 use std::collections::VecDeque;
 
-/// An edge whose rake is under way.
+/// An edge of more than one round whose rake is under way.
 #[derive(Clone, Copy)]
 struct Pending {
     /// Its position in the caller's list.
     edge: usize,
-    /// Where its start and difference (`2 · dim` numbers) are in [`Packing::ends`], if it has
-    /// rounds after the first.
+    /// Where its start and difference (`2 · dim` numbers) are in [`Packing::ends`].
     ends: usize,
     /// Its interior points in bisection order (the shared cache's).
     order: &'static [u32],
     /// `1 / steps`.
     inv: f64,
-    /// Where its points of the round run start in the round's batch (partial rounds counted
+    /// Where its points of the round start in the round's batch (partial rounds counted
     /// from the end of the whole ones).
     start: u32,
 }
@@ -54,34 +55,44 @@ impl Pending {
     }
 }
 
-/// The scratch of a packed check, kept by the validator between calls.
+/// Marks a first round's start as counted from the end of the whole rounds.
+const PARTIAL: u32 = 1 << 31;
+
+/// The scratch of a packed check, kept by the validator between calls (every buffer only
+/// grows and is written over, never cleared: a list's set-up costs no zeroing and, after the
+/// first lists, no allocation).
 #[derive(Default)]
 pub(super) struct Packing {
-    /// The edges under way.
+    /// The edges of more than one round under way.
     pending: Vec<Pending>,
-    /// The start and difference of each edge with rounds after the first, one after the other.
+    /// The start and difference of each edge of more than one round, one after the other.
     ends: Vec<f64>,
+    /// Where each edge's first round starts in the batch (`PARTIAL` set: counted from the
+    /// end of the whole rounds), in list order.
+    first: Vec<u32>,
+    /// How many points each edge's first round has (`0` for an edge decided without one:
+    /// skipped, refused, ends only, or checked by its own rake).
+    points: Vec<u8>,
     /// One round's configurations (row-major): the whole rounds', then (copied from `tail`)
-    /// the partial ones'. Both only grow: a round's rows are written over the last round's.
+    /// the partial ones'.
     qs: Vec<f64>,
     tail: Vec<f64>,
-    /// Their verdicts.
+    /// Their verdicts, with [`RAKE`] more slots, so that an edge's verdicts of a round are
+    /// read as one word.
     hits: Vec<bool>,
 }
 
 /// Writes the configurations `a + (k · inv)·delta` of `points` (`k` of `points`) into `qs` from
-/// row `at` on (rows of `a.len()` numbers; `qs` grows when it must, and is never cleared, so
-/// that writing a round costs no zeroing): the rake's operations, so the rake's
-/// configurations to the last bit. Inlined into [`MotionValidator::packed_rounds`], whose
-/// copies per joint count know `a.len()`, so that each row is a few unrolled steps.
+/// row `at` on (rows of `a.len()` numbers; `qs` long enough): the rake's operations, so the
+/// rake's configurations to the last bit. Inlined into [`MotionValidator::packed_rounds`],
+/// whose copies per joint count know `a.len()`, so that each row is a few unrolled steps.
 #[inline(always)]
-fn put_points(qs: &mut Vec<f64>, at: u32, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
+fn put_points(qs: &mut [f64], at: u32, a: &[f64], delta: &[f64], points: &[u32], inv: f64) {
     let d = a.len();
     let (from, to) = (at as usize * d, (at as usize + points.len()) * d);
-    if qs.len() < to {
-        qs.resize(to.max(2 * qs.len()), 0.0);
-    }
-    let rows = &mut qs[from..to];
+    let Some(rows) = qs.get_mut(from..to) else {
+        return;
+    };
     macro_rules! by_joints {
         ($($n:literal)*) => {
             match d {
@@ -111,6 +122,114 @@ fn put_rows<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], points: 
         let t = mid as f64 * inv;
         for j in 0..D {
             q[j] = a[j] + t * delta[j];
+        }
+    }
+}
+
+/// The masks of the first `p` verdict bytes of a word (`p` of `0..=RAKE`).
+const MASKS: [u64; RAKE + 1] = {
+    let mut m = [0u64; RAKE + 1];
+    let mut p = 1;
+    while p <= RAKE {
+        m[p] = u64::MAX >> (64 - 8 * p);
+        p += 1;
+    }
+    m
+};
+
+/// Whether any of the `points` (0 to [`RAKE`]) verdicts of `hits` from `start` on is a
+/// collision: one unaligned word of the verdict bytes (each 0 or 1) masked to them, without
+/// a branch per point (`hits` has [`RAKE`] slots past the round's rows).
+#[inline(always)]
+fn any_hit(hits: &[bool], start: usize, points: usize) -> bool {
+    const _: () = assert!(RAKE == 8, "the verdicts of a round are read as one u64");
+    let Some(Ok(bytes)) = hits.get(start..start + RAKE).map(<[bool; RAKE]>::try_from) else {
+        return hits[start.min(hits.len())..].iter().take(points).any(|&h| h);
+    };
+    u64::from_le_bytes(bytes.map(u8::from)) & MASKS[points.min(RAKE)] != 0
+}
+
+/// The step count of an edge of length `len` at `resolution`: [`super::steps`]'s answer for a
+/// difference of that norm (tested against it), from the norm the caller has anyway. The
+/// ceiling below `MAX_DISCRETE_STEPS + 1` by truncation (exact there): `⌈q⌉ < 2` exactly
+/// when `q ≤ 1`, and `⌈q⌉` past the bound exactly when `q` is (the bound is an integer).
+#[inline(always)]
+fn steps_of_length(len: f64, resolution: f64) -> Steps {
+    let q = len / resolution;
+    if q <= 1.0 {
+        return Steps::EndsOnly;
+    }
+    if !(q <= (MAX_DISCRETE_STEPS + 1) as f64) {
+        return Steps::Refused;
+    }
+    let t = q as u32;
+    Steps::Interior(t + u32::from((t as f64) < q))
+}
+
+/// `$body` with `$D` the constant `$d` (`1..=8`; `0` beyond: the helpers then take the
+/// slices' own length), so that each copy's loops over the joints unroll.
+macro_rules! by_joints {
+    ($d:expr, $D:ident => $body:expr) => {
+        match $d {
+            1 => { const $D: usize = 1; $body }
+            2 => { const $D: usize = 2; $body }
+            3 => { const $D: usize = 3; $body }
+            4 => { const $D: usize = 4; $body }
+            5 => { const $D: usize = 5; $body }
+            6 => { const $D: usize = 6; $body }
+            7 => { const $D: usize = 7; $body }
+            8 => { const $D: usize = 8; $body }
+            _ => { const $D: usize = 0; $body }
+        }
+    };
+}
+
+/// The short-way difference from `a` to `b` into `delta` (see [`difference`]) and its norm,
+/// for `D` joints (`0`: any number).
+#[inline(always)]
+fn difference_and_norm<const D: usize>(
+    space: &JointSpace,
+    torus: bool,
+    a: &[f64],
+    b: &[f64],
+    delta: &mut [f64],
+) -> f64 {
+    match (
+        <&[f64; D]>::try_from(a),
+        <&[f64; D]>::try_from(b),
+        <&mut [f64; D]>::try_from(&mut *delta),
+    ) {
+        (Ok(a), Ok(b), Ok(delta)) if D > 0 => {
+            difference(space, torus, a, b, delta);
+            delta.iter().map(|x| x * x).sum::<f64>().sqrt()
+        }
+        _ => {
+            difference(space, torus, a, b, delta);
+            delta.iter().map(|x| x * x).sum::<f64>().sqrt()
+        }
+    }
+}
+
+/// The interior points `a + (k · inv)·delta`, `k` of `1..n`, into `rows` in step order, for
+/// `D` joints (`0`: any number): the rake's operations, so its configurations to the bit.
+#[inline(always)]
+fn put_steps<const D: usize>(rows: &mut [f64], a: &[f64], delta: &[f64], n: u32, inv: f64) {
+    match (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) {
+        (Ok(&a), Ok(&delta)) if D > 0 => {
+            for (k, q) in (1..n).zip(rows.chunks_exact_mut(D)) {
+                let t = k as f64 * inv;
+                for j in 0..D {
+                    q[j] = a[j] + t * delta[j];
+                }
+            }
+        }
+        _ => {
+            for (k, q) in (1..n).zip(rows.chunks_exact_mut(a.len().max(1))) {
+                let t = k as f64 * inv;
+                for ((q, &x), &dx) in q.iter_mut().zip(a).zip(delta) {
+                    *q = x + t * dx;
+                }
+            }
         }
     }
 }
@@ -208,7 +327,8 @@ impl MotionValidator<'_> {
     /// The termination condition is checked once per edge (one iteration each, as
     /// `motion_valid_between` counts it), all of them before the first batch: the edges
     /// from the one it stops at on are invalid. A deadline is therefore noticed after at most
-    /// one list's batches (a roadmap's task of 32 edges).
+    /// one list's batches (a roadmap's task of 32 edges); a condition without a deadline or an
+    /// iteration cap reads its cancel flag once per list.
     ///
     /// The length of every edge found valid goes into `lengths[e]` (when `lengths` is that
     /// long; pass `&mut []` for none): its joint-space distance
@@ -217,7 +337,7 @@ impl MotionValidator<'_> {
     /// second pass over the ends. The lengths of invalid edges are unspecified.
     pub(crate) fn motions_valid_packed<'q>(
         &mut self,
-        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
+        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64]), IntoIter: ExactSizeIterator>,
         ok: &mut [bool],
         lengths: &mut [f64],
     ) {
@@ -245,66 +365,125 @@ impl MotionValidator<'_> {
         by_joints!(1 2 3 4 5 6 7 8);
     }
 
+    /// How many of the next `m` edges may be checked, all asked at once (as `m` calls of
+    /// `go_on` until the first `false` answer and count).
+    #[inline]
+    fn go_on_many(&mut self, m: usize) -> usize {
+        if self.stopped.is_some() {
+            return 0;
+        }
+        let Some(termination) = &self.termination else {
+            return m;
+        };
+        let (go, stop) = termination.check_many(m);
+        if stop.is_some() {
+            self.stopped = stop;
+        }
+        go
+    }
+
     /// The packed rounds of [`Self::motions_valid_packed`] for arms of `d`
     /// joints (inlined with `d` a constant by its callers).
+    ///
+    /// One pass over the list sets up every edge (its difference, length and step count) and
+    /// writes its first round: an edge of up to [`RAKE`] interior points has them all in its
+    /// first round, so they go in step order (the round's verdict is whether any of them
+    /// collides, whatever their lanes); a longer one's first [`RAKE`] in bisection order.
+    /// Whole rounds go straight into the batch, partial ones after them (through `tail`).
+    /// Then one word of verdicts per edge decides its first round, and the edges of more
+    /// rounds go on, round after round.
     #[inline(always)]
     fn packed_rounds<'q>(
         &mut self,
         checker: &dyn cspace_collision::CollisionChecker,
         resolution: f64,
         d: usize,
-        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64])>,
+        edges: impl IntoIterator<Item = (&'q [f64], &'q [f64]), IntoIter: ExactSizeIterator>,
         ok: &mut [bool],
         lengths: &mut [f64],
     ) {
-        let mut p = std::mem::take(&mut self.packing);
-        p.pending.clear();
-        p.ends.clear();
+        let edges = edges.into_iter();
+        // The buffers taken one by one (moving the whole packing costs a copy of it).
+        let mut pending = std::mem::take(&mut self.packing.pending);
+        let mut ends = std::mem::take(&mut self.packing.ends);
+        let mut first = std::mem::take(&mut self.packing.first);
+        let mut points = std::mem::take(&mut self.packing.points);
+        let mut qs = std::mem::take(&mut self.packing.qs);
+        let mut tail = std::mem::take(&mut self.packing.tail);
+        let mut hits = std::mem::take(&mut self.packing.hits);
+        pending.clear();
+        ends.clear();
+        let list = ok.len().min(edges.len());
+        // Room for every edge's first round either way, so that writing one checks nothing.
+        let room = list * RAKE * d;
+        for buffer in [&mut qs, &mut tail] {
+            if buffer.len() < room {
+                buffer.resize(room, 0.0);
+            }
+        }
+        if first.len() < list {
+            first.resize(list, 0);
+            points.resize(list, 0);
+        }
+        let go = self.go_on_many(list);
+        let torus = self.space.is_torus();
         // The edge's difference, in a slice of `d` numbers known outside the loop (the
         // validator's own is put back at the end; an edge with its own rake gets it there).
         let mut scratch = std::mem::take(&mut self.delta);
         let delta = &mut scratch[..d];
-        let torus = self.space.is_torus();
-        // Configurations in the batch's whole rounds and in its partial ones.
-        let mut counts = [0u32; 2];
-        // The edges' first rounds go straight into the batch, whole ones first: each is then a
-        // lane group of its own (a kernel that culls by a group's extent keeps the edge's
-        // tight one), the partial ones packed after them.
-        for (e, ((a, b), ok)) in edges.into_iter().zip(ok.iter_mut()).enumerate() {
-            if !self.go_on() {
+        // Rows of the whole first rounds and of the partial ones.
+        let (mut whole, mut partial) = (0usize, 0usize);
+        let mut listed = 0;
+        for (e, ((a, b), ok)) in edges.zip(ok.iter_mut()).enumerate() {
+            listed = e + 1;
+            points[e] = 0;
+            if e >= go {
                 *ok = false;
                 continue;
             }
             let (a, b) = (&a[..d], &b[..d]);
-            difference(&self.space, torus, a, b, delta);
-            *ok = match steps(delta, resolution) {
+            let length = by_joints!(d, D => difference_and_norm::<D>(&self.space, torus, a, b, delta));
+            if let Some(l) = lengths.get_mut(e) {
+                *l = length;
+            }
+            *ok = match steps_of_length(length, resolution) {
                 Steps::Refused => false,
                 Steps::EndsOnly => true,
+                Steps::Interior(n) if n as usize <= RAKE + 1 => {
+                    // All its interior points in this round, in step order.
+                    let inv = 1.0 / n as f64;
+                    let count = n as usize - 1;
+                    let rows = if count == RAKE {
+                        first[e] = whole as u32;
+                        whole += RAKE;
+                        &mut qs[(whole - RAKE) * d..whole * d]
+                    } else {
+                        first[e] = partial as u32 | PARTIAL;
+                        partial += count;
+                        &mut tail[(partial - count) * d..partial * d]
+                    };
+                    points[e] = count as u8;
+                    by_joints!(d, D => put_steps::<D>(rows, a, delta, n, inv));
+                    // Until its round collides.
+                    true
+                }
                 Steps::Interior(n) if (n as usize) < CACHED_ORDERS => {
+                    // A whole first round in bisection order, more rounds after it.
                     let order = cached_order(n);
                     let inv = 1.0 / n as f64;
-                    let first = &order[..order.len().min(RAKE)];
-                    let (batch, rows) = if order.len() >= RAKE {
-                        (&mut p.qs, &mut counts[0])
-                    } else {
-                        (&mut p.tail, &mut counts[1])
-                    };
-                    let start = *rows;
-                    *rows += first.len() as u32;
-                    put_points(batch, start, a, delta, first, inv);
-                    let ends = p.ends.len();
-                    if order.len() > RAKE {
-                        p.ends.extend_from_slice(a);
-                        p.ends.extend_from_slice(delta);
-                    }
-                    p.pending.push(Pending {
+                    first[e] = whole as u32;
+                    points[e] = RAKE as u8;
+                    put_points(&mut qs, whole as u32, a, delta, &order[..RAKE], inv);
+                    pending.push(Pending {
                         edge: e,
-                        ends,
+                        ends: ends.len(),
                         order,
                         inv,
-                        start,
+                        start: whole as u32,
                     });
-                    // Until a round of its collides.
+                    ends.extend_from_slice(a);
+                    ends.extend_from_slice(delta);
+                    whole += RAKE;
                     true
                 }
                 // Longer edges (a thousand steps and more) are rare: their own rake.
@@ -316,73 +495,87 @@ impl MotionValidator<'_> {
                     self.with_order(n, |v, order| v.rake(checker, a, 1.0 / n as f64, order))
                 }
             };
-            // The norm `steps` took (the same sum, so the same number: the compiler shares it).
-            if let Some(l) = lengths.get_mut(e) {
-                *l = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
-            }
         }
         self.delta = scratch;
-        let mut from = 0;
-        while !p.pending.is_empty() {
-            if from > 0 {
-                for edge in &mut p.pending {
-                    let (a, delta) = p.ends[edge.ends..edge.ends + 2 * d].split_at(d);
-                    let (batch, rows) = if edge.whole(from) {
-                        (&mut p.qs, &mut counts[0])
-                    } else {
-                        (&mut p.tail, &mut counts[1])
-                    };
-                    let points = edge.round(from);
-                    edge.start = *rows;
-                    *rows += points.len() as u32;
-                    put_points(batch, edge.start, a, delta, points, edge.inv);
-                }
+        let count = whole + partial;
+        if count > 0 {
+            qs[whole * d..count * d].copy_from_slice(&tail[..partial * d]);
+            if hits.len() < count + RAKE {
+                hits.resize(count + RAKE, false);
+            }
+            checker.collides_batch(&qs[..count * d], &mut hits[..count]);
+            self.checks += count as u64;
+            self.batches += 1;
+            // Every edge's first round at once (an edge without one has no points).
+            for ((ok, &at), &n) in ok[..listed].iter_mut().zip(&first).zip(&points) {
+                let base = if at & PARTIAL != 0 { whole } else { 0 };
+                *ok &= !any_hit(&hits, base + (at & !PARTIAL) as usize, n as usize);
+            }
+            // The edges of more rounds that are still free go on.
+            pending.retain(|p| ok[p.edge] && p.order.len() > RAKE);
+        }
+        let mut from = RAKE;
+        while !pending.is_empty() {
+            let mut counts = [0u32; 2];
+            for edge in &mut pending {
+                let (a, delta) = ends[edge.ends..edge.ends + 2 * d].split_at(d);
+                let (batch, rows) = if edge.whole(from) {
+                    (&mut qs, &mut counts[0])
+                } else {
+                    (&mut tail, &mut counts[1])
+                };
+                let points = edge.round(from);
+                edge.start = *rows;
+                *rows += points.len() as u32;
+                put_points(batch, edge.start, a, delta, points, edge.inv);
             }
             let whole = counts[0];
             let count = (counts[0] + counts[1]) as usize;
             let (w, n) = (whole as usize * d, count * d);
-            if p.qs.len() < n {
-                p.qs.resize(n, 0.0);
+            qs[w..n].copy_from_slice(&tail[..n - w]);
+            if hits.len() < count + RAKE {
+                hits.resize(count + RAKE, false);
             }
-            p.qs[w..n].copy_from_slice(&p.tail[..n - w]);
-            if p.hits.len() < count {
-                p.hits.resize(count, false);
-            }
-            checker.collides_batch(&p.qs[..n], &mut p.hits[..count]);
+            checker.collides_batch(&qs[..n], &mut hits[..count]);
             self.checks += count as u64;
             self.batches += 1;
             // The edges hit in this round are invalid; the free ones with points left go on.
             let mut kept = 0;
-            for slot in 0..p.pending.len() {
-                let edge = p.pending[slot];
-                let points = edge.round(from).len();
+            for slot in 0..pending.len() {
+                let edge = pending[slot];
                 let start = if edge.whole(from) {
                     edge.start
                 } else {
                     whole + edge.start
                 } as usize;
-                if p.hits[start..start + points].iter().any(|&h| h) {
+                if any_hit(&hits, start, edge.round(from).len()) {
                     ok[edge.edge] = false;
                 } else if edge.order.len() > from + RAKE {
-                    p.pending[kept] = edge;
+                    pending[kept] = edge;
                     kept += 1;
                 }
             }
-            p.pending.truncate(kept);
-            counts = [0, 0];
+            pending.truncate(kept);
             from += RAKE;
         }
-        self.packing = p;
+        self.packing.pending = pending;
+        self.packing.ends = ends;
+        self.packing.first = first;
+        self.packing.points = points;
+        self.packing.qs = qs;
+        self.packing.tail = tail;
+        self.packing.hits = hits;
     }
 }
 
 /// The short-way difference from `a` to `b` into `out`: [`JointSpace::difference_into`]'s
-/// operations (`torus` = [`JointSpace::is_torus`]), inlined into the packed rounds.
+/// operations (`torus` = [`JointSpace::is_torus`]; the wrap to the bit, without its
+/// branches), inlined into the packed rounds.
 #[inline(always)]
 fn difference(space: &JointSpace, torus: bool, a: &[f64], b: &[f64], out: &mut [f64]) {
     if torus {
         for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
-            *o = wrap_angle(y - x);
+            *o = crate::space::wrap_angle_unbranched(y - x);
         }
     } else {
         for (((o, j), &x), &y) in out.iter_mut().zip(space.joints()).zip(a).zip(b) {
@@ -410,6 +603,7 @@ mod tests {
     //! checks counted, on random, short and near-contact edges of the seed and clutter7 worlds.
     use super::*;
     use crate::Termination;
+    use crate::motion::steps;
     use crate::tests::{clutter7_world, seed_world};
     use cspace_arm::AngleConvention;
     use cspace_collision::{CircleTree, CollisionChecker, Exact, World};
@@ -650,6 +844,38 @@ mod tests {
                     if packs {
                         assert_eq!(v.batches(), 1, "{}", c.name());
                     }
+                }
+            }
+        }
+    }
+
+    /// The step count from the norm is `steps`'s from the difference, for every kind of
+    /// length: zero, around one step and each whole number of steps, long, past the bound,
+    /// infinite and NaN.
+    #[test]
+    fn the_step_count_from_the_length_is_the_step_count_from_the_difference() {
+        let kind = |s: Steps| match s {
+            Steps::EndsOnly => (0, 0),
+            Steps::Refused => (1, 0),
+            Steps::Interior(n) => (2, n),
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let bound = (MAX_DISCRETE_STEPS + 1) as f64;
+        for resolution in [0.0444, 0.0831, 0.001, 1.0 / 3.0, 1e-7] {
+            let mut lengths = vec![0.0, f64::INFINITY, f64::NAN, f64::MIN_POSITIVE];
+            for k in [1.0, 2.0, 3.0, 8.0, 9.0, 10.0, 1023.0, 1024.0, bound, bound + 1.0] {
+                let at = k * resolution;
+                lengths.extend([at, at.next_up(), at.next_down()]);
+            }
+            lengths.extend((0..2000).map(|_| rng.random_range(0.0..12.0)));
+            for len in lengths {
+                for delta in [[len, 0.0], [len / 2f64.sqrt(), len / 2f64.sqrt()]] {
+                    let norm = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    assert_eq!(
+                        kind(steps_of_length(norm, resolution)),
+                        kind(steps(&delta, resolution)),
+                        "{delta:?} at {resolution}"
+                    );
                 }
             }
         }
