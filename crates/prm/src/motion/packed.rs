@@ -144,7 +144,10 @@ const MASKS: [u64; RAKE + 1] = {
 fn any_hit(hits: &[bool], start: usize, points: usize) -> bool {
     const _: () = assert!(RAKE == 8, "the verdicts of a round are read as one u64");
     let Some(Ok(bytes)) = hits.get(start..start + RAKE).map(<[bool; RAKE]>::try_from) else {
-        return hits[start.min(hits.len())..].iter().take(points).any(|&h| h);
+        return hits[start.min(hits.len())..]
+            .iter()
+            .take(points)
+            .any(|&h| h);
     };
     u64::from_le_bytes(bytes.map(u8::from)) & MASKS[points.min(RAKE)] != 0
 }
@@ -171,15 +174,42 @@ fn steps_of_length(len: f64, resolution: f64) -> Steps {
 macro_rules! by_joints {
     ($d:expr, $D:ident => $body:expr) => {
         match $d {
-            1 => { const $D: usize = 1; $body }
-            2 => { const $D: usize = 2; $body }
-            3 => { const $D: usize = 3; $body }
-            4 => { const $D: usize = 4; $body }
-            5 => { const $D: usize = 5; $body }
-            6 => { const $D: usize = 6; $body }
-            7 => { const $D: usize = 7; $body }
-            8 => { const $D: usize = 8; $body }
-            _ => { const $D: usize = 0; $body }
+            1 => {
+                const $D: usize = 1;
+                $body
+            }
+            2 => {
+                const $D: usize = 2;
+                $body
+            }
+            3 => {
+                const $D: usize = 3;
+                $body
+            }
+            4 => {
+                const $D: usize = 4;
+                $body
+            }
+            5 => {
+                const $D: usize = 5;
+                $body
+            }
+            6 => {
+                const $D: usize = 6;
+                $body
+            }
+            7 => {
+                const $D: usize = 7;
+                $body
+            }
+            8 => {
+                const $D: usize = 8;
+                $body
+            }
+            _ => {
+                const $D: usize = 0;
+                $body
+            }
         }
     };
 }
@@ -442,7 +472,8 @@ impl MotionValidator<'_> {
                 continue;
             }
             let (a, b) = (&a[..d], &b[..d]);
-            let length = by_joints!(d, D => difference_and_norm::<D>(&self.space, torus, a, b, delta));
+            let length =
+                by_joints!(d, D => difference_and_norm::<D>(&self.space, torus, a, b, delta));
             if let Some(l) = lengths.get_mut(e) {
                 *l = length;
             }
@@ -863,7 +894,18 @@ mod tests {
         let bound = (MAX_DISCRETE_STEPS + 1) as f64;
         for resolution in [0.0444, 0.0831, 0.001, 1.0 / 3.0, 1e-7] {
             let mut lengths = vec![0.0, f64::INFINITY, f64::NAN, f64::MIN_POSITIVE];
-            for k in [1.0, 2.0, 3.0, 8.0, 9.0, 10.0, 1023.0, 1024.0, bound, bound + 1.0] {
+            for k in [
+                1.0,
+                2.0,
+                3.0,
+                8.0,
+                9.0,
+                10.0,
+                1023.0,
+                1024.0,
+                bound,
+                bound + 1.0,
+            ] {
                 let at = k * resolution;
                 lengths.extend([at, at.next_up(), at.next_down()]);
             }

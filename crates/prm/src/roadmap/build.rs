@@ -14,8 +14,22 @@ use rayon::prelude::*;
 use web_time::Instant;
 
 /// Candidate edges per piece of the edge checks: the graph is filled one piece behind them (a
-/// whole number of tasks; a build of 5000 nodes at `k = 10` has 14 or so).
+/// whole number of tasks; a build of 5000 nodes at `k = 10` has 14 or so, the last ones
+/// smaller, see [`piece_size`]).
 const PIECE_EDGES: usize = 64 * TASK_EDGES;
+
+/// The size of the next piece of the edge checks, `left` candidates left: [`PIECE_EDGES`],
+/// but the last two pieces' worth halved piece by piece down to two tasks, so that the graph's
+/// share of the last piece, which no check overlaps, is small.
+fn piece_size(left: usize) -> usize {
+    if left >= 2 * PIECE_EDGES {
+        return PIECE_EDGES;
+    }
+    if left <= 2 * TASK_EDGES {
+        return left;
+    }
+    (left / 2).next_multiple_of(TASK_EDGES).min(left)
+}
 
 /// Builds a roadmap for the request's roadmap planner (PRM, PRM* or lazy PRM) over the
 /// free space of `space`.
@@ -168,8 +182,10 @@ pub(crate) fn build(
     let lazy = params.planner == Planner::LazyPrm;
     let pairs = candidate_pairs(&lists, n, k, termination);
     interrupted("finding neighbours")?;
+    // Zeroed, not filled: a fresh block of zeroed memory costs no writes on this thread (the
+    // checks write every cost they keep; an invalid edge's is never read).
     let mut valid = vec![lazy; pairs.len()];
-    let mut costs = vec![f64::NAN; pairs.len()];
+    let mut costs = vec![0.0; pairs.len()];
     let flat = &nodes.flat;
     let (assembly, edge_checks) = if lazy || pairs.is_empty() {
         if let Some(b) = bar {
@@ -193,11 +209,16 @@ pub(crate) fn build(
         let mut assembly = None;
         let mut checks = 0;
         let mut last: Option<Piece<'_>> = None;
-        for ((ps, ok), cost) in pairs
-            .chunks(PIECE_EDGES)
-            .zip(valid.chunks_mut(PIECE_EDGES))
-            .zip(costs.chunks_mut(PIECE_EDGES))
-        {
+        let (mut ps_left, mut ok_left, mut cost_left) =
+            (&pairs[..], &mut valid[..], &mut costs[..]);
+        while !ps_left.is_empty() {
+            let size = piece_size(ps_left.len());
+            let (ps, rest) = ps_left.split_at(size);
+            ps_left = rest;
+            let (ok, rest) = std::mem::take(&mut ok_left).split_at_mut(size);
+            ok_left = rest;
+            let (cost, rest) = std::mem::take(&mut cost_left).split_at_mut(size);
+            cost_left = rest;
             let (piece, ()) = rayon::join(
                 || {
                     check_edges(
@@ -244,4 +265,38 @@ pub(crate) fn build(
     };
     r.build_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The pieces cover every candidate once, in whole tasks but the very last, full-sized
+    /// until the last two pieces' worth, which halve down to two tasks at most.
+    #[test]
+    fn pieces_cover_the_candidates_and_end_small() {
+        for total in [
+            0, 1, 31, 32, 64, 65, 2047, 2048, 4095, 4096, 4097, 28555, 50_000,
+        ] {
+            let mut sizes = Vec::new();
+            let mut left = total;
+            while left > 0 {
+                let size = piece_size(left);
+                assert!(size > 0 && size <= left && size <= PIECE_EDGES, "{total}");
+                sizes.push(size);
+                left -= size;
+            }
+            assert_eq!(sizes.iter().sum::<usize>(), total);
+            if let Some((last, rest)) = sizes.split_last() {
+                assert!(*last <= 2 * TASK_EDGES, "{total}: {sizes:?}");
+                assert!(
+                    rest.iter().all(|s| s % TASK_EDGES == 0),
+                    "{total}: {sizes:?}"
+                );
+            }
+            if total >= 4 * PIECE_EDGES {
+                assert_eq!(sizes[0], PIECE_EDGES);
+            }
+        }
+    }
 }

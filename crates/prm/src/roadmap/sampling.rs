@@ -73,7 +73,11 @@ pub(super) fn sample_nodes(
         // draws of one batch are `size` consecutive runs of `words` numbers), so that drawing
         // is parallel too, then checks them.
         let base = rng.get_word_pos();
-        batch.resize(size * d, 0.0);
+        // A fresh zeroed block when it must grow (no writes to fill it on this thread).
+        if batch.len() < size * d {
+            batch = vec![0.0; size * d];
+        }
+        let batch = &mut batch[..size * d];
         let mut valid = vec![false; size];
         let mut checks = vec![0u64; size];
         // The clearances only in certified mode (else every task gets an empty slice, and
@@ -86,7 +90,9 @@ pub(super) fn sample_nodes(
         let mut clear_tasks: Vec<&mut [f64]> = if certified {
             clear.chunks_mut(TASK_DRAWS * d).collect()
         } else {
-            (0..size.div_ceil(TASK_DRAWS)).map(|_| &mut [][..]).collect()
+            (0..size.div_ceil(TASK_DRAWS))
+                .map(|_| &mut [][..])
+                .collect()
         };
         batch
             .par_chunks_mut(TASK_DRAWS * d)
