@@ -97,9 +97,12 @@ pub(super) fn check_edges(
                         // The task's edges together, their rakes packed into shared lane
                         // groups: the same verdicts and checks as one edge at a time, and
                         // the lengths the step counts came from as the costs.
-                        let pairs = ps.iter().map(|pair| {
-                            let (_, _, a, b) = ends(pair);
-                            (a, b)
+                        // The nodes and their length copied into the iterator (not
+                        // reached through the closure's references at every edge).
+                        let (nodes, d): (&[f64], usize) = (flat, d);
+                        let pairs = ps.iter().map(move |&(i, j)| {
+                            let (i, j) = (i as usize * d, j as usize * d);
+                            (&nodes[i..i + d], &nodes[j..j + d])
                         });
                         v.motions_valid_packed(pairs, ok, cost);
                     }
