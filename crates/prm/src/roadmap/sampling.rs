@@ -94,34 +94,69 @@ pub(super) fn sample_nodes(
                 .map(|_| &mut [][..])
                 .collect()
         };
-        batch
+        // Per task: its valid draws moved to the front of its rows (and their clearances),
+        // in draw order, how many there are and the checks spent on its draws.
+        let tasks: Vec<(usize, u64)> = batch
             .par_chunks_mut(TASK_DRAWS * d)
             .zip(valid.par_chunks_mut(TASK_DRAWS))
             .zip(checks.par_chunks_mut(TASK_DRAWS))
             .zip(clear_tasks.par_iter_mut())
             .enumerate()
-            .for_each(|(t, (((qs, ok), ch), cl))| {
+            .map(|(t, (((qs, ok), ch), cl))| {
                 let mut draws = rng.clone();
                 draws.set_word_pos(base + (t * TASK_DRAWS) as u128 * words);
                 for q in qs.chunks_exact_mut(d) {
                     space.sample_into(&mut draws, q);
                 }
                 pool.with(|v| v.valid_many(qs, ok, ch, cl));
-            });
+                let mut found = 0;
+                for (r, &valid) in ok.iter().enumerate() {
+                    if valid {
+                        if found != r {
+                            qs.copy_within(r * d..(r + 1) * d, found * d);
+                            if !cl.is_empty() {
+                                cl.copy_within(r * d..(r + 1) * d, found * d);
+                            }
+                        }
+                        found += 1;
+                    }
+                }
+                (found, ch.iter().sum())
+            })
+            .collect();
         rng.set_word_pos(base + size as u128 * words);
         let found = out.count;
-        for t in 0..size {
-            out.draws += 1;
-            out.checks += checks[t];
-            if valid[t] {
-                out.flat.extend_from_slice(&batch[t * d..(t + 1) * d]);
-                if certified {
-                    out.clear.extend_from_slice(&clear[t * d..(t + 1) * d]);
+        // The tasks' valid draws in order, whole tasks while they do not complete the
+        // roadmap, then the draws of the one that does up to the draw that completes it (the
+        // draws after it do not count, in the draws or in the checks).
+        for (t, &(valid_rows, task_checks)) in tasks.iter().enumerate() {
+            let from = t * TASK_DRAWS;
+            let rows = TASK_DRAWS.min(size - from);
+            let need = params.samples - out.count;
+            let take = valid_rows.min(need);
+            if valid_rows < need {
+                out.draws += rows;
+                out.checks += task_checks;
+            } else {
+                let mut taken = 0;
+                for (&ok, &ch) in valid[from..from + rows].iter().zip(&checks[from..]) {
+                    out.draws += 1;
+                    out.checks += ch;
+                    taken += usize::from(ok);
+                    if taken == need {
+                        break;
+                    }
                 }
-                out.count += 1;
-                if out.count == params.samples {
-                    break;
-                }
+            }
+            out.flat
+                .extend_from_slice(&batch[from * d..(from + take) * d]);
+            if certified {
+                out.clear
+                    .extend_from_slice(&clear[from * d..(from + take) * d]);
+            }
+            out.count += take;
+            if out.count == params.samples {
+                break;
             }
         }
         if let Some(b) = bar {
