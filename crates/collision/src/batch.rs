@@ -453,3 +453,62 @@ pub(crate) fn for_each_bit(mut bits: u32, mut f: impl FnMut(usize)) {
         bits &= bits - 1;
     }
 }
+
+/// The configurations `a + t_i·d` of a straight line (joint `j` of configuration `i` is
+/// `a[j] + t[i] * d[j]`, a product then a sum, unfused: the row a rake writes), in lane groups
+/// of [`LANES`] in `t`'s order, a last partial group padded with copies of its last point:
+/// each group written row-major (`a.len()` angles per configuration) and passed to `group`
+/// (its verdict bits), then the bits to `sink(group index, bits)`, until `sink` returns
+/// `false`. The row-major path of
+/// [`CollisionChecker::first_colliding_group_along`](crate::CollisionChecker::first_colliding_group_along).
+#[inline(always)]
+pub(crate) fn along_rows(
+    a: &[f64],
+    d: &[f64],
+    t: &[f64],
+    mut group: impl FnMut(&[f64]) -> u32,
+    mut sink: impl FnMut(usize, u32) -> bool,
+) {
+    let dof = a.len().min(d.len());
+    let (a, d) = (&a[..dof], &d[..dof]);
+    let mut stack = [0.0; LANES * MAX_LINKS];
+    let mut heap = Vec::new();
+    let rows: &mut [f64] = if dof <= MAX_LINKS {
+        &mut stack[..LANES * dof]
+    } else {
+        heap.resize(LANES * dof, 0.0);
+        &mut heap
+    };
+    for (g, ts) in t.chunks(LANES).enumerate() {
+        let last = ts.len() - 1;
+        for (lane, row) in rows.chunks_exact_mut(dof.max(1)).enumerate() {
+            let t = ts[lane.min(last)];
+            for ((q, &a), &d) in row.iter_mut().zip(a).zip(d) {
+                *q = a + t * d;
+            }
+        }
+        if !sink(g, group(rows)) {
+            break;
+        }
+    }
+}
+
+/// Whether every configuration `a + t_i·d` (as [`along_rows`] computes them) has every angle
+/// of magnitude below `limit` (and finite), by a bound over the whole line: with `T` the
+/// largest `|t_i|`, `|a_j + t_i·d_j|` rounded is at most `|a_j| + T·|d_j|` rounded (rounding
+/// is monotone and symmetric, `|t_i·d_j|` rounds to at most `T·|d_j|` rounded), so that sum
+/// below `limit` for every joint puts every angle below it. `false` (the angles to be checked
+/// one by one) where the bound is not below `limit` or anything is non-finite.
+#[inline(always)]
+pub(crate) fn line_within(a: &[f64], d: &[f64], t: &[f64], limit: f64) -> bool {
+    // `|x| < limit` is false for NaN; `T` stays below `limit` for every finite `t`.
+    let finite = t.iter().fold(true, |ok, x| ok & (x.abs() < limit));
+    let most = t
+        .iter()
+        .fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
+    finite
+        && a
+            .iter()
+            .zip(d)
+            .fold(true, |ok, (a, d)| ok & (a.abs() + most * d.abs() < limit))
+}

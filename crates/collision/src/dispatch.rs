@@ -238,40 +238,59 @@ pub fn avx2_batches() -> bool {
     }
 }
 
-/// `kernel`'s batch with lanes `L`, called from inside a function compiled for x86-64-v3:
-/// `call` is inlined into it, and so is the whole `#[inline(always)]` kernel.
-#[cfg(target_arch = "x86_64")]
-struct OnV3<'a, K, L> {
+/// Work generic in its lane type, run by the compiled kernel a [`BatchKernel`] names
+/// ([`run_job`]): a back end's batch ([`Kernel`]), or a rake along a line.
+pub(crate) trait Job {
+    /// What the work gives.
+    type Output;
+    /// The work with lanes `L`.
+    fn run<L: Lanes>(self) -> Self::Output;
+}
+
+/// `kernel`'s batch of `configs` into `out`, as a [`Job`].
+struct BatchJob<'a, K> {
     kernel: &'a K,
     configs: &'a [f64],
     out: &'a mut [bool],
-    lanes: std::marker::PhantomData<L>,
 }
 
-#[cfg(target_arch = "x86_64")]
-impl<K: Kernel, L: Lanes> pulp::NullaryFnOnce for OnV3<'_, K, L> {
+impl<K: Kernel> Job for BatchJob<'_, K> {
     type Output = ();
     #[inline(always)]
-    fn call(self) {
+    fn run<L: Lanes>(self) {
         self.kernel.batch::<L>(self.configs, self.out);
     }
 }
 
-/// `kernel`'s batch with `N` lanes compiled for x86-64-v3 if this processor has it, else with
-/// lanes `P` compiled for the build's target.
+/// `job` with lanes `L`, called from inside a function compiled for x86-64-v3: `call` is
+/// inlined into it, and so is the whole `#[inline(always)]` kernel.
+#[cfg(target_arch = "x86_64")]
+struct OnV3<J, L> {
+    job: J,
+    lanes: std::marker::PhantomData<L>,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<J: Job, L: Lanes> pulp::NullaryFnOnce for OnV3<J, L> {
+    type Output = J::Output;
+    #[inline(always)]
+    fn call(self) -> J::Output {
+        self.job.run::<L>()
+    }
+}
+
+/// `job` with `N` lanes compiled for x86-64-v3 if this processor has it, else with lanes `P`
+/// compiled for the build's target.
 #[inline(always)]
-fn on_avx2<K: Kernel, const N: usize, P: Lanes>(kernel: &K, configs: &[f64], out: &mut [bool]) {
+fn on_avx2<J: Job, const N: usize, P: Lanes>(job: J) -> J::Output {
     #[cfg(target_arch = "x86_64")]
     if let Some(v3) = pulp::x86::V3::try_new() {
-        v3.vectorize(OnV3::<K, Flat<N, true>> {
-            kernel,
-            configs,
-            out,
+        return v3.vectorize(OnV3::<J, Flat<N, true>> {
+            job,
             lanes: std::marker::PhantomData,
         });
-        return;
     }
-    kernel.batch::<P>(configs, out);
+    job.run::<P>()
 }
 
 /// What `collides_batch` runs. In a build for AVX2 already (`-C target-cpu=x86-64-v3` or
@@ -280,23 +299,36 @@ fn on_avx2<K: Kernel, const N: usize, P: Lanes>(kernel: &K, configs: &[f64], out
 /// 15.6–15.9 against 16.8–18.2 ns per seed configuration, 80–81 against 100–111 ns on
 /// clutter7, interleaved at load 8–9).
 #[inline(always)]
-fn best<K: Kernel>(kernel: &K, configs: &[f64], out: &mut [bool]) {
+fn best<J: Job>(job: J) -> J::Output {
     #[cfg(target_feature = "avx2")]
-    kernel.batch::<batch::Lane>(configs, out);
+    return job.run::<batch::Lane>();
     #[cfg(not(target_feature = "avx2"))]
-    on_avx2::<K, AVX2_LANES, batch::Lane>(kernel, configs, out);
+    on_avx2::<J, AVX2_LANES, batch::Lane>(job)
 }
 
 /// `kernel`'s batch by the compiled kernel `which`.
 pub(crate) fn run<K: Kernel>(kernel: &K, configs: &[f64], out: &mut [bool], which: BatchKernel) {
+    run_job(
+        BatchJob {
+            kernel,
+            configs,
+            out,
+        },
+        which,
+    );
+}
+
+/// `job` by the compiled kernel `which`.
+#[inline(always)]
+pub(crate) fn run_job<J: Job>(job: J, which: BatchKernel) -> J::Output {
     match which {
-        BatchKernel::Best => best(kernel, configs, out),
-        BatchKernel::Avx2(4) => on_avx2::<K, 4, Flat<4>>(kernel, configs, out),
-        BatchKernel::Avx2(_) => on_avx2::<K, 8, Flat<8>>(kernel, configs, out),
-        BatchKernel::Flat(4) => kernel.batch::<Flat<4>>(configs, out),
-        BatchKernel::Flat(_) => kernel.batch::<Flat<8>>(configs, out),
-        BatchKernel::Wide(2) => kernel.batch::<wide::f64x2>(configs, out),
-        BatchKernel::Wide(4) => kernel.batch::<wide::f64x4>(configs, out),
-        BatchKernel::Wide(_) => kernel.batch::<batch::Lane>(configs, out),
+        BatchKernel::Best => best(job),
+        BatchKernel::Avx2(4) => on_avx2::<J, 4, Flat<4>>(job),
+        BatchKernel::Avx2(_) => on_avx2::<J, 8, Flat<8>>(job),
+        BatchKernel::Flat(4) => job.run::<Flat<4>>(),
+        BatchKernel::Flat(_) => job.run::<Flat<8>>(),
+        BatchKernel::Wide(2) => job.run::<wide::f64x2>(),
+        BatchKernel::Wide(4) => job.run::<wide::f64x4>(),
+        BatchKernel::Wide(_) => job.run::<batch::Lane>(),
     }
 }

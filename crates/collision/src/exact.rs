@@ -552,6 +552,94 @@ impl Exact {
     pub fn collides_batch_kernel(&self, configs: &[f64], out: &mut [bool], which: BatchKernel) {
         dispatch::run(self, configs, out, which);
     }
+
+    /// The rake along `a + tᵢ·d` with lane groups of `L`
+    /// ([`first_colliding_group_along`](CollisionChecker::first_colliding_group_along)): each
+    /// group's verdict bits to `sink(group index, bits)` until it returns `false`. Through
+    /// the `f32` filter's line entry where the filter is on and every angle of the line is
+    /// below its [`ANGLE_MAX`](filter::ANGLE_MAX) (one bound for the whole line,
+    /// [`batch::line_within`]); else each group written row-major and checked as
+    /// [`collides_batch_with`](Self::collides_batch_with) checks it, which decides the same
+    /// groups the same way (a line within the bound has every group's angles below it).
+    #[inline(always)]
+    fn along_with<L: batch::Lanes>(
+        &self,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        sink: impl FnMut(usize, u32) -> bool,
+    ) {
+        let dof = self.world.arm().dof();
+        if a.len() < dof || d.len() < dof {
+            return;
+        }
+        let (a, d) = (&a[..dof], &d[..dof]);
+        if L::N == 8
+            && self.batches()
+            && let Some(filter) = &self.filter
+            && batch::line_within(a, d, t, filter::ANGLE_MAX)
+        {
+            let single = |q: &[f64]| self.collides(q);
+            #[cfg(target_arch = "x86_64")]
+            if (L::AVX2 || cfg!(target_feature = "avx2"))
+                && let Some(v3) = pulp::x86::V3::try_new()
+            {
+                filter.along(filter::Avx(v3), (a, d), t, single, sink);
+                return;
+            }
+            filter.along(filter::Plain, (a, d), t, single, sink);
+            return;
+        }
+        let mut out = [false; batch::LANES];
+        batch::along_rows(
+            a,
+            d,
+            t,
+            |rows| {
+                self.collides_batch_with::<L>(rows, &mut out);
+                out.iter()
+                    .enumerate()
+                    .fold(0, |bits, (lane, &hit)| bits | u32::from(hit) << lane)
+            },
+            sink,
+        );
+    }
+
+    /// Every verdict of the rake along `a + tᵢ·d` (as
+    /// [`first_colliding_group_along`](CollisionChecker::first_colliding_group_along) checks
+    /// it, without stopping at a collision) into `out`, `out[i]` for `t[i]`, by the compiled
+    /// kernel `which`: for testing each. `out` shorter than `t` takes the first verdicts.
+    #[doc(hidden)]
+    pub fn collides_along_kernel(
+        &self,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        out: &mut [bool],
+        which: BatchKernel,
+    ) {
+        let sink = |g: usize, bits: u32| {
+            for (lane, v) in out.iter_mut().skip(g * batch::LANES).take(batch::LANES).enumerate() {
+                *v = bits >> lane & 1 == 1;
+            }
+            true
+        };
+        dispatch::run_job(Along { exact: self, line: (a, d), t, sink }, which);
+    }
+}
+
+/// A rake along a line of an [`Exact`] as a [`dispatch::Job`].
+struct Along<'a, S> {
+    exact: &'a Exact,
+    line: (&'a [f64], &'a [f64]),
+    t: &'a [f64],
+    sink: S,
+}
+
+impl<S: FnMut(usize, u32) -> bool> dispatch::Job for Along<'_, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: batch::Lanes>(self) {
+        self.exact.along_with::<L>(self.line, self.t, self.sink);
+    }
 }
 
 impl dispatch::Kernel for Exact {
@@ -570,6 +658,26 @@ impl CollisionChecker for Exact {
 
     fn collides_batch(&self, configs: &[f64], out: &mut [bool]) {
         dispatch::run(self, configs, out, BatchKernel::Best);
+    }
+
+    fn first_colliding_group_along(&self, a: &[f64], d: &[f64], t: &[f64]) -> Option<usize> {
+        let mut first = None;
+        let sink = |g: usize, bits: u32| {
+            if bits != 0 {
+                first = Some(g);
+            }
+            bits == 0
+        };
+        dispatch::run_job(
+            Along {
+                exact: self,
+                line: (a, d),
+                t,
+                sink,
+            },
+            BatchKernel::Best,
+        );
+        first
     }
 
     fn name(&self) -> &'static str {

@@ -167,6 +167,11 @@ pub(crate) trait Ops: Copy {
     fn first(self, a: Self::V) -> f32;
     /// The angles `f(0), …, f(7)`.
     fn angles(self, f: impl Fn(usize) -> f64) -> Self::D;
+    /// The eight `f64` lanes of `v`.
+    fn load_d(self, v: &[f64; 8]) -> Self::D;
+    /// `a + t · d` in every lane of `t`, in `f64` (a product then a sum, unfused: the
+    /// angle of a rake's configuration as it writes it).
+    fn line(self, a: f64, d: f64, t: Self::D) -> Self::D;
     /// `a + b` in `f64`.
     fn add_d(self, a: Self::D, b: Self::D) -> Self::D;
     /// Every `f64` lane zero.
@@ -305,6 +310,14 @@ impl Ops for Plain {
         std::array::from_fn(f)
     }
     #[inline(always)]
+    fn load_d(self, v: &[f64; 8]) -> Self::D {
+        *v
+    }
+    #[inline(always)]
+    fn line(self, a: f64, d: f64, t: Self::D) -> Self::D {
+        std::array::from_fn(|i| a + t[i] * d)
+    }
+    #[inline(always)]
     fn add_d(self, a: Self::D, b: Self::D) -> Self::D {
         std::array::from_fn(|i| a[i] + b[i])
     }
@@ -422,6 +435,21 @@ mod avx {
             let lo: [f64; 4] = std::array::from_fn(&f);
             let hi: [f64; 4] = std::array::from_fn(|i| f(i + 4));
             (cast(lo), cast(hi))
+        }
+        #[inline(always)]
+        fn load_d(self, v: &[f64; 8]) -> Self::D {
+            let lo: [f64; 4] = [v[0], v[1], v[2], v[3]];
+            let hi: [f64; 4] = [v[4], v[5], v[6], v[7]];
+            (cast(lo), cast(hi))
+        }
+        #[inline(always)]
+        fn line(self, a: f64, d: f64, t: Self::D) -> Self::D {
+            let avx = self.0.avx;
+            let (a, d) = (avx._mm256_set1_pd(a), avx._mm256_set1_pd(d));
+            (
+                avx._mm256_add_pd(a, avx._mm256_mul_pd(t.0, d)),
+                avx._mm256_add_pd(a, avx._mm256_mul_pd(t.1, d)),
+            )
         }
         #[inline(always)]
         fn add_d(self, a: Self::D, b: Self::D) -> Self::D {
@@ -677,6 +705,57 @@ impl Filter {
         }
     }
 
+    /// The rake along `a + tᵢ·d` (`a`, `d` of `dof` angles, every angle of the line of
+    /// magnitude below [`ANGLE_MAX`]: [`batch::line_within`]), in lane groups of eight in
+    /// `t`'s order (a last partial group padded with copies of its last point), by the
+    /// operations `ops`: each group's verdict bits to `sink(group index, bits)` until it
+    /// returns `false`. The lanes' angles are computed joint by joint in registers, the same
+    /// numbers as [`batch::along_rows`] writes; the undecided lanes go to `single`, their
+    /// configuration written as it does. Counted as eight lanes a group (a rake's padded
+    /// round through [`batch`](Self::batch) counts so).
+    #[inline(always)]
+    pub(crate) fn along<O: Ops>(
+        &self,
+        ops: O,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        single: impl Fn(&[f64]) -> bool,
+        mut sink: impl FnMut(usize, u32) -> bool,
+    ) {
+        let dof = a.len().min(d.len()).min(MAX_LINKS);
+        let (a, d) = (&a[..dof], &d[..dof]);
+        let (mut groups, mut undecided) = (0u64, 0u64);
+        for (g, ts) in t.chunks(8).enumerate() {
+            let lanes: [f64; 8] = match <&[f64; 8]>::try_from(ts) {
+                Ok(whole) => *whole,
+                Err(_) => std::array::from_fn(|lane| ts[lane.min(ts.len() - 1)]),
+            };
+            let tv = ops.load_d(&lanes);
+            let (mut hit, unsure) = self.links(ops, dof, |k| ops.line(a[k], d[k], tv), None);
+            let mut bits = unsure;
+            while bits != 0 {
+                let lane = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                undecided += 1;
+                let mut q = [0.0; MAX_LINKS];
+                for ((q, &a), &d) in q.iter_mut().zip(a).zip(d) {
+                    *q = a + lanes[lane] * d;
+                }
+                if single(&q[..dof]) {
+                    hit |= 1 << lane;
+                }
+            }
+            groups += 1;
+            if !sink(g, hit) {
+                break;
+            }
+        }
+        if COUNTING.load(Ordering::Relaxed) {
+            COUNTS[0].fetch_add(8 * groups, Ordering::Relaxed);
+            COUNTS[1].fetch_add(undecided, Ordering::Relaxed);
+        }
+    }
+
     /// One lane group of eight configurations: `(certain contacts, undecided lanes)` as bits
     /// (disjoint). With `record`, lane 0's `(link, disc, d̃²)` for every pair of a link and a
     /// disc of its table (for the tests of the bound), without culling or early exit.
@@ -686,6 +765,22 @@ impl Filter {
         ops: O,
         dof: usize,
         group: &[f64],
+        record: Option<&mut Pairs>,
+    ) -> (u32, u32) {
+        // Each lane's angles as a slice of length `dof`: the indexing then needs no bounds
+        // checks (they were a quarter of a link's instructions).
+        let rows: [&[f64]; 8] = std::array::from_fn(|lane| &group[lane * dof..][..dof]);
+        self.links(ops, dof, |k| ops.angles(|lane| rows[lane][k]), record)
+    }
+
+    /// [`group`](Self::group) with the angles of joint `k` in every lane given by
+    /// `angles(k)`, `k < dof`.
+    #[inline(always)]
+    fn links<O: Ops>(
+        &self,
+        ops: O,
+        dof: usize,
+        angles: impl Fn(usize) -> O::D,
         mut record: Option<&mut Pairs>,
     ) -> (u32, u32) {
         let all = 0xff;
@@ -693,16 +788,13 @@ impl Filter {
         let (mut ax, mut ay) = (ops.splat(self.base.0), ops.splat(self.base.1));
         let mut joint = Box32::point(ops, self.base);
         let (mut hit, mut unsure) = (0u32, 0u32);
-        // Each lane's angles as a slice of length `dof`, and as many tables: the indexing
-        // below then needs no bounds checks (they were a quarter of a link's instructions).
-        let rows: [&[f64]; 8] = std::array::from_fn(|lane| &group[lane * dof..][..dof]);
         let tables = &self.tables[..dof];
         for k in 0..dof {
             let table = &tables[k];
             if hit == all && record.is_none() {
                 break;
             }
-            let q = ops.angles(|lane| rows[lane][k]);
+            let q = angles(k);
             direction = if self.relative {
                 ops.add_d(direction, q)
             } else {
@@ -735,6 +827,24 @@ impl Filter {
     ) -> Vec<(usize, usize, f32)> {
         let mut out = Vec::new();
         self.group(ops, dof, group, Some(&mut out));
+        out
+    }
+
+    /// For the tests: every verdict of the rake along `a + tᵢ·d` by [`along`](Self::along)
+    /// with the operations `ops` (`single` the scalar path), the padding lanes included.
+    #[cfg(test)]
+    pub(crate) fn along_verdicts<O: Ops>(
+        &self,
+        ops: O,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        single: impl Fn(&[f64]) -> bool,
+    ) -> Vec<bool> {
+        let mut out = Vec::new();
+        self.along(ops, (a, d), t, single, |_, bits| {
+            out.extend((0..8).map(|lane| bits >> lane & 1 == 1));
+            true
+        });
         out
     }
 

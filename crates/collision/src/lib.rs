@@ -447,6 +447,65 @@ pub trait CollisionChecker: Send + Sync {
         batch::scalar(configs, self.world().arm().dof(), out, |q| self.collides(q));
     }
 
+    /// A rake along a straight line of configuration space: the configurations `a + tᵢ·d`
+    /// (joint `j` of configuration `i` is `a[j] + t[i] * d[j]`, a product then a sum, unfused)
+    /// checked in lane groups of [`LANES`] in `t`'s order, a last partial group padded with
+    /// copies of its last configuration, until a group has a collision: that group's index
+    /// `g` (the configurations `t[LANES·g..]`, at most `LANES` of them, of which one or more
+    /// collide), or `None` when none does. `a` and `d` have the arm's joint count (entries
+    /// past it are ignored; with fewer, nothing is checked and the answer is `None`, as
+    /// `collides_batch` checks nothing of a configuration cut short). Every group's verdicts
+    /// are those of
+    /// [`collides`](Self::collides), bit for bit.
+    ///
+    /// The default writes each group's configurations row-major and calls
+    /// [`collides_batch`](Self::collides_batch) on them, one call per group. [`Exact`]'s
+    /// `f32`-filtered batches take the line itself: each lane group's angles computed in
+    /// registers, joint by joint (no configurations written and gathered back), and one call
+    /// for the whole line.
+    ///
+    /// # Example
+    /// ```
+    /// use cspace_arm::PlanarArm;
+    /// use cspace_collision::{Circle, CollisionChecker, Exact, Obstacle, World};
+    /// use nalgebra::Point2;
+    /// let arm = PlanarArm::new(Point2::new(0.0, 0.0), vec![1.0, 0.5])?;
+    /// let disc = Circle::new(Point2::new(0.0, 1.2), 0.1)?;
+    /// let exact = Exact::new(World::new(arm, vec![Obstacle::Circle(disc)]));
+    /// // From pointing right to pointing up: the disc is near the end.
+    /// let (a, d) = ([0.0, 0.0], [1.5707963267948966, 0.0]);
+    /// let t: Vec<f64> = (1..=16).map(|k| k as f64 / 16.0).collect();
+    /// assert_eq!(exact.first_colliding_group_along(&a, &d, &t), Some(1));
+    /// assert_eq!(exact.first_colliding_group_along(&a, &d, &t[..8]), None);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn first_colliding_group_along(&self, a: &[f64], d: &[f64], t: &[f64]) -> Option<usize> {
+        let dof = self.world().arm().dof();
+        if a.len() < dof || d.len() < dof {
+            return None;
+        }
+        let mut first = None;
+        let mut out = [false; LANES];
+        batch::along_rows(
+            &a[..dof],
+            &d[..dof],
+            t,
+            |rows| {
+                self.collides_batch(rows, &mut out);
+                out.iter()
+                    .enumerate()
+                    .fold(0, |bits, (lane, &hit)| bits | u32::from(hit) << lane)
+            },
+            |g, bits| {
+                if bits != 0 {
+                    first = Some(g);
+                }
+                bits == 0
+            },
+        );
+        first
+    }
+
     /// Whether [`collides_batch`](Self::collides_batch) has a vectorized path for this
     /// world; `false` (the default) when it checks one configuration at a time. [`Exact`] and
     /// [`CircleTree`] have one for worlds of at most 32 discs (no polygons, no point sets),

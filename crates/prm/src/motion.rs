@@ -735,46 +735,37 @@ impl<'a> MotionValidator<'a> {
     }
 
     /// A discrete edge as a rake (VAMP's): its interior points in bisection order, taken
-    /// [`RAKE`] at a time, each round's points checked together by the checker's
-    /// [`CollisionChecker::collides_batch`]. Bisection order makes every round a rake: the
+    /// [`RAKE`] at a time, each round's points checked together as one lane group of the
+    /// checker's vectorized path. Bisection order makes every round a rake: the
     /// first round's points are spread evenly over the edge (its middle, quarters and eighths),
     /// the next ones fill the gaps at half the spacing, all lanes advancing together. The first
     /// round whose batch has a collision ends the edge, and every configuration of the rounds
     /// run counts as a check. The points and their verdicts are those of one configuration at
     /// a time; only how many past the first collision are looked at differs.
     ///
-    /// A last partial round is filled up with copies of its last point (their verdicts
-    /// dropped): the batch then runs whole lane groups only, as it would with its own padding,
-    /// without setting up a padded copy of the round.
+    /// The rounds go to the checker as one line,
+    /// [`CollisionChecker::first_colliding_group_along`]: the edge's start, its difference
+    /// and the points' `t` (a last partial round filled up with copies of its last point,
+    /// their verdicts dropped, as the checker pads it); a checker with a line entry (exact's
+    /// `f32` prefilter) computes each round's angles in registers instead of reading back
+    /// rows written here, and the rounds are one call.
     fn rake(&mut self, checker: &dyn CollisionChecker, a: &[f64], inv: f64, order: &[u32]) -> bool {
         let d = self.dim;
-        let mut qs = std::mem::take(&mut self.rake_q);
-        // Written in place round after round (the certified screen may have shortened it).
-        if qs.len() < RAKE * d {
-            qs.resize(RAKE * d, 0.0);
-        }
-        let whole = &mut qs[..RAKE * d];
-        // Both of length `d`, so that the loops need no length checks.
-        let (a, delta) = (&a[..d], &self.delta[..d]);
-        // The rounds compiled once per joint count up to eight (`write_round`), the count
-        // chosen once per edge.
-        macro_rules! rounds_by_joints {
-            ($($n:literal)*) => {
-                match d {
-                    $($n => rake_rounds(checker, whole, order, inv, |w, t| {
-                        write_round::<$n>(w, a, delta, t)
-                    }),)*
-                    _ => rake_rounds(checker, whole, order, inv, |w, t| {
-                        write_round_any(w, a, delta, t)
-                    }),
-                }
-            };
-        }
-        let (ok, batches, checks) = rounds_by_joints!(1 2 3 4 5 6 7 8);
+        // The points' `t`, in the validator's scratch (the certified screen's rows too).
+        let mut ts = std::mem::take(&mut self.rake_q);
+        ts.clear();
+        ts.extend(order.iter().map(|&k| f64::from(k) * inv));
+        let hit = checker.first_colliding_group_along(&a[..d], &self.delta[..d], &ts);
+        self.rake_q = ts;
+        let n = order.len() as u64;
+        // Every configuration of the rounds run counts (the padding does not).
+        let (batches, checks) = match hit {
+            Some(g) => (g as u64 + 1, n.min((g as u64 + 1) * RAKE as u64)),
+            None => (n.div_ceil(RAKE as u64), n),
+        };
         self.checks += checks;
         self.batches += batches;
-        self.rake_q = qs;
-        ok
+        hit.is_none()
     }
 
     /// The certified half-width (in `t`) around a configuration with clearances `c`.
@@ -1031,76 +1022,6 @@ const PLACED: usize = 17;
 /// Lanes of a discrete edge's rake ([`MotionValidator`] over a checker with a vectorized
 /// batch path): one lane group of [`cspace_collision::LANES`] configurations per round.
 const RAKE: usize = cspace_collision::LANES;
-
-/// The rounds of a rake (see [`MotionValidator`]'s `rake`) over `order`'s points at `t = k ·
-/// inv`, each round's configurations written into `whole` by `write` and checked as one
-/// batch, until a round has a collision: whether none had, the batches run and the
-/// configurations they counted (a last partial round's padding, copies of its last point, not
-/// counted).
-#[inline(always)]
-fn rake_rounds(
-    checker: &dyn CollisionChecker,
-    whole: &mut [f64],
-    order: &[u32],
-    inv: f64,
-    write: impl Fn(&mut [f64], &[f64; RAKE]),
-) -> (bool, u64, u64) {
-    let mut out = [false; RAKE];
-    let (mut batches, mut checks) = (0, 0);
-    for round in order.chunks(RAKE) {
-        let t: [f64; RAKE] = match <&[u32; RAKE]>::try_from(round) {
-            // A whole round (most are): its points without the clamping to the last. Step
-            // indices are at most `MAX_DISCRETE_STEPS`, so through `i32` they convert to the
-            // same doubles, in a conversion that takes two lanes per instruction.
-            Ok(whole) => std::array::from_fn(|lane| f64::from(whole[lane] as i32) * inv),
-            Err(_) => {
-                let last = round.len() - 1;
-                std::array::from_fn(|lane| round[lane.min(last)] as f64 * inv)
-            }
-        };
-        write(whole, &t);
-        checker.collides_batch(whole, &mut out);
-        checks += round.len() as u64;
-        batches += 1;
-        // Every lane's verdict at once (a partial round's padding lanes copy its last point,
-        // so their verdicts are its own: they change nothing).
-        if out.iter().fold(false, |any, &hit| any | hit) {
-            return (false, batches, checks);
-        }
-    }
-    (true, batches, checks)
-}
-
-/// [`write_round`] for any joint count: joint by joint, the lanes in an inner loop of fixed
-/// length.
-#[inline(always)]
-fn write_round_any(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
-    let d = a.len();
-    for (j, (&x, &dx)) in a.iter().zip(delta).enumerate() {
-        for (lane, &t) in t.iter().enumerate() {
-            whole[lane * d + j] = x + t * dx;
-        }
-    }
-}
-
-/// A rake round's configurations `a + t·Δ` of `D` joints, lane by lane, into `whole` (its
-/// [`RAKE`] rows; `a`, `delta` of `D` joints): the same operations as the loops over a run-time
-/// joint count, the count known to the compiler, which then writes each row in a few unrolled
-/// steps (at two joints the loops took about 150 instructions a round, with their overlap
-/// checks, of the 390 a round cost outside the batch kernel).
-#[inline(always)]
-fn write_round<const D: usize>(whole: &mut [f64], a: &[f64], delta: &[f64], t: &[f64; RAKE]) {
-    let (Ok(a), Ok(delta)) = (<&[f64; D]>::try_from(a), <&[f64; D]>::try_from(delta)) else {
-        return;
-    };
-    for (row, &t) in whole.chunks_exact_mut(D).zip(t) {
-        if let Ok(row) = <&mut [f64; D]>::try_from(row) {
-            for j in 0..D {
-                row[j] = a[j] + t * delta[j];
-            }
-        }
-    }
-}
 
 /// Configurations of one discrete edge placed [`LANES`] at a time.
 const LANES: usize = 4;
@@ -1689,38 +1610,6 @@ mod own_test_tests {
             .map(|&((x, y), r)| Obstacle::Circle(Circle::new(Point2::new(x, y), r).expect("disc")))
             .collect();
         World::new(arm, obstacles)
-    }
-
-    #[test]
-    fn a_round_written_for_its_joint_count_is_the_generic_round_to_the_bit() {
-        let mut rng = ChaCha8Rng::seed_from_u64(43);
-        for d in 1..=9 {
-            for _ in 0..200 {
-                let a: Vec<f64> = (0..d).map(|_| rng.random_range(-7.0..7.0)).collect();
-                let delta: Vec<f64> = (0..d).map(|_| rng.random_range(-3.2..3.2)).collect();
-                let t: [f64; RAKE] = std::array::from_fn(|_| rng.random_range(0.0..1.0));
-                let (mut got, mut want) = (vec![f64::NAN; RAKE * d], vec![0.0; RAKE * d]);
-                write_round_any(&mut want, &a, &delta, &t);
-                match d {
-                    1 => write_round::<1>(&mut got, &a, &delta, &t),
-                    2 => write_round::<2>(&mut got, &a, &delta, &t),
-                    3 => write_round::<3>(&mut got, &a, &delta, &t),
-                    4 => write_round::<4>(&mut got, &a, &delta, &t),
-                    5 => write_round::<5>(&mut got, &a, &delta, &t),
-                    6 => write_round::<6>(&mut got, &a, &delta, &t),
-                    7 => write_round::<7>(&mut got, &a, &delta, &t),
-                    8 => write_round::<8>(&mut got, &a, &delta, &t),
-                    _ => write_round_any(&mut got, &a, &delta, &t),
-                }
-                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&got), bits(&want), "{d} joints");
-                for (lane, &t) in t.iter().enumerate() {
-                    for j in 0..d {
-                        assert_eq!(got[lane * d + j].to_bits(), (a[j] + t * delta[j]).to_bits());
-                    }
-                }
-            }
-        }
     }
 
     #[test]
