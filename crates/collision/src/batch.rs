@@ -507,8 +507,7 @@ pub(crate) fn line_within(a: &[f64], d: &[f64], t: &[f64], limit: f64) -> bool {
         .iter()
         .fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
     finite
-        && a
-            .iter()
+        && a.iter()
             .zip(d)
             .fold(true, |ok, (a, d)| ok & (a.abs() + most * d.abs() < limit))
 }

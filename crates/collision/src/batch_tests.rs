@@ -686,3 +686,180 @@ fn batch_verdicts_with_and_without_the_f32_filter() {
         agree(&off, &|q, o, w| off.collides_batch_kernel(q, o, w), &qs);
     }
 }
+
+/// A line of configuration space and the `t` of a rake along it, as the validators' rakes
+/// make them: `(a, d, t)`. Spans of every length from 1e-12 rad to 4 rad; `t` the bisection
+/// points of 1 to 40 steps (partial last groups), or, for about half the lines, packed
+/// around the line's contact boundary (1e-15 to 1e-9 apart on both sides), or a few random
+/// ones in `[0, 1]`; and about one line in twenty with an angle past the filter's range
+/// (`1e7`, non-finite) or a `t` far outside `[0, 1]`, which the filter must leave alone.
+fn rake_line(
+    checker: &dyn CollisionChecker,
+    rng: &mut ChaCha8Rng,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let dof = checker.world().arm().dof();
+    let mut a: Vec<f64> = (0..dof)
+        .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
+        .collect();
+    let span = if rng.random_bool(0.5) {
+        rng.random_range(0.05..4.0)
+    } else {
+        10f64.powf(rng.random_range(-12.0..0.6))
+    };
+    let mut d: Vec<f64> = (0..dof)
+        .map(|_| span * rng.random_range(-1.0..1.0))
+        .collect();
+    let at = |t: f64| -> Vec<f64> { a.iter().zip(&d).map(|(x, y)| x + t * y).collect() };
+    let (ha, hb) = (checker.collides(&a), checker.collides(&at(1.0)));
+    let mut t: Vec<f64> = if ha != hb && rng.random_bool(0.6) {
+        let (lo, _) = contact_bisection(checker, &at, ha);
+        let gap = 10f64.powf(rng.random_range(-15.0..-9.0));
+        let n = rng.random_range(1..=24);
+        (0..n)
+            .map(|k| lo + (k as f64 - (n / 2) as f64) * gap)
+            .collect()
+    } else if rng.random_bool(0.8) {
+        let n = rng.random_range(2..=41u32);
+        let mut order: Vec<u32> = (1..n).collect();
+        // Coarse to fine, as bisection order is (the exact order does not matter here).
+        order.sort_by_key(|k| (std::cmp::Reverse(k.trailing_zeros()), *k));
+        order.iter().map(|&k| f64::from(k) / f64::from(n)).collect()
+    } else {
+        let n = rng.random_range(1..=20);
+        (0..n).map(|_| rng.random_range(0.0..1.0)).collect()
+    };
+    if rng.random_bool(0.05) {
+        match rng.random_range(0..4) {
+            0 => a[rng.random_range(0..dof)] = 1.0e7,
+            1 => d[rng.random_range(0..dof)] = f64::NAN,
+            2 => a[rng.random_range(0..dof)] = f64::INFINITY,
+            _ => {
+                let k = rng.random_range(0..t.len());
+                t[k] = 3.0e5;
+            }
+        }
+    }
+    (a, d, t)
+}
+
+/// The rake along a line agrees with `collides` of every configuration `a + t·d`: every
+/// verdict of every compiled kernel (the `f32` filter's line entry at eight lanes, the
+/// row-major path at the others and for lines outside the filter's range), the first
+/// colliding group of `first_colliding_group_along`, and the trait's default (the tree's,
+/// rows through `collides_batch`); the benchmark scenes, the filter's worlds at large
+/// coordinates, and random worlds.
+#[test]
+fn rakes_along_lines_are_the_scalar_verdicts() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2212);
+    let mut worlds: Vec<(World, usize)> =
+        filter_worlds().into_iter().map(|(_, w)| (w, 150)).collect();
+    worlds.extend((0..30).map(|_| (random_world(&mut rng), 40)));
+    let (mut lanes, mut hits, mut near) = (0, 0, 0);
+    for (world, lines) in &worlds {
+        let exact = Exact::new(world.clone());
+        let tree = CircleTree::with_default_depth(world.clone());
+        for _ in 0..*lines {
+            let (a, d, t) = rake_line(&exact, &mut rng);
+            let q = |t: f64| -> Vec<f64> { a.iter().zip(&d).map(|(&a, &d)| a + t * d).collect() };
+            let want: Vec<bool> = t.iter().map(|&t| exact.collides(&q(t))).collect();
+            near += t
+                .iter()
+                .filter(|&&t| {
+                    let q = q(t);
+                    q.iter().all(|x| x.is_finite())
+                        && !exact.collides(&q)
+                        && exact.clearance(&q) < 1e-9
+                })
+                .count();
+            for w in KERNELS {
+                let mut got = vec![false; t.len()];
+                exact.collides_along_kernel((&a, &d), &t, &mut got, w);
+                assert_eq!(got, want, "kernel {w:?}: a {a:?} d {d:?} t {t:?}");
+            }
+            let first = want.chunks(crate::LANES).position(|g| g.iter().any(|&h| h));
+            assert_eq!(exact.first_colliding_group_along(&a, &d, &t), first);
+            let tree_want: Vec<bool> = t.iter().map(|&t| tree.collides(&q(t))).collect();
+            let tree_first = tree_want
+                .chunks(crate::LANES)
+                .position(|g| g.iter().any(|&h| h));
+            assert_eq!(tree.first_colliding_group_along(&a, &d, &t), tree_first);
+            lanes += t.len();
+            hits += usize::from(first.is_some());
+        }
+    }
+    assert!(
+        lanes > 10_000 && hits > 300 && near > 300,
+        "{lanes} {hits} {near}"
+    );
+}
+
+/// The filter's line entry itself, with both kernels' operations, against `collides`
+/// (padding lanes included: copies of the last point), on lines packed around contact.
+#[test]
+fn the_f32_filter_line_entry_is_the_scalar_verdicts() {
+    let mut rng = ChaCha8Rng::seed_from_u64(314);
+    let (plain, avx) = filter_ops();
+    let mut lines = 0;
+    for (name, world) in filter_worlds() {
+        let exact = Exact::new(world.clone());
+        let filter = exact.filter().expect("the filter applies");
+        let single = |q: &[f64]| exact.collides(q);
+        let mut here = 0;
+        while here < 200 {
+            let (a, d, t) = rake_line(&exact, &mut rng);
+            if !crate::batch::line_within(&a, &d, &t, crate::filter::ANGLE_MAX) {
+                continue;
+            }
+            here += 1;
+            lines += 1;
+            let want: Vec<bool> = (0..t.len().div_ceil(8) * 8)
+                .map(|i| {
+                    let t = t[i.min(t.len() - 1)];
+                    let q: Vec<f64> = a.iter().zip(&d).map(|(&a, &d)| a + t * d).collect();
+                    exact.collides(&q)
+                })
+                .collect();
+            assert_eq!(
+                filter.along_verdicts(plain, (&a, &d), &t, single),
+                want,
+                "{name}"
+            );
+            if let Some(avx) = avx {
+                assert_eq!(
+                    filter.along_verdicts(avx, (&a, &d), &t, single),
+                    want,
+                    "{name}"
+                );
+            }
+        }
+    }
+    assert!(lines >= 2_000, "{lines}");
+}
+
+/// The bound over a line sends a line to the filter only when every angle of it is within
+/// range, and is not so loose that ordinary rakes miss the filter.
+#[test]
+fn a_line_goes_to_the_filter_only_within_its_range() {
+    use crate::batch::line_within;
+    let limit = crate::filter::ANGLE_MAX;
+    let t: Vec<f64> = (1..20).map(|k| k as f64 / 20.0).collect();
+    assert!(line_within(&[3.0, -6.2], &[-4.0, 2.5], &t, limit));
+    assert!(line_within(&[9_999.0], &[0.5], &t, limit));
+    assert!(!line_within(&[9_999.0], &[1.5], &t, limit));
+    assert!(!line_within(&[1.0e7, 0.0], &[0.1, 0.1], &t, limit));
+    assert!(!line_within(&[0.0, f64::NAN], &[0.1, 0.1], &t, limit));
+    assert!(!line_within(&[0.0, 0.0], &[0.1, f64::INFINITY], &t, limit));
+    assert!(!line_within(&[0.0], &[0.1], &[0.5, f64::NAN], limit));
+    assert!(!line_within(&[0.0], &[0.0], &[0.5, 2.0e4], limit));
+    // Past the bound the angles really can reach the limit.
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    for _ in 0..10_000 {
+        let a: [f64; 1] = [rng.random_range(-2.0e4..2.0e4)];
+        let d: [f64; 1] = [rng.random_range(-2.0e4..2.0e4)];
+        let t: [f64; 2] = [rng.random_range(-1.5..1.5), rng.random_range(0.0..1.0)];
+        let every = t.iter().all(|&t| (a[0] + t * d[0]).abs() < limit);
+        if line_within(&a, &d, &t, limit) {
+            assert!(every, "{a:?} {d:?} {t:?}");
+        }
+    }
+}

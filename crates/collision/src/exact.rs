@@ -617,12 +617,25 @@ impl Exact {
         which: BatchKernel,
     ) {
         let sink = |g: usize, bits: u32| {
-            for (lane, v) in out.iter_mut().skip(g * batch::LANES).take(batch::LANES).enumerate() {
+            for (lane, v) in out
+                .iter_mut()
+                .skip(g * batch::LANES)
+                .take(batch::LANES)
+                .enumerate()
+            {
                 *v = bits >> lane & 1 == 1;
             }
             true
         };
-        dispatch::run_job(Along { exact: self, line: (a, d), t, sink }, which);
+        dispatch::run_job(
+            Along {
+                exact: self,
+                line: (a, d),
+                t,
+                sink,
+            },
+            which,
+        );
     }
 }
 
