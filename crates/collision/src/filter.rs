@@ -49,8 +49,15 @@
 //!
 //! Together `√2 (n + 7) u M + 38 u M + 1e-15 M`; `B` is twice that (a safety factor of 2),
 //! `B = 2 (√2 (n + 7) + 40) u M`: 7.1e-6 M for seven links, 7.1e-6 m on clutter7 (`M` = 1).
-//! The box test that culls discs uses reach `ρ + 2B` (its own rounding, `~3 u M`, well inside
-//! the extra `B`), so a culled disc is certainly free too. Measured (`batch_tests.rs`): the
+//! The box test that culls discs keeps a disc when the box of the link's lanes meets the
+//! square of half-side `c = ρ + 2B` around its centre (the square's sides `x ± c` computed
+//! in `f64` and rounded outwards to `f32`): a culled disc has its centre more than `c` from
+//! every lane's `f32` link along some axis, so more than `c − δ > ρ + B` from the `f64` link,
+//! certainly free. And a disc it keeps that a tighter test (the distance from the centre to
+//! the box against `c`) would cull decides nothing either: its `f32` distance `d̃` is then
+//! above `c − 40 u M > ρ + B` in every lane, certainly free (so the square only costs the
+//! closed form of a few more discs, the ones near a corner of the box, and the lanes the
+//! filter decides, and how, are those of the disc test). Measured (`batch_tests.rs`): the
 //! largest `|d̃ − d|` over random and near-contact configurations of the benchmark scenes and
 //! of scenes at coordinates near 1000 and −700 stays below `B / 4` (measured `B / 75` to
 //! `B / 26`).
@@ -151,8 +158,8 @@ pub(crate) trait Ops: Copy {
     fn lt_bits(self, a: Self::V, b: Self::V) -> u32;
     /// `a ≤ b` as lane bits.
     fn le_bits(self, a: Self::V, b: Self::V) -> u32;
-    /// `max(lo − a, a − hi, 0)`: how far outside `[lo, hi]`.
-    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V;
+    /// The lanes where `a ≤ b` for all four pairs `(a, b)`, as bits.
+    fn all_le_bits(self, pairs: [(Self::V, Self::V); 4]) -> u32;
     /// The least lane in every lane.
     fn min_all(self, a: Self::V) -> Self::V;
     /// The greatest lane in every lane.
@@ -275,11 +282,10 @@ impl Ops for Plain {
         bits(a, b, |a, b| a <= b)
     }
     #[inline(always)]
-    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V {
-        each(
-            each2(each2(lo, a, |l, a| l - a), each2(a, hi, |a, h| a - h), max),
-            |d| max(d, 0.0),
-        )
+    fn all_le_bits(self, pairs: [(Self::V, Self::V); 4]) -> u32 {
+        pairs
+            .iter()
+            .fold(0xff, |all, &(a, b)| all & bits(a, b, |a, b| a <= b))
     }
     #[inline(always)]
     fn min_all(self, a: Self::V) -> Self::V {
@@ -392,11 +398,14 @@ mod avx {
             avx._mm256_movemask_ps(avx._mm256_cmp_ps::<LE>(a, b)) as u32
         }
         #[inline(always)]
-        fn outside(self, a: __m256, lo: __m256, hi: __m256) -> __m256 {
+        fn all_le_bits(self, pairs: [(__m256, __m256); 4]) -> u32 {
             let avx = self.0.avx;
-            let below = avx._mm256_sub_ps(lo, a);
-            let above = avx._mm256_sub_ps(a, hi);
-            avx._mm256_max_ps(avx._mm256_max_ps(below, above), self.splat(0.0))
+            let le = |(a, b): (__m256, __m256)| avx._mm256_cmp_ps::<LE>(a, b);
+            let all = avx._mm256_and_ps(
+                avx._mm256_and_ps(le(pairs[0]), le(pairs[1])),
+                avx._mm256_and_ps(le(pairs[2]), le(pairs[3])),
+            );
+            avx._mm256_movemask_ps(all) as u32
         }
         // In halves, every lane ending with the result: the two 128-bit halves, then pairs
         // of lanes, then neighbours (a broadcast result, as the box test takes it).
@@ -546,13 +555,15 @@ struct Disc32 {
     free2: f32,
 }
 
-/// [`BOX_GROUP`] discs for the box test: centres and the squared cull distance `(ρ + 2B)²`
-/// (rounded up); padding lanes `−1`, never kept.
+/// [`BOX_GROUP`] discs for the box test: the squares of half-side `c = ρ + 2B` around their
+/// centres, `x − c` and `y − c` rounded down, `x + c` and `y + c` rounded up; padding lanes
+/// the empty square `[+∞, −∞]`, never kept.
 #[derive(Clone, Copy, Debug)]
 struct BoxGroup32 {
-    x: [f32; BOX_GROUP],
-    y: [f32; BOX_GROUP],
-    cull2: [f32; BOX_GROUP],
+    x_lo: [f32; BOX_GROUP],
+    x_hi: [f32; BOX_GROUP],
+    y_lo: [f32; BOX_GROUP],
+    y_hi: [f32; BOX_GROUP],
 }
 
 /// The discs one link can reach from the base (the same choice as `cull::link_tables`): in
@@ -638,10 +649,13 @@ impl Filter {
                         let lane = |f: &dyn Fn(&DiscReach) -> f32, pad: f32| {
                             std::array::from_fn(|i| chunk.get(i).map_or(pad, |d| f(d.1)))
                         };
+                        let cull = |d: &DiscReach| d.1 + 2.0 * bound;
+                        let inf = f32::INFINITY;
                         BoxGroup32 {
-                            x: lane(&|d| d.0.x as f32, 0.0),
-                            y: lane(&|d| d.0.y as f32, 0.0),
-                            cull2: lane(&|d| up((d.1 + 2.0 * bound).powi(2)), -1.0),
+                            x_lo: lane(&|d| down(d.0.x - cull(d)), inf),
+                            x_hi: lane(&|d| up(d.0.x + cull(d)), -inf),
+                            y_lo: lane(&|d| down(d.0.y - cull(d)), inf),
+                            y_hi: lane(&|d| up(d.0.y + cull(d)), -inf),
                         }
                     })
                     .collect();
@@ -788,7 +802,8 @@ impl Filter {
         let (mut ax, mut ay) = (ops.splat(self.base.0), ops.splat(self.base.1));
         let mut joint = Box32::point(ops, self.base);
         let (mut hit, mut unsure) = (0u32, 0u32);
-        let tables = &self.tables[..dof];
+        // As many tables and lengths as links: the indexing below needs no bounds checks.
+        let (tables, lengths) = (&self.tables[..dof], &self.lengths[..dof]);
         for k in 0..dof {
             let table = &tables[k];
             if hit == all && record.is_none() {
@@ -801,7 +816,7 @@ impl Filter {
                 q
             };
             let (s, c) = ops.sin_cos(direction);
-            let l = ops.splat(self.lengths[k]);
+            let l = ops.splat(lengths[k]);
             let (bx, by) = (ops.add(ax, ops.mul(c, l)), ops.add(ay, ops.mul(s, l)));
             let end = Box32::of_lanes(ops, bx, by);
             let within = joint.hull(ops, end);
@@ -944,10 +959,13 @@ impl Table32 {
             };
         } else {
             for (g, p) in self.groups.iter().enumerate() {
-                let dx = ops.outside(ops.load(&p.x), within.lo.0, within.hi.0);
-                let dy = ops.outside(ops.load(&p.y), within.lo.1, within.hi.1);
-                let d2 = ops.add(ops.mul(dx, dx), ops.mul(dy, dy));
-                kept |= ops.le_bits(d2, ops.load(&p.cull2)) << (g * BOX_GROUP);
+                let meets = ops.all_le_bits([
+                    (within.lo.0, ops.load(&p.x_hi)),
+                    (ops.load(&p.x_lo), within.hi.0),
+                    (within.lo.1, ops.load(&p.y_hi)),
+                    (ops.load(&p.y_lo), within.hi.1),
+                ]);
+                kept |= meets << (g * BOX_GROUP);
             }
         }
         if kept == 0 {
