@@ -494,20 +494,19 @@ pub(crate) fn along_rows(
 }
 
 /// Whether every configuration `a + t_i·d` (as [`along_rows`] computes them) has every angle
-/// of magnitude below `limit` (and finite), by a bound over the whole line: with `T` the
-/// largest `|t_i|`, `|a_j + t_i·d_j|` rounded is at most `|a_j| + T·|d_j|` rounded (rounding
-/// is monotone and symmetric, `|t_i·d_j|` rounds to at most `T·|d_j|` rounded), so that sum
-/// below `limit` for every joint puts every angle below it. `false` (the angles to be checked
-/// one by one) where the bound is not below `limit` or anything is non-finite.
+/// of magnitude below `limit`, by a bound over the whole segment: with every `t_i` in
+/// `[0, 1]`, `|t_i·d_j|` rounds to at most `|d_j|`, so `|a_j + t_i·d_j|` rounded is at most
+/// `|a_j| + |d_j|` rounded (rounding is monotone and symmetric), and that sum below `limit`
+/// for every joint puts every angle below it. `false` (the angles to be checked group by
+/// group) where some `t_i` is outside `[0, 1]` or NaN, or the bound is not below `limit`
+/// (or not finite). Each test a vectorizable fold: a loop over the largest `|t_i|` was a
+/// tenth of a rake's instructions.
 #[inline(always)]
 pub(crate) fn line_within(a: &[f64], d: &[f64], t: &[f64], limit: f64) -> bool {
-    // `|x| < limit` is false for NaN; `T` stays below `limit` for every finite `t`.
-    let finite = t.iter().fold(true, |ok, x| ok & (x.abs() < limit));
-    let most = t
+    // Comparisons with NaN are false.
+    let unit = t.iter().fold(true, |ok, &x| ok & (x >= 0.0) & (x <= 1.0));
+    unit && a
         .iter()
-        .fold(0.0f64, |m, x| if x.abs() > m { x.abs() } else { m });
-    finite
-        && a.iter()
-            .zip(d)
-            .fold(true, |ok, (a, d)| ok & (a.abs() + most * d.abs() < limit))
+        .zip(d)
+        .fold(true, |ok, (a, d)| ok & (a.abs() + d.abs() < limit))
 }

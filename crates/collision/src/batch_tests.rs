@@ -851,6 +851,9 @@ fn a_line_goes_to_the_filter_only_within_its_range() {
     assert!(!line_within(&[0.0, 0.0], &[0.1, f64::INFINITY], &t, limit));
     assert!(!line_within(&[0.0], &[0.1], &[0.5, f64::NAN], limit));
     assert!(!line_within(&[0.0], &[0.0], &[0.5, 2.0e4], limit));
+    assert!(!line_within(&[0.0], &[0.1], &[0.5, -0.25], limit));
+    assert!(!line_within(&[0.0], &[0.1], &[1.5], limit));
+    assert!(line_within(&[0.0], &[0.1], &[0.0, 1.0], limit));
     // Past the bound the angles really can reach the limit.
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     for _ in 0..10_000 {

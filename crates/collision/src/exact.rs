@@ -557,8 +557,8 @@ impl Exact {
     /// ([`first_colliding_group_along`](CollisionChecker::first_colliding_group_along)): each
     /// group's verdict bits to `sink(group index, bits)` until it returns `false`. Through
     /// the `f32` filter's line entry where the filter is on and every angle of the line is
-    /// below its [`ANGLE_MAX`](filter::ANGLE_MAX) (one bound for the whole line,
-    /// [`batch::line_within`]); else each group written row-major and checked as
+    /// below its [`ANGLE_MAX`](filter::ANGLE_MAX) (one bound for the whole segment, every
+    /// `t` in `[0, 1]`: [`batch::line_within`]); else each group written row-major and checked as
     /// [`collides_batch_with`](Self::collides_batch_with) checks it, which decides the same
     /// groups the same way (a line within the bound has every group's angles below it).
     #[inline(always)]

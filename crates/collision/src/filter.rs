@@ -492,9 +492,8 @@ mod avx {
             );
             // Quadrant j mod 4: 0 (s, c), 1 (c, −s), 2 (−s, −c), 3 (−c, s).
             let (one, two) = (avx._mm256_set1_epi32(1), avx._mm256_set1_epi32(2));
-            let odd = avx._mm256_castsi256_ps(
-                avx2._mm256_cmpeq_epi32(avx2._mm256_and_si256(quadrant, one), one),
-            );
+            // `blendvps` takes each lane's sign bit: bit 0 of `j` shifted there.
+            let odd = avx._mm256_castsi256_ps(avx2._mm256_slli_epi32::<31>(quadrant));
             let sin_sign = avx._mm256_castsi256_ps(
                 avx2._mm256_slli_epi32::<30>(avx2._mm256_and_si256(quadrant, two)),
             );
