@@ -754,7 +754,9 @@ impl<'a> MotionValidator<'a> {
         // The points' `t`, in the validator's scratch (the certified screen's rows too).
         let mut ts = std::mem::take(&mut self.rake_q);
         ts.clear();
-        ts.extend(order.iter().map(|&k| f64::from(k) * inv));
+        // Step indices are at most `MAX_DISCRETE_STEPS`, so through `i32` they convert to
+        // the same doubles, in a conversion that takes two lanes per instruction.
+        ts.extend(order.iter().map(|&k| f64::from(k as i32) * inv));
         let hit = checker.first_colliding_group_along(&a[..d], &self.delta[..d], &ts);
         self.rake_q = ts;
         let n = order.len() as u64;
