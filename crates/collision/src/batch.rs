@@ -504,7 +504,7 @@ pub(crate) fn along_rows(
 #[inline(always)]
 pub(crate) fn line_within(a: &[f64], d: &[f64], t: &[f64], limit: f64) -> bool {
     // Comparisons with NaN are false.
-    let unit = t.iter().fold(true, |ok, &x| ok & (x >= 0.0) & (x <= 1.0));
+    let unit = t.iter().fold(true, |ok, x| ok & (0.0..=1.0).contains(x));
     unit && a
         .iter()
         .zip(d)
