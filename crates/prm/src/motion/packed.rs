@@ -162,7 +162,7 @@ fn steps_of_length(len: f64, resolution: f64) -> Steps {
     if q <= 1.0 {
         return Steps::EndsOnly;
     }
-    if !(q <= (MAX_DISCRETE_STEPS + 1) as f64) {
+    if q.is_nan() || q > (MAX_DISCRETE_STEPS + 1) as f64 {
         return Steps::Refused;
     }
     let t = q as u32;

@@ -16,6 +16,7 @@ pub(super) struct Validators<'a> {
     /// Boxed: a validator holds its scratch inline (several hundred bytes), and a task takes
     /// and returns one per batch of checks, so moving a pointer rather than the validator
     /// saves two copies of it per task.
+    #[allow(clippy::vec_box)] // The box is the point: what moves in and out is a pointer.
     idle: Mutex<Vec<Box<MotionValidator<'a>>>>,
     stop: Mutex<Option<Stop>>,
 }
