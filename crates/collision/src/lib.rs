@@ -48,6 +48,7 @@ mod points;
 mod polygon;
 pub mod progress;
 mod shapes;
+mod single;
 mod small;
 mod tree;
 mod validity;
