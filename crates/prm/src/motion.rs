@@ -542,8 +542,9 @@ impl<'a> MotionValidator<'a> {
     }
 
     /// The checker's answer at `q`, through the reach culling when it applies (or the
-    /// validity's, negated).
-    #[inline]
+    /// validity's, negated). Inline in its callers (a call of its own was a tenth of a
+    /// seed-relative single check's instructions around the checker's call).
+    #[inline(always)]
     fn collides(&self, q: &[f64]) -> bool {
         match (self.source, &self.cull) {
             (Source::Checker(checker), _) if self.own_test => checker.collides(q),
