@@ -453,3 +453,60 @@ pub(crate) fn for_each_bit(mut bits: u32, mut f: impl FnMut(usize)) {
         bits &= bits - 1;
     }
 }
+
+/// The configurations `a + t_i·d` of a straight line (joint `j` of configuration `i` is
+/// `a[j] + t[i] * d[j]`, a product then a sum, unfused: the row a rake writes), in lane groups
+/// of [`LANES`] in `t`'s order, a last partial group padded with copies of its last point:
+/// each group written row-major (`a.len()` angles per configuration) and passed to `group`
+/// (its verdict bits), then the bits to `sink(group index, bits)`, until `sink` returns
+/// `false`. The row-major path of
+/// [`CollisionChecker::first_colliding_group_along`](crate::CollisionChecker::first_colliding_group_along).
+#[inline(always)]
+pub(crate) fn along_rows(
+    a: &[f64],
+    d: &[f64],
+    t: &[f64],
+    mut group: impl FnMut(&[f64]) -> u32,
+    mut sink: impl FnMut(usize, u32) -> bool,
+) {
+    let dof = a.len().min(d.len());
+    let (a, d) = (&a[..dof], &d[..dof]);
+    let mut stack = [0.0; LANES * MAX_LINKS];
+    let mut heap = Vec::new();
+    let rows: &mut [f64] = if dof <= MAX_LINKS {
+        &mut stack[..LANES * dof]
+    } else {
+        heap.resize(LANES * dof, 0.0);
+        &mut heap
+    };
+    for (g, ts) in t.chunks(LANES).enumerate() {
+        let last = ts.len() - 1;
+        for (lane, row) in rows.chunks_exact_mut(dof.max(1)).enumerate() {
+            let t = ts[lane.min(last)];
+            for ((q, &a), &d) in row.iter_mut().zip(a).zip(d) {
+                *q = a + t * d;
+            }
+        }
+        if !sink(g, group(rows)) {
+            break;
+        }
+    }
+}
+
+/// Whether every configuration `a + t_i·d` (as [`along_rows`] computes them) has every angle
+/// of magnitude below `limit`, by a bound over the whole segment: with every `t_i` in
+/// `[0, 1]`, `|t_i·d_j|` rounds to at most `|d_j|`, so `|a_j + t_i·d_j|` rounded is at most
+/// `|a_j| + |d_j|` rounded (rounding is monotone and symmetric), and that sum below `limit`
+/// for every joint puts every angle below it. `false` (the angles to be checked group by
+/// group) where some `t_i` is outside `[0, 1]` or NaN, or the bound is not below `limit`
+/// (or not finite). Each test a vectorizable fold: a loop over the largest `|t_i|` was a
+/// tenth of a rake's instructions.
+#[inline(always)]
+pub(crate) fn line_within(a: &[f64], d: &[f64], t: &[f64], limit: f64) -> bool {
+    // Comparisons with NaN are false.
+    let unit = t.iter().fold(true, |ok, x| ok & (0.0..=1.0).contains(x));
+    unit && a
+        .iter()
+        .zip(d)
+        .fold(true, |ok, (a, d)| ok & (a.abs() + d.abs() < limit))
+}

@@ -49,8 +49,15 @@
 //!
 //! Together `√2 (n + 7) u M + 38 u M + 1e-15 M`; `B` is twice that (a safety factor of 2),
 //! `B = 2 (√2 (n + 7) + 40) u M`: 7.1e-6 M for seven links, 7.1e-6 m on clutter7 (`M` = 1).
-//! The box test that culls discs uses reach `ρ + 2B` (its own rounding, `~3 u M`, well inside
-//! the extra `B`), so a culled disc is certainly free too. Measured (`batch_tests.rs`): the
+//! The box test that culls discs keeps a disc when the box of the link's lanes meets the
+//! square of half-side `c = ρ + 2B` around its centre (the square's sides `x ± c` computed
+//! in `f64` and rounded outwards to `f32`): a culled disc has its centre more than `c` from
+//! every lane's `f32` link along some axis, so more than `c − δ > ρ + B` from the `f64` link,
+//! certainly free. And a disc it keeps that a tighter test (the distance from the centre to
+//! the box against `c`) would cull decides nothing either: its `f32` distance `d̃` is then
+//! above `c − 40 u M > ρ + B` in every lane, certainly free (so the square only costs the
+//! closed form of a few more discs, the ones near a corner of the box, and the lanes the
+//! filter decides, and how, are those of the disc test). Measured (`batch_tests.rs`): the
 //! largest `|d̃ − d|` over random and near-contact configurations of the benchmark scenes and
 //! of scenes at coordinates near 1000 and −700 stays below `B / 4` (measured `B / 75` to
 //! `B / 26`).
@@ -151,8 +158,8 @@ pub(crate) trait Ops: Copy {
     fn lt_bits(self, a: Self::V, b: Self::V) -> u32;
     /// `a ≤ b` as lane bits.
     fn le_bits(self, a: Self::V, b: Self::V) -> u32;
-    /// `max(lo − a, a − hi, 0)`: how far outside `[lo, hi]`.
-    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V;
+    /// The lanes where `a ≤ b` for all four pairs `(a, b)`, as bits.
+    fn all_le_bits(self, pairs: [(Self::V, Self::V); 4]) -> u32;
     /// The least lane in every lane.
     fn min_all(self, a: Self::V) -> Self::V;
     /// The greatest lane in every lane.
@@ -167,6 +174,11 @@ pub(crate) trait Ops: Copy {
     fn first(self, a: Self::V) -> f32;
     /// The angles `f(0), …, f(7)`.
     fn angles(self, f: impl Fn(usize) -> f64) -> Self::D;
+    /// The eight `f64` lanes of `v`.
+    fn load_d(self, v: &[f64; 8]) -> Self::D;
+    /// `a + t · d` in every lane of `t`, in `f64` (a product then a sum, unfused: the
+    /// angle of a rake's configuration as it writes it).
+    fn line(self, a: f64, d: f64, t: Self::D) -> Self::D;
     /// `a + b` in `f64`.
     fn add_d(self, a: Self::D, b: Self::D) -> Self::D;
     /// Every `f64` lane zero.
@@ -270,11 +282,10 @@ impl Ops for Plain {
         bits(a, b, |a, b| a <= b)
     }
     #[inline(always)]
-    fn outside(self, a: Self::V, lo: Self::V, hi: Self::V) -> Self::V {
-        each(
-            each2(each2(lo, a, |l, a| l - a), each2(a, hi, |a, h| a - h), max),
-            |d| max(d, 0.0),
-        )
+    fn all_le_bits(self, pairs: [(Self::V, Self::V); 4]) -> u32 {
+        pairs
+            .iter()
+            .fold(0xff, |all, &(a, b)| all & bits(a, b, |a, b| a <= b))
     }
     #[inline(always)]
     fn min_all(self, a: Self::V) -> Self::V {
@@ -303,6 +314,14 @@ impl Ops for Plain {
     #[inline(always)]
     fn angles(self, f: impl Fn(usize) -> f64) -> Self::D {
         std::array::from_fn(f)
+    }
+    #[inline(always)]
+    fn load_d(self, v: &[f64; 8]) -> Self::D {
+        *v
+    }
+    #[inline(always)]
+    fn line(self, a: f64, d: f64, t: Self::D) -> Self::D {
+        std::array::from_fn(|i| a + t[i] * d)
     }
     #[inline(always)]
     fn add_d(self, a: Self::D, b: Self::D) -> Self::D {
@@ -379,11 +398,14 @@ mod avx {
             avx._mm256_movemask_ps(avx._mm256_cmp_ps::<LE>(a, b)) as u32
         }
         #[inline(always)]
-        fn outside(self, a: __m256, lo: __m256, hi: __m256) -> __m256 {
+        fn all_le_bits(self, pairs: [(__m256, __m256); 4]) -> u32 {
             let avx = self.0.avx;
-            let below = avx._mm256_sub_ps(lo, a);
-            let above = avx._mm256_sub_ps(a, hi);
-            avx._mm256_max_ps(avx._mm256_max_ps(below, above), self.splat(0.0))
+            let le = |(a, b): (__m256, __m256)| avx._mm256_cmp_ps::<LE>(a, b);
+            let all = avx._mm256_and_ps(
+                avx._mm256_and_ps(le(pairs[0]), le(pairs[1])),
+                avx._mm256_and_ps(le(pairs[2]), le(pairs[3])),
+            );
+            avx._mm256_movemask_ps(all) as u32
         }
         // In halves, every lane ending with the result: the two 128-bit halves, then pairs
         // of lanes, then neighbours (a broadcast result, as the box test takes it).
@@ -424,6 +446,21 @@ mod avx {
             (cast(lo), cast(hi))
         }
         #[inline(always)]
+        fn load_d(self, v: &[f64; 8]) -> Self::D {
+            let lo: [f64; 4] = [v[0], v[1], v[2], v[3]];
+            let hi: [f64; 4] = [v[4], v[5], v[6], v[7]];
+            (cast(lo), cast(hi))
+        }
+        #[inline(always)]
+        fn line(self, a: f64, d: f64, t: Self::D) -> Self::D {
+            let avx = self.0.avx;
+            let (a, d) = (avx._mm256_set1_pd(a), avx._mm256_set1_pd(d));
+            (
+                avx._mm256_add_pd(a, avx._mm256_mul_pd(t.0, d)),
+                avx._mm256_add_pd(a, avx._mm256_mul_pd(t.1, d)),
+            )
+        }
+        #[inline(always)]
         fn add_d(self, a: Self::D, b: Self::D) -> Self::D {
             let avx = self.0.avx;
             (avx._mm256_add_pd(a.0, b.0), avx._mm256_add_pd(a.1, b.1))
@@ -455,9 +492,8 @@ mod avx {
             );
             // Quadrant j mod 4: 0 (s, c), 1 (c, −s), 2 (−s, −c), 3 (−c, s).
             let (one, two) = (avx._mm256_set1_epi32(1), avx._mm256_set1_epi32(2));
-            let odd = avx._mm256_castsi256_ps(
-                avx2._mm256_cmpeq_epi32(avx2._mm256_and_si256(quadrant, one), one),
-            );
+            // `blendvps` takes each lane's sign bit: bit 0 of `j` shifted there.
+            let odd = avx._mm256_castsi256_ps(avx2._mm256_slli_epi32::<31>(quadrant));
             let sin_sign = avx._mm256_castsi256_ps(
                 avx2._mm256_slli_epi32::<30>(avx2._mm256_and_si256(quadrant, two)),
             );
@@ -518,13 +554,15 @@ struct Disc32 {
     free2: f32,
 }
 
-/// [`BOX_GROUP`] discs for the box test: centres and the squared cull distance `(ρ + 2B)²`
-/// (rounded up); padding lanes `−1`, never kept.
+/// [`BOX_GROUP`] discs for the box test: the squares of half-side `c = ρ + 2B` around their
+/// centres, `x − c` and `y − c` rounded down, `x + c` and `y + c` rounded up; padding lanes
+/// the empty square `[+∞, −∞]`, never kept.
 #[derive(Clone, Copy, Debug)]
 struct BoxGroup32 {
-    x: [f32; BOX_GROUP],
-    y: [f32; BOX_GROUP],
-    cull2: [f32; BOX_GROUP],
+    x_lo: [f32; BOX_GROUP],
+    x_hi: [f32; BOX_GROUP],
+    y_lo: [f32; BOX_GROUP],
+    y_hi: [f32; BOX_GROUP],
 }
 
 /// The discs one link can reach from the base (the same choice as `cull::link_tables`): in
@@ -610,10 +648,13 @@ impl Filter {
                         let lane = |f: &dyn Fn(&DiscReach) -> f32, pad: f32| {
                             std::array::from_fn(|i| chunk.get(i).map_or(pad, |d| f(d.1)))
                         };
+                        let cull = |d: &DiscReach| d.1 + 2.0 * bound;
+                        let inf = f32::INFINITY;
                         BoxGroup32 {
-                            x: lane(&|d| d.0.x as f32, 0.0),
-                            y: lane(&|d| d.0.y as f32, 0.0),
-                            cull2: lane(&|d| up((d.1 + 2.0 * bound).powi(2)), -1.0),
+                            x_lo: lane(&|d| down(d.0.x - cull(d)), inf),
+                            x_hi: lane(&|d| up(d.0.x + cull(d)), -inf),
+                            y_lo: lane(&|d| down(d.0.y - cull(d)), inf),
+                            y_hi: lane(&|d| up(d.0.y + cull(d)), -inf),
                         }
                     })
                     .collect();
@@ -677,6 +718,57 @@ impl Filter {
         }
     }
 
+    /// The rake along `a + tᵢ·d` (`a`, `d` of `dof` angles, every angle of the line of
+    /// magnitude below [`ANGLE_MAX`]: [`batch::line_within`]), in lane groups of eight in
+    /// `t`'s order (a last partial group padded with copies of its last point), by the
+    /// operations `ops`: each group's verdict bits to `sink(group index, bits)` until it
+    /// returns `false`. The lanes' angles are computed joint by joint in registers, the same
+    /// numbers as [`batch::along_rows`] writes; the undecided lanes go to `single`, their
+    /// configuration written as it does. Counted as eight lanes a group (a rake's padded
+    /// round through [`batch`](Self::batch) counts so).
+    #[inline(always)]
+    pub(crate) fn along<O: Ops>(
+        &self,
+        ops: O,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        single: impl Fn(&[f64]) -> bool,
+        mut sink: impl FnMut(usize, u32) -> bool,
+    ) {
+        let dof = a.len().min(d.len()).min(MAX_LINKS);
+        let (a, d) = (&a[..dof], &d[..dof]);
+        let (mut groups, mut undecided) = (0u64, 0u64);
+        for (g, ts) in t.chunks(8).enumerate() {
+            let lanes: [f64; 8] = match <&[f64; 8]>::try_from(ts) {
+                Ok(whole) => *whole,
+                Err(_) => std::array::from_fn(|lane| ts[lane.min(ts.len() - 1)]),
+            };
+            let tv = ops.load_d(&lanes);
+            let (mut hit, unsure) = self.links(ops, dof, |k| ops.line(a[k], d[k], tv), None);
+            let mut bits = unsure;
+            while bits != 0 {
+                let lane = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                undecided += 1;
+                let mut q = [0.0; MAX_LINKS];
+                for ((q, &a), &d) in q.iter_mut().zip(a).zip(d) {
+                    *q = a + lanes[lane] * d;
+                }
+                if single(&q[..dof]) {
+                    hit |= 1 << lane;
+                }
+            }
+            groups += 1;
+            if !sink(g, hit) {
+                break;
+            }
+        }
+        if COUNTING.load(Ordering::Relaxed) {
+            COUNTS[0].fetch_add(8 * groups, Ordering::Relaxed);
+            COUNTS[1].fetch_add(undecided, Ordering::Relaxed);
+        }
+    }
+
     /// One lane group of eight configurations: `(certain contacts, undecided lanes)` as bits
     /// (disjoint). With `record`, lane 0's `(link, disc, d̃²)` for every pair of a link and a
     /// disc of its table (for the tests of the bound), without culling or early exit.
@@ -686,6 +778,22 @@ impl Filter {
         ops: O,
         dof: usize,
         group: &[f64],
+        record: Option<&mut Pairs>,
+    ) -> (u32, u32) {
+        // Each lane's angles as a slice of length `dof`: the indexing then needs no bounds
+        // checks (they were a quarter of a link's instructions).
+        let rows: [&[f64]; 8] = std::array::from_fn(|lane| &group[lane * dof..][..dof]);
+        self.links(ops, dof, |k| ops.angles(|lane| rows[lane][k]), record)
+    }
+
+    /// [`group`](Self::group) with the angles of joint `k` in every lane given by
+    /// `angles(k)`, `k < dof`.
+    #[inline(always)]
+    fn links<O: Ops>(
+        &self,
+        ops: O,
+        dof: usize,
+        angles: impl Fn(usize) -> O::D,
         mut record: Option<&mut Pairs>,
     ) -> (u32, u32) {
         let all = 0xff;
@@ -693,23 +801,21 @@ impl Filter {
         let (mut ax, mut ay) = (ops.splat(self.base.0), ops.splat(self.base.1));
         let mut joint = Box32::point(ops, self.base);
         let (mut hit, mut unsure) = (0u32, 0u32);
-        // Each lane's angles as a slice of length `dof`, and as many tables: the indexing
-        // below then needs no bounds checks (they were a quarter of a link's instructions).
-        let rows: [&[f64]; 8] = std::array::from_fn(|lane| &group[lane * dof..][..dof]);
-        let tables = &self.tables[..dof];
+        // As many tables and lengths as links: the indexing below needs no bounds checks.
+        let (tables, lengths) = (&self.tables[..dof], &self.lengths[..dof]);
         for k in 0..dof {
             let table = &tables[k];
             if hit == all && record.is_none() {
                 break;
             }
-            let q = ops.angles(|lane| rows[lane][k]);
+            let q = angles(k);
             direction = if self.relative {
                 ops.add_d(direction, q)
             } else {
                 q
             };
             let (s, c) = ops.sin_cos(direction);
-            let l = ops.splat(self.lengths[k]);
+            let l = ops.splat(lengths[k]);
             let (bx, by) = (ops.add(ax, ops.mul(c, l)), ops.add(ay, ops.mul(s, l)));
             let end = Box32::of_lanes(ops, bx, by);
             let within = joint.hull(ops, end);
@@ -735,6 +841,24 @@ impl Filter {
     ) -> Vec<(usize, usize, f32)> {
         let mut out = Vec::new();
         self.group(ops, dof, group, Some(&mut out));
+        out
+    }
+
+    /// For the tests: every verdict of the rake along `a + tᵢ·d` by [`along`](Self::along)
+    /// with the operations `ops` (`single` the scalar path), the padding lanes included.
+    #[cfg(test)]
+    pub(crate) fn along_verdicts<O: Ops>(
+        &self,
+        ops: O,
+        (a, d): (&[f64], &[f64]),
+        t: &[f64],
+        single: impl Fn(&[f64]) -> bool,
+    ) -> Vec<bool> {
+        let mut out = Vec::new();
+        self.along(ops, (a, d), t, single, |_, bits| {
+            out.extend((0..8).map(|lane| bits >> lane & 1 == 1));
+            true
+        });
         out
     }
 
@@ -834,10 +958,13 @@ impl Table32 {
             };
         } else {
             for (g, p) in self.groups.iter().enumerate() {
-                let dx = ops.outside(ops.load(&p.x), within.lo.0, within.hi.0);
-                let dy = ops.outside(ops.load(&p.y), within.lo.1, within.hi.1);
-                let d2 = ops.add(ops.mul(dx, dx), ops.mul(dy, dy));
-                kept |= ops.le_bits(d2, ops.load(&p.cull2)) << (g * BOX_GROUP);
+                let meets = ops.all_le_bits([
+                    (within.lo.0, ops.load(&p.x_hi)),
+                    (ops.load(&p.x_lo), within.hi.0),
+                    (within.lo.1, ops.load(&p.y_hi)),
+                    (ops.load(&p.y_lo), within.hi.1),
+                ]);
+                kept |= meets << (g * BOX_GROUP);
             }
         }
         if kept == 0 {
