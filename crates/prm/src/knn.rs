@@ -14,6 +14,8 @@ mod grid;
 mod test_support;
 mod tiles;
 
+pub(crate) use all::Neighbours;
+
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
 

@@ -38,6 +38,45 @@ const BLOCKED_DIM: usize = 6;
 /// Points per parallel task of the search one point at a time.
 const TASK_POINTS: usize = 64;
 
+/// Every point's `k` nearest others, as [`KdTree::all_neighbours`] gives them: the indices
+/// and their squared distances, `k` per point in the caller's index order.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Neighbours {
+    /// Entries per point.
+    pub(crate) k: usize,
+    /// Point `i`'s list is `ids[i * k..(i + 1) * k]`, nearest first (ties by index),
+    /// `u32::MAX` past the last where fewer than `k` others exist.
+    pub(crate) ids: Vec<u32>,
+    /// The squared distance of each entry of `ids`, as [`KdTree::nearest_into`] gives it
+    /// (`+∞` beside `u32::MAX`).
+    pub(crate) d2: Vec<f64>,
+}
+
+impl Neighbours {
+    /// Lists of `k` entries for `n` points, none known yet.
+    pub(super) fn unknown(n: usize, k: usize) -> Self {
+        Self {
+            k,
+            ids: vec![u32::MAX; n * k],
+            d2: vec![f64::INFINITY; n * k],
+        }
+    }
+
+    /// Whether point `j`'s list holds point `i` (`i ≠ j`), where `d2` is their squared
+    /// distance as the lists have it (an entry of `i`'s list for `j`: the distance is
+    /// measured by the same operations from either end, `|p − x|` being `|x − p|`, so it is
+    /// the one `j`'s search measured). The list is the `k` smallest keys `(distance², index)`
+    /// of the others, so it holds `i` exactly when `(d2, i)` is no larger than its last key;
+    /// a list with room left holds every other point. One comparison of keys in place of a
+    /// scan of the list.
+    #[inline]
+    pub(crate) fn holds(&self, j: usize, i: u32, d2: f64) -> bool {
+        let last = (j + 1) * self.k - 1;
+        let (id, worst) = (self.ids[last], self.d2[last]);
+        id == u32::MAX || d2 < worst || (d2 == worst && i <= id)
+    }
+}
+
 impl KdTree {
     /// The `k` nearest other points of every point of the tree (the caller's indices,
     /// `u32::MAX` where fewer than `k` exist), `k` per point in the caller's index order: the
@@ -45,10 +84,16 @@ impl KdTree {
     /// for bit (see the module's docs). Runs on the current rayon pool; the result does not
     /// depend on the thread count. Once `stop` says so the tasks left do nothing and the
     /// lists are unfinished (the caller asks again and discards them).
+    #[cfg(test)]
     pub(crate) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+        self.all_neighbours(k, stop).ids
+    }
+
+    /// [`all_nearest`](Self::all_nearest)'s lists with the squared distance of every entry.
+    pub(crate) fn all_neighbours(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         let n = self.len();
         if k == 0 || n == 0 {
-            return vec![u32::MAX; n * k];
+            return Neighbours::unknown(n, k);
         }
         match &self.index {
             Index::Grid(cells) => cells.all_nearest(k, stop),
@@ -61,12 +106,14 @@ impl KdTree {
 impl Tree {
     /// [`KdTree::all_nearest`] by one [`KdTree::nearest`] search per point,
     /// in parallel, in tree order (neighbouring queries visit the same nodes).
-    fn each_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    fn each_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         use rayon::prelude::*;
         let (n, dim) = (self.ids.len(), self.dim);
         let mut by_tree = vec![u32::MAX; n * k];
+        let mut d2_by_tree = vec![f64::INFINITY; n * k];
         by_tree
             .par_chunks_mut(TASK_POINTS * k)
+            .zip(d2_by_tree.par_chunks_mut(TASK_POINTS * k))
             .enumerate()
             .for_each_init(
                 || {
@@ -76,26 +123,37 @@ impl Tree {
                         vec![0.0; dim],
                     )
                 },
-                |(buf, scratch, q), (task, rows)| {
+                |(buf, scratch, q), (task, (rows, d2_rows))| {
                     if stop() {
                         return;
                     }
-                    for (row, pos) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
+                    for ((row, d2_row), pos) in rows
+                        .chunks_exact_mut(k)
+                        .zip(d2_rows.chunks_exact_mut(k))
+                        .zip(task * TASK_POINTS..)
+                    {
                         for (a, x) in q.iter_mut().enumerate() {
                             *x = self.columns[a * n + pos];
                         }
                         let id = self.ids[pos] as usize;
                         self.nearest_with(q, k, Some(id), buf, scratch);
-                        for (slot, &(_, j)) in row.iter_mut().zip(buf.iter()) {
-                            *slot = j;
+                        for ((slot, d2), &(e, j)) in
+                            row.iter_mut().zip(d2_row.iter_mut()).zip(buf.iter())
+                        {
+                            (*slot, *d2) = (j, e);
                         }
                     }
                 },
             );
-        let mut lists = vec![u32::MAX; n * k];
-        for (row, &i) in by_tree.chunks_exact(k).zip(&self.ids) {
+        let mut lists = Neighbours::unknown(n, k);
+        for ((row, d2_row), &i) in by_tree
+            .chunks_exact(k)
+            .zip(d2_by_tree.chunks_exact(k))
+            .zip(&self.ids)
+        {
             let i = i as usize;
-            lists[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.ids[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.d2[i * k..(i + 1) * k].copy_from_slice(d2_row);
         }
         lists
     }
@@ -128,7 +186,8 @@ mod tests {
     /// on, the portable tiles against the dispatched ones too.
     fn check(space: &JointSpace, pts: &[Vec<f64>], k: usize) {
         let tree = KdTree::new(space, pts);
-        let all = tree.all_nearest(k, &|| false);
+        let all = tree.all_neighbours(k, &|| false);
+        assert_eq!(tree.all_nearest(k, &|| false), all.ids);
         check_lists(space, &tree, pts, k, &all, 1);
         if space.dim() >= BLOCKED_DIM {
             let portable = Tree::of(&tree).tile_nearest(k, &|| false, TileKernel::Portable);
@@ -204,7 +263,7 @@ mod tests {
         let space = JointSpace::torus(7);
         let pts = random(&space, 12_000, 12);
         let best = check_on_one_thread_and_three(&space, &pts, 10, 101, |tree| {
-            tree.all_nearest(10, &|| false)
+            tree.all_neighbours(10, &|| false)
         });
         let portable = check_on_one_thread_and_three(&space, &pts, 10, 1009, |tree| {
             Tree::of(tree).tile_nearest(10, &|| false, TileKernel::Portable)

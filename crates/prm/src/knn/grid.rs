@@ -29,7 +29,7 @@
 //! search would take is left out, and the `k` best keys of a set do not depend on the order
 //! they are offered in.
 
-use super::min_finite;
+use super::{Neighbours, min_finite};
 use std::f64::consts::TAU;
 
 /// Up to this many dimensions the grid search runs (above, cells multiply and rings thicken).
@@ -84,7 +84,7 @@ impl Cells {
     /// exist), `k` per point in the caller's order. Runs on the current rayon pool; the
     /// lists do not depend on the thread count. Once `stop` says so the tasks left do
     /// nothing.
-    pub(super) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    pub(super) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         on_grid!(self, g => g.all_nearest(k, stop))
     }
 
@@ -322,33 +322,46 @@ impl<const D: usize> Grid<D> {
 
     /// Every point's list (see [`KdTree::grid_nearest`](super::KdTree::grid_nearest)), in
     /// parallel tasks of consecutive sorted positions.
-    fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         use rayon::prelude::*;
         let n = self.ids.len();
-        let mut by_grid = vec![u32::MAX; n * k];
         if k == 0 {
-            return by_grid;
+            return Neighbours::unknown(n, k);
         }
+        let mut by_grid = Neighbours::unknown(n, k);
         by_grid
+            .ids
             .par_chunks_mut(TASK_POINTS * k)
+            .zip(by_grid.d2.par_chunks_mut(TASK_POINTS * k))
             .enumerate()
             .for_each_init(
                 || Best::new(k),
-                |best, (task, rows)| {
+                |best, (task, (rows, d2_rows))| {
                     if stop() {
                         return;
                     }
-                    for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
+                    for ((row, d2_row), s) in rows
+                        .chunks_exact_mut(k)
+                        .zip(d2_rows.chunks_exact_mut(k))
+                        .zip(task * TASK_POINTS..)
+                    {
                         best.clear();
                         self.search(&self.points[s], s, self.slack, best);
                         row[..best.len].copy_from_slice(&best.ids[..best.len]);
+                        d2_row[..best.len].copy_from_slice(&best.d2[..best.len]);
                     }
                 },
             );
-        let mut lists = vec![u32::MAX; n * k];
-        for (row, &i) in by_grid.chunks_exact(k).zip(&self.ids) {
+        let mut lists = Neighbours::unknown(n, k);
+        for ((row, d2_row), &i) in by_grid
+            .ids
+            .chunks_exact(k)
+            .zip(by_grid.d2.chunks_exact(k))
+            .zip(&self.ids)
+        {
             let i = i as usize;
-            lists[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.ids[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.d2[i * k..(i + 1) * k].copy_from_slice(d2_row);
         }
         lists
     }
@@ -673,7 +686,7 @@ mod tests {
             panic!("no grid in {} dimensions", space.dim());
         };
         let grid = cells.all_nearest(k, &|| false);
-        assert_eq!(grid, tree.all_nearest(k, &|| false));
+        assert_eq!(grid, tree.all_neighbours(k, &|| false));
         check_lists(space, &tree, pts, k, &grid, 1);
     }
 
@@ -802,7 +815,9 @@ mod tests {
     fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
-        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| tree.all_nearest(10, &|| false));
+        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| {
+            tree.all_neighbours(10, &|| false)
+        });
     }
 
     /// Brute force: the `k` smallest keys `(distance², index)` but `exclude`'s, from the

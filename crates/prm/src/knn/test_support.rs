@@ -3,7 +3,7 @@
 //! [`KdTree::nearest`] per point, one search of a kd-tree per point (built even where the
 //! index holds a grid) and brute force.
 
-use super::{KdTree, Tree};
+use super::{KdTree, Neighbours, Tree};
 use cspace_arm::JointSpace;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -57,21 +57,26 @@ pub(super) fn brute_list(space: &JointSpace, pts: &[Vec<f64>], i: usize, k: usiz
     ids
 }
 
-/// Checks `lists` (`k` per point, as [`KdTree::all_nearest`] gives them) for every
-/// `every`-th point: the same as one [`KdTree::nearest`] per point, as one search of a
-/// kd-tree over the points per point, and as brute force.
+/// Checks `lists` (`k` per point, as [`KdTree::all_neighbours`] gives them) for every
+/// `every`-th point: the same as one [`KdTree::nearest`] per point (the squared distances bit
+/// for bit), as one search of a kd-tree over the points per point, and as brute force; and
+/// [`Neighbours::holds`] says of every entry's point whether its list holds the listing one,
+/// as a scan of that list does.
 pub(super) fn check_lists(
     space: &JointSpace,
     tree: &KdTree,
     pts: &[Vec<f64>],
     k: usize,
-    lists: &[u32],
+    lists: &Neighbours,
     every: usize,
 ) {
-    assert_eq!(lists.len(), pts.len() * k);
+    assert_eq!(lists.k, k);
+    assert_eq!(lists.ids.len(), pts.len() * k);
+    assert_eq!(lists.d2.len(), pts.len() * k);
     let kd = Tree::over(space, pts);
+    let mut out = Vec::new();
     for i in (0..pts.len()).step_by(every.max(1)) {
-        let got = &lists[i * k..(i + 1) * k];
+        let got = &lists.ids[i * k..(i + 1) * k];
         assert_eq!(
             got,
             &nearest_list(|q, k, e| tree.nearest(q, k, e), pts, i, k)[..],
@@ -87,6 +92,24 @@ pub(super) fn check_lists(
             &brute_list(space, pts, i, k)[..],
             "point {i} (brute force)"
         );
+        tree.nearest_into(&pts[i], k, Some(i), &mut out);
+        let mut want: Vec<u64> = out.iter().map(|&(d2, _)| d2.to_bits()).collect();
+        want.resize(k, f64::INFINITY.to_bits());
+        let d2: Vec<u64> = lists.d2[i * k..(i + 1) * k]
+            .iter()
+            .map(|d| d.to_bits())
+            .collect();
+        assert_eq!(d2, want, "point {i} (squared distances)");
+        for (&j, &d2) in got.iter().zip(&lists.d2[i * k..(i + 1) * k]) {
+            if j != u32::MAX {
+                let j = j as usize;
+                assert_eq!(
+                    lists.holds(j, i as u32, d2),
+                    lists.ids[j * k..(j + 1) * k].contains(&(i as u32)),
+                    "whether point {j} lists point {i}"
+                );
+            }
+        }
     }
 }
 
@@ -97,8 +120,8 @@ pub(super) fn check_on_one_thread_and_three(
     pts: &[Vec<f64>],
     k: usize,
     every: usize,
-    search: impl Fn(&KdTree) -> Vec<u32> + Sync,
-) -> Vec<u32> {
+    search: impl Fn(&KdTree) -> Neighbours + Sync,
+) -> Neighbours {
     let tree = KdTree::new(space, pts);
     let one = on_threads(1, || search(&tree));
     assert_eq!(one, on_threads(3, || search(&tree)), "1 thread against 3");

@@ -28,7 +28,7 @@
 //! and so the points they let through, are the same bit for bit; and either way only the
 //! candidates' exact double-precision distances decide the lists.
 
-use super::{Search, Tree, min_finite};
+use super::{Neighbours, Search, Tree, min_finite};
 use std::f64::consts::TAU;
 use std::ops::Range;
 use std::sync::Mutex;
@@ -92,7 +92,7 @@ impl Tree {
         k: usize,
         stop: &(dyn Fn() -> bool + Sync),
         kernel: TileKernel,
-    ) -> Vec<u32> {
+    ) -> Neighbours {
         use rayon::prelude::*;
         let (n, dim) = (self.ids.len(), self.dim);
         let groups = n.div_ceil(GROUP);
@@ -199,13 +199,17 @@ impl Tree {
             }
             tiles.row(a, a + SEED_GROUPS + 1..groups, true);
         });
-        let mut lists = vec![u32::MAX; n * k];
+        let mut lists = Neighbours::unknown(n, k);
         for (g, state) in states.into_iter().enumerate() {
             let group = state.into_inner().unwrap_or_else(|e| e.into_inner());
             for (i, s) in group.searches.iter().enumerate() {
                 let id = self.ids[g * GROUP + i] as usize;
-                for (slot, &key) in lists[id * k..(id + 1) * k].iter_mut().zip(&s.best) {
-                    *slot = key as u32;
+                let (ids, d2) = (
+                    &mut lists.ids[id * k..(id + 1) * k],
+                    &mut lists.d2[id * k..(id + 1) * k],
+                );
+                for ((slot, d2), &key) in ids.iter_mut().zip(d2.iter_mut()).zip(&s.best) {
+                    (*slot, *d2) = (key as u32, f64::from_bits((key >> 32) as u64));
                 }
             }
         }
