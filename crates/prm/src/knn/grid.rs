@@ -169,9 +169,14 @@ struct Near<const D: usize> {
     slack: f64,
 }
 
-/// The `k` best keys `(distance², index)` of one search so far, sorted (by distance, ties by
-/// index), as two columns: the shifts of an insertion compare one `f64` and move an `f64`
-/// and a `u32`, where a packed 128-bit key would compare and move two 64-bit halves.
+/// The `k` best keys `(distance², index)` of one search so far (by distance, ties by index),
+/// as two columns: the shifts of an insertion compare one `f64` and move an `f64` and a
+/// `u32`, where a packed 128-bit key would compare and move two 64-bit halves.
+///
+/// The first `k` points offered are only appended, then sorted once (an insertion sort: the
+/// shifts of inserting them one by one, without a search's bookkeeping per point); from
+/// then on the list is sorted and a point is inserted from the end. [`finish`](Self::finish)
+/// sorts a list that never filled.
 struct Best {
     /// `d2[..len]` and `ids[..len]` are the best so far; both are `k` (≥ 1) long.
     d2: Vec<f64>,
@@ -179,6 +184,33 @@ struct Best {
     len: usize,
     /// The `k`-th distance² so far (`+∞` while fewer than `k` are known).
     worst: f64,
+}
+
+/// Whether key `(a, i)` orders before key `(b, j)`: by distance, ties by index (squared
+/// distances are never −0, so `<` on them orders as the bits of `knn::key` do).
+#[inline(always)]
+fn before(a: f64, i: u32, b: f64, j: u32) -> bool {
+    a < b || (a == b && i < j)
+}
+
+/// Puts key `(d2, id)` into the sorted keys `ds[..free]`, `is[..free]` (slot `free` taken
+/// by no key): the larger keys move up one slot each, from the end.
+#[inline(always)]
+fn insert(ds: &mut [f64], is: &mut [u32], free: usize, d2: f64, id: u32) {
+    // Every slot the loop touches lies at or below `free`: one check for them all.
+    let (ds, is) = (&mut ds[..=free], &mut is[..=free]);
+    let mut pos = free;
+    while pos > 0 {
+        let (pd, pi) = (ds[pos - 1], is[pos - 1]);
+        if before(pd, pi, d2, id) {
+            break;
+        }
+        ds[pos] = pd;
+        is[pos] = pi;
+        pos -= 1;
+    }
+    ds[pos] = d2;
+    is[pos] = id;
 }
 
 impl Best {
@@ -201,34 +233,43 @@ impl Best {
     }
 
     /// Takes the point at squared distance `d2` (a number ≥ 0) with index `id` if its key is
-    /// among the `k` best so far: inserted from the end, where a point measured late (most
-    /// are) lands, when it is taken at all. Squared distances are never −0, so `<` on them
-    /// orders as the bits of `knn::key` do.
+    /// among the `k` best so far: appended while the list fills (sorted once full), then
+    /// inserted from the end, where a point measured late (most are) lands, when it is
+    /// taken at all.
     #[inline(always)]
     fn offer(&mut self, d2: f64, id: u32) {
         let k = self.d2.len();
-        let end = if self.len == k {
-            let last = self.d2[k - 1];
-            if d2 > last || (d2 == last && id >= self.ids[k - 1]) {
-                return;
-            }
-            k
-        } else {
+        if self.len < k {
+            self.d2[self.len] = d2;
+            self.ids[self.len] = id;
             self.len += 1;
-            self.len
-        };
-        // The slot freed at the end, then the larger keys shifted up one by one.
-        let (ds, is) = (&mut self.d2[..end], &mut self.ids[..end]);
-        let mut pos = end - 1;
-        while pos > 0 && (ds[pos - 1] > d2 || (ds[pos - 1] == d2 && is[pos - 1] > id)) {
-            ds[pos] = ds[pos - 1];
-            is[pos] = is[pos - 1];
-            pos -= 1;
+            if self.len == k {
+                self.sort();
+                self.worst = self.d2[k - 1];
+            }
+            return;
         }
-        ds[pos] = d2;
-        is[pos] = id;
-        if self.len == k {
-            self.worst = self.d2[k - 1];
+        if !before(d2, id, self.d2[k - 1], self.ids[k - 1]) {
+            return;
+        }
+        // The last key leaves; the new one goes in from its slot.
+        insert(&mut self.d2, &mut self.ids, k - 1, d2, id);
+        self.worst = self.d2[k - 1];
+    }
+
+    /// Sorts the list's `len` keys (an insertion sort: a few dozen, mostly short shifts).
+    #[inline(always)]
+    fn sort(&mut self) {
+        for e in 1..self.len {
+            let (d2, id) = (self.d2[e], self.ids[e]);
+            insert(&mut self.d2, &mut self.ids, e, d2, id);
+        }
+    }
+
+    /// Sorts a list that never filled (fewer than `k` points to find).
+    fn finish(&mut self) {
+        if !self.full() {
+            self.sort();
         }
     }
 }
@@ -347,6 +388,7 @@ impl<const D: usize> Grid<D> {
                     {
                         best.clear();
                         self.search(&self.points[s], s, self.slack, best);
+                        best.finish();
                         row[..best.len].copy_from_slice(&best.ids[..best.len]);
                         d2_row[..best.len].copy_from_slice(&best.d2[..best.len]);
                     }
@@ -388,6 +430,7 @@ impl<const D: usize> Grid<D> {
         let slack = self.slack.max(1e-9 * (1.0 + far));
         let mut best = Best::new(k);
         self.search(&q, me, slack, &mut best);
+        best.finish();
         out.extend(
             best.d2[..best.len]
                 .iter()
@@ -523,6 +566,7 @@ impl<const D: usize> Grid<D> {
     /// distance and trimming each row's ends to the cells within it.
     // Several per-axis arrays are read at the same axis: one index says so best.
     #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn scan_box(
         &self,
         near: &Near<D>,
