@@ -674,39 +674,50 @@ impl<const D: usize> Grid<D> {
     /// measured by the operations of a kd-tree leaf scan, in its order: `|p − x|`, the
     /// shorter of it and `2π` less it on a wrapping axis (`∞` less it on a limited one is
     /// never shorter), squared, and summed from the first axis (`0 + t` is `t`).
+    ///
+    /// `me` is left out by splitting the range round it (one test a range, not a point).
     #[inline(always)]
     fn scan(&self, from: usize, to: usize, q: &[f64; D], me: usize, best: &mut Best) {
-        if D == 2 {
-            // Both axes of a point in the two lanes of one vector: the same IEEE operations
-            // lane by lane (`fast_min` is the plain comparison of `min_finite`; no NaN here).
-            use wide::f64x2;
-            let (qv, alt) = (
-                f64x2::from([q[0], q[D - 1]]),
-                f64x2::from([self.alt[0], self.alt[D - 1]]),
-            );
-            for (pos, p) in (from..to).zip(&self.points[from..to]) {
-                let d = (f64x2::from([p[0], p[D - 1]]) - qv).abs();
-                let d = (alt - d).fast_min(d);
-                let [t0, t1] = (d * d).to_array();
-                let d2 = t0 + t1;
-                if d2 <= best.worst && pos != me {
-                    best.offer(d2, self.ids[pos]);
+        let runs = if (from..to).contains(&me) {
+            [(from, me), (me + 1, to)]
+        } else {
+            [(from, to), (to, to)]
+        };
+        for (from, to) in runs {
+            let (points, ids) = (&self.points[from..to], &self.ids[from..to]);
+            if D == 2 {
+                // Both axes of a point in the two lanes of one vector: the same IEEE
+                // operations lane by lane (`fast_min` is the plain comparison of
+                // `min_finite`; no NaN here).
+                use wide::f64x2;
+                let (qv, alt) = (
+                    f64x2::from([q[0], q[D - 1]]),
+                    f64x2::from([self.alt[0], self.alt[D - 1]]),
+                );
+                for (p, &id) in points.iter().zip(ids) {
+                    let d = (f64x2::from([p[0], p[D - 1]]) - qv).abs();
+                    let d = (alt - d).fast_min(d);
+                    let [t0, t1] = (d * d).to_array();
+                    let d2 = t0 + t1;
+                    if d2 <= best.worst {
+                        best.offer(d2, id);
+                    }
                 }
+                continue;
             }
-            return;
-        }
-        for (pos, p) in (from..to).zip(&self.points[from..to]) {
-            let term = |a: usize| {
-                let d = (p[a] - q[a]).abs();
-                let d = min_finite(d, self.alt[a] - d);
-                d * d
-            };
-            let mut d2 = term(0);
-            for a in 1..D {
-                d2 += term(a);
-            }
-            if d2 <= best.worst && pos != me {
-                best.offer(d2, self.ids[pos]);
+            for (p, &id) in points.iter().zip(ids) {
+                let term = |a: usize| {
+                    let d = (p[a] - q[a]).abs();
+                    let d = min_finite(d, self.alt[a] - d);
+                    d * d
+                };
+                let mut d2 = term(0);
+                for a in 1..D {
+                    d2 += term(a);
+                }
+                if d2 <= best.worst {
+                    best.offer(d2, id);
+                }
             }
         }
     }
