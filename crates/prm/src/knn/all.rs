@@ -78,18 +78,19 @@ impl Neighbours {
 }
 
 impl KdTree {
-    /// The `k` nearest other points of every point of the tree (the caller's indices,
-    /// `u32::MAX` where fewer than `k` exist), `k` per point in the caller's index order: the
-    /// lists of [`nearest`](Self::nearest)`(point i, k, Some(i))` for every `i`, the same bit
-    /// for bit (see the module's docs). Runs on the current rayon pool; the result does not
-    /// depend on the thread count. Once `stop` says so the tasks left do nothing and the
-    /// lists are unfinished (the caller asks again and discards them).
+    /// The indices of [`all_neighbours`](Self::all_neighbours)'s lists, for tests.
     #[cfg(test)]
     pub(crate) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
         self.all_neighbours(k, stop).ids
     }
 
-    /// [`all_nearest`](Self::all_nearest)'s lists with the squared distance of every entry.
+    /// The `k` nearest other points of every point of the tree (the caller's indices,
+    /// `u32::MAX` where fewer than `k` exist), `k` per point in the caller's index order,
+    /// with their squared distances: the lists of [`nearest_into`](Self::nearest_into)`(point
+    /// i, k, Some(i))` for every `i`, the same bit for bit (see the module's docs). Runs on
+    /// the current rayon pool; the result does not depend on the thread count. Once `stop`
+    /// says so the tasks left do nothing and the lists are unfinished (the caller asks again
+    /// and discards them).
     pub(crate) fn all_neighbours(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         let n = self.len();
         if k == 0 || n == 0 {
@@ -104,7 +105,7 @@ impl KdTree {
 }
 
 impl Tree {
-    /// [`KdTree::all_nearest`] by one [`KdTree::nearest`] search per point,
+    /// [`KdTree::all_neighbours`] by one [`KdTree::nearest`] search per point,
     /// in parallel, in tree order (neighbouring queries visit the same nodes).
     fn each_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         use rayon::prelude::*;

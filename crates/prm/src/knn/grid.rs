@@ -79,7 +79,7 @@ impl Cells {
         on_grid!(self, g => g.ids.len())
     }
 
-    /// [`KdTree::all_nearest`](super::KdTree::all_nearest) by the grid search (see the
+    /// [`KdTree::all_neighbours`](super::KdTree::all_neighbours) by the grid search (see the
     /// module's docs): the `k` nearest others of every point (`u32::MAX` where fewer than `k`
     /// exist), `k` per point in the caller's order. Runs on the current rayon pool; the
     /// lists do not depend on the thread count. Once `stop` says so the tasks left do
@@ -361,7 +361,7 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    /// Every point's list (see [`KdTree::grid_nearest`](super::KdTree::grid_nearest)), in
+    /// Every point's list (see [`KdTree::all_neighbours`](super::KdTree::all_neighbours)), in
     /// parallel tasks of consecutive sorted positions.
     fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         use rayon::prelude::*;

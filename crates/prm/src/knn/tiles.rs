@@ -84,7 +84,7 @@ struct Group<'a> {
 }
 
 impl Tree {
-    /// [`KdTree::all_nearest`](super::KdTree::all_nearest) by symmetric tiles (see the
+    /// [`KdTree::all_neighbours`](super::KdTree::all_neighbours) by symmetric tiles (see the
     /// module's docs), by the
     /// compiled copy `kernel`.
     pub(super) fn tile_nearest(
