@@ -810,6 +810,11 @@ mod tests {
         check(&space, &pts, 12);
         check(&space, &pts[..30], 10);
         check(&space, &pts[..1], 3);
+        // Lists that never fill (k above n − 1), sorted once at the end: all ties, and ties
+        // beside points across the seam.
+        check(&space, &pts[..6], 10);
+        let mixed: Vec<Vec<f64>> = pts[..4].iter().chain(&pts[30..34]).cloned().collect();
+        check(&space, &mixed, 12);
         let line: Vec<Vec<f64>> = (0..400).map(|i| vec![0.5, f64::from(i) * 0.01]).collect();
         check(&space, &line, 8);
         let limited = JointSpace::new(vec![

@@ -91,6 +91,7 @@ mod tests {
             (7, 400, 9),
             (2, 6, 10),
             (4, 5, 4),
+            (2, 120, 150),
         ] {
             let space = JointSpace::torus(d);
             let mut pts: Vec<Vec<f64>> = (0..n).map(|_| space.sample(&mut rng)).collect();
