@@ -27,6 +27,9 @@ pub(super) fn candidate_pairs(
     k: usize,
     termination: &Termination,
 ) -> Vec<(u32, u32)> {
+    if k == 0 {
+        return Vec::new();
+    }
     let chunks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(TASK_NODES))
         .into_par_iter()
         .map(|c| {
@@ -34,9 +37,11 @@ pub(super) fn candidate_pairs(
                 return Vec::new();
             }
             let mut pairs = Vec::with_capacity(TASK_NODES * k);
-            for i in c * TASK_NODES..((c + 1) * TASK_NODES).min(n) {
-                let row = i * k..(i + 1) * k;
-                for (&j, &d2) in lists.ids[row.clone()].iter().zip(&lists.d2[row]) {
+            let nodes = c * TASK_NODES..((c + 1) * TASK_NODES).min(n);
+            let rows = nodes.start * k..nodes.end * k;
+            let (ids, d2s) = (&lists.ids[rows.clone()], &lists.d2[rows]);
+            for ((row, d2_row), i) in ids.chunks_exact(k).zip(d2s.chunks_exact(k)).zip(nodes) {
+                for (&j, &d2) in row.iter().zip(d2_row) {
                     if j == u32::MAX {
                         continue;
                     }
@@ -92,6 +97,8 @@ mod tests {
             (2, 6, 10),
             (4, 5, 4),
             (2, 120, 150),
+            (2, 1, 0),
+            (2, 40, 0),
         ] {
             let space = JointSpace::torus(d);
             let mut pts: Vec<Vec<f64>> = (0..n).map(|_| space.sample(&mut rng)).collect();
