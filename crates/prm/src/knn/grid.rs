@@ -29,7 +29,7 @@
 //! search would take is left out, and the `k` best keys of a set do not depend on the order
 //! they are offered in.
 
-use super::min_finite;
+use super::{Neighbours, min_finite};
 use std::f64::consts::TAU;
 
 /// Up to this many dimensions the grid search runs (above, cells multiply and rings thicken).
@@ -79,12 +79,12 @@ impl Cells {
         on_grid!(self, g => g.ids.len())
     }
 
-    /// [`KdTree::all_nearest`](super::KdTree::all_nearest) by the grid search (see the
+    /// [`KdTree::all_neighbours`](super::KdTree::all_neighbours) by the grid search (see the
     /// module's docs): the `k` nearest others of every point (`u32::MAX` where fewer than `k`
     /// exist), `k` per point in the caller's order. Runs on the current rayon pool; the
     /// lists do not depend on the thread count. Once `stop` says so the tasks left do
     /// nothing.
-    pub(super) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    pub(super) fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         on_grid!(self, g => g.all_nearest(k, stop))
     }
 
@@ -169,9 +169,14 @@ struct Near<const D: usize> {
     slack: f64,
 }
 
-/// The `k` best keys `(distance², index)` of one search so far, sorted (by distance, ties by
-/// index), as two columns: the shifts of an insertion compare one `f64` and move an `f64`
-/// and a `u32`, where a packed 128-bit key would compare and move two 64-bit halves.
+/// The `k` best keys `(distance², index)` of one search so far (by distance, ties by index),
+/// as two columns: the shifts of an insertion compare one `f64` and move an `f64` and a
+/// `u32`, where a packed 128-bit key would compare and move two 64-bit halves.
+///
+/// The first `k` points offered are only appended, then sorted once (an insertion sort: the
+/// shifts of inserting them one by one, without a search's bookkeeping per point); from
+/// then on the list is sorted and a point is inserted from the end. [`finish`](Self::finish)
+/// sorts a list that never filled.
 struct Best {
     /// `d2[..len]` and `ids[..len]` are the best so far; both are `k` (≥ 1) long.
     d2: Vec<f64>,
@@ -179,6 +184,33 @@ struct Best {
     len: usize,
     /// The `k`-th distance² so far (`+∞` while fewer than `k` are known).
     worst: f64,
+}
+
+/// Whether key `(a, i)` orders before key `(b, j)`: by distance, ties by index (squared
+/// distances are never −0, so `<` on them orders as the bits of `knn::key` do).
+#[inline(always)]
+fn before(a: f64, i: u32, b: f64, j: u32) -> bool {
+    a < b || (a == b && i < j)
+}
+
+/// Puts key `(d2, id)` into the sorted keys `ds[..free]`, `is[..free]` (slot `free` taken
+/// by no key): the larger keys move up one slot each, from the end.
+#[inline(always)]
+fn insert(ds: &mut [f64], is: &mut [u32], free: usize, d2: f64, id: u32) {
+    // Every slot the loop touches lies at or below `free`: one check for them all.
+    let (ds, is) = (&mut ds[..=free], &mut is[..=free]);
+    let mut pos = free;
+    while pos > 0 {
+        let (pd, pi) = (ds[pos - 1], is[pos - 1]);
+        if before(pd, pi, d2, id) {
+            break;
+        }
+        ds[pos] = pd;
+        is[pos] = pi;
+        pos -= 1;
+    }
+    ds[pos] = d2;
+    is[pos] = id;
 }
 
 impl Best {
@@ -201,34 +233,43 @@ impl Best {
     }
 
     /// Takes the point at squared distance `d2` (a number ≥ 0) with index `id` if its key is
-    /// among the `k` best so far: inserted from the end, where a point measured late (most
-    /// are) lands, when it is taken at all. Squared distances are never −0, so `<` on them
-    /// orders as the bits of `knn::key` do.
+    /// among the `k` best so far: appended while the list fills (sorted once full), then
+    /// inserted from the end, where a point measured late (most are) lands, when it is
+    /// taken at all.
     #[inline(always)]
     fn offer(&mut self, d2: f64, id: u32) {
         let k = self.d2.len();
-        let end = if self.len == k {
-            let last = self.d2[k - 1];
-            if d2 > last || (d2 == last && id >= self.ids[k - 1]) {
-                return;
-            }
-            k
-        } else {
+        if self.len < k {
+            self.d2[self.len] = d2;
+            self.ids[self.len] = id;
             self.len += 1;
-            self.len
-        };
-        // The slot freed at the end, then the larger keys shifted up one by one.
-        let (ds, is) = (&mut self.d2[..end], &mut self.ids[..end]);
-        let mut pos = end - 1;
-        while pos > 0 && (ds[pos - 1] > d2 || (ds[pos - 1] == d2 && is[pos - 1] > id)) {
-            ds[pos] = ds[pos - 1];
-            is[pos] = is[pos - 1];
-            pos -= 1;
+            if self.len == k {
+                self.sort();
+                self.worst = self.d2[k - 1];
+            }
+            return;
         }
-        ds[pos] = d2;
-        is[pos] = id;
-        if self.len == k {
-            self.worst = self.d2[k - 1];
+        if !before(d2, id, self.d2[k - 1], self.ids[k - 1]) {
+            return;
+        }
+        // The last key leaves; the new one goes in from its slot.
+        insert(&mut self.d2, &mut self.ids, k - 1, d2, id);
+        self.worst = self.d2[k - 1];
+    }
+
+    /// Sorts the list's `len` keys (an insertion sort: a few dozen, mostly short shifts).
+    #[inline(always)]
+    fn sort(&mut self) {
+        for e in 1..self.len {
+            let (d2, id) = (self.d2[e], self.ids[e]);
+            insert(&mut self.d2, &mut self.ids, e, d2, id);
+        }
+    }
+
+    /// Sorts a list that never filled (fewer than `k` points to find).
+    fn finish(&mut self) {
+        if !self.full() {
+            self.sort();
         }
     }
 }
@@ -320,35 +361,49 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    /// Every point's list (see [`KdTree::grid_nearest`](super::KdTree::grid_nearest)), in
+    /// Every point's list (see [`KdTree::all_neighbours`](super::KdTree::all_neighbours)), in
     /// parallel tasks of consecutive sorted positions.
-    fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Vec<u32> {
+    fn all_nearest(&self, k: usize, stop: &(dyn Fn() -> bool + Sync)) -> Neighbours {
         use rayon::prelude::*;
         let n = self.ids.len();
-        let mut by_grid = vec![u32::MAX; n * k];
         if k == 0 {
-            return by_grid;
+            return Neighbours::unknown(n, k);
         }
+        let mut by_grid = Neighbours::unknown(n, k);
         by_grid
+            .ids
             .par_chunks_mut(TASK_POINTS * k)
+            .zip(by_grid.d2.par_chunks_mut(TASK_POINTS * k))
             .enumerate()
             .for_each_init(
                 || Best::new(k),
-                |best, (task, rows)| {
+                |best, (task, (rows, d2_rows))| {
                     if stop() {
                         return;
                     }
-                    for (row, s) in rows.chunks_exact_mut(k).zip(task * TASK_POINTS..) {
+                    for ((row, d2_row), s) in rows
+                        .chunks_exact_mut(k)
+                        .zip(d2_rows.chunks_exact_mut(k))
+                        .zip(task * TASK_POINTS..)
+                    {
                         best.clear();
                         self.search(&self.points[s], s, self.slack, best);
+                        best.finish();
                         row[..best.len].copy_from_slice(&best.ids[..best.len]);
+                        d2_row[..best.len].copy_from_slice(&best.d2[..best.len]);
                     }
                 },
             );
-        let mut lists = vec![u32::MAX; n * k];
-        for (row, &i) in by_grid.chunks_exact(k).zip(&self.ids) {
+        let mut lists = Neighbours::unknown(n, k);
+        for ((row, d2_row), &i) in by_grid
+            .ids
+            .chunks_exact(k)
+            .zip(by_grid.d2.chunks_exact(k))
+            .zip(&self.ids)
+        {
             let i = i as usize;
-            lists[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.ids[i * k..(i + 1) * k].copy_from_slice(row);
+            lists.d2[i * k..(i + 1) * k].copy_from_slice(d2_row);
         }
         lists
     }
@@ -375,6 +430,7 @@ impl<const D: usize> Grid<D> {
         let slack = self.slack.max(1e-9 * (1.0 + far));
         let mut best = Best::new(k);
         self.search(&q, me, slack, &mut best);
+        best.finish();
         out.extend(
             best.d2[..best.len]
                 .iter()
@@ -510,6 +566,7 @@ impl<const D: usize> Grid<D> {
     /// distance and trimming each row's ends to the cells within it.
     // Several per-axis arrays are read at the same axis: one index says so best.
     #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn scan_box(
         &self,
         near: &Near<D>,
@@ -617,39 +674,50 @@ impl<const D: usize> Grid<D> {
     /// measured by the operations of a kd-tree leaf scan, in its order: `|p − x|`, the
     /// shorter of it and `2π` less it on a wrapping axis (`∞` less it on a limited one is
     /// never shorter), squared, and summed from the first axis (`0 + t` is `t`).
+    ///
+    /// `me` is left out by splitting the range round it (one test a range, not a point).
     #[inline(always)]
     fn scan(&self, from: usize, to: usize, q: &[f64; D], me: usize, best: &mut Best) {
-        if D == 2 {
-            // Both axes of a point in the two lanes of one vector: the same IEEE operations
-            // lane by lane (`fast_min` is the plain comparison of `min_finite`; no NaN here).
-            use wide::f64x2;
-            let (qv, alt) = (
-                f64x2::from([q[0], q[D - 1]]),
-                f64x2::from([self.alt[0], self.alt[D - 1]]),
-            );
-            for (pos, p) in (from..to).zip(&self.points[from..to]) {
-                let d = (f64x2::from([p[0], p[D - 1]]) - qv).abs();
-                let d = (alt - d).fast_min(d);
-                let [t0, t1] = (d * d).to_array();
-                let d2 = t0 + t1;
-                if d2 <= best.worst && pos != me {
-                    best.offer(d2, self.ids[pos]);
+        let runs = if (from..to).contains(&me) {
+            [(from, me), (me + 1, to)]
+        } else {
+            [(from, to), (to, to)]
+        };
+        for (from, to) in runs {
+            let (points, ids) = (&self.points[from..to], &self.ids[from..to]);
+            if D == 2 {
+                // Both axes of a point in the two lanes of one vector: the same IEEE
+                // operations lane by lane (`fast_min` is the plain comparison of
+                // `min_finite`; no NaN here).
+                use wide::f64x2;
+                let (qv, alt) = (
+                    f64x2::from([q[0], q[D - 1]]),
+                    f64x2::from([self.alt[0], self.alt[D - 1]]),
+                );
+                for (p, &id) in points.iter().zip(ids) {
+                    let d = (f64x2::from([p[0], p[D - 1]]) - qv).abs();
+                    let d = (alt - d).fast_min(d);
+                    let [t0, t1] = (d * d).to_array();
+                    let d2 = t0 + t1;
+                    if d2 <= best.worst {
+                        best.offer(d2, id);
+                    }
                 }
+                continue;
             }
-            return;
-        }
-        for (pos, p) in (from..to).zip(&self.points[from..to]) {
-            let term = |a: usize| {
-                let d = (p[a] - q[a]).abs();
-                let d = min_finite(d, self.alt[a] - d);
-                d * d
-            };
-            let mut d2 = term(0);
-            for a in 1..D {
-                d2 += term(a);
-            }
-            if d2 <= best.worst && pos != me {
-                best.offer(d2, self.ids[pos]);
+            for (p, &id) in points.iter().zip(ids) {
+                let term = |a: usize| {
+                    let d = (p[a] - q[a]).abs();
+                    let d = min_finite(d, self.alt[a] - d);
+                    d * d
+                };
+                let mut d2 = term(0);
+                for a in 1..D {
+                    d2 += term(a);
+                }
+                if d2 <= best.worst {
+                    best.offer(d2, id);
+                }
             }
         }
     }
@@ -673,7 +741,7 @@ mod tests {
             panic!("no grid in {} dimensions", space.dim());
         };
         let grid = cells.all_nearest(k, &|| false);
-        assert_eq!(grid, tree.all_nearest(k, &|| false));
+        assert_eq!(grid, tree.all_neighbours(k, &|| false));
         check_lists(space, &tree, pts, k, &grid, 1);
     }
 
@@ -742,6 +810,11 @@ mod tests {
         check(&space, &pts, 12);
         check(&space, &pts[..30], 10);
         check(&space, &pts[..1], 3);
+        // Lists that never fill (k above n − 1), sorted once at the end: all ties, and ties
+        // beside points across the seam.
+        check(&space, &pts[..6], 10);
+        let mixed: Vec<Vec<f64>> = pts[..4].iter().chain(&pts[30..34]).cloned().collect();
+        check(&space, &mixed, 12);
         let line: Vec<Vec<f64>> = (0..400).map(|i| vec![0.5, f64::from(i) * 0.01]).collect();
         check(&space, &line, 8);
         let limited = JointSpace::new(vec![
@@ -802,7 +875,9 @@ mod tests {
     fn a_large_roadmap_on_the_2_torus_on_one_thread_and_three() {
         let space = JointSpace::torus(2);
         let pts = random(&space, 40_000, 9);
-        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| tree.all_nearest(10, &|| false));
+        check_on_one_thread_and_three(&space, &pts, 10, 97, |tree| {
+            tree.all_neighbours(10, &|| false)
+        });
     }
 
     /// Brute force: the `k` smallest keys `(distance², index)` but `exclude`'s, from the
