@@ -72,9 +72,6 @@ pub(crate) struct Single {
     pairs: Box<[Quad]>,
 }
 
-/// A disc as the prefilter is built from it: centre, reach (disc radius plus link radius).
-type DiscReach = (Point2<f64>, f64);
-
 /// `x` rounded to an `f32` not below it.
 fn up(x: f64) -> f32 {
     let y = x as f32;
@@ -102,7 +99,7 @@ impl Single {
     /// with the batch prefilter's bound `bound` for the same world (`Filter::new` checked that
     /// it applies), or `None` for arms of more than four links or worlds of more than
     /// [`MAX_STEPS`] steps of discs.
-    pub(crate) fn new(arm: &PlanarArm, discs: &[DiscReach], bound: f64) -> Option<Self> {
+    pub(crate) fn new(arm: &PlanarArm, discs: &[(Point2<f64>, f64)], bound: f64) -> Option<Self> {
         let dof = arm.dof();
         let lanes_per_disc = match dof {
             1 => 1,
@@ -117,7 +114,7 @@ impl Single {
         let pairs = discs
             .chunks(per_step)
             .map(|chunk| {
-                let lane = |f: &dyn Fn(&DiscReach) -> f32, pad: f32| {
+                let lane = |f: &dyn Fn(&(Point2<f64>, f64)) -> f32, pad: f32| {
                     f32x4::new(std::array::from_fn(|j| {
                         chunk.get(j / lanes_per_disc).map_or(pad, f)
                     }))
