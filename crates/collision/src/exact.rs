@@ -7,7 +7,6 @@ use crate::dispatch::{self, BatchKernel};
 use crate::filter;
 use crate::geometry::{segment_point_distance_squared, segment_segment_distance};
 use crate::parry::PolygonShape;
-use crate::single;
 use crate::small;
 use crate::{Circle, Clearances, CollisionChecker, Obstacle, Verdicts, World};
 use nalgebra::Point2;
@@ -117,9 +116,6 @@ pub struct Exact {
     /// The `f32` prefilter of the batch kernels (`filter.rs`), for worlds with a batch path
     /// where it applies; `None` otherwise (the `f64` kernel decides every lane).
     filter: Option<filter::Filter>,
-    /// The `f32` prefilter of single checks (`single.rs`), where the batches' one applies, the
-    /// world has no self-collision and the arm and the discs are few; `None` otherwise.
-    single: Option<single::Single>,
 }
 
 /// A small world of discs as [`Exact`]'s `link_contacts` tests it: link 0's thresholds and
@@ -343,7 +339,7 @@ impl Exact {
         let small = flat_discs
             .as_ref()
             .map(|discs| Small::new(&world, discs, radius));
-        let (link_discs, filter, single) = match &flat_discs {
+        let (link_discs, filter) = match &flat_discs {
             Some(discs) if world.arm().dof() <= batch::MAX_LINKS => {
                 let reaches: Vec<_> = world
                     .obstacles()
@@ -354,14 +350,12 @@ impl Exact {
                     })
                     .collect();
                 debug_assert_eq!(reaches.len(), discs.len());
-                let filter = filter::Filter::new(world.arm(), &reaches);
-                let single = filter
-                    .as_ref()
-                    .filter(|_| !world.self_collision())
-                    .and_then(|f| single::Single::new(world.arm(), &reaches, f.bound()));
-                (cull::link_tables(world.arm(), &reaches), filter, single)
+                (
+                    cull::link_tables(world.arm(), &reaches),
+                    filter::Filter::new(world.arm(), &reaches),
+                )
             }
-            _ => (Box::default(), None, None),
+            _ => (Box::default(), None),
         };
         let pivot = (flat_discs.is_none() && world.broad_phase().uses_hierarchy()).then(|| {
             world
@@ -379,36 +373,16 @@ impl Exact {
             small,
             pivot,
             filter,
-            single,
         }
     }
 
-    /// The same checker without the `f32` prefilters of its batches and of its single checks:
-    /// every lane by the `f64` kernel, every single check by the `f64` path (for testing and
-    /// measuring the two against each other). The verdicts are the same either way.
+    /// The same checker without the `f32` prefilter of its batches: every lane by the `f64`
+    /// kernel (for testing and measuring the two against each other). The verdicts are the
+    /// same either way.
     #[must_use]
     pub fn without_f32_filter(mut self) -> Self {
         self.filter = None;
-        self.single = None;
         self
-    }
-
-    /// [`collides`](CollisionChecker::collides) by the `f64` path alone (the trait's walk over
-    /// the links, and the pairs with self-collision): what the `f32` prefilters leave to it.
-    #[inline]
-    pub(crate) fn collides_f64(&self, q: &[f64]) -> bool {
-        let arm = self.world.arm();
-        let links = crate::placed::any_link_collides(self, arm, q);
-        if !self.world.self_collision() {
-            return links;
-        }
-        links || crate::placed::any_pair(arm, q, |_, _, a, b| self.links_touch(a, b))
-    }
-
-    /// The single checks' `f32` prefilter, for its tests.
-    #[cfg(test)]
-    pub(crate) fn single(&self) -> Option<&single::Single> {
-        self.single.as_ref()
     }
 
     /// The `f32` prefilter, for the tests of its bound.
@@ -521,7 +495,7 @@ impl Exact {
                 && self.batches()
                 && let Some(filter) = &self.filter =>
             {
-                let single = |q: &[f64]| self.collides_f64(q);
+                let single = |q: &[f64]| self.collides(q);
                 // The explicit AVX2 operations in the AVX2 copy (and in a build for AVX2),
                 // the arrays elsewhere.
                 #[cfg(target_arch = "x86_64")]
@@ -721,20 +695,6 @@ impl CollisionChecker for Exact {
 
     fn name(&self) -> &'static str {
         "exact"
-    }
-
-    /// Through the single-configuration `f32` prefilter where it applies (`single.rs`: arms of
-    /// at most four links among a few discs, no self-collision), the configurations it leaves
-    /// (near contact) by the `f64` path: the verdicts of the `f64` path bit for bit.
-    #[inline]
-    fn collides(&self, q: &[f64]) -> bool {
-        if let Some(single) = &self.single
-            && q.len() == single.dof()
-            && let Some(verdict) = single.decide(q)
-        {
-            return verdict;
-        }
-        self.collides_f64(q)
     }
 
     /// In small worlds of discs (arms of at most eight links):

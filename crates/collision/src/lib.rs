@@ -48,7 +48,6 @@ mod points;
 mod polygon;
 pub mod progress;
 mod shapes;
-mod single;
 mod small;
 mod tree;
 mod validity;
