@@ -578,7 +578,7 @@ impl Exact {
             && let Some(filter) = &self.filter
             && batch::line_within(a, d, t, filter::ANGLE_MAX)
         {
-            let single = |q: &[f64]| self.collides_f64(q);
+            let single = |q: &[f64]| self.collides(q);
             #[cfg(target_arch = "x86_64")]
             if (L::AVX2 || cfg!(target_feature = "avx2"))
                 && let Some(v3) = pulp::x86::V3::try_new()
