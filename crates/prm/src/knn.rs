@@ -10,11 +10,12 @@
 
 mod all;
 mod grid;
+mod neighbours;
 #[cfg(test)]
 mod test_support;
 mod tiles;
 
-pub(crate) use all::Neighbours;
+pub(crate) use neighbours::Neighbours;
 
 use cspace_arm::{JointKind, JointSpace};
 use std::f64::consts::TAU;
