@@ -252,6 +252,24 @@ fn contact_bisection(
     (lo, hi)
 }
 
+/// A random segment of configuration space, `(start, displacement)`: the start's angles in
+/// (−2π, 2π), the displacement `span · u` with `u` uniform in (−1, 1) per joint and spans of
+/// every length from 1e-12 rad to 4 rad (half of them 0.05 to 4 rad).
+fn random_segment(dof: usize, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+    let a: Vec<f64> = (0..dof)
+        .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
+        .collect();
+    let span = if rng.random_bool(0.5) {
+        rng.random_range(0.05..4.0)
+    } else {
+        10f64.powf(rng.random_range(-12.0..0.6))
+    };
+    let d = (0..dof)
+        .map(|_| span * rng.random_range(-1.0..1.0))
+        .collect();
+    (a, d)
+}
+
 /// `count` configurations in lane groups of [`crate::LANES`] that each lie along one edge, as
 /// a rake's rounds do (the case the batch kernels' box culling is tight for: the lanes of a
 /// group are close, and a disc sits at the edge of their box): edges of every length from
@@ -263,18 +281,8 @@ fn edge_configs(checker: &dyn CollisionChecker, count: usize, rng: &mut ChaCha8R
     let lanes = crate::LANES;
     let mut out = Vec::with_capacity(count * dof);
     while out.len() < count * dof {
-        let a: Vec<f64> = (0..dof)
-            .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
-            .collect();
-        let span = if rng.random_bool(0.5) {
-            rng.random_range(0.05..4.0)
-        } else {
-            10f64.powf(rng.random_range(-12.0..0.6))
-        };
-        let b: Vec<f64> = a
-            .iter()
-            .map(|x| x + span * rng.random_range(-1.0..1.0))
-            .collect();
+        let (a, d) = random_segment(dof, rng);
+        let b: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + dx).collect();
         let at = |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
         let (ha, hb) = (checker.collides(&a), checker.collides(&b));
         if ha != hb && rng.random_bool(0.8) {
@@ -698,17 +706,7 @@ fn rake_line(
     rng: &mut ChaCha8Rng,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let dof = checker.world().arm().dof();
-    let mut a: Vec<f64> = (0..dof)
-        .map(|_| rng.random_range(-2.0 * PI..2.0 * PI))
-        .collect();
-    let span = if rng.random_bool(0.5) {
-        rng.random_range(0.05..4.0)
-    } else {
-        10f64.powf(rng.random_range(-12.0..0.6))
-    };
-    let mut d: Vec<f64> = (0..dof)
-        .map(|_| span * rng.random_range(-1.0..1.0))
-        .collect();
+    let (mut a, mut d) = random_segment(dof, rng);
     let at = |t: f64| -> Vec<f64> { a.iter().zip(&d).map(|(x, y)| x + t * y).collect() };
     let (ha, hb) = (checker.collides(&a), checker.collides(&at(1.0)));
     let mut t: Vec<f64> = if ha != hb && rng.random_bool(0.6) {
