@@ -457,16 +457,16 @@ pub(crate) fn for_each_bit(mut bits: u32, mut f: impl FnMut(usize)) {
 /// The configurations `a + t_i·d` of a straight line (joint `j` of configuration `i` is
 /// `a[j] + t[i] * d[j]`, a product then a sum, unfused: the row a rake writes), in lane groups
 /// of [`LANES`] in `t`'s order, a last partial group padded with copies of its last point:
-/// each group written row-major (`a.len()` angles per configuration) and passed to `group`
-/// (its verdict bits), then the bits to `sink(group index, bits)`, until `sink` returns
-/// `false`. The row-major path of
+/// each group written row-major (`a.len()` angles per configuration) and checked by
+/// `batch(rows, verdicts)`, then its verdicts as bits (lane `l` in bit `l`) to
+/// `sink(group index, bits)`, until `sink` returns `false`. The row-major path of
 /// [`CollisionChecker::first_colliding_group_along`](crate::CollisionChecker::first_colliding_group_along).
 #[inline(always)]
 pub(crate) fn along_rows(
     a: &[f64],
     d: &[f64],
     t: &[f64],
-    mut group: impl FnMut(&[f64]) -> u32,
+    mut batch: impl FnMut(&[f64], &mut [bool]),
     mut sink: impl FnMut(usize, u32) -> bool,
 ) {
     let dof = a.len().min(d.len());
@@ -487,9 +487,28 @@ pub(crate) fn along_rows(
                 *q = a + t * d;
             }
         }
-        if !sink(g, group(rows)) {
+        let mut out = [false; LANES];
+        batch(rows, &mut out);
+        let bits = out
+            .iter()
+            .enumerate()
+            .fold(0, |bits, (lane, &hit)| bits | u32::from(hit) << lane);
+        if !sink(g, bits) {
             break;
         }
+    }
+}
+
+/// The `sink` of [`along_rows`] (and of exact's line entry) for
+/// [`CollisionChecker::first_colliding_group_along`](crate::CollisionChecker::first_colliding_group_along):
+/// stops at the first group with a collision and leaves its index in `first`.
+#[inline(always)]
+pub(crate) fn stop_at_first_hit(first: &mut Option<usize>) -> impl FnMut(usize, u32) -> bool + '_ {
+    |g, bits| {
+        if bits != 0 {
+            *first = Some(g);
+        }
+        bits == 0
     }
 }
 

@@ -589,17 +589,11 @@ impl Exact {
             filter.along(filter::Plain, (a, d), t, single, sink);
             return;
         }
-        let mut out = [false; batch::LANES];
         batch::along_rows(
             a,
             d,
             t,
-            |rows| {
-                self.collides_batch_with::<L>(rows, &mut out);
-                out.iter()
-                    .enumerate()
-                    .fold(0, |bits, (lane, &hit)| bits | u32::from(hit) << lane)
-            },
+            |rows, out| self.collides_batch_with::<L>(rows, out),
             sink,
         );
     }
@@ -675,18 +669,12 @@ impl CollisionChecker for Exact {
 
     fn first_colliding_group_along(&self, a: &[f64], d: &[f64], t: &[f64]) -> Option<usize> {
         let mut first = None;
-        let sink = |g: usize, bits: u32| {
-            if bits != 0 {
-                first = Some(g);
-            }
-            bits == 0
-        };
         dispatch::run_job(
             Along {
                 exact: self,
                 line: (a, d),
                 t,
-                sink,
+                sink: batch::stop_at_first_hit(&mut first),
             },
             BatchKernel::Best,
         );

@@ -130,6 +130,16 @@ pub fn f32_filter_counts() -> (u64, u64) {
     )
 }
 
+/// Adds `lanes` seen and `undecided` left to the `f64` check to [`f32_filter_counts`]'s
+/// counters, while [`count_f32_filter`] has them on.
+#[inline(always)]
+fn count(lanes: u64, undecided: u64) {
+    if COUNTING.load(Ordering::Relaxed) {
+        COUNTS[0].fetch_add(lanes, Ordering::Relaxed);
+        COUNTS[1].fetch_add(undecided, Ordering::Relaxed);
+    }
+}
+
 /// Discs per step of the box test: eight, one register of eight `f32` lanes.
 const BOX_GROUP: usize = 8;
 
@@ -710,12 +720,8 @@ impl Filter {
             undecided: 0,
         };
         batch::run::<L>(configs, dof, out, ANGLE_MAX, &single, &mut run);
-        let undecided = run.undecided;
-        if COUNTING.load(Ordering::Relaxed) {
-            let n = out.len().min(configs.len() / dof.max(1));
-            COUNTS[0].fetch_add(n as u64, Ordering::Relaxed);
-            COUNTS[1].fetch_add(undecided, Ordering::Relaxed);
-        }
+        let lanes = out.len().min(configs.len() / dof.max(1));
+        count(lanes as u64, run.undecided);
     }
 
     /// The rake along `a + tᵢ·d` (`a`, `d` of `dof` angles, every angle of the line of
@@ -763,10 +769,7 @@ impl Filter {
                 break;
             }
         }
-        if COUNTING.load(Ordering::Relaxed) {
-            COUNTS[0].fetch_add(8 * groups, Ordering::Relaxed);
-            COUNTS[1].fetch_add(undecided, Ordering::Relaxed);
-        }
+        count(8 * groups, undecided);
     }
 
     /// One lane group of eight configurations: `(certain contacts, undecided lanes)` as bits

@@ -485,23 +485,12 @@ pub trait CollisionChecker: Send + Sync {
             return None;
         }
         let mut first = None;
-        let mut out = [false; LANES];
         batch::along_rows(
             &a[..dof],
             &d[..dof],
             t,
-            |rows| {
-                self.collides_batch(rows, &mut out);
-                out.iter()
-                    .enumerate()
-                    .fold(0, |bits, (lane, &hit)| bits | u32::from(hit) << lane)
-            },
-            |g, bits| {
-                if bits != 0 {
-                    first = Some(g);
-                }
-                bits == 0
-            },
+            |rows, out| self.collides_batch(rows, out),
+            batch::stop_at_first_hit(&mut first),
         );
         first
     }
