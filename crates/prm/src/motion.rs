@@ -235,17 +235,26 @@ fn bisection_order(n: u32, ints: &mut VecDeque<(u32, u32)>, order: &mut Vec<u32>
 /// The step count of the edge whose difference is `delta`, at `resolution`.
 #[inline]
 fn steps(delta: &[f64], resolution: f64) -> Steps {
-    let len = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
-    let n = cspace_arm::ceil(len / resolution);
-    if n < 2.0 {
+    steps_of_length(delta.iter().map(|d| d * d).sum::<f64>().sqrt(), resolution)
+}
+
+/// The step count of an edge of length `len` at `resolution`: `⌈len / resolution⌉` steps,
+/// under two its ends only, past [`MAX_DISCRETE_STEPS`] (or NaN) refused: an edge longer than
+/// the space's longest, from a caller's own configurations, is refused rather than checked
+/// coarser. The ceiling below `MAX_DISCRETE_STEPS + 1` by truncation (exact there): `⌈q⌉ < 2`
+/// exactly when `q ≤ 1`, and `⌈q⌉` past the bound exactly when `q` is (the bound is an
+/// integer). The packed check calls it with the length it has anyway.
+#[inline(always)]
+fn steps_of_length(len: f64, resolution: f64) -> Steps {
+    let q = len / resolution;
+    if q <= 1.0 {
         return Steps::EndsOnly;
     }
-    // Never more than the bound (an edge longer than the space's longest, from a caller's
-    // own configurations, is refused rather than checked coarser).
-    if n.is_nan() || n > (MAX_DISCRETE_STEPS + 1) as f64 {
+    if q.is_nan() || q > (MAX_DISCRETE_STEPS + 1) as f64 {
         return Steps::Refused;
     }
-    Steps::Interior(n as u32)
+    let t = q as u32;
+    Steps::Interior(t + u32::from((t as f64) < q))
 }
 
 /// How a discrete edge is checked, by its step count.

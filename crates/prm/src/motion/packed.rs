@@ -17,7 +17,7 @@
 //! number of batches differs (one per round of the list, not per round of each edge).
 
 use super::{
-    CACHED_ORDERS, MAX_DISCRETE_STEPS, MotionValidator, ORDERS, RAKE, Steps, bisection_order,
+    CACHED_ORDERS, MotionValidator, ORDERS, RAKE, Steps, bisection_order, steps_of_length,
 };
 use crate::EdgeMode;
 use crate::space::Source;
@@ -150,23 +150,6 @@ fn any_hit(hits: &[bool], start: usize, points: usize) -> bool {
             .any(|&h| h);
     };
     u64::from_le_bytes(bytes.map(u8::from)) & MASKS[points.min(RAKE)] != 0
-}
-
-/// The step count of an edge of length `len` at `resolution`: [`super::steps`]'s answer for a
-/// difference of that norm (tested against it), from the norm the caller has anyway. The
-/// ceiling below `MAX_DISCRETE_STEPS + 1` by truncation (exact there): `⌈q⌉ < 2` exactly
-/// when `q ≤ 1`, and `⌈q⌉` past the bound exactly when `q` is (the bound is an integer).
-#[inline(always)]
-fn steps_of_length(len: f64, resolution: f64) -> Steps {
-    let q = len / resolution;
-    if q <= 1.0 {
-        return Steps::EndsOnly;
-    }
-    if q.is_nan() || q > (MAX_DISCRETE_STEPS + 1) as f64 {
-        return Steps::Refused;
-    }
-    let t = q as u32;
-    Steps::Interior(t + u32::from((t as f64) < q))
 }
 
 /// `$body` with `$D` the constant `$d` (`1..=8`; `0` beyond: the helpers then take the
@@ -880,18 +863,29 @@ mod tests {
         }
     }
 
-    /// The step count from the norm is `steps`'s from the difference, for every kind of
-    /// length: zero, around one step and each whole number of steps, long, past the bound,
-    /// infinite and NaN.
+    /// The step count by truncation (`steps_of_length`, and `steps` through it) is the
+    /// definition's, `⌈len / resolution⌉` by `cspace_arm::ceil` (under 2 ends only, past the
+    /// bound or NaN refused), for every kind of length: zero, around one step and each whole
+    /// number of steps, long, past the bound, infinite and NaN.
     #[test]
-    fn the_step_count_from_the_length_is_the_step_count_from_the_difference() {
+    fn the_step_count_by_truncation_is_the_ceiling_s() {
         let kind = |s: Steps| match s {
             Steps::EndsOnly => (0, 0),
             Steps::Refused => (1, 0),
             Steps::Interior(n) => (2, n),
         };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let bound = (MAX_DISCRETE_STEPS + 1) as f64;
+        let bound = (crate::motion::MAX_DISCRETE_STEPS + 1) as f64;
+        let by_ceiling = |len: f64, resolution: f64| {
+            let n = cspace_arm::ceil(len / resolution);
+            if n < 2.0 {
+                (0, 0)
+            } else if n.is_nan() || n > bound {
+                (1, 0)
+            } else {
+                (2, n as u32)
+            }
+        };
         for resolution in [0.0444, 0.0831, 0.001, 1.0 / 3.0, 1e-7] {
             let mut lengths = vec![0.0, f64::INFINITY, f64::NAN, f64::MIN_POSITIVE];
             for k in [
@@ -913,9 +907,15 @@ mod tests {
             for len in lengths {
                 for delta in [[len, 0.0], [len / 2f64.sqrt(), len / 2f64.sqrt()]] {
                     let norm = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let want = by_ceiling(norm, resolution);
                     assert_eq!(
                         kind(steps_of_length(norm, resolution)),
+                        want,
+                        "{delta:?} at {resolution}"
+                    );
+                    assert_eq!(
                         kind(steps(&delta, resolution)),
+                        want,
                         "{delta:?} at {resolution}"
                     );
                 }
