@@ -181,6 +181,9 @@ pub(crate) fn build(
     interrupted("finding neighbours")?;
     let lazy = params.planner == Planner::LazyPrm;
     let pairs = candidate_pairs(&lists, n, k, termination);
+    // The lists (12 bytes an entry) are done with: freed before the graph and the edge
+    // arrays are made, so that the allocator can hand their memory on.
+    drop(lists);
     interrupted("finding neighbours")?;
     // Zeroed, not filled: a fresh block of zeroed memory costs no writes on this thread (the
     // checks write every cost they keep; an invalid edge's is never read).
