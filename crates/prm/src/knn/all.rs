@@ -107,17 +107,12 @@ impl Tree {
                     }
                 },
             );
-        let mut lists = Neighbours::unknown(n, k);
-        for ((row, d2_row), &i) in by_tree
-            .chunks_exact(k)
-            .zip(d2_by_tree.chunks_exact(k))
-            .zip(&self.ids)
-        {
-            let i = i as usize;
-            lists.ids[i * k..(i + 1) * k].copy_from_slice(row);
-            lists.d2[i * k..(i + 1) * k].copy_from_slice(d2_row);
+        Neighbours {
+            k,
+            ids: by_tree,
+            d2: d2_by_tree,
         }
-        lists
+        .into_caller_order(&self.ids)
     }
 
     /// The squared distance from `q` (canonical) to the point at tree position `pos`: the

@@ -394,32 +394,7 @@ impl<const D: usize> Grid<D> {
                     }
                 },
             );
-        // Row `s` holds the list of the caller's index `ids[s]`: the rows move there in
-        // place, cycle by cycle (a second table would be as large, and every fresh page of a
-        // build costs a fault of a few microseconds on its first touch).
-        let mut lists = by_grid;
-        let mut placed = vec![false; n];
-        let (mut carry_ids, mut carry_d2) = (vec![0u32; k], vec![0.0; k]);
-        for start in 0..n {
-            if placed[start] {
-                continue;
-            }
-            // `carry` holds the list that belongs in row `to`.
-            carry_ids.copy_from_slice(&lists.ids[start * k..(start + 1) * k]);
-            carry_d2.copy_from_slice(&lists.d2[start * k..(start + 1) * k]);
-            let mut to = self.ids[start] as usize;
-            loop {
-                let rows = to * k..(to + 1) * k;
-                lists.ids[rows.clone()].swap_with_slice(&mut carry_ids);
-                lists.d2[rows].swap_with_slice(&mut carry_d2);
-                placed[to] = true;
-                if to == start {
-                    break;
-                }
-                to = self.ids[to] as usize;
-            }
-        }
-        lists
+        by_grid.into_caller_order(&self.ids)
     }
 
     /// One query's `k` nearest points but the one of index `exclude`, into `out` (empty) as

@@ -26,6 +26,37 @@ impl Neighbours {
         }
     }
 
+    /// The lists of a search that wrote point `order[r]`'s list into row `r` (the points in
+    /// its own order: a grid's cells, a tree's leaves), moved into the caller's order in
+    /// place, cycle by cycle: a second table would be as large, and every fresh page of a
+    /// build costs a fault of a few microseconds on its first touch. `order` is a
+    /// permutation of the rows.
+    pub(super) fn into_caller_order(mut self, order: &[u32]) -> Self {
+        let k = self.k;
+        let mut placed = vec![false; order.len()];
+        let (mut carry_ids, mut carry_d2) = (vec![0u32; k], vec![0.0; k]);
+        for start in 0..order.len() {
+            if placed[start] {
+                continue;
+            }
+            // `carry` holds the list that belongs in row `to`.
+            carry_ids.copy_from_slice(&self.ids[start * k..(start + 1) * k]);
+            carry_d2.copy_from_slice(&self.d2[start * k..(start + 1) * k]);
+            let mut to = order[start] as usize;
+            loop {
+                let rows = to * k..(to + 1) * k;
+                self.ids[rows.clone()].swap_with_slice(&mut carry_ids);
+                self.d2[rows].swap_with_slice(&mut carry_d2);
+                placed[to] = true;
+                if to == start {
+                    break;
+                }
+                to = order[to] as usize;
+            }
+        }
+        self
+    }
+
     /// Whether point `j`'s list holds point `i` (`i ≠ j`), where `d2` is their squared
     /// distance as the lists have it (an entry of `i`'s list for `j`: the distance is
     /// measured by the same operations from either end, `|p − x|` being `|x − p|`, so it is
